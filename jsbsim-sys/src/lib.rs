@@ -1,0 +1,1 @@
+//! Raw FFI to JSBSim (skeleton; see the jsbsim-sys issue).

@@ -1,0 +1,4 @@
+//! `aircraft` (skeleton; see the issue that builds it).
+
+mod error;
+pub use error::AircraftError;

@@ -1,0 +1,4 @@
+//! `autopilot` (skeleton; see the issue that builds it).
+
+mod error;
+pub use error::AutopilotError;

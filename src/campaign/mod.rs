@@ -1,0 +1,4 @@
+//! `campaign` (skeleton; see the issue that builds it).
+
+mod error;
+pub use error::CampaignError;

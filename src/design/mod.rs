@@ -1,0 +1,4 @@
+//! `design` (skeleton; see the issue that builds it).
+
+mod error;
+pub use error::DesignError;

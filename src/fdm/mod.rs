@@ -1,0 +1,4 @@
+//! `fdm` (skeleton; see the issue that builds it).
+
+mod error;
+pub use error::FdmError;

@@ -1,0 +1,4 @@
+//! `flight` (skeleton; see the issue that builds it).
+
+mod error;
+pub use error::FlightError;

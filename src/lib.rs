@@ -1,0 +1,46 @@
+//! # imcpitch
+//!
+//! Internal Model Control (IMC) of the pitch axis of a small flying-wing UAV
+//! whose identified pitch-rate model has a right-half-plane zero and a 63 ms
+//! delay, and its validation on a nonlinear JSBSim aircraft.
+//!
+//! The pipeline, end to end:
+//!
+//! 1. [`lti`]: the linear toolbox (polynomials, transfer functions with exact
+//!    dead time, Pade, frequency responses, margins, time responses, c2d).
+//! 2. [`design`]: the paper's modelling-for-control variants and the IMC-s,
+//!    IMC-i, LS-i and PFCD schemes, computed from the identified model.
+//! 3. [`autopilot`]: the same schemes as discrete-time runtimes.
+//! 4. [`fdm`] and [`aircraft`]: the real JSBSim engine behind a safe wrapper,
+//!    and the flying wing matched to the identified pitch dynamics.
+//! 5. [`flight`]: one closed-loop flight on the linear or the JSBSim plant.
+//! 6. [`campaign`]: Monte Carlo robustness campaigns on rayon.
+//! 7. [`report`]: CSV, JSON, Markdown and SVG writers (they never compute).
+//!
+//! Units: SI and radians everywhere in the public API. JSBSim's feet and slugs
+//! are converted inside [`fdm`] and nowhere else.
+//!
+//! ## References
+//!
+//! - \[Paper\] A. Zolotas, "Simple Internal Model-Based Robust Control Design
+//!   for a Non-Minimum Phase Unmanned Aerial Vehicle", *Machines* 11(4), 498,
+//!   2023. doi:10.3390/machines11040498.
+//! - M. Morari and E. Zafiriou, *Robust Process Control*, Prentice Hall, 1989.
+//! - S. Skogestad, "Simple analytic rules for model reduction and PID
+//!   controller tuning", *J. Process Control* 13, 291-309, 2003 (SIMC).
+//! - S. Skogestad and I. Postlethwaite, *Multivariable Feedback Control*,
+//!   2nd ed., Wiley, 2005.
+//! - G. H. Golub and C. F. Van Loan, *Matrix Computations*, 4th ed., 2013.
+//! - J. S. Berndt et al., JSBSim, an open-source flight dynamics model.
+
+pub mod aircraft;
+pub mod autopilot;
+pub mod campaign;
+pub mod design;
+pub mod error;
+pub mod fdm;
+pub mod flight;
+pub mod lti;
+pub mod report;
+
+pub use error::Error;

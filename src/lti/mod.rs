@@ -1,0 +1,4 @@
+//! `lti` (skeleton; see the issue that builds it).
+
+mod error;
+pub use error::LtiError;

@@ -1,0 +1,4 @@
+//! `report` (skeleton; see the issue that builds it).
+
+mod error;
+pub use error::ReportError;
