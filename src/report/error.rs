@@ -1,10 +1,59 @@
 //! Errors of the `report` module.
 
-/// Errors of the `report` module.
+use std::path::PathBuf;
+
+/// Errors of the `report` module. Every variant names the file at fault.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum ReportError {
-    /// Invalid input, with what was wrong.
-    #[error("{0}")]
-    Invalid(String),
+    /// A file-system operation failed (`op` says which: create, write, fsync,
+    /// rename, read, truncate, ...).
+    #[error("cannot {op} {}: {source}", path.display())]
+    Io {
+        /// What was being done.
+        op: &'static str,
+        /// The file (or directory) at fault.
+        path: PathBuf,
+        /// The operating-system error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// Serialising or parsing CSV failed.
+    #[error("CSV error in {}: {source}", path.display())]
+    Csv {
+        /// The CSV file at fault.
+        path: PathBuf,
+        /// The csv crate's error (it carries the record/line where known).
+        #[source]
+        source: csv::Error,
+    },
+    /// Serialising JSON failed.
+    #[error("JSON error in {}: {source}", path.display())]
+    Json {
+        /// The JSON file at fault.
+        path: PathBuf,
+        /// The serde_json error.
+        #[source]
+        source: serde_json::Error,
+    },
+    /// A plot could not be drawn (empty or all-non-finite data, inconsistent
+    /// lengths, or a drawing-backend error).
+    #[error("cannot plot {}: {message}", path.display())]
+    Plot {
+        /// The SVG file that was to be written.
+        path: PathBuf,
+        /// What was wrong.
+        message: String,
+    },
+    /// An existing CSV file could not be resumed (a complete row in the middle
+    /// of the file is malformed: corruption, not a torn last line).
+    #[error("cannot resume {}: row {row} is malformed: {message}", path.display())]
+    Resume {
+        /// The CSV file.
+        path: PathBuf,
+        /// 1-based data row (the header is not counted).
+        row: usize,
+        /// What was wrong with it.
+        message: String,
+    },
 }

@@ -1,0 +1,400 @@
+//! Atomic and crash-safe file writers.
+//!
+//! [`write_atomic`] writes a whole file so that a reader (or a crash) sees
+//! either the old content or the new content, never a half file: the bytes go
+//! to a temporary file in the *same directory* (so the final rename never
+//! crosses a file system), the temporary file is fsynced, renamed over the
+//! target, and the directory is fsynced (POSIX rename is atomic).
+//!
+//! [`CsvAppender`] is the streaming counterpart for campaigns: one row at a
+//! time, flushed after every row. The commit rule is *a row exists when its
+//! terminating newline is in the file*; [`CsvAppender::open_resume`] drops a
+//! torn final row left by a crash and continues after the last complete one.
+
+use std::fs::{self, File, OpenOptions};
+use std::io::{Read, Seek, SeekFrom, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+
+use super::ReportError;
+
+/// Distinguishes temporary files of concurrent writers in one process.
+static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
+
+fn io_err<'a>(op: &'static str, path: &'a Path) -> impl FnOnce(std::io::Error) -> ReportError + 'a {
+    move |source| ReportError::Io {
+        op,
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// The directory that holds `path` (`.` for a bare file name).
+fn parent_dir(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
+}
+
+/// Creates the parent directories of `path` if they are missing.
+fn create_parent(path: &Path) -> Result<(), ReportError> {
+    let dir = parent_dir(path);
+    fs::create_dir_all(dir).map_err(io_err("create directory", dir))
+}
+
+/// Fsyncs a directory so that a rename or a new file in it is durable.
+/// Best effort: some file systems refuse to open a directory for sync.
+fn sync_dir(dir: &Path) {
+    if let Ok(d) = File::open(dir) {
+        let _ = d.sync_all();
+    }
+}
+
+/// Writes `bytes` to `path` atomically: temp file in the same directory,
+/// fsync, rename, fsync of the directory. Missing parent directories are
+/// created.
+///
+/// # Errors
+/// [`ReportError::Io`] naming `path` (or the directory that could not be
+/// created). On error the target is untouched and no temporary file remains.
+pub fn write_atomic(path: impl AsRef<Path>, bytes: &[u8]) -> Result<(), ReportError> {
+    let path = path.as_ref();
+    let file_name = path.file_name().ok_or_else(|| ReportError::Io {
+        op: "write",
+        path: path.to_path_buf(),
+        source: std::io::Error::new(std::io::ErrorKind::InvalidInput, "path has no file name"),
+    })?;
+    create_parent(path)?;
+    let dir = parent_dir(path);
+    let tmp = dir.join(format!(
+        ".{}.tmp.{}.{}",
+        file_name.to_string_lossy(),
+        std::process::id(),
+        TEMP_COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
+    let result = (|| {
+        let mut f = OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+            .map_err(io_err("create", path))?;
+        f.write_all(bytes).map_err(io_err("write", path))?;
+        f.sync_all().map_err(io_err("fsync", path))?;
+        drop(f);
+        fs::rename(&tmp, path).map_err(io_err("rename temporary file onto", path))
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    } else {
+        sync_dir(dir);
+    }
+    result
+}
+
+/// Writes `value` as pretty-printed JSON (with a final newline) atomically.
+///
+/// # Errors
+/// [`ReportError::Json`] if `value` cannot be serialised (e.g. a map with
+/// non-string keys), [`ReportError::Io`] as [`write_atomic`]. Note that
+/// serde_json writes non-finite `f64` as `null`.
+pub fn write_json_atomic<T: Serialize + ?Sized>(
+    path: impl AsRef<Path>,
+    value: &T,
+) -> Result<(), ReportError> {
+    let path = path.as_ref();
+    let mut bytes = serde_json::to_vec_pretty(value).map_err(|source| ReportError::Json {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    bytes.push(b'\n');
+    write_atomic(path, &bytes)
+}
+
+/// Serialises `rows` to CSV in memory (header from the serde field names of
+/// the first row) and writes the file atomically. An empty slice gives an
+/// empty file (there is no row to take a header from).
+///
+/// Non-finite floats are written as `NaN`, `inf`, `-inf` (they parse back).
+///
+/// # Errors
+/// [`ReportError::Csv`] if a row cannot be serialised as a flat record (nested
+/// structs, maps), [`ReportError::Io`] as [`write_atomic`].
+pub fn write_csv_atomic<T: Serialize>(
+    path: impl AsRef<Path>,
+    rows: &[T],
+) -> Result<(), ReportError> {
+    let path = path.as_ref();
+    let csv_err = |source| ReportError::Csv {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for row in rows {
+        w.serialize(row).map_err(csv_err)?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| csv_err(csv::Error::from(e.into_error())))?;
+    write_atomic(path, &bytes)
+}
+
+/// Crash-safe CSV appender: one serde row at a time, each flushed to the
+/// operating system before [`append`](Self::append) returns, so a killed
+/// process loses at most the row being written (and never leaves a row that
+/// looks complete but is not).
+///
+/// Durability against power loss needs [`sync`](Self::sync) (fsync), which
+/// costs milliseconds; call it every few rows or at the end.
+///
+/// After a crash the file may end in a *torn* row (no terminating newline, or
+/// fewer fields than the header). [`open_resume`](Self::open_resume) detects
+/// it, truncates the file after the last complete row and returns the
+/// complete rows, so a resumed campaign neither loses nor duplicates rows.
+pub struct CsvAppender {
+    path: PathBuf,
+    writer: csv::Writer<File>,
+    rows: usize,
+}
+
+impl std::fmt::Debug for CsvAppender {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CsvAppender")
+            .field("path", &self.path)
+            .field("rows", &self.rows)
+            .finish()
+    }
+}
+
+impl CsvAppender {
+    /// Creates (or truncates) `path` for a fresh run; the header is written
+    /// with the first row. Missing parent directories are created.
+    ///
+    /// # Errors
+    /// [`ReportError::Io`] naming `path`.
+    pub fn create(path: impl AsRef<Path>) -> Result<Self, ReportError> {
+        let path = path.as_ref();
+        create_parent(path)?;
+        let file = File::create(path).map_err(io_err("create", path))?;
+        sync_dir(parent_dir(path));
+        Ok(Self::from_file(path, file, true, 0))
+    }
+
+    /// Opens `path` to continue an interrupted run and returns the complete
+    /// rows already in it. A missing or empty file behaves as [`create`](Self::create).
+    ///
+    /// A torn final row (no terminating newline, or a record that does not
+    /// parse as `T` / has the wrong number of fields) is removed by truncating
+    /// the file after the last complete row; a torn header empties the file.
+    ///
+    /// # Errors
+    /// [`ReportError::Resume`] if a row *before* the last one is malformed
+    /// (corruption or a file of another format: not silently dropped),
+    /// [`ReportError::Io`] / [`ReportError::Csv`] naming `path`.
+    pub fn open_resume<T: DeserializeOwned>(
+        path: impl AsRef<Path>,
+    ) -> Result<(Self, Vec<T>), ReportError> {
+        let path = path.as_ref();
+        let mut bytes = Vec::new();
+        match File::open(path) {
+            Ok(mut f) => {
+                f.read_to_end(&mut bytes).map_err(io_err("read", path))?;
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                return Ok((Self::create(path)?, Vec::new()));
+            }
+            Err(e) => return Err(io_err("open", path)(e)),
+        }
+        // Only bytes up to the last newline can hold committed rows.
+        let committed = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        let (rows, keep) = parse_committed::<T>(path, &bytes[..committed])?;
+        let mut file = OpenOptions::new()
+            .read(true)
+            .write(true)
+            .open(path)
+            .map_err(io_err("open for append", path))?;
+        if keep as usize != bytes.len() {
+            file.set_len(keep).map_err(io_err("truncate", path))?;
+            file.sync_all().map_err(io_err("fsync", path))?;
+        }
+        file.seek(SeekFrom::End(0))
+            .map_err(io_err("seek to end of", path))?;
+        let needs_header = keep == 0;
+        let n = rows.len();
+        Ok((Self::from_file(path, file, needs_header, n), rows))
+    }
+
+    fn from_file(path: &Path, file: File, write_header: bool, rows: usize) -> Self {
+        let writer = csv::WriterBuilder::new()
+            .has_headers(write_header)
+            .from_writer(file);
+        Self {
+            path: path.to_path_buf(),
+            writer,
+            rows,
+        }
+    }
+
+    /// Appends one row (plus the header if the file is new) and flushes it.
+    ///
+    /// # Errors
+    /// [`ReportError::Csv`] (row not a flat record, or write failure) naming
+    /// the file.
+    pub fn append<T: Serialize>(&mut self, row: &T) -> Result<(), ReportError> {
+        self.writer
+            .serialize(row)
+            .map_err(|source| ReportError::Csv {
+                path: self.path.clone(),
+                source,
+            })?;
+        self.writer.flush().map_err(io_err("flush", &self.path))?;
+        self.rows += 1;
+        Ok(())
+    }
+
+    /// Flushes and fsyncs the file (durable against power loss).
+    ///
+    /// # Errors
+    /// [`ReportError::Io`] naming the file.
+    pub fn sync(&mut self) -> Result<(), ReportError> {
+        self.writer.flush().map_err(io_err("flush", &self.path))?;
+        self.writer
+            .get_ref()
+            .sync_data()
+            .map_err(io_err("fsync", &self.path))
+    }
+
+    /// Number of complete data rows in the file (resumed plus appended).
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// The file being written.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+/// Parses the committed part of a CSV file. Returns the complete rows and the
+/// byte length to keep (after the last good row; 0 if the header is torn).
+fn parse_committed<T: DeserializeOwned>(
+    path: &Path,
+    bytes: &[u8],
+) -> Result<(Vec<T>, u64), ReportError> {
+    if bytes.is_empty() {
+        return Ok((Vec::new(), 0));
+    }
+    let mut rdr = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(false)
+        .from_reader(bytes);
+    let headers = match rdr.byte_headers() {
+        Ok(h) => h.clone(),
+        // A header that does not even parse: nothing committed.
+        Err(_) => return Ok((Vec::new(), 0)),
+    };
+    let mut keep = rdr.position().byte();
+    let mut rows = Vec::new();
+    let mut record = csv::ByteRecord::new();
+    let mut pending: Option<(usize, String)> = None;
+    loop {
+        match rdr.read_byte_record(&mut record) {
+            Ok(false) => break,
+            Ok(true) => {
+                let parsed = record.deserialize::<T>(Some(&headers));
+                if let Some((row, message)) = pending.take() {
+                    // An earlier row failed and this one exists: corruption.
+                    return Err(ReportError::Resume {
+                        path: path.to_path_buf(),
+                        row,
+                        message,
+                    });
+                }
+                match parsed {
+                    Ok(v) => {
+                        rows.push(v);
+                        keep = rdr.position().byte();
+                    }
+                    Err(e) => pending = Some((rows.len() + 1, e.to_string())),
+                }
+            }
+            Err(e) => {
+                if let Some((row, message)) = pending.take() {
+                    return Err(ReportError::Resume {
+                        path: path.to_path_buf(),
+                        row,
+                        message,
+                    });
+                }
+                // A record with the wrong number of fields: torn only if it is
+                // the last one; otherwise corruption, reported below.
+                pending = Some((rows.len() + 1, e.to_string()));
+            }
+        }
+    }
+    // A failing *last* row (pending) is torn: dropped by truncation to `keep`.
+    Ok((rows, keep))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde::Deserialize;
+
+    #[derive(Debug, Serialize, Deserialize, PartialEq)]
+    struct Row {
+        id: u32,
+        x: f64,
+        name: String,
+    }
+
+    #[test]
+    fn csv_roundtrips_non_finite() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.csv");
+        let rows = vec![
+            Row {
+                id: 1,
+                x: f64::NAN,
+                name: "a".into(),
+            },
+            Row {
+                id: 2,
+                x: f64::INFINITY,
+                name: "b, \"q\"".into(),
+            },
+        ];
+        write_csv_atomic(&p, &rows).unwrap();
+        let (_, back): (_, Vec<Row>) = CsvAppender::open_resume(&p).unwrap();
+        assert!(back[0].x.is_nan());
+        assert_eq!(back[1], rows[1]);
+    }
+
+    #[test]
+    fn torn_header_empties_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("t.csv");
+        fs::write(&p, b"id,x,na").unwrap();
+        let (mut app, rows): (_, Vec<Row>) = CsvAppender::open_resume(&p).unwrap();
+        assert!(rows.is_empty());
+        app.append(&Row {
+            id: 1,
+            x: 0.5,
+            name: "n".into(),
+        })
+        .unwrap();
+        assert_eq!(fs::read_to_string(&p).unwrap(), "id,x,name\n1,0.5,n\n");
+    }
+
+    #[test]
+    fn corrupt_middle_row_is_an_error() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("c.csv");
+        fs::write(&p, b"id,x,name\n1,0.5,a\nzz,0.5,b\n3,0.5,c\n").unwrap();
+        let err = CsvAppender::open_resume::<Row>(&p).unwrap_err();
+        assert!(matches!(err, ReportError::Resume { row: 2, .. }), "{err}");
+    }
+}
