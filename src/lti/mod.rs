@@ -1,4 +1,27 @@
-//! `lti` (skeleton; see the issue that builds it).
+//! The linear time-invariant (LTI) toolbox: polynomials, SISO transfer
+//! functions with an exact dead time, delay approximations, frequency
+//! responses and margins, time responses, step metrics and discretisation.
+//!
+//! Conventions (stated once, valid for the whole module):
+//! - [`Polynomial`] coefficients are in **ascending** powers (`c[k]` multiplies
+//!   `s^k`); `from_descending` constructors take the MATLAB order.
+//! - A [`TransferFunction`] is `num(s)/den(s) * e^{-delay_s s}`; the delay is
+//!   carried exactly and only approximated when asked ([`pade`],
+//!   [`taylor_delay`], [`slow_pole_delay`]).
+//! - SI units and radians: `delay_s`, `omega_rad_s`, `dt_s`.
+//! - User input is validated and returns [`LtiError`]; nothing panics on it.
+//!
+//! ## References
+//! - \[Paper\] A. Zolotas, *Machines* 11(4), 498, 2023 (eqs (1)-(4), (10), (13), (24)).
+//! - G. H. Golub and C. F. Van Loan, *Matrix Computations*, 4th ed., 2013.
+//! - G. A. Baker, *Essentials of Pade Approximants*, 1975.
 
+mod delay;
 mod error;
+mod poly;
+mod tf;
+
+pub use delay::{pade, pade_coefficients, slow_pole_delay, taylor_delay, PADE_MAX_ORDER};
 pub use error::LtiError;
+pub use poly::Polynomial;
+pub use tf::{Factor, TimeConstantForm, TransferFunction};
