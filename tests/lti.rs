@@ -163,3 +163,117 @@ fn poles_zeros_of_qd() {
     assert_eq!(p.len(), 2);
     assert_relative_eq!(p[0].norm_sqr(), 416.7, max_relative = 1e-12);
 }
+
+// -------------------------------------------------------------- margins ---
+
+#[test]
+fn margins_k_over_s_s_plus_1() {
+    // L = k/(s(s+1)): w_gc^2 = (sqrt(1+4k^2) - 1)/2, PM = 90 - atan(w_gc) deg,
+    // no phase crossover (the phase tends to -180 only asymptotically).
+    let k = 4.0;
+    let l = TransferFunction::from_descending(&[k], &[1.0, 1.0, 0.0], 0.0).unwrap();
+    let m = all_margins(&l, 1e-3, 1e3).unwrap();
+    let wgc = (((1.0 + 4.0 * k * k) as f64).sqrt() - 1.0).sqrt() / 2f64.sqrt();
+    assert_eq!(m.gain_crossovers.len(), 1);
+    // Bisection stops at a relative bracket of 1e-13; 1e-10 leaves margin for
+    // the conditioning of |L| = 1 (slope ~ -2 on log-log axes).
+    assert_relative_eq!(m.w_gc_rad_s, wgc, max_relative = 1e-10);
+    assert_relative_eq!(
+        m.phase_margin_deg,
+        90.0 - wgc.atan().to_degrees(),
+        max_relative = 1e-9
+    );
+    assert!(m.gain_margin.is_infinite() && m.w_pc_rad_s.is_nan());
+}
+
+#[test]
+fn margins_integrator_with_delay() {
+    // L = e^{-s}/s: w_gc = 1, PM = 90 - 57.2958 deg, DM = PM_rad/w_gc = pi/2 - 1 s
+    // (the total delay that destabilises 1/s is pi/2). Phase crossovers at
+    // w = pi/2 + 2 pi k with GM = w; the headline is the first (closest to 1).
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let l = TransferFunction::from_descending(&[1.0], &[1.0, 0.0], 1.0).unwrap();
+    let m = all_margins(&l, 1e-2, 30.0).unwrap();
+    assert_relative_eq!(m.w_gc_rad_s, 1.0, max_relative = 1e-10);
+    assert_relative_eq!(
+        m.phase_margin_deg,
+        90.0 - 1f64.to_degrees(),
+        max_relative = 1e-9
+    );
+    assert_relative_eq!(m.delay_margin_s, FRAC_PI_2 - 1.0, max_relative = 1e-9);
+    assert_relative_eq!(m.gain_margin, FRAC_PI_2, max_relative = 1e-10);
+    assert_relative_eq!(m.w_pc_rad_s, FRAC_PI_2, max_relative = 1e-10);
+    // All phase crossovers up to 30 rad/s: pi/2 + 2 pi k, k = 0..4.
+    assert_eq!(m.phase_crossovers.len(), 5);
+    for (k, pc) in m.phase_crossovers.iter().enumerate() {
+        let w = FRAC_PI_2 + 2.0 * PI * k as f64;
+        assert_relative_eq!(pc.omega_rad_s, w, max_relative = 1e-10);
+        assert_relative_eq!(pc.gain_margin, w, max_relative = 1e-9);
+    }
+}
+
+#[test]
+fn margins_third_order_known_gm() {
+    // L = 2/(s+1)^3: phase -180 at w = sqrt(3) where |L| = 2/8: GM = 4 (12.04 dB);
+    // |L| = 1 at w = sqrt(2^{2/3} - 1), PM = 180 - 3 atan(w).
+    let l = TransferFunction::from_descending(&[2.0], &[1.0, 3.0, 3.0, 1.0], 0.0).unwrap();
+    let m = all_margins(&l, 1e-3, 1e3).unwrap();
+    assert_relative_eq!(m.w_pc_rad_s, 3f64.sqrt(), max_relative = 1e-10);
+    assert_relative_eq!(m.gain_margin, 4.0, max_relative = 1e-9);
+    assert_relative_eq!(m.gain_margin_db, 20.0 * 4f64.log10(), max_relative = 1e-9);
+    let wgc = (2f64.powf(2.0 / 3.0) - 1.0).sqrt();
+    assert_relative_eq!(m.w_gc_rad_s, wgc, max_relative = 1e-10);
+    assert_relative_eq!(
+        m.phase_margin_deg,
+        180.0 - 3.0 * wgc.atan().to_degrees(),
+        max_relative = 1e-9
+    );
+}
+
+#[test]
+fn margins_gain_reduction() {
+    // L = 2 (s+1)^2 / s^3: phase = -270 + 2 atan(w) = -180 at w = 1, |L| = 4:
+    // GM = 0.25 (-12.04 dB), a gain-reduction margin.
+    let l =
+        TransferFunction::from_descending(&[2.0, 4.0, 2.0], &[1.0, 0.0, 0.0, 0.0], 0.0).unwrap();
+    let m = all_margins(&l, 1e-3, 1e3).unwrap();
+    assert_eq!(m.phase_crossovers.len(), 1);
+    assert_relative_eq!(m.w_pc_rad_s, 1.0, max_relative = 1e-10);
+    assert_relative_eq!(m.gain_margin, 0.25, max_relative = 1e-9);
+    assert!(m.gain_margin_db < 0.0);
+}
+
+#[test]
+fn peaks_match_brute_force() {
+    // Ms of e^{-s}/s by brute force on a 2e5-point grid over [0.1, 10]: the
+    // refined peak must be >= every sample and within 1e-6 relative of the max
+    // (grid spacing 2.3e-5 relative, quadratic peak => error ~ 1e-9).
+    let l = TransferFunction::from_descending(&[1.0], &[1.0, 0.0], 1.0).unwrap();
+    let p = sensitivity_peak(&l, 0.1, 10.0).unwrap();
+    let w = logspace(0.1, 10.0, 200_000).unwrap();
+    let brute = w
+        .iter()
+        .map(|&w| (1.0 / (1.0 + l.freq_response(w))).norm())
+        .fold(0.0, f64::max);
+    assert!(p.value >= brute * (1.0 - 1e-12));
+    assert_relative_eq!(p.value, brute, max_relative = 1e-6);
+    let t = complementary_peak(&l, 0.1, 10.0).unwrap();
+    assert!(t.value > 1.0);
+    // Feedforward sensitivity with ideal feedforward (K_pf = G K_ff) is zero.
+    let g = TransferFunction::from_descending(&[1.0], &[1.0, 1.0], 0.0).unwrap();
+    let kff = TransferFunction::from_descending(&[1.0, 1.0], &[0.1, 1.0], 0.0).unwrap();
+    let kpf = g.series(&kff);
+    let s = feedforward_sensitivity_peak(&g, &kpf, &kff, 1e-2, 1e2).unwrap();
+    assert!(s.value < 1e-14);
+}
+
+#[test]
+fn qd_margins_closure_equals_tf() {
+    // The closure path and the TF path give the same margins for Q_d.
+    let q = qd();
+    let a = all_margins(&q, 1e-2, 1e3).unwrap();
+    let f = |w: f64| q.freq_response(w);
+    let b = all_margins(&f, 1e-2, 1e3).unwrap();
+    assert_eq!(a, b);
+    assert!(a.phase_crossovers.len() >= 2);
+}

@@ -18,10 +18,20 @@
 
 mod delay;
 mod error;
+mod freq;
+mod margins;
 mod poly;
 mod tf;
 
 pub use delay::{pade, pade_coefficients, slow_pole_delay, taylor_delay, PADE_MAX_ORDER};
 pub use error::LtiError;
+pub use freq::{
+    bode, freq_response_grid, logspace, nyquist, unwrap_phase_rad, BodeData, FreqResponse,
+    FrequencyResponse, NyquistData,
+};
+pub use margins::{
+    all_margins, complementary_peak, default_frequency_range, feedforward_sensitivity_peak,
+    margins, peak, sensitivity_peak, GainCrossover, Peak, PhaseCrossover, StabilityMargins,
+};
 pub use poly::Polynomial;
 pub use tf::{Factor, TimeConstantForm, TransferFunction};
