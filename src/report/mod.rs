@@ -14,10 +14,38 @@
 //!   Vec<T>)` (drops a torn last row), `append(&row)` (flushed), `sync()`,
 //!   `rows()`.
 //!
+//! Markdown: [`MarkdownTable`]`::new(headers).numeric().row(cells).render()`;
+//! numbers with [`fmt_sig`]`(x, digits)`, [`fmt_fixed`]`(x, decimals)`,
+//! [`fmt_short`] (NaN is `-`, infinities `inf`/`-inf`).
+//!
+//! Plots (SVG, written atomically, each `fn(path, &Spec) -> Result<(), ReportError>`):
+//! - [`line_plot`]`(path, &`[`LinePlot`]`)`: series of [`Series`] (solid,
+//!   dashed, dotted), [`RefLine`] h/v lines, optional log x axis.
+//! - [`stacked_time_plot`]`(path, &`[`StackedTimePlot`]`)`: [`Panel`]s sharing x.
+//! - [`bode_plot`]`(path, &`[`BodePlot`]`)`: [`BodeCurve`]s (omega_rad_s,
+//!   mag_db, phase_deg), magnitude over phase, 0 dB and -180 deg lines.
+//! - [`nyquist_plot`]`(path, &`[`NyquistPlot`]`)`: [`NyquistCurve`]s (re, im),
+//!   unit circle, critical point -1, equal axes.
+//! - [`heatmap`]`(path, &`[`Heatmap`]`)`: `z[row_y][col_x]`, viridis colour
+//!   bar, value in each cell, NaN cells grey ("fail").
+//! - [`histogram`]`(path, &`[`Histogram`]`)`: equal bins, reference lines.
+//! - [`scatter`]`(path, &`[`ScatterPlot`]`)`: [`ScatterSeries`], optional y = x.
+//!
+//! Spec structs derive `Default`, so `LinePlot { title, series,
+//! ..Default::default() }` works; sizes default to 900 x 600 px.
+//!
 //! Every fallible function returns [`ReportError`].
 
 mod atomic;
 mod error;
+mod markdown;
+mod plot;
 
 pub use atomic::{write_atomic, write_csv_atomic, write_json_atomic, CsvAppender};
 pub use error::ReportError;
+pub use markdown::{fmt_fixed, fmt_short, fmt_sig, Align, MarkdownTable};
+pub use plot::{
+    bode_plot, heatmap, histogram, line_plot, nyquist_plot, scatter, stacked_time_plot, BodeCurve,
+    BodePlot, Heatmap, Histogram, LinePlot, LineStyle, NyquistCurve, NyquistPlot, Panel, RefLine,
+    ScatterPlot, ScatterSeries, Series, StackedTimePlot, DEFAULT_SIZE, PALETTE,
+};

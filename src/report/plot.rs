@@ -1,0 +1,1781 @@
+//! SVG plots drawn with plotters (SVG backend, no font files: text is emitted
+//! as SVG `<text>` and rendered by the viewer).
+//!
+//! Every function takes plain data (a spec struct) and a path, renders into a
+//! `String` and writes it with [`write_atomic`](super::write_atomic), so a
+//! crash never leaves a half-drawn SVG.
+//!
+//! Robustness rules, the same for every plot:
+//! - non-finite points (NaN, inf) are skipped and break the line there; on a
+//!   logarithmic axis, values `<= 0` are skipped too;
+//! - axis ranges are automatic (all finite points, reference lines included)
+//!   unless given explicitly; lines are clipped to the plot area;
+//! - empty input (no series, a series with no points, `x`/`y` of different
+//!   lengths, nothing finite at all) is a [`ReportError::Plot`] naming the
+//!   file, never a panic. A series whose points are all non-finite is still
+//!   listed in the legend, marked "(no finite data)".
+
+use std::path::Path;
+
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::markdown::fmt_short;
+use super::{write_atomic, ReportError};
+
+/// Default image size in pixels (width, height).
+pub const DEFAULT_SIZE: (u32, u32) = (900, 600);
+
+/// Series colours (Tableau 10: distinct, colour-blind friendlier than the
+/// plotters defaults). Series `i` uses `PALETTE[i % 10]` unless it names one.
+pub const PALETTE: [(u8, u8, u8); 10] = [
+    (31, 119, 180),
+    (255, 127, 14),
+    (44, 160, 44),
+    (214, 39, 40),
+    (148, 103, 189),
+    (140, 86, 75),
+    (227, 119, 194),
+    (127, 127, 127),
+    (188, 189, 34),
+    (23, 190, 207),
+];
+
+const FONT: &str = "sans-serif";
+/// plotters' SVG backend writes `font-size = size / 1.24`; this gives the
+/// rendered size in px.
+fn font(px: f64) -> (&'static str, f64) {
+    (FONT, px * 1.24)
+}
+const TITLE_PX: f64 = 20.0;
+const LABEL_PX: f64 = 16.0;
+const TICK_PX: f64 = 14.0;
+const LEGEND_PX: f64 = 14.0;
+const GRID_BOLD: RGBColor = RGBColor(205, 205, 205);
+const GRID_LIGHT: RGBColor = RGBColor(238, 238, 238);
+/// Horizontal reference lines: dashed grey.
+const REF_COLOR: RGBColor = RGBColor(110, 110, 110);
+/// Vertical reference lines (events, crossover frequencies): dotted black.
+const VREF_COLOR: RGBColor = RGBColor(30, 30, 30);
+
+fn palette(i: usize) -> RGBColor {
+    let (r, g, b) = PALETTE[i % PALETTE.len()];
+    RGBColor(r, g, b)
+}
+
+/// How a line is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LineStyle {
+    /// Continuous line (the default).
+    #[default]
+    Solid,
+    /// Dashed line (e.g. the linear model beside the JSBSim one).
+    Dashed,
+    /// Dotted line.
+    Dotted,
+}
+
+/// One named curve `y(x)`.
+#[derive(Debug, Clone, Default)]
+pub struct Series {
+    /// Legend entry.
+    pub name: String,
+    /// Abscissae (same length as `y`).
+    pub x: Vec<f64>,
+    /// Ordinates.
+    pub y: Vec<f64>,
+    /// Line style.
+    pub style: LineStyle,
+    /// Palette index ([`PALETTE`]); `None` uses the series' position.
+    pub color: Option<usize>,
+}
+
+impl Series {
+    /// A solid series with the automatic colour.
+    pub fn new(name: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Self {
+        Self {
+            name: name.into(),
+            x,
+            y,
+            ..Self::default()
+        }
+    }
+
+    /// The same series with another line style.
+    pub fn with_style(mut self, style: LineStyle) -> Self {
+        self.style = style;
+        self
+    }
+
+    /// The same series with palette colour `color` (to pair curves, e.g. the
+    /// linear and the nonlinear response of one scheme).
+    pub fn with_color(mut self, color: usize) -> Self {
+        self.color = Some(color);
+        self
+    }
+}
+
+/// A horizontal or vertical reference line (dashed grey), with an optional
+/// legend label (empty: not in the legend).
+#[derive(Debug, Clone, Default)]
+pub struct RefLine {
+    /// Position on the axis it crosses.
+    pub value: f64,
+    /// Legend label; empty for none.
+    pub label: String,
+}
+
+impl RefLine {
+    /// A reference line at `value` labelled `label`.
+    pub fn new(value: f64, label: impl Into<String>) -> Self {
+        Self {
+            value,
+            label: label.into(),
+        }
+    }
+}
+
+/// A single-panel line plot.
+#[derive(Debug, Clone, Default)]
+pub struct LinePlot {
+    /// Title above the plot.
+    pub title: String,
+    /// x-axis label (with unit, e.g. `"t (s)"`).
+    pub x_label: String,
+    /// y-axis label (with unit).
+    pub y_label: String,
+    /// Logarithmic x axis (Bode-style frequency axis).
+    pub x_log: bool,
+    /// The curves.
+    pub series: Vec<Series>,
+    /// Horizontal reference lines (at y values).
+    pub hlines: Vec<RefLine>,
+    /// Vertical reference lines (at x values).
+    pub vlines: Vec<RefLine>,
+    /// Explicit x range; `None` for automatic.
+    pub x_range: Option<(f64, f64)>,
+    /// Explicit y range; `None` for automatic.
+    pub y_range: Option<(f64, f64)>,
+    /// Image size in px; `None` for [`DEFAULT_SIZE`].
+    pub size: Option<(u32, u32)>,
+}
+
+/// One panel of a [`StackedTimePlot`].
+#[derive(Debug, Clone, Default)]
+pub struct Panel {
+    /// y-axis label of this panel (with unit).
+    pub y_label: String,
+    /// The curves (x = the shared time axis).
+    pub series: Vec<Series>,
+    /// Horizontal reference lines.
+    pub hlines: Vec<RefLine>,
+    /// Explicit y range; `None` for automatic.
+    pub y_range: Option<(f64, f64)>,
+}
+
+/// Several panels stacked vertically sharing one x axis (e.g. theta, q and
+/// the elevon command of one flight).
+#[derive(Debug, Clone, Default)]
+pub struct StackedTimePlot {
+    /// Title above the panels.
+    pub title: String,
+    /// Shared x-axis label (drawn under the last panel).
+    pub x_label: String,
+    /// Panels, top to bottom.
+    pub panels: Vec<Panel>,
+    /// Vertical reference lines drawn in every panel (e.g. disturbance times).
+    pub vlines: Vec<RefLine>,
+    /// Explicit shared x range; `None` for automatic.
+    pub x_range: Option<(f64, f64)>,
+    /// Image size in px; `None` gives 900 x (200 per panel + 100).
+    pub size: Option<(u32, u32)>,
+}
+
+// ---------------------------------------------------------------------------
+// Shared machinery
+// ---------------------------------------------------------------------------
+
+type DrawResult = Result<(), Box<dyn std::error::Error>>;
+
+fn plot_err(path: &Path, message: impl Into<String>) -> ReportError {
+    ReportError::Plot {
+        path: path.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+/// Renders with `draw` into an SVG string and writes it atomically.
+fn render_svg(
+    path: &Path,
+    size: (u32, u32),
+    draw: impl FnOnce(&DrawingArea<SVGBackend, Shift>) -> DrawResult,
+) -> Result<(), ReportError> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        let r: DrawResult = (|| {
+            root.fill(&WHITE)?;
+            draw(&root)?;
+            root.present()?;
+            Ok(())
+        })();
+        r.map_err(|e| plot_err(path, format!("drawing failed: {e}")))?;
+    }
+    write_atomic(path, svg.as_bytes())
+}
+
+/// Checks one series: points present and consistent lengths.
+fn check_series(path: &Path, what: &str, s: &Series) -> Result<(), ReportError> {
+    if s.x.is_empty() || s.y.is_empty() {
+        return Err(plot_err(
+            path,
+            format!("{what} series '{}' has no points", s.name),
+        ));
+    }
+    if s.x.len() != s.y.len() {
+        return Err(plot_err(
+            path,
+            format!(
+                "{what} series '{}' has {} x values but {} y values",
+                s.name,
+                s.x.len(),
+                s.y.len()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Whether a value is drawable on an axis (finite, and positive if log).
+fn usable(v: f64, log: bool) -> bool {
+    v.is_finite() && (!log || v > 0.0)
+}
+
+/// Min/max over an iterator of values usable on the axis.
+fn extent(values: impl IntoIterator<Item = f64>, log: bool) -> Option<(f64, f64)> {
+    values
+        .into_iter()
+        .filter(|&v| usable(v, log))
+        .fold(None, |acc, v| match acc {
+            None => Some((v, v)),
+            Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+        })
+}
+
+/// Pads a data extent into an axis range: `pad` fraction on each side on a
+/// linear axis; degenerate extents are widened so the axis is never empty.
+fn axis_range((lo, hi): (f64, f64), log: bool, pad: f64) -> (f64, f64) {
+    if log {
+        if hi <= lo * (1.0 + 1e-12) {
+            return (lo / 2.0, hi * 2.0);
+        }
+        let (l, h) = (lo.log10(), hi.log10());
+        let p = (h - l) * pad;
+        return (10f64.powf(l - p), 10f64.powf(h + p));
+    }
+    let span = hi - lo;
+    if span <= f64::EPSILON * lo.abs().max(hi.abs()).max(1e-300) {
+        let d = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+        return (lo - d, hi + d);
+    }
+    (lo - span * pad, hi + span * pad)
+}
+
+/// A log-axis range snapped outward to whole decades (as Bode plots are
+/// usually drawn); `extent` must be positive.
+fn decade_range((lo, hi): (f64, f64)) -> (f64, f64) {
+    // The 1e-9 keeps an exact decade (0.1 computed as 10^-1) from being
+    // pushed out by one more decade by rounding.
+    let l = (lo.log10() + 1e-9).floor();
+    let mut h = (hi.log10() - 1e-9).ceil();
+    if h <= l {
+        h = l + 1.0;
+    }
+    (10f64.powf(l), 10f64.powf(h))
+}
+
+/// Validates an explicit range.
+fn check_range(path: &Path, axis: &str, r: (f64, f64), log: bool) -> Result<(), ReportError> {
+    if !(usable(r.0, log) && usable(r.1, log) && r.0 < r.1) {
+        return Err(plot_err(
+            path,
+            format!(
+                "{axis} range ({}, {}) is not an increasing pair of {} numbers",
+                r.0,
+                r.1,
+                if log { "positive finite" } else { "finite" }
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Liang-Barsky clipping of the segment `a -> b` to the box; `None` if the
+/// segment lies outside.
+fn clip_segment(
+    a: (f64, f64),
+    b: (f64, f64),
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> Option<((f64, f64), (f64, f64))> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let mut t0: f64 = 0.0;
+    let mut t1: f64 = 1.0;
+    for (p, q) in [
+        (-dx, a.0 - x0),
+        (dx, x1 - a.0),
+        (-dy, a.1 - y0),
+        (dy, y1 - a.1),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+        }
+    }
+    (t0 <= t1).then(|| {
+        (
+            (a.0 + t0 * dx, a.1 + t0 * dy),
+            (a.0 + t1 * dx, a.1 + t1 * dy),
+        )
+    })
+}
+
+/// Splits a polyline into drawable pieces: breaks at unusable points and
+/// clips to the (x, y) box. Clipping happens in log10 space for a log x axis,
+/// where the drawn segments are straight.
+fn polyline_pieces(
+    x: &[f64],
+    y: &[f64],
+    x_log: bool,
+    xr: (f64, f64),
+    yr: (f64, f64),
+) -> Vec<Vec<(f64, f64)>> {
+    let fx = |v: f64| if x_log { v.log10() } else { v };
+    let gx = |v: f64| if x_log { 10f64.powf(v) } else { v };
+    let xr_t = (fx(xr.0), fx(xr.1));
+    let mut pieces: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut cur: Vec<(f64, f64)> = Vec::new();
+    let mut prev: Option<(f64, f64)> = None;
+    let flush = |cur: &mut Vec<(f64, f64)>, pieces: &mut Vec<Vec<(f64, f64)>>| {
+        if !cur.is_empty() {
+            pieces.push(std::mem::take(cur));
+        }
+    };
+    for (&xv, &yv) in x.iter().zip(y) {
+        if !(usable(xv, x_log) && yv.is_finite()) {
+            flush(&mut cur, &mut pieces);
+            prev = None;
+            continue;
+        }
+        let p = (fx(xv), yv);
+        match prev {
+            None => {
+                // Isolated start point: keep it only if inside.
+                if p.0 >= xr_t.0 && p.0 <= xr_t.1 && p.1 >= yr.0 && p.1 <= yr.1 {
+                    cur.push(p);
+                }
+            }
+            Some(a) => match clip_segment(a, p, xr_t, yr) {
+                Some((c0, c1)) => {
+                    if cur.last() != Some(&c0) {
+                        flush(&mut cur, &mut pieces);
+                        cur.push(c0);
+                    }
+                    cur.push(c1);
+                    if c1 != p {
+                        flush(&mut cur, &mut pieces);
+                    }
+                }
+                None => flush(&mut cur, &mut pieces),
+            },
+        }
+        prev = Some(p);
+    }
+    flush(&mut cur, &mut pieces);
+    pieces
+        .into_iter()
+        .map(|v| v.into_iter().map(|(a, b)| (gx(a), b)).collect())
+        .collect()
+}
+
+/// A legend entry in pixel space.
+struct LegendEntry {
+    name: String,
+    color: RGBColor,
+    style: LineStyle,
+    /// Marker instead of a line (scatter).
+    marker: bool,
+}
+
+/// Estimated rendered width of `text` at `px` (average sans-serif glyph is
+/// about 0.55-0.6 em in DejaVu Sans; deliberately generous so boxes never clip the text).
+fn text_width_px(text: &str, px: f64) -> i32 {
+    (text.chars().count() as f64 * px * 0.62).ceil() as i32
+}
+
+/// Draws a line (solid/dashed/dotted) in pixel space.
+fn draw_px_line(
+    area: &DrawingArea<SVGBackend, Shift>,
+    a: (i32, i32),
+    b: (i32, i32),
+    color: RGBColor,
+    style: LineStyle,
+) -> DrawResult {
+    let st = color.stroke_width(2);
+    match style {
+        LineStyle::Solid => area.draw(&PathElement::new(vec![a, b], st))?,
+        LineStyle::Dashed | LineStyle::Dotted => {
+            let (on, off) = if style == LineStyle::Dashed {
+                (7, 4)
+            } else {
+                (2, 3)
+            };
+            let len = (b.0 - a.0).max(1);
+            let mut x = 0;
+            while x < len {
+                let e = (x + on).min(len);
+                area.draw(&PathElement::new(vec![(a.0 + x, a.1), (a.0 + e, b.1)], st))?;
+                x += on + off;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Draws the legend box in a corner of the plotting area, choosing the corner
+/// that hides the fewest data points (`points_norm` in [0,1]^2, y up).
+fn draw_legend(
+    area: &DrawingArea<SVGBackend, Shift>,
+    entries: &[LegendEntry],
+    points_norm: &[(f64, f64)],
+) -> DrawResult {
+    if entries.is_empty() {
+        return Ok(());
+    }
+    let (w, h) = area.dim_in_pixel();
+    let (w, h) = (w as i32, h as i32);
+    let row_h = (LEGEND_PX * 1.45).round() as i32;
+    let swatch = 28;
+    let bw = entries
+        .iter()
+        .map(|e| text_width_px(&e.name, LEGEND_PX))
+        .max()
+        .unwrap_or(0)
+        + swatch
+        + 22;
+    let bh = row_h * entries.len() as i32 + 10;
+    let margin = 8;
+    let (fw, fh) = (
+        f64::from(bw + margin) / f64::from(w.max(1)),
+        f64::from(bh + margin) / f64::from(h.max(1)),
+    );
+    // Corners in preference order: upper right, upper left, lower right, lower left.
+    let corners = [(true, true), (false, true), (true, false), (false, false)];
+    let count = |(right, upper): (bool, bool)| {
+        points_norm
+            .iter()
+            .filter(|(x, y)| {
+                let in_x = if right { *x >= 1.0 - fw } else { *x <= fw };
+                let in_y = if upper { *y >= 1.0 - fh } else { *y <= fh };
+                in_x && in_y
+            })
+            .count()
+    };
+    let best = corners
+        .iter()
+        .copied()
+        .min_by_key(|&c| count(c))
+        .unwrap_or((true, true));
+    let x0 = if best.0 { w - bw - margin } else { margin };
+    let y0 = if best.1 { margin } else { h - bh - margin };
+    area.draw(&Rectangle::new(
+        [(x0, y0), (x0 + bw, y0 + bh)],
+        WHITE.mix(0.88).filled(),
+    ))?;
+    area.draw(&Rectangle::new(
+        [(x0, y0), (x0 + bw, y0 + bh)],
+        RGBColor(160, 160, 160).stroke_width(1),
+    ))?;
+    let text_style = TextStyle::from(font(LEGEND_PX).into_font())
+        .color(&BLACK)
+        .pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Left,
+            plotters::style::text_anchor::VPos::Center,
+        ));
+    for (i, e) in entries.iter().enumerate() {
+        let cy = y0 + 5 + row_h * i as i32 + row_h / 2;
+        let sx = x0 + 8;
+        if e.marker {
+            area.draw(&Circle::new((sx + swatch / 2, cy), 4, e.color.filled()))?;
+        } else {
+            draw_px_line(area, (sx, cy), (sx + swatch, cy), e.color, e.style)?;
+        }
+        area.draw(&Text::new(
+            e.name.clone(),
+            (sx + swatch + 8, cy),
+            text_style.clone(),
+        ))?;
+    }
+    Ok(())
+}
+
+/// Everything one line panel needs.
+struct PanelData<'a> {
+    y_label: &'a str,
+    series: &'a [Series],
+    hlines: &'a [RefLine],
+    vlines: &'a [RefLine],
+    /// Whether labelled vertical lines go in this panel's legend (only the
+    /// first panel of a stack lists them).
+    vlines_in_legend: bool,
+    y_range: Option<(f64, f64)>,
+}
+
+fn ref_entries(lines: &[RefLine], vertical: bool, entries: &mut Vec<LegendEntry>) {
+    for l in lines.iter().filter(|l| !l.label.is_empty()) {
+        entries.push(LegendEntry {
+            name: l.label.clone(),
+            color: if vertical { VREF_COLOR } else { REF_COLOR },
+            style: if vertical {
+                LineStyle::Dotted
+            } else {
+                LineStyle::Dashed
+            },
+            marker: false,
+        });
+    }
+}
+
+fn series_color(i: usize, s: &Series) -> RGBColor {
+    palette(s.color.unwrap_or(i))
+}
+
+/// Automatic y range of a panel (series and horizontal lines).
+fn panel_y_extent(p: &PanelData, x_log: bool) -> Option<(f64, f64)> {
+    let ys = p.series.iter().flat_map(|s| {
+        s.x.iter()
+            .zip(&s.y)
+            .filter(move |(x, _)| usable(**x, x_log))
+            .map(|(_, y)| *y)
+    });
+    extent(ys.chain(p.hlines.iter().map(|l| l.value)), false)
+}
+
+/// Draws one line panel on `area` with the given x range.
+#[allow(clippy::too_many_arguments)]
+fn draw_line_panel(
+    area: &DrawingArea<SVGBackend, Shift>,
+    p: &PanelData,
+    x_label: &str,
+    x_log: bool,
+    xr: (f64, f64),
+    yr: (f64, f64),
+    caption: Option<&str>,
+    path: &Path,
+) -> DrawResult {
+    let mut b = ChartBuilder::on(area);
+    b.margin(10)
+        .margin_right(25)
+        .x_label_area_size(if x_label.is_empty() { 30 } else { 55 })
+        .y_label_area_size(80);
+    if let Some(c) = caption {
+        b.caption(c, font(TITLE_PX));
+    }
+    if x_log {
+        let chart = b.build_cartesian_2d((xr.0..xr.1).log_scale(), yr.0..yr.1)?;
+        finish_line_panel(chart, p, x_label, x_log, xr, yr, path)
+    } else {
+        let chart = b.build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
+        finish_line_panel(chart, p, x_label, x_log, xr, yr, path)
+    }
+}
+
+fn finish_line_panel<'a, X>(
+    mut chart: ChartContext<'a, SVGBackend<'a>, Cartesian2d<X, RangedCoordf64>>,
+    p: &PanelData,
+    x_label: &str,
+    x_log: bool,
+    xr: (f64, f64),
+    yr: (f64, f64),
+    _path: &Path,
+) -> DrawResult
+where
+    X: Ranged<ValueType = f64> + plotters::coord::ranged1d::ValueFormatter<f64>,
+{
+    let xfmt = |v: &f64| fmt_short(*v, 4);
+    let yfmt = |v: &f64| fmt_short(*v, 4);
+    if x_log {
+        // plotters spaces light lines evenly in pixels, which is wrong on a
+        // log axis: draw the decade (bold) and 2..9 (light) lines here.
+        let (d0, d1) = (xr.0.log10().floor() as i32, xr.1.log10().ceil() as i32);
+        for d in d0..=d1 {
+            for k in 1..10 {
+                let x = f64::from(k) * 10f64.powi(d);
+                if x < xr.0 * (1.0 - 1e-9) || x > xr.1 * (1.0 + 1e-9) {
+                    continue;
+                }
+                let color = if k == 1 { GRID_BOLD } else { GRID_LIGHT };
+                chart.draw_series(LineSeries::new([(x, yr.0), (x, yr.1)], color))?;
+            }
+        }
+    }
+    let mut mesh = chart.configure_mesh();
+    if x_log {
+        mesh.x_max_light_lines(0).x_labels(6);
+    } else {
+        mesh.x_labels(10).x_max_light_lines(4);
+    }
+    mesh.x_desc(x_label)
+        .y_desc(p.y_label)
+        .axis_desc_style(font(LABEL_PX))
+        .label_style(font(TICK_PX))
+        .x_label_formatter(&xfmt)
+        .y_label_formatter(&yfmt)
+        .y_labels(8)
+        .y_max_light_lines(4)
+        .bold_line_style(GRID_BOLD)
+        .light_line_style(GRID_LIGHT)
+        .draw()?;
+    let mut entries = Vec::new();
+    let mut norm_pts: Vec<(f64, f64)> = Vec::new();
+    let nx = |x: f64| {
+        if x_log {
+            (x.log10() - xr.0.log10()) / (xr.1.log10() - xr.0.log10())
+        } else {
+            (x - xr.0) / (xr.1 - xr.0)
+        }
+    };
+    let ny = |y: f64| (y - yr.0) / (yr.1 - yr.0);
+    // Reference lines first (under the data).
+    for l in p.hlines.iter().filter(|l| l.value.is_finite()) {
+        if l.value >= yr.0 && l.value <= yr.1 {
+            chart.draw_series(DashedLineSeries::new(
+                [(xr.0, l.value), (xr.1, l.value)],
+                6,
+                4,
+                REF_COLOR.stroke_width(1),
+            ))?;
+        }
+    }
+    for l in p.vlines.iter().filter(|l| usable(l.value, x_log)) {
+        if l.value >= xr.0 && l.value <= xr.1 {
+            chart.draw_series(DashedLineSeries::new(
+                [(l.value, yr.0), (l.value, yr.1)],
+                2,
+                3,
+                VREF_COLOR.stroke_width(1),
+            ))?;
+        }
+    }
+    for (i, s) in p.series.iter().enumerate() {
+        let color = series_color(i, s);
+        let pieces = polyline_pieces(&s.x, &s.y, x_log, xr, yr);
+        let any = pieces.iter().any(|v| !v.is_empty());
+        for piece in pieces {
+            norm_pts.extend(piece.iter().map(|&(x, y)| (nx(x), ny(y))));
+            let st = color.stroke_width(2);
+            match s.style {
+                LineStyle::Solid => {
+                    chart.draw_series(LineSeries::new(piece, st))?;
+                }
+                LineStyle::Dashed => {
+                    chart.draw_series(DashedLineSeries::new(piece, 8, 5, st))?;
+                }
+                LineStyle::Dotted => {
+                    chart.draw_series(DashedLineSeries::new(piece, 2, 4, st))?;
+                }
+            }
+        }
+        entries.push(LegendEntry {
+            name: if any {
+                s.name.clone()
+            } else {
+                format!("{} (no finite data)", s.name)
+            },
+            color,
+            style: s.style,
+            marker: false,
+        });
+    }
+    ref_entries(p.hlines, false, &mut entries);
+    if p.vlines_in_legend {
+        ref_entries(p.vlines, true, &mut entries);
+    }
+    // Legend only when it says something: several entries or a named one.
+    if entries.len() > 1 || entries.iter().any(|e| !e.name.is_empty()) {
+        let area = chart.plotting_area().strip_coord_spec();
+        draw_legend(&area, &entries, &norm_pts)?;
+    }
+    Ok(())
+}
+
+/// Shared x extent over panels (series and vertical lines).
+fn x_extent_of(series: &[&Series], vlines: &[RefLine], x_log: bool) -> Option<(f64, f64)> {
+    extent(
+        series
+            .iter()
+            .flat_map(|s| {
+                s.x.iter()
+                    .zip(&s.y)
+                    .filter(|(_, y)| y.is_finite())
+                    .map(|(x, _)| *x)
+            })
+            .chain(vlines.iter().map(|l| l.value)),
+        x_log,
+    )
+}
+
+// ---------------------------------------------------------------------------
+// Public plots
+// ---------------------------------------------------------------------------
+
+/// Draws a single-panel line plot (legend, grid, automatic or explicit
+/// ranges, optional log x axis) to the SVG file `path`.
+///
+/// # Errors
+/// [`ReportError::Plot`] for no series, a series without points, `x`/`y`
+/// length mismatch, no finite point at all, or an invalid explicit range;
+/// [`ReportError::Io`] from the atomic write.
+pub fn line_plot(path: impl AsRef<Path>, plot: &LinePlot) -> Result<(), ReportError> {
+    let path = path.as_ref();
+    if plot.series.is_empty() {
+        return Err(plot_err(path, "line plot has no series"));
+    }
+    for s in &plot.series {
+        check_series(path, "line plot", s)?;
+    }
+    let refs: Vec<&Series> = plot.series.iter().collect();
+    let xr = match plot.x_range {
+        Some(r) => {
+            check_range(path, "x", r, plot.x_log)?;
+            r
+        }
+        None => {
+            let e = x_extent_of(&refs, &plot.vlines, plot.x_log)
+                .ok_or_else(|| plot_err(path, "no finite point in any series"))?;
+            if plot.x_log {
+                decade_range(e)
+            } else {
+                axis_range(e, false, 0.0)
+            }
+        }
+    };
+    let panel = PanelData {
+        y_label: &plot.y_label,
+        series: &plot.series,
+        hlines: &plot.hlines,
+        vlines: &plot.vlines,
+        vlines_in_legend: true,
+        y_range: plot.y_range,
+    };
+    let yr = match panel.y_range {
+        Some(r) => {
+            check_range(path, "y", r, false)?;
+            r
+        }
+        None => {
+            let e = panel_y_extent(&panel, plot.x_log)
+                .ok_or_else(|| plot_err(path, "no finite point in any series"))?;
+            axis_range(e, false, 0.05)
+        }
+    };
+    render_svg(path, plot.size.unwrap_or(DEFAULT_SIZE), |root| {
+        draw_line_panel(
+            root,
+            &panel,
+            &plot.x_label,
+            plot.x_log,
+            xr,
+            yr,
+            Some(&plot.title),
+            path,
+        )
+    })
+}
+
+/// Draws panels stacked vertically, sharing one x axis (ticks on every
+/// panel, the x label under the last one), each with its own legend.
+///
+/// # Errors
+/// As [`line_plot`]; additionally a panel without series is an error (the
+/// message names the panel by its y label).
+pub fn stacked_time_plot(
+    path: impl AsRef<Path>,
+    plot: &StackedTimePlot,
+) -> Result<(), ReportError> {
+    let path = path.as_ref();
+    if plot.panels.is_empty() {
+        return Err(plot_err(path, "stacked plot has no panels"));
+    }
+    for p in &plot.panels {
+        if p.series.is_empty() {
+            return Err(plot_err(
+                path,
+                format!("panel '{}' has no series", p.y_label),
+            ));
+        }
+        for s in &p.series {
+            check_series(path, &format!("panel '{}'", p.y_label), s)?;
+        }
+    }
+    let all: Vec<&Series> = plot.panels.iter().flat_map(|p| &p.series).collect();
+    let xr = match plot.x_range {
+        Some(r) => {
+            check_range(path, "x", r, false)?;
+            r
+        }
+        None => {
+            let e = x_extent_of(&all, &plot.vlines, false)
+                .ok_or_else(|| plot_err(path, "no finite point in any series"))?;
+            axis_range(e, false, 0.0)
+        }
+    };
+    let mut panels = Vec::new();
+    for (i, p) in plot.panels.iter().enumerate() {
+        let d = PanelData {
+            y_label: &p.y_label,
+            series: &p.series,
+            hlines: &p.hlines,
+            vlines: &plot.vlines,
+            vlines_in_legend: i == 0,
+            y_range: p.y_range,
+        };
+        let yr = match d.y_range {
+            Some(r) => {
+                check_range(path, &format!("panel '{}' y", p.y_label), r, false)?;
+                r
+            }
+            // A panel with nothing finite still gets an axis (e.g. a failed
+            // flight's elevon trace); its legend says "(no finite data)".
+            None => axis_range(
+                panel_y_extent(&d, false).unwrap_or((-1.0, 1.0)),
+                false,
+                0.05,
+            ),
+        };
+        panels.push((d, yr));
+    }
+    let n = panels.len() as u32;
+    let size = plot.size.unwrap_or((DEFAULT_SIZE.0, 200 * n + 100));
+    render_svg(path, size, |root| {
+        let body = root.titled(&plot.title, font(TITLE_PX))?;
+        let areas = body.split_evenly((panels.len(), 1));
+        let last = panels.len() - 1;
+        for (i, ((d, yr), area)) in panels.iter().zip(&areas).enumerate() {
+            let xl = if i == last { plot.x_label.as_str() } else { "" };
+            draw_line_panel(area, d, xl, false, xr, *yr, None, path)?;
+        }
+        Ok(())
+    })
+}
+
+// ---------------------------------------------------------------------------
+// Bode
+// ---------------------------------------------------------------------------
+
+/// One frequency response for [`bode_plot`]: magnitude in dB and phase in
+/// degrees against frequency in rad/s (the caller unwraps the phase).
+#[derive(Debug, Clone, Default)]
+pub struct BodeCurve {
+    /// Legend entry.
+    pub name: String,
+    /// Frequencies (rad/s, positive; others are skipped).
+    pub omega_rad_s: Vec<f64>,
+    /// Magnitude (dB), same length as `omega_rad_s`.
+    pub mag_db: Vec<f64>,
+    /// Phase (deg), same length as `omega_rad_s`.
+    pub phase_deg: Vec<f64>,
+    /// Line style.
+    pub style: LineStyle,
+    /// Palette index; `None` uses the curve's position.
+    pub color: Option<usize>,
+}
+
+/// A Bode diagram: magnitude (top) and phase (bottom) on a shared log
+/// frequency axis, with the 0 dB and -180 deg lines.
+#[derive(Debug, Clone, Default)]
+pub struct BodePlot {
+    /// Title above the panels.
+    pub title: String,
+    /// The responses.
+    pub curves: Vec<BodeCurve>,
+    /// Vertical lines in both panels (e.g. crossover frequencies, rad/s).
+    pub vlines: Vec<RefLine>,
+    /// Explicit frequency range (rad/s); `None` snaps to whole decades.
+    pub omega_range: Option<(f64, f64)>,
+    /// Image size in px; `None` gives 900 x 700.
+    pub size: Option<(u32, u32)>,
+}
+
+/// Draws a Bode diagram (two stacked panels sharing the log frequency axis).
+///
+/// # Errors
+/// As [`line_plot`]: no curves, empty or mismatched vectors (the message
+/// names the curve), nothing finite, invalid range; I/O errors.
+pub fn bode_plot(path: impl AsRef<Path>, plot: &BodePlot) -> Result<(), ReportError> {
+    let path = path.as_ref();
+    if plot.curves.is_empty() {
+        return Err(plot_err(path, "Bode plot has no curves"));
+    }
+    let mut mag = Vec::new();
+    let mut phase = Vec::new();
+    for (i, c) in plot.curves.iter().enumerate() {
+        let color = Some(c.color.unwrap_or(i));
+        let m = Series {
+            name: c.name.clone(),
+            x: c.omega_rad_s.clone(),
+            y: c.mag_db.clone(),
+            style: c.style,
+            color,
+        };
+        let ph = Series {
+            y: c.phase_deg.clone(),
+            ..m.clone()
+        };
+        check_series(path, "Bode magnitude", &m)?;
+        check_series(path, "Bode phase", &ph)?;
+        mag.push(m);
+        phase.push(ph);
+    }
+    let refs: Vec<&Series> = mag.iter().chain(&phase).collect();
+    let xr = match plot.omega_range {
+        Some(r) => {
+            check_range(path, "omega", r, true)?;
+            r
+        }
+        None => decade_range(
+            x_extent_of(&refs, &plot.vlines, true)
+                .ok_or_else(|| plot_err(path, "no finite point with omega > 0"))?,
+        ),
+    };
+    let zero_db = [RefLine::new(0.0, "")];
+    let minus_180 = [RefLine::new(-180.0, "")];
+    let mag_p = PanelData {
+        y_label: "magnitude (dB)",
+        series: &mag,
+        hlines: &zero_db,
+        vlines: &plot.vlines,
+        vlines_in_legend: true,
+        y_range: None,
+    };
+    let ph_p = PanelData {
+        y_label: "phase (deg)",
+        series: &phase,
+        hlines: &minus_180,
+        vlines: &plot.vlines,
+        vlines_in_legend: false,
+        y_range: None,
+    };
+    let yr_m = axis_range(
+        panel_y_extent(&mag_p, true).unwrap_or((-1.0, 1.0)),
+        false,
+        0.05,
+    );
+    // The -180 deg line is only included when the phase comes near it, so a
+    // phase-lead curve is not squashed.
+    let ph_only = PanelData {
+        hlines: &[],
+        ..PanelData { ..ph_p }
+    };
+    let ph_ext = panel_y_extent(&ph_only, true).unwrap_or((-1.0, 1.0));
+    let ph_ext = if ph_ext.0 < -90.0 {
+        (ph_ext.0.min(-180.0), ph_ext.1)
+    } else {
+        ph_ext
+    };
+    let yr_p = axis_range(ph_ext, false, 0.05);
+    let ph_p = PanelData {
+        y_label: "phase (deg)",
+        series: &phase,
+        hlines: &minus_180,
+        vlines: &plot.vlines,
+        vlines_in_legend: false,
+        y_range: None,
+    };
+    render_svg(path, plot.size.unwrap_or((DEFAULT_SIZE.0, 700)), |root| {
+        let body = root.titled(&plot.title, font(TITLE_PX))?;
+        let (top, bottom) = body.split_vertically(body.dim_in_pixel().1 / 2);
+        draw_line_panel(&top, &mag_p, "", true, xr, yr_m, None, path)?;
+        draw_line_panel(&bottom, &ph_p, "omega (rad/s)", true, xr, yr_p, None, path)
+    })
+}
+
+// ---------------------------------------------------------------------------
+// Nyquist
+// ---------------------------------------------------------------------------
+
+/// One Nyquist locus `L(j omega)` for positive frequencies.
+#[derive(Debug, Clone, Default)]
+pub struct NyquistCurve {
+    /// Legend entry.
+    pub name: String,
+    /// Real parts.
+    pub re: Vec<f64>,
+    /// Imaginary parts, same length as `re`.
+    pub im: Vec<f64>,
+    /// Line style.
+    pub style: LineStyle,
+    /// Palette index; `None` uses the curve's position.
+    pub color: Option<usize>,
+}
+
+/// A Nyquist diagram with the unit circle and the critical point -1.
+#[derive(Debug, Clone, Default)]
+pub struct NyquistPlot {
+    /// Title.
+    pub title: String,
+    /// The loci (positive frequencies; the mirror image for negative
+    /// frequencies is drawn thin and dotted when `mirror` is set).
+    pub curves: Vec<NyquistCurve>,
+    /// Also draw the complex-conjugate locus (negative frequencies).
+    pub mirror: bool,
+    /// Half-width of the square window centred on the origin; `None`: the
+    /// data extent, at least 1.5 (unit circle visible) and at most 5 (a loop
+    /// with an integrator goes to infinity; the part outside is clipped).
+    pub half_width: Option<f64>,
+    /// Image size in px; `None` gives 700 x 700 (equal axis scaling).
+    pub size: Option<(u32, u32)>,
+}
+
+/// Draws a Nyquist diagram: loci, unit circle (dashed), critical point -1
+/// (red cross), equal scaling on both axes.
+///
+/// # Errors
+/// As [`line_plot`]: no curves, empty or mismatched vectors, nothing finite,
+/// an invalid `half_width`; I/O errors.
+pub fn nyquist_plot(path: impl AsRef<Path>, plot: &NyquistPlot) -> Result<(), ReportError> {
+    let path = path.as_ref();
+    if plot.curves.is_empty() {
+        return Err(plot_err(path, "Nyquist plot has no curves"));
+    }
+    let mut series = Vec::new();
+    for (i, c) in plot.curves.iter().enumerate() {
+        let s = Series {
+            name: c.name.clone(),
+            x: c.re.clone(),
+            y: c.im.clone(),
+            style: c.style,
+            color: Some(c.color.unwrap_or(i)),
+        };
+        check_series(path, "Nyquist", &s)?;
+        series.push(s);
+    }
+    let finite = |s: &Series| {
+        s.x.iter()
+            .zip(&s.y)
+            .filter(|(a, b)| a.is_finite() && b.is_finite())
+            .map(|(a, b)| a.abs().max(b.abs()))
+            .collect::<Vec<_>>()
+    };
+    let h = match plot.half_width {
+        Some(h) => {
+            if !(h.is_finite() && h > 0.0) {
+                return Err(plot_err(
+                    path,
+                    format!("half_width {h} must be finite and > 0"),
+                ));
+            }
+            h
+        }
+        None => {
+            let m = series
+                .iter()
+                .flat_map(finite)
+                .fold(None, |a: Option<f64>, v| Some(a.map_or(v, |a| a.max(v))))
+                .ok_or_else(|| plot_err(path, "no finite point in any curve"))?;
+            (m * 1.05).clamp(1.5, 5.0)
+        }
+    };
+    let r = (-h, h);
+    render_svg(path, plot.size.unwrap_or((700, 700)), |root| {
+        let mut chart = ChartBuilder::on(root)
+            .caption(&plot.title, font(TITLE_PX))
+            .margin(10)
+            .margin_right(25)
+            .x_label_area_size(55)
+            .y_label_area_size(75)
+            .build_cartesian_2d(r.0..r.1, r.0..r.1)?;
+        let fmt = |v: &f64| fmt_short(*v, 4);
+        chart
+            .configure_mesh()
+            .x_desc("Re")
+            .y_desc("Im")
+            .axis_desc_style(font(LABEL_PX))
+            .label_style(font(TICK_PX))
+            .x_label_formatter(&fmt)
+            .y_label_formatter(&fmt)
+            .max_light_lines(4)
+            .bold_line_style(GRID_BOLD)
+            .light_line_style(GRID_LIGHT)
+            .draw()?;
+        // Axes through the origin and the unit circle.
+        for seg in [[(r.0, 0.0), (r.1, 0.0)], [(0.0, r.0), (0.0, r.1)]] {
+            chart.draw_series(LineSeries::new(seg, RGBColor(150, 150, 150)))?;
+        }
+        let circle: Vec<(f64, f64)> = (0..=360)
+            .map(|k| {
+                let a = f64::from(k).to_radians();
+                (a.cos(), a.sin())
+            })
+            .collect();
+        chart.draw_series(DashedLineSeries::new(
+            circle,
+            6,
+            4,
+            REF_COLOR.stroke_width(1),
+        ))?;
+        let mut entries = Vec::new();
+        let mut norm = Vec::new();
+        for (i, s) in series.iter().enumerate() {
+            let color = series_color(i, s);
+            let mut draw = |y: &[f64], style: LineStyle, width: u32| -> DrawResult {
+                for piece in polyline_pieces(&s.x, y, false, r, r) {
+                    norm.extend(
+                        piece
+                            .iter()
+                            .map(|&(a, b)| ((a - r.0) / (2.0 * h), (b - r.0) / (2.0 * h))),
+                    );
+                    let st = color.stroke_width(width);
+                    match style {
+                        LineStyle::Solid => {
+                            chart.draw_series(LineSeries::new(piece, st))?;
+                        }
+                        LineStyle::Dashed => {
+                            chart.draw_series(DashedLineSeries::new(piece, 8, 5, st))?;
+                        }
+                        LineStyle::Dotted => {
+                            chart.draw_series(DashedLineSeries::new(piece, 2, 4, st))?;
+                        }
+                    }
+                }
+                Ok(())
+            };
+            if plot.mirror {
+                let neg: Vec<f64> = s.y.iter().map(|v| -v).collect();
+                draw(&neg, LineStyle::Dotted, 1)?;
+            }
+            draw(&s.y, s.style, 2)?;
+            entries.push(LegendEntry {
+                name: s.name.clone(),
+                color,
+                style: s.style,
+                marker: false,
+            });
+        }
+        let red = RGBColor(214, 39, 40);
+        chart.draw_series([Cross::new((-1.0, 0.0), 7, red.stroke_width(3))])?;
+        entries.push(LegendEntry {
+            name: "critical point -1".into(),
+            color: red,
+            style: LineStyle::Solid,
+            marker: true,
+        });
+        entries.push(LegendEntry {
+            name: "unit circle".into(),
+            color: REF_COLOR,
+            style: LineStyle::Dashed,
+            marker: false,
+        });
+        let area = chart.plotting_area().strip_coord_spec();
+        draw_legend(&area, &entries, &norm)
+    })
+}
+
+// ---------------------------------------------------------------------------
+// Heat map
+// ---------------------------------------------------------------------------
+
+/// A heat map over a grid (e.g. settling time over speed x delay), one
+/// coloured cell per value, the value written in the cell.
+#[derive(Debug, Clone, Default)]
+pub struct Heatmap {
+    /// Title.
+    pub title: String,
+    /// x-axis label (with unit).
+    pub x_label: String,
+    /// y-axis label (with unit).
+    pub y_label: String,
+    /// Column values (shown as tick labels), `z[j].len()` of them.
+    pub x_values: Vec<f64>,
+    /// Row values (bottom to top), `z.len()` of them.
+    pub y_values: Vec<f64>,
+    /// `z[j][i]` is the cell at `(x_values[i], y_values[j])`. NaN is a failed
+    /// or missing cell, drawn grey; `+-inf` take the end colours and print as
+    /// `inf` / `-inf`.
+    pub z: Vec<Vec<f64>>,
+    /// Label of the colour bar (quantity and unit).
+    pub colorbar_label: String,
+    /// Explicit colour range; `None`: the finite min and max of `z`.
+    pub z_range: Option<(f64, f64)>,
+    /// Significant digits of the cell values; 0 means 3.
+    pub digits: usize,
+    /// Text written in NaN cells and beside the grey key; empty means "fail".
+    pub nan_label: String,
+    /// Image size in px; `None` for [`DEFAULT_SIZE`].
+    pub size: Option<(u32, u32)>,
+}
+
+/// Viridis, sampled at 9 points (from matplotlib's published table).
+const VIRIDIS: [(f64, f64, f64); 9] = [
+    (68.0, 1.0, 84.0),
+    (71.0, 44.0, 122.0),
+    (59.0, 81.0, 139.0),
+    (44.0, 113.0, 142.0),
+    (33.0, 144.0, 141.0),
+    (39.0, 173.0, 129.0),
+    (92.0, 200.0, 99.0),
+    (170.0, 220.0, 50.0),
+    (253.0, 231.0, 37.0),
+];
+const NAN_CELL: RGBColor = RGBColor(190, 190, 190);
+
+/// Colour of `t` in [0, 1] (clamped) on the viridis map.
+fn viridis(t: f64) -> RGBColor {
+    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
+    let f = t * (VIRIDIS.len() - 1) as f64;
+    let i = (f.floor() as usize).min(VIRIDIS.len() - 2);
+    let u = f - i as f64;
+    let (a, b) = (VIRIDIS[i], VIRIDIS[i + 1]);
+    let c = |x: f64, y: f64| (x + (y - x) * u).round() as u8;
+    RGBColor(c(a.0, b.0), c(a.1, b.1), c(a.2, b.2))
+}
+
+/// Black or white, whichever reads better on `bg` (relative luminance).
+fn text_on(bg: RGBColor) -> RGBColor {
+    let l = 0.2126 * f64::from(bg.0) + 0.7152 * f64::from(bg.1) + 0.0722 * f64::from(bg.2);
+    if l > 140.0 {
+        BLACK
+    } else {
+        WHITE
+    }
+}
+
+/// Draws a heat map with a colour bar, a grey key for NaN cells, and each
+/// cell's value written in it (font shrinks with the cell; omitted when the
+/// cells are too small to hold legible text).
+///
+/// # Errors
+/// [`ReportError::Plot`] for an empty grid, rows of a length other than
+/// `x_values.len()`, `z.len() != y_values.len()`, or an invalid `z_range`;
+/// I/O errors. An all-NaN grid is drawn (all grey), not an error: it is a
+/// campaign in which every run failed.
+pub fn heatmap(path: impl AsRef<Path>, plot: &Heatmap) -> Result<(), ReportError> {
+    let path = path.as_ref();
+    let (nx, ny) = (plot.x_values.len(), plot.y_values.len());
+    if nx == 0 || ny == 0 {
+        return Err(plot_err(path, "heat map has no x or no y values"));
+    }
+    if plot.z.len() != ny {
+        return Err(plot_err(
+            path,
+            format!("heat map has {} rows of z but {ny} y values", plot.z.len()),
+        ));
+    }
+    if let Some((j, row)) = plot.z.iter().enumerate().find(|(_, r)| r.len() != nx) {
+        return Err(plot_err(
+            path,
+            format!(
+                "heat map row {j} has {} values but there are {nx} x values",
+                row.len()
+            ),
+        ));
+    }
+    let (z0, z1) = match plot.z_range {
+        Some(r) => {
+            check_range(path, "z", r, false)?;
+            r
+        }
+        None => {
+            let e = extent(plot.z.iter().flatten().copied(), false).unwrap_or((0.0, 1.0));
+            if e.1 > e.0 {
+                e
+            } else {
+                axis_range(e, false, 0.0)
+            }
+        }
+    };
+    let digits = if plot.digits == 0 { 3 } else { plot.digits };
+    let nan_label = if plot.nan_label.is_empty() {
+        "fail"
+    } else {
+        plot.nan_label.as_str()
+    };
+    let labels = |v: &[f64]| v.iter().map(|&x| fmt_short(x, 4)).collect::<Vec<_>>();
+    let (xl, yl) = (labels(&plot.x_values), labels(&plot.y_values));
+    render_svg(path, plot.size.unwrap_or(DEFAULT_SIZE), |root| {
+        let body = root.titled(&plot.title, font(TITLE_PX))?;
+        let (bw, _) = body.dim_in_pixel();
+        let (main, bar) = body.split_horizontally(bw.saturating_sub(150));
+        let mut chart = ChartBuilder::on(&main)
+            .margin(10)
+            .x_label_area_size(55)
+            .y_label_area_size(80)
+            .build_cartesian_2d((0..nx).into_segmented(), (0..ny).into_segmented())?;
+        let fx = |v: &SegmentValue<usize>| match v {
+            SegmentValue::CenterOf(i) | SegmentValue::Exact(i) => {
+                xl.get(*i).cloned().unwrap_or_default()
+            }
+            SegmentValue::Last => String::new(),
+        };
+        let fy = |v: &SegmentValue<usize>| match v {
+            SegmentValue::CenterOf(i) | SegmentValue::Exact(i) => {
+                yl.get(*i).cloned().unwrap_or_default()
+            }
+            SegmentValue::Last => String::new(),
+        };
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(&plot.x_label)
+            .y_desc(&plot.y_label)
+            .axis_desc_style(font(LABEL_PX))
+            .label_style(font(TICK_PX))
+            .x_labels(nx)
+            .y_labels(ny)
+            .x_label_formatter(&fx)
+            .y_label_formatter(&fy)
+            .draw()?;
+        let (pw, ph) = chart.plotting_area().dim_in_pixel();
+        let (cw, ch) = (f64::from(pw) / nx as f64, f64::from(ph) / ny as f64);
+        for (j, row) in plot.z.iter().enumerate() {
+            for (i, &v) in row.iter().enumerate() {
+                let color = if v.is_nan() {
+                    NAN_CELL
+                } else {
+                    viridis((v - z0) / (z1 - z0))
+                };
+                chart.draw_series([Rectangle::new(
+                    [
+                        (SegmentValue::Exact(i), SegmentValue::Exact(j)),
+                        (SegmentValue::Exact(i + 1), SegmentValue::Exact(j + 1)),
+                    ],
+                    color.filled(),
+                )])?;
+                let text = if v.is_nan() {
+                    nan_label.to_string()
+                } else {
+                    fmt_short(v, digits)
+                };
+                // Font: at most 14 px, at most 40 % of the cell height, and
+                // narrow enough for the text to fit in 90 % of the width.
+                let px = TICK_PX
+                    .min(0.4 * ch)
+                    .min(0.9 * cw / (0.62 * text.chars().count().max(1) as f64));
+                if px >= 8.0 {
+                    let fg = text_on(color);
+                    let style = TextStyle::from(font(px).into_font()).color(&fg).pos(
+                        plotters::style::text_anchor::Pos::new(
+                            plotters::style::text_anchor::HPos::Center,
+                            plotters::style::text_anchor::VPos::Center,
+                        ),
+                    );
+                    chart.draw_series([Text::new(
+                        text,
+                        (SegmentValue::CenterOf(i), SegmentValue::CenterOf(j)),
+                        style,
+                    )])?;
+                }
+            }
+        }
+        // Thin white grid between cells.
+        let area = chart.plotting_area().strip_coord_spec();
+        for i in 1..nx {
+            let x = (cw * i as f64).round() as i32;
+            area.draw(&PathElement::new(
+                vec![(x, 0), (x, ph as i32)],
+                WHITE.stroke_width(1),
+            ))?;
+        }
+        for j in 1..ny {
+            let y = (ch * j as f64).round() as i32;
+            area.draw(&PathElement::new(
+                vec![(0, y), (pw as i32, y)],
+                WHITE.stroke_width(1),
+            ))?;
+        }
+        // Colour bar.
+        let (bar_area, key) = {
+            let (_, bh) = bar.dim_in_pixel();
+            bar.split_vertically(bh.saturating_sub(55))
+        };
+        let mut cb = ChartBuilder::on(&bar_area)
+            .margin_top(10)
+            .margin_bottom(10)
+            .margin_left(5)
+            .margin_right(5)
+            .y_label_area_size(0)
+            .right_y_label_area_size(95)
+            .build_cartesian_2d(0.0..1.0, z0..z1)?;
+        let fz = |v: &f64| fmt_short(*v, 4);
+        cb.configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_desc(&plot.colorbar_label)
+            .axis_desc_style(font(LABEL_PX))
+            .label_style(font(TICK_PX))
+            .y_label_formatter(&fz)
+            .y_labels(6)
+            .draw()?;
+        let steps = 64;
+        for k in 0..steps {
+            let a = z0 + (z1 - z0) * k as f64 / steps as f64;
+            let b = z0 + (z1 - z0) * (k + 1) as f64 / steps as f64;
+            cb.draw_series([Rectangle::new(
+                [(0.0, a), (1.0, b)],
+                viridis((k as f64 + 0.5) / steps as f64).filled(),
+            )])?;
+        }
+        // Grey key for NaN cells.
+        key.draw(&Rectangle::new([(10, 10), (34, 30)], NAN_CELL.filled()))?;
+        key.draw(&Text::new(
+            format!("= {nan_label}"),
+            (40, 20),
+            TextStyle::from(font(TICK_PX).into_font()).pos(plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Left,
+                plotters::style::text_anchor::VPos::Center,
+            )),
+        ))?;
+        Ok(())
+    })
+}
+
+// ---------------------------------------------------------------------------
+// Histogram
+// ---------------------------------------------------------------------------
+
+/// A histogram of a sample (e.g. delay margins over a campaign).
+#[derive(Debug, Clone, Default)]
+pub struct Histogram {
+    /// Title.
+    pub title: String,
+    /// x-axis label (quantity and unit).
+    pub x_label: String,
+    /// The sample; non-finite values are left out and counted in a note.
+    pub values: Vec<f64>,
+    /// Number of equal-width bins over the finite range (at least 1).
+    pub bins: usize,
+    /// Vertical reference lines (e.g. the linear prediction).
+    pub vlines: Vec<RefLine>,
+    /// Image size in px; `None` for [`DEFAULT_SIZE`].
+    pub size: Option<(u32, u32)>,
+}
+
+/// Counts `values` into `bins` equal bins over `[lo, hi]` (the last bin is
+/// closed). Plotting helper only, exposed for tests.
+fn bin_counts(values: &[f64], lo: f64, hi: f64, bins: usize) -> Vec<usize> {
+    let mut counts = vec![0usize; bins];
+    let w = (hi - lo) / bins as f64;
+    for &v in values.iter().filter(|v| v.is_finite()) {
+        let k = (((v - lo) / w).floor().max(0.0) as usize).min(bins - 1);
+        counts[k] += 1;
+    }
+    counts
+}
+
+/// Draws a histogram (count per bin) with optional reference lines; a note
+/// in the corner says how many non-finite values were left out.
+///
+/// # Errors
+/// [`ReportError::Plot`] for `bins == 0` or no finite value; I/O errors.
+pub fn histogram(path: impl AsRef<Path>, plot: &Histogram) -> Result<(), ReportError> {
+    let path = path.as_ref();
+    if plot.bins == 0 {
+        return Err(plot_err(path, "histogram needs at least one bin"));
+    }
+    let (lo, hi) = extent(plot.values.iter().copied(), false)
+        .ok_or_else(|| plot_err(path, "histogram has no finite value"))?;
+    let (lo, hi) = if hi > lo {
+        (lo, hi)
+    } else {
+        axis_range((lo, hi), false, 0.0)
+    };
+    let counts = bin_counts(&plot.values, lo, hi, plot.bins);
+    let omitted = plot.values.iter().filter(|v| !v.is_finite()).count();
+    let w = (hi - lo) / plot.bins as f64;
+    let xe = extent(
+        [lo, hi]
+            .into_iter()
+            .chain(plot.vlines.iter().map(|l| l.value)),
+        false,
+    )
+    .unwrap_or((lo, hi));
+    let xr = axis_range(xe, false, 0.03);
+    let cmax = counts.iter().copied().max().unwrap_or(1).max(1) as f64;
+    let yr = (0.0, cmax * 1.1);
+    render_svg(path, plot.size.unwrap_or(DEFAULT_SIZE), |root| {
+        let mut chart = ChartBuilder::on(root)
+            .caption(&plot.title, font(TITLE_PX))
+            .margin(10)
+            .margin_right(25)
+            .x_label_area_size(55)
+            .y_label_area_size(80)
+            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
+        let fx = |v: &f64| fmt_short(*v, 4);
+        let fy = |v: &f64| fmt_short(*v, 4);
+        chart
+            .configure_mesh()
+            .x_desc(&plot.x_label)
+            .y_desc("count")
+            .axis_desc_style(font(LABEL_PX))
+            .label_style(font(TICK_PX))
+            .x_label_formatter(&fx)
+            .y_label_formatter(&fy)
+            .disable_x_mesh()
+            .y_max_light_lines(0)
+            .bold_line_style(GRID_BOLD)
+            .draw()?;
+        let fill = palette(0);
+        for (k, &c) in counts.iter().enumerate() {
+            let a = lo + w * k as f64;
+            let bar = [(a, 0.0), (a + w, c as f64)];
+            chart.draw_series([Rectangle::new(bar, fill.mix(0.8).filled())])?;
+            chart.draw_series([Rectangle::new(bar, WHITE.stroke_width(1))])?;
+        }
+        for l in plot.vlines.iter().filter(|l| l.value.is_finite()) {
+            chart.draw_series(DashedLineSeries::new(
+                [(l.value, yr.0), (l.value, yr.1)],
+                6,
+                4,
+                RGBColor(214, 39, 40).stroke_width(2),
+            ))?;
+        }
+        let area = chart.plotting_area().strip_coord_spec();
+        let mut entries: Vec<LegendEntry> = plot
+            .vlines
+            .iter()
+            .filter(|l| !l.label.is_empty())
+            .map(|l| LegendEntry {
+                name: l.label.clone(),
+                color: RGBColor(214, 39, 40),
+                style: LineStyle::Dashed,
+                marker: false,
+            })
+            .collect();
+        entries.insert(
+            0,
+            LegendEntry {
+                name: format!(
+                    "n = {}{}",
+                    plot.values.len() - omitted,
+                    if omitted > 0 {
+                        format!(" ({omitted} non-finite left out)")
+                    } else {
+                        String::new()
+                    }
+                ),
+                color: fill,
+                style: LineStyle::Solid,
+                marker: true,
+            },
+        );
+        let norm: Vec<(f64, f64)> = counts
+            .iter()
+            .enumerate()
+            .flat_map(|(k, &c)| {
+                let x = (lo + w * (k as f64 + 0.5) - xr.0) / (xr.1 - xr.0);
+                let top = c as f64 / yr.1;
+                // Sample the bar's column so a tall bar blocks a corner.
+                (0..5).map(move |m| (x, top * f64::from(m) / 4.0))
+            })
+            .collect();
+        draw_legend(&area, &entries, &norm)
+    })
+}
+
+// ---------------------------------------------------------------------------
+// Scatter
+// ---------------------------------------------------------------------------
+
+/// One named set of points for [`scatter`].
+#[derive(Debug, Clone, Default)]
+pub struct ScatterSeries {
+    /// Legend entry.
+    pub name: String,
+    /// `(x, y)` points; non-finite ones are skipped.
+    pub points: Vec<(f64, f64)>,
+    /// Palette index; `None` uses the series' position.
+    pub color: Option<usize>,
+}
+
+/// A scatter plot (e.g. nonlinear against linear margin per run).
+#[derive(Debug, Clone, Default)]
+pub struct ScatterPlot {
+    /// Title.
+    pub title: String,
+    /// x-axis label.
+    pub x_label: String,
+    /// y-axis label.
+    pub y_label: String,
+    /// The point sets.
+    pub series: Vec<ScatterSeries>,
+    /// Draw the diagonal y = x (and use the same range on both axes, so it
+    /// is at 45 degrees in data terms).
+    pub diagonal: bool,
+    /// Image size in px; `None` for 750 x 650 (nearly square).
+    pub size: Option<(u32, u32)>,
+}
+
+/// Draws a scatter plot with a legend and an optional y = x diagonal.
+///
+/// # Errors
+/// [`ReportError::Plot`] for no series, a series without points, or no
+/// finite point at all; I/O errors.
+pub fn scatter(path: impl AsRef<Path>, plot: &ScatterPlot) -> Result<(), ReportError> {
+    let path = path.as_ref();
+    if plot.series.is_empty() {
+        return Err(plot_err(path, "scatter plot has no series"));
+    }
+    if let Some(s) = plot.series.iter().find(|s| s.points.is_empty()) {
+        return Err(plot_err(
+            path,
+            format!("scatter series '{}' has no points", s.name),
+        ));
+    }
+    let pts = || {
+        plot.series
+            .iter()
+            .flat_map(|s| &s.points)
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+    };
+    let ex = extent(pts().map(|p| p.0), false)
+        .ok_or_else(|| plot_err(path, "no finite point in any series"))?;
+    let ey = extent(pts().map(|p| p.1), false).unwrap_or(ex);
+    let (xr, yr) = if plot.diagonal {
+        let u = axis_range((ex.0.min(ey.0), ex.1.max(ey.1)), false, 0.05);
+        (u, u)
+    } else {
+        (axis_range(ex, false, 0.05), axis_range(ey, false, 0.05))
+    };
+    render_svg(path, plot.size.unwrap_or((750, 650)), |root| {
+        let mut chart = ChartBuilder::on(root)
+            .caption(&plot.title, font(TITLE_PX))
+            .margin(10)
+            .margin_right(25)
+            .x_label_area_size(55)
+            .y_label_area_size(80)
+            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
+        let f = |v: &f64| fmt_short(*v, 4);
+        chart
+            .configure_mesh()
+            .x_desc(&plot.x_label)
+            .y_desc(&plot.y_label)
+            .axis_desc_style(font(LABEL_PX))
+            .label_style(font(TICK_PX))
+            .x_label_formatter(&f)
+            .y_label_formatter(&f)
+            .max_light_lines(4)
+            .bold_line_style(GRID_BOLD)
+            .light_line_style(GRID_LIGHT)
+            .draw()?;
+        let mut entries = Vec::new();
+        if plot.diagonal {
+            chart.draw_series(DashedLineSeries::new(
+                [(xr.0, xr.0), (xr.1, xr.1)],
+                6,
+                4,
+                REF_COLOR.stroke_width(1),
+            ))?;
+        }
+        let mut norm = Vec::new();
+        for (i, s) in plot.series.iter().enumerate() {
+            let color = palette(s.color.unwrap_or(i));
+            let good: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .copied()
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .collect();
+            norm.extend(
+                good.iter()
+                    .map(|&(x, y)| ((x - xr.0) / (xr.1 - xr.0), (y - yr.0) / (yr.1 - yr.0))),
+            );
+            chart.draw_series(
+                good.iter()
+                    .map(|&p| Circle::new(p, 4, color.mix(0.85).filled())),
+            )?;
+            let dropped = s.points.len() - good.len();
+            entries.push(LegendEntry {
+                name: if dropped > 0 {
+                    format!("{} ({dropped} non-finite left out)", s.name)
+                } else {
+                    s.name.clone()
+                },
+                color,
+                style: LineStyle::Solid,
+                marker: true,
+            });
+        }
+        if plot.diagonal {
+            entries.push(LegendEntry {
+                name: "y = x".into(),
+                color: REF_COLOR,
+                style: LineStyle::Dashed,
+                marker: false,
+            });
+        }
+        let area = chart.plotting_area().strip_coord_spec();
+        draw_legend(&area, &entries, &norm)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clip_inside_and_outside() {
+        let r = clip_segment((0.0, 0.0), (2.0, 2.0), (0.0, 1.0), (0.0, 1.0)).unwrap();
+        assert_eq!(r, ((0.0, 0.0), (1.0, 1.0)));
+        assert!(clip_segment((2.0, 2.0), (3.0, 3.0), (0.0, 1.0), (0.0, 1.0)).is_none());
+    }
+
+    #[test]
+    fn pieces_break_at_nan() {
+        let x = [0.0, 1.0, 2.0, 3.0, 4.0];
+        let y = [0.0, 1.0, f64::NAN, 1.0, 0.0];
+        let p = polyline_pieces(&x, &y, false, (0.0, 4.0), (-1.0, 2.0));
+        assert_eq!(p.len(), 2);
+        assert_eq!(p[0], vec![(0.0, 0.0), (1.0, 1.0)]);
+    }
+
+    #[test]
+    fn pieces_clip_out_of_range() {
+        // A spike above the range is cut, both sides kept.
+        let x = [0.0, 1.0, 2.0];
+        let y = [0.0, 10.0, 0.0];
+        let p = polyline_pieces(&x, &y, false, (0.0, 2.0), (0.0, 1.0));
+        assert_eq!(p.len(), 2);
+        assert!(p.iter().flatten().all(|&(_, y)| y <= 1.0 + 1e-12));
+    }
+
+    #[test]
+    fn bins_cover_closed_range() {
+        // Values on the edges land in the first and the (closed) last bin.
+        let c = bin_counts(&[0.0, 0.5, 1.0, f64::NAN, 0.99], 0.0, 1.0, 2);
+        assert_eq!(c, vec![1, 3]);
+    }
+
+    #[test]
+    fn viridis_ends() {
+        assert_eq!(viridis(0.0), RGBColor(68, 1, 84));
+        assert_eq!(viridis(1.0), RGBColor(253, 231, 37));
+        assert_eq!(viridis(f64::NAN), viridis(0.0));
+        assert_eq!(decade_range((0.1, 50.0)), (0.1, 100.0));
+    }
+
+    #[test]
+    fn degenerate_ranges_widen() {
+        assert_eq!(axis_range((2.0, 2.0), false, 0.05), (1.8, 2.2));
+        assert_eq!(axis_range((0.0, 0.0), false, 0.05), (-1.0, 1.0));
+        assert_eq!(axis_range((10.0, 10.0), true, 0.0), (5.0, 20.0));
+    }
+}

@@ -1,0 +1,309 @@
+//! Integration tests of the report writers and plots.
+//!
+//! Set `IMCPITCH_PLOT_SAMPLES=<dir>` to keep a copy of every SVG drawn here
+//! (for looking at them; they are not committed).
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use imcpitch::report::*;
+use serde::{Deserialize, Serialize};
+
+fn keep_sample(p: &Path) {
+    if let Ok(dir) = std::env::var("IMCPITCH_PLOT_SAMPLES") {
+        let dir = PathBuf::from(dir);
+        fs::create_dir_all(&dir).unwrap();
+        fs::copy(p, dir.join(p.file_name().unwrap())).unwrap();
+    }
+}
+
+/// Files in `dir` whose name marks a temporary file of `write_atomic`.
+fn temp_files(dir: &Path) -> Vec<String> {
+    fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp."))
+        .collect()
+}
+
+/// Reads an SVG and checks it is well-formed enough: one root element,
+/// closed, and every `<text>` closed.
+fn read_svg(p: &Path) -> String {
+    keep_sample(p);
+    let s = fs::read_to_string(p).unwrap();
+    assert!(
+        s.trim_start().starts_with("<svg"),
+        "{}",
+        &s[..s.len().min(80)]
+    );
+    assert!(s.trim_end().ends_with("</svg>"));
+    assert_eq!(s.matches("<svg").count(), 1);
+    assert_eq!(s.matches("<text").count(), s.matches("</text>").count());
+    s
+}
+
+fn sine(n: usize, t_end: f64, f: impl Fn(f64) -> f64) -> (Vec<f64>, Vec<f64>) {
+    let t: Vec<f64> = (0..n).map(|i| t_end * i as f64 / (n - 1) as f64).collect();
+    let y = t.iter().map(|&x| f(x)).collect();
+    (t, y)
+}
+
+#[derive(Debug, Serialize, Deserialize, PartialEq, Clone)]
+struct Run {
+    index: u64,
+    speed_m_s: f64,
+    settling_s: f64,
+    failure: String,
+}
+
+fn run(i: u64) -> Run {
+    Run {
+        index: i,
+        speed_m_s: 18.0 + i as f64,
+        settling_s: 0.5 * i as f64,
+        failure: if i % 2 == 0 {
+            String::new()
+        } else {
+            "stall, \"deep\"".into()
+        },
+    }
+}
+
+#[test]
+fn write_atomic_replaces_and_leaves_no_temp() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("nested/deeper/out.txt");
+    write_atomic(&p, b"first").unwrap();
+    write_atomic(&p, b"second").unwrap();
+    assert_eq!(fs::read(&p).unwrap(), b"second");
+    assert!(temp_files(p.parent().unwrap()).is_empty());
+}
+
+#[test]
+fn write_atomic_error_names_path_and_keeps_old_content() {
+    let dir = tempfile::tempdir().unwrap();
+    // The "parent directory" is a regular file: creating it must fail.
+    let blocker = dir.path().join("blocker");
+    fs::write(&blocker, b"x").unwrap();
+    let p = blocker.join("out.json");
+    let err = write_json_atomic(&p, &vec![1, 2]).unwrap_err();
+    assert!(matches!(err, ReportError::Io { .. }), "{err}");
+    assert!(err.to_string().contains("blocker"), "{err}");
+
+    // The target is a directory: rename fails, the old "content" (the
+    // directory) survives and the temp file is removed.
+    let target = dir.path().join("is_a_dir");
+    fs::create_dir(&target).unwrap();
+    fs::write(target.join("inside"), b"keep").unwrap();
+    let err = write_atomic(&target, b"new").unwrap_err();
+    assert!(err.to_string().contains("is_a_dir"), "{err}");
+    assert_eq!(fs::read(target.join("inside")).unwrap(), b"keep");
+    assert!(temp_files(dir.path()).is_empty());
+}
+
+#[test]
+fn json_and_csv_writers() {
+    let dir = tempfile::tempdir().unwrap();
+    let rows: Vec<Run> = (0..3).map(run).collect();
+    write_json_atomic(dir.path().join("r.json"), &rows).unwrap();
+    let back: Vec<Run> =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("r.json")).unwrap()).unwrap();
+    assert_eq!(back, rows);
+
+    write_csv_atomic(dir.path().join("r.csv"), &rows).unwrap();
+    let text = fs::read_to_string(dir.path().join("r.csv")).unwrap();
+    assert!(text.starts_with("index,speed_m_s,settling_s,failure\n"));
+    let mut rdr = csv::Reader::from_path(dir.path().join("r.csv")).unwrap();
+    let back: Vec<Run> = rdr.deserialize().map(Result::unwrap).collect();
+    assert_eq!(back, rows);
+}
+
+#[test]
+fn csv_appender_resume_drops_torn_last_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("campaign/runs.csv");
+    let mut app = CsvAppender::create(&p).unwrap();
+    for i in 0..4 {
+        app.append(&run(i)).unwrap();
+    }
+    app.sync().unwrap();
+    drop(app);
+    let complete = fs::read(&p).unwrap();
+
+    // Simulate a crash in the middle of row 4 (and, separately, in the middle
+    // of a quoted field, where a naive newline split would be fooled).
+    let mut torn_row = Vec::new();
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(&mut torn_row);
+    w.serialize(run(5)).unwrap();
+    drop(w);
+    for cut in [1, torn_row.len() / 2, torn_row.len() - 1] {
+        let mut bytes = complete.clone();
+        bytes.extend_from_slice(&torn_row[..cut]);
+        fs::write(&p, &bytes).unwrap();
+
+        let (mut app, rows) = CsvAppender::open_resume::<Run>(&p).unwrap();
+        assert_eq!(rows, (0..4).map(run).collect::<Vec<_>>(), "cut {cut}");
+        assert_eq!(app.rows(), 4);
+        assert_eq!(fs::read(&p).unwrap(), complete, "cut {cut}: not truncated");
+        app.append(&run(5)).unwrap();
+        drop(app);
+        let (_, rows) = CsvAppender::open_resume::<Run>(&p).unwrap();
+        let expect: Vec<Run> = (0..4).map(run).chain([run(5)]).collect();
+        assert_eq!(rows, expect, "cut {cut}: continued");
+    }
+}
+
+#[test]
+fn csv_appender_resume_of_missing_file_starts_fresh() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("new.csv");
+    let (mut app, rows) = CsvAppender::open_resume::<Run>(&p).unwrap();
+    assert!(rows.is_empty());
+    app.append(&run(0)).unwrap();
+    drop(app);
+    let text = fs::read_to_string(&p).unwrap();
+    assert_eq!(text.lines().count(), 2, "header + one row: {text}");
+}
+
+#[test]
+fn line_plot_contains_title_legend_labels() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("line.svg");
+    let (t, y1) = sine(400, 10.0, |t| (1.0 - (-t).exp()) * 0.5236);
+    let (_, y2) = sine(400, 10.0, |t| {
+        (1.0 - (-1.3 * t).exp()) * 0.5236 - 0.05 * t.sin()
+    });
+    let plot = LinePlot {
+        title: "Pitch step, IMC-i".into(),
+        x_label: "t (s)".into(),
+        y_label: "theta (rad)".into(),
+        series: vec![
+            Series::new("linear Q_d", t.clone(), y1).with_style(LineStyle::Dashed),
+            Series::new("JSBSim identified", t, y2),
+        ],
+        hlines: vec![RefLine::new(0.5236, "reference pi/6")],
+        vlines: vec![RefLine::new(5.0, "eta on")],
+        ..LinePlot::default()
+    };
+    line_plot(&p, &plot).unwrap();
+    let s = read_svg(&p);
+    for needle in [
+        "Pitch step, IMC-i",
+        "t (s)",
+        "theta (rad)",
+        "linear Q_d",
+        "JSBSim identified",
+        "reference pi/6",
+        "eta on",
+    ] {
+        assert!(s.contains(needle), "missing {needle:?}");
+    }
+    assert!(temp_files(dir.path()).is_empty());
+}
+
+#[test]
+fn line_plot_log_x_and_nan_points() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("logx.svg");
+    let w: Vec<f64> = (0..200)
+        .map(|i| 10f64.powf(-1.0 + 3.0 * i as f64 / 199.0))
+        .collect();
+    let mut y: Vec<f64> = w.iter().map(|w| -20.0 * w.log10()).collect();
+    y[10] = f64::NAN;
+    y[20] = f64::INFINITY;
+    let mut x = w.clone();
+    x[30] = -1.0; // not drawable on a log axis: skipped
+    let plot = LinePlot {
+        title: "log x with NaN".into(),
+        x_label: "omega (rad/s)".into(),
+        y_label: "|L| (dB)".into(),
+        x_log: true,
+        series: vec![
+            Series::new("L", x, y),
+            Series::new("all NaN", vec![1.0, 2.0], vec![f64::NAN, f64::NAN]),
+        ],
+        ..LinePlot::default()
+    };
+    line_plot(&p, &plot).unwrap();
+    let s = read_svg(&p);
+    assert!(s.contains("all NaN (no finite data)"));
+    assert!(!s.contains("NaN\""), "a NaN leaked into SVG coordinates");
+}
+
+#[test]
+fn empty_inputs_are_errors_not_panics() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("bad.svg");
+    let mut plot = LinePlot {
+        title: "t".into(),
+        ..LinePlot::default()
+    };
+    let e = line_plot(&p, &plot).unwrap_err();
+    assert!(
+        matches!(e, ReportError::Plot { .. }) && e.to_string().contains("bad.svg"),
+        "{e}"
+    );
+    plot.series = vec![Series::new("empty", vec![], vec![])];
+    let e = line_plot(&p, &plot).unwrap_err();
+    assert!(e.to_string().contains("'empty' has no points"), "{e}");
+    plot.series = vec![Series::new("short", vec![1.0, 2.0], vec![1.0])];
+    assert!(line_plot(&p, &plot).is_err());
+    plot.series = vec![Series::new("nan", vec![1.0, 2.0], vec![f64::NAN; 2])];
+    let e = line_plot(&p, &plot).unwrap_err();
+    assert!(e.to_string().contains("no finite point"), "{e}");
+    plot.series = vec![Series::new("ok", vec![1.0, 2.0], vec![1.0, 2.0])];
+    plot.y_range = Some((1.0, f64::NAN));
+    assert!(line_plot(&p, &plot).is_err());
+    assert!(!p.exists(), "a failed plot must not leave a file");
+}
+
+#[test]
+fn stacked_time_plot_panels() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("stacked.svg");
+    let (t, th) = sine(500, 10.0, |t| 0.5236 * (1.0 - (-2.0 * t).exp()));
+    let (_, q) = sine(500, 10.0, |t| 1.0472 * (-2.0 * t).exp());
+    let (_, de) = sine(500, 10.0, |t| (0.3 * (-t).exp() - 0.1).clamp(-1.0, 1.0));
+    let plot = StackedTimePlot {
+        title: "Flight trace".into(),
+        x_label: "t (s)".into(),
+        panels: vec![
+            Panel {
+                y_label: "theta (rad)".into(),
+                series: vec![Series::new("theta", t.clone(), th)],
+                hlines: vec![RefLine::new(0.5236, "reference")],
+                ..Panel::default()
+            },
+            Panel {
+                y_label: "q (rad/s)".into(),
+                series: vec![Series::new("q", t.clone(), q)],
+                ..Panel::default()
+            },
+            Panel {
+                y_label: "elevon (-)".into(),
+                series: vec![Series::new("command", t, de)],
+                hlines: vec![RefLine::new(1.0, ""), RefLine::new(-1.0, "")],
+                y_range: Some((-1.1, 1.1)),
+            },
+        ],
+        vlines: vec![RefLine::new(4.0, "rho step")],
+        ..StackedTimePlot::default()
+    };
+    stacked_time_plot(&p, &plot).unwrap();
+    let s = read_svg(&p);
+    for needle in [
+        "Flight trace",
+        "theta (rad)",
+        "q (rad/s)",
+        "elevon (-)",
+        "command",
+        "rho step",
+    ] {
+        assert!(s.contains(needle), "missing {needle:?}");
+    }
+    // plotters writes each text on its own line: count whole lines.
+    let n = s.lines().filter(|l| l.trim() == "t (s)").count();
+    assert_eq!(n, 1, "x label only under the last panel");
+}
