@@ -1,4 +1,37 @@
-//! `campaign` (skeleton; see the issue that builds it).
+//! Monte Carlo robustness campaigns on rayon: the autopilot swept over
+//! speed, delay, disturbances and parameter dispersions on the nonlinear
+//! aircraft, with its robustness margins *measured* in the loop and set
+//! beside the linear design's margins of the same loop.
+//!
+//! - [`spec`]: the TOML campaign specification and its validation.
+//! - [`plan`]: sampling (grid, random, Latin hypercube) and per-run seeds.
+//! - [`record`]: one run's row and the [`RunEvaluator`] interface.
+//! - [`exec`]: rayon execution, streaming crash-safe CSV, resume, shards,
+//!   merge.
+//! - [`summary`]: percentiles, failure rate, worst runs, margin deltas, and
+//!   the plots.
+//!
+//! ## References
+//! - M. D. McKay, R. J. Beckman, W. J. Conover, "A comparison of three
+//!   methods for selecting values of input variables in the analysis of
+//!   output from a computer code", *Technometrics* 21(2), 1979 (Latin
+//!   hypercube).
+//! - G. L. Steele, D. Lea, C. H. Flood, "Fast splittable pseudorandom number
+//!   generators", OOPSLA 2014 (SplitMix64).
 
 mod error;
+pub mod exec;
+pub mod plan;
+pub mod record;
+pub mod spec;
+pub mod summary;
+
 pub use error::CampaignError;
+pub use exec::{merge_shards, run_campaign, ExecOptions, ExecOutcome, Manifest, Shard};
+pub use plan::{expand, run_seed, RunParams};
+pub use record::{Margins, RunEvaluator, RunOutcome, RunRecord};
+pub use spec::CampaignSpec;
+
+/// The embedded default campaign (`campaigns/default.toml`), used when
+/// `imcpitch campaign` is given no file.
+pub const DEFAULT_SPEC: &str = include_str!("../../campaigns/default.toml");

@@ -1,0 +1,259 @@
+//! Expansion of a spec into the list of runs: sampling (full grid, random,
+//! Latin hypercube) and per-run seeds.
+//!
+//! The whole plan is computed up front on one thread from the campaign seed,
+//! so a run's parameters and seed depend only on the spec and its index,
+//! never on scheduling, thread count or sharding.
+
+use rand::seq::SliceRandom;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::spec::{CampaignSpec, PlantName, Sampling, SchemeName};
+
+/// SplitMix64 finaliser (Steele, Lea, Flood 2014): a bijective 64-bit mixer.
+pub fn splitmix64(x: u64) -> u64 {
+    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Seed of run `index` of a campaign with seed `campaign_seed`: a SplitMix64
+/// hash of both, so neighbouring runs get unrelated streams.
+///
+/// # Formula
+/// ```text
+/// seed_i = splitmix64(splitmix64(campaign_seed) ^ splitmix64(i + 0x5851F42D4C957F2D))
+/// ```
+pub fn run_seed(campaign_seed: u64, index: u64) -> u64 {
+    splitmix64(splitmix64(campaign_seed) ^ splitmix64(index.wrapping_add(0x5851_F42D_4C95_7F2D)))
+}
+
+/// Seed of a sampling stream (`stream` separates the sampler's uses).
+fn stream_seed(campaign_seed: u64, stream: u64) -> u64 {
+    splitmix64(campaign_seed ^ splitmix64(stream ^ 0xD1B5_4A32_D192_ED03))
+}
+
+/// Parameters of one run (one CSV row's inputs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunParams {
+    /// Run index (0-based, the CSV's order).
+    pub index: u64,
+    /// The run's seed (sensor noise, turbulence).
+    pub seed: u64,
+    /// Scheme flown.
+    pub scheme: SchemeName,
+    /// Plant flown.
+    pub plant: PlantName,
+    /// Trim airspeed (m/s).
+    pub speed_m_s: f64,
+    /// Command-path transport delay (s).
+    pub delay_s: f64,
+    /// Pitch-rate disturbance eta (rad/s).
+    pub eta_rad_s: f64,
+    /// Pitch-angle disturbance rho (rad).
+    pub rho_rad: f64,
+    /// Milspec turbulence severity index (0 = off).
+    pub turbulence_severity: f64,
+    /// Turbulence wind speed at 20 ft (m/s).
+    pub turbulence_w20_m_s: f64,
+    /// Vertical gust amplitude (m/s).
+    pub gust_m_s: f64,
+    /// Mass dispersion (%).
+    pub mass_pct: f64,
+    /// Iyy dispersion (%).
+    pub iyy_pct: f64,
+    /// CG shift (% MAC, aft positive).
+    pub cg_pct: f64,
+    /// Elevon effectiveness dispersion (%).
+    pub elevon_effectiveness_pct: f64,
+    /// Pitch-rate noise sigma (rad/s).
+    pub noise_q_rad_s: f64,
+    /// Pitch-angle noise sigma (rad).
+    pub noise_theta_rad: f64,
+    /// Elevon rate limit (1/s; inf = none).
+    pub rate_limit_per_s: f64,
+}
+
+impl RunParams {
+    fn from_numeric(
+        index: u64,
+        seed: u64,
+        scheme: SchemeName,
+        plant: PlantName,
+        v: &[f64; 14],
+    ) -> Self {
+        Self {
+            index,
+            seed,
+            scheme,
+            plant,
+            speed_m_s: v[0],
+            delay_s: v[1],
+            eta_rad_s: v[2],
+            rho_rad: v[3],
+            turbulence_severity: v[4],
+            turbulence_w20_m_s: v[5],
+            gust_m_s: v[6],
+            mass_pct: v[7],
+            iyy_pct: v[8],
+            cg_pct: v[9],
+            elevon_effectiveness_pct: v[10],
+            noise_q_rad_s: v[11],
+            noise_theta_rad: v[12],
+            rate_limit_per_s: v[13],
+        }
+    }
+}
+
+/// The numeric samples of the dispersions (before crossing with schemes and
+/// plants), in the axis order of [`super::spec::Dispersions::axes`].
+fn numeric_samples(spec: &CampaignSpec) -> Vec<[f64; 14]> {
+    let axes = spec.dispersions.axes();
+    match spec.sampling {
+        Sampling::Grid => {
+            let grids: Vec<Vec<f64>> = axes.iter().map(|(_, a)| a.grid_values()).collect();
+            let total: usize = grids.iter().map(Vec::len).product();
+            (0..total)
+                .map(|mut k| {
+                    // Last axis fastest: speed is the slowest-varying index.
+                    let mut v = [0.0; 14];
+                    for j in (0..14).rev() {
+                        let n = grids[j].len();
+                        v[j] = grids[j][k % n];
+                        k /= n;
+                    }
+                    v
+                })
+                .collect()
+        }
+        Sampling::Random => {
+            let n = spec.runs.unwrap_or(0);
+            let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(spec.seed, 1));
+            (0..n)
+                .map(|_| {
+                    let mut v = [0.0; 14];
+                    for (j, (_, a)) in axes.iter().enumerate() {
+                        v[j] = a.at_unit(rng.gen::<f64>());
+                    }
+                    v
+                })
+                .collect()
+        }
+        Sampling::Lhs => {
+            // McKay, Beckman, Conover (1979): each axis is cut into n equal
+            // strata; a random permutation assigns one stratum to each sample
+            // and the point is uniform inside it.
+            let n = spec.runs.unwrap_or(0);
+            let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(spec.seed, 2));
+            let perms: Vec<Vec<usize>> = (0..14)
+                .map(|_| {
+                    let mut p: Vec<usize> = (0..n).collect();
+                    p.shuffle(&mut rng);
+                    p
+                })
+                .collect();
+            (0..n)
+                .map(|i| {
+                    let mut v = [0.0; 14];
+                    for (j, (_, a)) in axes.iter().enumerate() {
+                        let u = (perms[j][i] as f64 + rng.gen::<f64>()) / n as f64;
+                        v[j] = a.at_unit(u);
+                    }
+                    v
+                })
+                .collect()
+        }
+    }
+}
+
+/// Expands a validated spec into its runs, ordered by index: numeric sample
+/// slowest, then scheme, then plant (so a scheme x plant comparison sees the
+/// same dispersions).
+pub fn expand(spec: &CampaignSpec) -> Vec<RunParams> {
+    let samples = numeric_samples(spec);
+    let mut runs = Vec::with_capacity(spec.total_runs());
+    for v in &samples {
+        for &scheme in &spec.schemes {
+            for &plant in &spec.plants {
+                let index = runs.len() as u64;
+                runs.push(RunParams::from_numeric(
+                    index,
+                    run_seed(spec.seed, index),
+                    scheme,
+                    plant,
+                    v,
+                ));
+            }
+        }
+    }
+    runs
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(sampling: &str, runs: &str, speed: &str) -> CampaignSpec {
+        let text = format!(
+            r#"
+name = "p"
+seed = 7
+sampling = "{sampling}"
+{runs}
+schemes = ["imc-i", "imc-s"]
+plants = ["linear"]
+[flight]
+scenario = "small"
+duration_s = 4.0
+[dispersions]
+speed_m_s = {speed}
+delay_s = {{ values = [0.05, 0.1] }}
+"#
+        );
+        CampaignSpec::from_toml(&text, "p.toml").unwrap()
+    }
+
+    #[test]
+    fn grid_is_full_factorial() {
+        let s = spec("grid", "", "{ min = 12.0, max = 24.0, points = 4 }");
+        let runs = expand(&s);
+        assert_eq!(runs.len(), 4 * 2 * 2);
+        assert_eq!(runs[0].speed_m_s, 12.0);
+        assert_eq!(runs[0].delay_s, 0.05);
+        assert_eq!(runs[2].delay_s, 0.1);
+        assert_eq!(runs[0].scheme, SchemeName::ImcI);
+        assert_eq!(runs[1].scheme, SchemeName::ImcS);
+        assert_eq!(runs.last().unwrap().speed_m_s, 24.0);
+        assert!(runs.iter().enumerate().all(|(i, r)| r.index == i as u64));
+    }
+
+    #[test]
+    fn lhs_fills_every_stratum_once() {
+        let n = 20;
+        let s = spec("lhs", &format!("runs = {n}"), "{ min = 10.0, max = 30.0 }");
+        let runs = expand(&s);
+        let mut strata: Vec<usize> = runs
+            .iter()
+            .step_by(2)
+            .map(|r| ((r.speed_m_s - 10.0) / 20.0 * n as f64) as usize)
+            .collect();
+        strata.sort_unstable();
+        assert_eq!(strata, (0..n).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn seeds_are_distinct_and_stable() {
+        let s = spec("random", "runs = 50", "{ min = 12.0, max = 25.0 }");
+        let a = expand(&s);
+        let b = expand(&s);
+        assert_eq!(a, b);
+        let mut seeds: Vec<u64> = a.iter().map(|r| r.seed).collect();
+        seeds.sort_unstable();
+        seeds.dedup();
+        assert_eq!(seeds.len(), a.len());
+        assert!(a.iter().all(|r| (12.0..=25.0).contains(&r.speed_m_s)));
+    }
+}

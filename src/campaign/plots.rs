@@ -1,0 +1,1 @@
+//! Plots of a campaign (drawn by `crate::report`).

@@ -1,0 +1,297 @@
+//! One run's result (one CSV row) and the evaluator interface.
+//!
+//! A run never aborts a campaign: whatever goes wrong (trim failure, JSBSim
+//! error, divergence, even a panic) becomes a row with `status = "failed"`
+//! and its reason. Undefined numbers are NaN (written `NaN`); a margin that
+//! was searched for and not found inside the searched range is `inf`
+//! (python-control's convention for "no crossing").
+
+use serde::{Deserialize, Serialize};
+
+use super::plan::RunParams;
+use super::spec::{CampaignSpec, PlantName, SchemeName};
+use super::CampaignError;
+
+/// Robustness margins of one loop, broken at the plant input.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Margins {
+    /// Upper gain margin (dB, > 0; `inf` if none).
+    pub gm_up_db: f64,
+    /// Lower gain-reduction margin (dB, < 0; `-inf` if none).
+    pub gm_low_db: f64,
+    /// Delay margin (s; `inf` if none).
+    pub dm_s: f64,
+    /// Phase margin (deg).
+    pub pm_deg: f64,
+    /// Gain crossover frequency (rad/s).
+    pub wc_rad_s: f64,
+}
+
+impl Margins {
+    /// All NaN (not measured).
+    pub const NAN: Margins = Margins {
+        gm_up_db: f64::NAN,
+        gm_low_db: f64::NAN,
+        dm_s: f64::NAN,
+        pm_deg: f64::NAN,
+        wc_rad_s: f64::NAN,
+    };
+
+    /// `self - other`, field by field (NaN where either is undefined;
+    /// `inf - inf` is NaN too, as IEEE says).
+    pub fn minus(&self, other: &Margins) -> Margins {
+        Margins {
+            gm_up_db: self.gm_up_db - other.gm_up_db,
+            gm_low_db: self.gm_low_db - other.gm_low_db,
+            dm_s: self.dm_s - other.dm_s,
+            pm_deg: self.pm_deg - other.pm_deg,
+            wc_rad_s: self.wc_rad_s - other.wc_rad_s,
+        }
+    }
+}
+
+impl Default for Margins {
+    fn default() -> Self {
+        Margins::NAN
+    }
+}
+
+/// What an evaluator measures for one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunOutcome {
+    /// `None` for a successful flight, else the failure reason.
+    pub failure: Option<String>,
+    /// Time of the failure (s), NaN if none.
+    pub failure_time_s: f64,
+    /// Table 2: settling time (s).
+    pub ts_s: f64,
+    /// Table 2: undershoot peak (rad).
+    pub undershoot_rad: f64,
+    /// Table 2: peak (overshoot) value (rad).
+    pub peak_rad: f64,
+    /// Table 2: zero-crossing time (s).
+    pub tzc_s: f64,
+    /// Table 2: steady-state error (rad).
+    pub ss_error_rad: f64,
+    /// Table 2: whether eta and rho are rejected (NaN-free: false if unknown).
+    pub rejects_disturbances: bool,
+    /// Time spent with the elevon command saturated (s).
+    pub saturation_time_s: f64,
+    /// Minimum airspeed (m/s).
+    pub min_airspeed_m_s: f64,
+    /// Maximum angle of attack (rad).
+    pub max_alpha_rad: f64,
+    /// Nonlinear margins measured in the loop.
+    pub nonlinear: Margins,
+    /// Linear margins from the nominal `Q_d` (at the run's delay).
+    pub linear_qd: Margins,
+    /// Linear margins from the plant's linearisation at the run's trim.
+    pub linear_plant: Margins,
+    /// Probe flights flown for the margins.
+    pub margin_flights: u32,
+    /// Plant integration steps of the whole run (all flights).
+    pub plant_steps: u64,
+    /// Notes on the margin measurement (bounds hit, fallbacks).
+    pub note: String,
+}
+
+impl Default for RunOutcome {
+    fn default() -> Self {
+        Self {
+            failure: None,
+            failure_time_s: f64::NAN,
+            ts_s: f64::NAN,
+            undershoot_rad: f64::NAN,
+            peak_rad: f64::NAN,
+            tzc_s: f64::NAN,
+            ss_error_rad: f64::NAN,
+            rejects_disturbances: false,
+            saturation_time_s: f64::NAN,
+            min_airspeed_m_s: f64::NAN,
+            max_alpha_rad: f64::NAN,
+            nonlinear: Margins::NAN,
+            linear_qd: Margins::NAN,
+            linear_plant: Margins::NAN,
+            margin_flights: 0,
+            plant_steps: 0,
+            note: String::new(),
+        }
+    }
+}
+
+impl RunOutcome {
+    /// A failed run with its reason (everything else NaN).
+    pub fn failed(reason: impl Into<String>) -> Self {
+        Self {
+            failure: Some(reason.into()),
+            ..Self::default()
+        }
+    }
+}
+
+/// Computes one run. Implementations must be deterministic functions of the
+/// parameters (including `params.seed`), so campaigns are bit-identical
+/// whatever the thread count.
+pub trait RunEvaluator: Sync {
+    /// Short name (CSV manifest, error messages).
+    fn name(&self) -> &'static str;
+
+    /// Rejects spec features this evaluator cannot honour (up front, before
+    /// anything is written). The default accepts everything.
+    ///
+    /// # Errors
+    /// [`CampaignError::Unsupported`] naming the field.
+    fn check(&self, _spec: &CampaignSpec, _file: &str) -> Result<(), CampaignError> {
+        Ok(())
+    }
+
+    /// Flies and measures one run. Never panics on purpose; a panic is still
+    /// caught by the executor and recorded as a failed run.
+    fn evaluate(&self, params: &RunParams) -> RunOutcome;
+}
+
+/// One CSV row: the run's parameters, then its outcome, then the deltas.
+/// Flat (the csv crate cannot flatten nested structs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[allow(missing_docs)] // column meanings: see RunParams, RunOutcome and Margins
+pub struct RunRecord {
+    pub index: u64,
+    pub seed: u64,
+    pub scheme: SchemeName,
+    pub plant: PlantName,
+    pub speed_m_s: f64,
+    pub delay_s: f64,
+    pub eta_rad_s: f64,
+    pub rho_rad: f64,
+    pub turbulence_severity: f64,
+    pub turbulence_w20_m_s: f64,
+    pub gust_m_s: f64,
+    pub mass_pct: f64,
+    pub iyy_pct: f64,
+    pub cg_pct: f64,
+    pub elevon_effectiveness_pct: f64,
+    pub noise_q_rad_s: f64,
+    pub noise_theta_rad: f64,
+    pub rate_limit_per_s: f64,
+    /// `ok` or `failed`.
+    pub status: String,
+    pub failure_reason: String,
+    pub failure_time_s: f64,
+    pub ts_s: f64,
+    pub undershoot_rad: f64,
+    pub peak_rad: f64,
+    pub tzc_s: f64,
+    pub ss_error_rad: f64,
+    pub rejects_disturbances: bool,
+    pub saturation_time_s: f64,
+    pub min_airspeed_m_s: f64,
+    pub max_alpha_rad: f64,
+    /// Nonlinear (measured) margins.
+    pub nl_gm_up_db: f64,
+    pub nl_gm_low_db: f64,
+    pub nl_dm_s: f64,
+    pub nl_pm_deg: f64,
+    pub nl_wc_rad_s: f64,
+    /// Linear margins of the nominal `Q_d` at the run's delay.
+    pub lq_gm_up_db: f64,
+    pub lq_gm_low_db: f64,
+    pub lq_dm_s: f64,
+    pub lq_pm_deg: f64,
+    pub lq_wc_rad_s: f64,
+    /// Linear margins of the plant's linearisation at the run's trim.
+    pub lp_gm_up_db: f64,
+    pub lp_gm_low_db: f64,
+    pub lp_dm_s: f64,
+    pub lp_pm_deg: f64,
+    pub lp_wc_rad_s: f64,
+    /// Deltas nonlinear - linear(plant linearisation).
+    pub d_lp_gm_up_db: f64,
+    pub d_lp_gm_low_db: f64,
+    pub d_lp_dm_s: f64,
+    pub d_lp_pm_deg: f64,
+    pub d_lp_wc_rad_s: f64,
+    /// Deltas nonlinear - linear(nominal Q_d).
+    pub d_lq_gm_up_db: f64,
+    pub d_lq_gm_low_db: f64,
+    pub d_lq_dm_s: f64,
+    pub d_lq_pm_deg: f64,
+    pub d_lq_wc_rad_s: f64,
+    pub margin_flights: u32,
+    pub plant_steps: u64,
+    pub note: String,
+}
+
+impl RunRecord {
+    /// Assembles a row from the run's parameters and its outcome.
+    pub fn new(p: &RunParams, o: RunOutcome) -> Self {
+        let d_lp = o.nonlinear.minus(&o.linear_plant);
+        let d_lq = o.nonlinear.minus(&o.linear_qd);
+        // Keep CSV fields on one line whatever the message.
+        let clean = |s: &str| s.replace(['\n', '\r'], " ");
+        Self {
+            index: p.index,
+            seed: p.seed,
+            scheme: p.scheme,
+            plant: p.plant,
+            speed_m_s: p.speed_m_s,
+            delay_s: p.delay_s,
+            eta_rad_s: p.eta_rad_s,
+            rho_rad: p.rho_rad,
+            turbulence_severity: p.turbulence_severity,
+            turbulence_w20_m_s: p.turbulence_w20_m_s,
+            gust_m_s: p.gust_m_s,
+            mass_pct: p.mass_pct,
+            iyy_pct: p.iyy_pct,
+            cg_pct: p.cg_pct,
+            elevon_effectiveness_pct: p.elevon_effectiveness_pct,
+            noise_q_rad_s: p.noise_q_rad_s,
+            noise_theta_rad: p.noise_theta_rad,
+            rate_limit_per_s: p.rate_limit_per_s,
+            status: if o.failure.is_some() { "failed" } else { "ok" }.to_string(),
+            failure_reason: clean(o.failure.as_deref().unwrap_or("")),
+            failure_time_s: o.failure_time_s,
+            ts_s: o.ts_s,
+            undershoot_rad: o.undershoot_rad,
+            peak_rad: o.peak_rad,
+            tzc_s: o.tzc_s,
+            ss_error_rad: o.ss_error_rad,
+            rejects_disturbances: o.rejects_disturbances,
+            saturation_time_s: o.saturation_time_s,
+            min_airspeed_m_s: o.min_airspeed_m_s,
+            max_alpha_rad: o.max_alpha_rad,
+            nl_gm_up_db: o.nonlinear.gm_up_db,
+            nl_gm_low_db: o.nonlinear.gm_low_db,
+            nl_dm_s: o.nonlinear.dm_s,
+            nl_pm_deg: o.nonlinear.pm_deg,
+            nl_wc_rad_s: o.nonlinear.wc_rad_s,
+            lq_gm_up_db: o.linear_qd.gm_up_db,
+            lq_gm_low_db: o.linear_qd.gm_low_db,
+            lq_dm_s: o.linear_qd.dm_s,
+            lq_pm_deg: o.linear_qd.pm_deg,
+            lq_wc_rad_s: o.linear_qd.wc_rad_s,
+            lp_gm_up_db: o.linear_plant.gm_up_db,
+            lp_gm_low_db: o.linear_plant.gm_low_db,
+            lp_dm_s: o.linear_plant.dm_s,
+            lp_pm_deg: o.linear_plant.pm_deg,
+            lp_wc_rad_s: o.linear_plant.wc_rad_s,
+            d_lp_gm_up_db: d_lp.gm_up_db,
+            d_lp_gm_low_db: d_lp.gm_low_db,
+            d_lp_dm_s: d_lp.dm_s,
+            d_lp_pm_deg: d_lp.pm_deg,
+            d_lp_wc_rad_s: d_lp.wc_rad_s,
+            d_lq_gm_up_db: d_lq.gm_up_db,
+            d_lq_gm_low_db: d_lq.gm_low_db,
+            d_lq_dm_s: d_lq.dm_s,
+            d_lq_pm_deg: d_lq.pm_deg,
+            d_lq_wc_rad_s: d_lq.wc_rad_s,
+            margin_flights: o.margin_flights,
+            plant_steps: o.plant_steps,
+            note: clean(&o.note),
+        }
+    }
+
+    /// Whether the flight succeeded.
+    pub fn ok(&self) -> bool {
+        self.status == "ok"
+    }
+}

@@ -1,0 +1,790 @@
+//! The campaign specification: a TOML file, parsed with serde
+//! (`deny_unknown_fields` everywhere, so a misspelt field is an error) and
+//! validated up front, before anything is written. Every error names the
+//! file and the dotted field.
+//!
+//! # Format
+//!
+//! ```toml
+//! name = "speed-delay"          # output folder results/campaign-<name>
+//! seed = 498                    # campaign seed (per-run seeds derive from it)
+//! sampling = "grid"             # grid | random | lhs (Latin hypercube)
+//! # runs = 64                   # random/lhs only: samples per scheme x plant
+//! schemes = ["imc-i"]           # imc-s | imc-i | ls-i | pfcd
+//! plants = ["identified"]       # identified | physical | linear
+//!
+//! [flight]
+//! scenario = "small"            # paper | small | doublet | turbulence
+//! duration_s = 6.0
+//! autopilot_rate_hz = 200.0
+//! jsbsim_rate_hz = 1000.0
+//!
+//! [dispersions]                 # each: a number, {value}, {values=[..]}, or {min,max[,points]}
+//! speed_m_s = { min = 12.0, max = 25.0, points = 6 }
+//! delay_s = { min = 0.03, max = 0.15, points = 5 }
+//! mass_pct = 0.0
+//!
+//! [margins]
+//! enabled = true
+//! ```
+//!
+//! A range `{ min, max, points }` is a grid axis (`points` values, ends
+//! included) under `sampling = "grid"`; under `random`/`lhs` a range is a
+//! uniform distribution and `points` is rejected. `{ values = [..] }` is a
+//! categorical axis: crossed under `grid`, drawn uniformly otherwise.
+//! Schemes and plants are always crossed with the numeric samples (common
+//! random numbers: every scheme and plant flies the same dispersions).
+
+use std::fmt;
+
+use serde::de::{self, MapAccess, Visitor};
+use serde::{Deserialize, Deserializer, Serialize};
+
+use super::CampaignError;
+
+/// Nominal trim speed of the matched aircraft (m/s), the default of
+/// `dispersions.speed_m_s`.
+pub const NOMINAL_SPEED_M_S: f64 = 18.0;
+/// Identified command delay of `Q_d`, eq. (1) (s).
+pub const NOMINAL_DELAY_S: f64 = 0.0632;
+/// The paper's pitch-rate disturbance eta (rad/s), sec. 6 scenario.
+pub const PAPER_ETA_RAD_S: f64 = -0.05;
+/// The paper's pitch-angle disturbance rho = -0.2 pi/6 (rad), sec. 6 scenario.
+pub const PAPER_RHO_RAD: f64 = -0.2 * std::f64::consts::PI / 6.0;
+
+/// One swept or fixed parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Axis {
+    /// A single value.
+    Fixed(f64),
+    /// A range: a grid axis with `points` values (grid sampling) or a uniform
+    /// distribution (random / Latin hypercube).
+    Range {
+        /// Lower end (included).
+        min: f64,
+        /// Upper end (included).
+        max: f64,
+        /// Number of grid points (grid sampling only).
+        points: Option<usize>,
+    },
+    /// A list of values (categorical).
+    Values(Vec<f64>),
+}
+
+impl Axis {
+    /// Whether this axis has more than one value.
+    pub fn is_swept(&self) -> bool {
+        match self {
+            Axis::Fixed(_) => false,
+            Axis::Range { min, max, .. } => min != max,
+            Axis::Values(v) => v.len() > 1,
+        }
+    }
+
+    /// The grid values (grid sampling): ends included, evenly spaced.
+    pub fn grid_values(&self) -> Vec<f64> {
+        match self {
+            Axis::Fixed(v) => vec![*v],
+            Axis::Values(v) => v.clone(),
+            Axis::Range { min, max, points } => {
+                let n = points.unwrap_or(1).max(1);
+                if n == 1 {
+                    return vec![*min];
+                }
+                (0..n)
+                    .map(|i| min + (max - min) * i as f64 / (n - 1) as f64)
+                    .collect()
+            }
+        }
+    }
+
+    /// Maps a unit-interval coordinate `u` in [0, 1) to a value (random and
+    /// Latin-hypercube sampling): uniform on a range, equiprobable choice on
+    /// a list.
+    pub fn at_unit(&self, u: f64) -> f64 {
+        match self {
+            Axis::Fixed(v) => *v,
+            Axis::Range { min, max, .. } => min + (max - min) * u,
+            Axis::Values(v) => {
+                let i = ((u * v.len() as f64) as usize).min(v.len() - 1);
+                v[i]
+            }
+        }
+    }
+
+    /// Every value the axis can take is inside `[lo, hi]`.
+    fn all_within(&self, lo: f64, hi: f64) -> Option<f64> {
+        let vals: Vec<f64> = match self {
+            Axis::Fixed(v) => vec![*v],
+            Axis::Range { min, max, .. } => vec![*min, *max],
+            Axis::Values(v) => v.clone(),
+        };
+        vals.into_iter().find(|v| v.is_nan() || *v < lo || *v > hi)
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AxisTable {
+    value: Option<f64>,
+    values: Option<Vec<f64>>,
+    min: Option<f64>,
+    max: Option<f64>,
+    points: Option<usize>,
+}
+
+impl<'de> Deserialize<'de> for Axis {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Axis;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a number, { value = x }, { values = [..] } or { min = a, max = b, points = n }")
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Axis, E> {
+                Ok(Axis::Fixed(v))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Axis, E> {
+                Ok(Axis::Fixed(v as f64))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Axis, E> {
+                Ok(Axis::Fixed(v as f64))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Axis, A::Error> {
+                let t = AxisTable::deserialize(de::value::MapAccessDeserializer::new(map))?;
+                match (t.value, t.values, t.min, t.max) {
+                    (Some(v), None, None, None) if t.points.is_none() => Ok(Axis::Fixed(v)),
+                    (None, Some(v), None, None) if t.points.is_none() => Ok(Axis::Values(v)),
+                    (None, None, Some(min), Some(max)) => Ok(Axis::Range {
+                        min,
+                        max,
+                        points: t.points,
+                    }),
+                    _ => Err(de::Error::custom(
+                        "an axis table takes exactly one of `value`, `values`, or `min` + `max` (+ `points`)",
+                    )),
+                }
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// Control scheme of Table 2 (ids as on the command line).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, PartialOrd, Ord)]
+#[serde(rename_all = "kebab-case")]
+pub enum SchemeName {
+    /// Single-loop IMC (sec. 5.2).
+    ImcS,
+    /// IMC with the pitch-rate inner loop (sec. 5.3).
+    ImcI,
+    /// Loop shaping with the IMC inner loop (sec. 5.3, eq. (24)).
+    LsI,
+    /// The parallel feedback compensator design (sec. 4.3).
+    Pfcd,
+}
+
+impl SchemeName {
+    /// The id used in specs, CSVs and on the command line.
+    pub fn id(self) -> &'static str {
+        match self {
+            SchemeName::ImcS => "imc-s",
+            SchemeName::ImcI => "imc-i",
+            SchemeName::LsI => "ls-i",
+            SchemeName::Pfcd => "pfcd",
+        }
+    }
+}
+
+/// Plant a run flies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, PartialOrd, Ord)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlantName {
+    /// JSBSim aircraft whose airframe carries the identified RHP zero.
+    Identified,
+    /// JSBSim aircraft with realistic aerodynamics plus a command-path lag.
+    Physical,
+    /// The linear `Q_d` with its exact delay (the reference).
+    Linear,
+}
+
+impl PlantName {
+    /// The id used in specs and CSVs.
+    pub fn id(self) -> &'static str {
+        match self {
+            PlantName::Identified => "identified",
+            PlantName::Physical => "physical",
+            PlantName::Linear => "linear",
+        }
+    }
+}
+
+/// Flight scenario (see the flight module).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ScenarioName {
+    /// pi/6 step, eta at 3.5 s, rho at 4.5 s (sec. 6).
+    Paper,
+    /// Small step (linear regime).
+    Small,
+    /// Elevon-reference doublet.
+    Doublet,
+    /// Hold attitude in turbulence only.
+    Turbulence,
+}
+
+impl ScenarioName {
+    /// The id used in specs.
+    pub fn id(self) -> &'static str {
+        match self {
+            ScenarioName::Paper => "paper",
+            ScenarioName::Small => "small",
+            ScenarioName::Doublet => "doublet",
+            ScenarioName::Turbulence => "turbulence",
+        }
+    }
+}
+
+/// How the numeric dispersions are sampled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Sampling {
+    /// Full factorial grid of every swept axis.
+    Grid,
+    /// Independent uniform draws (`runs` samples).
+    Random,
+    /// Latin hypercube (`runs` strata per axis, McKay et al. 1979).
+    Lhs,
+}
+
+/// The `[flight]` table.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlightSpec {
+    /// Scenario flown by each run (metrics of Table 2 come from it).
+    pub scenario: ScenarioName,
+    /// Flight duration (s).
+    pub duration_s: f64,
+    /// Autopilot rate (Hz).
+    #[serde(default = "default_ap_rate")]
+    pub autopilot_rate_hz: f64,
+    /// JSBSim integration rate (Hz); also the linear plant's step.
+    #[serde(default = "default_fdm_rate")]
+    pub jsbsim_rate_hz: f64,
+}
+
+fn default_ap_rate() -> f64 {
+    200.0
+}
+fn default_fdm_rate() -> f64 {
+    1000.0
+}
+
+fn fixed(v: f64) -> Axis {
+    Axis::Fixed(v)
+}
+
+/// The `[dispersions]` table. Every field is an [`Axis`].
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Dispersions {
+    /// Trim airspeed (m/s).
+    pub speed_m_s: Axis,
+    /// Command-path transport delay (s).
+    pub delay_s: Axis,
+    /// Pitch-rate disturbance amplitude eta (rad/s, paper scenario).
+    pub eta_rad_s: Axis,
+    /// Pitch-angle disturbance amplitude rho (rad, paper scenario).
+    pub rho_rad: Axis,
+    /// JSBSim Milspec turbulence severity index (integer 0..=7; 0 = off).
+    pub turbulence_severity: Axis,
+    /// Wind speed at 20 ft for the Milspec turbulence (m/s).
+    pub turbulence_w20_m_s: Axis,
+    /// Vertical (1 - cos) gust amplitude (m/s; 0 = no gust).
+    pub gust_m_s: Axis,
+    /// Mass dispersion (% of nominal).
+    pub mass_pct: Axis,
+    /// Pitch inertia Iyy dispersion (% of nominal).
+    pub iyy_pct: Axis,
+    /// CG shift (% of the mean aerodynamic chord, positive aft).
+    pub cg_pct: Axis,
+    /// Elevon effectiveness dispersion (% of nominal).
+    pub elevon_effectiveness_pct: Axis,
+    /// Pitch-rate sensor noise standard deviation (rad/s).
+    pub noise_q_rad_s: Axis,
+    /// Pitch-angle sensor noise standard deviation (rad).
+    pub noise_theta_rad: Axis,
+    /// Elevon command rate limit (normalised units per second; `inf` = none).
+    pub rate_limit_per_s: Axis,
+}
+
+impl Default for Dispersions {
+    fn default() -> Self {
+        Self {
+            speed_m_s: fixed(NOMINAL_SPEED_M_S),
+            delay_s: fixed(NOMINAL_DELAY_S),
+            eta_rad_s: fixed(PAPER_ETA_RAD_S),
+            rho_rad: fixed(PAPER_RHO_RAD),
+            turbulence_severity: fixed(0.0),
+            turbulence_w20_m_s: fixed(0.0),
+            gust_m_s: fixed(0.0),
+            mass_pct: fixed(0.0),
+            iyy_pct: fixed(0.0),
+            cg_pct: fixed(0.0),
+            elevon_effectiveness_pct: fixed(0.0),
+            noise_q_rad_s: fixed(0.0),
+            noise_theta_rad: fixed(0.0),
+            rate_limit_per_s: fixed(f64::INFINITY),
+        }
+    }
+}
+
+impl Dispersions {
+    /// The axes in a fixed order, with their field names (sampling order and
+    /// CSV order).
+    pub fn axes(&self) -> [(&'static str, &Axis); 14] {
+        [
+            ("speed_m_s", &self.speed_m_s),
+            ("delay_s", &self.delay_s),
+            ("eta_rad_s", &self.eta_rad_s),
+            ("rho_rad", &self.rho_rad),
+            ("turbulence_severity", &self.turbulence_severity),
+            ("turbulence_w20_m_s", &self.turbulence_w20_m_s),
+            ("gust_m_s", &self.gust_m_s),
+            ("mass_pct", &self.mass_pct),
+            ("iyy_pct", &self.iyy_pct),
+            ("cg_pct", &self.cg_pct),
+            ("elevon_effectiveness_pct", &self.elevon_effectiveness_pct),
+            ("noise_q_rad_s", &self.noise_q_rad_s),
+            ("noise_theta_rad", &self.noise_theta_rad),
+            ("rate_limit_per_s", &self.rate_limit_per_s),
+        ]
+    }
+}
+
+/// The `[margins]` table: how the nonlinear margins are measured.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MarginSpec {
+    /// Measure nonlinear margins (the dominant cost of a run).
+    pub enabled: bool,
+    /// Duration of each probe flight of the bisections (s).
+    pub probe_duration_s: f64,
+    /// Amplitude of the probe's reference step (rad): small, to stay linear.
+    pub probe_step_rad: f64,
+    /// Bisection iterations on the gain (each is one probe flight).
+    pub gain_iterations: u32,
+    /// Bisection iterations on the extra delay.
+    pub delay_iterations: u32,
+    /// Largest gain factor searched for the upper gain margin.
+    pub gain_max: f64,
+    /// Smallest gain factor searched for the lower gain-reduction margin.
+    pub gain_min: f64,
+    /// Largest extra delay searched (s).
+    pub max_extra_delay_s: f64,
+    /// Window length of the instability detector (s).
+    pub detector_window_s: f64,
+    /// Detector: unstable if the last window's oscillation amplitude exceeds
+    /// this fraction of the first window's.
+    pub detector_ratio: f64,
+    /// Frequency-response points around the predicted crossover.
+    pub frequency_points: usize,
+    /// Span of those points: `[w_c / span, w_c * span]`.
+    pub frequency_span: f64,
+    /// Sine injection amplitude at the plant input (normalised elevon).
+    pub injection_amplitude: f64,
+    /// Cycles discarded as transient before the Fourier correlation.
+    pub settle_cycles: u32,
+    /// Cycles correlated at the injected frequency.
+    pub measure_cycles: u32,
+}
+
+impl Default for MarginSpec {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            probe_duration_s: 6.0,
+            probe_step_rad: 0.05,
+            gain_iterations: 6,
+            delay_iterations: 7,
+            gain_max: 8.0,
+            gain_min: 0.05,
+            max_extra_delay_s: 0.5,
+            detector_window_s: 1.0,
+            detector_ratio: 0.5,
+            frequency_points: 5,
+            frequency_span: 2.0,
+            injection_amplitude: 0.02,
+            settle_cycles: 3,
+            measure_cycles: 4,
+        }
+    }
+}
+
+/// A whole campaign specification.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CampaignSpec {
+    /// Campaign name: output folder `results/campaign-<name>`.
+    pub name: String,
+    /// Free text, copied into the summary.
+    #[serde(default)]
+    pub description: String,
+    /// Campaign seed.
+    pub seed: u64,
+    /// Sampling of the numeric dispersions.
+    pub sampling: Sampling,
+    /// Numeric samples (random / lhs only), each flown by every scheme x plant.
+    pub runs: Option<usize>,
+    /// Schemes flown.
+    pub schemes: Vec<SchemeName>,
+    /// Plant hypotheses flown.
+    pub plants: Vec<PlantName>,
+    /// The flight set-up.
+    pub flight: FlightSpec,
+    /// Dispersions.
+    #[serde(default)]
+    pub dispersions: Dispersions,
+    /// Nonlinear margin measurement.
+    #[serde(default)]
+    pub margins: MarginSpec,
+}
+
+/// Largest number of runs a spec may expand to (guards against a typo that
+/// would create a billion-run grid).
+pub const MAX_RUNS: usize = 1_000_000;
+
+impl CampaignSpec {
+    /// Parses and validates a spec. `file` names the source in errors.
+    ///
+    /// # Errors
+    /// [`CampaignError::Parse`] for TOML syntax, unknown or mistyped fields;
+    /// [`CampaignError::Spec`] naming the field for invalid values.
+    pub fn from_toml(text: &str, file: &str) -> Result<Self, CampaignError> {
+        let spec: CampaignSpec = toml::from_str(text).map_err(|e| CampaignError::Parse {
+            file: file.to_string(),
+            message: e.to_string(),
+        })?;
+        spec.validate(file)?;
+        Ok(spec)
+    }
+
+    /// Checks every field; the first violation is returned, naming the field.
+    ///
+    /// # Errors
+    /// [`CampaignError::Spec`].
+    pub fn validate(&self, file: &str) -> Result<(), CampaignError> {
+        let err = |field: &str, message: String| CampaignError::Spec {
+            file: file.to_string(),
+            field: field.to_string(),
+            message,
+        };
+        if self.name.is_empty()
+            || !self
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+        {
+            return Err(err(
+                "name",
+                format!("{:?} must be non-empty ASCII letters, digits, '-' or '_' (it names the output folder)", self.name),
+            ));
+        }
+        if self.schemes.is_empty() {
+            return Err(err("schemes", "needs at least one scheme".into()));
+        }
+        if self.plants.is_empty() {
+            return Err(err("plants", "needs at least one plant".into()));
+        }
+        if let Some(d) = dup(&self.schemes) {
+            return Err(err("schemes", format!("{} is listed twice", d.id())));
+        }
+        if let Some(d) = dup(&self.plants) {
+            return Err(err("plants", format!("{} is listed twice", d.id())));
+        }
+        let f = &self.flight;
+        if !(f.duration_s.is_finite() && f.duration_s > 0.0 && f.duration_s <= 600.0) {
+            return Err(err(
+                "flight.duration_s",
+                format!("{} must be in (0, 600] s", f.duration_s),
+            ));
+        }
+        for (name, v) in [
+            ("flight.autopilot_rate_hz", f.autopilot_rate_hz),
+            ("flight.jsbsim_rate_hz", f.jsbsim_rate_hz),
+        ] {
+            if !(v.is_finite() && (10.0..=20_000.0).contains(&v)) {
+                return Err(err(name, format!("{v} must be in [10, 20000] Hz")));
+            }
+        }
+        let ratio = f.jsbsim_rate_hz / f.autopilot_rate_hz;
+        if (ratio - ratio.round()).abs() > 1e-9 || ratio < 1.0 {
+            return Err(err(
+                "flight.autopilot_rate_hz",
+                format!(
+                    "the JSBSim rate {} Hz must be an integer multiple of the autopilot rate {} Hz",
+                    f.jsbsim_rate_hz, f.autopilot_rate_hz
+                ),
+            ));
+        }
+        match (self.sampling, self.runs) {
+            (Sampling::Grid, Some(_)) => {
+                return Err(err(
+                    "runs",
+                    "is only for sampling = \"random\" or \"lhs\"; a grid's size is the product of its axes' points".into(),
+                ))
+            }
+            (Sampling::Random | Sampling::Lhs, None) => {
+                return Err(err("runs", "is required for random and lhs sampling".into()))
+            }
+            (Sampling::Random | Sampling::Lhs, Some(0)) => {
+                return Err(err("runs", "must be at least 1".into()))
+            }
+            _ => {}
+        }
+        // Axes: shape, then physical bounds.
+        let bounds: [(f64, f64, &str); 14] = [
+            (1.0, 60.0, "m/s"),
+            (0.0, 1.0, "s"),
+            (-1.0, 1.0, "rad/s"),
+            (-1.0, 1.0, "rad"),
+            (0.0, 7.0, "(index)"),
+            (0.0, 30.0, "m/s"),
+            (-15.0, 15.0, "m/s"),
+            (-50.0, 100.0, "%"),
+            (-50.0, 100.0, "%"),
+            (-20.0, 20.0, "% MAC"),
+            (-90.0, 100.0, "%"),
+            (0.0, 1.0, "rad/s"),
+            (0.0, 1.0, "rad"),
+            (0.01, f64::INFINITY, "1/s"),
+        ];
+        for ((name, axis), (lo, hi, unit)) in self.dispersions.axes().into_iter().zip(bounds) {
+            let field = format!("dispersions.{name}");
+            match axis {
+                Axis::Range { min, max, points } => {
+                    if !(min.is_finite() && max.is_finite()) || min > max {
+                        return Err(err(
+                            &field,
+                            format!("range needs finite min <= max, got [{min}, {max}]"),
+                        ));
+                    }
+                    match (self.sampling, points) {
+                        (Sampling::Grid, None) => {
+                            return Err(err(
+                                &format!("{field}.points"),
+                                "a range needs `points` under sampling = \"grid\"".into(),
+                            ))
+                        }
+                        (Sampling::Grid, Some(n)) if *n < 2 && min != max => {
+                            return Err(err(
+                                &format!("{field}.points"),
+                                format!("{n} points cannot span [{min}, {max}]: use at least 2"),
+                            ))
+                        }
+                        (Sampling::Random | Sampling::Lhs, Some(_)) => {
+                            return Err(err(
+                                &format!("{field}.points"),
+                                "`points` is only for sampling = \"grid\" (random/lhs draw from the range)".into(),
+                            ))
+                        }
+                        _ => {}
+                    }
+                }
+                Axis::Values(v) if v.is_empty() => {
+                    return Err(err(&field, "`values` is empty".into()))
+                }
+                _ => {}
+            }
+            if let Some(bad) = axis.all_within(lo, hi) {
+                return Err(err(
+                    &field,
+                    format!("value {bad} is outside [{lo}, {hi}] {unit}"),
+                ));
+            }
+        }
+        let ts = &self.dispersions.turbulence_severity;
+        match ts {
+            Axis::Range { .. } => {
+                return Err(err(
+                    "dispersions.turbulence_severity",
+                    "is a JSBSim index: give a number or `values = [..]` of integers 0..=7, not a range".into(),
+                ))
+            }
+            _ => {
+                if ts.grid_values().iter().any(|v| v.fract() != 0.0) {
+                    return Err(err(
+                        "dispersions.turbulence_severity",
+                        "must be integers 0..=7".into(),
+                    ));
+                }
+            }
+        }
+        let m = &self.margins;
+        let pos = |name: &str, v: f64| -> Result<(), CampaignError> {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(err(&format!("margins.{name}"), format!("{v} must be finite and > 0")))
+            }
+        };
+        pos("probe_duration_s", m.probe_duration_s)?;
+        pos("probe_step_rad", m.probe_step_rad)?;
+        pos("max_extra_delay_s", m.max_extra_delay_s)?;
+        pos("detector_window_s", m.detector_window_s)?;
+        pos("injection_amplitude", m.injection_amplitude)?;
+        if m.probe_duration_s < 3.0 * m.detector_window_s {
+            return Err(err(
+                "margins.probe_duration_s",
+                format!(
+                    "{} s is too short: the detector needs at least 3 windows of {} s",
+                    m.probe_duration_s, m.detector_window_s
+                ),
+            ));
+        }
+        if !(m.gain_max.is_finite() && m.gain_max > 1.0) {
+            return Err(err("margins.gain_max", format!("{} must be > 1", m.gain_max)));
+        }
+        if !(m.gain_min > 0.0 && m.gain_min < 1.0) {
+            return Err(err("margins.gain_min", format!("{} must be in (0, 1)", m.gain_min)));
+        }
+        if !(m.detector_ratio > 0.0 && m.detector_ratio < 1.0) {
+            return Err(err(
+                "margins.detector_ratio",
+                format!("{} must be in (0, 1)", m.detector_ratio),
+            ));
+        }
+        if !(1..=30).contains(&m.gain_iterations) {
+            return Err(err("margins.gain_iterations", format!("{} must be in 1..=30", m.gain_iterations)));
+        }
+        if !(1..=30).contains(&m.delay_iterations) {
+            return Err(err("margins.delay_iterations", format!("{} must be in 1..=30", m.delay_iterations)));
+        }
+        if !(2..=40).contains(&m.frequency_points) {
+            return Err(err("margins.frequency_points", format!("{} must be in 2..=40", m.frequency_points)));
+        }
+        if !(m.frequency_span.is_finite() && m.frequency_span > 1.0 && m.frequency_span <= 20.0) {
+            return Err(err("margins.frequency_span", format!("{} must be in (1, 20]", m.frequency_span)));
+        }
+        if m.injection_amplitude > 0.5 {
+            return Err(err(
+                "margins.injection_amplitude",
+                format!("{} is too large (normalised elevon; saturation at 1)", m.injection_amplitude),
+            ));
+        }
+        if m.measure_cycles == 0 {
+            return Err(err("margins.measure_cycles", "must be at least 1".into()));
+        }
+        let n = self.numeric_samples();
+        let total = n
+            .checked_mul(self.schemes.len() * self.plants.len())
+            .filter(|&t| t <= MAX_RUNS);
+        if total.is_none() {
+            return Err(err(
+                if self.sampling == Sampling::Grid { "dispersions" } else { "runs" },
+                format!("the campaign expands to more than {MAX_RUNS} runs"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Number of numeric dispersion samples (before crossing with schemes and
+    /// plants). Saturates at `usize::MAX` for absurd grids.
+    pub fn numeric_samples(&self) -> usize {
+        match self.sampling {
+            Sampling::Grid => self
+                .dispersions
+                .axes()
+                .iter()
+                .map(|(_, a)| a.grid_values().len())
+                .try_fold(1usize, |acc, n| acc.checked_mul(n))
+                .unwrap_or(usize::MAX),
+            Sampling::Random | Sampling::Lhs => self.runs.unwrap_or(0),
+        }
+    }
+
+    /// Total number of runs.
+    pub fn total_runs(&self) -> usize {
+        self.numeric_samples()
+            .saturating_mul(self.schemes.len() * self.plants.len())
+    }
+
+    /// A 64-bit fingerprint of the parsed spec (FNV-1a of its canonical
+    /// debug form); resume and merge refuse folders of another spec.
+    pub fn fingerprint(&self) -> u64 {
+        fnv1a(format!("{self:?}").as_bytes())
+    }
+}
+
+/// FNV-1a 64-bit hash (Fowler, Noll, Vo).
+pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= u64::from(*b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+fn dup<T: PartialEq + Copy>(v: &[T]) -> Option<T> {
+    v.iter()
+        .enumerate()
+        .find(|(i, a)| v[..*i].contains(a))
+        .map(|(_, a)| *a)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = r#"
+name = "t"
+seed = 1
+sampling = "grid"
+schemes = ["imc-i"]
+plants = ["linear"]
+[flight]
+scenario = "small"
+duration_s = 4.0
+[dispersions]
+speed_m_s = { min = 12.0, max = 24.0, points = 3 }
+delay_s = { values = [0.05, 0.1] }
+mass_pct = 0
+"#;
+
+    #[test]
+    fn parses_axes_and_counts_runs() {
+        let s = CampaignSpec::from_toml(MINIMAL, "t.toml").unwrap();
+        assert_eq!(s.dispersions.speed_m_s.grid_values(), vec![12.0, 18.0, 24.0]);
+        assert_eq!(s.dispersions.mass_pct, Axis::Fixed(0.0));
+        assert_eq!(s.total_runs(), 6);
+    }
+
+    #[test]
+    fn unknown_field_is_named() {
+        let bad = MINIMAL.replace("mass_pct = 0", "mass_pcnt = 0");
+        let e = CampaignSpec::from_toml(&bad, "t.toml").unwrap_err().to_string();
+        assert!(e.contains("mass_pcnt") && e.contains("t.toml"), "{e}");
+    }
+
+    #[test]
+    fn bad_value_is_named() {
+        let bad = MINIMAL.replace("points = 3", "points = 1");
+        let e = CampaignSpec::from_toml(&bad, "t.toml").unwrap_err().to_string();
+        assert!(e.contains("dispersions.speed_m_s.points"), "{e}");
+        let bad = MINIMAL.replace("max = 24.0", "max = 99.0");
+        let e = CampaignSpec::from_toml(&bad, "t.toml").unwrap_err().to_string();
+        assert!(e.contains("dispersions.speed_m_s") && e.contains("99"), "{e}");
+        let bad = MINIMAL.replace("\"grid\"", "\"random\"");
+        let e = CampaignSpec::from_toml(&bad, "t.toml").unwrap_err().to_string();
+        assert!(e.contains("`runs`"), "{e}");
+    }
+
+    #[test]
+    fn fingerprint_tracks_content() {
+        let a = CampaignSpec::from_toml(MINIMAL, "a").unwrap();
+        let b = CampaignSpec::from_toml(&MINIMAL.replace("seed = 1", "seed = 2"), "a").unwrap();
+        assert_ne!(a.fingerprint(), b.fingerprint());
+        assert_eq!(a.fingerprint(), a.clone().fingerprint());
+    }
+}

@@ -1,0 +1,564 @@
+//! The campaign summary: statistics over the rows (percentiles, failure
+//! rate, failure reasons, worst runs with their parameters, the
+//! nonlinear-minus-linear margin deltas), written as `summary.json` and
+//! `summary.md`, plus the data of the plots (heat maps over speed x delay,
+//! histograms, linear-vs-nonlinear scatter) drawn by [`super::plots`].
+//!
+//! Percentiles are the linear interpolation between order statistics
+//! (Hyndman & Fan 1996, definition 7, numpy's default) over the *finite*
+//! values; infinite values (a margin not found inside the searched range)
+//! are counted separately as `n_inf`, NaN (undefined, failed run) as
+//! `n_nan`.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::Path;
+
+use serde::Serialize;
+
+use super::record::RunRecord;
+use super::spec::{CampaignSpec, PlantName, SchemeName};
+use super::CampaignError;
+use crate::report::{fmt_sig, write_atomic, write_json_atomic, MarkdownTable};
+
+/// Order statistics of one column.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Stats {
+    /// Finite values.
+    pub n: usize,
+    /// Infinite values (+ or -).
+    pub n_inf: usize,
+    /// NaN values (undefined or failed).
+    pub n_nan: usize,
+    /// Mean of the finite values.
+    pub mean: f64,
+    /// Minimum.
+    pub min: f64,
+    /// 5th percentile.
+    pub p05: f64,
+    /// Median.
+    pub p50: f64,
+    /// 95th percentile.
+    pub p95: f64,
+    /// Maximum.
+    pub max: f64,
+}
+
+/// Percentile `p` in [0, 100] of sorted finite values (Hyndman-Fan type 7).
+pub fn percentile_sorted(sorted: &[f64], p: f64) -> f64 {
+    match sorted.len() {
+        0 => f64::NAN,
+        1 => sorted[0],
+        n => {
+            let h = (n - 1) as f64 * p / 100.0;
+            let lo = h.floor() as usize;
+            let hi = (lo + 1).min(n - 1);
+            sorted[lo] + (h - lo as f64) * (sorted[hi] - sorted[lo])
+        }
+    }
+}
+
+impl Stats {
+    /// Statistics of `values`.
+    pub fn of(values: impl IntoIterator<Item = f64>) -> Self {
+        let mut finite = Vec::new();
+        let (mut n_inf, mut n_nan) = (0, 0);
+        for v in values {
+            if v.is_finite() {
+                finite.push(v);
+            } else if v.is_nan() {
+                n_nan += 1;
+            } else {
+                n_inf += 1;
+            }
+        }
+        finite.sort_by(f64::total_cmp);
+        let n = finite.len();
+        let mean = if n == 0 {
+            f64::NAN
+        } else {
+            finite.iter().sum::<f64>() / n as f64
+        };
+        Stats {
+            n,
+            n_inf,
+            n_nan,
+            mean,
+            min: finite.first().copied().unwrap_or(f64::NAN),
+            p05: percentile_sorted(&finite, 5.0),
+            p50: percentile_sorted(&finite, 50.0),
+            p95: percentile_sorted(&finite, 95.0),
+            max: finite.last().copied().unwrap_or(f64::NAN),
+        }
+    }
+}
+
+/// A column of the run table: name, unit, accessor.
+pub type Column = (&'static str, &'static str, fn(&RunRecord) -> f64);
+
+/// The summarised outcome columns.
+pub const METRICS: [Column; 11] = [
+    ("ts_s", "s", |r| r.ts_s),
+    ("undershoot_rad", "rad", |r| r.undershoot_rad),
+    ("peak_rad", "rad", |r| r.peak_rad),
+    ("tzc_s", "s", |r| r.tzc_s),
+    ("ss_error_rad", "rad", |r| r.ss_error_rad),
+    ("saturation_time_s", "s", |r| r.saturation_time_s),
+    ("min_airspeed_m_s", "m/s", |r| r.min_airspeed_m_s),
+    ("max_alpha_rad", "rad", |r| r.max_alpha_rad),
+    ("nl_gm_up_db", "dB", |r| r.nl_gm_up_db),
+    ("nl_gm_low_db", "dB", |r| r.nl_gm_low_db),
+    ("nl_dm_s", "s", |r| r.nl_dm_s),
+];
+
+/// The margins, nonlinear and both linear references, and their deltas.
+pub const MARGIN_COLUMNS: [(&str, &str, fn(&RunRecord) -> [f64; 5]); 5] = [
+    ("upper gain margin", "dB", |r| {
+        [r.nl_gm_up_db, r.lp_gm_up_db, r.lq_gm_up_db, r.d_lp_gm_up_db, r.d_lq_gm_up_db]
+    }),
+    ("lower gain margin", "dB", |r| {
+        [r.nl_gm_low_db, r.lp_gm_low_db, r.lq_gm_low_db, r.d_lp_gm_low_db, r.d_lq_gm_low_db]
+    }),
+    ("delay margin", "s", |r| {
+        [r.nl_dm_s, r.lp_dm_s, r.lq_dm_s, r.d_lp_dm_s, r.d_lq_dm_s]
+    }),
+    ("phase margin", "deg", |r| {
+        [r.nl_pm_deg, r.lp_pm_deg, r.lq_pm_deg, r.d_lp_pm_deg, r.d_lq_pm_deg]
+    }),
+    ("crossover frequency", "rad/s", |r| {
+        [r.nl_wc_rad_s, r.lp_wc_rad_s, r.lq_wc_rad_s, r.d_lp_wc_rad_s, r.d_lq_wc_rad_s]
+    }),
+];
+
+/// One margin: nonlinear, linear references and the deltas, as statistics.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MarginStats {
+    /// Which margin.
+    pub margin: String,
+    /// Unit.
+    pub unit: String,
+    /// Measured in the nonlinear loop.
+    pub nonlinear: Stats,
+    /// Linear, from the plant's linearisation at the run's trim.
+    pub linear_plant: Stats,
+    /// Linear, from the nominal `Q_d` at the run's delay.
+    pub linear_qd: Stats,
+    /// nonlinear - linear_plant.
+    pub delta_vs_plant: Stats,
+    /// nonlinear - linear_qd.
+    pub delta_vs_qd: Stats,
+}
+
+/// A worst run and why it was picked.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WorstRun {
+    /// The criterion ("longest settling time", ...).
+    pub criterion: String,
+    /// Value of the criterion.
+    pub value: f64,
+    /// Run index (row of `runs.csv`).
+    pub index: u64,
+    /// Trim speed (m/s).
+    pub speed_m_s: f64,
+    /// Command delay (s).
+    pub delay_s: f64,
+    /// Every swept parameter of the run other than speed and delay.
+    pub other_params: String,
+    /// Failure reason (empty if the flight completed).
+    pub failure: String,
+}
+
+/// Statistics of one scheme x plant group.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GroupSummary {
+    /// Scheme.
+    pub scheme: SchemeName,
+    /// Plant.
+    pub plant: PlantName,
+    /// Runs in the group.
+    pub runs: usize,
+    /// Failed runs.
+    pub failed: usize,
+    /// `failed / runs`.
+    pub failure_rate: f64,
+    /// Failure categories and their counts.
+    pub failure_reasons: BTreeMap<String, usize>,
+    /// Statistics of the outcome columns, over the completed flights.
+    pub metrics: BTreeMap<String, Stats>,
+    /// The margins and their deltas, over the completed flights.
+    pub margins: Vec<MarginStats>,
+    /// Worst runs.
+    pub worst: Vec<WorstRun>,
+}
+
+/// The whole summary (`summary.json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// Campaign name.
+    pub name: String,
+    /// Spec description.
+    pub description: String,
+    /// Evaluator.
+    pub evaluator: String,
+    /// Runs.
+    pub runs: usize,
+    /// Failed runs.
+    pub failed: usize,
+    /// `failed / runs`.
+    pub failure_rate: f64,
+    /// Swept parameters (name: distinct values seen).
+    pub swept: BTreeMap<String, usize>,
+    /// Per scheme x plant.
+    pub groups: Vec<GroupSummary>,
+}
+
+/// The category of a failure message: its words without numbers,
+/// parentheses and the trailing "at t = ..." (e.g. "stall", "pitch-rate
+/// runaway", "plant error").
+pub fn failure_category(reason: &str) -> String {
+    let head = reason.split(" at t =").next().unwrap_or(reason);
+    let mut out = String::new();
+    let mut depth = 0usize;
+    for c in head.chars() {
+        match c {
+            '(' => depth += 1,
+            ')' => depth = depth.saturating_sub(1),
+            ':' if depth == 0 => break,
+            _ if depth == 0 => out.push(c),
+            _ => {}
+        }
+    }
+    let words: Vec<&str> = out
+        .split_whitespace()
+        .filter(|w| !w.chars().any(|c| c.is_ascii_digit()))
+        .collect();
+    if words.is_empty() {
+        "unknown".into()
+    } else {
+        words.join(" ")
+    }
+}
+
+/// The swept parameter columns (name, accessor).
+pub const PARAMS: [(&str, fn(&RunRecord) -> f64); 14] = [
+    ("speed_m_s", |r| r.speed_m_s),
+    ("delay_s", |r| r.delay_s),
+    ("eta_rad_s", |r| r.eta_rad_s),
+    ("rho_rad", |r| r.rho_rad),
+    ("turbulence_severity", |r| r.turbulence_severity),
+    ("turbulence_w20_m_s", |r| r.turbulence_w20_m_s),
+    ("gust_m_s", |r| r.gust_m_s),
+    ("mass_pct", |r| r.mass_pct),
+    ("iyy_pct", |r| r.iyy_pct),
+    ("cg_pct", |r| r.cg_pct),
+    ("elevon_effectiveness_pct", |r| r.elevon_effectiveness_pct),
+    ("noise_q_rad_s", |r| r.noise_q_rad_s),
+    ("noise_theta_rad", |r| r.noise_theta_rad),
+    ("rate_limit_per_s", |r| r.rate_limit_per_s),
+];
+
+fn distinct(values: impl Iterator<Item = f64>) -> usize {
+    let mut v: Vec<u64> = values.map(f64::to_bits).collect();
+    v.sort_unstable();
+    v.dedup();
+    v.len()
+}
+
+fn worst_of(
+    rows: &[&RunRecord],
+    criterion: &str,
+    key: fn(&RunRecord) -> f64,
+    largest: bool,
+    swept: &[&str],
+    k: usize,
+) -> Vec<WorstRun> {
+    let mut c: Vec<(&RunRecord, f64)> = rows
+        .iter()
+        .map(|r| (*r, key(r)))
+        .filter(|(_, v)| v.is_finite())
+        .collect();
+    c.sort_by(|a, b| {
+        let o = a.1.total_cmp(&b.1);
+        (if largest { o.reverse() } else { o }).then(a.0.index.cmp(&b.0.index))
+    });
+    c.into_iter()
+        .take(k)
+        .map(|(r, value)| worst_run(r, criterion, value, swept))
+        .collect()
+}
+
+fn worst_run(r: &RunRecord, criterion: &str, value: f64, swept: &[&str]) -> WorstRun {
+    let other: Vec<String> = PARAMS
+        .iter()
+        .filter(|(n, _)| swept.contains(n) && *n != "speed_m_s" && *n != "delay_s")
+        .map(|(n, f)| format!("{n}={}", fmt_sig(f(r), 4)))
+        .collect();
+    WorstRun {
+        criterion: criterion.into(),
+        value,
+        index: r.index,
+        speed_m_s: r.speed_m_s,
+        delay_s: r.delay_s,
+        other_params: other.join(" "),
+        failure: r.failure_reason.clone(),
+    }
+}
+
+/// Computes the summary of a campaign's rows.
+pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Summary {
+    let swept: BTreeMap<String, usize> = PARAMS
+        .iter()
+        .map(|(n, f)| (n.to_string(), distinct(rows.iter().map(f))))
+        .filter(|(_, d)| *d > 1)
+        .collect();
+    let swept_names: Vec<&str> = swept.keys().map(String::as_str).collect();
+    let mut groups = Vec::new();
+    for &scheme in &spec.schemes {
+        for &plant in &spec.plants {
+            let g: Vec<&RunRecord> = rows
+                .iter()
+                .filter(|r| r.scheme == scheme && r.plant == plant)
+                .collect();
+            if g.is_empty() {
+                continue;
+            }
+            let ok: Vec<&RunRecord> = g.iter().copied().filter(|r| r.ok()).collect();
+            let failed = g.len() - ok.len();
+            let mut failure_reasons = BTreeMap::new();
+            for r in g.iter().filter(|r| !r.ok()) {
+                *failure_reasons
+                    .entry(failure_category(&r.failure_reason))
+                    .or_insert(0) += 1;
+            }
+            let metrics = METRICS
+                .iter()
+                .map(|(n, _, f)| (n.to_string(), Stats::of(ok.iter().map(|r| f(r)))))
+                .collect();
+            let margins = MARGIN_COLUMNS
+                .iter()
+                .map(|(n, u, f)| {
+                    let col = |i: usize| Stats::of(ok.iter().map(|r| f(r)[i]));
+                    MarginStats {
+                        margin: n.to_string(),
+                        unit: u.to_string(),
+                        nonlinear: col(0),
+                        linear_plant: col(1),
+                        linear_qd: col(2),
+                        delta_vs_plant: col(3),
+                        delta_vs_qd: col(4),
+                    }
+                })
+                .collect();
+            let mut worst = Vec::new();
+            for r in g.iter().filter(|r| !r.ok()).take(5) {
+                worst.push(worst_run(r, "failed flight", r.failure_time_s, &swept_names));
+            }
+            worst.extend(worst_of(&ok, "longest settling time (s)", |r| r.ts_s, true, &swept_names, 3));
+            worst.extend(worst_of(&ok, "smallest nonlinear delay margin (s)", |r| r.nl_dm_s, false, &swept_names, 3));
+            worst.extend(worst_of(&ok, "smallest nonlinear upper gain margin (dB)", |r| r.nl_gm_up_db, false, &swept_names, 3));
+            worst.extend(worst_of(
+                &ok,
+                "largest |delay margin delta vs linearisation| (s)",
+                |r| r.d_lp_dm_s.abs(),
+                true,
+                &swept_names,
+                3,
+            ));
+            groups.push(GroupSummary {
+                scheme,
+                plant,
+                runs: g.len(),
+                failed,
+                failure_rate: failed as f64 / g.len() as f64,
+                failure_reasons,
+                metrics,
+                margins,
+                worst,
+            });
+        }
+    }
+    let failed = rows.iter().filter(|r| !r.ok()).count();
+    Summary {
+        name: spec.name.clone(),
+        description: spec.description.clone(),
+        evaluator: evaluator.into(),
+        runs: rows.len(),
+        failed,
+        failure_rate: if rows.is_empty() {
+            f64::NAN
+        } else {
+            failed as f64 / rows.len() as f64
+        },
+        swept,
+        groups,
+    }
+}
+
+fn stats_cells(s: &Stats) -> Vec<String> {
+    let mut v = vec![
+        s.n.to_string(),
+        fmt_sig(s.p05, 3),
+        fmt_sig(s.p50, 3),
+        fmt_sig(s.p95, 3),
+        fmt_sig(s.min, 3),
+        fmt_sig(s.max, 3),
+    ];
+    v.push(if s.n_inf > 0 {
+        format!("{} inf", s.n_inf)
+    } else {
+        String::new()
+    });
+    v
+}
+
+/// Renders the summary as Markdown. `plots` lists the SVG files written.
+pub fn render_markdown(s: &Summary, plots: &[String], timing: Option<&str>) -> String {
+    let mut md = String::new();
+    let _ = writeln!(md, "# Campaign `{}`\n", s.name);
+    if !s.description.is_empty() {
+        let _ = writeln!(md, "{}\n", s.description);
+    }
+    let _ = writeln!(
+        md,
+        "Evaluator `{}`; {} runs, {} failed ({:.1} %).{}\n",
+        s.evaluator,
+        s.runs,
+        s.failed,
+        100.0 * s.failure_rate,
+        timing.map(|t| format!(" {t}")).unwrap_or_default()
+    );
+    if !s.swept.is_empty() {
+        let list: Vec<String> = s.swept.iter().map(|(k, v)| format!("`{k}` ({v} values)")).collect();
+        let _ = writeln!(md, "Swept: {}.\n", list.join(", "));
+    }
+    md.push_str(HOW_TO_READ);
+    let mut t = MarkdownTable::new(["scheme", "plant", "runs", "failed", "failure rate", "failure reasons"]).numeric();
+    for g in &s.groups {
+        let reasons: Vec<String> = g.failure_reasons.iter().map(|(k, v)| format!("{k}: {v}")).collect();
+        t.push_row([
+            g.scheme.id().to_string(),
+            g.plant.id().to_string(),
+            g.runs.to_string(),
+            g.failed.to_string(),
+            format!("{:.1} %", 100.0 * g.failure_rate),
+            reasons.join("; "),
+        ]);
+    }
+    let _ = writeln!(md, "## Failure rate\n\n{}\n", t.render());
+    for g in &s.groups {
+        let _ = writeln!(md, "## {} on {}\n", g.scheme.id(), g.plant.id());
+        let mut t = MarkdownTable::new(["metric (completed flights)", "n", "p5", "p50", "p95", "min", "max", "not found"]).numeric();
+        for (name, unit, _) in METRICS {
+            if let Some(st) = g.metrics.get(name) {
+                let mut row = vec![format!("{name} ({unit})")];
+                row.extend(stats_cells(st));
+                t.push_row(row);
+            }
+        }
+        let _ = writeln!(md, "{}\n", t.render());
+        let mut t = MarkdownTable::new([
+            "margin (p50 [p5, p95])",
+            "nonlinear (measured)",
+            "linear, JSBSim linearisation",
+            "linear, nominal Q_d",
+            "delta vs linearisation",
+            "delta vs Q_d",
+        ]);
+        let cell = |st: &Stats| {
+            if st.n == 0 {
+                if st.n_inf > 0 {
+                    format!("inf ({} runs)", st.n_inf)
+                } else {
+                    "-".into()
+                }
+            } else {
+                format!(
+                    "{} [{}, {}]{}",
+                    fmt_sig(st.p50, 3),
+                    fmt_sig(st.p05, 3),
+                    fmt_sig(st.p95, 3),
+                    if st.n_inf > 0 { format!(" +{} inf", st.n_inf) } else { String::new() }
+                )
+            }
+        };
+        for m in &g.margins {
+            t.push_row([
+                format!("{} ({})", m.margin, m.unit),
+                cell(&m.nonlinear),
+                cell(&m.linear_plant),
+                cell(&m.linear_qd),
+                cell(&m.delta_vs_plant),
+                cell(&m.delta_vs_qd),
+            ]);
+        }
+        let _ = writeln!(md, "{}\n", t.render());
+        let mut t = MarkdownTable::new(["worst by", "value", "run", "speed (m/s)", "delay (s)", "other parameters", "failure"]);
+        for w in &g.worst {
+            t.push_row([
+                w.criterion.clone(),
+                fmt_sig(w.value, 4),
+                w.index.to_string(),
+                fmt_sig(w.speed_m_s, 4),
+                fmt_sig(w.delay_s, 4),
+                w.other_params.clone(),
+                w.failure.clone(),
+            ]);
+        }
+        let _ = writeln!(md, "Worst runs:\n\n{}\n", t.render());
+    }
+    if !plots.is_empty() {
+        let _ = writeln!(md, "## Plots\n");
+        for p in plots {
+            let _ = writeln!(md, "- [`{p}`]({p})");
+        }
+        md.push('\n');
+    }
+    md
+}
+
+const HOW_TO_READ: &str = "\
+How to read this: every run flies one scheme on one plant at one set of
+dispersions (its row in `runs.csv`, columns documented in the README).
+`nl_*` are margins *measured* in the nonlinear loop (bisection on a gain and on
+an extra delay at the plant input with an instability detector; phase margin
+and crossover by sine injection at the plant input and Fourier correlation);
+`lp_*` are the linear margins of the same loop with the JSBSim linearisation at
+the run's trim speed and delay, `lq_*` those with the nominal `Q_d` at the
+run's delay; `d_lp_*` and `d_lq_*` are nonlinear minus linear. A delta near
+zero means the linear promise holds at that condition; `inf` means no margin
+was found inside the searched range (see `[margins]` of the spec).
+
+";
+
+/// Writes `summary.json` and `summary.md` into `dir`.
+///
+/// # Errors
+/// Report errors naming the file.
+pub fn write_summary(dir: &Path, s: &Summary, plots: &[String], timing: Option<&str>) -> Result<(), CampaignError> {
+    write_json_atomic(dir.join("summary.json"), s)?;
+    write_atomic(dir.join("summary.md"), render_markdown(s, plots, timing).as_bytes())?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percentiles_match_numpy() {
+        // numpy.percentile([1, 2, 3, 4], [5, 50, 95]) = [1.15, 2.5, 3.85]
+        let s = Stats::of([4.0, 1.0, 3.0, 2.0, f64::INFINITY, f64::NAN]);
+        assert!((s.p05 - 1.15).abs() < 1e-12);
+        assert!((s.p50 - 2.5).abs() < 1e-12);
+        assert!((s.p95 - 3.85).abs() < 1e-12);
+        assert_eq!((s.n, s.n_inf, s.n_nan), (4, 1, 1));
+    }
+
+    #[test]
+    fn failure_categories_drop_numbers() {
+        assert_eq!(failure_category("stall (alpha 17.2 deg) at t = 3.100 s"), "stall");
+        assert_eq!(failure_category("pitch-rate runaway (400.0 deg/s) at t = 1.000 s"), "pitch-rate runaway");
+        assert_eq!(failure_category("plant error: JSBSim Run failed"), "plant error");
+        assert_eq!(failure_category("airspeed 8.20 m/s below limit at t = 2 s"), "airspeed m/s below limit");
+    }
+}
