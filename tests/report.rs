@@ -307,3 +307,238 @@ fn stacked_time_plot_panels() {
     let n = s.lines().filter(|l| l.trim() == "t (s)").count();
     assert_eq!(n, 1, "x label only under the last panel");
 }
+
+/// A first-order-plus-integrator loop with a delay, evaluated here only to
+/// have realistic plot data (the report module itself never computes).
+fn loop_response(w: f64) -> (f64, f64) {
+    // L(jw) = 2 e^{-0.0632 jw} / (jw (1 + 0.1 jw))
+    let mag = 2.0 / (w * (1.0 + (0.1 * w).powi(2)).sqrt());
+    let ph = -std::f64::consts::FRAC_PI_2 - (0.1 * w).atan() - 0.0632 * w;
+    (mag, ph)
+}
+
+#[test]
+fn bode_plot_two_panels() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("bode.svg");
+    let w: Vec<f64> = (0..300)
+        .map(|i| 10f64.powf(-1.0 + 3.0 * i as f64 / 299.0))
+        .collect();
+    let (mut mag, mut ph) = (Vec::new(), Vec::new());
+    for &wi in &w {
+        let (m, p) = loop_response(wi);
+        mag.push(20.0 * m.log10());
+        ph.push(p.to_degrees());
+    }
+    let mag2: Vec<f64> = mag.iter().map(|m| m + 6.0).collect();
+    mag[5] = f64::NAN;
+    let plot = BodePlot {
+        title: "Open loop L(jw)".into(),
+        curves: vec![
+            BodeCurve {
+                name: "nominal".into(),
+                omega_rad_s: w.clone(),
+                mag_db: mag,
+                phase_deg: ph.clone(),
+                ..BodeCurve::default()
+            },
+            BodeCurve {
+                name: "gain x2".into(),
+                omega_rad_s: w,
+                mag_db: mag2,
+                phase_deg: ph,
+                style: LineStyle::Dashed,
+                color: None,
+            },
+        ],
+        vlines: vec![RefLine::new(1.9, "crossover")],
+        ..BodePlot::default()
+    };
+    bode_plot(&p, &plot).unwrap();
+    let s = read_svg(&p);
+    for needle in [
+        "Open loop L(jw)",
+        "magnitude (dB)",
+        "phase (deg)",
+        "omega (rad/s)",
+        "nominal",
+        "gain x2",
+        "crossover",
+    ] {
+        assert!(s.contains(needle), "missing {needle:?}");
+    }
+}
+
+#[test]
+fn nyquist_plot_with_unit_circle() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("nyquist.svg");
+    let (mut re, mut im) = (Vec::new(), Vec::new());
+    for i in 0..600 {
+        let w = 10f64.powf(-1.0 + 3.0 * i as f64 / 599.0);
+        let (m, ph) = loop_response(w);
+        re.push(m * ph.cos());
+        im.push(m * ph.sin());
+    }
+    let plot = NyquistPlot {
+        title: "Nyquist, IMC-s".into(),
+        curves: vec![NyquistCurve {
+            name: "L(jw)".into(),
+            re,
+            im,
+            ..NyquistCurve::default()
+        }],
+        mirror: true,
+        ..NyquistPlot::default()
+    };
+    nyquist_plot(&p, &plot).unwrap();
+    let s = read_svg(&p);
+    for needle in [
+        "Nyquist, IMC-s",
+        "L(jw)",
+        "critical point -1",
+        "unit circle",
+        "Re",
+        "Im",
+    ] {
+        assert!(s.contains(needle), "missing {needle:?}");
+    }
+}
+
+#[test]
+fn heatmap_values_and_failed_cells() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("heatmap.svg");
+    let speeds: Vec<f64> = (0..6).map(|i| 12.0 + 2.6 * i as f64).collect();
+    let delays: Vec<f64> = (0..5).map(|j| 0.03 + 0.03 * j as f64).collect();
+    let z: Vec<Vec<f64>> = delays
+        .iter()
+        .map(|d| {
+            speeds
+                .iter()
+                .map(|v| {
+                    if *d > 0.13 && *v < 15.0 {
+                        f64::NAN
+                    } else {
+                        0.8 + 6.0 * d + 10.0 / v
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let plot = Heatmap {
+        title: "Settling time, IMC-i".into(),
+        x_label: "speed (m/s)".into(),
+        y_label: "delay (s)".into(),
+        x_values: speeds,
+        y_values: delays,
+        z,
+        colorbar_label: "T_s (s)".into(),
+        ..Heatmap::default()
+    };
+    heatmap(&p, &plot).unwrap();
+    let s = read_svg(&p);
+    for needle in [
+        "Settling time, IMC-i",
+        "speed (m/s)",
+        "delay (s)",
+        "T_s (s)",
+        "fail",
+        "14.6",
+        "0.15",
+    ] {
+        assert!(s.contains(needle), "missing {needle:?}");
+    }
+    // 0.8 + 6*0.03 + 10/12 = 1.8133 -> "1.81" with 3 significant digits.
+    assert!(s.contains("1.81"));
+
+    // All-NaN grid: drawn (every run failed), not an error.
+    let mut all_nan = plot.clone();
+    for row in &mut all_nan.z {
+        row.iter_mut().for_each(|v| *v = f64::NAN);
+    }
+    heatmap(dir.path().join("nan.svg"), &all_nan).unwrap();
+    // Shape errors name the row.
+    let mut bad = plot.clone();
+    bad.z[2].pop();
+    let e = heatmap(&p, &bad).unwrap_err();
+    assert!(e.to_string().contains("row 2"), "{e}");
+}
+
+#[test]
+fn histogram_and_scatter() {
+    let dir = tempfile::tempdir().unwrap();
+    // A deterministic spread of values (no RNG needed to test drawing).
+    let values: Vec<f64> = (0..200)
+        .map(|i| 0.08 + 0.02 * ((i as f64 * 0.7).sin() + (i as f64 * 0.13).cos()))
+        .chain([f64::NAN, f64::INFINITY])
+        .collect();
+    let h = Histogram {
+        title: "Delay margin".into(),
+        x_label: "delay margin (s)".into(),
+        values: values.clone(),
+        bins: 20,
+        vlines: vec![RefLine::new(0.085, "linear prediction")],
+        ..Histogram::default()
+    };
+    histogram(dir.path().join("hist.svg"), &h).unwrap();
+    let s = read_svg(&dir.path().join("hist.svg"));
+    for needle in [
+        "Delay margin",
+        "delay margin (s)",
+        "count",
+        "linear prediction",
+        "2 non-finite left out",
+    ] {
+        assert!(s.contains(needle), "missing {needle:?}");
+    }
+    assert!(histogram(
+        dir.path().join("h0.svg"),
+        &Histogram {
+            bins: 0,
+            ..h.clone()
+        }
+    )
+    .is_err());
+    let e = histogram(
+        dir.path().join("h1.svg"),
+        &Histogram {
+            values: vec![f64::NAN],
+            ..h.clone()
+        },
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("no finite value"), "{e}");
+
+    let sc = ScatterPlot {
+        title: "Delay margin: JSBSim vs linear".into(),
+        x_label: "linear (s)".into(),
+        y_label: "nonlinear (s)".into(),
+        series: vec![
+            ScatterSeries {
+                name: "identified".into(),
+                points: values.iter().map(|&v| (v, v * 0.95 + 0.002)).collect(),
+                color: None,
+            },
+            ScatterSeries {
+                name: "physical".into(),
+                points: values.iter().map(|&v| (v, v * 0.85)).collect(),
+                color: None,
+            },
+        ],
+        diagonal: true,
+        ..ScatterPlot::default()
+    };
+    scatter(dir.path().join("scatter.svg"), &sc).unwrap();
+    let s = read_svg(&dir.path().join("scatter.svg"));
+    for needle in [
+        "JSBSim vs linear",
+        "linear (s)",
+        "nonlinear (s)",
+        "identified",
+        "physical",
+        "y = x",
+    ] {
+        assert!(s.contains(needle), "missing {needle:?}");
+    }
+}

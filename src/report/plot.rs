@@ -282,6 +282,39 @@ fn axis_range((lo, hi): (f64, f64), log: bool, pad: f64) -> (f64, f64) {
     (lo - span * pad, hi + span * pad)
 }
 
+/// Tick values of a log axis over `xr`: labelled (bold) lines at the
+/// decades, plus 2 and 5 when the range spans at most two decades; light
+/// lines at 2..9 x each decade. (plotters' own log ticks drop the first
+/// decade and space the light lines evenly in pixels.)
+fn log_ticks(xr: (f64, f64)) -> (Vec<f64>, Vec<f64>) {
+    let inside = |x: f64| x >= xr.0 * (1.0 - 1e-9) && x <= xr.1 * (1.0 + 1e-9);
+    let (d0, d1) = (
+        (xr.0.log10() + 1e-9).floor() as i32,
+        (xr.1.log10() - 1e-9).ceil() as i32,
+    );
+    let few = d1 - d0 <= 2;
+    let (mut bold, mut light) = (Vec::new(), Vec::new());
+    for d in d0..=d1 {
+        let base = 10f64.powi(d);
+        for k in 1..10 {
+            let x = f64::from(k) * base;
+            if !inside(x) {
+                continue;
+            }
+            if k == 1 || (few && (k == 2 || k == 5)) {
+                bold.push(x);
+            } else {
+                light.push(x);
+            }
+        }
+    }
+    if bold.len() < 2 {
+        // Less than a decade: fall back to the range ends.
+        bold = vec![xr.0, xr.1];
+    }
+    (bold, light)
+}
+
 /// A log-axis range snapped outward to whole decades (as Bode plots are
 /// usually drawn); `extent` must be positive.
 fn decade_range((lo, hi): (f64, f64)) -> (f64, f64) {
@@ -412,8 +445,19 @@ struct LegendEntry {
     name: String,
     color: RGBColor,
     style: LineStyle,
-    /// Marker instead of a line (scatter).
-    marker: bool,
+    /// Marker instead of a line.
+    marker: Marker,
+}
+
+/// Legend swatch kind.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Marker {
+    /// A line in the entry's style.
+    Line,
+    /// A filled dot (scatter points, histogram bars).
+    Dot,
+    /// A cross (the critical point).
+    Cross,
 }
 
 /// Estimated rendered width of `text` at `px` (average sans-serif glyph is
@@ -514,10 +558,18 @@ fn draw_legend(
     for (i, e) in entries.iter().enumerate() {
         let cy = y0 + 5 + row_h * i as i32 + row_h / 2;
         let sx = x0 + 8;
-        if e.marker {
-            area.draw(&Circle::new((sx + swatch / 2, cy), 4, e.color.filled()))?;
-        } else {
-            draw_px_line(area, (sx, cy), (sx + swatch, cy), e.color, e.style)?;
+        match e.marker {
+            Marker::Dot => {
+                area.draw(&Circle::new((sx + swatch / 2, cy), 4, e.color.filled()))?;
+            }
+            Marker::Cross => {
+                area.draw(&Cross::new(
+                    (sx + swatch / 2, cy),
+                    5,
+                    e.color.stroke_width(3),
+                ))?;
+            }
+            Marker::Line => draw_px_line(area, (sx, cy), (sx + swatch, cy), e.color, e.style)?,
         }
         area.draw(&Text::new(
             e.name.clone(),
@@ -537,6 +589,9 @@ struct PanelData<'a> {
     /// Whether labelled vertical lines go in this panel's legend (only the
     /// first panel of a stack lists them).
     vlines_in_legend: bool,
+    /// Whether this panel draws a legend at all (the Bode phase panel
+    /// repeats the magnitude panel's curves and does not).
+    legend: bool,
     y_range: Option<(f64, f64)>,
 }
 
@@ -550,7 +605,7 @@ fn ref_entries(lines: &[RefLine], vertical: bool, entries: &mut Vec<LegendEntry>
             } else {
                 LineStyle::Dashed
             },
-            marker: false,
+            marker: Marker::Line,
         });
     }
 }
@@ -561,13 +616,25 @@ fn series_color(i: usize, s: &Series) -> RGBColor {
 
 /// Automatic y range of a panel (series and horizontal lines).
 fn panel_y_extent(p: &PanelData, x_log: bool) -> Option<(f64, f64)> {
-    let ys = p.series.iter().flat_map(|s| {
-        s.x.iter()
-            .zip(&s.y)
-            .filter(move |(x, _)| usable(**x, x_log))
-            .map(|(_, y)| *y)
-    });
-    extent(ys.chain(p.hlines.iter().map(|l| l.value)), false)
+    let ext = series_y_extent(p.series, x_log);
+    let lines = extent(p.hlines.iter().map(|l| l.value), false);
+    match (ext, lines) {
+        (Some(a), Some(b)) => Some((a.0.min(b.0), a.1.max(b.1))),
+        (a, b) => a.or(b),
+    }
+}
+
+/// y extent of the drawable points of `series`.
+fn series_y_extent(series: &[Series], x_log: bool) -> Option<(f64, f64)> {
+    extent(
+        series.iter().flat_map(|s| {
+            s.x.iter()
+                .zip(&s.y)
+                .filter(move |(x, _)| usable(**x, x_log))
+                .map(|(_, y)| *y)
+        }),
+        false,
+    )
 }
 
 /// Draws one line panel on `area` with the given x range.
@@ -591,7 +658,12 @@ fn draw_line_panel(
         b.caption(c, font(TITLE_PX));
     }
     if x_log {
-        let chart = b.build_cartesian_2d((xr.0..xr.1).log_scale(), yr.0..yr.1)?;
+        let (bold, light) = log_ticks(xr);
+        let xc = (xr.0..xr.1)
+            .log_scale()
+            .with_key_points(bold)
+            .with_light_points(light);
+        let chart = b.build_cartesian_2d(xc, yr.0..yr.1)?;
         finish_line_panel(chart, p, x_label, x_log, xr, yr, path)
     } else {
         let chart = b.build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
@@ -613,25 +685,8 @@ where
 {
     let xfmt = |v: &f64| fmt_short(*v, 4);
     let yfmt = |v: &f64| fmt_short(*v, 4);
-    if x_log {
-        // plotters spaces light lines evenly in pixels, which is wrong on a
-        // log axis: draw the decade (bold) and 2..9 (light) lines here.
-        let (d0, d1) = (xr.0.log10().floor() as i32, xr.1.log10().ceil() as i32);
-        for d in d0..=d1 {
-            for k in 1..10 {
-                let x = f64::from(k) * 10f64.powi(d);
-                if x < xr.0 * (1.0 - 1e-9) || x > xr.1 * (1.0 + 1e-9) {
-                    continue;
-                }
-                let color = if k == 1 { GRID_BOLD } else { GRID_LIGHT };
-                chart.draw_series(LineSeries::new([(x, yr.0), (x, yr.1)], color))?;
-            }
-        }
-    }
     let mut mesh = chart.configure_mesh();
-    if x_log {
-        mesh.x_max_light_lines(0).x_labels(6);
-    } else {
+    if !x_log {
         mesh.x_labels(10).x_max_light_lines(4);
     }
     mesh.x_desc(x_label)
@@ -703,7 +758,7 @@ where
             },
             color,
             style: s.style,
-            marker: false,
+            marker: Marker::Line,
         });
     }
     ref_entries(p.hlines, false, &mut entries);
@@ -711,7 +766,7 @@ where
         ref_entries(p.vlines, true, &mut entries);
     }
     // Legend only when it says something: several entries or a named one.
-    if entries.len() > 1 || entries.iter().any(|e| !e.name.is_empty()) {
+    if p.legend && (entries.len() > 1 || entries.iter().any(|e| !e.name.is_empty())) {
         let area = chart.plotting_area().strip_coord_spec();
         draw_legend(&area, &entries, &norm_pts)?;
     }
@@ -775,6 +830,7 @@ pub fn line_plot(path: impl AsRef<Path>, plot: &LinePlot) -> Result<(), ReportEr
         hlines: &plot.hlines,
         vlines: &plot.vlines,
         vlines_in_legend: true,
+        legend: true,
         y_range: plot.y_range,
     };
     let yr = match panel.y_range {
@@ -847,6 +903,7 @@ pub fn stacked_time_plot(
             hlines: &p.hlines,
             vlines: &plot.vlines,
             vlines_in_legend: i == 0,
+            legend: true,
             y_range: p.y_range,
         };
         let yr = match d.y_range {
@@ -965,6 +1022,7 @@ pub fn bode_plot(path: impl AsRef<Path>, plot: &BodePlot) -> Result<(), ReportEr
         hlines: &zero_db,
         vlines: &plot.vlines,
         vlines_in_legend: true,
+        legend: true,
         y_range: None,
     };
     let ph_p = PanelData {
@@ -973,6 +1031,7 @@ pub fn bode_plot(path: impl AsRef<Path>, plot: &BodePlot) -> Result<(), ReportEr
         hlines: &minus_180,
         vlines: &plot.vlines,
         vlines_in_legend: false,
+        legend: false,
         y_range: None,
     };
     let yr_m = axis_range(
@@ -980,27 +1039,16 @@ pub fn bode_plot(path: impl AsRef<Path>, plot: &BodePlot) -> Result<(), ReportEr
         false,
         0.05,
     );
-    // The -180 deg line is only included when the phase comes near it, so a
-    // phase-lead curve is not squashed.
-    let ph_only = PanelData {
-        hlines: &[],
-        ..PanelData { ..ph_p }
-    };
-    let ph_ext = panel_y_extent(&ph_only, true).unwrap_or((-1.0, 1.0));
+    // The -180 deg line is included in the range only when the phase goes
+    // below -90 deg (a loop that can approach it), so a phase-lead curve is
+    // not squashed against a far-away line.
+    let ph_ext = series_y_extent(&phase, true).unwrap_or((-1.0, 1.0));
     let ph_ext = if ph_ext.0 < -90.0 {
         (ph_ext.0.min(-180.0), ph_ext.1)
     } else {
         ph_ext
     };
     let yr_p = axis_range(ph_ext, false, 0.05);
-    let ph_p = PanelData {
-        y_label: "phase (deg)",
-        series: &phase,
-        hlines: &minus_180,
-        vlines: &plot.vlines,
-        vlines_in_legend: false,
-        y_range: None,
-    };
     render_svg(path, plot.size.unwrap_or((DEFAULT_SIZE.0, 700)), |root| {
         let body = root.titled(&plot.title, font(TITLE_PX))?;
         let (top, bottom) = body.split_vertically(body.dim_in_pixel().1 / 2);
@@ -1039,8 +1087,9 @@ pub struct NyquistPlot {
     /// Also draw the complex-conjugate locus (negative frequencies).
     pub mirror: bool,
     /// Half-width of the square window centred on the origin; `None`: the
-    /// data extent, at least 1.5 (unit circle visible) and at most 5 (a loop
-    /// with an integrator goes to infinity; the part outside is clipped).
+    /// data extent, at least 1.5 (unit circle visible) and at most 3 (a loop
+    /// with an integrator goes to infinity; the part outside is clipped, and
+    /// the region that decides the margins stays readable).
     pub half_width: Option<f64>,
     /// Image size in px; `None` gives 700 x 700 (equal axis scaling).
     pub size: Option<(u32, u32)>,
@@ -1092,7 +1141,7 @@ pub fn nyquist_plot(path: impl AsRef<Path>, plot: &NyquistPlot) -> Result<(), Re
                 .flat_map(finite)
                 .fold(None, |a: Option<f64>, v| Some(a.map_or(v, |a| a.max(v))))
                 .ok_or_else(|| plot_err(path, "no finite point in any curve"))?;
-            (m * 1.05).clamp(1.5, 5.0)
+            (m * 1.05).clamp(1.5, 3.0)
         }
     };
     let r = (-h, h);
@@ -1168,7 +1217,7 @@ pub fn nyquist_plot(path: impl AsRef<Path>, plot: &NyquistPlot) -> Result<(), Re
                 name: s.name.clone(),
                 color,
                 style: s.style,
-                marker: false,
+                marker: Marker::Line,
             });
         }
         let red = RGBColor(214, 39, 40);
@@ -1177,13 +1226,13 @@ pub fn nyquist_plot(path: impl AsRef<Path>, plot: &NyquistPlot) -> Result<(), Re
             name: "critical point -1".into(),
             color: red,
             style: LineStyle::Solid,
-            marker: true,
+            marker: Marker::Cross,
         });
         entries.push(LegendEntry {
             name: "unit circle".into(),
             color: REF_COLOR,
             style: LineStyle::Dashed,
-            marker: false,
+            marker: Marker::Line,
         });
         let area = chart.plotting_area().strip_coord_spec();
         draw_legend(&area, &entries, &norm)
@@ -1315,50 +1364,42 @@ pub fn heatmap(path: impl AsRef<Path>, plot: &Heatmap) -> Result<(), ReportError
         let body = root.titled(&plot.title, font(TITLE_PX))?;
         let (bw, _) = body.dim_in_pixel();
         let (main, bar) = body.split_horizontally(bw.saturating_sub(150));
+        // Cell (i, j) spans [i, i+1] x [j, j+1]. Tick labels are drawn here
+        // at the cell centres (plotters would place "nice" numbers instead).
         let mut chart = ChartBuilder::on(&main)
             .margin(10)
             .x_label_area_size(55)
             .y_label_area_size(80)
-            .build_cartesian_2d((0..nx).into_segmented(), (0..ny).into_segmented())?;
-        let fx = |v: &SegmentValue<usize>| match v {
-            SegmentValue::CenterOf(i) | SegmentValue::Exact(i) => {
-                xl.get(*i).cloned().unwrap_or_default()
-            }
-            SegmentValue::Last => String::new(),
-        };
-        let fy = |v: &SegmentValue<usize>| match v {
-            SegmentValue::CenterOf(i) | SegmentValue::Exact(i) => {
-                yl.get(*i).cloned().unwrap_or_default()
-            }
-            SegmentValue::Last => String::new(),
-        };
+            .build_cartesian_2d(0.0..nx as f64, 0.0..ny as f64)?;
         chart
             .configure_mesh()
             .disable_mesh()
+            .x_labels(0)
+            .y_labels(0)
             .x_desc(&plot.x_label)
             .y_desc(&plot.y_label)
             .axis_desc_style(font(LABEL_PX))
-            .label_style(font(TICK_PX))
-            .x_labels(nx)
-            .y_labels(ny)
-            .x_label_formatter(&fx)
-            .y_label_formatter(&fy)
             .draw()?;
         let (pw, ph) = chart.plotting_area().dim_in_pixel();
         let (cw, ch) = (f64::from(pw) / nx as f64, f64::from(ph) / ny as f64);
+        let centred = |h: plotters::style::text_anchor::HPos,
+                       v: plotters::style::text_anchor::VPos| {
+            plotters::style::text_anchor::Pos::new(h, v)
+        };
+        use plotters::style::text_anchor::{HPos, VPos};
         for (j, row) in plot.z.iter().enumerate() {
             for (i, &v) in row.iter().enumerate() {
+                let (x, y) = (i as f64, j as f64);
                 let color = if v.is_nan() {
                     NAN_CELL
                 } else {
                     viridis((v - z0) / (z1 - z0))
                 };
+                chart
+                    .draw_series([Rectangle::new([(x, y), (x + 1.0, y + 1.0)], color.filled())])?;
                 chart.draw_series([Rectangle::new(
-                    [
-                        (SegmentValue::Exact(i), SegmentValue::Exact(j)),
-                        (SegmentValue::Exact(i + 1), SegmentValue::Exact(j + 1)),
-                    ],
-                    color.filled(),
+                    [(x, y), (x + 1.0, y + 1.0)],
+                    WHITE.stroke_width(1),
                 )])?;
                 let text = if v.is_nan() {
                     nan_label.to_string()
@@ -1372,34 +1413,44 @@ pub fn heatmap(path: impl AsRef<Path>, plot: &Heatmap) -> Result<(), ReportError
                     .min(0.9 * cw / (0.62 * text.chars().count().max(1) as f64));
                 if px >= 8.0 {
                     let fg = text_on(color);
-                    let style = TextStyle::from(font(px).into_font()).color(&fg).pos(
-                        plotters::style::text_anchor::Pos::new(
-                            plotters::style::text_anchor::HPos::Center,
-                            plotters::style::text_anchor::VPos::Center,
-                        ),
-                    );
-                    chart.draw_series([Text::new(
-                        text,
-                        (SegmentValue::CenterOf(i), SegmentValue::CenterOf(j)),
-                        style,
-                    )])?;
+                    let style = TextStyle::from(font(px).into_font())
+                        .color(&fg)
+                        .pos(centred(HPos::Center, VPos::Center));
+                    chart.draw_series([Text::new(text, (x + 0.5, y + 0.5), style)])?;
                 }
             }
         }
-        // Thin white grid between cells.
-        let area = chart.plotting_area().strip_coord_spec();
-        for i in 1..nx {
-            let x = (cw * i as f64).round() as i32;
-            area.draw(&PathElement::new(
-                vec![(x, 0), (x, ph as i32)],
-                WHITE.stroke_width(1),
+        // Tick labels at cell centres, thinned so that they never overlap.
+        // Drawn on the root in absolute pixels: a sub-area clamps
+        // coordinates to itself, so the labels outside it would collapse.
+        let (px_x, px_y) = chart.plotting_area().get_pixel_range();
+        let (ox, oy) = (px_x.start, px_y.start);
+        let area = root;
+        let tick_style = TextStyle::from(font(TICK_PX).into_font()).color(&BLACK);
+        let widest = xl
+            .iter()
+            .map(|l| text_width_px(l, TICK_PX))
+            .max()
+            .unwrap_or(0);
+        let x_every = ((f64::from(widest + 8) / cw).ceil() as usize).max(1);
+        let y_every = ((TICK_PX * 1.4 / ch).ceil() as usize).max(1);
+        for (i, l) in xl.iter().enumerate().step_by(x_every) {
+            let x = ox + (cw * (i as f64 + 0.5)).round() as i32;
+            let y = oy + ph as i32;
+            area.draw(&PathElement::new(vec![(x, y), (x, y + 6)], BLACK))?;
+            area.draw(&Text::new(
+                l.clone(),
+                (x, y + 11),
+                tick_style.pos(centred(HPos::Center, VPos::Top)),
             ))?;
         }
-        for j in 1..ny {
-            let y = (ch * j as f64).round() as i32;
-            area.draw(&PathElement::new(
-                vec![(0, y), (pw as i32, y)],
-                WHITE.stroke_width(1),
+        for (j, l) in yl.iter().enumerate().step_by(y_every) {
+            let y = oy + (f64::from(ph) - ch * (j as f64 + 0.5)).round() as i32;
+            area.draw(&PathElement::new(vec![(ox - 6, y), (ox, y)], BLACK))?;
+            area.draw(&Text::new(
+                l.clone(),
+                (ox - 10, y),
+                tick_style.pos(centred(HPos::Right, VPos::Center)),
             ))?;
         }
         // Colour bar.
@@ -1557,7 +1608,7 @@ pub fn histogram(path: impl AsRef<Path>, plot: &Histogram) -> Result<(), ReportE
                 name: l.label.clone(),
                 color: RGBColor(214, 39, 40),
                 style: LineStyle::Dashed,
-                marker: false,
+                marker: Marker::Line,
             })
             .collect();
         entries.insert(
@@ -1574,7 +1625,7 @@ pub fn histogram(path: impl AsRef<Path>, plot: &Histogram) -> Result<(), ReportE
                 ),
                 color: fill,
                 style: LineStyle::Solid,
-                marker: true,
+                marker: Marker::Dot,
             },
         );
         let norm: Vec<(f64, f64)> = counts
@@ -1711,7 +1762,7 @@ pub fn scatter(path: impl AsRef<Path>, plot: &ScatterPlot) -> Result<(), ReportE
                 },
                 color,
                 style: LineStyle::Solid,
-                marker: true,
+                marker: Marker::Dot,
             });
         }
         if plot.diagonal {
@@ -1719,7 +1770,7 @@ pub fn scatter(path: impl AsRef<Path>, plot: &ScatterPlot) -> Result<(), ReportE
                 name: "y = x".into(),
                 color: REF_COLOR,
                 style: LineStyle::Dashed,
-                marker: false,
+                marker: Marker::Line,
             });
         }
         let area = chart.plotting_area().strip_coord_spec();
