@@ -4,7 +4,13 @@
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum AutopilotError {
-    /// Invalid input, with what was wrong.
+    /// Invalid configuration, naming the field.
     #[error("{0}")]
     Invalid(String),
+    /// A controller block could not be discretised.
+    #[error("discretising the controller: {0}")]
+    Lti(#[from] crate::lti::LtiError),
+    /// The design could not provide the control law.
+    #[error("control law: {0}")]
+    Design(#[from] crate::design::DesignError),
 }

@@ -1,4 +1,57 @@
-//! `flight` (skeleton; see the issue that builds it).
+//! One closed-loop flight of the autopilot on a plant: the linear `Q_d`
+//! model or the JSBSim aircraft, behind one [`Plant`] interface and one
+//! [`fly`] loop.
+//!
+//! # Signal flow (one autopilot tick of period `T`, `T/dt` plant steps)
+//!
+//! ```text
+//!  r(t) ──► Autopilot ──u_c──► loop break ──u_p──► command path ──► airframe ──► q, theta
+//!            ▲   (law, limits)  k u_c(t-tau_x)+d(t)  (delay, lag)                    │
+//!            └── sensors ◄── + eta (on q), + rho (on theta) ◄───────────────────────┘
+//! ```
+//!
+//! - **Disturbances** ([Paper, sec. 6]): `eta` is added to the measured pitch
+//!   rate and `rho` to the measured pitch angle, as output disturbances of
+//!   the respective measurements, which is where the design module's linear
+//!   simulation injects them; the same reading on both plants.
+//! - **Command path**: the identified transport delay (default 0.0632 s,
+//!   configurable) and, under the physical plant hypothesis, the aircraft's
+//!   all-pass-type lag; on the linear plant the delay is part of `Q_d` and
+//!   discretised exactly (integer plus fractional sample shift); on the
+//!   JSBSim plant it is a [`DelayLine`] at the JSBSim step.
+//! - **Loop break** ([`LoopBreak`]): gain, extra delay and additive injection
+//!   at the plant input, for margin measurements; both sides are recorded.
+//! - **Envelope** ([`EnvelopeLimits`]): a departure ends the flight as failed
+//!   (reason and time in [`Trace::failure`]); it is never a panic or a hang.
+//!
+//! Measurements are relative to trim (pitch angle) and the command is the
+//! perturbation about the trim elevon, so the same autopilot flies both
+//! plants; the autopilot's saturation is applied to the absolute command.
+//!
+//! ## References
+//! - \[Paper\] A. Zolotas, *Machines* 11(4), 498, 2023, secs. 3 and 6.
+//! - Simulink Control Design, `frestimate` (sinestream injection at a loop
+//!   break) for the loop-break convention.
 
+mod delay;
 mod error;
+mod fly;
+mod linear;
+mod loop_break;
+mod plant;
+mod plot;
+mod scenario;
+mod trace;
+
+pub use delay::{DelayLine, MAX_DELAY_STEPS};
 pub use error::FlightError;
+pub use fly::{fly, fly_with, FlightOptions};
+pub use linear::LinearPlant;
+pub use loop_break::{Injection, LoopBreak, LoopBreakRuntime, Sine};
+pub use plant::{EnvelopeLimits, FailureReason, FlightFailure, Measurement, Plant, PlantTrim};
+pub use plot::{overlay_plot, trace_plot};
+pub use scenario::{
+    Atmosphere, Gust, Reference, Scenario, ScenarioKind, StepDisturbance, Turbulence,
+    TurbulenceModel,
+};
+pub use trace::Trace;

@@ -1,0 +1,153 @@
+//! The one closed-loop flight loop, shared by the linear and the JSBSim plant.
+
+use super::{
+    EnvelopeLimits, FailureReason, FlightError, FlightFailure, LoopBreak, LoopBreakRuntime,
+    Plant, Scenario, Trace,
+};
+use crate::autopilot::Autopilot;
+
+/// Options of a flight beyond the scenario.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FlightOptions {
+    /// The loop break at the plant input (default: closed nominal loop).
+    pub loop_break: LoopBreak,
+    /// Envelope limits (default: the plant's own).
+    pub envelope: Option<EnvelopeLimits>,
+}
+
+/// Flies `scenario` with the nominal loop (no loop-break perturbation).
+///
+/// # Errors
+/// As [`fly_with`].
+pub fn fly<P: Plant + ?Sized>(
+    plant: &mut P,
+    autopilot: &mut Autopilot,
+    scenario: &Scenario,
+) -> Result<Trace, FlightError> {
+    fly_with(plant, autopilot, scenario, &FlightOptions::default())
+}
+
+/// Flies `scenario`: resets the plant to trim and the autopilot, then at each
+/// autopilot tick `t_k = k T`:
+///
+/// 1. measures the plant, adds the paper's disturbances (eta to the measured
+///    pitch rate, rho to the measured pitch angle) and the sensor models;
+/// 2. runs the control law, whose output is limited by the autopilot's
+///    actuator model (the applied command `u_c`);
+/// 3. records the sample;
+/// 4. advances the plant `T / dt` steps, each with the loop-break output
+///    `u_p = k u_c(t - tau_x) + d(t)` held over the step;
+/// 5. checks the envelope; a departure, a non-finite value or a plant error
+///    ends the flight with a [`FlightFailure`] in the returned trace.
+///
+/// The trace is preallocated; the loop allocates only on failure.
+///
+/// # Errors
+/// [`FlightError`] when the flight cannot start: invalid scenario or loop
+/// break, autopilot period not an integer multiple of the plant step, or a
+/// plant that cannot be reset (trim failure).
+pub fn fly_with<P: Plant + ?Sized>(
+    plant: &mut P,
+    autopilot: &mut Autopilot,
+    scenario: &Scenario,
+    options: &FlightOptions,
+) -> Result<Trace, FlightError> {
+    scenario.validate()?;
+    let dt_s = plant.dt_s();
+    let ts_s = autopilot.ts_s();
+    let ratio_f = ts_s / dt_s;
+    let ratio = ratio_f.round();
+    if !(ratio >= 1.0 && (ratio_f - ratio).abs() < 1e-6 * ratio) {
+        return Err(FlightError::Rates { ts_s, dt_s });
+    }
+    let ratio = ratio as usize;
+    let mut brk = LoopBreakRuntime::new(&options.loop_break, dt_s)?;
+    let limits = options.envelope.unwrap_or_else(|| plant.envelope());
+    let n_ticks = (scenario.duration_s / ts_s).round() as usize;
+
+    let mut trace = Trace::with_capacity(plant.name(), &scenario.name, ts_s, dt_s, n_ticks + 1);
+    let trim = plant.reset(&scenario.atmosphere)?;
+    trace.trim = Some(trim);
+    autopilot.reset(trim.elevon_norm);
+    brk.reset();
+
+    // First-order filter of the saturation indicator (see EnvelopeLimits).
+    let sat_alpha = (ts_s / limits.saturation_window_s).min(1.0);
+    let mut sat_fraction = 0.0;
+    let mut step_index: u64 = 0;
+
+    for k in 0..=n_ticks {
+        let t_s = k as f64 * ts_s;
+        let m = plant.measure();
+        let r = scenario.reference.value(t_s);
+        let eta = scenario.eta.map_or(0.0, |d| d.value(t_s));
+        let rho = scenario.rho.map_or(0.0, |d| d.value(t_s));
+        let out = autopilot.step(r, m.theta_rad + rho, m.q_rad_s + eta);
+        // The plant input at this sample (first sub-step of the tick).
+        let u_p0 = brk.apply(out.command_norm, t_s);
+
+        trace.t_s.push(t_s);
+        trace.reference_rad.push(r);
+        trace.theta_rad.push(m.theta_rad);
+        trace.q_rad_s.push(m.q_rad_s);
+        trace.theta_meas_rad.push(out.theta_meas_rad);
+        trace.q_meas_rad_s.push(out.q_meas_rad_s);
+        trace.elevon_cmd_norm.push(out.command_norm);
+        trace.elevon_plant_norm.push(u_p0);
+        trace.elevon_deflection_norm.push(m.elevon_deflection_norm);
+        trace.airspeed_m_s.push(m.airspeed_m_s);
+        trace.alpha_rad.push(m.alpha_rad);
+        trace.altitude_agl_m.push(m.altitude_agl_m);
+        trace.saturated.push(out.saturated);
+
+        if let Some(reason) = limits.check(&m) {
+            trace.failure = Some(FlightFailure { t_s, reason });
+            break;
+        }
+        sat_fraction += sat_alpha * (f64::from(u8::from(out.saturated)) - sat_fraction);
+        if sat_fraction > limits.saturation_fraction_max {
+            trace.failure = Some(FlightFailure {
+                t_s,
+                reason: FailureReason::SustainedSaturation {
+                    fraction: sat_fraction,
+                },
+            });
+            break;
+        }
+        if !out.command_norm.is_finite() {
+            trace.failure = Some(FlightFailure {
+                t_s,
+                reason: FailureReason::NonFinite,
+            });
+            break;
+        }
+        if k == n_ticks {
+            break;
+        }
+
+        let mut failed = None;
+        for i in 0..ratio {
+            let u_p = if i == 0 {
+                u_p0
+            } else {
+                brk.apply(out.command_norm, (step_index as f64) * dt_s)
+            };
+            step_index += 1;
+            if let Err(e) = plant.step(u_p) {
+                failed = Some(FlightFailure {
+                    t_s: step_index as f64 * dt_s,
+                    reason: FailureReason::PlantError {
+                        message: e.to_string(),
+                    },
+                });
+                break;
+            }
+        }
+        if let Some(f) = failed {
+            trace.failure = Some(f);
+            break;
+        }
+    }
+    Ok(trace)
+}

@@ -1,0 +1,125 @@
+//! The linear plant: the identified pitch-rate model `Q_d` of eq. (1) with
+//! its exact delay, discretised exactly (ZOH, integer-plus-fraction delay)
+//! at the plant step.
+
+use super::{Atmosphere, DelayLine, FlightError, Measurement, Plant, PlantTrim};
+use crate::lti::{DiscreteBlock, TransferFunction};
+
+/// `Q_d` and `Theta_d = Q_d / s` (eq. (14)) driven by the same command, each
+/// discretised exactly by [`DiscreteBlock`]: the pitch angle is the exact
+/// integral of the pitch rate at the samples, not a numerical quadrature.
+///
+/// The delay of the command path replaces `Q_d`'s own (the default, 0.0632 s,
+/// is the identified one), so the same `--delay` moves both plants. The
+/// linear plant has no airspeed, alpha or altitude: those read `NaN` and its
+/// envelope is the pitch-angle / pitch-rate runaway limits only; it ignores
+/// the atmosphere.
+#[derive(Debug, Clone)]
+pub struct LinearPlant {
+    dt_s: f64,
+    q: DiscreteBlock,
+    theta: DiscreteBlock,
+    deflection: DelayLine,
+    last_deflection: f64,
+}
+
+impl LinearPlant {
+    /// The plant `qd.rational_part() e^{-delay_s s}` at step `dt_s`.
+    ///
+    /// # Errors
+    /// [`FlightError::Invalid`] for a bad delay or step; [`FlightError::Lti`]
+    /// if the model cannot be discretised (improper).
+    pub fn new(qd: &TransferFunction, delay_s: f64, dt_s: f64) -> Result<Self, FlightError> {
+        if !(dt_s.is_finite() && dt_s > 0.0) {
+            return Err(FlightError::Invalid(format!(
+                "linear plant: dt_s must be positive, got {dt_s}"
+            )));
+        }
+        let deflection = DelayLine::new("command delay_s", delay_s, dt_s)?;
+        let q_tf = qd.rational_part().with_delay(delay_s)?;
+        let theta_tf = q_tf.series(&TransferFunction::integrator());
+        Ok(Self {
+            dt_s,
+            q: DiscreteBlock::new(&q_tf, dt_s)?,
+            theta: DiscreteBlock::new(&theta_tf, dt_s)?,
+            deflection,
+            last_deflection: 0.0,
+        })
+    }
+}
+
+impl Plant for LinearPlant {
+    fn name(&self) -> &str {
+        "linear"
+    }
+
+    fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    fn reset(&mut self, _atmosphere: &Atmosphere) -> Result<PlantTrim, FlightError> {
+        self.q.reset();
+        self.theta.reset();
+        self.deflection.reset();
+        self.last_deflection = 0.0;
+        Ok(PlantTrim {
+            elevon_norm: 0.0,
+            theta_rad: 0.0,
+            alpha_rad: f64::NAN,
+            airspeed_m_s: f64::NAN,
+            throttle_norm: f64::NAN,
+        })
+    }
+
+    #[inline]
+    fn step(&mut self, elevon_norm: f64) -> Result<(), FlightError> {
+        self.q.advance(elevon_norm);
+        self.theta.advance(elevon_norm);
+        self.last_deflection = self.deflection.push(elevon_norm);
+        Ok(())
+    }
+
+    #[inline]
+    fn measure(&self) -> Measurement {
+        // Both blocks are strictly proper with a delay: no feedthrough, so
+        // the output does not depend on the (not yet known) current input.
+        Measurement {
+            q_rad_s: self.q.output(0.0),
+            theta_rad: self.theta.output(0.0),
+            airspeed_m_s: f64::NAN,
+            alpha_rad: f64::NAN,
+            altitude_agl_m: f64::NAN,
+            elevon_deflection_norm: self.last_deflection,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn step_response_matches_qd() {
+        // Unit step of the elevon: q -> DC gain 677/416.7 = 1.6247 (eq. (1)),
+        // nothing before the delay, theta = integral of q.
+        let qd = crate::design::models::identified_qd().unwrap();
+        let dt = 0.001;
+        let mut p = LinearPlant::new(&qd, 0.0632, dt).unwrap();
+        p.reset(&Atmosphere::default()).unwrap();
+        let mut q = Vec::new();
+        let mut th = Vec::new();
+        for _ in 0..5000 {
+            let m = p.measure();
+            q.push(m.q_rad_s);
+            th.push(m.theta_rad);
+            p.step(1.0).unwrap();
+        }
+        assert!(q[..63].iter().all(|&v| v == 0.0));
+        assert!(q[64] != 0.0);
+        // 5 s is 100 time constants of the 0.1 s short-period envelope.
+        approx::assert_relative_eq!(q[4999], 677.0 / 416.7, max_relative = 1e-9);
+        // Trapezoidal integral of the exact samples agrees to O(dt^2).
+        let trap: f64 = q.windows(2).map(|w| 0.5 * (w[0] + w[1]) * dt).sum();
+        approx::assert_relative_eq!(th[4999], trap, max_relative = 1e-4);
+    }
+}

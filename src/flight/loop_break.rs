@@ -1,0 +1,127 @@
+//! The loop-break point at the plant input, for robustness measurements.
+//!
+//! Between the autopilot's applied command `u_c` and the plant input `u_p`:
+//!
+//! ```text
+//! u_p(t) = k * u_c(t - tau_x) + d(t)
+//! ```
+//!
+//! with a gain multiplier `k` (gain margins by bisection on `k`), an extra
+//! delay `tau_x` (delay margin by bisection on `tau_x`) and an additive
+//! injection `d` (a sum of sines for frequency-response estimation of the
+//! loop transfer at the break, as Simulink's `frestimate` does: with the loop
+//! closed, `L(jw) = -U_c(jw) / U_p(jw)` at each injected frequency). Both sides
+//! of the break are recorded in the [`super::Trace`] (`elevon_cmd_norm` is
+//! `u_c`, `elevon_plant_norm` is `u_p`).
+
+use super::delay::DelayLine;
+use super::FlightError;
+
+/// One sine of an injection.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sine {
+    /// Amplitude, normalised elevon units.
+    pub amplitude_norm: f64,
+    /// Angular frequency, rad/s.
+    pub omega_rad_s: f64,
+    /// Phase at the injection start, rad.
+    pub phase_rad: f64,
+}
+
+/// The additive signal `d(t)` at the break.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Injection {
+    /// The sines summed (empty: no injection).
+    pub sines: Vec<Sine>,
+    /// Time the injection starts, s (zero before).
+    pub start_s: f64,
+    /// Time the injection stops, s (`None`: runs to the end).
+    pub stop_s: Option<f64>,
+}
+
+impl Injection {
+    /// The injected value at time `t_s`.
+    #[inline]
+    pub fn value(&self, t_s: f64) -> f64 {
+        if self.sines.is_empty() || t_s < self.start_s || self.stop_s.is_some_and(|s| t_s >= s) {
+            return 0.0;
+        }
+        let tau = t_s - self.start_s;
+        self.sines
+            .iter()
+            .map(|s| s.amplitude_norm * (s.omega_rad_s * tau + s.phase_rad).sin())
+            .sum()
+    }
+}
+
+/// Configuration of the loop break (the default is the closed nominal loop).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LoopBreak {
+    /// Gain multiplier `k` at the plant input.
+    pub gain: f64,
+    /// Extra delay `tau_x` at the plant input, s (on top of the command path).
+    pub extra_delay_s: f64,
+    /// Additive injection `d(t)`.
+    pub injection: Injection,
+}
+
+impl Default for LoopBreak {
+    fn default() -> Self {
+        Self {
+            gain: 1.0,
+            extra_delay_s: 0.0,
+            injection: Injection::default(),
+        }
+    }
+}
+
+/// Runtime of the loop break at the plant step.
+#[derive(Debug, Clone)]
+pub struct LoopBreakRuntime {
+    gain: f64,
+    delay: DelayLine,
+    injection: Injection,
+}
+
+impl LoopBreakRuntime {
+    /// The runtime at plant step `dt_s`.
+    ///
+    /// # Errors
+    /// [`FlightError::Invalid`] naming the field for a non-finite gain, a bad
+    /// extra delay, or a non-finite sine.
+    pub fn new(cfg: &LoopBreak, dt_s: f64) -> Result<Self, FlightError> {
+        if !cfg.gain.is_finite() {
+            return Err(FlightError::Invalid(format!(
+                "loop_break.gain must be finite, got {}",
+                cfg.gain
+            )));
+        }
+        for (i, s) in cfg.injection.sines.iter().enumerate() {
+            if !(s.amplitude_norm.is_finite() && s.omega_rad_s.is_finite() && s.phase_rad.is_finite())
+            {
+                return Err(FlightError::Invalid(format!(
+                    "loop_break.injection.sines[{i}] has a non-finite value: {s:?}"
+                )));
+            }
+        }
+        Ok(Self {
+            gain: cfg.gain,
+            delay: DelayLine::new("loop_break.extra_delay_s", cfg.extra_delay_s, dt_s)?,
+            injection: cfg.injection.clone(),
+        })
+    }
+
+    /// Clears the extra delay line.
+    pub fn reset(&mut self) {
+        self.delay.reset();
+    }
+
+    /// The plant input `u_p` for the command `u_c` at time `t_s`.
+    #[inline]
+    pub fn apply(&mut self, u_c: f64, t_s: f64) -> f64 {
+        self.gain * self.delay.push(u_c) + self.injection.value(t_s)
+    }
+}

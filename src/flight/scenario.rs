@@ -1,0 +1,376 @@
+//! Flight scenarios: the pitch-angle reference, the paper's disturbances and
+//! the atmosphere.
+//!
+//! Ref: [Paper, sec. 6]: "the pitch angle reference is a step of amplitude
+//! pi/6 rads, the disturbance eta is a step with amplitude -0.05 rad/s (at time
+//! 3.5 s), and the disturbance rho is a step with amplitude -0.2 pi/6 rads (at
+//! time 4.5 s)".
+
+use std::f64::consts::PI;
+
+use super::FlightError;
+
+/// The pitch-angle reference, relative to the trim attitude.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
+pub enum Reference {
+    /// Hold the trim attitude.
+    Hold,
+    /// A step of `amplitude_rad` at `t_s`.
+    Step {
+        /// Step amplitude, rad.
+        amplitude_rad: f64,
+        /// Step time, s.
+        t_s: f64,
+    },
+    /// `+amplitude_rad` over `[t_s, t_s + half_period_s)`, `-amplitude_rad`
+    /// over the next `half_period_s`, then zero.
+    Doublet {
+        /// Doublet amplitude, rad.
+        amplitude_rad: f64,
+        /// Start time, s.
+        t_s: f64,
+        /// Duration of each half, s.
+        half_period_s: f64,
+    },
+}
+
+impl Reference {
+    /// The reference at time `t_s`.
+    #[inline]
+    pub fn value(&self, t_s: f64) -> f64 {
+        match *self {
+            Reference::Hold => 0.0,
+            Reference::Step { amplitude_rad, t_s: t0 } => {
+                if t_s >= t0 {
+                    amplitude_rad
+                } else {
+                    0.0
+                }
+            }
+            Reference::Doublet {
+                amplitude_rad,
+                t_s: t0,
+                half_period_s,
+            } => {
+                if t_s < t0 || t_s >= t0 + 2.0 * half_period_s {
+                    0.0
+                } else if t_s < t0 + half_period_s {
+                    amplitude_rad
+                } else {
+                    -amplitude_rad
+                }
+            }
+        }
+    }
+
+    /// The amplitude of the step (the normalising value of the Table 2
+    /// metrics); `None` for a hold or a doublet.
+    pub fn step_amplitude_rad(&self) -> Option<f64> {
+        match *self {
+            Reference::Step { amplitude_rad, .. } => Some(amplitude_rad),
+            _ => None,
+        }
+    }
+}
+
+/// A step disturbance of `amplitude` (rad/s for eta, rad for rho) at `t_s`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StepDisturbance {
+    /// Amplitude (rad/s for eta, rad for rho).
+    pub amplitude: f64,
+    /// Time of the step, s.
+    pub t_s: f64,
+}
+
+impl StepDisturbance {
+    /// The disturbance at time `t_s`.
+    #[inline]
+    pub fn value(&self, t_s: f64) -> f64 {
+        if t_s >= self.t_s {
+            self.amplitude
+        } else {
+            0.0
+        }
+    }
+}
+
+/// JSBSim's continuous turbulence models (`atmosphere/turb-type`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TurbulenceModel {
+    /// MIL-F-8785C / MIL-HDBK-1797 Dryden spectra (`turb-type` 3).
+    Milspec,
+    /// Dryden spectra discretised with Tustin's method (`turb-type` 4).
+    Tustin,
+}
+
+/// Continuous turbulence through JSBSim's own model.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Turbulence {
+    /// Which of JSBSim's spectra.
+    pub model: TurbulenceModel,
+    /// Wind speed at 20 ft above ground, m/s (sets the low-altitude
+    /// intensities).
+    pub windspeed_20ft_m_s: f64,
+    /// Probability-of-exceedance index of the high-altitude intensities,
+    /// 0 (off) to 7 (1e-6, severe); 3 is about "moderate".
+    pub severity: u8,
+}
+
+/// A discrete "1 - cos" gust through JSBSim's cosine-gust model.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gust {
+    /// Start time, s.
+    pub t_s: f64,
+    /// Ramp-up time, s.
+    pub rise_s: f64,
+    /// Time at full magnitude, s.
+    pub hold_s: f64,
+    /// Ramp-down time, s.
+    pub fall_s: f64,
+    /// Vertical gust velocity in the local frame, m/s, positive down.
+    pub down_m_s: f64,
+}
+
+/// The atmosphere of a flight (JSBSim plant only; the linear plant has no
+/// wind input and ignores it).
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Atmosphere {
+    /// Steady wind, north/east/down, m/s.
+    pub wind_ned_m_s: [f64; 3],
+    /// Continuous turbulence.
+    pub turbulence: Option<Turbulence>,
+    /// A discrete gust.
+    pub gust: Option<Gust>,
+}
+
+impl Atmosphere {
+    /// Whether anything is set.
+    pub fn is_calm(&self) -> bool {
+        self.wind_ned_m_s == [0.0; 3] && self.turbulence.is_none() && self.gust.is_none()
+    }
+}
+
+/// A flight scenario.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name (for files and tables).
+    pub name: String,
+    /// Flight duration, s.
+    pub duration_s: f64,
+    /// Pitch-angle reference relative to trim.
+    pub reference: Reference,
+    /// Paper's eta: added to the measured pitch rate, rad/s.
+    pub eta: Option<StepDisturbance>,
+    /// Paper's rho: added to the measured pitch angle, rad.
+    pub rho: Option<StepDisturbance>,
+    /// Atmosphere (JSBSim only).
+    pub atmosphere: Atmosphere,
+}
+
+/// The built-in scenarios.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ScenarioKind {
+    /// [Paper, sec. 6]: pi/6 step at 0 s, eta = -0.05 rad/s at 3.5 s,
+    /// rho = -0.2 pi/6 rad at 4.5 s; 10 s.
+    Paper,
+    /// The paper's step without disturbances (the Table 2 tracking run); 10 s.
+    PaperStep,
+    /// 0.05 rad step, no disturbance, small enough for the linear regime; 6 s.
+    Small,
+    /// 0.1 rad doublet of 1 s halves starting at 0.5 s; 6 s.
+    Doublet,
+    /// Attitude hold in JSBSim's Milspec turbulence (5 m/s at 20 ft,
+    /// severity 3) with a 2 m/s vertical 1-cos gust at 2 s; 10 s.
+    Turbulence,
+}
+
+impl ScenarioKind {
+    /// All built-in scenarios.
+    pub const ALL: [ScenarioKind; 5] = [
+        ScenarioKind::Paper,
+        ScenarioKind::PaperStep,
+        ScenarioKind::Small,
+        ScenarioKind::Doublet,
+        ScenarioKind::Turbulence,
+    ];
+
+    /// The scenario's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ScenarioKind::Paper => "paper",
+            ScenarioKind::PaperStep => "paper-step",
+            ScenarioKind::Small => "small",
+            ScenarioKind::Doublet => "doublet",
+            ScenarioKind::Turbulence => "turbulence",
+        }
+    }
+
+    /// The scenario.
+    pub fn scenario(self) -> Scenario {
+        let paper_step = Reference::Step {
+            amplitude_rad: PI / 6.0,
+            t_s: 0.0,
+        };
+        let base = |duration_s, reference| Scenario {
+            name: self.name().to_string(),
+            duration_s,
+            reference,
+            eta: None,
+            rho: None,
+            atmosphere: Atmosphere::default(),
+        };
+        match self {
+            ScenarioKind::Paper => Scenario {
+                eta: Some(StepDisturbance {
+                    amplitude: -0.05,
+                    t_s: 3.5,
+                }),
+                rho: Some(StepDisturbance {
+                    amplitude: -0.2 * PI / 6.0,
+                    t_s: 4.5,
+                }),
+                ..base(10.0, paper_step)
+            },
+            ScenarioKind::PaperStep => base(10.0, paper_step),
+            ScenarioKind::Small => base(
+                6.0,
+                Reference::Step {
+                    amplitude_rad: 0.05,
+                    t_s: 0.0,
+                },
+            ),
+            ScenarioKind::Doublet => base(
+                6.0,
+                Reference::Doublet {
+                    amplitude_rad: 0.1,
+                    t_s: 0.5,
+                    half_period_s: 1.0,
+                },
+            ),
+            ScenarioKind::Turbulence => Scenario {
+                atmosphere: Atmosphere {
+                    wind_ned_m_s: [0.0; 3],
+                    turbulence: Some(Turbulence {
+                        model: TurbulenceModel::Milspec,
+                        windspeed_20ft_m_s: 5.0,
+                        severity: 3,
+                    }),
+                    gust: Some(Gust {
+                        t_s: 2.0,
+                        rise_s: 0.25,
+                        hold_s: 0.5,
+                        fall_s: 0.25,
+                        down_m_s: -2.0,
+                    }),
+                },
+                ..base(10.0, Reference::Hold)
+            },
+        }
+    }
+}
+
+impl std::str::FromStr for ScenarioKind {
+    type Err = FlightError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        ScenarioKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| {
+                FlightError::Invalid(format!(
+                    "unknown scenario {s:?} (expected one of paper, paper-step, small, doublet, turbulence)"
+                ))
+            })
+    }
+}
+
+impl Scenario {
+    /// Checks the scenario.
+    ///
+    /// # Errors
+    /// [`FlightError::Invalid`] naming the field for a non-positive or
+    /// non-finite duration, non-finite amplitudes, or a turbulence severity
+    /// above 7.
+    pub fn validate(&self) -> Result<(), FlightError> {
+        if !(self.duration_s.is_finite() && self.duration_s > 0.0 && self.duration_s <= 3600.0) {
+            return Err(FlightError::Invalid(format!(
+                "scenario {}: duration_s must be in (0, 3600], got {}",
+                self.name, self.duration_s
+            )));
+        }
+        let finite = |what: &str, v: f64| {
+            if v.is_finite() {
+                Ok(())
+            } else {
+                Err(FlightError::Invalid(format!(
+                    "scenario {}: {what} must be finite, got {v}",
+                    self.name
+                )))
+            }
+        };
+        match self.reference {
+            Reference::Hold => {}
+            Reference::Step { amplitude_rad, t_s } => {
+                finite("reference.amplitude_rad", amplitude_rad)?;
+                finite("reference.t_s", t_s)?;
+            }
+            Reference::Doublet {
+                amplitude_rad,
+                t_s,
+                half_period_s,
+            } => {
+                finite("reference.amplitude_rad", amplitude_rad)?;
+                finite("reference.t_s", t_s)?;
+                finite("reference.half_period_s", half_period_s)?;
+            }
+        }
+        for (what, d) in [("eta", self.eta), ("rho", self.rho)] {
+            if let Some(d) = d {
+                finite(&format!("{what}.amplitude"), d.amplitude)?;
+                finite(&format!("{what}.t_s"), d.t_s)?;
+            }
+        }
+        if let Some(t) = self.atmosphere.turbulence {
+            if t.severity > 7 {
+                return Err(FlightError::Invalid(format!(
+                    "scenario {}: atmosphere.turbulence.severity must be 0..=7, got {}",
+                    self.name, t.severity
+                )));
+            }
+            finite("atmosphere.turbulence.windspeed_20ft_m_s", t.windspeed_20ft_m_s)?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtins_are_valid_and_named() {
+        for k in ScenarioKind::ALL {
+            let s = k.scenario();
+            s.validate().unwrap();
+            assert_eq!(k.name().parse::<ScenarioKind>().unwrap(), k);
+        }
+        assert!("nope".parse::<ScenarioKind>().is_err());
+    }
+
+    #[test]
+    fn doublet_shape() {
+        let r = ScenarioKind::Doublet.scenario().reference;
+        assert_eq!(r.value(0.4), 0.0);
+        assert_eq!(r.value(0.5), 0.1);
+        assert_eq!(r.value(1.6), -0.1);
+        assert_eq!(r.value(2.6), 0.0);
+    }
+}
