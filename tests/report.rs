@@ -3,6 +3,7 @@
 //! Set `IMCPITCH_PLOT_SAMPLES=<dir>` to keep a copy of every SVG drawn here
 //! (for looking at them; they are not committed).
 
+use std::f64::consts::{FRAC_PI_3, FRAC_PI_6};
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -61,10 +62,11 @@ fn run(i: u64) -> Run {
         index: i,
         speed_m_s: 18.0 + i as f64,
         settling_s: 0.5 * i as f64,
-        failure: if i % 2 == 0 {
-            String::new()
-        } else {
+        // Odd runs carry a reason with a comma and quotes (CSV quoting).
+        failure: if i % 2 == 1 {
             "stall, \"deep\"".into()
+        } else {
+            String::new()
         },
     }
 }
@@ -171,9 +173,9 @@ fn csv_appender_resume_of_missing_file_starts_fresh() {
 fn line_plot_contains_title_legend_labels() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("line.svg");
-    let (t, y1) = sine(400, 10.0, |t| (1.0 - (-t).exp()) * 0.5236);
+    let (t, y1) = sine(400, 10.0, |t| (1.0 - (-t).exp()) * FRAC_PI_6);
     let (_, y2) = sine(400, 10.0, |t| {
-        (1.0 - (-1.3 * t).exp()) * 0.5236 - 0.05 * t.sin()
+        (1.0 - (-1.3 * t).exp()) * FRAC_PI_6 - 0.05 * t.sin()
     });
     let plot = LinePlot {
         title: "Pitch step, IMC-i".into(),
@@ -183,7 +185,7 @@ fn line_plot_contains_title_legend_labels() {
             Series::new("linear Q_d", t.clone(), y1).with_style(LineStyle::Dashed),
             Series::new("JSBSim identified", t, y2),
         ],
-        hlines: vec![RefLine::new(0.5236, "reference pi/6")],
+        hlines: vec![RefLine::new(FRAC_PI_6, "reference pi/6")],
         vlines: vec![RefLine::new(5.0, "eta on")],
         ..LinePlot::default()
     };
@@ -263,8 +265,8 @@ fn empty_inputs_are_errors_not_panics() {
 fn stacked_time_plot_panels() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("stacked.svg");
-    let (t, th) = sine(500, 10.0, |t| 0.5236 * (1.0 - (-2.0 * t).exp()));
-    let (_, q) = sine(500, 10.0, |t| 1.0472 * (-2.0 * t).exp());
+    let (t, th) = sine(500, 10.0, |t| FRAC_PI_6 * (1.0 - (-2.0 * t).exp()));
+    let (_, q) = sine(500, 10.0, |t| FRAC_PI_3 * (-2.0 * t).exp());
     let (_, de) = sine(500, 10.0, |t| (0.3 * (-t).exp() - 0.1).clamp(-1.0, 1.0));
     let plot = StackedTimePlot {
         title: "Flight trace".into(),
@@ -273,7 +275,7 @@ fn stacked_time_plot_panels() {
             Panel {
                 y_label: "theta (rad)".into(),
                 series: vec![Series::new("theta", t.clone(), th)],
-                hlines: vec![RefLine::new(0.5236, "reference")],
+                hlines: vec![RefLine::new(FRAC_PI_6, "reference")],
                 ..Panel::default()
             },
             Panel {
@@ -541,4 +543,127 @@ fn histogram_and_scatter() {
     ] {
         assert!(s.contains(needle), "missing {needle:?}");
     }
+}
+
+/// All coordinates of `<polyline points="...">` elements in an SVG.
+fn polyline_points(svg: &str) -> Vec<(f64, f64)> {
+    svg.split("points=\"")
+        .skip(1)
+        .flat_map(|rest| {
+            let body = rest.split('"').next().unwrap_or("");
+            body.split_whitespace()
+                .filter_map(|p| {
+                    let (x, y) = p.split_once(',')?;
+                    Some((x.parse().ok()?, y.parse().ok()?))
+                })
+                .collect::<Vec<(f64, f64)>>()
+        })
+        .collect()
+}
+
+#[test]
+fn explicit_range_clips_lines_to_the_image() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("clip.svg");
+    let (t, mut y) = sine(100, 1.0, |t| (6.0 * t).sin());
+    y[50] = 1.0e6; // a divergence spike
+    y[51] = -1.0e6;
+    let plot = LinePlot {
+        title: "clipped".into(),
+        series: vec![Series::new("y", t, y)],
+        y_range: Some((-1.5, 1.5)),
+        ..LinePlot::default()
+    };
+    line_plot(&p, &plot).unwrap();
+    let pts = polyline_points(&read_svg(&p));
+    assert!(
+        pts.len() > 50,
+        "expected the curve's polylines, got {}",
+        pts.len()
+    );
+    // Without clipping the spike would map ~1e8 px outside a 600 px image.
+    for (x, y) in pts {
+        assert!(
+            (0.0..=900.0).contains(&x) && (0.0..=600.0).contains(&y),
+            "({x}, {y})"
+        );
+    }
+}
+
+#[test]
+fn stacked_panel_with_only_nan_is_drawn() {
+    // A failed flight: the elevon trace is all NaN. The plot is still drawn
+    // and says so in the legend.
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("failed.svg");
+    let (t, th) = sine(50, 2.0, |t| t);
+    let plot = StackedTimePlot {
+        title: "failed flight".into(),
+        x_label: "t (s)".into(),
+        panels: vec![
+            Panel {
+                y_label: "theta (rad)".into(),
+                series: vec![Series::new("theta", t.clone(), th)],
+                ..Panel::default()
+            },
+            Panel {
+                y_label: "elevon (-)".into(),
+                series: vec![Series::new("command", t, vec![f64::NAN; 50])],
+                ..Panel::default()
+            },
+        ],
+        ..StackedTimePlot::default()
+    };
+    stacked_time_plot(&p, &plot).unwrap();
+    assert!(read_svg(&p).contains("command (no finite data)"));
+    let e = stacked_time_plot(
+        &p,
+        &StackedTimePlot {
+            panels: vec![Panel {
+                y_label: "q (rad/s)".into(),
+                ..Panel::default()
+            }],
+            ..plot.clone()
+        },
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("panel 'q (rad/s)' has no series"),
+        "{e}"
+    );
+}
+
+#[test]
+fn large_heatmap_thins_labels_and_drops_unreadable_text() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("big.svg");
+    let nx = 60;
+    let ny = 40;
+    let plot = Heatmap {
+        title: "big grid".into(),
+        x_label: "speed (m/s)".into(),
+        y_label: "delay (s)".into(),
+        x_values: (0..nx).map(|i| 12.0 + 0.2 * i as f64).collect(),
+        y_values: (0..ny).map(|j| 0.03 + 0.003 * j as f64).collect(),
+        z: (0..ny)
+            .map(|j| (0..nx).map(|i| (i * j) as f64 * 1.234_567).collect())
+            .collect(),
+        colorbar_label: "z".into(),
+        ..Heatmap::default()
+    };
+    heatmap(&p, &plot).unwrap();
+    let s = read_svg(&p);
+    // Cells are ~10 px wide: values would need font sizes under 8 px, so
+    // none is written (a value like 1.23 of row 1, column 1 must be absent).
+    assert!(!s.lines().any(|l| l.trim() == "1.23"));
+    // x tick labels thinned: fewer than one per column (and at least two).
+    let x_ticks = plot
+        .x_values
+        .iter()
+        .filter(|v| {
+            s.lines()
+                .any(|l| l.trim() == imcpitch::report::fmt_short(**v, 4))
+        })
+        .count();
+    assert!((2..nx).contains(&x_ticks), "{x_ticks} of {nx} x labels");
 }

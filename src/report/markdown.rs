@@ -274,7 +274,7 @@ mod tests {
     #[test]
     fn sig_digits() {
         assert_eq!(fmt_sig(1.0, 3), "1.00");
-        assert_eq!(fmt_sig(-0.5236, 3), "-0.524");
+        assert_eq!(fmt_sig(-0.4236, 3), "-0.424");
         assert_eq!(fmt_sig(123456.0, 3), "123000");
         assert_eq!(fmt_sig(1.0e6, 3), "1.00e6");
         assert_eq!(fmt_sig(0.001, 2), "0.0010");

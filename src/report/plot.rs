@@ -374,12 +374,10 @@ fn clip_segment(
             }
         }
     }
-    (t0 <= t1).then(|| {
-        (
-            (a.0 + t0 * dx, a.1 + t0 * dy),
-            (a.0 + t1 * dx, a.1 + t1 * dy),
-        )
-    })
+    (t0 <= t1).then_some((
+        (a.0 + t0 * dx, a.1 + t0 * dy),
+        (a.0 + t1 * dx, a.1 + t1 * dy),
+    ))
 }
 
 /// Splits a polyline into drawable pieces: breaks at unusable points and
@@ -1397,10 +1395,14 @@ pub fn heatmap(path: impl AsRef<Path>, plot: &Heatmap) -> Result<(), ReportError
                 };
                 chart
                     .draw_series([Rectangle::new([(x, y), (x + 1.0, y + 1.0)], color.filled())])?;
-                chart.draw_series([Rectangle::new(
-                    [(x, y), (x + 1.0, y + 1.0)],
-                    WHITE.stroke_width(1),
-                )])?;
+                // Thin white borders separate readable cells; on a fine grid
+                // they would wash the colours out.
+                if cw >= 14.0 && ch >= 14.0 {
+                    chart.draw_series([Rectangle::new(
+                        [(x, y), (x + 1.0, y + 1.0)],
+                        WHITE.stroke_width(1),
+                    )])?;
+                }
                 let text = if v.is_nan() {
                     nan_label.to_string()
                 } else {
@@ -1485,7 +1487,10 @@ pub fn heatmap(path: impl AsRef<Path>, plot: &Heatmap) -> Result<(), ReportError
                 viridis((k as f64 + 0.5) / steps as f64).filled(),
             )])?;
         }
-        // Grey key for NaN cells.
+        // Grey key for NaN cells (only when there are some).
+        if !plot.z.iter().flatten().any(|v| v.is_nan()) {
+            return Ok(());
+        }
         key.draw(&Rectangle::new([(10, 10), (34, 30)], NAN_CELL.filled()))?;
         key.draw(&Text::new(
             format!("= {nan_label}"),
