@@ -1,4 +1,28 @@
-//! `design` (skeleton; see the issue that builds it).
+//! The paper's control design, computed from the identified model.
+//!
+//! - [`models`]: eq. (1) and the modelling-for-control versions (2)-(9),
+//!   the pitch-angle models (14), (15), (24).
+//! - [`imc`]: factorisation, IMC filter, eq. (13), SIMC PI (16)-(17), 2-DoF.
+//! - [`reduce`]: balanced reduction (for `K'_Theta,red`).
+//! - [`schemes`]: IMC-s, IMC-i, LS-i, PFCD as named continuous blocks.
+//! - [`structure`]: Figure 6 / 8 as one sample-by-sample law ([`structure::SchemeLaw`])
+//!   and the loop transfers for margins and peaks.
+//!
+//! ## References
+//! - \[Paper\] A. Zolotas, *Machines* 11(4), 498, 2023.
+//! - M. Morari and E. Zafiriou, *Robust Process Control*, 1989.
+//! - S. Skogestad, *J. Process Control* 13, 291-309, 2003 (SIMC, half rule).
+//! - S. Skogestad and I. Postlethwaite, *Multivariable Feedback Control*, 2005.
+//! - K. J. Astrom and T. Hagglund, *Advanced PID Control*, ISA, 2006.
+//! - A. Pukacz and J. Kabzinski, MMAR 2022 (PFCD, ref. [22] of the paper).
 
 mod error;
+pub mod imc;
+pub mod models;
+pub mod reduce;
+pub mod schemes;
+pub mod structure;
+
 pub use error::DesignError;
+pub use schemes::{design_all, design_scheme, DesignParameters, Scheme, SchemeDesign};
+pub use structure::{Block, LawOptions, SchemeLaw};

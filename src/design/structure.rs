@@ -1,0 +1,427 @@
+//! The control law of Figure 6 (and Figure 8, PFCD, reconstructed) as one
+//! sample-by-sample runtime, used by the linear simulation and by the
+//! autopilot, plus the loop transfers used for margins and peaks.
+//!
+//! # Signal flow (one law for the four schemes)
+//! ```text
+//! outer:  a   = K^Theta_pf,r(r_theta)            (1 when absent)
+//!         e_o = a - theta_meas
+//!         v   = K_Theta(e_o) + K^Theta_ff,r(r_theta)     (v = rate command r_Q)
+//! no inner loop (IMC-s):  delta_e = v
+//! inner:  b   = K_pf,r(v)                        (1 when absent)
+//!         y_a = q_meas + C_qpf(delta_e)          (PFCD only, else y_a = q_meas)
+//!         delta_e = K_f(b - y_a) + K_ff,r(v)
+//! ```
+//! The PFCD compensator is biproper, so `delta_e` appears on both sides: the
+//! algebraic loop is solved exactly from the blocks' feedthroughs.
+//!
+//! # Inner loop in IMC form (option)
+//! With [`InnerForm::Imc`] the inner feedback is run as `Q` plus the internal
+//! model `G~` (Figure 9) instead of `K_f = Q/(1 - G~ Q)`:
+//! ```text
+//! d^ = q_meas - G~(delta_e,applied - u_ff);   delta_e = Q(b - d^) + u_ff
+//! ```
+//! The internal model is driven by the APPLIED command (after saturation and
+//! rate limit, minus the feedforward part): when the actuator limits, the
+//! model sees what the plant got, `d^` stays the true disturbance estimate
+//! and nothing winds up (natural IMC anti-windup, Morari & Zafiriou ch. 6;
+//! Zheng, Kothare & Morari 1994). It is exact only for a stable `G~` (the
+//! inner `Q_ds2` is), so the outer integrating loops cannot use it.
+//!
+//! # Anti-windup of the other integrators
+//! [`AntiWindup::Conditional`]: when the applied command differs from the
+//! commanded one, a feedback block whose error pushes further into the limit
+//! (`(u_cmd - u_applied) * e > 0`, valid because every controller here has a
+//! positive gain and `Q_d` a positive DC gain) is not advanced for that
+//! sample (conditional integration, Astrom & Hagglund 2006, sec. 3.5). For a
+//! PI block this is exactly conditional integration; for `K_f` of eq. (21)
+//! it also holds its low-pass state, a documented simplification.
+//!
+//! No allocation happens in [`SchemeLaw::step`].
+//!
+//! Ref: [Paper, Figures 5, 6, 8, 9, eqs (10), (13)].
+
+use num_complex::Complex64;
+
+use super::schemes::{SchemeBlocks, SchemeDesign};
+use super::DesignError;
+use crate::lti::{FreqResponse, TransferFunction};
+
+/// One single-input single-output block run sample by sample.
+///
+/// `output(u)` is the block output for the current sample given its input
+/// `u` (it must be affine in `u`: `y = y0 + d u`, `d` the feedthrough), and
+/// does not change the state; `advance(u)` moves the state one sample with
+/// that input.
+pub trait Block {
+    /// Output at the current sample for input `u` (state unchanged).
+    fn output(&self, u: f64) -> f64;
+    /// Advances the state one sample with input `u`.
+    fn advance(&mut self, u: f64);
+    /// Resets the state to zero.
+    fn reset(&mut self);
+}
+
+/// A static gain block (used where a block is a pure gain in the structure).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gain(pub f64);
+
+impl Block for Gain {
+    fn output(&self, u: f64) -> f64 {
+        self.0 * u
+    }
+    fn advance(&mut self, _u: f64) {}
+    fn reset(&mut self) {}
+}
+
+/// How the inner feedback is run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum InnerForm {
+    /// The classical controller `K_f` (eq. (13)).
+    #[default]
+    Classic,
+    /// `Q` plus the internal model (Figure 9), driven by the applied command.
+    Imc,
+}
+
+/// Anti-windup of the integrating feedback blocks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AntiWindup {
+    /// None (linear analysis).
+    None,
+    /// Conditional integration (see the module docs).
+    #[default]
+    Conditional,
+}
+
+/// Options of the runtime law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct LawOptions {
+    /// Inner feedback form.
+    pub inner_form: InnerForm,
+    /// Anti-windup.
+    pub anti_windup: AntiWindup,
+}
+
+/// The signals of the last [`SchemeLaw::step`], for logging.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LawSignals {
+    /// Outer error `K^Theta_pf,r(r) - theta_meas`, rad.
+    pub outer_error: f64,
+    /// Rate command `v = r_Q`, rad/s (IMC-s: equals the elevon command).
+    pub rate_command: f64,
+    /// Inner error (`b - y_a`, or `b - d^` in IMC form), rad/s.
+    pub inner_error: f64,
+    /// Commanded elevon (before the actuator).
+    pub command: f64,
+    /// Applied elevon (after the actuator).
+    pub applied: f64,
+}
+
+struct Inner<B> {
+    prefilter: Option<B>,
+    feedback: B,
+    feedforward: Option<B>,
+    compensator: Option<B>,
+    /// IMC form: (Q, internal model).
+    imc: Option<(B, B)>,
+}
+
+/// The runtime of one scheme (Figure 6 / Figure 8), generic over the block
+/// implementation (continuous-exact or discretised).
+pub struct SchemeLaw<B: Block> {
+    outer_prefilter: Option<B>,
+    outer_feedback: B,
+    outer_feedforward: Option<B>,
+    inner: Option<Inner<B>>,
+    options: LawOptions,
+    signals: LawSignals,
+}
+
+impl<B: Block> SchemeLaw<B> {
+    /// Builds the law of `design`, turning every continuous block into a `B`
+    /// with `make` (e.g. `|tf| DifferenceEquation::tustin(tf, dt)`).
+    ///
+    /// # Errors
+    /// What `make` returns; [`DesignError::BadModel`] (converted with
+    /// `From`) when [`InnerForm::Imc`] is asked for a scheme without `Q` and
+    /// internal model, or with an internal model that has a feedthrough.
+    pub fn new<E: From<DesignError>>(
+        design: &SchemeDesign,
+        options: LawOptions,
+        mut make: impl FnMut(&TransferFunction) -> Result<B, E>,
+    ) -> Result<Self, E> {
+        let b = &design.blocks;
+        fn opt<B, E>(
+            make: &mut impl FnMut(&TransferFunction) -> Result<B, E>,
+            t: &Option<TransferFunction>,
+        ) -> Result<Option<B>, E> {
+            t.as_ref().map(make).transpose()
+        }
+        let outer_prefilter = opt(&mut make, &b.outer_prefilter)?;
+        let outer_feedforward = opt(&mut make, &b.outer_feedforward)?;
+        let inner = match &b.inner_feedback {
+            None => None,
+            Some(kf) => {
+                let imc = if options.inner_form == InnerForm::Imc {
+                    match (&b.inner_q, &b.inner_model) {
+                        (Some(q), Some(m)) if m.is_strictly_proper() && m.delay_s() == 0.0 => {
+                            Some((make(q)?, make(m)?))
+                        }
+                        _ => {
+                            return Err(E::from(DesignError::BadModel {
+                                what: "IMC-form inner loop",
+                                reason: format!(
+                                    "{} has no Q with a strictly proper, delay-free internal model",
+                                    design.scheme
+                                ),
+                            }))
+                        }
+                    }
+                } else {
+                    None
+                };
+                Some(Inner {
+                    prefilter: opt(&mut make, &b.inner_prefilter)?,
+                    feedback: make(kf)?,
+                    feedforward: opt(&mut make, &b.inner_feedforward)?,
+                    compensator: opt(&mut make, &b.parallel_compensator)?,
+                    imc,
+                })
+            }
+        };
+        Ok(SchemeLaw {
+            outer_prefilter,
+            outer_feedback: make(&b.outer_feedback)?,
+            outer_feedforward,
+            inner,
+            options,
+            signals: LawSignals::default(),
+        })
+    }
+
+    /// One sample of the law: returns the APPLIED elevon command.
+    ///
+    /// `actuator` maps the commanded elevon to the applied one (saturation,
+    /// rate limit, identity for linear analysis); it is called exactly once.
+    pub fn step(
+        &mut self,
+        r_theta: f64,
+        theta_meas: f64,
+        q_meas: f64,
+        actuator: &mut impl FnMut(f64) -> f64,
+    ) -> f64 {
+        let a = self.outer_prefilter.as_ref().map_or(r_theta, |b| b.output(r_theta));
+        let e_o = a - theta_meas;
+        let v = self.outer_feedback.output(e_o)
+            + self.outer_feedforward.as_ref().map_or(0.0, |b| b.output(r_theta));
+        let cond = self.options.anti_windup == AntiWindup::Conditional;
+        let (u_cmd, applied, e_i) = match &mut self.inner {
+            None => {
+                let applied = actuator(v);
+                (v, applied, 0.0)
+            }
+            Some(inner) => {
+                let b = inner.prefilter.as_ref().map_or(v, |p| p.output(v));
+                let u_ff = inner.feedforward.as_ref().map_or(0.0, |p| p.output(v));
+                match &mut inner.imc {
+                    Some((q, model)) => {
+                        let x = b - q_meas + model.output(0.0);
+                        let u_cmd = q.output(x) + u_ff;
+                        let applied = actuator(u_cmd);
+                        q.advance(x);
+                        model.advance(applied - u_ff);
+                        (u_cmd, applied, x)
+                    }
+                    None => {
+                        let (c0, cd) = inner
+                            .compensator
+                            .as_ref()
+                            .map_or((0.0, 0.0), |c| affine(c));
+                        let (k0, kd) = affine(&inner.feedback);
+                        let u_cmd = (k0 + kd * (b - q_meas - c0) + u_ff) / (1.0 + kd * cd);
+                        let e_i = b - q_meas - (c0 + cd * u_cmd);
+                        let applied = actuator(u_cmd);
+                        let excess = u_cmd - applied;
+                        if !(cond && excess * e_i > 0.0) {
+                            inner.feedback.advance(e_i);
+                        }
+                        if let Some(c) = &mut inner.compensator {
+                            c.advance(applied);
+                        }
+                        (u_cmd, applied, e_i)
+                    }
+                }
+            }
+        };
+        let excess = u_cmd - applied;
+        if !(cond && excess * e_o > 0.0) {
+            self.outer_feedback.advance(e_o);
+        }
+        if let Some(p) = &mut self.outer_prefilter {
+            p.advance(r_theta);
+        }
+        if let Some(p) = &mut self.outer_feedforward {
+            p.advance(r_theta);
+        }
+        if let Some(inner) = &mut self.inner {
+            if let Some(p) = &mut inner.prefilter {
+                p.advance(v);
+            }
+            if let Some(p) = &mut inner.feedforward {
+                p.advance(v);
+            }
+        }
+        self.signals = LawSignals {
+            outer_error: e_o,
+            rate_command: v,
+            inner_error: e_i,
+            command: u_cmd,
+            applied,
+        };
+        applied
+    }
+
+    /// The signals of the last step.
+    pub fn signals(&self) -> LawSignals {
+        self.signals
+    }
+
+    /// Resets every block to zero state.
+    pub fn reset(&mut self) {
+        let r = |b: &mut Option<B>| {
+            if let Some(b) = b {
+                b.reset();
+            }
+        };
+        r(&mut self.outer_prefilter);
+        r(&mut self.outer_feedforward);
+        self.outer_feedback.reset();
+        if let Some(i) = &mut self.inner {
+            i.feedback.reset();
+            for b in [&mut i.prefilter, &mut i.feedforward, &mut i.compensator] {
+                if let Some(b) = b {
+                    b.reset();
+                }
+            }
+            if let Some((q, m)) = &mut i.imc {
+                q.reset();
+                m.reset();
+            }
+        }
+        self.signals = LawSignals::default();
+    }
+}
+
+/// `(y0, d)` of an affine block output `y = y0 + d u`.
+fn affine<B: Block>(b: &B) -> (f64, f64) {
+    let y0 = b.output(0.0);
+    (y0, b.output(1.0) - y0)
+}
+
+fn fr(t: &Option<TransferFunction>, w: f64, absent: f64) -> Complex64 {
+    t.as_ref().map_or(Complex64::new(absent, 0.0), |t| t.freq_response(w))
+}
+
+/// The controller seen from the plant: `delta_e = C_r(jw) r_Q - C_q(jw) q`
+/// with `C_r = (K_f K_pf,r + K_ff,r)/(1 + K_f C_qpf)` and
+/// `C_q = K_f/(1 + K_f C_qpf)`. Without inner loop `C_r = 1`, `C_q = 0`.
+fn inner_parts(b: &SchemeBlocks, w: f64) -> (Complex64, Complex64) {
+    match &b.inner_feedback {
+        None => (Complex64::new(1.0, 0.0), Complex64::new(0.0, 0.0)),
+        Some(kf) => {
+            let kf = kf.freq_response(w);
+            let den = 1.0 + kf * fr(&b.parallel_compensator, w, 0.0);
+            let cr = (kf * fr(&b.inner_prefilter, w, 1.0) + fr(&b.inner_feedforward, w, 0.0)) / den;
+            (cr, kf / den)
+        }
+    }
+}
+
+/// The outer loop broken at the pitch-angle measurement, inner loop closed,
+/// on `plant` (`q/delta_e`, e.g. `Q_d` with its exact delay or a JSBSim
+/// linearisation):
+///
+/// # Formula
+/// ```text
+/// L_o = K_Theta * (1/s) * P C_r / (1 + P C_q)
+/// ```
+/// This is the loop of Table 2's sensitivity peak (see `results/table2.md`).
+pub fn outer_loop<'a>(b: &'a SchemeBlocks, plant: &'a impl FreqResponse) -> impl Fn(f64) -> Complex64 + 'a {
+    move |w: f64| {
+        let p = plant.freq_response(w);
+        let (cr, cq) = inner_parts(b, w);
+        let s = Complex64::new(0.0, w);
+        b.outer_feedback.freq_response(w) * p * cr / ((1.0 + p * cq) * s)
+    }
+}
+
+/// The inner rate loop broken at the rate measurement, outer loop open:
+/// `L_i = P K_f/(1 + K_f C_qpf)` (zero for IMC-s).
+pub fn inner_loop<'a>(b: &'a SchemeBlocks, plant: &'a impl FreqResponse) -> impl Fn(f64) -> Complex64 + 'a {
+    move |w: f64| plant.freq_response(w) * inner_parts(b, w).1
+}
+
+/// The loop broken at the plant input (elevon), both loops closed:
+///
+/// # Formula
+/// ```text
+/// L_u = P (C_q + C_r K_Theta / s)
+/// ```
+/// Margins of this loop are what the actuator sees (campaign helper).
+pub fn loop_at_plant_input<'a>(
+    design: &'a SchemeDesign,
+    plant: &'a impl FreqResponse,
+) -> impl Fn(f64) -> Complex64 + 'a {
+    let b = &design.blocks;
+    move |w: f64| {
+        let p = plant.freq_response(w);
+        let (cr, cq) = inner_parts(b, w);
+        let s = Complex64::new(0.0, w);
+        p * (cq + cr * b.outer_feedback.freq_response(w) / s)
+    }
+}
+
+/// Sensitivity `S = 1/(1 + L)` of a loop.
+pub fn sensitivity(l: impl Fn(f64) -> Complex64) -> impl Fn(f64) -> Complex64 {
+    move |w| 1.0 / (1.0 + l(w))
+}
+
+/// Complementary sensitivity `T = L/(1 + L)` of a loop.
+pub fn complementary_sensitivity(l: impl Fn(f64) -> Complex64) -> impl Fn(f64) -> Complex64 {
+    move |w| {
+        let v = l(w);
+        v / (1.0 + v)
+    }
+}
+
+/// The reference-to-pitch-angle closed loop `Theta/R_theta` of the scheme on
+/// `plant` (pre-filter and feedforward included), for Figure 19's `T`.
+///
+/// # Formula
+/// ```text
+/// Theta/R = (K_Theta K^Theta_pf + K^Theta_ff) G_o / (1 + K_Theta G_o),
+/// G_o = (1/s) P C_r / (1 + P C_q)
+/// ```
+pub fn reference_to_pitch<'a>(
+    b: &'a SchemeBlocks,
+    plant: &'a impl FreqResponse,
+) -> impl Fn(f64) -> Complex64 + 'a {
+    move |w: f64| {
+        let p = plant.freq_response(w);
+        let (cr, cq) = inner_parts(b, w);
+        let s = Complex64::new(0.0, w);
+        let go = p * cr / ((1.0 + p * cq) * s);
+        let k = b.outer_feedback.freq_response(w);
+        (k * fr(&b.outer_prefilter, w, 1.0) + fr(&b.outer_feedforward, w, 0.0)) * go / (1.0 + k * go)
+    }
+}
+
+/// Feedforward sensitivity of the inner 2-DoF rate loop, eq. (10):
+/// `S'_ff,r = K_pf,r - P K_ff,r` (zero on the design model).
+pub fn inner_feedforward_sensitivity<'a>(
+    b: &'a SchemeBlocks,
+    plant: &'a impl FreqResponse,
+) -> impl Fn(f64) -> Complex64 + 'a {
+    move |w: f64| fr(&b.inner_prefilter, w, 1.0) - plant.freq_response(w) * fr(&b.inner_feedforward, w, 0.0)
+}
