@@ -277,3 +277,190 @@ fn qd_margins_closure_equals_tf() {
     assert_eq!(a, b);
     assert!(a.phase_crossovers.len() >= 2);
 }
+
+// ---------------------------------------------------------------- time ---
+
+#[test]
+fn first_order_lag_step_exact() {
+    // 1/(T s + 1): y(k dt) = 1 - e^{-k dt/T} exactly (ZOH of a step is exact);
+    // 1e-12 covers the round-off of the Pade-based matrix exponential.
+    let tc = 0.37;
+    let g = TransferFunction::from_descending(&[1.0], &[tc, 1.0], 0.0).unwrap();
+    let r = step_response(&g, 3.0, 1e-3).unwrap();
+    for (t, y) in r.t_s.iter().zip(&r.y) {
+        assert!((y - (1.0 - (-t / tc).exp())).abs() < 1e-12, "t={t}");
+    }
+}
+
+#[test]
+fn delayed_lag_step_exact_with_fractional_delay() {
+    // e^{-0.0632 s}/(T s + 1) at dt = 0.01: the delay is 6.32 samples. The
+    // exact response 1 - e^{-(t - tau)/T} for t >= tau must hold at every sample.
+    let tc = 0.2;
+    let g = TransferFunction::from_descending(&[1.0], &[tc, 1.0], TAU_QD_S).unwrap();
+    let b = DiscreteBlock::new(&g, 0.01).unwrap();
+    assert_eq!(b.delay_samples(), (6, true));
+    let r = step_response(&g, 2.0, 0.01).unwrap();
+    for (t, y) in r.t_s.iter().zip(&r.y) {
+        let exact = if *t < TAU_QD_S {
+            0.0
+        } else {
+            1.0 - (-(t - TAU_QD_S) / tc).exp()
+        };
+        assert!((y - exact).abs() < 1e-12, "t={t}: {y} vs {exact}");
+    }
+}
+
+#[test]
+fn pure_delay_shift_exact() {
+    // A pure delay of 6.32 samples on a held input: y[k] = u(k dt - tau) = u[k-7].
+    let g = TransferFunction::pure_delay(TAU_QD_S).unwrap();
+    let u: Vec<f64> = (0..50).map(|k| (k as f64 * 0.3).sin()).collect();
+    let r = lsim(&g, &u, 0.01).unwrap();
+    for k in 0..50 {
+        let expect = if k >= 7 { u[k - 7] } else { 0.0 };
+        assert_eq!(r.y[k], expect, "k={k}");
+    }
+    // Integer delay 3 samples: y[k] = u[k-3].
+    let g3 = TransferFunction::pure_delay(0.03).unwrap();
+    let r3 = lsim(&g3, &u, 0.01).unwrap();
+    assert_eq!(&r3.y[3..], &u[..47]);
+}
+
+#[test]
+fn second_order_step_analytic() {
+    // wn^2/(s^2 + 2 zeta wn s + wn^2): y = 1 - e^{-zeta wn t}(cos wd t + zeta/sqrt(1-zeta^2) sin wd t).
+    let (wn, z) = (416.7_f64.sqrt(), 13.69 / (2.0 * 416.7_f64.sqrt()));
+    let g =
+        TransferFunction::from_descending(&[wn * wn], &[1.0, 2.0 * z * wn, wn * wn], 0.0).unwrap();
+    let r = step_response(&g, 2.0, 1e-3).unwrap();
+    let wd = wn * (1.0 - z * z).sqrt();
+    for (t, y) in r.t_s.iter().zip(&r.y) {
+        let e = 1.0
+            - (-z * wn * t).exp() * ((wd * t).cos() + z / (1.0 - z * z).sqrt() * (wd * t).sin());
+        assert!((y - e).abs() < 1e-11, "t={t}");
+    }
+}
+
+#[test]
+fn time_response_matches_frequency_response() {
+    // Steady-state sinusoid through Q_d (delay exact). A ZOH-held sine equals
+    // the sine delayed by dt/2 and scaled by sinc(w dt/2), plus images at
+    // 2 pi/dt -+ w; the images alias back onto w at the samples with relative
+    // size <= (w dt/2pi) |Q_d(j 2pi/dt)| / |Q_d(jw)| ~ 3e-5 here, hence 1e-4.
+    let q = qd();
+    let dt = 1e-3;
+    for &w in &[2.0, 10.0, 30.0] {
+        let period_samples = (2.0 * std::f64::consts::PI / w / dt).round() as usize;
+        let w_eff = 2.0 * std::f64::consts::PI / (period_samples as f64 * dt);
+        let n = period_samples * ((10.0 / (period_samples as f64 * dt)).ceil() as usize + 1);
+        let u: Vec<f64> = (0..n).map(|k| (w_eff * k as f64 * dt).sin()).collect();
+        let r = lsim(&q, &u, dt).unwrap();
+        // Least-squares fit over the last whole periods (transient e^{-6.8 t} < 1e-20).
+        let k0 = n - 4 * period_samples;
+        let (mut a, mut b) = (0.0, 0.0);
+        for k in k0..n {
+            let t = k as f64 * dt;
+            a += r.y[k] * (w_eff * t).sin();
+            b += r.y[k] * (w_eff * t).cos();
+        }
+        let m = (n - k0) as f64 / 2.0;
+        let got = Complex64::new(a / m, b / m); // y = Re/Im of G e^{jwt}: A sin + B cos
+        let x = w_eff * dt / 2.0;
+        let expect = q.freq_response(w_eff) * Complex64::from_polar(x.sin() / x, -x);
+        assert!(
+            (got - expect).norm() < 1e-4 * expect.norm(),
+            "w={w}: {got} vs {expect}"
+        );
+    }
+}
+
+// ------------------------------------------------------------- metrics ---
+
+#[test]
+fn step_info_python_control_golden() {
+    // python-control step_info docstring: TransferFunction([-1, 1], [1, 1, 1])
+    // gives RiseTime 1.256, SettlingTime 9.071, Overshoot 20.85, Undershoot
+    // 27.88, Peak 1.208, PeakTime 4.187 (steady state = DC gain = 1), printed
+    // to 4 significant digits. python-control samples it on its default grid
+    // linspace(0, ln(1000)/0.5, 100) (its _ideal_tfinal_and_dt: decay of the
+    // slowest mode Re p = -0.5; 56 points raised to the 100-point minimum)
+    // and takes crossings at samples: reproduce that grid with
+    // interpolate = false, so the golden values must match to the printed
+    // digits (half a unit of the last digit).
+    let g = TransferFunction::from_descending(&[-1.0, 1.0], &[1.0, 1.0, 1.0], 0.0).unwrap();
+    let tf = 1000f64.ln() / 0.5;
+    let dt = tf / 99.0;
+    let r = step_response(&g, tf, dt).unwrap();
+    assert_eq!(r.t_s.len(), 100);
+    let opts = StepInfoOptions {
+        steady_state: Some(g.dc_gain()),
+        interpolate: false,
+        ..Default::default()
+    };
+    let i = step_info(&r, &opts);
+    assert!((i.rise_time_s - 1.256).abs() <= 0.5e-3, "{}", i.rise_time_s);
+    assert!(
+        (i.settling_time_s - 9.071).abs() <= 0.5e-3,
+        "{}",
+        i.settling_time_s
+    );
+    assert!(
+        (i.overshoot_pct - 20.85).abs() <= 0.5e-2,
+        "{}",
+        i.overshoot_pct
+    );
+    assert!(
+        (i.undershoot_pct - 27.88).abs() <= 0.5e-2,
+        "{}",
+        i.undershoot_pct
+    );
+    assert!((i.peak - 1.208).abs() <= 0.5e-3, "{}", i.peak);
+    assert!((i.peak_time_s - 4.187).abs() <= 0.5e-3, "{}", i.peak_time_s);
+}
+
+#[test]
+fn step_info_continuous_truth() {
+    // Same system on a 1 ms grid with interpolation: compare with the exact
+    // response. The impulse response e^{-t/2}(sqrt(3) sin wd t - cos wd t),
+    // wd = sqrt(3)/2, vanishes at wd t = pi/6 + k pi: the undershoot minimum
+    // at t = pi/(3 sqrt 3) and the overshoot peak at t = 7 pi/(3 sqrt 3).
+    // y(t) = 1 - e^{-t/2}(cos wd t + sqrt(3) sin wd t).
+    let g = TransferFunction::from_descending(&[-1.0, 1.0], &[1.0, 1.0, 1.0], 0.0).unwrap();
+    let r = step_response(&g, 30.0, 1e-3).unwrap();
+    let i = step_info(
+        &r,
+        &StepInfoOptions {
+            steady_state: Some(1.0),
+            ..Default::default()
+        },
+    );
+    let wd = 3f64.sqrt() / 2.0;
+    let y = |t: f64| 1.0 - (-t / 2.0).exp() * ((wd * t).cos() + 3f64.sqrt() * (wd * t).sin());
+    let t_pk = 7.0 * std::f64::consts::PI / (3.0 * 3f64.sqrt());
+    let t_us = std::f64::consts::PI / (3.0 * 3f64.sqrt());
+    // Peak time on a 1 ms grid: within half a sample.
+    assert!((i.peak_time_s - t_pk).abs() <= 0.5e-3, "{}", i.peak_time_s);
+    // Flat extremum: sampling error <= y'' dt^2/8 ~ 1e-7.
+    assert!((i.peak - y(t_pk)).abs() < 1e-6);
+    assert!((i.undershoot_peak - y(t_us)).abs() < 1e-6);
+    assert!((i.overshoot_pct - 100.0 * (y(t_pk) - 1.0)).abs() < 1e-4);
+    // T_zc: y crosses zero once (from below) and stays positive: the root of y.
+    let mut a = t_us;
+    let mut b = t_pk;
+    for _ in 0..100 {
+        let m = 0.5 * (a + b);
+        if y(m) < 0.0 {
+            a = m
+        } else {
+            b = m
+        }
+    }
+    // Linear interpolation error ~ y'' dt^2/(8 y') ~ 1e-7 s.
+    assert!(
+        (i.zero_crossing_time_s - a).abs() < 1e-6,
+        "{} vs {a}",
+        i.zero_crossing_time_s
+    );
+    assert_relative_eq!(steady_state_error(&r, 1.0), 1.0 - r.y[r.y.len() - 1]);
+}

@@ -5,8 +5,9 @@
 //! rational): an adaptive logarithmic grid (50 points/decade, each interval
 //! split until the phase moves < 0.2 rad and the log-magnitude < 0.2 between
 //! neighbours) brackets every sign change, and bisection on `log w` refines it
-//! to a relative 1e-13. A crossing that only touches (no sign change) is not
-//! reported.
+//! to a relative 1e-13 (at most 16 halvings per base interval and 200 000
+//! extra evaluations in all). A crossing that only touches (no sign change)
+//! is not reported.
 //!
 //! Conventions (python-control `stability_margins`):
 //! - Phase margin at a gain crossover `|L(j w_gc)| = 1`:
@@ -91,7 +92,10 @@ pub struct Peak {
 const PTS_PER_DECADE: f64 = 50.0;
 const MAX_DPHASE_RAD: f64 = 0.2;
 const MAX_DLOGMAG: f64 = 0.2;
-const MAX_DEPTH: u32 = 24;
+const MAX_DEPTH: u32 = 16;
+/// Cap on extra evaluations of the adaptive grid (guards against noise-level
+/// responses such as an exactly cancelled `S'_ff,r`, whose phase is random).
+const MAX_EXTRA_EVALS: usize = 200_000;
 
 /// Adaptive log grid: returns (w, F(jw)) samples, increasing in w.
 fn adaptive_samples(f: &impl FreqResponse, w_min: f64, w_max: f64) -> Vec<(f64, Complex64)> {
@@ -99,6 +103,7 @@ fn adaptive_samples(f: &impl FreqResponse, w_min: f64, w_max: f64) -> Vec<(f64, 
     let n = ((decades * PTS_PER_DECADE).ceil() as usize).max(8);
     let (a, b) = (w_min.ln(), w_max.ln());
     let mut out = Vec::with_capacity(n * 2);
+    let mut budget = MAX_EXTRA_EVALS;
     let mut prev_w = w_min;
     let mut prev_v = f.freq_response(w_min);
     out.push((prev_w, prev_v));
@@ -109,7 +114,7 @@ fn adaptive_samples(f: &impl FreqResponse, w_min: f64, w_max: f64) -> Vec<(f64, 
             (a + (b - a) * i as f64 / n as f64).exp()
         };
         let v = f.freq_response(w);
-        refine(f, prev_w, prev_v, w, v, 0, &mut out);
+        refine(f, (prev_w, prev_v), (w, v), 0, &mut budget, &mut out);
         out.push((w, v));
         prev_w = w;
         prev_v = v;
@@ -131,21 +136,21 @@ fn needs_split(v0: Complex64, v1: Complex64) -> bool {
 /// Inserts midpoints (in log w) strictly between (w0, v0) and (w1, v1).
 fn refine(
     f: &impl FreqResponse,
-    w0: f64,
-    v0: Complex64,
-    w1: f64,
-    v1: Complex64,
+    (w0, v0): (f64, Complex64),
+    (w1, v1): (f64, Complex64),
     depth: u32,
+    budget: &mut usize,
     out: &mut Vec<(f64, Complex64)>,
 ) {
-    if depth >= MAX_DEPTH || !needs_split(v0, v1) {
+    if depth >= MAX_DEPTH || *budget == 0 || !needs_split(v0, v1) {
         return;
     }
+    *budget -= 1;
     let wm = (w0 * w1).sqrt();
     let vm = f.freq_response(wm);
-    refine(f, w0, v0, wm, vm, depth + 1, out);
+    refine(f, (w0, v0), (wm, vm), depth + 1, budget, out);
     out.push((wm, vm));
-    refine(f, wm, vm, w1, v1, depth + 1, out);
+    refine(f, (wm, vm), (w1, v1), depth + 1, budget, out);
 }
 
 /// Bisection on log w for a sign change of `g` in [a, b] (g(a) g(b) <= 0).

@@ -17,13 +17,20 @@
 //! - G. A. Baker, *Essentials of Pade Approximants*, 1975.
 
 mod delay;
+mod discrete;
 mod error;
 mod freq;
 mod margins;
+mod metrics;
 mod poly;
+mod ss;
 mod tf;
+mod time;
 
 pub use delay::{pade, pade_coefficients, slow_pole_delay, taylor_delay, PADE_MAX_ORDER};
+pub use discrete::{c2d, DifferenceEquation, DiscreteTransferFunction, Method};
+/// Alias of [`Method`] (the discretisation method of [`c2d`]).
+pub type C2dMethod = Method;
 pub use error::LtiError;
 pub use freq::{
     bode, freq_response_grid, logspace, nyquist, unwrap_phase_rad, BodeData, FreqResponse,
@@ -33,5 +40,8 @@ pub use margins::{
     all_margins, complementary_peak, default_frequency_range, feedforward_sensitivity_peak,
     margins, peak, sensitivity_peak, GainCrossover, Peak, PhaseCrossover, StabilityMargins,
 };
+pub use metrics::{steady_state_error, step_info, StepInfo, StepInfoOptions};
 pub use poly::Polynomial;
+pub use ss::StateSpace;
 pub use tf::{Factor, TimeConstantForm, TransferFunction};
+pub use time::{lsim, step_response, DiscreteBlock, TimeResponse};

@@ -1,0 +1,431 @@
+//! Discretisation of continuous transfer functions (`c2d`) and the
+//! difference-equation runtime for controllers.
+//!
+//! A [`DiscreteTransferFunction`] is written in powers of `q = z^{-1}`:
+//!
+//! ```text
+//! H(z) = z^{-N} (b_0 + b_1 z^{-1} + ... + b_m z^{-m}) / (1 + a_1 z^{-1} + ... + a_m z^{-m})
+//! ```
+//!
+//! with `den[0] = 1` and `N` the whole-sample dead time.
+//!
+//! Ref: Franklin, Powell & Workman, *Digital Control of Dynamic Systems*,
+//! 3rd ed., 1998, secs 4.3 (ZOH) and 6.1 (Tustin with pre-warping);
+//! Oppenheim & Schafer, *Discrete-Time Signal Processing*, 3rd ed., sec. 6.5
+//! (direct form II transposed).
+
+use nalgebra::{DMatrix, DVector, RowDVector};
+use num_complex::Complex64;
+
+use super::ss::check_dt;
+use super::{FreqResponse, LtiError, Polynomial, StateSpace, TransferFunction};
+
+/// Discretisation method of [`c2d`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Method {
+    /// Zero-order hold: exact for piecewise-constant inputs, including a
+    /// fractional delay (modified z-transform via an augmented state).
+    Zoh,
+    /// Bilinear (Tustin) `s = c (z - 1)/(z + 1)` with `c = 2/Ts`, or
+    /// `c = w_p / tan(w_p Ts / 2)` with pre-warping at `prewarp_rad_s`, so that
+    /// `H(e^{j w_p Ts}) = G(j w_p)` exactly. A delay must be whole samples.
+    Tustin {
+        /// Pre-warp frequency, rad/s (must be below the Nyquist frequency `pi/Ts`).
+        prewarp_rad_s: Option<f64>,
+    },
+}
+
+/// A discrete-time SISO transfer function in powers of `z^{-1}`, `den[0] = 1`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiscreteTransferFunction {
+    num: Vec<f64>,
+    den: Vec<f64>,
+    ts_s: f64,
+    delay_samples: usize,
+}
+
+impl DiscreteTransferFunction {
+    /// Builds from coefficients in powers of `z^{-1}` (normalised so that
+    /// `den[0] = 1`).
+    ///
+    /// # Errors
+    /// Empty / non-finite coefficients, `den[0] == 0`, non-positive `ts_s`.
+    pub fn new(
+        num: &[f64],
+        den: &[f64],
+        ts_s: f64,
+        delay_samples: usize,
+    ) -> Result<Self, LtiError> {
+        super::poly::check_finite("discrete numerator", num)?;
+        super::poly::check_finite("discrete denominator", den)?;
+        check_dt("discrete ts_s", ts_s)?;
+        if den[0] == 0.0 {
+            return Err(LtiError::ZeroDenominator {
+                what: "discrete transfer function (den[0] = 0, not causal)",
+            });
+        }
+        let d0 = den[0];
+        Ok(Self {
+            num: num.iter().map(|v| v / d0).collect(),
+            den: den.iter().map(|v| v / d0).collect(),
+            ts_s,
+            delay_samples,
+        })
+    }
+
+    /// Numerator in powers of `z^{-1}` (without the `z^{-N}` delay).
+    pub fn num(&self) -> &[f64] {
+        &self.num
+    }
+    /// Denominator in powers of `z^{-1}`, `den()[0] == 1`.
+    pub fn den(&self) -> &[f64] {
+        &self.den
+    }
+    /// Sample time, s.
+    pub fn ts_s(&self) -> f64 {
+        self.ts_s
+    }
+    /// Whole-sample delay `N` (`z^{-N}`).
+    pub fn delay_samples(&self) -> usize {
+        self.delay_samples
+    }
+
+    /// `H(z)` at a complex `z`.
+    pub fn eval_z(&self, z: Complex64) -> Complex64 {
+        let q = 1.0 / z;
+        let p = |c: &[f64]| {
+            c.iter()
+                .rev()
+                .fold(Complex64::new(0.0, 0.0), |acc, &v| acc * q + v)
+        };
+        p(&self.num) / p(&self.den) * q.powu(self.delay_samples as u32)
+    }
+
+    /// `H(1)`; `+-inf` for a pole at `z = 1` (sign of the numerator).
+    pub fn dc_gain(&self) -> f64 {
+        let n: f64 = self.num.iter().sum();
+        let d: f64 = self.den.iter().sum();
+        n / d
+    }
+}
+
+impl FreqResponse for DiscreteTransferFunction {
+    /// `H(e^{j w Ts})`.
+    fn freq_response(&self, omega_rad_s: f64) -> Complex64 {
+        self.eval_z(Complex64::from_polar(1.0, omega_rad_s * self.ts_s))
+    }
+}
+
+/// Characteristic polynomial `det(z I - A)` (ascending), Faddeev-LeVerrier
+/// (adequate for the small orders of controllers, n <= ~10).
+fn charpoly(a: &DMatrix<f64>) -> Vec<f64> {
+    let n = a.nrows();
+    let mut c = vec![0.0; n + 1];
+    c[n] = 1.0;
+    let mut m = DMatrix::<f64>::zeros(n, n);
+    for k in 1..=n {
+        // M_k = A M_{k-1} + c_{n-k+1} I
+        m = a * &m;
+        for i in 0..n {
+            m[(i, i)] += c[n - k + 1];
+        }
+        let am = a * &m;
+        c[n - k] = -am.trace() / k as f64;
+    }
+    c
+}
+
+/// Discrete SISO state space -> transfer function in `z^{-1}`.
+fn ss_to_dtf(
+    ad: &DMatrix<f64>,
+    bd: &DVector<f64>,
+    cd: &RowDVector<f64>,
+    dd: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let n = ad.nrows();
+    let pa = charpoly(ad);
+    // C adj(zI - A) B = det(zI - A + B C) - det(zI - A) (determinant lemma).
+    let pb = charpoly(&(ad - bd * cd));
+    let num_z: Vec<f64> = (0..=n).map(|k| pb[k] - pa[k] + dd * pa[k]).collect();
+    // Divide by z^n: coefficient of z^{k} becomes that of q^{n-k}.
+    let num: Vec<f64> = (0..=n).map(|j| num_z[n - j]).collect();
+    let den: Vec<f64> = (0..=n).map(|j| pa[n - j]).collect();
+    (num, den)
+}
+
+/// Discretises `tf` at the sample time `ts_s`.
+///
+/// # Formula
+/// ```text
+/// Zoh:    exact ZOH equivalent; tau = N Ts + f gives z^{-N} times the modified
+///         z-transform (an extra state holds u[k-1] when f > 0)
+/// Tustin: s = c (1 - z^{-1}) / (1 + z^{-1}),  c = 2/Ts or w_p / tan(w_p Ts/2)
+/// ```
+///
+/// # Errors
+/// [`LtiError::NotProper`] for improper `tf`, [`LtiError::InvalidArgument`]
+/// for a bad `ts_s` or pre-warp frequency (`0 < w_p < pi/Ts`),
+/// [`LtiError::FractionalDelay`] for Tustin with a delay that is not whole samples.
+///
+/// # Examples
+/// ```
+/// use imcpitch::lti::{c2d, Method, TransferFunction};
+/// let g = TransferFunction::from_descending(&[2.0], &[0.5, 1.0], 0.0).unwrap();
+/// let d = c2d(&g, 0.01, Method::Tustin { prewarp_rad_s: None }).unwrap();
+/// approx::assert_relative_eq!(d.dc_gain(), 2.0, max_relative = 1e-12);
+/// ```
+pub fn c2d(
+    tf: &TransferFunction,
+    ts_s: f64,
+    method: Method,
+) -> Result<DiscreteTransferFunction, LtiError> {
+    check_dt("c2d ts_s", ts_s)?;
+    tf.require_proper("c2d")?;
+    let tau = tf.delay_s();
+    let q = tau / ts_s;
+    let mut n_delay = q.floor() as usize;
+    let mut f_s = tau - n_delay as f64 * ts_s;
+    if f_s <= 1e-9 * ts_s {
+        f_s = 0.0;
+    } else if f_s >= ts_s * (1.0 - 1e-9) {
+        n_delay += 1;
+        f_s = 0.0;
+    }
+    match method {
+        Method::Zoh => {
+            let ss = StateSpace::from_tf(tf)?;
+            let n = ss.order();
+            let (phi, gamma) = ss.zoh(ts_s)?;
+            let (num, den) = if f_s == 0.0 {
+                ss_to_dtf(&phi, &gamma, ss.c(), ss.d())
+            } else {
+                // x[k+1] = Phi x + b1 u[k-1] + b2 u[k]; y = C x + D u[k-1].
+                let (phi_r, b2) = ss.zoh(ts_s - f_s)?;
+                let (_, gf) = ss.zoh(f_s)?;
+                let b1 = &phi_r * &gf;
+                let mut aa = DMatrix::zeros(n + 1, n + 1);
+                aa.view_mut((0, 0), (n, n)).copy_from(&phi);
+                aa.view_mut((0, n), (n, 1)).copy_from(&b1);
+                let mut ba = DVector::zeros(n + 1);
+                ba.rows_mut(0, n).copy_from(&b2);
+                ba[n] = 1.0;
+                let mut ca = RowDVector::zeros(n + 1);
+                ca.columns_mut(0, n).copy_from(ss.c());
+                ca[n] = ss.d();
+                ss_to_dtf(&aa, &ba, &ca, 0.0)
+            };
+            DiscreteTransferFunction::new(&num, &den, ts_s, n_delay)
+        }
+        Method::Tustin { prewarp_rad_s } => {
+            if f_s != 0.0 {
+                return Err(LtiError::FractionalDelay {
+                    what: "c2d (Tustin)",
+                    delay_s: tau,
+                    ts_s,
+                });
+            }
+            let c = match prewarp_rad_s {
+                None => 2.0 / ts_s,
+                Some(wp) => {
+                    if !(wp.is_finite() && wp > 0.0 && wp * ts_s < std::f64::consts::PI) {
+                        return Err(LtiError::InvalidArgument {
+                            what: "c2d prewarp_rad_s",
+                            value: wp,
+                            expected: "0 < w_p < pi/Ts",
+                        });
+                    }
+                    wp / (wp * ts_s / 2.0).tan()
+                }
+            };
+            let n = tf.den().degree();
+            let one_minus = Polynomial::from_vec_unchecked(vec![1.0, -1.0]);
+            let one_plus = Polynomial::from_vec_unchecked(vec![1.0, 1.0]);
+            let map = |p: &Polynomial| -> Vec<f64> {
+                // sum_k p_k c^k (1 - q)^k (1 + q)^{n - k}
+                let mut acc = Polynomial::zero();
+                let mut ck = 1.0;
+                for k in 0..=n {
+                    let term = (&one_minus.powi(k as u32) * &one_plus.powi((n - k) as u32))
+                        .scale(p.coeff(k) * ck);
+                    acc = &acc + &term;
+                    ck *= c;
+                }
+                (0..=n).map(|j| acc.coeff(j)).collect()
+            };
+            let num = map(tf.num());
+            let den = map(tf.den());
+            DiscreteTransferFunction::new(&num, &den, ts_s, n_delay)
+        }
+    }
+}
+
+/// Difference-equation runtime of a [`DiscreteTransferFunction`]
+/// (direct form II transposed, preallocated; no allocation per step).
+///
+/// For anti-windup and algebraic ordering, read `y[k]` with
+/// [`DifferenceEquation::output`] (no state change), then commit the input
+/// actually applied with [`DifferenceEquation::advance`].
+///
+/// # Examples
+/// ```
+/// use imcpitch::lti::{c2d, DifferenceEquation, Method, TransferFunction};
+/// // PI 2 + 3/s by Tustin at 10 ms: the first output is b0 e = (2 + 3*0.005) e.
+/// let pi = TransferFunction::from_descending(&[2.0, 3.0], &[1.0, 0.0], 0.0).unwrap();
+/// let d = c2d(&pi, 0.01, Method::Tustin { prewarp_rad_s: None }).unwrap();
+/// let mut k = DifferenceEquation::new(&d);
+/// approx::assert_relative_eq!(k.step(1.0), 2.015, max_relative = 1e-12);
+/// ```
+#[derive(Debug, Clone)]
+pub struct DifferenceEquation {
+    b: Vec<f64>,
+    a: Vec<f64>,
+    s: Vec<f64>,
+    hist: Vec<f64>,
+    pos: usize,
+}
+
+impl DifferenceEquation {
+    /// Builds the runtime at rest (zero state).
+    pub fn new(h: &DiscreteTransferFunction) -> Self {
+        let m = h.num.len().max(h.den.len());
+        let mut b = h.num.clone();
+        b.resize(m, 0.0);
+        let mut a = h.den.clone();
+        a.resize(m, 0.0);
+        Self {
+            b,
+            a,
+            s: vec![0.0; m - 1],
+            hist: vec![0.0; h.delay_samples],
+            pos: 0,
+        }
+    }
+
+    #[inline]
+    fn delayed(&self, u: f64) -> f64 {
+        if self.hist.is_empty() {
+            u
+        } else {
+            self.hist[self.pos]
+        }
+    }
+
+    /// `dy[k]/du[k]` (`b_0`, or 0 with a delay).
+    pub fn feedthrough(&self) -> f64 {
+        if self.hist.is_empty() {
+            self.b[0]
+        } else {
+            0.0
+        }
+    }
+
+    /// `y[k]` for the current input `u` (state unchanged).
+    #[inline]
+    pub fn output(&self, u: f64) -> f64 {
+        self.b[0] * self.delayed(u) + self.s.first().copied().unwrap_or(0.0)
+    }
+
+    /// Commits `u[k] = u`, advancing to `k + 1`.
+    #[inline]
+    pub fn advance(&mut self, u: f64) {
+        let ud = self.delayed(u);
+        let y = self.output(u);
+        let m = self.s.len();
+        for i in 0..m {
+            let next = if i + 1 < m { self.s[i + 1] } else { 0.0 };
+            self.s[i] = next + self.b[i + 1] * ud - self.a[i + 1] * y;
+        }
+        if !self.hist.is_empty() {
+            // The oldest entry at `pos` was u[k-N]; overwrite it with u[k].
+            self.hist[self.pos] = u;
+            self.pos = (self.pos + 1) % self.hist.len();
+        }
+    }
+
+    /// `output(u)` then `advance(u)`.
+    #[inline]
+    pub fn step(&mut self, u: f64) -> f64 {
+        let y = self.output(u);
+        self.advance(u);
+        y
+    }
+
+    /// Back to rest.
+    pub fn reset(&mut self) {
+        self.s.iter_mut().for_each(|v| *v = 0.0);
+        self.hist.iter_mut().for_each(|v| *v = 0.0);
+        self.pos = 0;
+    }
+
+    /// Sets the internal state to the steady state with constant input `u0`
+    /// and constant output `y0` (the caller guarantees `y0 = H(1) u0`, or, for
+    /// a controller with an integrator, any `y0` with `u0 = 0`: a bumpless
+    /// start from a trim output).
+    pub fn reset_to_steady_state(&mut self, u0: f64, y0: f64) {
+        let m = self.s.len();
+        let mut acc = 0.0;
+        for i in (0..m).rev() {
+            acc += self.b[i + 1] * u0 - self.a[i + 1] * y0;
+            self.s[i] = acc;
+        }
+        self.hist.iter_mut().for_each(|v| *v = u0);
+        self.pos = 0;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zoh_integrator() {
+        let d = c2d(&TransferFunction::integrator(), 0.1, Method::Zoh).unwrap();
+        // T z^{-1} / (1 - z^{-1})
+        assert!((d.num()[0]).abs() < 1e-15);
+        approx::assert_relative_eq!(d.num()[1], 0.1, max_relative = 1e-14);
+        approx::assert_relative_eq!(d.den()[1], -1.0, max_relative = 1e-14);
+    }
+
+    #[test]
+    fn difference_equation_integer_delay() {
+        let g = TransferFunction::from_descending(&[1.0], &[1.0], 0.02).unwrap();
+        let d = c2d(&g, 0.01, Method::Zoh).unwrap();
+        assert_eq!(d.delay_samples(), 2);
+        let mut e = DifferenceEquation::new(&d);
+        let y: Vec<f64> = (1..=5).map(|k| e.step(k as f64)).collect();
+        assert_eq!(y, vec![0.0, 0.0, 1.0, 2.0, 3.0]);
+    }
+
+    #[test]
+    fn bumpless_integrator_start() {
+        let pi = TransferFunction::from_descending(&[2.0, 3.0], &[1.0, 0.0], 0.0).unwrap();
+        let d = c2d(
+            &pi,
+            0.01,
+            Method::Tustin {
+                prewarp_rad_s: None,
+            },
+        )
+        .unwrap();
+        let mut k = DifferenceEquation::new(&d);
+        k.reset_to_steady_state(0.0, 0.7);
+        for _ in 0..5 {
+            approx::assert_relative_eq!(k.step(0.0), 0.7, max_relative = 1e-14);
+        }
+    }
+
+    #[test]
+    fn tustin_rejects_fractional_delay() {
+        let g = TransferFunction::from_descending(&[1.0], &[1.0, 1.0], 0.0632).unwrap();
+        let e = c2d(
+            &g,
+            0.01,
+            Method::Tustin {
+                prewarp_rad_s: None,
+            },
+        )
+        .unwrap_err();
+        assert!(matches!(e, LtiError::FractionalDelay { .. }));
+        assert!(c2d(&g, 0.01, Method::Zoh).is_ok());
+    }
+}
