@@ -5,11 +5,14 @@
 //!
 //! - [`spec`]: the TOML campaign specification and its validation.
 //! - [`plan`]: sampling (grid, random, Latin hypercube) and per-run seeds.
+//! - [`flight_eval`]: the real evaluator: flights on the linear or JSBSim
+//!   plant, nonlinear margins by bisection and sine injection, linear margins.
 //! - [`record`]: one run's row and the [`RunEvaluator`] interface.
 //! - [`exec`]: rayon execution, streaming crash-safe CSV, resume, shards,
 //!   merge.
 //! - [`summary`]: percentiles, failure rate, worst runs, margin deltas, and
 //!   the plots.
+//! - [`plots`]: heat maps over speed x delay, histograms, margin scatter.
 //!
 //! ## References
 //! - M. D. McKay, R. J. Beckman, W. J. Conover, "A comparison of three
@@ -21,16 +24,20 @@
 
 mod error;
 pub mod exec;
+pub mod flight_eval;
 pub mod plan;
+pub mod plots;
 pub mod record;
 pub mod spec;
 pub mod summary;
 
 pub use error::CampaignError;
 pub use exec::{merge_shards, run_campaign, ExecOptions, ExecOutcome, Manifest, Shard};
+pub use flight_eval::FlightEvaluator;
 pub use plan::{expand, run_seed, RunParams};
 pub use record::{Margins, RunEvaluator, RunOutcome, RunRecord};
 pub use spec::CampaignSpec;
+pub use summary::{summarize, write_reports, Summary};
 
 /// The embedded default campaign (`campaigns/default.toml`), used when
 /// `imcpitch campaign` is given no file.

@@ -1,1 +1,213 @@
-//! Plots of a campaign (drawn by `crate::report`).
+//! The campaign's plots, per scheme x plant: heat maps over trim speed x
+//! command delay (settling time, measured margins, margin deltas),
+//! histograms, and nonlinear-against-linear margin scatter plots. This file
+//! only arranges the rows into plot data; `crate::report` draws.
+//!
+//! Heat-map cells: the runs whose speed and delay fall in the cell (the
+//! distinct grid values when there are at most 12 of them, otherwise 8 equal
+//! bins), reduced to the *median* over the completed flights of the cell
+//! (other dispersions vary inside a cell); a cell with no completed flight
+//! is NaN, drawn grey and labelled "fail".
+
+use std::path::Path;
+
+use super::record::RunRecord;
+use super::summary::percentile_sorted;
+use crate::report::{
+    heatmap, histogram, scatter, Heatmap, Histogram, RefLine, ScatterPlot, ScatterSeries,
+};
+
+type Col = (&'static str, &'static str, fn(&RunRecord) -> f64);
+
+/// Heat-map quantities: file stem, label (unit), accessor.
+const HEAT: [Col; 7] = [
+    ("ts_s", "settling time (s)", |r| r.ts_s),
+    ("nl_dm_s", "measured delay margin (s)", |r| r.nl_dm_s),
+    ("nl_gm_up_db", "measured upper gain margin (dB)", |r| r.nl_gm_up_db),
+    ("nl_pm_deg", "measured phase margin (deg)", |r| r.nl_pm_deg),
+    ("d_lp_dm_s", "delay margin: measured - linearisation (s)", |r| r.d_lp_dm_s),
+    ("d_lp_pm_deg", "phase margin: measured - linearisation (deg)", |r| r.d_lp_pm_deg),
+    ("d_lq_dm_s", "delay margin: measured - nominal Q_d (s)", |r| r.d_lq_dm_s),
+];
+
+const HIST: [Col; 5] = [
+    ("ts_s", "settling time (s)", |r| r.ts_s),
+    ("nl_dm_s", "measured delay margin (s)", |r| r.nl_dm_s),
+    ("nl_pm_deg", "measured phase margin (deg)", |r| r.nl_pm_deg),
+    ("d_lp_dm_s", "delay margin: measured - linearisation (s)", |r| r.d_lp_dm_s),
+    ("d_lp_pm_deg", "phase margin: measured - linearisation (deg)", |r| r.d_lp_pm_deg),
+];
+
+type Pair = (&'static str, &'static str, fn(&RunRecord) -> (f64, f64, f64));
+
+const SCATTER: [Pair; 4] = [
+    ("dm", "delay margin (s)", |r| (r.nl_dm_s, r.lp_dm_s, r.lq_dm_s)),
+    ("pm", "phase margin (deg)", |r| (r.nl_pm_deg, r.lp_pm_deg, r.lq_pm_deg)),
+    ("gm_up", "upper gain margin (dB)", |r| (r.nl_gm_up_db, r.lp_gm_up_db, r.lq_gm_up_db)),
+    ("wc", "crossover frequency (rad/s)", |r| (r.nl_wc_rad_s, r.lp_wc_rad_s, r.lq_wc_rad_s)),
+];
+
+/// Cell edges/centres of one heat-map axis.
+struct Bins {
+    centres: Vec<f64>,
+    exact: bool,
+    lo: f64,
+    width: f64,
+}
+
+impl Bins {
+    fn of(values: &[f64]) -> Option<Bins> {
+        let mut d: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+        d.sort_by(f64::total_cmp);
+        d.dedup();
+        if d.len() < 2 {
+            return None;
+        }
+        if d.len() <= 12 {
+            return Some(Bins {
+                centres: d,
+                exact: true,
+                lo: 0.0,
+                width: 0.0,
+            });
+        }
+        let (lo, hi) = (d[0], d[d.len() - 1]);
+        let n = 8;
+        let width = (hi - lo) / n as f64;
+        Some(Bins {
+            centres: (0..n).map(|i| lo + width * (i as f64 + 0.5)).collect(),
+            exact: false,
+            lo,
+            width,
+        })
+    }
+
+    fn index(&self, v: f64) -> Option<usize> {
+        if self.exact {
+            self.centres.iter().position(|c| *c == v)
+        } else {
+            let k = ((v - self.lo) / self.width).floor();
+            (k.is_finite()).then(|| (k.max(0.0) as usize).min(self.centres.len() - 1))
+        }
+    }
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    // +-inf are kept (a margin not found is the cell's answer if it is the
+    // median); NaN never reaches here.
+    v.sort_by(f64::total_cmp);
+    if v.iter().all(|x| x.is_finite()) {
+        percentile_sorted(&v, 50.0)
+    } else {
+        v[v.len() / 2]
+    }
+}
+
+/// Draws every plot of one group into `dir`, file names prefixed by
+/// `prefix`. Returns the files written and notes on plots left out (no
+/// finite data, speed or delay not swept).
+pub fn draw_group(dir: &Path, prefix: &str, title: &str, rows: &[&RunRecord]) -> (Vec<String>, Vec<String>) {
+    let mut files = Vec::new();
+    let mut notes = Vec::new();
+    let ok: Vec<&RunRecord> = rows.iter().copied().filter(|r| r.ok()).collect();
+    let speeds: Vec<f64> = rows.iter().map(|r| r.speed_m_s).collect();
+    let delays: Vec<f64> = rows.iter().map(|r| r.delay_s).collect();
+    match (Bins::of(&speeds), Bins::of(&delays)) {
+        (Some(xb), Some(yb)) => {
+            for (stem, label, f) in HEAT {
+                let mut cells: Vec<Vec<Vec<f64>>> = vec![vec![Vec::new(); xb.centres.len()]; yb.centres.len()];
+                for r in &ok {
+                    let v = f(r);
+                    if v.is_nan() {
+                        continue;
+                    }
+                    if let (Some(i), Some(j)) = (xb.index(r.speed_m_s), yb.index(r.delay_s)) {
+                        cells[j][i].push(v);
+                    }
+                }
+                let z: Vec<Vec<f64>> = cells
+                    .into_iter()
+                    .map(|row| row.into_iter().map(|c| if c.is_empty() { f64::NAN } else { median(c) }).collect())
+                    .collect();
+                if z.iter().flatten().all(|v| !v.is_finite()) {
+                    notes.push(format!("heat map of {stem}: no finite value"));
+                    continue;
+                }
+                let name = format!("{prefix}heatmap-{stem}.svg");
+                let plot = Heatmap {
+                    title: format!("{title}: {label}"),
+                    x_label: "trim speed (m/s)".into(),
+                    y_label: "command delay (s)".into(),
+                    x_values: xb.centres.clone(),
+                    y_values: yb.centres.clone(),
+                    z,
+                    colorbar_label: label.into(),
+                    digits: 3,
+                    ..Default::default()
+                };
+                match heatmap(dir.join(&name), &plot) {
+                    Ok(()) => files.push(name),
+                    Err(e) => notes.push(format!("heat map of {stem}: {e}")),
+                }
+            }
+        }
+        _ => notes.push("heat maps need both speed and delay swept".into()),
+    }
+    for (stem, label, f) in HIST {
+        let values: Vec<f64> = ok.iter().map(|r| f(r)).collect();
+        if !values.iter().any(|v| v.is_finite()) {
+            notes.push(format!("histogram of {stem}: no finite value"));
+            continue;
+        }
+        let name = format!("{prefix}hist-{stem}.svg");
+        let vlines = if stem.starts_with("d_") {
+            vec![RefLine::new(0.0, "linear prediction")]
+        } else {
+            Vec::new()
+        };
+        let plot = Histogram {
+            title: format!("{title}: {label}"),
+            x_label: label.into(),
+            values,
+            bins: (ok.len() as f64).sqrt().ceil().clamp(5.0, 30.0) as usize,
+            vlines,
+            size: None,
+        };
+        match histogram(dir.join(&name), &plot) {
+            Ok(()) => files.push(name),
+            Err(e) => notes.push(format!("histogram of {stem}: {e}")),
+        }
+    }
+    for (stem, label, f) in SCATTER {
+        let pts: Vec<(f64, f64, f64)> = ok.iter().map(|r| f(r)).collect();
+        let lp: Vec<(f64, f64)> = pts.iter().map(|p| (p.1, p.0)).filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+        let lq: Vec<(f64, f64)> = pts.iter().map(|p| (p.2, p.0)).filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+        let series: Vec<ScatterSeries> = [("vs JSBSim linearisation", lp, 0), ("vs nominal Q_d", lq, 1)]
+            .into_iter()
+            .filter(|(_, p, _)| !p.is_empty())
+            .map(|(n, points, c)| ScatterSeries {
+                name: n.into(),
+                points,
+                color: Some(c),
+            })
+            .collect();
+        if series.is_empty() {
+            notes.push(format!("scatter of {stem}: no run with both margins finite"));
+            continue;
+        }
+        let name = format!("{prefix}scatter-{stem}.svg");
+        let plot = ScatterPlot {
+            title: format!("{title}: {label}, measured against linear"),
+            x_label: format!("linear {label}"),
+            y_label: format!("measured (nonlinear) {label}"),
+            series,
+            diagonal: true,
+            size: None,
+        };
+        match scatter(dir.join(&name), &plot) {
+            Ok(()) => files.push(name),
+            Err(e) => notes.push(format!("scatter of {stem}: {e}")),
+        }
+    }
+    (files, notes)
+}

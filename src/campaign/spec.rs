@@ -14,7 +14,7 @@
 //! plants = ["identified"]       # identified | physical | linear
 //!
 //! [flight]
-//! scenario = "small"            # paper | small | doublet | turbulence
+//! scenario = "small"            # paper | paper-step | small | doublet | turbulence
 //! duration_s = 6.0
 //! autopilot_rate_hz = 200.0
 //! jsbsim_rate_hz = 1000.0
@@ -225,6 +225,8 @@ impl PlantName {
 pub enum ScenarioName {
     /// pi/6 step, eta at 3.5 s, rho at 4.5 s (sec. 6).
     Paper,
+    /// The paper's pi/6 step without disturbances.
+    PaperStep,
     /// Small step (linear regime).
     Small,
     /// Elevon-reference doublet.
@@ -238,6 +240,7 @@ impl ScenarioName {
     pub fn id(self) -> &'static str {
         match self {
             ScenarioName::Paper => "paper",
+            ScenarioName::PaperStep => "paper-step",
             ScenarioName::Small => "small",
             ScenarioName::Doublet => "doublet",
             ScenarioName::Turbulence => "turbulence",
@@ -371,6 +374,7 @@ pub struct MarginSpec {
     /// Duration of each probe flight of the bisections (s).
     pub probe_duration_s: f64,
     /// Amplitude of the probe's reference step (rad): small, to stay linear.
+    /// The detector's absolute floor is 2 % of it (the settling band).
     pub probe_step_rad: f64,
     /// Bisection iterations on the gain (each is one probe flight).
     pub gain_iterations: u32,
@@ -384,8 +388,9 @@ pub struct MarginSpec {
     pub max_extra_delay_s: f64,
     /// Window length of the instability detector (s).
     pub detector_window_s: f64,
-    /// Detector: unstable if the last window's oscillation amplitude exceeds
-    /// this fraction of the first window's.
+    /// Detector: unstable if the error envelope of the last window exceeds
+    /// this fraction of the window before it (growth, or a decay slower than
+    /// this ratio per window).
     pub detector_ratio: f64,
     /// Frequency-response points around the predicted crossover.
     pub frequency_points: usize,
@@ -410,8 +415,8 @@ impl Default for MarginSpec {
             gain_max: 8.0,
             gain_min: 0.05,
             max_extra_delay_s: 0.5,
-            detector_window_s: 1.0,
-            detector_ratio: 0.5,
+            detector_window_s: 1.25,
+            detector_ratio: 0.9,
             frequency_points: 5,
             frequency_span: 2.0,
             injection_amplitude: 0.02,

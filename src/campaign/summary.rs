@@ -530,6 +530,42 @@ was found inside the searched range (see `[margins]` of the spec).
 
 ";
 
+/// Summarises `rows`, draws the plots of every scheme x plant group and
+/// writes `summary.json` and `summary.md` into `dir`. A plot that cannot be
+/// drawn (no finite data) is listed in the Markdown, not an error. Returns
+/// the summary and the plot files.
+///
+/// # Errors
+/// Report errors naming the file.
+pub fn write_reports(
+    dir: &Path,
+    spec: &CampaignSpec,
+    evaluator: &str,
+    rows: &[RunRecord],
+    timing: Option<&str>,
+) -> Result<(Summary, Vec<String>), CampaignError> {
+    let s = summarize(spec, evaluator, rows);
+    let mut files = Vec::new();
+    let mut notes = Vec::new();
+    for g in &s.groups {
+        let group: Vec<&RunRecord> = rows
+            .iter()
+            .filter(|r| r.scheme == g.scheme && r.plant == g.plant)
+            .collect();
+        let prefix = format!("{}-{}-", g.scheme.id(), g.plant.id());
+        let title = format!("{} on {}", g.scheme.id(), g.plant.id());
+        let (f, n) = super::plots::draw_group(dir, &prefix, &title, &group);
+        files.extend(f);
+        notes.extend(n.into_iter().map(|n| format!("{title}: {n}")));
+    }
+    let mut timing_text = timing.map(str::to_string).unwrap_or_default();
+    if !notes.is_empty() {
+        timing_text.push_str(&format!("\n\nPlots left out: {}.", notes.join("; ")));
+    }
+    write_summary(dir, &s, &files, Some(timing_text.as_str()).filter(|t| !t.is_empty()))?;
+    Ok((s, files))
+}
+
 /// Writes `summary.json` and `summary.md` into `dir`.
 ///
 /// # Errors

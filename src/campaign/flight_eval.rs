@@ -1,0 +1,661 @@
+//! The real evaluator: each run flies the autopilot on the linear or the
+//! JSBSim plant ([`crate::flight::fly_with`]) and measures the loop's
+//! robustness margins *in the loop*, beside the linear design's margins of
+//! the same loop.
+//!
+//! # What one run does
+//! 1. Builds the plant at the run's conditions (trim speed, command delay,
+//!    dispersions) and the scheme's autopilot (rate, rate limit, sensor noise
+//!    seeded with the run's seed).
+//! 2. Flies the spec's scenario (the paper's disturbance amplitudes and the
+//!    run's turbulence and gust replacing the scenario's own when given):
+//!    Table 2 metrics, saturation time, minimum airspeed, maximum alpha,
+//!    failure reason.
+//! 3. Linear margins of the loop broken at the plant input,
+//!    `L_u = P (C_q + C_r K_Theta / s)` ([`loop_at_plant_input`]), with `P`
+//!    the nominal `Q_d` (its rational part with the run's delay) and with `P`
+//!    the plant's linearisation at the run's trim and delay.
+//! 4. Nonlinear margins (optional), in the same loop, same break point, in
+//!    calm air with ideal sensors (probes measure the loop, not the weather),
+//!    excited by a small reference step:
+//!    - upper gain margin: bisection on a gain `k > 1` at the plant input;
+//!    - lower gain-reduction margin: bisection on `k < 1`;
+//!    - delay margin: bisection on an extra delay at the plant input;
+//!    - phase margin and crossover frequency: sine injection at the plant
+//!      input at `frequency_points` log-spaced frequencies around the
+//!      linear crossover (a sinestream, as Simulink's `frestimate`), one
+//!      flight each; after `settle_cycles` the applied command `u_c` and the
+//!      plant input `u_p` are correlated with `e^{-j w t}` over
+//!      `measure_cycles` whole periods, `L(jw) = -U_c(jw) / U_p(jw)`; the
+//!      crossover `|L| = 1` is interpolated linearly in `log |L|` against
+//!      `log w`, the phase margin is `180 deg + arg L` there.
+//!
+//! # Instability detector
+//! A probe flight is *unstable* if it fails (envelope exit, NaN, sustained
+//! saturation: [`crate::flight::EnvelopeLimits`]) or if the tracking-error
+//! envelope `A = max |r - theta|` over the last detector window exceeds both
+//! `detector_ratio` times the envelope of the window before it and a floor
+//! of 2 % of the probe step (the settling band). A growing oscillation, a
+//! saturated limit cycle (ratio near 1) and a diverging drift all trip it; a
+//! settled loop (envelope inside the band) never does. Its bias: a stable
+//! loop whose slowest mode decays by less than `detector_ratio` per window
+//! (decay rate `sigma < ln(1/ratio)/window`, 0.084 1/s by default) is called
+//! unstable, so the measured margins sit slightly *inside* the true ones.
+//!
+//! # Bisection
+//! Each margin is bracketed first from the linear prediction (a factor 1.5
+//! on either side, widened by doubling up to the spec's bounds when the
+//! bracket is wrong), then bisected `gain_iterations` / `delay_iterations`
+//! times (in `log k` for the gains); the result is the middle of the final
+//! bracket. Stability is assumed monotonic in the gain and in the delay
+//! inside the searched range. A margin not found inside the bounds is `inf`
+//! (`-inf` for the lower gain margin).
+
+use num_complex::Complex64;
+
+use super::plan::RunParams;
+use super::record::{Margins, RunEvaluator, RunOutcome};
+use super::spec::{CampaignSpec, FlightSpec, MarginSpec, PlantName, ScenarioName, SchemeName};
+use super::CampaignError;
+use crate::autopilot::{ActuatorConfig, Autopilot, AutopilotConfig, SensorConfig};
+use crate::design::structure::loop_at_plant_input;
+use crate::design::{design_scheme, DesignParameters, Scheme, SchemeDesign};
+use crate::flight::{
+    fly_with, FlightOptions, Gust, Injection, LinearPlant, LoopBreak, Plant, Reference, Scenario,
+    ScenarioKind, Sine, Trace, Turbulence, TurbulenceModel,
+};
+use crate::lti::{all_margins, FreqResponse, StepInfoOptions, TimeResponse, TransferFunction};
+
+/// Frequency range of the linear margins (rad/s): two decades below and
+/// one above the paper's band of interest, 2-40 rad/s.
+const LINEAR_RANGE_RAD_S: (f64, f64) = (0.02, 400.0);
+
+/// Fraction of the probe step used as the detector's absolute floor (the
+/// 2 % settling band of Table 2).
+const DETECTOR_FLOOR_FRACTION: f64 = 0.02;
+
+/// Bracket factor around the linear prediction before bisecting.
+const BRACKET_FACTOR: f64 = 1.5;
+
+/// The flight evaluator (see the module docs).
+#[derive(Debug, Clone)]
+pub struct FlightEvaluator {
+    qd: TransferFunction,
+    designs: Vec<(SchemeName, SchemeDesign)>,
+    flight: FlightSpec,
+    margins: MarginSpec,
+}
+
+fn to_scheme(s: SchemeName) -> Scheme {
+    match s {
+        SchemeName::ImcS => Scheme::ImcS,
+        SchemeName::ImcI => Scheme::ImcI,
+        SchemeName::LsI => Scheme::LsI,
+        SchemeName::Pfcd => Scheme::Pfcd,
+    }
+}
+
+fn to_kind(s: ScenarioName) -> ScenarioKind {
+    match s {
+        ScenarioName::Paper => ScenarioKind::Paper,
+        ScenarioName::PaperStep => ScenarioKind::PaperStep,
+        ScenarioName::Small => ScenarioKind::Small,
+        ScenarioName::Doublet => ScenarioKind::Doublet,
+        ScenarioName::Turbulence => ScenarioKind::Turbulence,
+    }
+}
+
+/// Headline margins of a linear loop: the smallest upper gain margin above
+/// 1 and the largest reduction margin below 1 over all phase crossovers,
+/// the smallest delay margin, the phase margin of smallest magnitude and
+/// its crossover frequency. No crossing: `inf` / `-inf`, frequency NaN.
+pub fn linear_margins(l: &impl FreqResponse) -> Result<Margins, String> {
+    let m = all_margins(l, LINEAR_RANGE_RAD_S.0, LINEAR_RANGE_RAD_S.1).map_err(|e| e.to_string())?;
+    let up = m
+        .phase_crossovers
+        .iter()
+        .filter(|p| p.gain_margin > 1.0)
+        .map(|p| p.gain_margin_db)
+        .fold(f64::INFINITY, f64::min);
+    let low = m
+        .phase_crossovers
+        .iter()
+        .filter(|p| p.gain_margin < 1.0)
+        .map(|p| p.gain_margin_db)
+        .fold(f64::NEG_INFINITY, f64::max);
+    Ok(Margins {
+        gm_up_db: up,
+        gm_low_db: low,
+        dm_s: m.delay_margin_s,
+        pm_deg: m.phase_margin_deg,
+        wc_rad_s: m.w_gc_rad_s,
+    })
+}
+
+/// Table 2 metrics of a flight's pitch angle: `step_info` with the step
+/// amplitude as steady state and the 2 % band, over the tracking window
+/// (up to the first disturbance, or the whole flight).
+struct FlightMetrics {
+    ts_s: f64,
+    undershoot_rad: f64,
+    peak_rad: f64,
+    tzc_s: f64,
+    ss_error_rad: f64,
+    rejects: bool,
+}
+
+fn flight_metrics(trace: &Trace, scenario: &Scenario) -> FlightMetrics {
+    let t_end = [scenario.eta.map(|d| d.t_s), scenario.rho.map(|d| d.t_s)]
+        .into_iter()
+        .flatten()
+        .fold(scenario.duration_s, f64::min);
+    let n = trace.t_s.iter().take_while(|&&t| t < t_end).count().max(1).min(trace.len());
+    let amp = scenario.reference.step_amplitude_rad();
+    let mean_err = |from: usize, to: usize| -> f64 {
+        let k = to.saturating_sub(from).max(1);
+        (from..to)
+            .map(|i| trace.reference_rad[i] - trace.theta_rad[i])
+            .sum::<f64>()
+            / k as f64
+    };
+    let tail = (0.2 / trace.ts_s).round() as usize;
+    match amp {
+        Some(a) if trace.len() > 1 => {
+            let resp = TimeResponse {
+                t_s: trace.t_s[..n].to_vec(),
+                y: trace.theta_rad[..n].to_vec(),
+            };
+            let info = crate::lti::step_info(
+                &resp,
+                &StepInfoOptions {
+                    steady_state: Some(a),
+                    ..Default::default()
+                },
+            );
+            let ss = mean_err(n.saturating_sub(tail), n);
+            let len = trace.len();
+            let end_err = mean_err(len.saturating_sub(tail), len).abs();
+            let disturbed = scenario.eta.is_some() || scenario.rho.is_some();
+            FlightMetrics {
+                ts_s: info.settling_time_s,
+                undershoot_rad: info.undershoot_peak,
+                peak_rad: info.overshoot_peak,
+                tzc_s: info.zero_crossing_time_s,
+                ss_error_rad: ss,
+                rejects: disturbed && trace.completed() && end_err <= 0.02 * a.abs(),
+            }
+        }
+        _ => FlightMetrics {
+            ts_s: f64::NAN,
+            undershoot_rad: f64::NAN,
+            peak_rad: f64::NAN,
+            tzc_s: f64::NAN,
+            ss_error_rad: if trace.is_empty() {
+                f64::NAN
+            } else {
+                mean_err(trace.len().saturating_sub(tail), trace.len())
+            },
+            rejects: false,
+        },
+    }
+}
+
+/// Fourier coefficient of `x` at `omega` over samples `[i0, i1)`.
+fn fourier(t: &[f64], x: &[f64], omega: f64, i0: usize, i1: usize) -> Complex64 {
+    (i0..i1)
+        .map(|i| x[i] * Complex64::from_polar(1.0, -omega * t[i]))
+        .sum()
+}
+
+/// The crossover `|L| = 1` of a measured frequency response, interpolated
+/// linearly in log-magnitude against log-frequency, and the phase margin
+/// there (phase unwrapped from the first point). `None` if `|L|` does not
+/// cross 1 between the points.
+pub fn crossover(points: &[(f64, Complex64)]) -> Option<(f64, f64)> {
+    let mut phase: Vec<f64> = points.iter().map(|p| p.1.arg()).collect();
+    crate::lti::unwrap_phase_rad(&mut phase);
+    for i in 1..points.len() {
+        let (w0, l0) = points[i - 1];
+        let (w1, l1) = points[i];
+        let (m0, m1) = (l0.norm().ln(), l1.norm().ln());
+        if !(m0.is_finite() && m1.is_finite()) || (m0 > 0.0) == (m1 > 0.0) {
+            continue;
+        }
+        let f = m0 / (m0 - m1);
+        let wc = (w0.ln() + f * (w1.ln() - w0.ln())).exp();
+        let ph = phase[i - 1] + f * (phase[i] - phase[i - 1]);
+        let pm = (ph.to_degrees() + 180.0).rem_euclid(360.0);
+        let pm = if pm >= 180.0 { pm - 360.0 } else { pm };
+        return Some((wc, pm));
+    }
+    None
+}
+
+/// Probe flights of one run: the plant, the autopilot and the probe
+/// scenario, plus counters.
+struct Prober<'a> {
+    plant: &'a mut dyn Plant,
+    autopilot: &'a mut Autopilot,
+    probe: Scenario,
+    spec: &'a MarginSpec,
+    ratio: u64,
+    flights: u32,
+    steps: u64,
+}
+
+impl Prober<'_> {
+    fn fly(&mut self, scenario: &Scenario, brk: LoopBreak) -> Result<Trace, String> {
+        let opts = FlightOptions {
+            loop_break: brk,
+            envelope: None,
+        };
+        let tr = fly_with(&mut *self.plant, self.autopilot, scenario, &opts).map_err(|e| e.to_string())?;
+        self.flights += 1;
+        self.steps += (tr.len().saturating_sub(1)) as u64 * self.ratio;
+        Ok(tr)
+    }
+
+    /// The detector of the module docs.
+    fn unstable(&mut self, gain: f64, extra_delay_s: f64) -> Result<bool, String> {
+        let probe = self.probe.clone();
+        let tr = self.fly(
+            &probe,
+            LoopBreak {
+                gain,
+                extra_delay_s,
+                injection: Injection::default(),
+            },
+        )?;
+        if tr.failure.is_some() {
+            return Ok(true);
+        }
+        let w = ((self.spec.detector_window_s / tr.ts_s).round() as usize).max(1);
+        let n = tr.len();
+        if n < 2 * w {
+            return Ok(true);
+        }
+        let env = |a: usize, b: usize| {
+            (a..b).fold(0.0f64, |m, i| m.max((tr.reference_rad[i] - tr.theta_rad[i]).abs()))
+        };
+        let last = env(n - w, n);
+        let prev = env(n - 2 * w, n - w);
+        let floor = DETECTOR_FLOOR_FRACTION * self.spec.probe_step_rad;
+        Ok(!last.is_finite() || last > floor.max(self.spec.detector_ratio * prev))
+    }
+
+    /// Finds the stability boundary between `stable_at` (known stable) and
+    /// the search bound `hard`, starting from the linear `guess`: brackets
+    /// it (a factor [`BRACKET_FACTOR`] on either side of the guess, then
+    /// doubling towards `hard`), then bisects `iterations` times, in log
+    /// scale when `log` (gains), arithmetically otherwise (delays, which
+    /// start from 0). `None` if still stable at `hard`.
+    fn boundary(
+        &mut self,
+        stable_at: f64,
+        hard: f64,
+        guess: f64,
+        iterations: u32,
+        log: bool,
+        unstable: &mut dyn FnMut(&mut Self, f64) -> Result<bool, String>,
+    ) -> Result<Option<f64>, String> {
+        let up = hard > stable_at;
+        let inside = |x: f64| {
+            x.is_finite() && if up { x > stable_at && x < hard } else { x < stable_at && x > hard }
+        };
+        let clamp = |x: f64| if up { x.min(hard) } else { x.max(hard) };
+        // Multiplicative steps away from / towards `stable_at`.
+        let grow = |x: f64, f: f64| clamp(if up { x * f } else { x / f });
+        let shrink = |x: f64, f: f64| if up { x / f } else { x * f };
+        let g = if inside(guess) { guess } else { hard };
+        let mut s = stable_at;
+        let mut u = f64::NAN;
+        let inner = shrink(g, BRACKET_FACTOR);
+        if inside(inner) {
+            if unstable(self, inner)? {
+                u = inner;
+            } else {
+                s = inner;
+            }
+        }
+        if u.is_nan() {
+            let mut cand = grow(g, BRACKET_FACTOR);
+            loop {
+                if unstable(self, cand)? {
+                    u = cand;
+                    break;
+                }
+                if cand == hard {
+                    return Ok(None);
+                }
+                s = cand;
+                cand = grow(cand, 2.0);
+            }
+        }
+        let mid = |a: f64, b: f64| if log { (a * b).sqrt() } else { 0.5 * (a + b) };
+        for _ in 0..iterations {
+            let m = mid(s, u);
+            if unstable(self, m)? {
+                u = m;
+            } else {
+                s = m;
+            }
+        }
+        Ok(Some(mid(s, u)))
+    }
+}
+
+impl FlightEvaluator {
+    /// Designs every scheme of the spec from the identified `Q_d` with the
+    /// paper's parameters.
+    ///
+    /// # Errors
+    /// [`CampaignError::Setup`] if a design fails.
+    pub fn new(spec: &CampaignSpec, _file: &str) -> Result<Self, CampaignError> {
+        let qd = crate::design::models::identified_qd().map_err(|e| CampaignError::Setup(e.to_string()))?;
+        let p = DesignParameters::default();
+        let designs = spec
+            .schemes
+            .iter()
+            .map(|&s| {
+                design_scheme(to_scheme(s), &qd, &p)
+                    .map(|d| (s, d))
+                    .map_err(|e| CampaignError::Setup(format!("design of {}: {e}", s.id())))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Self {
+            qd,
+            designs,
+            flight: spec.flight.clone(),
+            margins: spec.margins.clone(),
+        })
+    }
+
+    fn design(&self, s: SchemeName) -> Option<&SchemeDesign> {
+        self.designs.iter().find(|(n, _)| *n == s).map(|(_, d)| d)
+    }
+
+    fn dt_s(&self) -> f64 {
+        1.0 / self.flight.jsbsim_rate_hz
+    }
+
+    /// The plant of a run and its linearisation (the linear plant is its own).
+    fn plant(&self, p: &RunParams) -> Result<(Box<dyn Plant>, TransferFunction), String> {
+        match p.plant {
+            PlantName::Linear => {
+                let plant = LinearPlant::new(&self.qd, p.delay_s, self.dt_s()).map_err(|e| e.to_string())?;
+                let lin = self.qd.rational_part().with_delay(p.delay_s).map_err(|e| e.to_string())?;
+                Ok((Box::new(plant), lin))
+            }
+            PlantName::Identified | PlantName::Physical => Err(format!(
+                "the JSBSim plant ({}) is not available in this build",
+                p.plant.id()
+            )),
+        }
+    }
+
+    fn autopilot(&self, design: &SchemeDesign, p: &RunParams, noise: bool) -> Result<Autopilot, String> {
+        let cfg = AutopilotConfig {
+            rate_hz: self.flight.autopilot_rate_hz,
+            actuator: ActuatorConfig {
+                rate_limit_norm_per_s: p.rate_limit_per_s.is_finite().then_some(p.rate_limit_per_s),
+                ..ActuatorConfig::default()
+            },
+            sensors: if noise {
+                SensorConfig {
+                    q_noise_std_rad_s: p.noise_q_rad_s,
+                    theta_noise_std_rad: p.noise_theta_rad,
+                    ..SensorConfig::default()
+                }
+            } else {
+                SensorConfig::default()
+            },
+            seed: p.seed,
+            ..AutopilotConfig::default()
+        };
+        Autopilot::new(design, &cfg).map_err(|e| e.to_string())
+    }
+
+    /// The run's scenario: the spec's, with the run's duration, disturbance
+    /// amplitudes (where the scenario has eta / rho) and atmosphere (where
+    /// the run sets turbulence or a gust).
+    fn scenario(&self, p: &RunParams, kind: ScenarioName) -> Scenario {
+        let mut s = to_kind(kind).scenario();
+        s.duration_s = self.flight.duration_s;
+        if let Some(eta) = s.eta.as_mut() {
+            eta.amplitude = p.eta_rad_s;
+        }
+        if let Some(rho) = s.rho.as_mut() {
+            rho.amplitude = p.rho_rad;
+        }
+        if p.turbulence_severity > 0.0 || p.turbulence_w20_m_s > 0.0 {
+            s.atmosphere.turbulence = Some(Turbulence {
+                model: TurbulenceModel::Milspec,
+                windspeed_20ft_m_s: p.turbulence_w20_m_s,
+                severity: p.turbulence_severity as u8,
+            });
+        }
+        if p.gust_m_s != 0.0 {
+            s.atmosphere.gust = Some(Gust {
+                t_s: 2.0,
+                rise_s: 0.25,
+                hold_s: 0.5,
+                fall_s: 0.25,
+                down_m_s: -p.gust_m_s,
+            });
+        }
+        s
+    }
+
+    fn run(&self, p: &RunParams) -> Result<RunOutcome, String> {
+        let design = self
+            .design(p.scheme)
+            .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
+        let (mut plant, lin) = self.plant(p)?;
+        let mut ap = self.autopilot(design, p, true)?;
+        let ratio = (self.flight.jsbsim_rate_hz / self.flight.autopilot_rate_hz).round() as u64;
+        let scenario = self.scenario(p, self.flight_scenario());
+        let tr = fly_with(&mut *plant, &mut ap, &scenario, &FlightOptions::default()).map_err(|e| e.to_string())?;
+        let fm = flight_metrics(&tr, &scenario);
+        let mut out = RunOutcome {
+            failure: tr.failure.as_ref().map(|f| f.to_string()),
+            failure_time_s: tr.failure.as_ref().map_or(f64::NAN, |f| f.t_s),
+            ts_s: fm.ts_s,
+            undershoot_rad: fm.undershoot_rad,
+            peak_rad: fm.peak_rad,
+            tzc_s: fm.tzc_s,
+            ss_error_rad: fm.ss_error_rad,
+            rejects_disturbances: fm.rejects,
+            saturation_time_s: tr.saturation_time_s(),
+            min_airspeed_m_s: tr.min_airspeed_m_s(),
+            max_alpha_rad: tr.max_alpha_rad(),
+            plant_steps: (tr.len().saturating_sub(1)) as u64 * ratio,
+            ..RunOutcome::default()
+        };
+        let qd_run = self.qd.rational_part().with_delay(p.delay_s).map_err(|e| e.to_string())?;
+        let mut notes = Vec::new();
+        match linear_margins(&loop_at_plant_input(design, &qd_run)) {
+            Ok(m) => out.linear_qd = m,
+            Err(e) => notes.push(format!("linear Q_d margins: {e}")),
+        }
+        match linear_margins(&loop_at_plant_input(design, &lin)) {
+            Ok(m) => out.linear_plant = m,
+            Err(e) => notes.push(format!("linear plant margins: {e}")),
+        }
+        if self.margins.enabled {
+            let mut probe_ap = self.autopilot(design, p, false)?;
+            let mut probe = self.scenario(p, ScenarioName::Small);
+            probe.atmosphere = Default::default();
+            probe.eta = None;
+            probe.rho = None;
+            probe.duration_s = self.margins.probe_duration_s;
+            probe.reference = Reference::Step {
+                amplitude_rad: self.margins.probe_step_rad,
+                t_s: 0.0,
+            };
+            let mut pr = Prober {
+                plant: &mut *plant,
+                autopilot: &mut probe_ap,
+                probe,
+                spec: &self.margins,
+                ratio,
+                flights: 0,
+                steps: 0,
+            };
+            let lin_m = if out.linear_plant.pm_deg.is_finite() {
+                out.linear_plant
+            } else {
+                out.linear_qd
+            };
+            out.nonlinear = measure_margins(&mut pr, &lin_m, &mut notes)?;
+            out.margin_flights = pr.flights;
+            out.plant_steps += pr.steps;
+        }
+        out.note = notes.join("; ");
+        Ok(out)
+    }
+
+    fn flight_scenario(&self) -> ScenarioName {
+        self.flight.scenario
+    }
+}
+
+/// All nonlinear margins of one run (see the module docs).
+fn measure_margins(pr: &mut Prober<'_>, lin: &Margins, notes: &mut Vec<String>) -> Result<Margins, String> {
+    let spec = pr.spec.clone();
+    let mut m = Margins::NAN;
+    if pr.unstable(1.0, 0.0)? {
+        notes.push("nominal loop unstable in the probe: no nonlinear margins".into());
+        return Ok(m);
+    }
+    let db = |k: f64| 20.0 * k.log10();
+    let undb = |d: f64| 10f64.powf(d / 20.0);
+    let gain = |pr: &mut Prober<'_>, k: f64| pr.unstable(k, 0.0);
+    m.gm_up_db = match pr.boundary(1.0, spec.gain_max, undb(lin.gm_up_db), spec.gain_iterations, true, &mut |p, k| gain(p, k))? {
+        Some(k) => db(k),
+        None => {
+            notes.push(format!("upper gain margin beyond {:.1} dB (gain_max)", db(spec.gain_max)));
+            f64::INFINITY
+        }
+    };
+    m.gm_low_db = match pr.boundary(1.0, spec.gain_min, undb(lin.gm_low_db), spec.gain_iterations, true, &mut |p, k| gain(p, k))? {
+        Some(k) => db(k),
+        None => f64::NEG_INFINITY,
+    };
+    m.dm_s = match pr.boundary(0.0, spec.max_extra_delay_s, lin.dm_s, spec.delay_iterations, false, &mut |p, d| p.unstable(1.0, d))? {
+        Some(d) => d,
+        None => {
+            notes.push(format!("delay margin beyond {} s (max_extra_delay_s)", spec.max_extra_delay_s));
+            f64::INFINITY
+        }
+    };
+    // Frequency response at the break around the predicted crossover.
+    let wc0 = if lin.wc_rad_s.is_finite() { lin.wc_rad_s } else { 5.0 };
+    let n = spec.frequency_points;
+    let (a, b) = ((wc0 / spec.frequency_span).ln(), (wc0 * spec.frequency_span).ln());
+    let mut pts = Vec::with_capacity(n);
+    for i in 0..n {
+        let w = (a + (b - a) * i as f64 / (n - 1) as f64).exp();
+        let period = 2.0 * std::f64::consts::PI / w;
+        let settle = spec.settle_cycles as f64 * period;
+        let measure = spec.measure_cycles as f64 * period;
+        let mut sc = pr.probe.clone();
+        sc.reference = Reference::Hold;
+        sc.duration_s = settle + measure;
+        let tr = pr.fly(
+            &sc,
+            LoopBreak {
+                gain: 1.0,
+                extra_delay_s: 0.0,
+                injection: Injection {
+                    sines: vec![Sine {
+                        amplitude_norm: spec.injection_amplitude,
+                        omega_rad_s: w,
+                        phase_rad: 0.0,
+                    }],
+                    start_s: 0.0,
+                    stop_s: None,
+                },
+            },
+        )?;
+        if let Some(f) = &tr.failure {
+            notes.push(format!("sine injection at {w:.2} rad/s failed: {f}"));
+            continue;
+        }
+        let i0 = (settle / tr.ts_s).round() as usize;
+        let i1 = (i0 + (measure / tr.ts_s).round() as usize).min(tr.len());
+        let uc = fourier(&tr.t_s, &tr.elevon_cmd_norm, w, i0, i1);
+        let up = fourier(&tr.t_s, &tr.elevon_plant_norm, w, i0, i1);
+        if up.norm() > 0.0 {
+            pts.push((w, -uc / up));
+        }
+    }
+    match crossover(&pts) {
+        Some((wc, pm)) => {
+            m.wc_rad_s = wc;
+            m.pm_deg = pm;
+        }
+        None => notes.push(format!(
+            "no measured crossover in [{:.2}, {:.2}] rad/s",
+            wc0 / spec.frequency_span,
+            wc0 * spec.frequency_span
+        )),
+    }
+    Ok(m)
+}
+
+impl RunEvaluator for FlightEvaluator {
+    fn name(&self) -> &'static str {
+        "flight"
+    }
+
+    fn check(&self, spec: &CampaignSpec, file: &str) -> Result<(), CampaignError> {
+        let unsupported = |field: &str, message: String| CampaignError::Unsupported {
+            file: file.to_string(),
+            field: field.to_string(),
+            evaluator: "flight",
+            message,
+        };
+        for (i, plant) in spec.plants.iter().enumerate() {
+            if *plant != PlantName::Linear {
+                return Err(unsupported(
+                    &format!("plants[{i}]"),
+                    format!("the JSBSim plant `{}` is not available in this build yet", plant.id()),
+                ));
+            }
+        }
+        let d = &spec.dispersions;
+        let nonzero = |a: &super::spec::Axis| a.grid_values().iter().any(|v| *v != 0.0) || a.is_swept();
+        for (name, axis) in [
+            ("mass_pct", &d.mass_pct),
+            ("iyy_pct", &d.iyy_pct),
+            ("cg_pct", &d.cg_pct),
+            ("elevon_effectiveness_pct", &d.elevon_effectiveness_pct),
+        ] {
+            if nonzero(axis) {
+                return Err(unsupported(
+                    &format!("dispersions.{name}"),
+                    "airframe dispersions need the JSBSim plant's mass/inertia/CG/effectiveness hooks, which this build lacks (rejected, not ignored)".into(),
+                ));
+            }
+        }
+        if spec.plants.contains(&PlantName::Linear) {
+            for (name, axis) in [
+                ("turbulence_severity", &d.turbulence_severity),
+                ("turbulence_w20_m_s", &d.turbulence_w20_m_s),
+                ("gust_m_s", &d.gust_m_s),
+            ] {
+                if nonzero(axis) {
+                    return Err(unsupported(
+                        &format!("dispersions.{name}"),
+                        "the linear plant has no wind input (use a JSBSim plant)".into(),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn evaluate(&self, params: &RunParams) -> RunOutcome {
+        self.run(params).unwrap_or_else(RunOutcome::failed)
+    }
+}

@@ -1,0 +1,365 @@
+//! Campaign tests: determinism across thread counts, shards + merge, kill +
+//! resume, spec validation through the binary, and the measured nonlinear
+//! delay margin against the linear prediction.
+//!
+//! The executor tests use a cheap deterministic evaluator (an analytic loop
+//! `L = k e^{-tau s} / s` whose margins are known in closed form, plus seeded
+//! noise) so that they exercise rayon, streaming, resume and merge in
+//! milliseconds; the binary tests fly the real autopilot on the linear plant.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use imcpitch::campaign::exec::{FINAL_CSV, PARTIAL_CSV};
+use imcpitch::campaign::spec::PlantName;
+use imcpitch::campaign::{
+    merge_shards, run_campaign, CampaignError, CampaignSpec, ExecOptions, Margins, RunEvaluator,
+    RunOutcome, RunParams, Shard,
+};
+use rand::{Rng, SeedableRng};
+
+/// `L(s) = k e^{-tau s} / s` with `k = speed / 6` (rad/s) and `tau` the run's
+/// delay: crossover `w_c = k`, phase margin `90 deg - k tau`, delay margin
+/// `pi/(2k) - tau`, upper gain margin `(pi/2)/(k tau)`. Seeded noise on the
+/// settling time checks that the per-run seed is used; runs with a delay
+/// above 0.14 s fail, run 5 panics (recorded as a failed row).
+struct AnalyticLoop;
+
+impl RunEvaluator for AnalyticLoop {
+    fn name(&self) -> &'static str {
+        "analytic-test"
+    }
+
+    fn evaluate(&self, p: &RunParams) -> RunOutcome {
+        if p.index == 5 {
+            panic!("deliberate panic in run 5");
+        }
+        if p.delay_s > 0.14 {
+            return RunOutcome::failed(format!("pitch-rate runaway (9.0 deg/s) at t = {:.3} s", 1.0 + p.delay_s));
+        }
+        let k = p.speed_m_s / 6.0;
+        let wpc = std::f64::consts::FRAC_PI_2 / p.delay_s;
+        let lin = Margins {
+            gm_up_db: 20.0 * (wpc / k).log10(),
+            gm_low_db: f64::NEG_INFINITY,
+            dm_s: std::f64::consts::FRAC_PI_2 / k - p.delay_s,
+            pm_deg: 90.0 - (k * p.delay_s).to_degrees(),
+            wc_rad_s: k,
+        };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(p.seed);
+        let mut nl = lin;
+        nl.dm_s *= 1.0 + 0.05 * rng.gen::<f64>();
+        RunOutcome {
+            ts_s: 4.0 / k + 0.1 * rng.gen::<f64>(),
+            nonlinear: nl,
+            linear_qd: lin,
+            linear_plant: lin,
+            plant_steps: 1000,
+            ..RunOutcome::default()
+        }
+    }
+}
+
+const SPEC: &str = r#"
+name = "test"
+seed = 42
+sampling = "grid"
+schemes = ["imc-i", "imc-s"]
+plants = ["linear"]
+[flight]
+scenario = "small"
+duration_s = 4.0
+[dispersions]
+speed_m_s = { min = 12.0, max = 24.0, points = 4 }
+delay_s = { values = [0.05, 0.1, 0.15] }
+"#;
+
+fn spec() -> CampaignSpec {
+    CampaignSpec::from_toml(SPEC, "test.toml").expect("test spec is valid")
+}
+
+fn run(dir: &Path, opts: ExecOptions) -> Result<Vec<u8>, CampaignError> {
+    let out = run_campaign(&spec(), SPEC, "test.toml", &AnalyticLoop, dir, &opts)?;
+    Ok(std::fs::read(out.csv).expect("runs.csv exists"))
+}
+
+fn threads(n: usize) -> ExecOptions {
+    ExecOptions {
+        threads: Some(n),
+        ..Default::default()
+    }
+}
+
+#[test]
+fn one_thread_two_threads_and_merged_shards_give_identical_csv() {
+    let tmp = tempfile::tempdir().unwrap();
+    let a = run(&tmp.path().join("t1"), threads(1)).unwrap();
+    let b = run(&tmp.path().join("t2"), threads(2)).unwrap();
+    assert_eq!(a, b, "1 and 2 threads differ");
+    let text = String::from_utf8(a.clone()).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 1 + 24, "header + 4 speeds x 3 delays x 2 schemes");
+    // Ordered by index; the panicking run and the over-delayed runs are rows.
+    for (i, l) in lines[1..].iter().enumerate() {
+        assert!(l.starts_with(&format!("{i},")), "row {i}: {l}");
+    }
+    assert!(lines[6].contains("panic in evaluator: deliberate panic in run 5"));
+    assert_eq!(text.matches(",failed,").count(), 1 + 8, "run 5 + the 8 runs at 0.15 s");
+
+    let shards: Vec<PathBuf> = (0..2).map(|k| tmp.path().join(format!("s{k}"))).collect();
+    for (k, d) in shards.iter().enumerate() {
+        let opts = ExecOptions {
+            threads: Some(2),
+            shard: Some(Shard { k: k as u64, n: 2 }),
+            ..Default::default()
+        };
+        let part = run(d, opts).unwrap();
+        let n = String::from_utf8(part).unwrap().lines().count() - 1;
+        assert_eq!(n, 12);
+    }
+    let merged = tmp.path().join("merged");
+    merge_shards(&shards, &merged).unwrap();
+    assert_eq!(std::fs::read(merged.join(FINAL_CSV)).unwrap(), a, "merged shards differ");
+
+    // A shard given twice, or one missing, is refused.
+    let e = merge_shards(&[shards[0].clone(), shards[0].clone()], &tmp.path().join("bad")).unwrap_err();
+    assert!(e.to_string().contains("given twice"), "{e}");
+    let e = merge_shards(&shards[..1], &tmp.path().join("bad")).unwrap_err();
+    assert!(e.to_string().contains("missing shards: 1/2"), "{e}");
+}
+
+#[test]
+fn abort_midway_then_resume_gives_the_uninterrupted_csv() {
+    let tmp = tempfile::tempdir().unwrap();
+    let reference = run(&tmp.path().join("ref"), threads(2)).unwrap();
+    let dir = tmp.path().join("resumed");
+    let killed = ExecOptions {
+        threads: Some(2),
+        abort_after: Some(7),
+        ..Default::default()
+    };
+    match run(&dir, killed) {
+        Err(CampaignError::Aborted { done: 7 }) => {}
+        other => panic!("expected an abort after 7 runs, got {other:?}"),
+    }
+    assert!(!dir.join(FINAL_CSV).exists());
+    // A crash in the middle of a write leaves a torn last row.
+    let partial = dir.join(PARTIAL_CSV);
+    let mut bytes = std::fs::read(&partial).unwrap();
+    assert_eq!(bytes.iter().filter(|&&b| b == b'\n').count(), 1 + 7);
+    bytes.extend_from_slice(b"23,1234,imc-s,lin");
+    std::fs::write(&partial, bytes).unwrap();
+    let resumed = run(
+        &dir,
+        ExecOptions {
+            threads: Some(2),
+            resume: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(resumed, reference);
+    assert!(!partial.exists(), "the partial CSV is removed once final");
+    // Resuming a finished campaign recomputes nothing and changes nothing.
+    let again = run_campaign(
+        &spec(),
+        SPEC,
+        "test.toml",
+        &AnalyticLoop,
+        &dir,
+        &ExecOptions {
+            resume: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(again.computed, 0);
+    assert_eq!(std::fs::read(&again.csv).unwrap(), reference);
+}
+
+#[test]
+fn resume_refuses_another_campaign() {
+    let tmp = tempfile::tempdir().unwrap();
+    run(&tmp.path().join("a"), threads(1)).unwrap();
+    let other_text = SPEC.replace("seed = 42", "seed = 43");
+    let other = CampaignSpec::from_toml(&other_text, "other.toml").unwrap();
+    let e = run_campaign(
+        &other,
+        &other_text,
+        "other.toml",
+        &AnalyticLoop,
+        &tmp.path().join("a"),
+        &ExecOptions {
+            resume: true,
+            ..Default::default()
+        },
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("refusing to resume"), "{e}");
+}
+
+// ---- through the binary ------------------------------------------------
+
+fn imcpitch() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+}
+
+/// A small campaign flying the real IMC-i autopilot on the linear plant.
+const LINEAR_SPEC: &str = r#"
+name = "linear-small"
+seed = 7
+sampling = "grid"
+schemes = ["imc-i"]
+plants = ["linear"]
+[flight]
+scenario = "small"
+duration_s = 4.0
+[dispersions]
+delay_s = { min = 0.04, max = 0.1, points = 3 }
+noise_q_rad_s = { values = [0.0, 0.002] }
+[margins]
+enabled = true
+probe_duration_s = 5.0
+gain_iterations = 3
+delay_iterations = 3
+frequency_points = 3
+"#;
+
+fn write_spec(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn invalid_spec_exits_nonzero_naming_the_field_and_writes_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cases = [
+        ("unknown.toml", LINEAR_SPEC.replace("duration_s = 4.0", "duration_s = 4.0\nduraton = 3"), "duraton"),
+        ("range.toml", LINEAR_SPEC.replace("max = 0.1", "max = 7.0"), "dispersions.delay_s"),
+        ("points.toml", LINEAR_SPEC.replace("points = 3", "points = 1"), "dispersions.delay_s.points"),
+        ("runs.toml", LINEAR_SPEC.replace("seed = 7", "seed = 7\nruns = 4"), "runs"),
+        ("margin.toml", LINEAR_SPEC.replace("gain_iterations = 3", "gain_iterations = 0"), "margins.gain_iterations"),
+        (
+            "unsupported.toml",
+            LINEAR_SPEC.replace("[margins]", "mass_pct = { values = [-5.0, 5.0] }\n[margins]"),
+            "dispersions.mass_pct",
+        ),
+    ];
+    for (file, text, field) in cases {
+        let spec = write_spec(tmp.path(), file, &text);
+        let out = tmp.path().join(format!("out-{file}"));
+        let o = imcpitch()
+            .args(["campaign", spec.to_str().unwrap(), "--out", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{file}: exit status {:?}", o.status);
+        assert!(stderr.contains(field), "{file}: stderr does not name `{field}`: {stderr}");
+        assert!(stderr.contains(file), "{file}: stderr does not name the file: {stderr}");
+        assert!(!out.exists(), "{file}: the output folder was created");
+    }
+}
+
+fn campaign(spec: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    let o = imcpitch()
+        .args(["campaign", spec.to_str().unwrap(), "--out", out.to_str().unwrap(), "--no-progress"])
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "campaign {extra:?} failed: {}", String::from_utf8_lossy(&o.stderr));
+    o
+}
+
+#[test]
+fn binary_linear_campaign_is_thread_count_and_shard_invariant_and_survives_kill() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(tmp.path(), "lin.toml", LINEAR_SPEC);
+    let t1 = tmp.path().join("t1");
+    campaign(&spec, &t1, &["--threads", "1"]);
+    let a = std::fs::read(t1.join(FINAL_CSV)).unwrap();
+    let t2 = tmp.path().join("t2");
+    campaign(&spec, &t2, &["--threads", "2"]);
+    assert_eq!(a, std::fs::read(t2.join(FINAL_CSV)).unwrap(), "1 vs 2 threads");
+    for f in ["summary.json", "summary.md", "manifest.json", "spec.toml"] {
+        assert!(t1.join(f).exists(), "{f} missing");
+    }
+    let text = String::from_utf8(a.clone()).unwrap();
+    assert_eq!(text.lines().count(), 1 + 6);
+    assert!(!text.contains(",failed,"), "a nominal linear run failed: {text}");
+
+    let shards: Vec<PathBuf> = (0..2).map(|k| tmp.path().join(format!("shard{k}"))).collect();
+    for (k, d) in shards.iter().enumerate() {
+        campaign(&spec, d, &["--shard", &format!("{k}/2"), "--threads", "1"]);
+    }
+    let merged = tmp.path().join("merged");
+    let o = imcpitch()
+        .args(["merge", shards[0].to_str().unwrap(), shards[1].to_str().unwrap(), "--out", merged.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(a, std::fs::read(merged.join(FINAL_CSV)).unwrap(), "merged shards");
+
+    // Kill the process hard after 2 committed rows, then resume.
+    let killed = tmp.path().join("killed");
+    let mut child = imcpitch()
+        .args(["campaign", spec.to_str().unwrap(), "--out", killed.to_str().unwrap(), "--no-progress", "--threads", "1"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let partial = killed.join(PARTIAL_CSV);
+    let t0 = std::time::Instant::now();
+    loop {
+        let rows = std::fs::read(&partial).map(|b| b.iter().filter(|&&c| c == b'\n').count()).unwrap_or(0);
+        if rows >= 3 || child.try_wait().unwrap().is_some() || t0.elapsed().as_secs() > 120 {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let finished_before_kill = child.try_wait().unwrap().is_some();
+    let _ = child.kill();
+    let _ = child.wait();
+    if !finished_before_kill {
+        assert!(!killed.join(FINAL_CSV).exists());
+    }
+    campaign(&spec, &killed, &["--resume", "--threads", "2"]);
+    assert_eq!(a, std::fs::read(killed.join(FINAL_CSV)).unwrap(), "killed + resumed");
+}
+
+// ---- the measured delay margin against the linear prediction -----------
+
+/// The nonlinear delay margin measured by the campaign's bisection in the
+/// loop flown by the real autopilot, against the linear prediction of the
+/// same loop. On the linear plant the only differences are the method's:
+/// the autopilot's sampling (zero-order hold, a T/2 = 2.5 ms delay at
+/// 200 Hz, plus Tustin warping), the detector's bias (a mode decaying by
+/// less than 10 % per 1.25 s window is called unstable: sigma < 0.084 1/s,
+/// about sigma * group delay / w_c ~ 5 ms of delay), and the bisection's
+/// resolution (bracket of +-50 % around the prediction, 7 halvings: < 1 % of
+/// the prediction). Tolerance: 10 ms + 10 % of the prediction.
+#[test]
+fn measured_delay_margin_matches_linear_prediction_on_the_linear_plant() {
+    let text = LINEAR_SPEC
+        .replace("delay_s = { min = 0.04, max = 0.1, points = 3 }", "delay_s = 0.0632")
+        .replace("noise_q_rad_s = { values = [0.0, 0.002] }", "")
+        .replace("gain_iterations = 3", "gain_iterations = 1")
+        .replace("delay_iterations = 3", "delay_iterations = 7")
+        .replace("probe_duration_s = 5.0", "probe_duration_s = 6.0");
+    let spec = CampaignSpec::from_toml(&text, "dm.toml").unwrap();
+    assert_eq!(spec.plants, vec![PlantName::Linear]);
+    let eval = imcpitch::campaign::FlightEvaluator::new(&spec, "dm.toml").unwrap();
+    let run = imcpitch::campaign::expand(&spec).remove(0);
+    let out = eval.evaluate(&run);
+    assert!(out.failure.is_none(), "{:?}", out.failure);
+    let lin = out.linear_plant.dm_s;
+    let nl = out.nonlinear.dm_s;
+    assert!(lin.is_finite() && lin > 0.0, "linear delay margin {lin}");
+    let tol = 0.010 + 0.10 * lin;
+    assert!((nl - lin).abs() <= tol, "measured {nl} s vs linear {lin} s (tolerance {tol} s); note: {}", out.note);
+    // The measured crossover and phase margin from the sine injection.
+    let (wl, wn) = (out.linear_plant.wc_rad_s, out.nonlinear.wc_rad_s);
+    assert!((wn - wl).abs() <= 0.1 * wl, "crossover {wn} vs {wl} rad/s");
+    let (pl, pn) = (out.linear_plant.pm_deg, out.nonlinear.pm_deg);
+    assert!((pn - pl).abs() <= 5.0, "phase margin {pn} vs {pl} deg");
+}
