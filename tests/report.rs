@@ -667,3 +667,82 @@ fn large_heatmap_thins_labels_and_drops_unreadable_text() {
         .count();
     assert!((2..nx).contains(&x_ticks), "{x_ticks} of {nx} x labels");
 }
+
+#[test]
+fn csv_appender_torn_inside_multiline_field() {
+    // A failure reason with a newline (e.g. a JSBSim message): a crash can cut
+    // the row right after that inner newline, so the file ends in '\n' but
+    // the row is incomplete. It must be dropped, not read as a row.
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("ml.csv");
+    let mut app = CsvAppender::create(&p).unwrap();
+    app.append(&run(0)).unwrap();
+    drop(app);
+    let good = fs::read(&p).unwrap();
+    let mut bytes = good.clone();
+    bytes.extend_from_slice(b"1,19.0,0.5,\"JSBSim: model diverged\n");
+    fs::write(&p, &bytes).unwrap();
+    let (_, rows) = CsvAppender::open_resume::<Run>(&p).unwrap();
+    assert_eq!(rows, vec![run(0)]);
+    assert_eq!(fs::read(&p).unwrap(), good);
+
+    // A multi-line reason written completely survives a resume.
+    let mut app = CsvAppender::open_resume::<Run>(&p).unwrap().0;
+    let mut r = run(1);
+    r.failure = "line one\nline two".into();
+    app.append(&r).unwrap();
+    drop(app);
+    let (_, rows) = CsvAppender::open_resume::<Run>(&p).unwrap();
+    assert_eq!(rows, vec![run(0), r]);
+}
+
+#[test]
+fn csv_appender_complete_bad_row_is_an_error_not_dropped() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("bad.csv");
+    // The last row is complete (newline-terminated) but has a non-number in
+    // a number column: corruption, reported with its row number.
+    fs::write(
+        &p,
+        b"index,speed_m_s,settling_s,failure\n0,18,0,\n1,oops,0.5,\n",
+    )
+    .unwrap();
+    let e = CsvAppender::open_resume::<Run>(&p).unwrap_err();
+    assert!(matches!(e, ReportError::Resume { row: 2, .. }), "{e}");
+    assert!(e.to_string().contains("bad.csv"), "{e}");
+    // Nothing was truncated.
+    assert!(fs::read_to_string(&p).unwrap().contains("oops"));
+}
+
+#[test]
+fn csv_appender_rejects_rows_of_another_schema() {
+    #[derive(Serialize, Deserialize)]
+    struct Other {
+        index: u64,
+        speed_m_s: f64,
+        settling_s: f64,
+        failure: String,
+        extra: f64,
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("schema.csv");
+    let mut app = CsvAppender::create(&p).unwrap();
+    app.append(&run(0)).unwrap();
+    drop(app);
+    let before = fs::read(&p).unwrap();
+    // Extra columns are ignored on reading, but appending rows with another
+    // header would misalign the file: refused before anything is written.
+    let (mut app, rows) = CsvAppender::open_resume::<Run>(&p).unwrap();
+    assert_eq!(rows.len(), 1);
+    let e = app
+        .append(&Other {
+            index: 1,
+            speed_m_s: 1.0,
+            settling_s: 1.0,
+            failure: String::new(),
+            extra: 2.0,
+        })
+        .unwrap_err();
+    assert!(matches!(e, ReportError::HeaderMismatch { .. }), "{e}");
+    assert_eq!(fs::read(&p).unwrap(), before);
+}

@@ -158,6 +158,8 @@ pub struct CsvAppender {
     path: PathBuf,
     writer: csv::Writer<File>,
     rows: usize,
+    /// Header of a resumed file, compared with the first appended row's.
+    check_header: Option<csv::ByteRecord>,
 }
 
 impl std::fmt::Debug for CsvAppender {
@@ -186,14 +188,16 @@ impl CsvAppender {
     /// Opens `path` to continue an interrupted run and returns the complete
     /// rows already in it. A missing or empty file behaves as [`create`](Self::create).
     ///
-    /// A torn final row (no terminating newline, or a record that does not
-    /// parse as `T` / has the wrong number of fields) is removed by truncating
-    /// the file after the last complete row; a torn header empties the file.
+    /// A torn final row is removed by truncating the file after the last
+    /// complete row. Torn means: no terminating newline (the commit rule), or
+    /// cut at a newline inside a quoted field (odd number of `"` in the row).
+    /// A torn header empties the file. The first row appended afterwards is
+    /// checked against the file's header.
     ///
     /// # Errors
-    /// [`ReportError::Resume`] if a row *before* the last one is malformed
-    /// (corruption or a file of another format: not silently dropped),
-    /// [`ReportError::Io`] / [`ReportError::Csv`] naming `path`.
+    /// [`ReportError::Resume`] if a *complete* row is malformed (wrong number
+    /// of fields, does not parse as `T`): corruption or a file of another
+    /// format, never silently dropped. [`ReportError::Io`] naming `path`.
     pub fn open_resume<T: DeserializeOwned>(
         path: impl AsRef<Path>,
     ) -> Result<(Self, Vec<T>), ReportError> {
@@ -210,7 +214,7 @@ impl CsvAppender {
         }
         // Only bytes up to the last newline can hold committed rows.
         let committed = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-        let (rows, keep) = parse_committed::<T>(path, &bytes[..committed])?;
+        let (rows, keep, header) = parse_committed::<T>(path, &bytes[..committed])?;
         let mut file = OpenOptions::new()
             .read(true)
             .write(true)
@@ -224,7 +228,11 @@ impl CsvAppender {
             .map_err(io_err("seek to end of", path))?;
         let needs_header = keep == 0;
         let n = rows.len();
-        Ok((Self::from_file(path, file, needs_header, n), rows))
+        let mut app = Self::from_file(path, file, needs_header, n);
+        if !needs_header {
+            app.check_header = header;
+        }
+        Ok((app, rows))
     }
 
     fn from_file(path: &Path, file: File, write_header: bool, rows: usize) -> Self {
@@ -235,6 +243,7 @@ impl CsvAppender {
             path: path.to_path_buf(),
             writer,
             rows,
+            check_header: None,
         }
     }
 
@@ -242,8 +251,27 @@ impl CsvAppender {
     ///
     /// # Errors
     /// [`ReportError::Csv`] (row not a flat record, or write failure) naming
-    /// the file.
+    /// the file; [`ReportError::HeaderMismatch`] if this is the first row
+    /// appended to a resumed file and its columns differ from the file's
+    /// header (the file is left unchanged).
     pub fn append<T: Serialize>(&mut self, row: &T) -> Result<(), ReportError> {
+        if let Some(found) = &self.check_header {
+            let expected = header_of(&self.path, row)?;
+            if &expected != found {
+                let show = |r: &csv::ByteRecord| {
+                    r.iter()
+                        .map(String::from_utf8_lossy)
+                        .collect::<Vec<_>>()
+                        .join(",")
+                };
+                return Err(ReportError::HeaderMismatch {
+                    path: self.path.clone(),
+                    found: show(found),
+                    expected: show(&expected),
+                });
+            }
+            self.check_header = None;
+        }
         self.writer
             .serialize(row)
             .map_err(|source| ReportError::Csv {
@@ -278,65 +306,91 @@ impl CsvAppender {
     }
 }
 
-/// Parses the committed part of a CSV file. Returns the complete rows and the
-/// byte length to keep (after the last good row; 0 if the header is torn).
+/// The CSV header serde produces for `row`.
+fn header_of<T: Serialize>(path: &Path, row: &T) -> Result<csv::ByteRecord, ReportError> {
+    let csv_err = |source| ReportError::Csv {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.serialize(row).map_err(csv_err)?;
+    let bytes = w
+        .into_inner()
+        .map_err(|e| csv_err(csv::Error::from(e.into_error())))?;
+    let mut rdr = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .from_reader(bytes.as_slice());
+    Ok(rdr.byte_headers().map_err(csv_err)?.clone())
+}
+
+/// Parses the committed part of a CSV file (it ends in a newline). Returns
+/// the complete rows, the byte length to keep (after the last good row) and
+/// the header.
+///
+/// The only torn row that can end in a newline is one cut inside a quoted
+/// field that itself contains a newline (e.g. a multi-line error message):
+/// its quote count is odd. Any other malformed row is corruption and an
+/// error, never silently dropped.
 fn parse_committed<T: DeserializeOwned>(
     path: &Path,
     bytes: &[u8],
-) -> Result<(Vec<T>, u64), ReportError> {
+) -> Result<(Vec<T>, u64, Option<csv::ByteRecord>), ReportError> {
     if bytes.is_empty() {
-        return Ok((Vec::new(), 0));
+        return Ok((Vec::new(), 0, None));
     }
+    let resume_err = |row: usize, message: String| ReportError::Resume {
+        path: path.to_path_buf(),
+        row,
+        message,
+    };
+    let odd_quotes = |raw: &[u8]| raw.iter().filter(|&&b| b == b'"').count() % 2 == 1;
     let mut rdr = csv::ReaderBuilder::new()
         .has_headers(true)
-        .flexible(false)
+        .flexible(true)
         .from_reader(bytes);
-    let headers = match rdr.byte_headers() {
-        Ok(h) => h.clone(),
-        // A header that does not even parse: nothing committed.
-        Err(_) => return Ok((Vec::new(), 0)),
-    };
+    let headers = rdr
+        .byte_headers()
+        .map_err(|e| resume_err(0, format!("header: {e}")))?
+        .clone();
     let mut keep = rdr.position().byte();
     let mut rows = Vec::new();
     let mut record = csv::ByteRecord::new();
-    let mut pending: Option<(usize, String)> = None;
     loop {
+        let start = rdr.position().byte() as usize;
+        let row = rows.len() + 1;
         match rdr.read_byte_record(&mut record) {
             Ok(false) => break,
             Ok(true) => {
-                let parsed = record.deserialize::<T>(Some(&headers));
-                if let Some((row, message)) = pending.take() {
-                    // An earlier row failed and this one exists: corruption.
-                    return Err(ReportError::Resume {
-                        path: path.to_path_buf(),
+                let end = rdr.position().byte();
+                let raw = &bytes[start..(end as usize).min(bytes.len())];
+                if end as usize >= bytes.len() && odd_quotes(raw) {
+                    break; // torn inside a quoted field: dropped
+                }
+                if record.len() != headers.len() {
+                    return Err(resume_err(
                         row,
-                        message,
-                    });
+                        format!(
+                            "{} fields where the header has {}",
+                            record.len(),
+                            headers.len()
+                        ),
+                    ));
                 }
-                match parsed {
-                    Ok(v) => {
-                        rows.push(v);
-                        keep = rdr.position().byte();
-                    }
-                    Err(e) => pending = Some((rows.len() + 1, e.to_string())),
-                }
+                let v = record
+                    .deserialize::<T>(Some(&headers))
+                    .map_err(|e| resume_err(row, e.to_string()))?;
+                rows.push(v);
+                keep = end;
             }
             Err(e) => {
-                if let Some((row, message)) = pending.take() {
-                    return Err(ReportError::Resume {
-                        path: path.to_path_buf(),
-                        row,
-                        message,
-                    });
+                if odd_quotes(&bytes[start.min(bytes.len())..]) {
+                    break;
                 }
-                // A record with the wrong number of fields: torn only if it is
-                // the last one; otherwise corruption, reported below.
-                pending = Some((rows.len() + 1, e.to_string()));
+                return Err(resume_err(row, e.to_string()));
             }
         }
     }
-    // A failing *last* row (pending) is torn: dropped by truncation to `keep`.
-    Ok((rows, keep))
+    Ok((rows, keep, Some(headers)))
 }
 
 #[cfg(test)]

@@ -45,13 +45,25 @@ pub enum ReportError {
         /// What was wrong.
         message: String,
     },
-    /// An existing CSV file could not be resumed (a complete row in the middle
-    /// of the file is malformed: corruption, not a torn last line).
+    /// Rows appended to a resumed CSV file would not match its header (the
+    /// record type changed between the runs).
+    #[error("cannot append to {}: its header is [{found}] but the rows have [{expected}]", path.display())]
+    HeaderMismatch {
+        /// The CSV file.
+        path: PathBuf,
+        /// Header found in the file.
+        found: String,
+        /// Header of the rows being appended.
+        expected: String,
+    },
+    /// An existing CSV file could not be resumed: a complete (newline-
+    /// terminated, not torn) row is malformed, which is corruption or a file
+    /// of another format, not a crash artefact.
     #[error("cannot resume {}: row {row} is malformed: {message}", path.display())]
     Resume {
         /// The CSV file.
         path: PathBuf,
-        /// 1-based data row (the header is not counted).
+        /// 1-based data row (the header is not counted; 0 is the header).
         row: usize,
         /// What was wrong with it.
         message: String,
