@@ -61,6 +61,14 @@ fn sync_dir(dir: &Path) {
 /// # Errors
 /// [`ReportError::Io`] naming `path` (or the directory that could not be
 /// created). On error the target is untouched and no temporary file remains.
+///
+/// # Examples
+/// ```
+/// let dir = tempfile::tempdir().unwrap();
+/// let path = dir.path().join("results/run-1/summary.md");
+/// imcpitch::report::write_atomic(&path, b"# Summary\n").unwrap();
+/// assert_eq!(std::fs::read(&path).unwrap(), b"# Summary\n");
+/// ```
 pub fn write_atomic(path: impl AsRef<Path>, bytes: &[u8]) -> Result<(), ReportError> {
     let path = path.as_ref();
     let file_name = path.file_name().ok_or_else(|| ReportError::Io {

@@ -35,6 +35,14 @@
 //! ..Default::default() }` works; sizes default to 900 x 600 px.
 //!
 //! Every fallible function returns [`ReportError`].
+//!
+//! ## References
+//!
+//! - Y.-D. Liang and B. A. Barsky, "A new concept and method for line
+//!   clipping", *ACM Trans. Graphics* 3(1), 1984 (lines clipped to the plot).
+//! - S. van der Walt and N. Smith, viridis colour map, matplotlib 2015
+//!   (heat maps: perceptually uniform, readable in grey scale).
+//! - POSIX `rename(2)`: atomic replacement of a file within one file system.
 
 mod atomic;
 mod error;

@@ -27,8 +27,8 @@ use super::{write_atomic, ReportError};
 /// Default image size in pixels (width, height).
 pub const DEFAULT_SIZE: (u32, u32) = (900, 600);
 
-/// Series colours (Tableau 10: distinct, colour-blind friendlier than the
-/// plotters defaults). Series `i` uses `PALETTE[i % 10]` unless it names one.
+/// Series colours (the Tableau 10 palette, also matplotlib's default
+/// cycle: distinct, and colour-blind friendlier than plotters' defaults). Series `i` uses `PALETTE[i % 10]` unless it names one.
 pub const PALETTE: [(u8, u8, u8); 10] = [
     (31, 119, 180),
     (255, 127, 14),
@@ -344,7 +344,7 @@ fn check_range(path: &Path, axis: &str, r: (f64, f64), log: bool) -> Result<(), 
     Ok(())
 }
 
-/// Liang-Barsky clipping of the segment `a -> b` to the box; `None` if the
+/// Liang-Barsky clipping (Liang and Barsky, ACM TOG 3(1), 1984) of the segment `a -> b` to the box; `None` if the
 /// segment lies outside.
 fn clip_segment(
     a: (f64, f64),
@@ -798,6 +798,25 @@ fn x_extent_of(series: &[&Series], vlines: &[RefLine], x_log: bool) -> Option<(f
 /// [`ReportError::Plot`] for no series, a series without points, `x`/`y`
 /// length mismatch, no finite point at all, or an invalid explicit range;
 /// [`ReportError::Io`] from the atomic write.
+///
+/// # Examples
+/// ```
+/// use imcpitch::report::{line_plot, LinePlot, LineStyle, RefLine, Series};
+/// let dir = tempfile::tempdir().unwrap();
+/// let t: Vec<f64> = (0..=100).map(|i| 0.05 * f64::from(i)).collect();
+/// let theta: Vec<f64> = t.iter().map(|t| 0.5 * (1.0 - (-t).exp())).collect();
+/// let plot = LinePlot {
+///     title: "Pitch step".into(),
+///     x_label: "t (s)".into(),
+///     y_label: "theta (rad)".into(),
+///     series: vec![Series::new("linear", t, theta).with_style(LineStyle::Dashed)],
+///     hlines: vec![RefLine::new(0.5, "reference")],
+///     ..LinePlot::default()
+/// };
+/// let path = dir.path().join("step.svg");
+/// line_plot(&path, &plot).unwrap();
+/// assert!(std::fs::read_to_string(&path).unwrap().contains("Pitch step"));
+/// ```
 pub fn line_plot(path: impl AsRef<Path>, plot: &LinePlot) -> Result<(), ReportError> {
     let path = path.as_ref();
     if plot.series.is_empty() {
@@ -1271,7 +1290,8 @@ pub struct Heatmap {
     pub size: Option<(u32, u32)>,
 }
 
-/// Viridis, sampled at 9 points (from matplotlib's published table).
+/// Viridis, sampled at 9 points (from matplotlib's published table; van der
+/// Walt and Smith, 2015), interpolated linearly between them.
 const VIRIDIS: [(f64, f64, f64); 9] = [
     (68.0, 1.0, 84.0),
     (71.0, 44.0, 122.0),
