@@ -517,6 +517,50 @@ impl FlightEvaluator {
     fn flight_scenario(&self) -> ScenarioName {
         self.flight.scenario
     }
+
+    /// Benchmark helper: the cost per plant step (ns) of the raw plant loop
+    /// (reset, then `seconds` of steps with a constant command, nothing
+    /// else) and of the closed loop through [`fly_with`] (autopilot, loop
+    /// break, envelope checks, trace; the reset's own time measured apart
+    /// and subtracted), on the plant of `run` with its plant replaced by
+    /// `plant`.
+    ///
+    /// # Errors
+    /// The plant or the autopilot cannot be built, or the flight fails to
+    /// start.
+    pub fn step_cost_ns(&self, run: &RunParams, plant: PlantName, seconds: f64) -> Result<(f64, f64), String> {
+        let p = RunParams { plant, ..run.clone() };
+        let design = self
+            .design(p.scheme)
+            .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
+        let (mut plant, _) = self.plant(&p)?;
+        let calm = Default::default();
+        let n = (seconds / self.dt_s()).round() as u64;
+        // Raw loop.
+        let t0 = std::time::Instant::now();
+        plant.reset(&calm).map_err(|e| e.to_string())?;
+        let t_reset = t0.elapsed().as_secs_f64();
+        let t1 = std::time::Instant::now();
+        for _ in 0..n {
+            plant.step(std::hint::black_box(0.01)).map_err(|e| e.to_string())?;
+        }
+        std::hint::black_box(plant.measure());
+        let raw = t1.elapsed().as_secs_f64() / n as f64;
+        // Closed loop.
+        let mut ap = self.autopilot(design, &p, false)?;
+        let mut sc = self.scenario(&p, ScenarioName::Small);
+        sc.atmosphere = Default::default();
+        sc.duration_s = seconds;
+        let t2 = std::time::Instant::now();
+        let tr = fly_with(&mut *plant, &mut ap, &sc, &FlightOptions::default()).map_err(|e| e.to_string())?;
+        let fly_s = t2.elapsed().as_secs_f64() - t_reset;
+        if let Some(f) = &tr.failure {
+            return Err(format!("benchmark flight failed: {f}"));
+        }
+        let ratio = (self.flight.jsbsim_rate_hz / self.flight.autopilot_rate_hz).round() as u64;
+        let steps = (tr.len().saturating_sub(1)) as u64 * ratio;
+        Ok((raw * 1e9, fly_s / steps as f64 * 1e9))
+    }
 }
 
 /// All nonlinear margins of one run (see the module docs).

@@ -1,0 +1,103 @@
+//! Campaign benchmark: flights/s and plant steps/s with 1 and 2 threads
+//! (parallel efficiency), and the per-step cost of the closed loop
+//! (autopilot + loop break + plant, through `fly`) against the raw plant loop
+//! (the same plant stepped with a constant command, nothing else).
+//!
+//! ```text
+//! cargo run --release --example bench_campaign -- [--plant linear|identified|physical] [--threads-max 2]
+//! ```
+//!
+//! Both halves run side by side in one process, so the ratios are measured
+//! on the same machine state. Output: a Markdown table on stdout.
+
+use imcpitch::campaign::spec::PlantName;
+use imcpitch::campaign::{run_campaign, CampaignSpec, ExecOptions, FlightEvaluator, RunEvaluator};
+
+fn spec_text(plant: &str) -> String {
+    // 4 speeds x 3 delays = 12 runs: enough runs per thread that the last
+    // run's tail does not dominate the 2-thread time.
+    format!(
+        r#"
+name = "bench"
+seed = 1
+sampling = "grid"
+schemes = ["imc-i"]
+plants = ["{plant}"]
+[flight]
+scenario = "small"
+duration_s = 6.0
+autopilot_rate_hz = 200.0
+jsbsim_rate_hz = 1000.0
+[dispersions]
+speed_m_s = {{ min = 14.0, max = 22.0, points = 4 }}
+delay_s = {{ min = 0.04, max = 0.1, points = 3 }}
+[margins]
+enabled = true
+"#
+    )
+}
+
+fn arg(name: &str) -> Option<String> {
+    let args: Vec<String> = std::env::args().collect();
+    args.iter().position(|a| a == name).and_then(|i| args.get(i + 1).cloned())
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let plant = arg("--plant").unwrap_or_else(|| "linear".into());
+    let threads_max: usize = arg("--threads-max").map_or(Ok(2), |s| s.parse())?;
+    let text = spec_text(&plant);
+    let spec = CampaignSpec::from_toml(&text, "bench")?;
+    let eval = FlightEvaluator::new(&spec, "bench")?;
+    eval.check(&spec, "bench")?;
+    let tmp = std::env::temp_dir().join(format!("imcpitch-bench-campaign-{}", std::process::id()));
+
+    println!("## Campaign throughput ({plant} plant, {} runs, margins on)\n", spec.total_runs());
+    println!("| threads | wall (s) | runs/s | flights/s | plant steps/s | parallel efficiency |");
+    println!("|---:|---:|---:|---:|---:|---:|");
+    let mut base_rate = None;
+    let mut csv_ref: Option<Vec<u8>> = None;
+    for threads in 1..=threads_max {
+        let dir = tmp.join(format!("t{threads}"));
+        let opts = ExecOptions {
+            threads: Some(threads),
+            ..Default::default()
+        };
+        let out = run_campaign(&spec, &text, "bench", &eval, &dir, &opts)?;
+        let flights: u64 = out.records.iter().map(|r| 1 + u64::from(r.margin_flights)).sum();
+        let steps: u64 = out.records.iter().map(|r| r.plant_steps).sum();
+        let rate = out.records.len() as f64 / out.wall_s;
+        let base = *base_rate.get_or_insert(rate);
+        println!(
+            "| {threads} | {:.2} | {:.2} | {:.1} | {:.3e} | {:.1} % |",
+            out.wall_s,
+            rate,
+            flights as f64 / out.wall_s,
+            steps as f64 / out.wall_s,
+            100.0 * rate / (base * threads as f64)
+        );
+        let csv = std::fs::read(&out.csv)?;
+        match &csv_ref {
+            None => csv_ref = Some(csv),
+            Some(r) if *r != csv => return Err("runs.csv differs between thread counts".into()),
+            Some(_) => {}
+        }
+    }
+    let _ = std::fs::remove_dir_all(&tmp);
+
+    println!("\n## Per-step cost: closed loop vs raw plant loop ({plant} plant)\n");
+    let plant_name = match plant.as_str() {
+        "linear" => PlantName::Linear,
+        "identified" => PlantName::Identified,
+        _ => PlantName::Physical,
+    };
+    let run = imcpitch::campaign::expand(&spec).remove(0);
+    let (raw_ns, loop_ns) = eval.step_cost_ns(&run, plant_name, 20.0)?;
+    println!("| loop | ns/step | overhead vs raw |");
+    println!("|---|---:|---:|");
+    println!("| raw plant (constant command) | {raw_ns:.1} | - |");
+    println!(
+        "| fly: autopilot + loop break + plant | {loop_ns:.1} | {:.2} % |",
+        100.0 * (loop_ns - raw_ns) / raw_ns
+    );
+    Ok(())
+}
