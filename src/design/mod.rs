@@ -18,6 +18,7 @@
 
 mod error;
 pub mod imc;
+pub mod linear;
 pub mod models;
 pub mod reduce;
 pub mod schemes;

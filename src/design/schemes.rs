@@ -599,3 +599,27 @@ mod tests {
         }
     }
 }
+#[cfg(test)]
+mod scratch {
+    use crate::design::linear::*;
+    use crate::design::models::*;
+    use crate::design::structure::*;
+    use crate::lti::sensitivity_peak;
+    #[test]
+    fn print_tables() {
+        let qd = identified_qd().unwrap();
+        for v in ModelVersion::ALL {
+            let g = model_version(&qd, v).unwrap();
+            println!("{v}: {:?}", table1_row(&g).unwrap());
+        }
+        let sc = Scenario::default();
+        for d in super::design_all(&qd).unwrap() {
+            let tr = simulate(&d, &qd, &sc.without_disturbances(), LawOptions::default()).unwrap();
+            let m = table2_metrics(&tr.t_s, &tr.theta_rad, &sc.table2_window()).unwrap();
+            let tr2 = simulate(&d, &qd, &sc, LawOptions::default()).unwrap();
+            let m2 = table2_metrics(&tr2.t_s, &tr2.theta_rad, &sc.table2_window()).unwrap();
+            let ms = sensitivity_peak(&outer_loop(&d.blocks, &qd), 1e-3, 1e3).unwrap();
+            println!("{}: {:?}\n   dist {:?}\n   Ms {:?}", d.scheme, m, m2, ms);
+        }
+    }
+}

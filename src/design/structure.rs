@@ -43,9 +43,10 @@
 
 use num_complex::Complex64;
 
+use super::error::LtiContext;
 use super::schemes::{SchemeBlocks, SchemeDesign};
 use super::DesignError;
-use crate::lti::{FreqResponse, TransferFunction};
+use crate::lti::{c2d, C2dMethod, DifferenceEquation, DiscreteBlock, FreqResponse, TransferFunction};
 
 /// One single-input single-output block run sample by sample.
 ///
@@ -60,6 +61,36 @@ pub trait Block {
     fn advance(&mut self, u: f64);
     /// Resets the state to zero.
     fn reset(&mut self);
+}
+
+/// The toolbox's exact (ZOH-input) discretisation of a continuous block.
+impl Block for DiscreteBlock {
+    #[inline]
+    fn output(&self, u: f64) -> f64 {
+        DiscreteBlock::output(self, u)
+    }
+    #[inline]
+    fn advance(&mut self, u: f64) {
+        DiscreteBlock::advance(self, u)
+    }
+    fn reset(&mut self) {
+        DiscreteBlock::reset(self)
+    }
+}
+
+/// A difference equation from [`c2d`] (Tustin or ZOH), the autopilot's blocks.
+impl Block for DifferenceEquation {
+    #[inline]
+    fn output(&self, u: f64) -> f64 {
+        DifferenceEquation::output(self, u)
+    }
+    #[inline]
+    fn advance(&mut self, u: f64) {
+        DifferenceEquation::advance(self, u)
+    }
+    fn reset(&mut self) {
+        DifferenceEquation::reset(self)
+    }
 }
 
 /// A static gain block (used where a block is a pure gain in the structure).
@@ -283,6 +314,7 @@ impl<B: Block> SchemeLaw<B> {
     }
 
     /// The signals of the last step.
+    #[inline]
     pub fn signals(&self) -> LawSignals {
         self.signals
     }
@@ -310,6 +342,39 @@ impl<B: Block> SchemeLaw<B> {
             }
         }
         self.signals = LawSignals::default();
+    }
+}
+
+impl SchemeLaw<DifferenceEquation> {
+    /// The law with every block discretised by [`c2d`] at `ts_s` into a
+    /// [`DifferenceEquation`] (the autopilot's form).
+    ///
+    /// # Errors
+    /// [`DesignError::Lti`] from `c2d` (bad `ts_s`, pre-warp above Nyquist);
+    /// as [`SchemeLaw::new`].
+    pub fn discretize(
+        design: &SchemeDesign,
+        ts_s: f64,
+        method: C2dMethod,
+        options: LawOptions,
+    ) -> Result<Self, DesignError> {
+        SchemeLaw::new(design, options, |tf| {
+            c2d(tf, ts_s, method)
+                .map(|d| DifferenceEquation::new(&d))
+                .ctx("c2d of a controller block")
+        })
+    }
+}
+
+impl SchemeLaw<DiscreteBlock> {
+    /// The law with every block run by the toolbox's exact ZOH-input
+    /// discretisation at `dt_s` (the linear simulation's form: the
+    /// continuous controller to within the input hold).
+    ///
+    /// # Errors
+    /// [`DesignError::Lti`] for a bad `dt_s`; as [`SchemeLaw::new`].
+    pub fn continuous(design: &SchemeDesign, dt_s: f64, options: LawOptions) -> Result<Self, DesignError> {
+        SchemeLaw::new(design, options, |tf| DiscreteBlock::new(tf, dt_s).ctx("controller block"))
     }
 }
 
