@@ -458,10 +458,11 @@ enum Marker {
     Cross,
 }
 
-/// Estimated rendered width of `text` at `px` (average sans-serif glyph is
-/// about 0.55-0.6 em in DejaVu Sans; deliberately generous so boxes never clip the text).
+/// Estimated rendered width of `text` at `px`: the average glyph of DejaVu
+/// Sans (the usual sans-serif fallback) is 0.55-0.65 em; 0.66 is
+/// deliberately generous so that a legend box never clips its text.
 fn text_width_px(text: &str, px: f64) -> i32 {
-    (text.chars().count() as f64 * px * 0.62).ceil() as i32
+    (text.chars().count() as f64 * px * 0.66).ceil() as i32
 }
 
 /// Draws a line (solid/dashed/dotted) in pixel space.
@@ -513,7 +514,7 @@ fn draw_legend(
         .max()
         .unwrap_or(0)
         + swatch
-        + 22;
+        + 32; // 8 px left of the swatch, 8 px gap, 16 px right padding
     let bh = row_h * entries.len() as i32 + 10;
     let margin = 8;
     let (fw, fh) = (
