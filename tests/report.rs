@@ -746,3 +746,23 @@ fn csv_appender_rejects_rows_of_another_schema() {
     assert!(matches!(e, ReportError::HeaderMismatch { .. }), "{e}");
     assert_eq!(fs::read(&p).unwrap(), before);
 }
+
+#[test]
+fn tick_labels_have_no_rounding_residue() {
+    // Symmetric ranges put a computed tick at (almost) zero; the label must
+    // read "0", not 5.55e-17.
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("ticks.svg");
+    let (t, y) = sine(200, 3.0, |t| 0.3 * (2.0 * t).sin());
+    let plot = LinePlot {
+        title: "ticks".into(),
+        series: vec![Series::new("y", t, y)],
+        x_range: Some((-0.3, 2.7)),
+        y_range: Some((-0.3, 0.3)),
+        ..LinePlot::default()
+    };
+    line_plot(&p, &plot).unwrap();
+    let s = read_svg(&p);
+    assert!(!s.contains("e-1"), "tick label with a rounding residue");
+    assert!(s.lines().any(|l| l.trim() == "0"));
+}

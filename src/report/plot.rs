@@ -225,6 +225,18 @@ fn render_svg(
     write_atomic(path, svg.as_bytes())
 }
 
+/// Tick label of `v` on an axis spanning `range`: 4 significant digits, and
+/// an exact "0" for the rounding residue plotters leaves at zero (a tick
+/// computed as `-0.3 + 3 * 0.1` is 5.6e-17, not 0).
+fn tick_label(v: f64, range: (f64, f64)) -> String {
+    let span = (range.1 - range.0).abs();
+    if v.abs() <= 1e-9 * span {
+        "0".into()
+    } else {
+        fmt_short(v, 4)
+    }
+}
+
 /// Checks one series: points present and consistent lengths.
 fn check_series(path: &Path, what: &str, s: &Series) -> Result<(), ReportError> {
     if s.x.is_empty() || s.y.is_empty() {
@@ -637,7 +649,6 @@ fn series_y_extent(series: &[Series], x_log: bool) -> Option<(f64, f64)> {
 }
 
 /// Draws one line panel on `area` with the given x range.
-#[allow(clippy::too_many_arguments)]
 fn draw_line_panel(
     area: &DrawingArea<SVGBackend, Shift>,
     p: &PanelData,
@@ -646,7 +657,6 @@ fn draw_line_panel(
     xr: (f64, f64),
     yr: (f64, f64),
     caption: Option<&str>,
-    path: &Path,
 ) -> DrawResult {
     let mut b = ChartBuilder::on(area);
     b.margin(10)
@@ -663,10 +673,10 @@ fn draw_line_panel(
             .with_key_points(bold)
             .with_light_points(light);
         let chart = b.build_cartesian_2d(xc, yr.0..yr.1)?;
-        finish_line_panel(chart, p, x_label, x_log, xr, yr, path)
+        finish_line_panel(chart, p, x_label, x_log, xr, yr)
     } else {
         let chart = b.build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
-        finish_line_panel(chart, p, x_label, x_log, xr, yr, path)
+        finish_line_panel(chart, p, x_label, x_log, xr, yr)
     }
 }
 
@@ -677,13 +687,12 @@ fn finish_line_panel<'a, X>(
     x_log: bool,
     xr: (f64, f64),
     yr: (f64, f64),
-    _path: &Path,
 ) -> DrawResult
 where
     X: Ranged<ValueType = f64> + plotters::coord::ranged1d::ValueFormatter<f64>,
 {
-    let xfmt = |v: &f64| fmt_short(*v, 4);
-    let yfmt = |v: &f64| fmt_short(*v, 4);
+    let xfmt = |v: &f64| tick_label(*v, xr);
+    let yfmt = |v: &f64| tick_label(*v, yr);
     let mut mesh = chart.configure_mesh();
     if !x_log {
         mesh.x_labels(10).x_max_light_lines(4);
@@ -871,7 +880,6 @@ pub fn line_plot(path: impl AsRef<Path>, plot: &LinePlot) -> Result<(), ReportEr
             xr,
             yr,
             Some(&plot.title),
-            path,
         )
     })
 }
@@ -947,7 +955,7 @@ pub fn stacked_time_plot(
         let last = panels.len() - 1;
         for (i, ((d, yr), area)) in panels.iter().zip(&areas).enumerate() {
             let xl = if i == last { plot.x_label.as_str() } else { "" };
-            draw_line_panel(area, d, xl, false, xr, *yr, None, path)?;
+            draw_line_panel(area, d, xl, false, xr, *yr, None)?;
         }
         Ok(())
     })
@@ -1070,8 +1078,8 @@ pub fn bode_plot(path: impl AsRef<Path>, plot: &BodePlot) -> Result<(), ReportEr
     render_svg(path, plot.size.unwrap_or((DEFAULT_SIZE.0, 700)), |root| {
         let body = root.titled(&plot.title, font(TITLE_PX))?;
         let (top, bottom) = body.split_vertically(body.dim_in_pixel().1 / 2);
-        draw_line_panel(&top, &mag_p, "", true, xr, yr_m, None, path)?;
-        draw_line_panel(&bottom, &ph_p, "omega (rad/s)", true, xr, yr_p, None, path)
+        draw_line_panel(&top, &mag_p, "", true, xr, yr_m, None)?;
+        draw_line_panel(&bottom, &ph_p, "omega (rad/s)", true, xr, yr_p, None)
     })
 }
 
@@ -1171,7 +1179,7 @@ pub fn nyquist_plot(path: impl AsRef<Path>, plot: &NyquistPlot) -> Result<(), Re
             .x_label_area_size(55)
             .y_label_area_size(75)
             .build_cartesian_2d(r.0..r.1, r.0..r.1)?;
-        let fmt = |v: &f64| fmt_short(*v, 4);
+        let fmt = |v: &f64| tick_label(*v, r);
         chart
             .configure_mesh()
             .x_desc("Re")
@@ -1489,7 +1497,7 @@ pub fn heatmap(path: impl AsRef<Path>, plot: &Heatmap) -> Result<(), ReportError
             .y_label_area_size(0)
             .right_y_label_area_size(95)
             .build_cartesian_2d(0.0..1.0, z0..z1)?;
-        let fz = |v: &f64| fmt_short(*v, 4);
+        let fz = |v: &f64| tick_label(*v, (z0, z1));
         cb.configure_mesh()
             .disable_mesh()
             .disable_x_axis()
@@ -1596,8 +1604,8 @@ pub fn histogram(path: impl AsRef<Path>, plot: &Histogram) -> Result<(), ReportE
             .x_label_area_size(55)
             .y_label_area_size(80)
             .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
-        let fx = |v: &f64| fmt_short(*v, 4);
-        let fy = |v: &f64| fmt_short(*v, 4);
+        let fx = |v: &f64| tick_label(*v, xr);
+        let fy = |v: &f64| tick_label(*v, yr);
         chart
             .configure_mesh()
             .x_desc(&plot.x_label)
@@ -1740,15 +1748,16 @@ pub fn scatter(path: impl AsRef<Path>, plot: &ScatterPlot) -> Result<(), ReportE
             .x_label_area_size(55)
             .y_label_area_size(80)
             .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
-        let f = |v: &f64| fmt_short(*v, 4);
+        let fx = |v: &f64| tick_label(*v, xr);
+        let fy = |v: &f64| tick_label(*v, yr);
         chart
             .configure_mesh()
             .x_desc(&plot.x_label)
             .y_desc(&plot.y_label)
             .axis_desc_style(font(LABEL_PX))
             .label_style(font(TICK_PX))
-            .x_label_formatter(&f)
-            .y_label_formatter(&f)
+            .x_label_formatter(&fx)
+            .y_label_formatter(&fy)
             .max_light_lines(4)
             .bold_line_style(GRID_BOLD)
             .light_line_style(GRID_LIGHT)
