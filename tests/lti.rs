@@ -173,7 +173,7 @@ fn margins_k_over_s_s_plus_1() {
     let k = 4.0;
     let l = TransferFunction::from_descending(&[k], &[1.0, 1.0, 0.0], 0.0).unwrap();
     let m = all_margins(&l, 1e-3, 1e3).unwrap();
-    let wgc = (((1.0 + 4.0 * k * k) as f64).sqrt() - 1.0).sqrt() / 2f64.sqrt();
+    let wgc = ((1.0_f64 + 4.0 * k * k).sqrt() - 1.0).sqrt() / 2f64.sqrt();
     assert_eq!(m.gain_crossovers.len(), 1);
     // Bisection stops at a relative bracket of 1e-13; 1e-10 leaves margin for
     // the conditioning of |L| = 1 (slope ~ -2 on log-log axes).
@@ -463,4 +463,165 @@ fn step_info_continuous_truth() {
         i.zero_crossing_time_s
     );
     assert_relative_eq!(steady_state_error(&r, 1.0), 1.0 - r.y[r.y.len() - 1]);
+}
+
+// ------------------------------------------------------------ discrete ---
+
+#[test]
+fn c2d_preserves_dc_gain() {
+    // Both ZOH and Tustin map s = 0 to z = 1, so H(1) = G(0); round-off only.
+    let g = qd();
+    for m in [
+        Method::Zoh,
+        Method::Tustin {
+            prewarp_rad_s: None,
+        },
+    ] {
+        let g_used = if matches!(m, Method::Zoh) {
+            g.clone()
+        } else {
+            g.with_delay(0.063).unwrap()
+        };
+        let d = c2d(&g_used, 1e-3, m).unwrap();
+        assert_relative_eq!(d.dc_gain(), g.dc_gain(), max_relative = 1e-9);
+    }
+}
+
+#[test]
+fn tustin_prewarp_maps_jw_exactly() {
+    // With pre-warping at w_p, H(e^{j w_p Ts}) = G(j w_p) exactly (s = j w_p
+    // is the image of z = e^{j w_p Ts}); without it there is frequency warping.
+    let g = TransferFunction::from_descending(&[1.0], &[1.0, 13.69, 416.7], 0.0).unwrap();
+    let ts = 0.02;
+    let wp = 20.4;
+    let d = c2d(
+        &g,
+        ts,
+        Method::Tustin {
+            prewarp_rad_s: Some(wp),
+        },
+    )
+    .unwrap();
+    let hd = d.freq_response(wp);
+    let hc = g.freq_response(wp);
+    assert!((hd - hc).norm() < 1e-12 * hc.norm(), "{hd} vs {hc}");
+    let plain = c2d(
+        &g,
+        ts,
+        Method::Tustin {
+            prewarp_rad_s: None,
+        },
+    )
+    .unwrap();
+    // Plain Tustin: H(e^{jwT}) = G(j (2/T) tan(wT/2)).
+    let wa = 2.0 / ts * (wp * ts / 2.0).tan();
+    assert!((plain.freq_response(wp) - g.freq_response(wa)).norm() < 1e-12);
+    assert!(c2d(
+        &g,
+        ts,
+        Method::Tustin {
+            prewarp_rad_s: Some(200.0)
+        }
+    )
+    .is_err());
+}
+
+#[test]
+fn zoh_c2d_matches_discrete_block_with_fractional_delay() {
+    // The difference equation of c2d(Zoh) and the state-space DiscreteBlock are
+    // two realisations of the same exact ZOH equivalent: equal outputs to
+    // round-off on an arbitrary input.
+    let q = qd();
+    let dt = 0.01;
+    let d = c2d(&q, dt, Method::Zoh).unwrap();
+    assert_eq!(d.delay_samples(), 6);
+    let mut de = DifferenceEquation::new(&d);
+    let mut blk = DiscreteBlock::new(&q, dt).unwrap();
+    for k in 0..500 {
+        let u = (0.37 * k as f64).sin() + if k > 100 { 1.0 } else { 0.0 };
+        let (a, b) = (de.step(u), blk.step(u));
+        assert!((a - b).abs() < 1e-10, "k={k}: {a} vs {b}");
+    }
+}
+
+#[test]
+fn c2d_errors() {
+    let improper = taylor_delay(0.1).unwrap();
+    assert!(matches!(
+        c2d(&improper, 0.01, Method::Zoh),
+        Err(LtiError::NotProper { .. })
+    ));
+    assert!(c2d(&qd(), 0.0, Method::Zoh).is_err());
+    assert!(c2d(&qd(), f64::NAN, Method::Zoh).is_err());
+    assert!(DiscreteBlock::new(&improper, 0.01).is_err());
+    assert!(step_response(&qd(), -1.0, 0.01).is_err());
+    assert!(lsim(&qd(), &[1.0, f64::NAN], 0.01).is_err());
+}
+
+#[test]
+fn closed_loop_with_delay_inside_loop() {
+    // Unity feedback of a PI around Q_d with its exact delay, simulated with
+    // DiscreteBlock (output before advance). The loop is stable (PM > 0 by
+    // all_margins), so the output settles to the reference (integral action):
+    // after 10 s the slowest closed-loop mode (~1.5 rad/s) has decayed below 1e-6.
+    let pi = TransferFunction::from_descending(&[0.02, 1.0], &[1.0, 0.0], 0.0).unwrap();
+    let q = qd();
+    let m = all_margins(&pi.series(&q), 1e-2, 1e3).unwrap();
+    assert!(m.phase_margin_deg > 30.0 && m.gain_margin > 1.5, "{m:?}");
+    let dt = 1e-3;
+    let mut c = DiscreteBlock::new(&pi, dt).unwrap();
+    let mut p = DiscreteBlock::new(&q, dt).unwrap();
+    let mut y = 0.0;
+    for _ in 0..10_000 {
+        y = p.output(0.0); // strictly proper plant with delay: no feedthrough
+        let u = c.step(1.0 - y);
+        p.advance(u);
+    }
+    assert!((y - 1.0).abs() < 1e-6, "{y}");
+}
+
+mod props {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+        #[test]
+        fn poly_mul_eval_homomorphism(
+            a in proptest::collection::vec(-10.0f64..10.0, 1..6),
+            b in proptest::collection::vec(-10.0f64..10.0, 1..6),
+            x in -2.0f64..2.0,
+        ) {
+            // (p q)(x) = p(x) q(x); |terms| <= 10^2 * 6 * 2^10, round-off ~1e-10 abs.
+            let p = Polynomial::new(&a).unwrap();
+            let q = Polynomial::new(&b).unwrap();
+            let lhs = (&p * &q).eval(x);
+            let rhs = p.eval(x) * q.eval(x);
+            prop_assert!((lhs - rhs).abs() <= 1e-9 * (1.0 + rhs.abs()));
+            let z = Complex64::new(x, 0.7);
+            let l = (&p * &q).eval_complex(z);
+            let r = p.eval_complex(z) * q.eval_complex(z);
+            prop_assert!((l - r).norm() <= 1e-9 * (1.0 + r.norm()));
+        }
+
+        #[test]
+        fn c2d_dc_gain_random_stable(
+            p1 in 0.1f64..50.0, p2 in 0.1f64..50.0, z1 in -20.0f64..20.0,
+            k in 0.1f64..10.0, ts in 1e-3f64..0.05,
+        ) {
+            // k (s - z1) / ((s + p1)(s + p2)): G(0) = -k z1/(p1 p2).
+            let g = TransferFunction::new(
+                Polynomial::from_real_roots(&[z1], k).unwrap(),
+                Polynomial::from_real_roots(&[-p1, -p2], 1.0).unwrap(),
+                0.0,
+            ).unwrap();
+            for m in [Method::Zoh, Method::Tustin { prewarp_rad_s: None }] {
+                let d = c2d(&g, ts, m).unwrap();
+                // Condition: den(1) ~ p1 p2 ts^2 may be as small as 1e-8, so
+                // cancellation costs ~1e-8 relative at worst.
+                prop_assert!((d.dc_gain() - g.dc_gain()).abs() <= 1e-6 * g.dc_gain().abs().max(1e-3));
+            }
+        }
+    }
 }

@@ -338,7 +338,10 @@ impl DifferenceEquation {
         if !self.hist.is_empty() {
             // The oldest entry at `pos` was u[k-N]; overwrite it with u[k].
             self.hist[self.pos] = u;
-            self.pos = (self.pos + 1) % self.hist.len();
+            self.pos += 1;
+            if self.pos == self.hist.len() {
+                self.pos = 0;
+            }
         }
     }
 

@@ -10,11 +10,64 @@
 //!   [`taylor_delay`], [`slow_pole_delay`]).
 //! - SI units and radians: `delay_s`, `omega_rad_s`, `dt_s`.
 //! - User input is validated and returns [`LtiError`]; nothing panics on it.
+//! - Undefined results are `NaN` (e.g. a crossover frequency that does not
+//!   exist), absent margins are `inf` (python-control behaviour).
+//!
+//! ## API by file (one concept per file)
+//! - `poly.rs`: [`Polynomial`] (`new`, `from_descending`, `from_roots`,
+//!   `eval`, `eval_complex`, `+ - *`, `scale`, `derivative`, `roots`,
+//!   `cancel_common_roots`).
+//! - `tf.rs`: [`TransferFunction`] (`new`, `from_descending`,
+//!   `from_time_constants`, `poles`, `zeros`, `dc_gain`, `series`,
+//!   `parallel`, `feedback`, `inverse`, `minreal`, `rational_part`,
+//!   `with_delay`, `time_constant_factors`, `time_constant_form`), [`Factor`],
+//!   [`TimeConstantForm`].
+//! - `delay.rs`: [`pade`] (orders 1..=10), [`pade_coefficients`],
+//!   [`taylor_delay`], [`slow_pole_delay`].
+//! - `freq.rs`: the [`FreqResponse`] trait (for transfer functions, discrete
+//!   transfer functions and any closure `Fn(f64) -> Complex64`), [`logspace`],
+//!   [`bode`], [`nyquist`].
+//! - `margins.rs`: [`all_margins`] / [`margins`] returning
+//!   [`StabilityMargins`] (every crossover, delay margins, headline values,
+//!   Ms), [`peak`], [`sensitivity_peak`], [`complementary_peak`],
+//!   [`feedforward_sensitivity_peak`] (eq. (10)).
+//! - `ss.rs`: [`StateSpace`] (controllable canonical realisation, exact ZOH).
+//! - `time.rs`: [`DiscreteBlock`] (sample-by-sample runtime with the exact
+//!   integer-plus-fraction delay), [`step_response`], [`lsim`], [`TimeResponse`].
+//! - `metrics.rs`: [`step_info`] / [`StepInfo`] / [`StepInfoOptions`],
+//!   [`steady_state_error`].
+//! - `discrete.rs`: [`c2d`] with [`Method`] (ZOH, Tustin with pre-warp),
+//!   [`DiscreteTransferFunction`], [`DifferenceEquation`].
+//!
+//! ## Example: margins and a closed loop with the delay inside it
+//! ```
+//! use imcpitch::lti::{all_margins, DiscreteBlock, TransferFunction};
+//! // Ref: [Paper, eq. (1)] and Table 1 (PM -115 deg at 109 rad/s, GM -3.08 dB at 78.8 rad/s).
+//! let qd = TransferFunction::from_descending(&[-106.2, 677.0], &[1.0, 13.69, 416.7], 0.0632).unwrap();
+//! let m = all_margins(&qd, 1e-2, 1e3).unwrap();
+//! assert!((m.phase_margin_deg + 115.0).abs() < 0.5 && (m.w_gc_rad_s - 109.0).abs() < 0.5);
+//! assert!((m.gain_margin_db + 3.08).abs() < 0.005 && (m.w_pc_rad_s - 78.8).abs() < 0.05);
+//! // Unity feedback of a PI (1 + 0.02 s)/s around Q_d, 1 kHz, exact delay.
+//! let pi = TransferFunction::from_descending(&[0.02, 1.0], &[1.0, 0.0], 0.0).unwrap();
+//! let (mut c, mut p) = (DiscreteBlock::new(&pi, 1e-3).unwrap(), DiscreteBlock::new(&qd, 1e-3).unwrap());
+//! let mut y = 0.0;
+//! for _ in 0..10_000 {
+//!     y = p.output(0.0); // read the plant first (no feedthrough)
+//!     let u = c.step(1.0 - y);
+//!     p.advance(u);
+//! }
+//! assert!((y - 1.0).abs() < 1e-6);
+//! ```
 //!
 //! ## References
 //! - \[Paper\] A. Zolotas, *Machines* 11(4), 498, 2023 (eqs (1)-(4), (10), (13), (24)).
 //! - G. H. Golub and C. F. Van Loan, *Matrix Computations*, 4th ed., 2013.
 //! - G. A. Baker, *Essentials of Pade Approximants*, 1975.
+//! - G. F. Franklin, J. D. Powell, M. Workman, *Digital Control of Dynamic
+//!   Systems*, 3rd ed., 1998 (ZOH, fractional delay, Tustin pre-warp).
+//! - C. F. Van Loan, "Computing integrals involving the matrix exponential",
+//!   IEEE TAC 23(3), 1978.
+//! - python-control `stability_margins` and `step_info` (definitions only).
 
 mod delay;
 mod discrete;

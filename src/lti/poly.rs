@@ -399,11 +399,10 @@ impl Polynomial {
             out.push(z);
         }
         // Make conjugate pairs exact and real roots exactly real.
-        let n_out = out.len();
-        for i in 0..n_out {
-            let scale = out[i].norm().max(1e-300);
-            if out[i].im.abs() <= 1e-10 * scale {
-                out[i].im = 0.0;
+        for z in out.iter_mut() {
+            let scale = z.norm().max(1e-300);
+            if z.im.abs() <= 1e-10 * scale {
+                z.im = 0.0;
             }
         }
         symmetrize_conjugates(&mut out);

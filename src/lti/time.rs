@@ -139,8 +139,10 @@ impl DiscreteBlock {
         if lag == 0 {
             u
         } else {
+            // lag <= l, so one conditional wrap replaces a modulo.
             let l = self.hist.len();
-            self.hist[(self.pos + l - lag) % l]
+            let i = self.pos + l - lag;
+            self.hist[if i >= l { i - l } else { i }]
         }
     }
 
@@ -176,7 +178,10 @@ impl DiscreteBlock {
         let l = self.hist.len();
         if l > 0 {
             self.hist[self.pos] = u;
-            self.pos = (self.pos + 1) % l;
+            self.pos += 1;
+            if self.pos == l {
+                self.pos = 0;
+            }
         }
     }
 
