@@ -625,3 +625,32 @@ mod props {
         }
     }
 }
+
+#[test]
+fn zoh_c2d_high_order_fast_rate() {
+    // Q_d * Pade3 (5th order, eq. (4)) at 1 kHz. The z^{-1} form is badly
+    // conditioned here: den(1) = prod(1 - e^{p Ts}) ~ 1e-9 while the
+    // coefficients are O(1..10), so a relative coefficient error e moves the
+    // DC gain by ~ e * kappa, kappa = sum|a_j| / |sum a_j|. The coefficients
+    // themselves were checked against a 60-digit reference (mpmath) to 1e-14
+    // (num) and 1e-16 (den); here the response of the difference equation
+    // must match the state-space DiscreteBlock to 1e-14 * kappa.
+    let q5 = qd().rational_part().series(&pade(TAU_QD_S, 3).unwrap());
+    let dt = 1e-3;
+    let d = c2d(&q5, dt, Method::Zoh).unwrap();
+    assert_eq!(d.num()[0], 0.0, "strictly proper: exact zero feedthrough");
+    let kappa = d.den().iter().map(|a| a.abs()).sum::<f64>() / d.den().iter().sum::<f64>().abs();
+    let mut de = DifferenceEquation::new(&d);
+    let mut blk = DiscreteBlock::new(&q5, dt).unwrap();
+    let mut worst: f64 = 0.0;
+    for _ in 0..3000 {
+        let (a, b) = (de.step(1.0), blk.step(1.0));
+        worst = worst.max((a - b).abs());
+    }
+    println!("kappa = {kappa:e}, worst = {worst:e}");
+    assert!(
+        worst < 1e-14 * kappa,
+        "max |diff| = {worst}, kappa = {kappa}"
+    );
+    assert!((d.dc_gain() - q5.dc_gain()).abs() < 1e-14 * kappa * q5.dc_gain());
+}

@@ -116,41 +116,78 @@ impl FreqResponse for DiscreteTransferFunction {
     }
 }
 
-/// Characteristic polynomial `det(z I - A)` (ascending), Faddeev-LeVerrier
-/// (adequate for the small orders of controllers, n <= ~10).
-fn charpoly(a: &DMatrix<f64>) -> Vec<f64> {
-    let n = a.nrows();
-    let mut c = vec![0.0; n + 1];
-    c[n] = 1.0;
-    let mut m = DMatrix::<f64>::zeros(n, n);
-    for k in 1..=n {
-        // M_k = A M_{k-1} + c_{n-k+1} I
-        m = a * &m;
-        for i in 0..n {
-            m[(i, i)] += c[n - k + 1];
-        }
-        let am = a * &m;
-        c[n - k] = -am.trace() / k as f64;
-    }
-    c
-}
-
-/// Discrete SISO state space -> transfer function in `z^{-1}`.
-fn ss_to_dtf(
+/// ZOH transfer function of the discrete state space `(ad, bd, cd, dd)`
+/// whose eigenvalues are `e^{p_i Ts}` (continuous poles `p_i`) plus zeros
+/// (the augmented fractional-delay state).
+///
+/// The denominator is built from the mapped poles `prod (1 - e^{p_i Ts} q)`
+/// (its coefficients are well conditioned functions of the eigenvalues, even
+/// for repeated poles). The numerator `N(q) = H(1/q) D(q)`, a polynomial of
+/// degree <= m, is recovered exactly by a discrete Fourier transform of its
+/// values on a circle `|q| = rho` inside every pole `1/e^{p_i Ts}` of `H(1/q)`,
+/// with `H(z) = C (z I - A)^{-1} B + D` from an LU solve. This avoids the
+/// catastrophic cancellation of `det(zI - A + BC) - det(zI - A)` at fast
+/// sampling (coefficients of order `Ts^r` next to ones of order 1).
+fn zoh_to_dtf(
+    poles: &[Complex64],
+    ts_s: f64,
     ad: &DMatrix<f64>,
     bd: &DVector<f64>,
     cd: &RowDVector<f64>,
     dd: f64,
-) -> (Vec<f64>, Vec<f64>) {
-    let n = ad.nrows();
-    let pa = charpoly(ad);
-    // C adj(zI - A) B = det(zI - A + B C) - det(zI - A) (determinant lemma).
-    let pb = charpoly(&(ad - bd * cd));
-    let num_z: Vec<f64> = (0..=n).map(|k| pb[k] - pa[k] + dd * pa[k]).collect();
-    // Divide by z^n: coefficient of z^{k} becomes that of q^{n-k}.
-    let num: Vec<f64> = (0..=n).map(|j| num_z[n - j]).collect();
-    let den: Vec<f64> = (0..=n).map(|j| pa[n - j]).collect();
-    (num, den)
+) -> Result<(Vec<f64>, Vec<f64>), LtiError> {
+    let m = ad.nrows();
+    let mapped: Vec<Complex64> = poles.iter().map(|p| (p * ts_s).exp()).collect();
+    let dz = Polynomial::from_roots(&mapped, 1.0)?; // monic in z, ascending
+    let n = dz.degree();
+    // D(q) = q^n dz(1/q): reversed coefficients.
+    let den: Vec<f64> = (0..=n).map(|j| dz.coeff(n - j)).collect();
+    if m == 0 {
+        return Ok((vec![dd], den));
+    }
+    let lam_max = mapped.iter().fold(1.0_f64, |a, l| a.max(l.norm()));
+    let rho = 0.5 / lam_max;
+    let npts = m + 1;
+    let eval_d = |q: Complex64| {
+        den.iter()
+            .rev()
+            .fold(Complex64::new(0.0, 0.0), |acc, &c| acc * q + c)
+    };
+    let mut vals = Vec::with_capacity(npts);
+    for k in 0..npts {
+        let q = Complex64::from_polar(rho, 2.0 * std::f64::consts::PI * k as f64 / npts as f64);
+        let z = 1.0 / q;
+        let mut a = DMatrix::<Complex64>::zeros(m, m);
+        for i in 0..m {
+            for j in 0..m {
+                a[(i, j)] = Complex64::new(-ad[(i, j)], 0.0);
+            }
+            a[(i, i)] += z;
+        }
+        let b = DVector::<Complex64>::from_iterator(m, bd.iter().map(|&v| Complex64::new(v, 0.0)));
+        let x = a.lu().solve(&b).ok_or(LtiError::EigenvalueFailure {
+            what: "c2d (ZOH numerator: singular resolvent)",
+        })?;
+        let mut h = Complex64::new(dd, 0.0);
+        for i in 0..m {
+            h += cd[i] * x[i];
+        }
+        vals.push(h * eval_d(q));
+    }
+    let num: Vec<f64> = (0..npts)
+        .map(|j| {
+            let mut acc = Complex64::new(0.0, 0.0);
+            for (k, v) in vals.iter().enumerate() {
+                let ang = -2.0 * std::f64::consts::PI * (j * k) as f64 / npts as f64;
+                acc += v * Complex64::from_polar(1.0, ang);
+            }
+            acc.re / npts as f64 / rho.powi(j as i32)
+        })
+        .collect();
+    // N(0) = H(z -> inf) D(0) = D exactly (D(0) = 1): keep structural zeros exact.
+    let mut num = num;
+    num[0] = dd;
+    Ok((num, den))
 }
 
 /// Discretises `tf` at the sample time `ts_s`.
@@ -161,6 +198,12 @@ fn ss_to_dtf(
 ///         z-transform (an extra state holds u[k-1] when f > 0)
 /// Tustin: s = c (1 - z^{-1}) / (1 + z^{-1}),  c = 2/Ts or w_p / tan(w_p Ts/2)
 /// ```
+///
+/// Numerics: at fast sampling a high-order `z^{-1}` form is intrinsically
+/// ill-conditioned (poles cluster at `z = 1`; a relative coefficient error
+/// `e` moves the DC gain by about `e * sum|a_j| / |sum a_j|`). Use it for
+/// controllers; simulate plants with [`DiscreteBlock`](super::DiscreteBlock)
+/// (state space), which has no such loss.
 ///
 /// # Errors
 /// [`LtiError::NotProper`] for improper `tf`, [`LtiError::InvalidArgument`]
@@ -191,13 +234,21 @@ pub fn c2d(
         n_delay += 1;
         f_s = 0.0;
     }
+    if n_delay > super::MAX_DELAY_SAMPLES {
+        return Err(LtiError::InvalidArgument {
+            what: "c2d delay_s / ts_s (delay line length)",
+            value: q,
+            expected: "at most 10 000 000 samples",
+        });
+    }
     match method {
         Method::Zoh => {
             let ss = StateSpace::from_tf(tf)?;
             let n = ss.order();
             let (phi, gamma) = ss.zoh(ts_s)?;
+            let poles = tf.poles()?;
             let (num, den) = if f_s == 0.0 {
-                ss_to_dtf(&phi, &gamma, ss.c(), ss.d())
+                zoh_to_dtf(&poles, ts_s, &phi, &gamma, ss.c(), ss.d())?
             } else {
                 // x[k+1] = Phi x + b1 u[k-1] + b2 u[k]; y = C x + D u[k-1].
                 let (phi_r, b2) = ss.zoh(ts_s - f_s)?;
@@ -212,7 +263,7 @@ pub fn c2d(
                 let mut ca = RowDVector::zeros(n + 1);
                 ca.columns_mut(0, n).copy_from(ss.c());
                 ca[n] = ss.d();
-                ss_to_dtf(&aa, &ba, &ca, 0.0)
+                zoh_to_dtf(&poles, ts_s, &aa, &ba, &ca, 0.0)?
             };
             DiscreteTransferFunction::new(&num, &den, ts_s, n_delay)
         }

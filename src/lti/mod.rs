@@ -97,4 +97,4 @@ pub use metrics::{steady_state_error, step_info, StepInfo, StepInfoOptions};
 pub use poly::Polynomial;
 pub use ss::StateSpace;
 pub use tf::{Factor, TimeConstantForm, TransferFunction};
-pub use time::{lsim, step_response, DiscreteBlock, TimeResponse};
+pub use time::{lsim, step_response, DiscreteBlock, TimeResponse, MAX_DELAY_SAMPLES};

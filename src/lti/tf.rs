@@ -303,6 +303,13 @@ impl TransferFunction {
         delay_s: f64,
     ) -> Result<Self, LtiError> {
         check_finite("time-constant gain", &[gain])?;
+        if integrators.unsigned_abs() > 16 {
+            return Err(LtiError::InvalidArgument {
+                what: "time-constant integrators",
+                value: f64::from(integrators),
+                expected: "a count between -16 and 16",
+            });
+        }
         let mut num = Polynomial::from_vec_unchecked(vec![gain]);
         for z in zeros {
             z.check()?;

@@ -23,6 +23,9 @@
 use super::ss::check_dt;
 use super::{LtiError, StateSpace, TransferFunction};
 
+/// Longest delay line [`DiscreteBlock`] accepts, in samples.
+pub const MAX_DELAY_SAMPLES: usize = 10_000_000;
+
 /// A continuous transfer function (rational part + exact delay) discretised
 /// exactly for a ZOH input at `dt_s`, run sample by sample.
 ///
@@ -68,7 +71,7 @@ impl DiscreteBlock {
     ///
     /// # Errors
     /// [`LtiError::NotProper`] for an improper `tf`, [`LtiError::InvalidArgument`]
-    /// for a non-positive `dt_s`.
+    /// for a non-positive `dt_s` or a delay longer than [`MAX_DELAY_SAMPLES`].
     pub fn new(tf: &TransferFunction, dt_s: f64) -> Result<Self, LtiError> {
         check_dt("DiscreteBlock dt_s", dt_s)?;
         let ss = StateSpace::from_tf(tf)?;
@@ -86,6 +89,13 @@ impl DiscreteBlock {
             f_s = 0.0;
         }
         let frac = f_s > 0.0;
+        if n_delay > MAX_DELAY_SAMPLES {
+            return Err(LtiError::InvalidArgument {
+                what: "DiscreteBlock delay_s / dt_s (delay line length)",
+                value: q,
+                expected: "at most 10 000 000 samples",
+            });
+        }
         let (phi, _) = ss.zoh(dt_s)?;
         let (phi_r, gamma_r) = ss.zoh(dt_s - f_s)?;
         let (_, gamma_f) = ss.zoh(f_s)?;
