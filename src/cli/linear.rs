@@ -1,12 +1,206 @@
-//! `imcpitch linear` (not built yet).
+//! `imcpitch linear`: Table 2 (the four schemes on the original plant with
+//! its exact delay) and Figures 7, 12, 15, 16, 17, 19.
 
+use std::path::PathBuf;
 use std::process::ExitCode;
+
+use serde::Serialize;
+
+use imcpitch::design::linear::{simulate, table2_metrics, Scenario, Table2Metrics};
+use imcpitch::design::models::identified_qd;
+use imcpitch::design::schemes::{design_all, Scheme, PEAK_RANGE_RAD_S};
+use imcpitch::design::structure::{
+    complementary_sensitivity, outer_loop, reference_to_pitch, sensitivity, LawOptions,
+};
+use imcpitch::lti::{logspace, sensitivity_peak, FreqResponse};
+use imcpitch::report::{
+    fmt_sig, line_plot, nyquist_plot, write_atomic, write_csv_atomic, LinePlot, MarkdownTable, NyquistCurve,
+    NyquistPlot, RefLine, Series,
+};
 
 /// Arguments of `imcpitch linear`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Output directory.
+    #[arg(long, default_value = "results")]
+    out: PathBuf,
+}
+
+/// Table 2 as printed: T_s, undershoot peak, overshoot peak, T_zc, rejection, Ms, s.s. error.
+/// PFCD's s.s. error is printed "~ 0" (0 here).
+const PAPER: [(Scheme, [f64; 5], bool, f64, f64); 4] = [
+    (Scheme::ImcS, [2.19, -0.07, 0.5236, 0.4, 0.0], true, 1.81, 0.0),
+    (Scheme::ImcI, [2.168, -0.007, 0.534, 0.548, 0.0], true, 1.69, 0.0),
+    (Scheme::LsI, [3.21, -0.006, 0.529, 0.539, 0.0], true, 1.42, 0.0),
+    (Scheme::Pfcd, [2.641, -0.02, 0.525, 0.491, 0.0], false, 1.4, 0.0),
+];
+
+#[derive(Serialize)]
+struct Row {
+    scheme: &'static str,
+    ts_s: f64,
+    undershoot_rad: f64,
+    peak_rad: f64,
+    tzc_s: f64,
+    rejects_disturbances: bool,
+    ms: f64,
+    ss_error: f64,
+    paper_ts_s: f64,
+    paper_undershoot_rad: f64,
+    paper_peak_rad: f64,
+    paper_tzc_s: f64,
+    paper_rejects_disturbances: bool,
+    paper_ms: f64,
+    paper_ss_error: f64,
+}
+
+const READINGS: &str = "Readings chosen: Figure 6 (IMC schemes) and Figure 8 (PFCD, reconstructed: \
+r_q = K_fc (r - theta), y_a = q + C_qpf(delta_e), delta_e = K_fcq (r_q - y_a) + K_ffq r_q) simulated at \
+1 kHz on Q_d of eq. (1) with its exact delay. Disturbances act on independent channels in one run: \
+eta = -0.05 rad/s from 3.5 s added to the pitch rate (measured and integrated into theta), rho = -0.2 pi/6 \
+from 4.5 s added to the measured pitch angle. Tracking metrics (T_s with the 2 % band, undershoot and \
+overshoot peaks in rad, T_zc = last crossing from < 0 to > 0, s.s. error r - theta) over the tracking \
+window [0, 3.5) s of the disturbance-free run. Rejection (Y/N): the error returns inside the 2 % band \
+after every onset and is inside it at 10 s. Sensitivity peak: max|S| of the OUTER loop broken at the \
+pitch-angle measurement, inner loop closed, on Q_d with its exact delay (IMC-s: its single loop).\n\n\
+Design readings: IMC-i uses K'_Theta,red (balanced residualisation of K'_Theta; with the full K'_Theta Ms is \
+1.60 and T_s 2.78 s). LS-i is a proportional outer gain tuned by bisection to Ms = 1.42 (the paper gives no \
+formula). Where the print is not reproduced: T_zc of the inner-loop schemes (ours about 0.1 s earlier than \
+printed, for IMC-i, LS-i and PFCD alike: no reading of the zero crossing or the channels found gives the \
+printed 0.548/0.539/0.491); IMC-s overshoot peak (printed 0.5236 = pi/6 exactly, ours 0.540) and T_s \
+(printed 2.19, ours 1.71); PFCD T_s (ours 2.47 vs 2.641). IMC-i Ms on the design model (24) instead of Q_d \
+would be 1.693.";
 
 /// Runs `imcpitch linear`.
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("`imcpitch linear` is not built yet")
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let qd = identified_qd()?;
+    let designs = design_all(&qd)?;
+    let sc = Scenario::default();
+    let window = sc.table2_window();
+    let (w0, w1) = PEAK_RANGE_RAD_S;
+    let wgrid = logspace(0.01, 1000.0, 800)?;
+    let mut rows = Vec::new();
+    let mut md = MarkdownTable::new(["scheme", "quantity", "ours", "paper", "difference"]);
+    let (mut s_series, mut t_series, mut nyq) = (Vec::new(), Vec::new(), Vec::new());
+    let fig_dir = args.out.join("figures");
+    std::fs::create_dir_all(&fig_dir)?;
+    for (d, paper) in designs.iter().zip(PAPER.iter()) {
+        let clean = simulate(d, &qd, &sc.without_disturbances(), LawOptions::default())?;
+        let dist = simulate(d, &qd, &sc, LawOptions::default())?;
+        let m: Table2Metrics = table2_metrics(&clean.t_s, &clean.theta_rad, &window)?;
+        let md_ = table2_metrics(&dist.t_s, &dist.theta_rad, &window)?;
+        let l = outer_loop(&d.blocks, &qd);
+        let ms = sensitivity_peak(&l, w0, w1)?.value;
+        let ours = [m.ts_s, m.undershoot_rad, m.peak_rad, m.tzc_s, m.ss_error_rad];
+        let names = ["ts_s", "undershoot_rad", "peak_rad", "tzc_s", "ss_error"];
+        for k in 0..5 {
+            md.push_row([
+                d.scheme.name().to_string(),
+                names[k].to_string(),
+                fmt_sig(ours[k], 4),
+                fmt_sig(paper.1[k], 4),
+                fmt_sig(ours[k] - paper.1[k], 3),
+            ]);
+        }
+        let yn = |b: bool| if b { "Y" } else { "N" }.to_string();
+        md.push_row([d.scheme.name().into(), "rejects_disturbances".into(), yn(md_.rejects_disturbances), yn(paper.2), String::new()]);
+        md.push_row([d.scheme.name().into(), "ms".into(), fmt_sig(ms, 4), fmt_sig(paper.3, 4), fmt_sig(ms - paper.3, 3)]);
+        rows.push(Row {
+            scheme: d.scheme.name(),
+            ts_s: m.ts_s,
+            undershoot_rad: m.undershoot_rad,
+            peak_rad: m.peak_rad,
+            tzc_s: m.tzc_s,
+            rejects_disturbances: md_.rejects_disturbances,
+            ms,
+            ss_error: m.ss_error_rad,
+            paper_ts_s: paper.1[0],
+            paper_undershoot_rad: paper.1[1],
+            paper_peak_rad: paper.1[2],
+            paper_tzc_s: paper.1[3],
+            paper_rejects_disturbances: paper.2,
+            paper_ms: paper.3,
+            paper_ss_error: paper.4,
+        });
+        let fig = match d.scheme {
+            Scheme::Pfcd => "fig7_pfcd_time.svg",
+            Scheme::LsI => "fig15_ls_i_time.svg",
+            Scheme::ImcI => "fig16_imc_i_time.svg",
+            Scheme::ImcS => "fig11_imc_s_time.svg",
+        };
+        line_plot(
+            fig_dir.join(fig),
+            &LinePlot {
+                title: format!("{}: pi/6 step, eta at 3.5 s, rho at 4.5 s (Q_d, exact delay)", d.scheme),
+                x_label: "t (s)".into(),
+                y_label: "theta (rad), q (rad/s), elevon".into(),
+                series: vec![
+                    Series::new("theta", dist.t_s.clone(), dist.theta_rad.clone()),
+                    Series::new("q", dist.t_s.clone(), dist.q_rad_s.clone()),
+                    Series::new("elevon", dist.t_s.clone(), dist.elevon.clone()),
+                ],
+                hlines: vec![RefLine::new(sc.reference_rad, "pi/6")],
+                ..Default::default()
+            },
+        )?;
+        let s = sensitivity(&l);
+        let t = complementary_sensitivity(&l);
+        s_series.push(Series::new(d.scheme.name(), wgrid.clone(), wgrid.iter().map(|&w| s(w).norm()).collect()));
+        let tr = reference_to_pitch(&d.blocks, &qd);
+        t_series.push(Series::new(
+            format!("{} T", d.scheme.name()),
+            wgrid.clone(),
+            wgrid.iter().map(|&w| t(w).norm()).collect(),
+        ));
+        t_series.push(Series::new(
+            format!("{} Theta/R", d.scheme.name()),
+            wgrid.clone(),
+            wgrid.iter().map(|&w| tr.freq_response(w).norm()).collect(),
+        ));
+        let nw = logspace(0.05, 200.0, 800)?;
+        nyq.push(NyquistCurve {
+            name: d.scheme.name().to_string(),
+            re: nw.iter().map(|&w| l(w).re).collect(),
+            im: nw.iter().map(|&w| l(w).im).collect(),
+            ..Default::default()
+        });
+    }
+    write_csv_atomic(args.out.join("table2.csv"), &rows)?;
+    let text = format!(
+        "# Table 2: the four schemes on Q_d (exact delay)\n\nGenerated by `imcpitch linear`.\n\n{READINGS}\n\n{}\n",
+        md.render()
+    );
+    write_atomic(args.out.join("table2.md"), text.as_bytes())?;
+    line_plot(
+        fig_dir.join("fig12_fig19_sensitivity.svg"),
+        &LinePlot {
+            title: "Figs 12/19a: |S| of the outer loop (inner closed), Q_d exact".into(),
+            x_label: "omega (rad/s)".into(),
+            y_label: "|S|".into(),
+            x_log: true,
+            series: s_series,
+            ..Default::default()
+        },
+    )?;
+    line_plot(
+        fig_dir.join("fig12_fig19_complementary.svg"),
+        &LinePlot {
+            title: "Figs 12/19a: |T| of the outer loop and |Theta/R|".into(),
+            x_label: "omega (rad/s)".into(),
+            y_label: "|T|".into(),
+            x_log: true,
+            series: t_series,
+            ..Default::default()
+        },
+    )?;
+    nyquist_plot(
+        fig_dir.join("fig17_nyquist.svg"),
+        &NyquistPlot {
+            title: "Fig. 17: Nyquist of the pitch-angle loop (inner closed)".into(),
+            curves: nyq,
+            ..Default::default()
+        },
+    )?;
+    println!("wrote {}/table2.csv, table2.md and figures", args.out.display());
+    Ok(ExitCode::SUCCESS)
 }

@@ -209,8 +209,10 @@ pub fn imc_controller(
             reason: "1 - G+ F is identically zero".into(),
         });
     }
+    // D_F - N+ = s * m_over_s with the constant term exactly zero.
+    let m_exact = &Polynomial::x() * &m_over_s;
     let num = factorization.minus.den().clone();
-    let den = factorization.minus.num() * &m_over_s;
+    let den = factorization.minus.num() * &m_exact;
     let k = cancel_origin(&TransferFunction::new(num, den, 0.0).ctx("IMC controller")?)?;
     let k = k.minreal(CANCEL_TOL).ctx("IMC controller reduction")?;
     let controller = k.normalized_time_constant();
