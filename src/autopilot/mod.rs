@@ -58,5 +58,7 @@ mod sensor;
 
 pub use actuator::{Actuator, ActuatorConfig};
 pub use error::AutopilotError;
-pub use runtime::{Autopilot, AutopilotConfig, AutopilotOutput, Discretisation};
+pub use runtime::{
+    Autopilot, AutopilotConfig, AutopilotOutput, Discretisation, InnerLoopForm, DEFAULT_RATE_HZ,
+};
 pub use sensor::{SensorConfig, Sensors, MAX_SENSOR_DELAY_SAMPLES};

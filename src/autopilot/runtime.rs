@@ -2,43 +2,9 @@
 //! the command limits and the sensor models.
 
 use super::{Actuator, ActuatorConfig, AutopilotError, SensorConfig, Sensors};
-// TEMPORARY until the design module's control law lands (see
-// /work/coord/requests.md): stand-ins with the announced signatures so that
-// the crate compiles. Replaced by `use crate::design::{...}`.
-use pending::{DifferenceEquation, Scheme, SchemeDesign, SchemeLaw};
-mod pending {
-    #![allow(missing_docs, dead_code)]
-    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-    pub enum Scheme {
-        ImcS,
-    }
-    #[derive(Debug, Clone)]
-    pub struct SchemeDesign {
-        pub scheme: Scheme,
-    }
-    #[derive(Debug, Clone)]
-    pub struct DifferenceEquation;
-    #[derive(Debug, Clone)]
-    pub struct SchemeLaw<B>(B);
-    #[derive(Debug, Clone, Copy)]
-    pub enum C2dMethod {
-        Tustin { prewarp_rad_s: Option<f64> },
-        Zoh,
-    }
-    impl<B> SchemeLaw<B> {
-        pub fn discretize(
-            _d: &SchemeDesign,
-            _ts: f64,
-            _m: C2dMethod,
-        ) -> Result<Self, super::AutopilotError> {
-            Err(super::AutopilotError::Invalid("control law not available yet".into()))
-        }
-        pub fn reset(&mut self) {}
-        pub fn step(&mut self, _r: f64, _t: f64, _q: f64, a: &mut impl FnMut(f64) -> f64) -> f64 {
-            a(0.0)
-        }
-    }
-}
+use crate::design::structure::{AntiWindup, InnerForm, LawOptions};
+use crate::design::{Scheme, SchemeDesign, SchemeLaw};
+use crate::lti::{c2d, C2dMethod, DifferenceEquation};
 
 /// How the continuous controller blocks are discretised.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -62,6 +28,19 @@ impl Default for Discretisation {
     }
 }
 
+/// How the inner rate feedback is run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InnerLoopForm {
+    /// IMC form (`Q` plus the internal model driven by the applied command,
+    /// Figure 9) where the scheme has them (IMC-i, LS-i), the classical
+    /// `K_f` elsewhere (IMC-s has no inner loop, PFCD has no `Q`).
+    #[default]
+    Auto,
+    /// Always the classical `K_f` of eq. (13), with conditional integration.
+    Classic,
+}
+
 /// Configuration of the autopilot.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -70,6 +49,8 @@ pub struct AutopilotConfig {
     pub rate_hz: f64,
     /// Discretisation of the controller blocks (default plain Tustin).
     pub discretisation: Discretisation,
+    /// Inner-loop form (default: IMC form where available).
+    pub inner_loop: InnerLoopForm,
     /// Elevon command limits.
     pub actuator: ActuatorConfig,
     /// Sensor models (default ideal).
@@ -86,6 +67,7 @@ impl Default for AutopilotConfig {
         Self {
             rate_hz: DEFAULT_RATE_HZ,
             discretisation: Discretisation::default(),
+            inner_loop: InnerLoopForm::Auto,
             actuator: ActuatorConfig::default(),
             sensors: SensorConfig::default(),
             seed: 0,
@@ -143,10 +125,10 @@ pub struct AutopilotOutput {
 }
 
 /// The discrete-time autopilot of one scheme.
-#[derive(Debug, Clone)]
 pub struct Autopilot {
     scheme: Scheme,
     ts_s: f64,
+    inner_form: InnerForm,
     law: SchemeLaw<DifferenceEquation>,
     actuator: Actuator,
     sensors: Sensors,
@@ -165,13 +147,41 @@ impl Autopilot {
         cfg.validate()?;
         let ts_s = cfg.ts_s();
         let method = match cfg.discretisation {
-            Discretisation::Tustin { prewarp_rad_s } => pending::C2dMethod::Tustin {
+            Discretisation::Tustin { prewarp_rad_s } => C2dMethod::Tustin {
                 prewarp_rad_s,
             },
-            Discretisation::Zoh => pending::C2dMethod::Zoh,
+            Discretisation::Zoh => C2dMethod::Zoh,
         };
-        let law = SchemeLaw::discretize(design, ts_s, method)?;
+        let imc_available = design.blocks.inner_q.is_some() && design.blocks.inner_model.is_some();
+        let inner_form = match cfg.inner_loop {
+            InnerLoopForm::Auto if imc_available => InnerForm::Imc,
+            _ => InnerForm::Classic,
+        };
+        let options = LawOptions {
+            inner_form,
+            anti_windup: AntiWindup::Conditional,
+        };
+        // Every block by `method`, except the IMC form's internal model: it
+        // stands for the plant, which the autopilot drives through a
+        // zero-order hold, so its discrete form is the ZOH equivalent (the
+        // step-invariant model of the sampled plant, Astrom & Wittenmark
+        // sec. 2.3). That also keeps it strictly proper: Tustin would give it
+        // a feedthrough (s = inf maps to z = -1), which the IMC branch of the
+        // law, reading the model's output before the current command exists,
+        // cannot see. Both methods keep the DC gain, so `Q(1) G~(1) = 1` and
+        // the integral action of the IMC loop are exact.
+        let model = match inner_form {
+            InnerForm::Imc => design.blocks.inner_model.as_ref(),
+            InnerForm::Classic => None,
+        };
+        let law = SchemeLaw::new(design, options, |tf| {
+            let m = if Some(tf) == model { C2dMethod::Zoh } else { method };
+            c2d(tf, ts_s, m)
+                .map(|d| DifferenceEquation::new(&d))
+                .map_err(AutopilotError::from)
+        })?;
         Ok(Self {
+            inner_form,
             scheme: design.scheme,
             ts_s,
             law,
@@ -188,6 +198,16 @@ impl Autopilot {
     /// The autopilot period, s.
     pub fn ts_s(&self) -> f64 {
         self.ts_s
+    }
+
+    /// The inner-loop form in use.
+    pub fn inner_form(&self) -> InnerForm {
+        self.inner_form
+    }
+
+    /// The law's internal signals of the last step (rate command, errors).
+    pub fn signals(&self) -> crate::design::structure::LawSignals {
+        self.law.signals()
     }
 
     /// Clears all states and centres the command limits on the trim elevon
@@ -214,5 +234,17 @@ impl Autopilot {
             q_meas_rad_s: q_m,
             theta_meas_rad: theta_m,
         }
+    }
+}
+
+impl std::fmt::Debug for Autopilot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Autopilot")
+            .field("scheme", &self.scheme)
+            .field("ts_s", &self.ts_s)
+            .field("inner_form", &self.inner_form)
+            .field("actuator", &self.actuator)
+            .field("sensors", &self.sensors)
+            .finish_non_exhaustive()
     }
 }

@@ -31,8 +31,11 @@ pub fn fly<P: Plant + ?Sized>(
 /// Flies `scenario`: resets the plant to trim and the autopilot, then at each
 /// autopilot tick `t_k = k T`:
 ///
-/// 1. measures the plant, adds the paper's disturbances (eta to the measured
-///    pitch rate, rho to the measured pitch angle) and the sensor models;
+/// 1. measures the plant and adds the paper's output disturbances as the
+///    design module's linear simulation does (`q_out = q + eta`,
+///    `theta_out = theta + int eta dt + rho`: eta is a pitch-rate output
+///    disturbance that the attitude integrates, rho a pitch-angle output
+///    disturbance), then the sensor models;
 /// 2. runs the control law, whose output is limited by the autopilot's
 ///    actuator model (the applied command `u_c`);
 /// 3. records the sample;
@@ -82,8 +85,11 @@ pub fn fly_with<P: Plant + ?Sized>(
         let m = plant.measure();
         let r = scenario.reference.value(t_s);
         let eta = scenario.eta.map_or(0.0, |d| d.value(t_s));
+        let eta_int = scenario.eta.map_or(0.0, |d| d.integral(t_s));
         let rho = scenario.rho.map_or(0.0, |d| d.value(t_s));
-        let out = autopilot.step(r, m.theta_rad + rho, m.q_rad_s + eta);
+        let q_out = m.q_rad_s + eta;
+        let theta_out = m.theta_rad + eta_int + rho;
+        let out = autopilot.step(r, theta_out, q_out);
         // The plant input at this sample (first sub-step of the tick).
         let u_p0 = brk.apply(out.command_norm, t_s);
 
@@ -91,6 +97,8 @@ pub fn fly_with<P: Plant + ?Sized>(
         trace.reference_rad.push(r);
         trace.theta_rad.push(m.theta_rad);
         trace.q_rad_s.push(m.q_rad_s);
+        trace.theta_out_rad.push(theta_out);
+        trace.q_out_rad_s.push(q_out);
         trace.theta_meas_rad.push(out.theta_meas_rad);
         trace.q_meas_rad_s.push(out.q_meas_rad_s);
         trace.elevon_cmd_norm.push(out.command_norm);

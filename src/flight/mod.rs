@@ -7,13 +7,15 @@
 //! ```text
 //!  r(t) ──► Autopilot ──u_c──► loop break ──u_p──► command path ──► airframe ──► q, theta
 //!            ▲   (law, limits)  k u_c(t-tau_x)+d(t)  (delay, lag)                    │
-//!            └── sensors ◄── + eta (on q), + rho (on theta) ◄───────────────────────┘
+//!            └── sensors ◄── + eta (q), + int eta + rho (theta) ◄───────────────────┘
 //! ```
 //!
-//! - **Disturbances** ([Paper, sec. 6]): `eta` is added to the measured pitch
-//!   rate and `rho` to the measured pitch angle, as output disturbances of
-//!   the respective measurements, which is where the design module's linear
-//!   simulation injects them; the same reading on both plants.
+//! - **Disturbances** ([Paper, sec. 6]): output disturbances, read exactly as
+//!   the design module's linear simulation reads them (`design::linear`):
+//!   `q_out = q + eta` and `theta_out = theta + int eta dt + rho` (eta is a
+//!   pitch-rate disturbance the attitude integrates, rho a pitch-angle
+//!   one); the same on both plants. The loop regulates, and Table 2 measures,
+//!   `theta_out`.
 //! - **Command path**: the identified transport delay (default 0.0632 s,
 //!   configurable) and, under the physical plant hypothesis, the aircraft's
 //!   all-pass-type lag; on the linear plant the delay is part of `Q_d` and
@@ -38,6 +40,7 @@ mod error;
 mod fly;
 mod linear;
 mod loop_break;
+mod metrics;
 mod plant;
 mod plot;
 mod scenario;
@@ -47,6 +50,7 @@ pub use delay::{DelayLine, MAX_DELAY_STEPS};
 pub use error::FlightError;
 pub use fly::{fly, fly_with, FlightOptions};
 pub use linear::LinearPlant;
+pub use metrics::{flight_metrics, table2_window, FlightMetrics};
 pub use loop_break::{Injection, LoopBreak, LoopBreakRuntime, Sine};
 pub use plant::{EnvelopeLimits, FailureReason, FlightFailure, Measurement, Plant, PlantTrim};
 pub use plot::{overlay_plot, trace_plot};

@@ -94,6 +94,16 @@ impl StepDisturbance {
             0.0
         }
     }
+
+    /// Its integral from 0 to `t_s` (a ramp after the onset).
+    #[inline]
+    pub fn integral(&self, t_s: f64) -> f64 {
+        if t_s >= self.t_s {
+            self.amplitude * (t_s - self.t_s)
+        } else {
+            0.0
+        }
+    }
 }
 
 /// JSBSim's continuous turbulence models (`atmosphere/turb-type`).
@@ -166,9 +176,10 @@ pub struct Scenario {
     pub duration_s: f64,
     /// Pitch-angle reference relative to trim.
     pub reference: Reference,
-    /// Paper's eta: added to the measured pitch rate, rad/s.
+    /// Paper's eta: pitch-rate output disturbance, rad/s (added to q and,
+    /// integrated, to theta; see [`super::fly_with`]).
     pub eta: Option<StepDisturbance>,
-    /// Paper's rho: added to the measured pitch angle, rad.
+    /// Paper's rho: pitch-angle output disturbance, rad.
     pub rho: Option<StepDisturbance>,
     /// Atmosphere (JSBSim only).
     pub atmosphere: Atmosphere,

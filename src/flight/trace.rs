@@ -28,9 +28,15 @@ pub struct Trace {
     pub theta_rad: Vec<f64>,
     /// True pitch rate, rad/s.
     pub q_rad_s: Vec<f64>,
-    /// Pitch angle as the autopilot saw it (disturbance rho, sensor model), rad.
+    /// Pitch-angle output with the paper's output disturbances,
+    /// `theta + int eta dt + rho`, rad: what the loop regulates and what the
+    /// Table 2 metrics measure (as in the design module's linear simulation).
+    pub theta_out_rad: Vec<f64>,
+    /// Pitch-rate output with the paper's output disturbance, `q + eta`, rad/s.
+    pub q_out_rad_s: Vec<f64>,
+    /// Pitch angle as the autopilot saw it (output plus sensor model), rad.
     pub theta_meas_rad: Vec<f64>,
-    /// Pitch rate as the autopilot saw it (disturbance eta, sensor model), rad/s.
+    /// Pitch rate as the autopilot saw it (output plus sensor model), rad/s.
     pub q_meas_rad_s: Vec<f64>,
     /// Applied elevon command `u_c` (after saturation), normalised, about trim.
     pub elevon_cmd_norm: Vec<f64>,
@@ -55,6 +61,8 @@ struct Row {
     reference_rad: f64,
     theta_rad: f64,
     q_rad_s: f64,
+    theta_out_rad: f64,
+    q_out_rad_s: f64,
     theta_meas_rad: f64,
     q_meas_rad_s: f64,
     elevon_cmd_norm: f64,
@@ -81,6 +89,8 @@ impl Trace {
             reference_rad: v(),
             theta_rad: v(),
             q_rad_s: v(),
+            theta_out_rad: v(),
+            q_out_rad_s: v(),
             theta_meas_rad: v(),
             q_meas_rad_s: v(),
             elevon_cmd_norm: v(),
@@ -139,6 +149,8 @@ impl Trace {
                 reference_rad: self.reference_rad[i],
                 theta_rad: self.theta_rad[i],
                 q_rad_s: self.q_rad_s[i],
+                theta_out_rad: self.theta_out_rad[i],
+                q_out_rad_s: self.q_out_rad_s[i],
                 theta_meas_rad: self.theta_meas_rad[i],
                 q_meas_rad_s: self.q_meas_rad_s[i],
                 elevon_cmd_norm: self.elevon_cmd_norm[i],
