@@ -723,3 +723,23 @@ fn paper_table1_margins_of_qd_and_pade_versions() {
         );
     }
 }
+
+#[test]
+fn serde_roundtrip_and_validation() {
+    let g = qd();
+    let js = serde_json::to_string(&g).unwrap();
+    assert_eq!(
+        js,
+        r#"{"num_ascending":[677.0,-106.2],"den_ascending":[416.7,13.69,1.0],"delay_s":0.0632}"#
+    );
+    let back: TransferFunction = serde_json::from_str(&js).unwrap();
+    assert_eq!(back, g);
+    // Deserialisation validates: a zero denominator is an error naming it.
+    let bad = r#"{"num_ascending":[1.0],"den_ascending":[0.0],"delay_s":0.0}"#;
+    let e = serde_json::from_str::<TransferFunction>(bad).unwrap_err();
+    assert!(e.to_string().contains("denominator"), "{e}");
+    let d = c2d(&g, 0.01, Method::Zoh).unwrap();
+    let back: DiscreteTransferFunction =
+        serde_json::from_str(&serde_json::to_string(&d).unwrap()).unwrap();
+    assert_eq!(back, d);
+}

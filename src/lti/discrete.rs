@@ -16,6 +16,7 @@
 
 use nalgebra::{DMatrix, DVector, RowDVector};
 use num_complex::Complex64;
+use serde::{Deserialize, Serialize};
 
 use super::ss::check_dt;
 use super::{FreqResponse, LtiError, Polynomial, StateSpace, TransferFunction};
@@ -36,12 +37,44 @@ pub enum Method {
 }
 
 /// A discrete-time SISO transfer function in powers of `z^{-1}`, `den[0] = 1`.
-#[derive(Debug, Clone, PartialEq)]
+///
+/// Serialised (serde) as `{"num_z_inv": [..], "den_z_inv": [..], "ts_s": ..,
+/// "delay_samples": ..}`; deserialisation validates like
+/// [`DiscreteTransferFunction::new`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(into = "DtfRepr", try_from = "DtfRepr")]
 pub struct DiscreteTransferFunction {
     num: Vec<f64>,
     den: Vec<f64>,
     ts_s: f64,
     delay_samples: usize,
+}
+
+/// Serialised form of [`DiscreteTransferFunction`].
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct DtfRepr {
+    num_z_inv: Vec<f64>,
+    den_z_inv: Vec<f64>,
+    ts_s: f64,
+    delay_samples: usize,
+}
+
+impl From<DiscreteTransferFunction> for DtfRepr {
+    fn from(d: DiscreteTransferFunction) -> Self {
+        Self {
+            num_z_inv: d.num,
+            den_z_inv: d.den,
+            ts_s: d.ts_s,
+            delay_samples: d.delay_samples,
+        }
+    }
+}
+
+impl TryFrom<DtfRepr> for DiscreteTransferFunction {
+    type Error = LtiError;
+    fn try_from(r: DtfRepr) -> Result<Self, LtiError> {
+        DiscreteTransferFunction::new(&r.num_z_inv, &r.den_z_inv, r.ts_s, r.delay_samples)
+    }
 }
 
 impl DiscreteTransferFunction {

@@ -4,6 +4,7 @@
 //! an approximation, so delayed (non-rational) loops are handled exactly.
 
 use num_complex::Complex64;
+use serde::Serialize;
 
 use super::{LtiError, TransferFunction};
 
@@ -99,7 +100,7 @@ pub fn freq_response_grid(g: &impl FreqResponse, omega_rad_s: &[f64]) -> Frequen
 }
 
 /// Bode data: magnitude in dB and unwrapped phase in degrees.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BodeData {
     /// Frequencies, rad/s.
     pub omega_rad_s: Vec<f64>,
@@ -112,7 +113,7 @@ pub struct BodeData {
 }
 
 /// Nyquist data: real and imaginary parts of `G(j w)`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct NyquistData {
     /// Frequencies, rad/s.
     pub omega_rad_s: Vec<f64>,

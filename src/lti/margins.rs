@@ -26,12 +26,13 @@
 //! stable (encirclements) is not checked here.
 
 use num_complex::Complex64;
+use serde::Serialize;
 
 use super::freq::check_range;
 use super::{FreqResponse, LtiError, TransferFunction};
 
 /// One gain crossover (`|L(j w)| = 1`).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct GainCrossover {
     /// Crossover frequency, rad/s.
     pub omega_rad_s: f64,
@@ -42,7 +43,7 @@ pub struct GainCrossover {
 }
 
 /// One phase crossover (`arg L(j w) = -180 deg mod 360`).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PhaseCrossover {
     /// Crossover frequency, rad/s.
     pub omega_rad_s: f64,
@@ -53,7 +54,7 @@ pub struct PhaseCrossover {
 }
 
 /// All crossovers and the headline margins of an open loop.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StabilityMargins {
     /// Headline gain margin (ratio), closest to 1 in log scale; `inf` if none.
     pub gain_margin: f64,
@@ -80,7 +81,7 @@ pub struct StabilityMargins {
 }
 
 /// A peak `max |F(j w)|` and where it is.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Peak {
     /// The peak magnitude (absolute, not dB).
     pub value: f64,

@@ -26,6 +26,8 @@
 //! `O(dt^2)`; `interpolate: false` gives python-control's sample instants.
 //! Undefined values (zero or non-finite `y_ss`, no samples) are NaN.
 
+use serde::Serialize;
+
 use super::TimeResponse;
 
 /// Options of [`step_info`].
@@ -54,7 +56,7 @@ impl Default for StepInfoOptions {
 }
 
 /// Step-response characteristics (see the module docs for the definitions).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct StepInfo {
     /// 10-90 % rise time, s.
     pub rise_time_s: f64,

@@ -9,6 +9,7 @@ use std::ops::{Add, Mul, Neg, Sub};
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
+use serde::{Deserialize, Serialize};
 
 use super::LtiError;
 
@@ -26,9 +27,26 @@ use super::LtiError;
 /// let p = Polynomial::new(&[677.0, -106.2]).unwrap();
 /// approx::assert_relative_eq!(p.eval(1.0), 570.8, epsilon = 1e-12);
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+///
+/// Serialised (serde) as the plain list of ASCENDING coefficients;
+/// deserialisation validates like [`Polynomial::new`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(into = "Vec<f64>", try_from = "Vec<f64>")]
 pub struct Polynomial {
     coeffs: Vec<f64>,
+}
+
+impl From<Polynomial> for Vec<f64> {
+    fn from(p: Polynomial) -> Self {
+        p.coeffs
+    }
+}
+
+impl TryFrom<Vec<f64>> for Polynomial {
+    type Error = LtiError;
+    fn try_from(v: Vec<f64>) -> Result<Self, LtiError> {
+        Polynomial::new(&v)
+    }
 }
 
 pub(crate) fn check_finite(what: &'static str, c: &[f64]) -> Result<(), LtiError> {

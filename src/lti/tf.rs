@@ -4,6 +4,7 @@ use std::fmt;
 use std::ops::Mul;
 
 use num_complex::Complex64;
+use serde::{Deserialize, Serialize};
 
 use super::poly::{check_finite, fmt_poly};
 use super::{LtiError, Polynomial};
@@ -23,15 +24,44 @@ use super::{LtiError, Polynomial};
 /// let qd = TransferFunction::from_descending(&[-106.2, 677.0], &[1.0, 13.69, 416.7], 0.0632).unwrap();
 /// approx::assert_relative_eq!(qd.dc_gain(), 677.0 / 416.7, max_relative = 1e-15);
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+///
+/// Serialised (serde) as `{"num_ascending": [..], "den_ascending": [..],
+/// "delay_s": ..}`; deserialisation validates like [`TransferFunction::new`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(into = "TfRepr", try_from = "TfRepr")]
 pub struct TransferFunction {
     num: Polynomial,
     den: Polynomial,
     delay_s: f64,
 }
 
+/// Serialised form of [`TransferFunction`].
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct TfRepr {
+    num_ascending: Vec<f64>,
+    den_ascending: Vec<f64>,
+    delay_s: f64,
+}
+
+impl From<TransferFunction> for TfRepr {
+    fn from(g: TransferFunction) -> Self {
+        Self {
+            num_ascending: g.num.into(),
+            den_ascending: g.den.into(),
+            delay_s: g.delay_s,
+        }
+    }
+}
+
+impl TryFrom<TfRepr> for TransferFunction {
+    type Error = LtiError;
+    fn try_from(r: TfRepr) -> Result<Self, LtiError> {
+        TransferFunction::from_ascending(&r.num_ascending, &r.den_ascending, r.delay_s)
+    }
+}
+
 /// One factor of the time-constant form.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Factor {
     /// `(1 + T s)`, `T` in seconds (negative `T` gives a right-half-plane root).
     First {
@@ -73,7 +103,7 @@ impl Factor {
 ///
 /// with every factor `(1 + T s)` or `(1 + a s + b s^2)`. A negative
 /// `integrators` count means pure differentiators `s^{|k|}` in the numerator.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TimeConstantForm {
     /// Gain (the DC gain when `integrators == 0`).
     pub gain: f64,

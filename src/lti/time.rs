@@ -20,6 +20,8 @@
 //! No allocation happens per step: matrices are flattened into preallocated
 //! vectors and the delay line is a preallocated ring buffer.
 
+use serde::Serialize;
+
 use super::ss::check_dt;
 use super::{LtiError, StateSpace, TransferFunction};
 
@@ -247,7 +249,7 @@ impl DiscreteBlock {
 }
 
 /// A sampled time response.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TimeResponse {
     /// Sample times, s.
     pub t_s: Vec<f64>,
