@@ -1,0 +1,429 @@
+//! Integration tests of the JSBSim wrapper (`imcpitch::fdm`) on the sample
+//! aircraft that ship in JSBSim 1.3.3's source package (`jsbsim_sys::SOURCE_ROOT`).
+
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Barrier};
+
+use imcpitch::fdm::{props, Fdm, FdmError, FdmPaths, TrimMode, M_PER_FT, M_S_PER_KT};
+
+/// JSBSim's own tree: `aircraft/`, `engine/`, `systems/` with the samples.
+fn jsbsim_root() -> &'static Path {
+    Path::new(jsbsim_sys::SOURCE_ROOT)
+}
+
+const DT_S: f64 = 1.0 / 120.0;
+
+/// The Cessna 172 sample at reset01 (100 kt, 4000 ft), engine running, initialised.
+fn c172_at_reset01() -> Fdm {
+    let mut fdm = Fdm::new(jsbsim_root()).expect("executive");
+    fdm.load_model("c172x").expect("c172x loads");
+    fdm.load_ic(Path::new("reset01.xml"))
+        .expect("reset01 loads");
+    fdm.set_dt(DT_S).unwrap();
+    fdm.run_ic().unwrap();
+    fdm.set_by_name(props::SET_RUNNING, -1.0).unwrap();
+    fdm
+}
+
+#[test]
+fn sample_aircraft_trims_and_flies_30_s() {
+    let mut fdm = c172_at_reset01();
+    // Full trim: the propeller's torque must be trimmed out with the aileron
+    // too, or the untrimmed roll acceleration spirals the aircraft down.
+    let trim = fdm.trim(TrimMode::Full).expect("c172x trims at 100 kt");
+    // JSBSim's trim tolerance is 1e-3 ft/s^2 on the translational and 1e-4
+    // rad/s^2 on the rotational accelerations (FGTrim defaults); the squared
+    // sum in SI is then below 6 * (1e-3)^2 = 6e-6 < 1e-5.
+    assert!(
+        trim.cost < 1e-5,
+        "trim cost {} {:?}",
+        trim.cost,
+        trim.residual
+    );
+
+    let alt = fdm.handle(props::H_SL_FT).unwrap();
+    let vt = fdm.handle(props::VT_FPS).unwrap();
+    let theta = fdm.handle(props::THETA_RAD).unwrap();
+    let alt0 = fdm.get(&alt).unwrap();
+    let vt0 = fdm.get(&vt).unwrap();
+    // SI conversion: reset01 is 4000 ft and a true airspeed of 100 kt, which
+    // the trim keeps (the handle hands them out in m and m/s).
+    assert!((alt0 - 4000.0 * M_PER_FT).abs() < 1.0, "alt0 {alt0} m");
+    assert!((vt0 - 100.0 * M_S_PER_KT).abs() < 0.1, "vt0 {vt0} m/s");
+
+    fdm.step_n(3600).unwrap();
+    let t = fdm.sim_time_s();
+    assert!((t - 30.0).abs() < 1e-6, "t = {t}");
+    // A trimmed aircraft in still air stays near its trim point: within 30 m of
+    // altitude and 2 m/s of airspeed after 30 s (the phugoid excited by trim
+    // residuals and the engine's spool-up is a few metres).
+    let alt30 = fdm.get(&alt).unwrap();
+    let vt30 = fdm.get(&vt).unwrap();
+    let th30 = fdm.get(&theta).unwrap();
+    assert!((alt30 - alt0).abs() < 30.0, "alt {alt0} -> {alt30} m");
+    assert!((vt30 - vt0).abs() < 2.0, "vt {vt0} -> {vt30} m/s");
+    assert!(th30.abs() < 0.2, "theta {th30} rad");
+}
+
+#[test]
+fn handles_and_names_agree_in_si() {
+    let fdm = c172_at_reset01();
+    // The same quantity through two unit suffixes: ft vs m, deg vs rad.
+    let h_ft = fdm.get_by_name("position/h-sl-ft").unwrap();
+    let h_m = fdm.get_by_name("position/h-sl-meters").unwrap();
+    assert!((h_ft - h_m).abs() < 1e-6, "{h_ft} vs {h_m}");
+    let th_deg = fdm.get_by_name("attitude/theta-deg").unwrap();
+    let th_rad = fdm.get_by_name("attitude/theta-rad").unwrap();
+    assert!((th_deg - th_rad).abs() < 1e-12);
+    let h = fdm.handle(props::H_SL_FT).unwrap();
+    assert_eq!(fdm.get(&h).unwrap(), h_ft);
+}
+
+#[test]
+fn set_through_handle_round_trips_in_si() {
+    let mut fdm = c172_at_reset01();
+    let de = fdm.handle(props::ELEVATOR_CMD_NORM).unwrap();
+    fdm.set(&de, -0.25).unwrap();
+    assert_eq!(fdm.get(&de).unwrap(), -0.25);
+    let vt_ic = fdm.handle(props::IC_VT_FPS).unwrap();
+    fdm.set(&vt_ic, 40.0).unwrap(); // m/s
+    let raw_fps = fdm.get_by_name("ic/vt-fps").unwrap(); // also SI
+    assert!((raw_fps - 40.0).abs() < 1e-9);
+    assert!((fdm.get_by_name("ic/vt-kts").unwrap() - 40.0).abs() < 1e-9);
+}
+
+#[test]
+fn accelerations_without_advancing_time() {
+    let mut fdm = c172_at_reset01();
+    fdm.trim(TrimMode::Longitudinal).unwrap();
+    let t0 = fdm.sim_time_s();
+    let a = fdm.accelerations().unwrap();
+    assert_eq!(fdm.sim_time_s(), t0, "evaluation must not advance time");
+    // At the trim point the longitudinal accelerations vanish (JSBSim's trim
+    // tolerances, see above).
+    assert!(a.udot_m_s2.abs() < 1e-2, "{a:?}");
+    assert!(a.wdot_m_s2.abs() < 1e-2, "{a:?}");
+    assert!(a.qdot_rad_s2.abs() < 1e-3, "{a:?}");
+    // Full-down elevator gives a strong nose-down pitch acceleration.
+    fdm.set_by_name(props::ELEVATOR_CMD_NORM, 1.0).unwrap();
+    let b = fdm.accelerations().unwrap();
+    assert!(b.qdot_rad_s2 < -0.5, "{b:?}");
+}
+
+#[test]
+fn propulsion_steady_state_follows_the_throttle() {
+    let mut fdm = c172_at_reset01();
+    fdm.trim(TrimMode::Full).unwrap();
+    let thrust = fdm.handle("propulsion/engine/thrust-lbs").unwrap();
+    let t0 = fdm.sim_time_s();
+    let f_trim = fdm.get(&thrust).unwrap();
+    fdm.set_by_name(props::THROTTLE_CMD_NORM, 1.0).unwrap();
+    fdm.propulsion_steady_state().unwrap();
+    let f_full = fdm.get(&thrust).unwrap();
+    assert_eq!(fdm.sim_time_s(), t0, "no time advance");
+    // Full throttle at 100 kt gives clearly more thrust (N) than the trim setting.
+    assert!(f_full > f_trim * 1.2, "thrust {f_trim} N -> {f_full} N");
+    // The extra thrust accelerates the aircraft: udot ~ (F_full - F_trim) / m
+    // (thrust line close to the x axis; 20 % margin for the small angles).
+    let m = fdm.get_by_name(props::MASS_SLUGS).unwrap(); // kg
+    let a = fdm.accelerations().unwrap();
+    let expected = (f_full - f_trim) / m;
+    assert!(
+        (a.udot_m_s2 - expected).abs() < 0.2 * expected,
+        "{a:?}, expected {expected}"
+    );
+}
+
+#[test]
+fn linearization_has_names_units_and_si_matrices() {
+    let mut fdm = c172_at_reset01();
+    fdm.trim(TrimMode::Longitudinal).unwrap();
+    let lin = fdm.linearize().unwrap();
+    let nx = lin.state_names.len();
+    assert_eq!(lin.a.shape(), (nx, nx));
+    assert_eq!(lin.b.shape(), (nx, lin.input_names.len()));
+    let vt = lin.state_index("Vt").unwrap();
+    assert_eq!(lin.state_units[vt], "m/s");
+    // x0's airspeed equals the property, in m/s.
+    let vt_prop = fdm.get_by_name(props::VT_FPS).unwrap();
+    assert!((lin.x0[vt] - vt_prop).abs() < 1e-6);
+    // Short-period sanity: dq/dalpha < 0 (static stability) and dq/dq < 0 (damping).
+    let (al, q) = (
+        lin.state_index("Alpha").unwrap(),
+        lin.state_index("Q").unwrap(),
+    );
+    assert!(lin.a[(q, al)] < 0.0, "Mα = {}", lin.a[(q, al)]);
+    assert!(lin.a[(q, q)] < 0.0, "Mq = {}", lin.a[(q, q)]);
+    let de = lin.input_index("DeCmd").unwrap();
+    assert!(lin.b[(q, de)].abs() > 0.0);
+}
+
+#[test]
+fn missing_aircraft_is_an_error_and_the_executive_stays_usable() {
+    let mut fdm = Fdm::new(jsbsim_root()).unwrap();
+    let err = fdm.load_model("no_such_plane").unwrap_err();
+    let msg = err.to_string();
+    assert!(matches!(err, FdmError::ModelLoad { .. }), "{err:?}");
+    assert!(msg.contains("no_such_plane"), "{msg}");
+    // Process and executive healthy: the same Fdm loads a real model.
+    fdm.load_model("c172x").unwrap();
+    fdm.run_ic().unwrap();
+    fdm.step_n(10).unwrap();
+}
+
+fn temp_root(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("imcpitch-fdm-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("aircraft")).unwrap();
+    dir
+}
+
+#[test]
+fn malformed_xml_is_an_error_with_the_file() {
+    let root = temp_root("malformed");
+    let dir = root.join("aircraft/broken");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("broken.xml"),
+        "<?xml version=\"1.0\"?>\n<fdm_config name=\"broken\" version=\"2.0\">\n  <metrics>\n</fdm_config>\n",
+    )
+    .unwrap();
+    let mut paths = FdmPaths::new(&root);
+    paths.engine = jsbsim_root().join("engine");
+    paths.systems = jsbsim_root().join("systems");
+    let mut fdm = Fdm::with_paths(&paths).unwrap();
+    let err = fdm.load_model("broken").unwrap_err();
+    let msg = err.to_string();
+    assert!(matches!(err, FdmError::ModelLoad { .. }), "{err:?}");
+    assert!(msg.contains("broken"), "{msg}");
+    // JSBSim's parser message reaches the error (expat reports the mismatch).
+    assert!(
+        msg.to_lowercase().contains("mismatched") || msg.contains("line"),
+        "{msg}"
+    );
+    let _ = std::fs::remove_dir_all(&root);
+    // The process stays healthy.
+    let mut ok = c172_at_reset01();
+    ok.step().unwrap();
+}
+
+#[test]
+fn unknown_property_is_an_error() {
+    let mut fdm = c172_at_reset01();
+    let name = "velocities/warp-factor";
+    for err in [
+        fdm.handle(name).unwrap_err(),
+        fdm.get_by_name(name).unwrap_err(),
+        fdm.set_by_name(name, 1.0).unwrap_err(),
+    ] {
+        assert!(
+            matches!(&err, FdmError::UnknownProperty(n) if n == name),
+            "{err:?}"
+        );
+        assert!(err.to_string().contains(name));
+    }
+    assert!(!fdm.has_property(name));
+    assert!(fdm.has_property(props::THETA_RAD));
+    fdm.step().unwrap();
+}
+
+#[test]
+fn read_only_property_is_an_error() {
+    let mut fdm = c172_at_reset01();
+    let err = fdm.set_by_name(props::SIM_TIME_SEC, 5.0).unwrap_err();
+    assert!(
+        matches!(&err, FdmError::ReadOnly(n) if n == props::SIM_TIME_SEC),
+        "{err:?}"
+    );
+}
+
+#[test]
+fn stale_handle_is_an_error() {
+    let a = c172_at_reset01();
+    let b = c172_at_reset01();
+    let h = a.handle(props::THETA_RAD).unwrap();
+    assert!(matches!(b.get(&h), Err(FdmError::StaleHandle(_))));
+}
+
+#[test]
+fn failed_trim_is_an_error_and_the_process_stays_healthy() {
+    let mut fdm = Fdm::new(jsbsim_root()).unwrap();
+    fdm.load_model("c172x").unwrap();
+    fdm.load_ic(Path::new("reset01.xml")).unwrap();
+    // 15 kt is far below the C172's stall speed (about 50 kt): no level trim.
+    fdm.set_by_name("ic/vc-kts", 15.0 * M_S_PER_KT).unwrap();
+    fdm.run_ic().unwrap();
+    let err = fdm.trim(TrimMode::Longitudinal).unwrap_err();
+    match &err {
+        FdmError::TrimFailed { cost, .. } => assert!(*cost > 1e-4, "{err}"),
+        other => panic!("expected TrimFailed, got {other:?}"),
+    }
+    assert!(err.to_string().contains("trim"), "{err}");
+    let mut ok = c172_at_reset01();
+    ok.trim(TrimMode::Longitudinal).unwrap();
+}
+
+#[test]
+fn log_is_captured_not_printed() {
+    let mut fdm = Fdm::new(jsbsim_root()).unwrap();
+    let _ = fdm.load_model("no_such_plane");
+    let log = fdm.drain_log();
+    assert!(!log.is_empty(), "JSBSim's messages are kept in the Fdm");
+    assert!(fdm.drain_log().is_empty(), "drained");
+}
+
+/// Resident set size in bytes (Linux).
+fn rss_bytes() -> u64 {
+    let s = std::fs::read_to_string("/proc/self/statm").expect("/proc/self/statm");
+    let pages: u64 = s.split_whitespace().nth(1).unwrap().parse().unwrap();
+    pages * 4096
+}
+
+fn fly_once() {
+    let mut fdm = Fdm::new(jsbsim_root()).unwrap();
+    fdm.load_model("c172x").unwrap();
+    fdm.load_ic(Path::new("reset01.xml")).unwrap();
+    fdm.run_ic().unwrap();
+    let th = fdm.handle(props::THETA_RAD).unwrap();
+    for _ in 0..10 {
+        fdm.step().unwrap();
+        let _ = fdm.get(&th).unwrap();
+    }
+}
+
+#[test]
+fn thousand_create_fly_drop_cycles_do_not_leak() {
+    // Warm up the allocator and JSBSim's one-time state.
+    for _ in 0..50 {
+        fly_once();
+    }
+    // Footprint of one live instance, to scale the tolerance.
+    let before_live = rss_bytes();
+    let live: Vec<Fdm> = (0..10)
+        .map(|_| {
+            let mut f = Fdm::new(jsbsim_root()).unwrap();
+            f.load_model("c172x").unwrap();
+            f
+        })
+        .collect();
+    let per_instance = (rss_bytes().saturating_sub(before_live) / 10).max(64 * 1024);
+    drop(live);
+
+    let start = rss_bytes();
+    for _ in 0..1000 {
+        fly_once();
+    }
+    let end = rss_bytes();
+    let growth = end.saturating_sub(start);
+    // Leaking a whole instance per cycle would grow RSS by 1000 instances;
+    // even 1 % of one per cycle would be 10 instances. Allow 3 instances'
+    // worth plus 4 MiB of allocator slack (fragmentation, lazily mapped arenas
+    // of the other test threads running meanwhile).
+    let tolerance = 3 * per_instance + 4 * 1024 * 1024;
+    assert!(
+        growth <= tolerance,
+        "RSS grew {growth} B over 1000 cycles (start {start}, end {end}, \
+         one instance ~ {per_instance} B, tolerance {tolerance} B)"
+    );
+}
+
+/// One deterministic flight: trim, then 10 s with an elevator doublet,
+/// recording (theta, q, altitude, airspeed) bit patterns at every step.
+fn traced_flight() -> Vec<u64> {
+    let mut fdm = c172_at_reset01();
+    fdm.trim(TrimMode::Full).unwrap();
+    let hs = [
+        props::THETA_RAD,
+        props::Q_RAD_SEC,
+        props::H_SL_FT,
+        props::VT_FPS,
+    ]
+    .map(|n| fdm.handle(n).unwrap());
+    let de = fdm.handle(props::ELEVATOR_CMD_NORM).unwrap();
+    let de0 = fdm.get(&de).unwrap();
+    let mut trace = Vec::with_capacity(1200 * 4);
+    for k in 0..1200 {
+        let cmd = match k {
+            120..=179 => de0 - 0.1,
+            180..=239 => de0 + 0.1,
+            _ => de0,
+        };
+        fdm.set(&de, cmd).unwrap();
+        fdm.step().unwrap();
+        for h in &hs {
+            trace.push(fdm.get(h).unwrap().to_bits());
+        }
+    }
+    trace
+}
+
+#[test]
+fn eight_threads_are_bit_identical_to_a_serial_flight() {
+    let serial = traced_flight();
+    let barrier = Arc::new(Barrier::new(8));
+    let traces: Vec<Vec<u64>> = (0..8)
+        .map(|_| {
+            let b = Arc::clone(&barrier);
+            std::thread::spawn(move || {
+                b.wait(); // all start (and create their executives) together
+                traced_flight()
+            })
+        })
+        .collect::<Vec<_>>()
+        .into_iter()
+        .map(|t| t.join().expect("thread"))
+        .collect();
+    for (i, t) in traces.iter().enumerate() {
+        assert!(t == &serial, "thread {i} differs from the serial flight");
+    }
+}
+
+/// Child process body of `concurrent_first_creation_is_safe`: the very first
+/// executives of this process are created by 8 threads at the same instant.
+#[test]
+#[ignore = "run by concurrent_first_creation_is_safe in a fresh process"]
+fn child_concurrent_first_creation() {
+    if std::env::var_os("IMCPITCH_FDM_CHILD").is_none() {
+        return;
+    }
+    let barrier = Arc::new(Barrier::new(8));
+    let traces: Vec<Vec<u64>> = (0..8)
+        .map(|_| {
+            let b = Arc::clone(&barrier);
+            std::thread::spawn(move || {
+                b.wait();
+                traced_flight()
+            })
+        })
+        .collect::<Vec<_>>()
+        .into_iter()
+        .map(|t| t.join().expect("thread"))
+        .collect();
+    let serial = traced_flight();
+    for t in &traces {
+        assert!(t == &serial);
+    }
+}
+
+#[test]
+fn concurrent_first_creation_is_safe() {
+    // A fresh process, so that no executive exists before the 8 threads race.
+    let exe = std::env::current_exe().unwrap();
+    let out = std::process::Command::new(exe)
+        .args([
+            "child_concurrent_first_creation",
+            "--exact",
+            "--ignored",
+            "--test-threads=1",
+        ])
+        .env("IMCPITCH_FDM_CHILD", "1")
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success() && stdout.contains("1 passed"),
+        "child failed: {}\n{}",
+        stdout,
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
