@@ -178,11 +178,27 @@ impl TimeConstantForm {
     /// Formats with `sig` significant digits, e.g.
     /// `1.6247 (1 - 0.1569s) / (1 + 0.0329s + 0.0024s^2) e^{-0.0632s}`.
     pub fn format(&self, sig: usize) -> String {
+        // Equal consecutive factors (as printed) are grouped as (..)^k.
+        let group = |fs: &[Factor]| -> String {
+            let txt: Vec<String> = fs.iter().map(|f| fmt_factor(f, sig)).collect();
+            let mut out = String::new();
+            let mut i = 0;
+            while i < txt.len() {
+                let mut k = 1;
+                while i + k < txt.len() && txt[i + k] == txt[i] {
+                    k += 1;
+                }
+                out.push(' ');
+                out.push_str(&txt[i]);
+                if k > 1 {
+                    out.push_str(&format!("^{k}"));
+                }
+                i += k;
+            }
+            out
+        };
         let mut s = fmt_sig(self.gain, sig);
-        for z in &self.zeros {
-            s.push(' ');
-            s.push_str(&fmt_factor(z, sig));
-        }
+        s.push_str(&group(&self.zeros));
         if self.integrators < 0 {
             let k = -self.integrators;
             if k == 1 {
@@ -200,10 +216,7 @@ impl TimeConstantForm {
                     s.push_str(&format!(" s^{}", self.integrators));
                 }
             }
-            for p in &self.poles {
-                s.push(' ');
-                s.push_str(&fmt_factor(p, sig));
-            }
+            s.push_str(&group(&self.poles));
         }
         if self.delay_s > 0.0 {
             s.push_str(&format!(" e^{{-{}s}}", fmt_sig(self.delay_s, sig)));
@@ -223,6 +236,14 @@ fn factors_of(roots: &[Complex64]) -> Vec<Factor> {
         used[i] = true;
         let r = roots[i];
         if r.im == 0.0 {
+            out.push(Factor::First { t_s: -1.0 / r.re });
+        } else if r.im.abs() <= 1e-6 * r.norm() {
+            // A double real root splits into a complex pair of relative size
+            // ~sqrt(eps) in the eigenvalue solver: report it as (1 + T s)^2.
+            if let Some(j) = (i + 1..roots.len()).find(|&j| !used[j] && roots[j] == r.conj()) {
+                used[j] = true;
+            }
+            out.push(Factor::First { t_s: -1.0 / r.re });
             out.push(Factor::First { t_s: -1.0 / r.re });
         } else {
             // partner
@@ -770,6 +791,8 @@ mod tests {
         .unwrap();
         let f = g.time_constant_factors().unwrap();
         assert_eq!(f.integrators, -1);
+        // Ref: [Paper, eq. (25)] style: s (1 + 0.22 s) / (1 + 0.5 s)^2.
+        assert_eq!(g.time_constant_form(), "2 (1 + 0.22s) s / (1 + 0.5s)^2");
         approx::assert_relative_eq!(f.gain, 2.0, max_relative = 1e-12);
         assert_eq!(g.dc_gain(), 0.0);
         let i = TransferFunction::integrator().series(&g.inverse().unwrap());
