@@ -743,3 +743,26 @@ fn serde_roundtrip_and_validation() {
         serde_json::from_str(&serde_json::to_string(&d).unwrap()).unwrap();
     assert_eq!(back, d);
 }
+
+#[test]
+fn biproper_with_fractional_delay_exact() {
+    // (s + 2)/(s + 1) e^{-tau s}: step = 2 - e^{-(t - tau)} for t >= tau
+    // (feedthrough 1 jumps in at t = tau), exact at the samples for both the
+    // state-space block and the ZOH difference equation (fractional delay via
+    // the augmented state). 1e-12: round-off of the matrix exponentials.
+    let g = TransferFunction::from_descending(&[1.0, 2.0], &[1.0, 1.0], TAU_QD_S).unwrap();
+    let dt = 0.01;
+    let r = step_response(&g, 1.0, dt).unwrap();
+    let d = c2d(&g, dt, Method::Zoh).unwrap();
+    let mut de = DifferenceEquation::new(&d);
+    for (t, y) in r.t_s.iter().zip(&r.y) {
+        let exact = if *t < TAU_QD_S {
+            0.0
+        } else {
+            2.0 - (-(t - TAU_QD_S)).exp()
+        };
+        assert!((y - exact).abs() < 1e-12, "block t={t}: {y} vs {exact}");
+        let yd = de.step(1.0);
+        assert!((yd - exact).abs() < 1e-12, "diff eq t={t}: {yd} vs {exact}");
+    }
+}

@@ -22,6 +22,8 @@
 //!   (`min |ln GM|`), the phase margin smallest in magnitude, the smallest
 //!   delay margin. No crossing: margin `inf`, frequency `NaN`.
 //!
+//! Only crossings strictly inside `(w_min, w_max)` are found (python-control
+//! also reports a real-axis crossing at `w = 0`; here `w_min > 0`).
 //! These are margins of the open loop `L` given; whether the closed loop is
 //! stable (encirclements) is not checked here.
 
