@@ -606,6 +606,29 @@ mod props {
         }
 
         #[test]
+        fn no_panic_on_arbitrary_finite_input(
+            num in proptest::collection::vec(-100.0f64..100.0, 1..5),
+            den in proptest::collection::vec(-100.0f64..100.0, 1..6),
+            delay in 0.0f64..0.3,
+            ts in 1e-3f64..0.1,
+        ) {
+            // Any finite input gives Ok or a typed error, never a panic.
+            if let Ok(g) = TransferFunction::from_descending(&num, &den, delay) {
+                let _ = g.poles();
+                let _ = g.zeros();
+                let _ = g.dc_gain();
+                let _ = g.time_constant_form();
+                let _ = g.minreal(1e-6);
+                let _ = all_margins(&g, 1e-2, 1e3);
+                let _ = c2d(&g, ts, Method::Zoh);
+                let _ = c2d(&g, ts, Method::Tustin { prewarp_rad_s: Some(1.0) });
+                if let Ok(r) = step_response(&g, 0.5, ts) {
+                    let _ = step_info(&r, &StepInfoOptions::default());
+                }
+            }
+        }
+
+        #[test]
         fn c2d_dc_gain_random_stable(
             p1 in 0.1f64..50.0, p2 in 0.1f64..50.0, z1 in -20.0f64..20.0,
             k in 0.1f64..10.0, ts in 1e-3f64..0.05,
