@@ -22,7 +22,7 @@ use rand::{Rng, SeedableRng};
 /// delay: crossover `w_c = k`, phase margin `90 deg - k tau`, delay margin
 /// `pi/(2k) - tau`, upper gain margin `(pi/2)/(k tau)`. Seeded noise on the
 /// settling time checks that the per-run seed is used; runs with a delay
-/// above 0.14 s fail, run 5 panics (recorded as a failed row).
+/// above 0.14 s fail, run 2 panics (recorded as a failed row).
 struct AnalyticLoop;
 
 impl RunEvaluator for AnalyticLoop {
@@ -31,8 +31,8 @@ impl RunEvaluator for AnalyticLoop {
     }
 
     fn evaluate(&self, p: &RunParams) -> RunOutcome {
-        if p.index == 5 {
-            panic!("deliberate panic in run 5");
+        if p.index == 2 {
+            panic!("deliberate panic in run 2");
         }
         if p.delay_s > 0.14 {
             return RunOutcome::failed(format!("pitch-rate runaway (9.0 deg/s) at t = {:.3} s", 1.0 + p.delay_s));
@@ -103,8 +103,8 @@ fn one_thread_two_threads_and_merged_shards_give_identical_csv() {
     for (i, l) in lines[1..].iter().enumerate() {
         assert!(l.starts_with(&format!("{i},")), "row {i}: {l}");
     }
-    assert!(lines[6].contains("panic in evaluator: deliberate panic in run 5"));
-    assert_eq!(text.matches(",failed,").count(), 1 + 8, "run 5 + the 8 runs at 0.15 s");
+    assert!(lines[3].contains("panic in evaluator: deliberate panic in run 2"));
+    assert_eq!(text.matches(",failed,").count(), 1 + 8, "run 2 + the 8 runs at 0.15 s");
 
     let shards: Vec<PathBuf> = (0..2).map(|k| tmp.path().join(format!("s{k}"))).collect();
     for (k, d) in shards.iter().enumerate() {
@@ -300,10 +300,15 @@ fn binary_linear_campaign_is_thread_count_and_shard_invariant_and_survives_kill(
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(a, std::fs::read(merged.join(FINAL_CSV)).unwrap(), "merged shards");
 
-    // Kill the process hard after 2 committed rows, then resume.
+    // Kill the process hard (SIGKILL) after 3 committed rows of a 24-run
+    // campaign, then resume: the result is the uninterrupted CSV.
+    let kill_spec = write_spec(tmp.path(), "kill.toml", &LINEAR_SPEC.replace("points = 3", "points = 12"));
+    let full = tmp.path().join("full");
+    campaign(&kill_spec, &full, &["--threads", "2"]);
+    let a = std::fs::read(full.join(FINAL_CSV)).unwrap();
     let killed = tmp.path().join("killed");
     let mut child = imcpitch()
-        .args(["campaign", spec.to_str().unwrap(), "--out", killed.to_str().unwrap(), "--no-progress", "--threads", "1"])
+        .args(["campaign", kill_spec.to_str().unwrap(), "--out", killed.to_str().unwrap(), "--no-progress", "--threads", "1"])
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
         .spawn()
@@ -317,27 +322,32 @@ fn binary_linear_campaign_is_thread_count_and_shard_invariant_and_survives_kill(
         }
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
-    let finished_before_kill = child.try_wait().unwrap().is_some();
-    let _ = child.kill();
+    assert!(child.try_wait().unwrap().is_none(), "the campaign finished before it could be killed");
+    child.kill().unwrap();
     let _ = child.wait();
-    if !finished_before_kill {
-        assert!(!killed.join(FINAL_CSV).exists());
-    }
-    campaign(&spec, &killed, &["--resume", "--threads", "2"]);
+    assert!(!killed.join(FINAL_CSV).exists());
+    campaign(&kill_spec, &killed, &["--resume", "--threads", "2"]);
     assert_eq!(a, std::fs::read(killed.join(FINAL_CSV)).unwrap(), "killed + resumed");
 }
 
 // ---- the measured delay margin against the linear prediction -----------
 
 /// The nonlinear delay margin measured by the campaign's bisection in the
-/// loop flown by the real autopilot, against the linear prediction of the
-/// same loop. On the linear plant the only differences are the method's:
-/// the autopilot's sampling (zero-order hold, a T/2 = 2.5 ms delay at
-/// 200 Hz, plus Tustin warping), the detector's bias (a mode decaying by
-/// less than 10 % per 1.25 s window is called unstable: sigma < 0.084 1/s,
-/// about sigma * group delay / w_c ~ 5 ms of delay), and the bisection's
-/// resolution (bracket of +-50 % around the prediction, 7 halvings: < 1 % of
-/// the prediction). Tolerance: 10 ms + 10 % of the prediction.
+/// loop flown by the real 200 Hz autopilot, against the linear prediction of
+/// the same loop (continuous blocks, exact delay). On the linear plant the
+/// only differences are the method's and the implementation's:
+/// - the digital autopilot: zero-order hold (T/2 = 2.5 ms of delay at
+///   200 Hz) and the Tustin-discretised blocks; flying the same probes at
+///   1 kHz moves the measured boundary by about +10 ms, so the 200 Hz loop
+///   really has about 10 ms less delay margin than the continuous design;
+/// - the detector: a mode decaying slower than 0.02 1/s counts as unstable
+///   (about -5 ms with this lightly damped 2.3 rad/s critical mode), and the
+///   3-window fit sees some of the faster modes' decay (towards "stable");
+/// - the bisection: 7 halvings of a +-50 % bracket, under 1 % of the margin.
+///
+/// Tolerance: 10 % of the linear prediction (22 ms here). The JSBSim
+/// version of this check adds the linearisation's own error at the trim
+/// point and runs where the JSBSim plant is built.
 #[test]
 fn measured_delay_margin_matches_linear_prediction_on_the_linear_plant() {
     let text = LINEAR_SPEC

@@ -31,16 +31,26 @@
 //!      `log w`, the phase margin is `180 deg + arg L` there.
 //!
 //! # Instability detector
-//! A probe flight is *unstable* if it fails (envelope exit, NaN, sustained
-//! saturation: [`crate::flight::EnvelopeLimits`]) or if the tracking-error
-//! envelope `A = max |r - theta|` over the last detector window exceeds both
-//! `detector_ratio` times the envelope of the window before it and a floor
-//! of 2 % of the probe step (the settling band). A growing oscillation, a
-//! saturated limit cycle (ratio near 1) and a diverging drift all trip it; a
-//! settled loop (envelope inside the band) never does. Its bias: a stable
-//! loop whose slowest mode decays by less than `detector_ratio` per window
-//! (decay rate `sigma < ln(1/ratio)/window`, 0.084 1/s by default) is called
-//! unstable, so the measured margins sit slightly *inside* the true ones.
+//! A probe flight (a small reference step, `probe_duration_s`) is
+//! *unstable* if it fails (envelope exit, NaN, sustained saturation:
+//! [`crate::flight::EnvelopeLimits`]), or if the tracking-error envelope is
+//! not decaying at its end: the envelopes `A_k = max |r - theta|` over the
+//! last `detector_windows` windows of `detector_window_s` (the first
+//! window(s), the step's own transient, are left out) are fitted by
+//! `ln A_k = c + sigma t_k` (least squares), and the flight is unstable if
+//! `sigma > -detector_min_decay_per_s` while the last envelope is above a
+//! floor of 2 % of the probe step (the settling band: a settled loop is
+//! stable whatever its residual wiggle). A growing oscillation
+//! (`sigma > 0`), a saturated limit cycle (`sigma ~ 0`) and a diverging
+//! drift all trip it. Its bias: a stable loop whose slowest mode decays
+//! slower than `detector_min_decay_per_s` (0.02 1/s, a 50 s time constant)
+//! is called unstable, so the measured margins sit slightly *inside* the
+//! true ones; with the IMC-i loop's lightly damped critical mode near
+//! 2.3 rad/s this is about 5 ms of delay margin. The window is at least half
+//! a period of the linear crossover (so one window always holds a peak of
+//! the critical oscillation), and for a gain `k < 1` the window and the
+//! probe are stretched by `1/k` (the loop is about that much slower: its
+//! slow oscillation must not pass for growth).
 //!
 //! # Bisection
 //! Each margin is bracketed first from the linear prediction (a factor 1.5
@@ -58,13 +68,14 @@ use super::record::{Margins, RunEvaluator, RunOutcome};
 use super::spec::{CampaignSpec, FlightSpec, MarginSpec, PlantName, ScenarioName, SchemeName};
 use super::CampaignError;
 use crate::autopilot::{ActuatorConfig, Autopilot, AutopilotConfig, SensorConfig};
+use crate::design::linear::{table2_metrics, Table2Window, TABLE2_BAND};
 use crate::design::structure::loop_at_plant_input;
 use crate::design::{design_scheme, DesignParameters, Scheme, SchemeDesign};
 use crate::flight::{
     fly_with, FlightOptions, Gust, Injection, LinearPlant, LoopBreak, Plant, Reference, Scenario,
     ScenarioKind, Sine, Trace, Turbulence, TurbulenceModel,
 };
-use crate::lti::{all_margins, FreqResponse, StepInfoOptions, TimeResponse, TransferFunction};
+use crate::lti::{all_margins, FreqResponse, TransferFunction};
 
 /// Frequency range of the linear margins (rad/s): two decades below and
 /// one above the paper's band of interest, 2-40 rad/s.
@@ -132,9 +143,10 @@ pub fn linear_margins(l: &impl FreqResponse) -> Result<Margins, String> {
     })
 }
 
-/// Table 2 metrics of a flight's pitch angle: `step_info` with the step
-/// amplitude as steady state and the 2 % band, over the tracking window
-/// (up to the first disturbance, or the whole flight).
+/// Table 2 metrics of a flight, by the design module's own
+/// [`table2_metrics`] (the function of the linear Table 2): tracking window
+/// up to the first disturbance onset, the 2 % band. NaN where the scenario
+/// has no step or the flight is too short (a failure at the start).
 struct FlightMetrics {
     ts_s: f64,
     undershoot_rad: f64,
@@ -145,59 +157,79 @@ struct FlightMetrics {
 }
 
 fn flight_metrics(trace: &Trace, scenario: &Scenario) -> FlightMetrics {
-    let t_end = [scenario.eta.map(|d| d.t_s), scenario.rho.map(|d| d.t_s)]
+    let nan = FlightMetrics {
+        ts_s: f64::NAN,
+        undershoot_rad: f64::NAN,
+        peak_rad: f64::NAN,
+        tzc_s: f64::NAN,
+        ss_error_rad: f64::NAN,
+        rejects: false,
+    };
+    let Some(a) = scenario.reference.step_amplitude_rad() else {
+        return nan;
+    };
+    let mut onsets: Vec<f64> = [scenario.eta.map(|d| d.t_s), scenario.rho.map(|d| d.t_s)]
         .into_iter()
         .flatten()
-        .fold(scenario.duration_s, f64::min);
-    let n = trace.t_s.iter().take_while(|&&t| t < t_end).count().max(1).min(trace.len());
-    let amp = scenario.reference.step_amplitude_rad();
-    let mean_err = |from: usize, to: usize| -> f64 {
-        let k = to.saturating_sub(from).max(1);
-        (from..to)
-            .map(|i| trace.reference_rad[i] - trace.theta_rad[i])
-            .sum::<f64>()
-            / k as f64
+        .collect();
+    onsets.sort_by(f64::total_cmp);
+    let window = Table2Window {
+        reference_rad: a,
+        // The whole flight when undisturbed (just past the last sample).
+        tracking_end_s: onsets.first().copied().unwrap_or(scenario.duration_s + trace.ts_s),
+        disturbance_onsets_s: onsets,
+        band: TABLE2_BAND,
     };
-    let tail = (0.2 / trace.ts_s).round() as usize;
-    match amp {
-        Some(a) if trace.len() > 1 => {
-            let resp = TimeResponse {
-                t_s: trace.t_s[..n].to_vec(),
-                y: trace.theta_rad[..n].to_vec(),
-            };
-            let info = crate::lti::step_info(
-                &resp,
-                &StepInfoOptions {
-                    steady_state: Some(a),
-                    ..Default::default()
-                },
-            );
-            let ss = mean_err(n.saturating_sub(tail), n);
-            let len = trace.len();
-            let end_err = mean_err(len.saturating_sub(tail), len).abs();
-            let disturbed = scenario.eta.is_some() || scenario.rho.is_some();
-            FlightMetrics {
-                ts_s: info.settling_time_s,
-                undershoot_rad: info.undershoot_peak,
-                peak_rad: info.overshoot_peak,
-                tzc_s: info.zero_crossing_time_s,
-                ss_error_rad: ss,
-                rejects: disturbed && trace.completed() && end_err <= 0.02 * a.abs(),
-            }
-        }
-        _ => FlightMetrics {
-            ts_s: f64::NAN,
-            undershoot_rad: f64::NAN,
-            peak_rad: f64::NAN,
-            tzc_s: f64::NAN,
-            ss_error_rad: if trace.is_empty() {
-                f64::NAN
-            } else {
-                mean_err(trace.len().saturating_sub(tail), trace.len())
-            },
-            rejects: false,
+    match table2_metrics(&trace.t_s, &trace.theta_rad, &window) {
+        Ok(m) => FlightMetrics {
+            ts_s: m.ts_s,
+            undershoot_rad: m.undershoot_rad,
+            peak_rad: m.peak_rad,
+            tzc_s: m.tzc_s,
+            ss_error_rad: m.ss_error_rad,
+            // A flight that failed did not reject anything.
+            rejects: m.rejects_disturbances && trace.completed(),
         },
+        Err(_) => nan,
     }
+}
+
+/// The instability detector on a completed probe flight (see the module
+/// docs): envelopes `A_k = max |r - theta|` over the last `windows` windows
+/// of `window_s`, least-squares slope `sigma` of `ln A_k` against the window
+/// centres; unstable iff the last envelope is above `floor` and
+/// `sigma > -min_decay_per_s`.
+pub fn envelope_unstable(tr: &Trace, window_s: f64, windows: usize, min_decay_per_s: f64, floor: f64) -> bool {
+    let w = ((window_s / tr.ts_s).round() as usize).max(1);
+    let n = tr.len();
+    if n < (windows + 1) * w {
+        return true;
+    }
+    let env: Vec<(f64, f64)> = (0..windows)
+        .map(|k| {
+            let b = n - (windows - 1 - k) * w;
+            let a = b - w;
+            let amp = (a..b).fold(0.0f64, |m, i| m.max((tr.reference_rad[i] - tr.theta_rad[i]).abs()));
+            (0.5 * (tr.t_s[a] + tr.t_s[b - 1]), amp)
+        })
+        .collect();
+    let last = env[windows - 1].1;
+    if !last.is_finite() {
+        return true;
+    }
+    if last <= floor {
+        return false;
+    }
+    // ln of a zero envelope: floor it at 1e-300 (a window of exact zeros
+    // before a non-zero last window is growth).
+    let pts: Vec<(f64, f64)> = env.iter().map(|&(t, a)| (t, a.max(1e-300).ln())).collect();
+    let k = pts.len() as f64;
+    let (mt, my) = pts.iter().fold((0.0, 0.0), |(st, sy), p| (st + p.0 / k, sy + p.1 / k));
+    let (sxy, sxx) = pts
+        .iter()
+        .fold((0.0, 0.0), |(a, b), p| (a + (p.0 - mt) * (p.1 - my), b + (p.0 - mt) * (p.0 - mt)));
+    let sigma = sxy / sxx;
+    sigma > -min_decay_per_s
 }
 
 /// Fourier coefficient of `x` at `omega` over samples `[i0, i1)`.
@@ -238,6 +270,9 @@ struct Prober<'a> {
     autopilot: &'a mut Autopilot,
     probe: Scenario,
     spec: &'a MarginSpec,
+    /// Detector window at unit gain (s): `detector_window_s`, widened to
+    /// half a period of the linear crossover.
+    window_s: f64,
     ratio: u64,
     flights: u32,
     steps: u64,
@@ -257,7 +292,13 @@ impl Prober<'_> {
 
     /// The detector of the module docs.
     fn unstable(&mut self, gain: f64, extra_delay_s: f64) -> Result<bool, String> {
-        let probe = self.probe.clone();
+        // A loop with its gain cut by k is about 1/k slower: stretch the
+        // detector's time base (window and probe length) by 1/k below k = 1.
+        let stretch = if gain < 1.0 { 1.0 / gain } else { 1.0 };
+        let window_s = self.window_s * stretch;
+        let k = self.spec.detector_windows;
+        let mut probe = self.probe.clone();
+        probe.duration_s = (self.spec.probe_duration_s * stretch).max((k as f64 + 1.5) * window_s);
         let tr = self.fly(
             &probe,
             LoopBreak {
@@ -269,18 +310,14 @@ impl Prober<'_> {
         if tr.failure.is_some() {
             return Ok(true);
         }
-        let w = ((self.spec.detector_window_s / tr.ts_s).round() as usize).max(1);
-        let n = tr.len();
-        if n < 2 * w {
-            return Ok(true);
-        }
-        let env = |a: usize, b: usize| {
-            (a..b).fold(0.0f64, |m, i| m.max((tr.reference_rad[i] - tr.theta_rad[i]).abs()))
-        };
-        let last = env(n - w, n);
-        let prev = env(n - 2 * w, n - w);
         let floor = DETECTOR_FLOOR_FRACTION * self.spec.probe_step_rad;
-        Ok(!last.is_finite() || last > floor.max(self.spec.detector_ratio * prev))
+        Ok(envelope_unstable(
+            &tr,
+            window_s,
+            k,
+            self.spec.detector_min_decay_per_s,
+            floor,
+        ))
     }
 
     /// Finds the stability boundary between `stable_at` (known stable) and
@@ -492,19 +529,25 @@ impl FlightEvaluator {
                 amplitude_rad: self.margins.probe_step_rad,
                 t_s: 0.0,
             };
+            let lin_m = if out.linear_plant.pm_deg.is_finite() {
+                out.linear_plant
+            } else {
+                out.linear_qd
+            };
+            let window_s = if lin_m.wc_rad_s.is_finite() && lin_m.wc_rad_s > 0.0 {
+                self.margins.detector_window_s.max(std::f64::consts::PI / lin_m.wc_rad_s)
+            } else {
+                self.margins.detector_window_s
+            };
             let mut pr = Prober {
                 plant: &mut *plant,
                 autopilot: &mut probe_ap,
                 probe,
                 spec: &self.margins,
+                window_s,
                 ratio,
                 flights: 0,
                 steps: 0,
-            };
-            let lin_m = if out.linear_plant.pm_deg.is_finite() {
-                out.linear_plant
-            } else {
-                out.linear_qd
             };
             out.nonlinear = measure_margins(&mut pr, &lin_m, &mut notes)?;
             out.margin_flights = pr.flights;
@@ -512,6 +555,21 @@ impl FlightEvaluator {
         }
         out.note = notes.join("; ");
         Ok(out)
+    }
+
+    #[doc(hidden)]
+    pub fn debug_probe(&self, p: &RunParams, gain: f64, d: f64, dur: f64) -> Vec<f64> {
+        let design = self.design(p.scheme).unwrap();
+        let (mut plant, _) = self.plant(p).unwrap();
+        let mut ap = self.autopilot(design, p, false).unwrap();
+        let mut probe = self.scenario(p, ScenarioName::Small);
+        probe.duration_s = dur;
+        probe.reference = Reference::Step { amplitude_rad: self.margins.probe_step_rad, t_s: 0.0 };
+        let tr = fly_with(&mut *plant, &mut ap, &probe, &FlightOptions { loop_break: LoopBreak { gain, extra_delay_s: d, injection: Injection::default() }, envelope: None }).unwrap();
+        let w = (self.margins.detector_window_s / tr.ts_s).round() as usize;
+        let mut v: Vec<f64> = tr.t_s.chunks(w).enumerate().map(|(k, c)| { let a = k*w; (a..a+c.len()).fold(0.0f64, |m, i| m.max((tr.reference_rad[i]-tr.theta_rad[i]).abs())) }).collect();
+        if let Some(f) = &tr.failure { v.push(-f.t_s); }
+        v
     }
 
     fn flight_scenario(&self) -> ScenarioName {
@@ -653,6 +711,22 @@ impl RunEvaluator for FlightEvaluator {
     }
 
     fn check(&self, spec: &CampaignSpec, file: &str) -> Result<(), CampaignError> {
+        Self::check_spec(spec, file)
+    }
+
+    fn evaluate(&self, params: &RunParams) -> RunOutcome {
+        self.run(params).unwrap_or_else(RunOutcome::failed)
+    }
+}
+
+impl FlightEvaluator {
+    /// The evaluator's support check (see [`RunEvaluator::check`]), without
+    /// building the designs, so that an unsupported spec is refused before
+    /// any set-up work.
+    ///
+    /// # Errors
+    /// [`CampaignError::Unsupported`] naming the field.
+    pub fn check_spec(spec: &CampaignSpec, file: &str) -> Result<(), CampaignError> {
         let unsupported = |field: &str, message: String| CampaignError::Unsupported {
             file: file.to_string(),
             field: field.to_string(),
@@ -697,9 +771,5 @@ impl RunEvaluator for FlightEvaluator {
             }
         }
         Ok(())
-    }
-
-    fn evaluate(&self, params: &RunParams) -> RunOutcome {
-        self.run(params).unwrap_or_else(RunOutcome::failed)
     }
 }

@@ -382,16 +382,20 @@ pub struct MarginSpec {
     pub delay_iterations: u32,
     /// Largest gain factor searched for the upper gain margin.
     pub gain_max: f64,
-    /// Smallest gain factor searched for the lower gain-reduction margin.
+    /// Smallest gain factor searched for the lower gain-reduction margin
+    /// (probes at gain `k < 1` last `1/k` times longer).
     pub gain_min: f64,
     /// Largest extra delay searched (s).
     pub max_extra_delay_s: f64,
     /// Window length of the instability detector (s).
     pub detector_window_s: f64,
-    /// Detector: unstable if the error envelope of the last window exceeds
-    /// this fraction of the window before it (growth, or a decay slower than
-    /// this ratio per window).
-    pub detector_ratio: f64,
+    /// Detector: number of final windows whose error envelopes are fitted
+    /// (log-linear least squares) for the growth rate.
+    pub detector_windows: usize,
+    /// Detector: unstable if the fitted envelope decays slower than this rate
+    /// (1/s), i.e. grows, holds (a limit cycle) or has a time constant above
+    /// `1 / rate`.
+    pub detector_min_decay_per_s: f64,
     /// Frequency-response points around the predicted crossover.
     pub frequency_points: usize,
     /// Span of those points: `[w_c / span, w_c * span]`.
@@ -408,20 +412,21 @@ impl Default for MarginSpec {
     fn default() -> Self {
         Self {
             enabled: true,
-            probe_duration_s: 6.0,
+            probe_duration_s: 8.0,
             probe_step_rad: 0.05,
             gain_iterations: 6,
             delay_iterations: 7,
             gain_max: 8.0,
-            gain_min: 0.05,
+            gain_min: 0.25,
             max_extra_delay_s: 0.5,
             detector_window_s: 1.25,
-            detector_ratio: 0.9,
+            detector_windows: 3,
+            detector_min_decay_per_s: 0.02,
             frequency_points: 5,
             frequency_span: 2.0,
             injection_amplitude: 0.02,
             settle_cycles: 3,
-            measure_cycles: 4,
+            measure_cycles: 3,
         }
     }
 }
@@ -638,12 +643,18 @@ impl CampaignSpec {
         pos("max_extra_delay_s", m.max_extra_delay_s)?;
         pos("detector_window_s", m.detector_window_s)?;
         pos("injection_amplitude", m.injection_amplitude)?;
-        if m.probe_duration_s < 3.0 * m.detector_window_s {
+        if !(2..=50).contains(&m.detector_windows) {
+            return Err(err(
+                "margins.detector_windows",
+                format!("{} must be in 2..=50", m.detector_windows),
+            ));
+        }
+        if m.probe_duration_s < (m.detector_windows + 1) as f64 * m.detector_window_s {
             return Err(err(
                 "margins.probe_duration_s",
                 format!(
-                    "{} s is too short: the detector needs at least 3 windows of {} s",
-                    m.probe_duration_s, m.detector_window_s
+                    "{} s is too short: the detector fits the last {} windows of {} s after at least one transient window",
+                    m.probe_duration_s, m.detector_windows, m.detector_window_s
                 ),
             ));
         }
@@ -653,10 +664,10 @@ impl CampaignSpec {
         if !(m.gain_min > 0.0 && m.gain_min < 1.0) {
             return Err(err("margins.gain_min", format!("{} must be in (0, 1)", m.gain_min)));
         }
-        if !(m.detector_ratio > 0.0 && m.detector_ratio < 1.0) {
+        if !(m.detector_min_decay_per_s.is_finite() && m.detector_min_decay_per_s >= 0.0) {
             return Err(err(
-                "margins.detector_ratio",
-                format!("{} must be in (0, 1)", m.detector_ratio),
+                "margins.detector_min_decay_per_s",
+                format!("{} must be finite and >= 0", m.detector_min_decay_per_s),
             ));
         }
         if !(1..=30).contains(&m.gain_iterations) {
