@@ -1,7 +1,8 @@
 //! Rational approximations of the dead time `e^{-tau s}`.
 //!
-//! Ref: [Paper, eqs (2)-(4)] (Pade 1st-3rd order of `Q_d`), eq. (13) (first-order
-//! Taylor in the IMC controller), eq. (24) (slow-pole form); G. A. Baker,
+//! Ref: [Paper, eqs (2)-(4)] (Pade 1st-3rd order of `Q_d`), eqs (6), (7) and
+//! (13) (first-order Taylor: `Q_ds2`, `Q_ds3`, the IMC controller), eqs (8)
+//! and (24) (slow-pole form); G. A. Baker,
 //! *Essentials of Pade Approximants*, 1975, for the `[n/n]` coefficients.
 
 use super::{LtiError, Polynomial, TransferFunction};
@@ -87,7 +88,7 @@ pub fn pade(delay_s: f64, order: usize) -> Result<TransferFunction, LtiError> {
 }
 
 /// First-order Taylor expansion `e^{-tau s} ~ 1 - tau s` (improper on its own;
-/// used in series with a proper filter). Ref: [Paper, sec. 4, eq. (13)].
+/// used in series with a proper filter). Ref: [Paper, eqs (6), (7), (13)].
 ///
 /// # Errors
 /// [`LtiError::InvalidDelay`].
@@ -100,7 +101,7 @@ pub fn taylor_delay(delay_s: f64) -> Result<TransferFunction, LtiError> {
     )
 }
 
-/// Slow-pole approximation `e^{-tau s} ~ 1/(1 + tau s)`. Ref: [Paper, eq. (24)].
+/// Slow-pole approximation `e^{-tau s} ~ 1/(1 + tau s)`. Ref: [Paper, eqs (8), (24)].
 ///
 /// # Errors
 /// [`LtiError::InvalidDelay`].

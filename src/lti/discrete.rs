@@ -10,8 +10,8 @@
 //! with `den[0] = 1` and `N` the whole-sample dead time.
 //!
 //! Ref: Franklin, Powell & Workman, *Digital Control of Dynamic Systems*,
-//! 3rd ed., 1998, secs 4.3 (ZOH) and 6.1 (Tustin with pre-warping);
-//! Oppenheim & Schafer, *Discrete-Time Signal Processing*, 3rd ed., sec. 6.5
+//! 3rd ed., 1998 (ZOH equivalents; Tustin with pre-warping);
+//! Oppenheim & Schafer, *Discrete-Time Signal Processing*, 3rd ed., ch. 6
 //! (direct form II transposed).
 
 use nalgebra::{DMatrix, DVector, RowDVector};

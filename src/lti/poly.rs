@@ -351,7 +351,8 @@ impl Polynomial {
     /// coefficients) are returned exactly as `0`. The zero and constant
     /// polynomials have no roots.
     ///
-    /// Ref: Golub & Van Loan, sec. 7.4.6 (companion matrix), Parlett-Reinsch balancing.
+    /// Ref: Golub & Van Loan, ch. 7 (companion matrix, real Schur form); Parlett &
+    /// Reinsch (1969) balancing.
     ///
     /// # Errors
     /// [`LtiError::EigenvalueFailure`] if the Schur iteration does not converge.

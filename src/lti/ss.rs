@@ -1,8 +1,8 @@
 //! SISO state-space realisation and exact zero-order-hold discretisation.
 //!
 //! Ref: Franklin, Powell & Workman, *Digital Control of Dynamic Systems*,
-//! 3rd ed., 1998, sec. 4.3 (ZOH equivalent via the matrix exponential of the
-//! augmented matrix) and sec. 4.3.4 (fractional delay with a held input);
+//! 3rd ed., 1998 (ZOH equivalent via the matrix exponential of the
+//! augmented matrix; fractional delay with a held input);
 //! Van Loan, "Computing integrals involving the matrix exponential", IEEE
 //! TAC 23(3), 1978.
 

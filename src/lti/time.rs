@@ -15,7 +15,7 @@
 //! with `Phi(h) = e^{A h}` and `Gamma(h) = int_0^h e^{A s} ds B` from
 //! [`StateSpace::zoh`]. This is exact for piecewise-constant inputs, so a
 //! fractional delay costs no approximation (Franklin, Powell & Workman,
-//! sec. 4.3.4, the "modified z-transform" result).
+//! the "modified z-transform" result).
 //!
 //! No allocation happens per step: matrices are flattened into preallocated
 //! vectors and the delay line is a preallocated ring buffer.
