@@ -1,25 +1,257 @@
-//! Integration tests of `design`: IMC properties, model versions, bad input.
+//! Integration tests of `design`: IMC properties, the runtime law, bad input.
 
-use imcpitch::design::imc::{factorize, imc_controller, imc_filter, simc_pi_integrating};
-use imcpitch::design::models::{identified_qd, model_version, ModelVersion};
-use imcpitch::design::schemes::{design_all, Scheme};
-use imcpitch::lti::{FreqResponse, TransferFunction};
+use imcpitch::design::imc::{factorize, imc_controller, imc_filter, simc_pi_integrating, two_dof};
+use imcpitch::design::linear::{
+    simulate, simulate_with_actuator, table2_metrics, Scenario, Table2Window,
+};
+use imcpitch::design::models::{identified_qd, model_version, outer_model_delayed, ModelVersion};
+use imcpitch::design::reduce::{balanced_reduction, ReductionMethod};
+use imcpitch::design::schemes::{design_all, design_scheme, DesignParameters, Scheme};
+use imcpitch::design::structure::{
+    inner_feedforward_sensitivity, loop_at_plant_input, outer_loop, AntiWindup, InnerForm,
+    LawOptions, SchemeLaw,
+};
+use imcpitch::design::DesignError;
+use imcpitch::lti::{C2dMethod, FreqResponse, TransferFunction};
+use num_complex::Complex64;
+
+fn qds2() -> TransferFunction {
+    model_version(&identified_qd().unwrap(), ModelVersion::Qds2).unwrap()
+}
 
 #[test]
-fn print_designs() {
+fn factorisation_recombines_and_normalises() {
     let qd = identified_qd().unwrap();
-    for v in ModelVersion::ALL {
-        let g = model_version(&qd, v).unwrap();
-        println!("{v}: {}", g.time_constant_form());
+    let f = factorize(&qd).unwrap();
+    // G+(0) = 1 and G+ G- = G at any frequency (relative 1e-12: rounding only).
+    assert!((f.plus.dc_gain() - 1.0).abs() < 1e-14);
+    for w in [0.1, 3.0, 40.0, 300.0] {
+        let g = qd.freq_response(w);
+        let p = f.plus.freq_response(w) * f.minus.freq_response(w);
+        assert!((g - p).norm() <= 1e-12 * g.norm(), "w = {w}");
     }
+    // G- is minimum phase: no zero in the closed RHP.
+    assert!(f.minus.zeros().unwrap().iter().all(|z| z.re < 0.0));
+}
+
+#[test]
+fn imc_loop_is_the_model_reference() {
+    // On the design model with its Taylor G+, the IMC loop is T = G+ F exactly
+    // (Morari & Zafiriou): checks eq. (13) and the cancellations.
+    let g = qds2();
+    let d = imc_controller(&g, 0.22, None).unwrap();
+    let gp = d.factorization.plus_rational().unwrap();
+    for w in [1e-4, 0.5, 4.0, 30.0, 200.0] {
+        let l = g.freq_response(w) * d.controller.freq_response(w);
+        let t = l / (1.0 + l);
+        let want = gp.freq_response(w) * d.filter.freq_response(w);
+        assert!((t - want).norm() < 1e-10, "w = {w}: {t} vs {want}");
+    }
+    // Unit DC gain and integral action.
+    let l = |w: f64| g.freq_response(w) * d.controller.freq_response(w);
+    let t0 = l(1e-7) / (1.0 + l(1e-7));
+    assert!((t0 - Complex64::new(1.0, 0.0)).norm() < 1e-6);
+    assert_eq!(d.controller.den().zero_root_multiplicity(), 1);
+}
+
+#[test]
+fn integrating_plant_controller_has_no_spurious_integrator() {
+    // On (1 - 0.22 s)/(s (1 + 0.22 s)^2) the plant integrator must cancel
+    // exactly: K'_Theta is biproper with a finite DC gain (1/0.88).
+    let g =
+        TransferFunction::from_ascending(&[1.0, -0.22], &[0.0, 1.0, 0.44, 0.0484], 0.0).unwrap();
+    let d = imc_controller(&g, 0.22, None).unwrap();
+    assert_eq!(d.order, 3);
+    assert_eq!(d.controller.num().zero_root_multiplicity(), 0);
+    assert_eq!(d.controller.den().zero_root_multiplicity(), 0);
+    assert!((d.controller.dc_gain() - 1.0 / 0.88).abs() < 1e-12);
+}
+
+#[test]
+fn two_dof_feedforward_sensitivity_vanishes_on_the_model() {
+    let g = qds2();
+    let f = factorize(&g).unwrap();
+    let td = two_dof(&f, &imc_filter(0.22, 2).unwrap()).unwrap();
+    let gp = f.plus_rational().unwrap();
+    for w in [0.1, 2.0, 20.0] {
+        // K_pf - G_model K_ff = (G+ - G+) F = 0 with the rational G+.
+        let r = td.prefilter.freq_response(w)
+            - gp.freq_response(w) * f.minus.freq_response(w) * td.feedforward.freq_response(w);
+        assert!(r.norm() < 1e-12);
+    }
+    // On the real plant (exact delay) it is not zero: the delay vs its Taylor.
+    let qd = identified_qd().unwrap();
+    let d = design_scheme(Scheme::ImcI, &qd, &DesignParameters::default()).unwrap();
+    let s = inner_feedforward_sensitivity(&d.blocks, &qd);
+    assert!(s(5.0).norm() > 1e-3);
+}
+
+#[test]
+fn balanced_reduction_of_k_theta() {
+    let k = TransferFunction::from_ascending(&[1.0, 0.44, 0.0484], &[0.88, 0.1452, 0.010648], 0.0)
+        .unwrap();
+    let r = balanced_reduction(&k, 1, ReductionMethod::MatchDc).unwrap();
+    assert!((r.tf.dc_gain() - k.dc_gain()).abs() < 1e-12);
+    assert!(r.hankel_sv[0] >= r.hankel_sv[1] && r.hankel_sv[1] > 0.0);
+    // Bad input: improper, unstable, delayed, bad order.
+    let improper = TransferFunction::from_ascending(&[1.0, 1.0, 1.0], &[1.0, 1.0], 0.0).unwrap();
+    assert!(matches!(
+        balanced_reduction(&improper, 1, ReductionMethod::MatchDc),
+        Err(DesignError::NotProper { .. })
+    ));
+    let unstable = TransferFunction::from_ascending(&[1.0], &[-1.0, 0.1, 1.0], 0.0).unwrap();
+    assert!(balanced_reduction(&unstable, 1, ReductionMethod::Truncate).is_err());
+    assert!(balanced_reduction(&k, 2, ReductionMethod::Truncate).is_err());
+}
+
+#[test]
+fn bad_input_is_an_error_that_names_it() {
+    // Non-proper controller: filter order 1 on Q_ds2 (relative degree 2).
+    let e = imc_controller(&qds2(), 0.22, Some(1)).unwrap_err();
+    assert!(matches!(e, DesignError::NotProper { .. }), "{e}");
+    assert!(e.to_string().contains("filter order 1"), "{e}");
+    // Negative delay / time constant.
+    let e = outer_model_delayed(-0.1, 0.22).unwrap_err();
+    assert!(e.to_string().contains("delay_s = -0.1"), "{e}");
+    assert!(imc_filter(0.0, 2)
+        .unwrap_err()
+        .to_string()
+        .contains("tau_f_s"));
+    assert!(imc_filter(f64::NAN, 2).is_err());
+    assert!(simc_pi_integrating(1.6, -0.1, 0.27)
+        .unwrap_err()
+        .to_string()
+        .contains("theta_s"));
+    assert!(TransferFunction::from_descending(&[1.0], &[1.0, 1.0], -0.05).is_err());
+    // Unknown scheme: names the value and the valid ones.
+    let e = "IMC-x".parse::<Scheme>().unwrap_err();
+    let m = e.to_string();
+    assert!(
+        m.contains("IMC-x") && m.contains("IMC-s") && m.contains("PFCD"),
+        "{m}"
+    );
+    assert_eq!("imc_i".parse::<Scheme>().unwrap(), Scheme::ImcI);
+    assert_eq!(" ls-I ".parse::<Scheme>().unwrap(), Scheme::LsI);
+    // The IMC form needs a Q and an internal model: PFCD has none.
+    let qd = identified_qd().unwrap();
+    let d = design_scheme(Scheme::Pfcd, &qd, &DesignParameters::default()).unwrap();
+    let opt = LawOptions {
+        inner_form: InnerForm::Imc,
+        ..Default::default()
+    };
+    assert!(SchemeLaw::continuous(&d, 1e-3, opt).is_err());
+    // Bad scenario and bad metric input.
+    let ims = design_scheme(Scheme::ImcS, &qd, &DesignParameters::default()).unwrap();
+    let sc = Scenario {
+        dt_s: 0.0,
+        ..Scenario::default()
+    };
+    assert!(simulate(&ims, &qd, &sc, LawOptions::default()).is_err());
+    let w = Table2Window {
+        reference_rad: 0.5,
+        tracking_end_s: 1.0,
+        disturbance_onsets_s: vec![],
+        band: 0.02,
+    };
+    assert!(table2_metrics(&[0.0, 1.0], &[0.0], &w).is_err());
+}
+
+#[test]
+fn imc_form_equals_classic_form_without_limits() {
+    // Linear and unsaturated, Q + internal model == K_f = Q/(1 - G~ Q) in
+    // continuous time. Each block is discretised on its own, so the two
+    // discrete loops differ by O(dt): small at 1 kHz and shrinking ~ dt.
+    let qd = identified_qd().unwrap();
+    for s in [Scheme::ImcI, Scheme::LsI] {
+        let d = design_scheme(s, &qd, &DesignParameters::default()).unwrap();
+        let diff = |dt_s: f64| {
+            let sc = Scenario {
+                dt_s,
+                ..Scenario::default()
+            };
+            let a = simulate(&d, &qd, &sc, LawOptions::default()).unwrap();
+            let opt = LawOptions {
+                inner_form: InnerForm::Imc,
+                ..Default::default()
+            };
+            let b = simulate(&d, &qd, &sc, opt).unwrap();
+            a.theta_rad
+                .iter()
+                .zip(&b.theta_rad)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max)
+        };
+        let (d1, d4) = (diff(1e-3), diff(2.5e-4));
+        assert!(d1 < 1e-4, "{s}: {d1}");
+        assert!(d4 < d1 / 3.0, "{s}: not O(dt): {d1} -> {d4}");
+    }
+}
+
+#[test]
+fn anti_windup_limits_the_overshoot_under_saturation() {
+    // Elevon limited to +-0.08 (the unsaturated IMC-i command peaks at 0.27):
+    // without anti-windup the integrators wind up and theta overshoots more.
+    let qd = identified_qd().unwrap();
+    let sc = Scenario::default().without_disturbances();
+    let d = design_scheme(Scheme::ImcI, &qd, &DesignParameters::default()).unwrap();
+    let sat = |u: f64| u.clamp(-0.08, 0.08);
+    let peak = |opt| {
+        let t = simulate_with_actuator(&d, &qd, &sc, opt, sat).unwrap();
+        t.theta_rad.iter().copied().fold(f64::MIN, f64::max)
+    };
+    let none = peak(LawOptions {
+        anti_windup: AntiWindup::None,
+        ..Default::default()
+    });
+    let cond = peak(LawOptions::default());
+    let imc = peak(LawOptions {
+        inner_form: InnerForm::Imc,
+        ..Default::default()
+    });
+    assert!(cond < none, "conditional {cond} vs none {none}");
+    assert!(imc < none, "IMC form {imc} vs none {none}");
+}
+
+#[test]
+fn discretised_law_tracks_the_continuous_one() {
+    // Tustin at 1 kHz vs the exact ZOH-input blocks: same closed loop to
+    // within 1 mrad (the two differ by O(dt^2) per block).
+    let qd = identified_qd().unwrap();
     for d in design_all(&qd).unwrap() {
-        println!("== {}", d.scheme);
-        for b in d.blocks.specs() {
-            println!("  {} = {}", b.name, b.time_constant_form);
+        let mut a = SchemeLaw::continuous(&d, 1e-3, LawOptions::default()).unwrap();
+        let mut b = SchemeLaw::discretize(
+            &d,
+            1e-3,
+            C2dMethod::Tustin {
+                prewarp_rad_s: None,
+            },
+            LawOptions::default(),
+        )
+        .unwrap();
+        let mut id = |u: f64| u;
+        for k in 0..2000 {
+            let th = 0.3 * (k as f64 * 1e-3).sin();
+            let ua = a.step(0.5, th, 0.1, &mut id);
+            let ub = b.step(0.5, th, 0.1, &mut id);
+            assert!(
+                (ua - ub).abs() < 2e-3 * (1.0 + ua.abs()),
+                "{}: {ua} vs {ub}",
+                d.scheme
+            );
         }
-        for (n, t) in &d.extra {
-            println!("  [{n}] = {}", t.time_constant_form());
-        }
-        println!("  {:?}", d.parameters);
+        a.reset();
+        assert_eq!(a.signals().command, 0.0);
+    }
+}
+
+#[test]
+fn loop_at_plant_input_matches_outer_loop_for_single_loop() {
+    // IMC-s has one loop: broken at the elevon or at theta it is the same.
+    let qd = identified_qd().unwrap();
+    let d = design_scheme(Scheme::ImcS, &qd, &DesignParameters::default()).unwrap();
+    let a = loop_at_plant_input(&d, &qd);
+    let b = outer_loop(&d.blocks, &qd);
+    for w in [0.3, 3.0, 30.0] {
+        assert!((a(w) - b(w)).norm() < 1e-12 * a(w).norm());
     }
 }

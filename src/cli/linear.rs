@@ -14,8 +14,8 @@ use imcpitch::design::structure::{
 };
 use imcpitch::lti::{logspace, sensitivity_peak, FreqResponse};
 use imcpitch::report::{
-    fmt_sig, line_plot, nyquist_plot, write_atomic, write_csv_atomic, LinePlot, MarkdownTable, NyquistCurve,
-    NyquistPlot, RefLine, Series,
+    fmt_sig, line_plot, nyquist_plot, write_atomic, write_csv_atomic, LinePlot, MarkdownTable,
+    NyquistCurve, NyquistPlot, RefLine, Series,
 };
 
 /// Arguments of `imcpitch linear`.
@@ -29,10 +29,34 @@ pub struct Args {
 /// Table 2 as printed: T_s, undershoot peak, overshoot peak, T_zc, rejection, Ms, s.s. error.
 /// PFCD's s.s. error is printed "~ 0" (0 here).
 const PAPER: [(Scheme, [f64; 5], bool, f64, f64); 4] = [
-    (Scheme::ImcS, [2.19, -0.07, 0.5236, 0.4, 0.0], true, 1.81, 0.0),
-    (Scheme::ImcI, [2.168, -0.007, 0.534, 0.548, 0.0], true, 1.69, 0.0),
-    (Scheme::LsI, [3.21, -0.006, 0.529, 0.539, 0.0], true, 1.42, 0.0),
-    (Scheme::Pfcd, [2.641, -0.02, 0.525, 0.491, 0.0], false, 1.4, 0.0),
+    (
+        Scheme::ImcS,
+        [2.19, -0.07, 0.5236, 0.4, 0.0],
+        true,
+        1.81,
+        0.0,
+    ),
+    (
+        Scheme::ImcI,
+        [2.168, -0.007, 0.534, 0.548, 0.0],
+        true,
+        1.69,
+        0.0,
+    ),
+    (
+        Scheme::LsI,
+        [3.21, -0.006, 0.529, 0.539, 0.0],
+        true,
+        1.42,
+        0.0,
+    ),
+    (
+        Scheme::Pfcd,
+        [2.641, -0.02, 0.525, 0.491, 0.0],
+        false,
+        1.4,
+        0.0,
+    ),
 ];
 
 #[derive(Serialize)]
@@ -91,7 +115,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let md_ = table2_metrics(&dist.t_s, &dist.theta_rad, &window)?;
         let l = outer_loop(&d.blocks, &qd);
         let ms = sensitivity_peak(&l, w0, w1)?.value;
-        let ours = [m.ts_s, m.undershoot_rad, m.peak_rad, m.tzc_s, m.ss_error_rad];
+        let ours = [
+            m.ts_s,
+            m.undershoot_rad,
+            m.peak_rad,
+            m.tzc_s,
+            m.ss_error_rad,
+        ];
         let names = ["ts_s", "undershoot_rad", "peak_rad", "tzc_s", "ss_error"];
         for k in 0..5 {
             md.push_row([
@@ -103,8 +133,20 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             ]);
         }
         let yn = |b: bool| if b { "Y" } else { "N" }.to_string();
-        md.push_row([d.scheme.name().into(), "rejects_disturbances".into(), yn(md_.rejects_disturbances), yn(paper.2), String::new()]);
-        md.push_row([d.scheme.name().into(), "ms".into(), fmt_sig(ms, 4), fmt_sig(paper.3, 4), fmt_sig(ms - paper.3, 3)]);
+        md.push_row([
+            d.scheme.name().into(),
+            "rejects_disturbances".into(),
+            yn(md_.rejects_disturbances),
+            yn(paper.2),
+            String::new(),
+        ]);
+        md.push_row([
+            d.scheme.name().into(),
+            "ms".into(),
+            fmt_sig(ms, 4),
+            fmt_sig(paper.3, 4),
+            fmt_sig(ms - paper.3, 3),
+        ]);
         rows.push(Row {
             scheme: d.scheme.name(),
             ts_s: m.ts_s,
@@ -131,7 +173,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         line_plot(
             fig_dir.join(fig),
             &LinePlot {
-                title: format!("{}: pi/6 step, eta at 3.5 s, rho at 4.5 s (Q_d, exact delay)", d.scheme),
+                title: format!(
+                    "{}: pi/6 step, eta at 3.5 s, rho at 4.5 s (Q_d, exact delay)",
+                    d.scheme
+                ),
                 x_label: "t (s)".into(),
                 y_label: "theta (rad), q (rad/s), elevon".into(),
                 series: vec![
@@ -145,7 +190,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         )?;
         let s = sensitivity(&l);
         let t = complementary_sensitivity(&l);
-        s_series.push(Series::new(d.scheme.name(), wgrid.clone(), wgrid.iter().map(|&w| s(w).norm()).collect()));
+        s_series.push(Series::new(
+            d.scheme.name(),
+            wgrid.clone(),
+            wgrid.iter().map(|&w| s(w).norm()).collect(),
+        ));
         let tr = reference_to_pitch(&d.blocks, &qd);
         t_series.push(Series::new(
             format!("{} T", d.scheme.name()),
@@ -201,6 +250,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             ..Default::default()
         },
     )?;
-    println!("wrote {}/table2.csv, table2.md and figures", args.out.display());
+    println!(
+        "wrote {}/table2.csv, table2.md and figures",
+        args.out.display()
+    );
     Ok(ExitCode::SUCCESS)
 }

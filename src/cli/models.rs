@@ -11,8 +11,8 @@ use imcpitch::design::linear::{table1_row, Table1Row};
 use imcpitch::design::models::{identified_qd, model_version, ModelVersion};
 use imcpitch::lti::{bode, logspace, step_response};
 use imcpitch::report::{
-    bode_plot, fmt_sig, line_plot, write_atomic, write_csv_atomic, BodeCurve, BodePlot, LinePlot, MarkdownTable,
-    Series,
+    bode_plot, fmt_sig, line_plot, write_atomic, write_csv_atomic, BodeCurve, BodePlot, LinePlot,
+    MarkdownTable, Series,
 };
 
 /// Arguments of `imcpitch models`.
@@ -26,16 +26,52 @@ pub struct Args {
 /// Table 1 as printed ([Paper, Table 1]); NaN where the paper prints "-".
 /// Columns: OS %, US %, T_s, T_r, PM, PM w, GM dB, GM w.
 const PAPER: [(&str, [f64; 8]); 9] = [
-    ("Qd", [84.6, f64::NAN, 0.812, 0.025, -115.0, 109.0, -3.08, 78.8]),
-    ("Qdp1", [77.8, f64::NAN, 0.802, 0.203, 133.0, 109.0, -16.8, 16.4]),
-    ("Qdp2", [84.4, f64::NAN, 0.822, 0.188, 19.2, 109.0, 1.8, 133.0]),
-    ("Qdp3", [84.8, f64::NAN, 0.812, 0.206, -58.1, 109.0, -2.48, 83.9]),
-    ("Qds1", [32.6, f64::NAN, 0.763, 0.067, 10.5, 30.8, 0.506, 31.5]),
+    (
+        "Qd",
+        [84.6, f64::NAN, 0.812, 0.025, -115.0, 109.0, -3.08, 78.8],
+    ),
+    (
+        "Qdp1",
+        [77.8, f64::NAN, 0.802, 0.203, 133.0, 109.0, -16.8, 16.4],
+    ),
+    (
+        "Qdp2",
+        [84.4, f64::NAN, 0.822, 0.188, 19.2, 109.0, 1.8, 133.0],
+    ),
+    (
+        "Qdp3",
+        [84.8, f64::NAN, 0.812, 0.206, -58.1, 109.0, -2.48, 83.9],
+    ),
+    (
+        "Qds1",
+        [32.6, f64::NAN, 0.763, 0.067, 10.5, 30.8, 0.506, 31.5],
+    ),
     // Printed "111 US": the value is the overshoot of the unit step (ours 111.2 % OS).
-    ("Qds2", [111.0, f64::NAN, 0.765, 0.02, -83.0, 151.0, -20.7, 21.9]),
-    ("Qds3", [313.0, f64::NAN, 0.802, f64::NAN, f64::NAN, f64::NAN, -20.7, 17.2]),
-    ("Qds4", [f64::NAN, f64::NAN, 0.88, 0.447, 111.0, 6.6, 6.94, 21.9]),
-    ("Qds5", [38.0, f64::NAN, 0.662, 0.043, -130.0, 43.6, -14.0, 17.2]),
+    (
+        "Qds2",
+        [111.0, f64::NAN, 0.765, 0.02, -83.0, 151.0, -20.7, 21.9],
+    ),
+    (
+        "Qds3",
+        [
+            313.0,
+            f64::NAN,
+            0.802,
+            f64::NAN,
+            f64::NAN,
+            f64::NAN,
+            -20.7,
+            17.2,
+        ],
+    ),
+    (
+        "Qds4",
+        [f64::NAN, f64::NAN, 0.88, 0.447, 111.0, 6.6, 6.94, 21.9],
+    ),
+    (
+        "Qds5",
+        [38.0, f64::NAN, 0.662, 0.043, -130.0, 43.6, -14.0, 17.2],
+    ),
 ];
 
 #[derive(Serialize)]
@@ -60,7 +96,16 @@ struct Row {
 }
 
 fn vals(r: &Table1Row) -> [f64; 8] {
-    [r.os_pct, r.us_pct, r.ts_s, r.tr_s, r.pm_deg, r.pm_w_rad_s, r.gm_db, r.gm_w_rad_s]
+    [
+        r.os_pct,
+        r.us_pct,
+        r.ts_s,
+        r.tr_s,
+        r.pm_deg,
+        r.pm_w_rad_s,
+        r.gm_db,
+        r.gm_w_rad_s,
+    ]
 }
 
 const READINGS: &str = "Readings (they reproduce the print): unit step of the open-loop model; \
@@ -79,7 +124,16 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let qd = identified_qd()?;
     let mut rows = Vec::new();
     let mut md = MarkdownTable::new(["model", "quantity", "ours", "paper", "difference"]);
-    let names = ["os_pct", "us_pct", "ts_s", "tr_s", "pm_deg", "pm_w_rad_s", "gm_db", "gm_w_rad_s"];
+    let names = [
+        "os_pct",
+        "us_pct",
+        "ts_s",
+        "tr_s",
+        "pm_deg",
+        "pm_w_rad_s",
+        "gm_db",
+        "gm_w_rad_s",
+    ];
     let mut step_series = Vec::new();
     let mut bode_curves = Vec::new();
     let w = logspace(0.1, 1000.0, 600)?;
@@ -152,6 +206,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             ..Default::default()
         },
     )?;
-    println!("wrote {}/table1.csv, table1.md, figures/fig3_model_steps.svg, figures/fig4_model_bode.svg", args.out.display());
+    println!(
+        "wrote {}/table1.csv, table1.md, figures/fig3_model_steps.svg, figures/fig4_model_bode.svg",
+        args.out.display()
+    );
     Ok(ExitCode::SUCCESS)
 }

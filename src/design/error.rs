@@ -27,7 +27,9 @@ pub enum DesignError {
         expected: &'static str,
     },
     /// A block that must be proper is not.
-    #[error("{what} is not proper: numerator degree {num_degree} > denominator degree {den_degree}")]
+    #[error(
+        "{what} is not proper: numerator degree {num_degree} > denominator degree {den_degree}"
+    )]
     NotProper {
         /// The block.
         what: String,

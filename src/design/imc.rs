@@ -70,7 +70,10 @@ pub fn factorize(g: &TransferFunction) -> Result<Factorization, DesignError> {
             reason: "the plant numerator is zero".into(),
         });
     }
-    let zeros = g.num().roots().ctx("zeros of the plant (IMC factorisation)")?;
+    let zeros = g
+        .num()
+        .roots()
+        .ctx("zeros of the plant (IMC factorisation)")?;
     let scale = zeros.iter().fold(1.0_f64, |a, z| a.max(z.norm()));
     let (rhp, lhp): (Vec<Complex64>, Vec<Complex64>) =
         zeros.into_iter().partition(|z| z.re >= -1e-12 * scale);
@@ -169,14 +172,13 @@ pub struct ImcDesign {
 /// # Examples
 /// ```
 /// use imcpitch::design::imc::imc_controller;
-/// use imcpitch::lti::{Factor, TransferFunction};
+/// use imcpitch::design::models::{identified_qd, model_version, ModelVersion};
 /// // Ref: [Paper, eq. (6)] Q_ds2 and eq. (21): K = 0.932 (1 + 0.033 s + 0.0024 s^2) / (s (1 + 0.073 s))
-/// let g = TransferFunction::from_time_constants(1.6247, &[Factor::First { t_s: -0.22 }],
-///     &[Factor::Second { a_s: 0.0329, b_s2: 0.0024 }], 0, 0.0).unwrap();
+/// let g = model_version(&identified_qd().unwrap(), ModelVersion::Qds2).unwrap();
 /// let d = imc_controller(&g, 0.22, None).unwrap();
-/// let k = d.controller.normalized_time_constant();
-/// // K = num / (s * (c1 + c2 s)) -> gain = num(0) / c1
-/// approx::assert_relative_eq!(k.num().coeff(0) / k.den().coeff(1), 0.932, epsilon = 5e-4);
+/// let k = d.controller.time_constant_factors().unwrap();
+/// assert_eq!(k.integrators, 1);
+/// approx::assert_relative_eq!(k.gain, 0.932, epsilon = 5e-4);
 /// ```
 pub fn imc_controller(
     plant: &TransferFunction,
@@ -188,7 +190,9 @@ pub fn imc_controller(
     let n = order.unwrap_or(need);
     if n < need {
         return Err(DesignError::NotProper {
-            what: format!("IMC Q = G-^{{-1}} F with filter order {n} (G- has relative degree {need})"),
+            what: format!(
+                "IMC Q = G-^{{-1}} F with filter order {n} (G- has relative degree {need})"
+            ),
             num_degree: factorization.minus.den().degree(),
             den_degree: factorization.minus.num().degree() + n as usize,
         });
@@ -344,7 +348,10 @@ pub fn two_dof(
         .inverse()
         .ctx("G-^{-1} (feedforward)")?
         .series(f_r);
-    for (what, b) in [("K_pf,r = G+ F_r", &prefilter), ("K_ff,r = G-^{-1} F_r", &feedforward)] {
+    for (what, b) in [
+        ("K_pf,r = G+ F_r", &prefilter),
+        ("K_ff,r = G-^{-1} F_r", &feedforward),
+    ] {
         if !b.is_proper() {
             return Err(DesignError::NotProper {
                 what: what.to_string(),

@@ -20,7 +20,9 @@
 //! toolbox's exact ZOH discretisation (fractional delay exact) at 1 kHz;
 //! `theta` is the exact integral of `Q_d` (block `Q_d/s`) plus the exact
 //! integral of the step `eta`. The controller blocks run at the same rate,
-//! each as the exact ZOH-input discretisation of its continuous block.
+//! each as the exact ZOH-input discretisation of its continuous block; the
+//! PFCD compensator's algebraic loop is eliminated analytically first
+//! (the law's default, [`super::structure::eliminate_parallel_compensator`]).
 //!
 //! Ref: [Paper, sec. 6, Figures 7, 15, 16, Tables 1 and 2].
 
@@ -31,7 +33,8 @@ use super::schemes::SchemeDesign;
 use super::structure::{LawOptions, LawSignals, SchemeLaw};
 use super::DesignError;
 use crate::lti::{
-    all_margins, step_info, step_response, DiscreteBlock, StepInfoOptions, TimeResponse, TransferFunction,
+    all_margins, step_info, step_response, DiscreteBlock, StepInfoOptions, TimeResponse,
+    TransferFunction,
 };
 
 /// The paper's time-domain scenario.
@@ -123,11 +126,34 @@ pub fn simulate(
     scenario: &Scenario,
     options: LawOptions,
 ) -> Result<Trace, DesignError> {
+    simulate_with_actuator(design, qd, scenario, options, |u| u)
+}
+
+/// As [`simulate`] with an actuator map (commanded -> applied elevon, e.g. a
+/// saturation) between the law and the plant; the trace holds the applied
+/// command.
+///
+/// # Errors
+/// As [`simulate`].
+pub fn simulate_with_actuator(
+    design: &SchemeDesign,
+    qd: &TransferFunction,
+    scenario: &Scenario,
+    options: LawOptions,
+    mut actuator: impl FnMut(f64) -> f64,
+) -> Result<Trace, DesignError> {
     let sc = scenario;
-    if !(sc.dt_s.is_finite() && sc.dt_s > 0.0 && sc.duration_s.is_finite() && sc.duration_s > sc.dt_s) {
+    if !(sc.dt_s.is_finite()
+        && sc.dt_s > 0.0
+        && sc.duration_s.is_finite()
+        && sc.duration_s > sc.dt_s)
+    {
         return Err(DesignError::BadInput {
             what: "scenario",
-            reason: format!("dt_s = {} and duration_s = {} must be finite with 0 < dt_s < duration_s", sc.dt_s, sc.duration_s),
+            reason: format!(
+                "dt_s = {} and duration_s = {} must be finite with 0 < dt_s < duration_s",
+                sc.dt_s, sc.duration_s
+            ),
         });
     }
     if !qd.is_strictly_proper() {
@@ -138,7 +164,8 @@ pub fn simulate(
     }
     let mut law = SchemeLaw::continuous(design, sc.dt_s, options)?;
     let mut q_blk = DiscreteBlock::new(qd, sc.dt_s).ctx("plant Q_d")?;
-    let mut th_blk = DiscreteBlock::new(&qd.series(&TransferFunction::integrator()), sc.dt_s).ctx("plant Q_d/s")?;
+    let mut th_blk = DiscreteBlock::new(&qd.series(&TransferFunction::integrator()), sc.dt_s)
+        .ctx("plant Q_d/s")?;
     let n = (sc.duration_s / sc.dt_s).round() as usize + 1;
     let mut tr = Trace {
         t_s: Vec::with_capacity(n),
@@ -147,15 +174,22 @@ pub fn simulate(
         elevon: Vec::with_capacity(n),
         rate_command_rad_s: Vec::with_capacity(n),
     };
-    let mut ident = |u: f64| u;
     for k in 0..n {
         let t = k as f64 * sc.dt_s;
-        let eta = if t >= sc.eta_time_s { sc.eta_rad_s } else { 0.0 };
-        let eta_int = if t >= sc.eta_time_s { sc.eta_rad_s * (t - sc.eta_time_s) } else { 0.0 };
+        let eta = if t >= sc.eta_time_s {
+            sc.eta_rad_s
+        } else {
+            0.0
+        };
+        let eta_int = if t >= sc.eta_time_s {
+            sc.eta_rad_s * (t - sc.eta_time_s)
+        } else {
+            0.0
+        };
         let rho = if t >= sc.rho_time_s { sc.rho_rad } else { 0.0 };
         let q = q_blk.output(0.0) + eta;
         let theta = th_blk.output(0.0) + eta_int + rho;
-        let u = law.step(sc.reference_rad, theta, q, &mut ident);
+        let u = law.step(sc.reference_rad, theta, q, &mut actuator);
         let LawSignals { rate_command, .. } = law.signals();
         q_blk.advance(u);
         th_blk.advance(u);
@@ -216,24 +250,38 @@ pub struct Table2Metrics {
 /// # Errors
 /// [`DesignError::BadInput`] for unequal lengths, fewer than 2 samples in
 /// the tracking window, or a zero reference.
-pub fn table2_metrics(t_s: &[f64], theta_rad: &[f64], w: &Table2Window) -> Result<Table2Metrics, DesignError> {
+pub fn table2_metrics(
+    t_s: &[f64],
+    theta_rad: &[f64],
+    w: &Table2Window,
+) -> Result<Table2Metrics, DesignError> {
     if t_s.len() != theta_rad.len() {
         return Err(DesignError::BadInput {
             what: "table2_metrics",
-            reason: format!("t_s has {} samples, theta_rad {}", t_s.len(), theta_rad.len()),
+            reason: format!(
+                "t_s has {} samples, theta_rad {}",
+                t_s.len(),
+                theta_rad.len()
+            ),
         });
     }
     if !(w.reference_rad.is_finite() && w.reference_rad != 0.0) {
         return Err(DesignError::BadInput {
             what: "table2_metrics",
-            reason: format!("reference_rad = {} must be finite and non-zero", w.reference_rad),
+            reason: format!(
+                "reference_rad = {} must be finite and non-zero",
+                w.reference_rad
+            ),
         });
     }
     let n_track = t_s.iter().take_while(|&&t| t < w.tracking_end_s).count();
     if n_track < 2 {
         return Err(DesignError::BadInput {
             what: "table2_metrics",
-            reason: format!("fewer than 2 samples before tracking_end_s = {} s", w.tracking_end_s),
+            reason: format!(
+                "fewer than 2 samples before tracking_end_s = {} s",
+                w.tracking_end_s
+            ),
         });
     }
     let resp = TimeResponse {
@@ -252,7 +300,11 @@ pub fn table2_metrics(t_s: &[f64], theta_rad: &[f64], w: &Table2Window) -> Resul
     let tol = w.band * r.abs();
     let mut rejects = true;
     for (i, &t0) in w.disturbance_onsets_s.iter().enumerate() {
-        let t1 = w.disturbance_onsets_s.get(i + 1).copied().unwrap_or(f64::INFINITY);
+        let t1 = w
+            .disturbance_onsets_s
+            .get(i + 1)
+            .copied()
+            .unwrap_or(f64::INFINITY);
         let back = t_s
             .iter()
             .zip(theta_rad)
@@ -316,7 +368,13 @@ pub const TABLE1_RANGE_RAD_S: (f64, f64) = (1e-2, 300.0);
 /// Toolbox errors (improper model).
 pub fn table1_row(g: &TransferFunction) -> Result<Table1Row, DesignError> {
     let resp = step_response(g, TABLE1_DURATION_S, TABLE1_DT_S).ctx("Table 1 step response")?;
-    let info = step_info(&resp, &StepInfoOptions { steady_state: Some(g.dc_gain()), ..Default::default() });
+    let info = step_info(
+        &resp,
+        &StepInfoOptions {
+            steady_state: Some(g.dc_gain()),
+            ..Default::default()
+        },
+    );
     let (w0, w1) = TABLE1_RANGE_RAD_S;
     let m = all_margins(g, w0, w1).ctx("Table 1 margins")?;
     let wrap = |p: f64| {
@@ -326,10 +384,11 @@ pub fn table1_row(g: &TransferFunction) -> Result<Table1Row, DesignError> {
         }
         x
     };
-    let gc = m
-        .gain_crossovers
-        .iter()
-        .min_by(|a, b| wrap(a.phase_margin_deg).abs().total_cmp(&wrap(b.phase_margin_deg).abs()));
+    let gc = m.gain_crossovers.iter().min_by(|a, b| {
+        wrap(a.phase_margin_deg)
+            .abs()
+            .total_cmp(&wrap(b.phase_margin_deg).abs())
+    });
     let pc = m
         .phase_crossovers
         .iter()

@@ -198,7 +198,10 @@ pub fn qd_parts(qd: &TransferFunction) -> Result<QdParts, DesignError> {
 ///
 /// # Errors
 /// From [`qd_parts`] and the toolbox.
-pub fn model_version(qd: &TransferFunction, v: ModelVersion) -> Result<TransferFunction, DesignError> {
+pub fn model_version(
+    qd: &TransferFunction,
+    v: ModelVersion,
+) -> Result<TransferFunction, DesignError> {
     let parts = qd_parts(qd)?;
     let minus = &parts.factorization.minus;
     let rational = qd.rational_part();
@@ -261,7 +264,9 @@ impl IntegratingDelayModel {
 ///
 /// # Errors
 /// [`DesignError::BadModel`] when `G-` of `Q_d` is not `k/(1 + a s + b s^2)`.
-pub fn integrating_delay_model(qd: &TransferFunction) -> Result<IntegratingDelayModel, DesignError> {
+pub fn integrating_delay_model(
+    qd: &TransferFunction,
+) -> Result<IntegratingDelayModel, DesignError> {
     let parts = qd_parts(qd)?;
     let tc = parts
         .factorization
@@ -269,7 +274,9 @@ pub fn integrating_delay_model(qd: &TransferFunction) -> Result<IntegratingDelay
         .time_constant_factors()
         .ctx("time-constant form of G- (eq. (15))")?;
     let (b, ok) = match tc.poles.as_slice() {
-        [Factor::Second { b_s2, .. }] if tc.zeros.is_empty() && tc.integrators == 0 => (*b_s2, true),
+        [Factor::Second { b_s2, .. }] if tc.zeros.is_empty() && tc.integrators == 0 => {
+            (*b_s2, true)
+        }
         _ => (0.0, false),
     };
     if !ok || b <= 0.0 {
@@ -292,7 +299,9 @@ pub fn integrating_delay_model(qd: &TransferFunction) -> Result<IntegratingDelay
 ///
 /// # Errors
 /// Toolbox errors.
-pub fn outer_model_rational(inner_prefilter: &TransferFunction) -> Result<TransferFunction, DesignError> {
+pub fn outer_model_rational(
+    inner_prefilter: &TransferFunction,
+) -> Result<TransferFunction, DesignError> {
     Ok(inner_prefilter.series(&TransferFunction::integrator()))
 }
 

@@ -80,7 +80,8 @@ fn lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>, DesignEr
     let rhs = DVector::from_iterator(n * n, q.iter().map(|v| -v));
     let x = m.lu().solve(&rhs).ok_or_else(|| DesignError::BadModel {
         what: "balanced reduction",
-        reason: "the Lyapunov equation is singular (poles symmetric about the imaginary axis)".into(),
+        reason: "the Lyapunov equation is singular (poles symmetric about the imaginary axis)"
+            .into(),
     })?;
     let x = DMatrix::from_column_slice(n, n, x.as_slice());
     Ok((&x + x.transpose()) * 0.5)
@@ -143,7 +144,11 @@ pub fn balanced_reduction(
             expected: "between 1 and the model order - 1",
         });
     }
-    if g.poles().ctx("poles of the model to reduce")?.iter().any(|p| p.re >= 0.0) {
+    if g.poles()
+        .ctx("poles of the model to reduce")?
+        .iter()
+        .any(|p| p.re >= 0.0)
+    {
         return Err(DesignError::BadModel {
             what: "balanced reduction",
             reason: "the model is not stable".into(),
@@ -173,7 +178,8 @@ pub fn balanced_reduction(
     }
     let u = DMatrix::from_fn(n, n, |r, c| u[(r, idx[c])]);
     let v = DMatrix::from_fn(n, n, |r, c| vt[(idx[c], r)]);
-    let s_inv_half = DMatrix::from_diagonal(&DVector::from_iterator(n, sv.iter().map(|s| s.powf(-0.5))));
+    let s_inv_half =
+        DMatrix::from_diagonal(&DVector::from_iterator(n, sv.iter().map(|s| s.powf(-0.5))));
     let t = &lc * &v * &s_inv_half;
     let ti = &s_inv_half * u.transpose() * lo.transpose();
     let a = &ti * &ss.a * &t;
@@ -184,7 +190,12 @@ pub fn balanced_reduction(
     let b1 = b.rows(0, r).into_owned();
     let c1 = c.rows(0, r).into_owned();
     let reduced = match method {
-        ReductionMethod::Truncate => Ss { a: a11, b: b1, c: c1, d: ss.d },
+        ReductionMethod::Truncate => Ss {
+            a: a11,
+            b: b1,
+            c: c1,
+            d: ss.d,
+        },
         ReductionMethod::MatchDc => {
             let a12 = a.view((0, r), (r, n - r)).into_owned();
             let a21 = a.view((r, 0), (n - r, r)).into_owned();
@@ -214,20 +225,32 @@ mod tests {
     fn realisation_round_trip() {
         // A biproper 2nd-order example: the realisation and Faddeev-LeVerrier
         // must return the same coefficients to rounding error.
-        let g = TransferFunction::from_ascending(&[1.0, 0.44, 0.0484], &[0.88, 0.1452, 0.010648], 0.0)
-            .unwrap();
-        let back = to_tf(&realise(&g).unwrap()).unwrap().normalized_time_constant();
+        let g =
+            TransferFunction::from_ascending(&[1.0, 0.44, 0.0484], &[0.88, 0.1452, 0.010648], 0.0)
+                .unwrap();
+        let back = to_tf(&realise(&g).unwrap())
+            .unwrap()
+            .normalized_time_constant();
         let g = g.normalized_time_constant();
         for k in 0..3 {
-            approx::assert_relative_eq!(back.num().coeff(k), g.num().coeff(k), max_relative = 1e-12);
-            approx::assert_relative_eq!(back.den().coeff(k), g.den().coeff(k), max_relative = 1e-12);
+            approx::assert_relative_eq!(
+                back.num().coeff(k),
+                g.num().coeff(k),
+                max_relative = 1e-12
+            );
+            approx::assert_relative_eq!(
+                back.den().coeff(k),
+                g.den().coeff(k),
+                max_relative = 1e-12
+            );
         }
     }
 
     #[test]
     fn match_dc_keeps_dc_gain() {
-        let g = TransferFunction::from_ascending(&[1.0, 0.44, 0.0484], &[0.88, 0.1452, 0.010648], 0.0)
-            .unwrap();
+        let g =
+            TransferFunction::from_ascending(&[1.0, 0.44, 0.0484], &[0.88, 0.1452, 0.010648], 0.0)
+                .unwrap();
         let r = balanced_reduction(&g, 1, ReductionMethod::MatchDc).unwrap();
         approx::assert_relative_eq!(r.tf.dc_gain(), g.dc_gain(), max_relative = 1e-10);
         assert!(r.hankel_sv[0] >= r.hankel_sv[1]);

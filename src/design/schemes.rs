@@ -22,7 +22,9 @@ use serde::Serialize;
 
 use super::error::LtiContext;
 use super::imc::{factorize, imc_controller, simc_pi_integrating, two_dof, ImcDesign, PiGains};
-use super::models::{integrating_delay_model, model_version, outer_model_delayed, outer_model_rational, ModelVersion};
+use super::models::{
+    integrating_delay_model, model_version, outer_model_delayed, outer_model_rational, ModelVersion,
+};
 use super::reduce::{balanced_reduction, ReductionMethod};
 use super::structure::outer_loop;
 use super::DesignError;
@@ -203,7 +205,11 @@ impl SchemeDesign {
             scheme: self.scheme.name(),
             inner_loop: self.scheme.has_inner_loop(),
             blocks: self.blocks.specs(),
-            extra: self.extra.iter().map(|(n, t)| BlockSpec::new(n, t)).collect(),
+            extra: self
+                .extra
+                .iter()
+                .map(|(n, t)| BlockSpec::new(n, t))
+                .collect(),
             parameters: self.parameters.iter().copied().collect(),
             notes: self.notes.clone(),
         }
@@ -211,7 +217,10 @@ impl SchemeDesign {
 
     /// A design parameter by name (reporting only, never in a hot path).
     pub fn parameter(&self, name: &str) -> Option<f64> {
-        self.parameters.iter().find(|(n, _)| *n == name).map(|(_, v)| *v)
+        self.parameters
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| *v)
     }
 }
 
@@ -286,7 +295,10 @@ pub struct InnerLoopDesign {
 ///
 /// # Errors
 /// From the IMC steps.
-pub fn inner_loop_design(qd: &TransferFunction, p: &DesignParameters) -> Result<InnerLoopDesign, DesignError> {
+pub fn inner_loop_design(
+    qd: &TransferFunction,
+    p: &DesignParameters,
+) -> Result<InnerLoopDesign, DesignError> {
     let g = model_version(qd, ModelVersion::Qds2)?;
     let imc = imc_controller(&g, p.inner_tau_f_s, None)?;
     let f_r = super::imc::imc_filter(p.inner_fr_tau_s, 2)?;
@@ -321,7 +333,10 @@ pub struct OuterImcDesign {
 ///
 /// # Errors
 /// From the IMC and reduction steps.
-pub fn outer_imc_design(inner: &InnerLoopDesign, p: &DesignParameters) -> Result<OuterImcDesign, DesignError> {
+pub fn outer_imc_design(
+    inner: &InnerLoopDesign,
+    p: &DesignParameters,
+) -> Result<OuterImcDesign, DesignError> {
     let model_rational = outer_model_rational(&inner.prefilter)?;
     let t_plus = -inner.imc.factorization.plus_rational()?.num().coeff(1);
     let model_delayed = outer_model_delayed(t_plus, p.inner_fr_tau_s)?;
@@ -360,7 +375,10 @@ pub struct ImcSDesign {
 ///
 /// # Errors
 /// From the model and IMC steps; [`DesignError::InvalidParameter`] for a bad `F_r`.
-pub fn imc_s_design(qd: &TransferFunction, p: &DesignParameters) -> Result<ImcSDesign, DesignError> {
+pub fn imc_s_design(
+    qd: &TransferFunction,
+    p: &DesignParameters,
+) -> Result<ImcSDesign, DesignError> {
     let model = integrating_delay_model(qd)?;
     let pi = simc_pi_integrating(model.gain, model.effective_delay_s, p.imc_s_tau_c_s)?;
     let (z, t) = (p.imc_s_fr_damping, p.imc_s_fr_time_constant_s);
@@ -372,7 +390,8 @@ pub fn imc_s_design(qd: &TransferFunction, p: &DesignParameters) -> Result<ImcSD
         });
     }
     // F_r = 1/(1 + 2 zeta tau s + tau^2 s^2), eq. (19).
-    let f_r = TransferFunction::from_ascending(&[1.0], &[1.0, 2.0 * z * t, t * t], 0.0).ctx("F_r (eq. (19))")?;
+    let f_r = TransferFunction::from_ascending(&[1.0], &[1.0, 2.0 * z * t, t * t], 0.0)
+        .ctx("F_r (eq. (19))")?;
     let td = two_dof(&factorize(&model.to_tf()?)?, &f_r)?;
     Ok(ImcSDesign {
         pi,
@@ -391,7 +410,11 @@ pub const PEAK_RANGE_RAD_S: (f64, f64) = (1e-3, 1e3);
 /// # Errors
 /// From the design steps; [`DesignError::Tuning`] when the LS-i bisection
 /// finds no gain.
-pub fn design_scheme(scheme: Scheme, qd: &TransferFunction, p: &DesignParameters) -> Result<SchemeDesign, DesignError> {
+pub fn design_scheme(
+    scheme: Scheme,
+    qd: &TransferFunction,
+    p: &DesignParameters,
+) -> Result<SchemeDesign, DesignError> {
     match scheme {
         Scheme::ImcS => {
             let d = imc_s_design(qd, p)?;
@@ -487,8 +510,12 @@ pub fn design_scheme(scheme: Scheme, qd: &TransferFunction, p: &DesignParameters
         }
         Scheme::Pfcd => {
             use pfcd_gains as g;
-            let c_qpf = TransferFunction::from_ascending(&[0.0, g::C_QPF_GAIN], &[1.0, g::C_QPF_TAU_S], 0.0)
-                .ctx("C_qpf")?;
+            let c_qpf = TransferFunction::from_ascending(
+                &[0.0, g::C_QPF_GAIN],
+                &[1.0, g::C_QPF_TAU_S],
+                0.0,
+            )
+            .ctx("C_qpf")?;
             let k_fcq = TransferFunction::from_ascending(
                 &[g::K_FCQ_GAIN * g::K_FCQ_ZERO_RAD_S, g::K_FCQ_GAIN],
                 &[0.0, 1.0],
@@ -532,11 +559,18 @@ pub fn design_scheme(scheme: Scheme, qd: &TransferFunction, p: &DesignParameters
 /// As [`design_scheme`].
 pub fn design_all(qd: &TransferFunction) -> Result<Vec<SchemeDesign>, DesignError> {
     let p = DesignParameters::default();
-    Scheme::ALL.iter().map(|&s| design_scheme(s, qd, &p)).collect()
+    Scheme::ALL
+        .iter()
+        .map(|&s| design_scheme(s, qd, &p))
+        .collect()
 }
 
 /// Bisection of the LS-i proportional gain on the outer-loop `Ms`.
-fn tune_ls_i_gain(blocks: &SchemeBlocks, qd: &TransferFunction, target_ms: f64) -> Result<f64, DesignError> {
+fn tune_ls_i_gain(
+    blocks: &SchemeBlocks,
+    qd: &TransferFunction,
+    target_ms: f64,
+) -> Result<f64, DesignError> {
     if !(target_ms.is_finite() && target_ms > 1.0) {
         return Err(DesignError::InvalidParameter {
             what: "LS-i target Ms",
@@ -574,4 +608,3 @@ fn tune_ls_i_gain(blocks: &SchemeBlocks, qd: &TransferFunction, target_ms: f64) 
     }
     Ok(0.5 * (lo + hi))
 }
-

@@ -46,7 +46,9 @@ use num_complex::Complex64;
 use super::error::LtiContext;
 use super::schemes::{SchemeBlocks, SchemeDesign};
 use super::DesignError;
-use crate::lti::{c2d, C2dMethod, DifferenceEquation, DiscreteBlock, FreqResponse, TransferFunction};
+use crate::lti::{
+    c2d, C2dMethod, DifferenceEquation, DiscreteBlock, FreqResponse, TransferFunction,
+};
 
 /// One single-input single-output block run sample by sample.
 ///
@@ -132,6 +134,11 @@ pub struct LawOptions {
     pub inner_form: InnerForm,
     /// Anti-windup.
     pub anti_windup: AntiWindup,
+    /// PFCD: run `C_qpf` as its own block in the algebraic loop, driven by
+    /// the applied command (`true`), or eliminate it analytically first
+    /// (`false`, default: [`eliminate_parallel_compensator`], exact for the
+    /// discretised blocks; the explicit loop has an `O(dt)` error).
+    pub explicit_compensator: bool,
 }
 
 /// The signals of the last [`SchemeLaw::step`], for logging.
@@ -182,7 +189,13 @@ impl<B: Block> SchemeLaw<B> {
         options: LawOptions,
         mut make: impl FnMut(&TransferFunction) -> Result<B, E>,
     ) -> Result<Self, E> {
-        let b = &design.blocks;
+        let eliminated;
+        let b = if options.explicit_compensator {
+            &design.blocks
+        } else {
+            eliminated = eliminate_parallel_compensator(&design.blocks).map_err(E::from)?;
+            &eliminated
+        };
         fn opt<B, E>(
             make: &mut impl FnMut(&TransferFunction) -> Result<B, E>,
             t: &Option<TransferFunction>,
@@ -242,10 +255,16 @@ impl<B: Block> SchemeLaw<B> {
         q_meas: f64,
         actuator: &mut impl FnMut(f64) -> f64,
     ) -> f64 {
-        let a = self.outer_prefilter.as_ref().map_or(r_theta, |b| b.output(r_theta));
+        let a = self
+            .outer_prefilter
+            .as_ref()
+            .map_or(r_theta, |b| b.output(r_theta));
         let e_o = a - theta_meas;
         let v = self.outer_feedback.output(e_o)
-            + self.outer_feedforward.as_ref().map_or(0.0, |b| b.output(r_theta));
+            + self
+                .outer_feedforward
+                .as_ref()
+                .map_or(0.0, |b| b.output(r_theta));
         let cond = self.options.anti_windup == AntiWindup::Conditional;
         let (u_cmd, applied, e_i) = match &mut self.inner {
             None => {
@@ -265,10 +284,7 @@ impl<B: Block> SchemeLaw<B> {
                         (u_cmd, applied, x)
                     }
                     None => {
-                        let (c0, cd) = inner
-                            .compensator
-                            .as_ref()
-                            .map_or((0.0, 0.0), |c| affine(c));
+                        let (c0, cd) = inner.compensator.as_ref().map_or((0.0, 0.0), |c| affine(c));
                         let (k0, kd) = affine(&inner.feedback);
                         let u_cmd = (k0 + kd * (b - q_meas - c0) + u_ff) / (1.0 + kd * cd);
                         let e_i = b - q_meas - (c0 + cd * u_cmd);
@@ -373,9 +389,57 @@ impl SchemeLaw<DiscreteBlock> {
     ///
     /// # Errors
     /// [`DesignError::Lti`] for a bad `dt_s`; as [`SchemeLaw::new`].
-    pub fn continuous(design: &SchemeDesign, dt_s: f64, options: LawOptions) -> Result<Self, DesignError> {
-        SchemeLaw::new(design, options, |tf| DiscreteBlock::new(tf, dt_s).ctx("controller block"))
+    pub fn continuous(
+        design: &SchemeDesign,
+        dt_s: f64,
+        options: LawOptions,
+    ) -> Result<Self, DesignError> {
+        SchemeLaw::new(design, options, |tf| {
+            DiscreteBlock::new(tf, dt_s).ctx("controller block")
+        })
     }
+}
+
+/// The inner loop of `blocks` with the parallel compensator eliminated
+/// analytically (a linear-analysis form of Figure 8):
+///
+/// # Formula
+/// ```text
+/// delta_e = K_f (b - q - C delta_e) + K_ff v
+///   =>  delta_e = K_f/(1 + K_f C) (b - q) + K_ff/(1 + K_f C) v
+/// ```
+/// Identical to the original law while the actuator does not limit. The
+/// sample-by-sample solution of the algebraic loop through the biproper
+/// `C_qpf` (gain 142 at high frequency) has an `O(dt)` error (PFCD `T_s` 2.47 s
+/// at 1 kHz vs 2.54 s at 10 kHz); this form is exact for the ZOH-input blocks
+/// at any rate, so the linear simulation uses it. Blocks without a
+/// compensator are returned unchanged.
+///
+/// # Errors
+/// [`DesignError::Lti`] from the compositions.
+pub fn eliminate_parallel_compensator(blocks: &SchemeBlocks) -> Result<SchemeBlocks, DesignError> {
+    let (Some(c), Some(kf)) = (&blocks.parallel_compensator, &blocks.inner_feedback) else {
+        return Ok(blocks.clone());
+    };
+    let tol = super::imc::CANCEL_TOL;
+    let k1 = kf
+        .feedback(c)
+        .ctx("K_f/(1 + K_f C_qpf)")?
+        .minreal(tol)
+        .ctx("K_f/(1 + K_f C_qpf)")?;
+    let one = TransferFunction::gain(1.0).ctx("unity")?;
+    let sens = one.feedback(&kf.series(c)).ctx("1/(1 + K_f C_qpf)")?;
+    let k2 = blocks
+        .inner_feedforward
+        .as_ref()
+        .map(|kff| kff.series(&sens).minreal(tol).ctx("K_ff/(1 + K_f C_qpf)"))
+        .transpose()?;
+    Ok(SchemeBlocks {
+        inner_feedback: Some(k1.normalized_time_constant()),
+        inner_feedforward: k2.map(|k| k.normalized_time_constant()),
+        parallel_compensator: None,
+        ..blocks.clone()
+    })
 }
 
 /// `(y0, d)` of an affine block output `y = y0 + d u`.
@@ -385,7 +449,8 @@ fn affine<B: Block>(b: &B) -> (f64, f64) {
 }
 
 fn fr(t: &Option<TransferFunction>, w: f64, absent: f64) -> Complex64 {
-    t.as_ref().map_or(Complex64::new(absent, 0.0), |t| t.freq_response(w))
+    t.as_ref()
+        .map_or(Complex64::new(absent, 0.0), |t| t.freq_response(w))
 }
 
 /// The controller seen from the plant: `delta_e = C_r(jw) r_Q - C_q(jw) q`
@@ -412,7 +477,10 @@ fn inner_parts(b: &SchemeBlocks, w: f64) -> (Complex64, Complex64) {
 /// L_o = K_Theta * (1/s) * P C_r / (1 + P C_q)
 /// ```
 /// This is the loop of Table 2's sensitivity peak (see `results/table2.md`).
-pub fn outer_loop<'a>(b: &'a SchemeBlocks, plant: &'a impl FreqResponse) -> impl Fn(f64) -> Complex64 + 'a {
+pub fn outer_loop<'a>(
+    b: &'a SchemeBlocks,
+    plant: &'a impl FreqResponse,
+) -> impl Fn(f64) -> Complex64 + 'a {
     move |w: f64| {
         let p = plant.freq_response(w);
         let (cr, cq) = inner_parts(b, w);
@@ -423,7 +491,10 @@ pub fn outer_loop<'a>(b: &'a SchemeBlocks, plant: &'a impl FreqResponse) -> impl
 
 /// The inner rate loop broken at the rate measurement, outer loop open:
 /// `L_i = P K_f/(1 + K_f C_qpf)` (zero for IMC-s).
-pub fn inner_loop<'a>(b: &'a SchemeBlocks, plant: &'a impl FreqResponse) -> impl Fn(f64) -> Complex64 + 'a {
+pub fn inner_loop<'a>(
+    b: &'a SchemeBlocks,
+    plant: &'a impl FreqResponse,
+) -> impl Fn(f64) -> Complex64 + 'a {
     move |w: f64| plant.freq_response(w) * inner_parts(b, w).1
 }
 
@@ -478,7 +549,8 @@ pub fn reference_to_pitch<'a>(
         let s = Complex64::new(0.0, w);
         let go = p * cr / ((1.0 + p * cq) * s);
         let k = b.outer_feedback.freq_response(w);
-        (k * fr(&b.outer_prefilter, w, 1.0) + fr(&b.outer_feedforward, w, 0.0)) * go / (1.0 + k * go)
+        (k * fr(&b.outer_prefilter, w, 1.0) + fr(&b.outer_feedforward, w, 0.0)) * go
+            / (1.0 + k * go)
     }
 }
 
@@ -488,5 +560,7 @@ pub fn inner_feedforward_sensitivity<'a>(
     b: &'a SchemeBlocks,
     plant: &'a impl FreqResponse,
 ) -> impl Fn(f64) -> Complex64 + 'a {
-    move |w: f64| fr(&b.inner_prefilter, w, 1.0) - plant.freq_response(w) * fr(&b.inner_feedforward, w, 0.0)
+    move |w: f64| {
+        fr(&b.inner_prefilter, w, 1.0) - plant.freq_response(w) * fr(&b.inner_feedforward, w, 0.0)
+    }
 }
