@@ -25,8 +25,8 @@
 //! folder and renamed into place, so an interrupted build never leaves a
 //! half-written entry. Delete the folder to force a rebuild.
 //!
-//! JSBSim is always compiled with `-O2` and without debug info, whatever the
-//! Rust profile; the source lists are read from JSBSim's own per-directory
+//! JSBSim is always compiled with `-O2`, `NDEBUG` and without debug info,
+//! whatever the Rust profile; the source lists are read from JSBSim's own per-directory
 //! `CMakeLists.txt` files (no cmake is needed).
 
 use std::env;
@@ -43,7 +43,7 @@ const JSBSIM_VERSION: &str = "1.3.3";
 /// SHA-256 of the pinned source package `jsbsim-1.3.3.tar.gz`.
 const JSBSIM_SHA256: &str = "7b2b1f5dc3728f9c5fd98dc95da23c0b12fc31306142373f6d612ebf1a49f899";
 /// Bump when the way the library is compiled changes (invalidates `lib-<key>/`).
-const RECIPE_VERSION: u32 = 1;
+const RECIPE_VERSION: u32 = 2;
 /// Every environment knob this script reads.
 const KNOBS: &[&str] = &[
     "JSBSIM_SOURCE_DIR",
@@ -441,7 +441,12 @@ fn base_build(src_dir: &Path, cpp: bool, quiet: bool) -> cc::Build {
         .pic(true)
         .warnings(!quiet)
         .cargo_metadata(false)
-        .define("JSBSIM_VERSION", format!("\"{JSBSIM_VERSION}\"").as_str());
+        .define("JSBSIM_VERSION", format!("\"{JSBSIM_VERSION}\"").as_str())
+        // As a CMake Release build (and JSBSim's Python wheel): JSBSim's
+        // assert()s would abort the whole process on a NaN state (FGTable),
+        // where the shim and the wrapper report divergence as an error.
+        // The shim gets it too, so that inline code agrees (ODR).
+        .define("NDEBUG", None);
     if cpp {
         b.std("c++17");
     }

@@ -427,3 +427,27 @@ fn concurrent_first_creation_is_safe() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+#[test]
+fn divergence_is_an_error_with_the_time() {
+    // A 2 s integration step is far beyond the stability limit of the
+    // explicit integrators for the C172's short period (~1 s^-1 * 2 s * |λ|):
+    // the state blows up within a few steps and must not come back as NaN.
+    let mut fdm = c172_at_reset01();
+    fdm.set_dt(2.0).unwrap();
+    let theta = fdm.handle(props::THETA_RAD).unwrap();
+    let mut outcome = None;
+    for _ in 0..500 {
+        if let Err(e) = fdm.step().and_then(|()| fdm.get(&theta).map(drop)) {
+            outcome = Some(e);
+            break;
+        }
+    }
+    match outcome {
+        Some(FdmError::Diverged { t_s, what }) => {
+            assert!(t_s > 0.0 && t_s.is_finite(), "t_s {t_s}");
+            assert!(!what.is_empty());
+        }
+        other => panic!("expected Diverged, got {other:?}"),
+    }
+}
