@@ -29,14 +29,26 @@
 //! # Anti-windup
 //!
 //! The command is saturated at `+-1` (absolute, i.e. about the trim
-//! deflection) and optionally rate limited ([`Actuator`]); the control law's
-//! internal model is driven by the *applied* (limited) command, the classical
-//! IMC anti-windup (Morari & Zafiriou 1989, sec. 10.3; Zheng, Kothare and
-//! Morari 1994): while saturated the model output follows what the plant
-//! really receives, so the feedback signal `y - y_model` carries only the
-//! model error and the disturbance and nothing integrates the saturation
-//! excess. The law's other states (its pre-filter and feedforward) are
-//! open-loop and cannot wind up.
+//! deflection) and optionally rate limited ([`Actuator`]). The law is the
+//! design module's [`crate::design::SchemeLaw`], and every block is fed the
+//! *applied* (limited) command:
+//! - **IMC form** for the inner rate loop of IMC-i and LS-i (the default,
+//!   [`InnerLoopForm::Auto`]): `Q` plus the internal model `G~` driven by the
+//!   applied command (Figure 9). While saturated the model output follows
+//!   what the plant really receives, so `q - G~ u_applied` stays the true
+//!   disturbance estimate and nothing winds up: the classical IMC
+//!   anti-windup (Morari & Zafiriou 1989; Zheng, Kothare and Morari 1994).
+//!   The internal model is discretised as the ZOH equivalent (it models the
+//!   plant behind the hold), `Q` and the other blocks by Tustin.
+//! - **Conditional integration** for the integrating blocks that are not in
+//!   IMC form (IMC-s's PI, the outer controllers, PFCD's `K_fcq`, and `K_f`
+//!   with [`InnerLoopForm::Classic`]): a block whose error would push the
+//!   command further into the limit is not advanced for that sample
+//!   (Astrom & Hagglund 2006, sec. 3.5). The integrating outer plant
+//!   (`theta = int q`) rules out the IMC form there.
+//! - The pre-filters and feedforwards are open loop and cannot wind up.
+//!
+//! [`InnerLoopForm::NoAntiWindup`] switches all of it off, to show windup.
 //!
 //! # Hot path
 //!

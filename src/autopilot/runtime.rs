@@ -39,6 +39,9 @@ pub enum InnerLoopForm {
     Auto,
     /// Always the classical `K_f` of eq. (13), with conditional integration.
     Classic,
+    /// The classical `K_f` and no anti-windup at all (for showing windup;
+    /// never the default).
+    NoAntiWindup,
 }
 
 /// Configuration of the autopilot.
@@ -147,9 +150,7 @@ impl Autopilot {
         cfg.validate()?;
         let ts_s = cfg.ts_s();
         let method = match cfg.discretisation {
-            Discretisation::Tustin { prewarp_rad_s } => C2dMethod::Tustin {
-                prewarp_rad_s,
-            },
+            Discretisation::Tustin { prewarp_rad_s } => C2dMethod::Tustin { prewarp_rad_s },
             Discretisation::Zoh => C2dMethod::Zoh,
         };
         let imc_available = design.blocks.inner_q.is_some() && design.blocks.inner_model.is_some();
@@ -157,9 +158,14 @@ impl Autopilot {
             InnerLoopForm::Auto if imc_available => InnerForm::Imc,
             _ => InnerForm::Classic,
         };
+        let anti_windup = match cfg.inner_loop {
+            InnerLoopForm::NoAntiWindup => AntiWindup::None,
+            _ => AntiWindup::Conditional,
+        };
         let options = LawOptions {
             inner_form,
-            anti_windup: AntiWindup::Conditional,
+            anti_windup,
+            ..LawOptions::default()
         };
         // Every block by `method`, except the IMC form's internal model: it
         // stands for the plant, which the autopilot drives through a
@@ -175,7 +181,11 @@ impl Autopilot {
             InnerForm::Classic => None,
         };
         let law = SchemeLaw::new(design, options, |tf| {
-            let m = if Some(tf) == model { C2dMethod::Zoh } else { method };
+            let m = if Some(tf) == model {
+                C2dMethod::Zoh
+            } else {
+                method
+            };
             c2d(tf, ts_s, m)
                 .map(|d| DifferenceEquation::new(&d))
                 .map_err(AutopilotError::from)

@@ -51,7 +51,9 @@ impl SensorConfig {
             ("sensors.theta_bias_rad", self.theta_bias_rad),
         ] {
             if !v.is_finite() {
-                return Err(AutopilotError::Invalid(format!("{name} must be finite, got {v}")));
+                return Err(AutopilotError::Invalid(format!(
+                    "{name} must be finite, got {v}"
+                )));
             }
         }
         if self.delay_samples > MAX_SENSOR_DELAY_SAMPLES {

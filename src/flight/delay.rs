@@ -47,7 +47,11 @@ impl DelayLine {
         // Snap to a whole step when within rounding of one, so that an exact
         // multiple of the step (0.063 s at 1 kHz) is a pure shift.
         let rounded = steps.round();
-        let steps = if (steps - rounded).abs() < 1e-9 { rounded } else { steps };
+        let steps = if (steps - rounded).abs() < 1e-9 {
+            rounded
+        } else {
+            steps
+        };
         let whole = steps.floor() as usize;
         let frac = steps - whole as f64;
         Ok(Self {

@@ -1,8 +1,8 @@
 //! The one closed-loop flight loop, shared by the linear and the JSBSim plant.
 
 use super::{
-    EnvelopeLimits, FailureReason, FlightError, FlightFailure, LoopBreak, LoopBreakRuntime,
-    Plant, Scenario, Trace,
+    EnvelopeLimits, FailureReason, FlightError, FlightFailure, LoopBreak, LoopBreakRuntime, Plant,
+    Scenario, Trace,
 };
 use crate::autopilot::Autopilot;
 

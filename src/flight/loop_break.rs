@@ -100,7 +100,9 @@ impl LoopBreakRuntime {
             )));
         }
         for (i, s) in cfg.injection.sines.iter().enumerate() {
-            if !(s.amplitude_norm.is_finite() && s.omega_rad_s.is_finite() && s.phase_rad.is_finite())
+            if !(s.amplitude_norm.is_finite()
+                && s.omega_rad_s.is_finite()
+                && s.phase_rad.is_finite())
             {
                 return Err(FlightError::Invalid(format!(
                     "loop_break.injection.sines[{i}] has a non-finite value: {s:?}"

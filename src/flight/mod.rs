@@ -50,8 +50,8 @@ pub use delay::{DelayLine, MAX_DELAY_STEPS};
 pub use error::FlightError;
 pub use fly::{fly, fly_with, FlightOptions};
 pub use linear::LinearPlant;
-pub use metrics::{flight_metrics, table2_window, FlightMetrics};
 pub use loop_break::{Injection, LoopBreak, LoopBreakRuntime, Sine};
+pub use metrics::{flight_metrics, table2_window, FlightMetrics};
 pub use plant::{EnvelopeLimits, FailureReason, FlightFailure, Measurement, Plant, PlantTrim};
 pub use plot::{overlay_plot, trace_plot};
 pub use scenario::{

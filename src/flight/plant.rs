@@ -97,13 +97,21 @@ impl std::fmt::Display for FailureReason {
                 write!(f, "ground contact (altitude {altitude_agl_m:.1} m AGL)")
             }
             FailureReason::ThetaRunaway { theta_rad } => {
-                write!(f, "pitch runaway ({:.1} deg from trim)", theta_rad.to_degrees())
+                write!(
+                    f,
+                    "pitch runaway ({:.1} deg from trim)",
+                    theta_rad.to_degrees()
+                )
             }
             FailureReason::PitchRateRunaway { q_rad_s } => {
                 write!(f, "pitch-rate runaway ({:.1} deg/s)", q_rad_s.to_degrees())
             }
             FailureReason::SustainedSaturation { fraction } => {
-                write!(f, "sustained saturation ({:.0} % of the last second)", fraction * 100.0)
+                write!(
+                    f,
+                    "sustained saturation ({:.0} % of the last second)",
+                    fraction * 100.0
+                )
             }
         }
     }
@@ -157,9 +165,11 @@ impl Default for EnvelopeLimits {
     /// - |q| <= 6 rad/s: the saturated command gives at most about
     ///   1.62 * 1.85 = 3 rad/s on `Q_d` (DC gain times the peak of its step
     ///   response), so more is a divergence;
-    /// - saturated fraction <= 0.6 with a 1 s filter: a 0.3 s saturation at a
-    ///   large step fills the filter to 0.26 only, a saturated limit cycle
-    ///   keeps it above 0.6.
+    /// - saturated fraction <= 0.8 with a 2 s filter: the filter reaches 0.8
+    ///   after 3.2 s of uninterrupted saturation, longer than any stable
+    ///   saturated manoeuvre seen on `Q_d` (1.3 s for the paper's step with
+    ///   the elevon limited to 0.2), while the bang-bang limit cycle of an
+    ///   unstable loop keeps it there.
     fn default() -> Self {
         Self {
             alpha_max_rad: 16f64.to_radians(),
@@ -168,8 +178,8 @@ impl Default for EnvelopeLimits {
             altitude_min_agl_m: 2.0,
             theta_max_rad: 70f64.to_radians(),
             q_max_rad_s: 6.0,
-            saturation_fraction_max: 0.6,
-            saturation_window_s: 1.0,
+            saturation_fraction_max: 0.8,
+            saturation_window_s: 2.0,
         }
     }
 }
@@ -264,7 +274,10 @@ mod tests {
             theta_rad: 2.0,
             ..m
         };
-        assert!(matches!(lim.check(&bad), Some(FailureReason::ThetaRunaway { .. })));
+        assert!(matches!(
+            lim.check(&bad),
+            Some(FailureReason::ThetaRunaway { .. })
+        ));
         let nan = Measurement {
             q_rad_s: f64::NAN,
             ..m

@@ -42,8 +42,12 @@ pub fn trace_plot(trace: &Trace, title: &str) -> StackedTimePlot {
                 y_label: "elevon - trim (norm.)".into(),
                 series: vec![
                     Series::new("command", t.clone(), trace.elevon_cmd_norm.clone()),
-                    Series::new("deflection", t.clone(), trace.elevon_deflection_norm.clone())
-                        .with_style(LineStyle::Dashed),
+                    Series::new(
+                        "deflection",
+                        t.clone(),
+                        trace.elevon_deflection_norm.clone(),
+                    )
+                    .with_style(LineStyle::Dashed),
                 ],
                 ..Panel::default()
             },
@@ -70,7 +74,11 @@ pub fn overlay_plot(title: &str, traces: &[(&str, &Trace)]) -> StackedTimePlot {
         );
     }
     for (i, (label, tr)) in traces.iter().enumerate() {
-        let style = if i == 0 { LineStyle::Dashed } else { LineStyle::Solid };
+        let style = if i == 0 {
+            LineStyle::Dashed
+        } else {
+            LineStyle::Solid
+        };
         let mk = |y: Vec<f64>| {
             Series::new(*label, tr.t_s.clone(), y)
                 .with_style(style)

@@ -41,7 +41,10 @@ impl Reference {
     pub fn value(&self, t_s: f64) -> f64 {
         match *self {
             Reference::Hold => 0.0,
-            Reference::Step { amplitude_rad, t_s: t0 } => {
+            Reference::Step {
+                amplitude_rad,
+                t_s: t0,
+            } => {
                 if t_s >= t0 {
                     amplitude_rad
                 } else {
@@ -356,7 +359,10 @@ impl Scenario {
                     self.name, t.severity
                 )));
             }
-            finite("atmosphere.turbulence.windspeed_20ft_m_s", t.windspeed_20ft_m_s)?;
+            finite(
+                "atmosphere.turbulence.windspeed_20ft_m_s",
+                t.windspeed_20ft_m_s,
+            )?;
         }
         Ok(())
     }

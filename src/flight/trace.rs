@@ -135,7 +135,9 @@ impl Trace {
 
     /// Largest |elevon command| about trim, normalised.
     pub fn max_abs_command_norm(&self) -> f64 {
-        self.elevon_cmd_norm.iter().fold(0.0, |m, &u| m.max(u.abs()))
+        self.elevon_cmd_norm
+            .iter()
+            .fold(0.0, |m, &u| m.max(u.abs()))
     }
 
     /// Writes the columns as CSV (one row per sample, header line) atomically.
