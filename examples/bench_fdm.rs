@@ -8,41 +8,48 @@
 //! measured side by side in one run, interleaved round by round, best round of
 //! each. The goal of the issue is (b) within 3 % of (a).
 //!
-//! Run: `cargo run --release --example bench_fdm -- [model] [steps] [rounds]`
+//! Run: `cargo run --release --example bench_fdm -- [model] [steps] [rounds] [root]`
 //! (defaults: `c172x` from JSBSim's sample aircraft, 12000 steps at 120 Hz,
-//! 7 rounds). `scripts/bench-fdm.sh` runs it and keeps the output in `results/`.
+//! 7 rounds, root = `jsbsim_sys::SOURCE_ROOT`; pass `. ` as root for the
+//! project's `aircraft/`). The model starts from its `reset01.xml` or
+//! `reset00.xml` when it has one and is trimmed (full, else longitudinal)
+//! when it can be. `scripts/bench-fdm.sh` runs it and keeps the output in
+//! `results/`.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use imcpitch::fdm::{props, Fdm, FdmError, TrimMode};
 
 const DT_S: f64 = 1.0 / 120.0;
 
-fn prepared(model: &str) -> Result<Fdm, FdmError> {
-    let mut fdm = Fdm::new(Path::new(jsbsim_sys::SOURCE_ROOT))?;
+fn prepared(root: &Path, model: &str) -> Result<Fdm, FdmError> {
+    let mut fdm = Fdm::new(root)?;
     fdm.load_model(model)?;
-    if fdm.load_ic(Path::new("reset01.xml")).is_err() {
-        fdm.load_ic(Path::new("reset00.xml"))?;
-    }
+    let _ = fdm
+        .load_ic(Path::new("reset01.xml"))
+        .or_else(|_| fdm.load_ic(Path::new("reset00.xml")));
     fdm.set_dt(DT_S)?;
     fdm.run_ic()?;
     if fdm.has_property(props::SET_RUNNING) {
         fdm.set_by_name(props::SET_RUNNING, -1.0)?;
     }
-    fdm.trim(TrimMode::Full)?;
+    // Same start for every variant; an untrimmable model is timed as it is.
+    let _ = fdm
+        .trim(TrimMode::Full)
+        .or_else(|_| fdm.trim(TrimMode::Longitudinal));
     Ok(fdm)
 }
 
-fn raw(model: &str, n: usize) -> Result<Duration, FdmError> {
-    let mut fdm = prepared(model)?;
+fn raw(root: &Path, model: &str, n: usize) -> Result<Duration, FdmError> {
+    let mut fdm = prepared(root, model)?;
     let t = Instant::now();
     fdm.run_raw_loop(n)?;
     Ok(t.elapsed())
 }
 
-fn by_handle(model: &str, n: usize) -> Result<(Duration, f64), FdmError> {
-    let mut fdm = prepared(model)?;
+fn by_handle(root: &Path, model: &str, n: usize) -> Result<(Duration, f64), FdmError> {
+    let mut fdm = prepared(root, model)?;
     let theta = fdm.handle(props::THETA_RAD)?;
     let q = fdm.handle(props::Q_RAD_SEC)?;
     let alt = fdm.handle(props::H_SL_FT)?;
@@ -62,8 +69,8 @@ fn by_handle(model: &str, n: usize) -> Result<(Duration, f64), FdmError> {
     Ok((t.elapsed(), sink))
 }
 
-fn by_name(model: &str, n: usize) -> Result<(Duration, f64), FdmError> {
-    let mut fdm = prepared(model)?;
+fn by_name(root: &Path, model: &str, n: usize) -> Result<(Duration, f64), FdmError> {
+    let mut fdm = prepared(root, model)?;
     let de0 = fdm.get_by_name(props::ELEVATOR_CMD_NORM)?;
     let theta0 = fdm.get_by_name(props::THETA_RAD)?;
     let mut sink = 0.0;
@@ -86,16 +93,20 @@ fn main() -> Result<(), FdmError> {
     let model = args.first().map_or("c172x", String::as_str).to_owned();
     let n: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(12_000);
     let rounds: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(7);
+    let root = args
+        .get(3)
+        .map_or_else(|| PathBuf::from(jsbsim_sys::SOURCE_ROOT), PathBuf::from);
+    let root = root.as_path();
     imcpitch::fdm::initialize()?;
 
     let (mut best_a, mut best_b, mut best_c) = (Duration::MAX, Duration::MAX, Duration::MAX);
     let mut sink = 0.0;
     for _ in 0..rounds {
-        best_a = best_a.min(raw(&model, n)?);
-        let (d, s) = by_handle(&model, n)?;
+        best_a = best_a.min(raw(root, &model, n)?);
+        let (d, s) = by_handle(root, &model, n)?;
         best_b = best_b.min(d);
         sink += s;
-        let (d, s) = by_name(&model, n)?;
+        let (d, s) = by_name(root, &model, n)?;
         best_c = best_c.min(d);
         sink += s;
     }
