@@ -10,5 +10,6 @@ echo "== LTI primitives (examples/bench_lti.rs) =="
 cargo run --release --quiet --example bench_lti
 
 # ---- BEGIN design: Table 1 + Table 2 end-to-end timing (owned by the design helper) ----
-# (placeholder: the design helper adds its end-to-end timing here)
+echo "== Design: Table 1 + Table 2 end to end (examples/bench_design.rs) =="
+cargo run --release --quiet --example bench_design
 # ---- END design ----

@@ -1,0 +1,125 @@
+//! End-to-end tests of `imcpitch models`, `imcpitch linear` and `imcpitch design`.
+
+use std::process::Command;
+
+fn run(args: &[&str]) -> std::process::Output {
+    let out = Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+        .args(args)
+        .output()
+        .expect("run imcpitch");
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+fn rows(path: &std::path::Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let h = r.headers().unwrap().iter().map(str::to_string).collect();
+    let v = r
+        .records()
+        .map(|x| x.unwrap().iter().map(str::to_string).collect())
+        .collect();
+    (h, v)
+}
+
+#[test]
+fn models_writes_table1() {
+    let dir = tempfile::tempdir().unwrap();
+    run(&["models", "--out", dir.path().to_str().unwrap()]);
+    let (h, v) = rows(&dir.path().join("table1.csv"));
+    assert_eq!(
+        &h[..9],
+        [
+            "model",
+            "os_pct",
+            "us_pct",
+            "ts_s",
+            "tr_s",
+            "pm_deg",
+            "pm_w_rad_s",
+            "gm_db",
+            "gm_w_rad_s"
+        ]
+    );
+    assert!(h.iter().any(|c| c == "paper_gm_db"));
+    let names: Vec<&str> = v.iter().map(|r| r[0].as_str()).collect();
+    assert_eq!(
+        names,
+        ["Qd", "Qdp1", "Qdp2", "Qdp3", "Qds1", "Qds2", "Qds3", "Qds4", "Qds5"]
+    );
+    // Qd: PM -115 deg at 109 rad/s (Table 1), to the printed precision.
+    let pm: f64 = v[0][5].parse().unwrap();
+    assert!((pm + 115.0).abs() < 0.5, "{pm}");
+    let md = std::fs::read_to_string(dir.path().join("table1.md")).unwrap();
+    assert!(md.contains("Readings"));
+    assert!(dir.path().join("figures/fig4_model_bode.svg").exists());
+}
+
+#[test]
+fn linear_writes_table2() {
+    let dir = tempfile::tempdir().unwrap();
+    run(&["linear", "--out", dir.path().to_str().unwrap()]);
+    let (h, v) = rows(&dir.path().join("table2.csv"));
+    assert_eq!(
+        &h[..8],
+        [
+            "scheme",
+            "ts_s",
+            "undershoot_rad",
+            "peak_rad",
+            "tzc_s",
+            "rejects_disturbances",
+            "ms",
+            "ss_error"
+        ]
+    );
+    let names: Vec<&str> = v.iter().map(|r| r[0].as_str()).collect();
+    assert_eq!(names, ["IMC-s", "IMC-i", "LS-i", "PFCD"]);
+    let rej: Vec<&str> = v.iter().map(|r| r[5].as_str()).collect();
+    assert_eq!(rej, ["true", "true", "true", "false"], "Table 2: Y Y Y N");
+    for f in [
+        "fig7_pfcd_time.svg",
+        "fig15_ls_i_time.svg",
+        "fig16_imc_i_time.svg",
+        "fig17_nyquist.svg",
+        "fig12_fig19_sensitivity.svg",
+    ] {
+        assert!(dir.path().join("figures").join(f).exists(), "{f}");
+    }
+}
+
+#[test]
+fn design_writes_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = run(&["design", "--out", dir.path().to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("== IMC-i") && text.contains("K_f"), "{text}");
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("design.json")).unwrap())
+            .unwrap();
+    let schemes = j["schemes"].as_array().unwrap();
+    assert_eq!(schemes.len(), 4);
+    assert_eq!(schemes[1]["scheme"], "IMC-i");
+    assert!(schemes[1]["blocks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|b| b["name"] == "K_f"));
+}
+
+#[test]
+fn bad_out_dir_is_an_error() {
+    // A file where the output directory should be: exit code != 0 and a message.
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("not_a_dir");
+    std::fs::write(&f, b"x").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+        .args(["linear", "--out", f.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(!out.stderr.is_empty());
+}
