@@ -38,6 +38,7 @@
 mod delay;
 mod error;
 mod fly;
+mod jsbsim;
 mod linear;
 mod loop_break;
 mod metrics;
@@ -49,6 +50,7 @@ mod trace;
 pub use delay::{DelayLine, MAX_DELAY_STEPS};
 pub use error::FlightError;
 pub use fly::{fly, fly_with, FlightOptions};
+pub use jsbsim::{JsbsimConfig, JsbsimPlant, ThrottleMode};
 pub use linear::LinearPlant;
 pub use loop_break::{Injection, LoopBreak, LoopBreakRuntime, Sine};
 pub use metrics::{flight_metrics, table2_window, FlightMetrics};

@@ -1,0 +1,437 @@
+//! The JSBSim plant: the flying wing matched to `Q_d` under either plant
+//! hypothesis, trimmed at a speed, behind the harness's command path.
+//!
+//! # Command path (plant input to airframe)
+//! ```text
+//! u_p ─► transport delay tau (default 0.0632 s) ─► [physical: all-pass lag] ─► x k_e ─► fcs/elevator-cmd-norm
+//! ```
+//! The trim elevon stays on `fcs/pitch-trim-cmd-norm`; the aircraft's FCS
+//! sums and clips the two at +-1. The delay is a [`DelayLine`] at the JSBSim
+//! step (step-average of the fractional part); the physical hypothesis's lag
+//! is [`crate::aircraft::command_path_lag`] discretised exactly (ZOH) at the
+//! same step; `k_e` is the elevon-effectiveness dispersion (1 nominal), a
+//! scale of the elevon perturbation about trim, i.e. of the elevon's lift and
+//! moment derivatives (the trim deflection is not re-trimmed).
+//!
+//! # Throttle
+//! [`ThrottleMode::HoldTrim`] keeps the trim throttle (the paper's model is
+//! a constant-speed one, so a pitch-up step slowly bleeds speed);
+//! [`ThrottleMode::AirspeedHold`] closes a PI loop on true airspeed:
+//! `throttle = throttle_trim + kp (V_trim - V) + ki int (V_trim - V) dt`,
+//! clipped to [0, 1] with conditional integration, run at the JSBSim step.
+//!
+//! # Atmosphere
+//! Steady wind, JSBSim's Milspec/Tustin (Dryden) turbulence and its
+//! 1-cos gust, through JSBSim's own `atmosphere/...` properties, set at
+//! reset; the gust is triggered at its start time from the step loop through
+//! a cached handle. JSBSim's random generator is seeded at each reset, so a
+//! turbulent flight repeats.
+
+use crate::aircraft::{self, PlantHypothesis, TrimPoint};
+use crate::fdm::{Fdm, Handle};
+use crate::lti::DiscreteBlock;
+
+use super::{Atmosphere, DelayLine, EnvelopeLimits, FlightError, Measurement, Plant, PlantTrim};
+use super::scenario::TurbulenceModel;
+
+/// Throttle law of the JSBSim plant.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, tag = "mode", rename_all = "snake_case")]
+pub enum ThrottleMode {
+    /// Throttle held at its trim value.
+    HoldTrim,
+    /// PI airspeed hold on the throttle (see the module docs).
+    AirspeedHold {
+        /// Proportional gain, throttle per m/s.
+        kp_per_m_s: f64,
+        /// Integral gain, throttle per m.
+        ki_per_m: f64,
+    },
+}
+
+impl Default for ThrottleMode {
+    fn default() -> Self {
+        ThrottleMode::HoldTrim
+    }
+}
+
+impl ThrottleMode {
+    /// The airspeed hold with the default gains: `kp = 0.1 /(m/s)` (full
+    /// throttle range for 10 m/s of error) and `ki = 0.05 /m`, a PI zero at
+    /// 0.5 rad/s, below the short period and near the phugoid, which it damps.
+    pub fn airspeed_hold() -> Self {
+        ThrottleMode::AirspeedHold {
+            kp_per_m_s: 0.1,
+            ki_per_m: 0.05,
+        }
+    }
+}
+
+/// Configuration of a [`JsbsimPlant`].
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct JsbsimConfig {
+    /// Plant hypothesis (which airframe, which lag).
+    #[serde(with = "hypothesis_serde")]
+    pub hypothesis: PlantHypothesis,
+    /// Trim true airspeed, m/s (default: the aircraft's nominal 18 m/s).
+    pub speed_m_s: f64,
+    /// Transport delay of the command path, s (default 0.0632, eq. (1)).
+    pub delay_s: f64,
+    /// JSBSim integration rate, Hz (default 1000).
+    pub rate_hz: f64,
+    /// Throttle law.
+    pub throttle: ThrottleMode,
+    /// Elevon-effectiveness scale (1 nominal).
+    pub elevon_effectiveness: f64,
+    /// Seed of JSBSim's random generator (turbulence).
+    pub seed: u64,
+}
+
+mod hypothesis_serde {
+    use crate::aircraft::PlantHypothesis;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(h: &PlantHypothesis, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(h.name())
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<PlantHypothesis, D::Error> {
+        let s = String::deserialize(d)?;
+        s.parse().map_err(serde::de::Error::custom)
+    }
+}
+
+impl Default for JsbsimConfig {
+    fn default() -> Self {
+        Self {
+            hypothesis: PlantHypothesis::Identified,
+            speed_m_s: aircraft::NOMINAL_SPEED_M_S,
+            delay_s: crate::design::models::QD_DELAY_S,
+            rate_hz: aircraft::DEFAULT_RATE_HZ,
+            throttle: ThrottleMode::HoldTrim,
+            elevon_effectiveness: 1.0,
+            seed: 0,
+        }
+    }
+}
+
+/// Handles used every step (looked up once).
+struct Handles {
+    elevator_cmd: Handle,
+    pitch_trim: Handle,
+    throttles: Vec<Handle>,
+    q: Handle,
+    theta: Handle,
+    vt: Handle,
+    alpha: Handle,
+    h_agl: Handle,
+    pitch_sum: Handle,
+    gust_start: Option<Handle>,
+}
+
+/// Reset-time property names of the atmosphere (JSBSim's FGWinds).
+mod atmo {
+    pub const WIND_N: &str = "atmosphere/wind-north-fps";
+    pub const WIND_E: &str = "atmosphere/wind-east-fps";
+    pub const WIND_D: &str = "atmosphere/wind-down-fps";
+    pub const TURB_TYPE: &str = "atmosphere/turb-type";
+    pub const MILSPEC_W20: &str = "atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps";
+    pub const MILSPEC_SEVERITY: &str = "atmosphere/turbulence/milspec/severity";
+    pub const GUST_RISE: &str = "atmosphere/cosine-gust/startup-duration-sec";
+    pub const GUST_HOLD: &str = "atmosphere/cosine-gust/steady-duration-sec";
+    pub const GUST_FALL: &str = "atmosphere/cosine-gust/end-duration-sec";
+    pub const GUST_MAG: &str = "atmosphere/cosine-gust/magnitude-ft_sec";
+    pub const GUST_FRAME: &str = "atmosphere/cosine-gust/frame";
+    pub const GUST_X: &str = "atmosphere/cosine-gust/X-velocity-ft_sec";
+    pub const GUST_Y: &str = "atmosphere/cosine-gust/Y-velocity-ft_sec";
+    pub const GUST_Z: &str = "atmosphere/cosine-gust/Z-velocity-ft_sec";
+    pub const GUST_START: &str = "atmosphere/cosine-gust/start";
+    pub const SEED: &str = "simulation/randomseed";
+}
+
+/// The JSBSim aircraft as a [`Plant`] (see the module docs).
+pub struct JsbsimPlant {
+    name: String,
+    cfg: JsbsimConfig,
+    fdm: Fdm,
+    dt_s: f64,
+    trim: TrimPoint,
+    h: Handles,
+    delay: DelayLine,
+    lag: Option<DiscreteBlock>,
+    throttle_integral: f64,
+    gust_at_step: Option<u64>,
+    steps: u64,
+    last_deflection: f64,
+    envelope: EnvelopeLimits,
+}
+
+impl std::fmt::Debug for JsbsimPlant {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("JsbsimPlant")
+            .field("name", &self.name)
+            .field("cfg", &self.cfg)
+            .field("trim", &self.trim)
+            .finish_non_exhaustive()
+    }
+}
+
+impl JsbsimPlant {
+    /// Loads the hypothesis' aircraft, trims it at the configured speed
+    /// (level flight) and sets up the command path.
+    ///
+    /// # Errors
+    /// [`FlightError::Invalid`] naming the field for a bad delay, rate or
+    /// effectiveness; [`FlightError::Aircraft`] when the model cannot be
+    /// loaded or trimmed (speed outside the envelope included);
+    /// [`FlightError::Fdm`] for a missing property.
+    pub fn new(cfg: &JsbsimConfig) -> Result<Self, FlightError> {
+        if !(cfg.rate_hz.is_finite() && (100.0..=20_000.0).contains(&cfg.rate_hz)) {
+            return Err(FlightError::Invalid(format!(
+                "jsbsim.rate_hz must be in [100, 20000] Hz, got {}",
+                cfg.rate_hz
+            )));
+        }
+        if !(cfg.elevon_effectiveness.is_finite() && cfg.elevon_effectiveness > 0.0) {
+            return Err(FlightError::Invalid(format!(
+                "jsbsim.elevon_effectiveness must be positive, got {}",
+                cfg.elevon_effectiveness
+            )));
+        }
+        if let ThrottleMode::AirspeedHold {
+            kp_per_m_s,
+            ki_per_m,
+        } = cfg.throttle
+        {
+            if !(kp_per_m_s.is_finite() && ki_per_m.is_finite() && kp_per_m_s >= 0.0 && ki_per_m >= 0.0) {
+                return Err(FlightError::Invalid(format!(
+                    "jsbsim.throttle: airspeed-hold gains must be finite and >= 0, got kp {kp_per_m_s}, ki {ki_per_m}"
+                )));
+            }
+        }
+        let dt_s = 1.0 / cfg.rate_hz;
+        let delay = DelayLine::new("jsbsim.delay_s", cfg.delay_s, dt_s)?;
+        let lag = match aircraft::command_path_lag(cfg.hypothesis)? {
+            Some(tf) => Some(DiscreteBlock::new(&tf, dt_s)?),
+            None => None,
+        };
+        let mut fdm = aircraft::load_from(&aircraft::aircraft_root(), cfg.hypothesis, cfg.rate_hz)?;
+        let trim = aircraft::trim(&mut fdm, cfg.speed_m_s, 0.0)?;
+        let hn = |n: &str| fdm.handle(n);
+        let mut throttles = Vec::new();
+        for i in 0..16 {
+            let n = format!("fcs/throttle-cmd-norm[{i}]");
+            if !fdm.has_property(&n) {
+                break;
+            }
+            throttles.push(hn(&n)?);
+        }
+        let h = Handles {
+            elevator_cmd: hn(crate::fdm::props::ELEVATOR_CMD_NORM)?,
+            pitch_trim: hn(crate::fdm::props::PITCH_TRIM_CMD_NORM)?,
+            throttles,
+            q: hn(crate::fdm::props::Q_RAD_SEC)?,
+            theta: hn(crate::fdm::props::THETA_RAD)?,
+            vt: hn(crate::fdm::props::VT_FPS)?,
+            alpha: hn(crate::fdm::props::ALPHA_RAD)?,
+            h_agl: hn(crate::fdm::props::H_AGL_FT)?,
+            pitch_sum: hn("fcs/pitch-sum-norm")?,
+            gust_start: if fdm.has_property(atmo::GUST_START) {
+                Some(hn(atmo::GUST_START)?)
+            } else {
+                None
+            },
+        };
+        let envelope = EnvelopeLimits {
+            // Stall: the aircraft helper's envelope puts the stall speed at
+            // 10 m/s; keep 1 m/s of margin below it.
+            airspeed_min_m_s: 9.0,
+            ..EnvelopeLimits::default()
+        };
+        Ok(Self {
+            name: format!("jsbsim-{}", cfg.hypothesis.name()),
+            cfg: cfg.clone(),
+            fdm,
+            dt_s,
+            trim,
+            h,
+            delay,
+            lag,
+            throttle_integral: 0.0,
+            gust_at_step: None,
+            steps: 0,
+            last_deflection: 0.0,
+            envelope,
+        })
+    }
+
+    /// The trim point found at construction.
+    pub fn trim_point(&self) -> &TrimPoint {
+        &self.trim
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &JsbsimConfig {
+        &self.cfg
+    }
+
+    /// The executive (for benchmarks and diagnostics; do not step it
+    /// behind the plant's back during a flight).
+    pub fn fdm_mut(&mut self) -> &mut Fdm {
+        &mut self.fdm
+    }
+
+    fn set_atmosphere(&mut self, a: &Atmosphere) -> Result<(), FlightError> {
+        let f = &mut self.fdm;
+        if f.has_property(atmo::SEED) {
+            f.set_by_name(atmo::SEED, self.cfg.seed as f64)?;
+        }
+        f.set_by_name(atmo::WIND_N, a.wind_ned_m_s[0])?;
+        f.set_by_name(atmo::WIND_E, a.wind_ned_m_s[1])?;
+        f.set_by_name(atmo::WIND_D, a.wind_ned_m_s[2])?;
+        match a.turbulence {
+            Some(t) if t.severity > 0 || t.windspeed_20ft_m_s > 0.0 => {
+                let code = match t.model {
+                    TurbulenceModel::Milspec => 3.0,
+                    TurbulenceModel::Tustin => 4.0,
+                };
+                f.set_by_name(atmo::TURB_TYPE, code)?;
+                f.set_by_name(atmo::MILSPEC_W20, t.windspeed_20ft_m_s)?;
+                f.set_by_name(atmo::MILSPEC_SEVERITY, f64::from(t.severity))?;
+            }
+            _ => {
+                if f.has_property(atmo::TURB_TYPE) {
+                    f.set_by_name(atmo::TURB_TYPE, 0.0)?;
+                }
+            }
+        }
+        self.gust_at_step = None;
+        if let Some(g) = a.gust {
+            if self.h.gust_start.is_none() {
+                return Err(FlightError::Invalid(format!(
+                    "scenario gust: this JSBSim build has no {}",
+                    atmo::GUST_START
+                )));
+            }
+            f.set_by_name(atmo::GUST_RISE, g.rise_s)?;
+            f.set_by_name(atmo::GUST_HOLD, g.hold_s)?;
+            f.set_by_name(atmo::GUST_FALL, g.fall_s)?;
+            f.set_by_name(atmo::GUST_MAG, g.down_m_s.abs())?;
+            // Frame 3: local NED; the direction is a unit vector.
+            f.set_by_name(atmo::GUST_FRAME, 3.0)?;
+            f.set_by_name(atmo::GUST_X, 0.0)?;
+            f.set_by_name(atmo::GUST_Y, 0.0)?;
+            f.set_by_name(atmo::GUST_Z, g.down_m_s.signum())?;
+            self.gust_at_step = Some((g.t_s / self.dt_s).round().max(0.0) as u64);
+        }
+        Ok(())
+    }
+}
+
+impl Plant for JsbsimPlant {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    fn reset(&mut self, atmosphere: &Atmosphere) -> Result<PlantTrim, FlightError> {
+        // Back to the trim point: the initial conditions of the trim are
+        // still in JSBSim's IC object; re-apply the controls and RunIC.
+        let t = self.trim;
+        self.fdm.set_by_name("ic/vt-fps", t.speed_m_s)?;
+        self.fdm.set_by_name("ic/alpha-rad", t.alpha_rad)?;
+        self.fdm.set_by_name("ic/gamma-rad", t.gamma_rad)?;
+        for n in ["ic/beta-rad", "ic/phi-rad", "ic/p-rad_sec", "ic/q-rad_sec", "ic/r-rad_sec"] {
+            self.fdm.set_by_name(n, 0.0)?;
+        }
+        for n in [
+            "fcs/elevator-cmd-norm",
+            "fcs/aileron-cmd-norm",
+            "fcs/roll-trim-cmd-norm",
+            "fcs/rudder-cmd-norm",
+        ] {
+            self.fdm.set_by_name(n, 0.0)?;
+        }
+        self.fdm.set(&self.h.pitch_trim, t.elevon_norm)?;
+        for th in &self.h.throttles {
+            self.fdm.set(th, t.throttle_norm)?;
+        }
+        self.set_atmosphere(atmosphere)?;
+        self.fdm.run_ic()?;
+        self.fdm.propulsion_steady_state()?;
+        self.delay.reset();
+        if let Some(l) = &mut self.lag {
+            l.reset();
+        }
+        self.throttle_integral = 0.0;
+        self.steps = 0;
+        self.last_deflection = 0.0;
+        Ok(PlantTrim {
+            elevon_norm: t.elevon_norm,
+            theta_rad: t.theta_rad,
+            alpha_rad: t.alpha_rad,
+            airspeed_m_s: t.speed_m_s,
+            throttle_norm: t.throttle_norm,
+        })
+    }
+
+    #[inline]
+    fn step(&mut self, elevon_norm: f64) -> Result<(), FlightError> {
+        let delayed = self.delay.push(elevon_norm);
+        let lagged = match &mut self.lag {
+            Some(l) => l.step(delayed),
+            None => delayed,
+        };
+        let u = self.cfg.elevon_effectiveness * lagged;
+        self.fdm.set(&self.h.elevator_cmd, u)?;
+        if let ThrottleMode::AirspeedHold {
+            kp_per_m_s,
+            ki_per_m,
+        } = self.cfg.throttle
+        {
+            let e = self.trim.speed_m_s - self.fdm.get(&self.h.vt)?;
+            let raw = self.trim.throttle_norm + kp_per_m_s * e + ki_per_m * (self.throttle_integral + e * self.dt_s);
+            let thr = raw.clamp(0.0, 1.0);
+            // Conditional integration: hold the integral while clipped in the
+            // direction of the error.
+            if thr == raw || (raw > 1.0 && e < 0.0) || (raw < 0.0 && e > 0.0) {
+                self.throttle_integral += e * self.dt_s;
+            }
+            for th in &self.h.throttles {
+                self.fdm.set(th, thr)?;
+            }
+        }
+        if self.gust_at_step == Some(self.steps) {
+            if let Some(g) = &self.h.gust_start {
+                self.fdm.set(g, 1.0)?;
+            }
+        }
+        self.fdm.step()?;
+        self.steps += 1;
+        self.last_deflection = self.fdm.get(&self.h.pitch_sum)? - self.trim.elevon_norm;
+        Ok(())
+    }
+
+    #[inline]
+    fn measure(&self) -> Measurement {
+        // A read error here can only be a non-finite state (the handles were
+        // checked at construction): report NaN, the envelope ends the flight.
+        let g = |h: &Handle| self.fdm.get(h).unwrap_or(f64::NAN);
+        Measurement {
+            q_rad_s: g(&self.h.q),
+            theta_rad: g(&self.h.theta) - self.trim.theta_rad,
+            airspeed_m_s: g(&self.h.vt),
+            alpha_rad: g(&self.h.alpha),
+            altitude_agl_m: g(&self.h.h_agl),
+            elevon_deflection_norm: self.last_deflection,
+        }
+    }
+
+    fn envelope(&self) -> EnvelopeLimits {
+        self.envelope
+    }
+}
