@@ -88,35 +88,45 @@ class CaptureLogger : public JSBSim::FGLogger {
  public:
   jsb_fdm* target = nullptr;
 
+  // These are called from JSBSim's FGLogging destructor too, so none of
+  // them may throw: an allocation failure drops the text instead.
   void SetLevel(JSBSim::LogLevel level) override {
     commit();
     log_level = level;
   }
   void FileLocation(const std::string& filename, int line) override {
-    pending.append("In file " + filename + ": line " + std::to_string(line) + ": ");
+    try {
+      pending.append("In file " + filename + ": line " + std::to_string(line) + ": ");
+    } catch (...) {
+    }
   }
-  void Message(const std::string& message) override { pending.append(message); }
+  void Message(const std::string& message) override {
+    try {
+      pending.append(message);
+    } catch (...) {
+    }
+  }
   void Flush() override { commit(); }
 
  private:
   std::string pending;
 
-  void commit() {
-    // Trim surrounding whitespace; skip empty records.
-    size_t b = pending.find_first_not_of(" \t\r\n");
-    if (b == std::string::npos) {
-      pending.clear();
-      return;
-    }
-    size_t e = pending.find_last_not_of(" \t\r\n");
-    if (target != nullptr) {
-      jsb_fdm* h = target;
-      h->log.push_back(LogRecord{h->log_seq++, static_cast<int>(log_level),
-                                 pending.substr(b, e - b + 1)});
-      while (h->log.size() > kMaxLogRecords) {
-        h->log.pop_front();
-        h->log_dropped++;
+  void commit() noexcept {
+    try {
+      // Trim surrounding whitespace; skip empty records.
+      size_t b = pending.find_first_not_of(" \t\r\n");
+      if (b != std::string::npos && target != nullptr) {
+        size_t e = pending.find_last_not_of(" \t\r\n");
+        jsb_fdm* h = target;
+        h->log.push_back(LogRecord{h->log_seq++, static_cast<int>(log_level),
+                                   pending.substr(b, e - b + 1)});
+        while (h->log.size() > kMaxLogRecords) {
+          h->log.pop_front();
+          h->log_dropped++;
+        }
       }
+    } catch (...) {
+      // Out of memory: the record is lost, the simulation goes on.
     }
     pending.clear();
   }
@@ -176,7 +186,7 @@ class Scope {
   }
   ~Scope() {
     if (tl_logger) {
-      tl_logger->Flush();
+      tl_logger->Flush();  // noexcept in effect (CaptureLogger::commit)
       tl_logger->target = prev_;
     }
   }
@@ -188,7 +198,10 @@ class Scope {
       if (tl_logger) tl_logger->Flush();
       std::string msg = op;
       msg += ": ";
-      msg += (what != nullptr && *what != '\0') ? what : "(no message)";
+      std::string w = (what != nullptr) ? what : "";
+      const size_t b = w.find_first_not_of(" \t\r\n");
+      const size_t e = w.find_last_not_of(" \t\r\n");
+      msg += (b == std::string::npos) ? std::string("(no message)") : w.substr(b, e - b + 1);
       // Warnings and errors JSBSim logged during this call explain the failure.
       for (const LogRecord& r : h_->log) {
         if (r.seq >= mark_ && r.level >= static_cast<int>(JSBSim::LogLevel::WARN) &&
