@@ -166,7 +166,7 @@ int jsb_trim(jsb_fdm *h, int mode, double *acc6);
 /**
  * Evaluates every model at the current state without advancing time (as
  * JSBSim's trim does: trim status on, integration suspended, one Run()),
- * and copies the body accelerations into out[6] =
+ * and copies the body accelerations into out6 (6 doubles):
  * {udot, vdot, wdot (ft/s^2), pdot, qdot, rdot (rad/s^2)}. Actuators and
  * filters are re-initialised to their inputs, as in JSBSim's trim.
  */

@@ -202,7 +202,7 @@ unsafe extern "C" {
     ) -> ::std::os::raw::c_int;
 }
 unsafe extern "C" {
-    #[doc = " Evaluates every model at the current state without advancing time (as\n JSBSim's trim does: trim status on, integration suspended, one Run()),\n and copies the body accelerations into out[6] =\n {udot, vdot, wdot (ft/s^2), pdot, qdot, rdot (rad/s^2)}. Actuators and\n filters are re-initialised to their inputs, as in JSBSim's trim."]
+    #[doc = " Evaluates every model at the current state without advancing time (as\n JSBSim's trim does: trim status on, integration suspended, one Run()),\n and copies the body accelerations into out6 (6 doubles):\n {udot, vdot, wdot (ft/s^2), pdot, qdot, rdot (rad/s^2)}. Actuators and\n filters are re-initialised to their inputs, as in JSBSim's trim."]
     pub fn jsb_evaluate(h: *mut jsb_fdm, out6: *mut f64) -> ::std::os::raw::c_int;
 }
 unsafe extern "C" {
