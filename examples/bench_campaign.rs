@@ -39,7 +39,9 @@ enabled = true
 
 fn arg(name: &str) -> Option<String> {
     let args: Vec<String> = std::env::args().collect();
-    args.iter().position(|a| a == name).and_then(|i| args.get(i + 1).cloned())
+    args.iter()
+        .position(|a| a == name)
+        .and_then(|i| args.get(i + 1).cloned())
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -51,7 +53,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     eval.check(&spec, "bench")?;
     let tmp = std::env::temp_dir().join(format!("imcpitch-bench-campaign-{}", std::process::id()));
 
-    println!("## Campaign throughput ({plant} plant, {} runs, margins on)\n", spec.total_runs());
+    println!(
+        "## Campaign throughput ({plant} plant, {} runs, margins on)\n",
+        spec.total_runs()
+    );
     println!("| threads | wall (s) | runs/s | flights/s | plant steps/s | parallel efficiency |");
     println!("|---:|---:|---:|---:|---:|---:|");
     let mut base_rate = None;
@@ -63,7 +68,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ..Default::default()
         };
         let out = run_campaign(&spec, &text, "bench", &eval, &dir, &opts)?;
-        let flights: u64 = out.records.iter().map(|r| 1 + u64::from(r.margin_flights)).sum();
+        let flights: u64 = out
+            .records
+            .iter()
+            .map(|r| 1 + u64::from(r.margin_flights))
+            .sum();
         let steps: u64 = out.records.iter().map(|r| r.plant_steps).sum();
         let rate = out.records.len() as f64 / out.wall_s;
         let base = *base_rate.get_or_insert(rate);

@@ -35,7 +35,10 @@ impl RunEvaluator for AnalyticLoop {
             panic!("deliberate panic in run 2");
         }
         if p.delay_s > 0.14 {
-            return RunOutcome::failed(format!("pitch-rate runaway (9.0 deg/s) at t = {:.3} s", 1.0 + p.delay_s));
+            return RunOutcome::failed(format!(
+                "pitch-rate runaway (9.0 deg/s) at t = {:.3} s",
+                1.0 + p.delay_s
+            ));
         }
         let k = p.speed_m_s / 6.0;
         let wpc = std::f64::consts::FRAC_PI_2 / p.delay_s;
@@ -98,13 +101,21 @@ fn one_thread_two_threads_and_merged_shards_give_identical_csv() {
     assert_eq!(a, b, "1 and 2 threads differ");
     let text = String::from_utf8(a.clone()).unwrap();
     let lines: Vec<&str> = text.lines().collect();
-    assert_eq!(lines.len(), 1 + 24, "header + 4 speeds x 3 delays x 2 schemes");
+    assert_eq!(
+        lines.len(),
+        1 + 24,
+        "header + 4 speeds x 3 delays x 2 schemes"
+    );
     // Ordered by index; the panicking run and the over-delayed runs are rows.
     for (i, l) in lines[1..].iter().enumerate() {
         assert!(l.starts_with(&format!("{i},")), "row {i}: {l}");
     }
     assert!(lines[3].contains("panic in evaluator: deliberate panic in run 2"));
-    assert_eq!(text.matches(",failed,").count(), 1 + 8, "run 2 + the 8 runs at 0.15 s");
+    assert_eq!(
+        text.matches(",failed,").count(),
+        1 + 8,
+        "run 2 + the 8 runs at 0.15 s"
+    );
 
     let shards: Vec<PathBuf> = (0..2).map(|k| tmp.path().join(format!("s{k}"))).collect();
     for (k, d) in shards.iter().enumerate() {
@@ -119,10 +130,18 @@ fn one_thread_two_threads_and_merged_shards_give_identical_csv() {
     }
     let merged = tmp.path().join("merged");
     merge_shards(&shards, &merged).unwrap();
-    assert_eq!(std::fs::read(merged.join(FINAL_CSV)).unwrap(), a, "merged shards differ");
+    assert_eq!(
+        std::fs::read(merged.join(FINAL_CSV)).unwrap(),
+        a,
+        "merged shards differ"
+    );
 
     // A shard given twice, or one missing, is refused.
-    let e = merge_shards(&[shards[0].clone(), shards[0].clone()], &tmp.path().join("bad")).unwrap_err();
+    let e = merge_shards(
+        &[shards[0].clone(), shards[0].clone()],
+        &tmp.path().join("bad"),
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("given twice"), "{e}");
     let e = merge_shards(&shards[..1], &tmp.path().join("bad")).unwrap_err();
     assert!(e.to_string().contains("missing shards: 1/2"), "{e}");
@@ -235,14 +254,37 @@ fn write_spec(dir: &Path, name: &str, text: &str) -> PathBuf {
 fn invalid_spec_exits_nonzero_naming_the_field_and_writes_nothing() {
     let tmp = tempfile::tempdir().unwrap();
     let cases = [
-        ("unknown.toml", LINEAR_SPEC.replace("duration_s = 4.0", "duration_s = 4.0\nduraton = 3"), "duraton"),
-        ("range.toml", LINEAR_SPEC.replace("max = 0.1", "max = 7.0"), "dispersions.delay_s"),
-        ("points.toml", LINEAR_SPEC.replace("points = 3", "points = 1"), "dispersions.delay_s.points"),
-        ("runs.toml", LINEAR_SPEC.replace("seed = 7", "seed = 7\nruns = 4"), "runs"),
-        ("margin.toml", LINEAR_SPEC.replace("gain_iterations = 3", "gain_iterations = 0"), "margins.gain_iterations"),
+        (
+            "unknown.toml",
+            LINEAR_SPEC.replace("duration_s = 4.0", "duration_s = 4.0\nduraton = 3"),
+            "duraton",
+        ),
+        (
+            "range.toml",
+            LINEAR_SPEC.replace("max = 0.1", "max = 7.0"),
+            "dispersions.delay_s",
+        ),
+        (
+            "points.toml",
+            LINEAR_SPEC.replace("points = 3", "points = 1"),
+            "dispersions.delay_s.points",
+        ),
+        (
+            "runs.toml",
+            LINEAR_SPEC.replace("seed = 7", "seed = 7\nruns = 4"),
+            "runs",
+        ),
+        (
+            "margin.toml",
+            LINEAR_SPEC.replace("gain_iterations = 3", "gain_iterations = 0"),
+            "margins.gain_iterations",
+        ),
         (
             "unsupported.toml",
-            LINEAR_SPEC.replace("[margins]", "mass_pct = { values = [-5.0, 5.0] }\n[margins]"),
+            LINEAR_SPEC.replace(
+                "[margins]",
+                "mass_pct = { values = [-5.0, 5.0] }\n[margins]",
+            ),
             "dispersions.mass_pct",
         ),
     ];
@@ -250,24 +292,45 @@ fn invalid_spec_exits_nonzero_naming_the_field_and_writes_nothing() {
         let spec = write_spec(tmp.path(), file, &text);
         let out = tmp.path().join(format!("out-{file}"));
         let o = imcpitch()
-            .args(["campaign", spec.to_str().unwrap(), "--out", out.to_str().unwrap()])
+            .args([
+                "campaign",
+                spec.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ])
             .output()
             .unwrap();
         let stderr = String::from_utf8_lossy(&o.stderr);
         assert!(!o.status.success(), "{file}: exit status {:?}", o.status);
-        assert!(stderr.contains(field), "{file}: stderr does not name `{field}`: {stderr}");
-        assert!(stderr.contains(file), "{file}: stderr does not name the file: {stderr}");
+        assert!(
+            stderr.contains(field),
+            "{file}: stderr does not name `{field}`: {stderr}"
+        );
+        assert!(
+            stderr.contains(file),
+            "{file}: stderr does not name the file: {stderr}"
+        );
         assert!(!out.exists(), "{file}: the output folder was created");
     }
 }
 
 fn campaign(spec: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
     let o = imcpitch()
-        .args(["campaign", spec.to_str().unwrap(), "--out", out.to_str().unwrap(), "--no-progress"])
+        .args([
+            "campaign",
+            spec.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--no-progress",
+        ])
         .args(extra)
         .output()
         .unwrap();
-    assert!(o.status.success(), "campaign {extra:?} failed: {}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "campaign {extra:?} failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     o
 }
 
@@ -280,35 +343,66 @@ fn binary_linear_campaign_is_thread_count_and_shard_invariant_and_survives_kill(
     let a = std::fs::read(t1.join(FINAL_CSV)).unwrap();
     let t2 = tmp.path().join("t2");
     campaign(&spec, &t2, &["--threads", "2"]);
-    assert_eq!(a, std::fs::read(t2.join(FINAL_CSV)).unwrap(), "1 vs 2 threads");
+    assert_eq!(
+        a,
+        std::fs::read(t2.join(FINAL_CSV)).unwrap(),
+        "1 vs 2 threads"
+    );
     for f in ["summary.json", "summary.md", "manifest.json", "spec.toml"] {
         assert!(t1.join(f).exists(), "{f} missing");
     }
     let text = String::from_utf8(a.clone()).unwrap();
     assert_eq!(text.lines().count(), 1 + 6);
-    assert!(!text.contains(",failed,"), "a nominal linear run failed: {text}");
+    assert!(
+        !text.contains(",failed,"),
+        "a nominal linear run failed: {text}"
+    );
 
-    let shards: Vec<PathBuf> = (0..2).map(|k| tmp.path().join(format!("shard{k}"))).collect();
+    let shards: Vec<PathBuf> = (0..2)
+        .map(|k| tmp.path().join(format!("shard{k}")))
+        .collect();
     for (k, d) in shards.iter().enumerate() {
         campaign(&spec, d, &["--shard", &format!("{k}/2"), "--threads", "1"]);
     }
     let merged = tmp.path().join("merged");
     let o = imcpitch()
-        .args(["merge", shards[0].to_str().unwrap(), shards[1].to_str().unwrap(), "--out", merged.to_str().unwrap()])
+        .args([
+            "merge",
+            shards[0].to_str().unwrap(),
+            shards[1].to_str().unwrap(),
+            "--out",
+            merged.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert_eq!(a, std::fs::read(merged.join(FINAL_CSV)).unwrap(), "merged shards");
+    assert_eq!(
+        a,
+        std::fs::read(merged.join(FINAL_CSV)).unwrap(),
+        "merged shards"
+    );
 
     // Kill the process hard (SIGKILL) after 3 committed rows of a 24-run
     // campaign, then resume: the result is the uninterrupted CSV.
-    let kill_spec = write_spec(tmp.path(), "kill.toml", &LINEAR_SPEC.replace("points = 3", "points = 12"));
+    let kill_spec = write_spec(
+        tmp.path(),
+        "kill.toml",
+        &LINEAR_SPEC.replace("points = 3", "points = 12"),
+    );
     let full = tmp.path().join("full");
     campaign(&kill_spec, &full, &["--threads", "2"]);
     let a = std::fs::read(full.join(FINAL_CSV)).unwrap();
     let killed = tmp.path().join("killed");
     let mut child = imcpitch()
-        .args(["campaign", kill_spec.to_str().unwrap(), "--out", killed.to_str().unwrap(), "--no-progress", "--threads", "1"])
+        .args([
+            "campaign",
+            kill_spec.to_str().unwrap(),
+            "--out",
+            killed.to_str().unwrap(),
+            "--no-progress",
+            "--threads",
+            "1",
+        ])
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
         .spawn()
@@ -316,18 +410,27 @@ fn binary_linear_campaign_is_thread_count_and_shard_invariant_and_survives_kill(
     let partial = killed.join(PARTIAL_CSV);
     let t0 = std::time::Instant::now();
     loop {
-        let rows = std::fs::read(&partial).map(|b| b.iter().filter(|&&c| c == b'\n').count()).unwrap_or(0);
+        let rows = std::fs::read(&partial)
+            .map(|b| b.iter().filter(|&&c| c == b'\n').count())
+            .unwrap_or(0);
         if rows >= 3 || child.try_wait().unwrap().is_some() || t0.elapsed().as_secs() > 120 {
             break;
         }
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
-    assert!(child.try_wait().unwrap().is_none(), "the campaign finished before it could be killed");
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "the campaign finished before it could be killed"
+    );
     child.kill().unwrap();
     let _ = child.wait();
     assert!(!killed.join(FINAL_CSV).exists());
     campaign(&kill_spec, &killed, &["--resume", "--threads", "2"]);
-    assert_eq!(a, std::fs::read(killed.join(FINAL_CSV)).unwrap(), "killed + resumed");
+    assert_eq!(
+        a,
+        std::fs::read(killed.join(FINAL_CSV)).unwrap(),
+        "killed + resumed"
+    );
 }
 
 // ---- the measured delay margin against the linear prediction -----------
@@ -351,7 +454,10 @@ fn binary_linear_campaign_is_thread_count_and_shard_invariant_and_survives_kill(
 #[test]
 fn measured_delay_margin_matches_linear_prediction_on_the_linear_plant() {
     let text = LINEAR_SPEC
-        .replace("delay_s = { min = 0.04, max = 0.1, points = 3 }", "delay_s = 0.0632")
+        .replace(
+            "delay_s = { min = 0.04, max = 0.1, points = 3 }",
+            "delay_s = 0.0632",
+        )
         .replace("noise_q_rad_s = { values = [0.0, 0.002] }", "")
         .replace("gain_iterations = 3", "gain_iterations = 1")
         .replace("delay_iterations = 3", "delay_iterations = 7")
@@ -366,7 +472,11 @@ fn measured_delay_margin_matches_linear_prediction_on_the_linear_plant() {
     let nl = out.nonlinear.dm_s;
     assert!(lin.is_finite() && lin > 0.0, "linear delay margin {lin}");
     let tol = 0.010 + 0.10 * lin;
-    assert!((nl - lin).abs() <= tol, "measured {nl} s vs linear {lin} s (tolerance {tol} s); note: {}", out.note);
+    assert!(
+        (nl - lin).abs() <= tol,
+        "measured {nl} s vs linear {lin} s (tolerance {tol} s); note: {}",
+        out.note
+    );
     // The measured crossover and phase margin from the sine injection.
     let (wl, wn) = (out.linear_plant.wc_rad_s, out.nonlinear.wc_rad_s);
     assert!((wn - wl).abs() <= 0.1 * wl, "crossover {wn} vs {wl} rad/s");

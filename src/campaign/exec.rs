@@ -133,12 +133,14 @@ impl Manifest {
     pub fn read(dir: &Path) -> Result<Option<Self>, CampaignError> {
         let path = dir.join(MANIFEST);
         match std::fs::read(&path) {
-            Ok(bytes) => serde_json::from_slice(&bytes).map(Some).map_err(|e| {
-                CampaignError::Mismatch {
-                    path,
-                    message: format!("unreadable manifest: {e}"),
-                }
-            }),
+            Ok(bytes) => {
+                serde_json::from_slice(&bytes)
+                    .map(Some)
+                    .map_err(|e| CampaignError::Mismatch {
+                        path,
+                        message: format!("unreadable manifest: {e}"),
+                    })
+            }
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
             Err(e) => Err(CampaignError::Mismatch {
                 path,
@@ -252,13 +254,19 @@ pub fn run_campaign<E: RunEvaluator>(
         if !planned.contains(&r.index) || !done.insert(r.index) {
             return Err(CampaignError::Mismatch {
                 path: partial.clone(),
-                message: format!("row for run {} is not expected here (duplicate or outside the plan)", r.index),
+                message: format!(
+                    "row for run {} is not expected here (duplicate or outside the plan)",
+                    r.index
+                ),
             });
         }
     }
     let todo: Vec<&RunParams> = plan.iter().filter(|p| !done.contains(&p.index)).collect();
 
-    let threads = opts.threads.unwrap_or_else(rayon::current_num_threads).max(1);
+    let threads = opts
+        .threads
+        .unwrap_or_else(rayon::current_num_threads)
+        .max(1);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .thread_name(|i| format!("campaign-{i}"))
@@ -279,8 +287,8 @@ pub fn run_campaign<E: RunEvaluator>(
             if stop.load(Ordering::Acquire) {
                 return;
             }
-            let outcome = catch_unwind(AssertUnwindSafe(|| evaluator.evaluate(p)))
-                .unwrap_or_else(|panic| {
+            let outcome =
+                catch_unwind(AssertUnwindSafe(|| evaluator.evaluate(p))).unwrap_or_else(|panic| {
                     let msg = panic
                         .downcast_ref::<&str>()
                         .map(|s| s.to_string())
@@ -354,10 +362,11 @@ pub fn read_finished(dir: &Path) -> Result<(Manifest, Vec<RunRecord>), CampaignE
         });
     }
     let path = dir.join(FINAL_CSV);
-    let mut rdr = csv::Reader::from_path(&path).map_err(|source| crate::report::ReportError::Csv {
-        path: path.clone(),
-        source,
-    })?;
+    let mut rdr =
+        csv::Reader::from_path(&path).map_err(|source| crate::report::ReportError::Csv {
+            path: path.clone(),
+            source,
+        })?;
     let mut rows = Vec::new();
     for r in rdr.deserialize::<RunRecord>() {
         rows.push(r.map_err(|source| crate::report::ReportError::Csv {
@@ -368,7 +377,11 @@ pub fn read_finished(dir: &Path) -> Result<(Manifest, Vec<RunRecord>), CampaignE
     if rows.len() as u64 != manifest.runs {
         return Err(CampaignError::Mismatch {
             path,
-            message: format!("holds {} rows, the manifest says {}", rows.len(), manifest.runs),
+            message: format!(
+                "holds {} rows, the manifest says {}",
+                rows.len(),
+                manifest.runs
+            ),
         });
     }
     Ok((manifest, rows))
@@ -381,7 +394,10 @@ pub fn read_finished(dir: &Path) -> Result<(Manifest, Vec<RunRecord>), CampaignE
 ///
 /// # Errors
 /// [`CampaignError::Merge`] / [`CampaignError::Mismatch`] naming the problem.
-pub fn merge_shards(dirs: &[PathBuf], out_dir: &Path) -> Result<(String, Vec<RunRecord>), CampaignError> {
+pub fn merge_shards(
+    dirs: &[PathBuf],
+    out_dir: &Path,
+) -> Result<(String, Vec<RunRecord>), CampaignError> {
     if dirs.is_empty() {
         return Err(CampaignError::Merge("no shard folders given".into()));
     }
@@ -395,18 +411,31 @@ pub fn merge_shards(dirs: &[PathBuf], out_dir: &Path) -> Result<(String, Vec<Run
             if f.fingerprint != m.fingerprint || f.evaluator != m.evaluator {
                 return Err(CampaignError::Merge(format!(
                     "{} is campaign {:?} (spec {}), {} is {:?} (spec {})",
-                    d.display(), m.name, m.fingerprint, dirs[0].display(), f.name, f.fingerprint
+                    d.display(),
+                    m.name,
+                    m.fingerprint,
+                    dirs[0].display(),
+                    f.name,
+                    f.fingerprint
                 )));
             }
             if f.shard.unwrap_or(Shard { k: 0, n: 1 }).n != shard.n {
                 return Err(CampaignError::Merge(format!(
                     "{} has N = {}, {} has N = {}",
-                    d.display(), shard.n, dirs[0].display(), f.shard.map_or(1, |s| s.n)
+                    d.display(),
+                    shard.n,
+                    dirs[0].display(),
+                    f.shard.map_or(1, |s| s.n)
                 )));
             }
         }
         if !ks.insert(shard.k) {
-            return Err(CampaignError::Merge(format!("shard {}/{} given twice ({})", shard.k, shard.n, d.display())));
+            return Err(CampaignError::Merge(format!(
+                "shard {}/{} given twice ({})",
+                shard.k,
+                shard.n,
+                d.display()
+            )));
         }
         if first.is_none() {
             first = Some(m);
@@ -416,8 +445,14 @@ pub fn merge_shards(dirs: &[PathBuf], out_dir: &Path) -> Result<(String, Vec<Run
     let first = first.unwrap_or_else(|| unreachable!("dirs is non-empty"));
     let n = first.shard.map_or(1, |s| s.n);
     if ks.len() as u64 != n {
-        let missing: Vec<String> = (0..n).filter(|k| !ks.contains(k)).map(|k| format!("{k}/{n}")).collect();
-        return Err(CampaignError::Merge(format!("missing shards: {}", missing.join(", "))));
+        let missing: Vec<String> = (0..n)
+            .filter(|k| !ks.contains(k))
+            .map(|k| format!("{k}/{n}"))
+            .collect();
+        return Err(CampaignError::Merge(format!(
+            "missing shards: {}",
+            missing.join(", ")
+        )));
     }
     all.sort_by_key(|r| r.index);
     for (i, r) in all.iter().enumerate() {
@@ -425,7 +460,11 @@ pub fn merge_shards(dirs: &[PathBuf], out_dir: &Path) -> Result<(String, Vec<Run
             return Err(CampaignError::Merge(format!(
                 "run {} is {} (expected every run 0..{} exactly once)",
                 i,
-                if r.index < i as u64 { "duplicated" } else { "missing" },
+                if r.index < i as u64 {
+                    "duplicated"
+                } else {
+                    "missing"
+                },
                 first.total_runs
             )));
         }
@@ -437,10 +476,11 @@ pub fn merge_shards(dirs: &[PathBuf], out_dir: &Path) -> Result<(String, Vec<Run
             first.total_runs
         )));
     }
-    let spec_text = std::fs::read_to_string(dirs[0].join(SPEC_COPY)).map_err(|e| CampaignError::Mismatch {
-        path: dirs[0].join(SPEC_COPY),
-        message: format!("cannot read the spec copy: {e}"),
-    })?;
+    let spec_text =
+        std::fs::read_to_string(dirs[0].join(SPEC_COPY)).map_err(|e| CampaignError::Mismatch {
+            path: dirs[0].join(SPEC_COPY),
+            message: format!("cannot read the spec copy: {e}"),
+        })?;
     write_csv_atomic(out_dir.join(FINAL_CSV), &all)?;
     write_atomic(out_dir.join(SPEC_COPY), spec_text.as_bytes())?;
     let manifest = Manifest {

@@ -121,7 +121,8 @@ fn to_kind(s: ScenarioName) -> ScenarioKind {
 /// the smallest delay margin, the phase margin of smallest magnitude and
 /// its crossover frequency. No crossing: `inf` / `-inf`, frequency NaN.
 pub fn linear_margins(l: &impl FreqResponse) -> Result<Margins, String> {
-    let m = all_margins(l, LINEAR_RANGE_RAD_S.0, LINEAR_RANGE_RAD_S.1).map_err(|e| e.to_string())?;
+    let m =
+        all_margins(l, LINEAR_RANGE_RAD_S.0, LINEAR_RANGE_RAD_S.1).map_err(|e| e.to_string())?;
     let up = m
         .phase_crossovers
         .iter()
@@ -176,7 +177,10 @@ fn flight_metrics(trace: &Trace, scenario: &Scenario) -> FlightMetrics {
     let window = Table2Window {
         reference_rad: a,
         // The whole flight when undisturbed (just past the last sample).
-        tracking_end_s: onsets.first().copied().unwrap_or(scenario.duration_s + trace.ts_s),
+        tracking_end_s: onsets
+            .first()
+            .copied()
+            .unwrap_or(scenario.duration_s + trace.ts_s),
         disturbance_onsets_s: onsets,
         band: TABLE2_BAND,
     };
@@ -199,7 +203,13 @@ fn flight_metrics(trace: &Trace, scenario: &Scenario) -> FlightMetrics {
 /// of `window_s`, least-squares slope `sigma` of `ln A_k` against the window
 /// centres; unstable iff the last envelope is above `floor` and
 /// `sigma > -min_decay_per_s`.
-pub fn envelope_unstable(tr: &Trace, window_s: f64, windows: usize, min_decay_per_s: f64, floor: f64) -> bool {
+pub fn envelope_unstable(
+    tr: &Trace,
+    window_s: f64,
+    windows: usize,
+    min_decay_per_s: f64,
+    floor: f64,
+) -> bool {
     let w = ((window_s / tr.ts_s).round() as usize).max(1);
     let n = tr.len();
     if n < (windows + 1) * w {
@@ -209,7 +219,9 @@ pub fn envelope_unstable(tr: &Trace, window_s: f64, windows: usize, min_decay_pe
         .map(|k| {
             let b = n - (windows - 1 - k) * w;
             let a = b - w;
-            let amp = (a..b).fold(0.0f64, |m, i| m.max((tr.reference_rad[i] - tr.theta_rad[i]).abs()));
+            let amp = (a..b).fold(0.0f64, |m, i| {
+                m.max((tr.reference_rad[i] - tr.theta_rad[i]).abs())
+            });
             (0.5 * (tr.t_s[a] + tr.t_s[b - 1]), amp)
         })
         .collect();
@@ -224,10 +236,12 @@ pub fn envelope_unstable(tr: &Trace, window_s: f64, windows: usize, min_decay_pe
     // before a non-zero last window is growth).
     let pts: Vec<(f64, f64)> = env.iter().map(|&(t, a)| (t, a.max(1e-300).ln())).collect();
     let k = pts.len() as f64;
-    let (mt, my) = pts.iter().fold((0.0, 0.0), |(st, sy), p| (st + p.0 / k, sy + p.1 / k));
-    let (sxy, sxx) = pts
+    let (mt, my) = pts
         .iter()
-        .fold((0.0, 0.0), |(a, b), p| (a + (p.0 - mt) * (p.1 - my), b + (p.0 - mt) * (p.0 - mt)));
+        .fold((0.0, 0.0), |(st, sy), p| (st + p.0 / k, sy + p.1 / k));
+    let (sxy, sxx) = pts.iter().fold((0.0, 0.0), |(a, b), p| {
+        (a + (p.0 - mt) * (p.1 - my), b + (p.0 - mt) * (p.0 - mt))
+    });
     let sigma = sxy / sxx;
     sigma > -min_decay_per_s
 }
@@ -284,7 +298,8 @@ impl Prober<'_> {
             loop_break: brk,
             envelope: None,
         };
-        let tr = fly_with(&mut *self.plant, self.autopilot, scenario, &opts).map_err(|e| e.to_string())?;
+        let tr = fly_with(&mut *self.plant, self.autopilot, scenario, &opts)
+            .map_err(|e| e.to_string())?;
         self.flights += 1;
         self.steps += (tr.len().saturating_sub(1)) as u64 * self.ratio;
         Ok(tr)
@@ -337,7 +352,12 @@ impl Prober<'_> {
     ) -> Result<Option<f64>, String> {
         let up = hard > stable_at;
         let inside = |x: f64| {
-            x.is_finite() && if up { x > stable_at && x < hard } else { x < stable_at && x > hard }
+            x.is_finite()
+                && if up {
+                    x > stable_at && x < hard
+                } else {
+                    x < stable_at && x > hard
+                }
         };
         let clamp = |x: f64| if up { x.min(hard) } else { x.max(hard) };
         // Multiplicative steps away from / towards `stable_at`.
@@ -388,7 +408,8 @@ impl FlightEvaluator {
     /// # Errors
     /// [`CampaignError::Setup`] if a design fails.
     pub fn new(spec: &CampaignSpec, _file: &str) -> Result<Self, CampaignError> {
-        let qd = crate::design::models::identified_qd().map_err(|e| CampaignError::Setup(e.to_string()))?;
+        let qd = crate::design::models::identified_qd()
+            .map_err(|e| CampaignError::Setup(e.to_string()))?;
         let p = DesignParameters::default();
         let designs = spec
             .schemes
@@ -419,8 +440,13 @@ impl FlightEvaluator {
     fn plant(&self, p: &RunParams) -> Result<(Box<dyn Plant>, TransferFunction), String> {
         match p.plant {
             PlantName::Linear => {
-                let plant = LinearPlant::new(&self.qd, p.delay_s, self.dt_s()).map_err(|e| e.to_string())?;
-                let lin = self.qd.rational_part().with_delay(p.delay_s).map_err(|e| e.to_string())?;
+                let plant = LinearPlant::new(&self.qd, p.delay_s, self.dt_s())
+                    .map_err(|e| e.to_string())?;
+                let lin = self
+                    .qd
+                    .rational_part()
+                    .with_delay(p.delay_s)
+                    .map_err(|e| e.to_string())?;
                 Ok((Box::new(plant), lin))
             }
             PlantName::Identified | PlantName::Physical => Err(format!(
@@ -430,7 +456,12 @@ impl FlightEvaluator {
         }
     }
 
-    fn autopilot(&self, design: &SchemeDesign, p: &RunParams, noise: bool) -> Result<Autopilot, String> {
+    fn autopilot(
+        &self,
+        design: &SchemeDesign,
+        p: &RunParams,
+        noise: bool,
+    ) -> Result<Autopilot, String> {
         let cfg = AutopilotConfig {
             rate_hz: self.flight.autopilot_rate_hz,
             actuator: ActuatorConfig {
@@ -491,7 +522,8 @@ impl FlightEvaluator {
         let mut ap = self.autopilot(design, p, true)?;
         let ratio = (self.flight.jsbsim_rate_hz / self.flight.autopilot_rate_hz).round() as u64;
         let scenario = self.scenario(p, self.flight_scenario());
-        let tr = fly_with(&mut *plant, &mut ap, &scenario, &FlightOptions::default()).map_err(|e| e.to_string())?;
+        let tr = fly_with(&mut *plant, &mut ap, &scenario, &FlightOptions::default())
+            .map_err(|e| e.to_string())?;
         let fm = flight_metrics(&tr, &scenario);
         let mut out = RunOutcome {
             failure: tr.failure.as_ref().map(|f| f.to_string()),
@@ -508,7 +540,11 @@ impl FlightEvaluator {
             plant_steps: (tr.len().saturating_sub(1)) as u64 * ratio,
             ..RunOutcome::default()
         };
-        let qd_run = self.qd.rational_part().with_delay(p.delay_s).map_err(|e| e.to_string())?;
+        let qd_run = self
+            .qd
+            .rational_part()
+            .with_delay(p.delay_s)
+            .map_err(|e| e.to_string())?;
         let mut notes = Vec::new();
         match linear_margins(&loop_at_plant_input(design, &qd_run)) {
             Ok(m) => out.linear_qd = m,
@@ -535,7 +571,9 @@ impl FlightEvaluator {
                 out.linear_qd
             };
             let window_s = if lin_m.wc_rad_s.is_finite() && lin_m.wc_rad_s > 0.0 {
-                self.margins.detector_window_s.max(std::f64::consts::PI / lin_m.wc_rad_s)
+                self.margins
+                    .detector_window_s
+                    .max(std::f64::consts::PI / lin_m.wc_rad_s)
             } else {
                 self.margins.detector_window_s
             };
@@ -557,21 +595,6 @@ impl FlightEvaluator {
         Ok(out)
     }
 
-    #[doc(hidden)]
-    pub fn debug_probe(&self, p: &RunParams, gain: f64, d: f64, dur: f64) -> Vec<f64> {
-        let design = self.design(p.scheme).unwrap();
-        let (mut plant, _) = self.plant(p).unwrap();
-        let mut ap = self.autopilot(design, p, false).unwrap();
-        let mut probe = self.scenario(p, ScenarioName::Small);
-        probe.duration_s = dur;
-        probe.reference = Reference::Step { amplitude_rad: self.margins.probe_step_rad, t_s: 0.0 };
-        let tr = fly_with(&mut *plant, &mut ap, &probe, &FlightOptions { loop_break: LoopBreak { gain, extra_delay_s: d, injection: Injection::default() }, envelope: None }).unwrap();
-        let w = (self.margins.detector_window_s / tr.ts_s).round() as usize;
-        let mut v: Vec<f64> = tr.t_s.chunks(w).enumerate().map(|(k, c)| { let a = k*w; (a..a+c.len()).fold(0.0f64, |m, i| m.max((tr.reference_rad[i]-tr.theta_rad[i]).abs())) }).collect();
-        if let Some(f) = &tr.failure { v.push(-f.t_s); }
-        v
-    }
-
     fn flight_scenario(&self) -> ScenarioName {
         self.flight.scenario
     }
@@ -586,8 +609,16 @@ impl FlightEvaluator {
     /// # Errors
     /// The plant or the autopilot cannot be built, or the flight fails to
     /// start.
-    pub fn step_cost_ns(&self, run: &RunParams, plant: PlantName, seconds: f64) -> Result<(f64, f64), String> {
-        let p = RunParams { plant, ..run.clone() };
+    pub fn step_cost_ns(
+        &self,
+        run: &RunParams,
+        plant: PlantName,
+        seconds: f64,
+    ) -> Result<(f64, f64), String> {
+        let p = RunParams {
+            plant,
+            ..run.clone()
+        };
         let design = self
             .design(p.scheme)
             .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
@@ -600,7 +631,9 @@ impl FlightEvaluator {
         let t_reset = t0.elapsed().as_secs_f64();
         let t1 = std::time::Instant::now();
         for _ in 0..n {
-            plant.step(std::hint::black_box(0.01)).map_err(|e| e.to_string())?;
+            plant
+                .step(std::hint::black_box(0.01))
+                .map_err(|e| e.to_string())?;
         }
         std::hint::black_box(plant.measure());
         let raw = t1.elapsed().as_secs_f64() / n as f64;
@@ -610,7 +643,8 @@ impl FlightEvaluator {
         sc.atmosphere = Default::default();
         sc.duration_s = seconds;
         let t2 = std::time::Instant::now();
-        let tr = fly_with(&mut *plant, &mut ap, &sc, &FlightOptions::default()).map_err(|e| e.to_string())?;
+        let tr = fly_with(&mut *plant, &mut ap, &sc, &FlightOptions::default())
+            .map_err(|e| e.to_string())?;
         let fly_s = t2.elapsed().as_secs_f64() - t_reset;
         if let Some(f) = &tr.failure {
             return Err(format!("benchmark flight failed: {f}"));
@@ -622,7 +656,11 @@ impl FlightEvaluator {
 }
 
 /// All nonlinear margins of one run (see the module docs).
-fn measure_margins(pr: &mut Prober<'_>, lin: &Margins, notes: &mut Vec<String>) -> Result<Margins, String> {
+fn measure_margins(
+    pr: &mut Prober<'_>,
+    lin: &Margins,
+    notes: &mut Vec<String>,
+) -> Result<Margins, String> {
     let spec = pr.spec.clone();
     let mut m = Margins::NAN;
     if pr.unstable(1.0, 0.0)? {
@@ -632,28 +670,62 @@ fn measure_margins(pr: &mut Prober<'_>, lin: &Margins, notes: &mut Vec<String>) 
     let db = |k: f64| 20.0 * k.log10();
     let undb = |d: f64| 10f64.powf(d / 20.0);
     let gain = |pr: &mut Prober<'_>, k: f64| pr.unstable(k, 0.0);
-    m.gm_up_db = match pr.boundary(1.0, spec.gain_max, undb(lin.gm_up_db), spec.gain_iterations, true, &mut |p, k| gain(p, k))? {
+    m.gm_up_db = match pr.boundary(
+        1.0,
+        spec.gain_max,
+        undb(lin.gm_up_db),
+        spec.gain_iterations,
+        true,
+        &mut |p, k| gain(p, k),
+    )? {
         Some(k) => db(k),
         None => {
-            notes.push(format!("upper gain margin beyond {:.1} dB (gain_max)", db(spec.gain_max)));
+            notes.push(format!(
+                "upper gain margin beyond {:.1} dB (gain_max)",
+                db(spec.gain_max)
+            ));
             f64::INFINITY
         }
     };
-    m.gm_low_db = match pr.boundary(1.0, spec.gain_min, undb(lin.gm_low_db), spec.gain_iterations, true, &mut |p, k| gain(p, k))? {
+    m.gm_low_db = match pr.boundary(
+        1.0,
+        spec.gain_min,
+        undb(lin.gm_low_db),
+        spec.gain_iterations,
+        true,
+        &mut |p, k| gain(p, k),
+    )? {
         Some(k) => db(k),
         None => f64::NEG_INFINITY,
     };
-    m.dm_s = match pr.boundary(0.0, spec.max_extra_delay_s, lin.dm_s, spec.delay_iterations, false, &mut |p, d| p.unstable(1.0, d))? {
+    m.dm_s = match pr.boundary(
+        0.0,
+        spec.max_extra_delay_s,
+        lin.dm_s,
+        spec.delay_iterations,
+        false,
+        &mut |p, d| p.unstable(1.0, d),
+    )? {
         Some(d) => d,
         None => {
-            notes.push(format!("delay margin beyond {} s (max_extra_delay_s)", spec.max_extra_delay_s));
+            notes.push(format!(
+                "delay margin beyond {} s (max_extra_delay_s)",
+                spec.max_extra_delay_s
+            ));
             f64::INFINITY
         }
     };
     // Frequency response at the break around the predicted crossover.
-    let wc0 = if lin.wc_rad_s.is_finite() { lin.wc_rad_s } else { 5.0 };
+    let wc0 = if lin.wc_rad_s.is_finite() {
+        lin.wc_rad_s
+    } else {
+        5.0
+    };
     let n = spec.frequency_points;
-    let (a, b) = ((wc0 / spec.frequency_span).ln(), (wc0 * spec.frequency_span).ln());
+    let (a, b) = (
+        (wc0 / spec.frequency_span).ln(),
+        (wc0 * spec.frequency_span).ln(),
+    );
     let mut pts = Vec::with_capacity(n);
     for i in 0..n {
         let w = (a + (b - a) * i as f64 / (n - 1) as f64).exp();
@@ -737,12 +809,16 @@ impl FlightEvaluator {
             if *plant != PlantName::Linear {
                 return Err(unsupported(
                     &format!("plants[{i}]"),
-                    format!("the JSBSim plant `{}` is not available in this build yet", plant.id()),
+                    format!(
+                        "the JSBSim plant `{}` is not available in this build yet",
+                        plant.id()
+                    ),
                 ));
             }
         }
         let d = &spec.dispersions;
-        let nonzero = |a: &super::spec::Axis| a.grid_values().iter().any(|v| *v != 0.0) || a.is_swept();
+        let nonzero =
+            |a: &super::spec::Axis| a.grid_values().iter().any(|v| *v != 0.0) || a.is_swept();
         for (name, axis) in [
             ("mass_pct", &d.mass_pct),
             ("iyy_pct", &d.iyy_pct),

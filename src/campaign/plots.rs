@@ -23,28 +23,62 @@ type Col = (&'static str, &'static str, fn(&RunRecord) -> f64);
 const HEAT: [Col; 7] = [
     ("ts_s", "settling time (s)", |r| r.ts_s),
     ("nl_dm_s", "measured delay margin (s)", |r| r.nl_dm_s),
-    ("nl_gm_up_db", "measured upper gain margin (dB)", |r| r.nl_gm_up_db),
+    ("nl_gm_up_db", "measured upper gain margin (dB)", |r| {
+        r.nl_gm_up_db
+    }),
     ("nl_pm_deg", "measured phase margin (deg)", |r| r.nl_pm_deg),
-    ("d_lp_dm_s", "delay margin: measured - linearisation (s)", |r| r.d_lp_dm_s),
-    ("d_lp_pm_deg", "phase margin: measured - linearisation (deg)", |r| r.d_lp_pm_deg),
-    ("d_lq_dm_s", "delay margin: measured - nominal Q_d (s)", |r| r.d_lq_dm_s),
+    (
+        "d_lp_dm_s",
+        "delay margin: measured - linearisation (s)",
+        |r| r.d_lp_dm_s,
+    ),
+    (
+        "d_lp_pm_deg",
+        "phase margin: measured - linearisation (deg)",
+        |r| r.d_lp_pm_deg,
+    ),
+    (
+        "d_lq_dm_s",
+        "delay margin: measured - nominal Q_d (s)",
+        |r| r.d_lq_dm_s,
+    ),
 ];
 
 const HIST: [Col; 5] = [
     ("ts_s", "settling time (s)", |r| r.ts_s),
     ("nl_dm_s", "measured delay margin (s)", |r| r.nl_dm_s),
     ("nl_pm_deg", "measured phase margin (deg)", |r| r.nl_pm_deg),
-    ("d_lp_dm_s", "delay margin: measured - linearisation (s)", |r| r.d_lp_dm_s),
-    ("d_lp_pm_deg", "phase margin: measured - linearisation (deg)", |r| r.d_lp_pm_deg),
+    (
+        "d_lp_dm_s",
+        "delay margin: measured - linearisation (s)",
+        |r| r.d_lp_dm_s,
+    ),
+    (
+        "d_lp_pm_deg",
+        "phase margin: measured - linearisation (deg)",
+        |r| r.d_lp_pm_deg,
+    ),
 ];
 
-type Pair = (&'static str, &'static str, fn(&RunRecord) -> (f64, f64, f64));
+type Pair = (
+    &'static str,
+    &'static str,
+    fn(&RunRecord) -> (f64, f64, f64),
+);
 
 const SCATTER: [Pair; 4] = [
-    ("dm", "delay margin (s)", |r| (r.nl_dm_s, r.lp_dm_s, r.lq_dm_s)),
-    ("pm", "phase margin (deg)", |r| (r.nl_pm_deg, r.lp_pm_deg, r.lq_pm_deg)),
-    ("gm_up", "upper gain margin (dB)", |r| (r.nl_gm_up_db, r.lp_gm_up_db, r.lq_gm_up_db)),
-    ("wc", "crossover frequency (rad/s)", |r| (r.nl_wc_rad_s, r.lp_wc_rad_s, r.lq_wc_rad_s)),
+    ("dm", "delay margin (s)", |r| {
+        (r.nl_dm_s, r.lp_dm_s, r.lq_dm_s)
+    }),
+    ("pm", "phase margin (deg)", |r| {
+        (r.nl_pm_deg, r.lp_pm_deg, r.lq_pm_deg)
+    }),
+    ("gm_up", "upper gain margin (dB)", |r| {
+        (r.nl_gm_up_db, r.lp_gm_up_db, r.lq_gm_up_db)
+    }),
+    ("wc", "crossover frequency (rad/s)", |r| {
+        (r.nl_wc_rad_s, r.lp_wc_rad_s, r.lq_wc_rad_s)
+    }),
 ];
 
 /// Cell edges/centres of one heat-map axis.
@@ -106,7 +140,12 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// Draws every plot of one group into `dir`, file names prefixed by
 /// `prefix`. Returns the files written and notes on plots left out (no
 /// finite data, speed or delay not swept).
-pub fn draw_group(dir: &Path, prefix: &str, title: &str, rows: &[&RunRecord]) -> (Vec<String>, Vec<String>) {
+pub fn draw_group(
+    dir: &Path,
+    prefix: &str,
+    title: &str,
+    rows: &[&RunRecord],
+) -> (Vec<String>, Vec<String>) {
     let mut files = Vec::new();
     let mut notes = Vec::new();
     let ok: Vec<&RunRecord> = rows.iter().copied().filter(|r| r.ok()).collect();
@@ -115,7 +154,8 @@ pub fn draw_group(dir: &Path, prefix: &str, title: &str, rows: &[&RunRecord]) ->
     match (Bins::of(&speeds), Bins::of(&delays)) {
         (Some(xb), Some(yb)) => {
             for (stem, label, f) in HEAT {
-                let mut cells: Vec<Vec<Vec<f64>>> = vec![vec![Vec::new(); xb.centres.len()]; yb.centres.len()];
+                let mut cells: Vec<Vec<Vec<f64>>> =
+                    vec![vec![Vec::new(); xb.centres.len()]; yb.centres.len()];
                 for r in &ok {
                     let v = f(r);
                     if v.is_nan() {
@@ -127,7 +167,11 @@ pub fn draw_group(dir: &Path, prefix: &str, title: &str, rows: &[&RunRecord]) ->
                 }
                 let z: Vec<Vec<f64>> = cells
                     .into_iter()
-                    .map(|row| row.into_iter().map(|c| if c.is_empty() { f64::NAN } else { median(c) }).collect())
+                    .map(|row| {
+                        row.into_iter()
+                            .map(|c| if c.is_empty() { f64::NAN } else { median(c) })
+                            .collect()
+                    })
                     .collect();
                 if z.iter().flatten().all(|v| !v.is_finite()) {
                     notes.push(format!("heat map of {stem}: no finite value"));
@@ -180,19 +224,32 @@ pub fn draw_group(dir: &Path, prefix: &str, title: &str, rows: &[&RunRecord]) ->
     }
     for (stem, label, f) in SCATTER {
         let pts: Vec<(f64, f64, f64)> = ok.iter().map(|r| f(r)).collect();
-        let lp: Vec<(f64, f64)> = pts.iter().map(|p| (p.1, p.0)).filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
-        let lq: Vec<(f64, f64)> = pts.iter().map(|p| (p.2, p.0)).filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
-        let series: Vec<ScatterSeries> = [("vs JSBSim linearisation", lp, 0), ("vs nominal Q_d", lq, 1)]
-            .into_iter()
-            .filter(|(_, p, _)| !p.is_empty())
-            .map(|(n, points, c)| ScatterSeries {
-                name: n.into(),
-                points,
-                color: Some(c),
-            })
+        let lp: Vec<(f64, f64)> = pts
+            .iter()
+            .map(|p| (p.1, p.0))
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
             .collect();
+        let lq: Vec<(f64, f64)> = pts
+            .iter()
+            .map(|p| (p.2, p.0))
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .collect();
+        let series: Vec<ScatterSeries> = [
+            ("vs JSBSim linearisation", lp, 0),
+            ("vs nominal Q_d", lq, 1),
+        ]
+        .into_iter()
+        .filter(|(_, p, _)| !p.is_empty())
+        .map(|(n, points, c)| ScatterSeries {
+            name: n.into(),
+            points,
+            color: Some(c),
+        })
+        .collect();
         if series.is_empty() {
-            notes.push(format!("scatter of {stem}: no run with both margins finite"));
+            notes.push(format!(
+                "scatter of {stem}: no run with both margins finite"
+            ));
             continue;
         }
         let name = format!("{prefix}scatter-{stem}.svg");

@@ -418,7 +418,7 @@ impl Default for MarginSpec {
             delay_iterations: 7,
             gain_max: 8.0,
             gain_min: 0.25,
-            max_extra_delay_s: 0.5,
+            max_extra_delay_s: 1.5,
             detector_window_s: 1.25,
             detector_windows: 3,
             detector_min_decay_per_s: 0.02,
@@ -635,7 +635,10 @@ impl CampaignSpec {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(err(&format!("margins.{name}"), format!("{v} must be finite and > 0")))
+                Err(err(
+                    &format!("margins.{name}"),
+                    format!("{v} must be finite and > 0"),
+                ))
             }
         };
         pos("probe_duration_s", m.probe_duration_s)?;
@@ -659,10 +662,16 @@ impl CampaignSpec {
             ));
         }
         if !(m.gain_max.is_finite() && m.gain_max > 1.0) {
-            return Err(err("margins.gain_max", format!("{} must be > 1", m.gain_max)));
+            return Err(err(
+                "margins.gain_max",
+                format!("{} must be > 1", m.gain_max),
+            ));
         }
         if !(m.gain_min > 0.0 && m.gain_min < 1.0) {
-            return Err(err("margins.gain_min", format!("{} must be in (0, 1)", m.gain_min)));
+            return Err(err(
+                "margins.gain_min",
+                format!("{} must be in (0, 1)", m.gain_min),
+            ));
         }
         if !(m.detector_min_decay_per_s.is_finite() && m.detector_min_decay_per_s >= 0.0) {
             return Err(err(
@@ -671,21 +680,36 @@ impl CampaignSpec {
             ));
         }
         if !(1..=30).contains(&m.gain_iterations) {
-            return Err(err("margins.gain_iterations", format!("{} must be in 1..=30", m.gain_iterations)));
+            return Err(err(
+                "margins.gain_iterations",
+                format!("{} must be in 1..=30", m.gain_iterations),
+            ));
         }
         if !(1..=30).contains(&m.delay_iterations) {
-            return Err(err("margins.delay_iterations", format!("{} must be in 1..=30", m.delay_iterations)));
+            return Err(err(
+                "margins.delay_iterations",
+                format!("{} must be in 1..=30", m.delay_iterations),
+            ));
         }
         if !(2..=40).contains(&m.frequency_points) {
-            return Err(err("margins.frequency_points", format!("{} must be in 2..=40", m.frequency_points)));
+            return Err(err(
+                "margins.frequency_points",
+                format!("{} must be in 2..=40", m.frequency_points),
+            ));
         }
         if !(m.frequency_span.is_finite() && m.frequency_span > 1.0 && m.frequency_span <= 20.0) {
-            return Err(err("margins.frequency_span", format!("{} must be in (1, 20]", m.frequency_span)));
+            return Err(err(
+                "margins.frequency_span",
+                format!("{} must be in (1, 20]", m.frequency_span),
+            ));
         }
         if m.injection_amplitude > 0.5 {
             return Err(err(
                 "margins.injection_amplitude",
-                format!("{} is too large (normalised elevon; saturation at 1)", m.injection_amplitude),
+                format!(
+                    "{} is too large (normalised elevon; saturation at 1)",
+                    m.injection_amplitude
+                ),
             ));
         }
         if m.measure_cycles == 0 {
@@ -697,7 +721,11 @@ impl CampaignSpec {
             .filter(|&t| t <= MAX_RUNS);
         if total.is_none() {
             return Err(err(
-                if self.sampling == Sampling::Grid { "dispersions" } else { "runs" },
+                if self.sampling == Sampling::Grid {
+                    "dispersions"
+                } else {
+                    "runs"
+                },
                 format!("the campaign expands to more than {MAX_RUNS} runs"),
             ));
         }
@@ -771,7 +799,10 @@ mass_pct = 0
     #[test]
     fn parses_axes_and_counts_runs() {
         let s = CampaignSpec::from_toml(MINIMAL, "t.toml").unwrap();
-        assert_eq!(s.dispersions.speed_m_s.grid_values(), vec![12.0, 18.0, 24.0]);
+        assert_eq!(
+            s.dispersions.speed_m_s.grid_values(),
+            vec![12.0, 18.0, 24.0]
+        );
         assert_eq!(s.dispersions.mass_pct, Axis::Fixed(0.0));
         assert_eq!(s.total_runs(), 6);
     }
@@ -779,20 +810,31 @@ mass_pct = 0
     #[test]
     fn unknown_field_is_named() {
         let bad = MINIMAL.replace("mass_pct = 0", "mass_pcnt = 0");
-        let e = CampaignSpec::from_toml(&bad, "t.toml").unwrap_err().to_string();
+        let e = CampaignSpec::from_toml(&bad, "t.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("mass_pcnt") && e.contains("t.toml"), "{e}");
     }
 
     #[test]
     fn bad_value_is_named() {
         let bad = MINIMAL.replace("points = 3", "points = 1");
-        let e = CampaignSpec::from_toml(&bad, "t.toml").unwrap_err().to_string();
+        let e = CampaignSpec::from_toml(&bad, "t.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("dispersions.speed_m_s.points"), "{e}");
         let bad = MINIMAL.replace("max = 24.0", "max = 99.0");
-        let e = CampaignSpec::from_toml(&bad, "t.toml").unwrap_err().to_string();
-        assert!(e.contains("dispersions.speed_m_s") && e.contains("99"), "{e}");
+        let e = CampaignSpec::from_toml(&bad, "t.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("dispersions.speed_m_s") && e.contains("99"),
+            "{e}"
+        );
         let bad = MINIMAL.replace("\"grid\"", "\"random\"");
-        let e = CampaignSpec::from_toml(&bad, "t.toml").unwrap_err().to_string();
+        let e = CampaignSpec::from_toml(&bad, "t.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("`runs`"), "{e}");
     }
 

@@ -28,6 +28,8 @@ pub struct Stats {
     pub n: usize,
     /// Infinite values (+ or -).
     pub n_inf: usize,
+    /// Of which `-inf`.
+    pub n_neg_inf: usize,
     /// NaN values (undefined or failed).
     pub n_nan: usize,
     /// Mean of the finite values.
@@ -62,7 +64,7 @@ impl Stats {
     /// Statistics of `values`.
     pub fn of(values: impl IntoIterator<Item = f64>) -> Self {
         let mut finite = Vec::new();
-        let (mut n_inf, mut n_nan) = (0, 0);
+        let (mut n_inf, mut n_neg_inf, mut n_nan) = (0, 0, 0);
         for v in values {
             if v.is_finite() {
                 finite.push(v);
@@ -70,6 +72,7 @@ impl Stats {
                 n_nan += 1;
             } else {
                 n_inf += 1;
+                n_neg_inf += usize::from(v < 0.0);
             }
         }
         finite.sort_by(f64::total_cmp);
@@ -82,6 +85,7 @@ impl Stats {
         Stats {
             n,
             n_inf,
+            n_neg_inf,
             n_nan,
             mean,
             min: finite.first().copied().unwrap_or(f64::NAN),
@@ -111,22 +115,50 @@ pub const METRICS: [Column; 11] = [
     ("nl_dm_s", "s", |r| r.nl_dm_s),
 ];
 
+/// A margin column group: name, unit, accessor of (nonlinear, linear plant,
+/// linear `Q_d`, delta vs plant, delta vs `Q_d`).
+pub type MarginColumn = (&'static str, &'static str, fn(&RunRecord) -> [f64; 5]);
+
 /// The margins, nonlinear and both linear references, and their deltas.
-pub const MARGIN_COLUMNS: [(&str, &str, fn(&RunRecord) -> [f64; 5]); 5] = [
+pub const MARGIN_COLUMNS: [MarginColumn; 5] = [
     ("upper gain margin", "dB", |r| {
-        [r.nl_gm_up_db, r.lp_gm_up_db, r.lq_gm_up_db, r.d_lp_gm_up_db, r.d_lq_gm_up_db]
+        [
+            r.nl_gm_up_db,
+            r.lp_gm_up_db,
+            r.lq_gm_up_db,
+            r.d_lp_gm_up_db,
+            r.d_lq_gm_up_db,
+        ]
     }),
     ("lower gain margin", "dB", |r| {
-        [r.nl_gm_low_db, r.lp_gm_low_db, r.lq_gm_low_db, r.d_lp_gm_low_db, r.d_lq_gm_low_db]
+        [
+            r.nl_gm_low_db,
+            r.lp_gm_low_db,
+            r.lq_gm_low_db,
+            r.d_lp_gm_low_db,
+            r.d_lq_gm_low_db,
+        ]
     }),
     ("delay margin", "s", |r| {
         [r.nl_dm_s, r.lp_dm_s, r.lq_dm_s, r.d_lp_dm_s, r.d_lq_dm_s]
     }),
     ("phase margin", "deg", |r| {
-        [r.nl_pm_deg, r.lp_pm_deg, r.lq_pm_deg, r.d_lp_pm_deg, r.d_lq_pm_deg]
+        [
+            r.nl_pm_deg,
+            r.lp_pm_deg,
+            r.lq_pm_deg,
+            r.d_lp_pm_deg,
+            r.d_lq_pm_deg,
+        ]
     }),
     ("crossover frequency", "rad/s", |r| {
-        [r.nl_wc_rad_s, r.lp_wc_rad_s, r.lq_wc_rad_s, r.d_lp_wc_rad_s, r.d_lq_wc_rad_s]
+        [
+            r.nl_wc_rad_s,
+            r.lp_wc_rad_s,
+            r.lq_wc_rad_s,
+            r.d_lp_wc_rad_s,
+            r.d_lq_wc_rad_s,
+        ]
     }),
 ];
 
@@ -239,8 +271,11 @@ pub fn failure_category(reason: &str) -> String {
     }
 }
 
+/// A parameter column: name, accessor.
+pub type ParamColumn = (&'static str, fn(&RunRecord) -> f64);
+
 /// The swept parameter columns (name, accessor).
-pub const PARAMS: [(&str, fn(&RunRecord) -> f64); 14] = [
+pub const PARAMS: [ParamColumn; 14] = [
     ("speed_m_s", |r| r.speed_m_s),
     ("delay_s", |r| r.delay_s),
     ("eta_rad_s", |r| r.eta_rad_s),
@@ -351,11 +386,37 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
                 .collect();
             let mut worst = Vec::new();
             for r in g.iter().filter(|r| !r.ok()).take(5) {
-                worst.push(worst_run(r, "failed flight", r.failure_time_s, &swept_names));
+                worst.push(worst_run(
+                    r,
+                    "failed flight",
+                    r.failure_time_s,
+                    &swept_names,
+                ));
             }
-            worst.extend(worst_of(&ok, "longest settling time (s)", |r| r.ts_s, true, &swept_names, 3));
-            worst.extend(worst_of(&ok, "smallest nonlinear delay margin (s)", |r| r.nl_dm_s, false, &swept_names, 3));
-            worst.extend(worst_of(&ok, "smallest nonlinear upper gain margin (dB)", |r| r.nl_gm_up_db, false, &swept_names, 3));
+            worst.extend(worst_of(
+                &ok,
+                "longest settling time (s)",
+                |r| r.ts_s,
+                true,
+                &swept_names,
+                3,
+            ));
+            worst.extend(worst_of(
+                &ok,
+                "smallest nonlinear delay margin (s)",
+                |r| r.nl_dm_s,
+                false,
+                &swept_names,
+                3,
+            ));
+            worst.extend(worst_of(
+                &ok,
+                "smallest nonlinear upper gain margin (dB)",
+                |r| r.nl_gm_up_db,
+                false,
+                &swept_names,
+                3,
+            ));
             worst.extend(worst_of(
                 &ok,
                 "largest |delay margin delta vs linearisation| (s)",
@@ -394,6 +455,16 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
     }
 }
 
+/// `inf`, `-inf` or `+-inf` counts of a column, for the tables.
+fn inf_label(s: &Stats) -> String {
+    match (s.n_inf - s.n_neg_inf, s.n_neg_inf) {
+        (0, 0) => String::new(),
+        (p, 0) => format!("{p} inf"),
+        (0, m) => format!("{m} -inf"),
+        (p, m) => format!("{p} inf, {m} -inf"),
+    }
+}
+
 fn stats_cells(s: &Stats) -> Vec<String> {
     let mut v = vec![
         s.n.to_string(),
@@ -403,11 +474,7 @@ fn stats_cells(s: &Stats) -> Vec<String> {
         fmt_sig(s.min, 3),
         fmt_sig(s.max, 3),
     ];
-    v.push(if s.n_inf > 0 {
-        format!("{} inf", s.n_inf)
-    } else {
-        String::new()
-    });
+    v.push(inf_label(s));
     v
 }
 
@@ -428,13 +495,29 @@ pub fn render_markdown(s: &Summary, plots: &[String], timing: Option<&str>) -> S
         timing.map(|t| format!(" {t}")).unwrap_or_default()
     );
     if !s.swept.is_empty() {
-        let list: Vec<String> = s.swept.iter().map(|(k, v)| format!("`{k}` ({v} values)")).collect();
+        let list: Vec<String> = s
+            .swept
+            .iter()
+            .map(|(k, v)| format!("`{k}` ({v} values)"))
+            .collect();
         let _ = writeln!(md, "Swept: {}.\n", list.join(", "));
     }
     md.push_str(HOW_TO_READ);
-    let mut t = MarkdownTable::new(["scheme", "plant", "runs", "failed", "failure rate", "failure reasons"]).numeric();
+    let mut t = MarkdownTable::new([
+        "scheme",
+        "plant",
+        "runs",
+        "failed",
+        "failure rate",
+        "failure reasons",
+    ])
+    .numeric();
     for g in &s.groups {
-        let reasons: Vec<String> = g.failure_reasons.iter().map(|(k, v)| format!("{k}: {v}")).collect();
+        let reasons: Vec<String> = g
+            .failure_reasons
+            .iter()
+            .map(|(k, v)| format!("{k}: {v}"))
+            .collect();
         t.push_row([
             g.scheme.id().to_string(),
             g.plant.id().to_string(),
@@ -447,7 +530,17 @@ pub fn render_markdown(s: &Summary, plots: &[String], timing: Option<&str>) -> S
     let _ = writeln!(md, "## Failure rate\n\n{}\n", t.render());
     for g in &s.groups {
         let _ = writeln!(md, "## {} on {}\n", g.scheme.id(), g.plant.id());
-        let mut t = MarkdownTable::new(["metric (completed flights)", "n", "p5", "p50", "p95", "min", "max", "not found"]).numeric();
+        let mut t = MarkdownTable::new([
+            "metric (completed flights)",
+            "n",
+            "p5",
+            "p50",
+            "p95",
+            "min",
+            "max",
+            "not found",
+        ])
+        .numeric();
         for (name, unit, _) in METRICS {
             if let Some(st) = g.metrics.get(name) {
                 let mut row = vec![format!("{name} ({unit})")];
@@ -477,7 +570,11 @@ pub fn render_markdown(s: &Summary, plots: &[String], timing: Option<&str>) -> S
                     fmt_sig(st.p50, 3),
                     fmt_sig(st.p05, 3),
                     fmt_sig(st.p95, 3),
-                    if st.n_inf > 0 { format!(" +{} inf", st.n_inf) } else { String::new() }
+                    if st.n_inf > 0 {
+                        format!(" +{} inf", st.n_inf)
+                    } else {
+                        String::new()
+                    }
                 )
             }
         };
@@ -492,7 +589,15 @@ pub fn render_markdown(s: &Summary, plots: &[String], timing: Option<&str>) -> S
             ]);
         }
         let _ = writeln!(md, "{}\n", t.render());
-        let mut t = MarkdownTable::new(["worst by", "value", "run", "speed (m/s)", "delay (s)", "other parameters", "failure"]);
+        let mut t = MarkdownTable::new([
+            "worst by",
+            "value",
+            "run",
+            "speed (m/s)",
+            "delay (s)",
+            "other parameters",
+            "failure",
+        ]);
         for w in &g.worst {
             t.push_row([
                 w.criterion.clone(),
@@ -562,7 +667,12 @@ pub fn write_reports(
     if !notes.is_empty() {
         timing_text.push_str(&format!("\n\nPlots left out: {}.", notes.join("; ")));
     }
-    write_summary(dir, &s, &files, Some(timing_text.as_str()).filter(|t| !t.is_empty()))?;
+    write_summary(
+        dir,
+        &s,
+        &files,
+        Some(timing_text.as_str()).filter(|t| !t.is_empty()),
+    )?;
     Ok((s, files))
 }
 
@@ -570,9 +680,17 @@ pub fn write_reports(
 ///
 /// # Errors
 /// Report errors naming the file.
-pub fn write_summary(dir: &Path, s: &Summary, plots: &[String], timing: Option<&str>) -> Result<(), CampaignError> {
+pub fn write_summary(
+    dir: &Path,
+    s: &Summary,
+    plots: &[String],
+    timing: Option<&str>,
+) -> Result<(), CampaignError> {
     write_json_atomic(dir.join("summary.json"), s)?;
-    write_atomic(dir.join("summary.md"), render_markdown(s, plots, timing).as_bytes())?;
+    write_atomic(
+        dir.join("summary.md"),
+        render_markdown(s, plots, timing).as_bytes(),
+    )?;
     Ok(())
 }
 
@@ -587,14 +705,26 @@ mod tests {
         assert!((s.p05 - 1.15).abs() < 1e-12);
         assert!((s.p50 - 2.5).abs() < 1e-12);
         assert!((s.p95 - 3.85).abs() < 1e-12);
-        assert_eq!((s.n, s.n_inf, s.n_nan), (4, 1, 1));
+        assert_eq!((s.n, s.n_inf, s.n_neg_inf, s.n_nan), (4, 1, 0, 1));
     }
 
     #[test]
     fn failure_categories_drop_numbers() {
-        assert_eq!(failure_category("stall (alpha 17.2 deg) at t = 3.100 s"), "stall");
-        assert_eq!(failure_category("pitch-rate runaway (400.0 deg/s) at t = 1.000 s"), "pitch-rate runaway");
-        assert_eq!(failure_category("plant error: JSBSim Run failed"), "plant error");
-        assert_eq!(failure_category("airspeed 8.20 m/s below limit at t = 2 s"), "airspeed m/s below limit");
+        assert_eq!(
+            failure_category("stall (alpha 17.2 deg) at t = 3.100 s"),
+            "stall"
+        );
+        assert_eq!(
+            failure_category("pitch-rate runaway (400.0 deg/s) at t = 1.000 s"),
+            "pitch-rate runaway"
+        );
+        assert_eq!(
+            failure_category("plant error: JSBSim Run failed"),
+            "plant error"
+        );
+        assert_eq!(
+            failure_category("airspeed 8.20 m/s below limit at t = 2 s"),
+            "airspeed m/s below limit"
+        );
     }
 }

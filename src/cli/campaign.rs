@@ -55,15 +55,18 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                 .with_context(|| format!("cannot read campaign spec {}", p.display()))?,
             p.display().to_string(),
         ),
-        None => (DEFAULT_SPEC.to_string(), "<embedded campaigns/default.toml>".to_string()),
+        None => (
+            DEFAULT_SPEC.to_string(),
+            "<embedded campaigns/default.toml>".to_string(),
+        ),
     };
     let mut spec = CampaignSpec::from_toml(&text, &file)?;
     if args.no_margins {
         spec.margins.enabled = false;
     }
     let shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
+    FlightEvaluator::check_spec(&spec, &file)?;
     let evaluator = FlightEvaluator::new(&spec, &file)?;
-    evaluator.check(&spec, &file)?;
     if args.check {
         println!(
             "{file}: valid; {} runs ({} numeric samples x {} schemes x {} plants), evaluator {}",
@@ -98,12 +101,21 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         result.threads,
         result.computed as f64 / result.wall_s.max(1e-9),
         if result.computed == result.records.len() {
-            format!(", {:.3e} plant steps/s", steps as f64 / result.wall_s.max(1e-9))
+            format!(
+                ", {:.3e} plant steps/s",
+                steps as f64 / result.wall_s.max(1e-9)
+            )
         } else {
             format!(" ({} resumed)", result.records.len() - result.computed)
         }
     );
-    let (summary, plots) = write_reports(&out, &spec, evaluator.name(), &result.records, Some(&timing))?;
+    let (summary, plots) = write_reports(
+        &out,
+        &spec,
+        evaluator.name(),
+        &result.records,
+        Some(&timing),
+    )?;
     println!("campaign {}: {}", spec.name, timing);
     println!(
         "{} runs, {} failed ({:.1} %); wrote {} , summary.{{json,md}} and {} plots in {}",

@@ -26,7 +26,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let evaluator = Manifest::read(&args.out)?
         .map(|m| m.evaluator)
         .unwrap_or_default();
-    let (summary, plots) = write_reports(&args.out, &spec, &evaluator, &rows, Some("Merged from shards."))?;
+    let (summary, plots) = write_reports(
+        &args.out,
+        &spec,
+        &evaluator,
+        &rows,
+        Some("Merged from shards."),
+    )?;
     println!(
         "merged {} shards: {} runs, {} failed ({:.1} %); runs.csv, summary.{{json,md}} and {} plots in {}",
         args.shards.len(),
