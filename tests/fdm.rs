@@ -442,6 +442,9 @@ fn child_concurrent_first_creation() {
 
 #[test]
 fn concurrent_first_creation_is_safe() {
-    // A fresh process, so that no executive exists before the 8 threads race.
-    run_child("child_concurrent_first_creation");
+    // A fresh process each time, so that no executive exists before the 8
+    // threads race; three processes, three races.
+    for _ in 0..3 {
+        run_child("child_concurrent_first_creation");
+    }
 }
