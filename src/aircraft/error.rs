@@ -1,5 +1,7 @@
 //! Errors of the `aircraft` module.
 
+use std::path::PathBuf;
+
 /// Errors of the `aircraft` module.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -7,4 +9,67 @@ pub enum AircraftError {
     /// Invalid input, with what was wrong.
     #[error("{0}")]
     Invalid(String),
+    /// An unknown plant-hypothesis name.
+    #[error("unknown plant hypothesis {name:?}; valid: {valid}")]
+    UnknownPlant {
+        /// The name given.
+        name: String,
+        /// The valid names, comma separated.
+        valid: &'static str,
+    },
+    /// A trim speed outside the flight envelope.
+    #[error("speed {speed_m_s} m/s is outside the flight envelope {min_m_s}..={max_m_s} m/s")]
+    OutsideEnvelope {
+        /// The speed asked for, m/s.
+        speed_m_s: f64,
+        /// Lowest envelope speed, m/s.
+        min_m_s: f64,
+        /// Highest envelope speed, m/s.
+        max_m_s: f64,
+    },
+    /// The aircraft files could not be loaded.
+    #[error("cannot load aircraft {model:?} from {dir}: {source}")]
+    Load {
+        /// Model name.
+        model: String,
+        /// The aircraft directory searched.
+        dir: PathBuf,
+        /// The JSBSim wrapper's error.
+        #[source]
+        source: crate::fdm::FdmError,
+    },
+    /// Neither JSBSim's trim nor the Newton trim converged.
+    #[error("trim failed for {model} at {speed_m_s} m/s, gamma {gamma_rad} rad: {reason}")]
+    TrimFailed {
+        /// Model name.
+        model: String,
+        /// Speed, m/s.
+        speed_m_s: f64,
+        /// Flight-path angle, rad.
+        gamma_rad: f64,
+        /// Why (the last residuals or the wrapper's error).
+        reason: String,
+    },
+    /// The linearisation lacks a state or input this module needs.
+    #[error("JSBSim's linearisation has no {kind} named {name:?}")]
+    MissingLinearizationSignal {
+        /// "state" or "input".
+        kind: &'static str,
+        /// The JSBSim name.
+        name: &'static str,
+    },
+    /// A file could not be written.
+    #[error("cannot write {path}: {message}")]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        message: String,
+    },
+    /// From the JSBSim wrapper.
+    #[error(transparent)]
+    Fdm(#[from] crate::fdm::FdmError),
+    /// From the linear toolbox.
+    #[error(transparent)]
+    Lti(#[from] crate::lti::LtiError),
 }

@@ -1,4 +1,238 @@
-//! `aircraft` (skeleton; see the issue that builds it).
+//! The flying wing of [Paper, sec. 3] as a JSBSim aircraft, matched to the
+//! identified pitch-rate model `Q_d` (eq. (1)) under two plant hypotheses.
+//!
+//! # API
+//! - [`PlantHypothesis`] (`identified` | `physical`, [`FromStr`]) and
+//!   [`PlantHypothesis::model_name`] (`imcwing-identified`, `imcwing-physical`).
+//! - [`aircraft_root`]: the repository root JSBSim is pointed at (it holds
+//!   `aircraft/`); override with the `IMCPITCH_AIRCRAFT_ROOT` environment
+//!   variable.
+//! - [`load`] / [`load_from`]: a fresh [`Fdm`] with the model loaded, its
+//!   reset file applied and the integration rate set
+//!   ([`DEFAULT_RATE_HZ`]).
+//! - [`trim()`]: JSBSim's trim where it works, a Newton trim on JSBSim's own
+//!   accelerations where it does not ([`TrimPoint`], [`TrimMethod`]).
+//! - [`linearize_pitch`]: JSBSim's `FGLinearization` at the trim point, the
+//!   elevon-command-to-q transfer function of the full longitudinal model
+//!   (phugoid included) and its short-period modal parts ([`PitchModel`]).
+//! - [`command_path_lag`]: the lag the harness must put in the command path
+//!   of a hypothesis (none for `identified`, the all-pass for `physical`).
+//! - [`matching`]: the derivation of the coefficients; [`refine`]: its
+//!   correction on the full linearisation; [`xml`]: the file writer.
+//! - [`NOMINAL_SPEED_M_S`], [`ENVELOPE_M_S`], [`check_speed`].
+//!
+//! # Nominal trim speed: 18 m/s
+//! The paper does not say at which speed `Q_d` was identified. 18 m/s is a
+//! cruise speed for a 0.85 kg, 0.22 m^2 electric wing (1.8 times its 10 m/s
+//! stall speed, CL = 0.20), it sits at the geometric middle of the
+//! 12-25 m/s envelope (sqrt(12 * 25) = 17.3), and there the phugoid
+//! (0.74 rad/s) lies a factor 2.7 below the paper's band (2-40 rad/s), so the
+//! band sees the short period. At lower speeds the phugoid's tail exceeds
+//! 1 dB at 2 rad/s.
+//!
+//! # Integration rate: 1 kHz
+//! The short period is 20.4 rad/s (3.2 Hz, period 0.31 s); JSBSim's default
+//! Adams-Bashforth integrators need about 50 steps per period for a
+//! relative phase error below 1e-4, and the delay of 63 ms must be
+//! representable in whole steps to 1 ms. 1 kHz gives 300 steps per period and
+//! a delay resolution of 1.6 %; 500 Hz would also do; 120 Hz (JSBSim's
+//! default) would put a 8 ms sample hold into a 63 ms delay budget.
+//!
+//! ## References
+//! - \[Paper\] A. Zolotas, *Machines* 11(4), 498, 2023, eq. (1), sec. 3.
+//! - B. Etkin and L. D. Reid, *Dynamics of Flight*, 3rd ed., Wiley, 1996,
+//!   ch. 6 (short-period approximation).
+//! - R. W. Beard and T. W. McLain, *Small Unmanned Aircraft*, Princeton,
+//!   2012, ch. 4 and app. E (small-UAV aerodynamic model, flying-wing data).
 
 mod error;
+pub mod geometry;
+mod linear;
+pub mod matching;
+pub mod refine;
+mod trim;
+pub mod xml;
+
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+
+use serde::Serialize;
+
 pub use error::AircraftError;
+pub use linear::{linearize_pitch, PitchModel};
+pub use trim::{trim, trim_with, TrimMethod, TrimOptions, TrimPoint};
+
+use crate::fdm::{Fdm, FdmPaths};
+use crate::lti::TransferFunction;
+
+/// Nominal trim speed, m/s (see the module docs for the choice).
+pub const NOMINAL_SPEED_M_S: f64 = 18.0;
+/// The flight envelope in which trims are offered, m/s (inclusive).
+pub const ENVELOPE_M_S: (f64, f64) = (12.0, 25.0);
+/// Trim altitude above sea level, m (ISA density 1.2075 kg/m^3).
+pub const TRIM_ALTITUDE_M: f64 = 150.0;
+/// Default JSBSim integration rate, Hz (see the module docs).
+pub const DEFAULT_RATE_HZ: f64 = 1000.0;
+/// Environment variable that overrides [`aircraft_root`].
+pub const ROOT_ENV: &str = "IMCPITCH_AIRCRAFT_ROOT";
+
+/// Which explanation of the identified right-half-plane zero the aircraft
+/// embodies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PlantHypothesis {
+    /// The airframe itself has the +6.37 rad/s zero (unusual elevon lift).
+    Identified,
+    /// A realistic airframe (zero at -6.37 rad/s) plus an all-pass lag in the
+    /// command path.
+    Physical,
+}
+
+impl PlantHypothesis {
+    /// Both hypotheses.
+    pub const ALL: [PlantHypothesis; 2] = [PlantHypothesis::Identified, PlantHypothesis::Physical];
+    /// The valid names, for messages.
+    pub const VALID: &'static str = "identified, physical";
+
+    /// The lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlantHypothesis::Identified => "identified",
+            PlantHypothesis::Physical => "physical",
+        }
+    }
+
+    /// The JSBSim model (directory) name.
+    pub fn model_name(self) -> &'static str {
+        match self {
+            PlantHypothesis::Identified => "imcwing-identified",
+            PlantHypothesis::Physical => "imcwing-physical",
+        }
+    }
+}
+
+impl std::fmt::Display for PlantHypothesis {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for PlantHypothesis {
+    type Err = AircraftError;
+    /// Case-insensitive `identified` or `physical`.
+    fn from_str(s: &str) -> Result<Self, AircraftError> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "identified" => Ok(PlantHypothesis::Identified),
+            "physical" => Ok(PlantHypothesis::Physical),
+            _ => Err(AircraftError::UnknownPlant {
+                name: s.to_owned(),
+                valid: PlantHypothesis::VALID,
+            }),
+        }
+    }
+}
+
+/// The directory JSBSim is rooted at: it holds `aircraft/<model>/`. The
+/// `IMCPITCH_AIRCRAFT_ROOT` environment variable overrides the default, the
+/// crate's own directory (absolute, from `CARGO_MANIFEST_DIR` at build time).
+pub fn aircraft_root() -> PathBuf {
+    match std::env::var_os(ROOT_ENV) {
+        Some(p) if !p.is_empty() => PathBuf::from(p),
+        _ => PathBuf::from(env!("CARGO_MANIFEST_DIR")),
+    }
+}
+
+/// Checks that a speed lies in [`ENVELOPE_M_S`].
+///
+/// # Errors
+/// [`AircraftError::OutsideEnvelope`] naming the speed and the envelope.
+pub fn check_speed(speed_m_s: f64) -> Result<(), AircraftError> {
+    let (lo, hi) = ENVELOPE_M_S;
+    if speed_m_s.is_finite() && (lo..=hi).contains(&speed_m_s) {
+        Ok(())
+    } else {
+        Err(AircraftError::OutsideEnvelope {
+            speed_m_s,
+            min_m_s: lo,
+            max_m_s: hi,
+        })
+    }
+}
+
+/// A fresh executive with the hypothesis' aircraft from [`aircraft_root`],
+/// at [`DEFAULT_RATE_HZ`].
+///
+/// # Errors
+/// See [`load_from`].
+pub fn load(hypothesis: PlantHypothesis) -> Result<Fdm, AircraftError> {
+    load_from(&aircraft_root(), hypothesis, DEFAULT_RATE_HZ)
+}
+
+/// A fresh executive rooted at `root` (which holds `aircraft/`) with the
+/// hypothesis' model and reset file loaded and the integration rate set.
+///
+/// # Errors
+/// [`AircraftError::Load`] naming the model and directory (missing or
+/// corrupt files), [`AircraftError::Invalid`] for a non-positive rate.
+pub fn load_from(
+    root: &Path,
+    hypothesis: PlantHypothesis,
+    rate_hz: f64,
+) -> Result<Fdm, AircraftError> {
+    if !(rate_hz.is_finite() && rate_hz > 0.0) {
+        return Err(AircraftError::Invalid(format!(
+            "integration rate {rate_hz} Hz must be finite and positive"
+        )));
+    }
+    let model = hypothesis.model_name();
+    let wrap = |source| AircraftError::Load {
+        model: model.to_owned(),
+        dir: root.join("aircraft"),
+        source,
+    };
+    let mut fdm = Fdm::with_paths(&FdmPaths::new(root)).map_err(wrap)?;
+    fdm.load_model(model).map_err(wrap)?;
+    fdm.load_ic(Path::new(xml::RESET_FILE)).map_err(wrap)?;
+    fdm.set_dt(1.0 / rate_hz).map_err(wrap)?;
+    Ok(fdm)
+}
+
+/// The lag the harness puts in the command path of a hypothesis, before the
+/// identified 63 ms delay: `None` for `identified`; for `physical` the
+/// first-order all-pass `(1 - s/a)/(1 + s/a)` with `a` the identified zero
+/// (6.37 rad/s), read from `Q_d`, which turns the airframe's left-half-plane
+/// zero into `Q_d`'s right-half-plane one (`2 atan(w/a)` of lag, unit gain).
+///
+/// # Formula
+/// ```text
+/// L(s) = (1 - s/a) / (1 + s/a),   a = b0/|b1| of Q_d = 677/106.2
+/// ```
+///
+/// # Errors
+/// From the toolbox (never for the paper's `Q_d`).
+pub fn command_path_lag(
+    hypothesis: PlantHypothesis,
+) -> Result<Option<TransferFunction>, AircraftError> {
+    match hypothesis {
+        PlantHypothesis::Identified => Ok(None),
+        PlantHypothesis::Physical => {
+            let a = identified_target()?.zero_rad_s().abs();
+            Ok(Some(TransferFunction::from_descending(
+                &[-1.0 / a, 1.0],
+                &[1.0 / a, 1.0],
+                0.0,
+            )?))
+        }
+    }
+}
+
+/// The delay-free identified model as a short-period target
+/// ([Paper, eq. (1)], through [`crate::design::models::identified_qd`]).
+///
+/// # Errors
+/// [`AircraftError::Invalid`] if the model cannot be read.
+pub fn identified_target() -> Result<matching::ShortPeriodTarget, AircraftError> {
+    let qd = crate::design::models::identified_qd()
+        .map_err(|e| AircraftError::Invalid(format!("identified model Q_d: {e}")))?;
+    matching::ShortPeriodTarget::from_tf(&qd)
+}

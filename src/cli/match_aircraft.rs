@@ -1,12 +1,484 @@
-//! `imcpitch match-aircraft` (not built yet).
+//! `imcpitch match-aircraft`: derives both airframes from `Q_d`, refines them
+//! on JSBSim's full linearisation, writes the aircraft files, the match
+//! report (`results/aircraft-match.{csv,md}`, Bode overlay) and the
+//! envelope tables (`results/aircraft-envelope.{csv,md}`, plots).
 
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+use anyhow::Context;
+use serde::Serialize;
+
+use imcpitch::aircraft::matching::{derive_airframe, Airframe, MatchChoices, ShortPeriodTarget};
+use imcpitch::aircraft::refine::{refine, Evaluation, Refinement, BAND_POINTS};
+use imcpitch::aircraft::{
+    aircraft_root, command_path_lag, geometry::Planform, linearize_pitch, load_from, trim, xml,
+    PlantHypothesis, DEFAULT_RATE_HZ, ENVELOPE_M_S,
+};
+use imcpitch::design::models::identified_qd;
+use imcpitch::lti::{logspace, TransferFunction};
+use imcpitch::report::{
+    bode_plot, fmt_sig, line_plot, write_atomic, write_csv_atomic, BodeCurve, BodePlot, LinePlot,
+    LineStyle, MarkdownTable, Series,
+};
 
 /// Arguments of `imcpitch match-aircraft`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Root whose `aircraft/` receives the generated files (default: the
+    /// repository, or IMCPITCH_AIRCRAFT_ROOT).
+    #[arg(long)]
+    root: Option<PathBuf>,
+    /// Results directory.
+    #[arg(long, default_value = "results")]
+    out: PathBuf,
+    /// Gauss-Newton iterations of the refinement (0: the derivation only).
+    #[arg(long, default_value_t = 6)]
+    iterations: usize,
+    /// Skip the envelope sweep.
+    #[arg(long)]
+    no_envelope: bool,
+}
+
+#[derive(Serialize)]
+struct MatchRow {
+    hypothesis: &'static str,
+    stage: &'static str,
+    omega_rad_s: f64,
+    qd_mag_db: f64,
+    qd_phase_deg: f64,
+    model_mag_db: f64,
+    model_phase_deg: f64,
+    mag_err_db: f64,
+    phase_err_deg: f64,
+}
+
+#[derive(Serialize)]
+struct EnvelopeRow {
+    hypothesis: &'static str,
+    speed_m_s: f64,
+    trim_method: String,
+    alpha_deg: f64,
+    elevon_norm: f64,
+    throttle_norm: f64,
+    max_residual: f64,
+    omega_sp_rad_s: f64,
+    zeta_sp: f64,
+    sp_re_rad_s: f64,
+    sp_im_rad_s: f64,
+    zero_rad_s: f64,
+    gain: f64,
+    omega_ph_rad_s: f64,
+    zeta_ph: f64,
+}
+
+fn work_dir() -> PathBuf {
+    std::env::temp_dir().join(format!("imcpitch-match-{}", std::process::id()))
+}
 
 /// Runs `imcpitch match-aircraft`.
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("`imcpitch match-aircraft` is not built yet")
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let root = args.root.clone().unwrap_or_else(aircraft_root);
+    let qd = identified_qd()?;
+    let target = ShortPeriodTarget::from_tf(&qd)?;
+    let planform = Planform::default();
+    let choices = MatchChoices::default();
+    let work = work_dir();
+    let mut results = Vec::new();
+    for h in PlantHypothesis::ALL {
+        let a = derive_airframe(&target, h, &planform, &choices)?;
+        let r = refine(&a, &work, &qd, args.iterations)
+            .with_context(|| format!("refining the {h} airframe"))?;
+        xml::write_airframe(&root.join("aircraft"), h.model_name(), &r.airframe)?;
+        println!(
+            "{h}: max |dB| {:.3} -> {:.3}, max |deg| {:.3} -> {:.3}, pole {:.2} % zero {:.2} %",
+            r.initial.max_mag_err_db(),
+            r.evaluation.max_mag_err_db(),
+            r.initial.max_phase_err_deg(),
+            r.evaluation.max_phase_err_deg(),
+            100.0 * r.evaluation.pole_err_rel,
+            100.0 * r.evaluation.zero_err_rel
+        );
+        results.push((a, r));
+    }
+    let _ = std::fs::remove_dir_all(&work);
+    write_match_report(&args.out, &target, &qd, &results)?;
+    if !args.no_envelope {
+        write_envelope(&args.out, &root)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn rows_of(h: PlantHypothesis, stage: &'static str, e: &Evaluation) -> Vec<MatchRow> {
+    e.band
+        .iter()
+        .map(|b| MatchRow {
+            hypothesis: h.name(),
+            stage,
+            omega_rad_s: b.omega_rad_s,
+            qd_mag_db: b.qd_mag_db,
+            qd_phase_deg: b.qd_phase_deg,
+            model_mag_db: b.model_mag_db,
+            model_phase_deg: b.model_phase_deg,
+            mag_err_db: b.mag_err_db,
+            phase_err_deg: b.phase_err_deg,
+        })
+        .collect()
+}
+
+fn bode_curve(
+    name: &str,
+    g: &TransferFunction,
+    lag: Option<&TransferFunction>,
+    w: &[f64],
+    style: LineStyle,
+) -> BodeCurve {
+    let mut mag = Vec::new();
+    let mut ph = Vec::new();
+    let mut prev: Option<f64> = None;
+    for &wi in w {
+        let s = num_complex::Complex64::new(0.0, wi);
+        let mut v = g.eval(s);
+        if let Some(l) = lag {
+            v *= l.eval(s);
+        }
+        mag.push(20.0 * v.norm().log10());
+        let mut p = v.arg().to_degrees();
+        if let Some(q) = prev {
+            while p - q > 180.0 {
+                p -= 360.0;
+            }
+            while p - q < -180.0 {
+                p += 360.0;
+            }
+        }
+        prev = Some(p);
+        ph.push(p);
+    }
+    BodeCurve {
+        name: name.into(),
+        omega_rad_s: w.to_vec(),
+        mag_db: mag,
+        phase_deg: ph,
+        style,
+        color: None,
+    }
+}
+
+fn coeff_table(results: &[(Airframe, Refinement)]) -> String {
+    let mut t = MarkdownTable::new([
+        "quantity",
+        "identified (derived)",
+        "identified (refined)",
+        "physical (derived)",
+        "physical (refined)",
+    ])
+    .numeric();
+    type Get = fn(&Airframe) -> f64;
+    let q: [(&str, Get); 12] = [
+        ("CL_alpha (1/rad)", |a| a.aero.cl_alpha),
+        ("Cm_alpha (1/rad)", |a| a.aero.cm_alpha),
+        ("static margin (MAC)", |a| a.static_margin()),
+        ("Cm_q (per qc/2V)", |a| a.aero.cm_q),
+        ("CL_de (1/rad, TE down)", |a| a.aero.cl_de),
+        ("Cm_de (1/rad, TE down)", |a| a.aero.cm_de),
+        ("CL_de / CL_alpha", |a| a.aero.cl_de / a.aero.cl_alpha),
+        ("elevon lift arm behind CG (MAC)", |a| a.elevon_arm_chords()),
+        ("command sign (+1: TE down)", |a| a.pitch_sign),
+        ("Cm0", |a| a.aero.cm0),
+        ("Iyy (kg m^2)", |a| a.iyy_kg_m2),
+        ("pitch radius of gyration (m)", |a| {
+            a.pitch_radius_of_gyration_m()
+        }),
+    ];
+    for (name, f) in q {
+        t.push_row([
+            name.to_string(),
+            fmt_sig(f(&results[0].0), 4),
+            fmt_sig(f(&results[0].1.airframe), 4),
+            fmt_sig(f(&results[1].0), 4),
+            fmt_sig(f(&results[1].1.airframe), 4),
+        ]);
+    }
+    t.render()
+}
+
+fn write_match_report(
+    out: &Path,
+    target: &ShortPeriodTarget,
+    qd: &TransferFunction,
+    results: &[(Airframe, Refinement)],
+) -> anyhow::Result<()> {
+    let mut rows = Vec::new();
+    for (a, r) in results {
+        rows.extend(rows_of(a.hypothesis, "derived", &r.initial));
+        rows.extend(rows_of(a.hypothesis, "refined", &r.evaluation));
+    }
+    write_csv_atomic(out.join("aircraft-match.csv"), &rows)?;
+
+    // Bode overlay.
+    let w = logspace(0.5, 100.0, 300)?;
+    let qd0 = qd.rational_part();
+    let mut curves = vec![bode_curve(
+        "Q_d (delay-free)",
+        &qd0,
+        None,
+        &w,
+        LineStyle::Solid,
+    )];
+    for (a, r) in results {
+        let lag = command_path_lag(a.hypothesis)?;
+        let name = match a.hypothesis {
+            PlantHypothesis::Identified => "identified airframe (JSBSim)".to_string(),
+            PlantHypothesis::Physical => "physical airframe x all-pass lag (JSBSim)".to_string(),
+        };
+        curves.push(bode_curve(
+            &name,
+            &r.evaluation.model.full,
+            lag.as_ref(),
+            &w,
+            LineStyle::Dashed,
+        ));
+        if a.hypothesis == PlantHypothesis::Physical {
+            curves.push(bode_curve(
+                "physical airframe alone",
+                &r.evaluation.model.full,
+                None,
+                &w,
+                LineStyle::Dotted,
+            ));
+        }
+    }
+    bode_plot(
+        out.join("figures").join("aircraft-match-bode.svg"),
+        &BodePlot {
+            title: "Elevon command to pitch rate: JSBSim linearisations vs Q_d (delay-free)".into(),
+            curves,
+            omega_range: Some((0.5, 100.0)),
+            ..Default::default()
+        },
+    )?;
+
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "# Aircraft match: JSBSim flying wing vs identified Q_d\n"
+    );
+    let _ = writeln!(md, "Generated by `imcpitch match-aircraft` (src/aircraft/matching.rs, refine.rs). Target: eq. (1) without its 63 ms delay, `Q_d(s) = ({} s + {}) / (s^2 + {} s + {})`: short period {:.3} rad/s, damping {:.4}, zero {:+.3} rad/s, DC gain {:.4}. The delay, and the physical hypothesis' lag, belong to the harness's command path.\n",
+        fmt_sig(target.b1, 5), fmt_sig(target.b0, 5), fmt_sig(target.a1, 5), fmt_sig(target.a0, 5),
+        target.omega_rad_s(), target.zeta(), target.zero_rad_s(), target.dc_gain());
+    let _ = writeln!(md, "## Derivation\n");
+    let _ = writeln!(md, "Short-period model at the trim speed (body axes, aero reference point at the CG, thrust through the CG, command `d` in -1..1):\n");
+    let _ = writeln!(md, "```text\nalpha' = Za alpha + q + Zd d              q' = Ma alpha + Mq q + Md d\nZa = -(qbar S CL_a + T)/(m V)   Zd = -qbar S CL_d/(m V)   Ma = qbar S c Cm_a/Iyy\nMq = qbar S c (c/2V) Cm_q/Iyy    Md = qbar S c Cm_d/Iyy\nq/d = (Md s + Ma Zd - Za Md) / (s^2 - (Za + Mq) s + Za Mq - Ma)\n```\n");
+    let _ = writeln!(md, "`Za` follows from the planform (DATCOM lift slope), mass and speed; the rest in order: `Mq = -a1 - Za`, `Ma = Za Mq - a0`, `Md = b1`, `Zd = (b0 + Za Md)/Ma`. The zero is `Za (1 - SM/l_d)` with static margin `SM = -Cm_a/CL_a` and elevon lift arm `l_d = -Cm_d/CL_d`: a right-half-plane zero needs the elevon's lift to act closer behind the CG than the neutral point. With a chosen static margin, `Iyy = Cm_a qbar S c / Ma`.\n");
+    let a0 = &results[0].0;
+    let p = &a0.planform;
+    let _ = writeln!(md, "Inputs: span {} m, LE sweep 30 deg, root chord {} m, tip chord {:.3} m (length 0.45 m), S = {:.4} m^2, MAC = {:.4} m, A = {:.3}, CL_alpha = {:.3} /rad; mass {} kg; trim {} m/s at {} m (rho = {:.4} kg/m^3); static margin {}; elevon travel +-{:.0} deg per unit command.\n",
+        p.span_m, p.root_chord_m, p.tip_chord_m, p.area_m2(), p.mac_m(), p.aspect_ratio(), p.lift_slope_per_rad(),
+        a0.choices.mass_kg, a0.choices.trim_speed_m_s, a0.choices.altitude_m,
+        imcpitch::aircraft::geometry::isa_density_kg_m3(a0.choices.altitude_m), a0.choices.static_margin, a0.choices.elevon_max_rad.to_degrees());
+    let d = &a0.derivatives;
+    let _ = writeln!(md, "Shared dimensional derivatives: Za = {:.3} 1/s, Mq = {:.3} 1/s, Ma = {:.2} 1/s^2. Identified: Md = {:.2}, Zd = {:.3}. Physical: Md = {:.2}, Zd = {:.3}.\n",
+        d.z_alpha, d.m_q, d.m_alpha, d.m_delta, d.z_delta, results[1].0.derivatives.m_delta, results[1].0.derivatives.z_delta);
+    let _ = writeln!(md, "## Coefficients\n\n{}\n", coeff_table(results));
+    let _ = writeln!(md, "**Identified hypothesis: unusual coefficients.** The airframe's own +6.37 rad/s zero needs an elevon whose lift per unit command is about half the wing's CL_alpha (CL_de about {:.1} per rad, more than the whole wing's lift slope) acting only {:.2} MAC behind the CG, with the positive command deflecting the trailing edge down. No trailing-edge elevon does this; it is what taking the identified zero literally as aerodynamics demands.\n",
+        results[0].1.airframe.aero.cl_de, results[0].1.airframe.elevon_arm_chords());
+    let _ = writeln!(md, "**Physical hypothesis.** Same wing, inertia, Cm_alpha, Cm_q and Cm_de; the elevon's lift is {:.2} per rad acting {:.2} MAC behind the CG (positive command = trailing edge up, the usual convention), giving the mirror-image zero near -6.37 rad/s. The difference to Q_d is the command-path all-pass `(1 - s/6.37)/(1 + s/6.37)` (unit gain, `2 atan(w/6.37)` of lag) that `imcpitch::aircraft::command_path_lag` returns. At 18 m/s a zero at exactly -6.37 needs SM/l_d = 1 - 6.37/|Za| = {:.2}; with a 14 % static margin the arm is {:.2} MAC, at the short end of real elevons (0.5-1.2 MAC): a Zagi-like 1.2 MAC arm would put the zero near Za = {:.1} rad/s.\n",
+        results[1].1.airframe.aero.cl_de, results[1].1.airframe.elevon_arm_chords(), 1.0 - 6.37 / d.z_alpha.abs(), results[1].1.airframe.elevon_arm_chords(), d.z_alpha);
+    let _ = writeln!(md, "## Refinement on the full linearisation\n\nThe phugoid's tail lifts |q/d| at 2 rad/s; Gauss-Newton on (Cm_alpha, Cm_q, CL_de, Cm_de) minimises the band errors scaled by 1 dB and 5 deg plus the pole (3 %) and zero (5 %) deviations, each residual one JSBSim trim + FGLinearization.\n");
+    let mut t = MarkdownTable::new([
+        "hypothesis",
+        "stage",
+        "max abs dB err",
+        "max abs deg err",
+        "SP w (rad/s)",
+        "SP zeta",
+        "SP pole err %",
+        "zero (rad/s)",
+        "zero err %",
+        "gain",
+        "phugoid w (rad/s)",
+        "phugoid zeta",
+        "trim",
+    ])
+    .numeric();
+    for (a, r) in results {
+        for (stage, e) in [("derived", &r.initial), ("refined", &r.evaluation)] {
+            t.push_row([
+                a.hypothesis.name().to_string(),
+                stage.to_string(),
+                fmt_sig(e.max_mag_err_db(), 3),
+                fmt_sig(e.max_phase_err_deg(), 3),
+                fmt_sig(e.model.omega_sp_rad_s, 4),
+                fmt_sig(e.model.zeta_sp, 4),
+                fmt_sig(100.0 * e.pole_err_rel, 3),
+                fmt_sig(e.model.zero_rad_s, 4),
+                fmt_sig(100.0 * e.zero_err_rel, 3),
+                fmt_sig(e.model.gain, 4),
+                fmt_sig(e.model.omega_ph_rad_s, 3),
+                fmt_sig(e.model.zeta_ph, 3),
+                format!("{:?}", e.trim.method),
+            ]);
+        }
+    }
+    let _ = writeln!(md, "{}\n", t.render());
+    let _ = writeln!(md, "Acceptance (issue 4): |dB| <= 1 and |deg| <= 5 at {BAND_POINTS} log-spaced frequencies in 2-40 rad/s, short-period pole within 3 %, zero within 5 %. Physical errors include the all-pass lag.\n");
+    for (a, r) in results {
+        let _ = writeln!(md, "### {} (refined)\n", a.hypothesis.name());
+        let _ = writeln!(
+            md,
+            "Full model: `{}`; short-period part: `{}`.\n",
+            r.evaluation.model.full.time_constant_form(),
+            r.evaluation.model.short_period.time_constant_form()
+        );
+        let mut t = MarkdownTable::new([
+            "w (rad/s)",
+            "|Q_d| dB",
+            "model dB",
+            "err dB",
+            "Q_d deg",
+            "model deg",
+            "err deg",
+        ])
+        .numeric();
+        for b in &r.evaluation.band {
+            t.push_row([
+                fmt_sig(b.omega_rad_s, 4),
+                fmt_sig(b.qd_mag_db, 4),
+                fmt_sig(b.model_mag_db, 4),
+                fmt_sig(b.mag_err_db, 3),
+                fmt_sig(b.qd_phase_deg, 4),
+                fmt_sig(b.model_phase_deg, 4),
+                fmt_sig(b.phase_err_deg, 3),
+            ]);
+        }
+        let _ = writeln!(md, "{}\n", t.render());
+    }
+    let _ = writeln!(md, "![Bode overlay](figures/aircraft-match-bode.svg)\n");
+    write_atomic(out.join("aircraft-match.md"), md.as_bytes())?;
+    Ok(())
+}
+
+fn write_envelope(out: &Path, root: &Path) -> anyhow::Result<()> {
+    let mut rows = Vec::new();
+    let (lo, hi) = ENVELOPE_M_S;
+    let n = (hi - lo).round() as usize;
+    for h in PlantHypothesis::ALL {
+        for i in 0..=n {
+            let v = lo + i as f64;
+            let mut fdm = load_from(root, h, DEFAULT_RATE_HZ)?;
+            let tp = trim(&mut fdm, v, 0.0).with_context(|| format!("trimming {h} at {v} m/s"))?;
+            let m =
+                linearize_pitch(&mut fdm).with_context(|| format!("linearising {h} at {v} m/s"))?;
+            rows.push(EnvelopeRow {
+                hypothesis: h.name(),
+                speed_m_s: v,
+                trim_method: format!("{:?}", tp.method),
+                alpha_deg: tp.alpha_rad.to_degrees(),
+                elevon_norm: tp.elevon_norm,
+                throttle_norm: tp.throttle_norm,
+                max_residual: tp.max_residual,
+                omega_sp_rad_s: m.omega_sp_rad_s,
+                zeta_sp: m.zeta_sp,
+                sp_re_rad_s: m.short_period_poles[0].re,
+                sp_im_rad_s: m.short_period_poles[0].im,
+                zero_rad_s: m.zero_rad_s,
+                gain: m.gain,
+                omega_ph_rad_s: m.omega_ph_rad_s,
+                zeta_ph: m.zeta_ph,
+            });
+        }
+    }
+    write_csv_atomic(out.join("aircraft-envelope.csv"), &rows)?;
+    let mut md = String::from("# Aircraft envelope: trim and pitch dynamics vs speed\n\nGenerated by `imcpitch match-aircraft`: each row is a trim (JSBSim's where it converges, else the Newton trim) and an FGLinearization of the elevon-command-to-q response, level flight at 150 m. Zero: the effective short-period zero (physical: the airframe's, before the command-path all-pass). Gain: DC gain of the short-period modal part.\n\n");
+    let mut t = MarkdownTable::new([
+        "plant",
+        "V (m/s)",
+        "trim",
+        "alpha (deg)",
+        "elevon",
+        "throttle",
+        "residual",
+        "SP w (rad/s)",
+        "SP zeta",
+        "zero (rad/s)",
+        "gain",
+        "phugoid w",
+        "phugoid zeta",
+    ])
+    .numeric();
+    for r in &rows {
+        t.push_row([
+            r.hypothesis.to_string(),
+            fmt_sig(r.speed_m_s, 3),
+            r.trim_method.clone(),
+            fmt_sig(r.alpha_deg, 3),
+            fmt_sig(r.elevon_norm, 3),
+            fmt_sig(r.throttle_norm, 3),
+            fmt_sig(r.max_residual, 2),
+            fmt_sig(r.omega_sp_rad_s, 4),
+            fmt_sig(r.zeta_sp, 3),
+            fmt_sig(r.zero_rad_s, 4),
+            fmt_sig(r.gain, 4),
+            fmt_sig(r.omega_ph_rad_s, 3),
+            fmt_sig(r.zeta_ph, 3),
+        ]);
+    }
+    md.push_str(&t.render());
+    md.push_str("\n\n![short period](figures/aircraft-envelope-short-period.svg)\n![zero and gain](figures/aircraft-envelope-zero-gain.svg)\n![phugoid](figures/aircraft-envelope-phugoid.svg)\n");
+    write_atomic(out.join("aircraft-envelope.md"), md.as_bytes())?;
+
+    let series = |f: fn(&EnvelopeRow) -> f64, label: &str| -> Vec<Series> {
+        PlantHypothesis::ALL
+            .iter()
+            .map(|h| {
+                let rs: Vec<&EnvelopeRow> =
+                    rows.iter().filter(|r| r.hypothesis == h.name()).collect();
+                Series::new(
+                    format!("{label} ({})", h.name()),
+                    rs.iter().map(|r| r.speed_m_s).collect(),
+                    rs.iter().map(|r| f(r)).collect(),
+                )
+            })
+            .collect()
+    };
+    let fig = out.join("figures");
+    let mut s = series(|r| r.omega_sp_rad_s, "SP w rad/s");
+    s.extend(series(|r| 10.0 * r.zeta_sp, "10 x SP zeta"));
+    line_plot(
+        fig.join("aircraft-envelope-short-period.svg"),
+        &LinePlot {
+            title: "Short period vs speed".into(),
+            x_label: "V (m/s)".into(),
+            y_label: "w (rad/s), 10 zeta".into(),
+            series: s,
+            ..Default::default()
+        },
+    )?;
+    let mut s = series(|r| r.zero_rad_s, "zero rad/s");
+    s.extend(series(|r| r.gain, "gain"));
+    line_plot(
+        fig.join("aircraft-envelope-zero-gain.svg"),
+        &LinePlot {
+            title: "Effective zero and short-period gain vs speed".into(),
+            x_label: "V (m/s)".into(),
+            y_label: "zero (rad/s), gain (rad/s per unit)".into(),
+            series: s,
+            ..Default::default()
+        },
+    )?;
+    let mut s = series(|r| r.omega_ph_rad_s, "phugoid w rad/s");
+    s.extend(series(|r| r.zeta_ph, "phugoid zeta"));
+    line_plot(
+        fig.join("aircraft-envelope-phugoid.svg"),
+        &LinePlot {
+            title: "Phugoid vs speed".into(),
+            x_label: "V (m/s)".into(),
+            y_label: "w (rad/s), zeta".into(),
+            series: s,
+            ..Default::default()
+        },
+    )?;
+    Ok(())
 }

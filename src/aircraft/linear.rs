@@ -1,0 +1,216 @@
+//! The elevon-command-to-pitch-rate transfer function of JSBSim's full
+//! longitudinal linearisation, and its modal parts.
+
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+use serde::Serialize;
+
+use super::AircraftError;
+use crate::fdm::Fdm;
+use crate::lti::{Polynomial, TransferFunction};
+
+/// JSBSim's longitudinal states (FGLinearization names) kept for the pitch
+/// model; the propeller states and altitude are kept when present.
+const LONGITUDINAL: [&str; 4] = ["Vt", "Alpha", "Theta", "Q"];
+const OPTIONAL: [&str; 5] = ["Rpm0", "Rpm1", "Rpm2", "Rpm3", "Alt"];
+
+/// The linear pitch model at a trim point.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PitchModel {
+    /// `q / elevator-cmd-norm` of the full longitudinal model (short period,
+    /// phugoid, propeller and altitude states; modes that do not reach `q`
+    /// cancelled), rad/s per unit command.
+    pub full: TransferFunction,
+    /// The short-period modal part `K (1 - s/z) / (1 + 2 zeta s/w + s^2/w^2)`
+    /// with the full model's high-frequency gain.
+    pub short_period: TransferFunction,
+    /// Short-period poles (upper half-plane one first).
+    #[serde(skip)]
+    pub short_period_poles: [Complex64; 2],
+    /// Short-period natural frequency, rad/s.
+    pub omega_sp_rad_s: f64,
+    /// Short-period damping ratio.
+    pub zeta_sp: f64,
+    /// The effective numerator zero of the short period (the real zero of
+    /// largest magnitude), rad/s; positive = right half-plane.
+    pub zero_rad_s: f64,
+    /// DC gain of [`Self::short_period`], rad/s per unit command.
+    pub gain: f64,
+    /// Phugoid natural frequency, rad/s (NaN if not oscillatory).
+    pub omega_ph_rad_s: f64,
+    /// Phugoid damping ratio (NaN if not oscillatory).
+    pub zeta_ph: f64,
+}
+
+/// Makes near-real roots real (a nearly defective block near the origin
+/// comes out as a tiny complex pair) and pairs the rest with exact
+/// conjugates, so that a real polynomial can be rebuilt from them.
+fn clean_roots(mut roots: Vec<Complex64>) -> Vec<Complex64> {
+    for r in roots.iter_mut() {
+        if r.im.abs() <= 1e-5 * r.norm().max(1.0) {
+            r.im = 0.0;
+        }
+    }
+    let n = roots.len();
+    let mut used = vec![false; n];
+    for i in 0..n {
+        if roots[i].im <= 0.0 || used[i] {
+            continue;
+        }
+        let target = roots[i].conj();
+        let partner = (0..n)
+            .filter(|&j| j != i && !used[j] && roots[j].im < 0.0)
+            .min_by(|&x, &y| {
+                (roots[x] - target)
+                    .norm()
+                    .total_cmp(&(roots[y] - target).norm())
+            });
+        if let Some(j) = partner {
+            roots[j] = target;
+            used[j] = true;
+            used[i] = true;
+        }
+    }
+    roots
+}
+
+/// Cancels pole-zero pairs closer than `tol * max(1, |p|)`, a conjugate
+/// pair together with its conjugate partner.
+fn cancel(zeros: &mut Vec<Complex64>, poles: &mut Vec<Complex64>, tol: f64) {
+    let mut i = 0;
+    while i < zeros.len() {
+        let z = zeros[i];
+        if z.im < 0.0 {
+            i += 1;
+            continue;
+        }
+        let hit = poles.iter().position(|p| {
+            (p - z).norm() <= tol * p.norm().max(1.0) && (p.im == 0.0) == (z.im == 0.0)
+        });
+        match hit {
+            Some(k) => {
+                poles.remove(k);
+                zeros.remove(i);
+                if z.im > 0.0 {
+                    if let Some(kc) = poles.iter().position(|p| {
+                        *p == z.conj() || (p - z.conj()).norm() <= tol * p.norm().max(1.0)
+                    }) {
+                        poles.remove(kc);
+                    }
+                    if let Some(ic) = zeros
+                        .iter()
+                        .position(|q| (q - z.conj()).norm() <= 1e-12 * z.norm().max(1.0))
+                    {
+                        zeros.remove(ic);
+                    }
+                }
+                i = 0;
+            }
+            None => i += 1,
+        }
+    }
+}
+
+fn char_poly(a: &DMatrix<f64>) -> Result<(Polynomial, Vec<Complex64>), AircraftError> {
+    let roots = clean_roots(a.complex_eigenvalues().iter().copied().collect());
+    Ok((Polynomial::from_roots(&roots, 1.0)?, roots))
+}
+
+/// Linearises at the current (trimmed) state with JSBSim's
+/// `FGLinearization` and returns the pitch model.
+///
+/// # Formula
+/// ```text
+/// x = (Vt, alpha, theta, q, rpm_i, h),  u = elevator-cmd-norm,  y = q
+/// G(s) = c (sI - A)^-1 b = [det(sI - A + b c) - det(sI - A)] / det(sI - A)
+/// ```
+/// Pole-zero pairs closer than 1e-3 (relative to `max(1, |p|)`) are
+/// cancelled (the altitude, heading-free and propeller modes that `q` does
+/// not see). The short period is the complex pole pair of largest modulus,
+/// the phugoid the other one.
+///
+/// # Errors
+/// [`AircraftError::MissingLinearizationSignal`] when `Q`, `Alpha`, ... or
+/// `DeCmd` is missing; wrapper and toolbox errors.
+pub fn linearize_pitch(fdm: &mut Fdm) -> Result<PitchModel, AircraftError> {
+    let lin = fdm.linearize()?;
+    let mut idx = Vec::new();
+    for name in LONGITUDINAL {
+        idx.push(
+            lin.state_index(name)
+                .ok_or(AircraftError::MissingLinearizationSignal {
+                    kind: "state",
+                    name,
+                })?,
+        );
+    }
+    for name in OPTIONAL {
+        if let Some(i) = lin.state_index(name) {
+            idx.push(i);
+        }
+    }
+    let de = lin
+        .input_index("DeCmd")
+        .ok_or(AircraftError::MissingLinearizationSignal {
+            kind: "input",
+            name: "DeCmd",
+        })?;
+    let n = idx.len();
+    let a = DMatrix::from_fn(n, n, |i, j| lin.a[(idx[i], idx[j])]);
+    let b = DMatrix::from_fn(n, 1, |i, _| lin.b[(idx[i], de)]);
+    // Output q: the fourth kept state.
+    let c = DMatrix::from_fn(1, n, |_, j| if j == 3 { 1.0 } else { 0.0 });
+    let (den, mut poles) = char_poly(&a)?;
+    let (closed, _) = char_poly(&(&a - &b * &c))?;
+    let num = (&closed - &den).trimmed(1e-12);
+    let lead = num.leading_coeff();
+    let mut zeros = clean_roots(num.roots()?);
+    cancel(&mut zeros, &mut poles, 1e-3);
+    let full = TransferFunction::new(
+        Polynomial::from_roots(&zeros, lead)?,
+        Polynomial::from_roots(&poles, 1.0)?,
+        0.0,
+    )?;
+
+    let poles = full.poles()?;
+    let mut complex: Vec<Complex64> = poles.iter().copied().filter(|p| p.im > 0.0).collect();
+    complex.sort_by(|x, y| y.norm().total_cmp(&x.norm()));
+    let sp = *complex.first().ok_or_else(|| {
+        AircraftError::Invalid(format!(
+            "no oscillatory short period in the linearisation (poles {poles:?})"
+        ))
+    })?;
+    let (omega_ph_rad_s, zeta_ph) = complex
+        .get(1)
+        .map(|p| (p.norm(), -p.re / p.norm()))
+        .unwrap_or((f64::NAN, f64::NAN));
+    let zeros = full.zeros()?;
+    let zero = zeros
+        .iter()
+        .filter(|z| z.im == 0.0)
+        .max_by(|x, y| x.norm().total_cmp(&y.norm()))
+        .map(|z| z.re)
+        .ok_or_else(|| AircraftError::Invalid(format!("no real zero in q/de (zeros {zeros:?})")))?;
+    let omega = sp.norm();
+    let zeta = -sp.re / omega;
+    // High-frequency gain of the full model: lead = num leading / den leading
+    // over relative degree 1, i.e. q/de -> lead / s.
+    let lead = full.num().coeff(full.den().degree() - 1) / full.den().leading_coeff();
+    let gain = -lead * zero / (omega * omega);
+    let short_period = TransferFunction::from_descending(
+        &[lead, -lead * zero],
+        &[1.0, 2.0 * zeta * omega, omega * omega],
+        0.0,
+    )?;
+    Ok(PitchModel {
+        full,
+        short_period,
+        short_period_poles: [sp, sp.conj()],
+        omega_sp_rad_s: omega,
+        zeta_sp: zeta,
+        zero_rad_s: zero,
+        gain,
+        omega_ph_rad_s,
+        zeta_ph,
+    })
+}

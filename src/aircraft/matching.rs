@@ -1,0 +1,381 @@
+//! From the identified pitch dynamics to aerodynamic and inertial values.
+//!
+//! # Derivation
+//!
+//! Short-period approximation at constant speed, level flight, body axes
+//! through the CG, aerodynamic reference point at the CG, thrust line through
+//! the CG (so thrust adds no pitching moment), elevon command `d` normalised
+//! to -1..1:
+//!
+//! ```text
+//! alpha' = Za alpha + q + Zd d          q' = Ma alpha + Mq q + Md d
+//! Za = -(qbar S CL_a + T) / (m V)       Zd = -qbar S CL_d / (m V)
+//! Ma = qbar S c Cm_a / Iyy              Mq = qbar S c (c / 2V) Cm_q / Iyy
+//! Md = qbar S c Cm_d / Iyy
+//! q/d = (Md s + Ma Zd - Za Md) / (s^2 - (Za + Mq) s + Za Mq - Ma)
+//! ```
+//!
+//! Matching `q/d` to `(b1 s + b0)/(s^2 + a1 s + a0)` (eq. (1), delay-free:
+//! `b1 = -106.2`, `b0 = 677`, `a1 = 13.69`, `a0 = 416.7`) gives four
+//! equations in five aerodynamic-inertial unknowns; `Za` is not free, it
+//! follows from the planform (DATCOM lift slope), the mass and the trim
+//! speed. Then, in this order:
+//!
+//! ```text
+//! Mq = -a1 - Za                 (pitch damping takes what the lift does not)
+//! Ma = Za Mq - a0               (short-period stiffness)
+//! Md = b1                       (initial pitch acceleration per command)
+//! Zd = (b0 + Za Md) / Ma        (elevon lift that puts the zero where it is)
+//! zero = Za - Ma Zd / Md = Za (1 - SM / l_d)
+//! ```
+//!
+//! where `SM = -Cm_a/CL_a` is the static margin and `l_d = -Cm_d/CL_d` the
+//! arm (in chords, behind the CG) at which the elevon's lift acts. A right
+//! half-plane zero needs `SM > l_d`: the elevon's lift must act closer to the
+//! CG than the neutral point is. The static margin is a design choice
+//! (14 % MAC, usual for a flying wing); with it, `Iyy = Cm_a qbar S c / Ma`
+//! and `Cm_q`, `Cm_d`, `CL_d` follow.
+//!
+//! Both hypotheses share the planform, mass, inertia, `Cm_a`, `Cm_q` and
+//! `Cm_d`; they differ only in the elevon's lift and in the command sign:
+//! - **identified**: `Md = b1 = -106.2` (positive command = trailing edge
+//!   down), so `CL_d` comes out near 0.5 `CL_a` per unit command acting
+//!   about 0.09 chord behind the CG: an unusually strong, unusually far
+//!   forward lifting elevon. That is what a +6.37 rad/s airframe zero takes.
+//! - **physical**: the mirror-image airframe `K (1 + s/z)/(...)` with
+//!   `z = 6.37`, i.e. `Md = -b1` (positive command = trailing edge up, the
+//!   usual "pull" convention), a small negative elevon lift, and the
+//!   difference to `Q_d` in the command path as the all-pass
+//!   `(1 - s/z)/(1 + s/z)` (`2 atan(w/z)` of lag), so airframe times lag is
+//!   `Q_d` exactly.
+//!
+//! The phugoid is not in the short-period model. Its tail lifts the
+//! magnitude at 2 rad/s by about 1 dB at 18 m/s, so [`crate::aircraft::refine`]
+//! corrects the four fitted coefficients on JSBSim's full linearisation.
+
+use serde::Serialize;
+
+use super::geometry::{isa_density_kg_m3, Planform, G0_M_S2};
+use super::{AircraftError, PlantHypothesis};
+use crate::lti::TransferFunction;
+
+/// The delay-free second-order target `(b1 s + b0)/(s^2 + a1 s + a0)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ShortPeriodTarget {
+    /// Numerator coefficient of `s`, rad/s per unit command.
+    pub b1: f64,
+    /// Numerator constant, rad/s^2 per unit command.
+    pub b0: f64,
+    /// Denominator coefficient of `s`, 1/s (`2 zeta w`).
+    pub a1: f64,
+    /// Denominator constant, 1/s^2 (`w^2`).
+    pub a0: f64,
+}
+
+impl ShortPeriodTarget {
+    /// Reads the target from a (possibly delayed) strictly proper
+    /// first-over-second-order transfer function; the delay is dropped.
+    ///
+    /// # Errors
+    /// [`AircraftError::Invalid`] when the orders are not 1 and 2.
+    pub fn from_tf(g: &TransferFunction) -> Result<Self, AircraftError> {
+        let n = g.num().coeffs();
+        let d = g.den().coeffs();
+        if d.len() != 3 || n.len() != 2 || d[2] == 0.0 {
+            return Err(AircraftError::Invalid(format!(
+                "the target must be (b1 s + b0)/(s^2 + a1 s + a0); got numerator degree {} and denominator degree {}",
+                n.len().saturating_sub(1),
+                d.len().saturating_sub(1)
+            )));
+        }
+        Ok(Self {
+            b1: n[1] / d[2],
+            b0: n[0] / d[2],
+            a1: d[1] / d[2],
+            a0: d[0] / d[2],
+        })
+    }
+    /// Short-period natural frequency, rad/s.
+    pub fn omega_rad_s(&self) -> f64 {
+        self.a0.sqrt()
+    }
+    /// Short-period damping ratio.
+    pub fn zeta(&self) -> f64 {
+        self.a1 / (2.0 * self.a0.sqrt())
+    }
+    /// Numerator zero `-b0/b1`, rad/s (positive: right half-plane).
+    pub fn zero_rad_s(&self) -> f64 {
+        -self.b0 / self.b1
+    }
+    /// DC gain `b0/a0`, rad/s per unit command.
+    pub fn dc_gain(&self) -> f64 {
+        self.b0 / self.a0
+    }
+}
+
+/// Design choices that the paper does not fix (each justified where used).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MatchChoices {
+    /// Trim speed the identified model is taken to belong to, m/s.
+    pub trim_speed_m_s: f64,
+    /// Trim altitude above sea level, m.
+    pub altitude_m: f64,
+    /// Mass, kg ([Paper, sec. 3]).
+    pub mass_kg: f64,
+    /// Static margin, fraction of the MAC.
+    pub static_margin: f64,
+    /// Elevon travel for a unit command, rad.
+    pub elevon_max_rad: f64,
+    /// Zero-alpha lift coefficient (reflexed section, washout).
+    pub cl0: f64,
+}
+
+impl Default for MatchChoices {
+    fn default() -> Self {
+        Self {
+            trim_speed_m_s: super::NOMINAL_SPEED_M_S,
+            altitude_m: super::TRIM_ALTITUDE_M,
+            mass_kg: 0.85,
+            static_margin: 0.14,
+            elevon_max_rad: 20f64.to_radians(),
+            cl0: 0.05,
+        }
+    }
+}
+
+/// Dimensional short-period derivatives at the trim point (SI, 1/s, 1/s^2).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ShortPeriodDerivatives {
+    /// `Z_alpha`, 1/s.
+    pub z_alpha: f64,
+    /// `Z_delta`, 1/s per unit command.
+    pub z_delta: f64,
+    /// `M_alpha`, 1/s^2.
+    pub m_alpha: f64,
+    /// `M_q`, 1/s.
+    pub m_q: f64,
+    /// `M_delta`, 1/s^2 per unit command.
+    pub m_delta: f64,
+}
+
+impl ShortPeriodDerivatives {
+    /// The transfer function `q/d` of the short-period model.
+    ///
+    /// # Errors
+    /// From [`TransferFunction::from_descending`].
+    pub fn q_over_delta(&self) -> Result<TransferFunction, AircraftError> {
+        Ok(TransferFunction::from_descending(
+            &[
+                self.m_delta,
+                self.m_alpha * self.z_delta - self.z_alpha * self.m_delta,
+            ],
+            &[
+                1.0,
+                -(self.z_alpha + self.m_q),
+                self.z_alpha * self.m_q - self.m_alpha,
+            ],
+            0.0,
+        )?)
+    }
+}
+
+/// All coefficients of one airframe (per rad of elevon deflection, trailing
+/// edge down positive, unless stated).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct AeroCoefficients {
+    /// Lift at zero alpha.
+    pub cl0: f64,
+    /// Lift slope, per rad.
+    pub cl_alpha: f64,
+    /// Zero-lift drag.
+    pub cd0: f64,
+    /// Induced-drag factor.
+    pub k_induced: f64,
+    /// Pitching moment at zero alpha and elevon (reflex), about the CG.
+    pub cm0: f64,
+    /// Static stability `Cm_alpha`, per rad.
+    pub cm_alpha: f64,
+    /// Pitch damping `Cm_q` (per `q c / 2V`).
+    pub cm_q: f64,
+    /// Elevon lift, per rad (symmetric deflection).
+    pub cl_de: f64,
+    /// Elevon pitching moment, per rad (symmetric deflection).
+    pub cm_de: f64,
+    /// Elevon drag, per rad^2.
+    pub cd_de2: f64,
+    /// Side force due to sideslip, per rad.
+    pub cy_beta: f64,
+    /// Dihedral effect (sweep + winglets), per rad.
+    pub cl_beta: f64,
+    /// Roll damping (per `p b / 2V`).
+    pub cl_p: f64,
+    /// Roll due to yaw rate (per `r b / 2V`).
+    pub cl_r: f64,
+    /// Roll per rad of antisymmetric elevon.
+    pub cl_da: f64,
+    /// Weathercock stability (winglets), per rad.
+    pub cn_beta: f64,
+    /// Yaw due to roll rate (per `p b / 2V`).
+    pub cn_p: f64,
+    /// Yaw damping (per `r b / 2V`).
+    pub cn_r: f64,
+    /// Adverse yaw per rad of antisymmetric elevon.
+    pub cn_da: f64,
+    /// Stall angle, rad (linear lift below it).
+    pub alpha_stall_rad: f64,
+    /// Negative stall angle, rad.
+    pub alpha_stall_neg_rad: f64,
+}
+
+/// The complete airframe of one hypothesis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Airframe {
+    /// Which hypothesis.
+    pub hypothesis: PlantHypothesis,
+    /// Planform.
+    pub planform: Planform,
+    /// The design choices used.
+    pub choices: MatchChoices,
+    /// Aerodynamic coefficients.
+    pub aero: AeroCoefficients,
+    /// Sign from the pitch command to the symmetric elevon deflection
+    /// (+1: positive command = trailing edge down).
+    pub pitch_sign: f64,
+    /// Roll inertia, kg m^2.
+    pub ixx_kg_m2: f64,
+    /// Pitch inertia, kg m^2 (derived).
+    pub iyy_kg_m2: f64,
+    /// Yaw inertia, kg m^2.
+    pub izz_kg_m2: f64,
+    /// CG behind the root leading edge, m.
+    pub x_cg_m: f64,
+    /// Maximum shaft power of each of the two motors, W.
+    pub motor_power_w: f64,
+    /// Dimensional derivatives at the trim point (from the derivation).
+    pub derivatives: ShortPeriodDerivatives,
+    /// Trim alpha of the derivation, rad.
+    pub alpha_trim_rad: f64,
+}
+
+impl Airframe {
+    /// Elevon lift arm behind the CG, chords: `-Cm_d / CL_d`.
+    pub fn elevon_arm_chords(&self) -> f64 {
+        -self.aero.cm_de / self.aero.cl_de
+    }
+    /// Static margin, chords: `-Cm_a / CL_a`.
+    pub fn static_margin(&self) -> f64 {
+        -self.aero.cm_alpha / self.aero.cl_alpha
+    }
+    /// Pitch radius of gyration, m.
+    pub fn pitch_radius_of_gyration_m(&self) -> f64 {
+        (self.iyy_kg_m2 / self.choices.mass_kg).sqrt()
+    }
+}
+
+/// The airframe zero each hypothesis is built for: the identified one as
+/// identified, the physical one mirrored into the left half-plane.
+fn airframe_target(target: &ShortPeriodTarget, h: PlantHypothesis) -> ShortPeriodTarget {
+    match h {
+        PlantHypothesis::Identified => *target,
+        PlantHypothesis::Physical => ShortPeriodTarget {
+            b1: -target.b1,
+            ..*target
+        },
+    }
+}
+
+/// Derives one airframe from the target by the short-period relations (see
+/// the module documentation).
+///
+/// # Errors
+/// [`AircraftError::Invalid`] when the relations give a non-physical result
+/// (negative inertia, no stable static margin, non-finite values).
+pub fn derive_airframe(
+    target: &ShortPeriodTarget,
+    hypothesis: PlantHypothesis,
+    planform: &Planform,
+    choices: &MatchChoices,
+) -> Result<Airframe, AircraftError> {
+    let t = airframe_target(target, hypothesis);
+    let v = choices.trim_speed_m_s;
+    let m = choices.mass_kg;
+    let rho = isa_density_kg_m3(choices.altitude_m);
+    let qbar = 0.5 * rho * v * v;
+    let s = planform.area_m2();
+    let c = planform.mac_m();
+    let cl_alpha = planform.lift_slope_per_rad();
+    let k = planform.induced_drag_factor();
+    let cl_trim = m * G0_M_S2 / (qbar * s);
+    let cd_trim = planform.cd0 + k * cl_trim * cl_trim;
+    let thrust_n = qbar * s * cd_trim;
+    let alpha_trim_rad = (cl_trim - choices.cl0) / cl_alpha;
+    // Short-period relations, solved in order (module docs).
+    let z_alpha = -(qbar * s * cl_alpha + thrust_n) / (m * v);
+    let m_q = -t.a1 - z_alpha;
+    let m_alpha = z_alpha * m_q - t.a0;
+    let m_delta = t.b1;
+    let z_delta = (t.b0 + z_alpha * m_delta) / m_alpha;
+    let cm_alpha = -choices.static_margin * cl_alpha;
+    let iyy = cm_alpha * qbar * s * c / m_alpha;
+    if !(iyy.is_finite() && iyy > 0.0) || m_q >= 0.0 {
+        return Err(AircraftError::Invalid(format!(
+            "short-period relations give Iyy = {iyy} kg m^2 and M_q = {m_q} 1/s at {v} m/s: \
+             no statically stable, damped airframe has these dynamics (raise the trim speed)"
+        )));
+    }
+    let cm_q = m_q * iyy / (qbar * s * c * c / (2.0 * v));
+    let sign = match hypothesis {
+        PlantHypothesis::Identified => 1.0,
+        PlantHypothesis::Physical => -1.0,
+    };
+    // Per unit command, then per rad of trailing-edge-down deflection.
+    let cm_d_cmd = m_delta * iyy / (qbar * s * c);
+    let cl_d_cmd = -z_delta * m * v / (qbar * s);
+    let per_rad = 1.0 / (sign * choices.elevon_max_rad);
+    let aero = AeroCoefficients {
+        cl0: choices.cl0,
+        cl_alpha,
+        cd0: planform.cd0,
+        k_induced: k,
+        cm0: -cm_alpha * alpha_trim_rad,
+        cm_alpha,
+        cm_q,
+        cl_de: cl_d_cmd * per_rad,
+        cm_de: cm_d_cmd * per_rad,
+        cd_de2: 0.3,
+        // Lateral: swept wing with winglets (see the match report).
+        cy_beta: -0.30,
+        cl_beta: -0.10,
+        cl_p: -0.45,
+        cl_r: 0.08,
+        cl_da: 0.25,
+        cn_beta: 0.045,
+        cn_p: -0.04,
+        cn_r: -0.06,
+        cn_da: -0.01,
+        alpha_stall_rad: 11f64.to_radians(),
+        alpha_stall_neg_rad: (-9f64).to_radians(),
+    };
+    let x_cg_m = planform.neutral_point_x_m() - choices.static_margin * c;
+    let ixx = 0.040;
+    Ok(Airframe {
+        hypothesis,
+        planform: *planform,
+        choices: *choices,
+        aero,
+        pitch_sign: sign,
+        ixx_kg_m2: ixx,
+        iyy_kg_m2: iyy,
+        izz_kg_m2: ixx + iyy,
+        x_cg_m,
+        motor_power_w: 120.0,
+        derivatives: ShortPeriodDerivatives {
+            z_alpha,
+            z_delta,
+            m_alpha,
+            m_q,
+            m_delta,
+        },
+        alpha_trim_rad,
+    })
+}
