@@ -42,6 +42,10 @@ use crate::lti::{
 pub struct Scenario {
     /// Pitch reference step, rad (pi/6).
     pub reference_rad: f64,
+    /// Time of the reference step, s (0 in the paper's text; 0.1 s is the
+    /// reading that reproduces the printed `T_zc` and `T_s` of IMC-i, LS-i
+    /// and PFCD, see `results/table2.md`).
+    pub reference_time_s: f64,
     /// Rate-channel disturbance `eta`, rad/s (-0.05; 0 disables).
     pub eta_rad_s: f64,
     /// Onset of `eta`, s (3.5).
@@ -61,6 +65,7 @@ impl Default for Scenario {
         let r = std::f64::consts::FRAC_PI_6;
         Scenario {
             reference_rad: r,
+            reference_time_s: 0.0,
             eta_rad_s: -0.05,
             eta_time_s: 3.5,
             rho_rad: -0.2 * r,
@@ -187,9 +192,14 @@ pub fn simulate_with_actuator(
             0.0
         };
         let rho = if t >= sc.rho_time_s { sc.rho_rad } else { 0.0 };
+        let r = if t >= sc.reference_time_s {
+            sc.reference_rad
+        } else {
+            0.0
+        };
         let q = q_blk.output(0.0) + eta;
         let theta = th_blk.output(0.0) + eta_int + rho;
-        let u = law.step(sc.reference_rad, theta, q, &mut actuator);
+        let u = law.step(r, theta, q, &mut actuator);
         let LawSignals { rate_command, .. } = law.signals();
         q_blk.advance(u);
         th_blk.advance(u);

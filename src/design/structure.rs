@@ -347,10 +347,11 @@ impl<B: Block> SchemeLaw<B> {
         self.outer_feedback.reset();
         if let Some(i) = &mut self.inner {
             i.feedback.reset();
-            for b in [&mut i.prefilter, &mut i.feedforward, &mut i.compensator] {
-                if let Some(b) = b {
-                    b.reset();
-                }
+            for b in [&mut i.prefilter, &mut i.feedforward, &mut i.compensator]
+                .into_iter()
+                .flatten()
+            {
+                b.reset();
             }
             if let Some((q, m)) = &mut i.imc {
                 q.reset();
