@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use imcpitch::design::linear::{table1_row, Table1Row};
 use imcpitch::design::models::{identified_qd, model_version, ModelVersion};
-use imcpitch::lti::{bode, logspace, step_response};
+use imcpitch::lti::{bode, logspace, step_response, Factor, TransferFunction};
 use imcpitch::report::{
     bode_plot, fmt_sig, line_plot, write_atomic, write_csv_atomic, BodeCurve, BodePlot, LinePlot,
     MarkdownTable, Series,
@@ -114,16 +114,36 @@ crossings of 10 % and 90 % (MATLAB/python-control stepinfo); PM and GM of the un
 loop L = G ('pitch rate feedback closure'), exact delay, PM in [-180, 180) at the gain crossover, GM \
 at the phase crossover with the smallest |GM dB| (closest to instability). The versions are built \
 from the identified polynomials of eq. (1), overall delay = 0.0632 + 106.2/677 = 0.22007 s.\n\n\
-Where the print is not reproduced: Qds2 is printed '111 US' but 111 % is its OVERSHOOT (its undershoot is \
-240 %); Qds1's GM 0.506 dB is reproduced with the delay 0.0632 + 0.1569 = 0.2201 s (rounded zero time \
-constant), ours with 0.22007 s gives 0.509 dB; Qdp2 T_s 0.822 (ours 0.812) and Qds4 Ts 0.88 (ours 0.8796, \
-rounding) are the only other differences above the printed precision.";
+The paper mixes two coefficient sets: the Pade rows (OS 77.8 / 84.4 / 84.8) match the identified \
+polynomials, while Qd's OS 84.6 and Qds1's OS 32.6 match the 4-digit time-constant print of eq. (1) \
+(last column). Where the print is not reproduced by either: Qds2 is printed '111 US' but 111 % is its \
+OVERSHOOT (its undershoot is 240 %); Qds1's GM 0.506 dB needs the delay 0.0632 + 0.1569 = 0.2201 s (rounded \
+zero time constant; ours 0.0632 + 106.2/677 = 0.22007 s gives 0.509 dB); Qdp2 T_s printed 0.822, both \
+readings give 0.812 (= Qd, Qdp3; likely a typo). US % is not printed (the table has one OS/US column).";
 
 /// Runs `imcpitch models`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let qd = identified_qd()?;
     let mut rows = Vec::new();
-    let mut md = MarkdownTable::new(["model", "quantity", "ours", "paper", "difference"]);
+    let mut md = MarkdownTable::new([
+        "model",
+        "quantity",
+        "ours",
+        "paper",
+        "difference",
+        "ours, rounded eq. (1)",
+    ]);
+    // The second reading: Q_d rebuilt from the 4-digit time-constant print of eq. (1).
+    let rounded = TransferFunction::from_time_constants(
+        1.6247,
+        &[Factor::First { t_s: -0.1569 }],
+        &[Factor::Second {
+            a_s: 0.0329,
+            b_s2: 0.0024,
+        }],
+        0,
+        0.0632,
+    )?;
     let names = [
         "os_pct",
         "us_pct",
@@ -141,6 +161,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let g = model_version(&qd, *v)?;
         let r = table1_row(&g).with_context(|| format!("Table 1 row {v}"))?;
         let ours = vals(&r);
+        let alt = vals(&table1_row(&model_version(&rounded, *v)?)?);
         let paper = PAPER[i].1;
         for k in 0..8 {
             md.push_row([
@@ -149,6 +170,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                 fmt_sig(ours[k], 4),
                 fmt_sig(paper[k], 4),
                 fmt_sig(ours[k] - paper[k], 3),
+                fmt_sig(alt[k], 4),
             ]);
         }
         rows.push(Row {
