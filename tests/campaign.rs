@@ -483,3 +483,71 @@ fn measured_delay_margin_matches_linear_prediction_on_the_linear_plant() {
     let (pl, pn) = (out.linear_plant.pm_deg, out.nonlinear.pm_deg);
     assert!((pn - pl).abs() <= 5.0, "phase margin {pn} vs {pl} deg");
 }
+
+// ---- on the JSBSim aircraft -------------------------------------------
+
+const JSBSIM_SPEC: &str = r#"
+name = "jsbsim-small"
+seed = 11
+sampling = "grid"
+schemes = ["imc-i"]
+plants = ["identified"]
+[flight]
+scenario = "small"
+duration_s = 6.0
+throttle = "airspeed-hold"
+[dispersions]
+speed_m_s = { values = [16.0, 20.0] }
+delay_s = { values = [0.05, 0.09] }
+[margins]
+enabled = true
+gain_iterations = 2
+delay_iterations = 3
+frequency_points = 3
+"#;
+
+/// JSBSim runs are deterministic per run whatever the thread count (one
+/// executive per run, JSBSim's random generator seeded from the run).
+#[test]
+fn jsbsim_campaign_is_thread_count_invariant() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(tmp.path(), "jsb.toml", JSBSIM_SPEC);
+    let (d1, d2) = (tmp.path().join("t1"), tmp.path().join("t2"));
+    campaign(&spec, &d1, &["--threads", "1"]);
+    campaign(&spec, &d2, &["--threads", "2"]);
+    let a = std::fs::read(d1.join(FINAL_CSV)).unwrap();
+    assert_eq!(a, std::fs::read(d2.join(FINAL_CSV)).unwrap());
+    let text = String::from_utf8(a).unwrap();
+    assert_eq!(text.lines().count(), 1 + 4);
+    assert!(!text.contains(",failed,"), "{text}");
+}
+
+/// The issue's check: at the nominal speed (18 m/s) and a small amplitude
+/// (0.05 rad probe steps, alpha moves by under 1 deg, so the aircraft stays
+/// in its linear regime), the delay margin measured in the JSBSim loop
+/// agrees with the linear prediction from the JSBSim linearisation at the
+/// same trim and delay. Tolerance 10 % of the prediction, as on the linear
+/// plant (digital 200 Hz autopilot, detector bias, bisection resolution:
+/// see `measured_delay_margin_matches_linear_prediction_on_the_linear_plant`);
+/// the linearisation adds no budget of its own at this amplitude.
+#[test]
+fn measured_delay_margin_matches_jsbsim_linearisation_at_nominal_speed() {
+    let text = JSBSIM_SPEC
+        .replace("speed_m_s = { values = [16.0, 20.0] }", "speed_m_s = 18.0")
+        .replace("delay_s = { values = [0.05, 0.09] }", "delay_s = 0.0632")
+        .replace("delay_iterations = 3", "delay_iterations = 7");
+    let spec = CampaignSpec::from_toml(&text, "dm.toml").unwrap();
+    let eval = imcpitch::campaign::FlightEvaluator::new(&spec, "dm.toml").unwrap();
+    let run = imcpitch::campaign::expand(&spec).remove(0);
+    let out = eval.evaluate(&run);
+    assert!(out.failure.is_none(), "{:?}", out.failure);
+    let (lin, nl) = (out.linear_plant.dm_s, out.nonlinear.dm_s);
+    assert!(lin.is_finite() && lin > 0.0, "linear delay margin {lin}");
+    let tol = 0.10 * lin;
+    assert!(
+        (nl - lin).abs() <= tol,
+        "measured {nl} s vs linearisation {lin} s (tolerance {tol} s); note: {}",
+        out.note
+    );
+    assert!(out.max_alpha_rad.is_finite());
+}

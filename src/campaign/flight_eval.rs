@@ -65,15 +65,19 @@ use num_complex::Complex64;
 
 use super::plan::RunParams;
 use super::record::{Margins, RunEvaluator, RunOutcome};
-use super::spec::{CampaignSpec, FlightSpec, MarginSpec, PlantName, ScenarioName, SchemeName};
+use super::spec::{
+    CampaignSpec, FlightSpec, MarginSpec, PlantName, ScenarioName, SchemeName, ThrottleName,
+};
 use super::CampaignError;
+use crate::aircraft::{self, PlantHypothesis};
 use crate::autopilot::{ActuatorConfig, Autopilot, AutopilotConfig, SensorConfig};
 use crate::design::linear::{table2_metrics, Table2Window, TABLE2_BAND};
 use crate::design::structure::loop_at_plant_input;
 use crate::design::{design_scheme, DesignParameters, Scheme, SchemeDesign};
 use crate::flight::{
-    fly_with, FlightOptions, Gust, Injection, LinearPlant, LoopBreak, Plant, Reference, Scenario,
-    ScenarioKind, Sine, Trace, Turbulence, TurbulenceModel,
+    fly_with, FlightOptions, Gust, Injection, JsbsimConfig, JsbsimPlant, LinearPlant, LoopBreak,
+    Plant, Reference, Scenario, ScenarioKind, Sine, ThrottleMode, Trace, Turbulence,
+    TurbulenceModel,
 };
 use crate::lti::{all_margins, FreqResponse, TransferFunction};
 
@@ -449,10 +453,46 @@ impl FlightEvaluator {
                     .map_err(|e| e.to_string())?;
                 Ok((Box::new(plant), lin))
             }
-            PlantName::Identified | PlantName::Physical => Err(format!(
-                "the JSBSim plant ({}) is not available in this build",
-                p.plant.id()
-            )),
+            PlantName::Identified | PlantName::Physical => {
+                let hypothesis = if p.plant == PlantName::Identified {
+                    PlantHypothesis::Identified
+                } else {
+                    PlantHypothesis::Physical
+                };
+                let k_e = 1.0 + p.elevon_effectiveness_pct / 100.0;
+                let cfg = JsbsimConfig {
+                    hypothesis,
+                    speed_m_s: p.speed_m_s,
+                    delay_s: p.delay_s,
+                    rate_hz: self.flight.jsbsim_rate_hz,
+                    throttle: match self.flight.throttle {
+                        ThrottleName::HoldTrim => ThrottleMode::HoldTrim,
+                        ThrottleName::AirspeedHold => ThrottleMode::airspeed_hold(),
+                    },
+                    elevon_effectiveness: k_e,
+                    seed: p.seed,
+                };
+                let mut plant = JsbsimPlant::new(&cfg).map_err(|e| format!("JSBSim plant: {e}"))?;
+                // FGLinearization at the plant's own trim point: q per unit
+                // elevator-cmd-norm of the full longitudinal model, times the
+                // elevon effectiveness, behind the hypothesis's command-path
+                // lag, with the run's delay.
+                let pitch = aircraft::linearize_pitch(plant.fdm_mut())
+                    .map_err(|e| format!("linearisation: {e}"))?;
+                let mut lin = pitch
+                    .full
+                    .series(&TransferFunction::gain(k_e).map_err(|e| e.to_string())?);
+                if let Some(lag) =
+                    aircraft::command_path_lag(hypothesis).map_err(|e| e.to_string())?
+                {
+                    lin = lin.series(&lag);
+                }
+                let lin = lin
+                    .rational_part()
+                    .with_delay(p.delay_s)
+                    .map_err(|e| e.to_string())?;
+                Ok((Box::new(plant), lin))
+            }
         }
     }
 
@@ -805,17 +845,6 @@ impl FlightEvaluator {
             evaluator: "flight",
             message,
         };
-        for (i, plant) in spec.plants.iter().enumerate() {
-            if *plant != PlantName::Linear {
-                return Err(unsupported(
-                    &format!("plants[{i}]"),
-                    format!(
-                        "the JSBSim plant `{}` is not available in this build yet",
-                        plant.id()
-                    ),
-                ));
-            }
-        }
         let d = &spec.dispersions;
         let nonzero =
             |a: &super::spec::Axis| a.grid_values().iter().any(|v| *v != 0.0) || a.is_swept();
@@ -823,17 +852,17 @@ impl FlightEvaluator {
             ("mass_pct", &d.mass_pct),
             ("iyy_pct", &d.iyy_pct),
             ("cg_pct", &d.cg_pct),
-            ("elevon_effectiveness_pct", &d.elevon_effectiveness_pct),
         ] {
             if nonzero(axis) {
                 return Err(unsupported(
                     &format!("dispersions.{name}"),
-                    "airframe dispersions need the JSBSim plant's mass/inertia/CG/effectiveness hooks, which this build lacks (rejected, not ignored)".into(),
+                    "mass, Iyy and CG dispersions need hooks in the JSBSim plant that it does not have yet (rejected, not ignored)".into(),
                 ));
             }
         }
         if spec.plants.contains(&PlantName::Linear) {
             for (name, axis) in [
+                ("elevon_effectiveness_pct", &d.elevon_effectiveness_pct),
                 ("turbulence_severity", &d.turbulence_severity),
                 ("turbulence_w20_m_s", &d.turbulence_w20_m_s),
                 ("gust_m_s", &d.gust_m_s),
@@ -841,7 +870,7 @@ impl FlightEvaluator {
                 if nonzero(axis) {
                     return Err(unsupported(
                         &format!("dispersions.{name}"),
-                        "the linear plant has no wind input (use a JSBSim plant)".into(),
+                        "the linear plant has no wind input and no elevon-effectiveness scale (use a JSBSim plant)".into(),
                     ));
                 }
             }

@@ -18,6 +18,7 @@
 //! duration_s = 6.0
 //! autopilot_rate_hz = 200.0
 //! jsbsim_rate_hz = 1000.0
+//! throttle = "hold-trim"        # hold-trim | airspeed-hold (JSBSim plants)
 //!
 //! [dispersions]                 # each: a number, {value}, {values=[..]}, or {min,max[,points]}
 //! speed_m_s = { min = 12.0, max = 25.0, points = 6 }
@@ -274,6 +275,21 @@ pub struct FlightSpec {
     /// JSBSim integration rate (Hz); also the linear plant's step.
     #[serde(default = "default_fdm_rate")]
     pub jsbsim_rate_hz: f64,
+    /// Throttle law of the JSBSim plant.
+    #[serde(default)]
+    pub throttle: ThrottleName,
+}
+
+/// Throttle law of the JSBSim plant (the linear plant has none).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ThrottleName {
+    /// Throttle held at its trim value (a constant-thrust flight, as the
+    /// identified model's experiment).
+    #[default]
+    HoldTrim,
+    /// The flight module's PI airspeed hold on the throttle.
+    AirspeedHold,
 }
 
 fn default_ap_rate() -> f64 {
