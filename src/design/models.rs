@@ -256,11 +256,16 @@ impl IntegratingDelayModel {
 /// Eq. (15): `Theta_d ~ k'_1 e^{-theta'_1 s}/s`.
 ///
 /// The RHP zero goes into the delay (`(1 - T_z s) ~ e^{-T_z s}`), the
-/// second-order factor `(tau^2 s^2 + 2 zeta tau s + 1)` is replaced by
-/// `(tau s + 1)^2` with the same `tau = sqrt(b)`, and for the integrating
-/// process both lags `tau` are absorbed: half of one into the delay and the
-/// rest by the integrator-dominant SIMC reading ([Paper, sec. 5.2]: "tau is
-/// injected as an extra time delay"), i.e. `theta'_1 = theta + T_z + tau`.
+/// second-order factor `(1 + a s + b s^2)` is replaced by `(tau s + 1)^2`
+/// with the same natural frequency, `tau = sqrt(b)` (0.0490 s; paper
+/// 0.05), and that `tau` is "injected as an extra time delay" ([Paper,
+/// sec. 5.2], partially following Skogestad's rules):
+///
+/// # Formula
+/// ```text
+/// theta'_1 = theta + T_z + sqrt(b) = 0.0632 + 0.1569 + 0.0490 = 0.2691 s  (paper 0.27)
+/// k'_1 = G-(0) = 1.6247
+/// ```
 ///
 /// # Errors
 /// [`DesignError::BadModel`] when `G-` of `Q_d` is not `k/(1 + a s + b s^2)`.
