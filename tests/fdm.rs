@@ -80,6 +80,17 @@ fn handles_and_names_agree_in_si() {
 }
 
 #[test]
+fn every_property_constant_exists_and_converts() {
+    let fdm = c172_at_reset01();
+    for name in props::ALL {
+        let h = fdm
+            .handle(name)
+            .unwrap_or_else(|e| panic!("props constant {name}: {e}"));
+        fdm.get(&h).unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+}
+
+#[test]
 fn set_through_handle_round_trips_in_si() {
     let mut fdm = c172_at_reset01();
     let de = fdm.handle(props::ELEVATOR_CMD_NORM).unwrap();
