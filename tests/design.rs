@@ -255,3 +255,79 @@ fn loop_at_plant_input_matches_outer_loop_for_single_loop() {
         assert!((a(w) - b(w)).norm() < 1e-12 * a(w).norm());
     }
 }
+
+#[test]
+fn simulation_matches_the_closed_loop_transfer_function() {
+    // IMC-s and IMC-i on a delay-free plant (Q_ds2): the sample-by-sample law
+    // must give the step response of the closed loop built by the toolbox,
+    // Theta/R = (K_Theta K_pf + K_ff) G_o/(1 + K_Theta G_o). The law's blocks
+    // see a held input, so the error is O(dt): < 2 mrad at 1 kHz and it
+    // shrinks at least 3x at 4 kHz.
+    use imcpitch::lti::step_response;
+    let qd = identified_qd().unwrap();
+    let plant = qds2();
+    let integ = TransferFunction::integrator();
+    for s in [Scheme::ImcS, Scheme::ImcI] {
+        let d = design_scheme(s, &qd, &DesignParameters::default()).unwrap();
+        let b = &d.blocks;
+        let one = TransferFunction::gain(1.0).unwrap();
+        // Inner closed loop q/v and the outer plant G_o = (1/s) q/v.
+        let go = match (&b.inner_feedback, &b.inner_prefilter, &b.inner_feedforward) {
+            (Some(kf), Some(kpf), Some(kff)) => {
+                let cr = kf.series(kpf).parallel(kff).unwrap();
+                plant.feedback(kf).unwrap().series(&cr).series(&integ)
+            }
+            _ => plant.series(&integ),
+        };
+        let kpf_o = b.outer_prefilter.clone().unwrap_or(one.clone());
+        let pre = b
+            .outer_feedback
+            .series(&kpf_o)
+            .parallel(b.outer_feedforward.as_ref().unwrap())
+            .unwrap();
+        let t = go
+            .feedback(&b.outer_feedback)
+            .unwrap()
+            .series(&pre)
+            .minreal(1e-6)
+            .unwrap();
+        let err = |dt_s: f64| {
+            let sc = Scenario {
+                dt_s,
+                duration_s: 3.0,
+                ..Scenario::default()
+            }
+            .without_disturbances();
+            let sim = simulate(&d, &plant, &sc, LawOptions::default()).unwrap();
+            let want = step_response(&t, 3.0, dt_s).unwrap();
+            sim.theta_rad
+                .iter()
+                .zip(&want.y)
+                .map(|(a, w)| (a - sc.reference_rad * w).abs())
+                .fold(0.0, f64::max)
+        };
+        let (e1, e4) = (err(1e-3), err(2.5e-4));
+        assert!(e1 < 2e-3, "{s}: {e1}");
+        assert!(e4 < e1 / 3.0, "{s}: {e1} -> {e4}");
+    }
+}
+
+#[test]
+fn table2_metrics_of_a_known_trace() {
+    // theta = r (1 - e^{-t/tau}): T_s = tau ln(1/0.02), no undershoot, peak -> r.
+    let (r, tau) = (0.5, 0.4);
+    let t: Vec<f64> = (0..=10_000).map(|k| k as f64 * 1e-3).collect();
+    let y: Vec<f64> = t.iter().map(|&t| r * (1.0 - (-t / tau).exp())).collect();
+    let w = Table2Window {
+        reference_rad: r,
+        tracking_end_s: 10.0,
+        disturbance_onsets_s: vec![],
+        band: 0.02,
+    };
+    let m = table2_metrics(&t, &y, &w).unwrap();
+    // Interpolated crossing: exact to O(dt^2) on this smooth trace.
+    assert!((m.ts_s - tau * 50f64.ln()).abs() < 1e-6, "{}", m.ts_s);
+    assert_eq!(m.undershoot_rad, 0.0);
+    assert!(m.rejects_disturbances);
+    assert!(m.ss_error_rad.abs() < 1e-9);
+}
