@@ -1,12 +1,281 @@
-//! `imcpitch fly` (not built yet).
+//! `imcpitch fly`: one scheme on the linear or the JSBSim plant; writes the
+//! trace CSV, a stacked plot and the Table 2 metrics.
 
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+use anyhow::Context;
+use imcpitch::autopilot::{
+    ActuatorConfig, Autopilot, AutopilotConfig, Discretisation, SensorConfig,
+};
+use imcpitch::design::models::identified_qd;
+use imcpitch::design::{design_scheme, DesignParameters, Scheme};
+use imcpitch::flight::{
+    build_plant, flight_metrics, fly_with, trace_plot, FlightMetrics, FlightOptions, JsbsimConfig,
+    LoopBreak, PlantKind, ScenarioKind, ThrottleMode, Trace,
+};
+use imcpitch::report::{fmt_sig, stacked_time_plot, write_json_atomic, MarkdownTable};
+
+/// Options shared by `fly` and `compare`: the plant set-up and the autopilot.
+#[derive(clap::Args, Debug, Clone)]
+pub struct FlightArgs {
+    /// Trim true airspeed, m/s (JSBSim plants).
+    #[arg(long, default_value_t = imcpitch::aircraft::NOMINAL_SPEED_M_S)]
+    pub speed: f64,
+    /// Transport delay of the command path, s.
+    #[arg(long, default_value_t = imcpitch::design::models::QD_DELAY_S)]
+    pub delay: f64,
+    /// Scenario: paper, paper-step, small, doublet, turbulence.
+    #[arg(long, default_value = "paper")]
+    pub scenario: String,
+    /// Autopilot rate, Hz.
+    #[arg(long, default_value_t = imcpitch::autopilot::DEFAULT_RATE_HZ)]
+    pub rate_hz: f64,
+    /// Plant (JSBSim) integration rate, Hz; the linear plant uses the same.
+    #[arg(long, default_value_t = imcpitch::aircraft::DEFAULT_RATE_HZ)]
+    pub plant_rate_hz: f64,
+    /// Tustin pre-warp frequency of the controller blocks, rad/s.
+    #[arg(long)]
+    pub prewarp: Option<f64>,
+    /// Hold airspeed with a PI on the throttle (default: throttle at trim).
+    #[arg(long)]
+    pub airspeed_hold: bool,
+    /// Airspeed-hold proportional gain, throttle per m/s.
+    #[arg(long)]
+    pub speed_kp: Option<f64>,
+    /// Airspeed-hold integral gain, throttle per m.
+    #[arg(long)]
+    pub speed_ki: Option<f64>,
+    /// Elevon command rate limit, normalised units per second.
+    #[arg(long)]
+    pub rate_limit: Option<f64>,
+    /// Pitch-rate sensor noise, standard deviation, rad/s.
+    #[arg(long, default_value_t = 0.0)]
+    pub q_noise: f64,
+    /// Pitch-angle sensor noise, standard deviation, rad.
+    #[arg(long, default_value_t = 0.0)]
+    pub theta_noise: f64,
+    /// Seed of the sensor noise and of JSBSim's turbulence.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+}
+
+impl FlightArgs {
+    /// The autopilot configuration.
+    pub fn autopilot(&self) -> AutopilotConfig {
+        AutopilotConfig {
+            rate_hz: self.rate_hz,
+            discretisation: Discretisation::Tustin {
+                prewarp_rad_s: self.prewarp,
+            },
+            actuator: ActuatorConfig {
+                limit_norm: 1.0,
+                rate_limit_norm_per_s: self.rate_limit,
+            },
+            sensors: SensorConfig {
+                q_noise_std_rad_s: self.q_noise,
+                theta_noise_std_rad: self.theta_noise,
+                ..SensorConfig::default()
+            },
+            seed: self.seed,
+            ..AutopilotConfig::default()
+        }
+    }
+
+    /// The plant configuration.
+    pub fn plant(&self) -> JsbsimConfig {
+        JsbsimConfig {
+            speed_m_s: self.speed,
+            delay_s: self.delay,
+            rate_hz: self.plant_rate_hz,
+            throttle: match ThrottleMode::airspeed_hold() {
+                ThrottleMode::AirspeedHold {
+                    kp_per_m_s,
+                    ki_per_m,
+                } if self.airspeed_hold => ThrottleMode::AirspeedHold {
+                    kp_per_m_s: self.speed_kp.unwrap_or(kp_per_m_s),
+                    ki_per_m: self.speed_ki.unwrap_or(ki_per_m),
+                },
+                _ => ThrottleMode::HoldTrim,
+            },
+            seed: self.seed,
+            ..JsbsimConfig::default()
+        }
+    }
+
+    /// The scenario kind.
+    pub fn scenario_kind(&self) -> anyhow::Result<ScenarioKind> {
+        Ok(self.scenario.parse()?)
+    }
+}
 
 /// Arguments of `imcpitch fly`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Scheme: imc-s, imc-i, ls-i, pfcd.
+    #[arg(long, default_value = "imc-i")]
+    scheme: String,
+    /// Plant: linear, identified, physical.
+    #[arg(long, default_value = "identified")]
+    plant: String,
+    #[command(flatten)]
+    flight: FlightArgs,
+    /// Extra delay at the plant input (loop break), s.
+    #[arg(long, default_value_t = 0.0)]
+    extra_delay: f64,
+    /// Gain multiplier at the plant input (loop break).
+    #[arg(long, default_value_t = 1.0)]
+    gain: f64,
+    /// Output folder.
+    #[arg(long, default_value = "results/fly")]
+    out: PathBuf,
+}
+
+/// One flown scheme on one plant, with its metrics.
+pub struct Flown {
+    /// The trace.
+    pub trace: Trace,
+    /// Its metrics.
+    pub metrics: FlightMetrics,
+}
+
+/// Designs `scheme`, builds `plant`, flies the scenario.
+pub fn fly_one(
+    scheme: Scheme,
+    plant: PlantKind,
+    args: &FlightArgs,
+    loop_break: LoopBreak,
+) -> anyhow::Result<Flown> {
+    let qd = identified_qd()?;
+    let design = design_scheme(scheme, &qd, &DesignParameters::default())
+        .with_context(|| format!("designing {scheme}"))?;
+    let mut ap = Autopilot::new(&design, &args.autopilot())?;
+    let mut p = build_plant(plant, &args.plant())
+        .with_context(|| format!("setting up the {plant} plant"))?;
+    let scenario = args.scenario_kind()?.scenario();
+    let opts = FlightOptions {
+        loop_break,
+        ..FlightOptions::default()
+    };
+    let trace = fly_with(&mut *p, &mut ap, &scenario, &opts)
+        .with_context(|| format!("flying {scheme} on the {plant} plant"))?;
+    let metrics = flight_metrics(&trace, &scenario)?;
+    Ok(Flown { trace, metrics })
+}
+
+/// File stem of a flight.
+pub fn stem(scheme: Scheme, plant: PlantKind, scenario: &str) -> String {
+    format!(
+        "{}_{}_{}",
+        scheme.name().to_ascii_lowercase(),
+        plant.name(),
+        scenario
+    )
+}
+
+/// The metrics as a two-column Markdown table.
+pub fn metrics_table(m: &FlightMetrics) -> MarkdownTable {
+    let mut t = MarkdownTable::new(["metric", "value"]);
+    if let Some(t2) = &m.table2 {
+        t.push_row(["T_s (s)".to_string(), fmt_sig(t2.ts_s, 4)]);
+        t.push_row([
+            "undershoot peak (rad)".to_string(),
+            fmt_sig(t2.undershoot_rad, 3),
+        ]);
+        t.push_row(["overshoot peak (rad)".to_string(), fmt_sig(t2.peak_rad, 4)]);
+        t.push_row(["T_zc (s)".to_string(), fmt_sig(t2.tzc_s, 3)]);
+        t.push_row([
+            "disturbance rejection".to_string(),
+            if t2.rejects_disturbances { "Y" } else { "N" }.to_string(),
+        ]);
+        t.push_row(["s.s. error (rad)".to_string(), fmt_sig(t2.ss_error_rad, 3)]);
+        t.push_row([
+            "final error (rad)".to_string(),
+            fmt_sig(t2.final_error_rad, 3),
+        ]);
+    }
+    t.push_row([
+        "saturation time (s)".to_string(),
+        fmt_sig(m.saturation_time_s, 3),
+    ]);
+    t.push_row([
+        "max |elevon - trim|".to_string(),
+        fmt_sig(m.max_abs_command_norm, 3),
+    ]);
+    t.push_row([
+        "min airspeed (m/s)".to_string(),
+        fmt_sig(m.min_airspeed_m_s, 4),
+    ]);
+    t.push_row([
+        "max alpha (deg)".to_string(),
+        fmt_sig(m.max_alpha_rad.to_degrees(), 3),
+    ]);
+    t.push_row([
+        "outcome".to_string(),
+        m.failure.clone().map_or("completed".to_string(), |f| {
+            format!("FAILED: {f} at {:.3} s", m.failure_t_s)
+        }),
+    ]);
+    t
+}
+
+fn write_flight(out: &Path, stem: &str, title: &str, f: &Flown) -> anyhow::Result<()> {
+    f.trace.write_csv(&out.join(format!("{stem}.csv")))?;
+    stacked_time_plot(
+        out.join(format!("{stem}.svg")),
+        &trace_plot(&f.trace, title),
+    )?;
+    #[derive(serde::Serialize)]
+    struct Json<'a> {
+        scheme_plant_scenario: &'a str,
+        trim: Option<imcpitch::flight::PlantTrim>,
+        metrics: &'a FlightMetrics,
+    }
+    write_json_atomic(
+        out.join(format!("{stem}.json")),
+        &Json {
+            scheme_plant_scenario: stem,
+            trim: f.trace.trim,
+            metrics: &f.metrics,
+        },
+    )?;
+    Ok(())
+}
 
 /// Runs `imcpitch fly`.
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("`imcpitch fly` is not built yet")
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let scheme: Scheme = args.scheme.parse()?;
+    let plant: PlantKind = args.plant.parse()?;
+    let kind = args.flight.scenario_kind()?;
+    let brk = LoopBreak {
+        gain: args.gain,
+        extra_delay_s: args.extra_delay,
+        ..LoopBreak::default()
+    };
+    let f = fly_one(scheme, plant, &args.flight, brk)?;
+    let stem = stem(scheme, plant, kind.name());
+    let title = format!(
+        "{scheme} on {plant} plant, scenario {}, {} m/s, delay {} s",
+        kind.name(),
+        args.flight.speed,
+        args.flight.delay
+    );
+    write_flight(&args.out, &stem, &title, &f)?;
+    println!("{title}");
+    if let Some(t) = f.trace.trim {
+        println!(
+            "trim: elevon {:.4}, theta {:.2} deg, alpha {:.2} deg, throttle {:.3}",
+            t.elevon_norm,
+            t.theta_rad.to_degrees(),
+            t.alpha_rad.to_degrees(),
+            t.throttle_norm
+        );
+    }
+    print!("{}", metrics_table(&f.metrics).render());
+    println!("wrote {}/{stem}.{{csv,svg,json}}", args.out.display());
+    Ok(if f.metrics.completed {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
 }

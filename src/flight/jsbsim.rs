@@ -31,8 +31,8 @@ use crate::aircraft::{self, PlantHypothesis, TrimPoint};
 use crate::fdm::{Fdm, Handle};
 use crate::lti::DiscreteBlock;
 
-use super::{Atmosphere, DelayLine, EnvelopeLimits, FlightError, Measurement, Plant, PlantTrim};
 use super::scenario::TurbulenceModel;
+use super::{Atmosphere, DelayLine, EnvelopeLimits, FlightError, Measurement, Plant, PlantTrim};
 
 /// Throttle law of the JSBSim plant.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -204,7 +204,11 @@ impl JsbsimPlant {
             ki_per_m,
         } = cfg.throttle
         {
-            if !(kp_per_m_s.is_finite() && ki_per_m.is_finite() && kp_per_m_s >= 0.0 && ki_per_m >= 0.0) {
+            if !(kp_per_m_s.is_finite()
+                && ki_per_m.is_finite()
+                && kp_per_m_s >= 0.0
+                && ki_per_m >= 0.0)
+            {
                 return Err(FlightError::Invalid(format!(
                     "jsbsim.throttle: airspeed-hold gains must be finite and >= 0, got kp {kp_per_m_s}, ki {ki_per_m}"
                 )));
@@ -345,7 +349,13 @@ impl Plant for JsbsimPlant {
         self.fdm.set_by_name("ic/vt-fps", t.speed_m_s)?;
         self.fdm.set_by_name("ic/alpha-rad", t.alpha_rad)?;
         self.fdm.set_by_name("ic/gamma-rad", t.gamma_rad)?;
-        for n in ["ic/beta-rad", "ic/phi-rad", "ic/p-rad_sec", "ic/q-rad_sec", "ic/r-rad_sec"] {
+        for n in [
+            "ic/beta-rad",
+            "ic/phi-rad",
+            "ic/p-rad_sec",
+            "ic/q-rad_sec",
+            "ic/r-rad_sec",
+        ] {
             self.fdm.set_by_name(n, 0.0)?;
         }
         for n in [
@@ -394,7 +404,9 @@ impl Plant for JsbsimPlant {
         } = self.cfg.throttle
         {
             let e = self.trim.speed_m_s - self.fdm.get(&self.h.vt)?;
-            let raw = self.trim.throttle_norm + kp_per_m_s * e + ki_per_m * (self.throttle_integral + e * self.dt_s);
+            let raw = self.trim.throttle_norm
+                + kp_per_m_s * e
+                + ki_per_m * (self.throttle_integral + e * self.dt_s);
             let thr = raw.clamp(0.0, 1.0);
             // Conditional integration: hold the integral while clipped in the
             // direction of the error.

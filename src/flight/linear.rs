@@ -16,6 +16,7 @@ use crate::lti::{DiscreteBlock, TransferFunction};
 /// the atmosphere.
 #[derive(Debug, Clone)]
 pub struct LinearPlant {
+    name: String,
     dt_s: f64,
     q: DiscreteBlock,
     theta: DiscreteBlock,
@@ -39,6 +40,7 @@ impl LinearPlant {
         let q_tf = qd.rational_part().with_delay(delay_s)?;
         let theta_tf = q_tf.series(&TransferFunction::integrator());
         Ok(Self {
+            name: "linear".to_string(),
             dt_s,
             q: DiscreteBlock::new(&q_tf, dt_s)?,
             theta: DiscreteBlock::new(&theta_tf, dt_s)?,
@@ -48,9 +50,41 @@ impl LinearPlant {
     }
 }
 
+impl LinearPlant {
+    /// The linearisation of the JSBSim aircraft under `cfg.hypothesis` at
+    /// its trim speed: JSBSim's `FGLinearization` of the full longitudinal
+    /// model (short period *and* phugoid, throttle fixed), `q` per unit
+    /// elevon command, in series with the hypothesis' command-path lag and
+    /// the command delay, at the JSBSim step. The reference that isolates
+    /// the aircraft's nonlinearity: the nonlinear flight minus this plant's
+    /// flight is what linearisation leaves out, while this plant's flight
+    /// minus [`LinearPlant::new`]'s (`Q_d`) is the phugoid and the match
+    /// error that `Q_d` does not model.
+    ///
+    /// # Errors
+    /// As [`crate::flight::JsbsimPlant::new`] (load, trim) and
+    /// [`crate::aircraft::linearize_pitch`].
+    pub fn from_jsbsim(cfg: &super::JsbsimConfig) -> Result<Self, FlightError> {
+        let mut fdm = crate::aircraft::load_from(
+            &crate::aircraft::aircraft_root(),
+            cfg.hypothesis,
+            cfg.rate_hz,
+        )?;
+        crate::aircraft::trim(&mut fdm, cfg.speed_m_s, 0.0)?;
+        let model = crate::aircraft::linearize_pitch(&mut fdm)?;
+        let mut g = model.full.scale(cfg.elevon_effectiveness);
+        if let Some(lag) = crate::aircraft::command_path_lag(cfg.hypothesis)? {
+            g = g.series(&lag);
+        }
+        let mut p = Self::new(&g, cfg.delay_s, 1.0 / cfg.rate_hz)?;
+        p.name = format!("linearised-{}", cfg.hypothesis.name());
+        Ok(p)
+    }
+}
+
 impl Plant for LinearPlant {
     fn name(&self) -> &str {
-        "linear"
+        &self.name
     }
 
     fn dt_s(&self) -> f64 {

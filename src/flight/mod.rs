@@ -45,6 +45,7 @@ mod metrics;
 mod plant;
 mod plot;
 mod scenario;
+mod setup;
 mod trace;
 
 pub use delay::{DelayLine, MAX_DELAY_STEPS};
@@ -60,4 +61,5 @@ pub use scenario::{
     Atmosphere, Gust, Reference, Scenario, ScenarioKind, StepDisturbance, Turbulence,
     TurbulenceModel,
 };
+pub use setup::{build_plant, PlantKind};
 pub use trace::Trace;
