@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Benchmarks the JSBSim wrapper: (a) C++ Run() loop, (b) Rust loop through
 # handles, (c) Rust loop by name, side by side in one run.
-#   scripts/bench-fdm.sh [model] [steps] [rounds] [root]
+#   scripts/bench-fdm.sh [model] [chunk] [rounds] [root]
 # Output is printed and kept in results/bench-fdm.txt (written atomically).
 set -euo pipefail
 cd "$(dirname "$0")/.."
