@@ -331,3 +331,43 @@ fn table2_metrics_of_a_known_trace() {
     assert!(m.rejects_disturbances);
     assert!(m.ss_error_rad.abs() < 1e-9);
 }
+
+#[test]
+fn discretised_imc_form_matches_classic() {
+    // Regression (flight helper's report): Tustin on the internal model gave
+    // it a feedthrough and a wrong IMC loop. `discretize` now uses ZOH for
+    // the model, and a model with a feedthrough is refused.
+    let qd = identified_qd().unwrap();
+    let d = design_scheme(Scheme::ImcI, &qd, &DesignParameters::default()).unwrap();
+    let tustin = C2dMethod::Tustin {
+        prewarp_rad_s: None,
+    };
+    let opt = LawOptions {
+        inner_form: InnerForm::Imc,
+        ..Default::default()
+    };
+    let mut a = SchemeLaw::discretize(&d, 5e-3, tustin, opt).unwrap();
+    let mut b = SchemeLaw::discretize(&d, 5e-3, tustin, LawOptions::default()).unwrap();
+    // Same inputs to both laws (open loop, a slow reference and rate
+    // sweep): the outputs differ only by the two discretisations, a few % of
+    // the command at 200 Hz; the IMC integral action must not drift apart.
+    let mut id = |u: f64| u;
+    let mut worst = 0.0_f64;
+    for k in 0..4000 {
+        let t = k as f64 * 5e-3;
+        let q = 0.05 * (2.0 * t).sin();
+        let ua = a.step(0.3, 0.25 * (1.0 - (-t).exp()), q, &mut id);
+        let ub = b.step(0.3, 0.25 * (1.0 - (-t).exp()), q, &mut id);
+        worst = worst.max((ua - ub).abs() / (1.0 + ub.abs()));
+    }
+    assert!(worst < 0.05, "{worst}");
+    let bad = SchemeLaw::new(&d, opt, |tf| {
+        imcpitch::lti::c2d(tf, 5e-3, tustin)
+            .map(|x| imcpitch::lti::DifferenceEquation::new(&x))
+            .map_err(|e| DesignError::BadInput {
+                what: "c2d",
+                reason: e.to_string(),
+            })
+    });
+    assert!(bad.is_err());
+}

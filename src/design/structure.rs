@@ -210,7 +210,20 @@ impl<B: Block> SchemeLaw<B> {
                 let imc = if options.inner_form == InnerForm::Imc {
                     match (&b.inner_q, &b.inner_model) {
                         (Some(q), Some(m)) if m.is_strictly_proper() && m.delay_s() == 0.0 => {
-                            Some((make(q)?, make(m)?))
+                            let mb = make(m)?;
+                            // The law reads the model before the current
+                            // command exists: its discrete form must have no
+                            // feedthrough (Tustin gives one; use ZOH).
+                            let (_, d) = affine(&mb);
+                            if d != 0.0 {
+                                return Err(E::from(DesignError::BadModel {
+                                    what: "IMC-form inner loop",
+                                    reason: format!(
+                                        "the discretised internal model has a feedthrough {d} (Tustin maps s = inf to z = -1); discretise it by ZOH"
+                                    ),
+                                }));
+                            }
+                            Some((make(q)?, mb))
                         }
                         _ => {
                             return Err(E::from(DesignError::BadModel {
@@ -364,7 +377,10 @@ impl<B: Block> SchemeLaw<B> {
 
 impl SchemeLaw<DifferenceEquation> {
     /// The law with every block discretised by [`c2d`] at `ts_s` into a
-    /// [`DifferenceEquation`] (the autopilot's form).
+    /// [`DifferenceEquation`] (the autopilot's form). In the IMC form the
+    /// internal model is discretised by ZOH whatever `method` is (the
+    /// sampled plant's step-invariant model; Tustin would give it a
+    /// feedthrough the law cannot use).
     ///
     /// # Errors
     /// [`DesignError::Lti`] from `c2d` (bad `ts_s`, pre-warp above Nyquist);
@@ -375,8 +391,19 @@ impl SchemeLaw<DifferenceEquation> {
         method: C2dMethod,
         options: LawOptions,
     ) -> Result<Self, DesignError> {
+        let model = match options.inner_form {
+            InnerForm::Imc => design.blocks.inner_model.as_ref(),
+            InnerForm::Classic => None,
+        };
         SchemeLaw::new(design, options, |tf| {
-            c2d(tf, ts_s, method)
+            // The internal model stands for the plant behind the autopilot's
+            // zero-order hold: its step-invariant (ZOH) form, strictly proper.
+            let m = if Some(tf) == model {
+                C2dMethod::Zoh
+            } else {
+                method
+            };
+            c2d(tf, ts_s, m)
                 .map(|d| DifferenceEquation::new(&d))
                 .ctx("c2d of a controller block")
         })
