@@ -166,6 +166,13 @@ pub fn linearize_pitch(fdm: &mut Fdm) -> Result<PitchModel, AircraftError> {
     let lead = num.leading_coeff();
     let mut zeros = clean_roots(num.roots()?);
     cancel(&mut zeros, &mut poles, 1e-3);
+    // q = s theta: the zero at the origin comes out of the subtraction as
+    // round-off of order 1e-7; put it where it is.
+    for z in zeros.iter_mut() {
+        if z.norm() <= 1e-5 {
+            *z = Complex64::new(0.0, 0.0);
+        }
+    }
     let full = TransferFunction::new(
         Polynomial::from_roots(&zeros, lead)?,
         Polynomial::from_roots(&poles, 1.0)?,

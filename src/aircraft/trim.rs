@@ -28,7 +28,10 @@ use crate::fdm::{BodyAccelerations, Fdm, Handle, TrimMode};
 pub enum TrimMethod {
     /// JSBSim's `FGTrim` (longitudinal mode).
     JsbsimTrim,
-    /// The Newton trim of this module.
+    /// JSBSim's `FGTrim` converged to its own tolerance (about 1e-3 ft/s^2),
+    /// then polished by the Newton trim to this module's tolerance.
+    JsbsimThenNewton,
+    /// The Newton trim of this module alone (JSBSim's trim failed).
     Newton,
 }
 
@@ -79,6 +82,11 @@ impl Default for TrimOptions {
         }
     }
 }
+
+/// Bounds of (alpha rad, pitch command, throttle) in the Newton trim.
+const LOWER: [f64; 3] = [-0.5, -1.0, 0.0];
+/// See [`LOWER`].
+const UPPER: [f64; 3] = [0.5, 1.0, 1.0];
 
 /// Property handles the trim uses, looked up once.
 struct TrimHandles {
@@ -272,6 +280,7 @@ pub fn trim_with(
     // refined by Newton anyway; start from the reset file's alpha.
     let alpha0 = fdm.get(&h.alpha_now)?;
     let mut x = [alpha0, 0.0, 0.3];
+    let mut method = TrimMethod::Newton;
 
     if opts.try_jsbsim {
         set_point(fdm, &h, speed_m_s, gamma_rad, x)?;
@@ -283,7 +292,7 @@ pub fn trim_with(
                 fdm.get(&h.throttles[0])?,
             ];
             let (r, acc) = residual(fdm, &h, speed_m_s, gamma_rad, xj)?;
-            if max_abs(&r) <= opts.tolerance.max(1e-4) && report.cost.is_finite() {
+            if max_abs(&r) <= opts.tolerance && report.cost.is_finite() {
                 return Ok(TrimPoint {
                     speed_m_s,
                     gamma_rad,
@@ -297,8 +306,9 @@ pub fn trim_with(
                     iterations: 0,
                 });
             }
-            // A JSBSim trim that stopped short is still a good start.
+            // JSBSim's trim stops at its own, looser tolerance: polish it.
             x = xj;
+            method = TrimMethod::JsbsimThenNewton;
         }
     }
 
@@ -315,25 +325,27 @@ pub fn trim_with(
         iterations += 1;
         let mut jac = [[0.0; 3]; 3];
         for k in 0..3 {
+            // Central differences, one-sided at a control's bound (the FCS
+            // clips commands there, which would halve the slope).
             let mut xp = x;
             let mut xm = x;
-            xp[k] += steps[k];
-            xm[k] -= steps[k];
+            xp[k] = (x[k] + steps[k]).min(UPPER[k]);
+            xm[k] = (x[k] - steps[k]).max(LOWER[k]);
             let (rp, _) = residual(fdm, &h, speed_m_s, gamma_rad, xp)?;
             let (rm, _) = residual(fdm, &h, speed_m_s, gamma_rad, xm)?;
             for i in 0..3 {
-                jac[i][k] = (rp[i] - rm[i]) / (2.0 * steps[k]);
+                jac[i][k] = (rp[i] - rm[i]) / (xp[k] - xm[k]);
             }
         }
         let dx = solve3(jac, [-r[0], -r[1], -r[2]])
             .ok_or_else(|| fail("singular trim Jacobian (a control has no effect)".into()))?;
         let mut lambda = 1.0;
         loop {
-            let xn = [
-                x[0] + lambda * dx[0],
-                x[1] + lambda * dx[1],
-                x[2] + lambda * dx[2],
-            ];
+            // Projected step: commands stay inside what the FCS passes.
+            let mut xn = [0.0; 3];
+            for k in 0..3 {
+                xn[k] = (x[k] + lambda * dx[k]).clamp(LOWER[k], UPPER[k]);
+            }
             let (rn, _) = residual(fdm, &h, speed_m_s, gamma_rad, xn)?;
             if norm(&rn) < norm(&r) {
                 x = xn;
@@ -343,8 +355,8 @@ pub fn trim_with(
             lambda *= 0.5;
             if lambda < 1e-4 {
                 return Err(fail(format!(
-                    "Newton trim stalled; residuals u'={:.3e}, w'={:.3e}, q'={:.3e}",
-                    r[0], r[1], r[2]
+                    "Newton trim stalled at alpha {:.4} rad, pitch command {:.4}, throttle {:.4}; residuals u'={:.3e} m/s^2, w'={:.3e} m/s^2, q'={:.3e} rad/s^2",
+                    x[0], x[1], x[2], r[0], r[1], r[2]
                 )));
             }
         }
@@ -366,7 +378,7 @@ pub fn trim_with(
         throttle_norm: x[2],
         residuals: acc,
         max_residual: max_abs(&r),
-        method: TrimMethod::Newton,
+        method,
         iterations,
     })
 }

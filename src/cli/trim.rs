@@ -1,12 +1,62 @@
-//! `imcpitch trim` (not built yet).
+//! `imcpitch trim`: trims the JSBSim flying wing at a speed and prints the
+//! trim point (JSBSim's trim where it converges, else the Newton trim).
 
 use std::process::ExitCode;
 
+use imcpitch::aircraft::{
+    aircraft_root, load_from, trim_with, PlantHypothesis, TrimOptions, NOMINAL_SPEED_M_S,
+};
+
 /// Arguments of `imcpitch trim`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// True airspeed, m/s (envelope 12-25).
+    #[arg(long, default_value_t = NOMINAL_SPEED_M_S)]
+    pub speed: f64,
+    /// Plant hypothesis: identified or physical.
+    #[arg(long, default_value = "identified")]
+    pub plant: String,
+    /// Flight-path angle, deg.
+    #[arg(long, default_value_t = 0.0)]
+    pub gamma_deg: f64,
+    /// JSBSim integration rate, Hz.
+    #[arg(long, default_value_t = imcpitch::aircraft::DEFAULT_RATE_HZ)]
+    pub rate_hz: f64,
+    /// Skip JSBSim's own trim and use the Newton trim directly.
+    #[arg(long)]
+    pub newton_only: bool,
+}
 
 /// Runs `imcpitch trim`.
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("`imcpitch trim` is not built yet")
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let h: PlantHypothesis = args.plant.parse()?;
+    let mut fdm = load_from(&aircraft_root(), h, args.rate_hz)?;
+    let opts = TrimOptions {
+        try_jsbsim: !args.newton_only,
+        ..TrimOptions::default()
+    };
+    let t = trim_with(&mut fdm, args.speed, args.gamma_deg.to_radians(), &opts)?;
+    println!("plant            {h} ({})", h.model_name());
+    println!(
+        "speed            {:.3} m/s, gamma {:.3} deg",
+        t.speed_m_s,
+        t.gamma_rad.to_degrees()
+    );
+    println!(
+        "method           {:?} ({} Newton iterations)",
+        t.method, t.iterations
+    );
+    println!("alpha            {:.4} deg", t.alpha_rad.to_degrees());
+    println!("theta            {:.4} deg", t.theta_rad.to_degrees());
+    println!(
+        "elevon (pitch)   {:+.5} (fcs/pitch-trim-cmd-norm)",
+        t.elevon_norm
+    );
+    println!("throttle         {:.5}", t.throttle_norm);
+    let r = t.residuals;
+    println!(
+        "residuals        u' {:.2e} m/s^2, w' {:.2e} m/s^2, q' {:.2e} rad/s^2 (v' {:.1e}, p' {:.1e}, r' {:.1e})",
+        r.udot_m_s2, r.wdot_m_s2, r.qdot_rad_s2, r.vdot_m_s2, r.pdot_rad_s2, r.rdot_rad_s2
+    );
+    Ok(ExitCode::SUCCESS)
 }
