@@ -347,16 +347,30 @@ fn unpack(cache: &Path, tarball: &Path) -> PathBuf {
             tarball.display()
         ));
     }
-    let _ = fs::remove_dir_all(&dir);
-    if fs::rename(&tmp, &dir).is_err() && !root.join("src/FGFDMExec.cpp").is_file() {
-        fail(&format!(
-            "cannot move {} into {}",
-            tmp.display(),
-            dir.display()
-        ));
-    }
-    let _ = fs::remove_dir_all(&tmp);
+    publish_dir(&tmp, &dir, &root.join("src/FGFDMExec.cpp"));
     root
+}
+
+/// Moves a finished `tmp` folder to `dest`, unless another build already put
+/// a complete one there (`marker` exists): then ours is discarded, so that a
+/// folder another build may be linking from is never removed.
+fn publish_dir(tmp: &Path, dest: &Path, marker: &Path) {
+    if marker.exists() {
+        let _ = fs::remove_dir_all(tmp);
+        return;
+    }
+    // Only an incomplete leftover (an interrupted build) can be here.
+    let _ = fs::remove_dir_all(dest);
+    if fs::rename(tmp, dest).is_err() {
+        if !marker.exists() {
+            fail(&format!(
+                "cannot move {} into {}",
+                tmp.display(),
+                dest.display()
+            ));
+        }
+        let _ = fs::remove_dir_all(tmp);
+    }
 }
 
 /// Reads the library sources from JSBSim's per-directory `CMakeLists.txt`:
@@ -548,17 +562,7 @@ fn build_jsbsim(cache: &Path, source: &Source, src_dir: &Path) -> PathBuf {
         tmp.join("complete"),
         format!("JSBSim {JSBSIM_VERSION} compiled in {secs:.1} s\nkey {key}\n"),
     );
-    let _ = fs::remove_dir_all(&lib_dir);
-    if fs::rename(&tmp, &lib_dir).is_err() {
-        if !stamp.is_file() {
-            fail(&format!(
-                "cannot move {} into {}",
-                tmp.display(),
-                lib_dir.display()
-            ));
-        }
-        let _ = fs::remove_dir_all(&tmp);
-    }
+    publish_dir(&tmp, &lib_dir, &stamp);
     lib_dir
 }
 
