@@ -371,3 +371,18 @@ fn discretised_imc_form_matches_classic() {
     });
     assert!(bad.is_err());
 }
+
+#[test]
+fn outer_feedforward_is_effective() {
+    // [Paper, sec. 4.1]: ||S'_ff|| < 1 means the feedforward improves on
+    // feedback alone. On Q_d (exact delay, inner loop closed) the peaks are
+    // 0.51 (IMC-s) and 0.25 (IMC-i): well below 1.
+    use imcpitch::design::structure::outer_feedforward_sensitivity;
+    let qd = identified_qd().unwrap();
+    for s in [Scheme::ImcS, Scheme::ImcI] {
+        let d = design_scheme(s, &qd, &DesignParameters::default()).unwrap();
+        let f = outer_feedforward_sensitivity(&d.blocks, &qd);
+        let p = imcpitch::lti::peak(&f, 1e-3, 1e3).unwrap();
+        assert!(p.value < 0.6, "{s}: {}", p.value);
+    }
+}

@@ -10,7 +10,8 @@ use imcpitch::design::linear::{simulate, table2_metrics, Scenario, Table2Metrics
 use imcpitch::design::models::identified_qd;
 use imcpitch::design::schemes::{design_all, Scheme, PEAK_RANGE_RAD_S};
 use imcpitch::design::structure::{
-    complementary_sensitivity, outer_loop, reference_to_pitch, sensitivity, LawOptions,
+    complementary_sensitivity, outer_feedforward_sensitivity, outer_loop, reference_to_pitch,
+    sensitivity, LawOptions,
 };
 use imcpitch::lti::{logspace, sensitivity_peak, FreqResponse};
 use imcpitch::report::{
@@ -208,6 +209,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             wgrid.clone(),
             wgrid.iter().map(|&w| s(w).norm()).collect(),
         ));
+        if d.blocks.outer_feedforward.is_some() {
+            let sff = outer_feedforward_sensitivity(&d.blocks, &qd);
+            s_series.push(Series::new(
+                format!("{} S'ff", d.scheme.name()),
+                wgrid.clone(),
+                wgrid.iter().map(|&w| sff(w).norm()).collect(),
+            ));
+        }
         let tr = reference_to_pitch(&d.blocks, &qd);
         t_series.push(Series::new(
             format!("{} T", d.scheme.name()),
@@ -260,7 +269,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     line_plot(
         fig_dir.join("fig12_fig19_sensitivity.svg"),
         &LinePlot {
-            title: "Figs 12/19a: |S| of the outer loop (inner closed), Q_d exact".into(),
+            title: "Figs 12/19a: |S| of the outer loop (inner closed) and |S'ff|, Q_d exact".into(),
             x_label: "omega (rad/s)".into(),
             y_label: "|S|".into(),
             x_log: true,

@@ -517,6 +517,30 @@ pub fn outer_loop<'a>(
     }
 }
 
+/// The plant seen by the outer controller (inner loop closed):
+/// `G_o = (1/s) P C_r/(1 + P C_q)` (rate command to pitch angle).
+pub fn outer_plant<'a>(
+    b: &'a SchemeBlocks,
+    plant: &'a impl FreqResponse,
+) -> impl Fn(f64) -> Complex64 + 'a {
+    move |w: f64| {
+        let p = plant.freq_response(w);
+        let (cr, cq) = inner_parts(b, w);
+        p * cr / ((1.0 + p * cq) * Complex64::new(0.0, w))
+    }
+}
+
+/// Feedforward sensitivity of the outer 2-DoF loop, eq. (10) on the angle:
+/// `S'_ff = K^Theta_pf,r - G_o K^Theta_ff,r` (Figure 12's "feedforward
+/// sensitivity"; 1 for the schemes without outer feedforward).
+pub fn outer_feedforward_sensitivity<'a>(
+    b: &'a SchemeBlocks,
+    plant: &'a impl FreqResponse,
+) -> impl Fn(f64) -> Complex64 + 'a {
+    let go = outer_plant(b, plant);
+    move |w: f64| fr(&b.outer_prefilter, w, 1.0) - go(w) * fr(&b.outer_feedforward, w, 0.0)
+}
+
 /// The inner rate loop broken at the rate measurement, outer loop open:
 /// `L_i = P K_f/(1 + K_f C_qpf)` (zero for IMC-s).
 pub fn inner_loop<'a>(
