@@ -24,8 +24,11 @@
 //! Steady wind, JSBSim's Milspec/Tustin (Dryden) turbulence and its
 //! 1-cos gust, through JSBSim's own `atmosphere/...` properties, set at
 //! reset; the gust is triggered at its start time from the step loop through
-//! a cached handle. JSBSim's random generator is seeded at each reset, so a
-//! turbulent flight repeats.
+//! a cached handle. `simulation/randomseed` is set from the plant's seed at
+//! each reset: a fresh plant with the same seed flies the same turbulence
+//! (tested), but JSBSim keeps its turbulence generator and filter state
+//! across `RunIC`, so a *reused* plant continues the realisation instead of
+//! repeating it.
 
 use crate::aircraft::{self, PlantHypothesis, TrimPoint};
 use crate::fdm::{Fdm, Handle};
@@ -56,13 +59,16 @@ impl Default for ThrottleMode {
 }
 
 impl ThrottleMode {
-    /// The airspeed hold with the default gains: `kp = 0.1 /(m/s)` (full
-    /// throttle range for 10 m/s of error) and `ki = 0.05 /m`, a PI zero at
-    /// 0.5 rad/s, below the short period and near the phugoid, which it damps.
+    /// The airspeed hold with the default gains `kp = 1 /(m/s)` and
+    /// `ki = 1 /m` (PI zero at 1 rad/s, above the 0.74 rad/s phugoid, below
+    /// the 2-40 rad/s band): on the paper's 30 deg pitch step at 18 m/s it
+    /// keeps the airspeed within 0.5 m/s (`kp = 0.1` lets it sag by 3 m/s,
+    /// 30 % of dynamic pressure), and without it the step stalls the wing
+    /// (a 30 deg climb at trim throttle decelerates at about g sin 30 deg).
     pub fn airspeed_hold() -> Self {
         ThrottleMode::AirspeedHold {
-            kp_per_m_s: 0.1,
-            ki_per_m: 0.05,
+            kp_per_m_s: 1.0,
+            ki_per_m: 1.0,
         }
     }
 }

@@ -1,0 +1,241 @@
+//! CI smoke flights on the JSBSim aircraft at the nominal speed (18 m/s):
+//! every scheme flies the paper's scenario and the small step; the autopilot
+//! is the one `tests/autopilot.rs` checks on the linear plant.
+//!
+//! What is asserted, and why the tolerances are what they are, is said at
+//! each test. The recurring physics: `Q_d` is a short-period model (constant
+//! speed, DC gain 1.62 from elevon to pitch rate), the JSBSim aircraft is
+//! matched to it in the paper's 2-40 rad/s band but also has a phugoid
+//! (0.74 rad/s, damping 0.32) and a zero of `q/elevon` near the origin, so
+//! the slow part of every pitch-angle response differs from `Q_d`'s. The fast
+//! part (undershoot, zero crossing) does not.
+
+use std::f64::consts::FRAC_PI_6;
+
+use imcpitch::aircraft::PlantHypothesis;
+use imcpitch::autopilot::{Autopilot, AutopilotConfig};
+use imcpitch::design::models::identified_qd;
+use imcpitch::design::{design_scheme, DesignParameters, Scheme};
+use imcpitch::flight::{
+    flight_metrics, fly, fly_with, FailureReason, FlightOptions, JsbsimConfig, JsbsimPlant,
+    LinearPlant, LoopBreak, Plant, Scenario, ScenarioKind, ThrottleMode, Trace,
+};
+
+fn autopilot(s: Scheme) -> Autopilot {
+    let d = design_scheme(s, &identified_qd().unwrap(), &DesignParameters::default()).unwrap();
+    Autopilot::new(&d, &AutopilotConfig::default()).unwrap()
+}
+
+/// The identified aircraft at 18 m/s with the airspeed hold: the paper's
+/// 30 deg step is a sustained climb that the trim throttle cannot sustain
+/// (it stalls within 5 s, see `trim_throttle_cannot_sustain_the_paper_step`).
+fn held_plant() -> JsbsimPlant {
+    JsbsimPlant::new(&JsbsimConfig {
+        throttle: ThrottleMode::airspeed_hold(),
+        ..JsbsimConfig::default()
+    })
+    .unwrap()
+}
+
+fn flown(plant: &mut dyn Plant, s: Scheme, sc: &Scenario) -> Trace {
+    let tr = fly(plant, &mut autopilot(s), sc).unwrap();
+    assert!(tr.completed(), "{s} on {}: {:?}", plant.name(), tr.failure);
+    tr
+}
+
+#[test]
+fn paper_step_every_scheme_tracks_the_reference() {
+    let mut plant = held_plant();
+    let sc = ScenarioKind::PaperStep.scenario();
+    for s in Scheme::ALL {
+        let tr = flown(&mut plant, s, &sc);
+        let m = flight_metrics(&tr, &sc).unwrap();
+        let e = FRAC_PI_6 - tr.theta_out_rad.last().unwrap();
+        // The integral action of the IMC schemes (in the inner loop, with
+        // the outer loop type 1 through theta = int q) removes the error in
+        // 10 s even on the nonlinear aircraft: within the 2 % band.
+        // PFCD's only integrator sits behind a zero at 0.0032 rad/s, so over
+        // 10 s it is a proportional loop and the low-frequency gain the
+        // phugoid takes away from q/elevon (zero near the origin) shows as a
+        // steady error: within 25 % (measured 16 %).
+        let tol = if s == Scheme::Pfcd { 0.25 } else { 0.02 };
+        assert!(e.abs() < tol * FRAC_PI_6, "{s}: final error {e}");
+        // No runaway overshoot: the climb's gravity and phugoid coupling
+        // add up to 15 % to the linear peak (measured 0.59-0.60 rad).
+        let t2 = m.table2.unwrap();
+        assert!(t2.peak_rad < 1.25 * FRAC_PI_6, "{s}: {t2:?}");
+        assert_eq!(
+            m.saturation_time_s, 0.0,
+            "{s}: the paper step never saturates"
+        );
+    }
+}
+
+#[test]
+fn imc_schemes_reject_the_paper_disturbances() {
+    // The disturbance response is the paper flight minus the same flight
+    // without eta and rho (same plant, same autopilot): it isolates eta
+    // (-0.05 rad/s on q, integrated into theta) and rho (-0.105 rad on
+    // theta) from the tracking response.
+    let mut plant = held_plant();
+    for s in Scheme::ALL {
+        let with = flown(&mut plant, s, &ScenarioKind::Paper.scenario());
+        let without = flown(&mut plant, s, &ScenarioKind::PaperStep.scenario());
+        let d: Vec<f64> = with
+            .theta_out_rad
+            .iter()
+            .zip(&without.theta_out_rad)
+            .map(|(a, b)| a - b)
+            .collect();
+        let peak = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let last = d.last().unwrap().abs();
+        assert!(peak > 0.1, "{s}: the disturbances must show ({peak})");
+        if s == Scheme::Pfcd {
+            // Table 2: PFCD does not reject (measured 88 % left at 10 s).
+            assert!(last > 0.5 * peak, "{s}: {last} of {peak}");
+        } else {
+            // 5.5 s after the last onset at most a quarter is left (measured
+            // 12-18 %). Not zero as on Q_d: eta read as a pitch-rate output
+            // disturbance makes the loop pitch the real aircraft up at
+            // 0.05 rad/s for good, a steepening climb whose changing trim the
+            // inner integrator must keep following.
+            assert!(last < 0.25 * peak, "{s}: {last} of {peak} left");
+        }
+    }
+}
+
+#[test]
+fn small_step_agrees_with_the_linear_models_and_never_saturates() {
+    // Throttle at trim: the linearisation holds it too.
+    let qd = identified_qd().unwrap();
+    let sc = ScenarioKind::Small.scenario();
+    let rms = |a: &Trace, b: &Trace| {
+        let n = a.len().min(b.len());
+        let ss: f64 = (0..n)
+            .map(|i| (a.theta_out_rad[i] - b.theta_out_rad[i]).powi(2))
+            .sum();
+        (ss / n as f64).sqrt() / 0.05
+    };
+    for h in PlantHypothesis::ALL {
+        let cfg = JsbsimConfig {
+            hypothesis: h,
+            ..JsbsimConfig::default()
+        };
+        let mut nonlinear = JsbsimPlant::new(&cfg).unwrap();
+        let mut linearised = LinearPlant::from_jsbsim(&cfg).unwrap();
+        let mut q_d = LinearPlant::new(&qd, cfg.delay_s, 1.0 / cfg.rate_hz).unwrap();
+        for s in Scheme::ALL {
+            let a = flown(&mut nonlinear, s, &sc);
+            let b = flown(&mut linearised, s, &sc);
+            let c = flown(&mut q_d, s, &sc);
+            assert_eq!(a.saturation_time_s(), 0.0, "{h} {s}: saturated");
+            // Nonlinear vs its own linearisation: a 0.05 rad step is the
+            // linear regime, the whole theta trace agrees within 2 % RMS of
+            // the step (measured 0.45-1.0 %: the residual is the change of
+            // dynamic pressure with the 0.8 m/s speed loss).
+            let r = rms(&a, &b);
+            assert!(r < 0.02, "{h} {s}: RMS vs linearisation {r}");
+            let (ma, mc) = (
+                flight_metrics(&a, &sc).unwrap().table2.unwrap(),
+                flight_metrics(&c, &sc).unwrap().table2.unwrap(),
+            );
+            // Nonlinear vs Q_d: the non-minimum-phase start is decided in
+            // the matched band (|dB| <= 0.6, phase <= 2.4 deg there), so the
+            // zero-crossing time agrees to 10 ms (measured <= 6 ms, 1.4 %)
+            // and the undershoot peak to 10 % (measured <= 5 %).
+            assert!(
+                (ma.tzc_s - mc.tzc_s).abs() < 0.01,
+                "{h} {s}: {ma:?} vs {mc:?}"
+            );
+            assert!(
+                (ma.undershoot_rad - mc.undershoot_rad).abs() < 0.1 * mc.undershoot_rad.abs(),
+                "{h} {s}: {ma:?} vs {mc:?}"
+            );
+            // Settling is NOT compared with Q_d: below 2 rad/s the phugoid
+            // takes the gain that Q_d's DC gain promises (RMS differences of
+            // 9-35 % of the step); the JSBSim linearisation above shows that
+            // this is linear dynamics Q_d lacks, not a nonlinearity.
+            assert!(rms(&a, &c) > 5.0 * r, "{h} {s}");
+        }
+    }
+}
+
+#[test]
+fn large_extra_delay_is_a_failed_flight() {
+    // 0.5 s of extra delay at the plant input (the loop break): the IMC-i
+    // loop's linear delay margin is far below that; the flight must end
+    // early as failed (stall or pitch runaway), not panic or hang.
+    let mut plant = held_plant();
+    let opts = FlightOptions {
+        loop_break: LoopBreak {
+            extra_delay_s: 0.5,
+            ..LoopBreak::default()
+        },
+        ..FlightOptions::default()
+    };
+    let sc = ScenarioKind::PaperStep.scenario();
+    for s in [Scheme::ImcS, Scheme::ImcI] {
+        let tr = fly_with(&mut plant, &mut autopilot(s), &sc, &opts).unwrap();
+        let f = tr
+            .failure
+            .clone()
+            .unwrap_or_else(|| panic!("{s}: flight should fail"));
+        assert!(f.t_s < sc.duration_s);
+        assert!(
+            matches!(
+                f.reason,
+                FailureReason::Stall { .. }
+                    | FailureReason::ThetaRunaway { .. }
+                    | FailureReason::SustainedSaturation { .. }
+            ),
+            "{s}: {f}"
+        );
+    }
+}
+
+#[test]
+fn trim_throttle_cannot_sustain_the_paper_step() {
+    // Without the airspeed hold the 30 deg climb bleeds speed at about
+    // g sin(30 deg) - excess thrust; the IMC-i flight leaves the envelope
+    // (stall or low airspeed) before the end: a nonlinear limit the linear
+    // analysis cannot show.
+    let mut plant = JsbsimPlant::new(&JsbsimConfig::default()).unwrap();
+    let tr = fly(
+        &mut plant,
+        &mut autopilot(Scheme::ImcI),
+        &ScenarioKind::PaperStep.scenario(),
+    )
+    .unwrap();
+    let f = tr
+        .failure
+        .clone()
+        .expect("the climb must leave the envelope");
+    assert!(
+        matches!(
+            f.reason,
+            FailureReason::Stall { .. } | FailureReason::LowAirspeed { .. }
+        ),
+        "{f}"
+    );
+    assert!(tr.min_airspeed_m_s() < 12.0);
+}
+
+#[test]
+fn turbulence_flight_is_reproducible_from_the_seed() {
+    let cfg = |seed| JsbsimConfig {
+        throttle: ThrottleMode::airspeed_hold(),
+        seed,
+        ..JsbsimConfig::default()
+    };
+    let sc = ScenarioKind::Turbulence.scenario();
+    let fly_fresh = |seed| {
+        let mut p = JsbsimPlant::new(&cfg(seed)).unwrap();
+        flown(&mut p, Scheme::ImcI, &sc)
+    };
+    let (a, b, c) = (fly_fresh(1), fly_fresh(1), fly_fresh(2));
+    assert_eq!(a.theta_rad, b.theta_rad);
+    assert_ne!(a.theta_rad, c.theta_rad);
+    // The turbulence and the gust move the attitude that IMC-i holds.
+    let max = a.theta_rad.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(max > 0.01 && max < 0.5, "{max}");
+}
