@@ -56,6 +56,8 @@ const KNOBS: &[&str] = &[
     "CFLAGS",
     "CXXFLAGS",
     "AR",
+    "CXXSTDLIB",
+    "CRATE_CC_NO_DEFAULTS",
 ];
 
 fn main() {
@@ -581,7 +583,6 @@ fn build_shim(manifest_dir: &Path, out_dir: &Path, src_dir: &Path) {
 /// The C++ standard library to link, as the `cc` crate would choose it.
 fn cxx_stdlib(target: &str) -> Option<&'static str> {
     if let Ok(v) = env::var("CXXSTDLIB") {
-        println!("cargo:rerun-if-env-changed=CXXSTDLIB");
         return match v.as_str() {
             "" => None,
             "c++" => Some("c++"),
