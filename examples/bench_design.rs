@@ -67,7 +67,7 @@ fn main() -> Result<(), DesignError> {
         Ok(acc)
     };
     report(
-        "Table 1 (9 versions: 5 s step at 10 us + margins)",
+        "Table 1 (9 versions: 5 s step at 0.1 ms + margins)",
         time_it(5, table1)?,
     );
     report(

@@ -359,8 +359,11 @@ pub struct Table1Row {
 
 /// Step-response duration of Table 1, s (every version settles within 1 s).
 pub const TABLE1_DURATION_S: f64 = 5.0;
-/// Step-response sample time of Table 1, s.
-pub const TABLE1_DT_S: f64 = 1e-5;
+/// Step-response sample time of Table 1, s. The step response is exact at
+/// the samples and the crossing instants are interpolated: going to 1e-5 s
+/// moves every Table 1 entry by less than 4e-5 (in its unit), 100x below the
+/// printed precision.
+pub const TABLE1_DT_S: f64 = 1e-4;
 /// Frequency range searched for the crossovers of Table 1, rad/s.
 pub const TABLE1_RANGE_RAD_S: (f64, f64) = (1e-2, 300.0);
 
