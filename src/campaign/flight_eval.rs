@@ -36,13 +36,16 @@
 //! [`crate::flight::EnvelopeLimits`]), or if the tracking-error envelope is
 //! not decaying at its end: the envelopes `A_k = max |r - theta|` over the
 //! last `detector_windows` windows of `detector_window_s` (the first
-//! window(s), the step's own transient, are left out) are fitted by
+//! window(s), the step's own transient, are left out; the error is first
+//! high-passed by subtracting its trailing moving average over two windows,
+//! which removes the slow speed/phugoid drift of the aircraft and keeps the
+//! oscillation of a loop at its stability boundary) are fitted by
 //! `ln A_k = c + sigma t_k` (least squares), and the flight is unstable if
 //! `sigma > -detector_min_decay_per_s` while the last envelope is above a
 //! floor of 2 % of the probe step (the settling band: a settled loop is
 //! stable whatever its residual wiggle). A growing oscillation
 //! (`sigma > 0`), a saturated limit cycle (`sigma ~ 0`) and a diverging
-//! drift all trip it. Its bias: a stable loop whose slowest mode decays
+//! drift (an exponential keeps its rate through the high-pass) all trip it. Its bias: a stable loop whose slowest mode decays
 //! slower than `detector_min_decay_per_s` (0.02 1/s, a 50 s time constant)
 //! is called unstable, so the measured margins sit slightly *inside* the
 //! true ones; with the IMC-i loop's lightly damped critical mode near
@@ -203,10 +206,14 @@ fn flight_metrics(trace: &Trace, scenario: &Scenario) -> FlightMetrics {
 }
 
 /// The instability detector on a completed probe flight (see the module
-/// docs): envelopes `A_k = max |r - theta|` over the last `windows` windows
-/// of `window_s`, least-squares slope `sigma` of `ln A_k` against the window
-/// centres; unstable iff the last envelope is above `floor` and
-/// `sigma > -min_decay_per_s`.
+/// docs): the tracking error `e = r - theta` minus its trailing moving
+/// average over `2 window_s` (one period of the crossover when the window is
+/// crossover-limited: it removes the slow drift of the speed/phugoid mode
+/// and keeps the oscillation of a loop at its stability boundary, which is
+/// at or above the crossover), envelopes `A_k = max |e_hp|` over the last
+/// `windows` windows of `window_s`, least-squares slope `sigma` of `ln A_k`
+/// against the window centres; unstable iff the last envelope is above
+/// `floor` and `sigma > -min_decay_per_s`.
 pub fn envelope_unstable(
     tr: &Trace,
     window_s: f64,
@@ -215,17 +222,26 @@ pub fn envelope_unstable(
     floor: f64,
 ) -> bool {
     let w = ((window_s / tr.ts_s).round() as usize).max(1);
+    let m = 2 * w;
     let n = tr.len();
-    if n < (windows + 1) * w {
+    if n < windows * w + m {
         return true;
+    }
+    // Trailing moving average by a running sum (exact enough for 1e4 samples).
+    let e: Vec<f64> = (0..n)
+        .map(|i| tr.reference_rad[i] - tr.theta_rad[i])
+        .collect();
+    let mut hp = vec![0.0; n];
+    let mut sum: f64 = e[..m].iter().sum();
+    for i in m..n {
+        sum += e[i] - e[i - m];
+        hp[i] = e[i] - sum / m as f64;
     }
     let env: Vec<(f64, f64)> = (0..windows)
         .map(|k| {
             let b = n - (windows - 1 - k) * w;
             let a = b - w;
-            let amp = (a..b).fold(0.0f64, |m, i| {
-                m.max((tr.reference_rad[i] - tr.theta_rad[i]).abs())
-            });
+            let amp = hp[a..b].iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
             (0.5 * (tr.t_s[a] + tr.t_s[b - 1]), amp)
         })
         .collect();
@@ -259,11 +275,13 @@ fn fourier(t: &[f64], x: &[f64], omega: f64, i0: usize, i1: usize) -> Complex64 
 
 /// The crossover `|L| = 1` of a measured frequency response, interpolated
 /// linearly in log-magnitude against log-frequency, and the phase margin
-/// there (phase unwrapped from the first point). `None` if `|L|` does not
-/// cross 1 between the points.
+/// there (phase unwrapped from the first point). With several crossings
+/// between the points, the one of smallest |phase margin| (the headline
+/// convention of [`all_margins`]). `None` if `|L|` does not cross 1.
 pub fn crossover(points: &[(f64, Complex64)]) -> Option<(f64, f64)> {
     let mut phase: Vec<f64> = points.iter().map(|p| p.1.arg()).collect();
     crate::lti::unwrap_phase_rad(&mut phase);
+    let mut best: Option<(f64, f64)> = None;
     for i in 1..points.len() {
         let (w0, l0) = points[i - 1];
         let (w1, l1) = points[i];
@@ -276,9 +294,11 @@ pub fn crossover(points: &[(f64, Complex64)]) -> Option<(f64, f64)> {
         let ph = phase[i - 1] + f * (phase[i] - phase[i - 1]);
         let pm = (ph.to_degrees() + 180.0).rem_euclid(360.0);
         let pm = if pm >= 180.0 { pm - 360.0 } else { pm };
-        return Some((wc, pm));
+        if best.is_none_or(|(_, b)| pm.abs() < b.abs()) {
+            best = Some((wc, pm));
+        }
     }
-    None
+    best
 }
 
 /// Probe flights of one run: the plant, the autopilot and the probe
@@ -317,7 +337,9 @@ impl Prober<'_> {
         let window_s = self.window_s * stretch;
         let k = self.spec.detector_windows;
         let mut probe = self.probe.clone();
-        probe.duration_s = (self.spec.probe_duration_s * stretch).max((k as f64 + 1.5) * window_s);
+        // The fitted windows need the moving average's 2 windows of history
+        // and half a window of the step's own transient before them.
+        probe.duration_s = (self.spec.probe_duration_s * stretch).max((k as f64 + 2.5) * window_s);
         let tr = self.fly(
             &probe,
             LoopBreak {

@@ -560,7 +560,7 @@ pub fn render_markdown(s: &Summary, plots: &[String], timing: Option<&str>) -> S
         let cell = |st: &Stats| {
             if st.n == 0 {
                 if st.n_inf > 0 {
-                    format!("inf ({} runs)", st.n_inf)
+                    format!("not found ({})", inf_label(st))
                 } else {
                     "-".into()
                 }
@@ -571,7 +571,7 @@ pub fn render_markdown(s: &Summary, plots: &[String], timing: Option<&str>) -> S
                     fmt_sig(st.p05, 3),
                     fmt_sig(st.p95, 3),
                     if st.n_inf > 0 {
-                        format!(" +{} inf", st.n_inf)
+                        format!(" + {}", inf_label(st))
                     } else {
                         String::new()
                     }
