@@ -18,7 +18,7 @@
 //! a constant-speed one, so a pitch-up step slowly bleeds speed);
 //! [`ThrottleMode::AirspeedHold`] closes a PI loop on true airspeed:
 //! `throttle = throttle_trim + kp (V_trim - V) + ki int (V_trim - V) dt`,
-//! clipped to [0, 1] with conditional integration, run at the JSBSim step.
+//! clipped to [0, 1] with conditional integration, run at 200 Hz.
 //!
 //! # Atmosphere
 //! Steady wind, JSBSim's Milspec/Tustin (Dryden) turbulence and its
@@ -167,9 +167,9 @@ pub struct JsbsimPlant {
     delay: DelayLine,
     lag: Option<DiscreteBlock>,
     throttle_integral: f64,
+    throttle_every: u64,
     gust_at_step: Option<u64>,
     steps: u64,
-    last_deflection: f64,
     envelope: EnvelopeLimits,
 }
 
@@ -269,9 +269,9 @@ impl JsbsimPlant {
             delay,
             lag,
             throttle_integral: 0.0,
+            throttle_every: ((0.005 / dt_s).round() as u64).max(1),
             gust_at_step: None,
             steps: 0,
-            last_deflection: 0.0,
             envelope,
         })
     }
@@ -385,7 +385,6 @@ impl Plant for JsbsimPlant {
         }
         self.throttle_integral = 0.0;
         self.steps = 0;
-        self.last_deflection = 0.0;
         Ok(PlantTrim {
             elevon_norm: t.elevon_norm,
             theta_rad: t.theta_rad,
@@ -409,18 +408,24 @@ impl Plant for JsbsimPlant {
             ki_per_m,
         } = self.cfg.throttle
         {
-            let e = self.trim.speed_m_s - self.fdm.get(&self.h.vt)?;
-            let raw = self.trim.throttle_norm
-                + kp_per_m_s * e
-                + ki_per_m * (self.throttle_integral + e * self.dt_s);
-            let thr = raw.clamp(0.0, 1.0);
-            // Conditional integration: hold the integral while clipped in the
-            // direction of the error.
-            if thr == raw || (raw > 1.0 && e < 0.0) || (raw < 0.0 && e > 0.0) {
-                self.throttle_integral += e * self.dt_s;
-            }
-            for th in &self.h.throttles {
-                self.fdm.set(th, thr)?;
+            // The PI runs every `throttle_every` steps (200 Hz): its zero is
+            // at 1 rad/s, and two property writes and a read per JSBSim step
+            // would cost more than the whole autopilot.
+            if self.steps % self.throttle_every == 0 {
+                let h = self.throttle_every as f64 * self.dt_s;
+                let e = self.trim.speed_m_s - self.fdm.get(&self.h.vt)?;
+                let raw = self.trim.throttle_norm
+                    + kp_per_m_s * e
+                    + ki_per_m * (self.throttle_integral + e * h);
+                let thr = raw.clamp(0.0, 1.0);
+                // Conditional integration: hold the integral while clipped
+                // in the direction of the error.
+                if thr == raw || (raw > 1.0 && e < 0.0) || (raw < 0.0 && e > 0.0) {
+                    self.throttle_integral += e * h;
+                }
+                for th in &self.h.throttles {
+                    self.fdm.set(th, thr)?;
+                }
             }
         }
         if self.gust_at_step == Some(self.steps) {
@@ -430,7 +435,6 @@ impl Plant for JsbsimPlant {
         }
         self.fdm.step()?;
         self.steps += 1;
-        self.last_deflection = self.fdm.get(&self.h.pitch_sum)? - self.trim.elevon_norm;
         Ok(())
     }
 
@@ -445,7 +449,7 @@ impl Plant for JsbsimPlant {
             airspeed_m_s: g(&self.h.vt),
             alpha_rad: g(&self.h.alpha),
             altitude_agl_m: g(&self.h.h_agl),
-            elevon_deflection_norm: self.last_deflection,
+            elevon_deflection_norm: g(&self.h.pitch_sum) - self.trim.elevon_norm,
         }
     }
 

@@ -30,6 +30,23 @@
 //! perturbation about the trim elevon, so the same autopilot flies both
 //! plants; the autopilot's saturation is applied to the absolute command.
 //!
+//! # Plants ([`PlantKind`], [`build_plant`])
+//! - `linear`: [`LinearPlant::new`] on `Q_d` (eq. (1));
+//! - `identified`, `physical`: [`JsbsimPlant`], the matched aircraft under a
+//!   plant hypothesis (throttle at trim or [`ThrottleMode::AirspeedHold`]);
+//! - `linearised-identified`, `linearised-physical`:
+//!   [`LinearPlant::from_jsbsim`], JSBSim's own linearisation at the same
+//!   trim (short period and phugoid). Nonlinear minus linearised is the
+//!   nonlinearity; linearised minus `Q_d` is what the identified model leaves
+//!   out (mostly the phugoid: the JSBSim `q/elevon` has a zero near the
+//!   origin, `Q_d` a DC gain of 1.62).
+//!
+//! # Timing
+//! At tick `k` the plant is measured at `t_k = k T` and the command computed
+//! from that measurement is held over `[t_k, t_k + T)` (no computation
+//! latency; model one with [`crate::autopilot::SensorConfig::delay_samples`]).
+//! The trace is sampled at the autopilot rate.
+//!
 //! ## References
 //! - \[Paper\] A. Zolotas, *Machines* 11(4), 498, 2023, secs. 3 and 6.
 //! - Simulink Control Design, `frestimate` (sinestream injection at a loop
