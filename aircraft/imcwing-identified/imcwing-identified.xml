@@ -212,7 +212,7 @@
       </function>
       <function name="aero/force/lift_elevon">
         <description>CL_de * symmetric elevon</description>
-        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>fcs/elevon-sym-rad</property><value>4.61766491</value></product>
+        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>fcs/elevon-sym-rad</property><value>4.61748991</value></product>
       </function>
     </axis>
     <axis name="DRAG">
@@ -319,7 +319,7 @@
     <axis name="ROLL">
       <function name="aero/moment/roll_beta">
         <description>Cl_beta * beta</description>
-        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/bw-ft</property><property>aero/beta-rad</property><value>-0.10000000</value></product>
+        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/bw-ft</property><property>aero/beta-rad</property><value>-0.12000000</value></product>
       </function>
       <function name="aero/moment/roll_p">
         <description>Cl_p * p b/2V</description>
@@ -327,7 +327,7 @@
       </function>
       <function name="aero/moment/roll_r">
         <description>Cl_r * r b/2V</description>
-        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/bw-ft</property><property>aero/bi2vel</property><property>velocities/r-aero-rad_sec</property><value>0.08000000</value></product>
+        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/bw-ft</property><property>aero/bi2vel</property><property>velocities/r-aero-rad_sec</property><value>0.06000000</value></product>
       </function>
       <function name="aero/moment/roll_elevon">
         <description>Cl_da * antisymmetric elevon</description>
@@ -341,92 +341,92 @@
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <tableData>
-             -3.14159265   0.02059157
-             -2.61799388   0.29559157
-             -2.09439510   0.49690554
-             -1.57079633   0.57059157
-             -1.04719755   0.49690554
-             -0.78539816   0.40950030
-             -0.61086524   0.33605861
-             -0.52359878   0.29559157
-             -0.50614548   0.28723686
-             -0.48869219   0.27880093
-             -0.47123890   0.27028635
-             -0.45378561   0.26169570
-             -0.43633231   0.25303162
-             -0.41887902   0.24429672
-             -0.40142573   0.23549369
-             -0.38397244   0.22662520
-             -0.36651914   0.21769394
-             -0.34906585   0.20870267
-             -0.33161256   0.19965421
-             -0.31415927   0.19055211
-             -0.29670597   0.18140320
-             -0.27925268   0.17222684
-             -0.26179939   0.16307594
-             -0.24434610   0.15406061
-             -0.22689280   0.14532582
-             -0.20943951   0.13692112
-             -0.19198622   0.12861815
-             -0.17453293   0.11991658
-             -0.15707963   0.11038795
-             -0.13962634   0.10041057
-             -0.12217305   0.09043320
-             -0.10471976   0.08045582
-             -0.08726646   0.07047845
-             -0.06981317   0.06050107
-             -0.05235988   0.05052370
-             -0.03490659   0.04054632
-             -0.01745329   0.03056895
-              0.00000000   0.02059157
-              0.01745329   0.01061420
+             -3.14159265   0.02059149
+             -2.61799388   0.29559149
+             -2.09439510   0.49690546
+             -1.57079633   0.57059149
+             -1.04719755   0.49690546
+             -0.78539816   0.40950022
+             -0.61086524   0.33605853
+             -0.52359878   0.29559149
+             -0.50614548   0.28723678
+             -0.48869219   0.27880085
+             -0.47123890   0.27028626
+             -0.45378561   0.26169562
+             -0.43633231   0.25303153
+             -0.41887902   0.24429664
+             -0.40142573   0.23549361
+             -0.38397244   0.22662511
+             -0.36651914   0.21769386
+             -0.34906585   0.20870258
+             -0.33161256   0.19965413
+             -0.31415927   0.19055202
+             -0.29670597   0.18140311
+             -0.27925268   0.17222675
+             -0.26179939   0.16307584
+             -0.24434610   0.15406049
+             -0.22689280   0.14532565
+             -0.20943951   0.13692085
+             -0.19198622   0.12861777
+             -0.17453293   0.11991612
+             -0.15707963   0.11038749
+             -0.13962634   0.10041016
+             -0.12217305   0.09043283
+             -0.10471976   0.08045549
+             -0.08726646   0.07047816
+             -0.06981317   0.06050082
+             -0.05235988   0.05052349
+             -0.03490659   0.04054615
+             -0.01745329   0.03056882
+              0.00000000   0.02059149
+              0.01745329   0.01061415
               0.03490659   0.00063682
-              0.05235988  -0.00934055
-              0.06981317  -0.01931793
-              0.08726646  -0.02929530
-              0.10471976  -0.03927268
-              0.12217305  -0.04925006
-              0.13962634  -0.05922743
-              0.15707963  -0.06920481
-              0.17453293  -0.07918218
-              0.19198622  -0.08915956
-              0.20943951  -0.09857147
-              0.22689280  -0.10696756
-              0.24434610  -0.11490312
-              0.26179939  -0.12299442
-              0.27925268  -0.13150872
-              0.29670597  -0.14037424
-              0.31415927  -0.14940939
-              0.33161256  -0.15847949
-              0.34906585  -0.16752092
-              0.36651914  -0.17651099
-              0.38397244  -0.18544207
-              0.40142573  -0.19431055
-              0.41887902  -0.20311358
-              0.43633231  -0.21184847
-              0.45378561  -0.22051256
-              0.47123890  -0.22910320
-              0.48869219  -0.23761779
-              0.50614548  -0.24605372
-              0.52359878  -0.25440843
-              0.61086524  -0.29487547
-              0.78539816  -0.36831716
-              1.04719755  -0.45572240
-              1.57079633  -0.52940843
-              2.09439510  -0.45572240
-              2.61799388  -0.25440843
-              3.14159265   0.02059157
+              0.05235988  -0.00934052
+              0.06981317  -0.01931785
+              0.08726646  -0.02929518
+              0.10471976  -0.03927252
+              0.12217305  -0.04924985
+              0.13962634  -0.05922719
+              0.15707963  -0.06920452
+              0.17453293  -0.07918185
+              0.19198622  -0.08915919
+              0.20943951  -0.09857112
+              0.22689280  -0.10696730
+              0.24434610  -0.11490299
+              0.26179939  -0.12299440
+              0.27925268  -0.13150876
+              0.29670597  -0.14037432
+              0.31415927  -0.14940948
+              0.33161256  -0.15847957
+              0.34906585  -0.16752100
+              0.36651914  -0.17651107
+              0.38397244  -0.18544216
+              0.40142573  -0.19431064
+              0.41887902  -0.20311367
+              0.43633231  -0.21184856
+              0.45378561  -0.22051264
+              0.47123890  -0.22910329
+              0.48869219  -0.23761787
+              0.50614548  -0.24605380
+              0.52359878  -0.25440851
+              0.61086524  -0.29487555
+              0.78539816  -0.36831724
+              1.04719755  -0.45572249
+              1.57079633  -0.52940851
+              2.09439510  -0.45572249
+              2.61799388  -0.25440851
+              3.14159265   0.02059149
             </tableData>
           </table>
         </product>
       </function>
       <function name="aero/moment/pitch_q">
         <description>Cm_q * q c/2V</description>
-        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/cbarw-ft</property><property>aero/ci2vel</property><property>velocities/q-aero-rad_sec</property><value>-0.51139647</value></product>
+        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/cbarw-ft</property><property>aero/ci2vel</property><property>velocities/q-aero-rad_sec</property><value>-0.51113027</value></product>
       </function>
       <function name="aero/moment/pitch_elevon">
         <description>Cm_de * symmetric elevon</description>
-        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/cbarw-ft</property><property>fcs/elevon-sym-rad</property><value>-0.41811444</value></product>
+        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/cbarw-ft</property><property>fcs/elevon-sym-rad</property><value>-0.41809783</value></product>
       </function>
     </axis>
     <axis name="YAW">
@@ -440,7 +440,7 @@
       </function>
       <function name="aero/moment/yaw_r">
         <description>Cn_r * r b/2V</description>
-        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/bw-ft</property><property>aero/bi2vel</property><property>velocities/r-aero-rad_sec</property><value>-0.06000000</value></product>
+        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/bw-ft</property><property>aero/bi2vel</property><property>velocities/r-aero-rad_sec</property><value>-0.08000000</value></product>
       </function>
       <function name="aero/moment/yaw_elevon">
         <description>Cn_da * antisymmetric elevon</description>

@@ -212,7 +212,7 @@
       </function>
       <function name="aero/force/lift_elevon">
         <description>CL_de * symmetric elevon</description>
-        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>fcs/elevon-sym-rad</property><value>1.32359441</value></product>
+        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>fcs/elevon-sym-rad</property><value>1.32359549</value></product>
       </function>
     </axis>
     <axis name="DRAG">
@@ -319,7 +319,7 @@
     <axis name="ROLL">
       <function name="aero/moment/roll_beta">
         <description>Cl_beta * beta</description>
-        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/bw-ft</property><property>aero/beta-rad</property><value>-0.10000000</value></product>
+        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/bw-ft</property><property>aero/beta-rad</property><value>-0.12000000</value></product>
       </function>
       <function name="aero/moment/roll_p">
         <description>Cl_p * p b/2V</description>
@@ -327,7 +327,7 @@
       </function>
       <function name="aero/moment/roll_r">
         <description>Cl_r * r b/2V</description>
-        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/bw-ft</property><property>aero/bi2vel</property><property>velocities/r-aero-rad_sec</property><value>0.08000000</value></product>
+        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/bw-ft</property><property>aero/bi2vel</property><property>velocities/r-aero-rad_sec</property><value>0.06000000</value></product>
       </function>
       <function name="aero/moment/roll_elevon">
         <description>Cl_da * antisymmetric elevon</description>
@@ -341,92 +341,92 @@
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <tableData>
-             -3.14159265   0.02065257
-             -2.61799388   0.29565257
-             -2.09439510   0.49696654
-             -1.57079633   0.57065257
-             -1.04719755   0.49696654
-             -0.78539816   0.40956130
-             -0.61086524   0.33611961
-             -0.52359878   0.29565257
-             -0.50614548   0.28729786
-             -0.48869219   0.27886193
-             -0.47123890   0.27034735
-             -0.45378561   0.26175670
-             -0.43633231   0.25309262
-             -0.41887902   0.24435773
-             -0.40142573   0.23555469
-             -0.38397244   0.22668620
-             -0.36651914   0.21775495
-             -0.34906585   0.20876367
-             -0.33161256   0.19971522
-             -0.31415927   0.19061317
-             -0.29670597   0.18146461
-             -0.27925268   0.17228988
-             -0.26179939   0.16314506
-             -0.24434610   0.15414734
-             -0.22689280   0.14545177
-             -0.20943951   0.13711260
-             -0.19198622   0.12888761
-             -0.17453293   0.12024206
-             -0.15707963   0.11071496
-             -0.13962634   0.10070803
-             -0.12217305   0.09070110
-             -0.10471976   0.08069417
-             -0.08726646   0.07068723
-             -0.06981317   0.06068030
-             -0.05235988   0.05067337
-             -0.03490659   0.04066644
-             -0.01745329   0.03065950
-              0.00000000   0.02065257
-              0.01745329   0.01064564
+             -3.14159265   0.02065259
+             -2.61799388   0.29565259
+             -2.09439510   0.49696656
+             -1.57079633   0.57065259
+             -1.04719755   0.49696656
+             -0.78539816   0.40956131
+             -0.61086524   0.33611963
+             -0.52359878   0.29565259
+             -0.50614548   0.28729788
+             -0.48869219   0.27886194
+             -0.47123890   0.27034736
+             -0.45378561   0.26175672
+             -0.43633231   0.25309263
+             -0.41887902   0.24435774
+             -0.40142573   0.23555471
+             -0.38397244   0.22668621
+             -0.36651914   0.21775496
+             -0.34906585   0.20876368
+             -0.33161256   0.19971524
+             -0.31415927   0.19061319
+             -0.29670597   0.18146462
+             -0.27925268   0.17228990
+             -0.26179939   0.16314507
+             -0.24434610   0.15414736
+             -0.22689280   0.14545179
+             -0.20943951   0.13711264
+             -0.19198622   0.12888767
+             -0.17453293   0.12024214
+             -0.15707963   0.11071503
+             -0.13962634   0.10070810
+             -0.12217305   0.09070116
+             -0.10471976   0.08069422
+             -0.08726646   0.07068728
+             -0.06981317   0.06068034
+             -0.05235988   0.05067340
+             -0.03490659   0.04066646
+             -0.01745329   0.03065952
+              0.00000000   0.02065259
+              0.01745329   0.01064565
               0.03490659   0.00063871
               0.05235988  -0.00936823
-              0.06981317  -0.01937516
-              0.08726646  -0.02938209
-              0.10471976  -0.03938902
-              0.12217305  -0.04939595
-              0.13962634  -0.05940289
-              0.15707963  -0.06940982
-              0.17453293  -0.07941675
-              0.19198622  -0.08942368
-              0.20943951  -0.09882786
-              0.22689280  -0.10715293
-              0.24434610  -0.11499435
+              0.06981317  -0.01937517
+              0.08726646  -0.02938211
+              0.10471976  -0.03938905
+              0.12217305  -0.04939599
+              0.13962634  -0.05940293
+              0.15707963  -0.06940986
+              0.17453293  -0.07941680
+              0.19198622  -0.08942374
+              0.20943951  -0.09882792
+              0.22689280  -0.10715297
+              0.24434610  -0.11499437
               0.26179939  -0.12300835
-              0.27925268  -0.13147712
-              0.29670597  -0.14032245
-              0.31415927  -0.14935069
-              0.33161256  -0.15841895
-              0.34906585  -0.16745999
-              0.36651914  -0.17645000
-              0.38397244  -0.18538108
-              0.40142573  -0.19424955
-              0.41887902  -0.20305258
-              0.43633231  -0.21178747
-              0.45378561  -0.22045156
-              0.47123890  -0.22904220
-              0.48869219  -0.23755679
-              0.50614548  -0.24599272
-              0.52359878  -0.25434743
-              0.61086524  -0.29481447
-              0.78539816  -0.36825616
-              1.04719755  -0.45566140
-              1.57079633  -0.52934743
-              2.09439510  -0.45566140
-              2.61799388  -0.25434743
-              3.14159265   0.02065257
+              0.27925268  -0.13147711
+              0.29670597  -0.14032244
+              0.31415927  -0.14935068
+              0.33161256  -0.15841893
+              0.34906585  -0.16745998
+              0.36651914  -0.17644998
+              0.38397244  -0.18538106
+              0.40142573  -0.19424954
+              0.41887902  -0.20305257
+              0.43633231  -0.21178746
+              0.45378561  -0.22045155
+              0.47123890  -0.22904219
+              0.48869219  -0.23755677
+              0.50614548  -0.24599271
+              0.52359878  -0.25434741
+              0.61086524  -0.29481445
+              0.78539816  -0.36825614
+              1.04719755  -0.45566139
+              1.57079633  -0.52934741
+              2.09439510  -0.45566139
+              2.61799388  -0.25434741
+              3.14159265   0.02065259
             </tableData>
           </table>
         </product>
       </function>
       <function name="aero/moment/pitch_q">
         <description>Cm_q * q c/2V</description>
-        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/cbarw-ft</property><property>aero/ci2vel</property><property>velocities/q-aero-rad_sec</property><value>-0.51394117</value></product>
+        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/cbarw-ft</property><property>aero/ci2vel</property><property>velocities/q-aero-rad_sec</property><value>-0.51394359</value></product>
       </function>
       <function name="aero/moment/pitch_elevon">
         <description>Cm_de * symmetric elevon</description>
-        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/cbarw-ft</property><property>fcs/elevon-sym-rad</property><value>-0.41854341</value></product>
+        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/cbarw-ft</property><property>fcs/elevon-sym-rad</property><value>-0.41854428</value></product>
       </function>
     </axis>
     <axis name="YAW">
@@ -440,7 +440,7 @@
       </function>
       <function name="aero/moment/yaw_r">
         <description>Cn_r * r b/2V</description>
-        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/bw-ft</property><property>aero/bi2vel</property><property>velocities/r-aero-rad_sec</property><value>-0.06000000</value></product>
+        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/bw-ft</property><property>aero/bi2vel</property><property>velocities/r-aero-rad_sec</property><value>-0.08000000</value></product>
       </function>
       <function name="aero/moment/yaw_elevon">
         <description>Cn_da * antisymmetric elevon</description>

@@ -345,13 +345,13 @@ pub fn derive_airframe(
         cd_de2: 0.3,
         // Lateral: swept wing with winglets (see the match report).
         cy_beta: -0.30,
-        cl_beta: -0.10,
+        cl_beta: -0.12,
         cl_p: -0.45,
-        cl_r: 0.08,
+        cl_r: 0.06,
         cl_da: 0.25,
         cn_beta: 0.045,
         cn_p: -0.04,
-        cn_r: -0.06,
+        cn_r: -0.08,
         cn_da: -0.01,
         alpha_stall_rad: 11f64.to_radians(),
         alpha_stall_neg_rad: (-9f64).to_radians(),
@@ -378,4 +378,91 @@ pub fn derive_airframe(
         },
         alpha_trim_rad,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn qd_target() -> ShortPeriodTarget {
+        // [Paper, eq. (1)], delay-free.
+        ShortPeriodTarget {
+            b1: -106.2,
+            b0: 677.0,
+            a1: 13.69,
+            a0: 416.7,
+        }
+    }
+
+    #[test]
+    fn derived_short_period_model_reproduces_the_target_exactly() {
+        let t = qd_target();
+        for h in PlantHypothesis::ALL {
+            let a = derive_airframe(&t, h, &Planform::default(), &MatchChoices::default()).unwrap();
+            let g = a.derivatives.q_over_delta().unwrap();
+            let back = ShortPeriodTarget::from_tf(&g).unwrap();
+            let b1 = match h {
+                PlantHypothesis::Identified => t.b1,
+                PlantHypothesis::Physical => -t.b1,
+            };
+            // The relations are solved in closed form: round-off only.
+            assert_relative_eq!(back.a1, t.a1, max_relative = 1e-12);
+            assert_relative_eq!(back.a0, t.a0, max_relative = 1e-12);
+            assert_relative_eq!(back.b1, b1, max_relative = 1e-12);
+            assert_relative_eq!(back.b0, t.b0, max_relative = 1e-12);
+        }
+    }
+
+    #[test]
+    fn identified_needs_a_strong_forward_elevon_physical_does_not() {
+        let t = qd_target();
+        let p = Planform::default();
+        let c = MatchChoices::default();
+        let id = derive_airframe(&t, PlantHypothesis::Identified, &p, &c).unwrap();
+        let ph = derive_airframe(&t, PlantHypothesis::Physical, &p, &c).unwrap();
+        // Issue 4's short-period analysis: elevon lift per unit command of
+        // 0.35-0.6 CL_alpha acting about 0.1 chord behind the CG.
+        let per_cmd = id.aero.cl_de * c.elevon_max_rad / id.aero.cl_alpha;
+        assert!((0.35..=0.6).contains(&per_cmd), "{per_cmd}");
+        assert!(id.elevon_arm_chords() > 0.0 && id.elevon_arm_chords() < 0.15);
+        // RHP zero needs SM > arm; the physical airframe has SM < arm.
+        assert!(id.static_margin() > id.elevon_arm_chords());
+        assert!(ph.static_margin() < ph.elevon_arm_chords());
+        // Same inertia and pitching moments, opposite command sense.
+        assert_relative_eq!(id.iyy_kg_m2, ph.iyy_kg_m2);
+        assert_relative_eq!(id.aero.cm_de, ph.aero.cm_de, max_relative = 1e-12);
+        assert_eq!(id.pitch_sign, -ph.pitch_sign);
+    }
+
+    #[test]
+    fn lift_slope_and_planform_follow_the_paper_geometry() {
+        let p = Planform::default();
+        // Length 0.45 m = tip set-back 0.6 tan 30 + tip chord.
+        assert_relative_eq!(
+            0.6 * p.sweep_le_rad.tan() + p.tip_chord_m,
+            0.45,
+            max_relative = 1e-12
+        );
+        // DATCOM slope of an A = 6.7, 30 deg wing: between 3.5 and 4.5 per rad.
+        let a = p.lift_slope_per_rad();
+        assert!((3.5..4.5).contains(&a), "{a}");
+        assert!(p.lift_slope_per_rad() < 2.0 * std::f64::consts::PI);
+    }
+
+    #[test]
+    fn too_fast_a_trim_speed_is_refused() {
+        let c = MatchChoices {
+            trim_speed_m_s: 40.0,
+            ..MatchChoices::default()
+        };
+        // At 40 m/s Za alone exceeds the identified damping: Mq would be > 0.
+        let e = derive_airframe(
+            &qd_target(),
+            PlantHypothesis::Identified,
+            &Planform::default(),
+            &c,
+        );
+        assert!(e.is_err());
+    }
 }

@@ -23,7 +23,7 @@
 //!
 //! # Nominal trim speed: 18 m/s
 //! The paper does not say at which speed `Q_d` was identified. 18 m/s is a
-//! cruise speed for a 0.85 kg, 0.22 m^2 electric wing (1.8 times its 10 m/s
+//! cruise speed for a 0.85 kg, 0.22 m^2 electric wing (twice its 9 m/s
 //! stall speed, CL = 0.20), it sits at the geometric middle of the
 //! 12-25 m/s envelope (sqrt(12 * 25) = 17.3), and there the phugoid
 //! (0.74 rad/s) lies a factor 2.7 below the paper's band (2-40 rad/s), so the

@@ -233,8 +233,7 @@ pub fn refine(
     ];
     let mut th = [0.0; 4];
     let initial = evaluate(airframe, work_root, qd)?;
-    let mut best = initial.clone();
-    let mut r = residuals(&best, &t, z_air);
+    let mut r = residuals(&initial, &t, z_air);
     let cost = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>();
     let mut history = vec![cost(&r)];
     let mut mu = 1e-3;
@@ -253,29 +252,23 @@ pub fn refine(
             }
         }
         // Normal equations (J^T J + mu diag) dt = -J^T r.
+        let jm = nalgebra::DMatrix::from_fn(m, 4, |i, k| jac[i][k]);
+        let rv = nalgebra::DVector::from_column_slice(&r);
+        let jtj = jm.transpose() * &jm;
+        let g = -(jm.transpose() * rv);
         let mut improved = false;
         for _ in 0..6 {
-            let mut n = [[0.0; 4]; 4];
-            let mut g = [0.0; 4];
-            for i in 0..m {
-                for a in 0..4 {
-                    g[a] -= jac[i][a] * r[i];
-                    for b in 0..4 {
-                        n[a][b] += jac[i][a] * jac[i][b];
-                    }
-                }
-            }
+            let mut n = jtj.clone();
             for a in 0..4 {
-                n[a][a] *= 1.0 + mu;
+                n[(a, a)] *= 1.0 + mu;
             }
-            let Some(dt) = solve4(n, g) else { break };
+            let Some(dt) = n.lu().solve(&g) else { break };
             let tn = [th[0] + dt[0], th[1] + dt[1], th[2] + dt[2], th[3] + dt[3]];
             let e = evaluate(&with_params(airframe, &tn, &p0), work_root, qd)?;
             let rn = residuals(&e, &t, z_air);
             if cost(&rn) < cost(&r) {
                 th = tn;
                 r = rn;
-                best = e;
                 mu = (mu * 0.3).max(1e-6);
                 improved = true;
                 break;
@@ -291,35 +284,10 @@ pub fn refine(
     let refined = with_params(airframe, &th, &p0);
     // Leave the refined files in the work root.
     let evaluation = evaluate(&refined, work_root, qd)?;
-    let _ = best;
     Ok(Refinement {
         airframe: refined,
         evaluation,
         initial,
         cost_history: history,
     })
-}
-
-fn solve4(mut a: [[f64; 4]; 4], mut b: [f64; 4]) -> Option<[f64; 4]> {
-    for col in 0..4 {
-        let piv = (col..4).max_by(|&x, &y| a[x][col].abs().total_cmp(&a[y][col].abs()))?;
-        if a[piv][col].abs() < 1e-300 {
-            return None;
-        }
-        a.swap(col, piv);
-        b.swap(col, piv);
-        for row in col + 1..4 {
-            let f = a[row][col] / a[col][col];
-            for k in col..4 {
-                a[row][k] -= f * a[col][k];
-            }
-            b[row] -= f * b[col];
-        }
-    }
-    let mut x = [0.0; 4];
-    for row in (0..4).rev() {
-        let s: f64 = (row + 1..4).map(|k| a[row][k] * x[k]).sum();
-        x[row] = (b[row] - s) / a[row][row];
-    }
-    x.iter().all(|v| v.is_finite()).then_some(x)
 }

@@ -212,30 +212,12 @@ fn max_abs(r: &[f64; 3]) -> f64 {
     r.iter().fold(0.0, |m: f64, v| m.max(v.abs()))
 }
 
-/// Solves the 3x3 system `J dx = b` by Gaussian elimination with partial
-/// pivoting; `None` when singular.
-fn solve3(mut j: [[f64; 3]; 3], mut b: [f64; 3]) -> Option<[f64; 3]> {
-    for col in 0..3 {
-        let piv = (col..3).max_by(|&a, &c| j[a][col].abs().total_cmp(&j[c][col].abs()))?;
-        if j[piv][col].abs() < 1e-300 {
-            return None;
-        }
-        j.swap(col, piv);
-        b.swap(col, piv);
-        for row in col + 1..3 {
-            let f = j[row][col] / j[col][col];
-            for k in col..3 {
-                j[row][k] -= f * j[col][k];
-            }
-            b[row] -= f * b[col];
-        }
-    }
-    let mut x = [0.0; 3];
-    for row in (0..3).rev() {
-        let s: f64 = (row + 1..3).map(|k| j[row][k] * x[k]).sum();
-        x[row] = (b[row] - s) / j[row][row];
-    }
-    x.iter().all(|v| v.is_finite()).then_some(x)
+/// Solves the 3x3 system `J dx = b` (LU with partial pivoting); `None`
+/// when singular.
+fn solve3(j: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
+    let m = nalgebra::Matrix3::from_fn(|r, c| j[r][c]);
+    let x = m.lu().solve(&nalgebra::Vector3::from(b))?;
+    x.iter().all(|v| v.is_finite()).then(|| [x[0], x[1], x[2]])
 }
 
 /// Trims at a speed and flight-path angle with [`TrimOptions::default`].
