@@ -16,6 +16,11 @@ use super::fly::{fly_one, FlightArgs, Flown};
 pub struct Args {
     #[command(flatten)]
     flight: FlightArgs,
+    /// Run only the case given by --scenario / --airspeed-hold instead of
+    /// the two standard cases (paper with airspeed hold; small step at
+    /// trim throttle with the JSBSim linearisations).
+    #[arg(long)]
+    single: bool,
     /// Results folder: writes `linear-vs-nonlinear.{csv,md}` and
     /// `figures/compare-<scheme>.svg` there.
     #[arg(long, default_value = "results")]
@@ -25,9 +30,12 @@ pub struct Args {
 /// One CSV row.
 #[derive(serde::Serialize)]
 struct Row {
+    /// Which comparison case.
+    case: &'static str,
     scheme: &'static str,
     plant: &'static str,
-    /// "value" or "delta" (nonlinear - linear).
+    /// "value", "delta-vs-qd" or "delta-vs-linearised" (nonlinear minus
+    /// the reference).
     kind: &'static str,
     ts_s: f64,
     undershoot_rad: f64,
@@ -49,6 +57,7 @@ impl Row {
         let g =
             |f: fn(&imcpitch::design::linear::Table2Metrics) -> f64| t.as_ref().map_or(f64::NAN, f);
         Row {
+            case: "",
             scheme: scheme.name(),
             plant: plant.name(),
             kind: "value",
@@ -72,6 +81,7 @@ impl Row {
 
     fn delta(a: &Row, lin: &Row) -> Self {
         Row {
+            case: a.case,
             scheme: a.scheme,
             plant: a.plant,
             kind: "delta",
@@ -98,132 +108,228 @@ fn yn(b: Option<bool>) -> String {
     b.map_or("-".into(), |b| if b { "Y" } else { "N" }.into())
 }
 
-/// The plants in table order, and the reference each nonlinear one is
-/// compared with besides `Q_d`.
-const PLANTS: [PlantKind; 5] = [
-    PlantKind::Linear,
-    PlantKind::LinearisedIdentified,
-    PlantKind::Identified,
-    PlantKind::LinearisedPhysical,
-    PlantKind::Physical,
-];
+/// One comparison: a name, the flight set-up and the plants, `Q_d` first;
+/// each JSBSim plant is compared with `Q_d` and, when its linearisation is
+/// in the list right before it, with that too.
+struct Case {
+    name: &'static str,
+    what: String,
+    flight: FlightArgs,
+    plants: Vec<PlantKind>,
+}
+
+/// The two standard cases: the paper's scenario (airspeed held, which the
+/// 30 deg climb needs; the linearisations are left out, they hold the
+/// throttle), and the small step with the throttle at trim against the
+/// JSBSim linearisations too.
+fn standard_cases(base: &FlightArgs) -> Vec<Case> {
+    let paper = FlightArgs {
+        scenario: "paper".into(),
+        airspeed_hold: true,
+        ..base.clone()
+    };
+    let small = FlightArgs {
+        scenario: "small".into(),
+        airspeed_hold: false,
+        ..base.clone()
+    };
+    vec![
+        Case {
+            name: "paper",
+            what: "the paper's scenario (pi/6 step, eta at 3.5 s, rho at 4.5 s), airspeed held by the throttle PI".into(),
+            flight: paper,
+            plants: vec![PlantKind::Linear, PlantKind::Identified, PlantKind::Physical],
+        },
+        Case {
+            name: "small",
+            what: "0.05 rad step, throttle at trim (the linearisations hold it too)".into(),
+            flight: small,
+            plants: vec![
+                PlantKind::Linear,
+                PlantKind::LinearisedIdentified,
+                PlantKind::Identified,
+                PlantKind::LinearisedPhysical,
+                PlantKind::Physical,
+            ],
+        },
+    ]
+}
+
+fn label(p: PlantKind) -> &'static str {
+    match p {
+        PlantKind::Linear => "linear Q_d",
+        PlantKind::Identified => "JSBSim identified",
+        PlantKind::Physical => "JSBSim physical",
+        PlantKind::LinearisedIdentified => "linearised identified",
+        PlantKind::LinearisedPhysical => "linearised physical",
+    }
+}
 
 /// Runs `imcpitch compare`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    let kind = args.flight.scenario_kind()?;
-    let mut rows: Vec<Row> = Vec::new();
-    // (vs Q_d, vs the JSBSim linearisation) for each nonlinear plant.
-    let mut deltas: Vec<(Row, Row)> = Vec::new();
+    let cases = if args.single {
+        let hold = args.flight.airspeed_hold;
+        let mut plants = vec![PlantKind::Linear];
+        for (lin, nl) in [
+            (PlantKind::LinearisedIdentified, PlantKind::Identified),
+            (PlantKind::LinearisedPhysical, PlantKind::Physical),
+        ] {
+            if !hold {
+                plants.push(lin);
+            }
+            plants.push(nl);
+        }
+        vec![Case {
+            name: "single",
+            what: format!(
+                "scenario {}, {}",
+                args.flight.scenario,
+                if hold {
+                    "airspeed held by the throttle PI"
+                } else {
+                    "throttle at trim"
+                }
+            ),
+            flight: args.flight.clone(),
+            plants,
+        }]
+    } else {
+        standard_cases(&args.flight)
+    };
     let fig_dir = args.out.join("figures");
     let mut failures = 0;
-    for scheme in Scheme::ALL {
-        let mut flown: Vec<(PlantKind, Flown)> = Vec::new();
-        for plant in PLANTS {
-            eprintln!("flying {scheme} on the {plant} plant ({})", kind.name());
-            let f = fly_one(scheme, plant, &args.flight, LoopBreak::default())?;
-            if !f.metrics.completed {
-                failures += 1;
+    let mut md = String::from(
+        "# Linear vs nonlinear: the same autopilot on `Q_d`, on JSBSim's linearisation and on JSBSim\n\n",
+    );
+    let fa = &args.flight;
+    md.push_str(&format!(
+        "Generated by `imcpitch compare --speed {v} --delay {tau}{single}`.\n\n\
+         Every scheme's discrete autopilot ({rate} Hz, Tustin blocks, elevon limited to +-1 about trim) \
+         flies each plant with the same command delay {tau} s and plant step 1/{prate} s: `linear` is \
+         `Q_d` of eq. (1) (delay exact); `identified` / `physical` are the JSBSim flying wing under the two \
+         plant hypotheses, trimmed at {v} m/s; `linearised-*` are JSBSim's own linearisation of that \
+         aircraft at the same trim (full longitudinal model: short period and phugoid, throttle fixed; \
+         the physical lag included). Table 2's metrics are computed by the design module's \
+         `table2_metrics` on the pitch-angle output `theta + int eta + rho` (relative to trim), exactly \
+         as for the linear Table 2; `-` is undefined (e.g. `T_s` when the response is outside the 2 % \
+         band at the end of the tracking window, 3.5 s for the paper's scenario, 6 s for the small \
+         step). Differences are nonlinear minus reference: minus `Q_d` (everything the identified model \
+         leaves out) and minus the aircraft's own linearisation (the nonlinearity alone).\n\n",
+        v = fa.speed,
+        tau = fa.delay,
+        single = if args.single { format!(" --single --scenario {}{}", fa.scenario, if fa.airspeed_hold { " --airspeed-hold" } else { "" }) } else { String::new() },
+        rate = fa.rate_hz,
+        prate = fa.plant_rate_hz,
+    ));
+    let mut csv_rows: Vec<Row> = Vec::new();
+    for case in &cases {
+        let mut rows: Vec<Row> = Vec::new();
+        let mut deltas: Vec<(Row, &'static str)> = Vec::new();
+        for scheme in Scheme::ALL {
+            let mut flown: Vec<(PlantKind, Flown)> = Vec::new();
+            for &plant in &case.plants {
+                eprintln!("[{}] flying {scheme} on the {plant} plant", case.name);
+                let f = fly_one(scheme, plant, &case.flight, LoopBreak::default())?;
+                if !f.metrics.completed {
+                    failures += 1;
+                }
+                flown.push((plant, f));
             }
-            flown.push((plant, f));
-        }
-        let vals: Vec<Row> = flown
-            .iter()
-            .map(|(p, f)| Row::value(scheme, *p, &f.metrics))
-            .collect();
-        for (i, (plant, _)) in flown.iter().enumerate() {
-            if plant.is_jsbsim() {
-                deltas.push((
-                    Row::delta(&vals[i], &vals[0]),
-                    Row::delta(&vals[i], &vals[i - 1]),
-                ));
+            let vals: Vec<Row> = flown
+                .iter()
+                .map(|(p, f)| Row {
+                    case: case.name,
+                    ..Row::value(scheme, *p, &f.metrics)
+                })
+                .collect();
+            for (i, (plant, _)) in flown.iter().enumerate() {
+                if plant.is_jsbsim() {
+                    deltas.push((
+                        Row {
+                            kind: "delta-vs-qd",
+                            ..Row::delta(&vals[i], &vals[0])
+                        },
+                        "Q_d",
+                    ));
+                    if i > 0 && !flown[i - 1].0.is_jsbsim() && flown[i - 1].0 != PlantKind::Linear {
+                        deltas.push((
+                            Row {
+                                kind: "delta-vs-linearised",
+                                ..Row::delta(&vals[i], &vals[i - 1])
+                            },
+                            "its linearisation",
+                        ));
+                    }
+                }
             }
+            let pairs: Vec<(&str, &imcpitch::flight::Trace)> =
+                flown.iter().map(|(p, f)| (label(*p), &f.trace)).collect();
+            let title = format!(
+                "{scheme}, case {}: linear vs JSBSim, {} m/s, delay {} s",
+                case.name, fa.speed, fa.delay
+            );
+            stacked_time_plot(
+                fig_dir.join(format!(
+                    "compare-{}-{}.svg",
+                    case.name,
+                    scheme.name().to_ascii_lowercase()
+                )),
+                &overlay_plot(&title, &pairs),
+            )?;
+            rows.extend(vals);
         }
-        let labels = [
-            "linear Q_d",
-            "linearised identified",
-            "JSBSim identified",
-            "linearised physical",
-            "JSBSim physical",
-        ];
-        let pairs: Vec<(&str, &imcpitch::flight::Trace)> = labels
-            .iter()
-            .zip(&flown)
-            .map(|(l, (_, f))| (*l, &f.trace))
-            .collect();
-        let title = format!(
-            "{scheme}: linear vs JSBSim, scenario {}, {} m/s, delay {} s",
-            kind.name(),
-            args.flight.speed,
-            args.flight.delay
-        );
-        stacked_time_plot(
-            fig_dir.join(format!(
-                "compare-{}.svg",
-                scheme.name().to_ascii_lowercase()
-            )),
-            &overlay_plot(&title, &pairs),
-        )?;
-        rows.extend(vals);
-    }
-    let mut all: Vec<&Row> = rows.iter().collect();
-    for (a, b) in &deltas {
-        all.push(a);
-        all.push(b);
-    }
-    write_csv_atomic(args.out.join("linear-vs-nonlinear.csv"), &all)?;
-
-    let mut t = MarkdownTable::new([
-        "scheme",
-        "plant",
-        "T_s (s)",
-        "undershoot (rad)",
-        "peak (rad)",
-        "T_zc (s)",
-        "rejects",
-        "s.s. err (rad)",
-        "final err (rad)",
-        "sat (s)",
-        "max |du|",
-        "min V (m/s)",
-        "max alpha (deg)",
-        "outcome",
-    ]);
-    for r in &rows {
-        t.push_row([
-            r.scheme.to_string(),
-            r.plant.to_string(),
-            fmt_sig(r.ts_s, 4),
-            fmt_sig(r.undershoot_rad, 3),
-            fmt_sig(r.peak_rad, 4),
-            fmt_sig(r.tzc_s, 3),
-            yn(r.rejects_disturbances),
-            fmt_sig(r.ss_error_rad, 2),
-            fmt_sig(r.final_error_rad, 2),
-            fmt_sig(r.saturation_time_s, 3),
-            fmt_sig(r.max_abs_command_norm, 3),
-            fmt_sig(r.min_airspeed_m_s, 4),
-            fmt_sig(r.max_alpha_deg, 3),
-            if r.failure.is_empty() {
-                "ok".into()
-            } else {
-                r.failure.clone()
-            },
+        let mut t = MarkdownTable::new([
+            "scheme",
+            "plant",
+            "T_s (s)",
+            "undershoot (rad)",
+            "peak (rad)",
+            "T_zc (s)",
+            "rejects",
+            "s.s. err (rad)",
+            "final err (rad)",
+            "sat (s)",
+            "max |du|",
+            "min V (m/s)",
+            "max alpha (deg)",
+            "outcome",
         ]);
-    }
-    let mut d = MarkdownTable::new([
-        "scheme",
-        "JSBSim plant",
-        "reference",
-        "dT_s (s)",
-        "d undershoot (rad)",
-        "d peak (rad)",
-        "dT_zc (s)",
-        "same rejection",
-        "d sat (s)",
-        "d max |du|",
-    ]);
-    for (a, b) in &deltas {
-        for (r, reference) in [(a, "Q_d"), (b, "its linearisation")] {
+        for r in &rows {
+            t.push_row([
+                r.scheme.to_string(),
+                r.plant.to_string(),
+                fmt_sig(r.ts_s, 4),
+                fmt_sig(r.undershoot_rad, 3),
+                fmt_sig(r.peak_rad, 4),
+                fmt_sig(r.tzc_s, 3),
+                yn(r.rejects_disturbances),
+                fmt_sig(r.ss_error_rad, 2),
+                fmt_sig(r.final_error_rad, 2),
+                fmt_sig(r.saturation_time_s, 3),
+                fmt_sig(r.max_abs_command_norm, 3),
+                fmt_sig(r.min_airspeed_m_s, 4),
+                fmt_sig(r.max_alpha_deg, 3),
+                if r.failure.is_empty() {
+                    "ok".into()
+                } else {
+                    r.failure.clone()
+                },
+            ]);
+        }
+        let mut d = MarkdownTable::new([
+            "scheme",
+            "JSBSim plant",
+            "minus",
+            "dT_s (s)",
+            "d undershoot (rad)",
+            "d peak (rad)",
+            "dT_zc (s)",
+            "d s.s. err (rad)",
+            "d final err (rad)",
+            "same rejection",
+            "d max |du|",
+        ]);
+        for (r, reference) in &deltas {
             d.push_row([
                 r.scheme.to_string(),
                 r.plant.to_string(),
@@ -232,42 +338,30 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                 fmt_sig(r.undershoot_rad, 3),
                 fmt_sig(r.peak_rad, 3),
                 fmt_sig(r.tzc_s, 3),
+                fmt_sig(r.ss_error_rad, 3),
+                fmt_sig(r.final_error_rad, 3),
                 yn(r.rejects_disturbances),
-                fmt_sig(r.saturation_time_s, 3),
                 fmt_sig(r.max_abs_command_norm, 3),
             ]);
         }
+        md.push_str(&format!(
+            "## Case `{}`: {}\n\n### Metrics\n\n{}\n### Differences\n\n{}\n\
+             Overlay plots: `figures/compare-{}-<scheme>.svg`.\n\n",
+            case.name,
+            case.what,
+            t.render(),
+            d.render(),
+            case.name
+        ));
+        print!("{}", t.render());
+        println!();
+        print!("{}", d.render());
+        println!();
+        csv_rows.extend(rows);
+        csv_rows.extend(deltas.into_iter().map(|(r, _)| r));
     }
-    let fa = &args.flight;
-    let md = format!(
-        "# Linear vs nonlinear: the same autopilot on `Q_d`, on JSBSim's linearisation and on JSBSim\n\n\
-         Generated by `imcpitch compare --scenario {sc} --speed {v} --delay {tau}{hold}`.\n\n\
-         Every scheme's discrete autopilot ({rate} Hz, Tustin blocks, elevon limited to +-1 about trim) \
-         flies five plants with the same command delay {tau} s, plant step 1/{prate} s and scenario `{sc}`: \
-         `linear` is `Q_d` of eq. (1) (delay exact); `identified` / `physical` are the JSBSim flying wing \
-         under the two plant hypotheses, trimmed at {v} m/s ({throttle}); `linearised-*` are JSBSim's own \
-         linearisation of that aircraft at the same trim (full longitudinal model: short period and \
-         phugoid, throttle fixed; the physical lag included). Table 2's metrics are computed by the \
-         design module's `table2_metrics` on the pitch-angle output `theta + int eta + rho` (relative to \
-         trim), exactly as for the linear Table 2 (`-`: undefined, e.g. not inside the 2 % band at the end \
-         of the tracking window). Differences are nonlinear minus reference: minus `Q_d` (everything the \
-         identified model leaves out) and minus the aircraft's own linearisation (the nonlinearity alone).\n\n\
-         ## Metrics\n\n{t}\n## Differences\n\n{d}\n\
-         Overlay plots: `figures/compare-<scheme>.svg`.\n",
-        sc = kind.name(),
-        v = fa.speed,
-        tau = fa.delay,
-        hold = if fa.airspeed_hold { " --airspeed-hold" } else { "" },
-        throttle = if fa.airspeed_hold { "airspeed held by a PI on the throttle" } else { "throttle held at trim" },
-        rate = fa.rate_hz,
-        prate = fa.plant_rate_hz,
-        t = t.render(),
-        d = d.render(),
-    );
+    write_csv_atomic(args.out.join("linear-vs-nonlinear.csv"), &csv_rows)?;
     write_atomic(args.out.join("linear-vs-nonlinear.md"), md.as_bytes())?;
-    print!("{}", t.render());
-    println!();
-    print!("{}", d.render());
     println!(
         "wrote {0}/linear-vs-nonlinear.{{csv,md}} and {0}/figures/compare-*.svg",
         args.out.display()
