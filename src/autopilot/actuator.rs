@@ -38,7 +38,7 @@ impl ActuatorConfig {
             )));
         }
         if let Some(r) = self.rate_limit_norm_per_s {
-            if !(r > 0.0) {
+            if r.is_nan() || r <= 0.0 {
                 return Err(AutopilotError::Invalid(format!(
                     "actuator.rate_limit_norm_per_s must be positive, got {r}"
                 )));

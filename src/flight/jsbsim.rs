@@ -38,10 +38,11 @@ use super::scenario::TurbulenceModel;
 use super::{Atmosphere, DelayLine, EnvelopeLimits, FlightError, Measurement, Plant, PlantTrim};
 
 /// Throttle law of the JSBSim plant.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, tag = "mode", rename_all = "snake_case")]
 pub enum ThrottleMode {
     /// Throttle held at its trim value.
+    #[default]
     HoldTrim,
     /// PI airspeed hold on the throttle (see the module docs).
     AirspeedHold {
@@ -50,12 +51,6 @@ pub enum ThrottleMode {
         /// Integral gain, throttle per m.
         ki_per_m: f64,
     },
-}
-
-impl Default for ThrottleMode {
-    fn default() -> Self {
-        ThrottleMode::HoldTrim
-    }
 }
 
 impl ThrottleMode {
