@@ -93,6 +93,9 @@ fn sixty_seconds_hands_off_at_trim_stay_bounded() {
         let phi = fdm.handle("attitude/phi-rad").unwrap();
         let alpha = fdm.handle("aero/alpha-rad").unwrap();
         let vt = fdm.handle("velocities/vt-fps").unwrap();
+        let alt = fdm.handle("position/h-sl-ft").unwrap();
+        let h0 = fdm.get(&alt).unwrap();
+        let mut dh_max = 0.0f64;
         let (mut q_max, mut phi_max, mut da_max, mut dv_max) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
         for _ in 0..60 {
             fdm.step_n(1000).unwrap(); // 1 s at 1 kHz; Err on any NaN
@@ -100,7 +103,11 @@ fn sixty_seconds_hands_off_at_trim_stay_bounded() {
             phi_max = phi_max.max(fdm.get(&phi).unwrap().abs());
             da_max = da_max.max((fdm.get(&alpha).unwrap() - tp.alpha_rad).abs());
             dv_max = dv_max.max((fdm.get(&vt).unwrap() - tp.speed_m_s).abs());
+            dh_max = dh_max.max((fdm.get(&alt).unwrap() - h0).abs());
         }
+        eprintln!("{h}: hands-off 60 s: |q| {q_max:.2e}, |phi| {phi_max:.2e}, d alpha {da_max:.2e}, dV {dv_max:.2e} m/s, dh {dh_max:.3} m");
+        // Level trim: the altitude holds to well under a wingspan.
+        assert!(dh_max < 1.0, "{h}: altitude moved {dh_max} m");
         // A trimmed, stable airframe drifts only by the trim residual and the
         // start-up transient of the integrators: bounds far below anything a
         // 30 deg pitch step produces (0.05 rad/s, 1 deg, 0.5 deg, 0.5 m/s).

@@ -20,7 +20,7 @@ use imcpitch::design::models::identified_qd;
 use imcpitch::lti::{logspace, TransferFunction};
 use imcpitch::report::{
     bode_plot, fmt_sig, line_plot, write_atomic, write_csv_atomic, BodeCurve, BodePlot, LinePlot,
-    LineStyle, MarkdownTable, Series,
+    LineStyle, MarkdownTable, RefLine, Series,
 };
 
 /// Arguments of `imcpitch match-aircraft`.
@@ -90,7 +90,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let a = derive_airframe(&target, h, &planform, &choices)?;
         let r = refine(&a, &work, &qd, args.iterations)
             .with_context(|| format!("refining the {h} airframe"))?;
-        xml::write_airframe(&root.join("aircraft"), h.model_name(), &r.airframe)?;
+        // The reset file starts at the trimmed alpha of the refined airframe.
+        let mut out = r.airframe;
+        out.alpha_trim_rad = r.evaluation.trim.alpha_rad;
+        xml::write_airframe(&root.join("aircraft"), h.model_name(), &out)?;
         println!(
             "{h}: max |dB| {:.3} -> {:.3}, max |deg| {:.3} -> {:.3}, pole {:.2} % zero {:.2} %",
             r.initial.max_mag_err_db(),
@@ -256,6 +259,10 @@ fn write_match_report(
             title: "Elevon command to pitch rate: JSBSim linearisations vs Q_d (delay-free)".into(),
             curves,
             omega_range: Some((0.5, 100.0)),
+            vlines: vec![
+                RefLine::new(2.0, "band 2 rad/s"),
+                RefLine::new(40.0, "band 40 rad/s"),
+            ],
             ..Default::default()
         },
     )?;
@@ -284,7 +291,7 @@ fn write_match_report(
     let _ = writeln!(md, "## Coefficients\n\n{}\n", coeff_table(results));
     let _ = writeln!(md, "**Identified hypothesis: unusual coefficients.** The airframe's own +6.37 rad/s zero needs an elevon whose lift per unit command is about half the wing's CL_alpha (CL_de about {:.1} per rad, more than the whole wing's lift slope) acting only {:.2} MAC behind the CG, with the positive command deflecting the trailing edge down. No trailing-edge elevon does this; it is what taking the identified zero literally as aerodynamics demands.\n",
         results[0].1.airframe.aero.cl_de, results[0].1.airframe.elevon_arm_chords());
-    let _ = writeln!(md, "**Physical hypothesis.** Same wing, inertia, Cm_alpha, Cm_q and Cm_de; the elevon's lift is {:.2} per rad acting {:.2} MAC behind the CG (positive command = trailing edge up, the usual convention), giving the mirror-image zero near -6.37 rad/s. The difference to Q_d is the command-path all-pass `(1 - s/6.37)/(1 + s/6.37)` (unit gain, `2 atan(w/6.37)` of lag) that `imcpitch::aircraft::command_path_lag` returns. At 18 m/s a zero at exactly -6.37 needs SM/l_d = 1 - 6.37/|Za| = {:.2}; with a 14 % static margin the arm is {:.2} MAC, at the short end of real elevons (0.5-1.2 MAC): a Zagi-like 1.2 MAC arm would put the zero near Za = {:.1} rad/s.\n",
+    let _ = writeln!(md, "**Physical hypothesis.** Same wing and inertia; as derived also the same Cm_alpha, Cm_q and Cm_de (the refinement then moves each hypothesis' four coefficients separately, by a few per cent); the elevon's lift is {:.2} per rad acting {:.2} MAC behind the CG (positive command = trailing edge up, the usual convention), giving the mirror-image zero near -6.37 rad/s. The difference to Q_d is the command-path all-pass `(1 - s/6.37)/(1 + s/6.37)` (unit gain, `2 atan(w/6.37)` of lag) that `imcpitch::aircraft::command_path_lag` returns. At 18 m/s a zero at exactly -6.37 needs SM/l_d = 1 - 6.37/|Za| = {:.2}; with a 14 % static margin the arm is {:.2} MAC, at the short end of real elevons (0.5-1.2 MAC): a Zagi-like 1.2 MAC arm would put the zero near Za = {:.1} rad/s.\n",
         results[1].1.airframe.aero.cl_de, results[1].1.airframe.elevon_arm_chords(), 1.0 - 6.37 / d.z_alpha.abs(), results[1].1.airframe.elevon_arm_chords(), d.z_alpha);
     let _ = writeln!(md, "## Refinement on the full linearisation\n\nThe phugoid's tail lifts |q/d| at 2 rad/s; Gauss-Newton on (Cm_alpha, Cm_q, CL_de, Cm_de) minimises the band errors scaled by 1 dB and 5 deg plus the pole (3 %) and zero (5 %) deviations, each residual one JSBSim trim + FGLinearization.\n");
     let mut t = MarkdownTable::new([
@@ -323,6 +330,7 @@ fn write_match_report(
         }
     }
     let _ = writeln!(md, "{}\n", t.render());
+    let _ = writeln!(md, "The refinement trades the short-period gain (DC gain of the modal part about 7 % below Q_d's 1.6247) and a little pole and zero accuracy for the band fit: the phugoid's zero-pole pair near 0.5-0.8 rad/s adds magnitude at the bottom of the band that the short period must give back.\n");
     let _ = writeln!(md, "Acceptance (issue 4): |dB| <= 1 and |deg| <= 5 at {BAND_POINTS} log-spaced frequencies in 2-40 rad/s, short-period pole within 3 %, zero within 5 %. Physical errors include the all-pass lag.\n");
     for (a, r) in results {
         let _ = writeln!(md, "### {} (refined)\n", a.hypothesis.name());
