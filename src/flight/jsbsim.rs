@@ -271,6 +271,28 @@ impl JsbsimPlant {
         })
     }
 
+    /// JSBSim's linearisation of this aircraft at this plant's trim point:
+    /// `q` per unit elevon command of the full longitudinal model (short
+    /// period and phugoid, throttle fixed) times the elevon effectiveness, in
+    /// series with the hypothesis' command-path lag, *without* the command
+    /// delay (add it with [`crate::lti::TransferFunction::with_delay`]).
+    /// Resets the plant to trim first (calm air); a flight afterwards resets
+    /// again anyway.
+    ///
+    /// # Errors
+    /// [`FlightError::Aircraft`] from [`aircraft::linearize_pitch`];
+    /// [`FlightError::Fdm`] from the reset.
+    pub fn linearisation(&mut self) -> Result<crate::lti::TransferFunction, FlightError> {
+        self.reset(&Atmosphere::default())?;
+        let model = aircraft::linearize_pitch(&mut self.fdm)?;
+        let mut g = model.full.scale(self.cfg.elevon_effectiveness);
+        if let Some(lag) = aircraft::command_path_lag(self.cfg.hypothesis)? {
+            g = g.series(&lag);
+        }
+        self.reset(&Atmosphere::default())?;
+        Ok(g)
+    }
+
     /// The trim point found at construction.
     pub fn trim_point(&self) -> &TrimPoint {
         &self.trim

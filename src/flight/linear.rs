@@ -65,17 +65,7 @@ impl LinearPlant {
     /// As [`crate::flight::JsbsimPlant::new`] (load, trim) and
     /// [`crate::aircraft::linearize_pitch`].
     pub fn from_jsbsim(cfg: &super::JsbsimConfig) -> Result<Self, FlightError> {
-        let mut fdm = crate::aircraft::load_from(
-            &crate::aircraft::aircraft_root(),
-            cfg.hypothesis,
-            cfg.rate_hz,
-        )?;
-        crate::aircraft::trim(&mut fdm, cfg.speed_m_s, 0.0)?;
-        let model = crate::aircraft::linearize_pitch(&mut fdm)?;
-        let mut g = model.full.scale(cfg.elevon_effectiveness);
-        if let Some(lag) = crate::aircraft::command_path_lag(cfg.hypothesis)? {
-            g = g.series(&lag);
-        }
+        let g = super::JsbsimPlant::new(cfg)?.linearisation()?;
         let mut p = Self::new(&g, cfg.delay_s, 1.0 / cfg.rate_hz)?;
         p.name = format!("linearised-{}", cfg.hypothesis.name());
         Ok(p)
