@@ -4,7 +4,7 @@
 //! (the same plant stepped with a constant command, nothing else).
 //!
 //! ```text
-//! cargo run --release --example bench_campaign -- [--plant linear|identified|physical] [--threads-max 2]
+//! cargo run --release --example bench_campaign -- [--plant linear|identified|physical] [--threads-max 2] [--skip-throughput]
 //! ```
 //!
 //! Both halves run side by side in one process, so the ratios are measured
@@ -14,8 +14,8 @@ use imcpitch::campaign::spec::PlantName;
 use imcpitch::campaign::{run_campaign, CampaignSpec, ExecOptions, FlightEvaluator, RunEvaluator};
 
 fn spec_text(plant: &str) -> String {
-    // 4 speeds x 3 delays = 12 runs: enough runs per thread that the last
-    // run's tail does not dominate the 2-thread time.
+    // 4 speeds (15, 18, 21, 24 m/s) x 3 delays = 12 runs: enough runs per
+    // thread that the last run's tail does not dominate the 2-thread time.
     format!(
         r#"
 name = "bench"
@@ -29,7 +29,7 @@ duration_s = 6.0
 autopilot_rate_hz = 200.0
 jsbsim_rate_hz = 1000.0
 [dispersions]
-speed_m_s = {{ min = 14.0, max = 22.0, points = 4 }}
+speed_m_s = {{ min = 15.0, max = 24.0, points = 4 }}
 delay_s = {{ min = 0.04, max = 0.1, points = 3 }}
 [margins]
 enabled = true
@@ -61,7 +61,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("|---:|---:|---:|---:|---:|---:|");
     let mut base_rate = None;
     let mut csv_ref: Option<Vec<u8>> = None;
-    for threads in 1..=threads_max {
+    let skip = std::env::args().any(|a| a == "--skip-throughput");
+    for threads in (1..=threads_max).filter(|_| !skip) {
         let dir = tmp.join(format!("t{threads}"));
         let opts = ExecOptions {
             threads: Some(threads),
@@ -99,14 +100,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "identified" => PlantName::Identified,
         _ => PlantName::Physical,
     };
-    let run = imcpitch::campaign::expand(&spec).remove(0);
-    let (raw_ns, loop_ns) = eval.step_cost_ns(&run, plant_name, 20.0)?;
-    println!("| loop | ns/step | overhead vs raw |");
+    // The nominal-speed run (18 m/s), attitude hold in calm air.
+    let run = imcpitch::campaign::expand(&spec)
+        .into_iter()
+        .find(|r| r.speed_m_s == 18.0)
+        .ok_or("no 18 m/s run in the bench grid")?;
+    let c = eval.step_cost_ns(&run, plant_name, 20.0)?;
+    println!("| loop (18 m/s, trim, 20 s at 1 kHz; best of 3) | ns/step | overhead |");
     println!("|---|---:|---:|");
-    println!("| raw plant (constant command) | {raw_ns:.1} | - |");
+    let base = c.jsbsim_raw_ns.unwrap_or(c.plant_loop_ns);
+    if let Some(raw) = c.jsbsim_raw_ns {
+        println!("| bare FGFDMExec::Run() loop in C++ | {raw:.1} | - |");
+    }
     println!(
-        "| fly: autopilot + loop break + plant | {loop_ns:.1} | {:.2} % |",
-        100.0 * (loop_ns - raw_ns) / raw_ns
+        "| Plant::step at trim command (FFI, command path, measurements) | {:.1} | {:+.2} % |",
+        c.plant_loop_ns,
+        100.0 * (c.plant_loop_ns - base) / base
+    );
+    println!(
+        "| fly: autopilot + loop break + plant + trace | {:.1} | {:+.2} % |",
+        c.closed_loop_ns,
+        100.0 * (c.closed_loop_ns - base) / base
     );
     Ok(())
 }

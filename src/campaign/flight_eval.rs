@@ -301,6 +301,27 @@ pub fn crossover(points: &[(f64, Complex64)]) -> Option<(f64, f64)> {
     best
 }
 
+/// Per-plant-step costs measured by [`FlightEvaluator::step_cost_ns`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepCost {
+    /// Bare `FGFDMExec::Run()` loop in C++ (JSBSim plants only), ns.
+    pub jsbsim_raw_ns: Option<f64>,
+    /// `Plant::step` with a constant command through the Rust API (FFI,
+    /// command path, measurements), ns.
+    pub plant_loop_ns: f64,
+    /// The closed loop through `fly_with` (plus autopilot, loop break,
+    /// envelope checks and trace), ns per plant step.
+    pub closed_loop_ns: f64,
+}
+
+fn plant_hypothesis(p: PlantName) -> Option<PlantHypothesis> {
+    match p {
+        PlantName::Identified => Some(PlantHypothesis::Identified),
+        PlantName::Physical => Some(PlantHypothesis::Physical),
+        PlantName::Linear => None,
+    }
+}
+
 /// Probe flights of one run: the plant, the autopilot and the probe
 /// scenario, plus counters.
 struct Prober<'a> {
@@ -476,24 +497,9 @@ impl FlightEvaluator {
                 Ok((Box::new(plant), lin))
             }
             PlantName::Identified | PlantName::Physical => {
-                let hypothesis = if p.plant == PlantName::Identified {
-                    PlantHypothesis::Identified
-                } else {
-                    PlantHypothesis::Physical
-                };
+                let hypothesis = plant_hypothesis(p.plant).unwrap_or(PlantHypothesis::Identified);
                 let k_e = 1.0 + p.elevon_effectiveness_pct / 100.0;
-                let cfg = JsbsimConfig {
-                    hypothesis,
-                    speed_m_s: p.speed_m_s,
-                    delay_s: p.delay_s,
-                    rate_hz: self.flight.jsbsim_rate_hz,
-                    throttle: match self.flight.throttle {
-                        ThrottleName::HoldTrim => ThrottleMode::HoldTrim,
-                        ThrottleName::AirspeedHold => ThrottleMode::airspeed_hold(),
-                    },
-                    elevon_effectiveness: k_e,
-                    seed: p.seed,
-                };
+                let cfg = self.jsbsim_config(p, hypothesis);
                 let mut plant = JsbsimPlant::new(&cfg).map_err(|e| format!("JSBSim plant: {e}"))?;
                 // FGLinearization at the plant's own trim point: q per unit
                 // elevator-cmd-norm of the full longitudinal model, times the
@@ -515,6 +521,21 @@ impl FlightEvaluator {
                     .map_err(|e| e.to_string())?;
                 Ok((Box::new(plant), lin))
             }
+        }
+    }
+
+    fn jsbsim_config(&self, p: &RunParams, hypothesis: PlantHypothesis) -> JsbsimConfig {
+        JsbsimConfig {
+            hypothesis,
+            speed_m_s: p.speed_m_s,
+            delay_s: p.delay_s,
+            rate_hz: self.flight.jsbsim_rate_hz,
+            throttle: match self.flight.throttle {
+                ThrottleName::HoldTrim => ThrottleMode::HoldTrim,
+                ThrottleName::AirspeedHold => ThrottleMode::airspeed_hold(),
+            },
+            elevon_effectiveness: 1.0 + p.elevon_effectiveness_pct / 100.0,
+            seed: p.seed,
         }
     }
 
@@ -662,11 +683,12 @@ impl FlightEvaluator {
     }
 
     /// Benchmark helper: the cost per plant step (ns) of the raw plant loop
-    /// (reset, then `seconds` of steps with a constant command, nothing
-    /// else) and of the closed loop through [`fly_with`] (autopilot, loop
-    /// break, envelope checks, trace; the reset's own time measured apart
-    /// and subtracted), on the plant of `run` with its plant replaced by
-    /// `plant`.
+    /// (reset, then `seconds` of steps at the trim command, nothing
+    /// else) and of the closed loop through [`fly_with`] (attitude hold:
+    /// autopilot, loop break, envelope checks, trace; from the difference of
+    /// a `seconds` and a `2 seconds` flight, so that the reset cancels), on
+    /// the plant of `run` with its plant replaced by `plant`, and for a
+    /// JSBSim plant the bare C++ `FGFDMExec::Run()` loop.
     ///
     /// # Errors
     /// The plant or the autopilot cannot be built, or the flight fails to
@@ -676,7 +698,7 @@ impl FlightEvaluator {
         run: &RunParams,
         plant: PlantName,
         seconds: f64,
-    ) -> Result<(f64, f64), String> {
+    ) -> Result<StepCost, String> {
         let p = RunParams {
             plant,
             ..run.clone()
@@ -688,32 +710,70 @@ impl FlightEvaluator {
         let calm = Default::default();
         let n = (seconds / self.dt_s()).round() as u64;
         // Raw loop.
-        let t0 = std::time::Instant::now();
-        plant.reset(&calm).map_err(|e| e.to_string())?;
-        let t_reset = t0.elapsed().as_secs_f64();
-        let t1 = std::time::Instant::now();
-        for _ in 0..n {
-            plant
-                .step(std::hint::black_box(0.01))
-                .map_err(|e| e.to_string())?;
+        // Each timing is the best of REPEATS (the least disturbed by other
+        // processes on a shared machine).
+        const REPEATS: usize = 3;
+        let mut raw = f64::INFINITY;
+        for _ in 0..REPEATS {
+            plant.reset(&calm).map_err(|e| e.to_string())?;
+            let t1 = std::time::Instant::now();
+            for _ in 0..n {
+                plant
+                    .step(std::hint::black_box(0.0))
+                    .map_err(|e| e.to_string())?;
+            }
+            std::hint::black_box(plant.measure());
+            raw = raw.min(t1.elapsed().as_secs_f64() / n as f64);
         }
-        std::hint::black_box(plant.measure());
-        let raw = t1.elapsed().as_secs_f64() / n as f64;
-        // Closed loop.
+        // Closed loop: flights of `seconds` and `2 seconds`; the difference
+        // of their times over the difference of their steps cancels the
+        // reset (trim restore, engine steady state) and the set-up.
         let mut ap = self.autopilot(design, &p, false)?;
         let mut sc = self.scenario(&p, ScenarioName::Small);
         sc.atmosphere = Default::default();
-        sc.duration_s = seconds;
-        let t2 = std::time::Instant::now();
-        let tr = fly_with(&mut *plant, &mut ap, &sc, &FlightOptions::default())
-            .map_err(|e| e.to_string())?;
-        let fly_s = t2.elapsed().as_secs_f64() - t_reset;
-        if let Some(f) = &tr.failure {
-            return Err(format!("benchmark flight failed: {f}"));
-        }
+        sc.reference = Reference::Hold;
         let ratio = (self.flight.jsbsim_rate_hz / self.flight.autopilot_rate_hz).round() as u64;
-        let steps = (tr.len().saturating_sub(1)) as u64 * ratio;
-        Ok((raw * 1e9, fly_s / steps as f64 * 1e9))
+        let mut timed = |duration_s: f64| -> Result<(f64, u64), String> {
+            sc.duration_s = duration_s;
+            let t = std::time::Instant::now();
+            let tr = fly_with(&mut *plant, &mut ap, &sc, &FlightOptions::default())
+                .map_err(|e| e.to_string())?;
+            let el = t.elapsed().as_secs_f64();
+            if let Some(f) = &tr.failure {
+                return Err(format!("benchmark flight failed: {f}"));
+            }
+            Ok((el, (tr.len().saturating_sub(1)) as u64 * ratio))
+        };
+        let (mut t1, mut t2, mut n1, mut n2) = (f64::INFINITY, f64::INFINITY, 0, 0);
+        for _ in 0..REPEATS {
+            let (a, na) = timed(seconds)?;
+            let (b, nb) = timed(2.0 * seconds)?;
+            (t1, t2, n1, n2) = (t1.min(a), t2.min(b), na, nb);
+        }
+        let closed = (t2 - t1) / (n2 - n1) as f64;
+        // The bare C++ loop of FGFDMExec::Run() on the same trimmed aircraft.
+        let jsbsim_raw_ns = match plant_hypothesis(p.plant) {
+            Some(h) => {
+                let mut jp =
+                    JsbsimPlant::new(&self.jsbsim_config(&p, h)).map_err(|e| e.to_string())?;
+                let mut best = f64::INFINITY;
+                for _ in 0..REPEATS {
+                    jp.reset(&calm).map_err(|e| e.to_string())?;
+                    let t = std::time::Instant::now();
+                    jp.fdm_mut()
+                        .run_raw_loop(n as usize)
+                        .map_err(|e| e.to_string())?;
+                    best = best.min(t.elapsed().as_secs_f64() / n as f64);
+                }
+                Some(best * 1e9)
+            }
+            None => None,
+        };
+        Ok(StepCost {
+            jsbsim_raw_ns,
+            plant_loop_ns: raw * 1e9,
+            closed_loop_ns: closed * 1e9,
+        })
     }
 }
 

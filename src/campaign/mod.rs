@@ -33,7 +33,7 @@ pub mod summary;
 
 pub use error::CampaignError;
 pub use exec::{merge_shards, run_campaign, ExecOptions, ExecOutcome, Manifest, Shard};
-pub use flight_eval::FlightEvaluator;
+pub use flight_eval::{FlightEvaluator, StepCost};
 pub use plan::{expand, run_seed, RunParams};
 pub use record::{Margins, RunEvaluator, RunOutcome, RunRecord};
 pub use spec::CampaignSpec;
