@@ -16,7 +16,7 @@ use super::fly::{fly_one, FlightArgs, Flown};
 pub struct Args {
     #[command(flatten)]
     flight: FlightArgs,
-    /// Run only the case given by --scenario / --airspeed-hold instead of
+    /// Run only the case given by --scenario / --throttle instead of
     /// the two standard cases (paper with airspeed hold; small step at
     /// trim throttle with the JSBSim linearisations).
     #[arg(long)]
@@ -217,7 +217,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
          leaves out) and minus the aircraft's own linearisation (the nonlinearity alone).\n\n",
         v = fa.speed,
         tau = fa.delay,
-        single = if args.single { format!(" --single --scenario {}{}", fa.scenario, if fa.airspeed_hold { " --airspeed-hold" } else { "" }) } else { String::new() },
+        single = if args.single { format!(" --single --scenario {}{}", fa.scenario, if fa.airspeed_hold { " --throttle airspeed" } else { " --throttle trim" }) } else { String::new() },
         rate = fa.rate_hz,
         prate = fa.plant_rate_hz,
     ));

@@ -37,8 +37,10 @@ pub struct FlightArgs {
     /// Tustin pre-warp frequency of the controller blocks, rad/s.
     #[arg(long)]
     pub prewarp: Option<f64>,
-    /// Hold airspeed with a PI on the throttle (default: throttle at trim).
-    #[arg(long)]
+    /// Throttle law of the JSBSim plants: `airspeed` (PI airspeed hold, the
+    /// default: the paper's 30 deg step is a climb the trim throttle cannot
+    /// sustain) or `trim` (throttle held at its trim value).
+    #[arg(long = "throttle", value_name = "trim|airspeed", default_value = "airspeed", value_parser = parse_throttle)]
     pub airspeed_hold: bool,
     /// Airspeed-hold proportional gain, throttle per m/s.
     #[arg(long)]
@@ -58,6 +60,16 @@ pub struct FlightArgs {
     /// Seed of the sensor noise and of JSBSim's turbulence.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+}
+
+fn parse_throttle(s: &str) -> Result<bool, String> {
+    match s {
+        "airspeed" => Ok(true),
+        "trim" => Ok(false),
+        _ => Err(format!(
+            "unknown throttle law {s:?} (expected trim or airspeed)"
+        )),
+    }
 }
 
 impl FlightArgs {
