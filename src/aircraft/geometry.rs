@@ -104,7 +104,7 @@ impl Planform {
     }
 }
 
-/// ISA density at a geometric altitude in the troposphere, kg/m^3 [ISA].
+/// ISA density at a geometric altitude in the troposphere, kg/m^3 (\[ISA\]).
 ///
 /// # Formula
 /// ```text

@@ -30,13 +30,14 @@
 //! band sees the short period. At lower speeds the phugoid's tail exceeds
 //! 1 dB at 2 rad/s.
 //!
-//! # Integration rate: 1 kHz
-//! The short period is 20.4 rad/s (3.2 Hz, period 0.31 s); JSBSim's default
-//! Adams-Bashforth integrators need about 50 steps per period for a
-//! relative phase error below 1e-4, and the delay of 63 ms must be
-//! representable in whole steps to 1 ms. 1 kHz gives 300 steps per period and
-//! a delay resolution of 1.6 %; 500 Hz would also do; 120 Hz (JSBSim's
-//! default) would put a 8 ms sample hold into a 63 ms delay budget.
+//! # Integration rate: 1 kHz (a parameter of [`load_from`])
+//! The short period is 20.4 rad/s (3.2 Hz). JSBSim's default integrators
+//! (two-step Adams-Bashforth for the rates) have a phase error of about
+//! `(5/12) (w dt)^2` per radian of motion: at 1 kHz (`w dt` = 0.02) that is
+//! 0.06 deg per short-period cycle, at 500 Hz 0.24 deg, at JSBSim's default
+//! 120 Hz 4 deg, which is the size of the 5 deg match tolerance. 1 kHz also
+//! lets the harness place the 63.2 ms delay to 1 ms (63 steps plus a
+//! fraction) and costs about 20 us per step.
 //!
 //! ## References
 //! - \[Paper\] A. Zolotas, *Machines* 11(4), 498, 2023, eq. (1), sec. 3.
