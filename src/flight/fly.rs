@@ -20,6 +20,23 @@ pub struct FlightOptions {
 ///
 /// # Errors
 /// As [`fly_with`].
+///
+/// # Examples
+/// ```
+/// use imcpitch::autopilot::{Autopilot, AutopilotConfig};
+/// use imcpitch::design::{design_scheme, models::identified_qd, DesignParameters, Scheme};
+/// use imcpitch::flight::{fly, flight_metrics, LinearPlant, ScenarioKind};
+/// let qd = identified_qd().unwrap();
+/// let design = design_scheme(Scheme::ImcI, &qd, &DesignParameters::default()).unwrap();
+/// let mut ap = Autopilot::new(&design, &AutopilotConfig::default()).unwrap();
+/// let mut plant = LinearPlant::new(&qd, 0.0632, 0.001).unwrap();
+/// let sc = ScenarioKind::Paper.scenario();
+/// let trace = fly(&mut plant, &mut ap, &sc).unwrap();
+/// let m = flight_metrics(&trace, &sc).unwrap().table2.unwrap();
+/// // Table 2 (IMC-i): overshoot peak 0.534 rad, disturbances rejected.
+/// approx::assert_abs_diff_eq!(m.peak_rad, 0.534, epsilon = 0.005);
+/// assert!(m.rejects_disturbances);
+/// ```
 pub fn fly<P: Plant + ?Sized>(
     plant: &mut P,
     autopilot: &mut Autopilot,
