@@ -284,3 +284,27 @@ fn a_full_elevon_step_visits_the_stall_and_recovers() {
         );
     }
 }
+
+#[test]
+fn trims_climbing_and_descending_flight() {
+    for h in PlantHypothesis::ALL {
+        let mut fdm = load(h).unwrap();
+        let level = trim(&mut fdm, NOMINAL_SPEED_M_S, 0.0).unwrap();
+        for g_deg in [-5.0f64, 5.0] {
+            let g = g_deg.to_radians();
+            let tp = trim(&mut fdm, NOMINAL_SPEED_M_S, g).unwrap();
+            assert!(tp.max_residual <= 1e-6);
+            // Wings level: theta = alpha + gamma (to the trim's round-off).
+            assert!(
+                (tp.theta_rad - tp.alpha_rad - g).abs() < 1e-6,
+                "{h} gamma {g_deg}"
+            );
+            // Climbing takes more power than level flight, descending less.
+            assert_eq!(
+                tp.throttle_norm > level.throttle_norm,
+                g > 0.0,
+                "{h} gamma {g_deg}"
+            );
+        }
+    }
+}

@@ -16,8 +16,8 @@ pub struct Args {
     /// Plant hypothesis: identified or physical.
     #[arg(long, default_value = "identified")]
     pub plant: String,
-    /// Flight-path angle, deg.
-    #[arg(long, default_value_t = 0.0)]
+    /// Flight-path angle, deg (negative: descent).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub gamma_deg: f64,
     /// JSBSim integration rate, Hz.
     #[arg(long, default_value_t = imcpitch::aircraft::DEFAULT_RATE_HZ)]
