@@ -239,3 +239,37 @@ fn turbulence_flight_is_reproducible_from_the_seed() {
     let max = a.theta_rad.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     assert!(max > 0.01 && max < 0.5, "{max}");
 }
+
+#[test]
+fn loop_break_sides_are_recorded() {
+    // Sine injection at the plant input of the nominal loop: the trace
+    // holds u_c (elevon_cmd_norm) and u_p = u_c + d (elevon_plant_norm), the
+    // two signals a frequency-response estimate of L(jw) = -U_c/U_p needs.
+    use imcpitch::flight::{Injection, Sine};
+    let mut plant = held_plant();
+    let opts = FlightOptions {
+        loop_break: LoopBreak {
+            injection: Injection {
+                sines: vec![Sine {
+                    amplitude_norm: 0.02,
+                    omega_rad_s: 5.0,
+                    phase_rad: 0.0,
+                }],
+                start_s: 0.0,
+                stop_s: None,
+            },
+            ..LoopBreak::default()
+        },
+        ..FlightOptions::default()
+    };
+    let mut sc = ScenarioKind::Small.scenario();
+    sc.reference = imcpitch::flight::Reference::Hold;
+    let tr = fly_with(&mut plant, &mut autopilot(Scheme::ImcI), &sc, &opts).unwrap();
+    assert!(tr.completed(), "{:?}", tr.failure);
+    for i in 0..tr.len() {
+        let d = 0.02 * (5.0 * tr.t_s[i]).sin();
+        assert!((tr.elevon_plant_norm[i] - tr.elevon_cmd_norm[i] - d).abs() < 1e-12);
+    }
+    // The loop answers the injection: the command is not zero.
+    assert!(tr.max_abs_command_norm() > 1e-3);
+}

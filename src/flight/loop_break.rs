@@ -127,3 +127,48 @@ impl LoopBreakRuntime {
         self.gain * self.delay.push(u_c) + self.injection.value(t_s)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gain_delay_and_injection() {
+        let cfg = LoopBreak {
+            gain: 2.0,
+            extra_delay_s: 0.002,
+            injection: Injection {
+                sines: vec![Sine {
+                    amplitude_norm: 0.1,
+                    omega_rad_s: 10.0,
+                    phase_rad: 0.5,
+                }],
+                start_s: 0.001,
+                stop_s: Some(0.003),
+            },
+        };
+        let mut b = LoopBreakRuntime::new(&cfg, 0.001).unwrap();
+        let out: Vec<f64> = (0..5).map(|k| b.apply(1.0, k as f64 * 0.001)).collect();
+        let d = |t: f64| 0.1 * (10.0 * (t - 0.001) + 0.5).sin();
+        // Two steps of delay before the gain shows; the sine only in [1, 3) ms.
+        let want = [0.0, d(0.001), 2.0 + d(0.002), 2.0, 2.0];
+        for (o, w) in out.iter().zip(want) {
+            assert!((o - w).abs() < 1e-15, "{out:?}");
+        }
+        let bad = LoopBreak {
+            gain: f64::NAN,
+            ..LoopBreak::default()
+        };
+        let e = LoopBreakRuntime::new(&bad, 0.001).unwrap_err().to_string();
+        assert!(e.contains("loop_break.gain"), "{e}");
+    }
+
+    #[test]
+    fn nominal_break_is_identity() {
+        let mut b = LoopBreakRuntime::new(&LoopBreak::default(), 0.001).unwrap();
+        for k in 0..10 {
+            let u = (k as f64).sin();
+            assert_eq!(b.apply(u, k as f64 * 0.001), u);
+        }
+    }
+}
