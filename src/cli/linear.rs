@@ -29,6 +29,10 @@ pub struct Args {
 
 /// Table 2 as printed: T_s, undershoot peak, overshoot peak, T_zc, rejection, Ms, s.s. error.
 /// PFCD's s.s. error is printed "~ 0" (0 here).
+// IMC-s's overshoot peak is the printed 0.5236 (= pi/6 to four places): it is
+// a value read from Table 2, not the constant, so clippy's approx_constant
+// does not apply.
+#[allow(clippy::approx_constant)]
 const PAPER: [(Scheme, [f64; 5], bool, f64, f64); 4] = [
     (
         Scheme::ImcS,
