@@ -8,7 +8,11 @@
 //! ```
 //!
 //! Both halves run side by side in one process, so the ratios are measured
-//! on the same machine state. Output: a Markdown table on stdout.
+//! on the same machine state. Output: a Markdown table on stdout. On a
+//! machine shared with other work the wall-clock efficiency understates the
+//! scaling; the CPU seconds per run (from `/proc/self/stat`) show whether the
+//! runs themselves slow down with a second thread (a ratio of 1 is perfect
+//! scaling given free cores).
 
 use imcpitch::campaign::spec::PlantName;
 use imcpitch::campaign::{run_campaign, CampaignSpec, ExecOptions, FlightEvaluator, RunEvaluator};
@@ -37,6 +41,17 @@ enabled = true
     )
 }
 
+/// CPU time (user + system) of this process so far, s, from
+/// `/proc/self/stat` (Linux; clock ticks of 1/100 s). `None` elsewhere.
+fn cpu_s() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the parenthesised command name; utime, stime are 14, 15.
+    let rest = stat.rsplit_once(')')?.1;
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
 fn arg(name: &str) -> Option<String> {
     let args: Vec<String> = std::env::args().collect();
     args.iter()
@@ -57,8 +72,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "## Campaign throughput ({plant} plant, {} runs, margins on)\n",
         spec.total_runs()
     );
-    println!("| threads | wall (s) | runs/s | flights/s | plant steps/s | parallel efficiency |");
-    println!("|---:|---:|---:|---:|---:|---:|");
+    println!("| threads | wall (s) | runs/s | flights/s | plant steps/s | parallel efficiency | CPU s/run | CPU s/run ratio vs 1 thread |");
+    println!("|---:|---:|---:|---:|---:|---:|---:|---:|");
+    let mut base_cpu = None;
     let mut base_rate = None;
     let mut csv_ref: Option<Vec<u8>> = None;
     let skip = std::env::args().any(|a| a == "--skip-throughput");
@@ -68,7 +84,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             threads: Some(threads),
             ..Default::default()
         };
+        let c0 = cpu_s();
         let out = run_campaign(&spec, &text, "bench", &eval, &dir, &opts)?;
+        let cpu_per_run = match (c0, cpu_s()) {
+            (Some(a), Some(b)) => (b - a) / out.records.len() as f64,
+            _ => f64::NAN,
+        };
+        let bc = *base_cpu.get_or_insert(cpu_per_run);
         let flights: u64 = out
             .records
             .iter()
@@ -78,12 +100,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let rate = out.records.len() as f64 / out.wall_s;
         let base = *base_rate.get_or_insert(rate);
         println!(
-            "| {threads} | {:.2} | {:.2} | {:.1} | {:.3e} | {:.1} % |",
+            "| {threads} | {:.2} | {:.2} | {:.1} | {:.3e} | {:.1} % | {:.3} | {:.3} |",
             out.wall_s,
             rate,
             flights as f64 / out.wall_s,
             steps as f64 / out.wall_s,
-            100.0 * rate / (base * threads as f64)
+            100.0 * rate / (base * threads as f64),
+            cpu_per_run,
+            cpu_per_run / bc
         );
         let csv = std::fs::read(&out.csv)?;
         match &csv_ref {

@@ -19,28 +19,56 @@ use crate::report::{
 
 type Col = (&'static str, &'static str, fn(&RunRecord) -> f64);
 
-/// Heat-map quantities: file stem, label (unit), accessor.
-const HEAT: [Col; 7] = [
-    ("ts_s", "settling time (s)", |r| r.ts_s),
-    ("nl_dm_s", "measured delay margin (s)", |r| r.nl_dm_s),
-    ("nl_gm_up_db", "measured upper gain margin (dB)", |r| {
-        r.nl_gm_up_db
-    }),
-    ("nl_pm_deg", "measured phase margin (deg)", |r| r.nl_pm_deg),
+/// A heat-map quantity: file stem, label (unit), accessor, and the text of
+/// an empty (NaN) cell.
+type HeatCol = (
+    &'static str,
+    &'static str,
+    fn(&RunRecord) -> f64,
+    &'static str,
+);
+
+/// Heat-map quantities. Empty cells read "unsettled" where no flight settled
+/// in the band inside the tracking window, "none" where no margin was
+/// measured (the nominal probe loop was already unstable), "fail" where
+/// every flight of the cell failed.
+const HEAT: [HeatCol; 7] = [
+    ("ts_s", "settling time (s)", |r| r.ts_s, "unsettled"),
+    (
+        "nl_dm_s",
+        "measured delay margin (s)",
+        |r| r.nl_dm_s,
+        "none",
+    ),
+    (
+        "nl_gm_up_db",
+        "measured upper gain margin (dB)",
+        |r| r.nl_gm_up_db,
+        "none",
+    ),
+    (
+        "nl_pm_deg",
+        "measured phase margin (deg)",
+        |r| r.nl_pm_deg,
+        "none",
+    ),
     (
         "d_lp_dm_s",
         "delay margin: measured - linearisation (s)",
         |r| r.d_lp_dm_s,
+        "none",
     ),
     (
         "d_lp_pm_deg",
         "phase margin: measured - linearisation (deg)",
         |r| r.d_lp_pm_deg,
+        "none",
     ),
     (
         "d_lq_dm_s",
         "delay margin: measured - nominal Q_d (s)",
         |r| r.d_lq_dm_s,
+        "none",
     ),
 ];
 
@@ -153,7 +181,7 @@ pub fn draw_group(
     let delays: Vec<f64> = rows.iter().map(|r| r.delay_s).collect();
     match (Bins::of(&speeds), Bins::of(&delays)) {
         (Some(xb), Some(yb)) => {
-            for (stem, label, f) in HEAT {
+            for (stem, label, f, empty) in HEAT {
                 let mut cells: Vec<Vec<Vec<f64>>> =
                     vec![vec![Vec::new(); xb.centres.len()]; yb.centres.len()];
                 for r in &ok {
@@ -165,6 +193,15 @@ pub fn draw_group(
                         cells[j][i].push(v);
                     }
                 }
+                // A cell whose runs all failed says so.
+                let mut failed = vec![vec![true; xb.centres.len()]; yb.centres.len()];
+                for r in rows.iter().filter(|r| r.ok()) {
+                    if let (Some(i), Some(j)) = (xb.index(r.speed_m_s), yb.index(r.delay_s)) {
+                        failed[j][i] = false;
+                    }
+                }
+                let all_failed = failed.iter().flatten().all(|f| *f);
+                let any_failed = failed.iter().flatten().any(|f| *f);
                 let z: Vec<Vec<f64>> = cells
                     .into_iter()
                     .map(|row| {
@@ -187,6 +224,13 @@ pub fn draw_group(
                     z,
                     colorbar_label: label.into(),
                     digits: 3,
+                    nan_label: if all_failed {
+                        "fail".into()
+                    } else if any_failed {
+                        format!("{empty} / fail")
+                    } else {
+                        empty.into()
+                    },
                     ..Default::default()
                 };
                 match heatmap(dir.join(&name), &plot) {
