@@ -18,6 +18,7 @@ use nalgebra::{DMatrix, DVector, RowDVector};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 
+use super::ring::DelayLine;
 use super::ss::check_dt;
 use super::{FreqResponse, LtiError, Polynomial, StateSpace, TransferFunction};
 
@@ -364,8 +365,8 @@ pub struct DifferenceEquation {
     b: Vec<f64>,
     a: Vec<f64>,
     s: Vec<f64>,
-    hist: Vec<f64>,
-    pos: usize,
+    hist: DelayLine,
+    delay_samples: usize,
 }
 
 impl DifferenceEquation {
@@ -380,18 +381,14 @@ impl DifferenceEquation {
             b,
             a,
             s: vec![0.0; m - 1],
-            hist: vec![0.0; h.delay_samples],
-            pos: 0,
+            hist: DelayLine::new(h.delay_samples),
+            delay_samples: h.delay_samples,
         }
     }
 
     #[inline]
     fn delayed(&self, u: f64) -> f64 {
-        if self.hist.is_empty() {
-            u
-        } else {
-            self.hist[self.pos]
-        }
+        self.hist.lag(u, self.delay_samples)
     }
 
     /// `dy[k]/du[k]` (`b_0`, or 0 with a delay).
@@ -419,14 +416,7 @@ impl DifferenceEquation {
             let next = if i + 1 < m { self.s[i + 1] } else { 0.0 };
             self.s[i] = next + self.b[i + 1] * ud - self.a[i + 1] * y;
         }
-        if !self.hist.is_empty() {
-            // The oldest entry at `pos` was u[k-N]; overwrite it with u[k].
-            self.hist[self.pos] = u;
-            self.pos += 1;
-            if self.pos == self.hist.len() {
-                self.pos = 0;
-            }
-        }
+        self.hist.push(u);
     }
 
     /// `output(u)` then `advance(u)`.
@@ -440,8 +430,7 @@ impl DifferenceEquation {
     /// Back to rest.
     pub fn reset(&mut self) {
         self.s.iter_mut().for_each(|v| *v = 0.0);
-        self.hist.iter_mut().for_each(|v| *v = 0.0);
-        self.pos = 0;
+        self.hist.fill(0.0);
     }
 
     /// Sets the internal state to the steady state with constant input `u0`
@@ -455,8 +444,7 @@ impl DifferenceEquation {
             acc += self.b[i + 1] * u0 - self.a[i + 1] * y0;
             self.s[i] = acc;
         }
-        self.hist.iter_mut().for_each(|v| *v = u0);
-        self.pos = 0;
+        self.hist.fill(u0);
     }
 }
 

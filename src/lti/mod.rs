@@ -76,6 +76,7 @@ mod freq;
 mod margins;
 mod metrics;
 mod poly;
+mod ring;
 mod ss;
 mod tf;
 mod time;

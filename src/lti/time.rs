@@ -22,6 +22,7 @@
 
 use serde::Serialize;
 
+use super::ring::DelayLine;
 use super::ss::check_dt;
 use super::{LtiError, StateSpace, TransferFunction};
 
@@ -62,8 +63,7 @@ pub struct DiscreteBlock {
     xn: Vec<f64>,
     n_delay: usize,
     frac: bool,
-    hist: Vec<f64>,
-    pos: usize,
+    hist: DelayLine,
     dt_s: f64,
 }
 
@@ -120,8 +120,7 @@ impl DiscreteBlock {
             xn: vec![0.0; n],
             n_delay,
             frac,
-            hist: vec![0.0; hist_len],
-            pos: 0,
+            hist: DelayLine::new(hist_len),
             dt_s,
         })
     }
@@ -146,22 +145,10 @@ impl DiscreteBlock {
         }
     }
 
-    #[inline]
-    fn lag(&self, u: f64, lag: usize) -> f64 {
-        if lag == 0 {
-            u
-        } else {
-            // lag <= l, so one conditional wrap replaces a modulo.
-            let l = self.hist.len();
-            let i = self.pos + l - lag;
-            self.hist[if i >= l { i - l } else { i }]
-        }
-    }
-
     /// `y[k]` if the current input is `u` (the state is not changed).
     #[inline]
     pub fn output(&self, u: f64) -> f64 {
-        let mut y = self.d * self.lag(u, self.n_delay + usize::from(self.frac));
+        let mut y = self.d * self.hist.lag(u, self.n_delay + usize::from(self.frac));
         for (ci, xi) in self.c.iter().zip(&self.x) {
             y += ci * xi;
         }
@@ -171,9 +158,9 @@ impl DiscreteBlock {
     /// Commits `u[k] = u` and advances the state to `k + 1`.
     #[inline]
     pub fn advance(&mut self, u: f64) {
-        let u2 = self.lag(u, self.n_delay);
+        let u2 = self.hist.lag(u, self.n_delay);
         let u1 = if self.frac {
-            self.lag(u, self.n_delay + 1)
+            self.hist.lag(u, self.n_delay + 1)
         } else {
             0.0
         };
@@ -187,14 +174,7 @@ impl DiscreteBlock {
             self.xn[i] = acc;
         }
         std::mem::swap(&mut self.x, &mut self.xn);
-        let l = self.hist.len();
-        if l > 0 {
-            self.hist[self.pos] = u;
-            self.pos += 1;
-            if self.pos == l {
-                self.pos = 0;
-            }
-        }
+        self.hist.push(u);
     }
 
     /// `y[k] = output(u)` then `advance(u)`.
@@ -208,8 +188,7 @@ impl DiscreteBlock {
     /// Back to rest: zero state and zero past inputs.
     pub fn reset(&mut self) {
         self.x.iter_mut().for_each(|v| *v = 0.0);
-        self.hist.iter_mut().for_each(|v| *v = 0.0);
-        self.pos = 0;
+        self.hist.fill(0.0);
     }
 
     /// Sets the equilibrium for a constant input `u0` held forever in the past
@@ -242,8 +221,7 @@ impl DiscreteBlock {
             });
         }
         self.x.copy_from_slice(x.as_slice());
-        self.hist.iter_mut().for_each(|v| *v = u0);
-        self.pos = 0;
+        self.hist.fill(u0);
         Ok(self.output(u0))
     }
 }
