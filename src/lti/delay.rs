@@ -5,17 +5,11 @@
 //! and (24) (slow-pole form); G. A. Baker,
 //! *Essentials of Pade Approximants*, 1975, for the `[n/n]` coefficients.
 
+use super::tf::check_delay;
 use super::{LtiError, Polynomial, TransferFunction};
 
 /// Largest Pade order accepted by [`pade`].
 pub const PADE_MAX_ORDER: usize = 10;
-
-fn check_delay(what: &'static str, delay_s: f64) -> Result<(), LtiError> {
-    if !delay_s.is_finite() || delay_s < 0.0 {
-        return Err(LtiError::InvalidDelay { what, delay_s });
-    }
-    Ok(())
-}
 
 /// Exact integer coefficients of the `[n/n]` Pade denominator of `e^{-x}`,
 /// ascending in `x`, before normalisation:

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::poly::{check_finite, fmt_poly};
 use super::{LtiError, Polynomial};
+use crate::report::fmt_short;
 
 /// A SISO transfer function `num(s)/den(s) * e^{-delay_s s}` with an exact
 /// dead time. Polynomials are in ascending powers of `s` (see [`Polynomial`]).
@@ -117,34 +118,20 @@ pub struct TimeConstantForm {
     pub delay_s: f64,
 }
 
-fn check_delay(what: &'static str, delay_s: f64) -> Result<(), LtiError> {
+/// `Ok` for a finite `delay_s >= 0`; else [`LtiError::InvalidDelay`] naming `what`.
+pub(crate) fn check_delay(what: &'static str, delay_s: f64) -> Result<(), LtiError> {
     if !delay_s.is_finite() || delay_s < 0.0 {
         return Err(LtiError::InvalidDelay { what, delay_s });
     }
     Ok(())
 }
 
-/// Significant-digit formatting used by `time_constant_form`.
-fn fmt_sig(x: f64, sig: usize) -> String {
-    if x == 0.0 || !x.is_finite() {
-        return format!("{x}");
-    }
-    let mag = x.abs().log10().floor() as i32;
-    let decimals = (sig as i32 - 1 - mag).max(0) as usize;
-    let s = format!("{x:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
-}
-
 fn fmt_factor(f: &Factor, sig: usize) -> String {
     let term = |c: f64, v: &str| {
         if c < 0.0 {
-            format!(" - {}{v}", fmt_sig(-c, sig))
+            format!(" - {}{v}", fmt_short(-c, sig))
         } else {
-            format!(" + {}{v}", fmt_sig(c, sig))
+            format!(" + {}{v}", fmt_short(c, sig))
         }
     };
     match *f {
@@ -197,7 +184,7 @@ impl TimeConstantForm {
             }
             out
         };
-        let mut s = fmt_sig(self.gain, sig);
+        let mut s = fmt_short(self.gain, sig);
         s.push_str(&group(&self.zeros));
         if self.integrators < 0 {
             let k = -self.integrators;
@@ -219,7 +206,7 @@ impl TimeConstantForm {
             s.push_str(&group(&self.poles));
         }
         if self.delay_s > 0.0 {
-            s.push_str(&format!(" e^{{-{}s}}", fmt_sig(self.delay_s, sig)));
+            s.push_str(&format!(" e^{{-{}s}}", fmt_short(self.delay_s, sig)));
         }
         s
     }
