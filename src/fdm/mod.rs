@@ -207,17 +207,7 @@ impl BodyAccelerations {
     /// J = u̇² + v̇² + ẇ² + ṗ² + q̇² + ṙ²   ((m/s²)² and (rad/s²)²)
     /// ```
     pub fn cost(&self) -> f64 {
-        [
-            self.udot_m_s2,
-            self.vdot_m_s2,
-            self.wdot_m_s2,
-            self.pdot_rad_s2,
-            self.qdot_rad_s2,
-            self.rdot_rad_s2,
-        ]
-        .iter()
-        .map(|v| v * v)
-        .sum()
+        self.as_array().iter().map(|v| v * v).sum()
     }
 
     /// The six accelerations in the order u̇, v̇, ẇ, ṗ, q̇, ṙ.
