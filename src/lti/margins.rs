@@ -337,9 +337,13 @@ pub fn margins(l: &TransferFunction) -> Result<StabilityMargins, LtiError> {
 
 fn peak_of(f: impl Fn(f64) -> Complex64, w_min: f64, w_max: f64) -> Peak {
     let samples = adaptive_samples(&f, w_min, w_max);
+    // NaN samples (0/0, e.g. a cancelled pole-zero pair on the axis) are
+    // skipped; a NaN first sample must not hide the peak (every `x > NaN`
+    // is false). All-NaN gives NaN.
     let mut imax = 0;
     for (i, (_, v)) in samples.iter().enumerate() {
-        if v.norm() > samples[imax].1.norm() {
+        let best = samples[imax].1.norm();
+        if v.norm() > best || (best.is_nan() && !v.norm().is_nan()) {
             imax = i;
         }
     }
@@ -391,6 +395,9 @@ fn peak_of(f: impl Fn(f64) -> Complex64, w_min: f64, w_max: f64) -> Peak {
 }
 
 /// `max |F(j w)|` over `[w_min, w_max]` (adaptive grid + golden-section refinement).
+///
+/// Frequencies where `F` is NaN are skipped (`NaN` only if it is NaN
+/// everywhere); a pole on the axis gives `inf`.
 ///
 /// # Errors
 /// [`LtiError::InvalidArgument`] for a bad range.
@@ -452,6 +459,24 @@ pub fn feedforward_sensitivity_peak(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn peak_skips_a_nan_first_sample() {
+        // NaN at w_min only; |F| = 1/(1 + (w - 3)^2) elsewhere peaks at 1, w = 3.
+        let f = |w: f64| {
+            if w == 0.1 {
+                Complex64::new(f64::NAN, 0.0)
+            } else {
+                Complex64::new(1.0 / (1.0 + (w - 3.0) * (w - 3.0)), 0.0)
+            }
+        };
+        let p = peak(&f, 0.1, 10.0).unwrap();
+        // The top is quadratic: |F| differs from 1 by ~dw^2, so the value is
+        // exact to round-off while the location is only resolvable to
+        // ~sqrt(eps) ~ 1e-8 relative; 1e-5 leaves margin for the grid.
+        approx::assert_relative_eq!(p.value, 1.0, max_relative = 1e-12);
+        approx::assert_relative_eq!(p.omega_rad_s, 3.0, max_relative = 1e-5);
+    }
 
     #[test]
     fn no_crossing_gives_inf_nan() {
