@@ -11,10 +11,19 @@
 //!    run's turbulence and gust replacing the scenario's own when given):
 //!    Table 2 metrics, saturation time, minimum airspeed, maximum alpha,
 //!    failure reason.
+//!    On a JSBSim plant ([`JsbsimPlant`]): the hypothesis's aircraft trimmed
+//!    at the run's speed (one executive per run, reused by every probe
+//!    flight through `Plant::reset`), the run's delay, the elevon
+//!    effectiveness dispersion, JSBSim's random generator seeded with the
+//!    run's seed, and the spec's throttle law.
 //! 3. Linear margins of the loop broken at the plant input,
 //!    `L_u = P (C_q + C_r K_Theta / s)` ([`loop_at_plant_input`]), with `P`
 //!    the nominal `Q_d` (its rational part with the run's delay) and with `P`
-//!    the plant's linearisation at the run's trim and delay.
+//!    the plant's linearisation at the run's trim and delay (JSBSim's
+//!    `FGLinearization` of the full longitudinal model at the plant's own
+//!    trim point, times the elevon effectiveness, behind the hypothesis's
+//!    command-path lag; at fixed throttle, so an airspeed-hold loop is not
+//!    in it).
 //! 4. Nonlinear margins (optional), in the same loop, same break point, in
 //!    calm air with ideal sensors (probes measure the loop, not the weather),
 //!    excited by a small reference step:
