@@ -112,14 +112,39 @@ fn design_writes_json() {
 
 #[test]
 fn bad_out_dir_is_an_error() {
-    // A file where the output directory should be: exit code != 0 and a message.
+    // A file where the output directory should be: every command fails
+    // before writing anything, with a message that names the path.
     let dir = tempfile::tempdir().unwrap();
     let f = dir.path().join("not_a_dir");
     std::fs::write(&f, b"x").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_imcpitch"))
-        .args(["linear", "--out", f.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    assert!(!out.stderr.is_empty());
+    let out_dir = f.join("out");
+    for cmd in ["models", "linear", "design"] {
+        let out = Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+            .args([cmd, "--out", out_dir.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "{cmd}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("not_a_dir"), "{cmd}: {err}");
+        assert!(
+            out.stdout.is_empty(),
+            "{cmd} printed results before failing"
+        );
+        let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+        assert_eq!(left.len(), 1, "{cmd} left files behind");
+    }
+}
+
+#[test]
+fn unknown_flag_is_a_usage_error() {
+    for cmd in ["models", "linear", "design"] {
+        let out = Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+            .args([cmd, "--no-such-flag"])
+            .output()
+            .unwrap();
+        // clap's usage-error exit status, and the flag named.
+        assert_eq!(out.status.code(), Some(2), "{cmd}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("--no-such-flag"), "{cmd}: {err}");
+    }
 }

@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use imcpitch::design::models::identified_qd;
-use imcpitch::design::schemes::{design_all, DesignParameters};
-use imcpitch::report::write_json_atomic;
+use imcpitch::design::schemes::{design_all, BlockSpec, DesignParameters, SchemeDesignJson};
+use imcpitch::report::{create_output_dir, write_json_atomic};
 
 /// Arguments of `imcpitch design`.
 #[derive(clap::Args, Debug)]
@@ -18,6 +18,8 @@ pub struct Args {
 
 /// Runs `imcpitch design`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    // An unusable --out fails here, before any work or file.
+    create_output_dir(&args.out)?;
     let qd = identified_qd()?;
     let designs = design_all(&qd)?;
     for d in &designs {
@@ -33,21 +35,17 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         }
     }
     #[derive(serde::Serialize)]
-    struct Out<'a> {
-        plant: imcpitch::design::schemes::BlockSpec,
+    struct Out {
+        plant: BlockSpec,
         parameters: DesignParameters,
-        schemes: Vec<imcpitch::design::schemes::SchemeDesignJson>,
-        #[serde(skip)]
-        _p: std::marker::PhantomData<&'a ()>,
+        schemes: Vec<SchemeDesignJson>,
     }
-    std::fs::create_dir_all(&args.out)?;
     write_json_atomic(
         args.out.join("design.json"),
         &Out {
-            plant: imcpitch::design::schemes::BlockSpec::new("Q_d", &qd),
+            plant: BlockSpec::new("Q_d", &qd),
             parameters: DesignParameters::default(),
             schemes: designs.iter().map(|d| d.to_json()).collect(),
-            _p: std::marker::PhantomData,
         },
     )?;
     println!("wrote {}/design.json", args.out.display());

@@ -15,8 +15,8 @@ use imcpitch::design::structure::{
 };
 use imcpitch::lti::{logspace, sensitivity_peak, FreqResponse};
 use imcpitch::report::{
-    fmt_sig, line_plot, nyquist_plot, write_atomic, write_csv_atomic, LinePlot, MarkdownTable,
-    NyquistCurve, NyquistPlot, RefLine, Series,
+    create_output_dir, fmt_sig, line_plot, nyquist_plot, write_atomic, write_csv_atomic, LinePlot,
+    MarkdownTable, NyquistCurve, NyquistPlot, RefLine, Series,
 };
 
 /// Arguments of `imcpitch linear`.
@@ -115,6 +115,8 @@ already matches 0.4 to the printed digit) then misses. The main table keeps the 
 
 /// Runs `imcpitch linear`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    // An unusable --out fails here, before any work or file.
+    create_output_dir(args.out.join("figures"))?;
     let qd = identified_qd()?;
     let designs = design_all(&qd)?;
     let sc = Scenario::default();
@@ -125,7 +127,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let mut md = MarkdownTable::new(["scheme", "quantity", "ours", "paper", "difference"]);
     let (mut s_series, mut t_series, mut nyq) = (Vec::new(), Vec::new(), Vec::new());
     let fig_dir = args.out.join("figures");
-    std::fs::create_dir_all(&fig_dir)?;
+    create_output_dir(&fig_dir)?;
     for (d, paper) in designs.iter().zip(PAPER.iter()) {
         let clean = simulate(d, &qd, &sc.without_disturbances(), LawOptions::default())?;
         let dist = simulate(d, &qd, &sc, LawOptions::default())?;

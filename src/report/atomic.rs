@@ -46,6 +46,24 @@ fn create_parent(path: &Path) -> Result<(), ReportError> {
     fs::create_dir_all(dir).map_err(io_err("create directory", dir))
 }
 
+/// Creates the output directory `dir` and its missing parents (a no-op if it
+/// exists), so that a command can fail on an unusable `--out` before it
+/// writes anything.
+///
+/// # Errors
+/// [`ReportError::Io`] naming `dir` (not writable, or a file of that name).
+///
+/// # Examples
+/// ```
+/// let dir = tempfile::tempdir().unwrap();
+/// imcpitch::report::create_output_dir(dir.path().join("a/b")).unwrap();
+/// assert!(dir.path().join("a/b").is_dir());
+/// ```
+pub fn create_output_dir(dir: impl AsRef<Path>) -> Result<(), ReportError> {
+    let dir = dir.as_ref();
+    fs::create_dir_all(dir).map_err(io_err("create output directory", dir))
+}
+
 /// Fsyncs a directory so that a rename or a new file in it is durable.
 /// Best effort: some file systems refuse to open a directory for sync.
 fn sync_dir(dir: &Path) {

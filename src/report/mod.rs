@@ -49,7 +49,9 @@ mod error;
 mod markdown;
 mod plot;
 
-pub use atomic::{write_atomic, write_csv_atomic, write_json_atomic, CsvAppender};
+pub use atomic::{
+    create_output_dir, write_atomic, write_csv_atomic, write_json_atomic, CsvAppender,
+};
 pub use error::ReportError;
 pub use markdown::{fmt_fixed, fmt_short, fmt_sig, Align, MarkdownTable};
 pub use plot::{
