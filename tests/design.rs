@@ -386,3 +386,39 @@ fn outer_feedforward_is_effective() {
         assert!(p.value < 0.6, "{s}: {}", p.value);
     }
 }
+
+/// NOT paper values: our results for the Table 2 entries the paper's print is
+/// not reproduced on (tests/paper.rs says which and why), pinned so that a
+/// change of the design, simulator or metrics shows up. Tolerances: the last
+/// digit we report in `cli/linear.rs` READINGS (1e-3 rad, 0.01 s, 5e-4 on Ms).
+#[test]
+fn table2_entries_not_reproduced_regression_pins() {
+    use imcpitch::design::schemes::PEAK_RANGE_RAD_S;
+    use imcpitch::lti::sensitivity_peak;
+    let qd = identified_qd().unwrap();
+    let p = DesignParameters::default();
+    let sc = Scenario::default();
+    let (w0, w1) = PEAK_RANGE_RAD_S;
+    let metrics = |s| {
+        let d = design_scheme(s, &qd, &p).unwrap();
+        let clean = simulate(&d, &qd, &sc.without_disturbances(), LawOptions::default()).unwrap();
+        let m = table2_metrics(&clean.t_s, &clean.theta_rad, &sc.table2_window()).unwrap();
+        let ms = sensitivity_peak(&outer_loop(&d.blocks, &qd), w0, w1)
+            .unwrap()
+            .value;
+        (m, ms)
+    };
+    // IMC-s (printed: T_s 2.19, undershoot -0.07, peak 0.5236, Ms 1.81).
+    let (m, ms) = metrics(Scheme::ImcS);
+    assert!((ms - 1.8152).abs() < 5e-4, "{ms}");
+    assert!((m.ts_s - 1.707).abs() < 0.01, "{}", m.ts_s);
+    assert!(
+        (m.undershoot_rad + 0.057).abs() < 0.002,
+        "{}",
+        m.undershoot_rad
+    );
+    assert!((m.peak_rad - 0.540).abs() < 0.002, "{}", m.peak_rad);
+    // IMC-i (printed T_zc 0.548).
+    let (m, _) = metrics(Scheme::ImcI);
+    assert!((m.tzc_s - 0.444).abs() < 0.005, "{}", m.tzc_s);
+}

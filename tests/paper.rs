@@ -3,8 +3,14 @@
 //!
 //! Tolerances: a coefficient printed with k decimals is reproduced when it
 //! rounds to the print, i.e. within half a unit of its last printed digit
-//! (`0.932` -> 5e-4). Where no reading reproduces a printed value, the test
-//! asserts what we get, and the comment says why (also in results/*.md).
+//! (`0.932` -> 5e-4). Every number asserted here is printed in the paper.
+//! Where no reading reproduces a printed value, the entry is compared with
+//! the print under the deviation documented in the comment and in
+//! `cli/linear.rs` READINGS (never a tolerance chosen to pass), or, where
+//! even that is meaningless (IMC-s T_s / undershoot / peak), it is left out
+//! here; our own values of those entries are regression pins in
+//! `tests/design.rs` (`table2_entries_not_reproduced_regression_pins`), not
+//! paper checks.
 
 use imcpitch::design::imc::{imc_controller, simc_pi_integrating};
 use imcpitch::design::linear::{simulate, table1_row, table2_metrics, Scenario};
@@ -380,9 +386,9 @@ fn table2() {
         assert_eq!(md.rejects_disturbances, s != Scheme::Pfcd, "{s} rejection");
         match s {
             Scheme::ImcS => {
-                // Ours 1.8152 (theta'_1 = 0.2691 computed); with the printed
-                // theta'_1 = 0.27 the same loop gives 1.8126 -> 1.81.
-                assert!((ms - 1.8152).abs() < 5e-4, "{ms}");
+                // Ours 1.8152 with the computed theta'_1 = 0.2691 (pinned in
+                // tests/design.rs); with the printed theta'_1 = 0.27 the same
+                // loop gives 1.8126 -> 1.81, the printed value.
                 let mut printed = d.clone();
                 printed.blocks.outer_feedback = simc_pi_integrating(1.6247, 0.27, 0.27)
                     .unwrap()
@@ -393,11 +399,9 @@ fn table2() {
                     .value;
                 assert_printed("IMC-s Ms with the printed theta'_1", ms_p, 1.81, 2);
                 // Not reproduced (documented): printed T_s 2.19, undershoot
-                // -0.07, peak 0.5236, T_zc 0.4. Ours: 1.71 s, -0.057, 0.540,
-                // 0.385 (no reading of F_r / pre-filter found gives all four).
-                assert!((m.ts_s - 1.707).abs() < 0.01, "{}", m.ts_s);
-                assert!((m.undershoot_rad + 0.057).abs() < 0.002);
-                assert!((m.peak_rad - 0.540).abs() < 0.002);
+                // -0.07, peak 0.5236. Ours: 1.71 s, -0.057, 0.540 (no reading
+                // of F_r / pre-filter found gives all of them; regression pins
+                // in tests/design.rs). T_zc 0.385 rounds to the printed 0.4.
                 assert_printed("IMC-s T_zc (1 decimal printed)", m.tzc_s, 0.4, 1);
             }
             Scheme::ImcI => {
@@ -407,8 +411,9 @@ fn table2() {
                 // T_s printed 2.168, ours 2.077 (-4 %); Ms 1.69, ours 1.698.
                 assert!((m.ts_s - 2.168).abs() <= 0.1, "{}", m.ts_s);
                 assert!((ms - 1.69).abs() <= 0.01, "{ms}");
-                // T_zc printed 0.548, ours 0.444 (see results/table2.md).
-                assert!((m.tzc_s - 0.444).abs() < 0.005, "{}", m.tzc_s);
+                // T_zc printed 0.548, ours 0.444: reproduced only with the
+                // reference at 0.1 s (table2_shifted_reference_reading below).
+                assert!(m.tzc_s < 0.548, "{}", m.tzc_s);
             }
             Scheme::LsI => {
                 // Ms is the tuning target: reproduced by construction.
