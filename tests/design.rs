@@ -110,6 +110,14 @@ fn bad_input_is_an_error_that_names_it() {
     let e = imc_controller(&qds2(), 0.22, Some(1)).unwrap_err();
     assert!(matches!(e, DesignError::NotProper { .. }), "{e}");
     assert!(e.to_string().contains("filter order 1"), "{e}");
+    // Unstable plant, double integrator: IMC would not be internally stable.
+    let unstable = TransferFunction::from_descending(&[1.0], &[1.0, -2.0], 0.05).unwrap();
+    let e = imc_controller(&unstable, 0.2, None).unwrap_err();
+    assert!(matches!(e, DesignError::BadModel { .. }), "{e}");
+    assert!(e.to_string().contains("pole at 2"), "{e}");
+    let double = TransferFunction::from_descending(&[1.0], &[1.0, 0.0, 0.0], 0.05).unwrap();
+    let e = imc_controller(&double, 0.2, None).unwrap_err();
+    assert!(e.to_string().contains("2 poles at s = 0"), "{e}");
     // Negative delay / time constant.
     let e = outer_model_delayed(-0.1, 0.22).unwrap_err();
     assert!(e.to_string().contains("delay_s = -0.1"), "{e}");

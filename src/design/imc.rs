@@ -167,7 +167,9 @@ pub struct ImcDesign {
 /// # Errors
 /// [`DesignError::InvalidParameter`] for a bad `tau_f_s` or order;
 /// [`DesignError::NotProper`] when `order` is too small for a proper `Q`;
-/// [`DesignError::BadModel`] from [`factorize`].
+/// [`DesignError::BadModel`] from [`factorize`], or for a plant that is not
+/// stable (a pole with `Re >= 0` other than one integrator: the IMC
+/// structure would not be internally stable).
 ///
 /// # Examples
 /// ```
@@ -185,6 +187,7 @@ pub fn imc_controller(
     tau_f_s: f64,
     order: Option<u32>,
 ) -> Result<ImcDesign, DesignError> {
+    check_imc_plant(plant)?;
     let factorization = factorize(plant)?;
     let need = properness_order(&factorization.minus);
     let n = order.unwrap_or(need);
@@ -229,6 +232,44 @@ pub fn imc_controller(
         q,
         controller,
     })
+}
+
+/// The IMC structure is internally stable only for a stable plant
+/// (Morari & Zafiriou 1989, sec. 4.2): every pole in the open left half
+/// plane, except at most one integrator, which eq. (13) handles through the
+/// exact factor `s` of `D_F - N+` (a second one would need a filter with a
+/// double zero of `1 - G+ F` at the origin, which `1/(tau_f s + 1)^n` is not).
+fn check_imc_plant(plant: &TransferFunction) -> Result<(), DesignError> {
+    let integrators = plant.den().zero_root_multiplicity();
+    if integrators > 1 {
+        return Err(DesignError::BadModel {
+            what: "IMC controller",
+            reason: format!(
+                "the plant has {integrators} poles at s = 0; the IMC filter 1/(tau_f s + 1)^n \
+                 handles at most one integrator"
+            ),
+        });
+    }
+    let poles = plant
+        .poles()
+        .ctx("poles of the plant (IMC stability check)")?;
+    let scale = poles.iter().fold(1.0_f64, |a, p| a.max(p.norm()));
+    // Exact zeros of the denominator are the integrator counted above; any
+    // other pole with Re >= -1e-12 |p|max (round-off) is unstable or marginal.
+    if let Some(p) = poles
+        .iter()
+        .find(|p| p.norm() > 0.0 && p.re >= -1e-12 * scale)
+    {
+        return Err(DesignError::BadModel {
+            what: "IMC controller",
+            reason: format!(
+                "the plant has a pole at {} + {}j (not in the open left half plane): \
+                 IMC needs a stable plant (at most one integrator)",
+                p.re, p.im
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// Cancels common factors `s` of numerator and denominator exactly (shift of
