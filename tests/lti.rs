@@ -269,13 +269,30 @@ fn peaks_match_brute_force() {
 
 #[test]
 fn qd_margins_closure_equals_tf() {
-    // The closure path and the TF path give the same margins for Q_d.
+    // The TF path against eq. (1) written out by hand as a closure (its own
+    // complex arithmetic and delay term, not TransferFunction::freq_response):
+    // the two differ only by round-off, so every crossover agrees to 1e-9
+    // relative (bisection stops at 1e-13; 1e-9 covers the differently
+    // rounded |L| near the crossings).
     let q = qd();
     let a = all_margins(&q, 1e-2, 1e3).unwrap();
-    let f = |w: f64| q.freq_response(w);
+    let f = |w: f64| {
+        let s = Complex64::new(0.0, w);
+        (677.0 - 106.2 * s) / (s * s + 13.69 * s + 416.7) * Complex64::from_polar(1.0, -w * 0.0632)
+    };
     let b = all_margins(&f, 1e-2, 1e3).unwrap();
-    assert_eq!(a, b);
+    assert_eq!(a.gain_crossovers.len(), b.gain_crossovers.len());
+    assert_eq!(a.phase_crossovers.len(), b.phase_crossovers.len());
     assert!(a.phase_crossovers.len() >= 2);
+    for (x, y) in a.gain_crossovers.iter().zip(&b.gain_crossovers) {
+        assert_relative_eq!(x.omega_rad_s, y.omega_rad_s, max_relative = 1e-9);
+        assert_relative_eq!(x.phase_margin_deg, y.phase_margin_deg, max_relative = 1e-9);
+    }
+    for (x, y) in a.phase_crossovers.iter().zip(&b.phase_crossovers) {
+        assert_relative_eq!(x.omega_rad_s, y.omega_rad_s, max_relative = 1e-9);
+        assert_relative_eq!(x.gain_margin, y.gain_margin, max_relative = 1e-9);
+    }
+    assert_relative_eq!(a.ms, b.ms, max_relative = 1e-9);
 }
 
 // ---------------------------------------------------------------- time ---
