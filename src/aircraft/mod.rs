@@ -17,6 +17,8 @@
 //!   (phugoid included) and its short-period modal parts ([`PitchModel`]).
 //! - [`command_path_lag`]: the lag the harness must put in the command path
 //!   of a hypothesis (none for `identified`, the all-pass for `physical`).
+//! - [`MassDispersion`] / [`load_dispersed`]: mass, `Iyy` and CG
+//!   dispersions as a dispersed copy of the aircraft files ([`dispersion`]).
 //! - [`matching`]: the derivation of the coefficients; [`refine`]: its
 //!   correction on the full linearisation; [`xml`]: the file writer.
 //! - [`NOMINAL_SPEED_M_S`], [`ENVELOPE_M_S`], [`check_speed`].
@@ -46,6 +48,7 @@
 //! - R. W. Beard and T. W. McLain, *Small Unmanned Aircraft*, Princeton,
 //!   2012, ch. 4 and app. E (small-UAV aerodynamic model, flying-wing data).
 
+pub mod dispersion;
 mod error;
 pub mod geometry;
 mod linear;
@@ -59,6 +62,7 @@ use std::str::FromStr;
 
 use serde::Serialize;
 
+pub use dispersion::{load_dispersed, MassDispersion, MassProperties};
 pub use error::AircraftError;
 pub use linear::{linearize_pitch, PitchModel};
 pub use trim::{trim, trim_with, TrimMethod, TrimOptions, TrimPoint};
@@ -180,6 +184,19 @@ pub fn load_from(
     hypothesis: PlantHypothesis,
     rate_hz: f64,
 ) -> Result<Fdm, AircraftError> {
+    load_with_paths(&FdmPaths::new(root), hypothesis, rate_hz)
+}
+
+/// [`load_from`] with explicit JSBSim paths (`paths.aircraft` holds
+/// `<model>/`; relative paths are relative to `paths.root`).
+///
+/// # Errors
+/// As [`load_from`].
+pub fn load_with_paths(
+    paths: &FdmPaths,
+    hypothesis: PlantHypothesis,
+    rate_hz: f64,
+) -> Result<Fdm, AircraftError> {
     if !(rate_hz.is_finite() && rate_hz > 0.0) {
         return Err(AircraftError::Invalid(format!(
             "integration rate {rate_hz} Hz must be finite and positive"
@@ -188,10 +205,10 @@ pub fn load_from(
     let model = hypothesis.model_name();
     let wrap = |source| AircraftError::Load {
         model: model.to_owned(),
-        dir: root.join("aircraft"),
+        dir: paths.root.join(&paths.aircraft),
         source,
     };
-    let mut fdm = Fdm::with_paths(&FdmPaths::new(root)).map_err(wrap)?;
+    let mut fdm = Fdm::with_paths(paths).map_err(wrap)?;
     fdm.load_model(model).map_err(wrap)?;
     fdm.load_ic(Path::new(xml::RESET_FILE)).map_err(wrap)?;
     fdm.set_dt(1.0 / rate_hz).map_err(wrap)?;

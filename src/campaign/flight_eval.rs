@@ -81,7 +81,7 @@ use super::spec::{
     CampaignSpec, FlightSpec, MarginSpec, PlantName, ScenarioName, SchemeName, ThrottleName,
 };
 use super::CampaignError;
-use crate::aircraft::{self, PlantHypothesis};
+use crate::aircraft::{self, MassDispersion, PlantHypothesis};
 use crate::autopilot::{ActuatorConfig, Autopilot, AutopilotConfig, SensorConfig};
 use crate::design::linear::{table2_metrics, Table2Window, TABLE2_BAND};
 use crate::design::structure::loop_at_plant_input;
@@ -544,6 +544,13 @@ impl FlightEvaluator {
                 ThrottleName::AirspeedHold => ThrottleMode::airspeed_hold(),
             },
             elevon_effectiveness: 1.0 + p.elevon_effectiveness_pct / 100.0,
+            // A dispersed copy of the aircraft files, written once per run
+            // (aircraft::dispersion); zero = the nominal files.
+            mass: MassDispersion {
+                mass_pct: p.mass_pct,
+                iyy_pct: p.iyy_pct,
+                cg_pct_mac: p.cg_pct,
+            },
             seed: p.seed,
         }
     }
@@ -939,15 +946,30 @@ impl FlightEvaluator {
         let d = &spec.dispersions;
         let nonzero =
             |a: &super::spec::Axis| a.grid_values().iter().any(|v| *v != 0.0) || a.is_swept();
-        for (name, axis) in [
-            ("mass_pct", &d.mass_pct),
-            ("iyy_pct", &d.iyy_pct),
-            ("cg_pct", &d.cg_pct),
+        // Mass, Iyy and CG: the JSBSim plant's ranges, checked up front on
+        // the axis bounds (a bad value would otherwise fail every run).
+        for (name, axis, (lo, hi)) in [
+            (
+                "mass_pct",
+                &d.mass_pct,
+                aircraft::dispersion::MASS_PCT_RANGE,
+            ),
+            ("iyy_pct", &d.iyy_pct, aircraft::dispersion::IYY_PCT_RANGE),
+            ("cg_pct", &d.cg_pct, aircraft::dispersion::CG_PCT_MAC_RANGE),
         ] {
-            if nonzero(axis) {
+            let (a, b) = axis_bounds(axis);
+            if !(a.is_finite() && b.is_finite() && a >= lo && b <= hi) {
                 return Err(unsupported(
                     &format!("dispersions.{name}"),
-                    "mass, Iyy and CG dispersions need hooks in the JSBSim plant that it does not have yet (rejected, not ignored)".into(),
+                    format!(
+                        "values from {a} to {b} % leave the JSBSim plant's range [{lo}, {hi}] %"
+                    ),
+                ));
+            }
+            if spec.plants.contains(&PlantName::Linear) && nonzero(axis) {
+                return Err(unsupported(
+                    &format!("dispersions.{name}"),
+                    "the linear plant (Q_d) has no mass properties (use a JSBSim plant)".into(),
                 ));
             }
         }
@@ -967,5 +989,18 @@ impl FlightEvaluator {
             }
         }
         Ok(())
+    }
+}
+
+/// The smallest and largest value an axis can take.
+fn axis_bounds(axis: &super::spec::Axis) -> (f64, f64) {
+    match axis {
+        super::spec::Axis::Range { min, max, .. } => (min.min(*max), min.max(*max)),
+        other => other
+            .grid_values()
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(*v), hi.max(*v))
+            }),
     }
 }

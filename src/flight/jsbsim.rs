@@ -13,6 +13,12 @@
 //! scale of the elevon perturbation about trim, i.e. of the elevon's lift and
 //! moment derivatives (the trim deflection is not re-trimmed).
 //!
+//! # Mass, `Iyy` and CG dispersions
+//! [`JsbsimConfig::mass`] flies a dispersed copy of the aircraft files
+//! (emptywt, `Iyy` and CG x rewritten, the aerodynamic reference point kept
+//! at the nominal CG; see [`crate::aircraft::dispersion`]), written once at
+//! construction; the trim is re-solved for it.
+//!
 //! # Throttle
 //! [`ThrottleMode::HoldTrim`] keeps the trim throttle (the paper's model is
 //! a constant-speed one, so a pitch-up step slowly bleeds speed);
@@ -85,6 +91,11 @@ pub struct JsbsimConfig {
     pub throttle: ThrottleMode,
     /// Elevon-effectiveness scale (1 nominal).
     pub elevon_effectiveness: f64,
+    /// Mass, `Iyy` and CG dispersion (default zero: the nominal aircraft
+    /// files). A non-zero one flies a dispersed copy of the aircraft
+    /// ([`aircraft::dispersion`]); the trim and [`JsbsimPlant::linearisation`]
+    /// are at the dispersed condition.
+    pub mass: aircraft::MassDispersion,
     /// Seed of JSBSim's random generator (turbulence).
     pub seed: u64,
 }
@@ -112,6 +123,7 @@ impl Default for JsbsimConfig {
             rate_hz: aircraft::DEFAULT_RATE_HZ,
             throttle: ThrottleMode::HoldTrim,
             elevon_effectiveness: 1.0,
+            mass: aircraft::MassDispersion::default(),
             seed: 0,
         }
     }
@@ -183,8 +195,8 @@ impl JsbsimPlant {
     /// (level flight) and sets up the command path.
     ///
     /// # Errors
-    /// [`FlightError::Invalid`] naming the field for a bad delay, rate or
-    /// effectiveness; [`FlightError::Aircraft`] when the model cannot be
+    /// [`FlightError::Invalid`] naming the field for a bad delay, rate,
+    /// effectiveness or mass dispersion (`jsbsim.mass.mass_pct` ...); [`FlightError::Aircraft`] when the model cannot be
     /// loaded or trimmed (speed outside the envelope included);
     /// [`FlightError::Fdm`] for a missing property.
     pub fn new(cfg: &JsbsimConfig) -> Result<Self, FlightError> {
@@ -215,13 +227,21 @@ impl JsbsimPlant {
                 )));
             }
         }
+        cfg.mass
+            .validate("jsbsim.mass")
+            .map_err(|e| FlightError::Invalid(e.to_string()))?;
         let dt_s = 1.0 / cfg.rate_hz;
         let delay = DelayLine::new("jsbsim.delay_s", cfg.delay_s, dt_s)?;
         let lag = match aircraft::command_path_lag(cfg.hypothesis)? {
             Some(tf) => Some(DiscreteBlock::new(&tf, dt_s)?),
             None => None,
         };
-        let mut fdm = aircraft::load_from(&aircraft::aircraft_root(), cfg.hypothesis, cfg.rate_hz)?;
+        let mut fdm = aircraft::load_dispersed(
+            &aircraft::aircraft_root(),
+            cfg.hypothesis,
+            cfg.rate_hz,
+            &cfg.mass,
+        )?;
         let trim = aircraft::trim(&mut fdm, cfg.speed_m_s, 0.0)?;
         let hn = |n: &str| fdm.handle(n);
         let mut throttles = Vec::new();
