@@ -4,7 +4,7 @@
 use super::{Actuator, ActuatorConfig, AutopilotError, SensorConfig, Sensors};
 use crate::design::structure::{AntiWindup, InnerForm, LawOptions};
 use crate::design::{Scheme, SchemeDesign, SchemeLaw};
-use crate::lti::{c2d, C2dMethod, DifferenceEquation};
+use crate::lti::{C2dMethod, DifferenceEquation};
 
 /// How the continuous controller blocks are discretised.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -167,29 +167,12 @@ impl Autopilot {
             anti_windup,
             ..LawOptions::default()
         };
-        // Every block by `method`, except the IMC form's internal model: it
-        // stands for the plant, which the autopilot drives through a
-        // zero-order hold, so its discrete form is the ZOH equivalent (the
-        // step-invariant model of the sampled plant, Astrom & Wittenmark
-        // sec. 2.3). That also keeps it strictly proper: Tustin would give it
-        // a feedthrough (s = inf maps to z = -1), which the IMC branch of the
-        // law, reading the model's output before the current command exists,
-        // cannot see. Both methods keep the DC gain, so `Q(1) G~(1) = 1` and
-        // the integral action of the IMC loop are exact.
-        let model = match inner_form {
-            InnerForm::Imc => design.blocks.inner_model.as_ref(),
-            InnerForm::Classic => None,
-        };
-        let law = SchemeLaw::new(design, options, |tf| {
-            let m = if Some(tf) == model {
-                C2dMethod::Zoh
-            } else {
-                method
-            };
-            c2d(tf, ts_s, m)
-                .map(|d| DifferenceEquation::new(&d))
-                .map_err(AutopilotError::from)
-        })?;
+        // Every block by `method`, except the IMC form's internal model,
+        // which `SchemeLaw::discretize` takes by ZOH: it stands for the plant
+        // behind the autopilot's zero-order hold (its step-invariant model,
+        // Astrom & Wittenmark sec. 2.3), and Tustin would give it a
+        // feedthrough the IMC branch of the law cannot see.
+        let law = SchemeLaw::discretize(design, ts_s, method, options)?;
         Ok(Self {
             inner_form,
             scheme: design.scheme,
