@@ -38,7 +38,9 @@
 //! (in practice once per campaign run, never per step): all files go into a
 //! private temporary directory that is then renamed into place, so a
 //! concurrent reader (rayon runs) sees either no copy or a complete one.
-//! A zero dispersion loads the nominal files themselves
+//! A copy is about 45 KB; the cache is never pruned (a 256-run Latin
+//! hypercube leaves about 11 MB) and may be deleted at any time between
+//! runs. A zero dispersion loads the nominal files themselves
 //! ([`super::load_from`]), so the nominal plant is untouched.
 //!
 //! The generated aircraft file is the source of truth here (the refined

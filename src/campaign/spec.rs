@@ -321,11 +321,14 @@ pub struct Dispersions {
     pub turbulence_w20_m_s: Axis,
     /// Vertical (1 - cos) gust amplitude (m/s; 0 = no gust).
     pub gust_m_s: Axis,
-    /// Mass dispersion (% of nominal).
+    /// Mass dispersion (% of nominal, -50..100; JSBSim plants only: a
+    /// dispersed copy of the aircraft files, see
+    /// [`crate::aircraft::dispersion`]; `Iyy` is dispersed separately).
     pub mass_pct: Axis,
-    /// Pitch inertia Iyy dispersion (% of nominal).
+    /// Pitch inertia Iyy dispersion (% of nominal, -50..100, about the CG).
     pub iyy_pct: Axis,
-    /// CG shift (% of the mean aerodynamic chord, positive aft).
+    /// CG shift (% of the mean aerodynamic chord, positive aft, -30..30;
+    /// the nominal static margin is about 14 % MAC).
     pub cg_pct: Axis,
     /// Elevon effectiveness dispersion (% of nominal).
     pub elevon_effectiveness_pct: Axis,
