@@ -8,9 +8,9 @@ pub enum AutopilotError {
     #[error("{0}")]
     Invalid(String),
     /// A controller block could not be discretised.
-    #[error("discretising the controller: {0}")]
+    #[error(transparent)]
     Lti(#[from] crate::lti::LtiError),
     /// The design could not provide the control law.
-    #[error("control law: {0}")]
+    #[error(transparent)]
     Design(#[from] crate::design::DesignError),
 }

@@ -18,19 +18,22 @@ pub enum FlightError {
         dt_s: f64,
     },
     /// From the linear toolbox (discretising the plant or the command path).
-    #[error("linear plant: {0}")]
+    /// Transparent, as are the other wrapped module errors: their messages
+    /// already name the field or property, and a prefix plus `#[source]`
+    /// printed the inner message twice in an error chain.
+    #[error(transparent)]
     Lti(#[from] crate::lti::LtiError),
     /// From the autopilot.
     #[error(transparent)]
     Autopilot(#[from] crate::autopilot::AutopilotError),
     /// From JSBSim.
-    #[error("JSBSim plant: {0}")]
+    #[error(transparent)]
     Fdm(#[from] crate::fdm::FdmError),
     /// From the aircraft model.
-    #[error("aircraft: {0}")]
+    #[error(transparent)]
     Aircraft(#[from] crate::aircraft::AircraftError),
     /// From the design.
-    #[error("design: {0}")]
+    #[error(transparent)]
     Design(#[from] crate::design::DesignError),
     /// From a report writer.
     #[error(transparent)]
