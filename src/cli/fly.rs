@@ -20,10 +20,10 @@ use imcpitch::report::{fmt_sig, stacked_time_plot, write_json_atomic, MarkdownTa
 #[derive(clap::Args, Debug, Clone)]
 pub struct FlightArgs {
     /// Trim true airspeed, m/s (JSBSim plants).
-    #[arg(long, default_value_t = imcpitch::aircraft::NOMINAL_SPEED_M_S)]
+    #[arg(long, default_value_t = imcpitch::aircraft::NOMINAL_SPEED_M_S, allow_negative_numbers = true)]
     pub speed: f64,
     /// Transport delay of the command path, s.
-    #[arg(long, default_value_t = imcpitch::design::models::QD_DELAY_S)]
+    #[arg(long, default_value_t = imcpitch::design::models::QD_DELAY_S, allow_negative_numbers = true)]
     pub delay: f64,
     /// Scenario: paper, paper-step, small, doublet, turbulence.
     #[arg(long, default_value = "paper")]
@@ -49,13 +49,13 @@ pub struct FlightArgs {
     #[arg(long)]
     pub speed_ki: Option<f64>,
     /// Elevon command rate limit, normalised units per second.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub rate_limit: Option<f64>,
     /// Pitch-rate sensor noise, standard deviation, rad/s.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub q_noise: f64,
     /// Pitch-angle sensor noise, standard deviation, rad.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub theta_noise: f64,
     /// Seed of the sensor noise and of JSBSim's turbulence.
     #[arg(long, default_value_t = 0)]
@@ -133,10 +133,10 @@ pub struct Args {
     #[command(flatten)]
     flight: FlightArgs,
     /// Extra delay at the plant input (loop break), s.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     extra_delay: f64,
     /// Gain multiplier at the plant input (loop break).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     gain: f64,
     /// Output folder.
     #[arg(long, default_value = "results/fly")]
