@@ -118,7 +118,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     )?;
     println!("campaign {}: {}", spec.name, timing);
     println!(
-        "{} runs, {} failed ({:.1} %); wrote {} , summary.{{json,md}} and {} plots in {}",
+        "{} runs, {} failed ({:.1} %); wrote {}, summary.{{json,md}} and {} plots in {}",
         summary.runs,
         summary.failed,
         100.0 * summary.failure_rate,
