@@ -344,6 +344,9 @@ struct Prober<'a> {
     ratio: u64,
     flights: u32,
     steps: u64,
+    /// Set by [`measure_margins`] when the unperturbed loop already fails the
+    /// detector.
+    nominal_unstable: bool,
 }
 
 impl Prober<'_> {
@@ -685,10 +688,39 @@ impl FlightEvaluator {
                 ratio,
                 flights: 0,
                 steps: 0,
+                nominal_unstable: false,
             };
             out.nonlinear = measure_margins(&mut pr, &lin_m, &mut notes)?;
             out.margin_flights = pr.flights;
             out.plant_steps += pr.steps;
+            if pr.nominal_unstable && p.plant != PlantName::Linear {
+                // Does the linear prediction see it? The same probe and the
+                // same detector on the linearised plant (JSBSim's
+                // FGLinearization at this run's trim, with the run's delay):
+                // a divergence that the linearisation shares is a slow linear
+                // closed-loop mode the crossover margins cannot show; one it
+                // does not share is nonlinear.
+                let mut lin_plant = LinearPlant::new(&lin.rational_part(), p.delay_s, self.dt_s())
+                    .map_err(|e| e.to_string())?;
+                let mut lin_ap = self.autopilot(design, p, false)?;
+                let mut lpr = Prober {
+                    plant: &mut lin_plant,
+                    autopilot: &mut lin_ap,
+                    probe: pr.probe.clone(),
+                    spec: &self.margins,
+                    window_s,
+                    ratio,
+                    flights: 0,
+                    steps: 0,
+                    nominal_unstable: false,
+                };
+                notes.push(if lpr.unstable(1.0, 0.0)? {
+                    "the linearised closed loop diverges too (a slow linear mode: the linear margins miss it)".into()
+                } else {
+                    "the linearised closed loop is stable: the divergence is nonlinear".into()
+                });
+                out.margin_flights += lpr.flights;
+            }
         }
         out.note = notes.join("; ");
         Ok(out)
@@ -802,6 +834,7 @@ fn measure_margins(
     let spec = pr.spec.clone();
     let mut m = Margins::NAN;
     if pr.unstable(1.0, 0.0)? {
+        pr.nominal_unstable = true;
         notes.push("nominal loop unstable in the probe: no nonlinear margins".into());
         return Ok(m);
     }
