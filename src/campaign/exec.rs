@@ -64,6 +64,18 @@ impl Shard {
     }
 }
 
+impl std::fmt::Display for Shard {
+    /// `k/N`, the form `--shard` takes.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.k, self.n)
+    }
+}
+
+/// A folder's shard for messages: `k/N`, or `none` for a whole campaign.
+fn shard_label(shard: Option<Shard>) -> String {
+    shard.map_or_else(|| "none".to_string(), |s| s.to_string())
+}
+
 impl FromStr for Shard {
     type Err = CampaignError;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
@@ -216,9 +228,9 @@ pub fn run_campaign<E: RunEvaluator>(
                 return Err(CampaignError::Mismatch {
                     path: out_dir.join(MANIFEST),
                     message: format!(
-                        "holds campaign {:?} (spec {}, evaluator {}, shard {:?}); this is {:?} (spec {}, evaluator {}, shard {:?}): refusing to resume",
-                        old.name, old.fingerprint, old.evaluator, old.shard,
-                        manifest.name, manifest.fingerprint, manifest.evaluator, manifest.shard
+                        "holds campaign {:?} (spec {}, evaluator {}, shard {}); this is {:?} (spec {}, evaluator {}, shard {}): refusing to resume",
+                        old.name, old.fingerprint, old.evaluator, shard_label(old.shard),
+                        manifest.name, manifest.fingerprint, manifest.evaluator, shard_label(manifest.shard)
                     ),
                 });
             }
