@@ -96,10 +96,19 @@ pub fn fly_with<P: Plant + ?Sized>(
     let sat_alpha = (ts_s / limits.saturation_window_s).min(1.0);
     let mut sat_fraction = 0.0;
     let mut step_index: u64 = 0;
+    // The envelope skips NaN fields a plant does not model (the linear
+    // plant's airspeed, alpha, altitude); a field that was finite at trim and
+    // turns NaN later is a divergence (JSBSim's measure reports a failed read
+    // as NaN), which must not pass the check unseen.
+    let mut modelled = [false; 3];
 
     for k in 0..=n_ticks {
         let t_s = k as f64 * ts_s;
         let m = plant.measure();
+        let fields = [m.airspeed_m_s, m.alpha_rad, m.altitude_agl_m];
+        if k == 0 {
+            modelled = fields.map(f64::is_finite);
+        }
         let r = scenario.reference.value(t_s);
         let eta = scenario.eta.map_or(0.0, |d| d.value(t_s));
         let eta_int = scenario.eta.map_or(0.0, |d| d.integral(t_s));
@@ -128,6 +137,17 @@ pub fn fly_with<P: Plant + ?Sized>(
 
         if let Some(reason) = limits.check(&m) {
             trace.failure = Some(FlightFailure { t_s, reason });
+            break;
+        }
+        if modelled
+            .iter()
+            .zip(fields)
+            .any(|(&on, v)| on && !v.is_finite())
+        {
+            trace.failure = Some(FlightFailure {
+                t_s,
+                reason: FailureReason::NonFinite,
+            });
             break;
         }
         sat_fraction += sat_alpha * (f64::from(u8::from(out.saturated)) - sat_fraction);
@@ -175,4 +195,73 @@ pub fn fly_with<P: Plant + ?Sized>(
         }
     }
     Ok(trace)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::autopilot::AutopilotConfig;
+    use crate::design::{design_scheme, models::identified_qd, DesignParameters, Scheme};
+    use crate::flight::{Atmosphere, Measurement, PlantTrim, ScenarioKind};
+
+    /// A plant at rest whose airspeed read fails (NaN) after `nan_after`
+    /// steps, as JSBSim's `measure` reports a failed read.
+    struct NanAirspeed {
+        steps: usize,
+        nan_after: usize,
+    }
+
+    impl Plant for NanAirspeed {
+        fn name(&self) -> &str {
+            "nan-airspeed"
+        }
+        fn dt_s(&self) -> f64 {
+            0.005
+        }
+        fn reset(&mut self, _: &Atmosphere) -> Result<PlantTrim, FlightError> {
+            self.steps = 0;
+            Ok(PlantTrim {
+                elevon_norm: 0.0,
+                theta_rad: 0.0,
+                alpha_rad: 0.03,
+                airspeed_m_s: 18.0,
+                throttle_norm: 0.2,
+            })
+        }
+        fn step(&mut self, _: f64) -> Result<(), FlightError> {
+            self.steps += 1;
+            Ok(())
+        }
+        fn measure(&self) -> Measurement {
+            Measurement {
+                airspeed_m_s: if self.steps >= self.nan_after {
+                    f64::NAN
+                } else {
+                    18.0
+                },
+                alpha_rad: 0.03,
+                altitude_agl_m: 100.0,
+                ..Measurement::default()
+            }
+        }
+    }
+
+    #[test]
+    fn modelled_field_turning_nan_fails_the_flight() {
+        let qd = identified_qd().unwrap();
+        let design = design_scheme(Scheme::ImcI, &qd, &DesignParameters::default()).unwrap();
+        let mut ap = Autopilot::new(&design, &AutopilotConfig::default()).unwrap();
+        let mut plant = NanAirspeed {
+            steps: 0,
+            nan_after: 10,
+        };
+        let sc = ScenarioKind::Small.scenario();
+        let tr = fly(&mut plant, &mut ap, &sc).unwrap();
+        let f = tr
+            .failure
+            .expect("a NaN airspeed after trim must end the flight");
+        assert_eq!(f.reason, FailureReason::NonFinite);
+        // Failed at the first sample after the 10th step (one step per tick).
+        assert!((f.t_s - 10.0 * 0.005).abs() < 1e-12, "{f:?}");
+    }
 }
