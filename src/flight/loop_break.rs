@@ -109,6 +109,13 @@ impl LoopBreakRuntime {
                 )));
             }
         }
+        let inj = &cfg.injection;
+        if !inj.start_s.is_finite() || inj.stop_s.is_some_and(|t| t.is_nan()) {
+            return Err(FlightError::Invalid(format!(
+                "loop_break.injection: start_s must be finite and stop_s not NaN, got start_s = {}, stop_s = {:?}",
+                inj.start_s, inj.stop_s
+            )));
+        }
         Ok(Self {
             gain: cfg.gain,
             delay: DelayLine::new("loop_break.extra_delay_s", cfg.extra_delay_s, dt_s)?,
@@ -161,6 +168,10 @@ mod tests {
         };
         let e = LoopBreakRuntime::new(&bad, 0.001).unwrap_err().to_string();
         assert!(e.contains("loop_break.gain"), "{e}");
+        let mut bad = LoopBreak::default();
+        bad.injection.start_s = f64::NAN;
+        let e = LoopBreakRuntime::new(&bad, 0.001).unwrap_err().to_string();
+        assert!(e.contains("loop_break.injection"), "{e}");
     }
 
     #[test]
