@@ -5,56 +5,76 @@ use crate::report::{LineStyle, Panel, RefLine, Series, StackedTimePlot};
 
 use super::Trace;
 
-/// The stacked plot of one flight: pitch angle with its reference, pitch
-/// rate, and the elevon command with the deflection after the command path.
-pub fn trace_plot(trace: &Trace, title: &str) -> StackedTimePlot {
-    let t = &trace.t_s;
-    let deg = |v: &[f64]| v.iter().map(|x| x.to_degrees()).collect::<Vec<_>>();
-    let mut vlines = Vec::new();
-    if let Some(f) = &trace.failure {
-        vlines.push(RefLine::new(f.t_s, format!("failed: {}", f.reason)));
+/// The y labels of the pitch-angle and pitch-rate panels (shared by the
+/// single-flight and the overlay plots).
+const THETA_LABEL: &str = "theta - theta_trim (deg)";
+const Q_LABEL: &str = "q (deg/s)";
+
+/// A signal in rad or rad/s as degrees.
+fn deg(v: &[f64]) -> Vec<f64> {
+    v.iter().map(|x| x.to_degrees()).collect()
+}
+
+/// A series of `trace` against its time base.
+fn series(name: &str, trace: &Trace, y: Vec<f64>) -> Series {
+    Series::new(name, trace.t_s.clone(), y)
+}
+
+/// A panel with its y label.
+fn panel(y_label: &str, series: Vec<Series>) -> Panel {
+    Panel {
+        y_label: y_label.into(),
+        series,
+        ..Panel::default()
     }
+}
+
+/// The three stacked panels against time.
+fn stacked(title: &str, panels: Vec<Panel>, vlines: Vec<RefLine>) -> StackedTimePlot {
     StackedTimePlot {
         title: title.to_string(),
         x_label: "t (s)".into(),
-        panels: vec![
-            Panel {
-                y_label: "theta - theta_trim (deg)".into(),
-                series: vec![
-                    Series::new("reference", t.clone(), deg(&trace.reference_rad))
-                        .with_style(LineStyle::Dashed),
-                    Series::new("theta", t.clone(), deg(&trace.theta_rad)),
-                    Series::new("theta measured", t.clone(), deg(&trace.theta_meas_rad))
-                        .with_style(LineStyle::Dotted),
-                ],
-                ..Panel::default()
-            },
-            Panel {
-                y_label: "q (deg/s)".into(),
-                series: vec![
-                    Series::new("q", t.clone(), deg(&trace.q_rad_s)),
-                    Series::new("q measured", t.clone(), deg(&trace.q_meas_rad_s))
-                        .with_style(LineStyle::Dotted),
-                ],
-                ..Panel::default()
-            },
-            Panel {
-                y_label: "elevon - trim (norm.)".into(),
-                series: vec![
-                    Series::new("command", t.clone(), trace.elevon_cmd_norm.clone()),
-                    Series::new(
-                        "deflection",
-                        t.clone(),
-                        trace.elevon_deflection_norm.clone(),
-                    )
-                    .with_style(LineStyle::Dashed),
-                ],
-                ..Panel::default()
-            },
-        ],
+        panels,
         vlines,
         ..StackedTimePlot::default()
     }
+}
+
+/// The stacked plot of one flight: pitch angle with its reference, pitch
+/// rate, and the elevon command with the deflection after the command path.
+pub fn trace_plot(trace: &Trace, title: &str) -> StackedTimePlot {
+    let vlines = trace
+        .failure
+        .iter()
+        .map(|f| RefLine::new(f.t_s, format!("failed: {}", f.reason)))
+        .collect();
+    let panels = vec![
+        panel(
+            THETA_LABEL,
+            vec![
+                series("reference", trace, deg(&trace.reference_rad)).with_style(LineStyle::Dashed),
+                series("theta", trace, deg(&trace.theta_rad)),
+                series("theta measured", trace, deg(&trace.theta_meas_rad))
+                    .with_style(LineStyle::Dotted),
+            ],
+        ),
+        panel(
+            Q_LABEL,
+            vec![
+                series("q", trace, deg(&trace.q_rad_s)),
+                series("q measured", trace, deg(&trace.q_meas_rad_s)).with_style(LineStyle::Dotted),
+            ],
+        ),
+        panel(
+            "elevon - trim (norm.)",
+            vec![
+                series("command", trace, trace.elevon_cmd_norm.clone()),
+                series("deflection", trace, trace.elevon_deflection_norm.clone())
+                    .with_style(LineStyle::Dashed),
+            ],
+        ),
+    ];
+    stacked(title, panels, vlines)
 }
 
 /// Overlay of several flights of one scheme (e.g. linear, JSBSim identified,
@@ -62,13 +82,12 @@ pub fn trace_plot(trace: &Trace, title: &str) -> StackedTimePlot {
 /// trace's reference is drawn dashed. `traces` pairs a legend label with a
 /// trace.
 pub fn overlay_plot(title: &str, traces: &[(&str, &Trace)]) -> StackedTimePlot {
-    let deg = |v: &[f64]| v.iter().map(|x| x.to_degrees()).collect::<Vec<_>>();
     let mut theta = Vec::new();
     let mut q = Vec::new();
     let mut u = Vec::new();
     if let Some((_, first)) = traces.first() {
         theta.push(
-            Series::new("reference", first.t_s.clone(), deg(&first.reference_rad))
+            series("reference", first, deg(&first.reference_rad))
                 .with_style(LineStyle::Dashed)
                 .with_color(7),
         );
@@ -79,35 +98,15 @@ pub fn overlay_plot(title: &str, traces: &[(&str, &Trace)]) -> StackedTimePlot {
         } else {
             LineStyle::Solid
         };
-        let mk = |y: Vec<f64>| {
-            Series::new(*label, tr.t_s.clone(), y)
-                .with_style(style)
-                .with_color(i)
-        };
+        let mk = |y: Vec<f64>| series(label, tr, y).with_style(style).with_color(i);
         theta.push(mk(deg(&tr.theta_rad)));
         q.push(mk(deg(&tr.q_rad_s)));
         u.push(mk(tr.elevon_cmd_norm.clone()));
     }
-    StackedTimePlot {
-        title: title.to_string(),
-        x_label: "t (s)".into(),
-        panels: vec![
-            Panel {
-                y_label: "theta - theta_trim (deg)".into(),
-                series: theta,
-                ..Panel::default()
-            },
-            Panel {
-                y_label: "q (deg/s)".into(),
-                series: q,
-                ..Panel::default()
-            },
-            Panel {
-                y_label: "elevon command - trim (norm.)".into(),
-                series: u,
-                ..Panel::default()
-            },
-        ],
-        ..StackedTimePlot::default()
-    }
+    let panels = vec![
+        panel(THETA_LABEL, theta),
+        panel(Q_LABEL, q),
+        panel("elevon command - trim (norm.)", u),
+    ];
+    stacked(title, panels, Vec::new())
 }
