@@ -188,46 +188,25 @@ pub fn stem(scheme: Scheme, plant: PlantKind, scenario: &str) -> String {
 /// The metrics as a two-column Markdown table.
 pub fn metrics_table(m: &FlightMetrics) -> MarkdownTable {
     let mut t = MarkdownTable::new(["metric", "value"]);
+    let mut row = |name: &str, value: String| t.push_row([name.to_string(), value]);
     if let Some(t2) = &m.table2 {
-        t.push_row(["T_s (s)".to_string(), fmt_sig(t2.ts_s, 4)]);
-        t.push_row([
-            "undershoot peak (rad)".to_string(),
-            fmt_sig(t2.undershoot_rad, 3),
-        ]);
-        t.push_row(["overshoot peak (rad)".to_string(), fmt_sig(t2.peak_rad, 4)]);
-        t.push_row(["T_zc (s)".to_string(), fmt_sig(t2.tzc_s, 3)]);
-        t.push_row([
-            "disturbance rejection".to_string(),
-            if t2.rejects_disturbances { "Y" } else { "N" }.to_string(),
-        ]);
-        t.push_row(["s.s. error (rad)".to_string(), fmt_sig(t2.ss_error_rad, 3)]);
-        t.push_row([
-            "final error (rad)".to_string(),
-            fmt_sig(t2.final_error_rad, 3),
-        ]);
+        row("T_s (s)", fmt_sig(t2.ts_s, 4));
+        row("undershoot peak (rad)", fmt_sig(t2.undershoot_rad, 3));
+        row("overshoot peak (rad)", fmt_sig(t2.peak_rad, 4));
+        row("T_zc (s)", fmt_sig(t2.tzc_s, 3));
+        let rejects = if t2.rejects_disturbances { "Y" } else { "N" };
+        row("disturbance rejection", rejects.to_string());
+        row("s.s. error (rad)", fmt_sig(t2.ss_error_rad, 3));
+        row("final error (rad)", fmt_sig(t2.final_error_rad, 3));
     }
-    t.push_row([
-        "saturation time (s)".to_string(),
-        fmt_sig(m.saturation_time_s, 3),
-    ]);
-    t.push_row([
-        "max |elevon - trim|".to_string(),
-        fmt_sig(m.max_abs_command_norm, 3),
-    ]);
-    t.push_row([
-        "min airspeed (m/s)".to_string(),
-        fmt_sig(m.min_airspeed_m_s, 4),
-    ]);
-    t.push_row([
-        "max alpha (deg)".to_string(),
-        fmt_sig(m.max_alpha_rad.to_degrees(), 3),
-    ]);
-    t.push_row([
-        "outcome".to_string(),
-        m.failure.clone().map_or("completed".to_string(), |f| {
-            format!("FAILED: {f} at {:.3} s", m.failure_t_s)
-        }),
-    ]);
+    row("saturation time (s)", fmt_sig(m.saturation_time_s, 3));
+    row("max |elevon - trim|", fmt_sig(m.max_abs_command_norm, 3));
+    row("min airspeed (m/s)", fmt_sig(m.min_airspeed_m_s, 4));
+    row("max alpha (deg)", fmt_sig(m.max_alpha_rad.to_degrees(), 3));
+    let outcome = m.failure.as_ref().map_or("completed".to_string(), |f| {
+        format!("FAILED: {f} at {:.3} s", m.failure_t_s)
+    });
+    row("outcome", outcome);
     t
 }
 
