@@ -632,11 +632,15 @@ mod props {
             // Any finite input gives Ok or a typed error, never a panic.
             if let Ok(g) = TransferFunction::from_descending(&num, &den, delay) {
                 let _ = g.poles();
+            eprintln!("g.poles");
                 let _ = g.zeros();
                 let _ = g.dc_gain();
+            eprintln!("g.dc_gain");
                 let _ = g.time_constant_form();
+            eprintln!("g.time_constant_form");
                 let _ = g.minreal(1e-6);
                 let _ = all_margins(&g, 1e-2, 1e3);
+            eprintln!("all_margins");
                 let _ = c2d(&g, ts, Method::Zoh);
                 let _ = c2d(&g, ts, Method::Tustin { prewarp_rad_s: Some(1.0) });
                 if let Ok(r) = step_response(&g, 0.5, ts) {
@@ -804,5 +808,33 @@ fn biproper_with_fractional_delay_exact() {
         assert!((y - exact).abs() < 1e-12, "block t={t}: {y} vs {exact}");
         let yd = de.step(1.0);
         assert!((yd - exact).abs() < 1e-12, "diff eq t={t}: {yd} vs {exact}");
+    }
+}
+
+#[test]
+fn extreme_coefficients_give_values_or_errors_never_panics() {
+    // Ratios beyond f64 range make the companion matrix overflow (inf/NaN);
+    // nalgebra's balancing loops forever on it (this test hung before the
+    // check). Every call must return: a value or a typed error.
+    assert!(matches!(
+        Polynomial::new(&[1e300, 0.0, 1e-300]).unwrap().roots(),
+        Err(LtiError::BadData { .. })
+    ));
+    for c in [
+        [1e300, 0.0, 1e-300],
+        [1e-300, 1.0, 1e300],
+        [f64::MIN_POSITIVE, 1.0, 1.0],
+        [1.0, 1e-320, 1e308],
+    ] {
+        let p = Polynomial::new(&c).unwrap();
+        let _ = p.roots();
+        if let Ok(g) = TransferFunction::new(Polynomial::one(), p, 0.01) {
+            let _ = g.poles();
+            let _ = g.dc_gain();
+            let _ = all_margins(&g, 1e-2, 1e3);
+            let _ = step_response(&g, 0.1, 1e-3);
+            let _ = c2d(&g, 1e-3, Method::Zoh);
+            let _ = g.time_constant_form();
+        }
     }
 }

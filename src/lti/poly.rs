@@ -355,7 +355,9 @@ impl Polynomial {
     /// Reinsch (1969) balancing.
     ///
     /// # Errors
-    /// [`LtiError::EigenvalueFailure`] if the Schur iteration does not converge.
+    /// [`LtiError::EigenvalueFailure`] if the Schur iteration does not converge;
+    /// [`LtiError::BadData`] if the coefficient ratios `c_k / c_n` overflow
+    /// (not finite).
     ///
     /// # Examples
     /// ```
@@ -389,6 +391,16 @@ impl Polynomial {
         }
         for i in 1..n {
             m[(i, i - 1)] = 1.0;
+        }
+        // Coefficient ratios beyond the f64 range (e.g. 1e-300 x^2 + 1e300)
+        // overflow to inf/NaN, and nalgebra's balancing never converges on a
+        // non-finite matrix (it loops forever): refuse them here.
+        if m.iter().any(|v| !v.is_finite()) {
+            return Err(LtiError::BadData {
+                what: "polynomial roots",
+                reason: "coefficient ratios overflow f64 (the companion matrix is not finite); \
+                         rescale the polynomial",
+            });
         }
         let _ = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut m);
         let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 10_000).ok_or(
