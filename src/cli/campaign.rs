@@ -49,6 +49,9 @@ pub struct Args {
 
 /// Runs `imcpitch campaign`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    if args.threads == Some(0) {
+        anyhow::bail!("--threads must be at least 1, got 0");
+    }
     let (text, file) = match &args.spec {
         Some(p) => (
             std::fs::read_to_string(p)
