@@ -51,8 +51,11 @@
 //! oscillation of a loop at its stability boundary) are fitted by
 //! `ln A_k = c + sigma t_k` (least squares), and the flight is unstable if
 //! `sigma > -detector_min_decay_per_s` while the last envelope is above a
-//! floor of 2 % of the probe step (the settling band: a settled loop is
-//! stable whatever its residual wiggle). A growing oscillation
+//! floor of 2 % of the probe step (the settling band), or, below the
+//! floor, if the envelope still grows faster than 0.1 1/s (an oscillation
+//! that has not yet reached the band is unstable all the same; a settled
+//! loop's residual wiggle, which may beat but does not grow like that, is
+//! stable; below 1e-4 of the floor it is round-off). A growing oscillation
 //! (`sigma > 0`), a saturated limit cycle (`sigma ~ 0`) and a diverging
 //! drift (an exponential keeps its rate through the high-pass) all trip it. Its bias: a stable loop whose slowest mode decays
 //! slower than `detector_min_decay_per_s` (0.02 1/s, a 50 s time constant)
@@ -100,6 +103,16 @@ const LINEAR_RANGE_RAD_S: (f64, f64) = (0.02, 400.0);
 /// Fraction of the probe step used as the detector's absolute floor (the
 /// 2 % settling band of Table 2).
 const DETECTOR_FLOOR_FRACTION: f64 = 0.02;
+
+/// Below the floor, the envelope must grow at least this fast (1/s: a
+/// doubling in 7 s) for the probe to count as unstable (a stable beat of two
+/// decaying modes can rise briefly; a clear exponential growth cannot be
+/// stable).
+const DETECTOR_GROWTH_BELOW_FLOOR_PER_S: f64 = 0.1;
+
+/// Envelopes below `floor * DETECTOR_NOISE_FRACTION` are settled whatever
+/// their slope (round-off level of a deterministic flight).
+const DETECTOR_NOISE_FRACTION: f64 = 1e-4;
 
 /// Bracket factor around the linear prediction before bisecting.
 const BRACKET_FACTOR: f64 = 1.5;
@@ -222,7 +235,8 @@ fn flight_metrics(trace: &Trace, scenario: &Scenario) -> FlightMetrics {
 /// at or above the crossover), envelopes `A_k = max |e_hp|` over the last
 /// `windows` windows of `window_s`, least-squares slope `sigma` of `ln A_k`
 /// against the window centres; unstable iff the last envelope is above
-/// `floor` and `sigma > -min_decay_per_s`.
+/// `floor` and `sigma > -min_decay_per_s`, or below it (but above the
+/// round-off level `1e-4 floor`) and clearly growing (`sigma > 0.1 1/s`).
 pub fn envelope_unstable(
     tr: &Trace,
     window_s: f64,
@@ -258,7 +272,12 @@ pub fn envelope_unstable(
     if !last.is_finite() {
         return true;
     }
-    if last <= floor {
+    // Below the floor (a settled loop) only clear growth counts: an
+    // oscillation that is still growing but has not yet reached the floor
+    // is unstable too, or the measured margins would lean outward. The
+    // noise level (`floor * NOISE_FRACTION`) keeps the fit off round-off.
+    let below_floor = last <= floor;
+    if below_floor && last <= floor * DETECTOR_NOISE_FRACTION {
         return false;
     }
     // ln of a zero envelope: floor it at 1e-300 (a window of exact zeros
@@ -272,7 +291,11 @@ pub fn envelope_unstable(
         (a + (p.0 - mt) * (p.1 - my), b + (p.0 - mt) * (p.0 - mt))
     });
     let sigma = sxy / sxx;
-    sigma > -min_decay_per_s
+    if below_floor {
+        sigma > DETECTOR_GROWTH_BELOW_FLOOR_PER_S
+    } else {
+        sigma > -min_decay_per_s
+    }
 }
 
 /// Fourier coefficient of `x` at `omega` over samples `[i0, i1)`.
@@ -720,6 +743,7 @@ impl FlightEvaluator {
                     "the linearised closed loop is stable: the divergence is nonlinear".into()
                 });
                 out.margin_flights += lpr.flights;
+                out.plant_steps += lpr.steps;
             }
         }
         out.note = notes.join("; ");
@@ -1035,5 +1059,63 @@ fn axis_bounds(axis: &super::spec::Axis) -> (f64, f64) {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
                 (lo.min(*v), hi.max(*v))
             }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::envelope_unstable;
+    use crate::flight::Trace;
+
+    /// A 10 s trace at 200 Hz whose tracking error is `e(t)` (reference 0).
+    fn trace_with_error(e: impl Fn(f64) -> f64) -> Trace {
+        let ts = 0.005;
+        let n = 2001;
+        let mut tr = Trace::with_capacity("synthetic", "probe", ts, ts, n);
+        for i in 0..n {
+            let t = i as f64 * ts;
+            tr.t_s.push(t);
+            tr.reference_rad.push(0.0);
+            tr.theta_rad.push(-e(t));
+        }
+        tr
+    }
+
+    /// The probe's settings: 1 s windows, 3 of them, 0.02 1/s decay, a floor
+    /// of 2 % of a 0.05 rad step.
+    fn unstable(e: impl Fn(f64) -> f64) -> bool {
+        envelope_unstable(&trace_with_error(e), 1.0, 3, 0.02, 0.02 * 0.05)
+    }
+
+    #[test]
+    fn decaying_oscillation_is_stable() {
+        assert!(!unstable(|t| 0.01 * (-0.5 * t).exp() * (3.0 * t).sin()));
+    }
+
+    #[test]
+    fn growing_oscillation_is_unstable() {
+        assert!(unstable(|t| 0.01 * (0.2 * t).exp() * (3.0 * t).sin()));
+    }
+
+    #[test]
+    fn limit_cycle_above_the_floor_is_unstable() {
+        assert!(unstable(|t| 0.01 * (3.0 * t).sin()));
+    }
+
+    #[test]
+    fn growth_still_below_the_floor_is_unstable() {
+        // 1e-5 e^{0.3 t} reaches 2e-4 at 10 s, a fifth of the 1e-3 floor.
+        assert!(unstable(|t| 1e-5 * (0.3 * t).exp() * (3.0 * t).sin()));
+    }
+
+    #[test]
+    fn slow_wiggle_below_the_floor_is_stable() {
+        // Constant 1e-4 wiggle: inside the band and not growing.
+        assert!(!unstable(|t| 1e-4 * (3.0 * t).sin()));
+    }
+
+    #[test]
+    fn round_off_growth_is_stable() {
+        assert!(!unstable(|t| 1e-12 * (0.5 * t).exp() * (3.0 * t).sin()));
     }
 }
