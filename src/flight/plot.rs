@@ -5,10 +5,15 @@ use crate::report::{LineStyle, Panel, RefLine, Series, StackedTimePlot};
 
 use super::Trace;
 
-/// The y labels of the pitch-angle and pitch-rate panels (shared by the
-/// single-flight and the overlay plots).
+/// The y labels of the pitch-angle and pitch-rate panels of a single flight
+/// (the aircraft's own signals and the loop's outputs).
 const THETA_LABEL: &str = "theta - theta_trim (deg)";
 const Q_LABEL: &str = "q (deg/s)";
+/// The y labels of the overlay plots: the outputs the loop regulates and
+/// Table 2 measures, the aircraft's signal plus the paper's disturbances
+/// (`eta` on the rate, integrated into the angle, and `rho` on the angle).
+const THETA_OUT_LABEL: &str = "theta + int eta + rho (deg)";
+const Q_OUT_LABEL: &str = "q + eta (deg/s)";
 
 /// A signal in rad or rad/s as degrees.
 fn deg(v: &[f64]) -> Vec<f64> {
@@ -53,7 +58,12 @@ pub fn trace_plot(trace: &Trace, title: &str) -> StackedTimePlot {
             THETA_LABEL,
             vec![
                 series("reference", trace, deg(&trace.reference_rad)).with_style(LineStyle::Dashed),
-                series("theta", trace, deg(&trace.theta_rad)),
+                series("theta (aircraft)", trace, deg(&trace.theta_rad)),
+                series(
+                    "theta + int eta + rho (regulated)",
+                    trace,
+                    deg(&trace.theta_out_rad),
+                ),
                 series("theta measured", trace, deg(&trace.theta_meas_rad))
                     .with_style(LineStyle::Dotted),
             ],
@@ -78,8 +88,9 @@ pub fn trace_plot(trace: &Trace, title: &str) -> StackedTimePlot {
 }
 
 /// Overlay of several flights of one scheme (e.g. linear, JSBSim identified,
-/// JSBSim physical): pitch angle, pitch rate and elevon command; the first
-/// trace's reference is drawn dashed. `traces` pairs a legend label with a
+/// JSBSim physical): the regulated pitch-angle and pitch-rate outputs (the
+/// aircraft's signals plus the paper's disturbances, what Table 2 measures)
+/// and the elevon command; the first trace's reference is drawn dashed. `traces` pairs a legend label with a
 /// trace.
 pub fn overlay_plot(title: &str, traces: &[(&str, &Trace)]) -> StackedTimePlot {
     let mut theta = Vec::new();
@@ -99,13 +110,13 @@ pub fn overlay_plot(title: &str, traces: &[(&str, &Trace)]) -> StackedTimePlot {
             LineStyle::Solid
         };
         let mk = |y: Vec<f64>| series(label, tr, y).with_style(style).with_color(i);
-        theta.push(mk(deg(&tr.theta_rad)));
-        q.push(mk(deg(&tr.q_rad_s)));
+        theta.push(mk(deg(&tr.theta_out_rad)));
+        q.push(mk(deg(&tr.q_out_rad_s)));
         u.push(mk(tr.elevon_cmd_norm.clone()));
     }
     let panels = vec![
-        panel(THETA_LABEL, theta),
-        panel(Q_LABEL, q),
+        panel(THETA_OUT_LABEL, theta),
+        panel(Q_OUT_LABEL, q),
         panel("elevon command - trim (norm.)", u),
     ];
     stacked(title, panels, Vec::new())
