@@ -65,7 +65,10 @@ use serde::Serialize;
 pub use dispersion::{load_dispersed, MassDispersion, MassProperties};
 pub use error::AircraftError;
 pub use linear::{linearize_pitch, PitchModel};
-pub use trim::{trim, trim_with, TrimMethod, TrimOptions, TrimPoint};
+pub use trim::{
+    trim, trim_with, TrimMethod, TrimOptions, TrimPoint, IC_ZERO_PROPERTIES,
+    ZERO_COMMAND_PROPERTIES,
+};
 
 use crate::fdm::{Fdm, FdmPaths};
 use crate::lti::TransferFunction;

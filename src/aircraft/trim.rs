@@ -88,6 +88,25 @@ const LOWER: [f64; 3] = [-0.5, -1.0, 0.0];
 /// See [`LOWER`].
 const UPPER: [f64; 3] = [0.5, 1.0, 1.0];
 
+/// Initial conditions that a wings-level, symmetric trim (and a reset to it)
+/// sets to zero.
+pub const IC_ZERO_PROPERTIES: [&str; 5] = [
+    "ic/beta-rad",
+    "ic/phi-rad",
+    "ic/p-rad_sec",
+    "ic/q-rad_sec",
+    "ic/r-rad_sec",
+];
+
+/// Control commands that a trim (and a reset to it) sets to zero: the pitch
+/// trim carries the elevon, the lateral controls are centred.
+pub const ZERO_COMMAND_PROPERTIES: [&str; 4] = [
+    "fcs/elevator-cmd-norm",
+    "fcs/aileron-cmd-norm",
+    "fcs/roll-trim-cmd-norm",
+    "fcs/rudder-cmd-norm",
+];
+
 /// Property handles the trim uses, looked up once.
 struct TrimHandles {
     vt: Handle,
@@ -128,26 +147,15 @@ impl TrimHandles {
             vt: h("ic/vt-fps")?,
             alpha: h("ic/alpha-rad")?,
             gamma: h("ic/gamma-rad")?,
-            ic_zero: [
-                "ic/beta-rad",
-                "ic/phi-rad",
-                "ic/p-rad_sec",
-                "ic/q-rad_sec",
-                "ic/r-rad_sec",
-            ]
-            .iter()
-            .map(|n| h(n))
-            .collect::<Result<_, _>>()?,
+            ic_zero: IC_ZERO_PROPERTIES
+                .iter()
+                .map(|n| h(n))
+                .collect::<Result<_, _>>()?,
             pitch_trim: h("fcs/pitch-trim-cmd-norm")?,
-            zero_cmds: [
-                "fcs/elevator-cmd-norm",
-                "fcs/aileron-cmd-norm",
-                "fcs/roll-trim-cmd-norm",
-                "fcs/rudder-cmd-norm",
-            ]
-            .iter()
-            .map(|n| h(n))
-            .collect::<Result<_, _>>()?,
+            zero_cmds: ZERO_COMMAND_PROPERTIES
+                .iter()
+                .map(|n| h(n))
+                .collect::<Result<_, _>>()?,
             throttles,
             rpms,
             theta: h("attitude/theta-rad")?,

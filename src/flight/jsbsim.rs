@@ -129,8 +129,15 @@ impl Default for JsbsimConfig {
     }
 }
 
-/// Handles used every step (looked up once).
+/// Handles used every step and at every reset (looked up once).
 struct Handles {
+    ic_vt: Handle,
+    ic_alpha: Handle,
+    ic_gamma: Handle,
+    /// [`aircraft::IC_ZERO_PROPERTIES`].
+    ic_zero: Vec<Handle>,
+    /// [`aircraft::ZERO_COMMAND_PROPERTIES`].
+    zero_cmds: Vec<Handle>,
     elevator_cmd: Handle,
     pitch_trim: Handle,
     throttles: Vec<Handle>,
@@ -253,6 +260,17 @@ impl JsbsimPlant {
             throttles.push(hn(&n)?);
         }
         let h = Handles {
+            ic_vt: hn("ic/vt-fps")?,
+            ic_alpha: hn("ic/alpha-rad")?,
+            ic_gamma: hn("ic/gamma-rad")?,
+            ic_zero: aircraft::IC_ZERO_PROPERTIES
+                .iter()
+                .map(|n| hn(n))
+                .collect::<Result<_, _>>()?,
+            zero_cmds: aircraft::ZERO_COMMAND_PROPERTIES
+                .iter()
+                .map(|n| hn(n))
+                .collect::<Result<_, _>>()?,
             elevator_cmd: hn(crate::fdm::props::ELEVATOR_CMD_NORM)?,
             pitch_trim: hn(crate::fdm::props::PITCH_TRIM_CMD_NORM)?,
             throttles,
@@ -389,25 +407,11 @@ impl Plant for JsbsimPlant {
         // Back to the trim point: the initial conditions of the trim are
         // still in JSBSim's IC object; re-apply the controls and RunIC.
         let t = self.trim;
-        self.fdm.set_by_name("ic/vt-fps", t.speed_m_s)?;
-        self.fdm.set_by_name("ic/alpha-rad", t.alpha_rad)?;
-        self.fdm.set_by_name("ic/gamma-rad", t.gamma_rad)?;
-        for n in [
-            "ic/beta-rad",
-            "ic/phi-rad",
-            "ic/p-rad_sec",
-            "ic/q-rad_sec",
-            "ic/r-rad_sec",
-        ] {
-            self.fdm.set_by_name(n, 0.0)?;
-        }
-        for n in [
-            "fcs/elevator-cmd-norm",
-            "fcs/aileron-cmd-norm",
-            "fcs/roll-trim-cmd-norm",
-            "fcs/rudder-cmd-norm",
-        ] {
-            self.fdm.set_by_name(n, 0.0)?;
+        self.fdm.set(&self.h.ic_vt, t.speed_m_s)?;
+        self.fdm.set(&self.h.ic_alpha, t.alpha_rad)?;
+        self.fdm.set(&self.h.ic_gamma, t.gamma_rad)?;
+        for z in self.h.ic_zero.iter().chain(&self.h.zero_cmds) {
+            self.fdm.set(z, 0.0)?;
         }
         self.fdm.set(&self.h.pitch_trim, t.elevon_norm)?;
         for th in &self.h.throttles {
