@@ -230,6 +230,24 @@ impl Autopilot {
     }
 }
 
+impl Autopilot {
+    /// The autopilot as the discrete linear system it is while no limit
+    /// acts: inputs `[r_theta, theta, q]` (relative to trim, as `step` takes
+    /// them), output the elevon command, at the autopilot period,
+    /// with the sensor delay in front ([`SchemeLaw::state_space`] of the
+    /// law as discretised, so exactly the flown controller). The sensor
+    /// biases and noise do not enter (an offset and an excitation, not
+    /// dynamics). The autopilot's state is left as it was.
+    ///
+    /// # Errors
+    /// [`AutopilotError::Design`] / [`AutopilotError::Lti`] if the matrices
+    /// are not finite.
+    pub fn linear_law(&mut self) -> Result<crate::lti::DiscreteStateSpace, AutopilotError> {
+        let full = self.law.state_space(self.ts_s)?;
+        Ok(full.with_input_delay(self.sensors.delay_samples(), &[1, 2])?)
+    }
+}
+
 impl std::fmt::Debug for Autopilot {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Autopilot")

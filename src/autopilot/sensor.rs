@@ -84,6 +84,11 @@ pub struct Sensors {
 }
 
 impl Sensors {
+    /// The measurement delay, in autopilot samples.
+    pub fn delay_samples(&self) -> usize {
+        self.cfg.delay_samples
+    }
+
     /// Sensors with the given configuration and noise seed.
     pub fn new(cfg: &SensorConfig, seed: u64) -> Self {
         let n = cfg.delay_samples + 1;

@@ -27,6 +27,7 @@ pub mod exec;
 pub mod flight_eval;
 pub mod plan;
 pub mod plots;
+pub mod probe;
 pub mod record;
 pub mod spec;
 pub mod summary;

@@ -46,8 +46,11 @@ use num_complex::Complex64;
 use super::error::LtiContext;
 use super::schemes::{SchemeBlocks, SchemeDesign};
 use super::DesignError;
+use nalgebra::DMatrix;
+
 use crate::lti::{
-    c2d, C2dMethod, DifferenceEquation, DiscreteBlock, FreqResponse, TransferFunction,
+    c2d, C2dMethod, DifferenceEquation, DiscreteBlock, DiscreteStateSpace, FreqResponse,
+    TransferFunction,
 };
 
 /// One single-input single-output block run sample by sample.
@@ -63,6 +66,12 @@ pub trait Block {
     fn advance(&mut self, u: f64);
     /// Resets the state to zero.
     fn reset(&mut self);
+    /// Length of the block's state vector (for linear analysis).
+    fn state_len(&self) -> usize;
+    /// Writes the state into `out` (length [`Block::state_len`]).
+    fn read_state(&self, out: &mut [f64]);
+    /// Sets the state written by [`Block::read_state`].
+    fn write_state(&mut self, x: &[f64]);
 }
 
 /// The toolbox's exact (ZOH-input) discretisation of a continuous block.
@@ -77,6 +86,15 @@ impl Block for DiscreteBlock {
     }
     fn reset(&mut self) {
         DiscreteBlock::reset(self)
+    }
+    fn state_len(&self) -> usize {
+        DiscreteBlock::state_len(self)
+    }
+    fn read_state(&self, out: &mut [f64]) {
+        DiscreteBlock::read_state(self, out)
+    }
+    fn write_state(&mut self, x: &[f64]) {
+        DiscreteBlock::write_state(self, x)
     }
 }
 
@@ -93,6 +111,15 @@ impl Block for DifferenceEquation {
     fn reset(&mut self) {
         DifferenceEquation::reset(self)
     }
+    fn state_len(&self) -> usize {
+        DifferenceEquation::state_len(self)
+    }
+    fn read_state(&self, out: &mut [f64]) {
+        DifferenceEquation::read_state(self, out)
+    }
+    fn write_state(&mut self, x: &[f64]) {
+        DifferenceEquation::write_state(self, x)
+    }
 }
 
 /// A static gain block (used where a block is a pure gain in the structure).
@@ -105,6 +132,11 @@ impl Block for Gain {
     }
     fn advance(&mut self, _u: f64) {}
     fn reset(&mut self) {}
+    fn state_len(&self) -> usize {
+        0
+    }
+    fn read_state(&self, _out: &mut [f64]) {}
+    fn write_state(&mut self, _x: &[f64]) {}
 }
 
 /// How the inner feedback is run.
@@ -346,6 +378,115 @@ impl<B: Block> SchemeLaw<B> {
     #[inline]
     pub fn signals(&self) -> LawSignals {
         self.signals
+    }
+
+    /// Every block of the law, in a fixed order (the order of the state
+    /// vector of [`SchemeLaw::state_space`]).
+    fn blocks(&self) -> Vec<&B> {
+        let mut v: Vec<&B> = Vec::new();
+        v.extend(self.outer_prefilter.as_ref());
+        v.push(&self.outer_feedback);
+        v.extend(self.outer_feedforward.as_ref());
+        if let Some(i) = &self.inner {
+            v.extend(i.prefilter.as_ref());
+            v.push(&i.feedback);
+            v.extend(i.feedforward.as_ref());
+            v.extend(i.compensator.as_ref());
+            if let Some((q, m)) = &i.imc {
+                v.push(q);
+                v.push(m);
+            }
+        }
+        v
+    }
+
+    /// As [`SchemeLaw::blocks`], mutably.
+    fn blocks_mut(&mut self) -> Vec<&mut B> {
+        let mut v: Vec<&mut B> = Vec::new();
+        v.extend(self.outer_prefilter.as_mut());
+        v.push(&mut self.outer_feedback);
+        v.extend(self.outer_feedforward.as_mut());
+        if let Some(i) = &mut self.inner {
+            v.extend(i.prefilter.as_mut());
+            v.push(&mut i.feedback);
+            v.extend(i.feedforward.as_mut());
+            v.extend(i.compensator.as_mut());
+            if let Some((q, m)) = &mut i.imc {
+                v.push(q);
+                v.push(m);
+            }
+        }
+        v
+    }
+
+    fn read_state(&self) -> Vec<f64> {
+        let mut x = Vec::new();
+        for b in self.blocks() {
+            let k = x.len();
+            x.resize(k + b.state_len(), 0.0);
+            b.read_state(&mut x[k..]);
+        }
+        x
+    }
+
+    fn write_state(&mut self, x: &[f64]) {
+        let mut k = 0;
+        for b in self.blocks_mut() {
+            let n = b.state_len();
+            b.write_state(&x[k..k + n]);
+            k += n;
+        }
+    }
+
+    /// The law as a discrete-time state space at its own sample time `ts_s`,
+    /// with the actuator a unit (no limits): inputs `[r_theta, theta_meas,
+    /// q_meas]`, output the elevon command.
+    ///
+    /// # Formula
+    /// ```text
+    /// x[k+1] = A x[k] + B [r; theta; q][k],   u[k] = C x[k] + D [r; theta; q][k]
+    /// ```
+    /// The matrices are read off the runtime itself (unit states and unit
+    /// inputs through [`SchemeLaw::step`]): the law is linear in its state
+    /// and inputs while no limit acts, so this is the law exactly as the
+    /// autopilot runs it (block order, the PFCD algebraic loop, the IMC
+    /// form), not a re-derivation. The state is every block's own state
+    /// (recursion values and delayed inputs), not a minimal realisation.
+    /// The law's state is left as it was.
+    ///
+    /// # Errors
+    /// [`DesignError::Lti`] for a bad `ts_s` or non-finite matrices.
+    pub fn state_space(&mut self, ts_s: f64) -> Result<DiscreteStateSpace, DesignError> {
+        let saved = self.read_state();
+        let saved_signals = self.signals;
+        let n = saved.len();
+        let mut a = DMatrix::zeros(n, n);
+        let mut b = DMatrix::zeros(n, 3);
+        let mut c = DMatrix::zeros(1, n);
+        let mut d = DMatrix::zeros(1, 3);
+        let mut x = vec![0.0; n];
+        for j in 0..n + 3 {
+            x.iter_mut().for_each(|v| *v = 0.0);
+            let mut inp = [0.0; 3];
+            if j < n {
+                x[j] = 1.0;
+            } else {
+                inp[j - n] = 1.0;
+            }
+            self.write_state(&x);
+            let u = self.step(inp[0], inp[1], inp[2], &mut |u| u);
+            let xn = self.read_state();
+            if j < n {
+                a.set_column(j, &nalgebra::DVector::from_vec(xn));
+                c[(0, j)] = u;
+            } else {
+                b.set_column(j - n, &nalgebra::DVector::from_vec(xn));
+                d[(0, j - n)] = u;
+            }
+        }
+        self.write_state(&saved);
+        self.signals = saved_signals;
+        DiscreteStateSpace::new(a, b, c, d, ts_s).ctx("state space of the control law")
     }
 
     /// Resets every block to zero state.

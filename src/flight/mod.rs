@@ -61,6 +61,7 @@ mod loop_break;
 mod metrics;
 mod plant;
 mod plot;
+mod sampled;
 mod scenario;
 mod setup;
 mod trace;
@@ -74,6 +75,7 @@ pub use loop_break::{Injection, LoopBreak, LoopBreakRuntime, Sine};
 pub use metrics::{flight_metrics, table2_window, FlightMetrics};
 pub use plant::{EnvelopeLimits, FailureReason, FlightFailure, Measurement, Plant, PlantTrim};
 pub use plot::{overlay_plot, trace_plot};
+pub use sampled::sampled_loop;
 pub use scenario::{
     Atmosphere, Gust, Reference, Scenario, ScenarioKind, StepDisturbance, Turbulence,
     TurbulenceModel,

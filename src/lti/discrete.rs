@@ -433,6 +433,30 @@ impl DifferenceEquation {
         self.hist.fill(0.0);
     }
 
+    /// Length of the state vector of [`Self::read_state`]: the recursion's
+    /// `max(len(num), len(den)) - 1` values plus the delay line.
+    pub fn state_len(&self) -> usize {
+        self.s.len() + self.delay_samples
+    }
+
+    /// Writes the state (recursion values, then the delayed inputs
+    /// `u[k-1], ..., u[k-N]`, most recent first) into `out`, of length
+    /// [`Self::state_len`]. The runtime is linear in this state and its
+    /// input, which is what linear analysis of a loop of such blocks uses
+    /// (`crate::design::structure::SchemeLaw::state_space`).
+    pub fn read_state(&self, out: &mut [f64]) {
+        let m = self.s.len();
+        out[..m].copy_from_slice(&self.s);
+        self.hist.read_ordered(&mut out[m..]);
+    }
+
+    /// Sets the state written by [`Self::read_state`].
+    pub fn write_state(&mut self, x: &[f64]) {
+        let m = self.s.len();
+        self.s.copy_from_slice(&x[..m]);
+        self.hist.write_ordered(&x[m..]);
+    }
+
     /// Sets the internal state to the steady state with constant input `u0`
     /// and constant output `y0` (the caller guarantees `y0 = H(1) u0`, or, for
     /// a controller with an integrator, any `y0` with `u0 = 0`: a bumpless

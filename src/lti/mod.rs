@@ -31,6 +31,9 @@
 //!   [`StabilityMargins`] (every crossover, delay margins, headline values,
 //!   Ms), [`peak`], [`sensitivity_peak`], [`complementary_peak`],
 //!   [`feedforward_sensitivity_peak`] (eq. (10)).
+//! - `disk.rs`: [`disk_margin`] (balanced and skewed disks, exact delays),
+//!   [`disk_gain_phase`] (the ranges a disk guarantees),
+//!   [`disk_perturbation`] (the realisable worst case), [`DiskMargin`].
 //! - `ss.rs`: [`StateSpace`] (controllable canonical realisation, exact ZOH).
 //! - `time.rs`: [`DiscreteBlock`] (sample-by-sample runtime with the exact
 //!   integer-plus-fraction delay), [`step_response`], [`lsim`], [`TimeResponse`].
@@ -38,6 +41,12 @@
 //!   [`steady_state_error`].
 //! - `discrete.rs`: [`c2d`] with [`Method`] (ZOH, Tustin with pre-warp),
 //!   [`DiscreteTransferFunction`], [`DifferenceEquation`].
+//! - `modes.rs`: [`fit_modes`] (matrix pencil: the damped modes of sampled
+//!   signals, [`ModeFit`], [`Mode`]).
+//! - `sampled.rs`: [`DiscreteStateSpace`] (MIMO), [`SampledLoop`]: the
+//!   sampled-data loop as flown (plant ZOH at the plant step, delay lines,
+//!   loop break, controller at its own period), its monodromy matrix,
+//!   exact eigenvalue margins ([`SampledMargins`]) and frequency response.
 //!
 //! ## Example: margins and a closed loop with the delay inside it
 //! ```
@@ -71,12 +80,15 @@
 
 mod delay;
 mod discrete;
+mod disk;
 mod error;
 mod freq;
 mod margins;
 mod metrics;
+mod modes;
 mod poly;
 mod ring;
+mod sampled;
 mod ss;
 mod tf;
 mod time;
@@ -85,6 +97,7 @@ pub use delay::{pade, pade_coefficients, slow_pole_delay, taylor_delay, PADE_MAX
 pub use discrete::{c2d, DifferenceEquation, DiscreteTransferFunction, Method};
 /// Alias of [`Method`] (the discretisation method of [`c2d`]).
 pub type C2dMethod = Method;
+pub use disk::{disk_gain_phase, disk_margin, disk_perturbation, DiskMargin};
 pub use error::LtiError;
 pub use freq::{
     bode, freq_response_grid, logspace, nyquist, unwrap_phase_rad, BodeData, FreqResponse,
@@ -95,7 +108,11 @@ pub use margins::{
     margins, peak, sensitivity_peak, GainCrossover, Peak, PhaseCrossover, StabilityMargins,
 };
 pub use metrics::{steady_state_error, step_info, StepInfo, StepInfoOptions};
+pub use modes::{fit_modes, Mode, ModeFit, ModeFitOptions};
 pub use poly::Polynomial;
+pub use sampled::{
+    DiscreteStateSpace, FractionalDelay, LoopStability, SampledLoop, SampledMargins, SampledSearch,
+};
 pub use ss::StateSpace;
 pub use tf::{Factor, TimeConstantForm, TransferFunction};
 pub use time::{lsim, step_response, DiscreteBlock, TimeResponse, MAX_DELAY_SAMPLES};

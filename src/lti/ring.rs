@@ -53,6 +53,25 @@ impl DelayLine {
         }
     }
 
+    /// Writes the history `u[k-1], ..., u[k-len]` into `out` (length `len`),
+    /// most recent first (the line's state, for linear analysis).
+    pub(super) fn read_ordered(&self, out: &mut [f64]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.lag(0.0, i + 1);
+        }
+    }
+
+    /// Sets the history to `x = [u[k-1], ..., u[k-len]]`, most recent first
+    /// (the inverse of [`Self::read_ordered`]).
+    pub(super) fn write_ordered(&mut self, x: &[f64]) {
+        let l = self.hist.len();
+        self.pos = 0;
+        // With pos = 0, lag(i) reads hist[l - i].
+        for (i, v) in x.iter().enumerate() {
+            self.hist[l - 1 - i] = *v;
+        }
+    }
+
     /// Fills the line with `u0` (a constant input held forever in the past).
     pub(super) fn fill(&mut self, u0: f64) {
         self.hist.iter_mut().for_each(|v| *v = u0);
@@ -77,6 +96,20 @@ mod tests {
         assert_eq!(d.lag(9.0, 3), 3.0);
         d.fill(0.5);
         assert_eq!(d.lag(9.0, 3), 0.5);
+        // The ordered history round-trips and keeps the lag semantics.
+        let mut h = [0.0; 3];
+        d.push(7.0);
+        d.push(8.0);
+        d.read_ordered(&mut h);
+        assert_eq!(h, [8.0, 7.0, 0.5]);
+        let mut e = DelayLine::new(3);
+        e.write_ordered(&h);
+        assert_eq!(
+            (e.lag(0.0, 1), e.lag(0.0, 2), e.lag(0.0, 3)),
+            (8.0, 7.0, 0.5)
+        );
+        e.push(9.0);
+        assert_eq!((e.lag(0.0, 1), e.lag(0.0, 3)), (9.0, 7.0));
         let mut w = DelayLine::new(0);
         w.push(1.0);
         assert!(w.is_empty());

@@ -191,6 +191,26 @@ impl DiscreteBlock {
         self.hist.fill(0.0);
     }
 
+    /// Length of the state vector of [`Self::read_state`]: the `n` plant
+    /// states plus the delay line.
+    pub fn state_len(&self) -> usize {
+        self.n + self.n_delay + usize::from(self.frac)
+    }
+
+    /// Writes the state (the realisation's `x`, then the delayed inputs
+    /// `u[k-1], u[k-2], ...`, most recent first) into `out`, of length
+    /// [`Self::state_len`] (for linear analysis of a loop of blocks).
+    pub fn read_state(&self, out: &mut [f64]) {
+        out[..self.n].copy_from_slice(&self.x);
+        self.hist.read_ordered(&mut out[self.n..]);
+    }
+
+    /// Sets the state written by [`Self::read_state`].
+    pub fn write_state(&mut self, x: &[f64]) {
+        self.x.copy_from_slice(&x[..self.n]);
+        self.hist.write_ordered(&x[self.n..]);
+    }
+
     /// Sets the equilibrium for a constant input `u0` held forever in the past
     /// (`x = (I - Phi)^{-1} (b1 + b2) u0`, delay line full of `u0`). Returns
     /// the output at that equilibrium.

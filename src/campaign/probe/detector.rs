@@ -1,0 +1,192 @@
+//! The growth-rate detector: reads one probe flight and says whether the
+//! loop's dominant oscillatory mode grows, and how fast.
+//!
+//! # Method
+//! 1. A flight that failed (envelope exit, NaN, sustained saturation) is
+//!    unstable, whatever its record says.
+//! 2. Over the window `[window_start_s, end]` the pitch rate `q` and the
+//!    applied command `u_c` (relative to trim, the autopilot-rate record,
+//!    decimated to about [`DetectorSettings::sample_rate_hz`]) are fitted
+//!    by one sum of damped complex exponentials shared by both channels,
+//!    constant and trend included ([`crate::lti::fit_modes`], the matrix
+//!    pencil).
+//! 3. Modes with a relative amplitude (at the window's start or end) below
+//!    [`DetectorSettings::min_amplitude`] are residue of the fit. Of the
+//!    others, those oscillating at `omega >= separation` are the loop's
+//!    oscillatory modes, the rest (real modes, and oscillations too slow to
+//!    show half a cycle in the window: the speed bleed at trim throttle,
+//!    the phugoid) are the **drift**, reported and never read as loop
+//!    instability.
+//! 4. The reading's growth rate is the largest rate of the oscillatory
+//!    modes; the probe is unstable iff it is positive (or the flight
+//!    failed).
+//!
+//! # Resolution and bias
+//! On a linear plant the flight's samples *are* a sum of the closed loop's
+//! modes (the lifted sampled-data loop is linear time-invariant), so the
+//! fitted rate of the critical mode is its eigenvalue's `ln |mu| / T` to
+//! round-off and the detector has no bias: the searches
+//! ([`super::search`]) find the eigenvalue boundary to their own tolerance
+//! (tested against [`crate::lti::SampledLoop`] over the default grid). On
+//! the nonlinear aircraft the rate is that of the best sum-of-modes fit to
+//! a weakly nonlinear response; what remains is the loop's amplitude
+//! dependence, which is what the nonlinear margins exist to show.
+
+use serde::Serialize;
+
+use crate::flight::{FlightFailure, Trace};
+use crate::lti::{fit_modes, ModeFitOptions};
+
+/// Settings of the detector.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DetectorSettings {
+    /// Start of the fitted window, s after the probe's start.
+    pub window_start_s: f64,
+    /// Rate the record is decimated to before the fit, Hz.
+    pub sample_rate_hz: f64,
+    /// Oscillations slower than this are drift, rad/s (at least half a
+    /// cycle in the window: `pi / window` is used when larger).
+    pub separation_rad_s: f64,
+    /// Relative amplitude below which a mode is fit residue.
+    pub min_amplitude: f64,
+}
+
+impl Default for DetectorSettings {
+    fn default() -> Self {
+        Self {
+            window_start_s: 0.5,
+            sample_rate_hz: 50.0,
+            separation_rad_s: 0.5,
+            min_amplitude: 1e-3,
+        }
+    }
+}
+
+/// What the detector read off one probe flight.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ProbeReading {
+    /// The flight's failure, if it failed.
+    pub failure: Option<FlightFailure>,
+    /// Growth rate of the dominant oscillatory mode, 1/s (`+inf` for a
+    /// failed flight, `-inf` if no oscillatory mode is left).
+    pub rate_per_s: f64,
+    /// Its frequency, rad/s (NaN if none).
+    pub omega_rad_s: f64,
+    /// Growth rate of the fastest-growing drift mode, 1/s (`-inf` if none).
+    pub drift_per_s: f64,
+    /// Airspeed change over the probe, m/s (NaN on the linear plant).
+    pub airspeed_change_m_s: f64,
+    /// Relative RMS residual of the fit.
+    pub residual_rel: f64,
+}
+
+impl ProbeReading {
+    /// Unstable: failed, or the dominant oscillatory mode grows.
+    pub fn unstable(&self) -> bool {
+        self.failure.is_some() || self.rate_per_s > 0.0
+    }
+}
+
+/// Reads a probe flight (see the module docs).
+pub fn read_probe(trace: &Trace, settings: &DetectorSettings) -> ProbeReading {
+    let airspeed_change_m_s = match (trace.airspeed_m_s.first(), trace.airspeed_m_s.last()) {
+        (Some(a), Some(b)) => b - a,
+        _ => f64::NAN,
+    };
+    let failed = |failure: Option<FlightFailure>| ProbeReading {
+        failure,
+        rate_per_s: f64::INFINITY,
+        omega_rad_s: f64::NAN,
+        drift_per_s: f64::NEG_INFINITY,
+        airspeed_change_m_s,
+        residual_rel: f64::NAN,
+    };
+    if let Some(f) = &trace.failure {
+        return failed(Some(f.clone()));
+    }
+    let step = ((1.0 / settings.sample_rate_hz / trace.ts_s).round() as usize).max(1);
+    let i0 = (settings.window_start_s / trace.ts_s).round() as usize;
+    let idx: Vec<usize> = (i0..trace.len()).step_by(step).collect();
+    let q: Vec<f64> = idx.iter().map(|&i| trace.q_rad_s[i]).collect();
+    let u: Vec<f64> = idx.iter().map(|&i| trace.elevon_cmd_norm[i]).collect();
+    let dt = step as f64 * trace.ts_s;
+    let window_s = dt * q.len().saturating_sub(1) as f64;
+    let fit = match fit_modes(&[&q, &u], dt, &ModeFitOptions::default()) {
+        Ok(f) => f,
+        // Too short or non-finite: nothing to read, so not stable either.
+        Err(_) => return failed(None),
+    };
+    let sep = settings
+        .separation_rad_s
+        .max(std::f64::consts::PI / window_s.max(1e-9));
+    let mut out = ProbeReading {
+        failure: None,
+        rate_per_s: f64::NEG_INFINITY,
+        omega_rad_s: f64::NAN,
+        drift_per_s: f64::NEG_INFINITY,
+        airspeed_change_m_s,
+        residual_rel: fit.residual_rel,
+    };
+    for m in &fit.modes {
+        if m.amplitude_start.max(m.amplitude_end) < settings.min_amplitude {
+            continue;
+        }
+        if m.omega_rad_s >= sep {
+            if m.rate_per_s > out.rate_per_s {
+                out.rate_per_s = m.rate_per_s;
+                out.omega_rad_s = m.omega_rad_s;
+            }
+        } else {
+            out.drift_per_s = out.drift_per_s.max(m.rate_per_s);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 6 s record at 200 Hz with q(t) and u(t) given.
+    fn trace(q: impl Fn(f64) -> f64, u: impl Fn(f64) -> f64) -> Trace {
+        let ts = 0.005;
+        let n = 1201;
+        let mut tr = Trace::with_capacity("synthetic", "probe", ts, 0.001, n);
+        for i in 0..n {
+            let t = i as f64 * ts;
+            tr.t_s.push(t);
+            tr.q_rad_s.push(q(t));
+            tr.elevon_cmd_norm.push(u(t));
+            tr.airspeed_m_s.push(18.0 - 0.1 * t);
+        }
+        tr
+    }
+
+    #[test]
+    fn reads_the_growth_rate_of_the_oscillation_beside_a_drift() {
+        for sigma in [-0.3, -0.01, 0.01, 0.2] {
+            let tr = trace(
+                |t| 0.01 * (sigma * t).exp() * (2.5 * t).sin() + 0.002 * (0.08 * t).exp(),
+                |t| -0.03 * (sigma * t).exp() * (2.5 * t + 0.4).cos() + 0.01,
+            );
+            let r = read_probe(&tr, &DetectorSettings::default());
+            approx::assert_abs_diff_eq!(r.rate_per_s, sigma, epsilon = 1e-6);
+            approx::assert_abs_diff_eq!(r.omega_rad_s, 2.5, epsilon = 1e-6);
+            // The slow growth is drift, not instability.
+            approx::assert_abs_diff_eq!(r.drift_per_s, 0.08, epsilon = 1e-5);
+            assert_eq!(r.unstable(), sigma > 0.0);
+            approx::assert_abs_diff_eq!(r.airspeed_change_m_s, -0.6, epsilon = 1e-9);
+        }
+    }
+
+    #[test]
+    fn a_failed_flight_is_unstable() {
+        let mut tr = trace(|_| 0.0, |_| 0.0);
+        tr.failure = Some(FlightFailure {
+            t_s: 1.0,
+            reason: crate::flight::FailureReason::NonFinite,
+        });
+        let r = read_probe(&tr, &DetectorSettings::default());
+        assert!(r.unstable() && r.rate_per_s == f64::INFINITY);
+    }
+}
