@@ -389,7 +389,11 @@ impl<B: Block> SchemeLaw<B> {
         v.extend(self.outer_feedforward.as_ref());
         if let Some(i) = &self.inner {
             v.extend(i.prefilter.as_ref());
-            v.push(&i.feedback);
+            // In IMC form `K_f` is not run (Q and the model are): its frozen
+            // state would be spurious modes at z = 1.
+            if i.imc.is_none() {
+                v.push(&i.feedback);
+            }
             v.extend(i.feedforward.as_ref());
             v.extend(i.compensator.as_ref());
             if let Some((q, m)) = &i.imc {
@@ -408,7 +412,9 @@ impl<B: Block> SchemeLaw<B> {
         v.extend(self.outer_feedforward.as_mut());
         if let Some(i) = &mut self.inner {
             v.extend(i.prefilter.as_mut());
-            v.push(&mut i.feedback);
+            if i.imc.is_none() {
+                v.push(&mut i.feedback);
+            }
             v.extend(i.feedforward.as_mut());
             v.extend(i.compensator.as_mut());
             if let Some((q, m)) = &mut i.imc {
