@@ -36,6 +36,7 @@ fn lifted_recursion_matches_the_flown_loop() {
             };
             let opts = FlightOptions {
                 loop_break: LoopBreak {
+                    perturbation: None,
                     gain,
                     extra_delay_s: extra,
                     injection: Injection::default(),

@@ -25,6 +25,15 @@ pub struct Margins {
     pub pm_deg: f64,
     /// Gain crossover frequency (rad/s).
     pub wc_rad_s: f64,
+    /// Disk margin: the disk size `alpha` (skew of the spec's
+    /// `margins.disk_skew`).
+    pub disk_alpha: f64,
+    /// Upper gain the disk guarantees (dB; `inf` if unbounded).
+    pub disk_gm_up_db: f64,
+    /// Lower gain the disk guarantees (dB; `-inf` for any reduction).
+    pub disk_gm_low_db: f64,
+    /// Phase the disk guarantees (deg).
+    pub disk_pm_deg: f64,
 }
 
 impl Margins {
@@ -35,6 +44,10 @@ impl Margins {
         dm_s: f64::NAN,
         pm_deg: f64::NAN,
         wc_rad_s: f64::NAN,
+        disk_alpha: f64::NAN,
+        disk_gm_up_db: f64::NAN,
+        disk_gm_low_db: f64::NAN,
+        disk_pm_deg: f64::NAN,
     };
 
     /// `self - other`, field by field (NaN where either is undefined;
@@ -46,13 +59,53 @@ impl Margins {
             dm_s: self.dm_s - other.dm_s,
             pm_deg: self.pm_deg - other.pm_deg,
             wc_rad_s: self.wc_rad_s - other.wc_rad_s,
+            disk_alpha: self.disk_alpha - other.disk_alpha,
+            disk_gm_up_db: self.disk_gm_up_db - other.disk_gm_up_db,
+            disk_gm_low_db: self.disk_gm_low_db - other.disk_gm_low_db,
+            disk_pm_deg: self.disk_pm_deg - other.disk_pm_deg,
         }
+    }
+
+    /// The disk fields from a disk margin (NaN-free input assumed).
+    pub fn with_disk(mut self, d: &crate::lti::DiskMargin) -> Self {
+        self.disk_alpha = d.alpha;
+        self.disk_gm_up_db = d.gm_up_db;
+        self.disk_gm_low_db = d.gm_low_db;
+        self.disk_pm_deg = d.pm_deg;
+        self
     }
 }
 
 impl Default for Margins {
     fn default() -> Self {
         Margins::NAN
+    }
+}
+
+/// What became of a run's nonlinear margins.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MarginsStatus {
+    /// Measured.
+    Measured,
+    /// Not asked for (`margins.enabled = false`), or the run failed before.
+    #[default]
+    NotMeasured,
+    /// The nominal probe's oscillatory (pitch-loop) mode grows.
+    LoopUnstable,
+    /// The nominal probe flight failed (envelope exit: a divergence).
+    ProbeFailed,
+}
+
+impl MarginsStatus {
+    /// The CSV spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            MarginsStatus::Measured => "measured",
+            MarginsStatus::NotMeasured => "not-measured",
+            MarginsStatus::LoopUnstable => "loop-unstable",
+            MarginsStatus::ProbeFailed => "probe-failed",
+        }
     }
 }
 
@@ -87,6 +140,21 @@ pub struct RunOutcome {
     pub linear_qd: Margins,
     /// Linear margins from the plant's linearisation at the run's trim.
     pub linear_plant: Margins,
+    /// Linear margins of the sampled-data loop as flown (the plant's
+    /// linearisation held at the plant step, the delay lines, the
+    /// autopilot as discretised): [`crate::lti::SampledLoop`].
+    pub linear_sampled: Margins,
+    /// Growth rate of the dominant oscillatory mode in the nominal probe,
+    /// 1/s (NaN if not probed).
+    pub nominal_rate_per_s: f64,
+    /// Growth rate of the slow drift in the nominal probe, 1/s (`-inf`
+    /// if none, NaN if not probed).
+    pub nominal_drift_per_s: f64,
+    /// Growth rate of the sampled-data linear loop's real (drift) mode,
+    /// 1/s (`-inf` if none).
+    pub linear_drift_per_s: f64,
+    /// What became of the nonlinear margins.
+    pub margins_status: MarginsStatus,
     /// Probe flights flown for the margins.
     pub margin_flights: u32,
     /// Plant integration steps of the whole run (all flights).
@@ -112,6 +180,11 @@ impl Default for RunOutcome {
             nonlinear: Margins::NAN,
             linear_qd: Margins::NAN,
             linear_plant: Margins::NAN,
+            linear_sampled: Margins::NAN,
+            nominal_rate_per_s: f64::NAN,
+            nominal_drift_per_s: f64::NAN,
+            linear_drift_per_s: f64::NAN,
+            margins_status: MarginsStatus::NotMeasured,
             margin_flights: 0,
             plant_steps: 0,
             note: String::new(),
@@ -192,30 +265,78 @@ pub struct RunRecord {
     pub nl_dm_s: f64,
     pub nl_pm_deg: f64,
     pub nl_wc_rad_s: f64,
+    pub nl_disk_alpha: f64,
+    pub nl_disk_gm_up_db: f64,
+    pub nl_disk_gm_low_db: f64,
+    pub nl_disk_pm_deg: f64,
     /// Linear margins of the nominal `Q_d` at the run's delay.
     pub lq_gm_up_db: f64,
     pub lq_gm_low_db: f64,
     pub lq_dm_s: f64,
     pub lq_pm_deg: f64,
     pub lq_wc_rad_s: f64,
-    /// Linear margins of the plant's linearisation at the run's trim.
+    pub lq_disk_alpha: f64,
+    pub lq_disk_gm_up_db: f64,
+    pub lq_disk_gm_low_db: f64,
+    pub lq_disk_pm_deg: f64,
+    /// Linear margins of the plant's linearisation at the run's trim (continuous controller).
     pub lp_gm_up_db: f64,
     pub lp_gm_low_db: f64,
     pub lp_dm_s: f64,
     pub lp_pm_deg: f64,
     pub lp_wc_rad_s: f64,
+    pub lp_disk_alpha: f64,
+    pub lp_disk_gm_up_db: f64,
+    pub lp_disk_gm_low_db: f64,
+    pub lp_disk_pm_deg: f64,
+    /// Linear margins of the sampled-data loop as flown (exact eigenvalue boundary).
+    pub ls_gm_up_db: f64,
+    pub ls_gm_low_db: f64,
+    pub ls_dm_s: f64,
+    pub ls_pm_deg: f64,
+    pub ls_wc_rad_s: f64,
+    pub ls_disk_alpha: f64,
+    pub ls_disk_gm_up_db: f64,
+    pub ls_disk_gm_low_db: f64,
+    pub ls_disk_pm_deg: f64,
     /// Deltas nonlinear - linear(plant linearisation).
     pub d_lp_gm_up_db: f64,
     pub d_lp_gm_low_db: f64,
     pub d_lp_dm_s: f64,
     pub d_lp_pm_deg: f64,
     pub d_lp_wc_rad_s: f64,
+    pub d_lp_disk_alpha: f64,
+    pub d_lp_disk_gm_up_db: f64,
+    pub d_lp_disk_gm_low_db: f64,
+    pub d_lp_disk_pm_deg: f64,
     /// Deltas nonlinear - linear(nominal Q_d).
     pub d_lq_gm_up_db: f64,
     pub d_lq_gm_low_db: f64,
     pub d_lq_dm_s: f64,
     pub d_lq_pm_deg: f64,
     pub d_lq_wc_rad_s: f64,
+    pub d_lq_disk_alpha: f64,
+    pub d_lq_disk_gm_up_db: f64,
+    pub d_lq_disk_gm_low_db: f64,
+    pub d_lq_disk_pm_deg: f64,
+    /// Deltas nonlinear - sampled-data linear: the nonlinearity alone.
+    pub d_ls_gm_up_db: f64,
+    pub d_ls_gm_low_db: f64,
+    pub d_ls_dm_s: f64,
+    pub d_ls_pm_deg: f64,
+    pub d_ls_wc_rad_s: f64,
+    pub d_ls_disk_alpha: f64,
+    pub d_ls_disk_gm_up_db: f64,
+    pub d_ls_disk_gm_low_db: f64,
+    pub d_ls_disk_pm_deg: f64,
+    /// Growth rate of the nominal probe's dominant oscillatory mode (1/s).
+    pub nl_nominal_rate_per_s: f64,
+    /// Growth rate of the nominal probe's slow drift (1/s; `-inf` none).
+    pub nl_drift_per_s: f64,
+    /// Growth rate of the sampled-data linear loop's drift mode (1/s).
+    pub ls_drift_per_s: f64,
+    /// `measured`, `not-measured`, `loop-unstable` or `probe-failed`.
+    pub margins_status: MarginsStatus,
     pub margin_flights: u32,
     pub plant_steps: u64,
     pub note: String,
@@ -226,6 +347,7 @@ impl RunRecord {
     pub fn new(p: &RunParams, o: RunOutcome) -> Self {
         let d_lp = o.nonlinear.minus(&o.linear_plant);
         let d_lq = o.nonlinear.minus(&o.linear_qd);
+        let d_ls = o.nonlinear.minus(&o.linear_sampled);
         // Keep CSV fields on one line whatever the message.
         let clean = |s: &str| s.replace(['\n', '\r'], " ");
         Self {
@@ -264,26 +386,68 @@ impl RunRecord {
             nl_dm_s: o.nonlinear.dm_s,
             nl_pm_deg: o.nonlinear.pm_deg,
             nl_wc_rad_s: o.nonlinear.wc_rad_s,
+            nl_disk_alpha: o.nonlinear.disk_alpha,
+            nl_disk_gm_up_db: o.nonlinear.disk_gm_up_db,
+            nl_disk_gm_low_db: o.nonlinear.disk_gm_low_db,
+            nl_disk_pm_deg: o.nonlinear.disk_pm_deg,
             lq_gm_up_db: o.linear_qd.gm_up_db,
             lq_gm_low_db: o.linear_qd.gm_low_db,
             lq_dm_s: o.linear_qd.dm_s,
             lq_pm_deg: o.linear_qd.pm_deg,
             lq_wc_rad_s: o.linear_qd.wc_rad_s,
+            lq_disk_alpha: o.linear_qd.disk_alpha,
+            lq_disk_gm_up_db: o.linear_qd.disk_gm_up_db,
+            lq_disk_gm_low_db: o.linear_qd.disk_gm_low_db,
+            lq_disk_pm_deg: o.linear_qd.disk_pm_deg,
             lp_gm_up_db: o.linear_plant.gm_up_db,
             lp_gm_low_db: o.linear_plant.gm_low_db,
             lp_dm_s: o.linear_plant.dm_s,
             lp_pm_deg: o.linear_plant.pm_deg,
             lp_wc_rad_s: o.linear_plant.wc_rad_s,
+            lp_disk_alpha: o.linear_plant.disk_alpha,
+            lp_disk_gm_up_db: o.linear_plant.disk_gm_up_db,
+            lp_disk_gm_low_db: o.linear_plant.disk_gm_low_db,
+            lp_disk_pm_deg: o.linear_plant.disk_pm_deg,
+            ls_gm_up_db: o.linear_sampled.gm_up_db,
+            ls_gm_low_db: o.linear_sampled.gm_low_db,
+            ls_dm_s: o.linear_sampled.dm_s,
+            ls_pm_deg: o.linear_sampled.pm_deg,
+            ls_wc_rad_s: o.linear_sampled.wc_rad_s,
+            ls_disk_alpha: o.linear_sampled.disk_alpha,
+            ls_disk_gm_up_db: o.linear_sampled.disk_gm_up_db,
+            ls_disk_gm_low_db: o.linear_sampled.disk_gm_low_db,
+            ls_disk_pm_deg: o.linear_sampled.disk_pm_deg,
             d_lp_gm_up_db: d_lp.gm_up_db,
             d_lp_gm_low_db: d_lp.gm_low_db,
             d_lp_dm_s: d_lp.dm_s,
             d_lp_pm_deg: d_lp.pm_deg,
             d_lp_wc_rad_s: d_lp.wc_rad_s,
+            d_lp_disk_alpha: d_lp.disk_alpha,
+            d_lp_disk_gm_up_db: d_lp.disk_gm_up_db,
+            d_lp_disk_gm_low_db: d_lp.disk_gm_low_db,
+            d_lp_disk_pm_deg: d_lp.disk_pm_deg,
             d_lq_gm_up_db: d_lq.gm_up_db,
             d_lq_gm_low_db: d_lq.gm_low_db,
             d_lq_dm_s: d_lq.dm_s,
             d_lq_pm_deg: d_lq.pm_deg,
             d_lq_wc_rad_s: d_lq.wc_rad_s,
+            d_lq_disk_alpha: d_lq.disk_alpha,
+            d_lq_disk_gm_up_db: d_lq.disk_gm_up_db,
+            d_lq_disk_gm_low_db: d_lq.disk_gm_low_db,
+            d_lq_disk_pm_deg: d_lq.disk_pm_deg,
+            d_ls_gm_up_db: d_ls.gm_up_db,
+            d_ls_gm_low_db: d_ls.gm_low_db,
+            d_ls_dm_s: d_ls.dm_s,
+            d_ls_pm_deg: d_ls.pm_deg,
+            d_ls_wc_rad_s: d_ls.wc_rad_s,
+            d_ls_disk_alpha: d_ls.disk_alpha,
+            d_ls_disk_gm_up_db: d_ls.disk_gm_up_db,
+            d_ls_disk_gm_low_db: d_ls.disk_gm_low_db,
+            d_ls_disk_pm_deg: d_ls.disk_pm_deg,
+            nl_nominal_rate_per_s: o.nominal_rate_per_s,
+            nl_drift_per_s: o.nominal_drift_per_s,
+            ls_drift_per_s: o.linear_drift_per_s,
+            margins_status: o.margins_status,
             margin_flights: o.margin_flights,
             plant_steps: o.plant_steps,
             note: clean(&o.note),

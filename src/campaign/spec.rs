@@ -27,6 +27,7 @@
 //!
 //! [margins]
 //! enabled = true
+//! method = "frequency-response" # or "bisection" (the reference)
 //! ```
 //!
 //! A range `{ min, max, points }` is a grid axis (`points` values, ends
@@ -384,46 +385,72 @@ impl Dispersions {
     }
 }
 
-/// The `[margins]` table: how the nonlinear margins are measured.
+/// How the nonlinear margins are searched (`margins.method`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MarginMethod {
+    /// The loop's frequency response from one multisine flight predicts
+    /// crossover, phase margin and delay margin; each boundary is
+    /// confirmed by probes just inside and outside it
+    /// ([`super::probe::search::confirm`]).
+    #[default]
+    FrequencyResponse,
+    /// Bisection of every boundary from the linear prediction
+    /// ([`super::probe::search::bisect`]) and a sinestream for the phase
+    /// margin: the reference the default is checked against.
+    Bisection,
+}
+
+/// The `[margins]` table: how the nonlinear margins are measured (see
+/// [`super::probe`]).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MarginSpec {
     /// Measure nonlinear margins (the dominant cost of a run).
     pub enabled: bool,
-    /// Duration of each probe flight of the bisections (s).
+    /// Search method.
+    pub method: MarginMethod,
+    /// Duration of each probe flight (s).
     pub probe_duration_s: f64,
     /// Amplitude of the probe's reference step (rad): small, to stay linear.
-    /// The detector's absolute floor is 2 % of it (the settling band).
     pub probe_step_rad: f64,
-    /// Bisection iterations on the gain (each is one probe flight).
+    /// Start of the detector's fitted window in each probe (s).
+    pub detector_window_start_s: f64,
+    /// Bisection: iterations on the gain (each is one probe flight).
     pub gain_iterations: u32,
-    /// Bisection iterations on the extra delay.
+    /// Bisection: iterations on the extra delay.
     pub delay_iterations: u32,
     /// Largest gain factor searched for the upper gain margin.
     pub gain_max: f64,
-    /// Smallest gain factor searched for the lower gain-reduction margin
-    /// (probes at gain `k < 1` last `1/k` times longer).
+    /// Smallest gain factor searched for the lower gain-reduction margin.
     pub gain_min: f64,
     /// Largest extra delay searched (s).
     pub max_extra_delay_s: f64,
-    /// Window length of the instability detector (s).
-    pub detector_window_s: f64,
-    /// Detector: number of final windows whose error envelopes are fitted
-    /// (log-linear least squares) for the growth rate.
-    pub detector_windows: usize,
-    /// Detector: unstable if the fitted envelope decays slower than this rate
-    /// (1/s), i.e. grows, holds (a limit cycle) or has a time constant above
-    /// `1 / rate`.
-    pub detector_min_decay_per_s: f64,
+    /// Frequency-response method: half-width of the confirming pair around
+    /// a predicted gain margin (dB).
+    pub confirm_gain_db: f64,
+    /// The same around a predicted delay margin (s).
+    pub confirm_delay_s: f64,
+    /// The same around a predicted disk margin (disk size).
+    pub confirm_disk: f64,
+    /// Probe budget of one confirmation.
+    pub confirm_max_probes: u32,
+    /// Measure the disk margin in the loop (probes with the worst-case
+    /// disk perturbation at the break).
+    pub disk: bool,
+    /// Skew of the disk margins (0 balanced, 1 S-based, -1 T-based).
+    pub disk_skew: f64,
     /// Frequency-response points around the predicted crossover.
     pub frequency_points: usize,
     /// Span of those points: `[w_c / span, w_c * span]`.
     pub frequency_span: f64,
-    /// Sine injection amplitude at the plant input (normalised elevon).
+    /// Injection amplitude at the plant input (normalised elevon): each
+    /// sinestream sine, or the multisine's sum bound.
     pub injection_amplitude: f64,
-    /// Cycles discarded as transient before the Fourier correlation.
+    /// Sinestream: cycles discarded as transient before the correlation.
     pub settle_cycles: u32,
-    /// Cycles correlated at the injected frequency.
+    /// Cycles measured: the sinestream's correlation, the multisine's
+    /// window (in periods of its lowest frequency).
     pub measure_cycles: u32,
 }
 
@@ -431,21 +458,26 @@ impl Default for MarginSpec {
     fn default() -> Self {
         Self {
             enabled: true,
-            probe_duration_s: 8.0,
+            method: MarginMethod::FrequencyResponse,
+            probe_duration_s: 6.0,
             probe_step_rad: 0.05,
-            gain_iterations: 6,
-            delay_iterations: 7,
+            detector_window_start_s: 0.5,
+            gain_iterations: 8,
+            delay_iterations: 8,
             gain_max: 8.0,
             gain_min: 0.25,
             max_extra_delay_s: 1.5,
-            detector_window_s: 1.25,
-            detector_windows: 3,
-            detector_min_decay_per_s: 0.02,
+            confirm_gain_db: 0.3,
+            confirm_delay_s: 0.004,
+            confirm_disk: 0.02,
+            confirm_max_probes: 6,
+            disk: true,
+            disk_skew: 0.0,
             frequency_points: 5,
-            frequency_span: 2.0,
+            frequency_span: 1.6,
             injection_amplitude: 0.02,
             settle_cycles: 3,
-            measure_cycles: 3,
+            measure_cycles: 2,
         }
     }
 }
@@ -663,21 +695,32 @@ impl CampaignSpec {
         pos("probe_duration_s", m.probe_duration_s)?;
         pos("probe_step_rad", m.probe_step_rad)?;
         pos("max_extra_delay_s", m.max_extra_delay_s)?;
-        pos("detector_window_s", m.detector_window_s)?;
+        pos("confirm_gain_db", m.confirm_gain_db)?;
+        pos("confirm_delay_s", m.confirm_delay_s)?;
+        pos("confirm_disk", m.confirm_disk)?;
         pos("injection_amplitude", m.injection_amplitude)?;
-        if !(2..=50).contains(&m.detector_windows) {
+        if !(m.detector_window_start_s.is_finite()
+            && m.detector_window_start_s >= 0.0
+            && m.probe_duration_s >= m.detector_window_start_s + 2.0)
+        {
             return Err(err(
-                "margins.detector_windows",
-                format!("{} must be in 2..=50", m.detector_windows),
+                "margins.detector_window_start_s",
+                format!(
+                    "{} s must be >= 0 and leave at least 2 s of the {} s probe to the detector's window",
+                    m.detector_window_start_s, m.probe_duration_s
+                ),
             ));
         }
-        if m.probe_duration_s < (m.detector_windows + 1) as f64 * m.detector_window_s {
+        if !(1..=20).contains(&m.confirm_max_probes) {
             return Err(err(
-                "margins.probe_duration_s",
-                format!(
-                    "{} s is too short: the detector fits the last {} windows of {} s after at least one transient window",
-                    m.probe_duration_s, m.detector_windows, m.detector_window_s
-                ),
+                "margins.confirm_max_probes",
+                format!("{} must be in 1..=20", m.confirm_max_probes),
+            ));
+        }
+        if !(m.disk_skew.is_finite() && m.disk_skew.abs() <= 1.0) {
+            return Err(err(
+                "margins.disk_skew",
+                format!("{} must be in [-1, 1]", m.disk_skew),
             ));
         }
         if !(m.gain_max.is_finite() && m.gain_max > 1.0) {
@@ -690,12 +733,6 @@ impl CampaignSpec {
             return Err(err(
                 "margins.gain_min",
                 format!("{} must be in (0, 1)", m.gain_min),
-            ));
-        }
-        if !(m.detector_min_decay_per_s.is_finite() && m.detector_min_decay_per_s >= 0.0) {
-            return Err(err(
-                "margins.detector_min_decay_per_s",
-                format!("{} must be finite and >= 0", m.detector_min_decay_per_s),
             ));
         }
         if !(1..=30).contains(&m.gain_iterations) {

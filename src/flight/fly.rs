@@ -57,7 +57,8 @@ pub fn fly<P: Plant + ?Sized>(
 ///    actuator model (the applied command `u_c`);
 /// 3. records the sample;
 /// 4. advances the plant `T / dt` steps, each with the loop-break output
-///    `u_p = k u_c(t - tau_x) + d(t)` held over the step;
+///    `u_p = k F(u_c(t - tau_x)) + d(t_k)` held over the step (the injection
+///    sampled at the tick);
 /// 5. checks the envelope; a departure, a non-finite value or a plant error
 ///    ends the flight with a [`FlightFailure`] in the returned trace.
 ///
@@ -173,10 +174,11 @@ pub fn fly_with<P: Plant + ?Sized>(
 
         let mut failed = None;
         for i in 0..ratio {
+            // The injection is sampled at the tick and held (loop_break).
             let u_p = if i == 0 {
                 u_p0
             } else {
-                brk.apply(out.command_norm, (step_index as f64) * dt_s)
+                brk.apply(out.command_norm, t_s)
             };
             step_index += 1;
             if let Err(e) = plant.step(u_p) {

@@ -3,19 +3,26 @@
 //! Between the autopilot's applied command `u_c` and the plant input `u_p`:
 //!
 //! ```text
-//! u_p(t) = k * u_c(t - tau_x) + d(t)
+//! u_p(t) = k * F(u_c(t - tau_x)) + d(t_k)
 //! ```
 //!
 //! with a gain multiplier `k` (gain margins by bisection on `k`), an extra
-//! delay `tau_x` (delay margin by bisection on `tau_x`) and an additive
+//! delay `tau_x` (delay margin by bisection on `tau_x`), an optional linear
+//! perturbation `F` (a disk-margin worst case,
+//! [`crate::lti::disk_perturbation`], run exactly for the held input at the
+//! plant step; none is `F = 1`) and an additive
 //! injection `d` (a sum of sines for frequency-response estimation of the
 //! loop transfer at the break, as Simulink's `frestimate` does: with the loop
-//! closed, `L(jw) = -U_c(jw) / U_p(jw)` at each injected frequency). Both sides
+//! closed, `L(jw) = -U_c(jw) / U_p(jw)` at each injected frequency), sampled
+//! at the autopilot tick `t_k` and held over it, so that the autopilot-rate
+//! record holds exactly what the plant received and the loop it measures is
+//! the sampled-data loop of [`crate::lti::SampledLoop`]. Both sides
 //! of the break are recorded in the [`super::Trace`] (`elevon_cmd_norm` is
 //! `u_c`, `elevon_plant_norm` is `u_p`).
 
 use super::delay::DelayLine;
 use super::FlightError;
+use crate::lti::{DiscreteBlock, TransferFunction};
 
 /// One sine of an injection.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -66,6 +73,8 @@ pub struct LoopBreak {
     pub extra_delay_s: f64,
     /// Additive injection `d(t)`.
     pub injection: Injection,
+    /// Linear perturbation `F` in series with the gain (proper; none: 1).
+    pub perturbation: Option<TransferFunction>,
 }
 
 impl Default for LoopBreak {
@@ -74,6 +83,7 @@ impl Default for LoopBreak {
             gain: 1.0,
             extra_delay_s: 0.0,
             injection: Injection::default(),
+            perturbation: None,
         }
     }
 }
@@ -84,6 +94,7 @@ pub struct LoopBreakRuntime {
     gain: f64,
     delay: DelayLine,
     injection: Injection,
+    perturbation: Option<DiscreteBlock>,
 }
 
 impl LoopBreakRuntime {
@@ -116,22 +127,38 @@ impl LoopBreakRuntime {
                 inj.start_s, inj.stop_s
             )));
         }
+        let perturbation = match &cfg.perturbation {
+            Some(f) => {
+                f.require_proper("loop_break.perturbation")?;
+                Some(DiscreteBlock::new(f, dt_s)?)
+            }
+            None => None,
+        };
         Ok(Self {
             gain: cfg.gain,
             delay: DelayLine::new("loop_break.extra_delay_s", cfg.extra_delay_s, dt_s)?,
             injection: cfg.injection.clone(),
+            perturbation,
         })
     }
 
-    /// Clears the extra delay line.
+    /// Clears the extra delay line and the perturbation's state.
     pub fn reset(&mut self) {
         self.delay.reset();
+        if let Some(p) = &mut self.perturbation {
+            p.reset();
+        }
     }
 
-    /// The plant input `u_p` for the command `u_c` at time `t_s`.
+    /// The plant input `u_p` for the command `u_c`, the injection taken at
+    /// time `t_s` (the autopilot tick's).
     #[inline]
     pub fn apply(&mut self, u_c: f64, t_s: f64) -> f64 {
-        self.gain * self.delay.push(u_c) + self.injection.value(t_s)
+        let mut v = self.delay.push(u_c);
+        if let Some(p) = &mut self.perturbation {
+            v = p.step(v);
+        }
+        self.gain * v + self.injection.value(t_s)
     }
 }
 

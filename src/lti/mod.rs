@@ -42,7 +42,8 @@
 //! - `discrete.rs`: [`c2d`] with [`Method`] (ZOH, Tustin with pre-warp),
 //!   [`DiscreteTransferFunction`], [`DifferenceEquation`].
 //! - `modes.rs`: [`fit_modes`] (matrix pencil: the damped modes of sampled
-//!   signals, [`ModeFit`], [`Mode`]).
+//!   signals, [`ModeFit`], [`Mode`]), [`fit_amplitudes`] (their complex
+//!   amplitudes for given poles).
 //! - `sampled.rs`: [`DiscreteStateSpace`] (MIMO), [`SampledLoop`]: the
 //!   sampled-data loop as flown (plant ZOH at the plant step, delay lines,
 //!   loop break, controller at its own period), its monodromy matrix,
@@ -108,7 +109,7 @@ pub use margins::{
     margins, peak, sensitivity_peak, GainCrossover, Peak, PhaseCrossover, StabilityMargins,
 };
 pub use metrics::{steady_state_error, step_info, StepInfo, StepInfoOptions};
-pub use modes::{fit_modes, Mode, ModeFit, ModeFitOptions};
+pub use modes::{fit_amplitudes, fit_modes, Mode, ModeFit, ModeFitOptions};
 pub use poly::Polynomial;
 pub use sampled::{
     DiscreteStateSpace, FractionalDelay, LoopStability, SampledLoop, SampledMargins, SampledSearch,

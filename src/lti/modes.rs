@@ -52,6 +52,10 @@ pub struct ModeFit {
     /// The modes, one per real mode or conjugate pair, largest
     /// `amplitude_end` first.
     pub modes: Vec<Mode>,
+    /// The fitted poles in the s-plane, `s_i = ln(z_i) / dt` (every one of
+    /// a conjugate pair).
+    #[serde(skip)]
+    pub poles: Vec<Complex64>,
     /// Model order (number of complex exponentials).
     pub order: usize,
     /// RMS of the fit residual over all channels, relative to the RMS of
@@ -71,8 +75,8 @@ pub struct ModeFitOptions {
 impl Default for ModeFitOptions {
     fn default() -> Self {
         Self {
-            rel_tol: 1e-7,
-            max_order: 24,
+            rel_tol: 1e-12,
+            max_order: 30,
         }
     }
 }
@@ -135,49 +139,62 @@ pub fn fit_modes(
     if s0 == 0.0 {
         return Ok(ModeFit {
             modes: Vec::new(),
+            poles: Vec::new(),
             order: 0,
             residual_rel: 0.0,
         });
     }
-    let m = idx
+    // Model order: the orders up to the cap whose last singular value is
+    // above the noise floor are tried (see below), and the smallest one
+    // whose fit residual is within a factor 2 of the best is kept (an order
+    // below the true one leaves the pencil mis-specified and its roots
+    // wrong; one far above it fits noise-level directions).
+    let m_max = idx
         .iter()
         .take_while(|&&i| s[i] > opts.rel_tol * s0)
         .count()
         .clamp(1, opts.max_order.min(l));
-    // V' = (L+1) x M.
-    let v = DMatrix::from_fn(l + 1, m, |i, j| vt[(idx[j], i)]);
-    let p = v.rows(0, l).into_owned();
-    let q = v.rows(1, l).into_owned();
-    let phi = p
-        .svd(true, true)
-        .solve(&q, 1e-14)
-        .map_err(|_| LtiError::BadData {
-            what: "fit_modes",
-            reason: "the shift-invariance least squares failed",
-        })?;
-    let z: Vec<Complex64> = phi.complex_eigenvalues().iter().copied().collect();
-    // Amplitudes: least squares on the Vandermonde columns, per channel.
-    let vand = DMatrix::from_fn(n, m, |k, i| z[i].powu(k as u32));
-    let vsvd = vand.clone().svd(true, true);
-    let mut amp0 = vec![0.0f64; m];
-    let mut res2 = 0.0;
-    let mut tot2 = 0.0;
-    for (c, ch) in channels.iter().enumerate() {
-        let rhs = DMatrix::from_fn(n, 1, |k, _| Complex64::new(ch[k] / scale[c], 0.0));
-        let h = vsvd.solve(&rhs, 1e-14).map_err(|_| LtiError::BadData {
-            what: "fit_modes",
-            reason: "the amplitude least squares failed",
-        })?;
-        let fit = &vand * &h;
-        let mean = ch.iter().sum::<f64>() / n as f64 / scale[c];
-        for k in 0..n {
-            res2 += (fit[(k, 0)] - rhs[(k, 0)]).norm_sqr();
-            tot2 += (rhs[(k, 0)].re - mean).powi(2);
+    let mut best: Option<Candidate> = None;
+    let mut cands: Vec<(usize, Candidate)> = Vec::new();
+    // Start a few orders below the count of singular values above 1e-8 of
+    // the largest (the signal's typical rank) and climb; stop at an exact
+    // fit, or after 6 orders without a 10 % gain on the best.
+    let rank8 = idx.iter().take_while(|&&i| s[i] > 1e-8 * s0).count();
+    let m_start = rank8.saturating_sub(4).clamp(1, m_max);
+    let mut stale = 0;
+    for m in m_start..=m_max {
+        let Some(c) = candidate(&vt, &idx, l, m, channels, &scale, n) else {
+            continue;
+        };
+        let improves = best
+            .as_ref()
+            .is_none_or(|b| c.residual_rel < 0.9 * b.residual_rel);
+        if best.as_ref().is_none_or(|b| c.residual_rel < b.residual_rel) {
+            best = Some(c.clone());
         }
-        for i in 0..m {
-            amp0[i] = amp0[i].max(h[(i, 0)].norm());
+        stale = if improves { 0 } else { stale + 1 };
+        let exact = c.residual_rel < 1e-10;
+        cands.push((m, c));
+        if exact || stale >= 6 {
+            break;
         }
     }
+    let Some(b) = best else {
+        return Err(LtiError::BadData {
+            what: "fit_modes",
+            reason: "no model order could be fitted",
+        });
+    };
+    let Candidate {
+        z,
+        amp0,
+        residual_rel,
+    } = cands
+        .into_iter()
+        .map(|(_, c)| c)
+        .find(|c| c.residual_rel <= 2.0 * b.residual_rel.max(1e-12))
+        .unwrap_or(b);
+    let m = z.len();
     let mut modes = Vec::new();
     let mut used = vec![false; m];
     for i in 0..m {
@@ -210,13 +227,117 @@ pub fn fit_modes(
     modes.sort_by(|x, y| y.amplitude_end.total_cmp(&x.amplitude_end));
     Ok(ModeFit {
         modes,
+        poles: z.iter().map(|zi| zi.ln() / dt_s).collect(),
         order: m,
-        residual_rel: if tot2 > 0.0 {
-            (res2 / tot2).sqrt()
-        } else {
-            0.0
-        },
+        residual_rel,
     })
+}
+
+/// One model order's poles, per-pole amplitudes and fit residual.
+#[derive(Clone)]
+struct Candidate {
+    z: Vec<Complex64>,
+    amp0: Vec<f64>,
+    residual_rel: f64,
+}
+
+/// The pencil's poles for order `m` and their least-squares amplitudes.
+fn candidate(
+    vt: &DMatrix<f64>,
+    idx: &[usize],
+    l: usize,
+    m: usize,
+    channels: &[&[f64]],
+    scale: &[f64],
+    n: usize,
+) -> Option<Candidate> {
+    // V' = (L+1) x M.
+    let v = DMatrix::from_fn(l + 1, m, |i, j| vt[(idx[j], i)]);
+    let p = v.rows(0, l).into_owned();
+    let q = v.rows(1, l).into_owned();
+    let phi = p.svd(true, true).solve(&q, 1e-14).ok()?;
+    let z: Vec<Complex64> = phi.complex_eigenvalues().iter().copied().collect();
+    if z.iter().any(|zi| !(zi.re.is_finite() && zi.im.is_finite()) || zi.norm() == 0.0) {
+        return None;
+    }
+    // Amplitudes: least squares on the Vandermonde columns (each scaled to
+    // unit norm, so a growing and a decaying mode are conditioned alike).
+    let mut vand = DMatrix::from_fn(n, m, |k, i| z[i].powu(k as u32));
+    let norms: Vec<f64> = (0..m).map(|i| vand.column(i).norm()).collect();
+    if norms.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+        return None;
+    }
+    for (i, nm) in norms.iter().enumerate() {
+        vand.column_mut(i).unscale_mut(*nm);
+    }
+    let vsvd = vand.clone().svd(true, true);
+    let smax = vsvd.singular_values.max();
+    let mut amp0 = vec![0.0f64; m];
+    let (mut res2, mut tot2) = (0.0, 0.0);
+    for (c, ch) in channels.iter().enumerate() {
+        let rhs = DMatrix::from_fn(n, 1, |k, _| Complex64::new(ch[k] / scale[c], 0.0));
+        let h = vsvd.solve(&rhs, 1e-13 * smax).ok()?;
+        let fit = &vand * &h;
+        let mean = ch.iter().sum::<f64>() / n as f64 / scale[c];
+        for k in 0..n {
+            res2 += (fit[(k, 0)] - rhs[(k, 0)]).norm_sqr();
+            tot2 += (rhs[(k, 0)].re - mean).powi(2);
+        }
+        for i in 0..m {
+            amp0[i] = amp0[i].max(h[(i, 0)].norm() / norms[i]);
+        }
+    }
+    let residual_rel = if tot2 > 0.0 { (res2 / tot2).sqrt() } else { 0.0 };
+    residual_rel.is_finite().then_some(Candidate {
+        z,
+        amp0,
+        residual_rel,
+    })
+}
+
+/// The complex amplitudes `h_{c,i}` of `y_c(t_k) = sum_i h_{c,i} e^{s_i t_k}`
+/// (`t_k = k dt`) for given s-plane poles, by least squares on the
+/// Vandermonde columns; one vector per channel, in the order of `poles`.
+///
+/// # Errors
+/// [`LtiError::BadData`] for unequal or empty channels, non-finite input,
+/// or a failed least-squares solve.
+pub fn fit_amplitudes(
+    channels: &[&[f64]],
+    dt_s: f64,
+    poles: &[Complex64],
+) -> Result<Vec<Vec<Complex64>>, LtiError> {
+    super::ss::check_dt("fit_amplitudes dt_s", dt_s)?;
+    let n = channels.first().map_or(0, |c| c.len());
+    if channels.is_empty() || channels.iter().any(|c| c.len() != n) || n < poles.len() {
+        return Err(LtiError::BadData {
+            what: "fit_amplitudes",
+            reason: "needs channels of equal length, at least as long as the pole list",
+        });
+    }
+    if channels.iter().any(|c| c.iter().any(|v| !v.is_finite()))
+        || poles.iter().any(|p| !(p.re.is_finite() && p.im.is_finite()))
+    {
+        return Err(LtiError::BadData {
+            what: "fit_amplitudes",
+            reason: "a sample or a pole is not finite",
+        });
+    }
+    let z: Vec<Complex64> = poles.iter().map(|p| (p * dt_s).exp()).collect();
+    let vand = DMatrix::from_fn(n, z.len(), |k, i| z[i].powu(k as u32));
+    let svd = vand.svd(true, true);
+    channels
+        .iter()
+        .map(|ch| {
+            let rhs = DMatrix::from_fn(n, 1, |k, _| Complex64::new(ch[k], 0.0));
+            svd.solve(&rhs, 1e-14)
+                .map(|h| h.column(0).iter().copied().collect())
+                .map_err(|_| LtiError::BadData {
+                    what: "fit_amplitudes",
+                    reason: "the least-squares solve failed",
+                })
+        })
+        .collect()
 }
 
 #[cfg(test)]

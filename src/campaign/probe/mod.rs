@@ -1,5 +1,511 @@
 //! Margins measured in the loop by probe flights: the growth-rate detector
-//! ([`detector`]) and the boundary searches ([`search`]).
+//! ([`detector`]), the boundary searches ([`search`]) and the loop's
+//! frequency response from a multisine flight ([`frequency`]).
+//!
+//! # What is measured, and how (the loop broken at the plant input)
+//! Every probe flies the run's plant and autopilot in calm air with ideal
+//! sensors (probes measure the loop, not the weather), excited by a small
+//! reference step, with a perturbation at the loop break
+//! ([`crate::flight::LoopBreak`]): a gain `k`, an extra delay, or the
+//! worst-case disk perturbation. The detector reads the growth rate of the
+//! loop's dominant oscillatory mode; a boundary is where it crosses zero.
+//!
+//! - **Nominal probe** (`k = 1`): a loop that already grows has no margins
+//!   (`nominal_unstable`, with the reason); a slow drift (speed bleed) is
+//!   reported and does not count.
+//! - **Frequency response** ([`MarginMethod::FrequencyResponse`], the
+//!   default): one multisine flight gives `L(j w)` at
+//!   `frequency_points` frequencies around the predicted crossover:
+//!   crossover `w_c` and phase margin, the delay-margin prediction
+//!   `PM / w_c` and, where the band holds a phase crossover, the gain-margin
+//!   prediction. Each boundary (upper and lower gain margin, delay margin,
+//!   disk size) is then confirmed by a probe just inside and one just
+//!   outside the prediction and their rates interpolated
+//!   ([`search::confirm`]); where the band holds no prediction the exact
+//!   sampled-data margin of the run's linearised loop
+//!   ([`crate::lti::SampledLoop`]) is the starting point. No linear
+//!   boundary (`inf`): one probe at the search bound confirms it.
+//! - **Bisection** ([`MarginMethod::Bisection`], the reference): every
+//!   boundary bisected from the linear prediction, and a sinestream (one
+//!   flight per frequency, Fourier correlation over whole cycles) for the
+//!   crossover.
+//! - **Disk margin**: the realisable worst case of the linear prediction's
+//!   disk ([`crate::lti::disk_perturbation`]: its critical frequency and
+//!   phase) scaled by the disk size `alpha`, searched like a gain; the
+//!   gains and phase the measured disk guarantees follow from
+//!   [`crate::lti::disk_gain_phase`].
 
 pub mod detector;
+pub mod frequency;
 pub mod search;
+
+use num_complex::Complex64;
+
+use self::detector::{read_probe, DetectorSettings, ProbeReading};
+use self::frequency::{crossover, estimate_loop, upper_gain_margin_db, Multisine};
+use super::record::Margins;
+use super::spec::{MarginMethod, MarginSpec};
+use crate::autopilot::Autopilot;
+use crate::flight::{
+    fly_with, FlightError, FlightOptions, Injection, LoopBreak, Plant, Reference, Scenario, Sine,
+    Trace,
+};
+use crate::lti::{disk_gain_phase, disk_perturbation, DiskMargin};
+
+/// Tolerance of the confirmation on a gain, dB.
+const GAIN_TOL_DB: f64 = 0.001;
+/// Tolerance of the confirmation on a delay, s.
+const DELAY_TOL_S: f64 = 2e-5;
+/// Tolerance of the confirmation on a disk size.
+const DISK_TOL: f64 = 1e-4;
+
+/// The linear prediction a measurement starts from (the run's sampled-data
+/// margins, else the continuous ones).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Prediction {
+    /// The predicted margins.
+    pub margins: Margins,
+    /// The predicted disk margin (its worst case shapes the disk probes).
+    pub disk: Option<DiskMargin>,
+}
+
+/// The probe flights of one run: plant, autopilot, probe scenario and
+/// counters.
+pub struct Prober<'a> {
+    /// The plant (reset by every flight).
+    pub plant: &'a mut dyn Plant,
+    /// The autopilot (reset by every flight; no sensor noise).
+    pub autopilot: &'a mut Autopilot,
+    /// The probe scenario: calm air, a small reference step.
+    pub probe: Scenario,
+    /// The measurement settings.
+    pub spec: &'a MarginSpec,
+    /// Plant steps per autopilot tick.
+    pub ratio: u64,
+    /// Flights flown so far.
+    pub flights: u32,
+    /// Plant steps flown so far.
+    pub steps: u64,
+}
+
+/// The outcome of [`measure`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measured {
+    /// The margins (NaN where not measured).
+    pub margins: Margins,
+    /// The nominal probe's reading.
+    pub nominal: ProbeReading,
+    /// The nominal loop already grows: no margins.
+    pub nominal_unstable: bool,
+    /// Notes (bounds hit, fallbacks, drift).
+    pub notes: Vec<String>,
+}
+
+impl<'a> Prober<'a> {
+    /// A prober with the probe scenario built from `base` (calm air, no
+    /// disturbances, the spec's step and duration).
+    pub fn new(
+        plant: &'a mut dyn Plant,
+        autopilot: &'a mut Autopilot,
+        base: &Scenario,
+        spec: &'a MarginSpec,
+    ) -> Self {
+        let mut probe = base.clone();
+        probe.atmosphere = Default::default();
+        probe.eta = None;
+        probe.rho = None;
+        probe.duration_s = spec.probe_duration_s;
+        probe.reference = Reference::Step {
+            amplitude_rad: spec.probe_step_rad,
+            t_s: 0.0,
+        };
+        let ratio = (autopilot.ts_s() / plant.dt_s()).round() as u64;
+        Self {
+            plant,
+            autopilot,
+            probe,
+            spec,
+            ratio,
+            flights: 0,
+            steps: 0,
+        }
+    }
+
+    /// Flies `scenario` with the loop break `brk` and counts it.
+    ///
+    /// # Errors
+    /// [`FlightError`] when the flight cannot start.
+    pub fn fly(&mut self, scenario: &Scenario, brk: LoopBreak) -> Result<Trace, FlightError> {
+        let opts = FlightOptions {
+            loop_break: brk,
+            envelope: None,
+        };
+        let tr = fly_with(&mut *self.plant, self.autopilot, scenario, &opts)?;
+        self.flights += 1;
+        self.steps += (tr.len().saturating_sub(1)) as u64 * self.ratio;
+        Ok(tr)
+    }
+
+    /// One probe flight with the perturbation and the detector's reading.
+    ///
+    /// # Errors
+    /// As [`Prober::fly`].
+    pub fn read(&mut self, brk: LoopBreak) -> Result<ProbeReading, FlightError> {
+        let probe = self.probe.clone();
+        let tr = self.fly(&probe, brk)?;
+        Ok(read_probe(&tr, &self.detector()))
+    }
+
+    fn detector(&self) -> DetectorSettings {
+        DetectorSettings {
+            window_start_s: self.spec.detector_window_start_s,
+            ..DetectorSettings::default()
+        }
+    }
+
+    fn gain(&mut self, k: f64) -> Result<ProbeReading, FlightError> {
+        self.read(LoopBreak {
+            gain: k,
+            ..LoopBreak::default()
+        })
+    }
+
+    fn delay(&mut self, tau_s: f64) -> Result<ProbeReading, FlightError> {
+        self.read(LoopBreak {
+            extra_delay_s: tau_s,
+            ..LoopBreak::default()
+        })
+    }
+
+    fn disk(&mut self, alpha: f64, worst: &DiskMargin) -> Result<ProbeReading, FlightError> {
+        let f = disk_perturbation(alpha, worst.skew, worst.delta0, worst.omega_rad_s)?;
+        self.read(LoopBreak {
+            perturbation: Some(f),
+            ..LoopBreak::default()
+        })
+    }
+}
+
+fn db(k: f64) -> f64 {
+    20.0 * k.log10()
+}
+
+fn undb(d: f64) -> f64 {
+    10f64.powf(d / 20.0)
+}
+
+/// Measures the margins of the prober's loop (see the module docs).
+///
+/// # Errors
+/// [`FlightError`] when a probe flight cannot start (a failing flight is
+/// a reading, not an error).
+pub fn measure(pr: &mut Prober<'_>, pred: &Prediction) -> Result<Measured, FlightError> {
+    let spec = pr.spec.clone();
+    let mut notes = Vec::new();
+    let nominal = pr.gain(1.0)?;
+    let mut m = Margins::NAN;
+    if nominal.unstable() {
+        notes.push(match &nominal.failure {
+            Some(f) => format!("nominal probe failed ({f}): no nonlinear margins"),
+            None => format!(
+                "nominal loop unstable in the probe (oscillatory mode at {:.2} rad/s grows at {:.3} 1/s): no nonlinear margins",
+                nominal.omega_rad_s, nominal.rate_per_s
+            ),
+        });
+        return Ok(Measured {
+            margins: m,
+            nominal,
+            nominal_unstable: true,
+            notes,
+        });
+    }
+    if nominal.drift_per_s > 0.0 {
+        notes.push(format!(
+            "slow non-oscillatory drift growing at {:.3} 1/s in the probe (airspeed {:+.2} m/s over {} s): reported, not loop instability",
+            nominal.drift_per_s, nominal.airspeed_change_m_s, spec.probe_duration_s
+        ));
+    }
+    let lin = pred.margins;
+    let wc0 = if lin.wc_rad_s.is_finite() && lin.wc_rad_s > 0.0 {
+        lin.wc_rad_s
+    } else {
+        2.5
+    };
+    match spec.method {
+        MarginMethod::FrequencyResponse => {
+            let ms = Multisine::around(
+                wc0,
+                spec.frequency_span,
+                spec.frequency_points,
+                spec.injection_amplitude,
+                f64::from(spec.measure_cycles),
+            );
+            let mut sc = pr.probe.clone();
+            sc.reference = Reference::Hold;
+            sc.duration_s = ms.duration_s();
+            let tr = pr.fly(
+                &sc,
+                LoopBreak {
+                    injection: ms.injection(),
+                    ..LoopBreak::default()
+                },
+            )?;
+            let points = estimate_loop(&tr, &ms);
+            let (mut dm_pred, mut gm_pred) = (lin.dm_s, lin.gm_up_db);
+            match points.as_deref().and_then(crossover) {
+                Some((wc, pm)) => {
+                    m.wc_rad_s = wc;
+                    m.pm_deg = pm;
+                    if pm > 0.0 {
+                        dm_pred = pm.to_radians() / wc;
+                    }
+                }
+                None => notes.push(match &tr.failure {
+                    Some(f) => format!("multisine flight failed: {f}"),
+                    None => format!(
+                        "no measured crossover in [{:.2}, {:.2}] rad/s",
+                        wc0 / spec.frequency_span,
+                        wc0 * spec.frequency_span
+                    ),
+                }),
+            }
+            if let Some(g) = points.as_deref().and_then(upper_gain_margin_db) {
+                gm_pred = g;
+            }
+            let gtol = GAIN_TOL_DB / 20.0 * std::f64::consts::LN_10;
+            let gd = spec.confirm_gain_db / 20.0 * std::f64::consts::LN_10;
+            let n = spec.confirm_max_probes;
+            m.gm_up_db = confirm_or_bound(
+                0.0,
+                spec.gain_max.ln(),
+                undb(gm_pred).ln(),
+                gd,
+                gtol,
+                n,
+                &mut |x| pr.gain(x.exp()),
+            )?
+            .map_or(f64::INFINITY, |x| db(x.exp()));
+            m.gm_low_db = confirm_or_bound(
+                0.0,
+                spec.gain_min.ln(),
+                undb(lin.gm_low_db).ln(),
+                gd,
+                gtol,
+                n,
+                &mut |x| pr.gain(x.exp()),
+            )?
+            .map_or(f64::NEG_INFINITY, |x| db(x.exp()));
+            m.dm_s = confirm_or_bound(
+                0.0,
+                spec.max_extra_delay_s,
+                dm_pred,
+                spec.confirm_delay_s,
+                DELAY_TOL_S,
+                n,
+                &mut |x| pr.delay(x),
+            )?
+            .unwrap_or(f64::INFINITY);
+            if spec.disk {
+                if let Some(d) = pred.disk.filter(|d| d.alpha.is_finite()) {
+                    let bound = disk_bound(d.skew);
+                    if let Some(a) = confirm_or_bound(
+                        0.0,
+                        bound,
+                        d.alpha,
+                        spec.confirm_disk,
+                        DISK_TOL,
+                        n,
+                        &mut |a| pr.disk(a, &d),
+                    )? {
+                        set_disk(&mut m, a, d.skew);
+                    }
+                }
+            }
+        }
+        MarginMethod::Bisection => {
+            let bracket = 1.5;
+            m.gm_up_db = search::bisect(
+                1.0,
+                spec.gain_max,
+                undb(lin.gm_up_db),
+                bracket,
+                spec.gain_iterations,
+                true,
+                &mut |k| pr.gain(k),
+            )?
+            .map_or(f64::INFINITY, |b| db(b.x));
+            m.gm_low_db = search::bisect(
+                1.0,
+                spec.gain_min,
+                undb(lin.gm_low_db),
+                bracket,
+                spec.gain_iterations,
+                true,
+                &mut |k| pr.gain(k),
+            )?
+            .map_or(f64::NEG_INFINITY, |b| db(b.x));
+            m.dm_s = search::bisect(
+                0.0,
+                spec.max_extra_delay_s,
+                lin.dm_s,
+                bracket,
+                spec.delay_iterations,
+                false,
+                &mut |t| pr.delay(t),
+            )?
+            .map_or(f64::INFINITY, |b| b.x);
+            if spec.disk {
+                if let Some(d) = pred.disk.filter(|d| d.alpha.is_finite()) {
+                    let bound = disk_bound(d.skew);
+                    if let Some(b) = search::bisect(
+                        0.0,
+                        bound,
+                        d.alpha,
+                        bracket,
+                        spec.gain_iterations,
+                        false,
+                        &mut |a| pr.disk(a, &d),
+                    )? {
+                        set_disk(&mut m, b.x, d.skew);
+                    }
+                }
+            }
+            let (wc, pm) = sinestream(pr, wc0, &mut notes)?;
+            m.wc_rad_s = wc;
+            m.pm_deg = pm;
+        }
+    }
+    for (what, v, bound) in [
+        ("upper gain margin", m.gm_up_db, db(spec.gain_max)),
+        ("gain-reduction margin", -m.gm_low_db, -db(spec.gain_min)),
+    ] {
+        if v == f64::INFINITY {
+            notes.push(format!("{what} beyond {bound:.1} dB (search bound)"));
+        }
+    }
+    if m.dm_s == f64::INFINITY {
+        notes.push(format!(
+            "delay margin beyond {} s (max_extra_delay_s)",
+            spec.max_extra_delay_s
+        ));
+    }
+    Ok(Measured {
+        margins: m,
+        nominal,
+        nominal_unstable: false,
+        notes,
+    })
+}
+
+/// The largest disk size whose perturbation stays proper (the disk must
+/// not contain infinity): `2 / (1 + skew)`, slightly inside.
+fn disk_bound(skew: f64) -> f64 {
+    0.999 * 2.0 / (1.0 + skew)
+}
+
+fn set_disk(m: &mut Margins, alpha: f64, skew: f64) {
+    let (lo, up, pm) = disk_gain_phase(alpha, skew);
+    m.disk_alpha = alpha;
+    m.disk_gm_up_db = if up.is_finite() { db(up) } else { f64::INFINITY };
+    m.disk_gm_low_db = if lo > 0.0 { db(lo) } else { f64::NEG_INFINITY };
+    m.disk_pm_deg = pm;
+}
+
+/// [`search::confirm`], except that without a prediction inside the range
+/// one probe at the bound decides: stable there is "no boundary".
+#[allow(clippy::too_many_arguments)]
+fn confirm_or_bound(
+    stable_at: f64,
+    hard: f64,
+    x0: f64,
+    delta: f64,
+    tol: f64,
+    max_probes: u32,
+    probe: &mut dyn FnMut(f64) -> Result<ProbeReading, FlightError>,
+) -> Result<Option<f64>, FlightError> {
+    let inside = x0.is_finite() && (x0 - stable_at) * (hard - stable_at) > 0.0 && (x0 - stable_at).abs() < (hard - stable_at).abs();
+    if !inside {
+        let r = probe(hard)?;
+        if !r.unstable() {
+            return Ok(None);
+        }
+        return Ok(search::confirm(
+            stable_at,
+            hard,
+            0.5 * (stable_at + hard),
+            delta,
+            tol,
+            max_probes,
+            probe,
+        )?
+        .map(|b| b.x));
+    }
+    Ok(search::confirm(stable_at, hard, x0, delta, tol, max_probes, probe)?.map(|b| b.x))
+}
+
+/// Fourier coefficient of `x` at `omega` over samples `[i0, i1)`.
+fn fourier(t: &[f64], x: &[f64], omega: f64, i0: usize, i1: usize) -> Complex64 {
+    (i0..i1)
+        .map(|i| x[i] * Complex64::from_polar(1.0, -omega * t[i]))
+        .sum()
+}
+
+/// The bisection method's crossover: one sine-injection flight per
+/// frequency, `settle_cycles` then `measure_cycles` whole periods
+/// correlated, `L = -U_c / U_p`.
+fn sinestream(
+    pr: &mut Prober<'_>,
+    wc0: f64,
+    notes: &mut Vec<String>,
+) -> Result<(f64, f64), FlightError> {
+    let spec = pr.spec.clone();
+    let n = spec.frequency_points;
+    let (a, b) = (
+        (wc0 / spec.frequency_span).ln(),
+        (wc0 * spec.frequency_span).ln(),
+    );
+    let mut pts = Vec::with_capacity(n);
+    for i in 0..n {
+        let w = (a + (b - a) * i as f64 / (n - 1) as f64).exp();
+        let period = 2.0 * std::f64::consts::PI / w;
+        let settle = f64::from(spec.settle_cycles) * period;
+        let measure = f64::from(spec.measure_cycles) * period;
+        let mut sc = pr.probe.clone();
+        sc.reference = Reference::Hold;
+        sc.duration_s = settle + measure;
+        let tr = pr.fly(
+            &sc,
+            LoopBreak {
+                injection: Injection {
+                    sines: vec![Sine {
+                        amplitude_norm: spec.injection_amplitude,
+                        omega_rad_s: w,
+                        phase_rad: 0.0,
+                    }],
+                    start_s: 0.0,
+                    stop_s: None,
+                },
+                ..LoopBreak::default()
+            },
+        )?;
+        if let Some(f) = &tr.failure {
+            notes.push(format!("sine injection at {w:.2} rad/s failed: {f}"));
+            continue;
+        }
+        let i0 = (settle / tr.ts_s).round() as usize;
+        let i1 = (i0 + (measure / tr.ts_s).round() as usize).min(tr.len());
+        let uc = fourier(&tr.t_s, &tr.elevon_cmd_norm, w, i0, i1);
+        let up = fourier(&tr.t_s, &tr.elevon_plant_norm, w, i0, i1);
+        if up.norm() > 0.0 {
+            pts.push((w, -uc / up));
+        }
+    }
+    Ok(crossover(&pts).unwrap_or_else(|| {
+        notes.push(format!(
+            "no measured crossover in [{:.2}, {:.2}] rad/s",
+            wc0 / spec.frequency_span,
+            wc0 * spec.frequency_span
+        ));
+        (f64::NAN, f64::NAN)
+    }))
+}
