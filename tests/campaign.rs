@@ -13,8 +13,8 @@ use std::process::Command;
 use imcpitch::campaign::exec::{FINAL_CSV, PARTIAL_CSV};
 use imcpitch::campaign::spec::PlantName;
 use imcpitch::campaign::{
-    merge_shards, run_campaign, CampaignError, CampaignSpec, ExecOptions, Margins, RunEvaluator,
-    RunOutcome, RunParams, Shard,
+    merge_shards, run_campaign, CampaignError, CampaignSpec, EnvironmentFault, ExecOptions,
+    Margins, RunEvaluator, RunOutcome, RunParams, Shard,
 };
 use rand::{Rng, SeedableRng};
 
@@ -30,15 +30,15 @@ impl RunEvaluator for AnalyticLoop {
         "analytic-test"
     }
 
-    fn evaluate(&self, p: &RunParams) -> RunOutcome {
+    fn evaluate(&self, p: &RunParams) -> Result<RunOutcome, EnvironmentFault> {
         if p.index == 2 {
             panic!("deliberate panic in run 2");
         }
         if p.delay_s > 0.14 {
-            return RunOutcome::failed(format!(
+            return Ok(RunOutcome::failed(format!(
                 "pitch-rate runaway (9.0 deg/s) at t = {:.3} s",
                 1.0 + p.delay_s
-            ));
+            )));
         }
         let k = p.speed_m_s / 6.0;
         let wpc = std::f64::consts::FRAC_PI_2 / p.delay_s;
@@ -52,14 +52,14 @@ impl RunEvaluator for AnalyticLoop {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(p.seed);
         let mut nl = lin;
         nl.dm_s *= 1.0 + 0.05 * rng.gen::<f64>();
-        RunOutcome {
+        Ok(RunOutcome {
             ts_s: 4.0 / k + 0.1 * rng.gen::<f64>(),
             nonlinear: nl,
             linear_qd: lin,
             linear_plant: lin,
             plant_steps: 1000,
             ..RunOutcome::default()
-        }
+        })
     }
 }
 
@@ -466,7 +466,7 @@ fn measured_delay_margin_matches_linear_prediction_on_the_linear_plant() {
     assert_eq!(spec.plants, vec![PlantName::Linear]);
     let eval = imcpitch::campaign::FlightEvaluator::new(&spec, "dm.toml").unwrap();
     let run = imcpitch::campaign::expand(&spec).remove(0);
-    let out = eval.evaluate(&run);
+    let out = eval.evaluate(&run).expect("no environment fault");
     assert!(out.failure.is_none(), "{:?}", out.failure);
     let lin = out.linear_plant.dm_s;
     let nl = out.nonlinear.dm_s;
@@ -539,7 +539,7 @@ fn measured_delay_margin_matches_jsbsim_linearisation_at_nominal_speed() {
     let spec = CampaignSpec::from_toml(&text, "dm.toml").unwrap();
     let eval = imcpitch::campaign::FlightEvaluator::new(&spec, "dm.toml").unwrap();
     let run = imcpitch::campaign::expand(&spec).remove(0);
-    let out = eval.evaluate(&run);
+    let out = eval.evaluate(&run).expect("no environment fault");
     assert!(out.failure.is_none(), "{:?}", out.failure);
     let (lin, nl) = (out.linear_plant.dm_s, out.nonlinear.dm_s);
     assert!(lin.is_finite() && lin > 0.0, "linear delay margin {lin}");

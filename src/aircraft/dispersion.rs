@@ -30,17 +30,26 @@
 //! the CG lie at `z = 0`, so a CG shift along `x` adds no thrust moment.
 //!
 //! # Where and when the files are written
-//! The copy lives under [`cache_dir`] (the system temp directory, or the
-//! `IMCPITCH_DISPERSION_CACHE` environment variable) in a directory named
-//! by a 64-bit FNV-1a hash of the dispersed aircraft file's text, so
-//! equal dispersions share one copy and a regenerated nominal aircraft can
-//! never be served a stale one. It is written once per distinct dispersion
-//! (in practice once per campaign run, never per step): all files go into a
-//! private temporary directory that is then renamed into place, so a
-//! concurrent reader (rayon runs) sees either no copy or a complete one.
-//! A copy is about 45 KB; the cache is never pruned (a 256-run Latin
-//! hypercube leaves about 11 MB) and may be deleted at any time between
-//! runs. A zero dispersion loads the nominal files themselves
+//! The copy lives under [`cache_dir`], a per-user directory (the
+//! platform's cache directory: `$XDG_CACHE_HOME` or `~/.cache` on Linux,
+//! `~/Library/Caches` on macOS, `%LOCALAPPDATA%` on Windows, then
+//! `imcpitch/dispersed-aircraft`; or the `IMCPITCH_DISPERSION_CACHE`
+//! environment variable), never a shared fixed name in `/tmp` that another
+//! user could own. An entry is a directory named by the SHA-256 of the
+//! copy's files (the dispersed aircraft file and the files copied beside
+//! it), so equal dispersions share one copy and a regenerated nominal
+//! aircraft is never served a stale one. Before an entry is reused its
+//! files are compared byte for byte with the copy they must be; an entry
+//! that differs (edited, truncated, half deleted) is moved aside and
+//! rebuilt, so the flown aircraft is always the dispersion the run records.
+//! An entry is written once per distinct dispersion (in practice once per
+//! campaign run, never per step): all files go into a private temporary
+//! directory that is then renamed into place, so a concurrent reader (rayon
+//! runs) sees either no copy or a complete one. A copy is about 45 KB; the
+//! cache is never pruned (a 256-run Latin hypercube leaves about 11 MB)
+//! and may be deleted at any time between runs. A cache that cannot be
+//! written is an [`AircraftError::Write`], which a campaign treats as a
+//! fault of the environment (it stops rather than record failed runs). A zero dispersion loads the nominal files themselves
 //! ([`super::load_from`]), so the nominal plant is untouched.
 //!
 //! The generated aircraft file is the source of truth here (the refined
@@ -48,10 +57,12 @@
 //! three values are parsed from it, so a dispersion always starts from the
 //! aircraft that is actually flown, whatever [`super::aircraft_root`] is.
 
+use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
 
 use super::{xml, AircraftError, PlantHypothesis};
 use crate::fdm::{Fdm, FdmPaths};
@@ -219,8 +230,10 @@ fn model_file(root: &Path, model: &str) -> PathBuf {
 }
 
 fn read(path: &Path) -> Result<String, AircraftError> {
-    std::fs::read_to_string(path)
-        .map_err(|e| AircraftError::Invalid(format!("cannot read {}: {e}", path.display())))
+    std::fs::read_to_string(path).map_err(|e| AircraftError::Read {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
 }
 
 /// The nominal mass properties of the hypothesis' aircraft under `root`.
@@ -266,20 +279,65 @@ pub fn disperse_aircraft_xml(
     Ok((out, p))
 }
 
-/// The default cache directory: `$IMCPITCH_DISPERSION_CACHE`, else
-/// `<temp dir>/imcpitch-dispersed-aircraft`.
+/// The cache directory: `$IMCPITCH_DISPERSION_CACHE`, else the per-user
+/// platform cache directory (see the module docs) plus
+/// `imcpitch/dispersed-aircraft`, else (no home directory at all)
+/// `<temp dir>/imcpitch-<user>-dispersed-aircraft`.
 pub fn cache_dir() -> PathBuf {
-    match std::env::var_os(CACHE_ENV) {
-        Some(p) if !p.is_empty() => PathBuf::from(p),
-        _ => std::env::temp_dir().join("imcpitch-dispersed-aircraft"),
+    cache_dir_from(|k| std::env::var_os(k))
+}
+
+/// [`cache_dir`] with the environment given as a lookup (testable).
+fn cache_dir_from(var: impl Fn(&str) -> Option<OsString>) -> PathBuf {
+    let path = |k: &str| {
+        var(k)
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+            .filter(|p| p.is_absolute())
+    };
+    if let Some(p) = var(CACHE_ENV).filter(|v| !v.is_empty()) {
+        return PathBuf::from(p);
+    }
+    let base = if cfg!(windows) {
+        path("LOCALAPPDATA")
+    } else if cfg!(target_os = "macos") {
+        path("HOME").map(|h| h.join("Library").join("Caches"))
+    } else {
+        path("XDG_CACHE_HOME").or_else(|| path("HOME").map(|h| h.join(".cache")))
+    };
+    match base {
+        Some(b) => b.join("imcpitch").join("dispersed-aircraft"),
+        None => {
+            let user = var("USER")
+                .or_else(|| var("LOGNAME"))
+                .or_else(|| var("USERNAME"))
+                .map(|u| u.to_string_lossy().replace(['/', '\\'], "_"))
+                .filter(|u| !u.is_empty())
+                .unwrap_or_else(|| "user".to_string());
+            std::env::temp_dir().join(format!("imcpitch-{user}-dispersed-aircraft"))
+        }
     }
 }
 
-/// 64-bit FNV-1a (stable across Rust versions, unlike `DefaultHasher`).
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-    })
+/// Creates the cache directory, private to the user (mode 0700 on Unix).
+fn create_cache_dir(cache: &Path) -> Result<(), AircraftError> {
+    let mut b = std::fs::DirBuilder::new();
+    b.recursive(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::DirBuilderExt;
+        b.mode(0o700);
+    }
+    b.create(cache).map_err(|e| io_err(cache, e))
+}
+
+/// Whether the entry at `dir` holds exactly the expected bytes of each
+/// file (missing or unreadable files fail).
+fn entry_is_intact(dir: &Path, files: &[(PathBuf, Vec<u8>)]) -> bool {
+    dir.is_dir()
+        && files
+            .iter()
+            .all(|(rel, bytes)| std::fs::read(dir.join(rel)).is_ok_and(|b| &b == bytes))
 }
 
 static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
@@ -322,24 +380,33 @@ pub fn write_dispersed(
     let text = read(&file)?;
     let nominal = parse(&text, &file)?.0;
     let (dispersed_text, dispersed) = disperse_aircraft_xml(&text, d, &file)?;
-    let others = [
+    let mdir = PathBuf::from(model);
+    // The entry's files, relative to the entry: what JSBSim will read.
+    let mut files = vec![(
+        mdir.join(format!("{model}.xml")),
+        dispersed_text.into_bytes(),
+    )];
+    for rel in [
         PathBuf::from("Engines").join(format!("{}.xml", xml::MOTOR_FILE)),
         PathBuf::from("Engines").join(format!("{}.xml", xml::PROP_FILE)),
         PathBuf::from(format!("{}.xml", xml::RESET_FILE)),
-    ];
-    let mut contents = Vec::with_capacity(others.len());
-    let mut key_bytes = dispersed_text.as_bytes().to_vec();
-    for rel in &others {
-        let path = src.join(rel);
-        let bytes = std::fs::read(&path)
-            .map_err(|e| AircraftError::Invalid(format!("cannot read {}: {e}", path.display())))?;
-        key_bytes.extend_from_slice(&bytes);
-        contents.push((rel.clone(), bytes));
+    ] {
+        let path = src.join(&rel);
+        let bytes = std::fs::read(&path).map_err(|e| AircraftError::Read {
+            path: path.clone(),
+            message: e.to_string(),
+        })?;
+        files.push((mdir.join(rel), bytes));
     }
-    let key = format!("{model}-{:016x}", fnv1a(&key_bytes));
+    let mut h = Sha256::new();
+    for (rel, bytes) in &files {
+        super::files::feed(&mut h, rel, bytes);
+    }
+    // 128 bits of the digest name the entry.
+    let key = format!("{model}-{}", &super::files::hex(&h.finalize())[..32]);
     let aircraft_dir = cache.join(&key);
-    let done = aircraft_dir.join(model).join(format!("{model}.xml"));
-    if !done.is_file() {
+    if !entry_is_intact(&aircraft_dir, &files) {
+        create_cache_dir(cache)?;
         // Everything into a private directory, then one rename: readers see
         // no copy or a complete one.
         let tmp = cache.join(format!(
@@ -348,21 +415,42 @@ pub fn write_dispersed(
             TEMP_COUNTER.fetch_add(1, Ordering::Relaxed)
         ));
         let write_all = || -> Result<(), AircraftError> {
-            let mdir = tmp.join(model);
-            std::fs::create_dir_all(mdir.join("Engines")).map_err(|e| io_err(&mdir, e))?;
-            let f = mdir.join(format!("{model}.xml"));
-            std::fs::write(&f, dispersed_text.as_bytes()).map_err(|e| io_err(&f, e))?;
-            for (rel, bytes) in &contents {
-                let f = mdir.join(rel);
+            for (rel, bytes) in &files {
+                let f = tmp.join(rel);
+                if let Some(parent) = f.parent() {
+                    std::fs::create_dir_all(parent).map_err(|e| io_err(parent, e))?;
+                }
                 std::fs::write(&f, bytes).map_err(|e| io_err(&f, e))?;
             }
             Ok(())
         };
-        let result = write_all().and_then(|()| match std::fs::rename(&tmp, &aircraft_dir) {
-            Ok(()) => Ok(()),
-            // Another thread or process won the race with identical content.
-            Err(_) if done.is_file() => Ok(()),
-            Err(e) => Err(io_err(&aircraft_dir, e)),
+        let result = write_all().and_then(|()| {
+            // A damaged entry is moved aside first (never edited in place:
+            // another process may be verifying it).
+            let bad = aircraft_dir.exists().then(|| {
+                cache.join(format!(
+                    ".{key}.bad.tmp.{}.{}",
+                    std::process::id(),
+                    TEMP_COUNTER.fetch_add(1, Ordering::Relaxed)
+                ))
+            });
+            if let Some(bad) = &bad {
+                match std::fs::rename(&aircraft_dir, bad) {
+                    Ok(()) => {}
+                    Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                    Err(e) => return Err(io_err(&aircraft_dir, e)),
+                }
+            }
+            let placed = match std::fs::rename(&tmp, &aircraft_dir) {
+                Ok(()) => Ok(()),
+                // Another thread or process won the race: fine if intact.
+                Err(_) if entry_is_intact(&aircraft_dir, &files) => Ok(()),
+                Err(e) => Err(io_err(&aircraft_dir, e)),
+            };
+            if let Some(bad) = &bad {
+                let _ = std::fs::remove_dir_all(bad);
+            }
+            placed
         });
         let _ = std::fs::remove_dir_all(&tmp);
         result?;
@@ -475,10 +563,33 @@ mod tests {
         assert!(e.contains("a.xml") && e.contains("iyy"), "{e}");
     }
 
+    /// r13: the cache is per user (the platform cache directory), not a
+    /// fixed name in the shared temp directory.
     #[test]
-    fn fnv_is_stable() {
-        // Reference values of 64-bit FNV-1a.
-        assert_eq!(fnv1a(b""), 0xcbf2_9ce4_8422_2325);
-        assert_eq!(fnv1a(b"a"), 0xaf63_dc4c_8601_ec8c);
+    fn r13_cache_dir_is_per_user() {
+        let env = |pairs: &'static [(&'static str, &'static str)]| {
+            move |k: &str| {
+                pairs
+                    .iter()
+                    .find(|(n, _)| *n == k)
+                    .map(|(_, v)| OsString::from(*v))
+            }
+        };
+        let over = cache_dir_from(env(&[(CACHE_ENV, "/x/c"), ("HOME", "/home/a")]));
+        assert_eq!(over, PathBuf::from("/x/c"));
+        if cfg!(all(unix, not(target_os = "macos"))) {
+            let xdg = cache_dir_from(env(&[("XDG_CACHE_HOME", "/xdg"), ("HOME", "/home/a")]));
+            assert_eq!(xdg, PathBuf::from("/xdg/imcpitch/dispersed-aircraft"));
+            let home = cache_dir_from(env(&[("HOME", "/home/a")]));
+            assert_eq!(
+                home,
+                PathBuf::from("/home/a/.cache/imcpitch/dispersed-aircraft")
+            );
+            let other = cache_dir_from(env(&[("HOME", "/home/b")]));
+            assert_ne!(home, other, "two users share no cache");
+            let none = cache_dir_from(env(&[("USER", "carol")]));
+            assert!(none.starts_with(std::env::temp_dir()), "{none:?}");
+            assert!(none.to_string_lossy().contains("carol"), "{none:?}");
+        }
     }
 }

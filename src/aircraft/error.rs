@@ -58,6 +58,14 @@ pub enum AircraftError {
         /// The JSBSim name.
         name: &'static str,
     },
+    /// A file or directory could not be read.
+    #[error("cannot read {path}: {message}")]
+    Read {
+        /// The file or directory.
+        path: PathBuf,
+        /// Why.
+        message: String,
+    },
     /// A file could not be written.
     #[error("cannot write {path}: {message}")]
     Write {
@@ -72,4 +80,26 @@ pub enum AircraftError {
     /// From the linear toolbox.
     #[error(transparent)]
     Lti(#[from] crate::lti::LtiError),
+}
+
+impl AircraftError {
+    /// Whether this is a fault of the environment (the aircraft files are
+    /// missing, unreadable or do not load; a file cannot be written) rather
+    /// than of the flight asked for (a trim that does not converge, a speed
+    /// outside the envelope): a campaign stops on it instead of recording a
+    /// failed run.
+    pub fn is_environment_fault(&self) -> bool {
+        match self {
+            AircraftError::Load { .. }
+            | AircraftError::Read { .. }
+            | AircraftError::Write { .. } => true,
+            AircraftError::Fdm(e) => matches!(
+                e,
+                crate::fdm::FdmError::Open { .. }
+                    | crate::fdm::FdmError::ModelLoad { .. }
+                    | crate::fdm::FdmError::InitialConditions { .. }
+            ),
+            _ => false,
+        }
+    }
 }

@@ -19,6 +19,7 @@
 //!   of a hypothesis (none for `identified`, the all-pass for `physical`).
 //! - [`MassDispersion`] / [`load_dispersed`]: mass, `Iyy` and CG
 //!   dispersions as a dispersed copy of the aircraft files ([`dispersion`]).
+//! - [`files_sha256`]: the content hash of a model's files ([`files`]).
 //! - [`matching`]: the derivation of the coefficients; [`refine`]: its
 //!   correction on the full linearisation; [`xml`]: the file writer.
 //! - [`NOMINAL_SPEED_M_S`], [`ENVELOPE_M_S`], [`check_speed`].
@@ -50,6 +51,7 @@
 
 pub mod dispersion;
 mod error;
+pub mod files;
 pub mod geometry;
 mod linear;
 pub mod matching;
@@ -64,6 +66,7 @@ use serde::Serialize;
 
 pub use dispersion::{load_dispersed, MassDispersion, MassProperties};
 pub use error::AircraftError;
+pub use files::files_sha256;
 pub use linear::{linearize_pitch, PitchModel};
 pub use trim::{
     trim, trim_with, TrimMethod, TrimOptions, TrimPoint, IC_ZERO_PROPERTIES,

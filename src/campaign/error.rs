@@ -15,6 +15,14 @@ pub enum CampaignError {
         /// The TOML/serde message (names the unknown or mistyped field).
         message: String,
     },
+    /// The spec file cannot be read (missing, too large, not UTF-8).
+    #[error("campaign spec {file}: {message}")]
+    SpecFile {
+        /// The spec file.
+        file: String,
+        /// What is wrong.
+        message: String,
+    },
     /// A field of the spec has an invalid value.
     #[error("invalid campaign spec {file}: field `{field}`: {message}")]
     Spec {
@@ -59,6 +67,43 @@ pub enum CampaignError {
         /// Runs written in this session before the abort.
         done: usize,
     },
+    /// Another process holds the output folder's lock.
+    #[error("{}: the output folder is in use by {holder}; refusing a second writer (wait for it, or stop it first)", path.display())]
+    Locked {
+        /// The lock file.
+        path: PathBuf,
+        /// Who holds it.
+        holder: String,
+    },
+    /// The output folder's lock file cannot be created or locked.
+    #[error("{}: {message}", path.display())]
+    Lock {
+        /// The lock file.
+        path: PathBuf,
+        /// What failed.
+        message: String,
+    },
+    /// A fault of the environment (missing or unreadable aircraft files, an
+    /// unwritable cache, permissions, a full disk): the campaign stopped
+    /// with the affected runs left undone, to be flown by `--resume` once
+    /// the fault is fixed. Never recorded as a failed flight.
+    #[error("{}", environment_message(*run, fault))]
+    Environment {
+        /// The run that met it (`None`: before any run, e.g. while hashing
+        /// the aircraft files).
+        run: Option<u64>,
+        /// The fault.
+        fault: EnvironmentFault,
+    },
+    /// `--threads` is zero or beyond [`super::exec::MAX_THREADS_PER_CORE`]
+    /// per core.
+    #[error("--threads {requested}: {message}")]
+    Threads {
+        /// Requested threads.
+        requested: usize,
+        /// Why it is refused.
+        message: String,
+    },
     /// The rayon thread pool could not be built.
     #[error("cannot build a thread pool of {threads} threads: {message}")]
     ThreadPool {
@@ -73,4 +118,33 @@ pub enum CampaignError {
     /// A report writer failed.
     #[error(transparent)]
     Report(#[from] crate::report::ReportError),
+}
+
+/// A fault of the environment met by an evaluator (see
+/// [`CampaignError::Environment`]), as opposed to a failure of the flight,
+/// which is a row with `status = failed`.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{message}")]
+pub struct EnvironmentFault {
+    /// What failed, naming the file or directory.
+    pub message: String,
+}
+
+impl EnvironmentFault {
+    /// A fault with its message.
+    pub fn new(message: impl Into<String>) -> Self {
+        Self {
+            message: message.into(),
+        }
+    }
+}
+
+fn environment_message(run: Option<u64>, fault: &EnvironmentFault) -> String {
+    let at = run.map_or_else(
+        || "before the first run".to_string(),
+        |i| format!("in run {i}"),
+    );
+    format!(
+        "environment fault {at}: {fault}; the campaign stopped and the runs not yet recorded are left undone (not failed): fix the fault and continue with --resume"
+    )
 }

@@ -2,15 +2,42 @@
 //! as they finish, resume, shards, and the final CSV ordered by run index.
 //!
 //! # Files in the output folder
-//! - `manifest.json`: campaign name, spec fingerprint, evaluator, shard,
-//!   run count, `complete`. Resume and merge refuse a folder whose manifest
-//!   belongs to another spec.
+//! - `campaign.lock`: the writer lock ([`super::lock`]), held by a campaign
+//!   or a merge from before it reads the folder until it returns; a second
+//!   writer is refused.
+//! - `manifest.json`: campaign name, fingerprint (of the spec *and* the
+//!   [`Provenance`]: program version, JSBSim version, SHA-256 of the
+//!   aircraft files), evaluator, shard, run count, `complete`. Resume and
+//!   merge refuse a folder whose manifest belongs to another spec or another
+//!   provenance, naming what differs.
 //! - `spec.toml`: the spec as given (merge re-reads it).
 //! - `runs.partial.csv`: rows in completion order while the campaign runs
 //!   (a row is committed when its newline is written; a torn last row left
 //!   by a crash is dropped on resume).
-//! - `runs.csv`: written atomically at the end, sorted by `index`; the
-//!   partial file is then removed.
+//! - `runs.csv`: written atomically at the end, sorted by `index`, with its
+//!   header even when a shard holds no run; the partial file is then
+//!   removed.
+//!
+//! # Resume
+//! `--resume` continues from the union of what is durably recorded: the
+//! rows of `runs.csv` (if a previous session finished) and those of
+//! `runs.partial.csv`. Every recorded row must be a run of this plan with
+//! this plan's seed and parameters (a row of another spec is refused, with
+//! or without a manifest); a run recorded twice must have been recorded
+//! identically. A fresh start (no `--resume`) removes an old `runs.csv`
+//! first, so that a later resume never mixes it in.
+//!
+//! # Faults
+//! A failed flight is a row. A fault of the environment
+//! ([`super::EnvironmentFault`] from the evaluator, or a write error of the
+//! CSV) starts no further run, keeps the rows completed so far, and returns
+//! [`CampaignError::Environment`] (a non-zero exit): the runs it hit stay
+//! undone for `--resume`.
+//!
+//! # Size checks before anything is written
+//! The spec's run count is bounded arithmetically by its validation
+//! ([`super::spec::MAX_RUNS`]); `--threads` by [`MAX_THREADS_PER_CORE`]
+//! times the cores; the thread pool is built before the folder is touched.
 //!
 //! # Determinism
 //! A row depends only on the spec and the run index (the plan and the
@@ -19,7 +46,7 @@
 //! `runs.csv` is byte-identical for any thread count, any interruption and
 //! resume, and any sharding followed by `merge`.
 
-use std::collections::BTreeSet;
+use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
@@ -31,12 +58,16 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use super::lock::FolderLock;
 use super::plan::{expand, RunParams};
+use super::provenance::Provenance;
 use super::record::{RunEvaluator, RunOutcome, RunRecord};
-use super::spec::CampaignSpec;
+use super::spec::{fnv1a, read_spec_file, CampaignSpec};
 use super::CampaignError;
-use crate::report::{write_atomic, write_csv_atomic, write_json_atomic, CsvAppender};
-
+use crate::report::{
+    create_output_dir, remove_stale_temp_files, write_atomic, write_csv_atomic_with_header,
+    write_json_atomic, CsvAppender, ReportError,
+};
 /// Name of the streaming CSV.
 pub const PARTIAL_CSV: &str = "runs.partial.csv";
 /// Name of the final, index-ordered CSV.
@@ -90,10 +121,45 @@ impl FromStr for Shard {
     }
 }
 
+/// Worker threads allowed per core (`--threads` beyond this multiple of
+/// [`std::thread::available_parallelism`] is refused): a run is CPU-bound,
+/// so more threads than cores only add memory (a JSBSim executive and a
+/// stack each) and switching; 4x leaves room for hyper-threads and I/O.
+pub const MAX_THREADS_PER_CORE: usize = 4;
+
+/// The worker-thread count for `--threads` (`None`: one per core), checked
+/// arithmetically before any thread is started.
+///
+/// # Errors
+/// [`CampaignError::Threads`] for 0 or more than [`MAX_THREADS_PER_CORE`]
+/// per core.
+pub fn thread_count(requested: Option<usize>) -> Result<usize, CampaignError> {
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+    let Some(n) = requested else {
+        return Ok(cores);
+    };
+    let max = cores.saturating_mul(MAX_THREADS_PER_CORE);
+    if n == 0 {
+        return Err(CampaignError::Threads {
+            requested: n,
+            message: "must be at least 1".into(),
+        });
+    }
+    if n > max {
+        return Err(CampaignError::Threads {
+            requested: n,
+            message: format!(
+                "at most {max} ({MAX_THREADS_PER_CORE} per core, {cores} cores available to this process)"
+            ),
+        });
+    }
+    Ok(n)
+}
+
 /// How to execute a campaign.
 #[derive(Debug, Clone, Default)]
 pub struct ExecOptions {
-    /// Worker threads (`None`: rayon's default, one per core).
+    /// Worker threads (`None`: one per core; see [`thread_count`]).
     pub threads: Option<usize>,
     /// Run only this shard.
     pub shard: Option<Shard>,
@@ -111,8 +177,16 @@ pub struct ExecOptions {
 pub struct Manifest {
     /// Campaign name.
     pub name: String,
-    /// Spec fingerprint (hex).
+    /// Fingerprint (hex) of the spec and the provenance together: folders
+    /// of one campaign, flown by one program on one set of aircraft files,
+    /// have equal fingerprints.
     pub fingerprint: String,
+    /// Fingerprint (hex) of the parsed spec alone.
+    #[serde(default)]
+    pub spec_fingerprint: String,
+    /// Program, JSBSim and aircraft files the rows were computed with.
+    #[serde(default)]
+    pub provenance: Provenance,
     /// Evaluator name.
     pub evaluator: String,
     /// Runs of the whole campaign.
@@ -126,16 +200,55 @@ pub struct Manifest {
 }
 
 impl Manifest {
-    fn for_spec(spec: &CampaignSpec, evaluator: &str, shard: Option<Shard>, runs: u64) -> Self {
+    fn for_spec(
+        spec: &CampaignSpec,
+        evaluator: &str,
+        provenance: Provenance,
+        shard: Option<Shard>,
+        runs: u64,
+    ) -> Self {
+        let spec_fp = spec.fingerprint();
+        let mut bytes = spec_fp.to_le_bytes().to_vec();
+        bytes.extend_from_slice(&provenance.fingerprint_bytes());
         Self {
             name: spec.name.clone(),
-            fingerprint: format!("{:016x}", spec.fingerprint()),
+            fingerprint: format!("{:016x}", fnv1a(&bytes)),
+            spec_fingerprint: format!("{spec_fp:016x}"),
+            provenance,
             evaluator: evaluator.to_string(),
             total_runs: spec.total_runs() as u64,
             shard,
             runs,
             complete: false,
         }
+    }
+
+    /// Why the rows of a folder with manifest `other` cannot be mixed with
+    /// rows of this one (another spec, evaluator or provenance), or `None`.
+    /// Shards are not compared (merge mixes shards on purpose).
+    pub fn mismatch(&self, other: &Manifest) -> Option<String> {
+        if self.spec_fingerprint != other.spec_fingerprint || self.name != other.name {
+            return Some(format!(
+                "campaign {:?} (spec {}) vs {:?} (spec {})",
+                self.name, self.spec_fingerprint, other.name, other.spec_fingerprint
+            ));
+        }
+        if self.evaluator != other.evaluator {
+            return Some(format!(
+                "evaluator {} vs {}",
+                self.evaluator, other.evaluator
+            ));
+        }
+        if let Some(d) = self.provenance.difference(&other.provenance) {
+            return Some(d);
+        }
+        if self.fingerprint != other.fingerprint || self.total_runs != other.total_runs {
+            return Some(format!(
+                "fingerprint {} vs {}",
+                self.fingerprint, other.fingerprint
+            ));
+        }
+        None
     }
 
     /// Reads `dir/manifest.json` (`None` if absent).
@@ -175,6 +288,11 @@ pub struct ExecOutcome {
     pub threads: usize,
     /// The final CSV.
     pub csv: PathBuf,
+    /// The folder's lock, held until this outcome is dropped: write the
+    /// reports into the folder before dropping it. Its
+    /// [`FolderLock::stale`] is the record of a previous writer that died
+    /// holding it (for a warning).
+    pub lock: FolderLock,
 }
 
 fn progress_bar(len: u64, pos: u64, enabled: bool) -> ProgressBar {
@@ -192,16 +310,121 @@ fn progress_bar(len: u64, pos: u64, enabled: bool) -> ProgressBar {
     bar
 }
 
+/// The provenance from the evaluator, a fault of it being an environment
+/// fault before the first run.
+fn provenance_of<E: RunEvaluator>(evaluator: &E) -> Result<Provenance, CampaignError> {
+    evaluator
+        .provenance()
+        .map_err(|fault| CampaignError::Environment { run: None, fault })
+}
+
+/// Reads the rows of a CSV written by this module, read-only.
+fn read_rows(path: &Path) -> Result<Vec<RunRecord>, CampaignError> {
+    let csv_err = |source| ReportError::Csv {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut rdr = csv::Reader::from_path(path).map_err(csv_err)?;
+    let mut rows = Vec::new();
+    for r in rdr.deserialize::<RunRecord>() {
+        rows.push(r.map_err(csv_err)?);
+    }
+    Ok(rows)
+}
+
+/// The first parameter in which a recorded row differs from the plan's
+/// run, as `field: recorded X, planned Y`.
+fn plan_difference(recorded: &RunParams, planned: &RunParams) -> Option<String> {
+    if recorded == planned {
+        return None;
+    }
+    let (Ok(serde_json::Value::Object(a)), Ok(serde_json::Value::Object(b))) = (
+        serde_json::to_value(recorded),
+        serde_json::to_value(planned),
+    ) else {
+        return Some("parameters differ".into());
+    };
+    a.iter()
+        .find(|(k, v)| b.get(*k) != Some(*v))
+        .map(|(k, v)| {
+            format!(
+                "{k} is {v} in the file, {} in the plan",
+                b.get(k)
+                    .map_or_else(|| "absent".into(), ToString::to_string)
+            )
+        })
+        .or_else(|| Some("parameters differ".into()))
+}
+
+/// A row's CSV bytes, to compare two recordings of one run (NaN-safe).
+fn row_bytes(r: &RunRecord) -> Vec<u8> {
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::new());
+    let _ = w.serialize(r);
+    w.into_inner().unwrap_or_default()
+}
+
+/// Adds the rows of `file` to `done`, checking each against the plan and
+/// against an earlier recording of the same run.
+fn add_recorded(
+    done: &mut BTreeMap<u64, RunRecord>,
+    rows: Vec<RunRecord>,
+    file: &Path,
+    plan: &BTreeMap<u64, &RunParams>,
+) -> Result<(), CampaignError> {
+    let mismatch = |message: String| CampaignError::Mismatch {
+        path: file.to_path_buf(),
+        message,
+    };
+    for r in rows {
+        let Some(planned) = plan.get(&r.index) else {
+            return Err(mismatch(format!(
+                "holds run {}, which is not in this plan: rows of another campaign or shard, refusing to mix",
+                r.index
+            )));
+        };
+        if let Some(d) = plan_difference(&r.params(), planned) {
+            return Err(mismatch(format!(
+                "the row of run {}: {d}: rows of another campaign, refusing to mix",
+                r.index
+            )));
+        }
+        match done.get(&r.index) {
+            Some(prev) if row_bytes(prev) != row_bytes(&r) => {
+                return Err(mismatch(format!(
+                    "run {} is recorded twice with different results: refusing to mix",
+                    r.index
+                )));
+            }
+            Some(_) => {}
+            None => {
+                done.insert(r.index, r);
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Runs (or resumes) a campaign into `out_dir`. The spec must have been
 /// validated ([`CampaignSpec::from_toml`]); the evaluator's [`check`] is run
 /// here before anything is written.
 ///
+/// Order: evaluator check, thread count, thread pool, provenance (reads
+/// the aircraft files), then the folder: created, locked, stale temporary
+/// files removed, recorded rows read (resume) or an old `runs.csv` removed
+/// (fresh start), manifest written, runs flown.
+///
 /// [`check`]: RunEvaluator::check
 ///
 /// # Errors
-/// [`CampaignError::Unsupported`] from the evaluator check (nothing written),
-/// [`CampaignError::Mismatch`] when resuming a folder of another campaign,
-/// [`CampaignError::Aborted`] when the abort hook fired, report errors.
+/// [`CampaignError::Unsupported`] from the evaluator check and
+/// [`CampaignError::Threads`] (nothing written); [`CampaignError::Locked`]
+/// when another writer holds the folder; [`CampaignError::Mismatch`] when
+/// resuming a folder of another campaign or provenance, or when recorded
+/// rows do not match the plan; [`CampaignError::Environment`] when the
+/// evaluator met a fault of the environment (runs left undone);
+/// [`CampaignError::Aborted`] when the abort hook fired; report errors.
 pub fn run_campaign<E: RunEvaluator>(
     spec: &CampaignSpec,
     spec_text: &str,
@@ -211,74 +434,21 @@ pub fn run_campaign<E: RunEvaluator>(
     opts: &ExecOptions,
 ) -> Result<ExecOutcome, CampaignError> {
     evaluator.check(spec, file)?;
-    let plan: Vec<RunParams> = expand(spec)
+    let threads = thread_count(opts.threads)?;
+    let full = expand(spec);
+    let template = full
+        .first()
+        .map(|p| RunRecord::new(p, RunOutcome::default()))
+        .ok_or_else(|| CampaignError::Spec {
+            file: file.to_string(),
+            field: "dispersions".into(),
+            message: "the campaign expands to no run".into(),
+        })?;
+    let plan: Vec<RunParams> = full
         .into_iter()
         .filter(|p| opts.shard.is_none_or(|s| s.contains(p.index)))
         .collect();
-    let mut manifest = Manifest::for_spec(spec, evaluator.name(), opts.shard, plan.len() as u64);
-    let partial = out_dir.join(PARTIAL_CSV);
-    let final_csv = out_dir.join(FINAL_CSV);
-
-    let (appender, mut records) = if opts.resume {
-        if let Some(old) = Manifest::read(out_dir)? {
-            if old.fingerprint != manifest.fingerprint
-                || old.evaluator != manifest.evaluator
-                || old.shard != manifest.shard
-            {
-                return Err(CampaignError::Mismatch {
-                    path: out_dir.join(MANIFEST),
-                    message: format!(
-                        "holds campaign {:?} (spec {}, evaluator {}, shard {}); this is {:?} (spec {}, evaluator {}, shard {}): refusing to resume",
-                        old.name, old.fingerprint, old.evaluator, shard_label(old.shard),
-                        manifest.name, manifest.fingerprint, manifest.evaluator, shard_label(manifest.shard)
-                    ),
-                });
-            }
-        }
-        let mut done: Vec<RunRecord> = Vec::new();
-        if final_csv.exists() && !partial.exists() {
-            // A finished folder: its final rows count as done.
-            let (_, rows) = CsvAppender::open_resume::<RunRecord>(&final_csv)?;
-            done = rows;
-        }
-        let (app, rows) = CsvAppender::open_resume::<RunRecord>(&partial)?;
-        if !done.is_empty() {
-            // Re-stream them into the (new, empty) partial file so that a
-            // crash now still finds them.
-            let mut app = app;
-            for r in &done {
-                app.append(r)?;
-            }
-            (app, done)
-        } else {
-            (app, rows)
-        }
-    } else {
-        (CsvAppender::create(&partial)?, Vec::new())
-    };
-    write_json_atomic(out_dir.join(MANIFEST), &manifest)?;
-    write_atomic(out_dir.join(SPEC_COPY), spec_text.as_bytes())?;
-
-    // Which runs are done: each must be a run of this plan, once.
-    let planned: BTreeSet<u64> = plan.iter().map(|p| p.index).collect();
-    let mut done = BTreeSet::new();
-    for r in &records {
-        if !planned.contains(&r.index) || !done.insert(r.index) {
-            return Err(CampaignError::Mismatch {
-                path: partial.clone(),
-                message: format!(
-                    "row for run {} is not expected here (duplicate or outside the plan)",
-                    r.index
-                ),
-            });
-        }
-    }
-    let todo: Vec<&RunParams> = plan.iter().filter(|p| !done.contains(&p.index)).collect();
-
-    let threads = opts
-        .threads
-        .unwrap_or_else(rayon::current_num_threads)
-        .max(1);
+    let threads = threads.min(plan.len()).max(1);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .thread_name(|i| format!("campaign-{i}"))
@@ -287,16 +457,94 @@ pub fn run_campaign<E: RunEvaluator>(
             threads,
             message: e.to_string(),
         })?;
-    let bar = progress_bar(plan.len() as u64, done.len() as u64, opts.progress);
+    let provenance = provenance_of(evaluator)?;
+    let mut manifest = Manifest::for_spec(
+        spec,
+        evaluator.name(),
+        provenance,
+        opts.shard,
+        plan.len() as u64,
+    );
+
+    create_output_dir(out_dir)?;
+    let lock = FolderLock::acquire(out_dir, "campaign")?;
+    remove_stale_temp_files(out_dir)?;
+    let partial = out_dir.join(PARTIAL_CSV);
+    let final_csv = out_dir.join(FINAL_CSV);
+    let by_index: BTreeMap<u64, &RunParams> = plan.iter().map(|p| (p.index, p)).collect();
+
+    let (appender, mut records) = if opts.resume {
+        if let Some(old) = Manifest::read(out_dir)? {
+            let differs = manifest
+                .mismatch(&old)
+                .or_else(|| (old.shard != manifest.shard).then(|| "another shard".to_string()));
+            if let Some(d) = differs {
+                return Err(CampaignError::Mismatch {
+                    path: out_dir.join(MANIFEST),
+                    message: format!(
+                        "holds campaign {:?} (shard {}), this is {:?} (shard {}): {d}: refusing to resume",
+                        old.name,
+                        shard_label(old.shard),
+                        manifest.name,
+                        shard_label(manifest.shard)
+                    ),
+                });
+            }
+        }
+        // The union of what is durably recorded: a finished runs.csv and
+        // the partial rows (any of them may be missing or short).
+        let mut done = BTreeMap::new();
+        if final_csv.exists() {
+            add_recorded(&mut done, read_rows(&final_csv)?, &final_csv, &by_index)?;
+        }
+        let (app, rows) = CsvAppender::open_resume::<RunRecord>(&partial)?;
+        add_recorded(&mut done, rows, &partial, &by_index)?;
+        (app, done.into_values().collect::<Vec<_>>())
+    } else {
+        // A fresh start: an old result must not be mixed in by a later
+        // resume of this campaign.
+        match std::fs::remove_file(&final_csv) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(source) => {
+                return Err(ReportError::Io {
+                    op: "remove the old",
+                    path: final_csv,
+                    source,
+                }
+                .into())
+            }
+        }
+        (CsvAppender::create(&partial)?, Vec::new())
+    };
+    write_json_atomic(out_dir.join(MANIFEST), &manifest)?;
+    write_atomic(out_dir.join(SPEC_COPY), spec_text.as_bytes())?;
+
+    let todo: Vec<&RunParams> = {
+        let recorded: std::collections::BTreeSet<u64> = records.iter().map(|r| r.index).collect();
+        plan.iter()
+            .filter(|p| !recorded.contains(&p.index))
+            .collect()
+    };
+    let bar = progress_bar(plan.len() as u64, records.len() as u64, opts.progress);
     let appender = Mutex::new((appender, Vec::<RunRecord>::with_capacity(todo.len())));
-    let stop = AtomicBool::new(false);
+    // `halt`: start no further run (a fault); `killed`: also drop rows in
+    // flight (the abort hook imitates a kill).
+    let halt = AtomicBool::new(false);
+    let killed = AtomicBool::new(false);
     let written = AtomicUsize::new(0);
     let first_error: Mutex<Option<CampaignError>> = Mutex::new(None);
+    let keep_first = |e: CampaignError| {
+        halt.store(true, Ordering::Release);
+        if let Ok(mut fe) = first_error.lock() {
+            fe.get_or_insert(e);
+        }
+    };
     let t0 = std::time::Instant::now();
 
     pool.install(|| {
         todo.par_iter().with_max_len(1).for_each(|p| {
-            if stop.load(Ordering::Acquire) {
+            if halt.load(Ordering::Acquire) {
                 return;
             }
             let outcome =
@@ -306,46 +554,66 @@ pub fn run_campaign<E: RunEvaluator>(
                         .map(|s| s.to_string())
                         .or_else(|| panic.downcast_ref::<String>().cloned())
                         .unwrap_or_else(|| "unknown panic".into());
-                    RunOutcome::failed(format!("panic in evaluator: {msg}"))
+                    Ok(RunOutcome::failed(format!("panic in evaluator: {msg}")))
                 });
+            let outcome = match outcome {
+                Ok(o) => o,
+                Err(fault) => {
+                    keep_first(CampaignError::Environment {
+                        run: Some(p.index),
+                        fault,
+                    });
+                    return;
+                }
+            };
             let record = RunRecord::new(p, outcome);
             let mut guard = match appender.lock() {
                 Ok(g) => g,
                 Err(poisoned) => poisoned.into_inner(),
             };
-            if stop.load(Ordering::Acquire) {
+            if killed.load(Ordering::Acquire) {
                 return; // killed: in-flight rows are lost, as in a crash
             }
             if let Err(e) = guard.0.append(&record) {
-                stop.store(true, Ordering::Release);
-                if let Ok(mut fe) = first_error.lock() {
-                    fe.get_or_insert(e.into());
-                }
+                keep_first(e.into());
                 return;
             }
             guard.1.push(record);
             let n = written.fetch_add(1, Ordering::AcqRel) + 1;
             bar.inc(1);
             if opts.abort_after.is_some_and(|a| n >= a) {
-                stop.store(true, Ordering::Release);
+                killed.store(true, Ordering::Release);
+                halt.store(true, Ordering::Release);
             }
         });
     });
     bar.finish_and_clear();
     let wall_s = t0.elapsed().as_secs_f64();
+    let (mut appender, new_rows) = appender.into_inner().unwrap_or_else(|p| p.into_inner());
+    let synced = appender.sync();
     if let Some(e) = first_error.into_inner().ok().flatten() {
         return Err(e);
     }
-    let (mut appender, new_rows) = appender.into_inner().unwrap_or_else(|p| p.into_inner());
-    appender.sync()?;
+    synced?;
     let computed = new_rows.len();
-    if stop.load(Ordering::Acquire) && records.len() + computed < plan.len() {
+    if killed.load(Ordering::Acquire) && records.len() + computed < plan.len() {
         return Err(CampaignError::Aborted { done: computed });
     }
     drop(appender);
+    // Inputs that changed while the runs were flown (match-aircraft
+    // rewriting aircraft/ in place) would leave rows of two aircraft.
+    let now = provenance_of(evaluator)?;
+    if let Some(d) = manifest.provenance.difference(&now) {
+        return Err(CampaignError::Mismatch {
+            path: out_dir.join(MANIFEST),
+            message: format!(
+                "the inputs changed while the campaign ran (recorded at the start vs now: {d}): its rows may mix them; run it again without --resume"
+            ),
+        });
+    }
     records.extend(new_rows);
     records.sort_by_key(|r| r.index);
-    write_csv_atomic(&final_csv, &records)?;
+    write_csv_atomic_with_header(&final_csv, &records, &template)?;
     let _ = std::fs::remove_file(&partial);
     manifest.complete = true;
     write_json_atomic(out_dir.join(MANIFEST), &manifest)?;
@@ -355,6 +623,7 @@ pub fn run_campaign<E: RunEvaluator>(
         wall_s,
         threads,
         csv: final_csv,
+        lock,
     })
 }
 
@@ -374,18 +643,7 @@ pub fn read_finished(dir: &Path) -> Result<(Manifest, Vec<RunRecord>), CampaignE
         });
     }
     let path = dir.join(FINAL_CSV);
-    let mut rdr =
-        csv::Reader::from_path(&path).map_err(|source| crate::report::ReportError::Csv {
-            path: path.clone(),
-            source,
-        })?;
-    let mut rows = Vec::new();
-    for r in rdr.deserialize::<RunRecord>() {
-        rows.push(r.map_err(|source| crate::report::ReportError::Csv {
-            path: path.clone(),
-            source,
-        })?);
-    }
+    let rows = read_rows(&path)?;
     if rows.len() as u64 != manifest.runs {
         return Err(CampaignError::Mismatch {
             path,
@@ -399,36 +657,70 @@ pub fn read_finished(dir: &Path) -> Result<(Manifest, Vec<RunRecord>), CampaignE
     Ok((manifest, rows))
 }
 
+/// A path made absolute and free of `.`/`..`/symlinks as far as it exists
+/// (the missing tail is appended), to compare output and input folders.
+fn resolved(path: &Path) -> PathBuf {
+    if let Ok(p) = std::fs::canonicalize(path) {
+        return p;
+    }
+    match (path.parent(), path.file_name()) {
+        (Some(parent), Some(name)) => {
+            let parent = if parent.as_os_str().is_empty() {
+                Path::new(".")
+            } else {
+                parent
+            };
+            resolved(parent).join(name)
+        }
+        _ => path.to_path_buf(),
+    }
+}
+
+/// A merged campaign.
+#[derive(Debug)]
+pub struct MergeOutcome {
+    /// The campaign's spec text (from the first shard's copy).
+    pub spec_text: String,
+    /// Every run, ordered by index.
+    pub records: Vec<RunRecord>,
+    /// The output folder's lock, held until this outcome is dropped (write
+    /// the reports before).
+    pub lock: FolderLock,
+}
+
 /// Merges finished shard folders into `out_dir`: checks they are shards of
-/// one campaign (same fingerprint and evaluator, same N, every k exactly
-/// once), that together they hold every run exactly once, and writes the
-/// index-ordered `runs.csv`, the manifest and the spec copy.
+/// one campaign (same fingerprint, evaluator and provenance, same N, every
+/// k exactly once), that together they hold every run exactly once, and
+/// writes the index-ordered `runs.csv`, the manifest and the spec copy,
+/// holding `out_dir`'s lock.
 ///
 /// # Errors
-/// [`CampaignError::Merge`] / [`CampaignError::Mismatch`] naming the problem.
-pub fn merge_shards(
-    dirs: &[PathBuf],
-    out_dir: &Path,
-) -> Result<(String, Vec<RunRecord>), CampaignError> {
+/// [`CampaignError::Merge`] / [`CampaignError::Mismatch`] naming the problem
+/// (`out_dir` one of the shard folders included); [`CampaignError::Locked`].
+pub fn merge_shards(dirs: &[PathBuf], out_dir: &Path) -> Result<MergeOutcome, CampaignError> {
     if dirs.is_empty() {
         return Err(CampaignError::Merge("no shard folders given".into()));
     }
+    let out_resolved = resolved(out_dir);
+    if let Some(d) = dirs.iter().find(|d| resolved(d) == out_resolved) {
+        return Err(CampaignError::Merge(format!(
+            "--out {} is one of the shard folders ({}): merging would overwrite its rows; choose another folder",
+            out_dir.display(),
+            d.display()
+        )));
+    }
     let mut first: Option<Manifest> = None;
-    let mut ks = BTreeSet::new();
+    let mut ks = std::collections::BTreeSet::new();
     let mut all = Vec::new();
     for d in dirs {
         let (m, rows) = read_finished(d)?;
         let shard = m.shard.unwrap_or(Shard { k: 0, n: 1 });
         if let Some(f) = &first {
-            if f.fingerprint != m.fingerprint || f.evaluator != m.evaluator {
+            if let Some(diff) = f.mismatch(&m) {
                 return Err(CampaignError::Merge(format!(
-                    "{} is campaign {:?} (spec {}), {} is {:?} (spec {})",
-                    d.display(),
-                    m.name,
-                    m.fingerprint,
+                    "{} and {} are not shards of one campaign flown with the same inputs: {diff} (refusing to mix)",
                     dirs[0].display(),
-                    f.name,
-                    f.fingerprint
+                    d.display(),
                 )));
             }
             if f.shard.unwrap_or(Shard { k: 0, n: 1 }).n != shard.n {
@@ -488,12 +780,16 @@ pub fn merge_shards(
             first.total_runs
         )));
     }
-    let spec_text =
-        std::fs::read_to_string(dirs[0].join(SPEC_COPY)).map_err(|e| CampaignError::Mismatch {
-            path: dirs[0].join(SPEC_COPY),
-            message: format!("cannot read the spec copy: {e}"),
-        })?;
-    write_csv_atomic(out_dir.join(FINAL_CSV), &all)?;
+    let spec_text = read_spec_file(&dirs[0].join(SPEC_COPY))?;
+    create_output_dir(out_dir)?;
+    let lock = FolderLock::acquire(out_dir, "merge")?;
+    remove_stale_temp_files(out_dir)?;
+    let template = all
+        .first()
+        .cloned()
+        .ok_or_else(|| CampaignError::Merge("the shards hold no run".into()))?;
+    write_csv_atomic_with_header(out_dir.join(FINAL_CSV), &all, &template)?;
+    let _ = std::fs::remove_file(out_dir.join(PARTIAL_CSV));
     write_atomic(out_dir.join(SPEC_COPY), spec_text.as_bytes())?;
     let manifest = Manifest {
         shard: None,
@@ -502,5 +798,9 @@ pub fn merge_shards(
         ..first
     };
     write_json_atomic(out_dir.join(MANIFEST), &manifest)?;
-    Ok((spec_text, all))
+    Ok(MergeOutcome {
+        spec_text,
+        records: all,
+        lock,
+    })
 }

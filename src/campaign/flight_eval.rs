@@ -79,11 +79,12 @@
 use num_complex::Complex64;
 
 use super::plan::RunParams;
+use super::provenance::Provenance;
 use super::record::{Margins, RunEvaluator, RunOutcome};
 use super::spec::{
     CampaignSpec, FlightSpec, MarginSpec, PlantName, ScenarioName, SchemeName, ThrottleName,
 };
-use super::CampaignError;
+use super::{CampaignError, EnvironmentFault};
 use crate::aircraft::{self, MassDispersion, PlantHypothesis};
 use crate::autopilot::{ActuatorConfig, Autopilot, AutopilotConfig, SensorConfig};
 use crate::design::linear::{table2_metrics, Table2Window, TABLE2_BAND};
@@ -124,6 +125,32 @@ pub struct FlightEvaluator {
     designs: Vec<(SchemeName, SchemeDesign)>,
     flight: FlightSpec,
     margins: MarginSpec,
+    /// The JSBSim hypotheses the spec flies (their files are the
+    /// provenance).
+    hypotheses: Vec<PlantHypothesis>,
+}
+
+/// Why a run could not be completed: a failure of the flight (a row with
+/// `status = failed`) or a fault of the environment (the campaign stops).
+#[derive(Debug)]
+enum RunError {
+    Flight(String),
+    Environment(EnvironmentFault),
+}
+
+impl From<String> for RunError {
+    fn from(s: String) -> Self {
+        RunError::Flight(s)
+    }
+}
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RunError::Flight(s) => f.write_str(s),
+            RunError::Environment(e) => e.fmt(f),
+        }
+    }
 }
 
 fn to_scheme(s: SchemeName) -> Scheme {
@@ -502,11 +529,19 @@ impl FlightEvaluator {
                     .map_err(|e| CampaignError::Setup(format!("design of {}: {e}", s.id())))
             })
             .collect::<Result<Vec<_>, _>>()?;
+        let mut hypotheses: Vec<PlantHypothesis> = spec
+            .plants
+            .iter()
+            .filter_map(|&p| plant_hypothesis(p))
+            .collect();
+        hypotheses.sort_by_key(|h| h.model_name());
+        hypotheses.dedup();
         Ok(Self {
             qd,
             designs,
             flight: spec.flight.clone(),
             margins: spec.margins.clone(),
+            hypotheses,
         })
     }
 
@@ -519,7 +554,7 @@ impl FlightEvaluator {
     }
 
     /// The plant of a run and its linearisation (the linear plant is its own).
-    fn plant(&self, p: &RunParams) -> Result<(Box<dyn Plant>, TransferFunction), String> {
+    fn plant(&self, p: &RunParams) -> Result<(Box<dyn Plant>, TransferFunction), RunError> {
         match p.plant {
             PlantName::Linear => {
                 let plant = LinearPlant::new(&self.qd, p.delay_s, self.dt_s())
@@ -535,7 +570,15 @@ impl FlightEvaluator {
                 let hypothesis = plant_hypothesis(p.plant).unwrap_or(PlantHypothesis::Identified);
                 let k_e = 1.0 + p.elevon_effectiveness_pct / 100.0;
                 let cfg = self.jsbsim_config(p, hypothesis);
-                let mut plant = JsbsimPlant::new(&cfg).map_err(|e| format!("JSBSim plant: {e}"))?;
+                let mut plant = JsbsimPlant::new(&cfg).map_err(|e| {
+                    let environment = matches!(&e, crate::flight::FlightError::Aircraft(a) if a.is_environment_fault());
+                    let message = format!("JSBSim plant: {e}");
+                    if environment {
+                        RunError::Environment(EnvironmentFault::new(message))
+                    } else {
+                        RunError::Flight(message)
+                    }
+                })?;
                 // FGLinearization at the plant's own trim point: q per unit
                 // elevator-cmd-norm of the full longitudinal model, times the
                 // elevon effectiveness, behind the hypothesis's command-path
@@ -639,7 +682,7 @@ impl FlightEvaluator {
         s
     }
 
-    fn run(&self, p: &RunParams) -> Result<RunOutcome, String> {
+    fn run(&self, p: &RunParams) -> Result<RunOutcome, RunError> {
         let design = self
             .design(p.scheme)
             .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
@@ -778,7 +821,7 @@ impl FlightEvaluator {
         let design = self
             .design(p.scheme)
             .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
-        let (mut plant, _) = self.plant(&p)?;
+        let (mut plant, _) = self.plant(&p).map_err(|e| e.to_string())?;
         let calm = Default::default();
         let n = (seconds / self.dt_s()).round() as u64;
         // Raw loop.
@@ -981,8 +1024,28 @@ impl RunEvaluator for FlightEvaluator {
         Self::check_spec(spec, file)
     }
 
-    fn evaluate(&self, params: &RunParams) -> RunOutcome {
-        self.run(params).unwrap_or_else(RunOutcome::failed)
+    /// JSBSim's version and the SHA-256 of the aircraft files under
+    /// [`aircraft::aircraft_root`] for the JSBSim plants of the spec (none
+    /// for a linear-only campaign).
+    fn provenance(&self) -> Result<Provenance, EnvironmentFault> {
+        if self.hypotheses.is_empty() {
+            return Ok(Provenance::program_only());
+        }
+        let sha = aircraft::files_sha256(&aircraft::aircraft_root(), &self.hypotheses)
+            .map_err(|e| EnvironmentFault::new(format!("aircraft files: {e}")))?;
+        Ok(Provenance {
+            jsbsim_version: Some(crate::fdm::jsbsim_version().to_string()),
+            aircraft_sha256: Some(sha),
+            ..Provenance::program_only()
+        })
+    }
+
+    fn evaluate(&self, params: &RunParams) -> Result<RunOutcome, EnvironmentFault> {
+        match self.run(params) {
+            Ok(o) => Ok(o),
+            Err(RunError::Flight(reason)) => Ok(RunOutcome::failed(reason)),
+            Err(RunError::Environment(fault)) => Err(fault),
+        }
     }
 }
 
@@ -1001,8 +1064,7 @@ impl FlightEvaluator {
             message,
         };
         let d = &spec.dispersions;
-        let nonzero =
-            |a: &super::spec::Axis| a.grid_values().iter().any(|v| *v != 0.0) || a.is_swept();
+        let nonzero = |a: &super::spec::Axis| axis_bounds(a) != (0.0, 0.0) || a.is_swept();
         // Mass, Iyy and CG: the JSBSim plant's ranges, checked up front on
         // the axis bounds (a bad value would otherwise fail every run).
         for (name, axis, (lo, hi)) in [

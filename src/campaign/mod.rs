@@ -9,7 +9,8 @@
 //!   plant, nonlinear margins by bisection and sine injection, linear margins.
 //! - [`record`]: one run's row and the [`RunEvaluator`] interface.
 //! - [`exec`]: rayon execution, streaming crash-safe CSV, resume, shards,
-//!   merge.
+//!   merge; [`lock`]: one writer per output folder; [`provenance`]: the
+//!   program, JSBSim and aircraft files a campaign's rows come from.
 //! - [`summary`]: percentiles, failure rate, worst runs, margin deltas, and
 //!   the plots.
 //! - [`plots`]: heat maps over speed x delay, histograms, margin scatter.
@@ -25,16 +26,23 @@
 mod error;
 pub mod exec;
 pub mod flight_eval;
+pub mod lock;
 pub mod plan;
 pub mod plots;
+pub mod provenance;
 pub mod record;
 pub mod spec;
 pub mod summary;
 
-pub use error::CampaignError;
-pub use exec::{merge_shards, run_campaign, ExecOptions, ExecOutcome, Manifest, Shard};
+pub use error::{CampaignError, EnvironmentFault};
+pub use exec::{
+    merge_shards, run_campaign, thread_count, ExecOptions, ExecOutcome, Manifest, MergeOutcome,
+    Shard,
+};
 pub use flight_eval::{FlightEvaluator, StepCost};
+pub use lock::FolderLock;
 pub use plan::{expand, run_seed, RunParams};
+pub use provenance::Provenance;
 pub use record::{Margins, RunEvaluator, RunOutcome, RunRecord};
 pub use spec::CampaignSpec;
 pub use summary::{summarize, write_reports, Summary};

@@ -1,16 +1,20 @@
 //! One run's result (one CSV row) and the evaluator interface.
 //!
-//! A run never aborts a campaign: whatever goes wrong (trim failure, JSBSim
-//! error, divergence, even a panic) becomes a row with `status = "failed"`
-//! and its reason. Undefined numbers are NaN (written `NaN`); a margin that
+//! A failed flight never aborts a campaign: whatever goes wrong with the
+//! flight (trim failure, JSBSim error, divergence, even a panic) becomes a
+//! row with `status = "failed"` and its reason. A fault of the environment
+//! (aircraft files missing, a cache that cannot be written, a full disk) is
+//! not a flight's result: the evaluator returns an [`EnvironmentFault`],
+//! the campaign stops non-zero and the run stays undone for `--resume`. Undefined numbers are NaN (written `NaN`); a margin that
 //! was searched for and not found inside the searched range is `inf`
 //! (python-control's convention for "no crossing").
 
 use serde::{Deserialize, Serialize};
 
 use super::plan::RunParams;
+use super::provenance::Provenance;
 use super::spec::{CampaignSpec, PlantName, SchemeName};
-use super::CampaignError;
+use super::{CampaignError, EnvironmentFault};
 
 /// Robustness margins of one loop, broken at the plant input.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -145,9 +149,25 @@ pub trait RunEvaluator: Sync {
         Ok(())
     }
 
-    /// Flies and measures one run. Never panics on purpose; a panic is still
-    /// caught by the executor and recorded as a failed run.
-    fn evaluate(&self, params: &RunParams) -> RunOutcome;
+    /// What besides the spec determines this evaluator's rows (JSBSim
+    /// version, aircraft files), read once when a campaign starts and again
+    /// when it ends (files changed meanwhile stop it). The default: this
+    /// program only.
+    ///
+    /// # Errors
+    /// An [`EnvironmentFault`] when the inputs cannot be read.
+    fn provenance(&self) -> Result<Provenance, EnvironmentFault> {
+        Ok(Provenance::program_only())
+    }
+
+    /// Flies and measures one run: `Ok` with the outcome of the flight
+    /// (successful or failed), `Err` for a fault of the environment (the run
+    /// could not be flown here and now). Never panics on purpose; a panic is
+    /// still caught by the executor and recorded as a failed run.
+    ///
+    /// # Errors
+    /// [`EnvironmentFault`] naming what is missing or unwritable.
+    fn evaluate(&self, params: &RunParams) -> Result<RunOutcome, EnvironmentFault>;
 }
 
 /// One CSV row: the run's parameters, then its outcome, then the deltas.
@@ -287,6 +307,31 @@ impl RunRecord {
             margin_flights: o.margin_flights,
             plant_steps: o.plant_steps,
             note: clean(&o.note),
+        }
+    }
+
+    /// The run's parameters as recorded in the row (the inverse of
+    /// [`RunRecord::new`] on the parameters).
+    pub fn params(&self) -> RunParams {
+        RunParams {
+            index: self.index,
+            seed: self.seed,
+            scheme: self.scheme,
+            plant: self.plant,
+            speed_m_s: self.speed_m_s,
+            delay_s: self.delay_s,
+            eta_rad_s: self.eta_rad_s,
+            rho_rad: self.rho_rad,
+            turbulence_severity: self.turbulence_severity,
+            turbulence_w20_m_s: self.turbulence_w20_m_s,
+            gust_m_s: self.gust_m_s,
+            mass_pct: self.mass_pct,
+            iyy_pct: self.iyy_pct,
+            cg_pct: self.cg_pct,
+            elevon_effectiveness_pct: self.elevon_effectiveness_pct,
+            noise_q_rad_s: self.noise_q_rad_s,
+            noise_theta_rad: self.noise_theta_rad,
+            rate_limit_per_s: self.rate_limit_per_s,
         }
     }
 

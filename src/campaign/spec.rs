@@ -82,7 +82,19 @@ impl Axis {
         }
     }
 
-    /// The grid values (grid sampling): ends included, evenly spaced.
+    /// Number of grid values ([`Self::grid_values`]'s length), computed
+    /// without building the grid: a typo such as `points = 4294967296` is
+    /// refused by the run cap before anything is allocated.
+    pub fn grid_len(&self) -> usize {
+        match self {
+            Axis::Fixed(_) => 1,
+            Axis::Values(v) => v.len(),
+            Axis::Range { points, .. } => points.unwrap_or(1).max(1),
+        }
+    }
+
+    /// The grid values (grid sampling): ends included, evenly spaced. Call
+    /// it on validated specs only (the run cap bounds its length).
     pub fn grid_values(&self) -> Vec<f64> {
         match self {
             Axis::Fixed(v) => vec![*v],
@@ -113,7 +125,16 @@ impl Axis {
         }
     }
 
-    /// Every value the axis can take is inside `[lo, hi]`.
+    /// The largest value the axis can take (NaN-free axes: validated).
+    pub fn max_value(&self) -> f64 {
+        match self {
+            Axis::Fixed(v) => *v,
+            Axis::Range { min, max, .. } => min.max(*max),
+            Axis::Values(v) => v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
+
+    /// The first value the axis can take outside `[lo, hi]` (NaN included).
     fn all_within(&self, lo: f64, hi: f64) -> Option<f64> {
         let vals: Vec<f64> = match self {
             Axis::Fixed(v) => vec![*v],
@@ -210,6 +231,12 @@ pub enum PlantName {
 }
 
 impl PlantName {
+    /// Whether the plant is a JSBSim aircraft (its files, envelope and
+    /// integration-rate range apply).
+    pub fn is_jsbsim(self) -> bool {
+        matches!(self, PlantName::Identified | PlantName::Physical)
+    }
+
     /// The id used in specs and CSVs.
     pub fn id(self) -> &'static str {
         match self {
@@ -237,6 +264,40 @@ pub enum ScenarioName {
 }
 
 impl ScenarioName {
+    /// The flight layer's scenario of this name.
+    pub fn kind(self) -> crate::flight::ScenarioKind {
+        use crate::flight::ScenarioKind;
+        match self {
+            ScenarioName::Paper => ScenarioKind::Paper,
+            ScenarioName::PaperStep => ScenarioKind::PaperStep,
+            ScenarioName::Small => ScenarioKind::Small,
+            ScenarioName::Doublet => ScenarioKind::Doublet,
+            ScenarioName::Turbulence => ScenarioKind::Turbulence,
+        }
+    }
+
+    /// Time of the scenario's last event (s): the reference step or the end
+    /// of the doublet, the disturbance onsets, the end of its gust.
+    pub fn last_event_s(self) -> f64 {
+        use crate::flight::Reference;
+        let s = self.kind().scenario();
+        let reference_s = match s.reference {
+            Reference::Hold => 0.0,
+            Reference::Step { t_s, .. } => t_s,
+            Reference::Doublet {
+                t_s, half_period_s, ..
+            } => t_s + 2.0 * half_period_s,
+        };
+        let gust_s = s
+            .atmosphere
+            .gust
+            .map(|g| g.t_s + g.rise_s + g.hold_s + g.fall_s);
+        [s.eta.map(|d| d.t_s), s.rho.map(|d| d.t_s), gust_s]
+            .into_iter()
+            .flatten()
+            .fold(reference_s, f64::max)
+    }
+
     /// The id used in specs.
     pub fn id(self) -> &'static str {
         match self {
@@ -483,6 +544,56 @@ pub struct CampaignSpec {
 /// would create a billion-run grid).
 pub const MAX_RUNS: usize = 1_000_000;
 
+/// Largest spec file read (bytes): a spec is a few hundred bytes; the bound
+/// keeps `campaign /dev/zero` from reading until memory runs out.
+pub const MAX_SPEC_BYTES: u64 = 1 << 20;
+
+/// Longest campaign name (bytes): it names the output folder
+/// `campaign-<name>` (and `shard-<k>-of-<N>` below it), far below the
+/// 255-byte file-name limit of common file systems.
+pub const MAX_NAME_LEN: usize = 64;
+
+/// A flight must last at least this long after its scenario's last event
+/// (s), so that each run measures something.
+pub const MIN_OBSERVATION_S: f64 = 1.0;
+
+/// Longest unstretched margin probe (s), as `flight.duration_s`.
+pub const MAX_PROBE_DURATION_S: f64 = 600.0;
+
+/// Largest `margins.settle_cycles` and `margins.measure_cycles`: at the
+/// lowest injected frequency (a crossover near 2 rad/s over a span of 20)
+/// 100 cycles already last about 30 min.
+pub const MAX_CYCLES: u32 = 50;
+
+/// Plant-step range of the linear plant (Hz), the spec's own bounds; the
+/// JSBSim plants have [`crate::flight::JSBSIM_RATE_RANGE_HZ`].
+pub const LINEAR_RATE_RANGE_HZ: (f64, f64) = (10.0, 20_000.0);
+
+/// Reads a spec file, refusing one larger than [`MAX_SPEC_BYTES`] before
+/// reading it whole (a device such as `/dev/zero` is cut at the bound).
+///
+/// # Errors
+/// [`CampaignError::SpecFile`] naming the file (cannot be read, too large,
+/// not UTF-8).
+pub fn read_spec_file(path: &std::path::Path) -> Result<String, CampaignError> {
+    use std::io::Read;
+    let bad = |message: String| CampaignError::SpecFile {
+        file: path.display().to_string(),
+        message,
+    };
+    let file = std::fs::File::open(path).map_err(|e| bad(format!("cannot open: {e}")))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_SPEC_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| bad(format!("cannot read: {e}")))?;
+    if bytes.len() as u64 > MAX_SPEC_BYTES {
+        return Err(bad(format!(
+            "is larger than {MAX_SPEC_BYTES} bytes: not a campaign spec"
+        )));
+    }
+    String::from_utf8(bytes).map_err(|e| bad(format!("is not UTF-8: {e}")))
+}
+
 impl CampaignSpec {
     /// Parses and validates a spec. `file` names the source in errors.
     ///
@@ -509,6 +620,7 @@ impl CampaignSpec {
             message,
         };
         if self.name.is_empty()
+            || self.name.len() > MAX_NAME_LEN
             || !self
                 .name
                 .chars()
@@ -516,7 +628,7 @@ impl CampaignSpec {
         {
             return Err(err(
                 "name",
-                format!("{:?} must be non-empty ASCII letters, digits, '-' or '_' (it names the output folder)", self.name),
+                format!("{:?} must be 1 to {MAX_NAME_LEN} ASCII letters, digits, '-' or '_' (it names the output folder)", self.name),
             ));
         }
         if self.schemes.is_empty() {
@@ -538,13 +650,44 @@ impl CampaignSpec {
                 format!("{} must be in (0, 600] s", f.duration_s),
             ));
         }
-        for (name, v) in [
-            ("flight.autopilot_rate_hz", f.autopilot_rate_hz),
-            ("flight.jsbsim_rate_hz", f.jsbsim_rate_hz),
-        ] {
-            if !(v.is_finite() && (10.0..=20_000.0).contains(&v)) {
-                return Err(err(name, format!("{v} must be in [10, 20000] Hz")));
-            }
+        let last_event_s = f.scenario.last_event_s();
+        if f.duration_s < last_event_s + MIN_OBSERVATION_S {
+            return Err(err(
+                "flight.duration_s",
+                format!(
+                    "{} s is too short for scenario {:?}: its last event is at {last_event_s} s and a flight must observe at least {MIN_OBSERVATION_S} s after it (runs would be `ok` with undefined metrics)",
+                    f.duration_s,
+                    f.scenario.id()
+                ),
+            ));
+        }
+        // The autopilot's own check (the evaluator builds one per run).
+        let autopilot = crate::autopilot::AutopilotConfig {
+            rate_hz: f.autopilot_rate_hz,
+            ..Default::default()
+        };
+        if let Err(e) = autopilot.validate() {
+            return Err(err("flight.autopilot_rate_hz", e.to_string()));
+        }
+        let jsbsim = self.plants.iter().any(|p| p.is_jsbsim());
+        let (lo, hi) = if jsbsim {
+            crate::flight::JSBSIM_RATE_RANGE_HZ
+        } else {
+            LINEAR_RATE_RANGE_HZ
+        };
+        if !(f.jsbsim_rate_hz.is_finite() && (lo..=hi).contains(&f.jsbsim_rate_hz)) {
+            return Err(err(
+                "flight.jsbsim_rate_hz",
+                format!(
+                    "{} must be in [{lo}, {hi}] Hz{}",
+                    f.jsbsim_rate_hz,
+                    if jsbsim {
+                        " (the JSBSim plant's range)"
+                    } else {
+                        ""
+                    }
+                ),
+            ));
         }
         let ratio = f.jsbsim_rate_hz / f.autopilot_rate_hz;
         if (ratio - ratio.round()).abs() > 1e-9 || ratio < 1.0 {
@@ -556,6 +699,7 @@ impl CampaignSpec {
                 ),
             ));
         }
+        let dt_s = 1.0 / f.jsbsim_rate_hz;
         match (self.sampling, self.runs) {
             (Sampling::Grid, Some(_)) => {
                 return Err(err(
@@ -605,6 +749,12 @@ impl CampaignSpec {
                                 "a range needs `points` under sampling = \"grid\"".into(),
                             ))
                         }
+                        (Sampling::Grid, Some(0)) => {
+                            return Err(err(
+                                &format!("{field}.points"),
+                                "0 points: a grid axis needs at least 1".into(),
+                            ))
+                        }
                         (Sampling::Grid, Some(n)) if *n < 2 && min != max => {
                             return Err(err(
                                 &format!("{field}.points"),
@@ -631,6 +781,23 @@ impl CampaignSpec {
                     format!("value {bad} is outside [{lo}, {hi}] {unit}"),
                 ));
             }
+        }
+        if jsbsim {
+            let (lo, hi) = crate::aircraft::ENVELOPE_M_S;
+            if let Some(bad) = self.dispersions.speed_m_s.all_within(lo, hi) {
+                return Err(err(
+                    "dispersions.speed_m_s",
+                    format!("value {bad} is outside the aircraft's flight envelope [{lo}, {hi}] m/s (plants {})", self.jsbsim_plant_ids()),
+                ));
+            }
+        }
+        // The command delay line of every plant, at the plant step.
+        let max_delay_s = self.dispersions.delay_s.max_value();
+        if let Err(e) = crate::flight::DelayLine::new("delay", max_delay_s, dt_s) {
+            return Err(err(
+                "dispersions.delay_s",
+                format!("{e} (flight.jsbsim_rate_hz = {} Hz)", f.jsbsim_rate_hz),
+            ));
         }
         let ts = &self.dispersions.turbulence_severity;
         match ts {
@@ -665,6 +832,15 @@ impl CampaignSpec {
         pos("max_extra_delay_s", m.max_extra_delay_s)?;
         pos("detector_window_s", m.detector_window_s)?;
         pos("injection_amplitude", m.injection_amplitude)?;
+        if m.probe_duration_s > MAX_PROBE_DURATION_S {
+            return Err(err(
+                "margins.probe_duration_s",
+                format!(
+                    "{} must be at most {MAX_PROBE_DURATION_S} s",
+                    m.probe_duration_s
+                ),
+            ));
+        }
         if !(2..=50).contains(&m.detector_windows) {
             return Err(err(
                 "margins.detector_windows",
@@ -731,8 +907,42 @@ impl CampaignSpec {
                 ),
             ));
         }
-        if m.measure_cycles == 0 {
-            return Err(err("margins.measure_cycles", "must be at least 1".into()));
+        if !(1..=MAX_CYCLES).contains(&m.measure_cycles) {
+            return Err(err(
+                "margins.measure_cycles",
+                format!("{} must be in 1..={MAX_CYCLES}", m.measure_cycles),
+            ));
+        }
+        if m.settle_cycles > MAX_CYCLES {
+            return Err(err(
+                "margins.settle_cycles",
+                format!("{} must be in 0..={MAX_CYCLES}", m.settle_cycles),
+            ));
+        }
+        if m.enabled {
+            // The longest probe: stretched by 1/gain_min below unit gain
+            // (see the evaluator), within the flight layer's longest flight.
+            let longest_s = m
+                .probe_duration_s
+                .max((m.detector_windows as f64 + 2.5) * m.detector_window_s)
+                / m.gain_min;
+            if longest_s > crate::flight::MAX_SCENARIO_DURATION_S {
+                return Err(err(
+                    "margins.gain_min",
+                    format!(
+                        "probes at gain {} last {longest_s:.0} s (probe_duration_s / gain_min), more than the {} s a flight may last",
+                        m.gain_min,
+                        crate::flight::MAX_SCENARIO_DURATION_S
+                    ),
+                ));
+            }
+            if let Err(e) = crate::flight::DelayLine::new("extra delay", m.max_extra_delay_s, dt_s)
+            {
+                return Err(err(
+                    "margins.max_extra_delay_s",
+                    format!("{e} (flight.jsbsim_rate_hz = {} Hz)", f.jsbsim_rate_hz),
+                ));
+            }
         }
         let n = self.numeric_samples();
         let total = n
@@ -759,11 +969,21 @@ impl CampaignSpec {
                 .dispersions
                 .axes()
                 .iter()
-                .map(|(_, a)| a.grid_values().len())
+                .map(|(_, a)| a.grid_len())
                 .try_fold(1usize, |acc, n| acc.checked_mul(n))
                 .unwrap_or(usize::MAX),
             Sampling::Random | Sampling::Lhs => self.runs.unwrap_or(0),
         }
+    }
+
+    /// The JSBSim plants of the spec, comma separated (for messages).
+    fn jsbsim_plant_ids(&self) -> String {
+        self.plants
+            .iter()
+            .filter(|p| p.is_jsbsim())
+            .map(|p| p.id())
+            .collect::<Vec<_>>()
+            .join(", ")
     }
 
     /// Total number of runs.

@@ -485,13 +485,16 @@ pub fn render_markdown(s: &Summary, plots: &[String], timing: Option<&str>) -> S
     if !s.description.is_empty() {
         let _ = writeln!(md, "{}\n", s.description);
     }
+    let failed = if s.runs == 0 {
+        "none to fly (an empty shard)".to_string()
+    } else {
+        format!("{} failed ({:.1} %)", s.failed, 100.0 * s.failure_rate)
+    };
     let _ = writeln!(
         md,
-        "Evaluator `{}`; {} runs, {} failed ({:.1} %).{}\n",
+        "Evaluator `{}`; {} runs, {failed}.{}\n",
         s.evaluator,
         s.runs,
-        s.failed,
-        100.0 * s.failure_rate,
         timing.map(|t| format!(" {t}")).unwrap_or_default()
     );
     if !s.swept.is_empty() {

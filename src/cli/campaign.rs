@@ -5,10 +5,10 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Context;
+use imcpitch::campaign::spec::read_spec_file;
 use imcpitch::campaign::{
-    run_campaign, write_reports, CampaignSpec, ExecOptions, FlightEvaluator, RunEvaluator, Shard,
-    DEFAULT_SPEC,
+    run_campaign, thread_count, write_reports, CampaignSpec, ExecOptions, FlightEvaluator,
+    RunEvaluator, Shard, DEFAULT_SPEC,
 };
 
 /// Arguments of `imcpitch campaign`.
@@ -20,7 +20,7 @@ pub struct Args {
     /// `/shard-<k>-of-<N>` with `--shard`).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Worker threads (default: one per core).
+    /// Worker threads (default: one per core; at most 4 per core).
     #[arg(long)]
     pub threads: Option<usize>,
     /// Run only shard k of N (0-based `k/N`: runs with index % N == k).
@@ -49,15 +49,9 @@ pub struct Args {
 
 /// Runs `imcpitch campaign`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    if args.threads == Some(0) {
-        anyhow::bail!("--threads must be at least 1, got 0");
-    }
+    thread_count(args.threads)?;
     let (text, file) = match &args.spec {
-        Some(p) => (
-            std::fs::read_to_string(p)
-                .with_context(|| format!("cannot read campaign spec {}", p.display()))?,
-            p.display().to_string(),
-        ),
+        Some(p) => (read_spec_file(p)?, p.display().to_string()),
         None => (
             DEFAULT_SPEC.to_string(),
             "<embedded campaigns/default.toml>".to_string(),
@@ -96,6 +90,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         progress: !args.no_progress,
     };
     let result = run_campaign(&spec, &text, &file, &evaluator, &out, &opts)?;
+    if let Some(stale) = result.lock.stale() {
+        eprintln!(
+            "warning: {}: took over the lock left by {stale}, which stopped without releasing it",
+            result.lock.path().display()
+        );
+    }
     let steps: u64 = result.records.iter().map(|r| r.plant_steps).sum();
     let timing = format!(
         "This session: {} runs in {:.1} s on {} threads ({:.2} runs/s){}.",
@@ -120,11 +120,18 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         Some(&timing),
     )?;
     println!("campaign {}: {}", spec.name, timing);
+    let failed = if summary.runs == 0 {
+        "none to fly in this shard".to_string()
+    } else {
+        format!(
+            "{} failed ({:.1} %)",
+            summary.failed,
+            100.0 * summary.failure_rate
+        )
+    };
     println!(
-        "{} runs, {} failed ({:.1} %); wrote {}, summary.{{json,md}} and {} plots in {}",
+        "{} runs, {failed}; wrote {}, summary.{{json,md}} and {} plots in {}",
         summary.runs,
-        summary.failed,
-        100.0 * summary.failure_rate,
         result.csv.display(),
         plots.len(),
         out.display()

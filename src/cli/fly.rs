@@ -14,7 +14,7 @@ use imcpitch::flight::{
     build_plant, flight_metrics, fly_with, trace_plot, FlightMetrics, FlightOptions, JsbsimConfig,
     LoopBreak, PlantKind, ScenarioKind, ThrottleMode, Trace,
 };
-use imcpitch::report::{fmt_sig, stacked_time_plot, write_json_atomic, MarkdownTable};
+use imcpitch::report::{fmt_sig, stacked_time_plot, write_json_atomic, FileSet, MarkdownTable};
 
 /// Options shared by `fly` and `compare`: the plant set-up and the autopilot.
 #[derive(clap::Args, Debug, Clone)]
@@ -210,10 +210,13 @@ pub fn metrics_table(m: &FlightMetrics) -> MarkdownTable {
     t
 }
 
+/// Writes the flight's CSV, plot and JSON as one set: all three new, or
+/// (on any failure) the previous three left as they were.
 fn write_flight(out: &Path, stem: &str, title: &str, f: &Flown) -> anyhow::Result<()> {
-    f.trace.write_csv(&out.join(format!("{stem}.csv")))?;
+    let mut set = FileSet::new(out)?;
+    f.trace.write_csv(&set.path(&format!("{stem}.csv")))?;
     stacked_time_plot(
-        out.join(format!("{stem}.svg")),
+        set.path(&format!("{stem}.svg")),
         &trace_plot(&f.trace, title),
     )?;
     #[derive(serde::Serialize)]
@@ -223,13 +226,14 @@ fn write_flight(out: &Path, stem: &str, title: &str, f: &Flown) -> anyhow::Resul
         metrics: &'a FlightMetrics,
     }
     write_json_atomic(
-        out.join(format!("{stem}.json")),
+        set.path(&format!("{stem}.json")),
         &Json {
             scheme_plant_scenario: stem,
             trim: f.trace.trim,
             metrics: &f.metrics,
         },
     )?;
+    set.commit()?;
     Ok(())
 }
 

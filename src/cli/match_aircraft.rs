@@ -73,8 +73,20 @@ struct EnvelopeRow {
     zeta_ph: f64,
 }
 
-fn work_dir() -> PathBuf {
-    std::env::temp_dir().join(format!("imcpitch-match-{}", std::process::id()))
+/// The refinement's scratch folder (`<temp dir>/imcpitch-match-<pid>`),
+/// removed when dropped: on success and on every error path alike.
+struct WorkDir(PathBuf);
+
+impl WorkDir {
+    fn new() -> Self {
+        WorkDir(std::env::temp_dir().join(format!("imcpitch-match-{}", std::process::id())))
+    }
+}
+
+impl Drop for WorkDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
 }
 
 /// Runs `imcpitch match-aircraft`.
@@ -84,11 +96,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let target = ShortPeriodTarget::from_tf(&qd)?;
     let planform = Planform::default();
     let choices = MatchChoices::default();
-    let work = work_dir();
+    let work = WorkDir::new();
     let mut results = Vec::new();
     for h in PlantHypothesis::ALL {
         let a = derive_airframe(&target, h, &planform, &choices)?;
-        let r = refine(&a, &work, &qd, args.iterations)
+        let r = refine(&a, &work.0, &qd, args.iterations)
             .with_context(|| format!("refining the {h} airframe"))?;
         // The reset file starts at the trimmed alpha of the refined airframe.
         let mut out = r.airframe;
@@ -105,7 +117,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         );
         results.push((a, r));
     }
-    let _ = std::fs::remove_dir_all(&work);
+    drop(work);
     write_match_report(&args.out, &target, &qd, &results)?;
     if !args.no_envelope {
         write_envelope(&args.out, &root)?;

@@ -20,9 +20,10 @@ pub struct Args {
 
 /// Runs `imcpitch merge`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    let (spec_text, rows) = merge_shards(&args.shards, &args.out)?;
+    let merged = merge_shards(&args.shards, &args.out)?;
+    let (spec_text, rows) = (&merged.spec_text, &merged.records);
     let file = args.out.join("spec.toml").display().to_string();
-    let spec = CampaignSpec::from_toml(&spec_text, &file)?;
+    let spec = CampaignSpec::from_toml(spec_text, &file)?;
     let evaluator = Manifest::read(&args.out)?
         .map(|m| m.evaluator)
         .unwrap_or_default();
@@ -30,7 +31,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         &args.out,
         &spec,
         &evaluator,
-        &rows,
+        rows,
         Some("Merged from shards."),
     )?;
     println!(

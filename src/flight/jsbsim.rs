@@ -43,6 +43,9 @@ use crate::lti::DiscreteBlock;
 use super::scenario::TurbulenceModel;
 use super::{Atmosphere, DelayLine, EnvelopeLimits, FlightError, Measurement, Plant, PlantTrim};
 
+/// Integration rates a [`JsbsimPlant`] accepts (Hz, inclusive).
+pub const JSBSIM_RATE_RANGE_HZ: (f64, f64) = (100.0, 20_000.0);
+
 /// Throttle law of the JSBSim plant.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, tag = "mode", rename_all = "snake_case")]
@@ -207,9 +210,10 @@ impl JsbsimPlant {
     /// loaded or trimmed (speed outside the envelope included);
     /// [`FlightError::Fdm`] for a missing property.
     pub fn new(cfg: &JsbsimConfig) -> Result<Self, FlightError> {
-        if !(cfg.rate_hz.is_finite() && (100.0..=20_000.0).contains(&cfg.rate_hz)) {
+        let (lo, hi) = JSBSIM_RATE_RANGE_HZ;
+        if !(cfg.rate_hz.is_finite() && (lo..=hi).contains(&cfg.rate_hz)) {
             return Err(FlightError::Invalid(format!(
-                "jsbsim.rate_hz must be in [100, 20000] Hz, got {}",
+                "jsbsim.rate_hz must be in [{lo}, {hi}] Hz, got {}",
                 cfg.rate_hz
             )));
         }

@@ -68,7 +68,7 @@ mod trace;
 pub use delay::{DelayLine, MAX_DELAY_STEPS};
 pub use error::FlightError;
 pub use fly::{fly, fly_with, FlightOptions};
-pub use jsbsim::{JsbsimConfig, JsbsimPlant, ThrottleMode};
+pub use jsbsim::{JsbsimConfig, JsbsimPlant, ThrottleMode, JSBSIM_RATE_RANGE_HZ};
 pub use linear::LinearPlant;
 pub use loop_break::{Injection, LoopBreak, LoopBreakRuntime, Sine};
 pub use metrics::{flight_metrics, table2_window, FlightMetrics};
@@ -76,7 +76,7 @@ pub use plant::{EnvelopeLimits, FailureReason, FlightFailure, Measurement, Plant
 pub use plot::{overlay_plot, trace_plot};
 pub use scenario::{
     Atmosphere, Gust, Reference, Scenario, ScenarioKind, StepDisturbance, Turbulence,
-    TurbulenceModel,
+    TurbulenceModel, MAX_SCENARIO_DURATION_S,
 };
 pub use setup::{build_plant, PlantKind};
 pub use trace::Trace;

@@ -10,6 +10,9 @@ use std::f64::consts::PI;
 
 use super::FlightError;
 
+/// Longest flight a scenario may ask for (s).
+pub const MAX_SCENARIO_DURATION_S: f64 = 3600.0;
+
 /// The pitch-angle reference, relative to the trim attitude.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
@@ -314,9 +317,12 @@ impl Scenario {
     /// non-finite duration, non-finite amplitudes, or a turbulence severity
     /// above 7.
     pub fn validate(&self) -> Result<(), FlightError> {
-        if !(self.duration_s.is_finite() && self.duration_s > 0.0 && self.duration_s <= 3600.0) {
+        if !(self.duration_s.is_finite()
+            && self.duration_s > 0.0
+            && self.duration_s <= MAX_SCENARIO_DURATION_S)
+        {
             return Err(FlightError::Invalid(format!(
-                "scenario {}: duration_s must be in (0, 3600], got {}",
+                "scenario {}: duration_s must be in (0, {MAX_SCENARIO_DURATION_S}], got {}",
                 self.name, self.duration_s
             )));
         }

@@ -10,6 +10,14 @@
 //! time, flushed after every row. The commit rule is *a row exists when its
 //! terminating newline is in the file*; [`CsvAppender::open_resume`] drops a
 //! torn final row left by a crash and continues after the last complete one.
+//!
+//! [`FileSet`] writes several files that belong together (a flight's CSV,
+//! plot and JSON) so that a failure leaves the previous set in place rather
+//! than a mix of new and old files.
+//!
+//! Temporary names are `.<name>.tmp.<pid>.<n>`; a process killed while
+//! writing leaves them behind, and [`remove_stale_temp_files`] removes them
+//! from a folder its caller owns (a campaign folder under its lock).
 
 use std::fs::{self, File, OpenOptions};
 use std::io::{Read, Seek, SeekFrom, Write};
@@ -96,12 +104,7 @@ pub fn write_atomic(path: impl AsRef<Path>, bytes: &[u8]) -> Result<(), ReportEr
     })?;
     create_parent(path)?;
     let dir = parent_dir(path);
-    let tmp = dir.join(format!(
-        ".{}.tmp.{}.{}",
-        file_name.to_string_lossy(),
-        std::process::id(),
-        TEMP_COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
+    let tmp = temp_name(dir, &file_name.to_string_lossy(), "");
     let result = (|| {
         let mut f = OpenOptions::new()
             .write(true)
@@ -166,6 +169,227 @@ pub fn write_csv_atomic<T: Serialize>(
         .into_inner()
         .map_err(|e| csv_err(csv::Error::from(e.into_error())))?;
     write_atomic(path, &bytes)
+}
+
+/// [`write_csv_atomic`] with the header written even when `rows` is empty,
+/// taken from `template` (whose values are not written): an empty shard's
+/// CSV still says what its columns are.
+///
+/// # Errors
+/// As [`write_csv_atomic`].
+pub fn write_csv_atomic_with_header<T: Serialize>(
+    path: impl AsRef<Path>,
+    rows: &[T],
+    template: &T,
+) -> Result<(), ReportError> {
+    let path = path.as_ref();
+    if !rows.is_empty() {
+        return write_csv_atomic(path, rows);
+    }
+    let header = header_of(path, template)?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_byte_record(&header)
+        .map_err(|source| ReportError::Csv {
+            path: path.to_path_buf(),
+            source,
+        })?;
+    let bytes = w.into_inner().map_err(|e| ReportError::Csv {
+        path: path.to_path_buf(),
+        source: csv::Error::from(e.into_error()),
+    })?;
+    write_atomic(path, &bytes)
+}
+
+/// Whether `name` is a temporary name of this module: `.<name>.tmp.<pid>.<n>`.
+fn is_temp_name(name: &str) -> bool {
+    let Some(rest) = name.strip_prefix('.') else {
+        return false;
+    };
+    let mut parts = rest.rsplitn(3, '.');
+    let (Some(n), Some(pid), Some(stem)) = (parts.next(), parts.next(), parts.next()) else {
+        return false;
+    };
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    digits(n) && digits(pid) && stem.ends_with(".tmp") && stem.len() > ".tmp".len()
+}
+
+/// Removes the temporary files and folders (`.<name>.tmp.<pid>.<n>`) that a
+/// killed writer left in `dir` (not below it), and returns them. Only for a
+/// folder no other process writes to at the time (a campaign folder under
+/// its lock): a live writer's temporary file would be removed too.
+///
+/// # Errors
+/// [`ReportError::Io`] naming the folder or the file that could not be
+/// removed. A missing `dir` is not an error.
+pub fn remove_stale_temp_files(dir: impl AsRef<Path>) -> Result<Vec<PathBuf>, ReportError> {
+    let dir = dir.as_ref();
+    let entries = match fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(io_err("list", dir)(e)),
+    };
+    let mut removed = Vec::new();
+    for entry in entries {
+        let entry = entry.map_err(io_err("list", dir))?;
+        let name = entry.file_name();
+        if !name.to_str().is_some_and(is_temp_name) {
+            continue;
+        }
+        let path = entry.path();
+        let is_dir = entry.file_type().map(|t| t.is_dir()).unwrap_or(false);
+        let result = if is_dir {
+            fs::remove_dir_all(&path)
+        } else {
+            fs::remove_file(&path)
+        };
+        match result {
+            Ok(()) => removed.push(path),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(io_err("remove the stale temporary file", &path)(e)),
+        }
+    }
+    Ok(removed)
+}
+
+/// A temporary name in `dir` for `name` (see the module docs).
+fn temp_name(dir: &Path, name: &str, kind: &str) -> PathBuf {
+    dir.join(format!(
+        ".{name}.{kind}tmp.{}.{}",
+        std::process::id(),
+        TEMP_COUNTER.fetch_add(1, Ordering::Relaxed)
+    ))
+}
+
+/// Files written together into one folder, all or none: each is written
+/// (by any writer of this module, or a plot) into a private staging folder
+/// inside the target folder, and [`commit`](Self::commit) moves them all
+/// into place. A failure while writing (a plot that cannot be drawn) leaves
+/// the folder untouched; a failure while moving puts the previous files
+/// back. Dropping an uncommitted set removes its staging folder.
+///
+/// Between the moves of a commit a reader can see some new files beside
+/// some old ones for the time of a few renames; a crash in that instant
+/// leaves the previous files as `.<name>.old.tmp.<pid>.<n>`.
+///
+/// # Examples
+/// ```
+/// let dir = tempfile::tempdir().unwrap();
+/// let mut set = imcpitch::report::FileSet::new(dir.path()).unwrap();
+/// imcpitch::report::write_atomic(set.path("a.csv"), b"t\n1\n").unwrap();
+/// imcpitch::report::write_atomic(set.path("a.json"), b"{}").unwrap();
+/// set.commit().unwrap();
+/// assert_eq!(std::fs::read(dir.path().join("a.json")).unwrap(), b"{}");
+/// ```
+#[derive(Debug)]
+pub struct FileSet {
+    dir: PathBuf,
+    staging: PathBuf,
+    names: Vec<String>,
+}
+
+impl FileSet {
+    /// A new, empty set for `dir` (created if missing).
+    ///
+    /// # Errors
+    /// [`ReportError::Io`] naming the folder.
+    pub fn new(dir: impl AsRef<Path>) -> Result<Self, ReportError> {
+        let dir = dir.as_ref().to_path_buf();
+        fs::create_dir_all(&dir).map_err(io_err("create output directory", &dir))?;
+        let staging = temp_name(&dir, "set", "");
+        fs::create_dir(&staging).map_err(io_err("create staging directory", &staging))?;
+        Ok(Self {
+            dir,
+            staging,
+            names: Vec::new(),
+        })
+    }
+
+    /// Where to write the file `name` of the set (a path in the staging
+    /// folder); `name` is a plain file name.
+    pub fn path(&mut self, name: &str) -> PathBuf {
+        if !self.names.iter().any(|n| n == name) {
+            self.names.push(name.to_string());
+        }
+        self.staging.join(name)
+    }
+
+    /// Moves every file of the set into the folder, replacing the previous
+    /// ones, or none of them.
+    ///
+    /// # Errors
+    /// [`ReportError::Io`] naming the file: one that was not written, a
+    /// target that is a directory, or a failed move (the previous files
+    /// are then restored).
+    pub fn commit(self) -> Result<(), ReportError> {
+        for name in &self.names {
+            let staged = self.staging.join(name);
+            let target = self.dir.join(name);
+            if !staged.is_file() {
+                return Err(io_err("commit the file set with", &staged)(
+                    std::io::Error::new(
+                        std::io::ErrorKind::NotFound,
+                        "this file of the set was not written",
+                    ),
+                ));
+            }
+            if target.is_dir() {
+                return Err(io_err("replace", &target)(std::io::Error::new(
+                    std::io::ErrorKind::IsADirectory,
+                    "a directory of that name is in the way",
+                )));
+            }
+        }
+        // (target, backup of the previous file)
+        let mut moved: Vec<(PathBuf, Option<PathBuf>)> = Vec::new();
+        let mut failure = None;
+        for name in &self.names {
+            let target = self.dir.join(name);
+            let backup = if target.exists() {
+                let b = temp_name(&self.dir, name, "old.");
+                if let Err(e) = fs::rename(&target, &b) {
+                    failure = Some(io_err("move aside", &target)(e));
+                    break;
+                }
+                Some(b)
+            } else {
+                None
+            };
+            if let Err(e) = fs::rename(self.staging.join(name), &target) {
+                if let Some(b) = &backup {
+                    let _ = fs::rename(b, &target);
+                }
+                failure = Some(io_err("rename temporary file onto", &target)(e));
+                break;
+            }
+            moved.push((target, backup));
+        }
+        if let Some(e) = failure {
+            for (target, backup) in moved.into_iter().rev() {
+                match backup {
+                    Some(b) => {
+                        let _ = fs::rename(&b, &target);
+                    }
+                    None => {
+                        let _ = fs::remove_file(&target);
+                    }
+                }
+            }
+            return Err(e);
+        }
+        for (_, backup) in moved {
+            if let Some(b) = backup {
+                let _ = fs::remove_file(b);
+            }
+        }
+        sync_dir(&self.dir);
+        Ok(())
+    }
+}
+
+impl Drop for FileSet {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.staging);
+    }
 }
 
 /// Crash-safe CSV appender: one serde row at a time, each flushed to the
@@ -467,6 +691,84 @@ mod tests {
         })
         .unwrap();
         assert_eq!(fs::read_to_string(&p).unwrap(), "id,x,name\n1,0.5,n\n");
+    }
+
+    #[test]
+    fn temp_names_are_recognised_and_stale_ones_removed() {
+        assert!(is_temp_name(".runs.csv.tmp.123.4"));
+        assert!(is_temp_name(".summary.md.old.tmp.9.0"));
+        assert!(is_temp_name(".set.tmp.77.1"));
+        for keep in [
+            "runs.csv",
+            ".tmp.1.2",
+            ".a.tmp.x.2",
+            ".a.tmp.1.",
+            "a.tmp.1.2",
+            ".a.tmp.1",
+        ] {
+            assert!(!is_temp_name(keep), "{keep}");
+        }
+        let dir = tempfile::tempdir().unwrap();
+        fs::write(dir.path().join(".runs.csv.tmp.4242.0"), b"half").unwrap();
+        fs::create_dir(dir.path().join(".set.tmp.4242.1")).unwrap();
+        fs::write(dir.path().join(".set.tmp.4242.1/x.svg"), b"<svg").unwrap();
+        fs::write(dir.path().join("runs.csv"), b"keep").unwrap();
+        let removed = remove_stale_temp_files(dir.path()).unwrap();
+        assert_eq!(removed.len(), 2, "{removed:?}");
+        let left: Vec<_> = fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(left, vec![std::ffi::OsString::from("runs.csv")]);
+    }
+
+    #[test]
+    fn empty_rows_still_get_a_header() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("e.csv");
+        let template = Row {
+            id: 0,
+            x: 0.0,
+            name: String::new(),
+        };
+        write_csv_atomic_with_header(&p, &[] as &[Row], &template).unwrap();
+        assert_eq!(fs::read_to_string(&p).unwrap(), "id,x,name\n");
+    }
+
+    /// A set whose second file fails to be written leaves the previous set
+    /// untouched and no staging folder behind.
+    #[test]
+    fn file_set_is_all_or_nothing() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let mut set = FileSet::new(d).unwrap();
+        write_atomic(set.path("a.csv"), b"old csv").unwrap();
+        write_atomic(set.path("a.json"), b"old json").unwrap();
+        set.commit().unwrap();
+
+        let mut set = FileSet::new(d).unwrap();
+        write_atomic(set.path("a.csv"), b"new csv").unwrap();
+        let _ = set.path("a.json"); // the writer fails: never written
+        let e = set.commit().unwrap_err();
+        assert!(e.to_string().contains("a.json"), "{e}");
+        assert_eq!(fs::read(d.join("a.csv")).unwrap(), b"old csv");
+        assert_eq!(fs::read(d.join("a.json")).unwrap(), b"old json");
+
+        // A directory in the way of one file: refused before any move.
+        fs::remove_file(d.join("a.json")).unwrap();
+        fs::create_dir(d.join("a.json")).unwrap();
+        let mut set = FileSet::new(d).unwrap();
+        write_atomic(set.path("a.csv"), b"new csv").unwrap();
+        write_atomic(set.path("a.json"), b"new json").unwrap();
+        assert!(set.commit().is_err());
+        assert_eq!(fs::read(d.join("a.csv")).unwrap(), b"old csv");
+        fs::remove_dir(d.join("a.json")).unwrap();
+        let mut names: Vec<_> = fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        names.sort();
+        assert_eq!(names, vec!["a.csv".to_string()], "no staging left");
     }
 
     #[test]

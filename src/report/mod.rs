@@ -50,7 +50,8 @@ mod markdown;
 mod plot;
 
 pub use atomic::{
-    create_output_dir, write_atomic, write_csv_atomic, write_json_atomic, CsvAppender,
+    create_output_dir, remove_stale_temp_files, write_atomic, write_csv_atomic,
+    write_csv_atomic_with_header, write_json_atomic, CsvAppender, FileSet,
 };
 pub use error::ReportError;
 pub use markdown::{fmt_fixed, fmt_short, fmt_sig, Align, MarkdownTable};
