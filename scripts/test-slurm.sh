@@ -104,7 +104,7 @@ SelectTypeParameters=CR_Core
 ReturnToService=2
 KillWait=5
 NodeName=ci0 NodeAddr=127.0.0.1 NodeHostname=$host CPUs=$cpus State=UNKNOWN
-PartitionName=ci Nodes=ci0 Default=YES MaxTime=30 State=UP
+PartitionName=ci Nodes=ci0 Default=YES MaxTime=INFINITE State=UP
 EOF
 
 say "starting slurmctld and slurmd ($cpus CPUs)"
@@ -145,7 +145,7 @@ timeout 600 "$bin" campaign "$spec" --out "$work/unsharded" --no-progress --thre
 say "submitting the 4-task array"
 cd "$work/jobs"
 export IMCPITCH_BIN="$bin"
-array=$(sbatch --parsable --array=0-3 --export=ALL "$repo/scripts/slurm-campaign.sh" "$spec")
+array=$(sbatch --parsable --array=0-3 --time=00:10:00 --export=ALL "$repo/scripts/slurm-campaign.sh" "$spec")
 array=${array%%;*}
 say "array job $array"
 
@@ -154,7 +154,8 @@ partial="$work/jobs/results/campaign-slurm-ci/shard-1-of-4/runs.partial.csv"
 requeued=""
 for i in $(seq 600); do
   state=$(squeue -h -j "${array}_1" -o "%T" 2>/dev/null || true)
-  rows=$(wc -l <"$partial" 2>/dev/null || echo 0)
+  rows=0
+  [ -f "$partial" ] && rows=$(wc -l <"$partial")
   if [ "$state" = RUNNING ] && [ "$rows" -ge 2 ]; then
     scontrol requeue "${array}_1"
     requeued=yes
@@ -162,6 +163,7 @@ for i in $(seq 600); do
     break
   fi
   if [ -z "$state" ] || [ "$i" -eq 600 ]; then
+    squeue -j "$array" -o "%i %T %r" 2>/dev/null
     cat slurm-*.out 2>/dev/null
     fail "task 1 was never caught running (state ${state:-gone}, $rows lines)"
   fi
@@ -179,7 +181,7 @@ done
 
 say "merge as a dependent job"
 shards=$(for k in 0 1 2 3; do printf '%s ' "$work/jobs/results/campaign-slurm-ci/shard-$k-of-4"; done)
-merge=$(sbatch --parsable --dependency="afterok:$array" --output="$work/jobs/merge.out" \
+merge=$(sbatch --parsable --time=00:05:00 --dependency="afterok:$array" --output="$work/jobs/merge.out" \
   --wrap "exec '$bin' merge $shards --out '$work/jobs/results/campaign-slurm-ci'")
 merge=${merge%%;*}
 

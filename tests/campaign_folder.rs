@@ -598,7 +598,65 @@ fn r13_short_partial_beside_a_finished_csv_repeats_nothing() {
     }
 }
 
+/// r13 item 5 through the binary: the finished campaign plus a partial
+/// holding only its header is resumed without flying a run.
+#[test]
+fn r13_binary_resume_beside_a_finished_csv_flies_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(tmp.path(), "lin.toml", LINEAR_SPEC);
+    let dir = tmp.path().join("done");
+    ok(
+        campaign_cmd(&spec, &dir, &["--threads", "2"])
+            .output()
+            .unwrap(),
+        "campaign",
+    );
+    let finished = std::fs::read(dir.join(FINAL_CSV)).unwrap();
+    let header = String::from_utf8(finished.clone())
+        .unwrap()
+        .lines()
+        .next()
+        .unwrap()
+        .to_string();
+    std::fs::write(dir.join(PARTIAL_CSV), format!("{header}\n")).unwrap();
+    let o = ok(
+        campaign_cmd(&spec, &dir, &["--threads", "2", "--resume"])
+            .output()
+            .unwrap(),
+        "resume",
+    );
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("This session: 0 runs"), "{stdout}");
+    assert_eq!(std::fs::read(dir.join(FINAL_CSV)).unwrap(), finished);
+}
+
 // ---- 6. provenance -----------------------------------------------------------
+
+/// r13 item 6 through the binary: rows of a `seed = 6` run, its manifest
+/// deleted, are refused by a resume of the `seed = 5` spec.
+#[test]
+fn r13_binary_resume_refuses_rows_of_another_seed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let six = write_spec(
+        tmp.path(),
+        "six.toml",
+        &LINEAR_SPEC.replace("seed = 7", "seed = 6"),
+    );
+    let seven = write_spec(tmp.path(), "seven.toml", LINEAR_SPEC);
+    let dir = tmp.path().join("mixed");
+    let o = campaign_cmd(&six, &dir, &["--threads", "1", "--abort-after", "3"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert_eq!(lines(&dir.join(PARTIAL_CSV)), 1 + 3);
+    std::fs::remove_file(dir.join(MANIFEST)).unwrap();
+    let o = campaign_cmd(&seven, &dir, &["--threads", "1", "--resume"])
+        .output()
+        .unwrap();
+    let e = stderr(&o);
+    assert!(!o.status.success(), "foreign rows were kept: {e}");
+    assert!(e.contains("seed") && e.contains("refusing to mix"), "{e}");
+}
 
 /// r13 item 6: rows recorded under another spec (here `seed = 6`) are
 /// refused by a resume under `seed = 5` even without `manifest.json`

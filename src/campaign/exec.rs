@@ -227,6 +227,11 @@ impl Manifest {
     /// rows of this one (another spec, evaluator or provenance), or `None`.
     /// Shards are not compared (merge mixes shards on purpose).
     pub fn mismatch(&self, other: &Manifest) -> Option<String> {
+        if self.spec_fingerprint.is_empty() != other.spec_fingerprint.is_empty() {
+            return Some(
+                "one manifest was written by an older imcpitch that recorded no provenance".into(),
+            );
+        }
         if self.spec_fingerprint != other.spec_fingerprint || self.name != other.name {
             return Some(format!(
                 "campaign {:?} (spec {}) vs {:?} (spec {})",

@@ -124,21 +124,25 @@ impl FolderLock {
             .truncate(false)
             .open(&path)
             .map_err(|e| fail("cannot open", e))?;
-        let locked = file.try_lock();
-        let mut text = String::new();
-        file.read_to_string(&mut text)
-            .map_err(|e| fail("cannot read", e))?;
-        match locked {
+        match file.try_lock() {
             Ok(()) => {}
             Err(TryLockError::WouldBlock) => {
+                // Best effort: where locks are mandatory (Windows) the
+                // holder's record cannot be read.
+                let mut text = String::new();
+                let _ = file.read_to_string(&mut text);
                 return Err(CampaignError::Locked {
                     path,
-                    holder: describe(&text)
-                        .unwrap_or_else(|| "a process that has not yet written its record".into()),
-                })
+                    holder: describe(&text).unwrap_or_else(|| {
+                        "another process (its record is not readable yet)".into()
+                    }),
+                });
             }
             Err(TryLockError::Error(e)) => return Err(fail("cannot lock", e)),
         }
+        let mut text = String::new();
+        file.read_to_string(&mut text)
+            .map_err(|e| fail("cannot read", e))?;
         let stale = describe(&text);
         let mut record = serde_json::to_vec(&LockHolder::this_process(command))
             .map_err(|e| fail("cannot encode the holder record", e.into()))?;

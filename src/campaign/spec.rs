@@ -29,6 +29,19 @@
 //! enabled = true
 //! ```
 //!
+//! Validation agrees with what the evaluator and the aircraft accept, so
+//! that `--check` never calls a spec valid whose runs would all fail: the
+//! JSBSim plants' flight envelope ([`crate::aircraft::ENVELOPE_M_S`]) and
+//! integration rates ([`crate::flight::JSBSIM_RATE_RANGE_HZ`]), the
+//! autopilot's own rate check, the delay lines' length
+//! ([`crate::flight::MAX_DELAY_STEPS`] steps, for the command delay and the
+//! margin search's extra delay), the longest flight
+//! ([`crate::flight::MAX_SCENARIO_DURATION_S`], probes stretched by
+//! `1/gain_min` included), a flight that observes its scenario's last event
+//! for [`MIN_OBSERVATION_S`], a name that fits a folder name, at least one
+//! point per grid axis, and the run cap [`MAX_RUNS`], computed without
+//! building the grid.
+//!
 //! A range `{ min, max, points }` is a grid axis (`points` values, ends
 //! included) under `sampling = "grid"`; under `random`/`lhs` a range is a
 //! uniform distribution and `points` is rejected. `{ values = [..] }` is a
@@ -626,9 +639,14 @@ impl CampaignSpec {
                 .chars()
                 .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
         {
+            let shown = if self.name.len() > MAX_NAME_LEN {
+                format!("a name of {} bytes", self.name.len())
+            } else {
+                format!("{:?}", self.name)
+            };
             return Err(err(
                 "name",
-                format!("{:?} must be 1 to {MAX_NAME_LEN} ASCII letters, digits, '-' or '_' (it names the output folder)", self.name),
+                format!("{shown} must be 1 to {MAX_NAME_LEN} ASCII letters, digits, '-' or '_' (it names the output folder)"),
             ));
         }
         if self.schemes.is_empty() {

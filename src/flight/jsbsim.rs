@@ -456,7 +456,7 @@ impl Plant for JsbsimPlant {
             // The PI runs every `throttle_every` steps (200 Hz): its zero is
             // at 1 rad/s, and two property writes and a read per JSBSim step
             // would cost more than the whole autopilot.
-            if self.steps % self.throttle_every == 0 {
+            if self.steps.is_multiple_of(self.throttle_every) {
                 let h = self.throttle_every as f64 * self.dt_s;
                 let e = self.trim.speed_m_s - self.fdm.get(&self.h.vt)?;
                 let raw = self.trim.throttle_norm
