@@ -425,6 +425,11 @@ pub fn write_dispersed(
             Ok(())
         };
         let result = write_all().and_then(|()| {
+            // Another thread or process may have placed an intact entry
+            // meanwhile: never move that one (a reader may be loading it).
+            if entry_is_intact(&aircraft_dir, &files) {
+                return Ok(());
+            }
             // A damaged entry is moved aside first (never edited in place:
             // another process may be verifying it).
             let bad = aircraft_dir.exists().then(|| {
