@@ -61,8 +61,12 @@ cleanup() {
 }
 trap cleanup EXIT
 
-# A free TCP port on the loopback (the kernel picks it).
-free_port() { python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
+# A free TCP port on the loopback (the kernel picks it; without python3, a
+# random high port).
+free_port() {
+  python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])' 2>/dev/null \
+    || shuf -i 20000-60000 -n 1
+}
 
 say "starting munged"
 mkdir -p "$work/munge" "$work/state" "$work/spool" "$work/jobs"
