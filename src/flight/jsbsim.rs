@@ -43,6 +43,9 @@ use crate::lti::DiscreteBlock;
 use super::scenario::TurbulenceModel;
 use super::{Atmosphere, DelayLine, EnvelopeLimits, FlightError, Measurement, Plant, PlantTrim};
 
+/// Integration rates a [`JsbsimPlant`] accepts (Hz, inclusive).
+pub const JSBSIM_RATE_RANGE_HZ: (f64, f64) = (100.0, 20_000.0);
+
 /// Throttle law of the JSBSim plant.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, tag = "mode", rename_all = "snake_case")]
@@ -207,9 +210,10 @@ impl JsbsimPlant {
     /// loaded or trimmed (speed outside the envelope included);
     /// [`FlightError::Fdm`] for a missing property.
     pub fn new(cfg: &JsbsimConfig) -> Result<Self, FlightError> {
-        if !(cfg.rate_hz.is_finite() && (100.0..=20_000.0).contains(&cfg.rate_hz)) {
+        let (lo, hi) = JSBSIM_RATE_RANGE_HZ;
+        if !(cfg.rate_hz.is_finite() && (lo..=hi).contains(&cfg.rate_hz)) {
             return Err(FlightError::Invalid(format!(
-                "jsbsim.rate_hz must be in [100, 20000] Hz, got {}",
+                "jsbsim.rate_hz must be in [{lo}, {hi}] Hz, got {}",
                 cfg.rate_hz
             )));
         }
@@ -452,7 +456,7 @@ impl Plant for JsbsimPlant {
             // The PI runs every `throttle_every` steps (200 Hz): its zero is
             // at 1 rad/s, and two property writes and a read per JSBSim step
             // would cost more than the whole autopilot.
-            if self.steps % self.throttle_every == 0 {
+            if self.steps.is_multiple_of(self.throttle_every) {
                 let h = self.throttle_every as f64 * self.dt_s;
                 let e = self.trim.speed_m_s - self.fdm.get(&self.h.vt)?;
                 let raw = self.trim.throttle_norm

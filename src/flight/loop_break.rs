@@ -180,6 +180,7 @@ mod tests {
                 start_s: 0.001,
                 stop_s: Some(0.003),
             },
+            perturbation: None,
         };
         let mut b = LoopBreakRuntime::new(&cfg, 0.001).unwrap();
         let out: Vec<f64> = (0..5).map(|k| b.apply(1.0, k as f64 * 0.001)).collect();
