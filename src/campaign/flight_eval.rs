@@ -40,7 +40,7 @@
 //!    a JSBSim plant, the same probe flies on the run's linearised plant to
 //!    say whether the linear prediction shares the divergence.
 use super::plan::RunParams;
-use super::probe::{measure, Prediction, Prober};
+use super::probe::{measure, CriticalOmegas, Prediction, Prober};
 use super::provenance::Provenance;
 use super::record::{Margins, MarginsStatus, RunEvaluator, RunOutcome};
 use super::spec::{
@@ -500,9 +500,16 @@ impl FlightEvaluator {
         )
         .map_err(|e| format!("sampled-data loop: {e}"))?;
         let mut ls_disk = None;
+        let mut omegas = CriticalOmegas::NONE;
         match sampled_margins(&sl, &self.margins) {
             Ok((m, exact)) => {
                 out.linear_sampled = m;
+                omegas = CriticalOmegas {
+                    nominal: exact.nominal.oscillatory_omega_rad_s,
+                    gm_up: exact.gm_up_omega_rad_s,
+                    gm_low: exact.gm_low_omega_rad_s,
+                    dm: exact.dm_omega_rad_s,
+                };
                 out.linear_drift_per_s = exact.nominal.drift_per_s;
                 ls_disk = sampled_disk(&sl, skew);
                 if exact.nominal.oscillatory_radius >= 1.0 {
@@ -527,6 +534,7 @@ impl FlightEvaluator {
                 Prediction {
                     margins: out.linear_sampled,
                     disk: ls_disk,
+                    omegas,
                 }
             } else {
                 Prediction {
@@ -536,6 +544,7 @@ impl FlightEvaluator {
                         out.linear_qd
                     },
                     disk: None,
+                    omegas: CriticalOmegas::NONE,
                 }
             };
             let base = self.scenario(p, ScenarioName::Small);

@@ -156,11 +156,9 @@ pub fn fit_modes(
         .clamp(1, opts.max_order.min(l));
     let mut best: Option<Candidate> = None;
     let mut cands: Vec<(usize, Candidate)> = Vec::new();
-    // Start a few orders below the count of singular values above 1e-8 of
-    // the largest (the signal's typical rank) and climb; stop at an exact
-    // fit, or after 6 orders without a 10 % gain on the best.
-    let rank8 = idx.iter().take_while(|&&i| s[i] > 1e-8 * s0).count();
-    let m_start = rank8.saturating_sub(4).clamp(1, m_max);
+    // Climb from order 1; stop at an exact fit, or after 6 orders without a
+    // 10 % gain on the best.
+    let m_start = 1;
     let mut stale = 0;
     for m in m_start..=m_max {
         let Some(c) = candidate(&vt, &idx, l, m, channels, &scale, n) else {

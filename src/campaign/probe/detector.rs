@@ -17,9 +17,16 @@
 //!    show half a cycle in the window: the speed bleed at trim throttle,
 //!    the phugoid) are the **drift**, reported and never read as loop
 //!    instability.
-//! 4. The reading's growth rate is the largest rate of the oscillatory
-//!    modes; the probe is unstable iff it is positive (or the flight
-//!    failed).
+//! 4. The reading's growth rate is that of the oscillatory mode the search
+//!    follows: the significant one nearest (in log frequency) the linear
+//!    prediction's critical eigenvalue at that boundary (the eigenvalue of
+//!    [`crate::lti::SampledLoop`] that crosses the unit circle there, or at
+//!    the nominal loop its least damped one); without a prediction, the
+//!    fastest-growing one. Modes of other loops (the JSBSim plant's
+//!    airspeed hold adds a lightly damped throttle mode near 3.7 rad/s) and
+//!    fit residue elsewhere in the band do not decide. The probe is
+//!    unstable iff that rate is positive (or the flight failed); the
+//!    largest rate of any oscillatory mode is reported beside it.
 //!
 //! # Resolution and bias
 //! On a linear plant the flight's samples *are* a sum of the closed loop's
@@ -49,6 +56,11 @@ pub struct DetectorSettings {
     pub separation_rad_s: f64,
     /// Relative amplitude below which a mode is fit residue.
     pub min_amplitude: f64,
+    /// The frequency of the mode to follow (rad/s): the linear
+    /// prediction's critical eigenvalue at the boundary searched. The
+    /// reading is the significant oscillatory mode nearest it (in log
+    /// frequency); NaN: the fastest-growing one.
+    pub track_omega_rad_s: f64,
 }
 
 impl Default for DetectorSettings {
@@ -58,6 +70,7 @@ impl Default for DetectorSettings {
             sample_rate_hz: 50.0,
             separation_rad_s: 0.5,
             min_amplitude: 1e-3,
+            track_omega_rad_s: f64::NAN,
         }
     }
 }
@@ -67,11 +80,13 @@ impl Default for DetectorSettings {
 pub struct ProbeReading {
     /// The flight's failure, if it failed.
     pub failure: Option<FlightFailure>,
-    /// Growth rate of the dominant oscillatory mode, 1/s (`+inf` for a
+    /// Growth rate of the followed oscillatory mode, 1/s (`+inf` for a
     /// failed flight, `-inf` if no oscillatory mode is left).
     pub rate_per_s: f64,
     /// Its frequency, rad/s (NaN if none).
     pub omega_rad_s: f64,
+    /// The largest growth rate of any significant oscillatory mode, 1/s.
+    pub max_rate_per_s: f64,
     /// Growth rate of the fastest-growing drift mode, 1/s (`-inf` if none).
     pub drift_per_s: f64,
     /// Airspeed change over the probe, m/s (NaN on the linear plant).
@@ -97,6 +112,7 @@ pub fn read_probe(trace: &Trace, settings: &DetectorSettings) -> ProbeReading {
         failure,
         rate_per_s: f64::INFINITY,
         omega_rad_s: f64::NAN,
+        max_rate_per_s: f64::INFINITY,
         drift_per_s: f64::NEG_INFINITY,
         airspeed_change_m_s,
         residual_rel: f64::NAN,
@@ -123,16 +139,30 @@ pub fn read_probe(trace: &Trace, settings: &DetectorSettings) -> ProbeReading {
         failure: None,
         rate_per_s: f64::NEG_INFINITY,
         omega_rad_s: f64::NAN,
+        max_rate_per_s: f64::NEG_INFINITY,
         drift_per_s: f64::NEG_INFINITY,
         airspeed_change_m_s,
         residual_rel: fit.residual_rel,
     };
+    let track = settings.track_omega_rad_s;
+    let mut nearest = f64::INFINITY;
     for m in &fit.modes {
         if m.amplitude_start.max(m.amplitude_end) < settings.min_amplitude {
             continue;
         }
         if m.omega_rad_s >= sep {
-            if m.rate_per_s > out.rate_per_s {
+            out.max_rate_per_s = out.max_rate_per_s.max(m.rate_per_s);
+            let pick = if track.is_finite() && track > 0.0 {
+                let dist = (m.omega_rad_s / track).ln().abs();
+                let better = dist < nearest;
+                if better {
+                    nearest = dist;
+                }
+                better
+            } else {
+                m.rate_per_s > out.rate_per_s
+            };
+            if pick {
                 out.rate_per_s = m.rate_per_s;
                 out.omega_rad_s = m.omega_rad_s;
             }

@@ -67,6 +67,33 @@ pub struct Prediction {
     pub margins: Margins,
     /// The predicted disk margin (its worst case shapes the disk probes).
     pub disk: Option<DiskMargin>,
+    /// Frequencies of the critical modes the detector follows (NaN: none).
+    pub omegas: CriticalOmegas,
+}
+
+/// The frequencies (rad/s) of the linear prediction's critical modes: its
+/// least damped oscillatory eigenvalue at the nominal loop, and the
+/// eigenvalue that crosses the unit circle at each boundary.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CriticalOmegas {
+    /// The nominal loop's least damped oscillatory mode.
+    pub nominal: f64,
+    /// At the upper gain margin.
+    pub gm_up: f64,
+    /// At the lower gain margin.
+    pub gm_low: f64,
+    /// At the delay margin.
+    pub dm: f64,
+}
+
+impl CriticalOmegas {
+    /// None known: the detector follows the fastest-growing mode.
+    pub const NONE: CriticalOmegas = CriticalOmegas {
+        nominal: f64::NAN,
+        gm_up: f64::NAN,
+        gm_low: f64::NAN,
+        dm: f64::NAN,
+    };
 }
 
 /// The probe flights of one run: plant, autopilot, probe scenario and
@@ -86,6 +113,9 @@ pub struct Prober<'a> {
     pub flights: u32,
     /// Plant steps flown so far.
     pub steps: u64,
+    /// The frequency the detector follows in the current search (NaN:
+    /// the fastest-growing mode).
+    pub track_omega_rad_s: f64,
 }
 
 /// The outcome of [`measure`].
@@ -128,6 +158,7 @@ impl<'a> Prober<'a> {
             ratio,
             flights: 0,
             steps: 0,
+            track_omega_rad_s: f64::NAN,
         }
     }
 
@@ -159,6 +190,7 @@ impl<'a> Prober<'a> {
     fn detector(&self) -> DetectorSettings {
         DetectorSettings {
             window_start_s: self.spec.detector_window_start_s,
+            track_omega_rad_s: self.track_omega_rad_s,
             ..DetectorSettings::default()
         }
     }
@@ -202,6 +234,8 @@ fn undb(d: f64) -> f64 {
 pub fn measure(pr: &mut Prober<'_>, pred: &Prediction) -> Result<Measured, FlightError> {
     let spec = pr.spec.clone();
     let mut notes = Vec::new();
+    let om = pred.omegas;
+    pr.track_omega_rad_s = om.nominal;
     let nominal = pr.gain(1.0)?;
     let mut m = Margins::NAN;
     if nominal.unstable() {
@@ -275,6 +309,7 @@ pub fn measure(pr: &mut Prober<'_>, pred: &Prediction) -> Result<Measured, Fligh
             let gtol = GAIN_TOL_DB / 20.0 * std::f64::consts::LN_10;
             let gd = spec.confirm_gain_db / 20.0 * std::f64::consts::LN_10;
             let n = spec.confirm_max_probes;
+            pr.track_omega_rad_s = om.gm_up;
             m.gm_up_db = confirm_or_bound(
                 0.0,
                 spec.gain_max.ln(),
@@ -285,6 +320,7 @@ pub fn measure(pr: &mut Prober<'_>, pred: &Prediction) -> Result<Measured, Fligh
                 &mut |x| pr.gain(x.exp()),
             )?
             .map_or(f64::INFINITY, |x| db(x.exp()));
+            pr.track_omega_rad_s = om.gm_low;
             m.gm_low_db = confirm_or_bound(
                 0.0,
                 spec.gain_min.ln(),
@@ -295,6 +331,7 @@ pub fn measure(pr: &mut Prober<'_>, pred: &Prediction) -> Result<Measured, Fligh
                 &mut |x| pr.gain(x.exp()),
             )?
             .map_or(f64::NEG_INFINITY, |x| db(x.exp()));
+            pr.track_omega_rad_s = om.dm;
             m.dm_s = confirm_or_bound(
                 0.0,
                 spec.max_extra_delay_s,
@@ -307,6 +344,7 @@ pub fn measure(pr: &mut Prober<'_>, pred: &Prediction) -> Result<Measured, Fligh
             .unwrap_or(f64::INFINITY);
             if spec.disk {
                 if let Some(d) = pred.disk.filter(|d| d.alpha.is_finite()) {
+                    pr.track_omega_rad_s = d.omega_rad_s;
                     let bound = disk_bound(d.skew);
                     if let Some(a) = confirm_or_bound(
                         0.0,
@@ -324,6 +362,7 @@ pub fn measure(pr: &mut Prober<'_>, pred: &Prediction) -> Result<Measured, Fligh
         }
         MarginMethod::Bisection => {
             let bracket = 1.5;
+            pr.track_omega_rad_s = om.gm_up;
             m.gm_up_db = search::bisect(
                 1.0,
                 spec.gain_max,
@@ -334,6 +373,7 @@ pub fn measure(pr: &mut Prober<'_>, pred: &Prediction) -> Result<Measured, Fligh
                 &mut |k| pr.gain(k),
             )?
             .map_or(f64::INFINITY, |b| db(b.x));
+            pr.track_omega_rad_s = om.gm_low;
             m.gm_low_db = search::bisect(
                 1.0,
                 spec.gain_min,
@@ -344,6 +384,7 @@ pub fn measure(pr: &mut Prober<'_>, pred: &Prediction) -> Result<Measured, Fligh
                 &mut |k| pr.gain(k),
             )?
             .map_or(f64::NEG_INFINITY, |b| db(b.x));
+            pr.track_omega_rad_s = om.dm;
             m.dm_s = search::bisect(
                 0.0,
                 spec.max_extra_delay_s,
@@ -356,6 +397,7 @@ pub fn measure(pr: &mut Prober<'_>, pred: &Prediction) -> Result<Measured, Fligh
             .map_or(f64::INFINITY, |b| b.x);
             if spec.disk {
                 if let Some(d) = pred.disk.filter(|d| d.alpha.is_finite()) {
+                    pr.track_omega_rad_s = d.omega_rad_s;
                     let bound = disk_bound(d.skew);
                     if let Some(b) = search::bisect(
                         0.0,

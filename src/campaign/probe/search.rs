@@ -246,6 +246,7 @@ mod tests {
             failure: None,
             rate_per_s: rate,
             omega_rad_s: 2.0,
+            max_rate_per_s: rate,
             drift_per_s: f64::NEG_INFINITY,
             airspeed_change_m_s: f64::NAN,
             residual_rel: 0.0,
