@@ -9,6 +9,8 @@
 # The image holds the release binary at /usr/local/bin/imcpitch and the specs
 # under /opt/imcpitch/campaigns (e.g. FROM a Rust image: `cargo build
 # --release` and copy). A pod that is rescheduled restarts with --resume.
+# Shards run with --no-fail (a shard violating a requirement is still a
+# completed pod); the merge judges all runs and exits 1 if a requirement fails.
 apiVersion: batch/v1
 kind: Job
 metadata:
@@ -33,7 +35,7 @@ spec:
               exec imcpitch campaign /opt/imcpitch/campaigns/speed-delay.toml
               --shard "${JOB_COMPLETION_INDEX}/${SHARDS}"
               --out "/results/campaign-speed-delay/shard-${JOB_COMPLETION_INDEX}-of-${SHARDS}"
-              --threads 4 --resume --no-progress
+              --threads 4 --resume --no-fail --progress-interval 60
           resources:
             requests: { cpu: "4", memory: 2Gi }
           volumeMounts:

@@ -9,7 +9,11 @@
 # Each task runs shard k/N with k = SLURM_ARRAY_TASK_ID and N =
 # SLURM_ARRAY_TASK_COUNT, on the cores Slurm gave it, with --resume: a
 # preempted or requeued task continues where it stopped, no run lost or
-# repeated. Build once beforehand on the shared file system:
+# repeated. Progress lines (runs done, failed, rate, ETA) go to the task's
+# slurm-*.out every 60 s. --no-fail: a task whose shard violates a
+# requirement still succeeds, so that the afterok merge runs; the merge
+# judges all runs and its exit status is the campaign's verdict. Build once
+# beforehand on the shared file system:
 #   cargo build --release
 #SBATCH --job-name=imcpitch-campaign
 #SBATCH --cpus-per-task=4
@@ -22,4 +26,5 @@ k="${SLURM_ARRAY_TASK_ID:?not running inside a Slurm job array}"
 n="${SLURM_ARRAY_TASK_COUNT:?not running inside a Slurm job array}"
 cd "${SLURM_SUBMIT_DIR:-.}"
 exec target/release/imcpitch campaign "$spec" \
-    --shard "$k/$n" --threads "${SLURM_CPUS_PER_TASK:-1}" --resume --no-progress
+    --shard "$k/$n" --threads "${SLURM_CPUS_PER_TASK:-1}" --resume \
+    --no-fail --progress-interval 60

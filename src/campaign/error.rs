@@ -15,6 +15,15 @@ pub enum CampaignError {
         /// The TOML/serde message (names the unknown or mistyped field).
         message: String,
     },
+    /// A requirements file (`--require FILE`) could not be parsed or names an
+    /// unknown column (the message names the field).
+    #[error("invalid requirements file {file}: {message}")]
+    Requirements {
+        /// The requirements file.
+        file: String,
+        /// The TOML/serde message, naming the field at fault.
+        message: String,
+    },
     /// A field of the spec has an invalid value.
     #[error("invalid campaign spec {file}: field `{field}`: {message}")]
     Spec {

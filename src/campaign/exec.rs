@@ -20,14 +20,12 @@
 //! resume, and any sharding followed by `merge`.
 
 use std::collections::BTreeSet;
-use std::io::IsTerminal;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -35,7 +33,9 @@ use super::plan::{expand, RunParams};
 use super::record::{RunEvaluator, RunOutcome, RunRecord};
 use super::spec::CampaignSpec;
 use super::CampaignError;
-use crate::report::{write_atomic, write_csv_atomic, write_json_atomic, CsvAppender};
+use crate::report::{
+    write_atomic, write_csv_atomic, write_json_atomic, CsvAppender, Progress, ProgressMode,
+};
 
 /// Name of the streaming CSV.
 pub const PARTIAL_CSV: &str = "runs.partial.csv";
@@ -101,9 +101,9 @@ pub struct ExecOptions {
     pub resume: bool,
     /// Testing hook: stop (as if killed) after this many new rows.
     pub abort_after: Option<usize>,
-    /// Show a progress bar (it is hidden anyway when stderr is not a
-    /// terminal or `CI` is set).
-    pub progress: bool,
+    /// Progress on stderr: a bar on a terminal, else a line at a steady
+    /// interval ([`ProgressMode`]; the default is quiet).
+    pub progress: ProgressMode,
 }
 
 /// The manifest of an output folder.
@@ -175,21 +175,6 @@ pub struct ExecOutcome {
     pub threads: usize,
     /// The final CSV.
     pub csv: PathBuf,
-}
-
-fn progress_bar(len: u64, pos: u64, enabled: bool) -> ProgressBar {
-    let visible = enabled && std::io::stderr().is_terminal() && std::env::var_os("CI").is_none();
-    if !visible {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
-    if let Ok(style) = ProgressStyle::with_template(
-        "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} runs  {per_sec}  ETA {eta}  {msg}",
-    ) {
-        bar.set_style(style);
-    }
-    bar.set_position(pos);
-    bar
 }
 
 /// Runs (or resumes) a campaign into `out_dir`. The spec must have been
@@ -287,7 +272,17 @@ pub fn run_campaign<E: RunEvaluator>(
             threads,
             message: e.to_string(),
         })?;
-    let bar = progress_bar(plan.len() as u64, done.len() as u64, opts.progress);
+    let label = match opts.shard {
+        Some(k) => format!("campaign {} shard {k}", spec.name),
+        None => format!("campaign {}", spec.name),
+    };
+    let bar = Progress::start(
+        label,
+        "runs",
+        plan.len() as u64,
+        done.len() as u64,
+        opts.progress,
+    );
     let appender = Mutex::new((appender, Vec::<RunRecord>::with_capacity(todo.len())));
     let stop = AtomicBool::new(false);
     let written = AtomicUsize::new(0);
@@ -323,15 +318,16 @@ pub fn run_campaign<E: RunEvaluator>(
                 }
                 return;
             }
+            let record_ok = record.ok();
             guard.1.push(record);
             let n = written.fetch_add(1, Ordering::AcqRel) + 1;
-            bar.inc(1);
+            bar.inc(!record_ok);
             if opts.abort_after.is_some_and(|a| n >= a) {
                 stop.store(true, Ordering::Release);
             }
         });
     });
-    bar.finish_and_clear();
+    bar.finish();
     let wall_s = t0.elapsed().as_secs_f64();
     if let Some(e) = first_error.into_inner().ok().flatten() {
         return Err(e);

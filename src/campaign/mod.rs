@@ -8,6 +8,11 @@
 //! - [`flight_eval`]: the real evaluator: flights on the linear or JSBSim
 //!   plant, nonlinear margins by bisection and sine injection, linear margins.
 //! - [`record`]: one run's row and the [`RunEvaluator`] interface.
+//! - [`columns`]: a row's columns by name, from its serialisation.
+//! - [`requirements`]: the `[requirements]` table (per-run bounds on any
+//!   numeric column, campaign-level rates, presets such as MIL-F-9490D).
+//! - [`verdict`]: pass/fail per run and requirement, `verdict.json`,
+//!   `junit.xml` and the verdict table of `summary.md`.
 //! - [`exec`]: rayon execution, streaming crash-safe CSV, resume, shards,
 //!   merge.
 //! - [`summary`]: percentiles, failure rate, worst runs, margin deltas, and
@@ -21,23 +26,33 @@
 //!   hypercube).
 //! - G. L. Steele, D. Lea, C. H. Flood, "Fast splittable pseudorandom number
 //!   generators", OOPSLA 2014 (SplitMix64).
+//! - MIL-F-9490D, "Flight Control Systems - Design, Installation and Test
+//!   of Piloted Aircraft, General Specification for", US Air Force, 1975,
+//!   sec. 3.1.3.6 (6 dB / 45 deg stability margins; the `mil-f-9490d`
+//!   requirement preset). MIL-HDBK-1797, "Flying Qualities of Piloted
+//!   Aircraft" (the same margins as guidance).
 
+pub mod columns;
 mod error;
 pub mod exec;
 pub mod flight_eval;
 pub mod plan;
 pub mod plots;
 pub mod record;
+pub mod requirements;
 pub mod spec;
 pub mod summary;
+pub mod verdict;
 
 pub use error::CampaignError;
 pub use exec::{merge_shards, run_campaign, ExecOptions, ExecOutcome, Manifest, Shard};
 pub use flight_eval::{FlightEvaluator, StepCost};
 pub use plan::{expand, run_seed, RunParams};
 pub use record::{Margins, RunEvaluator, RunOutcome, RunRecord};
+pub use requirements::{Bound, Requirements};
 pub use spec::CampaignSpec;
-pub use summary::{summarize, write_reports, Summary};
+pub use summary::{summarize, write_reports, Reports, Summary};
+pub use verdict::{judge, judge_records, JudgedRow, Verdict};
 
 /// The embedded default campaign (`campaigns/default.toml`), used when
 /// `imcpitch campaign` is given no file.

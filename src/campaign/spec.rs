@@ -27,6 +27,11 @@
 //!
 //! [margins]
 //! enabled = true
+//!
+//! [requirements]                # pass/fail per run and per campaign
+//! preset = "mil-f-9490d"        # see super::requirements
+//! nl_dm_s = { min = 0.05 }
+//! failure_rate = { max = 0.0 }
 //! ```
 //!
 //! A range `{ min, max, points }` is a grid axis (`points` values, ends
@@ -41,6 +46,7 @@ use std::fmt;
 use serde::de::{self, MapAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize};
 
+use super::requirements::Requirements;
 use super::CampaignError;
 
 /// Nominal trim speed of the matched aircraft (m/s), the default of
@@ -477,6 +483,11 @@ pub struct CampaignSpec {
     /// Nonlinear margin measurement.
     #[serde(default)]
     pub margins: MarginSpec,
+    /// Pass/fail requirements (`[requirements]`, see
+    /// [`super::requirements`]); `--require FILE` replaces them. Not part of
+    /// the fingerprint: they judge the runs, they do not change them.
+    #[serde(default)]
+    pub requirements: Requirements,
 }
 
 /// Largest number of runs a spec may expand to (guards against a typo that
@@ -773,9 +784,14 @@ impl CampaignSpec {
     }
 
     /// A 64-bit fingerprint of the parsed spec (FNV-1a of its canonical
-    /// debug form); resume and merge refuse folders of another spec.
+    /// debug form, requirements left out); resume and merge refuse folders
+    /// of another spec.
     pub fn fingerprint(&self) -> u64 {
-        fnv1a(format!("{self:?}").as_bytes())
+        let runs_only = CampaignSpec {
+            requirements: Requirements::default(),
+            ..self.clone()
+        };
+        fnv1a(format!("{runs_only:?}").as_bytes())
     }
 }
 
@@ -855,6 +871,24 @@ mass_pct = 0
             .unwrap_err()
             .to_string();
         assert!(e.contains("`runs`"), "{e}");
+    }
+
+    #[test]
+    fn requirements_parse_and_leave_the_fingerprint_alone() {
+        let with = format!("{MINIMAL}[requirements]\nnl_dm_s = {{ min = 0.05 }}\n");
+        let a = CampaignSpec::from_toml(MINIMAL, "a").unwrap();
+        let b = CampaignSpec::from_toml(&with, "a").unwrap();
+        assert!(a.requirements.is_empty());
+        assert_eq!(b.requirements.runs[0].column, "nl_dm_s");
+        assert_eq!(a.fingerprint(), b.fingerprint());
+        let bad = with.replace("nl_dm_s", "nl_dm");
+        let e = CampaignSpec::from_toml(&bad, "t.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("t.toml") && e.contains("requirements.nl_dm") && e.contains("unknown column"),
+            "{e}"
+        );
     }
 
     #[test]

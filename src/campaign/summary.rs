@@ -1,4 +1,5 @@
-//! The campaign summary: statistics over the rows (percentiles, failure
+//! The campaign summary: the verdict table at the top (see
+//! [`super::verdict`]), then statistics over the rows (percentiles, failure
 //! rate, failure reasons, worst runs with their parameters, the
 //! nonlinear-minus-linear margin deltas), written as `summary.json` and
 //! `summary.md`, plus the data of the plots (heat maps over speed x delay,
@@ -18,6 +19,7 @@ use serde::Serialize;
 
 use super::record::RunRecord;
 use super::spec::{CampaignSpec, PlantName, SchemeName};
+use super::verdict::{judge_records, write_verdict, Verdict};
 use super::CampaignError;
 use crate::report::{fmt_sig, write_atomic, write_json_atomic, MarkdownTable};
 
@@ -478,10 +480,17 @@ fn stats_cells(s: &Stats) -> Vec<String> {
     v
 }
 
-/// Renders the summary as Markdown. `plots` lists the SVG files written.
-pub fn render_markdown(s: &Summary, plots: &[String], timing: Option<&str>) -> String {
+/// Renders the summary as Markdown, opening with the verdict table.
+/// `plots` lists the SVG files written.
+pub fn render_markdown(
+    s: &Summary,
+    verdict: &Verdict,
+    plots: &[String],
+    timing: Option<&str>,
+) -> String {
     let mut md = String::new();
     let _ = writeln!(md, "# Campaign `{}`\n", s.name);
+    md.push_str(&verdict.render_markdown());
     if !s.description.is_empty() {
         let _ = writeln!(md, "{}\n", s.description);
     }
@@ -635,10 +644,23 @@ was found inside the searched range (see `[margins]` of the spec).
 
 ";
 
-/// Summarises `rows`, draws the plots of every scheme x plant group and
-/// writes `summary.json` and `summary.md` into `dir`. A plot that cannot be
-/// drawn (no finite data) is listed in the Markdown, not an error. Returns
-/// the summary and the plot files.
+/// What [`write_reports`] wrote.
+#[derive(Debug, Clone)]
+pub struct Reports {
+    /// The summary (`summary.json`).
+    pub summary: Summary,
+    /// The verdict against the spec's requirements (`verdict.json`,
+    /// `junit.xml`, the top of `summary.md`).
+    pub verdict: Verdict,
+    /// The plot files.
+    pub plots: Vec<String>,
+}
+
+/// Summarises `rows`, judges them against `spec.requirements`, draws the
+/// plots of every scheme x plant group and writes `summary.json`,
+/// `summary.md` (opening with the verdict), `verdict.json` and `junit.xml`
+/// into `dir`. A plot that cannot be drawn (no finite data) is listed in the
+/// Markdown, not an error.
 ///
 /// # Errors
 /// Report errors naming the file.
@@ -648,8 +670,10 @@ pub fn write_reports(
     evaluator: &str,
     rows: &[RunRecord],
     timing: Option<&str>,
-) -> Result<(Summary, Vec<String>), CampaignError> {
+) -> Result<Reports, CampaignError> {
     let s = summarize(spec, evaluator, rows);
+    let verdict = judge_records(&spec.name, &spec.requirements, rows, spec.margins.enabled);
+    write_verdict(dir, &verdict)?;
     let mut files = Vec::new();
     let mut notes = Vec::new();
     for g in &s.groups {
@@ -670,10 +694,15 @@ pub fn write_reports(
     write_summary(
         dir,
         &s,
+        &verdict,
         &files,
         Some(timing_text.as_str()).filter(|t| !t.is_empty()),
     )?;
-    Ok((s, files))
+    Ok(Reports {
+        summary: s,
+        verdict,
+        plots: files,
+    })
 }
 
 /// Writes `summary.json` and `summary.md` into `dir`.
@@ -683,13 +712,14 @@ pub fn write_reports(
 pub fn write_summary(
     dir: &Path,
     s: &Summary,
+    verdict: &Verdict,
     plots: &[String],
     timing: Option<&str>,
 ) -> Result<(), CampaignError> {
     write_json_atomic(dir.join("summary.json"), s)?;
     write_atomic(
         dir.join("summary.md"),
-        render_markdown(s, plots, timing).as_bytes(),
+        render_markdown(s, verdict, plots, timing).as_bytes(),
     )?;
     Ok(())
 }

@@ -1,15 +1,96 @@
 //! `imcpitch campaign [SPEC]`: run (or resume, or one shard of) a Monte Carlo
 //! robustness campaign. Without a spec file the embedded default campaign
-//! (`campaigns/default.toml`) runs.
+//! (`campaigns/default.toml`) runs. Exit status: 0 when every requirement
+//! holds (or none is given), 1 when one fails (unless `--no-fail`), 2 for
+//! bad input.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Duration;
 
 use anyhow::Context;
+use imcpitch::campaign::requirements::keep_requirements_copy;
 use imcpitch::campaign::{
-    run_campaign, write_reports, CampaignSpec, ExecOptions, FlightEvaluator, RunEvaluator, Shard,
-    DEFAULT_SPEC,
+    run_campaign, write_reports, CampaignSpec, ExecOptions, FlightEvaluator, Requirements,
+    RunEvaluator, Shard, Verdict, DEFAULT_SPEC,
 };
+use imcpitch::report::ProgressMode;
+
+/// Options of the verdict, shared by `campaign`, `merge` and `fly`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct VerdictArgs {
+    /// Requirements file (a TOML `[requirements]` table, as in a spec):
+    /// replaces the spec's own requirements.
+    #[arg(long, value_name = "FILE")]
+    pub require: Option<PathBuf>,
+    /// Report the verdict but exit 0 even when a requirement fails.
+    #[arg(long)]
+    pub no_fail: bool,
+}
+
+impl VerdictArgs {
+    /// The `--require` file: its text and its requirements.
+    pub fn read(&self) -> anyhow::Result<Option<(String, Requirements)>> {
+        let Some(p) = &self.require else {
+            return Ok(None);
+        };
+        let text = std::fs::read_to_string(p)
+            .with_context(|| format!("cannot read requirements file {}", p.display()))?;
+        let r = Requirements::from_file_toml(&text, &p.display().to_string())?;
+        Ok(Some((text, r)))
+    }
+
+    /// Prints the verdict (headline, then each failing requirement with its
+    /// failing runs) and returns the exit status.
+    pub fn report(&self, verdict: &Verdict, files: Option<&Path>) -> ExitCode {
+        println!("{}", verdict.headline());
+        for line in verdict.failures(10) {
+            println!("  {line}");
+        }
+        if let Some(dir) = files {
+            println!(
+                "verdict files: {0}/verdict.json, {0}/junit.xml",
+                dir.display()
+            );
+        }
+        if verdict.pass || self.no_fail {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// Progress options of the long commands.
+#[derive(clap::Args, Debug, Clone)]
+pub struct ProgressArgs {
+    /// No progress on stderr (neither the bar nor the progress lines).
+    #[arg(long, short, visible_alias = "no-progress")]
+    pub quiet: bool,
+    /// Seconds between two progress lines when stderr is not a terminal
+    /// (a CI log, a Slurm output file).
+    #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
+    pub progress_interval: f64,
+}
+
+impl ProgressArgs {
+    /// The progress mode.
+    pub fn mode(&self) -> anyhow::Result<ProgressMode> {
+        if !(self.progress_interval.is_finite() && self.progress_interval > 0.0) {
+            anyhow::bail!(
+                "--progress-interval must be a positive number of seconds, got {}",
+                self.progress_interval
+            );
+        }
+        Ok(if self.quiet {
+            ProgressMode::Quiet
+        } else {
+            ProgressMode::Auto {
+                interval: Duration::from_secs_f64(self.progress_interval),
+            }
+        })
+    }
+}
 
 /// Arguments of `imcpitch campaign`.
 #[derive(clap::Args, Debug)]
@@ -39,9 +120,10 @@ pub struct Args {
     /// size, write nothing.
     #[arg(long)]
     pub check: bool,
-    /// Never show the progress bar.
-    #[arg(long)]
-    pub no_progress: bool,
+    #[command(flatten)]
+    pub verdict: VerdictArgs,
+    #[command(flatten)]
+    pub progress: ProgressArgs,
     /// Testing hook: stop as if killed after this many new runs.
     #[arg(long, hide = true)]
     pub abort_after: Option<usize>,
@@ -67,17 +149,24 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if args.no_margins {
         spec.margins.enabled = false;
     }
+    let progress = args.progress.mode()?;
+    let require = args.verdict.read()?;
+    if let Some((_, r)) = &require {
+        spec.requirements = r.clone();
+    }
     let shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
     FlightEvaluator::check_spec(&spec, &file)?;
     let evaluator = FlightEvaluator::new(&spec, &file)?;
     if args.check {
         println!(
-            "{file}: valid; {} runs ({} numeric samples x {} schemes x {} plants), evaluator {}",
+            "{file}: valid; {} runs ({} numeric samples x {} schemes x {} plants), evaluator {}; {} run and {} campaign requirements",
             spec.total_runs(),
             spec.numeric_samples(),
             spec.schemes.len(),
             spec.plants.len(),
-            evaluator.name()
+            evaluator.name(),
+            spec.requirements.runs.len(),
+            spec.requirements.campaign.len()
         );
         return Ok(ExitCode::SUCCESS);
     }
@@ -93,7 +182,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         shard,
         resume: args.resume,
         abort_after: args.abort_after,
-        progress: !args.no_progress,
+        progress,
     };
     let result = run_campaign(&spec, &text, &file, &evaluator, &out, &opts)?;
     let steps: u64 = result.records.iter().map(|r| r.plant_steps).sum();
@@ -112,22 +201,23 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             format!(" ({} resumed)", result.records.len() - result.computed)
         }
     );
-    let (summary, plots) = write_reports(
+    let reports = write_reports(
         &out,
         &spec,
         evaluator.name(),
         &result.records,
         Some(&timing),
     )?;
+    keep_requirements_copy(&out, require.as_ref().map(|(t, _)| t.as_str()))?;
     println!("campaign {}: {}", spec.name, timing);
     println!(
         "{} runs, {} failed ({:.1} %); wrote {}, summary.{{json,md}} and {} plots in {}",
-        summary.runs,
-        summary.failed,
-        100.0 * summary.failure_rate,
+        reports.summary.runs,
+        reports.summary.failed,
+        100.0 * reports.summary.failure_rate,
         result.csv.display(),
-        plots.len(),
+        reports.plots.len(),
         out.display()
     );
-    Ok(ExitCode::SUCCESS)
+    Ok(args.verdict.report(&reports.verdict, Some(&out)))
 }

@@ -9,7 +9,9 @@ use imcpitch::design::Scheme;
 use imcpitch::flight::{overlay_plot, FlightMetrics, LoopBreak, PlantKind};
 use imcpitch::report::{fmt_sig, stacked_time_plot, write_atomic, write_csv_atomic, MarkdownTable};
 
+use super::campaign::ProgressArgs;
 use super::fly::{fly_one, FlightArgs, Flown};
+use imcpitch::report::Progress;
 
 /// Arguments of `imcpitch compare`.
 #[derive(clap::Args, Debug)]
@@ -25,6 +27,8 @@ pub struct Args {
     /// `figures/compare-<scheme>.svg` there.
     #[arg(long, default_value = "results")]
     out: PathBuf,
+    #[command(flatten)]
+    progress: ProgressArgs,
 }
 
 /// One CSV row.
@@ -197,6 +201,17 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         standard_cases(&args.flight)
     };
     let fig_dir = args.out.join("figures");
+    let flights: usize = cases
+        .iter()
+        .map(|c| Scheme::ALL.len() * c.plants.len())
+        .sum();
+    let progress = Progress::start(
+        "compare",
+        "flights",
+        flights as u64,
+        0,
+        args.progress.mode()?,
+    );
     let mut failures = 0;
     let mut md = String::from(
         "# Linear vs nonlinear: the same autopilot on `Q_d`, on JSBSim's linearisation and on JSBSim\n\n",
@@ -228,11 +243,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         for scheme in Scheme::ALL {
             let mut flown: Vec<(PlantKind, Flown)> = Vec::new();
             for &plant in &case.plants {
-                eprintln!("[{}] flying {scheme} on the {plant} plant", case.name);
+                progress.message(format!("case {}: {scheme} on the {plant} plant", case.name));
                 let f = fly_one(scheme, plant, &case.flight, LoopBreak::default())?;
                 if !f.metrics.completed {
                     failures += 1;
                 }
+                progress.inc(!f.metrics.completed);
                 flown.push((plant, f));
             }
             let vals: Vec<Row> = flown
@@ -360,6 +376,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         csv_rows.extend(rows);
         csv_rows.extend(deltas.into_iter().map(|(r, _)| r));
     }
+    progress.finish();
     write_csv_atomic(args.out.join("linear-vs-nonlinear.csv"), &csv_rows)?;
     write_atomic(args.out.join("linear-vs-nonlinear.md"), md.as_bytes())?;
     println!(

@@ -14,7 +14,13 @@ use imcpitch::flight::{
     build_plant, flight_metrics, fly_with, trace_plot, FlightMetrics, FlightOptions, JsbsimConfig,
     LoopBreak, PlantKind, ScenarioKind, ThrottleMode, Trace,
 };
-use imcpitch::report::{fmt_sig, stacked_time_plot, write_json_atomic, MarkdownTable};
+use imcpitch::campaign::columns::columns;
+use imcpitch::campaign::{judge, CampaignError, JudgedRow, Requirements};
+use imcpitch::report::{
+    fmt_sig, stacked_time_plot, write_atomic, write_json_atomic, MarkdownTable,
+};
+
+use super::campaign::VerdictArgs;
 
 /// Options shared by `fly` and `compare`: the plant set-up and the autopilot.
 #[derive(clap::Args, Debug, Clone)]
@@ -141,6 +147,126 @@ pub struct Args {
     /// Output folder.
     #[arg(long, default_value = "results/fly")]
     out: PathBuf,
+    /// `--require FILE`: judge the flight against requirements on its
+    /// `runs.csv` columns (exit 1 if one fails, unless `--no-fail`).
+    #[command(flatten)]
+    verdict: VerdictArgs,
+}
+
+/// The flight as a `runs.csv`-like row: the columns `fly` measures, named
+/// and valued as in a campaign's `runs.csv` (no margins: `fly` measures
+/// none), so that `--require` judges it the way a campaign judges a run.
+#[derive(serde::Serialize)]
+struct FlightRow {
+    index: u64,
+    seed: u64,
+    scheme: String,
+    plant: &'static str,
+    speed_m_s: f64,
+    delay_s: f64,
+    noise_q_rad_s: f64,
+    noise_theta_rad: f64,
+    rate_limit_per_s: f64,
+    status: &'static str,
+    failure_reason: String,
+    failure_time_s: f64,
+    ts_s: f64,
+    undershoot_rad: f64,
+    peak_rad: f64,
+    tzc_s: f64,
+    ss_error_rad: f64,
+    rejects_disturbances: bool,
+    saturation_time_s: f64,
+    min_airspeed_m_s: f64,
+    max_alpha_rad: f64,
+}
+
+impl FlightRow {
+    /// A row with every number NaN: its columns, before anything is flown.
+    fn columns_only() -> Self {
+        FlightRow {
+            index: 0,
+            seed: 0,
+            scheme: String::new(),
+            plant: "",
+            speed_m_s: f64::NAN,
+            delay_s: f64::NAN,
+            noise_q_rad_s: f64::NAN,
+            noise_theta_rad: f64::NAN,
+            rate_limit_per_s: f64::NAN,
+            status: "failed",
+            failure_reason: String::new(),
+            failure_time_s: f64::NAN,
+            ts_s: f64::NAN,
+            undershoot_rad: f64::NAN,
+            peak_rad: f64::NAN,
+            tzc_s: f64::NAN,
+            ss_error_rad: f64::NAN,
+            rejects_disturbances: false,
+            saturation_time_s: f64::NAN,
+            min_airspeed_m_s: f64::NAN,
+            max_alpha_rad: f64::NAN,
+        }
+    }
+
+    fn new(scheme: Scheme, plant: PlantKind, args: &FlightArgs, m: &FlightMetrics) -> Self {
+        let t = m.table2.as_ref();
+        let g = |f: fn(&imcpitch::design::linear::Table2Metrics) -> f64| t.map_or(f64::NAN, f);
+        FlightRow {
+            index: 0,
+            seed: args.seed,
+            scheme: scheme.name().to_ascii_lowercase(),
+            plant: plant.name(),
+            speed_m_s: args.speed,
+            delay_s: args.delay,
+            noise_q_rad_s: args.q_noise,
+            noise_theta_rad: args.theta_noise,
+            rate_limit_per_s: args.rate_limit.unwrap_or(f64::INFINITY),
+            status: if m.completed { "ok" } else { "failed" },
+            failure_reason: m.failure.clone().unwrap_or_default(),
+            failure_time_s: m.failure_t_s,
+            ts_s: g(|t| t.ts_s),
+            undershoot_rad: g(|t| t.undershoot_rad),
+            peak_rad: g(|t| t.peak_rad),
+            tzc_s: g(|t| t.tzc_s),
+            ss_error_rad: g(|t| t.ss_error_rad),
+            rejects_disturbances: t.is_some_and(|t| t.rejects_disturbances),
+            saturation_time_s: m.saturation_time_s,
+            min_airspeed_m_s: m.min_airspeed_m_s,
+            max_alpha_rad: m.max_alpha_rad,
+        }
+    }
+}
+
+/// Checks that `req` bounds only columns `fly` writes.
+fn check_flight_columns(req: &Requirements, file: &str) -> anyhow::Result<()> {
+    let cells = columns(&FlightRow::columns_only())?;
+    req.check_columns(&cells, "`imcpitch fly` (a campaign measures the margins)")
+        .map_err(|(field, message)| CampaignError::Requirements {
+            file: file.to_string(),
+            message: format!("field `{field}`: {message}"),
+        })?;
+    Ok(())
+}
+
+/// Judges one flight against `req` (the campaign's rules, margins not
+/// measured); a requirement on a column `fly` does not write is an error.
+fn judge_flight(
+    req: &Requirements,
+    row: &FlightRow,
+    file: &str,
+) -> anyhow::Result<imcpitch::campaign::Verdict> {
+    check_flight_columns(req, file)?;
+    let cells = columns(row)?;
+    let judged = JudgedRow {
+        index: 0,
+        scheme: row.scheme.clone(),
+        plant: row.plant.to_string(),
+        ok: row.status == "ok",
+        failure: row.failure_reason.clone(),
+        cells,
+    };
+    Ok(judge("fly", req, &[judged], false))
 }
 
 /// One flown scheme on one plant, with its metrics.
@@ -243,6 +369,15 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         extra_delay_s: args.extra_delay,
         ..LoopBreak::default()
     };
+    let require = args.verdict.read()?;
+    let require_file = args
+        .verdict
+        .require
+        .as_ref()
+        .map_or(String::new(), |p| p.display().to_string());
+    if let Some((_, req)) = &require {
+        check_flight_columns(req, &require_file)?;
+    }
     let f = fly_one(scheme, plant, &args.flight, brk)?;
     let stem = stem(scheme, plant, kind.name());
     let title = format!(
@@ -264,9 +399,99 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
     print!("{}", metrics_table(&f.metrics).render());
     println!("wrote {}/{stem}.{{csv,svg,json}}", args.out.display());
+    if let Some((_, req)) = &require {
+        let row = FlightRow::new(scheme, plant, &args.flight, &f.metrics);
+        let verdict = judge_flight(req, &row, &require_file)?;
+        write_json_atomic(args.out.join(format!("{stem}.verdict.json")), &verdict)?;
+        write_atomic(
+            args.out.join(format!("{stem}.junit.xml")),
+            verdict.render_junit().as_bytes(),
+        )?;
+        println!(
+            "wrote {0}/{stem}.verdict.json, {0}/{stem}.junit.xml",
+            args.out.display()
+        );
+        return Ok(args.verdict.report(&verdict, None));
+    }
     Ok(if f.metrics.completed {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use imcpitch::campaign::columns::{record_columns, Cell};
+
+    fn row(completed: bool) -> FlightRow {
+        let m = FlightMetrics {
+            table2: None,
+            saturation_time_s: 0.5,
+            max_abs_command_norm: 0.1,
+            min_airspeed_m_s: 17.0,
+            max_alpha_rad: 0.05,
+            completed,
+            failure: (!completed).then(|| "stall".to_string()),
+            failure_t_s: if completed { f64::NAN } else { 2.0 },
+        };
+        let args = FlightArgs {
+            speed: 18.0,
+            delay: 0.0632,
+            scenario: "small".into(),
+            rate_hz: 200.0,
+            plant_rate_hz: 1000.0,
+            prewarp: None,
+            airspeed_hold: true,
+            speed_kp: None,
+            speed_ki: None,
+            rate_limit: None,
+            q_noise: 0.0,
+            theta_noise: 0.0,
+            seed: 0,
+        };
+        FlightRow::new(Scheme::ImcI, PlantKind::Identified, &args, &m)
+    }
+
+    /// Every column `fly` writes is a `runs.csv` column of the same kind, so
+    /// a requirements file means the same for `fly` and for a campaign.
+    #[test]
+    fn flight_row_columns_are_runs_csv_columns() {
+        let rec = record_columns();
+        for (name, cell) in columns(&row(true)).unwrap() {
+            let (_, r) = rec
+                .iter()
+                .find(|(n, _)| *n == name)
+                .unwrap_or_else(|| panic!("{name} is not a runs.csv column"));
+            assert_eq!(cell.kind(), r.kind(), "{name}");
+        }
+        assert!(matches!(
+            columns(&row(true)).unwrap()[2].1,
+            Cell::Text(ref s) if s == "imc-i"
+        ));
+    }
+
+    #[test]
+    fn fly_verdict_follows_the_campaign_rules() {
+        let req = Requirements::from_file_toml(
+            "[requirements]\nsaturation_time_s = { max = 1.0 }\nfailure_rate = { max = 0.0 }\n",
+            "r.toml",
+        )
+        .unwrap();
+        assert!(judge_flight(&req, &row(true), "r.toml").unwrap().pass);
+        let v = judge_flight(&req, &row(false), "r.toml").unwrap();
+        assert!(!v.pass, "a failed flight fails its requirements");
+        assert_eq!(v.n_requirements_failing, 2);
+        let margins =
+            Requirements::from_file_toml("[requirements]\npreset = \"mil-f-9490d\"\n", "r.toml")
+                .unwrap();
+        let e = judge_flight(&margins, &row(true), "r.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("r.toml") && e.contains("requirements.nl_gm_up_db") && e.contains("not measured by"),
+            "{e}"
+        );
+    }
 }

@@ -20,8 +20,10 @@ use imcpitch::design::models::identified_qd;
 use imcpitch::lti::{logspace, TransferFunction};
 use imcpitch::report::{
     bode_plot, fmt_sig, line_plot, write_atomic, write_csv_atomic, BodeCurve, BodePlot, LinePlot,
-    LineStyle, MarkdownTable, RefLine, Series,
+    LineStyle, MarkdownTable, Progress, RefLine, Series,
 };
+
+use super::campaign::ProgressArgs;
 
 /// Arguments of `imcpitch match-aircraft`.
 #[derive(clap::Args, Debug)]
@@ -39,6 +41,8 @@ pub struct Args {
     /// Skip the envelope sweep.
     #[arg(long)]
     no_envelope: bool,
+    #[command(flatten)]
+    progress: ProgressArgs,
 }
 
 #[derive(Serialize)]
@@ -86,7 +90,21 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let choices = MatchChoices::default();
     let work = work_dir();
     let mut results = Vec::new();
+    let (lo, hi) = ENVELOPE_M_S;
+    let envelope_points = if args.no_envelope {
+        0
+    } else {
+        PlantHypothesis::ALL.len() * (envelope_speeds(lo, hi) + 1)
+    };
+    let progress = Progress::start(
+        "match-aircraft",
+        "steps",
+        (PlantHypothesis::ALL.len() + envelope_points) as u64,
+        0,
+        args.progress.mode()?,
+    );
     for h in PlantHypothesis::ALL {
+        progress.message(format!("refining the {h} airframe"));
         let a = derive_airframe(&target, h, &planform, &choices)?;
         let r = refine(&a, &work, &qd, args.iterations)
             .with_context(|| format!("refining the {h} airframe"))?;
@@ -104,12 +122,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             100.0 * r.evaluation.zero_err_rel
         );
         results.push((a, r));
+        progress.inc(false);
     }
     let _ = std::fs::remove_dir_all(&work);
     write_match_report(&args.out, &target, &qd, &results)?;
     if !args.no_envelope {
-        write_envelope(&args.out, &root)?;
+        write_envelope(&args.out, &root, &progress)?;
     }
+    progress.finish();
     Ok(ExitCode::SUCCESS)
 }
 
@@ -368,13 +388,19 @@ fn write_match_report(
     Ok(())
 }
 
-fn write_envelope(out: &Path, root: &Path) -> anyhow::Result<()> {
+/// Number of 1 m/s steps of the envelope sweep (its points are `0..=n`).
+fn envelope_speeds(lo: f64, hi: f64) -> usize {
+    (hi - lo).round() as usize
+}
+
+fn write_envelope(out: &Path, root: &Path, progress: &Progress) -> anyhow::Result<()> {
     let mut rows = Vec::new();
     let (lo, hi) = ENVELOPE_M_S;
-    let n = (hi - lo).round() as usize;
+    let n = envelope_speeds(lo, hi);
     for h in PlantHypothesis::ALL {
         for i in 0..=n {
             let v = lo + i as f64;
+            progress.message(format!("envelope: {h} at {v} m/s"));
             let mut fdm = load_from(root, h, DEFAULT_RATE_HZ)?;
             let tp = trim(&mut fdm, v, 0.0).with_context(|| format!("trimming {h} at {v} m/s"))?;
             let m =
@@ -396,6 +422,7 @@ fn write_envelope(out: &Path, root: &Path) -> anyhow::Result<()> {
                 omega_ph_rad_s: m.omega_ph_rad_s,
                 zeta_ph: m.zeta_ph,
             });
+            progress.inc(false);
         }
     }
     write_csv_atomic(out.join("aircraft-envelope.csv"), &rows)?;

@@ -1,11 +1,17 @@
 //! `imcpitch merge SHARD_DIR... --out DIR`: merge the shard folders of one
 //! campaign (`imcpitch campaign --shard k/N`) into one result, checking that
-//! every run is there exactly once, then write the summary and plots.
+//! every run is there exactly once, then write the summary, the plots and
+//! the verdict over all runs (exit status as `campaign`'s). The
+//! requirements: `--require FILE`, else the `--require` file the shards
+//! were run with (their `requirements.toml`), else the spec's.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use imcpitch::campaign::requirements::{keep_requirements_copy, shard_requirements};
 use imcpitch::campaign::{merge_shards, write_reports, CampaignSpec, Manifest};
+
+use super::campaign::VerdictArgs;
 
 /// Arguments of `imcpitch merge`.
 #[derive(clap::Args, Debug)]
@@ -16,31 +22,41 @@ pub struct Args {
     /// Output folder of the merged campaign.
     #[arg(long)]
     pub out: PathBuf,
+    #[command(flatten)]
+    pub verdict: VerdictArgs,
 }
 
 /// Runs `imcpitch merge`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let require = match args.verdict.read()? {
+        Some(r) => Some(r),
+        None => shard_requirements(&args.shards)?,
+    };
     let (spec_text, rows) = merge_shards(&args.shards, &args.out)?;
     let file = args.out.join("spec.toml").display().to_string();
-    let spec = CampaignSpec::from_toml(&spec_text, &file)?;
+    let mut spec = CampaignSpec::from_toml(&spec_text, &file)?;
+    if let Some((_, r)) = &require {
+        spec.requirements = r.clone();
+    }
     let evaluator = Manifest::read(&args.out)?
         .map(|m| m.evaluator)
         .unwrap_or_default();
-    let (summary, plots) = write_reports(
+    let reports = write_reports(
         &args.out,
         &spec,
         &evaluator,
         &rows,
         Some("Merged from shards."),
     )?;
+    keep_requirements_copy(&args.out, require.as_ref().map(|(t, _)| t.as_str()))?;
     println!(
         "merged {} shards: {} runs, {} failed ({:.1} %); runs.csv, summary.{{json,md}} and {} plots in {}",
         args.shards.len(),
-        summary.runs,
-        summary.failed,
-        100.0 * summary.failure_rate,
-        plots.len(),
+        reports.summary.runs,
+        reports.summary.failed,
+        100.0 * reports.summary.failure_rate,
+        reports.plots.len(),
         args.out.display()
     );
-    Ok(ExitCode::SUCCESS)
+    Ok(args.verdict.report(&reports.verdict, Some(&args.out)))
 }

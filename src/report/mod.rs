@@ -34,6 +34,10 @@
 //! Spec structs derive `Default`, so `LinePlot { title, series,
 //! ..Default::default() }` works; sizes default to 900 x 600 px.
 //!
+//! Progress on stderr: [`Progress`]`::start(label, unit, total, done,
+//! `[`ProgressMode`]`)`, `inc(failed)`, `message(..)`, `finish()`: a bar on
+//! a terminal, a plain line at a steady interval otherwise.
+//!
 //! Every fallible function returns [`ReportError`].
 //!
 //! ## References
@@ -48,12 +52,14 @@ mod atomic;
 mod error;
 mod markdown;
 mod plot;
+mod progress;
 
 pub use atomic::{
     create_output_dir, write_atomic, write_csv_atomic, write_json_atomic, CsvAppender,
 };
 pub use error::ReportError;
 pub use markdown::{fmt_fixed, fmt_short, fmt_sig, Align, MarkdownTable};
+pub use progress::{Progress, ProgressMode, DEFAULT_PROGRESS_INTERVAL};
 pub use plot::{
     bode_plot, heatmap, histogram, line_plot, nyquist_plot, scatter, stacked_time_plot, BodeCurve,
     BodePlot, Heatmap, Histogram, LinePlot, LineStyle, NyquistCurve, NyquistPlot, Panel, RefLine,
