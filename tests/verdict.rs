@@ -239,8 +239,11 @@ fn r12_merged_shards_give_the_unsharded_verdict() {
         serde_json::from_slice(&std::fs::read(merged.join(VERDICT_JSON)).unwrap()).unwrap();
     assert_eq!(json["pass"], false);
     assert_eq!(json["runs"].as_array().unwrap().len(), 18);
-    assert_eq!(json["runs"][0]["checks"][0]["requirement"], "nl_pm_deg");
-    assert_eq!(json["requirements"][0]["bound"]["min"], 60.0);
+    // Requirements in name order: nl_dm_s, nl_pm_deg, then the rates.
+    assert_eq!(json["runs"][0]["checks"][1]["requirement"], "nl_pm_deg");
+    assert_eq!(json["requirements"][1]["bound"]["min"], 60.0);
+    assert_eq!(json["requirements"][1]["bound"]["max"], serde_json::Value::Null);
+    assert_eq!(json["requirements"][2]["name"], "failure_rate");
 }
 
 // ---- through the binary ------------------------------------------------
@@ -490,12 +493,13 @@ fn r12_closed_pipe_exits_0_without_panic() {
         assert_eq!(status.code(), Some(0), "{args:?}: {stderr}");
         assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
     }
-    // The shell form of the issue, where a shell is at hand.
-    if Path::new("/bin/sh").exists() {
-        let o = Command::new("/bin/sh")
-            .arg("-c")
+    // The shell form of the issue, with pipefail so that imcpitch's own
+    // status counts (where bash is at hand).
+    if Path::new("/bin/bash").exists() {
+        let o = Command::new("/bin/bash")
+            .args(["-o", "pipefail", "-c"])
             .arg(format!(
-                "set -o pipefail 2>/dev/null; '{}' design --out '{}' | head -1",
+                "'{}' design --out '{}' | head -1",
                 env!("CARGO_BIN_EXE_imcpitch"),
                 s(&design_out)
             ))
@@ -503,6 +507,7 @@ fn r12_closed_pipe_exits_0_without_panic() {
             .unwrap();
         let stderr = String::from_utf8_lossy(&o.stderr);
         assert!(!stderr.contains("panicked"), "{stderr}");
+        assert_eq!(o.status.code(), Some(0), "{stderr}");
         assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 1);
     }
 }
