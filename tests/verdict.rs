@@ -98,7 +98,11 @@ fn r12_missing_metrics_fail_the_requirement() {
     let v = campaign(tmp.path(), None).verdict;
     assert!(!v.pass);
     assert_eq!(v.n_runs, 18);
-    let pm = v.requirements.iter().find(|q| q.name == "nl_pm_deg").unwrap();
+    let pm = v
+        .requirements
+        .iter()
+        .find(|q| q.name == "nl_pm_deg")
+        .unwrap();
     // Per scheme: phase margin 90 - k tau deg. 12 m/s: 84.3, 78.5 deg pass;
     // 18 m/s: 81.4, 72.8 deg pass; 24 m/s: NaN (unmeasured) x 2; 0.15 s:
     // failed x 3.
@@ -106,9 +110,16 @@ fn r12_missing_metrics_fail_the_requirement() {
     let dm = v.requirements.iter().find(|q| q.name == "nl_dm_s").unwrap();
     assert_eq!((dm.passed, dm.failed, dm.missing), (12, 6, 6));
     let w = dm.worst.as_ref().unwrap();
-    assert_eq!(w.failure_reason, "pitch-rate runaway (9.0 deg/s) at t = 1.2 s");
+    assert_eq!(
+        w.failure_reason,
+        "pitch-rate runaway (9.0 deg/s) at t = 1.2 s"
+    );
     assert_eq!(w.parameters["delay_s"].0, 0.15);
-    let fr = v.requirements.iter().find(|q| q.name == "failure_rate").unwrap();
+    let fr = v
+        .requirements
+        .iter()
+        .find(|q| q.name == "failure_rate")
+        .unwrap();
     assert!(fr.pass && (fr.value.0 - 6.0 / 18.0).abs() < 1e-15);
     // Tighter: every measured phase margin >= 70 deg holds only if missing
     // values were allowed.
@@ -116,9 +127,15 @@ fn r12_missing_metrics_fail_the_requirement() {
         "nl_pm_deg = { min = 60.0 }",
         "nl_pm_deg = { min = 60.0, allow_missing = true }",
     );
-    let rows = imcpitch::campaign::exec::read_finished(tmp.path()).unwrap().1;
+    let rows = imcpitch::campaign::exec::read_finished(tmp.path())
+        .unwrap()
+        .1;
     let v2 = imcpitch::campaign::judge_records("v", &spec(&allowed).requirements, &rows, true);
-    let pm2 = v2.requirements.iter().find(|q| q.name == "nl_pm_deg").unwrap();
+    let pm2 = v2
+        .requirements
+        .iter()
+        .find(|q| q.name == "nl_pm_deg")
+        .unwrap();
     assert!(pm2.pass, "{pm2:?}");
 }
 
@@ -136,7 +153,10 @@ fn r12_junit_parses_with_one_testcase_per_run() {
     assert_eq!(root.tag_name().name(), "testsuites");
     let suites: Vec<_> = root.children().filter(|n| n.is_element()).collect();
     assert!(suites.iter().all(|s| s.tag_name().name() == "testsuite"));
-    let names: Vec<&str> = suites.iter().map(|s| s.attribute("name").unwrap()).collect();
+    let names: Vec<&str> = suites
+        .iter()
+        .map(|s| s.attribute("name").unwrap())
+        .collect();
     assert_eq!(
         names,
         [
@@ -175,7 +195,10 @@ fn r12_junit_parses_with_one_testcase_per_run() {
         }
     }
     assert_eq!(root.attribute("tests").unwrap(), total.to_string());
-    assert_eq!(root.attribute("failures").unwrap(), total_failures.to_string());
+    assert_eq!(
+        root.attribute("failures").unwrap(),
+        total_failures.to_string()
+    );
     // Exactly one testcase per run, each run once.
     let mut idx: Vec<u64> = run_cases
         .iter()
@@ -242,7 +265,10 @@ fn r12_merged_shards_give_the_unsharded_verdict() {
     // Requirements in name order: nl_dm_s, nl_pm_deg, then the rates.
     assert_eq!(json["runs"][0]["checks"][1]["requirement"], "nl_pm_deg");
     assert_eq!(json["requirements"][1]["bound"]["min"], 60.0);
-    assert_eq!(json["requirements"][1]["bound"]["max"], serde_json::Value::Null);
+    assert_eq!(
+        json["requirements"][1]["bound"]["max"],
+        serde_json::Value::Null
+    );
     assert_eq!(json["requirements"][2]["name"], "failure_rate");
 }
 
@@ -300,7 +326,12 @@ fn r12_campaign_exit_code_follows_the_verdict() {
     let out = tmp.path().join("holds");
     let o = run(&["campaign", s(&spec), "--out", s(&out), "--quiet"]);
     let stdout = String::from_utf8_lossy(&o.stdout);
-    assert_eq!(o.status.code(), Some(0), "{stdout}{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{stdout}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     assert!(stdout.contains("verdict: PASS"), "{stdout}");
     for f in [VERDICT_JSON, JUNIT_XML, "summary.md"] {
         assert!(out.join(f).exists(), "{f}");
@@ -328,12 +359,17 @@ fn r12_campaign_exit_code_follows_the_verdict() {
     assert_eq!(o.status.code(), Some(1), "{stdout}");
     assert!(stdout.contains("verdict: FAIL"), "{stdout}");
     assert!(
-        stdout.contains("FAIL nl_pm_deg >= 80: 2 of 2 runs fail: run 0 (") && stdout.contains("run 1 ("),
+        stdout.contains("FAIL nl_pm_deg >= 80: 2 of 2 runs fail: run 0 (")
+            && stdout.contains("run 1 ("),
         "{stdout}"
     );
     let json: serde_json::Value =
         serde_json::from_slice(&std::fs::read(fails.join(VERDICT_JSON)).unwrap()).unwrap();
-    assert_eq!(json["requirements"].as_array().unwrap().len(), 1, "--require replaced the spec's");
+    assert_eq!(
+        json["requirements"].as_array().unwrap().len(),
+        1,
+        "--require replaced the spec's"
+    );
     assert!(fails.join("requirements.toml").exists());
 
     // --no-fail reports but exits 0 (resume: nothing is flown again).
@@ -371,7 +407,12 @@ fn r12_campaign_exit_code_follows_the_verdict() {
     }
     let merged = tmp.path().join("merged");
     let o = run(&["merge", s(&shards[0]), s(&shards[1]), "--out", s(&merged)]);
-    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     for f in [VERDICT_JSON, JUNIT_XML] {
         assert_eq!(
             std::fs::read(fails.join(f)).unwrap(),
@@ -386,23 +427,58 @@ fn r12_campaign_exit_code_follows_the_verdict() {
         "--out",
         s(&merged),
         "--require",
-        s(&write(tmp.path(), "lax.toml", "[requirements]\nnl_pm_deg = { min = 1.0 }\n")),
+        s(&write(
+            tmp.path(),
+            "lax.toml",
+            "[requirements]\nnl_pm_deg = { min = 1.0 }\n",
+        )),
     ]);
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stdout));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
 
     // Bad requirements: exit 2, the file and the field named, nothing run.
     for (name, text, field) in [
-        ("unknown.toml", "[requirements]\nnl_pm_dg = { min = 1 }\n", "requirements.nl_pm_dg"),
-        ("empty.toml", "[requirements]\nnl_pm_deg = {}\n", "requirements.nl_pm_deg"),
-        ("kind.toml", "[requirements]\nnl_pm_deg = { min = true }\n", "requirements.nl_pm_deg.min"),
-        ("text.toml", "[requirements]\nstatus = { min = 1 }\n", "requirements.status"),
+        (
+            "unknown.toml",
+            "[requirements]\nnl_pm_dg = { min = 1 }\n",
+            "requirements.nl_pm_dg",
+        ),
+        (
+            "empty.toml",
+            "[requirements]\nnl_pm_deg = {}\n",
+            "requirements.nl_pm_deg",
+        ),
+        (
+            "kind.toml",
+            "[requirements]\nnl_pm_deg = { min = true }\n",
+            "requirements.nl_pm_deg.min",
+        ),
+        (
+            "text.toml",
+            "[requirements]\nstatus = { min = 1 }\n",
+            "requirements.status",
+        ),
     ] {
         let bad = write(tmp.path(), name, text);
         let o_dir = tmp.path().join(format!("o-{name}"));
-        let o = run(&["campaign", s(&spec), "--out", s(&o_dir), "--require", s(&bad)]);
+        let o = run(&[
+            "campaign",
+            s(&spec),
+            "--out",
+            s(&o_dir),
+            "--require",
+            s(&bad),
+        ]);
         let stderr = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{name}: {stderr}");
-        assert!(stderr.contains(field) && stderr.contains(name), "{name}: {stderr}");
+        assert!(
+            stderr.contains(field) && stderr.contains(name),
+            "{name}: {stderr}"
+        );
         assert!(!o_dir.exists(), "{name}: output written");
         let inline = write(
             tmp.path(),
@@ -439,10 +515,16 @@ fn r12_non_tty_campaign_prints_progress_lines() {
         .filter(|l| l.starts_with("[campaign linear-verdict] "))
         .collect();
     assert!(lines.len() >= 3, "start, ticks, end: {stderr}");
-    assert!(lines[0].starts_with("[campaign linear-verdict] 0/2 runs, 0 failed"), "{stderr}");
+    assert!(
+        lines[0].starts_with("[campaign linear-verdict] 0/2 runs, 0 failed"),
+        "{stderr}"
+    );
     assert!(lines.iter().any(|l| l.contains("ETA")), "{stderr}");
     assert!(
-        lines.last().unwrap().starts_with("[campaign linear-verdict] 2/2 runs, 0 failed")
+        lines
+            .last()
+            .unwrap()
+            .starts_with("[campaign linear-verdict] 2/2 runs, 0 failed")
             && lines.last().unwrap().ends_with("done"),
         "{stderr}"
     );
@@ -456,7 +538,11 @@ fn r12_non_tty_campaign_prints_progress_lines() {
         "0.05",
     ]);
     assert!(o.status.success());
-    assert!(o.stderr.is_empty(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let o = run(&["campaign", s(&spec), "--progress-interval", "0", "--check"]);
     assert_eq!(o.status.code(), Some(2));
 }
@@ -523,8 +609,16 @@ fn r12_fly_require_judges_one_flight() {
         "ok.toml",
         "[requirements]\nts_s = { max = 10.0 }\nfailure_rate = { max = 0.0 }\n",
     );
-    let tight = write(tmp.path(), "tight.toml", "[requirements]\nts_s = { max = 0.01 }\n");
-    let margin = write(tmp.path(), "m.toml", "[requirements]\npreset = \"mil-f-9490d\"\n");
+    let tight = write(
+        tmp.path(),
+        "tight.toml",
+        "[requirements]\nts_s = { max = 0.01 }\n",
+    );
+    let margin = write(
+        tmp.path(),
+        "m.toml",
+        "[requirements]\npreset = \"mil-f-9490d\"\n",
+    );
     let out = tmp.path().join("fly");
     let fly = |req: &Path| {
         run(&[
@@ -540,31 +634,50 @@ fn r12_fly_require_judges_one_flight() {
         ])
     };
     let o = fly(&ok);
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     assert!(String::from_utf8_lossy(&o.stdout).contains("verdict: PASS"));
     assert!(out.join("imc-i_linear_small.verdict.json").exists());
     let x = std::fs::read_to_string(out.join("imc-i_linear_small.junit.xml")).unwrap();
     roxmltree::Document::parse(&x).unwrap();
     let o = fly(&tight);
     assert_eq!(o.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&o.stdout).contains("FAIL ts_s <= 0.01: 1 of 1 runs fail: run 0"));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("FAIL ts_s <= 0.01: 1 of 1 runs fail: run 0")
+    );
     let o = fly(&margin);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("requirements.nl_gm_up_db") && stderr.contains("m.toml"), "{stderr}");
+    assert!(
+        stderr.contains("requirements.nl_gm_up_db") && stderr.contains("m.toml"),
+        "{stderr}"
+    );
 }
 
 /// The smoke preset (`campaigns/smoke.toml`) on JSBSim, both plant
 /// hypotheses: its requirements hold (exit 0) and its verdict files are
-/// complete. The CI job of `.ci/run` runs the same in release.
+/// complete. Ignored in the default suite (18 runs with margins: about 80 s
+/// of CPU in the debug profile); `.ci/run` flies the same preset in release
+/// and checks its verdict files. Run it with
+/// `cargo test --release --test verdict -- --ignored r12_smoke`.
 #[test]
+#[ignore = "18 JSBSim runs with margins; .ci/run flies the smoke preset in release"]
 fn r12_smoke_preset_passes_on_jsbsim() {
     let tmp = tempfile::tempdir().unwrap();
     let spec = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/smoke.toml");
     let out = tmp.path().join("smoke");
     let o = run(&["campaign", s(&spec), "--out", s(&out), "--quiet"]);
     let stdout = String::from_utf8_lossy(&o.stdout);
-    assert_eq!(o.status.code(), Some(0), "{stdout}{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{stdout}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let json: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join(VERDICT_JSON)).unwrap()).unwrap();
     assert_eq!(json["pass"], true);
@@ -575,7 +688,10 @@ fn r12_smoke_preset_passes_on_jsbsim() {
         .iter()
         .map(|r| r["plant"].as_str().unwrap())
         .collect();
-    assert_eq!(plants.into_iter().collect::<Vec<_>>(), ["identified", "physical"]);
+    assert_eq!(
+        plants.into_iter().collect::<Vec<_>>(),
+        ["identified", "physical"]
+    );
     let x = std::fs::read_to_string(out.join(JUNIT_XML)).unwrap();
     let doc = roxmltree::Document::parse(&x).unwrap();
     assert_eq!(doc.root_element().attribute("failures"), Some("0"));

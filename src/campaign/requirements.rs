@@ -247,10 +247,7 @@ impl Requirements {
                     let known: Vec<&str> = PRESETS.iter().map(|p| p.name).collect();
                     (
                         field("preset"),
-                        format!(
-                            "unknown preset {name:?} (known: {})",
-                            known.join(", ")
-                        ),
+                        format!("unknown preset {name:?} (known: {})", known.join(", ")),
                     )
                 })?;
                 if out.presets.iter().any(|p| p == name) {
@@ -540,7 +537,10 @@ mod tests {
     use std::collections::BTreeMap;
 
     fn by_column(r: &Requirements) -> BTreeMap<&str, &Bound> {
-        r.runs.iter().map(|q| (q.column.as_str(), &q.bound)).collect()
+        r.runs
+            .iter()
+            .map(|q| (q.column.as_str(), &q.bound))
+            .collect()
     }
 
     fn parse(text: &str) -> Result<Requirements, (String, String)> {
@@ -613,7 +613,11 @@ failure_rate = { max = 0.0 }
     #[test]
     fn errors_name_the_field() {
         let cases = [
-            ("nl_pm_dg = { min = 45 }", "requirements.nl_pm_dg", "unknown column"),
+            (
+                "nl_pm_dg = { min = 45 }",
+                "requirements.nl_pm_dg",
+                "unknown column",
+            ),
             ("status = { min = 1 }", "requirements.status", "text column"),
             (
                 "rejects_disturbances = { min = 1 }",
@@ -642,7 +646,11 @@ failure_rate = { max = 0.0 }
                 "requirements.nl_pm_deg.allow_missing",
                 "true or false",
             ),
-            ("preset = \"mil-std\"", "requirements.preset", "unknown preset"),
+            (
+                "preset = \"mil-std\"",
+                "requirements.preset",
+                "unknown preset",
+            ),
             ("preset = 3", "requirements.preset", "preset name"),
             (
                 "failure_rate = { max = 2 }",

@@ -886,7 +886,9 @@ mass_pct = 0
             .unwrap_err()
             .to_string();
         assert!(
-            e.contains("t.toml") && e.contains("requirements.nl_dm") && e.contains("unknown column"),
+            e.contains("t.toml")
+                && e.contains("requirements.nl_dm")
+                && e.contains("unknown column"),
             "{e}"
         );
     }

@@ -254,7 +254,8 @@ fn swept_parameters(rows: &[JudgedRow]) -> Vec<&'static str> {
                     .map(f64::to_bits)
             });
             let first = vals.next();
-            first.is_some() && (c == "speed_m_s" || c == "delay_s" || vals.any(|v| Some(v) != first))
+            first.is_some()
+                && (c == "speed_m_s" || c == "delay_s" || vals.any(|v| Some(v) != first))
         })
         .collect()
 }
@@ -486,7 +487,10 @@ impl Verdict {
                         } else {
                             String::new()
                         },
-                        bad.into_iter().take(max_runs).collect::<Vec<_>>().join(", "),
+                        bad.into_iter()
+                            .take(max_runs)
+                            .collect::<Vec<_>>()
+                            .join(", "),
                         if more > 0 {
                             format!(" and {more} more")
                         } else {
@@ -540,29 +544,29 @@ impl Verdict {
             "worst run's parameters",
         ]);
         for q in &self.requirements {
-            let (wi, wv, wp) = q.worst.as_ref().map_or(
-                ("-".to_string(), "-".to_string(), String::new()),
-                |w| {
-                    let mut p = format!("{} on {}", w.scheme, w.plant);
-                    let rest = params_text(&w.parameters);
-                    if !rest.is_empty() {
-                        p.push(' ');
-                        p.push_str(&rest);
-                    }
-                    if !w.failure_reason.is_empty() {
-                        p.push_str(&format!(" (failed: {})", w.failure_reason));
-                    }
-                    (
-                        w.index.to_string(),
-                        if q.scope == Scope::Run {
-                            value_text(w.value.0)
-                        } else {
-                            "-".into()
-                        },
-                        p,
-                    )
-                },
-            );
+            let (wi, wv, wp) =
+                q.worst
+                    .as_ref()
+                    .map_or(("-".to_string(), "-".to_string(), String::new()), |w| {
+                        let mut p = format!("{} on {}", w.scheme, w.plant);
+                        let rest = params_text(&w.parameters);
+                        if !rest.is_empty() {
+                            p.push(' ');
+                            p.push_str(&rest);
+                        }
+                        if !w.failure_reason.is_empty() {
+                            p.push_str(&format!(" (failed: {})", w.failure_reason));
+                        }
+                        (
+                            w.index.to_string(),
+                            if q.scope == Scope::Run {
+                                value_text(w.value.0)
+                            } else {
+                                "-".into()
+                            },
+                            p,
+                        )
+                    });
             t.push_row([
                 format!("`{}`", q.name),
                 q.bound_text.clone(),
@@ -652,7 +656,16 @@ impl Verdict {
                     .iter()
                     .map(|c| {
                         if c.value.0.is_nan() || r.status != "ok" {
-                            format!("{} missing ({}), needs {}", c.requirement, if r.status == "ok" { "NaN" } else { "flight failed" }, c.bound)
+                            format!(
+                                "{} missing ({}), needs {}",
+                                c.requirement,
+                                if r.status == "ok" {
+                                    "NaN"
+                                } else {
+                                    "flight failed"
+                                },
+                                c.bound
+                            )
                         } else {
                             format!(
                                 "{} = {}, needs {}",
@@ -772,8 +785,18 @@ mod tests {
     #[test]
     fn counts_worst_run_and_missing() {
         let rows = [
-            row(0, "identified", true, &[("nl_pm_deg", 50.0), ("nl_dm_s", 0.2)]),
-            row(1, "identified", true, &[("nl_pm_deg", 40.0), ("nl_dm_s", 0.1)]),
+            row(
+                0,
+                "identified",
+                true,
+                &[("nl_pm_deg", 50.0), ("nl_dm_s", 0.2)],
+            ),
+            row(
+                1,
+                "identified",
+                true,
+                &[("nl_pm_deg", 40.0), ("nl_dm_s", 0.1)],
+            ),
             row(
                 2,
                 "physical",
@@ -792,7 +815,11 @@ mod tests {
         assert!(!v.pass);
         assert_eq!(v.n_runs_failing, 3);
         assert_eq!(v.n_flights_failed, 1);
-        let pm = &v.requirements.iter().find(|q| q.name == "nl_pm_deg").unwrap();
+        let pm = &v
+            .requirements
+            .iter()
+            .find(|q| q.name == "nl_pm_deg")
+            .unwrap();
         assert_eq!((pm.passed, pm.failed, pm.missing), (1, 3, 1));
         let w = pm.worst.as_ref().unwrap();
         assert_eq!(w.index, 2, "a missing value is the worst");
@@ -813,7 +840,8 @@ mod tests {
         assert!(v.runs[0].pass && !v.runs[1].pass);
         assert_eq!(v.failures(10).len(), 1);
         assert!(
-            v.failures(10)[0].contains("run 1 (40)") && v.failures(10)[0].contains("run 2 (flight failed)"),
+            v.failures(10)[0].contains("run 1 (40)")
+                && v.failures(10)[0].contains("run 2 (flight failed)"),
             "{:?}",
             v.failures(10)
         );
@@ -825,11 +853,20 @@ mod tests {
             row(0, "identified", true, &[("ts_s", 2.0)]),
             row(1, "identified", false, &[("ts_s", 1.0)]),
         ];
-        let v = judge("t", &req("[requirements]\nts_s = { max = 3 }\n"), &rows, true);
+        let v = judge(
+            "t",
+            &req("[requirements]\nts_s = { max = 3 }\n"),
+            &rows,
+            true,
+        );
         let q = &v.requirements[0];
         assert_eq!((q.passed, q.failed, q.missing), (1, 1, 1));
         assert_eq!(q.worst.as_ref().unwrap().index, 1);
-        assert_eq!(v.runs[1].checks[0].value, Num(1.0), "the CSV value is reported");
+        assert_eq!(
+            v.runs[1].checks[0].value,
+            Num(1.0),
+            "the CSV value is reported"
+        );
         let v = judge(
             "t",
             &req("[requirements]\nts_s = { max = 3, allow_missing = true }\n"),
@@ -842,10 +879,25 @@ mod tests {
     #[test]
     fn unmeasured_margins_count_only_completed_runs_with_margins_on() {
         let rows = [
-            row(0, "identified", true, &[("nl_pm_deg", 30.0), ("lp_pm_deg", 31.0)]),
-            row(1, "identified", true, &[("nl_pm_deg", f64::NAN), ("lp_pm_deg", 31.0)]),
+            row(
+                0,
+                "identified",
+                true,
+                &[("nl_pm_deg", 30.0), ("lp_pm_deg", 31.0)],
+            ),
+            row(
+                1,
+                "identified",
+                true,
+                &[("nl_pm_deg", f64::NAN), ("lp_pm_deg", 31.0)],
+            ),
             row(2, "identified", false, &[("nl_pm_deg", f64::NAN)]),
-            row(3, "identified", true, &[("nl_pm_deg", 30.0), ("lp_pm_deg", f64::NAN)]),
+            row(
+                3,
+                "identified",
+                true,
+                &[("nl_pm_deg", 30.0), ("lp_pm_deg", f64::NAN)],
+            ),
         ];
         let r = req("[requirements]\nunmeasured_margin_rate = { max = 0.0 }\n");
         let v = judge("t", &r, &rows, true);
@@ -859,7 +911,12 @@ mod tests {
 
     #[test]
     fn no_requirements_pass_and_empty_shards_have_zero_rates() {
-        let v = judge("t", &Requirements::default(), &[row(0, "linear", false, &[])], true);
+        let v = judge(
+            "t",
+            &Requirements::default(),
+            &[row(0, "linear", false, &[])],
+            true,
+        );
         assert!(v.pass && !v.judged);
         assert!(v.render_markdown().contains("PASS (no requirements given)"));
         let r = req("[requirements]\nfailure_rate = { max = 0.0 }\n");
@@ -870,8 +927,13 @@ mod tests {
 
     #[test]
     fn json_numbers_keep_non_finite_values_apart() {
-        let s = serde_json::to_string(&[Num(1.5), Num(f64::NAN), Num(f64::INFINITY), Num(f64::NEG_INFINITY)])
-            .unwrap();
+        let s = serde_json::to_string(&[
+            Num(1.5),
+            Num(f64::NAN),
+            Num(f64::INFINITY),
+            Num(f64::NEG_INFINITY),
+        ])
+        .unwrap();
         assert_eq!(s, r#"[1.5,"NaN","inf","-inf"]"#);
     }
 

@@ -8,14 +8,14 @@ use anyhow::Context;
 use imcpitch::autopilot::{
     ActuatorConfig, Autopilot, AutopilotConfig, Discretisation, SensorConfig,
 };
+use imcpitch::campaign::columns::columns;
+use imcpitch::campaign::{judge, CampaignError, JudgedRow, Requirements};
 use imcpitch::design::models::identified_qd;
 use imcpitch::design::{design_scheme, DesignParameters, Scheme};
 use imcpitch::flight::{
     build_plant, flight_metrics, fly_with, trace_plot, FlightMetrics, FlightOptions, JsbsimConfig,
     LoopBreak, PlantKind, ScenarioKind, ThrottleMode, Trace,
 };
-use imcpitch::campaign::columns::columns;
-use imcpitch::campaign::{judge, CampaignError, JudgedRow, Requirements};
 use imcpitch::report::{
     fmt_sig, stacked_time_plot, write_atomic, write_json_atomic, MarkdownTable,
 };
@@ -490,7 +490,9 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            e.contains("r.toml") && e.contains("requirements.nl_gm_up_db") && e.contains("not measured by"),
+            e.contains("r.toml")
+                && e.contains("requirements.nl_gm_up_db")
+                && e.contains("not measured by"),
             "{e}"
         );
     }

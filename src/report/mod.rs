@@ -59,9 +59,9 @@ pub use atomic::{
 };
 pub use error::ReportError;
 pub use markdown::{fmt_fixed, fmt_short, fmt_sig, Align, MarkdownTable};
-pub use progress::{Progress, ProgressMode, DEFAULT_PROGRESS_INTERVAL};
 pub use plot::{
     bode_plot, heatmap, histogram, line_plot, nyquist_plot, scatter, stacked_time_plot, BodeCurve,
     BodePlot, Heatmap, Histogram, LinePlot, LineStyle, NyquistCurve, NyquistPlot, Panel, RefLine,
     ScatterPlot, ScatterSeries, Series, StackedTimePlot, DEFAULT_SIZE, PALETTE,
 };
+pub use progress::{Progress, ProgressMode, DEFAULT_PROGRESS_INTERVAL};
