@@ -201,8 +201,13 @@ pub struct RequirementVerdict {
     pub missing: usize,
     /// The campaign-level value (the rate); NaN for run requirements.
     pub value: Num,
-    /// The worst run (least slack; for a rate, the first run counted in it).
+    /// The worst run (least slack, missing values first; for a rate, the
+    /// first run counted in it).
     pub worst: Option<WorstRun>,
+    /// The worst run among those with a measured value (least slack; `None`
+    /// for a rate or when no run has a value): how far the measured runs
+    /// are from the bound.
+    pub worst_measured: Option<WorstRun>,
 }
 
 /// A preset used, with its source.
@@ -300,6 +305,7 @@ pub fn judge(
     let mut requirements = Vec::new();
     let mut counts = vec![(0usize, 0usize, 0usize); req.runs.len()];
     let mut worst: Vec<Option<(f64, usize, f64)>> = vec![None; req.runs.len()];
+    let mut worst_measured = worst.clone();
     for (i, r) in rows.iter().enumerate() {
         let mut checks = Vec::with_capacity(req.runs.len());
         for (k, q) in req.runs.iter().enumerate() {
@@ -318,6 +324,9 @@ pub fn judge(
             if let Some(s) = q.bound.slack(judged) {
                 if worst[k].is_none_or(|(ws, _, _)| s < ws) {
                     worst[k] = Some((s, i, v));
+                }
+                if !judged.is_nan() && worst_measured[k].is_none_or(|(ws, _, _)| s < ws) {
+                    worst_measured[k] = Some((s, i, v));
                 }
             }
             checks.push(Check {
@@ -352,6 +361,7 @@ pub fn judge(
             missing,
             value: Num(f64::NAN),
             worst: worst[k].map(|(_, i, v)| worst_run(&rows[i], v, &swept)),
+            worst_measured: worst_measured[k].map(|(_, i, v)| worst_run(&rows[i], v, &swept)),
         });
     }
     for c in &req.campaign {
@@ -378,6 +388,7 @@ pub fn judge(
             missing: 0,
             value: Num(rate),
             worst: first.map(|r| worst_run(r, f64::NAN, &swept)),
+            worst_measured: None,
         });
     }
     let n_requirements_failing = requirements.iter().filter(|r| !r.pass).count();
@@ -538,35 +549,35 @@ impl Verdict {
             "result",
             "runs passed",
             "runs failed (missing)",
-            "value",
-            "worst run",
-            "worst value",
-            "worst run's parameters",
+            "rate",
+            "worst measured run",
+            "its value",
+            "its parameters",
         ]);
         for q in &self.requirements {
-            let (wi, wv, wp) =
-                q.worst
-                    .as_ref()
-                    .map_or(("-".to_string(), "-".to_string(), String::new()), |w| {
-                        let mut p = format!("{} on {}", w.scheme, w.plant);
-                        let rest = params_text(&w.parameters);
-                        if !rest.is_empty() {
-                            p.push(' ');
-                            p.push_str(&rest);
-                        }
-                        if !w.failure_reason.is_empty() {
-                            p.push_str(&format!(" (failed: {})", w.failure_reason));
-                        }
-                        (
-                            w.index.to_string(),
-                            if q.scope == Scope::Run {
-                                value_text(w.value.0)
-                            } else {
-                                "-".into()
-                            },
-                            p,
-                        )
-                    });
+            let (wi, wv, wp) = q.worst_measured.as_ref().or(q.worst.as_ref()).map_or(
+                ("-".to_string(), "-".to_string(), String::new()),
+                |w| {
+                    let mut p = format!("{} on {}", w.scheme, w.plant);
+                    let rest = params_text(&w.parameters);
+                    if !rest.is_empty() {
+                        p.push(' ');
+                        p.push_str(&rest);
+                    }
+                    if !w.failure_reason.is_empty() {
+                        p.push_str(&format!(" (failed: {})", w.failure_reason));
+                    }
+                    (
+                        w.index.to_string(),
+                        if q.scope == Scope::Run {
+                            value_text(w.value.0)
+                        } else {
+                            "-".into()
+                        },
+                        p,
+                    )
+                },
+            );
             t.push_row([
                 format!("`{}`", q.name),
                 q.bound_text.clone(),
@@ -586,7 +597,7 @@ impl Verdict {
         }
         let _ = writeln!(
             md,
-            "{}\nMissing values (NaN: failed flight, margin not measured) fail a requirement unless it says `allow_missing = true`; per-run results are in `verdict.json` and `junit.xml`.\n",
+            "{}\nMissing values (NaN: failed flight, margin not measured) fail a requirement unless it says `allow_missing = true`. The worst measured run is the one nearest to (or furthest beyond) the bound among the runs with a value; for a rate, the first run it counts. Per-run results are in `verdict.json` and `junit.xml`.\n",
             t.render()
         );
         md
@@ -826,6 +837,8 @@ mod tests {
         assert!(w.value.0.is_nan());
         assert_eq!(w.failure_reason, "stall");
         assert_eq!(w.parameters["speed_m_s"], Num(14.0));
+        let wm = pm.worst_measured.as_ref().unwrap();
+        assert_eq!((wm.index, wm.value), (1, Num(40.0)));
         let dm = &v.requirements.iter().find(|q| q.name == "nl_dm_s").unwrap();
         assert!(dm.pass, "allow_missing: run 2 passes, inf passes a min");
         assert_eq!(dm.worst.as_ref().unwrap().index, 1, "least slack");
