@@ -11,7 +11,11 @@
 # preempted or requeued task continues where it stopped, no run lost or
 # repeated. A second task on the same shard folder (a requeue while the old
 # one still runs) is refused by the folder's lock and fails, rather than
-# interleave rows. Build once beforehand on the shared file system:
+# interleave rows. Progress lines (runs done, failed, rate, ETA) go to the
+# task's slurm-*.out every 60 s. --no-fail: a task whose shard violates a
+# requirement still succeeds, so that the afterok merge runs; the merge
+# judges all runs and its exit status is the campaign's verdict. Build once
+# beforehand on the shared file system:
 #   cargo build --release
 # (or point IMCPITCH_BIN at the binary).
 #
@@ -32,4 +36,5 @@ n="${SLURM_ARRAY_TASK_COUNT:?not running inside a Slurm job array}"
 cd "${SLURM_SUBMIT_DIR:-.}"
 bin="${IMCPITCH_BIN:-target/release/imcpitch}"
 exec "$bin" campaign "$spec" \
-    --shard "$k/$n" --threads "${SLURM_CPUS_PER_TASK:-1}" --resume --no-progress
+    --shard "$k/$n" --threads "${SLURM_CPUS_PER_TASK:-1}" --resume \
+    --no-fail --progress-interval 60

@@ -47,14 +47,12 @@
 //! resume, and any sharding followed by `merge`.
 
 use std::collections::BTreeMap;
-use std::io::IsTerminal;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -66,7 +64,7 @@ use super::spec::{fnv1a, read_spec_file, CampaignSpec};
 use super::CampaignError;
 use crate::report::{
     create_output_dir, remove_stale_temp_files, write_atomic, write_csv_atomic_with_header,
-    write_json_atomic, CsvAppender, ReportError,
+    write_json_atomic, CsvAppender, Progress, ProgressMode, ReportError,
 };
 /// Name of the streaming CSV.
 pub const PARTIAL_CSV: &str = "runs.partial.csv";
@@ -167,9 +165,9 @@ pub struct ExecOptions {
     pub resume: bool,
     /// Testing hook: stop (as if killed) after this many new rows.
     pub abort_after: Option<usize>,
-    /// Show a progress bar (it is hidden anyway when stderr is not a
-    /// terminal or `CI` is set).
-    pub progress: bool,
+    /// Progress on stderr: a bar on a terminal, else a line at a steady
+    /// interval ([`ProgressMode`]; the default is quiet).
+    pub progress: ProgressMode,
 }
 
 /// The manifest of an output folder.
@@ -298,21 +296,6 @@ pub struct ExecOutcome {
     /// [`FolderLock::stale`] is the record of a previous writer that died
     /// holding it (for a warning).
     pub lock: FolderLock,
-}
-
-fn progress_bar(len: u64, pos: u64, enabled: bool) -> ProgressBar {
-    let visible = enabled && std::io::stderr().is_terminal() && std::env::var_os("CI").is_none();
-    if !visible {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
-    if let Ok(style) = ProgressStyle::with_template(
-        "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} runs  {per_sec}  ETA {eta}  {msg}",
-    ) {
-        bar.set_style(style);
-    }
-    bar.set_position(pos);
-    bar
 }
 
 /// The provenance from the evaluator, a fault of it being an environment
@@ -531,7 +514,17 @@ pub fn run_campaign<E: RunEvaluator>(
             .filter(|p| !recorded.contains(&p.index))
             .collect()
     };
-    let bar = progress_bar(plan.len() as u64, records.len() as u64, opts.progress);
+    let label = match opts.shard {
+        Some(k) => format!("campaign {} shard {k}", spec.name),
+        None => format!("campaign {}", spec.name),
+    };
+    let bar = Progress::start(
+        label,
+        "runs",
+        plan.len() as u64,
+        records.len() as u64,
+        opts.progress,
+    );
     let appender = Mutex::new((appender, Vec::<RunRecord>::with_capacity(todo.len())));
     // `halt`: start no further run (a fault); `killed`: also drop rows in
     // flight (the abort hook imitates a kill).
@@ -583,16 +576,17 @@ pub fn run_campaign<E: RunEvaluator>(
                 keep_first(e.into());
                 return;
             }
+            let record_ok = record.ok();
             guard.1.push(record);
             let n = written.fetch_add(1, Ordering::AcqRel) + 1;
-            bar.inc(1);
+            bar.inc(!record_ok);
             if opts.abort_after.is_some_and(|a| n >= a) {
                 killed.store(true, Ordering::Release);
                 halt.store(true, Ordering::Release);
             }
         });
     });
-    bar.finish_and_clear();
+    bar.finish();
     let wall_s = t0.elapsed().as_secs_f64();
     let (mut appender, new_rows) = appender.into_inner().unwrap_or_else(|p| p.into_inner());
     let synced = appender.sync();

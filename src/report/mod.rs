@@ -34,6 +34,10 @@
 //! Spec structs derive `Default`, so `LinePlot { title, series,
 //! ..Default::default() }` works; sizes default to 900 x 600 px.
 //!
+//! Progress on stderr: [`Progress`]`::start(label, unit, total, done,
+//! `[`ProgressMode`]`)`, `inc(failed)`, `message(..)`, `finish()`: a bar on
+//! a terminal, a plain line at a steady interval otherwise.
+//!
 //! Every fallible function returns [`ReportError`].
 //!
 //! ## References
@@ -48,6 +52,7 @@ mod atomic;
 mod error;
 mod markdown;
 mod plot;
+mod progress;
 
 pub use atomic::{
     create_output_dir, remove_stale_temp_files, write_atomic, write_csv_atomic,
@@ -60,3 +65,4 @@ pub use plot::{
     BodePlot, Heatmap, Histogram, LinePlot, LineStyle, NyquistCurve, NyquistPlot, Panel, RefLine,
     ScatterPlot, ScatterSeries, Series, StackedTimePlot, DEFAULT_SIZE, PALETTE,
 };
+pub use progress::{Progress, ProgressMode, DEFAULT_PROGRESS_INTERVAL};
