@@ -27,7 +27,7 @@
 //!
 //! [margins]
 //! enabled = true
-//! method = "frequency-response" # or "bisection" (the reference)
+//! method = "confirm"            # or "bisection" (the reference)
 //!
 //! [requirements]                # pass/fail per run and per campaign
 //! preset = "mil-f-9490d"        # see super::requirements
@@ -469,12 +469,14 @@ impl Dispersions {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum MarginMethod {
-    /// The loop's frequency response from one multisine flight predicts
-    /// crossover, phase margin and delay margin; each boundary is
-    /// confirmed by probes just inside and outside it
-    /// ([`super::probe::search::confirm`]).
+    /// The exact sampled-data linear loop (its eigenvalues and frequency
+    /// response, [`crate::lti::SampledLoop`]) predicts each boundary; probes
+    /// just inside and outside it confirm it
+    /// ([`super::probe::search::confirm`]); the crossover and phase margin
+    /// follow from the delay-margin boundary (optionally a multisine flight
+    /// measures them instead).
     #[default]
-    FrequencyResponse,
+    Confirm,
     /// Bisection of every boundary from the linear prediction
     /// ([`super::probe::search::bisect`]) and a sinestream for the phase
     /// margin: the reference the default is checked against.
@@ -492,9 +494,15 @@ pub struct MarginSpec {
     pub method: MarginMethod,
     /// Duration of each probe flight (s).
     pub probe_duration_s: f64,
-    /// Amplitude of the probe's reference step (rad): small, to stay linear.
+    /// Amplitude of the probe's reference (rad): small, to stay linear.
     pub probe_step_rad: f64,
-    /// Start of the detector's fitted window in each probe (s).
+    /// Half-period of the probe's reference doublet (s): the attitude
+    /// returns to trim, so the flight path and the speed stay near the trim
+    /// point whose loop is measured. 0: a step (the aircraft climbs and, at
+    /// trim throttle, bleeds speed for the whole probe).
+    pub probe_doublet_s: f64,
+    /// Start of the detector's fitted window in each probe (s); never
+    /// before the doublet is over (`2 probe_doublet_s`).
     pub detector_window_start_s: f64,
     /// Bisection: iterations on the gain (each is one probe flight).
     pub gain_iterations: u32,
@@ -518,6 +526,11 @@ pub struct MarginSpec {
     /// Measure the disk margin in the loop (probes with the worst-case
     /// disk perturbation at the break).
     pub disk: bool,
+    /// Confirmation method: measure crossover and phase margin with one
+    /// multisine flight (frequency-response estimate) and predict the delay
+    /// margin from it, instead of reading them off the delay-margin
+    /// boundary.
+    pub multisine: bool,
     /// Skew of the disk margins (0 balanced, 1 S-based, -1 T-based).
     pub disk_skew: f64,
     /// Frequency-response points around the predicted crossover.
@@ -538,20 +551,22 @@ impl Default for MarginSpec {
     fn default() -> Self {
         Self {
             enabled: true,
-            method: MarginMethod::FrequencyResponse,
+            method: MarginMethod::Confirm,
             probe_duration_s: 6.0,
             probe_step_rad: 0.05,
+            probe_doublet_s: 0.5,
             detector_window_start_s: 0.5,
             gain_iterations: 8,
             delay_iterations: 8,
             gain_max: 8.0,
             gain_min: 0.25,
             max_extra_delay_s: 1.5,
-            confirm_gain_db: 0.3,
-            confirm_delay_s: 0.004,
-            confirm_disk: 0.02,
+            confirm_gain_db: 0.1,
+            confirm_delay_s: 0.002,
+            confirm_disk: 0.005,
             confirm_max_probes: 6,
             disk: true,
+            multisine: false,
             disk_skew: 0.0,
             frequency_points: 5,
             frequency_span: 1.6,
@@ -904,15 +919,22 @@ impl CampaignSpec {
                 ),
             ));
         }
+        if !(m.probe_doublet_s.is_finite() && m.probe_doublet_s >= 0.0) {
+            return Err(err(
+                "margins.probe_doublet_s",
+                format!("{} must be finite and >= 0", m.probe_doublet_s),
+            ));
+        }
         if !(m.detector_window_start_s.is_finite()
             && m.detector_window_start_s >= 0.0
-            && m.probe_duration_s >= m.detector_window_start_s + 2.0)
+            && m.probe_duration_s
+                >= m.detector_window_start_s.max(2.0 * m.probe_doublet_s) + 2.0)
         {
             return Err(err(
                 "margins.detector_window_start_s",
                 format!(
-                    "{} s must be >= 0 and leave at least 2 s of the {} s probe to the detector's window",
-                    m.detector_window_start_s, m.probe_duration_s
+                    "{} s must be >= 0 and, with the doublet (2 x {} s), leave at least 2 s of the {} s probe to the detector's window",
+                    m.detector_window_start_s, m.probe_doublet_s, m.probe_duration_s
                 ),
             ));
         }

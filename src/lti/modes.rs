@@ -156,7 +156,7 @@ pub fn fit_modes(
         .clamp(1, opts.max_order.min(l));
     let mut best: Option<Candidate> = None;
     let mut cands: Vec<(usize, Candidate)> = Vec::new();
-    // Climb from order 1; stop at an exact fit, or after 6 orders without a
+    // Climb from order 1; stop at an exact fit, or after 8 orders without a
     // 10 % gain on the best.
     let m_start = 1;
     let mut stale = 0;
@@ -173,7 +173,7 @@ pub fn fit_modes(
         stale = if improves { 0 } else { stale + 1 };
         let exact = c.residual_rel < 1e-10;
         cands.push((m, c));
-        if exact || stale >= 6 {
+        if exact || stale >= 8 {
             break;
         }
     }

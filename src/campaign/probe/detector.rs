@@ -25,7 +25,10 @@
 //!    fastest-growing one. Modes of other loops (the JSBSim plant's
 //!    airspeed hold adds a lightly damped throttle mode near 3.7 rad/s) and
 //!    fit residue elsewhere in the band do not decide. The probe is
-//!    unstable iff that rate is positive (or the flight failed); the
+//!    unstable iff that rate is positive, or the flight failed, or the
+//!    oscillatory mode that dominates the window's end (the largest
+//!    amplitude there, among modes present from the window's start) grows:
+//!    far outside a boundary another mode may go unstable first. The
 //!    largest rate of any oscillatory mode is reported beside it.
 //!
 //! # Resolution and bias
@@ -87,6 +90,10 @@ pub struct ProbeReading {
     pub omega_rad_s: f64,
     /// The largest growth rate of any significant oscillatory mode, 1/s.
     pub max_rate_per_s: f64,
+    /// Growth rate of the dominant oscillatory mode at the window's end
+    /// (the largest amplitude there, among modes present from the start),
+    /// 1/s.
+    pub dominant_rate_per_s: f64,
     /// Growth rate of the fastest-growing drift mode, 1/s (`-inf` if none).
     pub drift_per_s: f64,
     /// Airspeed change over the probe, m/s (NaN on the linear plant).
@@ -96,9 +103,11 @@ pub struct ProbeReading {
 }
 
 impl ProbeReading {
-    /// Unstable: failed, or the dominant oscillatory mode grows.
+    /// Unstable: failed, or the followed mode grows, or the mode that
+    /// dominates the window's end grows (another mode than the followed
+    /// one went unstable first, far from the boundary searched).
     pub fn unstable(&self) -> bool {
-        self.failure.is_some() || self.rate_per_s > 0.0
+        self.failure.is_some() || self.rate_per_s > 0.0 || self.dominant_rate_per_s > 0.0
     }
 }
 
@@ -113,6 +122,7 @@ pub fn read_probe(trace: &Trace, settings: &DetectorSettings) -> ProbeReading {
         rate_per_s: f64::INFINITY,
         omega_rad_s: f64::NAN,
         max_rate_per_s: f64::INFINITY,
+        dominant_rate_per_s: f64::INFINITY,
         drift_per_s: f64::NEG_INFINITY,
         airspeed_change_m_s,
         residual_rel: f64::NAN,
@@ -140,10 +150,12 @@ pub fn read_probe(trace: &Trace, settings: &DetectorSettings) -> ProbeReading {
         rate_per_s: f64::NEG_INFINITY,
         omega_rad_s: f64::NAN,
         max_rate_per_s: f64::NEG_INFINITY,
+        dominant_rate_per_s: f64::NEG_INFINITY,
         drift_per_s: f64::NEG_INFINITY,
         airspeed_change_m_s,
         residual_rel: fit.residual_rel,
     };
+    let mut dominant_end = 0.0;
     let track = settings.track_omega_rad_s;
     let mut nearest = f64::INFINITY;
     for m in &fit.modes {
@@ -152,6 +164,12 @@ pub fn read_probe(trace: &Trace, settings: &DetectorSettings) -> ProbeReading {
         }
         if m.omega_rad_s >= sep {
             out.max_rate_per_s = out.max_rate_per_s.max(m.rate_per_s);
+            // Dominance needs presence from the start too: a fit artefact
+            // grows from nothing to fill the window's end.
+            if m.amplitude_start >= settings.min_amplitude && m.amplitude_end > dominant_end {
+                dominant_end = m.amplitude_end;
+                out.dominant_rate_per_s = m.rate_per_s;
+            }
             let pick = if track.is_finite() && track > 0.0 {
                 let dist = (m.omega_rad_s / track).ln().abs();
                 let better = dist < nearest;

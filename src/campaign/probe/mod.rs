@@ -13,18 +13,20 @@
 //! - **Nominal probe** (`k = 1`): a loop that already grows has no margins
 //!   (`nominal_unstable`, with the reason); a slow drift (speed bleed) is
 //!   reported and does not count.
-//! - **Frequency response** ([`MarginMethod::FrequencyResponse`], the
-//!   default): one multisine flight gives `L(j w)` at
-//!   `frequency_points` frequencies around the predicted crossover:
-//!   crossover `w_c` and phase margin, the delay-margin prediction
-//!   `PM / w_c` and, where the band holds a phase crossover, the gain-margin
-//!   prediction. Each boundary (upper and lower gain margin, delay margin,
-//!   disk size) is then confirmed by a probe just inside and one just
-//!   outside the prediction and their rates interpolated
-//!   ([`search::confirm`]); where the band holds no prediction the exact
-//!   sampled-data margin of the run's linearised loop
-//!   ([`crate::lti::SampledLoop`]) is the starting point. No linear
-//!   boundary (`inf`): one probe at the search bound confirms it.
+//! - **Confirmation** ([`MarginMethod::Confirm`], the default): the exact
+//!   sampled-data margins of the run's linearised loop
+//!   ([`crate::lti::SampledLoop`]) predict every boundary (upper and lower
+//!   gain margin, delay margin, disk size); a probe just inside and one
+//!   just outside each prediction confirm it and their rates are
+//!   interpolated ([`search::confirm`]). No linear boundary (`inf`): one
+//!   probe at the search bound confirms it. The crossover `w_c` is the
+//!   frequency of the critical mode at the delay-margin boundary (the
+//!   extra delay does not change `|L|`, so the loop's pole sits at its gain
+//!   crossover) and `PM = w_c DM`. With `margins.multisine = true` one
+//!   multisine flight measures `L(j w)` around the crossover instead
+//!   ([`frequency`]): crossover, phase margin, the delay-margin prediction
+//!   `PM / w_c`, and a gain-margin prediction where its band holds a phase
+//!   crossover.
 //! - **Bisection** ([`MarginMethod::Bisection`], the reference): every
 //!   boundary bisected from the linear prediction, and a sinestream (one
 //!   flight per frequency, Fourier correlation over whole cycles) for the
@@ -103,7 +105,7 @@ pub struct Prober<'a> {
     pub plant: &'a mut dyn Plant,
     /// The autopilot (reset by every flight; no sensor noise).
     pub autopilot: &'a mut Autopilot,
-    /// The probe scenario: calm air, a small reference step.
+    /// The probe scenario: calm air, a small reference doublet (or step).
     pub probe: Scenario,
     /// The measurement settings.
     pub spec: &'a MarginSpec,
@@ -133,7 +135,7 @@ pub struct Measured {
 
 impl<'a> Prober<'a> {
     /// A prober with the probe scenario built from `base` (calm air, no
-    /// disturbances, the spec's step and duration).
+    /// disturbances, the spec's doublet or step and duration).
     pub fn new(
         plant: &'a mut dyn Plant,
         autopilot: &'a mut Autopilot,
@@ -145,9 +147,17 @@ impl<'a> Prober<'a> {
         probe.eta = None;
         probe.rho = None;
         probe.duration_s = spec.probe_duration_s;
-        probe.reference = Reference::Step {
-            amplitude_rad: spec.probe_step_rad,
-            t_s: 0.0,
+        probe.reference = if spec.probe_doublet_s > 0.0 {
+            Reference::Doublet {
+                amplitude_rad: spec.probe_step_rad,
+                t_s: 0.0,
+                half_period_s: spec.probe_doublet_s,
+            }
+        } else {
+            Reference::Step {
+                amplitude_rad: spec.probe_step_rad,
+                t_s: 0.0,
+            }
         };
         let ratio = (autopilot.ts_s() / plant.dt_s()).round() as u64;
         Self {
@@ -188,8 +198,13 @@ impl<'a> Prober<'a> {
     }
 
     fn detector(&self) -> DetectorSettings {
+        // The window starts once the excitation is over (the response is
+        // then a free one: a sum of the loop's modes).
         DetectorSettings {
-            window_start_s: self.spec.detector_window_start_s,
+            window_start_s: self
+                .spec
+                .detector_window_start_s
+                .max(2.0 * self.spec.probe_doublet_s),
             track_omega_rad_s: self.track_omega_rad_s,
             ..DetectorSettings::default()
         }
@@ -266,45 +281,48 @@ pub fn measure(pr: &mut Prober<'_>, pred: &Prediction) -> Result<Measured, Fligh
         2.5
     };
     match spec.method {
-        MarginMethod::FrequencyResponse => {
-            let ms = Multisine::around(
-                wc0,
-                spec.frequency_span,
-                spec.frequency_points,
-                spec.injection_amplitude,
-                f64::from(spec.measure_cycles),
-            );
-            let mut sc = pr.probe.clone();
-            sc.reference = Reference::Hold;
-            sc.duration_s = ms.duration_s();
-            let tr = pr.fly(
-                &sc,
-                LoopBreak {
-                    injection: ms.injection(),
-                    ..LoopBreak::default()
-                },
-            )?;
-            let points = estimate_loop(&tr, &ms);
+        MarginMethod::Confirm => {
             let (mut dm_pred, mut gm_pred) = (lin.dm_s, lin.gm_up_db);
-            match points.as_deref().and_then(crossover) {
-                Some((wc, pm)) => {
-                    m.wc_rad_s = wc;
-                    m.pm_deg = pm;
-                    if pm > 0.0 {
-                        dm_pred = pm.to_radians() / wc;
+            let mut fr_pm = None;
+            if spec.multisine {
+                let ms = Multisine::around(
+                    wc0,
+                    spec.frequency_span,
+                    spec.frequency_points,
+                    spec.injection_amplitude,
+                    f64::from(spec.measure_cycles),
+                );
+                let mut sc = pr.probe.clone();
+                sc.reference = Reference::Hold;
+                sc.duration_s = ms.duration_s();
+                pr.track_omega_rad_s = f64::NAN;
+                let tr = pr.fly(
+                    &sc,
+                    LoopBreak {
+                        injection: ms.injection(),
+                        ..LoopBreak::default()
+                    },
+                )?;
+                let points = estimate_loop(&tr, &ms);
+                match points.as_deref().and_then(crossover) {
+                    Some((wc, pm)) => {
+                        fr_pm = Some((wc, pm));
+                        if pm > 0.0 {
+                            dm_pred = pm.to_radians() / wc;
+                        }
                     }
+                    None => notes.push(match &tr.failure {
+                        Some(f) => format!("multisine flight failed: {f}"),
+                        None => format!(
+                            "no measured crossover in [{:.2}, {:.2}] rad/s",
+                            wc0 / spec.frequency_span,
+                            wc0 * spec.frequency_span
+                        ),
+                    }),
                 }
-                None => notes.push(match &tr.failure {
-                    Some(f) => format!("multisine flight failed: {f}"),
-                    None => format!(
-                        "no measured crossover in [{:.2}, {:.2}] rad/s",
-                        wc0 / spec.frequency_span,
-                        wc0 * spec.frequency_span
-                    ),
-                }),
-            }
-            if let Some(g) = points.as_deref().and_then(upper_gain_margin_db) {
-                gm_pred = g;
+                if let Some(g) = points.as_deref().and_then(upper_gain_margin_db) {
+                    gm_pred = g;
+                }
             }
             let gtol = GAIN_TOL_DB / 20.0 * std::f64::consts::LN_10;
             let gd = spec.confirm_gain_db / 20.0 * std::f64::consts::LN_10;
@@ -319,7 +337,7 @@ pub fn measure(pr: &mut Prober<'_>, pred: &Prediction) -> Result<Measured, Fligh
                 n,
                 &mut |x| pr.gain(x.exp()),
             )?
-            .map_or(f64::INFINITY, |x| db(x.exp()));
+            .map_or(f64::INFINITY, |b| db(b.x.exp()));
             pr.track_omega_rad_s = om.gm_low;
             m.gm_low_db = confirm_or_bound(
                 0.0,
@@ -330,9 +348,9 @@ pub fn measure(pr: &mut Prober<'_>, pred: &Prediction) -> Result<Measured, Fligh
                 n,
                 &mut |x| pr.gain(x.exp()),
             )?
-            .map_or(f64::NEG_INFINITY, |x| db(x.exp()));
+            .map_or(f64::NEG_INFINITY, |b| db(b.x.exp()));
             pr.track_omega_rad_s = om.dm;
-            m.dm_s = confirm_or_bound(
+            let dm = confirm_or_bound(
                 0.0,
                 spec.max_extra_delay_s,
                 dm_pred,
@@ -340,13 +358,27 @@ pub fn measure(pr: &mut Prober<'_>, pred: &Prediction) -> Result<Measured, Fligh
                 DELAY_TOL_S,
                 n,
                 &mut |x| pr.delay(x),
-            )?
-            .unwrap_or(f64::INFINITY);
+            )?;
+            m.dm_s = dm.map_or(f64::INFINITY, |b| b.x);
+            match (fr_pm, dm) {
+                (Some((wc, pm)), _) => {
+                    m.wc_rad_s = wc;
+                    m.pm_deg = pm;
+                }
+                // At the delay margin the loop has a pole at j w_c: the
+                // extra delay leaves |L| alone, so w_c is the gain
+                // crossover and PM = w_c DM.
+                (None, Some(b)) if b.omega_rad_s.is_finite() => {
+                    m.wc_rad_s = b.omega_rad_s;
+                    m.pm_deg = (b.omega_rad_s * b.x).to_degrees();
+                }
+                _ => {}
+            }
             if spec.disk {
                 if let Some(d) = pred.disk.filter(|d| d.alpha.is_finite()) {
                     pr.track_omega_rad_s = d.omega_rad_s;
                     let bound = disk_bound(d.skew);
-                    if let Some(a) = confirm_or_bound(
+                    if let Some(b) = confirm_or_bound(
                         0.0,
                         bound,
                         d.alpha,
@@ -355,7 +387,7 @@ pub fn measure(pr: &mut Prober<'_>, pred: &Prediction) -> Result<Measured, Fligh
                         n,
                         &mut |a| pr.disk(a, &d),
                     )? {
-                        set_disk(&mut m, a, d.skew);
+                        set_disk(&mut m, b.x, d.skew);
                     }
                 }
             }
@@ -464,14 +496,16 @@ fn confirm_or_bound(
     tol: f64,
     max_probes: u32,
     probe: &mut dyn FnMut(f64) -> Result<ProbeReading, FlightError>,
-) -> Result<Option<f64>, FlightError> {
-    let inside = x0.is_finite() && (x0 - stable_at) * (hard - stable_at) > 0.0 && (x0 - stable_at).abs() < (hard - stable_at).abs();
+) -> Result<Option<search::Boundary>, FlightError> {
+    let inside = x0.is_finite()
+        && (x0 - stable_at) * (hard - stable_at) > 0.0
+        && (x0 - stable_at).abs() < (hard - stable_at).abs();
     if !inside {
         let r = probe(hard)?;
         if !r.unstable() {
             return Ok(None);
         }
-        return Ok(search::confirm(
+        return search::confirm(
             stable_at,
             hard,
             0.5 * (stable_at + hard),
@@ -479,10 +513,9 @@ fn confirm_or_bound(
             tol,
             max_probes,
             probe,
-        )?
-        .map(|b| b.x));
+        );
     }
-    Ok(search::confirm(stable_at, hard, x0, delta, tol, max_probes, probe)?.map(|b| b.x))
+    search::confirm(stable_at, hard, x0, delta, tol, max_probes, probe)
 }
 
 /// Fourier coefficient of `x` at `omega` over samples `[i0, i1)`.

@@ -8,12 +8,12 @@
 //!   then `iterations` halvings of the bracket; the answer is the middle
 //!   of the final bracket, so its resolution is half the final width. The
 //!   reference the faster method is checked against.
-//! - [`confirm`] (`method = "frequency-response"`, the default): one probe
+//! - [`confirm`] (`method = "confirm"`, the default): one probe
 //!   just inside and one just outside a predicted boundary (`x0 -+ delta`);
 //!   when their growth rates straddle zero the boundary is their linear
-//!   interpolation, refined by regula falsi (Illinois) while the step is
-//!   larger than the tolerance; when they do not, the pair walks towards
-//!   the sign change. It uses that the detector's rate is a smooth function
+//!   interpolation; when they do not, the pair walks towards the sign
+//!   change and the wider bracket so found is refined by regula falsi
+//!   (Illinois) while the step is larger than the tolerance. It uses that the detector's rate is a smooth function
 //!   of the perturbation (an eigenvalue's modulus), which bisection throws
 //!   away.
 //!
@@ -120,7 +120,11 @@ pub fn bisect<E>(
 /// Confirmation around a prediction (see the module docs): `x0` the
 /// predicted boundary, `delta` the half-width of the first pair, `tol` the
 /// step below which the interpolation is accepted, `max_probes` the budget.
-/// `x` must move from `stable_at` towards `hard` (either direction).
+/// A bracket no wider than the first pair (`2 delta`) is accepted at once:
+/// the rate is smooth, and the interpolation's error is second order in the
+/// bracket. `x` must move from `stable_at` towards `hard` (either
+/// direction). The boundary's frequency is the followed mode's,
+/// interpolated across the final bracket like `x`.
 ///
 /// # Errors
 /// What `probe` returns.
@@ -207,7 +211,8 @@ pub fn confirm<E>(
     let (mut fa, mut fb) = (ra, rb);
     let mut y = interp(ya, fa, yb, fb);
     let mut side = 0i8;
-    while n < max_probes && (yb - ya) > tol {
+    let accept = 2.0 * d * (1.0 + 1e-9);
+    while n < max_probes && (yb - ya) > tol.max(accept) {
         let (r, w) = eval(y, &mut n)?;
         let prev = y;
         if r > 0.0 {
@@ -221,6 +226,7 @@ pub fn confirm<E>(
         } else {
             ya = y;
             fa = r;
+            wa = w;
             if side == -1 {
                 fb *= 0.5;
             }
@@ -231,9 +237,17 @@ pub fn confirm<E>(
             break;
         }
     }
+    let f = if yb > ya { (y - ya) / (yb - ya) } else { 0.5 };
+    let omega_rad_s = if wa.is_finite() && wb.is_finite() {
+        wa + f * (wb - wa)
+    } else if wb.is_finite() {
+        wb
+    } else {
+        wa
+    };
     Ok(Some(Boundary {
         x: to_x(y),
-        omega_rad_s: wb,
+        omega_rad_s,
     }))
 }
 
@@ -247,6 +261,7 @@ mod tests {
             rate_per_s: rate,
             omega_rad_s: 2.0,
             max_rate_per_s: rate,
+            dominant_rate_per_s: rate,
             drift_per_s: f64::NEG_INFINITY,
             airspeed_change_m_s: f64::NAN,
             residual_rel: 0.0,

@@ -1,0 +1,177 @@
+//! The margins measured by probe flights against their exact referee: the
+//! eigenvalue boundary of the sampled-data loop as flown
+//! (`lti::SampledLoop`), on the JSBSim aircraft's own linearisation
+//! (`LinearPlant` on `JsbsimPlant::linearisation`, what
+//! `LinearPlant::from_jsbsim` flies), over the default campaign's grid.
+
+use imcpitch::autopilot::{Autopilot, AutopilotConfig};
+use imcpitch::campaign::flight_eval::sampled_margins;
+use imcpitch::campaign::probe::{measure, CriticalOmegas, Prediction, Prober};
+use imcpitch::campaign::spec::{MarginMethod, MarginSpec};
+use imcpitch::design::{design_scheme, models::identified_qd, DesignParameters, Scheme};
+use imcpitch::flight::{
+    sampled_loop, JsbsimConfig, JsbsimPlant, LinearPlant, LoopBreak, ScenarioKind,
+};
+use imcpitch::lti::{disk_margin, FractionalDelay, SampledLoop, TransferFunction};
+
+/// The default campaign's grid (`campaigns/default.toml`).
+fn speeds() -> Vec<f64> {
+    (0..8).map(|i| 12.0 + 13.0 * i as f64 / 7.0).collect()
+}
+fn delays() -> Vec<f64> {
+    (0..7).map(|j| 0.03 + 0.02 * j as f64).collect()
+}
+
+fn linearisation(v: f64) -> TransferFunction {
+    let cfg = JsbsimConfig {
+        speed_m_s: v,
+        ..JsbsimConfig::default()
+    };
+    JsbsimPlant::new(&cfg).unwrap().linearisation().unwrap()
+}
+
+fn autopilot() -> Autopilot {
+    let qd = identified_qd().unwrap();
+    let design = design_scheme(Scheme::ImcI, &qd, &DesignParameters::default()).unwrap();
+    Autopilot::new(&design, &AutopilotConfig::default()).unwrap()
+}
+
+/// The exact margins and the prediction handed to the probes.
+fn exact(sl: &SampledLoop, spec: &MarginSpec) -> Prediction {
+    let (m, ex) = sampled_margins(sl, spec).unwrap();
+    Prediction {
+        margins: m,
+        disk: disk_margin(sl, spec.disk_skew, 0.02, 0.999 * std::f64::consts::PI / sl.ts_s()).ok(),
+        omegas: CriticalOmegas {
+            nominal: ex.nominal.oscillatory_omega_rad_s,
+            gm_up: ex.gm_up_omega_rad_s,
+            gm_low: ex.gm_low_omega_rad_s,
+            dm: ex.dm_omega_rad_s,
+        },
+    }
+}
+
+/// The detector reads the growth rate of the loop's critical eigenvalue:
+/// on the linearised aircraft the probe's samples are a sum of the lifted
+/// loop's modes, so the fitted rate of the followed mode is
+/// `ln |mu| / T` of the eigenvalue that crosses the unit circle, on either
+/// side of the delay and gain boundaries.
+#[test]
+fn r9_detector_reads_the_critical_eigenvalue_rate() {
+    let spec = MarginSpec::default();
+    for v in [13.857142857142858, 25.0] {
+        let g = linearisation(v);
+        let d = 0.0632;
+        let mut ap = autopilot();
+        let sl = sampled_loop(&mut ap, &g, d, FractionalDelay::ExactZoh, 0.001).unwrap();
+        let p = exact(&sl, &spec);
+        let mut plant = LinearPlant::new(&g, d, 0.001).unwrap();
+        let base = ScenarioKind::Small.scenario();
+        let mut pr = Prober::new(&mut plant, &mut ap, &base, &spec);
+        let k_gm = 10f64.powf(p.margins.gm_up_db / 20.0);
+        for (brk, omega) in [
+            (
+                LoopBreak {
+                    extra_delay_s: p.margins.dm_s - 0.003,
+                    ..LoopBreak::default()
+                },
+                p.omegas.dm,
+            ),
+            (
+                LoopBreak {
+                    extra_delay_s: p.margins.dm_s + 0.003,
+                    ..LoopBreak::default()
+                },
+                p.omegas.dm,
+            ),
+            (
+                LoopBreak {
+                    gain: k_gm * 0.97,
+                    ..LoopBreak::default()
+                },
+                p.omegas.gm_up,
+            ),
+            (
+                LoopBreak {
+                    gain: k_gm * 1.03,
+                    ..LoopBreak::default()
+                },
+                p.omegas.gm_up,
+            ),
+        ] {
+            let st = sl.stability(brk.gain, brk.extra_delay_s).unwrap();
+            pr.track_omega_rad_s = omega;
+            let r = pr.read(brk.clone()).unwrap();
+            assert!(
+                (r.rate_per_s - st.oscillatory_rate_per_s).abs() < 1e-4
+                    && (r.omega_rad_s - st.oscillatory_omega_rad_s).abs() < 1e-3,
+                "{v} m/s, {brk:?}: probe {} 1/s at {} rad/s, eigenvalue {} 1/s at {} rad/s",
+                r.rate_per_s,
+                r.omega_rad_s,
+                st.oscillatory_rate_per_s,
+                st.oscillatory_omega_rad_s
+            );
+            assert_eq!(r.unstable(), st.oscillatory_rate_per_s > 0.0);
+        }
+    }
+}
+
+/// The referee test: over the default grid the probes (the default
+/// confirmation method) find the exact sampled-data boundary within 1 ms of
+/// delay margin and 0.02 dB of gain margin at every point, with the phase
+/// margin, crossover and disk margin beside them; the bisection reference
+/// within its own resolution on a sample of the grid.
+#[test]
+fn r9_measured_margins_match_the_exact_sampled_boundary_over_the_default_grid() {
+    let base = ScenarioKind::Small.scenario();
+    let mut worst = [0.0f64; 5];
+    for (i, v) in speeds().into_iter().enumerate() {
+        let g = linearisation(v);
+        for (j, d) in delays().into_iter().enumerate() {
+            let methods: &[MarginMethod] = if (i + j) % 9 == 0 {
+                &[MarginMethod::Confirm, MarginMethod::Bisection]
+            } else {
+                &[MarginMethod::Confirm]
+            };
+            for &method in methods {
+                let spec = MarginSpec {
+                    method,
+                    ..MarginSpec::default()
+                };
+                let mut ap = autopilot();
+                let sl = sampled_loop(&mut ap, &g, d, FractionalDelay::ExactZoh, 0.001).unwrap();
+                let p = exact(&sl, &spec);
+                let mut plant = LinearPlant::new(&g, d, 0.001).unwrap();
+                let mut pr = Prober::new(&mut plant, &mut ap, &base, &spec);
+                let m = measure(&mut pr, &p).unwrap();
+                assert!(!m.nominal_unstable, "{v} m/s {d} s: {:?}", m.notes);
+                let (a, b) = (m.margins, p.margins);
+                let e = [
+                    a.gm_up_db - b.gm_up_db,
+                    a.dm_s - b.dm_s,
+                    a.pm_deg - b.pm_deg,
+                    a.wc_rad_s - b.wc_rad_s,
+                    a.disk_alpha - b.disk_alpha,
+                ];
+                let msg = format!("{method:?} {v:.2} m/s {d:.2} s: errors {e:?}");
+                assert!(e[0].abs() <= 0.02, "gain margin: {msg}");
+                assert!(e[1].abs() <= 1e-3, "delay margin: {msg}");
+                // No lower gain margin in the linear loop: none measured.
+                assert_eq!(a.gm_low_db, f64::NEG_INFINITY, "{msg}");
+                // The sinestream (bisection) and the boundary's mode
+                // (confirmation) give the crossover to a few 1e-3 rad/s.
+                assert!(e[2].abs() <= 0.15 && e[3].abs() <= 0.005, "PM/w_c: {msg}");
+                // The flown worst case is the continuous all-pass behind
+                // the plant step, the prediction the sampled loop's: a
+                // bias of about 0.2 % of the disk.
+                assert!(e[4].abs() <= 0.01 * b.disk_alpha, "disk: {msg}");
+                if method == MarginMethod::Confirm {
+                    for (w, x) in worst.iter_mut().zip(e) {
+                        *w = w.max(x.abs());
+                    }
+                }
+            }
+        }
+    }
+    eprintln!("worst |error| over the grid (confirmation): GM {:.2e} dB, DM {:.2e} s, PM {:.2e} deg, w_c {:.2e} rad/s, disk {:.2e}", worst[0], worst[1], worst[2], worst[3], worst[4]);
+}
