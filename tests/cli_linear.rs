@@ -73,8 +73,20 @@ fn linear_writes_table2() {
             "tzc_s",
             "rejects_disturbances",
             "ms",
-            "ss_error"
+            "ss_error_rad"
         ]
+    );
+    // Issue 10: undershoot also in % of the pi/6 step (Table 1's unit):
+    // IMC-i's -0.0068 rad is -1.3 %.
+    let us_pct = h
+        .iter()
+        .position(|c| c == "undershoot_pct")
+        .expect("undershoot_pct column");
+    let us_rad: f64 = v[1][2].parse().unwrap();
+    let pct: f64 = v[1][us_pct].parse().unwrap();
+    assert!(
+        (pct - 100.0 * us_rad / (std::f64::consts::PI / 6.0)).abs() < 1e-9,
+        "{pct} vs {us_rad}"
     );
     let names: Vec<&str> = v.iter().map(|r| r[0].as_str()).collect();
     assert_eq!(names, ["IMC-s", "IMC-i", "LS-i", "PFCD"]);

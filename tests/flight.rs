@@ -273,3 +273,160 @@ fn loop_break_sides_are_recorded() {
     // The loop answers the injection: the command is not zero.
     assert!(tr.max_abs_command_norm() > 1e-3);
 }
+
+// ------------------------------------------------------------- issue 10 ---
+
+/// The paper's scenario with the input-equivalent reading of eta and rho.
+fn paper_input() -> Scenario {
+    Scenario {
+        disturbance: imcpitch::flight::DisturbanceReading::Input,
+        ..ScenarioKind::Paper.scenario()
+    }
+}
+
+#[test]
+fn r10_input_disturbances_are_the_paper_ones_on_q_d_open_loop() {
+    // On Q_d without a controller the input equivalents do what the paper's
+    // output disturbances do to the output, in steady state: eta / Q_d(0)
+    // gives the pitch rate eta, and rho's pulse of area rho / Q_d(0) turns
+    // the pitch angle by exactly rho (final-value theorem).
+    use imcpitch::flight::{InputDisturbance, Measurement, StepDisturbance};
+    let qd = identified_qd().unwrap();
+    let g0 = qd.dc_gain();
+    let dt = 1e-3;
+    let steady = |sc: &Scenario| -> Measurement {
+        let d = InputDisturbance::new(sc, g0).unwrap();
+        let mut p = LinearPlant::new(&qd, 0.0632, dt).unwrap();
+        p.reset(&Default::default()).unwrap();
+        for k in 0..8000 {
+            p.step(d.value(k as f64 * dt)).unwrap();
+        }
+        p.measure()
+    };
+    let only_eta = Scenario {
+        rho: None,
+        ..paper_input()
+    };
+    let m = steady(&only_eta);
+    assert!((m.q_rad_s + 0.05).abs() < 1e-6, "q {}", m.q_rad_s);
+    let only_rho = Scenario {
+        eta: None,
+        ..paper_input()
+    };
+    let m = steady(&only_rho);
+    let rho = -0.2 * FRAC_PI_6;
+    assert!(
+        (m.theta_rad - rho).abs() < 1e-6,
+        "theta {} vs {rho}",
+        m.theta_rad
+    );
+    assert!(m.q_rad_s.abs() < 1e-6);
+    // The pulse is RHO_PULSE_S long, at the scenario's onset.
+    let d = InputDisturbance::new(&only_rho, g0).unwrap();
+    let StepDisturbance { t_s, amplitude } = only_rho.rho.unwrap();
+    assert_eq!(d.value(t_s - 1e-9), 0.0);
+    let a = amplitude / (g0 * imcpitch::flight::RHO_PULSE_S);
+    assert!((d.value(t_s) - a).abs() < 1e-15);
+    assert_eq!(d.value(t_s + imcpitch::flight::RHO_PULSE_S), 0.0);
+}
+
+#[test]
+fn r10_input_reading_the_aircraft_itself_rejects_the_disturbances() {
+    // Issue 10: under the sensor reading the real aircraft pitches up at
+    // 0.05 rad/s for good while the regulated output looks rejected. Under
+    // the input reading the airframe feels the moments and IMC-i brings the
+    // aircraft's own pitch angle back to the reference.
+    let mut plant = held_plant();
+    let sensor = ScenarioKind::Paper.scenario();
+    let tr_s = flown(&mut plant, Scheme::ImcI, &sensor);
+    let tr_i = flown(&mut plant, Scheme::ImcI, &paper_input());
+    assert_eq!(
+        tr_i.disturbance,
+        imcpitch::flight::DisturbanceReading::Input
+    );
+    let last = |v: &[f64]| *v.last().unwrap();
+    // Sensor reading: the aircraft ends about int eta + rho = 0.43 rad above
+    // the reference (the loop holds theta + int eta + rho on it).
+    let off_s = last(&tr_s.theta_rad) - FRAC_PI_6;
+    assert!(off_s > 0.3, "sensor reading: aircraft offset {off_s}");
+    // Input reading: the aircraft itself is back inside the 2 % band, and
+    // what the loop regulates is the aircraft's pitch angle.
+    let off_i = last(&tr_i.theta_rad) - FRAC_PI_6;
+    assert!(
+        off_i.abs() < 0.02 * FRAC_PI_6,
+        "input reading: offset {off_i}"
+    );
+    assert_eq!(tr_i.theta_out_rad, tr_i.theta_rad);
+    let m = flight_metrics(&tr_i, &paper_input()).unwrap();
+    assert!(m.table2.unwrap().rejects_disturbances, "{m:?}");
+    // The plant input carries eta / Q_d(0) after 3.5 s (and no pulse at 6 s).
+    let g0 = identified_qd().unwrap().dc_gain();
+    let k = tr_i.t_s.iter().position(|&t| t >= 6.0).unwrap();
+    let d = tr_i.elevon_plant_norm[k] - tr_i.elevon_cmd_norm[k];
+    assert!((d + 0.05 / g0).abs() < 1e-12, "{d}");
+}
+
+#[test]
+fn r10_surface_limit_behind_the_physical_lag() {
+    // Issue 10: on the physical hypothesis the all-pass sits between the
+    // autopilot's +-1 limit and the surface; a reversal swings its output up
+    // to 3 times the input's, and the aircraft's FCS clipped the surface
+    // without the anti-windup knowing. A 0.35 rad doublet (reversals of
+    // 0.7 rad) drives IMC-i onto the limit. The surface must then be what
+    // the autopilot's applied commands predict through the command path
+    // (delay + lag, computed here independently of the plant): the law's
+    // internal model saw what the plant got.
+    use imcpitch::flight::Reference;
+    use imcpitch::lti::DiscreteBlock;
+    let cfg = JsbsimConfig {
+        hypothesis: PlantHypothesis::Physical,
+        throttle: ThrottleMode::airspeed_hold(),
+        ..JsbsimConfig::default()
+    };
+    let mut plant = JsbsimPlant::new(&cfg).unwrap();
+    let sc = Scenario {
+        reference: Reference::Doublet {
+            amplitude_rad: 0.35,
+            t_s: 0.5,
+            half_period_s: 1.0,
+        },
+        ..ScenarioKind::Doublet.scenario()
+    };
+    let tr = flown(&mut plant, Scheme::ImcI, &sc);
+    let trim = tr.trim.unwrap().elevon_norm;
+    assert!(
+        tr.saturated.iter().any(|&s| s),
+        "the doublet must reach the limit"
+    );
+    let lag = imcpitch::aircraft::command_path_lag(PlantHypothesis::Physical)
+        .unwrap()
+        .unwrap()
+        .with_delay(cfg.delay_s)
+        .unwrap();
+    let dt = tr.dt_s;
+    let ratio = (tr.ts_s / dt).round() as usize;
+    let mut path = DiscreteBlock::new(&lag, dt).unwrap();
+    let mut worst: f64 = 0.0;
+    let mut peak: f64 = 0.0;
+    for k in 0..tr.len() {
+        // deflection[k] is measured after k ticks of held commands.
+        let predicted = path.output(tr.elevon_cmd_norm[k]);
+        worst = worst.max((tr.elevon_deflection_norm[k] - predicted).abs());
+        peak = peak.max((trim + tr.elevon_deflection_norm[k]).abs());
+        for _ in 0..ratio {
+            path.step(tr.elevon_cmd_norm[k]);
+        }
+    }
+    assert!(peak > 0.98, "the surface must reach its limit: peak {peak}");
+    // The plant's delay line averages the fractional sample, the block here
+    // shifts it exactly: a few 1e-3 at the reversals.
+    assert!(
+        worst < 0.02,
+        "surface vs the applied commands through the path: {worst}"
+    );
+    assert!(
+        tr.surface_overrun_norm < 0.02,
+        "unseen clip {}",
+        tr.surface_overrun_norm
+    );
+}

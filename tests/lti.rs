@@ -838,3 +838,218 @@ fn extreme_coefficients_give_values_or_errors_never_panics() {
         }
     }
 }
+
+// ------------------------------------------- issue 10, item 7: repeated poles ---
+
+/// `1/(tau s + 1)^n`, unit DC gain.
+fn repeated_lag(tau_s: f64, n: u32) -> TransferFunction {
+    let den = Polynomial::new(&[1.0, tau_s]).unwrap().powi(n);
+    TransferFunction::new(Polynomial::one(), den, 0.0).unwrap()
+}
+
+/// `sum|a_j| / |sum a_j|` of the z^{-1} denominator: the factor by which a
+/// relative coefficient error (at best eps, the rounding of each
+/// coefficient) is amplified in `den(1)` and hence in the DC gain.
+fn dc_condition(d: &DiscreteTransferFunction) -> f64 {
+    d.den().iter().map(|a| a.abs()).sum::<f64>() / d.den().iter().sum::<f64>().abs()
+}
+
+#[test]
+fn r10_roots_of_repeated_factors_keep_their_sum_and_value() {
+    // (s + 1)^3: the companion eigenvalues sum to -3 within ~4e-15; Newton
+    // polishing each member of the triple cluster moved the sum to -3.0000018.
+    // The cluster is one 3-fold root: returned as -1 three times.
+    let p = Polynomial::from_real_roots(&[-1.0, -1.0, -1.0], 1.0).unwrap();
+    let r = p.roots().unwrap();
+    let sum: Complex64 = r.iter().sum();
+    assert!((sum.re + 3.0).abs() < 1e-14 && sum.im == 0.0, "sum {sum}");
+    for z in &r {
+        assert!((z - Complex64::new(-1.0, 0.0)).norm() < 1e-14, "{z}");
+    }
+    // The IMC filter shape (0.1 s + 1)^n, n = 2..6: an n-fold root at -10.
+    for n in 2..=6 {
+        let p = Polynomial::new(&[1.0, 0.1]).unwrap().powi(n);
+        let r = p.roots().unwrap();
+        assert_eq!(r.len(), n as usize);
+        for z in &r {
+            assert!((z.re + 10.0).abs() < 1e-12 && z.im == 0.0, "n = {n}: {z}");
+        }
+    }
+    // A repeated complex pair (s^2 + 2 s + 5)^2: -1 +- 2j, twice each.
+    let p = Polynomial::new(&[5.0, 2.0, 1.0]).unwrap().powi(2);
+    for z in p.roots().unwrap() {
+        assert!(
+            (z.re + 1.0).abs() < 1e-13 && (z.im.abs() - 2.0).abs() < 1e-13,
+            "{z}"
+        );
+    }
+    // Close but distinct roots stay distinct and polished: (s + 1)(s + 1.001)(s + 3).
+    let p = Polynomial::from_real_roots(&[-1.0, -1.001, -3.0], 1.0).unwrap();
+    let mut r: Vec<f64> = p.roots().unwrap().iter().map(|z| z.re).collect();
+    r.sort_by(f64::total_cmp);
+    assert_relative_eq!(r[0], -3.0, max_relative = 1e-14);
+    assert_relative_eq!(r[1], -1.001, max_relative = 1e-12);
+    assert_relative_eq!(r[2], -1.0, max_relative = 1e-12);
+    // A double root next to a simple one: (s + 2)^2 (s + 5).
+    let p = Polynomial::from_real_roots(&[-2.0, -2.0, -5.0], 1.0).unwrap();
+    let mut r: Vec<f64> = p.roots().unwrap().iter().map(|z| z.re).collect();
+    r.sort_by(f64::total_cmp);
+    assert_relative_eq!(r[0], -5.0, max_relative = 1e-14);
+    assert_relative_eq!(r[1], -2.0, max_relative = 1e-14);
+    assert_relative_eq!(r[2], -2.0, max_relative = 1e-14);
+}
+
+#[test]
+fn r10_zoh_of_repeated_lags_keeps_the_dc_gain() {
+    // 1/(tau s + 1)^n, n = 1..6, by ZOH at 200 Hz and 1 kHz. tau = 5 ms (a
+    // 200 rad/s lag) keeps the z^{-1} form well enough conditioned for 1e-9
+    // (eps * dc_condition <= 2.2e-10 at 1 kHz, n = 6). The old c2d went through
+    // the poles of the repeated factor (spread by eps^(1/n)) and lost up to
+    // six digits.
+    for ts in [5e-3, 1e-3] {
+        for n in 1..=6 {
+            let g = repeated_lag(5e-3, n);
+            let d = c2d(&g, ts, Method::Zoh).unwrap();
+            let err = (d.dc_gain() - 1.0).abs();
+            assert!(
+                err < 1e-9,
+                "Ts {ts}, n {n}: DC gain {} (err {err:e})",
+                d.dc_gain()
+            );
+            assert_eq!(d.num()[0], 0.0, "strictly proper: exact zero feedthrough");
+        }
+    }
+    // The IMC filter shape 1/(0.1 s + 1)^n at 1 kHz (issue 10: n = 4 had a
+    // DC-gain error of 1.7e-4; python-control 6.8e-8). Here the z^{-1} form
+    // itself cannot carry the DC gain to 1e-9 (rounding each coefficient once
+    // moves it by up to eps * dc_condition = 3.5e-7 at n = 4); c2d must stay
+    // within a small multiple of that bound.
+    for n in 1..=6 {
+        let d = c2d(&repeated_lag(0.1, n), 1e-3, Method::Zoh).unwrap();
+        let bound = 4.0 * f64::EPSILON * dc_condition(&d);
+        let err = (d.dc_gain() - 1.0).abs();
+        assert!(err <= bound.max(1e-12), "n {n}: err {err:e} > {bound:e}");
+    }
+    // 2/(s + 1)^3 at 0.1 s (issue 10: DC gain 1.99999687; exact 2).
+    let g = TransferFunction::from_descending(&[2.0], &[1.0, 3.0, 3.0, 1.0], 0.0).unwrap();
+    let d = c2d(&g, 0.1, Method::Zoh).unwrap();
+    assert_relative_eq!(d.dc_gain(), 2.0, max_relative = 1e-13);
+}
+
+#[test]
+fn r10_zoh_matches_exact_references() {
+    // References computed with mpmath at 60 digits (exact ZOH: Van Loan
+    // exponential of the controllable canonical form, characteristic
+    // polynomial from the eigenvalues of Phi, numerator from the Markov
+    // parameters), rounded to 17 digits.
+    //
+    // 2/(s + 1)^3 at Ts = 0.1: z^{-1} coefficients and the gain margin
+    // 3.49266230656315 at 1.62834213882645 rad/s (issue 10: 3.4926674 before).
+    let g = TransferFunction::from_descending(&[2.0], &[1.0, 3.0, 3.0, 1.0], 0.0).unwrap();
+    let d = c2d(&g, 0.1, Method::Zoh).unwrap();
+    let num_ref = [
+        0.0,
+        0.000_309_306_140_529_343_307_01,
+        0.001_148_041_040_457_205_534_5,
+        0.000_266_221_707_711_432_058_84,
+    ];
+    let den_ref = [
+        1.0,
+        -2.714_512_254_107_878_719_5,
+        2.456_192_259_233_945_576,
+        -0.740_818_220_681_717_866_07,
+    ];
+    for (a, b) in d.num().iter().zip(num_ref) {
+        assert!((a - b).abs() <= 1e-13 * b.abs(), "num {a} vs {b}");
+    }
+    for (a, b) in d.den().iter().zip(den_ref) {
+        assert!(
+            (a - b).abs() <= 4.0 * f64::EPSILON * b.abs(),
+            "den {a} vs {b}"
+        );
+    }
+    let m = all_margins(&d, 1e-2, 30.0).unwrap();
+    assert!(
+        (m.gain_margin - 3.492_662_306_563_15).abs() < 1e-9,
+        "GM {}",
+        m.gain_margin
+    );
+    assert!(
+        (m.w_pc_rad_s - 1.628_342_138_826_45).abs() < 1e-9,
+        "w_pc {}",
+        m.w_pc_rad_s
+    );
+
+    // 5e4 / ((s^2 + s + 1)(s^2 + 100 s + 10^4)) at Ts = 1 ms (distinct
+    // poles, 1 and 100 rad/s): issue 10 found the numerator 2.5e-7 off and the
+    // sensitivity peak at 2.5598992 rad/s; exact 2.55985686942927 rad/s,
+    // Ms = 2.45796098417186.
+    let g =
+        TransferFunction::from_descending(&[5e4], &[1.0, 101.0, 10101.0, 10100.0, 10000.0], 0.0)
+            .unwrap();
+    let d = c2d(&g, 1e-3, Method::Zoh).unwrap();
+    let num_ref = [
+        0.0,
+        2.041_266_739_868_575_445_2e-9,
+        2.199_771_875_357_577_451_5e-8,
+        2.155_767_583_301_505_619_2e-8,
+        1.921_231_530_144_494_749_3e-9,
+    ];
+    let den_ref = [
+        1.0,
+        -3.894_328_586_424_318_967_4,
+        5.692_599_813_932_452_484_3,
+        -3.702_204_250_890_419_034_9,
+        0.903_933_032_885_864_089_25,
+    ];
+    assert_eq!(d.num()[0], 0.0);
+    for (a, b) in d.num().iter().zip(num_ref).skip(1) {
+        assert!((a - b).abs() <= 1e-11 * b.abs(), "num {a:e} vs {b:e}");
+    }
+    for (a, b) in d.den().iter().zip(den_ref) {
+        assert!(
+            (a - b).abs() <= 8.0 * f64::EPSILON * b.abs(),
+            "den {a} vs {b}"
+        );
+    }
+    // den(1) ~ 1e-8 against coefficients of O(1): the z^{-1} form carries
+    // the DC gain only to eps * dc_condition (3e-7 here).
+    let bound = 4.0 * f64::EPSILON * dc_condition(&d);
+    assert!(
+        (d.dc_gain() / 5.0 - 1.0).abs() <= bound,
+        "DC gain {} (bound {bound:e})",
+        d.dc_gain()
+    );
+    // The peak: the coefficients in f64 carry it to ~eps * sum|a_j| /
+    // |den(q)| = 3e-8 relative at 2.56 rad/s (den(q) ~ 6e-8 there); rounding
+    // the exact coefficients to f64 alone (mpmath, same script) moves Ms by
+    // 1.1e-9 relative and the peak frequency by 5e-9 rad/s.
+    let s = sensitivity_peak(&d, 0.1, 100.0).unwrap();
+    println!("peak {} rad/s, Ms {}", s.omega_rad_s, s.value);
+    assert!(
+        (s.omega_rad_s - 2.559_856_869_429_27).abs() < 1e-7,
+        "w {}",
+        s.omega_rad_s
+    );
+    assert!(
+        (s.value / 2.457_960_984_171_86 - 1.0).abs() < 3e-8,
+        "Ms {}",
+        s.value
+    );
+}
+
+#[test]
+fn r10_zoh_double_integrator_python_control() {
+    // python-control's discrete_test.py, test_sample_tf: 1/s^2 by ZOH at h
+    // is (h^2/2)(z + 1)/(z - 1)^2 (a double pole at z = 1).
+    for h in [0.1, 0.5, 1.0, 2.0] {
+        let g = TransferFunction::from_descending(&[1.0], &[1.0, 0.0, 0.0], 0.0).unwrap();
+        let d = c2d(&g, h, Method::Zoh).unwrap();
+        let half_h2 = 0.5 * h * h;
+        assert_eq!(d.num()[0], 0.0);
+        assert_relative_eq!(d.num()[1], half_h2, max_relative = 1e-14);
+        assert_relative_eq!(d.num()[2], half_h2, max_relative = 1e-14);
+        assert_relative_eq!(d.den()[1], -2.0, max_relative = 1e-15);
+        assert_relative_eq!(d.den()[2], 1.0, max_relative = 1e-15);
+    }
+}

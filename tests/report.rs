@@ -766,3 +766,69 @@ fn tick_labels_have_no_rounding_residue() {
     assert!(!s.contains("e-1"), "tick label with a rounding residue");
     assert!(s.lines().any(|l| l.trim() == "0"));
 }
+
+/// The `x` attribute of the `<text>` element whose content is `needle`.
+fn text_x(svg: &str, needle: &str) -> Option<f64> {
+    svg.split("<text").skip(1).find_map(|el| {
+        let (attrs, rest) = el.split_once('>')?;
+        let content = rest.split("</text>").next()?.trim();
+        if content != needle {
+            return None;
+        }
+        let x = attrs.split("x=\"").nth(1)?.split('"').next()?;
+        x.parse().ok()
+    })
+}
+
+#[test]
+fn r10_stacked_legends_sit_outside_the_data() {
+    // Issue 10: the single-flight plots' legends covered data (the paper case
+    // between 4 and 7 s). Data that reach every corner of every panel leave
+    // no free corner: the legend must go right of the plotting area, beyond
+    // every drawn point.
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("legends.svg");
+    let (t, a) = sine(2000, 10.0, |t| (40.0 * t).sin());
+    let (_, b) = sine(2000, 10.0, |t| (37.0 * t).cos());
+    let panel = |label: &str, name_a: &str, name_b: &str| Panel {
+        y_label: label.into(),
+        series: vec![
+            Series::new(name_a, t.clone(), a.clone()),
+            Series::new(name_b, t.clone(), b.clone()).with_style(LineStyle::Dashed),
+        ],
+        ..Panel::default()
+    };
+    let plot = StackedTimePlot {
+        title: "legend placement".into(),
+        x_label: "t (s)".into(),
+        panels: vec![
+            panel(
+                "theta (deg)",
+                "probe theta aircraft",
+                "probe theta regulated",
+            ),
+            panel("q (deg/s)", "probe q", "probe q measured"),
+        ],
+        vlines: vec![RefLine::new(4.5, "probe rho")],
+        ..StackedTimePlot::default()
+    };
+    stacked_time_plot(&p, &plot).unwrap();
+    let svg = read_svg(&p);
+    let max_x = polyline_points(&svg)
+        .iter()
+        .map(|(x, _)| *x)
+        .fold(f64::NEG_INFINITY, f64::max);
+    for name in [
+        "probe theta aircraft",
+        "probe theta regulated",
+        "probe q",
+        "probe q measured",
+        "probe rho",
+    ] {
+        let x = text_x(&svg, name).unwrap_or_else(|| panic!("legend entry {name:?} missing"));
+        assert!(
+            x > max_x,
+            "legend {name:?} at x = {x} overlaps data drawn up to x = {max_x}"
+        );
+    }
+}

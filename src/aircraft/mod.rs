@@ -218,8 +218,11 @@ pub fn load_with_paths(
     Ok(fdm)
 }
 
-/// The lag the harness puts in the command path of a hypothesis, before the
-/// identified 63 ms delay: `None` for `identified`; for `physical` the
+/// The lag the harness puts in the command path of a hypothesis, applied
+/// AFTER the identified 63 ms delay (plant input -> delay -> lag -> elevon
+/// command, see [`crate::flight::JsbsimPlant`]; for these linear blocks the
+/// order does not change the response, but the surface limit sits after
+/// the lag): `None` for `identified`; for `physical` the
 /// first-order all-pass `(1 - s/a)/(1 + s/a)` with `a` the identified zero
 /// (6.37 rad/s), read from `Q_d`, which turns the airframe's left-half-plane
 /// zero into `Q_d`'s right-half-plane one (`2 atan(w/a)` of lag, unit gain).

@@ -193,6 +193,11 @@ impl Autopilot {
         self.ts_s
     }
 
+    /// The symmetric limit of the absolute elevon command (normalised).
+    pub fn limit_norm(&self) -> f64 {
+        self.actuator.limit_norm()
+    }
+
     /// The inner-loop form in use.
     pub fn inner_form(&self) -> InnerForm {
         self.inner_form
@@ -201,6 +206,21 @@ impl Autopilot {
     /// The law's internal signals of the last step (rate command, errors).
     pub fn signals(&self) -> crate::design::structure::LawSignals {
         self.law.signals()
+    }
+
+    /// Puts the plant's linear command path (the physical hypothesis's lag)
+    /// between the autopilot's output and the surface limit, so that the
+    /// limit acts where the surface saturates and the law's anti-windup sees
+    /// what the surface got ([`Actuator::set_command_path`]); `None` (the
+    /// default) limits the command itself.
+    ///
+    /// # Errors
+    /// As [`Actuator::set_command_path`].
+    pub fn set_command_path(
+        &mut self,
+        path: Option<&crate::lti::TransferFunction>,
+    ) -> Result<(), AutopilotError> {
+        self.actuator.set_command_path(path)
     }
 
     /// Clears all states and centres the command limits on the trim elevon

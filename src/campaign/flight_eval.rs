@@ -614,6 +614,7 @@ impl FlightEvaluator {
     fn scenario(&self, p: &RunParams, kind: ScenarioName) -> Scenario {
         let mut s = to_kind(kind).scenario();
         s.duration_s = self.flight.duration_s;
+        s.disturbance = self.flight.disturbance;
         if let Some(eta) = s.eta.as_mut() {
             eta.amplitude = p.eta_rad_s;
         }

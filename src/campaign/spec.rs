@@ -19,6 +19,8 @@
 //! autopilot_rate_hz = 200.0
 //! jsbsim_rate_hz = 1000.0
 //! throttle = "hold-trim"        # hold-trim | airspeed-hold (JSBSim plants)
+//! disturbance = "sensor"        # sensor | input: how eta and rho act
+//!                               # (crate::flight::DisturbanceReading)
 //!
 //! [dispersions]                 # each: a number, {value}, {values=[..]}, or {min,max[,points]}
 //! speed_m_s = { min = 12.0, max = 25.0, points = 6 }
@@ -278,6 +280,10 @@ pub struct FlightSpec {
     /// Throttle law of the JSBSim plant.
     #[serde(default)]
     pub throttle: ThrottleName,
+    /// How the scenario's eta and rho act: `sensor` (the paper's reading,
+    /// the default) or `input` (input-equivalent moments).
+    #[serde(default)]
+    pub disturbance: crate::flight::DisturbanceReading,
 }
 
 /// Throttle law of the JSBSim plant (the linear plant has none).
@@ -290,6 +296,39 @@ pub enum ThrottleName {
     HoldTrim,
     /// The flight module's PI airspeed hold on the throttle.
     AirspeedHold,
+}
+
+impl ThrottleName {
+    /// Every throttle law.
+    pub const ALL: [ThrottleName; 2] = [ThrottleName::HoldTrim, ThrottleName::AirspeedHold];
+
+    /// The id used in specs and on the command line (`hold-trim`, `airspeed-hold`).
+    pub fn id(self) -> &'static str {
+        match self {
+            ThrottleName::HoldTrim => "hold-trim",
+            ThrottleName::AirspeedHold => "airspeed-hold",
+        }
+    }
+}
+
+impl fmt::Display for ThrottleName {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.id())
+    }
+}
+
+impl std::str::FromStr for ThrottleName {
+    type Err = String;
+
+    /// Parses a spec id (`hold-trim` or `airspeed-hold`), as `[flight] throttle`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        ThrottleName::ALL
+            .into_iter()
+            .find(|t| t.id() == s.trim())
+            .ok_or_else(|| {
+                format!("unknown throttle law {s:?} (expected hold-trim or airspeed-hold)")
+            })
+    }
 }
 
 fn default_ap_rate() -> f64 {

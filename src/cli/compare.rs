@@ -5,8 +5,9 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use imcpitch::campaign::spec::ThrottleName;
 use imcpitch::design::Scheme;
-use imcpitch::flight::{overlay_plot, FlightMetrics, LoopBreak, PlantKind};
+use imcpitch::flight::{overlay_plot, DisturbanceReading, FlightMetrics, LoopBreak, PlantKind};
 use imcpitch::report::{fmt_sig, stacked_time_plot, write_atomic, write_csv_atomic, MarkdownTable};
 
 use super::fly::{fly_one, FlightArgs, Flown};
@@ -37,6 +38,8 @@ struct Row {
     /// "value", "delta-vs-qd" or "delta-vs-linearised" (nonlinear minus
     /// the reference).
     kind: &'static str,
+    /// How eta and rho acted: "sensor" or "input".
+    disturbance: &'static str,
     ts_s: f64,
     undershoot_rad: f64,
     peak_rad: f64,
@@ -47,7 +50,7 @@ struct Row {
     saturation_time_s: f64,
     max_abs_command_norm: f64,
     min_airspeed_m_s: f64,
-    max_alpha_deg: f64,
+    max_alpha_rad: f64,
     failure: String,
 }
 
@@ -61,6 +64,7 @@ impl Row {
             scheme: scheme.name(),
             plant: plant.name(),
             kind: "value",
+            disturbance: m.disturbance.id(),
             ts_s: g(|t| t.ts_s),
             undershoot_rad: g(|t| t.undershoot_rad),
             peak_rad: g(|t| t.peak_rad),
@@ -71,7 +75,7 @@ impl Row {
             saturation_time_s: m.saturation_time_s,
             max_abs_command_norm: m.max_abs_command_norm,
             min_airspeed_m_s: m.min_airspeed_m_s,
-            max_alpha_deg: m.max_alpha_rad.to_degrees(),
+            max_alpha_rad: m.max_alpha_rad,
             failure: m
                 .failure
                 .clone()
@@ -85,6 +89,7 @@ impl Row {
             scheme: a.scheme,
             plant: a.plant,
             kind: "delta",
+            disturbance: a.disturbance,
             ts_s: a.ts_s - lin.ts_s,
             undershoot_rad: a.undershoot_rad - lin.undershoot_rad,
             peak_rad: a.peak_rad - lin.peak_rad,
@@ -98,7 +103,7 @@ impl Row {
             saturation_time_s: a.saturation_time_s - lin.saturation_time_s,
             max_abs_command_norm: a.max_abs_command_norm - lin.max_abs_command_norm,
             min_airspeed_m_s: f64::NAN,
-            max_alpha_deg: f64::NAN,
+            max_alpha_rad: f64::NAN,
             failure: a.failure.clone(),
         }
     }
@@ -125,19 +130,35 @@ struct Case {
 fn standard_cases(base: &FlightArgs) -> Vec<Case> {
     let paper = FlightArgs {
         scenario: "paper".into(),
-        airspeed_hold: true,
+        throttle: ThrottleName::AirspeedHold,
         ..base.clone()
+    };
+    let paper_input = FlightArgs {
+        disturbance: DisturbanceReading::Input,
+        ..paper.clone()
     };
     let small = FlightArgs {
         scenario: "small".into(),
-        airspeed_hold: false,
+        throttle: ThrottleName::HoldTrim,
         ..base.clone()
     };
     vec![
         Case {
             name: "paper",
-            what: "the paper's scenario (pi/6 step, eta at 3.5 s, rho at 4.5 s), airspeed held by the throttle PI".into(),
+            what: "the paper's scenario (pi/6 step, eta at 3.5 s, rho at 4.5 s) in the paper's sensor reading \
+                   (eta added to the measured q and, integrated, to the measured theta, rho to the measured theta; \
+                   on JSBSim the aircraft itself pitches away), airspeed held by the throttle PI"
+                .into(),
             flight: paper,
+            plants: vec![PlantKind::Linear, PlantKind::Identified, PlantKind::Physical],
+        },
+        Case {
+            name: "paper-input",
+            what: "the paper's scenario with eta and rho read as input-equivalent moments the airframe feels \
+                   (a step of eta/Q_d(0) at 3.5 s and a 0.2 s pulse of area rho/Q_d(0) at 4.5 s at the plant input; \
+                   the measurements are not modified), airspeed held by the throttle PI"
+                .into(),
+            flight: paper_input,
             plants: vec![PlantKind::Linear, PlantKind::Identified, PlantKind::Physical],
         },
         Case {
@@ -168,7 +189,7 @@ fn label(p: PlantKind) -> &'static str {
 /// Runs `imcpitch compare`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let cases = if args.single {
-        let hold = args.flight.airspeed_hold;
+        let hold = args.flight.throttle == ThrottleName::AirspeedHold;
         let mut plants = vec![PlantKind::Linear];
         for (lin, nl) in [
             (PlantKind::LinearisedIdentified, PlantKind::Identified),
@@ -182,8 +203,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         vec![Case {
             name: "single",
             what: format!(
-                "scenario {}, {}",
+                "scenario {}, throttle {} ({})",
                 args.flight.scenario,
+                args.flight.throttle,
                 if hold {
                     "airspeed held by the throttle PI"
                 } else {
@@ -217,7 +239,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
          leaves out) and minus the aircraft's own linearisation (the nonlinearity alone).\n\n",
         v = fa.speed,
         tau = fa.delay,
-        single = if args.single { format!(" --single --scenario {}{}", fa.scenario, if fa.airspeed_hold { " --throttle airspeed" } else { " --throttle trim" }) } else { String::new() },
+        single = if args.single { format!(" --single --scenario {} --throttle {} --disturbance {}", fa.scenario, fa.throttle, fa.disturbance) } else { String::new() },
         rate = fa.rate_hz,
         prate = fa.plant_rate_hz,
     ));
@@ -281,6 +303,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let mut t = MarkdownTable::new([
             "scheme",
             "plant",
+            "disturbance",
             "T_s (s)",
             "undershoot (rad)",
             "peak (rad)",
@@ -291,13 +314,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "sat (s)",
             "max |du|",
             "min V (m/s)",
-            "max alpha (deg)",
+            "max alpha (rad)",
             "outcome",
         ]);
         for r in &rows {
             t.push_row([
                 r.scheme.to_string(),
                 r.plant.to_string(),
+                r.disturbance.to_string(),
                 fmt_sig(r.ts_s, 4),
                 fmt_sig(r.undershoot_rad, 3),
                 fmt_sig(r.peak_rad, 4),
@@ -308,7 +332,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                 fmt_sig(r.saturation_time_s, 3),
                 fmt_sig(r.max_abs_command_norm, 3),
                 fmt_sig(r.min_airspeed_m_s, 4),
-                fmt_sig(r.max_alpha_deg, 3),
+                fmt_sig(r.max_alpha_rad, 3),
                 if r.failure.is_empty() {
                     "ok".into()
                 } else {

@@ -8,11 +8,12 @@ use anyhow::Context;
 use imcpitch::autopilot::{
     ActuatorConfig, Autopilot, AutopilotConfig, Discretisation, SensorConfig,
 };
+use imcpitch::campaign::spec::ThrottleName;
 use imcpitch::design::models::identified_qd;
 use imcpitch::design::{design_scheme, DesignParameters, Scheme};
 use imcpitch::flight::{
-    build_plant, flight_metrics, fly_with, trace_plot, FlightMetrics, FlightOptions, JsbsimConfig,
-    LoopBreak, PlantKind, ScenarioKind, ThrottleMode, Trace,
+    build_plant, flight_metrics, fly_with, trace_plot, DisturbanceReading, FlightMetrics,
+    FlightOptions, JsbsimConfig, LoopBreak, PlantKind, Scenario, ScenarioKind, ThrottleMode, Trace,
 };
 use imcpitch::report::{fmt_sig, stacked_time_plot, write_json_atomic, MarkdownTable};
 
@@ -28,6 +29,12 @@ pub struct FlightArgs {
     /// Scenario: paper, paper-step, small, doublet, turbulence.
     #[arg(long, default_value = "paper")]
     pub scenario: String,
+    /// How the scenario's eta and rho act: `sensor` (the paper's reading:
+    /// added to the measured q and theta) or `input` (their input
+    /// equivalents, moments the airframe feels: eta / Q_d(0) as a step and
+    /// a pulse of area rho / Q_d(0) at the plant input).
+    #[arg(long, value_name = "sensor|input", default_value = "sensor")]
+    pub disturbance: DisturbanceReading,
     /// Autopilot rate, Hz.
     #[arg(long, default_value_t = imcpitch::autopilot::DEFAULT_RATE_HZ)]
     pub rate_hz: f64,
@@ -37,11 +44,16 @@ pub struct FlightArgs {
     /// Tustin pre-warp frequency of the controller blocks, rad/s.
     #[arg(long)]
     pub prewarp: Option<f64>,
-    /// Throttle law of the JSBSim plants: `airspeed` (PI airspeed hold, the
-    /// default: the paper's 30 deg step is a climb the trim throttle cannot
-    /// sustain) or `trim` (throttle held at its trim value).
-    #[arg(long = "throttle", value_name = "trim|airspeed", default_value = "airspeed", value_parser = parse_throttle)]
-    pub airspeed_hold: bool,
+    /// Throttle law of the JSBSim plants, as a campaign spec's `throttle`:
+    /// `airspeed-hold` (PI airspeed hold, the default: the paper's 30 deg
+    /// step is a climb the trim throttle cannot sustain) or `hold-trim`
+    /// (throttle held at its trim value).
+    #[arg(
+        long,
+        value_name = "hold-trim|airspeed-hold",
+        default_value = "airspeed-hold"
+    )]
+    pub throttle: ThrottleName,
     /// Airspeed-hold proportional gain, throttle per m/s.
     #[arg(long)]
     pub speed_kp: Option<f64>,
@@ -60,16 +72,6 @@ pub struct FlightArgs {
     /// Seed of the sensor noise and of JSBSim's turbulence.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-}
-
-fn parse_throttle(s: &str) -> Result<bool, String> {
-    match s {
-        "airspeed" => Ok(true),
-        "trim" => Ok(false),
-        _ => Err(format!(
-            "unknown throttle law {s:?} (expected trim or airspeed)"
-        )),
-    }
 }
 
 impl FlightArgs {
@@ -104,7 +106,7 @@ impl FlightArgs {
                 ThrottleMode::AirspeedHold {
                     kp_per_m_s,
                     ki_per_m,
-                } if self.airspeed_hold => ThrottleMode::AirspeedHold {
+                } if self.throttle == ThrottleName::AirspeedHold => ThrottleMode::AirspeedHold {
                     kp_per_m_s: self.speed_kp.unwrap_or(kp_per_m_s),
                     ki_per_m: self.speed_ki.unwrap_or(ki_per_m),
                 },
@@ -118,6 +120,24 @@ impl FlightArgs {
     /// The scenario kind.
     pub fn scenario_kind(&self) -> anyhow::Result<ScenarioKind> {
         Ok(self.scenario.parse()?)
+    }
+
+    /// The scenario flown: the kind's, with the disturbance reading.
+    pub fn scenario(&self) -> anyhow::Result<Scenario> {
+        Ok(Scenario {
+            disturbance: self.disturbance,
+            ..self.scenario_kind()?.scenario()
+        })
+    }
+
+    /// The scenario's name in file stems and titles: the kind's, with
+    /// `-input` under the input reading.
+    pub fn scenario_label(&self) -> anyhow::Result<String> {
+        let kind = self.scenario_kind()?;
+        Ok(match self.disturbance {
+            DisturbanceReading::Sensor => kind.name().to_string(),
+            DisturbanceReading::Input => format!("{}-input", kind.name()),
+        })
     }
 }
 
@@ -164,7 +184,7 @@ pub fn fly_one(
     let mut ap = Autopilot::new(&design, &args.autopilot())?;
     let mut p = build_plant(plant, &args.plant())
         .with_context(|| format!("setting up the {plant} plant"))?;
-    let scenario = args.scenario_kind()?.scenario();
+    let scenario = args.scenario()?;
     let opts = FlightOptions {
         loop_break,
         ..FlightOptions::default()
@@ -185,6 +205,15 @@ pub fn stem(scheme: Scheme, plant: PlantKind, scenario: &str) -> String {
     )
 }
 
+/// `fmt_sig(v, sig)`, or `n/a` for NaN: a quantity the plant does not model.
+fn sig_or_na(v: f64, sig: usize) -> String {
+    if v.is_nan() {
+        "n/a".into()
+    } else {
+        fmt_sig(v, sig)
+    }
+}
+
 /// The metrics as a two-column Markdown table.
 pub fn metrics_table(m: &FlightMetrics) -> MarkdownTable {
     let mut t = MarkdownTable::new(["metric", "value"]);
@@ -199,10 +228,16 @@ pub fn metrics_table(m: &FlightMetrics) -> MarkdownTable {
         row("s.s. error (rad)", fmt_sig(t2.ss_error_rad, 3));
         row("final error (rad)", fmt_sig(t2.final_error_rad, 3));
     }
+    row("disturbance reading", m.disturbance.to_string());
     row("saturation time (s)", fmt_sig(m.saturation_time_s, 3));
+    row(
+        "unseen surface clip (norm)",
+        fmt_sig(m.surface_overrun_norm, 3),
+    );
     row("max |elevon - trim|", fmt_sig(m.max_abs_command_norm, 3));
-    row("min airspeed (m/s)", fmt_sig(m.min_airspeed_m_s, 4));
-    row("max alpha (deg)", fmt_sig(m.max_alpha_rad.to_degrees(), 3));
+    // A plant without airspeed or alpha (the linear model) reports NaN.
+    row("min airspeed (m/s)", sig_or_na(m.min_airspeed_m_s, 4));
+    row("max alpha (rad)", sig_or_na(m.max_alpha_rad, 3));
     let outcome = m.failure.as_ref().map_or("completed".to_string(), |f| {
         format!("FAILED: {f} at {:.3} s", m.failure_t_s)
     });
@@ -210,7 +245,13 @@ pub fn metrics_table(m: &FlightMetrics) -> MarkdownTable {
     t
 }
 
-fn write_flight(out: &Path, stem: &str, title: &str, f: &Flown) -> anyhow::Result<()> {
+fn write_flight(
+    out: &Path,
+    stem: &str,
+    title: &str,
+    f: &Flown,
+    throttle: ThrottleName,
+) -> anyhow::Result<()> {
     f.trace.write_csv(&out.join(format!("{stem}.csv")))?;
     stacked_time_plot(
         out.join(format!("{stem}.svg")),
@@ -219,6 +260,10 @@ fn write_flight(out: &Path, stem: &str, title: &str, f: &Flown) -> anyhow::Resul
     #[derive(serde::Serialize)]
     struct Json<'a> {
         scheme_plant_scenario: &'a str,
+        /// How eta and rho acted (also in `metrics.disturbance`).
+        disturbance: DisturbanceReading,
+        /// The JSBSim plants' throttle law.
+        throttle: ThrottleName,
         trim: Option<imcpitch::flight::PlantTrim>,
         metrics: &'a FlightMetrics,
     }
@@ -226,6 +271,8 @@ fn write_flight(out: &Path, stem: &str, title: &str, f: &Flown) -> anyhow::Resul
         out.join(format!("{stem}.json")),
         &Json {
             scheme_plant_scenario: stem,
+            disturbance: f.trace.disturbance,
+            throttle,
             trim: f.trace.trim,
             metrics: &f.metrics,
         },
@@ -237,29 +284,27 @@ fn write_flight(out: &Path, stem: &str, title: &str, f: &Flown) -> anyhow::Resul
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let scheme: Scheme = args.scheme.parse()?;
     let plant: PlantKind = args.plant.parse()?;
-    let kind = args.flight.scenario_kind()?;
+    let label = args.flight.scenario_label()?;
     let brk = LoopBreak {
         gain: args.gain,
         extra_delay_s: args.extra_delay,
         ..LoopBreak::default()
     };
     let f = fly_one(scheme, plant, &args.flight, brk)?;
-    let stem = stem(scheme, plant, kind.name());
+    let stem = stem(scheme, plant, &label);
     let title = format!(
-        "{scheme} on {plant} plant, scenario {}, {} m/s, delay {} s",
-        kind.name(),
-        args.flight.speed,
-        args.flight.delay
+        "{scheme} on {plant} plant, scenario {label} ({} disturbances), {} m/s, delay {} s",
+        args.flight.disturbance, args.flight.speed, args.flight.delay
     );
-    write_flight(&args.out, &stem, &title, &f)?;
+    write_flight(&args.out, &stem, &title, &f, args.flight.throttle)?;
     println!("{title}");
     if let Some(t) = f.trace.trim {
         println!(
-            "trim: elevon {:.4}, theta {:.2} deg, alpha {:.2} deg, throttle {:.3}",
-            t.elevon_norm,
-            t.theta_rad.to_degrees(),
-            t.alpha_rad.to_degrees(),
-            t.throttle_norm
+            "trim: elevon {}, theta {} rad, alpha {} rad, throttle {}",
+            sig_or_na(t.elevon_norm, 4),
+            sig_or_na(t.theta_rad, 4),
+            sig_or_na(t.alpha_rad, 4),
+            sig_or_na(t.throttle_norm, 3)
         );
     }
     print!("{}", metrics_table(&f.metrics).render());

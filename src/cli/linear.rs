@@ -73,14 +73,18 @@ struct Row {
     tzc_s: f64,
     rejects_disturbances: bool,
     ms: f64,
-    ss_error: f64,
+    ss_error_rad: f64,
     paper_ts_s: f64,
     paper_undershoot_rad: f64,
     paper_peak_rad: f64,
     paper_tzc_s: f64,
     paper_rejects_disturbances: bool,
     paper_ms: f64,
-    paper_ss_error: f64,
+    paper_ss_error_rad: f64,
+    /// Undershoot in % of the reference step (Table 1's unit for its
+    /// unit-step undershoot); `undershoot_rad` is Table 2's own unit.
+    undershoot_pct: f64,
+    paper_undershoot_pct: f64,
 }
 
 const READINGS: &str = "Readings chosen: Figure 6 (IMC schemes) and Figure 8 (PFCD, reconstructed: \
@@ -142,7 +146,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             m.tzc_s,
             m.ss_error_rad,
         ];
-        let names = ["ts_s", "undershoot_rad", "peak_rad", "tzc_s", "ss_error"];
+        let names = [
+            "ts_s",
+            "undershoot_rad",
+            "peak_rad",
+            "tzc_s",
+            "ss_error_rad",
+        ];
         for k in 0..5 {
             md.push_row([
                 d.scheme.name().to_string(),
@@ -175,14 +185,16 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             tzc_s: m.tzc_s,
             rejects_disturbances: md_.rejects_disturbances,
             ms,
-            ss_error: m.ss_error_rad,
+            ss_error_rad: m.ss_error_rad,
             paper_ts_s: paper.1[0],
             paper_undershoot_rad: paper.1[1],
             paper_peak_rad: paper.1[2],
             paper_tzc_s: paper.1[3],
             paper_rejects_disturbances: paper.2,
             paper_ms: paper.3,
-            paper_ss_error: paper.4,
+            paper_ss_error_rad: paper.4,
+            undershoot_pct: 100.0 * m.undershoot_rad / sc.reference_rad,
+            paper_undershoot_pct: 100.0 * paper.1[1] / sc.reference_rad,
         });
         let fig = match d.scheme {
             Scheme::Pfcd => "fig7_pfcd_time.svg",

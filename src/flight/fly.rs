@@ -1,8 +1,8 @@
 //! The one closed-loop flight loop, shared by the linear and the JSBSim plant.
 
 use super::{
-    EnvelopeLimits, FailureReason, FlightError, FlightFailure, LoopBreak, LoopBreakRuntime, Plant,
-    Scenario, Trace,
+    DisturbanceReading, EnvelopeLimits, FailureReason, FlightError, FlightFailure,
+    InputDisturbance, LoopBreak, LoopBreakRuntime, Plant, Scenario, Trace,
 };
 use crate::autopilot::Autopilot;
 
@@ -48,8 +48,9 @@ pub fn fly<P: Plant + ?Sized>(
 /// Flies `scenario`: resets the plant to trim and the autopilot, then at each
 /// autopilot tick `t_k = k T`:
 ///
-/// 1. measures the plant and adds the paper's output disturbances as the
-///    design module's linear simulation does (`q_out = q + eta`,
+/// 1. measures the plant and, under the scenario's
+///    [`DisturbanceReading::Sensor`], adds the paper's output disturbances as
+///    the design module's linear simulation does (`q_out = q + eta`,
 ///    `theta_out = theta + int eta dt + rho`: eta is a pitch-rate output
 ///    disturbance that the attitude integrates, rho a pitch-angle output
 ///    disturbance), then the sensor models;
@@ -57,7 +58,9 @@ pub fn fly<P: Plant + ?Sized>(
 ///    actuator model (the applied command `u_c`);
 /// 3. records the sample;
 /// 4. advances the plant `T / dt` steps, each with the loop-break output
-///    `u_p = k u_c(t - tau_x) + d(t)` held over the step;
+///    `u_p = k u_c(t - tau_x) + d(t)` held over the step, plus, under
+///    [`DisturbanceReading::Input`], the input-equivalent disturbance
+///    ([`InputDisturbance`]) at the step's start time;
 /// 5. checks the envelope; a departure, a non-finite value or a plant error
 ///    ends the flight with a [`FlightFailure`] in the returned trace.
 ///
@@ -86,9 +89,25 @@ pub fn fly_with<P: Plant + ?Sized>(
     let limits = options.envelope.unwrap_or_else(|| plant.envelope());
     let n_ticks = (scenario.duration_s / ts_s).round() as usize;
 
+    // The input-equivalent disturbance, resolved once (Q_d(0) of the
+    // identified model: the disturbance's definition, the same moment for
+    // every plant).
+    let input_disturbance = match scenario.disturbance {
+        DisturbanceReading::Sensor => None,
+        DisturbanceReading::Input => Some(InputDisturbance::new(
+            scenario,
+            crate::design::models::identified_qd()?.dc_gain(),
+        )?),
+    };
+    let d_in = |t_s: f64| input_disturbance.as_ref().map_or(0.0, |d| d.value(t_s));
+    let output_disturbance = input_disturbance.is_none();
+
     let mut trace = Trace::with_capacity(plant.name(), &scenario.name, ts_s, dt_s, n_ticks + 1);
+    trace.disturbance = scenario.disturbance;
     let trim = plant.reset(&scenario.atmosphere)?;
     trace.trim = Some(trim);
+    // The limit acts where the surface saturates: behind the plant's lag.
+    autopilot.set_command_path(plant.command_path_lag())?;
     autopilot.reset(trim.elevon_norm);
     brk.reset();
 
@@ -110,14 +129,17 @@ pub fn fly_with<P: Plant + ?Sized>(
             modelled = fields.map(f64::is_finite);
         }
         let r = scenario.reference.value(t_s);
-        let eta = scenario.eta.map_or(0.0, |d| d.value(t_s));
-        let eta_int = scenario.eta.map_or(0.0, |d| d.integral(t_s));
-        let rho = scenario.rho.map_or(0.0, |d| d.value(t_s));
-        let q_out = m.q_rad_s + eta;
-        let theta_out = m.theta_rad + eta_int + rho;
+        let (q_out, theta_out) = if output_disturbance {
+            let eta = scenario.eta.map_or(0.0, |d| d.value(t_s));
+            let eta_int = scenario.eta.map_or(0.0, |d| d.integral(t_s));
+            let rho = scenario.rho.map_or(0.0, |d| d.value(t_s));
+            (m.q_rad_s + eta, m.theta_rad + eta_int + rho)
+        } else {
+            (m.q_rad_s, m.theta_rad)
+        };
         let out = autopilot.step(r, theta_out, q_out);
         // The plant input at this sample (first sub-step of the tick).
-        let u_p0 = brk.apply(out.command_norm, t_s);
+        let u_p0 = brk.apply(out.command_norm, t_s) + d_in(t_s);
 
         trace.t_s.push(t_s);
         trace.reference_rad.push(r);
@@ -134,6 +156,7 @@ pub fn fly_with<P: Plant + ?Sized>(
         trace.alpha_rad.push(m.alpha_rad);
         trace.altitude_agl_m.push(m.altitude_agl_m);
         trace.saturated.push(out.saturated);
+        trace.surface_overrun_norm = plant.surface_overrun_norm();
 
         if let Some(reason) = limits.check(&m) {
             trace.failure = Some(FlightFailure { t_s, reason });
@@ -176,7 +199,8 @@ pub fn fly_with<P: Plant + ?Sized>(
             let u_p = if i == 0 {
                 u_p0
             } else {
-                brk.apply(out.command_norm, (step_index as f64) * dt_s)
+                let t = (step_index as f64) * dt_s;
+                brk.apply(out.command_norm, t) + d_in(t)
             };
             step_index += 1;
             if let Err(e) = plant.step(u_p) {

@@ -6,7 +6,11 @@
 //! u_p ─► transport delay tau (default 0.0632 s) ─► [physical: all-pass lag] ─► x k_e ─► fcs/elevator-cmd-norm
 //! ```
 //! The trim elevon stays on `fcs/pitch-trim-cmd-norm`; the aircraft's FCS
-//! sums and clips the two at +-1. The delay is a [`DelayLine`] at the JSBSim
+//! sums and clips the two at +-1. The surface limit thus sits after the
+//! delay and the lag: the plant hands its lag to the autopilot
+//! ([`Plant::command_path_lag`]), whose limiter then keeps the lag's output,
+//! not only its input, inside +-1 about trim; the plant records what the
+//! aircraft still clipped unseen ([`Plant::surface_overrun_norm`]). The delay is a [`DelayLine`] at the JSBSim
 //! step (step-average of the fractional part); the physical hypothesis's lag
 //! is [`crate::aircraft::command_path_lag`] discretised exactly (ZOH) at the
 //! same step; `k_e` is the elevon-effectiveness dispersion (1 nominal), a
@@ -180,6 +184,10 @@ pub struct JsbsimPlant {
     h: Handles,
     delay: DelayLine,
     lag: Option<DiscreteBlock>,
+    /// The lag's transfer function (for the autopilot's surface limit).
+    lag_tf: Option<crate::lti::TransferFunction>,
+    /// `max(|trim + u| - 1)` since the reset (the FCS summer's clip).
+    surface_overrun_norm: f64,
     throttle_integral: f64,
     throttle_every: u64,
     gust_at_step: Option<u64>,
@@ -239,8 +247,9 @@ impl JsbsimPlant {
             .map_err(|e| FlightError::Invalid(e.to_string()))?;
         let dt_s = 1.0 / cfg.rate_hz;
         let delay = DelayLine::new("jsbsim.delay_s", cfg.delay_s, dt_s)?;
-        let lag = match aircraft::command_path_lag(cfg.hypothesis)? {
-            Some(tf) => Some(DiscreteBlock::new(&tf, dt_s)?),
+        let lag_tf = aircraft::command_path_lag(cfg.hypothesis)?;
+        let lag = match &lag_tf {
+            Some(tf) => Some(DiscreteBlock::new(tf, dt_s)?),
             None => None,
         };
         let mut fdm = aircraft::load_dispersed(
@@ -301,6 +310,8 @@ impl JsbsimPlant {
             h,
             delay,
             lag,
+            lag_tf,
+            surface_overrun_norm: 0.0,
             throttle_integral: 0.0,
             throttle_every: ((0.005 / dt_s).round() as u64).max(1),
             gust_at_step: None,
@@ -425,6 +436,7 @@ impl Plant for JsbsimPlant {
             l.reset();
         }
         self.throttle_integral = 0.0;
+        self.surface_overrun_norm = 0.0;
         self.steps = 0;
         Ok(PlantTrim {
             elevon_norm: t.elevon_norm,
@@ -443,6 +455,11 @@ impl Plant for JsbsimPlant {
             None => delayed,
         };
         let u = self.cfg.elevon_effectiveness * lagged;
+        // fcs/pitch-sum-norm clips trim + u at +-1 (the aircraft files).
+        let over = (self.trim.elevon_norm + u).abs() - 1.0;
+        if over > self.surface_overrun_norm {
+            self.surface_overrun_norm = over;
+        }
         self.fdm.set(&self.h.elevator_cmd, u)?;
         if let ThrottleMode::AirspeedHold {
             kp_per_m_s,
@@ -496,5 +513,13 @@ impl Plant for JsbsimPlant {
 
     fn envelope(&self) -> EnvelopeLimits {
         self.envelope
+    }
+
+    fn command_path_lag(&self) -> Option<&crate::lti::TransferFunction> {
+        self.lag_tf.as_ref()
+    }
+
+    fn surface_overrun_norm(&self) -> f64 {
+        self.surface_overrun_norm
     }
 }

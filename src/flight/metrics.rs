@@ -34,8 +34,13 @@ pub struct FlightMetrics {
     /// scenario without a reference step). On a failed flight they are those
     /// of the partial trace and `rejects_disturbances` is false.
     pub table2: Option<Table2Metrics>,
-    /// Time the command spent limited, s.
+    /// How the scenario's eta and rho acted (sensor or input reading).
+    pub disturbance: super::DisturbanceReading,
+    /// Time the limiter was active (the surface at its limit), s.
     pub saturation_time_s: f64,
+    /// Largest surface overrun the aircraft clipped unseen
+    /// ([`Trace::surface_overrun_norm`]; 0: none).
+    pub surface_overrun_norm: f64,
     /// Largest |elevon command| about trim, normalised.
     pub max_abs_command_norm: f64,
     /// Smallest airspeed, m/s (`NaN` on the linear plant).
@@ -69,7 +74,9 @@ pub fn flight_metrics(trace: &Trace, scenario: &Scenario) -> Result<FlightMetric
     };
     Ok(FlightMetrics {
         table2,
+        disturbance: trace.disturbance,
         saturation_time_s: trace.saturation_time_s(),
+        surface_overrun_norm: trace.surface_overrun_norm,
         max_abs_command_norm: trace.max_abs_command_norm(),
         min_airspeed_m_s: trace.min_airspeed_m_s(),
         max_alpha_rad: trace.max_alpha_rad(),

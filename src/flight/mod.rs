@@ -10,12 +10,17 @@
 //!            └── sensors ◄── + eta (q), + int eta + rho (theta) ◄───────────────────┘
 //! ```
 //!
-//! - **Disturbances** ([Paper, sec. 6]): output disturbances, read exactly as
-//!   the design module's linear simulation reads them (`design::linear`):
-//!   `q_out = q + eta` and `theta_out = theta + int eta dt + rho` (eta is a
-//!   pitch-rate disturbance the attitude integrates, rho a pitch-angle
-//!   one); the same on both plants. The loop regulates, and Table 2 measures,
-//!   `theta_out`.
+//! - **Disturbances** ([Paper, sec. 6]), read as the scenario's
+//!   [`DisturbanceReading`] says. `sensor` (the default): output
+//!   disturbances, read exactly as the design module's linear simulation
+//!   reads them (`design::linear`): `q_out = q + eta` and
+//!   `theta_out = theta + int eta dt + rho` (eta is a pitch-rate disturbance
+//!   the attitude integrates, rho a pitch-angle one); the same on both
+//!   plants; on JSBSim a sensor fault the airframe does not feel. `input`:
+//!   their input equivalents at the plant input ([`InputDisturbance`], a
+//!   step of `eta / Q_d(0)` and a pulse of area `rho / Q_d(0)`), moments the
+//!   airframe feels; `q_out = q`, `theta_out = theta`. The loop regulates,
+//!   and Table 2 measures, `theta_out`.
 //! - **Command path**: the identified transport delay (default 0.0632 s,
 //!   configurable) and, under the physical plant hypothesis, the aircraft's
 //!   all-pass-type lag; on the linear plant the delay is part of `Q_d` and
@@ -75,8 +80,8 @@ pub use metrics::{flight_metrics, table2_window, FlightMetrics};
 pub use plant::{EnvelopeLimits, FailureReason, FlightFailure, Measurement, Plant, PlantTrim};
 pub use plot::{overlay_plot, trace_plot};
 pub use scenario::{
-    Atmosphere, Gust, Reference, Scenario, ScenarioKind, StepDisturbance, Turbulence,
-    TurbulenceModel,
+    Atmosphere, DisturbanceReading, Gust, InputDisturbance, Reference, Scenario, ScenarioKind,
+    StepDisturbance, Turbulence, TurbulenceModel, RHO_PULSE_S,
 };
 pub use setup::{build_plant, PlantKind};
 pub use trace::Trace;

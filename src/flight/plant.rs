@@ -252,6 +252,22 @@ pub trait Plant {
     fn envelope(&self) -> EnvelopeLimits {
         EnvelopeLimits::default()
     }
+
+    /// The linear lag between the plant input and the surface limit, if
+    /// the plant has one (the JSBSim plant under the physical hypothesis);
+    /// the flight loop hands it to the autopilot's limiter
+    /// ([`crate::autopilot::Autopilot::set_command_path`]). Default `None`.
+    fn command_path_lag(&self) -> Option<&crate::lti::TransferFunction> {
+        None
+    }
+
+    /// Largest excess, since the last reset, of the surface command over the
+    /// aircraft's surface limit that the aircraft clipped (`|trim + u| - 1`,
+    /// normalised; 0 when it never clipped, and for a plant without a surface
+    /// limit, the default).
+    fn surface_overrun_norm(&self) -> f64 {
+        0.0
+    }
 }
 
 #[cfg(test)]

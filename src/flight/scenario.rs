@@ -109,6 +109,130 @@ impl StepDisturbance {
     }
 }
 
+/// How the paper's disturbances eta and rho act on a flight.
+///
+/// The paper defines them on its linear model as output disturbances; on a
+/// real aircraft that reading is a sensor fault (the airframe does not feel
+/// it), so a flight can read them either way.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DisturbanceReading {
+    /// The paper's reading, as the design module's linear simulation: eta is
+    /// added to the measured pitch rate and, integrated, to the measured
+    /// pitch angle, rho to the measured pitch angle (`q_out = q + eta`,
+    /// `theta_out = theta + int eta dt + rho`). The loop regulates
+    /// `theta_out`; on JSBSim the aircraft itself pitches away by
+    /// `-int eta dt`.
+    #[default]
+    Sensor,
+    /// Input-equivalent moments felt by the airframe, added at the plant
+    /// input (the loop-break point, ahead of the command-path delay), with
+    /// `G0 = Q_d(0)`, the identified model's pitch rate per unit elevon:
+    ///
+    /// ```text
+    /// eta -> a step of eta / G0 at t_eta (its steady pitch rate on Q_d is eta)
+    /// rho -> a pulse of rho / (G0 T_rho) over [t_rho, t_rho + T_rho),
+    ///        T_rho = RHO_PULSE_S (its area rho / G0 turns Q_d's pitch angle
+    ///        by exactly rho: theta(inf) = G0 * area, final-value theorem)
+    /// ```
+    ///
+    /// The measurements are not modified: the loop regulates, and Table 2
+    /// measures, the aircraft's own pitch angle.
+    Input,
+}
+
+/// Duration of the input-equivalent rho pulse, s ([`DisturbanceReading::Input`]):
+/// 0.2 s, about one and a half short-period time constants of `Q_d`
+/// (`2 / 13.69 = 0.146` s), short enough to act as an attitude kick and long
+/// enough to keep the pulse (`-0.32` for the paper's rho) inside the elevon's
+/// authority.
+pub const RHO_PULSE_S: f64 = 0.2;
+
+impl DisturbanceReading {
+    /// Both readings.
+    pub const ALL: [DisturbanceReading; 2] =
+        [DisturbanceReading::Sensor, DisturbanceReading::Input];
+
+    /// The id used on the command line and in specs (`sensor`, `input`).
+    pub fn id(self) -> &'static str {
+        match self {
+            DisturbanceReading::Sensor => "sensor",
+            DisturbanceReading::Input => "input",
+        }
+    }
+}
+
+impl std::fmt::Display for DisturbanceReading {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.id())
+    }
+}
+
+impl std::str::FromStr for DisturbanceReading {
+    type Err = FlightError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        DisturbanceReading::ALL
+            .into_iter()
+            .find(|d| d.id() == s.trim())
+            .ok_or_else(|| {
+                FlightError::Invalid(format!(
+                    "unknown disturbance reading {s:?} (expected sensor or input)"
+                ))
+            })
+    }
+}
+
+/// The input-equivalent disturbance of a scenario at the plant input,
+/// normalised elevon ([`DisturbanceReading::Input`]), resolved once per flight.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct InputDisturbance {
+    /// eta's step: amplitude `eta / G0` and onset.
+    eta: Option<StepDisturbance>,
+    /// rho's pulse: amplitude `rho / (G0 T_rho)` and onset.
+    rho: Option<StepDisturbance>,
+}
+
+impl InputDisturbance {
+    /// The input equivalents of `scenario`'s eta and rho for a model with
+    /// pitch-rate DC gain `g0_rad_s_per_norm` (`Q_d(0)`).
+    ///
+    /// # Errors
+    /// [`FlightError::Invalid`] when the gain is zero or not finite.
+    pub fn new(scenario: &Scenario, g0_rad_s_per_norm: f64) -> Result<Self, FlightError> {
+        if !(g0_rad_s_per_norm.is_finite() && g0_rad_s_per_norm != 0.0) {
+            return Err(FlightError::Invalid(format!(
+                "scenario {}: the input-equivalent disturbance needs a finite non-zero Q_d(0), got {g0_rad_s_per_norm}",
+                scenario.name
+            )));
+        }
+        Ok(Self {
+            eta: scenario.eta.map(|d| StepDisturbance {
+                amplitude: d.amplitude / g0_rad_s_per_norm,
+                t_s: d.t_s,
+            }),
+            rho: scenario.rho.map(|d| StepDisturbance {
+                amplitude: d.amplitude / (g0_rad_s_per_norm * RHO_PULSE_S),
+                t_s: d.t_s,
+            }),
+        })
+    }
+
+    /// The disturbance at the plant input at time `t_s`, normalised elevon.
+    #[inline]
+    pub fn value(&self, t_s: f64) -> f64 {
+        let eta = self.eta.map_or(0.0, |d| d.value(t_s));
+        let rho = self.rho.map_or(0.0, |d| {
+            if t_s >= d.t_s && t_s < d.t_s + RHO_PULSE_S {
+                d.amplitude
+            } else {
+                0.0
+            }
+        });
+        eta + rho
+    }
+}
+
 /// JSBSim's continuous turbulence models (`atmosphere/turb-type`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -184,6 +308,9 @@ pub struct Scenario {
     pub eta: Option<StepDisturbance>,
     /// Paper's rho: pitch-angle output disturbance, rad.
     pub rho: Option<StepDisturbance>,
+    /// How eta and rho act (default: the paper's sensor reading).
+    #[serde(default)]
+    pub disturbance: DisturbanceReading,
     /// Atmosphere (JSBSim only).
     pub atmosphere: Atmosphere,
 }
@@ -239,6 +366,7 @@ impl ScenarioKind {
             reference,
             eta: None,
             rho: None,
+            disturbance: DisturbanceReading::Sensor,
             atmosphere: Atmosphere::default(),
         };
         match self {

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use super::{FlightError, FlightFailure, PlantTrim};
+use super::{DisturbanceReading, FlightError, FlightFailure, PlantTrim};
 
 /// One flight, as a struct of columns preallocated for the whole flight (no
 /// allocation while flying). Angles relative to trim except `alpha_rad`.
@@ -20,6 +20,8 @@ pub struct Trace {
     pub trim: Option<PlantTrim>,
     /// The failure that ended the flight, if any.
     pub failure: Option<FlightFailure>,
+    /// How the scenario's eta and rho acted (sensor or input reading).
+    pub disturbance: DisturbanceReading,
     /// Time, s.
     pub t_s: Vec<f64>,
     /// Pitch-angle reference, rad.
@@ -50,8 +52,18 @@ pub struct Trace {
     pub alpha_rad: Vec<f64>,
     /// Altitude above ground, m (`NaN` on the linear plant).
     pub altitude_agl_m: Vec<f64>,
-    /// Whether the command was limited at this sample.
+    /// Whether the autopilot's limiter changed the command at this sample.
+    /// The limiter acts where the surface saturates (behind the plant's
+    /// command-path lag, [`super::Plant::command_path_lag`]), so this is the
+    /// surface's saturation, one command-path delay early.
     pub saturated: Vec<bool>,
+    /// Largest excess of the plant's surface command over the surface
+    /// limit, `max(|trim + u_surface|) - 1`, that the aircraft clipped
+    /// without the autopilot knowing ([`super::Plant::surface_overrun_norm`];
+    /// 0: never). Non-zero only where the limiter's model of the path
+    /// differs from the plant (elevon-effectiveness dispersion, a loop-break
+    /// gain, an input disturbance, the sub-step timing of the delay).
+    pub surface_overrun_norm: f64,
 }
 
 /// One row of the trace CSV.
@@ -85,6 +97,7 @@ impl Trace {
             dt_s,
             trim: None,
             failure: None,
+            disturbance: DisturbanceReading::default(),
             t_s: v(),
             reference_rad: v(),
             theta_rad: v(),
@@ -100,6 +113,7 @@ impl Trace {
             alpha_rad: v(),
             altitude_agl_m: v(),
             saturated: Vec::with_capacity(n),
+            surface_overrun_norm: 0.0,
         }
     }
 
@@ -118,7 +132,8 @@ impl Trace {
         self.failure.is_none()
     }
 
-    /// Time the command spent limited, s.
+    /// Time the limiter was active, s: the surface's time at its limit
+    /// ([`Trace::saturated`]).
     pub fn saturation_time_s(&self) -> f64 {
         self.saturated.iter().filter(|&&s| s).count() as f64 * self.ts_s
     }

@@ -18,6 +18,7 @@ use nalgebra::{DMatrix, DVector, RowDVector};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 
+use super::compensated::DdPoly;
 use super::ring::DelayLine;
 use super::ss::check_dt;
 use super::{FreqResponse, LtiError, Polynomial, StateSpace, TransferFunction};
@@ -49,6 +50,10 @@ pub struct DiscreteTransferFunction {
     den: Vec<f64>,
     ts_s: f64,
     delay_samples: usize,
+    /// `num` and `den` as polynomials in `w = 1 - q` (double-double), for
+    /// the frequency response near `z = 1`.
+    num_w: DdPoly,
+    den_w: DdPoly,
 }
 
 /// Serialised form of [`DiscreteTransferFunction`].
@@ -99,9 +104,13 @@ impl DiscreteTransferFunction {
             });
         }
         let d0 = den[0];
+        let num: Vec<f64> = num.iter().map(|v| v / d0).collect();
+        let den: Vec<f64> = den.iter().map(|v| v / d0).collect();
         Ok(Self {
-            num: num.iter().map(|v| v / d0).collect(),
-            den: den.iter().map(|v| v / d0).collect(),
+            num_w: DdPoly::shifted_to_one_minus(&num),
+            den_w: DdPoly::shifted_to_one_minus(&den),
+            num,
+            den,
             ts_s,
             delay_samples,
         })
@@ -124,104 +133,144 @@ impl DiscreteTransferFunction {
         self.delay_samples
     }
 
-    /// `H(z)` at a complex `z`.
+    /// `H(z)` at a complex `z`. Numerator and denominator are evaluated in
+    /// compensated (double-double) Horner: near `z = 1` a fast-sampled
+    /// denominator is a small difference of O(1) coefficients.
     pub fn eval_z(&self, z: Complex64) -> Complex64 {
         let q = 1.0 / z;
-        let p = |c: &[f64]| {
-            c.iter()
-                .rev()
-                .fold(Complex64::new(0.0, 0.0), |acc, &v| acc * q + v)
-        };
-        p(&self.num) / p(&self.den) * q.powu(self.delay_samples as u32)
+        super::compensated::eval_complex(&self.num, q)
+            / super::compensated::eval_complex(&self.den, q)
+            * q.powu(self.delay_samples as u32)
     }
 
-    /// `H(1)`; `+-inf` for a pole at `z = 1` (sign of the numerator).
+    /// `H(1)` (compensated sums of the coefficients); `+-inf` for a pole at
+    /// `z = 1` (sign of the numerator).
     pub fn dc_gain(&self) -> f64 {
-        let n: f64 = self.num.iter().sum();
-        let d: f64 = self.den.iter().sum();
-        n / d
+        super::compensated::sum(&self.num) / super::compensated::sum(&self.den)
     }
 }
 
 impl FreqResponse for DiscreteTransferFunction {
-    /// `H(e^{j w Ts})`.
+    /// `H(e^{j w Ts})`, evaluated in `w = 1 - e^{-j w Ts}` (full relative
+    /// precision): at fast sampling the poles crowd `z = 1`, where the
+    /// rounding of `q = e^{-j w Ts}` alone (1e-16) would move a value by
+    /// 1e-16 times the sum of the inverse pole distances (1e-13 for a pole
+    /// pair 2.5e-3 away), enough to shift a flat sensitivity peak.
     fn freq_response(&self, omega_rad_s: f64) -> Complex64 {
-        self.eval_z(Complex64::from_polar(1.0, omega_rad_s * self.ts_s))
+        let theta = omega_rad_s * self.ts_s;
+        let w = super::compensated::one_minus_unit(theta);
+        let delay = Complex64::from_polar(1.0, -theta * self.delay_samples as f64);
+        self.num_w.eval(w) / self.den_w.eval(w) * delay
     }
 }
 
-/// ZOH transfer function of the discrete state space `(ad, bd, cd, dd)`
-/// whose eigenvalues are `e^{p_i Ts}` (continuous poles `p_i`) plus zeros
-/// (the augmented fractional-delay state).
+/// Characteristic polynomial `det(x I - M)`, ASCENDING coefficients (monic,
+/// degree `n`), without eigenvalues: balancing (an exact diagonal similarity
+/// by powers of 2), Householder reduction to upper Hessenberg form `H`, then
+/// La Budde's recurrence on the leading principal submatrices of `H`.
 ///
-/// The denominator is built from the mapped poles `prod (1 - e^{p_i Ts} q)`
-/// (its coefficients are well conditioned functions of the eigenvalues, even
-/// for repeated poles). The numerator `N(q) = H(1/q) D(q)`, a polynomial of
-/// degree <= m, is recovered exactly by a discrete Fourier transform of its
-/// values on a circle `|q| = rho` inside every pole `1/e^{p_i Ts}` of `H(1/q)`,
-/// with `H(z) = C (z I - A)^{-1} B + D` from an LU solve. This avoids the
-/// catastrophic cancellation of `det(zI - A + BC) - det(zI - A)` at fast
-/// sampling (coefficients of order `Ts^r` next to ones of order 1).
+/// # Formula
+/// ```text
+/// p_0 = 1,  p_i(x) = (x - h_ii) p_{i-1}(x)
+///                    - sum_{k=1}^{i-1} h_{i-k,i} (h_{i,i-1} ... h_{i-k+1,i-k}) p_{i-k-1}(x)
+/// ```
+///
+/// Ref: Wilkinson, *The Algebraic Eigenvalue Problem*, 1965, sec. 7.11;
+/// Rehman & Ipsen, "La Budde's method for computing characteristic
+/// polynomials", 2011.
+fn characteristic_polynomial(m: &DMatrix<f64>) -> Vec<f64> {
+    let n = m.nrows();
+    if n == 0 {
+        return vec![1.0];
+    }
+    let mut b = m.clone();
+    let _ = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut b);
+    let h = nalgebra::linalg::Hessenberg::new(b).h();
+    // p[i] = ascending coefficients of p_i (degree i).
+    let mut p: Vec<Vec<f64>> = Vec::with_capacity(n + 1);
+    p.push(vec![1.0]);
+    for i in 0..n {
+        // (x - h_ii) p_{i-1}
+        let prev = &p[i];
+        let mut next = vec![0.0; i + 2];
+        for (k, &a) in prev.iter().enumerate() {
+            next[k + 1] += a;
+            next[k] -= h[(i, i)] * a;
+        }
+        let mut sub = 1.0;
+        for k in 1..=i {
+            sub *= h[(i - k + 1, i - k)];
+            let f = h[(i - k, i)] * sub;
+            for (j, &a) in p[i - k].iter().enumerate() {
+                next[j] -= f * a;
+            }
+        }
+        p.push(next);
+    }
+    p.pop().unwrap_or_else(|| vec![1.0])
+}
+
+/// `p(x - shift)` from the ascending coefficients of `p` (Taylor shift by
+/// repeated synthetic division).
+fn taylor_shift(p: &[f64], shift: f64) -> Vec<f64> {
+    let mut a = p.to_vec();
+    let n = a.len();
+    for i in 0..n {
+        for j in (i..n.saturating_sub(1)).rev() {
+            a[j] -= shift * a[j + 1];
+        }
+    }
+    a
+}
+
+/// ZOH transfer function in powers of `q = z^{-1}` of the discrete state
+/// space `x[k+1] = Phi_a x[k] + B_a u[k]`, `y = C_a x + D_a u` (`aa`, `ba`,
+/// `ca`, `da`), whose state matrix is either `phi` or, with a fractional
+/// delay, `[[phi, b1], [0, 0]]` (the extra state holds `u[k-1]`; its
+/// eigenvalue `z = 0` contributes the factor 1 in powers of `q`).
+///
+/// Neither the poles nor any eigenvalue is computed. The denominator is the
+/// characteristic polynomial of `phi` taken through `E = phi - I`,
+/// `det(z I - phi) = det((z - 1) I - E)`: at fast sampling the eigenvalues
+/// of `phi` cluster at 1 while `E` holds them as `e^{p Ts} - 1`, to full
+/// relative precision. The numerator follows from the Markov parameters
+/// `h_0 = D_a`, `h_j = C_a Phi_a^{j-1} B_a`:
+///
+/// ```text
+/// D(q) = 1 + a_1 q + ... + a_n q^n = q^n det(q^{-1} I - phi)
+/// N(q) = H(q) D(q) truncated to degree dim(Phi_a):   N_k = sum_{i=0}^{k} a_i h_{k-i}
+/// ```
+///
+/// (the product is a polynomial of that degree exactly, so the truncation
+/// drops only round-off).
+///
+/// Ref: Franklin, Powell & Workman (1998), sec. 4.3 (ZOH equivalent) and
+/// sec. 4.3.4 (Markov parameters of the pulse response).
 fn zoh_to_dtf(
-    poles: &[Complex64],
-    ts_s: f64,
-    ad: &DMatrix<f64>,
-    bd: &DVector<f64>,
-    cd: &RowDVector<f64>,
-    dd: f64,
-) -> Result<(Vec<f64>, Vec<f64>), LtiError> {
-    let m = ad.nrows();
-    let mapped: Vec<Complex64> = poles.iter().map(|p| (p * ts_s).exp()).collect();
-    let dz = Polynomial::from_roots(&mapped, 1.0)?; // monic in z, ascending
-    let n = dz.degree();
-    // D(q) = q^n dz(1/q): reversed coefficients.
-    let den: Vec<f64> = (0..=n).map(|j| dz.coeff(n - j)).collect();
-    if m == 0 {
-        return Ok((vec![dd], den));
+    phi: &DMatrix<f64>,
+    aa: &DMatrix<f64>,
+    ba: &DVector<f64>,
+    ca: &RowDVector<f64>,
+    da: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let n = phi.nrows();
+    let e = phi - DMatrix::<f64>::identity(n, n);
+    // det(z I - phi) = p_E(z - 1), ascending in z, monic of degree n.
+    let pz = taylor_shift(&characteristic_polynomial(&e), 1.0);
+    // D(q) = q^n p(1/q): reversed coefficients.
+    let den: Vec<f64> = (0..=n).map(|j| pz[n - j]).collect();
+    let m = aa.nrows();
+    let mut h = Vec::with_capacity(m + 1);
+    h.push(da);
+    let mut v = ba.clone();
+    for _ in 0..m {
+        h.push((ca * &v)[(0, 0)]);
+        v = aa * v;
     }
-    let lam_max = mapped.iter().fold(1.0_f64, |a, l| a.max(l.norm()));
-    let rho = 0.5 / lam_max;
-    let npts = m + 1;
-    let eval_d = |q: Complex64| {
-        den.iter()
-            .rev()
-            .fold(Complex64::new(0.0, 0.0), |acc, &c| acc * q + c)
-    };
-    let mut vals = Vec::with_capacity(npts);
-    for k in 0..npts {
-        let q = Complex64::from_polar(rho, 2.0 * std::f64::consts::PI * k as f64 / npts as f64);
-        let z = 1.0 / q;
-        let mut a = DMatrix::<Complex64>::zeros(m, m);
-        for i in 0..m {
-            for j in 0..m {
-                a[(i, j)] = Complex64::new(-ad[(i, j)], 0.0);
-            }
-            a[(i, i)] += z;
-        }
-        let b = DVector::<Complex64>::from_iterator(m, bd.iter().map(|&v| Complex64::new(v, 0.0)));
-        let x = a.lu().solve(&b).ok_or(LtiError::EigenvalueFailure {
-            what: "c2d (ZOH numerator: singular resolvent)",
-        })?;
-        let mut h = Complex64::new(dd, 0.0);
-        for i in 0..m {
-            h += cd[i] * x[i];
-        }
-        vals.push(h * eval_d(q));
-    }
-    let num: Vec<f64> = (0..npts)
-        .map(|j| {
-            let mut acc = Complex64::new(0.0, 0.0);
-            for (k, v) in vals.iter().enumerate() {
-                let ang = -2.0 * std::f64::consts::PI * (j * k) as f64 / npts as f64;
-                acc += v * Complex64::from_polar(1.0, ang);
-            }
-            acc.re / npts as f64 / rho.powi(j as i32)
-        })
+    let num: Vec<f64> = (0..=m)
+        .map(|k| (0..=k.min(n)).map(|i| den[i] * h[k - i]).sum::<f64>())
         .collect();
-    // N(0) = H(z -> inf) D(0) = D exactly (D(0) = 1): keep structural zeros exact.
-    let mut num = num;
-    num[0] = dd;
-    Ok((num, den))
+    (num, den)
 }
 
 /// Discretises `tf` at the sample time `ts_s`.
@@ -280,9 +329,8 @@ pub fn c2d(
             let ss = StateSpace::from_tf(tf)?;
             let n = ss.order();
             let (phi, gamma) = ss.zoh(ts_s)?;
-            let poles = tf.poles()?;
             let (num, den) = if f_s == 0.0 {
-                zoh_to_dtf(&poles, ts_s, &phi, &gamma, ss.c(), ss.d())?
+                zoh_to_dtf(&phi, &phi, &gamma, ss.c(), ss.d())
             } else {
                 // x[k+1] = Phi x + b1 u[k-1] + b2 u[k]; y = C x + D u[k-1].
                 let (phi_r, b2) = ss.zoh(ts_s - f_s)?;
@@ -297,7 +345,7 @@ pub fn c2d(
                 let mut ca = RowDVector::zeros(n + 1);
                 ca.columns_mut(0, n).copy_from(ss.c());
                 ca[n] = ss.d();
-                zoh_to_dtf(&poles, ts_s, &aa, &ba, &ca, 0.0)?
+                zoh_to_dtf(&phi, &aa, &ba, &ca, 0.0)
             };
             DiscreteTransferFunction::new(&num, &den, ts_s, n_delay)
         }

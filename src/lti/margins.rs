@@ -379,7 +379,7 @@ fn peak_of(f: impl Fn(f64) -> Complex64, w_min: f64, w_max: f64) -> Peak {
             fd = mag(d);
         }
     }
-    let x = 0.5 * (a + b);
+    let x = polish_peak(&mag, 0.5 * (a + b));
     let v = mag(x);
     if v >= samples[imax].1.norm() {
         Peak {
@@ -391,6 +391,41 @@ fn peak_of(f: impl Fn(f64) -> Complex64, w_min: f64, w_max: f64) -> Peak {
             value: samples[imax].1.norm(),
             omega_rad_s: samples[imax].0,
         }
+    }
+}
+
+/// Polishes the golden-section maximiser `x` of `mag` (log frequency): a
+/// flat maximum pins `x` down only to `~sqrt(eps)` from the magnitude, but
+/// to `~eps^(2/3)` as the zero of the central difference
+/// `mag(x + h) - mag(x - h)`, `h = 4e-6` (about `eps^(1/3)`), found by the
+/// secant method. The polished point replaces `x` only when it stays within
+/// `1e-5` of it (the golden bracket holds the maximum to far better) and its
+/// magnitude is not below `mag(x)` by more than round-off.
+fn polish_peak(mag: &impl Fn(f64) -> f64, x: f64) -> f64 {
+    const H: f64 = 4e-6;
+    let dm = |t: f64| mag(t + H) - mag(t - H);
+    let (mut x0, mut x1) = (x - 1e-7, x + 1e-7);
+    let (mut g0, mut g1) = (dm(x0), dm(x1));
+    for _ in 0..30 {
+        if !(g1.is_finite() && g0.is_finite()) || g1 == g0 {
+            break;
+        }
+        let x2 = x1 - g1 * (x1 - x0) / (g1 - g0);
+        if !((x2 - x).abs() <= 1e-5) {
+            return x;
+        }
+        (x0, g0) = (x1, g1);
+        x1 = x2;
+        g1 = dm(x1);
+        if (x1 - x0).abs() <= 1e-14 * x1.abs().max(1.0) {
+            break;
+        }
+    }
+    let (m, m1) = (mag(x), mag(x1));
+    if m1.is_finite() && m1 >= m * (1.0 - 4.0 * f64::EPSILON) {
+        x1
+    } else {
+        x
     }
 }
 

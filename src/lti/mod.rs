@@ -69,6 +69,7 @@
 //!   IEEE TAC 23(3), 1978.
 //! - python-control `stability_margins` and `step_info` (definitions only).
 
+mod compensated;
 mod delay;
 mod discrete;
 mod error;

@@ -346,13 +346,19 @@ impl Polynomial {
         r
     }
 
-    /// Roots via the eigenvalues of the (balanced) companion matrix, each
-    /// polished by two Newton steps on `p`. Exact zero roots (zero low-order
-    /// coefficients) are returned exactly as `0`. The zero and constant
-    /// polynomials have no roots.
+    /// Roots via the eigenvalues of the (balanced) companion matrix, refined
+    /// cluster by cluster: an isolated (simple) root is polished by up to two
+    /// Newton steps on `p`; the eigenvalues of a cluster that rounding alone
+    /// explains (an `m`-fold root spread over a ring of radius
+    /// `O(eps^(1/m))`) are returned as one `m`-fold root, their mean refined
+    /// by Newton on `p^(m-1)`; any other cluster keeps the eigenvalues
+    /// unpolished (their sum stays the companion matrix's trace). Exact zero
+    /// roots (zero low-order coefficients) are returned exactly as `0`. The
+    /// zero and constant polynomials have no roots.
     ///
     /// Ref: Golub & Van Loan, ch. 7 (companion matrix, real Schur form); Parlett &
-    /// Reinsch (1969) balancing.
+    /// Reinsch (1969) balancing; Wilkinson (1963) and Zeng (2005) for
+    /// multiple roots.
     ///
     /// # Errors
     /// [`LtiError::EigenvalueFailure`] if the Schur iteration does not converge;
@@ -408,27 +414,9 @@ impl Polynomial {
                 what: "polynomial roots",
             },
         )?;
-        let ev = schur.complex_eigenvalues();
+        let ev: Vec<Complex64> = schur.complex_eigenvalues().iter().copied().collect();
         let sub = Self::from_vec_unchecked(c.to_vec());
-        let d = sub.derivative();
-        for z in ev.iter() {
-            let mut z = *z;
-            // Newton polishing; keep a step only if it reduces |p|.
-            for _ in 0..2 {
-                let pz = sub.eval_complex(z);
-                let dz = d.eval_complex(z);
-                if dz.norm() == 0.0 {
-                    break;
-                }
-                let zn = z - pz / dz;
-                if sub.eval_complex(zn).norm() < pz.norm() {
-                    z = zn;
-                } else {
-                    break;
-                }
-            }
-            out.push(z);
-        }
+        out.extend(refine_roots(&sub, &ev));
         // Make conjugate pairs exact and real roots exactly real.
         for z in out.iter_mut() {
             let scale = z.norm().max(1e-300);
@@ -497,6 +485,170 @@ impl Polynomial {
         let d = Polynomial::from_roots(&pr, den.leading_coeff())?;
         Ok((n, d))
     }
+}
+
+/// A root is polished by Newton's method only when its first Newton step is
+/// below this fraction of the distance to the nearest other eigenvalue (an
+/// isolated, simple root). Members of a cluster of a multiple root have
+/// steps of the order of the cluster radius and are left to [`refine_roots`]'s
+/// cluster treatment (Newton on one member would pull it across the cluster
+/// and break the cluster's sum).
+const NEWTON_ISOLATION: f64 = 1e-3;
+
+/// Two non-isolated eigenvalues belong to one cluster when they are closer
+/// than this many Newton steps (an `m`-fold root splits into a ring of
+/// radius `r` whose neighbours are `2 r sin(pi/m) >= r` apart for `m <= 6`,
+/// with steps of `r/m`).
+const CLUSTER_LINK_STEPS: f64 = 16.0;
+
+/// A cluster of `m` eigenvalues is one `m`-fold root when its radius is at
+/// most this factor times the radius that rounding alone spreads an `m`-fold
+/// root over.
+const MULTIPLE_ROOT_SLACK: f64 = 10.0;
+
+/// Refines the companion-matrix eigenvalues `ev` of `p` (no zero roots).
+///
+/// Isolated roots get up to two Newton steps on `p` (each kept only if it
+/// reduces `|p|`). The other eigenvalues are grouped into clusters; a
+/// cluster of `m` members whose radius is within [`MULTIPLE_ROOT_SLACK`] of
+/// the rounding radius of an `m`-fold root,
+///
+/// ```text
+/// r_m = (eps * sum_j |c_j| |c|^j / |p^(m)(c)/m!|)^(1/m)      (c = cluster mean)
+/// ```
+///
+/// is returned as the `m`-fold root `c`, refined by Newton's method on
+/// `p^(m-1)` (where an `m`-fold root is simple). Any other cluster is kept
+/// as the eigenvalues themselves (backward stable: their sum is the exact
+/// trace of the companion matrix to round-off).
+///
+/// Ref: Wilkinson, *Rounding Errors in Algebraic Processes*, 1963, ch. 2
+/// (perturbation of multiple roots, `O(eps^(1/m))`); Zeng, "Computing
+/// multiple roots of inexact polynomials", Math. Comp. 74, 2005 (cluster
+/// mean as the multiple root).
+fn refine_roots(p: &Polynomial, ev: &[Complex64]) -> Vec<Complex64> {
+    let n = ev.len();
+    let d = p.derivative();
+    let mut out = ev.to_vec();
+    let mut step = vec![0.0_f64; n];
+    let mut isolated = vec![false; n];
+    for i in 0..n {
+        let z = ev[i];
+        let (pz, dz) = (p.eval_complex(z), d.eval_complex(z));
+        // The Newton step with |p(z)| at least its rounding error: inside a
+        // cluster p(z) evaluates to round-off (even to exactly 0), and the
+        // step it would give says nothing about the root.
+        let p_err = f64::EPSILON * horner_scale(p, z.norm());
+        step[i] = if dz.norm() == 0.0 {
+            f64::INFINITY
+        } else {
+            (pz.norm() + p_err) / dz.norm()
+        };
+        let sep = (0..n)
+            .filter(|&j| j != i)
+            .map(|j| (ev[j] - z).norm())
+            .fold(f64::INFINITY, f64::min);
+        isolated[i] = step[i] <= NEWTON_ISOLATION * sep;
+        if isolated[i] {
+            out[i] = newton_polish(p, &d, z);
+        }
+    }
+    // Single-linkage clusters of the non-isolated eigenvalues; a link radius
+    // never exceeds a tenth of the root's magnitude (an infinite Newton step,
+    // p' = 0, links nothing far away).
+    let reach: Vec<f64> = (0..n)
+        .map(|i| (CLUSTER_LINK_STEPS * step[i]).min(0.1 * ev[i].norm()))
+        .collect();
+    let mut cluster = vec![usize::MAX; n];
+    for i in 0..n {
+        if isolated[i] || cluster[i] != usize::MAX {
+            continue;
+        }
+        cluster[i] = i;
+        let mut stack = vec![i];
+        while let Some(k) = stack.pop() {
+            for j in 0..n {
+                if !isolated[j]
+                    && cluster[j] == usize::MAX
+                    && (ev[j] - ev[k]).norm() <= reach[j].max(reach[k])
+                {
+                    cluster[j] = i;
+                    stack.push(j);
+                }
+            }
+        }
+    }
+    for head in 0..n {
+        let members: Vec<usize> = (0..n).filter(|&j| cluster[j] == head).collect();
+        let m = members.len();
+        if m < 2 {
+            continue;
+        }
+        let c = members.iter().map(|&j| ev[j]).sum::<Complex64>() / m as f64;
+        let radius = members
+            .iter()
+            .map(|&j| (ev[j] - c).norm())
+            .fold(0.0, f64::max);
+        let lead_local = taylor_coefficient(p, c, m).norm();
+        let scale = horner_scale(p, c.norm());
+        if lead_local == 0.0 {
+            continue;
+        }
+        let r_round = (f64::EPSILON * scale / lead_local).powf(1.0 / m as f64);
+        if radius > MULTIPLE_ROOT_SLACK * r_round {
+            continue;
+        }
+        let mut dm1 = p.clone();
+        for _ in 0..m - 1 {
+            dm1 = dm1.derivative();
+        }
+        let root = newton_polish(&dm1, &dm1.derivative(), c);
+        for &j in &members {
+            out[j] = root;
+        }
+    }
+    out
+}
+
+/// `sum_j |c_j| r^j`: the scale of Horner's rounding error of `p` at `|z| = r`
+/// (the error is at most a few `eps` times it).
+fn horner_scale(p: &Polynomial, r: f64) -> f64 {
+    p.coeffs.iter().rev().fold(0.0, |acc, a| acc * r + a.abs())
+}
+
+/// Up to two Newton steps on `p` from `z`, each kept only if it reduces `|p|`.
+fn newton_polish(p: &Polynomial, d: &Polynomial, mut z: Complex64) -> Complex64 {
+    for _ in 0..2 {
+        let pz = p.eval_complex(z);
+        let dz = d.eval_complex(z);
+        if dz.norm() == 0.0 {
+            break;
+        }
+        let zn = z - pz / dz;
+        if p.eval_complex(zn).norm() < pz.norm() {
+            z = zn;
+        } else {
+            break;
+        }
+    }
+    z
+}
+
+/// The Taylor coefficient `p^(k)(c) / k!` (repeated synthetic division).
+fn taylor_coefficient(p: &Polynomial, c: Complex64, k: usize) -> Complex64 {
+    let mut b: Vec<Complex64> = p.coeffs.iter().map(|&a| Complex64::new(a, 0.0)).collect();
+    // After pass i, b[i] is the i-th Taylor coefficient at c.
+    let n = b.len();
+    for i in 0..=k.min(n - 1) {
+        for j in (i..n - 1).rev() {
+            let next = b[j + 1];
+            b[j] += c * next;
+        }
+        if i == k {
+            return b[i];
+        }
+    }
+    Complex64::new(0.0, 0.0)
 }
 
 /// Makes complex roots come in exact conjugate pairs (averaging partners).

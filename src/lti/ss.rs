@@ -140,7 +140,15 @@ impl StateSpace {
         let mut m = DMatrix::zeros(n + 1, n + 1);
         m.view_mut((0, 0), (n, n)).copy_from(&(&self.a * h_s));
         m.view_mut((0, n), (n, 1)).copy_from(&(&self.b * h_s));
-        let e = m.exp();
+        // Balance first (a diagonal similarity by powers of 2, exact):
+        // `exp` is accurate relative to the norm of its result, and in the
+        // controllable canonical form at a short step the states differ by
+        // orders of `h` (Gamma ~ [h^n/n!, .., h]): unbalanced, the small
+        // components kept only the large ones' absolute accuracy (a ZOH
+        // numerator 3e-7 off at 1 ms). exp(D^-1 M D) = D^-1 exp(M) D.
+        let d = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut m);
+        let mut e = m.exp();
+        nalgebra::linalg::balancing::unbalance(&mut e, &d);
         let phi = e.view((0, 0), (n, n)).into_owned();
         let gamma = e.view((0, n), (n, 1)).column(0).into_owned();
         Ok((phi, gamma))

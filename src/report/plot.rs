@@ -188,7 +188,8 @@ pub struct StackedTimePlot {
     pub vlines: Vec<RefLine>,
     /// Explicit shared x range; `None` for automatic.
     pub x_range: Option<(f64, f64)>,
-    /// Image size in px; `None` gives 900 x (200 per panel + 100).
+    /// Image size in px; `None` gives 900 x (200 per panel + 100) plus the
+    /// legend column's width.
     pub size: Option<(u32, u32)>,
 }
 
@@ -506,6 +507,30 @@ fn draw_px_line(
     Ok(())
 }
 
+/// Height of one legend row, px.
+fn legend_row_px() -> i32 {
+    (LEGEND_PX * 1.45).round() as i32
+}
+
+/// Width of a legend's line swatch, px.
+const LEGEND_SWATCH_PX: i32 = 28;
+
+/// Margin between a legend box and what surrounds it, px.
+const LEGEND_MARGIN_PX: i32 = 8;
+
+/// Size `(width, height)` of the legend box of `entries`, px.
+fn legend_box_px(entries: &[LegendEntry]) -> (i32, i32) {
+    let bw = entries
+        .iter()
+        .map(|e| text_width_px(&e.name, LEGEND_PX))
+        .max()
+        .unwrap_or(0)
+        + LEGEND_SWATCH_PX
+        + 32; // 8 px left of the swatch, 8 px gap, 16 px right padding
+    let bh = legend_row_px() * entries.len() as i32 + 10;
+    (bw, bh)
+}
+
 /// Draws the legend box in a corner of the plotting area, choosing the corner
 /// that hides the fewest data points (`points_norm` in [0,1]^2, y up).
 fn draw_legend(
@@ -518,17 +543,8 @@ fn draw_legend(
     }
     let (w, h) = area.dim_in_pixel();
     let (w, h) = (w as i32, h as i32);
-    let row_h = (LEGEND_PX * 1.45).round() as i32;
-    let swatch = 28;
-    let bw = entries
-        .iter()
-        .map(|e| text_width_px(&e.name, LEGEND_PX))
-        .max()
-        .unwrap_or(0)
-        + swatch
-        + 32; // 8 px left of the swatch, 8 px gap, 16 px right padding
-    let bh = row_h * entries.len() as i32 + 10;
-    let margin = 8;
+    let (bw, bh) = legend_box_px(entries);
+    let margin = LEGEND_MARGIN_PX;
     let (fw, fh) = (
         f64::from(bw + margin) / f64::from(w.max(1)),
         f64::from(bh + margin) / f64::from(h.max(1)),
@@ -552,6 +568,19 @@ fn draw_legend(
         .unwrap_or((true, true));
     let x0 = if best.0 { w - bw - margin } else { margin };
     let y0 = if best.1 { margin } else { h - bh - margin };
+    draw_legend_box(area, entries, (x0, y0))
+}
+
+/// Draws the legend box of `entries` with its top-left corner at `at` (px).
+fn draw_legend_box(
+    area: &DrawingArea<SVGBackend, Shift>,
+    entries: &[LegendEntry],
+    at: (i32, i32),
+) -> DrawResult {
+    let (x0, y0) = at;
+    let (bw, bh) = legend_box_px(entries);
+    let row_h = legend_row_px();
+    let swatch = LEGEND_SWATCH_PX;
     area.draw(&Rectangle::new(
         [(x0, y0), (x0 + bw, y0 + bh)],
         WHITE.mix(0.88).filled(),
@@ -603,7 +632,51 @@ struct PanelData<'a> {
     /// Whether this panel draws a legend at all (the Bode phase panel
     /// repeats the magnitude panel's curves and does not).
     legend: bool,
+    /// Width of a legend column right of the plotting area, px (0: the
+    /// legend goes in the emptiest corner inside the plotting area).
+    legend_column_px: i32,
     y_range: Option<(f64, f64)>,
+}
+
+/// The legend entries of a panel: its series (marked "(no finite data)"
+/// where nothing is drawable in the ranges), then the labelled reference
+/// lines.
+fn panel_legend_entries(
+    p: &PanelData,
+    x_log: bool,
+    xr: (f64, f64),
+    yr: (f64, f64),
+) -> Vec<LegendEntry> {
+    let mut entries: Vec<LegendEntry> = p
+        .series
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let any = polyline_pieces(&s.x, &s.y, x_log, xr, yr)
+                .iter()
+                .any(|v| !v.is_empty());
+            LegendEntry {
+                name: if any {
+                    s.name.clone()
+                } else {
+                    format!("{} (no finite data)", s.name)
+                },
+                color: series_color(i, s),
+                style: s.style,
+                marker: Marker::Line,
+            }
+        })
+        .collect();
+    ref_entries(p.hlines, false, &mut entries);
+    if p.vlines_in_legend {
+        ref_entries(p.vlines, true, &mut entries);
+    }
+    entries
+}
+
+/// Whether a legend says something: several entries or a named one.
+fn legend_is_useful(entries: &[LegendEntry]) -> bool {
+    entries.len() > 1 || entries.iter().any(|e| !e.name.is_empty())
 }
 
 fn ref_entries(lines: &[RefLine], vertical: bool, entries: &mut Vec<LegendEntry>) {
@@ -658,6 +731,23 @@ fn draw_line_panel(
     yr: (f64, f64),
     caption: Option<&str>,
 ) -> DrawResult {
+    if p.legend_column_px > 0 {
+        let (w, _) = area.dim_in_pixel();
+        let (chart_area, legend_area) =
+            area.split_horizontally((w as i32 - p.legend_column_px).max(1));
+        let inner = PanelData {
+            legend: false,
+            legend_column_px: 0,
+            ..*p
+        };
+        draw_line_panel(&chart_area, &inner, x_label, x_log, xr, yr, caption)?;
+        let entries = panel_legend_entries(p, x_log, xr, yr);
+        if p.legend && legend_is_useful(&entries) {
+            // Top left of the column, level with the plotting area's top.
+            draw_legend_box(&legend_area, &entries, (0, 10 + LEGEND_MARGIN_PX))?;
+        }
+        return Ok(());
+    }
     let mut b = ChartBuilder::on(area);
     b.margin(10)
         .margin_right(25)
@@ -708,7 +798,6 @@ where
         .bold_line_style(GRID_BOLD)
         .light_line_style(GRID_LIGHT)
         .draw()?;
-    let mut entries = Vec::new();
     let mut norm_pts: Vec<(f64, f64)> = Vec::new();
     let nx = |x: f64| {
         if x_log {
@@ -742,7 +831,6 @@ where
     for (i, s) in p.series.iter().enumerate() {
         let color = series_color(i, s);
         let pieces = polyline_pieces(&s.x, &s.y, x_log, xr, yr);
-        let any = pieces.iter().any(|v| !v.is_empty());
         for piece in pieces {
             norm_pts.extend(piece.iter().map(|&(x, y)| (nx(x), ny(y))));
             let st = color.stroke_width(2);
@@ -758,23 +846,10 @@ where
                 }
             }
         }
-        entries.push(LegendEntry {
-            name: if any {
-                s.name.clone()
-            } else {
-                format!("{} (no finite data)", s.name)
-            },
-            color,
-            style: s.style,
-            marker: Marker::Line,
-        });
     }
-    ref_entries(p.hlines, false, &mut entries);
-    if p.vlines_in_legend {
-        ref_entries(p.vlines, true, &mut entries);
-    }
+    let entries = panel_legend_entries(p, x_log, xr, yr);
     // Legend only when it says something: several entries or a named one.
-    if p.legend && (entries.len() > 1 || entries.iter().any(|e| !e.name.is_empty())) {
+    if p.legend && legend_is_useful(&entries) {
         let area = chart.plotting_area().strip_coord_spec();
         draw_legend(&area, &entries, &norm_pts)?;
     }
@@ -858,6 +933,7 @@ pub fn line_plot(path: impl AsRef<Path>, plot: &LinePlot) -> Result<(), ReportEr
         vlines: &plot.vlines,
         vlines_in_legend: true,
         legend: true,
+        legend_column_px: 0,
         y_range: plot.y_range,
     };
     let yr = match panel.y_range {
@@ -885,7 +961,8 @@ pub fn line_plot(path: impl AsRef<Path>, plot: &LinePlot) -> Result<(), ReportEr
 }
 
 /// Draws panels stacked vertically, sharing one x axis (ticks on every
-/// panel, the x label under the last one), each with its own legend.
+/// panel, the x label under the last one), each with its own legend in a
+/// column right of its plotting area (never over the data).
 ///
 /// # Errors
 /// As [`line_plot`]; additionally a panel without series is an error (the
@@ -930,6 +1007,7 @@ pub fn stacked_time_plot(
             vlines: &plot.vlines,
             vlines_in_legend: i == 0,
             legend: true,
+            legend_column_px: 0,
             y_range: p.y_range,
         };
         let yr = match d.y_range {
@@ -947,8 +1025,28 @@ pub fn stacked_time_plot(
         };
         panels.push((d, yr));
     }
+    // Legends go in a column right of the plotting areas, where they cover
+    // no data: as wide as the widest panel legend, the same for every panel
+    // (the x axes stay aligned), and added to the default width.
+    let column_px = panels
+        .iter()
+        .map(|(d, yr)| {
+            let e = panel_legend_entries(d, false, xr, *yr);
+            if legend_is_useful(&e) {
+                legend_box_px(&e).0 + 2 * LEGEND_MARGIN_PX
+            } else {
+                0
+            }
+        })
+        .max()
+        .unwrap_or(0);
+    for (d, _) in &mut panels {
+        d.legend_column_px = column_px;
+    }
     let n = panels.len() as u32;
-    let size = plot.size.unwrap_or((DEFAULT_SIZE.0, 200 * n + 100));
+    let size = plot
+        .size
+        .unwrap_or((DEFAULT_SIZE.0 + column_px as u32, 200 * n + 100));
     render_svg(path, size, |root| {
         let body = root.titled(&plot.title, font(TITLE_PX))?;
         let areas = body.split_evenly((panels.len(), 1));
@@ -1049,6 +1147,7 @@ pub fn bode_plot(path: impl AsRef<Path>, plot: &BodePlot) -> Result<(), ReportEr
         vlines: &plot.vlines,
         vlines_in_legend: true,
         legend: true,
+        legend_column_px: 0,
         y_range: None,
     };
     let ph_p = PanelData {
@@ -1058,6 +1157,7 @@ pub fn bode_plot(path: impl AsRef<Path>, plot: &BodePlot) -> Result<(), ReportEr
         vlines: &plot.vlines,
         vlines_in_legend: false,
         legend: false,
+        legend_column_px: 0,
         y_range: None,
     };
     let yr_m = axis_range(

@@ -1,0 +1,176 @@
+//! End-to-end tests of `imcpitch fly` and `imcpitch compare`'s flags
+//! through the binary (issue 10: `--throttle`, units and `n/a`,
+//! `--disturbance`).
+
+use std::process::{Command, Output};
+
+fn imcpitch(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+        .args(args)
+        .output()
+        .expect("run imcpitch")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn json(path: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn r10_fly_throttle_takes_the_spec_names() {
+    // The flag was a bool behind a value parser: every value failed with
+    // "invalid value 'true' for '--throttle'". It now takes the campaign
+    // spec's names, in both spellings of a long option.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    for flag in [
+        vec!["--throttle", "hold-trim"],
+        vec!["--throttle=airspeed-hold"],
+    ] {
+        let mut args = vec![
+            "fly",
+            "--plant",
+            "linear",
+            "--scenario",
+            "small",
+            "--out",
+            out,
+        ];
+        args.extend(flag.iter().copied());
+        let o = imcpitch(&args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let j = json(&dir.path().join("imc-i_linear_small.json"));
+        let expected = if flag.concat().contains("hold-trim") {
+            "hold-trim"
+        } else {
+            "airspeed-hold"
+        };
+        assert_eq!(j["throttle"], expected, "{j}");
+    }
+    // An unknown law is a usage error (exit 2) that lists the valid names.
+    let o = imcpitch(&[
+        "fly",
+        "--plant",
+        "linear",
+        "--throttle",
+        "trim",
+        "--out",
+        out,
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("hold-trim or airspeed-hold"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn r10_fly_throttle_reaches_the_jsbsim_plant() {
+    // At trim throttle the paper's 30 deg climb stalls the wing (the README's
+    // trim-throttle flight): `fly` reports the failure and exits 1.
+    let dir = tempfile::tempdir().unwrap();
+    let o = imcpitch(&[
+        "fly",
+        "--plant",
+        "identified",
+        "--scenario",
+        "paper-step",
+        "--throttle",
+        "hold-trim",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("FAILED"), "{}", stdout(&o));
+    let j = json(&dir.path().join("imc-i_identified_paper-step.json"));
+    assert_eq!(j["throttle"], "hold-trim");
+}
+
+#[test]
+fn r10_fly_linear_says_n_a_and_radians() {
+    // The linear plant has no alpha, airspeed or throttle: "n/a", never
+    // "NaN"; alpha in rad as in runs.csv.
+    let dir = tempfile::tempdir().unwrap();
+    let o = imcpitch(&[
+        "fly",
+        "--plant",
+        "linear",
+        "--scenario",
+        "small",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(!s.contains("NaN"), "{s}");
+    assert!(s.contains("alpha n/a rad"), "{s}");
+    assert!(s.contains("| max alpha (rad) | n/a |"), "{s}");
+    assert!(s.contains("| min airspeed (m/s) | n/a |"), "{s}");
+    assert!(!s.contains("(deg)"), "{s}");
+}
+
+#[test]
+fn r10_fly_disturbance_reading_is_selectable_and_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    for (reading, stem) in [
+        ("sensor", "imc-i_linear_paper"),
+        ("input", "imc-i_linear_paper-input"),
+    ] {
+        let o = imcpitch(&[
+            "fly",
+            "--plant",
+            "linear",
+            "--scenario",
+            "paper",
+            "--disturbance",
+            reading,
+            "--out",
+            out,
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(
+            stdout(&o).contains(&format!("| disturbance reading | {reading} |")),
+            "{}",
+            stdout(&o)
+        );
+        let j = json(&dir.path().join(format!("{stem}.json")));
+        assert_eq!(j["disturbance"], reading, "{j}");
+        assert_eq!(j["metrics"]["disturbance"], reading, "{j}");
+        // The trace CSV: under the input reading the regulated output is
+        // the aircraft's own pitch angle; under the sensor reading it is not
+        // (it carries int eta + rho after 3.5 s).
+        let mut r = csv::Reader::from_path(dir.path().join(format!("{stem}.csv"))).unwrap();
+        let h = r.headers().unwrap().clone();
+        let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+        let (th, th_out) = (col("theta_rad"), col("theta_out_rad"));
+        let last = r.records().last().unwrap().unwrap();
+        let d: f64 = last[th_out].parse::<f64>().unwrap() - last[th].parse::<f64>().unwrap();
+        if reading == "input" {
+            assert_eq!(d, 0.0);
+        } else {
+            // int eta over 6.5 s plus rho: -0.05 * 6.5 - 0.2 pi/6.
+            let expected = -0.05 * 6.5 - 0.2 * std::f64::consts::PI / 6.0;
+            assert!((d - expected).abs() < 1e-9, "{d} vs {expected}");
+        }
+    }
+    let o = imcpitch(&[
+        "fly",
+        "--plant",
+        "linear",
+        "--disturbance",
+        "moment",
+        "--out",
+        out,
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("sensor or input"), "{}", stderr(&o));
+}
