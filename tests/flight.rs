@@ -366,67 +366,121 @@ fn r10_input_reading_the_aircraft_itself_rejects_the_disturbances() {
     assert!((d + 0.05 / g0).abs() < 1e-12, "{d}");
 }
 
+/// A plant that hides its command-path lag from the flight loop: the
+/// autopilot then limits its command only, as before issue 10.
+struct LagHidden(JsbsimPlant);
+
+impl Plant for LagHidden {
+    fn name(&self) -> &str {
+        self.0.name()
+    }
+    fn dt_s(&self) -> f64 {
+        self.0.dt_s()
+    }
+    fn reset(
+        &mut self,
+        a: &imcpitch::flight::Atmosphere,
+    ) -> Result<imcpitch::flight::PlantTrim, imcpitch::flight::FlightError> {
+        self.0.reset(a)
+    }
+    fn step(&mut self, u: f64) -> Result<(), imcpitch::flight::FlightError> {
+        self.0.step(u)
+    }
+    fn measure(&self) -> imcpitch::flight::Measurement {
+        self.0.measure()
+    }
+    fn envelope(&self) -> imcpitch::flight::EnvelopeLimits {
+        self.0.envelope()
+    }
+}
+
 #[test]
 fn r10_surface_limit_behind_the_physical_lag() {
     // Issue 10: on the physical hypothesis the all-pass sits between the
-    // autopilot's +-1 limit and the surface; a reversal swings its output up
-    // to 3 times the input's, and the aircraft's FCS clipped the surface
-    // without the anti-windup knowing. A 0.35 rad doublet (reversals of
-    // 0.7 rad) drives IMC-i onto the limit. The surface must then be what
-    // the autopilot's applied commands predict through the command path
-    // (delay + lag, computed here independently of the plant): the law's
-    // internal model saw what the plant got.
+    // autopilot's limit and the surface; a reversal swings its output up to
+    // 3 times the input's, so a limit on the command let the surface go
+    // beyond it unseen (and the aircraft's FCS clip it at +-1 without the
+    // anti-windup knowing). On this wing the schemes stall before the
+    // elevon reaches +-1, so the test flies an autopilot whose elevon
+    // travel is limited to +-0.35 (absolute): IMC-s on a 0.3 rad doublet
+    // (commands up to 0.66 unlimited) reverses against that limit.
+    use imcpitch::autopilot::ActuatorConfig;
     use imcpitch::flight::Reference;
     use imcpitch::lti::DiscreteBlock;
+    const LIMIT: f64 = 0.35;
     let cfg = JsbsimConfig {
         hypothesis: PlantHypothesis::Physical,
         throttle: ThrottleMode::airspeed_hold(),
         ..JsbsimConfig::default()
     };
-    let mut plant = JsbsimPlant::new(&cfg).unwrap();
     let sc = Scenario {
         reference: Reference::Doublet {
-            amplitude_rad: 0.35,
+            amplitude_rad: 0.3,
             t_s: 0.5,
             half_period_s: 1.0,
         },
         ..ScenarioKind::Doublet.scenario()
     };
-    let tr = flown(&mut plant, Scheme::ImcI, &sc);
-    let trim = tr.trim.unwrap().elevon_norm;
-    assert!(
-        tr.saturated.iter().any(|&s| s),
-        "the doublet must reach the limit"
-    );
+    let limited_autopilot = || {
+        let d = design_scheme(
+            Scheme::ImcS,
+            &identified_qd().unwrap(),
+            &DesignParameters::default(),
+        )
+        .unwrap();
+        let ap = AutopilotConfig {
+            actuator: ActuatorConfig {
+                limit_norm: LIMIT,
+                ..ActuatorConfig::default()
+            },
+            ..AutopilotConfig::default()
+        };
+        Autopilot::new(&d, &ap).unwrap()
+    };
+    // The surface's largest excursion and the largest difference between
+    // the surface and the applied commands sent through the command path
+    // (delay + lag, simulated here independently of the plant).
     let lag = imcpitch::aircraft::command_path_lag(PlantHypothesis::Physical)
         .unwrap()
         .unwrap()
         .with_delay(cfg.delay_s)
         .unwrap();
-    let dt = tr.dt_s;
-    let ratio = (tr.ts_s / dt).round() as usize;
-    let mut path = DiscreteBlock::new(&lag, dt).unwrap();
-    let mut worst: f64 = 0.0;
-    let mut peak: f64 = 0.0;
-    for k in 0..tr.len() {
-        // deflection[k] is measured after k ticks of held commands.
-        let predicted = path.output(tr.elevon_cmd_norm[k]);
-        worst = worst.max((tr.elevon_deflection_norm[k] - predicted).abs());
-        peak = peak.max((trim + tr.elevon_deflection_norm[k]).abs());
-        for _ in 0..ratio {
-            path.step(tr.elevon_cmd_norm[k]);
+    let check = |tr: &Trace| -> (f64, f64) {
+        let trim = tr.trim.unwrap().elevon_norm;
+        let ratio = (tr.ts_s / tr.dt_s).round() as usize;
+        let mut path = DiscreteBlock::new(&lag, tr.dt_s).unwrap();
+        let (mut peak, mut worst): (f64, f64) = (0.0, 0.0);
+        for k in 0..tr.len() {
+            // deflection[k] is measured after k ticks of held commands.
+            let predicted = path.output(tr.elevon_cmd_norm[k]);
+            worst = worst.max((tr.elevon_deflection_norm[k] - predicted).abs());
+            peak = peak.max((trim + tr.elevon_deflection_norm[k]).abs());
+            for _ in 0..ratio {
+                path.step(tr.elevon_cmd_norm[k]);
+            }
         }
-    }
-    assert!(peak > 0.98, "the surface must reach its limit: peak {peak}");
-    // The plant's delay line averages the fractional sample, the block here
-    // shifts it exactly: a few 1e-3 at the reversals.
-    assert!(
-        worst < 0.02,
-        "surface vs the applied commands through the path: {worst}"
+        (peak, worst)
+    };
+    let mut plant = JsbsimPlant::new(&cfg).unwrap();
+    let tr = fly(&mut plant, &mut limited_autopilot(), &sc).unwrap();
+    assert!(tr.completed(), "{:?}", tr.failure);
+    assert!(tr.saturation_time_s() > 0.0, "the doublet must reach the limit");
+    let (peak, worst) = check(&tr);
+    println!(
+        "surface limit behind the lag: peak |surface| {peak}, path mismatch {worst}, limited {} s",
+        tr.saturation_time_s()
     );
-    assert!(
-        tr.surface_overrun_norm < 0.02,
-        "unseen clip {}",
-        tr.surface_overrun_norm
-    );
+    // The plant's delay line averages the fractional sample where the block
+    // here shifts it exactly: a few 1e-3 at the reversals.
+    assert!(worst < 0.01, "surface vs the applied commands through the path: {worst}");
+    assert!(peak < LIMIT + 0.01, "the surface went to {peak}, beyond the {LIMIT} limit");
+    assert!(peak > LIMIT - 0.01, "the surface must reach the limit: {peak}");
+    assert_eq!(tr.surface_overrun_norm, 0.0);
+    // The same flight with the lag hidden from the limiter (the code before
+    // issue 10): the surface overshoots the limit the autopilot believes in.
+    let mut hidden = LagHidden(JsbsimPlant::new(&cfg).unwrap());
+    let tr_old = fly(&mut hidden, &mut limited_autopilot(), &sc).unwrap();
+    let (peak_old, _) = check(&tr_old);
+    println!("command-only limit: peak |surface| {peak_old}");
+    assert!(peak_old > LIMIT + 0.05, "{peak_old}");
 }

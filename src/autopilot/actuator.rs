@@ -100,10 +100,14 @@ impl SurfacePath {
         })
     }
 
-    /// The range of `u[k]` that keeps `y[k]` and `y[k+1]` (the ends of the
-    /// hold; a first-order path is monotonic in between) inside `[lo, hi]`.
-    /// An empty range (the path's state alone already forces the surface
-    /// out) gives the midpoint of the two bounds as a one-point range.
+    /// The range of `u[k]` that keeps `u[k]` itself, `y[k]` and `y[k+1]`
+    /// (the ends of the hold; a first-order path is monotonic in between)
+    /// inside `[lo, hi]`. The command's own bound stays: holding a
+    /// non-minimum-phase path's output on a limit needs its unstable
+    /// inverse, a command growing without bound. Where the path's state
+    /// alone forces the surface out, the range is the command bound's point
+    /// nearest to the surface's range (the midpoint of the surface's two
+    /// bounds when those conflict).
     #[inline]
     fn input_range(&self, lo: f64, hi: f64) -> (f64, f64) {
         let dot = |a: &[f64]| a.iter().zip(&self.x).map(|(p, q)| p * q).sum::<f64>();
@@ -118,9 +122,14 @@ impl SurfacePath {
         }
         if ulo > uhi {
             let mid = 0.5 * (ulo + uhi);
-            (mid, mid)
+            (ulo, uhi) = (mid, mid);
+        }
+        if uhi < lo {
+            (lo, lo)
+        } else if ulo > hi {
+            (hi, hi)
         } else {
-            (ulo, uhi)
+            (ulo.max(lo), uhi.min(hi))
         }
     }
 
@@ -155,7 +164,7 @@ impl SurfacePath {
 /// output `y = L(z) u`, the surface perturbation, stays in
 /// `[-L - delta_trim, L - delta_trim]` at both ends of the hold (an all-pass
 /// swings up to 3 times a reversal of its input, so clamping `u` alone lets
-/// the surface saturate unseen). The applied `u` is what the control law's
+/// the surface saturate unseen), and `u` itself stays in those bounds. The applied `u` is what the control law's
 /// anti-windup and IMC internal model see, i.e. what the plant got. The
 /// transport delay in front of the lag shifts the surface's samples but not
 /// their values, so the model runs on the undelayed commands.

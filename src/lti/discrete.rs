@@ -183,6 +183,11 @@ fn characteristic_polynomial(m: &DMatrix<f64>) -> Vec<f64> {
     if n == 0 {
         return vec![1.0];
     }
+    if m.iter().any(|v| !v.is_finite()) {
+        // (balancing would never converge; an overflowed Phi has no
+        // meaningful polynomial)
+        return vec![f64::NAN; n + 1];
+    }
     let mut b = m.clone();
     let _ = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut b);
     let h = nalgebra::linalg::Hessenberg::new(b).h();

@@ -146,9 +146,16 @@ impl StateSpace {
         // orders of `h` (Gamma ~ [h^n/n!, .., h]): unbalanced, the small
         // components kept only the large ones' absolute accuracy (a ZOH
         // numerator 3e-7 off at 1 ms). exp(D^-1 M D) = D^-1 exp(M) D.
-        let d = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut m);
-        let mut e = m.exp();
-        nalgebra::linalg::balancing::unbalance(&mut e, &d);
+        // Balancing never converges on a non-finite matrix (A h overflowing):
+        // such a matrix goes to `exp` unbalanced, as before.
+        let e = if m.iter().all(|v| v.is_finite()) {
+            let d = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut m);
+            let mut e = m.exp();
+            nalgebra::linalg::balancing::unbalance(&mut e, &d);
+            e
+        } else {
+            m.exp()
+        };
         let phi = e.view((0, 0), (n, n)).into_owned();
         let gamma = e.view((0, n), (n, 1)).column(0).into_owned();
         Ok((phi, gamma))
