@@ -19,6 +19,14 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// The value cell of the metrics-table row named `name` (cells are padded).
+fn table_value(table: &str, name: &str) -> Option<String> {
+    table.lines().find_map(|l| {
+        let cells: Vec<&str> = l.split('|').map(str::trim).collect();
+        (cells.len() >= 3 && cells[1] == name).then(|| cells[2].to_string())
+    })
+}
+
 fn json(path: &std::path::Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
@@ -112,8 +120,8 @@ fn r10_fly_linear_says_n_a_and_radians() {
     let s = stdout(&o);
     assert!(!s.contains("NaN"), "{s}");
     assert!(s.contains("alpha n/a rad"), "{s}");
-    assert!(s.contains("| max alpha (rad) | n/a |"), "{s}");
-    assert!(s.contains("| min airspeed (m/s) | n/a |"), "{s}");
+    assert_eq!(table_value(&s, "max alpha (rad)").as_deref(), Some("n/a"), "{s}");
+    assert_eq!(table_value(&s, "min airspeed (m/s)").as_deref(), Some("n/a"), "{s}");
     assert!(!s.contains("(deg)"), "{s}");
 }
 
@@ -137,8 +145,9 @@ fn r10_fly_disturbance_reading_is_selectable_and_reported() {
             out,
         ]);
         assert!(o.status.success(), "{}", stderr(&o));
-        assert!(
-            stdout(&o).contains(&format!("| disturbance reading | {reading} |")),
+        assert_eq!(
+            table_value(&stdout(&o), "disturbance reading").as_deref(),
+            Some(reading),
             "{}",
             stdout(&o)
         );

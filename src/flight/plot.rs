@@ -3,7 +3,7 @@
 
 use crate::report::{LineStyle, Panel, RefLine, Series, StackedTimePlot};
 
-use super::Trace;
+use super::{DisturbanceReading, Trace};
 
 /// The y labels of the pitch-angle and pitch-rate panels of a single flight
 /// (the aircraft's own signals and the loop's outputs).
@@ -14,6 +14,9 @@ const Q_LABEL: &str = "q (deg/s)";
 /// (`eta` on the rate, integrated into the angle, and `rho` on the angle).
 const THETA_OUT_LABEL: &str = "theta + int eta + rho (deg)";
 const Q_OUT_LABEL: &str = "q + eta (deg/s)";
+/// The same under the input reading, where the outputs are the aircraft's.
+const THETA_OUT_INPUT_LABEL: &str = "theta - theta_trim (deg)";
+const Q_OUT_INPUT_LABEL: &str = "q (deg/s)";
 
 /// A signal in rad or rad/s as degrees.
 fn deg(v: &[f64]) -> Vec<f64> {
@@ -53,21 +56,31 @@ pub fn trace_plot(trace: &Trace, title: &str) -> StackedTimePlot {
         .iter()
         .map(|f| RefLine::new(f.t_s, format!("failed: {}", f.reason)))
         .collect();
+    // Under the input reading the regulated output is the aircraft's own
+    // pitch angle (the disturbances act at the plant input).
+    let mut theta = vec![
+        series("reference", trace, deg(&trace.reference_rad)).with_style(LineStyle::Dashed),
+    ];
+    match trace.disturbance {
+        DisturbanceReading::Sensor => {
+            theta.push(series("theta (aircraft)", trace, deg(&trace.theta_rad)));
+            theta.push(series(
+                "theta + int eta + rho (regulated)",
+                trace,
+                deg(&trace.theta_out_rad),
+            ));
+        }
+        DisturbanceReading::Input => theta.push(series(
+            "theta (aircraft, regulated; eta, rho at the plant input)",
+            trace,
+            deg(&trace.theta_rad),
+        )),
+    }
+    theta.push(
+        series("theta measured", trace, deg(&trace.theta_meas_rad)).with_style(LineStyle::Dotted),
+    );
     let panels = vec![
-        panel(
-            THETA_LABEL,
-            vec![
-                series("reference", trace, deg(&trace.reference_rad)).with_style(LineStyle::Dashed),
-                series("theta (aircraft)", trace, deg(&trace.theta_rad)),
-                series(
-                    "theta + int eta + rho (regulated)",
-                    trace,
-                    deg(&trace.theta_out_rad),
-                ),
-                series("theta measured", trace, deg(&trace.theta_meas_rad))
-                    .with_style(LineStyle::Dotted),
-            ],
-        ),
+        panel(THETA_LABEL, theta),
         panel(
             Q_LABEL,
             vec![
@@ -114,9 +127,13 @@ pub fn overlay_plot(title: &str, traces: &[(&str, &Trace)]) -> StackedTimePlot {
         q.push(mk(deg(&tr.q_out_rad_s)));
         u.push(mk(tr.elevon_cmd_norm.clone()));
     }
+    let (theta_label, q_label) = match traces.first().map(|(_, t)| t.disturbance) {
+        Some(DisturbanceReading::Input) => (THETA_OUT_INPUT_LABEL, Q_OUT_INPUT_LABEL),
+        _ => (THETA_OUT_LABEL, Q_OUT_LABEL),
+    };
     let panels = vec![
-        panel(THETA_OUT_LABEL, theta),
-        panel(Q_OUT_LABEL, q),
+        panel(theta_label, theta),
+        panel(q_label, q),
         panel("elevon command - trim (norm.)", u),
     ];
     stacked(title, panels, Vec::new())
