@@ -120,8 +120,16 @@ fn r10_fly_linear_says_n_a_and_radians() {
     let s = stdout(&o);
     assert!(!s.contains("NaN"), "{s}");
     assert!(s.contains("alpha n/a rad"), "{s}");
-    assert_eq!(table_value(&s, "max alpha (rad)").as_deref(), Some("n/a"), "{s}");
-    assert_eq!(table_value(&s, "min airspeed (m/s)").as_deref(), Some("n/a"), "{s}");
+    assert_eq!(
+        table_value(&s, "max alpha (rad)").as_deref(),
+        Some("n/a"),
+        "{s}"
+    );
+    assert_eq!(
+        table_value(&s, "min airspeed (m/s)").as_deref(),
+        Some("n/a"),
+        "{s}"
+    );
     assert!(!s.contains("(deg)"), "{s}");
 }
 

@@ -464,7 +464,10 @@ fn r10_surface_limit_behind_the_physical_lag() {
     let mut plant = JsbsimPlant::new(&cfg).unwrap();
     let tr = fly(&mut plant, &mut limited_autopilot(), &sc).unwrap();
     assert!(tr.completed(), "{:?}", tr.failure);
-    assert!(tr.saturation_time_s() > 0.0, "the doublet must reach the limit");
+    assert!(
+        tr.saturation_time_s() > 0.0,
+        "the doublet must reach the limit"
+    );
     let (peak, worst) = check(&tr);
     println!(
         "surface limit behind the lag: peak |surface| {peak}, path mismatch {worst}, limited {} s",
@@ -472,9 +475,18 @@ fn r10_surface_limit_behind_the_physical_lag() {
     );
     // The plant's delay line averages the fractional sample where the block
     // here shifts it exactly: a few 1e-3 at the reversals.
-    assert!(worst < 0.01, "surface vs the applied commands through the path: {worst}");
-    assert!(peak < LIMIT + 0.01, "the surface went to {peak}, beyond the {LIMIT} limit");
-    assert!(peak > LIMIT - 0.01, "the surface must reach the limit: {peak}");
+    assert!(
+        worst < 0.01,
+        "surface vs the applied commands through the path: {worst}"
+    );
+    assert!(
+        peak < LIMIT + 0.01,
+        "the surface went to {peak}, beyond the {LIMIT} limit"
+    );
+    assert!(
+        peak > LIMIT - 0.01,
+        "the surface must reach the limit: {peak}"
+    );
     assert_eq!(tr.surface_overrun_norm, 0.0);
     // The same flight with the lag hidden from the limiter (the code before
     // issue 10): the surface overshoots the limit the autopilot believes in.

@@ -941,7 +941,7 @@ fn r10_zoh_matches_exact_references() {
     // References computed with mpmath at 60 digits (exact ZOH: Van Loan
     // exponential of the controllable canonical form, characteristic
     // polynomial from the eigenvalues of Phi, numerator from the Markov
-    // parameters), rounded to 17 digits.
+    // parameters), rounded to f64 (shortest round-trip digits).
     //
     // 2/(s + 1)^3 at Ts = 0.1: z^{-1} coefficients and the gain margin
     // 3.49266230656315 at 1.62834213882645 rad/s (issue 10: 3.4926674 before).
@@ -949,15 +949,15 @@ fn r10_zoh_matches_exact_references() {
     let d = c2d(&g, 0.1, Method::Zoh).unwrap();
     let num_ref = [
         0.0,
-        0.000_309_306_140_529_343_307_01,
-        0.001_148_041_040_457_205_534_5,
-        0.000_266_221_707_711_432_058_84,
+        0.000_309_306_140_529_343_3,
+        0.001_148_041_040_457_205_5,
+        0.000_266_221_707_711_432_07,
     ];
     let den_ref = [
         1.0,
-        -2.714_512_254_107_878_719_5,
-        2.456_192_259_233_945_576,
-        -0.740_818_220_681_717_866_07,
+        -2.714_512_254_107_878_8,
+        2.456_192_259_233_945_6,
+        -0.740_818_220_681_717_9,
     ];
     for (a, b) in d.num().iter().zip(num_ref) {
         assert!((a - b).abs() <= 1e-13 * b.abs(), "num {a} vs {b}");
@@ -990,17 +990,17 @@ fn r10_zoh_matches_exact_references() {
     let d = c2d(&g, 1e-3, Method::Zoh).unwrap();
     let num_ref = [
         0.0,
-        2.041_266_739_868_575_445_2e-9,
-        2.199_771_875_357_577_451_5e-8,
-        2.155_767_583_301_505_619_2e-8,
-        1.921_231_530_144_494_749_3e-9,
+        2.041_266_739_868_575_4e-9,
+        2.199_771_875_357_577_4e-8,
+        2.155_767_583_301_505_7e-8,
+        1.921_231_530_144_494_8e-9,
     ];
     let den_ref = [
         1.0,
-        -3.894_328_586_424_318_967_4,
-        5.692_599_813_932_452_484_3,
-        -3.702_204_250_890_419_034_9,
-        0.903_933_032_885_864_089_25,
+        -3.894_328_586_424_319,
+        5.692_599_813_932_452_5,
+        -3.702_204_250_890_419,
+        0.903_933_032_885_864_1,
     ];
     assert_eq!(d.num()[0], 0.0);
     for (a, b) in d.num().iter().zip(num_ref).skip(1) {

@@ -58,9 +58,8 @@ pub fn trace_plot(trace: &Trace, title: &str) -> StackedTimePlot {
         .collect();
     // Under the input reading the regulated output is the aircraft's own
     // pitch angle (the disturbances act at the plant input).
-    let mut theta = vec![
-        series("reference", trace, deg(&trace.reference_rad)).with_style(LineStyle::Dashed),
-    ];
+    let mut theta =
+        vec![series("reference", trace, deg(&trace.reference_rad)).with_style(LineStyle::Dashed)];
     match trace.disturbance {
         DisturbanceReading::Sensor => {
             theta.push(series("theta (aircraft)", trace, deg(&trace.theta_rad)));

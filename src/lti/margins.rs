@@ -411,7 +411,8 @@ fn polish_peak(mag: &impl Fn(f64) -> f64, x: f64) -> f64 {
             break;
         }
         let x2 = x1 - g1 * (x1 - x0) / (g1 - g0);
-        if !((x2 - x).abs() <= 1e-5) {
+        // (also catches a NaN step)
+        if (x2 - x).abs() > 1e-5 || x2.is_nan() {
             return x;
         }
         (x0, g0) = (x1, g1);
