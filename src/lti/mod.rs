@@ -38,6 +38,8 @@
 //!   [`steady_state_error`].
 //! - `discrete.rs`: [`c2d`] with [`Method`] (ZOH, Tustin with pre-warp),
 //!   [`DiscreteTransferFunction`], [`DifferenceEquation`].
+//! - `compensated.rs` (crate-private): double-double Horner and sums, for
+//!   discrete frequency responses and DC gains near `z = 1`.
 //!
 //! ## Example: margins and a closed loop with the delay inside it
 //! ```
@@ -67,6 +69,11 @@
 //!   Systems*, 3rd ed., 1998 (ZOH, fractional delay, Tustin pre-warp).
 //! - C. F. Van Loan, "Computing integrals involving the matrix exponential",
 //!   IEEE TAC 23(3), 1978.
+//! - J. H. Wilkinson, *Rounding Errors in Algebraic Processes*, 1963, and
+//!   Z. Zeng, "Computing multiple roots of inexact polynomials", Math. Comp.
+//!   74, 2005 (clusters of roots).
+//! - T. J. Dekker, Numer. Math. 18, 1971; S. Graillat, Ph. Langlois and
+//!   N. Louvet, "Compensated Horner scheme", 2005.
 //! - python-control `stability_margins` and `step_info` (definitions only).
 
 mod compensated;
