@@ -273,3 +273,226 @@ fn loop_break_sides_are_recorded() {
     // The loop answers the injection: the command is not zero.
     assert!(tr.max_abs_command_norm() > 1e-3);
 }
+
+// ------------------------------------------------------------- issue 10 ---
+
+/// The paper's scenario with the input-equivalent reading of eta and rho.
+fn paper_input() -> Scenario {
+    Scenario {
+        disturbance: imcpitch::flight::DisturbanceReading::Input,
+        ..ScenarioKind::Paper.scenario()
+    }
+}
+
+#[test]
+fn r10_input_disturbances_are_the_paper_ones_on_q_d_open_loop() {
+    // On Q_d without a controller the input equivalents do what the paper's
+    // output disturbances do to the output, in steady state: eta / Q_d(0)
+    // gives the pitch rate eta, and rho's pulse of area rho / Q_d(0) turns
+    // the pitch angle by exactly rho (final-value theorem).
+    use imcpitch::flight::{InputDisturbance, Measurement, StepDisturbance};
+    let qd = identified_qd().unwrap();
+    let g0 = qd.dc_gain();
+    let dt = 1e-3;
+    let steady = |sc: &Scenario| -> Measurement {
+        let d = InputDisturbance::new(sc, g0).unwrap();
+        let mut p = LinearPlant::new(&qd, 0.0632, dt).unwrap();
+        p.reset(&Default::default()).unwrap();
+        for k in 0..8000 {
+            p.step(d.value(k as f64 * dt)).unwrap();
+        }
+        p.measure()
+    };
+    let only_eta = Scenario {
+        rho: None,
+        ..paper_input()
+    };
+    let m = steady(&only_eta);
+    assert!((m.q_rad_s + 0.05).abs() < 1e-6, "q {}", m.q_rad_s);
+    let only_rho = Scenario {
+        eta: None,
+        ..paper_input()
+    };
+    let m = steady(&only_rho);
+    let rho = -0.2 * FRAC_PI_6;
+    assert!(
+        (m.theta_rad - rho).abs() < 1e-6,
+        "theta {} vs {rho}",
+        m.theta_rad
+    );
+    assert!(m.q_rad_s.abs() < 1e-6);
+    // The pulse is RHO_PULSE_S long, at the scenario's onset.
+    let d = InputDisturbance::new(&only_rho, g0).unwrap();
+    let StepDisturbance { t_s, amplitude } = only_rho.rho.unwrap();
+    assert_eq!(d.value(t_s - 1e-9), 0.0);
+    let a = amplitude / (g0 * imcpitch::flight::RHO_PULSE_S);
+    assert!((d.value(t_s) - a).abs() < 1e-15);
+    assert_eq!(d.value(t_s + imcpitch::flight::RHO_PULSE_S), 0.0);
+}
+
+#[test]
+fn r10_input_reading_the_aircraft_itself_rejects_the_disturbances() {
+    // Issue 10: under the sensor reading the real aircraft pitches up at
+    // 0.05 rad/s for good while the regulated output looks rejected. Under
+    // the input reading the airframe feels the moments and IMC-i brings the
+    // aircraft's own pitch angle back to the reference.
+    let mut plant = held_plant();
+    let sensor = ScenarioKind::Paper.scenario();
+    let tr_s = flown(&mut plant, Scheme::ImcI, &sensor);
+    let tr_i = flown(&mut plant, Scheme::ImcI, &paper_input());
+    assert_eq!(
+        tr_i.disturbance,
+        imcpitch::flight::DisturbanceReading::Input
+    );
+    let last = |v: &[f64]| *v.last().unwrap();
+    // Sensor reading: the aircraft ends about int eta + rho = 0.43 rad above
+    // the reference (the loop holds theta + int eta + rho on it).
+    let off_s = last(&tr_s.theta_rad) - FRAC_PI_6;
+    assert!(off_s > 0.3, "sensor reading: aircraft offset {off_s}");
+    // Input reading: the aircraft itself is back inside the 2 % band, and
+    // what the loop regulates is the aircraft's pitch angle.
+    let off_i = last(&tr_i.theta_rad) - FRAC_PI_6;
+    assert!(
+        off_i.abs() < 0.02 * FRAC_PI_6,
+        "input reading: offset {off_i}"
+    );
+    assert_eq!(tr_i.theta_out_rad, tr_i.theta_rad);
+    let m = flight_metrics(&tr_i, &paper_input()).unwrap();
+    assert!(m.table2.unwrap().rejects_disturbances, "{m:?}");
+    // The plant input carries eta / Q_d(0) after 3.5 s (and no pulse at 6 s).
+    let g0 = identified_qd().unwrap().dc_gain();
+    let k = tr_i.t_s.iter().position(|&t| t >= 6.0).unwrap();
+    let d = tr_i.elevon_plant_norm[k] - tr_i.elevon_cmd_norm[k];
+    assert!((d + 0.05 / g0).abs() < 1e-12, "{d}");
+}
+
+/// A plant that hides its command-path lag from the flight loop: the
+/// autopilot then limits its command only, as before issue 10.
+struct LagHidden(JsbsimPlant);
+
+impl Plant for LagHidden {
+    fn name(&self) -> &str {
+        self.0.name()
+    }
+    fn dt_s(&self) -> f64 {
+        self.0.dt_s()
+    }
+    fn reset(
+        &mut self,
+        a: &imcpitch::flight::Atmosphere,
+    ) -> Result<imcpitch::flight::PlantTrim, imcpitch::flight::FlightError> {
+        self.0.reset(a)
+    }
+    fn step(&mut self, u: f64) -> Result<(), imcpitch::flight::FlightError> {
+        self.0.step(u)
+    }
+    fn measure(&self) -> imcpitch::flight::Measurement {
+        self.0.measure()
+    }
+    fn envelope(&self) -> imcpitch::flight::EnvelopeLimits {
+        self.0.envelope()
+    }
+}
+
+#[test]
+fn r10_surface_limit_behind_the_physical_lag() {
+    // Issue 10: on the physical hypothesis the all-pass sits between the
+    // autopilot's limit and the surface; a reversal swings its output up to
+    // 3 times the input's, so a limit on the command let the surface go
+    // beyond it unseen (and the aircraft's FCS clip it at +-1 without the
+    // anti-windup knowing). On this wing the schemes stall before the
+    // elevon reaches +-1, so the test flies an autopilot whose elevon
+    // travel is limited to +-0.35 (absolute): IMC-s on a 0.3 rad doublet
+    // (commands up to 0.66 unlimited) reverses against that limit.
+    use imcpitch::autopilot::ActuatorConfig;
+    use imcpitch::flight::Reference;
+    use imcpitch::lti::DiscreteBlock;
+    const LIMIT: f64 = 0.35;
+    let cfg = JsbsimConfig {
+        hypothesis: PlantHypothesis::Physical,
+        throttle: ThrottleMode::airspeed_hold(),
+        ..JsbsimConfig::default()
+    };
+    let sc = Scenario {
+        reference: Reference::Doublet {
+            amplitude_rad: 0.3,
+            t_s: 0.5,
+            half_period_s: 1.0,
+        },
+        ..ScenarioKind::Doublet.scenario()
+    };
+    let limited_autopilot = || {
+        let d = design_scheme(
+            Scheme::ImcS,
+            &identified_qd().unwrap(),
+            &DesignParameters::default(),
+        )
+        .unwrap();
+        let ap = AutopilotConfig {
+            actuator: ActuatorConfig {
+                limit_norm: LIMIT,
+                ..ActuatorConfig::default()
+            },
+            ..AutopilotConfig::default()
+        };
+        Autopilot::new(&d, &ap).unwrap()
+    };
+    // The surface's largest excursion and the largest difference between
+    // the surface and the applied commands sent through the command path
+    // (delay + lag, simulated here independently of the plant).
+    let lag = imcpitch::aircraft::command_path_lag(PlantHypothesis::Physical)
+        .unwrap()
+        .unwrap()
+        .with_delay(cfg.delay_s)
+        .unwrap();
+    let check = |tr: &Trace| -> (f64, f64) {
+        let trim = tr.trim.unwrap().elevon_norm;
+        let ratio = (tr.ts_s / tr.dt_s).round() as usize;
+        let mut path = DiscreteBlock::new(&lag, tr.dt_s).unwrap();
+        let (mut peak, mut worst): (f64, f64) = (0.0, 0.0);
+        for k in 0..tr.len() {
+            // deflection[k] is measured after k ticks of held commands.
+            let predicted = path.output(tr.elevon_cmd_norm[k]);
+            worst = worst.max((tr.elevon_deflection_norm[k] - predicted).abs());
+            peak = peak.max((trim + tr.elevon_deflection_norm[k]).abs());
+            for _ in 0..ratio {
+                path.step(tr.elevon_cmd_norm[k]);
+            }
+        }
+        (peak, worst)
+    };
+    let mut plant = JsbsimPlant::new(&cfg).unwrap();
+    let tr = fly(&mut plant, &mut limited_autopilot(), &sc).unwrap();
+    assert!(tr.completed(), "{:?}", tr.failure);
+    assert!(
+        tr.saturation_time_s() > 0.0,
+        "the doublet must reach the limit"
+    );
+    let (peak, worst) = check(&tr);
+    println!(
+        "surface limit behind the lag: peak |surface| {peak}, path mismatch {worst}, limited {} s",
+        tr.saturation_time_s()
+    );
+    // The plant's delay line averages the fractional sample where the block
+    // here shifts it exactly: a few 1e-3 at the reversals.
+    assert!(
+        worst < 0.01,
+        "surface vs the applied commands through the path: {worst}"
+    );
+    assert!(
+        peak < LIMIT + 0.01,
+        "the surface went to {peak}, beyond the {LIMIT} limit"
+    );
+    assert!(
+        peak > LIMIT - 0.01,
+        "the surface must reach the limit: {peak}"
+    );
+    assert_eq!(tr.surface_overrun_norm, 0.0);
+    // The same flight with the lag hidden from the limiter (the code before
+    // issue 10): the surface overshoots the limit the autopilot believes in.
+    let mut hidden = LagHidden(JsbsimPlant::new(&cfg).unwrap());
+    let tr_old = fly(&mut hidden, &mut limited_autopilot(), &sc).unwrap();
+    let (peak_old, _) = check(&tr_old);
+    println!("command-only limit: peak |surface| {peak_old}");
+    assert!(peak_old > LIMIT + 0.05, "{peak_old}");
+}

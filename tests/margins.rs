@@ -41,7 +41,13 @@ fn exact(sl: &SampledLoop, spec: &MarginSpec) -> Prediction {
     let (m, ex) = sampled_margins(sl, spec).unwrap();
     Prediction {
         margins: m,
-        disk: disk_margin(sl, spec.disk_skew, 0.02, 0.999 * std::f64::consts::PI / sl.ts_s()).ok(),
+        disk: disk_margin(
+            sl,
+            spec.disk_skew,
+            0.02,
+            0.999 * std::f64::consts::PI / sl.ts_s(),
+        )
+        .ok(),
         omegas: CriticalOmegas {
             nominal: ex.nominal.oscillatory_omega_rad_s,
             gm_up: ex.gm_up_omega_rad_s,

@@ -167,7 +167,10 @@ pub fn fit_modes(
         let improves = best
             .as_ref()
             .is_none_or(|b| c.residual_rel < 0.9 * b.residual_rel);
-        if best.as_ref().is_none_or(|b| c.residual_rel < b.residual_rel) {
+        if best
+            .as_ref()
+            .is_none_or(|b| c.residual_rel < b.residual_rel)
+        {
             best = Some(c.clone());
         }
         stale = if improves { 0 } else { stale + 1 };
@@ -255,7 +258,9 @@ fn candidate(
     let q = v.rows(1, l).into_owned();
     let phi = p.svd(true, true).solve(&q, 1e-14).ok()?;
     let z: Vec<Complex64> = phi.complex_eigenvalues().iter().copied().collect();
-    if z.iter().any(|zi| !(zi.re.is_finite() && zi.im.is_finite()) || zi.norm() == 0.0) {
+    if z.iter()
+        .any(|zi| !(zi.re.is_finite() && zi.im.is_finite()) || zi.norm() == 0.0)
+    {
         return None;
     }
     // Amplitudes: least squares on the Vandermonde columns (each scaled to
@@ -285,7 +290,11 @@ fn candidate(
             amp0[i] = amp0[i].max(h[(i, 0)].norm() / norms[i]);
         }
     }
-    let residual_rel = if tot2 > 0.0 { (res2 / tot2).sqrt() } else { 0.0 };
+    let residual_rel = if tot2 > 0.0 {
+        (res2 / tot2).sqrt()
+    } else {
+        0.0
+    };
     residual_rel.is_finite().then_some(Candidate {
         z,
         amp0,
@@ -314,7 +323,9 @@ pub fn fit_amplitudes(
         });
     }
     if channels.iter().any(|c| c.iter().any(|v| !v.is_finite()))
-        || poles.iter().any(|p| !(p.re.is_finite() && p.im.is_finite()))
+        || poles
+            .iter()
+            .any(|p| !(p.re.is_finite() && p.im.is_finite()))
     {
         return Err(LtiError::BadData {
             what: "fit_amplitudes",

@@ -42,7 +42,13 @@ impl Multisine {
     /// `points` log-spaced frequencies over `[wc / span, wc span]`, each
     /// sine of amplitude `total_amplitude / points` (so the sum never
     /// exceeds it), the window `cycles` periods of the lowest frequency.
-    pub fn around(wc_rad_s: f64, span: f64, points: usize, total_amplitude: f64, cycles: f64) -> Self {
+    pub fn around(
+        wc_rad_s: f64,
+        span: f64,
+        points: usize,
+        total_amplitude: f64,
+        cycles: f64,
+    ) -> Self {
         let n = points.max(2);
         let (a, b) = ((wc_rad_s / span).ln(), (wc_rad_s * span).ln());
         let omegas_rad_s: Vec<f64> = (0..n)
@@ -106,7 +112,11 @@ pub fn estimate_loop(trace: &Trace, ms: &Multisine) -> Option<Vec<(f64, Complex6
     for &w in &ms.omegas_rad_s {
         for target in [Complex64::new(0.0, w), Complex64::new(0.0, -w)] {
             if let Some(k) = (0..poles.len())
-                .min_by(|&x, &y| (poles[x] - target).norm().total_cmp(&(poles[y] - target).norm()))
+                .min_by(|&x, &y| {
+                    (poles[x] - target)
+                        .norm()
+                        .total_cmp(&(poles[y] - target).norm())
+                })
                 .filter(|&k| (poles[k] - target).norm() < 0.1 * w)
             {
                 poles.remove(k);

@@ -480,7 +480,11 @@ fn disk_bound(skew: f64) -> f64 {
 fn set_disk(m: &mut Margins, alpha: f64, skew: f64) {
     let (lo, up, pm) = disk_gain_phase(alpha, skew);
     m.disk_alpha = alpha;
-    m.disk_gm_up_db = if up.is_finite() { db(up) } else { f64::INFINITY };
+    m.disk_gm_up_db = if up.is_finite() {
+        db(up)
+    } else {
+        f64::INFINITY
+    };
     m.disk_gm_low_db = if lo > 0.0 { db(lo) } else { f64::NEG_INFINITY };
     m.disk_pm_deg = pm;
 }

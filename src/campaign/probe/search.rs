@@ -120,7 +120,7 @@ pub fn bisect<E>(
 /// Confirmation around a prediction (see the module docs): `x0` the
 /// predicted boundary, `delta` the half-width of the first pair, `tol` the
 /// step below which the interpolation is accepted, `max_probes` the budget.
-/// A bracket no wider than the first pair (`2 delta`) is accepted at once:
+/// When the first pair straddles the boundary it is accepted at once:
 /// the rate is smooth, and the interpolation's error is second order in the
 /// bracket. `x` must move from `stable_at` towards `hard` (either
 /// direction). The boundary's frequency is the followed mode's,
@@ -164,7 +164,9 @@ pub fn confirm<E>(
     let (mut ra, mut wa) = eval(ya, &mut n)?;
     let (mut rb, mut wb) = eval(yb, &mut n)?;
     // Walk until the rates straddle zero: (ya stable, yb unstable).
+    let mut walked = false;
     while !(ra <= 0.0 && rb > 0.0) {
+        walked = true;
         if n >= max_probes {
             return Ok(None);
         }
@@ -211,7 +213,9 @@ pub fn confirm<E>(
     let (mut fa, mut fb) = (ra, rb);
     let mut y = interp(ya, fa, yb, fb);
     let mut side = 0i8;
-    let accept = 2.0 * d * (1.0 + 1e-9);
+    // The first pair is accepted as it is; a bracket found by walking is
+    // refined.
+    let accept = if walked { tol } else { 2.0 * d * (1.0 + 1e-9) };
     while n < max_probes && (yb - ya) > tol.max(accept) {
         let (r, w) = eval(y, &mut n)?;
         let prev = y;
@@ -275,23 +279,33 @@ mod tests {
 
     #[test]
     fn confirm_finds_the_zero_in_a_few_probes() {
-        for (x0, xs) in [(0.7, 0.72), (0.7, 0.5), (0.7, 1.1), (0.2, 0.21)] {
+        // (x0, x*): within the first pair (accepted at once: interpolation
+        // error second order, (b/a) (2 delta)^2 for rate a e + b e^2), or
+        // far off (the pair walks, the bracket is refined to the tolerance).
+        let delta = 0.02;
+        let first_pair = 0.3 / 0.8 * (2.0 * delta) * (2.0 * delta);
+        for (x0, xs, tol, max_n) in [
+            (0.7, 0.712, first_pair, 2),
+            (0.2, 0.21, first_pair, 2),
+            (0.7, 0.5, 1e-5, 10),
+            (0.7, 1.1, 1e-5, 10),
+        ] {
             let mut n = 0;
             let mut f = smooth(xs);
             let mut p = |x: f64| {
                 n += 1;
                 f(x)
             };
-            let b = confirm(0.0, 2.0, x0, 0.02, 1e-5, 12, &mut p)
+            let b = confirm(0.0, 2.0, x0, delta, 1e-6, 12, &mut p)
                 .unwrap()
                 .unwrap();
-            assert!((b.x - xs).abs() < 1e-5, "x0 {x0} xs {xs}: {}", b.x);
-            assert!(n <= 8, "x0 {x0} xs {xs}: {n} probes");
+            assert!((b.x - xs).abs() < tol, "x0 {x0} xs {xs}: {}", b.x);
+            assert!(n <= max_n, "x0 {x0} xs {xs}: {n} probes");
         }
-        // Downward (a gain reduction in ln k).
+        // Downward (a gain reduction in ln k), refined after a walk.
         let mut f = smooth(0.4);
         let mut g = |x: f64| f(-x);
-        let b = confirm(0.0, -1.5, -0.35, 0.02, 1e-5, 12, &mut g)
+        let b = confirm(0.0, -1.5, -0.3, 0.02, 1e-6, 12, &mut g)
             .unwrap()
             .unwrap();
         assert!((b.x + 0.4).abs() < 1e-5, "{}", b.x);
