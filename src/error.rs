@@ -1,6 +1,6 @@
 //! The crate's top-level error: one variant per module error.
 
-use crate::{aircraft, autopilot, campaign, design, fdm, flight, lti, report};
+use crate::{aircraft, autopilot, campaign, design, fdm, flight, lti, report, vehicle};
 
 /// Any error of the library, carrying the module error it came from.
 #[derive(Debug, thiserror::Error)]
@@ -30,6 +30,9 @@ pub enum Error {
     /// From a report writer.
     #[error(transparent)]
     Report(#[from] report::ReportError),
+    /// From a vehicle file or what follows from it.
+    #[error(transparent)]
+    Vehicle(#[from] vehicle::VehicleError),
 }
 
 #[cfg(test)]

@@ -17,6 +17,10 @@
 //! 6. [`campaign`]: Monte Carlo robustness campaigns on rayon.
 //! 7. [`report`]: CSV, JSON, Markdown and SVG writers (they never compute).
 //!
+//! The input of it all is a [`vehicle`]: an identified pitch-rate model and
+//! where it was identified (the paper's is `vehicles/zolotas2023.toml`,
+//! embedded); the tuning and the matched aircraft follow from it by rules.
+//!
 //! Units: SI and radians everywhere in the public API. JSBSim's feet and slugs
 //! are converted inside [`fdm`] and nowhere else.
 //!
@@ -42,5 +46,6 @@ pub mod fdm;
 pub mod flight;
 pub mod lti;
 pub mod report;
+pub mod vehicle;
 
 pub use error::Error;

@@ -17,6 +17,34 @@ pub enum AircraftError {
         /// The valid names, comma separated.
         valid: &'static str,
     },
+    /// The model asks for an airframe no flying wing can be.
+    #[error("no plausible {hypothesis} airframe matches the model: {reason}")]
+    Implausible {
+        /// The hypothesis (`identified` or `physical`).
+        hypothesis: &'static str,
+        /// Why, in the model's terms, and what to change.
+        reason: String,
+    },
+    /// The refined airframe misses the match tolerances.
+    #[error("no {hypothesis} airframe matches the model within {tolerance}: {reason}")]
+    NoMatch {
+        /// The hypothesis.
+        hypothesis: &'static str,
+        /// The tolerances, in words.
+        tolerance: &'static str,
+        /// The worst errors left.
+        reason: String,
+    },
+    /// An aircraft folder is missing.
+    #[error("no aircraft {model:?} in {dir}: {hint}")]
+    Missing {
+        /// Model name.
+        model: String,
+        /// The aircraft directory searched.
+        dir: PathBuf,
+        /// The ways to give a folder.
+        hint: String,
+    },
     /// A trim speed outside the flight envelope.
     #[error("speed {speed_m_s} m/s is outside the flight envelope {min_m_s}..={max_m_s} m/s")]
     OutsideEnvelope {

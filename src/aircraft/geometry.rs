@@ -53,6 +53,11 @@ impl Default for Planform {
 }
 
 impl Planform {
+    /// Length from the root leading edge to the tip trailing edge, m:
+    /// `b/2 tan(sweep) + ct` ([Paper, sec. 3]: 0.45 m).
+    pub fn length_m(&self) -> f64 {
+        0.5 * self.span_m * self.sweep_le_rad.tan() + self.tip_chord_m
+    }
     /// Taper ratio `ct/cr`.
     pub fn taper(&self) -> f64 {
         self.tip_chord_m / self.root_chord_m

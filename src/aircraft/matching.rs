@@ -324,10 +324,10 @@ pub fn derive_airframe(
         )));
     }
     let cm_q = m_q * iyy / (qbar * s * c * c / (2.0 * v));
-    let sign = match hypothesis {
-        PlantHypothesis::Identified => 1.0,
-        PlantHypothesis::Physical => -1.0,
-    };
+    // Trailing edge down pitches the nose down (Cm_de < 0): the command
+    // sense follows the sign of Md (the paper's identified Md < 0: +1, TE
+    // down; its physical mirror Md > 0: -1, TE up, the usual "pull").
+    let sign = if m_delta < 0.0 { 1.0 } else { -1.0 };
     // Per unit command, then per rad of trailing-edge-down deflection.
     let cm_d_cmd = m_delta * iyy / (qbar * s * c);
     let cl_d_cmd = -z_delta * m * v / (qbar * s);
@@ -378,6 +378,116 @@ pub fn derive_airframe(
         },
         alpha_trim_rad,
     })
+}
+
+/// Largest elevon lift slope accepted, per unit of the wing's `CL_alpha`
+/// (per rad of deflection). An all-moving wing has exactly `CL_alpha`; the
+/// paper's identified hypothesis already needs 1.23 (see the match report),
+/// so the bound admits it with room and refuses what no surface gives.
+pub const MAX_ELEVON_LIFT_PER_CL_ALPHA: f64 = 1.5;
+/// Pitch radius of gyration accepted, as a fraction of the wing's length
+/// (root leading edge to tip trailing edge): from mass packed within a tenth
+/// of the length of the CG to mass spread beyond the wing. The paper's wing
+/// has 0.26.
+pub const RADIUS_OF_GYRATION_PER_LENGTH: (f64, f64) = (0.1, 1.0);
+/// Margin kept below the stall angle at trim, rad.
+pub const TRIM_STALL_MARGIN_RAD: f64 = 0.035;
+
+/// Checks that a derived airframe is one a flying wing can be: an inertia
+/// the wing can carry, an elevon lift a surface can give, the elevon's lift
+/// behind the CG, trim below the stall. Each refusal says why in the
+/// model's terms (short period, zero) and what to change.
+///
+/// # Errors
+/// [`AircraftError::Implausible`] with the reason.
+pub fn check_plausible(a: &Airframe, target: &ShortPeriodTarget) -> Result<(), AircraftError> {
+    let h = a.hypothesis;
+    let fail = |reason: String| AircraftError::Implausible {
+        hypothesis: h.name(),
+        reason,
+    };
+    let p = &a.planform;
+    let length = p.length_m();
+    let k = a.pitch_radius_of_gyration_m();
+    let (kmin, kmax) = RADIUS_OF_GYRATION_PER_LENGTH;
+    if k < kmin * length {
+        return Err(fail(format!(
+            "the short period ({:.3} rad/s) is too fast for the inertia of this wing: it needs a pitch \
+             radius of gyration of {k:.4} m, under {kmin} of the {length:.3} m wing length (Iyy grows with \
+             the static margin: raise [airframe] static_margin, or fly a smaller wing)",
+            target.omega_rad_s()
+        )));
+    }
+    if k > kmax * length {
+        return Err(fail(format!(
+            "the short period ({:.3} rad/s) is too slow for this wing: it needs a pitch radius of \
+             gyration of {k:.3} m, beyond the {length:.3} m wing length (lower [airframe] \
+             static_margin, or fly a larger wing)",
+            target.omega_rad_s()
+        )));
+    }
+    let arm = a.elevon_arm_chords();
+    if !(arm.is_finite() && arm > 0.0) {
+        return Err(fail(format!(
+            "the zero at {:+.3} rad/s is unreachable with a trailing-edge elevon: it needs the \
+             elevon's lift to act {:.3} MAC ahead of the CG (a left-half-plane zero must be slower \
+             than |Za| = {:.3} rad/s)",
+            target.zero_rad_s() * if h == PlantHypothesis::Physical { -1.0 } else { 1.0 },
+            -arm,
+            a.derivatives.z_alpha.abs()
+        )));
+    }
+    let lift = a.aero.cl_de.abs() / a.aero.cl_alpha;
+    if lift > MAX_ELEVON_LIFT_PER_CL_ALPHA {
+        return Err(fail(format!(
+            "the zero at {:+.3} rad/s is unreachable with bounded elevon lift: it needs an elevon \
+             lift slope of {:.2} per rad, {lift:.2} times the wing's CL_alpha (at most \
+             {MAX_ELEVON_LIFT_PER_CL_ALPHA} accepted; an all-moving wing has 1)",
+            target.zero_rad_s() * if h == PlantHypothesis::Physical { -1.0 } else { 1.0 },
+            a.aero.cl_de.abs()
+        )));
+    }
+    if a.alpha_trim_rad > a.aero.alpha_stall_rad - TRIM_STALL_MARGIN_RAD {
+        return Err(fail(format!(
+            "trim at {} m/s needs alpha {:.2} deg, within 2 deg of the {:.0} deg stall (raise \
+             speed_m_s or lower mass_kg)",
+            a.choices.trim_speed_m_s,
+            a.alpha_trim_rad.to_degrees(),
+            a.aero.alpha_stall_rad.to_degrees()
+        )));
+    }
+    Ok(())
+}
+
+/// The static margin that gives the derivation a pitch inertia `iyy_kg_m2`:
+/// `Ma` does not depend on the static margin (`Za` from the planform,
+/// `Mq = -a1 - Za`, `Ma = Za Mq - a0`), so `Iyy = Cm_a qbar S c / Ma`
+/// inverts to
+///
+/// # Formula
+/// ```text
+/// SM = -Cm_a / CL_a = -Ma Iyy / (qbar S c CL_a)
+/// ```
+///
+/// # Errors
+/// From [`derive_airframe`] (run once with the given choices to get `Ma`);
+/// [`AircraftError::Invalid`] for a non-positive or non-finite inertia.
+pub fn static_margin_for_iyy(
+    target: &ShortPeriodTarget,
+    planform: &Planform,
+    choices: &MatchChoices,
+    iyy_kg_m2: f64,
+) -> Result<f64, AircraftError> {
+    if !(iyy_kg_m2.is_finite() && iyy_kg_m2 > 0.0) {
+        return Err(AircraftError::Invalid(format!(
+            "iyy_kg_m2 = {iyy_kg_m2} must be finite and > 0"
+        )));
+    }
+    let a = derive_airframe(target, PlantHypothesis::Identified, planform, choices)?;
+    let rho = isa_density_kg_m3(choices.altitude_m);
+    let qbar = 0.5 * rho * choices.trim_speed_m_s * choices.trim_speed_m_s;
+    Ok(-a.derivatives.m_alpha * iyy_kg_m2
+        / (qbar * planform.area_m2() * planform.mac_m() * planform.lift_slope_per_rad()))
 }
 
 #[cfg(test)]

@@ -21,6 +21,11 @@
 //!   dispersions as a dispersed copy of the aircraft files ([`dispersion`]).
 //! - [`matching`]: the derivation of the coefficients; [`refine`]: its
 //!   correction on the full linearisation; [`xml`]: the file writer.
+//! - [`matched`]: the whole match for any model ([`matched::MatchSpec`] ->
+//!   [`matched::match_aircraft`] -> [`matched::MatchReport`]) and the
+//!   envelope sweep ([`matched::envelope_sweep`]); [`store`]: where aircraft
+//!   folders live (the paper's embedded pair, the content-keyed cache of
+//!   matched aircraft).
 //! - [`NOMINAL_SPEED_M_S`], [`ENVELOPE_M_S`], [`check_speed`].
 //!
 //! # Nominal trim speed: 18 m/s
@@ -52,8 +57,10 @@ pub mod dispersion;
 mod error;
 pub mod geometry;
 mod linear;
+pub mod matched;
 pub mod matching;
 pub mod refine;
+pub mod store;
 mod trim;
 pub mod xml;
 
@@ -140,22 +147,49 @@ impl FromStr for PlantHypothesis {
     }
 }
 
-/// The directory JSBSim is rooted at: it holds `aircraft/<model>/`. The
-/// `IMCPITCH_AIRCRAFT_ROOT` environment variable overrides the default, the
-/// crate's own directory (absolute, from `CARGO_MANIFEST_DIR` at build time).
+/// The ways to give an aircraft folder, for the messages of a missing one.
+pub const ROOT_HINT: &str = "give a folder that holds aircraft/<model>/ with \
+    IMCPITCH_AIRCRAFT_ROOT=DIR (or --root DIR where a command has it), or build a vehicle's \
+    aircraft with `imcpitch match-aircraft --vehicle FILE --out DIR`; the paper's two aircraft \
+    are embedded in the binary and are unpacked into the cache (IMCPITCH_CACHE_DIR) when the \
+    source folder is gone";
+
+/// The directory JSBSim is rooted at for the paper's two aircraft: it holds
+/// `aircraft/<model>/`. In order:
+/// 1. the `IMCPITCH_AIRCRAFT_ROOT` environment variable, when set;
+/// 2. the crate's own directory (`CARGO_MANIFEST_DIR` at build time), when
+///    its `aircraft/` is still there (a build in the source tree);
+/// 3. the copy embedded in the binary, unpacked once into the cache
+///    ([`store::paper_aircraft_root`]), so a moved or installed binary flies.
+///
+/// When even the cache cannot be written the source path is returned, and
+/// loading from it fails with [`AircraftError::Missing`] naming the ways to
+/// give a folder ([`ROOT_HINT`]).
 pub fn aircraft_root() -> PathBuf {
-    match std::env::var_os(ROOT_ENV) {
-        Some(p) if !p.is_empty() => PathBuf::from(p),
-        _ => PathBuf::from(env!("CARGO_MANIFEST_DIR")),
+    if let Some(p) = std::env::var_os(ROOT_ENV).filter(|p| !p.is_empty()) {
+        return PathBuf::from(p);
     }
+    let source = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    if store::holds_paper_aircraft(&source) {
+        return source;
+    }
+    store::paper_aircraft_root().unwrap_or(source)
 }
 
-/// Checks that a speed lies in [`ENVELOPE_M_S`].
+/// Checks that a speed lies in the paper's envelope, [`ENVELOPE_M_S`].
 ///
 /// # Errors
 /// [`AircraftError::OutsideEnvelope`] naming the speed and the envelope.
 pub fn check_speed(speed_m_s: f64) -> Result<(), AircraftError> {
-    let (lo, hi) = ENVELOPE_M_S;
+    check_speed_in(speed_m_s, ENVELOPE_M_S)
+}
+
+/// Checks that a speed lies in an envelope `(lo, hi)`, m/s (inclusive).
+///
+/// # Errors
+/// [`AircraftError::OutsideEnvelope`] naming the speed and the envelope.
+pub fn check_speed_in(speed_m_s: f64, envelope_m_s: (f64, f64)) -> Result<(), AircraftError> {
+    let (lo, hi) = envelope_m_s;
     if speed_m_s.is_finite() && (lo..=hi).contains(&speed_m_s) {
         Ok(())
     } else {
@@ -206,6 +240,14 @@ pub fn load_with_paths(
         )));
     }
     let model = hypothesis.model_name();
+    let dir = paths.root.join(&paths.aircraft);
+    if !dir.join(model).join(format!("{model}.xml")).is_file() {
+        return Err(AircraftError::Missing {
+            model: model.to_owned(),
+            dir,
+            hint: ROOT_HINT.to_owned(),
+        });
+    }
     let wrap = |source| AircraftError::Load {
         model: model.to_owned(),
         dir: paths.root.join(&paths.aircraft),
@@ -234,16 +276,49 @@ pub fn load_with_paths(
 pub fn command_path_lag(
     hypothesis: PlantHypothesis,
 ) -> Result<Option<TransferFunction>, AircraftError> {
+    command_path_lag_for(&identified_target()?, hypothesis)
+}
+
+/// [`command_path_lag`] for any target: the all-pass of the physical
+/// hypothesis takes `a` from the target's own zero.
+///
+/// # Errors
+/// [`AircraftError::Invalid`] for a physical hypothesis of a target whose
+/// zero is not in the right half-plane (there is no lag to explain);
+/// toolbox errors.
+pub fn command_path_lag_for(
+    target: &matching::ShortPeriodTarget,
+    hypothesis: PlantHypothesis,
+) -> Result<Option<TransferFunction>, AircraftError> {
     match hypothesis {
         PlantHypothesis::Identified => Ok(None),
         PlantHypothesis::Physical => {
-            let a = identified_target()?.zero_rad_s().abs();
+            let z = target.zero_rad_s();
+            if !(z.is_finite() && z > 0.0) {
+                return Err(AircraftError::Invalid(format!(
+                    "the physical hypothesis explains a right-half-plane zero by a command-path \
+                     lag; this model's zero is at {z} rad/s (one airframe, identified, carries it)"
+                )));
+            }
+            let a = z.abs();
             Ok(Some(TransferFunction::from_descending(
                 &[-1.0 / a, 1.0],
                 &[1.0 / a, 1.0],
                 0.0,
             )?))
         }
+    }
+}
+
+/// The hypotheses a target needs: both when its zero is in the right
+/// half-plane (the airframe has it, or a realistic airframe plus a lag);
+/// only [`PlantHypothesis::Identified`] when it is in the left half-plane
+/// (the airframe has it, and nothing is left to explain).
+pub fn hypotheses_for(target: &matching::ShortPeriodTarget) -> &'static [PlantHypothesis] {
+    if target.zero_rad_s() > 0.0 {
+        &PlantHypothesis::ALL
+    } else {
+        &PlantHypothesis::ALL[..1]
     }
 }
 

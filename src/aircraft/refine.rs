@@ -26,7 +26,10 @@ use serde::Serialize;
 
 use super::matching::{Airframe, ShortPeriodTarget};
 use super::trim::{trim_with, TrimOptions, TrimPoint};
-use super::{command_path_lag, linearize_pitch, load_from, xml, AircraftError, PitchModel};
+use super::{
+    command_path_lag_for, linearize_pitch, load_from, xml, AircraftError, PitchModel,
+    ENVELOPE_M_S,
+};
 use crate::lti::{logspace, TransferFunction};
 
 /// Band of the match ([Paper, sec. 3]: "the frequency range of interest is
@@ -54,6 +57,31 @@ pub struct BandError {
     pub phase_err_deg: f64,
 }
 
+/// What an airframe is matched to: the model (its delay is dropped: it
+/// belongs to the harness's command path), the band of the match and the
+/// envelope its trims are taken in.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RefineTarget {
+    /// The identified pitch-rate model (delay ignored).
+    pub model: TransferFunction,
+    /// Band of the match, rad/s.
+    pub band_rad_s: (f64, f64),
+    /// Speeds the trims may use, m/s.
+    pub envelope_m_s: (f64, f64),
+}
+
+impl RefineTarget {
+    /// The paper's target for `qd`: the band [`BAND_RAD_S`] and the
+    /// envelope [`ENVELOPE_M_S`].
+    pub fn paper(qd: &TransferFunction) -> Self {
+        Self {
+            model: qd.clone(),
+            band_rad_s: BAND_RAD_S,
+            envelope_m_s: ENVELOPE_M_S,
+        }
+    }
+}
+
 /// Band errors of `model` (times the hypothesis' lag) against `qd`'s
 /// rational part at `n` log-spaced frequencies of [`BAND_RAD_S`].
 ///
@@ -65,8 +93,22 @@ pub fn band_errors(
     qd: &TransferFunction,
     n: usize,
 ) -> Result<Vec<BandError>, AircraftError> {
+    band_errors_in(model, lag, qd, BAND_RAD_S, n)
+}
+
+/// [`band_errors`] over a given band `(w_lo, w_hi)`, rad/s.
+///
+/// # Errors
+/// Toolbox errors (a bad band).
+pub fn band_errors_in(
+    model: &TransferFunction,
+    lag: Option<&TransferFunction>,
+    qd: &TransferFunction,
+    band_rad_s: (f64, f64),
+    n: usize,
+) -> Result<Vec<BandError>, AircraftError> {
     let qd = qd.rational_part();
-    let w = logspace(BAND_RAD_S.0, BAND_RAD_S.1, n)?;
+    let w = logspace(band_rad_s.0, band_rad_s.1, n)?;
     Ok(w.iter()
         .map(|&w| {
             let s = Complex64::new(0.0, w);
@@ -137,18 +179,32 @@ pub fn evaluate(
     work_root: &Path,
     qd: &TransferFunction,
 ) -> Result<Evaluation, AircraftError> {
+    evaluate_in(airframe, work_root, &RefineTarget::paper(qd))
+}
+
+/// [`evaluate`] against any target (its band, its envelope, its zero's lag).
+///
+/// # Errors
+/// Write, load, trim and linearisation errors.
+pub fn evaluate_in(
+    airframe: &Airframe,
+    work_root: &Path,
+    target: &RefineTarget,
+) -> Result<Evaluation, AircraftError> {
+    let qd = &target.model;
     let h = airframe.hypothesis;
     xml::write_airframe(&work_root.join("aircraft"), h.model_name(), airframe)?;
     let mut fdm = load_from(work_root, h, super::DEFAULT_RATE_HZ)?;
     let opts = TrimOptions {
         try_jsbsim: false,
+        envelope_m_s: target.envelope_m_s,
         ..TrimOptions::default()
     };
     let trim = trim_with(&mut fdm, airframe.choices.trim_speed_m_s, 0.0, &opts)?;
     let model = linearize_pitch(&mut fdm)?;
-    let lag = command_path_lag(h)?;
-    let band = band_errors(&model.full, lag.as_ref(), qd, BAND_POINTS)?;
     let t = ShortPeriodTarget::from_tf(qd)?;
+    let lag = command_path_lag_for(&t, h)?;
+    let band = band_errors_in(&model.full, lag.as_ref(), qd, target.band_rad_s, BAND_POINTS)?;
     let p = target_pole(&t);
     let pole_err_rel = (model.short_period_poles[0] - p).norm() / p.norm();
     let z_air = match h {
@@ -220,7 +276,20 @@ pub fn refine(
     qd: &TransferFunction,
     iterations: usize,
 ) -> Result<Refinement, AircraftError> {
-    let t = ShortPeriodTarget::from_tf(qd)?;
+    refine_in(airframe, work_root, &RefineTarget::paper(qd), iterations)
+}
+
+/// [`refine`] against any target (see [`RefineTarget`]).
+///
+/// # Errors
+/// Any evaluation error.
+pub fn refine_in(
+    airframe: &Airframe,
+    work_root: &Path,
+    target: &RefineTarget,
+    iterations: usize,
+) -> Result<Refinement, AircraftError> {
+    let t = ShortPeriodTarget::from_tf(&target.model)?;
     let z_air = match airframe.hypothesis {
         super::PlantHypothesis::Identified => t.zero_rad_s(),
         super::PlantHypothesis::Physical => -t.zero_rad_s(),
@@ -232,7 +301,7 @@ pub fn refine(
         airframe.aero.cm_de,
     ];
     let mut th = [0.0; 4];
-    let initial = evaluate(airframe, work_root, qd)?;
+    let initial = evaluate_in(airframe, work_root, target)?;
     let mut r = residuals(&initial, &t, z_air);
     let cost = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>();
     let mut history = vec![cost(&r)];
@@ -245,7 +314,7 @@ pub fn refine(
         for k in 0..4 {
             let mut tp = th;
             tp[k] += h;
-            let e = evaluate(&with_params(airframe, &tp, &p0), work_root, qd)?;
+            let e = evaluate_in(&with_params(airframe, &tp, &p0), work_root, target)?;
             let rp = residuals(&e, &t, z_air);
             for i in 0..m {
                 jac[i][k] = (rp[i] - r[i]) / h;
@@ -264,7 +333,7 @@ pub fn refine(
             }
             let Some(dt) = n.lu().solve(&g) else { break };
             let tn = [th[0] + dt[0], th[1] + dt[1], th[2] + dt[2], th[3] + dt[3]];
-            let e = evaluate(&with_params(airframe, &tn, &p0), work_root, qd)?;
+            let e = evaluate_in(&with_params(airframe, &tn, &p0), work_root, target)?;
             let rn = residuals(&e, &t, z_air);
             if cost(&rn) < cost(&r) {
                 th = tn;
@@ -283,7 +352,7 @@ pub fn refine(
     }
     let refined = with_params(airframe, &th, &p0);
     // Leave the refined files in the work root.
-    let evaluation = evaluate(&refined, work_root, qd)?;
+    let evaluation = evaluate_in(&refined, work_root, target)?;
     Ok(Refinement {
         airframe: refined,
         evaluation,

@@ -20,7 +20,7 @@
 
 use serde::Serialize;
 
-use super::{check_speed, AircraftError};
+use super::{check_speed_in, AircraftError, ENVELOPE_M_S};
 use crate::fdm::{BodyAccelerations, Fdm, Handle, TrimMode};
 
 /// How a trim point was found.
@@ -70,6 +70,9 @@ pub struct TrimOptions {
     pub tolerance: f64,
     /// Newton iteration limit.
     pub max_iterations: usize,
+    /// Speeds accepted, m/s (inclusive): the vehicle's envelope (default:
+    /// the paper's vehicle, [`ENVELOPE_M_S`]).
+    pub envelope_m_s: (f64, f64),
 }
 
 impl Default for TrimOptions {
@@ -79,6 +82,7 @@ impl Default for TrimOptions {
             // 1e-6 m/s^2 is 1e-7 g: far below anything a 60 s flight can show.
             tolerance: 1e-6,
             max_iterations: 30,
+            envelope_m_s: ENVELOPE_M_S,
         }
     }
 }
@@ -244,7 +248,7 @@ pub fn trim(fdm: &mut Fdm, speed_m_s: f64, gamma_rad: f64) -> Result<TrimPoint, 
 ///
 /// # Errors
 /// [`AircraftError::OutsideEnvelope`] for a speed outside
-/// [`super::ENVELOPE_M_S`]; [`AircraftError::TrimFailed`] naming the model,
+/// `opts.envelope_m_s`; [`AircraftError::TrimFailed`] naming the model,
 /// speed and the residuals left; wrapper errors.
 pub fn trim_with(
     fdm: &mut Fdm,
@@ -252,7 +256,7 @@ pub fn trim_with(
     gamma_rad: f64,
     opts: &TrimOptions,
 ) -> Result<TrimPoint, AircraftError> {
-    check_speed(speed_m_s)?;
+    check_speed_in(speed_m_s, opts.envelope_m_s)?;
     if !(gamma_rad.is_finite() && gamma_rad.abs() < 0.5) {
         return Err(AircraftError::Invalid(format!(
             "flight-path angle {gamma_rad} rad is outside +-0.5 rad"

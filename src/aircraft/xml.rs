@@ -91,8 +91,17 @@ fn engine(y: f64, sense: f64, x: f64) -> String {
     )
 }
 
-/// The aircraft file text.
+/// What the paper's aircraft files say they are matched to.
+pub const PAPER_MODEL_LABEL: &str = "identified pitch-rate model Q_d of Zolotas 2023 eq. (1)";
+
+/// The aircraft file text of one of the paper's aircraft.
 pub fn aircraft_xml(name: &str, a: &Airframe) -> String {
+    aircraft_xml_for(name, a, PAPER_MODEL_LABEL)
+}
+
+/// The aircraft file text, its description naming `model_label` (what the
+/// aerodynamics were matched to; XML text, no markup).
+pub fn aircraft_xml_for(name: &str, a: &Airframe, model_label: &str) -> String {
     let c = &a.aero;
     let p = &a.planform;
     let rows = alpha_rows(a);
@@ -215,9 +224,9 @@ pub fn aircraft_xml(name: &str, a: &Airframe) -> String {
   <fileheader>
     <author>imcpitch match-aircraft</author>
     <filecreationdate>generated</filecreationdate>
-    <description>Tailless 30-deg swept flying wing (span 1.2 m, length 0.45 m, 0.85 kg, two
+    <description>Tailless {sweep}-deg swept flying wing (span {b_short} m, length {len} m, {mass_short} kg, two
       counter-rotating electric pusher motors, two elevons), aerodynamics matched to the
-      identified pitch-rate model Q_d of Zolotas 2023 eq. (1) under the "{hyp}" hypothesis.
+      {model_label} under the "{hyp}" hypothesis.
       Pitch command: fcs/elevator-cmd-norm + fcs/pitch-trim-cmd-norm (-1..1); positive
       command deflects the elevons trailing edge {te_dir}.</description>
     <license licenseName="MIT OR Apache-2.0"/>
@@ -301,6 +310,10 @@ pub fn aircraft_xml(name: &str, a: &Airframe) -> String {
 </fdm_config>
 "#,
         hyp = a.hypothesis.name(),
+        sweep = crate::report::fmt_short(p.sweep_le_rad.to_degrees(), 4),
+        b_short = crate::report::fmt_short(p.span_m, 4),
+        len = crate::report::fmt_short(p.length_m(), 4),
+        mass_short = crate::report::fmt_short(a.choices.mass_kg, 4),
         te_dir = if a.pitch_sign > 0.0 { "down" } else { "up" },
         s = p.area_m2(),
         b = p.span_m,
@@ -372,9 +385,26 @@ pub fn reset_xml(a: &Airframe) -> String {
 /// # Errors
 /// [`AircraftError::Write`] naming the file.
 pub fn write_airframe(aircraft_dir: &Path, name: &str, a: &Airframe) -> Result<(), AircraftError> {
+    write_airframe_for(aircraft_dir, name, a, PAPER_MODEL_LABEL)
+}
+
+/// [`write_airframe`] with the description naming `model_label` (see
+/// [`aircraft_xml_for`]).
+///
+/// # Errors
+/// [`AircraftError::Write`] naming the file.
+pub fn write_airframe_for(
+    aircraft_dir: &Path,
+    name: &str,
+    a: &Airframe,
+    model_label: &str,
+) -> Result<(), AircraftError> {
     let dir = aircraft_dir.join(name);
     let files = [
-        (dir.join(format!("{name}.xml")), aircraft_xml(name, a)),
+        (
+            dir.join(format!("{name}.xml")),
+            aircraft_xml_for(name, a, model_label),
+        ),
         (
             dir.join("Engines").join(format!("{MOTOR_FILE}.xml")),
             motor_xml(a),

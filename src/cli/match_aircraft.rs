@@ -1,7 +1,9 @@
-//! `imcpitch match-aircraft`: derives both airframes from `Q_d`, refines them
-//! on JSBSim's full linearisation, writes the aircraft files, the match
-//! report (`results/aircraft-match.{csv,md}`, Bode overlay) and the
-//! envelope tables (`results/aircraft-envelope.{csv,md}`, plots).
+//! `imcpitch match-aircraft`: derives the airframes of a vehicle's model
+//! (the paper's by default), refines them on JSBSim's full linearisation,
+//! writes the aircraft files, the match report (`aircraft-match.{csv,md}`,
+//! Bode overlay) and the envelope tables (`aircraft-envelope.{csv,md}`,
+//! plots). The work is the library's ([`imcpitch::aircraft::matched`]);
+//! this file parses and prints. Nothing is written when the match fails.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -10,31 +12,36 @@ use std::process::ExitCode;
 use anyhow::Context;
 use serde::Serialize;
 
-use imcpitch::aircraft::matching::{derive_airframe, Airframe, MatchChoices, ShortPeriodTarget};
-use imcpitch::aircraft::refine::{refine, Evaluation, Refinement, BAND_POINTS};
-use imcpitch::aircraft::{
-    aircraft_root, command_path_lag, geometry::Planform, linearize_pitch, load_from, trim, xml,
-    PlantHypothesis, DEFAULT_RATE_HZ, ENVELOPE_M_S,
+use imcpitch::aircraft::matched::{
+    envelope_sweep, match_aircraft, write_aircraft, EnvelopePoint, MatchReport, MatchedAirframe,
 };
-use imcpitch::design::models::identified_qd;
+use imcpitch::aircraft::matching::Airframe;
+use imcpitch::aircraft::refine::{Evaluation, BAND_POINTS};
+use imcpitch::aircraft::{aircraft_root, PlantHypothesis};
 use imcpitch::lti::{logspace, TransferFunction};
 use imcpitch::report::{
-    bode_plot, fmt_sig, line_plot, write_atomic, write_csv_atomic, BodeCurve, BodePlot, LinePlot,
+    bode_plot, fmt_short, fmt_sig, line_plot, write_atomic, write_csv_atomic, BodeCurve, BodePlot, LinePlot,
     LineStyle, MarkdownTable, RefLine, Series,
 };
+use imcpitch::vehicle::Vehicle;
 
 /// Arguments of `imcpitch match-aircraft`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Root whose `aircraft/` receives the generated files (default: the
-    /// repository, or IMCPITCH_AIRCRAFT_ROOT).
+    /// Vehicle file (default: the embedded paper vehicle, zolotas2023).
+    #[arg(long)]
+    vehicle: Option<PathBuf>,
+    /// Root whose `aircraft/` receives the generated files (default: for
+    /// the paper's vehicle the repository, or IMCPITCH_AIRCRAFT_ROOT; for
+    /// another vehicle the --out directory).
     #[arg(long)]
     root: Option<PathBuf>,
-    /// Results directory.
-    #[arg(long, default_value = "results")]
-    out: PathBuf,
+    /// Results directory (default `results` for the paper's vehicle; required
+    /// with --vehicle).
+    #[arg(long)]
+    out: Option<PathBuf>,
     /// Gauss-Newton iterations of the refinement (0: the derivation only).
-    #[arg(long, default_value_t = 6)]
+    #[arg(long, default_value_t = imcpitch::aircraft::matched::DEFAULT_ITERATIONS)]
     iterations: usize,
     /// Skip the envelope sweep.
     #[arg(long)]
@@ -73,29 +80,58 @@ struct EnvelopeRow {
     zeta_ph: f64,
 }
 
-fn work_dir() -> PathBuf {
-    std::env::temp_dir().join(format!("imcpitch-match-{}", std::process::id()))
+/// A staging JSBSim root for the envelope sweep, removed on drop.
+struct Staging(PathBuf);
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
 }
 
 /// Runs `imcpitch match-aircraft`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    let root = args.root.clone().unwrap_or_else(aircraft_root);
-    let qd = identified_qd()?;
-    let target = ShortPeriodTarget::from_tf(&qd)?;
-    let planform = Planform::default();
-    let choices = MatchChoices::default();
-    let work = work_dir();
-    let mut results = Vec::new();
-    for h in PlantHypothesis::ALL {
-        let a = derive_airframe(&target, h, &planform, &choices)?;
-        let r = refine(&a, &work, &qd, args.iterations)
-            .with_context(|| format!("refining the {h} airframe"))?;
-        // The reset file starts at the trimmed alpha of the refined airframe.
-        let mut out = r.airframe;
-        out.alpha_trim_rad = r.evaluation.trim.alpha_rad;
-        xml::write_airframe(&root.join("aircraft"), h.model_name(), &out)?;
+    let vehicle = match &args.vehicle {
+        Some(f) => Vehicle::from_file(f)?,
+        None => Vehicle::paper()?,
+    };
+    let paper = vehicle.is_paper();
+    let out = match (&args.out, &args.vehicle) {
+        (Some(o), _) => o.clone(),
+        (None, None) => PathBuf::from("results"),
+        (None, Some(_)) => anyhow::bail!(
+            "match-aircraft --vehicle needs --out DIR (the aircraft and the match report go there)"
+        ),
+    };
+    let root = match (&args.root, &args.vehicle) {
+        (Some(r), _) => r.clone(),
+        (None, None) => aircraft_root(),
+        (None, Some(_)) => out.clone(),
+    };
+    let spec = vehicle.match_spec(args.iterations)?;
+    let report = match_aircraft(&spec)
+        .with_context(|| format!("matching an aircraft to vehicle {}", vehicle.name()))?;
+    // The sweep runs on a staging copy: a trim failure writes nothing.
+    let staging = Staging(std::env::temp_dir().join(format!(
+        "imcpitch-match-staging-{}",
+        std::process::id()
+    )));
+    let _ = std::fs::remove_dir_all(&staging.0);
+    write_aircraft(&report, &staging.0.join("aircraft"))?;
+    let envelope = if args.no_envelope {
+        None
+    } else {
+        Some(
+            envelope_sweep(&staging.0, &report.hypotheses(), spec.envelope_m_s)
+                .context("trimming the matched aircraft over the envelope")?,
+        )
+    };
+    write_aircraft(&report, &root.join("aircraft"))?;
+    for m in &report.airframes {
+        let r = &m.refinement;
         println!(
-            "{h}: max |dB| {:.3} -> {:.3}, max |deg| {:.3} -> {:.3}, pole {:.2} % zero {:.2} %",
+            "{}: max |dB| {:.3} -> {:.3}, max |deg| {:.3} -> {:.3}, pole {:.2} % zero {:.2} %",
+            m.hypothesis,
             r.initial.max_mag_err_db(),
             r.evaluation.max_mag_err_db(),
             r.initial.max_phase_err_deg(),
@@ -103,12 +139,25 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             100.0 * r.evaluation.pole_err_rel,
             100.0 * r.evaluation.zero_err_rel
         );
-        results.push((a, r));
     }
-    let _ = std::fs::remove_dir_all(&work);
-    write_match_report(&args.out, &target, &qd, &results)?;
-    if !args.no_envelope {
-        write_envelope(&args.out, &root)?;
+    write_match_report(&out, &report, paper)?;
+    if let Some(points) = &envelope {
+        write_envelope(&out, points, paper, spec.choices.altitude_m)?;
+    }
+    if !paper {
+        println!(
+            "vehicle {}: aircraft in {}/aircraft/ ({}), report in {} ({:.1} s)",
+            vehicle.name(),
+            root.display(),
+            report
+                .hypotheses()
+                .iter()
+                .map(|h| h.model_name())
+                .collect::<Vec<_>>()
+                .join(", "),
+            out.display(),
+            report.elapsed_s
+        );
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -169,15 +218,13 @@ fn bode_curve(
     }
 }
 
-fn coeff_table(results: &[(Airframe, Refinement)]) -> String {
-    let mut t = MarkdownTable::new([
-        "quantity",
-        "identified (derived)",
-        "identified (refined)",
-        "physical (derived)",
-        "physical (refined)",
-    ])
-    .numeric();
+fn coeff_table(results: &[MatchedAirframe]) -> String {
+    let mut header = vec!["quantity".to_string()];
+    for m in results {
+        header.push(format!("{} (derived)", m.hypothesis.name()));
+        header.push(format!("{} (refined)", m.hypothesis.name()));
+    }
+    let mut t = MarkdownTable::new(header).numeric();
     type Get = fn(&Airframe) -> f64;
     let q: [(&str, Get); 12] = [
         ("CL_alpha (1/rad)", |a| a.aero.cl_alpha),
@@ -196,42 +243,45 @@ fn coeff_table(results: &[(Airframe, Refinement)]) -> String {
         }),
     ];
     for (name, f) in q {
-        t.push_row([
-            name.to_string(),
-            fmt_sig(f(&results[0].0), 4),
-            fmt_sig(f(&results[0].1.airframe), 4),
-            fmt_sig(f(&results[1].0), 4),
-            fmt_sig(f(&results[1].1.airframe), 4),
-        ]);
+        let mut row = vec![name.to_string()];
+        for m in results {
+            row.push(fmt_sig(f(&m.derived), 4));
+            row.push(fmt_sig(f(&m.refinement.airframe), 4));
+        }
+        t.push_row(row);
     }
     t.render()
 }
 
-fn write_match_report(
-    out: &Path,
-    target: &ShortPeriodTarget,
-    qd: &TransferFunction,
-    results: &[(Airframe, Refinement)],
-) -> anyhow::Result<()> {
+/// Writes the match report; `paper`: the paper's vehicle, whose report
+/// keeps its discussion of the two hypotheses.
+fn write_match_report(out: &Path, report: &MatchReport, paper: bool) -> anyhow::Result<()> {
+    let target = &report.target;
+    let qd = &report.spec.model;
+    let results = &report.airframes;
     let mut rows = Vec::new();
-    for (a, r) in results {
-        rows.extend(rows_of(a.hypothesis, "derived", &r.initial));
-        rows.extend(rows_of(a.hypothesis, "refined", &r.evaluation));
+    for m in results {
+        rows.extend(rows_of(m.hypothesis, "derived", &m.refinement.initial));
+        rows.extend(rows_of(m.hypothesis, "refined", &m.refinement.evaluation));
     }
     write_csv_atomic(out.join("aircraft-match.csv"), &rows)?;
 
-    // Bode overlay.
-    let w = logspace(0.5, 100.0, 300)?;
+    // Bode overlay: the paper's 0.5-100 rad/s, else four octaves around the band.
+    let (b0, b1) = report.spec.band_rad_s;
+    let range = if paper { (0.5, 100.0) } else { (b0 / 4.0, b1 * 2.5) };
+    let w = logspace(range.0, range.1, 300)?;
     let qd0 = qd.rational_part();
+    let model_name = if paper { "Q_d" } else { "model" };
     let mut curves = vec![bode_curve(
-        "Q_d (delay-free)",
+        &format!("{model_name} (delay-free)"),
         &qd0,
         None,
         &w,
         LineStyle::Solid,
     )];
-    for (a, r) in results {
-        let lag = command_path_lag(a.hypothesis)?;
+    for m in results {
+        let (a, r) = (&m.derived, &m.refinement);
+        let lag = m.lag.clone();
         let name = match a.hypothesis {
             PlantHypothesis::Identified => "identified airframe (JSBSim)".to_string(),
             PlantHypothesis::Physical => "physical airframe x all-pass lag (JSBSim)".to_string(),
@@ -253,87 +303,89 @@ fn write_match_report(
             ));
         }
     }
+    let band = |w: f64| format!("band {} rad/s", fmt_short(w, 4));
     bode_plot(
         out.join("figures").join("aircraft-match-bode.svg"),
         &BodePlot {
-            title: "Elevon command to pitch rate: JSBSim linearisations vs Q_d (delay-free)".into(),
+            title: format!(
+                "Elevon command to pitch rate: JSBSim linearisations vs {model_name} (delay-free)"
+            ),
             curves,
-            omega_range: Some((0.5, 100.0)),
-            vlines: vec![
-                RefLine::new(2.0, "band 2 rad/s"),
-                RefLine::new(40.0, "band 40 rad/s"),
-            ],
+            omega_range: Some(range),
+            vlines: vec![RefLine::new(b0, &band(b0)), RefLine::new(b1, &band(b1))],
             ..Default::default()
         },
     )?;
 
     let mut md = String::new();
-    let _ = writeln!(
-        md,
-        "# Aircraft match: JSBSim flying wing vs identified Q_d\n"
-    );
-    let _ = writeln!(md, "Generated by `imcpitch match-aircraft` (src/aircraft/matching.rs, refine.rs). Target: eq. (1) without its 63 ms delay, `Q_d(s) = ({} s + {}) / (s^2 + {} s + {})`: short period {:.3} rad/s, damping {:.4}, zero {:+.3} rad/s, DC gain {:.4}. The delay, and the physical hypothesis' lag, belong to the harness's command path.\n",
-        fmt_sig(target.b1, 5), fmt_sig(target.b0, 5), fmt_sig(target.a1, 5), fmt_sig(target.a0, 5),
-        target.omega_rad_s(), target.zeta(), target.zero_rad_s(), target.dc_gain());
+    if paper {
+        let _ = writeln!(
+            md,
+            "# Aircraft match: JSBSim flying wing vs identified Q_d\n"
+        );
+        let _ = writeln!(md, "Generated by `imcpitch match-aircraft` (src/aircraft/matching.rs, refine.rs). Target: eq. (1) without its 63 ms delay, `Q_d(s) = ({} s + {}) / (s^2 + {} s + {})`: short period {:.3} rad/s, damping {:.4}, zero {:+.3} rad/s, DC gain {:.4}. The delay, and the physical hypothesis' lag, belong to the harness's command path.\n",
+            fmt_sig(target.b1, 5), fmt_sig(target.b0, 5), fmt_sig(target.a1, 5), fmt_sig(target.a0, 5),
+            target.omega_rad_s(), target.zeta(), target.zero_rad_s(), target.dc_gain());
+    } else {
+        let _ = writeln!(
+            md,
+            "# Aircraft match: JSBSim flying wing vs the vehicle's identified model\n"
+        );
+        let _ = writeln!(md, "Generated by `imcpitch match-aircraft --vehicle` (src/aircraft/matched.rs) for the {}. Target: the model without its {} s delay, `G(s) = ({} s + {}) / (s^2 + {} s + {})`: short period {:.3} rad/s, damping {:.4}, zero {:+.3} rad/s ({} half-plane), DC gain {:.4}. Hypotheses: {}. The delay{} belongs to the harness's command path. Match time {:.1} s.\n",
+            report.spec.label, fmt_short(qd.delay_s(), 4),
+            fmt_sig(target.b1, 5), fmt_sig(target.b0, 5), fmt_sig(target.a1, 5), fmt_sig(target.a0, 5),
+            target.omega_rad_s(), target.zeta(), target.zero_rad_s(),
+            if target.zero_rad_s() > 0.0 { "right" } else { "left" }, target.dc_gain(),
+            report.hypotheses().iter().map(|h| h.name()).collect::<Vec<_>>().join(", "),
+            if results.len() > 1 { ", and the physical hypothesis' lag," } else { "" },
+            report.elapsed_s);
+    }
     let _ = writeln!(md, "## Derivation\n");
     let _ = writeln!(md, "Short-period model at the trim speed (body axes, aero reference point at the CG, thrust through the CG, command `d` in -1..1):\n");
     let _ = writeln!(md, "```text\nalpha' = Za alpha + q + Zd d              q' = Ma alpha + Mq q + Md d\nZa = -(qbar S CL_a + T)/(m V)   Zd = -qbar S CL_d/(m V)   Ma = qbar S c Cm_a/Iyy\nMq = qbar S c (c/2V) Cm_q/Iyy    Md = qbar S c Cm_d/Iyy\nq/d = (Md s + Ma Zd - Za Md) / (s^2 - (Za + Mq) s + Za Mq - Ma)\n```\n");
     let _ = writeln!(md, "`Za` follows from the planform (DATCOM lift slope), mass and speed; the rest in order: `Mq = -a1 - Za`, `Ma = Za Mq - a0`, `Md = b1`, `Zd = (b0 + Za Md)/Ma`. The zero is `Za (1 - SM/l_d)` with static margin `SM = -Cm_a/CL_a` and elevon lift arm `l_d = -Cm_d/CL_d`: a right-half-plane zero needs the elevon's lift to act closer behind the CG than the neutral point. With a chosen static margin, `Iyy = Cm_a qbar S c / Ma`.\n");
-    let a0 = &results[0].0;
+    let a0 = &results[0].derived;
     let p = &a0.planform;
-    let _ = writeln!(md, "Inputs: span {} m, LE sweep 30 deg, root chord {} m, tip chord {:.3} m (length 0.45 m), S = {:.4} m^2, MAC = {:.4} m, A = {:.3}, CL_alpha = {:.3} /rad; mass {} kg; trim {} m/s at {} m (rho = {:.4} kg/m^3); static margin {}; elevon travel +-{:.0} deg per unit command.\n",
+    let sweep = fmt_short(p.sweep_le_rad.to_degrees(), 4);
+    let length = fmt_short(p.length_m(), 4);
+    let _ = writeln!(md, "Inputs: span {} m, LE sweep {sweep} deg, root chord {} m, tip chord {:.3} m (length {length} m), S = {:.4} m^2, MAC = {:.4} m, A = {:.3}, CL_alpha = {:.3} /rad; mass {} kg; trim {} m/s at {} m (rho = {:.4} kg/m^3); static margin {}; elevon travel +-{:.0} deg per unit command.\n",
         p.span_m, p.root_chord_m, p.tip_chord_m, p.area_m2(), p.mac_m(), p.aspect_ratio(), p.lift_slope_per_rad(),
         a0.choices.mass_kg, a0.choices.trim_speed_m_s, a0.choices.altitude_m,
         imcpitch::aircraft::geometry::isa_density_kg_m3(a0.choices.altitude_m), a0.choices.static_margin, a0.choices.elevon_max_rad.to_degrees());
     let d = &a0.derivatives;
-    let _ = writeln!(md, "Shared dimensional derivatives: Za = {:.3} 1/s, Mq = {:.3} 1/s, Ma = {:.2} 1/s^2. Identified: Md = {:.2}, Zd = {:.3}. Physical: Md = {:.2}, Zd = {:.3}.\n",
-        d.z_alpha, d.m_q, d.m_alpha, d.m_delta, d.z_delta, results[1].0.derivatives.m_delta, results[1].0.derivatives.z_delta);
-    let _ = writeln!(md, "## Coefficients\n\n{}\n", coeff_table(results));
-    let _ = writeln!(md, "**Identified hypothesis: unusual coefficients.** The airframe's own +6.37 rad/s zero needs an elevon whose lift per unit command is about half the wing's CL_alpha (CL_de about {:.1} per rad, more than the whole wing's lift slope) acting only {:.2} MAC behind the CG, with the positive command deflecting the trailing edge down. No trailing-edge elevon does this; it is what taking the identified zero literally as aerodynamics demands.\n",
-        results[0].1.airframe.aero.cl_de, results[0].1.airframe.elevon_arm_chords());
-    let _ = writeln!(md, "**Physical hypothesis.** Same wing and inertia; as derived also the same Cm_alpha, Cm_q and Cm_de (the refinement then moves each hypothesis' four coefficients separately, by a few per cent); the elevon's lift is {:.2} per rad acting {:.2} MAC behind the CG (positive command = trailing edge up, the usual convention), giving the mirror-image zero near -6.37 rad/s. The difference to Q_d is the command-path all-pass `(1 - s/6.37)/(1 + s/6.37)` (unit gain, `2 atan(w/6.37)` of lag) that `imcpitch::aircraft::command_path_lag` returns. At 18 m/s a zero at exactly -6.37 needs SM/l_d = 1 - 6.37/|Za| = {:.2}; with a 14 % static margin the arm is {:.2} MAC, at the short end of real elevons (0.5-1.2 MAC): a Zagi-like 1.2 MAC arm would put the zero near Za = {:.1} rad/s.\n",
-        results[1].1.airframe.aero.cl_de, results[1].1.airframe.elevon_arm_chords(), 1.0 - 6.37 / d.z_alpha.abs(), results[1].1.airframe.elevon_arm_chords(), d.z_alpha);
-    let _ = writeln!(md, "## Refinement on the full linearisation\n\nThe phugoid's tail lifts |q/d| at 2 rad/s; Gauss-Newton on (Cm_alpha, Cm_q, CL_de, Cm_de) minimises the band errors scaled by 1 dB and 5 deg plus the pole (3 %) and zero (5 %) deviations, each residual one JSBSim trim + FGLinearization.\n");
-    let mut t = MarkdownTable::new([
-        "hypothesis",
-        "stage",
-        "max abs dB err",
-        "max abs deg err",
-        "SP w (rad/s)",
-        "SP zeta",
-        "SP pole err %",
-        "zero (rad/s)",
-        "zero err %",
-        "gain",
-        "phugoid w (rad/s)",
-        "phugoid zeta",
-        "trim",
-    ])
-    .numeric();
-    for (a, r) in results {
-        for (stage, e) in [("derived", &r.initial), ("refined", &r.evaluation)] {
-            t.push_row([
-                a.hypothesis.name().to_string(),
-                stage.to_string(),
-                fmt_sig(e.max_mag_err_db(), 3),
-                fmt_sig(e.max_phase_err_deg(), 3),
-                fmt_sig(e.model.omega_sp_rad_s, 4),
-                fmt_sig(e.model.zeta_sp, 4),
-                fmt_sig(100.0 * e.pole_err_rel, 3),
-                fmt_sig(e.model.zero_rad_s, 4),
-                fmt_sig(100.0 * e.zero_err_rel, 3),
-                fmt_sig(e.model.gain, 4),
-                fmt_sig(e.model.omega_ph_rad_s, 3),
-                fmt_sig(e.model.zeta_ph, 3),
-                format!("{:?}", e.trim.method),
-            ]);
-        }
+    let mut per_h = String::new();
+    for m in results {
+        let _ = write!(
+            per_h,
+            " {}{}: Md = {:.2}, Zd = {:.3}.",
+            m.hypothesis.name()[..1].to_ascii_uppercase(),
+            &m.hypothesis.name()[1..],
+            m.derived.derivatives.m_delta,
+            m.derived.derivatives.z_delta
+        );
     }
-    let _ = writeln!(md, "{}\n", t.render());
-    let _ = writeln!(md, "The refinement trades the short-period gain (DC gain of the modal part about 7 % below Q_d's 1.6247) and a little pole and zero accuracy for the band fit: the phugoid's zero-pole pair near 0.5-0.8 rad/s adds magnitude at the bottom of the band that the short period must give back.\n");
-    let _ = writeln!(md, "Acceptance (issue 4): |dB| <= 1 and |deg| <= 5 at {BAND_POINTS} log-spaced frequencies in 2-40 rad/s, short-period pole within 3 %, zero within 5 %. Physical errors include the all-pass lag.\n");
-    for (a, r) in results {
-        let _ = writeln!(md, "### {} (refined)\n", a.hypothesis.name());
+    let _ = writeln!(md, "{} dimensional derivatives: Za = {:.3} 1/s, Mq = {:.3} 1/s, Ma = {:.2} 1/s^2.{per_h}\n",
+        if results.len() > 1 { "Shared" } else { "Its" }, d.z_alpha, d.m_q, d.m_alpha);
+    let _ = writeln!(md, "## Coefficients\n\n{}\n", coeff_table(results));
+    if paper {
+        write_paper_hypotheses(&mut md, results);
+    } else {
+        let _ = writeln!(md, "Plausibility (src/aircraft/matching.rs `check_plausible`): elevon lift slope at most {} CL_alpha, pitch radius of gyration {}-{} of the wing's length, the elevon's lift behind the CG, trim at least 2 deg below the stall.\n",
+            imcpitch::aircraft::matching::MAX_ELEVON_LIFT_PER_CL_ALPHA,
+            imcpitch::aircraft::matching::RADIUS_OF_GYRATION_PER_LENGTH.0,
+            imcpitch::aircraft::matching::RADIUS_OF_GYRATION_PER_LENGTH.1);
+    }
+    let _ = writeln!(md, "## Refinement on the full linearisation\n\nThe phugoid's tail lifts |q/d| at {} rad/s; Gauss-Newton on (Cm_alpha, Cm_q, CL_de, Cm_de) minimises the band errors scaled by 1 dB and 5 deg plus the pole (3 %) and zero (5 %) deviations, each residual one JSBSim trim + FGLinearization.\n", fmt_short(b0, 4));
+    write_refinement_table(&mut md, results);
+    if paper {
+        let _ = writeln!(md, "The refinement trades the short-period gain (DC gain of the modal part about 7 % below Q_d's 1.6247) and a little pole and zero accuracy for the band fit: the phugoid's zero-pole pair near 0.5-0.8 rad/s adds magnitude at the bottom of the band that the short period must give back.\n");
+        let _ = writeln!(md, "Acceptance (issue 4): |dB| <= 1 and |deg| <= 5 at {BAND_POINTS} log-spaced frequencies in 2-40 rad/s, short-period pole within 3 %, zero within 5 %. Physical errors include the all-pass lag.\n");
+    } else {
+        let _ = writeln!(md, "Acceptance (the match fails otherwise and writes nothing): |dB| <= 1 and |deg| <= 5 at {BAND_POINTS} log-spaced frequencies in {}-{} rad/s, short-period pole within 3 %, zero within 5 %. Physical errors include the all-pass lag.\n", fmt_short(b0, 4), fmt_short(b1, 4));
+    }
+    for m in results {
+        let r = &m.refinement;
+        let _ = writeln!(md, "### {} (refined)\n", m.hypothesis.name());
         let _ = writeln!(
             md,
             "Full model: `{}`; short-period part: `{}`.\n",
@@ -342,10 +394,10 @@ fn write_match_report(
         );
         let mut t = MarkdownTable::new([
             "w (rad/s)",
-            "|Q_d| dB",
+            &format!("|{model_name}| dB"),
             "model dB",
             "err dB",
-            "Q_d deg",
+            &format!("{model_name} deg"),
             "model deg",
             "err deg",
         ])
@@ -368,20 +420,72 @@ fn write_match_report(
     Ok(())
 }
 
-fn write_envelope(out: &Path, root: &Path) -> anyhow::Result<()> {
-    let mut rows = Vec::new();
-    let (lo, hi) = ENVELOPE_M_S;
-    let n = (hi - lo).round() as usize;
-    for h in PlantHypothesis::ALL {
-        for i in 0..=n {
-            let v = lo + i as f64;
-            let mut fdm = load_from(root, h, DEFAULT_RATE_HZ)?;
-            let tp = trim(&mut fdm, v, 0.0).with_context(|| format!("trimming {h} at {v} m/s"))?;
-            let m =
-                linearize_pitch(&mut fdm).with_context(|| format!("linearising {h} at {v} m/s"))?;
-            rows.push(EnvelopeRow {
-                hypothesis: h.name(),
-                speed_m_s: v,
+/// The paper's discussion of its two hypotheses (the coefficients the
+/// identified zero demands, the physical mirror and its lag).
+fn write_paper_hypotheses(md: &mut String, results: &[MatchedAirframe]) {
+    let d = &results[0].derived.derivatives;
+    let _ = writeln!(md, "**Identified hypothesis: unusual coefficients.** The airframe's own +6.37 rad/s zero needs an elevon whose lift per unit command is about half the wing's CL_alpha (CL_de about {:.1} per rad, more than the whole wing's lift slope) acting only {:.2} MAC behind the CG, with the positive command deflecting the trailing edge down. No trailing-edge elevon does this; it is what taking the identified zero literally as aerodynamics demands.\n",
+        results[0].refinement.airframe.aero.cl_de, results[0].refinement.airframe.elevon_arm_chords());
+    let _ = writeln!(md, "**Physical hypothesis.** Same wing and inertia; as derived also the same Cm_alpha, Cm_q and Cm_de (the refinement then moves each hypothesis' four coefficients separately, by a few per cent); the elevon's lift is {:.2} per rad acting {:.2} MAC behind the CG (positive command = trailing edge up, the usual convention), giving the mirror-image zero near -6.37 rad/s. The difference to Q_d is the command-path all-pass `(1 - s/6.37)/(1 + s/6.37)` (unit gain, `2 atan(w/6.37)` of lag) that `imcpitch::aircraft::command_path_lag` returns. At 18 m/s a zero at exactly -6.37 needs SM/l_d = 1 - 6.37/|Za| = {:.2}; with a 14 % static margin the arm is {:.2} MAC, at the short end of real elevons (0.5-1.2 MAC): a Zagi-like 1.2 MAC arm would put the zero near Za = {:.1} rad/s.\n",
+        results[1].refinement.airframe.aero.cl_de, results[1].refinement.airframe.elevon_arm_chords(), 1.0 - 6.37 / d.z_alpha.abs(), results[1].refinement.airframe.elevon_arm_chords(), d.z_alpha);
+}
+
+/// The derived vs refined summary table.
+fn write_refinement_table(md: &mut String, results: &[MatchedAirframe]) {
+    let mut t = MarkdownTable::new([
+        "hypothesis",
+        "stage",
+        "max abs dB err",
+        "max abs deg err",
+        "SP w (rad/s)",
+        "SP zeta",
+        "SP pole err %",
+        "zero (rad/s)",
+        "zero err %",
+        "gain",
+        "phugoid w (rad/s)",
+        "phugoid zeta",
+        "trim",
+    ])
+    .numeric();
+    for m in results {
+        let r = &m.refinement;
+        for (stage, e) in [("derived", &r.initial), ("refined", &r.evaluation)] {
+            t.push_row([
+                m.hypothesis.name().to_string(),
+                stage.to_string(),
+                fmt_sig(e.max_mag_err_db(), 3),
+                fmt_sig(e.max_phase_err_deg(), 3),
+                fmt_sig(e.model.omega_sp_rad_s, 4),
+                fmt_sig(e.model.zeta_sp, 4),
+                fmt_sig(100.0 * e.pole_err_rel, 3),
+                fmt_sig(e.model.zero_rad_s, 4),
+                fmt_sig(100.0 * e.zero_err_rel, 3),
+                fmt_sig(e.model.gain, 4),
+                fmt_sig(e.model.omega_ph_rad_s, 3),
+                fmt_sig(e.model.zeta_ph, 3),
+                format!("{:?}", e.trim.method),
+            ]);
+        }
+    }
+    let _ = writeln!(md, "{}\n", t.render());
+}
+
+/// Writes the envelope tables and plots; `paper`: the paper's vehicle,
+/// whose report keeps its discussion of the two trim gradients.
+fn write_envelope(
+    out: &Path,
+    points: &[EnvelopePoint],
+    paper: bool,
+    altitude_m: f64,
+) -> anyhow::Result<()> {
+    let rows: Vec<EnvelopeRow> = points
+        .iter()
+        .map(|p| {
+            let (tp, m) = (&p.trim, &p.model);
+            EnvelopeRow {
+                hypothesis: p.hypothesis.name(),
+                speed_m_s: tp.speed_m_s,
                 trim_method: format!("{:?}", tp.method),
                 alpha_deg: tp.alpha_rad.to_degrees(),
                 elevon_norm: tp.elevon_norm,
@@ -395,11 +499,23 @@ fn write_envelope(out: &Path, root: &Path) -> anyhow::Result<()> {
                 gain: m.gain,
                 omega_ph_rad_s: m.omega_ph_rad_s,
                 zeta_ph: m.zeta_ph,
-            });
+            }
+        })
+        .collect();
+    let mut hypotheses: Vec<PlantHypothesis> = Vec::new();
+    for p in points {
+        if !hypotheses.contains(&p.hypothesis) {
+            hypotheses.push(p.hypothesis);
         }
     }
     write_csv_atomic(out.join("aircraft-envelope.csv"), &rows)?;
-    let mut md = String::from("# Aircraft envelope: trim and pitch dynamics vs speed\n\nGenerated by `imcpitch match-aircraft`: each row is a trim (JSBSim's where it converges, else the Newton trim) and an FGLinearization of the elevon-command-to-q response, level flight at 150 m. Zero: the effective short-period zero (physical: the airframe's, before the command-path all-pass). Gain: DC gain of the short-period modal part.\n\nThe identified airframe's trim gradient is reversed: its elevon lift outweighs its moment, so below the nominal speed it trims with the trailing edge further down and *less* alpha (-4 deg at 12 m/s, gliding almost power-off), the same sign condition (static margin larger than the elevon's lift arm) that puts its zero in the right half-plane. The physical airframe trims the usual way (more alpha, trailing edge up at low speed). Both zeros scale with speed (about Za, proportional to V), so the non-minimum-phase time constant shrinks from 0.27 s at 12 m/s to 0.11 s at 25 m/s.\n\n");
+    let mut md = String::from("# Aircraft envelope: trim and pitch dynamics vs speed\n\n");
+    if paper {
+        md.push_str("Generated by `imcpitch match-aircraft`: each row is a trim (JSBSim's where it converges, else the Newton trim) and an FGLinearization of the elevon-command-to-q response, level flight at 150 m. Zero: the effective short-period zero (physical: the airframe's, before the command-path all-pass). Gain: DC gain of the short-period modal part.\n\nThe identified airframe's trim gradient is reversed: its elevon lift outweighs its moment, so below the nominal speed it trims with the trailing edge further down and *less* alpha (-4 deg at 12 m/s, gliding almost power-off), the same sign condition (static margin larger than the elevon's lift arm) that puts its zero in the right half-plane. The physical airframe trims the usual way (more alpha, trailing edge up at low speed). Both zeros scale with speed (about Za, proportional to V), so the non-minimum-phase time constant shrinks from 0.27 s at 12 m/s to 0.11 s at 25 m/s.\n\n");
+    } else {
+        let _ = write!(md, "Generated by `imcpitch match-aircraft --vehicle`: each row is a trim (JSBSim's where it converges, else the Newton trim) and an FGLinearization of the elevon-command-to-q response of the matched aircraft, level flight at {} m. Zero: the effective short-period zero (physical: the airframe's, before the command-path all-pass). Gain: DC gain of the short-period modal part.\n\n",
+            fmt_short(altitude_m, 4));
+    }
     let mut t = MarkdownTable::new([
         "plant",
         "V (m/s)",
@@ -438,7 +554,7 @@ fn write_envelope(out: &Path, root: &Path) -> anyhow::Result<()> {
     write_atomic(out.join("aircraft-envelope.md"), md.as_bytes())?;
 
     let series = |f: fn(&EnvelopeRow) -> f64, label: &str| -> Vec<Series> {
-        PlantHypothesis::ALL
+        hypotheses
             .iter()
             .map(|h| {
                 let rs: Vec<&EnvelopeRow> =
@@ -490,3 +606,4 @@ fn write_envelope(out: &Path, root: &Path) -> anyhow::Result<()> {
     )?;
     Ok(())
 }
+

@@ -4,6 +4,8 @@
 //!   the pitch-angle models (14), (15), (24).
 //! - [`imc`]: factorisation, IMC filter, eq. (13), SIMC PI (16)-(17), 2-DoF.
 //! - [`reduce`]: balanced reduction (for `K'_Theta,red`).
+//! - [`rules`]: the paper's tuning rules, every [`DesignParameters`] value
+//!   computed from the model (the paper's model gets the paper's values).
 //! - [`schemes`]: IMC-s, IMC-i, LS-i, PFCD as named continuous blocks.
 //! - [`structure`]: Figure 6 / 8 as one sample-by-sample law ([`structure::SchemeLaw`])
 //!   and the loop transfers for margins and peaks.
@@ -21,6 +23,7 @@ pub mod imc;
 pub mod linear;
 pub mod models;
 pub mod reduce;
+pub mod rules;
 pub mod schemes;
 pub mod structure;
 

@@ -232,11 +232,14 @@ pub fn pitch_angle_model(qd: &TransferFunction) -> Result<TransferFunction, Desi
 /// The integrator-plus-delay approximation of eq. (15).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct IntegratingDelayModel {
-    /// `k'_1`: the gain of `Q_d` (1.6247).
+    /// `k'_1`: the gain of `Q_d` (1.6247; another model's `G-(0)` times the
+    /// gain factors of its cancelled zeros).
     pub gain: f64,
-    /// `tau`: the time constant of `(tau s + 1)^2` that replaces the
-    /// second-order factor `(1 + a s + b s^2)`: `tau = sqrt(b)` (same
-    /// natural frequency), 0.0490 s (paper: 0.05).
+    /// The lag added to the delay: half the lags of `G-` left after its
+    /// zeros are cancelled (see [`integrating_delay_model`]). For `Q_d`'s
+    /// pair `(1 + a s + b s^2)` it is `tau = sqrt(b)`, the time constant of
+    /// the `(tau s + 1)^2` that replaces it with the same natural
+    /// frequency, 0.0490 s (paper: 0.05).
     pub lag_time_constant_s: f64,
     /// `theta'_1 = theta + T_z + tau`, s (0.2691; paper 0.27).
     pub effective_delay_s: f64,
@@ -267,8 +270,33 @@ impl IntegratingDelayModel {
 /// k'_1 = G-(0) = 1.6247
 /// ```
 ///
+/// # Another `G-`
+/// The same steps, read so that they apply to any stable `G-`:
+/// 1. every pole of `G-` is a lag: a real pole `1/(1 + T s)` lags by `T`,
+///    a complex pair `1/(1 + a s + b s^2)` is `(tau s + 1)^2` with
+///    `tau = sqrt(b)` (the paper's step), two lags `tau`;
+/// 2. every stable zero `(1 + T0 s)` of `G-` (a complex pair: two `T0 =
+///    sqrt(b)`) is cancelled against the lag `tau0` closest to it by
+///    Skogestad's numerator rules (2003, sec. 3.2), with `theta = theta +
+///    T_z` the delay so far and `tau~0 = min(tau0, 5 theta)`:
+///    ```text
+///    (T0 s + 1)/(tau0 s + 1) ~ T0/tau0     T0 >= tau0 >= theta       (T1)
+///                            ~ T0/theta    T0 >= theta >= tau0       (T1a)
+///                            ~ 1           theta >= T0 >= tau0       (T1b)
+///                            ~ (tau~0/tau0) / ((tau~0 - T0) s + 1)   tau~0 >= T0 (T3, a lag left)
+///    ```
+///    (the gain factors go into `k'_1`: above the zero the plant's gain is
+///    `T0/tau0` times its DC gain, which is what the loop sees);
+/// 3. the lags left are neglected, half of their sum going into the
+///    delay: for `Q_d` the pair's two `tau` give the paper's one `tau`.
+///
+/// ```text
+/// k'_1 = G-(0) prod(factors of step 2),   theta'_1 = theta + T_z + (1/2) sum(lags left)
+/// ```
+///
 /// # Errors
-/// [`DesignError::BadModel`] when `G-` of `Q_d` is not `k/(1 + a s + b s^2)`.
+/// [`DesignError::BadModel`] when `G-` has a pole or zero at the origin
+/// (`Theta = Q/s` would not be a single integrator), or from [`qd_parts`].
 pub fn integrating_delay_model(
     qd: &TransferFunction,
 ) -> Result<IntegratingDelayModel, DesignError> {
@@ -278,21 +306,67 @@ pub fn integrating_delay_model(
         .minus
         .time_constant_factors()
         .ctx("time-constant form of G- (eq. (15))")?;
-    let (b, ok) = match tc.poles.as_slice() {
-        [Factor::Second { b_s2, .. }] if tc.zeros.is_empty() && tc.integrators == 0 => {
-            (*b_s2, true)
-        }
-        _ => (0.0, false),
-    };
-    if !ok || b <= 0.0 {
+    if tc.integrators != 0 {
         return Err(DesignError::BadModel {
             what: "eq. (15)",
-            reason: "expected G- = k/(1 + a s + b s^2) with b > 0".into(),
+            reason: format!(
+                "G- has {} pole(s) at the origin (negative: zeros): the pitch angle Q/s would not be a single integrator",
+                tc.integrators
+            ),
         });
     }
-    let tau = b.sqrt();
+    // Step 1 and 2's inputs: the lags of the poles, the leads of the zeros.
+    let split = |fs: &[Factor]| -> Vec<f64> {
+        let mut v = Vec::new();
+        for f in fs {
+            match *f {
+                Factor::First { t_s } => v.push(t_s),
+                Factor::Second { b_s2, .. } => {
+                    v.push(b_s2.sqrt());
+                    v.push(b_s2.sqrt());
+                }
+            }
+        }
+        v
+    };
+    let mut lags = split(&tc.poles);
+    let leads = split(&tc.zeros);
+    let theta = parts.overall_delay_s();
+    let mut gain = tc.gain;
+    for t0 in leads {
+        let Some(k) = (0..lags.len()).min_by(|&i, &j| {
+            (lags[i] - t0).abs().total_cmp(&(lags[j] - t0).abs())
+        }) else {
+            // No lag left to cancel against: the lead stays (improper G-,
+            // refused by the factorisation before this point).
+            break;
+        };
+        let tau0 = lags.remove(k);
+        if t0 >= tau0 {
+            gain *= if tau0 >= theta {
+                t0 / tau0
+            } else if t0 >= theta {
+                t0 / theta
+            } else {
+                1.0
+            };
+        } else {
+            let tau_t = tau0.min(5.0 * theta);
+            if tau_t >= t0 {
+                gain *= tau_t / tau0;
+                lags.push(tau_t - t0);
+            }
+        }
+    }
+    if lags.iter().any(|t| !(t.is_finite() && *t >= 0.0)) || !gain.is_finite() {
+        return Err(DesignError::BadModel {
+            what: "eq. (15)",
+            reason: format!("G- has a lag that is not a finite time constant >= 0: {lags:?}"),
+        });
+    }
+    let tau = 0.5 * lags.iter().sum::<f64>();
     Ok(IntegratingDelayModel {
-        gain: tc.gain,
+        gain,
         lag_time_constant_s: tau,
         effective_delay_s: parts.overall_delay_s() + tau,
     })

@@ -1,0 +1,389 @@
+//! The vehicle: an identified pitch-rate model, where it was identified, and
+//! optional airframe and tuning choices, read from a TOML file. Everything
+//! else (the tuning of the four schemes, the matched JSBSim aircraft)
+//! follows from it by stated rules, so the paper's vehicle is one named
+//! value ([`Vehicle::paper`], `vehicles/zolotas2023.toml`, embedded in the
+//! binary) and another vehicle is a file.
+//!
+//! # API
+//! - [`Vehicle::paper`], [`Vehicle::from_file`], [`Vehicle::from_toml`]:
+//!   read and validate ([`file`] for the tables, [`model`] for the checks
+//!   that refuse a model the design cannot serve, each with its reason).
+//! - [`Vehicle::design_parameters`]: the paper's rules on this model
+//!   ([`crate::design::rules`]) with the `[design]` values put in;
+//!   [`Vehicle::design`] / [`Vehicle::designs`] / [`Vehicle::schemes`].
+//! - [`Vehicle::match_spec`]: what the matched aircraft is built from;
+//!   [`matched_aircraft`] / [`matched_aircraft_in`]: the folder of the
+//!   vehicle's aircraft, built on first use into the content-keyed cache
+//!   ([`crate::aircraft::store`]).
+//!
+//! # PFCD
+//! Ref. [22]'s gains ([`crate::design::schemes::pfcd_gains`]) were tuned by
+//! its authors for the paper's airframe, and neither the paper nor ref. [22]
+//! gives a rule to retune them. PFCD is therefore offered for a vehicle
+//! whose model is the paper's eq. (1), and refused with that reason for any
+//! other ([`Vehicle::design`] returns [`VehicleError::SchemeUnavailable`]).
+//!
+//! ## References
+//! - \[Paper\] A. Zolotas, *Machines* 11(4), 498, 2023, eq. (1), secs 3-5.
+
+mod aircraft;
+mod error;
+pub mod file;
+pub mod model;
+
+use std::path::Path;
+
+use serde::Serialize;
+
+pub use aircraft::{matched_aircraft, matched_aircraft_in, AircraftDir, AircraftOrigin};
+pub use error::VehicleError;
+pub use file::{AirframeSpec, DesignOverrides};
+pub use model::PitchRateModel;
+
+use crate::design::models::{QD_DELAY_S, QD_DEN_DESCENDING, QD_NUM_DESCENDING};
+use crate::design::rules::{tuning_from_model, ModelTuning};
+use crate::design::{design_scheme, DesignParameters, Scheme, SchemeDesign};
+
+/// The paper's vehicle file, embedded in the binary.
+pub const PAPER_VEHICLE_TOML: &str = include_str!("../../vehicles/zolotas2023.toml");
+/// How the embedded file is named in messages.
+pub const PAPER_VEHICLE_ORIGIN: &str = "<embedded vehicles/zolotas2023.toml>";
+/// The paper's vehicle's name.
+pub const PAPER_VEHICLE_NAME: &str = "zolotas2023";
+
+/// `[flight]`: where the model was identified and where the aircraft flies.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FlightCondition {
+    /// Trim speed of the identification (and of the matched aircraft), m/s.
+    pub speed_m_s: f64,
+    /// Speeds the vehicle flies (trims, dispersions), m/s, inclusive.
+    pub envelope_m_s: (f64, f64),
+    /// Altitude above sea level, m (default
+    /// [`crate::aircraft::TRIM_ALTITUDE_M`]).
+    pub altitude_m: f64,
+}
+
+/// A validated vehicle.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Vehicle {
+    name: String,
+    model: PitchRateModel,
+    flight: FlightCondition,
+    airframe: AirframeSpec,
+    design: DesignOverrides,
+    /// The rules' tuning (`None` when `[design]` gives every value and the
+    /// rules do not apply to this model).
+    tuning: Option<ModelTuning>,
+    parameters: DesignParameters,
+    #[serde(skip)]
+    origin: String,
+}
+
+impl Vehicle {
+    /// The paper's vehicle (the embedded `vehicles/zolotas2023.toml`).
+    ///
+    /// # Errors
+    /// None for the committed file (a test reads it); a
+    /// [`VehicleError`] would name the embedded file.
+    pub fn paper() -> Result<Self, VehicleError> {
+        Self::from_toml(PAPER_VEHICLE_TOML, PAPER_VEHICLE_ORIGIN)
+    }
+
+    /// Reads and validates a vehicle file.
+    ///
+    /// # Errors
+    /// [`VehicleError::Read`] naming the file; as [`Vehicle::from_toml`].
+    pub fn from_file(path: &Path) -> Result<Self, VehicleError> {
+        let text = std::fs::read_to_string(path).map_err(|source| VehicleError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml(&text, &path.display().to_string())
+    }
+
+    /// Parses and validates a vehicle from TOML text; `origin` names it in
+    /// messages (the file path).
+    ///
+    /// # Errors
+    /// [`VehicleError::Parse`] for TOML syntax and unknown, missing or
+    /// mistyped fields; [`VehicleError::Field`] naming the field for a bad
+    /// value; [`VehicleError::Refused`] for a model the design cannot serve
+    /// (see [`model`] for the list).
+    pub fn from_toml(text: &str, origin: &str) -> Result<Self, VehicleError> {
+        let f: file::VehicleFile = toml::from_str(text).map_err(|e| VehicleError::Parse {
+            origin: origin.to_owned(),
+            message: e.to_string(),
+        })?;
+        let bad = |field: &str, reason: String| VehicleError::Field {
+            origin: origin.to_owned(),
+            field: field.to_owned(),
+            reason,
+        };
+        if f.name.is_empty()
+            || !f
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+        {
+            return Err(bad(
+                "name",
+                format!(
+                    "{:?} must be non-empty ASCII letters, digits, '-' or '_' (it names folders)",
+                    f.name
+                ),
+            ));
+        }
+        let model = model::build(&f.model.num, &f.model.den, f.model.delay_s, f.model.band_rad_s)
+            .map_err(|fault| match fault.field {
+                Some(field) => bad(&field, fault.reason),
+                None => VehicleError::Refused {
+                    origin: origin.to_owned(),
+                    reason: fault.reason,
+                },
+            })?;
+        let flight = check_flight(&f.flight, &bad)?;
+        check_airframe(&f.airframe, &bad)?;
+        for (name, v) in f.design.fields() {
+            if let Some(v) = v {
+                let ok = v.is_finite() && if name == "ls_i_target_ms" { v > 1.0 } else { v > 0.0 };
+                if !ok {
+                    let want = if name == "ls_i_target_ms" { "> 1" } else { "> 0" };
+                    return Err(bad(&format!("design.{name}"), format!("{v} must be finite and {want}")));
+                }
+            }
+        }
+        let tuning = match tuning_from_model(model.transfer_function()) {
+            Ok(t) => Some(t),
+            Err(_) if f.design.is_complete() => None,
+            Err(e) => {
+                let missing: Vec<&str> = f
+                    .design
+                    .fields()
+                    .iter()
+                    .filter(|(_, v)| v.is_none())
+                    .map(|(n, _)| *n)
+                    .collect();
+                return Err(VehicleError::Refused {
+                    origin: origin.to_owned(),
+                    reason: format!(
+                        "the paper's tuning rules cannot be applied to it ({e}); give [design] {}",
+                        missing.join(", ")
+                    ),
+                });
+            }
+        };
+        let base = tuning.map_or_else(DesignParameters::default, |t| t.parameters);
+        let parameters = f.design.apply(base);
+        Ok(Self {
+            name: f.name,
+            model,
+            flight,
+            airframe: f.airframe,
+            design: f.design,
+            tuning,
+            parameters,
+            origin: origin.to_owned(),
+        })
+    }
+
+    /// The vehicle's name (letters, digits, `-`, `_`).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// The file it was read from (or the embedded file's name).
+    pub fn origin(&self) -> &str {
+        &self.origin
+    }
+    /// The identified pitch-rate model.
+    pub fn model(&self) -> &PitchRateModel {
+        &self.model
+    }
+    /// `[flight]`.
+    pub fn flight(&self) -> &FlightCondition {
+        &self.flight
+    }
+    /// `[airframe]` as given.
+    pub fn airframe(&self) -> &AirframeSpec {
+        &self.airframe
+    }
+    /// `[design]` as given.
+    pub fn design_overrides(&self) -> &DesignOverrides {
+        &self.design
+    }
+    /// The rules' tuning and the model quantities it comes from (`None`
+    /// when `[design]` gives every value and the rules do not apply).
+    pub fn tuning(&self) -> Option<&ModelTuning> {
+        self.tuning.as_ref()
+    }
+
+    /// The tuning of the four schemes: the rules' values with `[design]`
+    /// put in (the paper's vehicle: exactly [`DesignParameters::default`]).
+    pub fn design_parameters(&self) -> DesignParameters {
+        self.parameters
+    }
+
+    /// Whether the model is the paper's eq. (1), coefficient for
+    /// coefficient (the airframe PFCD's published gains belong to).
+    pub fn has_paper_model(&self) -> bool {
+        self.model.num_descending() == QD_NUM_DESCENDING
+            && self.model.den_descending() == QD_DEN_DESCENDING
+            && self.model.delay_s() == QD_DELAY_S
+    }
+
+    /// Whether this is the paper's vehicle: its model, flight condition,
+    /// airframe and tuning, whatever its file is called.
+    pub fn is_paper(&self) -> bool {
+        Self::paper().is_ok_and(|p| {
+            self.has_paper_model()
+                && self.model == p.model
+                && self.flight == p.flight
+                && self.airframe == p.airframe
+                && self.parameters == p.parameters
+        })
+    }
+
+    /// The schemes this vehicle gets, in Table 2's order (PFCD only for the
+    /// paper's model, see the module docs).
+    pub fn schemes(&self) -> Vec<Scheme> {
+        Scheme::ALL
+            .iter()
+            .copied()
+            .filter(|s| *s != Scheme::Pfcd || self.has_paper_model())
+            .collect()
+    }
+
+    /// Designs one scheme on the vehicle's model with its tuning.
+    ///
+    /// # Errors
+    /// [`VehicleError::SchemeUnavailable`] for PFCD on another model;
+    /// [`VehicleError::Design`] from the design steps.
+    pub fn design(&self, scheme: Scheme) -> Result<SchemeDesign, VehicleError> {
+        if scheme == Scheme::Pfcd && !self.has_paper_model() {
+            return Err(VehicleError::SchemeUnavailable {
+                vehicle: self.name.clone(),
+                scheme,
+                reason: "ref. [22]'s PFCD gains were tuned for the paper's airframe (model eq. (1)) \
+                         and no rule to retune them is published; PFCD is left out for another model"
+                    .into(),
+            });
+        }
+        design_scheme(scheme, self.model.transfer_function(), &self.parameters).map_err(|source| {
+            VehicleError::Design {
+                vehicle: self.name.clone(),
+                source,
+            }
+        })
+    }
+
+    /// Designs every scheme of [`Vehicle::schemes`].
+    ///
+    /// # Errors
+    /// As [`Vehicle::design`].
+    pub fn designs(&self) -> Result<Vec<SchemeDesign>, VehicleError> {
+        self.schemes().into_iter().map(|s| self.design(s)).collect()
+    }
+}
+
+fn check_flight(
+    f: &file::FlightTable,
+    bad: &dyn Fn(&str, String) -> VehicleError,
+) -> Result<FlightCondition, VehicleError> {
+    let v = f.speed_m_s;
+    if !(v.is_finite() && v > 0.0) {
+        return Err(bad("flight.speed_m_s", format!("{v} must be finite and > 0")));
+    }
+    let [lo, hi] = f.envelope_m_s;
+    if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
+        return Err(bad(
+            "flight.envelope_m_s",
+            format!("[{lo}, {hi}] must be finite with 0 < low < high"),
+        ));
+    }
+    if !(lo..=hi).contains(&v) {
+        return Err(bad(
+            "flight.speed_m_s",
+            format!("{v} m/s is outside the envelope [{lo}, {hi}] m/s"),
+        ));
+    }
+    let altitude_m = f.altitude_m.unwrap_or(crate::aircraft::TRIM_ALTITUDE_M);
+    if !(altitude_m.is_finite() && (-400.0..=11_000.0).contains(&altitude_m)) {
+        return Err(bad(
+            "flight.altitude_m",
+            format!("{altitude_m} m must be in -400..=11000 m (the ISA troposphere)"),
+        ));
+    }
+    Ok(FlightCondition {
+        speed_m_s: v,
+        envelope_m_s: (lo, hi),
+        altitude_m,
+    })
+}
+
+fn check_airframe(
+    a: &AirframeSpec,
+    bad: &dyn Fn(&str, String) -> VehicleError,
+) -> Result<(), VehicleError> {
+    let positive = [
+        ("airframe.span_m", a.span_m),
+        ("airframe.root_chord_m", a.root_chord_m),
+        ("airframe.length_m", a.length_m),
+        ("airframe.mass_kg", a.mass_kg),
+        ("airframe.static_margin", a.static_margin),
+        ("airframe.iyy_kg_m2", a.iyy_kg_m2),
+        ("airframe.elevon_max_deg", a.elevon_max_deg),
+        ("airframe.cd0", a.cd0),
+    ];
+    for (name, v) in positive {
+        if let Some(v) = v {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(name, format!("{v} must be finite and > 0")));
+            }
+        }
+    }
+    for (name, v) in [("airframe.x_cg_m", a.x_cg_m), ("airframe.cl0", a.cl0)] {
+        if let Some(v) = v {
+            if !v.is_finite() {
+                return Err(bad(name, format!("{v} must be finite")));
+            }
+        }
+    }
+    if let Some(s) = a.sweep_deg {
+        if !(s.is_finite() && (0.0..60.0).contains(&s)) {
+            return Err(bad("airframe.sweep_deg", format!("{s} deg must be in [0, 60)")));
+        }
+    }
+    if let Some(d) = a.elevon_max_deg {
+        if d > 45.0 {
+            return Err(bad("airframe.elevon_max_deg", format!("{d} deg is beyond 45 deg")));
+        }
+    }
+    if let Some(m) = a.static_margin {
+        if m >= 0.5 {
+            return Err(bad(
+                "airframe.static_margin",
+                format!("{m} MAC is beyond 0.5 MAC (no flying wing trims that far)"),
+            ));
+        }
+    }
+    let given: Vec<&str> = [
+        ("static_margin", a.static_margin.is_some()),
+        ("iyy_kg_m2", a.iyy_kg_m2.is_some()),
+        ("x_cg_m", a.x_cg_m.is_some()),
+    ]
+    .iter()
+    .filter(|(_, g)| *g)
+    .map(|(n, _)| *n)
+    .collect();
+    if given.len() > 1 {
+        return Err(bad(
+            &format!("airframe.{}", given[1]),
+            format!(
+                "give at most one of static_margin, iyy_kg_m2 and x_cg_m (each fixes the others \
+                 with the model's short period); got {}",
+                given.join(" and ")
+            ),
+        ));
+    }
+    Ok(())
+}
