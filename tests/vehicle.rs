@@ -68,7 +68,10 @@ fn the_paper_vehicle_is_todays_model_tuning_designs_and_match() {
     assert_eq!(v.schemes(), Scheme::ALL.to_vec());
     assert_eq!(v.designs().unwrap(), design_all(&qd).unwrap());
     // The matched aircraft is built from exactly today's inputs.
-    assert_eq!(v.match_spec(DEFAULT_ITERATIONS).unwrap(), MatchSpec::paper().unwrap());
+    assert_eq!(
+        v.match_spec(DEFAULT_ITERATIONS).unwrap(),
+        MatchSpec::paper().unwrap()
+    );
     // The committed file is the embedded one.
     let f = Vehicle::from_file(&vehicle_file("zolotas2023.toml")).unwrap();
     assert_eq!(f.design_parameters(), p);
@@ -103,13 +106,33 @@ fn assert_sane_designs(v: &Vehicle) {
         );
         // The paper's own designs have GM 6.0-11.7 dB and PM 29-69 deg at
         // the plant input, outer Ms 1.40-1.82, Ts 1.7-3.3 s.
-        assert!(m.gain_margin_db > 4.0, "{} {}: GM {}", v.name(), d.scheme, m.gain_margin_db);
-        assert!(m.phase_margin_deg > 25.0, "{} {}: PM {}", v.name(), d.scheme, m.phase_margin_deg);
+        assert!(
+            m.gain_margin_db > 4.0,
+            "{} {}: GM {}",
+            v.name(),
+            d.scheme,
+            m.gain_margin_db
+        );
+        assert!(
+            m.phase_margin_deg > 25.0,
+            "{} {}: PM {}",
+            v.name(),
+            d.scheme,
+            m.phase_margin_deg
+        );
         assert!(ms < 2.0, "{} {}: Ms {ms}", v.name(), d.scheme);
-        assert!(k.ts_s < 4.0 && k.rejects_disturbances, "{} {}: {k:?}", v.name(), d.scheme);
+        assert!(
+            k.ts_s < 4.0 && k.rejects_disturbances,
+            "{} {}: {k:?}",
+            v.name(),
+            d.scheme
+        );
         if d.scheme == Scheme::LsI {
             // LS-i's gain is found for its target on this model.
-            assert!((ms - v.design_parameters().ls_i_target_ms).abs() < 1e-3, "{ms}");
+            assert!(
+                (ms - v.design_parameters().ls_i_target_ms).abs() < 1e-3,
+                "{ms}"
+            );
         }
     }
 }
@@ -150,14 +173,18 @@ fn a_minimum_phase_vehicle_is_valid_and_gets_sane_designs() {
     let t = v.tuning().unwrap();
     assert!((t.overall_delay_s - 0.03).abs() < 1e-15);
     assert!((t.effective_delay_s - 0.05).abs() < 1e-15);
-    let m = imcpitch::design::models::integrating_delay_model(v.model().transfer_function()).unwrap();
+    let m =
+        imcpitch::design::models::integrating_delay_model(v.model().transfer_function()).unwrap();
     assert!((m.gain - 2.0 * 3.125).abs() < 1e-12, "{}", m.gain);
     let p = v.design_parameters();
     assert_eq!(p.inner_tau_f_s, 0.03);
     assert_eq!(p.imc_s_tau_c_s, 0.05);
     // The default band: a decade below to an octave above the 25 rad/s pair.
     let (lo, hi) = v.model().band_rad_s();
-    assert!((lo - 2.5).abs() < 1e-9 && (hi - 50.0).abs() < 1e-9, "{lo} {hi}");
+    assert!(
+        (lo - 2.5).abs() < 1e-9 && (hi - 50.0).abs() < 1e-9,
+        "{lo} {hi}"
+    );
     assert_sane_designs(&v);
 }
 
@@ -187,10 +214,18 @@ fn assert_matched(v: &Vehicle, root: &Path, hypotheses: &[PlantHypothesis]) {
         trim_with(&mut fdm, v.flight().speed_m_s, 0.0, &opts).unwrap();
         let m = linearize_pitch(&mut fdm).unwrap();
         let lag = command_path_lag_for(&target, h).unwrap();
-        let band =
-            band_errors_in(&m.full, lag.as_ref(), g, v.model().band_rad_s(), BAND_POINTS).unwrap();
+        let band = band_errors_in(
+            &m.full,
+            lag.as_ref(),
+            g,
+            v.model().band_rad_s(),
+            BAND_POINTS,
+        )
+        .unwrap();
         let worst_db = band.iter().fold(0.0f64, |a, b| a.max(b.mag_err_db.abs()));
-        let worst_deg = band.iter().fold(0.0f64, |a, b| a.max(b.phase_err_deg.abs()));
+        let worst_deg = band
+            .iter()
+            .fold(0.0f64, |a, b| a.max(b.phase_err_deg.abs()));
         eprintln!(
             "{} {h}: worst {worst_db:.3} dB, {worst_deg:.3} deg over {:?} rad/s; SP {:.3} rad/s zeta {:.3}, zero {:+.3} rad/s",
             v.name(),
@@ -237,7 +272,10 @@ fn matched_aircraft_of_the_second_vehicles_meet_the_band_and_are_cached() {
             })
             .collect();
         let w = Vehicle::from_toml(&renamed, "renamed.toml").unwrap();
-        assert_eq!(matched_aircraft_in(&w, cache.path()).unwrap().root, dir.root);
+        assert_eq!(
+            matched_aircraft_in(&w, cache.path()).unwrap().root,
+            dir.root
+        );
     }
     // The paper's vehicle uses the paper's aircraft, never the cache.
     let p = matched_aircraft_in(&Vehicle::paper().unwrap(), cache.path()).unwrap();
@@ -248,7 +286,10 @@ fn matched_aircraft_of_the_second_vehicles_meet_the_band_and_are_cached() {
 fn refused(text: &str) -> String {
     let e = Vehicle::from_toml(text, "bad.toml").unwrap_err();
     let msg = e.to_string();
-    assert!(msg.contains("bad.toml"), "the message names the file: {msg}");
+    assert!(
+        msg.contains("bad.toml"),
+        "the message names the file: {msg}"
+    );
     msg
 }
 
@@ -261,29 +302,85 @@ fn with_model(num: &str, den: &str, delay: &str) -> String {
 #[test]
 fn bad_vehicles_are_refused_with_the_reason() {
     let cases: [(&str, &str, &str, &[&str]); 11] = [
-        ("[1.0, 2.0, 3.0]", "[1.0, 13.69]", "0.05", &["improper", "degree 2"]),
-        ("[-106.2, 677.0]", "[1.0, -2.0, 416.7]", "0.05", &["unstable", "pole"]),
+        (
+            "[1.0, 2.0, 3.0]",
+            "[1.0, 13.69]",
+            "0.05",
+            &["improper", "degree 2"],
+        ),
+        (
+            "[-106.2, 677.0]",
+            "[1.0, -2.0, 416.7]",
+            "0.05",
+            &["unstable", "pole"],
+        ),
         ("[1.0]", "[1.0, 0.0, 0.0]", "0.05", &["2 poles at s = 0"]),
-        ("[-106.2, nan]", "[1.0, 13.69, 416.7]", "0.05", &["model.num[1]", "not finite"]),
-        ("[-106.2, 677.0]", "[1.0, 13.69, inf]", "0.05", &["model.den[2]"]),
-        ("[1.0, -2.0, 5.0]", "[1.0, 10.0, 60.0, 100.0]", "0.05", &["right-half-plane zero", "complex"]),
-        ("[1.0, 0.0]", "[1.0, 13.69, 416.7]", "0.05", &["imaginary axis"]),
-        ("[106.2, -677.0]", "[1.0, 13.69, 416.7]", "0.05", &["negative gain", "negate"]),
-        ("[-106.2, 677.0]", "[1.0, 13.69, 416.7]", "12.0", &["model.delay_s", "sampling cannot hold"]),
-        ("[-106.2, 677.0]", "[1.0, 13.69, 416.7]", "-0.1", &["model.delay_s", ">= 0"]),
-        ("[1.0e5]", "[1.0, 400.0, 40000.0]", "0.05", &["sampling cannot hold", "rad/s"]),
+        (
+            "[-106.2, nan]",
+            "[1.0, 13.69, 416.7]",
+            "0.05",
+            &["model.num[1]", "not finite"],
+        ),
+        (
+            "[-106.2, 677.0]",
+            "[1.0, 13.69, inf]",
+            "0.05",
+            &["model.den[2]"],
+        ),
+        (
+            "[1.0, -2.0, 5.0]",
+            "[1.0, 10.0, 60.0, 100.0]",
+            "0.05",
+            &["right-half-plane zero", "complex"],
+        ),
+        (
+            "[1.0, 0.0]",
+            "[1.0, 13.69, 416.7]",
+            "0.05",
+            &["imaginary axis"],
+        ),
+        (
+            "[106.2, -677.0]",
+            "[1.0, 13.69, 416.7]",
+            "0.05",
+            &["negative gain", "negate"],
+        ),
+        (
+            "[-106.2, 677.0]",
+            "[1.0, 13.69, 416.7]",
+            "12.0",
+            &["model.delay_s", "sampling cannot hold"],
+        ),
+        (
+            "[-106.2, 677.0]",
+            "[1.0, 13.69, 416.7]",
+            "-0.1",
+            &["model.delay_s", ">= 0"],
+        ),
+        (
+            "[1.0e5]",
+            "[1.0, 400.0, 40000.0]",
+            "0.05",
+            &["sampling cannot hold", "rad/s"],
+        ),
     ];
     for (num, den, delay, want) in cases {
         let msg = refused(&with_model(num, den, delay));
         for w in want {
-            assert!(msg.contains(w), "{num}/{den} delay {delay}: {w:?} not in {msg}");
+            assert!(
+                msg.contains(w),
+                "{num}/{den} delay {delay}: {w:?} not in {msg}"
+            );
         }
     }
     // One integrator passes the model checks, but eq. (15)'s rule cannot
     // approximate Q/s by one integrator: the vehicle must give its tuning.
     let integ = with_model("[1.0]", "[0.1, 1.0, 0.0]", "0.05");
     let msg = refused(&integ);
-    assert!(msg.contains("tuning rules") && msg.contains("give [design] imc_s_tau_c_s"), "{msg}");
+    assert!(
+        msg.contains("tuning rules") && msg.contains("give [design] imc_s_tau_c_s"),
+        "{msg}"
+    );
     let tuned = integ
         + "[design]\nimc_s_tau_c_s = 0.2\nimc_s_fr_damping = 0.85\nimc_s_fr_time_constant_s = 0.2\n\
            inner_tau_f_s = 0.1\ninner_fr_tau_s = 0.1\nouter_tau_f_s = 0.1\nouter_fr_tau_s = 0.2\nls_i_target_ms = 1.4\n";
@@ -292,11 +389,20 @@ fn bad_vehicles_are_refused_with_the_reason() {
     let ok = with_model("[-106.2, 677.0]", "[1.0, 13.69, 416.7]", "0.05");
     for (text, want) in [
         (ok.replace("delay_s = 0.05\n", ""), "delay_s"),
-        (ok.replace("speed_m_s = 18.0", "speed_m_s = \"fast\""), "speed_m_s"),
+        (
+            ok.replace("speed_m_s = 18.0", "speed_m_s = \"fast\""),
+            "speed_m_s",
+        ),
         (ok.replace("[flight]", "[flight]\nwind = 3.0"), "wind"),
         (ok.replace("name = \"x\"", "name = \"a b\""), "name"),
-        (ok.replace("envelope_m_s = [12.0, 25.0]", "envelope_m_s = [20.0, 25.0]"), "flight.speed_m_s"),
-        (ok + "[design]\nls_i_target_ms = 0.9\n", "design.ls_i_target_ms"),
+        (
+            ok.replace("envelope_m_s = [12.0, 25.0]", "envelope_m_s = [20.0, 25.0]"),
+            "flight.speed_m_s",
+        ),
+        (
+            ok + "[design]\nls_i_target_ms = 0.9\n",
+            "design.ls_i_target_ms",
+        ),
         (
             with_model("[-106.2, 677.0]", "[1.0, 13.69, 416.7]", "0.05")
                 + "[airframe]\nstatic_margin = 0.1\niyy_kg_m2 = 0.02\n",
@@ -320,7 +426,9 @@ fn a_model_no_flying_wing_can_match_fails_with_the_reason_and_writes_nothing() {
         "fast.toml",
     )
     .unwrap();
-    let e = matched_aircraft_in(&fast, cache.path()).unwrap_err().to_string();
+    let e = matched_aircraft_in(&fast, cache.path())
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("too fast for the inertia"), "{e}");
     // Twice the paper's gain: the identified airframe's elevon would need
     // 2.45 times the wing's lift slope.
@@ -331,7 +439,8 @@ fn a_model_no_flying_wing_can_match_fails_with_the_reason_and_writes_nothing() {
     .unwrap();
     let e = matched_aircraft_in(&strong, cache.path()).unwrap_err();
     assert!(
-        matches!(&e, VehicleError::Aircraft { source: AircraftError::Implausible { .. }, .. }),
+        matches!(&e, VehicleError::Aircraft { source, .. }
+            if matches!(**source, AircraftError::Implausible { .. })),
         "{e}"
     );
     assert!(e.to_string().contains("bounded elevon lift"), "{e}");
@@ -342,8 +451,13 @@ fn a_model_no_flying_wing_can_match_fails_with_the_reason_and_writes_nothing() {
         "lead.toml",
     )
     .unwrap();
-    let e = matched_aircraft_in(&lead, cache.path()).unwrap_err().to_string();
-    assert!(e.contains("trailing-edge elevon") && e.contains("ahead of the CG"), "{e}");
+    let e = matched_aircraft_in(&lead, cache.path())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("trailing-edge elevon") && e.contains("ahead of the CG"),
+        "{e}"
+    );
     assert_eq!(std::fs::read_dir(cache.path()).unwrap().count(), 0);
     // And the library pipeline itself refuses before any JSBSim work.
     let e = match_aircraft(&fast.match_spec(0).unwrap()).unwrap_err();
@@ -369,11 +483,18 @@ fn match_aircraft_cli_refuses_a_bad_vehicle_with_exit_2_and_writes_nothing() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("improper") && err.contains("bad.toml"), "{err}");
+    assert!(
+        err.contains("improper") && err.contains("bad.toml"),
+        "{err}"
+    );
     assert!(!out.exists());
     // A model no wing matches: exit 2, the reason, nothing written.
     let fast = tmp.path().join("fast.toml");
-    std::fs::write(&fast, with_model("[-600.0, 5000.0]", "[1.0, 60.0, 8100.0]", "0.02")).unwrap();
+    std::fs::write(
+        &fast,
+        with_model("[-600.0, 5000.0]", "[1.0, 60.0, 8100.0]", "0.02"),
+    )
+    .unwrap();
     let o = imcpitch()
         .args(["match-aircraft", "--vehicle"])
         .arg(&fast)
@@ -386,7 +507,12 @@ fn match_aircraft_cli_refuses_a_bad_vehicle_with_exit_2_and_writes_nothing() {
     assert!(!out.exists());
     // A missing file.
     let o = imcpitch()
-        .args(["match-aircraft", "--vehicle", "/nonexistent/v.toml", "--out"])
+        .args([
+            "match-aircraft",
+            "--vehicle",
+            "/nonexistent/v.toml",
+            "--out",
+        ])
         .arg(&out)
         .output()
         .unwrap();
@@ -394,3 +520,30 @@ fn match_aircraft_cli_refuses_a_bad_vehicle_with_exit_2_and_writes_nothing() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("/nonexistent/v.toml"));
 }
 
+#[test]
+fn the_embedded_paper_aircraft_unpack_load_and_trim_without_the_source_folder() {
+    use imcpitch::aircraft::store::{holds_paper_aircraft, paper_aircraft_root_in};
+    let cache = tempfile::tempdir().unwrap();
+    let root = paper_aircraft_root_in(cache.path()).unwrap();
+    assert!(root.starts_with(cache.path()) && holds_paper_aircraft(&root));
+    // Unpacked once: the second call returns the same entry.
+    assert_eq!(paper_aircraft_root_in(cache.path()).unwrap(), root);
+    for h in PlantHypothesis::ALL {
+        let mut fdm = load_from(&root, h, DEFAULT_RATE_HZ).unwrap();
+        let t = imcpitch::aircraft::trim(&mut fdm, 18.0, 0.0).unwrap();
+        assert!(t.max_residual <= 1e-6);
+    }
+    // A folder without the aircraft: the error names the ways to give one.
+    let empty = tempfile::tempdir().unwrap();
+    let e = load_from(empty.path(), PlantHypothesis::Identified, DEFAULT_RATE_HZ).unwrap_err();
+    assert!(matches!(e, AircraftError::Missing { .. }), "{e}");
+    let msg = e.to_string();
+    for w in [
+        "imcwing-identified",
+        "IMCPITCH_AIRCRAFT_ROOT",
+        "match-aircraft --vehicle",
+        "embedded",
+    ] {
+        assert!(msg.contains(w), "{w:?} not in {msg}");
+    }
+}

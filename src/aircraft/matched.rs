@@ -20,8 +20,10 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use serde::Serialize;
 
 use super::geometry::Planform;
-use super::matching::{check_plausible, derive_airframe, Airframe, MatchChoices, ShortPeriodTarget};
-use super::refine::{refine_in, Refinement, RefineTarget, BAND_RAD_S};
+use super::matching::{
+    check_plausible, derive_airframe, Airframe, MatchChoices, ShortPeriodTarget,
+};
+use super::refine::{refine_in, RefineTarget, Refinement, BAND_RAD_S};
 use super::{
     command_path_lag_for, hypotheses_for, linearize_pitch, load_from, trim_with, xml,
     AircraftError, PitchModel, PlantHypothesis, TrimOptions, TrimPoint, DEFAULT_RATE_HZ,
@@ -258,7 +260,10 @@ fn check_tolerance(h: PlantHypothesis, r: &Refinement) -> Result<(), AircraftErr
     let e = &r.evaluation;
     let t = MATCH_TOLERANCE;
     let (db, deg) = (e.max_mag_err_db(), e.max_phase_err_deg());
-    if db <= t.mag_db && deg <= t.phase_deg && e.pole_err_rel <= t.pole_rel && e.zero_err_rel <= t.zero_rel
+    if db <= t.mag_db
+        && deg <= t.phase_deg
+        && e.pole_err_rel <= t.pole_rel
+        && e.zero_err_rel <= t.zero_rel
     {
         return Ok(());
     }

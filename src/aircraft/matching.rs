@@ -432,7 +432,12 @@ pub fn check_plausible(a: &Airframe, target: &ShortPeriodTarget) -> Result<(), A
             "the zero at {:+.3} rad/s is unreachable with a trailing-edge elevon: it needs the \
              elevon's lift to act {:.3} MAC ahead of the CG (a left-half-plane zero must be slower \
              than |Za| = {:.3} rad/s)",
-            target.zero_rad_s() * if h == PlantHypothesis::Physical { -1.0 } else { 1.0 },
+            target.zero_rad_s()
+                * if h == PlantHypothesis::Physical {
+                    -1.0
+                } else {
+                    1.0
+                },
             -arm,
             a.derivatives.z_alpha.abs()
         )));
@@ -443,7 +448,12 @@ pub fn check_plausible(a: &Airframe, target: &ShortPeriodTarget) -> Result<(), A
             "the zero at {:+.3} rad/s is unreachable with bounded elevon lift: it needs an elevon \
              lift slope of {:.2} per rad, {lift:.2} times the wing's CL_alpha (at most \
              {MAX_ELEVON_LIFT_PER_CL_ALPHA} accepted; an all-moving wing has 1)",
-            target.zero_rad_s() * if h == PlantHypothesis::Physical { -1.0 } else { 1.0 },
+            target.zero_rad_s()
+                * if h == PlantHypothesis::Physical {
+                    -1.0
+                } else {
+                    1.0
+                },
             a.aero.cl_de.abs()
         )));
     }

@@ -4,9 +4,11 @@
 //! # API
 //! - [`PlantHypothesis`] (`identified` | `physical`, [`FromStr`]) and
 //!   [`PlantHypothesis::model_name`] (`imcwing-identified`, `imcwing-physical`).
-//! - [`aircraft_root`]: the repository root JSBSim is pointed at (it holds
-//!   `aircraft/`); override with the `IMCPITCH_AIRCRAFT_ROOT` environment
-//!   variable.
+//! - [`aircraft_root`]: the root JSBSim is pointed at for the paper's two
+//!   aircraft (it holds `aircraft/`): `IMCPITCH_AIRCRAFT_ROOT`, else the
+//!   source tree, else the copy embedded in the binary ([`store`]).
+//! - [`hypotheses_for`], [`command_path_lag_for`], [`check_speed_in`]: the
+//!   same for any model and envelope (another vehicle's).
 //! - [`load`] / [`load_from`]: a fresh [`Fdm`] with the model loaded, its
 //!   reset file applied and the integration rate set
 //!   ([`DEFAULT_RATE_HZ`]).

@@ -27,8 +27,7 @@ use serde::Serialize;
 use super::matching::{Airframe, ShortPeriodTarget};
 use super::trim::{trim_with, TrimOptions, TrimPoint};
 use super::{
-    command_path_lag_for, linearize_pitch, load_from, xml, AircraftError, PitchModel,
-    ENVELOPE_M_S,
+    command_path_lag_for, linearize_pitch, load_from, xml, AircraftError, PitchModel, ENVELOPE_M_S,
 };
 use crate::lti::{logspace, TransferFunction};
 
@@ -204,7 +203,13 @@ pub fn evaluate_in(
     let model = linearize_pitch(&mut fdm)?;
     let t = ShortPeriodTarget::from_tf(qd)?;
     let lag = command_path_lag_for(&t, h)?;
-    let band = band_errors_in(&model.full, lag.as_ref(), qd, target.band_rad_s, BAND_POINTS)?;
+    let band = band_errors_in(
+        &model.full,
+        lag.as_ref(),
+        qd,
+        target.band_rad_s,
+        BAND_POINTS,
+    )?;
     let p = target_pole(&t);
     let pole_err_rel = (model.short_period_poles[0] - p).norm() / p.norm();
     let z_air = match h {

@@ -102,7 +102,10 @@ pub fn content_key(bytes: &[u8]) -> String {
 pub fn holds_paper_aircraft(root: &Path) -> bool {
     super::PlantHypothesis::ALL.iter().all(|h| {
         let m = h.model_name();
-        root.join("aircraft").join(m).join(format!("{m}.xml")).is_file()
+        root.join("aircraft")
+            .join(m)
+            .join(format!("{m}.xml"))
+            .is_file()
     })
 }
 
@@ -112,6 +115,14 @@ pub fn holds_paper_aircraft(root: &Path) -> bool {
 /// # Errors
 /// [`AircraftError::Write`] when the cache cannot be written.
 pub fn paper_aircraft_root() -> Result<PathBuf, AircraftError> {
+    paper_aircraft_root_in(&cache_dir())
+}
+
+/// [`paper_aircraft_root`] with the cache at `cache_root`.
+///
+/// # Errors
+/// As [`paper_aircraft_root`].
+pub fn paper_aircraft_root_in(cache_root: &Path) -> Result<PathBuf, AircraftError> {
     let mut bytes = Vec::new();
     for (p, text) in PAPER_AIRCRAFT_FILES {
         bytes.extend_from_slice(p.as_bytes());
@@ -120,12 +131,13 @@ pub fn paper_aircraft_root() -> Result<PathBuf, AircraftError> {
         bytes.push(0);
     }
     let key = format!("paper-{}", content_key(&bytes));
-    let (dir, _) = get_or_build::<AircraftError>(&cache_dir(), &key, "the paper's two aircraft", |dir| {
-        for (p, text) in PAPER_AIRCRAFT_FILES {
-            write_file(&dir.join(p), text.as_bytes())?;
-        }
-        Ok(())
-    })?;
+    let (dir, _) =
+        get_or_build::<AircraftError>(cache_root, &key, "the paper's two aircraft", |dir| {
+            for (p, text) in PAPER_AIRCRAFT_FILES {
+                write_file(&dir.join(p), text.as_bytes())?;
+            }
+            Ok(())
+        })?;
     Ok(dir)
 }
 
@@ -249,7 +261,10 @@ mod tests {
         for h in super::super::PlantHypothesis::ALL {
             walk(&root.join("aircraft").join(h.model_name()), &mut files);
         }
-        let mut listed: Vec<PathBuf> = PAPER_AIRCRAFT_FILES.iter().map(|(p, _)| root.join(p)).collect();
+        let mut listed: Vec<PathBuf> = PAPER_AIRCRAFT_FILES
+            .iter()
+            .map(|(p, _)| root.join(p))
+            .collect();
         files.sort();
         listed.sort();
         assert_eq!(files, listed);
@@ -286,7 +301,8 @@ mod tests {
         assert_eq!(fs::read_to_string(dir.join("who")).unwrap(), "inner");
         // Only the entry is left: the loser's staging folder is gone.
         assert_eq!(fs::read_dir(&tmp).unwrap().count(), 1);
-        let (_, how) = get_or_build::<AircraftError>(&tmp, "k2", "test", |_| unreachable!()).unwrap();
+        let (_, how) =
+            get_or_build::<AircraftError>(&tmp, "k2", "test", |_| unreachable!()).unwrap();
         assert_eq!(how, Provenance::Cached);
         let _ = fs::remove_dir_all(&tmp);
     }

@@ -20,8 +20,8 @@ use imcpitch::aircraft::refine::{Evaluation, BAND_POINTS};
 use imcpitch::aircraft::{aircraft_root, PlantHypothesis};
 use imcpitch::lti::{logspace, TransferFunction};
 use imcpitch::report::{
-    bode_plot, fmt_short, fmt_sig, line_plot, write_atomic, write_csv_atomic, BodeCurve, BodePlot, LinePlot,
-    LineStyle, MarkdownTable, RefLine, Series,
+    bode_plot, fmt_short, fmt_sig, line_plot, write_atomic, write_csv_atomic, BodeCurve, BodePlot,
+    LinePlot, LineStyle, MarkdownTable, RefLine, Series,
 };
 use imcpitch::vehicle::Vehicle;
 
@@ -112,10 +112,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let report = match_aircraft(&spec)
         .with_context(|| format!("matching an aircraft to vehicle {}", vehicle.name()))?;
     // The sweep runs on a staging copy: a trim failure writes nothing.
-    let staging = Staging(std::env::temp_dir().join(format!(
-        "imcpitch-match-staging-{}",
-        std::process::id()
-    )));
+    let staging = Staging(
+        std::env::temp_dir().join(format!("imcpitch-match-staging-{}", std::process::id())),
+    );
     let _ = std::fs::remove_dir_all(&staging.0);
     write_aircraft(&report, &staging.0.join("aircraft"))?;
     let envelope = if args.no_envelope {
@@ -268,7 +267,11 @@ fn write_match_report(out: &Path, report: &MatchReport, paper: bool) -> anyhow::
 
     // Bode overlay: the paper's 0.5-100 rad/s, else four octaves around the band.
     let (b0, b1) = report.spec.band_rad_s;
-    let range = if paper { (0.5, 100.0) } else { (b0 / 4.0, b1 * 2.5) };
+    let range = if paper {
+        (0.5, 100.0)
+    } else {
+        (b0 / 4.0, b1 * 2.5)
+    };
     let w = logspace(range.0, range.1, 300)?;
     let qd0 = qd.rational_part();
     let model_name = if paper { "Q_d" } else { "model" };
@@ -312,7 +315,7 @@ fn write_match_report(out: &Path, report: &MatchReport, paper: bool) -> anyhow::
             ),
             curves,
             omega_range: Some(range),
-            vlines: vec![RefLine::new(b0, &band(b0)), RefLine::new(b1, &band(b1))],
+            vlines: vec![RefLine::new(b0, band(b0)), RefLine::new(b1, band(b1))],
             ..Default::default()
         },
     )?;
@@ -350,7 +353,7 @@ fn write_match_report(out: &Path, report: &MatchReport, paper: bool) -> anyhow::
     let length = fmt_short(p.length_m(), 4);
     let _ = writeln!(md, "Inputs: span {} m, LE sweep {sweep} deg, root chord {} m, tip chord {:.3} m (length {length} m), S = {:.4} m^2, MAC = {:.4} m, A = {:.3}, CL_alpha = {:.3} /rad; mass {} kg; trim {} m/s at {} m (rho = {:.4} kg/m^3); static margin {}; elevon travel +-{:.0} deg per unit command.\n",
         p.span_m, p.root_chord_m, p.tip_chord_m, p.area_m2(), p.mac_m(), p.aspect_ratio(), p.lift_slope_per_rad(),
-        a0.choices.mass_kg, a0.choices.trim_speed_m_s, a0.choices.altitude_m,
+        fmt_short(a0.choices.mass_kg, 4), a0.choices.trim_speed_m_s, a0.choices.altitude_m,
         imcpitch::aircraft::geometry::isa_density_kg_m3(a0.choices.altitude_m), a0.choices.static_margin, a0.choices.elevon_max_rad.to_degrees());
     let d = &a0.derivatives;
     let mut per_h = String::new();
@@ -364,8 +367,14 @@ fn write_match_report(out: &Path, report: &MatchReport, paper: bool) -> anyhow::
             m.derived.derivatives.z_delta
         );
     }
-    let _ = writeln!(md, "{} dimensional derivatives: Za = {:.3} 1/s, Mq = {:.3} 1/s, Ma = {:.2} 1/s^2.{per_h}\n",
-        if results.len() > 1 { "Shared" } else { "Its" }, d.z_alpha, d.m_q, d.m_alpha);
+    let _ = writeln!(
+        md,
+        "{} dimensional derivatives: Za = {:.3} 1/s, Mq = {:.3} 1/s, Ma = {:.2} 1/s^2.{per_h}\n",
+        if results.len() > 1 { "Shared" } else { "Its" },
+        d.z_alpha,
+        d.m_q,
+        d.m_alpha
+    );
     let _ = writeln!(md, "## Coefficients\n\n{}\n", coeff_table(results));
     if paper {
         write_paper_hypotheses(&mut md, results);
@@ -606,4 +615,3 @@ fn write_envelope(
     )?;
     Ok(())
 }
-

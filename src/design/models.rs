@@ -334,9 +334,9 @@ pub fn integrating_delay_model(
     let theta = parts.overall_delay_s();
     let mut gain = tc.gain;
     for t0 in leads {
-        let Some(k) = (0..lags.len()).min_by(|&i, &j| {
-            (lags[i] - t0).abs().total_cmp(&(lags[j] - t0).abs())
-        }) else {
+        let Some(k) =
+            (0..lags.len()).min_by(|&i, &j| (lags[i] - t0).abs().total_cmp(&(lags[j] - t0).abs()))
+        else {
             // No lag left to cancel against: the lead stays (improper G-,
             // refused by the factorisation before this point).
             break;

@@ -119,7 +119,7 @@ impl Vehicle {
         let model = self.model().transfer_function().clone();
         let aircraft_err = |source| VehicleError::Aircraft {
             vehicle: self.name().to_owned(),
-            source,
+            source: Box::new(source),
         };
         if let Some(iyy) = a.iyy_kg_m2 {
             let t = ShortPeriodTarget::from_tf(&model.rational_part()).map_err(aircraft_err)?;
@@ -150,7 +150,10 @@ impl Vehicle {
         } else {
             format!(
                 "identified pitch-rate model q/d = {}",
-                self.model().transfer_function().rational_part().time_constant_form()
+                self.model()
+                    .transfer_function()
+                    .rational_part()
+                    .time_constant_form()
             )
         };
         Ok(MatchSpec {
@@ -225,11 +228,14 @@ pub fn matched_aircraft(vehicle: &Vehicle) -> Result<AircraftDir, VehicleError> 
 /// matches the model, or the match misses the tolerances, or the aircraft
 /// cannot be trimmed somewhere in the envelope (nothing is cached then);
 /// as [`Vehicle::match_spec`].
-pub fn matched_aircraft_in(vehicle: &Vehicle, cache_root: &Path) -> Result<AircraftDir, VehicleError> {
+pub fn matched_aircraft_in(
+    vehicle: &Vehicle,
+    cache_root: &Path,
+) -> Result<AircraftDir, VehicleError> {
     let spec = vehicle.match_spec(DEFAULT_ITERATIONS)?;
     let aircraft_err = |source| VehicleError::Aircraft {
         vehicle: vehicle.name().to_owned(),
-        source,
+        source: Box::new(source),
     };
     let target = ShortPeriodTarget::from_tf(&spec.model.rational_part()).map_err(aircraft_err)?;
     let hypotheses = hypotheses_for(&target).to_vec();
@@ -241,13 +247,14 @@ pub fn matched_aircraft_in(vehicle: &Vehicle, cache_root: &Path) -> Result<Aircr
         });
     }
     let what = format!("matched aircraft of vehicle {}", vehicle.name());
-    let (root, how) = store::get_or_build::<AircraftError>(cache_root, &key_of(&spec), &what, |dir| {
-        let report = match_aircraft(&spec)?;
-        write_aircraft(&report, &dir.join("aircraft"))?;
-        envelope_sweep(dir, &report.hypotheses(), spec.envelope_m_s)?;
-        Ok(())
-    })
-    .map_err(aircraft_err)?;
+    let (root, how) =
+        store::get_or_build::<AircraftError>(cache_root, &key_of(&spec), &what, |dir| {
+            let report = match_aircraft(&spec)?;
+            write_aircraft(&report, &dir.join("aircraft"))?;
+            envelope_sweep(dir, &report.hypotheses(), spec.envelope_m_s)?;
+            Ok(())
+        })
+        .map_err(aircraft_err)?;
     Ok(AircraftDir {
         root,
         hypotheses,

@@ -61,7 +61,7 @@ pub enum VehicleError {
         vehicle: String,
         /// The design error.
         #[source]
-        source: crate::design::DesignError,
+        source: Box<crate::design::DesignError>,
     },
     /// From the matched aircraft.
     #[error("vehicle {vehicle}: matched aircraft: {source}")]
@@ -70,6 +70,6 @@ pub enum VehicleError {
         vehicle: String,
         /// The aircraft error.
         #[source]
-        source: crate::aircraft::AircraftError,
+        source: Box<crate::aircraft::AircraftError>,
     },
 }

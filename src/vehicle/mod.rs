@@ -134,22 +134,39 @@ impl Vehicle {
                 ),
             ));
         }
-        let model = model::build(&f.model.num, &f.model.den, f.model.delay_s, f.model.band_rad_s)
-            .map_err(|fault| match fault.field {
-                Some(field) => bad(&field, fault.reason),
-                None => VehicleError::Refused {
-                    origin: origin.to_owned(),
-                    reason: fault.reason,
-                },
-            })?;
+        let model = model::build(
+            &f.model.num,
+            &f.model.den,
+            f.model.delay_s,
+            f.model.band_rad_s,
+        )
+        .map_err(|fault| match fault.field {
+            Some(field) => bad(&field, fault.reason),
+            None => VehicleError::Refused {
+                origin: origin.to_owned(),
+                reason: fault.reason,
+            },
+        })?;
         let flight = check_flight(&f.flight, &bad)?;
         check_airframe(&f.airframe, &bad)?;
         for (name, v) in f.design.fields() {
             if let Some(v) = v {
-                let ok = v.is_finite() && if name == "ls_i_target_ms" { v > 1.0 } else { v > 0.0 };
+                let ok = v.is_finite()
+                    && if name == "ls_i_target_ms" {
+                        v > 1.0
+                    } else {
+                        v > 0.0
+                    };
                 if !ok {
-                    let want = if name == "ls_i_target_ms" { "> 1" } else { "> 0" };
-                    return Err(bad(&format!("design.{name}"), format!("{v} must be finite and {want}")));
+                    let want = if name == "ls_i_target_ms" {
+                        "> 1"
+                    } else {
+                        "> 0"
+                    };
+                    return Err(bad(
+                        &format!("design.{name}"),
+                        format!("{v} must be finite and {want}"),
+                    ));
                 }
             }
         }
@@ -271,7 +288,7 @@ impl Vehicle {
         design_scheme(scheme, self.model.transfer_function(), &self.parameters).map_err(|source| {
             VehicleError::Design {
                 vehicle: self.name.clone(),
-                source,
+                source: Box::new(source),
             }
         })
     }
@@ -291,7 +308,10 @@ fn check_flight(
 ) -> Result<FlightCondition, VehicleError> {
     let v = f.speed_m_s;
     if !(v.is_finite() && v > 0.0) {
-        return Err(bad("flight.speed_m_s", format!("{v} must be finite and > 0")));
+        return Err(bad(
+            "flight.speed_m_s",
+            format!("{v} must be finite and > 0"),
+        ));
     }
     let [lo, hi] = f.envelope_m_s;
     if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
@@ -350,12 +370,18 @@ fn check_airframe(
     }
     if let Some(s) = a.sweep_deg {
         if !(s.is_finite() && (0.0..60.0).contains(&s)) {
-            return Err(bad("airframe.sweep_deg", format!("{s} deg must be in [0, 60)")));
+            return Err(bad(
+                "airframe.sweep_deg",
+                format!("{s} deg must be in [0, 60)"),
+            ));
         }
     }
     if let Some(d) = a.elevon_max_deg {
         if d > 45.0 {
-            return Err(bad("airframe.elevon_max_deg", format!("{d} deg is beyond 45 deg")));
+            return Err(bad(
+                "airframe.elevon_max_deg",
+                format!("{d} deg is beyond 45 deg"),
+            ));
         }
     }
     if let Some(m) = a.static_margin {
