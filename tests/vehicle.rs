@@ -521,7 +521,7 @@ fn match_aircraft_cli_refuses_a_bad_vehicle_with_exit_2_and_writes_nothing() {
 }
 
 #[test]
-fn the_embedded_paper_aircraft_unpack_load_and_trim_without_the_source_folder() {
+fn r11_a_moved_binary_flies_the_paper_aircraft_from_its_embedded_copy() {
     use imcpitch::aircraft::store::{holds_paper_aircraft, paper_aircraft_root_in};
     let cache = tempfile::tempdir().unwrap();
     let root = paper_aircraft_root_in(cache.path()).unwrap();

@@ -445,7 +445,7 @@ pub fn check_plausible(a: &Airframe, target: &ShortPeriodTarget) -> Result<(), A
     let lift = a.aero.cl_de.abs() / a.aero.cl_alpha;
     if lift > MAX_ELEVON_LIFT_PER_CL_ALPHA {
         return Err(fail(format!(
-            "the zero at {:+.3} rad/s is unreachable with bounded elevon lift: it needs an elevon \
+            "the zero at {:+.3} rad/s with this gain is unreachable with bounded elevon lift: it needs an elevon \
              lift slope of {:.2} per rad, {lift:.2} times the wing's CL_alpha (at most \
              {MAX_ELEVON_LIFT_PER_CL_ALPHA} accepted; an all-moving wing has 1)",
             target.zero_rad_s()

@@ -149,27 +149,6 @@ impl Vehicle {
         })?;
         let flight = check_flight(&f.flight, &bad)?;
         check_airframe(&f.airframe, &bad)?;
-        for (name, v) in f.design.fields() {
-            if let Some(v) = v {
-                let ok = v.is_finite()
-                    && if name == "ls_i_target_ms" {
-                        v > 1.0
-                    } else {
-                        v > 0.0
-                    };
-                if !ok {
-                    let want = if name == "ls_i_target_ms" {
-                        "> 1"
-                    } else {
-                        "> 0"
-                    };
-                    return Err(bad(
-                        &format!("design.{name}"),
-                        format!("{v} must be finite and {want}"),
-                    ));
-                }
-            }
-        }
         let tuning = match tuning_from_model(model.transfer_function()) {
             Ok(t) => Some(t),
             Err(_) if f.design.is_complete() => None,
@@ -192,6 +171,18 @@ impl Vehicle {
         };
         let base = tuning.map_or_else(DesignParameters::default, |t| t.parameters);
         let parameters = f.design.apply(base);
+        // The rules give valid values, so a bad one is a given one.
+        if let Err(crate::design::DesignError::InvalidParameter {
+            what,
+            value,
+            expected,
+        }) = parameters.validate()
+        {
+            return Err(bad(
+                &format!("design.{what}"),
+                format!("{value} must be {expected}"),
+            ));
+        }
         Ok(Self {
             name: f.name,
             model,
