@@ -7,7 +7,7 @@
 //!
 //! # API
 //! - [`Vehicle::paper`], [`Vehicle::from_file`], [`Vehicle::from_toml`]:
-//!   read and validate ([`file`] for the tables, [`model`] for the checks
+//!   read and validate ([`mod@file`] for the tables, [`model`] for the checks
 //!   that refuse a model the design cannot serve, each with its reason).
 //! - [`Vehicle::design_parameters`]: the paper's rules on this model
 //!   ([`crate::design::rules`]) with the `[design]` values put in;
@@ -18,8 +18,8 @@
 //!   ([`crate::aircraft::store`]).
 //!
 //! # PFCD
-//! Ref. [22]'s gains ([`crate::design::schemes::pfcd_gains`]) were tuned by
-//! its authors for the paper's airframe, and neither the paper nor ref. [22]
+//! Ref. \[22\]'s gains ([`crate::design::schemes::pfcd_gains`]) were tuned by
+//! its authors for the paper's airframe, and neither the paper nor ref. \[22\]
 //! gives a rule to retune them. PFCD is therefore offered for a vehicle
 //! whose model is the paper's eq. (1), and refused with that reason for any
 //! other ([`Vehicle::design`] returns [`VehicleError::SchemeUnavailable`]).
