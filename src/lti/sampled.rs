@@ -775,12 +775,13 @@ impl FreqResponse for SampledLoop {
     }
 }
 
+/// A realisation `(A, B, C)`.
+type Realisation = (DMatrix<f64>, DVector<f64>, DMatrix<f64>);
+
 /// The plant `[theta; q] = [N / (s D); N / D]` of a strictly proper
 /// `q = N / D` as `(A, B, C)` in controllable form on the common
 /// denominator (see [`SampledLoop::new`]); `C` has rows `theta`, `q`.
-fn realise_theta_q(
-    q_tf: &TransferFunction,
-) -> Result<(DMatrix<f64>, DVector<f64>, DMatrix<f64>), LtiError> {
+fn realise_theta_q(q_tf: &TransferFunction) -> Result<Realisation, LtiError> {
     let num = q_tf.num();
     let den = q_tf.den();
     let x = super::Polynomial::x();
