@@ -122,6 +122,16 @@ pub enum CampaignError {
         message: String,
     },
     /// Setting up the evaluator failed (design, trim, aircraft files).
+    /// The spec's vehicle cannot be read or is refused (the vehicle's
+    /// error names its file and field).
+    #[error("campaign spec {file}: {source}")]
+    Vehicle {
+        /// The spec file.
+        file: String,
+        /// Why.
+        #[source]
+        source: Box<crate::vehicle::VehicleError>,
+    },
     #[error("campaign set-up: {0}")]
     Setup(String),
     /// A report writer failed.

@@ -48,18 +48,20 @@ use super::spec::{
 };
 use super::{CampaignError, EnvironmentFault};
 use crate::aircraft::{self, MassDispersion, PlantHypothesis};
-use crate::autopilot::{ActuatorConfig, Autopilot, AutopilotConfig, SensorConfig};
-use crate::design::linear::{table2_metrics, Table2Window, TABLE2_BAND};
+use crate::autopilot::{ActuatorConfig, AutopilotConfig, SensorConfig};
+use crate::design::linear::Table2Metrics;
 use crate::design::structure::loop_at_plant_input;
-use crate::design::{design_scheme, DesignParameters, Scheme, SchemeDesign};
+use crate::design::{Scheme, SchemeDesign};
 use crate::flight::{
-    fly_with, sampled_loop, FlightOptions, Gust, JsbsimConfig, JsbsimPlant, LinearPlant, Plant,
-    Reference, Scenario, ScenarioKind, ThrottleMode, Trace, Turbulence, TurbulenceModel,
+    sampled_loop, BuiltPlant, FlightError, FlightOptions, FlightResult, FlightSetup, Gust,
+    JsbsimPlant, LinearPlant, Plant, PlantKind, Reference, Scenario, ScenarioKind, SetupOptions,
+    ThrottleMode, Turbulence, TurbulenceModel,
 };
 use crate::lti::{
     all_margins, disk_margin, DiskMargin, FractionalDelay, FreqResponse, SampledLoop,
     SampledMargins, SampledSearch, TransferFunction,
 };
+use crate::vehicle::{AircraftDir, Vehicle};
 
 /// Frequency range of the linear margins (rad/s): two decades below and
 /// one above the paper's band of interest, 2-40 rad/s.
@@ -68,7 +70,10 @@ const LINEAR_RANGE_RAD_S: (f64, f64) = (0.02, 400.0);
 /// The flight evaluator (see the module docs).
 #[derive(Debug, Clone)]
 pub struct FlightEvaluator {
-    qd: TransferFunction,
+    /// The vehicle flown (its model is the linear plant and `lq`'s `P`).
+    vehicle: Vehicle,
+    /// Its aircraft folder (JSBSim plants).
+    aircraft: Option<AircraftDir>,
     designs: Vec<(SchemeName, SchemeDesign)>,
     flight: FlightSpec,
     margins: MarginSpec,
@@ -195,60 +200,6 @@ fn sampled_disk(sl: &SampledLoop, skew: f64) -> Option<DiskMargin> {
     disk_margin(sl, skew, LINEAR_RANGE_RAD_S.0, nyq).ok()
 }
 
-/// Table 2 metrics of a flight, by the design module's own
-/// [`table2_metrics`] (the function of the linear Table 2): tracking window
-/// up to the first disturbance onset, the 2 % band. NaN where the scenario
-/// has no step or the flight is too short (a failure at the start).
-struct FlightMetrics {
-    ts_s: f64,
-    undershoot_rad: f64,
-    peak_rad: f64,
-    tzc_s: f64,
-    ss_error_rad: f64,
-    rejects: bool,
-}
-
-fn flight_metrics(trace: &Trace, scenario: &Scenario) -> FlightMetrics {
-    let nan = FlightMetrics {
-        ts_s: f64::NAN,
-        undershoot_rad: f64::NAN,
-        peak_rad: f64::NAN,
-        tzc_s: f64::NAN,
-        ss_error_rad: f64::NAN,
-        rejects: false,
-    };
-    let Some(a) = scenario.reference.step_amplitude_rad() else {
-        return nan;
-    };
-    let mut onsets: Vec<f64> = [scenario.eta.map(|d| d.t_s), scenario.rho.map(|d| d.t_s)]
-        .into_iter()
-        .flatten()
-        .collect();
-    onsets.sort_by(f64::total_cmp);
-    let window = Table2Window {
-        reference_rad: a,
-        // The whole flight when undisturbed (just past the last sample).
-        tracking_end_s: onsets
-            .first()
-            .copied()
-            .unwrap_or(scenario.duration_s + trace.ts_s),
-        disturbance_onsets_s: onsets,
-        band: TABLE2_BAND,
-    };
-    match table2_metrics(&trace.t_s, &trace.theta_rad, &window) {
-        Ok(m) => FlightMetrics {
-            ts_s: m.ts_s,
-            undershoot_rad: m.undershoot_rad,
-            peak_rad: m.peak_rad,
-            tzc_s: m.tzc_s,
-            ss_error_rad: m.ss_error_rad,
-            // A flight that failed did not reject anything.
-            rejects: m.rejects_disturbances && trace.completed(),
-        },
-        Err(_) => nan,
-    }
-}
-
 /// Per-plant-step costs measured by [`FlightEvaluator::step_cost_ns`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepCost {
@@ -270,21 +221,94 @@ fn plant_hypothesis(p: PlantName) -> Option<PlantHypothesis> {
     }
 }
 
+fn plant_kind(p: PlantName) -> PlantKind {
+    match p {
+        PlantName::Identified => PlantKind::Identified,
+        PlantName::Physical => PlantKind::Physical,
+        PlantName::Linear => PlantKind::Linear,
+    }
+}
+
+/// A run's failure from a flight error: a fault of the environment when
+/// the aircraft files cannot be read or written, else the flight's.
+fn run_error(context: &str, e: &FlightError) -> RunError {
+    let environment = matches!(e, FlightError::Aircraft(a) if a.is_environment_fault());
+    let message = format!("{context}: {e}");
+    if environment {
+        RunError::Environment(EnvironmentFault::new(message))
+    } else {
+        RunError::Flight(message)
+    }
+}
+
+/// The outcome of a run's main flight ([`FlightResult`]'s metrics, the
+/// one definition [`crate::flight::flight_metrics`]); margins not yet.
+fn flight_outcome(r: &FlightResult) -> RunOutcome {
+    let t = r.metrics.table2.as_ref();
+    let g = |f: fn(&Table2Metrics) -> f64| t.map_or(f64::NAN, f);
+    RunOutcome {
+        failure: r.trace.failure.as_ref().map(|f| f.to_string()),
+        failure_time_s: r.metrics.failure_t_s,
+        ts_s: g(|m| m.ts_s),
+        undershoot_rad: g(|m| m.undershoot_rad),
+        peak_rad: g(|m| m.peak_rad),
+        tzc_s: g(|m| m.tzc_s),
+        ss_error_rad: g(|m| m.ss_error_rad),
+        rejects_disturbances: t.is_some_and(|m| m.rejects_disturbances),
+        saturation_time_s: r.metrics.saturation_time_s,
+        min_airspeed_m_s: r.metrics.min_airspeed_m_s,
+        max_alpha_rad: r.metrics.max_alpha_rad,
+        plant_steps: r.plant_steps,
+        ..RunOutcome::default()
+    }
+}
+
 impl FlightEvaluator {
-    /// Designs every scheme of the spec from the identified `Q_d` with the
-    /// paper's parameters.
+    /// The evaluator of `spec`: its vehicle read ([`CampaignSpec::load_vehicle`],
+    /// relative to `file`), its aircraft found or built into the cache
+    /// ([`crate::vehicle::matched_aircraft`], or the spec's `aircraft`
+    /// folder) when it flies a JSBSim plant, every scheme designed.
     ///
     /// # Errors
-    /// [`CampaignError::Setup`] if a design fails.
-    pub fn new(spec: &CampaignSpec, _file: &str) -> Result<Self, CampaignError> {
-        let qd = crate::design::models::identified_qd()
-            .map_err(|e| CampaignError::Setup(e.to_string()))?;
-        let p = DesignParameters::default();
+    /// As [`CampaignSpec::load_vehicle`] and [`FlightEvaluator::with_vehicle`];
+    /// [`CampaignError::Vehicle`] when the aircraft cannot be found or built.
+    pub fn new(spec: &CampaignSpec, file: &str) -> Result<Self, CampaignError> {
+        let mut spec = spec.clone();
+        let vehicle = spec.load_vehicle(file)?;
+        let aircraft = if spec.plants.iter().any(|p| p.is_jsbsim()) {
+            let wrap = |source| CampaignError::Vehicle {
+                file: file.to_string(),
+                source: Box::new(source),
+            };
+            Some(match spec.aircraft_root(file) {
+                Some(root) => AircraftDir::given(&vehicle, &root).map_err(wrap)?,
+                None => crate::vehicle::matched_aircraft(&vehicle).map_err(wrap)?,
+            })
+        } else {
+            None
+        };
+        Self::with_vehicle(&spec, vehicle, aircraft)
+    }
+
+    /// The evaluator of `spec` flying `vehicle` with its aircraft folder
+    /// (`None`: a spec without JSBSim plants): designs every scheme of the
+    /// spec on the vehicle's model with its tuning.
+    ///
+    /// # Errors
+    /// [`CampaignError::Setup`] if a design fails or the vehicle does not
+    /// get a scheme (PFCD on another vehicle), or a JSBSim plant has no
+    /// airframe in the folder.
+    pub fn with_vehicle(
+        spec: &CampaignSpec,
+        vehicle: Vehicle,
+        aircraft: Option<AircraftDir>,
+    ) -> Result<Self, CampaignError> {
         let designs = spec
             .schemes
             .iter()
             .map(|&s| {
-                design_scheme(to_scheme(s), &qd, &p)
+                vehicle
+                    .design(to_scheme(s))
                     .map(|d| (s, d))
                     .map_err(|e| CampaignError::Setup(format!("design of {}: {e}", s.id())))
             })
@@ -296,13 +320,41 @@ impl FlightEvaluator {
             .collect();
         hypotheses.sort_by_key(|h| h.model_name());
         hypotheses.dedup();
+        if let Some(&h) = hypotheses.first() {
+            let Some(dir) = &aircraft else {
+                return Err(CampaignError::Setup(format!(
+                    "plant {h} needs vehicle {}'s aircraft folder",
+                    vehicle.name()
+                )));
+            };
+            if let Some(h) = hypotheses.iter().find(|h| !dir.hypotheses.contains(h)) {
+                return Err(CampaignError::Setup(format!(
+                    "plant {h}: vehicle {}'s aircraft in {} has no {h} airframe (its model's zero is \
+                     in the left half-plane: one airframe, identified, and no command-path lag to \
+                     explain); fly plants = [\"identified\"]",
+                    vehicle.name(),
+                    dir.root.display()
+                )));
+            }
+        }
         Ok(Self {
-            qd,
+            vehicle,
+            aircraft,
             designs,
             flight: spec.flight.clone(),
             margins: spec.margins.clone(),
             hypotheses,
         })
+    }
+
+    /// The vehicle flown.
+    pub fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    /// Its aircraft folder (`None` for a spec without JSBSim plants).
+    pub fn aircraft(&self) -> Option<&AircraftDir> {
+        self.aircraft.as_ref()
     }
 
     fn design(&self, s: SchemeName) -> Option<&SchemeDesign> {
@@ -313,84 +365,12 @@ impl FlightEvaluator {
         1.0 / self.flight.jsbsim_rate_hz
     }
 
-    /// The plant of a run and its linearisation (the linear plant is its own).
-    fn plant(&self, p: &RunParams) -> Result<(Box<dyn Plant>, TransferFunction), RunError> {
-        match p.plant {
-            PlantName::Linear => {
-                let plant = LinearPlant::new(&self.qd, p.delay_s, self.dt_s())
-                    .map_err(|e| e.to_string())?;
-                let lin = self
-                    .qd
-                    .rational_part()
-                    .with_delay(p.delay_s)
-                    .map_err(|e| e.to_string())?;
-                Ok((Box::new(plant), lin))
-            }
-            PlantName::Identified | PlantName::Physical => {
-                let hypothesis = plant_hypothesis(p.plant).unwrap_or(PlantHypothesis::Identified);
-                let k_e = 1.0 + p.elevon_effectiveness_pct / 100.0;
-                let cfg = self.jsbsim_config(p, hypothesis);
-                let mut plant = JsbsimPlant::new(&cfg).map_err(|e| {
-                    let environment = matches!(&e, crate::flight::FlightError::Aircraft(a) if a.is_environment_fault());
-                    let message = format!("JSBSim plant: {e}");
-                    if environment {
-                        RunError::Environment(EnvironmentFault::new(message))
-                    } else {
-                        RunError::Flight(message)
-                    }
-                })?;
-                // FGLinearization at the plant's own trim point: q per unit
-                // elevator-cmd-norm of the full longitudinal model, times the
-                // elevon effectiveness, behind the hypothesis's command-path
-                // lag, with the run's delay.
-                let pitch = aircraft::linearize_pitch(plant.fdm_mut())
-                    .map_err(|e| format!("linearisation: {e}"))?;
-                let mut lin = pitch
-                    .full
-                    .series(&TransferFunction::gain(k_e).map_err(|e| e.to_string())?);
-                if let Some(lag) =
-                    aircraft::command_path_lag(hypothesis).map_err(|e| e.to_string())?
-                {
-                    lin = lin.series(&lag);
-                }
-                let lin = lin
-                    .rational_part()
-                    .with_delay(p.delay_s)
-                    .map_err(|e| e.to_string())?;
-                Ok((Box::new(plant), lin))
-            }
-        }
-    }
-
-    fn jsbsim_config(&self, p: &RunParams, hypothesis: PlantHypothesis) -> JsbsimConfig {
-        JsbsimConfig {
-            hypothesis,
-            speed_m_s: p.speed_m_s,
-            delay_s: p.delay_s,
-            rate_hz: self.flight.jsbsim_rate_hz,
-            throttle: match self.flight.throttle {
-                ThrottleName::HoldTrim => ThrottleMode::HoldTrim,
-                ThrottleName::AirspeedHold => ThrottleMode::airspeed_hold(),
-            },
-            elevon_effectiveness: 1.0 + p.elevon_effectiveness_pct / 100.0,
-            // A dispersed copy of the aircraft files, written once per run
-            // (aircraft::dispersion); zero = the nominal files.
-            mass: MassDispersion {
-                mass_pct: p.mass_pct,
-                iyy_pct: p.iyy_pct,
-                cg_pct_mac: p.cg_pct,
-            },
-            seed: p.seed,
-        }
-    }
-
-    fn autopilot(
-        &self,
-        design: &SchemeDesign,
-        p: &RunParams,
-        noise: bool,
-    ) -> Result<Autopilot, String> {
-        let cfg = AutopilotConfig {
+    /// The run's flight: its parameters and the spec's `[flight]` in the
+    /// one assembly ([`FlightSetup`]); `scenario` is the spec's scenario or
+    /// a probe's base; `noise`: the run's sensor noise (the main flight) or
+    /// ideal sensors (the probes, the sampled-data loop).
+    fn setup(&self, p: &RunParams, scenario: ScenarioName, noise: bool) -> FlightSetup<'_> {
+        let autopilot = AutopilotConfig {
             rate_hz: self.flight.autopilot_rate_hz,
             actuator: ActuatorConfig {
                 rate_limit_norm_per_s: p.rate_limit_per_s.is_finite().then_some(p.rate_limit_per_s),
@@ -408,7 +388,75 @@ impl FlightEvaluator {
             seed: p.seed,
             ..AutopilotConfig::default()
         };
-        Autopilot::new(design, &cfg).map_err(|e| e.to_string())
+        FlightSetup {
+            vehicle: &self.vehicle,
+            aircraft: self.aircraft.as_ref(),
+            scheme: to_scheme(p.scheme),
+            plant: plant_kind(p.plant),
+            scenario: self.scenario(p, scenario),
+            options: SetupOptions {
+                speed_m_s: p.speed_m_s,
+                delay_s: p.delay_s,
+                plant_rate_hz: self.flight.jsbsim_rate_hz,
+                throttle: match self.flight.throttle {
+                    ThrottleName::HoldTrim => ThrottleMode::HoldTrim,
+                    ThrottleName::AirspeedHold => ThrottleMode::airspeed_hold(),
+                },
+                elevon_effectiveness: 1.0 + p.elevon_effectiveness_pct / 100.0,
+                // A dispersed copy of the aircraft files, written once per
+                // run (aircraft::dispersion); zero = the nominal files.
+                mass: MassDispersion {
+                    mass_pct: p.mass_pct,
+                    iyy_pct: p.iyy_pct,
+                    cg_pct_mac: p.cg_pct,
+                },
+                plant_seed: p.seed,
+                autopilot,
+                flight: FlightOptions::default(),
+            },
+        }
+    }
+
+    /// The plant of a run ([`FlightSetup::build_plant`]) and its
+    /// linearisation with the run's delay (the linear plant is its own).
+    fn plant(&self, setup: &FlightSetup) -> Result<(BuiltPlant, TransferFunction), RunError> {
+        let mut plant = setup
+            .build_plant()
+            .map_err(|e| run_error("JSBSim plant", &e))?;
+        let delay_s = setup.options.delay_s;
+        let lin = match (&mut plant, setup.plant.hypothesis()) {
+            (BuiltPlant::Jsbsim(jp), Some(hypothesis)) => {
+                // FGLinearization at the plant's own trim point: q per unit
+                // elevator-cmd-norm of the full longitudinal model, times the
+                // elevon effectiveness, behind the hypothesis's command-path
+                // lag, with the run's delay.
+                let pitch = aircraft::linearize_pitch(jp.fdm_mut())
+                    .map_err(|e| format!("linearisation: {e}"))?;
+                let k_e = setup.options.elevon_effectiveness;
+                let mut lin = pitch
+                    .full
+                    .series(&TransferFunction::gain(k_e).map_err(|e| e.to_string())?);
+                if let Some(lag) = jp
+                    .config()
+                    .aircraft
+                    .lag(hypothesis)
+                    .map_err(|e| e.to_string())?
+                {
+                    lin = lin.series(&lag);
+                }
+                lin.rational_part()
+                    .with_delay(delay_s)
+                    .map_err(|e| e.to_string())?
+            }
+            _ => self
+                .vehicle
+                .model()
+                .transfer_function()
+                .rational_part()
+                .with_delay(delay_s)
+                .map_err(|e| e.to_string())?,
+        };
+        Ok((plant, lin))
     }
 
     /// The run's scenario: the spec's, with the run's duration, disturbance
@@ -432,13 +480,7 @@ impl FlightEvaluator {
             });
         }
         if p.gust_m_s != 0.0 {
-            s.atmosphere.gust = Some(Gust {
-                t_s: 2.0,
-                rise_s: 0.25,
-                hold_s: 0.5,
-                fall_s: 0.25,
-                down_m_s: -p.gust_m_s,
-            });
+            s.atmosphere.gust = Some(Gust::standard(-p.gust_m_s));
         }
         s
     }
@@ -447,30 +489,16 @@ impl FlightEvaluator {
         let design = self
             .design(p.scheme)
             .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
-        let (mut plant, lin) = self.plant(p)?;
-        let mut ap = self.autopilot(design, p, true)?;
-        let ratio = (self.flight.jsbsim_rate_hz / self.flight.autopilot_rate_hz).round() as u64;
-        let scenario = self.scenario(p, self.flight_scenario());
-        let tr = fly_with(&mut *plant, &mut ap, &scenario, &FlightOptions::default())
-            .map_err(|e| e.to_string())?;
-        let fm = flight_metrics(&tr, &scenario);
-        let mut out = RunOutcome {
-            failure: tr.failure.as_ref().map(|f| f.to_string()),
-            failure_time_s: tr.failure.as_ref().map_or(f64::NAN, |f| f.t_s),
-            ts_s: fm.ts_s,
-            undershoot_rad: fm.undershoot_rad,
-            peak_rad: fm.peak_rad,
-            tzc_s: fm.tzc_s,
-            ss_error_rad: fm.ss_error_rad,
-            rejects_disturbances: fm.rejects,
-            saturation_time_s: tr.saturation_time_s(),
-            min_airspeed_m_s: tr.min_airspeed_m_s(),
-            max_alpha_rad: tr.max_alpha_rad(),
-            plant_steps: (tr.len().saturating_sub(1)) as u64 * ratio,
-            ..RunOutcome::default()
-        };
+        let setup = self.setup(p, self.flight.scenario, true);
+        let (mut built, lin) = self.plant(&setup)?;
+        let plant = built.as_plant();
+        let mut ap = setup.autopilot(design).map_err(|e| e.to_string())?;
+        let flown = setup.fly(&mut *plant, &mut ap).map_err(|e| e.to_string())?;
+        let mut out = flight_outcome(&flown);
         let qd_run = self
-            .qd
+            .vehicle
+            .model()
+            .transfer_function()
             .rational_part()
             .with_delay(p.delay_s)
             .map_err(|e| e.to_string())?;
@@ -486,7 +514,10 @@ impl FlightEvaluator {
         }
         // The sampled-data loop as flown: the linear plant's delay is exact
         // (DiscreteBlock), the JSBSim plant's a step-average delay line.
-        let mut probe_ap = self.autopilot(design, p, false)?;
+        let probe_setup = self.setup(p, ScenarioName::Small, false);
+        let mut probe_ap = probe_setup
+            .autopilot(design)
+            .map_err(|e| e.to_string())?;
         let delay_kind = if p.plant == PlantName::Linear {
             FractionalDelay::ExactZoh
         } else {
@@ -548,8 +579,8 @@ impl FlightEvaluator {
                     omegas: CriticalOmegas::NONE,
                 }
             };
-            let base = self.scenario(p, ScenarioName::Small);
-            let mut pr = Prober::new(&mut *plant, &mut probe_ap, &base, &self.margins);
+            let base = &probe_setup.scenario;
+            let mut pr = Prober::new(&mut *plant, &mut probe_ap, base, &self.margins);
             let measured = measure(&mut pr, &pred).map_err(|e| e.to_string())?;
             out.margin_flights = pr.flights;
             out.plant_steps += pr.steps;
@@ -571,7 +602,9 @@ impl FlightEvaluator {
                 // FGLinearization at this run's trim, with the run's delay).
                 let mut lin_plant = LinearPlant::new(&lin.rational_part(), p.delay_s, self.dt_s())
                     .map_err(|e| e.to_string())?;
-                let mut lin_ap = self.autopilot(design, p, false)?;
+                let mut lin_ap = probe_setup
+                    .autopilot(design)
+                    .map_err(|e| e.to_string())?;
                 let mut lpr = Prober::new(&mut lin_plant, &mut lin_ap, &probe, &self.margins);
                 let r = lpr
                     .read(crate::flight::LoopBreak::default())
@@ -589,17 +622,13 @@ impl FlightEvaluator {
         Ok(out)
     }
 
-    fn flight_scenario(&self) -> ScenarioName {
-        self.flight.scenario
-    }
-
     /// Benchmark helper: the cost per plant step (ns) of the raw plant loop
     /// (reset, then `seconds` of steps at the trim command, nothing
-    /// else) and of the closed loop through [`fly_with`] (attitude hold:
-    /// autopilot, loop break, envelope checks, trace; from the difference of
-    /// a `seconds` and a `2 seconds` flight, so that the reset cancels), on
-    /// the plant of `run` with its plant replaced by `plant`, and for a
-    /// JSBSim plant the bare C++ `FGFDMExec::Run()` loop.
+    /// else) and of the closed loop through [`crate::flight::fly_with`]
+    /// (attitude hold: autopilot, loop break, envelope checks, trace; from
+    /// the difference of a `seconds` and a `2 seconds` flight, so that the
+    /// reset cancels), on the plant of `run` with its plant replaced by
+    /// `plant`, and for a JSBSim plant the bare C++ `FGFDMExec::Run()` loop.
     ///
     /// # Errors
     /// The plant or the autopilot cannot be built, or the flight fails to
@@ -617,7 +646,9 @@ impl FlightEvaluator {
         let design = self
             .design(p.scheme)
             .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
-        let (mut plant, _) = self.plant(&p).map_err(|e| e.to_string())?;
+        let mut setup = self.setup(&p, ScenarioName::Small, false);
+        let (mut built, _) = self.plant(&setup).map_err(|e| e.to_string())?;
+        let plant = built.as_plant();
         let calm = Default::default();
         let n = (seconds / self.dt_s()).round() as u64;
         // Raw loop.
@@ -639,21 +670,18 @@ impl FlightEvaluator {
         // Closed loop: flights of `seconds` and `2 seconds`; the difference
         // of their times over the difference of their steps cancels the
         // reset (trim restore, engine steady state) and the set-up.
-        let mut ap = self.autopilot(design, &p, false)?;
-        let mut sc = self.scenario(&p, ScenarioName::Small);
-        sc.atmosphere = Default::default();
-        sc.reference = Reference::Hold;
-        let ratio = (self.flight.jsbsim_rate_hz / self.flight.autopilot_rate_hz).round() as u64;
+        let mut ap = setup.autopilot(design).map_err(|e| e.to_string())?;
+        setup.scenario.atmosphere = Default::default();
+        setup.scenario.reference = Reference::Hold;
         let mut timed = |duration_s: f64| -> Result<(f64, u64), String> {
-            sc.duration_s = duration_s;
+            setup.scenario.duration_s = duration_s;
             let t = std::time::Instant::now();
-            let tr = fly_with(&mut *plant, &mut ap, &sc, &FlightOptions::default())
-                .map_err(|e| e.to_string())?;
+            let r = setup.fly(&mut *plant, &mut ap).map_err(|e| e.to_string())?;
             let el = t.elapsed().as_secs_f64();
-            if let Some(f) = &tr.failure {
+            if let Some(f) = &r.trace.failure {
                 return Err(format!("benchmark flight failed: {f}"));
             }
-            Ok((el, (tr.len().saturating_sub(1)) as u64 * ratio))
+            Ok((el, r.plant_steps))
         };
         let (mut t1, mut t2, mut n1, mut n2) = (f64::INFINITY, f64::INFINITY, 0, 0);
         for _ in 0..REPEATS {
@@ -665,8 +693,8 @@ impl FlightEvaluator {
         // The bare C++ loop of FGFDMExec::Run() on the same trimmed aircraft.
         let jsbsim_raw_ns = match plant_hypothesis(p.plant) {
             Some(h) => {
-                let mut jp =
-                    JsbsimPlant::new(&self.jsbsim_config(&p, h)).map_err(|e| e.to_string())?;
+                let cfg = setup.jsbsim_config(h).map_err(|e| e.to_string())?;
+                let mut jp = JsbsimPlant::new(&cfg).map_err(|e| e.to_string())?;
                 let mut best = f64::INFINITY;
                 for _ in 0..REPEATS {
                     jp.reset(&calm).map_err(|e| e.to_string())?;
@@ -697,18 +725,24 @@ impl RunEvaluator for FlightEvaluator {
         Self::check_spec(spec, file)
     }
 
-    /// JSBSim's version and the SHA-256 of the aircraft files under
-    /// [`aircraft::aircraft_root`] for the JSBSim plants of the spec (none
-    /// for a linear-only campaign).
+    /// JSBSim's version and the SHA-256 of the aircraft files in the
+    /// vehicle's aircraft folder for the JSBSim plants of the spec (none
+    /// for a linear-only campaign), and the vehicle's content hash (none
+    /// for the paper's vehicle).
     fn provenance(&self) -> Result<Provenance, EnvironmentFault> {
-        if self.hypotheses.is_empty() {
-            return Ok(Provenance::program_only());
-        }
-        let sha = aircraft::files_sha256(&aircraft::aircraft_root(), &self.hypotheses)
+        let vehicle_sha256 = (!self.vehicle.is_paper()).then(|| self.vehicle.content_sha256());
+        let Some(dir) = self.aircraft.as_ref().filter(|_| !self.hypotheses.is_empty()) else {
+            return Ok(Provenance {
+                vehicle_sha256,
+                ..Provenance::program_only()
+            });
+        };
+        let sha = aircraft::files_sha256(&dir.root, &self.hypotheses)
             .map_err(|e| EnvironmentFault::new(format!("aircraft files: {e}")))?;
         Ok(Provenance {
             jsbsim_version: Some(crate::fdm::jsbsim_version().to_string()),
             aircraft_sha256: Some(sha),
+            vehicle_sha256,
             ..Provenance::program_only()
         })
     }

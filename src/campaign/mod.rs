@@ -3,7 +3,9 @@
 //! aircraft, with its robustness margins *measured* in the loop and set
 //! beside the linear design's margins of the same loop.
 //!
-//! - [`spec`]: the TOML campaign specification and its validation.
+//! - [`spec`]: the TOML campaign specification and its validation;
+//!   [`axes`]: the dispersion axes, defined once (spec, run parameters,
+//!   `runs.csv` columns and the summary are generated from the list).
 //! - [`plan`]: sampling (grid, random, Latin hypercube) and per-run seeds.
 //! - [`flight_eval`]: the real evaluator: flights on the linear or JSBSim
 //!   plant, nonlinear margins by bisection and sine injection, linear margins.
@@ -33,6 +35,7 @@
 //!   requirement preset). MIL-HDBK-1797, "Flying Qualities of Piloted
 //!   Aircraft" (the same margins as guidance).
 
+pub mod axes;
 pub mod columns;
 mod error;
 pub mod exec;
@@ -59,7 +62,7 @@ pub use plan::{expand, run_seed, RunParams};
 pub use provenance::Provenance;
 pub use record::{Margins, RunEvaluator, RunOutcome, RunRecord};
 pub use requirements::{Bound, Requirements};
-pub use spec::CampaignSpec;
+pub use spec::{CampaignSpec, VehicleSource};
 pub use summary::{summarize, write_reports, Reports, Summary};
 pub use verdict::{judge, judge_records, JudgedRow, Verdict};
 

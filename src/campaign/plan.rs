@@ -10,6 +10,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use super::axes::{dispersion_axes, N_AXES};
 use super::spec::{CampaignSpec, PlantName, Sampling, SchemeName};
 
 /// SplitMix64 finaliser (Steele, Lea, Flood 2014): a bijective 64-bit mixer.
@@ -36,81 +37,51 @@ fn stream_seed(campaign_seed: u64, stream: u64) -> u64 {
     splitmix64(campaign_seed ^ splitmix64(stream ^ 0xD1B5_4A32_D192_ED03))
 }
 
-/// Parameters of one run (one CSV row's inputs).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RunParams {
-    /// Run index (0-based, the CSV's order).
-    pub index: u64,
-    /// The run's seed (sensor noise, turbulence).
-    pub seed: u64,
-    /// Scheme flown.
-    pub scheme: SchemeName,
-    /// Plant flown.
-    pub plant: PlantName,
-    /// Trim airspeed (m/s).
-    pub speed_m_s: f64,
-    /// Command-path transport delay (s).
-    pub delay_s: f64,
-    /// Pitch-rate disturbance eta (rad/s).
-    pub eta_rad_s: f64,
-    /// Pitch-angle disturbance rho (rad).
-    pub rho_rad: f64,
-    /// Milspec turbulence severity index (0 = off).
-    pub turbulence_severity: f64,
-    /// Turbulence wind speed at 20 ft (m/s).
-    pub turbulence_w20_m_s: f64,
-    /// Vertical gust amplitude (m/s).
-    pub gust_m_s: f64,
-    /// Mass dispersion (%).
-    pub mass_pct: f64,
-    /// Iyy dispersion (%).
-    pub iyy_pct: f64,
-    /// CG shift (% MAC, aft positive).
-    pub cg_pct: f64,
-    /// Elevon effectiveness dispersion (%).
-    pub elevon_effectiveness_pct: f64,
-    /// Pitch-rate noise sigma (rad/s).
-    pub noise_q_rad_s: f64,
-    /// Pitch-angle noise sigma (rad).
-    pub noise_theta_rad: f64,
-    /// Elevon rate limit (1/s; inf = none).
-    pub rate_limit_per_s: f64,
-}
-
-impl RunParams {
-    fn from_numeric(
-        index: u64,
-        seed: u64,
-        scheme: SchemeName,
-        plant: PlantName,
-        v: &[f64; 14],
-    ) -> Self {
-        Self {
-            index,
-            seed,
-            scheme,
-            plant,
-            speed_m_s: v[0],
-            delay_s: v[1],
-            eta_rad_s: v[2],
-            rho_rad: v[3],
-            turbulence_severity: v[4],
-            turbulence_w20_m_s: v[5],
-            gust_m_s: v[6],
-            mass_pct: v[7],
-            iyy_pct: v[8],
-            cg_pct: v[9],
-            elevon_effectiveness_pct: v[10],
-            noise_q_rad_s: v[11],
-            noise_theta_rad: v[12],
-            rate_limit_per_s: v[13],
+/// Generates [`RunParams`] from the axis list ([`super::axes`]).
+macro_rules! define_run_params {
+    ($( $(#[$doc:meta])* $name:ident : [$lo:expr, $hi:expr] $unit:literal, $default:expr; )*) => {
+        /// Parameters of one run (one CSV row's inputs): its index, seed,
+        /// scheme and plant, and one value per dispersion axis
+        /// ([`super::axes`]).
+        #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+        pub struct RunParams {
+            /// Run index (0-based, the CSV's order).
+            pub index: u64,
+            /// The run's seed (sensor noise, turbulence).
+            pub seed: u64,
+            /// Scheme flown.
+            pub scheme: SchemeName,
+            /// Plant flown.
+            pub plant: PlantName,
+            $( $(#[$doc])* pub $name: f64, )*
         }
-    }
+
+        impl RunParams {
+            /// A run with the axis values `v` of one sample, in
+            /// [`super::spec::Dispersions::axes`]'s order.
+            pub fn new(
+                index: u64,
+                seed: u64,
+                scheme: SchemeName,
+                plant: PlantName,
+                v: &[f64; N_AXES],
+            ) -> Self {
+                let [$( $name ),*] = *v;
+                Self { index, seed, scheme, plant, $( $name, )* }
+            }
+
+            /// The axis values, in [`super::spec::Dispersions::axes`]'s order.
+            pub fn axis_values(&self) -> [f64; N_AXES] {
+                [$( self.$name ),*]
+            }
+        }
+    };
 }
+dispersion_axes!(define_run_params);
 
 /// The numeric samples of the dispersions (before crossing with schemes and
 /// plants), in the axis order of [`super::spec::Dispersions::axes`].
-fn numeric_samples(spec: &CampaignSpec) -> Vec<[f64; 14]> {
+fn numeric_samples(spec: &CampaignSpec) -> Vec<[f64; N_AXES]> {
     let axes = spec.dispersions.axes();
     match spec.sampling {
         Sampling::Grid => {
@@ -119,8 +90,8 @@ fn numeric_samples(spec: &CampaignSpec) -> Vec<[f64; 14]> {
             (0..total)
                 .map(|mut k| {
                     // Last axis fastest: speed is the slowest-varying index.
-                    let mut v = [0.0; 14];
-                    for j in (0..14).rev() {
+                    let mut v = [0.0; N_AXES];
+                    for j in (0..N_AXES).rev() {
                         let n = grids[j].len();
                         v[j] = grids[j][k % n];
                         k /= n;
@@ -134,7 +105,7 @@ fn numeric_samples(spec: &CampaignSpec) -> Vec<[f64; 14]> {
             let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(spec.seed, 1));
             (0..n)
                 .map(|_| {
-                    let mut v = [0.0; 14];
+                    let mut v = [0.0; N_AXES];
                     for (j, (_, a)) in axes.iter().enumerate() {
                         v[j] = a.at_unit(rng.gen::<f64>());
                     }
@@ -148,7 +119,7 @@ fn numeric_samples(spec: &CampaignSpec) -> Vec<[f64; 14]> {
             // and the point is uniform inside it.
             let n = spec.runs.unwrap_or(0);
             let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(spec.seed, 2));
-            let perms: Vec<Vec<usize>> = (0..14)
+            let perms: Vec<Vec<usize>> = (0..N_AXES)
                 .map(|_| {
                     let mut p: Vec<usize> = (0..n).collect();
                     p.shuffle(&mut rng);
@@ -157,7 +128,7 @@ fn numeric_samples(spec: &CampaignSpec) -> Vec<[f64; 14]> {
                 .collect();
             (0..n)
                 .map(|i| {
-                    let mut v = [0.0; 14];
+                    let mut v = [0.0; N_AXES];
                     for (j, (_, a)) in axes.iter().enumerate() {
                         let u = (perms[j][i] as f64 + rng.gen::<f64>()) / n as f64;
                         v[j] = a.at_unit(u);
@@ -179,7 +150,7 @@ pub fn expand(spec: &CampaignSpec) -> Vec<RunParams> {
         for &scheme in &spec.schemes {
             for &plant in &spec.plants {
                 let index = runs.len() as u64;
-                runs.push(RunParams::from_numeric(
+                runs.push(RunParams::new(
                     index,
                     run_seed(spec.seed, index),
                     scheme,

@@ -17,6 +17,12 @@ pub struct Provenance {
     /// SHA-256 (hex) of the aircraft files flown
     /// ([`crate::aircraft::files_sha256`]), where the evaluator flies them.
     pub aircraft_sha256: Option<String>,
+    /// SHA-256 (hex) of the vehicle's content
+    /// ([`crate::vehicle::Vehicle::content_sha256`]: model, flight
+    /// condition, airframe and tuning); `None` for the paper's vehicle (the
+    /// one embedded in the program, so the program version covers it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vehicle_sha256: Option<String>,
 }
 
 impl Provenance {
@@ -27,6 +33,7 @@ impl Provenance {
             program_version: env!("CARGO_PKG_VERSION").to_string(),
             jsbsim_version: None,
             aircraft_sha256: None,
+            vehicle_sha256: None,
         }
     }
 
@@ -55,6 +62,13 @@ impl Provenance {
                 show(&other.jsbsim_version)
             ));
         }
+        if self.vehicle_sha256 != other.vehicle_sha256 {
+            return Some(format!(
+                "vehicle SHA-256 {} vs {}",
+                self.vehicle_sha256.as_deref().unwrap_or("none (the paper's vehicle)"),
+                other.vehicle_sha256.as_deref().unwrap_or("none (the paper's vehicle)")
+            ));
+        }
         if self.aircraft_sha256 != other.aircraft_sha256 {
             return Some(format!(
                 "aircraft files SHA-256 {} vs {}",
@@ -67,11 +81,16 @@ impl Provenance {
 
     /// The bytes folded into a manifest's fingerprint.
     pub(crate) fn fingerprint_bytes(&self) -> Vec<u8> {
-        format!(
+        let mut text = format!(
             "program {}\njsbsim {:?}\naircraft {:?}\n",
             self.program_version, self.jsbsim_version, self.aircraft_sha256
-        )
-        .into_bytes()
+        );
+        // The paper's vehicle adds nothing: its folders keep the
+        // fingerprints they had before vehicles were inputs.
+        if let Some(v) = &self.vehicle_sha256 {
+            text.push_str(&format!("vehicle {v}\n"));
+        }
+        text.into_bytes()
     }
 }
 
@@ -92,6 +111,13 @@ mod tests {
         assert_eq!(a.difference(&a.clone()), None);
         let d = a.difference(&b).unwrap();
         assert!(d.contains("aircraft files SHA-256 aa vs bb"), "{d}");
+        let v = Provenance {
+            vehicle_sha256: Some("cc".into()),
+            ..a.clone()
+        };
+        let d = a.difference(&v).unwrap();
+        assert!(d.contains("vehicle SHA-256 none (the paper's vehicle) vs cc"), "{d}");
+        assert_ne!(a.fingerprint_bytes(), v.fingerprint_bytes());
         let old = Provenance::default();
         let d = a.difference(&old).unwrap();
         assert!(d.contains("an older imcpitch"), "{d}");

@@ -11,6 +11,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::axes::{dispersion_axes, N_AXES};
 use super::plan::RunParams;
 use super::provenance::Provenance;
 use super::spec::{CampaignSpec, PlantName, SchemeName};
@@ -243,262 +244,236 @@ pub trait RunEvaluator: Sync {
     fn evaluate(&self, params: &RunParams) -> Result<RunOutcome, EnvironmentFault>;
 }
 
-/// One CSV row: the run's parameters, then its outcome, then the deltas.
-/// Flat (the csv crate cannot flatten nested structs).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[allow(missing_docs)] // column meanings: see RunParams, RunOutcome and Margins
-pub struct RunRecord {
-    pub index: u64,
-    pub seed: u64,
-    pub scheme: SchemeName,
-    pub plant: PlantName,
-    pub speed_m_s: f64,
-    pub delay_s: f64,
-    pub eta_rad_s: f64,
-    pub rho_rad: f64,
-    pub turbulence_severity: f64,
-    pub turbulence_w20_m_s: f64,
-    pub gust_m_s: f64,
-    pub mass_pct: f64,
-    pub iyy_pct: f64,
-    pub cg_pct: f64,
-    pub elevon_effectiveness_pct: f64,
-    pub noise_q_rad_s: f64,
-    pub noise_theta_rad: f64,
-    pub rate_limit_per_s: f64,
-    /// `ok` or `failed`.
-    pub status: String,
-    pub failure_reason: String,
-    pub failure_time_s: f64,
-    pub ts_s: f64,
-    pub undershoot_rad: f64,
-    pub peak_rad: f64,
-    pub tzc_s: f64,
-    pub ss_error_rad: f64,
-    pub rejects_disturbances: bool,
-    pub saturation_time_s: f64,
-    pub min_airspeed_m_s: f64,
-    pub max_alpha_rad: f64,
-    /// Nonlinear (measured) margins.
-    pub nl_gm_up_db: f64,
-    pub nl_gm_low_db: f64,
-    pub nl_dm_s: f64,
-    pub nl_pm_deg: f64,
-    pub nl_wc_rad_s: f64,
-    pub nl_disk_alpha: f64,
-    pub nl_disk_gm_up_db: f64,
-    pub nl_disk_gm_low_db: f64,
-    pub nl_disk_pm_deg: f64,
-    /// Linear margins of the nominal `Q_d` at the run's delay.
-    pub lq_gm_up_db: f64,
-    pub lq_gm_low_db: f64,
-    pub lq_dm_s: f64,
-    pub lq_pm_deg: f64,
-    pub lq_wc_rad_s: f64,
-    pub lq_disk_alpha: f64,
-    pub lq_disk_gm_up_db: f64,
-    pub lq_disk_gm_low_db: f64,
-    pub lq_disk_pm_deg: f64,
-    /// Linear margins of the plant's linearisation at the run's trim (continuous controller).
-    pub lp_gm_up_db: f64,
-    pub lp_gm_low_db: f64,
-    pub lp_dm_s: f64,
-    pub lp_pm_deg: f64,
-    pub lp_wc_rad_s: f64,
-    pub lp_disk_alpha: f64,
-    pub lp_disk_gm_up_db: f64,
-    pub lp_disk_gm_low_db: f64,
-    pub lp_disk_pm_deg: f64,
-    /// Linear margins of the sampled-data loop as flown (exact eigenvalue boundary).
-    pub ls_gm_up_db: f64,
-    pub ls_gm_low_db: f64,
-    pub ls_dm_s: f64,
-    pub ls_pm_deg: f64,
-    pub ls_wc_rad_s: f64,
-    pub ls_disk_alpha: f64,
-    pub ls_disk_gm_up_db: f64,
-    pub ls_disk_gm_low_db: f64,
-    pub ls_disk_pm_deg: f64,
-    /// Deltas nonlinear - linear(plant linearisation).
-    pub d_lp_gm_up_db: f64,
-    pub d_lp_gm_low_db: f64,
-    pub d_lp_dm_s: f64,
-    pub d_lp_pm_deg: f64,
-    pub d_lp_wc_rad_s: f64,
-    pub d_lp_disk_alpha: f64,
-    pub d_lp_disk_gm_up_db: f64,
-    pub d_lp_disk_gm_low_db: f64,
-    pub d_lp_disk_pm_deg: f64,
-    /// Deltas nonlinear - linear(nominal Q_d).
-    pub d_lq_gm_up_db: f64,
-    pub d_lq_gm_low_db: f64,
-    pub d_lq_dm_s: f64,
-    pub d_lq_pm_deg: f64,
-    pub d_lq_wc_rad_s: f64,
-    pub d_lq_disk_alpha: f64,
-    pub d_lq_disk_gm_up_db: f64,
-    pub d_lq_disk_gm_low_db: f64,
-    pub d_lq_disk_pm_deg: f64,
-    /// Deltas nonlinear - sampled-data linear: the nonlinearity alone.
-    pub d_ls_gm_up_db: f64,
-    pub d_ls_gm_low_db: f64,
-    pub d_ls_dm_s: f64,
-    pub d_ls_pm_deg: f64,
-    pub d_ls_wc_rad_s: f64,
-    pub d_ls_disk_alpha: f64,
-    pub d_ls_disk_gm_up_db: f64,
-    pub d_ls_disk_gm_low_db: f64,
-    pub d_ls_disk_pm_deg: f64,
-    /// Growth rate of the nominal probe's dominant oscillatory mode (1/s).
-    pub nl_nominal_rate_per_s: f64,
-    /// Growth rate of the nominal probe's slow drift (1/s; `-inf` none).
-    pub nl_drift_per_s: f64,
-    /// Growth rate of the sampled-data linear loop's drift mode (1/s).
-    pub ls_drift_per_s: f64,
-    /// `measured`, `not-measured`, `loop-unstable` or `probe-failed`.
-    pub margins_status: MarginsStatus,
-    pub margin_flights: u32,
-    pub plant_steps: u64,
-    pub note: String,
+/// Generates [`RunRecord`] from the axis list ([`super::axes`]): the
+/// parameter columns sit between `plant` and `status`, in the list's order.
+macro_rules! define_run_record {
+    ($( $(#[$doc:meta])* $name:ident : [$lo:expr, $hi:expr] $unit:literal, $default:expr; )*) => {
+        /// One CSV row: the run's parameters, then its outcome, then the deltas.
+        /// Flat (the csv crate cannot flatten nested structs).
+        #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+        #[allow(missing_docs)] // column meanings: see RunParams, RunOutcome and Margins
+        pub struct RunRecord {
+            pub index: u64,
+            pub seed: u64,
+            pub scheme: SchemeName,
+            pub plant: PlantName,
+            $( $(#[$doc])* pub $name: f64, )*
+            /// `ok` or `failed`.
+            pub status: String,
+            pub failure_reason: String,
+            pub failure_time_s: f64,
+            pub ts_s: f64,
+            pub undershoot_rad: f64,
+            pub peak_rad: f64,
+            pub tzc_s: f64,
+            pub ss_error_rad: f64,
+            pub rejects_disturbances: bool,
+            pub saturation_time_s: f64,
+            pub min_airspeed_m_s: f64,
+            pub max_alpha_rad: f64,
+            /// Nonlinear (measured) margins.
+            pub nl_gm_up_db: f64,
+            pub nl_gm_low_db: f64,
+            pub nl_dm_s: f64,
+            pub nl_pm_deg: f64,
+            pub nl_wc_rad_s: f64,
+            pub nl_disk_alpha: f64,
+            pub nl_disk_gm_up_db: f64,
+            pub nl_disk_gm_low_db: f64,
+            pub nl_disk_pm_deg: f64,
+            /// Linear margins of the nominal `Q_d` at the run's delay.
+            pub lq_gm_up_db: f64,
+            pub lq_gm_low_db: f64,
+            pub lq_dm_s: f64,
+            pub lq_pm_deg: f64,
+            pub lq_wc_rad_s: f64,
+            pub lq_disk_alpha: f64,
+            pub lq_disk_gm_up_db: f64,
+            pub lq_disk_gm_low_db: f64,
+            pub lq_disk_pm_deg: f64,
+            /// Linear margins of the plant's linearisation at the run's trim (continuous controller).
+            pub lp_gm_up_db: f64,
+            pub lp_gm_low_db: f64,
+            pub lp_dm_s: f64,
+            pub lp_pm_deg: f64,
+            pub lp_wc_rad_s: f64,
+            pub lp_disk_alpha: f64,
+            pub lp_disk_gm_up_db: f64,
+            pub lp_disk_gm_low_db: f64,
+            pub lp_disk_pm_deg: f64,
+            /// Linear margins of the sampled-data loop as flown (exact eigenvalue boundary).
+            pub ls_gm_up_db: f64,
+            pub ls_gm_low_db: f64,
+            pub ls_dm_s: f64,
+            pub ls_pm_deg: f64,
+            pub ls_wc_rad_s: f64,
+            pub ls_disk_alpha: f64,
+            pub ls_disk_gm_up_db: f64,
+            pub ls_disk_gm_low_db: f64,
+            pub ls_disk_pm_deg: f64,
+            /// Deltas nonlinear - linear(plant linearisation).
+            pub d_lp_gm_up_db: f64,
+            pub d_lp_gm_low_db: f64,
+            pub d_lp_dm_s: f64,
+            pub d_lp_pm_deg: f64,
+            pub d_lp_wc_rad_s: f64,
+            pub d_lp_disk_alpha: f64,
+            pub d_lp_disk_gm_up_db: f64,
+            pub d_lp_disk_gm_low_db: f64,
+            pub d_lp_disk_pm_deg: f64,
+            /// Deltas nonlinear - linear(nominal Q_d).
+            pub d_lq_gm_up_db: f64,
+            pub d_lq_gm_low_db: f64,
+            pub d_lq_dm_s: f64,
+            pub d_lq_pm_deg: f64,
+            pub d_lq_wc_rad_s: f64,
+            pub d_lq_disk_alpha: f64,
+            pub d_lq_disk_gm_up_db: f64,
+            pub d_lq_disk_gm_low_db: f64,
+            pub d_lq_disk_pm_deg: f64,
+            /// Deltas nonlinear - sampled-data linear: the nonlinearity alone.
+            pub d_ls_gm_up_db: f64,
+            pub d_ls_gm_low_db: f64,
+            pub d_ls_dm_s: f64,
+            pub d_ls_pm_deg: f64,
+            pub d_ls_wc_rad_s: f64,
+            pub d_ls_disk_alpha: f64,
+            pub d_ls_disk_gm_up_db: f64,
+            pub d_ls_disk_gm_low_db: f64,
+            pub d_ls_disk_pm_deg: f64,
+            /// Growth rate of the nominal probe's dominant oscillatory mode (1/s).
+            pub nl_nominal_rate_per_s: f64,
+            /// Growth rate of the nominal probe's slow drift (1/s; `-inf` none).
+            pub nl_drift_per_s: f64,
+            /// Growth rate of the sampled-data linear loop's drift mode (1/s).
+            pub ls_drift_per_s: f64,
+            /// `measured`, `not-measured`, `loop-unstable` or `probe-failed`.
+            pub margins_status: MarginsStatus,
+            pub margin_flights: u32,
+            pub plant_steps: u64,
+            pub note: String,
+        }
+
+        impl RunRecord {
+            /// Assembles a row from the run's parameters and its outcome.
+            pub fn new(p: &RunParams, o: RunOutcome) -> Self {
+                let d_lp = o.nonlinear.minus(&o.linear_plant);
+                let d_lq = o.nonlinear.minus(&o.linear_qd);
+                let d_ls = o.nonlinear.minus(&o.linear_sampled);
+                // Keep CSV fields on one line whatever the message.
+                let clean = |s: &str| s.replace(['\n', '\r'], " ");
+                Self {
+                    index: p.index,
+                    seed: p.seed,
+                    scheme: p.scheme,
+                    plant: p.plant,
+                    $( $name: p.$name, )*
+                    status: if o.failure.is_some() { "failed" } else { "ok" }.to_string(),
+                    failure_reason: clean(o.failure.as_deref().unwrap_or("")),
+                    failure_time_s: o.failure_time_s,
+                    ts_s: o.ts_s,
+                    undershoot_rad: o.undershoot_rad,
+                    peak_rad: o.peak_rad,
+                    tzc_s: o.tzc_s,
+                    ss_error_rad: o.ss_error_rad,
+                    rejects_disturbances: o.rejects_disturbances,
+                    saturation_time_s: o.saturation_time_s,
+                    min_airspeed_m_s: o.min_airspeed_m_s,
+                    max_alpha_rad: o.max_alpha_rad,
+                    nl_gm_up_db: o.nonlinear.gm_up_db,
+                    nl_gm_low_db: o.nonlinear.gm_low_db,
+                    nl_dm_s: o.nonlinear.dm_s,
+                    nl_pm_deg: o.nonlinear.pm_deg,
+                    nl_wc_rad_s: o.nonlinear.wc_rad_s,
+                    nl_disk_alpha: o.nonlinear.disk_alpha,
+                    nl_disk_gm_up_db: o.nonlinear.disk_gm_up_db,
+                    nl_disk_gm_low_db: o.nonlinear.disk_gm_low_db,
+                    nl_disk_pm_deg: o.nonlinear.disk_pm_deg,
+                    lq_gm_up_db: o.linear_qd.gm_up_db,
+                    lq_gm_low_db: o.linear_qd.gm_low_db,
+                    lq_dm_s: o.linear_qd.dm_s,
+                    lq_pm_deg: o.linear_qd.pm_deg,
+                    lq_wc_rad_s: o.linear_qd.wc_rad_s,
+                    lq_disk_alpha: o.linear_qd.disk_alpha,
+                    lq_disk_gm_up_db: o.linear_qd.disk_gm_up_db,
+                    lq_disk_gm_low_db: o.linear_qd.disk_gm_low_db,
+                    lq_disk_pm_deg: o.linear_qd.disk_pm_deg,
+                    lp_gm_up_db: o.linear_plant.gm_up_db,
+                    lp_gm_low_db: o.linear_plant.gm_low_db,
+                    lp_dm_s: o.linear_plant.dm_s,
+                    lp_pm_deg: o.linear_plant.pm_deg,
+                    lp_wc_rad_s: o.linear_plant.wc_rad_s,
+                    lp_disk_alpha: o.linear_plant.disk_alpha,
+                    lp_disk_gm_up_db: o.linear_plant.disk_gm_up_db,
+                    lp_disk_gm_low_db: o.linear_plant.disk_gm_low_db,
+                    lp_disk_pm_deg: o.linear_plant.disk_pm_deg,
+                    ls_gm_up_db: o.linear_sampled.gm_up_db,
+                    ls_gm_low_db: o.linear_sampled.gm_low_db,
+                    ls_dm_s: o.linear_sampled.dm_s,
+                    ls_pm_deg: o.linear_sampled.pm_deg,
+                    ls_wc_rad_s: o.linear_sampled.wc_rad_s,
+                    ls_disk_alpha: o.linear_sampled.disk_alpha,
+                    ls_disk_gm_up_db: o.linear_sampled.disk_gm_up_db,
+                    ls_disk_gm_low_db: o.linear_sampled.disk_gm_low_db,
+                    ls_disk_pm_deg: o.linear_sampled.disk_pm_deg,
+                    d_lp_gm_up_db: d_lp.gm_up_db,
+                    d_lp_gm_low_db: d_lp.gm_low_db,
+                    d_lp_dm_s: d_lp.dm_s,
+                    d_lp_pm_deg: d_lp.pm_deg,
+                    d_lp_wc_rad_s: d_lp.wc_rad_s,
+                    d_lp_disk_alpha: d_lp.disk_alpha,
+                    d_lp_disk_gm_up_db: d_lp.disk_gm_up_db,
+                    d_lp_disk_gm_low_db: d_lp.disk_gm_low_db,
+                    d_lp_disk_pm_deg: d_lp.disk_pm_deg,
+                    d_lq_gm_up_db: d_lq.gm_up_db,
+                    d_lq_gm_low_db: d_lq.gm_low_db,
+                    d_lq_dm_s: d_lq.dm_s,
+                    d_lq_pm_deg: d_lq.pm_deg,
+                    d_lq_wc_rad_s: d_lq.wc_rad_s,
+                    d_lq_disk_alpha: d_lq.disk_alpha,
+                    d_lq_disk_gm_up_db: d_lq.disk_gm_up_db,
+                    d_lq_disk_gm_low_db: d_lq.disk_gm_low_db,
+                    d_lq_disk_pm_deg: d_lq.disk_pm_deg,
+                    d_ls_gm_up_db: d_ls.gm_up_db,
+                    d_ls_gm_low_db: d_ls.gm_low_db,
+                    d_ls_dm_s: d_ls.dm_s,
+                    d_ls_pm_deg: d_ls.pm_deg,
+                    d_ls_wc_rad_s: d_ls.wc_rad_s,
+                    d_ls_disk_alpha: d_ls.disk_alpha,
+                    d_ls_disk_gm_up_db: d_ls.disk_gm_up_db,
+                    d_ls_disk_gm_low_db: d_ls.disk_gm_low_db,
+                    d_ls_disk_pm_deg: d_ls.disk_pm_deg,
+                    nl_nominal_rate_per_s: o.nominal_rate_per_s,
+                    nl_drift_per_s: o.nominal_drift_per_s,
+                    ls_drift_per_s: o.linear_drift_per_s,
+                    margins_status: o.margins_status,
+                    margin_flights: o.margin_flights,
+                    plant_steps: o.plant_steps,
+                    note: clean(&o.note),
+                }
+            }
+
+            /// The run's parameters as recorded in the row (the inverse of
+            /// [`RunRecord::new`] on the parameters).
+            pub fn params(&self) -> RunParams {
+                RunParams {
+                    index: self.index,
+                    seed: self.seed,
+                    scheme: self.scheme,
+                    plant: self.plant,
+                    $( $name: self.$name, )*
+                }
+            }
+
+            /// The swept-parameter columns: (name, accessor), one per axis.
+            pub const PARAMS: [(&'static str, fn(&RunRecord) -> f64); N_AXES] =
+                [$( (stringify!($name), |r| r.$name) ),*];
+        }
+    };
 }
+dispersion_axes!(define_run_record);
 
 impl RunRecord {
-    /// Assembles a row from the run's parameters and its outcome.
-    pub fn new(p: &RunParams, o: RunOutcome) -> Self {
-        let d_lp = o.nonlinear.minus(&o.linear_plant);
-        let d_lq = o.nonlinear.minus(&o.linear_qd);
-        let d_ls = o.nonlinear.minus(&o.linear_sampled);
-        // Keep CSV fields on one line whatever the message.
-        let clean = |s: &str| s.replace(['\n', '\r'], " ");
-        Self {
-            index: p.index,
-            seed: p.seed,
-            scheme: p.scheme,
-            plant: p.plant,
-            speed_m_s: p.speed_m_s,
-            delay_s: p.delay_s,
-            eta_rad_s: p.eta_rad_s,
-            rho_rad: p.rho_rad,
-            turbulence_severity: p.turbulence_severity,
-            turbulence_w20_m_s: p.turbulence_w20_m_s,
-            gust_m_s: p.gust_m_s,
-            mass_pct: p.mass_pct,
-            iyy_pct: p.iyy_pct,
-            cg_pct: p.cg_pct,
-            elevon_effectiveness_pct: p.elevon_effectiveness_pct,
-            noise_q_rad_s: p.noise_q_rad_s,
-            noise_theta_rad: p.noise_theta_rad,
-            rate_limit_per_s: p.rate_limit_per_s,
-            status: if o.failure.is_some() { "failed" } else { "ok" }.to_string(),
-            failure_reason: clean(o.failure.as_deref().unwrap_or("")),
-            failure_time_s: o.failure_time_s,
-            ts_s: o.ts_s,
-            undershoot_rad: o.undershoot_rad,
-            peak_rad: o.peak_rad,
-            tzc_s: o.tzc_s,
-            ss_error_rad: o.ss_error_rad,
-            rejects_disturbances: o.rejects_disturbances,
-            saturation_time_s: o.saturation_time_s,
-            min_airspeed_m_s: o.min_airspeed_m_s,
-            max_alpha_rad: o.max_alpha_rad,
-            nl_gm_up_db: o.nonlinear.gm_up_db,
-            nl_gm_low_db: o.nonlinear.gm_low_db,
-            nl_dm_s: o.nonlinear.dm_s,
-            nl_pm_deg: o.nonlinear.pm_deg,
-            nl_wc_rad_s: o.nonlinear.wc_rad_s,
-            nl_disk_alpha: o.nonlinear.disk_alpha,
-            nl_disk_gm_up_db: o.nonlinear.disk_gm_up_db,
-            nl_disk_gm_low_db: o.nonlinear.disk_gm_low_db,
-            nl_disk_pm_deg: o.nonlinear.disk_pm_deg,
-            lq_gm_up_db: o.linear_qd.gm_up_db,
-            lq_gm_low_db: o.linear_qd.gm_low_db,
-            lq_dm_s: o.linear_qd.dm_s,
-            lq_pm_deg: o.linear_qd.pm_deg,
-            lq_wc_rad_s: o.linear_qd.wc_rad_s,
-            lq_disk_alpha: o.linear_qd.disk_alpha,
-            lq_disk_gm_up_db: o.linear_qd.disk_gm_up_db,
-            lq_disk_gm_low_db: o.linear_qd.disk_gm_low_db,
-            lq_disk_pm_deg: o.linear_qd.disk_pm_deg,
-            lp_gm_up_db: o.linear_plant.gm_up_db,
-            lp_gm_low_db: o.linear_plant.gm_low_db,
-            lp_dm_s: o.linear_plant.dm_s,
-            lp_pm_deg: o.linear_plant.pm_deg,
-            lp_wc_rad_s: o.linear_plant.wc_rad_s,
-            lp_disk_alpha: o.linear_plant.disk_alpha,
-            lp_disk_gm_up_db: o.linear_plant.disk_gm_up_db,
-            lp_disk_gm_low_db: o.linear_plant.disk_gm_low_db,
-            lp_disk_pm_deg: o.linear_plant.disk_pm_deg,
-            ls_gm_up_db: o.linear_sampled.gm_up_db,
-            ls_gm_low_db: o.linear_sampled.gm_low_db,
-            ls_dm_s: o.linear_sampled.dm_s,
-            ls_pm_deg: o.linear_sampled.pm_deg,
-            ls_wc_rad_s: o.linear_sampled.wc_rad_s,
-            ls_disk_alpha: o.linear_sampled.disk_alpha,
-            ls_disk_gm_up_db: o.linear_sampled.disk_gm_up_db,
-            ls_disk_gm_low_db: o.linear_sampled.disk_gm_low_db,
-            ls_disk_pm_deg: o.linear_sampled.disk_pm_deg,
-            d_lp_gm_up_db: d_lp.gm_up_db,
-            d_lp_gm_low_db: d_lp.gm_low_db,
-            d_lp_dm_s: d_lp.dm_s,
-            d_lp_pm_deg: d_lp.pm_deg,
-            d_lp_wc_rad_s: d_lp.wc_rad_s,
-            d_lp_disk_alpha: d_lp.disk_alpha,
-            d_lp_disk_gm_up_db: d_lp.disk_gm_up_db,
-            d_lp_disk_gm_low_db: d_lp.disk_gm_low_db,
-            d_lp_disk_pm_deg: d_lp.disk_pm_deg,
-            d_lq_gm_up_db: d_lq.gm_up_db,
-            d_lq_gm_low_db: d_lq.gm_low_db,
-            d_lq_dm_s: d_lq.dm_s,
-            d_lq_pm_deg: d_lq.pm_deg,
-            d_lq_wc_rad_s: d_lq.wc_rad_s,
-            d_lq_disk_alpha: d_lq.disk_alpha,
-            d_lq_disk_gm_up_db: d_lq.disk_gm_up_db,
-            d_lq_disk_gm_low_db: d_lq.disk_gm_low_db,
-            d_lq_disk_pm_deg: d_lq.disk_pm_deg,
-            d_ls_gm_up_db: d_ls.gm_up_db,
-            d_ls_gm_low_db: d_ls.gm_low_db,
-            d_ls_dm_s: d_ls.dm_s,
-            d_ls_pm_deg: d_ls.pm_deg,
-            d_ls_wc_rad_s: d_ls.wc_rad_s,
-            d_ls_disk_alpha: d_ls.disk_alpha,
-            d_ls_disk_gm_up_db: d_ls.disk_gm_up_db,
-            d_ls_disk_gm_low_db: d_ls.disk_gm_low_db,
-            d_ls_disk_pm_deg: d_ls.disk_pm_deg,
-            nl_nominal_rate_per_s: o.nominal_rate_per_s,
-            nl_drift_per_s: o.nominal_drift_per_s,
-            ls_drift_per_s: o.linear_drift_per_s,
-            margins_status: o.margins_status,
-            margin_flights: o.margin_flights,
-            plant_steps: o.plant_steps,
-            note: clean(&o.note),
-        }
-    }
-
-    /// The run's parameters as recorded in the row (the inverse of
-    /// [`RunRecord::new`] on the parameters).
-    pub fn params(&self) -> RunParams {
-        RunParams {
-            index: self.index,
-            seed: self.seed,
-            scheme: self.scheme,
-            plant: self.plant,
-            speed_m_s: self.speed_m_s,
-            delay_s: self.delay_s,
-            eta_rad_s: self.eta_rad_s,
-            rho_rad: self.rho_rad,
-            turbulence_severity: self.turbulence_severity,
-            turbulence_w20_m_s: self.turbulence_w20_m_s,
-            gust_m_s: self.gust_m_s,
-            mass_pct: self.mass_pct,
-            iyy_pct: self.iyy_pct,
-            cg_pct: self.cg_pct,
-            elevon_effectiveness_pct: self.elevon_effectiveness_pct,
-            noise_q_rad_s: self.noise_q_rad_s,
-            noise_theta_rad: self.noise_theta_rad,
-            rate_limit_per_s: self.rate_limit_per_s,
-        }
-    }
-
     /// Whether the flight succeeded.
     pub fn ok(&self) -> bool {
         self.status == "ok"

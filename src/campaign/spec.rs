@@ -62,6 +62,7 @@ use std::fmt;
 use serde::de::{self, MapAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize};
 
+use super::axes::{dispersion_axes, VehicleNominal, N_AXES};
 use super::requirements::Requirements;
 use super::CampaignError;
 
@@ -419,89 +420,108 @@ fn default_fdm_rate() -> f64 {
     1000.0
 }
 
-fn fixed(v: f64) -> Axis {
-    Axis::Fixed(v)
-}
-
-/// The `[dispersions]` table. Every field is an [`Axis`].
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Dispersions {
-    /// Trim airspeed (m/s).
-    pub speed_m_s: Axis,
-    /// Command-path transport delay (s).
-    pub delay_s: Axis,
-    /// Pitch-rate disturbance amplitude eta (rad/s, paper scenario).
-    pub eta_rad_s: Axis,
-    /// Pitch-angle disturbance amplitude rho (rad, paper scenario).
-    pub rho_rad: Axis,
-    /// JSBSim Milspec turbulence severity index (integer 0..=7; 0 = off).
-    pub turbulence_severity: Axis,
-    /// Wind speed at 20 ft for the Milspec turbulence (m/s).
-    pub turbulence_w20_m_s: Axis,
-    /// Vertical (1 - cos) gust amplitude (m/s; 0 = no gust).
-    pub gust_m_s: Axis,
-    /// Mass dispersion (% of nominal, -50..100; JSBSim plants only: a
-    /// dispersed copy of the aircraft files, see
-    /// [`crate::aircraft::dispersion`]; `Iyy` is dispersed separately).
-    pub mass_pct: Axis,
-    /// Pitch inertia Iyy dispersion (% of nominal, -50..100, about the CG).
-    pub iyy_pct: Axis,
-    /// CG shift (% of the mean aerodynamic chord, positive aft, -30..30;
-    /// the nominal static margin is about 14 % MAC).
-    pub cg_pct: Axis,
-    /// Elevon effectiveness dispersion (% of nominal).
-    pub elevon_effectiveness_pct: Axis,
-    /// Pitch-rate sensor noise standard deviation (rad/s).
-    pub noise_q_rad_s: Axis,
-    /// Pitch-angle sensor noise standard deviation (rad).
-    pub noise_theta_rad: Axis,
-    /// Elevon command rate limit (normalised units per second; `inf` = none).
-    pub rate_limit_per_s: Axis,
-}
-
-impl Default for Dispersions {
-    fn default() -> Self {
-        Self {
-            speed_m_s: fixed(NOMINAL_SPEED_M_S),
-            delay_s: fixed(NOMINAL_DELAY_S),
-            eta_rad_s: fixed(PAPER_ETA_RAD_S),
-            rho_rad: fixed(PAPER_RHO_RAD),
-            turbulence_severity: fixed(0.0),
-            turbulence_w20_m_s: fixed(0.0),
-            gust_m_s: fixed(0.0),
-            mass_pct: fixed(0.0),
-            iyy_pct: fixed(0.0),
-            cg_pct: fixed(0.0),
-            elevon_effectiveness_pct: fixed(0.0),
-            noise_q_rad_s: fixed(0.0),
-            noise_theta_rad: fixed(0.0),
-            rate_limit_per_s: fixed(f64::INFINITY),
+/// Generates [`Dispersions`] from the axis list ([`super::axes`]).
+macro_rules! define_dispersions {
+    ($( $(#[$doc:meta])* $name:ident : [$lo:expr, $hi:expr] $unit:literal, $default:expr; )*) => {
+        /// The `[dispersions]` table. Every field is an [`Axis`]; the list of
+        /// axes is [`super::axes`]'s. An absent axis takes its default, a
+        /// vehicle's nominal value where it has one
+        /// ([`Dispersions::set_vehicle_nominal`]).
+        #[derive(Clone, Deserialize)]
+        #[serde(from = "DispersionsFile")]
+        pub struct Dispersions {
+            $( $(#[$doc])* pub $name: Axis, )*
+            /// Which axes were absent from the file (their default taken).
+            defaulted: [bool; N_AXES],
         }
-    }
+
+        /// `[dispersions]` as read: every axis optional.
+        #[derive(Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct DispersionsFile {
+            $( #[serde(default)] $name: Option<Axis>, )*
+        }
+
+        impl From<DispersionsFile> for Dispersions {
+            fn from(f: DispersionsFile) -> Self {
+                let d = Dispersions::default();
+                Dispersions {
+                    defaulted: [$( f.$name.is_none() ),*],
+                    $( $name: f.$name.unwrap_or(d.$name), )*
+                }
+            }
+        }
+
+        impl Default for Dispersions {
+            /// Every axis at its default, the paper's vehicle's nominal values.
+            fn default() -> Self {
+                Self::defaults_for(&VehicleNominal::PAPER)
+            }
+        }
+
+        impl PartialEq for Dispersions {
+            /// Equal axes (whether they were given or defaulted aside).
+            fn eq(&self, other: &Self) -> bool {
+                true $( && self.$name == other.$name )*
+            }
+        }
+
+        // The same text as a derived Debug of the axes alone (the spec's
+        // fingerprint is taken on it, see CampaignSpec::fingerprint).
+        impl fmt::Debug for Dispersions {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.debug_struct("Dispersions")
+                    $( .field(stringify!($name), &self.$name) )*
+                    .finish()
+            }
+        }
+
+        impl Dispersions {
+            /// Every axis at its default for a vehicle of nominal values `n`.
+            pub fn defaults_for(n: &VehicleNominal) -> Self {
+                Self {
+                    $( $name: Axis::Fixed({
+                        let default: fn(&VehicleNominal) -> f64 = $default;
+                        default(n)
+                    }), )*
+                    defaulted: [true; N_AXES],
+                }
+            }
+
+            /// The axes in a fixed order, with their field names (sampling
+            /// order and CSV order).
+            pub fn axes(&self) -> [(&'static str, &Axis); N_AXES] {
+                [$( (stringify!($name), &self.$name) ),*]
+            }
+
+            fn axes_mut(&mut self) -> [&mut Axis; N_AXES] {
+                [$( &mut self.$name ),*]
+            }
+
+            /// The physical bounds and unit of each axis, in [`Self::axes`]'s
+            /// order (validation).
+            pub const BOUNDS: [(f64, f64, &'static str); N_AXES] = [$( ($lo, $hi, $unit) ),*];
+        }
+    };
 }
+dispersion_axes!(define_dispersions);
 
 impl Dispersions {
-    /// The axes in a fixed order, with their field names (sampling order and
-    /// CSV order).
-    pub fn axes(&self) -> [(&'static str, &Axis); 14] {
-        [
-            ("speed_m_s", &self.speed_m_s),
-            ("delay_s", &self.delay_s),
-            ("eta_rad_s", &self.eta_rad_s),
-            ("rho_rad", &self.rho_rad),
-            ("turbulence_severity", &self.turbulence_severity),
-            ("turbulence_w20_m_s", &self.turbulence_w20_m_s),
-            ("gust_m_s", &self.gust_m_s),
-            ("mass_pct", &self.mass_pct),
-            ("iyy_pct", &self.iyy_pct),
-            ("cg_pct", &self.cg_pct),
-            ("elevon_effectiveness_pct", &self.elevon_effectiveness_pct),
-            ("noise_q_rad_s", &self.noise_q_rad_s),
-            ("noise_theta_rad", &self.noise_theta_rad),
-            ("rate_limit_per_s", &self.rate_limit_per_s),
-        ]
+    /// Puts the vehicle's nominal values (speed, delay) into the axes the
+    /// file left to their default. An axis changed since parsing (no longer
+    /// the paper's default) is left alone.
+    pub fn set_vehicle_nominal(&mut self, n: &VehicleNominal) {
+        let paper = Self::default();
+        let vehicle = Self::defaults_for(n);
+        let defaulted = self.defaulted;
+        let mine = self.axes_mut();
+        for (i, axis) in mine.into_iter().enumerate() {
+            if defaulted[i] && *axis == *paper.axes()[i].1 {
+                *axis = vehicle.axes()[i].1.clone();
+            }
+        }
     }
+
 }
 
 /// How the nonlinear margins are searched (`margins.method`).
@@ -648,6 +668,30 @@ pub struct CampaignSpec {
     /// the fingerprint: they judge the runs, they do not change them.
     #[serde(default)]
     pub requirements: Requirements,
+    /// The vehicle flown: `vehicle = "FILE"` (relative to the spec file)
+    /// or an inline `[vehicle]` table (a vehicle file's tables); default:
+    /// the paper's vehicle (embedded). Not part of the spec's fingerprint:
+    /// its content is in the campaign's provenance
+    /// ([`super::Provenance::vehicle_sha256`]).
+    #[serde(default)]
+    pub vehicle: Option<VehicleSource>,
+    /// A JSBSim root holding the vehicle's aircraft (`aircraft/<model>/`,
+    /// as `match-aircraft --vehicle FILE --out DIR` writes), relative to the
+    /// spec file; default: the vehicle's matched aircraft, built into the
+    /// cache on first use ([`crate::vehicle::matched_aircraft`]). Not part
+    /// of the fingerprint: the files' hash is in the provenance.
+    #[serde(default)]
+    pub aircraft: Option<std::path::PathBuf>,
+}
+
+/// Where a campaign's vehicle comes from.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum VehicleSource {
+    /// A vehicle file, relative to the spec file.
+    File(std::path::PathBuf),
+    /// A vehicle file's tables inline (`[vehicle]`, `[vehicle.model]`, ...).
+    Inline(toml::Table),
 }
 
 /// Largest number of runs a spec may expand to (guards against a typo that
@@ -831,23 +875,12 @@ impl CampaignSpec {
             _ => {}
         }
         // Axes: shape, then physical bounds.
-        let bounds: [(f64, f64, &str); 14] = [
-            (1.0, 60.0, "m/s"),
-            (0.0, 1.0, "s"),
-            (-1.0, 1.0, "rad/s"),
-            (-1.0, 1.0, "rad"),
-            (0.0, 7.0, "(index)"),
-            (0.0, 30.0, "m/s"),
-            (-15.0, 15.0, "m/s"),
-            (-50.0, 100.0, "%"),
-            (-50.0, 100.0, "%"),
-            (-20.0, 20.0, "% MAC"),
-            (-90.0, 100.0, "%"),
-            (0.0, 1.0, "rad/s"),
-            (0.0, 1.0, "rad"),
-            (0.01, f64::INFINITY, "1/s"),
-        ];
-        for ((name, axis), (lo, hi, unit)) in self.dispersions.axes().into_iter().zip(bounds) {
+        for ((name, axis), (lo, hi, unit)) in self
+            .dispersions
+            .axes()
+            .into_iter()
+            .zip(Dispersions::BOUNDS)
+        {
             let field = format!("dispersions.{name}");
             match axis {
                 Axis::Range { min, max, points } => {
@@ -894,15 +927,6 @@ impl CampaignSpec {
                 return Err(err(
                     &field,
                     format!("value {bad} is outside [{lo}, {hi}] {unit}"),
-                ));
-            }
-        }
-        if jsbsim {
-            let (lo, hi) = crate::aircraft::ENVELOPE_M_S;
-            if let Some(bad) = self.dispersions.speed_m_s.all_within(lo, hi) {
-                return Err(err(
-                    "dispersions.speed_m_s",
-                    format!("value {bad} is outside the aircraft's flight envelope [{lo}, {hi}] m/s (plants {})", self.jsbsim_plant_ids()),
                 ));
             }
         }
@@ -1106,11 +1130,122 @@ impl CampaignSpec {
     /// debug form, requirements left out); resume and merge refuse folders
     /// of another spec.
     pub fn fingerprint(&self) -> u64 {
-        let runs_only = CampaignSpec {
-            requirements: Requirements::default(),
-            ..self.clone()
+        fnv1a(format!("{:?}", fingerprinted::CampaignSpec::of(self)).as_bytes())
+    }
+
+    /// The spec file's folder (where `vehicle` and `aircraft` paths start).
+    fn base_dir(file: &str) -> std::path::PathBuf {
+        std::path::Path::new(file)
+            .parent()
+            .map_or_else(std::path::PathBuf::new, std::path::Path::to_path_buf)
+    }
+
+    /// Reads the spec's vehicle (the paper's when none is named) and puts
+    /// its nominal speed and delay into the axes the spec leaves to their
+    /// default; `file` is the spec file (relative paths start at its
+    /// folder; an embedded spec names no folder).
+    ///
+    /// # Errors
+    /// [`CampaignError::Vehicle`] naming the spec and, through the
+    /// vehicle's error, the vehicle file and field;
+    /// [`CampaignError::Spec`] when the vehicle's envelope does not hold
+    /// the speeds of the JSBSim plants.
+    pub fn load_vehicle(&mut self, file: &str) -> Result<crate::vehicle::Vehicle, CampaignError> {
+        use crate::vehicle::Vehicle;
+        let wrap = |source| CampaignError::Vehicle {
+            file: file.to_string(),
+            source: Box::new(source),
         };
-        fnv1a(format!("{runs_only:?}").as_bytes())
+        let vehicle = match &self.vehicle {
+            None => Vehicle::paper().map_err(wrap)?,
+            Some(VehicleSource::File(p)) => {
+                Vehicle::from_file(&Self::base_dir(file).join(p)).map_err(wrap)?
+            }
+            Some(VehicleSource::Inline(t)) => {
+                Vehicle::from_toml_table(t.clone(), &format!("{file} [vehicle]")).map_err(wrap)?
+            }
+        };
+        self.dispersions
+            .set_vehicle_nominal(&VehicleNominal::of(&vehicle));
+        self.check_vehicle(&vehicle, file)?;
+        Ok(vehicle)
+    }
+
+    /// The `aircraft` folder, resolved against the spec file's folder.
+    pub fn aircraft_root(&self, file: &str) -> Option<std::path::PathBuf> {
+        self.aircraft.as_ref().map(|p| Self::base_dir(file).join(p))
+    }
+
+    /// What the vehicle must hold for this spec: the speeds of its JSBSim
+    /// plants inside its envelope.
+    ///
+    /// # Errors
+    /// [`CampaignError::Spec`] naming `dispersions.speed_m_s`.
+    pub fn check_vehicle(
+        &self,
+        vehicle: &crate::vehicle::Vehicle,
+        file: &str,
+    ) -> Result<(), CampaignError> {
+        if !self.plants.iter().any(|p| p.is_jsbsim()) {
+            return Ok(());
+        }
+        let (lo, hi) = vehicle.flight().envelope_m_s;
+        if let Some(bad) = self.dispersions.speed_m_s.all_within(lo, hi) {
+            return Err(CampaignError::Spec {
+                file: file.to_string(),
+                field: "dispersions.speed_m_s".into(),
+                message: format!(
+                    "value {bad} is outside the flight envelope [{lo}, {hi}] m/s of vehicle {} (plants {})",
+                    vehicle.name(),
+                    self.jsbsim_plant_ids()
+                ),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// What the spec's fingerprint is taken on: the spec without its
+/// requirements (they judge the runs, they do not change them), its
+/// vehicle and its aircraft folder (their contents are the provenance's,
+/// not their paths). The struct carries the spec's name so that its debug
+/// text is that of the spec itself before it had these fields.
+mod fingerprinted {
+    use super::{Dispersions, FlightSpec, MarginSpec, PlantName, Sampling, SchemeName};
+
+    // Read by the derived Debug (the fingerprint's text) only.
+    #[allow(dead_code)]
+    #[derive(Debug)]
+    pub(super) struct CampaignSpec<'a> {
+        name: &'a String,
+        description: &'a String,
+        seed: u64,
+        sampling: Sampling,
+        runs: Option<usize>,
+        schemes: &'a Vec<SchemeName>,
+        plants: &'a Vec<PlantName>,
+        flight: &'a FlightSpec,
+        dispersions: &'a Dispersions,
+        margins: &'a MarginSpec,
+        requirements: super::Requirements,
+    }
+
+    impl<'a> CampaignSpec<'a> {
+        pub(super) fn of(s: &'a super::CampaignSpec) -> Self {
+            Self {
+                name: &s.name,
+                description: &s.description,
+                seed: s.seed,
+                sampling: s.sampling,
+                runs: s.runs,
+                schemes: &s.schemes,
+                plants: &s.plants,
+                flight: &s.flight,
+                dispersions: &s.dispersions,
+                margins: &s.margins,
+                requirements: super::Requirements::default(),
+            }
+        }
     }
 }
 

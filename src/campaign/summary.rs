@@ -276,23 +276,9 @@ pub fn failure_category(reason: &str) -> String {
 /// A parameter column: name, accessor.
 pub type ParamColumn = (&'static str, fn(&RunRecord) -> f64);
 
-/// The swept parameter columns (name, accessor).
-pub const PARAMS: [ParamColumn; 14] = [
-    ("speed_m_s", |r| r.speed_m_s),
-    ("delay_s", |r| r.delay_s),
-    ("eta_rad_s", |r| r.eta_rad_s),
-    ("rho_rad", |r| r.rho_rad),
-    ("turbulence_severity", |r| r.turbulence_severity),
-    ("turbulence_w20_m_s", |r| r.turbulence_w20_m_s),
-    ("gust_m_s", |r| r.gust_m_s),
-    ("mass_pct", |r| r.mass_pct),
-    ("iyy_pct", |r| r.iyy_pct),
-    ("cg_pct", |r| r.cg_pct),
-    ("elevon_effectiveness_pct", |r| r.elevon_effectiveness_pct),
-    ("noise_q_rad_s", |r| r.noise_q_rad_s),
-    ("noise_theta_rad", |r| r.noise_theta_rad),
-    ("rate_limit_per_s", |r| r.rate_limit_per_s),
-];
+/// The swept parameter columns (name, accessor): one per dispersion axis
+/// ([`super::axes`]).
+pub const PARAMS: [ParamColumn; super::axes::N_AXES] = RunRecord::PARAMS;
 
 fn distinct(values: impl Iterator<Item = f64>) -> usize {
     let mut v: Vec<u64> = values.map(f64::to_bits).collect();

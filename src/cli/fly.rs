@@ -5,33 +5,38 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::Context;
-use imcpitch::autopilot::{
-    ActuatorConfig, Autopilot, AutopilotConfig, Discretisation, SensorConfig,
-};
+use imcpitch::autopilot::{ActuatorConfig, AutopilotConfig, Discretisation, SensorConfig};
 use imcpitch::campaign::columns::columns;
 use imcpitch::campaign::spec::ThrottleName;
 use imcpitch::campaign::{judge, CampaignError, JudgedRow, Requirements};
-use imcpitch::design::models::identified_qd;
-use imcpitch::design::{design_scheme, DesignParameters, Scheme};
+use imcpitch::design::Scheme;
 use imcpitch::flight::{
-    build_plant, flight_metrics, fly_with, trace_plot, DisturbanceReading, FlightMetrics,
-    FlightOptions, JsbsimConfig, LoopBreak, PlantKind, Scenario, ScenarioKind, ThrottleMode, Trace,
+    run_flight, trace_plot, DisturbanceReading, FlightMetrics, FlightOptions, FlightResult,
+    FlightSetup, LoopBreak, PlantKind, Scenario, ScenarioKind, SetupOptions, ThrottleMode,
 };
+use imcpitch::vehicle::{AircraftDir, Vehicle};
 use imcpitch::report::{
     fmt_sig, stacked_time_plot, write_atomic, write_json_atomic, FileSet, MarkdownTable,
 };
 
 use super::campaign::VerdictArgs;
+use super::vehicle::{AircraftArgs, VehicleArgs};
 
 /// Options shared by `fly` and `compare`: the plant set-up and the autopilot.
 #[derive(clap::Args, Debug, Clone)]
 pub struct FlightArgs {
-    /// Trim true airspeed, m/s (JSBSim plants).
-    #[arg(long, default_value_t = imcpitch::aircraft::NOMINAL_SPEED_M_S, allow_negative_numbers = true)]
-    pub speed: f64,
-    /// Transport delay of the command path, s.
-    #[arg(long, default_value_t = imcpitch::design::models::QD_DELAY_S, allow_negative_numbers = true)]
-    pub delay: f64,
+    #[command(flatten)]
+    pub vehicle: VehicleArgs,
+    #[command(flatten)]
+    pub aircraft: AircraftArgs,
+    /// Trim true airspeed, m/s (JSBSim plants; default: the vehicle's
+    /// identification speed, 18 for the paper's).
+    #[arg(long, allow_negative_numbers = true)]
+    pub speed: Option<f64>,
+    /// Transport delay of the command path, s (default: the vehicle's
+    /// identified delay, 0.0632 for the paper's).
+    #[arg(long, allow_negative_numbers = true)]
+    pub delay: Option<f64>,
     /// Scenario: paper, paper-step, small, doublet, turbulence.
     #[arg(long, default_value = "paper")]
     pub scenario: String,
@@ -102,12 +107,22 @@ impl FlightArgs {
         }
     }
 
-    /// The plant configuration.
-    pub fn plant(&self) -> JsbsimConfig {
-        JsbsimConfig {
-            speed_m_s: self.speed,
-            delay_s: self.delay,
-            rate_hz: self.plant_rate_hz,
+    /// The speed flown: `--speed`, else the vehicle's.
+    pub fn speed_m_s(&self, vehicle: &Vehicle) -> f64 {
+        self.speed.unwrap_or(vehicle.flight().speed_m_s)
+    }
+
+    /// The delay flown: `--delay`, else the vehicle's.
+    pub fn delay_s(&self, vehicle: &Vehicle) -> f64 {
+        self.delay.unwrap_or(vehicle.model().delay_s())
+    }
+
+    /// The flight's options for `vehicle` (the loop break closed).
+    pub fn options(&self, vehicle: &Vehicle) -> SetupOptions {
+        SetupOptions {
+            speed_m_s: self.speed_m_s(vehicle),
+            delay_s: self.delay_s(vehicle),
+            plant_rate_hz: self.plant_rate_hz,
             throttle: match ThrottleMode::airspeed_hold() {
                 ThrottleMode::AirspeedHold {
                     kp_per_m_s,
@@ -118,9 +133,26 @@ impl FlightArgs {
                 },
                 _ => ThrottleMode::HoldTrim,
             },
-            seed: self.seed,
-            ..JsbsimConfig::default()
+            elevon_effectiveness: 1.0,
+            mass: imcpitch::aircraft::MassDispersion::default(),
+            plant_seed: self.seed,
+            autopilot: self.autopilot(),
+            flight: FlightOptions::default(),
         }
+    }
+
+    /// The vehicle and, when a plant needs it, its aircraft folder.
+    pub fn vehicle_and_aircraft(
+        &self,
+        plants: &[PlantKind],
+    ) -> anyhow::Result<(Vehicle, Option<AircraftDir>)> {
+        let vehicle = self.vehicle.load()?;
+        let aircraft = if plants.iter().any(|p| p.hypothesis().is_some()) {
+            Some(self.aircraft.resolve(&vehicle)?)
+        } else {
+            None
+        };
+        Ok((vehicle, aircraft))
     }
 
     /// The scenario kind.
@@ -229,19 +261,23 @@ impl FlightRow {
         }
     }
 
-    fn new(scheme: Scheme, plant: PlantKind, args: &FlightArgs, m: &FlightMetrics) -> Self {
+    fn new(scheme: Scheme, plant: PlantKind, o: &SetupOptions, m: &FlightMetrics) -> Self {
         let t = m.table2.as_ref();
         let g = |f: fn(&imcpitch::design::linear::Table2Metrics) -> f64| t.map_or(f64::NAN, f);
         FlightRow {
             index: 0,
-            seed: args.seed,
+            seed: o.autopilot.seed,
             scheme: scheme.name().to_ascii_lowercase(),
             plant: plant.name(),
-            speed_m_s: args.speed,
-            delay_s: args.delay,
-            noise_q_rad_s: args.q_noise,
-            noise_theta_rad: args.theta_noise,
-            rate_limit_per_s: args.rate_limit.unwrap_or(f64::INFINITY),
+            speed_m_s: o.speed_m_s,
+            delay_s: o.delay_s,
+            noise_q_rad_s: o.autopilot.sensors.q_noise_std_rad_s,
+            noise_theta_rad: o.autopilot.sensors.theta_noise_std_rad,
+            rate_limit_per_s: o
+                .autopilot
+                .actuator
+                .rate_limit_norm_per_s
+                .unwrap_or(f64::INFINITY),
             status: if m.completed { "ok" } else { "failed" },
             failure_reason: m.failure.clone().unwrap_or_default(),
             failure_time_s: m.failure_t_s,
@@ -287,38 +323,6 @@ fn judge_flight(
         cells,
     };
     Ok(judge("fly", req, &[judged], false))
-}
-
-/// One flown scheme on one plant, with its metrics.
-pub struct Flown {
-    /// The trace.
-    pub trace: Trace,
-    /// Its metrics.
-    pub metrics: FlightMetrics,
-}
-
-/// Designs `scheme`, builds `plant`, flies the scenario.
-pub fn fly_one(
-    scheme: Scheme,
-    plant: PlantKind,
-    args: &FlightArgs,
-    loop_break: LoopBreak,
-) -> anyhow::Result<Flown> {
-    let qd = identified_qd()?;
-    let design = design_scheme(scheme, &qd, &DesignParameters::default())
-        .with_context(|| format!("designing {scheme}"))?;
-    let mut ap = Autopilot::new(&design, &args.autopilot())?;
-    let mut p = build_plant(plant, &args.plant())
-        .with_context(|| format!("setting up the {plant} plant"))?;
-    let scenario = args.scenario()?;
-    let opts = FlightOptions {
-        loop_break,
-        ..FlightOptions::default()
-    };
-    let trace = fly_with(&mut *p, &mut ap, &scenario, &opts)
-        .with_context(|| format!("flying {scheme} on the {plant} plant"))?;
-    let metrics = flight_metrics(&trace, &scenario)?;
-    Ok(Flown { trace, metrics })
 }
 
 /// File stem of a flight.
@@ -377,7 +381,7 @@ fn write_flight(
     out: &Path,
     stem: &str,
     title: &str,
-    f: &Flown,
+    f: &FlightResult,
     throttle: ThrottleName,
 ) -> anyhow::Result<()> {
     let mut set = FileSet::new(out)?;
@@ -415,11 +419,6 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let scheme: Scheme = args.scheme.parse()?;
     let plant: PlantKind = args.plant.parse()?;
     let label = args.flight.scenario_label()?;
-    let brk = LoopBreak {
-        gain: args.gain,
-        extra_delay_s: args.extra_delay,
-        ..LoopBreak::default()
-    };
     let require = args.verdict.read()?;
     let require_file = args
         .verdict
@@ -429,11 +428,33 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if let Some((_, req)) = &require {
         check_flight_columns(req, &require_file)?;
     }
-    let f = fly_one(scheme, plant, &args.flight, brk)?;
+    let (vehicle, aircraft) = args.flight.vehicle_and_aircraft(&[plant])?;
+    let mut options = args.flight.options(&vehicle);
+    options.flight.loop_break = LoopBreak {
+        gain: args.gain,
+        extra_delay_s: args.extra_delay,
+        ..LoopBreak::default()
+    };
+    let setup = FlightSetup {
+        vehicle: &vehicle,
+        aircraft: aircraft.as_ref(),
+        scheme,
+        plant,
+        scenario: args.flight.scenario()?,
+        options,
+    };
+    let f = run_flight(&setup)
+        .with_context(|| format!("flying {scheme} on the {plant} plant of vehicle {}", vehicle.name()))?;
     let stem = stem(scheme, plant, &label);
+    let o = &setup.options;
+    let on = if vehicle.is_paper() {
+        String::new()
+    } else {
+        format!(" (vehicle {})", vehicle.name())
+    };
     let title = format!(
-        "{scheme} on {plant} plant, scenario {label} ({} disturbances), {} m/s, delay {} s",
-        args.flight.disturbance, args.flight.speed, args.flight.delay
+        "{scheme} on {plant} plant{on}, scenario {label} ({} disturbances), {} m/s, delay {} s",
+        args.flight.disturbance, o.speed_m_s, o.delay_s
     );
     write_flight(&args.out, &stem, &title, &f, args.flight.throttle)?;
     println!("{title}");
@@ -449,7 +470,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     print!("{}", metrics_table(&f.metrics).render());
     println!("wrote {}/{stem}.{{csv,svg,json}}", args.out.display());
     if let Some((_, req)) = &require {
-        let row = FlightRow::new(scheme, plant, &args.flight, &f.metrics);
+        let row = FlightRow::new(scheme, plant, o, &f.metrics);
         let verdict = judge_flight(req, &row, &require_file)?;
         write_json_atomic(args.out.join(format!("{stem}.verdict.json")), &verdict)?;
         write_atomic(
@@ -488,8 +509,10 @@ mod tests {
             failure_t_s: if completed { f64::NAN } else { 2.0 },
         };
         let args = FlightArgs {
-            speed: 18.0,
-            delay: 0.0632,
+            vehicle: VehicleArgs::default(),
+            aircraft: AircraftArgs::default(),
+            speed: None,
+            delay: None,
             scenario: "small".into(),
             rate_hz: 200.0,
             plant_rate_hz: 1000.0,
@@ -503,7 +526,8 @@ mod tests {
             theta_noise: 0.0,
             seed: 0,
         };
-        FlightRow::new(Scheme::ImcI, PlantKind::Identified, &args, &m)
+        let o = args.options(&Vehicle::paper().unwrap());
+        FlightRow::new(Scheme::ImcI, PlantKind::Identified, &o, &m)
     }
 
     /// Every column `fly` writes is a `runs.csv` column of the same kind, so

@@ -38,4 +38,7 @@ pub enum FlightError {
     /// From a report writer.
     #[error(transparent)]
     Report(#[from] crate::report::ReportError),
+    /// From the vehicle (a scheme it does not get, its design).
+    #[error(transparent)]
+    Vehicle(#[from] crate::vehicle::VehicleError),
 }

@@ -14,6 +14,12 @@ pub struct FlightOptions {
     pub loop_break: LoopBreak,
     /// Envelope limits (default: the plant's own).
     pub envelope: Option<EnvelopeLimits>,
+    /// The model's low-frequency gain `Q_d(0)` that turns the scenario's
+    /// eta and rho into their input equivalents under
+    /// [`DisturbanceReading::Input`] ([`InputDisturbance`]); default: the
+    /// paper's `Q_d(0)` (eq. (1)). [`super::FlightSetup`] sets the
+    /// vehicle's.
+    pub input_disturbance_gain: Option<f64>,
 }
 
 /// Flies `scenario` with the nominal loop (no loop-break perturbation).
@@ -95,10 +101,13 @@ pub fn fly_with<P: Plant + ?Sized>(
     // every plant).
     let input_disturbance = match scenario.disturbance {
         DisturbanceReading::Sensor => None,
-        DisturbanceReading::Input => Some(InputDisturbance::new(
-            scenario,
-            crate::design::models::identified_qd()?.dc_gain(),
-        )?),
+        DisturbanceReading::Input => {
+            let g0 = match options.input_disturbance_gain {
+                Some(g) => g,
+                None => crate::design::models::identified_qd()?.dc_gain(),
+            };
+            Some(InputDisturbance::new(scenario, g0)?)
+        }
     };
     let d_in = |t_s: f64| input_disturbance.as_ref().map_or(0.0, |d| d.value(t_s));
     let output_disturbance = input_disturbance.is_none();

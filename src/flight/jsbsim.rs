@@ -40,9 +40,12 @@
 //! across `RunIC`, so a *reused* plant continues the realisation instead of
 //! repeating it.
 
-use crate::aircraft::{self, PlantHypothesis, TrimPoint};
+use std::path::PathBuf;
+
+use crate::aircraft::matching::ShortPeriodTarget;
+use crate::aircraft::{self, PlantHypothesis, TrimOptions, TrimPoint};
 use crate::fdm::{Fdm, Handle};
-use crate::lti::DiscreteBlock;
+use crate::lti::{DiscreteBlock, TransferFunction};
 
 use super::scenario::TurbulenceModel;
 use super::{Atmosphere, DelayLine, EnvelopeLimits, FlightError, Measurement, Plant, PlantTrim};
@@ -81,6 +84,62 @@ impl ThrottleMode {
     }
 }
 
+/// The aircraft files a [`JsbsimPlant`] flies, and what they were matched
+/// to (which fixes the physical hypothesis's command-path lag and the
+/// speeds the aircraft trims at).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum AircraftSource {
+    /// The paper's two aircraft ([`aircraft::aircraft_root`]), matched to
+    /// `Q_d` of eq. (1), envelope [`aircraft::ENVELOPE_M_S`].
+    #[default]
+    Paper,
+    /// A vehicle's matched aircraft ([`crate::vehicle::matched_aircraft`]).
+    Matched {
+        /// The JSBSim root holding `aircraft/<model>/`.
+        root: PathBuf,
+        /// The vehicle's identified short period (its zero is the one the
+        /// physical hypothesis's lag explains).
+        target: ShortPeriodTarget,
+        /// The vehicle's envelope, m/s (inclusive).
+        envelope_m_s: (f64, f64),
+    },
+}
+
+impl AircraftSource {
+    /// The JSBSim root holding `aircraft/<model>/`.
+    pub fn root(&self) -> PathBuf {
+        match self {
+            AircraftSource::Paper => aircraft::aircraft_root(),
+            AircraftSource::Matched { root, .. } => root.clone(),
+        }
+    }
+
+    /// The command-path lag of `hypothesis` ([`aircraft::command_path_lag_for`]).
+    ///
+    /// # Errors
+    /// As [`aircraft::command_path_lag_for`] (the physical hypothesis of a
+    /// model without a right-half-plane zero).
+    pub fn lag(
+        &self,
+        hypothesis: PlantHypothesis,
+    ) -> Result<Option<TransferFunction>, aircraft::AircraftError> {
+        match self {
+            AircraftSource::Paper => aircraft::command_path_lag(hypothesis),
+            AircraftSource::Matched { target, .. } => {
+                aircraft::command_path_lag_for(target, hypothesis)
+            }
+        }
+    }
+
+    /// The speeds the aircraft trims at, m/s.
+    pub fn envelope_m_s(&self) -> (f64, f64) {
+        match self {
+            AircraftSource::Paper => aircraft::ENVELOPE_M_S,
+            AircraftSource::Matched { envelope_m_s, .. } => *envelope_m_s,
+        }
+    }
+}
+
 /// Configuration of a [`JsbsimPlant`].
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -105,6 +164,10 @@ pub struct JsbsimConfig {
     pub mass: aircraft::MassDispersion,
     /// Seed of JSBSim's random generator (turbulence).
     pub seed: u64,
+    /// The aircraft files (default: the paper's; not serialised: a folder
+    /// of this machine).
+    #[serde(skip)]
+    pub aircraft: AircraftSource,
 }
 
 mod hypothesis_serde {
@@ -132,6 +195,7 @@ impl Default for JsbsimConfig {
             elevon_effectiveness: 1.0,
             mass: aircraft::MassDispersion::default(),
             seed: 0,
+            aircraft: AircraftSource::Paper,
         }
     }
 }
@@ -251,18 +315,18 @@ impl JsbsimPlant {
             .map_err(|e| FlightError::Invalid(e.to_string()))?;
         let dt_s = 1.0 / cfg.rate_hz;
         let delay = DelayLine::new("jsbsim.delay_s", cfg.delay_s, dt_s)?;
-        let lag_tf = aircraft::command_path_lag(cfg.hypothesis)?;
+        let lag_tf = cfg.aircraft.lag(cfg.hypothesis)?;
         let lag = match &lag_tf {
             Some(tf) => Some(DiscreteBlock::new(tf, dt_s)?),
             None => None,
         };
-        let mut fdm = aircraft::load_dispersed(
-            &aircraft::aircraft_root(),
-            cfg.hypothesis,
-            cfg.rate_hz,
-            &cfg.mass,
-        )?;
-        let trim = aircraft::trim(&mut fdm, cfg.speed_m_s, 0.0)?;
+        let mut fdm =
+            aircraft::load_dispersed(&cfg.aircraft.root(), cfg.hypothesis, cfg.rate_hz, &cfg.mass)?;
+        let trim_options = TrimOptions {
+            envelope_m_s: cfg.aircraft.envelope_m_s(),
+            ..TrimOptions::default()
+        };
+        let trim = aircraft::trim_with(&mut fdm, cfg.speed_m_s, 0.0, &trim_options)?;
         let hn = |n: &str| fdm.handle(n);
         let mut throttles = Vec::new();
         for i in 0..16 {
@@ -339,8 +403,8 @@ impl JsbsimPlant {
         self.reset(&Atmosphere::default())?;
         let model = aircraft::linearize_pitch(&mut self.fdm)?;
         let mut g = model.full.scale(self.cfg.elevon_effectiveness);
-        if let Some(lag) = aircraft::command_path_lag(self.cfg.hypothesis)? {
-            g = g.series(&lag);
+        if let Some(lag) = &self.lag_tf {
+            g = g.series(lag);
         }
         self.reset(&Atmosphere::default())?;
         Ok(g)

@@ -4,10 +4,11 @@
 
 use crate::design::linear::{table2_metrics, Table2Metrics, Table2Window, TABLE2_BAND};
 
-use super::{FlightError, Scenario, Trace};
+use super::{Scenario, Trace};
 
 /// The Table 2 window of a scenario: the step amplitude as the reference,
-/// tracking up to the first disturbance onset (or the end), the disturbance
+/// tracking up to the first onset of a non-zero disturbance (or the whole
+/// flight, its last sample included, when there is none), the disturbance
 /// onsets, the 2 % band. `None` for a scenario without a reference step
 /// (doublet, turbulence).
 pub fn table2_window(scenario: &Scenario) -> Option<Table2Window> {
@@ -21,7 +22,7 @@ pub fn table2_window(scenario: &Scenario) -> Option<Table2Window> {
     onsets.sort_by(f64::total_cmp);
     Some(Table2Window {
         reference_rad,
-        tracking_end_s: onsets.first().copied().unwrap_or(scenario.duration_s),
+        tracking_end_s: onsets.first().copied().unwrap_or(f64::INFINITY),
         disturbance_onsets_s: onsets,
         band: TABLE2_BAND,
     })
@@ -31,8 +32,9 @@ pub fn table2_window(scenario: &Scenario) -> Option<Table2Window> {
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct FlightMetrics {
     /// Table 2's metrics of the pitch-angle output `theta_out` (`None` for a
-    /// scenario without a reference step). On a failed flight they are those
-    /// of the partial trace and `rejects_disturbances` is false.
+    /// scenario without a reference step, or a flight too short to measure).
+    /// On a failed flight they are those of the partial trace and
+    /// `rejects_disturbances` is false.
     pub table2: Option<Table2Metrics>,
     /// How the scenario's eta and rho acted (sensor or input reading).
     pub disturbance: super::DisturbanceReading,
@@ -55,24 +57,23 @@ pub struct FlightMetrics {
     pub failure_t_s: f64,
 }
 
-/// The metrics of `trace` flown in `scenario`.
+/// The metrics of `trace` flown in `scenario`: the one definition of a
+/// flight's metrics (`fly`, `compare` and every campaign run).
 ///
-/// # Errors
-/// [`FlightError::Design`] when the Table 2 metrics cannot be computed
-/// (fewer than two samples in the tracking window, e.g. a flight that failed
-/// at once).
-pub fn flight_metrics(trace: &Trace, scenario: &Scenario) -> Result<FlightMetrics, FlightError> {
-    let table2 = match table2_window(scenario) {
-        Some(w) => {
-            let mut m = table2_metrics(&trace.t_s, &trace.theta_out_rad, &w)?;
-            if trace.failure.is_some() {
-                m.rejects_disturbances = false;
-            }
-            Some(m)
+/// Table 2's metrics are those of the design module's [`table2_metrics`]
+/// on `theta_out` over [`table2_window`]; `None` for a scenario without a
+/// reference step, or a flight too short to measure (fewer than two
+/// samples before the window's end: a failure at the start).
+pub fn flight_metrics(trace: &Trace, scenario: &Scenario) -> FlightMetrics {
+    let table2 = table2_window(scenario).and_then(|w| {
+        let mut m = table2_metrics(&trace.t_s, &trace.theta_out_rad, &w).ok()?;
+        // A flight that failed did not reject anything.
+        if trace.failure.is_some() {
+            m.rejects_disturbances = false;
         }
-        None => None,
-    };
-    Ok(FlightMetrics {
+        Some(m)
+    });
+    FlightMetrics {
         table2,
         disturbance: trace.disturbance,
         saturation_time_s: trace.saturation_time_s(),
@@ -83,5 +84,5 @@ pub fn flight_metrics(trace: &Trace, scenario: &Scenario) -> Result<FlightMetric
         completed: trace.completed(),
         failure: trace.failure.as_ref().map(|f| f.reason.to_string()),
         failure_t_s: trace.failure.as_ref().map_or(f64::NAN, |f| f.t_s),
-    })
+    }
 }

@@ -35,10 +35,17 @@
 //! perturbation about the trim elevon, so the same autopilot flies both
 //! plants; the autopilot's saturation is applied to the absolute command.
 //!
+//! # One flight, one assembly ([`FlightSetup`] -> [`run_flight`] -> [`FlightResult`])
+//! `fly`, `compare` and every campaign run put a flight together the same
+//! way: the vehicle's design, plant, autopilot and scenario, flown by
+//! [`fly_with`] and measured by [`flight_metrics`] (see [`setup`]).
+//!
 //! # Plants ([`PlantKind`], [`build_plant`])
-//! - `linear`: [`LinearPlant::new`] on `Q_d` (eq. (1));
-//! - `identified`, `physical`: [`JsbsimPlant`], the matched aircraft under a
-//!   plant hypothesis (throttle at trim or [`ThrottleMode::AirspeedHold`]);
+//! - `linear`: [`LinearPlant::new`] on the vehicle's model (the paper's:
+//!   `Q_d`, eq. (1));
+//! - `identified`, `physical`: [`JsbsimPlant`], the vehicle's matched
+//!   aircraft ([`AircraftSource`]) under a plant hypothesis (throttle at
+//!   trim or [`ThrottleMode::AirspeedHold`]);
 //! - `linearised-identified`, `linearised-physical`:
 //!   [`LinearPlant::from_jsbsim`], JSBSim's own linearisation at the same
 //!   trim (short period and phugoid). Nonlinear minus linearised is the
@@ -68,13 +75,13 @@ mod plant;
 mod plot;
 mod sampled;
 mod scenario;
-mod setup;
+pub mod setup;
 mod trace;
 
 pub use delay::{DelayLine, MAX_DELAY_STEPS};
 pub use error::FlightError;
 pub use fly::{fly, fly_with, FlightOptions};
-pub use jsbsim::{JsbsimConfig, JsbsimPlant, ThrottleMode, JSBSIM_RATE_RANGE_HZ};
+pub use jsbsim::{AircraftSource, JsbsimConfig, JsbsimPlant, ThrottleMode, JSBSIM_RATE_RANGE_HZ};
 pub use linear::LinearPlant;
 pub use loop_break::{Injection, LoopBreak, LoopBreakRuntime, Sine};
 pub use metrics::{flight_metrics, table2_window, FlightMetrics};
@@ -85,5 +92,7 @@ pub use scenario::{
     Atmosphere, DisturbanceReading, Gust, InputDisturbance, Reference, Scenario, ScenarioKind,
     StepDisturbance, Turbulence, TurbulenceModel, MAX_SCENARIO_DURATION_S, RHO_PULSE_S,
 };
-pub use setup::{build_plant, PlantKind};
+pub use setup::{
+    build_plant, run_flight, BuiltPlant, FlightResult, FlightSetup, PlantKind, SetupOptions,
+};
 pub use trace::Trace;

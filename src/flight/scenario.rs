@@ -276,6 +276,21 @@ pub struct Gust {
     pub down_m_s: f64,
 }
 
+impl Gust {
+    /// The gust of the `turbulence` scenario and of a campaign's
+    /// `gust_m_s` dispersion: from 2 s, 0.25 s up, 0.5 s at `down_m_s`,
+    /// 0.25 s down (1.0 s in all, inside every scenario's 6 s).
+    pub const fn standard(down_m_s: f64) -> Self {
+        Gust {
+            t_s: 2.0,
+            rise_s: 0.25,
+            hold_s: 0.5,
+            fall_s: 0.25,
+            down_m_s,
+        }
+    }
+}
+
 /// The atmosphere of a flight (JSBSim plant only; the linear plant has no
 /// wind input and ignores it).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
@@ -408,13 +423,7 @@ impl ScenarioKind {
                         windspeed_20ft_m_s: 5.0,
                         severity: 3,
                     }),
-                    gust: Some(Gust {
-                        t_s: 2.0,
-                        rise_s: 0.25,
-                        hold_s: 0.5,
-                        fall_s: 0.25,
-                        down_m_s: -2.0,
-                    }),
+                    gust: Some(Gust::standard(-2.0)),
                 },
                 ..base(10.0, Reference::Hold)
             },

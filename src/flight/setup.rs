@@ -1,15 +1,45 @@
-//! Building a plant by name: the linear model or the JSBSim aircraft under
-//! a plant hypothesis, with one configuration.
+//! One flight assembled from its inputs, the one way every caller (`fly`,
+//! `compare`, the campaign evaluator) puts a flight together:
+//!
+//! ```text
+//! FlightSetup { vehicle, aircraft, scheme, plant, scenario, options }
+//!     --run_flight--> FlightResult { trace, metrics, plant_steps }
+//! ```
+//!
+//! The vehicle gives the design (its model and tuning,
+//! [`Vehicle::design`]), the linear plant (its model) and the input
+//! disturbance's gain (its `Q_d(0)`); its aircraft folder
+//! ([`crate::vehicle::AircraftDir`]) gives the JSBSim plants. The stages
+//! ([`FlightSetup::design`], [`FlightSetup::build_plant`],
+//! [`FlightSetup::autopilot`], [`FlightSetup::fly`]) are public so that a
+//! caller that keeps the plant for more flights (the campaign's margin
+//! probes) builds it the same way; [`run_flight`] is all of them in order.
+//!
+//! # Plants ([`PlantKind`])
+//! `linear` is the vehicle's model with its exact delay
+//! ([`LinearPlant::new`]); `identified` and `physical` are the vehicle's
+//! matched JSBSim aircraft under a hypothesis ([`JsbsimPlant`]);
+//! `linearised-*` are JSBSim's linearisation of that aircraft at the same
+//! trim ([`LinearPlant::from_jsbsim`]). A catalogue aircraft (issue 14)
+//! is one more [`AircraftSource`] behind the same kinds.
 
-use crate::aircraft::PlantHypothesis;
+use crate::aircraft::matching::ShortPeriodTarget;
+use crate::aircraft::{MassDispersion, PlantHypothesis};
+use crate::autopilot::{Autopilot, AutopilotConfig, SensorConfig};
+use crate::design::{Scheme, SchemeDesign};
+use crate::lti::TransferFunction;
+use crate::vehicle::{AircraftDir, Vehicle};
 
-use super::{FlightError, JsbsimConfig, JsbsimPlant, LinearPlant, Plant};
+use super::{
+    flight_metrics, fly_with, AircraftSource, FlightError, FlightMetrics, FlightOptions,
+    JsbsimConfig, JsbsimPlant, LinearPlant, Plant, Scenario, ThrottleMode, Trace,
+};
 
 /// Which plant a flight uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum PlantKind {
-    /// `Q_d` of eq. (1) with its exact delay ([`LinearPlant`]).
+    /// The vehicle's model with its exact delay ([`LinearPlant`]).
     Linear,
     /// JSBSim, identified hypothesis (the airframe has the RHP zero).
     Identified,
@@ -80,20 +110,33 @@ impl std::str::FromStr for PlantKind {
     }
 }
 
-/// Builds the plant `kind`: the linear plant uses `cfg.delay_s` and
-/// `cfg.rate_hz` (same step as a JSBSim flight) and ignores the rest; a
-/// JSBSim plant, and a linearised one, use all of `cfg` with the hypothesis
-/// replaced by `kind`'s (the linearised plants ignore the throttle law: the
-/// linearisation holds the throttle).
+/// Builds the plant `kind` on the model `model` (the linear plant; the
+/// paper's `Q_d` for the paper's vehicle): the linear plant uses
+/// `cfg.delay_s` and `cfg.rate_hz` (same step as a JSBSim flight) and
+/// ignores the rest; a JSBSim plant, and a linearised one, use all of `cfg`
+/// with the hypothesis replaced by `kind`'s (the linearised plants ignore
+/// the throttle law: the linearisation holds the throttle).
 ///
 /// # Errors
 /// As [`LinearPlant::new`] and [`JsbsimPlant::new`].
 pub fn build_plant(
     kind: PlantKind,
+    model: &TransferFunction,
     cfg: &JsbsimConfig,
 ) -> Result<Box<dyn Plant + Send>, FlightError> {
+    Ok(match build(kind, model, cfg)? {
+        BuiltPlant::Linear(p) => Box::new(p),
+        BuiltPlant::Jsbsim(p) => p,
+    })
+}
+
+fn build(
+    kind: PlantKind,
+    model: &TransferFunction,
+    cfg: &JsbsimConfig,
+) -> Result<BuiltPlant, FlightError> {
     if let (false, Some(hypothesis)) = (kind.is_jsbsim(), kind.hypothesis()) {
-        return Ok(Box::new(LinearPlant::from_jsbsim(&JsbsimConfig {
+        return Ok(BuiltPlant::Linear(LinearPlant::from_jsbsim(&JsbsimConfig {
             hypothesis,
             ..cfg.clone()
         })?));
@@ -106,16 +149,255 @@ pub fn build_plant(
                     cfg.rate_hz
                 )));
             }
-            let qd = crate::design::models::identified_qd()?;
-            Ok(Box::new(LinearPlant::new(
-                &qd,
+            Ok(BuiltPlant::Linear(LinearPlant::new(
+                model,
                 cfg.delay_s,
                 1.0 / cfg.rate_hz,
             )?))
         }
-        Some(hypothesis) => Ok(Box::new(JsbsimPlant::new(&JsbsimConfig {
-            hypothesis,
-            ..cfg.clone()
-        })?)),
+        Some(hypothesis) => Ok(BuiltPlant::Jsbsim(Box::new(JsbsimPlant::new(
+            &JsbsimConfig {
+                hypothesis,
+                ..cfg.clone()
+            },
+        )?))),
     }
+}
+
+/// A plant built by [`FlightSetup::build_plant`]: the concrete type, so
+/// that a caller can still reach the JSBSim executive (its linearisation
+/// at trim).
+#[derive(Debug)]
+pub enum BuiltPlant {
+    /// The linear model, or a JSBSim linearisation.
+    Linear(LinearPlant),
+    /// The nonlinear JSBSim aircraft.
+    Jsbsim(Box<JsbsimPlant>),
+}
+
+impl BuiltPlant {
+    /// The plant behind the [`Plant`] interface.
+    pub fn as_plant(&mut self) -> &mut (dyn Plant + Send) {
+        match self {
+            BuiltPlant::Linear(p) => p,
+            BuiltPlant::Jsbsim(p) => &mut **p,
+        }
+    }
+
+    /// The JSBSim plant, if it is one.
+    pub fn jsbsim_mut(&mut self) -> Option<&mut JsbsimPlant> {
+        match self {
+            BuiltPlant::Jsbsim(p) => Some(p),
+            BuiltPlant::Linear(_) => None,
+        }
+    }
+}
+
+/// Everything of a flight beyond the vehicle, the scheme, the plant and the
+/// scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SetupOptions {
+    /// Trim true airspeed, m/s (JSBSim plants).
+    pub speed_m_s: f64,
+    /// Transport delay of the command path, s.
+    pub delay_s: f64,
+    /// Plant integration rate, Hz (JSBSim's; the linear plant's step too).
+    pub plant_rate_hz: f64,
+    /// Throttle law of the JSBSim plants.
+    pub throttle: ThrottleMode,
+    /// Elevon-effectiveness scale (1 nominal; JSBSim plants).
+    pub elevon_effectiveness: f64,
+    /// Mass, `Iyy` and CG dispersion (JSBSim plants).
+    pub mass: MassDispersion,
+    /// Seed of JSBSim's random generator (turbulence).
+    pub plant_seed: u64,
+    /// The autopilot: rate, discretisation, actuator, sensors, noise seed.
+    pub autopilot: AutopilotConfig,
+    /// Loop break and envelope of the flight (its input-disturbance gain
+    /// is the vehicle's, set by [`FlightSetup::fly`]).
+    pub flight: FlightOptions,
+}
+
+impl SetupOptions {
+    /// The defaults for `vehicle`: its identification speed and delay, the
+    /// 1 kHz plant, throttle at trim, the nominal aircraft, the default
+    /// autopilot, the closed nominal loop.
+    pub fn for_vehicle(vehicle: &Vehicle) -> Self {
+        Self {
+            speed_m_s: vehicle.flight().speed_m_s,
+            delay_s: vehicle.model().delay_s(),
+            plant_rate_hz: crate::aircraft::DEFAULT_RATE_HZ,
+            throttle: ThrottleMode::HoldTrim,
+            elevon_effectiveness: 1.0,
+            mass: MassDispersion::default(),
+            plant_seed: 0,
+            autopilot: AutopilotConfig::default(),
+            flight: FlightOptions::default(),
+        }
+    }
+
+    /// The same with ideal sensors (no noise): the margin probes' autopilot.
+    pub fn without_noise(&self) -> Self {
+        Self {
+            autopilot: AutopilotConfig {
+                sensors: SensorConfig::default(),
+                ..self.autopilot.clone()
+            },
+            ..self.clone()
+        }
+    }
+}
+
+/// One flight's inputs (see the module docs).
+#[derive(Debug, Clone)]
+pub struct FlightSetup<'a> {
+    /// The vehicle: model, tuning, envelope.
+    pub vehicle: &'a Vehicle,
+    /// The vehicle's aircraft folder (needed by the JSBSim plants only;
+    /// [`crate::vehicle::matched_aircraft`]).
+    pub aircraft: Option<&'a AircraftDir>,
+    /// The scheme flown.
+    pub scheme: Scheme,
+    /// The plant.
+    pub plant: PlantKind,
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Everything else.
+    pub options: SetupOptions,
+}
+
+/// What a flight gives: its trace and its metrics ([`flight_metrics`]).
+#[derive(Debug, Clone)]
+pub struct FlightResult {
+    /// The sampled flight.
+    pub trace: Trace,
+    /// Its metrics.
+    pub metrics: FlightMetrics,
+    /// Plant integration steps flown.
+    pub plant_steps: u64,
+}
+
+impl FlightSetup<'_> {
+    /// The scheme designed on the vehicle's model with its tuning.
+    ///
+    /// # Errors
+    /// [`FlightError::Vehicle`] (PFCD on another vehicle, a design error).
+    pub fn design(&self) -> Result<SchemeDesign, FlightError> {
+        Ok(self.vehicle.design(self.scheme)?)
+    }
+
+    /// The JSBSim configuration of hypothesis `hypothesis`: the options,
+    /// and the vehicle's aircraft folder.
+    ///
+    /// # Errors
+    /// [`FlightError::Invalid`] when the vehicle has no aircraft folder or
+    /// its folder has no airframe for `hypothesis`.
+    pub fn jsbsim_config(&self, hypothesis: PlantHypothesis) -> Result<JsbsimConfig, FlightError> {
+        let o = &self.options;
+        Ok(JsbsimConfig {
+            hypothesis,
+            speed_m_s: o.speed_m_s,
+            delay_s: o.delay_s,
+            rate_hz: o.plant_rate_hz,
+            throttle: o.throttle,
+            elevon_effectiveness: o.elevon_effectiveness,
+            mass: o.mass,
+            seed: o.plant_seed,
+            aircraft: self.aircraft_source(hypothesis)?,
+        })
+    }
+
+    fn aircraft_source(&self, hypothesis: PlantHypothesis) -> Result<AircraftSource, FlightError> {
+        let v = self.vehicle;
+        let Some(dir) = self.aircraft else {
+            return Err(FlightError::Invalid(format!(
+                "vehicle {}: the JSBSim plants need its matched aircraft (crate::vehicle::matched_aircraft)",
+                v.name()
+            )));
+        };
+        if !dir.hypotheses.contains(&hypothesis) {
+            return Err(FlightError::Invalid(format!(
+                "vehicle {}: its aircraft in {} has no {hypothesis} airframe (a model whose zero is in \
+                 the left half-plane has one airframe, identified: there is no right-half-plane zero \
+                 for a command-path lag to explain)",
+                v.name(),
+                dir.root.display()
+            )));
+        }
+        if dir.origin == crate::vehicle::AircraftOrigin::Paper {
+            return Ok(AircraftSource::Paper);
+        }
+        let target = ShortPeriodTarget::from_tf(&v.model().transfer_function().rational_part())?;
+        Ok(AircraftSource::Matched {
+            root: dir.root.clone(),
+            target,
+            envelope_m_s: v.flight().envelope_m_s,
+        })
+    }
+
+    /// Builds the plant (see the module docs).
+    ///
+    /// # Errors
+    /// As [`FlightSetup::jsbsim_config`], [`LinearPlant::new`] and
+    /// [`JsbsimPlant::new`].
+    pub fn build_plant(&self) -> Result<BuiltPlant, FlightError> {
+        let cfg = match self.plant.hypothesis() {
+            Some(h) => self.jsbsim_config(h)?,
+            None => JsbsimConfig {
+                delay_s: self.options.delay_s,
+                rate_hz: self.options.plant_rate_hz,
+                ..JsbsimConfig::default()
+            },
+        };
+        build(
+            self.plant,
+            self.vehicle.model().transfer_function(),
+            &cfg,
+        )
+    }
+
+    /// The scheme's autopilot with the options' configuration.
+    ///
+    /// # Errors
+    /// As [`Autopilot::new`].
+    pub fn autopilot(&self, design: &SchemeDesign) -> Result<Autopilot, FlightError> {
+        Ok(Autopilot::new(design, &self.options.autopilot)?)
+    }
+
+    /// Flies the scenario on `plant` with `autopilot` ([`fly_with`]) and
+    /// measures it ([`flight_metrics`]).
+    ///
+    /// # Errors
+    /// As [`fly_with`] (a flight that cannot start).
+    pub fn fly(
+        &self,
+        plant: &mut dyn Plant,
+        autopilot: &mut Autopilot,
+    ) -> Result<FlightResult, FlightError> {
+        let options = FlightOptions {
+            input_disturbance_gain: Some(self.vehicle.model().transfer_function().dc_gain()),
+            ..self.options.flight.clone()
+        };
+        let trace = fly_with(plant, autopilot, &self.scenario, &options)?;
+        let metrics = flight_metrics(&trace, &self.scenario);
+        let ratio = (trace.ts_s / trace.dt_s).round() as u64;
+        let plant_steps = (trace.len().saturating_sub(1)) as u64 * ratio;
+        Ok(FlightResult {
+            trace,
+            metrics,
+            plant_steps,
+        })
+    }
+}
+
+/// Designs the scheme, builds the plant and the autopilot, flies the
+/// scenario and measures it: [`FlightSetup`]'s stages in order.
+///
+/// # Errors
+/// As the stages.
+pub fn run_flight(setup: &FlightSetup) -> Result<FlightResult, FlightError> {
+    let design = setup.design()?;
+    let mut plant = setup.build_plant()?;
+    let mut autopilot = setup.autopilot(&design)?;
+    setup.fly(plant.as_plant(), &mut autopilot)
 }

@@ -50,6 +50,9 @@ pub enum AircraftOrigin {
     /// Built by this call (a few JSBSim trims and linearisations per
     /// refinement step).
     Built,
+    /// A folder the user gave (`aircraft = "DIR"` in a campaign spec,
+    /// `--aircraft DIR`), e.g. the `--out` of `match-aircraft --vehicle`.
+    Given,
 }
 
 /// A folder of matched aircraft: a JSBSim root holding
@@ -206,6 +209,65 @@ fn key_of(spec: &MatchSpec) -> String {
     };
     let json = serde_json::to_vec(&k).unwrap_or_default();
     format!("vehicle-{}", store::content_key(&json))
+}
+
+impl AircraftDir {
+    /// A folder the user gave as the vehicle's aircraft (a JSBSim root
+    /// holding `aircraft/<model>/`, as `match-aircraft --vehicle --out DIR`
+    /// writes): the hypotheses the vehicle's model needs whose airframe is
+    /// there.
+    ///
+    /// # Errors
+    /// [`VehicleError::Aircraft`] naming the folder and the ways to give
+    /// one when it holds none of them; as [`Vehicle::match_spec`].
+    pub fn given(vehicle: &Vehicle, root: &Path) -> Result<Self, VehicleError> {
+        let aircraft_err = |source| VehicleError::Aircraft {
+            vehicle: vehicle.name().to_owned(),
+            source: Box::new(source),
+        };
+        let target = ShortPeriodTarget::from_tf(&vehicle.model().transfer_function().rational_part())
+            .map_err(aircraft_err)?;
+        let dir = root.join("aircraft");
+        let hypotheses: Vec<PlantHypothesis> = hypotheses_for(&target)
+            .iter()
+            .copied()
+            .filter(|h| {
+                let m = h.model_name();
+                dir.join(m).join(format!("{m}.xml")).is_file()
+            })
+            .collect();
+        if hypotheses.is_empty() {
+            return Err(aircraft_err(AircraftError::Missing {
+                model: PlantHypothesis::Identified.model_name().to_owned(),
+                dir,
+                hint: crate::aircraft::ROOT_HINT.to_owned(),
+            }));
+        }
+        Ok(Self {
+            root: root.to_path_buf(),
+            hypotheses,
+            origin: AircraftOrigin::Given,
+        })
+    }
+}
+
+/// Whether the vehicle's matched aircraft is already in the cache under
+/// `cache_root` (or needs no cache: the paper's), so that a caller can say
+/// that [`matched_aircraft_in`] is about to build it.
+///
+/// # Errors
+/// As [`Vehicle::match_spec`].
+pub fn aircraft_is_ready_in(vehicle: &Vehicle, cache_root: &Path) -> Result<bool, VehicleError> {
+    let spec = vehicle.match_spec(DEFAULT_ITERATIONS)?;
+    let paper = MatchSpec::paper().map_err(|source| VehicleError::Aircraft {
+        vehicle: vehicle.name().to_owned(),
+        source: Box::new(source),
+    })?;
+    Ok(spec == paper
+        || cache_root
+            .join(key_of(&spec))
+            .join(store::COMPLETE_FILE)
+            .is_file())
 }
 
 /// The vehicle's matched aircraft, in [`store::cache_dir`] (see

@@ -36,7 +36,9 @@ use std::path::Path;
 
 use serde::Serialize;
 
-pub use aircraft::{matched_aircraft, matched_aircraft_in, AircraftDir, AircraftOrigin};
+pub use aircraft::{
+    aircraft_is_ready_in, matched_aircraft, matched_aircraft_in, AircraftDir, AircraftOrigin,
+};
 pub use error::VehicleError;
 pub use file::{AirframeSpec, DesignOverrides};
 pub use model::PitchRateModel;
@@ -115,6 +117,25 @@ impl Vehicle {
             origin: origin.to_owned(),
             message: e.to_string(),
         })?;
+        Self::from_parsed(f, origin)
+    }
+
+    /// The same from a vehicle file's tables already parsed (a campaign
+    /// spec's inline `[vehicle]`).
+    ///
+    /// # Errors
+    /// As [`Vehicle::from_toml`].
+    pub fn from_toml_table(table: toml::Table, origin: &str) -> Result<Self, VehicleError> {
+        let f: file::VehicleFile = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| {
+            VehicleError::Parse {
+                origin: origin.to_owned(),
+                message: e.to_string(),
+            }
+        })?;
+        Self::from_parsed(f, origin)
+    }
+
+    fn from_parsed(f: file::VehicleFile, origin: &str) -> Result<Self, VehicleError> {
         let bad = |field: &str, reason: String| VehicleError::Field {
             origin: origin.to_owned(),
             field: field.to_owned(),
@@ -229,6 +250,18 @@ impl Vehicle {
     /// put in (the paper's vehicle: exactly [`DesignParameters::default`]).
     pub fn design_parameters(&self) -> DesignParameters {
         self.parameters
+    }
+
+    /// SHA-256 (hex) of the vehicle's content: its JSON form (name, model,
+    /// flight condition, airframe, `[design]` as given, the rules' tuning
+    /// and the resulting parameters), not the file it was read from.
+    pub fn content_sha256(&self) -> String {
+        use sha2::{Digest, Sha256};
+        let json = serde_json::to_vec(self).unwrap_or_default();
+        Sha256::digest(&json)
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect()
     }
 
     /// Whether the model is the paper's eq. (1), coefficient for

@@ -179,7 +179,7 @@ impl<'a> Prober<'a> {
     pub fn fly(&mut self, scenario: &Scenario, brk: LoopBreak) -> Result<Trace, FlightError> {
         let opts = FlightOptions {
             loop_break: brk,
-            envelope: None,
+            ..FlightOptions::default()
         };
         let tr = fly_with(&mut *self.plant, self.autopilot, scenario, &opts)?;
         self.flights += 1;

@@ -1,0 +1,20 @@
+//! The experiments of the paper as library pipelines that return what
+//! they computed (the command line only prints and writes it):
+//!
+//! - [`table1`]: Table 1, the modelling-for-control versions of a
+//!   vehicle's model (Figs 3 and 4);
+//! - [`table2`]: Table 2, the schemes on the vehicle's model with its exact
+//!   delay (Figs 7, 11, 12, 15-17, 19);
+//! - [`compare`]: the schemes on the linear model, on JSBSim's
+//!   linearisation and on the JSBSim aircraft;
+//! - [`paper`]: the values the paper prints (Tables 1 and 2), in one
+//!   place; they are set beside the computed ones for the paper's vehicle
+//!   only, and never used as inputs.
+//!
+//! ## References
+//! - \[Paper\] A. Zolotas, *Machines* 11(4), 498, 2023, Tables 1 and 2.
+
+pub mod compare;
+pub mod paper;
+pub mod table1;
+pub mod table2;
