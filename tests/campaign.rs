@@ -523,32 +523,48 @@ fn jsbsim_campaign_is_thread_count_invariant() {
     assert!(!text.contains(",failed,"), "{text}");
 }
 
-/// The issue's check: at the nominal speed (18 m/s) and a small amplitude
-/// (0.05 rad probe steps, alpha moves by under 1 deg, so the aircraft stays
-/// in its linear regime), the delay margin measured in the JSBSim loop
-/// agrees with the linear prediction from the JSBSim linearisation at the
-/// same trim and delay. Tolerance 10 % of the prediction, as on the linear
-/// plant (digital 200 Hz autopilot, detector bias, bisection resolution:
-/// see `measured_delay_margin_matches_linear_prediction_on_the_linear_plant`);
-/// the linearisation adds no budget of its own at this amplitude.
+/// The margins measured in the nonlinear JSBSim loop at trim throttle (the
+/// linearisation's condition), 18 m/s, the identified delay:
+/// - they do not depend on the probe's amplitude once it is small: 0.05
+///   and 0.0125 rad doublets give the same margins to the detector's
+///   resolution on this aircraft (1 % of the delay margin, 0.02 dB), so
+///   the probes measure the loop, not the excitation;
+/// - beside the exact sampled-data margins of the JSBSim linearisation
+///   (`ls_*`) they differ by what the nonlinear aircraft and JSBSim's
+///   linearisation do not share: about +2 % of the delay margin (4.7 ms)
+///   and 0.02 dB here, amplitude-independent; JSBSim's own small-signal
+///   response is 2.2 % above its `FGLinearization` (RMS over a doublet),
+///   see the issue note. Bounded at twice that, so that a detector bias
+///   of the old size (10 ms, 0.25 dB) fails.
 #[test]
-fn measured_delay_margin_matches_jsbsim_linearisation_at_nominal_speed() {
+fn r9_nonlinear_margins_are_amplitude_independent_and_near_the_sampled_prediction() {
     let text = JSBSIM_SPEC
+        .replace("throttle = \"airspeed-hold\"", "throttle = \"hold-trim\"")
         .replace("speed_m_s = { values = [16.0, 20.0] }", "speed_m_s = 18.0")
-        .replace("delay_s = { values = [0.05, 0.09] }", "delay_s = 0.0632")
-        .replace("delay_iterations = 3", "delay_iterations = 7");
-    let spec = CampaignSpec::from_toml(&text, "dm.toml").unwrap();
-    let eval = imcpitch::campaign::FlightEvaluator::new(&spec, "dm.toml").unwrap();
-    let run = imcpitch::campaign::expand(&spec).remove(0);
-    let out = eval.evaluate(&run).expect("no environment fault");
-    assert!(out.failure.is_none(), "{:?}", out.failure);
-    let (lin, nl) = (out.linear_plant.dm_s, out.nonlinear.dm_s);
-    assert!(lin.is_finite() && lin > 0.0, "linear delay margin {lin}");
-    let tol = 0.10 * lin;
+        .replace("delay_s = { values = [0.05, 0.09] }", "delay_s = 0.0632");
+    let fly = |amp: f64| {
+        let t = text.replace("enabled = true", &format!("enabled = true\nprobe_step_rad = {amp}"));
+        let spec = CampaignSpec::from_toml(&t, "nl.toml").unwrap();
+        let eval = imcpitch::campaign::FlightEvaluator::new(&spec, "nl.toml").unwrap();
+        let run = imcpitch::campaign::expand(&spec).remove(0);
+        let out = eval.evaluate(&run).expect("no environment fault");
+        assert!(out.failure.is_none(), "{:?}", out.failure);
+        out
+    };
+    let (big, small) = (fly(0.05), fly(0.0125));
+    let (a, b, ls) = (big.nonlinear, small.nonlinear, big.linear_sampled);
     assert!(
-        (nl - lin).abs() <= tol,
-        "measured {nl} s vs linearisation {lin} s (tolerance {tol} s); note: {}",
-        out.note
+        (a.dm_s - b.dm_s).abs() <= 0.01 * ls.dm_s && (a.gm_up_db - b.gm_up_db).abs() <= 0.02,
+        "amplitude dependence: {a:?} vs {b:?}"
     );
-    assert!(out.max_alpha_rad.is_finite());
+    assert!(
+        (a.dm_s - ls.dm_s).abs() <= 0.04 * ls.dm_s && (a.gm_up_db - ls.gm_up_db).abs() <= 0.05,
+        "nonlinear {a:?} vs sampled-data linear {ls:?}; note: {}",
+        big.note
+    );
+    // The sampled-data prediction sits below the continuous one by what
+    // the hold and Tustin cost (about 1.5 ms and 0.03-0.1 dB).
+    let lp = big.linear_plant;
+    assert!(ls.dm_s < lp.dm_s && lp.dm_s - ls.dm_s < 3e-3, "{ls:?} vs {lp:?}");
+    assert!(ls.gm_up_db < lp.gm_up_db && lp.gm_up_db - ls.gm_up_db < 0.15);
 }
