@@ -543,7 +543,10 @@ fn r9_nonlinear_margins_are_amplitude_independent_and_near_the_sampled_predictio
         .replace("speed_m_s = { values = [16.0, 20.0] }", "speed_m_s = 18.0")
         .replace("delay_s = { values = [0.05, 0.09] }", "delay_s = 0.0632");
     let fly = |amp: f64| {
-        let t = text.replace("enabled = true", &format!("enabled = true\nprobe_step_rad = {amp}"));
+        let t = text.replace(
+            "enabled = true",
+            &format!("enabled = true\nprobe_step_rad = {amp}"),
+        );
         let spec = CampaignSpec::from_toml(&t, "nl.toml").unwrap();
         let eval = imcpitch::campaign::FlightEvaluator::new(&spec, "nl.toml").unwrap();
         let run = imcpitch::campaign::expand(&spec).remove(0);
@@ -565,6 +568,9 @@ fn r9_nonlinear_margins_are_amplitude_independent_and_near_the_sampled_predictio
     // The sampled-data prediction sits below the continuous one by what
     // the hold and Tustin cost (about 1.5 ms and 0.03-0.1 dB).
     let lp = big.linear_plant;
-    assert!(ls.dm_s < lp.dm_s && lp.dm_s - ls.dm_s < 3e-3, "{ls:?} vs {lp:?}");
+    assert!(
+        ls.dm_s < lp.dm_s && lp.dm_s - ls.dm_s < 3e-3,
+        "{ls:?} vs {lp:?}"
+    );
     assert!(ls.gm_up_db < lp.gm_up_db && lp.gm_up_db - ls.gm_up_db < 0.15);
 }

@@ -65,6 +65,10 @@ use crate::lti::{
 /// one above the paper's band of interest, 2-40 rad/s.
 const LINEAR_RANGE_RAD_S: (f64, f64) = (0.02, 400.0);
 
+/// Airspeed change over the nominal probe above which the note explains it
+/// by the sampled-data margins at the probe's mean speed, m/s.
+const DRIFT_EXPLAIN_M_S: f64 = 0.5;
+
 /// The flight evaluator (see the module docs).
 #[derive(Debug, Clone)]
 pub struct FlightEvaluator {
@@ -565,6 +569,25 @@ impl FlightEvaluator {
                 MarginsStatus::LoopUnstable
             };
             notes.extend(measured.notes);
+            // A probe whose speed drifted: the sampled-data margins at the
+            // mean speed of the probe explain what the drift did.
+            let dv = measured.nominal.airspeed_change_m_s;
+            if p.plant != PlantName::Linear && dv.abs() > DRIFT_EXPLAIN_M_S {
+                let v = p.speed_m_s + 0.5 * dv;
+                let drifted = RunParams {
+                    speed_m_s: v,
+                    ..p.clone()
+                };
+                match self.sampled_at(design, &drifted) {
+                    Ok(m) => notes.push(format!(
+                        "the probe's airspeed drifted by {dv:+.2} m/s; sampled-data linear margins at its mean speed {v:.2} m/s: GM {:.3} dB, DM {:.4} s, PM {:.2} deg",
+                        m.gm_up_db, m.dm_s, m.pm_deg
+                    )),
+                    Err(e) => notes.push(format!(
+                        "the probe's airspeed drifted by {dv:+.2} m/s; no linearisation at {v:.2} m/s: {e}"
+                    )),
+                }
+            }
             if measured.nominal_unstable && p.plant != PlantName::Linear {
                 // Does the linear prediction see it? The same probe and the
                 // same detector on the linearised plant (JSBSim's
@@ -587,6 +610,22 @@ impl FlightEvaluator {
         }
         out.note = notes.join("; ");
         Ok(out)
+    }
+
+    /// The sampled-data linear margins of the run `p` (its plant trimmed
+    /// and linearised at `p`'s speed).
+    fn sampled_at(&self, design: &SchemeDesign, p: &RunParams) -> Result<Margins, String> {
+        let (_, lin) = self.plant(p).map_err(|e| e.to_string())?;
+        let mut ap = self.autopilot(design, p, false)?;
+        let sl = sampled_loop(
+            &mut ap,
+            &lin.rational_part(),
+            p.delay_s,
+            FractionalDelay::StepAverage,
+            self.dt_s(),
+        )
+        .map_err(|e| e.to_string())?;
+        Ok(sampled_margins(&sl, &self.margins)?.0)
     }
 
     fn flight_scenario(&self) -> ScenarioName {

@@ -31,8 +31,9 @@ type HeatCol = (
 /// Heat-map quantities. Empty cells read "unsettled" where no flight settled
 /// in the band inside the tracking window, "none" where no margin was
 /// measured (the nominal probe loop was already unstable), "fail" where
-/// every flight of the cell failed.
-const HEAT: [HeatCol; 7] = [
+/// every flight of the cell failed. Deltas (`d_*`) are drawn on a diverging
+/// map centred on zero.
+const HEAT: [HeatCol; 9] = [
     ("ts_s", "settling time (s)", |r| r.ts_s, "unsettled"),
     (
         "nl_dm_s",
@@ -53,15 +54,27 @@ const HEAT: [HeatCol; 7] = [
         "none",
     ),
     (
-        "d_lp_dm_s",
-        "delay margin: measured - linearisation (s)",
-        |r| r.d_lp_dm_s,
+        "nl_disk_alpha",
+        "measured disk margin (alpha)",
+        |r| r.nl_disk_alpha,
         "none",
     ),
     (
-        "d_lp_pm_deg",
-        "phase margin: measured - linearisation (deg)",
-        |r| r.d_lp_pm_deg,
+        "d_ls_dm_s",
+        "delay margin: measured - sampled-data linear (s)",
+        |r| r.d_ls_dm_s,
+        "none",
+    ),
+    (
+        "d_ls_gm_up_db",
+        "upper gain margin: measured - sampled-data linear (dB)",
+        |r| r.d_ls_gm_up_db,
+        "none",
+    ),
+    (
+        "d_ls_pm_deg",
+        "phase margin: measured - sampled-data linear (deg)",
+        |r| r.d_ls_pm_deg,
         "none",
     ),
     (
@@ -77,14 +90,14 @@ const HIST: [Col; 5] = [
     ("nl_dm_s", "measured delay margin (s)", |r| r.nl_dm_s),
     ("nl_pm_deg", "measured phase margin (deg)", |r| r.nl_pm_deg),
     (
-        "d_lp_dm_s",
-        "delay margin: measured - linearisation (s)",
-        |r| r.d_lp_dm_s,
+        "d_ls_dm_s",
+        "delay margin: measured - sampled-data linear (s)",
+        |r| r.d_ls_dm_s,
     ),
     (
-        "d_lp_pm_deg",
-        "phase margin: measured - linearisation (deg)",
-        |r| r.d_lp_pm_deg,
+        "d_ls_gm_up_db",
+        "upper gain margin: measured - sampled-data linear (dB)",
+        |r| r.d_ls_gm_up_db,
     ),
 ];
 
@@ -94,18 +107,21 @@ type Pair = (
     fn(&RunRecord) -> (f64, f64, f64),
 );
 
-const SCATTER: [Pair; 4] = [
+const SCATTER: [Pair; 5] = [
     ("dm", "delay margin (s)", |r| {
-        (r.nl_dm_s, r.lp_dm_s, r.lq_dm_s)
+        (r.nl_dm_s, r.ls_dm_s, r.lq_dm_s)
     }),
     ("pm", "phase margin (deg)", |r| {
-        (r.nl_pm_deg, r.lp_pm_deg, r.lq_pm_deg)
+        (r.nl_pm_deg, r.ls_pm_deg, r.lq_pm_deg)
     }),
     ("gm_up", "upper gain margin (dB)", |r| {
-        (r.nl_gm_up_db, r.lp_gm_up_db, r.lq_gm_up_db)
+        (r.nl_gm_up_db, r.ls_gm_up_db, r.lq_gm_up_db)
     }),
     ("wc", "crossover frequency (rad/s)", |r| {
-        (r.nl_wc_rad_s, r.lp_wc_rad_s, r.lq_wc_rad_s)
+        (r.nl_wc_rad_s, r.ls_wc_rad_s, r.lq_wc_rad_s)
+    }),
+    ("disk", "disk margin (alpha)", |r| {
+        (r.nl_disk_alpha, r.ls_disk_alpha, r.lq_disk_alpha)
     }),
 ];
 
@@ -231,6 +247,7 @@ pub fn draw_group(
                     } else {
                         empty.into()
                     },
+                    diverging: stem.starts_with("d_"),
                     ..Default::default()
                 };
                 match heatmap(dir.join(&name), &plot) {
@@ -268,7 +285,7 @@ pub fn draw_group(
     }
     for (stem, label, f) in SCATTER {
         let pts: Vec<(f64, f64, f64)> = ok.iter().map(|r| f(r)).collect();
-        let lp: Vec<(f64, f64)> = pts
+        let ls: Vec<(f64, f64)> = pts
             .iter()
             .map(|p| (p.1, p.0))
             .filter(|p| p.0.is_finite() && p.1.is_finite())
@@ -279,7 +296,7 @@ pub fn draw_group(
             .filter(|p| p.0.is_finite() && p.1.is_finite())
             .collect();
         let series: Vec<ScatterSeries> = [
-            ("vs JSBSim linearisation", lp, 0),
+            ("vs sampled-data linear (JSBSim linearisation)", ls, 0),
             ("vs nominal Q_d", lq, 1),
         ]
         .into_iter()

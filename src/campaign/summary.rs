@@ -17,7 +17,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::record::RunRecord;
+use super::record::{MarginsStatus, RunRecord};
 use super::spec::{CampaignSpec, PlantName, SchemeName};
 use super::verdict::{judge_records, write_verdict, Verdict};
 use super::CampaignError;
@@ -117,54 +117,124 @@ pub const METRICS: [Column; 11] = [
     ("nl_dm_s", "s", |r| r.nl_dm_s),
 ];
 
-/// A margin column group: name, unit, accessor of (nonlinear, linear plant,
-/// linear `Q_d`, delta vs plant, delta vs `Q_d`).
-pub type MarginColumn = (&'static str, &'static str, fn(&RunRecord) -> [f64; 5]);
+/// A margin column group: name, unit, accessor of (nonlinear, sampled-data
+/// linear, linear plant, linear `Q_d`, and the three deltas in that order).
+pub type MarginColumn = (&'static str, &'static str, fn(&RunRecord) -> [f64; 7]);
 
-/// The margins, nonlinear and both linear references, and their deltas.
-pub const MARGIN_COLUMNS: [MarginColumn; 5] = [
-    ("upper gain margin", "dB", |r| {
+macro_rules! margin_column {
+    ($name:expr, $unit:expr, $f:ident) => {
+        ($name, $unit, |r: &RunRecord| paste_margin!(r, $f))
+    };
+}
+
+/// The seven columns of one margin field `f`: `nl_f, ls_f, lp_f, lq_f,
+/// d_ls_f, d_lp_f, d_lq_f`.
+macro_rules! paste_margin {
+    ($r:ident, gm_up_db) => {
         [
-            r.nl_gm_up_db,
-            r.lp_gm_up_db,
-            r.lq_gm_up_db,
-            r.d_lp_gm_up_db,
-            r.d_lq_gm_up_db,
+            $r.nl_gm_up_db,
+            $r.ls_gm_up_db,
+            $r.lp_gm_up_db,
+            $r.lq_gm_up_db,
+            $r.d_ls_gm_up_db,
+            $r.d_lp_gm_up_db,
+            $r.d_lq_gm_up_db,
         ]
-    }),
-    ("lower gain margin", "dB", |r| {
+    };
+    ($r:ident, gm_low_db) => {
         [
-            r.nl_gm_low_db,
-            r.lp_gm_low_db,
-            r.lq_gm_low_db,
-            r.d_lp_gm_low_db,
-            r.d_lq_gm_low_db,
+            $r.nl_gm_low_db,
+            $r.ls_gm_low_db,
+            $r.lp_gm_low_db,
+            $r.lq_gm_low_db,
+            $r.d_ls_gm_low_db,
+            $r.d_lp_gm_low_db,
+            $r.d_lq_gm_low_db,
         ]
-    }),
-    ("delay margin", "s", |r| {
-        [r.nl_dm_s, r.lp_dm_s, r.lq_dm_s, r.d_lp_dm_s, r.d_lq_dm_s]
-    }),
-    ("phase margin", "deg", |r| {
+    };
+    ($r:ident, dm_s) => {
         [
-            r.nl_pm_deg,
-            r.lp_pm_deg,
-            r.lq_pm_deg,
-            r.d_lp_pm_deg,
-            r.d_lq_pm_deg,
+            $r.nl_dm_s,
+            $r.ls_dm_s,
+            $r.lp_dm_s,
+            $r.lq_dm_s,
+            $r.d_ls_dm_s,
+            $r.d_lp_dm_s,
+            $r.d_lq_dm_s,
         ]
-    }),
-    ("crossover frequency", "rad/s", |r| {
+    };
+    ($r:ident, pm_deg) => {
         [
-            r.nl_wc_rad_s,
-            r.lp_wc_rad_s,
-            r.lq_wc_rad_s,
-            r.d_lp_wc_rad_s,
-            r.d_lq_wc_rad_s,
+            $r.nl_pm_deg,
+            $r.ls_pm_deg,
+            $r.lp_pm_deg,
+            $r.lq_pm_deg,
+            $r.d_ls_pm_deg,
+            $r.d_lp_pm_deg,
+            $r.d_lq_pm_deg,
         ]
-    }),
+    };
+    ($r:ident, wc_rad_s) => {
+        [
+            $r.nl_wc_rad_s,
+            $r.ls_wc_rad_s,
+            $r.lp_wc_rad_s,
+            $r.lq_wc_rad_s,
+            $r.d_ls_wc_rad_s,
+            $r.d_lp_wc_rad_s,
+            $r.d_lq_wc_rad_s,
+        ]
+    };
+    ($r:ident, disk_alpha) => {
+        [
+            $r.nl_disk_alpha,
+            $r.ls_disk_alpha,
+            $r.lp_disk_alpha,
+            $r.lq_disk_alpha,
+            $r.d_ls_disk_alpha,
+            $r.d_lp_disk_alpha,
+            $r.d_lq_disk_alpha,
+        ]
+    };
+    ($r:ident, disk_gm_up_db) => {
+        [
+            $r.nl_disk_gm_up_db,
+            $r.ls_disk_gm_up_db,
+            $r.lp_disk_gm_up_db,
+            $r.lq_disk_gm_up_db,
+            $r.d_ls_disk_gm_up_db,
+            $r.d_lp_disk_gm_up_db,
+            $r.d_lq_disk_gm_up_db,
+        ]
+    };
+    ($r:ident, disk_pm_deg) => {
+        [
+            $r.nl_disk_pm_deg,
+            $r.ls_disk_pm_deg,
+            $r.lp_disk_pm_deg,
+            $r.lq_disk_pm_deg,
+            $r.d_ls_disk_pm_deg,
+            $r.d_lp_disk_pm_deg,
+            $r.d_lq_disk_pm_deg,
+        ]
+    };
+}
+
+/// The margins, nonlinear and the three linear references, and their
+/// deltas.
+pub const MARGIN_COLUMNS: [MarginColumn; 8] = [
+    margin_column!("upper gain margin", "dB", gm_up_db),
+    margin_column!("lower gain margin", "dB", gm_low_db),
+    margin_column!("delay margin", "s", dm_s),
+    margin_column!("phase margin", "deg", pm_deg),
+    margin_column!("crossover frequency", "rad/s", wc_rad_s),
+    margin_column!("disk margin (alpha)", "-", disk_alpha),
+    margin_column!("disk gain margin", "dB", disk_gm_up_db),
+    margin_column!("disk phase margin", "deg", disk_pm_deg),
 ];
 
-/// One margin: nonlinear, linear references and the deltas, as statistics.
+/// One margin: nonlinear, linear references and the deltas, as statistics
+/// over the runs whose margins were measured.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MarginStats {
     /// Which margin.
@@ -173,14 +243,39 @@ pub struct MarginStats {
     pub unit: String,
     /// Measured in the nonlinear loop.
     pub nonlinear: Stats,
-    /// Linear, from the plant's linearisation at the run's trim.
+    /// Linear, the sampled-data loop as flown on the plant's linearisation.
+    pub linear_sampled: Stats,
+    /// Linear, the continuous controller on the plant's linearisation.
     pub linear_plant: Stats,
     /// Linear, from the nominal `Q_d` at the run's delay.
     pub linear_qd: Stats,
+    /// nonlinear - linear_sampled: the nonlinearity alone.
+    pub delta_vs_sampled: Stats,
     /// nonlinear - linear_plant.
     pub delta_vs_plant: Stats,
     /// nonlinear - linear_qd.
     pub delta_vs_qd: Stats,
+}
+
+/// A run whose nonlinear margins could not be measured, or whose probes
+/// saw a slow drift.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MarginIssue {
+    /// Run index.
+    pub index: u64,
+    /// Trim speed (m/s).
+    pub speed_m_s: f64,
+    /// Command delay (s).
+    pub delay_s: f64,
+    /// `margins_status` of the run.
+    pub status: String,
+    /// The mode that diverged: "pitch loop" (an oscillatory mode of the
+    /// loop grows), "flight failed" (the probe left the envelope), or
+    /// "drift" (a slow non-oscillatory mode, the speed at trim throttle),
+    /// with its rate.
+    pub mode: String,
+    /// The run's note.
+    pub note: String,
 }
 
 /// A worst run and why it was picked.
@@ -219,8 +314,15 @@ pub struct GroupSummary {
     pub failure_reasons: BTreeMap<String, usize>,
     /// Statistics of the outcome columns, over the completed flights.
     pub metrics: BTreeMap<String, Stats>,
-    /// The margins and their deltas, over the completed flights.
+    /// The margins and their deltas, over the runs whose margins were
+    /// measured (`margins_status = measured`, failed main flights
+    /// included: the probes fly from trim).
     pub margins: Vec<MarginStats>,
+    /// Runs with margins asked for: how many were measured.
+    pub margins_measured: usize,
+    /// Runs whose margins could not be measured, and runs with a drift,
+    /// each with its reason.
+    pub margin_issues: Vec<MarginIssue>,
     /// Worst runs.
     pub worst: Vec<WorstRun>,
 }
@@ -371,19 +473,54 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
                 .iter()
                 .map(|(n, _, f)| (n.to_string(), Stats::of(ok.iter().map(|r| f(r)))))
                 .collect();
+            let measured: Vec<&RunRecord> = g
+                .iter()
+                .copied()
+                .filter(|r| r.margins_status == MarginsStatus::Measured)
+                .collect();
             let margins = MARGIN_COLUMNS
                 .iter()
                 .map(|(n, u, f)| {
-                    let col = |i: usize| Stats::of(ok.iter().map(|r| f(r)[i]));
+                    let col = |i: usize| Stats::of(measured.iter().map(|r| f(r)[i]));
                     MarginStats {
                         margin: n.to_string(),
                         unit: u.to_string(),
                         nonlinear: col(0),
-                        linear_plant: col(1),
-                        linear_qd: col(2),
-                        delta_vs_plant: col(3),
-                        delta_vs_qd: col(4),
+                        linear_sampled: col(1),
+                        linear_plant: col(2),
+                        linear_qd: col(3),
+                        delta_vs_sampled: col(4),
+                        delta_vs_plant: col(5),
+                        delta_vs_qd: col(6),
                     }
+                })
+                .collect();
+            let margin_issues = g
+                .iter()
+                .filter_map(|r| {
+                    let mode = match r.margins_status {
+                        MarginsStatus::LoopUnstable => format!(
+                            "pitch loop: oscillatory mode grows at {} 1/s",
+                            fmt_sig(r.nl_nominal_rate_per_s, 3)
+                        ),
+                        MarginsStatus::ProbeFailed => "flight failed in the probe".to_string(),
+                        MarginsStatus::Measured if r.nl_drift_per_s > 0.0 => format!(
+                            "drift: slow non-oscillatory mode grows at {} 1/s (margins measured)",
+                            fmt_sig(r.nl_drift_per_s, 3)
+                        ),
+                        MarginsStatus::NotMeasured if spec.margins.enabled => {
+                            "not measured".to_string()
+                        }
+                        _ => return None,
+                    };
+                    Some(MarginIssue {
+                        index: r.index,
+                        speed_m_s: r.speed_m_s,
+                        delay_s: r.delay_s,
+                        status: r.margins_status.as_str().to_string(),
+                        mode,
+                        note: r.note.clone(),
+                    })
                 })
                 .collect();
             let mut worst = Vec::new();
@@ -404,7 +541,7 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
                 3,
             ));
             worst.extend(worst_of(
-                &ok,
+                &measured,
                 "smallest nonlinear delay margin (s)",
                 |r| r.nl_dm_s,
                 false,
@@ -412,7 +549,7 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
                 3,
             ));
             worst.extend(worst_of(
-                &ok,
+                &measured,
                 "smallest nonlinear upper gain margin (dB)",
                 |r| r.nl_gm_up_db,
                 false,
@@ -420,9 +557,9 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
                 3,
             ));
             worst.extend(worst_of(
-                &ok,
-                "largest |delay margin delta vs linearisation| (s)",
-                |r| r.d_lp_dm_s.abs(),
+                &measured,
+                "largest |delay margin delta vs sampled-data linear| (s)",
+                |r| r.d_ls_dm_s.abs(),
                 true,
                 &swept_names,
                 3,
@@ -436,6 +573,8 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
                 failure_reasons,
                 metrics,
                 margins,
+                margins_measured: measured.len(),
+                margin_issues,
                 worst,
             });
         }
@@ -561,13 +700,26 @@ pub fn render_markdown(
             }
         }
         let _ = writeln!(md, "{}\n", t.render());
+        let _ = writeln!(
+            md,
+            "Margins measured in {} of {} runs ({:.0} %); percentiles over those runs.\n",
+            g.margins_measured,
+            g.runs,
+            if g.runs > 0 {
+                100.0 * g.margins_measured as f64 / g.runs as f64
+            } else {
+                f64::NAN
+            }
+        );
         let mut t = MarkdownTable::new([
             "margin (p50 [p5, p95])",
             "nonlinear (measured)",
-            "linear, JSBSim linearisation",
+            "linear, sampled-data loop as flown",
+            "linear, continuous controller",
             "linear, nominal Q_d",
-            "delta vs linearisation",
-            "delta vs Q_d",
+            "nl - sampled (nonlinearity)",
+            "nl - continuous",
+            "nl - Q_d",
         ]);
         let cell = |st: &Stats| {
             if st.n == 0 {
@@ -594,13 +746,42 @@ pub fn render_markdown(
             t.push_row([
                 format!("{} ({})", m.margin, m.unit),
                 cell(&m.nonlinear),
+                cell(&m.linear_sampled),
                 cell(&m.linear_plant),
                 cell(&m.linear_qd),
+                cell(&m.delta_vs_sampled),
                 cell(&m.delta_vs_plant),
                 cell(&m.delta_vs_qd),
             ]);
         }
         let _ = writeln!(md, "{}\n", t.render());
+        if !g.margin_issues.is_empty() {
+            let unmeasured = g
+                .margin_issues
+                .iter()
+                .filter(|i| i.status != "measured")
+                .count();
+            let _ = writeln!(
+                md,
+                "Runs whose margins could not be measured: {unmeasured} of {} ({:.0} %); runs with a slow drift in the probes: {}.\n",
+                g.runs,
+                100.0 * unmeasured as f64 / g.runs.max(1) as f64,
+                g.margin_issues.len() - unmeasured
+            );
+            let mut t =
+                MarkdownTable::new(["run", "speed (m/s)", "delay (s)", "margins", "mode", "note"]);
+            for i in &g.margin_issues {
+                t.push_row([
+                    i.index.to_string(),
+                    fmt_sig(i.speed_m_s, 4),
+                    fmt_sig(i.delay_s, 4),
+                    i.status.clone(),
+                    i.mode.clone(),
+                    i.note.clone(),
+                ]);
+            }
+            let _ = writeln!(md, "{}\n", t.render());
+        }
         let mut t = MarkdownTable::new([
             "worst by",
             "value",
@@ -636,14 +817,20 @@ pub fn render_markdown(
 const HOW_TO_READ: &str = "\
 How to read this: every run flies one scheme on one plant at one set of
 dispersions (its row in `runs.csv`, columns documented in the README).
-`nl_*` are margins *measured* in the nonlinear loop (bisection on a gain and on
-an extra delay at the plant input with an instability detector; phase margin
-and crossover by sine injection at the plant input and Fourier correlation);
-`lp_*` are the linear margins of the same loop with the JSBSim linearisation at
-the run's trim speed and delay, `lq_*` those with the nominal `Q_d` at the
-run's delay; `d_lp_*` and `d_lq_*` are nonlinear minus linear. A delta near
-zero means the linear promise holds at that condition; `inf` means no margin
-was found inside the searched range (see `[margins]` of the spec).
+`nl_*` are margins *measured* in the nonlinear loop at the plant input: probe
+flights from trim (a small reference doublet) with a gain, an extra delay or
+the worst-case disk perturbation at the break, read by a growth-rate detector
+(the loop's dominant oscillatory mode fitted by a matrix pencil; slow drifts
+reported apart), each boundary confirmed on either side of the prediction;
+the crossover is the critical mode's frequency at the delay margin and
+`PM = w_c DM`. `ls_*` are the exact margins of the sampled-data loop as flown
+(the JSBSim linearisation at the run's trim held at the JSBSim step, the delay
+lines, the autopilot as discretised: the eigenvalues of its one-period
+transition matrix), `lp_*` those of the continuous controller on the same
+linearisation, `lq_*` those with the nominal `Q_d` at the run's delay.
+`d_ls_*` = nonlinear - sampled-data linear is the nonlinearity alone;
+`ls - lp` is what sampling costs; `d_lp_*`, `d_lq_*` mix both. `inf` means no
+margin was found inside the searched range (see `[margins]` of the spec).
 
 ";
 

@@ -1397,6 +1397,35 @@ pub struct Heatmap {
     pub nan_label: String,
     /// Image size in px; `None` for [`DEFAULT_SIZE`].
     pub size: Option<(u32, u32)>,
+    /// A signed quantity (a delta): a diverging colour map centred on zero,
+    /// the colour range symmetric about it (`+-max |z|`, or `z_range`
+    /// made symmetric).
+    pub diverging: bool,
+}
+
+/// ColorBrewer's 9-class RdBu, blue (negative) through white to red
+/// (positive) (Harrower and Brewer, 2003), interpolated linearly.
+const RDBU: [(f64, f64, f64); 9] = [
+    (33.0, 102.0, 172.0),
+    (67.0, 147.0, 195.0),
+    (146.0, 197.0, 222.0),
+    (209.0, 229.0, 240.0),
+    (247.0, 247.0, 247.0),
+    (253.0, 219.0, 199.0),
+    (244.0, 165.0, 130.0),
+    (214.0, 96.0, 77.0),
+    (178.0, 24.0, 43.0),
+];
+
+/// Colour of `t` in [0, 1] (clamped) on a sampled map.
+fn sampled_map(map: &[(f64, f64, f64)], t: f64) -> RGBColor {
+    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
+    let f = t * (map.len() - 1) as f64;
+    let i = (f.floor() as usize).min(map.len() - 2);
+    let u = f - i as f64;
+    let (a, b) = (map[i], map[i + 1]);
+    let c = |x: f64, y: f64| (x + (y - x) * u).round() as u8;
+    RGBColor(c(a.0, b.0), c(a.1, b.1), c(a.2, b.2))
 }
 
 /// Viridis, sampled at 9 points (from matplotlib's published table; van der
@@ -1416,13 +1445,7 @@ const NAN_CELL: RGBColor = RGBColor(190, 190, 190);
 
 /// Colour of `t` in [0, 1] (clamped) on the viridis map.
 fn viridis(t: f64) -> RGBColor {
-    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
-    let f = t * (VIRIDIS.len() - 1) as f64;
-    let i = (f.floor() as usize).min(VIRIDIS.len() - 2);
-    let u = f - i as f64;
-    let (a, b) = (VIRIDIS[i], VIRIDIS[i + 1]);
-    let c = |x: f64, y: f64| (x + (y - x) * u).round() as u8;
-    RGBColor(c(a.0, b.0), c(a.1, b.1), c(a.2, b.2))
+    sampled_map(&VIRIDIS, t)
 }
 
 /// Black or white, whichever reads better on `bg` (relative luminance).
@@ -1479,6 +1502,20 @@ pub fn heatmap(path: impl AsRef<Path>, plot: &Heatmap) -> Result<(), ReportError
             }
         }
     };
+    let (z0, z1) = if plot.diverging {
+        let m = z0.abs().max(z1.abs());
+        let m = if m > 0.0 { m } else { 1.0 };
+        (-m, m)
+    } else {
+        (z0, z1)
+    };
+    let cmap = |t: f64| {
+        if plot.diverging {
+            sampled_map(&RDBU, t)
+        } else {
+            viridis(t)
+        }
+    };
     let digits = if plot.digits == 0 { 3 } else { plot.digits };
     let nan_label = if plot.nan_label.is_empty() {
         "fail"
@@ -1520,7 +1557,7 @@ pub fn heatmap(path: impl AsRef<Path>, plot: &Heatmap) -> Result<(), ReportError
                 let color = if v.is_nan() {
                     NAN_CELL
                 } else {
-                    viridis((v - z0) / (z1 - z0))
+                    cmap((v - z0) / (z1 - z0))
                 };
                 chart
                     .draw_series([Rectangle::new([(x, y), (x + 1.0, y + 1.0)], color.filled())])?;
@@ -1613,7 +1650,7 @@ pub fn heatmap(path: impl AsRef<Path>, plot: &Heatmap) -> Result<(), ReportError
             let b = z0 + (z1 - z0) * (k + 1) as f64 / steps as f64;
             cb.draw_series([Rectangle::new(
                 [(0.0, a), (1.0, b)],
-                viridis((k as f64 + 0.5) / steps as f64).filled(),
+                cmap((k as f64 + 0.5) / steps as f64).filled(),
             )])?;
         }
         // Grey key for NaN cells (only when there are some).
