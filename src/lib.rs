@@ -42,6 +42,7 @@ pub mod autopilot;
 pub mod campaign;
 pub mod design;
 pub mod error;
+pub mod experiment;
 pub mod fdm;
 pub mod flight;
 pub mod lti;

@@ -62,7 +62,7 @@ fn autopilot_on_linear_plant_reproduces_the_design_table2() {
             &FlightOptions::default(),
         );
         assert!(tr.completed(), "{s}: {:?}", tr.failure);
-        let got = flight_metrics(&tr, &sc).unwrap().table2.unwrap();
+        let got = flight_metrics(&tr, &sc).table2.unwrap();
         // Settling time: the 200 Hz hold adds about T/2 = 2.5 ms of lag, a
         // fraction of a degree at the outer crossovers; measured 16 ms for
         // IMC-s, converging to < 3 ms at 1 kHz. PFCD differs by 66 ms at any
@@ -110,7 +110,7 @@ fn faster_autopilot_converges_to_the_continuous_design() {
             ..AutopilotConfig::default()
         };
         let tr = fly_linear(Scheme::ImcS, &cfg, &sc, &FlightOptions::default());
-        (flight_metrics(&tr, &sc).unwrap().table2.unwrap().ts_s - want.ts_s).abs()
+        (flight_metrics(&tr, &sc).table2.unwrap().ts_s - want.ts_s).abs()
     };
     let (e100, e200, e1000) = (err(100.0), err(200.0), err(1000.0));
     assert!(e1000 < e200 && e200 < e100, "{e100} {e200} {e1000}");
@@ -208,7 +208,7 @@ fn anti_windup_keeps_a_saturated_step_well_behaved() {
     let metrics = |s, form| {
         let tr = fly_linear(s, &cfg(form), &sc, &no_saturation_detector());
         assert!(tr.completed());
-        let m = flight_metrics(&tr, &sc).unwrap();
+        let m = flight_metrics(&tr, &sc);
         assert!(m.saturation_time_s > 0.5, "{s} should saturate: {m:?}");
         m.table2.unwrap()
     };

@@ -49,7 +49,7 @@ fn paper_step_every_scheme_tracks_the_reference() {
     let sc = ScenarioKind::PaperStep.scenario();
     for s in Scheme::ALL {
         let tr = flown(&mut plant, s, &sc);
-        let m = flight_metrics(&tr, &sc).unwrap();
+        let m = flight_metrics(&tr, &sc);
         let e = FRAC_PI_6 - tr.theta_out_rad.last().unwrap();
         // The integral action of the IMC schemes (in the inner loop, with
         // the outer loop type 1 through theta = int q) removes the error in
@@ -136,8 +136,8 @@ fn small_step_agrees_with_the_linear_models_and_never_saturates() {
             let r = rms(&a, &b);
             assert!(r < 0.02, "{h} {s}: RMS vs linearisation {r}");
             let (ma, mc) = (
-                flight_metrics(&a, &sc).unwrap().table2.unwrap(),
-                flight_metrics(&c, &sc).unwrap().table2.unwrap(),
+                flight_metrics(&a, &sc).table2.unwrap(),
+                flight_metrics(&c, &sc).table2.unwrap(),
             );
             // Nonlinear vs Q_d: the non-minimum-phase start is decided in
             // the matched band (|dB| <= 0.6, phase <= 2.4 deg there), so the
@@ -357,7 +357,7 @@ fn r10_input_reading_the_aircraft_itself_rejects_the_disturbances() {
         "input reading: offset {off_i}"
     );
     assert_eq!(tr_i.theta_out_rad, tr_i.theta_rad);
-    let m = flight_metrics(&tr_i, &paper_input()).unwrap();
+    let m = flight_metrics(&tr_i, &paper_input());
     assert!(m.table2.unwrap().rejects_disturbances, "{m:?}");
     // The plant input carries eta / Q_d(0) after 3.5 s (and no pulse at 6 s).
     let g0 = identified_qd().unwrap().dc_gain();

@@ -42,6 +42,7 @@ fn lifted_recursion_matches_the_flown_loop() {
                     injection: Injection::default(),
                 },
                 envelope: None,
+                input_disturbance_gain: None,
             };
             let tr = fly_with(&mut plant, &mut ap, &sc, &opts).unwrap();
             assert!(tr.failure.is_none());

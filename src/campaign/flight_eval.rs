@@ -67,6 +67,10 @@ use crate::vehicle::{AircraftDir, Vehicle};
 /// one above the paper's band of interest, 2-40 rad/s.
 const LINEAR_RANGE_RAD_S: (f64, f64) = (0.02, 400.0);
 
+/// Airspeed change over the nominal probe above which the note explains it
+/// by the sampled-data margins at the probe's mean speed, m/s.
+const DRIFT_EXPLAIN_M_S: f64 = 0.5;
+
 /// The flight evaluator (see the module docs).
 #[derive(Debug, Clone)]
 pub struct FlightEvaluator {
@@ -515,9 +519,7 @@ impl FlightEvaluator {
         // The sampled-data loop as flown: the linear plant's delay is exact
         // (DiscreteBlock), the JSBSim plant's a step-average delay line.
         let probe_setup = self.setup(p, ScenarioName::Small, false);
-        let mut probe_ap = probe_setup
-            .autopilot(design)
-            .map_err(|e| e.to_string())?;
+        let mut probe_ap = probe_setup.autopilot(design).map_err(|e| e.to_string())?;
         let delay_kind = if p.plant == PlantName::Linear {
             FractionalDelay::ExactZoh
         } else {
@@ -596,15 +598,32 @@ impl FlightEvaluator {
                 MarginsStatus::LoopUnstable
             };
             notes.extend(measured.notes);
+            // A probe whose speed drifted: the sampled-data margins at the
+            // mean speed of the probe explain what the drift did.
+            let dv = measured.nominal.airspeed_change_m_s;
+            if p.plant != PlantName::Linear && dv.abs() > DRIFT_EXPLAIN_M_S {
+                let v = p.speed_m_s + 0.5 * dv;
+                let drifted = RunParams {
+                    speed_m_s: v,
+                    ..p.clone()
+                };
+                match self.sampled_at(design, &drifted) {
+                    Ok(m) => notes.push(format!(
+                        "the probe's airspeed drifted by {dv:+.2} m/s; sampled-data linear margins at its mean speed {v:.2} m/s: GM {:.3} dB, DM {:.4} s, PM {:.2} deg",
+                        m.gm_up_db, m.dm_s, m.pm_deg
+                    )),
+                    Err(e) => notes.push(format!(
+                        "the probe's airspeed drifted by {dv:+.2} m/s; no linearisation at {v:.2} m/s: {e}"
+                    )),
+                }
+            }
             if measured.nominal_unstable && p.plant != PlantName::Linear {
                 // Does the linear prediction see it? The same probe and the
                 // same detector on the linearised plant (JSBSim's
                 // FGLinearization at this run's trim, with the run's delay).
                 let mut lin_plant = LinearPlant::new(&lin.rational_part(), p.delay_s, self.dt_s())
                     .map_err(|e| e.to_string())?;
-                let mut lin_ap = probe_setup
-                    .autopilot(design)
-                    .map_err(|e| e.to_string())?;
+                let mut lin_ap = probe_setup.autopilot(design).map_err(|e| e.to_string())?;
                 let mut lpr = Prober::new(&mut lin_plant, &mut lin_ap, &probe, &self.margins);
                 let r = lpr
                     .read(crate::flight::LoopBreak::default())
@@ -620,6 +639,23 @@ impl FlightEvaluator {
         }
         out.note = notes.join("; ");
         Ok(out)
+    }
+
+    /// The sampled-data linear margins of the run `p` (its plant trimmed
+    /// and linearised at `p`'s speed).
+    fn sampled_at(&self, design: &SchemeDesign, p: &RunParams) -> Result<Margins, String> {
+        let setup = self.setup(p, ScenarioName::Small, false);
+        let (_, lin) = self.plant(&setup).map_err(|e| e.to_string())?;
+        let mut ap = setup.autopilot(design).map_err(|e| e.to_string())?;
+        let sl = sampled_loop(
+            &mut ap,
+            &lin.rational_part(),
+            p.delay_s,
+            FractionalDelay::StepAverage,
+            self.dt_s(),
+        )
+        .map_err(|e| e.to_string())?;
+        Ok(sampled_margins(&sl, &self.margins)?.0)
     }
 
     /// Benchmark helper: the cost per plant step (ns) of the raw plant loop
@@ -731,7 +767,11 @@ impl RunEvaluator for FlightEvaluator {
     /// for the paper's vehicle).
     fn provenance(&self) -> Result<Provenance, EnvironmentFault> {
         let vehicle_sha256 = (!self.vehicle.is_paper()).then(|| self.vehicle.content_sha256());
-        let Some(dir) = self.aircraft.as_ref().filter(|_| !self.hypotheses.is_empty()) else {
+        let Some(dir) = self
+            .aircraft
+            .as_ref()
+            .filter(|_| !self.hypotheses.is_empty())
+        else {
             return Ok(Provenance {
                 vehicle_sha256,
                 ..Provenance::program_only()

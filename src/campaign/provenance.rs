@@ -65,8 +65,13 @@ impl Provenance {
         if self.vehicle_sha256 != other.vehicle_sha256 {
             return Some(format!(
                 "vehicle SHA-256 {} vs {}",
-                self.vehicle_sha256.as_deref().unwrap_or("none (the paper's vehicle)"),
-                other.vehicle_sha256.as_deref().unwrap_or("none (the paper's vehicle)")
+                self.vehicle_sha256
+                    .as_deref()
+                    .unwrap_or("none (the paper's vehicle)"),
+                other
+                    .vehicle_sha256
+                    .as_deref()
+                    .unwrap_or("none (the paper's vehicle)")
             ));
         }
         if self.aircraft_sha256 != other.aircraft_sha256 {
@@ -116,7 +121,10 @@ mod tests {
             ..a.clone()
         };
         let d = a.difference(&v).unwrap();
-        assert!(d.contains("vehicle SHA-256 none (the paper's vehicle) vs cc"), "{d}");
+        assert!(
+            d.contains("vehicle SHA-256 none (the paper's vehicle) vs cc"),
+            "{d}"
+        );
         assert_ne!(a.fingerprint_bytes(), v.fingerprint_bytes());
         let old = Provenance::default();
         let d = a.difference(&old).unwrap();

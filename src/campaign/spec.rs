@@ -521,7 +521,6 @@ impl Dispersions {
             }
         }
     }
-
 }
 
 /// How the nonlinear margins are searched (`margins.method`).
@@ -875,11 +874,8 @@ impl CampaignSpec {
             _ => {}
         }
         // Axes: shape, then physical bounds.
-        for ((name, axis), (lo, hi, unit)) in self
-            .dispersions
-            .axes()
-            .into_iter()
-            .zip(Dispersions::BOUNDS)
+        for ((name, axis), (lo, hi, unit)) in
+            self.dispersions.axes().into_iter().zip(Dispersions::BOUNDS)
         {
             let field = format!("dispersions.{name}");
             match axis {

@@ -14,10 +14,10 @@ use imcpitch::flight::{
     run_flight, trace_plot, DisturbanceReading, FlightMetrics, FlightOptions, FlightResult,
     FlightSetup, LoopBreak, PlantKind, Scenario, ScenarioKind, SetupOptions, ThrottleMode,
 };
-use imcpitch::vehicle::{AircraftDir, Vehicle};
 use imcpitch::report::{
     fmt_sig, stacked_time_plot, write_atomic, write_json_atomic, FileSet, MarkdownTable,
 };
+use imcpitch::vehicle::{AircraftDir, Vehicle};
 
 use super::campaign::VerdictArgs;
 use super::vehicle::{AircraftArgs, VehicleArgs};
@@ -443,8 +443,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         scenario: args.flight.scenario()?,
         options,
     };
-    let f = run_flight(&setup)
-        .with_context(|| format!("flying {scheme} on the {plant} plant of vehicle {}", vehicle.name()))?;
+    let f = run_flight(&setup).with_context(|| {
+        format!(
+            "flying {scheme} on the {plant} plant of vehicle {}",
+            vehicle.name()
+        )
+    })?;
     let stem = stem(scheme, plant, &label);
     let o = &setup.options;
     let on = if vehicle.is_paper() {

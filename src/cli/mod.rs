@@ -16,6 +16,7 @@ mod match_aircraft;
 mod merge;
 mod models;
 mod trim;
+mod vehicle;
 
 /// Internal Model Control of a non-minimum-phase flying-wing pitch axis,
 /// validated on a nonlinear JSBSim aircraft.

@@ -51,7 +51,10 @@ impl AircraftArgs {
 /// The aircraft folder of `vehicle`: `given`, else its matched aircraft
 /// (the paper's, or the cache's, built on first use: that takes a minute or
 /// two, and is said on stderr first).
-pub fn aircraft_dir(vehicle: &Vehicle, given: Option<&std::path::Path>) -> anyhow::Result<AircraftDir> {
+pub fn aircraft_dir(
+    vehicle: &Vehicle,
+    given: Option<&std::path::Path>,
+) -> anyhow::Result<AircraftDir> {
     if let Some(root) = given {
         return Ok(AircraftDir::given(vehicle, root)?);
     }

@@ -79,8 +79,16 @@ pub fn standard_cases(base: &CaseBase, aircraft: Option<&AircraftDir>) -> Vec<Co
         DisturbanceReading::Input,
         base.airspeed_hold,
     );
-    let (small, small_o) = with(ScenarioKind::Small, base.disturbance, ThrottleMode::HoldTrim);
-    let nl = [PlantKind::Linear, PlantKind::Identified, PlantKind::Physical];
+    let (small, small_o) = with(
+        ScenarioKind::Small,
+        base.disturbance,
+        ThrottleMode::HoldTrim,
+    );
+    let nl = [
+        PlantKind::Linear,
+        PlantKind::Identified,
+        PlantKind::Physical,
+    ];
     vec![
         CompareCase {
             name: "paper".into(),
@@ -343,8 +351,7 @@ pub fn compare(
             for (i, (plant, _)) in flown.iter().enumerate() {
                 if plant.is_jsbsim() {
                     deltas.push((CompareRow::delta(&vals[i], &vals[0], "delta-vs-qd"), "Q_d"));
-                    if i > 0 && !flown[i - 1].0.is_jsbsim() && flown[i - 1].0 != PlantKind::Linear
-                    {
+                    if i > 0 && !flown[i - 1].0.is_jsbsim() && flown[i - 1].0 != PlantKind::Linear {
                         deltas.push((
                             CompareRow::delta(&vals[i], &vals[i - 1], "delta-vs-linearised"),
                             "its linearisation",

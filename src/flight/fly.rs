@@ -38,7 +38,7 @@ pub struct FlightOptions {
 /// let mut plant = LinearPlant::new(&qd, 0.0632, 0.001).unwrap();
 /// let sc = ScenarioKind::Paper.scenario();
 /// let trace = fly(&mut plant, &mut ap, &sc).unwrap();
-/// let m = flight_metrics(&trace, &sc).unwrap().table2.unwrap();
+/// let m = flight_metrics(&trace, &sc).table2.unwrap();
 /// // Table 2 (IMC-i): overshoot peak 0.534 rad, disturbances rejected.
 /// approx::assert_abs_diff_eq!(m.peak_rad, 0.534, epsilon = 0.005);
 /// assert!(m.rejects_disturbances);

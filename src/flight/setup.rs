@@ -136,10 +136,12 @@ fn build(
     cfg: &JsbsimConfig,
 ) -> Result<BuiltPlant, FlightError> {
     if let (false, Some(hypothesis)) = (kind.is_jsbsim(), kind.hypothesis()) {
-        return Ok(BuiltPlant::Linear(LinearPlant::from_jsbsim(&JsbsimConfig {
-            hypothesis,
-            ..cfg.clone()
-        })?));
+        return Ok(BuiltPlant::Linear(LinearPlant::from_jsbsim(
+            &JsbsimConfig {
+                hypothesis,
+                ..cfg.clone()
+            },
+        )?));
     }
     match kind.hypothesis() {
         None => {
@@ -167,6 +169,8 @@ fn build(
 /// A plant built by [`FlightSetup::build_plant`]: the concrete type, so
 /// that a caller can still reach the JSBSim executive (its linearisation
 /// at trim).
+// Built once per flight, never moved in the loop: the size is no cost.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug)]
 pub enum BuiltPlant {
     /// The linear model, or a JSBSim linearisation.
@@ -349,11 +353,7 @@ impl FlightSetup<'_> {
                 ..JsbsimConfig::default()
             },
         };
-        build(
-            self.plant,
-            self.vehicle.model().transfer_function(),
-            &cfg,
-        )
+        build(self.plant, self.vehicle.model().transfer_function(), &cfg)
     }
 
     /// The scheme's autopilot with the options' configuration.

@@ -225,8 +225,9 @@ impl AircraftDir {
             vehicle: vehicle.name().to_owned(),
             source: Box::new(source),
         };
-        let target = ShortPeriodTarget::from_tf(&vehicle.model().transfer_function().rational_part())
-            .map_err(aircraft_err)?;
+        let target =
+            ShortPeriodTarget::from_tf(&vehicle.model().transfer_function().rational_part())
+                .map_err(aircraft_err)?;
         let dir = root.join("aircraft");
         let hypotheses: Vec<PlantHypothesis> = hypotheses_for(&target)
             .iter()

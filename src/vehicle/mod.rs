@@ -126,12 +126,13 @@ impl Vehicle {
     /// # Errors
     /// As [`Vehicle::from_toml`].
     pub fn from_toml_table(table: toml::Table, origin: &str) -> Result<Self, VehicleError> {
-        let f: file::VehicleFile = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| {
-            VehicleError::Parse {
-                origin: origin.to_owned(),
-                message: e.to_string(),
-            }
-        })?;
+        let f: file::VehicleFile =
+            toml::Value::Table(table)
+                .try_into()
+                .map_err(|e: toml::de::Error| VehicleError::Parse {
+                    origin: origin.to_owned(),
+                    message: e.to_string(),
+                })?;
         Self::from_parsed(f, origin)
     }
 
