@@ -89,7 +89,7 @@ fn campaign(dir: &Path, shard: Option<Shard>) -> imcpitch::campaign::Reports {
         ..Default::default()
     };
     let out = run_campaign(&s, SPEC, "verdict.toml", &AnalyticLoop, dir, &opts).unwrap();
-    write_reports(dir, &s, "analytic-verdict", &out.records, None).unwrap()
+    write_reports(dir, &s, "analytic-verdict", &out.records, None, None).unwrap()
 }
 
 /// Missing metrics fail a requirement: the failed flights (delay 0.15 s)
@@ -253,7 +253,7 @@ fn r12_merged_shards_give_the_unsharded_verdict() {
     let merged = tmp.path().join("merged");
     let m = merge_shards(&shards, &merged).unwrap();
     let s = spec(&m.spec_text);
-    write_reports(&merged, &s, "analytic-verdict", &m.records, None).unwrap();
+    write_reports(&merged, &s, "analytic-verdict", &m.records, None, None).unwrap();
     for f in [VERDICT_JSON, JUNIT_XML] {
         assert_eq!(
             std::fs::read(whole.join(f)).unwrap(),

@@ -39,6 +39,8 @@
 //!    starting from the `ls` prediction. When the nominal probe diverges on
 //!    a JSBSim plant, the same probe flies on the run's linearised plant to
 //!    say whether the linear prediction shares the divergence.
+use num_complex::Complex64;
+
 use super::plan::RunParams;
 use super::probe::{measure, CriticalOmegas, Prediction, Prober};
 use super::provenance::Provenance;
@@ -626,6 +628,39 @@ impl FlightEvaluator {
         )
         .map_err(|e| e.to_string())?;
         Ok(sampled_margins(&sl, &self.margins)?.0)
+    }
+
+    /// The disk skew of the margins' disks (`[margins] disk_skew`).
+    pub fn margins_skew(&self) -> f64 {
+        self.margins.disk_skew
+    }
+
+    /// The loop of run `p` at the plant input as the margins see it: the
+    /// sampled-data loop as flown (the `ls_*` margins) and the continuous
+    /// controller's loop on the same linearisation (`lp_*`) evaluated at
+    /// the frequencies `omega_rad_s`, for charts.
+    ///
+    /// # Errors
+    /// A message naming what failed (scheme not designed, trim, the loop).
+    pub fn loops_of(
+        &self,
+        p: &RunParams,
+        omega_rad_s: &[f64],
+    ) -> Result<(SampledLoop, Vec<Complex64>), String> {
+        let design = self
+            .design(p.scheme)
+            .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
+        let (_, lin) = self.plant(p).map_err(|e| e.to_string())?;
+        let mut ap = self.autopilot(design, p, false)?;
+        let kind = if p.plant == PlantName::Linear {
+            FractionalDelay::ExactZoh
+        } else {
+            FractionalDelay::StepAverage
+        };
+        let sl = sampled_loop(&mut ap, &lin.rational_part(), p.delay_s, kind, self.dt_s())
+            .map_err(|e| format!("sampled-data loop: {e}"))?;
+        let lp = loop_at_plant_input(design, &lin);
+        Ok((sl, omega_rad_s.iter().map(|&w| lp(w)).collect()))
     }
 
     fn flight_scenario(&self) -> ScenarioName {

@@ -38,6 +38,7 @@ mod error;
 pub mod exec;
 pub mod flight_eval;
 pub mod lock;
+pub mod loop_charts;
 pub mod plan;
 pub mod plots;
 pub mod probe;
@@ -55,6 +56,7 @@ pub use exec::{
 };
 pub use flight_eval::{FlightEvaluator, StepCost};
 pub use lock::FolderLock;
+pub use loop_charts::LoopCharts;
 pub use plan::{expand, run_seed, RunParams};
 pub use provenance::Provenance;
 pub use record::{Margins, RunEvaluator, RunOutcome, RunRecord};

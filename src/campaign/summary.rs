@@ -17,6 +17,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
+use super::loop_charts::LoopCharts;
 use super::record::{MarginsStatus, RunRecord};
 use super::spec::{CampaignSpec, PlantName, SchemeName};
 use super::verdict::{judge_records, write_verdict, Verdict};
@@ -849,8 +850,10 @@ pub struct Reports {
 /// Summarises `rows`, judges them against `spec.requirements`, draws the
 /// plots of every scheme x plant group and writes `summary.json`,
 /// `summary.md` (opening with the verdict), `verdict.json` and `junit.xml`
-/// into `dir`. A plot that cannot be drawn (no finite data) is listed in the
-/// Markdown, not an error.
+/// into `dir`. With `charts`, each group also gets the Nichols chart and
+/// Bode diagram of its critical run's loop ([`super::loop_charts`]). A plot
+/// that cannot be drawn (no finite data) is listed in the Markdown, not an
+/// error.
 ///
 /// # Errors
 /// Report errors naming the file.
@@ -860,6 +863,7 @@ pub fn write_reports(
     evaluator: &str,
     rows: &[RunRecord],
     timing: Option<&str>,
+    charts: Option<&dyn LoopCharts>,
 ) -> Result<Reports, CampaignError> {
     let s = summarize(spec, evaluator, rows);
     let verdict = judge_records(&spec.name, &spec.requirements, rows, spec.margins.enabled);
@@ -876,6 +880,12 @@ pub fn write_reports(
         let (f, n) = super::plots::draw_group(dir, &prefix, &title, &group);
         files.extend(f);
         notes.extend(n.into_iter().map(|n| format!("{title}: {n}")));
+        if let (Some(c), Some(r)) = (charts, super::loop_charts::focus_run(&group)) {
+            match c.loop_charts(spec, r, dir, &format!("{prefix}loop-")) {
+                Ok(f) => files.extend(f),
+                Err(e) => notes.push(format!("{title}: loop charts: {e}")),
+            }
+        }
     }
     let mut timing_text = timing.map(str::to_string).unwrap_or_default();
     if !notes.is_empty() {

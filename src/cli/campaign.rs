@@ -208,6 +208,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         evaluator.name(),
         &result.records,
         Some(&timing),
+        Some(&evaluator),
     )?;
     keep_requirements_copy(&out, require.as_ref().map(|(t, _)| t.as_str()))?;
     println!("campaign {}: {}", spec.name, timing);

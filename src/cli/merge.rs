@@ -9,7 +9,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use imcpitch::campaign::requirements::{keep_requirements_copy, shard_requirements};
-use imcpitch::campaign::{merge_shards, write_reports, CampaignSpec, Manifest};
+use imcpitch::campaign::{
+    merge_shards, write_reports, CampaignSpec, FlightEvaluator, LoopCharts, Manifest,
+};
 
 use super::campaign::VerdictArgs;
 
@@ -42,12 +44,18 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let evaluator = Manifest::read(&args.out)?
         .map(|m| m.evaluator)
         .unwrap_or_default();
+    // The same charts as a campaign in one piece (the flight evaluator
+    // rebuilds the critical run's loop).
+    let charts = (evaluator == "flight")
+        .then(|| FlightEvaluator::new(&spec, &file))
+        .transpose()?;
     let reports = write_reports(
         &args.out,
         &spec,
         &evaluator,
         rows,
         Some("Merged from shards."),
+        charts.as_ref().map(|c| c as &dyn LoopCharts),
     )?;
     keep_requirements_copy(&args.out, require.as_ref().map(|(t, _)| t.as_str()))?;
     println!(

@@ -226,6 +226,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         &BodePlot {
             title: "Fig. 4: Bode of the pitch-rate model versions".into(),
             curves: bode_curves,
+            // The exact delay's phase is unbounded: wrapped, the versions'
+            // phases stay comparable up to the top of the grid.
+            phase_wrap_deg: Some(-360.0),
             ..Default::default()
         },
     )?;

@@ -188,9 +188,55 @@ pub fn disk_perturbation(
     )
 }
 
+/// The boundary of the loop values the disk `D(alpha, skew)` excludes: a
+/// loop `L` tolerates every perturbation `f` of the disk only if `L(jw)`
+/// never reaches `-1/f`, so the forbidden set is `{-1/f : f in D}`, here
+/// traced on its edge `delta = alpha e^{j theta}`, `theta` in `[0, 2 pi)`
+/// over `points` samples: `L = -(1 - c2 delta) / (1 + c1 delta)`. It crosses
+/// the negative real axis at `-1/gain_up` and `-1/gain_low`, and the unit
+/// circle at the phase `-180 +- pm_deg` of [`disk_gain_phase`]. A point
+/// where `1 + c1 delta = 0` (a disk reaching zero gain) is infinite.
+pub fn disk_exclusion_boundary(alpha: f64, skew: f64, points: usize) -> Vec<Complex64> {
+    let c1 = 0.5 * (1.0 - skew);
+    let c2 = 0.5 * (1.0 + skew);
+    (0..points)
+        .map(|k| {
+            let th = 2.0 * std::f64::consts::PI * k as f64 / points as f64;
+            let d = Complex64::from_polar(alpha, th);
+            -(1.0 - c2 * d) / (1.0 + c1 * d)
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn exclusion_boundary_meets_the_guaranteed_gains_and_phase() {
+        for (alpha, skew) in [(0.5, 0.0), (0.8, 1.0), (0.6, -0.5), (0.4, 0.5)] {
+            let (lo, up, pm) = disk_gain_phase(alpha, skew);
+            let b = disk_exclusion_boundary(alpha, skew, 20_000);
+            // Real-axis crossings (theta = 0 and pi are samples).
+            approx::assert_relative_eq!(b[0].re, -1.0 / up, max_relative = 1e-12);
+            approx::assert_relative_eq!(b[10_000].re, -1.0 / lo, max_relative = 1e-12);
+            // The point of the boundary on the unit circle closest in
+            // phase to -180 deg sits pm_deg away from it.
+            let on_circle = b
+                .windows(2)
+                .filter(|w| (w[0].norm() - 1.0) * (w[1].norm() - 1.0) <= 0.0)
+                .map(|w| {
+                    let t = (1.0 - w[0].norm()) / (w[1].norm() - w[0].norm());
+                    let z = w[0] + (w[1] - w[0]) * t;
+                    180.0 - z.arg().to_degrees().abs()
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                (on_circle - pm).abs() < 1e-3,
+                "{alpha} {skew}: {on_circle} vs {pm}"
+            );
+        }
+    }
 
     #[test]
     fn balanced_disk_ranges() {

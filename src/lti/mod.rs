@@ -106,7 +106,9 @@ pub use delay::{pade, pade_coefficients, slow_pole_delay, taylor_delay, PADE_MAX
 pub use discrete::{c2d, DifferenceEquation, DiscreteTransferFunction, Method};
 /// Alias of [`Method`] (the discretisation method of [`c2d`]).
 pub type C2dMethod = Method;
-pub use disk::{disk_gain_phase, disk_margin, disk_perturbation, DiskMargin};
+pub use disk::{
+    disk_exclusion_boundary, disk_gain_phase, disk_margin, disk_perturbation, DiskMargin,
+};
 pub use error::LtiError;
 pub use freq::{
     bode, freq_response_grid, logspace, nyquist, unwrap_phase_rad, BodeData, FreqResponse,

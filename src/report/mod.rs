@@ -26,6 +26,9 @@
 //!   mag_db, phase_deg), magnitude over phase, 0 dB and -180 deg lines.
 //! - [`nyquist_plot`]`(path, &`[`NyquistPlot`]`)`: [`NyquistCurve`]s (re, im),
 //!   unit circle, critical point -1, equal axes.
+//! - [`nichols_plot`]`(path, &`[`NicholsPlot`]`)`: [`NicholsCurve`]s (phase_deg,
+//!   mag_db), shaded [`NicholsRegion`]s, marked [`NicholsPoint`]s, the
+//!   critical point (-180 deg, 0 dB).
 //! - [`heatmap`]`(path, &`[`Heatmap`]`)`: `z[row_y][col_x]`, viridis colour
 //!   bar, value in each cell, NaN cells grey ("fail").
 //! - [`histogram`]`(path, &`[`Histogram`]`)`: equal bins, reference lines.
@@ -61,8 +64,9 @@ pub use atomic::{
 pub use error::ReportError;
 pub use markdown::{fmt_fixed, fmt_short, fmt_sig, Align, MarkdownTable};
 pub use plot::{
-    bode_plot, heatmap, histogram, line_plot, nyquist_plot, scatter, stacked_time_plot, BodeCurve,
-    BodePlot, Heatmap, Histogram, LinePlot, LineStyle, NyquistCurve, NyquistPlot, Panel, RefLine,
+    bode_plot, heatmap, histogram, line_plot, nichols_plot, nyquist_plot, scatter,
+    stacked_time_plot, BodeCurve, BodePlot, Heatmap, Histogram, LinePlot, LineStyle, NicholsCurve,
+    NicholsPlot, NicholsPoint, NicholsRegion, NyquistCurve, NyquistPlot, Panel, RefLine,
     ScatterPlot, ScatterSeries, Series, StackedTimePlot, DEFAULT_SIZE, PALETTE,
 };
 pub use progress::{Progress, ProgressMode, DEFAULT_PROGRESS_INTERVAL};

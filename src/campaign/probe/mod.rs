@@ -270,7 +270,7 @@ pub fn measure(pr: &mut Prober<'_>, pred: &Prediction) -> Result<Measured, Fligh
     }
     if nominal.drift_per_s > 0.0 {
         notes.push(format!(
-            "slow non-oscillatory drift growing at {:.3} 1/s in the probe (airspeed {:+.2} m/s over {} s): reported, not loop instability",
+            "slow non-oscillatory drift growing at {:.3} 1/s in the probe (airspeed {:+.3} m/s over {} s): reported, not loop instability",
             nominal.drift_per_s, nominal.airspeed_change_m_s, spec.probe_duration_s
         ));
     }
