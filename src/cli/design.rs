@@ -1,12 +1,14 @@
 //! `imcpitch design`: every scheme's blocks in time-constant form, and
-//! `results/design.json` for the autopilot.
+//! `results/design.json` for the autopilot, for the vehicle of `--vehicle`
+//! (default: the paper's).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use imcpitch::design::models::identified_qd;
-use imcpitch::design::schemes::{design_all, BlockSpec, DesignParameters, SchemeDesignJson};
+use imcpitch::design::schemes::{BlockSpec, DesignParameters, SchemeDesignJson};
 use imcpitch::report::{create_output_dir, write_json_atomic};
+
+use super::vehicle::VehicleArgs;
 
 /// Arguments of `imcpitch design`.
 #[derive(clap::Args, Debug)]
@@ -14,14 +16,17 @@ pub struct Args {
     /// Output directory.
     #[arg(long, default_value = "results")]
     out: PathBuf,
+    #[command(flatten)]
+    vehicle: VehicleArgs,
 }
 
 /// Runs `imcpitch design`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    // An unusable --out fails here, before any work or file.
+    // A bad vehicle and an unusable --out fail here, before any work or file.
+    let vehicle = args.vehicle.load()?;
+    let designs = vehicle.designs()?;
     create_output_dir(&args.out)?;
-    let qd = identified_qd()?;
-    let designs = design_all(&qd)?;
+    let qd = vehicle.model().transfer_function();
     for d in &designs {
         println!("== {}", d.scheme);
         for b in d.blocks.specs() {
@@ -43,8 +48,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     write_json_atomic(
         args.out.join("design.json"),
         &Out {
-            plant: BlockSpec::new("Q_d", &qd),
-            parameters: DesignParameters::default(),
+            plant: BlockSpec::new("Q_d", qd),
+            parameters: vehicle.design_parameters(),
             schemes: designs.iter().map(|d| d.to_json()).collect(),
         },
     )?;

@@ -6,34 +6,37 @@
 use std::process::ExitCode;
 
 use imcpitch::aircraft::refine::{band_errors, BAND_POINTS};
-use imcpitch::aircraft::{
-    aircraft_root, command_path_lag, linearize_pitch, load_from, trim, PlantHypothesis,
-    NOMINAL_SPEED_M_S,
-};
-use imcpitch::design::models::identified_qd;
+use imcpitch::aircraft::{linearize_pitch, load_from, trim, PlantHypothesis};
+
+use super::vehicle::AirframeArgs;
 
 /// Arguments of `imcpitch linearize`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// True airspeed, m/s (envelope 12-25).
-    #[arg(long, default_value_t = NOMINAL_SPEED_M_S)]
-    pub speed: f64,
+    /// True airspeed, m/s (default: the vehicle's identification speed, 18
+    /// for the paper's; envelope 12-25 for the paper's).
+    #[arg(long)]
+    pub speed: Option<f64>,
     /// Plant hypothesis: identified or physical.
     #[arg(long, default_value = "identified")]
     pub plant: String,
     /// JSBSim integration rate, Hz.
     #[arg(long, default_value_t = imcpitch::aircraft::DEFAULT_RATE_HZ)]
     pub rate_hz: f64,
+    #[command(flatten)]
+    pub airframe: AirframeArgs,
 }
 
 /// Runs `imcpitch linearize`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let h: PlantHypothesis = args.plant.parse()?;
-    let mut fdm = load_from(&aircraft_root(), h, args.rate_hz)?;
-    let t = trim(&mut fdm, args.speed, 0.0)?;
+    let (vehicle, source) = args.airframe.load(h)?;
+    let speed_m_s = args.speed.unwrap_or(vehicle.flight().speed_m_s);
+    let mut fdm = load_from(&source.root(), h, args.rate_hz)?;
+    let t = trim(&mut fdm, speed_m_s, 0.0)?;
     let m = linearize_pitch(&mut fdm)?;
-    let qd = identified_qd()?;
-    let lag = command_path_lag(h)?;
+    let qd = vehicle.model().transfer_function().clone();
+    let lag = source.lag(h)?;
     println!(
         "plant {h} at {:.2} m/s (trim: {:?}, alpha {:.3} deg, elevon {:+.4}, throttle {:.4})",
         t.speed_m_s,
@@ -53,7 +56,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         println!("short-period part x lag:");
         println!("  {}", m.short_period.series(l).time_constant_form());
     }
-    println!("Q_d (eq. (1)):");
+    if vehicle.is_paper() {
+        println!("Q_d (eq. (1)):");
+    } else {
+        println!("vehicle {}'s model:", vehicle.name());
+    }
     println!("  {}", qd.time_constant_form());
     println!();
     println!(

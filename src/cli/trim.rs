@@ -3,16 +3,17 @@
 
 use std::process::ExitCode;
 
-use imcpitch::aircraft::{
-    aircraft_root, load_from, trim_with, PlantHypothesis, TrimOptions, NOMINAL_SPEED_M_S,
-};
+use imcpitch::aircraft::{load_from, trim_with, PlantHypothesis, TrimOptions};
+
+use super::vehicle::AirframeArgs;
 
 /// Arguments of `imcpitch trim`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// True airspeed, m/s (envelope 12-25).
-    #[arg(long, default_value_t = NOMINAL_SPEED_M_S)]
-    pub speed: f64,
+    /// True airspeed, m/s (default: the vehicle's identification speed, 18
+    /// for the paper's; envelope 12-25 for the paper's).
+    #[arg(long)]
+    pub speed: Option<f64>,
     /// Plant hypothesis: identified or physical.
     #[arg(long, default_value = "identified")]
     pub plant: String,
@@ -25,17 +26,21 @@ pub struct Args {
     /// Skip JSBSim's own trim and use the Newton trim directly.
     #[arg(long)]
     pub newton_only: bool,
+    #[command(flatten)]
+    pub airframe: AirframeArgs,
 }
 
 /// Runs `imcpitch trim`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let h: PlantHypothesis = args.plant.parse()?;
-    let mut fdm = load_from(&aircraft_root(), h, args.rate_hz)?;
+    let (vehicle, source) = args.airframe.load(h)?;
+    let speed_m_s = args.speed.unwrap_or(vehicle.flight().speed_m_s);
+    let mut fdm = load_from(&source.root(), h, args.rate_hz)?;
     let opts = TrimOptions {
         try_jsbsim: !args.newton_only,
         ..TrimOptions::default()
     };
-    let t = trim_with(&mut fdm, args.speed, args.gamma_deg.to_radians(), &opts)?;
+    let t = trim_with(&mut fdm, speed_m_s, args.gamma_deg.to_radians(), &opts)?;
     println!("plant            {h} ({})", h.model_name());
     println!(
         "speed            {:.3} m/s, gamma {:.3} deg",

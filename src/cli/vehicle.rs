@@ -71,3 +71,27 @@ pub fn aircraft_dir(
     matched_aircraft_in(vehicle, &cache)
         .with_context(|| format!("the matched aircraft of vehicle {}", vehicle.name()))
 }
+
+/// `--vehicle FILE` and `--aircraft DIR` of the commands that load the
+/// JSBSim aircraft itself (`trim`, `linearize`).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct AirframeArgs {
+    #[command(flatten)]
+    pub vehicle: VehicleArgs,
+    #[command(flatten)]
+    pub aircraft: AircraftArgs,
+}
+
+impl AirframeArgs {
+    /// The vehicle and its aircraft under `hypothesis` (the folder found or
+    /// built as [`aircraft_dir`] says).
+    pub fn load(
+        &self,
+        hypothesis: imcpitch::aircraft::PlantHypothesis,
+    ) -> anyhow::Result<(Vehicle, imcpitch::flight::AircraftSource)> {
+        let vehicle = self.vehicle.load()?;
+        let dir = self.aircraft.resolve(&vehicle)?;
+        let source = imcpitch::flight::aircraft_source(&vehicle, Some(&dir), hypothesis)?;
+        Ok((vehicle, source))
+    }
+}

@@ -312,31 +312,7 @@ impl FlightSetup<'_> {
     }
 
     fn aircraft_source(&self, hypothesis: PlantHypothesis) -> Result<AircraftSource, FlightError> {
-        let v = self.vehicle;
-        let Some(dir) = self.aircraft else {
-            return Err(FlightError::Invalid(format!(
-                "vehicle {}: the JSBSim plants need its matched aircraft (crate::vehicle::matched_aircraft)",
-                v.name()
-            )));
-        };
-        if !dir.hypotheses.contains(&hypothesis) {
-            return Err(FlightError::Invalid(format!(
-                "vehicle {}: its aircraft in {} has no {hypothesis} airframe (a model whose zero is in \
-                 the left half-plane has one airframe, identified: there is no right-half-plane zero \
-                 for a command-path lag to explain)",
-                v.name(),
-                dir.root.display()
-            )));
-        }
-        if dir.origin == crate::vehicle::AircraftOrigin::Paper {
-            return Ok(AircraftSource::Paper);
-        }
-        let target = ShortPeriodTarget::from_tf(&v.model().transfer_function().rational_part())?;
-        Ok(AircraftSource::Matched {
-            root: dir.root.clone(),
-            target,
-            envelope_m_s: v.flight().envelope_m_s,
-        })
+        aircraft_source(self.vehicle, self.aircraft, hypothesis)
     }
 
     /// Builds the plant (see the module docs).
@@ -388,6 +364,47 @@ impl FlightSetup<'_> {
             plant_steps,
         })
     }
+}
+
+/// The JSBSim aircraft of `vehicle` under `hypothesis`: its folder `dir`
+/// (the paper's aircraft for the paper's folder, else the matched one with
+/// the vehicle's short-period target, which gives the physical
+/// hypothesis's command-path lag).
+///
+/// # Errors
+/// [`FlightError::Invalid`] when there is no folder (`None`) or it has no
+/// airframe for `hypothesis`; the target's error for a model without a
+/// short period.
+pub fn aircraft_source(
+    vehicle: &Vehicle,
+    dir: Option<&AircraftDir>,
+    hypothesis: PlantHypothesis,
+) -> Result<AircraftSource, FlightError> {
+    let v = vehicle;
+    let Some(dir) = dir else {
+        return Err(FlightError::Invalid(format!(
+            "vehicle {}: the JSBSim plants need its matched aircraft (crate::vehicle::matched_aircraft)",
+            v.name()
+        )));
+    };
+    if !dir.hypotheses.contains(&hypothesis) {
+        return Err(FlightError::Invalid(format!(
+            "vehicle {}: its aircraft in {} has no {hypothesis} airframe (a model whose zero is in \
+             the left half-plane has one airframe, identified: there is no right-half-plane zero \
+             for a command-path lag to explain)",
+            v.name(),
+            dir.root.display()
+        )));
+    }
+    if dir.origin == crate::vehicle::AircraftOrigin::Paper {
+        return Ok(AircraftSource::Paper);
+    }
+    let target = ShortPeriodTarget::from_tf(&v.model().transfer_function().rational_part())?;
+    Ok(AircraftSource::Matched {
+        root: dir.root.clone(),
+        target,
+        envelope_m_s: v.flight().envelope_m_s,
+    })
 }
 
 /// Designs the scheme, builds the plant and the autopilot, flies the
