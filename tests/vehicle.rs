@@ -547,3 +547,100 @@ fn r11_a_moved_binary_flies_the_paper_aircraft_from_its_embedded_copy() {
         assert!(msg.contains(w), "{w:?} not in {msg}");
     }
 }
+
+/// Every command that takes `--vehicle` (and a campaign's `vehicle =`)
+/// refuses a bad vehicle with exit 2, the reason and the file, and writes
+/// nothing: each refusal kind (an improper and an unstable model), a
+/// missing field, a wrong type, a missing file.
+#[test]
+fn r11_bad_vehicles_exit_2_with_the_reason_on_every_command() {
+    let tmp = tempfile::tempdir().unwrap();
+    let good = with_model("[-106.2, 677.0]", "[1.0, 13.69, 416.7]", "0.05");
+    let cases: Vec<(&str, String, &[&str])> = vec![
+        (
+            "improper.toml",
+            with_model("[1.0, 2.0, 3.0]", "[1.0, 13.69]", "0.05"),
+            &["improper"],
+        ),
+        (
+            "unstable.toml",
+            with_model("[-106.2, 677.0]", "[1.0, -2.0, 416.7]", "0.05"),
+            &["unstable"],
+        ),
+        (
+            "missing.toml",
+            good.replace("speed_m_s = 18.0\n", ""),
+            &["speed_m_s"],
+        ),
+        (
+            "wrongtype.toml",
+            good.replace("delay_s = 0.05", "delay_s = \"fast\""),
+            &["delay_s"],
+        ),
+    ];
+    let mut files: Vec<(PathBuf, Vec<String>)> = cases
+        .into_iter()
+        .map(|(name, text, needles)| {
+            let p = tmp.path().join(name);
+            std::fs::write(&p, text).unwrap();
+            let mut n: Vec<String> = needles.iter().map(|s| s.to_string()).collect();
+            n.push(name.to_string());
+            (p, n)
+        })
+        .collect();
+    let absent = tmp.path().join("absent.toml");
+    files.push((absent.clone(), vec!["absent.toml".to_string()]));
+    let out = tmp.path().join("out");
+    for (file, needles) in &files {
+        let f = file.to_str().unwrap();
+        let o = out.to_str().unwrap();
+        let commands: Vec<Vec<&str>> = vec![
+            vec!["design", "--vehicle", f, "--out", o],
+            vec!["fly", "--plant", "linear", "--vehicle", f, "--out", o],
+            vec!["compare", "--vehicle", f, "--out", o],
+            vec!["trim", "--vehicle", f],
+            vec!["linearize", "--vehicle", f],
+        ];
+        for args in commands {
+            let r = imcpitch().args(&args).output().unwrap();
+            let err = String::from_utf8_lossy(&r.stderr);
+            assert_eq!(r.status.code(), Some(2), "{args:?}: {err}");
+            for n in needles {
+                assert!(err.contains(n.as_str()), "{args:?}: {n:?} not in {err}");
+            }
+            assert!(!out.exists(), "{args:?} wrote {}", out.display());
+        }
+        // A campaign naming it (relative to the spec's folder).
+        let spec = tmp.path().join("spec.toml");
+        std::fs::write(
+            &spec,
+            format!(
+                "name = \"v\"\nseed = 1\nsampling = \"grid\"\nschemes = [\"imc-i\"]\n\
+                 plants = [\"linear\"]\nvehicle = \"{}\"\n[flight]\nscenario = \"small\"\n\
+                 duration_s = 2.0\nautopilot_rate_hz = 200.0\n",
+                file.file_name().unwrap().to_str().unwrap()
+            ),
+        )
+        .unwrap();
+        let r = imcpitch()
+            .args([
+                "campaign",
+                spec.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(
+            r.status.code(),
+            Some(2),
+            "campaign {}: {err}",
+            file.display()
+        );
+        for n in needles {
+            assert!(err.contains(n.as_str()), "campaign: {n:?} not in {err}");
+        }
+        assert!(!out.exists(), "campaign wrote {}", out.display());
+    }
+}
