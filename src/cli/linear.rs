@@ -1,5 +1,7 @@
 //! `imcpitch linear`: Table 2 (the four schemes on the original plant with
-//! its exact delay) and Figures 7, 12, 15, 16, 17, 19.
+//! its exact delay) and Figures 7, 12, 15, 16, 17, 19, for the vehicle of
+//! `--vehicle` (default: the paper's; the printed columns and the readings
+//! of the print only for the paper's vehicle).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -7,8 +9,7 @@ use std::process::ExitCode;
 use serde::Serialize;
 
 use imcpitch::design::linear::{simulate, table2_metrics, Scenario, Table2Metrics};
-use imcpitch::design::models::identified_qd;
-use imcpitch::design::schemes::{design_all, Scheme, PEAK_RANGE_RAD_S};
+use imcpitch::design::schemes::{Scheme, PEAK_RANGE_RAD_S};
 use imcpitch::design::structure::{
     complementary_sensitivity, outer_feedforward_sensitivity, outer_loop, reference_to_pitch,
     sensitivity, LawOptions,
@@ -19,12 +20,16 @@ use imcpitch::report::{
     MarkdownTable, NyquistCurve, NyquistPlot, RefLine, Series,
 };
 
+use super::vehicle::VehicleArgs;
+
 /// Arguments of `imcpitch linear`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Output directory.
     #[arg(long, default_value = "results")]
     out: PathBuf,
+    #[command(flatten)]
+    vehicle: VehicleArgs,
 }
 
 /// Table 2 as printed: T_s, undershoot peak, overshoot peak, T_zc, rejection, Ms, s.s. error.
@@ -74,17 +79,26 @@ struct Row {
     rejects_disturbances: bool,
     ms: f64,
     ss_error_rad: f64,
-    paper_ts_s: f64,
-    paper_undershoot_rad: f64,
-    paper_peak_rad: f64,
-    paper_tzc_s: f64,
-    paper_rejects_disturbances: bool,
-    paper_ms: f64,
-    paper_ss_error_rad: f64,
+    // The printed columns: the paper's vehicle only (absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paper_ts_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paper_undershoot_rad: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paper_peak_rad: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paper_tzc_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paper_rejects_disturbances: Option<bool>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paper_ms: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paper_ss_error_rad: Option<f64>,
     /// Undershoot in % of the reference step (Table 1's unit for its
     /// unit-step undershoot); `undershoot_rad` is Table 2's own unit.
     undershoot_pct: f64,
-    paper_undershoot_pct: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paper_undershoot_pct: Option<f64>,
 }
 
 const READINGS: &str = "Readings chosen: Figure 6 (IMC schemes) and Figure 8 (PFCD, reconstructed: \
@@ -120,24 +134,38 @@ already matches 0.4 to the printed digit) then misses. The main table keeps the 
 /// Runs `imcpitch linear`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     // An unusable --out fails here, before any work or file.
+    let vehicle = args.vehicle.load()?;
+    let designs = vehicle.designs()?;
     create_output_dir(args.out.join("figures"))?;
-    let qd = identified_qd()?;
-    let designs = design_all(&qd)?;
+    let qd = vehicle.model().transfer_function();
+    let printed = vehicle.is_paper();
+    // The printed row of a scheme (the paper's vehicle only).
+    let paper_row = |s: Scheme| {
+        PAPER
+            .iter()
+            .find(|p| printed && p.0 == s)
+            .map(|&(_, v, r, ms, ss)| (v, r, ms, ss))
+    };
     let sc = Scenario::default();
     let window = sc.table2_window();
     let (w0, w1) = PEAK_RANGE_RAD_S;
     let wgrid = logspace(0.01, 1000.0, 800)?;
     let mut rows = Vec::new();
-    let mut md = MarkdownTable::new(["scheme", "quantity", "ours", "paper", "difference"]);
+    let mut md = if printed {
+        MarkdownTable::new(["scheme", "quantity", "ours", "paper", "difference"])
+    } else {
+        MarkdownTable::new(["scheme", "quantity", "value"])
+    };
     let (mut s_series, mut t_series, mut nyq) = (Vec::new(), Vec::new(), Vec::new());
     let fig_dir = args.out.join("figures");
     create_output_dir(&fig_dir)?;
-    for (d, paper) in designs.iter().zip(PAPER.iter()) {
-        let clean = simulate(d, &qd, &sc.without_disturbances(), LawOptions::default())?;
-        let dist = simulate(d, &qd, &sc, LawOptions::default())?;
+    for d in &designs {
+        let paper = paper_row(d.scheme);
+        let clean = simulate(d, qd, &sc.without_disturbances(), LawOptions::default())?;
+        let dist = simulate(d, qd, &sc, LawOptions::default())?;
         let m: Table2Metrics = table2_metrics(&clean.t_s, &clean.theta_rad, &window)?;
         let md_ = table2_metrics(&dist.t_s, &dist.theta_rad, &window)?;
-        let l = outer_loop(&d.blocks, &qd);
+        let l = outer_loop(&d.blocks, qd);
         let ms = sensitivity_peak(&l, w0, w1)?.value;
         let ours = [
             m.ts_s,
@@ -153,30 +181,49 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "tzc_s",
             "ss_error_rad",
         ];
-        for k in 0..5 {
-            md.push_row([
-                d.scheme.name().to_string(),
-                names[k].to_string(),
-                fmt_sig(ours[k], 4),
-                fmt_sig(paper.1[k], 4),
-                fmt_sig(ours[k] - paper.1[k], 3),
-            ]);
-        }
         let yn = |b: bool| if b { "Y" } else { "N" }.to_string();
-        md.push_row([
-            d.scheme.name().into(),
-            "rejects_disturbances".into(),
-            yn(md_.rejects_disturbances),
-            yn(paper.2),
-            String::new(),
-        ]);
-        md.push_row([
-            d.scheme.name().into(),
-            "ms".into(),
-            fmt_sig(ms, 4),
-            fmt_sig(paper.3, 4),
-            fmt_sig(ms - paper.3, 3),
-        ]);
+        match paper {
+            Some(paper) => {
+                for k in 0..5 {
+                    md.push_row([
+                        d.scheme.name().to_string(),
+                        names[k].to_string(),
+                        fmt_sig(ours[k], 4),
+                        fmt_sig(paper.0[k], 4),
+                        fmt_sig(ours[k] - paper.0[k], 3),
+                    ]);
+                }
+                md.push_row([
+                    d.scheme.name().into(),
+                    "rejects_disturbances".into(),
+                    yn(md_.rejects_disturbances),
+                    yn(paper.1),
+                    String::new(),
+                ]);
+                md.push_row([
+                    d.scheme.name().into(),
+                    "ms".into(),
+                    fmt_sig(ms, 4),
+                    fmt_sig(paper.2, 4),
+                    fmt_sig(ms - paper.2, 3),
+                ]);
+            }
+            None => {
+                for k in 0..5 {
+                    md.push_row([
+                        d.scheme.name().to_string(),
+                        names[k].to_string(),
+                        fmt_sig(ours[k], 4),
+                    ]);
+                }
+                md.push_row([
+                    d.scheme.name().into(),
+                    "rejects_disturbances".into(),
+                    yn(md_.rejects_disturbances),
+                ]);
+                md.push_row([d.scheme.name().into(), "ms".into(), fmt_sig(ms, 4)]);
+            }
+        }
         rows.push(Row {
             scheme: d.scheme.name(),
             ts_s: m.ts_s,
@@ -186,15 +233,15 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             rejects_disturbances: md_.rejects_disturbances,
             ms,
             ss_error_rad: m.ss_error_rad,
-            paper_ts_s: paper.1[0],
-            paper_undershoot_rad: paper.1[1],
-            paper_peak_rad: paper.1[2],
-            paper_tzc_s: paper.1[3],
-            paper_rejects_disturbances: paper.2,
-            paper_ms: paper.3,
-            paper_ss_error_rad: paper.4,
+            paper_ts_s: paper.map(|p| p.0[0]),
+            paper_undershoot_rad: paper.map(|p| p.0[1]),
+            paper_peak_rad: paper.map(|p| p.0[2]),
+            paper_tzc_s: paper.map(|p| p.0[3]),
+            paper_rejects_disturbances: paper.map(|p| p.1),
+            paper_ms: paper.map(|p| p.2),
+            paper_ss_error_rad: paper.map(|p| p.3),
             undershoot_pct: 100.0 * m.undershoot_rad / sc.reference_rad,
-            paper_undershoot_pct: 100.0 * paper.1[1] / sc.reference_rad,
+            paper_undershoot_pct: paper.map(|p| 100.0 * p.0[1] / sc.reference_rad),
         });
         let fig = match d.scheme {
             Scheme::Pfcd => "fig7_pfcd_time.svg",
@@ -228,14 +275,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             wgrid.iter().map(|&w| s(w).norm()).collect(),
         ));
         if d.blocks.outer_feedforward.is_some() {
-            let sff = outer_feedforward_sensitivity(&d.blocks, &qd);
+            let sff = outer_feedforward_sensitivity(&d.blocks, qd);
             s_series.push(Series::new(
                 format!("{} S'ff", d.scheme.name()),
                 wgrid.clone(),
                 wgrid.iter().map(|&w| sff(w).norm()).collect(),
             ));
         }
-        let tr = reference_to_pitch(&d.blocks, &qd);
+        let tr = reference_to_pitch(&d.blocks, qd);
         t_series.push(Series::new(
             format!("{} T", d.scheme.name()),
             wgrid.clone(),
@@ -260,10 +307,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         ..sc
     };
     let mut md2 = MarkdownTable::new(["scheme", "ts_s", "paper", "tzc_s", "paper"]);
-    for (d, paper) in designs.iter().zip(PAPER.iter()) {
+    for (d, paper) in designs
+        .iter()
+        .filter_map(|d| paper_row(d.scheme).map(|p| (d, p)))
+    {
         let tr = simulate(
             d,
-            &qd,
+            qd,
             &shifted.without_disturbances(),
             LawOptions::default(),
         )?;
@@ -271,18 +321,27 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         md2.push_row([
             d.scheme.name().to_string(),
             fmt_sig(m.ts_s, 4),
-            fmt_sig(paper.1[0], 4),
+            fmt_sig(paper.0[0], 4),
             fmt_sig(m.tzc_s, 3),
-            fmt_sig(paper.1[3], 3),
+            fmt_sig(paper.0[3], 3),
         ]);
     }
     write_csv_atomic(args.out.join("table2.csv"), &rows)?;
-    let text = format!(
-        "# Table 2: the four schemes on Q_d (exact delay)\n\nGenerated by `imcpitch linear`.\n\n{READINGS}\n\n{}\n\n\
-         ## Alternative reading: reference step at {SHIFT_S} s\n\n{SHIFTED}\n\n{}\n",
-        md.render(),
-        md2.render()
-    );
+    let text = if printed {
+        format!(
+            "# Table 2: the four schemes on Q_d (exact delay)\n\nGenerated by `imcpitch linear`.\n\n{READINGS}\n\n{}\n\n\
+             ## Alternative reading: reference step at {SHIFT_S} s\n\n{SHIFTED}\n\n{}\n",
+            md.render(),
+            md2.render()
+        )
+    } else {
+        format!(
+            "# Table 2 of vehicle {}: its schemes on its model (exact delay)\n\nGenerated by `imcpitch linear --vehicle {}`.\n\n{}\n",
+            vehicle.name(),
+            vehicle.origin(),
+            md.render()
+        )
+    };
     write_atomic(args.out.join("table2.md"), text.as_bytes())?;
     line_plot(
         fig_dir.join("fig12_fig19_sensitivity.svg"),
