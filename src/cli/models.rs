@@ -1,5 +1,7 @@
 //! `imcpitch models`: Table 1 (the nine modelling-for-control versions of
-//! `Q_d`) and Figures 3 and 4.
+//! `Q_d`) and Figures 3 and 4, for the vehicle of `--vehicle` (default: the
+//! paper's; the printed columns, the second reading of the print and the
+//! readings only for the paper's vehicle).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -8,7 +10,7 @@ use anyhow::Context;
 use serde::Serialize;
 
 use imcpitch::design::linear::{table1_row, Table1Row};
-use imcpitch::design::models::{identified_qd, model_version, ModelVersion};
+use imcpitch::design::models::{model_version, ModelVersion};
 use imcpitch::lti::{bode, logspace, step_response, Factor, TransferFunction};
 use imcpitch::report::{
     bode_plot, create_output_dir, fmt_sig, line_plot, write_atomic, write_csv_atomic, BodeCurve,
@@ -21,6 +23,8 @@ pub struct Args {
     /// Output directory.
     #[arg(long, default_value = "results")]
     out: PathBuf,
+    #[command(flatten)]
+    vehicle: super::vehicle::VehicleArgs,
 }
 
 /// Table 1 as printed ([Paper, Table 1]); NaN where the paper prints "-".
@@ -85,14 +89,23 @@ struct Row {
     pm_w_rad_s: f64,
     gm_db: f64,
     gm_w_rad_s: f64,
-    paper_os_pct: f64,
-    paper_us_pct: f64,
-    paper_ts_s: f64,
-    paper_tr_s: f64,
-    paper_pm_deg: f64,
-    paper_pm_w_rad_s: f64,
-    paper_gm_db: f64,
-    paper_gm_w_rad_s: f64,
+    // The printed columns: the paper's vehicle only (absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paper_os_pct: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paper_us_pct: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paper_ts_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paper_tr_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paper_pm_deg: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paper_pm_w_rad_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paper_gm_db: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paper_gm_w_rad_s: Option<f64>,
 }
 
 fn vals(r: &Table1Row) -> [f64; 8] {
@@ -124,17 +137,23 @@ readings give 0.812 (= Qd, Qdp3; likely a typo). US % is not printed (the table 
 /// Runs `imcpitch models`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     // An unusable --out fails here, before any work or file.
+    let vehicle = args.vehicle.load()?;
     create_output_dir(args.out.join("figures"))?;
-    let qd = identified_qd()?;
+    let qd = vehicle.model().transfer_function();
+    let printed = vehicle.is_paper();
     let mut rows = Vec::new();
-    let mut md = MarkdownTable::new([
-        "model",
-        "quantity",
-        "ours",
-        "paper",
-        "difference",
-        "ours, rounded eq. (1)",
-    ]);
+    let mut md = if printed {
+        MarkdownTable::new([
+            "model",
+            "quantity",
+            "ours",
+            "paper",
+            "difference",
+            "ours, rounded eq. (1)",
+        ])
+    } else {
+        MarkdownTable::new(["model", "quantity", "value"])
+    };
     // The second reading: Q_d rebuilt from the 4-digit time-constant print of eq. (1).
     let rounded = TransferFunction::from_time_constants(
         1.6247,
@@ -160,20 +179,33 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let mut bode_curves = Vec::new();
     let w = logspace(0.1, 1000.0, 600)?;
     for (i, v) in ModelVersion::ALL.iter().enumerate() {
-        let g = model_version(&qd, *v)?;
+        let g = model_version(qd, *v).with_context(|| format!("Table 1 row {v}"))?;
         let r = table1_row(&g).with_context(|| format!("Table 1 row {v}"))?;
         let ours = vals(&r);
-        let alt = vals(&table1_row(&model_version(&rounded, *v)?)?);
-        let paper = PAPER[i].1;
-        for k in 0..8 {
-            md.push_row([
-                v.name().to_string(),
-                names[k].to_string(),
-                fmt_sig(ours[k], 4),
-                fmt_sig(paper[k], 4),
-                fmt_sig(ours[k] - paper[k], 3),
-                fmt_sig(alt[k], 4),
-            ]);
+        let paper = printed.then_some(PAPER[i].1);
+        match paper {
+            Some(paper) => {
+                let alt = vals(&table1_row(&model_version(&rounded, *v)?)?);
+                for k in 0..8 {
+                    md.push_row([
+                        v.name().to_string(),
+                        names[k].to_string(),
+                        fmt_sig(ours[k], 4),
+                        fmt_sig(paper[k], 4),
+                        fmt_sig(ours[k] - paper[k], 3),
+                        fmt_sig(alt[k], 4),
+                    ]);
+                }
+            }
+            None => {
+                for k in 0..8 {
+                    md.push_row([
+                        v.name().to_string(),
+                        names[k].to_string(),
+                        fmt_sig(ours[k], 4),
+                    ]);
+                }
+            }
         }
         rows.push(Row {
             model: v.name(),
@@ -185,14 +217,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             pm_w_rad_s: r.pm_w_rad_s,
             gm_db: r.gm_db,
             gm_w_rad_s: r.gm_w_rad_s,
-            paper_os_pct: paper[0],
-            paper_us_pct: paper[1],
-            paper_ts_s: paper[2],
-            paper_tr_s: paper[3],
-            paper_pm_deg: paper[4],
-            paper_pm_w_rad_s: paper[5],
-            paper_gm_db: paper[6],
-            paper_gm_w_rad_s: paper[7],
+            paper_os_pct: paper.map(|p| p[0]),
+            paper_us_pct: paper.map(|p| p[1]),
+            paper_ts_s: paper.map(|p| p[2]),
+            paper_tr_s: paper.map(|p| p[3]),
+            paper_pm_deg: paper.map(|p| p[4]),
+            paper_pm_w_rad_s: paper.map(|p| p[5]),
+            paper_gm_db: paper.map(|p| p[6]),
+            paper_gm_w_rad_s: paper.map(|p| p[7]),
         });
         let s = step_response(&g, 1.5, 1e-3)?;
         step_series.push(Series::new(v.name(), s.t_s, s.y));
@@ -206,10 +238,19 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         });
     }
     write_csv_atomic(args.out.join("table1.csv"), &rows)?;
-    let text = format!(
-        "# Table 1: modelling-for-control versions of Q_d\n\nGenerated by `imcpitch models`.\n\n{READINGS}\n\n{}\n",
-        md.render()
-    );
+    let text = if printed {
+        format!(
+            "# Table 1: modelling-for-control versions of Q_d\n\nGenerated by `imcpitch models`.\n\n{READINGS}\n\n{}\n",
+            md.render()
+        )
+    } else {
+        format!(
+            "# Table 1 of vehicle {}: modelling-for-control versions of its model\n\nGenerated by `imcpitch models --vehicle {}`.\n\n{}\n",
+            vehicle.name(),
+            vehicle.origin(),
+            md.render()
+        )
+    };
     write_atomic(args.out.join("table1.md"), text.as_bytes())?;
     line_plot(
         args.out.join("figures/fig3_model_steps.svg"),
