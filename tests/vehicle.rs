@@ -644,3 +644,94 @@ fn r11_bad_vehicles_exit_2_with_the_reason_on_every_command() {
         assert!(!out.exists(), "campaign wrote {}", out.display());
     }
 }
+
+/// Runs the binary, asserting success; its stdout and stderr.
+fn run_ok(args: &[&str]) -> (String, String) {
+    let o = imcpitch().args(args).output().unwrap();
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "{args:?}: {err}");
+    (out, err)
+}
+
+/// The second RHP vehicle and the minimum-phase one flow through every
+/// command: models -> linear -> design -> match-aircraft -> fly (its JSBSim
+/// aircraft) -> a two-run campaign with margins (`vehicle =` and
+/// `aircraft =` relative to the spec). The outputs carry the vehicle's rows
+/// and no printed column. One match per vehicle (the slow step).
+#[test]
+fn r11_second_vehicles_flow_through_every_command() {
+    for (file, plants) in [
+        ("wing22-nmp.toml", vec!["identified", "physical"]),
+        ("wing16-mp.toml", vec!["identified"]),
+    ] {
+        let tmp = tempfile::tempdir().unwrap();
+        let v = vehicle_file(file);
+        let vf = v.to_str().unwrap();
+        let out = |sub: &str| tmp.path().join(sub).to_str().unwrap().to_string();
+        // Table 1 and Table 2: the vehicle's rows, no printed column.
+        run_ok(&["models", "--vehicle", vf, "--out", &out("t")]);
+        run_ok(&["linear", "--vehicle", vf, "--out", &out("t")]);
+        for t in ["table1.csv", "table2.csv", "table1.md", "table2.md"] {
+            let text = std::fs::read_to_string(tmp.path().join("t").join(t)).unwrap();
+            assert!(!text.contains("paper"), "{file} {t} has a printed column");
+        }
+        let t2 = std::fs::read_to_string(tmp.path().join("t/table2.csv")).unwrap();
+        assert_eq!(t2.lines().count(), 4, "{file}: IMC-s, IMC-i, LS-i (no PFCD)");
+        // design.json: the vehicle's model.
+        run_ok(&["design", "--vehicle", vf, "--out", &out("d")]);
+        let d: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(tmp.path().join("d/design.json")).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(d["schemes"].as_array().unwrap().len(), 3, "{file}");
+        // The matched aircraft, then a flight on each of its airframes.
+        let ac = out("aircraft");
+        run_ok(&["match-aircraft", "--vehicle", vf, "--out", &ac]);
+        for plant in &plants {
+            let (stdout, _) = run_ok(&[
+                "fly",
+                "--vehicle",
+                vf,
+                "--aircraft",
+                &ac,
+                "--plant",
+                plant,
+                "--scenario",
+                "small",
+                "--throttle",
+                "hold-trim",
+                "--out",
+                &out("fly"),
+            ]);
+            assert!(stdout.contains("completed"), "{file} {plant}: {stdout}");
+        }
+        let (stdout, _) = run_ok(&["trim", "--vehicle", vf, "--aircraft", &ac]);
+        let speed = Vehicle::from_file(&v).unwrap().flight().speed_m_s;
+        assert!(stdout.contains(&format!("{speed:.3} m/s")), "{stdout}");
+        // A two-run campaign with margins, the vehicle and its aircraft
+        // named relative to the spec.
+        std::fs::copy(&v, tmp.path().join("v.toml")).unwrap();
+        let spec = tmp.path().join("c.toml");
+        std::fs::write(
+            &spec,
+            "name = \"chain\"\nseed = 5\nsampling = \"grid\"\nschemes = [\"imc-i\"]\n\
+             plants = [\"linear\", \"identified\"]\nvehicle = \"v.toml\"\naircraft = \"aircraft\"\n\
+             [flight]\nscenario = \"small\"\nduration_s = 6.0\nautopilot_rate_hz = 200.0\n\
+             jsbsim_rate_hz = 1000.0\nthrottle = \"hold-trim\"\n[margins]\nenabled = true\n",
+        )
+        .unwrap();
+        run_ok(&["campaign", spec.to_str().unwrap(), "--out", &out("c"), "-q"]);
+        let mut rd = csv::Reader::from_path(tmp.path().join("c/runs.csv")).unwrap();
+        let h = rd.headers().unwrap().clone();
+        let rows: Vec<csv::StringRecord> = rd.records().map(Result::unwrap).collect();
+        assert_eq!(rows.len(), 2, "{file}");
+        let col = |r: &csv::StringRecord, n: &str| r[h.iter().position(|x| x == n).unwrap()].to_string();
+        for r in &rows {
+            assert_eq!(col(r, "status"), "ok", "{file}");
+            assert_eq!(col(r, "speed_m_s").parse::<f64>().unwrap(), speed);
+            let gm: f64 = col(r, "nl_gm_up_db").parse().unwrap();
+            assert!(gm.is_finite() && gm > 0.0, "{file} {}: GM {gm}", col(r, "plant"));
+        }
+    }
+}
