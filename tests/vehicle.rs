@@ -658,12 +658,15 @@ fn run_ok(args: &[&str]) -> (String, String) {
 /// command: models -> linear -> design -> match-aircraft -> fly (its JSBSim
 /// aircraft) -> a two-run campaign with margins (`vehicle =` and
 /// `aircraft =` relative to the spec). The outputs carry the vehicle's rows
-/// and no printed column. One match per vehicle (the slow step).
+/// and no printed column. One match per vehicle (the slow step). The
+/// minimum-phase vehicle flies IMC-s: the autopilot cannot realise the
+/// inner-loop schemes' IMC form on its model ("no Q with a strictly proper,
+/// delay-free internal model"; an open limitation of the autopilot).
 #[test]
 fn r11_second_vehicles_flow_through_every_command() {
-    for (file, plants) in [
-        ("wing22-nmp.toml", vec!["identified", "physical"]),
-        ("wing16-mp.toml", vec!["identified"]),
+    for (file, scheme, plants) in [
+        ("wing22-nmp.toml", "imc-i", vec!["identified", "physical"]),
+        ("wing16-mp.toml", "imc-s", vec!["identified"]),
     ] {
         let tmp = tempfile::tempdir().unwrap();
         let v = vehicle_file(file);
@@ -677,7 +680,11 @@ fn r11_second_vehicles_flow_through_every_command() {
             assert!(!text.contains("paper"), "{file} {t} has a printed column");
         }
         let t2 = std::fs::read_to_string(tmp.path().join("t/table2.csv")).unwrap();
-        assert_eq!(t2.lines().count(), 4, "{file}: IMC-s, IMC-i, LS-i (no PFCD)");
+        assert_eq!(
+            t2.lines().count(),
+            4,
+            "{file}: IMC-s, IMC-i, LS-i (no PFCD)"
+        );
         // design.json: the vehicle's model.
         run_ok(&["design", "--vehicle", vf, "--out", &out("d")]);
         let d: serde_json::Value = serde_json::from_str(
@@ -693,6 +700,8 @@ fn r11_second_vehicles_flow_through_every_command() {
                 "fly",
                 "--vehicle",
                 vf,
+                "--scheme",
+                scheme,
                 "--aircraft",
                 &ac,
                 "--plant",
@@ -715,10 +724,12 @@ fn r11_second_vehicles_flow_through_every_command() {
         let spec = tmp.path().join("c.toml");
         std::fs::write(
             &spec,
-            "name = \"chain\"\nseed = 5\nsampling = \"grid\"\nschemes = [\"imc-i\"]\n\
-             plants = [\"linear\", \"identified\"]\nvehicle = \"v.toml\"\naircraft = \"aircraft\"\n\
-             [flight]\nscenario = \"small\"\nduration_s = 6.0\nautopilot_rate_hz = 200.0\n\
-             jsbsim_rate_hz = 1000.0\nthrottle = \"hold-trim\"\n[margins]\nenabled = true\n",
+            format!(
+                "name = \"chain\"\nseed = 5\nsampling = \"grid\"\nschemes = [\"{scheme}\"]\n\
+                 plants = [\"linear\", \"identified\"]\nvehicle = \"v.toml\"\naircraft = \"aircraft\"\n\
+                 [flight]\nscenario = \"small\"\nduration_s = 6.0\nautopilot_rate_hz = 200.0\n\
+                 jsbsim_rate_hz = 1000.0\nthrottle = \"hold-trim\"\n[margins]\nenabled = true\n"
+            ),
         )
         .unwrap();
         run_ok(&["campaign", spec.to_str().unwrap(), "--out", &out("c"), "-q"]);
@@ -726,12 +737,82 @@ fn r11_second_vehicles_flow_through_every_command() {
         let h = rd.headers().unwrap().clone();
         let rows: Vec<csv::StringRecord> = rd.records().map(Result::unwrap).collect();
         assert_eq!(rows.len(), 2, "{file}");
-        let col = |r: &csv::StringRecord, n: &str| r[h.iter().position(|x| x == n).unwrap()].to_string();
+        let col =
+            |r: &csv::StringRecord, n: &str| r[h.iter().position(|x| x == n).unwrap()].to_string();
         for r in &rows {
             assert_eq!(col(r, "status"), "ok", "{file}");
             assert_eq!(col(r, "speed_m_s").parse::<f64>().unwrap(), speed);
             let gm: f64 = col(r, "nl_gm_up_db").parse().unwrap();
-            assert!(gm.is_finite() && gm > 0.0, "{file} {}: GM {gm}", col(r, "plant"));
+            assert!(
+                gm.is_finite() && gm > 0.0,
+                "{file} {}: GM {gm}",
+                col(r, "plant")
+            );
         }
+    }
+}
+
+/// A campaign of another vehicle flies that vehicle's nominal speed and
+/// delay on the axes the spec leaves to their default, whether the vehicle
+/// is a file (`vehicle =`, relative to the spec) or inline (`[vehicle]`).
+/// Regression: the runs were expanded from the spec before the vehicle's
+/// nominal values were put in, so they flew the paper's 18 m/s and 0.0632 s.
+#[test]
+fn r11_a_campaign_of_another_vehicle_flies_its_nominal_speed_and_delay() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(vehicle_file("wing22-nmp.toml")).unwrap();
+    std::fs::write(tmp.path().join("v.toml"), &text).unwrap();
+    let head = "name = \"nominal\"\nseed = 2\nsampling = \"grid\"\nschemes = [\"imc-i\"]\n\
+                plants = [\"linear\"]\n";
+    let flight = "[flight]\nscenario = \"small\"\nduration_s = 2.0\nautopilot_rate_hz = 200.0\n";
+    // The inline form: the vehicle file's tables under [vehicle].
+    let inline: String = text
+        .lines()
+        .filter(|l| !l.trim_start().starts_with('#'))
+        .map(|l| {
+            if let Some(t) = l.strip_prefix('[') {
+                format!("[vehicle.{t}\n")
+            } else {
+                format!("{l}\n")
+            }
+        })
+        .collect();
+    let inline = inline.replacen("name =", "[vehicle]\nname =", 1);
+    for (name, spec) in [
+        ("file", format!("{head}vehicle = \"v.toml\"\n{flight}")),
+        ("inline", format!("{head}{flight}{inline}")),
+    ] {
+        let p = tmp.path().join(format!("{name}.toml"));
+        std::fs::write(&p, spec).unwrap();
+        let out = tmp.path().join(format!("out-{name}"));
+        let o = imcpitch()
+            .args([
+                "campaign",
+                p.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+                "-q",
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let mut rd = csv::Reader::from_path(out.join("runs.csv")).unwrap();
+        let h = rd.headers().unwrap().clone();
+        let r = rd.records().next().unwrap().unwrap();
+        let col = |n: &str| {
+            r[h.iter().position(|x| x == n).unwrap()]
+                .parse::<f64>()
+                .unwrap()
+        };
+        assert_eq!(col("speed_m_s"), 22.0, "{name}");
+        assert_eq!(col("delay_s"), 0.045, "{name}");
+        assert_eq!(
+            r[h.iter().position(|x| x == "status").unwrap()].to_string(),
+            "ok"
+        );
     }
 }

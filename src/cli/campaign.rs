@@ -150,7 +150,22 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         spec.requirements = r.clone();
     }
     let shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
+    // The vehicle read, its nominal speed and delay put into the axes the
+    // spec leaves to their default (the runs are expanded from this spec).
+    let vehicle = spec.load_vehicle(&file)?;
     FlightEvaluator::check_spec(&spec, &file)?;
+    if spec.plants.iter().any(|p| p.is_jsbsim()) && spec.aircraft.is_none() {
+        // Say so before the minute or two a first match takes.
+        let cache = imcpitch::aircraft::store::cache_dir();
+        if !imcpitch::vehicle::aircraft_is_ready_in(&vehicle, &cache)? {
+            eprintln!(
+                "vehicle {}: no matched aircraft in the cache yet; building it in {} (a minute or two; \
+                 `aircraft = \"DIR\"` in the spec uses a folder `imcpitch match-aircraft --vehicle FILE --out DIR` wrote)",
+                vehicle.name(),
+                cache.display()
+            );
+        }
+    }
     let evaluator = FlightEvaluator::new(&spec, &file)?;
     if args.check {
         println!(
