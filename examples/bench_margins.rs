@@ -3,7 +3,7 @@
 //! aircraft, identified hypothesis), side by side in one process.
 //!
 //! ```text
-//! cargo run --release --example bench_margins -- [--stride 7] [--convergence]
+//! cargo run --release --example bench_margins -- [--stride 9] [--convergence]
 //! ```
 //!
 //! For every `stride`-th run of the embedded default campaign it measures the
@@ -79,7 +79,7 @@ fn max_abs(v: impl Iterator<Item = f64>) -> f64 {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let stride: usize = arg("--stride").map_or(Ok(7), |s| s.parse())?;
+    let stride: usize = arg("--stride").map_or(Ok(9), |s| s.parse())?;
     let base = spec_with("")?;
     let runs: Vec<_> = expand(&base).into_iter().step_by(stride.max(1)).collect();
     println!(
@@ -169,7 +169,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         for hz in [1000.0, 600.0, 400.0, 200.0] {
             let text = DEFAULT_SPEC
                 .replace(
-                    "jsbsim_rate_hz = 1000.0",
+                    "jsbsim_rate_hz = 400.0  # convergence study: scripts/bench-margins.sh --convergence (README)",
                     &format!("jsbsim_rate_hz = {hz:.1}"),
                 )
                 .replace(

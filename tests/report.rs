@@ -372,6 +372,68 @@ fn bode_plot_two_panels() {
 }
 
 #[test]
+fn nichols_chart_with_region_and_points() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("nichols.svg");
+    let (mut ph, mut mag) = (Vec::new(), Vec::new());
+    for i in 0..600 {
+        let w = 10f64.powf(-1.0 + 3.0 * i as f64 / 599.0);
+        let (m, a) = loop_response(w);
+        mag.push(20.0 * m.log10());
+        ph.push(a.to_degrees());
+    }
+    let ring: Vec<(f64, f64)> = (0..72)
+        .map(|k| {
+            let t = f64::from(k) * 5f64.to_radians();
+            (-180.0 + 30.0 * t.cos(), 4.0 * t.sin())
+        })
+        .collect();
+    let plot = NicholsPlot {
+        title: "Nichols, IMC-s".into(),
+        curves: vec![NicholsCurve {
+            name: "L(jw)".into(),
+            phase_deg: ph,
+            mag_db: mag,
+            ..NicholsCurve::default()
+        }],
+        regions: vec![NicholsRegion {
+            name: "disk region".into(),
+            phase_deg: ring.iter().map(|r| r.0).collect(),
+            mag_db: ring.iter().map(|r| r.1).collect(),
+            color: 3,
+            filled: true,
+        }],
+        points: vec![NicholsPoint {
+            name: "measured GM".into(),
+            phase_deg: -180.0,
+            mag_db: -6.0,
+            color: 3,
+            cross: true,
+        }],
+        ..NicholsPlot::default()
+    };
+    nichols_plot(&p, &plot).unwrap();
+    let s = read_svg(&p);
+    for needle in [
+        "Nichols, IMC-s",
+        "L(jw)",
+        "disk region",
+        "measured GM",
+        "open-loop phase (deg)",
+        "open-loop gain (dB)",
+    ] {
+        assert!(s.contains(needle), "missing {needle:?}");
+    }
+    // A region with mismatched vertices is an error naming it; no curves too.
+    let mut bad = plot.clone();
+    bad.regions[0].mag_db.pop();
+    let e = nichols_plot(dir.path().join("bad.svg"), &bad).unwrap_err();
+    assert!(e.to_string().contains("disk region"), "{e}");
+    assert!(nichols_plot(dir.path().join("none.svg"), &NicholsPlot::default()).is_err());
+    assert!(!dir.path().join("bad.svg").exists());
+}
+
+#[test]
 fn nyquist_plot_with_unit_circle() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("nyquist.svg");

@@ -531,7 +531,11 @@ pub struct MarginSpec {
     pub enabled: bool,
     /// Search method.
     pub method: MarginMethod,
-    /// Duration of each probe flight (s).
+    /// Duration of each probe flight (s). The default, 10 s, gives the
+    /// detector about 9 cycles of the gain-margin mode (6-7 rad/s on the
+    /// paper's aircraft) after the doublet: with 6 s (5 cycles) the JSBSim
+    /// readings near the gain boundary scattered by +-0.1 1/s (up to
+    /// 0.12 dB of GM), with 10 s they agree with bisection.
     pub probe_duration_s: f64,
     /// Amplitude of the probe's reference (rad): small, to stay linear.
     pub probe_step_rad: f64,
@@ -591,7 +595,7 @@ impl Default for MarginSpec {
         Self {
             enabled: true,
             method: MarginMethod::Confirm,
-            probe_duration_s: 6.0,
+            probe_duration_s: 10.0,
             probe_step_rad: 0.05,
             probe_doublet_s: 0.5,
             detector_window_start_s: 0.5,

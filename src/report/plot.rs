@@ -2209,6 +2209,28 @@ mod tests {
     use super::*;
 
     #[test]
+    fn wrapped_phase_stays_in_its_turn_and_breaks_at_each_wrap() {
+        // A 63.2 ms dead time from 1 to 1000 rad/s: -3.6 to -3621 deg.
+        let w: Vec<f64> = (0..4000).map(|k| 1.0 + 999.0 * k as f64 / 3999.0).collect();
+        let ph: Vec<f64> = w.iter().map(|w| -(0.0632 * w).to_degrees()).collect();
+        let (x, y) = wrap_phase(&w, &ph, -360.0);
+        let finite: Vec<f64> = y.iter().copied().filter(|v| v.is_finite()).collect();
+        assert_eq!(finite.len(), w.len());
+        assert!(finite.iter().all(|&v| (-360.0..0.0).contains(&v)));
+        // Same value modulo 360 as the unwrapped phase.
+        let mut k = 0;
+        for (xi, yi) in x.iter().zip(&y) {
+            if xi.is_finite() {
+                let d = (yi - ph[k]) / 360.0;
+                assert!((d - d.round()).abs() < 1e-9);
+                k += 1;
+            }
+        }
+        // One break per whole turn crossed: -3.6 .. -3621 deg crosses -360 k for k = 1..10.
+        assert_eq!(y.iter().filter(|v| v.is_nan()).count(), 10);
+    }
+
+    #[test]
     fn clip_inside_and_outside() {
         let r = clip_segment((0.0, 0.0), (2.0, 2.0), (0.0, 1.0), (0.0, 1.0)).unwrap();
         assert_eq!(r, ((0.0, 0.0), (1.0, 1.0)));
