@@ -32,12 +32,19 @@ pub struct Boundary {
     pub omega_rad_s: f64,
 }
 
-/// The detector's rate at a probe, with a failed flight (no rate) as `+inf`.
+/// The detector's rate at a probe, with a failed flight (no rate) as
+/// `+inf`: the larger of the followed mode's rate and that of the mode
+/// dominating the window's end, so that its sign is
+/// [`ProbeReading::unstable`]'s. (On JSBSim near the gain margin the fit
+/// can split the critical oscillation; the followed part then read
+/// stable while the dominant one grew, and the confirmation, which took
+/// the followed rate alone, put the gain margin up to 0.27 dB outside the
+/// bisection's.)
 fn rate(r: &ProbeReading) -> f64 {
     if r.failure.is_some() {
         f64::INFINITY
     } else {
-        r.rate_per_s
+        r.rate_per_s.max(r.dominant_rate_per_s)
     }
 }
 
