@@ -45,6 +45,47 @@ pub enum AircraftError {
         /// The ways to give a folder.
         hint: String,
     },
+    /// JSBSim's aircraft catalogue cannot be found.
+    #[error("JSBSim's aircraft catalogue is not found ({tried}): {hint}")]
+    CatalogueMissing {
+        /// What was looked at.
+        tried: String,
+        /// How to get it ([`super::catalogue::CATALOGUE_HINT`]).
+        hint: &'static str,
+    },
+    /// No such JSBSim model.
+    #[error("no JSBSim model {name:?} in {dir}: {}", close_list(close))]
+    UnknownModel {
+        /// The name asked for.
+        name: String,
+        /// The aircraft folder searched.
+        dir: PathBuf,
+        /// The close names there, closest first.
+        close: Vec<String>,
+    },
+    /// The pitch command property is not in the model's property tree.
+    #[error("model {model} has no property {property} to command pitch with (JSBSim's standard \
+             is fcs/elevator-cmd-norm)")]
+    NoPitchCommand {
+        /// The model.
+        model: String,
+        /// The property named.
+        property: String,
+    },
+    /// The pitch rate does not respond to the pitch command.
+    #[error("the pitch rate of model {model} does not respond to {property}: a unit command \
+             changes q' by {qdot_per_unit:.3e} rad/s^2 at the trim point (below {threshold:.0e}; \
+             is it connected to the elevator?)")]
+    NoPitchResponse {
+        /// The model.
+        model: String,
+        /// The property.
+        property: String,
+        /// `d q' / d command` at the trim point, rad/s^2 per unit command.
+        qdot_per_unit: f64,
+        /// The least accepted, rad/s^2 per unit command.
+        threshold: f64,
+    },
     /// A trim speed outside the flight envelope.
     #[error("speed {speed_m_s} m/s is outside the flight envelope {min_m_s}..={max_m_s} m/s")]
     OutsideEnvelope {
@@ -110,6 +151,15 @@ pub enum AircraftError {
     Lti(#[from] crate::lti::LtiError),
 }
 
+/// The close names of an [`AircraftError::UnknownModel`], in words.
+fn close_list(close: &[String]) -> String {
+    if close.is_empty() {
+        "no model there has a close name".to_owned()
+    } else {
+        format!("did you mean {}?", close.join(", "))
+    }
+}
+
 impl AircraftError {
     /// Whether this is a fault of the environment (the aircraft files are
     /// missing, unreadable or do not load; a file cannot be written) rather
@@ -119,6 +169,7 @@ impl AircraftError {
     pub fn is_environment_fault(&self) -> bool {
         match self {
             AircraftError::Load { .. }
+            | AircraftError::CatalogueMissing { .. }
             | AircraftError::Read { .. }
             | AircraftError::Write { .. } => true,
             AircraftError::Fdm(e) => matches!(

@@ -1,13 +1,30 @@
-//! The elevon-command-to-pitch-rate transfer function of JSBSim's full
+//! The pitch-command-to-pitch-rate transfer function of JSBSim's full
 //! longitudinal linearisation, and its modal parts.
+//!
+//! # The input column
+//! `FGLinearization` perturbs `fcs/elevator-cmd-norm` (its `DeCmd`); for
+//! that property its `B` column is used. For any other pitch command
+//! property (a model whose FCS takes the pitch command elsewhere) the column
+//! is computed here the way `FGLinearization` computes its own: the state
+//! derivatives at the command `+-h, +-2h` with the FCS in trim mode, and
+//! the fourth-order difference `(8 (f(h) - f(-h)) - (f(2h) - f(-2h))) / 12h`
+//! (JSBSim's `FGStateSpace::numericalJacobian`). The derivatives are
+//! `Vt' = (u u' + v v' + w w')/Vt`, `alpha' = (u w' - w u')/(u^2 + w^2)` and
+//! `q'` from JSBSim's body accelerations; `theta'`, the propeller speeds' and
+//! the altitude's derivatives have no direct term in a control surface
+//! command and are zero in the column.
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use serde::Serialize;
 
 use super::AircraftError;
-use crate::fdm::Fdm;
+use crate::fdm::{props, Fdm, Handle};
 use crate::lti::{Polynomial, TransferFunction};
+
+/// Step of the command differences (JSBSim's `FGStateSpace::linearize`
+/// uses the same 1e-4 for its `B` column).
+const COMMAND_STEP: f64 = 1e-4;
 
 /// JSBSim's longitudinal states (FGLinearization names) kept for the pitch
 /// model; the propeller states and altitude are kept when present.
@@ -133,6 +150,72 @@ fn char_poly(a: &DMatrix<f64>) -> Result<(Polynomial, Vec<Complex64>), AircraftE
 /// [`AircraftError::MissingLinearizationSignal`] when `Q`, `Alpha`, ... or
 /// `DeCmd` is missing; wrapper and toolbox errors.
 pub fn linearize_pitch(fdm: &mut Fdm) -> Result<PitchModel, AircraftError> {
+    linearize_pitch_command(fdm, props::ELEVATOR_CMD_NORM)
+}
+
+/// The state derivatives one command step moves, for the input column of a
+/// property other than `DeCmd` (see the module docs).
+struct Derivatives {
+    vt: f64,
+    alpha: f64,
+    q: f64,
+}
+
+fn derivatives(fdm: &mut Fdm, uvw: &[Handle; 3]) -> Result<Derivatives, AircraftError> {
+    let a = fdm.accelerations()?;
+    let (u, v, w) = (fdm.get(&uvw[0])?, fdm.get(&uvw[1])?, fdm.get(&uvw[2])?);
+    let vt = (u * u + v * v + w * w).sqrt();
+    Ok(Derivatives {
+        vt: (u * a.udot_m_s2 + v * a.vdot_m_s2 + w * a.wdot_m_s2) / vt,
+        alpha: (u * a.wdot_m_s2 - w * a.udot_m_s2) / (u * u + w * w),
+        q: a.qdot_rad_s2,
+    })
+}
+
+/// `d(Vt', alpha', q')/d command` at the current state by JSBSim's
+/// fourth-order difference (module docs), SI per unit command; the command
+/// is restored and the state re-evaluated afterwards.
+///
+/// # Errors
+/// [`crate::fdm::FdmError::UnknownProperty`] (wrapped) when the property
+/// does not exist; wrapper errors.
+pub fn command_derivatives(fdm: &mut Fdm, command: &str) -> Result<[f64; 3], AircraftError> {
+    let cmd = fdm.handle(command)?;
+    let uvw = [
+        fdm.handle(props::U_FPS)?,
+        fdm.handle(props::V_FPS)?,
+        fdm.handle(props::W_FPS)?,
+    ];
+    let c0 = fdm.get(&cmd)?;
+    let at = |fdm: &mut Fdm, dc: f64| -> Result<Derivatives, AircraftError> {
+        fdm.set(&cmd, c0 + dc)?;
+        derivatives(fdm, &uvw)
+    };
+    let h = COMMAND_STEP;
+    let (p1, m1) = (at(fdm, h)?, at(fdm, -h)?);
+    let (p2, m2) = (at(fdm, 2.0 * h)?, at(fdm, -2.0 * h)?);
+    fdm.set(&cmd, c0)?;
+    fdm.accelerations()?;
+    let d = |f1: f64, fm1: f64, f2: f64, fm2: f64| (8.0 * (f1 - fm1) - (f2 - fm2)) / (12.0 * h);
+    Ok([
+        d(p1.vt, m1.vt, p2.vt, m2.vt),
+        d(p1.alpha, m1.alpha, p2.alpha, m2.alpha),
+        d(p1.q, m1.q, p2.q, m2.q),
+    ])
+}
+
+/// [`linearize_pitch`] for any pitch command property: `FGLinearization`'s
+/// `A`, and its `DeCmd` column for `fcs/elevator-cmd-norm` or the column of
+/// [`command_derivatives`] for another property (module docs).
+///
+/// # Errors
+/// As [`linearize_pitch`]; a property that does not exist.
+pub fn linearize_pitch_command(fdm: &mut Fdm, command: &str) -> Result<PitchModel, AircraftError> {
+    let own_column = if command == props::ELEVATOR_CMD_NORM {
+        None
+    } else {
+        Some(command_derivatives(fdm, command)?)
+    };
     let lin = fdm.linearize()?;
     let mut idx = Vec::new();
     for name in LONGITUDINAL {
@@ -149,15 +232,23 @@ pub fn linearize_pitch(fdm: &mut Fdm) -> Result<PitchModel, AircraftError> {
             idx.push(i);
         }
     }
-    let de = lin
-        .input_index("DeCmd")
-        .ok_or(AircraftError::MissingLinearizationSignal {
-            kind: "input",
-            name: "DeCmd",
-        })?;
     let n = idx.len();
     let a = DMatrix::from_fn(n, n, |i, j| lin.a[(idx[i], idx[j])]);
-    let b = DMatrix::from_fn(n, 1, |i, _| lin.b[(idx[i], de)]);
+    let b = match own_column {
+        None => {
+            let de = lin
+                .input_index("DeCmd")
+                .ok_or(AircraftError::MissingLinearizationSignal {
+                    kind: "input",
+                    name: "DeCmd",
+                })?;
+            DMatrix::from_fn(n, 1, |i, _| lin.b[(idx[i], de)])
+        }
+        // Vt, Alpha, Theta, Q are the first four kept states.
+        Some([vt, alpha, q]) => {
+            DMatrix::from_fn(n, 1, |i, _| [vt, alpha, 0.0, q].get(i).copied().unwrap_or(0.0))
+        }
+    };
     // Output q: the fourth kept state.
     let c = DMatrix::from_fn(1, n, |_, j| if j == 3 { 1.0 } else { 0.0 });
     let (den, mut poles) = char_poly(&a)?;

@@ -56,13 +56,16 @@
 //! - R. W. Beard and T. W. McLain, *Small Unmanned Aircraft*, Princeton,
 //!   2012, ch. 4 and app. E (small-UAV aerodynamic model, flying-wing data).
 
+pub mod catalogue;
 pub mod dispersion;
 mod error;
+pub mod existing;
 pub mod files;
 pub mod geometry;
 mod linear;
 pub mod matched;
 pub mod matching;
+pub mod rates;
 pub mod refine;
 pub mod store;
 mod trim;
@@ -76,7 +79,7 @@ use serde::Serialize;
 pub use dispersion::{load_dispersed, MassDispersion, MassProperties};
 pub use error::AircraftError;
 pub use files::files_sha256;
-pub use linear::{linearize_pitch, PitchModel};
+pub use linear::{command_derivatives, linearize_pitch, linearize_pitch_command, PitchModel};
 pub use trim::{
     trim, trim_with, TrimMethod, TrimOptions, TrimPoint, IC_ZERO_PROPERTIES,
     ZERO_COMMAND_PROPERTIES,

@@ -43,6 +43,9 @@
 //!   [`DiscreteTransferFunction`], [`DifferenceEquation`].
 //! - `compensated.rs` (crate-private): double-double Horner and sums, for
 //!   discrete frequency responses and DC gains near `z = 1`.
+//! - `fit.rs`: [`fit_frequency_response`] (a low-order model with a delay
+//!   fitted to a frequency response over a band, Levenberg-Marquardt on the
+//!   dB and degree errors, [`FitWeights`], [`FrequencyFit`]).
 //! - `modes.rs`: [`fit_modes`] (matrix pencil: the damped modes of sampled
 //!   signals, [`ModeFit`], [`Mode`]), [`fit_amplitudes`] (their complex
 //!   amplitudes for given poles).
@@ -91,6 +94,7 @@ mod delay;
 mod discrete;
 mod disk;
 mod error;
+mod fit;
 mod freq;
 mod margins;
 mod metrics;
@@ -108,6 +112,7 @@ pub use discrete::{c2d, DifferenceEquation, DiscreteTransferFunction, Method};
 pub type C2dMethod = Method;
 pub use disk::{disk_gain_phase, disk_margin, disk_perturbation, DiskMargin};
 pub use error::LtiError;
+pub use fit::{fit_frequency_response, FitWeights, FrequencyFit};
 pub use freq::{
     bode, freq_response_grid, logspace, nyquist, unwrap_phase_rad, BodeData, FreqResponse,
     FrequencyResponse, NyquistData,

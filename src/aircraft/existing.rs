@@ -1,0 +1,215 @@
+//! An existing JSBSim aircraft (a model of JSBSim's catalogue or a user's,
+//! [`super::catalogue`]) at a flight condition: loaded with its engines
+//! running, its pitch command checked, trimmed at a speed and altitude, and
+//! linearised from the pitch command to the pitch rate.
+//!
+//! ```text
+//! ExistingAircraft --load--> Fdm --trim (JSBSim's, else Newton)--> TrimPoint
+//!                                --pitch authority (q' per unit command, checked)
+//!                                --FGLinearization--> PitchModel (pitch command -> q)
+//! ```
+//!
+//! # Engines
+//! The executive starts with every engine running (the initial conditions
+//! say so, as a reset file's `<running>-1</running>` does), so that each
+//! `RunIC` of the trims starts them again: JSBSim's `InitRunning` for
+//! piston (magnetos on, mixture full), turbine and electric engines. The
+//! trim then finds the throttle of level flight ([`super::trim`]).
+//!
+//! # The pitch command
+//! The property must exist (JSBSim's `HasNode`), and the pitch rate must
+//! respond to it: at the trim point, `d q'/d command` (the FCS in trim mode,
+//! so actuators pass their input) must be at least
+//! [`MIN_PITCH_AUTHORITY_RAD_S2`] per unit command in magnitude. The
+//! trim carries the pitch trim on `fcs/pitch-trim-cmd-norm` (as JSBSim's
+//! own trim does) with the command at 0, so the command is the
+//! perturbation about trim.
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use serde::Serialize;
+
+use super::catalogue::ModelLocation;
+use super::linear::{command_derivatives, linearize_pitch_command};
+use super::trim::{trim_with, TrimOptions, TrimPoint};
+use super::{AircraftError, PitchModel};
+use crate::fdm::{props, Fdm};
+
+/// Least `|d q'/d command|` accepted, rad/s^2 per unit command: ten times
+/// JSBSim's trim tolerance on `q'` (1e-4 rad/s^2), so a full unit of
+/// command that moves `q'` less than that has no pitch authority.
+pub const MIN_PITCH_AUTHORITY_RAD_S2: f64 = 1e-3;
+
+/// An existing JSBSim aircraft and the property its pitch is commanded by.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ExistingAircraft {
+    /// Where the model is.
+    pub location: ModelLocation,
+    /// The pitch command property (normalised, JSBSim's convention: positive
+    /// is trailing edge down).
+    pub pitch_command: String,
+}
+
+/// An existing aircraft trimmed and linearised at one flight condition.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OperatingPoint {
+    /// The model's name.
+    pub model: String,
+    /// The pitch command property.
+    pub pitch_command: String,
+    /// Altitude above sea level, m.
+    pub altitude_m: f64,
+    /// The trim (method, residuals).
+    pub trim: TrimPoint,
+    /// `d q'/d command` at the trim point, rad/s^2 per unit command.
+    pub qdot_per_command: f64,
+    /// The pitch-command-to-q model of the full longitudinal linearisation.
+    pub pitch: PitchModel,
+    /// Wall time of the load, trim and linearisation, s.
+    pub elapsed_s: f64,
+}
+
+/// Distinguishes the temporary initial-condition files of one process.
+static IC_COUNTER: AtomicU64 = AtomicU64::new(0);
+
+/// The initial conditions every load starts from: all engines running.
+/// Speed and altitude are placeholders that the trim overwrites.
+const RUNNING_IC: &str = "<?xml version=\"1.0\"?>\n\
+<!-- imcpitch: start every engine (the trim sets the flight condition) -->\n\
+<initialize name=\"imcpitch-running\">\n\
+  <vt unit=\"FT/SEC\">100</vt>\n\
+  <altitudeMSL unit=\"FT\">3000</altitudeMSL>\n\
+  <running>-1</running>\n\
+</initialize>\n";
+
+impl ExistingAircraft {
+    /// The model's name.
+    pub fn model(&self) -> &str {
+        &self.location.model
+    }
+
+    /// A fresh executive with the model loaded, every engine running at the
+    /// next `RunIC` (module docs) and the integration rate set.
+    ///
+    /// # Errors
+    /// [`AircraftError::Load`] naming the model and folder;
+    /// [`AircraftError::Write`] when the temporary initial-condition file
+    /// cannot be written; [`AircraftError::Invalid`] for a bad rate;
+    /// [`AircraftError::NoPitchCommand`] when the pitch command property
+    /// does not exist.
+    pub fn load(&self, rate_hz: f64) -> Result<Fdm, AircraftError> {
+        if !(rate_hz.is_finite() && rate_hz > 0.0) {
+            return Err(AircraftError::Invalid(format!(
+                "integration rate {rate_hz} Hz must be finite and positive"
+            )));
+        }
+        let paths = &self.location.paths;
+        let wrap = |source| AircraftError::Load {
+            model: self.model().to_owned(),
+            dir: paths.root.join(&paths.aircraft),
+            source,
+        };
+        let mut fdm = Fdm::with_paths(paths).map_err(wrap)?;
+        fdm.load_model(self.model()).map_err(wrap)?;
+        let ic = std::env::temp_dir().join(format!(
+            "imcpitch-running-{}-{}.xml",
+            std::process::id(),
+            IC_COUNTER.fetch_add(1, Ordering::Relaxed)
+        ));
+        std::fs::write(&ic, RUNNING_IC).map_err(|e| AircraftError::Write {
+            path: ic.clone(),
+            message: e.to_string(),
+        })?;
+        let loaded = fdm.load_ic(&ic);
+        let _ = std::fs::remove_file(&ic);
+        loaded.map_err(wrap)?;
+        fdm.set_dt(1.0 / rate_hz).map_err(wrap)?;
+        if !fdm.has_property(&self.pitch_command) {
+            return Err(AircraftError::NoPitchCommand {
+                model: self.model().to_owned(),
+                property: self.pitch_command.clone(),
+            });
+        }
+        Ok(fdm)
+    }
+
+    /// Trims wings-level flight at `speed_m_s` and `altitude_m`
+    /// ([`super::trim_with`]: JSBSim's trim, polished or replaced by the
+    /// Newton trim), speeds accepted in `envelope_m_s`.
+    ///
+    /// # Errors
+    /// As [`super::trim_with`] ([`AircraftError::TrimFailed`] names the
+    /// model and speed); a bad altitude.
+    pub fn trim(
+        &self,
+        fdm: &mut Fdm,
+        speed_m_s: f64,
+        altitude_m: f64,
+        envelope_m_s: (f64, f64),
+    ) -> Result<TrimPoint, AircraftError> {
+        if !altitude_m.is_finite() {
+            return Err(AircraftError::Invalid(format!(
+                "altitude {altitude_m} m is not finite"
+            )));
+        }
+        fdm.set_by_name(props::IC_H_SL_FT, altitude_m)?;
+        let opts = TrimOptions {
+            envelope_m_s,
+            ..TrimOptions::default()
+        };
+        trim_with(fdm, speed_m_s, 0.0, &opts)
+    }
+
+    /// `d q'/d command` at the current (trimmed) state, rad/s^2 per unit
+    /// command (module docs).
+    ///
+    /// # Errors
+    /// [`AircraftError::NoPitchResponse`] below
+    /// [`MIN_PITCH_AUTHORITY_RAD_S2`]; wrapper errors.
+    pub fn pitch_authority(&self, fdm: &mut Fdm) -> Result<f64, AircraftError> {
+        let [_, _, qdot] = command_derivatives(fdm, &self.pitch_command)?;
+        if !(qdot.abs() >= MIN_PITCH_AUTHORITY_RAD_S2) {
+            return Err(AircraftError::NoPitchResponse {
+                model: self.model().to_owned(),
+                property: self.pitch_command.clone(),
+                qdot_per_unit: qdot,
+                threshold: MIN_PITCH_AUTHORITY_RAD_S2,
+            });
+        }
+        Ok(qdot)
+    }
+
+    /// Loads, trims at `speed_m_s` and `altitude_m`, checks the pitch
+    /// authority and linearises from the pitch command to q.
+    ///
+    /// # Errors
+    /// As [`Self::load`], [`Self::trim`], [`Self::pitch_authority`] and
+    /// [`super::linearize_pitch`].
+    pub fn operating_point(
+        &self,
+        speed_m_s: f64,
+        altitude_m: f64,
+        envelope_m_s: (f64, f64),
+    ) -> Result<OperatingPoint, AircraftError> {
+        let started = std::time::Instant::now();
+        let mut fdm = self.load(super::DEFAULT_RATE_HZ)?;
+        let trim = self.trim(&mut fdm, speed_m_s, altitude_m, envelope_m_s)?;
+        let qdot_per_command = self.pitch_authority(&mut fdm)?;
+        let pitch = linearize_pitch_command(&mut fdm, &self.pitch_command)?;
+        Ok(OperatingPoint {
+            model: self.model().to_owned(),
+            pitch_command: self.pitch_command.clone(),
+            altitude_m,
+            trim,
+            qdot_per_command,
+            pitch,
+            elapsed_s: started.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// The model file (for messages).
+    pub fn model_file(&self) -> PathBuf {
+        self.location.model_file()
+    }
+}
