@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 
 mod campaign;
 mod compare;
+mod derive_model;
 mod design;
 mod fly;
 mod linear;
@@ -40,6 +41,8 @@ enum Command {
     Linearize(linearize::Args),
     /// Derive the aircraft's coefficients from Q_d and write the match report.
     MatchAircraft(match_aircraft::Args),
+    /// Derive a vehicle's design model from its existing JSBSim aircraft.
+    DeriveModel(derive_model::Args),
     /// Fly one scheme on the linear or the JSBSim plant.
     Fly(fly::Args),
     /// Every scheme on the linear model and on JSBSim, side by side.
@@ -59,6 +62,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Trim(a) => trim::run(a),
         Command::Linearize(a) => linearize::run(a),
         Command::MatchAircraft(a) => match_aircraft::run(a),
+        Command::DeriveModel(a) => derive_model::run(a),
         Command::Fly(a) => fly::run(a),
         Command::Compare(a) => compare::run(a),
         Command::Campaign(a) => campaign::run(a),

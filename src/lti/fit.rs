@@ -157,10 +157,16 @@ pub fn fit_frequency_response(
             let mut pm = p.clone();
             pp[k] += h;
             pm[k] -= h;
+            // One-sided at the delay's bound (a negative delay is no model).
+            let delay_at_bound = fit_delay && k == np - 1 && pm[k] < 0.0;
+            if delay_at_bound {
+                pm[k] = p[k];
+            }
             let rp = residuals(&build(&pp)?);
             let rm = residuals(&build(&pm)?);
+            let dp = pp[k] - pm[k];
             for i in 0..m {
-                jac[(i, k)] = (rp[i] - rm[i]) / (2.0 * h);
+                jac[(i, k)] = (rp[i] - rm[i]) / dp;
             }
         }
         let rv = DVector::from_vec(r.clone());

@@ -72,4 +72,16 @@ pub enum VehicleError {
         #[source]
         source: Box<crate::aircraft::AircraftError>,
     },
+    /// From the existing JSBSim aircraft of `[aircraft]` (catalogue, load,
+    /// pitch command, trim, linearisation).
+    #[error("vehicle {origin}: [aircraft] {model}: {source}")]
+    Existing {
+        /// The vehicle file.
+        origin: String,
+        /// The JSBSim model's name.
+        model: String,
+        /// The aircraft error.
+        #[source]
+        source: Box<crate::aircraft::AircraftError>,
+    },
 }

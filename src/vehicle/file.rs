@@ -14,9 +14,18 @@
 //! altitude_m = 150.0           # optional
 //! [airframe]                   # optional, every field optional
 //! [design]                     # optional, every field optional
+//! [aircraft]                   # optional: an existing JSBSim model
+//! jsbsim = "c172x"             # a model of JSBSim's catalogue, or:
+//! # root = "DIR"               #   a folder holding aircraft/NAME/NAME.xml
+//! # model = "NAME"             #   (relative to the vehicle file's folder)
+//! pitch_command = "fcs/elevator-cmd-norm"   # optional (this default)
+//! command_sign = -1            # optional: flown command = sign * autopilot output
+//! integration_hz = 500.0       # optional: JSBSim's rate (derive-model's rule)
+//! autopilot_hz = 50.0          # optional: the autopilot's rate
 //! ```
-//! Room is left for an `[aircraft]` table (an existing JSBSim model) beside
-//! `[model]`: it is not read yet, and refused as an unknown field.
+//! `[model]` may be left out when `[aircraft]` is given: `imcpitch
+//! derive-model` derives it ([`super::derive`]). `[airframe]` (a matched
+//! flying wing) and `[aircraft]` exclude each other.
 
 use serde::{Deserialize, Serialize};
 
@@ -25,8 +34,9 @@ use serde::{Deserialize, Serialize};
 #[serde(deny_unknown_fields)]
 pub(crate) struct VehicleFile {
     pub name: String,
-    pub model: ModelTable,
+    pub model: Option<ModelTable>,
     pub flight: FlightTable,
+    pub aircraft: Option<AircraftTable>,
     #[serde(default)]
     pub airframe: AirframeSpec,
     #[serde(default)]
@@ -41,6 +51,19 @@ pub(crate) struct ModelTable {
     pub den: Vec<f64>,
     pub delay_s: f64,
     pub band_rad_s: Option<[f64; 2]>,
+}
+
+/// `[aircraft]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct AircraftTable {
+    pub jsbsim: Option<String>,
+    pub root: Option<std::path::PathBuf>,
+    pub model: Option<String>,
+    pub pitch_command: Option<String>,
+    pub command_sign: Option<f64>,
+    pub integration_hz: Option<f64>,
+    pub autopilot_hz: Option<f64>,
 }
 
 /// `[flight]`.

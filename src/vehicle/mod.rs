@@ -28,7 +28,9 @@
 //! - \[Paper\] A. Zolotas, *Machines* 11(4), 498, 2023, eq. (1), secs 3-5.
 
 mod aircraft;
+pub mod derive;
 mod error;
+pub mod existing;
 pub mod file;
 pub mod model;
 
@@ -38,6 +40,7 @@ use serde::Serialize;
 
 pub use aircraft::{matched_aircraft, matched_aircraft_in, AircraftDir, AircraftOrigin};
 pub use error::VehicleError;
+pub use existing::{AircraftSource, AircraftSpec};
 pub use file::{AirframeSpec, DesignOverrides};
 pub use model::PitchRateModel;
 
@@ -64,11 +67,133 @@ pub struct FlightCondition {
     pub altitude_m: f64,
 }
 
+/// A vehicle file read and validated, its `[model]` optional (a vehicle
+/// with `[aircraft]` may leave it to [`derive`]); [`Vehicle::from_spec`]
+/// makes it a [`Vehicle`] when it has one.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VehicleSpec {
+    /// The vehicle's name (letters, digits, `-`, `_`).
+    pub name: String,
+    /// `[model]`, when given.
+    pub model: Option<PitchRateModel>,
+    /// `[aircraft]`, when given.
+    pub aircraft: Option<AircraftSpec>,
+    /// `[flight]`.
+    pub flight: FlightCondition,
+    /// `[airframe]` as given.
+    pub airframe: AirframeSpec,
+    /// `[design]` as given.
+    pub design: DesignOverrides,
+    /// The file it was read from.
+    #[serde(skip)]
+    pub origin: String,
+}
+
+impl VehicleSpec {
+    /// Reads and validates a vehicle file (a relative `[aircraft] root` is
+    /// taken from the file's folder).
+    ///
+    /// # Errors
+    /// [`VehicleError::Read`] naming the file; as [`VehicleSpec::from_toml`].
+    pub fn from_file(path: &Path) -> Result<Self, VehicleError> {
+        let text = std::fs::read_to_string(path).map_err(|source| VehicleError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml(&text, &path.display().to_string(), path.parent())
+    }
+
+    /// Parses and validates the tables of a vehicle file; `origin` names it
+    /// in messages, `base_dir` resolves a relative `[aircraft] root`.
+    ///
+    /// # Errors
+    /// [`VehicleError::Parse`] for TOML syntax and unknown, missing or
+    /// mistyped fields; [`VehicleError::Field`] naming the field for a bad
+    /// value (a vehicle with neither `[model]` nor `[aircraft]`, or with
+    /// both `[airframe]` and `[aircraft]`); [`VehicleError::Refused`] for a
+    /// model the design cannot serve (see [`model`]).
+    pub fn from_toml(
+        text: &str,
+        origin: &str,
+        base_dir: Option<&Path>,
+    ) -> Result<Self, VehicleError> {
+        let f: file::VehicleFile = toml::from_str(text).map_err(|e| VehicleError::Parse {
+            origin: origin.to_owned(),
+            message: e.to_string(),
+        })?;
+        let bad = |field: &str, reason: String| VehicleError::Field {
+            origin: origin.to_owned(),
+            field: field.to_owned(),
+            reason,
+        };
+        if f.name.is_empty()
+            || !f
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+        {
+            return Err(bad(
+                "name",
+                format!(
+                    "{:?} must be non-empty ASCII letters, digits, '-' or '_' (it names folders)",
+                    f.name
+                ),
+            ));
+        }
+        let model = match &f.model {
+            None => None,
+            Some(m) => Some(
+                model::build(&m.num, &m.den, m.delay_s, m.band_rad_s).map_err(|fault| {
+                    match fault.field {
+                        Some(field) => bad(&field, fault.reason),
+                        None => VehicleError::Refused {
+                            origin: origin.to_owned(),
+                            reason: fault.reason,
+                        },
+                    }
+                })?,
+            ),
+        };
+        let aircraft = match &f.aircraft {
+            None => None,
+            Some(t) => Some(existing::check_aircraft(t, base_dir, &bad)?),
+        };
+        if model.is_none() && aircraft.is_none() {
+            return Err(bad(
+                "model",
+                "a vehicle needs [model] (its pitch-rate model), [aircraft] (an existing JSBSim \
+                 model to derive it from), or both"
+                    .into(),
+            ));
+        }
+        if aircraft.is_some() && f.airframe != AirframeSpec::default() {
+            return Err(bad(
+                "airframe",
+                "[airframe] describes the matched flying wing built from [model]; a vehicle with \
+                 [aircraft] flies that aircraft instead: give one of the two"
+                    .into(),
+            ));
+        }
+        let flight = check_flight(&f.flight, &bad)?;
+        check_airframe(&f.airframe, &bad)?;
+        Ok(Self {
+            name: f.name,
+            model,
+            aircraft,
+            flight,
+            airframe: f.airframe,
+            design: f.design,
+            origin: origin.to_owned(),
+        })
+    }
+}
+
 /// A validated vehicle.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Vehicle {
     name: String,
     model: PitchRateModel,
+    aircraft: Option<AircraftSpec>,
     flight: FlightCondition,
     airframe: AirframeSpec,
     design: DesignOverrides,
@@ -95,11 +220,7 @@ impl Vehicle {
     /// # Errors
     /// [`VehicleError::Read`] naming the file; as [`Vehicle::from_toml`].
     pub fn from_file(path: &Path) -> Result<Self, VehicleError> {
-        let text = std::fs::read_to_string(path).map_err(|source| VehicleError::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::from_toml(&text, &path.display().to_string())
+        Self::from_spec(VehicleSpec::from_file(path)?)
     }
 
     /// Parses and validates a vehicle from TOML text; `origin` names it in
@@ -111,44 +232,34 @@ impl Vehicle {
     /// value; [`VehicleError::Refused`] for a model the design cannot serve
     /// (see [`model`] for the list).
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, VehicleError> {
-        let f: file::VehicleFile = toml::from_str(text).map_err(|e| VehicleError::Parse {
-            origin: origin.to_owned(),
-            message: e.to_string(),
-        })?;
+        Self::from_spec(VehicleSpec::from_toml(text, origin, None)?)
+    }
+
+    /// The vehicle of a validated file: its `[model]` and the tuning the
+    /// rules give it with `[design]` put in.
+    ///
+    /// # Errors
+    /// [`VehicleError::Field`] for `model` when the file gives `[aircraft]`
+    /// only (derive the model first, `imcpitch derive-model`);
+    /// [`VehicleError::Refused`] when the rules cannot tune the model and
+    /// `[design]` does not give every value; a bad `[design]` value.
+    pub fn from_spec(spec: VehicleSpec) -> Result<Self, VehicleError> {
+        let origin = spec.origin.clone();
+        let origin = origin.as_str();
         let bad = |field: &str, reason: String| VehicleError::Field {
             origin: origin.to_owned(),
             field: field.to_owned(),
             reason,
         };
-        if f.name.is_empty()
-            || !f
-                .name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
-        {
+        let Some(model) = spec.model.clone() else {
             return Err(bad(
-                "name",
-                format!(
-                    "{:?} must be non-empty ASCII letters, digits, '-' or '_' (it names folders)",
-                    f.name
-                ),
+                "model",
+                "this vehicle gives [aircraft] but no [model]: derive the model with `imcpitch \
+                 derive-model --vehicle FILE --out NEW_FILE` and use the file it writes"
+                    .into(),
             ));
-        }
-        let model = model::build(
-            &f.model.num,
-            &f.model.den,
-            f.model.delay_s,
-            f.model.band_rad_s,
-        )
-        .map_err(|fault| match fault.field {
-            Some(field) => bad(&field, fault.reason),
-            None => VehicleError::Refused {
-                origin: origin.to_owned(),
-                reason: fault.reason,
-            },
-        })?;
-        let flight = check_flight(&f.flight, &bad)?;
-        check_airframe(&f.airframe, &bad)?;
+        };
+        let f = spec;
         let tuning = match tuning_from_model(model.transfer_function()) {
             Ok(t) => Some(t),
             Err(_) if f.design.is_complete() => None,
@@ -184,9 +295,10 @@ impl Vehicle {
             ));
         }
         Ok(Self {
-            name: f.name,
+            name: f.name.clone(),
             model,
-            flight,
+            aircraft: f.aircraft.clone(),
+            flight: f.flight,
             airframe: f.airframe,
             design: f.design,
             tuning,
@@ -206,6 +318,11 @@ impl Vehicle {
     /// The identified pitch-rate model.
     pub fn model(&self) -> &PitchRateModel {
         &self.model
+    }
+    /// `[aircraft]`: the existing JSBSim aircraft the vehicle flies, with
+    /// its pitch command, command sign and rates (`None`: the matched wing).
+    pub fn aircraft(&self) -> Option<&AircraftSpec> {
+        self.aircraft.as_ref()
     }
     /// `[flight]`.
     pub fn flight(&self) -> &FlightCondition {

@@ -1,0 +1,127 @@
+//! `imcpitch derive-model`: trims and linearises a vehicle's existing JSBSim
+//! aircraft (`[aircraft]`) at its speed and altitude, derives the design
+//! model ([`imcpitch::vehicle::derive`]), prints the trim, the model, the
+//! fit error and the rates, and writes the vehicle file with the derived
+//! `[model]` (`--out`). Any error exits 2 and writes nothing.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+
+use imcpitch::report::write_atomic;
+use imcpitch::vehicle::derive::{derive, derived_vehicle_toml, ModelMismatch};
+use imcpitch::vehicle::VehicleSpec;
+
+/// Arguments of `imcpitch derive-model`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Vehicle file with an `[aircraft]` table.
+    #[arg(long)]
+    vehicle: PathBuf,
+    /// Where to write the vehicle file with the derived `[model]`.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+fn print_mismatch(title: &str, m: &ModelMismatch) {
+    let b = &m.band;
+    println!(
+        "{title:<16} worst {:.3} dB (at {:.3} rad/s), {:.3} deg (at {:.3} rad/s) over {:.3}..{:.3} rad/s",
+        b.worst_db,
+        b.worst_db_at_rad_s,
+        b.worst_deg,
+        b.worst_deg_at_rad_s,
+        b.band_rad_s.0,
+        b.band_rad_s.1
+    );
+    let fmt = |v: &[[f64; 2]]| {
+        v.iter()
+            .map(|[re, im]| {
+                if *im == 0.0 {
+                    format!("{re:.4}")
+                } else {
+                    format!("{re:.4}{im:+.4}j")
+                }
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    println!("{:<16} poles {}", "", fmt(&m.model_poles));
+    println!("{:<16} zeros {}", "", fmt(&m.model_zeros));
+    let p = m.aircraft_short_period_pole;
+    println!(
+        "{:<16} aircraft short period {:.4}{:+.4}j, zero {:.4} rad/s",
+        "", p[0], p[1], m.aircraft_zero_rad_s
+    );
+}
+
+/// Runs `imcpitch derive-model`.
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let spec = VehicleSpec::from_file(&args.vehicle)?;
+    let d = derive(&spec)?;
+    let op = &d.operating_point;
+    let t = &op.trim;
+    println!("vehicle          {} ({})", spec.name, args.vehicle.display());
+    println!(
+        "aircraft         {} ({}), pitch command {}",
+        op.model,
+        spec.aircraft
+            .as_ref()
+            .map_or(String::new(), |a| format!("{:?}", a.source)),
+        op.pitch_command
+    );
+    println!(
+        "trim             {:.3} m/s at {:.1} m: {:?} ({} Newton iterations), largest residual {:.2e}",
+        t.speed_m_s, op.altitude_m, t.method, t.iterations, t.max_residual
+    );
+    println!(
+        "                 alpha {:.4} deg, theta {:.4} deg, pitch trim {:+.5}, throttle {:.5}",
+        t.alpha_rad.to_degrees(),
+        t.theta_rad.to_degrees(),
+        t.elevon_norm,
+        t.throttle_norm
+    );
+    let pm = &op.pitch;
+    println!(
+        "linearisation    short period {:.4} rad/s (damping {:.4}), phugoid {:.4} rad/s (damping {:.4}), q'/command {:.4} rad/s^2",
+        pm.omega_sp_rad_s, pm.zeta_sp, pm.omega_ph_rad_s, pm.zeta_ph, op.qdot_per_command
+    );
+    let m = &d.derived.model;
+    println!(
+        "derived model    num {:?}, den {:?}, delay {:.5} s",
+        m.num_descending(),
+        m.den_descending(),
+        m.delay_s()
+    );
+    println!(
+        "command sign     {:+} ({})",
+        d.derived.command_sign,
+        if d.derived.command_sign < 0.0 {
+            "the aircraft's q falls for a positive command: the model is the negated \
+             linearisation and the flown command is -u"
+        } else {
+            "a positive command raises q: the flown command is u"
+        }
+    );
+    print_mismatch("fit error", &d.derived.fit);
+    let r = &d.derived.rates;
+    println!(
+        "rates            JSBSim {} Hz ({:.3} deg lost per cycle of {:.2} rad/s), autopilot {} Hz (w T/2 = {:.3} deg at {:.2} rad/s)",
+        r.integration_hz,
+        r.integration_phase_per_cycle_deg,
+        r.aircraft_pole_rad_s,
+        r.autopilot_hz,
+        r.hold_phase_deg,
+        r.design_pole_rad_s
+    );
+    if let Some(g) = &d.given_model {
+        print_mismatch("[model] vs JSBSim", g);
+    }
+    if let Some(out) = &args.out {
+        write_atomic(out, derived_vehicle_toml(&spec, &d).as_bytes())
+            .with_context(|| format!("cannot write the derived vehicle {}", out.display()))?;
+        println!("wrote            {}", out.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}

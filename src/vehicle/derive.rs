@@ -1,0 +1,399 @@
+//! The design model of a vehicle with `[aircraft]`: the existing JSBSim
+//! aircraft trimmed and linearised at the vehicle's speed and altitude
+//! ([`crate::aircraft::existing`]), reduced to the `[model]` form (num/den
+//! descending plus `delay_s`) over a band around its short period, with the
+//! fit error, the command sign and the two sample rates.
+//!
+//! # Rule
+//! ```text
+//! H(s)   = q / pitch_command of the full longitudinal linearisation (phugoid, propeller states)
+//! sign   = sign of the short period's DC gain;  the design model fits  sign * H  (a positive gain)
+//! band   = [max(0.1 w_sp, 3 w_ph), 2 w_sp]        the paper's 2-40 rad/s about its 20.4 rad/s
+//!                                                 short period, kept a factor 3 above the phugoid
+//! G(s)   = (b1 s + b0) e^{-tau s} / (s^2 + a1 s + a0)      the paper's eq. (1) structure
+//! fit    = Levenberg-Marquardt on the dB and degree errors at 40 log-spaced frequencies of the
+//!          band, 1 dB weighed as 5 deg (the matched wing's tolerance), from the short period's
+//!          modal part (crate::lti::fit_frequency_response)
+//! error  = worst |dB| and |deg| of G / (sign H) at 100 log-spaced frequencies of the band
+//! rates  = crate::aircraft::rates::sample_rates(poles of G, poles of H)
+//! ```
+//! The delay of the derived model stands for the aircraft's own lags the
+//! second-order structure cannot hold (higher modes, the FCS): the
+//! aircraft has them, so a flight of the derived vehicle adds no delay to
+//! the command path. The sign is recorded in `[aircraft] command_sign`
+//! (see [`super::existing`]): the flown command is `sign * u`.
+
+use num_complex::Complex64;
+use serde::Serialize;
+
+use super::existing::{AircraftSource, AircraftSpec};
+use super::{model, PitchRateModel, VehicleError, VehicleSpec};
+use crate::aircraft::existing::{ExistingAircraft, OperatingPoint};
+use crate::aircraft::matched::MATCH_TOLERANCE;
+use crate::aircraft::rates::{sample_rates, SampleRates};
+use crate::aircraft::refine::{band_errors_in, BandError};
+use crate::aircraft::AircraftError;
+use crate::lti::{fit_frequency_response, logspace, FitWeights, TransferFunction};
+
+/// Frequencies the fit uses.
+pub const FIT_POINTS: usize = 40;
+/// Frequencies the fit error is evaluated at.
+pub const ERROR_POINTS: usize = 100;
+/// The band's edges relative to the short period's frequency.
+pub const BAND_OF_SHORT_PERIOD: (f64, f64) = (0.1, 2.0);
+/// The band's lower edge stays this factor above the phugoid.
+pub const PHUGOID_CLEARANCE: f64 = 3.0;
+
+/// The worst errors of a model against the aircraft over a band.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BandMismatch {
+    /// The band, rad/s.
+    pub band_rad_s: (f64, f64),
+    /// Largest |magnitude error|, dB.
+    pub worst_db: f64,
+    /// Frequency of the largest magnitude error, rad/s.
+    pub worst_db_at_rad_s: f64,
+    /// Largest |phase error|, deg.
+    pub worst_deg: f64,
+    /// Frequency of the largest phase error, rad/s.
+    pub worst_deg_at_rad_s: f64,
+    /// The errors at each frequency (model / aircraft).
+    pub points: Vec<BandError>,
+}
+
+impl BandMismatch {
+    /// The worst errors of `model` (with its delay) against `aircraft` at
+    /// [`ERROR_POINTS`] log-spaced frequencies of `band_rad_s`.
+    ///
+    /// # Errors
+    /// A bad band.
+    pub fn of(
+        model: &TransferFunction,
+        aircraft: &TransferFunction,
+        band_rad_s: (f64, f64),
+    ) -> Result<Self, AircraftError> {
+        let points = band_errors_in(model, None, aircraft, band_rad_s, ERROR_POINTS)?;
+        let worst = |f: fn(&BandError) -> f64| {
+            points
+                .iter()
+                .map(|b| (f(b).abs(), b.omega_rad_s))
+                .fold((0.0_f64, f64::NAN), |m, x| if x.0 > m.0 { x } else { m })
+        };
+        let (worst_db, worst_db_at_rad_s) = worst(|b| b.mag_err_db);
+        let (worst_deg, worst_deg_at_rad_s) = worst(|b| b.phase_err_deg);
+        Ok(Self {
+            band_rad_s,
+            worst_db,
+            worst_db_at_rad_s,
+            worst_deg,
+            worst_deg_at_rad_s,
+            points,
+        })
+    }
+}
+
+/// A model beside the aircraft's linearisation: the mismatch table (the
+/// matched wing's: worst dB/deg over the band, poles, zero).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModelMismatch {
+    /// The errors over the band.
+    pub band: BandMismatch,
+    /// The model's poles, `[re, im]` rad/s.
+    pub model_poles: Vec<[f64; 2]>,
+    /// The model's zeros, `[re, im]` rad/s.
+    pub model_zeros: Vec<[f64; 2]>,
+    /// The aircraft's short-period pole (upper half-plane), `[re, im]`.
+    pub aircraft_short_period_pole: [f64; 2],
+    /// The aircraft's effective short-period zero, rad/s (sign-normalised:
+    /// positive is right half-plane).
+    pub aircraft_zero_rad_s: f64,
+}
+
+/// The derived design model.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DerivedModel {
+    /// The model in the vehicle file's form (validated by [`model`]'s
+    /// checks), its band the fit band.
+    pub model: PitchRateModel,
+    /// +1, or -1 when the aircraft's gain was negated (module docs).
+    pub command_sign: f64,
+    /// The fit error and the model's poles and zeros.
+    pub fit: ModelMismatch,
+    /// The cost of the fit at its start and end (weighted squares).
+    pub fit_cost: (f64, f64),
+    /// The two rates.
+    pub rates: SampleRates,
+}
+
+/// The aircraft at the vehicle's condition and the model derived from it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Derivation {
+    /// The trim and linearisation.
+    pub operating_point: OperatingPoint,
+    /// The derived model.
+    pub derived: DerivedModel,
+    /// `[model]` beside `[aircraft]`, when the vehicle gives one.
+    pub given_model: Option<ModelMismatch>,
+}
+
+fn pairs(z: &[Complex64]) -> Vec<[f64; 2]> {
+    z.iter().map(|p| [p.re, p.im]).collect()
+}
+
+/// The band of the rule (module docs) for a pitch model.
+///
+/// # Errors
+/// [`AircraftError::Invalid`] when the phugoid leaves less than an octave.
+pub fn fit_band_rad_s(w_sp_rad_s: f64, w_ph_rad_s: f64) -> Result<(f64, f64), AircraftError> {
+    let hi = BAND_OF_SHORT_PERIOD.1 * w_sp_rad_s;
+    let mut lo = BAND_OF_SHORT_PERIOD.0 * w_sp_rad_s;
+    if w_ph_rad_s.is_finite() {
+        lo = lo.max(PHUGOID_CLEARANCE * w_ph_rad_s);
+    }
+    if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi >= 2.0 * lo) {
+        return Err(AircraftError::Invalid(format!(
+            "no band for the fit: short period {w_sp_rad_s:.3} rad/s, phugoid {w_ph_rad_s:.3} \
+             rad/s leave {lo:.3}..{hi:.3} rad/s (less than an octave)"
+        )));
+    }
+    Ok((lo, hi))
+}
+
+fn mismatch(
+    model: &TransferFunction,
+    op: &OperatingPoint,
+    sign: f64,
+    band_rad_s: (f64, f64),
+) -> Result<ModelMismatch, AircraftError> {
+    let aircraft = op.pitch.full.scale(sign);
+    let p = op.pitch.short_period_poles[0];
+    Ok(ModelMismatch {
+        band: BandMismatch::of(model, &aircraft, band_rad_s)?,
+        model_poles: pairs(&model.poles()?),
+        model_zeros: pairs(&model.zeros()?),
+        aircraft_short_period_pole: [p.re, p.im],
+        aircraft_zero_rad_s: op.pitch.zero_rad_s,
+    })
+}
+
+/// Reduces an operating point's pitch model to the design model (module
+/// docs).
+///
+/// # Errors
+/// [`AircraftError::Invalid`] when no band fits or the derived model fails
+/// the vehicle's checks (with the reason); toolbox errors.
+pub fn reduce(op: &OperatingPoint) -> Result<DerivedModel, AircraftError> {
+    let pm = &op.pitch;
+    let command_sign = if pm.gain < 0.0 { -1.0 } else { 1.0 };
+    let band = fit_band_rad_s(pm.omega_sp_rad_s, pm.omega_ph_rad_s)?;
+    let target_tf = pm.full.scale(command_sign);
+    let w = logspace(band.0, band.1, FIT_POINTS)?;
+    let target: Vec<Complex64> = w
+        .iter()
+        .map(|&w| target_tf.eval(Complex64::new(0.0, w)))
+        .collect();
+    let start = pm.short_period.scale(command_sign).with_delay(0.0)?;
+    let weights = FitWeights {
+        mag_db: MATCH_TOLERANCE.mag_db,
+        phase_deg: MATCH_TOLERANCE.phase_deg,
+    };
+    let fit = fit_frequency_response(&w, &target, &start, true, weights)?;
+    // The vehicle file's form: monic denominator, descending.
+    let g = fit.model;
+    let lead = g.den().leading_coeff();
+    let num: Vec<f64> = g
+        .num()
+        .coeffs_descending()
+        .iter()
+        .map(|c| c / lead)
+        .collect();
+    let den: Vec<f64> = g
+        .den()
+        .coeffs_descending()
+        .iter()
+        .map(|c| c / lead)
+        .collect();
+    let delay_s = g.delay_s();
+    let model = model::build(&num, &den, delay_s, Some([band.0, band.1])).map_err(|f| {
+        AircraftError::Invalid(format!(
+            "the derived model {num:?}/{den:?} e^-{delay_s:.4}s is one the design cannot serve{}: {}",
+            f.field.map(|f| format!(" ({f})")).unwrap_or_default(),
+            f.reason
+        ))
+    })?;
+    let tf = model.transfer_function().clone();
+    let rates = sample_rates(&tf.poles()?, &pm.full.poles()?)?;
+    Ok(DerivedModel {
+        fit: mismatch(&tf, op, command_sign, band)?,
+        model,
+        command_sign,
+        fit_cost: (fit.initial_cost, fit.cost),
+        rates,
+    })
+}
+
+impl AircraftSpec {
+    /// The existing aircraft of this table, wrapped for the vehicle.
+    fn located(&self, origin: &str) -> Result<ExistingAircraft, VehicleError> {
+        self.existing().map_err(|e| self.wrap(origin, e))
+    }
+
+    fn wrap(&self, origin: &str, e: AircraftError) -> VehicleError {
+        VehicleError::Existing {
+            origin: origin.to_owned(),
+            model: self.model_name().to_owned(),
+            source: Box::new(e),
+        }
+    }
+}
+
+/// Trims and linearises the vehicle's `[aircraft]` at its `[flight]` speed
+/// and altitude, derives the design model, and, when the vehicle also gives
+/// `[model]`, its mismatch with the aircraft over the model's band (the
+/// model's sign taken as `[aircraft] command_sign`).
+///
+/// # Errors
+/// [`VehicleError::Field`] for a vehicle without `[aircraft]`;
+/// [`VehicleError::Existing`] for the catalogue, an unknown model (with
+/// the close names), a missing pitch command property, a failed trim
+/// (naming the speed), no pitch response, or a derived model the design
+/// cannot serve.
+pub fn derive(spec: &VehicleSpec) -> Result<Derivation, VehicleError> {
+    let origin = spec.origin.as_str();
+    let Some(a) = &spec.aircraft else {
+        return Err(VehicleError::Field {
+            origin: origin.to_owned(),
+            field: "aircraft".into(),
+            reason: "a model is derived from [aircraft] (an existing JSBSim model); this vehicle \
+                     has none"
+                .into(),
+        });
+    };
+    let existing = a.located(origin)?;
+    let f = &spec.flight;
+    let op = existing
+        .operating_point(f.speed_m_s, f.altitude_m, f.envelope_m_s)
+        .map_err(|e| a.wrap(origin, e))?;
+    let derived = reduce(&op).map_err(|e| a.wrap(origin, e))?;
+    let given_model = match &spec.model {
+        None => None,
+        Some(m) => Some(
+            mismatch(
+                m.transfer_function(),
+                &op,
+                a.command_sign,
+                m.band_rad_s(),
+            )
+            .map_err(|e| a.wrap(origin, e))?,
+        ),
+    };
+    Ok(Derivation {
+        operating_point: op,
+        derived,
+        given_model,
+    })
+}
+
+/// A TOML float that reads back to the same value.
+fn num(v: f64) -> String {
+    let s = format!("{v:?}");
+    if s.contains(['.', 'e', 'E']) || s.contains("inf") || s.contains("NaN") {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+fn list(v: &[f64]) -> String {
+    format!(
+        "[{}]",
+        v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", ")
+    )
+}
+
+fn quoted(s: &str) -> String {
+    toml::Value::String(s.to_owned()).to_string()
+}
+
+/// The vehicle file of `spec` with the derived `[model]`, the sign and the
+/// rates in `[aircraft]`, and the trim and fit error as comments: a file
+/// the user can keep and edit ([`super::Vehicle::from_toml`] reads it).
+pub fn derived_vehicle_toml(spec: &VehicleSpec, d: &Derivation) -> String {
+    let m = &d.derived.model;
+    let op = &d.operating_point;
+    let t = &op.trim;
+    let fit = &d.derived.fit.band;
+    let r = &d.derived.rates;
+    let mut s = String::new();
+    s.push_str(&format!(
+        "# Derived by `imcpitch derive-model` from {} (JSBSim model {}).\n\
+         # Trim at {:.3} m/s, {:.1} m: {:?}, alpha {:.3} deg, pitch trim {:+.4}, throttle {:.4},\n\
+         #   largest residual {:.2e}.\n\
+         # [model]: q / ({} * {}) fitted over {:.3}..{:.3} rad/s: worst {:.3} dB, {:.3} deg.\n\
+         # The delay stands for the aircraft's own lags (the flight adds none).\n\
+         # Rates: JSBSim {} Hz, autopilot {} Hz (fastest design pole {:.2} rad/s,\n\
+         #   fastest aircraft mode {:.2} rad/s).\n",
+        spec.origin,
+        op.model,
+        t.speed_m_s,
+        op.altitude_m,
+        t.method,
+        t.alpha_rad.to_degrees(),
+        t.elevon_norm,
+        t.throttle_norm,
+        t.max_residual,
+        num(d.derived.command_sign),
+        op.pitch_command,
+        fit.band_rad_s.0,
+        fit.band_rad_s.1,
+        fit.worst_db,
+        fit.worst_deg,
+        r.integration_hz,
+        r.autopilot_hz,
+        r.design_pole_rad_s,
+        r.aircraft_pole_rad_s,
+    ));
+    s.push_str(&format!("name = {}\n\n[model]\n", quoted(&spec.name)));
+    s.push_str(&format!("num = {}\n", list(m.num_descending())));
+    s.push_str(&format!("den = {}\n", list(m.den_descending())));
+    s.push_str(&format!("delay_s = {}\n", num(m.delay_s())));
+    let (b0, b1) = m.band_rad_s();
+    s.push_str(&format!("band_rad_s = {}\n\n[flight]\n", list(&[b0, b1])));
+    let f = &spec.flight;
+    s.push_str(&format!("speed_m_s = {}\n", num(f.speed_m_s)));
+    s.push_str(&format!(
+        "envelope_m_s = {}\n",
+        list(&[f.envelope_m_s.0, f.envelope_m_s.1])
+    ));
+    s.push_str(&format!("altitude_m = {}\n\n[aircraft]\n", num(f.altitude_m)));
+    if let Some(a) = &spec.aircraft {
+        match &a.source {
+            AircraftSource::Catalogue { name } => {
+                s.push_str(&format!("jsbsim = {}\n", quoted(name)));
+            }
+            AircraftSource::User { root, model } => {
+                let root = std::path::absolute(root).unwrap_or_else(|_| root.clone());
+                s.push_str(&format!("root = {}\n", quoted(&root.display().to_string())));
+                s.push_str(&format!("model = {}\n", quoted(model)));
+            }
+        }
+        s.push_str(&format!("pitch_command = {}\n", quoted(&a.pitch_command)));
+    }
+    s.push_str(&format!(
+        "command_sign = {}\n",
+        num(d.derived.command_sign)
+    ));
+    s.push_str(&format!("integration_hz = {}\n", num(r.integration_hz)));
+    s.push_str(&format!("autopilot_hz = {}\n", num(r.autopilot_hz)));
+    let given: Vec<String> = spec
+        .design
+        .fields()
+        .iter()
+        .filter_map(|(n, v)| v.map(|v| format!("{n} = {}\n", num(v))))
+        .collect();
+    if !given.is_empty() {
+        s.push_str("\n[design]\n");
+        s.push_str(&given.concat());
+    }
+    s
+}

@@ -1,0 +1,280 @@
+//! Issue 14: existing JSBSim aircraft of the catalogue as vehicles. The
+//! catalogue is found from the build (jsbsim-sys's source package), the
+//! vehicles of `vehicles/` trim and linearise, their derived design models
+//! fit the aircraft within the stated tolerance with the stated sign, and
+//! the error cases (unknown name, missing property, failed trim, no pitch
+//! response) are reported, never panicking, with nothing written.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use imcpitch::aircraft::catalogue::{catalogue_root, models_in};
+use imcpitch::aircraft::{AircraftError, TrimMethod};
+use imcpitch::vehicle::derive::{derive, derived_vehicle_toml, Derivation};
+use imcpitch::vehicle::{Vehicle, VehicleError, VehicleSpec};
+
+/// The derived model's fit tolerance: the matched wing's (1 dB, 5 deg).
+const FIT_DB: f64 = 1.0;
+const FIT_DEG: f64 = 5.0;
+
+fn vehicle_file(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("vehicles")
+        .join(name)
+}
+
+fn spec(text: &str) -> VehicleSpec {
+    VehicleSpec::from_toml(text, "<test>", None).unwrap()
+}
+
+fn aircraft_error(e: &VehicleError) -> &AircraftError {
+    match e {
+        VehicleError::Existing { source, .. } => source,
+        other => panic!("expected an [aircraft] error, got {other}"),
+    }
+}
+
+/// Derives a vehicle of `vehicles/`, checks what every derivation must
+/// give, and returns it.
+fn derived(file: &str) -> Derivation {
+    let spec = VehicleSpec::from_file(&vehicle_file(file)).unwrap();
+    let d = derive(&spec).unwrap_or_else(|e| panic!("{file}: {e}"));
+    let op = &d.operating_point;
+    eprintln!(
+        "{file}: trim {:?} ({} it, residual {:.2e}); model {:?}/{:?} delay {:.5} s; \
+         fit {:.3} dB {:.3} deg over {:.3}..{:.3}; sign {}; rates {} / {} Hz",
+        op.trim.method,
+        op.trim.iterations,
+        op.trim.max_residual,
+        d.derived.model.num_descending(),
+        d.derived.model.den_descending(),
+        d.derived.model.delay_s(),
+        d.derived.fit.band.worst_db,
+        d.derived.fit.band.worst_deg,
+        d.derived.fit.band.band_rad_s.0,
+        d.derived.fit.band.band_rad_s.1,
+        d.derived.command_sign,
+        d.derived.rates.integration_hz,
+        d.derived.rates.autopilot_hz
+    );
+    // The trim converged to the trim's tolerance (1e-6 SI).
+    assert!(op.trim.max_residual <= 1e-6, "{file}: {:?}", op.trim);
+    assert_eq!(op.trim.speed_m_s, spec.flight.speed_m_s);
+    // The fit meets the matched wing's tolerance over its band.
+    let fit = &d.derived.fit.band;
+    assert!(
+        fit.worst_db <= FIT_DB && fit.worst_deg <= FIT_DEG,
+        "{file}: fit {:.3} dB, {:.3} deg",
+        fit.worst_db,
+        fit.worst_deg
+    );
+    // A conventional elevator: positive command, nose down; the derived
+    // model is the negated linearisation, with a positive gain.
+    assert_eq!(d.derived.command_sign, -1.0, "{file}");
+    assert!(op.pitch.gain < 0.0 && op.qdot_per_command < 0.0, "{file}");
+    assert!(d.derived.model.transfer_function().dc_gain() > 0.0, "{file}");
+    // The rates follow the rule: the hold's phase and the integrator's
+    // loss per cycle are inside their bounds.
+    let r = &d.derived.rates;
+    assert!(r.hold_phase_deg <= 3.0 && r.integration_phase_per_cycle_deg <= 0.1, "{r:?}");
+    let k = r.integration_hz / r.autopilot_hz;
+    assert_eq!(k, k.round(), "{r:?}");
+    // The file written reads back as a vehicle with the same model, sign
+    // and rates.
+    let text = derived_vehicle_toml(&spec, &d);
+    let v = Vehicle::from_toml(&text, "<derived>").unwrap_or_else(|e| panic!("{e}\n{text}"));
+    assert_eq!(v.model(), &d.derived.model);
+    let a = v.aircraft().unwrap();
+    assert_eq!(a.command_sign, -1.0);
+    assert_eq!(a.integration_hz, Some(r.integration_hz));
+    assert_eq!(a.autopilot_hz, Some(r.autopilot_hz));
+    // The vehicle beside its own derived model: the mismatch is the fit.
+    let both = VehicleSpec::from_toml(&text, "<derived>", None).unwrap();
+    let again = derive(&both).unwrap();
+    let g = again.given_model.unwrap();
+    assert!((g.band.worst_db - fit.worst_db).abs() < 1e-9, "{g:?}");
+    assert!((g.band.worst_deg - fit.worst_deg).abs() < 1e-9, "{g:?}");
+    d
+}
+
+#[test]
+fn the_catalogue_is_found_from_the_build() {
+    let root = catalogue_root().unwrap();
+    let names = models_in(&root).unwrap();
+    for m in ["c172x", "c310", "T37"] {
+        assert!(names.iter().any(|n| n == m), "{m} not in {names:?}");
+    }
+    assert!(root.join("engine").is_dir());
+}
+
+#[test]
+fn c172x_trims_and_its_derived_model_fits() {
+    let d = derived("c172x.toml");
+    // A light single's short period: a few rad/s, well damped.
+    let pm = &d.operating_point.pitch;
+    assert!(
+        (2.0..15.0).contains(&pm.omega_sp_rad_s) && pm.zeta_sp > 0.3,
+        "{pm:?}"
+    );
+}
+
+#[test]
+fn c310_trims_and_its_derived_model_fits() {
+    derived("c310.toml");
+}
+
+#[test]
+fn t37_trims_and_its_derived_model_fits() {
+    derived("t37.toml");
+}
+
+#[test]
+fn an_unknown_catalogue_name_lists_the_close_names() {
+    let s = spec(
+        "name = \"x\"\n[aircraft]\njsbsim = \"c172\"\n[flight]\nspeed_m_s = 50.0\n\
+         envelope_m_s = [30.0, 65.0]\n",
+    );
+    let e = derive(&s).unwrap_err();
+    match aircraft_error(&e) {
+        AircraftError::UnknownModel { name, close, .. } => {
+            assert_eq!(name, "c172");
+            assert!(close.iter().any(|c| c == "c172x"), "{close:?}");
+        }
+        other => panic!("{other}"),
+    }
+    assert!(e.to_string().contains("did you mean"), "{e}");
+}
+
+#[test]
+fn a_pitch_command_that_does_not_exist_is_named() {
+    let s = spec(
+        "name = \"x\"\n[aircraft]\njsbsim = \"c172x\"\npitch_command = \"fcs/no-such-cmd\"\n\
+         [flight]\nspeed_m_s = 50.0\nenvelope_m_s = [30.0, 65.0]\n",
+    );
+    let e = derive(&s).unwrap_err();
+    assert!(
+        matches!(aircraft_error(&e), AircraftError::NoPitchCommand { property, .. }
+                 if property == "fcs/no-such-cmd"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_pitch_command_q_does_not_respond_to_is_refused() {
+    let s = spec(
+        "name = \"x\"\n[aircraft]\njsbsim = \"c172x\"\npitch_command = \"fcs/aileron-cmd-norm\"\n\
+         [flight]\nspeed_m_s = 50.0\nenvelope_m_s = [30.0, 65.0]\n",
+    );
+    let e = derive(&s).unwrap_err();
+    assert!(
+        matches!(aircraft_error(&e), AircraftError::NoPitchResponse { .. }),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_speed_where_the_trim_fails_is_named() {
+    // 12 m/s is far below the c172x's stall speed (about 24 m/s).
+    let s = spec(
+        "name = \"x\"\n[aircraft]\njsbsim = \"c172x\"\n[flight]\nspeed_m_s = 12.0\n\
+         envelope_m_s = [10.0, 65.0]\n",
+    );
+    let e = derive(&s).unwrap_err();
+    match aircraft_error(&e) {
+        AircraftError::TrimFailed { speed_m_s, .. } => assert_eq!(*speed_m_s, 12.0),
+        other => panic!("{other}"),
+    }
+    assert!(e.to_string().contains("12"), "{e}");
+}
+
+#[test]
+fn the_aircraft_table_is_checked_field_by_field() {
+    let base = "name = \"x\"\n[flight]\nspeed_m_s = 50.0\nenvelope_m_s = [30.0, 65.0]\n";
+    let field_of = |extra: &str| match VehicleSpec::from_toml(&format!("{base}{extra}"), "f", None)
+    {
+        Err(VehicleError::Field { field, .. }) => field,
+        other => panic!("{extra}: {other:?}"),
+    };
+    assert_eq!(field_of(""), "model");
+    assert_eq!(
+        field_of("[aircraft]\njsbsim = \"c172x\"\nroot = \"d\"\nmodel = \"m\"\n"),
+        "aircraft.jsbsim"
+    );
+    assert_eq!(field_of("[aircraft]\nroot = \"d\"\n"), "aircraft.model");
+    assert_eq!(field_of("[aircraft]\npitch_command = \"a\"\n"), "aircraft");
+    assert_eq!(
+        field_of("[aircraft]\njsbsim = \"c172x\"\ncommand_sign = 2.0\n"),
+        "aircraft.command_sign"
+    );
+    assert_eq!(
+        field_of("[aircraft]\njsbsim = \"c172x\"\nintegration_hz = 300.0\nautopilot_hz = 200.0\n"),
+        "aircraft.integration_hz"
+    );
+    assert_eq!(
+        field_of("[aircraft]\njsbsim = \"c172x\"\n[airframe]\nspan_m = 2.0\n"),
+        "airframe"
+    );
+    // A misspelt field is refused, naming it.
+    match VehicleSpec::from_toml(&format!("{base}[aircraft]\njsbsm = \"c172x\"\n"), "f", None) {
+        Err(VehicleError::Parse { message, .. }) => assert!(message.contains("jsbsm"), "{message}"),
+        other => panic!("{other:?}"),
+    }
+    // [aircraft] alone is a spec, not yet a vehicle: the error says how
+    // to derive the model.
+    let e = Vehicle::from_toml(&format!("{base}[aircraft]\njsbsim = \"c172x\"\n"), "f").unwrap_err();
+    assert!(
+        matches!(&e, VehicleError::Field { field, .. } if field == "model")
+            && e.to_string().contains("derive-model"),
+        "{e}"
+    );
+    // A user folder is resolved against the vehicle file's folder.
+    let s = VehicleSpec::from_toml(
+        &format!("{base}[aircraft]\nroot = \"planes\"\nmodel = \"m\"\n"),
+        "f",
+        Some(Path::new("/some/dir")),
+    )
+    .unwrap();
+    assert_eq!(
+        s.aircraft.unwrap().source,
+        imcpitch::vehicle::AircraftSource::User {
+            root: PathBuf::from("/some/dir/planes"),
+            model: "m".into()
+        }
+    );
+}
+
+#[test]
+fn derive_model_writes_a_vehicle_and_errors_exit_2_writing_nothing() {
+    let dir = std::env::temp_dir().join(format!("imcpitch-catalogue-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("c172x-derived.toml");
+    let run = |vehicle: &Path| {
+        Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+            .args(["derive-model", "--vehicle"])
+            .arg(vehicle)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap()
+    };
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        "name = \"x\"\n[aircraft]\njsbsim = \"c172\"\n[flight]\nspeed_m_s = 50.0\n\
+         envelope_m_s = [30.0, 65.0]\n",
+    )
+    .unwrap();
+    let o = run(&bad);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("c172x") && !err.contains("panicked"), "{err}");
+    assert!(!out.exists());
+
+    let o = run(&vehicle_file("c172x.toml"));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("fit error") && stdout.contains("command sign"), "{stdout}");
+    let v = Vehicle::from_file(&out).unwrap();
+    assert_eq!(v.aircraft().unwrap().command_sign, -1.0);
+    let _ = std::fs::remove_dir_all(&dir);
+}
