@@ -72,11 +72,17 @@ fn derived(file: &str) -> Derivation {
     // model is the negated linearisation, with a positive gain.
     assert_eq!(d.derived.command_sign, -1.0, "{file}");
     assert!(op.pitch.gain < 0.0 && op.qdot_per_command < 0.0, "{file}");
-    assert!(d.derived.model.transfer_function().dc_gain() > 0.0, "{file}");
+    assert!(
+        d.derived.model.transfer_function().dc_gain() > 0.0,
+        "{file}"
+    );
     // The rates follow the rule: the hold's phase and the integrator's
     // loss per cycle are inside their bounds.
     let r = &d.derived.rates;
-    assert!(r.hold_phase_deg <= 3.0 && r.integration_phase_per_cycle_deg <= 0.1, "{r:?}");
+    assert!(
+        r.hold_phase_deg <= 3.0 && r.integration_phase_per_cycle_deg <= 0.1,
+        "{r:?}"
+    );
     let k = r.integration_hz / r.autopilot_hz;
     assert_eq!(k, k.round(), "{r:?}");
     // The file written reads back as a vehicle with the same model, sign
@@ -91,9 +97,18 @@ fn derived(file: &str) -> Derivation {
     // The vehicle beside its own derived model: the mismatch is the fit.
     let both = VehicleSpec::from_toml(&text, "<derived>", None).unwrap();
     let again = derive(&both).unwrap();
+    // The file's model carries the hold's T/2 beside the fitted delay: the
+    // magnitude error is the fit's, the phase error at most the fit's plus
+    // w T/2 at the top of the band.
     let g = again.given_model.unwrap();
     assert!((g.band.worst_db - fit.worst_db).abs() < 1e-9, "{g:?}");
-    assert!((g.band.worst_deg - fit.worst_deg).abs() < 1e-9, "{g:?}");
+    let hold_deg = (fit.band_rad_s.1 * d.derived.hold_delay_s).to_degrees();
+    assert!(g.band.worst_deg <= fit.worst_deg + hold_deg + 1e-9, "{g:?}");
+    assert!(g.band.worst_deg >= hold_deg - fit.worst_deg - 1e-9, "{g:?}");
+    assert_eq!(d.derived.hold_delay_s, 0.5 / r.autopilot_hz);
+    assert!(
+        (d.derived.model.delay_s() - d.derived.fit_delay_s - d.derived.hold_delay_s).abs() < 1e-15
+    );
     d
 }
 
@@ -101,7 +116,7 @@ fn derived(file: &str) -> Derivation {
 fn the_catalogue_is_found_from_the_build() {
     let root = catalogue_root().unwrap();
     let names = models_in(&root).unwrap();
-    for m in ["c172x", "c310", "T37"] {
+    for m in ["c172x", "DHC6", "T37"] {
         assert!(names.iter().any(|n| n == m), "{m} not in {names:?}");
     }
     assert!(root.join("engine").is_dir());
@@ -119,8 +134,8 @@ fn c172x_trims_and_its_derived_model_fits() {
 }
 
 #[test]
-fn c310_trims_and_its_derived_model_fits() {
-    derived("c310.toml");
+fn dhc6_trims_and_its_derived_model_fits() {
+    derived("dhc6.toml");
 }
 
 #[test]
@@ -162,7 +177,7 @@ fn a_pitch_command_that_does_not_exist_is_named() {
 #[test]
 fn a_pitch_command_q_does_not_respond_to_is_refused() {
     let s = spec(
-        "name = \"x\"\n[aircraft]\njsbsim = \"c172x\"\npitch_command = \"fcs/aileron-cmd-norm\"\n\
+        "name = \"x\"\n[aircraft]\njsbsim = \"c172x\"\npitch_command = \"fcs/speedbrake-cmd-norm\"\n\
          [flight]\nspeed_m_s = 50.0\nenvelope_m_s = [30.0, 65.0]\n",
     );
     let e = derive(&s).unwrap_err();
@@ -221,7 +236,8 @@ fn the_aircraft_table_is_checked_field_by_field() {
     }
     // [aircraft] alone is a spec, not yet a vehicle: the error says how
     // to derive the model.
-    let e = Vehicle::from_toml(&format!("{base}[aircraft]\njsbsim = \"c172x\"\n"), "f").unwrap_err();
+    let e =
+        Vehicle::from_toml(&format!("{base}[aircraft]\njsbsim = \"c172x\"\n"), "f").unwrap_err();
     assert!(
         matches!(&e, VehicleError::Field { field, .. } if field == "model")
             && e.to_string().contains("derive-model"),
@@ -273,7 +289,10 @@ fn derive_model_writes_a_vehicle_and_errors_exit_2_writing_nothing() {
     let o = run(&vehicle_file("c172x.toml"));
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(stdout.contains("fit error") && stdout.contains("command sign"), "{stdout}");
+    assert!(
+        stdout.contains("fit error") && stdout.contains("command sign"),
+        "{stdout}"
+    );
     let v = Vehicle::from_file(&out).unwrap();
     assert_eq!(v.aircraft().unwrap().command_sign, -1.0);
     let _ = std::fs::remove_dir_all(&dir);

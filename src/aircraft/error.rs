@@ -64,8 +64,10 @@ pub enum AircraftError {
         close: Vec<String>,
     },
     /// The pitch command property is not in the model's property tree.
-    #[error("model {model} has no property {property} to command pitch with (JSBSim's standard \
-             is fcs/elevator-cmd-norm)")]
+    #[error(
+        "model {model} has no property {property} to command pitch with (JSBSim's standard \
+             is fcs/elevator-cmd-norm)"
+    )]
     NoPitchCommand {
         /// The model.
         model: String,
@@ -73,9 +75,11 @@ pub enum AircraftError {
         property: String,
     },
     /// The pitch rate does not respond to the pitch command.
-    #[error("the pitch rate of model {model} does not respond to {property}: a unit command \
+    #[error(
+        "the pitch rate of model {model} does not respond to {property}: a unit command \
              changes q' by {qdot_per_unit:.3e} rad/s^2 at the trim point (below {threshold:.0e}; \
-             is it connected to the elevator?)")]
+             is it connected to the elevator?)"
+    )]
     NoPitchResponse {
         /// The model.
         model: String,

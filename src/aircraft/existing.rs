@@ -19,7 +19,10 @@
 //! # The pitch command
 //! The property must exist (JSBSim's `HasNode`), and the pitch rate must
 //! respond to it: at the trim point, `d q'/d command` (the FCS in trim mode,
-//! so actuators pass their input) must be at least
+//! so actuators pass their input), by differences over
+//! [`AUTHORITY_STEP`] (5 % of the unit command: a property with no effect
+//! shows JSBSim's evaluation noise, a few 1e-6 rad/s^2, divided by the
+//! step, which a 1e-4 step would blow up to a few 1e-2), must be at least
 //! [`MIN_PITCH_AUTHORITY_RAD_S2`] per unit command in magnitude. The
 //! trim carries the pitch trim on `fcs/pitch-trim-cmd-norm` (as JSBSim's
 //! own trim does) with the command at 0, so the command is the
@@ -31,7 +34,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use serde::Serialize;
 
 use super::catalogue::ModelLocation;
-use super::linear::{command_derivatives, linearize_pitch_command};
+use super::linear::{command_derivatives_with_step, linearize_pitch_command};
 use super::trim::{trim_with, TrimOptions, TrimPoint};
 use super::{AircraftError, PitchModel};
 use crate::fdm::{props, Fdm};
@@ -40,6 +43,9 @@ use crate::fdm::{props, Fdm};
 /// JSBSim's trim tolerance on `q'` (1e-4 rad/s^2), so a full unit of
 /// command that moves `q'` less than that has no pitch authority.
 pub const MIN_PITCH_AUTHORITY_RAD_S2: f64 = 1e-3;
+
+/// Command step of the pitch-authority check (module docs).
+pub const AUTHORITY_STEP: f64 = 0.05;
 
 /// An existing JSBSim aircraft and the property its pitch is commanded by.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -168,7 +174,7 @@ impl ExistingAircraft {
     /// [`AircraftError::NoPitchResponse`] below
     /// [`MIN_PITCH_AUTHORITY_RAD_S2`]; wrapper errors.
     pub fn pitch_authority(&self, fdm: &mut Fdm) -> Result<f64, AircraftError> {
-        let [_, _, qdot] = command_derivatives(fdm, &self.pitch_command)?;
+        let [_, _, qdot] = command_derivatives_with_step(fdm, &self.pitch_command, AUTHORITY_STEP)?;
         if !(qdot.abs() >= MIN_PITCH_AUTHORITY_RAD_S2) {
             return Err(AircraftError::NoPitchResponse {
                 model: self.model().to_owned(),

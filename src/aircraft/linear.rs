@@ -180,6 +180,19 @@ fn derivatives(fdm: &mut Fdm, uvw: &[Handle; 3]) -> Result<Derivatives, Aircraft
 /// [`crate::fdm::FdmError::UnknownProperty`] (wrapped) when the property
 /// does not exist; wrapper errors.
 pub fn command_derivatives(fdm: &mut Fdm, command: &str) -> Result<[f64; 3], AircraftError> {
+    command_derivatives_with_step(fdm, command, COMMAND_STEP)
+}
+
+/// [`command_derivatives`] with the command step `h` (the differences use
+/// `+-h` and `+-2h`).
+///
+/// # Errors
+/// As [`command_derivatives`].
+pub fn command_derivatives_with_step(
+    fdm: &mut Fdm,
+    command: &str,
+    h: f64,
+) -> Result<[f64; 3], AircraftError> {
     let cmd = fdm.handle(command)?;
     let uvw = [
         fdm.handle(props::U_FPS)?,
@@ -191,7 +204,6 @@ pub fn command_derivatives(fdm: &mut Fdm, command: &str) -> Result<[f64; 3], Air
         fdm.set(&cmd, c0 + dc)?;
         derivatives(fdm, &uvw)
     };
-    let h = COMMAND_STEP;
     let (p1, m1) = (at(fdm, h)?, at(fdm, -h)?);
     let (p2, m2) = (at(fdm, 2.0 * h)?, at(fdm, -2.0 * h)?);
     fdm.set(&cmd, c0)?;
@@ -245,9 +257,9 @@ pub fn linearize_pitch_command(fdm: &mut Fdm, command: &str) -> Result<PitchMode
             DMatrix::from_fn(n, 1, |i, _| lin.b[(idx[i], de)])
         }
         // Vt, Alpha, Theta, Q are the first four kept states.
-        Some([vt, alpha, q]) => {
-            DMatrix::from_fn(n, 1, |i, _| [vt, alpha, 0.0, q].get(i).copied().unwrap_or(0.0))
-        }
+        Some([vt, alpha, q]) => DMatrix::from_fn(n, 1, |i, _| {
+            [vt, alpha, 0.0, q].get(i).copied().unwrap_or(0.0)
+        }),
     };
     // Output q: the fourth kept state.
     let c = DMatrix::from_fn(1, n, |_, j| if j == 3 { 1.0 } else { 0.0 });

@@ -29,6 +29,12 @@
 //!   envelope sweep ([`matched::envelope_sweep`]); [`store`]: where aircraft
 //!   folders live (the paper's embedded pair, the content-keyed cache of
 //!   matched aircraft).
+//! - [`catalogue`]: JSBSim's aircraft catalogue (found from the build's
+//!   source package, or `IMCPITCH_JSBSIM_ROOT`) and user model folders;
+//!   [`existing`]: any such model loaded with its engines running, its
+//!   pitch command checked, trimmed at a speed and altitude and linearised
+//!   ([`existing::ExistingAircraft::operating_point`]); [`rates`]: the
+//!   integration and autopilot rates from a vehicle's dynamics.
 //! - [`NOMINAL_SPEED_M_S`], [`ENVELOPE_M_S`], [`check_speed`].
 //!
 //! # Nominal trim speed: 18 m/s

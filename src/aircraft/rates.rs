@@ -94,7 +94,8 @@ pub fn sample_rates(
     let autopilot_hz = series_at_least(wm / (2.0 * HOLD_PHASE_RAD), MIN_AUTOPILOT_HZ, 1.0);
     // 2 pi (5/12) (w_a dt)^2 <= phi  =>  f >= w_a / sqrt(phi / (2 pi 5/12)).
     let per_cycle = |dt: f64| 2.0 * std::f64::consts::PI * (5.0 / 12.0) * (wa * dt).powi(2);
-    let need = wa / (INTEGRATION_PHASE_PER_CYCLE_RAD / (2.0 * std::f64::consts::PI * 5.0 / 12.0)).sqrt();
+    let need =
+        wa / (INTEGRATION_PHASE_PER_CYCLE_RAD / (2.0 * std::f64::consts::PI * 5.0 / 12.0)).sqrt();
     let integration_hz = series_at_least(need, MIN_INTEGRATION_HZ, autopilot_hz);
     if integration_hz > MAX_INTEGRATION_HZ {
         return Err(AircraftError::Invalid(format!(
@@ -127,7 +128,10 @@ mod tests {
         assert_eq!(r.integration_hz, 1000.0);
         // 20.41 * 0.005 / 2 rad = 2.92 deg; 2 pi (5/12) (0.02041)^2 = 0.0625 deg.
         assert!((r.hold_phase_deg - 2.924).abs() < 1e-3, "{r:?}");
-        assert!((r.integration_phase_per_cycle_deg - 0.0625).abs() < 1e-3, "{r:?}");
+        assert!(
+            (r.integration_phase_per_cycle_deg - 0.0625).abs() < 1e-3,
+            "{r:?}"
+        );
     }
 
     #[test]

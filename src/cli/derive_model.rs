@@ -62,7 +62,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let d = derive(&spec)?;
     let op = &d.operating_point;
     let t = &op.trim;
-    println!("vehicle          {} ({})", spec.name, args.vehicle.display());
+    println!(
+        "vehicle          {} ({})",
+        spec.name,
+        args.vehicle.display()
+    );
     println!(
         "aircraft         {} ({}), pitch command {}",
         op.model,
@@ -93,6 +97,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         m.num_descending(),
         m.den_descending(),
         m.delay_s()
+    );
+    println!(
+        "                 delay = fitted {:.5} s + autopilot hold T/2 {:.5} s",
+        d.derived.fit_delay_s, d.derived.hold_delay_s
     );
     println!(
         "command sign     {:+} ({})",

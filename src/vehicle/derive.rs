@@ -16,11 +16,20 @@
 //!          modal part (crate::lti::fit_frequency_response)
 //! error  = worst |dB| and |deg| of G / (sign H) at 100 log-spaced frequencies of the band
 //! rates  = crate::aircraft::rates::sample_rates(poles of G, poles of H)
+//! delay_s = tau + T/2,   T = 1 / autopilot rate
 //! ```
-//! The delay of the derived model stands for the aircraft's own lags the
-//! second-order structure cannot hold (higher modes, the FCS): the
-//! aircraft has them, so a flight of the derived vehicle adds no delay to
-//! the command path. The sign is recorded in `[aircraft] command_sign`
+//! The derived model's delay is the fitted `tau` (the aircraft's own lags
+//! the second-order structure cannot hold) plus the autopilot's hold: a
+//! zero-order hold's response is `e^{-s T/2} sinc(w T/2)`, half a sample
+//! of delay (K. J. Astrom and B. Wittenmark, *Computer-Controlled
+//! Systems*, 3rd ed., 1997, sec. 7.2), which the loop flown at that rate
+//! has and the continuous linearisation has not. A JSBSim linearisation
+//! has no dead time, and the paper's tuning rules need the overall delay
+//! (`theta + sum 1/z`) above zero. Both are in the flown loop (the aircraft
+//! and the hold), so a flight of the derived vehicle adds no delay to the
+//! command path. `FGLinearization` runs the FCS in trim mode: actuator lags
+//! of the model's FCS (the c172x's elevator actuator, a 60 rad/s lag) are
+//! not in `H`, nor in the fit. The sign is recorded in `[aircraft] command_sign`
 //! (see [`super::existing`]): the flown command is `sign * u`.
 
 use num_complex::Complex64;
@@ -115,9 +124,15 @@ pub struct DerivedModel {
     /// The model in the vehicle file's form (validated by [`model`]'s
     /// checks), its band the fit band.
     pub model: PitchRateModel,
+    /// The fitted delay, s (the aircraft's own lags).
+    pub fit_delay_s: f64,
+    /// The autopilot hold's half sample `T/2`, s, added to the fitted
+    /// delay in [`Self::model`] (module docs).
+    pub hold_delay_s: f64,
     /// +1, or -1 when the aircraft's gain was negated (module docs).
     pub command_sign: f64,
-    /// The fit error and the model's poles and zeros.
+    /// The fit error (the fitted model, its fitted delay, against the
+    /// aircraft) and the model's poles and zeros.
     pub fit: ModelMismatch,
     /// The cost of the fit at its start and end (weighted squares).
     pub fit_cost: (f64, f64),
@@ -213,7 +228,10 @@ pub fn reduce(op: &OperatingPoint) -> Result<DerivedModel, AircraftError> {
         .iter()
         .map(|c| c / lead)
         .collect();
-    let delay_s = g.delay_s();
+    let fitted = TransferFunction::from_descending(&num, &den, g.delay_s())?;
+    let rates = sample_rates(&fitted.poles()?, &pm.full.poles()?)?;
+    let hold_delay_s = 0.5 / rates.autopilot_hz;
+    let delay_s = g.delay_s() + hold_delay_s;
     let model = model::build(&num, &den, delay_s, Some([band.0, band.1])).map_err(|f| {
         AircraftError::Invalid(format!(
             "the derived model {num:?}/{den:?} e^-{delay_s:.4}s is one the design cannot serve{}: {}",
@@ -221,11 +239,11 @@ pub fn reduce(op: &OperatingPoint) -> Result<DerivedModel, AircraftError> {
             f.reason
         ))
     })?;
-    let tf = model.transfer_function().clone();
-    let rates = sample_rates(&tf.poles()?, &pm.full.poles()?)?;
     Ok(DerivedModel {
-        fit: mismatch(&tf, op, command_sign, band)?,
+        fit: mismatch(&fitted, op, command_sign, band)?,
         model,
+        fit_delay_s: fitted.delay_s(),
+        hold_delay_s,
         command_sign,
         fit_cost: (fit.initial_cost, fit.cost),
         rates,
@@ -278,13 +296,8 @@ pub fn derive(spec: &VehicleSpec) -> Result<Derivation, VehicleError> {
     let given_model = match &spec.model {
         None => None,
         Some(m) => Some(
-            mismatch(
-                m.transfer_function(),
-                &op,
-                a.command_sign,
-                m.band_rad_s(),
-            )
-            .map_err(|e| a.wrap(origin, e))?,
+            mismatch(m.transfer_function(), &op, a.command_sign, m.band_rad_s())
+                .map_err(|e| a.wrap(origin, e))?,
         ),
     };
     Ok(Derivation {
@@ -330,7 +343,7 @@ pub fn derived_vehicle_toml(spec: &VehicleSpec, d: &Derivation) -> String {
          # Trim at {:.3} m/s, {:.1} m: {:?}, alpha {:.3} deg, pitch trim {:+.4}, throttle {:.4},\n\
          #   largest residual {:.2e}.\n\
          # [model]: q / ({} * {}) fitted over {:.3}..{:.3} rad/s: worst {:.3} dB, {:.3} deg.\n\
-         # The delay stands for the aircraft's own lags (the flight adds none).\n\
+         # delay_s = fitted {:.5} s + the autopilot hold's T/2 {:.5} s (the flight adds none).\n\
          # Rates: JSBSim {} Hz, autopilot {} Hz (fastest design pole {:.2} rad/s,\n\
          #   fastest aircraft mode {:.2} rad/s).\n",
         spec.origin,
@@ -348,6 +361,8 @@ pub fn derived_vehicle_toml(spec: &VehicleSpec, d: &Derivation) -> String {
         fit.band_rad_s.1,
         fit.worst_db,
         fit.worst_deg,
+        d.derived.fit_delay_s,
+        d.derived.hold_delay_s,
         r.integration_hz,
         r.autopilot_hz,
         r.design_pole_rad_s,
@@ -365,7 +380,10 @@ pub fn derived_vehicle_toml(spec: &VehicleSpec, d: &Derivation) -> String {
         "envelope_m_s = {}\n",
         list(&[f.envelope_m_s.0, f.envelope_m_s.1])
     ));
-    s.push_str(&format!("altitude_m = {}\n\n[aircraft]\n", num(f.altitude_m)));
+    s.push_str(&format!(
+        "altitude_m = {}\n\n[aircraft]\n",
+        num(f.altitude_m)
+    ));
     if let Some(a) = &spec.aircraft {
         match &a.source {
             AircraftSource::Catalogue { name } => {
@@ -379,10 +397,7 @@ pub fn derived_vehicle_toml(spec: &VehicleSpec, d: &Derivation) -> String {
         }
         s.push_str(&format!("pitch_command = {}\n", quoted(&a.pitch_command)));
     }
-    s.push_str(&format!(
-        "command_sign = {}\n",
-        num(d.derived.command_sign)
-    ));
+    s.push_str(&format!("command_sign = {}\n", num(d.derived.command_sign)));
     s.push_str(&format!("integration_hz = {}\n", num(r.integration_hz)));
     s.push_str(&format!("autopilot_hz = {}\n", num(r.autopilot_hz)));
     let given: Vec<String> = spec
@@ -396,4 +411,46 @@ pub fn derived_vehicle_toml(spec: &VehicleSpec, d: &Derivation) -> String {
         s.push_str(&given.concat());
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_band_is_the_papers_proportion_clear_of_the_phugoid() {
+        // The paper: 20.4 rad/s short period, 2-40 rad/s band.
+        let (lo, hi) = fit_band_rad_s(20.4, f64::NAN).unwrap();
+        assert_eq!((lo, hi), (0.1 * 20.4, 2.0 * 20.4));
+        // A phugoid at 0.74 rad/s lifts the lower edge to 3 x 0.74.
+        let (lo, _) = fit_band_rad_s(20.4, 0.74).unwrap();
+        assert!((lo - 2.22).abs() < 1e-12, "{lo}");
+        // A phugoid within a factor 6 of the short period leaves no octave.
+        assert!(fit_band_rad_s(4.0, 1.5).is_err());
+        assert!(fit_band_rad_s(f64::NAN, 0.1).is_err());
+    }
+
+    #[test]
+    fn toml_numbers_read_back_exactly() {
+        for v in [1.0, -1.0, 0.1, 34.07893404781441, 1e-7, 2.5e21, 0.0] {
+            let text = format!("x = {}", num(v));
+            let t: toml::Table = toml::from_str(&text).unwrap();
+            assert_eq!(t["x"].as_float(), Some(v), "{text}");
+        }
+        assert_eq!(list(&[1.0, 2.5]), "[1.0, 2.5]");
+        assert_eq!(quoted("a\"b"), "\"a\\\"b\"");
+    }
+
+    #[test]
+    fn the_mismatch_of_a_model_with_itself_is_zero_and_a_delay_shows_as_phase() {
+        let g = TransferFunction::from_descending(&[8.0, 34.0], &[1.0, 8.4, 38.6], 0.0).unwrap();
+        let m = BandMismatch::of(&g, &g, (0.5, 12.0)).unwrap();
+        assert!(m.worst_db < 1e-12 && m.worst_deg < 1e-12, "{m:?}");
+        // 10 ms of delay: 12 rad/s x 0.01 s = 6.875 deg at the top of the band.
+        let d = g.with_delay(0.01).unwrap();
+        let m = BandMismatch::of(&d, &g, (0.5, 12.0)).unwrap();
+        assert!((m.worst_deg - 0.12_f64.to_degrees()).abs() < 1e-9, "{m:?}");
+        assert!((m.worst_deg_at_rad_s - 12.0).abs() < 1e-9, "{m:?}");
+        assert!(m.worst_db < 1e-12);
+    }
 }

@@ -92,60 +92,58 @@ pub(crate) fn check_aircraft(
 ) -> Result<AircraftSpec, VehicleError> {
     let name_ok = |n: &str| {
         !n.is_empty()
-            && n
-                .chars()
+            && n.chars()
                 .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
             && !n.starts_with('.')
     };
-    let source = match (&t.jsbsim, &t.root, &t.model) {
-        (Some(name), None, None) => {
-            if !name_ok(name) {
+    let source =
+        match (&t.jsbsim, &t.root, &t.model) {
+            (Some(name), None, None) => {
+                if !name_ok(name) {
+                    return Err(bad(
+                        "aircraft.jsbsim",
+                        format!("{name:?} is not a model name (letters, digits, '-', '_', '.')"),
+                    ));
+                }
+                AircraftSource::Catalogue { name: name.clone() }
+            }
+            (None, Some(root), Some(model)) => {
+                if !name_ok(model) {
+                    return Err(bad(
+                        "aircraft.model",
+                        format!("{model:?} is not a model name (letters, digits, '-', '_', '.')"),
+                    ));
+                }
+                let root = match base_dir {
+                    Some(b) if root.is_relative() => b.join(root),
+                    _ => root.clone(),
+                };
+                AircraftSource::User {
+                    root,
+                    model: model.clone(),
+                }
+            }
+            (Some(_), _, _) => {
                 return Err(bad(
                     "aircraft.jsbsim",
-                    format!("{name:?} is not a model name (letters, digits, '-', '_', '.')"),
-                ));
-            }
-            AircraftSource::Catalogue { name: name.clone() }
-        }
-        (None, Some(root), Some(model)) => {
-            if !name_ok(model) {
-                return Err(bad(
-                    "aircraft.model",
-                    format!("{model:?} is not a model name (letters, digits, '-', '_', '.')"),
-                ));
-            }
-            let root = match base_dir {
-                Some(b) if root.is_relative() => b.join(root),
-                _ => root.clone(),
-            };
-            AircraftSource::User {
-                root,
-                model: model.clone(),
-            }
-        }
-        (Some(_), _, _) => {
-            return Err(bad(
-                "aircraft.jsbsim",
-                "give either jsbsim = \"NAME\" (JSBSim's catalogue) or root = \"DIR\" with \
+                    "give either jsbsim = \"NAME\" (JSBSim's catalogue) or root = \"DIR\" with \
                  model = \"NAME\", not both"
-                    .into(),
-            ))
-        }
-        (None, None, _) => {
-            return Err(bad(
+                        .into(),
+                ))
+            }
+            (None, None, _) => return Err(bad(
                 "aircraft",
                 "needs jsbsim = \"NAME\" (a model of JSBSim's catalogue) or root = \"DIR\" with \
                  model = \"NAME\""
                     .into(),
-            ))
-        }
-        (None, Some(_), None) => {
-            return Err(bad(
-                "aircraft.model",
-                "root = \"DIR\" needs model = \"NAME\" (DIR/aircraft/NAME/NAME.xml)".into(),
-            ))
-        }
-    };
+            )),
+            (None, Some(_), None) => {
+                return Err(bad(
+                    "aircraft.model",
+                    "root = \"DIR\" needs model = \"NAME\" (DIR/aircraft/NAME/NAME.xml)".into(),
+                ))
+            }
+        };
     let pitch_command = t
         .pitch_command
         .clone()

@@ -6,6 +6,11 @@
 //! binary) and another vehicle is a file.
 //!
 //! # API
+//! - [`VehicleSpec`]: the file's tables validated, `[model]` optional when
+//!   `[aircraft]` (an existing JSBSim model, [`existing`]) is given;
+//!   [`derive`]: the design model derived from that aircraft (fit error,
+//!   command sign, rates) and the vehicle file that records it;
+//!   [`Vehicle::from_spec`] / [`Vehicle::aircraft`].
 //! - [`Vehicle::paper`], [`Vehicle::from_file`], [`Vehicle::from_toml`]:
 //!   read and validate ([`mod@file`] for the tables, [`model`] for the checks
 //!   that refuse a model the design cannot serve, each with its reason).
@@ -143,15 +148,15 @@ impl VehicleSpec {
         let model = match &f.model {
             None => None,
             Some(m) => Some(
-                model::build(&m.num, &m.den, m.delay_s, m.band_rad_s).map_err(|fault| {
-                    match fault.field {
+                model::build(&m.num, &m.den, m.delay_s, m.band_rad_s).map_err(
+                    |fault| match fault.field {
                         Some(field) => bad(&field, fault.reason),
                         None => VehicleError::Refused {
                             origin: origin.to_owned(),
                             reason: fault.reason,
                         },
-                    }
-                })?,
+                    },
+                )?,
             ),
         };
         let aircraft = match &f.aircraft {
