@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use imcpitch::aircraft::catalogue::{catalogue_root, models_in};
-use imcpitch::aircraft::{AircraftError, TrimMethod};
+use imcpitch::aircraft::AircraftError;
 use imcpitch::vehicle::derive::{derive, derived_vehicle_toml, Derivation};
 use imcpitch::vehicle::{Vehicle, VehicleError, VehicleSpec};
 
@@ -296,4 +296,26 @@ fn derive_model_writes_a_vehicle_and_errors_exit_2_writing_nothing() {
     let v = Vehicle::from_file(&out).unwrap();
     assert_eq!(v.aircraft().unwrap().command_sign, -1.0);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_relocated_binary_finds_the_catalogue_through_the_variable_or_says_how() {
+    let root = catalogue_root().unwrap();
+    let run = |value: &Path| {
+        Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+            .args(["derive-model", "--vehicle"])
+            .arg(vehicle_file("c172x.toml"))
+            .env("IMCPITCH_JSBSIM_ROOT", value)
+            .output()
+            .unwrap()
+    };
+    let o = run(&root);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = run(Path::new("/nonexistent/jsbsim"));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("IMCPITCH_JSBSIM_ROOT=/nonexistent/jsbsim") && err.contains("source package"),
+        "{err}"
+    );
 }

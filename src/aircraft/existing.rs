@@ -175,7 +175,7 @@ impl ExistingAircraft {
     /// [`MIN_PITCH_AUTHORITY_RAD_S2`]; wrapper errors.
     pub fn pitch_authority(&self, fdm: &mut Fdm) -> Result<f64, AircraftError> {
         let [_, _, qdot] = command_derivatives_with_step(fdm, &self.pitch_command, AUTHORITY_STEP)?;
-        if !(qdot.abs() >= MIN_PITCH_AUTHORITY_RAD_S2) {
+        if qdot.is_nan() || qdot.abs() < MIN_PITCH_AUTHORITY_RAD_S2 {
             return Err(AircraftError::NoPitchResponse {
                 model: self.model().to_owned(),
                 property: self.pitch_command.clone(),
