@@ -438,7 +438,10 @@ mod tests {
             assert_eq!(t["x"].as_float(), Some(v), "{text}");
         }
         assert_eq!(list(&[1.0, 2.5]), "[1.0, 2.5]");
-        assert_eq!(quoted("a\"b"), "\"a\\\"b\"");
+        for v in ["c172x", "a\"b", "C:\\planes\\my dir", "it's"] {
+            let t: toml::Table = toml::from_str(&format!("x = {}", quoted(v))).unwrap();
+            assert_eq!(t["x"].as_str(), Some(v));
+        }
     }
 
     #[test]
