@@ -24,7 +24,7 @@
 //! autopilot_hz = 50.0          # optional: the autopilot's rate
 //! ```
 //! `[model]` may be left out when `[aircraft]` is given: `imcpitch
-//! derive-model` derives it ([`super::derive`]). `[airframe]` (a matched
+//! derive-model` derives it ([`mod@super::derive`]). `[airframe]` (a matched
 //! flying wing) and `[aircraft]` exclude each other.
 
 use serde::{Deserialize, Serialize};

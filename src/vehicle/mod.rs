@@ -8,7 +8,7 @@
 //! # API
 //! - [`VehicleSpec`]: the file's tables validated, `[model]` optional when
 //!   `[aircraft]` (an existing JSBSim model, [`existing`]) is given;
-//!   [`derive`]: the design model derived from that aircraft (fit error,
+//!   [`mod@derive`]: the design model derived from that aircraft (fit error,
 //!   command sign, rates) and the vehicle file that records it;
 //!   [`Vehicle::from_spec`] / [`Vehicle::aircraft`].
 //! - [`Vehicle::paper`], [`Vehicle::from_file`], [`Vehicle::from_toml`]:
@@ -73,7 +73,7 @@ pub struct FlightCondition {
 }
 
 /// A vehicle file read and validated, its `[model]` optional (a vehicle
-/// with `[aircraft]` may leave it to [`derive`]); [`Vehicle::from_spec`]
+/// with `[aircraft]` may leave it to [`mod@derive`]); [`Vehicle::from_spec`]
 /// makes it a [`Vehicle`] when it has one.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct VehicleSpec {
