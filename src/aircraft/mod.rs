@@ -29,6 +29,12 @@
 //!   envelope sweep ([`matched::envelope_sweep`]); [`store`]: where aircraft
 //!   folders live (the paper's embedded pair, the content-keyed cache of
 //!   matched aircraft).
+//! - [`catalogue`]: JSBSim's aircraft catalogue (found from the build's
+//!   source package, or `IMCPITCH_JSBSIM_ROOT`) and user model folders;
+//!   [`existing`]: any such model loaded with its engines running, its
+//!   pitch command checked, trimmed at a speed and altitude and linearised
+//!   ([`existing::ExistingAircraft::operating_point`]); [`rates`]: the
+//!   integration and autopilot rates from a vehicle's dynamics.
 //! - [`NOMINAL_SPEED_M_S`], [`ENVELOPE_M_S`], [`check_speed`].
 //!
 //! # Nominal trim speed: 18 m/s
@@ -56,13 +62,16 @@
 //! - R. W. Beard and T. W. McLain, *Small Unmanned Aircraft*, Princeton,
 //!   2012, ch. 4 and app. E (small-UAV aerodynamic model, flying-wing data).
 
+pub mod catalogue;
 pub mod dispersion;
 mod error;
+pub mod existing;
 pub mod files;
 pub mod geometry;
 mod linear;
 pub mod matched;
 pub mod matching;
+pub mod rates;
 pub mod refine;
 pub mod store;
 mod trim;
@@ -76,7 +85,7 @@ use serde::Serialize;
 pub use dispersion::{load_dispersed, MassDispersion, MassProperties};
 pub use error::AircraftError;
 pub use files::files_sha256;
-pub use linear::{linearize_pitch, PitchModel};
+pub use linear::{command_derivatives, linearize_pitch, linearize_pitch_command, PitchModel};
 pub use trim::{
     trim, trim_with, TrimMethod, TrimOptions, TrimPoint, IC_ZERO_PROPERTIES,
     ZERO_COMMAND_PROPERTIES,
