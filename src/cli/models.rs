@@ -6,12 +6,10 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Context;
 use serde::Serialize;
 
-use imcpitch::design::linear::{table1_row, Table1Row};
-use imcpitch::design::models::{model_version, ModelVersion};
-use imcpitch::lti::{bode, logspace, step_response, Factor, TransferFunction};
+use imcpitch::design::linear::Table1Row;
+use imcpitch::experiment::table1::table1;
 use imcpitch::report::{
     bode_plot, create_output_dir, fmt_sig, line_plot, write_atomic, write_csv_atomic, BodeCurve,
     BodePlot, LinePlot, MarkdownTable, Series,
@@ -26,57 +24,6 @@ pub struct Args {
     #[command(flatten)]
     vehicle: super::vehicle::VehicleArgs,
 }
-
-/// Table 1 as printed ([Paper, Table 1]); NaN where the paper prints "-".
-/// Columns: OS %, US %, T_s, T_r, PM, PM w, GM dB, GM w.
-const PAPER: [(&str, [f64; 8]); 9] = [
-    (
-        "Qd",
-        [84.6, f64::NAN, 0.812, 0.025, -115.0, 109.0, -3.08, 78.8],
-    ),
-    (
-        "Qdp1",
-        [77.8, f64::NAN, 0.802, 0.203, 133.0, 109.0, -16.8, 16.4],
-    ),
-    (
-        "Qdp2",
-        [84.4, f64::NAN, 0.822, 0.188, 19.2, 109.0, 1.8, 133.0],
-    ),
-    (
-        "Qdp3",
-        [84.8, f64::NAN, 0.812, 0.206, -58.1, 109.0, -2.48, 83.9],
-    ),
-    (
-        "Qds1",
-        [32.6, f64::NAN, 0.763, 0.067, 10.5, 30.8, 0.506, 31.5],
-    ),
-    // Printed "111 US": the value is the overshoot of the unit step (ours 111.2 % OS).
-    (
-        "Qds2",
-        [111.0, f64::NAN, 0.765, 0.02, -83.0, 151.0, -20.7, 21.9],
-    ),
-    (
-        "Qds3",
-        [
-            313.0,
-            f64::NAN,
-            0.802,
-            f64::NAN,
-            f64::NAN,
-            f64::NAN,
-            -20.7,
-            17.2,
-        ],
-    ),
-    (
-        "Qds4",
-        [f64::NAN, f64::NAN, 0.88, 0.447, 111.0, 6.6, 6.94, 21.9],
-    ),
-    (
-        "Qds5",
-        [38.0, f64::NAN, 0.662, 0.043, -130.0, 43.6, -14.0, 17.2],
-    ),
-];
 
 #[derive(Serialize)]
 struct Row {
@@ -139,8 +86,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     // An unusable --out fails here, before any work or file.
     let vehicle = args.vehicle.load()?;
     create_output_dir(args.out.join("figures"))?;
-    let qd = vehicle.model().transfer_function();
-    let printed = vehicle.is_paper();
+    let table = table1(&vehicle)?;
+    let printed = table.printed;
     let mut rows = Vec::new();
     let mut md = if printed {
         MarkdownTable::new([
@@ -154,17 +101,6 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     } else {
         MarkdownTable::new(["model", "quantity", "value"])
     };
-    // The second reading: Q_d rebuilt from the 4-digit time-constant print of eq. (1).
-    let rounded = TransferFunction::from_time_constants(
-        1.6247,
-        &[Factor::First { t_s: -0.1569 }],
-        &[Factor::Second {
-            a_s: 0.0329,
-            b_s2: 0.0024,
-        }],
-        0,
-        0.0632,
-    )?;
     let names = [
         "os_pct",
         "us_pct",
@@ -177,15 +113,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     ];
     let mut step_series = Vec::new();
     let mut bode_curves = Vec::new();
-    let w = logspace(0.1, 1000.0, 600)?;
-    for (i, v) in ModelVersion::ALL.iter().enumerate() {
-        let g = model_version(qd, *v).with_context(|| format!("Table 1 row {v}"))?;
-        let r = table1_row(&g).with_context(|| format!("Table 1 row {v}"))?;
-        let ours = vals(&r);
-        let paper = printed.then_some(PAPER[i].1);
-        match paper {
-            Some(paper) => {
-                let alt = vals(&table1_row(&model_version(&rounded, *v)?)?);
+    for e in table.entries {
+        let v = e.version;
+        let r = &e.ours;
+        let ours = vals(r);
+        let paper = e.printed.map(|p| p.values());
+        match (paper, &e.rounded) {
+            (Some(paper), Some(rounded)) => {
+                let alt = vals(rounded);
                 for k in 0..8 {
                     md.push_row([
                         v.name().to_string(),
@@ -197,7 +132,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                     ]);
                 }
             }
-            None => {
+            _ => {
                 for k in 0..8 {
                     md.push_row([
                         v.name().to_string(),
@@ -226,14 +161,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             paper_gm_db: paper.map(|p| p[6]),
             paper_gm_w_rad_s: paper.map(|p| p[7]),
         });
-        let s = step_response(&g, 1.5, 1e-3)?;
-        step_series.push(Series::new(v.name(), s.t_s, s.y));
-        let b = bode(&g, &w);
+        step_series.push(Series::new(v.name(), e.step.t_s, e.step.y));
         bode_curves.push(BodeCurve {
             name: v.name().to_string(),
-            omega_rad_s: b.omega_rad_s,
-            mag_db: b.mag_db,
-            phase_deg: b.phase_deg,
+            omega_rad_s: e.bode.omega_rad_s,
+            mag_db: e.bode.mag_db,
+            phase_deg: e.bode.phase_deg,
             ..Default::default()
         });
     }
