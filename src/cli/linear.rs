@@ -8,13 +8,8 @@ use std::process::ExitCode;
 
 use serde::Serialize;
 
-use imcpitch::design::linear::{simulate, table2_metrics, Scenario, Table2Metrics};
-use imcpitch::design::schemes::{Scheme, PEAK_RANGE_RAD_S};
-use imcpitch::design::structure::{
-    complementary_sensitivity, outer_feedforward_sensitivity, outer_loop, reference_to_pitch,
-    sensitivity, LawOptions,
-};
-use imcpitch::lti::{logspace, sensitivity_peak, FreqResponse};
+use imcpitch::design::schemes::Scheme;
+use imcpitch::experiment::table2::{table2, SHIFT_S};
 use imcpitch::report::{
     create_output_dir, fmt_sig, line_plot, nyquist_plot, write_atomic, write_csv_atomic, LinePlot,
     MarkdownTable, NyquistCurve, NyquistPlot, RefLine, Series,
@@ -31,43 +26,6 @@ pub struct Args {
     #[command(flatten)]
     vehicle: VehicleArgs,
 }
-
-/// Table 2 as printed: T_s, undershoot peak, overshoot peak, T_zc, rejection, Ms, s.s. error.
-/// PFCD's s.s. error is printed "~ 0" (0 here).
-// IMC-s's overshoot peak is the printed 0.5236 (= pi/6 to four places): it is
-// a value read from Table 2, not the constant, so clippy's approx_constant
-// does not apply.
-#[allow(clippy::approx_constant)]
-const PAPER: [(Scheme, [f64; 5], bool, f64, f64); 4] = [
-    (
-        Scheme::ImcS,
-        [2.19, -0.07, 0.5236, 0.4, 0.0],
-        true,
-        1.81,
-        0.0,
-    ),
-    (
-        Scheme::ImcI,
-        [2.168, -0.007, 0.534, 0.548, 0.0],
-        true,
-        1.69,
-        0.0,
-    ),
-    (
-        Scheme::LsI,
-        [3.21, -0.006, 0.529, 0.539, 0.0],
-        true,
-        1.42,
-        0.0,
-    ),
-    (
-        Scheme::Pfcd,
-        [2.641, -0.02, 0.525, 0.491, 0.0],
-        false,
-        1.4,
-        0.0,
-    ),
-];
 
 #[derive(Serialize)]
 struct Row {
@@ -121,9 +79,6 @@ all four; PFCD T_s (ours 2.54 vs 2.641, see below); IMC-i Ms 1.698 vs 1.69 (on t
 instead of Q_d it is 1.693); IMC-s Ms 1.815 vs 1.81 (1.8126 with the printed theta1' = 0.27). LS-i's \
 controller is ours, so its T_s / peak / T_zc only show the same trend.";
 
-/// Time of the reference step of the alternative reading, s.
-const SHIFT_S: f64 = 0.1;
-
 const SHIFTED: &str = "Our T_zc of IMC-i, LS-i and PFCD are 0.10-0.105 s earlier than printed, and \
 PFCD's T_s exactly 0.100 s earlier, with undershoot and peaks reproduced: the printed responses of the \
 inner-loop schemes look like ours delayed by 0.1 s, i.e. a reference step at 0.1 s with the times \
@@ -135,21 +90,11 @@ already matches 0.4 to the printed digit) then misses. The main table keeps the 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     // An unusable --out fails here, before any work or file.
     let vehicle = args.vehicle.load()?;
-    let designs = vehicle.designs()?;
     create_output_dir(args.out.join("figures"))?;
-    let qd = vehicle.model().transfer_function();
-    let printed = vehicle.is_paper();
-    // The printed row of a scheme (the paper's vehicle only).
-    let paper_row = |s: Scheme| {
-        PAPER
-            .iter()
-            .find(|p| printed && p.0 == s)
-            .map(|&(_, v, r, ms, ss)| (v, r, ms, ss))
-    };
-    let sc = Scenario::default();
-    let window = sc.table2_window();
-    let (w0, w1) = PEAK_RANGE_RAD_S;
-    let wgrid = logspace(0.01, 1000.0, 800)?;
+    let table = table2(&vehicle)?;
+    let printed = table.printed;
+    let sc = table.scenario;
+    let wgrid = &table.omega_rad_s;
     let mut rows = Vec::new();
     let mut md = if printed {
         MarkdownTable::new(["scheme", "quantity", "ours", "paper", "difference"])
@@ -159,14 +104,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let (mut s_series, mut t_series, mut nyq) = (Vec::new(), Vec::new(), Vec::new());
     let fig_dir = args.out.join("figures");
     create_output_dir(&fig_dir)?;
-    for d in &designs {
-        let paper = paper_row(d.scheme);
-        let clean = simulate(d, qd, &sc.without_disturbances(), LawOptions::default())?;
-        let dist = simulate(d, qd, &sc, LawOptions::default())?;
-        let m: Table2Metrics = table2_metrics(&clean.t_s, &clean.theta_rad, &window)?;
-        let md_ = table2_metrics(&dist.t_s, &dist.theta_rad, &window)?;
-        let l = outer_loop(&d.blocks, qd);
-        let ms = sensitivity_peak(&l, w0, w1)?.value;
+    for e in table.entries {
+        let m = &e.metrics;
+        let ms = e.ms;
+        let rejects = e.rejects_disturbances;
+        let paper = e.printed;
         let ours = [
             m.ts_s,
             m.undershoot_rad,
@@ -184,77 +126,79 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let yn = |b: bool| if b { "Y" } else { "N" }.to_string();
         match paper {
             Some(paper) => {
+                let printed_tracking = paper.tracking();
                 for k in 0..5 {
                     md.push_row([
-                        d.scheme.name().to_string(),
+                        e.scheme.name().to_string(),
                         names[k].to_string(),
                         fmt_sig(ours[k], 4),
-                        fmt_sig(paper.0[k], 4),
-                        fmt_sig(ours[k] - paper.0[k], 3),
+                        fmt_sig(printed_tracking[k], 4),
+                        fmt_sig(ours[k] - printed_tracking[k], 3),
                     ]);
                 }
                 md.push_row([
-                    d.scheme.name().into(),
+                    e.scheme.name().into(),
                     "rejects_disturbances".into(),
-                    yn(md_.rejects_disturbances),
-                    yn(paper.1),
+                    yn(rejects),
+                    yn(paper.rejects_disturbances),
                     String::new(),
                 ]);
                 md.push_row([
-                    d.scheme.name().into(),
+                    e.scheme.name().into(),
                     "ms".into(),
                     fmt_sig(ms, 4),
-                    fmt_sig(paper.2, 4),
-                    fmt_sig(ms - paper.2, 3),
+                    fmt_sig(paper.ms, 4),
+                    fmt_sig(ms - paper.ms, 3),
                 ]);
             }
             None => {
                 for k in 0..5 {
                     md.push_row([
-                        d.scheme.name().to_string(),
+                        e.scheme.name().to_string(),
                         names[k].to_string(),
                         fmt_sig(ours[k], 4),
                     ]);
                 }
                 md.push_row([
-                    d.scheme.name().into(),
+                    e.scheme.name().into(),
                     "rejects_disturbances".into(),
-                    yn(md_.rejects_disturbances),
+                    yn(rejects),
                 ]);
-                md.push_row([d.scheme.name().into(), "ms".into(), fmt_sig(ms, 4)]);
+                md.push_row([e.scheme.name().into(), "ms".into(), fmt_sig(ms, 4)]);
             }
         }
         rows.push(Row {
-            scheme: d.scheme.name(),
+            scheme: e.scheme.name(),
             ts_s: m.ts_s,
             undershoot_rad: m.undershoot_rad,
             peak_rad: m.peak_rad,
             tzc_s: m.tzc_s,
-            rejects_disturbances: md_.rejects_disturbances,
+            rejects_disturbances: rejects,
             ms,
             ss_error_rad: m.ss_error_rad,
-            paper_ts_s: paper.map(|p| p.0[0]),
-            paper_undershoot_rad: paper.map(|p| p.0[1]),
-            paper_peak_rad: paper.map(|p| p.0[2]),
-            paper_tzc_s: paper.map(|p| p.0[3]),
-            paper_rejects_disturbances: paper.map(|p| p.1),
-            paper_ms: paper.map(|p| p.2),
-            paper_ss_error_rad: paper.map(|p| p.3),
+            paper_ts_s: paper.map(|p| p.ts_s),
+            paper_undershoot_rad: paper.map(|p| p.undershoot_rad),
+            paper_peak_rad: paper.map(|p| p.peak_rad),
+            paper_tzc_s: paper.map(|p| p.tzc_s),
+            paper_rejects_disturbances: paper.map(|p| p.rejects_disturbances),
+            paper_ms: paper.map(|p| p.ms),
+            paper_ss_error_rad: paper.map(|p| p.ss_error_rad),
             undershoot_pct: 100.0 * m.undershoot_rad / sc.reference_rad,
-            paper_undershoot_pct: paper.map(|p| 100.0 * p.0[1] / sc.reference_rad),
+            paper_undershoot_pct: paper.map(|p| 100.0 * p.undershoot_rad / sc.reference_rad),
         });
-        let fig = match d.scheme {
+        let fig = match e.scheme {
             Scheme::Pfcd => "fig7_pfcd_time.svg",
             Scheme::LsI => "fig15_ls_i_time.svg",
             Scheme::ImcI => "fig16_imc_i_time.svg",
             Scheme::ImcS => "fig11_imc_s_time.svg",
         };
+        let dist = &e.disturbed;
         line_plot(
             fig_dir.join(fig),
             &LinePlot {
                 title: format!(
                     "{}: pi/6 step, eta at 3.5 s, rho at 4.5 s (Q_d, exact delay)",
-                    d.scheme
+                    e.scheme
                 ),
                 x_label: "t (s)".into(),
                 y_label: "theta (rad), q (rad/s), elevon".into(),
@@ -267,63 +211,28 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                 ..Default::default()
             },
         )?;
-        let s = sensitivity(&l);
-        let t = complementary_sensitivity(&l);
-        s_series.push(Series::new(
-            d.scheme.name(),
-            wgrid.clone(),
-            wgrid.iter().map(|&w| s(w).norm()).collect(),
-        ));
-        if d.blocks.outer_feedforward.is_some() {
-            let sff = outer_feedforward_sensitivity(&d.blocks, qd);
-            s_series.push(Series::new(
-                format!("{} S'ff", d.scheme.name()),
-                wgrid.clone(),
-                wgrid.iter().map(|&w| sff(w).norm()).collect(),
-            ));
+        for c in e.sensitivity {
+            s_series.push(Series::new(c.name, wgrid.clone(), c.magnitude));
         }
-        let tr = reference_to_pitch(&d.blocks, qd);
-        t_series.push(Series::new(
-            format!("{} T", d.scheme.name()),
-            wgrid.clone(),
-            wgrid.iter().map(|&w| t(w).norm()).collect(),
-        ));
-        t_series.push(Series::new(
-            format!("{} Theta/R", d.scheme.name()),
-            wgrid.clone(),
-            wgrid.iter().map(|&w| tr.freq_response(w).norm()).collect(),
-        ));
-        let nw = logspace(0.05, 200.0, 800)?;
+        for c in e.complementary {
+            t_series.push(Series::new(c.name, wgrid.clone(), c.magnitude));
+        }
         nyq.push(NyquistCurve {
-            name: d.scheme.name().to_string(),
-            re: nw.iter().map(|&w| l(w).re).collect(),
-            im: nw.iter().map(|&w| l(w).im).collect(),
+            name: e.scheme.name().to_string(),
+            re: e.nyquist.0,
+            im: e.nyquist.1,
             ..Default::default()
         });
     }
     // The alternative reading: the reference step at 0.1 s, times from 0.
-    let shifted = Scenario {
-        reference_time_s: SHIFT_S,
-        ..sc
-    };
     let mut md2 = MarkdownTable::new(["scheme", "ts_s", "paper", "tzc_s", "paper"]);
-    for (d, paper) in designs
-        .iter()
-        .filter_map(|d| paper_row(d.scheme).map(|p| (d, p)))
-    {
-        let tr = simulate(
-            d,
-            qd,
-            &shifted.without_disturbances(),
-            LawOptions::default(),
-        )?;
-        let m = table2_metrics(&tr.t_s, &tr.theta_rad, &shifted.table2_window())?;
+    for r in &table.shifted {
         md2.push_row([
-            d.scheme.name().to_string(),
-            fmt_sig(m.ts_s, 4),
-            fmt_sig(paper.0[0], 4),
-            fmt_sig(m.tzc_s, 3),
-            fmt_sig(paper.0[3], 3),
+            r.scheme.name().to_string(),
+            fmt_sig(r.ts_s, 4),
+            fmt_sig(r.printed.ts_s, 4),
+            fmt_sig(r.tzc_s, 3),
+            fmt_sig(r.printed.tzc_s, 3),
         ]);
     }
     write_csv_atomic(args.out.join("table2.csv"), &rows)?;

@@ -4,6 +4,7 @@
 //! - [`compare`]: the schemes on the linear model, on JSBSim's
 //!   linearisation and on the JSBSim aircraft;
 //! - [`table1`]: Table 1 and Figs 3-4 of a vehicle's model versions;
+//! - [`table2`]: Table 2 and its figures' curves for a vehicle's schemes;
 //! - [`paper`]: the values the paper prints (Tables 1 and 2), in one
 //!   place; they are set beside the computed ones for the paper's vehicle
 //!   only, and never used as inputs.
@@ -14,3 +15,4 @@
 pub mod compare;
 pub mod paper;
 pub mod table1;
+pub mod table2;
