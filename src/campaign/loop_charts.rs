@@ -94,13 +94,14 @@ impl LoopCharts for FlightEvaluator {
             .into_iter()
             .find(|p| p.index == r.index)
             .ok_or_else(|| format!("run {} is not in the spec", r.index))?;
-        let (sl, _) = self
-            .loops_of(&p, &[])
-            .map_err(|e| format!("run {}: {e}", r.index))?;
-        let w = grid(std::f64::consts::PI / sl.ts_s());
-        let (_, lp) = self
+        // The sampled loop's period is the autopilot's: one trim and
+        // linearisation gives both loops on the grid up to its Nyquist
+        // frequency.
+        let w = grid(std::f64::consts::PI * spec.flight.autopilot_rate_hz);
+        let (sl, lp) = self
             .loops_of(&p, &w)
             .map_err(|e| format!("run {}: {e}", r.index))?;
+        debug_assert!((sl.ts_s() * spec.flight.autopilot_rate_hz - 1.0).abs() < 1e-9);
         let ls: Vec<Complex64> = w.iter().map(|&w| sl.freq_response(w)).collect();
         let (ls_mag, ls_ph) = gain_phase(&ls);
         let (lp_mag, lp_ph) = gain_phase(&lp);

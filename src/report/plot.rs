@@ -451,6 +451,22 @@ fn polyline_pieces(
         .collect()
 }
 
+/// Draws one clipped polyline piece in a line style (the one place the
+/// dash patterns are defined).
+fn draw_styled_piece<DB: DrawingBackend, X: Ranged<ValueType = f64>, Y: Ranged<ValueType = f64>>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>,
+    piece: Vec<(f64, f64)>,
+    style: LineStyle,
+    stroke: ShapeStyle,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    match style {
+        LineStyle::Solid => chart.draw_series(LineSeries::new(piece, stroke))?,
+        LineStyle::Dashed => chart.draw_series(DashedLineSeries::new(piece, 8, 5, stroke))?,
+        LineStyle::Dotted => chart.draw_series(DashedLineSeries::new(piece, 2, 4, stroke))?,
+    };
+    Ok(())
+}
+
 /// A legend entry in pixel space.
 struct LegendEntry {
     name: String,
@@ -833,18 +849,7 @@ where
         let pieces = polyline_pieces(&s.x, &s.y, x_log, xr, yr);
         for piece in pieces {
             norm_pts.extend(piece.iter().map(|&(x, y)| (nx(x), ny(y))));
-            let st = color.stroke_width(2);
-            match s.style {
-                LineStyle::Solid => {
-                    chart.draw_series(LineSeries::new(piece, st))?;
-                }
-                LineStyle::Dashed => {
-                    chart.draw_series(DashedLineSeries::new(piece, 8, 5, st))?;
-                }
-                LineStyle::Dotted => {
-                    chart.draw_series(DashedLineSeries::new(piece, 2, 4, st))?;
-                }
-            }
+            draw_styled_piece(&mut chart, piece, s.style, color.stroke_width(2))?;
         }
     }
     let entries = panel_legend_entries(p, x_log, xr, yr);
@@ -1344,18 +1349,7 @@ pub fn nyquist_plot(path: impl AsRef<Path>, plot: &NyquistPlot) -> Result<(), Re
                             .iter()
                             .map(|&(a, b)| ((a - r.0) / (2.0 * h), (b - r.0) / (2.0 * h))),
                     );
-                    let st = color.stroke_width(width);
-                    match style {
-                        LineStyle::Solid => {
-                            chart.draw_series(LineSeries::new(piece, st))?;
-                        }
-                        LineStyle::Dashed => {
-                            chart.draw_series(DashedLineSeries::new(piece, 8, 5, st))?;
-                        }
-                        LineStyle::Dotted => {
-                            chart.draw_series(DashedLineSeries::new(piece, 2, 4, st))?;
-                        }
-                    }
+                    draw_styled_piece(&mut chart, piece, style, color.stroke_width(width))?;
                 }
                 Ok(())
             };
@@ -1573,18 +1567,7 @@ pub fn nichols_plot(path: impl AsRef<Path>, plot: &NicholsPlot) -> Result<(), Re
             let color = series_color(i, s);
             for piece in polyline_pieces(&s.x, &s.y, false, xr, yr) {
                 norm.extend(piece.iter().copied().map(norm_of));
-                let st = color.stroke_width(2);
-                match s.style {
-                    LineStyle::Solid => {
-                        chart.draw_series(LineSeries::new(piece, st))?;
-                    }
-                    LineStyle::Dashed => {
-                        chart.draw_series(DashedLineSeries::new(piece, 8, 5, st))?;
-                    }
-                    LineStyle::Dotted => {
-                        chart.draw_series(DashedLineSeries::new(piece, 2, 4, st))?;
-                    }
-                }
+                draw_styled_piece(&mut chart, piece, s.style, color.stroke_width(2))?;
             }
             entries.push(LegendEntry {
                 name: s.name.clone(),
