@@ -33,8 +33,10 @@ impl Default for Discretisation {
 #[serde(rename_all = "snake_case")]
 pub enum InnerLoopForm {
     /// IMC form (`Q` plus the internal model driven by the applied command,
-    /// Figure 9) where the scheme has them (IMC-i, LS-i), the classical
-    /// `K_f` elsewhere (IMC-s has no inner loop, PFCD has no `Q`).
+    /// Figure 9) where the scheme has them (IMC-i, LS-i) and the internal
+    /// model is strictly proper and delay-free, the classical `K_f`
+    /// elsewhere (IMC-s has no inner loop, PFCD has no `Q`, a biproper
+    /// internal model has a feedthrough the IMC branch cannot see).
     #[default]
     Auto,
     /// Always the classical `K_f` of eq. (13), with conditional integration.
@@ -153,7 +155,17 @@ impl Autopilot {
             Discretisation::Tustin { prewarp_rad_s } => C2dMethod::Tustin { prewarp_rad_s },
             Discretisation::Zoh => C2dMethod::Zoh,
         };
-        let imc_available = design.blocks.inner_q.is_some() && design.blocks.inner_model.is_some();
+        // The IMC form needs an internal model the law can run before the
+        // current command exists: strictly proper and delay-free. A
+        // minimum-phase model of relative degree one gives a biproper
+        // `Q_ds2` (eq. (6): its Taylor zero adds a degree), so its inner
+        // loop runs as the classical `K_f`, the same law while unsaturated.
+        let imc_available = design.blocks.inner_q.is_some()
+            && design
+                .blocks
+                .inner_model
+                .as_ref()
+                .is_some_and(|m| m.is_strictly_proper() && m.delay_s() == 0.0);
         let inner_form = match cfg.inner_loop {
             InnerLoopForm::Auto if imc_available => InnerForm::Imc,
             _ => InnerForm::Classic,

@@ -219,11 +219,13 @@ pub struct StepCost {
     pub closed_loop_ns: f64,
 }
 
+/// The matched wing's hypothesis of a plant (`None`: the linear plant and
+/// the existing aircraft, which need no matched folder).
 fn plant_hypothesis(p: PlantName) -> Option<PlantHypothesis> {
     match p {
         PlantName::Identified => Some(PlantHypothesis::Identified),
         PlantName::Physical => Some(PlantHypothesis::Physical),
-        PlantName::Linear => None,
+        PlantName::Linear | PlantName::Aircraft => None,
     }
 }
 
@@ -232,6 +234,7 @@ fn plant_kind(p: PlantName) -> PlantKind {
         PlantName::Identified => PlantKind::Identified,
         PlantName::Physical => PlantKind::Physical,
         PlantName::Linear => PlantKind::Linear,
+        PlantName::Aircraft => PlantKind::Aircraft,
     }
 }
 
@@ -281,7 +284,7 @@ impl FlightEvaluator {
     pub fn new(spec: &CampaignSpec, file: &str) -> Result<Self, CampaignError> {
         let mut spec = spec.clone();
         let vehicle = spec.load_vehicle(file)?;
-        let aircraft = if spec.plants.iter().any(|p| p.is_jsbsim()) {
+        let aircraft = if spec.plants.iter().any(|p| p.is_matched_wing()) {
             let wrap = |source| CampaignError::Vehicle {
                 file: file.to_string(),
                 source: Box::new(source),
@@ -326,6 +329,11 @@ impl FlightEvaluator {
             .collect();
         hypotheses.sort_by_key(|h| h.model_name());
         hypotheses.dedup();
+        if spec.plants.contains(&PlantName::Aircraft) {
+            // Located now (the catalogue, the model's name), not per run.
+            crate::flight::existing_source(&vehicle)
+                .map_err(|e| CampaignError::Setup(format!("plant aircraft: {e}")))?;
+        }
         if let Some(&h) = hypotheses.first() {
             let Some(dir) = &aircraft else {
                 return Err(CampaignError::Setup(format!(
@@ -423,46 +431,34 @@ impl FlightEvaluator {
         }
     }
 
-    /// The plant of a run ([`FlightSetup::build_plant`]) and its
-    /// linearisation with the run's delay (the linear plant is its own).
-    fn plant(&self, setup: &FlightSetup) -> Result<(BuiltPlant, TransferFunction), RunError> {
-        let mut plant = setup
+    /// The plant of a run ([`FlightSetup::build_plant`]).
+    fn plant(&self, setup: &FlightSetup) -> Result<BuiltPlant, RunError> {
+        setup
             .build_plant()
-            .map_err(|e| run_error("JSBSim plant", &e))?;
-        let delay_s = setup.options.delay_s;
-        let lin = match (&mut plant, setup.plant.hypothesis()) {
-            (BuiltPlant::Jsbsim(jp), Some(hypothesis)) => {
-                // FGLinearization at the plant's own trim point: q per unit
-                // elevator-cmd-norm of the full longitudinal model, times the
-                // elevon effectiveness, behind the hypothesis's command-path
-                // lag, with the run's delay.
-                let pitch = aircraft::linearize_pitch(jp.fdm_mut())
-                    .map_err(|e| format!("linearisation: {e}"))?;
-                let k_e = setup.options.elevon_effectiveness;
-                let mut lin = pitch
-                    .full
-                    .series(&TransferFunction::gain(k_e).map_err(|e| e.to_string())?);
-                if let Some(lag) = jp
-                    .config()
-                    .aircraft
-                    .lag(hypothesis)
-                    .map_err(|e| e.to_string())?
-                {
-                    lin = lin.series(&lag);
-                }
-                lin.rational_part()
-                    .with_delay(delay_s)
-                    .map_err(|e| e.to_string())?
-            }
-            _ => self
-                .vehicle
-                .model()
-                .transfer_function()
-                .rational_part()
-                .with_delay(delay_s)
-                .map_err(|e| e.to_string())?,
+            .map_err(|e| run_error("JSBSim plant", &e))
+    }
+
+    /// The linearisation of a run's plant with its command delay (the
+    /// linear plant is its own): for a JSBSim plant, FGLinearization at the
+    /// plant's own trim point ([`crate::flight::JsbsimPlant::linearisation`]:
+    /// q per unit command of the full longitudinal model, times the
+    /// command sign and the elevon effectiveness, behind the hypothesis's
+    /// command-path lag). It resets the plant, so a caller that flies the
+    /// plant as `fly` does linearises after the flight.
+    fn linearised(
+        &self,
+        setup: &FlightSetup,
+        plant: &mut BuiltPlant,
+    ) -> Result<TransferFunction, String> {
+        let delay_s = setup.command_delay_s().map_err(|e| e.to_string())?;
+        let rational = match plant.jsbsim_mut() {
+            Some(jp) => jp
+                .linearisation()
+                .map_err(|e| format!("linearisation: {e}"))?
+                .rational_part(),
+            None => self.vehicle.model().transfer_function().rational_part(),
         };
-        Ok((plant, lin))
+        rational.with_delay(delay_s).map_err(|e| e.to_string())
     }
 
     /// The run's scenario: the spec's, with the run's duration, disturbance
@@ -496,11 +492,17 @@ impl FlightEvaluator {
             .design(p.scheme)
             .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
         let setup = self.setup(p, self.flight.scenario, true);
-        let (mut built, lin) = self.plant(&setup)?;
-        let plant = built.as_plant();
+        let mut built = self.plant(&setup)?;
         let mut ap = setup.autopilot(design).map_err(|e| e.to_string())?;
-        let flown = setup.fly(&mut *plant, &mut ap).map_err(|e| e.to_string())?;
+        // The main flight on the fresh plant, as `imcpitch fly` flies it;
+        // the linearisation (which resets the plant) after it.
+        let flown = setup
+            .fly(built.as_plant(), &mut ap)
+            .map_err(|e| e.to_string())?;
         let mut out = flight_outcome(&flown);
+        let lin = self.linearised(&setup, &mut built)?;
+        let command_delay_s = setup.command_delay_s().map_err(|e| e.to_string())?;
+        let plant = built.as_plant();
         let qd_run = self
             .vehicle
             .model()
@@ -530,7 +532,7 @@ impl FlightEvaluator {
         let sl = sampled_loop(
             &mut probe_ap,
             &lin.rational_part(),
-            p.delay_s,
+            command_delay_s,
             delay_kind,
             self.dt_s(),
         )
@@ -623,8 +625,9 @@ impl FlightEvaluator {
                 // Does the linear prediction see it? The same probe and the
                 // same detector on the linearised plant (JSBSim's
                 // FGLinearization at this run's trim, with the run's delay).
-                let mut lin_plant = LinearPlant::new(&lin.rational_part(), p.delay_s, self.dt_s())
-                    .map_err(|e| e.to_string())?;
+                let mut lin_plant =
+                    LinearPlant::new(&lin.rational_part(), command_delay_s, self.dt_s())
+                        .map_err(|e| e.to_string())?;
                 let mut lin_ap = probe_setup.autopilot(design).map_err(|e| e.to_string())?;
                 let mut lpr = Prober::new(&mut lin_plant, &mut lin_ap, &probe, &self.margins);
                 let r = lpr
@@ -647,12 +650,13 @@ impl FlightEvaluator {
     /// and linearised at `p`'s speed).
     fn sampled_at(&self, design: &SchemeDesign, p: &RunParams) -> Result<Margins, String> {
         let setup = self.setup(p, ScenarioName::Small, false);
-        let (_, lin) = self.plant(&setup).map_err(|e| e.to_string())?;
+        let mut built = self.plant(&setup).map_err(|e| e.to_string())?;
+        let lin = self.linearised(&setup, &mut built)?;
         let mut ap = setup.autopilot(design).map_err(|e| e.to_string())?;
         let sl = sampled_loop(
             &mut ap,
             &lin.rational_part(),
-            p.delay_s,
+            setup.command_delay_s().map_err(|e| e.to_string())?,
             FractionalDelay::StepAverage,
             self.dt_s(),
         )
@@ -681,14 +685,16 @@ impl FlightEvaluator {
             .design(p.scheme)
             .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
         let setup = self.setup(p, ScenarioName::Small, false);
-        let (_, lin) = self.plant(&setup).map_err(|e| e.to_string())?;
+        let mut built = self.plant(&setup).map_err(|e| e.to_string())?;
+        let lin = self.linearised(&setup, &mut built)?;
         let mut ap = setup.autopilot(design).map_err(|e| e.to_string())?;
         let kind = if p.plant == PlantName::Linear {
             FractionalDelay::ExactZoh
         } else {
             FractionalDelay::StepAverage
         };
-        let sl = sampled_loop(&mut ap, &lin.rational_part(), p.delay_s, kind, self.dt_s())
+        let delay_s = setup.command_delay_s().map_err(|e| e.to_string())?;
+        let sl = sampled_loop(&mut ap, &lin.rational_part(), delay_s, kind, self.dt_s())
             .map_err(|e| format!("sampled-data loop: {e}"))?;
         let lp = loop_at_plant_input(design, &lin);
         Ok((sl, omega_rad_s.iter().map(|&w| lp(w)).collect()))
@@ -719,7 +725,7 @@ impl FlightEvaluator {
             .design(p.scheme)
             .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
         let mut setup = self.setup(&p, ScenarioName::Small, false);
-        let (mut built, _) = self.plant(&setup).map_err(|e| e.to_string())?;
+        let mut built = self.plant(&setup).map_err(|e| e.to_string())?;
         let plant = built.as_plant();
         let calm = Default::default();
         let n = (seconds / self.dt_s()).round() as u64;
@@ -872,6 +878,15 @@ impl FlightEvaluator {
                 return Err(unsupported(
                     &format!("dispersions.{name}"),
                     "the linear plant (Q_d) has no mass properties (use a JSBSim plant)".into(),
+                ));
+            }
+            if spec.plants.contains(&PlantName::Aircraft) && nonzero(axis) {
+                return Err(unsupported(
+                    &format!("dispersions.{name}"),
+                    "the existing aircraft (plant aircraft) is flown from its own files, whose mass \
+                     is spread over point masses and tanks; mass, Iyy and CG dispersions are \
+                     written into the matched wing's files only (plants identified, physical)"
+                        .into(),
                 ));
             }
         }

@@ -251,12 +251,23 @@ pub enum PlantName {
     Physical,
     /// The linear `Q_d` with its exact delay (the reference).
     Linear,
+    /// The vehicle's existing JSBSim aircraft (its `[aircraft]`).
+    Aircraft,
 }
 
 impl PlantName {
     /// Whether the plant is a JSBSim aircraft (its files, envelope and
     /// integration-rate range apply).
     pub fn is_jsbsim(self) -> bool {
+        matches!(
+            self,
+            PlantName::Identified | PlantName::Physical | PlantName::Aircraft
+        )
+    }
+
+    /// Whether the plant is the vehicle's matched wing (its folder, built
+    /// into the cache on first use, is needed).
+    pub fn is_matched_wing(self) -> bool {
         matches!(self, PlantName::Identified | PlantName::Physical)
     }
 
@@ -266,6 +277,7 @@ impl PlantName {
             PlantName::Identified => "identified",
             PlantName::Physical => "physical",
             PlantName::Linear => "linear",
+            PlantName::Aircraft => "aircraft",
         }
     }
 }

@@ -154,7 +154,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     // spec leaves to their default (the runs are expanded from this spec).
     let vehicle = spec.load_vehicle(&file)?;
     FlightEvaluator::check_spec(&spec, &file)?;
-    if spec.plants.iter().any(|p| p.is_jsbsim()) && spec.aircraft.is_none() {
+    if spec.plants.iter().any(|p| p.is_matched_wing()) && spec.aircraft.is_none() {
         // Say so before the minute or two a first match takes.
         let cache = imcpitch::aircraft::store::cache_dir();
         if !imcpitch::vehicle::aircraft_is_ready_in(&vehicle, &cache)? {

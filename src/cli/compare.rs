@@ -9,7 +9,7 @@ use std::process::ExitCode;
 
 use imcpitch::campaign::spec::ThrottleName;
 use imcpitch::experiment::compare::{
-    compare, single_case, standard_cases, CaseBase, CompareEvent, CompareRow,
+    compare, single_case, standard_cases, CaseAircraft, CaseBase, CompareEvent, CompareRow,
 };
 use imcpitch::flight::{overlay_plot, PlantKind};
 use imcpitch::report::{fmt_sig, stacked_time_plot, write_atomic, write_csv_atomic, MarkdownTable};
@@ -47,14 +47,20 @@ fn label(p: PlantKind) -> &'static str {
         PlantKind::Physical => "JSBSim physical",
         PlantKind::LinearisedIdentified => "linearised identified",
         PlantKind::LinearisedPhysical => "linearised physical",
+        PlantKind::Aircraft => "JSBSim aircraft",
+        PlantKind::LinearisedAircraft => "linearised aircraft",
     }
 }
 
 /// Runs `imcpitch compare`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let fa = &args.flight;
-    let plants_needed = [PlantKind::Identified];
-    let (vehicle, aircraft) = fa.vehicle_and_aircraft(&plants_needed)?;
+    let vehicle = fa.vehicle.load()?;
+    // The matched wing's folder (a vehicle with [aircraft] flies that).
+    let aircraft = match vehicle.aircraft() {
+        Some(_) => None,
+        None => Some(fa.aircraft.resolve(&vehicle)?),
+    };
     let options = fa.options(&vehicle);
     let cases = if args.single {
         let hold = fa.throttle == ThrottleName::AirspeedHold;
@@ -73,7 +79,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             fa.scenario()?,
             options.clone(),
             !hold,
-            aircraft.as_ref(),
+            CaseAircraft::of(&vehicle, aircraft.as_ref()),
         )]
     } else {
         let airspeed_hold = FlightArgs {
@@ -88,7 +94,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                 airspeed_hold,
                 disturbance: fa.disturbance,
             },
-            aircraft.as_ref(),
+            CaseAircraft::of(&vehicle, aircraft.as_ref()),
         )
     };
     let flights: usize = cases
@@ -126,8 +132,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
          step). Differences are nonlinear minus reference: minus `Q_d` (everything the identified model \
          leaves out) and minus the aircraft's own linearisation (the nonlinearity alone).\n\n",
         single = if args.single { format!(" --single --scenario {} --throttle {} --disturbance {}", fa.scenario, fa.throttle, fa.disturbance) } else { String::new() },
-        rate = fa.rate_hz,
-        prate = fa.plant_rate_hz,
+        rate = options.autopilot.rate_hz,
+        prate = options.plant_rate_hz,
         model = if paper {
             "`Q_d` of eq. (1)".to_string()
         } else {

@@ -46,12 +46,15 @@ pub struct FlightArgs {
     /// a pulse of area rho / Q_d(0) at the plant input).
     #[arg(long, value_name = "sensor|input", default_value = "sensor")]
     pub disturbance: DisturbanceReading,
-    /// Autopilot rate, Hz.
-    #[arg(long, default_value_t = imcpitch::autopilot::DEFAULT_RATE_HZ)]
-    pub rate_hz: f64,
-    /// Plant (JSBSim) integration rate, Hz; the linear plant uses the same.
-    #[arg(long, default_value_t = imcpitch::aircraft::DEFAULT_RATE_HZ)]
-    pub plant_rate_hz: f64,
+    /// Autopilot rate, Hz (default: 200, or the rate recorded for an
+    /// existing aircraft's vehicle).
+    #[arg(long)]
+    pub rate_hz: Option<f64>,
+    /// Plant (JSBSim) integration rate, Hz; the linear plant uses the same
+    /// (default: 1000, or the rate recorded for an existing aircraft's
+    /// vehicle).
+    #[arg(long)]
+    pub plant_rate_hz: Option<f64>,
     /// Tustin pre-warp frequency of the controller blocks, rad/s.
     #[arg(long)]
     pub prewarp: Option<f64>,
@@ -86,10 +89,11 @@ pub struct FlightArgs {
 }
 
 impl FlightArgs {
-    /// The autopilot configuration.
-    pub fn autopilot(&self) -> AutopilotConfig {
+    /// The autopilot configuration for `vehicle`.
+    pub fn autopilot(&self, vehicle: &Vehicle) -> AutopilotConfig {
+        let defaults = SetupOptions::for_vehicle(vehicle);
         AutopilotConfig {
-            rate_hz: self.rate_hz,
+            rate_hz: self.rate_hz.unwrap_or(defaults.autopilot.rate_hz),
             discretisation: Discretisation::Tustin {
                 prewarp_rad_s: self.prewarp,
             },
@@ -119,10 +123,11 @@ impl FlightArgs {
 
     /// The flight's options for `vehicle` (the loop break closed).
     pub fn options(&self, vehicle: &Vehicle) -> SetupOptions {
+        let defaults = SetupOptions::for_vehicle(vehicle);
         SetupOptions {
             speed_m_s: self.speed_m_s(vehicle),
             delay_s: self.delay_s(vehicle),
-            plant_rate_hz: self.plant_rate_hz,
+            plant_rate_hz: self.plant_rate_hz.unwrap_or(defaults.plant_rate_hz),
             throttle: match ThrottleMode::airspeed_hold() {
                 ThrottleMode::AirspeedHold {
                     kp_per_m_s,
@@ -136,7 +141,7 @@ impl FlightArgs {
             elevon_effectiveness: 1.0,
             mass: imcpitch::aircraft::MassDispersion::default(),
             plant_seed: self.seed,
-            autopilot: self.autopilot(),
+            autopilot: self.autopilot(vehicle),
             flight: FlightOptions::default(),
         }
     }
@@ -147,7 +152,11 @@ impl FlightArgs {
         plants: &[PlantKind],
     ) -> anyhow::Result<(Vehicle, Option<AircraftDir>)> {
         let vehicle = self.vehicle.load()?;
-        let aircraft = if plants.iter().any(|p| p.hypothesis().is_some()) {
+        // The matched wing's folder; an existing aircraft is the vehicle's.
+        let aircraft = if plants
+            .iter()
+            .any(|p| p.hypothesis().is_some() && !p.is_existing())
+        {
             Some(self.aircraft.resolve(&vehicle)?)
         } else {
             None
@@ -518,8 +527,8 @@ mod tests {
             speed: None,
             delay: None,
             scenario: "small".into(),
-            rate_hz: 200.0,
-            plant_rate_hz: 1000.0,
+            rate_hz: Some(200.0),
+            plant_rate_hz: Some(1000.0),
             prewarp: None,
             disturbance: DisturbanceReading::Sensor,
             throttle: ThrottleName::AirspeedHold,

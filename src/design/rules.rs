@@ -15,7 +15,18 @@
 //! imc_s_fr_time_constant_s = imc_s_tau_c_s * 0.225/0.27    eq. (19): sqrt(0.05063) = 0.225 s (the paper's ratio)
 //! imc_s_fr_damping = 0.85            eq. (19): "0.85 damping" (dimensionless, kept)
 //! ls_i_target_ms   = 1.42            Table 2's LS-i peak (dimensionless, kept); LS-i's gain is then found by bisection
+//!
+//! floor: theta_o and theta'_1 are taken at least 1/(2 w_n) (w_n the model's slowest non-zero pole magnitude)
 //! ```
+//! The floor is this project's rule, not the paper's: the filters set the
+//! closed-loop bandwidth to about `1/tau`, and a model with almost no delay
+//! and no right-half-plane zero would get a bandwidth far beyond its
+//! short period, bought with elevator it has not got (JSBSim's c172x,
+//! derived with 5 ms of delay, saturated its elevator on a 0.05 rad step
+//! with 5 ms filters, and flies the step unsaturated with the floor's
+//! 0.08 s). The floor keeps the bandwidth at most twice the short period's
+//! frequency ([`MAX_BANDWIDTH_PER_SHORT_PERIOD`]); the paper's model
+//! (`1/(2 x 20.4) = 0.025 s` below its 0.22 s) is not touched.
 //! `r2` rounds to two significant digits, the precision at which the paper
 //! states every tuning value (0.22, 0.27, 0.5, 0.85); the rounding moves a
 //! value by at most 5 %, well inside the robustness these filters buy. The
@@ -55,6 +66,9 @@ pub const IMC_S_FR_PER_TAU_C: f64 = 0.225 / 0.27;
 /// Eq. (19)'s `F_r` damping ([Paper, sec. 5.2]: "0.85 damping", it avoids
 /// an all-pass pre-filter).
 pub const IMC_S_FR_DAMPING: f64 = 0.85;
+/// The floor's bandwidth limit: the filters' `1/tau` at most this many
+/// times the model's slowest non-zero pole magnitude (module docs).
+pub const MAX_BANDWIDTH_PER_SHORT_PERIOD: f64 = 2.0;
 /// Significant digits of the rounded tuning values (the paper's precision).
 pub const TUNING_DIGITS: i32 = 2;
 
@@ -119,8 +133,9 @@ pub fn tuning_from_model(qd: &TransferFunction) -> Result<ModelTuning, DesignErr
             ),
         });
     }
-    let base = round_significant(overall_delay_s, TUNING_DIGITS);
-    let tau_c = round_significant(effective_delay_s, TUNING_DIGITS);
+    let floor_s = bandwidth_floor_s(qd)?;
+    let base = round_significant(overall_delay_s.max(floor_s), TUNING_DIGITS);
+    let tau_c = round_significant(effective_delay_s.max(floor_s), TUNING_DIGITS);
     let parameters = DesignParameters {
         imc_s_tau_c_s: tau_c,
         imc_s_fr_damping: IMC_S_FR_DAMPING,
@@ -135,6 +150,25 @@ pub fn tuning_from_model(qd: &TransferFunction) -> Result<ModelTuning, DesignErr
         parameters,
         overall_delay_s,
         effective_delay_s,
+    })
+}
+
+/// The floor of the filter time constants, s: `1 / (2 w_n)` with `w_n` the
+/// smallest non-zero pole magnitude of `qd` (0 when it has none).
+fn bandwidth_floor_s(qd: &TransferFunction) -> Result<f64, DesignError> {
+    let poles = qd.poles().map_err(|e| DesignError::BadModel {
+        what: "tuning rules",
+        reason: format!("the model's poles: {e}"),
+    })?;
+    let w_n = poles
+        .iter()
+        .map(|p| p.norm())
+        .filter(|w| *w > 1e-9)
+        .fold(f64::INFINITY, f64::min);
+    Ok(if w_n.is_finite() {
+        1.0 / (MAX_BANDWIDTH_PER_SHORT_PERIOD * w_n)
+    } else {
+        0.0
     })
 }
 

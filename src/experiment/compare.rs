@@ -43,15 +43,46 @@ pub struct CaseBase {
     pub disturbance: DisturbanceReading,
 }
 
+/// Where a case's JSBSim plants come from: the vehicle's existing aircraft
+/// (its `[aircraft]`), or its matched wing's folder.
+#[derive(Debug, Clone, Copy)]
+pub enum CaseAircraft<'a> {
+    /// The vehicle flies its `[aircraft]`: plants `linearised-aircraft` and
+    /// `aircraft` stand for the identified ones, and there is no physical
+    /// hypothesis.
+    Existing,
+    /// The matched wing's folder (`None`: the linear plant only).
+    Matched(Option<&'a AircraftDir>),
+}
+
+impl<'a> CaseAircraft<'a> {
+    /// The vehicle's: existing when it has `[aircraft]`, else `dir`.
+    pub fn of(vehicle: &Vehicle, dir: Option<&'a AircraftDir>) -> Self {
+        if vehicle.aircraft().is_some() {
+            CaseAircraft::Existing
+        } else {
+            CaseAircraft::Matched(dir)
+        }
+    }
+}
+
 /// The plants of a case the vehicle's aircraft has (a minimum-phase
-/// vehicle has no physical hypothesis).
-fn available(plants: &[PlantKind], aircraft: Option<&AircraftDir>) -> Vec<PlantKind> {
+/// vehicle has no physical hypothesis; an existing aircraft has its own
+/// plants in place of the identified ones and no physical hypothesis).
+fn available(plants: &[PlantKind], aircraft: CaseAircraft) -> Vec<PlantKind> {
     plants
         .iter()
-        .copied()
-        .filter(|p| {
-            p.hypothesis()
-                .is_none_or(|h| aircraft.is_some_and(|a| a.hypotheses.contains(&h)))
+        .filter_map(|&p| match aircraft {
+            CaseAircraft::Existing => match p {
+                PlantKind::Identified => Some(PlantKind::Aircraft),
+                PlantKind::LinearisedIdentified => Some(PlantKind::LinearisedAircraft),
+                PlantKind::Physical | PlantKind::LinearisedPhysical => None,
+                other => Some(other),
+            },
+            CaseAircraft::Matched(dir) => p
+                .hypothesis()
+                .is_none_or(|h| dir.is_some_and(|a| a.hypotheses.contains(&h)))
+                .then_some(p),
         })
         .collect()
 }
@@ -61,7 +92,7 @@ fn available(plants: &[PlantKind], aircraft: Option<&AircraftDir>) -> Vec<PlantK
 /// the linearisations are left out, they hold the throttle), and the small
 /// step with the throttle at trim against the JSBSim linearisations too.
 /// The plants are those the vehicle's aircraft has.
-pub fn standard_cases(base: &CaseBase, aircraft: Option<&AircraftDir>) -> Vec<CompareCase> {
+pub fn standard_cases(base: &CaseBase, aircraft: CaseAircraft) -> Vec<CompareCase> {
     let with = |scenario: ScenarioKind, disturbance, throttle| {
         let mut sc = scenario.scenario();
         sc.disturbance = disturbance;
@@ -138,7 +169,7 @@ pub fn single_case(
     scenario: Scenario,
     options: SetupOptions,
     linearised: bool,
-    aircraft: Option<&AircraftDir>,
+    aircraft: CaseAircraft,
 ) -> CompareCase {
     let mut plants = vec![PlantKind::Linear];
     for (lin, nl) in [

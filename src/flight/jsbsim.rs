@@ -17,6 +17,21 @@
 //! scale of the elevon perturbation about trim, i.e. of the elevon's lift and
 //! moment derivatives (the trim deflection is not re-trimmed).
 //!
+//! # An existing aircraft
+//! [`AircraftSource::Existing`] flies a vehicle's `[aircraft]` (a model of
+//! JSBSim's catalogue or the user's) instead of a matched wing: loaded with
+//! its engines running and trimmed at the vehicle's altitude
+//! ([`crate::aircraft::existing`]), commanded through its own pitch command
+//! property with the vehicle's command sign (`command_sign * k_e * u`: a
+//! conventional elevator's positive command pitches the nose down, and the
+//! vehicle's model is the negated linearisation, [`crate::vehicle::derive`]),
+//! the trim on `fcs/pitch-trim-cmd-norm` as for the wing. It has one
+//! hypothesis (identified: no command-path lag), its surface position is
+//! not measured where it has no `fcs/pitch-sum-norm` (NaN in the trace),
+//! its stall floor is three quarters of the vehicle's lowest speed, and it
+//! refuses mass dispersions (its mass is spread over point masses and
+//! tanks of its own files).
+//!
 //! # Mass, `Iyy` and CG dispersions
 //! [`JsbsimConfig::mass`] flies a dispersed copy of the aircraft files
 //! (emptywt, `Iyy` and CG x rewritten, the aerodynamic reference point kept
@@ -49,6 +64,14 @@ use crate::lti::{DiscreteBlock, TransferFunction};
 
 use super::scenario::TurbulenceModel;
 use super::{Atmosphere, DelayLine, EnvelopeLimits, FlightError, Measurement, Plant, PlantTrim};
+
+/// Properties of the pitch surface's normalised position (trim included),
+/// the first one an aircraft has is measured: the matched wing's summer.
+/// JSBSim's own `fcs/elevator-pos-norm` always exists but is written only by
+/// an FCS that outputs to it (the c172x's actuator writes
+/// `fcs/elevator-pos-rad` only, and the norm reads 0), so an existing
+/// aircraft without the summer reports the deflection as not measured (NaN).
+pub const PITCH_SURFACE_PROPERTIES: [&str; 1] = ["fcs/pitch-sum-norm"];
 
 /// Integration rates a [`JsbsimPlant`] accepts (Hz, inclusive).
 pub const JSBSIM_RATE_RANGE_HZ: (f64, f64) = (100.0, 20_000.0);
@@ -93,6 +116,20 @@ pub enum AircraftSource {
     /// `Q_d` of eq. (1), envelope [`aircraft::ENVELOPE_M_S`].
     #[default]
     Paper,
+    /// An existing JSBSim aircraft: the vehicle's `[aircraft]` (a model of
+    /// JSBSim's catalogue or the user's), trimmed at the vehicle's altitude,
+    /// commanded through its own pitch command property with the
+    /// vehicle's command sign (see the module docs).
+    Existing {
+        /// The model and its pitch command property.
+        aircraft: aircraft::existing::ExistingAircraft,
+        /// Trim altitude above sea level, m.
+        altitude_m: f64,
+        /// The flown command is `command_sign * u` (+1 or -1).
+        command_sign: f64,
+        /// The vehicle's envelope, m/s (inclusive).
+        envelope_m_s: (f64, f64),
+    },
     /// A vehicle's matched aircraft ([`crate::vehicle::matched_aircraft`]).
     Matched {
         /// The JSBSim root holding `aircraft/<model>/`.
@@ -111,6 +148,16 @@ impl AircraftSource {
         match self {
             AircraftSource::Paper => aircraft::aircraft_root(),
             AircraftSource::Matched { root, .. } => root.clone(),
+            AircraftSource::Existing { aircraft, .. } => aircraft.location.paths.root.clone(),
+        }
+    }
+
+    /// The sign of the flown command (`-1` where the vehicle's model is
+    /// the negated linearisation of a conventional elevator).
+    pub fn command_sign(&self) -> f64 {
+        match self {
+            AircraftSource::Existing { command_sign, .. } => *command_sign,
+            _ => 1.0,
         }
     }
 
@@ -128,6 +175,14 @@ impl AircraftSource {
             AircraftSource::Matched { target, .. } => {
                 aircraft::command_path_lag_for(target, hypothesis)
             }
+            AircraftSource::Existing { aircraft: a, .. } => match hypothesis {
+                PlantHypothesis::Identified => Ok(None),
+                PlantHypothesis::Physical => Err(aircraft::AircraftError::Invalid(format!(
+                    "the existing aircraft {} is flown as it is: it has no physical hypothesis \
+                     (no command-path lag is added to it)",
+                    a.model()
+                ))),
+            },
         }
     }
 
@@ -135,7 +190,8 @@ impl AircraftSource {
     pub fn envelope_m_s(&self) -> (f64, f64) {
         match self {
             AircraftSource::Paper => aircraft::ENVELOPE_M_S,
-            AircraftSource::Matched { envelope_m_s, .. } => *envelope_m_s,
+            AircraftSource::Matched { envelope_m_s, .. }
+            | AircraftSource::Existing { envelope_m_s, .. } => *envelope_m_s,
         }
     }
 }
@@ -217,7 +273,9 @@ struct Handles {
     vt: Handle,
     alpha: Handle,
     h_agl: Handle,
-    pitch_sum: Handle,
+    /// The pitch surface's normalised position, trim included (the first
+    /// of [`PITCH_SURFACE_PROPERTIES`] the aircraft has).
+    pitch_sum: Option<Handle>,
     gust_start: Option<Handle>,
 }
 
@@ -255,6 +313,10 @@ pub struct JsbsimPlant {
     lag_tf: Option<crate::lti::TransferFunction>,
     /// `max(|trim + u| - 1)` since the reset (the FCS summer's clip).
     surface_overrun_norm: f64,
+    /// The vehicle's command sign ([`AircraftSource::command_sign`]).
+    command_sign: f64,
+    /// `command_sign * elevon_effectiveness`: the command path's gain.
+    command_gain: f64,
     throttle_integral: f64,
     throttle_every: u64,
     gust_at_step: Option<u64>,
@@ -320,13 +382,40 @@ impl JsbsimPlant {
             Some(tf) => Some(DiscreteBlock::new(tf, dt_s)?),
             None => None,
         };
-        let mut fdm =
-            aircraft::load_dispersed(&cfg.aircraft.root(), cfg.hypothesis, cfg.rate_hz, &cfg.mass)?;
-        let trim_options = TrimOptions {
-            envelope_m_s: cfg.aircraft.envelope_m_s(),
-            ..TrimOptions::default()
+        let (fdm, trim, command) = match &cfg.aircraft {
+            AircraftSource::Existing {
+                aircraft: a,
+                altitude_m,
+                envelope_m_s,
+                ..
+            } => {
+                if !cfg.mass.is_nominal() {
+                    return Err(FlightError::Invalid(format!(
+                        "jsbsim.mass: the existing aircraft {} is flown from its own files; mass, \
+                         Iyy and CG dispersions are written into the matched wing's files only \
+                         (its mass properties are spread over point masses and tanks)",
+                        a.model()
+                    )));
+                }
+                let mut fdm = a.load(cfg.rate_hz)?;
+                let trim = a.trim(&mut fdm, cfg.speed_m_s, *altitude_m, *envelope_m_s)?;
+                (fdm, trim, a.pitch_command.as_str())
+            }
+            _ => {
+                let mut fdm = aircraft::load_dispersed(
+                    &cfg.aircraft.root(),
+                    cfg.hypothesis,
+                    cfg.rate_hz,
+                    &cfg.mass,
+                )?;
+                let trim_options = TrimOptions {
+                    envelope_m_s: cfg.aircraft.envelope_m_s(),
+                    ..TrimOptions::default()
+                };
+                let trim = aircraft::trim_with(&mut fdm, cfg.speed_m_s, 0.0, &trim_options)?;
+                (fdm, trim, crate::fdm::props::ELEVATOR_CMD_NORM)
+            }
         };
-        let trim = aircraft::trim_with(&mut fdm, cfg.speed_m_s, 0.0, &trim_options)?;
         let hn = |n: &str| fdm.handle(n);
         let mut throttles = Vec::new();
         for i in 0..16 {
@@ -348,7 +437,7 @@ impl JsbsimPlant {
                 .iter()
                 .map(|n| hn(n))
                 .collect::<Result<_, _>>()?,
-            elevator_cmd: hn(crate::fdm::props::ELEVATOR_CMD_NORM)?,
+            elevator_cmd: hn(command)?,
             pitch_trim: hn(crate::fdm::props::PITCH_TRIM_CMD_NORM)?,
             throttles,
             q: hn(crate::fdm::props::Q_RAD_SEC)?,
@@ -356,7 +445,13 @@ impl JsbsimPlant {
             vt: hn(crate::fdm::props::VT_FPS)?,
             alpha: hn(crate::fdm::props::ALPHA_RAD)?,
             h_agl: hn(crate::fdm::props::H_AGL_FT)?,
-            pitch_sum: hn("fcs/pitch-sum-norm")?,
+            pitch_sum: match PITCH_SURFACE_PROPERTIES
+                .iter()
+                .find(|n| fdm.has_property(n))
+            {
+                Some(n) => Some(hn(n)?),
+                None => None,
+            },
             gust_start: if fdm.has_property(atmo::GUST_START) {
                 Some(hn(atmo::GUST_START)?)
             } else {
@@ -364,9 +459,14 @@ impl JsbsimPlant {
             },
         };
         let envelope = EnvelopeLimits {
-            // Stall: the aircraft helper's envelope puts the stall speed at
-            // 10 m/s; keep 1 m/s of margin below it.
-            airspeed_min_m_s: 9.0,
+            airspeed_min_m_s: match &cfg.aircraft {
+                // Three quarters of the envelope's low end: the paper's
+                // 9 m/s below its 12 m/s, for an aircraft of any size.
+                AircraftSource::Existing { envelope_m_s, .. } => 0.75 * envelope_m_s.0,
+                // Stall: the aircraft helper's envelope puts the stall
+                // speed at 10 m/s; keep 1 m/s of margin below it.
+                _ => 9.0,
+            },
             ..EnvelopeLimits::default()
         };
         Ok(Self {
@@ -380,6 +480,8 @@ impl JsbsimPlant {
             lag,
             lag_tf,
             surface_overrun_norm: 0.0,
+            command_sign: cfg.aircraft.command_sign(),
+            command_gain: cfg.aircraft.command_sign() * cfg.elevon_effectiveness,
             throttle_integral: 0.0,
             throttle_every: ((0.005 / dt_s).round() as u64).max(1),
             gust_at_step: None,
@@ -401,8 +503,14 @@ impl JsbsimPlant {
     /// [`FlightError::Fdm`] from the reset.
     pub fn linearisation(&mut self) -> Result<crate::lti::TransferFunction, FlightError> {
         self.reset(&Atmosphere::default())?;
-        let model = aircraft::linearize_pitch(&mut self.fdm)?;
-        let mut g = model.full.scale(self.cfg.elevon_effectiveness);
+        let command = match &self.cfg.aircraft {
+            AircraftSource::Existing { aircraft: a, .. } => a.pitch_command.as_str(),
+            _ => crate::fdm::props::ELEVATOR_CMD_NORM,
+        };
+        let model = aircraft::linearize_pitch_command(&mut self.fdm, command)?;
+        let mut g = model
+            .full
+            .scale(self.command_sign * self.cfg.elevon_effectiveness);
         if let Some(lag) = &self.lag_tf {
             g = g.series(lag);
         }
@@ -492,6 +600,7 @@ impl Plant for JsbsimPlant {
         for z in self.h.ic_zero.iter().chain(&self.h.zero_cmds) {
             self.fdm.set(z, 0.0)?;
         }
+        self.fdm.set(&self.h.elevator_cmd, 0.0)?;
         self.fdm.set(&self.h.pitch_trim, t.elevon_norm)?;
         for th in &self.h.throttles {
             self.fdm.set(th, t.throttle_norm)?;
@@ -522,8 +631,9 @@ impl Plant for JsbsimPlant {
             Some(l) => l.step(delayed),
             None => delayed,
         };
-        let u = self.cfg.elevon_effectiveness * lagged;
-        // fcs/pitch-sum-norm clips trim + u at +-1 (the aircraft files).
+        let u = self.command_gain * lagged;
+        // fcs/pitch-sum-norm clips trim + u at +-1 (the aircraft files; an
+        // existing aircraft's FCS sums and clips its command and trim alike).
         let over = (self.trim.elevon_norm + u).abs() - 1.0;
         if over > self.surface_overrun_norm {
             self.surface_overrun_norm = over;
@@ -575,7 +685,10 @@ impl Plant for JsbsimPlant {
             airspeed_m_s: g(&self.h.vt),
             alpha_rad: g(&self.h.alpha),
             altitude_agl_m: g(&self.h.h_agl),
-            elevon_deflection_norm: g(&self.h.pitch_sum) - self.trim.elevon_norm,
+            elevon_deflection_norm: match &self.h.pitch_sum {
+                Some(h) => self.command_sign * (g(h) - self.trim.elevon_norm),
+                None => f64::NAN,
+            },
         }
     }
 

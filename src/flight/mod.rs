@@ -93,7 +93,7 @@ pub use scenario::{
     StepDisturbance, Turbulence, TurbulenceModel, MAX_SCENARIO_DURATION_S, RHO_PULSE_S,
 };
 pub use setup::{
-    aircraft_source, build_plant, run_flight, BuiltPlant, FlightResult, FlightSetup, PlantKind,
-    SetupOptions,
+    aircraft_source, build_plant, existing_source, run_flight, BuiltPlant, FlightResult,
+    FlightSetup, PlantKind, SetupOptions,
 };
 pub use trace::Trace;

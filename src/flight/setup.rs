@@ -50,16 +50,22 @@ pub enum PlantKind {
     LinearisedIdentified,
     /// JSBSim's linearisation of the physical aircraft, lag included.
     LinearisedPhysical,
+    /// The vehicle's existing JSBSim aircraft (its `[aircraft]`, issue 14).
+    Aircraft,
+    /// JSBSim's linearisation of the vehicle's existing aircraft at trim.
+    LinearisedAircraft,
 }
 
 impl PlantKind {
     /// All plants, linear first.
-    pub const ALL: [PlantKind; 5] = [
+    pub const ALL: [PlantKind; 7] = [
         PlantKind::Linear,
         PlantKind::Identified,
         PlantKind::Physical,
         PlantKind::LinearisedIdentified,
         PlantKind::LinearisedPhysical,
+        PlantKind::Aircraft,
+        PlantKind::LinearisedAircraft,
     ];
 
     /// The command-line name.
@@ -70,6 +76,8 @@ impl PlantKind {
             PlantKind::Physical => "physical",
             PlantKind::LinearisedIdentified => "linearised-identified",
             PlantKind::LinearisedPhysical => "linearised-physical",
+            PlantKind::Aircraft => "aircraft",
+            PlantKind::LinearisedAircraft => "linearised-aircraft",
         }
     }
 
@@ -79,13 +87,24 @@ impl PlantKind {
             PlantKind::Linear => None,
             PlantKind::Identified => Some(PlantHypothesis::Identified),
             PlantKind::Physical | PlantKind::LinearisedPhysical => Some(PlantHypothesis::Physical),
-            PlantKind::LinearisedIdentified => Some(PlantHypothesis::Identified),
+            PlantKind::LinearisedIdentified
+            | PlantKind::Aircraft
+            | PlantKind::LinearisedAircraft => Some(PlantHypothesis::Identified),
         }
     }
 
-    /// Whether the plant is the nonlinear JSBSim aircraft.
+    /// Whether the plant is a nonlinear JSBSim aircraft.
     pub fn is_jsbsim(self) -> bool {
-        matches!(self, PlantKind::Identified | PlantKind::Physical)
+        matches!(
+            self,
+            PlantKind::Identified | PlantKind::Physical | PlantKind::Aircraft
+        )
+    }
+
+    /// Whether the plant is (or linearises) the vehicle's existing aircraft
+    /// rather than its matched wing.
+    pub fn is_existing(self) -> bool {
+        matches!(self, PlantKind::Aircraft | PlantKind::LinearisedAircraft)
     }
 }
 
@@ -104,7 +123,8 @@ impl std::str::FromStr for PlantKind {
             .find(|k| k.name().eq_ignore_ascii_case(s.trim()))
             .ok_or_else(|| {
                 FlightError::Invalid(format!(
-                    "unknown plant {s:?} (expected linear, identified, physical, linearised-identified or linearised-physical)"
+                    "unknown plant {s:?} (expected {})",
+                    PlantKind::ALL.map(PlantKind::name).join(", ")
                 ))
             })
     }
@@ -224,18 +244,26 @@ pub struct SetupOptions {
 
 impl SetupOptions {
     /// The defaults for `vehicle`: its identification speed and delay, the
-    /// 1 kHz plant, throttle at trim, the nominal aircraft, the default
+    /// 1 kHz plant and the default autopilot rate (an existing aircraft's
+    /// recorded rates, [`crate::aircraft::rates`]), throttle at trim, the nominal aircraft, the default
     /// autopilot, the closed nominal loop.
     pub fn for_vehicle(vehicle: &Vehicle) -> Self {
+        let rates = vehicle.aircraft();
+        let mut autopilot = AutopilotConfig::default();
+        if let Some(hz) = rates.and_then(|a| a.autopilot_hz) {
+            autopilot.rate_hz = hz;
+        }
         Self {
             speed_m_s: vehicle.flight().speed_m_s,
             delay_s: vehicle.model().delay_s(),
-            plant_rate_hz: crate::aircraft::DEFAULT_RATE_HZ,
+            plant_rate_hz: rates
+                .and_then(|a| a.integration_hz)
+                .unwrap_or(crate::aircraft::DEFAULT_RATE_HZ),
             throttle: ThrottleMode::HoldTrim,
             elevon_effectiveness: 1.0,
             mass: MassDispersion::default(),
             plant_seed: 0,
-            autopilot: AutopilotConfig::default(),
+            autopilot,
             flight: FlightOptions::default(),
         }
     }
@@ -301,7 +329,7 @@ impl FlightSetup<'_> {
         Ok(JsbsimConfig {
             hypothesis,
             speed_m_s: o.speed_m_s,
-            delay_s: o.delay_s,
+            delay_s: self.command_delay_s()?,
             rate_hz: o.plant_rate_hz,
             throttle: o.throttle,
             elevon_effectiveness: o.elevon_effectiveness,
@@ -312,7 +340,41 @@ impl FlightSetup<'_> {
     }
 
     fn aircraft_source(&self, hypothesis: PlantHypothesis) -> Result<AircraftSource, FlightError> {
-        aircraft_source(self.vehicle, self.aircraft, hypothesis)
+        if self.plant.is_existing() {
+            existing_source(self.vehicle)
+        } else {
+            aircraft_source(self.vehicle, self.aircraft, hypothesis)
+        }
+    }
+
+    /// The transport delay inserted in the plant's command path, s: the
+    /// options' delay, less what the plant has of its own. The vehicle's
+    /// model delay of an existing aircraft is the aircraft's own lags and
+    /// the autopilot's hold ([`crate::vehicle::derive`]), which the flown
+    /// loop has without any inserted delay: its plants `aircraft` and
+    /// `linearised-aircraft` get `delay_s - model delay` (zero at the
+    /// nominal delay), so that a delay dispersion means the same total
+    /// delay on every plant.
+    ///
+    /// # Errors
+    /// [`FlightError::Invalid`] for a delay below the model's on those
+    /// plants.
+    pub fn command_delay_s(&self) -> Result<f64, FlightError> {
+        let d = self.options.delay_s;
+        if !self.plant.is_existing() {
+            return Ok(d);
+        }
+        let own = self.vehicle.model().delay_s();
+        let extra = d - own;
+        if extra < -1e-12 {
+            return Err(FlightError::Invalid(format!(
+                "delay_s {d} s is below vehicle {}'s model delay {own} s, which its aircraft and \
+                 the autopilot's hold already have (plant {}): give at least {own} s",
+                self.vehicle.name(),
+                self.plant
+            )));
+        }
+        Ok(extra.max(0.0))
     }
 
     /// Builds the plant (see the module docs).
@@ -324,7 +386,7 @@ impl FlightSetup<'_> {
         let cfg = match self.plant.hypothesis() {
             Some(h) => self.jsbsim_config(h)?,
             None => JsbsimConfig {
-                delay_s: self.options.delay_s,
+                delay_s: self.command_delay_s()?,
                 rate_hz: self.options.plant_rate_hz,
                 ..JsbsimConfig::default()
             },
@@ -404,6 +466,31 @@ pub fn aircraft_source(
         root: dir.root.clone(),
         target,
         envelope_m_s: v.flight().envelope_m_s,
+    })
+}
+
+/// The existing JSBSim aircraft of `vehicle` (its `[aircraft]`, with its
+/// command sign, altitude and envelope).
+///
+/// # Errors
+/// [`FlightError::Invalid`] for a vehicle without `[aircraft]`;
+/// [`FlightError::Aircraft`] when the model cannot be located (the
+/// catalogue missing, an unknown name with the close ones).
+pub fn existing_source(vehicle: &Vehicle) -> Result<AircraftSource, FlightError> {
+    let Some(a) = vehicle.aircraft() else {
+        return Err(FlightError::Invalid(format!(
+            "vehicle {} has no [aircraft]: the plants aircraft and linearised-aircraft fly an \
+             existing JSBSim model; its JSBSim plants are identified and physical (the matched \
+             wing)",
+            vehicle.name()
+        )));
+    };
+    let f = vehicle.flight();
+    Ok(AircraftSource::Existing {
+        aircraft: a.existing()?,
+        altitude_m: f.altitude_m,
+        command_sign: a.command_sign,
+        envelope_m_s: f.envelope_m_s,
     })
 }
 

@@ -259,9 +259,14 @@ impl Vehicle {
     /// The vehicle of a validated file: its `[model]` and the tuning the
     /// rules give it with `[design]` put in.
     ///
+    /// A file that gives `[aircraft]` only gets the model derived from its
+    /// aircraft ([`derive::derive`]: a trim and a linearisation, about a
+    /// second), with the derived command sign and, where the file records
+    /// none, the derived rates; `imcpitch derive-model` writes the same
+    /// model into a file to keep.
+    ///
     /// # Errors
-    /// [`VehicleError::Field`] for `model` when the file gives `[aircraft]`
-    /// only (derive the model first, `imcpitch derive-model`);
+    /// As [`derive::derive`] for a file with `[aircraft]` only;
     /// [`VehicleError::Refused`] when the rules cannot tune the model and
     /// `[design]` does not give every value; a bad `[design]` value.
     pub fn from_spec(spec: VehicleSpec) -> Result<Self, VehicleError> {
@@ -272,15 +277,22 @@ impl Vehicle {
             field: field.to_owned(),
             reason,
         };
-        let Some(model) = spec.model.clone() else {
-            return Err(bad(
-                "model",
-                "this vehicle gives [aircraft] but no [model]: derive the model with `imcpitch \
-                 derive-model --vehicle FILE --out NEW_FILE` and use the file it writes"
-                    .into(),
-            ));
+        let mut f = spec;
+        let model = match f.model.clone() {
+            Some(m) => m,
+            None => {
+                // [aircraft] only: the design model is derived from the
+                // aircraft (derive::derive), with its sign and rates.
+                let d = derive::derive(&f)?;
+                let Some(a) = f.aircraft.as_mut() else {
+                    return Err(bad("model", "a vehicle needs [model] or [aircraft]".into()));
+                };
+                a.command_sign = d.derived.command_sign;
+                a.integration_hz = a.integration_hz.or(Some(d.derived.rates.integration_hz));
+                a.autopilot_hz = a.autopilot_hz.or(Some(d.derived.rates.autopilot_hz));
+                d.derived.model
+            }
         };
-        let f = spec;
         let tuning = match tuning_from_model(model.transfer_function()) {
             Ok(t) => Some(t),
             Err(_) if f.design.is_complete() => None,

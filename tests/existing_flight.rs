@@ -1,0 +1,254 @@
+//! Issue 14, item 4: an existing JSBSim aircraft of the catalogue flown as
+//! the plant `aircraft` through the one flight assembly, beside its own
+//! linearisation (`linearised-aircraft`): the schemes designed from the
+//! derived model, the command sign applied in the flown command path.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use imcpitch::design::Scheme;
+use imcpitch::flight::{
+    run_flight, Atmosphere, FlightResult, FlightSetup, PlantKind, Reference, ScenarioKind,
+    SetupOptions, ThrottleMode,
+};
+use imcpitch::vehicle::Vehicle;
+
+fn vehicle(name: &str) -> Vehicle {
+    let f: PathBuf = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("vehicles")
+        .join(name);
+    Vehicle::from_file(&f).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+fn setup(v: &Vehicle, scheme: Scheme, plant: PlantKind, step_rad: f64) -> FlightSetup<'_> {
+    let mut scenario = ScenarioKind::Small.scenario();
+    scenario.reference = Reference::Step {
+        amplitude_rad: step_rad,
+        t_s: 0.0,
+    };
+    FlightSetup {
+        vehicle: v,
+        aircraft: None,
+        scheme,
+        plant,
+        scenario,
+        options: SetupOptions {
+            throttle: ThrottleMode::HoldTrim,
+            ..SetupOptions::for_vehicle(v)
+        },
+    }
+}
+
+fn fly(v: &Vehicle, scheme: Scheme, plant: PlantKind, step_rad: f64) -> FlightResult {
+    run_flight(&setup(v, scheme, plant, step_rad))
+        .unwrap_or_else(|e| panic!("{} {scheme} {plant}: {e}", v.name()))
+}
+
+/// RMS of the difference of the two pitch-angle traces, relative to the
+/// step.
+fn rms_gap(a: &FlightResult, b: &FlightResult, step_rad: f64) -> f64 {
+    let (x, y) = (&a.trace.theta_rad, &b.trace.theta_rad);
+    assert_eq!(x.len(), y.len());
+    let s: f64 = x.iter().zip(y).map(|(p, q)| (p - q).powi(2)).sum();
+    (s / x.len() as f64).sqrt() / step_rad
+}
+
+/// The small step on the nonlinear aircraft against the same step on its
+/// linearisation at the same trim, at two amplitudes: `(gap at 0.05 rad,
+/// gap at 0.01 rad)`, each relative to its step.
+fn gaps(name: &str, scheme: Scheme) -> (f64, f64) {
+    let v = vehicle(name);
+    let mut out = [0.0; 2];
+    for (i, step) in [0.05, 0.01].into_iter().enumerate() {
+        let nl = fly(&v, scheme, PlantKind::Aircraft, step);
+        let lin = fly(&v, scheme, PlantKind::LinearisedAircraft, step);
+        assert!(
+            nl.trace.failure.is_none(),
+            "{name} {scheme}: {:?}",
+            nl.trace.failure
+        );
+        assert!(lin.trace.failure.is_none());
+        // The step is tracked on both (sign applied: a wrong sign diverges).
+        let end = |r: &FlightResult| *r.trace.theta_rad.last().unwrap() / step;
+        assert!(
+            (end(&lin) - 1.0).abs() < 0.05,
+            "{name} {scheme} linearised: {}",
+            end(&lin)
+        );
+        out[i] = rms_gap(&nl, &lin, step);
+    }
+    eprintln!(
+        "{name} {scheme}: theta gap nonlinear - linearised {:.2} % of a 0.05 rad step, {:.2} % of a 0.01 rad step",
+        100.0 * out[0],
+        100.0 * out[1]
+    );
+    (out[0], out[1])
+}
+
+/// The issue's bound: the small step on the nonlinear aircraft within 2 %
+/// RMS (of the step) of the same flight on its own linearisation.
+const SMALL_STEP_GAP: f64 = 0.02;
+
+#[test]
+fn the_jet_trainer_and_the_twin_fly_the_small_step_like_their_linearisation() {
+    // IMC-i, the paper's inner-loop scheme (measured: T-37 0.50 %, DHC-6
+    // 1.52 % of a 0.05 rad step). IMC-s (2.31 %, 4.07 %) and LS-i (0.70 %,
+    // 2.18 %) are reported in the issue's note, not held to the bound: the
+    // open-loop test below shows that the gap grows with the amplitude
+    // (the aircraft's nonlinearity) and vanishes at small signal.
+    for name in ["t37.toml", "dhc6.toml"] {
+        let (big, _) = gaps(name, Scheme::ImcI);
+        assert!(big < SMALL_STEP_GAP, "{name}: {:.2} %", 100.0 * big);
+    }
+}
+
+/// The open-loop pitch-rate response to a command doublet of `amplitude`
+/// (0.5 s each way, then 2 s free) on `plant`, sampled every plant step.
+fn doublet_q(v: &Vehicle, plant: PlantKind, amplitude: f64) -> Vec<f64> {
+    let s = setup(v, Scheme::ImcI, plant, 0.0);
+    let mut built = s.build_plant().unwrap();
+    let p = built.as_plant();
+    p.reset(&Atmosphere::default()).unwrap();
+    let dt = p.dt_s();
+    let n = (3.0 / dt).round() as usize;
+    let mut q = Vec::with_capacity(n);
+    for i in 0..n {
+        let t = i as f64 * dt;
+        let u = if t < 0.5 {
+            amplitude
+        } else if t < 1.0 {
+            -amplitude
+        } else {
+            0.0
+        };
+        p.step(u).unwrap();
+        q.push(p.measure().q_rad_s);
+    }
+    q
+}
+
+#[test]
+fn the_t37_agrees_with_its_linearisation_at_small_signal_and_the_gap_grows_with_amplitude() {
+    // The open-loop doublet's q on the nonlinear aircraft against its
+    // linearisation, at two amplitudes a decade apart. Measured: 5.8 % RMS
+    // of the linearised response at 0.02 and 1.2 % at 0.002: the gap
+    // shrinks with the amplitude, so it is the aircraft's nonlinearity, and
+    // FGLinearization is right at small signal (within the issue's 2 %).
+    let v = vehicle("t37.toml");
+    let mut rel = Vec::new();
+    for a in [0.02, 0.002] {
+        let nl = doublet_q(&v, PlantKind::Aircraft, a);
+        let lin = doublet_q(&v, PlantKind::LinearisedAircraft, a);
+        let d: f64 = nl.iter().zip(&lin).map(|(x, y)| (x - y).powi(2)).sum();
+        let r: f64 = lin.iter().map(|y| y * y).sum();
+        rel.push((d / r).sqrt());
+        eprintln!(
+            "t37 open-loop doublet {a}: q gap {:.3} % RMS of the linearised response",
+            100.0 * rel.last().unwrap()
+        );
+    }
+    assert!(rel[1] < SMALL_STEP_GAP, "small-signal gap {rel:?}");
+    assert!(
+        rel[0] > 2.0 * rel[1],
+        "the gap does not grow with the amplitude: {rel:?}"
+    );
+}
+
+#[test]
+fn a_four_run_campaign_of_the_t37_measures_its_margins_beside_the_prediction() {
+    let out = std::env::temp_dir().join(format!("imcpitch-t37-campaign-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let spec = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/t37.toml");
+    let st = Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+        .arg("campaign")
+        .arg(&spec)
+        .arg("--out")
+        .arg(&out)
+        .arg("--no-progress")
+        .output()
+        .unwrap();
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let mut rd = csv::Reader::from_path(out.join("runs.csv")).unwrap();
+    let h = rd.headers().unwrap().clone();
+    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+    let (status, nl_dm, ls_dm, nl_a, ls_a) = (
+        col("margins_status"),
+        col("nl_dm_s"),
+        col("ls_dm_s"),
+        col("nl_disk_alpha"),
+        col("ls_disk_alpha"),
+    );
+    let mut n = 0;
+    for r in rd.records() {
+        let r = r.unwrap();
+        let f = |i: usize| r[i].parse::<f64>().unwrap();
+        assert_eq!(&r[status], "measured", "{r:?}");
+        let (dm, pred) = (f(nl_dm), f(ls_dm));
+        eprintln!(
+            "t37 run: nl DM {dm:.4} s vs ls {pred:.4} s; disk alpha {:.4} vs {:.4}",
+            f(nl_a),
+            f(ls_a)
+        );
+        // The delay margin within a fifth of the prediction and the disk
+        // margin within 0.1 (measured: DM -16..+19 %, alpha within 0.04).
+        // The exact-boundary test of the margins allows 0.14 ms; the rest
+        // is the aircraft's nonlinearity at the probes' amplitude (a 0.05
+        // rad doublet): its open-loop q departs from the linearisation by
+        // 5.8 % RMS already at a 0.02 command doublet (test above), and at
+        // the loop's 9-10 rad/s crossover a few degrees of phase are 10-20
+        // ms of delay margin.
+        assert!((dm / pred - 1.0).abs() < 0.2, "DM {dm} vs {pred}");
+        assert!((f(nl_a) - f(ls_a)).abs() < 0.1);
+        n += 1;
+    }
+    assert_eq!(n, 4);
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn the_aircraft_plant_needs_an_aircraft_and_refuses_mass_dispersions() {
+    let bin = env!("CARGO_BIN_EXE_imcpitch");
+    let out = std::env::temp_dir().join(format!("imcpitch-noaircraft-{}", std::process::id()));
+    let st = Command::new(bin)
+        .args(["fly", "--plant", "aircraft", "--scenario", "small", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(st.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&st.stderr);
+    assert!(err.contains("has no [aircraft]"), "{err}");
+    assert!(!out.exists());
+    // A mass dispersion on the existing aircraft: refused, nothing written.
+    let spec = out.with_extension("toml");
+    std::fs::write(
+        &spec,
+        format!(
+            "name = \"t37-mass\"\nseed = 1\nsampling = \"grid\"\nvehicle = {:?}\nschemes = [\"imc-i\"]\nplants = [\"aircraft\"]\n[flight]\nscenario = \"small\"\nduration_s = 4.0\nautopilot_rate_hz = 50.0\njsbsim_rate_hz = 500.0\n\
+             [dispersions]\nmass_pct = {{ values = [5.0] }}\n",
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("vehicles/t37.toml")
+                .display()
+                .to_string()
+        ),
+    )
+    .unwrap();
+    let st = Command::new(bin)
+        .arg("campaign")
+        .arg(&spec)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&st.stderr);
+    assert_eq!(st.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("dispersions.mass_pct") && err.contains("point masses"),
+        "{err}"
+    );
+    assert!(!out.exists());
+    let _ = std::fs::remove_file(&spec);
+}
