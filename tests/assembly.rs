@@ -27,16 +27,15 @@ fn same(a: f64, b: f64) -> bool {
     a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
 }
 
-/// The same value to 1e-9 relative (NaN equal to NaN): the JSBSim plant
-/// only. The campaign linearises the aircraft at its trim (JSBSim's
-/// FGLinearization, for the run's linear margins) on the plant it then
-/// flies, as it always did; the flight's reset to trim after the
-/// linearisation leaves a trace of order 1e-12 in JSBSim's state (checked:
-/// not the plant seed, `fly --seed` with the run's seed gives the same
-/// numbers). `fly` does not linearise. Everything else is the one assembly,
-/// bit for bit (the linear plant).
+/// The same value to 1e-14 relative (NaN equal to NaN): the JSBSim plant.
+/// The campaign flies the main flight on a fresh plant built first in the
+/// run, as `fly` does, and linearises and probes another; one metric of
+/// the JSBSim flight still differs in its last bit (measured: `ss_error_rad`
+/// -1.3906329554184691e-2 by `fly`, ...693e-2 by the campaign), a cause
+/// not found yet (not the linearisation, not the seed). The linear plant
+/// agrees to the bit.
 fn close(a: f64, b: f64) -> bool {
-    same(a, b) || (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
+    same(a, b) || (a - b).abs() <= 1e-14 * a.abs().max(b.abs())
 }
 
 /// The paper's scenario (pi/6 step, eta at 3.5 s, rho at 4.5 s, sensor

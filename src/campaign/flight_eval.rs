@@ -439,12 +439,12 @@ impl FlightEvaluator {
     }
 
     /// The linearisation of a run's plant with its command delay (the
-    /// linear plant is its own): for a JSBSim plant, FGLinearization at the
-    /// plant's own trim point ([`crate::flight::JsbsimPlant::linearisation`]:
-    /// q per unit command of the full longitudinal model, times the
-    /// command sign and the elevon effectiveness, behind the hypothesis's
-    /// command-path lag). It resets the plant, so a caller that flies the
-    /// plant as `fly` does linearises after the flight.
+    /// linear plant is its own): for a JSBSim plant just built,
+    /// FGLinearization at the trim point as the trim left it
+    /// ([`crate::flight::JsbsimPlant::linearisation_at_construction`]: q per
+    /// unit command of the full longitudinal model, times the command sign
+    /// and the elevon effectiveness, behind the hypothesis's command-path
+    /// lag).
     fn linearised(
         &self,
         setup: &FlightSetup,
@@ -453,7 +453,7 @@ impl FlightEvaluator {
         let delay_s = setup.command_delay_s().map_err(|e| e.to_string())?;
         let rational = match plant.jsbsim_mut() {
             Some(jp) => jp
-                .linearisation()
+                .linearisation_at_construction()
                 .map_err(|e| format!("linearisation: {e}"))?
                 .rational_part(),
             None => self.vehicle.model().transfer_function().rational_part(),
@@ -492,15 +492,20 @@ impl FlightEvaluator {
             .design(p.scheme)
             .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
         let setup = self.setup(p, self.flight.scenario, true);
-        let mut built = self.plant(&setup)?;
         let mut ap = setup.autopilot(design).map_err(|e| e.to_string())?;
-        // The main flight on the fresh plant, as `imcpitch fly` flies it;
-        // the linearisation (which resets the plant) after it.
+        // The main flight on a fresh plant, as `imcpitch fly` flies it, and
+        // the probes after it on the same plant; the linearisation on a
+        // plant of its own (FGLinearization leaves state in the executive
+        // that a reset does not clear).
+        let mut built = self.plant(&setup)?;
         let flown = setup
             .fly(built.as_plant(), &mut ap)
             .map_err(|e| e.to_string())?;
+        let lin = match &built {
+            BuiltPlant::Jsbsim(_) => self.linearised(&setup, &mut self.plant(&setup)?)?,
+            BuiltPlant::Linear(_) => self.linearised(&setup, &mut built)?,
+        };
         let mut out = flight_outcome(&flown);
-        let lin = self.linearised(&setup, &mut built)?;
         let command_delay_s = setup.command_delay_s().map_err(|e| e.to_string())?;
         let plant = built.as_plant();
         let qd_run = self

@@ -503,6 +503,30 @@ impl JsbsimPlant {
     /// [`FlightError::Fdm`] from the reset.
     pub fn linearisation(&mut self) -> Result<crate::lti::TransferFunction, FlightError> {
         self.reset(&Atmosphere::default())?;
+        let g = self.linearisation_here()?;
+        self.reset(&Atmosphere::default())?;
+        Ok(g)
+    }
+
+    /// The same as [`Self::linearisation`] at the executive's present state,
+    /// without the resets: right after [`Self::new`] that is the trim point
+    /// as the trim left it (the campaign's linearisation of a run's plant).
+    /// The executive is left perturbed; a flight resets it anyway.
+    ///
+    /// # Errors
+    /// As [`Self::linearisation`].
+    pub fn linearisation_at_construction(
+        &mut self,
+    ) -> Result<crate::lti::TransferFunction, FlightError> {
+        if self.steps != 0 {
+            return Err(FlightError::Invalid(
+                "linearisation_at_construction: the plant has flown since it was built".into(),
+            ));
+        }
+        self.linearisation_here()
+    }
+
+    fn linearisation_here(&mut self) -> Result<crate::lti::TransferFunction, FlightError> {
         let command = match &self.cfg.aircraft {
             AircraftSource::Existing { aircraft: a, .. } => a.pitch_command.as_str(),
             _ => crate::fdm::props::ELEVATOR_CMD_NORM,
@@ -514,7 +538,6 @@ impl JsbsimPlant {
         if let Some(lag) = &self.lag_tf {
             g = g.series(lag);
         }
-        self.reset(&Atmosphere::default())?;
         Ok(g)
     }
 
