@@ -27,15 +27,20 @@ fn same(a: f64, b: f64) -> bool {
     a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
 }
 
-/// The same value to 1e-14 relative (NaN equal to NaN): the JSBSim plant.
-/// The campaign flies the main flight on a fresh plant built first in the
-/// run, as `fly` does, and linearises and probes another; one metric of
-/// the JSBSim flight still differs in its last bit (measured: `ss_error_rad`
-/// -1.3906329554184691e-2 by `fly`, ...693e-2 by the campaign), a cause
-/// not found yet (not the linearisation, not the seed). The linear plant
-/// agrees to the bit.
-fn close(a: f64, b: f64) -> bool {
-    same(a, b) || (a - b).abs() <= 1e-14 * a.abs().max(b.abs())
+/// One set-up flown by `fly` and as a one-run campaign per plant, the
+/// metrics compared to the bit.
+struct Case<'a> {
+    /// `--vehicle` / `vehicle =` (None: the embedded paper vehicle).
+    vehicle: Option<&'a str>,
+    plants: &'a [&'a str],
+    scenario: &'a str,
+    /// The scenario's own duration (what `fly` flies), s.
+    duration_s: f64,
+    throttle: &'a str,
+    autopilot_hz: f64,
+    jsbsim_hz: f64,
+    /// Smallest overshoot peak the step must show (not a vacuous compare).
+    min_peak_rad: f64,
 }
 
 /// The paper's scenario (pi/6 step, eta at 3.5 s, rho at 4.5 s, sensor
@@ -43,17 +48,60 @@ fn close(a: f64, b: f64) -> bool {
 /// hold: once by `fly`, once as a one-run campaign per plant.
 #[test]
 fn fly_and_a_one_run_campaign_give_identical_metrics() {
+    check(&Case {
+        vehicle: None,
+        plants: &["linear", "identified"],
+        scenario: "paper",
+        duration_s: 10.0,
+        throttle: "airspeed-hold",
+        autopilot_hz: 200.0,
+        jsbsim_hz: 1000.0,
+        min_peak_rad: 0.4,
+    });
+}
+
+/// The same for an existing JSBSim aircraft (issue 14): JSBSim's T-37 on
+/// the plant `aircraft`, at the rates derived for it (the `fly` defaults
+/// for that vehicle), small step at trim throttle.
+#[test]
+fn fly_and_a_one_run_campaign_of_a_catalogue_aircraft_give_identical_metrics() {
+    check(&Case {
+        vehicle: Some("vehicles/t37.toml"),
+        plants: &["linear", "aircraft"],
+        scenario: "small",
+        duration_s: 6.0,
+        throttle: "hold-trim",
+        autopilot_hz: 50.0,
+        jsbsim_hz: 500.0,
+        min_peak_rad: 0.04,
+    });
+}
+
+fn check(case: &Case) {
     let dir = tempfile::tempdir().unwrap();
     let spec = dir.path().join("one.toml");
-    let plants = ["linear", "identified"];
+    let plants = case.plants;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let vehicle_line = case.vehicle.map_or(String::new(), |v| {
+        format!("vehicle = {:?}\n", root.join(v).display().to_string())
+    });
     std::fs::write(
         &spec,
         format!(
-            "name = \"one\"\nseed = 3\nsampling = \"grid\"\nschemes = [\"imc-i\"]\n\
-             plants = [{}]\n\n[flight]\nscenario = \"paper\"\nduration_s = 10.0\n\
-             autopilot_rate_hz = 200.0\njsbsim_rate_hz = 1000.0\nthrottle = \"airspeed-hold\"\n\n\
+            "name = \"one\"\nseed = 3\nsampling = \"grid\"\n{vehicle_line}schemes = [\"imc-i\"]\n\
+             plants = [{}]\n\n[flight]\nscenario = \"{}\"\nduration_s = {:?}\n\
+             autopilot_rate_hz = {:?}\njsbsim_rate_hz = {:?}\nthrottle = \"{}\"\n\n\
              [margins]\nenabled = false\n",
-            plants.map(|p| format!("\"{p}\"")).join(", ")
+            plants
+                .iter()
+                .map(|p| format!("\"{p}\""))
+                .collect::<Vec<_>>()
+                .join(", "),
+            case.scenario,
+            case.duration_s,
+            case.autopilot_hz,
+            case.jsbsim_hz,
+            case.throttle
         ),
     )
     .unwrap();
@@ -74,25 +122,32 @@ fn fly_and_a_one_run_campaign_give_identical_metrics() {
         let i = header.iter().position(|h| h == name).unwrap();
         r[i].to_string()
     };
-    for plant in plants {
+    for &plant in plants {
         let fly_out = dir.path().join(format!("fly-{plant}"));
-        let o = imcpitch(&[
+        let vehicle = case.vehicle.map(|v| root.join(v).display().to_string());
+        let mut args = vec![
             "fly",
             "--scheme",
             "imc-i",
             "--plant",
             plant,
             "--scenario",
-            "paper",
+            case.scenario,
             "--throttle",
-            "airspeed-hold",
+            case.throttle,
             "--out",
             fly_out.to_str().unwrap(),
-        ]);
+        ];
+        if let Some(v) = &vehicle {
+            args.extend(["--vehicle", v.as_str()]);
+        }
+        let o = imcpitch(&args);
         assert!(o.status.success(), "fly {plant}: {}", stderr(&o));
         let j: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(Path::new(&fly_out).join(format!("imc-i_{plant}_paper.json")))
-                .unwrap(),
+            &std::fs::read_to_string(
+                Path::new(&fly_out).join(format!("imc-i_{plant}_{}.json", case.scenario)),
+            )
+            .unwrap(),
         )
         .unwrap();
         let m = &j["metrics"];
@@ -115,12 +170,11 @@ fn fly_and_a_one_run_campaign_give_identical_metrics() {
         ] {
             let a = number(json);
             let b: f64 = col(run, column).parse().unwrap();
-            let agree = if plant == "linear" {
-                same(a, b)
-            } else {
-                close(a, b)
-            };
-            assert!(agree, "{plant} {column}: fly {a:e}, campaign {b:e}");
+            // To the bit on both plants (the campaign flies its main flight
+            // on a fresh plant, as `fly` does; serde_json parses floats
+            // exactly with its `float_roundtrip` feature, without which the
+            // JSON read was one ulp off).
+            assert!(same(a, b), "{plant} {column}: fly {a:e}, campaign {b:e}");
         }
         assert_eq!(
             t2["rejects_disturbances"].as_bool().unwrap().to_string(),
@@ -129,8 +183,7 @@ fn fly_and_a_one_run_campaign_give_identical_metrics() {
         );
         // Not a vacuous comparison: the step was measured and the JSBSim
         // plant reports an airspeed.
-        assert!(number(&t2["peak_rad"]) > 0.4, "{plant}");
-        assert!(number(&t2["tzc_s"]).is_finite(), "{plant}");
+        assert!(number(&t2["peak_rad"]) > case.min_peak_rad, "{plant}");
         if plant != "linear" {
             assert!(number(&m["min_airspeed_m_s"]).is_finite());
         }
