@@ -234,15 +234,13 @@ fn the_aircraft_table_is_checked_field_by_field() {
         Err(VehicleError::Parse { message, .. }) => assert!(message.contains("jsbsm"), "{message}"),
         other => panic!("{other:?}"),
     }
-    // [aircraft] alone is a spec, not yet a vehicle: the error says how
-    // to derive the model.
-    let e =
-        Vehicle::from_toml(&format!("{base}[aircraft]\njsbsim = \"c172x\"\n"), "f").unwrap_err();
-    assert!(
-        matches!(&e, VehicleError::Field { field, .. } if field == "model")
-            && e.to_string().contains("derive-model"),
-        "{e}"
-    );
+    // [aircraft] alone is a vehicle: its model is derived when it is read,
+    // with the derived sign and rates (what `derive-model` writes).
+    let v = Vehicle::from_toml(&format!("{base}[aircraft]\njsbsim = \"c172x\"\n"), "f").unwrap();
+    let a = v.aircraft().unwrap();
+    assert_eq!(a.command_sign, -1.0);
+    assert!(a.integration_hz.is_some() && a.autopilot_hz.is_some());
+    assert!(v.model().transfer_function().dc_gain() > 0.0);
     // A user folder is resolved against the vehicle file's folder.
     let s = VehicleSpec::from_toml(
         &format!("{base}[aircraft]\nroot = \"planes\"\nmodel = \"m\"\n"),

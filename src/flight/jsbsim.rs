@@ -631,6 +631,16 @@ impl Plant for JsbsimPlant {
         self.set_atmosphere(atmosphere)?;
         self.fdm.run_ic()?;
         self.fdm.propulsion_steady_state()?;
+        // Twice: JSBSim's auxiliary model computes alpha-dot (the aero
+        // tables' CL/Cm alpha-dot terms) from the accelerations of the
+        // frame before, so the first RunIC after a flight evaluates the
+        // trim state with the flight's last alpha-dot (7e-3 ft/s^2 of
+        // u-dot on the paper's wing); the second one sees the first's
+        // accelerations, those of the trim. Measured: a second flight on the
+        // same plant then repeats the first to 1e-14 rad/s in q (7e-7 with
+        // one RunIC), so a probe does not depend on the flights before it.
+        self.fdm.run_ic()?;
+        self.fdm.propulsion_steady_state()?;
         self.delay.reset();
         if let Some(l) = &mut self.lag {
             l.reset();
