@@ -207,7 +207,52 @@ fn a_four_run_campaign_of_the_t37_measures_its_margins_beside_the_prediction() {
         n += 1;
     }
     assert_eq!(n, 4);
-    let _ = std::fs::remove_dir_all(&out);
+    // Sharded and merged: the same rows and the same summary (the vehicle
+    // named relative to the spec, its nominal delay in the default axis).
+    let run = |args: &[&std::ffi::OsStr]| {
+        let o = Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    let shard = |k: usize| out.with_extension(format!("shard{k}"));
+    for k in 0..2 {
+        run(&[
+            "campaign".as_ref(),
+            spec.as_os_str(),
+            "--shard".as_ref(),
+            format!("{k}/2").as_ref(),
+            "--out".as_ref(),
+            shard(k).as_os_str(),
+            "--no-progress".as_ref(),
+        ]);
+    }
+    let merged = out.with_extension("merged");
+    run(&[
+        "merge".as_ref(),
+        shard(0).as_os_str(),
+        shard(1).as_os_str(),
+        "--out".as_ref(),
+        merged.as_os_str(),
+    ]);
+    let read = |d: &Path, f: &str| std::fs::read_to_string(d.join(f)).unwrap();
+    assert_eq!(read(&merged, "runs.csv"), read(&out, "runs.csv"));
+    let body = |d: &Path| {
+        read(d, "summary.md")
+            .lines()
+            .filter(|l| !l.contains("This session") && !l.contains("Merged from shards"))
+            .map(str::to_owned)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(body(&merged), body(&out));
+    assert!(
+        read(&merged, "runs.csv").contains(",0.01,"),
+        "the vehicle's nominal delay"
+    );
+    for d in [out.clone(), shard(0), shard(1), merged] {
+        let _ = std::fs::remove_dir_all(d);
+    }
 }
 
 #[test]

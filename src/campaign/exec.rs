@@ -195,6 +195,12 @@ pub struct Manifest {
     pub runs: u64,
     /// Whether `runs.csv` is final.
     pub complete: bool,
+    /// The spec file the campaign was run from (absolute), recorded when
+    /// the spec names files relative to it (`vehicle = "FILE"`, `aircraft
+    /// = "DIR"`), so that `merge` resolves them as the shards did. Not in
+    /// the fingerprint.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spec_file: Option<String>,
 }
 
 impl Manifest {
@@ -218,6 +224,7 @@ impl Manifest {
             shard,
             runs,
             complete: false,
+            spec_file: None,
         }
     }
 
@@ -453,6 +460,13 @@ pub fn run_campaign<E: RunEvaluator>(
         opts.shard,
         plan.len() as u64,
     );
+    let names_files = matches!(spec.vehicle, Some(super::spec::VehicleSource::File(_)))
+        || spec.aircraft.is_some();
+    if names_files {
+        manifest.spec_file = std::fs::canonicalize(file)
+            .ok()
+            .map(|p| p.display().to_string());
+    }
 
     create_output_dir(out_dir)?;
     let lock = FolderLock::acquire(out_dir, "campaign")?;

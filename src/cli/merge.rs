@@ -8,9 +8,11 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use anyhow::Context;
+use imcpitch::campaign::exec::SPEC_COPY;
 use imcpitch::campaign::requirements::{keep_requirements_copy, shard_requirements};
 use imcpitch::campaign::{
-    merge_shards, write_reports, CampaignSpec, FlightEvaluator, LoopCharts, Manifest,
+    merge_shards, write_reports, CampaignSpec, FlightEvaluator, LoopCharts, Manifest, RunEvaluator,
 };
 
 use super::campaign::VerdictArgs;
@@ -34,21 +36,52 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         Some(r) => Some(r),
         None => shard_requirements(&args.shards)?,
     };
-    let merged = merge_shards(&args.shards, &args.out)?;
-    let (spec_text, rows) = (&merged.spec_text, &merged.records);
-    let file = args.out.join("spec.toml").display().to_string();
-    let mut spec = CampaignSpec::from_toml(spec_text, &file)?;
+    // Everything the reports need is resolved before anything is written:
+    // the spec as the shards ran it (its vehicle and aircraft paths from
+    // the spec file they recorded), the vehicle's nominal values put into
+    // its default axes, and the vehicle and aircraft checked to be the
+    // ones the shards flew.
+    let first = args.shards[0].as_path();
+    let manifest = Manifest::read(first)?.with_context(|| {
+        format!(
+            "{}: no manifest.json (not a campaign output folder)",
+            first.display()
+        )
+    })?;
+    let copy = first.join(SPEC_COPY);
+    let spec_text = std::fs::read_to_string(&copy)
+        .with_context(|| format!("cannot read the spec copy {}", copy.display()))?;
+    let file = manifest
+        .spec_file
+        .clone()
+        .unwrap_or_else(|| args.out.join(SPEC_COPY).display().to_string());
+    let mut spec = CampaignSpec::from_toml(&spec_text, &file)?;
     if let Some((_, r)) = &require {
         spec.requirements = r.clone();
     }
-    let evaluator = Manifest::read(&args.out)?
-        .map(|m| m.evaluator)
-        .unwrap_or_default();
     // The same charts as a campaign in one piece (the flight evaluator
     // rebuilds the critical run's loop).
-    let charts = (evaluator == "flight")
-        .then(|| FlightEvaluator::new(&spec, &file))
-        .transpose()?;
+    let charts = if manifest.evaluator == "flight" {
+        spec.load_vehicle(&file)?;
+        let ev = FlightEvaluator::new(&spec, &file)?;
+        let now = ev.provenance().map_err(|f| anyhow::anyhow!("{f}"))?;
+        if let Some(diff) = manifest.provenance.difference(&now) {
+            anyhow::bail!(
+                "the shards were flown with other inputs than {file} gives now ({diff}): \
+                 merge refuses to report them as this campaign"
+            );
+        }
+        Some(ev)
+    } else {
+        None
+    };
+    let merged = merge_shards(&args.shards, &args.out)?;
+    anyhow::ensure!(
+        merged.spec_text == spec_text,
+        "the shards' spec copies changed while merging"
+    );
+    let rows = &merged.records;
+    let evaluator = manifest.evaluator.clone();
     let reports = write_reports(
         &args.out,
         &spec,
