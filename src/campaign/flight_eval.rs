@@ -86,6 +86,9 @@ pub struct FlightEvaluator {
     /// The JSBSim hypotheses the spec flies (their files are the
     /// provenance).
     hypotheses: Vec<PlantHypothesis>,
+    /// The model file of the vehicle's existing aircraft when the spec
+    /// flies the plant `aircraft` (hashed into the provenance).
+    existing_model_file: Option<std::path::PathBuf>,
 }
 
 /// Why a run could not be completed: a failure of the flight (a row with
@@ -329,11 +332,19 @@ impl FlightEvaluator {
             .collect();
         hypotheses.sort_by_key(|h| h.model_name());
         hypotheses.dedup();
-        if spec.plants.contains(&PlantName::Aircraft) {
+        let existing_model_file = if spec.plants.contains(&PlantName::Aircraft) {
             // Located now (the catalogue, the model's name), not per run.
-            crate::flight::existing_source(&vehicle)
-                .map_err(|e| CampaignError::Setup(format!("plant aircraft: {e}")))?;
-        }
+            match crate::flight::existing_source(&vehicle)
+                .map_err(|e| CampaignError::Setup(format!("plant aircraft: {e}")))?
+            {
+                crate::flight::AircraftSource::Existing { aircraft, .. } => {
+                    Some(aircraft.model_file())
+                }
+                _ => None,
+            }
+        } else {
+            None
+        };
         if let Some(&h) = hypotheses.first() {
             let Some(dir) = &aircraft else {
                 return Err(CampaignError::Setup(format!(
@@ -358,6 +369,7 @@ impl FlightEvaluator {
             flight: spec.flight.clone(),
             margins: spec.margins.clone(),
             hypotheses,
+            existing_model_file,
         })
     }
 
@@ -814,6 +826,24 @@ impl RunEvaluator for FlightEvaluator {
     /// for the paper's vehicle).
     fn provenance(&self) -> Result<Provenance, EnvironmentFault> {
         let vehicle_sha256 = (!self.vehicle.is_paper()).then(|| self.vehicle.content_sha256());
+        if let Some(file) = &self.existing_model_file {
+            // The existing aircraft's model file (its engines and systems
+            // come from JSBSim's catalogue, pinned with its version).
+            use sha2::{Digest, Sha256};
+            let bytes = std::fs::read(file).map_err(|e| {
+                EnvironmentFault::new(format!("aircraft file {}: {e}", file.display()))
+            })?;
+            let sha = Sha256::digest(&bytes)
+                .iter()
+                .map(|b| format!("{b:02x}"))
+                .collect();
+            return Ok(Provenance {
+                jsbsim_version: Some(crate::fdm::jsbsim_version().to_string()),
+                aircraft_sha256: Some(sha),
+                vehicle_sha256,
+                ..Provenance::program_only()
+            });
+        }
         let Some(dir) = self
             .aircraft
             .as_ref()

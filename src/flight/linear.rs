@@ -67,7 +67,10 @@ impl LinearPlant {
     pub fn from_jsbsim(cfg: &super::JsbsimConfig) -> Result<Self, FlightError> {
         let g = super::JsbsimPlant::new(cfg)?.linearisation()?;
         let mut p = Self::new(&g, cfg.delay_s, 1.0 / cfg.rate_hz)?;
-        p.name = format!("linearised-{}", cfg.hypothesis.name());
+        p.name = match cfg.aircraft {
+            super::AircraftSource::Existing { .. } => "linearised-aircraft".to_owned(),
+            _ => format!("linearised-{}", cfg.hypothesis.name()),
+        };
         Ok(p)
     }
 }
