@@ -134,13 +134,42 @@ fn c172x_trims_and_its_derived_model_fits() {
 }
 
 #[test]
+fn the_c172xs_elevator_actuator_is_measured_with_the_fcs_running() {
+    // Its file: `<actuator name="fcs/elevator-actuator">` with `<lag> 60`
+    // and `<hysteresis_width> 0.05` (rad). FGLinearization bypasses both;
+    // the measurement reads the lag (to 0.1 %: the actuator's Tustin
+    // coefficients at the step) and shows the hysteresis as dead time.
+    // Before the executive's step was set ahead of the model load, the
+    // lag read 511 rad/s (JSBSim's default 1/120 s coefficients).
+    let d = derived("c172x.toml");
+    let s = d
+        .operating_point
+        .surface
+        .expect("c172x has fcs/elevator-pos-rad");
+    let c = s.lag_rad_s.expect("a lag");
+    assert!((c / 60.0 - 1.0).abs() < 1e-3, "{c}");
+    assert!(s.dead_time_s > 0.0, "{s:?}");
+    // The lag is in the model fitted (the fitted delay took it: about
+    // 1/60 s less the lag's phase the second order absorbs).
+    assert!(d.derived.fit_delay_s > 0.005, "{}", d.derived.fit_delay_s);
+    // Recorded in the vehicle file derive-model writes.
+    let spec = VehicleSpec::from_file(&vehicle_file("c172x.toml")).unwrap();
+    let text = derived_vehicle_toml(&spec, &d);
+    let v = Vehicle::from_toml(&text, "<derived>").unwrap();
+    assert_eq!(v.aircraft().unwrap().surface_lag_rad_s, Some(c));
+}
+
+#[test]
 fn dhc6_trims_and_its_derived_model_fits() {
-    derived("dhc6.toml");
+    let d = derived("dhc6.toml");
+    // Its elevator follows the command within a step (no actuator).
+    assert_eq!(d.operating_point.surface.and_then(|s| s.lag_rad_s), None);
 }
 
 #[test]
 fn t37_trims_and_its_derived_model_fits() {
-    derived("t37.toml");
+    let d = derived("t37.toml");
+    assert_eq!(d.operating_point.surface.and_then(|s| s.lag_rad_s), None);
 }
 
 #[test]

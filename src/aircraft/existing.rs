@@ -47,6 +47,39 @@ pub const MIN_PITCH_AUTHORITY_RAD_S2: f64 = 1e-3;
 /// Command step of the pitch-authority check (module docs).
 pub const AUTHORITY_STEP: f64 = 0.05;
 
+/// The pitch surface's position property the actuator measurement reads
+/// (JSBSim's conventional elevator; the aerodynamics read it).
+pub const SURFACE_POSITION: &str = "fcs/elevator-pos-rad";
+/// Command step of the actuator measurement (normalised: large against a
+/// hysteresis such as the c172x's 0.05 rad, small against the +-1 clip).
+pub const SURFACE_STEP: f64 = 0.5;
+/// Length of the actuator measurement, s.
+pub const SURFACE_WINDOW_S: f64 = 1.0;
+
+/// The pitch command's path to the surface with the FCS running, which
+/// FGLinearization's trim-mode FCS bypasses: a step of [`SURFACE_STEP`]
+/// from trim, the surface position [`SURFACE_POSITION`] read every step for
+/// [`SURFACE_WINDOW_S`].
+///
+/// # Method
+/// With `r_k = (p_end - p_k) / (p_end - p_0)` the part of the step still to
+/// come, a first-order lag `C/(s + C)` gives `r_(k+1) / r_k = e^(-C dt)`
+/// whatever dead band or hysteresis offset precedes it, so `C` is the
+/// median of `-ln(r_(k+1)/r_k)/dt` over the samples with `0.1 < r < 0.8`;
+/// a surface that has followed within the first step (`r_0 < 0.01`) has no
+/// lag. The dead time is the time to `r < 0.98` (a hysteresis shows as
+/// one; it is reported, not modelled: it is a nonlinearity).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SurfaceResponse {
+    /// The first-order lag's corner, rad/s (`None`: the surface follows
+    /// within one integration step).
+    pub lag_rad_s: Option<f64>,
+    /// The surface's steady change for the step, rad.
+    pub change_rad: f64,
+    /// Time until the surface has moved 2 % of its change, s.
+    pub dead_time_s: f64,
+}
+
 /// An existing JSBSim aircraft and the property its pitch is commanded by.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ExistingAircraft {
@@ -72,6 +105,10 @@ pub struct OperatingPoint {
     pub qdot_per_command: f64,
     /// The pitch-command-to-q model of the full longitudinal linearisation.
     pub pitch: PitchModel,
+    /// The command's path to the surface with the FCS running (`None`:
+    /// the aircraft has no [`SURFACE_POSITION`], or it does not move);
+    /// its lag is in [`Self::pitch`]'s `full` model.
+    pub surface: Option<SurfaceResponse>,
     /// Wall time of the load, trim and linearisation, s.
     pub elapsed_s: f64,
 }
@@ -117,6 +154,12 @@ impl ExistingAircraft {
             source,
         };
         let mut fdm = Fdm::with_paths(paths).map_err(wrap)?;
+        // Before the model: JSBSim's FCS components (actuator lags,
+        // filters, integrators) take their step from the executive when
+        // they are built and never again; set after the load, the c172x's
+        // 60 rad/s elevator actuator ran with JSBSim's default 1/120 s
+        // coefficients at every step, a 511 rad/s lag at 1 kHz.
+        fdm.set_dt(1.0 / rate_hz).map_err(wrap)?;
         fdm.load_model(self.model()).map_err(wrap)?;
         let ic = std::env::temp_dir().join(format!(
             "imcpitch-running-{}-{}.xml",
@@ -130,7 +173,6 @@ impl ExistingAircraft {
         let loaded = fdm.load_ic(&ic);
         let _ = std::fs::remove_file(&ic);
         loaded.map_err(wrap)?;
-        fdm.set_dt(1.0 / rate_hz).map_err(wrap)?;
         if !fdm.has_property(&self.pitch_command) {
             return Err(AircraftError::NoPitchCommand {
                 model: self.model().to_owned(),
@@ -202,7 +244,20 @@ impl ExistingAircraft {
         let mut fdm = self.load(super::DEFAULT_RATE_HZ)?;
         let trim = self.trim(&mut fdm, speed_m_s, altitude_m, envelope_m_s)?;
         let qdot_per_command = self.pitch_authority(&mut fdm)?;
-        let pitch = linearize_pitch_command(&mut fdm, &self.pitch_command)?;
+        let mut pitch = linearize_pitch_command(&mut fdm, &self.pitch_command)?;
+        // On an executive of its own, trimmed the same way: FGLinearization
+        // leaves the FCS in its trim mode (actuators pass their input), and
+        // the measurement flies the aircraft off trim for a second.
+        let mut fcs_fdm = self.load(super::DEFAULT_RATE_HZ)?;
+        self.trim(&mut fcs_fdm, speed_m_s, altitude_m, envelope_m_s)?;
+        let surface = self.surface_response(&mut fcs_fdm)?;
+        if let Some(c) = surface.and_then(|s| s.lag_rad_s) {
+            let lag = surface_lag(c)?;
+            // In the full model (what the design model is fitted to); the
+            // short period stays the airframe's (the fit's start, whose
+            // structure has no room for the lag: its fitted delay takes it).
+            pitch.full = pitch.full.series(&lag);
+        }
         Ok(OperatingPoint {
             model: self.model().to_owned(),
             pitch_command: self.pitch_command.clone(),
@@ -210,12 +265,91 @@ impl ExistingAircraft {
             trim,
             qdot_per_command,
             pitch,
+            surface,
             elapsed_s: started.elapsed().as_secs_f64(),
         })
+    }
+
+    /// The pitch command's path to the surface at the present (trimmed)
+    /// state (see [`SurfaceResponse`]); leaves the aircraft off trim.
+    ///
+    /// # Errors
+    /// Wrapper errors (a missing pitch command property).
+    pub fn surface_response(
+        &self,
+        fdm: &mut Fdm,
+    ) -> Result<Option<SurfaceResponse>, AircraftError> {
+        if !fdm.has_property(SURFACE_POSITION) {
+            return Ok(None);
+        }
+        let pos_h = fdm.handle(SURFACE_POSITION)?;
+        let cmd_h = fdm.handle(&self.pitch_command)?;
+        let dt = fdm.dt_s();
+        let p0 = fdm.get(&pos_h)?;
+        let c0 = fdm.get(&cmd_h)?;
+        let trim = if fdm.has_property(props::PITCH_TRIM_CMD_NORM) {
+            fdm.get_by_name(props::PITCH_TRIM_CMD_NORM)?
+        } else {
+            0.0
+        };
+        let step = if trim + c0 + SURFACE_STEP <= 1.0 {
+            SURFACE_STEP
+        } else {
+            -SURFACE_STEP
+        };
+        fdm.set(&cmd_h, c0 + step)?;
+        let n = ((SURFACE_WINDOW_S / dt).round() as usize).max(4);
+        let mut p = Vec::with_capacity(n);
+        for _ in 0..n {
+            fdm.step()?;
+            p.push(fdm.get(&pos_h)?);
+        }
+        fdm.set(&cmd_h, c0)?;
+        let end = p[n - 1];
+        let change_rad = end - p0;
+        if !(change_rad.is_finite() && change_rad.abs() > 1e-9) {
+            return Ok(None);
+        }
+        let r: Vec<f64> = p.iter().map(|x| (end - x) / change_rad).collect();
+        let dead_time_s = r.iter().position(|x| *x < 0.98).unwrap_or(n) as f64 * dt;
+        if r[0].abs() < 0.01 {
+            return Ok(Some(SurfaceResponse {
+                lag_rad_s: None,
+                change_rad,
+                dead_time_s,
+            }));
+        }
+        let mut c: Vec<f64> = r
+            .windows(2)
+            .filter(|w| w[0] < 0.8 && w[1] > 0.1 && w[1] < w[0])
+            .map(|w| -(w[1] / w[0]).ln() / dt)
+            .filter(|c| c.is_finite() && *c > 0.0)
+            .collect();
+        c.sort_by(f64::total_cmp);
+        let lag_rad_s = (!c.is_empty()).then(|| c[c.len() / 2]);
+        Ok(Some(SurfaceResponse {
+            lag_rad_s,
+            change_rad,
+            dead_time_s,
+        }))
     }
 
     /// The model file (for messages).
     pub fn model_file(&self) -> PathBuf {
         self.location.model_file()
     }
+}
+
+/// The surface's first-order lag `C/(s + C)` (unit DC gain).
+///
+/// # Errors
+/// [`AircraftError::Invalid`] for a corner that is not finite and positive.
+pub fn surface_lag(c_rad_s: f64) -> Result<crate::lti::TransferFunction, AircraftError> {
+    if !(c_rad_s.is_finite() && c_rad_s > 0.0) {
+        return Err(AircraftError::Invalid(format!(
+            "surface lag corner {c_rad_s} rad/s must be finite and > 0"
+        )));
+    }
+    crate::lti::TransferFunction::from_descending(&[c_rad_s], &[1.0, c_rad_s], 0.0)
+        .map_err(|e| AircraftError::Invalid(format!("surface lag: {e}")))
 }

@@ -91,6 +91,22 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         "linearisation    short period {:.4} rad/s (damping {:.4}), phugoid {:.4} rad/s (damping {:.4}), q'/command {:.4} rad/s^2",
         pm.omega_sp_rad_s, pm.zeta_sp, pm.omega_ph_rad_s, pm.zeta_ph, op.qdot_per_command
     );
+    match &op.surface {
+        None => println!(
+            "surface          no {} that moves: the command path is the linearisation's",
+            imcpitch::aircraft::existing::SURFACE_POSITION
+        ),
+        Some(s) => println!(
+            "surface          {} with the FCS running: {}, dead time {:.4} s (a hysteresis or delay; not modelled), {:+.4} rad for a {} step",
+            imcpitch::aircraft::existing::SURFACE_POSITION,
+            s.lag_rad_s.map_or("no lag (follows within a step)".to_string(), |c| format!(
+                "first-order lag at {c:.2} rad/s, in series with the linearisation"
+            )),
+            s.dead_time_s,
+            s.change_rad,
+            imcpitch::aircraft::existing::SURFACE_STEP
+        ),
+    }
     let m = &d.derived.model;
     println!(
         "derived model    num {:?}, den {:?}, delay {:.5} s",

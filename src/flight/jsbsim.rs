@@ -127,6 +127,9 @@ pub enum AircraftSource {
         altitude_m: f64,
         /// The flown command is `command_sign * u` (+1 or -1).
         command_sign: f64,
+        /// The FCS's command-to-surface lag, rad/s, which FGLinearization
+        /// bypasses ([`JsbsimPlant::linearisation`] puts it in series).
+        surface_lag_rad_s: Option<f64>,
         /// The vehicle's envelope, m/s (inclusive).
         envelope_m_s: (f64, f64),
     },
@@ -535,6 +538,13 @@ impl JsbsimPlant {
         let mut g = model
             .full
             .scale(self.command_sign * self.cfg.elevon_effectiveness);
+        if let AircraftSource::Existing {
+            surface_lag_rad_s: Some(c),
+            ..
+        } = &self.cfg.aircraft
+        {
+            g = g.series(&aircraft::existing::surface_lag(*c)?);
+        }
         if let Some(lag) = &self.lag_tf {
             g = g.series(lag);
         }

@@ -490,6 +490,7 @@ pub fn existing_source(vehicle: &Vehicle) -> Result<AircraftSource, FlightError>
         aircraft: a.existing()?,
         altitude_m: f.altitude_m,
         command_sign: a.command_sign,
+        surface_lag_rad_s: a.surface_lag_rad_s,
         envelope_m_s: f.envelope_m_s,
     })
 }

@@ -27,9 +27,15 @@
 //! has no dead time, and the paper's tuning rules need the overall delay
 //! (`theta + sum 1/z`) above zero. Both are in the flown loop (the aircraft
 //! and the hold), so a flight of the derived vehicle adds no delay to the
-//! command path. `FGLinearization` runs the FCS in trim mode: actuator lags
-//! of the model's FCS (the c172x's elevator actuator, a 60 rad/s lag) are
-//! not in `H`, nor in the fit. The sign is recorded in `[aircraft] command_sign`
+//! command path. `FGLinearization` runs the FCS in trim mode (actuators pass
+//! their input), so the command's path to the surface is measured apart
+//! with the FCS running ([`crate::aircraft::existing::SurfaceResponse`]: a
+//! step on a fresh trimmed executive) and its first-order lag put in series
+//! with `H` before the fit (the c172x's elevator actuator: 60.02 rad/s
+//! measured, 60 in its file; its 0.05 rad hysteresis shows as 3 ms of dead
+//! time and, a nonlinearity, is not modelled); the lag is recorded as
+//! `[aircraft] surface_lag_rad_s`, which the aircraft's linearisation in
+//! flight ([`crate::flight::JsbsimPlant::linearisation`]) uses too. The sign is recorded in `[aircraft] command_sign`
 //! (see [`super::existing`]): the flown command is `sign * u`.
 
 use num_complex::Complex64;
@@ -400,6 +406,9 @@ pub fn derived_vehicle_toml(spec: &VehicleSpec, d: &Derivation) -> String {
     s.push_str(&format!("command_sign = {}\n", num(d.derived.command_sign)));
     s.push_str(&format!("integration_hz = {}\n", num(r.integration_hz)));
     s.push_str(&format!("autopilot_hz = {}\n", num(r.autopilot_hz)));
+    if let Some(c) = op.surface.and_then(|x| x.lag_rad_s) {
+        s.push_str(&format!("surface_lag_rad_s = {}\n", num(c)));
+    }
     let given: Vec<String> = spec
         .design
         .fields()

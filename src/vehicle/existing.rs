@@ -1,7 +1,7 @@
 //! The vehicle's `[aircraft]` table: an existing JSBSim aircraft (a model
 //! of JSBSim's catalogue, or a user's model folder) that the vehicle flies,
-//! with the property its pitch is commanded by and the sign and rates
-//! `imcpitch derive-model` recorded for it.
+//! with the property its pitch is commanded by and the sign, rates and
+//! command-to-surface lag `imcpitch derive-model` recorded for it.
 //!
 //! # The command sign
 //! The design takes a model with a positive low-frequency gain (a positive
@@ -54,6 +54,11 @@ pub struct AircraftSpec {
     pub integration_hz: Option<f64>,
     /// The autopilot's rate, Hz, when recorded.
     pub autopilot_hz: Option<f64>,
+    /// The FCS's first-order lag from the pitch command to the surface,
+    /// rad/s, when recorded ([`crate::aircraft::existing::SurfaceResponse`]:
+    /// FGLinearization bypasses it; the aircraft's linearisation is put in
+    /// series with it).
+    pub surface_lag_rad_s: Option<f64>,
 }
 
 impl AircraftSpec {
@@ -164,10 +169,11 @@ pub(crate) fn check_aircraft(
     for (name, v) in [
         ("aircraft.integration_hz", t.integration_hz),
         ("aircraft.autopilot_hz", t.autopilot_hz),
+        ("aircraft.surface_lag_rad_s", t.surface_lag_rad_s),
     ] {
         if let Some(v) = v {
             if !(v.is_finite() && v > 0.0) {
-                return Err(bad(name, format!("{v} Hz must be finite and > 0")));
+                return Err(bad(name, format!("{v} must be finite and > 0")));
             }
         }
     }
@@ -185,6 +191,7 @@ pub(crate) fn check_aircraft(
         pitch_command,
         command_sign,
         integration_hz: t.integration_hz,
+        surface_lag_rad_s: t.surface_lag_rad_s,
         autopilot_hz: t.autopilot_hz,
     })
 }

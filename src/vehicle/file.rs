@@ -22,6 +22,7 @@
 //! command_sign = -1            # optional: flown command = sign * autopilot output
 //! integration_hz = 500.0       # optional: JSBSim's rate (derive-model's rule)
 //! autopilot_hz = 50.0          # optional: the autopilot's rate
+//! surface_lag_rad_s = 60.0     # optional: the FCS's command-to-surface lag (derive-model measures it)
 //! ```
 //! `[model]` may be left out when `[aircraft]` is given: `imcpitch
 //! derive-model` derives it ([`mod@super::derive`]). `[airframe]` (a matched
@@ -64,6 +65,7 @@ pub(crate) struct AircraftTable {
     pub command_sign: Option<f64>,
     pub integration_hz: Option<f64>,
     pub autopilot_hz: Option<f64>,
+    pub surface_lag_rad_s: Option<f64>,
 }
 
 /// `[flight]`.

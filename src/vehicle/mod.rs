@@ -290,6 +290,9 @@ impl Vehicle {
                 a.command_sign = d.derived.command_sign;
                 a.integration_hz = a.integration_hz.or(Some(d.derived.rates.integration_hz));
                 a.autopilot_hz = a.autopilot_hz.or(Some(d.derived.rates.autopilot_hz));
+                a.surface_lag_rad_s = a
+                    .surface_lag_rad_s
+                    .or(d.operating_point.surface.and_then(|x| x.lag_rad_s));
                 d.derived.model
             }
         };
