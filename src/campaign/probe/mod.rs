@@ -256,9 +256,14 @@ pub fn measure(pr: &mut Prober<'_>, pred: &Prediction) -> Result<Measured, Fligh
     if nominal.unstable() {
         notes.push(match &nominal.failure {
             Some(f) => format!("nominal probe failed ({f}): no nonlinear margins"),
-            None => format!(
+            // Say which of the detector's two criteria decided.
+            None if nominal.rate_per_s > 0.0 => format!(
                 "nominal loop unstable in the probe (oscillatory mode at {:.2} rad/s grows at {:.3} 1/s): no nonlinear margins",
                 nominal.omega_rad_s, nominal.rate_per_s
+            ),
+            None => format!(
+                "nominal loop unstable in the probe (the oscillation dominating the window's end grows at {:.3} 1/s, while the followed mode at {:.2} rad/s decays at {:.3} 1/s: a limit cycle or another loop's mode): no nonlinear margins",
+                nominal.dominant_rate_per_s, nominal.omega_rad_s, nominal.rate_per_s
             ),
         });
         return Ok(Measured {
