@@ -194,12 +194,13 @@ fn a_four_run_campaign_of_the_t37_measures_its_margins_beside_the_prediction() {
             f(ls_a)
         );
         // The delay margin within a tenth of the prediction (measured:
-        // -8 % .. +3 %). The exact-boundary test of the margins allows
-        // 0.14 ms; the rest is the aircraft's nonlinearity at the probes'
-        // amplitude (a 0.05 rad doublet): its open-loop q departs from the
-        // linearisation by 5.8 % RMS already at a 0.02 command doublet
-        // (test above), and at the loop's 9-10 rad/s crossover a few
-        // degrees of phase are several ms of delay margin. The disk margin
+        // -7 % .. +3 %). Two things make up the gap: the probes' own bias
+        // on this aircraft (on its linearisation they read DM +0.2 to
+        // +5.8 ms above the exact boundary, the ignored referee test in
+        // tests/margins.rs: the oscillation saturates past the boundary),
+        // and the aircraft's nonlinearity at the probes' amplitude (a 0.05
+        // rad doublet): its open-loop q departs from the linearisation by
+        // 5.8 % RMS already at a 0.02 command doublet (test above). The disk margin
         // is printed, not held: LS-i at 95 m/s measures 0.93 against a
         // predicted 1.15 (open in issue 14's note).
         assert!((dm / pred - 1.0).abs() < 0.1, "DM {dm} vs {pred}");

@@ -181,3 +181,87 @@ fn r9_measured_margins_match_the_exact_sampled_boundary_over_the_default_grid() 
     }
     eprintln!("worst |error| over the grid (confirmation): GM {:.2e} dB, DM {:.2e} s, PM {:.2e} deg, w_c {:.2e} rad/s, disk {:.2e}", worst[0], worst[1], worst[2], worst[3], worst[4]);
 }
+
+/// The same referee on a catalogue aircraft (issue 14): JSBSim's T-37 at
+/// its derived rates (autopilot 50 Hz, JSBSim 500 Hz), IMC-i and LS-i
+/// designed from its derived model, flown by the probes on its own
+/// linearisation (the lag-free, command-sign-applied
+/// `JsbsimPlant::linearisation` the campaign's `ls_*` use) at the two
+/// speeds of `campaigns/t37.toml`, with no inserted delay and with 20 ms:
+/// the confirmation method should find the exact sampled-data boundary at
+/// the resolution of the default grid's test. It does not yet, so the test
+/// is ignored (run it with `cargo test --release --test margins --
+/// --ignored catalogue --nocapture`): the probes read DM +0.18 to +5.75 ms
+/// and the disk up to 3 % above the exact boundary. The detector reads the
+/// eigenvalue's rate to 1e-5 up to 1 ms past the boundary; beyond it the
+/// growing oscillation reaches the +-1 command limit within the 10 s probe,
+/// the record becomes a limit cycle (fit residual 1e-11 -> 1e-2) and the
+/// rate read collapses towards zero (at DM + 3 ms: +0.0005 read, +0.139
+/// exact), which biases the confirmation's interpolation outward.
+#[test]
+#[ignore = "known probe bias on the T-37 (saturation past the boundary); see the doc comment"]
+fn measured_margins_of_a_catalogue_aircraft_match_its_exact_sampled_boundary() {
+    use imcpitch::aircraft::PlantHypothesis;
+    use imcpitch::flight::{FlightSetup, PlantKind, SetupOptions};
+    use imcpitch::vehicle::Vehicle;
+    let v = Vehicle::from_file(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles/t37.toml"),
+    )
+    .unwrap();
+    let spec = MarginSpec::default();
+    let base = ScenarioKind::Small.scenario();
+    let mut worst = [0.0f64; 2];
+    for speed_m_s in [95.0, 110.0] {
+        for scheme in [Scheme::ImcI, Scheme::LsI] {
+            let setup = FlightSetup {
+                vehicle: &v,
+                aircraft: None,
+                scheme,
+                plant: PlantKind::Aircraft,
+                scenario: base.clone(),
+                options: SetupOptions {
+                    speed_m_s,
+                    ..SetupOptions::for_vehicle(&v)
+                },
+            };
+            let cfg = setup.jsbsim_config(PlantHypothesis::Identified).unwrap();
+            let dt = 1.0 / cfg.rate_hz;
+            let g = JsbsimPlant::new(&cfg).unwrap().linearisation().unwrap();
+            let design = setup.design().unwrap();
+            for d in [0.0, 0.02] {
+                let mut ap = setup.autopilot(&design).unwrap();
+                let sl = sampled_loop(&mut ap, &g, d, FractionalDelay::ExactZoh, dt).unwrap();
+                let p = exact(&sl, &spec);
+                let mut plant = LinearPlant::new(&g, d, dt).unwrap();
+                let mut pr = Prober::new(&mut plant, &mut ap, &base, &spec);
+                let m = measure(&mut pr, &p).unwrap();
+                let msg = format!(
+                    "{scheme} {speed_m_s} m/s {d} s: {:?} vs {:?}",
+                    m.margins, p.margins
+                );
+                assert!(!m.nominal_unstable, "{msg}: {:?}", m.notes);
+                let e = [
+                    m.margins.dm_s - p.margins.dm_s,
+                    m.margins.disk_alpha - p.margins.disk_alpha,
+                ];
+                eprintln!(
+                    "{scheme} {speed_m_s} m/s, {d} s: DM {:.5} s (exact {:.5}, {:+.2} ms), disk {:.4} (exact {:.4})",
+                    m.margins.dm_s,
+                    p.margins.dm_s,
+                    1e3 * e[0],
+                    m.margins.disk_alpha,
+                    p.margins.disk_alpha
+                );
+                assert!(e[0].abs() <= 1e-3, "delay margin: {msg}");
+                assert!(e[1].abs() <= 0.01 * p.margins.disk_alpha, "disk: {msg}");
+                for (w, x) in worst.iter_mut().zip(e) {
+                    *w = w.max(x.abs());
+                }
+            }
+        }
+    }
+    eprintln!(
+        "T-37, worst |error|: DM {:.2e} s, disk {:.2e}",
+        worst[0], worst[1]
+    );
+}

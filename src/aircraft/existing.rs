@@ -245,12 +245,9 @@ impl ExistingAircraft {
         let trim = self.trim(&mut fdm, speed_m_s, altitude_m, envelope_m_s)?;
         let qdot_per_command = self.pitch_authority(&mut fdm)?;
         let mut pitch = linearize_pitch_command(&mut fdm, &self.pitch_command)?;
-        // On an executive of its own, trimmed the same way: FGLinearization
-        // leaves the FCS in its trim mode (actuators pass their input), and
-        // the measurement flies the aircraft off trim for a second.
-        let mut fcs_fdm = self.load(super::DEFAULT_RATE_HZ)?;
-        self.trim(&mut fcs_fdm, speed_m_s, altitude_m, envelope_m_s)?;
-        let surface = self.surface_response(&mut fcs_fdm)?;
+        // Last: the measurement flies the aircraft off trim for a second
+        // (FGLinearization restores the state and the FCS's mode).
+        let surface = self.surface_response(&mut fdm)?;
         if let Some(c) = surface.and_then(|s| s.lag_rad_s) {
             let lag = surface_lag(c)?;
             // In the full model (what the design model is fitted to); the

@@ -17,6 +17,15 @@ pub(crate) fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()
 }
 
+/// SHA-256 (hex) of one file's bytes.
+///
+/// # Errors
+/// [`AircraftError::Read`] naming the file.
+pub fn file_sha256(path: &Path) -> Result<String, AircraftError> {
+    let bytes = std::fs::read(path).map_err(|e| read_err(path, e))?;
+    Ok(hex(&Sha256::digest(&bytes)))
+}
+
 /// Feeds one file into a digest: its relative path, a NUL, its length
 /// (8 bytes, little-endian) and its bytes, so that no two different sets
 /// of (path, content) give the same stream.

@@ -84,7 +84,7 @@ use serde::Serialize;
 
 pub use dispersion::{load_dispersed, MassDispersion, MassProperties};
 pub use error::AircraftError;
-pub use files::files_sha256;
+pub use files::{file_sha256, files_sha256};
 pub use linear::{command_derivatives, linearize_pitch, linearize_pitch_command, PitchModel};
 pub use trim::{
     trim, trim_with, TrimMethod, TrimOptions, TrimPoint, IC_ZERO_PROPERTIES,

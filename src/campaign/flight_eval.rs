@@ -829,14 +829,8 @@ impl RunEvaluator for FlightEvaluator {
         if let Some(file) = &self.existing_model_file {
             // The existing aircraft's model file (its engines and systems
             // come from JSBSim's catalogue, pinned with its version).
-            use sha2::{Digest, Sha256};
-            let bytes = std::fs::read(file).map_err(|e| {
-                EnvironmentFault::new(format!("aircraft file {}: {e}", file.display()))
-            })?;
-            let sha = Sha256::digest(&bytes)
-                .iter()
-                .map(|b| format!("{b:02x}"))
-                .collect();
+            let sha = aircraft::file_sha256(file)
+                .map_err(|e| EnvironmentFault::new(format!("aircraft file: {e}")))?;
             return Ok(Provenance {
                 jsbsim_version: Some(crate::fdm::jsbsim_version().to_string()),
                 aircraft_sha256: Some(sha),

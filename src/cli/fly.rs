@@ -89,11 +89,10 @@ pub struct FlightArgs {
 }
 
 impl FlightArgs {
-    /// The autopilot configuration for `vehicle`.
-    pub fn autopilot(&self, vehicle: &Vehicle) -> AutopilotConfig {
-        let defaults = SetupOptions::for_vehicle(vehicle);
+    /// The autopilot configuration, `--rate-hz` else `default_rate_hz`.
+    pub fn autopilot(&self, default_rate_hz: f64) -> AutopilotConfig {
         AutopilotConfig {
-            rate_hz: self.rate_hz.unwrap_or(defaults.autopilot.rate_hz),
+            rate_hz: self.rate_hz.unwrap_or(default_rate_hz),
             discretisation: Discretisation::Tustin {
                 prewarp_rad_s: self.prewarp,
             },
@@ -141,7 +140,7 @@ impl FlightArgs {
             elevon_effectiveness: 1.0,
             mass: imcpitch::aircraft::MassDispersion::default(),
             plant_seed: self.seed,
-            autopilot: self.autopilot(vehicle),
+            autopilot: self.autopilot(defaults.autopilot.rate_hz),
             flight: FlightOptions::default(),
         }
     }

@@ -65,13 +65,12 @@ use crate::lti::{DiscreteBlock, TransferFunction};
 use super::scenario::TurbulenceModel;
 use super::{Atmosphere, DelayLine, EnvelopeLimits, FlightError, Measurement, Plant, PlantTrim};
 
-/// Properties of the pitch surface's normalised position (trim included),
-/// the first one an aircraft has is measured: the matched wing's summer.
-/// JSBSim's own `fcs/elevator-pos-norm` always exists but is written only by
-/// an FCS that outputs to it (the c172x's actuator writes
-/// `fcs/elevator-pos-rad` only, and the norm reads 0), so an existing
-/// aircraft without the summer reports the deflection as not measured (NaN).
-pub const PITCH_SURFACE_PROPERTIES: [&str; 1] = ["fcs/pitch-sum-norm"];
+/// The pitch surface's normalised position (trim included): the matched
+/// wing's summer. JSBSim's own `fcs/elevator-pos-norm` always exists but is
+/// written only by an FCS that outputs to it (the c172x's actuator writes
+/// `fcs/elevator-pos-rad` only, and the norm reads 0), so an aircraft
+/// without the summer reports the deflection as not measured (NaN).
+pub const PITCH_SUM_NORM: &str = "fcs/pitch-sum-norm";
 
 /// Integration rates a [`JsbsimPlant`] accepts (Hz, inclusive).
 pub const JSBSIM_RATE_RANGE_HZ: (f64, f64) = (100.0, 20_000.0);
@@ -152,6 +151,15 @@ impl AircraftSource {
             AircraftSource::Paper => aircraft::aircraft_root(),
             AircraftSource::Matched { root, .. } => root.clone(),
             AircraftSource::Existing { aircraft, .. } => aircraft.location.paths.root.clone(),
+        }
+    }
+
+    /// The property the flown command is written to: the existing
+    /// aircraft's pitch command, the wings' `fcs/elevator-cmd-norm`.
+    pub fn pitch_command(&self) -> &str {
+        match self {
+            AircraftSource::Existing { aircraft, .. } => &aircraft.pitch_command,
+            _ => crate::fdm::props::ELEVATOR_CMD_NORM,
         }
     }
 
@@ -276,8 +284,7 @@ struct Handles {
     vt: Handle,
     alpha: Handle,
     h_agl: Handle,
-    /// The pitch surface's normalised position, trim included (the first
-    /// of [`PITCH_SURFACE_PROPERTIES`] the aircraft has).
+    /// [`PITCH_SUM_NORM`], where the aircraft has it.
     pitch_sum: Option<Handle>,
     gust_start: Option<Handle>,
 }
@@ -385,7 +392,7 @@ impl JsbsimPlant {
             Some(tf) => Some(DiscreteBlock::new(tf, dt_s)?),
             None => None,
         };
-        let (fdm, trim, command) = match &cfg.aircraft {
+        let (fdm, trim) = match &cfg.aircraft {
             AircraftSource::Existing {
                 aircraft: a,
                 altitude_m,
@@ -402,7 +409,7 @@ impl JsbsimPlant {
                 }
                 let mut fdm = a.load(cfg.rate_hz)?;
                 let trim = a.trim(&mut fdm, cfg.speed_m_s, *altitude_m, *envelope_m_s)?;
-                (fdm, trim, a.pitch_command.as_str())
+                (fdm, trim)
             }
             _ => {
                 let mut fdm = aircraft::load_dispersed(
@@ -416,7 +423,7 @@ impl JsbsimPlant {
                     ..TrimOptions::default()
                 };
                 let trim = aircraft::trim_with(&mut fdm, cfg.speed_m_s, 0.0, &trim_options)?;
-                (fdm, trim, crate::fdm::props::ELEVATOR_CMD_NORM)
+                (fdm, trim)
             }
         };
         let hn = |n: &str| fdm.handle(n);
@@ -440,7 +447,7 @@ impl JsbsimPlant {
                 .iter()
                 .map(|n| hn(n))
                 .collect::<Result<_, _>>()?,
-            elevator_cmd: hn(command)?,
+            elevator_cmd: hn(cfg.aircraft.pitch_command())?,
             pitch_trim: hn(crate::fdm::props::PITCH_TRIM_CMD_NORM)?,
             throttles,
             q: hn(crate::fdm::props::Q_RAD_SEC)?,
@@ -448,12 +455,10 @@ impl JsbsimPlant {
             vt: hn(crate::fdm::props::VT_FPS)?,
             alpha: hn(crate::fdm::props::ALPHA_RAD)?,
             h_agl: hn(crate::fdm::props::H_AGL_FT)?,
-            pitch_sum: match PITCH_SURFACE_PROPERTIES
-                .iter()
-                .find(|n| fdm.has_property(n))
-            {
-                Some(n) => Some(hn(n)?),
-                None => None,
+            pitch_sum: if fdm.has_property(PITCH_SUM_NORM) {
+                Some(hn(PITCH_SUM_NORM)?)
+            } else {
+                None
             },
             gust_start: if fdm.has_property(atmo::GUST_START) {
                 Some(hn(atmo::GUST_START)?)
@@ -530,14 +535,9 @@ impl JsbsimPlant {
     }
 
     fn linearisation_here(&mut self) -> Result<crate::lti::TransferFunction, FlightError> {
-        let command = match &self.cfg.aircraft {
-            AircraftSource::Existing { aircraft: a, .. } => a.pitch_command.as_str(),
-            _ => crate::fdm::props::ELEVATOR_CMD_NORM,
-        };
-        let model = aircraft::linearize_pitch_command(&mut self.fdm, command)?;
-        let mut g = model
-            .full
-            .scale(self.command_sign * self.cfg.elevon_effectiveness);
+        let model =
+            aircraft::linearize_pitch_command(&mut self.fdm, self.cfg.aircraft.pitch_command())?;
+        let mut g = model.full.scale(self.command_gain);
         if let AircraftSource::Existing {
             surface_lag_rad_s: Some(c),
             ..

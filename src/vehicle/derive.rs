@@ -30,7 +30,7 @@
 //! command path. `FGLinearization` runs the FCS in trim mode (actuators pass
 //! their input), so the command's path to the surface is measured apart
 //! with the FCS running ([`crate::aircraft::existing::SurfaceResponse`]: a
-//! step on a fresh trimmed executive) and its first-order lag put in series
+//! step after the linearisation, at the trim point it restores) and its first-order lag put in series
 //! with `H` before the fit (the c172x's elevator actuator: 60.02 rad/s
 //! measured, 60 in its file; its 0.05 rad hysteresis shows as 3 ms of dead
 //! time and, a nonlinearity, is not modelled); the lag is recorded as
