@@ -125,7 +125,7 @@ fn r9_detector_reads_the_critical_eigenvalue_rate() {
 /// The referee test: over the default grid the probes (the default
 /// confirmation method) find the exact sampled-data boundary within 1 ms of
 /// delay margin and 0.02 dB of gain margin at every point, with the phase
-/// margin, crossover and disk margin beside them; the bisection reference
+/// margin, crossover and disk margin (within 0.1 %) beside them; the bisection reference
 /// within its own resolution on a sample of the grid.
 #[test]
 fn r9_measured_margins_match_the_exact_sampled_boundary_over_the_default_grid() {
@@ -167,10 +167,9 @@ fn r9_measured_margins_match_the_exact_sampled_boundary_over_the_default_grid() 
                 // The sinestream (bisection) and the boundary's mode
                 // (confirmation) give the crossover to a few 1e-3 rad/s.
                 assert!(e[2].abs() <= 0.15 && e[3].abs() <= 0.005, "PM/w_c: {msg}");
-                // The flown worst case is the continuous all-pass behind
-                // the plant step, the prediction the sampled loop's: a
-                // bias of about 0.2 % of the disk.
-                assert!(e[4].abs() <= 0.01 * b.disk_alpha, "disk: {msg}");
+                // The flown worst case is the sampled loop's (`F(z)` on the
+                // command sequence): no bias left (2e-5 worst measured).
+                assert!(e[4].abs() <= 1e-3 * b.disk_alpha, "disk: {msg}");
                 if method == MarginMethod::Confirm {
                     for (w, x) in worst.iter_mut().zip(e) {
                         *w = w.max(x.abs());
@@ -188,18 +187,17 @@ fn r9_measured_margins_match_the_exact_sampled_boundary_over_the_default_grid() 
 /// linearisation (the lag-free, command-sign-applied
 /// `JsbsimPlant::linearisation` the campaign's `ls_*` use) at the two
 /// speeds of `campaigns/t37.toml`, with no inserted delay and with 20 ms:
-/// the confirmation method should find the exact sampled-data boundary at
-/// the resolution of the default grid's test. It does not yet, so the test
-/// is ignored (run it with `cargo test --release --test margins --
-/// --ignored catalogue --nocapture`): the probes read DM +0.18 to +5.75 ms
-/// and the disk up to 3 % above the exact boundary. The detector reads the
-/// eigenvalue's rate to 1e-5 up to 1 ms past the boundary; beyond it the
-/// growing oscillation reaches the +-1 command limit within the 10 s probe,
-/// the record becomes a limit cycle (fit residual 1e-11 -> 1e-2) and the
-/// rate read collapses towards zero (at DM + 3 ms: +0.0005 read, +0.139
-/// exact), which biases the confirmation's interpolation outward.
+/// the confirmation method finds the exact sampled-data delay margin within
+/// 0.1 ms and the disk within 0.1 %. Two things made that possible, both
+/// of which this test caught: past the boundary the T-37's oscillation
+/// reaches the +-1 command limit within the 10 s probe (the detector now
+/// fits only the longest unsaturated stretch; before, the limit cycle's
+/// rate collapsed towards zero and the DM read up to 5.75 ms high), and
+/// the disk probe's perturbation ran as a continuous `F(s)` at the plant
+/// step while the prediction is the sampled loop's (it now runs as `F(z)`
+/// on the command sequence; before, the disk read up to 9 % low on LS-i,
+/// whose large disk probes also saturated after the doublet).
 #[test]
-#[ignore = "known probe bias on the T-37 (saturation past the boundary); see the doc comment"]
 fn measured_margins_of_a_catalogue_aircraft_match_its_exact_sampled_boundary() {
     use imcpitch::aircraft::PlantHypothesis;
     use imcpitch::flight::{FlightSetup, PlantKind, SetupOptions};
@@ -252,8 +250,8 @@ fn measured_margins_of_a_catalogue_aircraft_match_its_exact_sampled_boundary() {
                     m.margins.disk_alpha,
                     p.margins.disk_alpha
                 );
-                assert!(e[0].abs() <= 1e-3, "delay margin: {msg}");
-                assert!(e[1].abs() <= 0.01 * p.margins.disk_alpha, "disk: {msg}");
+                assert!(e[0].abs() <= 1e-4, "delay margin: {msg}");
+                assert!(e[1].abs() <= 1e-3 * p.margins.disk_alpha, "disk: {msg}");
                 for (w, x) in worst.iter_mut().zip(e) {
                     *w = w.max(x.abs());
                 }

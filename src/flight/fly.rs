@@ -92,7 +92,7 @@ pub fn fly_with<P: Plant + ?Sized>(
         return Err(FlightError::Rates { ts_s, dt_s });
     }
     let ratio = ratio as usize;
-    let mut brk = LoopBreakRuntime::new(&options.loop_break, dt_s)?;
+    let mut brk = LoopBreakRuntime::new(&options.loop_break, dt_s, ts_s)?;
     let limits = options.envelope.unwrap_or_else(|| plant.envelope());
     let n_ticks = (scenario.duration_s / ts_s).round() as usize;
 
@@ -149,7 +149,8 @@ pub fn fly_with<P: Plant + ?Sized>(
         };
         let out = autopilot.step(r, theta_out, q_out);
         // The plant input at this sample (first sub-step of the tick).
-        let u_p0 = brk.apply(out.command_norm, t_s) + d_in(t_s);
+        brk.tick(out.command_norm);
+        let u_p0 = brk.apply(t_s) + d_in(t_s);
 
         trace.t_s.push(t_s);
         trace.reference_rad.push(r);
@@ -211,7 +212,7 @@ pub fn fly_with<P: Plant + ?Sized>(
                 u_p0
             } else {
                 let t = (step_index as f64) * dt_s;
-                brk.apply(out.command_norm, t_s) + d_in(t)
+                brk.apply(t_s) + d_in(t)
             };
             step_index += 1;
             if let Err(e) = plant.step(u_p) {

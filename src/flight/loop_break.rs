@@ -3,14 +3,17 @@
 //! Between the autopilot's applied command `u_c` and the plant input `u_p`:
 //!
 //! ```text
-//! u_p(t) = k * F(u_c(t - tau_x)) + d(t_k)
+//! u_p(t) = k * (F u_c)(t - tau_x) + d(t_k)
 //! ```
 //!
 //! with a gain multiplier `k` (gain margins by bisection on `k`), an extra
 //! delay `tau_x` (delay margin by bisection on `tau_x`), an optional linear
-//! perturbation `F` (a disk-margin worst case,
-//! [`crate::lti::disk_perturbation`], run exactly for the held input at the
-//! plant step; none is `F = 1`) and an additive
+//! perturbation `F(z)` on the command sequence at the autopilot tick (a
+//! disk-margin worst case, [`crate::lti::disk_perturbation`] mapped by
+//! Tustin with pre-warping at its critical frequency; none is `F = 1`): the
+//! sampled loop's disk margin is defined for perturbations of that
+//! sequence, so a discrete `F` on the unit circle's disk is the
+//! perturbation whose boundary it predicts exactly) and an additive
 //! injection `d` (a sum of sines for frequency-response estimation of the
 //! loop transfer at the break, as Simulink's `frestimate` does: with the loop
 //! closed, `L(jw) = -U_c(jw) / U_p(jw)` at each injected frequency), sampled
@@ -22,7 +25,7 @@
 
 use super::delay::DelayLine;
 use super::FlightError;
-use crate::lti::{DiscreteBlock, TransferFunction};
+use crate::lti::{DifferenceEquation, DiscreteTransferFunction};
 
 /// One sine of an injection.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -73,8 +76,9 @@ pub struct LoopBreak {
     pub extra_delay_s: f64,
     /// Additive injection `d(t)`.
     pub injection: Injection,
-    /// Linear perturbation `F` in series with the gain (proper; none: 1).
-    pub perturbation: Option<TransferFunction>,
+    /// Linear perturbation `F(z)` on the command sequence, in series with
+    /// the gain; its sample time must be the autopilot's (none: 1).
+    pub perturbation: Option<DiscreteTransferFunction>,
 }
 
 impl Default for LoopBreak {
@@ -94,16 +98,19 @@ pub struct LoopBreakRuntime {
     gain: f64,
     delay: DelayLine,
     injection: Injection,
-    perturbation: Option<DiscreteBlock>,
+    perturbation: Option<DifferenceEquation>,
+    /// `F u_c` at the current tick, held over it.
+    held: f64,
 }
 
 impl LoopBreakRuntime {
-    /// The runtime at plant step `dt_s`.
+    /// The runtime at plant step `dt_s` and autopilot tick `ts_s`.
     ///
     /// # Errors
     /// [`FlightError::Invalid`] naming the field for a non-finite gain, a bad
-    /// extra delay, or a non-finite sine.
-    pub fn new(cfg: &LoopBreak, dt_s: f64) -> Result<Self, FlightError> {
+    /// extra delay, a non-finite sine, or a perturbation whose sample time
+    /// is not the autopilot's.
+    pub fn new(cfg: &LoopBreak, dt_s: f64, ts_s: f64) -> Result<Self, FlightError> {
         if !cfg.gain.is_finite() {
             return Err(FlightError::Invalid(format!(
                 "loop_break.gain must be finite, got {}",
@@ -129,8 +136,13 @@ impl LoopBreakRuntime {
         }
         let perturbation = match &cfg.perturbation {
             Some(f) => {
-                f.require_proper("loop_break.perturbation")?;
-                Some(DiscreteBlock::new(f, dt_s)?)
+                if (f.ts_s() - ts_s).abs() > 1e-9 * ts_s {
+                    return Err(FlightError::Invalid(format!(
+                        "loop_break.perturbation: sample time {} s, the autopilot's tick is {ts_s} s",
+                        f.ts_s()
+                    )));
+                }
+                Some(DifferenceEquation::new(f))
             }
             None => None,
         };
@@ -139,6 +151,7 @@ impl LoopBreakRuntime {
             delay: DelayLine::new("loop_break.extra_delay_s", cfg.extra_delay_s, dt_s)?,
             injection: cfg.injection.clone(),
             perturbation,
+            held: 0.0,
         })
     }
 
@@ -148,17 +161,24 @@ impl LoopBreakRuntime {
         if let Some(p) = &mut self.perturbation {
             p.reset();
         }
+        self.held = 0.0;
     }
 
-    /// The plant input `u_p` for the command `u_c`, the injection taken at
-    /// time `t_s` (the autopilot tick's).
+    /// Takes the autopilot tick's command `u_c` (the perturbation advances
+    /// once per tick); [`Self::apply`] then gives the plant steps' inputs.
     #[inline]
-    pub fn apply(&mut self, u_c: f64, t_s: f64) -> f64 {
-        let mut v = self.delay.push(u_c);
-        if let Some(p) = &mut self.perturbation {
-            v = p.step(v);
-        }
-        self.gain * v + self.injection.value(t_s)
+    pub fn tick(&mut self, u_c: f64) {
+        self.held = match &mut self.perturbation {
+            Some(p) => p.step(u_c),
+            None => u_c,
+        };
+    }
+
+    /// The plant input `u_p` at the next plant step of the tick, the
+    /// injection taken at time `t_s` (the autopilot tick's).
+    #[inline]
+    pub fn apply(&mut self, t_s: f64) -> f64 {
+        self.gain * self.delay.push(self.held) + self.injection.value(t_s)
     }
 }
 
@@ -182,8 +202,13 @@ mod tests {
             },
             perturbation: None,
         };
-        let mut b = LoopBreakRuntime::new(&cfg, 0.001).unwrap();
-        let out: Vec<f64> = (0..5).map(|k| b.apply(1.0, k as f64 * 0.001)).collect();
+        let mut b = LoopBreakRuntime::new(&cfg, 0.001, 0.001).unwrap();
+        let out: Vec<f64> = (0..5)
+            .map(|k| {
+                b.tick(1.0);
+                b.apply(k as f64 * 0.001)
+            })
+            .collect();
         let d = |t: f64| 0.1 * (10.0 * (t - 0.001) + 0.5).sin();
         // Two steps of delay before the gain shows; the sine only in [1, 3) ms.
         let want = [0.0, d(0.001), 2.0 + d(0.002), 2.0, 2.0];
@@ -194,20 +219,50 @@ mod tests {
             gain: f64::NAN,
             ..LoopBreak::default()
         };
-        let e = LoopBreakRuntime::new(&bad, 0.001).unwrap_err().to_string();
+        let e = LoopBreakRuntime::new(&bad, 0.001, 0.001)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("loop_break.gain"), "{e}");
         let mut bad = LoopBreak::default();
         bad.injection.start_s = f64::NAN;
-        let e = LoopBreakRuntime::new(&bad, 0.001).unwrap_err().to_string();
+        let e = LoopBreakRuntime::new(&bad, 0.001, 0.001)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("loop_break.injection"), "{e}");
     }
 
     #[test]
     fn nominal_break_is_identity() {
-        let mut b = LoopBreakRuntime::new(&LoopBreak::default(), 0.001).unwrap();
+        let mut b = LoopBreakRuntime::new(&LoopBreak::default(), 0.001, 0.005).unwrap();
         for k in 0..10 {
             let u = (k as f64).sin();
-            assert_eq!(b.apply(u, k as f64 * 0.001), u);
+            b.tick(u);
+            assert_eq!(b.apply(k as f64 * 0.001), u);
         }
+    }
+
+    /// The perturbation advances once per autopilot tick, its output held
+    /// over the tick's plant steps; another sample time is refused.
+    #[test]
+    fn the_perturbation_runs_at_the_autopilot_tick() {
+        // F(z) = 0.5 + 0.5 z^-1 (a one-tick average) at a 5 ms tick.
+        let avg = DiscreteTransferFunction::new(&[0.5, 0.5], &[1.0], 0.005, 0).unwrap();
+        let cfg = LoopBreak {
+            perturbation: Some(avg),
+            ..LoopBreak::default()
+        };
+        let mut b = LoopBreakRuntime::new(&cfg, 0.001, 0.005).unwrap();
+        let mut out = Vec::new();
+        for u in [1.0, 3.0] {
+            b.tick(u);
+            for _ in 0..5 {
+                out.push(b.apply(0.0));
+            }
+        }
+        assert_eq!(out, [0.5, 0.5, 0.5, 0.5, 0.5, 2.0, 2.0, 2.0, 2.0, 2.0]);
+        let e = LoopBreakRuntime::new(&cfg, 0.001, 0.01)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("loop_break.perturbation"), "{e}");
     }
 }

@@ -4,12 +4,14 @@
 //! # Method
 //! 1. A flight that failed (envelope exit, NaN, sustained saturation) is
 //!    unstable, whatever its record says.
-//! 2. Over the window `[window_start_s, end]` the pitch rate `q` and the
-//!    applied command `u_c` (relative to trim, the autopilot-rate record,
-//!    decimated to about [`DetectorSettings::sample_rate_hz`]) are fitted
-//!    by one sum of damped complex exponentials shared by both channels,
-//!    constant and trend included ([`crate::lti::fit_modes`], the matrix
-//!    pencil).
+//! 2. Over the window (the longest stretch of `[window_start_s, end]` in
+//!    which the command is not saturated: the loop is linear only inside
+//!    its limits; a stretch shorter than [`DetectorSettings::min_window_s`]
+//!    reads as growing) the pitch rate `q` and the applied command `u_c`
+//!    (relative to trim, the autopilot-rate record, decimated to about
+//!    [`DetectorSettings::sample_rate_hz`]) are fitted by one sum of damped
+//!    complex exponentials shared by both channels, constant and trend
+//!    included ([`crate::lti::fit_modes`], the matrix pencil).
 //! 3. Modes with a relative amplitude (at the window's start or end) below
 //!    [`DetectorSettings::min_amplitude`] are residue of the fit. Of the
 //!    others, those oscillating at `omega >= separation` are the loop's
@@ -64,7 +66,16 @@ pub struct DetectorSettings {
     /// reading is the significant oscillatory mode nearest it (in log
     /// frequency); NaN: the fastest-growing one.
     pub track_omega_rad_s: f64,
+    /// The shortest window fitted when the command saturates in the
+    /// record, s (at least [`MIN_WINDOW_CYCLES`] periods of the followed
+    /// mode, at most half the record after `window_start_s`); a shorter
+    /// one reads as growing.
+    pub min_window_s: f64,
 }
+
+/// Periods of the followed mode a window cut short by saturation must
+/// still hold to be fitted.
+pub const MIN_WINDOW_CYCLES: f64 = 2.0;
 
 impl Default for DetectorSettings {
     fn default() -> Self {
@@ -74,6 +85,7 @@ impl Default for DetectorSettings {
             separation_rad_s: 0.5,
             min_amplitude: 1e-3,
             track_omega_rad_s: f64::NAN,
+            min_window_s: 1.0,
         }
     }
 }
@@ -131,8 +143,28 @@ pub fn read_probe(trace: &Trace, settings: &DetectorSettings) -> ProbeReading {
         return failed(Some(f.clone()));
     }
     let step = ((1.0 / settings.sample_rate_hz / trace.ts_s).round() as usize).max(1);
-    let i0 = (settings.window_start_s / trace.ts_s).round() as usize;
-    let idx: Vec<usize> = (i0..trace.len()).step_by(step).collect();
+    let start = (settings.window_start_s / trace.ts_s).round() as usize;
+    // The loop is linear (or weakly nonlinear) only while the command is
+    // inside its limits: the window is the longest unsaturated stretch
+    // after its start (before a growing oscillation reaches the limit, or
+    // after a large transient left it).
+    let (i0, i1) = unsaturated_stretch(&trace.saturated, start, trace.len());
+    let full_window_s = trace.len().saturating_sub(start) as f64 * trace.ts_s;
+    let min_window_s = settings
+        .min_window_s
+        .max(if settings.track_omega_rad_s > 0.0 {
+            MIN_WINDOW_CYCLES * std::f64::consts::TAU / settings.track_omega_rad_s
+        } else {
+            0.0
+        })
+        .min(0.5 * full_window_s);
+    let cut = (i0, i1) != (start, trace.len().max(start));
+    if cut && ((i1 - i0) as f64) * trace.ts_s < min_window_s {
+        // Saturated through most of the record: growing, at a rate the
+        // record cannot tell.
+        return failed(None);
+    }
+    let idx: Vec<usize> = (i0..i1).step_by(step).collect();
     let q: Vec<f64> = idx.iter().map(|&i| trace.q_rad_s[i]).collect();
     let u: Vec<f64> = idx.iter().map(|&i| trace.elevon_cmd_norm[i]).collect();
     let dt = step as f64 * trace.ts_s;
@@ -191,6 +223,22 @@ pub fn read_probe(trace: &Trace, settings: &DetectorSettings) -> ProbeReading {
     out
 }
 
+/// The longest run of unsaturated samples among `start..len`, as
+/// `(first, end)` (end exclusive; `(start, start)` when all are saturated).
+/// A sample `saturated` does not record is unsaturated.
+fn unsaturated_stretch(saturated: &[bool], start: usize, len: usize) -> (usize, usize) {
+    let (mut best, mut run_start) = ((start, start), start);
+    for i in start..=len.max(start) {
+        if i == len.max(start) || saturated.get(i).copied().unwrap_or(false) {
+            if i - run_start > best.1 - best.0 {
+                best = (run_start, i);
+            }
+            run_start = i + 1;
+        }
+    }
+    best
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -225,6 +273,42 @@ mod tests {
             assert_eq!(r.unstable(), sigma > 0.0);
             approx::assert_abs_diff_eq!(r.airspeed_change_m_s, -0.6, epsilon = 1e-9);
         }
+    }
+
+    /// A growing oscillation that reaches the command limit: the rate is
+    /// read off the stretch before it (the limit cycle after it would read
+    /// about zero); a record saturated almost throughout reads as growing,
+    /// and a transient's saturation before a decaying stretch is skipped.
+    #[test]
+    fn reads_the_unsaturated_stretch_of_a_record() {
+        let sigma = 0.4;
+        let t_sat = 4.0;
+        let grow = |t: f64| (sigma * t.min(t_sat)).exp();
+        let mut tr = trace(
+            |t| 0.01 * grow(t) * (6.0 * t).sin(),
+            |t| -0.03 * grow(t) * (6.0 * t + 0.4).cos(),
+        );
+        tr.saturated = tr.t_s.iter().map(|&t| t >= t_sat).collect();
+        let r = read_probe(&tr, &DetectorSettings::default());
+        approx::assert_abs_diff_eq!(r.rate_per_s, sigma, epsilon = 1e-6);
+        assert!(r.unstable());
+        // Saturated from 1.2 s: 0.7 s of window, under half the record
+        // (two periods of a followed 2 rad/s mode would be 6.3 s).
+        tr.saturated = tr.t_s.iter().map(|&t| t >= 1.2).collect();
+        let settings = DetectorSettings {
+            track_omega_rad_s: 2.0,
+            ..DetectorSettings::default()
+        };
+        let r = read_probe(&tr, &settings);
+        assert!(r.unstable() && r.rate_per_s == f64::INFINITY && r.failure.is_none());
+        // Saturated by a transient until 1.5 s, then decaying.
+        let mut tr = trace(
+            |t| 0.01 * (-0.3 * t).exp() * (6.0 * t).sin(),
+            |t| -0.03 * (-0.3 * t).exp() * (6.0 * t + 0.4).cos(),
+        );
+        tr.saturated = tr.t_s.iter().map(|&t| t < 1.5).collect();
+        let r = read_probe(&tr, &DetectorSettings::default());
+        approx::assert_abs_diff_eq!(r.rate_per_s, -0.3, epsilon = 1e-6);
     }
 
     #[test]

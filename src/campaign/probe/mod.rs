@@ -52,7 +52,7 @@ use crate::flight::{
     fly_with, FlightError, FlightOptions, Injection, LoopBreak, Plant, Reference, Scenario, Sine,
     Trace,
 };
-use crate::lti::{disk_gain_phase, disk_perturbation, DiskMargin};
+use crate::lti::{c2d, disk_gain_phase, disk_perturbation, DiskMargin, Method};
 
 /// Tolerance of the confirmation on a gain, dB.
 const GAIN_TOL_DB: f64 = 0.001;
@@ -226,6 +226,18 @@ impl<'a> Prober<'a> {
 
     fn disk(&mut self, alpha: f64, worst: &DiskMargin) -> Result<ProbeReading, FlightError> {
         let f = disk_perturbation(alpha, worst.skew, worst.delta0, worst.omega_rad_s)?;
+        // On the command sequence: Tustin pre-warped at the critical
+        // frequency keeps the all-pass on the unit circle and its phase
+        // there, so F(z) is the sampled loop's worst case.
+        let ts_s = self.autopilot.ts_s();
+        let prewarp = worst.omega_rad_s.min(0.999 * std::f64::consts::PI / ts_s);
+        let f = c2d(
+            &f,
+            ts_s,
+            Method::Tustin {
+                prewarp_rad_s: Some(prewarp),
+            },
+        )?;
         self.read(LoopBreak {
             perturbation: Some(f),
             ..LoopBreak::default()
