@@ -346,3 +346,62 @@ fn a_relocated_binary_finds_the_catalogue_through_the_variable_or_says_how() {
         "{err}"
     );
 }
+
+/// `trim` and `linearize` on a vehicle with `[aircraft]` trim and
+/// linearise its existing aircraft at the vehicle's altitude (they tried to
+/// build a matched wing for it before, and failed); `linearize` gives the
+/// mismatch of the vehicle's model behind the autopilot hold, which for a
+/// derived model is its fit error; a physical hypothesis or a wing folder
+/// is refused with exit 2.
+#[test]
+fn trim_and_linearize_work_on_an_existing_aircraft() {
+    let t37 = vehicle_file("t37.toml");
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+            .args(args)
+            .arg("--vehicle")
+            .arg(&t37)
+            .output()
+            .unwrap()
+    };
+    let o = run(&["trim", "--speed", "95"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        out.contains("T37 at 3000.0 m")
+            && out.contains("95.000 m/s")
+            && out.contains("(fcs/elevator-cmd-norm)"),
+        "{out}"
+    );
+    let o = run(&["linearize"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("model vs JSBSim"))
+        .unwrap_or_else(|| panic!("{out}"));
+    let worst: Vec<f64> = line
+        .split("worst ")
+        .nth(1)
+        .unwrap()
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    // worst dB, its frequency, worst deg, its frequency.
+    let d = derived("t37.toml");
+    assert!(
+        (worst[0] - d.derived.fit.band.worst_db).abs() < 2e-3
+            && (worst[2] - d.derived.fit.band.worst_deg).abs() < 2e-3,
+        "{line} vs the fit {:?}",
+        d.derived.fit.band
+    );
+    for bad in [
+        &["trim", "--plant", "physical"][..],
+        &["linearize", "--aircraft", "/tmp"][..],
+    ] {
+        let o = run(bad);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}: {err}");
+        assert!(err.contains("T37") && !err.contains("panicked"), "{err}");
+    }
+}

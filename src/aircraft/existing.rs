@@ -196,17 +196,33 @@ impl ExistingAircraft {
         altitude_m: f64,
         envelope_m_s: (f64, f64),
     ) -> Result<TrimPoint, AircraftError> {
+        let opts = TrimOptions {
+            envelope_m_s,
+            ..TrimOptions::default()
+        };
+        self.trim_with(fdm, speed_m_s, altitude_m, 0.0, &opts)
+    }
+
+    /// [`Self::trim`] on the flight-path angle `gamma_rad` with `opts`
+    /// (`imcpitch trim`'s `--gamma-deg` and `--newton-only`).
+    ///
+    /// # Errors
+    /// As [`Self::trim`].
+    pub fn trim_with(
+        &self,
+        fdm: &mut Fdm,
+        speed_m_s: f64,
+        altitude_m: f64,
+        gamma_rad: f64,
+        opts: &TrimOptions,
+    ) -> Result<TrimPoint, AircraftError> {
         if !altitude_m.is_finite() {
             return Err(AircraftError::Invalid(format!(
                 "altitude {altitude_m} m is not finite"
             )));
         }
         fdm.set_by_name(props::IC_H_SL_FT, altitude_m)?;
-        let opts = TrimOptions {
-            envelope_m_s,
-            ..TrimOptions::default()
-        };
-        trim_with(fdm, speed_m_s, 0.0, &opts)
+        trim_with(fdm, speed_m_s, gamma_rad, opts)
     }
 
     /// `d q'/d command` at the current (trimmed) state, rad/s^2 per unit

@@ -1,12 +1,17 @@
 //! `imcpitch linearize`: trims, linearises with JSBSim's FGLinearization
 //! (full longitudinal model, phugoid included) and prints the
 //! elevon-command-to-q transfer function in the paper's time-constant form
-//! beside `Q_d`.
+//! beside `Q_d`. For a vehicle with `[aircraft]` (an existing JSBSim
+//! aircraft) it linearises that aircraft at the vehicle's altitude (its
+//! FCS's measured surface lag in series) and prints the vehicle's model
+//! beside it with the mismatch over the fit band of
+//! [`imcpitch::vehicle::derive`].
 
 use std::process::ExitCode;
 
 use imcpitch::aircraft::refine::{band_errors, BAND_POINTS};
 use imcpitch::aircraft::{linearize_pitch, load_from, trim, PlantHypothesis};
+use imcpitch::vehicle::derive::{fit_band_rad_s, BandMismatch};
 
 use super::vehicle::AirframeArgs;
 
@@ -30,6 +35,58 @@ pub struct Args {
 /// Runs `imcpitch linearize`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let h: PlantHypothesis = args.plant.parse()?;
+    let vehicle = args.airframe.vehicle.load()?;
+    if let Some(a) = vehicle.aircraft() {
+        let existing = super::trim::existing_aircraft(&vehicle, a, h, &args.airframe)?;
+        let f = vehicle.flight();
+        let speed_m_s = args.speed.unwrap_or(f.speed_m_s);
+        let op = existing.operating_point(speed_m_s, f.altitude_m, f.envelope_m_s)?;
+        let t = &op.trim;
+        println!(
+            "aircraft {} at {:.2} m/s, {:.1} m (trim: {:?}, alpha {:.3} deg, {} {:+.4}, throttle {:.4})",
+            op.model,
+            t.speed_m_s,
+            op.altitude_m,
+            t.method,
+            t.alpha_rad.to_degrees(),
+            op.pitch_command,
+            t.elevon_norm,
+            t.throttle_norm
+        );
+        let m = &op.pitch;
+        // The vehicle's model is of the flown command, `sign * u`.
+        let sign = a.command_sign;
+        println!();
+        println!(
+            "JSBSim full longitudinal q/{} (times the command sign {sign:+}):",
+            op.pitch_command
+        );
+        println!("  {}", m.full.scale(sign).time_constant_form());
+        println!("vehicle {}'s model:", vehicle.name());
+        let qd = vehicle.model().transfer_function();
+        println!("  {}", qd.time_constant_form());
+        println!(
+            "short period  w = {:.4} rad/s, zeta = {:.4}; phugoid w = {:.4} rad/s, zeta = {:.4}",
+            m.omega_sp_rad_s, m.zeta_sp, m.omega_ph_rad_s, m.zeta_ph
+        );
+        // The loop sees the aircraft behind the autopilot's hold: half its
+        // period of delay, which the model's delay holds too.
+        let hold_s = 0.5
+            / imcpitch::flight::SetupOptions::for_vehicle(&vehicle)
+                .autopilot
+                .rate_hz;
+        let band = fit_band_rad_s(m.omega_sp_rad_s, m.omega_ph_rad_s)?;
+        // (The errors are of the first argument's delay against the
+        // second's rational part: the hold is taken off the model's delay.)
+        let beyond_hold = qd.with_delay((qd.delay_s() - hold_s).max(0.0))?;
+        let b = BandMismatch::of(&beyond_hold, &m.full.scale(sign), band)?;
+        println!(
+            "model vs JSBSim behind the autopilot hold (T/2 = {hold_s:.4} s) over {:.3}..{:.3} rad/s: \
+             worst {:.3} dB (at {:.3} rad/s), {:.3} deg (at {:.3} rad/s)",
+            band.0, band.1, b.worst_db, b.worst_db_at_rad_s, b.worst_deg, b.worst_deg_at_rad_s
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
     let (vehicle, source) = args.airframe.load(h)?;
     let speed_m_s = args.speed.unwrap_or(vehicle.flight().speed_m_s);
     let mut fdm = load_from(&source.root(), h, args.rate_hz)?;

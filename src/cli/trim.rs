@@ -1,9 +1,11 @@
-//! `imcpitch trim`: trims the JSBSim flying wing at a speed and prints the
-//! trim point (JSBSim's trim where it converges, else the Newton trim).
+//! `imcpitch trim`: trims the vehicle's JSBSim aircraft (the matched
+//! flying wing, or the existing aircraft of its `[aircraft]` table at its
+//! altitude) at a speed and prints the trim point (JSBSim's trim where it
+//! converges, else the Newton trim).
 
 use std::process::ExitCode;
 
-use imcpitch::aircraft::{load_from, trim_with, PlantHypothesis, TrimOptions};
+use imcpitch::aircraft::{load_from, trim_with, PlantHypothesis, TrimOptions, TrimPoint};
 
 use super::vehicle::AirframeArgs;
 
@@ -33,15 +35,67 @@ pub struct Args {
 /// Runs `imcpitch trim`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let h: PlantHypothesis = args.plant.parse()?;
-    let (vehicle, source) = args.airframe.load(h)?;
-    let speed_m_s = args.speed.unwrap_or(vehicle.flight().speed_m_s);
-    let mut fdm = load_from(&source.root(), h, args.rate_hz)?;
     let opts = TrimOptions {
         try_jsbsim: !args.newton_only,
         ..TrimOptions::default()
     };
-    let t = trim_with(&mut fdm, speed_m_s, args.gamma_deg.to_radians(), &opts)?;
-    println!("plant            {h} ({})", h.model_name());
+    let gamma_rad = args.gamma_deg.to_radians();
+    let vehicle = args.airframe.vehicle.load()?;
+    let (t, command) = if let Some(a) = vehicle.aircraft() {
+        let existing = existing_aircraft(&vehicle, a, h, &args.airframe)?;
+        let f = vehicle.flight();
+        let speed_m_s = args.speed.unwrap_or(f.speed_m_s);
+        let mut fdm = existing.load(args.rate_hz)?;
+        let opts = TrimOptions {
+            envelope_m_s: f.envelope_m_s,
+            ..opts
+        };
+        println!(
+            "aircraft         {} at {:.1} m",
+            existing.model(),
+            f.altitude_m
+        );
+        let t = existing.trim_with(&mut fdm, speed_m_s, f.altitude_m, gamma_rad, &opts)?;
+        (t, existing.pitch_command)
+    } else {
+        let (vehicle, source) = args.airframe.load(h)?;
+        let speed_m_s = args.speed.unwrap_or(vehicle.flight().speed_m_s);
+        let mut fdm = load_from(&source.root(), h, args.rate_hz)?;
+        println!("plant            {h} ({})", h.model_name());
+        let t = trim_with(&mut fdm, speed_m_s, gamma_rad, &opts)?;
+        (t, "fcs/pitch-trim-cmd-norm".to_owned())
+    };
+    print_trim(&t, &command);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The existing aircraft of a vehicle's `[aircraft]` table (the identified
+/// hypothesis only; `--aircraft` is the matched wing's).
+///
+/// # Errors
+/// `--plant physical` or `--aircraft` given; the aircraft not found.
+pub(super) fn existing_aircraft(
+    vehicle: &imcpitch::vehicle::Vehicle,
+    a: &imcpitch::vehicle::AircraftSpec,
+    h: PlantHypothesis,
+    airframe: &super::vehicle::AirframeArgs,
+) -> anyhow::Result<imcpitch::aircraft::existing::ExistingAircraft> {
+    anyhow::ensure!(
+        h == PlantHypothesis::Identified,
+        "vehicle {} flies its existing JSBSim aircraft {}: it has no physical hypothesis (--plant identified)",
+        vehicle.name(),
+        a.model_name()
+    );
+    anyhow::ensure!(
+        airframe.aircraft.aircraft.is_none(),
+        "vehicle {} names its JSBSim aircraft in [aircraft] ({}); --aircraft is a matched wing's folder",
+        vehicle.name(),
+        a.model_name()
+    );
+    Ok(a.existing()?)
+}
+
+fn print_trim(t: &TrimPoint, command: &str) {
     println!(
         "speed            {:.3} m/s, gamma {:.3} deg",
         t.speed_m_s,
@@ -53,15 +107,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     );
     println!("alpha            {:.4} deg", t.alpha_rad.to_degrees());
     println!("theta            {:.4} deg", t.theta_rad.to_degrees());
-    println!(
-        "elevon (pitch)   {:+.5} (fcs/pitch-trim-cmd-norm)",
-        t.elevon_norm
-    );
+    println!("pitch command    {:+.5} ({command})", t.elevon_norm);
     println!("throttle         {:.5}", t.throttle_norm);
     let r = t.residuals;
     println!(
         "residuals        u' {:.2e} m/s^2, w' {:.2e} m/s^2, q' {:.2e} rad/s^2 (v' {:.1e}, p' {:.1e}, r' {:.1e})",
         r.udot_m_s2, r.wdot_m_s2, r.qdot_rad_s2, r.vdot_m_s2, r.pdot_rad_s2, r.rdot_rad_s2
     );
-    Ok(ExitCode::SUCCESS)
 }
