@@ -194,15 +194,13 @@ fn a_four_run_campaign_of_the_t37_measures_its_margins_beside_the_prediction() {
             f(ls_a)
         );
         // The delay margin within a tenth of the prediction (measured:
-        // -7 % .. +3 %). Two things make up the gap: the probes' own bias
-        // on this aircraft (on its linearisation they read DM +0.2 to
-        // +5.8 ms above the exact boundary, the ignored referee test in
-        // tests/margins.rs: the oscillation saturates past the boundary),
-        // and the aircraft's nonlinearity at the probes' amplitude (a 0.05
-        // rad doublet): its open-loop q departs from the linearisation by
-        // 5.8 % RMS already at a 0.02 command doublet (test above). The disk margin
-        // is printed, not held: LS-i at 95 m/s measures 0.93 against a
-        // predicted 1.15 (open in issue 14's note).
+        // -7 % .. +3 %). The probes have no bias of their own here (on the
+        // T-37's linearisation they find the exact boundary within 2e-5 s,
+        // tests/margins.rs); the gap is the aircraft's nonlinearity at the
+        // probes' amplitude (a 0.05 rad doublet): at 95 m/s it shrinks with
+        // the amplitude (0.002 rad: DM -1.7 % / -0.8 %, disk -1.4 % /
+        // -0.5 %), at 110 m/s it is the T-37's asymmetric elevator scale
+        // (next test).
         assert!((dm / pred - 1.0).abs() < 0.1, "DM {dm} vs {pred}");
         assert!(f(nl_a).is_finite() && f(nl_a) > 0.0);
         n += 1;
@@ -298,4 +296,107 @@ fn the_aircraft_plant_needs_an_aircraft_and_refuses_mass_dispersions() {
     );
     assert!(!out.exists());
     let _ = std::fs::remove_file(&spec);
+}
+
+/// Copies the directory `from` into `to`, recursively.
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let dest = to.join(e.file_name());
+        if e.file_type().unwrap().is_dir() {
+            copy_dir(&e.path(), &dest);
+        } else {
+            std::fs::copy(e.path(), dest).unwrap();
+        }
+    }
+}
+
+/// The nl/ls delay-margin ratios of IMC-i and LS-i at 110 m/s on the
+/// T-37 vehicle file `vehicle` (the spec of `campaigns/t37.toml` reduced
+/// to that speed).
+fn dm_ratios_at_110(vehicle: &Path, out: &Path) -> Vec<f64> {
+    let spec =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/t37.toml"))
+            .unwrap()
+            .replace(
+                "vehicle = \"../vehicles/t37.toml\"",
+                &format!("vehicle = {:?}", vehicle.display().to_string()),
+            )
+            .replace("values = [95.0, 110.0]", "values = [110.0]");
+    std::fs::create_dir_all(out).unwrap();
+    let file = out.join("spec.toml");
+    std::fs::write(&file, spec).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+        .arg("campaign")
+        .arg(&file)
+        .arg("--out")
+        .arg(out.join("result"))
+        .arg("--no-progress")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut rd = csv::Reader::from_path(out.join("result/runs.csv")).unwrap();
+    let h = rd.headers().unwrap().clone();
+    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+    let (nl, ls) = (col("nl_dm_s"), col("ls_dm_s"));
+    rd.records()
+        .map(|r| {
+            let r = r.unwrap();
+            r[nl].parse::<f64>().unwrap() / r[ls].parse::<f64>().unwrap()
+        })
+        .collect()
+}
+
+/// At 110 m/s the T-37 trims with its elevator command at +0.012, just
+/// above the kink of its elevator's `aerosurface_scale` (-0.35 rad for a
+/// command of -1, +0.30 for +1: 17 % more surface per unit below zero).
+/// The linearisation sees the upper slope only; the probes' oscillation
+/// crosses the kink and sees more gain, so the measured delay margin is
+/// 7 % below the prediction (IMC-i and LS-i). The same aircraft with a
+/// symmetric scale (a user model: the catalogue's T37 copied with -0.30)
+/// measures within 3 % (-2.6 % and -0.9 %): the kink explains the gap.
+#[test]
+fn the_t37s_gap_at_110_m_s_is_its_asymmetric_elevator_scale() {
+    let root = std::env::temp_dir().join(format!("imcpitch-t37-sym-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let stock = imcpitch::aircraft::catalogue::catalogue_root()
+        .unwrap()
+        .join("aircraft/T37");
+    let model_dir = root.join("aircraft/T37");
+    copy_dir(&stock, &model_dir);
+    let xml = model_dir.join("T37.xml");
+    let text = std::fs::read_to_string(&xml).unwrap();
+    let kink = "<min>-0.35</min>\n                    <max>0.3</max>";
+    assert_eq!(
+        text.matches(kink).count(),
+        1,
+        "the T-37's elevator scale moved"
+    );
+    std::fs::write(
+        &xml,
+        text.replace(kink, "<min>-0.3</min>\n                    <max>0.3</max>"),
+    )
+    .unwrap();
+    let sym = root.join("t37-symmetric.toml");
+    std::fs::write(
+        &sym,
+        format!(
+            "name = \"t37-symmetric\"\n[aircraft]\nroot = {:?}\nmodel = \"T37\"\n[flight]\n\
+             speed_m_s = 110.0\nenvelope_m_s = [70.0, 170.0]\naltitude_m = 3000.0\n",
+            root.display().to_string()
+        ),
+    )
+    .unwrap();
+    let stock_ratio = dm_ratios_at_110(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles/t37.toml"),
+        &root.join("stock"),
+    );
+    let sym_ratio = dm_ratios_at_110(&sym, &root.join("symmetric"));
+    eprintln!("t37 at 110 m/s, DM nl/ls (IMC-i, LS-i): stock {stock_ratio:?}, symmetric elevator {sym_ratio:?}");
+    for (a, b) in stock_ratio.iter().zip(&sym_ratio) {
+        assert!((a - 1.0).abs() > 0.05, "stock gap {a}");
+        assert!((b - 1.0).abs() < 0.035, "symmetric gap {b}");
+    }
+    let _ = std::fs::remove_dir_all(&root);
 }

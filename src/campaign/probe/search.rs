@@ -220,9 +220,15 @@ pub fn confirm<E>(
     let (mut fa, mut fb) = (ra, rb);
     let mut y = interp(ya, fa, yb, fb);
     let mut side = 0i8;
-    // The first pair is accepted as it is; a bracket found by walking is
-    // refined.
-    let accept = if walked { tol } else { 2.0 * d * (1.0 + 1e-9) };
+    // The first pair is accepted as it is when both rates are known; a
+    // bracket found by walking, or one whose rate is unknown (a probe that
+    // grew to the command limit too soon to read: the interpolation would
+    // return the midpoint, i.e. the prediction), is refined.
+    let accept = if walked || !(ra.is_finite() && rb.is_finite()) {
+        tol
+    } else {
+        2.0 * d * (1.0 + 1e-9)
+    };
     while n < max_probes && (yb - ya) > tol.max(accept) {
         let (r, w) = eval(y, &mut n)?;
         let prev = y;
@@ -316,6 +322,25 @@ mod tests {
             .unwrap()
             .unwrap();
         assert!((b.x + 0.4).abs() < 1e-5, "{}", b.x);
+    }
+
+    /// A probe outside the boundary whose rate cannot be read (`+inf`:
+    /// it grew to the command limit too soon) does not end the search at
+    /// the pair's midpoint, the prediction: the bracket is refined.
+    #[test]
+    fn an_unknown_rate_outside_is_refined_not_accepted() {
+        let xs = 0.705;
+        let mut p = |x: f64| {
+            Ok::<_, ()>(reading(if x > xs + 0.01 {
+                f64::INFINITY
+            } else {
+                0.8 * (x - xs)
+            }))
+        };
+        let b = confirm(0.0, 2.0, 0.7, 0.02, 1e-5, 16, &mut p)
+            .unwrap()
+            .unwrap();
+        assert!((b.x - xs).abs() < 1e-4, "{}", b.x);
     }
 
     #[test]
