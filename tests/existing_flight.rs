@@ -198,7 +198,7 @@ fn a_four_run_campaign_of_the_t37_measures_its_margins_beside_the_prediction() {
         // T-37's linearisation they find the exact boundary within 2e-5 s,
         // tests/margins.rs); the gap is the aircraft's nonlinearity at the
         // probes' amplitude (a 0.05 rad doublet): at 95 m/s it shrinks with
-        // the amplitude (0.002 rad: DM -1.7 % / -0.8 %, disk -1.4 % /
+        // the amplitude (0.002 rad: DM -1.8 % / -0.8 %, disk -1.4 % /
         // -0.5 %), at 110 m/s it is the T-37's asymmetric elevator scale
         // (next test).
         assert!((dm / pred - 1.0).abs() < 0.1, "DM {dm} vs {pred}");

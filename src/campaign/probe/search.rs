@@ -13,15 +13,22 @@
 //!   when their growth rates straddle zero the boundary is their linear
 //!   interpolation; when they do not, the pair walks towards the sign
 //!   change and the wider bracket so found is refined by regula falsi
-//!   (Illinois) while the step is larger than the tolerance. It uses that the detector's rate is a smooth function
-//!   of the perturbation (an eigenvalue's modulus), which bisection throws
-//!   away.
+//!   (Illinois, with a bisection after any probe whose rate is far from
+//!   the interpolation's zero, and [`REFINE_PROBES`] probes of its own) while the step is
+//!   larger than the tolerance. It uses that the detector's rate is a
+//!   smooth function of the perturbation (an eigenvalue's modulus), which
+//!   bisection throws away, and stays a bracketing search where it is not.
 //!
 //! Both assume the loop stable at `stable_at` and stability monotonic in
 //! the perturbation inside the searched range. `None`: still stable at the
 //! bound (no margin inside the searched range).
 
 use super::detector::ProbeReading;
+
+/// Probes the confirmation may fly to refine a bracket it had to walk to,
+/// beyond `max_probes` (enough halvings to take a bracket of a few tens of
+/// ms to the delay tolerance).
+pub const REFINE_PROBES: u32 = 12;
 
 /// The outcome of a search.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -220,6 +227,14 @@ pub fn confirm<E>(
     let (mut fa, mut fb) = (ra, rb);
     let mut y = interp(ya, fa, yb, fb);
     let mut side = 0i8;
+    // A probe whose rate is far from the interpolation's zero (more than
+    // half the smaller end's: the rate is not linear across the bracket;
+    // on JSBSim it can jump at the boundary) makes the next one a
+    // bisection, and the refinement has its own budget: a walked bracket
+    // is refined to the tolerance, not returned as an interpolation across
+    // it when the walk's probes are spent.
+    let budget = max_probes + REFINE_PROBES;
+    let mut bisect_next = false;
     // The first pair is accepted as it is when both rates are known; a
     // bracket found by walking, or one whose rate is unknown (a probe that
     // grew to the command limit too soon to read: the interpolation would
@@ -229,8 +244,12 @@ pub fn confirm<E>(
     } else {
         2.0 * d * (1.0 + 1e-9)
     };
-    while n < max_probes && (yb - ya) > tol.max(accept) {
+    while n < budget && (yb - ya) > tol.max(accept) {
+        if bisect_next {
+            y = 0.5 * (ya + yb);
+        }
         let (r, w) = eval(y, &mut n)?;
+        bisect_next = !(r.abs() <= 0.5 * fa.abs().min(fb.abs()));
         let prev = y;
         if r > 0.0 {
             yb = y;
@@ -250,7 +269,7 @@ pub fn confirm<E>(
             side = -1;
         }
         y = interp(ya, fa, yb, fb);
-        if (y - prev).abs() <= tol {
+        if !bisect_next && (y - prev).abs() <= tol {
             break;
         }
     }
@@ -341,6 +360,27 @@ mod tests {
             .unwrap()
             .unwrap();
         assert!((b.x - xs).abs() < 1e-4, "{}", b.x);
+    }
+
+    /// A rate that jumps at the boundary (the nonlinear DHC-6's delay
+    /// margin: -0.37 1/s at 0.175 s, +0.50 at 0.180), met after a walk from
+    /// a prediction 22 ms off: the bracket is refined to the tolerance
+    /// (with the walk's six probes alone the confirmation had returned the
+    /// interpolation across a 47 ms bracket, 0.146 s).
+    #[test]
+    fn a_rate_that_jumps_is_bracketed_to_the_tolerance() {
+        let xs = 0.178;
+        let mut p = |x: f64| {
+            Ok::<_, ()>(reading(if x < xs {
+                -0.37 - 10.0 * (xs - x)
+            } else {
+                0.5 + 10.0 * (x - xs)
+            }))
+        };
+        let b = confirm(0.0, 0.5, 0.2, 0.002, 2e-5, 6, &mut p)
+            .unwrap()
+            .unwrap();
+        assert!((b.x - xs).abs() < 5e-5, "{}", b.x);
     }
 
     #[test]
