@@ -249,7 +249,9 @@ pub fn confirm<E>(
             y = 0.5 * (ya + yb);
         }
         let (r, w) = eval(y, &mut n)?;
-        bisect_next = !(r.abs() <= 0.5 * fa.abs().min(fb.abs()));
+        // (An unknown rate, inf or NaN, is far too.)
+        let near_zero = r.abs() <= 0.5 * fa.abs().min(fb.abs());
+        bisect_next = !near_zero;
         let prev = y;
         if r > 0.0 {
             yb = y;
