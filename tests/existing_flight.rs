@@ -400,3 +400,38 @@ fn the_t37s_gap_at_110_m_s_is_its_asymmetric_elevator_scale() {
     }
     let _ = std::fs::remove_dir_all(&root);
 }
+
+/// The airspeed hold (throttle PI) on an existing aircraft's own engines:
+/// the T-37's turbojets and the DHC-6's turboprops hold the trim speed
+/// through a pitch step that bleeds it at trim throttle (measured at the
+/// end of a 0.05 rad step: T-37 2.76 -> 0.48 m/s, DHC-6 1.79 -> 0.30 m/s).
+/// A 0.2 rad step is beyond the T-37's thrust at 110 m/s (trim throttle
+/// 0.92): the hold saturates and the speed still falls by 8.8 m/s.
+#[test]
+fn the_airspeed_hold_works_on_an_existing_aircrafts_engines() {
+    const STEP_RAD: f64 = 0.05;
+    for name in ["t37.toml", "dhc6.toml"] {
+        let v = vehicle(name);
+        let mut bleed = [0.0; 2];
+        for (i, throttle) in [ThrottleMode::HoldTrim, ThrottleMode::airspeed_hold()]
+            .into_iter()
+            .enumerate()
+        {
+            let mut s = setup(&v, Scheme::ImcI, PlantKind::Aircraft, STEP_RAD);
+            s.options.throttle = throttle;
+            let r = run_flight(&s).unwrap();
+            assert!(
+                r.trace.failure.is_none(),
+                "{name} {throttle:?}: {:?}",
+                r.trace.failure
+            );
+            let v0 = r.trace.airspeed_m_s[0];
+            bleed[i] = (r.trace.airspeed_m_s.last().unwrap() - v0).abs();
+        }
+        eprintln!(
+            "{name}: airspeed change at the end of a {STEP_RAD} rad step: {:.3} m/s at trim throttle, {:.3} m/s with the airspeed hold",
+            bleed[0], bleed[1]
+        );
+        assert!(bleed[1] < 0.5 * bleed[0], "{name}: {bleed:?}");
+    }
+}
