@@ -435,3 +435,49 @@ fn the_airspeed_hold_works_on_an_existing_aircrafts_engines() {
         assert!(bleed[1] < 0.5 * bleed[0], "{name}: {bleed:?}");
     }
 }
+
+/// The DHC-6's IMC-s delay margin measured in the nonlinear loop against
+/// the sampled-data prediction at three probe amplitudes: 0.05 rad (the
+/// default) reads 29 % above it, 0.01 rad 7 %, 0.002 rad 1.8 % (its phase
+/// margin 71.9 against 71.6 deg, disk 1.029 against 1.040): the gap is the
+/// Twin Otter's nonlinearity at the probe's amplitude (its crossover, 1.9
+/// rad/s, is low and slow to settle), and it vanishes at small signal.
+#[test]
+fn the_dhc6s_imc_s_gap_shrinks_with_the_probe_amplitude() {
+    let root = std::env::temp_dir().join(format!("imcpitch-dhc6-amp-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    std::fs::create_dir_all(&root).unwrap();
+    let vehicle = Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles/dhc6.toml");
+    let mut ratio = Vec::new();
+    for a in [0.05, 0.002] {
+        let spec = format!(
+            "name = \"dhc6-amplitude\"\nseed = 1\nsampling = \"grid\"\nvehicle = {:?}\n\
+             schemes = [\"imc-s\"]\nplants = [\"aircraft\"]\n[flight]\nscenario = \"small\"\n\
+             duration_s = 10.0\nautopilot_rate_hz = 50.0\njsbsim_rate_hz = 200.0\n\
+             throttle = \"hold-trim\"\n[margins]\nenabled = true\nprobe_step_rad = {a}\n",
+            vehicle.display().to_string()
+        );
+        let file = root.join(format!("spec-{a}.toml"));
+        std::fs::write(&file, spec).unwrap();
+        let out = root.join(format!("out-{a}"));
+        let o = Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+            .arg("campaign")
+            .arg(&file)
+            .arg("--out")
+            .arg(&out)
+            .arg("--no-progress")
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let mut rd = csv::Reader::from_path(out.join("runs.csv")).unwrap();
+        let h = rd.headers().unwrap().clone();
+        let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+        let (nl, ls) = (col("nl_dm_s"), col("ls_dm_s"));
+        let r = rd.records().next().unwrap().unwrap();
+        ratio.push(r[nl].parse::<f64>().unwrap() / r[ls].parse::<f64>().unwrap());
+    }
+    eprintln!("dhc6 IMC-s DM nl/ls at a 0.05 and a 0.002 rad probe: {ratio:?}");
+    assert!(ratio[0] > 1.15, "{ratio:?}");
+    assert!((ratio[1] - 1.0).abs() < 0.04, "{ratio:?}");
+    let _ = std::fs::remove_dir_all(&root);
+}
