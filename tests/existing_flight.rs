@@ -312,6 +312,35 @@ fn copy_dir(from: &Path, to: &Path) {
     }
 }
 
+/// Runs the campaign `spec` (its text, written as `dir/spec.toml`) into
+/// `dir/result` and returns each run's delay-margin ratio `nl_dm_s /
+/// ls_dm_s`, in run order.
+fn dm_ratios(spec: &str, dir: &Path) -> Vec<f64> {
+    std::fs::create_dir_all(dir).unwrap();
+    let file = dir.join("spec.toml");
+    std::fs::write(&file, spec).unwrap();
+    let out = dir.join("result");
+    let o = Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+        .arg("campaign")
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .arg("--no-progress")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut rd = csv::Reader::from_path(out.join("runs.csv")).unwrap();
+    let h = rd.headers().unwrap().clone();
+    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+    let (nl, ls) = (col("nl_dm_s"), col("ls_dm_s"));
+    rd.records()
+        .map(|r| {
+            let r = r.unwrap();
+            r[nl].parse::<f64>().unwrap() / r[ls].parse::<f64>().unwrap()
+        })
+        .collect()
+}
+
 /// The nl/ls delay-margin ratios of IMC-i and LS-i at 110 m/s on the
 /// T-37 vehicle file `vehicle` (the spec of `campaigns/t37.toml` reduced
 /// to that speed).
@@ -324,28 +353,7 @@ fn dm_ratios_at_110(vehicle: &Path, out: &Path) -> Vec<f64> {
                 &format!("vehicle = {:?}", vehicle.display().to_string()),
             )
             .replace("values = [95.0, 110.0]", "values = [110.0]");
-    std::fs::create_dir_all(out).unwrap();
-    let file = out.join("spec.toml");
-    std::fs::write(&file, spec).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_imcpitch"))
-        .arg("campaign")
-        .arg(&file)
-        .arg("--out")
-        .arg(out.join("result"))
-        .arg("--no-progress")
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let mut rd = csv::Reader::from_path(out.join("result/runs.csv")).unwrap();
-    let h = rd.headers().unwrap().clone();
-    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
-    let (nl, ls) = (col("nl_dm_s"), col("ls_dm_s"));
-    rd.records()
-        .map(|r| {
-            let r = r.unwrap();
-            r[nl].parse::<f64>().unwrap() / r[ls].parse::<f64>().unwrap()
-        })
-        .collect()
+    dm_ratios(&spec, out)
 }
 
 /// At 110 m/s the T-37 trims with its elevator command at +0.012, just
@@ -446,7 +454,6 @@ fn the_airspeed_hold_works_on_an_existing_aircrafts_engines() {
 fn the_dhc6s_imc_s_gap_shrinks_with_the_probe_amplitude() {
     let root = std::env::temp_dir().join(format!("imcpitch-dhc6-amp-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&root);
-    std::fs::create_dir_all(&root).unwrap();
     let vehicle = Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles/dhc6.toml");
     let mut ratio = Vec::new();
     for a in [0.05, 0.002] {
@@ -457,24 +464,7 @@ fn the_dhc6s_imc_s_gap_shrinks_with_the_probe_amplitude() {
              throttle = \"hold-trim\"\n[margins]\nenabled = true\nprobe_step_rad = {a}\n",
             vehicle.display().to_string()
         );
-        let file = root.join(format!("spec-{a}.toml"));
-        std::fs::write(&file, spec).unwrap();
-        let out = root.join(format!("out-{a}"));
-        let o = Command::new(env!("CARGO_BIN_EXE_imcpitch"))
-            .arg("campaign")
-            .arg(&file)
-            .arg("--out")
-            .arg(&out)
-            .arg("--no-progress")
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let mut rd = csv::Reader::from_path(out.join("runs.csv")).unwrap();
-        let h = rd.headers().unwrap().clone();
-        let col = |name: &str| h.iter().position(|c| c == name).unwrap();
-        let (nl, ls) = (col("nl_dm_s"), col("ls_dm_s"));
-        let r = rd.records().next().unwrap().unwrap();
-        ratio.push(r[nl].parse::<f64>().unwrap() / r[ls].parse::<f64>().unwrap());
+        ratio.extend(dm_ratios(&spec, &root.join(format!("probe-{a}"))));
     }
     eprintln!("dhc6 IMC-s DM nl/ls at a 0.05 and a 0.002 rad probe: {ratio:?}");
     assert!(ratio[0] > 1.15, "{ratio:?}");

@@ -56,12 +56,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let m = &op.pitch;
         // The vehicle's model is of the flown command, `sign * u`.
         let sign = a.command_sign;
+        let flown = m.full.scale(sign);
         println!();
         println!(
             "JSBSim full longitudinal q/{} (times the command sign {sign:+}):",
             op.pitch_command
         );
-        println!("  {}", m.full.scale(sign).time_constant_form());
+        println!("  {}", flown.time_constant_form());
         println!("vehicle {}'s model:", vehicle.name());
         let qd = vehicle.model().transfer_function();
         println!("  {}", qd.time_constant_form());
@@ -79,7 +80,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         // (The errors are of the first argument's delay against the
         // second's rational part: the hold is taken off the model's delay.)
         let beyond_hold = qd.with_delay((qd.delay_s() - hold_s).max(0.0))?;
-        let b = BandMismatch::of(&beyond_hold, &m.full.scale(sign), band)?;
+        let b = BandMismatch::of(&beyond_hold, &flown, band)?;
         println!(
             "model vs JSBSim behind the autopilot hold (T/2 = {hold_s:.4} s) over {:.3}..{:.3} rad/s: \
              worst {:.3} dB (at {:.3} rad/s), {:.3} deg (at {:.3} rad/s)",

@@ -63,7 +63,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let mut fdm = load_from(&source.root(), h, args.rate_hz)?;
         println!("plant            {h} ({})", h.model_name());
         let t = trim_with(&mut fdm, speed_m_s, gamma_rad, &opts)?;
-        (t, "fcs/pitch-trim-cmd-norm".to_owned())
+        (t, imcpitch::fdm::props::PITCH_TRIM_CMD_NORM.to_owned())
     };
     print_trim(&t, &command);
     Ok(ExitCode::SUCCESS)

@@ -148,8 +148,9 @@ pub fn read_probe(trace: &Trace, settings: &DetectorSettings) -> ProbeReading {
     // inside its limits: the window is the longest unsaturated stretch
     // after its start (before a growing oscillation reaches the limit, or
     // after a large transient left it).
-    let (i0, i1) = unsaturated_stretch(&trace.saturated, start, trace.len());
-    let full_window_s = trace.len().saturating_sub(start) as f64 * trace.ts_s;
+    let end = trace.len().max(start);
+    let (i0, i1) = unsaturated_stretch(&trace.saturated, start, end);
+    let full_window_s = (end - start) as f64 * trace.ts_s;
     let min_window_s = settings
         .min_window_s
         .max(if settings.track_omega_rad_s > 0.0 {
@@ -158,7 +159,7 @@ pub fn read_probe(trace: &Trace, settings: &DetectorSettings) -> ProbeReading {
             0.0
         })
         .min(0.5 * full_window_s);
-    let cut = (i0, i1) != (start, trace.len().max(start));
+    let cut = (i0, i1) != (start, end);
     if cut && ((i1 - i0) as f64) * trace.ts_s < min_window_s {
         // Saturated through most of the record: growing, at a rate the
         // record cannot tell.
@@ -223,13 +224,13 @@ pub fn read_probe(trace: &Trace, settings: &DetectorSettings) -> ProbeReading {
     out
 }
 
-/// The longest run of unsaturated samples among `start..len`, as
-/// `(first, end)` (end exclusive; `(start, start)` when all are saturated).
-/// A sample `saturated` does not record is unsaturated.
-fn unsaturated_stretch(saturated: &[bool], start: usize, len: usize) -> (usize, usize) {
+/// The longest run of unsaturated samples among `start..end` (`start <=
+/// end`), as `(first, end)` (end exclusive; `(start, start)` when all are
+/// saturated). A sample `saturated` does not record is unsaturated.
+fn unsaturated_stretch(saturated: &[bool], start: usize, end: usize) -> (usize, usize) {
     let (mut best, mut run_start) = ((start, start), start);
-    for i in start..=len.max(start) {
-        if i == len.max(start) || saturated.get(i).copied().unwrap_or(false) {
+    for i in start..=end {
+        if i == end || saturated.get(i).copied().unwrap_or(false) {
             if i - run_start > best.1 - best.0 {
                 best = (run_start, i);
             }
