@@ -57,7 +57,12 @@ fn rms_gap(a: &FlightResult, b: &FlightResult, step_rad: f64) -> f64 {
 /// linearisation at the same trim, at two amplitudes: `(gap at 0.05 rad,
 /// gap at 0.01 rad)`, each relative to its step.
 fn gaps(name: &str, scheme: Scheme) -> (f64, f64) {
-    let v = vehicle(name);
+    gaps_of(&vehicle(name), name, scheme)
+}
+
+/// [`gaps`] of a vehicle read already.
+fn gaps_of(v: &Vehicle, name: &str, scheme: Scheme) -> (f64, f64) {
+    let v = v.clone();
     let mut out = [0.0; 2];
     for (i, step) in [0.05, 0.01].into_iter().enumerate() {
         let nl = fly(&v, scheme, PlantKind::Aircraft, step);
@@ -469,5 +474,68 @@ fn the_dhc6s_imc_s_gap_shrinks_with_the_probe_amplitude() {
     eprintln!("dhc6 IMC-s DM nl/ls at a 0.05 and a 0.002 rad probe: {ratio:?}");
     assert!(ratio[0] > 1.15, "{ratio:?}");
     assert!((ratio[1] - 1.0).abs() < 0.04, "{ratio:?}");
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+/// The c172x with its elevator actuator's hysteresis taken out: the
+/// catalogue's c172x copied as a user model with `hysteresis_width` 0
+/// (the lag, bias, asymmetric scale and limits kept), its model derived
+/// on read.
+fn c172x_without_hysteresis(root: &Path) -> Vehicle {
+    let stock = imcpitch::aircraft::catalogue::catalogue_root()
+        .unwrap()
+        .join("aircraft/c172x");
+    let dir = root.join("aircraft/c172x");
+    copy_dir(&stock, &dir);
+    let xml = dir.join("c172x.xml");
+    let text = std::fs::read_to_string(&xml).unwrap();
+    let hyst = "<lag> 60 </lag>\n              <bias> 0.002 </bias>\n              <hysteresis_width> 0.05 </hysteresis_width>";
+    assert_eq!(
+        text.matches(hyst).count(),
+        1,
+        "the c172x's elevator actuator moved"
+    );
+    std::fs::write(
+        &xml,
+        text.replace(hyst, "<lag> 60 </lag>\n              <bias> 0.002 </bias>"),
+    )
+    .unwrap();
+    let file = root.join("c172x-no-hysteresis.toml");
+    std::fs::write(
+        &file,
+        format!(
+            "name = \"c172x-no-hysteresis\"\n[aircraft]\nroot = {:?}\nmodel = \"c172x\"\n[flight]\n\
+             speed_m_s = 50.0\nenvelope_m_s = [30.0, 65.0]\naltitude_m = 1000.0\n",
+            root.display().to_string()
+        ),
+    )
+    .unwrap();
+    Vehicle::from_file(&file).unwrap()
+}
+
+/// The c172x does not fly the small step like its linearisation (IMC-i:
+/// 6.9 % of a 0.05 rad step) because its elevator actuator has a 0.05 rad
+/// hysteresis (an eighth of the command), which no linear model holds: the
+/// loop limit-cycles. Without it (a user copy) the same flight is within
+/// 0.2 %, well inside the issue's 2 %. (Before the lateral trim the stock
+/// c172x read 16 % and the copy 15 %: centred, its propeller rolled it at
+/// 0.5 rad/s^2 and the bank reached its pitch loop.)
+#[test]
+fn the_c172x_flies_like_its_linearisation_without_its_actuator_hysteresis() {
+    let root = std::env::temp_dir().join(format!("imcpitch-c172x-nohyst-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let (stock, _) = gaps("c172x.toml", Scheme::ImcI);
+    let v = c172x_without_hysteresis(&root);
+    let (clean, _) = gaps_of(&v, "c172x without hysteresis", Scheme::ImcI);
+    assert!(
+        stock > 2.0 * SMALL_STEP_GAP,
+        "stock c172x: {:.2} %",
+        100.0 * stock
+    );
+    assert!(
+        clean < SMALL_STEP_GAP,
+        "c172x without hysteresis: {:.2} %",
+        100.0 * clean
+    );
     let _ = std::fs::remove_dir_all(&root);
 }

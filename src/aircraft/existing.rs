@@ -198,6 +198,7 @@ impl ExistingAircraft {
     ) -> Result<TrimPoint, AircraftError> {
         let opts = TrimOptions {
             envelope_m_s,
+            lateral: true,
             ..TrimOptions::default()
         };
         self.trim_with(fdm, speed_m_s, altitude_m, 0.0, &opts)

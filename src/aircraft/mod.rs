@@ -87,7 +87,7 @@ pub use error::AircraftError;
 pub use files::{file_sha256, files_sha256};
 pub use linear::{command_derivatives, linearize_pitch, linearize_pitch_command, PitchModel};
 pub use trim::{
-    trim, trim_with, TrimMethod, TrimOptions, TrimPoint, IC_ZERO_PROPERTIES,
+    trim, trim_with, LateralTrim, TrimMethod, TrimOptions, TrimPoint, IC_ZERO_PROPERTIES,
     ZERO_COMMAND_PROPERTIES,
 };
 

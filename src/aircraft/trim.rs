@@ -17,6 +17,19 @@
 //! Each evaluation sets JSBSim's initial conditions, runs `RunIC`, brings
 //! the propellers to steady state at the throttle (JSBSim's own
 //! `GetSteadyState`) and reads the accelerations with integration suspended.
+//!
+//! # Lateral trim ([`TrimOptions::lateral`])
+//! A symmetric aircraft (the matched flying wing) is trimmed wings level
+//! with the lateral controls centred. A propeller aircraft is not
+//! symmetric: its torque and slipstream roll and yaw it (the c172x centred
+//! accelerates in roll at 0.5 rad/s^2, and banks away within seconds, which
+//! its pitch loop then sees). With `lateral` the trim also solves
+//! ```text
+//! unknowns  y = (aileron command, rudder command, sideslip)   wings level
+//! residual  (v', p', r')
+//! ```
+//! by the same Newton method, alternating with the longitudinal solve until
+//! all six accelerations are within the tolerance.
 
 use serde::Serialize;
 
@@ -35,6 +48,32 @@ pub enum TrimMethod {
     Newton,
 }
 
+/// The lateral part of a trim (all zero for a symmetric trim).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct LateralTrim {
+    /// Aileron command (`fcs/aileron-cmd-norm`).
+    pub aileron_norm: f64,
+    /// Rudder command (`fcs/rudder-cmd-norm`).
+    pub rudder_norm: f64,
+    /// Sideslip, rad.
+    pub beta_rad: f64,
+}
+
+impl LateralTrim {
+    /// Centred controls, no sideslip.
+    pub fn is_zero(&self) -> bool {
+        *self == Self::default()
+    }
+
+    fn from_array(y: [f64; 3]) -> Self {
+        Self {
+            aileron_norm: y[0],
+            rudder_norm: y[1],
+            beta_rad: y[2],
+        }
+    }
+}
+
 /// A trimmed flight condition; the executive is left at this point.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct TrimPoint {
@@ -50,10 +89,15 @@ pub struct TrimPoint {
     pub elevon_norm: f64,
     /// Throttle command of every engine.
     pub throttle_norm: f64,
+    /// Aileron, rudder and sideslip ([`TrimOptions::lateral`]; zero
+    /// otherwise, and then not written).
+    #[serde(skip_serializing_if = "LateralTrim::is_zero")]
+    pub lateral: LateralTrim,
     /// Body accelerations left at the trim point (SI).
     #[serde(skip)]
     pub residuals: BodyAccelerations,
-    /// Largest of |u'|, |w'| (m/s^2) and |q'| (rad/s^2) left.
+    /// Largest of |u'|, |w'| (m/s^2) and |q'| (rad/s^2) left (and of
+    /// |v'|, |p'|, |r'| with [`TrimOptions::lateral`]).
     pub max_residual: f64,
     /// Which trim found it.
     pub method: TrimMethod,
@@ -73,6 +117,9 @@ pub struct TrimOptions {
     /// Speeds accepted, m/s (inclusive): the vehicle's envelope (default:
     /// the paper's vehicle, [`ENVELOPE_M_S`]).
     pub envelope_m_s: (f64, f64),
+    /// Trim the lateral axes too (module docs; default off: a symmetric
+    /// aircraft is trimmed with its lateral controls centred).
+    pub lateral: bool,
 }
 
 impl Default for TrimOptions {
@@ -83,6 +130,7 @@ impl Default for TrimOptions {
             tolerance: 1e-6,
             max_iterations: 30,
             envelope_m_s: ENVELOPE_M_S,
+            lateral: false,
         }
     }
 }
@@ -91,6 +139,12 @@ impl Default for TrimOptions {
 const LOWER: [f64; 3] = [-0.5, -1.0, 0.0];
 /// See [`LOWER`].
 const UPPER: [f64; 3] = [0.5, 1.0, 1.0];
+/// Bounds of (aileron, rudder, sideslip rad) in the lateral trim.
+const LATERAL_LOWER: [f64; 3] = [-1.0, -1.0, -0.3];
+/// See [`LATERAL_LOWER`].
+const LATERAL_UPPER: [f64; 3] = [1.0, 1.0, 0.3];
+/// Longitudinal/lateral alternations of the lateral trim.
+const LATERAL_ROUNDS: usize = 6;
 
 /// Initial conditions that a wings-level, symmetric trim (and a reset to it)
 /// sets to zero.
@@ -119,6 +173,9 @@ struct TrimHandles {
     ic_zero: Vec<Handle>,
     pitch_trim: Handle,
     zero_cmds: Vec<Handle>,
+    aileron: Handle,
+    rudder: Handle,
+    beta: Handle,
     throttles: Vec<Handle>,
     rpms: Vec<Handle>,
     theta: Handle,
@@ -160,6 +217,9 @@ impl TrimHandles {
                 .iter()
                 .map(|n| h(n))
                 .collect::<Result<_, _>>()?,
+            aileron: h("fcs/aileron-cmd-norm")?,
+            rudder: h("fcs/rudder-cmd-norm")?,
+            beta: h("ic/beta-rad")?,
             throttles,
             rpms,
             theta: h("attitude/theta-rad")?,
@@ -169,14 +229,16 @@ impl TrimHandles {
 }
 
 /// Sets the initial conditions and controls for `x = (alpha, elevon,
-/// throttle)` and runs `RunIC`; kicks stopped propellers with one time step
-/// (JSBSim's steady-state marcher cannot start a propeller from rest).
+/// throttle)` and the lateral `y` and runs `RunIC`; kicks stopped
+/// propellers with one time step (JSBSim's steady-state marcher cannot
+/// start a propeller from rest).
 fn set_point(
     fdm: &mut Fdm,
     h: &TrimHandles,
     speed_m_s: f64,
     gamma_rad: f64,
     x: [f64; 3],
+    y: [f64; 3],
 ) -> Result<(), AircraftError> {
     fdm.set(&h.vt, speed_m_s)?;
     fdm.set(&h.alpha, x[0])?;
@@ -187,6 +249,9 @@ fn set_point(
     for z in &h.zero_cmds {
         fdm.set(z, 0.0)?;
     }
+    fdm.set(&h.aileron, y[0])?;
+    fdm.set(&h.rudder, y[1])?;
+    fdm.set(&h.beta, y[2])?;
     fdm.set(&h.pitch_trim, x[1])?;
     for t in &h.throttles {
         fdm.set(t, x[2])?;
@@ -203,17 +268,93 @@ fn set_point(
     Ok(())
 }
 
+/// The longitudinal residual `(u', w', q')`, the lateral one `(v', p',
+/// r')` and all accelerations at `(x, y)`.
 fn residual(
     fdm: &mut Fdm,
     h: &TrimHandles,
     speed_m_s: f64,
     gamma_rad: f64,
     x: [f64; 3],
-) -> Result<([f64; 3], BodyAccelerations), AircraftError> {
-    set_point(fdm, h, speed_m_s, gamma_rad, x)?;
+    y: [f64; 3],
+) -> Result<([f64; 3], [f64; 3], BodyAccelerations), AircraftError> {
+    set_point(fdm, h, speed_m_s, gamma_rad, x, y)?;
     fdm.propulsion_steady_state()?;
     let a = fdm.accelerations()?;
-    Ok(([a.udot_m_s2, a.wdot_m_s2, a.qdot_rad_s2], a))
+    Ok((
+        [a.udot_m_s2, a.wdot_m_s2, a.qdot_rad_s2],
+        [a.vdot_m_s2, a.pdot_rad_s2, a.rdot_rad_s2],
+        a,
+    ))
+}
+
+/// Why a Newton solve stopped short.
+enum NewtonStop {
+    /// Out of iterations, with the residual left.
+    Iterations(usize, [f64; 3]),
+    /// The Jacobian is singular.
+    Singular,
+    /// The line search stalled at `x` with the residual left.
+    Stalled([f64; 3], [f64; 3]),
+    /// A JSBSim call failed.
+    Fdm(AircraftError),
+}
+
+/// Newton's method on a 3x3 residual `f` from `x` inside `[lower, upper]`
+/// (central differences of `step`, one-sided at a bound; projected steps
+/// halved until `|r|` drops) to `max |r| <= tol`: `(x, r, iterations)`.
+fn newton(
+    x0: [f64; 3],
+    lower: [f64; 3],
+    upper: [f64; 3],
+    tol: f64,
+    max_iterations: usize,
+    f: &mut dyn FnMut([f64; 3]) -> Result<[f64; 3], AircraftError>,
+) -> Result<([f64; 3], [f64; 3], usize), NewtonStop> {
+    let steps = [1e-5, 1e-5, 1e-5];
+    let mut x = x0;
+    let mut r = f(x).map_err(NewtonStop::Fdm)?;
+    let mut iterations = 0;
+    while max_abs(&r) > tol {
+        if iterations >= max_iterations {
+            return Err(NewtonStop::Iterations(iterations, r));
+        }
+        iterations += 1;
+        let mut jac = [[0.0; 3]; 3];
+        for k in 0..3 {
+            // Central differences, one-sided at a control's bound (the FCS
+            // clips commands there, which would halve the slope).
+            let mut xp = x;
+            let mut xm = x;
+            xp[k] = (x[k] + steps[k]).min(upper[k]);
+            xm[k] = (x[k] - steps[k]).max(lower[k]);
+            let rp = f(xp).map_err(NewtonStop::Fdm)?;
+            let rm = f(xm).map_err(NewtonStop::Fdm)?;
+            for i in 0..3 {
+                jac[i][k] = (rp[i] - rm[i]) / (xp[k] - xm[k]);
+            }
+        }
+        let dx = solve3(jac, [-r[0], -r[1], -r[2]]).ok_or(NewtonStop::Singular)?;
+        let mut lambda = 1.0;
+        loop {
+            // Projected step: commands stay inside what the FCS passes.
+            let mut xn = [0.0; 3];
+            for k in 0..3 {
+                xn[k] = (x[k] + lambda * dx[k]).clamp(lower[k], upper[k]);
+            }
+            let rn = f(xn).map_err(NewtonStop::Fdm)?;
+            if norm(&rn) < norm(&r) {
+                x = xn;
+                r = rn;
+                break;
+            }
+            lambda *= 0.5;
+            if lambda < 1e-4 {
+                return Err(NewtonStop::Stalled(x, r));
+            }
+        }
+    }
+    Ok((x, r, iterations))
 }
 
 fn norm(r: &[f64; 3]) -> f64 {
@@ -274,10 +415,11 @@ pub fn trim_with(
     // refined by Newton anyway; start from the reset file's alpha.
     let alpha0 = fdm.get(&h.alpha_now)?;
     let mut x = [alpha0, 0.0, 0.3];
+    let mut y = [0.0; 3];
     let mut method = TrimMethod::Newton;
 
     if opts.try_jsbsim {
-        set_point(fdm, &h, speed_m_s, gamma_rad, x)?;
+        set_point(fdm, &h, speed_m_s, gamma_rad, x, y)?;
         fdm.propulsion_steady_state()?;
         if let Ok(report) = fdm.trim(TrimMode::Longitudinal) {
             let xj = [
@@ -285,8 +427,9 @@ pub fn trim_with(
                 fdm.get(&h.pitch_trim)?,
                 fdm.get(&h.throttles[0])?,
             ];
-            let (r, acc) = residual(fdm, &h, speed_m_s, gamma_rad, xj)?;
-            if max_abs(&r) <= opts.tolerance && report.cost.is_finite() {
+            let (r, rl, acc) = residual(fdm, &h, speed_m_s, gamma_rad, xj, y)?;
+            let lateral_ok = !opts.lateral || max_abs(&rl) <= opts.tolerance;
+            if max_abs(&r) <= opts.tolerance && lateral_ok && report.cost.is_finite() {
                 return Ok(TrimPoint {
                     speed_m_s,
                     gamma_rad,
@@ -294,8 +437,9 @@ pub fn trim_with(
                     theta_rad: fdm.get(&h.theta)?,
                     elevon_norm: xj[1],
                     throttle_norm: xj[2],
+                    lateral: LateralTrim::default(),
                     residuals: acc,
-                    max_residual: max_abs(&r),
+                    max_residual: max_abs(&r).max(if opts.lateral { max_abs(&rl) } else { 0.0 }),
                     method: TrimMethod::JsbsimTrim,
                     iterations: 0,
                 });
@@ -306,53 +450,85 @@ pub fn trim_with(
         }
     }
 
-    let steps = [1e-5, 1e-5, 1e-5];
-    let (mut r, _) = residual(fdm, &h, speed_m_s, gamma_rad, x)?;
+    let names = |x: [f64; 3], y: [f64; 3]| {
+        let mut s = format!(
+            "alpha {:.4} rad, pitch command {:.4}, throttle {:.4}",
+            x[0], x[1], x[2]
+        );
+        if opts.lateral {
+            s += &format!(
+                ", aileron {:.4}, rudder {:.4}, sideslip {:.4} rad",
+                y[0], y[1], y[2]
+            );
+        }
+        s
+    };
+    let stop = |e: NewtonStop, what: &str, x: [f64; 3], y: [f64; 3]| {
+        match e {
+        NewtonStop::Fdm(e) => e,
+        NewtonStop::Singular => fail(format!(
+            "singular {what} trim Jacobian (a control has no effect) at {}",
+            names(x, y)
+        )),
+        NewtonStop::Iterations(n, r) => fail(format!(
+            "{what} Newton trim did not converge in {n} iterations at {}; residuals {:.3e}, {:.3e}, {:.3e}",
+            names(x, y),
+            r[0],
+            r[1],
+            r[2]
+        )),
+        NewtonStop::Stalled(xs, r) => fail(format!(
+            "{what} Newton trim stalled at {}; residuals {:.3e}, {:.3e}, {:.3e}",
+            if what == "lateral" { names(x, xs) } else { names(xs, y) },
+            r[0],
+            r[1],
+            r[2]
+        )),
+    }
+    };
     let mut iterations = 0;
-    while max_abs(&r) > opts.tolerance {
-        if iterations >= opts.max_iterations {
+    let rounds = if opts.lateral { LATERAL_ROUNDS } else { 1 };
+    for round in 0..rounds {
+        let (xn, _, n) = newton(
+            x,
+            LOWER,
+            UPPER,
+            opts.tolerance,
+            opts.max_iterations,
+            &mut |x| Ok(residual(fdm, &h, speed_m_s, gamma_rad, x, y)?.0),
+        )
+        .map_err(|e| stop(e, "longitudinal", x, y))?;
+        x = xn;
+        iterations += n;
+        if !opts.lateral {
+            break;
+        }
+        let (yn, _, n) = newton(
+            y,
+            LATERAL_LOWER,
+            LATERAL_UPPER,
+            opts.tolerance,
+            opts.max_iterations,
+            &mut |y| Ok(residual(fdm, &h, speed_m_s, gamma_rad, x, y)?.1),
+        )
+        .map_err(|e| stop(e, "lateral", x, y))?;
+        y = yn;
+        iterations += n;
+        let (r, rl, _) = residual(fdm, &h, speed_m_s, gamma_rad, x, y)?;
+        if max_abs(&r).max(max_abs(&rl)) <= opts.tolerance {
+            break;
+        }
+        if round + 1 == rounds {
             return Err(fail(format!(
-                "Newton trim did not converge in {iterations} iterations; residuals u'={:.3e} m/s^2, w'={:.3e} m/s^2, q'={:.3e} rad/s^2",
-                r[0], r[1], r[2]
+                "the longitudinal and lateral trims did not agree in {rounds} rounds at {}; residuals u'={:.3e}, w'={:.3e}, q'={:.3e}, v'={:.3e}, p'={:.3e}, r'={:.3e}",
+                names(x, y),
+                r[0],
+                r[1],
+                r[2],
+                rl[0],
+                rl[1],
+                rl[2]
             )));
-        }
-        iterations += 1;
-        let mut jac = [[0.0; 3]; 3];
-        for k in 0..3 {
-            // Central differences, one-sided at a control's bound (the FCS
-            // clips commands there, which would halve the slope).
-            let mut xp = x;
-            let mut xm = x;
-            xp[k] = (x[k] + steps[k]).min(UPPER[k]);
-            xm[k] = (x[k] - steps[k]).max(LOWER[k]);
-            let (rp, _) = residual(fdm, &h, speed_m_s, gamma_rad, xp)?;
-            let (rm, _) = residual(fdm, &h, speed_m_s, gamma_rad, xm)?;
-            for i in 0..3 {
-                jac[i][k] = (rp[i] - rm[i]) / (xp[k] - xm[k]);
-            }
-        }
-        let dx = solve3(jac, [-r[0], -r[1], -r[2]])
-            .ok_or_else(|| fail("singular trim Jacobian (a control has no effect)".into()))?;
-        let mut lambda = 1.0;
-        loop {
-            // Projected step: commands stay inside what the FCS passes.
-            let mut xn = [0.0; 3];
-            for k in 0..3 {
-                xn[k] = (x[k] + lambda * dx[k]).clamp(LOWER[k], UPPER[k]);
-            }
-            let (rn, _) = residual(fdm, &h, speed_m_s, gamma_rad, xn)?;
-            if norm(&rn) < norm(&r) {
-                x = xn;
-                r = rn;
-                break;
-            }
-            lambda *= 0.5;
-            if lambda < 1e-4 {
-                return Err(fail(format!(
-                    "Newton trim stalled at alpha {:.4} rad, pitch command {:.4}, throttle {:.4}; residuals u'={:.3e} m/s^2, w'={:.3e} m/s^2, q'={:.3e} rad/s^2",
-                    x[0], x[1], x[2], r[0], r[1], r[2]
-                )));
-            }
         }
     }
     if !(-1.0..=1.0).contains(&x[1]) || !(0.0..=1.0).contains(&x[2]) {
@@ -362,7 +538,7 @@ pub fn trim_with(
         )));
     }
     // Leave the executive exactly at the converged point.
-    let (r, acc) = residual(fdm, &h, speed_m_s, gamma_rad, x)?;
+    let (r, rl, acc) = residual(fdm, &h, speed_m_s, gamma_rad, x, y)?;
     Ok(TrimPoint {
         speed_m_s,
         gamma_rad,
@@ -370,8 +546,9 @@ pub fn trim_with(
         theta_rad: fdm.get(&h.theta)?,
         elevon_norm: x[1],
         throttle_norm: x[2],
+        lateral: LateralTrim::from_array(y),
         residuals: acc,
-        max_residual: max_abs(&r),
+        max_residual: max_abs(&r).max(if opts.lateral { max_abs(&rl) } else { 0.0 }),
         method,
         iterations,
     })

@@ -48,6 +48,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let mut fdm = existing.load(args.rate_hz)?;
         let opts = TrimOptions {
             envelope_m_s: f.envelope_m_s,
+            lateral: true,
             ..opts
         };
         println!(
@@ -109,6 +110,15 @@ fn print_trim(t: &TrimPoint, command: &str) {
     println!("theta            {:.4} deg", t.theta_rad.to_degrees());
     println!("pitch command    {:+.5} ({command})", t.elevon_norm);
     println!("throttle         {:.5}", t.throttle_norm);
+    if !t.lateral.is_zero() {
+        let l = &t.lateral;
+        println!(
+            "lateral          aileron {:+.5}, rudder {:+.5} (fcs/aileron-cmd-norm, fcs/rudder-cmd-norm), sideslip {:+.4} deg",
+            l.aileron_norm,
+            l.rudder_norm,
+            l.beta_rad.to_degrees()
+        );
+    }
     let r = t.residuals;
     println!(
         "residuals        u' {:.2e} m/s^2, w' {:.2e} m/s^2, q' {:.2e} rad/s^2 (v' {:.1e}, p' {:.1e}, r' {:.1e})",

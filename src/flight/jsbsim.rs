@@ -277,6 +277,10 @@ struct Handles {
     /// [`aircraft::ZERO_COMMAND_PROPERTIES`].
     zero_cmds: Vec<Handle>,
     elevator_cmd: Handle,
+    /// The lateral trim's controls and sideslip ([`TrimPoint::lateral`]).
+    aileron_cmd: Handle,
+    rudder_cmd: Handle,
+    ic_beta: Handle,
     pitch_trim: Handle,
     throttles: Vec<Handle>,
     q: Handle,
@@ -448,6 +452,9 @@ impl JsbsimPlant {
                 .map(|n| hn(n))
                 .collect::<Result<_, _>>()?,
             elevator_cmd: hn(cfg.aircraft.pitch_command())?,
+            aileron_cmd: hn("fcs/aileron-cmd-norm")?,
+            rudder_cmd: hn("fcs/rudder-cmd-norm")?,
+            ic_beta: hn("ic/beta-rad")?,
             pitch_trim: hn(crate::fdm::props::PITCH_TRIM_CMD_NORM)?,
             throttles,
             q: hn(crate::fdm::props::Q_RAD_SEC)?,
@@ -633,6 +640,10 @@ impl Plant for JsbsimPlant {
         for z in self.h.ic_zero.iter().chain(&self.h.zero_cmds) {
             self.fdm.set(z, 0.0)?;
         }
+        // The lateral trim (an existing aircraft's; zero for the wing).
+        self.fdm.set(&self.h.aileron_cmd, t.lateral.aileron_norm)?;
+        self.fdm.set(&self.h.rudder_cmd, t.lateral.rudder_norm)?;
+        self.fdm.set(&self.h.ic_beta, t.lateral.beta_rad)?;
         self.fdm.set(&self.h.elevator_cmd, 0.0)?;
         self.fdm.set(&self.h.pitch_trim, t.elevon_norm)?;
         for th in &self.h.throttles {
