@@ -131,6 +131,20 @@ fn c172x_trims_and_its_derived_model_fits() {
         (2.0..15.0).contains(&pm.omega_sp_rad_s) && pm.zeta_sp > 0.3,
         "{pm:?}"
     );
+    // Its lateral axis is trimmed too: centred, its propeller rolls it at
+    // about 0.5 rad/s^2; trimmed, it holds aileron against the torque at
+    // a small bank, and all six accelerations are within the tolerance.
+    let t = &d.operating_point.trim;
+    let r = &t.residuals;
+    assert!(t.max_residual <= 1e-6, "{t:?}");
+    for a in [r.vdot_m_s2, r.pdot_rad_s2, r.rdot_rad_s2] {
+        assert!(a.abs() <= 1e-6, "{r:?}");
+    }
+    assert!(
+        t.lateral.aileron_norm.abs() > 0.02 && t.lateral.phi_rad.abs() < 1f64.to_radians(),
+        "{:?}",
+        t.lateral
+    );
 }
 
 #[test]
@@ -370,7 +384,10 @@ fn trim_and_linearize_work_on_an_existing_aircraft() {
     assert!(
         out.contains("T37 at 3000.0 m")
             && out.contains("95.000 m/s")
-            && out.contains("(fcs/elevator-cmd-norm)"),
+            && out.contains("pitch trim")
+            && out.contains(
+                "(fcs/pitch-trim-cmd-norm; the autopilot's fcs/elevator-cmd-norm adds to it)"
+            ),
         "{out}"
     );
     let o = run(&["linearize"]);

@@ -513,29 +513,34 @@ fn c172x_without_hysteresis(root: &Path) -> Vehicle {
     Vehicle::from_file(&file).unwrap()
 }
 
-/// The c172x does not fly the small step like its linearisation (IMC-i:
-/// 6.9 % of a 0.05 rad step) because its elevator actuator has a 0.05 rad
-/// hysteresis (an eighth of the command), which no linear model holds: the
-/// loop limit-cycles. Without it (a user copy) the same flight is within
-/// 0.2 %, well inside the 2 %. (Before the lateral trim the stock
-/// c172x read 16 % and the copy 15 %: centred, its propeller rolled it at
-/// 0.5 rad/s^2 and the bank reached its pitch loop.)
+/// The stock c172x does not fly the small step like its linearisation
+/// (IMC-i: 7.1 % of a 0.05 rad step, 48 % of a 0.01 rad step) because its
+/// elevator actuator has a 0.05 rad hysteresis, which no linear model
+/// holds: the loop limit-cycles inside the band, and the gap grows as the
+/// step shrinks (the opposite of a smooth nonlinearity, whose gap shrinks
+/// with the amplitude: the T-37's). The same aircraft without it (a user
+/// copy, everything else kept) flies within 0.16 % / 0.13 %, inside the
+/// issue's 2 %. Both need the lateral trim: centred, the c172x's propeller
+/// rolls it at 0.5 rad/s^2 and the bank reaches its pitch loop (before it:
+/// stock 16 %, the copy 15 %).
 #[test]
 fn the_c172x_flies_like_its_linearisation_without_its_actuator_hysteresis() {
     let root = std::env::temp_dir().join(format!("imcpitch-c172x-nohyst-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&root);
-    let (stock, _) = gaps("c172x.toml", Scheme::ImcI);
+    let (stock, stock_small) = gaps("c172x.toml", Scheme::ImcI);
     let v = c172x_without_hysteresis(&root);
-    let (clean, _) = gaps_of(&v, "c172x without hysteresis", Scheme::ImcI);
+    let (clean, clean_small) = gaps_of(&v, "c172x without hysteresis", Scheme::ImcI);
     assert!(
-        stock > 2.0 * SMALL_STEP_GAP,
-        "stock c172x: {:.2} %",
-        100.0 * stock
+        stock > 2.0 * SMALL_STEP_GAP && stock_small > 3.0 * stock,
+        "stock c172x: {:.2} % of a 0.05 rad step, {:.2} % of a 0.01 rad step",
+        100.0 * stock,
+        100.0 * stock_small
     );
     assert!(
-        clean < SMALL_STEP_GAP,
-        "c172x without hysteresis: {:.2} %",
-        100.0 * clean
+        clean.max(clean_small) < SMALL_STEP_GAP,
+        "c172x without hysteresis: {:.2} % / {:.2} %",
+        100.0 * clean,
+        100.0 * clean_small
     );
     let _ = std::fs::remove_dir_all(&root);
 }

@@ -25,11 +25,18 @@
 //! accelerates in roll at 0.5 rad/s^2, and banks away within seconds, which
 //! its pitch loop then sees). With `lateral` the trim also solves
 //! ```text
-//! unknowns  y = (aileron command, rudder command, sideslip)   wings level
+//! unknowns  y = (aileron command, rudder command, bank angle)   zero sideslip
 //! residual  (v', p', r')
 //! ```
 //! by the same Newton method, alternating with the longitudinal solve until
-//! all six accelerations are within the tolerance.
+//! all six accelerations are within the tolerance. The third unknown is the
+//! bank angle at zero sideslip (straight flight with the side force of the
+//! rudder and propeller balancing a small bank), not the sideslip wings
+//! level: both trim the c172x, but at the sideslip trim JSBSim's
+//! `FGLinearization` does not return below about 300 m (its state-space
+//! settle loop, which repeats the propulsion's steady state up to 1000
+//! times per Jacobian column, never meets its epsilon criterion there),
+//! while at the bank trim it returns in about 2 s.
 
 use serde::Serialize;
 
@@ -55,12 +62,12 @@ pub struct LateralTrim {
     pub aileron_norm: f64,
     /// Rudder command (`fcs/rudder-cmd-norm`).
     pub rudder_norm: f64,
-    /// Sideslip, rad.
-    pub beta_rad: f64,
+    /// Bank angle, rad (at zero sideslip).
+    pub phi_rad: f64,
 }
 
 impl LateralTrim {
-    /// Centred controls, no sideslip.
+    /// Centred controls, wings level.
     pub fn is_zero(&self) -> bool {
         *self == Self::default()
     }
@@ -69,7 +76,7 @@ impl LateralTrim {
         Self {
             aileron_norm: y[0],
             rudder_norm: y[1],
-            beta_rad: y[2],
+            phi_rad: y[2],
         }
     }
 }
@@ -89,7 +96,7 @@ pub struct TrimPoint {
     pub elevon_norm: f64,
     /// Throttle command of every engine.
     pub throttle_norm: f64,
-    /// Aileron, rudder and sideslip ([`TrimOptions::lateral`]; zero
+    /// Aileron, rudder and bank angle ([`TrimOptions::lateral`]; zero
     /// otherwise, and then not written).
     #[serde(skip_serializing_if = "LateralTrim::is_zero")]
     pub lateral: LateralTrim,
@@ -139,7 +146,7 @@ impl Default for TrimOptions {
 const LOWER: [f64; 3] = [-0.5, -1.0, 0.0];
 /// See [`LOWER`].
 const UPPER: [f64; 3] = [0.5, 1.0, 1.0];
-/// Bounds of (aileron, rudder, sideslip rad) in the lateral trim.
+/// Bounds of (aileron, rudder, bank angle rad) in the lateral trim.
 const LATERAL_LOWER: [f64; 3] = [-1.0, -1.0, -0.3];
 /// See [`LATERAL_LOWER`].
 const LATERAL_UPPER: [f64; 3] = [1.0, 1.0, 0.3];
@@ -175,7 +182,7 @@ struct TrimHandles {
     zero_cmds: Vec<Handle>,
     aileron: Handle,
     rudder: Handle,
-    beta: Handle,
+    phi: Handle,
     throttles: Vec<Handle>,
     rpms: Vec<Handle>,
     theta: Handle,
@@ -219,7 +226,7 @@ impl TrimHandles {
                 .collect::<Result<_, _>>()?,
             aileron: h("fcs/aileron-cmd-norm")?,
             rudder: h("fcs/rudder-cmd-norm")?,
-            beta: h("ic/beta-rad")?,
+            phi: h("ic/phi-rad")?,
             throttles,
             rpms,
             theta: h("attitude/theta-rad")?,
@@ -251,7 +258,7 @@ fn set_point(
     }
     fdm.set(&h.aileron, y[0])?;
     fdm.set(&h.rudder, y[1])?;
-    fdm.set(&h.beta, y[2])?;
+    fdm.set(&h.phi, y[2])?;
     fdm.set(&h.pitch_trim, x[1])?;
     for t in &h.throttles {
         fdm.set(t, x[2])?;
@@ -457,7 +464,7 @@ pub fn trim_with(
         );
         if opts.lateral {
             s += &format!(
-                ", aileron {:.4}, rudder {:.4}, sideslip {:.4} rad",
+                ", aileron {:.4}, rudder {:.4}, bank {:.4} rad",
                 y[0], y[1], y[2]
             );
         }

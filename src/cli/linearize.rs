@@ -43,15 +43,16 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let op = existing.operating_point(speed_m_s, f.altitude_m, f.envelope_m_s)?;
         let t = &op.trim;
         println!(
-            "aircraft {} at {:.2} m/s, {:.1} m (trim: {:?}, alpha {:.3} deg, {} {:+.4}, throttle {:.4})",
+            "aircraft {} at {:.2} m/s, {:.1} m (trim: {:?}, alpha {:.3} deg, {} {:+.4}, throttle {:.4}; the autopilot drives {})",
             op.model,
             t.speed_m_s,
             op.altitude_m,
             t.method,
             t.alpha_rad.to_degrees(),
-            op.pitch_command,
+            imcpitch::fdm::props::PITCH_TRIM_CMD_NORM,
             t.elevon_norm,
-            t.throttle_norm
+            t.throttle_norm,
+            op.pitch_command
         );
         let m = &op.pitch;
         // The vehicle's model is of the flown command, `sign * u`.

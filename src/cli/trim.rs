@@ -57,16 +57,16 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             f.altitude_m
         );
         let t = existing.trim_with(&mut fdm, speed_m_s, f.altitude_m, gamma_rad, &opts)?;
-        (t, existing.pitch_command)
+        (t, Some(existing.pitch_command))
     } else {
         let (vehicle, source) = args.airframe.load(h)?;
         let speed_m_s = args.speed.unwrap_or(vehicle.flight().speed_m_s);
         let mut fdm = load_from(&source.root(), h, args.rate_hz)?;
         println!("plant            {h} ({})", h.model_name());
         let t = trim_with(&mut fdm, speed_m_s, gamma_rad, &opts)?;
-        (t, imcpitch::fdm::props::PITCH_TRIM_CMD_NORM.to_owned())
+        (t, None)
     };
-    print_trim(&t, &command);
+    print_trim(&t, command);
     Ok(ExitCode::SUCCESS)
 }
 
@@ -96,7 +96,10 @@ pub(super) fn existing_aircraft(
     Ok(a.existing()?)
 }
 
-fn print_trim(t: &TrimPoint, command: &str) {
+/// Prints a trim; `command` is the pitch command the autopilot drives
+/// about it (an existing aircraft's; the trim itself is always carried by
+/// the pitch-trim property).
+fn print_trim(t: &TrimPoint, command: Option<String>) {
     println!(
         "speed            {:.3} m/s, gamma {:.3} deg",
         t.speed_m_s,
@@ -108,15 +111,22 @@ fn print_trim(t: &TrimPoint, command: &str) {
     );
     println!("alpha            {:.4} deg", t.alpha_rad.to_degrees());
     println!("theta            {:.4} deg", t.theta_rad.to_degrees());
-    println!("pitch command    {:+.5} ({command})", t.elevon_norm);
+    let about = command
+        .map(|c| format!("; the autopilot's {c} adds to it"))
+        .unwrap_or_default();
+    println!(
+        "pitch trim       {:+.5} ({}{about})",
+        t.elevon_norm,
+        imcpitch::fdm::props::PITCH_TRIM_CMD_NORM
+    );
     println!("throttle         {:.5}", t.throttle_norm);
     if !t.lateral.is_zero() {
         let l = &t.lateral;
         println!(
-            "lateral          aileron {:+.5}, rudder {:+.5} (fcs/aileron-cmd-norm, fcs/rudder-cmd-norm), sideslip {:+.4} deg",
+            "lateral          aileron {:+.5}, rudder {:+.5} (fcs/aileron-cmd-norm, fcs/rudder-cmd-norm), bank {:+.4} deg",
             l.aileron_norm,
             l.rudder_norm,
-            l.beta_rad.to_degrees()
+            l.phi_rad.to_degrees()
         );
     }
     let r = t.residuals;

@@ -277,10 +277,10 @@ struct Handles {
     /// [`aircraft::ZERO_COMMAND_PROPERTIES`].
     zero_cmds: Vec<Handle>,
     elevator_cmd: Handle,
-    /// The lateral trim's controls and sideslip ([`TrimPoint::lateral`]).
+    /// The lateral trim's controls and bank angle ([`TrimPoint::lateral`]).
     aileron_cmd: Handle,
     rudder_cmd: Handle,
-    ic_beta: Handle,
+    ic_phi: Handle,
     pitch_trim: Handle,
     throttles: Vec<Handle>,
     q: Handle,
@@ -454,7 +454,7 @@ impl JsbsimPlant {
             elevator_cmd: hn(cfg.aircraft.pitch_command())?,
             aileron_cmd: hn("fcs/aileron-cmd-norm")?,
             rudder_cmd: hn("fcs/rudder-cmd-norm")?,
-            ic_beta: hn("ic/beta-rad")?,
+            ic_phi: hn("ic/phi-rad")?,
             pitch_trim: hn(crate::fdm::props::PITCH_TRIM_CMD_NORM)?,
             throttles,
             q: hn(crate::fdm::props::Q_RAD_SEC)?,
@@ -643,7 +643,7 @@ impl Plant for JsbsimPlant {
         // The lateral trim (an existing aircraft's; zero for the wing).
         self.fdm.set(&self.h.aileron_cmd, t.lateral.aileron_norm)?;
         self.fdm.set(&self.h.rudder_cmd, t.lateral.rudder_norm)?;
-        self.fdm.set(&self.h.ic_beta, t.lateral.beta_rad)?;
+        self.fdm.set(&self.h.ic_phi, t.lateral.phi_rad)?;
         self.fdm.set(&self.h.elevator_cmd, 0.0)?;
         self.fdm.set(&self.h.pitch_trim, t.elevon_norm)?;
         for th in &self.h.throttles {
