@@ -317,10 +317,21 @@ fn copy_dir(from: &Path, to: &Path) {
     }
 }
 
+/// One run's margins as `runs.csv` holds them.
+#[derive(Debug, Clone)]
+struct MarginRow {
+    scheme: String,
+    speed_m_s: f64,
+    status: String,
+    nl_dm_s: f64,
+    ls_dm_s: f64,
+    nl_disk: f64,
+    note: String,
+}
+
 /// Runs the campaign `spec` (its text, written as `dir/spec.toml`) into
-/// `dir/result` and returns each run's delay-margin ratio `nl_dm_s /
-/// ls_dm_s`, in run order.
-fn dm_ratios(spec: &str, dir: &Path) -> Vec<f64> {
+/// `dir/result` and returns each run's margins, in run order.
+fn campaign_rows(spec: &str, dir: &Path) -> Vec<MarginRow> {
     std::fs::create_dir_all(dir).unwrap();
     let file = dir.join("spec.toml");
     std::fs::write(&file, spec).unwrap();
@@ -337,13 +348,54 @@ fn dm_ratios(spec: &str, dir: &Path) -> Vec<f64> {
     let mut rd = csv::Reader::from_path(out.join("runs.csv")).unwrap();
     let h = rd.headers().unwrap().clone();
     let col = |name: &str| h.iter().position(|c| c == name).unwrap();
-    let (nl, ls) = (col("nl_dm_s"), col("ls_dm_s"));
+    let c = [
+        col("scheme"),
+        col("speed_m_s"),
+        col("margins_status"),
+        col("nl_dm_s"),
+        col("ls_dm_s"),
+        col("nl_disk_alpha"),
+        col("note"),
+    ];
     rd.records()
         .map(|r| {
             let r = r.unwrap();
-            r[nl].parse::<f64>().unwrap() / r[ls].parse::<f64>().unwrap()
+            let f = |i: usize| r[c[i]].parse::<f64>().unwrap();
+            MarginRow {
+                scheme: r[c[0]].to_owned(),
+                speed_m_s: f(1),
+                status: r[c[2]].to_owned(),
+                nl_dm_s: f(3),
+                ls_dm_s: f(4),
+                nl_disk: f(5),
+                note: r[c[6]].to_owned(),
+            }
         })
         .collect()
+}
+
+/// Each run's delay-margin ratio `nl_dm_s / ls_dm_s` of [`campaign_rows`].
+fn dm_ratios(spec: &str, dir: &Path) -> Vec<f64> {
+    campaign_rows(spec, dir)
+        .iter()
+        .map(|r| r.nl_dm_s / r.ls_dm_s)
+        .collect()
+}
+
+/// The text of `campaigns/NAME` with its vehicle (`../vehicles/FILE`,
+/// relative to the spec) replaced by the file `vehicle`.
+fn campaign_spec(name: &str, vehicle: &Path) -> String {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("campaigns").join(name)).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("vehicle = "))
+        .unwrap()
+        .to_owned();
+    text.replace(
+        &line,
+        &format!("vehicle = {:?}", vehicle.display().to_string()),
+    )
 }
 
 /// The nl/ls delay-margin ratios of IMC-i and LS-i at 110 m/s on the
@@ -351,13 +403,7 @@ fn dm_ratios(spec: &str, dir: &Path) -> Vec<f64> {
 /// to that speed).
 fn dm_ratios_at_110(vehicle: &Path, out: &Path) -> Vec<f64> {
     let spec =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/t37.toml"))
-            .unwrap()
-            .replace(
-                "vehicle = \"../vehicles/t37.toml\"",
-                &format!("vehicle = {:?}", vehicle.display().to_string()),
-            )
-            .replace("values = [95.0, 110.0]", "values = [110.0]");
+        campaign_spec("t37.toml", vehicle).replace("values = [95.0, 110.0]", "values = [110.0]");
     dm_ratios(&spec, out)
 }
 
@@ -482,6 +528,11 @@ fn the_dhc6s_imc_s_gap_shrinks_with_the_probe_amplitude() {
 /// (the lag, bias, asymmetric scale and limits kept), its model derived
 /// on read.
 fn c172x_without_hysteresis(root: &Path) -> Vehicle {
+    Vehicle::from_file(&c172x_without_hysteresis_file(root)).unwrap()
+}
+
+/// [`c172x_without_hysteresis`]: the vehicle file it writes.
+fn c172x_without_hysteresis_file(root: &Path) -> PathBuf {
     let stock = imcpitch::aircraft::catalogue::catalogue_root()
         .unwrap()
         .join("aircraft/c172x");
@@ -510,7 +561,7 @@ fn c172x_without_hysteresis(root: &Path) -> Vehicle {
         ),
     )
     .unwrap();
-    Vehicle::from_file(&file).unwrap()
+    file
 }
 
 /// The stock c172x does not fly the small step like its linearisation
@@ -542,5 +593,100 @@ fn the_c172x_flies_like_its_linearisation_without_its_actuator_hysteresis() {
         100.0 * clean,
         100.0 * clean_small
     );
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+/// The 4-run campaign with margins on the twin and the light
+/// single (the jet trainer's is above): IMC-i and LS-i at two speeds each,
+/// margins measured in the nonlinear loop beside the sampled-data linear
+/// prediction.
+///
+/// DHC-6 (`campaigns/dhc6.toml`, probes of 0.05 rad): at 80 m/s DM nl/ls
+/// -4.1 % / -4.0 %; at 60 m/s -21 % / -23 %: amplitude, measured at the
+/// same speed with the probe doublet at 0.01 rad -6.9 % / -7.3 % and at
+/// 0.002 rad -2.0 % / -2.3 % (disk -3.0 % / +0.5 %).
+///
+/// c172x (`campaigns/c172x.toml`): the stock aircraft's runs complete, but
+/// its actuator hysteresis makes its loops limit-cycle (previous test), so
+/// the runs say so (loop unstable in the probe: nonlinear) or measure
+/// margins of the limit-cycling loop (LS-i at 45 m/s: DM 0.055 s against
+/// 0.139 s): not comparable to a linear prediction. Without the hysteresis
+/// (the user copy) the same campaign measures DM within -6.5 % .. +0.7 %
+/// (45 m/s: -5.1 % / -6.5 %, 55 m/s: +0.1 % / +0.7 %).
+#[test]
+fn four_run_campaigns_of_the_twin_and_the_light_single_measure_their_margins() {
+    let root = std::env::temp_dir().join(format!("imcpitch-campaigns4-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let check = |what: &str, rows: &[MarginRow], bound: f64| {
+        assert_eq!(rows.len(), 4, "{what}: {rows:?}");
+        for r in rows {
+            let gap = r.nl_dm_s / r.ls_dm_s - 1.0;
+            eprintln!(
+                "{what} {} {} m/s: DM {:.4} vs {:.4} s ({:+.1} %), disk {:.3}",
+                r.scheme,
+                r.speed_m_s,
+                r.nl_dm_s,
+                r.ls_dm_s,
+                100.0 * gap,
+                r.nl_disk
+            );
+            assert_eq!(r.status, "measured", "{what}: {r:?}");
+            assert!(r.nl_disk.is_finite() && r.nl_disk > 0.0, "{what}: {r:?}");
+            assert!(gap.abs() < bound, "{what}: {r:?}");
+        }
+    };
+
+    // DHC-6 at its default probe amplitude: 80 m/s within 10 %; the larger
+    // gap at 60 m/s shrinks to the exact-boundary agreement as the probe
+    // doublet shrinks.
+    let dhc6 = campaign_rows(
+        &campaign_spec("dhc6.toml", &manifest.join("vehicles/dhc6.toml")),
+        &root.join("dhc6"),
+    );
+    let (slow, fast): (Vec<_>, Vec<_>) = dhc6.into_iter().partition(|r| r.speed_m_s < 70.0);
+    assert_eq!((slow.len(), fast.len()), (2, 2));
+    let ratio = |r: &MarginRow| r.nl_dm_s / r.ls_dm_s - 1.0;
+    for r in &fast {
+        assert!(ratio(r).abs() < 0.1, "dhc6: {r:?}");
+    }
+    let small = campaign_rows(
+        &campaign_spec("dhc6.toml", &manifest.join("vehicles/dhc6.toml"))
+            .replace("values = [60.0, 80.0]", "values = [60.0]")
+            .replace("enabled = true", "enabled = true\nprobe_step_rad = 0.002"),
+        &root.join("dhc6-small-probe"),
+    );
+    for (big, small) in slow.iter().zip(&small) {
+        eprintln!(
+            "dhc6 {} 60 m/s: DM nl/ls {:+.1} % at a 0.05 rad probe, {:+.1} % at 0.002 rad",
+            big.scheme,
+            100.0 * ratio(big),
+            100.0 * ratio(small)
+        );
+        assert_eq!(big.scheme, small.scheme);
+        assert!(ratio(big) < -0.1, "dhc6: {big:?}");
+        assert!(ratio(small).abs() < 0.035, "dhc6: {small:?}");
+    }
+    check("dhc6", &[fast, small].concat(), 0.1);
+
+    // c172x: the stock aircraft completes and names the nonlinear loop;
+    // without its hysteresis it measures like its linearisation.
+    let stock = campaign_rows(
+        &campaign_spec("c172x.toml", &manifest.join("vehicles/c172x.toml")),
+        &root.join("c172x"),
+    );
+    assert_eq!(stock.len(), 4);
+    assert!(
+        stock
+            .iter()
+            .any(|r| r.status == "loop-unstable" && r.note.contains("the divergence is nonlinear")),
+        "{stock:?}"
+    );
+    let copy = c172x_without_hysteresis_file(&root.join("c172x-no-hysteresis"));
+    let clean = campaign_rows(
+        &campaign_spec("c172x.toml", &copy),
+        &root.join("c172x-no-hysteresis-campaign"),
+    );
+    check("c172x without hysteresis", &clean, 0.1);
     let _ = std::fs::remove_dir_all(&root);
 }
