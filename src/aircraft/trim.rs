@@ -256,9 +256,14 @@ fn set_point(
     for z in &h.zero_cmds {
         fdm.set(z, 0.0)?;
     }
-    fdm.set(&h.aileron, y[0])?;
-    fdm.set(&h.rudder, y[1])?;
-    fdm.set(&h.phi, y[2])?;
+    // Zero is set above; setting it again after alpha and gamma would move
+    // JSBSim's derived initial state by round-off (the symmetric trim of
+    // the matched wing stays bit-identical without the lateral trim).
+    if y != [0.0; 3] {
+        fdm.set(&h.aileron, y[0])?;
+        fdm.set(&h.rudder, y[1])?;
+        fdm.set(&h.phi, y[2])?;
+    }
     fdm.set(&h.pitch_trim, x[1])?;
     for t in &h.throttles {
         fdm.set(t, x[2])?;

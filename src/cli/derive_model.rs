@@ -86,6 +86,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         t.elevon_norm,
         t.throttle_norm
     );
+    let l = &t.lateral;
+    println!(
+        "                 lateral: aileron {:+.5}, rudder {:+.5}, bank {:+.4} deg at zero sideslip (v', p', r' trimmed)",
+        l.aileron_norm,
+        l.rudder_norm,
+        l.phi_rad.to_degrees()
+    );
     let pm = &op.pitch;
     println!(
         "linearisation    short period {:.4} rad/s (damping {:.4}), phugoid {:.4} rad/s (damping {:.4}), q'/command {:.4} rad/s^2",

@@ -640,10 +640,14 @@ impl Plant for JsbsimPlant {
         for z in self.h.ic_zero.iter().chain(&self.h.zero_cmds) {
             self.fdm.set(z, 0.0)?;
         }
-        // The lateral trim (an existing aircraft's; zero for the wing).
-        self.fdm.set(&self.h.aileron_cmd, t.lateral.aileron_norm)?;
-        self.fdm.set(&self.h.rudder_cmd, t.lateral.rudder_norm)?;
-        self.fdm.set(&self.h.ic_phi, t.lateral.phi_rad)?;
+        // The lateral trim (an existing aircraft's; zero for the wing, which
+        // is zeroed above: setting it again would move the initial state by
+        // round-off).
+        if !t.lateral.is_zero() {
+            self.fdm.set(&self.h.aileron_cmd, t.lateral.aileron_norm)?;
+            self.fdm.set(&self.h.rudder_cmd, t.lateral.rudder_norm)?;
+            self.fdm.set(&self.h.ic_phi, t.lateral.phi_rad)?;
+        }
         self.fdm.set(&self.h.elevator_cmd, 0.0)?;
         self.fdm.set(&self.h.pitch_trim, t.elevon_norm)?;
         for th in &self.h.throttles {
