@@ -152,7 +152,10 @@ fn the_c172xs_elevator_actuator_is_measured_with_the_fcs_running() {
     // Its file: `<actuator name="fcs/elevator-actuator">` with `<lag> 60`
     // and `<hysteresis_width> 0.05` (rad). FGLinearization bypasses both;
     // the measurement reads the lag (to 0.1 %: the actuator's Tustin
-    // coefficients at the step) and shows the hysteresis as dead time.
+    // coefficients at the step), shows the hysteresis as dead time and
+    // measures its band on the return ramp: 0.05 rad exactly as the file
+    // has it (measured 0.04999; the command-unit band is 0.05 rad over the
+    // positive-side scale of 23 deg per unit, 0.1246).
     // Before the executive's step was set ahead of the model load, the
     // lag read 511 rad/s (JSBSim's default 1/120 s coefficients).
     let d = derived("c172x.toml");
@@ -163,6 +166,12 @@ fn the_c172xs_elevator_actuator_is_measured_with_the_fcs_running() {
     let c = s.lag_rad_s.expect("a lag");
     assert!((c / 60.0 - 1.0).abs() < 1e-3, "{c}");
     assert!(s.dead_time_s > 0.0, "{s:?}");
+    assert!((s.hysteresis_rad - 0.05).abs() < 2e-4, "{s:?}");
+    let per_unit_rad = 23f64.to_radians();
+    assert!(
+        (s.hysteresis_norm - 0.05 / per_unit_rad).abs() < 5e-4,
+        "{s:?}"
+    );
     // The lag is in the model fitted (the fitted delay took it: about
     // 1/60 s less the lag's phase the second order absorbs).
     assert!(d.derived.fit_delay_s > 0.005, "{}", d.derived.fit_delay_s);
@@ -171,19 +180,32 @@ fn the_c172xs_elevator_actuator_is_measured_with_the_fcs_running() {
     let text = derived_vehicle_toml(&spec, &d);
     let v = Vehicle::from_toml(&text, "<derived>").unwrap();
     assert_eq!(v.aircraft().unwrap().surface_lag_rad_s, Some(c));
+    assert_eq!(
+        v.aircraft().unwrap().surface_hysteresis_rad,
+        Some(s.hysteresis_rad)
+    );
 }
 
 #[test]
 fn dhc6_trims_and_its_derived_model_fits() {
     let d = derived("dhc6.toml");
-    // Its elevator follows the command within a step (no actuator).
+    // Its elevator follows the command within a step (no actuator), and
+    // back without a band.
     assert_eq!(d.operating_point.surface.and_then(|s| s.lag_rad_s), None);
+    assert_eq!(
+        d.operating_point.surface.map(|s| s.hysteresis_rad),
+        Some(0.0)
+    );
 }
 
 #[test]
 fn t37_trims_and_its_derived_model_fits() {
     let d = derived("t37.toml");
     assert_eq!(d.operating_point.surface.and_then(|s| s.lag_rad_s), None);
+    assert_eq!(
+        d.operating_point.surface.map(|s| s.hysteresis_rad),
+        Some(0.0)
+    );
 }
 
 #[test]

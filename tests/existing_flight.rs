@@ -682,11 +682,15 @@ fn four_run_campaigns_of_the_twin_and_the_light_single_measure_their_margins() {
             .any(|r| r.status == "loop-unstable" && r.note.contains("the divergence is nonlinear")),
         "{stock:?}"
     );
+    // Every run says what the measured hysteresis means for its margins.
+    let band = "surface has a 0.0500 rad hysteresis band";
+    assert!(stock.iter().all(|r| r.note.contains(band)), "{stock:?}");
     let copy = c172x_without_hysteresis_file(&root.join("c172x-no-hysteresis"));
     let clean = campaign_rows(
         &campaign_spec("c172x.toml", &copy),
         &root.join("c172x-no-hysteresis-campaign"),
     );
     check("c172x without hysteresis", &clean, 0.1);
+    assert!(clean.iter().all(|r| !r.note.contains("hysteresis band")));
     let _ = std::fs::remove_dir_all(&root);
 }

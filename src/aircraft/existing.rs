@@ -55,6 +55,16 @@ pub const SURFACE_POSITION: &str = "fcs/elevator-pos-rad";
 pub const SURFACE_STEP: f64 = 0.5;
 /// Length of the actuator measurement, s.
 pub const SURFACE_WINDOW_S: f64 = 1.0;
+/// Rate of the return ramp that measures the hysteresis, per second of
+/// the normalised command.
+pub const HYSTERESIS_RAMP_PER_S: f64 = 0.25;
+/// Largest command reversal the return ramp tries (normalised).
+pub const HYSTERESIS_MAX: f64 = 0.4;
+/// Command reversal after which the surface counts as moved back
+/// (normalised: the surface's motion for this much command).
+const HYSTERESIS_DETECT: f64 = 1e-4;
+/// Command ramped on after the surface moved back, to measure its slope.
+const HYSTERESIS_SLOPE_SPAN: f64 = 0.05;
 
 /// The pitch command's path to the surface with the FCS running, which
 /// FGLinearization's trim-mode FCS bypasses: a step of [`SURFACE_STEP`]
@@ -69,6 +79,17 @@ pub const SURFACE_WINDOW_S: f64 = 1.0;
 /// a surface that has followed within the first step (`r_0 < 0.01`) has no
 /// lag. The dead time is the time to `r < 0.98` (a hysteresis shows as
 /// one; it is reported, not modelled: it is a nonlinearity).
+///
+/// # Hysteresis
+/// From the settled step the command ramps back at
+/// [`HYSTERESIS_RAMP_PER_S`]; the reversal `d` at which the surface has
+/// moved back by what [`HYSTERESIS_DETECT`] of command moves it, less the
+/// lag's trail of the ramp (`rate / C`), one sample's ramp and the
+/// detection threshold, is the
+/// hysteresis band in command units (zero when that is negative: a surface
+/// that follows at once). The surface's slope over the next
+/// `HYSTERESIS_SLOPE_SPAN` of ramp gives the band in radians. A band
+/// wider than [`HYSTERESIS_MAX`] is reported as that bound.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SurfaceResponse {
     /// The first-order lag's corner, rad/s (`None`: the surface follows
@@ -78,6 +99,11 @@ pub struct SurfaceResponse {
     pub change_rad: f64,
     /// Time until the surface has moved 2 % of its change, s.
     pub dead_time_s: f64,
+    /// The hysteresis band: how far the command must reverse before the
+    /// surface moves back (normalised command; 0: none).
+    pub hysteresis_norm: f64,
+    /// The same band at the surface, rad.
+    pub hysteresis_rad: f64,
 }
 
 /// An existing JSBSim aircraft and the property its pitch is commanded by.
@@ -318,34 +344,85 @@ impl ExistingAircraft {
             fdm.step()?;
             p.push(fdm.get(&pos_h)?);
         }
-        fdm.set(&cmd_h, c0)?;
         let end = p[n - 1];
         let change_rad = end - p0;
         if !(change_rad.is_finite() && change_rad.abs() > 1e-9) {
+            fdm.set(&cmd_h, c0)?;
             return Ok(None);
         }
         let r: Vec<f64> = p.iter().map(|x| (end - x) / change_rad).collect();
         let dead_time_s = r.iter().position(|x| *x < 0.98).unwrap_or(n) as f64 * dt;
-        if r[0].abs() < 0.01 {
-            return Ok(Some(SurfaceResponse {
-                lag_rad_s: None,
-                change_rad,
-                dead_time_s,
-            }));
-        }
-        let mut c: Vec<f64> = r
-            .windows(2)
-            .filter(|w| w[0] < 0.8 && w[1] > 0.1 && w[1] < w[0])
-            .map(|w| -(w[1] / w[0]).ln() / dt)
-            .filter(|c| c.is_finite() && *c > 0.0)
-            .collect();
-        c.sort_by(f64::total_cmp);
-        let lag_rad_s = (!c.is_empty()).then(|| c[c.len() / 2]);
+        let lag_rad_s = if r[0].abs() < 0.01 {
+            None
+        } else {
+            let mut c: Vec<f64> = r
+                .windows(2)
+                .filter(|w| w[0] < 0.8 && w[1] > 0.1 && w[1] < w[0])
+                .map(|w| -(w[1] / w[0]).ln() / dt)
+                .filter(|c| c.is_finite() && *c > 0.0)
+                .collect();
+            c.sort_by(f64::total_cmp);
+            (!c.is_empty()).then(|| c[c.len() / 2])
+        };
+        let (hysteresis_norm, hysteresis_rad) =
+            Self::hysteresis(fdm, &cmd_h, &pos_h, c0, step, end, change_rad, lag_rad_s)?;
+        fdm.set(&cmd_h, c0)?;
         Ok(Some(SurfaceResponse {
             lag_rad_s,
             change_rad,
             dead_time_s,
+            hysteresis_norm,
+            hysteresis_rad,
         }))
+    }
+
+    /// The return ramp of [`SurfaceResponse`]'s hysteresis measurement from
+    /// the surface settled at `end` for the command `c0 + step`:
+    /// `(band in command units, band in rad)`.
+    #[allow(clippy::too_many_arguments)]
+    fn hysteresis(
+        fdm: &mut Fdm,
+        cmd_h: &crate::fdm::Handle,
+        pos_h: &crate::fdm::Handle,
+        c0: f64,
+        step: f64,
+        end: f64,
+        change_rad: f64,
+        lag_rad_s: Option<f64>,
+    ) -> Result<(f64, f64), AircraftError> {
+        let dt = fdm.dt_s();
+        let back = -step.signum();
+        let per_step = HYSTERESIS_RAMP_PER_S * dt;
+        // The surface's motion for HYSTERESIS_DETECT of command, from the
+        // step's gain (a band makes it a little small: conservative).
+        let eps_rad = HYSTERESIS_DETECT * (change_rad / step).abs();
+        let n_max = (HYSTERESIS_MAX / per_step).ceil() as usize;
+        let mut moved_at = None;
+        for k in 1..=n_max {
+            fdm.set(cmd_h, c0 + step + back * per_step * k as f64)?;
+            fdm.step()?;
+            if (fdm.get(pos_h)? - end).abs() > eps_rad {
+                moved_at = Some(k);
+                break;
+            }
+        }
+        let Some(k0) = moved_at else {
+            return Ok((HYSTERESIS_MAX, HYSTERESIS_MAX * (change_rad / step).abs()));
+        };
+        let d = per_step * k0 as f64;
+        let trail = lag_rad_s.map_or(0.0, |c| HYSTERESIS_RAMP_PER_S / c);
+        // Less the first sample's ramp too: a surface without lag moves
+        // back within the step that reverses it.
+        let band = (d - per_step - trail - HYSTERESIS_DETECT).max(0.0);
+        // The slope once moving (the lag's trail is steady by then).
+        let p0 = fdm.get(pos_h)?;
+        let n_slope = (HYSTERESIS_SLOPE_SPAN / per_step).ceil() as usize;
+        for k in 1..=n_slope {
+            fdm.set(cmd_h, c0 + step + back * per_step * (k0 + k) as f64)?;
+            fdm.step()?;
+        }
+        let slope = ((fdm.get(pos_h)? - p0) / (per_step * n_slope as f64)).abs();
+        Ok((band, band * slope))
     }
 
     /// The model file (for messages).

@@ -658,6 +658,19 @@ impl FlightEvaluator {
                 out.margin_flights += lpr.flights;
                 out.plant_steps += lpr.steps;
             }
+            // A hysteresis in the aircraft's command path (measured by
+            // derive-model) is a nonlinearity the prediction does not hold
+            // and the probes' oscillations are of its size.
+            let hysteresis_rad = self
+                .vehicle
+                .aircraft()
+                .and_then(|a| a.surface_hysteresis_rad)
+                .filter(|h| *h > 0.0);
+            if let (PlantName::Aircraft, Some(h)) = (p.plant, hysteresis_rad) {
+                notes.push(format!(
+                    "the aircraft's surface has a {h:.4} rad hysteresis band (aircraft.surface_hysteresis_rad): oscillations of that size meet a dead band, not a linear loop, so these margins are the limit-cycling loop's at the probe amplitude, not comparable to the linear prediction"
+                ));
+            }
         }
         out.note = notes.join("; ");
         Ok(out)

@@ -104,14 +104,22 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             imcpitch::aircraft::existing::SURFACE_POSITION
         ),
         Some(s) => println!(
-            "surface          {} with the FCS running: {}, dead time {:.4} s (a hysteresis or delay; not modelled), {:+.4} rad for a {} step",
+            "surface          {} with the FCS running: {}, dead time {:.4} s, {:+.4} rad for a {} step; {}",
             imcpitch::aircraft::existing::SURFACE_POSITION,
             s.lag_rad_s.map_or("no lag (follows within a step)".to_string(), |c| format!(
                 "first-order lag at {c:.2} rad/s, in series with the linearisation"
             )),
             s.dead_time_s,
             s.change_rad,
-            imcpitch::aircraft::existing::SURFACE_STEP
+            imcpitch::aircraft::existing::SURFACE_STEP,
+            if s.hysteresis_norm > 0.0 {
+                format!(
+                    "hysteresis {:.4} of the command ({:.4} rad; not in the linear model: loops through it limit-cycle on signals of that size)",
+                    s.hysteresis_norm, s.hysteresis_rad
+                )
+            } else {
+                "no hysteresis".to_string()
+            }
         ),
     }
     let m = &d.derived.model;

@@ -59,6 +59,11 @@ pub struct AircraftSpec {
     /// FGLinearization bypasses it; the aircraft's linearisation is put in
     /// series with it).
     pub surface_lag_rad_s: Option<f64>,
+    /// The surface's hysteresis band, rad, when recorded
+    /// ([`crate::aircraft::existing::SurfaceResponse::hysteresis_rad`]): a
+    /// nonlinearity no linear model holds; runs on an aircraft with one say
+    /// what it means for their margins.
+    pub surface_hysteresis_rad: Option<f64>,
 }
 
 impl AircraftSpec {
@@ -177,6 +182,14 @@ pub(crate) fn check_aircraft(
             }
         }
     }
+    if let Some(v) = t.surface_hysteresis_rad {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(bad(
+                "aircraft.surface_hysteresis_rad",
+                format!("{v} must be finite and >= 0"),
+            ));
+        }
+    }
     if let (Some(i), Some(a)) = (t.integration_hz, t.autopilot_hz) {
         let k = i / a;
         if (k - k.round()).abs() > 1e-9 || k < 1.0 - 1e-9 {
@@ -192,6 +205,7 @@ pub(crate) fn check_aircraft(
         command_sign,
         integration_hz: t.integration_hz,
         surface_lag_rad_s: t.surface_lag_rad_s,
+        surface_hysteresis_rad: t.surface_hysteresis_rad,
         autopilot_hz: t.autopilot_hz,
     })
 }
