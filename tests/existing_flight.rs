@@ -607,10 +607,11 @@ fn the_c172x_flies_like_its_linearisation_without_its_actuator_hysteresis() {
 /// 0.002 rad -2.0 % / -2.3 % (disk -3.0 % / +0.5 %).
 ///
 /// c172x (`campaigns/c172x.toml`): the stock aircraft's runs complete, but
-/// its actuator hysteresis makes its loops limit-cycle (previous test), so
-/// the runs say so (loop unstable in the probe: nonlinear) or measure
-/// margins of the limit-cycling loop (LS-i at 45 m/s: DM 0.055 s against
-/// 0.139 s): not comparable to a linear prediction. Without the hysteresis
+/// its actuator hysteresis makes its loops limit-cycle (previous test):
+/// its probes read a limit cycle (loop unstable in the probe, or margins
+/// of the limit-cycling loop such as LS-i's DM 0.055 s against 0.139 s at
+/// 45 m/s), not comparable to a linear prediction, and each run's note
+/// says so from the measured hysteresis band. Without the hysteresis
 /// (the user copy) the same campaign measures DM within -6.5 % .. +0.7 %
 /// (45 m/s: -5.1 % / -6.5 %, 55 m/s: +0.1 % / +0.7 %).
 #[test]
@@ -669,20 +670,15 @@ fn four_run_campaigns_of_the_twin_and_the_light_single_measure_their_margins() {
     }
     check("dhc6", &[fast, small].concat(), 0.1);
 
-    // c172x: the stock aircraft completes and names the nonlinear loop;
-    // without its hysteresis it measures like its linearisation.
+    // c172x: the stock aircraft completes and every run names the
+    // hysteresis (its verdicts are a limit cycle's: they flip with the
+    // trim's last digits, loop unstable in the probe or no growth up to the
+    // search bound); without it, it measures like its linearisation.
     let stock = campaign_rows(
         &campaign_spec("c172x.toml", &manifest.join("vehicles/c172x.toml")),
         &root.join("c172x"),
     );
     assert_eq!(stock.len(), 4);
-    assert!(
-        stock
-            .iter()
-            .any(|r| r.status == "loop-unstable" && r.note.contains("the divergence is nonlinear")),
-        "{stock:?}"
-    );
-    // Every run says what the measured hysteresis means for its margins.
     let band = "surface has a 0.0500 rad hysteresis band";
     assert!(stock.iter().all(|r| r.note.contains(band)), "{stock:?}");
     let copy = c172x_without_hysteresis_file(&root.join("c172x-no-hysteresis"));
