@@ -690,3 +690,110 @@ fn four_run_campaigns_of_the_twin_and_the_light_single_measure_their_margins() {
     assert!(clean.iter().all(|r| !r.note.contains("hysteresis band")));
     let _ = std::fs::remove_dir_all(&root);
 }
+
+/// Issue 14, item 4: the dispersions other than mass on an existing
+/// aircraft (the T-37): speed (re-trimmed and re-linearised per run), the
+/// loop's total delay, Milspec turbulence, a vertical gust, sensor noise,
+/// an elevon-effectiveness change and a rate limit, under the airspeed
+/// hold. Every run flies to its end, and each axis does what it says:
+/// the inserted delay comes off the continuous linear delay margin
+/// exactly, the two speeds have their own linearisations, the gust
+/// unsettles the held attitude, and the turbulence moves the flight.
+#[test]
+fn a_campaign_of_the_t37_takes_the_dispersions_other_than_mass() {
+    let root = std::env::temp_dir().join(format!("imcpitch-t37-disp-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let t37 = Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles/t37.toml");
+    let spec = format!(
+        "name = \"t37-dispersions\"\nseed = 14\nsampling = \"grid\"\nvehicle = {:?}\n\
+         schemes = [\"imc-i\"]\nplants = [\"aircraft\"]\n\
+         [flight]\nscenario = \"small\"\nduration_s = 6.0\nautopilot_rate_hz = 50.0\n\
+         jsbsim_rate_hz = 500.0\nthrottle = \"airspeed-hold\"\n\
+         [dispersions]\nspeed_m_s = {{ values = [95.0, 110.0] }}\n\
+         delay_s = {{ values = [0.01, 0.04] }}\ngust_m_s = {{ values = [0.0, -3.0] }}\n\
+         turbulence_severity = {{ values = [0, 1] }}\nturbulence_w20_m_s = {{ values = [3.0] }}\n\
+         noise_q_rad_s = {{ values = [0.002] }}\nnoise_theta_rad = {{ values = [0.001] }}\n\
+         elevon_effectiveness_pct = {{ values = [-10.0] }}\nrate_limit_per_s = {{ values = [5.0] }}\n",
+        t37.display().to_string()
+    );
+    std::fs::create_dir_all(&root).unwrap();
+    let file = root.join("spec.toml");
+    std::fs::write(&file, spec).unwrap();
+    let out = root.join("result");
+    let o = Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+        .arg("campaign")
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .arg("--no-progress")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut rd = csv::Reader::from_path(out.join("runs.csv")).unwrap();
+    let h = rd.headers().unwrap().clone();
+    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+    let c = [
+        col("speed_m_s"),
+        col("delay_s"),
+        col("gust_m_s"),
+        col("turbulence_severity"),
+        col("lp_dm_s"),
+        col("max_alpha_rad"),
+        col("ts_s"),
+        col("peak_rad"),
+    ];
+    let status = col("status");
+    let rows: Vec<[f64; 8]> = rd
+        .records()
+        .map(|r| {
+            let r = r.unwrap();
+            assert_eq!(&r[status], "ok", "{r:?}");
+            c.map(|i| r[i].parse::<f64>().unwrap())
+        })
+        .collect();
+    assert_eq!(rows.len(), 16);
+    // The run equal to `r` but for the axis `k` at `v`.
+    let other = |r: &[f64; 8], k: usize, v: f64| {
+        *rows
+            .iter()
+            .find(|o| (0..4).all(|j| if j == k { o[j] == v } else { o[j] == r[j] }))
+            .unwrap()
+    };
+    for r in rows.iter().filter(|r| r[1] == 0.01) {
+        let late = other(r, 1, 0.04);
+        assert!(
+            (r[4] - late[4] - 0.03).abs() < 1e-6,
+            "delay: {r:?} vs {late:?}"
+        );
+    }
+    for r in rows.iter().filter(|r| r[0] == 95.0) {
+        let fast = other(r, 0, 110.0);
+        assert!((r[4] - fast[4]).abs() > 1e-3, "speed: {r:?} vs {fast:?}");
+    }
+    // The gust (in calm air, where two runs differ by it alone; the
+    // standard gust starts at 2 s): the step has settled before it, the
+    // gust unsettles it again (settling time past 2 s; measured 3.3 s
+    // against 1.0 s), and the upward gust pitches the nose up (peak
+    // +0.0013..0.0019 rad).
+    for r in rows.iter().filter(|r| r[2] == 0.0 && r[3] == 0.0) {
+        let gust = other(r, 2, -3.0);
+        eprintln!(
+            "t37 {} m/s, delay {} s: settling {:.3} s calm, {:.3} s with the gust; peak {:+.5} rad",
+            r[0],
+            r[1],
+            r[6],
+            gust[6],
+            gust[7] - r[7]
+        );
+        assert!(r[6] < 2.0 && gust[6] > 2.0, "gust: {r:?} vs {gust:?}");
+        assert!(gust[7] - r[7] > 5e-4, "gust: {r:?} vs {gust:?}");
+    }
+    for r in rows.iter().filter(|r| r[3] == 0.0) {
+        let turb = other(r, 3, 1.0);
+        assert!(
+            (turb[5] - r[5]).abs() > 1e-5,
+            "turbulence: {r:?} vs {turb:?}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&root);
+}
