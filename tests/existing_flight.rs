@@ -602,7 +602,7 @@ fn the_c172x_flies_like_its_linearisation_without_its_actuator_hysteresis() {
 /// prediction.
 ///
 /// DHC-6 (`campaigns/dhc6.toml`, probes of 0.05 rad): at 80 m/s DM nl/ls
-/// -4.1 % / -4.0 %; at 60 m/s -21 % / -23 %: amplitude, measured at the
+/// -4.1 % / -3.9 %; at 60 m/s -21 % / -16 %: amplitude, measured at the
 /// same speed with the probe doublet at 0.01 rad -6.9 % / -7.3 % and at
 /// 0.002 rad -2.0 % / -2.3 % (disk -3.0 % / +0.5 %).
 ///
@@ -612,8 +612,9 @@ fn the_c172x_flies_like_its_linearisation_without_its_actuator_hysteresis() {
 /// of the limit-cycling loop such as LS-i's DM 0.055 s against 0.139 s at
 /// 45 m/s), not comparable to a linear prediction, and each run's note
 /// says so from the measured hysteresis band. Without the hysteresis
-/// (the user copy) the same campaign measures DM within -6.5 % .. +0.7 %
-/// (45 m/s: -5.1 % / -6.5 %, 55 m/s: +0.1 % / +0.7 %).
+/// (the user copy) the same campaign measures DM within -5.7 % .. +0.7 %
+/// (45 m/s: -5.2 % / -5.7 %, 55 m/s: +0.1 % / +0.7 %); at 45 m/s with a
+/// 0.002 rad probe -0.3 % / -1.2 % (amplitude).
 #[test]
 fn four_run_campaigns_of_the_twin_and_the_light_single_measure_their_margins() {
     let root = std::env::temp_dir().join(format!("imcpitch-campaigns4-{}", std::process::id()));
@@ -688,6 +689,25 @@ fn four_run_campaigns_of_the_twin_and_the_light_single_measure_their_margins() {
     );
     check("c172x without hysteresis", &clean, 0.1);
     assert!(clean.iter().all(|r| !r.note.contains("hysteresis band")));
+    // Its larger gaps (45 m/s) are amplitude too: at a 0.002 rad probe
+    // doublet -0.3 % / -1.2 %.
+    let small = campaign_rows(
+        &campaign_spec("c172x.toml", &copy)
+            .replace("values = [45.0, 55.0]", "values = [45.0]")
+            .replace("enabled = true", "enabled = true\nprobe_step_rad = 0.002"),
+        &root.join("c172x-no-hysteresis-small-probe"),
+    );
+    for (big, small) in clean.iter().filter(|r| r.speed_m_s == 45.0).zip(&small) {
+        eprintln!(
+            "c172x without hysteresis {} 45 m/s: DM nl/ls {:+.1} % at a 0.05 rad probe, {:+.1} % at 0.002 rad",
+            big.scheme,
+            100.0 * ratio(big),
+            100.0 * ratio(small)
+        );
+        assert_eq!(big.scheme, small.scheme);
+        assert!(ratio(small).abs() < 0.02, "{small:?}");
+        assert!(ratio(small).abs() < ratio(big).abs(), "{big:?} {small:?}");
+    }
     let _ = std::fs::remove_dir_all(&root);
 }
 
