@@ -603,7 +603,7 @@ fn the_c172x_flies_like_its_linearisation_without_its_actuator_hysteresis() {
 ///
 /// DHC-6 (`campaigns/dhc6.toml`, probes of 0.05 rad): at 80 m/s DM nl/ls
 /// -4.1 % / -3.9 %; at 60 m/s -21 % / -16 %: amplitude, measured at the
-/// same speed with the probe doublet at 0.01 rad -6.9 % / -7.3 % and at
+/// same speed with the probe doublet at 0.01 rad -6.8 % / -7.2 % and at
 /// 0.002 rad -2.0 % / -2.3 % (disk -3.0 % / +0.5 %).
 ///
 /// c172x (`campaigns/c172x.toml`): the stock aircraft's runs complete, but
