@@ -476,27 +476,39 @@ pub fn trim_with(
         s
     };
     let stop = |e: NewtonStop, what: &str, x: [f64; 3], y: [f64; 3]| {
+        // The residuals by name: (u', w', q') or (v', p', r').
+        let res = |r: [f64; 3]| {
+            let (n, u) = if what == "lateral" {
+                (["v'", "p'", "r'"], ["m/s^2", "rad/s^2", "rad/s^2"])
+            } else {
+                (["u'", "w'", "q'"], ["m/s^2", "m/s^2", "rad/s^2"])
+            };
+            (0..3)
+                .map(|i| format!("{} {:.3e} {}", n[i], r[i], u[i]))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
         match e {
-        NewtonStop::Fdm(e) => e,
-        NewtonStop::Singular => fail(format!(
-            "singular {what} trim Jacobian (a control has no effect) at {}",
-            names(x, y)
-        )),
-        NewtonStop::Iterations(n, r) => fail(format!(
-            "{what} Newton trim did not converge in {n} iterations at {}; residuals {:.3e}, {:.3e}, {:.3e}",
-            names(x, y),
-            r[0],
-            r[1],
-            r[2]
-        )),
-        NewtonStop::Stalled(xs, r) => fail(format!(
-            "{what} Newton trim stalled at {}; residuals {:.3e}, {:.3e}, {:.3e}",
-            if what == "lateral" { names(x, xs) } else { names(xs, y) },
-            r[0],
-            r[1],
-            r[2]
-        )),
-    }
+            NewtonStop::Fdm(e) => e,
+            NewtonStop::Singular => fail(format!(
+                "singular {what} trim Jacobian (a control has no effect) at {}",
+                names(x, y)
+            )),
+            NewtonStop::Iterations(n, r) => fail(format!(
+                "{what} Newton trim did not converge in {n} iterations at {}; residuals {}",
+                names(x, y),
+                res(r)
+            )),
+            NewtonStop::Stalled(xs, r) => fail(format!(
+                "{what} Newton trim stalled at {}; residuals {}",
+                if what == "lateral" {
+                    names(x, xs)
+                } else {
+                    names(xs, y)
+                },
+                res(r)
+            )),
+        }
     };
     let mut iterations = 0;
     let rounds = if opts.lateral { LATERAL_ROUNDS } else { 1 };
