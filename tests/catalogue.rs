@@ -181,8 +181,8 @@ fn the_c172xs_elevator_actuator_is_measured_with_the_fcs_running() {
     let v = Vehicle::from_toml(&text, "<derived>").unwrap();
     assert_eq!(v.aircraft().unwrap().surface_lag_rad_s, Some(c));
     assert_eq!(
-        v.aircraft().unwrap().surface_hysteresis_rad,
-        Some(s.hysteresis_rad)
+        v.aircraft().unwrap().surface_hysteresis_norm,
+        Some(s.hysteresis_norm)
     );
 }
 

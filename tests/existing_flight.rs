@@ -608,10 +608,12 @@ fn the_c172x_flies_like_its_linearisation_without_its_actuator_hysteresis() {
 ///
 /// c172x (`campaigns/c172x.toml`): the stock aircraft's runs complete, but
 /// its actuator hysteresis makes its loops limit-cycle (previous test):
-/// its probes read a limit cycle (loop unstable in the probe, or margins
-/// of the limit-cycling loop such as LS-i's DM 0.055 s against 0.139 s at
-/// 45 m/s), not comparable to a linear prediction, and each run's note
-/// says so from the measured hysteresis band. Without the hysteresis
+/// its probes read a limit cycle (before the hysteresis status: loop
+/// unstable in the probe, or LS-i's DM 0.055 s against 0.139 s at 45 m/s,
+/// flipping with the trim's last digits). The nominal probes' commands
+/// oscillate by 0.19..0.29 peak to peak against its band of 0.1245, a
+/// describing-function lag of 20..40 deg: every run is `hysteresis`, no
+/// nonlinear margins. Without the hysteresis
 /// (the user copy) the same campaign measures DM within -5.7 % .. +0.7 %
 /// (45 m/s: -5.2 % / -5.7 %, 55 m/s: +0.1 % / +0.7 %); at 45 m/s with a
 /// 0.002 rad probe -0.3 % / -1.2 % (amplitude).
@@ -671,24 +673,34 @@ fn four_run_campaigns_of_the_twin_and_the_light_single_measure_their_margins() {
     }
     check("dhc6", &[fast, small].concat(), 0.1);
 
-    // c172x: the stock aircraft completes and every run names the
-    // hysteresis (its verdicts are a limit cycle's: they flip with the
-    // trim's last digits, loop unstable in the probe or no growth up to the
-    // search bound); without it, it measures like its linearisation.
+    // c172x: the stock aircraft completes, every run is a limit cycle
+    // through its hysteresis (no nonlinear margins, the lag named);
+    // without it, it measures like its linearisation.
     let stock = campaign_rows(
         &campaign_spec("c172x.toml", &manifest.join("vehicles/c172x.toml")),
         &root.join("c172x"),
     );
     assert_eq!(stock.len(), 4);
-    let band = "surface has a 0.0500 rad hysteresis band";
-    assert!(stock.iter().all(|r| r.note.contains(band)), "{stock:?}");
+    for r in &stock {
+        eprintln!(
+            "c172x {} {} m/s: {} ({})",
+            r.scheme, r.speed_m_s, r.status, r.note
+        );
+        assert_eq!(r.status, "hysteresis", "{r:?}");
+        assert!(r.nl_dm_s.is_nan() && r.nl_disk.is_nan(), "{r:?}");
+        assert!(
+            r.note.contains("hysteresis of 0.1245 of the command")
+                && r.note.contains("a limit cycle through the band"),
+            "{r:?}"
+        );
+    }
     let copy = c172x_without_hysteresis_file(&root.join("c172x-no-hysteresis"));
     let clean = campaign_rows(
         &campaign_spec("c172x.toml", &copy),
         &root.join("c172x-no-hysteresis-campaign"),
     );
     check("c172x without hysteresis", &clean, 0.1);
-    assert!(clean.iter().all(|r| !r.note.contains("hysteresis band")));
+    assert!(clean.iter().all(|r| !r.note.contains("hysteresis")));
     // Its larger gaps (45 m/s) are amplitude too: at a 0.002 rad probe
     // doublet -0.3 % / -1.2 %.
     let small = campaign_rows(

@@ -44,7 +44,7 @@ use num_complex::Complex64;
 use super::plan::RunParams;
 use super::probe::{measure, CriticalOmegas, Prediction, Prober};
 use super::provenance::Provenance;
-use super::record::{Margins, MarginsStatus, RunEvaluator, RunOutcome};
+use super::record::{Margins, MarginsStatus, RunEvaluator, RunOutcome, HYSTERESIS_MAX_LAG_DEG};
 use super::spec::{
     CampaignSpec, FlightSpec, MarginSpec, PlantName, ScenarioName, SchemeName, ThrottleName,
 };
@@ -659,17 +659,33 @@ impl FlightEvaluator {
                 out.plant_steps += lpr.steps;
             }
             // A hysteresis in the aircraft's command path (measured by
-            // derive-model) is a nonlinearity the prediction does not hold
-            // and the probes' oscillations are of its size.
-            let hysteresis_rad = self
+            // derive-model): a nonlinearity the prediction does not hold.
+            // What it costs the nominal probe's command (its describing
+            // function's phase lag) decides whether the probes read margins
+            // of the loop or a limit cycle through the band.
+            let band = self
                 .vehicle
                 .aircraft()
-                .and_then(|a| a.surface_hysteresis_rad)
+                .and_then(|a| a.surface_hysteresis_norm)
                 .filter(|h| *h > 0.0);
-            if let (PlantName::Aircraft, Some(h)) = (p.plant, hysteresis_rad) {
-                notes.push(format!(
-                    "the aircraft's surface has a {h:.4} rad hysteresis band (aircraft.surface_hysteresis_rad): oscillations of that size meet a dead band, not a linear loop, so these margins are the limit-cycling loop's at the probe amplitude, not comparable to the linear prediction"
-                ));
+            if let (PlantName::Aircraft, Some(band)) = (p.plant, band) {
+                let pp = measured.nominal.command_pp_norm;
+                let lag_deg = crate::lti::hysteresis_describing_function(band, 0.5 * pp)
+                    .map_or(90.0, |n| -n.arg().to_degrees());
+                let what = format!(
+                    "the aircraft's surface has a hysteresis of {band:.4} of the command (aircraft.surface_hysteresis_norm); the nominal probe's command oscillates by {pp:.4} peak to peak, and loses {lag_deg:.1} deg of phase through the band (describing function)"
+                );
+                if lag_deg > HYSTERESIS_MAX_LAG_DEG {
+                    out.margins_status = MarginsStatus::Hysteresis;
+                    let nl = out.nonlinear;
+                    out.nonlinear = Margins::NAN;
+                    notes.push(format!(
+                        "{what}: more than {HYSTERESIS_MAX_LAG_DEG} deg, a limit cycle through the band, not a linear loop: no nonlinear margins (the probes read DM {:.4} s, PM {:.2} deg)",
+                        nl.dm_s, nl.pm_deg
+                    ));
+                } else {
+                    notes.push(format!("{what}: the margins are measured through it"));
+                }
             }
         }
         out.note = notes.join("; ");

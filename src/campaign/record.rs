@@ -100,7 +100,22 @@ pub enum MarginsStatus {
     LoopUnstable,
     /// The nominal probe flight failed (envelope exit: a divergence).
     ProbeFailed,
+    /// The nominal probe's command is small against the aircraft's surface
+    /// hysteresis: its first harmonic loses more than
+    /// [`HYSTERESIS_MAX_LAG_DEG`] of phase through the band (or does not
+    /// move the surface): the loop limit-cycles through it, and what the
+    /// probes read is not a margin (the `nl_*` columns are left NaN).
+    Hysteresis,
 }
+
+/// The largest phase lag, deg, that the aircraft's surface hysteresis may
+/// cost the nominal probe's command (its describing function at half the
+/// command's peak-to-peak over the fitted window,
+/// [`crate::lti::hysteresis_describing_function`]) for the run to keep
+/// nonlinear margins ([`MarginsStatus::Hysteresis`] beyond it): 5 deg is a
+/// peak-to-peak of about 14 bands; the margins' own resolution is far
+/// finer, so a larger lag is a bias of the band, not of the loop.
+pub const HYSTERESIS_MAX_LAG_DEG: f64 = 5.0;
 
 impl MarginsStatus {
     /// The CSV spelling.
@@ -110,6 +125,7 @@ impl MarginsStatus {
             MarginsStatus::NotMeasured => "not-measured",
             MarginsStatus::LoopUnstable => "loop-unstable",
             MarginsStatus::ProbeFailed => "probe-failed",
+            MarginsStatus::Hysteresis => "hysteresis",
         }
     }
 }
@@ -347,7 +363,7 @@ macro_rules! define_run_record {
             pub nl_drift_per_s: f64,
             /// Growth rate of the sampled-data linear loop's drift mode (1/s).
             pub ls_drift_per_s: f64,
-            /// `measured`, `not-measured`, `loop-unstable` or `probe-failed`.
+            /// `measured`, `not-measured`, `loop-unstable`, `probe-failed` or `hysteresis`.
             pub margins_status: MarginsStatus,
             pub margin_flights: u32,
             pub plant_steps: u64,

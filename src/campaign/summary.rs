@@ -491,6 +491,9 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
                             fmt_sig(r.nl_nominal_rate_per_s, 3)
                         ),
                         MarginsStatus::ProbeFailed => "flight failed in the probe".to_string(),
+                        MarginsStatus::Hysteresis => {
+                            "limit cycle through the surface's hysteresis".to_string()
+                        }
                         MarginsStatus::Measured if r.nl_drift_per_s > 0.0 => format!(
                             "drift: slow non-oscillatory mode grows at {} 1/s (margins measured)",
                             fmt_sig(r.nl_drift_per_s, 3)

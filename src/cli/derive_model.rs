@@ -114,7 +114,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             imcpitch::aircraft::existing::SURFACE_STEP,
             if s.hysteresis_norm > 0.0 {
                 format!(
-                    "hysteresis {:.4} of the command ({:.4} rad; not in the linear model: loops through it limit-cycle on signals of that size)",
+                    "hysteresis {:.4} of the command ({:.4} rad; not in the linear model: loops through it limit-cycle on signals of that size; recorded as surface_hysteresis_norm)",
                     s.hysteresis_norm, s.hysteresis_rad
                 )
             } else {

@@ -91,6 +91,7 @@
 
 mod compensated;
 mod delay;
+mod describing;
 mod discrete;
 mod disk;
 mod error;
@@ -107,6 +108,7 @@ mod tf;
 mod time;
 
 pub use delay::{pade, pade_coefficients, slow_pole_delay, taylor_delay, PADE_MAX_ORDER};
+pub use describing::hysteresis_describing_function;
 pub use discrete::{c2d, DifferenceEquation, DiscreteTransferFunction, Method};
 /// Alias of [`Method`] (the discretisation method of [`c2d`]).
 pub type C2dMethod = Method;

@@ -409,8 +409,8 @@ pub fn derived_vehicle_toml(spec: &VehicleSpec, d: &Derivation) -> String {
     if let Some(c) = op.surface.and_then(|x| x.lag_rad_s) {
         s.push_str(&format!("surface_lag_rad_s = {}\n", num(c)));
     }
-    if let Some(h) = op.surface.map(|x| x.hysteresis_rad).filter(|h| *h > 0.0) {
-        s.push_str(&format!("surface_hysteresis_rad = {}\n", num(h)));
+    if let Some(h) = op.surface.map(|x| x.hysteresis_norm).filter(|h| *h > 0.0) {
+        s.push_str(&format!("surface_hysteresis_norm = {}\n", num(h)));
     }
     let given: Vec<String> = spec
         .design

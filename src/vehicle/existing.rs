@@ -59,11 +59,12 @@ pub struct AircraftSpec {
     /// FGLinearization bypasses it; the aircraft's linearisation is put in
     /// series with it).
     pub surface_lag_rad_s: Option<f64>,
-    /// The surface's hysteresis band, rad, when recorded
-    /// ([`crate::aircraft::existing::SurfaceResponse::hysteresis_rad`]): a
-    /// nonlinearity no linear model holds; runs on an aircraft with one say
-    /// what it means for their margins.
-    pub surface_hysteresis_rad: Option<f64>,
+    /// The surface's hysteresis band in units of the pitch command (how far
+    /// the command must reverse before the surface moves back), when
+    /// recorded ([`crate::aircraft::existing::SurfaceResponse::hysteresis_norm`]):
+    /// a nonlinearity no linear model holds; campaign runs compare it with
+    /// their probes' command.
+    pub surface_hysteresis_norm: Option<f64>,
 }
 
 impl AircraftSpec {
@@ -182,10 +183,10 @@ pub(crate) fn check_aircraft(
             }
         }
     }
-    if let Some(v) = t.surface_hysteresis_rad {
+    if let Some(v) = t.surface_hysteresis_norm {
         if !(v.is_finite() && v >= 0.0) {
             return Err(bad(
-                "aircraft.surface_hysteresis_rad",
+                "aircraft.surface_hysteresis_norm",
                 format!("{v} must be finite and >= 0"),
             ));
         }
@@ -205,7 +206,7 @@ pub(crate) fn check_aircraft(
         command_sign,
         integration_hz: t.integration_hz,
         surface_lag_rad_s: t.surface_lag_rad_s,
-        surface_hysteresis_rad: t.surface_hysteresis_rad,
+        surface_hysteresis_norm: t.surface_hysteresis_norm,
         autopilot_hz: t.autopilot_hz,
     })
 }

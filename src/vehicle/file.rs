@@ -23,7 +23,7 @@
 //! integration_hz = 500.0       # optional: JSBSim's rate (derive-model's rule)
 //! autopilot_hz = 50.0          # optional: the autopilot's rate
 //! surface_lag_rad_s = 60.0     # optional: the FCS's command-to-surface lag (derive-model measures it)
-//! surface_hysteresis_rad = 0.05 # optional: the surface's hysteresis band (derive-model measures it)
+//! surface_hysteresis_norm = 0.12 # optional: the surface's hysteresis band, in command units (derive-model measures it)
 //! ```
 //! `[model]` may be left out when `[aircraft]` is given: `imcpitch
 //! derive-model` derives it ([`mod@super::derive`]). `[airframe]` (a matched
@@ -67,7 +67,7 @@ pub(crate) struct AircraftTable {
     pub integration_hz: Option<f64>,
     pub autopilot_hz: Option<f64>,
     pub surface_lag_rad_s: Option<f64>,
-    pub surface_hysteresis_rad: Option<f64>,
+    pub surface_hysteresis_norm: Option<f64>,
 }
 
 /// `[flight]`.

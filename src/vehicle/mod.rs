@@ -293,9 +293,9 @@ impl Vehicle {
                 a.surface_lag_rad_s = a
                     .surface_lag_rad_s
                     .or(d.operating_point.surface.and_then(|x| x.lag_rad_s));
-                a.surface_hysteresis_rad = a
-                    .surface_hysteresis_rad
-                    .or(d.operating_point.surface.map(|x| x.hysteresis_rad));
+                a.surface_hysteresis_norm = a
+                    .surface_hysteresis_norm
+                    .or(d.operating_point.surface.map(|x| x.hysteresis_norm));
                 d.derived.model
             }
         };

@@ -112,6 +112,10 @@ pub struct ProbeReading {
     pub airspeed_change_m_s: f64,
     /// Relative RMS residual of the fit.
     pub residual_rel: f64,
+    /// Peak-to-peak of the applied command over the fitted window
+    /// (normalised; NaN for a failed flight): what a dead band or a
+    /// hysteresis in the command path is compared with.
+    pub command_pp_norm: f64,
 }
 
 impl ProbeReading {
@@ -138,6 +142,7 @@ pub fn read_probe(trace: &Trace, settings: &DetectorSettings) -> ProbeReading {
         drift_per_s: f64::NEG_INFINITY,
         airspeed_change_m_s,
         residual_rel: f64::NAN,
+        command_pp_norm: f64::NAN,
     };
     if let Some(f) = &trace.failure {
         return failed(Some(f.clone()));
@@ -187,6 +192,8 @@ pub fn read_probe(trace: &Trace, settings: &DetectorSettings) -> ProbeReading {
         drift_per_s: f64::NEG_INFINITY,
         airspeed_change_m_s,
         residual_rel: fit.residual_rel,
+        command_pp_norm: u.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v))
+            - u.iter().fold(f64::INFINITY, |m, v| m.min(*v)),
     };
     let mut dominant_end = 0.0;
     let track = settings.track_omega_rad_s;

@@ -303,6 +303,7 @@ mod tests {
             drift_per_s: f64::NEG_INFINITY,
             airspeed_change_m_s: f64::NAN,
             residual_rel: 0.0,
+            command_pp_norm: 0.1,
         }
     }
 
