@@ -329,6 +329,32 @@ struct MarginRow {
     note: String,
 }
 
+/// The catalogue's `model` copied under `root` as a user model with the
+/// one place `from` of its XML replaced by `to`, and the vehicle file
+/// `root/<model>-edited.toml` flying it (its `[flight]` table `flight`).
+fn edited_catalogue_copy(root: &Path, model: &str, from: &str, to: &str, flight: &str) -> PathBuf {
+    let stock = imcpitch::aircraft::catalogue::catalogue_root()
+        .unwrap()
+        .join("aircraft")
+        .join(model);
+    let dir = root.join("aircraft").join(model);
+    copy_dir(&stock, &dir);
+    let xml = dir.join(format!("{model}.xml"));
+    let text = std::fs::read_to_string(&xml).unwrap();
+    assert_eq!(text.matches(from).count(), 1, "{model}: {from:?} moved");
+    std::fs::write(&xml, text.replace(from, to)).unwrap();
+    let file = root.join(format!("{model}-edited.toml"));
+    std::fs::write(
+        &file,
+        format!(
+            "name = \"{model}-edited\"\n[aircraft]\nroot = {:?}\nmodel = \"{model}\"\n[flight]\n{flight}",
+            root.display().to_string()
+        ),
+    )
+    .unwrap();
+    file
+}
+
 /// Runs the campaign `spec` (its text, written as `dir/spec.toml`) into
 /// `dir/result` and returns each run's margins, in run order.
 fn campaign_rows(spec: &str, dir: &Path) -> Vec<MarginRow> {
@@ -419,34 +445,13 @@ fn dm_ratios_at_110(vehicle: &Path, out: &Path) -> Vec<f64> {
 fn the_t37s_gap_at_110_m_s_is_its_asymmetric_elevator_scale() {
     let root = std::env::temp_dir().join(format!("imcpitch-t37-sym-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&root);
-    let stock = imcpitch::aircraft::catalogue::catalogue_root()
-        .unwrap()
-        .join("aircraft/T37");
-    let model_dir = root.join("aircraft/T37");
-    copy_dir(&stock, &model_dir);
-    let xml = model_dir.join("T37.xml");
-    let text = std::fs::read_to_string(&xml).unwrap();
-    let kink = "<min>-0.35</min>\n                    <max>0.3</max>";
-    assert_eq!(
-        text.matches(kink).count(),
-        1,
-        "the T-37's elevator scale moved"
+    let sym = edited_catalogue_copy(
+        &root,
+        "T37",
+        "<min>-0.35</min>\n                    <max>0.3</max>",
+        "<min>-0.3</min>\n                    <max>0.3</max>",
+        "speed_m_s = 110.0\nenvelope_m_s = [70.0, 170.0]\naltitude_m = 3000.0\n",
     );
-    std::fs::write(
-        &xml,
-        text.replace(kink, "<min>-0.3</min>\n                    <max>0.3</max>"),
-    )
-    .unwrap();
-    let sym = root.join("t37-symmetric.toml");
-    std::fs::write(
-        &sym,
-        format!(
-            "name = \"t37-symmetric\"\n[aircraft]\nroot = {:?}\nmodel = \"T37\"\n[flight]\n\
-             speed_m_s = 110.0\nenvelope_m_s = [70.0, 170.0]\naltitude_m = 3000.0\n",
-            root.display().to_string()
-        ),
-    )
-    .unwrap();
     let stock_ratio = dm_ratios_at_110(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles/t37.toml"),
         &root.join("stock"),
@@ -533,35 +538,13 @@ fn c172x_without_hysteresis(root: &Path) -> Vehicle {
 
 /// [`c172x_without_hysteresis`]: the vehicle file it writes.
 fn c172x_without_hysteresis_file(root: &Path) -> PathBuf {
-    let stock = imcpitch::aircraft::catalogue::catalogue_root()
-        .unwrap()
-        .join("aircraft/c172x");
-    let dir = root.join("aircraft/c172x");
-    copy_dir(&stock, &dir);
-    let xml = dir.join("c172x.xml");
-    let text = std::fs::read_to_string(&xml).unwrap();
-    let hyst = "<lag> 60 </lag>\n              <bias> 0.002 </bias>\n              <hysteresis_width> 0.05 </hysteresis_width>";
-    assert_eq!(
-        text.matches(hyst).count(),
-        1,
-        "the c172x's elevator actuator moved"
-    );
-    std::fs::write(
-        &xml,
-        text.replace(hyst, "<lag> 60 </lag>\n              <bias> 0.002 </bias>"),
+    edited_catalogue_copy(
+        root,
+        "c172x",
+        "<lag> 60 </lag>\n              <bias> 0.002 </bias>\n              <hysteresis_width> 0.05 </hysteresis_width>",
+        "<lag> 60 </lag>\n              <bias> 0.002 </bias>",
+        "speed_m_s = 50.0\nenvelope_m_s = [30.0, 65.0]\naltitude_m = 1000.0\n",
     )
-    .unwrap();
-    let file = root.join("c172x-no-hysteresis.toml");
-    std::fs::write(
-        &file,
-        format!(
-            "name = \"c172x-no-hysteresis\"\n[aircraft]\nroot = {:?}\nmodel = \"c172x\"\n[flight]\n\
-             speed_m_s = 50.0\nenvelope_m_s = [30.0, 65.0]\naltitude_m = 1000.0\n",
-            root.display().to_string()
-        ),
-    )
-    .unwrap();
-    file
 }
 
 /// The stock c172x does not fly the small step like its linearisation

@@ -86,6 +86,7 @@ pub use dispersion::{load_dispersed, MassDispersion, MassProperties};
 pub use error::AircraftError;
 pub use files::{file_sha256, files_sha256};
 pub use linear::{command_derivatives, linearize_pitch, linearize_pitch_command, PitchModel};
+pub(crate) use trim::LateralHandles;
 pub use trim::{
     trim, trim_with, LateralTrim, TrimMethod, TrimOptions, TrimPoint, IC_ZERO_PROPERTIES,
     ZERO_COMMAND_PROPERTIES,

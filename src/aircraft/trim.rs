@@ -41,7 +41,7 @@
 use serde::Serialize;
 
 use super::{check_speed_in, AircraftError, ENVELOPE_M_S};
-use crate::fdm::{BodyAccelerations, Fdm, Handle, TrimMode};
+use crate::fdm::{props, BodyAccelerations, Fdm, Handle, TrimMode};
 
 /// How a trim point was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -78,6 +78,39 @@ impl LateralTrim {
             rudder_norm: y[1],
             phi_rad: y[2],
         }
+    }
+}
+
+/// The properties a [`LateralTrim`] is set on, looked up once (the trim's
+/// evaluations and the JSBSim plant's reset share them).
+pub(crate) struct LateralHandles {
+    aileron: Handle,
+    rudder: Handle,
+    phi: Handle,
+}
+
+impl LateralHandles {
+    /// Looks the properties up.
+    pub(crate) fn new(fdm: &Fdm) -> Result<Self, crate::fdm::FdmError> {
+        Ok(Self {
+            aileron: fdm.handle(props::AILERON_CMD_NORM)?,
+            rudder: fdm.handle(props::RUDDER_CMD_NORM)?,
+            phi: fdm.handle(props::IC_PHI_RAD)?,
+        })
+    }
+
+    /// Sets `l` after [`IC_ZERO_PROPERTIES`] and [`ZERO_COMMAND_PROPERTIES`]
+    /// were zeroed; a zero trim is not set again: setting `ic/phi-rad`
+    /// after alpha and gamma moves JSBSim's derived initial state by
+    /// round-off (the symmetric trim of the matched wing stays
+    /// bit-identical without the lateral trim).
+    pub(crate) fn set(&self, fdm: &mut Fdm, l: &LateralTrim) -> Result<(), crate::fdm::FdmError> {
+        if !l.is_zero() {
+            fdm.set(&self.aileron, l.aileron_norm)?;
+            fdm.set(&self.rudder, l.rudder_norm)?;
+            fdm.set(&self.phi, l.phi_rad)?;
+        }
+        Ok(())
     }
 }
 
@@ -180,9 +213,7 @@ struct TrimHandles {
     ic_zero: Vec<Handle>,
     pitch_trim: Handle,
     zero_cmds: Vec<Handle>,
-    aileron: Handle,
-    rudder: Handle,
-    phi: Handle,
+    lateral: LateralHandles,
     throttles: Vec<Handle>,
     rpms: Vec<Handle>,
     theta: Handle,
@@ -224,9 +255,7 @@ impl TrimHandles {
                 .iter()
                 .map(|n| h(n))
                 .collect::<Result<_, _>>()?,
-            aileron: h("fcs/aileron-cmd-norm")?,
-            rudder: h("fcs/rudder-cmd-norm")?,
-            phi: h("ic/phi-rad")?,
+            lateral: LateralHandles::new(fdm)?,
             throttles,
             rpms,
             theta: h("attitude/theta-rad")?,
@@ -256,14 +285,7 @@ fn set_point(
     for z in &h.zero_cmds {
         fdm.set(z, 0.0)?;
     }
-    // Zero is set above; setting it again after alpha and gamma would move
-    // JSBSim's derived initial state by round-off (the symmetric trim of
-    // the matched wing stays bit-identical without the lateral trim).
-    if y != [0.0; 3] {
-        fdm.set(&h.aileron, y[0])?;
-        fdm.set(&h.rudder, y[1])?;
-        fdm.set(&h.phi, y[2])?;
-    }
+    h.lateral.set(fdm, &LateralTrim::from_array(y))?;
     fdm.set(&h.pitch_trim, x[1])?;
     for t in &h.throttles {
         fdm.set(t, x[2])?;

@@ -105,6 +105,8 @@ pub const IC_THETA_RAD: &str = "ic/theta-rad";
 pub const IC_GAMMA_RAD: &str = "ic/gamma-rad";
 /// IC: pitch rate (rad/s).
 pub const IC_Q_RAD_SEC: &str = "ic/q-rad_sec";
+/// IC: bank angle (rad).
+pub const IC_PHI_RAD: &str = "ic/phi-rad";
 /// IC: heading (rad).
 pub const IC_PSI_TRUE_RAD: &str = "ic/psi-true-rad";
 /// IC: geocentric latitude (rad).
@@ -159,6 +161,7 @@ pub const ALL: &[&str] = &[
     IC_THETA_RAD,
     IC_GAMMA_RAD,
     IC_Q_RAD_SEC,
+    IC_PHI_RAD,
     IC_PSI_TRUE_RAD,
     IC_LAT_GC_RAD,
     IC_LONG_GC_RAD,

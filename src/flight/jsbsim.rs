@@ -278,9 +278,7 @@ struct Handles {
     zero_cmds: Vec<Handle>,
     elevator_cmd: Handle,
     /// The lateral trim's controls and bank angle ([`TrimPoint::lateral`]).
-    aileron_cmd: Handle,
-    rudder_cmd: Handle,
-    ic_phi: Handle,
+    lateral: aircraft::LateralHandles,
     pitch_trim: Handle,
     throttles: Vec<Handle>,
     q: Handle,
@@ -452,9 +450,7 @@ impl JsbsimPlant {
                 .map(|n| hn(n))
                 .collect::<Result<_, _>>()?,
             elevator_cmd: hn(cfg.aircraft.pitch_command())?,
-            aileron_cmd: hn("fcs/aileron-cmd-norm")?,
-            rudder_cmd: hn("fcs/rudder-cmd-norm")?,
-            ic_phi: hn("ic/phi-rad")?,
+            lateral: aircraft::LateralHandles::new(&fdm)?,
             pitch_trim: hn(crate::fdm::props::PITCH_TRIM_CMD_NORM)?,
             throttles,
             q: hn(crate::fdm::props::Q_RAD_SEC)?,
@@ -640,14 +636,8 @@ impl Plant for JsbsimPlant {
         for z in self.h.ic_zero.iter().chain(&self.h.zero_cmds) {
             self.fdm.set(z, 0.0)?;
         }
-        // The lateral trim (an existing aircraft's; zero for the wing, which
-        // is zeroed above: setting it again would move the initial state by
-        // round-off).
-        if !t.lateral.is_zero() {
-            self.fdm.set(&self.h.aileron_cmd, t.lateral.aileron_norm)?;
-            self.fdm.set(&self.h.rudder_cmd, t.lateral.rudder_norm)?;
-            self.fdm.set(&self.h.ic_phi, t.lateral.phi_rad)?;
-        }
+        // The lateral trim (an existing aircraft's; zero for the wing).
+        self.h.lateral.set(&mut self.fdm, &t.lateral)?;
         self.fdm.set(&self.h.elevator_cmd, 0.0)?;
         self.fdm.set(&self.h.pitch_trim, t.elevon_norm)?;
         for th in &self.h.throttles {
