@@ -356,8 +356,8 @@ fn edited_catalogue_copy(root: &Path, model: &str, from: &str, to: &str, flight:
 }
 
 /// Runs the campaign `spec` (its text, written as `dir/spec.toml`) into
-/// `dir/result` and returns each run's margins, in run order.
-fn campaign_rows(spec: &str, dir: &Path) -> Vec<MarginRow> {
+/// `dir/result` and opens its `runs.csv`.
+fn run_campaign(spec: &str, dir: &Path) -> csv::Reader<std::fs::File> {
     std::fs::create_dir_all(dir).unwrap();
     let file = dir.join("spec.toml");
     std::fs::write(&file, spec).unwrap();
@@ -371,7 +371,12 @@ fn campaign_rows(spec: &str, dir: &Path) -> Vec<MarginRow> {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let mut rd = csv::Reader::from_path(out.join("runs.csv")).unwrap();
+    csv::Reader::from_path(out.join("runs.csv")).unwrap()
+}
+
+/// [`run_campaign`]'s runs' margins, in run order.
+fn campaign_rows(spec: &str, dir: &Path) -> Vec<MarginRow> {
+    let mut rd = run_campaign(spec, dir);
     let h = rd.headers().unwrap().clone();
     let col = |name: &str| h.iter().position(|c| c == name).unwrap();
     let c = [
@@ -731,20 +736,7 @@ fn a_campaign_of_the_t37_takes_the_dispersions_other_than_mass() {
          elevon_effectiveness_pct = {{ values = [-10.0] }}\nrate_limit_per_s = {{ values = [5.0] }}\n",
         t37.display().to_string()
     );
-    std::fs::create_dir_all(&root).unwrap();
-    let file = root.join("spec.toml");
-    std::fs::write(&file, spec).unwrap();
-    let out = root.join("result");
-    let o = Command::new(env!("CARGO_BIN_EXE_imcpitch"))
-        .arg("campaign")
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .arg("--no-progress")
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let mut rd = csv::Reader::from_path(out.join("runs.csv")).unwrap();
+    let mut rd = run_campaign(&spec, &root);
     let h = rd.headers().unwrap().clone();
     let col = |name: &str| h.iter().position(|c| c == name).unwrap();
     let c = [
