@@ -184,6 +184,22 @@ fn the_c172xs_elevator_actuator_is_measured_with_the_fcs_running() {
         v.aircraft().unwrap().surface_hysteresis_norm,
         Some(s.hysteresis_norm)
     );
+    // Issue 26: the surface's range, from the same file. The summer clips
+    // trim + command at +-1 and scales it to -28..+23 deg (0.01745 rad
+    // per deg); the actuator adds its 0.002 rad bias, trails the command by
+    // half its 0.05 rad band (approached from the trim: up, the output is
+    // the input less 0.025; down, plus 0.025) and clips at +-0.34 rad. So
+    // the surface stops at a summed command of (0.34 + 0.025 - 0.002) /
+    // (23 * 0.01745) = +0.90445 going up and -(0.34 + 0.025 + 0.002) /
+    // (28 * 0.01745) = -0.75113 going down, inside the summer's +-1.
+    let up = (0.34 + 0.025 - 0.002) / (23.0 * 0.01745);
+    let down = -(0.34 + 0.025 + 0.002) / (28.0 * 0.01745);
+    assert!((s.range_norm.1 - up).abs() < 1e-5, "{s:?} vs {up}");
+    assert!((s.range_norm.0 - down).abs() < 1e-5, "{s:?} vs {down}");
+    assert_eq!(
+        v.aircraft().unwrap().surface_range_norm,
+        Some([s.range_norm.0, s.range_norm.1])
+    );
 }
 
 #[test]
@@ -206,6 +222,24 @@ fn t37_trims_and_its_derived_model_fits() {
         d.operating_point.surface.map(|s| s.hysteresis_rad),
         Some(0.0)
     );
+}
+
+/// Issue 26: where only the FCS summer clips (trim + command at +-1, then
+/// scaled to the surface: the T-37's -0.35/+0.30 rad, the c182's
+/// -28/+23 deg, the T-6's +-30 deg), the measured range is +-1 to the
+/// measurement's resolution.
+#[test]
+fn a_summer_clip_is_measured_as_the_surface_range() {
+    for name in ["t37.toml", "c182.toml", "t6texan2.toml"] {
+        let d = derived(name);
+        let s = d.operating_point.surface.expect("a surface position");
+        let (lo, hi) = s.range_norm;
+        assert!(
+            (lo + 1.0).abs() < 2e-6 && (hi - 1.0).abs() < 2e-6,
+            "{name}: {:?}",
+            s.range_norm
+        );
+    }
 }
 
 #[test]

@@ -804,3 +804,74 @@ fn a_campaign_of_the_t37_takes_the_dispersions_other_than_mass() {
     }
     let _ = std::fs::remove_dir_all(&root);
 }
+
+/// Issue 26, item 3: a probe does not depend on the flights before it. On
+/// a fuelled aircraft (the T-6's turboprop burns from one tank) the same
+/// probe is flown on a fresh plant, then after 40 other flights (large
+/// steps and doublets that burn fuel and swing the surface), then after a
+/// flight in turbulence and a gust: the three traces agree to the bit.
+/// Before the reset restored the tanks, the 40 flights' burn moved the
+/// T-6's delay margin by +0.5 ms.
+#[test]
+fn a_probe_flies_the_same_whatever_flew_before_it_on_a_fuelled_aircraft() {
+    use imcpitch::flight::{Gust, Turbulence, TurbulenceModel};
+    let v = vehicle("t6texan2.toml");
+    let probe = setup(&v, Scheme::ImcI, PlantKind::Aircraft, 0.05);
+    let design = probe.design().unwrap();
+    let fly_on = |plant: &mut imcpitch::flight::BuiltPlant, sc: &imcpitch::flight::Scenario| {
+        let mut ap = probe.autopilot(&design).unwrap();
+        imcpitch::flight::fly(plant.as_plant(), &mut ap, sc).unwrap()
+    };
+    let fresh = {
+        let mut p = probe.build_plant().unwrap();
+        fly_on(&mut p, &probe.scenario)
+    };
+    let mut reused = probe.build_plant().unwrap();
+    let mut other = probe.scenario.clone();
+    other.reference = Reference::Doublet {
+        amplitude_rad: 0.15,
+        t_s: 0.5,
+        half_period_s: 1.0,
+    };
+    other.duration_s = 20.0;
+    for _ in 0..40 {
+        let tr = fly_on(&mut reused, &other);
+        assert!(tr.failure.is_none(), "{:?}", tr.failure);
+    }
+    let after_flights = fly_on(&mut reused, &probe.scenario);
+    let mut rough = probe.scenario.clone();
+    rough.atmosphere = Atmosphere {
+        turbulence: Some(Turbulence {
+            model: TurbulenceModel::Milspec,
+            severity: 3,
+            windspeed_20ft_m_s: 8.0,
+        }),
+        gust: Some(Gust {
+            t_s: 1.0,
+            rise_s: 0.3,
+            hold_s: 0.5,
+            fall_s: 0.3,
+            down_m_s: 4.0,
+        }),
+        ..Atmosphere::default()
+    };
+    fly_on(&mut reused, &rough);
+    let after_weather = fly_on(&mut reused, &probe.scenario);
+    for (what, tr) in [
+        ("40 flights", &after_flights),
+        ("turbulence", &after_weather),
+    ] {
+        assert_eq!(tr.len(), fresh.len(), "{what}");
+        let worst = tr
+            .q_rad_s
+            .iter()
+            .zip(&fresh.q_rad_s)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        eprintln!("after {what}: q differs from the fresh plant's by up to {worst:e} rad/s");
+        assert!(
+            worst <= 1e-12,
+            "after {what}: q differs from the fresh plant's by up to {worst:e} rad/s"
+        );
+    }
+}

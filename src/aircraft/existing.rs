@@ -60,6 +60,14 @@ pub const SURFACE_WINDOW_S: f64 = 1.0;
 pub const HYSTERESIS_RAMP_PER_S: f64 = 0.25;
 /// Largest command reversal the return ramp tries (normalised).
 pub const HYSTERESIS_MAX: f64 = 0.4;
+/// The summed command (trim plus command) beyond which the surface range
+/// measurement looks for the surface's limits: three times the FCS
+/// summer's usual clip.
+pub const RANGE_FAR: f64 = 3.0;
+/// Resolution of the surface range (normalised command).
+pub const RANGE_TOL: f64 = 1e-6;
+/// Longest settling of one trial of the surface range measurement, s.
+pub const RANGE_SETTLE_MAX_S: f64 = 5.0;
 /// Command reversal after which the surface counts as moved back
 /// (normalised: the surface's motion for this much command).
 const HYSTERESIS_DETECT: f64 = 1e-4;
@@ -104,6 +112,11 @@ pub struct SurfaceResponse {
     pub hysteresis_norm: f64,
     /// The same band at the surface, rad.
     pub hysteresis_rad: f64,
+    /// The range of the summed command (pitch trim plus pitch command,
+    /// normalised) in which the surface moves: beyond it the FCS (its
+    /// summer's clip, an actuator's position limit, a range) holds the
+    /// surface still ([`ExistingAircraft::surface_range`]).
+    pub range_norm: (f64, f64),
 }
 
 /// An existing JSBSim aircraft and the property its pitch is commanded by.
@@ -367,13 +380,93 @@ impl ExistingAircraft {
         let (hysteresis_norm, hysteresis_rad) =
             Self::hysteresis(fdm, &cmd_h, &pos_h, c0, step, end, change_rad, lag_rad_s)?;
         fdm.set(&cmd_h, c0)?;
+        let range_norm =
+            Self::surface_range(fdm, &cmd_h, &pos_h, c0, trim, change_rad / step, lag_rad_s)?;
+        fdm.set(&cmd_h, c0)?;
         Ok(Some(SurfaceResponse {
             lag_rad_s,
             change_rad,
             dead_time_s,
             hysteresis_norm,
             hysteresis_rad,
+            range_norm,
         }))
+    }
+
+    /// The range of the summed command `trim + command` in which the
+    /// surface moves, measured with the aircraft held in place (JSBSim's
+    /// [`props::HOLD_DOWN`]: the FCS runs, the airframe does not move, so
+    /// the measurement sees the FCS alone): for each direction the settled
+    /// surface position at a summed command of `+-`[`RANGE_FAR`] is the
+    /// limit, and the summed command where the surface first reaches it is
+    /// bisected to [`RANGE_TOL`], each trial approached from the trim (a
+    /// hysteresis is crossed the same way every time). A trial settles
+    /// once the surface has not moved for `25 / C` (the lag `C`,
+    /// `e^-25` of its motion left; four steps without a lag), at most
+    /// [`RANGE_SETTLE_MAX_S`]: a hysteresis band holds the surface still
+    /// while its lag moves, so one still step is not enough. `slope_rad` is
+    /// the surface's motion per unit command about the trim (for the
+    /// tolerance on "reached", `1e-8` of a unit's motion).
+    ///
+    /// # Errors
+    /// Wrapper errors.
+    #[allow(clippy::too_many_arguments)]
+    pub fn surface_range(
+        fdm: &mut Fdm,
+        cmd_h: &crate::fdm::Handle,
+        pos_h: &crate::fdm::Handle,
+        c0: f64,
+        trim: f64,
+        slope_rad: f64,
+        lag_rad_s: Option<f64>,
+    ) -> Result<(f64, f64), AircraftError> {
+        let hold = fdm.handle(props::HOLD_DOWN)?;
+        fdm.set(&hold, 1.0)?;
+        let dt = fdm.dt_s();
+        let still_steps = lag_rad_s.map_or(4, |c| ((25.0 / c / dt).ceil() as usize).max(4));
+        let n_max = ((RANGE_SETTLE_MAX_S / dt).round() as usize).max(still_steps + 1);
+        // Settles the surface at the summed command `c`, approached from
+        // the trim.
+        let settle = |fdm: &mut Fdm, c: f64| -> Result<f64, AircraftError> {
+            let mut p = f64::NAN;
+            for target in [c0, c - trim] {
+                fdm.set(cmd_h, target)?;
+                let mut last = fdm.get(pos_h)?;
+                let mut still = 0;
+                for _ in 0..n_max {
+                    fdm.step()?;
+                    p = fdm.get(pos_h)?;
+                    still = if (p - last).abs() < 1e-13 {
+                        still + 1
+                    } else {
+                        0
+                    };
+                    if still >= still_steps {
+                        break;
+                    }
+                    last = p;
+                }
+            }
+            Ok(p)
+        };
+        let eps = 1e-8 * slope_rad.abs().max(1e-9);
+        let mut range = [0.0; 2];
+        for (r, dir) in range.iter_mut().zip([-1.0, 1.0]) {
+            let p_far = settle(fdm, dir * RANGE_FAR)?;
+            let (mut inside, mut outside) = (trim, dir * RANGE_FAR);
+            while (outside - inside).abs() > RANGE_TOL {
+                let mid = 0.5 * (inside + outside);
+                if (settle(fdm, mid)? - p_far).abs() <= eps {
+                    outside = mid;
+                } else {
+                    inside = mid;
+                }
+            }
+            *r = 0.5 * (inside + outside);
+        }
+        fdm.set(cmd_h, c0)?;
+        fdm.set(&hold, 0.0)?;
+        Ok((range[0], range[1]))
     }
 
     /// The return ramp of [`SurfaceResponse`]'s hysteresis measurement from

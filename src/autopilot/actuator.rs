@@ -215,8 +215,15 @@ impl Actuator {
 
     /// Re-centres the limits on a trim deflection and clears the state.
     pub fn reset(&mut self, trim_norm: f64) {
-        self.lo = -self.limit_norm - trim_norm;
-        self.hi = self.limit_norm - trim_norm;
+        self.reset_within(trim_norm, (-1.0, 1.0));
+    }
+
+    /// [`Actuator::reset`] for a surface that moves for absolute commands
+    /// in `range_norm` only: the limits are the tighter of the range and
+    /// `+-limit_norm`, about the trim.
+    pub fn reset_within(&mut self, trim_norm: f64, range_norm: (f64, f64)) {
+        self.lo = (-self.limit_norm).max(range_norm.0) - trim_norm;
+        self.hi = self.limit_norm.min(range_norm.1) - trim_norm;
         self.last = 0.0;
         self.saturated = false;
         if let Some(p) = &mut self.path {

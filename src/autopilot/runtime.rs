@@ -238,8 +238,18 @@ impl Autopilot {
     /// Clears all states and centres the command limits on the trim elevon
     /// command `trim_norm` (absolute, normalised).
     pub fn reset(&mut self, trim_norm: f64) {
+        self.reset_within(trim_norm, (-1.0, 1.0));
+    }
+
+    /// Clears all states and sets the command limits for a trim
+    /// `trim_norm` and a surface that moves for absolute commands in
+    /// `range_norm` (both in the frame of the autopilot's command, the
+    /// vehicle's command sign applied: [`crate::flight::PlantTrim`]): the
+    /// absolute command stays inside the range and inside the actuator's
+    /// `+-limit_norm`.
+    pub fn reset_within(&mut self, trim_norm: f64, range_norm: (f64, f64)) {
         self.law.reset();
-        self.actuator.reset(trim_norm);
+        self.actuator.reset_within(trim_norm, range_norm);
         self.sensors.reset();
     }
 

@@ -618,6 +618,10 @@ impl FlightEvaluator {
             } else {
                 MarginsStatus::LoopUnstable
             };
+            if pr.unresolved_saturation > 0 && out.margins_status == MarginsStatus::Measured {
+                out.margins_status = MarginsStatus::Saturated;
+                out.nonlinear = Margins::NAN;
+            }
             notes.extend(measured.notes);
             // A probe whose speed drifted: the sampled-data margins at the
             // mean speed of the probe explain what the drift did.

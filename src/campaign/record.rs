@@ -106,6 +106,13 @@ pub enum MarginsStatus {
     /// move the surface): the loop limit-cycles through it, and what the
     /// probes read is not a margin (the `nl_*` columns are left NaN).
     Hysteresis,
+    /// Some probe saturated the loop (the autopilot's limiter, or the
+    /// aircraft's clip behind the loop break) even at the smallest
+    /// excitation ([`crate::campaign::probe::MAX_HALVINGS`]) and read as
+    /// stable: the loop is not linear at that boundary at any amplitude
+    /// the probes fly (a trim near the surface's limit), so the `nl_*`
+    /// columns are left NaN.
+    Saturated,
 }
 
 /// The largest phase lag, deg, that the aircraft's surface hysteresis may
@@ -126,6 +133,7 @@ impl MarginsStatus {
             MarginsStatus::LoopUnstable => "loop-unstable",
             MarginsStatus::ProbeFailed => "probe-failed",
             MarginsStatus::Hysteresis => "hysteresis",
+            MarginsStatus::Saturated => "saturated",
         }
     }
 }
@@ -363,7 +371,7 @@ macro_rules! define_run_record {
             pub nl_drift_per_s: f64,
             /// Growth rate of the sampled-data linear loop's drift mode (1/s).
             pub ls_drift_per_s: f64,
-            /// `measured`, `not-measured`, `loop-unstable`, `probe-failed` or `hysteresis`.
+            /// `measured`, `not-measured`, `loop-unstable`, `probe-failed`, `hysteresis` or `saturated`.
             pub margins_status: MarginsStatus,
             pub margin_flights: u32,
             pub plant_steps: u64,

@@ -122,6 +122,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             }
         ),
     }
+    if let Some(s) = &op.surface {
+        println!(
+            "surface range    moves for a summed command (pitch trim + command) in [{:+.6}, {:+.6}] (held-down FCS sweep; recorded as surface_range_norm): a probe whose command leaves it is saturated",
+            s.range_norm.0, s.range_norm.1
+        );
+    }
     let m = &d.derived.model;
     println!(
         "derived model    num {:?}, den {:?}, delay {:.5} s",

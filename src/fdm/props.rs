@@ -71,6 +71,9 @@ pub const QDOT_RAD_SEC2: &str = "accelerations/qdot-rad_sec2";
 pub const ELEVATOR_CMD_NORM: &str = "fcs/elevator-cmd-norm";
 /// Pitch trim command, normalised.
 pub const PITCH_TRIM_CMD_NORM: &str = "fcs/pitch-trim-cmd-norm";
+/// Holds the aircraft in place (accelerations zero) while the FCS runs
+/// (0 or 1): JSBSim's `forces/hold-down`.
+pub const HOLD_DOWN: &str = "forces/hold-down";
 /// Aileron command, normalised.
 pub const AILERON_CMD_NORM: &str = "fcs/aileron-cmd-norm";
 /// Rudder command, normalised.

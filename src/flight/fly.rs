@@ -118,7 +118,7 @@ pub fn fly_with<P: Plant + ?Sized>(
     trace.trim = Some(trim);
     // The limit acts where the surface saturates: behind the plant's lag.
     autopilot.set_command_path(plant.command_path_lag())?;
-    autopilot.reset(trim.elevon_norm);
+    autopilot.reset_within(trim.command_trim_norm, trim.command_range_norm);
     brk.reset();
 
     // First-order filter of the saturation indicator (see EnvelopeLimits).
@@ -168,6 +168,7 @@ pub fn fly_with<P: Plant + ?Sized>(
         trace.altitude_agl_m.push(m.altitude_agl_m);
         trace.saturated.push(out.saturated);
         trace.surface_overrun_norm = plant.surface_overrun_norm();
+        trace.surface_clipped.push(plant.take_surface_clip());
 
         if let Some(reason) = limits.check(&m) {
             trace.failure = Some(FlightFailure { t_s, reason });
@@ -257,6 +258,8 @@ mod tests {
         fn reset(&mut self, _: &Atmosphere) -> Result<PlantTrim, FlightError> {
             self.steps = 0;
             Ok(PlantTrim {
+                command_trim_norm: 0.0,
+                command_range_norm: (-1.0, 1.0),
                 elevon_norm: 0.0,
                 theta_rad: 0.0,
                 alpha_rad: 0.03,

@@ -129,6 +129,10 @@ pub enum AircraftSource {
         /// The FCS's command-to-surface lag, rad/s, which FGLinearization
         /// bypasses ([`JsbsimPlant::linearisation`] puts it in series).
         surface_lag_rad_s: Option<f64>,
+        /// The range of the summed command (trim + pitch command) in which
+        /// the surface moves, measured by `derive-model` (`None`: the FCS
+        /// summer's `[-1, 1]`).
+        surface_range_norm: Option<(f64, f64)>,
         /// The vehicle's envelope, m/s (inclusive).
         envelope_m_s: (f64, f64),
     },
@@ -194,6 +198,19 @@ impl AircraftSource {
                     a.model()
                 ))),
             },
+        }
+    }
+
+    /// The range of the summed command (trim + pitch command) in which the
+    /// surface moves: an existing aircraft's measured one, else the FCS
+    /// summer's `[-1, 1]`.
+    pub fn surface_range_norm(&self) -> (f64, f64) {
+        match self {
+            AircraftSource::Existing {
+                surface_range_norm: Some(r),
+                ..
+            } => *r,
+            _ => (-1.0, 1.0),
         }
     }
 
@@ -269,6 +286,11 @@ impl Default for JsbsimConfig {
 
 /// Handles used every step and at every reset (looked up once).
 struct Handles {
+    /// Each fuel tank's contents and their value at the trim
+    /// (`propulsion/tank[i]/contents-lbs`): the engines burn fuel in every
+    /// flight and `RunIC` keeps the tanks as they are, so the reset writes
+    /// them back.
+    tanks: Vec<(Handle, f64)>,
     ic_vt: Handle,
     ic_alpha: Handle,
     ic_gamma: Handle,
@@ -325,6 +347,12 @@ pub struct JsbsimPlant {
     lag_tf: Option<crate::lti::TransferFunction>,
     /// `max(|trim + u| - 1)` since the reset (the FCS summer's clip).
     surface_overrun_norm: f64,
+    /// The range of `trim + u` in which the surface moves (the FCS
+    /// summer's `[-1, 1]`, or an existing aircraft's measured range).
+    surface_range_norm: (f64, f64),
+    /// Whether `trim + u` left [`Self::surface_range_norm`] since the last
+    /// [`Plant::take_surface_clip`].
+    clipped: bool,
     /// The vehicle's command sign ([`AircraftSource::command_sign`]).
     command_sign: f64,
     /// `command_sign * elevon_effectiveness`: the command path's gain.
@@ -437,7 +465,18 @@ impl JsbsimPlant {
             }
             throttles.push(hn(&n)?);
         }
+        let mut tanks = Vec::new();
+        for i in 0.. {
+            let n = format!("propulsion/tank[{i}]/contents-lbs");
+            if !fdm.has_property(&n) {
+                break;
+            }
+            let h = hn(&n)?;
+            let at_trim = fdm.get(&h)?;
+            tanks.push((h, at_trim));
+        }
         let h = Handles {
+            tanks,
             ic_vt: hn("ic/vt-fps")?,
             ic_alpha: hn("ic/alpha-rad")?,
             ic_gamma: hn("ic/gamma-rad")?,
@@ -491,6 +530,8 @@ impl JsbsimPlant {
             lag,
             lag_tf,
             surface_overrun_norm: 0.0,
+            surface_range_norm: cfg.aircraft.surface_range_norm(),
+            clipped: false,
             command_sign: cfg.aircraft.command_sign(),
             command_gain: cfg.aircraft.command_sign() * cfg.elevon_effectiveness,
             throttle_integral: 0.0,
@@ -627,9 +668,13 @@ impl Plant for JsbsimPlant {
     }
 
     fn reset(&mut self, atmosphere: &Atmosphere) -> Result<PlantTrim, FlightError> {
-        // Back to the trim point: the initial conditions of the trim are
-        // still in JSBSim's IC object; re-apply the controls and RunIC.
         let t = self.trim;
+        // The fuel as it was at the trim (a flight's burn would make every
+        // later probe lighter: its margins would depend on the flights
+        // before it); the mass properties follow in RunIC.
+        for (h, contents) in &self.h.tanks {
+            self.fdm.set(h, *contents)?;
+        }
         self.fdm.set(&self.h.ic_vt, t.speed_m_s)?;
         self.fdm.set(&self.h.ic_alpha, t.alpha_rad)?;
         self.fdm.set(&self.h.ic_gamma, t.gamma_rad)?;
@@ -662,13 +707,25 @@ impl Plant for JsbsimPlant {
         }
         self.throttle_integral = 0.0;
         self.surface_overrun_norm = 0.0;
+        self.clipped = false;
         self.steps = 0;
+        // The surface range in the command's frame: `u` reaches the FCS
+        // as `command_sign * u` (the effectiveness dispersion is the
+        // plant's own, unseen by the limiter: its clip is reported).
+        let (lo, hi) = self.surface_range_norm;
+        let command_range_norm = if self.command_sign < 0.0 {
+            (-hi, -lo)
+        } else {
+            (lo, hi)
+        };
         Ok(PlantTrim {
             elevon_norm: t.elevon_norm,
             theta_rad: t.theta_rad,
             alpha_rad: t.alpha_rad,
             airspeed_m_s: t.speed_m_s,
             throttle_norm: t.throttle_norm,
+            command_trim_norm: self.command_sign * t.elevon_norm,
+            command_range_norm,
         })
     }
 
@@ -681,11 +738,15 @@ impl Plant for JsbsimPlant {
         };
         let u = self.command_gain * lagged;
         // fcs/pitch-sum-norm clips trim + u at +-1 (the aircraft files; an
-        // existing aircraft's FCS sums and clips its command and trim alike).
-        let over = (self.trim.elevon_norm + u).abs() - 1.0;
+        // existing aircraft's FCS sums and clips its command and trim alike,
+        // and its surface may stop inside that: its measured range).
+        let total = self.trim.elevon_norm + u;
+        let (lo, hi) = self.surface_range_norm;
+        let over = (lo - total).max(total - hi);
         if over > self.surface_overrun_norm {
             self.surface_overrun_norm = over;
         }
+        self.clipped |= over > 0.0;
         self.fdm.set(&self.h.elevator_cmd, u)?;
         if let ThrottleMode::AirspeedHold {
             kp_per_m_s,
@@ -750,5 +811,9 @@ impl Plant for JsbsimPlant {
 
     fn surface_overrun_norm(&self) -> f64 {
         self.surface_overrun_norm
+    }
+
+    fn take_surface_clip(&mut self) -> bool {
+        std::mem::take(&mut self.clipped)
     }
 }

@@ -22,6 +22,10 @@ pub struct LinearPlant {
     theta: DiscreteBlock,
     deflection: DelayLine,
     last_deflection: f64,
+    /// The surface limit ([`LinearPlant::with_surface_limit`]): the trim
+    /// and the range of `trim + u` that passes (`None`: unlimited).
+    limit: Option<(f64, (f64, f64))>,
+    clipped: bool,
 }
 
 impl LinearPlant {
@@ -46,7 +50,34 @@ impl LinearPlant {
             theta: DiscreteBlock::new(&theta_tf, dt_s)?,
             deflection,
             last_deflection: 0.0,
+            limit: None,
+            clipped: false,
         })
+    }
+
+    /// The same plant behind a surface limit: the input `u` is clipped so
+    /// that `trim_norm + u` stays in `range_norm` (an aircraft's FCS summer
+    /// or surface range, [`super::AircraftSource::surface_range_norm`]),
+    /// and the clip is reported ([`Plant::take_surface_clip`]): the
+    /// linearised aircraft with the one nonlinearity the probes must see
+    /// where it happens, behind the loop break.
+    ///
+    /// # Errors
+    /// [`FlightError::Invalid`] unless `range_norm.0 < trim_norm <
+    /// range_norm.1`, all finite.
+    pub fn with_surface_limit(
+        mut self,
+        trim_norm: f64,
+        range_norm: (f64, f64),
+    ) -> Result<Self, FlightError> {
+        let (lo, hi) = range_norm;
+        if !(lo.is_finite() && hi.is_finite() && lo < trim_norm && trim_norm < hi) {
+            return Err(FlightError::Invalid(format!(
+                "linear plant surface limit: the trim {trim_norm} must lie inside the range [{lo}, {hi}]"
+            )));
+        }
+        self.limit = Some((trim_norm, range_norm));
+        Ok(self)
     }
 }
 
@@ -89,8 +120,12 @@ impl Plant for LinearPlant {
         self.theta.reset();
         self.deflection.reset();
         self.last_deflection = 0.0;
+        self.clipped = false;
+        let (trim, range) = self.limit.unwrap_or((0.0, (-1.0, 1.0)));
         Ok(PlantTrim {
-            elevon_norm: 0.0,
+            command_trim_norm: trim,
+            command_range_norm: range,
+            elevon_norm: trim,
             theta_rad: 0.0,
             alpha_rad: f64::NAN,
             airspeed_m_s: f64::NAN,
@@ -100,6 +135,15 @@ impl Plant for LinearPlant {
 
     #[inline]
     fn step(&mut self, elevon_norm: f64) -> Result<(), FlightError> {
+        let elevon_norm = match self.limit {
+            Some((trim, (lo, hi))) => {
+                let total = trim + elevon_norm;
+                let clipped = total.clamp(lo, hi);
+                self.clipped |= clipped != total;
+                clipped - trim
+            }
+            None => elevon_norm,
+        };
         self.q.advance(elevon_norm);
         self.theta.advance(elevon_norm);
         self.last_deflection = self.deflection.push(elevon_norm);
@@ -118,6 +162,10 @@ impl Plant for LinearPlant {
             altitude_agl_m: f64::NAN,
             elevon_deflection_norm: self.last_deflection,
         }
+    }
+
+    fn take_surface_clip(&mut self) -> bool {
+        std::mem::take(&mut self.clipped)
     }
 }
 

@@ -36,6 +36,15 @@ pub struct PlantTrim {
     pub airspeed_m_s: f64,
     /// Trim throttle, 0..1 (`NaN` for the linear plant).
     pub throttle_norm: f64,
+    /// The trim in the frame of the plant's input command `u` (the
+    /// aircraft's trim times the vehicle's command sign; the
+    /// autopilot's absolute command is `command_trim_norm + u`).
+    pub command_trim_norm: f64,
+    /// The range of the absolute command `command_trim_norm + u` in which
+    /// the surface moves, in the same frame (the FCS summer's `[-1, 1]`,
+    /// or the aircraft's measured range, mirrored by a command sign of
+    /// -1): the autopilot's limiter keeps its command inside it.
+    pub command_range_norm: (f64, f64),
 }
 
 /// Why a flight ended early.
@@ -267,6 +276,18 @@ pub trait Plant {
     /// limit, the default).
     fn surface_overrun_norm(&self) -> f64 {
         0.0
+    }
+
+    /// Whether the plant clipped the surface command since the last call
+    /// (or the reset): the command summed with the trim beyond the range
+    /// in which the surface moves (the FCS summer's +-1, or the surface's
+    /// measured range, [`crate::flight::JsbsimConfig`]'s aircraft). The
+    /// flight loop asks once per autopilot tick and records it in
+    /// [`crate::flight::Trace::surface_clipped`]: a clip behind the loop
+    /// break that the autopilot's limiter cannot see. Default `false` (a
+    /// plant without a surface limit).
+    fn take_surface_clip(&mut self) -> bool {
+        false
     }
 }
 

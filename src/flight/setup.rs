@@ -491,6 +491,7 @@ pub fn existing_source(vehicle: &Vehicle) -> Result<AircraftSource, FlightError>
         altitude_m: f.altitude_m,
         command_sign: a.command_sign,
         surface_lag_rad_s: a.surface_lag_rad_s,
+        surface_range_norm: a.surface_range_norm.map(|[lo, hi]| (lo, hi)),
         envelope_m_s: f.envelope_m_s,
     })
 }

@@ -64,6 +64,11 @@ pub struct Trace {
     /// differs from the plant (elevon-effectiveness dispersion, a loop-break
     /// gain, an input disturbance, the sub-step timing of the delay).
     pub surface_overrun_norm: f64,
+    /// Whether the plant clipped the surface command during the tick that
+    /// ends at this sample ([`super::Plant::take_surface_clip`]): the
+    /// saturation behind the loop break (a loop-break gain, an
+    /// effectiveness dispersion) that [`Trace::saturated`] cannot show.
+    pub surface_clipped: Vec<bool>,
 }
 
 /// One row of the trace CSV.
@@ -84,6 +89,7 @@ struct Row {
     alpha_rad: f64,
     altitude_agl_m: f64,
     saturated: u8,
+    surface_clipped: u8,
 }
 
 impl Trace {
@@ -114,6 +120,7 @@ impl Trace {
             altitude_agl_m: v(),
             saturated: Vec::with_capacity(n),
             surface_overrun_norm: 0.0,
+            surface_clipped: Vec::with_capacity(n),
         }
     }
 
@@ -136,6 +143,14 @@ impl Trace {
     /// ([`Trace::saturated`]).
     pub fn saturation_time_s(&self) -> f64 {
         self.saturated.iter().filter(|&&s| s).count() as f64 * self.ts_s
+    }
+
+    /// Whether anything in the loop saturated at sample `i`: the
+    /// autopilot's limiter ([`Trace::saturated`]) or the plant's clip
+    /// behind the loop break ([`Trace::surface_clipped`]).
+    pub fn saturated_anywhere(&self, i: usize) -> bool {
+        self.saturated.get(i).copied().unwrap_or(false)
+            || self.surface_clipped.get(i).copied().unwrap_or(false)
     }
 
     /// Smallest airspeed, m/s (`NaN` when not modelled).
@@ -177,6 +192,7 @@ impl Trace {
                 alpha_rad: self.alpha_rad[i],
                 altitude_agl_m: self.altitude_agl_m[i],
                 saturated: u8::from(self.saturated[i]),
+                surface_clipped: u8::from(self.surface_clipped.get(i).copied().unwrap_or(false)),
             })
             .collect();
         crate::report::write_csv_atomic(path, &rows)?;

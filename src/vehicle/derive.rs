@@ -412,6 +412,13 @@ pub fn derived_vehicle_toml(spec: &VehicleSpec, d: &Derivation) -> String {
     if let Some(h) = op.surface.map(|x| x.hysteresis_norm).filter(|h| *h > 0.0) {
         s.push_str(&format!("surface_hysteresis_norm = {}\n", num(h)));
     }
+    if let Some((lo, hi)) = op.surface.map(|x| x.range_norm) {
+        s.push_str(&format!(
+            "surface_range_norm = [{}, {}]\n",
+            num(lo),
+            num(hi)
+        ));
+    }
     let given: Vec<String> = spec
         .design
         .fields()

@@ -65,6 +65,11 @@ pub struct AircraftSpec {
     /// a nonlinearity no linear model holds; campaign runs compare it with
     /// their probes' command.
     pub surface_hysteresis_norm: Option<f64>,
+    /// The range of the summed command (pitch trim + pitch command) in
+    /// which the surface moves, when recorded
+    /// ([`crate::aircraft::existing::SurfaceResponse::range_norm`]): a
+    /// probe whose command leaves it is saturated behind the loop break.
+    pub surface_range_norm: Option<[f64; 2]>,
 }
 
 impl AircraftSpec {
@@ -191,6 +196,14 @@ pub(crate) fn check_aircraft(
             ));
         }
     }
+    if let Some([lo, hi]) = t.surface_range_norm {
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            return Err(bad(
+                "aircraft.surface_range_norm",
+                format!("[{lo}, {hi}] must be two finite numbers, the first below the second"),
+            ));
+        }
+    }
     if let (Some(i), Some(a)) = (t.integration_hz, t.autopilot_hz) {
         let k = i / a;
         if (k - k.round()).abs() > 1e-9 || k < 1.0 - 1e-9 {
@@ -207,6 +220,7 @@ pub(crate) fn check_aircraft(
         integration_hz: t.integration_hz,
         surface_lag_rad_s: t.surface_lag_rad_s,
         surface_hysteresis_norm: t.surface_hysteresis_norm,
+        surface_range_norm: t.surface_range_norm,
         autopilot_hz: t.autopilot_hz,
     })
 }

@@ -24,6 +24,7 @@
 //! autopilot_hz = 50.0          # optional: the autopilot's rate
 //! surface_lag_rad_s = 60.0     # optional: the FCS's command-to-surface lag (derive-model measures it)
 //! surface_hysteresis_norm = 0.12 # optional: the surface's hysteresis band, in command units (derive-model measures it)
+//! surface_range_norm = [-1.0, 1.0] # optional: the summed command (trim + command) in which the surface moves (derive-model measures it)
 //! ```
 //! `[model]` may be left out when `[aircraft]` is given: `imcpitch
 //! derive-model` derives it ([`mod@super::derive`]). `[airframe]` (a matched
@@ -68,6 +69,7 @@ pub(crate) struct AircraftTable {
     pub autopilot_hz: Option<f64>,
     pub surface_lag_rad_s: Option<f64>,
     pub surface_hysteresis_norm: Option<f64>,
+    pub surface_range_norm: Option<[f64; 2]>,
 }
 
 /// `[flight]`.

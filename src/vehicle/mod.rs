@@ -296,6 +296,10 @@ impl Vehicle {
                 a.surface_hysteresis_norm = a
                     .surface_hysteresis_norm
                     .or(d.operating_point.surface.map(|x| x.hysteresis_norm));
+                a.surface_range_norm = a.surface_range_norm.or(d
+                    .operating_point
+                    .surface
+                    .map(|x| [x.range_norm.0, x.range_norm.1]));
                 d.derived.model
             }
         };

@@ -5,7 +5,9 @@
 //! 1. A flight that failed (envelope exit, NaN, sustained saturation) is
 //!    unstable, whatever its record says.
 //! 2. Over the window (the longest stretch of `[window_start_s, end]` in
-//!    which the command is not saturated: the loop is linear only inside
+//!    which nothing in the loop saturates, neither the autopilot's limiter
+//!    nor the plant's clip behind the loop break
+//!    ([`crate::flight::Trace::saturated_anywhere`]): the loop is linear only inside
 //!    its limits; a stretch shorter than [`DetectorSettings::min_window_s`]
 //!    reads as growing) the pitch rate `q` and the applied command `u_c`
 //!    (relative to trim, the autopilot-rate record, decimated to about
@@ -116,6 +118,11 @@ pub struct ProbeReading {
     /// (normalised; NaN for a failed flight): what a dead band or a
     /// hysteresis in the command path is compared with.
     pub command_pp_norm: f64,
+    /// Time of the record's first sample at which anything in the loop
+    /// saturated (the autopilot's limiter or the plant's clip behind the
+    /// loop break, [`Trace::saturated_anywhere`]), s after the probe's
+    /// start; NaN: the loop stayed inside its limits throughout.
+    pub saturated_from_s: f64,
 }
 
 impl ProbeReading {
@@ -133,6 +140,13 @@ pub fn read_probe(trace: &Trace, settings: &DetectorSettings) -> ProbeReading {
         (Some(a), Some(b)) => b - a,
         _ => f64::NAN,
     };
+    let saturated_anywhere: Vec<bool> = (0..trace.len())
+        .map(|i| trace.saturated_anywhere(i))
+        .collect();
+    let saturated_from_s = saturated_anywhere
+        .iter()
+        .position(|&s| s)
+        .map_or(f64::NAN, |i| i as f64 * trace.ts_s);
     let failed = |failure: Option<FlightFailure>| ProbeReading {
         failure,
         rate_per_s: f64::INFINITY,
@@ -143,6 +157,7 @@ pub fn read_probe(trace: &Trace, settings: &DetectorSettings) -> ProbeReading {
         airspeed_change_m_s,
         residual_rel: f64::NAN,
         command_pp_norm: f64::NAN,
+        saturated_from_s,
     };
     if let Some(f) = &trace.failure {
         return failed(Some(f.clone()));
@@ -154,7 +169,7 @@ pub fn read_probe(trace: &Trace, settings: &DetectorSettings) -> ProbeReading {
     // after its start (before a growing oscillation reaches the limit, or
     // after a large transient left it).
     let end = trace.len().max(start);
-    let (i0, i1) = unsaturated_stretch(&trace.saturated, start, end);
+    let (i0, i1) = unsaturated_stretch(&saturated_anywhere, start, end);
     let full_window_s = (end - start) as f64 * trace.ts_s;
     let min_window_s = settings
         .min_window_s
@@ -194,6 +209,7 @@ pub fn read_probe(trace: &Trace, settings: &DetectorSettings) -> ProbeReading {
         residual_rel: fit.residual_rel,
         command_pp_norm: u.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v))
             - u.iter().fold(f64::INFINITY, |m, v| m.min(*v)),
+        saturated_from_s,
     };
     let mut dominant_end = 0.0;
     let track = settings.track_omega_rad_s;
@@ -317,6 +333,33 @@ mod tests {
         tr.saturated = tr.t_s.iter().map(|&t| t < 1.5).collect();
         let r = read_probe(&tr, &DetectorSettings::default());
         approx::assert_abs_diff_eq!(r.rate_per_s, -0.3, epsilon = 1e-6);
+    }
+
+    /// Issue 26: a clip behind the loop break (the plant's
+    /// `surface_clipped`, which the autopilot's `saturated` cannot show)
+    /// cuts the window like the limiter does: a growing oscillation
+    /// clipped into a limit cycle from 4 s reads its growth before the
+    /// clip, not a fit across the clip, and the reading says when the loop
+    /// first saturated.
+    #[test]
+    fn a_clip_behind_the_loop_break_cuts_the_window_too() {
+        let sigma = 0.4;
+        let t_clip = 4.0;
+        let grow = |t: f64| (sigma * t.min(t_clip)).exp();
+        let mut tr = trace(
+            |t| 0.01 * grow(t) * (6.0 * t).sin(),
+            |t| -0.03 * grow(t) * (6.0 * t + 0.4).cos(),
+        );
+        tr.saturated = vec![false; tr.len()];
+        // Unflagged, the clipped stretch is fitted too: not the growth.
+        let unflagged = read_probe(&tr, &DetectorSettings::default());
+        assert!(unflagged.saturated_from_s.is_nan());
+        assert!((unflagged.rate_per_s - sigma).abs() > 0.1, "{unflagged:?}");
+        tr.surface_clipped = tr.t_s.iter().map(|&t| t >= t_clip).collect();
+        let r = read_probe(&tr, &DetectorSettings::default());
+        approx::assert_abs_diff_eq!(r.rate_per_s, sigma, epsilon = 1e-6);
+        approx::assert_abs_diff_eq!(r.saturated_from_s, t_clip, epsilon = 1e-9);
+        assert!(r.unstable());
     }
 
     #[test]

@@ -118,7 +118,21 @@ pub struct Prober<'a> {
     /// The frequency the detector follows in the current search (NaN:
     /// the fastest-growing mode).
     pub track_omega_rad_s: f64,
+    /// Probe flights re-flown at a smaller excitation because the loop
+    /// saturated ([`Prober::read`]).
+    pub refown_smaller: u32,
+    /// The smallest excitation scale a probe needed (1: the spec's).
+    pub smallest_scale: f64,
+    /// Probes that still saturated at the smallest excitation
+    /// ([`MAX_HALVINGS`]) and read as stable: read as unstable instead
+    /// (a saturated loop is never read as stable), counted here.
+    pub unresolved_saturation: u32,
 }
+
+/// How many times a saturated probe's excitation is halved (from the
+/// spec's `probe_step_rad`: 0.05 rad becomes 3.1 mrad at most) before its
+/// saturation is left unresolved ([`Prober::read`]).
+pub const MAX_HALVINGS: u32 = 4;
 
 /// The outcome of [`measure`].
 #[derive(Debug, Clone, PartialEq)]
@@ -169,6 +183,9 @@ impl<'a> Prober<'a> {
             flights: 0,
             steps: 0,
             track_omega_rad_s: f64::NAN,
+            refown_smaller: 0,
+            smallest_scale: 1.0,
+            unresolved_saturation: 0,
         }
     }
 
@@ -189,12 +206,49 @@ impl<'a> Prober<'a> {
 
     /// One probe flight with the perturbation and the detector's reading.
     ///
+    /// # Saturation
+    /// A probe whose loop saturated anywhere (the autopilot's limiter, or
+    /// the plant's clip behind the loop break: a loop-break gain or the
+    /// FCS's own limits) was not flown by a linear loop. Its reading
+    /// stands only where the saturation is the growth's own end: the
+    /// probe reads unstable and the loop first saturated after the
+    /// excitation (from the detector's window start on, so an unsaturated
+    /// stretch before it showed the growth). Otherwise the probe is
+    /// re-flown with its excitation halved, up to [`MAX_HALVINGS`] times
+    /// (the free response of a linear loop scales with it, so a stable
+    /// loop leaves its limits); a probe still saturated at the smallest
+    /// excitation that reads stable is read as unstable (a saturated loop
+    /// is never read as stable) and counted in
+    /// [`Prober::unresolved_saturation`].
+    ///
     /// # Errors
     /// As [`Prober::fly`].
     pub fn read(&mut self, brk: LoopBreak) -> Result<ProbeReading, FlightError> {
-        let probe = self.probe.clone();
-        let tr = self.fly(&probe, brk)?;
-        Ok(read_probe(&tr, &self.detector()))
+        let settings = self.detector();
+        let mut scale = 1.0;
+        let mut halvings = 0;
+        loop {
+            let mut probe = self.probe.clone();
+            probe.reference = scaled_reference(&probe.reference, scale);
+            let tr = self.fly(&probe, brk.clone())?;
+            let mut r = read_probe(&tr, &settings);
+            let sat = r.saturated_from_s;
+            let linear = sat.is_nan() || (r.unstable() && sat >= settings.window_start_s);
+            if linear {
+                return Ok(r);
+            }
+            if halvings == MAX_HALVINGS {
+                if !r.unstable() {
+                    self.unresolved_saturation += 1;
+                    r.rate_per_s = f64::INFINITY;
+                }
+                return Ok(r);
+            }
+            halvings += 1;
+            scale *= 0.5;
+            self.refown_smaller += 1;
+            self.smallest_scale = self.smallest_scale.min(scale);
+        }
     }
 
     fn detector(&self) -> DetectorSettings {
@@ -242,6 +296,26 @@ impl<'a> Prober<'a> {
             perturbation: Some(f),
             ..LoopBreak::default()
         })
+    }
+}
+
+/// `reference` with its amplitude times `scale` (a hold stays a hold).
+fn scaled_reference(reference: &Reference, scale: f64) -> Reference {
+    match *reference {
+        Reference::Step { amplitude_rad, t_s } => Reference::Step {
+            amplitude_rad: scale * amplitude_rad,
+            t_s,
+        },
+        Reference::Doublet {
+            amplitude_rad,
+            t_s,
+            half_period_s,
+        } => Reference::Doublet {
+            amplitude_rad: scale * amplitude_rad,
+            t_s,
+            half_period_s,
+        },
+        other => other,
     }
 }
 
@@ -478,6 +552,20 @@ pub fn measure(pr: &mut Prober<'_>, pred: &Prediction) -> Result<Measured, Fligh
         notes.push(format!(
             "delay margin beyond {} s (max_extra_delay_s)",
             spec.max_extra_delay_s
+        ));
+    }
+    if pr.refown_smaller > 0 {
+        notes.push(format!(
+            "{} probe(s) saturated the loop and were re-flown with a smaller excitation (down to {:.4} rad)",
+            pr.refown_smaller,
+            pr.smallest_scale * spec.probe_step_rad
+        ));
+    }
+    if pr.unresolved_saturation > 0 {
+        notes.push(format!(
+            "{} probe(s) still saturated the loop at 1/{} of the excitation and were read as unstable",
+            pr.unresolved_saturation,
+            1u32 << MAX_HALVINGS
         ));
     }
     Ok(Measured {

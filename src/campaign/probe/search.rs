@@ -304,6 +304,7 @@ mod tests {
             airspeed_change_m_s: f64::NAN,
             residual_rel: 0.0,
             command_pp_norm: 0.1,
+            saturated_from_s: f64::NAN,
         }
     }
 
