@@ -875,3 +875,37 @@ fn a_probe_flies_the_same_whatever_flew_before_it_on_a_fuelled_aircraft() {
         );
     }
 }
+
+/// Issue 26, item 4: the autopilot's command limits are the surface's, in
+/// the command's frame. The T-37 (command sign -1, trim +0.012 on its
+/// asymmetric -0.35/+0.30 rad elevator) and the c172x (command sign -1,
+/// its actuator stopping the surface at summed commands -0.751/+0.904,
+/// measured by derive-model) fly a doublet large enough to saturate: the
+/// autopilot's limiter engages, and the aircraft never clips a command
+/// the limiter let through (before, the limits were mirrored about the
+/// trim for a command sign of -1, and the c172x's were +-1).
+#[test]
+fn the_autopilot_limits_are_the_surfaces_after_the_command_sign() {
+    for name in ["t37.toml", "c172x.toml"] {
+        let v = vehicle(name);
+        assert_eq!(v.aircraft().unwrap().command_sign, -1.0, "{name}");
+        let mut s = setup(&v, Scheme::ImcI, PlantKind::Aircraft, 0.4);
+        s.scenario.reference = Reference::Doublet {
+            amplitude_rad: 0.4,
+            t_s: 0.0,
+            half_period_s: 0.4,
+        };
+        s.scenario.duration_s = 2.0;
+        let r = run_flight(&s).unwrap();
+        let tr = &r.trace;
+        assert!(
+            tr.saturated.iter().any(|&x| x),
+            "{name}: the step must saturate"
+        );
+        assert!(
+            !tr.surface_clipped.iter().any(|&x| x) && tr.surface_overrun_norm == 0.0,
+            "{name}: the aircraft clipped {:.4} beyond what the limiter let through",
+            tr.surface_overrun_norm
+        );
+    }
+}

@@ -263,3 +263,81 @@ fn measured_margins_of_a_catalogue_aircraft_match_its_exact_sampled_boundary() {
         worst[0], worst[1]
     );
 }
+
+/// Issue 26, item 6: an exact referee per catalogue aircraft. Each tested
+/// aircraft's own linearisation (the command sign applied, at its derived
+/// rates), flown by the probes *behind its surface limit* (the trim and the
+/// FCS's range in the command's frame, `LinearPlant::with_surface_limit`:
+/// the one nonlinearity the loop-break gain drives into), IMC-i at the
+/// model's delay and with 50 ms added: the probes find the exact
+/// sampled-data boundary of the linear loop, delay margin and upper gain
+/// margin, within the default grid test's tolerances (1 ms, 0.02 dB).
+/// With 50 ms added the gain probes beyond the boundary grow into the
+/// clip: before the clip was seen behind the loop break, the clipped limit
+/// cycle read as decaying (the T-6's upper gain margin "beyond 18 dB",
+/// exact 10.5 dB).
+#[test]
+fn every_tested_catalogue_aircraft_has_its_margins_refereed_behind_its_surface_limit() {
+    use imcpitch::aircraft::PlantHypothesis;
+    use imcpitch::flight::{Atmosphere, FlightSetup, Plant, PlantKind, SetupOptions};
+    use imcpitch::vehicle::Vehicle;
+    let spec = MarginSpec::default();
+    let base = ScenarioKind::Small.scenario();
+    let mut rows = Vec::new();
+    for name in ["t37", "dhc6", "c172x", "c182", "t6texan2"] {
+        let v = Vehicle::from_file(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("vehicles")
+                .join(format!("{name}.toml")),
+        )
+        .unwrap();
+        let setup = FlightSetup {
+            vehicle: &v,
+            aircraft: None,
+            scheme: Scheme::ImcI,
+            plant: PlantKind::Aircraft,
+            scenario: base.clone(),
+            options: SetupOptions::for_vehicle(&v),
+        };
+        let cfg = setup.jsbsim_config(PlantHypothesis::Identified).unwrap();
+        let dt = 1.0 / cfg.rate_hz;
+        let mut jp = JsbsimPlant::new(&cfg).unwrap();
+        let trim = jp.reset(&Atmosphere::default()).unwrap();
+        let g = jp.linearisation().unwrap();
+        let design = setup.design().unwrap();
+        for extra_s in [0.0, 0.05] {
+            let d = setup.command_delay_s().unwrap() + extra_s;
+            let mut ap = setup.autopilot(&design).unwrap();
+            let sl = sampled_loop(&mut ap, &g, d, FractionalDelay::ExactZoh, dt).unwrap();
+            let p = exact(&sl, &spec);
+            let mut plant = LinearPlant::new(&g, d, dt)
+                .unwrap()
+                .with_surface_limit(trim.command_trim_norm, trim.command_range_norm)
+                .unwrap();
+            let mut pr = Prober::new(&mut plant, &mut ap, &base, &spec);
+            let m = measure(&mut pr, &p).unwrap();
+            let msg = format!("{name} +{extra_s} s: {:?} vs {:?}", m.margins, p.margins);
+            assert!(!m.nominal_unstable, "{msg}: {:?}", m.notes);
+            // Both unbounded (no phase crossover) is agreement.
+            let gap = |a: f64, b: f64| if a == b { 0.0 } else { a - b };
+            let e = [
+                gap(m.margins.dm_s, p.margins.dm_s),
+                gap(m.margins.gm_up_db, p.margins.gm_up_db),
+            ];
+            rows.push(format!(
+                "{name:9} {:5.0} Hz  delay {d:.4} s: DM {:.5} s (exact {:.5}, {:+.3} ms), GM {:.3} dB (exact {:.3}, {:+.4} dB), {} probes",
+                cfg.rate_hz,
+                m.margins.dm_s,
+                p.margins.dm_s,
+                1e3 * e[0],
+                m.margins.gm_up_db,
+                p.margins.gm_up_db,
+                e[1],
+                pr.flights
+            ));
+            assert!(e[0].abs() <= 1e-3, "delay margin: {msg}");
+            assert!(e[1].abs() <= 0.02, "gain margin: {msg}");
+        }
+    }
+    eprintln!("{}", rows.join("\n"));
+}
