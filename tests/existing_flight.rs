@@ -909,3 +909,49 @@ fn the_autopilot_limits_are_the_surfaces_after_the_command_sign() {
         );
     }
 }
+
+/// Issue 26, item 5: repeated FGLinearization calls at one trim should
+/// agree. They do not on the c182: its linearisation at its plant's
+/// construction (right after the trim) has the phugoid at 0.414 rad/s, the
+/// one after a reset (with or without flights before it) at 0.170 rad/s,
+/// the short period moving by 0.01 rad/s; the states and controls the
+/// reset restores are the trim's to every printed digit, so the difference
+/// lies in the engine/propeller state the reset's propulsion steady state
+/// reaches (the c182's constant-speed propeller) against the one the trim
+/// left. Not resolved: kept as the open item's reproduction (run with
+/// `--ignored`).
+#[test]
+#[ignore = "issue 26 item 5 open: the c182's phugoid at construction (0.414 rad/s) and after a reset (0.170 rad/s) differ"]
+fn repeated_linearisations_of_a_catalogue_aircraft_at_one_trim_agree() {
+    let v = vehicle("c182.toml");
+    let s = setup(&v, Scheme::ImcI, PlantKind::Aircraft, 0.05);
+    let design = s.design().unwrap();
+    let mut built = s.build_plant().unwrap();
+    let imcpitch::flight::BuiltPlant::Jsbsim(jp) = &mut built else {
+        panic!("the aircraft plant is JSBSim's");
+    };
+    let first = jp.linearisation_at_construction().unwrap();
+    let mut flights = s.scenario.clone();
+    flights.duration_s = 10.0;
+    for _ in 0..10 {
+        let mut ap = s.autopilot(&design).unwrap();
+        imcpitch::flight::fly(&mut **jp, &mut ap, &flights).unwrap();
+    }
+    let again = jp.linearisation().unwrap();
+    let poles = |g: &imcpitch::lti::TransferFunction| {
+        let mut p = g.poles().unwrap();
+        p.sort_by(|a, b| a.norm().total_cmp(&b.norm()).then(a.im.total_cmp(&b.im)));
+        p
+    };
+    let (a, b) = (poles(&first), poles(&again));
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(&b) {
+        assert!(
+            (x - y).norm() <= 1e-6 * x.norm().max(1e-3),
+            "{a:?} vs {b:?}"
+        );
+    }
+    // The phugoid pair (the slowest oscillatory one) at about 0.41 rad/s.
+    let ph = a.iter().find(|p| p.im > 1e-3).expect("a phugoid pair");
+    assert!((ph.norm() - 0.4145).abs() < 5e-3, "phugoid {ph}");
+}

@@ -130,9 +130,14 @@ pub struct Prober<'a> {
 }
 
 /// How many times a saturated probe's excitation is halved (from the
-/// spec's `probe_step_rad`: 0.05 rad becomes 3.1 mrad at most) before its
-/// saturation is left unresolved ([`Prober::read`]).
-pub const MAX_HALVINGS: u32 = 4;
+/// spec's `probe_step_rad`: 0.05 rad becomes 0.0125 rad at most) before its
+/// saturation is left unresolved ([`Prober::read`]). The floor stays above
+/// 0.005 rad, where the confirmation misread the T-6's delay margin at
+/// 0.06 s by 2 ms (69.8 ms; bisection reads 71.78 ms at 0.005 and 0.01 rad
+/// alike, and the probes' dominant rate crosses zero between 71 and 72 ms
+/// at both amplitudes: the loop is the same, the confirmation's search was
+/// not).
+pub const MAX_HALVINGS: u32 = 2;
 
 /// The outcome of [`measure`].
 #[derive(Debug, Clone, PartialEq)]
