@@ -363,7 +363,7 @@ fn derive_model_writes_a_vehicle_and_errors_exit_2_writing_nothing() {
     let out = dir.join("c172x-derived.toml");
     let run = |vehicle: &Path| {
         Command::new(env!("CARGO_BIN_EXE_imcpitch"))
-            .args(["derive-model", "--vehicle"])
+            .args(["derive-model", "--no-rate-convergence", "--vehicle"])
             .arg(vehicle)
             .arg("--out")
             .arg(&out)
@@ -400,7 +400,7 @@ fn a_relocated_binary_finds_the_catalogue_through_the_variable_or_says_how() {
     let root = catalogue_root().unwrap();
     let run = |value: &Path| {
         Command::new(env!("CARGO_BIN_EXE_imcpitch"))
-            .args(["derive-model", "--vehicle"])
+            .args(["derive-model", "--no-rate-convergence", "--vehicle"])
             .arg(vehicle_file("c172x.toml"))
             .env("IMCPITCH_JSBSIM_ROOT", value)
             .output()
@@ -477,4 +477,63 @@ fn trim_and_linearize_work_on_an_existing_aircraft() {
         assert_eq!(o.status.code(), Some(2), "{bad:?}: {err}");
         assert!(err.contains("T37") && !err.contains("panicked"), "{err}");
     }
+}
+
+/// Issue 26, item 2: `derive-model` chooses the JSBSim rate by the
+/// convergence of the margins it measures. On the T-6 (the rule's 200 Hz)
+/// the delay margin at the model's delay climbs to its linearisation's
+/// sampled-data boundary as the rate doubles and the upper gain margin
+/// (with 50 ms added) closes its gap to the prediction by about half at
+/// each doubling (JSBSim's explicit integration, first order in the step:
+/// what `d_ls_*` showed as nonlinearity at 200 Hz); the chosen rate and
+/// the table are written into the vehicle file.
+#[test]
+fn derive_model_chooses_the_jsbsim_rate_by_the_margins_convergence() {
+    let dir = std::env::temp_dir().join(format!("imcpitch-rates-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("t6-derived.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+        .args(["derive-model", "--vehicle"])
+        .arg(vehicle_file("t6texan2.toml"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    // "#    200 Hz: DM a / b s (prediction c / d), GM e / f dB (prediction g / h), t s"
+    let rows: Vec<(f64, [f64; 8])> = text
+        .lines()
+        .filter(|l| l.starts_with("# ") && l.contains(" Hz: DM "))
+        .map(|l| {
+            let nums: Vec<f64> = l
+                .replace(['(', ')', ',', ':', '/'], " ")
+                .split_whitespace()
+                .filter_map(|w| w.parse::<f64>().ok())
+                .collect();
+            let mut v = [0.0; 8];
+            v.copy_from_slice(&nums[1..9]);
+            (nums[0], v)
+        })
+        .collect();
+    assert!(rows.len() >= 3, "{text}");
+    for w in rows.windows(2) {
+        assert_eq!(w[1].0, 2.0 * w[0].0, "{text}");
+    }
+    // DM at the model's delay: the gap to the prediction shrinks below
+    // 1 ms from over 4 ms at 200 Hz.
+    let dm_gap = |r: &[f64; 8]| (r[0] - r[2]).abs();
+    assert!(dm_gap(&rows[0].1) > 4e-3, "{text}");
+    assert!(dm_gap(&rows.last().unwrap().1) < 1e-3, "{text}");
+    // GM with 50 ms added: each doubling halves its gap, within 0.35..0.65.
+    let gm_gap = |r: &[f64; 8]| r[7] - r[5];
+    for w in rows.windows(2) {
+        let q = gm_gap(&w[1].1) / gm_gap(&w[0].1);
+        assert!((0.35..0.65).contains(&q), "ratio {q}: {text}");
+    }
+    let v = Vehicle::from_file(&out).unwrap();
+    let chosen = v.aircraft().unwrap().integration_hz.unwrap();
+    assert!(rows.iter().any(|(hz, _)| *hz == chosen), "{chosen}: {text}");
+    assert!(chosen > 200.0, "{chosen}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -37,6 +37,7 @@
 
 pub mod axes;
 pub mod columns;
+pub mod convergence;
 mod error;
 pub mod exec;
 pub mod flight_eval;

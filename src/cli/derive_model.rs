@@ -9,9 +9,12 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 
+use imcpitch::campaign::convergence;
 use imcpitch::report::write_atomic;
-use imcpitch::vehicle::derive::{derive, derived_vehicle_toml, ModelMismatch};
-use imcpitch::vehicle::VehicleSpec;
+use imcpitch::vehicle::derive::{
+    derive, derived_vehicle_toml, derived_vehicle_toml_at, ModelMismatch,
+};
+use imcpitch::vehicle::{Vehicle, VehicleSpec};
 
 /// Arguments of `imcpitch derive-model`.
 #[derive(clap::Args, Debug)]
@@ -22,6 +25,10 @@ pub struct Args {
     /// Where to write the vehicle file with the derived `[model]`.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Keep the rule's JSBSim rate: skip the margins' convergence over the
+    /// rate (which flies IMC-i's margins at each doubling of it).
+    #[arg(long)]
+    no_rate_convergence: bool,
 }
 
 fn print_mismatch(title: &str, m: &ModelMismatch) {
@@ -163,8 +170,67 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if let Some(g) = &d.given_model {
         print_mismatch("[model] vs JSBSim", g);
     }
+    let mut integration = None;
+    if !args.no_rate_convergence {
+        let first = Vehicle::from_toml(&derived_vehicle_toml(&spec, &d), &spec.origin)?;
+        println!(
+            "rate convergence IMC-i's margins in the nonlinear loop at delay {:.4} s and +{} s, the JSBSim rate doubled until DM and GM move less than {} ms and {} dB (at most {} doublings):",
+            first.model().delay_s(),
+            convergence::EXTRA_DELAY_S,
+            1e3 * convergence::DM_TOL_S,
+            convergence::GM_TOL_DB,
+            convergence::MAX_DOUBLINGS
+        );
+        let mut lines = vec![format!(
+            "JSBSim rate chosen by the margins' convergence (imcpitch derive-model; IMC-i, delays {:.4} s and +{} s):",
+            first.model().delay_s(),
+            convergence::EXTRA_DELAY_S
+        )];
+        let mut row_line = |row: &convergence::RateRow| {
+            let l = format!(
+                "  {:>6} Hz: DM {:.5} / {:.5} s (prediction {:.5} / {:.5}), GM {:.3} / {:.3} dB (prediction {:.3} / {:.3}), {:.1} s",
+                row.integration_hz,
+                row.dm_s[0],
+                row.dm_s[1],
+                row.ls_dm_s[0],
+                row.ls_dm_s[1],
+                row.gm_up_db[0],
+                row.gm_up_db[1],
+                row.ls_gm_up_db[0],
+                row.ls_gm_up_db[1],
+                row.elapsed_s
+            );
+            println!("               {l}");
+            lines.push(l);
+        };
+        let c = convergence::converge_integration_rate(
+            &first,
+            r.integration_hz,
+            r.autopilot_hz,
+            &mut row_line,
+        )?;
+        let verdict = format!(
+            "{} {} Hz: the next doubling moved DM by {:.3} ms and GM by {:.4} dB",
+            if c.converged {
+                "converged at"
+            } else {
+                "not converged within the doublings; the last rate"
+            },
+            c.chosen_hz,
+            1e3 * c.residual.0,
+            c.residual.1
+        );
+        println!("                 {verdict}");
+        lines.push(verdict);
+        integration = Some((c.chosen_hz, lines));
+    }
     if let Some(out) = &args.out {
-        write_atomic(out, derived_vehicle_toml(&spec, &d).as_bytes())
+        let text = derived_vehicle_toml_at(
+            &spec,
+            &d,
+            integration.as_ref().map(|(hz, l)| (*hz, l.as_slice())),
+        );
+        write_atomic(out, text.as_bytes())
             .with_context(|| format!("cannot write the derived vehicle {}", out.display()))?;
         println!("wrote            {}", out.display());
     }

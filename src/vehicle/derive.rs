@@ -338,6 +338,18 @@ fn quoted(s: &str) -> String {
 /// rates in `[aircraft]`, and the trim and fit error as comments: a file
 /// the user can keep and edit ([`super::Vehicle::from_toml`] reads it).
 pub fn derived_vehicle_toml(spec: &VehicleSpec, d: &Derivation) -> String {
+    derived_vehicle_toml_at(spec, d, None)
+}
+
+/// [`derived_vehicle_toml`] with the integration rate chosen by another
+/// rule than the derivation's (`integration`: the rate, Hz, and the
+/// comment lines that say how it was chosen, written above `[aircraft]`;
+/// `derive-model`'s margins convergence, [`crate::campaign::convergence`]).
+pub fn derived_vehicle_toml_at(
+    spec: &VehicleSpec,
+    d: &Derivation,
+    integration: Option<(f64, &[String])>,
+) -> String {
     let m = &d.derived.model;
     let op = &d.operating_point;
     let t = &op.trim;
@@ -386,10 +398,13 @@ pub fn derived_vehicle_toml(spec: &VehicleSpec, d: &Derivation) -> String {
         "envelope_m_s = {}\n",
         list(&[f.envelope_m_s.0, f.envelope_m_s.1])
     ));
-    s.push_str(&format!(
-        "altitude_m = {}\n\n[aircraft]\n",
-        num(f.altitude_m)
-    ));
+    s.push_str(&format!("altitude_m = {}\n\n", num(f.altitude_m)));
+    if let Some((_, lines)) = integration {
+        for l in lines {
+            s.push_str(&format!("# {l}\n"));
+        }
+    }
+    s.push_str("[aircraft]\n");
     if let Some(a) = &spec.aircraft {
         match &a.source {
             AircraftSource::Catalogue { name } => {
@@ -404,7 +419,8 @@ pub fn derived_vehicle_toml(spec: &VehicleSpec, d: &Derivation) -> String {
         s.push_str(&format!("pitch_command = {}\n", quoted(&a.pitch_command)));
     }
     s.push_str(&format!("command_sign = {}\n", num(d.derived.command_sign)));
-    s.push_str(&format!("integration_hz = {}\n", num(r.integration_hz)));
+    let integration_hz = integration.map_or(r.integration_hz, |(hz, _)| hz);
+    s.push_str(&format!("integration_hz = {}\n", num(integration_hz)));
     s.push_str(&format!("autopilot_hz = {}\n", num(r.autopilot_hz)));
     if let Some(c) = op.surface.and_then(|x| x.lag_rad_s) {
         s.push_str(&format!("surface_lag_rad_s = {}\n", num(c)));
