@@ -1,6 +1,6 @@
 //! The crate's top-level error: one variant per module error.
 
-use crate::{aircraft, autopilot, campaign, design, fdm, flight, lti, report, vehicle};
+use crate::{aircraft, autopilot, campaign, design, fdm, flight, identify, lti, report, vehicle};
 
 /// Any error of the library, carrying the module error it came from.
 #[derive(Debug, thiserror::Error)]
@@ -33,6 +33,9 @@ pub enum Error {
     /// From a vehicle file or what follows from it.
     #[error(transparent)]
     Vehicle(#[from] vehicle::VehicleError),
+    /// From an identification from logged data.
+    #[error(transparent)]
+    Identify(#[from] identify::IdentifyError),
 }
 
 #[cfg(test)]

@@ -17,6 +17,10 @@
 //! 6. [`campaign`]: Monte Carlo robustness campaigns on rayon.
 //! 7. [`report`]: CSV, JSON, Markdown and SVG writers (they never compute).
 //!
+//! 8. [`identify`]: the pitch-rate model identified from a flight log
+//!    (continuous-time output error with a fractional delay), written as a
+//!    vehicle file.
+//!
 //! The input of it all is a [`vehicle`]: an identified pitch-rate model and
 //! where it was identified (the paper's is `vehicles/zolotas2023.toml`,
 //! embedded); the tuning and the matched aircraft follow from it by rules.
@@ -45,6 +49,7 @@ pub mod error;
 pub mod experiment;
 pub mod fdm;
 pub mod flight;
+pub mod identify;
 pub mod lti;
 pub mod report;
 pub mod vehicle;

@@ -314,6 +314,21 @@ pub fn derive(spec: &VehicleSpec) -> Result<Derivation, VehicleError> {
 }
 
 /// A TOML float that reads back to the same value.
+pub(crate) fn toml_float(v: f64) -> String {
+    num(v)
+}
+
+/// A TOML array of floats that reads back to the same values.
+pub(crate) fn toml_list(v: &[f64]) -> String {
+    list(v)
+}
+
+/// A TOML basic string.
+pub(crate) fn toml_string(s: &str) -> String {
+    quoted(s)
+}
+
+/// A TOML float that reads back to the same value.
 fn num(v: f64) -> String {
     let s = format!("{v:?}");
     if s.contains(['.', 'e', 'E']) || s.contains("inf") || s.contains("NaN") {
