@@ -211,6 +211,83 @@ pub struct Args {
     /// `runs.csv` columns (exit 1 if one fails, unless `--no-fail`).
     #[command(flatten)]
     verdict: VerdictArgs,
+    #[command(flatten)]
+    excitation: ExcitationArgs,
+}
+
+/// `fly --excitation`: an identification manoeuvre (issue 25).
+#[derive(clap::Args, Debug, Default)]
+pub struct ExcitationArgs {
+    /// Fly an identification manoeuvre: attitude hold with this signal
+    /// added to the command at the plant input (multisine, chirp or
+    /// doublet); the scenario's reference and eta/rho are dropped, its
+    /// atmosphere kept (`--scenario turbulence`: its turbulence and gust).
+    /// The trace CSV is the log `imcpitch identify` reads.
+    #[arg(long, value_name = "multisine|chirp|doublet")]
+    excitation: Option<imcpitch::identify::ExcitationKind>,
+    /// Its peak amplitude, normalised elevon.
+    #[arg(long, default_value_t = 0.1)]
+    excitation_amplitude: f64,
+    /// Its band, rad/s, `LO,HI` (default: the vehicle model's band).
+    #[arg(long, value_name = "LO,HI", value_delimiter = ',', num_args = 2)]
+    excitation_band: Option<Vec<f64>>,
+    /// Its duration, s (default: six periods of the band's lower edge).
+    #[arg(long)]
+    excitation_duration: Option<f64>,
+}
+
+/// Time the excitation starts, s.
+const EXCITATION_START_S: f64 = 1.0;
+/// Time flown after it, s.
+const EXCITATION_TAIL_S: f64 = 2.0;
+
+impl ExcitationArgs {
+    /// The scenario with the manoeuvre, and its label; `None` without
+    /// `--excitation`.
+    fn scenario(
+        &self,
+        base: Scenario,
+        base_label: &str,
+        vehicle: &Vehicle,
+    ) -> anyhow::Result<Option<(Scenario, String)>> {
+        let Some(kind) = self.excitation else {
+            return Ok(None);
+        };
+        let band = match &self.excitation_band {
+            Some(b) => [b[0], b[1]],
+            None => {
+                let (lo, hi) = vehicle.model().band_rad_s();
+                [lo, hi]
+            }
+        };
+        let e = imcpitch::identify::Excitation {
+            kind,
+            amplitude_norm: self.excitation_amplitude,
+            band_rad_s: band,
+            start_s: EXCITATION_START_S,
+            duration_s: self
+                .excitation_duration
+                .unwrap_or_else(|| imcpitch::identify::Excitation::default_duration_s(band)),
+        };
+        let stop = e.signal()?.stop_s();
+        let label = if base.atmosphere.is_calm() {
+            format!("excitation-{kind}")
+        } else {
+            format!("excitation-{kind}-{base_label}")
+        };
+        Ok(Some((
+            Scenario {
+                name: label.clone(),
+                duration_s: stop + EXCITATION_TAIL_S,
+                reference: imcpitch::flight::Reference::Hold,
+                eta: None,
+                rho: None,
+                excitation: Some(e),
+                ..base
+            },
+            label,
+        )))
+    }
 }
 
 /// The flight as a `runs.csv`-like row: the columns `fly` measures, named
@@ -437,6 +514,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         check_flight_columns(req, &require_file)?;
     }
     let (vehicle, aircraft) = args.flight.vehicle_and_aircraft(&[plant])?;
+    let (scenario, label) = match args
+        .excitation
+        .scenario(args.flight.scenario()?, &label, &vehicle)?
+    {
+        Some((s, l)) => (s, l),
+        None => (args.flight.scenario()?, label),
+    };
+    let identifying = scenario.excitation.is_some();
     let mut options = args.flight.options(&vehicle);
     options.flight.loop_break = LoopBreak {
         gain: args.gain,
@@ -448,7 +533,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         aircraft: aircraft.as_ref(),
         scheme,
         plant,
-        scenario: args.flight.scenario()?,
+        scenario,
         options,
     };
     let f = run_flight(&setup).with_context(|| {
@@ -481,6 +566,19 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
     print!("{}", metrics_table(&f.metrics).render());
     println!("wrote {}/{stem}.{{csv,svg,json}}", args.out.display());
+    if identifying {
+        let logged = if plant.is_jsbsim() {
+            " --airspeed airspeed_m_s --altitude altitude_agl_m"
+        } else {
+            ""
+        };
+        println!(
+            "identify it with: imcpitch identify --log {}/{stem}.csv --time t_s --input \
+             elevon_plant_norm --output q_meas_rad_s{logged} --pitch theta_meas_rad --out \
+             vehicle.toml",
+            args.out.display()
+        );
+    }
     if let Some((_, req)) = &require {
         let row = FlightRow::new(scheme, plant, o, &f.metrics);
         let verdict = judge_flight(req, &row, &require_file)?;

@@ -11,6 +11,7 @@ mod compare;
 mod derive_model;
 mod design;
 mod fly;
+mod identify;
 mod linear;
 mod linearize;
 mod match_aircraft;
@@ -46,6 +47,8 @@ enum Command {
     DeriveModel(derive_model::Args),
     /// Fly one scheme on the linear or the JSBSim plant.
     Fly(fly::Args),
+    /// Identify the pitch-rate model from a flight log; write a vehicle file.
+    Identify(identify::Args),
     /// Every scheme on the linear model and on JSBSim, side by side.
     Compare(compare::Args),
     /// Run a Monte Carlo robustness campaign (the main job).
@@ -65,6 +68,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::MatchAircraft(a) => match_aircraft::run(a),
         Command::DeriveModel(a) => derive_model::run(a),
         Command::Fly(a) => fly::run(a),
+        Command::Identify(a) => identify::run(a),
         Command::Compare(a) => compare::run(a),
         Command::Campaign(a) => campaign::run(a),
         Command::Merge(a) => merge::run(a),

@@ -67,7 +67,8 @@ pub fn fly<P: Plant + ?Sized>(
 ///    `u_p = k F(u_c(t - tau_x)) + d(t_k)` held over the step (the injection
 ///    sampled at the tick), plus, under [`DisturbanceReading::Input`], the
 ///    input-equivalent disturbance ([`InputDisturbance`]) at the step's
-///    start time;
+///    start time, plus the scenario's identification excitation
+///    ([`crate::identify::Excitation`]) sampled at the tick and held;
 /// 5. checks the envelope; a departure, a non-finite value or a plant error
 ///    ends the flight with a [`FlightFailure`] in the returned trace.
 ///
@@ -110,6 +111,14 @@ pub fn fly_with<P: Plant + ?Sized>(
         }
     };
     let d_in = |t_s: f64| input_disturbance.as_ref().map_or(0.0, |d| d.value(t_s));
+    // The identification manoeuvre, resolved once, sampled at the tick.
+    let excitation = match &scenario.excitation {
+        Some(e) => Some(e.signal().map_err(|e| {
+            FlightError::Invalid(format!("scenario {}: {e}", scenario.name))
+        })?),
+        None => None,
+    };
+    let exc = |t_s: f64| excitation.as_ref().map_or(0.0, |e| e.value(t_s));
     let output_disturbance = input_disturbance.is_none();
 
     let mut trace = Trace::with_capacity(plant.name(), &scenario.name, ts_s, dt_s, n_ticks + 1);
@@ -150,7 +159,8 @@ pub fn fly_with<P: Plant + ?Sized>(
         let out = autopilot.step(r, theta_out, q_out);
         // The plant input at this sample (first sub-step of the tick).
         brk.tick(out.command_norm);
-        let u_p0 = brk.apply(t_s) + d_in(t_s);
+        let exc_k = exc(t_s);
+        let u_p0 = brk.apply(t_s) + d_in(t_s) + exc_k;
 
         trace.t_s.push(t_s);
         trace.reference_rad.push(r);
@@ -212,7 +222,7 @@ pub fn fly_with<P: Plant + ?Sized>(
                 u_p0
             } else {
                 let t = (step_index as f64) * dt_s;
-                brk.apply(t_s) + d_in(t)
+                brk.apply(t_s) + d_in(t) + exc_k
             };
             step_index += 1;
             if let Err(e) = plant.step(u_p) {

@@ -331,6 +331,11 @@ pub struct Scenario {
     pub disturbance: DisturbanceReading,
     /// Atmosphere (JSBSim only).
     pub atmosphere: Atmosphere,
+    /// An identification manoeuvre added to the command at the plant input
+    /// (the loop-break point), sampled at the autopilot tick and held
+    /// ([`crate::identify::Excitation`]; issue 25).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub excitation: Option<crate::identify::Excitation>,
 }
 
 /// The built-in scenarios.
@@ -386,6 +391,7 @@ impl ScenarioKind {
             rho: None,
             disturbance: DisturbanceReading::Sensor,
             atmosphere: Atmosphere::default(),
+            excitation: None,
         };
         match self {
             ScenarioKind::Paper => Scenario {
@@ -494,6 +500,11 @@ impl Scenario {
                 finite(&format!("{what}.amplitude"), d.amplitude)?;
                 finite(&format!("{what}.t_s"), d.t_s)?;
             }
+        }
+        if let Some(e) = &self.excitation {
+            e.validate().map_err(|e| {
+                FlightError::Invalid(format!("scenario {}: {e}", self.name))
+            })?;
         }
         if let Some(t) = self.atmosphere.turbulence {
             if t.severity > 7 {

@@ -73,7 +73,7 @@ pub use log::{read_csv, read_ulog, UlogTopics};
 pub use oe::{fit_output_error, OeData, OeFit, OeParameters, Structure, DELAY_RESOLUTION_S};
 pub use spectrum::{estimate_frequency_response, FrequencyResponseEstimate};
 pub use start::{starting_point, StartingPoint};
-pub use vehicle_file::{vehicle_toml, VehicleFlight};
+pub use vehicle_file::{confidence_text as vehicle_file_confidence, vehicle_toml, VehicleFlight};
 
 use crate::lti::TransferFunction;
 
@@ -344,6 +344,40 @@ fn band_error(
         rms_db: rms(&db),
         rms_deg: rms(&deg),
     }
+}
+
+/// The error of `model` against a reference response (both with their
+/// delays, evaluated exactly) at `points` log-spaced frequencies of
+/// `band_rad_s`: the round trips' judge against an aircraft's
+/// linearisation.
+///
+/// # Errors
+/// A bad band or fewer than 2 points.
+pub fn response_error(
+    model: &TransferFunction,
+    reference: &TransferFunction,
+    band_rad_s: (f64, f64),
+    points: usize,
+) -> Result<BandError, IdentifyError> {
+    let w = crate::lti::logspace(band_rad_s.0, band_rad_s.1, points.max(2))?;
+    let mut db = Vec::with_capacity(w.len());
+    let mut deg = Vec::with_capacity(w.len());
+    for &wi in &w {
+        let s = Complex64::new(0.0, wi);
+        let e = model.eval(s) / reference.eval(s);
+        db.push(20.0 * e.norm().log10());
+        deg.push(e.arg().to_degrees());
+    }
+    let worst = |v: &[f64]| v.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+    Ok(BandError {
+        band_rad_s,
+        points: w.len(),
+        worst_db: worst(&db),
+        worst_deg: worst(&deg),
+        rms_db: rms(&db),
+        rms_deg: rms(&deg),
+    })
 }
 
 /// The slope of the pitch angle's change on the integrated rate, both

@@ -11,8 +11,8 @@ pub struct VehicleFlight {
     pub speed_m_s: f64,
     /// Envelope, m/s.
     pub envelope_m_s: (f64, f64),
-    /// Altitude, m.
-    pub altitude_m: f64,
+    /// Altitude above sea level, m (`None`: the vehicle file's default).
+    pub altitude_m: Option<f64>,
 }
 
 /// The vehicle file of an identification (it reads back with
@@ -100,7 +100,9 @@ pub fn vehicle_toml(
         "envelope_m_s = {}\n",
         toml_list(&[flight.envelope_m_s.0, flight.envelope_m_s.1])
     ));
-    s.push_str(&format!("altitude_m = {}\n", toml_float(flight.altitude_m)));
+    if let Some(h) = flight.altitude_m {
+        s.push_str(&format!("altitude_m = {}\n", toml_float(h)));
+    }
     s
 }
 
