@@ -232,6 +232,67 @@ fn quaternion_pitch(v: &yule_log::model::inst::FieldValue) -> Option<f64> {
     }
 }
 
+/// Length of a ULog's file header (magic 7, version 1, timestamp 8).
+const ULOG_HEADER_BYTES: u64 = 16;
+/// Length of a ULog message header (size u16, type u8).
+const ULOG_MESSAGE_HEADER_BYTES: u64 = 3;
+
+/// Checks that a ULog's messages tile the file: each message header's
+/// size, walked from the file header, ends inside the file, and the last
+/// one at its end. The streaming parser stops quietly at a cut; this
+/// check names it. A file cut exactly at a message boundary cannot be told
+/// from a complete one (the format has no end marker).
+///
+/// # Errors
+/// [`IdentifyError::Read`] for a file that cannot be read, a bad magic,
+/// or a truncated file (naming the message and the offsets).
+pub fn check_ulog_framing(path: &Path) -> Result<(), IdentifyError> {
+    use std::io::{Read, Seek, SeekFrom};
+    let origin = path.display().to_string();
+    let err = |reason: String| IdentifyError::Read {
+        origin: origin.clone(),
+        reason: format!("ULog: {reason}"),
+    };
+    let mut f = File::open(path).map_err(|e| err(e.to_string()))?;
+    let len = f.metadata().map_err(|e| err(e.to_string()))?.len();
+    let mut head = [0u8; 16];
+    if len < ULOG_HEADER_BYTES || f.read_exact(&mut head).is_err() {
+        return Err(err(format!(
+            "truncated: {len} bytes, shorter than the {ULOG_HEADER_BYTES}-byte file header"
+        )));
+    }
+    if &head[..7] != b"ULog\x01\x12\x35" {
+        return Err(err("not a ULog file (bad magic bytes)".into()));
+    }
+    let mut r = BufReader::new(f);
+    let mut at = ULOG_HEADER_BYTES;
+    let mut messages = 0u64;
+    while at < len {
+        let mut h = [0u8; 3];
+        if at + ULOG_MESSAGE_HEADER_BYTES > len || r.read_exact(&mut h).is_err() {
+            return Err(err(format!(
+                "truncated: a message header at byte {at} runs past the end of the file ({len} \
+                 bytes) after {messages} whole messages"
+            )));
+        }
+        let size = u16::from_le_bytes([h[0], h[1]]) as u64;
+        let end = at + ULOG_MESSAGE_HEADER_BYTES + size;
+        if end > len {
+            return Err(err(format!(
+                "truncated: message {} (type {:?}, {size} bytes) at byte {at} ends at byte {end}, \
+                 past the end of the file ({len} bytes)",
+                messages + 1,
+                h[2] as char
+            )));
+        }
+        r.seek(SeekFrom::Current(size as i64))
+            .map_err(|e| err(e.to_string()))?;
+        at = end;
+        messages += 1;
+    }
+    Ok(())
+}
+
 /// What a ULog holds of the topics asked for, and the topics it has.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct UlogSeries {
@@ -247,8 +308,8 @@ pub struct UlogSeries {
 /// pitch) of a ULog.
 ///
 /// # Errors
-/// [`IdentifyError::Read`] for a file that cannot be opened or parsed
-/// (a truncated file: "unexpected end of file").
+/// [`IdentifyError::Read`] for a file that cannot be opened or parsed,
+/// or that is truncated ([`check_ulog_framing`]).
 pub fn read_ulog_series(path: &Path, paths: &[String]) -> Result<UlogSeries, IdentifyError> {
     use yule_log::model::msg::UlogMessage;
     let origin = path.display().to_string();
@@ -257,6 +318,7 @@ pub fn read_ulog_series(path: &Path, paths: &[String]) -> Result<UlogSeries, Ide
         reason: format!("ULog: {e}"),
     };
     let parsed: Vec<SignalPath> = paths.iter().map(|p| parse_path(p)).collect::<Result<_, _>>()?;
+    check_ulog_framing(path)?;
     let file = File::open(path).map_err(|e| read_err(e.to_string()))?;
     let names: Vec<String> = parsed.iter().map(|p| p.topic.clone()).collect();
     let parser = yule_log::builder::ULogParserBuilder::new(BufReader::new(file))
