@@ -82,3 +82,100 @@ fn r25_the_papers_model_is_recovered_exactly_from_a_noise_free_multisine() {
     assert_eq!(z.half_plane, HalfPlane::Right);
     assert!((z.zero_rad_s - 677.0 / 106.2).abs() < 1e-6);
 }
+
+/// Any stable second-order model with a real zero on either side and a
+/// delay on the millisecond grid, noise-free, from a chirp over its band:
+/// recovered to the solver's tolerance (a seeded family).
+#[test]
+fn r25_a_seeded_family_of_models_is_recovered_exactly() {
+    use rand::Rng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(25);
+    let ts = 0.01;
+    for case in 0..6 {
+        let wn: f64 = rng.gen_range(3.0..25.0);
+        let zeta: f64 = rng.gen_range(0.25..0.9);
+        let z: f64 = rng.gen_range(0.4..3.0) * wn * if case % 2 == 0 { 1.0 } else { -1.0 };
+        let gain: f64 = rng.gen_range(0.5..3.0);
+        let delay = (rng.gen_range(0.0..0.1_f64) * 1000.0).round() / 1000.0;
+        // (1 - s/z) gain wn^2 / (s^2 + 2 zeta wn s + wn^2).
+        let (b0, b1) = (gain * wn * wn, -gain * wn * wn / z);
+        let (a1, a0) = (2.0 * zeta * wn, wn * wn);
+        let truth = TransferFunction::from_descending(&[b1, b0], &[1.0, a1, a0], delay).unwrap();
+        let band = [0.1 * wn, 2.0 * wn];
+        let e = excitation(ExcitationKind::Chirp, band, 60.0 / wn * 6.0);
+        let u = command(&e, ts, 2.0);
+        let y = respond(&truth, ts, &u, 0.0, 0);
+        let id = identify(&log_of(ts, u, y), &IdentifyOptions::default()).unwrap();
+        let p = id.fit.parameters;
+        for (got, want) in [(p.b1, b1), (p.b0, b0), (p.a1, a1), (p.a0, a0)] {
+            assert!(
+                (got - want).abs() < 1e-5 * want.abs(),
+                "case {case}: {got} vs {want}: {p:?} truth {truth:?}"
+            );
+        }
+        assert!((p.delay_s - delay).abs() < 1e-12, "case {case}: {p:?} {delay}");
+        let zero = id.zero.unwrap();
+        let want = if z > 0.0 { HalfPlane::Right } else { HalfPlane::Left };
+        assert_eq!(zero.half_plane, want, "case {case}");
+    }
+}
+
+/// With white measurement noise the standard errors describe the spread
+/// of the estimates: over seeds, every estimate within 4 standard errors
+/// of the truth and the normalised errors' RMS near one.
+#[test]
+fn r25_with_noise_the_standard_errors_cover_the_truth() {
+    let ts = 0.005;
+    let truth =
+        TransferFunction::from_descending(&[-106.2, 677.0], &[1.0, 13.69, 416.7], 0.063).unwrap();
+    let e = excitation(ExcitationKind::Multisine, [2.0, 40.0], 20.0);
+    let u = command(&e, ts, 2.0);
+    let mut z2 = Vec::new();
+    for seed in 0..8 {
+        let y = respond(&truth, ts, &u, 0.02, seed);
+        let id = identify(&log_of(ts, u.clone(), y), &IdentifyOptions::default()).unwrap();
+        let p = id.fit.parameters;
+        let se = id.fit.std_errors;
+        for (name, got, want, s) in [
+            ("b1", p.b1, -106.2, se.b1),
+            ("b0", p.b0, 677.0, se.b0),
+            ("a1", p.a1, 13.69, se.a1),
+            ("a0", p.a0, 416.7, se.a0),
+            ("delay", id.fit.delay_continuous_s, 0.063, se.delay_s),
+        ] {
+            let z = (got - want) / s;
+            assert!(z.abs() < 4.0, "seed {seed} {name}: {got} vs {want}, se {s}, z {z}");
+            z2.push(z * z);
+        }
+    }
+    let rms = (z2.iter().sum::<f64>() / z2.len() as f64).sqrt();
+    assert!((0.6..1.5).contains(&rms), "normalised error RMS {rms}");
+}
+
+/// A model without a zero: the rule drops the zero when its coefficient is
+/// not significant, and the zero-free structure recovers the model.
+#[test]
+fn r25_a_model_without_a_zero_gets_the_zero_free_structure() {
+    let ts = 0.005;
+    let truth = TransferFunction::from_descending(&[400.0], &[1.0, 12.0, 400.0], 0.03).unwrap();
+    let e = excitation(ExcitationKind::Multisine, [2.0, 40.0], 20.0);
+    let u = command(&e, ts, 2.0);
+    let y = respond(&truth, ts, &u, 0.0, 0);
+    let forced = IdentifyOptions {
+        structure: StructureChoice::NoZero,
+        ..IdentifyOptions::default()
+    };
+    let id = identify(&log_of(ts, u.clone(), y), &forced).unwrap();
+    let p = id.fit.parameters;
+    assert_eq!((id.fit.structure, p.b1), (Structure::NoZero, 0.0));
+    for (got, want) in [(p.b0, 400.0), (p.a1, 12.0), (p.a0, 400.0)] {
+        assert!((got - want).abs() < 1e-6 * want, "{p:?}");
+    }
+    assert!(id.zero.is_none());
+    // With noise the automatic rule finds no significant zero.
+    let y = respond(&truth, ts, &u, 0.02, 3);
+    let id = identify(&log_of(ts, u, y), &IdentifyOptions::default()).unwrap();
+    assert_eq!(id.fit.structure, Structure::NoZero, "{}", id.structure_rule);
+    assert!(id.structure_rule.contains("zero dropped"));
+    assert!(id.alternative.is_some());
+}

@@ -241,12 +241,64 @@ fn multisine_lines(lo: f64, hi: f64) -> Vec<(f64, f64)> {
         .collect();
     ks.dedup();
     let p = 1.0 / ks.len() as f64;
-    (0..ks.len())
+    let schroeder: Vec<f64> = (0..ks.len())
         .map(|i| {
             let phi: f64 = (0..i).map(|l| (ks[i] - ks[l]) * p).sum::<f64>() * -2.0 * PI;
-            (ks[i] * w0, phi.rem_euclid(2.0 * PI))
+            phi.rem_euclid(2.0 * PI)
         })
-        .collect()
+        .collect();
+    let phases = lower_crest(&ks, schroeder);
+    ks.iter().zip(phases).map(|(k, phi)| (k * w0, phi)).collect()
+}
+
+/// Iterations of the crest-factor reduction.
+const CREST_ITERATIONS: usize = 60;
+
+/// Phases of equal-amplitude lines at harmonics `ks` with a lower peak:
+/// from Schroeder's, the time-frequency swapping of Van der Ouderaa et al.
+/// (clip one period at 90 % of its peak, keep the lines' phases of the
+/// clipped signal, repeat; the lowest peak found is kept). Schroeder's
+/// formula is for consecutive harmonics; on log-spaced ones it leaves
+/// peaks this removes.
+///
+/// Ref: E. Van der Ouderaa, J. Schoukens and J. Renneboog, "Peak factor
+/// minimization using a time-frequency domain swapping algorithm", *IEEE
+/// Trans. Instrum. Meas.* 37(1), 145-147, 1988.
+fn lower_crest(ks: &[f64], mut phases: Vec<f64>) -> Vec<f64> {
+    let k_max = ks.iter().fold(1.0_f64, |m, k| m.max(*k));
+    let m = (16.0 * k_max).ceil() as usize;
+    let theta = |k: f64, j: usize| 2.0 * PI * k * j as f64 / m as f64;
+    let synth = |ph: &[f64]| -> Vec<f64> {
+        (0..m)
+            .map(|j| ks.iter().zip(ph).map(|(k, p)| (theta(*k, j) + p).sin()).sum())
+            .collect()
+    };
+    let peak_of = |x: &[f64]| x.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    let mut best = (peak_of(&synth(&phases)), phases.clone());
+    for _ in 0..CREST_ITERATIONS {
+        let x = synth(&phases);
+        let peak = peak_of(&x);
+        if peak < best.0 {
+            best = (peak, phases.clone());
+        }
+        let level = 0.9 * peak;
+        let clipped: Vec<f64> = x.iter().map(|v| v.clamp(-level, level)).collect();
+        // The clipped signal's phase at each line: sin(theta + phi) has its
+        // DFT coefficient at angle phi - pi/2.
+        phases = ks
+            .iter()
+            .map(|k| {
+                let (mut re, mut im) = (0.0, 0.0);
+                for (j, v) in clipped.iter().enumerate() {
+                    let a = theta(*k, j);
+                    re += v * a.cos();
+                    im -= v * a.sin();
+                }
+                (im.atan2(re) + 0.5 * PI).rem_euclid(2.0 * PI)
+            })
+            .collect();
+    }
+    best.1
 }
 
 fn sum_of_lines(lines: &[(f64, f64)], tau_s: f64) -> f64 {
@@ -383,24 +435,27 @@ mod tests {
         assert_eq!(s.value(1.0), 0.0);
         // The instantaneous frequency w_lo r^{t/D}: 2 rad/s at the start,
         // 40 at the end; counted from zero crossings over the first and last 2 s.
+        // Zero crossings over a window: (phi(b) - phi(a)) / pi of the
+        // exponential sweep phi(tau) = w_lo D / ln r (r^{tau/D} - 1), to one.
         let crossings = |a: f64, b: f64| {
-            let n = 20000;
+            let n = 200_000;
             let mut c = 0;
-            let mut prev = s.value(a);
+            let mut prev = s.value(1.0 + a);
             for i in 1..=n {
-                let v = s.value(a + (b - a) * i as f64 / n as f64);
+                let v = s.value(1.0 + a + (b - a) * i as f64 / n as f64);
                 if v * prev < 0.0 {
                     c += 1;
                 }
                 prev = v;
             }
-            c as f64 * PI / (b - a)
+            c as f64
         };
-        let w_start = crossings(2.0, 4.0);
-        let w_end = crossings(18.0, 20.0);
-        let w = |t: f64| 2.0 * 20.0_f64.powf(t / 20.0);
-        assert!((w_start / w(2.0) - 1.0).abs() < 0.15, "{w_start}");
-        assert!((w_end / w(18.0) - 1.0).abs() < 0.1, "{w_end}");
+        let phi = |tau: f64| 2.0 * 20.0 / 20.0_f64.ln() * (20.0_f64.powf(tau / 20.0) - 1.0);
+        for (a, b) in [(2.0, 8.0), (14.0, 18.0)] {
+            let want = (phi(b) - phi(a)) / PI;
+            let got = crossings(a, b);
+            assert!((got - want).abs() <= 1.0, "[{a}, {b}]: {got} crossings, want {want}");
+        }
         let peak = (0..20000)
             .map(|i| s.value(1.0 + 20.0 * i as f64 / 20000.0).abs())
             .fold(0.0, f64::max);

@@ -578,9 +578,9 @@ mod tests {
 
     #[test]
     fn a_quarter_of_the_samples_is_held_out_in_blocks() {
-        let m = estimation_mask(4000, 0.005);
+        let m = estimation_mask(4800, 0.005);
         let held = m.iter().filter(|v| !**v).count();
-        assert_eq!(held, 1000);
+        assert_eq!(held, 1200);
         // Blocks of 400 samples (2 s at 200 Hz): the 4th is held out.
         assert!(m[..1200].iter().all(|v| *v) && m[1200..1600].iter().all(|v| !*v));
     }

@@ -4,8 +4,10 @@
 //! # Formula
 //! ```text
 //! segments: length L = min(N / 3, 60 s), 50 % overlap, Hann window w, mean and trend removed
-//! X_m(w)  = sum_k w_k x_k e^{-j w k Ts}                 (each frequency directly, no FFT grid)
-//! S_uu = sum_m |U_m|^2,  S_yy = sum_m |Y_m|^2,  S_uy = sum_m conj(U_m) Y_m
+//! X_m(w_k) = sum_i w_i x_i e^{-j w_k i Ts},  w_k = 2 pi k / (L Ts)        (FFT)
+//! S_uu = sum_m sum_k |U_m|^2,  S_yy = sum_m sum_k |Y_m|^2,  S_uy = sum_m sum_k conj(U_m) Y_m
+//!        over the segments m and the bins k of each grid point's log band (a band narrower
+//!        than a bin: its nearest bin), so that a multisine's lines count wherever they fall
 //! H(w) = S_uy / S_uu  (H1),   gamma^2(w) = |S_uy|^2 / (S_uu S_yy)
 //! grid: FRF_POINTS_PER_DECADE log-spaced from 2 cycles per segment to half the Nyquist frequency
 //! excited: S_uu(w) >= EXCITED_POWER_FRACTION max S_uu  and  gamma^2(w) >= MIN_COHERENCE
@@ -23,16 +25,15 @@
 //! Identification: A Frequency Domain Approach*, 2nd ed., IEEE/Wiley,
 //! 2012, ch. 2 and 6 (ZOH and band-limited measurement set-ups);
 //! V. Klein and E. A. Morelli, *Aircraft System Identification*, AIAA,
-//! 2006, ch. 7 (Fourier transforms at chosen frequencies).
+//! 2006, ch. 7 (frequency-domain methods, smoothed spectral estimates).
 
 use num_complex::Complex64;
-use rayon::prelude::*;
 
 use super::IdentifyError;
 use crate::lti::logspace;
 
 /// Frequencies per decade of the estimate.
-pub const FRF_POINTS_PER_DECADE: f64 = 12.0;
+pub const FRF_POINTS_PER_DECADE: f64 = 20.0;
 /// Longest Welch segment, s.
 pub const MAX_SEGMENT_S: f64 = 60.0;
 /// Input power (fraction of its largest) above which a frequency counts as
@@ -51,7 +52,7 @@ pub struct FrequencyResponseEstimate {
     pub h: Vec<Complex64>,
     /// Coherence `gamma^2`.
     pub coherence: Vec<f64>,
-    /// Input auto-spectrum (relative units).
+    /// Input power density (per bin), relative to its largest.
     pub input_power: Vec<f64>,
     /// Whether each frequency was excited (module docs).
     pub excited: Vec<bool>,
@@ -146,7 +147,8 @@ pub fn estimate_frequency_response(
         ));
     }
     let l = segment_len(n, ts_s);
-    let w_lo = 2.0 * 2.0 * std::f64::consts::PI / (l as f64 * ts_s);
+    let dw = 2.0 * std::f64::consts::PI / (l as f64 * ts_s);
+    let w_lo = 2.0 * dw;
     let w_hi = 0.5 * std::f64::consts::PI / ts_s;
     let points = ((FRF_POINTS_PER_DECADE * (w_hi / w_lo).log10()).ceil() as usize + 1).max(2);
     let omega = logspace(w_lo, w_hi, points)?;
@@ -155,56 +157,62 @@ pub fn estimate_frequency_response(
     let window: Vec<f64> = (0..l)
         .map(|k| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / l as f64).cos())
         .collect();
-    // Detrended, windowed segments (mean and least-squares line removed).
-    let prepare = |x: &[f64]| -> Vec<Vec<f64>> {
-        starts
+    // Welch: detrended (mean and least-squares line), windowed segments, FFT.
+    let fft = rustfft::FftPlanner::<f64>::new().plan_fft_forward(l);
+    let bins = l / 2 + 1;
+    let (mut suu, mut syy) = (vec![0.0; bins], vec![0.0; bins]);
+    let mut suy = vec![Complex64::new(0.0, 0.0); bins];
+    let prepare = |x: &[f64], out: &mut Vec<Complex64>| {
+        let m = l as f64;
+        let kc = (m - 1.0) / 2.0;
+        let mean = x.iter().sum::<f64>() / m;
+        let sxx: f64 = (0..l).map(|k| (k as f64 - kc).powi(2)).sum();
+        let sxy: f64 = x
             .iter()
-            .map(|&s| {
-                let seg = &x[s..s + l];
-                let m = l as f64;
-                let kc = (m - 1.0) / 2.0;
-                let mean = seg.iter().sum::<f64>() / m;
-                let sxx: f64 = (0..l).map(|k| (k as f64 - kc).powi(2)).sum();
-                let sxy: f64 = seg
-                    .iter()
-                    .enumerate()
-                    .map(|(k, v)| (k as f64 - kc) * (v - mean))
-                    .sum();
-                let slope = sxy / sxx;
-                seg.iter()
-                    .enumerate()
-                    .map(|(k, v)| (v - mean - slope * (k as f64 - kc)) * window[k])
-                    .collect()
-            })
-            .collect()
+            .enumerate()
+            .map(|(k, v)| (k as f64 - kc) * (v - mean))
+            .sum();
+        let slope = sxy / sxx;
+        out.clear();
+        out.extend(x.iter().enumerate().map(|(k, v)| {
+            Complex64::new((v - mean - slope * (k as f64 - kc)) * window[k], 0.0)
+        }));
     };
-    let us = prepare(u);
-    let ys = prepare(y);
-    let spectra: Vec<(f64, f64, Complex64)> = omega
-        .par_iter()
+    let (mut bu, mut by) = (Vec::with_capacity(l), Vec::with_capacity(l));
+    for &s0 in &starts {
+        prepare(&u[s0..s0 + l], &mut bu);
+        prepare(&y[s0..s0 + l], &mut by);
+        fft.process(&mut bu);
+        fft.process(&mut by);
+        for k in 0..bins {
+            suu[k] += bu[k].norm_sqr();
+            syy[k] += by[k].norm_sqr();
+            suy[k] += bu[k].conj() * by[k];
+        }
+    }
+    // Band averages over each grid point's log band (geometric midpoints);
+    // a band narrower than a bin takes its nearest bin.
+    let r = (omega[1] / omega[0]).sqrt();
+    let spectra: Vec<(f64, f64, Complex64, f64)> = omega
+        .iter()
         .map(|&w| {
-            let z = Complex64::from_polar(1.0, -w * ts_s);
-            let (mut suu, mut syy, mut suy) = (0.0, 0.0, Complex64::new(0.0, 0.0));
-            for (us, ys) in us.iter().zip(&ys) {
-                let mut p = Complex64::new(1.0, 0.0);
-                let mut uu = Complex64::new(0.0, 0.0);
-                let mut yy = Complex64::new(0.0, 0.0);
-                for (k, (a, b)) in us.iter().zip(ys).enumerate() {
-                    uu += p * a;
-                    yy += p * b;
-                    p *= z;
-                    if k % 1024 == 1023 {
-                        p /= p.norm();
-                    }
-                }
-                suu += uu.norm_sqr();
-                syy += yy.norm_sqr();
-                suy += uu.conj() * yy;
-            }
-            (suu, syy, suy)
+            let k_lo = ((w / r) / dw).ceil() as usize;
+            let k_hi = (((w * r) / dw).floor() as usize).min(bins - 1);
+            let range = if k_lo <= k_hi {
+                k_lo..k_hi + 1
+            } else {
+                let k = ((w / dw).round() as usize).min(bins - 1);
+                k..k + 1
+            };
+            let count = range.len() as f64;
+            let (a, b, c) = range.fold((0.0, 0.0, Complex64::new(0.0, 0.0)), |a, k| {
+                (a.0 + suu[k], a.1 + syy[k], a.2 + suy[k])
+            });
+            (a, b, c, count)
         })
         .collect();
-    let peak = spectra.iter().fold(0.0_f64, |m, s| m.max(s.0));
+    // The input's power density: the band's sum per bin.
+    let peak = spectra.iter().fold(0.0_f64, |m, s| m.max(s.0 / s.3));
     if !(peak > 0.0) {
         return Err(IdentifyError::NoExcitation(
             "the command has no power at any frequency of the estimate (it is constant or a \
@@ -216,7 +224,7 @@ pub fn estimate_frequency_response(
     let mut coherence = Vec::with_capacity(points);
     let mut input_power = Vec::with_capacity(points);
     let mut excited = Vec::with_capacity(points);
-    for (suu, syy, suy) in spectra {
+    for (suu, syy, suy, count) in spectra {
         let g = if suu > 0.0 { suy / suu } else { Complex64::new(0.0, 0.0) };
         let c = if suu > 0.0 && syy > 0.0 {
             (suy.norm_sqr() / (suu * syy)).min(1.0)
@@ -225,8 +233,9 @@ pub fn estimate_frequency_response(
         };
         h.push(g);
         coherence.push(c);
-        input_power.push(suu / peak);
-        excited.push(suu >= EXCITED_POWER_FRACTION * peak && c >= MIN_COHERENCE);
+        let density = suu / count;
+        input_power.push(density / peak);
+        excited.push(density >= EXCITED_POWER_FRACTION * peak && c >= MIN_COHERENCE);
     }
     Ok(FrequencyResponseEstimate {
         omega_rad_s: omega,
@@ -274,7 +283,9 @@ mod tests {
             let err = (c[i] / want).norm().log10() * 20.0;
             let ph = (c[i] / want).arg().to_degrees();
             assert!(err.abs() < 0.3 && ph.abs() < 2.0, "{w}: {err} dB {ph} deg");
-            assert!(e.coherence[i] > 0.99, "{w}: {}", e.coherence[i]);
+            // Noise-free: what the coherence misses of one is the band
+            // average of a response that turns inside the band (+-6 %).
+            assert!(e.coherence[i] > 0.97, "{w}: {}", e.coherence[i]);
             checked += 1;
         }
         assert!(checked > 10);
