@@ -190,8 +190,8 @@ pub struct LoggedCondition {
     pub airspeed_m_s: Option<f64>,
     /// Mean altitude, m.
     pub altitude_m: Option<f64>,
-    /// Slope of the pitch angle's change on the integrated rate (1: the
-    /// rate is the pitch angle's derivative, in rad/s).
+    /// Slope of the pitch angle's rate of change on the logged rate over
+    /// the band (1: the rate is the pitch angle's derivative, in rad/s).
     pub pitch_slope: Option<f64>,
 }
 
@@ -380,31 +380,29 @@ pub fn response_error(
     })
 }
 
-/// The slope of the pitch angle's change on the integrated rate, both
-/// detrended (module docs of [`LoggedCondition`]).
-fn pitch_slope(q: &[f64], theta: &[f64], ts_s: f64) -> f64 {
+/// The slope of the pitch angle's rate of change on the logged rate, both
+/// high-passed at `highpass_rad_s` (the fit's weighting): `theta' = q cos
+/// phi - r sin phi` is `q` on the excited band even in a slow turn, whose
+/// steady `q` the high-pass removes. The central difference's noise
+/// leaves the least-squares slope unbiased.
+fn pitch_slope(q: &[f64], theta: &[f64], ts_s: f64, highpass_rad_s: f64) -> Result<f64, IdentifyError> {
     let n = q.len();
-    let mut integ = vec![0.0; n];
-    for k in 1..n {
-        integ[k] = integ[k - 1] + 0.5 * (q[k] + q[k - 1]) * ts_s;
-    }
-    let detrend = |x: &[f64]| -> Vec<f64> {
-        let m = n as f64;
-        let kc = (m - 1.0) / 2.0;
-        let mean = x.iter().sum::<f64>() / m;
-        let sxx: f64 = (0..n).map(|k| (k as f64 - kc).powi(2)).sum();
-        let sxy: f64 = x.iter().enumerate().map(|(k, v)| (k as f64 - kc) * (v - mean)).sum();
-        let b = sxy / sxx;
-        x.iter()
-            .enumerate()
-            .map(|(k, v)| v - mean - b * (k as f64 - kc))
-            .collect()
-    };
-    let a = detrend(&integ);
-    let b = detrend(theta);
-    let saa: f64 = a.iter().map(|v| v * v).sum();
-    let sab: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
-    sab / saa
+    let dtheta: Vec<f64> = (0..n)
+        .map(|k| {
+            let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
+            (theta[b] - theta[a]) / ((b - a) as f64 * ts_s)
+        })
+        .collect();
+    let mut hp = oe::highpass(highpass_rad_s, ts_s)?;
+    let x: Vec<f64> = q.iter().map(|v| hp.step(*v)).collect();
+    hp.reset();
+    let y: Vec<f64> = dtheta.iter().map(|v| hp.step(*v)).collect();
+    // Past the filter's start transient (four time constants).
+    let skip = ((4.0 / highpass_rad_s) / ts_s).ceil() as usize;
+    let skip = skip.min(n / 2);
+    let sxx: f64 = x[skip..].iter().map(|v| v * v).sum();
+    let sxy: f64 = x[skip..].iter().zip(&y[skip..]).map(|(a, b)| a * b).sum();
+    Ok(sxy / sxx)
 }
 
 /// Identifies the pitch-rate model from a log (module docs).
@@ -520,12 +518,12 @@ pub fn identify(log: &FlightLog, opts: &IdentifyOptions) -> Result<Identificatio
     let mean_of = |v: &Option<Vec<f64>>| v.as_ref().map(|v| v[a..b].iter().sum::<f64>() / n as f64);
     let pitch = match &ul.pitch_rad {
         Some(theta) => {
-            let s = pitch_slope(&ul.output[a..b], &theta[a..b], ts);
+            let s = pitch_slope(&ul.output[a..b], &theta[a..b], ts, highpass_rad_s)?;
             if !(s >= PITCH_SLOPE_RANGE.0 && s <= PITCH_SLOPE_RANGE.1) {
                 return Err(IdentifyError::invalid(
                     format!("{}: pitch", log.origin),
                     format!(
-                        "the pitch angle {:?} changes {s:.3} times the integral of the rate {:?} \
+                        "the pitch angle {:?} changes at {s:.3} times the rate {:?} over the band \
                          (expected about 1, within {:?}): is the rate in rad/s, positive nose up, \
                          and the pitch angle in rad?",
                         log.names.pitch.as_deref().unwrap_or("?"),

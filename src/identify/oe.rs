@@ -198,7 +198,8 @@ struct Eval {
     r: Vec<f64>,
 }
 
-fn highpass(w_c: f64, ts_s: f64) -> Result<DifferenceEquation, IdentifyError> {
+/// The weighting high-pass `L` at `w_c` (module docs).
+pub(crate) fn highpass(w_c: f64, ts_s: f64) -> Result<DifferenceEquation, IdentifyError> {
     let hp = TransferFunction::from_descending(
         &[1.0, 0.0, 0.0],
         &[1.0, std::f64::consts::SQRT_2 * w_c, w_c * w_c],
