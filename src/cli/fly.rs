@@ -229,7 +229,7 @@ pub struct ExcitationArgs {
     #[arg(long, default_value_t = 0.1)]
     excitation_amplitude: f64,
     /// Its band, rad/s, `LO,HI` (default: the vehicle model's band).
-    #[arg(long, value_name = "LO,HI", value_delimiter = ',', num_args = 2)]
+    #[arg(long, value_name = "LO,HI", value_delimiter = ',')]
     excitation_band: Option<Vec<f64>>,
     /// Its duration, s (default: six periods of the band's lower edge).
     #[arg(long)]
@@ -254,7 +254,12 @@ impl ExcitationArgs {
             return Ok(None);
         };
         let band = match &self.excitation_band {
-            Some(b) => [b[0], b[1]],
+            Some(b) => {
+                let [lo, hi] = b[..] else {
+                    anyhow::bail!("--excitation-band takes two values, LO,HI (rad/s); got {b:?}");
+                };
+                [lo, hi]
+            }
             None => {
                 let (lo, hi) = vehicle.model().band_rad_s();
                 [lo, hi]

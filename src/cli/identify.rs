@@ -62,7 +62,7 @@ pub struct Args {
     t1: Option<f64>,
     /// The band to fit and judge, rad/s, `LO,HI` (default: the band the
     /// excitation covered).
-    #[arg(long, value_name = "LO,HI", value_delimiter = ',', num_args = 2)]
+    #[arg(long, value_name = "LO,HI", value_delimiter = ',')]
     band: Option<Vec<f64>>,
     /// Model structure: `auto` (the zero kept when significant), `zero`,
     /// `no-zero`.
@@ -76,7 +76,7 @@ pub struct Args {
     speed: Option<f64>,
     /// The vehicle's envelope, m/s, `LO,HI` (default: 0.8 and 1.25 times
     /// its speed).
-    #[arg(long, value_name = "LO,HI", value_delimiter = ',', num_args = 2)]
+    #[arg(long, value_name = "LO,HI", value_delimiter = ',')]
     envelope: Option<Vec<f64>>,
     /// The vehicle's name (default: the output file's stem).
     #[arg(long)]
@@ -121,6 +121,15 @@ fn read(args: &Args) -> anyhow::Result<FlightLog> {
     }
 }
 
+/// A `LO,HI` pair.
+fn pair(what: &str, v: &Option<Vec<f64>>) -> anyhow::Result<Option<(f64, f64)>> {
+    match v.as_deref() {
+        None => Ok(None),
+        Some([lo, hi]) => Ok(Some((*lo, *hi))),
+        Some(other) => anyhow::bail!("{what} takes two values, LO,HI; got {other:?}"),
+    }
+}
+
 fn vehicle_name(args: &Args) -> String {
     if let Some(n) = &args.name {
         return n.clone();
@@ -149,7 +158,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let log = read(&args)?;
     let opts = IdentifyOptions {
         range_s: args.t0.zip(args.t1),
-        band_rad_s: args.band.as_ref().map(|b| (b[0], b[1])),
+        band_rad_s: pair("--band", &args.band)?,
         structure: args.structure,
         max_delay_s: args.max_delay,
     };
@@ -164,10 +173,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             log.origin
         ),
     };
-    let envelope = match &args.envelope {
-        Some(e) => (e[0], e[1]),
-        None => (ENVELOPE_OF_SPEED.0 * speed, ENVELOPE_OF_SPEED.1 * speed),
-    };
+    let envelope = pair("--envelope", &args.envelope)?
+        .unwrap_or((ENVELOPE_OF_SPEED.0 * speed, ENVELOPE_OF_SPEED.1 * speed));
     let flight = VehicleFlight {
         speed_m_s: speed,
         envelope_m_s: envelope,
