@@ -23,7 +23,9 @@ use imcpitch::identify::{
     identify, response_error, Excitation, ExcitationKind, FlightLog, HalfPlane, IdentifyOptions,
     SignalNames,
 };
-use imcpitch::lti::{fit_frequency_response, logspace, DiscreteBlock, FitWeights, TransferFunction};
+use imcpitch::lti::{
+    fit_frequency_response, logspace, DiscreteBlock, FitWeights, TransferFunction,
+};
 use imcpitch::vehicle::Vehicle;
 use num_complex::Complex64;
 
@@ -47,7 +49,11 @@ fn poles_zero_gain(g: &TransferFunction) -> (String, String, f64) {
         .map(|z| format!("{:+.3}", z.re))
         .collect::<Vec<_>>()
         .join(", ");
-    (poles, if zeros.is_empty() { "-".into() } else { zeros }, g.dc_gain())
+    (
+        poles,
+        if zeros.is_empty() { "-".into() } else { zeros },
+        g.dc_gain(),
+    )
 }
 
 struct Case {
@@ -64,7 +70,13 @@ fn light() -> Option<Turbulence> {
     })
 }
 
-fn spec(plant: PlantKind, kind: ExcitationKind, band: [f64; 2], q_noise: f64, seed: u64) -> RoundTripSpec {
+fn spec(
+    plant: PlantKind,
+    kind: ExcitationKind,
+    band: [f64; 2],
+    q_noise: f64,
+    seed: u64,
+) -> RoundTripSpec {
     RoundTripSpec {
         plant,
         excitation: Excitation {
@@ -86,14 +98,97 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dhc6 = Vehicle::from_file(std::path::Path::new("vehicles/dhc6.toml"))?;
     let paper_band = [2.5, 40.0];
     let cases = vec![
-        Case { name: "paper wing, identified, multisine", vehicle: paper.clone(), spec: spec(PlantKind::Identified, ExcitationKind::Multisine, paper_band, 0.005, 1) },
-        Case { name: "paper wing, identified, chirp", vehicle: paper.clone(), spec: spec(PlantKind::Identified, ExcitationKind::Chirp, paper_band, 0.005, 2) },
-        Case { name: "paper wing, identified, doublet", vehicle: paper.clone(), spec: spec(PlantKind::Identified, ExcitationKind::Doublet, paper_band, 0.005, 3) },
-        Case { name: "paper wing, identified, multisine over the paper's [2, 40]", vehicle: paper.clone(), spec: spec(PlantKind::Identified, ExcitationKind::Multisine, [2.0, 40.0], 0.005, 1) },
-        Case { name: "paper wing, physical (LHP airframe + all-pass lag), multisine", vehicle: paper.clone(), spec: spec(PlantKind::Physical, ExcitationKind::Multisine, paper_band, 0.005, 1) },
-        Case { name: "T-37, aircraft, multisine", vehicle: t37.clone(), spec: spec(PlantKind::Aircraft, ExcitationKind::Multisine, [0.518, 10.36], 0.002, 1) },
-        Case { name: "T-37, its linearisation, chirp", vehicle: t37.clone(), spec: RoundTripSpec { seed: 2, ..spec(PlantKind::LinearisedAircraft, ExcitationKind::Chirp, [0.518, 10.36], 0.002, 2) } },
-        Case { name: "DHC-6, aircraft, multisine", vehicle: dhc6.clone(), spec: spec(PlantKind::Aircraft, ExcitationKind::Multisine, [0.49, 5.8], 0.002, 1) },
+        Case {
+            name: "paper wing, identified, multisine",
+            vehicle: paper.clone(),
+            spec: spec(
+                PlantKind::Identified,
+                ExcitationKind::Multisine,
+                paper_band,
+                0.005,
+                1,
+            ),
+        },
+        Case {
+            name: "paper wing, identified, chirp",
+            vehicle: paper.clone(),
+            spec: spec(
+                PlantKind::Identified,
+                ExcitationKind::Chirp,
+                paper_band,
+                0.005,
+                2,
+            ),
+        },
+        Case {
+            name: "paper wing, identified, doublet",
+            vehicle: paper.clone(),
+            spec: spec(
+                PlantKind::Identified,
+                ExcitationKind::Doublet,
+                paper_band,
+                0.005,
+                3,
+            ),
+        },
+        Case {
+            name: "paper wing, identified, multisine over the paper's [2, 40]",
+            vehicle: paper.clone(),
+            spec: spec(
+                PlantKind::Identified,
+                ExcitationKind::Multisine,
+                [2.0, 40.0],
+                0.005,
+                1,
+            ),
+        },
+        Case {
+            name: "paper wing, physical (LHP airframe + all-pass lag), multisine",
+            vehicle: paper.clone(),
+            spec: spec(
+                PlantKind::Physical,
+                ExcitationKind::Multisine,
+                paper_band,
+                0.005,
+                1,
+            ),
+        },
+        Case {
+            name: "T-37, aircraft, multisine",
+            vehicle: t37.clone(),
+            spec: spec(
+                PlantKind::Aircraft,
+                ExcitationKind::Multisine,
+                [0.518, 10.36],
+                0.002,
+                1,
+            ),
+        },
+        Case {
+            name: "T-37, its linearisation, chirp",
+            vehicle: t37.clone(),
+            spec: RoundTripSpec {
+                seed: 2,
+                ..spec(
+                    PlantKind::LinearisedAircraft,
+                    ExcitationKind::Chirp,
+                    [0.518, 10.36],
+                    0.002,
+                    2,
+                )
+            },
+        },
+        Case {
+            name: "DHC-6, aircraft, multisine",
+            vehicle: dhc6.clone(),
+            spec: spec(
+                PlantKind::Aircraft,
+                ExcitationKind::Multisine,
+                [0.49, 5.8],
+                0.002,
+                1,
+            ),
+        },
     ];
     println!("| case | band (rad/s) | linearisation: poles / zero / gain | identified: poles / zero (± se, half-plane, confidence) / gain | loop delay (ms) | identified delay (ms, ± se) | error vs linearisation (worst dB / deg) | structure's own floor (dB / deg) | held-out NRMSE | identify (s) |");
     println!("| :-- | :-- | :-- | :-- | --: | --: | :-- | :-- | --: | --: |");
@@ -115,8 +210,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let model = id.model()?;
         let band = id.band_rad_s;
         let w = logspace(band.0, band.1, 40)?;
-        let h: Vec<Complex64> = w.iter().map(|&w| rt.truth.eval(Complex64::new(0.0, w))).collect();
-        let reduced = fit_frequency_response(&w, &h, &model, true, FitWeights { mag_db: 1.0, phase_deg: 5.0 })?.model;
+        let h: Vec<Complex64> = w
+            .iter()
+            .map(|&w| rt.truth.eval(Complex64::new(0.0, w)))
+            .collect();
+        let reduced = fit_frequency_response(
+            &w,
+            &h,
+            &model,
+            true,
+            FitWeights {
+                mag_db: 1.0,
+                phase_deg: 5.0,
+            },
+        )?
+        .model;
         let floor = response_error(&reduced, &rt.truth, band, 100)?;
         let (tp, tz, tg) = poles_zero_gain(&reduced);
         let (ip, _, ig) = poles_zero_gain(&model);
@@ -125,7 +233,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 "{:+.3} ± {:.3}, {}, {}",
                 z.zero_rad_s,
                 z.std_error_rad_s,
-                if z.half_plane == HalfPlane::Right { "RHP" } else { "LHP" },
+                if z.half_plane == HalfPlane::Right {
+                    "RHP"
+                } else {
+                    "LHP"
+                },
                 imcpitch::identify::vehicle_file_confidence(z.confidence)
             ),
             None => "none".into(),
@@ -151,16 +263,39 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // The exact referee: Q_d with a 63 ms delay, noise-free, open loop.
     let ts = 0.005;
     let truth = TransferFunction::from_descending(&[-106.2, 677.0], &[1.0, 13.69, 416.7], 0.063)?;
-    let e = Excitation { kind: ExcitationKind::Multisine, amplitude_norm: 0.1, band_rad_s: [2.0, 40.0], start_s: 1.0, duration_s: 20.0 }.signal()?;
+    let e = Excitation {
+        kind: ExcitationKind::Multisine,
+        amplitude_norm: 0.1,
+        band_rad_s: [2.0, 40.0],
+        start_s: 1.0,
+        duration_s: 20.0,
+    }
+    .signal()?;
     let n = ((e.stop_s() + 2.0) / ts) as usize;
     let u: Vec<f64> = (0..n).map(|k| e.value(k as f64 * ts)).collect();
     let mut b = DiscreteBlock::new(&truth, ts)?;
-    let y: Vec<f64> = u.iter().map(|&uk| { let v = b.output(0.0); b.advance(uk); v }).collect();
+    let y: Vec<f64> = u
+        .iter()
+        .map(|&uk| {
+            let v = b.output(0.0);
+            b.advance(uk);
+            v
+        })
+        .collect();
     let log = FlightLog {
         origin: "referee".into(),
-        names: SignalNames { time: "t".into(), input: "u".into(), output: "q".into(), ..SignalNames::default() },
+        names: SignalNames {
+            time: "t".into(),
+            input: "u".into(),
+            output: "q".into(),
+            ..SignalNames::default()
+        },
         time_s: (0..n).map(|k| k as f64 * ts).collect(),
-        input: u, output: y, airspeed_m_s: None, altitude_m: None, pitch_rad: None,
+        input: u,
+        output: y,
+        airspeed_m_s: None,
+        altitude_m: None,
+        pitch_rad: None,
     };
     let t1 = Instant::now();
     let id = identify(&log, &IdentifyOptions::default())?;

@@ -46,8 +46,17 @@ fn r25_fly_an_excitation_identify_it_and_design_and_fly_the_identified_vehicle()
     let d = dir.path();
     let o = imcpitch(
         &[
-            "fly", "--plant", "linear", "--excitation", "chirp", "--q-noise", "0.002",
-            "--seed", "4", "--out", "flight",
+            "fly",
+            "--plant",
+            "linear",
+            "--excitation",
+            "chirp",
+            "--q-noise",
+            "0.002",
+            "--seed",
+            "4",
+            "--out",
+            "flight",
         ],
         d,
     );
@@ -56,15 +65,30 @@ fn r25_fly_an_excitation_identify_it_and_design_and_fly_the_identified_vehicle()
     assert!(text(&o).contains("identify it with"), "{}", text(&o));
     let o = imcpitch(
         &[
-            "identify", "--log", csv, "--time", "t_s", "--input", "elevon_plant_norm",
-            "--output", "q_meas_rad_s", "--pitch", "theta_meas_rad", "--speed", "18",
-            "--out", "id/wing.toml",
+            "identify",
+            "--log",
+            csv,
+            "--time",
+            "t_s",
+            "--input",
+            "elevon_plant_norm",
+            "--output",
+            "q_meas_rad_s",
+            "--pitch",
+            "theta_meas_rad",
+            "--speed",
+            "18",
+            "--out",
+            "id/wing.toml",
         ],
         d,
     );
     let t = text(&o);
     assert!(o.status.success(), "{t}");
-    assert!(t.contains("right half-plane") && t.contains("held-out NRMSE"), "{t}");
+    assert!(
+        t.contains("right half-plane") && t.contains("held-out NRMSE"),
+        "{t}"
+    );
     assert!(d.join("id/wing.identify.json").is_file());
     let v = imcpitch::vehicle::Vehicle::from_file(&d.join("id/wing.toml")).unwrap();
     // The linear plant is Q_d with its 63.2 ms delay: a chirp in the
@@ -73,9 +97,16 @@ fn r25_fly_an_excitation_identify_it_and_design_and_fly_the_identified_vehicle()
     let qd = imcpitch::design::models::identified_qd().unwrap();
     let e = imcpitch::identify::response_error(g, &qd, v.model().band_rad_s(), 50).unwrap();
     assert!(e.worst_db < 0.5 && e.worst_deg < 3.0, "{e:?} {g:?}");
-    assert!((v.model().delay_s() - 0.0632).abs() <= 2e-3, "{}", v.model().delay_s());
+    assert!(
+        (v.model().delay_s() - 0.0632).abs() <= 2e-3,
+        "{}",
+        v.model().delay_s()
+    );
     // The rest of the tool takes it: the design and a nominal campaign.
-    let o = imcpitch(&["design", "--vehicle", "id/wing.toml", "--out", "design"], d);
+    let o = imcpitch(
+        &["design", "--vehicle", "id/wing.toml", "--out", "design"],
+        d,
+    );
     assert!(o.status.success(), "{}", text(&o));
     std::fs::write(
         d.join("id/nominal.toml"),
@@ -85,7 +116,13 @@ fn r25_fly_an_excitation_identify_it_and_design_and_fly_the_identified_vehicle()
     )
     .unwrap();
     let o = imcpitch(
-        &["campaign", "id/nominal.toml", "--out", "campaign", "--quiet"],
+        &[
+            "campaign",
+            "id/nominal.toml",
+            "--out",
+            "campaign",
+            "--quiet",
+        ],
         d,
     );
     assert!(o.status.success(), "{}", text(&o));
@@ -108,10 +145,20 @@ fn r25_the_public_px4_log_is_read_end_to_end_and_holds_no_excitation() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::create_dir(dir.path().join("out")).unwrap();
     let o = imcpitch(
-        &["identify", "--log", px4_log().to_str().unwrap(), "--out", "out/px4.toml"],
+        &[
+            "identify",
+            "--log",
+            px4_log().to_str().unwrap(),
+            "--out",
+            "out/px4.toml",
+        ],
         dir.path(),
     );
-    refused(&o, &dir.path().join("out"), &["no excitation in the band", "coherence"]);
+    refused(
+        &o,
+        &dir.path().join("out"),
+        &["no excitation in the band", "coherence"],
+    );
 }
 
 fn write_csv(path: &Path, rows: &[(f64, f64, f64)]) {
@@ -136,7 +183,15 @@ fn r25_bad_logs_exit_2_with_the_reason_and_write_nothing() {
         .collect();
     write_csv(&d.join("good.csv"), &rows);
     let run = |log: &str, extra: &[&str]| {
-        let mut a = vec!["identify", "--log", log, "--speed", "18", "--out", "out/v.toml"];
+        let mut a = vec![
+            "identify",
+            "--log",
+            log,
+            "--speed",
+            "18",
+            "--out",
+            "out/v.toml",
+        ];
         a.extend_from_slice(extra);
         imcpitch(&a, d)
     };
@@ -161,11 +216,25 @@ fn r25_bad_logs_exit_2_with_the_reason_and_write_nothing() {
     refused(&run("cut.ulg", &[]), &out, &["truncated", "600000 bytes"]);
     // A missing topic.
     refused(
-        &run(px4_log().to_str().unwrap(), &["--input", "vehicle_torque_setpoint.xyz[1]"]),
+        &run(
+            px4_log().to_str().unwrap(),
+            &["--input", "vehicle_torque_setpoint.xyz[1]"],
+        ),
         &out,
-        &["no topic \"vehicle_torque_setpoint\"", "actuator_controls_0"],
+        &[
+            "no topic \"vehicle_torque_setpoint\"",
+            "actuator_controls_0",
+        ],
     );
     // A non-numeric value.
-    std::fs::write(d.join("text.csv"), "t_s,elevon_plant_norm,q_meas_rad_s\n0,1,x\n").unwrap();
-    refused(&run("text.csv", &[]), &out, &["\"q_meas_rad_s\" row 1", "\"x\""]);
+    std::fs::write(
+        d.join("text.csv"),
+        "t_s,elevon_plant_norm,q_meas_rad_s\n0,1,x\n",
+    )
+    .unwrap();
+    refused(
+        &run("text.csv", &[]),
+        &out,
+        &["\"q_meas_rad_s\" row 1", "\"x\""],
+    );
 }

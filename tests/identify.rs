@@ -73,10 +73,17 @@ fn r25_the_papers_model_is_recovered_exactly_from_a_noise_free_multisine() {
     eprintln!("{p:?} {:?} {}", id.fit.std_errors, id.structure_rule);
     assert_eq!(id.fit.structure, Structure::Zero);
     for (got, want) in [(p.b1, -106.2), (p.b0, 677.0), (p.a1, 13.69), (p.a0, 416.7)] {
-        assert!((got - want).abs() < 1e-6 * want.abs(), "{got} vs {want}: {p:?}");
+        assert!(
+            (got - want).abs() < 1e-6 * want.abs(),
+            "{got} vs {want}: {p:?}"
+        );
     }
     assert!((p.delay_s - 0.063).abs() < 1e-12, "{p:?}");
-    assert!((id.fit.delay_continuous_s - 0.063).abs() < 1e-6, "{}", id.fit.delay_continuous_s);
+    assert!(
+        (id.fit.delay_continuous_s - 0.063).abs() < 1e-6,
+        "{}",
+        id.fit.delay_continuous_s
+    );
     assert!(id.nrmse_holdout < 1e-6, "{}", id.nrmse_holdout);
     let z = id.zero.unwrap();
     assert_eq!(z.half_plane, HalfPlane::Right);
@@ -113,9 +120,16 @@ fn r25_a_seeded_family_of_models_is_recovered_exactly() {
                 "case {case}: {got} vs {want}: {p:?} truth {truth:?}"
             );
         }
-        assert!((p.delay_s - delay).abs() < 1e-12, "case {case}: {p:?} {delay}");
+        assert!(
+            (p.delay_s - delay).abs() < 1e-12,
+            "case {case}: {p:?} {delay}"
+        );
         let zero = id.zero.unwrap();
-        let want = if z > 0.0 { HalfPlane::Right } else { HalfPlane::Left };
+        let want = if z > 0.0 {
+            HalfPlane::Right
+        } else {
+            HalfPlane::Left
+        };
         assert_eq!(zero.half_plane, want, "case {case}");
     }
 }
@@ -144,7 +158,10 @@ fn r25_with_noise_the_standard_errors_cover_the_truth() {
             ("delay", id.fit.delay_continuous_s, 0.063, se.delay_s),
         ] {
             let z = (got - want) / s;
-            assert!(z.abs() < 4.0, "seed {seed} {name}: {got} vs {want}, se {s}, z {z}");
+            assert!(
+                z.abs() < 4.0,
+                "seed {seed} {name}: {got} vs {want}, se {s}, z {z}"
+            );
             z2.push(z * z);
         }
     }

@@ -57,10 +57,19 @@ fn t37() -> Vehicle {
 #[test]
 fn r25_the_papers_wing_round_trip_recovers_its_linearisation_and_rhp_zero() {
     let v = Vehicle::paper().unwrap();
-    let s = spec(PlantKind::Identified, ExcitationKind::Multisine, [2.5, 40.0], 0.005);
+    let s = spec(
+        PlantKind::Identified,
+        ExcitationKind::Multisine,
+        [2.5, 40.0],
+        0.005,
+    );
     let rt = round_trip(&v, &s).unwrap();
     report("paper wing", &rt);
-    assert!(rt.error.worst_db <= 1.0 && rt.error.worst_deg <= 5.0, "{:?}", rt.error);
+    assert!(
+        rt.error.worst_db <= 1.0 && rt.error.worst_deg <= 5.0,
+        "{:?}",
+        rt.error
+    );
     let p = rt.identification.fit.parameters;
     assert!((p.delay_s - rt.loop_delay_s).abs() <= 2e-3, "{p:?}");
     let z = rt.identification.zero.unwrap();
@@ -70,10 +79,19 @@ fn r25_the_papers_wing_round_trip_recovers_its_linearisation_and_rhp_zero() {
 
 #[test]
 fn r25_the_t37_round_trip_recovers_its_linearisation() {
-    let s = spec(PlantKind::Aircraft, ExcitationKind::Multisine, [0.518, 10.36], 0.002);
+    let s = spec(
+        PlantKind::Aircraft,
+        ExcitationKind::Multisine,
+        [0.518, 10.36],
+        0.002,
+    );
     let rt = round_trip(&t37(), &s).unwrap();
     report("T-37", &rt);
-    assert!(rt.error.worst_db <= 1.0 && rt.error.worst_deg <= 5.0, "{:?}", rt.error);
+    assert!(
+        rt.error.worst_db <= 1.0 && rt.error.worst_deg <= 5.0,
+        "{:?}",
+        rt.error
+    );
     let p = rt.identification.fit.parameters;
     assert!((p.delay_s - rt.loop_delay_s).abs() <= 2e-3, "{p:?}");
     assert_eq!(rt.identification.zero.unwrap().half_plane, HalfPlane::Left);
@@ -83,11 +101,20 @@ fn r25_the_t37_round_trip_recovers_its_linearisation() {
 /// finds it and no delay (none inserted, no JSBSim frame).
 #[test]
 fn r25_the_t37_linearisation_round_trip_has_no_delay() {
-    let mut s = spec(PlantKind::LinearisedAircraft, ExcitationKind::Chirp, [0.518, 10.36], 0.002);
+    let mut s = spec(
+        PlantKind::LinearisedAircraft,
+        ExcitationKind::Chirp,
+        [0.518, 10.36],
+        0.002,
+    );
     s.seed = 2;
     let rt = round_trip(&t37(), &s).unwrap();
     report("T-37 linearisation", &rt);
     assert_eq!(rt.loop_delay_s, 0.0);
-    assert!(rt.error.worst_db <= 1.0 && rt.error.worst_deg <= 5.0, "{:?}", rt.error);
+    assert!(
+        rt.error.worst_db <= 1.0 && rt.error.worst_deg <= 5.0,
+        "{:?}",
+        rt.error
+    );
     assert!(rt.identification.fit.parameters.delay_s <= 2e-3);
 }

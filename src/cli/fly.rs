@@ -519,13 +519,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         check_flight_columns(req, &require_file)?;
     }
     let (vehicle, aircraft) = args.flight.vehicle_and_aircraft(&[plant])?;
-    let (scenario, label) = match args
-        .excitation
-        .scenario(args.flight.scenario()?, &label, &vehicle)?
-    {
-        Some((s, l)) => (s, l),
-        None => (args.flight.scenario()?, label),
-    };
+    let (scenario, label) =
+        match args
+            .excitation
+            .scenario(args.flight.scenario()?, &label, &vehicle)?
+        {
+            Some((s, l)) => (s, l),
+            None => (args.flight.scenario()?, label),
+        };
     let identifying = scenario.excitation.is_some();
     let mut options = args.flight.options(&vehicle);
     options.flight.loop_break = LoopBreak {

@@ -141,7 +141,13 @@ fn vehicle_name(args: &Args) -> String {
         .unwrap_or_default();
     let clean: String = stem
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '-' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '-'
+            }
+        })
         .collect();
     if clean.is_empty() {
         "identified".into()
@@ -152,7 +158,11 @@ fn vehicle_name(args: &Args) -> String {
 
 /// Runs `imcpitch identify`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    let Some(file_name) = args.out.file_name().map(|f| f.to_string_lossy().to_string()) else {
+    let Some(file_name) = args
+        .out
+        .file_name()
+        .map(|f| f.to_string_lossy().to_string())
+    else {
         anyhow::bail!("--out {} names no file", args.out.display());
     };
     let log = read(&args)?;
@@ -187,14 +197,18 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     );
     let text = vehicle_toml(&name, &id, &flight, &source);
     // The file must be one the design serves: read it back before writing.
-    let vehicle = Vehicle::from_toml(&text, &args.out.display().to_string()).with_context(|| {
+    let vehicle =
+        Vehicle::from_toml(&text, &args.out.display().to_string()).with_context(|| {
+            format!(
+                "the identified model of {} is not a vehicle the design accepts",
+                log.origin
+            )
+        })?;
+    vehicle.designs().with_context(|| {
         format!(
-            "the identified model of {} is not a vehicle the design accepts",
+            "the identified model of {} cannot be designed for",
             log.origin
         )
-    })?;
-    vehicle.designs().with_context(|| {
-        format!("the identified model of {} cannot be designed for", log.origin)
     })?;
     let p = &id.fit.parameters;
     let se = &id.fit.std_errors;
@@ -202,7 +216,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         "segment {:.3}..{:.3} s ({}), {} samples at {:.2} Hz{}",
         id.segment.t0_s,
         id.segment.t1_s,
-        if id.segment.detected { "detected" } else { "given" },
+        if id.segment.detected {
+            "detected"
+        } else {
+            "given"
+        },
         id.segment.end - id.segment.first,
         1.0 / id.ts_s,
         if id.resampled { " (resampled)" } else { "" }
@@ -213,7 +231,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         id.band_rad_s.1,
         if id.band_given { "given" } else { "excited" }
     );
-    println!("structure {} ({})", id.fit.structure.formula(), id.structure_rule);
+    println!(
+        "structure {} ({})",
+        id.fit.structure.formula(),
+        id.structure_rule
+    );
     println!("  b1 = {:>12.5} +- {:.5}", p.b1, se.b1);
     println!("  b0 = {:>12.5} +- {:.5}", p.b0, se.b0);
     println!("  a1 = {:>12.5} +- {:.5}", p.a1, se.a1);
@@ -227,7 +249,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "  zero {:+.4} +- {:.4} rad/s: {} half-plane, confidence {}",
             z.zero_rad_s,
             z.std_error_rad_s,
-            if z.half_plane == HalfPlane::Right { "right" } else { "left" },
+            if z.half_plane == HalfPlane::Right {
+                "right"
+            } else {
+                "left"
+            },
             imcpitch::identify::vehicle_file_confidence(z.confidence)
         );
     }
@@ -280,6 +306,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         },
     )?;
     set.commit()?;
-    println!("wrote {}, {}", args.out.display(), dir.join(report_name).display());
+    println!(
+        "wrote {}, {}",
+        args.out.display(),
+        dir.join(report_name).display()
+    );
     Ok(ExitCode::SUCCESS)
 }

@@ -15,12 +15,12 @@ use serde::Serialize;
 
 use crate::design::Scheme;
 use crate::flight::{
-    Atmosphere, BuiltPlant, FlightError, FlightSetup, PlantKind, Reference, Scenario,
-    SetupOptions, Turbulence,
+    Atmosphere, BuiltPlant, FlightError, FlightSetup, PlantKind, Reference, Scenario, SetupOptions,
+    Turbulence,
 };
 use crate::identify::{
-    identify, response_error, BandError, Excitation, FlightLog, Identification,
-    IdentifyOptions, SignalNames,
+    identify, response_error, BandError, Excitation, FlightLog, Identification, IdentifyOptions,
+    SignalNames,
 };
 use crate::lti::TransferFunction;
 use crate::vehicle::{matched_aircraft, Vehicle};

@@ -113,9 +113,10 @@ pub fn fly_with<P: Plant + ?Sized>(
     let d_in = |t_s: f64| input_disturbance.as_ref().map_or(0.0, |d| d.value(t_s));
     // The identification manoeuvre, resolved once, sampled at the tick.
     let excitation = match &scenario.excitation {
-        Some(e) => Some(e.signal().map_err(|e| {
-            FlightError::Invalid(format!("scenario {}: {e}", scenario.name))
-        })?),
+        Some(e) => Some(
+            e.signal()
+                .map_err(|e| FlightError::Invalid(format!("scenario {}: {e}", scenario.name)))?,
+        ),
         None => None,
     };
     let exc = |t_s: f64| excitation.as_ref().map_or(0.0, |e| e.value(t_s));

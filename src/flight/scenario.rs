@@ -502,9 +502,8 @@ impl Scenario {
             }
         }
         if let Some(e) = &self.excitation {
-            e.validate().map_err(|e| {
-                FlightError::Invalid(format!("scenario {}: {e}", self.name))
-            })?;
+            e.validate()
+                .map_err(|e| FlightError::Invalid(format!("scenario {}: {e}", self.name)))?;
         }
         if let Some(t) = self.atmosphere.turbulence {
             if t.severity > 7 {

@@ -334,7 +334,7 @@ fn detect_excitation(u: &[f64], ts_s: f64) -> Result<(usize, usize), IdentifyErr
         .collect();
     let peak = rms.iter().fold(0.0_f64, |m, v| m.max(*v));
     let scale = u.iter().fold(0.0_f64, |m, v| m.max((v - u_mean).abs()));
-    if !(peak > 1e-12 * scale.max(1e-300)) || peak == 0.0 {
+    if peak.is_nan() || peak <= 1e-12 * scale.max(1e-300) {
         return Err(IdentifyError::NoExcitation(
             "the command does not move over the log (its moving RMS is zero)".into(),
         ));
@@ -374,7 +374,10 @@ mod tests {
         let mut t: Vec<f64> = (0..300).map(|k| k as f64 * 0.01).collect();
         t[150] = t[149];
         let e = log(t).check().unwrap_err().to_string();
-        assert!(e.contains("test.csv") && e.contains("\"t\"") && e.contains("row 151"), "{e}");
+        assert!(
+            e.contains("test.csv") && e.contains("\"t\"") && e.contains("row 151"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -413,7 +416,10 @@ mod tests {
         let u = l.uniform().unwrap();
         let s = u.segment(None).unwrap();
         assert!(s.detected);
-        assert!((s.t0_s - 19.0).abs() < 0.6 && (s.t1_s - 41.0).abs() < 0.6, "{s:?}");
+        assert!(
+            (s.t0_s - 19.0).abs() < 0.6 && (s.t1_s - 41.0).abs() < 0.6,
+            "{s:?}"
+        );
         let given = u.segment(Some((10.0, 30.0))).unwrap();
         assert_eq!((given.first, given.end), (1000, 3001));
         assert!(u.segment(Some((100.0, 200.0))).is_err());

@@ -248,7 +248,10 @@ fn multisine_lines(lo: f64, hi: f64) -> Vec<(f64, f64)> {
         })
         .collect();
     let phases = lower_crest(&ks, schroeder);
-    ks.iter().zip(phases).map(|(k, phi)| (k * w0, phi)).collect()
+    ks.iter()
+        .zip(phases)
+        .map(|(k, phi)| (k * w0, phi))
+        .collect()
 }
 
 /// Iterations of the crest-factor reduction.
@@ -270,7 +273,12 @@ fn lower_crest(ks: &[f64], mut phases: Vec<f64>) -> Vec<f64> {
     let theta = |k: f64, j: usize| 2.0 * PI * k * j as f64 / m as f64;
     let synth = |ph: &[f64]| -> Vec<f64> {
         (0..m)
-            .map(|j| ks.iter().zip(ph).map(|(k, p)| (theta(*k, j) + p).sin()).sum())
+            .map(|j| {
+                ks.iter()
+                    .zip(ph)
+                    .map(|(k, p)| (theta(*k, j) + p).sin())
+                    .sum()
+            })
             .collect()
     };
     let peak_of = |x: &[f64]| x.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
@@ -307,13 +315,18 @@ fn sum_of_lines(lines: &[(f64, f64)], tau_s: f64) -> f64 {
 
 #[derive(Debug, Clone, PartialEq)]
 enum Shape {
-    Multisine { lines: Vec<(f64, f64)>, scale: f64 },
+    Multisine {
+        lines: Vec<(f64, f64)>,
+        scale: f64,
+    },
     Chirp {
         w_lo: f64,
         log_ratio: f64,
         duration_s: f64,
     },
-    Doublet { half_s: f64 },
+    Doublet {
+        half_s: f64,
+    },
 }
 
 /// An [`Excitation`] resolved for evaluation in a flight loop.
@@ -355,7 +368,8 @@ impl ExcitationSignal {
                 log_ratio,
                 duration_s,
             } => {
-                let phase = w_lo * duration_s / log_ratio * ((log_ratio * tau / duration_s).exp() - 1.0);
+                let phase =
+                    w_lo * duration_s / log_ratio * ((log_ratio * tau / duration_s).exp() - 1.0);
                 let fade = CHIRP_FADE_FRACTION * duration_s;
                 let edge = tau.min(duration_s - tau);
                 let c = if edge >= fade {
@@ -454,7 +468,10 @@ mod tests {
         for (a, b) in [(2.0, 8.0), (14.0, 18.0)] {
             let want = (phi(b) - phi(a)) / PI;
             let got = crossings(a, b);
-            assert!((got - want).abs() <= 1.0, "[{a}, {b}]: {got} crossings, want {want}");
+            assert!(
+                (got - want).abs() <= 1.0,
+                "[{a}, {b}]: {got} crossings, want {want}"
+            );
         }
         let peak = (0..20000)
             .map(|i| s.value(1.0 + 20.0 * i as f64 / 20000.0).abs())
@@ -481,14 +498,24 @@ mod tests {
         let mut e = exc(ExcitationKind::Multisine);
         e.duration_s = 5.0;
         let m = e.validate().unwrap_err().to_string();
-        assert!(m.contains("excitation.duration_s") && m.contains("period"), "{m}");
+        assert!(
+            m.contains("excitation.duration_s") && m.contains("period"),
+            "{m}"
+        );
         let mut e = exc(ExcitationKind::Chirp);
         e.band_rad_s = [5.0, 1.0];
         assert!(e.validate().unwrap_err().to_string().contains("band_rad_s"));
         e.band_rad_s = [1.0, 5.0];
         e.amplitude_norm = f64::NAN;
-        assert!(e.validate().unwrap_err().to_string().contains("amplitude_norm"));
+        assert!(e
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("amplitude_norm"));
         assert!("sweep".parse::<ExcitationKind>().is_err());
-        assert_eq!("chirp".parse::<ExcitationKind>().unwrap(), ExcitationKind::Chirp);
+        assert_eq!(
+            "chirp".parse::<ExcitationKind>().unwrap(),
+            ExcitationKind::Chirp
+        );
     }
 }

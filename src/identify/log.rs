@@ -83,7 +83,10 @@ pub fn read_csv(path: &Path, cols: &CsvColumns) -> Result<FlightLog, IdentifyErr
     for name in [&cols.time, &cols.input, &cols.output] {
         wanted.push((name.clone(), find(name)?));
     }
-    for name in [&cols.airspeed, &cols.altitude, &cols.pitch].into_iter().flatten() {
+    for name in [&cols.airspeed, &cols.altitude, &cols.pitch]
+        .into_iter()
+        .flatten()
+    {
         wanted.push((name.clone(), find(name)?));
     }
     let mut values: Vec<Vec<f64>> = vec![Vec::new(); wanted.len()];
@@ -317,7 +320,10 @@ pub fn read_ulog_series(path: &Path, paths: &[String]) -> Result<UlogSeries, Ide
         origin: origin.clone(),
         reason: format!("ULog: {e}"),
     };
-    let parsed: Vec<SignalPath> = paths.iter().map(|p| parse_path(p)).collect::<Result<_, _>>()?;
+    let parsed: Vec<SignalPath> = paths
+        .iter()
+        .map(|p| parse_path(p))
+        .collect::<Result<_, _>>()?;
     check_ulog_framing(path)?;
     let file = File::open(path).map_err(|e| read_err(e.to_string()))?;
     let names: Vec<String> = parsed.iter().map(|p| p.topic.clone()).collect();
@@ -481,7 +487,10 @@ mod tests {
     #[test]
     fn signal_paths_parse() {
         let p = parse_path("actuator_controls_0.control[1]").unwrap();
-        assert_eq!((p.topic.as_str(), p.field.as_str(), p.index), ("actuator_controls_0", "control", Some(1)));
+        assert_eq!(
+            (p.topic.as_str(), p.field.as_str(), p.index),
+            ("actuator_controls_0", "control", Some(1))
+        );
         let p = parse_path("vehicle_attitude.q").unwrap();
         assert_eq!(p.index, None);
         for bad in ["nodot", ".x", "t.f[", "t.f[x]"] {

@@ -253,7 +253,8 @@ pub fn normal_cdf(x: f64) -> f64 {
     let t = 1.0 / (1.0 + 0.327_591_1 * z);
     let poly = t
         * (0.254_829_592
-            + t * (-0.284_496_736 + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))));
+            + t * (-0.284_496_736
+                + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))));
     let erfc = poly * (-z * z).exp();
     if x >= 0.0 {
         1.0 - 0.5 * erfc
@@ -279,7 +280,11 @@ pub fn zero_estimate(fit: &OeFit) -> Option<ZeroEstimate> {
     Some(ZeroEstimate {
         zero_rad_s: z,
         std_error_rad_s: var.max(0.0).sqrt(),
-        half_plane: if z > 0.0 { HalfPlane::Right } else { HalfPlane::Left },
+        half_plane: if z > 0.0 {
+            HalfPlane::Right
+        } else {
+            HalfPlane::Left
+        },
         confidence: f1 * f0 + (1.0 - f1) * (1.0 - f0),
     })
 }
@@ -288,7 +293,9 @@ pub fn zero_estimate(fit: &OeFit) -> Option<ZeroEstimate> {
 /// [`HOLDOUT_EVERY`]th block of [`HOLDOUT_BLOCK_S`] held out; at least 8
 /// blocks).
 pub fn estimation_mask(n: usize, ts_s: f64) -> Vec<bool> {
-    let block = ((HOLDOUT_BLOCK_S / ts_s).round() as usize).min(n / 8).max(1);
+    let block = ((HOLDOUT_BLOCK_S / ts_s).round() as usize)
+        .min(n / 8)
+        .max(1);
     (0..n)
         .map(|k| (k / block) % HOLDOUT_EVERY != HOLDOUT_EVERY - 1)
         .collect()
@@ -385,7 +392,12 @@ pub fn response_error(
 /// phi - r sin phi` is `q` on the excited band even in a slow turn, whose
 /// steady `q` the high-pass removes. The central difference's noise
 /// leaves the least-squares slope unbiased.
-fn pitch_slope(q: &[f64], theta: &[f64], ts_s: f64, highpass_rad_s: f64) -> Result<f64, IdentifyError> {
+fn pitch_slope(
+    q: &[f64],
+    theta: &[f64],
+    ts_s: f64,
+    highpass_rad_s: f64,
+) -> Result<f64, IdentifyError> {
     let n = q.len();
     let dtheta: Vec<f64> = (0..n)
         .map(|k| {
@@ -443,7 +455,7 @@ pub fn identify(log: &FlightLog, opts: &IdentifyOptions) -> Result<Identificatio
                     format!("[{lo}, {hi}] rad/s must be finite with 0 < low < high"),
                 ));
             }
-            (( lo, hi), true)
+            ((lo, hi), true)
         }
         None => (estimate.excited_band_rad_s()?, false),
     };
@@ -512,7 +524,8 @@ pub fn identify(log: &FlightLog, opts: &IdentifyOptions) -> Result<Identificatio
             }
         }
     };
-    let nrmse_of = |f: &OeFit, want: bool| nrmse(&f.weighted_output, &f.weighted_prediction, &mask, want);
+    let nrmse_of =
+        |f: &OeFit, want: bool| nrmse(&f.weighted_output, &f.weighted_prediction, &mask, want);
     let model = fit.parameters.transfer_function()?;
     let band_error = band_error(&model, &estimate, band);
     let mean_of = |v: &Option<Vec<f64>>| v.as_ref().map(|v| v[a..b].iter().sum::<f64>() / n as f64);

@@ -237,11 +237,17 @@ impl<'a> Problem<'a> {
             ));
         }
         let nyquist = std::f64::consts::PI / d.ts_s;
-        if !(d.highpass_rad_s.is_finite() && d.highpass_rad_s > 0.0 && d.highpass_rad_s < 0.5 * nyquist)
+        if !(d.highpass_rad_s.is_finite()
+            && d.highpass_rad_s > 0.0
+            && d.highpass_rad_s < 0.5 * nyquist)
         {
             return Err(IdentifyError::invalid(
                 "output-error high-pass corner",
-                format!("{} rad/s must be in (0, {})", d.highpass_rad_s, 0.5 * nyquist),
+                format!(
+                    "{} rad/s must be in (0, {})",
+                    d.highpass_rad_s,
+                    0.5 * nyquist
+                ),
             ));
         }
         let mut hp = highpass(d.highpass_rad_s, d.ts_s)?;
@@ -427,11 +433,19 @@ impl<'a> Problem<'a> {
     }
 
     fn feasible(&self, p: [f64; 3]) -> bool {
-        p[0] > 0.0 && p[1] > 0.0 && p[2] >= 0.0 && p[2] <= self.d.max_delay_s && p.iter().all(|v| v.is_finite())
+        p[0] > 0.0
+            && p[1] > 0.0
+            && p[2] >= 0.0
+            && p[2] <= self.d.max_delay_s
+            && p.iter().all(|v| v.is_finite())
     }
 
     /// Levenberg-Marquardt over the free entries of `p` (module docs).
-    fn minimise(&mut self, mut p: [f64; 3], free: [bool; 3]) -> Result<(Eval, [f64; 3]), IdentifyError> {
+    fn minimise(
+        &mut self,
+        mut p: [f64; 3],
+        free: [bool; 3],
+    ) -> Result<(Eval, [f64; 3]), IdentifyError> {
         let mut cur = self.evaluate(p, true)?;
         let mut lambda = 1e-3;
         let idx: Vec<usize> = (0..3).filter(|i| free[*i]).collect();
@@ -526,7 +540,13 @@ fn input_at(d: OeData<'_>, j: isize) -> f64 {
 fn solve_scaled(a: &DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
     let m = a.nrows();
     let s: Vec<f64> = (0..m)
-        .map(|i| if a[(i, i)] > 0.0 { 1.0 / a[(i, i)].sqrt() } else { 1.0 })
+        .map(|i| {
+            if a[(i, i)] > 0.0 {
+                1.0 / a[(i, i)].sqrt()
+            } else {
+                1.0
+            }
+        })
         .collect();
     let mut as_ = a.clone();
     let mut bs = b.clone();
@@ -613,7 +633,9 @@ pub fn fit_output_error(
             break;
         }
     }
-    let (fit, p) = profile.remove(&best).expect("the best grid point was evaluated");
+    let (fit, p) = profile
+        .remove(&best)
+        .expect("the best grid point was evaluated");
     let theta = fit.theta.clone();
     // Standard errors from the full Jacobian at the optimum.
     let n_lin = pb.n_lin();
@@ -625,7 +647,11 @@ pub fn fit_output_error(
     let mask = data.estimation;
     let mut jac: Vec<Vec<f64>> = Vec::with_capacity(n_par);
     for i in 0..3 {
-        let h = if i == 2 { 2e-5 } else { 1e-6 * p[i].abs().max(1e-3) };
+        let h = if i == 2 {
+            2e-5
+        } else {
+            1e-6 * p[i].abs().max(1e-3)
+        };
         let mut pp = p;
         pp[i] += h;
         let sign = if pb.feasible(pp) { 1.0 } else { -1.0 };
@@ -657,9 +683,9 @@ pub fn fit_output_error(
     }
     let dof = pb.n_est.saturating_sub(n_par).max(1) as f64;
     let s2 = fit.cost / dof;
-    let cov = invert_scaled(&jtj)
-        .ok_or_else(|| IdentifyError::Fit("the parameters are not determined (singular J'J)".into()))?
-        * s2;
+    let cov = invert_scaled(&jtj).ok_or_else(|| {
+        IdentifyError::Fit("the parameters are not determined (singular J'J)".into())
+    })? * s2;
     let se = |i: usize| cov[(i, i)].max(0.0).sqrt();
     // Parameter order in J: a1, a0, tau, b0, [b1], c...
     let (b1, se_b1, var_b1, cov_b) = if structure.with_zero() {
@@ -716,7 +742,13 @@ pub fn fit_output_error(
 fn invert_scaled(a: &DMatrix<f64>) -> Option<DMatrix<f64>> {
     let m = a.nrows();
     let s: Vec<f64> = (0..m)
-        .map(|i| if a[(i, i)] > 0.0 { 1.0 / a[(i, i)].sqrt() } else { 1.0 })
+        .map(|i| {
+            if a[(i, i)] > 0.0 {
+                1.0 / a[(i, i)].sqrt()
+            } else {
+                1.0
+            }
+        })
         .collect();
     let mut b = a.clone();
     for i in 0..m {

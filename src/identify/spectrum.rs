@@ -143,7 +143,11 @@ pub fn estimate_frequency_response(
     if n != y.len() || n < 48 {
         return Err(IdentifyError::invalid(
             "frequency response estimate",
-            format!("{} command and {} rate samples (need >= 48 each, equal)", n, y.len()),
+            format!(
+                "{} command and {} rate samples (need >= 48 each, equal)",
+                n,
+                y.len()
+            ),
         ));
     }
     let l = segment_len(n, ts_s);
@@ -162,22 +166,23 @@ pub fn estimate_frequency_response(
     let bins = l / 2 + 1;
     let (mut suu, mut syy) = (vec![0.0; bins], vec![0.0; bins]);
     let mut suy = vec![Complex64::new(0.0, 0.0); bins];
-    let prepare = |x: &[f64], out: &mut Vec<Complex64>| {
-        let m = l as f64;
-        let kc = (m - 1.0) / 2.0;
-        let mean = x.iter().sum::<f64>() / m;
-        let sxx: f64 = (0..l).map(|k| (k as f64 - kc).powi(2)).sum();
-        let sxy: f64 = x
-            .iter()
-            .enumerate()
-            .map(|(k, v)| (k as f64 - kc) * (v - mean))
-            .sum();
-        let slope = sxy / sxx;
-        out.clear();
-        out.extend(x.iter().enumerate().map(|(k, v)| {
-            Complex64::new((v - mean - slope * (k as f64 - kc)) * window[k], 0.0)
-        }));
-    };
+    let prepare =
+        |x: &[f64], out: &mut Vec<Complex64>| {
+            let m = l as f64;
+            let kc = (m - 1.0) / 2.0;
+            let mean = x.iter().sum::<f64>() / m;
+            let sxx: f64 = (0..l).map(|k| (k as f64 - kc).powi(2)).sum();
+            let sxy: f64 = x
+                .iter()
+                .enumerate()
+                .map(|(k, v)| (k as f64 - kc) * (v - mean))
+                .sum();
+            let slope = sxy / sxx;
+            out.clear();
+            out.extend(x.iter().enumerate().map(|(k, v)| {
+                Complex64::new((v - mean - slope * (k as f64 - kc)) * window[k], 0.0)
+            }));
+        };
     let (mut bu, mut by) = (Vec::with_capacity(l), Vec::with_capacity(l));
     for &s0 in &starts {
         prepare(&u[s0..s0 + l], &mut bu);
@@ -213,7 +218,7 @@ pub fn estimate_frequency_response(
         .collect();
     // The input's power density: the band's sum per bin.
     let peak = spectra.iter().fold(0.0_f64, |m, s| m.max(s.0 / s.3));
-    if !(peak > 0.0) {
+    if peak.is_nan() || peak <= 0.0 {
         return Err(IdentifyError::NoExcitation(
             "the command has no power at any frequency of the estimate (it is constant or a \
              straight line)"
@@ -225,7 +230,11 @@ pub fn estimate_frequency_response(
     let mut input_power = Vec::with_capacity(points);
     let mut excited = Vec::with_capacity(points);
     for (suu, syy, suy, count) in spectra {
-        let g = if suu > 0.0 { suy / suu } else { Complex64::new(0.0, 0.0) };
+        let g = if suu > 0.0 {
+            suy / suu
+        } else {
+            Complex64::new(0.0, 0.0)
+        };
         let c = if suu > 0.0 && syy > 0.0 {
             (suy.norm_sqr() / (suu * syy)).min(1.0)
         } else {
@@ -265,7 +274,9 @@ mod tests {
         let mut hold = 0.0;
         for k in 0..30000 {
             if k % 3 == 0 {
-                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 hold = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
             }
             y.push(b.output(0.0));
@@ -298,14 +309,19 @@ mod tests {
         let n = 6000;
         let mut s = 7u64;
         let mut r = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
         let u: Vec<f64> = (0..n).map(|_| r()).collect();
         let y: Vec<f64> = (0..n).map(|_| r()).collect();
         let e = estimate_frequency_response(&u, &y, 0.01).unwrap();
         let m = e.excited_band_rad_s().unwrap_err().to_string();
-        assert!(m.contains("no excitation") && m.contains("coherence"), "{m}");
+        assert!(
+            m.contains("no excitation") && m.contains("coherence"),
+            "{m}"
+        );
         let flat = vec![1.0; n];
         assert!(matches!(
             estimate_frequency_response(&flat, &y, 0.01),

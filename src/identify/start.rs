@@ -118,7 +118,10 @@ pub fn starting_point(
     if omega_rad_s.len() < 3 || omega_rad_s.len() != h.len() || h.len() != coherence.len() {
         return Err(IdentifyError::invalid(
             "starting fit",
-            format!("{} frequencies (need >= 3 with their estimates)", omega_rad_s.len()),
+            format!(
+                "{} frequencies (need >= 3 with their estimates)",
+                omega_rad_s.len()
+            ),
         ));
     }
     let c: Vec<f64> = coherence
@@ -219,7 +222,13 @@ mod tests {
         let c = vec![0.99; w.len()];
         let s = starting_point(&w, &h, &c, Structure::Zero, 0.3).unwrap();
         assert!(s.fitted);
-        assert!((s.a1 - 13.69).abs() < 1e-4 && (s.a0 - 416.7).abs() < 1e-3, "{s:?}");
-        assert!((s.b1 + 106.2).abs() < 1e-3 && (s.delay_s - 0.0632).abs() < 1e-6, "{s:?}");
+        assert!(
+            (s.a1 - 13.69).abs() < 1e-4 && (s.a0 - 416.7).abs() < 1e-3,
+            "{s:?}"
+        );
+        assert!(
+            (s.b1 + 106.2).abs() < 1e-3 && (s.delay_s - 0.0632).abs() < 1e-6,
+            "{s:?}"
+        );
     }
 }
