@@ -11,7 +11,7 @@ cargo build --release --example identify_round_trips --bin imcpitch
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 table=$(target/release/examples/identify_round_trips)
-# The paper wing flown with a multisine in light turbulence, identified by the command line.
+# The paper wing flown with a multisine in calm air with gyro noise, identified by the command line.
 target/release/imcpitch fly --plant identified --throttle hold-trim --excitation multisine \
   --excitation-band 2.5,40 --q-noise 0.005 --theta-noise 0.001 --seed 1 --out "$work/fly" > "$work/fly.txt"
 target/release/imcpitch identify --log "$work/fly/imc-i_identified_excitation-multisine.csv" \
@@ -48,6 +48,7 @@ tmp=$(mktemp "$out.XXXXXX")
   echo "example's doc comment for the columns."
   echo
   echo "$table"
+  cat scripts/identify-round-trips-reading.md
   echo
   echo "## The identified paper wing through the command line"
   echo
