@@ -24,6 +24,7 @@ use super::matching::{
     check_plausible, derive_airframe, Airframe, MatchChoices, ShortPeriodTarget,
 };
 use super::refine::{refine_in, RefineTarget, Refinement, BAND_RAD_S};
+use super::sizing::{self, Freedom, Sizing};
 use super::{
     command_path_lag_for, hypotheses_for, linearize_pitch, load_from, trim_with, xml,
     AircraftError, PitchModel, PlantHypothesis, TrimOptions, TrimPoint, DEFAULT_RATE_HZ,
@@ -74,6 +75,9 @@ pub struct MatchSpec {
     pub choices: MatchChoices,
     /// Gauss-Newton iterations of the refinement (0: the derivation only).
     pub iterations: usize,
+    /// What the sizing may change when the planform and choices do not
+    /// give a plausible airframe ([`super::sizing`]).
+    pub freedom: Freedom,
 }
 
 impl MatchSpec {
@@ -93,7 +97,28 @@ impl MatchSpec {
             planform: Planform::default(),
             choices: MatchChoices::default(),
             iterations: DEFAULT_ITERATIONS,
+            freedom: Freedom::ALL,
         })
+    }
+
+    /// The sized airframe of hypothesis `h` ([`super::sizing::size`] on the
+    /// spec's model, planform, choices and freedom, the envelope's low end
+    /// trimmable, the element judged over the match band).
+    ///
+    /// # Errors
+    /// As [`super::sizing::size`]; [`AircraftError::Invalid`] for a model
+    /// that is not a short period.
+    pub fn sizing(&self, h: PlantHypothesis) -> Result<Sizing, AircraftError> {
+        let target = ShortPeriodTarget::from_tf(&self.model.rational_part())?;
+        sizing::size(
+            &target,
+            h,
+            &self.planform,
+            &self.choices,
+            &self.freedom,
+            self.envelope_m_s.0,
+            self.band_rad_s,
+        )
     }
 
     /// The refinement's target.
@@ -102,6 +127,8 @@ impl MatchSpec {
             model: self.model.clone(),
             band_rad_s: self.band_rad_s,
             envelope_m_s: self.envelope_m_s,
+            command_path: None,
+            airframe: None,
         }
     }
 }
@@ -118,9 +145,13 @@ pub struct MatchedAirframe {
     /// The airframe written: the refined one, its reset file at the
     /// refined trim alpha.
     pub airframe: Airframe,
-    /// The command-path lag of the hypothesis (physical: the all-pass).
+    /// The command path of the hypothesis (physical: the all-pass; the
+    /// sizing's element where the airframe cannot realise the model).
     #[serde(skip)]
     pub lag: Option<TransferFunction>,
+    /// How the airframe was sized: what the aerodynamics realise and what
+    /// the command path does.
+    pub sizing: Sizing,
 }
 
 /// The result of [`match_aircraft`].
@@ -132,6 +163,10 @@ pub struct MatchReport {
     pub target: ShortPeriodTarget,
     /// One airframe per hypothesis, in [`PlantHypothesis::ALL`] order.
     pub airframes: Vec<MatchedAirframe>,
+    /// Hypotheses the model has but no airframe serves, with the reason
+    /// (the physical one, where no realistic airframe carries its mirrored
+    /// zero).
+    pub skipped: Vec<(PlantHypothesis, String)>,
     /// Wall time of the match, s.
     pub elapsed_s: f64,
 }
@@ -232,9 +267,36 @@ pub fn match_aircraft(spec: &MatchSpec) -> Result<MatchReport, AircraftError> {
     let work = WorkDir::new()?;
     let refine_target = spec.refine_target();
     let mut airframes = Vec::new();
+    let mut skipped = Vec::new();
     for &h in hypotheses_for(&target) {
-        let derived = derive_airframe(&target, h, &spec.planform, &spec.choices)?;
-        check_plausible(&derived, &target)?;
+        let sized = match spec.sizing(h) {
+            Ok(s) => s,
+            // The physical hypothesis is an explanation of a right-half-plane
+            // zero by a realistic airframe: where none is, there is none.
+            Err(e) if h == PlantHypothesis::Physical => {
+                skipped.push((h, e.to_string()));
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
+        if sized.element.is_some() && h == PlantHypothesis::Physical {
+            skipped.push((
+                h,
+                "its mirrored airframe needs a command-path element of its own".into(),
+            ));
+            continue;
+        }
+        let derived = derive_airframe(&sized.airframe_target, h, &sized.planform, &sized.choices)?;
+        check_plausible(&derived, &sized.airframe_target)?;
+        let lag = match &sized.element {
+            Some(e) => Some(e.clone()),
+            None => command_path_lag_for(&target, h)?,
+        };
+        let refine_target = RefineTarget {
+            command_path: sized.element.clone(),
+            airframe: sized.element.as_ref().map(|_| sized.airframe_target),
+            ..refine_target.clone()
+        };
         let refinement = refine_in(&derived, &work.0, &refine_target, spec.iterations)?;
         check_tolerance(h, &refinement)?;
         // The reset file starts at the trimmed alpha of the refined airframe.
@@ -243,15 +305,17 @@ pub fn match_aircraft(spec: &MatchSpec) -> Result<MatchReport, AircraftError> {
         airframes.push(MatchedAirframe {
             hypothesis: h,
             derived,
-            lag: command_path_lag_for(&target, h)?,
+            lag,
             refinement,
             airframe,
+            sizing: sized,
         });
     }
     Ok(MatchReport {
         spec: spec.clone(),
         target,
         airframes,
+        skipped,
         elapsed_s: start.elapsed().as_secs_f64(),
     })
 }

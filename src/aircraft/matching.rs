@@ -128,6 +128,15 @@ pub struct MatchChoices {
     pub elevon_max_rad: f64,
     /// Zero-alpha lift coefficient (reflexed section, washout).
     pub cl0: f64,
+    /// Maximum shaft power of each of the two motors, W (the paper's wing:
+    /// 120 W; [`super::sizing`] scales it with a searched airframe's size
+    /// and speed).
+    pub motor_power_w: f64,
+    /// Propeller size against the paper's 7 in (diameter times it, rotor
+    /// inertia times its fifth power).
+    pub prop_scale: f64,
+    /// Roll inertia, kg m^2 (the paper's wing: 0.040).
+    pub ixx_kg_m2: f64,
 }
 
 impl Default for MatchChoices {
@@ -139,6 +148,9 @@ impl Default for MatchChoices {
             static_margin: 0.14,
             elevon_max_rad: 20f64.to_radians(),
             cl0: 0.05,
+            motor_power_w: 120.0,
+            prop_scale: 1.0,
+            ixx_kg_m2: 0.040,
         }
     }
 }
@@ -357,7 +369,7 @@ pub fn derive_airframe(
         alpha_stall_neg_rad: (-9f64).to_radians(),
     };
     let x_cg_m = planform.neutral_point_x_m() - choices.static_margin * c;
-    let ixx = 0.040;
+    let ixx = choices.ixx_kg_m2;
     Ok(Airframe {
         hypothesis,
         planform: *planform,
@@ -368,7 +380,7 @@ pub fn derive_airframe(
         iyy_kg_m2: iyy,
         izz_kg_m2: ixx + iyy,
         x_cg_m,
-        motor_power_w: 120.0,
+        motor_power_w: choices.motor_power_w,
         derivatives: ShortPeriodDerivatives {
             z_alpha,
             z_delta,

@@ -73,6 +73,7 @@ pub mod matched;
 pub mod matching;
 pub mod rates;
 pub mod refine;
+pub mod sizing;
 pub mod store;
 mod trim;
 pub mod xml;

@@ -67,6 +67,13 @@ pub struct RefineTarget {
     pub band_rad_s: (f64, f64),
     /// Speeds the trims may use, m/s.
     pub envelope_m_s: (f64, f64),
+    /// The command path the airframe flies behind (`None`: the
+    /// hypothesis' own, [`super::command_path_lag_for`]): the sizing's
+    /// element ([`super::sizing`]).
+    pub command_path: Option<TransferFunction>,
+    /// What the airframe itself realises, for the pole and zero residuals
+    /// (`None`: the model, mirrored under the physical hypothesis).
+    pub airframe: Option<ShortPeriodTarget>,
 }
 
 impl RefineTarget {
@@ -77,6 +84,8 @@ impl RefineTarget {
             model: qd.clone(),
             band_rad_s: BAND_RAD_S,
             envelope_m_s: ENVELOPE_M_S,
+            command_path: None,
+            airframe: None,
         }
     }
 }
@@ -202,7 +211,10 @@ pub fn evaluate_in(
     let trim = trim_with(&mut fdm, airframe.choices.trim_speed_m_s, 0.0, &opts)?;
     let model = linearize_pitch(&mut fdm)?;
     let t = ShortPeriodTarget::from_tf(qd)?;
-    let lag = command_path_lag_for(&t, h)?;
+    let lag = match &target.command_path {
+        Some(l) => Some(l.clone()),
+        None => command_path_lag_for(&t, h)?,
+    };
     let band = band_errors_in(
         &model.full,
         lag.as_ref(),
@@ -210,12 +222,9 @@ pub fn evaluate_in(
         target.band_rad_s,
         BAND_POINTS,
     )?;
-    let p = target_pole(&t);
+    let (air, z_air) = airframe_pole_zero(target, &t, h);
+    let p = target_pole(&air);
     let pole_err_rel = (model.short_period_poles[0] - p).norm() / p.norm();
-    let z_air = match h {
-        super::PlantHypothesis::Identified => t.zero_rad_s(),
-        super::PlantHypothesis::Physical => -t.zero_rad_s(),
-    };
     let zero_err_rel = (model.zero_rad_s - z_air).abs() / z_air.abs();
     Ok(Evaluation {
         trim,
@@ -224,6 +233,26 @@ pub fn evaluate_in(
         pole_err_rel,
         zero_err_rel,
     })
+}
+
+/// The short period and zero the airframe itself is matched to: the
+/// sizing's airframe target, else the model (its zero mirrored under the
+/// physical hypothesis).
+fn airframe_pole_zero(
+    target: &RefineTarget,
+    model: &ShortPeriodTarget,
+    h: super::PlantHypothesis,
+) -> (ShortPeriodTarget, f64) {
+    match target.airframe {
+        Some(a) => (a, a.zero_rad_s()),
+        None => (
+            *model,
+            match h {
+                super::PlantHypothesis::Identified => model.zero_rad_s(),
+                super::PlantHypothesis::Physical => -model.zero_rad_s(),
+            },
+        ),
+    }
 }
 
 fn residuals(e: &Evaluation, t: &ShortPeriodTarget, z_air: f64) -> Vec<f64> {
@@ -294,11 +323,8 @@ pub fn refine_in(
     target: &RefineTarget,
     iterations: usize,
 ) -> Result<Refinement, AircraftError> {
-    let t = ShortPeriodTarget::from_tf(&target.model)?;
-    let z_air = match airframe.hypothesis {
-        super::PlantHypothesis::Identified => t.zero_rad_s(),
-        super::PlantHypothesis::Physical => -t.zero_rad_s(),
-    };
+    let model_t = ShortPeriodTarget::from_tf(&target.model)?;
+    let (t, z_air) = airframe_pole_zero(target, &model_t, airframe.hypothesis);
     let p0 = [
         airframe.aero.cm_alpha,
         airframe.aero.cm_q,

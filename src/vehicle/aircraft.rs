@@ -27,12 +27,13 @@ use crate::aircraft::matched::{
     envelope_sweep, match_aircraft, write_aircraft, MatchSpec, DEFAULT_ITERATIONS,
 };
 use crate::aircraft::matching::{static_margin_for_iyy, MatchChoices, ShortPeriodTarget};
+use crate::aircraft::sizing::Freedom;
 use crate::aircraft::store::{self, Provenance};
 use crate::aircraft::{aircraft_root, hypotheses_for, xml, AircraftError, PlantHypothesis};
 
 /// Bump when the matcher's output for a given spec changes: old cache
 /// entries are then not used.
-pub const MATCHER_VERSION: u32 = 1;
+pub const MATCHER_VERSION: u32 = 2;
 
 /// The paper's mass, kg, at its speed, m/s (see the module docs).
 const PAPER_MASS_KG: f64 = 0.85;
@@ -118,6 +119,7 @@ impl Vehicle {
             static_margin: a.static_margin.unwrap_or(dc.static_margin),
             elevon_max_rad: a.elevon_max_deg.map_or(dc.elevon_max_rad, f64::to_radians),
             cl0: a.cl0.unwrap_or(dc.cl0),
+            ..dc
         };
         let model = self.model().transfer_function().clone();
         let aircraft_err = |source| VehicleError::Aircraft {
@@ -167,6 +169,17 @@ impl Vehicle {
             planform,
             choices,
             iterations,
+            freedom: Freedom {
+                mass: a.mass_kg.is_none(),
+                static_margin: a.static_margin.is_none()
+                    && a.iyy_kg_m2.is_none()
+                    && a.x_cg_m.is_none(),
+                planform: a.span_m.is_none()
+                    && a.length_m.is_none()
+                    && a.root_chord_m.is_none()
+                    && a.sweep_deg.is_none(),
+                elevon_travel: a.elevon_max_deg.is_none(),
+            },
         })
     }
 
@@ -195,6 +208,7 @@ fn key_of(spec: &MatchSpec) -> String {
         planform: &'a Planform,
         choices: &'a MatchChoices,
         iterations: usize,
+        freedom: &'a Freedom,
     }
     let k = Keyed {
         matcher_version: MATCHER_VERSION,
@@ -206,6 +220,7 @@ fn key_of(spec: &MatchSpec) -> String {
         planform: &spec.planform,
         choices: &spec.choices,
         iterations: spec.iterations,
+        freedom: &spec.freedom,
     };
     let json = serde_json::to_vec(&k).unwrap_or_default();
     format!("vehicle-{}", store::content_key(&json))
