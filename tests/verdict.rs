@@ -11,6 +11,7 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
+use imcpitch::campaign::record::MarginsStatus;
 use imcpitch::campaign::verdict::{JUNIT_XML, VERDICT_JSON};
 use imcpitch::campaign::{
     merge_shards, run_campaign, write_reports, CampaignSpec, EnvironmentFault, ExecOptions,
@@ -50,6 +51,7 @@ impl RunEvaluator for AnalyticLoop {
         Ok(RunOutcome {
             ts_s: 4.0 / k,
             nonlinear: nl,
+            margins_status: MarginsStatus::Measured,
             linear_qd: m,
             linear_plant: m,
             ..RunOutcome::default()
@@ -227,8 +229,8 @@ fn r12_junit_parses_with_one_testcase_per_run() {
         .attribute("message")
         .unwrap();
     assert!(
-        msg.contains("nl_pm_deg missing (flight failed), needs >= 60")
-            && msg.contains("nl_dm_s missing (flight failed), needs >= 0"),
+        msg.contains("nl_pm_deg missing (flight failed, margins not measured), needs >= 60")
+            && msg.contains("nl_dm_s missing (flight failed, margins not measured), needs >= 0"),
         "{msg}"
     );
     let summary = std::fs::read_to_string(tmp.path().join("summary.md")).unwrap();

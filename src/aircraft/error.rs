@@ -91,7 +91,7 @@ pub enum AircraftError {
         threshold: f64,
     },
     /// A trim speed outside the flight envelope.
-    #[error("speed {speed_m_s} m/s is outside the flight envelope {min_m_s}..={max_m_s} m/s")]
+    #[error("speed {speed_m_s} m/s is outside the flight envelope [{min_m_s}, {max_m_s}] m/s")]
     OutsideEnvelope {
         /// The speed asked for, m/s.
         speed_m_s: f64,

@@ -350,3 +350,27 @@ pub fn identified_target() -> Result<matching::ShortPeriodTarget, AircraftError>
         .map_err(|e| AircraftError::Invalid(format!("identified model Q_d: {e}")))?;
     matching::ShortPeriodTarget::from_tf(&qd)
 }
+
+impl TrimMethod {
+    /// The method's id in files (`jsbsim-trim`, `jsbsim-then-newton`,
+    /// `newton`).
+    pub fn id(self) -> &'static str {
+        match self {
+            TrimMethod::JsbsimTrim => "jsbsim-trim",
+            TrimMethod::JsbsimThenNewton => "jsbsim-then-newton",
+            TrimMethod::Newton => "newton",
+        }
+    }
+}
+
+impl std::fmt::Display for TrimMethod {
+    /// In words, for people: `JSBSim's trim`, `JSBSim's trim polished by
+    /// the Newton trim`, `the Newton trim`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            TrimMethod::JsbsimTrim => "JSBSim's trim",
+            TrimMethod::JsbsimThenNewton => "JSBSim's trim polished by the Newton trim",
+            TrimMethod::Newton => "the Newton trim",
+        })
+    }
+}

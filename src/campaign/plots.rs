@@ -5,13 +5,17 @@
 //!
 //! Heat-map cells: the runs whose speed and delay fall in the cell (the
 //! distinct grid values when there are at most 12 of them, otherwise 8 equal
-//! bins), reduced to the *median* over the completed flights of the cell
-//! (other dispersions vary inside a cell); a cell with no completed flight
-//! is NaN, drawn grey and labelled "fail".
+//! bins), reduced to the *median* over the values that count
+//! ([`RunRecord::counted`], the rule the summary and the verdict read:
+//! flight metrics of completed flights, margins of runs whose margins were
+//! measured; other dispersions vary inside a cell). A cell with no such
+//! value is drawn grey and says why: `fail` (no flight of the cell
+//! completed), `unmeasured` (no run of the cell has its margins), or the
+//! quantity's own word (`unsettled`: completed, never settled).
 
 use std::path::Path;
 
-use super::record::RunRecord;
+use super::record::{column_basis, ColumnBasis, RunRecord};
 use super::summary::percentile_sorted;
 use crate::report::{
     heatmap, histogram, scatter, Heatmap, Histogram, RefLine, ScatterPlot, ScatterSeries,
@@ -28,11 +32,12 @@ type HeatCol = (
     &'static str,
 );
 
-/// Heat-map quantities. Empty cells read "unsettled" where no flight settled
-/// in the band inside the tracking window, "none" where no margin was
-/// measured (the nominal probe loop was already unstable), "fail" where
-/// every flight of the cell failed. Deltas (`d_*`) are drawn on a diverging
-/// map centred on zero.
+/// Heat-map quantities. Empty cells read "unsettled" where no completed
+/// flight settled in the band inside the tracking window, "none" where the
+/// margins were measured but the quantity is undefined, "unmeasured" where
+/// no run of the cell has its margins, "fail" where every flight of the
+/// cell failed. Deltas (`d_*`) are drawn on a diverging map centred on
+/// zero.
 const HEAT: [HeatCol; 9] = [
     ("ts_s", "settling time (s)", |r| r.ts_s, "unsettled"),
     (
@@ -192,32 +197,48 @@ pub fn draw_group(
 ) -> (Vec<String>, Vec<String>) {
     let mut files = Vec::new();
     let mut notes = Vec::new();
-    let ok: Vec<&RunRecord> = rows.iter().copied().filter(|r| r.ok()).collect();
     let speeds: Vec<f64> = rows.iter().map(|r| r.speed_m_s).collect();
     let delays: Vec<f64> = rows.iter().map(|r| r.delay_s).collect();
     match (Bins::of(&speeds), Bins::of(&delays)) {
         (Some(xb), Some(yb)) => {
             for (stem, label, f, empty) in HEAT {
-                let mut cells: Vec<Vec<Vec<f64>>> =
-                    vec![vec![Vec::new(); xb.centres.len()]; yb.centres.len()];
-                for r in &ok {
-                    let v = f(r);
-                    if v.is_nan() {
+                let (nx, ny) = (xb.centres.len(), yb.centres.len());
+                let mut cells: Vec<Vec<Vec<f64>>> = vec![vec![Vec::new(); nx]; ny];
+                // Per cell: any run at all, any completed flight, any run
+                // with its margins measured.
+                let mut seen = vec![vec![(false, false, false); nx]; ny];
+                for r in rows {
+                    let (Some(i), Some(j)) = (xb.index(r.speed_m_s), yb.index(r.delay_s)) else {
                         continue;
-                    }
-                    if let (Some(i), Some(j)) = (xb.index(r.speed_m_s), yb.index(r.delay_s)) {
+                    };
+                    let s = &mut seen[j][i];
+                    *s = (true, s.1 || r.ok(), s.2 || r.margins_measured());
+                    // The one rule of what counts (RunRecord::counted).
+                    let v = r.counted(stem, f(r));
+                    if !v.is_nan() {
                         cells[j][i].push(v);
                     }
                 }
-                // A cell whose runs all failed says so.
-                let mut failed = vec![vec![true; xb.centres.len()]; yb.centres.len()];
-                for r in rows.iter().filter(|r| r.ok()) {
-                    if let (Some(i), Some(j)) = (xb.index(r.speed_m_s), yb.index(r.delay_s)) {
-                        failed[j][i] = false;
-                    }
-                }
-                let all_failed = failed.iter().flatten().all(|f| *f);
-                let any_failed = failed.iter().flatten().any(|f| *f);
+                let margins = column_basis(stem) == ColumnBasis::Margins;
+                let nan_labels: Vec<Vec<String>> = seen
+                    .iter()
+                    .map(|row| {
+                        row.iter()
+                            .map(|&(any, flown, measured)| {
+                                if !any {
+                                    "no run"
+                                } else if margins && !measured {
+                                    "unmeasured"
+                                } else if !margins && !flown {
+                                    "fail"
+                                } else {
+                                    empty
+                                }
+                                .to_string()
+                            })
+                            .collect()
+                    })
+                    .collect();
                 let z: Vec<Vec<f64>> = cells
                     .into_iter()
                     .map(|row| {
@@ -240,13 +261,8 @@ pub fn draw_group(
                     z,
                     colorbar_label: label.into(),
                     digits: 3,
-                    nan_label: if all_failed {
-                        "fail".into()
-                    } else if any_failed {
-                        format!("{empty} / fail")
-                    } else {
-                        empty.into()
-                    },
+                    nan_label: empty.into(),
+                    nan_labels,
                     diverging: stem.starts_with("d_"),
                     ..Default::default()
                 };
@@ -259,7 +275,11 @@ pub fn draw_group(
         _ => notes.push("heat maps need both speed and delay swept".into()),
     }
     for (stem, label, f) in HIST {
-        let values: Vec<f64> = ok.iter().map(|r| f(r)).collect();
+        let values: Vec<f64> = rows
+            .iter()
+            .map(|r| r.counted(stem, f(r)))
+            .filter(|v| !v.is_nan())
+            .collect();
         if !values.iter().any(|v| v.is_finite()) {
             notes.push(format!("histogram of {stem}: no finite value"));
             continue;
@@ -273,8 +293,8 @@ pub fn draw_group(
         let plot = Histogram {
             title: format!("{title}: {label}"),
             x_label: label.into(),
+            bins: (values.len() as f64).sqrt().ceil().clamp(5.0, 30.0) as usize,
             values,
-            bins: (ok.len() as f64).sqrt().ceil().clamp(5.0, 30.0) as usize,
             vlines,
             size: None,
         };
@@ -284,7 +304,12 @@ pub fn draw_group(
         }
     }
     for (stem, label, f) in SCATTER {
-        let pts: Vec<(f64, f64, f64)> = ok.iter().map(|r| f(r)).collect();
+        // The measured margin counts where the run's margins were measured.
+        let pts: Vec<(f64, f64, f64)> = rows
+            .iter()
+            .filter(|r| r.margins_measured())
+            .map(|r| f(r))
+            .collect();
         let ls: Vec<(f64, f64)> = pts
             .iter()
             .map(|p| (p.1, p.0))

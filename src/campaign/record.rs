@@ -494,4 +494,74 @@ impl RunRecord {
     pub fn ok(&self) -> bool {
         self.status == "ok"
     }
+
+    /// Whether the run's nonlinear margins were measured.
+    pub fn margins_measured(&self) -> bool {
+        self.margins_status == MarginsStatus::Measured
+    }
+
+    /// `v`, the value of `column` in this row, as every report counts it
+    /// ([`counted`]: the summary, the heat maps, the worst-run lists and
+    /// the verdict read this one rule).
+    pub fn counted(&self, column: &str, v: f64) -> f64 {
+        counted(column, self.ok(), self.margins_measured(), v)
+    }
+}
+
+/// What a column's value is a result of: the one rule by which a run's
+/// value counts, read by the summary, the heat maps, the worst-run lists
+/// and the verdict alike.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColumnBasis {
+    /// A result of the main flight (the Table 2 metrics, saturation,
+    /// airspeed and alpha extremes): counts only when the flight completed
+    /// (`status = ok`); a failed flight's values are partial-trace numbers.
+    Flight,
+    /// A nonlinear margin or its delta to a linear one (`nl_*` margins,
+    /// `d_*`): counts only when the run's margins were measured
+    /// (`margins_status = measured`), whatever the main flight did (the
+    /// probes fly from trim, apart from it).
+    Margins,
+    /// Anything else (parameters, linear margins, probe growth rates,
+    /// bookkeeping): its value as written, NaN meaning missing.
+    AsWritten,
+}
+
+/// The columns whose value is a result of the main flight.
+pub const FLIGHT_COLUMNS: [&str; 9] = [
+    "ts_s",
+    "undershoot_rad",
+    "peak_rad",
+    "tzc_s",
+    "ss_error_rad",
+    "rejects_disturbances",
+    "saturation_time_s",
+    "min_airspeed_m_s",
+    "max_alpha_rad",
+];
+
+/// The basis of `column` (see [`ColumnBasis`]).
+pub fn column_basis(column: &str) -> ColumnBasis {
+    if FLIGHT_COLUMNS.contains(&column) {
+        ColumnBasis::Flight
+    } else if (column.starts_with("nl_") || column.starts_with("d_"))
+        && column != "nl_nominal_rate_per_s"
+        && column != "nl_drift_per_s"
+    {
+        ColumnBasis::Margins
+    } else {
+        ColumnBasis::AsWritten
+    }
+}
+
+/// The value `v` of `column` in a run whose flight completed (`flight_ok`)
+/// and whose margins were measured (`margins_measured`) or not, as it
+/// counts: NaN (missing) where [`column_basis`] says the value is not a
+/// result of this run.
+pub fn counted(column: &str, flight_ok: bool, margins_measured: bool, v: f64) -> f64 {
+    match column_basis(column) {
+        ColumnBasis::Flight if !flight_ok => f64::NAN,
+        ColumnBasis::Margins if !margins_measured => f64::NAN,
+        _ => v,
+    }
 }

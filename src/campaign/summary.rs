@@ -345,9 +345,147 @@ pub struct Summary {
     pub failure_rate: f64,
     /// Swept parameters (name: distinct values seen).
     pub swept: BTreeMap<String, usize>,
+    /// The failed flights by cause, largest first: where they sit in the
+    /// sweep, why, and what to change.
+    pub failures: Vec<FailureFinding>,
     /// Per scheme x plant.
     pub groups: Vec<GroupSummary>,
 }
+
+/// The failed flights of one cause ([`failure_category`]), as a finding.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FailureFinding {
+    /// The cause (`airspeed below limit`, `stall`, ...).
+    pub category: String,
+    /// Failed flights of this cause.
+    pub runs: usize,
+    /// The swept parameters that take one value over all of them, with the
+    /// number of runs of the campaign at that value (`speed_m_s = 12`: 7 of
+    /// 7 runs there fail).
+    pub common: Vec<CommonValue>,
+    /// What the rows say about why (empty when they say nothing).
+    pub why: String,
+    /// What to change (empty when there is nothing to suggest).
+    pub remedy: String,
+}
+
+/// A parameter value shared by every failed flight of one cause.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CommonValue {
+    /// The parameter column.
+    pub parameter: String,
+    /// Its value.
+    pub value: f64,
+    /// Runs of the campaign with this value.
+    pub runs_at_value: usize,
+}
+
+impl FailureFinding {
+    /// One line: `7 airspeed below limit: every run at speed_m_s = 12 (7
+    /// of 7); the speed ... ; remedy: ...`.
+    pub fn line(&self) -> String {
+        let mut l = format!("{} {}", self.runs, self.category);
+        let at: Vec<String> = self
+            .common
+            .iter()
+            .map(|c| {
+                let v = crate::report::fmt_short(c.value, 4);
+                if c.runs_at_value == self.runs {
+                    format!("every run at {} = {v}", c.parameter)
+                } else {
+                    format!("{} = {v} ({} of the {} runs there)", c.parameter, self.runs, c.runs_at_value)
+                }
+            })
+            .collect();
+        if !at.is_empty() {
+            l.push_str(&format!(" ({})", at.join(", ")));
+        }
+        if !self.why.is_empty() {
+            l.push_str(&format!(": {}", self.why));
+        }
+        if !self.remedy.is_empty() {
+            l.push_str(&format!("; remedy: {}", self.remedy));
+        }
+        l
+    }
+}
+
+/// The failed flights of `rows` by cause, largest first (see
+/// [`FailureFinding`]): `swept` names the parameters that vary.
+fn failure_findings(spec: &CampaignSpec, rows: &[RunRecord], swept: &[&str]) -> Vec<FailureFinding> {
+    let mut by: BTreeMap<String, Vec<&RunRecord>> = BTreeMap::new();
+    for r in rows.iter().filter(|r| !r.ok()) {
+        by.entry(failure_category(&r.failure_reason))
+            .or_default()
+            .push(r);
+    }
+    let mut out: Vec<FailureFinding> = by
+        .into_iter()
+        .map(|(category, failed)| {
+            let common = PARAMS
+                .iter()
+                .filter(|(n, _)| swept.contains(n))
+                .filter_map(|(n, f)| {
+                    let v = f(failed[0]);
+                    failed.iter().all(|r| f(r).to_bits() == v.to_bits()).then(|| CommonValue {
+                        parameter: n.to_string(),
+                        value: v,
+                        runs_at_value: rows.iter().filter(|r| f(r).to_bits() == v.to_bits()).count(),
+                    })
+                })
+                .collect();
+            let (why, remedy) = explain_failure(spec, &category, &failed);
+            FailureFinding {
+                category,
+                runs: failed.len(),
+                common,
+                why,
+                remedy,
+            }
+        })
+        .collect();
+    out.sort_by(|a, b| b.runs.cmp(&a.runs).then(a.category.cmp(&b.category)));
+    out
+}
+
+/// Why flights of one cause failed, and what to change, where the rows and
+/// the spec tell.
+fn explain_failure(spec: &CampaignSpec, category: &str, failed: &[&RunRecord]) -> (String, String) {
+    use super::spec::ThrottleName;
+    let drift = failed
+        .iter()
+        .map(|r| r.ls_drift_per_s)
+        .filter(|v| v.is_finite())
+        .fold(f64::NAN, f64::min);
+    match category {
+        "airspeed below limit" if spec.flight.throttle == ThrottleName::HoldTrim => {
+            let why = if drift > 0.0 {
+                format!(
+                    "at trim throttle the airspeed is not held, and there the linearised loop's slow real mode grows (at {} 1/s or more, `ls_drift_per_s`): the speed decays until it leaves the envelope",
+                    crate::report::fmt_short(drift, 2)
+                )
+            } else {
+                "at trim throttle the airspeed is not held: the speed decays until it leaves the envelope".into()
+            };
+            (
+                why,
+                "fly these speeds with `throttle = \"airspeed-hold\"` in [flight] (the PI airspeed hold), or start the speed sweep above them".into(),
+            )
+        }
+        "airspeed below limit" => (
+            "the airspeed leaves the envelope even with the airspeed hold".into(),
+            "start the speed sweep higher, or shorten the step".into(),
+        ),
+        "stall" => (
+            "the angle of attack passed the stall limit".into(),
+            "a smaller step (`scenario = \"small\"`) or a higher speed".into(),
+        ),
+        _ => (String::new(), String::new()),
+    }
+}
+
+/// Units a failure message writes after a number.
+const UNITS: [&str; 8] = ["m/s", "m", "s", "deg", "deg/s", "rad", "rad/s", "%"];
 
 /// The category of a failure message: its words without numbers,
 /// parentheses and the trailing "at t = ..." (e.g. "stall", "pitch-rate
@@ -365,10 +503,18 @@ pub fn failure_category(reason: &str) -> String {
             _ => {}
         }
     }
-    let words: Vec<&str> = out
-        .split_whitespace()
-        .filter(|w| !w.chars().any(|c| c.is_ascii_digit()))
-        .collect();
+    // Numbers and the unit that follows one go: "airspeed 8.20 m/s below
+    // limit" is "airspeed below limit".
+    let mut words: Vec<&str> = Vec::new();
+    let mut after_number = false;
+    for w in out.split_whitespace() {
+        let number = w.chars().any(|c| c.is_ascii_digit());
+        let unit = after_number && UNITS.contains(&w);
+        after_number = number;
+        if !number && !unit {
+            words.push(w);
+        }
+    }
     if words.is_empty() {
         "unknown".into()
     } else {
@@ -456,9 +602,15 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
                     .entry(failure_category(&r.failure_reason))
                     .or_insert(0) += 1;
             }
+            // Each column over the runs whose value counts (the one rule,
+            // [`RunRecord::counted`]): flight columns over completed
+            // flights, margins over the runs whose margins were measured.
             let metrics = METRICS
                 .iter()
-                .map(|(n, _, f)| (n.to_string(), Stats::of(ok.iter().map(|r| f(r)))))
+                .map(|(n, _, f)| {
+                    let counted = g.iter().map(|r| r.counted(n, f(r)));
+                    (n.to_string(), Stats::of(counted.filter(|v| !v.is_nan())))
+                })
                 .collect();
             let measured: Vec<&RunRecord> = g
                 .iter()
@@ -570,6 +722,7 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
         }
     }
     let failed = rows.iter().filter(|r| !r.ok()).count();
+    let failures = failure_findings(spec, rows, &swept_names);
     Summary {
         name: spec.name.clone(),
         description: spec.description.clone(),
@@ -582,7 +735,38 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
             failed as f64 / rows.len() as f64
         },
         swept,
+        failures,
         groups,
+    }
+}
+
+impl Summary {
+    /// The first screen's line: the runs, the failed flights and their
+    /// main cause with where it sits, why and the remedy.
+    pub fn headline(&self) -> String {
+        if self.runs == 0 {
+            return "0 runs (none to fly in this shard)".into();
+        }
+        if self.failed == 0 {
+            return format!("{} runs, every flight completed", self.runs);
+        }
+        let mut l = format!(
+            "{} runs, {} flights failed ({:.1} %)",
+            self.runs,
+            self.failed,
+            100.0 * self.failure_rate
+        );
+        if let Some(f) = self.failures.first() {
+            l.push_str(&format!(": {}", f.line()));
+            if self.failures.len() > 1 {
+                l.push_str(&format!(
+                    " (and {} of {} other causes: summary.md)",
+                    self.failed - f.runs,
+                    self.failures.len() - 1
+                ));
+            }
+        }
+        l
     }
 }
 
@@ -669,10 +853,17 @@ pub fn render_markdown(
         ]);
     }
     let _ = writeln!(md, "## Failure rate\n\n{}\n", t.render());
+    if !s.failures.is_empty() {
+        let _ = writeln!(md, "Failed flights by cause:\n");
+        for f in &s.failures {
+            let _ = writeln!(md, "- {}", f.line());
+        }
+        md.push('\n');
+    }
     for g in &s.groups {
         let _ = writeln!(md, "## {} on {}\n", g.scheme.id(), g.plant.id());
         let mut t = MarkdownTable::new([
-            "metric (completed flights)",
+            "metric",
             "n",
             "p5",
             "p50",
@@ -689,7 +880,11 @@ pub fn render_markdown(
                 t.push_row(row);
             }
         }
-        let _ = writeln!(md, "{}\n", t.render());
+        let _ = writeln!(
+            md,
+            "{}\nFlight metrics (`ts_s` to `max_alpha_rad`) over the completed flights, margins (`nl_*`) over the runs whose margins were measured (the probes fly from trim, so a failed flight can have them): the rule the heat maps, the worst runs and the verdict read too.\n",
+            t.render()
+        );
         let _ = writeln!(
             md,
             "Margins measured in {} of {} runs ({:.0} %); percentiles over those runs.\n",
@@ -915,6 +1110,7 @@ pub fn write_summary(
 
 #[cfg(test)]
 mod tests {
+    use super::super::record::{Margins, RunOutcome};
     use super::*;
 
     #[test]
@@ -925,6 +1121,101 @@ mod tests {
         assert!((s.p50 - 2.5).abs() < 1e-12);
         assert!((s.p95 - 3.85).abs() < 1e-12);
         assert_eq!((s.n, s.n_inf, s.n_neg_inf, s.n_nan), (4, 1, 0, 1));
+    }
+
+    /// A 2 x 2 speed x delay campaign at trim throttle: runs 0 and 1 (at
+    /// 12 m/s) fail on airspeed with their margins measured, run 3 has no
+    /// margins.
+    fn one_count_rows() -> (CampaignSpec, Vec<RunRecord>) {
+        let spec = CampaignSpec::from_toml(
+            "name = \"c\"\nseed = 1\nsampling = \"grid\"\nschemes = [\"imc-i\"]\nplants = [\"identified\"]\n\
+             [flight]\nscenario = \"small\"\nduration_s = 4.0\nthrottle = \"hold-trim\"\n\
+             [dispersions]\nspeed_m_s = { values = [12.0, 18.0] }\ndelay_s = { values = [0.05, 0.1] }\n",
+            "c.toml",
+        )
+        .unwrap();
+        let rows = super::super::plan::expand(&spec)
+            .iter()
+            .map(|p| {
+                let mut o = RunOutcome {
+                    ts_s: 1.0 + p.index as f64,
+                    linear_drift_per_s: if p.speed_m_s < 15.0 { 0.07 } else { -0.1 },
+                    nonlinear: Margins {
+                        dm_s: 0.1 * (p.index + 1) as f64 + 0.013,
+                        ..Margins::NAN
+                    },
+                    margins_status: MarginsStatus::Measured,
+                    ..RunOutcome::default()
+                };
+                if p.speed_m_s < 15.0 {
+                    o.failure = Some(format!("airspeed 8.{}0 m/s below limit at t = 8.8 s", p.index));
+                }
+                if p.index == 3 {
+                    o.nonlinear = Margins::NAN;
+                    o.margins_status = MarginsStatus::LoopUnstable;
+                }
+                RunRecord::new(p, o)
+            })
+            .collect();
+        (spec, rows)
+    }
+
+    /// One count (issue 21, item 1): the summary counts a failed flight's
+    /// measured margins and not its flight metrics, and says in one line
+    /// what failed, where, why and the remedy.
+    #[test]
+    fn the_summary_counts_by_the_one_rule_and_names_the_failing_corner() {
+        let (spec, rows) = one_count_rows();
+        let s = summarize(&spec, "flight", &rows);
+        let g = &s.groups[0];
+        assert_eq!(g.metrics["ts_s"].n, 2, "completed flights only");
+        assert_eq!(g.metrics["nl_dm_s"].n, 3, "measured margins, failed flights included");
+        assert_eq!(g.margins_measured, 3);
+        let dm = g.worst.iter().find(|w| w.criterion.contains("delay margin (s)")).unwrap();
+        assert_eq!(dm.index, 0, "a failed flight's measured margin is a worst run");
+        assert_eq!(s.failures.len(), 1);
+        let f = &s.failures[0];
+        assert_eq!((f.category.as_str(), f.runs), ("airspeed below limit", 2));
+        assert_eq!(f.common.len(), 1);
+        assert_eq!((f.common[0].parameter.as_str(), f.common[0].value), ("speed_m_s", 12.0));
+        let h = s.headline();
+        assert!(
+            h.starts_with("4 runs, 2 flights failed (50.0 %): 2 airspeed below limit (every run at speed_m_s = 12)")
+                && h.contains("airspeed-hold")
+                && h.contains("0.07 1/s"),
+            "{h}"
+        );
+        let md = render_markdown(&s, &judge_records("c", &spec.requirements, &rows, true), &[], None);
+        assert!(md.contains("Failed flights by cause:\n\n- 2 airspeed below limit"), "{md}");
+    }
+
+    /// The heat maps read the same rule: the failed corner's margin cells
+    /// are drawn with their values, its settling-time cells say `fail`, and
+    /// a run without margins says `unmeasured`.
+    #[test]
+    fn heat_maps_paint_by_the_one_rule() {
+        let (_, rows) = one_count_rows();
+        let refs: Vec<&RunRecord> = rows.iter().collect();
+        let dir = tempfile::tempdir().unwrap();
+        let (files, notes) = super::super::plots::draw_group(dir.path(), "g-", "g", &refs);
+        assert!(notes.is_empty() || !notes.iter().any(|n| n.contains("heatmap")), "{notes:?}");
+        // A text element's content is a line of its own.
+        let texts = |stem: &str, word: &str| {
+            std::fs::read_to_string(dir.path().join(format!("g-heatmap-{stem}.svg")))
+                .unwrap()
+                .lines()
+                .filter(|l| l.trim() == word)
+                .count()
+        };
+        assert_eq!(texts("ts_s", "fail"), 3, "two cells and the key");
+        assert_eq!(texts("nl_dm_s", "fail"), 0, "the failed flights' margins count");
+        assert_eq!(
+            (texts("nl_dm_s", "0.113"), texts("nl_dm_s", "0.213")),
+            (1, 1),
+            "the failed corner's margins are drawn"
+        );
+        assert_eq!(texts("nl_dm_s", "unmeasured"), 2, "run 3's cell and the key");
+        assert!(files.iter().any(|f| f == "g-heatmap-nl_dm_s.svg"));
     }
 
     #[test]
@@ -943,7 +1234,7 @@ mod tests {
         );
         assert_eq!(
             failure_category("airspeed 8.20 m/s below limit at t = 2 s"),
-            "airspeed m/s below limit"
+            "airspeed below limit"
         );
     }
 }

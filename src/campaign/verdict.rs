@@ -11,15 +11,27 @@
 //! # Rules
 //! - A run requirement holds for a run when the column's value is inside
 //!   its bound ([`Bound::holds`]); a missing value fails unless
-//!   `allow_missing`. Missing: NaN, and every value of a run whose flight
-//!   failed (`status = failed`: what it has are partial-trace numbers, not
-//!   results), so the runs that diverged never pass behind the survivors.
+//!   `allow_missing`. Missing: NaN, and every value that is not a result of
+//!   the run by the one rule of [`super::record::counted`] (the summary,
+//!   the heat maps and the worst-run lists read it too): a flight column
+//!   (`ts_s`, ...) of a run whose flight failed (`status = failed`: what it
+//!   has are partial-trace numbers), a nonlinear margin (`nl_*`, `d_*`) of
+//!   a run whose margins were not measured (`margins_status` other than
+//!   `measured`). A failed flight whose margins were measured keeps its
+//!   margins: the probes fly from trim, apart from the main flight.
 //! - A run requirement holds when it holds for every run; its *worst run*
 //!   is the run of least slack ([`Bound::slack`]: NaN first, ties by index),
 //!   reported whether the requirement holds or not.
-//! - `failure_rate = failed / runs`; `unmeasured_margin_rate` = runs with
-//!   `status = ok`, margins enabled and a NaN `nl_*` column, over runs (both
-//!   0 over zero runs, e.g. an empty shard).
+//! - Campaign-level rates are over every run of the folder, failed flights
+//!   included: `failure_rate` = runs whose flight failed / runs;
+//!   `unmeasured_margin_rate` = runs whose margins were not measured (with
+//!   margins enabled), for whatever reason, a flight that failed before its
+//!   probes included, / runs (both 0 over zero runs, e.g. an empty shard).
+//!   So a campaign whose every flight failed before measuring fails
+//!   `unmeasured_margin_rate`; a requirement table that bounds neither
+//!   rate leaves failed flights to the run requirements (each fails the
+//!   flight columns it bounds), and the headline always says how many
+//!   flights failed.
 //! - The verdict passes when every requirement holds (and trivially when
 //!   there are none).
 //!
@@ -28,8 +40,11 @@
 //! `junitreport` schema as used by Jenkins, GitLab and GitHub test
 //! reporters): `testsuites > testsuite > testcase > failure`, with `name`,
 //! `tests`, `failures`, `errors`, `skipped`, `time` on the suites and
-//! `name`, `classname`, `time` on each case. Per-run wall time is not
-//! recorded (it would make `runs.csv` depend on the machine), so `time` is
+//! `name`, `classname`, `time` on each case. A case's `time` is the run's
+//! wall time in seconds, kept apart from `runs.csv` (which must not depend
+//! on the machine) in `run-times.csv` ([`super::exec::RUN_TIMES_CSV`]);
+//! `verdict.json` holds no time, so that it stays a function of the rows.
+//! A run whose time was not recorded (merged from an older folder) gets
 //! `0`. Campaign-level requirements form one more suite, `<name>: campaign`.
 
 use std::collections::BTreeMap;
@@ -39,7 +54,7 @@ use std::path::Path;
 use serde::{Serialize, Serializer};
 
 use super::columns::{columns, param_columns, Cell};
-use super::record::RunRecord;
+use super::record::{column_basis, counted, ColumnBasis, MarginsStatus, RunRecord};
 use super::requirements::{Bound, CampaignMetric, Requirements, PRESETS};
 use super::CampaignError;
 use crate::report::{fmt_short, write_atomic, write_json_atomic, MarkdownTable};
@@ -48,9 +63,6 @@ use crate::report::{fmt_short, write_atomic, write_json_atomic, MarkdownTable};
 pub const VERDICT_JSON: &str = "verdict.json";
 /// Name of the JUnit report.
 pub const JUNIT_XML: &str = "junit.xml";
-/// Prefix of the columns measured in the nonlinear loop (the margins whose
-/// absence `unmeasured_margin_rate` counts).
-pub const MEASURED_MARGIN_PREFIX: &str = "nl_";
 
 /// A number in `verdict.json`: finite values as JSON numbers, the others as
 /// the strings `"NaN"`, `"inf"`, `"-inf"` (JSON has no non-finite numbers,
@@ -91,6 +103,8 @@ pub struct JudgedRow {
     pub ok: bool,
     /// Failure reason (empty if ok).
     pub failure: String,
+    /// The run's `margins_status` (`measured`, `not-measured`, ...).
+    pub margins_status: String,
     /// The row's columns by name ([`columns`] of its serialisation).
     pub cells: Vec<(&'static str, Cell)>,
 }
@@ -104,7 +118,34 @@ impl JudgedRow {
             plant: r.plant.id().to_string(),
             ok: r.ok(),
             failure: r.failure_reason.clone(),
+            margins_status: r.margins_status.as_str().to_string(),
             cells: columns(r).unwrap_or_default(),
+        }
+    }
+
+    /// Whether the run's margins were measured.
+    pub fn margins_measured(&self) -> bool {
+        self.margins_status == MarginsStatus::Measured.as_str()
+    }
+
+    /// The value of `column` as it counts ([`counted`]).
+    fn counted(&self, column: &str) -> f64 {
+        counted(column, self.ok, self.margins_measured(), self.number(column))
+    }
+
+    /// Why the run has no counted value of `column` (for a value that is
+    /// missing): the failed flight, the unmeasured margins, or NaN.
+    fn missing_reason(&self, column: &str) -> String {
+        match column_basis(column) {
+            ColumnBasis::Flight if !self.ok => "flight failed".into(),
+            ColumnBasis::Margins if !self.margins_measured() => {
+                if !self.ok && self.margins_status == MarginsStatus::NotMeasured.as_str() {
+                    "flight failed, margins not measured".into()
+                } else {
+                    format!("margins {}", self.margins_status)
+                }
+            }
+            _ => "NaN".into(),
         }
     }
 
@@ -128,6 +169,10 @@ pub struct Check {
     pub bound: String,
     /// Whether it holds.
     pub pass: bool,
+    /// Why the value does not count, when it does not (`flight failed`,
+    /// `margins not-measured`, `NaN`); absent when it counts.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub missing: Option<String>,
 }
 
 /// The verdict of one run.
@@ -143,6 +188,9 @@ pub struct RunVerdict {
     pub status: String,
     /// Failure reason (empty if the flight completed).
     pub failure_reason: String,
+    /// `measured`, `not-measured`, `loop-unstable`, `probe-failed` or
+    /// `hysteresis` (the margins).
+    pub margins_status: String,
     /// Whether every run requirement holds.
     pub pass: bool,
     /// Every run requirement on this run.
@@ -283,12 +331,9 @@ fn worst_run(r: &JudgedRow, value: f64, swept: &[&'static str]) -> WorstRun {
     }
 }
 
-/// Whether a row that flew to the end lacks a measured margin.
+/// Whether a row's margins were not measured (for whatever reason).
 fn unmeasured(r: &JudgedRow) -> bool {
-    r.ok && r
-        .cells
-        .iter()
-        .any(|(c, v)| c.starts_with(MEASURED_MARGIN_PREFIX) && v.number().is_some_and(f64::is_nan))
+    !r.margins_measured()
 }
 
 /// Judges `rows` against `req` (see the module docs). `margins_enabled`:
@@ -310,9 +355,9 @@ pub fn judge(
         let mut checks = Vec::with_capacity(req.runs.len());
         for (k, q) in req.runs.iter().enumerate() {
             let v = r.number(&q.column);
-            // A failed flight's values (partial-trace metrics) are not
-            // results: they count as missing.
-            let judged = if r.ok { v } else { f64::NAN };
+            // A value that is not a result of the run (a failed flight's
+            // partial-trace metrics, unmeasured margins) counts as missing.
+            let judged = r.counted(&q.column);
             let pass = q.bound.holds(judged);
             let c = &mut counts[k];
             if pass {
@@ -334,6 +379,7 @@ pub fn judge(
                 value: Num(v),
                 bound: q.bound.describe(),
                 pass,
+                missing: judged.is_nan().then(|| r.missing_reason(&q.column)),
             });
         }
         runs.push(RunVerdict {
@@ -342,6 +388,7 @@ pub fn judge(
             plant: r.plant.clone(),
             status: if r.ok { "ok" } else { "failed" }.into(),
             failure_reason: r.failure.clone(),
+            margins_status: r.margins_status.clone(),
             pass: checks.iter().all(|c| c.pass),
             checks,
             parameters: parameters(r, &swept),
@@ -477,11 +524,10 @@ impl Verdict {
                                 .iter()
                                 .find(|c| c.requirement == q.name && !c.pass)
                                 .map(|c| {
-                                    let v = if r.status == "ok" {
-                                        value_text(c.value.0)
-                                    } else {
-                                        "flight failed".into()
-                                    };
+                                    let v = c
+                                        .missing
+                                        .clone()
+                                        .unwrap_or_else(|| value_text(c.value.0));
                                     format!("run {} ({v})", r.index)
                                 })
                         })
@@ -666,17 +712,8 @@ impl Verdict {
                 let msg: Vec<String> = bad
                     .iter()
                     .map(|c| {
-                        if c.value.0.is_nan() || r.status != "ok" {
-                            format!(
-                                "{} missing ({}), needs {}",
-                                c.requirement,
-                                if r.status == "ok" {
-                                    "NaN"
-                                } else {
-                                    "flight failed"
-                                },
-                                c.bound
-                            )
+                        if let Some(why) = &c.missing {
+                            format!("{} missing ({why}), needs {}", c.requirement, c.bound)
                         } else {
                             format!(
                                 "{} = {}, needs {}",
@@ -779,12 +816,17 @@ mod tests {
             ("delay_s", Cell::Number(0.05)),
         ];
         c.extend(cells.iter().map(|&(n, v)| (n, Cell::Number(v))));
+        // Measured margins: every nl_* cell has a value.
+        let measured = cells
+            .iter()
+            .all(|(n, v)| !n.starts_with("nl_") || !v.is_nan());
         JudgedRow {
             index,
             scheme: "imc-i".into(),
             plant: plant.into(),
             ok,
             failure: if ok { String::new() } else { "stall".into() },
+            margins_status: if measured { "measured" } else { "not-measured" }.into(),
             cells: c,
         }
     }
@@ -854,7 +896,7 @@ mod tests {
         assert_eq!(v.failures(10).len(), 1);
         assert!(
             v.failures(10)[0].contains("run 1 (40)")
-                && v.failures(10)[0].contains("run 2 (flight failed)"),
+                && v.failures(10)[0].contains("run 2 (flight failed, margins not measured)"),
             "{:?}",
             v.failures(10)
         );
@@ -890,7 +932,7 @@ mod tests {
     }
 
     #[test]
-    fn unmeasured_margins_count_only_completed_runs_with_margins_on() {
+    fn unmeasured_margins_count_every_run_without_them_failed_flights_included() {
         let rows = [
             row(
                 0,
@@ -915,11 +957,67 @@ mod tests {
         let r = req("[requirements]\nunmeasured_margin_rate = { max = 0.0 }\n");
         let v = judge("t", &r, &rows, true);
         let q = &v.requirements[0];
-        assert_eq!(q.value, Num(0.25));
+        assert_eq!(q.value, Num(0.5), "run 1 and the failed run 2");
         assert!(!q.pass && !v.pass);
         assert_eq!(q.worst.as_ref().unwrap().index, 1);
         let off = judge("t", &r, &rows, false);
         assert!(off.pass, "margins disabled: nothing is unmeasured");
+    }
+
+    /// One count (issue 21, item 1): a failed flight whose probes measured
+    /// its margins keeps them (they are judged by value), while its flight
+    /// columns are missing: the rule of `record::counted`.
+    #[test]
+    fn a_failed_flight_keeps_its_measured_margins_and_loses_its_flight_values() {
+        let rows = [
+            row(0, "identified", false, &[("nl_pm_deg", 50.0), ("ts_s", 2.0)]),
+            row(1, "identified", true, &[("nl_pm_deg", f64::NAN), ("ts_s", 2.0)]),
+        ];
+        let v = judge(
+            "t",
+            &req("[requirements]\nnl_pm_deg = { min = 45 }\nts_s = { max = 3 }\n"),
+            &rows,
+            true,
+        );
+        let pm = &v.requirements[0];
+        assert_eq!((pm.passed, pm.failed, pm.missing), (1, 1, 1));
+        assert!(v.runs[0].checks[0].pass && v.runs[0].checks[0].missing.is_none());
+        assert_eq!(
+            v.runs[1].checks[0].missing.as_deref(),
+            Some("margins not-measured")
+        );
+        let ts = &v.requirements[1];
+        assert_eq!((ts.passed, ts.failed, ts.missing), (1, 1, 1));
+        assert_eq!(
+            v.runs[0].checks[1].missing.as_deref(),
+            Some("flight failed")
+        );
+        assert_eq!(v.runs[0].margins_status, "measured");
+        let lines = v.failures(10);
+        assert!(
+            lines.iter().any(|l| l.contains("run 1 (margins not-measured)"))
+                && lines.iter().any(|l| l.contains("run 0 (flight failed)")),
+            "{lines:?}"
+        );
+    }
+
+    /// The stated rule for campaign rates over failed flights: a campaign
+    /// whose every flight failed before its probes fails
+    /// `unmeasured_margin_rate` (it used to pass it alone).
+    #[test]
+    fn unmeasured_margin_rate_fails_when_every_flight_failed_before_its_probes() {
+        let rows = [
+            row(0, "identified", false, &[("nl_pm_deg", f64::NAN)]),
+            row(1, "identified", false, &[("nl_pm_deg", f64::NAN)]),
+        ];
+        let v = judge(
+            "t",
+            &req("[requirements]\nunmeasured_margin_rate = { max = 0.1 }\n"),
+            &rows,
+            true,
+        );
+        assert!(!v.pass);
+        assert_eq!(v.requirements[0].value, Num(1.0));
     }
 
     #[test]
@@ -963,7 +1061,7 @@ mod tests {
         assert_eq!(x.matches("<testsuite ").count(), 3);
         assert_eq!(x.matches("<testcase ").count(), 3);
         assert!(
-            x.contains("nl_pm_deg missing (flight failed), needs &gt;= 45"),
+            x.contains("nl_pm_deg missing (flight failed, margins not measured), needs &gt;= 45"),
             "{x}"
         );
     }

@@ -203,10 +203,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
     let steps: u64 = result.records.iter().map(|r| r.plant_steps).sum();
     let timing = format!(
-        "This session: {} runs in {:.1} s on {} threads ({:.2} runs/s){}.",
-        result.computed,
+        "This session: {} in {:.1} s on {} ({:.2} runs/s){}.",
+        imcpitch::report::count(result.computed, "run"),
         result.wall_s,
-        result.threads,
+        imcpitch::report::count(result.threads, "thread"),
         result.computed as f64 / result.wall_s.max(1e-9),
         if result.computed == result.records.len() {
             format!(
@@ -228,18 +228,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     keep_requirements_copy(&out, require.as_ref().map(|(t, _)| t.as_str()))?;
     println!("campaign {}: {}", spec.name, timing);
     let summary = &reports.summary;
-    let failed = if summary.runs == 0 {
-        "none to fly in this shard".to_string()
-    } else {
-        format!(
-            "{} failed ({:.1} %)",
-            summary.failed,
-            100.0 * summary.failure_rate
-        )
-    };
+    println!("{}", summary.headline());
     println!(
-        "{} runs, {failed}; wrote {}, summary.{{json,md}} and {} plots in {}",
-        summary.runs,
+        "wrote {}, summary.{{json,md}} and {} plots in {}",
         result.csv.display(),
         reports.plots.len(),
         out.display()

@@ -72,12 +72,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         op.model,
         spec.aircraft
             .as_ref()
-            .map_or(String::new(), |a| format!("{:?}", a.source)),
+            .map_or(String::new(), |a| a.source.to_string()),
         op.pitch_command
     );
     println!(
-        "trim             {:.3} m/s at {:.1} m: {:?} ({} Newton iterations), largest residual {:.2e}",
-        t.speed_m_s, op.altitude_m, t.method, t.iterations, t.max_residual
+        "trim             {:.3} m/s at {:.1} m: {} ({}), largest residual {:.2e}",
+        t.speed_m_s, op.altitude_m, t.method, imcpitch::report::count(t.iterations, "Newton iteration"), t.max_residual
     );
     println!(
         "                 alpha {:.4} deg, theta {:.4} deg, pitch trim {:+.5}, throttle {:.5}",
@@ -124,9 +124,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
     let m = &d.derived.model;
     println!(
-        "derived model    num {:?}, den {:?}, delay {:.5} s",
-        m.num_descending(),
-        m.den_descending(),
+        "derived model    num {}, den {} (descending powers of s), delay {:.5} s",
+        imcpitch::report::fmt_coeffs(&m.num_descending()),
+        imcpitch::report::fmt_coeffs(&m.den_descending()),
         m.delay_s()
     );
     println!(

@@ -328,6 +328,9 @@ fn judge_flight(
         plant: row.plant.to_string(),
         ok: row.status == "ok",
         failure: row.failure_reason.clone(),
+        margins_status: imcpitch::campaign::record::MarginsStatus::NotMeasured
+            .as_str()
+            .to_string(),
         cells,
     };
     Ok(judge("fly", req, &[judged], false))

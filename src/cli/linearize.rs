@@ -43,7 +43,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let op = existing.operating_point(speed_m_s, f.altitude_m, f.envelope_m_s)?;
         let t = &op.trim;
         println!(
-            "aircraft {} at {:.2} m/s, {:.1} m (trim: {:?}, alpha {:.3} deg, {} {:+.4}, throttle {:.4}; the autopilot drives {})",
+            "aircraft {} at {:.2} m/s, {:.1} m (trim: {}, alpha {:.3} deg, {} {:+.4}, throttle {:.4}; the autopilot drives {})",
             op.model,
             t.speed_m_s,
             op.altitude_m,
@@ -97,7 +97,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let qd = vehicle.model().transfer_function().clone();
     let lag = source.lag(h)?;
     println!(
-        "plant {h} at {:.2} m/s (trim: {:?}, alpha {:.3} deg, elevon {:+.4}, throttle {:.4})",
+        "plant {h} at {:.2} m/s (trim: {}, alpha {:.3} deg, elevon {:+.4}, throttle {:.4})",
         t.speed_m_s,
         t.method,
         t.alpha_rad.to_degrees(),

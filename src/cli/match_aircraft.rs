@@ -490,7 +490,7 @@ fn write_refinement_table(md: &mut String, results: &[MatchedAirframe]) {
                 fmt_sig(e.model.gain, 4),
                 fmt_sig(e.model.omega_ph_rad_s, 3),
                 fmt_sig(e.model.zeta_ph, 3),
-                format!("{:?}", e.trim.method),
+                e.trim.method.id().to_string(),
             ]);
         }
     }
@@ -512,7 +512,7 @@ fn write_envelope(
             EnvelopeRow {
                 hypothesis: p.hypothesis.name(),
                 speed_m_s: tp.speed_m_s,
-                trim_method: format!("{:?}", tp.method),
+                trim_method: tp.method.id().to_string(),
                 alpha_deg: tp.alpha_rad.to_degrees(),
                 elevon_norm: tp.elevon_norm,
                 throttle_norm: tp.throttle_norm,

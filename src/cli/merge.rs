@@ -91,12 +91,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         charts.as_ref().map(|c| c as &dyn LoopCharts),
     )?;
     keep_requirements_copy(&args.out, require.as_ref().map(|(t, _)| t.as_str()))?;
+    let n = args.shards.len();
     println!(
-        "merged {} shards: {} runs, {} failed ({:.1} %); runs.csv, summary.{{json,md}} and {} plots in {}",
-        args.shards.len(),
-        reports.summary.runs,
-        reports.summary.failed,
-        100.0 * reports.summary.failure_rate,
+        "merged {n} shard{}: {}",
+        if n == 1 { "" } else { "s" },
+        reports.summary.headline()
+    );
+    println!(
+        "wrote runs.csv, summary.{{json,md}} and {} plots in {}",
         reports.plots.len(),
         args.out.display()
     );

@@ -106,8 +106,9 @@ fn print_trim(t: &TrimPoint, command: Option<String>) {
         t.gamma_rad.to_degrees()
     );
     println!(
-        "method           {:?} ({} Newton iterations)",
-        t.method, t.iterations
+        "method           {} ({})",
+        t.method,
+        imcpitch::report::count(t.iterations, "Newton iteration")
     );
     println!("alpha            {:.4} deg", t.alpha_rad.to_degrees());
     println!("theta            {:.4} deg", t.theta_rad.to_degrees());

@@ -70,3 +70,29 @@ pub use plot::{
     ScatterPlot, ScatterSeries, Series, StackedTimePlot, DEFAULT_SIZE, PALETTE,
 };
 pub use progress::{Progress, ProgressMode, DEFAULT_PROGRESS_INTERVAL};
+
+/// `n word` with the word in the plural unless `n` is 1 (`1 thread`, `2
+/// threads`): counts in user output.
+pub fn count(n: usize, word: &str) -> String {
+    if n == 1 {
+        format!("1 {word}")
+    } else {
+        format!("{n} {word}s")
+    }
+}
+
+/// Polynomial coefficients as `[c0, c1, ...]` in shortest round-trip form
+/// (`[1, 13.69, 416.7]`), in the order given.
+pub fn fmt_coeffs(c: &[f64]) -> String {
+    let items: Vec<String> = c
+        .iter()
+        .map(|v| {
+            if v.is_finite() && v.fract() == 0.0 && v.abs() < 1e15 {
+                format!("{}", *v as i64)
+            } else {
+                format!("{v}")
+            }
+        })
+        .collect();
+    format!("[{}]", items.join(", "))
+}

@@ -1632,6 +1632,10 @@ pub struct Heatmap {
     pub digits: usize,
     /// Text written in NaN cells and beside the grey key; empty means "fail".
     pub nan_label: String,
+    /// Per-cell text of NaN cells (`nan_labels[j][i]`, an empty string
+    /// meaning [`Heatmap::nan_label`]); empty for `nan_label` everywhere.
+    /// The key lists every text used, one line each.
+    pub nan_labels: Vec<Vec<String>>,
     /// Image size in px; `None` for [`DEFAULT_SIZE`].
     pub size: Option<(u32, u32)>,
     /// A signed quantity (a delta): a diverging colour map centred on zero,
@@ -1754,11 +1758,29 @@ pub fn heatmap(path: impl AsRef<Path>, plot: &Heatmap) -> Result<(), ReportError
         }
     };
     let digits = if plot.digits == 0 { 3 } else { plot.digits };
-    let nan_label = if plot.nan_label.is_empty() {
+    let default_nan = if plot.nan_label.is_empty() {
         "fail"
     } else {
         plot.nan_label.as_str()
     };
+    let nan_label = |i: usize, j: usize| -> &str {
+        plot.nan_labels
+            .get(j)
+            .and_then(|row| row.get(i))
+            .map(String::as_str)
+            .filter(|l| !l.is_empty())
+            .unwrap_or(default_nan)
+    };
+    // The texts of the NaN cells, in order of first use (the key's lines).
+    let mut keys: Vec<&str> = Vec::new();
+    for (j, row) in plot.z.iter().enumerate() {
+        for (i, v) in row.iter().enumerate() {
+            let l = nan_label(i, j);
+            if v.is_nan() && !keys.contains(&l) {
+                keys.push(l);
+            }
+        }
+    }
     let labels = |v: &[f64]| v.iter().map(|&x| fmt_short(x, 4)).collect::<Vec<_>>();
     let (xl, yl) = (labels(&plot.x_values), labels(&plot.y_values));
     render_svg(path, plot.size.unwrap_or(DEFAULT_SIZE), |root| {
@@ -1807,7 +1829,7 @@ pub fn heatmap(path: impl AsRef<Path>, plot: &Heatmap) -> Result<(), ReportError
                     )])?;
                 }
                 let text = if v.is_nan() {
-                    nan_label.to_string()
+                    nan_label(i, j).to_string()
                 } else {
                     fmt_short(v, digits)
                 };
@@ -1861,7 +1883,8 @@ pub fn heatmap(path: impl AsRef<Path>, plot: &Heatmap) -> Result<(), ReportError
         // Colour bar.
         let (bar_area, key) = {
             let (_, bh) = bar.dim_in_pixel();
-            bar.split_vertically(bh.saturating_sub(55))
+            let key_h = 15 + 25 * keys.len().max(1) as u32;
+            bar.split_vertically(bh.saturating_sub(key_h))
         };
         let mut cb = ChartBuilder::on(&bar_area)
             .margin_top(10)
@@ -1890,19 +1913,26 @@ pub fn heatmap(path: impl AsRef<Path>, plot: &Heatmap) -> Result<(), ReportError
                 cmap((k as f64 + 0.5) / steps as f64).filled(),
             )])?;
         }
-        // Grey key for NaN cells (only when there are some).
-        if !plot.z.iter().flatten().any(|v| v.is_nan()) {
-            return Ok(());
+        // Grey key for NaN cells (only when there are some): one line per
+        // text, its font shrunk until the widest fits beside the swatch.
+        let (kw, _) = key.dim_in_pixel();
+        let room = f64::from(kw.saturating_sub(44).max(20));
+        for (k, l) in keys.iter().enumerate() {
+            let y = 10 + 25 * k as i32;
+            key.draw(&Rectangle::new([(6, y), (30, y + 20)], NAN_CELL.filled()))?;
+            let mut px = TICK_PX;
+            while px > 8.0 && f64::from(text_width_px(l, px)) > room {
+                px -= 1.0;
+            }
+            key.draw(&Text::new(
+                l.to_string(),
+                (36, y + 10),
+                TextStyle::from(font(px).into_font()).pos(plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Left,
+                    plotters::style::text_anchor::VPos::Center,
+                )),
+            ))?;
         }
-        key.draw(&Rectangle::new([(10, 10), (34, 30)], NAN_CELL.filled()))?;
-        key.draw(&Text::new(
-            format!("= {nan_label}"),
-            (40, 20),
-            TextStyle::from(font(TICK_PX).into_font()).pos(plotters::style::text_anchor::Pos::new(
-                plotters::style::text_anchor::HPos::Left,
-                plotters::style::text_anchor::VPos::Center,
-            )),
-        ))?;
         Ok(())
     })
 }

@@ -346,7 +346,7 @@ pub fn derived_vehicle_toml(spec: &VehicleSpec, d: &Derivation) -> String {
     let mut s = String::new();
     s.push_str(&format!(
         "# Derived by `imcpitch derive-model` from {} (JSBSim model {}).\n\
-         # Trim at {:.3} m/s, {:.1} m: {:?}, alpha {:.3} deg, pitch trim {:+.4}, throttle {:.4},\n\
+         # Trim at {:.3} m/s, {:.1} m: {}, alpha {:.3} deg, pitch trim {:+.4}, throttle {:.4},\n\
          #   largest residual {:.2e}.\n\
          # [model]: q / ({} * {}) fitted over {:.3}..{:.3} rad/s: worst {:.3} dB, {:.3} deg.\n\
          # delay_s = fitted {:.5} s + the autopilot hold's T/2 {:.5} s (the flight adds none).\n\

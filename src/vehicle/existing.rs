@@ -67,6 +67,18 @@ pub struct AircraftSpec {
     pub surface_hysteresis_norm: Option<f64>,
 }
 
+impl std::fmt::Display for AircraftSource {
+    /// `JSBSim's catalogue model T37`, `model NAME in DIR`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            AircraftSource::Catalogue { name } => write!(f, "JSBSim's catalogue model {name}"),
+            AircraftSource::User { root, model } => {
+                write!(f, "model {model} in {}", root.display())
+            }
+        }
+    }
+}
+
 impl AircraftSpec {
     /// The model's name.
     pub fn model_name(&self) -> &str {
