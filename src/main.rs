@@ -1,9 +1,13 @@
 //! The `imcpitch` command line: parse, dispatch, print the error chain once.
 //!
 //! Exit status: what the command returns (0, or 1 for a failed verdict or
-//! flight), 2 for an error (bad input, unwritable output). Writing to a
-//! closed pipe (`imcpitch design | head -1`) ends the command quietly with
-//! status 0.
+//! flight), 2 for an error (bad input, unwritable output, an environment
+//! fault). The commands print through the CLI's non-panicking writers
+//! (`imcpitch_cli::out`), so a closed or full stdout never cuts a command
+//! short nor changes a failure into a success: the first write error is
+//! reported once on stderr; a closed pipe (`imcpitch campaign smoke.toml |
+//! head`) keeps the command's status (1 stays 1, 0 stays 0); any other
+//! write error (a full device) turns a success into 2.
 
 use std::any::Any;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -12,8 +16,8 @@ use std::process::ExitCode;
 use clap::Parser;
 
 fn main() -> ExitCode {
-    // `println!` panics when stdout is a closed pipe; that panic is the
-    // reader's choice to stop reading, not a bug: keep it silent and exit 0.
+    // A print that still panics on a closed stream (one not routed through
+    // the CLI's writers) is an environment fault, not a bug: exit 2 quietly.
     let default_hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
         if !is_closed_pipe(info.payload()) {
@@ -23,22 +27,47 @@ fn main() -> ExitCode {
     let cli = imcpitch_cli::Cli::parse();
     let result = match catch_unwind(AssertUnwindSafe(|| imcpitch_cli::run(cli))) {
         Ok(result) => result,
-        Err(payload) if is_closed_pipe(&*payload) => return ExitCode::SUCCESS,
+        Err(payload) if is_closed_pipe(&*payload) => return ExitCode::from(2),
         Err(payload) => std::panic::resume_unwind(payload),
     };
-    match result {
+    let code = match result {
         Ok(code) => code,
         Err(err) => {
-            if err.chain().any(|e| {
+            let closed_pipe = err.chain().any(|e| {
                 matches!(e.downcast_ref::<std::io::Error>(),
                          Some(io) if io.kind() == std::io::ErrorKind::BrokenPipe)
-            }) {
-                return ExitCode::SUCCESS;
+            });
+            if !closed_pipe {
+                errln(&format!("error: {}", error_chain(&err)));
             }
-            eprintln!("error: {}", error_chain(&err));
             ExitCode::from(2)
         }
+    };
+    match imcpitch_cli::out::stdout_error() {
+        None => code,
+        Some(e) => {
+            let closed = e.kind() == std::io::ErrorKind::BrokenPipe;
+            errln(&format!(
+                "imcpitch: cannot write to standard output ({e}){}",
+                if closed {
+                    "; the rest of the output was dropped"
+                } else {
+                    "; the output is incomplete"
+                }
+            ));
+            if closed || code != ExitCode::SUCCESS {
+                code
+            } else {
+                ExitCode::from(2)
+            }
+        }
     }
+}
+
+/// One line on stderr, a failure to write it ignored.
+fn errln(line: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "{line}");
 }
 
 /// Whether a panic is the standard library's "failed printing to stdout

@@ -603,6 +603,63 @@ fn r12_closed_pipe_exits_0_without_panic() {
     }
 }
 
+/// Issue 21, item 8: the verdict's exit status survives a closed or a full
+/// stdout: a failing campaign piped into `head -1` under `pipefail` (as
+/// GitHub Actions' bash runs it) exits 1, not 0; with stdout on a full
+/// device it exits 1 (a failing verdict) or 2 (a passing one whose output
+/// was lost), never 101; the write error is reported on stderr; the
+/// verdict files are written either way.
+#[test]
+fn r21_verdict_exit_code_survives_a_closed_or_full_stdout() {
+    let tmp = tempfile::tempdir().unwrap();
+    let failing = write(
+        tmp.path(),
+        "f.toml",
+        &format!("{LINEAR_SPEC}[requirements]\nnl_pm_deg = {{ min = 80.0 }}\n"),
+    );
+    let passing = write(tmp.path(), "p.toml", LINEAR_SPEC);
+    let bin = env!("CARGO_BIN_EXE_imcpitch");
+    if Path::new("/bin/bash").exists() {
+        for (spec, want) in [(&failing, 1), (&passing, 0)] {
+            let out = tmp.path().join(format!("pipe-{want}"));
+            let o = Command::new("/bin/bash")
+                .args(["-o", "pipefail", "-c"])
+                .arg(format!(
+                    "'{bin}' campaign '{}' --out '{}' --quiet | head -1",
+                    s(spec),
+                    s(&out)
+                ))
+                .output()
+                .unwrap();
+            let stderr = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(want), "{stderr}");
+            assert!(!stderr.contains("panicked"), "{stderr}");
+            assert!(out.join(VERDICT_JSON).exists());
+        }
+    }
+    if Path::new("/dev/full").exists() {
+        for (spec, want) in [(&failing, 1), (&passing, 2)] {
+            let out = tmp.path().join(format!("full-{want}"));
+            let full = std::fs::OpenOptions::new()
+                .write(true)
+                .open("/dev/full")
+                .unwrap();
+            let o = imcpitch()
+                .args(["campaign", s(spec), "--out", s(&out), "--quiet"])
+                .stdout(full)
+                .output()
+                .unwrap();
+            let stderr = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(want), "{stderr}");
+            assert!(
+                stderr.contains("cannot write to standard output") && !stderr.contains("panicked"),
+                "{stderr}"
+            );
+            assert!(out.join(JUNIT_XML).exists());
+        }
+    }
+}
+
 /// `fly --require` judges one flight the campaign's way: a bound that holds
 /// exits 0, one that fails exits 1, a margin column (fly measures none) is
 /// an error naming the field.

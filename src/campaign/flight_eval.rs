@@ -474,8 +474,10 @@ impl FlightEvaluator {
     }
 
     /// The run's scenario: the spec's, with the run's duration, disturbance
-    /// amplitudes (where the scenario has eta / rho) and atmosphere (where
-    /// the run sets turbulence or a gust).
+    /// amplitudes (where the scenario has eta / rho) and atmosphere, all
+    /// from the run's parameters, so that its `runs.csv` row is what was
+    /// flown (the spec puts a scenario's own values into the axes it
+    /// leaves to their default, [`super::spec::Dispersions::apply_scenario`]).
     fn scenario(&self, p: &RunParams, kind: ScenarioName) -> Scenario {
         let mut s = to_kind(kind).scenario();
         s.duration_s = self.flight.duration_s;
@@ -486,16 +488,13 @@ impl FlightEvaluator {
         if let Some(rho) = s.rho.as_mut() {
             rho.amplitude = p.rho_rad;
         }
-        if p.turbulence_severity > 0.0 || p.turbulence_w20_m_s > 0.0 {
-            s.atmosphere.turbulence = Some(Turbulence {
+        s.atmosphere.turbulence =
+            (p.turbulence_severity > 0.0 || p.turbulence_w20_m_s > 0.0).then(|| Turbulence {
                 model: TurbulenceModel::Milspec,
                 windspeed_20ft_m_s: p.turbulence_w20_m_s,
                 severity: p.turbulence_severity as u8,
             });
-        }
-        if p.gust_m_s != 0.0 {
-            s.atmosphere.gust = Some(Gust::standard(-p.gust_m_s));
-        }
+        s.atmosphere.gust = (p.gust_m_s != 0.0).then(|| Gust::standard(-p.gust_m_s));
         s
     }
 

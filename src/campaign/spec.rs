@@ -359,11 +359,11 @@ pub enum Sampling {
 
 /// The `[flight]` table.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(from = "FlightSpecFile")]
 pub struct FlightSpec {
     /// Scenario flown by each run (metrics of Table 2 come from it).
     pub scenario: ScenarioName,
-    /// Flight duration (s).
+    /// Flight duration (s; default: the scenario's own, 6 s for `small`).
     pub duration_s: f64,
     /// Autopilot rate (Hz).
     #[serde(default = "default_ap_rate")]
@@ -378,6 +378,38 @@ pub struct FlightSpec {
     /// the default) or `input` (input-equivalent moments).
     #[serde(default)]
     pub disturbance: crate::flight::DisturbanceReading,
+}
+
+/// `[flight]` as read: the duration optional (the scenario's by default).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FlightSpecFile {
+    scenario: ScenarioName,
+    #[serde(default)]
+    duration_s: Option<f64>,
+    #[serde(default = "default_ap_rate")]
+    autopilot_rate_hz: f64,
+    #[serde(default = "default_fdm_rate")]
+    jsbsim_rate_hz: f64,
+    #[serde(default)]
+    throttle: ThrottleName,
+    #[serde(default)]
+    disturbance: crate::flight::DisturbanceReading,
+}
+
+impl From<FlightSpecFile> for FlightSpec {
+    fn from(f: FlightSpecFile) -> Self {
+        FlightSpec {
+            scenario: f.scenario,
+            duration_s: f
+                .duration_s
+                .unwrap_or_else(|| f.scenario.kind().scenario().duration_s),
+            autopilot_rate_hz: f.autopilot_rate_hz,
+            jsbsim_rate_hz: f.jsbsim_rate_hz,
+            throttle: f.throttle,
+            disturbance: f.disturbance,
+        }
+    }
 }
 
 /// Throttle law of the JSBSim plant (the linear plant has none).
@@ -519,6 +551,64 @@ macro_rules! define_dispersions {
 dispersion_axes!(define_dispersions);
 
 impl Dispersions {
+    /// Makes the disturbance and atmosphere axes say what a run of
+    /// `scenario` applies: an axis the file left to its default takes the
+    /// scenario's own value (0 for eta and rho where the scenario applies
+    /// none, the turbulence scenario's Milspec turbulence and gust), so that
+    /// `runs.csv` records what was flown; an eta or rho the file gives for a
+    /// scenario without that disturbance is refused (it could not apply).
+    ///
+    /// # Errors
+    /// `(field, message)` of the refused axis.
+    pub fn apply_scenario(&mut self, scenario: ScenarioName) -> Result<(), (String, String)> {
+        let s = scenario.kind().scenario();
+        let turbulence = s.atmosphere.turbulence.as_ref();
+        let applied: [(&str, Option<f64>, bool); 5] = [
+            ("eta_rad_s", s.eta.map(|e| e.amplitude), false),
+            ("rho_rad", s.rho.map(|r| r.amplitude), false),
+            (
+                "turbulence_severity",
+                Some(turbulence.map_or(0.0, |t| f64::from(t.severity))),
+                true,
+            ),
+            (
+                "turbulence_w20_m_s",
+                Some(turbulence.map_or(0.0, |t| t.windspeed_20ft_m_s)),
+                true,
+            ),
+            (
+                "gust_m_s",
+                // The axis is the upward gust's amplitude: Gust::standard(-g).
+                Some(s.atmosphere.gust.as_ref().map_or(0.0, |g| -g.down_m_s)),
+                true,
+            ),
+        ];
+        let defaulted = self.defaulted;
+        let names: Vec<&'static str> = self.axes().iter().map(|(n, _)| *n).collect();
+        let axes = self.axes_mut();
+        for (i, axis) in axes.into_iter().enumerate() {
+            let Some((name, value, _)) = applied.iter().find(|(n, _, _)| *n == names[i]) else {
+                continue;
+            };
+            match value {
+                Some(v) if defaulted[i] => *axis = Axis::Fixed(*v),
+                None if defaulted[i] => *axis = Axis::Fixed(0.0),
+                None if *axis != Axis::Fixed(0.0) => {
+                    return Err((
+                        format!("dispersions.{name}"),
+                        format!(
+                            "scenario {} applies no {} disturbance (only paper does): the value could not apply; remove it",
+                            scenario.id(),
+                            if *name == "eta_rad_s" { "eta (pitch-rate)" } else { "rho (pitch-angle)" }
+                        ),
+                    ))
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
     /// Puts the vehicle's nominal values (speed, delay) into the axes the
     /// file left to their default. An axis changed since parsing (no longer
     /// the paper's default) is left alone.
@@ -770,10 +860,18 @@ impl CampaignSpec {
     /// [`CampaignError::Parse`] for TOML syntax, unknown or mistyped fields;
     /// [`CampaignError::Spec`] naming the field for invalid values.
     pub fn from_toml(text: &str, file: &str) -> Result<Self, CampaignError> {
-        let spec: CampaignSpec = toml::from_str(text).map_err(|e| CampaignError::Parse {
+        let mut spec: CampaignSpec = toml::from_str(text).map_err(|e| CampaignError::Parse {
             file: file.to_string(),
             message: e.to_string(),
         })?;
+        let scenario = spec.flight.scenario;
+        spec.dispersions
+            .apply_scenario(scenario)
+            .map_err(|(field, message)| CampaignError::Spec {
+                file: file.to_string(),
+                field,
+                message,
+            })?;
         spec.validate(file)?;
         Ok(spec)
     }
@@ -1296,6 +1394,58 @@ speed_m_s = { min = 12.0, max = 24.0, points = 3 }
 delay_s = { values = [0.05, 0.1] }
 mass_pct = 0
 "#;
+
+    /// Issue 21, item 2: a run's parameters are what was applied: the small
+    /// scenario applies no eta or rho, so its rows record 0 (they recorded
+    /// the paper's -0.05 and -0.105); the turbulence scenario's own
+    /// turbulence and gust are its rows' values.
+    #[test]
+    fn r21_runs_record_the_disturbances_their_scenario_applies() {
+        let s = CampaignSpec::from_toml(MINIMAL, "t.toml").unwrap();
+        assert_eq!(s.dispersions.eta_rad_s, Axis::Fixed(0.0));
+        assert_eq!(s.dispersions.rho_rad, Axis::Fixed(0.0));
+        let paper = MINIMAL.replace(
+            "scenario = \"small\"\nduration_s = 4.0",
+            "scenario = \"paper\"\nduration_s = 10.0",
+        );
+        let s = CampaignSpec::from_toml(&paper, "t.toml").unwrap();
+        assert_eq!(s.dispersions.eta_rad_s, Axis::Fixed(PAPER_ETA_RAD_S));
+        assert_eq!(s.dispersions.rho_rad, Axis::Fixed(PAPER_RHO_RAD));
+        let turb = MINIMAL.replace(
+            "scenario = \"small\"\nduration_s = 4.0",
+            "scenario = \"turbulence\"\nduration_s = 10.0",
+        );
+        let s = CampaignSpec::from_toml(&turb, "t.toml").unwrap();
+        assert_eq!(s.dispersions.turbulence_severity, Axis::Fixed(3.0));
+        assert_eq!(s.dispersions.turbulence_w20_m_s, Axis::Fixed(5.0));
+        assert_eq!(s.dispersions.gust_m_s, Axis::Fixed(2.0));
+        assert_eq!(s.dispersions.eta_rad_s, Axis::Fixed(0.0));
+    }
+
+    /// Flags that cannot apply are refused: an eta for a scenario without
+    /// one names the field.
+    #[test]
+    fn r21_a_disturbance_the_scenario_cannot_apply_is_refused() {
+        let bad = format!("{MINIMAL}eta_rad_s = {{ values = [-0.05, 0.05] }}\n");
+        let e = CampaignSpec::from_toml(&bad, "t.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("dispersions.eta_rad_s") && e.contains("scenario small"),
+            "{e}"
+        );
+        let zero = format!("{MINIMAL}rho_rad = 0.0\n");
+        assert!(CampaignSpec::from_toml(&zero, "t.toml").is_ok());
+    }
+
+    /// A `[flight]` that gives only its scenario flies the scenario's own
+    /// duration (it was refused for a missing `duration_s`).
+    #[test]
+    fn r21_flight_duration_defaults_to_the_scenario() {
+        let text = MINIMAL.replace("duration_s = 4.0\n", "");
+        let s = CampaignSpec::from_toml(&text, "t.toml").unwrap();
+        assert_eq!(s.flight.duration_s, 6.0);
+    }
 
     #[test]
     fn parses_axes_and_counts_runs() {

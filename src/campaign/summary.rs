@@ -393,7 +393,10 @@ impl FailureFinding {
                 if c.runs_at_value == self.runs {
                     format!("every run at {} = {v}", c.parameter)
                 } else {
-                    format!("{} = {v} ({} of the {} runs there)", c.parameter, self.runs, c.runs_at_value)
+                    format!(
+                        "{} = {v} ({} of the {} runs there)",
+                        c.parameter, self.runs, c.runs_at_value
+                    )
                 }
             })
             .collect();
@@ -412,7 +415,11 @@ impl FailureFinding {
 
 /// The failed flights of `rows` by cause, largest first (see
 /// [`FailureFinding`]): `swept` names the parameters that vary.
-fn failure_findings(spec: &CampaignSpec, rows: &[RunRecord], swept: &[&str]) -> Vec<FailureFinding> {
+fn failure_findings(
+    spec: &CampaignSpec,
+    rows: &[RunRecord],
+    swept: &[&str],
+) -> Vec<FailureFinding> {
     let mut by: BTreeMap<String, Vec<&RunRecord>> = BTreeMap::new();
     for r in rows.iter().filter(|r| !r.ok()) {
         by.entry(failure_category(&r.failure_reason))
@@ -427,11 +434,17 @@ fn failure_findings(spec: &CampaignSpec, rows: &[RunRecord], swept: &[&str]) -> 
                 .filter(|(n, _)| swept.contains(n))
                 .filter_map(|(n, f)| {
                     let v = f(failed[0]);
-                    failed.iter().all(|r| f(r).to_bits() == v.to_bits()).then(|| CommonValue {
-                        parameter: n.to_string(),
-                        value: v,
-                        runs_at_value: rows.iter().filter(|r| f(r).to_bits() == v.to_bits()).count(),
-                    })
+                    failed
+                        .iter()
+                        .all(|r| f(r).to_bits() == v.to_bits())
+                        .then(|| CommonValue {
+                            parameter: n.to_string(),
+                            value: v,
+                            runs_at_value: rows
+                                .iter()
+                                .filter(|r| f(r).to_bits() == v.to_bits())
+                                .count(),
+                        })
                 })
                 .collect();
             let (why, remedy) = explain_failure(spec, &category, &failed);
@@ -862,17 +875,9 @@ pub fn render_markdown(
     }
     for g in &s.groups {
         let _ = writeln!(md, "## {} on {}\n", g.scheme.id(), g.plant.id());
-        let mut t = MarkdownTable::new([
-            "metric",
-            "n",
-            "p5",
-            "p50",
-            "p95",
-            "min",
-            "max",
-            "not found",
-        ])
-        .numeric();
+        let mut t =
+            MarkdownTable::new(["metric", "n", "p5", "p50", "p95", "min", "max", "not found"])
+                .numeric();
         for (name, unit, _) in METRICS {
             if let Some(st) = g.metrics.get(name) {
                 let mut row = vec![format!("{name} ({unit})")];
@@ -1148,7 +1153,10 @@ mod tests {
                     ..RunOutcome::default()
                 };
                 if p.speed_m_s < 15.0 {
-                    o.failure = Some(format!("airspeed 8.{}0 m/s below limit at t = 8.8 s", p.index));
+                    o.failure = Some(format!(
+                        "airspeed 8.{}0 m/s below limit at t = 8.8 s",
+                        p.index
+                    ));
                 }
                 if p.index == 3 {
                     o.nonlinear = Margins::NAN;
@@ -1169,15 +1177,28 @@ mod tests {
         let s = summarize(&spec, "flight", &rows);
         let g = &s.groups[0];
         assert_eq!(g.metrics["ts_s"].n, 2, "completed flights only");
-        assert_eq!(g.metrics["nl_dm_s"].n, 3, "measured margins, failed flights included");
+        assert_eq!(
+            g.metrics["nl_dm_s"].n, 3,
+            "measured margins, failed flights included"
+        );
         assert_eq!(g.margins_measured, 3);
-        let dm = g.worst.iter().find(|w| w.criterion.contains("delay margin (s)")).unwrap();
-        assert_eq!(dm.index, 0, "a failed flight's measured margin is a worst run");
+        let dm = g
+            .worst
+            .iter()
+            .find(|w| w.criterion.contains("delay margin (s)"))
+            .unwrap();
+        assert_eq!(
+            dm.index, 0,
+            "a failed flight's measured margin is a worst run"
+        );
         assert_eq!(s.failures.len(), 1);
         let f = &s.failures[0];
         assert_eq!((f.category.as_str(), f.runs), ("airspeed below limit", 2));
         assert_eq!(f.common.len(), 1);
-        assert_eq!((f.common[0].parameter.as_str(), f.common[0].value), ("speed_m_s", 12.0));
+        assert_eq!(
+            (f.common[0].parameter.as_str(), f.common[0].value),
+            ("speed_m_s", 12.0)
+        );
         let h = s.headline();
         assert!(
             h.starts_with("4 runs, 2 flights failed (50.0 %): 2 airspeed below limit (every run at speed_m_s = 12)")
@@ -1185,8 +1206,16 @@ mod tests {
                 && h.contains("0.07 1/s"),
             "{h}"
         );
-        let md = render_markdown(&s, &judge_records("c", &spec.requirements, &rows, true), &[], None);
-        assert!(md.contains("Failed flights by cause:\n\n- 2 airspeed below limit"), "{md}");
+        let md = render_markdown(
+            &s,
+            &judge_records("c", &spec.requirements, &rows, true),
+            &[],
+            None,
+        );
+        assert!(
+            md.contains("Failed flights by cause:\n\n- 2 airspeed below limit"),
+            "{md}"
+        );
     }
 
     /// The heat maps read the same rule: the failed corner's margin cells
@@ -1198,7 +1227,10 @@ mod tests {
         let refs: Vec<&RunRecord> = rows.iter().collect();
         let dir = tempfile::tempdir().unwrap();
         let (files, notes) = super::super::plots::draw_group(dir.path(), "g-", "g", &refs);
-        assert!(notes.is_empty() || !notes.iter().any(|n| n.contains("heatmap")), "{notes:?}");
+        assert!(
+            notes.is_empty() || !notes.iter().any(|n| n.contains("heatmap")),
+            "{notes:?}"
+        );
         // A text element's content is a line of its own.
         let texts = |stem: &str, word: &str| {
             std::fs::read_to_string(dir.path().join(format!("g-heatmap-{stem}.svg")))
@@ -1208,13 +1240,21 @@ mod tests {
                 .count()
         };
         assert_eq!(texts("ts_s", "fail"), 3, "two cells and the key");
-        assert_eq!(texts("nl_dm_s", "fail"), 0, "the failed flights' margins count");
+        assert_eq!(
+            texts("nl_dm_s", "fail"),
+            0,
+            "the failed flights' margins count"
+        );
         assert_eq!(
             (texts("nl_dm_s", "0.113"), texts("nl_dm_s", "0.213")),
             (1, 1),
             "the failed corner's margins are drawn"
         );
-        assert_eq!(texts("nl_dm_s", "unmeasured"), 2, "run 3's cell and the key");
+        assert_eq!(
+            texts("nl_dm_s", "unmeasured"),
+            2,
+            "run 3's cell and the key"
+        );
         assert!(files.iter().any(|f| f == "g-heatmap-nl_dm_s.svg"));
     }
 

@@ -130,7 +130,12 @@ impl JudgedRow {
 
     /// The value of `column` as it counts ([`counted`]).
     fn counted(&self, column: &str) -> f64 {
-        counted(column, self.ok, self.margins_measured(), self.number(column))
+        counted(
+            column,
+            self.ok,
+            self.margins_measured(),
+            self.number(column),
+        )
     }
 
     /// Why the run has no counted value of `column` (for a value that is
@@ -524,10 +529,8 @@ impl Verdict {
                                 .iter()
                                 .find(|c| c.requirement == q.name && !c.pass)
                                 .map(|c| {
-                                    let v = c
-                                        .missing
-                                        .clone()
-                                        .unwrap_or_else(|| value_text(c.value.0));
+                                    let v =
+                                        c.missing.clone().unwrap_or_else(|| value_text(c.value.0));
                                     format!("run {} ({v})", r.index)
                                 })
                         })
@@ -970,8 +973,18 @@ mod tests {
     #[test]
     fn a_failed_flight_keeps_its_measured_margins_and_loses_its_flight_values() {
         let rows = [
-            row(0, "identified", false, &[("nl_pm_deg", 50.0), ("ts_s", 2.0)]),
-            row(1, "identified", true, &[("nl_pm_deg", f64::NAN), ("ts_s", 2.0)]),
+            row(
+                0,
+                "identified",
+                false,
+                &[("nl_pm_deg", 50.0), ("ts_s", 2.0)],
+            ),
+            row(
+                1,
+                "identified",
+                true,
+                &[("nl_pm_deg", f64::NAN), ("ts_s", 2.0)],
+            ),
         ];
         let v = judge(
             "t",
@@ -995,7 +1008,9 @@ mod tests {
         assert_eq!(v.runs[0].margins_status, "measured");
         let lines = v.failures(10);
         assert!(
-            lines.iter().any(|l| l.contains("run 1 (margins not-measured)"))
+            lines
+                .iter()
+                .any(|l| l.contains("run 1 (margins not-measured)"))
                 && lines.iter().any(|l| l.contains("run 0 (flight failed)")),
             "{lines:?}"
         );

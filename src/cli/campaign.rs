@@ -44,12 +44,12 @@ impl VerdictArgs {
     /// Prints the verdict (headline, then each failing requirement with its
     /// failing runs) and returns the exit status.
     pub fn report(&self, verdict: &Verdict, files: Option<&Path>) -> ExitCode {
-        println!("{}", verdict.headline());
+        outln!("{}", verdict.headline());
         for line in verdict.failures(10) {
-            println!("  {line}");
+            outln!("  {line}");
         }
         if let Some(dir) = files {
-            println!(
+            outln!(
                 "verdict files: {0}/verdict.json, {0}/junit.xml",
                 dir.display()
             );
@@ -158,7 +158,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         // Say so before the minute or two a first match takes.
         let cache = imcpitch::aircraft::store::cache_dir();
         if !imcpitch::vehicle::aircraft_is_ready_in(&vehicle, &cache)? {
-            eprintln!(
+            errln!(
                 "vehicle {}: no matched aircraft in the cache yet; building it in {} (a minute or two; \
                  `aircraft = \"DIR\"` in the spec uses a folder `imcpitch match-aircraft --vehicle FILE --out DIR` wrote)",
                 vehicle.name(),
@@ -168,7 +168,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
     let evaluator = FlightEvaluator::new(&spec, &file)?;
     if args.check {
-        println!(
+        outln!(
             "{file}: valid; {} runs ({} numeric samples x {} schemes x {} plants), evaluator {}; {} run and {} campaign requirements",
             spec.total_runs(),
             spec.numeric_samples(),
@@ -196,7 +196,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     };
     let result = run_campaign(&spec, &text, &file, &evaluator, &out, &opts)?;
     if let Some(stale) = result.lock.stale() {
-        eprintln!(
+        errln!(
             "warning: {}: took over the lock left by {stale}, which stopped without releasing it",
             result.lock.path().display()
         );
@@ -226,10 +226,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         Some(&evaluator),
     )?;
     keep_requirements_copy(&out, require.as_ref().map(|(t, _)| t.as_str()))?;
-    println!("campaign {}: {}", spec.name, timing);
+    outln!("campaign {}: {}", spec.name, timing);
     let summary = &reports.summary;
-    println!("{}", summary.headline());
-    println!(
+    outln!("{}", summary.headline());
+    outln!(
         "wrote {}, summary.{{json,md}} and {} plots in {}",
         result.csv.display(),
         reports.plots.len(),

@@ -252,16 +252,16 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             d.render(),
             case.name
         ));
-        print!("{}", t.render());
-        println!();
-        print!("{}", d.render());
-        println!();
+        out!("{}", t.render());
+        outln!();
+        out!("{}", d.render());
+        outln!();
         csv_rows.extend(&r.rows);
         csv_rows.extend(r.deltas.iter().map(|(r, _)| r));
     }
     write_csv_atomic(args.out.join("linear-vs-nonlinear.csv"), &csv_rows)?;
     write_atomic(args.out.join("linear-vs-nonlinear.md"), md.as_bytes())?;
-    println!(
+    outln!(
         "wrote {0}/linear-vs-nonlinear.{{csv,md}} and {0}/figures/compare-*.svg",
         args.out.display()
     );

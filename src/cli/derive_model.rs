@@ -26,7 +26,7 @@ pub struct Args {
 
 fn print_mismatch(title: &str, m: &ModelMismatch) {
     let b = &m.band;
-    println!(
+    outln!(
         "{title:<16} worst {:.3} dB (at {:.3} rad/s), {:.3} deg (at {:.3} rad/s) over {:.3}..{:.3} rad/s",
         b.worst_db,
         b.worst_db_at_rad_s,
@@ -47,12 +47,15 @@ fn print_mismatch(title: &str, m: &ModelMismatch) {
             .collect::<Vec<_>>()
             .join(", ")
     };
-    println!("{:<16} poles {}", "", fmt(&m.model_poles));
-    println!("{:<16} zeros {}", "", fmt(&m.model_zeros));
+    outln!("{:<16} poles {}", "", fmt(&m.model_poles));
+    outln!("{:<16} zeros {}", "", fmt(&m.model_zeros));
     let p = m.aircraft_short_period_pole;
-    println!(
+    outln!(
         "{:<16} aircraft short period {:.4}{:+.4}j, zero {:.4} rad/s",
-        "", p[0], p[1], m.aircraft_zero_rad_s
+        "",
+        p[0],
+        p[1],
+        m.aircraft_zero_rad_s
     );
 }
 
@@ -62,12 +65,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let d = derive(&spec)?;
     let op = &d.operating_point;
     let t = &op.trim;
-    println!(
+    outln!(
         "vehicle          {} ({})",
         spec.name,
         args.vehicle.display()
     );
-    println!(
+    outln!(
         "aircraft         {} ({}), pitch command {}",
         op.model,
         spec.aircraft
@@ -75,11 +78,15 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             .map_or(String::new(), |a| a.source.to_string()),
         op.pitch_command
     );
-    println!(
+    outln!(
         "trim             {:.3} m/s at {:.1} m: {} ({}), largest residual {:.2e}",
-        t.speed_m_s, op.altitude_m, t.method, imcpitch::report::count(t.iterations, "Newton iteration"), t.max_residual
+        t.speed_m_s,
+        op.altitude_m,
+        t.method,
+        imcpitch::report::count(t.iterations, "Newton iteration"),
+        t.max_residual
     );
-    println!(
+    outln!(
         "                 alpha {:.4} deg, theta {:.4} deg, pitch trim {:+.5}, throttle {:.5}",
         t.alpha_rad.to_degrees(),
         t.theta_rad.to_degrees(),
@@ -87,23 +94,23 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         t.throttle_norm
     );
     let l = &t.lateral;
-    println!(
+    outln!(
         "                 lateral: aileron {:+.5}, rudder {:+.5}, bank {:+.4} deg at zero sideslip (v', p', r' trimmed)",
         l.aileron_norm,
         l.rudder_norm,
         l.phi_rad.to_degrees()
     );
     let pm = &op.pitch;
-    println!(
+    outln!(
         "linearisation    short period {:.4} rad/s (damping {:.4}), phugoid {:.4} rad/s (damping {:.4}), q'/command {:.4} rad/s^2",
         pm.omega_sp_rad_s, pm.zeta_sp, pm.omega_ph_rad_s, pm.zeta_ph, op.qdot_per_command
     );
     match &op.surface {
-        None => println!(
+        None => outln!(
             "surface          no {} that moves: the command path is the linearisation's",
             imcpitch::aircraft::existing::SURFACE_POSITION
         ),
-        Some(s) => println!(
+        Some(s) => outln!(
             "surface          {} with the FCS running: {}, dead time {:.4} s, {:+.4} rad for a {} step; {}",
             imcpitch::aircraft::existing::SURFACE_POSITION,
             s.lag_rad_s.map_or("no lag (follows within a step)".to_string(), |c| format!(
@@ -123,17 +130,18 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         ),
     }
     let m = &d.derived.model;
-    println!(
+    outln!(
         "derived model    num {}, den {} (descending powers of s), delay {:.5} s",
         imcpitch::report::fmt_coeffs(&m.num_descending()),
         imcpitch::report::fmt_coeffs(&m.den_descending()),
         m.delay_s()
     );
-    println!(
+    outln!(
         "                 delay = fitted {:.5} s + autopilot hold T/2 {:.5} s",
-        d.derived.fit_delay_s, d.derived.hold_delay_s
+        d.derived.fit_delay_s,
+        d.derived.hold_delay_s
     );
-    println!(
+    outln!(
         "command sign     {:+} ({})",
         d.derived.command_sign,
         if d.derived.command_sign < 0.0 {
@@ -145,7 +153,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     );
     print_mismatch("fit error", &d.derived.fit);
     let r = &d.derived.rates;
-    println!(
+    outln!(
         "rates            JSBSim {} Hz ({:.3} deg lost per cycle of {:.2} rad/s), autopilot {} Hz (w T/2 = {:.3} deg at {:.2} rad/s)",
         r.integration_hz,
         r.integration_phase_per_cycle_deg,
@@ -160,7 +168,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if let Some(out) = &args.out {
         write_atomic(out, derived_vehicle_toml(&spec, &d).as_bytes())
             .with_context(|| format!("cannot write the derived vehicle {}", out.display()))?;
-        println!("wrote            {}", out.display());
+        outln!("wrote            {}", out.display());
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -28,15 +28,15 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     create_output_dir(&args.out)?;
     let qd = vehicle.model().transfer_function();
     for d in &designs {
-        println!("== {}", d.scheme);
+        outln!("== {}", d.scheme);
         for b in d.blocks.specs() {
-            println!("  {:<11} = {}", b.name, b.time_constant_form);
+            outln!("  {:<11} = {}", b.name, b.time_constant_form);
         }
         for (n, t) in &d.extra {
-            println!("  ({n}) = {}", t.time_constant_form());
+            outln!("  ({n}) = {}", t.time_constant_form());
         }
         for (n, v) in &d.parameters {
-            println!("  {n} = {v:.6}");
+            outln!("  {n} = {v:.6}");
         }
     }
     #[derive(serde::Serialize)]
@@ -53,6 +53,6 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             schemes: designs.iter().map(|d| d.to_json()).collect(),
         },
     )?;
-    println!("wrote {}/design.json", args.out.display());
+    outln!("wrote {}/design.json", args.out.display());
     Ok(ExitCode::SUCCESS)
 }

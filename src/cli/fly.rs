@@ -472,9 +472,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         args.flight.disturbance, o.speed_m_s, o.delay_s
     );
     write_flight(&args.out, &stem, &title, &f, args.flight.throttle)?;
-    println!("{title}");
+    outln!("{title}");
     if let Some(t) = f.trace.trim {
-        println!(
+        outln!(
             "trim: elevon {}, theta {} rad, alpha {} rad, throttle {}",
             sig_or_na(t.elevon_norm, 4),
             sig_or_na(t.theta_rad, 4),
@@ -482,8 +482,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             sig_or_na(t.throttle_norm, 3)
         );
     }
-    print!("{}", metrics_table(&f.metrics).render());
-    println!("wrote {}/{stem}.{{csv,svg,json}}", args.out.display());
+    out!("{}", metrics_table(&f.metrics).render());
+    outln!("wrote {}/{stem}.{{csv,svg,json}}", args.out.display());
     if let Some((_, req)) = &require {
         let row = FlightRow::new(scheme, plant, o, &f.metrics);
         let verdict = judge_flight(req, &row, &require_file)?;
@@ -492,7 +492,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             args.out.join(format!("{stem}.junit.xml")),
             verdict.render_junit().as_bytes(),
         )?;
-        println!(
+        outln!(
             "wrote {0}/{stem}.verdict.json, {0}/{stem}.junit.xml",
             args.out.display()
         );

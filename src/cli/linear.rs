@@ -282,7 +282,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             ..Default::default()
         },
     )?;
-    println!(
+    outln!(
         "wrote {}/table2.csv, table2.md and figures",
         args.out.display()
     );

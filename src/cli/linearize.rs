@@ -42,7 +42,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let speed_m_s = args.speed.unwrap_or(f.speed_m_s);
         let op = existing.operating_point(speed_m_s, f.altitude_m, f.envelope_m_s)?;
         let t = &op.trim;
-        println!(
+        outln!(
             "aircraft {} at {:.2} m/s, {:.1} m (trim: {}, alpha {:.3} deg, {} {:+.4}, throttle {:.4}; the autopilot drives {})",
             op.model,
             t.speed_m_s,
@@ -58,18 +58,21 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         // The vehicle's model is of the flown command, `sign * u`.
         let sign = a.command_sign;
         let flown = m.full.scale(sign);
-        println!();
-        println!(
+        outln!();
+        outln!(
             "JSBSim full longitudinal q/{} (times the command sign {sign:+}):",
             op.pitch_command
         );
-        println!("  {}", flown.time_constant_form());
-        println!("vehicle {}'s model:", vehicle.name());
+        outln!("  {}", flown.time_constant_form());
+        outln!("vehicle {}'s model:", vehicle.name());
         let qd = vehicle.model().transfer_function();
-        println!("  {}", qd.time_constant_form());
-        println!(
+        outln!("  {}", qd.time_constant_form());
+        outln!(
             "short period  w = {:.4} rad/s, zeta = {:.4}; phugoid w = {:.4} rad/s, zeta = {:.4}",
-            m.omega_sp_rad_s, m.zeta_sp, m.omega_ph_rad_s, m.zeta_ph
+            m.omega_sp_rad_s,
+            m.zeta_sp,
+            m.omega_ph_rad_s,
+            m.zeta_ph
         );
         // The loop sees the aircraft behind the autopilot's hold: half its
         // period of delay, which the model's delay holds too.
@@ -82,7 +85,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         // second's rational part: the hold is taken off the model's delay.)
         let beyond_hold = qd.with_delay((qd.delay_s() - hold_s).max(0.0))?;
         let b = BandMismatch::of(&beyond_hold, &flown, band)?;
-        println!(
+        outln!(
             "model vs JSBSim behind the autopilot hold (T/2 = {hold_s:.4} s) over {:.3}..{:.3} rad/s: \
              worst {:.3} dB (at {:.3} rad/s), {:.3} deg (at {:.3} rad/s)",
             band.0, band.1, b.worst_db, b.worst_db_at_rad_s, b.worst_deg, b.worst_deg_at_rad_s
@@ -96,7 +99,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let m = linearize_pitch(&mut fdm)?;
     let qd = vehicle.model().transfer_function().clone();
     let lag = source.lag(h)?;
-    println!(
+    outln!(
         "plant {h} at {:.2} m/s (trim: {}, alpha {:.3} deg, elevon {:+.4}, throttle {:.4})",
         t.speed_m_s,
         t.method,
@@ -104,42 +107,44 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         t.elevon_norm,
         t.throttle_norm
     );
-    println!();
-    println!("JSBSim full longitudinal q/elevator-cmd-norm:");
-    println!("  {}", m.full.time_constant_form());
-    println!("short-period part:");
-    println!("  {}", m.short_period.time_constant_form());
+    outln!();
+    outln!("JSBSim full longitudinal q/elevator-cmd-norm:");
+    outln!("  {}", m.full.time_constant_form());
+    outln!("short-period part:");
+    outln!("  {}", m.short_period.time_constant_form());
     if let Some(l) = &lag {
-        println!("command-path lag of this hypothesis:");
-        println!("  {}", l.time_constant_form());
-        println!("short-period part x lag:");
-        println!("  {}", m.short_period.series(l).time_constant_form());
+        outln!("command-path lag of this hypothesis:");
+        outln!("  {}", l.time_constant_form());
+        outln!("short-period part x lag:");
+        outln!("  {}", m.short_period.series(l).time_constant_form());
     }
     if vehicle.is_paper() {
-        println!("Q_d (eq. (1)):");
+        outln!("Q_d (eq. (1)):");
     } else {
-        println!("vehicle {}'s model:", vehicle.name());
+        outln!("vehicle {}'s model:", vehicle.name());
     }
-    println!("  {}", qd.time_constant_form());
-    println!();
-    println!(
+    outln!("  {}", qd.time_constant_form());
+    outln!();
+    outln!(
         "short period  w = {:.4} rad/s, zeta = {:.4}   (Q_d: {:.4}, {:.4})",
         m.omega_sp_rad_s,
         m.zeta_sp,
         qd.den().coeff(0).sqrt(),
         qd.den().coeff(1) / (2.0 * qd.den().coeff(0).sqrt())
     );
-    println!(
+    outln!(
         "zero          {:+.4} rad/s   gain {:.4}",
-        m.zero_rad_s, m.gain
+        m.zero_rad_s,
+        m.gain
     );
-    println!(
+    outln!(
         "phugoid       w = {:.4} rad/s, zeta = {:.4}",
-        m.omega_ph_rad_s, m.zeta_ph
+        m.omega_ph_rad_s,
+        m.zeta_ph
     );
     let b = band_errors(&m.full, lag.as_ref(), &qd, BAND_POINTS)?;
     let mag = b.iter().fold(0.0f64, |a, e| a.max(e.mag_err_db.abs()));
     let ph = b.iter().fold(0.0f64, |a, e| a.max(e.phase_err_deg.abs()));
-    println!("vs delay-free Q_d over 2-40 rad/s ({BAND_POINTS} points): max |dB| {mag:.3}, max |deg| {ph:.3}");
+    outln!("vs delay-free Q_d over 2-40 rad/s ({BAND_POINTS} points): max |dB| {mag:.3}, max |deg| {ph:.3}");
     Ok(ExitCode::SUCCESS)
 }

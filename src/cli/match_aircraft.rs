@@ -145,7 +145,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     write_aircraft(&report, &root.join("aircraft"))?;
     for m in &report.airframes {
         let r = &m.refinement;
-        println!(
+        outln!(
             "{}: max |dB| {:.3} -> {:.3}, max |deg| {:.3} -> {:.3}, pole {:.2} % zero {:.2} %",
             m.hypothesis,
             r.initial.max_mag_err_db(),
@@ -161,7 +161,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         write_envelope(&out, points, paper, spec.choices.altitude_m)?;
     }
     if !paper {
-        println!(
+        outln!(
             "vehicle {}: aircraft in {}/aircraft/ ({}), report in {} ({:.1} s)",
             vehicle.name(),
             root.display(),

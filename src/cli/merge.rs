@@ -92,12 +92,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     )?;
     keep_requirements_copy(&args.out, require.as_ref().map(|(t, _)| t.as_str()))?;
     let n = args.shards.len();
-    println!(
+    outln!(
         "merged {n} shard{}: {}",
         if n == 1 { "" } else { "s" },
         reports.summary.headline()
     );
-    println!(
+    outln!(
         "wrote runs.csv, summary.{{json,md}} and {} plots in {}",
         reports.plots.len(),
         args.out.display()

@@ -6,6 +6,32 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+/// `println!` that records a write error instead of panicking ([`out`]).
+macro_rules! outln {
+    () => {
+        $crate::imcpitch_cli::out::write_stdout(format_args!("\n"))
+    };
+    ($($t:tt)*) => {
+        $crate::imcpitch_cli::out::write_stdout(format_args!("{}\n", format_args!($($t)*)))
+    };
+}
+
+/// `print!` that records a write error instead of panicking ([`out`]).
+macro_rules! out {
+    ($($t:tt)*) => {
+        $crate::imcpitch_cli::out::write_stdout(format_args!($($t)*))
+    };
+}
+
+/// `eprintln!` that ignores a write error ([`out`]).
+macro_rules! errln {
+    ($($t:tt)*) => {
+        $crate::imcpitch_cli::out::write_stderr(format_args!("{}\n", format_args!($($t)*)))
+    };
+}
+
+pub mod out;
+
 mod campaign;
 mod compare;
 mod derive_model;

@@ -206,7 +206,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             ..Default::default()
         },
     )?;
-    println!(
+    outln!(
         "wrote {}/table1.csv, table1.md, figures/fig3_model_steps.svg, figures/fig4_model_bode.svg",
         args.out.display()
     );

@@ -51,7 +51,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             lateral: true,
             ..opts
         };
-        println!(
+        outln!(
             "aircraft         {} at {:.1} m",
             existing.model(),
             f.altitude_m
@@ -62,7 +62,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let (vehicle, source) = args.airframe.load(h)?;
         let speed_m_s = args.speed.unwrap_or(vehicle.flight().speed_m_s);
         let mut fdm = load_from(&source.root(), h, args.rate_hz)?;
-        println!("plant            {h} ({})", h.model_name());
+        outln!("plant            {h} ({})", h.model_name());
         let t = trim_with(&mut fdm, speed_m_s, gamma_rad, &opts)?;
         (t, None)
     };
@@ -100,30 +100,30 @@ pub(super) fn existing_aircraft(
 /// about it (an existing aircraft's; the trim itself is always carried by
 /// the pitch-trim property).
 fn print_trim(t: &TrimPoint, command: Option<String>) {
-    println!(
+    outln!(
         "speed            {:.3} m/s, gamma {:.3} deg",
         t.speed_m_s,
         t.gamma_rad.to_degrees()
     );
-    println!(
+    outln!(
         "method           {} ({})",
         t.method,
         imcpitch::report::count(t.iterations, "Newton iteration")
     );
-    println!("alpha            {:.4} deg", t.alpha_rad.to_degrees());
-    println!("theta            {:.4} deg", t.theta_rad.to_degrees());
+    outln!("alpha            {:.4} deg", t.alpha_rad.to_degrees());
+    outln!("theta            {:.4} deg", t.theta_rad.to_degrees());
     let about = command
         .map(|c| format!("; the autopilot's {c} adds to it"))
         .unwrap_or_default();
-    println!(
+    outln!(
         "pitch trim       {:+.5} ({}{about})",
         t.elevon_norm,
         imcpitch::fdm::props::PITCH_TRIM_CMD_NORM
     );
-    println!("throttle         {:.5}", t.throttle_norm);
+    outln!("throttle         {:.5}", t.throttle_norm);
     if !t.lateral.is_zero() {
         let l = &t.lateral;
-        println!(
+        outln!(
             "lateral          aileron {:+.5}, rudder {:+.5} (fcs/aileron-cmd-norm, fcs/rudder-cmd-norm), bank {:+.4} deg",
             l.aileron_norm,
             l.rudder_norm,
@@ -131,7 +131,7 @@ fn print_trim(t: &TrimPoint, command: Option<String>) {
         );
     }
     let r = t.residuals;
-    println!(
+    outln!(
         "residuals        u' {:.2e} m/s^2, w' {:.2e} m/s^2, q' {:.2e} rad/s^2 (v' {:.1e}, p' {:.1e}, r' {:.1e})",
         r.udot_m_s2, r.wdot_m_s2, r.qdot_rad_s2, r.vdot_m_s2, r.pdot_rad_s2, r.rdot_rad_s2
     );

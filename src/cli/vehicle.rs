@@ -60,7 +60,7 @@ pub fn aircraft_dir(
     }
     let cache = store::cache_dir();
     if !aircraft_is_ready_in(vehicle, &cache)? {
-        eprintln!(
+        errln!(
             "vehicle {}: no matched aircraft in the cache yet; building it in {} (a minute or two; \
              `imcpitch match-aircraft --vehicle FILE --out DIR` builds it with its report, \
              --aircraft DIR / aircraft = \"DIR\" uses it)",
