@@ -131,7 +131,7 @@ fn one_thread_two_threads_and_merged_shards_give_identical_csv() {
         assert_eq!(n, 12);
     }
     let merged = tmp.path().join("merged");
-    merge_shards(&shards, &merged).unwrap();
+    merge_shards(&shards, &merged, &spec()).unwrap();
     assert_eq!(
         std::fs::read(merged.join(FINAL_CSV)).unwrap(),
         a,
@@ -142,10 +142,11 @@ fn one_thread_two_threads_and_merged_shards_give_identical_csv() {
     let e = merge_shards(
         &[shards[0].clone(), shards[0].clone()],
         &tmp.path().join("bad"),
+        &spec(),
     )
     .unwrap_err();
     assert!(e.to_string().contains("given twice"), "{e}");
-    let e = merge_shards(&shards[..1], &tmp.path().join("bad")).unwrap_err();
+    let e = merge_shards(&shards[..1], &tmp.path().join("bad"), &spec()).unwrap_err();
     assert!(e.to_string().contains("missing shards: 1/2"), "{e}");
 }
 

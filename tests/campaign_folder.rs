@@ -702,9 +702,13 @@ fn r13_shards_of_different_aircraft_are_not_merged_or_resumed() {
     };
     go(SPEC, &a, &s0, shard(0)).unwrap();
     go(SPEC, &b, &s1, shard(1)).unwrap();
-    let e = merge_shards(&[s0.clone(), s1.clone()], &tmp.path().join("m"))
-        .unwrap_err()
-        .to_string();
+    let e = merge_shards(
+        &[s0.clone(), s1.clone()],
+        &tmp.path().join("m"),
+        &spec_of(SPEC),
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("aircraft files SHA-256 aaaa vs bbbb"), "{e}");
     let e = go(
         SPEC,
@@ -939,9 +943,49 @@ fn r13_merge_into_one_of_its_inputs_is_refused() {
     }
     let before = std::fs::read(shards[0].join(FINAL_CSV)).unwrap();
     let via_dots = shards[0].join("..").join("s0");
-    let e = merge_shards(&shards, &via_dots).unwrap_err().to_string();
+    let e = merge_shards(&shards, &via_dots, &spec_of(SPEC))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("is one of the shard folders"), "{e}");
     assert_eq!(std::fs::read(shards[0].join(FINAL_CSV)).unwrap(), before);
+}
+
+/// Issue 21, item 9: merge checks every row against the plan, as
+/// `--resume` does: a shard whose row was edited (its speed changed) or
+/// that holds a run of another plan is refused, naming the run.
+#[test]
+fn r21_merge_refuses_rows_that_are_not_in_the_plan() {
+    let tmp = tempfile::tempdir().unwrap();
+    let shards: Vec<PathBuf> = (0..2).map(|k| tmp.path().join(format!("s{k}"))).collect();
+    for (k, d) in shards.iter().enumerate() {
+        let shard = ExecOptions {
+            shard: Some(Shard { k: k as u64, n: 2 }),
+            ..opts(1)
+        };
+        go(SPEC, &Loop::new(), d, shard).unwrap();
+    }
+    let csv = shards[1].join(FINAL_CSV);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    // Run 1's speed 12 becomes 13 (the first data row of shard 1).
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    assert!(lines[1].starts_with("1,"));
+    lines[1] = lines[1].replacen(",12.0,", ",13.0,", 1);
+    std::fs::write(&csv, lines.join("\n") + "\n").unwrap();
+    let e = merge_shards(&shards, &tmp.path().join("m"), &spec_of(SPEC))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("run 1") && e.contains("speed_m_s") && e.contains("refusing to merge"),
+        "{e}"
+    );
+    assert!(!tmp.path().join("m").join(FINAL_CSV).exists());
+    // Against another spec's plan (other speeds), every row is refused.
+    let other = SPEC.replace("max = 24.0", "max = 30.0");
+    std::fs::write(&csv, text).unwrap();
+    let e = merge_shards(&shards, &tmp.path().join("m"), &spec_of(&other))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("not a run of the shards' spec"), "{e}");
 }
 
 /// r13 item 8: a shard with no run (more shards than runs) writes a CSV
@@ -979,7 +1023,7 @@ fn r13_empty_shard_has_a_header_and_merges() {
         }
     }
     let merged = tmp.path().join("merged");
-    merge_shards(&shards, &merged).unwrap();
+    merge_shards(&shards, &merged, &spec_of(&text)).unwrap();
     assert_eq!(std::fs::read(merged.join(FINAL_CSV)).unwrap(), whole);
     // Through the binary: the empty shard's summary has no NaN.
     let spec = write_spec(tmp.path(), "lin.toml", LINEAR_SPEC);
@@ -1072,4 +1116,36 @@ fn r13_match_aircraft_removes_its_scratch_folder_on_error() {
         .map(|e| e.unwrap().file_name())
         .collect();
     assert!(left.is_empty(), "left in the temp dir: {left:?}");
+}
+
+/// Issue 21, item 9: aircraft files that vanish while a campaign runs are
+/// a fault of the environment (the campaign stops, exit 2, the run left
+/// for `--resume`), not a failed row that resume would keep.
+#[test]
+fn r21_vanished_aircraft_files_are_an_environment_fault() {
+    use imcpitch::campaign::{expand, FlightEvaluator};
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("wing");
+    for (rel, text) in imcpitch::aircraft::store::PAPER_AIRCRAFT_FILES {
+        let p = root.join(rel);
+        std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+        std::fs::write(p, text).unwrap();
+    }
+    let text = "name = \"vanish\"\nseed = 1\nsampling = \"grid\"\nschemes = [\"imc-i\"]\n\
+                plants = [\"identified\"]\naircraft = \"wing\"\n[flight]\nscenario = \"small\"\n\
+                duration_s = 4.0\njsbsim_rate_hz = 400.0\n[dispersions]\nspeed_m_s = 18.0\n\
+                [margins]\nenabled = false\n";
+    let file = tmp.path().join("vanish.toml");
+    std::fs::write(&file, text).unwrap();
+    let file = file.to_str().unwrap();
+    let mut spec = CampaignSpec::from_toml(text, file).unwrap();
+    spec.load_vehicle(file).unwrap();
+    let ev = FlightEvaluator::new(&spec, file).unwrap();
+    let run = &expand(&spec)[0];
+    std::fs::remove_dir_all(root.join("aircraft/imcwing-identified")).unwrap();
+    let e = ev.evaluate(run).unwrap_err().to_string();
+    assert!(
+        e.contains("--resume") && e.contains("imcwing-identified"),
+        "{e}"
+    );
 }

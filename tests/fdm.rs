@@ -459,3 +459,74 @@ fn concurrent_first_creation_is_safe() {
         run_child("child_concurrent_first_creation");
     }
 }
+
+/// Issue 21, item 10: a model nested deeper than JSBSim's recursion can
+/// take (it aborted the process, exit 134, no message) is refused before
+/// JSBSim reads it, naming the file; every aircraft of JSBSim's catalogue
+/// (and the files it names) nests far below the limit, so none is refused.
+#[test]
+fn r21_deeply_nested_aircraft_xml_is_refused_before_jsbsim_reads_it() {
+    use imcpitch::fdm::files::{check_model_files, model_files, xml_depth, MAX_XML_DEPTH};
+    let tmp = tempfile::tempdir().unwrap();
+    let model = tmp.path().join("aircraft/deep");
+    std::fs::create_dir_all(&model).unwrap();
+    let n = 200_000;
+    let text = format!(
+        "<?xml version=\"1.0\"?>\n<fdm_config name=\"deep\" version=\"2.0\">{}{}</fdm_config>\n",
+        "<a>".repeat(n),
+        "</a>".repeat(n)
+    );
+    std::fs::write(model.join("deep.xml"), text).unwrap();
+    for d in ["engine", "systems"] {
+        std::fs::create_dir_all(tmp.path().join(d)).unwrap();
+    }
+    let mut fdm = Fdm::new(tmp.path()).unwrap();
+    let e = fdm.load_model("deep").unwrap_err().to_string();
+    assert!(
+        e.contains("deep.xml") && e.contains(&format!("at most {MAX_XML_DEPTH}")),
+        "{e}"
+    );
+    // The catalogue: every model checks, and its deepest file is shallow.
+    let paths = FdmPaths::new(jsbsim_root());
+    let mut deepest = 0;
+    let mut checked = 0;
+    for entry in std::fs::read_dir(jsbsim_root().join("aircraft")).unwrap() {
+        let name = entry.unwrap().file_name().to_string_lossy().to_string();
+        if !jsbsim_root()
+            .join("aircraft")
+            .join(&name)
+            .join(format!("{name}.xml"))
+            .is_file()
+        {
+            continue;
+        }
+        check_model_files(&paths, &name).unwrap_or_else(|e| panic!("{name}: {e}"));
+        for f in model_files(&paths, &name).unwrap() {
+            if f.extension().is_some_and(|x| x == "xml") {
+                let t = String::from_utf8_lossy(&std::fs::read(&f).unwrap()).to_string();
+                deepest = deepest.max(xml_depth(&t));
+            }
+        }
+        checked += 1;
+    }
+    assert!(checked > 20, "{checked} catalogue models");
+    assert!(deepest < 32, "the catalogue nests {deepest} deep");
+}
+
+/// Issue 21, item 9: the files of an existing aircraft are all of its
+/// files: its folder, and the engine, propeller and systems files it names
+/// from JSBSim's shared folders (c172x: eng_io320, prop_75in2f,
+/// GNCUtilities...), so that an edited propeller file changes the
+/// campaign's provenance.
+#[test]
+fn r21_an_existing_aircraft_lists_its_engine_propeller_and_systems_files() {
+    let paths = FdmPaths::new(jsbsim_root());
+    let files = imcpitch::fdm::files::model_files(&paths, "c172x").unwrap();
+    let has = |p: &str| files.iter().any(|f| f.ends_with(p));
+    assert!(has("aircraft/c172x/c172x.xml"), "{files:?}");
+    assert!(
+        has("engine/eng_io320.xml") && has("engine/prop_75in2f.xml"),
+        "{files:?}"
+    );
+    assert!(has("systems/GNCUtilities.xml"), "{files:?}");
+}

@@ -253,16 +253,19 @@ fn r12_merged_shards_give_the_unsharded_verdict() {
         assert_eq!(v.n_runs, 6);
     }
     let merged = tmp.path().join("merged");
-    let m = merge_shards(&shards, &merged).unwrap();
+    let m = merge_shards(&shards, &merged, &spec(SPEC)).unwrap();
     let s = spec(&m.spec_text);
     write_reports(&merged, &s, "analytic-verdict", &m.records, None, None).unwrap();
-    for f in [VERDICT_JSON, JUNIT_XML] {
-        assert_eq!(
-            std::fs::read(whole.join(f)).unwrap(),
-            std::fs::read(merged.join(f)).unwrap(),
-            "{f} differs"
-        );
-    }
+    assert_eq!(
+        std::fs::read(whole.join(VERDICT_JSON)).unwrap(),
+        std::fs::read(merged.join(VERDICT_JSON)).unwrap(),
+        "verdict.json differs"
+    );
+    assert_eq!(
+        without_times(&whole.join(JUNIT_XML)),
+        without_times(&merged.join(JUNIT_XML)),
+        "junit.xml differs beyond its wall times"
+    );
     let json: serde_json::Value =
         serde_json::from_slice(&std::fs::read(merged.join(VERDICT_JSON)).unwrap()).unwrap();
     assert_eq!(json["pass"], false);
@@ -275,6 +278,74 @@ fn r12_merged_shards_give_the_unsharded_verdict() {
         serde_json::Value::Null
     );
     assert_eq!(json["requirements"][2]["name"], "failure_rate");
+}
+
+/// `junit.xml` with every `time="..."` attribute emptied (the wall times
+/// are the machine's; the rest is a function of the rows).
+fn without_times(path: &Path) -> String {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut out = String::new();
+    let mut rest = text.as_str();
+    while let Some(i) = rest.find(" time=\"") {
+        out.push_str(&rest[..i + 7]);
+        rest = &rest[i + 7..];
+        let j = rest.find('"').unwrap();
+        rest = &rest[j..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// Issue 21, item 8: junit.xml carries real test durations (each run's
+/// wall time, from `run-times.csv`; a suite's is the sum of its cases'),
+/// merged shards keep their runs' times, and a fresh start removes an
+/// earlier campaign's verdict files, so that a run that stops early leaves
+/// no stale pass behind.
+#[test]
+fn r21_junit_has_real_times_and_a_fresh_start_removes_stale_verdicts() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("c");
+    campaign(&dir, None);
+    let text = std::fs::read_to_string(dir.join(JUNIT_XML)).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let times: Vec<f64> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("testcase"))
+        .filter(|n| n.attribute("name").unwrap().starts_with("run "))
+        .map(|n| n.attribute("time").unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(times.len(), 18);
+    assert!(times.iter().all(|t| *t >= 0.0));
+    let recorded = imcpitch::campaign::exec::read_run_times(&dir);
+    assert_eq!(recorded.len(), 18, "one time per run");
+    let suite: f64 = doc
+        .descendants()
+        .find(|n| n.has_tag_name("testsuites"))
+        .unwrap()
+        .attribute("time")
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((suite - recorded.values().sum::<f64>()).abs() < 0.01);
+    // A fresh start over the folder that stops after 2 runs: the old
+    // verdict files are gone, the new ones never written.
+    assert!(dir.join(VERDICT_JSON).exists());
+    let s = spec(SPEC);
+    let opts = ExecOptions {
+        threads: Some(1),
+        abort_after: Some(2),
+        ..Default::default()
+    };
+    assert!(run_campaign(&s, SPEC, "verdict.toml", &AnalyticLoop, &dir, &opts).is_err());
+    for f in [
+        VERDICT_JSON,
+        JUNIT_XML,
+        "summary.md",
+        "summary.json",
+        "runs.csv",
+    ] {
+        assert!(!dir.join(f).exists(), "{f} outlived the fresh start");
+    }
 }
 
 // ---- through the binary ------------------------------------------------
@@ -418,13 +489,11 @@ fn r12_campaign_exit_code_follows_the_verdict() {
         "{}",
         String::from_utf8_lossy(&o.stderr)
     );
-    for f in [VERDICT_JSON, JUNIT_XML] {
-        assert_eq!(
-            std::fs::read(fails.join(f)).unwrap(),
-            std::fs::read(merged.join(f)).unwrap(),
-            "{f}: merged vs whole"
-        );
-    }
+    assert_eq!(
+        std::fs::read(fails.join(VERDICT_JSON)).unwrap(),
+        std::fs::read(merged.join(VERDICT_JSON)).unwrap(),
+        "verdict.json: merged vs whole"
+    );
     let o = run(&[
         "merge",
         s(&shards[0]),

@@ -95,6 +95,30 @@ pub fn files_sha256(root: &Path, hypotheses: &[PlantHypothesis]) -> Result<Strin
     Ok(hex(&h.finalize()))
 }
 
+/// SHA-256 (hex) of every file model `model` flies with under `paths`
+/// ([`crate::fdm::files::model_files`]: its folder, and the engines,
+/// thrusters and systems it names from the shared folders), each fed as
+/// its path relative to the JSBSim root, its length and its content.
+///
+/// # Errors
+/// [`AircraftError::Read`] naming the file or folder that cannot be read.
+pub fn model_files_sha256(
+    paths: &crate::fdm::FdmPaths,
+    model: &str,
+) -> Result<String, AircraftError> {
+    let files = crate::fdm::files::model_files(paths, model).map_err(|e| AircraftError::Read {
+        path: paths.root.join(&paths.aircraft).join(model),
+        message: e.to_string(),
+    })?;
+    let mut h = Sha256::new();
+    for f in files {
+        let bytes = std::fs::read(&f).map_err(|e| read_err(&f, e))?;
+        let rel = f.strip_prefix(&paths.root).unwrap_or(&f);
+        feed(&mut h, rel, &bytes);
+    }
+    Ok(hex(&h.finalize()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

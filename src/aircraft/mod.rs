@@ -84,7 +84,7 @@ use serde::Serialize;
 
 pub use dispersion::{load_dispersed, MassDispersion, MassProperties};
 pub use error::AircraftError;
-pub use files::{file_sha256, files_sha256};
+pub use files::{file_sha256, files_sha256, model_files_sha256};
 pub use linear::{command_derivatives, linearize_pitch, linearize_pitch_command, PitchModel};
 pub(crate) use trim::LateralHandles;
 pub use trim::{

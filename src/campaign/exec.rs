@@ -17,6 +17,16 @@
 //! - `runs.csv`: written atomically at the end, sorted by `index`, with its
 //!   header even when a shard holds no run; the partial file is then
 //!   removed.
+//! - `run-times.csv` ([`RUN_TIMES_CSV`]): `index,wall_s` of each run as it
+//!   finishes (its wall time, for the test durations of `junit.xml`); kept
+//!   apart from `runs.csv`, which must not depend on the machine. A torn
+//!   last line is ignored; a fresh start removes the file, a resume
+//!   appends to it, a merge joins the shards'.
+//! - `verdict.json`, `junit.xml`, `summary.*`: the reports, written when
+//!   the runs are done; a fresh start removes those of an earlier campaign
+//!   first, so that a run that stops early never leaves an old verdict
+//!   beside its rows (a CI job reading `junit.xml` after a failed run finds
+//!   none rather than a stale pass).
 //!
 //! # Resume
 //! `--resume` continues from the union of what is durably recorded: the
@@ -74,6 +84,52 @@ pub const FINAL_CSV: &str = "runs.csv";
 pub const MANIFEST: &str = "manifest.json";
 /// Name of the copy of the spec.
 pub const SPEC_COPY: &str = "spec.toml";
+/// Name of the runs' wall times (`index,wall_s`).
+pub const RUN_TIMES_CSV: &str = "run-times.csv";
+/// The reports a finished campaign writes (removed at a fresh start).
+pub const REPORT_FILES: [&str; 5] = [
+    super::verdict::VERDICT_JSON,
+    super::verdict::JUNIT_XML,
+    "summary.json",
+    "summary.md",
+    "report.html",
+];
+
+/// The wall time of each run recorded in `dir` ([`RUN_TIMES_CSV`]), by
+/// index: empty when the file is missing; malformed lines (a torn last
+/// line) are skipped; a run recorded twice keeps its last time.
+pub fn read_run_times(dir: &Path) -> BTreeMap<u64, f64> {
+    let Ok(text) = crate::report::read_to_string_limited(&dir.join(RUN_TIMES_CSV), MAX_TIMES_BYTES)
+    else {
+        return BTreeMap::new();
+    };
+    text.lines()
+        .filter_map(|l| {
+            let (i, t) = l.split_once(',')?;
+            let t: f64 = t.trim().parse().ok()?;
+            Some((i.trim().parse().ok()?, t)).filter(|_| t.is_finite() && t >= 0.0)
+        })
+        .collect()
+}
+
+/// The largest `run-times.csv` read (about 25 bytes a run, for the
+/// largest campaign).
+const MAX_TIMES_BYTES: u64 = 64 << 20;
+
+/// Removes `dir/name` if it is there.
+fn remove_if_present(dir: &Path, name: &str) -> Result<(), CampaignError> {
+    let path = dir.join(name);
+    match std::fs::remove_file(&path) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(source) => Err(ReportError::Io {
+            op: "remove the old",
+            path,
+            source,
+        }
+        .into()),
+    }
+}
 
 /// A shard `k/N` (0-based `k`): runs whose index satisfies `index % N == k`.
 /// Interleaving spreads cheap and expensive corners of the grid evenly.
@@ -504,21 +560,17 @@ pub fn run_campaign<E: RunEvaluator>(
         (app, done.into_values().collect::<Vec<_>>())
     } else {
         // A fresh start: an old result must not be mixed in by a later
-        // resume of this campaign.
-        match std::fs::remove_file(&final_csv) {
-            Ok(()) => {}
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-            Err(source) => {
-                return Err(ReportError::Io {
-                    op: "remove the old",
-                    path: final_csv,
-                    source,
-                }
-                .into())
-            }
+        // resume of this campaign, and its reports (a verdict above all)
+        // must not outlive it.
+        remove_if_present(out_dir, FINAL_CSV)?;
+        remove_if_present(out_dir, RUN_TIMES_CSV)?;
+        for f in REPORT_FILES {
+            remove_if_present(out_dir, f)?;
         }
         (CsvAppender::create(&partial)?, Vec::new())
     };
+    let times_path = out_dir.join(RUN_TIMES_CSV);
+    let times = crate::report::open_append_no_follow(&times_path)?;
     write_json_atomic(out_dir.join(MANIFEST), &manifest)?;
     write_atomic(out_dir.join(SPEC_COPY), spec_text.as_bytes())?;
 
@@ -539,7 +591,7 @@ pub fn run_campaign<E: RunEvaluator>(
         records.len() as u64,
         opts.progress,
     );
-    let appender = Mutex::new((appender, Vec::<RunRecord>::with_capacity(todo.len())));
+    let appender = Mutex::new((appender, Vec::<RunRecord>::with_capacity(todo.len()), times));
     // `halt`: start no further run (a fault); `killed`: also drop rows in
     // flight (the abort hook imitates a kill).
     let halt = AtomicBool::new(false);
@@ -559,6 +611,7 @@ pub fn run_campaign<E: RunEvaluator>(
             if halt.load(Ordering::Acquire) {
                 return;
             }
+            let started = std::time::Instant::now();
             let outcome =
                 catch_unwind(AssertUnwindSafe(|| evaluator.evaluate(p))).unwrap_or_else(|panic| {
                     let msg = panic
@@ -578,6 +631,7 @@ pub fn run_campaign<E: RunEvaluator>(
                     return;
                 }
             };
+            let wall_s = started.elapsed().as_secs_f64();
             let record = RunRecord::new(p, outcome);
             let mut guard = match appender.lock() {
                 Ok(g) => g,
@@ -589,6 +643,12 @@ pub fn run_campaign<E: RunEvaluator>(
             if let Err(e) = guard.0.append(&record) {
                 keep_first(e.into());
                 return;
+            }
+            // The run's time (not a result: a lost line costs a zero in
+            // junit.xml, never a run).
+            {
+                use std::io::Write as _;
+                let _ = writeln!(guard.2, "{},{wall_s:.6}", record.index);
             }
             let record_ok = record.ok();
             guard.1.push(record);
@@ -602,7 +662,9 @@ pub fn run_campaign<E: RunEvaluator>(
     });
     bar.finish();
     let wall_s = t0.elapsed().as_secs_f64();
-    let (mut appender, new_rows) = appender.into_inner().unwrap_or_else(|p| p.into_inner());
+    let (mut appender, new_rows, times) = appender.into_inner().unwrap_or_else(|p| p.into_inner());
+    let _ = times.sync_all();
+    drop(times);
     let synced = appender.sync();
     if let Some(e) = first_error.into_inner().ok().flatten() {
         return Err(e);
@@ -703,14 +765,22 @@ pub struct MergeOutcome {
 
 /// Merges finished shard folders into `out_dir`: checks they are shards of
 /// one campaign (same fingerprint, evaluator and provenance, same N, every
-/// k exactly once), that together they hold every run exactly once, and
-/// writes the index-ordered `runs.csv`, the manifest and the spec copy,
-/// holding `out_dir`'s lock.
+/// k exactly once), that together they hold every run exactly once, that
+/// every row is the run of `spec`'s plan of its index (its seed and
+/// parameters, as `--resume` checks), and writes the index-ordered
+/// `runs.csv`, the run times, the manifest and the spec copy, holding
+/// `out_dir`'s lock. `spec` is the shards' spec as resolved for their runs
+/// (its vehicle's nominal values in its default axes).
 ///
 /// # Errors
 /// [`CampaignError::Merge`] / [`CampaignError::Mismatch`] naming the problem
-/// (`out_dir` one of the shard folders included); [`CampaignError::Locked`].
-pub fn merge_shards(dirs: &[PathBuf], out_dir: &Path) -> Result<MergeOutcome, CampaignError> {
+/// (`out_dir` one of the shard folders included, a row not in the plan);
+/// [`CampaignError::Locked`].
+pub fn merge_shards(
+    dirs: &[PathBuf],
+    out_dir: &Path,
+    spec: &CampaignSpec,
+) -> Result<MergeOutcome, CampaignError> {
     if dirs.is_empty() {
         return Err(CampaignError::Merge("no shard folders given".into()));
     }
@@ -793,6 +863,26 @@ pub fn merge_shards(dirs: &[PathBuf], out_dir: &Path) -> Result<MergeOutcome, Ca
             first.total_runs
         )));
     }
+    // Every row must be its index's run of the plan (a shard folder whose
+    // rows were edited, or of another spec with the same name, is refused
+    // as --resume refuses it).
+    let plan = expand(spec);
+    let by_index: BTreeMap<u64, &RunParams> = plan.iter().map(|p| (p.index, p)).collect();
+    for r in &all {
+        let planned = by_index.get(&r.index).ok_or_else(|| {
+            CampaignError::Merge(format!(
+                "run {} is not in the plan of the shards' spec ({} runs): refusing to merge it",
+                r.index,
+                plan.len()
+            ))
+        })?;
+        if let Some(d) = plan_difference(&r.params(), planned) {
+            return Err(CampaignError::Merge(format!(
+                "the row of run {}: {d}: not a run of the shards' spec, refusing to merge it",
+                r.index
+            )));
+        }
+    }
     let spec_text = read_spec_file(&dirs[0].join(SPEC_COPY))?;
     create_output_dir(out_dir)?;
     let lock = FolderLock::acquire(out_dir, "merge")?;
@@ -803,6 +893,14 @@ pub fn merge_shards(dirs: &[PathBuf], out_dir: &Path) -> Result<MergeOutcome, Ca
         .ok_or_else(|| CampaignError::Merge("the shards hold no run".into()))?;
     write_csv_atomic_with_header(out_dir.join(FINAL_CSV), &all, &template)?;
     let _ = std::fs::remove_file(out_dir.join(PARTIAL_CSV));
+    // The shards' run times, joined (a run's own shard holds its time).
+    let mut times = String::new();
+    for d in dirs {
+        for (i, t) in read_run_times(d) {
+            times.push_str(&format!("{i},{t:.6}\n"));
+        }
+    }
+    write_atomic(out_dir.join(RUN_TIMES_CSV), times.as_bytes())?;
     write_atomic(out_dir.join(SPEC_COPY), spec_text.as_bytes())?;
     let manifest = Manifest {
         shard: None,

@@ -86,9 +86,10 @@ pub struct FlightEvaluator {
     /// The JSBSim hypotheses the spec flies (their files are the
     /// provenance).
     hypotheses: Vec<PlantHypothesis>,
-    /// The model file of the vehicle's existing aircraft when the spec
-    /// flies the plant `aircraft` (hashed into the provenance).
-    existing_model_file: Option<std::path::PathBuf>,
+    /// The vehicle's existing aircraft (its paths and model) when the spec
+    /// flies the plant `aircraft`: every file it flies with is hashed into
+    /// the provenance ([`crate::fdm::files::model_files`]).
+    existing_model: Option<(crate::fdm::FdmPaths, String)>,
 }
 
 /// Why a run could not be completed: a failure of the flight (a row with
@@ -332,14 +333,15 @@ impl FlightEvaluator {
             .collect();
         hypotheses.sort_by_key(|h| h.model_name());
         hypotheses.dedup();
-        let existing_model_file = if spec.plants.contains(&PlantName::Aircraft) {
+        let existing_model = if spec.plants.contains(&PlantName::Aircraft) {
             // Located now (the catalogue, the model's name), not per run.
             match crate::flight::existing_source(&vehicle)
                 .map_err(|e| CampaignError::Setup(format!("plant aircraft: {e}")))?
             {
-                crate::flight::AircraftSource::Existing { aircraft, .. } => {
-                    Some(aircraft.model_file())
-                }
+                crate::flight::AircraftSource::Existing { aircraft, .. } => Some((
+                    aircraft.location.paths.clone(),
+                    aircraft.location.model.clone(),
+                )),
                 _ => None,
             }
         } else {
@@ -369,7 +371,7 @@ impl FlightEvaluator {
             flight: spec.flight.clone(),
             margins: spec.margins.clone(),
             hypotheses,
-            existing_model_file,
+            existing_model,
         })
     }
 
@@ -854,11 +856,12 @@ impl RunEvaluator for FlightEvaluator {
     /// for the paper's vehicle).
     fn provenance(&self) -> Result<Provenance, EnvironmentFault> {
         let vehicle_sha256 = (!self.vehicle.is_paper()).then(|| self.vehicle.content_sha256());
-        if let Some(file) = &self.existing_model_file {
-            // The existing aircraft's model file (its engines and systems
-            // come from JSBSim's catalogue, pinned with its version).
-            let sha = aircraft::file_sha256(file)
-                .map_err(|e| EnvironmentFault::new(format!("aircraft file: {e}")))?;
+        if let Some((paths, model)) = &self.existing_model {
+            // Every file the existing aircraft flies with: its folder and
+            // the engines, propellers and systems it names from JSBSim's
+            // shared folders.
+            let sha = aircraft::model_files_sha256(paths, model)
+                .map_err(|e| EnvironmentFault::new(format!("aircraft files: {e}")))?;
             return Ok(Provenance {
                 jsbsim_version: Some(crate::fdm::jsbsim_version().to_string()),
                 aircraft_sha256: Some(sha),
@@ -887,11 +890,24 @@ impl RunEvaluator for FlightEvaluator {
     }
 
     fn evaluate(&self, params: &RunParams) -> Result<RunOutcome, EnvironmentFault> {
-        match self.run(params) {
-            Ok(o) => Ok(o),
-            Err(RunError::Flight(reason)) => Ok(RunOutcome::failed(reason)),
-            Err(RunError::Environment(fault)) => Err(fault),
+        let outcome = match self.run(params) {
+            Ok(o) => o,
+            Err(RunError::Flight(reason)) => RunOutcome::failed(reason),
+            Err(RunError::Environment(fault)) => return Err(fault),
+        };
+        // A failure may be the environment's: aircraft files that vanished
+        // (or became unreadable) while the campaign ran fail the load, not
+        // the flight. Then the run stays undone for --resume, and the
+        // campaign stops (exit 2), instead of a failed row that resume keeps.
+        if outcome.failure.is_some() {
+            if let Err(fault) = self.provenance() {
+                return Err(EnvironmentFault::new(format!(
+                    "run {}: the aircraft files are gone or unreadable ({fault}); the run is left for --resume",
+                    params.index
+                )));
+            }
         }
+        Ok(outcome)
     }
 }
 

@@ -117,13 +117,17 @@ impl FolderLock {
             path: path.clone(),
             message: format!("{what}: {e}"),
         };
-        let mut file = OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(&path)
-            .map_err(|e| fail("cannot open", e))?;
+        // Never through a symbolic link (a link planted at the lock's name
+        // would have the lock write its holder record anywhere).
+        let mut file = crate::report::no_follow(
+            OpenOptions::new()
+                .read(true)
+                .write(true)
+                .create(true)
+                .truncate(false),
+        )
+        .open(&path)
+        .map_err(|e| fail("cannot open (a symbolic link is refused)", e))?;
         match file.try_lock() {
             Ok(()) => {}
             Err(TryLockError::WouldBlock) => {

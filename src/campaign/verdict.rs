@@ -652,8 +652,17 @@ impl Verdict {
         md
     }
 
-    /// The JUnit XML report (see the module docs).
+    /// The JUnit XML report (see the module docs), every run's time 0.
     pub fn render_junit(&self) -> String {
+        self.render_junit_timed(&BTreeMap::new())
+    }
+
+    /// The JUnit XML report with each run's wall time (s) from `times` (by
+    /// run index; a run without one gets 0); a suite's time is the sum of
+    /// its cases'.
+    pub fn render_junit_timed(&self, times: &BTreeMap<u64, f64>) -> String {
+        let time = |i: u64| times.get(&i).copied().unwrap_or(0.0);
+        let secs = |t: f64| format!("{t:.3}");
         let mut groups: Vec<((&str, &str), Vec<&RunVerdict>)> = Vec::new();
         for r in &self.runs {
             let key = (r.scheme.as_str(), r.plant.as_str());
@@ -669,21 +678,24 @@ impl Verdict {
             .collect();
         let tests = self.runs.len() + campaign_reqs.len();
         let failures = self.n_runs_failing + campaign_reqs.iter().filter(|q| !q.pass).count();
+        let total: f64 = self.runs.iter().map(|r| time(r.index)).sum();
         let mut x = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
         let _ = writeln!(
             x,
-            "<testsuites name=\"{}\" tests=\"{tests}\" failures=\"{failures}\" errors=\"0\" skipped=\"0\" time=\"0\">",
-            xml_escape(&format!("imcpitch campaign {}", self.campaign))
+            "<testsuites name=\"{}\" tests=\"{tests}\" failures=\"{failures}\" errors=\"0\" skipped=\"0\" time=\"{}\">",
+            xml_escape(&format!("imcpitch campaign {}", self.campaign)),
+            secs(total)
         );
         let name = xml_escape(&self.campaign);
         for ((scheme, plant), runs) in &groups {
             let f = runs.iter().filter(|r| !r.pass).count();
             let _ = writeln!(
                 x,
-                "  <testsuite name=\"{name}: {} on {}\" tests=\"{}\" failures=\"{f}\" errors=\"0\" skipped=\"0\" time=\"0\">",
+                "  <testsuite name=\"{name}: {} on {}\" tests=\"{}\" failures=\"{f}\" errors=\"0\" skipped=\"0\" time=\"{}\">",
                 xml_escape(scheme),
                 xml_escape(plant),
-                runs.len()
+                runs.len(),
+                secs(runs.iter().map(|r| time(r.index)).sum())
             );
             let class = xml_escape(&format!("imcpitch.{}.{scheme}.{plant}", self.campaign));
             for r in runs {
@@ -695,8 +707,9 @@ impl Verdict {
                 };
                 let _ = write!(
                     x,
-                    "    <testcase name=\"{}\" classname=\"{class}\" time=\"0\"",
-                    xml_escape(&case)
+                    "    <testcase name=\"{}\" classname=\"{class}\" time=\"{}\"",
+                    xml_escape(&case),
+                    secs(time(r.index))
                 );
                 let bad: Vec<&Check> = r.checks.iter().filter(|c| !c.pass).collect();
                 let flight = if r.status == "ok" {
@@ -798,13 +811,16 @@ fn xml_escape(s: &str) -> String {
     o
 }
 
-/// Writes `verdict.json` and `junit.xml` into `dir` (atomically).
+/// Writes `verdict.json` and `junit.xml` into `dir` (atomically), the
+/// test durations from the folder's run times
+/// ([`super::exec::read_run_times`]).
 ///
 /// # Errors
 /// Report errors naming the file.
 pub fn write_verdict(dir: &Path, v: &Verdict) -> Result<(), CampaignError> {
     write_json_atomic(dir.join(VERDICT_JSON), v)?;
-    write_atomic(dir.join(JUNIT_XML), v.render_junit().as_bytes())?;
+    let times = super::exec::read_run_times(dir);
+    write_atomic(dir.join(JUNIT_XML), v.render_junit_timed(&times).as_bytes())?;
     Ok(())
 }
 

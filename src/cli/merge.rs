@@ -75,7 +75,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     } else {
         None
     };
-    let merged = merge_shards(&args.shards, &args.out)?;
+    let merged = merge_shards(&args.shards, &args.out, &spec)?;
     anyhow::ensure!(
         merged.spec_text == spec_text,
         "the shards' spec copies changed while merging"

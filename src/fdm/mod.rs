@@ -57,6 +57,7 @@
 //! [`FdmError::Diverged`] with the simulation time.
 
 mod error;
+pub mod files;
 mod linearization;
 pub mod props;
 mod units;
@@ -463,6 +464,17 @@ impl Fdm {
     /// [`FdmError::ModelLoad`] naming the file, with JSBSim's messages.
     pub fn load_model(&mut self, name: &str) -> Result<()> {
         let c = CString::new(name)?;
+        // What JSBSim would abort on (a file nested too deep for its
+        // recursion), refused here with the file's name.
+        if self
+            .paths
+            .root
+            .join(&self.paths.aircraft)
+            .join(name)
+            .is_dir()
+        {
+            files::check_model_files(&self.paths, name)?;
+        }
         self.token = fresh_token();
         self.model = None;
         // SAFETY: valid handle and string.

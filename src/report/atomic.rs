@@ -103,25 +103,28 @@ pub fn write_atomic(path: impl AsRef<Path>, bytes: &[u8]) -> Result<(), ReportEr
         source: std::io::Error::new(std::io::ErrorKind::InvalidInput, "path has no file name"),
     })?;
     create_parent(path)?;
+    // Only a regular file (or nothing) is replaced: never a symbolic link
+    // (the rename would replace the link, not write through it, but the
+    // user meant its target), a device or a folder.
+    super::files::check_replaceable(path)?;
     let dir = parent_dir(path);
-    let tmp = temp_name(dir, &file_name.to_string_lossy(), "");
-    let result = (|| {
-        let mut f = OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&tmp)
-            .map_err(io_err("create", path))?;
-        f.write_all(bytes).map_err(io_err("write", path))?;
-        f.sync_all().map_err(io_err("fsync", path))?;
-        drop(f);
-        fs::rename(&tmp, path).map_err(io_err("rename temporary file onto", path))
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    } else {
-        sync_dir(dir);
-    }
-    result
+    // tempfile creates the file with O_EXCL (never through a link), under a
+    // name remove_stale_temp_files knows; persist renames it onto `path`.
+    let mut tmp = tempfile::Builder::new()
+        .prefix(&format!(
+            ".{}.tmp.{}.",
+            file_name.to_string_lossy(),
+            std::process::id()
+        ))
+        .rand_bytes(8)
+        .tempfile_in(dir)
+        .map_err(io_err("create", path))?;
+    tmp.write_all(bytes).map_err(io_err("write", path))?;
+    tmp.as_file().sync_all().map_err(io_err("fsync", path))?;
+    tmp.persist(path)
+        .map_err(|e| io_err("rename temporary file onto", path)(e.error))?;
+    sync_dir(dir);
+    Ok(())
 }
 
 /// Writes `value` as pretty-printed JSON (with a final newline) atomically.
@@ -210,7 +213,9 @@ fn is_temp_name(name: &str) -> bool {
         return false;
     };
     let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
-    digits(n) && digits(pid) && stem.ends_with(".tmp") && stem.len() > ".tmp".len()
+    // `<n>`: a counter, or tempfile's random letters and digits.
+    let alnum = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_alphanumeric());
+    alnum(n) && digits(pid) && stem.ends_with(".tmp") && stem.len() > ".tmp".len()
 }
 
 /// Removes the temporary files and folders (`.<name>.tmp.<pid>.<n>`) that a
@@ -430,7 +435,11 @@ impl CsvAppender {
     pub fn create(path: impl AsRef<Path>) -> Result<Self, ReportError> {
         let path = path.as_ref();
         create_parent(path)?;
-        let file = File::create(path).map_err(io_err("create", path))?;
+        super::files::check_replaceable(path)?;
+        let file =
+            super::files::no_follow(OpenOptions::new().write(true).create(true).truncate(true))
+                .open(path)
+                .map_err(io_err("create", path))?;
         sync_dir(parent_dir(path));
         Ok(Self::from_file(path, file, true, 0))
     }
@@ -453,7 +462,8 @@ impl CsvAppender {
     ) -> Result<(Self, Vec<T>), ReportError> {
         let path = path.as_ref();
         let mut bytes = Vec::new();
-        match File::open(path) {
+        super::files::check_replaceable(path)?;
+        match super::files::no_follow(OpenOptions::new().read(true)).open(path) {
             Ok(mut f) => {
                 f.read_to_end(&mut bytes).map_err(io_err("read", path))?;
             }
@@ -465,9 +475,7 @@ impl CsvAppender {
         // Only bytes up to the last newline can hold committed rows.
         let committed = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
         let (rows, keep, header) = parse_committed::<T>(path, &bytes[..committed])?;
-        let mut file = OpenOptions::new()
-            .read(true)
-            .write(true)
+        let mut file = super::files::no_follow(OpenOptions::new().read(true).write(true))
             .open(path)
             .map_err(io_err("open for append", path))?;
         if keep as usize != bytes.len() {

@@ -8,6 +8,14 @@ use std::path::PathBuf;
 pub enum ReportError {
     /// A file-system operation failed (`op` says which: create, write, fsync,
     /// rename, read, truncate, ...).
+    /// An input larger than its limit (or endless: a device).
+    #[error("{} is larger than {max_bytes} bytes: not an input of this program (read no further)", path.display())]
+    TooLarge {
+        /// The file.
+        path: std::path::PathBuf,
+        /// The limit.
+        max_bytes: u64,
+    },
     #[error("cannot {op} {}: {source}", path.display())]
     Io {
         /// What was being done.

@@ -53,6 +53,7 @@
 
 mod atomic;
 mod error;
+mod files;
 mod markdown;
 mod plot;
 mod progress;
@@ -62,6 +63,10 @@ pub use atomic::{
     write_csv_atomic_with_header, write_json_atomic, CsvAppender, FileSet,
 };
 pub use error::ReportError;
+pub use files::{
+    check_replaceable, no_follow, open_append_no_follow, read_limited, read_to_string_limited,
+    MAX_TEXT_INPUT_BYTES,
+};
 pub use markdown::{fmt_fixed, fmt_short, fmt_sig, Align, MarkdownTable};
 pub use plot::{
     bode_plot, heatmap, histogram, line_plot, nichols_plot, nyquist_plot, scatter,
