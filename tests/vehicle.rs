@@ -816,3 +816,82 @@ fn r11_a_campaign_of_another_vehicle_flies_its_nominal_speed_and_delay() {
         );
     }
 }
+
+/// Issue 21, item 10: a vehicle with extreme but finite coefficients hung
+/// every command (`--check` included): the root finder's balancing never
+/// converged past f64's range. Refused now by validation, naming the
+/// field, at once; and `campaign --check` of a spec naming such a vehicle
+/// exits 2 within seconds; an endless vehicle file (`/dev/zero`) is read no
+/// further than its limit.
+#[test]
+fn r21_extreme_but_finite_coefficients_are_refused_naming_the_field() {
+    let paper = std::fs::read_to_string(vehicle_file("zolotas2023.toml")).unwrap();
+    let cases = [
+        (
+            "den = [1.0, 13.69, 416.7]",
+            "den = [1e-200, 13.69, 416.7]",
+            "model.den",
+        ),
+        (
+            "den = [1.0, 13.69, 416.7]",
+            "den = [1.0, 13.69, 1e200]",
+            "model.den",
+        ),
+        (
+            "num = [-106.2, 677.0]",
+            "num = [1e-200, 677.0]",
+            "model.num",
+        ),
+    ];
+    for (from, to, field) in cases {
+        let text = paper.replace(from, to);
+        assert_ne!(text, paper);
+        let (tx, rx) = std::sync::mpsc::channel();
+        let t = text.clone();
+        std::thread::spawn(move || {
+            let _ = tx.send(
+                Vehicle::from_toml(&t, "x.toml")
+                    .map(|_| ())
+                    .map_err(|e| e.to_string()),
+            );
+        });
+        let r = rx
+            .recv_timeout(std::time::Duration::from_secs(20))
+            .unwrap_or_else(|_| panic!("{to}: validation did not return in 20 s"));
+        let e = r.expect_err(to);
+        assert!(e.contains(field) && e.contains("imply a"), "{to}: {e}");
+    }
+    // Through the binary: campaign --check and design refuse it quickly.
+    let tmp = tempfile::tempdir().unwrap();
+    let v = tmp.path().join("x.toml");
+    std::fs::write(&v, paper.replace(cases[0].0, cases[0].1)).unwrap();
+    let spec = tmp.path().join("c.toml");
+    std::fs::write(
+        &spec,
+        "name = \"x\"\nseed = 1\nsampling = \"grid\"\nschemes = [\"imc-i\"]\nplants = [\"linear\"]\n\
+         vehicle = \"x.toml\"\n[flight]\nscenario = \"small\"\n",
+    )
+    .unwrap();
+    let bin = env!("CARGO_BIN_EXE_imcpitch");
+    let t0 = std::time::Instant::now();
+    let o = Command::new(bin)
+        .args(["campaign", spec.to_str().unwrap(), "--check"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("model.den"));
+    if Path::new("/dev/zero").exists() {
+        let o = Command::new(bin)
+            .args(["design", "--vehicle", "/dev/zero", "--out"])
+            .arg(tmp.path().join("d"))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{stderr}");
+        assert!(
+            stderr.contains("/dev/zero") && stderr.contains("bytes"),
+            "{stderr}"
+        );
+    }
+    assert!(t0.elapsed().as_secs() < 20);
+}

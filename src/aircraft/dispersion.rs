@@ -230,9 +230,11 @@ fn model_file(root: &Path, model: &str) -> PathBuf {
 }
 
 fn read(path: &Path) -> Result<String, AircraftError> {
-    std::fs::read_to_string(path).map_err(|e| AircraftError::Read {
-        path: path.to_path_buf(),
-        message: e.to_string(),
+    crate::report::read_text_within(path, crate::fdm::files::MAX_MODEL_FILE_BYTES).map_err(|e| {
+        AircraftError::Read {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        }
     })
 }
 

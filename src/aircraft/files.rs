@@ -22,7 +22,11 @@ pub(crate) fn hex(bytes: &[u8]) -> String {
 /// # Errors
 /// [`AircraftError::Read`] naming the file.
 pub fn file_sha256(path: &Path) -> Result<String, AircraftError> {
-    let bytes = std::fs::read(path).map_err(|e| read_err(path, e))?;
+    let bytes = crate::report::read_limited(path, crate::fdm::files::MAX_MODEL_FILE_BYTES)
+        .map_err(|e| AircraftError::Read {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
     Ok(hex(&Sha256::digest(&bytes)))
 }
 
@@ -88,7 +92,11 @@ pub fn files_sha256(root: &Path, hypotheses: &[PlantHypothesis]) -> Result<Strin
         h.update([0u8]);
         for rel in list(&dir)? {
             let path = dir.join(&rel);
-            let bytes = std::fs::read(&path).map_err(|e| read_err(&path, e))?;
+            let bytes = crate::report::read_limited(&path, crate::fdm::files::MAX_MODEL_FILE_BYTES)
+                .map_err(|e| AircraftError::Read {
+                    path: path.clone(),
+                    message: e.to_string(),
+                })?;
             feed(&mut h, &rel, &bytes);
         }
     }
@@ -112,7 +120,11 @@ pub fn model_files_sha256(
     })?;
     let mut h = Sha256::new();
     for f in files {
-        let bytes = std::fs::read(&f).map_err(|e| read_err(&f, e))?;
+        let bytes = crate::report::read_limited(&f, crate::fdm::files::MAX_MODEL_FILE_BYTES)
+            .map_err(|e| AircraftError::Read {
+                path: f.clone(),
+                message: e.to_string(),
+            })?;
         let rel = f.strip_prefix(&paths.root).unwrap_or(&f);
         feed(&mut h, rel, &bytes);
     }

@@ -323,7 +323,7 @@ impl Manifest {
     /// [`CampaignError::Mismatch`] if it exists but cannot be read or parsed.
     pub fn read(dir: &Path) -> Result<Option<Self>, CampaignError> {
         let path = dir.join(MANIFEST);
-        match std::fs::read(&path) {
+        match crate::report::read_text(&path).map(String::into_bytes) {
             Ok(bytes) => {
                 serde_json::from_slice(&bytes)
                     .map(Some)
@@ -369,13 +369,18 @@ fn provenance_of<E: RunEvaluator>(evaluator: &E) -> Result<Provenance, CampaignE
         .map_err(|fault| CampaignError::Environment { run: None, fault })
 }
 
+/// The largest `runs.csv` read: 8 KiB a row for the largest campaign
+/// ([`super::spec::MAX_RUNS`]).
+const MAX_CSV_BYTES: u64 = 8192 * super::spec::MAX_RUNS as u64;
+
 /// Reads the rows of a CSV written by this module, read-only.
 fn read_rows(path: &Path) -> Result<Vec<RunRecord>, CampaignError> {
     let csv_err = |source| ReportError::Csv {
         path: path.to_path_buf(),
         source,
     };
-    let mut rdr = csv::Reader::from_path(path).map_err(csv_err)?;
+    let bytes = crate::report::read_limited(path, MAX_CSV_BYTES)?;
+    let mut rdr = csv::Reader::from_reader(bytes.as_slice());
     let mut rows = Vec::new();
     for r in rdr.deserialize::<RunRecord>() {
         rows.push(r.map_err(csv_err)?);

@@ -20,6 +20,10 @@
 //! with [`CampaignError::Lock`] rather than run unprotected.
 
 use std::fs::{File, OpenOptions, TryLockError};
+
+/// The most of a lock file's holder record read (a record is some 200
+/// bytes; a planted huge file is read no further).
+const MAX_RECORD_BYTES: u64 = 64 << 10;
 use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
@@ -134,7 +138,7 @@ impl FolderLock {
                 // Best effort: where locks are mandatory (Windows) the
                 // holder's record cannot be read.
                 let mut text = String::new();
-                let _ = file.read_to_string(&mut text);
+                let _ = (&file).take(MAX_RECORD_BYTES).read_to_string(&mut text);
                 return Err(CampaignError::Locked {
                     path,
                     holder: describe(&text).unwrap_or_else(|| {
@@ -145,7 +149,9 @@ impl FolderLock {
             Err(TryLockError::Error(e)) => return Err(fail("cannot lock", e)),
         }
         let mut text = String::new();
-        file.read_to_string(&mut text)
+        (&file)
+            .take(MAX_RECORD_BYTES)
+            .read_to_string(&mut text)
             .map_err(|e| fail("cannot read", e))?;
         let stale = describe(&text);
         let mut record = serde_json::to_vec(&LockHolder::this_process(command))

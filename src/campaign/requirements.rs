@@ -427,7 +427,7 @@ pub fn shard_requirements(
     let mut texts = Vec::new();
     for d in dirs {
         let path = d.join(REQUIREMENTS_COPY);
-        match std::fs::read_to_string(&path) {
+        match crate::report::read_text(&path) {
             Ok(t) => texts.push((d, Some(t))),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => texts.push((d, None)),
             Err(e) => {

@@ -35,7 +35,7 @@ impl VerdictArgs {
         let Some(p) = &self.require else {
             return Ok(None);
         };
-        let text = std::fs::read_to_string(p)
+        let text = imcpitch::report::read_text(p)
             .with_context(|| format!("cannot read requirements file {}", p.display()))?;
         let r = Requirements::from_file_toml(&text, &p.display().to_string())?;
         Ok(Some((text, r)))

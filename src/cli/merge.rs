@@ -49,7 +49,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         )
     })?;
     let copy = first.join(SPEC_COPY);
-    let spec_text = std::fs::read_to_string(&copy)
+    let spec_text = imcpitch::report::read_text(&copy)
         .with_context(|| format!("cannot read the spec copy {}", copy.display()))?;
     let file = manifest
         .spec_file

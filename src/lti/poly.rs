@@ -362,7 +362,9 @@ impl Polynomial {
     ///
     /// # Errors
     /// [`LtiError::EigenvalueFailure`] if the Schur iteration does not converge;
-    /// [`LtiError::BadData`] if the coefficient ratios `c_k / c_n` overflow
+    /// [`LtiError::BadData`] if a coefficient ratio `c_k / c_n` is beyond
+    /// `1e150` (the balancing's squared norms would overflow and it would
+    /// never converge)
     /// (not finite).
     ///
     /// # Examples
@@ -401,10 +403,12 @@ impl Polynomial {
         // Coefficient ratios beyond the f64 range (e.g. 1e-300 x^2 + 1e300)
         // overflow to inf/NaN, and nalgebra's balancing never converges on a
         // non-finite matrix (it loops forever): refuse them here.
-        if m.iter().any(|v| !v.is_finite()) {
+        // Ratios beyond 1e150 overflow the balancing's squared norms (and
+        // then it never converges either).
+        if m.iter().any(|v| !(v.abs() <= 1e150)) {
             return Err(LtiError::BadData {
                 what: "polynomial roots",
-                reason: "coefficient ratios overflow f64 (the companion matrix is not finite); \
+                reason: "coefficient ratios beyond 1e150 (the companion matrix's balancing would overflow f64); \
                          rescale the polynomial",
             });
         }
@@ -768,6 +772,17 @@ impl fmt::Display for Polynomial {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 21, item 10: coefficient ratios past the balancing's range
+    /// (1e-200 s^2 + 13.69 s + 416.7, s^2 + 13.69 s + 1e200) return an
+    /// error at once; they hung the balancing before.
+    #[test]
+    fn r21_extreme_coefficient_ratios_are_an_error_not_a_hang() {
+        for c in [[1e-200, 13.69, 416.7], [1.0, 13.69, 1e200]] {
+            let p = Polynomial::from_descending(&c).unwrap();
+            assert!(matches!(p.roots(), Err(LtiError::BadData { .. })), "{c:?}");
+        }
+    }
 
     #[test]
     fn trims_and_degree() {

@@ -51,6 +51,36 @@ pub fn read_to_string_limited(path: &Path, max: u64) -> Result<String, ReportErr
     })
 }
 
+/// A text input (a vehicle, requirements, manifest or spec file) read
+/// within [`MAX_TEXT_INPUT_BYTES`], every failure as an `io::Error` whose
+/// message says what went wrong (for the callers whose errors carry an
+/// `io::Error` source).
+///
+/// # Errors
+/// The open or read error; `InvalidData` for a larger input or one that is
+/// not UTF-8.
+pub fn read_text(path: &Path) -> std::io::Result<String> {
+    read_text_within(path, MAX_TEXT_INPUT_BYTES)
+}
+
+/// [`read_text`] with the limit `max`.
+///
+/// # Errors
+/// As [`read_text`].
+pub fn read_text_within(path: &Path, max: u64) -> std::io::Result<String> {
+    let f = File::open(path)?;
+    let mut bytes = Vec::new();
+    f.take(max.saturating_add(1)).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > max {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("larger than {max} bytes: not an input of this program (read no further)"),
+        ));
+    }
+    String::from_utf8(bytes)
+        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e.to_string()))
+}
+
 /// Makes `opts` refuse a symbolic link as the file's last component
 /// (`O_NOFOLLOW` on Unix; elsewhere a no-op).
 pub fn no_follow(opts: &mut OpenOptions) -> &mut OpenOptions {

@@ -64,8 +64,8 @@ pub use atomic::{
 };
 pub use error::ReportError;
 pub use files::{
-    check_replaceable, no_follow, open_append_no_follow, read_limited, read_to_string_limited,
-    MAX_TEXT_INPUT_BYTES,
+    check_replaceable, no_follow, open_append_no_follow, read_limited, read_text, read_text_within,
+    read_to_string_limited, MAX_TEXT_INPUT_BYTES,
 };
 pub use markdown::{fmt_fixed, fmt_short, fmt_sig, Align, MarkdownTable};
 pub use plot::{
@@ -94,6 +94,8 @@ pub fn fmt_coeffs(c: &[f64]) -> String {
         .map(|v| {
             if v.is_finite() && v.fract() == 0.0 && v.abs() < 1e15 {
                 format!("{}", *v as i64)
+            } else if v.is_finite() && (v.abs() >= 1e15 || v.abs() < 1e-5) {
+                format!("{v:e}")
             } else {
                 format!("{v}")
             }

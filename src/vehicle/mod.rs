@@ -103,7 +103,7 @@ impl VehicleSpec {
     /// # Errors
     /// [`VehicleError::Read`] naming the file; as [`VehicleSpec::from_toml`].
     pub fn from_file(path: &Path) -> Result<Self, VehicleError> {
-        let text = std::fs::read_to_string(path).map_err(|source| VehicleError::Read {
+        let text = crate::report::read_text(path).map_err(|source| VehicleError::Read {
             path: path.to_path_buf(),
             source,
         })?;

@@ -41,6 +41,38 @@ pub const MAX_DELAY_S: f64 =
 /// [`crate::autopilot::DEFAULT_RATE_HZ`] (100 rad/s at 200 Hz).
 pub const MAX_POLE_RAD_S: f64 = 0.5 * crate::autopilot::DEFAULT_RATE_HZ;
 
+/// Fastest zero accepted, rad/s: a zero beyond it acts far above every
+/// frequency the harness simulates (the 1 kHz integration's Nyquist
+/// frequency is 3142 rad/s); it means a negligible leading coefficient.
+pub const MAX_ZERO_RAD_S: f64 = 1e6;
+
+/// A lower bound of the largest root modulus of the polynomial with
+/// descending coefficients `c` (leading zeros skipped), with the index `k`
+/// that gives it: for a monic polynomial of degree `n` with roots `r_i`,
+/// `|c_k| = |e_k(r)| <= C(n, k) R^k` with `R = max |r_i|`, so
+/// `R >= (|c_k / c_0| / C(n, k))^(1/k)` for every `k`. `None` for a
+/// constant. Infinite when a ratio overflows.
+fn fastest_root_bound(c: &[f64]) -> Option<(usize, f64)> {
+    let first = c.iter().position(|v| *v != 0.0)?;
+    let c = &c[first..];
+    let n = c.len() - 1;
+    let mut best: Option<(usize, f64)> = None;
+    let mut binom = 1.0_f64;
+    for k in 1..=n {
+        binom = binom * (n + 1 - k) as f64 / k as f64;
+        let ratio = (c[k] / c[0]).abs();
+        let r = if ratio.is_finite() {
+            (ratio / binom).powf(1.0 / k as f64)
+        } else {
+            f64::INFINITY
+        };
+        if best.is_none_or(|(_, b)| r > b) {
+            best = Some((first + k, r));
+        }
+    }
+    best
+}
+
 /// The identified pitch-rate model `q/delta_e` of a vehicle (normalised
 /// elevon command to rad/s), validated.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -149,6 +181,26 @@ pub(crate) fn build(
                 crate::aircraft::DEFAULT_RATE_HZ
             ),
         ));
+    }
+    // Extreme but finite coefficients (a leading 1e-200, a constant term
+    // of 1e200) put roots beyond anything the harness samples, and the
+    // root finder's balancing beyond f64's range: refused from the
+    // coefficients alone, before any root is computed.
+    for (name, c, limit, what) in [
+        ("model.den", den, MAX_POLE_RAD_S, "pole"),
+        ("model.num", num, MAX_ZERO_RAD_S, "zero"),
+    ] {
+        if let Some((k, r)) = fastest_root_bound(c).filter(|&(_, r)| !(r <= limit)) {
+            return Err(field(
+                name,
+                format!(
+                    "coefficients {} imply a {what} of at least {r:.3e} rad/s (from |c[{k}] / c[0]|, c[0] the \
+                     highest power of s), beyond {limit} rad/s: the leading coefficient is \
+                     negligible against the others, or the model is not in rad/s",
+                    crate::report::fmt_coeffs(c)
+                ),
+            ));
+        }
     }
     let tf = TransferFunction::from_descending(num, den, delay_s)
         .map_err(|e| whole(format!("not a transfer function: {e}")))?;
