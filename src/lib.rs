@@ -50,3 +50,29 @@ pub mod report;
 pub mod vehicle;
 
 pub use error::Error;
+
+/// The commit this program was built from (`git rev-parse --short=12
+/// HEAD`, `-modified` when tracked files differed from it), or `unknown`
+/// (built outside a git checkout); see `build.rs`.
+pub const GIT_REVISION: &str = env!("IMCPITCH_GIT_REV");
+
+/// SHA-256 (hex) of the sources this program was built from (its crates'
+/// sources, manifests and lock file, and the aircraft, vehicle and campaign
+/// files it embeds; see `build.rs`): equal for equal sources, git or not.
+pub const SOURCE_SHA256: &str = env!("IMCPITCH_SOURCE_SHA256");
+
+/// The program's version as `--version` prints it and a campaign's
+/// provenance records it: the package version, the git revision and the
+/// first 16 hex digits of [`SOURCE_SHA256`] (`0.1.0 (git 1a2b3c4d5e6f,
+/// source 0123456789abcdef)`), so that a rebuilt binary never resumes into
+/// a folder of another build unnoticed.
+pub fn program_version() -> &'static str {
+    static V: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    V.get_or_init(|| {
+        format!(
+            "{} (git {GIT_REVISION}, source {})",
+            env!("CARGO_PKG_VERSION"),
+            &SOURCE_SHA256[..16]
+        )
+    })
+}

@@ -189,3 +189,81 @@ fn check(case: &Case) {
         }
     }
 }
+
+/// Issue 21, item 4: `fly --from DIR --run N` replays a campaign's run bit
+/// for bit, its settings taken from the folder (the default campaign flies
+/// `small` at trim throttle and 400 Hz, `fly` defaults to `paper`, the
+/// airspeed hold and 1 kHz): its metrics equal the run's row to the bit,
+/// on the linear and on the JSBSim plant, at a dispersed run (not the
+/// first, with a delay and sensor noise of its own).
+#[test]
+fn r21_fly_from_a_campaign_replays_a_run_bit_for_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("replay.toml");
+    std::fs::write(
+        &spec,
+        "name = \"replay\"\nseed = 11\nsampling = \"grid\"\nschemes = [\"imc-i\"]\n\
+         plants = [\"linear\", \"identified\"]\n[flight]\nscenario = \"small\"\nduration_s = 4.0\n\
+         autopilot_rate_hz = 200.0\njsbsim_rate_hz = 400.0\nthrottle = \"hold-trim\"\n\
+         [dispersions]\ndelay_s = { values = [0.04, 0.08] }\nnoise_q_rad_s = 0.002\n\
+         [margins]\nenabled = false\n",
+    )
+    .unwrap();
+    let out = dir.path().join("c");
+    let o = imcpitch(&[
+        "campaign",
+        spec.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(o.status.success(), "campaign: {}", stderr(&o));
+    let mut rows = csv::Reader::from_path(out.join("runs.csv")).unwrap();
+    let header = rows.headers().unwrap().clone();
+    let rows: Vec<csv::StringRecord> = rows.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 4);
+    let col = |r: &csv::StringRecord, name: &str| -> String {
+        r[header.iter().position(|h| h == name).unwrap()].to_string()
+    };
+    for n in [2usize, 3] {
+        let fly_out = dir.path().join(format!("fly-{n}"));
+        let o = imcpitch(&[
+            "fly",
+            "--from",
+            out.to_str().unwrap(),
+            "--run",
+            &n.to_string(),
+            "--out",
+            fly_out.to_str().unwrap(),
+        ]);
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            o.status.success(),
+            "fly --from run {n}: {}{text}",
+            stderr(&o)
+        );
+        assert!(text.contains("to the bit"), "{text}");
+        let j: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(fly_out.join(format!("replay_run-{n}.json"))).unwrap(),
+        )
+        .unwrap();
+        let m = &j["metrics"];
+        let row = &rows[n];
+        assert_eq!(col(row, "delay_s"), "0.08");
+        for (json, column) in [
+            (&m["table2"]["ts_s"], "ts_s"),
+            (&m["table2"]["peak_rad"], "peak_rad"),
+            (&m["table2"]["tzc_s"], "tzc_s"),
+            (&m["saturation_time_s"], "saturation_time_s"),
+        ] {
+            let a = number(json);
+            let b: f64 = col(row, column).parse().unwrap();
+            assert!(same(a, b), "run {n} {column}: fly {a:e}, campaign {b:e}");
+        }
+        assert!(number(&m["table2"]["peak_rad"]) > 0.04);
+    }
+    // A run the campaign does not have is an error naming it.
+    let o = imcpitch(&["fly", "--from", out.to_str().unwrap(), "--run", "9"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("no run 9"), "{}", stderr(&o));
+}

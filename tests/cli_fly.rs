@@ -73,8 +73,9 @@ fn r10_fly_throttle_takes_the_spec_names() {
         out,
     ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    // clap's ValueEnum lists the valid values.
     assert!(
-        stderr(&o).contains("hold-trim or airspeed-hold"),
+        stderr(&o).contains("hold-trim") && stderr(&o).contains("airspeed-hold"),
         "{}",
         stderr(&o)
     );
@@ -189,5 +190,129 @@ fn r10_fly_disturbance_reading_is_selectable_and_reported() {
         out,
     ]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("sensor or input"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("[possible values: sensor, input]"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// Issue 21, item 8: flags that cannot apply are refused (exit 2, the flag
+/// named), not ignored: `--no-fail` without `--require`, the airspeed-hold
+/// gains under `--throttle hold-trim`, `--disturbance input` for a scenario
+/// without disturbances, `--speed` on the linear plant, `--from` with a
+/// flight option; and a scenario without disturbances says nothing about
+/// rejecting them.
+#[test]
+fn r21_fly_refuses_flags_that_cannot_apply() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    for (args, names) in [
+        (&["--no-fail"][..], "--no-fail"),
+        (
+            &["--throttle", "hold-trim", "--speed-kp", "0.1"][..],
+            "--speed-kp",
+        ),
+        (
+            &["--scenario", "small", "--disturbance", "input"][..],
+            "--disturbance",
+        ),
+        (&["--speed", "20"][..], "--speed"),
+        (
+            &["--from", out, "--run", "0", "--scheme", "pfcd"][..],
+            "--from",
+        ),
+    ] {
+        let mut a = vec!["fly", "--plant", "linear", "--out", out];
+        a.extend_from_slice(args);
+        let o = imcpitch(&a);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(names), "{args:?}: {}", stderr(&o));
+    }
+    assert!(!dir.path().join("imc-i_linear_small.json").exists());
+    let o = imcpitch(&[
+        "fly",
+        "--plant",
+        "linear",
+        "--scenario",
+        "small",
+        "--out",
+        out,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.lines()
+            .next()
+            .is_some_and(|l| !l.contains("disturbances"))
+            && table_value(&text, "disturbance rejection").is_none(),
+        "{text}"
+    );
+    let o = imcpitch(&["fly", "--plant", "linear", "--out", out]);
+    assert!(stdout(&o)
+        .lines()
+        .next()
+        .unwrap()
+        .contains("(sensor disturbances)"));
+}
+
+/// Issue 20, item 3: one plant vocabulary: `--help` lists the plants (clap's
+/// ValueEnum); a vehicle with `[aircraft]` flies its aircraft by default
+/// (it built a flying wing for it), `trim --plant aircraft` is accepted
+/// (it was rejected) and the matched wing's plants are refused for it in
+/// fly, trim and campaign specs alike; the paper's vehicle has no
+/// `aircraft`.
+#[test]
+fn r21_one_plant_vocabulary_across_commands() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let t37 = root.join("vehicles/t37.toml");
+    let t37 = t37.to_str().unwrap();
+    for cmd in ["fly", "trim", "linearize"] {
+        let o = imcpitch(&[cmd, "--help"]);
+        let help = stdout(&o);
+        assert!(
+            help.contains("Possible values")
+                && help.contains("aircraft:")
+                && help.contains("identified:"),
+            "{cmd}: {help}"
+        );
+    }
+    let o = imcpitch(&["trim", "--vehicle", t37, "--plant", "aircraft"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("T37"), "{}", stdout(&o));
+    for args in [
+        &["trim", "--plant", "aircraft"][..],
+        &["trim", "--vehicle", t37, "--plant", "identified"][..],
+        &["trim", "--plant", "linear"][..],
+        &["fly", "--vehicle", t37, "--plant", "physical"][..],
+    ] {
+        let o = imcpitch(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("cannot apply"),
+            "{args:?}: {}",
+            stderr(&o)
+        );
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let o = imcpitch(&["fly", "--vehicle", t37, "--scenario", "small", "--out", out]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.path().join("imc-i_aircraft_small.json").exists());
+    let spec = dir.path().join("c.toml");
+    std::fs::write(
+        &spec,
+        format!(
+            "name = \"c\"\nseed = 1\nsampling = \"grid\"\nschemes = [\"imc-i\"]\nplants = [\"identified\"]\n\
+             vehicle = {t37:?}\n[flight]\nscenario = \"small\"\n"
+        ),
+    )
+    .unwrap();
+    let o = imcpitch(&["campaign", spec.to_str().unwrap(), "--check"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("plants") && stderr(&o).contains("cannot apply"),
+        "{}",
+        stderr(&o)
+    );
 }

@@ -57,7 +57,6 @@
 //! three values are parsed from it, so a dispersion always starts from the
 //! aircraft that is actually flown, whatever [`super::aircraft_root`] is.
 
-use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -282,43 +281,19 @@ pub fn disperse_aircraft_xml(
 }
 
 /// The cache directory: `$IMCPITCH_DISPERSION_CACHE`, else the per-user
-/// platform cache directory (see the module docs) plus
-/// `imcpitch/dispersed-aircraft`, else (no home directory at all)
-/// `<temp dir>/imcpitch-<user>-dispersed-aircraft`.
-pub fn cache_dir() -> PathBuf {
-    cache_dir_from(|k| std::env::var_os(k))
-}
-
-/// [`cache_dir`] with the environment given as a lookup (testable).
-fn cache_dir_from(var: impl Fn(&str) -> Option<OsString>) -> PathBuf {
-    let path = |k: &str| {
-        var(k)
-            .filter(|v| !v.is_empty())
-            .map(PathBuf::from)
-            .filter(|p| p.is_absolute())
-    };
-    if let Some(p) = var(CACHE_ENV).filter(|v| !v.is_empty()) {
-        return PathBuf::from(p);
-    }
-    let base = if cfg!(windows) {
-        path("LOCALAPPDATA")
-    } else if cfg!(target_os = "macos") {
-        path("HOME").map(|h| h.join("Library").join("Caches"))
-    } else {
-        path("XDG_CACHE_HOME").or_else(|| path("HOME").map(|h| h.join(".cache")))
-    };
-    match base {
-        Some(b) => b.join("imcpitch").join("dispersed-aircraft"),
-        None => {
-            let user = var("USER")
-                .or_else(|| var("LOGNAME"))
-                .or_else(|| var("USERNAME"))
-                .map(|u| u.to_string_lossy().replace(['/', '\\'], "_"))
-                .filter(|u| !u.is_empty())
-                .unwrap_or_else(|| "user".to_string());
-            std::env::temp_dir().join(format!("imcpitch-{user}-dispersed-aircraft"))
-        }
-    }
+/// cache folder ([`super::store::user_cache_base`], the `directories`
+/// crate's) plus `dispersed-aircraft`; without either an error (no shared
+/// fallback in the temporary directory).
+///
+/// # Errors
+/// [`AircraftError::NoCacheDir`].
+pub fn cache_dir() -> Result<PathBuf, AircraftError> {
+    super::store::cache_dir_from(
+        std::env::var_os(CACHE_ENV),
+        super::store::user_cache_base(),
+        CACHE_ENV,
+        "dispersed-aircraft",
+    )
 }
 
 /// Creates the cache directory, private to the user (mode 0700 on Unix).
@@ -485,7 +460,7 @@ pub fn load_dispersed(
     if d.is_nominal() {
         return super::load_from(root, hypothesis, rate_hz);
     }
-    let copy = write_dispersed(root, hypothesis, d, &cache_dir())?;
+    let copy = write_dispersed(root, hypothesis, d, &cache_dir()?)?;
     super::load_with_paths(
         &FdmPaths {
             root: root.to_path_buf(),
@@ -570,33 +545,35 @@ mod tests {
         assert!(e.contains("a.xml") && e.contains("iyy"), "{e}");
     }
 
-    /// r13: the cache is per user (the platform cache directory), not a
-    /// fixed name in the shared temp directory.
+    /// r13, issue 21: the cache is per user (the platform cache folder as
+    /// the `directories` crate finds it), never a fixed name in the shared
+    /// temp directory: the override, else the user's folder, else an error.
     #[test]
     fn r13_cache_dir_is_per_user() {
-        let env = |pairs: &'static [(&'static str, &'static str)]| {
-            move |k: &str| {
-                pairs
-                    .iter()
-                    .find(|(n, _)| *n == k)
-                    .map(|(_, v)| OsString::from(*v))
-            }
-        };
-        let over = cache_dir_from(env(&[(CACHE_ENV, "/x/c"), ("HOME", "/home/a")]));
+        use super::super::store::cache_dir_from;
+        use std::ffi::OsString;
+        let over = cache_dir_from(
+            Some(OsString::from("/x/c")),
+            Some(PathBuf::from("/home/a/.cache/imcpitch")),
+            CACHE_ENV,
+            "dispersed-aircraft",
+        )
+        .unwrap();
         assert_eq!(over, PathBuf::from("/x/c"));
-        if cfg!(all(unix, not(target_os = "macos"))) {
-            let xdg = cache_dir_from(env(&[("XDG_CACHE_HOME", "/xdg"), ("HOME", "/home/a")]));
-            assert_eq!(xdg, PathBuf::from("/xdg/imcpitch/dispersed-aircraft"));
-            let home = cache_dir_from(env(&[("HOME", "/home/a")]));
-            assert_eq!(
-                home,
-                PathBuf::from("/home/a/.cache/imcpitch/dispersed-aircraft")
-            );
-            let other = cache_dir_from(env(&[("HOME", "/home/b")]));
-            assert_ne!(home, other, "two users share no cache");
-            let none = cache_dir_from(env(&[("USER", "carol")]));
-            assert!(none.starts_with(std::env::temp_dir()), "{none:?}");
-            assert!(none.to_string_lossy().contains("carol"), "{none:?}");
-        }
+        let home = cache_dir_from(
+            None,
+            Some(PathBuf::from("/home/a/.cache/imcpitch")),
+            CACHE_ENV,
+            "dispersed-aircraft",
+        )
+        .unwrap();
+        assert_eq!(
+            home,
+            PathBuf::from("/home/a/.cache/imcpitch/dispersed-aircraft")
+        );
+        let e = cache_dir_from(None, None, CACHE_ENV, "dispersed-aircraft")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(CACHE_ENV), "{e}");
     }
 }

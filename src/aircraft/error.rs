@@ -9,6 +9,13 @@ pub enum AircraftError {
     /// Invalid input, with what was wrong.
     #[error("{0}")]
     Invalid(String),
+    /// No per-user cache folder (no home folder, no `XDG_CACHE_HOME`) and
+    /// no override: there is no shared fallback.
+    #[error("no per-user cache folder (no home folder or XDG_CACHE_HOME): set {env} to a folder of your own; a shared folder in the temporary directory is not used (another user could plant files there)")]
+    NoCacheDir {
+        /// The variable that names a cache folder.
+        env: &'static str,
+    },
     /// An unknown plant-hypothesis name.
     #[error("unknown plant hypothesis {name:?}; valid: {valid}")]
     UnknownPlant {
@@ -175,7 +182,8 @@ impl AircraftError {
             AircraftError::Load { .. }
             | AircraftError::CatalogueMissing { .. }
             | AircraftError::Read { .. }
-            | AircraftError::Write { .. } => true,
+            | AircraftError::Write { .. }
+            | AircraftError::NoCacheDir { .. } => true,
             AircraftError::Fdm(e) => matches!(
                 e,
                 crate::fdm::FdmError::Open { .. }

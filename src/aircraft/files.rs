@@ -49,7 +49,7 @@ fn read_err(path: &Path, e: std::io::Error) -> AircraftError {
 
 /// Every file below `dir` (symbolic links followed), as paths relative to
 /// `dir`, sorted.
-fn list(dir: &Path) -> Result<Vec<PathBuf>, AircraftError> {
+pub(crate) fn list(dir: &Path) -> Result<Vec<PathBuf>, AircraftError> {
     let mut out = Vec::new();
     let mut stack = vec![PathBuf::new()];
     while let Some(rel) = stack.pop() {

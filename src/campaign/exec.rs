@@ -70,7 +70,7 @@ use super::lock::FolderLock;
 use super::plan::{expand, RunParams};
 use super::provenance::Provenance;
 use super::record::{RunEvaluator, RunOutcome, RunRecord};
-use super::spec::{fnv1a, read_spec_file, CampaignSpec};
+use super::spec::{read_spec_file, sha256_hex128, CampaignSpec};
 use super::CampaignError;
 use crate::report::{
     create_output_dir, remove_stale_temp_files, write_atomic, write_csv_atomic_with_header,
@@ -268,12 +268,13 @@ impl Manifest {
         runs: u64,
     ) -> Self {
         let spec_fp = spec.fingerprint();
-        let mut bytes = spec_fp.to_le_bytes().to_vec();
+        let mut bytes = spec_fp.as_bytes().to_vec();
+        bytes.push(0);
         bytes.extend_from_slice(&provenance.fingerprint_bytes());
         Self {
             name: spec.name.clone(),
-            fingerprint: format!("{:016x}", fnv1a(&bytes)),
-            spec_fingerprint: format!("{spec_fp:016x}"),
+            fingerprint: sha256_hex128(&bytes),
+            spec_fingerprint: spec_fp,
             provenance,
             evaluator: evaluator.to_string(),
             total_runs: spec.total_runs() as u64,

@@ -397,6 +397,14 @@ impl FlightEvaluator {
     /// one assembly ([`FlightSetup`]); `scenario` is the spec's scenario or
     /// a probe's base; `noise`: the run's sensor noise (the main flight) or
     /// ideal sensors (the probes, the sampled-data loop).
+    /// The main flight of run `p` as the campaign flies it (its scenario,
+    /// sensor noise, rates, throttle law and dispersions): what `imcpitch
+    /// fly --from DIR --run N` replays with [`crate::flight::run_flight`],
+    /// to the bit.
+    pub fn main_flight_setup(&self, p: &RunParams) -> FlightSetup<'_> {
+        self.setup(p, self.flight.scenario, true)
+    }
+
     fn setup(&self, p: &RunParams, scenario: ScenarioName, noise: bool) -> FlightSetup<'_> {
         let autopilot = AutopilotConfig {
             rate_hz: self.flight.autopilot_rate_hz,

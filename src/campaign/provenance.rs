@@ -10,7 +10,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Provenance {
-    /// The program's version (`imcpitch` package version).
+    /// The program's version: package version, git revision and source
+    /// hash ([`crate::program_version`]).
     pub program_version: String,
     /// The JSBSim version linked in, where the evaluator flies JSBSim.
     pub jsbsim_version: Option<String>,
@@ -30,7 +31,7 @@ impl Provenance {
     /// flies neither, such as an analytic test loop).
     pub fn program_only() -> Self {
         Self {
-            program_version: env!("CARGO_PKG_VERSION").to_string(),
+            program_version: crate::program_version().to_string(),
             jsbsim_version: None,
             aircraft_sha256: None,
             vehicle_sha256: None,

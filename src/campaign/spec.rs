@@ -216,7 +216,19 @@ impl<'de> Deserialize<'de> for Axis {
 }
 
 /// Control scheme of Table 2 (ids as on the command line).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, PartialOrd, Ord)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Hash,
+    Serialize,
+    Deserialize,
+    PartialOrd,
+    Ord,
+    clap::ValueEnum,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum SchemeName {
     /// Single-loop IMC (sec. 5.2).
@@ -230,6 +242,17 @@ pub enum SchemeName {
 }
 
 impl SchemeName {
+    /// The design layer's scheme of this name.
+    pub fn scheme(self) -> crate::design::Scheme {
+        use crate::design::Scheme;
+        match self {
+            SchemeName::ImcS => Scheme::ImcS,
+            SchemeName::ImcI => Scheme::ImcI,
+            SchemeName::LsI => Scheme::LsI,
+            SchemeName::Pfcd => Scheme::Pfcd,
+        }
+    }
+
     /// The id used in specs, CSVs and on the command line.
     pub fn id(self) -> &'static str {
         match self {
@@ -413,7 +436,7 @@ impl From<FlightSpecFile> for FlightSpec {
 }
 
 /// Throttle law of the JSBSim plant (the linear plant has none).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum ThrottleName {
     /// Throttle held at its trim value (a constant-thrust flight, as the
@@ -1236,11 +1259,12 @@ impl CampaignSpec {
             .saturating_mul(self.schemes.len() * self.plants.len())
     }
 
-    /// A 64-bit fingerprint of the parsed spec (FNV-1a of its canonical
-    /// debug form, requirements left out); resume and merge refuse folders
-    /// of another spec.
-    pub fn fingerprint(&self) -> u64 {
-        fnv1a(format!("{:?}", fingerprinted::CampaignSpec::of(self)).as_bytes())
+    /// A fingerprint of the parsed spec: SHA-256 (128 bits of it, hex) of
+    /// its canonical form (the field-by-field text of the parsed values,
+    /// requirements left out); resume and merge refuse folders of another
+    /// spec.
+    pub fn fingerprint(&self) -> String {
+        sha256_hex128(format!("{:?}", fingerprinted::CampaignSpec::of(self)).as_bytes())
     }
 
     /// The spec file's folder (where `vehicle` and `aircraft` paths start).
@@ -1296,6 +1320,21 @@ impl CampaignSpec {
         vehicle: &crate::vehicle::Vehicle,
         file: &str,
     ) -> Result<(), CampaignError> {
+        if let (Some(a), Some(p)) = (
+            vehicle.aircraft(),
+            self.plants.iter().find(|p| p.is_matched_wing()),
+        ) {
+            return Err(CampaignError::Spec {
+                file: file.to_string(),
+                field: "plants".into(),
+                message: format!(
+                    "{} cannot apply: vehicle {} flies its own JSBSim aircraft {} ([aircraft]): plants aircraft or linear (identified and physical are the matched wing of a vehicle without one)",
+                    p.id(),
+                    vehicle.name(),
+                    a.model_name()
+                ),
+            });
+        }
         if !self.plants.iter().any(|p| p.is_jsbsim()) {
             return Ok(());
         }
@@ -1359,14 +1398,11 @@ mod fingerprinted {
     }
 }
 
-/// FNV-1a 64-bit hash (Fowler, Noll, Vo).
-pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        h ^= u64::from(*b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
+/// SHA-256 of `bytes` as hex, 128 bits of it (a fingerprint).
+///
+/// Ref: FIPS 180-4 (SHA-256), through the `sha2` crate.
+pub(crate) fn sha256_hex128(bytes: &[u8]) -> String {
+    crate::aircraft::store::content_key(bytes)
 }
 
 fn dup<T: PartialEq + Copy>(v: &[T]) -> Option<T> {

@@ -155,9 +155,27 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let vehicle = spec.load_vehicle(&file)?;
     FlightEvaluator::check_spec(&spec, &file)?;
     if spec.plants.iter().any(|p| p.is_matched_wing()) && spec.aircraft.is_none() {
-        // Say so before the minute or two a first match takes.
+        // Say so before the minute or two a first match takes; --check
+        // builds nothing.
         let cache = imcpitch::aircraft::store::cache_dir();
-        if !imcpitch::vehicle::aircraft_is_ready_in(&vehicle, &cache)? {
+        let cache_path = cache.as_deref().unwrap_or(Path::new(""));
+        if !imcpitch::vehicle::aircraft_is_ready_in(&vehicle, cache_path)? {
+            let cache = cache.as_ref().map_err(|e| anyhow::anyhow!("{e}"))?;
+            if args.check {
+                outln!(
+                    "{file}: valid; {} runs ({} numeric samples x {} schemes x {} plants); {} run and {} campaign requirements; \
+                     vehicle {}'s matched aircraft is not in the cache ({}) yet: the campaign's first run builds it (a minute or two)",
+                    spec.total_runs(),
+                    spec.numeric_samples(),
+                    spec.schemes.len(),
+                    spec.plants.len(),
+                    spec.requirements.runs.len(),
+                    spec.requirements.campaign.len(),
+                    vehicle.name(),
+                    cache.display()
+                );
+                return Ok(ExitCode::SUCCESS);
+            }
             errln!(
                 "vehicle {}: no matched aircraft in the cache yet; building it in {} (a minute or two; \
                  `aircraft = \"DIR\"` in the spec uses a folder `imcpitch match-aircraft --vehicle FILE --out DIR` wrote)",

@@ -68,7 +68,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "single",
             format!(
                 "scenario {}, throttle {} ({})",
-                fa.scenario,
+                fa.scenario.name(),
                 fa.throttle,
                 if hold {
                     "airspeed held by the throttle PI"
@@ -131,7 +131,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
          band at the end of the tracking window, 3.5 s for the paper's scenario, 6 s for the small \
          step). Differences are nonlinear minus reference: minus `Q_d` (everything the identified model \
          leaves out) and minus the aircraft's own linearisation (the nonlinearity alone).\n\n",
-        single = if args.single { format!(" --single --scenario {} --throttle {} --disturbance {}", fa.scenario, fa.throttle, fa.disturbance) } else { String::new() },
+        single = if args.single { format!(" --single --scenario {} --throttle {} --disturbance {}", fa.scenario.name(), fa.throttle, fa.disturbance) } else { String::new() },
         rate = options.autopilot.rate_hz,
         prate = options.plant_rate_hz,
         model = if paper {

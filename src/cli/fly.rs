@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use imcpitch::autopilot::{ActuatorConfig, AutopilotConfig, Discretisation, SensorConfig};
 use imcpitch::campaign::columns::columns;
-use imcpitch::campaign::spec::ThrottleName;
+use imcpitch::campaign::spec::{SchemeName, ThrottleName};
 use imcpitch::campaign::{judge, CampaignError, JudgedRow, Requirements};
 use imcpitch::design::Scheme;
 use imcpitch::flight::{
@@ -37,14 +37,15 @@ pub struct FlightArgs {
     /// identified delay, 0.0632 for the paper's).
     #[arg(long, allow_negative_numbers = true)]
     pub delay: Option<f64>,
-    /// Scenario: paper, paper-step, small, doublet, turbulence.
-    #[arg(long, default_value = "paper")]
-    pub scenario: String,
+    /// Scenario.
+    #[arg(long, value_enum, default_value_t = ScenarioKind::Paper)]
+    pub scenario: ScenarioKind,
     /// How the scenario's eta and rho act: `sensor` (the paper's reading:
     /// added to the measured q and theta) or `input` (their input
     /// equivalents, moments the airframe feels: eta / Q_d(0) as a step and
-    /// a pulse of area rho / Q_d(0) at the plant input).
-    #[arg(long, value_name = "sensor|input", default_value = "sensor")]
+    /// a pulse of area rho / Q_d(0) at the plant input). Only for a
+    /// scenario with disturbances (paper).
+    #[arg(long, value_enum, default_value_t = DisturbanceReading::Sensor)]
     pub disturbance: DisturbanceReading,
     /// Autopilot rate, Hz (default: 200, or the rate recorded for an
     /// existing aircraft's vehicle).
@@ -62,16 +63,14 @@ pub struct FlightArgs {
     /// `airspeed-hold` (PI airspeed hold, the default: the paper's 30 deg
     /// step is a climb the trim throttle cannot sustain) or `hold-trim`
     /// (throttle held at its trim value).
-    #[arg(
-        long,
-        value_name = "hold-trim|airspeed-hold",
-        default_value = "airspeed-hold"
-    )]
+    #[arg(long, value_enum, default_value_t = ThrottleName::AirspeedHold)]
     pub throttle: ThrottleName,
-    /// Airspeed-hold proportional gain, throttle per m/s.
+    /// Airspeed-hold proportional gain, throttle per m/s (with `--throttle
+    /// airspeed-hold` only).
     #[arg(long)]
     pub speed_kp: Option<f64>,
-    /// Airspeed-hold integral gain, throttle per m.
+    /// Airspeed-hold integral gain, throttle per m (with `--throttle
+    /// airspeed-hold` only).
     #[arg(long)]
     pub speed_ki: Option<f64>,
     /// Elevon command rate limit, normalised units per second.
@@ -145,12 +144,12 @@ impl FlightArgs {
         }
     }
 
-    /// The vehicle and, when a plant needs it, its aircraft folder.
-    pub fn vehicle_and_aircraft(
+    /// `vehicle` and, when a plant needs it, its aircraft folder.
+    pub fn vehicle_and_aircraft_of(
         &self,
+        vehicle: Vehicle,
         plants: &[PlantKind],
     ) -> anyhow::Result<(Vehicle, Option<AircraftDir>)> {
-        let vehicle = self.vehicle.load()?;
         // The matched wing's folder; an existing aircraft is the vehicle's.
         let aircraft = if plants
             .iter()
@@ -163,39 +162,64 @@ impl FlightArgs {
         Ok((vehicle, aircraft))
     }
 
-    /// The scenario kind.
-    pub fn scenario_kind(&self) -> anyhow::Result<ScenarioKind> {
-        Ok(self.scenario.parse()?)
-    }
-
     /// The scenario flown: the kind's, with the disturbance reading.
+    ///
+    /// # Errors
+    /// `--disturbance input` for a scenario without disturbances (the flag
+    /// cannot apply).
     pub fn scenario(&self) -> anyhow::Result<Scenario> {
+        let s = self.scenario.scenario();
+        anyhow::ensure!(
+            self.disturbance == DisturbanceReading::Sensor || has_disturbances(&s),
+            "--disturbance {} cannot apply: scenario {} has no eta or rho disturbance (only paper has)",
+            self.disturbance,
+            self.scenario.name()
+        );
         Ok(Scenario {
             disturbance: self.disturbance,
-            ..self.scenario_kind()?.scenario()
+            ..s
         })
     }
 
     /// The scenario's name in file stems and titles: the kind's, with
     /// `-input` under the input reading.
-    pub fn scenario_label(&self) -> anyhow::Result<String> {
-        let kind = self.scenario_kind()?;
-        Ok(match self.disturbance {
-            DisturbanceReading::Sensor => kind.name().to_string(),
-            DisturbanceReading::Input => format!("{}-input", kind.name()),
-        })
+    pub fn scenario_label(&self) -> String {
+        match self.disturbance {
+            DisturbanceReading::Sensor => self.scenario.name().to_string(),
+            DisturbanceReading::Input => format!("{}-input", self.scenario.name()),
+        }
+    }
+
+    /// Refuses the flags that cannot apply to this flight (see `imcpitch
+    /// fly --help`): the airspeed-hold gains under another throttle law.
+    ///
+    /// # Errors
+    /// The flag named.
+    pub fn check_applicable(&self) -> anyhow::Result<()> {
+        if self.throttle != ThrottleName::AirspeedHold {
+            for (flag, v) in [("--speed-kp", self.speed_kp), ("--speed-ki", self.speed_ki)] {
+                anyhow::ensure!(
+                    v.is_none(),
+                    "{flag} cannot apply: it is a gain of the airspeed hold, and --throttle is {}",
+                    self.throttle
+                );
+            }
+        }
+        Ok(())
     }
 }
 
 /// Arguments of `imcpitch fly`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Scheme: imc-s, imc-i, ls-i, pfcd.
-    #[arg(long, default_value = "imc-i")]
-    scheme: String,
-    /// Plant: linear, identified, physical.
-    #[arg(long, default_value = "identified")]
-    plant: String,
+    /// Scheme.
+    #[arg(long, value_enum, default_value_t = SchemeName::ImcI)]
+    scheme: SchemeName,
+    /// Plant (default: `aircraft`, the vehicle's own JSBSim aircraft, for a
+    /// vehicle with an `[aircraft]` table; else `identified`, its matched
+    /// wing).
+    #[arg(long, value_enum)]
+    plant: Option<PlantKind>,
     #[command(flatten)]
     flight: FlightArgs,
     /// Extra delay at the plant input (loop break), s.
@@ -207,10 +231,34 @@ pub struct Args {
     /// Output folder.
     #[arg(long, default_value = "results/fly")]
     out: PathBuf,
+    /// Replay a campaign's run: the campaign folder (with `--run N`). The
+    /// run is flown as the campaign flew its main flight (its spec, vehicle,
+    /// aircraft, rates, throttle law, scenario and parameters), bit for
+    /// bit, and its metrics are checked against its row of `runs.csv`; the
+    /// flight's own options cannot be given with it.
+    #[arg(
+        long,
+        value_name = "DIR",
+        requires = "run",
+        conflicts_with_all = [
+            "scheme", "plant", "speed", "delay", "scenario", "disturbance", "rate_hz",
+            "plant_rate_hz", "prewarp", "throttle", "speed_kp", "speed_ki", "rate_limit",
+            "q_noise", "theta_noise", "seed", "vehicle", "aircraft", "extra_delay", "gain",
+        ]
+    )]
+    from: Option<PathBuf>,
+    /// The run (its `index` in `runs.csv`) to replay with `--from DIR`.
+    #[arg(long, value_name = "N", requires = "from")]
+    run: Option<u64>,
     /// `--require FILE`: judge the flight against requirements on its
     /// `runs.csv` columns (exit 1 if one fails, unless `--no-fail`).
     #[command(flatten)]
     verdict: VerdictArgs,
+}
+
+/// Whether a scenario applies an eta or rho disturbance.
+fn has_disturbances(s: &Scenario) -> bool {
+    s.eta.is_some() || s.rho.is_some()
 }
 
 /// The flight as a `runs.csv`-like row: the columns `fly` measures, named
@@ -355,8 +403,10 @@ fn sig_or_na(v: f64, sig: usize) -> String {
     }
 }
 
-/// The metrics as a two-column Markdown table.
-pub fn metrics_table(m: &FlightMetrics) -> MarkdownTable {
+/// The metrics as a two-column Markdown table; `disturbed`: whether the
+/// scenario applied disturbances (else their rejection and reading are
+/// left out: they mean nothing there).
+pub fn metrics_table(m: &FlightMetrics, disturbed: bool) -> MarkdownTable {
     let mut t = MarkdownTable::new(["metric", "value"]);
     let mut row = |name: &str, value: String| t.push_row([name.to_string(), value]);
     if let Some(t2) = &m.table2 {
@@ -364,12 +414,16 @@ pub fn metrics_table(m: &FlightMetrics) -> MarkdownTable {
         row("undershoot peak (rad)", fmt_sig(t2.undershoot_rad, 3));
         row("overshoot peak (rad)", fmt_sig(t2.peak_rad, 4));
         row("T_zc (s)", fmt_sig(t2.tzc_s, 3));
-        let rejects = if t2.rejects_disturbances { "Y" } else { "N" };
-        row("disturbance rejection", rejects.to_string());
+        if disturbed {
+            let rejects = if t2.rejects_disturbances { "Y" } else { "N" };
+            row("disturbance rejection", rejects.to_string());
+        }
         row("s.s. error (rad)", fmt_sig(t2.ss_error_rad, 3));
         row("final error (rad)", fmt_sig(t2.final_error_rad, 3));
     }
-    row("disturbance reading", m.disturbance.to_string());
+    if disturbed {
+        row("disturbance reading", m.disturbance.to_string());
+    }
     row("saturation time (s)", fmt_sig(m.saturation_time_s, 3));
     row(
         "unseen surface clip (norm)",
@@ -427,10 +481,12 @@ fn write_flight(
 
 /// Runs `imcpitch fly`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    let scheme: Scheme = args.scheme.parse()?;
-    let plant: PlantKind = args.plant.parse()?;
-    let label = args.flight.scenario_label()?;
     let require = args.verdict.read()?;
+    anyhow::ensure!(
+        !args.verdict.no_fail || require.is_some(),
+        "--no-fail cannot apply without --require FILE: a flight alone has no verdict to pass \
+         or fail (its exit status is 1 when it fails)"
+    );
     let require_file = args
         .verdict
         .require
@@ -439,7 +495,39 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if let Some((_, req)) = &require {
         check_flight_columns(req, &require_file)?;
     }
-    let (vehicle, aircraft) = args.flight.vehicle_and_aircraft(&[plant])?;
+    if let (Some(dir), Some(n)) = (&args.from, args.run) {
+        return replay(
+            &args,
+            dir,
+            n,
+            require.as_ref().map(|(_, r)| r),
+            &require_file,
+        );
+    }
+    args.flight.check_applicable()?;
+    let vehicle = args.flight.vehicle.load()?;
+    let plant = args.plant.unwrap_or(if vehicle.aircraft().is_some() {
+        PlantKind::Aircraft
+    } else {
+        PlantKind::Identified
+    });
+    super::trim::matched_wing_applies(&vehicle, plant)?;
+    anyhow::ensure!(
+        !plant.is_existing() || vehicle.aircraft().is_some(),
+        "--plant {plant} cannot apply: vehicle {} has no [aircraft] table (plants linear, identified, physical fly its matched wing)",
+        vehicle.name()
+    );
+    anyhow::ensure!(
+        args.flight.aircraft.aircraft.is_none() || (plant.hypothesis().is_some() && !plant.is_existing()),
+        "--aircraft DIR cannot apply to the plant {plant}: it is the matched wing's folder (plants identified, physical and their linearisations)"
+    );
+    anyhow::ensure!(
+        plant != PlantKind::Linear || args.flight.speed.is_none(),
+        "--speed cannot apply to the linear plant: its model is the vehicle's, identified at one speed (fly a JSBSim plant to change the speed)"
+    );
+    let scheme = args.scheme.scheme();
+    let label = args.flight.scenario_label();
+    let (vehicle, aircraft) = args.flight.vehicle_and_aircraft_of(vehicle, &[plant])?;
     let mut options = args.flight.options(&vehicle);
     options.flight.loop_break = LoopBreak {
         gain: args.gain,
@@ -454,12 +542,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         scenario: args.flight.scenario()?,
         options,
     };
+    let t0 = std::time::Instant::now();
     let f = run_flight(&setup).with_context(|| {
         format!(
             "flying {scheme} on the {plant} plant of vehicle {}",
             vehicle.name()
         )
     })?;
+    let wall_s = t0.elapsed().as_secs_f64();
     let stem = stem(scheme, plant, &label);
     let o = &setup.options;
     let on = if vehicle.is_paper() {
@@ -467,11 +557,47 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     } else {
         format!(" (vehicle {})", vehicle.name())
     };
+    let disturbed = has_disturbances(&setup.scenario);
+    let reading = if disturbed {
+        format!(" ({} disturbances)", args.flight.disturbance)
+    } else {
+        String::new()
+    };
     let title = format!(
-        "{scheme} on {plant} plant{on}, scenario {label} ({} disturbances), {} m/s, delay {} s",
-        args.flight.disturbance, o.speed_m_s, o.delay_s
+        "{scheme} on {plant} plant{on}, scenario {label}{reading}, {} m/s, delay {} s",
+        o.speed_m_s, o.delay_s
     );
-    write_flight(&args.out, &stem, &title, &f, args.flight.throttle)?;
+    let row = FlightRow::new(scheme, plant, o, &f.metrics);
+    report_flight(
+        &args,
+        &stem,
+        &title,
+        &f,
+        disturbed,
+        &row,
+        require.as_ref().map(|(_, r)| r),
+        &require_file,
+        wall_s,
+        args.flight.throttle,
+    )
+}
+
+/// Writes and prints a flight, judges it when requirements are given, and
+/// returns the exit status.
+#[allow(clippy::too_many_arguments)]
+fn report_flight(
+    args: &Args,
+    stem: &str,
+    title: &str,
+    f: &FlightResult,
+    disturbed: bool,
+    row: &FlightRow,
+    require: Option<&Requirements>,
+    require_file: &str,
+    wall_s: f64,
+    throttle: ThrottleName,
+) -> anyhow::Result<ExitCode> {
+    write_flight(&args.out, stem, title, f, throttle)?;
     outln!("{title}");
     if let Some(t) = f.trace.trim {
         outln!(
@@ -482,15 +608,15 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             sig_or_na(t.throttle_norm, 3)
         );
     }
-    out!("{}", metrics_table(&f.metrics).render());
+    out!("{}", metrics_table(&f.metrics, disturbed).render());
     outln!("wrote {}/{stem}.{{csv,svg,json}}", args.out.display());
-    if let Some((_, req)) = &require {
-        let row = FlightRow::new(scheme, plant, o, &f.metrics);
-        let verdict = judge_flight(req, &row, &require_file)?;
+    if let Some(req) = require {
+        let verdict = judge_flight(req, row, require_file)?;
         write_json_atomic(args.out.join(format!("{stem}.verdict.json")), &verdict)?;
+        let times = std::collections::BTreeMap::from([(0u64, wall_s)]);
         write_atomic(
             args.out.join(format!("{stem}.junit.xml")),
-            verdict.render_junit().as_bytes(),
+            verdict.render_junit_timed(&times).as_bytes(),
         )?;
         outln!(
             "wrote {0}/{stem}.verdict.json, {0}/{stem}.junit.xml",
@@ -503,6 +629,153 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     } else {
         ExitCode::from(1)
     })
+}
+
+/// `fly --from DIR --run N`: run `n` of the campaign in `dir`, flown as the
+/// campaign flew its main flight, checked against its row.
+fn replay(
+    args: &Args,
+    dir: &Path,
+    n: u64,
+    require: Option<&Requirements>,
+    require_file: &str,
+) -> anyhow::Result<ExitCode> {
+    use imcpitch::campaign::exec::{FINAL_CSV, SPEC_COPY};
+    use imcpitch::campaign::{expand, CampaignSpec, FlightEvaluator, Manifest, RunEvaluator};
+    let manifest = Manifest::read(dir)?.with_context(|| {
+        format!(
+            "{}: no manifest.json (not a campaign output folder)",
+            dir.display()
+        )
+    })?;
+    anyhow::ensure!(
+        manifest.evaluator == "flight",
+        "{}: its runs were computed by the evaluator {}, not flown: nothing to replay",
+        dir.display(),
+        manifest.evaluator
+    );
+    let copy = dir.join(SPEC_COPY);
+    let text = imcpitch::report::read_text(&copy)
+        .with_context(|| format!("cannot read the spec copy {}", copy.display()))?;
+    // The spec file the campaign was run from resolves its vehicle and
+    // aircraft paths as the campaign did.
+    let file = manifest
+        .spec_file
+        .clone()
+        .unwrap_or_else(|| copy.display().to_string());
+    let mut spec = CampaignSpec::from_toml(&text, &file)?;
+    spec.load_vehicle(&file)?;
+    let p = expand(&spec)
+        .into_iter()
+        .find(|p| p.index == n)
+        .with_context(|| {
+            format!(
+                "campaign {} has no run {n} ({} runs)",
+                spec.name,
+                spec.total_runs()
+            )
+        })?;
+    let ev = FlightEvaluator::new(&spec, &file)?;
+    let now = ev.provenance().map_err(|f| anyhow::anyhow!("{f}"))?;
+    if let Some(d) = manifest.provenance.difference(&now) {
+        anyhow::bail!(
+            "{} was flown with other inputs than this program and these files give now ({d}): the replay would not be the campaign's run",
+            dir.display()
+        );
+    }
+    let setup = ev.main_flight_setup(&p);
+    let t0 = std::time::Instant::now();
+    let f = run_flight(&setup)
+        .with_context(|| format!("replaying run {n} of campaign {}", spec.name))?;
+    let wall_s = t0.elapsed().as_secs_f64();
+    let plant = setup.plant;
+    let stem = format!("{}_run-{n}", spec.name);
+    let title = format!(
+        "campaign {} run {n}: {} on {plant} plant, scenario {}, {} m/s, delay {} s",
+        spec.name,
+        setup.scheme,
+        setup.scenario.name,
+        setup.options.speed_m_s,
+        setup.options.delay_s
+    );
+    let disturbed = has_disturbances(&setup.scenario);
+    let row = FlightRow::new(setup.scheme, plant, &setup.options, &f.metrics);
+    // The row of runs.csv, where the campaign finished: the replay's
+    // metrics must be its to the bit.
+    let csv = dir.join(FINAL_CSV);
+    if csv.exists() {
+        let differs = compare_with_row(&csv, n, &f)?;
+        match differs.as_slice() {
+            [] => outln!(
+                "run {n} replayed: its metrics equal its row of {} to the bit",
+                csv.display()
+            ),
+            d => anyhow::bail!(
+                "run {n} replayed, but its metrics differ from its row of {}: {}",
+                csv.display(),
+                d.join("; ")
+            ),
+        }
+    }
+    report_flight(
+        args,
+        &stem,
+        &title,
+        &f,
+        disturbed,
+        &row,
+        require,
+        require_file,
+        wall_s,
+        spec.flight.throttle,
+    )
+}
+
+/// The metrics of `f` that differ from run `n`'s row of `csv` (to the bit,
+/// NaN equal to NaN), as `column: flown X, recorded Y`.
+fn compare_with_row(csv: &Path, n: u64, f: &FlightResult) -> anyhow::Result<Vec<String>> {
+    let bytes = imcpitch::report::read_limited(csv, 1 << 33)?;
+    let mut rdr = csv::Reader::from_reader(bytes.as_slice());
+    let row: imcpitch::campaign::RunRecord = rdr
+        .deserialize()
+        .filter_map(Result::ok)
+        .find(|r: &imcpitch::campaign::RunRecord| r.index == n)
+        .with_context(|| format!("{} has no row of run {n}", csv.display()))?;
+    let m = &f.metrics;
+    let t = m.table2.as_ref();
+    let g = |v: fn(&imcpitch::design::linear::Table2Metrics) -> f64| t.map_or(f64::NAN, v);
+    let mut out = Vec::new();
+    for (name, flown, recorded) in [
+        ("ts_s", g(|t| t.ts_s), row.ts_s),
+        (
+            "undershoot_rad",
+            g(|t| t.undershoot_rad),
+            row.undershoot_rad,
+        ),
+        ("peak_rad", g(|t| t.peak_rad), row.peak_rad),
+        ("tzc_s", g(|t| t.tzc_s), row.tzc_s),
+        ("ss_error_rad", g(|t| t.ss_error_rad), row.ss_error_rad),
+        (
+            "saturation_time_s",
+            m.saturation_time_s,
+            row.saturation_time_s,
+        ),
+        ("min_airspeed_m_s", m.min_airspeed_m_s, row.min_airspeed_m_s),
+        ("max_alpha_rad", m.max_alpha_rad, row.max_alpha_rad),
+        ("failure_time_s", m.failure_t_s, row.failure_time_s),
+    ] {
+        if flown.to_bits() != recorded.to_bits() && !(flown.is_nan() && recorded.is_nan()) {
+            out.push(format!("{name}: flown {flown:e}, recorded {recorded:e}"));
+        }
+    }
+    if m.completed != row.ok() {
+        out.push(format!(
+            "status: flown {}, recorded {}",
+            if m.completed { "ok" } else { "failed" },
+            row.status
+        ));
+    }
+    Ok(out)
 }
 
 #[cfg(test)]

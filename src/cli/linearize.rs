@@ -22,9 +22,10 @@ pub struct Args {
     /// for the paper's; envelope 12-25 for the paper's).
     #[arg(long)]
     pub speed: Option<f64>,
-    /// Plant hypothesis: identified or physical.
-    #[arg(long, default_value = "identified")]
-    pub plant: String,
+    /// Plant: a JSBSim one (default: `aircraft` for a vehicle with an
+    /// `[aircraft]` table, else `identified`).
+    #[arg(long, value_enum)]
+    pub plant: Option<imcpitch::flight::PlantKind>,
     /// JSBSim integration rate, Hz.
     #[arg(long, default_value_t = imcpitch::aircraft::DEFAULT_RATE_HZ)]
     pub rate_hz: f64,
@@ -34,10 +35,11 @@ pub struct Args {
 
 /// Runs `imcpitch linearize`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    let h: PlantHypothesis = args.plant.parse()?;
     let vehicle = args.airframe.vehicle.load()?;
-    if let Some(a) = vehicle.aircraft() {
-        let existing = super::trim::existing_aircraft(&vehicle, a, h, &args.airframe)?;
+    let plant = super::trim::jsbsim_plant(&vehicle, args.plant, &args.airframe)?;
+    let h = plant.hypothesis().unwrap_or(PlantHypothesis::Identified);
+    if let (imcpitch::flight::PlantKind::Aircraft, Some(a)) = (plant, vehicle.aircraft()) {
+        let existing = a.existing()?;
         let f = vehicle.flight();
         let speed_m_s = args.speed.unwrap_or(f.speed_m_s);
         let op = existing.operating_point(speed_m_s, f.altitude_m, f.envelope_m_s)?;

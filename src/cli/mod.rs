@@ -48,7 +48,7 @@ mod vehicle;
 /// Internal Model Control of a non-minimum-phase flying-wing pitch axis,
 /// validated on a nonlinear JSBSim aircraft.
 #[derive(Parser, Debug)]
-#[command(name = "imcpitch", version, about, long_about = None)]
+#[command(name = "imcpitch", version = imcpitch::program_version(), about, long_about = None)]
 pub struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -6,6 +6,7 @@
 use std::process::ExitCode;
 
 use imcpitch::aircraft::{load_from, trim_with, PlantHypothesis, TrimOptions, TrimPoint};
+use imcpitch::flight::PlantKind;
 
 use super::vehicle::AirframeArgs;
 
@@ -16,9 +17,10 @@ pub struct Args {
     /// for the paper's; envelope 12-25 for the paper's).
     #[arg(long)]
     pub speed: Option<f64>,
-    /// Plant hypothesis: identified or physical.
-    #[arg(long, default_value = "identified")]
-    pub plant: String,
+    /// Plant: a JSBSim one (default: `aircraft` for a vehicle with an
+    /// `[aircraft]` table, else `identified`).
+    #[arg(long, value_enum)]
+    pub plant: Option<PlantKind>,
     /// Flight-path angle, deg (negative: descent).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub gamma_deg: f64,
@@ -34,15 +36,15 @@ pub struct Args {
 
 /// Runs `imcpitch trim`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    let h: PlantHypothesis = args.plant.parse()?;
     let opts = TrimOptions {
         try_jsbsim: !args.newton_only,
         ..TrimOptions::default()
     };
     let gamma_rad = args.gamma_deg.to_radians();
     let vehicle = args.airframe.vehicle.load()?;
-    let (t, command) = if let Some(a) = vehicle.aircraft() {
-        let existing = existing_aircraft(&vehicle, a, h, &args.airframe)?;
+    let plant = jsbsim_plant(&vehicle, args.plant, &args.airframe)?;
+    let (t, command) = if let (PlantKind::Aircraft, Some(a)) = (plant, vehicle.aircraft()) {
+        let existing = a.existing()?;
         let f = vehicle.flight();
         let speed_m_s = args.speed.unwrap_or(f.speed_m_s);
         let mut fdm = existing.load(args.rate_hz)?;
@@ -59,6 +61,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let t = existing.trim_with(&mut fdm, speed_m_s, f.altitude_m, gamma_rad, &opts)?;
         (t, Some(existing.pitch_command))
     } else {
+        let h = plant.hypothesis().unwrap_or(PlantHypothesis::Identified);
         let (vehicle, source) = args.airframe.load(h)?;
         let speed_m_s = args.speed.unwrap_or(vehicle.flight().speed_m_s);
         let mut fdm = load_from(&source.root(), h, args.rate_hz)?;
@@ -70,30 +73,62 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The existing aircraft of a vehicle's `[aircraft]` table (the identified
-/// hypothesis only; `--aircraft` is the matched wing's).
+/// The JSBSim plant `trim` and `linearize` load: `given`, else the
+/// vehicle's default (`aircraft` for a vehicle with an `[aircraft]` table,
+/// else `identified`), the same vocabulary and defaults as `fly`.
 ///
 /// # Errors
-/// `--plant physical` or `--aircraft` given; the aircraft not found.
-pub(super) fn existing_aircraft(
+/// A plant that is not a nonlinear JSBSim aircraft (linear, linearised-*),
+/// `aircraft` for a vehicle without `[aircraft]`, `--aircraft DIR` with the
+/// plant `aircraft` (it is the matched wing's folder).
+pub(super) fn jsbsim_plant(
     vehicle: &imcpitch::vehicle::Vehicle,
-    a: &imcpitch::vehicle::AircraftSpec,
-    h: PlantHypothesis,
+    given: Option<PlantKind>,
     airframe: &super::vehicle::AirframeArgs,
-) -> anyhow::Result<imcpitch::aircraft::existing::ExistingAircraft> {
+) -> anyhow::Result<PlantKind> {
+    let plant = given.unwrap_or(if vehicle.aircraft().is_some() {
+        PlantKind::Aircraft
+    } else {
+        PlantKind::Identified
+    });
     anyhow::ensure!(
-        h == PlantHypothesis::Identified,
-        "vehicle {} flies its existing JSBSim aircraft {}: it has no physical hypothesis (--plant identified)",
-        vehicle.name(),
-        a.model_name()
+        plant.is_jsbsim(),
+        "--plant {plant} cannot apply: trim and linearize load a JSBSim aircraft (identified, physical, or aircraft for a vehicle with [aircraft])"
+    );
+    matched_wing_applies(vehicle, plant)?;
+    anyhow::ensure!(
+        plant != PlantKind::Aircraft || vehicle.aircraft().is_some(),
+        "--plant aircraft cannot apply: vehicle {} has no [aircraft] table (identified and physical are its matched wing)",
+        vehicle.name()
     );
     anyhow::ensure!(
-        airframe.aircraft.aircraft.is_none(),
-        "vehicle {} names its JSBSim aircraft in [aircraft] ({}); --aircraft is a matched wing's folder",
-        vehicle.name(),
-        a.model_name()
+        plant != PlantKind::Aircraft || airframe.aircraft.aircraft.is_none(),
+        "--aircraft DIR cannot apply to the plant aircraft: vehicle {} names its JSBSim aircraft in [aircraft]; --aircraft is a matched wing's folder",
+        vehicle.name()
     );
-    Ok(a.existing()?)
+    Ok(plant)
+}
+
+/// Refuses the matched wing's plants (identified, physical and their
+/// linearisations) for a vehicle that names its own JSBSim aircraft in
+/// `[aircraft]`: it flies that one (plants `aircraft`,
+/// `linearised-aircraft`), in every command and in campaign specs.
+///
+/// # Errors
+/// The plant and the vehicle named.
+pub(super) fn matched_wing_applies(
+    vehicle: &imcpitch::vehicle::Vehicle,
+    plant: PlantKind,
+) -> anyhow::Result<()> {
+    if let Some(a) = vehicle.aircraft() {
+        anyhow::ensure!(
+            plant.hypothesis().is_none() || plant.is_existing(),
+            "--plant {plant} cannot apply: vehicle {} flies its own JSBSim aircraft {} ([aircraft]): plants aircraft, linearised-aircraft or linear (identified and physical are the matched wing of a vehicle without one)",
+            vehicle.name(),
+            a.model_name()
+        );
+    }
+    Ok(())
 }
 
 /// Prints a trim; `command` is the pitch command the autopilot drives

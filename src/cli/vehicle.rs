@@ -58,8 +58,11 @@ pub fn aircraft_dir(
     if let Some(root) = given {
         return Ok(AircraftDir::given(vehicle, root)?);
     }
+    // The paper's vehicle needs no cache; another's needs a per-user one.
     let cache = store::cache_dir();
-    if !aircraft_is_ready_in(vehicle, &cache)? {
+    let cache_path = cache.as_deref().unwrap_or(std::path::Path::new(""));
+    if !aircraft_is_ready_in(vehicle, cache_path)? {
+        let cache = cache.as_ref().map_err(|e| anyhow::anyhow!("{e}"))?;
         errln!(
             "vehicle {}: no matched aircraft in the cache yet; building it in {} (a minute or two; \
              `imcpitch match-aircraft --vehicle FILE --out DIR` builds it with its report, \
@@ -68,7 +71,7 @@ pub fn aircraft_dir(
             cache.display()
         );
     }
-    matched_aircraft_in(vehicle, &cache)
+    matched_aircraft_in(vehicle, cache_path)
         .with_context(|| format!("the matched aircraft of vehicle {}", vehicle.name()))
 }
 

@@ -117,7 +117,17 @@ impl StepDisturbance {
 /// The paper defines them on its linear model as output disturbances; on a
 /// real aircraft that reading is a sensor fault (the airframe does not feel
 /// it), so a flight can read them either way.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum DisturbanceReading {
     /// The paper's reading, as the design module's linear simulation: eta is
@@ -127,6 +137,7 @@ pub enum DisturbanceReading {
     /// `theta_out`; on JSBSim the aircraft itself pitches away by
     /// `-int eta dt`.
     #[default]
+    #[value(help = "added to the measured q and theta (the paper's reading)")]
     Sensor,
     /// Input-equivalent moments felt by the airframe, added at the plant
     /// input (the loop-break point, ahead of the command-path delay), with
@@ -141,6 +152,7 @@ pub enum DisturbanceReading {
     ///
     /// The measurements are not modified: the loop regulates, and Table 2
     /// measures, the aircraft's own pitch angle.
+    #[value(help = "input-equivalent moments the airframe feels, at the plant input")]
     Input,
 }
 
@@ -334,7 +346,9 @@ pub struct Scenario {
 }
 
 /// The built-in scenarios.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize, clap::ValueEnum,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum ScenarioKind {
     /// [Paper, sec. 6]: pi/6 step at 0 s, eta = -0.05 rad/s at 3.5 s,

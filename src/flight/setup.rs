@@ -36,23 +36,36 @@ use super::{
 };
 
 /// Which plant a flight uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize, clap::ValueEnum,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum PlantKind {
     /// The vehicle's model with its exact delay ([`LinearPlant`]).
+    #[value(help = "the vehicle's linear model with its exact delay")]
     Linear,
     /// JSBSim, identified hypothesis (the airframe has the RHP zero).
+    #[value(
+        help = "the matched JSBSim wing, identified hypothesis (its airframe has the model's zero)"
+    )]
     Identified,
     /// JSBSim, physical hypothesis (realistic airframe plus all-pass lag).
+    #[value(
+        help = "the matched JSBSim wing, physical hypothesis (realistic airframe plus an all-pass lag)"
+    )]
     Physical,
     /// JSBSim's linearisation of the identified aircraft at trim
     /// ([`LinearPlant::from_jsbsim`]).
+    #[value(help = "JSBSim's linearisation of the identified wing at trim")]
     LinearisedIdentified,
     /// JSBSim's linearisation of the physical aircraft, lag included.
+    #[value(help = "JSBSim's linearisation of the physical wing at trim, lag included")]
     LinearisedPhysical,
     /// The vehicle's existing JSBSim aircraft (its `[aircraft]`, issue 14).
+    #[value(help = "the vehicle's own JSBSim aircraft (its [aircraft] table)")]
     Aircraft,
     /// JSBSim's linearisation of the vehicle's existing aircraft at trim.
+    #[value(help = "JSBSim's linearisation of the vehicle's own aircraft at trim")]
     LinearisedAircraft,
 }
 

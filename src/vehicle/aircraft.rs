@@ -264,11 +264,10 @@ pub fn aircraft_is_ready_in(vehicle: &Vehicle, cache_root: &Path) -> Result<bool
         vehicle: vehicle.name().to_owned(),
         source: Box::new(source),
     })?;
+    // Ready: an intact entry (one whose files differ from its record is
+    // rebuilt by the next use, not used).
     Ok(spec == paper
-        || cache_root
-            .join(key_of(&spec))
-            .join(store::COMPLETE_FILE)
-            .is_file())
+        || store::check_entry(&cache_root.join(key_of(&spec))) == store::EntryState::Intact)
 }
 
 /// The vehicle's matched aircraft, in [`store::cache_dir`] (see
@@ -277,7 +276,11 @@ pub fn aircraft_is_ready_in(vehicle: &Vehicle, cache_root: &Path) -> Result<bool
 /// # Errors
 /// As [`matched_aircraft_in`].
 pub fn matched_aircraft(vehicle: &Vehicle) -> Result<AircraftDir, VehicleError> {
-    matched_aircraft_in(vehicle, &store::cache_dir())
+    let cache = store::cache_dir().map_err(|source| VehicleError::Aircraft {
+        vehicle: vehicle.name().to_owned(),
+        source: Box::new(source),
+    })?;
+    matched_aircraft_in(vehicle, &cache)
 }
 
 /// The vehicle's matched aircraft: the paper's folder for the paper's
@@ -323,7 +326,7 @@ pub fn matched_aircraft_in(
         hypotheses,
         origin: match how {
             Provenance::Cached => AircraftOrigin::Cached,
-            Provenance::Built => AircraftOrigin::Built,
+            Provenance::Built | Provenance::Rebuilt => AircraftOrigin::Built,
         },
     })
 }
