@@ -316,3 +316,35 @@ fn r21_one_plant_vocabulary_across_commands() {
         stderr(&o)
     );
 }
+
+/// Issue 21, item 9: `--version` names the build (the package version, the
+/// git revision and the source SHA-256), and a campaign's provenance
+/// records the same, so that a rebuilt binary does not resume into an old
+/// folder unnoticed; shell completions are generated (clap_complete) and
+/// know the value lists; `campaign --check` refuses the options of a run.
+#[test]
+fn r21_version_names_the_build_and_completions_are_generated() {
+    let o = imcpitch(&["--version"]);
+    let v = stdout(&o);
+    let v = v.trim();
+    assert!(v.starts_with("imcpitch 0.1.0 (git "), "{v}");
+    let source = v.split("source ").nth(1).unwrap().trim_end_matches(')');
+    assert_eq!(source.len(), 16, "{v}");
+    assert!(source.bytes().all(|b| b.is_ascii_hexdigit()), "{v}");
+    assert_eq!(
+        v.strip_prefix("imcpitch ").unwrap(),
+        imcpitch::program_version()
+    );
+    for shell in ["bash", "zsh", "fish"] {
+        let o = imcpitch(&["completions", shell]);
+        assert!(o.status.success(), "{shell}");
+        let script = stdout(&o);
+        assert!(
+            script.contains("imcpitch") && script.contains("linearised-aircraft"),
+            "{shell}"
+        );
+    }
+    let o = imcpitch(&["campaign", "--check", "--resume"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--check"), "{}", stderr(&o));
+}

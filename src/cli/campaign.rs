@@ -24,7 +24,9 @@ pub struct VerdictArgs {
     /// replaces the spec's own requirements.
     #[arg(long, value_name = "FILE")]
     pub require: Option<PathBuf>,
-    /// Report the verdict but exit 0 even when a requirement fails.
+    /// Report the verdict but exit 0 even when a requirement fails (a
+    /// campaign's or a merge's requirements may come from the spec; `fly`
+    /// refuses it without `--require`).
     #[arg(long)]
     pub no_fail: bool,
 }
@@ -118,8 +120,9 @@ pub struct Args {
     #[arg(long)]
     pub no_margins: bool,
     /// Validate the spec (and the evaluator's support of it), print the plan
-    /// size, write nothing.
-    #[arg(long)]
+    /// size, write nothing (so the options of a run cannot be given with
+    /// it).
+    #[arg(long, conflicts_with_all = ["out", "threads", "shard", "resume", "abort_after"])]
     pub check: bool,
     #[command(flatten)]
     pub verdict: VerdictArgs,

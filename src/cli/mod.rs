@@ -78,6 +78,13 @@ enum Command {
     Campaign(campaign::Args),
     /// Merge the shards of a campaign into one result.
     Merge(merge::Args),
+    /// Print a shell completion script (for bash: `imcpitch completions
+    /// bash > ~/.local/share/bash-completion/completions/imcpitch`).
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
 }
 
 /// Runs the parsed command line.
@@ -94,5 +101,16 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Compare(a) => compare::run(a),
         Command::Campaign(a) => campaign::run(a),
         Command::Merge(a) => merge::run(a),
+        Command::Completions { shell } => {
+            let mut script = Vec::new();
+            clap_complete::generate(
+                shell,
+                &mut <Cli as clap::CommandFactory>::command(),
+                "imcpitch",
+                &mut script,
+            );
+            out!("{}", String::from_utf8_lossy(&script));
+            Ok(ExitCode::SUCCESS)
+        }
     }
 }
