@@ -64,9 +64,11 @@ pub const VERDICT_JSON: &str = "verdict.json";
 /// Name of the JUnit report.
 pub const JUNIT_XML: &str = "junit.xml";
 
-/// A number in `verdict.json`: finite values as JSON numbers, the others as
-/// the strings `"NaN"`, `"inf"`, `"-inf"` (JSON has no non-finite numbers,
-/// and `null` would not tell "missing" from "not found").
+/// A number in `verdict.json`: finite values as JSON numbers, NaN (missing,
+/// undefined) as `null` like every JSON file of this program, and the
+/// infinities as the strings `"inf"`, `"-inf"` (a margin not found inside
+/// the searched range: JSON has no infinite numbers, and `null` would not
+/// tell "missing" from "not found"). See `docs/schemas/README.md`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Num(pub f64);
 
@@ -76,7 +78,7 @@ impl Serialize for Num {
         if v.is_finite() {
             s.serialize_f64(v)
         } else if v.is_nan() {
-            s.serialize_str("NaN")
+            s.serialize_none()
         } else if v > 0.0 {
             s.serialize_str("inf")
         } else {
@@ -1076,7 +1078,7 @@ mod tests {
             Num(f64::NEG_INFINITY),
         ])
         .unwrap();
-        assert_eq!(s, r#"[1.5,"NaN","inf","-inf"]"#);
+        assert_eq!(s, r#"[1.5,null,"inf","-inf"]"#);
     }
 
     #[test]

@@ -31,6 +31,22 @@ pub struct Args {
     pub rate_hz: f64,
     #[command(flatten)]
     pub airframe: AirframeArgs,
+    /// Also write the linearisation as JSON: A, B, C, D with the names and
+    /// SI units of the states, inputs and outputs, the trim point, the
+    /// pitch transfer function in the vehicle file's form (schema
+    /// `docs/schemas/linearization.schema.json`).
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<std::path::PathBuf>,
+}
+
+/// Writes `linearize --out`.
+fn write_export(
+    path: &std::path::Path,
+    file: &super::export::LinearizationFile,
+) -> anyhow::Result<()> {
+    imcpitch::report::write_json_atomic(path, file)?;
+    outln!("wrote {}", path.display());
+    Ok(())
 }
 
 /// Runs `imcpitch linearize`.
@@ -92,6 +108,40 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
              worst {:.3} dB (at {:.3} rad/s), {:.3} deg (at {:.3} rad/s)",
             band.0, band.1, b.worst_db, b.worst_db_at_rad_s, b.worst_deg, b.worst_deg_at_rad_s
         );
+        if let Some(path) = &args.out {
+            // The state space at the same trim (a fresh executive: the
+            // operating point's was flown off trim by its surface probe).
+            let mut fdm = existing.load(imcpitch::aircraft::DEFAULT_RATE_HZ)?;
+            let t2 = existing.trim(&mut fdm, speed_m_s, f.altitude_m, f.envelope_m_s)?;
+            let lin = fdm.linearize()?;
+            write_export(
+                path,
+                &super::export::LinearizationFile {
+                    header: super::export::Header {
+                        kind: "imcpitch-linearization",
+                        program: imcpitch::program_version(),
+                        vehicle: vehicle.name().to_string(),
+                        plant: plant.name().to_string(),
+                        model: op.model.clone(),
+                        altitude_m: op.altitude_m,
+                    },
+                    trim: super::export::TrimJson::of(&t2, &op.pitch_command),
+                    state_space: super::export::StateSpace::of(&lin),
+                    pitch_transfer_function: super::export::TfJson::of(
+                        format!(
+                            "q / {} (times the command sign {sign:+}), rad/s per unit command",
+                            op.pitch_command
+                        ),
+                        &flown,
+                    ),
+                    short_period: super::export::TfJson::of(
+                        format!("short-period part of q / {}", op.pitch_command),
+                        &m.short_period.scale(sign),
+                    ),
+                    modes: super::export::Modes::of(m),
+                },
+            )?;
+        }
         return Ok(ExitCode::SUCCESS);
     }
     let (vehicle, source) = args.airframe.load(h)?;
@@ -144,6 +194,47 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         m.omega_ph_rad_s,
         m.zeta_ph
     );
+    if let Some(path) = &args.out {
+        let mut fdm = load_from(&source.root(), h, args.rate_hz)?;
+        let t2 = trim(&mut fdm, speed_m_s, 0.0)?;
+        let lin = fdm.linearize()?;
+        let command = imcpitch::fdm::props::ELEVATOR_CMD_NORM;
+        let flown = match &lag {
+            Some(l) => m.full.series(l),
+            None => m.full.clone(),
+        };
+        write_export(
+            path,
+            &super::export::LinearizationFile {
+                header: super::export::Header {
+                    kind: "imcpitch-linearization",
+                    program: imcpitch::program_version(),
+                    vehicle: vehicle.name().to_string(),
+                    plant: plant.name().to_string(),
+                    model: h.model_name().to_string(),
+                    altitude_m: vehicle.flight().altitude_m,
+                },
+                trim: super::export::TrimJson::of(&t2, command),
+                state_space: super::export::StateSpace::of(&lin),
+                pitch_transfer_function: super::export::TfJson::of(
+                    format!(
+                        "q / {command}, rad/s per unit command{}",
+                        if lag.is_some() {
+                            ", with the hypothesis's command-path lag"
+                        } else {
+                            ""
+                        }
+                    ),
+                    &flown,
+                ),
+                short_period: super::export::TfJson::of(
+                    format!("short-period part of q / {command}"),
+                    &m.short_period,
+                ),
+                modes: super::export::Modes::of(&m),
+            },
+        )?;
+    }
     let b = band_errors(&m.full, lag.as_ref(), &qd, BAND_POINTS)?;
     let mag = b.iter().fold(0.0f64, |a, e| a.max(e.mag_err_db.abs()));
     let ph = b.iter().fold(0.0f64, |a, e| a.max(e.phase_err_deg.abs()));

@@ -36,6 +36,7 @@ mod campaign;
 mod compare;
 mod derive_model;
 mod design;
+mod export;
 mod fly;
 mod linear;
 mod linearize;

@@ -32,6 +32,10 @@ pub struct Args {
     pub newton_only: bool,
     #[command(flatten)]
     pub airframe: AirframeArgs,
+    /// Also write the trim point as JSON (schema
+    /// `docs/schemas/trim.schema.json`).
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<std::path::PathBuf>,
 }
 
 /// Runs `imcpitch trim`.
@@ -43,7 +47,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let gamma_rad = args.gamma_deg.to_radians();
     let vehicle = args.airframe.vehicle.load()?;
     let plant = jsbsim_plant(&vehicle, args.plant, &args.airframe)?;
-    let (t, command) = if let (PlantKind::Aircraft, Some(a)) = (plant, vehicle.aircraft()) {
+    let (t, command, header) = if let (PlantKind::Aircraft, Some(a)) = (plant, vehicle.aircraft()) {
         let existing = a.existing()?;
         let f = vehicle.flight();
         let speed_m_s = args.speed.unwrap_or(f.speed_m_s);
@@ -59,7 +63,15 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             f.altitude_m
         );
         let t = existing.trim_with(&mut fdm, speed_m_s, f.altitude_m, gamma_rad, &opts)?;
-        (t, Some(existing.pitch_command))
+        let header = super::export::Header {
+            kind: "imcpitch-trim",
+            program: imcpitch::program_version(),
+            vehicle: vehicle.name().to_string(),
+            plant: plant.name().to_string(),
+            model: existing.model().to_string(),
+            altitude_m: f.altitude_m,
+        };
+        (t, Some(existing.pitch_command), header)
     } else {
         let h = plant.hypothesis().unwrap_or(PlantHypothesis::Identified);
         let (vehicle, source) = args.airframe.load(h)?;
@@ -67,9 +79,30 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let mut fdm = load_from(&source.root(), h, args.rate_hz)?;
         outln!("plant            {h} ({})", h.model_name());
         let t = trim_with(&mut fdm, speed_m_s, gamma_rad, &opts)?;
-        (t, None)
+        let header = super::export::Header {
+            kind: "imcpitch-trim",
+            program: imcpitch::program_version(),
+            vehicle: vehicle.name().to_string(),
+            plant: plant.name().to_string(),
+            model: h.model_name().to_string(),
+            altitude_m: vehicle.flight().altitude_m,
+        };
+        (t, None, header)
     };
+    let command_name = command
+        .clone()
+        .unwrap_or_else(|| imcpitch::fdm::props::ELEVATOR_CMD_NORM.to_string());
     print_trim(&t, command);
+    if let Some(path) = &args.out {
+        imcpitch::report::write_json_atomic(
+            path,
+            &super::export::TrimFile {
+                header,
+                trim: super::export::TrimJson::of(&t, &command_name),
+            },
+        )?;
+        outln!("wrote {}", path.display());
+    }
     Ok(ExitCode::SUCCESS)
 }
 

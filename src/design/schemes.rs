@@ -94,10 +94,10 @@ impl FromStr for Scheme {
 pub struct BlockSpec {
     /// Block name as in the paper (e.g. `"K_f"`).
     pub name: &'static str,
-    /// Numerator, ascending powers of `s`.
-    pub num_ascending: Vec<f64>,
-    /// Denominator, ascending powers of `s`.
-    pub den_ascending: Vec<f64>,
+    /// Numerator, descending powers of `s` (the vehicle file's order).
+    pub num_descending: Vec<f64>,
+    /// Denominator, descending powers of `s`.
+    pub den_descending: Vec<f64>,
     /// Dead time, s (0 for every controller block).
     pub delay_s: f64,
     /// The time-constant form, 4 significant digits.
@@ -110,8 +110,8 @@ impl BlockSpec {
         let t = tf.normalized_time_constant();
         BlockSpec {
             name,
-            num_ascending: t.num().coeffs().to_vec(),
-            den_ascending: t.den().coeffs().to_vec(),
+            num_descending: t.num().coeffs().iter().rev().copied().collect(),
+            den_descending: t.den().coeffs().iter().rev().copied().collect(),
             delay_s: t.delay_s(),
             time_constant_form: t.time_constant_form(),
         }
