@@ -894,3 +894,98 @@ fn r10_stacked_legends_sit_outside_the_data() {
         );
     }
 }
+
+/// The headless browser of this machine, if there is one (`.ci/run`
+/// installs Debian's chromium).
+fn headless_browser() -> Option<&'static str> {
+    ["chromium", "chromium-browser", "google-chrome"]
+        .into_iter()
+        .find(|b| {
+            std::process::Command::new(b)
+                .arg("--version")
+                .output()
+                .is_ok_and(|o| o.status.success())
+        })
+}
+
+/// Issue 21, item 5: one self-contained `report.html` per campaign, opened
+/// from its folder in a real headless browser: the page parses to the
+/// summary's tables and every plot of the campaign inline (as many `svg`
+/// elements as the campaign wrote plots), with nothing fetched beside it.
+/// Skipped, saying so, where no chromium is installed.
+#[test]
+fn r21_report_html_opens_in_a_headless_browser_with_every_figure() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = tmp.path().join("r.toml");
+    fs::write(
+        &spec,
+        "name = \"html\"\nseed = 7\nsampling = \"grid\"\nschemes = [\"imc-i\"]\nplants = [\"linear\"]\n\
+         [flight]\nscenario = \"small\"\nduration_s = 4.0\n[dispersions]\ndelay_s = { values = [0.04, 0.1] }\n\
+         speed_m_s = { values = [15.0, 18.0] }\n[margins]\nenabled = true\nprobe_duration_s = 5.0\n\
+         gain_iterations = 2\ndelay_iterations = 3\nfrequency_points = 3\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("c");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+        .args([
+            "campaign",
+            spec.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "-q",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svgs = fs::read_dir(&out)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "svg")
+        })
+        .count();
+    assert!(svgs > 10, "{svgs} plots");
+    let page = fs::read_to_string(out.join("report.html")).unwrap();
+    assert_eq!(page.matches("<svg").count(), svgs, "every plot inline");
+    assert!(!page.contains("src=") && !page.contains("<link") && !page.contains("<script"));
+    let Some(browser) = headless_browser() else {
+        eprintln!(
+            "SKIPPED r21_report_html_opens_in_a_headless_browser: no chromium on this machine \
+             (apt-get install chromium; .ci/run installs it)"
+        );
+        return;
+    };
+    // Opened from the folder as a file:// page, the DOM after loading.
+    let url = format!("file://{}", out.join("report.html").display());
+    let profile = tmp.path().join("profile");
+    let o = std::process::Command::new("timeout")
+        .arg("120")
+        .arg(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--no-first-run",
+            "--disable-dev-shm-usage",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .args(["--dump-dom", &url])
+        .output()
+        .unwrap();
+    let dom = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{browser}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(
+        dom.matches("<svg").count(),
+        svgs,
+        "the browser's DOM holds every figure"
+    );
+    assert!(dom.matches("<table>").count() >= 3, "the summary's tables");
+    assert!(dom.contains("Campaign <code>html</code>"), "the title");
+}

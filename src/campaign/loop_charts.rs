@@ -133,25 +133,40 @@ impl LoopCharts for FlightEvaluator {
                 filled,
             });
         }
+        // The margins as points: GM at (-180 deg, -GM dB), PM at (-180 +
+        // PM, 0 dB). The legend names them on the first point drawn: a
+        // margin not found (GM inf: the loop never crosses -180 deg) has
+        // no point, and its entry says so instead of vanishing.
         let mut points = Vec::new();
         for (gm, pm, label, color, cross) in [
             (r.nl_gm_up_db, r.nl_pm_deg, "measured", 3, true),
             (r.ls_gm_up_db, r.ls_pm_deg, "predicted", 0, false),
         ] {
-            points.push(NicholsPoint {
-                name: format!("{label}: GM {gm:.2} dB, PM {pm:.1} deg"),
-                phase_deg: -180.0,
-                mag_db: -gm,
-                color,
-                cross,
-            });
-            points.push(NicholsPoint {
-                name: String::new(),
-                phase_deg: -180.0 + pm,
-                mag_db: 0.0,
-                color,
-                cross,
-            });
+            let show = |v: f64, unit: &str, digits: usize| {
+                if v.is_finite() {
+                    format!("{v:.digits$} {unit}")
+                } else if v.is_nan() {
+                    "not measured".to_string()
+                } else {
+                    "none found".to_string()
+                }
+            };
+            let mut name = format!(
+                "{label}: GM {}, PM {}",
+                show(gm, "dB", 2),
+                show(pm, "deg", 1)
+            );
+            for (phase_deg, mag_db) in [(-180.0, -gm), (-180.0 + pm, 0.0)] {
+                if phase_deg.is_finite() && mag_db.is_finite() {
+                    points.push(NicholsPoint {
+                        name: std::mem::take(&mut name),
+                        phase_deg,
+                        mag_db,
+                        color,
+                        cross,
+                    });
+                }
+            }
         }
         let name = format!("{prefix}nichols.svg");
         nichols_plot(
@@ -233,7 +248,9 @@ impl LoopCharts for FlightEvaluator {
                 ],
                 vlines,
                 omega_range: Some((w[0], w[w.len() - 1])),
-                phase_wrap_deg: Some(-360.0),
+                // The phase is unwrapped along the grid (gain_phase): a
+                // wrap into one turn would draw it as a sawtooth.
+                phase_wrap_deg: None,
                 size: None,
             },
         )

@@ -995,7 +995,10 @@ pub fn render_markdown(
         let _ = writeln!(md, "Worst runs:\n\n{}\n", t.render());
     }
     if !plots.is_empty() {
-        let _ = writeln!(md, "## Plots\n");
+        let _ = writeln!(
+            md,
+            "## Plots\n\nEvery table and plot in one page: [`report.html`](report.html).\n"
+        );
         for p in plots {
             let _ = writeln!(md, "- [`{p}`]({p})");
         }
@@ -1094,7 +1097,8 @@ pub fn write_reports(
     })
 }
 
-/// Writes `summary.json` and `summary.md` into `dir`.
+/// Writes `summary.json`, `summary.md` and `report.html` (the summary with
+/// every plot inline, [`crate::report::write_report_html`]) into `dir`.
 ///
 /// # Errors
 /// Report errors naming the file.
@@ -1109,6 +1113,13 @@ pub fn write_summary(
     write_atomic(
         dir.join("summary.md"),
         render_markdown(s, verdict, plots, timing).as_bytes(),
+    )?;
+    // The same text with every figure inline: one page that opens alone.
+    crate::report::write_report_html(
+        dir,
+        &format!("Campaign {}", s.name),
+        &render_markdown(s, verdict, &[], timing),
+        plots,
     )?;
     Ok(())
 }

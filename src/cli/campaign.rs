@@ -251,7 +251,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let summary = &reports.summary;
     outln!("{}", summary.headline());
     outln!(
-        "wrote {}, summary.{{json,md}} and {} plots in {}",
+        "wrote {}, summary.{{json,md}}, report.html (everything in one page) and {} plots in {}",
         result.csv.display(),
         reports.plots.len(),
         out.display()

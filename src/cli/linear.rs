@@ -255,7 +255,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     line_plot(
         fig_dir.join("fig12_fig19_sensitivity.svg"),
         &LinePlot {
-            title: "Figs 12/19a: |S| of the outer loop (inner closed) and |S'ff|, Q_d exact".into(),
+            title: super::models::figure_title(
+                &vehicle,
+                "Figs 12/19a: |S| of the outer loop (inner closed) and |S'ff|, Q_d exact",
+                "|S| of the outer loop (inner closed) and |S'ff|, the model exact",
+            ),
             x_label: "omega (rad/s)".into(),
             y_label: "|S|".into(),
             x_log: true,
@@ -266,7 +270,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     line_plot(
         fig_dir.join("fig12_fig19_complementary.svg"),
         &LinePlot {
-            title: "Figs 12/19a: |T| of the outer loop and |Theta/R|".into(),
+            title: super::models::figure_title(
+                &vehicle,
+                "Figs 12/19a: |T| of the outer loop and |Theta/R|",
+                "|T| of the outer loop and |Theta/R|",
+            ),
             x_label: "omega (rad/s)".into(),
             y_label: "|T|".into(),
             x_log: true,
@@ -277,7 +285,15 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     nyquist_plot(
         fig_dir.join("fig17_nyquist.svg"),
         &NyquistPlot {
-            title: "Fig. 17: Nyquist of the pitch-angle loop (inner closed)".into(),
+            // The paper's figure number for the paper's vehicle only.
+            title: if vehicle.is_paper() {
+                "Fig. 17: Nyquist of the pitch-angle loop (inner closed)".into()
+            } else {
+                format!(
+                    "Vehicle {}: Nyquist of the pitch-angle loop (inner closed)",
+                    vehicle.name()
+                )
+            },
             curves: nyq,
             ..Default::default()
         },

@@ -98,7 +98,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         reports.summary.headline()
     );
     outln!(
-        "wrote runs.csv, summary.{{json,md}} and {} plots in {}",
+        "wrote runs.csv, summary.{{json,md}}, report.html and {} plots in {}",
         reports.plots.len(),
         args.out.display()
     );

@@ -188,7 +188,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     line_plot(
         args.out.join("figures/fig3_model_steps.svg"),
         &LinePlot {
-            title: "Fig. 3: unit elevon step, pitch-rate model versions".into(),
+            title: figure_title(
+                &vehicle,
+                "Fig. 3: unit elevon step, pitch-rate model versions",
+                "unit elevon step, pitch-rate model versions",
+            ),
             x_label: "t (s)".into(),
             y_label: "q (rad/s)".into(),
             series: step_series,
@@ -198,7 +202,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     bode_plot(
         args.out.join("figures/fig4_model_bode.svg"),
         &BodePlot {
-            title: "Fig. 4: Bode of the pitch-rate model versions".into(),
+            title: figure_title(
+                &vehicle,
+                "Fig. 4: Bode of the pitch-rate model versions",
+                "Bode of the pitch-rate model versions",
+            ),
             curves: bode_curves,
             // The exact delay's phase is unbounded: wrapped, the versions'
             // phases stay comparable up to the top of the grid.
@@ -211,4 +219,15 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         args.out.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// A figure's title: the paper's (with its figure number) for the paper's
+/// vehicle, else `generic` with the vehicle's name (another vehicle's plot
+/// is no figure of the paper).
+pub fn figure_title(vehicle: &imcpitch::vehicle::Vehicle, paper: &str, generic: &str) -> String {
+    if vehicle.is_paper() {
+        paper.to_string()
+    } else {
+        format!("Vehicle {}: {generic}", vehicle.name())
+    }
 }

@@ -89,11 +89,21 @@ pub fn trace_plot(trace: &Trace, title: &str) -> StackedTimePlot {
         ),
         panel(
             "elevon - trim (norm.)",
-            vec![
-                series("command", trace, trace.elevon_cmd_norm.clone()),
-                series("deflection", trace, trace.elevon_deflection_norm.clone())
-                    .with_style(LineStyle::Dashed),
-            ],
+            // The deflection where the plant measures one (an existing
+            // aircraft without a surface position property has none: no
+            // empty legend entry then).
+            std::iter::once(series("command", trace, trace.elevon_cmd_norm.clone()))
+                .chain(
+                    trace
+                        .elevon_deflection_norm
+                        .iter()
+                        .any(|v| v.is_finite())
+                        .then(|| {
+                            series("deflection", trace, trace.elevon_deflection_norm.clone())
+                                .with_style(LineStyle::Dashed)
+                        }),
+                )
+                .collect(),
         ),
     ];
     stacked(title, panels, vlines)

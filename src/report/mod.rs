@@ -54,6 +54,7 @@
 mod atomic;
 mod error;
 mod files;
+mod html;
 mod markdown;
 mod plot;
 mod progress;
@@ -67,6 +68,7 @@ pub use files::{
     check_replaceable, no_follow, open_append_no_follow, read_limited, read_text, read_text_within,
     read_to_string_limited, MAX_TEXT_INPUT_BYTES,
 };
+pub use html::{write_report_html, REPORT_HTML};
 pub use markdown::{fmt_fixed, fmt_short, fmt_sig, Align, MarkdownTable};
 pub use plot::{
     bode_plot, heatmap, histogram, line_plot, nichols_plot, nyquist_plot, scatter,

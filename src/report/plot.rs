@@ -59,6 +59,22 @@ const REF_COLOR: RGBColor = RGBColor(110, 110, 110);
 /// Vertical reference lines (events, crossover frequencies): dotted black.
 const VREF_COLOR: RGBColor = RGBColor(30, 30, 30);
 
+/// The colours of a panel's vertical reference lines, one per line in
+/// order (black, brick red, deep blue, olive), so that several markers of
+/// one plot (a Bode diagram's crossovers and phase crossing) are told
+/// apart in the legend.
+const VREF_COLORS: [RGBColor; 4] = [
+    VREF_COLOR,
+    RGBColor(178, 34, 34),
+    RGBColor(0, 82, 165),
+    RGBColor(120, 120, 0),
+];
+
+/// The colour of the `k`-th vertical reference line.
+fn vref_color(k: usize) -> RGBColor {
+    VREF_COLORS[k % VREF_COLORS.len()]
+}
+
 fn palette(i: usize) -> RGBColor {
     let (r, g, b) = PALETTE[i % PALETTE.len()];
     RGBColor(r, g, b)
@@ -696,10 +712,14 @@ fn legend_is_useful(entries: &[LegendEntry]) -> bool {
 }
 
 fn ref_entries(lines: &[RefLine], vertical: bool, entries: &mut Vec<LegendEntry>) {
-    for l in lines.iter().filter(|l| !l.label.is_empty()) {
+    for (k, l) in lines
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| !l.label.is_empty())
+    {
         entries.push(LegendEntry {
             name: l.label.clone(),
-            color: if vertical { VREF_COLOR } else { REF_COLOR },
+            color: if vertical { vref_color(k) } else { REF_COLOR },
             style: if vertical {
                 LineStyle::Dotted
             } else {
@@ -834,13 +854,13 @@ where
             ))?;
         }
     }
-    for l in p.vlines.iter().filter(|l| usable(l.value, x_log)) {
-        if l.value >= xr.0 && l.value <= xr.1 {
+    for (k, l) in p.vlines.iter().enumerate() {
+        if usable(l.value, x_log) && l.value >= xr.0 && l.value <= xr.1 {
             chart.draw_series(DashedLineSeries::new(
                 [(l.value, yr.0), (l.value, yr.1)],
                 2,
                 3,
-                VREF_COLOR.stroke_width(1),
+                vref_color(k).stroke_width(1),
             ))?;
         }
     }
@@ -2009,7 +2029,15 @@ pub fn histogram(path: impl AsRef<Path>, plot: &Histogram) -> Result<(), ReportE
             .y_label_area_size(80)
             .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
         let fx = |v: &f64| tick_label(*v, xr);
-        let fy = |v: &f64| tick_label(*v, yr);
+        // Counts are whole numbers: only whole ticks are labelled, and few
+        // enough that a small count gets one per unit (0, 1, 2), never 0.2.
+        let fy = |v: &f64| {
+            if (v - v.round()).abs() < 1e-9 {
+                format!("{}", v.round() as i64)
+            } else {
+                String::new()
+            }
+        };
         chart
             .configure_mesh()
             .x_desc(&plot.x_label)
@@ -2018,6 +2046,7 @@ pub fn histogram(path: impl AsRef<Path>, plot: &Histogram) -> Result<(), ReportE
             .label_style(font(TICK_PX))
             .x_label_formatter(&fx)
             .y_label_formatter(&fy)
+            .y_labels((cmax as usize + 1).clamp(2, 10))
             .disable_x_mesh()
             .y_max_light_lines(0)
             .bold_line_style(GRID_BOLD)
