@@ -989,3 +989,39 @@ fn r21_report_html_opens_in_a_headless_browser_with_every_figure() {
     assert!(dom.matches("<table>").count() >= 3, "the summary's tables");
     assert!(dom.contains("Campaign <code>html</code>"), "the title");
 }
+
+/// Issue 21, item 10: outputs are never written through a symbolic link
+/// nor renamed over anything but a regular file: `--out /dev/null` run as
+/// root turned the device into a regular file; a link planted at an
+/// output's name (a lock, a partial CSV) redirected the write.
+#[cfg(unix)]
+#[test]
+fn r21_outputs_never_replace_a_symlink_or_a_device() {
+    let dir = tempfile::tempdir().unwrap();
+    let victim = dir.path().join("victim");
+    fs::write(&victim, b"precious").unwrap();
+    let link = dir.path().join("out.json");
+    std::os::unix::fs::symlink(&victim, &link).unwrap();
+    let e = write_atomic(&link, b"{}").unwrap_err().to_string();
+    assert!(e.contains("symbolic link"), "{e}");
+    assert!(CsvAppender::create(&link).is_err());
+    let mut set = FileSet::new(dir.path()).unwrap();
+    write_atomic(set.path("out.json"), b"{}").unwrap();
+    assert!(set.commit().is_err());
+    assert_eq!(fs::read(&victim).unwrap(), b"precious");
+    assert!(fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    if Path::new("/dev/null").exists() {
+        let e = write_atomic("/dev/null", b"x").unwrap_err().to_string();
+        assert!(e.contains("not a regular file"), "{e}");
+        assert!(!fs::metadata("/dev/null").unwrap().is_file());
+    }
+    // The campaign lock refuses a link too.
+    let cdir = dir.path().join("c");
+    fs::create_dir(&cdir).unwrap();
+    std::os::unix::fs::symlink(&victim, cdir.join("campaign.lock")).unwrap();
+    assert!(imcpitch::campaign::FolderLock::acquire(&cdir, "test").is_err());
+    assert_eq!(fs::read(&victim).unwrap(), b"precious");
+}

@@ -126,16 +126,28 @@ pub struct NyquistData {
 /// Unwraps a phase sequence (radians) in place: consecutive jumps larger
 /// than pi are reduced by multiples of 2 pi.
 pub fn unwrap_phase_rad(phase: &mut [f64]) {
-    use std::f64::consts::PI;
+    use std::f64::consts::{PI, TAU};
     for i in 1..phase.len() {
         let mut d = phase[i] - phase[i - 1];
+        // A non-finite jump is left as it is (2 pi steps would never end
+        // on it); a huge one is reduced in closed form first (it would
+        // take ~1e300 steps).
+        if !d.is_finite() {
+            continue;
+        }
+        if d.abs() > 1e6 {
+            // fmod is exact: the remainder lies in (-2 pi, 2 pi).
+            let r = d % TAU;
+            phase[i] = phase[i - 1] + r;
+            d = r;
+        }
         while d > PI {
-            phase[i] -= 2.0 * PI;
-            d -= 2.0 * PI;
+            phase[i] -= TAU;
+            d -= TAU;
         }
         while d < -PI {
-            phase[i] += 2.0 * PI;
-            d += 2.0 * PI;
+            phase[i] += TAU;
+            d += TAU;
         }
     }
 }
@@ -172,6 +184,17 @@ pub fn nyquist(g: &impl FreqResponse, omega_rad_s: &[f64]) -> NyquistData {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 21, item 10: an infinite or huge phase jump does not hang the
+    /// unwrapping (its 2 pi loop never ended on inf).
+    #[test]
+    fn r21_unwrap_ends_on_infinite_and_huge_jumps() {
+        let mut p = [0.0, f64::INFINITY, 1.0, 1e300, f64::NAN, 0.5];
+        unwrap_phase_rad(&mut p);
+        assert_eq!(p[0], 0.0);
+        assert!(p[1].is_infinite());
+        assert!(p.iter().skip(2).take(2).all(|v| v.is_finite()));
+    }
 
     #[test]
     fn delay_phase_is_exact_and_unwrapped() {

@@ -337,12 +337,9 @@ impl FileSet {
                     ),
                 ));
             }
-            if target.is_dir() {
-                return Err(io_err("replace", &target)(std::io::Error::new(
-                    std::io::ErrorKind::IsADirectory,
-                    "a directory of that name is in the way",
-                )));
-            }
+            // Only a regular file is replaced (not a directory, a symbolic
+            // link, a device).
+            super::files::check_replaceable(&target)?;
         }
         // (target, backup of the previous file)
         let mut moved: Vec<(PathBuf, Option<PathBuf>)> = Vec::new();
