@@ -498,13 +498,13 @@ impl FlightEvaluator {
         if let Some(rho) = s.rho.as_mut() {
             rho.amplitude = p.rho_rad;
         }
-        s.atmosphere.turbulence =
-            (p.turbulence_severity > 0.0 || p.turbulence_w20_m_s > 0.0).then(|| Turbulence {
+        s.atmosphere.turbulence = (p.turbulence_severity > 0.0 || p.turbulence_w20_m_s > 0.0)
+            .then_some(Turbulence {
                 model: TurbulenceModel::Milspec,
                 windspeed_20ft_m_s: p.turbulence_w20_m_s,
                 severity: p.turbulence_severity as u8,
             });
-        s.atmosphere.gust = (p.gust_m_s != 0.0).then(|| Gust::standard(-p.gust_m_s));
+        s.atmosphere.gust = (p.gust_m_s != 0.0).then_some(Gust::standard(-p.gust_m_s));
         s
     }
 

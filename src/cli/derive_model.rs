@@ -132,8 +132,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let m = &d.derived.model;
     outln!(
         "derived model    num {}, den {} (descending powers of s), delay {:.5} s",
-        imcpitch::report::fmt_coeffs(&m.num_descending()),
-        imcpitch::report::fmt_coeffs(&m.den_descending()),
+        imcpitch::report::fmt_coeffs(m.num_descending()),
+        imcpitch::report::fmt_coeffs(m.den_descending()),
         m.delay_s()
     );
     outln!(

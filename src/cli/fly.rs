@@ -801,7 +801,7 @@ mod tests {
             aircraft: AircraftArgs::default(),
             speed: None,
             delay: None,
-            scenario: "small".into(),
+            scenario: ScenarioKind::Small,
             rate_hz: Some(200.0),
             plant_rate_hz: Some(1000.0),
             prewarp: None,

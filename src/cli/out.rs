@@ -2,11 +2,11 @@
 //! through [`outln!`] / [`out!`] and [`errln!`], which record the first
 //! write error instead of unwinding (as `println!` does), so that the
 //! command runs to its end and its exit status survives a closed or full
-//! stdout: a failing verdict piped into `head` under `pipefail` still exits
-//! 1. `main` reports the recorded error once on stderr
-//! ([`stdout_error`]) and decides the status: a closed pipe keeps the
-//! command's status (the reader chose to stop), any other write error (a
-//! full device) turns a success into 2 (the output was lost).
+//! stdout: a failing verdict piped into `head` under `pipefail` still
+//! exits with status 1. `main` reports the recorded error once on stderr ([`stdout_error`]) and
+//! decides the status: a closed pipe keeps the command's status (the
+//! reader chose to stop), any other write error (a full device) turns a
+//! success into 2 (the output was lost).
 
 use std::io::Write;
 use std::sync::Mutex;

@@ -405,7 +405,7 @@ impl Polynomial {
         // non-finite matrix (it loops forever): refuse them here.
         // Ratios beyond 1e150 overflow the balancing's squared norms (and
         // then it never converges either).
-        if m.iter().any(|v| !(v.abs() <= 1e150)) {
+        if m.iter().any(|v| v.is_nan() || v.abs() > 1e150) {
             return Err(LtiError::BadData {
                 what: "polynomial roots",
                 reason: "coefficient ratios beyond 1e150 (the companion matrix's balancing would overflow f64); \

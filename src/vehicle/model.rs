@@ -190,7 +190,7 @@ pub(crate) fn build(
         ("model.den", den, MAX_POLE_RAD_S, "pole"),
         ("model.num", num, MAX_ZERO_RAD_S, "zero"),
     ] {
-        if let Some((k, r)) = fastest_root_bound(c).filter(|&(_, r)| !(r <= limit)) {
+        if let Some((k, r)) = fastest_root_bound(c).filter(|&(_, r)| r.is_nan() || r > limit) {
             return Err(field(
                 name,
                 format!(
