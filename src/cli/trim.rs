@@ -134,11 +134,15 @@ pub(super) fn jsbsim_plant(
         "--plant aircraft cannot apply: vehicle {} has no [aircraft] table (identified and physical are its matched wing)",
         vehicle.name()
     );
-    anyhow::ensure!(
-        plant != PlantKind::Aircraft || airframe.aircraft.aircraft.is_none(),
-        "--aircraft DIR cannot apply to the plant aircraft: vehicle {} names its JSBSim aircraft in [aircraft]; --aircraft is a matched wing's folder",
-        vehicle.name()
-    );
+    if let (PlantKind::Aircraft, Some(a), Some(_)) =
+        (plant, vehicle.aircraft(), &airframe.aircraft.aircraft)
+    {
+        anyhow::bail!(
+            "--aircraft DIR cannot apply to the plant aircraft: vehicle {} names its JSBSim aircraft {} in [aircraft]; --aircraft is a matched wing's folder",
+            vehicle.name(),
+            a.model_name()
+        );
+    }
     Ok(plant)
 }
 

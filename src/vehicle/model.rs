@@ -41,9 +41,11 @@ pub const MAX_DELAY_S: f64 =
 /// [`crate::autopilot::DEFAULT_RATE_HZ`] (100 rad/s at 200 Hz).
 pub const MAX_POLE_RAD_S: f64 = 0.5 * crate::autopilot::DEFAULT_RATE_HZ;
 
-/// Fastest zero accepted, rad/s: a zero beyond it acts far above every
-/// frequency the harness simulates (the 1 kHz integration's Nyquist
-/// frequency is 3142 rad/s); it means a negligible leading coefficient.
+/// Fastest root (zero, or pole before the finer [`MAX_POLE_RAD_S`] check)
+/// accepted from the coefficients alone, rad/s: a root beyond it acts far
+/// above every frequency the harness simulates (the 1 kHz integration's
+/// Nyquist frequency is 3142 rad/s); it means a negligible leading
+/// coefficient, and past f64's range the root finder could not even start.
 pub const MAX_ZERO_RAD_S: f64 = 1e6;
 
 /// A lower bound of the largest root modulus of the polynomial with
@@ -186,17 +188,20 @@ pub(crate) fn build(
     // of 1e200) put roots beyond anything the harness samples, and the
     // root finder's balancing beyond f64's range: refused from the
     // coefficients alone, before any root is computed.
+    // (A pole beyond MAX_POLE_RAD_S but within this bound is refused below
+    // from its computed value.)
     for (name, c, limit, what) in [
-        ("model.den", den, MAX_POLE_RAD_S, "pole"),
+        ("model.den", den, MAX_ZERO_RAD_S, "pole"),
         ("model.num", num, MAX_ZERO_RAD_S, "zero"),
     ] {
         if let Some((k, r)) = fastest_root_bound(c).filter(|&(_, r)| r.is_nan() || r > limit) {
             return Err(field(
                 name,
                 format!(
-                    "coefficients {} imply a {what} of at least {r:.3e} rad/s (from |c[{k}] / c[0]|, c[0] the \
-                     highest power of s), beyond {limit} rad/s: the leading coefficient is \
-                     negligible against the others, or the model is not in rad/s",
+                    "dynamics the sampling cannot hold: coefficients {} imply a {what} of at least \
+                     {r:.3e} rad/s (from |c[{k}] / c[0]|, c[0] the highest power of s), beyond {limit} \
+                     rad/s: the leading coefficient is negligible against the others, or the model is \
+                     not in rad/s",
                     crate::report::fmt_coeffs(c)
                 ),
             ));
