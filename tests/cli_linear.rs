@@ -160,3 +160,52 @@ fn unknown_flag_is_a_usage_error() {
         assert!(err.contains("--no-such-flag"), "{cmd}: {err}");
     }
 }
+
+/// Issue 21, item 5: another vehicle's figures are not the paper's: its
+/// Nyquist plot was titled "Fig. 17"; the paper's vehicle keeps the
+/// paper's figure numbers.
+#[test]
+fn r21_another_vehicles_figures_carry_no_paper_figure_number() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles/wing16-mp.toml");
+    run(&[
+        "linear",
+        "--vehicle",
+        v.to_str().unwrap(),
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    let svg = std::fs::read_to_string(dir.path().join("figures/fig17_nyquist.svg")).unwrap();
+    assert!(
+        !svg.contains("Fig. 17") && svg.contains("Vehicle "),
+        "{}",
+        &svg[..400.min(svg.len())]
+    );
+    let paper = tempfile::tempdir().unwrap();
+    run(&["linear", "--out", paper.path().to_str().unwrap()]);
+    let svg = std::fs::read_to_string(paper.path().join("figures/fig17_nyquist.svg")).unwrap();
+    assert!(svg.contains("Fig. 17"));
+}
+
+/// Issue 21, item 3: no Rust internals in what a user reads: the trim
+/// method in words, counts in the singular where they are one, the
+/// envelope as an interval.
+#[test]
+fn r21_no_debug_formatting_in_trim_output() {
+    let out = run(&["trim"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    for internal in ["JsbsimThenNewton", "JsbsimTrim", "Newton {", "{ ", "..="] {
+        assert!(!text.contains(internal), "{internal}: {text}");
+    }
+    assert!(
+        text.contains("the Newton trim") || text.contains("JSBSim's trim"),
+        "{text}"
+    );
+    assert!(!text.contains("1 Newton iterations"), "{text}");
+    let o = Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+        .args(["trim", "--speed", "40"])
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("[12, 25] m/s") && !e.contains("..="), "{e}");
+}

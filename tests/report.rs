@@ -1025,3 +1025,63 @@ fn r21_outputs_never_replace_a_symlink_or_a_device() {
     assert!(imcpitch::campaign::FolderLock::acquire(&cdir, "test").is_err());
     assert_eq!(fs::read(&victim).unwrap(), b"precious");
 }
+
+/// Issue 21, item 5: the markers of one Bode diagram (crossovers, the
+/// phase crossing) are told apart: each vertical line has its own colour,
+/// in the plot and in the legend (they shared one black dotted style).
+#[test]
+fn r21_bode_markers_have_distinct_colours() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("bode.svg");
+    let w: Vec<f64> = (0..100)
+        .map(|i| 10f64.powf(-1.0 + 2.0 * i as f64 / 99.0))
+        .collect();
+    let plot = BodePlot {
+        title: "markers".into(),
+        curves: vec![BodeCurve {
+            name: "L".into(),
+            omega_rad_s: w.clone(),
+            mag_db: w.iter().map(|x| -20.0 * x.log10()).collect(),
+            phase_deg: w.iter().map(|x| -90.0 - 10.0 * x).collect(),
+            ..BodeCurve::default()
+        }],
+        vlines: vec![
+            RefLine::new(1.0, "predicted crossover"),
+            RefLine::new(1.1, "measured crossover"),
+            RefLine::new(3.0, "-180 deg crossing"),
+        ],
+        ..BodePlot::default()
+    };
+    bode_plot(&p, &plot).unwrap();
+    let s = read_svg(&p);
+    let colours: std::collections::BTreeSet<&str> = ["#1E1E1E", "#B22222", "#0052A5"]
+        .into_iter()
+        .filter(|c| s.contains(c))
+        .collect();
+    assert_eq!(colours.len(), 3, "{colours:?}");
+}
+
+/// Issue 21, item 5: a histogram of two values counts in whole numbers
+/// (its count axis had ticks at 0.2, 0.4).
+#[test]
+fn r21_histogram_counts_have_whole_ticks() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("h.svg");
+    histogram(
+        &p,
+        &Histogram {
+            title: "two".into(),
+            x_label: "x".into(),
+            values: vec![1.0, 2.0],
+            bins: 5,
+            ..Histogram::default()
+        },
+    )
+    .unwrap();
+    let s = read_svg(&p);
+    let labels: Vec<&str> = s.lines().map(str::trim).collect();
+    for bad in ["0.2", "0.4", "0.5", "1.5"] {
+        assert!(!labels.contains(&bad), "tick {bad} on a count axis");
+    }
+    assert!(labels.contains(&"1"), "a whole tick");
+}

@@ -249,8 +249,11 @@ impl LoopCharts for FlightEvaluator {
                 vlines,
                 omega_range: Some((w[0], w[w.len() - 1])),
                 // The phase is unwrapped along the grid (gain_phase): a
-                // wrap into one turn would draw it as a sawtooth.
+                // wrap into one turn would draw it as a sawtooth; the
+                // window holds the -180 deg crossings, the delay's phase
+                // past them leaves it.
                 phase_wrap_deg: None,
+                phase_range_deg: Some((-540.0, 0.0)),
                 size: None,
             },
         )

@@ -1122,6 +1122,11 @@ pub struct BodePlot {
     /// wraps (a dead time's phase is unbounded; wrapped, the chart keeps
     /// the degrees that matter readable). `None` draws it as given.
     pub phase_wrap_deg: Option<f64>,
+    /// Explicit phase range (deg) of the phase panel; the curves are
+    /// clipped to it (an unwrapped dead time's phase runs to thousands of
+    /// degrees; the window keeps the crossings readable without wrapping
+    /// the curve into a sawtooth). `None`: the curves' extent.
+    pub phase_range_deg: Option<(f64, f64)>,
     /// Image size in px; `None` gives 900 x 700.
     pub size: Option<(u32, u32)>,
 }
@@ -1224,7 +1229,13 @@ pub fn bode_plot(path: impl AsRef<Path>, plot: &BodePlot) -> Result<(), ReportEr
     } else {
         ph_ext
     };
-    let yr_p = axis_range(ph_ext, false, 0.05);
+    let yr_p = match plot.phase_range_deg {
+        Some(r) => {
+            check_range(path, "phase", r, false)?;
+            r
+        }
+        None => axis_range(ph_ext, false, 0.05),
+    };
     render_svg(path, plot.size.unwrap_or((DEFAULT_SIZE.0, 700)), |root| {
         let body = root.titled(&plot.title, font(TITLE_PX))?;
         let (top, bottom) = body.split_vertically(body.dim_in_pixel().1 / 2);
