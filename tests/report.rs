@@ -1072,7 +1072,7 @@ fn r21_histogram_counts_have_whole_ticks() {
         &Histogram {
             title: "two".into(),
             x_label: "x".into(),
-            values: vec![1.0, 2.0],
+            values: vec![10.0, 20.0],
             bins: 5,
             ..Histogram::default()
         },
@@ -1080,7 +1080,7 @@ fn r21_histogram_counts_have_whole_ticks() {
     .unwrap();
     let s = read_svg(&p);
     let labels: Vec<&str> = s.lines().map(str::trim).collect();
-    for bad in ["0.2", "0.4", "0.5", "1.5"] {
+    for bad in ["0.2", "0.4", "0.5", "0.6", "0.8"] {
         assert!(!labels.contains(&bad), "tick {bad} on a count axis");
     }
     assert!(labels.contains(&"1"), "a whole tick");
