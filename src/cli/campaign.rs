@@ -119,10 +119,11 @@ pub struct Args {
     /// false`).
     #[arg(long)]
     pub no_margins: bool,
-    /// Validate the spec (and the evaluator's support of it), print the plan
-    /// size, write nothing (so the options of a run cannot be given with
-    /// it).
-    #[arg(long, conflicts_with_all = ["out", "threads", "shard", "resume", "abort_after"])]
+    /// Validate the spec (and the evaluator's support of it) and the
+    /// options given (`--threads`, `--shard`, `--require`), print the plan
+    /// size, write nothing (so `--out` and `--resume`, which name what a
+    /// run writes, cannot be given with it).
+    #[arg(long, conflicts_with_all = ["out", "resume", "abort_after"])]
     pub check: bool,
     #[command(flatten)]
     pub verdict: VerdictArgs,
