@@ -894,3 +894,194 @@ fn r10_stacked_legends_sit_outside_the_data() {
         );
     }
 }
+
+/// The headless browser of this machine, if there is one (`.ci/run`
+/// installs Debian's chromium).
+fn headless_browser() -> Option<&'static str> {
+    ["chromium", "chromium-browser", "google-chrome"]
+        .into_iter()
+        .find(|b| {
+            std::process::Command::new(b)
+                .arg("--version")
+                .output()
+                .is_ok_and(|o| o.status.success())
+        })
+}
+
+/// Issue 21, item 5: one self-contained `report.html` per campaign, opened
+/// from its folder in a real headless browser: the page parses to the
+/// summary's tables and every plot of the campaign inline (as many `svg`
+/// elements as the campaign wrote plots), with nothing fetched beside it.
+/// Skipped, saying so, where no chromium is installed.
+#[test]
+fn r21_report_html_opens_in_a_headless_browser_with_every_figure() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = tmp.path().join("r.toml");
+    fs::write(
+        &spec,
+        "name = \"html\"\nseed = 7\nsampling = \"grid\"\nschemes = [\"imc-i\"]\nplants = [\"linear\"]\n\
+         [flight]\nscenario = \"small\"\nduration_s = 4.0\n[dispersions]\ndelay_s = { values = [0.04, 0.1] }\n\
+         speed_m_s = { values = [15.0, 18.0] }\n[margins]\nenabled = true\nprobe_duration_s = 5.0\n\
+         gain_iterations = 2\ndelay_iterations = 3\nfrequency_points = 3\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("c");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_imcpitch"))
+        .args([
+            "campaign",
+            spec.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "-q",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svgs = fs::read_dir(&out)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "svg")
+        })
+        .count();
+    assert!(svgs > 10, "{svgs} plots");
+    let page = fs::read_to_string(out.join("report.html")).unwrap();
+    assert_eq!(page.matches("<svg").count(), svgs, "every plot inline");
+    assert!(!page.contains("src=") && !page.contains("<link") && !page.contains("<script"));
+    let Some(browser) = headless_browser() else {
+        eprintln!(
+            "SKIPPED r21_report_html_opens_in_a_headless_browser: no chromium on this machine \
+             (apt-get install chromium; .ci/run installs it)"
+        );
+        return;
+    };
+    // Opened from the folder as a file:// page, the DOM after loading.
+    let url = format!("file://{}", out.join("report.html").display());
+    let profile = tmp.path().join("profile");
+    let o = std::process::Command::new("timeout")
+        .arg("120")
+        .arg(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--no-first-run",
+            "--disable-dev-shm-usage",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .args(["--dump-dom", &url])
+        .output()
+        .unwrap();
+    let dom = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{browser}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(
+        dom.matches("<svg").count(),
+        svgs,
+        "the browser's DOM holds every figure"
+    );
+    assert!(dom.matches("<table>").count() >= 3, "the summary's tables");
+    assert!(dom.contains("Campaign <code>html</code>"), "the title");
+}
+
+/// Issue 21, item 10: outputs are never written through a symbolic link
+/// nor renamed over anything but a regular file: `--out /dev/null` run as
+/// root turned the device into a regular file; a link planted at an
+/// output's name (a lock, a partial CSV) redirected the write.
+#[cfg(unix)]
+#[test]
+fn r21_outputs_never_replace_a_symlink_or_a_device() {
+    let dir = tempfile::tempdir().unwrap();
+    let victim = dir.path().join("victim");
+    fs::write(&victim, b"precious").unwrap();
+    let link = dir.path().join("out.json");
+    std::os::unix::fs::symlink(&victim, &link).unwrap();
+    let e = write_atomic(&link, b"{}").unwrap_err().to_string();
+    assert!(e.contains("symbolic link"), "{e}");
+    assert!(CsvAppender::create(&link).is_err());
+    let mut set = FileSet::new(dir.path()).unwrap();
+    write_atomic(set.path("out.json"), b"{}").unwrap();
+    assert!(set.commit().is_err());
+    assert_eq!(fs::read(&victim).unwrap(), b"precious");
+    assert!(fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    if Path::new("/dev/null").exists() {
+        let e = write_atomic("/dev/null", b"x").unwrap_err().to_string();
+        assert!(e.contains("not a regular file"), "{e}");
+        assert!(!fs::metadata("/dev/null").unwrap().is_file());
+    }
+    // The campaign lock refuses a link too.
+    let cdir = dir.path().join("c");
+    fs::create_dir(&cdir).unwrap();
+    std::os::unix::fs::symlink(&victim, cdir.join("campaign.lock")).unwrap();
+    assert!(imcpitch::campaign::FolderLock::acquire(&cdir, "test").is_err());
+    assert_eq!(fs::read(&victim).unwrap(), b"precious");
+}
+
+/// Issue 21, item 5: the markers of one Bode diagram (crossovers, the
+/// phase crossing) are told apart: each vertical line has its own colour,
+/// in the plot and in the legend (they shared one black dotted style).
+#[test]
+fn r21_bode_markers_have_distinct_colours() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("bode.svg");
+    let w: Vec<f64> = (0..100)
+        .map(|i| 10f64.powf(-1.0 + 2.0 * i as f64 / 99.0))
+        .collect();
+    let plot = BodePlot {
+        title: "markers".into(),
+        curves: vec![BodeCurve {
+            name: "L".into(),
+            omega_rad_s: w.clone(),
+            mag_db: w.iter().map(|x| -20.0 * x.log10()).collect(),
+            phase_deg: w.iter().map(|x| -90.0 - 10.0 * x).collect(),
+            ..BodeCurve::default()
+        }],
+        vlines: vec![
+            RefLine::new(1.0, "predicted crossover"),
+            RefLine::new(1.1, "measured crossover"),
+            RefLine::new(3.0, "-180 deg crossing"),
+        ],
+        ..BodePlot::default()
+    };
+    bode_plot(&p, &plot).unwrap();
+    let s = read_svg(&p);
+    let colours: std::collections::BTreeSet<&str> = ["#1E1E1E", "#B22222", "#0052A5"]
+        .into_iter()
+        .filter(|c| s.contains(c))
+        .collect();
+    assert_eq!(colours.len(), 3, "{colours:?}");
+}
+
+/// Issue 21, item 5: a histogram of two values counts in whole numbers
+/// (its count axis had ticks at 0.2, 0.4).
+#[test]
+fn r21_histogram_counts_have_whole_ticks() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("h.svg");
+    histogram(
+        &p,
+        &Histogram {
+            title: "two".into(),
+            x_label: "x".into(),
+            values: vec![10.0, 20.0],
+            bins: 5,
+            ..Histogram::default()
+        },
+    )
+    .unwrap();
+    let s = read_svg(&p);
+    let labels: Vec<&str> = s.lines().map(str::trim).collect();
+    for bad in ["0.2", "0.4", "0.5", "0.6", "0.8"] {
+        assert!(!labels.contains(&bad), "tick {bad} on a count axis");
+    }
+    assert!(labels.contains(&"1"), "a whole tick");
+}

@@ -22,7 +22,11 @@ pub(crate) fn hex(bytes: &[u8]) -> String {
 /// # Errors
 /// [`AircraftError::Read`] naming the file.
 pub fn file_sha256(path: &Path) -> Result<String, AircraftError> {
-    let bytes = std::fs::read(path).map_err(|e| read_err(path, e))?;
+    let bytes = crate::report::read_limited(path, crate::fdm::files::MAX_MODEL_FILE_BYTES)
+        .map_err(|e| AircraftError::Read {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
     Ok(hex(&Sha256::digest(&bytes)))
 }
 
@@ -45,7 +49,7 @@ fn read_err(path: &Path, e: std::io::Error) -> AircraftError {
 
 /// Every file below `dir` (symbolic links followed), as paths relative to
 /// `dir`, sorted.
-fn list(dir: &Path) -> Result<Vec<PathBuf>, AircraftError> {
+pub(crate) fn list(dir: &Path) -> Result<Vec<PathBuf>, AircraftError> {
     let mut out = Vec::new();
     let mut stack = vec![PathBuf::new()];
     while let Some(rel) = stack.pop() {
@@ -88,9 +92,41 @@ pub fn files_sha256(root: &Path, hypotheses: &[PlantHypothesis]) -> Result<Strin
         h.update([0u8]);
         for rel in list(&dir)? {
             let path = dir.join(&rel);
-            let bytes = std::fs::read(&path).map_err(|e| read_err(&path, e))?;
+            let bytes = crate::report::read_limited(&path, crate::fdm::files::MAX_MODEL_FILE_BYTES)
+                .map_err(|e| AircraftError::Read {
+                    path: path.clone(),
+                    message: e.to_string(),
+                })?;
             feed(&mut h, &rel, &bytes);
         }
+    }
+    Ok(hex(&h.finalize()))
+}
+
+/// SHA-256 (hex) of every file model `model` flies with under `paths`
+/// ([`crate::fdm::files::model_files`]: its folder, and the engines,
+/// thrusters and systems it names from the shared folders), each fed as
+/// its path relative to the JSBSim root, its length and its content.
+///
+/// # Errors
+/// [`AircraftError::Read`] naming the file or folder that cannot be read.
+pub fn model_files_sha256(
+    paths: &crate::fdm::FdmPaths,
+    model: &str,
+) -> Result<String, AircraftError> {
+    let files = crate::fdm::files::model_files(paths, model).map_err(|e| AircraftError::Read {
+        path: paths.root.join(&paths.aircraft).join(model),
+        message: e.to_string(),
+    })?;
+    let mut h = Sha256::new();
+    for f in files {
+        let bytes = crate::report::read_limited(&f, crate::fdm::files::MAX_MODEL_FILE_BYTES)
+            .map_err(|e| AircraftError::Read {
+                path: f.clone(),
+                message: e.to_string(),
+            })?;
+        let rel = f.strip_prefix(&paths.root).unwrap_or(&f);
+        feed(&mut h, rel, &bytes);
     }
     Ok(hex(&h.finalize()))
 }

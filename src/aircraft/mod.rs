@@ -85,7 +85,7 @@ use serde::Serialize;
 
 pub use dispersion::{load_dispersed, MassDispersion, MassProperties};
 pub use error::AircraftError;
-pub use files::{file_sha256, files_sha256};
+pub use files::{file_sha256, files_sha256, model_files_sha256};
 pub use linear::{command_derivatives, linearize_pitch, linearize_pitch_command, PitchModel};
 pub(crate) use trim::LateralHandles;
 pub use trim::{
@@ -350,4 +350,28 @@ pub fn identified_target() -> Result<matching::ShortPeriodTarget, AircraftError>
     let qd = crate::design::models::identified_qd()
         .map_err(|e| AircraftError::Invalid(format!("identified model Q_d: {e}")))?;
     matching::ShortPeriodTarget::from_tf(&qd)
+}
+
+impl TrimMethod {
+    /// The method's id in files (`jsbsim-trim`, `jsbsim-then-newton`,
+    /// `newton`).
+    pub fn id(self) -> &'static str {
+        match self {
+            TrimMethod::JsbsimTrim => "jsbsim-trim",
+            TrimMethod::JsbsimThenNewton => "jsbsim-then-newton",
+            TrimMethod::Newton => "newton",
+        }
+    }
+}
+
+impl std::fmt::Display for TrimMethod {
+    /// In words, for people: `JSBSim's trim`, `JSBSim's trim polished by
+    /// the Newton trim`, `the Newton trim`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            TrimMethod::JsbsimTrim => "JSBSim's trim",
+            TrimMethod::JsbsimThenNewton => "JSBSim's trim polished by the Newton trim",
+            TrimMethod::Newton => "the Newton trim",
+        })
+    }
 }

@@ -86,9 +86,10 @@ pub struct FlightEvaluator {
     /// The JSBSim hypotheses the spec flies (their files are the
     /// provenance).
     hypotheses: Vec<PlantHypothesis>,
-    /// The model file of the vehicle's existing aircraft when the spec
-    /// flies the plant `aircraft` (hashed into the provenance).
-    existing_model_file: Option<std::path::PathBuf>,
+    /// The vehicle's existing aircraft (its paths and model) when the spec
+    /// flies the plant `aircraft`: every file it flies with is hashed into
+    /// the provenance ([`crate::fdm::files::model_files`]).
+    existing_model: Option<(crate::fdm::FdmPaths, String)>,
 }
 
 /// Why a run could not be completed: a failure of the flight (a row with
@@ -332,14 +333,15 @@ impl FlightEvaluator {
             .collect();
         hypotheses.sort_by_key(|h| h.model_name());
         hypotheses.dedup();
-        let existing_model_file = if spec.plants.contains(&PlantName::Aircraft) {
+        let existing_model = if spec.plants.contains(&PlantName::Aircraft) {
             // Located now (the catalogue, the model's name), not per run.
             match crate::flight::existing_source(&vehicle)
                 .map_err(|e| CampaignError::Setup(format!("plant aircraft: {e}")))?
             {
-                crate::flight::AircraftSource::Existing { aircraft, .. } => {
-                    Some(aircraft.model_file())
-                }
+                crate::flight::AircraftSource::Existing { aircraft, .. } => Some((
+                    aircraft.location.paths.clone(),
+                    aircraft.location.model.clone(),
+                )),
                 _ => None,
             }
         } else {
@@ -369,7 +371,7 @@ impl FlightEvaluator {
             flight: spec.flight.clone(),
             margins: spec.margins.clone(),
             hypotheses,
-            existing_model_file,
+            existing_model,
         })
     }
 
@@ -395,6 +397,14 @@ impl FlightEvaluator {
     /// one assembly ([`FlightSetup`]); `scenario` is the spec's scenario or
     /// a probe's base; `noise`: the run's sensor noise (the main flight) or
     /// ideal sensors (the probes, the sampled-data loop).
+    /// The main flight of run `p` as the campaign flies it (its scenario,
+    /// sensor noise, rates, throttle law and dispersions): what `imcpitch
+    /// fly --from DIR --run N` replays with [`crate::flight::run_flight`],
+    /// to the bit.
+    pub fn main_flight_setup(&self, p: &RunParams) -> FlightSetup<'_> {
+        self.setup(p, self.flight.scenario, true)
+    }
+
     fn setup(&self, p: &RunParams, scenario: ScenarioName, noise: bool) -> FlightSetup<'_> {
         let autopilot = AutopilotConfig {
             rate_hz: self.flight.autopilot_rate_hz,
@@ -474,8 +484,10 @@ impl FlightEvaluator {
     }
 
     /// The run's scenario: the spec's, with the run's duration, disturbance
-    /// amplitudes (where the scenario has eta / rho) and atmosphere (where
-    /// the run sets turbulence or a gust).
+    /// amplitudes (where the scenario has eta / rho) and atmosphere, all
+    /// from the run's parameters, so that its `runs.csv` row is what was
+    /// flown (the spec puts a scenario's own values into the axes it
+    /// leaves to their default, [`super::spec::Dispersions::apply_scenario`]).
     fn scenario(&self, p: &RunParams, kind: ScenarioName) -> Scenario {
         let mut s = to_kind(kind).scenario();
         s.duration_s = self.flight.duration_s;
@@ -486,16 +498,13 @@ impl FlightEvaluator {
         if let Some(rho) = s.rho.as_mut() {
             rho.amplitude = p.rho_rad;
         }
-        if p.turbulence_severity > 0.0 || p.turbulence_w20_m_s > 0.0 {
-            s.atmosphere.turbulence = Some(Turbulence {
+        s.atmosphere.turbulence = (p.turbulence_severity > 0.0 || p.turbulence_w20_m_s > 0.0)
+            .then_some(Turbulence {
                 model: TurbulenceModel::Milspec,
                 windspeed_20ft_m_s: p.turbulence_w20_m_s,
                 severity: p.turbulence_severity as u8,
             });
-        }
-        if p.gust_m_s != 0.0 {
-            s.atmosphere.gust = Some(Gust::standard(-p.gust_m_s));
-        }
+        s.atmosphere.gust = (p.gust_m_s != 0.0).then_some(Gust::standard(-p.gust_m_s));
         s
     }
 
@@ -859,11 +868,12 @@ impl RunEvaluator for FlightEvaluator {
     /// for the paper's vehicle).
     fn provenance(&self) -> Result<Provenance, EnvironmentFault> {
         let vehicle_sha256 = (!self.vehicle.is_paper()).then(|| self.vehicle.content_sha256());
-        if let Some(file) = &self.existing_model_file {
-            // The existing aircraft's model file (its engines and systems
-            // come from JSBSim's catalogue, pinned with its version).
-            let sha = aircraft::file_sha256(file)
-                .map_err(|e| EnvironmentFault::new(format!("aircraft file: {e}")))?;
+        if let Some((paths, model)) = &self.existing_model {
+            // Every file the existing aircraft flies with: its folder and
+            // the engines, propellers and systems it names from JSBSim's
+            // shared folders.
+            let sha = aircraft::model_files_sha256(paths, model)
+                .map_err(|e| EnvironmentFault::new(format!("aircraft files: {e}")))?;
             return Ok(Provenance {
                 jsbsim_version: Some(crate::fdm::jsbsim_version().to_string()),
                 aircraft_sha256: Some(sha),
@@ -892,11 +902,24 @@ impl RunEvaluator for FlightEvaluator {
     }
 
     fn evaluate(&self, params: &RunParams) -> Result<RunOutcome, EnvironmentFault> {
-        match self.run(params) {
-            Ok(o) => Ok(o),
-            Err(RunError::Flight(reason)) => Ok(RunOutcome::failed(reason)),
-            Err(RunError::Environment(fault)) => Err(fault),
+        let outcome = match self.run(params) {
+            Ok(o) => o,
+            Err(RunError::Flight(reason)) => RunOutcome::failed(reason),
+            Err(RunError::Environment(fault)) => return Err(fault),
+        };
+        // A failure may be the environment's: aircraft files that vanished
+        // (or became unreadable) while the campaign ran fail the load, not
+        // the flight. Then the run stays undone for --resume, and the
+        // campaign stops (exit 2), instead of a failed row that resume keeps.
+        if outcome.failure.is_some() {
+            if let Err(fault) = self.provenance() {
+                return Err(EnvironmentFault::new(format!(
+                    "run {}: the aircraft files are gone or unreadable ({fault}); the run is left for --resume",
+                    params.index
+                )));
+            }
         }
+        Ok(outcome)
     }
 }
 

@@ -20,6 +20,10 @@
 //! with [`CampaignError::Lock`] rather than run unprotected.
 
 use std::fs::{File, OpenOptions, TryLockError};
+
+/// The most of a lock file's holder record read (a record is some 200
+/// bytes; a planted huge file is read no further).
+const MAX_RECORD_BYTES: u64 = 64 << 10;
 use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
@@ -117,20 +121,24 @@ impl FolderLock {
             path: path.clone(),
             message: format!("{what}: {e}"),
         };
-        let mut file = OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(&path)
-            .map_err(|e| fail("cannot open", e))?;
+        // Never through a symbolic link (a link planted at the lock's name
+        // would have the lock write its holder record anywhere).
+        let mut file = crate::report::no_follow(
+            OpenOptions::new()
+                .read(true)
+                .write(true)
+                .create(true)
+                .truncate(false),
+        )
+        .open(&path)
+        .map_err(|e| fail("cannot open (a symbolic link is refused)", e))?;
         match file.try_lock() {
             Ok(()) => {}
             Err(TryLockError::WouldBlock) => {
                 // Best effort: where locks are mandatory (Windows) the
                 // holder's record cannot be read.
                 let mut text = String::new();
-                let _ = file.read_to_string(&mut text);
+                let _ = (&file).take(MAX_RECORD_BYTES).read_to_string(&mut text);
                 return Err(CampaignError::Locked {
                     path,
                     holder: describe(&text).unwrap_or_else(|| {
@@ -141,7 +149,9 @@ impl FolderLock {
             Err(TryLockError::Error(e)) => return Err(fail("cannot lock", e)),
         }
         let mut text = String::new();
-        file.read_to_string(&mut text)
+        (&file)
+            .take(MAX_RECORD_BYTES)
+            .read_to_string(&mut text)
             .map_err(|e| fail("cannot read", e))?;
         let stale = describe(&text);
         let mut record = serde_json::to_vec(&LockHolder::this_process(command))

@@ -24,7 +24,9 @@ pub struct VerdictArgs {
     /// replaces the spec's own requirements.
     #[arg(long, value_name = "FILE")]
     pub require: Option<PathBuf>,
-    /// Report the verdict but exit 0 even when a requirement fails.
+    /// Report the verdict but exit 0 even when a requirement fails (a
+    /// campaign's or a merge's requirements may come from the spec; `fly`
+    /// refuses it without `--require`).
     #[arg(long)]
     pub no_fail: bool,
 }
@@ -35,7 +37,7 @@ impl VerdictArgs {
         let Some(p) = &self.require else {
             return Ok(None);
         };
-        let text = std::fs::read_to_string(p)
+        let text = imcpitch::report::read_text(p)
             .with_context(|| format!("cannot read requirements file {}", p.display()))?;
         let r = Requirements::from_file_toml(&text, &p.display().to_string())?;
         Ok(Some((text, r)))
@@ -44,12 +46,12 @@ impl VerdictArgs {
     /// Prints the verdict (headline, then each failing requirement with its
     /// failing runs) and returns the exit status.
     pub fn report(&self, verdict: &Verdict, files: Option<&Path>) -> ExitCode {
-        println!("{}", verdict.headline());
+        outln!("{}", verdict.headline());
         for line in verdict.failures(10) {
-            println!("  {line}");
+            outln!("  {line}");
         }
         if let Some(dir) = files {
-            println!(
+            outln!(
                 "verdict files: {0}/verdict.json, {0}/junit.xml",
                 dir.display()
             );
@@ -117,9 +119,11 @@ pub struct Args {
     /// false`).
     #[arg(long)]
     pub no_margins: bool,
-    /// Validate the spec (and the evaluator's support of it), print the plan
-    /// size, write nothing.
-    #[arg(long)]
+    /// Validate the spec (and the evaluator's support of it) and the
+    /// options given (`--threads`, `--shard`, `--require`), print the plan
+    /// size, write nothing (so `--out` and `--resume`, which name what a
+    /// run writes, cannot be given with it).
+    #[arg(long, conflicts_with_all = ["out", "resume", "abort_after"])]
     pub check: bool,
     #[command(flatten)]
     pub verdict: VerdictArgs,
@@ -155,10 +159,28 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let vehicle = spec.load_vehicle(&file)?;
     FlightEvaluator::check_spec(&spec, &file)?;
     if spec.plants.iter().any(|p| p.is_matched_wing()) && spec.aircraft.is_none() {
-        // Say so before the minute or two a first match takes.
+        // Say so before the minute or two a first match takes; --check
+        // builds nothing.
         let cache = imcpitch::aircraft::store::cache_dir();
-        if !imcpitch::vehicle::aircraft_is_ready_in(&vehicle, &cache)? {
-            eprintln!(
+        let cache_path = cache.as_deref().unwrap_or(Path::new(""));
+        if !imcpitch::vehicle::aircraft_is_ready_in(&vehicle, cache_path)? {
+            let cache = cache.as_ref().map_err(|e| anyhow::anyhow!("{e}"))?;
+            if args.check {
+                outln!(
+                    "{file}: valid; {} runs ({} numeric samples x {} schemes x {} plants); {} run and {} campaign requirements; \
+                     vehicle {}'s matched aircraft is not in the cache ({}) yet: the campaign's first run builds it (a minute or two)",
+                    spec.total_runs(),
+                    spec.numeric_samples(),
+                    spec.schemes.len(),
+                    spec.plants.len(),
+                    spec.requirements.runs.len(),
+                    spec.requirements.campaign.len(),
+                    vehicle.name(),
+                    cache.display()
+                );
+                return Ok(ExitCode::SUCCESS);
+            }
+            errln!(
                 "vehicle {}: no matched aircraft in the cache yet; building it in {} (a minute or two; \
                  `aircraft = \"DIR\"` in the spec uses a folder `imcpitch match-aircraft --vehicle FILE --out DIR` wrote)",
                 vehicle.name(),
@@ -168,7 +190,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
     let evaluator = FlightEvaluator::new(&spec, &file)?;
     if args.check {
-        println!(
+        outln!(
             "{file}: valid; {} runs ({} numeric samples x {} schemes x {} plants), evaluator {}; {} run and {} campaign requirements",
             spec.total_runs(),
             spec.numeric_samples(),
@@ -196,17 +218,17 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     };
     let result = run_campaign(&spec, &text, &file, &evaluator, &out, &opts)?;
     if let Some(stale) = result.lock.stale() {
-        eprintln!(
+        errln!(
             "warning: {}: took over the lock left by {stale}, which stopped without releasing it",
             result.lock.path().display()
         );
     }
     let steps: u64 = result.records.iter().map(|r| r.plant_steps).sum();
     let timing = format!(
-        "This session: {} runs in {:.1} s on {} threads ({:.2} runs/s){}.",
-        result.computed,
+        "This session: {} in {:.1} s on {} ({:.2} runs/s){}.",
+        imcpitch::report::count(result.computed, "run"),
         result.wall_s,
-        result.threads,
+        imcpitch::report::count(result.threads, "thread"),
         result.computed as f64 / result.wall_s.max(1e-9),
         if result.computed == result.records.len() {
             format!(
@@ -226,20 +248,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         Some(&evaluator),
     )?;
     keep_requirements_copy(&out, require.as_ref().map(|(t, _)| t.as_str()))?;
-    println!("campaign {}: {}", spec.name, timing);
+    outln!("campaign {}: {}", spec.name, timing);
     let summary = &reports.summary;
-    let failed = if summary.runs == 0 {
-        "none to fly in this shard".to_string()
-    } else {
-        format!(
-            "{} failed ({:.1} %)",
-            summary.failed,
-            100.0 * summary.failure_rate
-        )
-    };
-    println!(
-        "{} runs, {failed}; wrote {}, summary.{{json,md}} and {} plots in {}",
-        summary.runs,
+    outln!("{}", summary.headline());
+    outln!(
+        "wrote {}, summary.{{json,md}}, report.html (everything in one page) and {} plots in {}",
         result.csv.display(),
         reports.plots.len(),
         out.display()

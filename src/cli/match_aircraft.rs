@@ -145,7 +145,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     write_aircraft(&report, &root.join("aircraft"))?;
     for m in &report.airframes {
         let r = &m.refinement;
-        println!(
+        outln!(
             "{}: max |dB| {:.3} -> {:.3}, max |deg| {:.3} -> {:.3}, pole {:.2} % zero {:.2} %",
             m.hypothesis,
             r.initial.max_mag_err_db(),
@@ -161,7 +161,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         write_envelope(&out, points, paper, spec.choices.altitude_m)?;
     }
     if !paper {
-        println!(
+        outln!(
             "vehicle {}: aircraft in {}/aircraft/ ({}), report in {} ({:.1} s)",
             vehicle.name(),
             root.display(),
@@ -490,7 +490,7 @@ fn write_refinement_table(md: &mut String, results: &[MatchedAirframe]) {
                 fmt_sig(e.model.gain, 4),
                 fmt_sig(e.model.omega_ph_rad_s, 3),
                 fmt_sig(e.model.zeta_ph, 3),
-                format!("{:?}", e.trim.method),
+                e.trim.method.id().to_string(),
             ]);
         }
     }
@@ -512,7 +512,7 @@ fn write_envelope(
             EnvelopeRow {
                 hypothesis: p.hypothesis.name(),
                 speed_m_s: tp.speed_m_s,
-                trim_method: format!("{:?}", tp.method),
+                trim_method: tp.method.id().to_string(),
                 alpha_deg: tp.alpha_rad.to_degrees(),
                 elevon_norm: tp.elevon_norm,
                 throttle_norm: tp.throttle_norm,

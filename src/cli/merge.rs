@@ -49,7 +49,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         )
     })?;
     let copy = first.join(SPEC_COPY);
-    let spec_text = std::fs::read_to_string(&copy)
+    let spec_text = imcpitch::report::read_text(&copy)
         .with_context(|| format!("cannot read the spec copy {}", copy.display()))?;
     let file = manifest
         .spec_file
@@ -75,7 +75,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     } else {
         None
     };
-    let merged = merge_shards(&args.shards, &args.out)?;
+    let merged = merge_shards(&args.shards, &args.out, &spec)?;
     anyhow::ensure!(
         merged.spec_text == spec_text,
         "the shards' spec copies changed while merging"
@@ -91,12 +91,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         charts.as_ref().map(|c| c as &dyn LoopCharts),
     )?;
     keep_requirements_copy(&args.out, require.as_ref().map(|(t, _)| t.as_str()))?;
-    println!(
-        "merged {} shards: {} runs, {} failed ({:.1} %); runs.csv, summary.{{json,md}} and {} plots in {}",
-        args.shards.len(),
-        reports.summary.runs,
-        reports.summary.failed,
-        100.0 * reports.summary.failure_rate,
+    let n = args.shards.len();
+    outln!(
+        "merged {n} shard{}: {}",
+        if n == 1 { "" } else { "s" },
+        reports.summary.headline()
+    );
+    outln!(
+        "wrote runs.csv, summary.{{json,md}}, report.html and {} plots in {}",
         reports.plots.len(),
         args.out.display()
     );

@@ -6,10 +6,37 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+/// `println!` that records a write error instead of panicking ([`out`]).
+macro_rules! outln {
+    () => {
+        $crate::imcpitch_cli::out::write_stdout(format_args!("\n"))
+    };
+    ($($t:tt)*) => {
+        $crate::imcpitch_cli::out::write_stdout(format_args!("{}\n", format_args!($($t)*)))
+    };
+}
+
+/// `print!` that records a write error instead of panicking ([`out`]).
+macro_rules! out {
+    ($($t:tt)*) => {
+        $crate::imcpitch_cli::out::write_stdout(format_args!($($t)*))
+    };
+}
+
+/// `eprintln!` that ignores a write error ([`out`]).
+macro_rules! errln {
+    ($($t:tt)*) => {
+        $crate::imcpitch_cli::out::write_stderr(format_args!("{}\n", format_args!($($t)*)))
+    };
+}
+
+pub mod out;
+
 mod campaign;
 mod compare;
 mod derive_model;
 mod design;
+mod export;
 mod fly;
 mod identify;
 mod linear;
@@ -23,7 +50,7 @@ mod vehicle;
 /// Internal Model Control of a non-minimum-phase flying-wing pitch axis,
 /// validated on a nonlinear JSBSim aircraft.
 #[derive(Parser, Debug)]
-#[command(name = "imcpitch", version, about, long_about = None)]
+#[command(name = "imcpitch", version = imcpitch::program_version(), about, long_about = None)]
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -55,6 +82,13 @@ enum Command {
     Campaign(campaign::Args),
     /// Merge the shards of a campaign into one result.
     Merge(merge::Args),
+    /// Print a shell completion script (for bash: `imcpitch completions
+    /// bash > ~/.local/share/bash-completion/completions/imcpitch`).
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
 }
 
 /// Runs the parsed command line.
@@ -72,5 +106,16 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Compare(a) => compare::run(a),
         Command::Campaign(a) => campaign::run(a),
         Command::Merge(a) => merge::run(a),
+        Command::Completions { shell } => {
+            let mut script = Vec::new();
+            clap_complete::generate(
+                shell,
+                &mut <Cli as clap::CommandFactory>::command(),
+                "imcpitch",
+                &mut script,
+            );
+            out!("{}", String::from_utf8_lossy(&script));
+            Ok(ExitCode::SUCCESS)
+        }
     }
 }

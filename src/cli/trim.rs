@@ -6,6 +6,7 @@
 use std::process::ExitCode;
 
 use imcpitch::aircraft::{load_from, trim_with, PlantHypothesis, TrimOptions, TrimPoint};
+use imcpitch::flight::PlantKind;
 
 use super::vehicle::AirframeArgs;
 
@@ -16,9 +17,10 @@ pub struct Args {
     /// for the paper's; envelope 12-25 for the paper's).
     #[arg(long)]
     pub speed: Option<f64>,
-    /// Plant hypothesis: identified or physical.
-    #[arg(long, default_value = "identified")]
-    pub plant: String,
+    /// Plant: a JSBSim one (default: `aircraft` for a vehicle with an
+    /// `[aircraft]` table, else `identified`).
+    #[arg(long, value_enum)]
+    pub plant: Option<PlantKind>,
     /// Flight-path angle, deg (negative: descent).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub gamma_deg: f64,
@@ -30,19 +32,23 @@ pub struct Args {
     pub newton_only: bool,
     #[command(flatten)]
     pub airframe: AirframeArgs,
+    /// Also write the trim point as JSON (schema
+    /// `docs/schemas/trim.schema.json`).
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<std::path::PathBuf>,
 }
 
 /// Runs `imcpitch trim`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    let h: PlantHypothesis = args.plant.parse()?;
     let opts = TrimOptions {
         try_jsbsim: !args.newton_only,
         ..TrimOptions::default()
     };
     let gamma_rad = args.gamma_deg.to_radians();
     let vehicle = args.airframe.vehicle.load()?;
-    let (t, command) = if let Some(a) = vehicle.aircraft() {
-        let existing = existing_aircraft(&vehicle, a, h, &args.airframe)?;
+    let plant = jsbsim_plant(&vehicle, args.plant, &args.airframe)?;
+    let (t, command, header) = if let (PlantKind::Aircraft, Some(a)) = (plant, vehicle.aircraft()) {
+        let existing = a.existing()?;
         let f = vehicle.flight();
         let speed_m_s = args.speed.unwrap_or(f.speed_m_s);
         let mut fdm = existing.load(args.rate_hz)?;
@@ -51,78 +57,145 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             lateral: true,
             ..opts
         };
-        println!(
+        outln!(
             "aircraft         {} at {:.1} m",
             existing.model(),
             f.altitude_m
         );
         let t = existing.trim_with(&mut fdm, speed_m_s, f.altitude_m, gamma_rad, &opts)?;
-        (t, Some(existing.pitch_command))
+        let header = super::export::Header {
+            kind: "imcpitch-trim",
+            program: imcpitch::program_version(),
+            vehicle: vehicle.name().to_string(),
+            plant: plant.name().to_string(),
+            model: existing.model().to_string(),
+            altitude_m: f.altitude_m,
+        };
+        (t, Some(existing.pitch_command), header)
     } else {
+        let h = plant.hypothesis().unwrap_or(PlantHypothesis::Identified);
         let (vehicle, source) = args.airframe.load(h)?;
         let speed_m_s = args.speed.unwrap_or(vehicle.flight().speed_m_s);
         let mut fdm = load_from(&source.root(), h, args.rate_hz)?;
-        println!("plant            {h} ({})", h.model_name());
+        outln!("plant            {h} ({})", h.model_name());
         let t = trim_with(&mut fdm, speed_m_s, gamma_rad, &opts)?;
-        (t, None)
+        let header = super::export::Header {
+            kind: "imcpitch-trim",
+            program: imcpitch::program_version(),
+            vehicle: vehicle.name().to_string(),
+            plant: plant.name().to_string(),
+            model: h.model_name().to_string(),
+            altitude_m: vehicle.flight().altitude_m,
+        };
+        (t, None, header)
     };
+    let command_name = command
+        .clone()
+        .unwrap_or_else(|| imcpitch::fdm::props::ELEVATOR_CMD_NORM.to_string());
     print_trim(&t, command);
+    if let Some(path) = &args.out {
+        imcpitch::report::write_json_atomic(
+            path,
+            &super::export::TrimFile {
+                header,
+                trim: super::export::TrimJson::of(&t, &command_name),
+            },
+        )?;
+        outln!("wrote {}", path.display());
+    }
     Ok(ExitCode::SUCCESS)
 }
 
-/// The existing aircraft of a vehicle's `[aircraft]` table (the identified
-/// hypothesis only; `--aircraft` is the matched wing's).
+/// The JSBSim plant `trim` and `linearize` load: `given`, else the
+/// vehicle's default (`aircraft` for a vehicle with an `[aircraft]` table,
+/// else `identified`), the same vocabulary and defaults as `fly`.
 ///
 /// # Errors
-/// `--plant physical` or `--aircraft` given; the aircraft not found.
-pub(super) fn existing_aircraft(
+/// A plant that is not a nonlinear JSBSim aircraft (linear, linearised-*),
+/// `aircraft` for a vehicle without `[aircraft]`, `--aircraft DIR` with the
+/// plant `aircraft` (it is the matched wing's folder).
+pub(super) fn jsbsim_plant(
     vehicle: &imcpitch::vehicle::Vehicle,
-    a: &imcpitch::vehicle::AircraftSpec,
-    h: PlantHypothesis,
+    given: Option<PlantKind>,
     airframe: &super::vehicle::AirframeArgs,
-) -> anyhow::Result<imcpitch::aircraft::existing::ExistingAircraft> {
+) -> anyhow::Result<PlantKind> {
+    let plant = given.unwrap_or(if vehicle.aircraft().is_some() {
+        PlantKind::Aircraft
+    } else {
+        PlantKind::Identified
+    });
     anyhow::ensure!(
-        h == PlantHypothesis::Identified,
-        "vehicle {} flies its existing JSBSim aircraft {}: it has no physical hypothesis (--plant identified)",
-        vehicle.name(),
-        a.model_name()
+        plant.is_jsbsim(),
+        "--plant {plant} cannot apply: trim and linearize load a JSBSim aircraft (identified, physical, or aircraft for a vehicle with [aircraft])"
     );
+    matched_wing_applies(vehicle, plant)?;
     anyhow::ensure!(
-        airframe.aircraft.aircraft.is_none(),
-        "vehicle {} names its JSBSim aircraft in [aircraft] ({}); --aircraft is a matched wing's folder",
-        vehicle.name(),
-        a.model_name()
+        plant != PlantKind::Aircraft || vehicle.aircraft().is_some(),
+        "--plant aircraft cannot apply: vehicle {} has no [aircraft] table (identified and physical are its matched wing)",
+        vehicle.name()
     );
-    Ok(a.existing()?)
+    if let (PlantKind::Aircraft, Some(a), Some(_)) =
+        (plant, vehicle.aircraft(), &airframe.aircraft.aircraft)
+    {
+        anyhow::bail!(
+            "--aircraft DIR cannot apply to the plant aircraft: vehicle {} names its JSBSim aircraft {} in [aircraft]; --aircraft is a matched wing's folder",
+            vehicle.name(),
+            a.model_name()
+        );
+    }
+    Ok(plant)
+}
+
+/// Refuses the matched wing's plants (identified, physical and their
+/// linearisations) for a vehicle that names its own JSBSim aircraft in
+/// `[aircraft]`: it flies that one (plants `aircraft`,
+/// `linearised-aircraft`), in every command and in campaign specs.
+///
+/// # Errors
+/// The plant and the vehicle named.
+pub(super) fn matched_wing_applies(
+    vehicle: &imcpitch::vehicle::Vehicle,
+    plant: PlantKind,
+) -> anyhow::Result<()> {
+    if let Some(a) = vehicle.aircraft() {
+        anyhow::ensure!(
+            plant.hypothesis().is_none() || plant.is_existing(),
+            "--plant {plant} cannot apply: vehicle {} flies its own JSBSim aircraft {} ([aircraft]): plants aircraft, linearised-aircraft or linear (identified and physical are the matched wing of a vehicle without one)",
+            vehicle.name(),
+            a.model_name()
+        );
+    }
+    Ok(())
 }
 
 /// Prints a trim; `command` is the pitch command the autopilot drives
 /// about it (an existing aircraft's; the trim itself is always carried by
 /// the pitch-trim property).
 fn print_trim(t: &TrimPoint, command: Option<String>) {
-    println!(
+    outln!(
         "speed            {:.3} m/s, gamma {:.3} deg",
         t.speed_m_s,
         t.gamma_rad.to_degrees()
     );
-    println!(
-        "method           {:?} ({} Newton iterations)",
-        t.method, t.iterations
+    outln!(
+        "method           {} ({})",
+        t.method,
+        imcpitch::report::count(t.iterations, "Newton iteration")
     );
-    println!("alpha            {:.4} deg", t.alpha_rad.to_degrees());
-    println!("theta            {:.4} deg", t.theta_rad.to_degrees());
+    outln!("alpha            {:.4} deg", t.alpha_rad.to_degrees());
+    outln!("theta            {:.4} deg", t.theta_rad.to_degrees());
     let about = command
         .map(|c| format!("; the autopilot's {c} adds to it"))
         .unwrap_or_default();
-    println!(
+    outln!(
         "pitch trim       {:+.5} ({}{about})",
         t.elevon_norm,
         imcpitch::fdm::props::PITCH_TRIM_CMD_NORM
     );
-    println!("throttle         {:.5}", t.throttle_norm);
+    outln!("throttle         {:.5}", t.throttle_norm);
     if !t.lateral.is_zero() {
         let l = &t.lateral;
-        println!(
+        outln!(
             "lateral          aileron {:+.5}, rudder {:+.5} (fcs/aileron-cmd-norm, fcs/rudder-cmd-norm), bank {:+.4} deg",
             l.aileron_norm,
             l.rudder_norm,
@@ -130,7 +203,7 @@ fn print_trim(t: &TrimPoint, command: Option<String>) {
         );
     }
     let r = t.residuals;
-    println!(
+    outln!(
         "residuals        u' {:.2e} m/s^2, w' {:.2e} m/s^2, q' {:.2e} rad/s^2 (v' {:.1e}, p' {:.1e}, r' {:.1e})",
         r.udot_m_s2, r.wdot_m_s2, r.qdot_rad_s2, r.vdot_m_s2, r.pdot_rad_s2, r.rdot_rad_s2
     );

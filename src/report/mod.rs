@@ -53,6 +53,8 @@
 
 mod atomic;
 mod error;
+mod files;
+mod html;
 mod markdown;
 mod plot;
 mod progress;
@@ -62,6 +64,11 @@ pub use atomic::{
     write_csv_atomic_with_header, write_json_atomic, CsvAppender, FileSet,
 };
 pub use error::ReportError;
+pub use files::{
+    check_replaceable, no_follow, open_append_no_follow, read_limited, read_text, read_text_within,
+    read_to_string_limited, MAX_TEXT_INPUT_BYTES,
+};
+pub use html::{write_report_html, REPORT_HTML};
 pub use markdown::{fmt_fixed, fmt_short, fmt_sig, Align, MarkdownTable};
 pub use plot::{
     bode_plot, heatmap, histogram, line_plot, nichols_plot, nyquist_plot, scatter,
@@ -70,3 +77,31 @@ pub use plot::{
     ScatterPlot, ScatterSeries, Series, StackedTimePlot, DEFAULT_SIZE, PALETTE,
 };
 pub use progress::{Progress, ProgressMode, DEFAULT_PROGRESS_INTERVAL};
+
+/// `n word` with the word in the plural unless `n` is 1 (`1 thread`, `2
+/// threads`): counts in user output.
+pub fn count(n: usize, word: &str) -> String {
+    if n == 1 {
+        format!("1 {word}")
+    } else {
+        format!("{n} {word}s")
+    }
+}
+
+/// Polynomial coefficients as `[c0, c1, ...]` in shortest round-trip form
+/// (`[1, 13.69, 416.7]`), in the order given.
+pub fn fmt_coeffs(c: &[f64]) -> String {
+    let items: Vec<String> = c
+        .iter()
+        .map(|v| {
+            if v.is_finite() && v.fract() == 0.0 && v.abs() < 1e15 {
+                format!("{}", *v as i64)
+            } else if v.is_finite() && (v.abs() >= 1e15 || v.abs() < 1e-5) {
+                format!("{v:e}")
+            } else {
+                format!("{v}")
+            }
+        })
+        .collect();
+    format!("[{}]", items.join(", "))
+}

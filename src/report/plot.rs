@@ -59,6 +59,22 @@ const REF_COLOR: RGBColor = RGBColor(110, 110, 110);
 /// Vertical reference lines (events, crossover frequencies): dotted black.
 const VREF_COLOR: RGBColor = RGBColor(30, 30, 30);
 
+/// The colours of a panel's vertical reference lines, one per line in
+/// order (black, brick red, deep blue, olive), so that several markers of
+/// one plot (a Bode diagram's crossovers and phase crossing) are told
+/// apart in the legend.
+const VREF_COLORS: [RGBColor; 4] = [
+    VREF_COLOR,
+    RGBColor(178, 34, 34),
+    RGBColor(0, 82, 165),
+    RGBColor(120, 120, 0),
+];
+
+/// The colour of the `k`-th vertical reference line.
+fn vref_color(k: usize) -> RGBColor {
+    VREF_COLORS[k % VREF_COLORS.len()]
+}
+
 fn palette(i: usize) -> RGBColor {
     let (r, g, b) = PALETTE[i % PALETTE.len()];
     RGBColor(r, g, b)
@@ -696,10 +712,14 @@ fn legend_is_useful(entries: &[LegendEntry]) -> bool {
 }
 
 fn ref_entries(lines: &[RefLine], vertical: bool, entries: &mut Vec<LegendEntry>) {
-    for l in lines.iter().filter(|l| !l.label.is_empty()) {
+    for (k, l) in lines
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| !l.label.is_empty())
+    {
         entries.push(LegendEntry {
             name: l.label.clone(),
-            color: if vertical { VREF_COLOR } else { REF_COLOR },
+            color: if vertical { vref_color(k) } else { REF_COLOR },
             style: if vertical {
                 LineStyle::Dotted
             } else {
@@ -834,13 +854,13 @@ where
             ))?;
         }
     }
-    for l in p.vlines.iter().filter(|l| usable(l.value, x_log)) {
-        if l.value >= xr.0 && l.value <= xr.1 {
+    for (k, l) in p.vlines.iter().enumerate() {
+        if usable(l.value, x_log) && l.value >= xr.0 && l.value <= xr.1 {
             chart.draw_series(DashedLineSeries::new(
                 [(l.value, yr.0), (l.value, yr.1)],
                 2,
                 3,
-                VREF_COLOR.stroke_width(1),
+                vref_color(k).stroke_width(1),
             ))?;
         }
     }
@@ -1102,6 +1122,11 @@ pub struct BodePlot {
     /// wraps (a dead time's phase is unbounded; wrapped, the chart keeps
     /// the degrees that matter readable). `None` draws it as given.
     pub phase_wrap_deg: Option<f64>,
+    /// Explicit phase range (deg) of the phase panel; the curves are
+    /// clipped to it (an unwrapped dead time's phase runs to thousands of
+    /// degrees; the window keeps the crossings readable without wrapping
+    /// the curve into a sawtooth). `None`: the curves' extent.
+    pub phase_range_deg: Option<(f64, f64)>,
     /// Image size in px; `None` gives 900 x 700.
     pub size: Option<(u32, u32)>,
 }
@@ -1204,7 +1229,13 @@ pub fn bode_plot(path: impl AsRef<Path>, plot: &BodePlot) -> Result<(), ReportEr
     } else {
         ph_ext
     };
-    let yr_p = axis_range(ph_ext, false, 0.05);
+    let yr_p = match plot.phase_range_deg {
+        Some(r) => {
+            check_range(path, "phase", r, false)?;
+            r
+        }
+        None => axis_range(ph_ext, false, 0.05),
+    };
     render_svg(path, plot.size.unwrap_or((DEFAULT_SIZE.0, 700)), |root| {
         let body = root.titled(&plot.title, font(TITLE_PX))?;
         let (top, bottom) = body.split_vertically(body.dim_in_pixel().1 / 2);
@@ -1632,6 +1663,10 @@ pub struct Heatmap {
     pub digits: usize,
     /// Text written in NaN cells and beside the grey key; empty means "fail".
     pub nan_label: String,
+    /// Per-cell text of NaN cells (`nan_labels[j][i]`, an empty string
+    /// meaning [`Heatmap::nan_label`]); empty for `nan_label` everywhere.
+    /// The key lists every text used, one line each.
+    pub nan_labels: Vec<Vec<String>>,
     /// Image size in px; `None` for [`DEFAULT_SIZE`].
     pub size: Option<(u32, u32)>,
     /// A signed quantity (a delta): a diverging colour map centred on zero,
@@ -1754,11 +1789,29 @@ pub fn heatmap(path: impl AsRef<Path>, plot: &Heatmap) -> Result<(), ReportError
         }
     };
     let digits = if plot.digits == 0 { 3 } else { plot.digits };
-    let nan_label = if plot.nan_label.is_empty() {
+    let default_nan = if plot.nan_label.is_empty() {
         "fail"
     } else {
         plot.nan_label.as_str()
     };
+    let nan_label = |i: usize, j: usize| -> &str {
+        plot.nan_labels
+            .get(j)
+            .and_then(|row| row.get(i))
+            .map(String::as_str)
+            .filter(|l| !l.is_empty())
+            .unwrap_or(default_nan)
+    };
+    // The texts of the NaN cells, in order of first use (the key's lines).
+    let mut keys: Vec<&str> = Vec::new();
+    for (j, row) in plot.z.iter().enumerate() {
+        for (i, v) in row.iter().enumerate() {
+            let l = nan_label(i, j);
+            if v.is_nan() && !keys.contains(&l) {
+                keys.push(l);
+            }
+        }
+    }
     let labels = |v: &[f64]| v.iter().map(|&x| fmt_short(x, 4)).collect::<Vec<_>>();
     let (xl, yl) = (labels(&plot.x_values), labels(&plot.y_values));
     render_svg(path, plot.size.unwrap_or(DEFAULT_SIZE), |root| {
@@ -1807,7 +1860,7 @@ pub fn heatmap(path: impl AsRef<Path>, plot: &Heatmap) -> Result<(), ReportError
                     )])?;
                 }
                 let text = if v.is_nan() {
-                    nan_label.to_string()
+                    nan_label(i, j).to_string()
                 } else {
                     fmt_short(v, digits)
                 };
@@ -1861,7 +1914,8 @@ pub fn heatmap(path: impl AsRef<Path>, plot: &Heatmap) -> Result<(), ReportError
         // Colour bar.
         let (bar_area, key) = {
             let (_, bh) = bar.dim_in_pixel();
-            bar.split_vertically(bh.saturating_sub(55))
+            let key_h = 15 + 25 * keys.len().max(1) as u32;
+            bar.split_vertically(bh.saturating_sub(key_h))
         };
         let mut cb = ChartBuilder::on(&bar_area)
             .margin_top(10)
@@ -1890,19 +1944,26 @@ pub fn heatmap(path: impl AsRef<Path>, plot: &Heatmap) -> Result<(), ReportError
                 cmap((k as f64 + 0.5) / steps as f64).filled(),
             )])?;
         }
-        // Grey key for NaN cells (only when there are some).
-        if !plot.z.iter().flatten().any(|v| v.is_nan()) {
-            return Ok(());
+        // Grey key for NaN cells (only when there are some): one line per
+        // text, its font shrunk until the widest fits beside the swatch.
+        let (kw, _) = key.dim_in_pixel();
+        let room = f64::from(kw.saturating_sub(44).max(20));
+        for (k, l) in keys.iter().enumerate() {
+            let y = 10 + 25 * k as i32;
+            key.draw(&Rectangle::new([(6, y), (30, y + 20)], NAN_CELL.filled()))?;
+            let mut px = TICK_PX;
+            while px > 8.0 && f64::from(text_width_px(l, px)) > room {
+                px -= 1.0;
+            }
+            key.draw(&Text::new(
+                l.to_string(),
+                (36, y + 10),
+                TextStyle::from(font(px).into_font()).pos(plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Left,
+                    plotters::style::text_anchor::VPos::Center,
+                )),
+            ))?;
         }
-        key.draw(&Rectangle::new([(10, 10), (34, 30)], NAN_CELL.filled()))?;
-        key.draw(&Text::new(
-            format!("= {nan_label}"),
-            (40, 20),
-            TextStyle::from(font(TICK_PX).into_font()).pos(plotters::style::text_anchor::Pos::new(
-                plotters::style::text_anchor::HPos::Left,
-                plotters::style::text_anchor::VPos::Center,
-            )),
-        ))?;
         Ok(())
     })
 }
@@ -1979,7 +2040,15 @@ pub fn histogram(path: impl AsRef<Path>, plot: &Histogram) -> Result<(), ReportE
             .y_label_area_size(80)
             .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
         let fx = |v: &f64| tick_label(*v, xr);
-        let fy = |v: &f64| tick_label(*v, yr);
+        // Counts are whole numbers: only whole ticks are labelled, and few
+        // enough that a small count gets one per unit (0, 1, 2), never 0.2.
+        let fy = |v: &f64| {
+            if (v - v.round()).abs() < 1e-9 {
+                format!("{}", v.round() as i64)
+            } else {
+                String::new()
+            }
+        };
         chart
             .configure_mesh()
             .x_desc(&plot.x_label)
@@ -1988,6 +2057,7 @@ pub fn histogram(path: impl AsRef<Path>, plot: &Histogram) -> Result<(), ReportE
             .label_style(font(TICK_PX))
             .x_label_formatter(&fx)
             .y_label_formatter(&fy)
+            .y_labels((cmax as usize + 1).clamp(2, 10))
             .disable_x_mesh()
             .y_max_light_lines(0)
             .bold_line_style(GRID_BOLD)
