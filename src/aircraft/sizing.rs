@@ -191,6 +191,15 @@ fn scaled(p: &Planform, lambda: f64) -> Planform {
     }
 }
 
+/// `centre` times `2^(k/4)` for every integer `k` that stays in `bounds`
+/// (the centre itself exactly).
+fn steps_about(centre: f64, bounds: (f64, f64)) -> Vec<f64> {
+    (-40..=40)
+        .map(|k| centre * 2f64.powf(f64::from(k) / 4.0))
+        .filter(|v| (bounds.0..=bounds.1).contains(v))
+        .collect()
+}
+
 /// Geometric grid of `n` values over `[lo, hi]`.
 fn geomspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     (0..n)
@@ -214,12 +223,12 @@ fn search(
     let qbar = 0.5 * rho * v * v;
     let base_area = Planform::default().area_m2();
     let scales = if free.planform {
-        geomspace(BOUNDS.scale.0, BOUNDS.scale.1, 17)
+        steps_about(1.0, BOUNDS.scale)
     } else {
         vec![1.0]
     };
     let margins = if free.static_margin {
-        geomspace(BOUNDS.static_margin.0, BOUNDS.static_margin.1, 11)
+        steps_about(base.static_margin, BOUNDS.static_margin)
     } else {
         vec![base.static_margin]
     };
@@ -326,8 +335,13 @@ pub fn element_candidates(target: &ShortPeriodTarget) -> Vec<ShortPeriodTarget> 
             }
         }
         for zeta in zetas {
-            let a0 = wa * wa;
-            let a1 = 2.0 * zeta * wa;
+            // The model's own short period exactly (its quadratic cancels
+            // out of the element).
+            let (a1, a0) = if k == 0 && zeta == target.zeta() {
+                (target.a1, target.a0)
+            } else {
+                (2.0 * zeta * wa, wa * wa)
+            };
             let b0 = dc * a0;
             let mut zeros = vec![z, -z.abs()];
             for f in [0.2, 0.35, 0.5, 0.7, 1.0] {

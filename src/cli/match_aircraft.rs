@@ -155,6 +155,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             100.0 * r.evaluation.pole_err_rel,
             100.0 * r.evaluation.zero_err_rel
         );
+        outln!("{}", aero_and_command_path(m));
+    }
+    for (h, why) in &report.skipped {
+        outln!("{h}: no airframe ({why})");
     }
     write_match_report(&out, &report, paper)?;
     if let Some(points) = &envelope {
@@ -360,6 +364,13 @@ fn write_match_report(out: &Path, report: &MatchReport, paper: bool) -> anyhow::
             if results.len() > 1 { ", and the physical hypothesis' lag," } else { "" },
             report.elapsed_s);
     }
+    let _ = writeln!(md, "## What is aerodynamics and what is command path\n");
+    for m in results {
+        let _ = writeln!(md, "- {}\n", aero_and_command_path(m));
+    }
+    for (h, why) in &report.skipped {
+        let _ = writeln!(md, "- {h}: no airframe ({why})\n");
+    }
     let _ = writeln!(md, "## Derivation\n");
     let _ = writeln!(md, "Short-period model at the trim speed (body axes, aero reference point at the CG, thrust through the CG, command `d` in -1..1):\n");
     let _ = writeln!(md, "```text\nalpha' = Za alpha + q + Zd d              q' = Ma alpha + Mq q + Md d\nZa = -(qbar S CL_a + T)/(m V)   Zd = -qbar S CL_d/(m V)   Ma = qbar S c Cm_a/Iyy\nMq = qbar S c (c/2V) Cm_q/Iyy    Md = qbar S c Cm_d/Iyy\nq/d = (Md s + Ma Zd - Za Md) / (s^2 - (Za + Mq) s + Za Mq - Ma)\n```\n");
@@ -444,6 +455,49 @@ fn write_match_report(out: &Path, report: &MatchReport, paper: bool) -> anyhow::
     let _ = writeln!(md, "![Bode overlay](figures/aircraft-match-bode.svg)\n");
     write_atomic(out.join("aircraft-match.md"), md.as_bytes())?;
     Ok(())
+}
+
+/// One line on a matched airframe: what its aerodynamics realise (the
+/// airframe chosen) and what its command path carries.
+fn aero_and_command_path(m: &imcpitch::aircraft::matched::MatchedAirframe) -> String {
+    let s = &m.sizing;
+    let a = &m.airframe;
+    let t = &s.airframe_target;
+    let airframe = format!(
+        "{} airframe{}: span {:.3} m, mass {:.4} kg (CL {:.3} at trim), static margin {:.3} MAC, elevon travel +-{:.1} deg, motors 2 x {:.0} W; its aerodynamics realise (b1 s + b0)/(s^2 + a1 s + a0) with b1 {}, b0 {}, a1 {}, a0 {} (short period {:.3} rad/s, damping {:.3}, zero {:+.3} rad/s)",
+        m.hypothesis,
+        if s.searched { " (searched: the default airframe is not plausible)" } else { "" },
+        a.planform.span_m,
+        a.choices.mass_kg,
+        a.choices.mass_kg * imcpitch::aircraft::geometry::G0_M_S2
+            / (0.5
+                * imcpitch::aircraft::geometry::isa_density_kg_m3(a.choices.altitude_m)
+                * a.choices.trim_speed_m_s.powi(2)
+                * a.planform.area_m2()),
+        a.choices.static_margin,
+        a.choices.elevon_max_rad.to_degrees(),
+        a.choices.motor_power_w,
+        fmt_sig(t.b1, 5),
+        fmt_sig(t.b0, 5),
+        fmt_sig(t.a1, 5),
+        fmt_sig(t.a0, 5),
+        t.omega_rad_s(),
+        t.zeta(),
+        t.zero_rad_s()
+    );
+    let path = match (&s.element_text, &m.lag) {
+        (Some(e), _) => format!(
+            "; command path: the element E(s) = {e} (what the airframe cannot realise: airframe times E is the model; flown by the harness at the JSBSim step and in every linear prediction)"
+        ),
+        (None, Some(l)) => format!("; command path: the hypothesis' lag {}", l.time_constant_form()),
+        (None, None) => "; command path: the delay only".to_string(),
+    };
+    let why = if s.why.is_empty() {
+        String::new()
+    } else {
+        format!(" [{}]", s.why.join("; "))
+    };
+    format!("{airframe}{path}{why}")
 }
 
 /// The paper's discussion of its two hypotheses (the coefficients the

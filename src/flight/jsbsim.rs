@@ -143,6 +143,10 @@ pub enum AircraftSource {
         /// The vehicle's identified short period (its zero is the one the
         /// physical hypothesis's lag explains).
         target: ShortPeriodTarget,
+        /// The identified airframe's command-path element, where the
+        /// airframe alone does not realise the model
+        /// ([`crate::aircraft::sizing`]).
+        element: Option<TransferFunction>,
         /// The vehicle's envelope, m/s (inclusive).
         envelope_m_s: (f64, f64),
     },
@@ -187,6 +191,9 @@ impl AircraftSource {
     ) -> Result<Option<TransferFunction>, aircraft::AircraftError> {
         match self {
             AircraftSource::Paper => aircraft::command_path_lag(hypothesis),
+            AircraftSource::Matched {
+                element: Some(e), ..
+            } if hypothesis == PlantHypothesis::Identified => Ok(Some(e.clone())),
             AircraftSource::Matched { target, .. } => {
                 aircraft::command_path_lag_for(target, hypothesis)
             }

@@ -478,6 +478,7 @@ pub fn aircraft_source(
     Ok(AircraftSource::Matched {
         root: dir.root.clone(),
         target,
+        element: dir.identified_element.clone(),
         envelope_m_s: v.flight().envelope_m_s,
     })
 }

@@ -35,6 +35,10 @@ use crate::aircraft::{aircraft_root, hypotheses_for, xml, AircraftError, PlantHy
 /// entries are then not used.
 pub const MATCHER_VERSION: u32 = 2;
 
+/// How far above the phugoid estimate `sqrt(2) g / V` the match band
+/// starts at least ([`Vehicle::match_spec`]).
+pub const PHUGOID_CLEARANCE: f64 = 2.5;
+
 /// The paper's mass, kg, at its speed, m/s (see the module docs).
 const PAPER_MASS_KG: f64 = 0.85;
 /// See [`PAPER_MASS_KG`].
@@ -66,6 +70,32 @@ pub struct AircraftDir {
     pub hypotheses: Vec<PlantHypothesis>,
     /// Where it came from.
     pub origin: AircraftOrigin,
+    /// The command-path element the identified airframe flies behind
+    /// ([`crate::aircraft::sizing`]: `None` where the airframe realises the
+    /// model itself), recomputed from the vehicle (the sizing is
+    /// deterministic and analytic).
+    #[serde(skip)]
+    pub identified_element: Option<crate::lti::TransferFunction>,
+}
+
+/// The hypotheses of `target` whose airframe `root` holds.
+fn present_hypotheses(target: &ShortPeriodTarget, root: &Path) -> Vec<PlantHypothesis> {
+    let dir = root.join("aircraft");
+    hypotheses_for(target)
+        .iter()
+        .copied()
+        .filter(|h| {
+            let m = h.model_name();
+            dir.join(m).join(format!("{m}.xml")).is_file()
+        })
+        .collect()
+}
+
+/// The identified airframe's command-path element of `spec`.
+fn identified_element(
+    spec: &MatchSpec,
+) -> Result<Option<crate::lti::TransferFunction>, AircraftError> {
+    Ok(spec.sizing(PlantHypothesis::Identified)?.element)
 }
 
 impl Vehicle {
@@ -161,10 +191,21 @@ impl Vehicle {
                     .time_constant_form()
             )
         };
+        // The match band starts clear of the phugoid (its estimate
+        // sqrt(2) g / V): at least PHUGOID_CLEARANCE times it, where a
+        // short-period airframe can match at all (the paper's 2 rad/s is
+        // 2.6 times its 0.77 rad/s at 18 m/s).
+        let (b_lo, b_hi) = self.model().band_rad_s();
+        let phugoid_rad_s =
+            std::f64::consts::SQRT_2 * crate::aircraft::geometry::G0_M_S2 / f.speed_m_s;
+        let band_rad_s = (
+            b_lo.max(PHUGOID_CLEARANCE * phugoid_rad_s).min(0.5 * b_hi),
+            b_hi,
+        );
         Ok(MatchSpec {
             label,
             model,
-            band_rad_s: self.model().band_rad_s(),
+            band_rad_s,
             envelope_m_s: f.envelope_m_s,
             planform,
             choices,
@@ -244,14 +285,7 @@ impl AircraftDir {
             ShortPeriodTarget::from_tf(&vehicle.model().transfer_function().rational_part())
                 .map_err(aircraft_err)?;
         let dir = root.join("aircraft");
-        let hypotheses: Vec<PlantHypothesis> = hypotheses_for(&target)
-            .iter()
-            .copied()
-            .filter(|h| {
-                let m = h.model_name();
-                dir.join(m).join(format!("{m}.xml")).is_file()
-            })
-            .collect();
+        let hypotheses = present_hypotheses(&target, root);
         if hypotheses.is_empty() {
             return Err(aircraft_err(AircraftError::Missing {
                 model: PlantHypothesis::Identified.model_name().to_owned(),
@@ -259,10 +293,12 @@ impl AircraftDir {
                 hint: crate::aircraft::ROOT_HINT.to_owned(),
             }));
         }
+        let spec = vehicle.match_spec(DEFAULT_ITERATIONS)?;
         Ok(Self {
             root: root.to_path_buf(),
             hypotheses,
             origin: AircraftOrigin::Given,
+            identified_element: identified_element(&spec).map_err(aircraft_err)?,
         })
     }
 }
@@ -325,6 +361,7 @@ pub fn matched_aircraft_in(
             root: aircraft_root(),
             hypotheses,
             origin: AircraftOrigin::Paper,
+            identified_element: None,
         });
     }
     let what = format!("matched aircraft of vehicle {}", vehicle.name());
@@ -337,8 +374,9 @@ pub fn matched_aircraft_in(
         })
         .map_err(aircraft_err)?;
     Ok(AircraftDir {
+        hypotheses: present_hypotheses(&target, &root),
+        identified_element: identified_element(&spec).map_err(aircraft_err)?,
         root,
-        hypotheses,
         origin: match how {
             Provenance::Cached => AircraftOrigin::Cached,
             Provenance::Built | Provenance::Rebuilt => AircraftOrigin::Built,
