@@ -232,12 +232,12 @@ fn check_spec(spec: &MatchSpec) -> Result<ShortPeriodTarget, AircraftError> {
             ),
         }
     })?;
-    if target.a1 <= 0.0 || target.a0 <= 0.0 || target.a1 * target.a1 >= 4.0 * target.a0 {
+    if !(target.a1 > 0.0 && target.a0 > 0.0) {
         return Err(AircraftError::Implausible {
             hypothesis: "any",
             reason: format!(
-                "the short period must be a stable oscillatory pair (a1^2 < 4 a0, both > 0); \
-                 this model has a1 = {}, a0 = {} (damping {:.3})",
+                "the short period must be stable (a1 > 0, a0 > 0; an overdamped pair is served \
+                 by a command-path element); this model has a1 = {}, a0 = {} (damping {:.3})",
                 target.a1,
                 target.a0,
                 target.zeta()

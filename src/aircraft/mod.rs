@@ -66,6 +66,7 @@ pub mod catalogue;
 pub mod dispersion;
 mod error;
 pub mod existing;
+pub mod family;
 pub mod files;
 pub mod geometry;
 mod linear;

@@ -52,7 +52,7 @@
 //! half-plane, or the model's own right-half-plane zero, which then
 //! cancels). Of the candidates ([`element_candidates`]: the model's short
 //! period, or its frequency scaled by `2^(k/2)`, `k = -4..4`, with the
-//! model's damping or 0.3-1.5; the model's zero, its mirror, or a
+//! model's damping (below [`MAX_AIRFRAME_ZETA`]) or 0.3-0.9; the model's zero, its mirror, or a
 //! left-half-plane zero at 0.2-1 of the candidate's frequency) the one with
 //! the smallest element is taken: least `max |20 log10 |E|| + |arg E| / 5
 //! deg` over the band.
@@ -116,6 +116,12 @@ pub const BOUNDS: Bounds = Bounds {
     ),
     z_alpha_per_a1: 0.9,
 };
+
+/// The highest damping an airframe realises itself: the linearisation's
+/// short period must be an oscillatory pair to be matched; a model damped
+/// more (up to overdamped) is an airframe at a lower damping with a
+/// second-order command-path element.
+pub const MAX_AIRFRAME_ZETA: f64 = 0.95;
 
 /// The paper's trim lift coefficient (its 0.85 kg at 18 m/s), the centre of
 /// the search's preference.
@@ -328,8 +334,11 @@ pub fn element_candidates(target: &ShortPeriodTarget) -> Vec<ShortPeriodTarget> 
     let mut out = Vec::new();
     for k in -4..=4 {
         let wa = w * 2f64.powf(f64::from(k) / 2.0);
-        let mut zetas = vec![target.zeta()];
-        for zeta in [0.3, 0.5, 0.7, 1.0, 1.5] {
+        let mut zetas = Vec::new();
+        if target.zeta() < MAX_AIRFRAME_ZETA {
+            zetas.push(target.zeta());
+        }
+        for zeta in [0.3, 0.5, 0.7, 0.9] {
             if zeta != target.zeta() {
                 zetas.push(zeta);
             }
@@ -378,8 +387,16 @@ pub fn size(
     v_low_m_s: f64,
     band: (f64, f64),
 ) -> Result<Sizing, AircraftError> {
-    let refusal = match feasible(target, h, planform, choices, v_low_m_s, false) {
-        Ok(_) => {
+    let direct = if target.zeta() >= MAX_AIRFRAME_ZETA {
+        Err(format!(
+            "the model's damping {:.3} is beyond what an airframe's short period has here ({MAX_AIRFRAME_ZETA}: the linearisation must show an oscillatory pair)",
+            target.zeta()
+        ))
+    } else {
+        feasible(target, h, planform, choices, v_low_m_s, false).map(|_| ())
+    };
+    let refusal = match direct {
+        Ok(()) => {
             return Ok(Sizing {
                 hypothesis: h,
                 planform: *planform,
@@ -393,7 +410,10 @@ pub fn size(
         }
         Err(e) => e,
     };
-    if let Some((p, c, _)) = search(target, h, planform, choices, free, v_low_m_s) {
+    if let Some((p, c, _)) = (target.zeta() < MAX_AIRFRAME_ZETA)
+        .then(|| search(target, h, planform, choices, free, v_low_m_s))
+        .flatten()
+    {
         return Ok(Sizing {
             hypothesis: h,
             planform: p,

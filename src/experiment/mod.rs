@@ -5,6 +5,7 @@
 //!   linearisation and on the JSBSim aircraft;
 //! - [`table1`]: Table 1 and Figs 3-4 of a vehicle's model versions;
 //! - [`table2`]: Table 2 and its figures' curves for a vehicle's schemes;
+//! - [`family`]: a member of the seeded model family matched and flown;
 //! - [`identification`]: the identification round trip (fly an
 //!   excitation, identify the log, judge against the linearisation);
 //! - [`paper`]: the values the paper prints (Tables 1 and 2), in one
@@ -15,6 +16,7 @@
 //! - \[Paper\] A. Zolotas, *Machines* 11(4), 498, 2023, Tables 1 and 2.
 
 pub mod compare;
+pub mod family;
 pub mod identification;
 pub mod paper;
 pub mod table1;
