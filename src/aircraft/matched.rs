@@ -340,9 +340,14 @@ fn check_tolerance(h: PlantHypothesis, r: &Refinement) -> Result<(), AircraftErr
         hypothesis: h.name(),
         tolerance: "1 dB / 5 deg over the band, 3 % on the short-period pole, 5 % on the zero",
         reason: format!(
-            "after the refinement the worst errors are {db:.3} dB (at {at:.3} rad/s), {deg:.3} deg, \
+            "after the refinement{} the worst errors are {db:.3} dB (at {at:.3} rad/s), {deg:.3} deg, \
              pole {:.2} %, zero {:.2} % (the phugoid's tail at the bottom of the band, or a short \
              period the airframe's lift cannot reach: narrow band_rad_s or change [airframe])",
+            if r.timed_out {
+                format!(" (stopped at its {} s time limit)", super::refine::TIME_LIMIT_S)
+            } else {
+                String::new()
+            },
             100.0 * e.pole_err_rel,
             100.0 * e.zero_err_rel
         ),
@@ -432,11 +437,21 @@ mod tests {
 
     #[test]
     fn a_model_that_is_not_a_short_period_is_refused_before_any_work() {
+        // An unstable pair (a1 < 0) is outside the class; an overdamped one
+        // (damping above 1) is inside it, served by a command-path element.
+        let mut s = MatchSpec::paper().unwrap();
+        s.model =
+            TransferFunction::from_descending(&[1.0, 5.0], &[1.0, -3.0, 200.0], 0.0).unwrap();
+        let e = match_aircraft(&s).unwrap_err().to_string();
+        assert!(e.contains("must be stable"), "{e}");
         let mut s = MatchSpec::paper().unwrap();
         s.model = TransferFunction::from_descending(&[1.0, 5.0], &[1.0, 30.0, 200.0], 0.0).unwrap();
-        // Real poles (damping 1.06): no oscillatory short period.
+        assert!(check_spec(&s).is_ok(), "an overdamped pair is in the class");
+        // No zero: b1 = 0.
+        let mut s = MatchSpec::paper().unwrap();
+        s.model = TransferFunction::from_descending(&[5.0], &[1.0, 13.69, 416.7], 0.0).unwrap();
         let e = match_aircraft(&s).unwrap_err().to_string();
-        assert!(e.contains("oscillatory"), "{e}");
+        assert!(e.contains("non-zero numerator zero") || e.contains("numerator degree"), "{e}");
         let mut s = MatchSpec::paper().unwrap();
         s.model =
             TransferFunction::from_descending(&[1.0, 2.0, 3.0], &[1.0, 13.69, 416.7], 0.0).unwrap();

@@ -270,6 +270,11 @@ fn residuals(e: &Evaluation, t: &ShortPeriodTarget, z_air: f64) -> Vec<f64> {
         .collect()
 }
 
+/// Wall-time limit of one refinement, s: checked before every evaluation;
+/// past it the refinement stops with the best airframe so far
+/// ([`Refinement::timed_out`]), which the acceptance then judges.
+pub const TIME_LIMIT_S: f64 = 240.0;
+
 /// Exponent of the norm minimised by [`refine`]: 6 weights the worst
 /// frequency (the phugoid end of the band) far above the rest, as the
 /// acceptance test does, while staying smooth for Gauss-Newton.
@@ -297,6 +302,8 @@ pub struct Refinement {
     pub initial: Evaluation,
     /// Sum of squared scaled residuals per iteration (first: the derivation).
     pub cost_history: Vec<f64>,
+    /// Whether it stopped at [`TIME_LIMIT_S`].
+    pub timed_out: bool,
 }
 
 /// Refines `airframe` (see the module docs) with at most `iterations`
@@ -338,7 +345,13 @@ pub fn refine_in(
     let mut history = vec![cost(&r)];
     let mut mu = 1e-3;
     let h = 1e-3;
+    let started = std::time::Instant::now();
+    let mut timed_out = false;
     for _ in 0..iterations {
+        if started.elapsed().as_secs_f64() > TIME_LIMIT_S {
+            timed_out = true;
+            break;
+        }
         // Forward-difference Jacobian.
         let m = r.len();
         let mut jac = vec![[0.0; 4]; m];
@@ -389,5 +402,6 @@ pub fn refine_in(
         evaluation,
         initial,
         cost_history: history,
+        timed_out,
     })
 }
