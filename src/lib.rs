@@ -51,6 +51,7 @@ pub mod fdm;
 pub mod flight;
 pub mod identify;
 pub mod lti;
+pub mod profile;
 pub mod report;
 pub mod vehicle;
 

@@ -89,8 +89,8 @@ pub use files::{file_sha256, files_sha256, model_files_sha256};
 pub use linear::{command_derivatives, linearize_pitch, linearize_pitch_command, PitchModel};
 pub(crate) use trim::LateralHandles;
 pub use trim::{
-    trim, trim_with, LateralTrim, TrimMethod, TrimOptions, TrimPoint, IC_ZERO_PROPERTIES,
-    ZERO_COMMAND_PROPERTIES,
+    set_trim_point, trim, trim_with, LateralTrim, TrimMethod, TrimOptions, TrimPoint,
+    IC_ZERO_PROPERTIES, ZERO_COMMAND_PROPERTIES,
 };
 
 use crate::fdm::{Fdm, FdmPaths};

@@ -600,6 +600,23 @@ pub fn trim_with(
     })
 }
 
+/// Sets the executive at the trim point `t` found by [`trim_with`] (on an
+/// executive of the same aircraft, rate and altitude) without solving
+/// again: the initial conditions and controls of `t`, `RunIC`, the
+/// propellers at steady state, as [`trim_with`] leaves its executive after
+/// its last evaluation.
+///
+/// # Errors
+/// Wrapper errors (a missing property, a failed `RunIC`).
+pub fn set_trim_point(fdm: &mut Fdm, t: &TrimPoint) -> Result<(), AircraftError> {
+    let h = TrimHandles::new(fdm)?;
+    let x = [t.alpha_rad, t.elevon_norm, t.throttle_norm];
+    let l = t.lateral;
+    let y = [l.aileron_norm, l.rudder_norm, l.phi_rad];
+    residual(fdm, &h, t.speed_m_s, t.gamma_rad, x, y)?;
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -353,6 +353,12 @@ pub struct ExecOutcome {
     pub wall_s: f64,
     /// Threads used.
     pub threads: usize,
+    /// CPU time of this session's runs per phase, summed over the threads
+    /// ([`crate::profile`]).
+    pub phases: crate::profile::PhaseTimes,
+    /// The process's CPU time over this session's runs, s (the phases and
+    /// everything else: set-up of each run, bookkeeping).
+    pub cpu_s: f64,
     /// The final CSV.
     pub csv: PathBuf,
     /// The folder's lock, held until this outcome is dropped: write the
@@ -611,8 +617,15 @@ pub fn run_campaign<E: RunEvaluator>(
         }
     };
     let t0 = std::time::Instant::now();
+    let cpu0 = crate::profile::process_cpu_s();
+    let phases = Mutex::new(crate::profile::PhaseTimes::default());
+    let add_phases = |t: crate::profile::PhaseTimes| {
+        let mut g = phases.lock().unwrap_or_else(|p| p.into_inner());
+        g.add(&t);
+    };
 
     pool.install(|| {
+        evaluator.prepare(&todo);
         todo.par_iter().with_max_len(1).for_each(|p| {
             if halt.load(Ordering::Acquire) {
                 return;
@@ -638,6 +651,7 @@ pub fn run_campaign<E: RunEvaluator>(
                 }
             };
             let wall_s = started.elapsed().as_secs_f64();
+            add_phases(crate::profile::take());
             let record = RunRecord::new(p, outcome);
             let mut guard = match appender.lock() {
                 Ok(g) => g,
@@ -666,8 +680,14 @@ pub fn run_campaign<E: RunEvaluator>(
             }
         });
     });
+    // What the threads did outside a run (the shared preparation).
+    for t in pool.broadcast(|_| crate::profile::take()) {
+        add_phases(t);
+    }
     bar.finish();
     let wall_s = t0.elapsed().as_secs_f64();
+    let cpu_s = crate::profile::process_cpu_s() - cpu0;
+    let phases = phases.into_inner().unwrap_or_else(|p| p.into_inner());
     let (mut appender, new_rows, times) = appender.into_inner().unwrap_or_else(|p| p.into_inner());
     let _ = times.sync_all();
     drop(times);
@@ -703,6 +723,8 @@ pub fn run_campaign<E: RunEvaluator>(
         computed,
         wall_s,
         threads,
+        phases,
+        cpu_s,
         csv: final_csv,
         lock,
     })

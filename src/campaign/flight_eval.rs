@@ -63,6 +63,7 @@ use crate::lti::{
     all_margins, disk_margin, DiskMargin, FractionalDelay, FreqResponse, SampledLoop,
     SampledMargins, SampledSearch, TransferFunction,
 };
+use crate::profile::{timed, Phase};
 use crate::vehicle::{AircraftDir, Vehicle};
 
 /// Frequency range of the linear margins (rad/s): two decades below and
@@ -461,26 +462,73 @@ impl FlightEvaluator {
     }
 
     /// The linearisation of a run's plant with its command delay (the
-    /// linear plant is its own): for a JSBSim plant just built,
-    /// FGLinearization at the trim point as the trim left it
-    /// ([`crate::flight::JsbsimPlant::linearisation_at_construction`]: q per
+    /// linear plant is its own): for a JSBSim plant FGLinearization at the
+    /// run's trim point on an executive that has just solved the trim,
+    /// once per trim condition ([`JsbsimPlant::trim_linearisation`]: q per
     /// unit command of the full longitudinal model, times the command sign
     /// and the elevon effectiveness, behind the hypothesis's command-path
     /// lag).
-    fn linearised(
-        &self,
-        setup: &FlightSetup,
-        plant: &mut BuiltPlant,
-    ) -> Result<TransferFunction, String> {
+    fn linearised(&self, setup: &FlightSetup) -> Result<TransferFunction, RunError> {
         let delay_s = setup.command_delay_s().map_err(|e| e.to_string())?;
-        let rational = match plant.jsbsim_mut() {
-            Some(jp) => jp
-                .linearisation_at_construction()
-                .map_err(|e| format!("linearisation: {e}"))?
-                .rational_part(),
-            None => self.vehicle.model().transfer_function().rational_part(),
+        let rational = match setup.plant.hypothesis() {
+            Some(h) if setup.plant.is_jsbsim() => {
+                let cfg = setup
+                    .jsbsim_config(h)
+                    .map_err(|e| run_error("JSBSim plant", &e))?;
+                // The plant's own failure first (a speed it cannot trim at),
+                // as building the plant reports it.
+                JsbsimPlant::trim_point_of(&cfg).map_err(|e| run_error("JSBSim plant", &e))?;
+                JsbsimPlant::trim_linearisation(&cfg)
+                    .map_err(|e| format!("linearisation: {e}"))?
+                    .rational_part()
+            }
+            _ => self.vehicle.model().transfer_function().rational_part(),
         };
-        rational.with_delay(delay_s).map_err(|e| e.to_string())
+        Ok(rational.with_delay(delay_s).map_err(|e| e.to_string())?)
+    }
+
+    /// Solves the trim condition of `setup`'s JSBSim plant and its
+    /// linearisation ([`JsbsimPlant::trim_linearisation`]) into the cache;
+    /// errors are left to the stages that report them.
+    fn solve_condition(&self, setup: &FlightSetup) {
+        if let Some(h) = setup.plant.hypothesis().filter(|_| setup.plant.is_jsbsim()) {
+            if let Ok(cfg) = setup.jsbsim_config(h) {
+                let _ = JsbsimPlant::trim_linearisation(&cfg);
+            }
+        }
+    }
+
+    /// Computes the trim points and linearisations that two or more of
+    /// `runs` share, in parallel on the calling rayon pool, before the runs
+    /// (which then find them computed: [`crate::flight::trim_cache`]).
+    /// Results do not depend on it; failures are left to the runs.
+    pub fn prepare_conditions(&self, runs: &[&RunParams]) {
+        use rayon::prelude::*;
+        let mut seen: Vec<(
+            crate::flight::trim_cache::ConditionKey,
+            crate::flight::JsbsimConfig,
+            usize,
+        )> = Vec::new();
+        for p in runs {
+            let setup = self.setup(p, ScenarioName::Small, false);
+            let Some(h) = setup.plant.hypothesis().filter(|_| setup.plant.is_jsbsim()) else {
+                continue;
+            };
+            let Ok(cfg) = setup.jsbsim_config(h) else {
+                continue;
+            };
+            let Ok(key) = crate::flight::trim_cache::ConditionKey::of(&cfg) else {
+                continue;
+            };
+            match seen.iter_mut().find(|(k, _, _)| *k == key) {
+                Some(s) => s.2 += 1,
+                None => seen.push((key, cfg, 1)),
+            }
+        }
+        seen.retain(|s| s.2 > 1);
+        seen.par_iter().with_max_len(1).for_each(|(_, cfg, _)| {
+            let _ = JsbsimPlant::trim_linearisation(cfg);
+        });
     }
 
     /// The run's scenario: the spec's, with the run's duration, disturbance
@@ -518,14 +566,14 @@ impl FlightEvaluator {
         // the probes after it on the same plant; the linearisation on a
         // plant of its own (FGLinearization leaves state in the executive
         // that a reset does not clear).
+        // The run's trim condition solved and linearised in one go (its
+        // linearisation needs an executive that has just trimmed); a
+        // failure here is reported below, by the stage it belongs to.
+        self.solve_condition(&setup);
         let mut built = self.plant(&setup)?;
-        let flown = setup
-            .fly(built.as_plant(), &mut ap)
+        let flown = timed(Phase::Flight, || setup.fly(built.as_plant(), &mut ap))
             .map_err(|e| e.to_string())?;
-        let lin = match &built {
-            BuiltPlant::Jsbsim(_) => self.linearised(&setup, &mut self.plant(&setup)?)?,
-            BuiltPlant::Linear(_) => self.linearised(&setup, &mut built)?,
-        };
+        let lin = self.linearised(&setup)?;
         let mut out = flight_outcome(&flown);
         let command_delay_s = setup.command_delay_s().map_err(|e| e.to_string())?;
         let plant = built.as_plant();
@@ -538,11 +586,15 @@ impl FlightEvaluator {
             .map_err(|e| e.to_string())?;
         let skew = self.margins.disk_skew;
         let mut notes = Vec::new();
-        match linear_margins(&loop_at_plant_input(design, &qd_run), skew) {
+        match timed(Phase::Predict, || {
+            linear_margins(&loop_at_plant_input(design, &qd_run), skew)
+        }) {
             Ok(m) => out.linear_qd = m,
             Err(e) => notes.push(format!("linear Q_d margins: {e}")),
         }
-        match linear_margins(&loop_at_plant_input(design, &lin), skew) {
+        match timed(Phase::Predict, || {
+            linear_margins(&loop_at_plant_input(design, &lin), skew)
+        }) {
             Ok(m) => out.linear_plant = m,
             Err(e) => notes.push(format!("linear plant margins: {e}")),
         }
@@ -555,17 +607,19 @@ impl FlightEvaluator {
         } else {
             FractionalDelay::StepAverage
         };
-        let sl = sampled_loop(
-            &mut probe_ap,
-            &lin.rational_part(),
-            command_delay_s,
-            delay_kind,
-            self.dt_s(),
-        )
+        let sl = timed(Phase::Predict, || {
+            sampled_loop(
+                &mut probe_ap,
+                &lin.rational_part(),
+                command_delay_s,
+                delay_kind,
+                self.dt_s(),
+            )
+        })
         .map_err(|e| format!("sampled-data loop: {e}"))?;
         let mut ls_disk = None;
         let mut omegas = CriticalOmegas::NONE;
-        match sampled_margins(&sl, &self.margins) {
+        match timed(Phase::Predict, || sampled_margins(&sl, &self.margins)) {
             Ok((m, exact)) => {
                 out.linear_sampled = m;
                 omegas = CriticalOmegas {
@@ -575,7 +629,7 @@ impl FlightEvaluator {
                     dm: exact.dm_omega_rad_s,
                 };
                 out.linear_drift_per_s = exact.nominal.drift_per_s;
-                ls_disk = sampled_disk(&sl, skew);
+                ls_disk = timed(Phase::Predict, || sampled_disk(&sl, skew));
                 if exact.nominal.oscillatory_radius >= 1.0 {
                     notes.push(format!(
                         "the sampled-data linear loop is unstable (|mu| = {:.5} at {:.2} rad/s)",
@@ -709,8 +763,7 @@ impl FlightEvaluator {
     /// and linearised at `p`'s speed).
     fn sampled_at(&self, design: &SchemeDesign, p: &RunParams) -> Result<Margins, String> {
         let setup = self.setup(p, ScenarioName::Small, false);
-        let mut built = self.plant(&setup).map_err(|e| e.to_string())?;
-        let lin = self.linearised(&setup, &mut built)?;
+        let lin = self.linearised(&setup).map_err(|e| e.to_string())?;
         let mut ap = setup.autopilot(design).map_err(|e| e.to_string())?;
         let sl = sampled_loop(
             &mut ap,
@@ -720,7 +773,7 @@ impl FlightEvaluator {
             self.dt_s(),
         )
         .map_err(|e| e.to_string())?;
-        Ok(sampled_margins(&sl, &self.margins)?.0)
+        Ok(timed(Phase::Predict, || sampled_margins(&sl, &self.margins))?.0)
     }
 
     /// The disk skew of the margins' disks (`[margins] disk_skew`).
@@ -744,8 +797,7 @@ impl FlightEvaluator {
             .design(p.scheme)
             .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
         let setup = self.setup(p, ScenarioName::Small, false);
-        let mut built = self.plant(&setup).map_err(|e| e.to_string())?;
-        let lin = self.linearised(&setup, &mut built)?;
+        let lin = self.linearised(&setup).map_err(|e| e.to_string())?;
         let mut ap = setup.autopilot(design).map_err(|e| e.to_string())?;
         let kind = if p.plant == PlantName::Linear {
             FractionalDelay::ExactZoh
@@ -899,6 +951,10 @@ impl RunEvaluator for FlightEvaluator {
             vehicle_sha256,
             ..Provenance::program_only()
         })
+    }
+
+    fn prepare(&self, runs: &[&RunParams]) {
+        self.prepare_conditions(runs);
     }
 
     fn evaluate(&self, params: &RunParams) -> Result<RunOutcome, EnvironmentFault> {

@@ -66,7 +66,7 @@ pub use provenance::Provenance;
 pub use record::{Margins, RunEvaluator, RunOutcome, RunRecord};
 pub use requirements::{Bound, Requirements};
 pub use spec::{CampaignSpec, VehicleSource};
-pub use summary::{summarize, write_reports, Reports, Summary};
+pub use summary::{summarize, write_reports, write_reports_timed, Reports, Summary};
 pub use verdict::{judge, judge_records, JudgedRow, Verdict};
 
 /// The embedded default campaign (`campaigns/default.toml`), used when

@@ -258,6 +258,13 @@ pub trait RunEvaluator: Sync {
         Ok(Provenance::program_only())
     }
 
+    /// Work the runs of `runs` share, done once before any of them starts
+    /// (on the campaign's thread pool), so that no run waits for another:
+    /// the flight evaluator's trim points and linearisations of the
+    /// conditions several runs fly. It must not change any run's outcome.
+    /// The default does nothing.
+    fn prepare(&self, _runs: &[&RunParams]) {}
+
     /// Flies and measures one run: `Ok` with the outcome of the flight
     /// (successful or failed), `Err` for a fault of the environment (the run
     /// could not be flown here and now). Never panics on purpose; a panic is

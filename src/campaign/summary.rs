@@ -350,6 +350,10 @@ pub struct Summary {
     pub failures: Vec<FailureFinding>,
     /// Per scheme x plant.
     pub groups: Vec<GroupSummary>,
+    /// Where the session that wrote this summary spent its CPU time
+    /// (absent when not measured: a merge, a report of recorded rows).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time: Option<crate::profile::SessionTime>,
 }
 
 /// The failed flights of one cause ([`failure_category`]), as a finding.
@@ -750,6 +754,7 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
         swept,
         failures,
         groups,
+        time: None,
     }
 }
 
@@ -1057,6 +1062,68 @@ pub fn write_reports(
     timing: Option<&str>,
     charts: Option<&dyn LoopCharts>,
 ) -> Result<Reports, CampaignError> {
+    write_reports_timed(dir, spec, evaluator, rows, timing, charts, None)
+}
+
+/// [`write_reports`], with the session's time (`time`: its runs' part)
+/// completed by the reports' own and written into `summary.json` (`time`)
+/// and as one line of `summary.md`.
+///
+/// # Errors
+/// As [`write_reports`].
+pub fn write_reports_timed(
+    dir: &Path,
+    spec: &CampaignSpec,
+    evaluator: &str,
+    rows: &[RunRecord],
+    timing: Option<&str>,
+    charts: Option<&dyn LoopCharts>,
+    time: Option<crate::profile::SessionTime>,
+) -> Result<Reports, CampaignError> {
+    let (wall0, cpu0) = (std::time::Instant::now(), crate::profile::process_cpu_s());
+    let _ = crate::profile::take();
+    let (mut s, verdict, files, notes) =
+        crate::profile::timed(crate::profile::Phase::Reports, || {
+            draw_reports(dir, spec, evaluator, rows, charts)
+        })?;
+    let mut timing_text = timing.map(str::to_string).unwrap_or_default();
+    if let Some(t) = time {
+        let t = t.with_reports(
+            &crate::profile::take(),
+            crate::profile::process_cpu_s() - cpu0,
+            wall0.elapsed().as_secs_f64(),
+        );
+        timing_text.push_str(&format!(" {}", t.line()));
+        s.time = Some(t);
+    }
+    if !notes.is_empty() {
+        timing_text.push_str(&format!("\n\nPlots left out: {}.", notes.join("; ")));
+    }
+    write_summary(
+        dir,
+        &s,
+        &verdict,
+        &files,
+        Some(timing_text.trim_start()).filter(|t| !t.is_empty()),
+    )?;
+    Ok(Reports {
+        summary: s,
+        verdict,
+        plots: files,
+    })
+}
+
+/// The summary, the verdict (written) and the plots (drawn) of
+/// [`write_reports`], with the plots left out.
+type Drawn = (Summary, Verdict, Vec<String>, Vec<String>);
+
+fn draw_reports(
+    dir: &Path,
+    spec: &CampaignSpec,
+    evaluator: &str,
+    rows: &[RunRecord],
+    charts: Option<&dyn LoopCharts>,
+) -> Result<Drawn, CampaignError> {
     let s = summarize(spec, evaluator, rows);
     let verdict = judge_records(&spec.name, &spec.requirements, rows, spec.margins.enabled);
     write_verdict(dir, &verdict)?;
@@ -1079,22 +1146,7 @@ pub fn write_reports(
             }
         }
     }
-    let mut timing_text = timing.map(str::to_string).unwrap_or_default();
-    if !notes.is_empty() {
-        timing_text.push_str(&format!("\n\nPlots left out: {}.", notes.join("; ")));
-    }
-    write_summary(
-        dir,
-        &s,
-        &verdict,
-        &files,
-        Some(timing_text.as_str()).filter(|t| !t.is_empty()),
-    )?;
-    Ok(Reports {
-        summary: s,
-        verdict,
-        plots: files,
-    })
+    Ok((s, verdict, files, notes))
 }
 
 /// Writes `summary.json`, `summary.md` and `report.html` (the summary with

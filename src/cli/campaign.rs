@@ -12,7 +12,7 @@ use anyhow::Context;
 use imcpitch::campaign::requirements::keep_requirements_copy;
 use imcpitch::campaign::spec::read_spec_file;
 use imcpitch::campaign::{
-    run_campaign, thread_count, write_reports, CampaignSpec, ExecOptions, FlightEvaluator,
+    run_campaign, thread_count, write_reports_timed, CampaignSpec, ExecOptions, FlightEvaluator,
     Requirements, RunEvaluator, Shard, Verdict, DEFAULT_SPEC,
 };
 use imcpitch::report::ProgressMode;
@@ -239,16 +239,27 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             format!(" ({} resumed)", result.records.len() - result.computed)
         }
     );
-    let reports = write_reports(
+    let session = imcpitch::profile::SessionTime::new(
+        result.computed,
+        result.threads,
+        result.wall_s,
+        result.cpu_s,
+        result.phases,
+    );
+    let reports = write_reports_timed(
         &out,
         &spec,
         evaluator.name(),
         &result.records,
         Some(&timing),
         Some(&evaluator),
+        Some(session),
     )?;
     keep_requirements_copy(&out, require.as_ref().map(|(t, _)| t.as_str()))?;
     outln!("campaign {}: {}", spec.name, timing);
+    if let Some(t) = &reports.summary.time {
+        outln!("{}", t.line());
+    }
     let summary = &reports.summary;
     outln!("{}", summary.headline());
     outln!(

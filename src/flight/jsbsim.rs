@@ -63,7 +63,9 @@ use crate::fdm::{Fdm, Handle};
 use crate::lti::{DiscreteBlock, TransferFunction};
 
 use super::scenario::TurbulenceModel;
+use super::trim_cache::{self, ConditionKey};
 use super::{Atmosphere, DelayLine, EnvelopeLimits, FlightError, Measurement, Plant, PlantTrim};
+use crate::profile::Phase;
 
 /// The pitch surface's normalised position (trim included): the matched
 /// wing's summer. JSBSim's own `fcs/elevator-pos-norm` always exists but is
@@ -374,6 +376,50 @@ impl std::fmt::Debug for JsbsimPlant {
     }
 }
 
+/// The pitch model `full` (`q` per unit pitch command at the trim) seen
+/// through the command path of `cfg`: times the command sign and the
+/// elevon effectiveness, behind an existing aircraft's surface lag and the
+/// hypothesis's lag `lag`.
+fn through_command_path(
+    cfg: &JsbsimConfig,
+    full: &TransferFunction,
+    lag: Option<&TransferFunction>,
+) -> Result<TransferFunction, FlightError> {
+    let mut g = full.scale(cfg.aircraft.command_sign() * cfg.elevon_effectiveness);
+    if let AircraftSource::Existing {
+        surface_lag_rad_s: Some(c),
+        ..
+    } = &cfg.aircraft
+    {
+        g = g.series(&aircraft::existing::surface_lag(*c)?);
+    }
+    if let Some(lag) = lag {
+        g = g.series(lag);
+    }
+    Ok(g)
+}
+
+/// The command path's delay line and lag, built (and their settings
+/// checked) before the aircraft is loaded.
+struct CommandPath {
+    delay: DelayLine,
+    lag: Option<DiscreteBlock>,
+    lag_tf: Option<TransferFunction>,
+}
+
+impl CommandPath {
+    fn new(cfg: &JsbsimConfig) -> Result<Self, FlightError> {
+        let dt_s = 1.0 / cfg.rate_hz;
+        let delay = DelayLine::new("jsbsim.delay_s", cfg.delay_s, dt_s)?;
+        let lag_tf = cfg.aircraft.lag(cfg.hypothesis)?;
+        let lag = match &lag_tf {
+            Some(tf) => Some(DiscreteBlock::new(tf, dt_s)?),
+            None => None,
+        };
+        Ok(Self { delay, lag, lag_tf })
+    }
+}
+
 impl JsbsimPlant {
     /// Loads the hypothesis' aircraft, trims it at the configured speed
     /// (level flight) and sets up the command path.
@@ -384,6 +430,120 @@ impl JsbsimPlant {
     /// loaded or trimmed (speed outside the envelope included);
     /// [`FlightError::Fdm`] for a missing property.
     pub fn new(cfg: &JsbsimConfig) -> Result<Self, FlightError> {
+        let (path, trim) = Self::solved(cfg)?;
+        // The flown executive: a fresh one set at the trim point, the same
+        // whether this call or an earlier one solved it (trim_cache).
+        let mut fdm = Self::load(cfg)?;
+        crate::profile::timed(Phase::Load, || -> Result<(), FlightError> {
+            if let AircraftSource::Existing { altitude_m, .. } = &cfg.aircraft {
+                fdm.set_by_name(crate::fdm::props::IC_H_SL_FT, *altitude_m)?;
+            }
+            Ok(aircraft::set_trim_point(&mut fdm, &trim)?)
+        })?;
+        Self::assemble(cfg, path, fdm, trim)
+    }
+
+    /// The trim point a plant of `cfg` flies from ([`Self::new`]): solved
+    /// once per trim condition ([`trim_cache`]).
+    ///
+    /// # Errors
+    /// As [`Self::new`].
+    pub fn trim_point_of(cfg: &JsbsimConfig) -> Result<TrimPoint, FlightError> {
+        Ok(Self::solved(cfg)?.1)
+    }
+
+    /// The configuration checked, its command path, and its trim point
+    /// (in that order, the order of their errors).
+    fn solved(cfg: &JsbsimConfig) -> Result<(CommandPath, TrimPoint), FlightError> {
+        Self::validate(cfg)?;
+        let path = CommandPath::new(cfg)?;
+        let key = ConditionKey::of(cfg)?;
+        let trim = trim_cache::trim_point(&key, || {
+            let mut fdm = Self::load(cfg)?;
+            Self::solve_trim(cfg, &mut fdm)
+        })?;
+        Ok((path, trim))
+    }
+
+    /// JSBSim's linearisation of `cfg`'s aircraft at its trim point, as
+    /// [`Self::linearisation`] composes it (`q` per unit command of the
+    /// full longitudinal model times the command sign and the elevon
+    /// effectiveness, behind the hypothesis's command-path lag, without
+    /// the command delay), computed on an executive that has just solved
+    /// the trim (never flown) once per trim condition ([`trim_cache`]).
+    ///
+    /// # Errors
+    /// As [`Self::new`] and [`aircraft::linearize_pitch_command`].
+    pub fn trim_linearisation(cfg: &JsbsimConfig) -> Result<TransferFunction, FlightError> {
+        Self::validate(cfg)?;
+        let path = CommandPath::new(cfg)?;
+        let key = ConditionKey::of(cfg)?;
+        let full = trim_cache::pitch_model(&key, || {
+            let mut fdm = Self::load(cfg)?;
+            let trim = Self::solve_trim(cfg, &mut fdm)?;
+            let model = crate::profile::timed(Phase::Linearise, || {
+                aircraft::linearize_pitch_command(&mut fdm, cfg.aircraft.pitch_command())
+            })?;
+            Ok((trim, model.full))
+        })?;
+        through_command_path(cfg, &full, path.lag_tf.as_ref())
+    }
+
+    /// The executive of `cfg`'s aircraft, loaded at its rate (a dispersed
+    /// copy of the files for a mass dispersion).
+    fn load(cfg: &JsbsimConfig) -> Result<Fdm, FlightError> {
+        crate::profile::timed(Phase::Load, || Self::load_untimed(cfg))
+    }
+
+    fn load_untimed(cfg: &JsbsimConfig) -> Result<Fdm, FlightError> {
+        Ok(match &cfg.aircraft {
+            AircraftSource::Existing { aircraft: a, .. } => {
+                if !cfg.mass.is_nominal() {
+                    return Err(FlightError::Invalid(format!(
+                        "jsbsim.mass: the existing aircraft {} is flown from its own files; mass, \
+                         Iyy and CG dispersions are written into the matched wing's files only \
+                         (its mass properties are spread over point masses and tanks)",
+                        a.model()
+                    )));
+                }
+                a.load(cfg.rate_hz)?
+            }
+            _ => aircraft::load_dispersed(
+                &cfg.aircraft.root(),
+                cfg.hypothesis,
+                cfg.rate_hz,
+                &cfg.mass,
+            )?,
+        })
+    }
+
+    /// Trims the executive `fdm` of [`Self::load`] at `cfg`'s speed (and an
+    /// existing aircraft's altitude), level flight.
+    fn solve_trim(cfg: &JsbsimConfig, fdm: &mut Fdm) -> Result<TrimPoint, FlightError> {
+        crate::profile::timed(Phase::Trim, || Self::solve_trim_untimed(cfg, fdm))
+    }
+
+    fn solve_trim_untimed(cfg: &JsbsimConfig, fdm: &mut Fdm) -> Result<TrimPoint, FlightError> {
+        Ok(match &cfg.aircraft {
+            AircraftSource::Existing {
+                aircraft: a,
+                altitude_m,
+                envelope_m_s,
+                ..
+            } => a.trim(fdm, cfg.speed_m_s, *altitude_m, *envelope_m_s)?,
+            _ => {
+                let trim_options = TrimOptions {
+                    envelope_m_s: cfg.aircraft.envelope_m_s(),
+                    ..TrimOptions::default()
+                };
+                aircraft::trim_with(fdm, cfg.speed_m_s, 0.0, &trim_options)?
+            }
+        })
+    }
+
+    /// The configuration's checks (rate, effectiveness, throttle gains,
+    /// mass dispersion).
+    fn validate(cfg: &JsbsimConfig) -> Result<(), FlightError> {
         let (lo, hi) = JSBSIM_RATE_RANGE_HZ;
         if !(cfg.rate_hz.is_finite() && (lo..=hi).contains(&cfg.rate_hz)) {
             return Err(FlightError::Invalid(format!(
@@ -415,47 +575,18 @@ impl JsbsimPlant {
         cfg.mass
             .validate("jsbsim.mass")
             .map_err(|e| FlightError::Invalid(e.to_string()))?;
+        Ok(())
+    }
+
+    /// The plant around an executive set at its trim point.
+    fn assemble(
+        cfg: &JsbsimConfig,
+        path: CommandPath,
+        fdm: Fdm,
+        trim: TrimPoint,
+    ) -> Result<Self, FlightError> {
         let dt_s = 1.0 / cfg.rate_hz;
-        let delay = DelayLine::new("jsbsim.delay_s", cfg.delay_s, dt_s)?;
-        let lag_tf = cfg.aircraft.lag(cfg.hypothesis)?;
-        let lag = match &lag_tf {
-            Some(tf) => Some(DiscreteBlock::new(tf, dt_s)?),
-            None => None,
-        };
-        let (fdm, trim) = match &cfg.aircraft {
-            AircraftSource::Existing {
-                aircraft: a,
-                altitude_m,
-                envelope_m_s,
-                ..
-            } => {
-                if !cfg.mass.is_nominal() {
-                    return Err(FlightError::Invalid(format!(
-                        "jsbsim.mass: the existing aircraft {} is flown from its own files; mass, \
-                         Iyy and CG dispersions are written into the matched wing's files only \
-                         (its mass properties are spread over point masses and tanks)",
-                        a.model()
-                    )));
-                }
-                let mut fdm = a.load(cfg.rate_hz)?;
-                let trim = a.trim(&mut fdm, cfg.speed_m_s, *altitude_m, *envelope_m_s)?;
-                (fdm, trim)
-            }
-            _ => {
-                let mut fdm = aircraft::load_dispersed(
-                    &cfg.aircraft.root(),
-                    cfg.hypothesis,
-                    cfg.rate_hz,
-                    &cfg.mass,
-                )?;
-                let trim_options = TrimOptions {
-                    envelope_m_s: cfg.aircraft.envelope_m_s(),
-                    ..TrimOptions::default()
-                };
-                let trim = aircraft::trim_with(&mut fdm, cfg.speed_m_s, 0.0, &trim_options)?;
-                (fdm, trim)
-            }
-        };
+        let CommandPath { delay, lag, lag_tf } = path;
         let hn = |n: &str| fdm.handle(n);
         let mut throttles = Vec::new();
         for i in 0..16 {
@@ -579,20 +710,10 @@ impl JsbsimPlant {
     }
 
     fn linearisation_here(&mut self) -> Result<crate::lti::TransferFunction, FlightError> {
-        let model =
-            aircraft::linearize_pitch_command(&mut self.fdm, self.cfg.aircraft.pitch_command())?;
-        let mut g = model.full.scale(self.command_gain);
-        if let AircraftSource::Existing {
-            surface_lag_rad_s: Some(c),
-            ..
-        } = &self.cfg.aircraft
-        {
-            g = g.series(&aircraft::existing::surface_lag(*c)?);
-        }
-        if let Some(lag) = &self.lag_tf {
-            g = g.series(lag);
-        }
-        Ok(g)
+        let model = crate::profile::timed(Phase::Linearise, || {
+            aircraft::linearize_pitch_command(&mut self.fdm, self.cfg.aircraft.pitch_command())
+        })?;
+        through_command_path(&self.cfg, &model.full, self.lag_tf.as_ref())
     }
 
     /// The trim point found at construction.

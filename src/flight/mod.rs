@@ -77,6 +77,7 @@ mod sampled;
 mod scenario;
 pub mod setup;
 mod trace;
+pub mod trim_cache;
 
 pub use delay::{DelayLine, MAX_DELAY_STEPS};
 pub use error::FlightError;

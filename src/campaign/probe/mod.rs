@@ -53,6 +53,7 @@ use crate::flight::{
     Trace,
 };
 use crate::lti::{c2d, disk_gain_phase, disk_perturbation, DiskMargin, Method};
+use crate::profile::{timed, Phase};
 
 /// Tolerance of the confirmation on a gain, dB.
 const GAIN_TOL_DB: f64 = 0.001;
@@ -203,7 +204,9 @@ impl<'a> Prober<'a> {
             loop_break: brk,
             ..FlightOptions::default()
         };
-        let tr = fly_with(&mut *self.plant, self.autopilot, scenario, &opts)?;
+        let tr = timed(Phase::Probes, || {
+            fly_with(&mut *self.plant, self.autopilot, scenario, &opts)
+        })?;
         self.flights += 1;
         self.steps += (tr.len().saturating_sub(1)) as u64 * self.ratio;
         Ok(tr)
@@ -236,7 +239,7 @@ impl<'a> Prober<'a> {
             let mut probe = self.probe.clone();
             probe.reference = scaled_reference(&probe.reference, scale);
             let tr = self.fly(&probe, brk.clone())?;
-            let mut r = read_probe(&tr, &settings);
+            let mut r = timed(Phase::Detector, || read_probe(&tr, &settings));
             let sat = r.saturated_from_s;
             let linear = sat.is_nan() || (r.unstable() && sat >= settings.window_start_s);
             if linear {
