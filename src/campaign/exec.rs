@@ -87,12 +87,14 @@ pub const SPEC_COPY: &str = "spec.toml";
 /// Name of the runs' wall times (`index,wall_s`).
 pub const RUN_TIMES_CSV: &str = "run-times.csv";
 /// The reports a finished campaign writes (removed at a fresh start).
-pub const REPORT_FILES: [&str; 5] = [
+pub const REPORT_FILES: [&str; 7] = [
     super::verdict::VERDICT_JSON,
     super::verdict::JUNIT_XML,
     "summary.json",
     "summary.md",
     "report.html",
+    super::verdict::ROBUSTNESS_CSV,
+    super::search::SEARCH_JSON,
 ];
 
 /// The wall time of each run recorded in `dir` ([`RUN_TIMES_CSV`]), by
@@ -490,9 +492,31 @@ pub fn run_campaign<E: RunEvaluator>(
     out_dir: &Path,
     opts: &ExecOptions,
 ) -> Result<ExecOutcome, CampaignError> {
+    run_plan(spec, spec_text, file, evaluator, out_dir, opts, expand(spec))
+}
+
+/// The batch interface of the executor: runs (or resumes) the runs `full`
+/// of `spec` into `out_dir` exactly as [`run_campaign`] runs the spec's own
+/// plan (threads, streaming, resume, shard filter, the final `runs.csv`
+/// with every recorded run of `full`). A search ([`super::search`]) calls
+/// it once per batch with every run asked so far and `resume` set after
+/// the first: the rows already recorded are read back, only the new runs
+/// are flown. `full` must be ordered by index, indices unique, each run's
+/// seed [`super::plan::run_seed`] of its index.
+///
+/// # Errors
+/// As [`run_campaign`].
+pub fn run_plan<E: RunEvaluator>(
+    spec: &CampaignSpec,
+    spec_text: &str,
+    file: &str,
+    evaluator: &E,
+    out_dir: &Path,
+    opts: &ExecOptions,
+    full: Vec<RunParams>,
+) -> Result<ExecOutcome, CampaignError> {
     evaluator.check(spec, file)?;
     let threads = thread_count(opts.threads)?;
-    let full = expand(spec);
     let template = full
         .first()
         .map(|p| RunRecord::new(p, RunOutcome::default()))
@@ -920,4 +944,37 @@ pub fn merge_shards(
         records: all,
         lock,
     })
+}
+
+/// The rows recorded in `out_dir` by index: a finished `runs.csv` and the
+/// committed rows of `runs.partial.csv` (up to its last complete line),
+/// read-only and unchecked (missing files give none). The executor checks
+/// them against its plan when it resumes ([`run_plan`]); a search reads
+/// them to replay the batches it recorded before an interruption without
+/// flying them again ([`super::search::run_search`]).
+///
+/// # Errors
+/// Report errors naming the file (unreadable, a row that does not parse).
+pub fn read_recorded(out_dir: &Path) -> Result<BTreeMap<u64, RunRecord>, CampaignError> {
+    let mut done = BTreeMap::new();
+    let final_csv = out_dir.join(FINAL_CSV);
+    if final_csv.exists() {
+        for r in read_rows(&final_csv)? {
+            done.insert(r.index, r);
+        }
+    }
+    let partial = out_dir.join(PARTIAL_CSV);
+    if partial.exists() {
+        let bytes = crate::report::read_limited(&partial, MAX_CSV_BYTES)?;
+        let committed = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        let mut rdr = csv::Reader::from_reader(&bytes[..committed]);
+        for r in rdr.deserialize::<RunRecord>() {
+            let r = r.map_err(|source| ReportError::Csv {
+                path: partial.clone(),
+                source,
+            })?;
+            done.entry(r.index).or_insert(r);
+        }
+    }
+    Ok(done)
 }

@@ -12,7 +12,6 @@ use std::path::Path;
 use num_complex::Complex64;
 
 use super::flight_eval::FlightEvaluator;
-use super::plan::expand;
 use super::record::RunRecord;
 use super::spec::CampaignSpec;
 use crate::lti::{disk_exclusion_boundary, FreqResponse};
@@ -90,10 +89,9 @@ impl LoopCharts for FlightEvaluator {
         dir: &Path,
         prefix: &str,
     ) -> Result<Vec<String>, String> {
-        let p = expand(spec)
-            .into_iter()
-            .find(|p| p.index == r.index)
-            .ok_or_else(|| format!("run {} is not in the spec", r.index))?;
+        // The row holds its run's parameters (a search's runs are not the
+        // spec's sampling plan).
+        let p = r.params();
         // The sampled loop's period is the autopilot's: one trim and
         // linearisation gives both loops on the grid up to its Nyquist
         // frequency.

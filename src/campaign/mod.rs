@@ -21,6 +21,10 @@
 //! - [`summary`]: percentiles, failure rate, worst runs, margin deltas, and
 //!   the plots.
 //! - [`plots`]: heat maps over speed x delay, histograms, margin scatter.
+//! - [`search`]: clearance by search: the worst case over the dispersion
+//!   box (CMA-ES, random) and rare-event estimates (subset simulation),
+//!   flown in batches through the executor; [`rarity`]: exact
+//!   (Clopper-Pearson) bounds on a failure probability from the counts.
 //!
 //! ## References
 //! - M. D. McKay, R. J. Beckman, W. J. Conover, "A comparison of three
@@ -47,8 +51,10 @@ pub mod plan;
 pub mod plots;
 pub mod probe;
 pub mod provenance;
+pub mod rarity;
 pub mod record;
 pub mod requirements;
+pub mod search;
 pub mod spec;
 pub mod summary;
 pub mod verdict;

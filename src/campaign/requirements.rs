@@ -104,6 +104,20 @@ impl Bound {
         Some(if s.is_nan() { 0.0 } else { s })
     }
 
+    /// The signed robustness of `v` against the bound, in the column's own
+    /// unit: [`Self::slack`], positive inside the bound, negative outside,
+    /// zero on it. A missing value (NaN) is a violation with the stated
+    /// value `-inf`; where missing values are allowed it is NaN (it passes
+    /// and is not ranked).
+    ///
+    /// # Formula
+    /// ```text
+    /// rob(v) = min(v - min, max - v)     rob(NaN) = -inf (or NaN if allow_missing)
+    /// ```
+    pub fn robustness(&self, v: f64) -> f64 {
+        self.slack(v).unwrap_or(f64::NAN)
+    }
+
     /// The bound as text: `>= 45`, `<= 0.01`, `in [-0.01, 0.01]`.
     pub fn describe(&self) -> String {
         let f = |x: f64| crate::report::fmt_short(x, 6);

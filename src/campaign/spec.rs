@@ -810,6 +810,11 @@ pub struct CampaignSpec {
     /// of the fingerprint: the files' hash is in the provenance.
     #[serde(default)]
     pub aircraft: Option<std::path::PathBuf>,
+    /// A worst-case search (or a rare-event estimate) over the dispersion
+    /// box instead of the sampling (`[search]`, see [`super::search`]).
+    /// Part of the fingerprint when given.
+    #[serde(default)]
+    pub search: Option<super::search::SearchSpec>,
 }
 
 /// Where a campaign's vehicle comes from.
@@ -1211,6 +1216,11 @@ impl CampaignSpec {
                 ));
             }
         }
+        if let Some(search) = &self.search {
+            search
+                .validate(self)
+                .map_err(|(field, message)| err(&field, message))?;
+        }
         let n = self.numeric_samples();
         let total = n
             .checked_mul(self.schemes.len() * self.plants.len())
@@ -1231,6 +1241,19 @@ impl CampaignSpec {
     /// Number of numeric dispersion samples (before crossing with schemes and
     /// plants). Saturates at `usize::MAX` for absurd grids.
     pub fn numeric_samples(&self) -> usize {
+        if let Some(search) = &self.search {
+            // A search flies at most its budget in each discrete
+            // combination of the lists (schemes and plants cross it).
+            let combos = self
+                .dispersions
+                .axes()
+                .iter()
+                .filter(|(_, a)| matches!(a, Axis::Values(_)))
+                .map(|(_, a)| a.grid_len())
+                .try_fold(1usize, |acc, n| acc.checked_mul(n))
+                .unwrap_or(usize::MAX);
+            return combos.saturating_mul(search.budget_runs);
+        }
         match self.sampling {
             Sampling::Grid => self
                 .dispersions
@@ -1264,7 +1287,13 @@ impl CampaignSpec {
     /// requirements left out); resume and merge refuse folders of another
     /// spec.
     pub fn fingerprint(&self) -> String {
-        sha256_hex128(format!("{:?}", fingerprinted::CampaignSpec::of(self)).as_bytes())
+        let mut text = format!("{:?}", fingerprinted::CampaignSpec::of(self));
+        // A search's table joins the text only when there is one, so that
+        // the fingerprints of specs without one stay what they were.
+        if let Some(search) = &self.search {
+            text.push_str(&format!(" search: {search:?}"));
+        }
+        sha256_hex128(text.as_bytes())
     }
 
     /// The spec file's folder (where `vehicle` and `aircraft` paths start).

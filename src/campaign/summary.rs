@@ -350,6 +350,28 @@ pub struct Summary {
     pub failures: Vec<FailureFinding>,
     /// Per scheme x plant.
     pub groups: Vec<GroupSummary>,
+    /// The worst case a `[search]` found (absent for a sampled campaign).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub search: Option<SearchSummary>,
+}
+
+/// The summary's digest of a search (`search.json` holds the whole).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SearchSummary {
+    /// The method.
+    pub method: super::search::Method,
+    /// The objective's name.
+    pub objective: String,
+    /// Min or max.
+    pub goal: super::search::Goal,
+    /// Runs flown.
+    pub runs_used: usize,
+    /// The worst case over every search.
+    pub worst: Option<super::search::OverallWorst>,
+    /// The convergence plot's file.
+    pub convergence_plot: Option<String>,
+    /// Subset simulation: each search's probability estimate.
+    pub probabilities: Vec<super::search::subset::SubsetResult>,
 }
 
 /// The failed flights of one cause ([`failure_category`]), as a finding.
@@ -750,6 +772,7 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
         swept,
         failures,
         groups,
+        search: None,
     }
 }
 
@@ -1057,11 +1080,46 @@ pub fn write_reports(
     timing: Option<&str>,
     charts: Option<&dyn LoopCharts>,
 ) -> Result<Reports, CampaignError> {
-    let s = summarize(spec, evaluator, rows);
+    write_reports_with_search(dir, spec, evaluator, rows, timing, charts, None)
+}
+
+/// What a search adds to the reports: its digest, its section of
+/// `summary.md` and its plot files (written already).
+#[derive(Debug, Clone)]
+pub struct SearchSection {
+    /// The digest in `summary.json`.
+    pub summary: SearchSummary,
+    /// The Markdown section (after the verdict).
+    pub markdown: String,
+    /// Its plot files (convergence, the worst case's trace and loop).
+    pub plots: Vec<String>,
+}
+
+/// [`write_reports`] with a search's section. The runs of a search are
+/// scattered over the box, not a grid: the per-group heat maps,
+/// histograms and scatter plots are left out (the search's own plots
+/// replace them), the loop charts of each group's critical run are kept.
+///
+/// # Errors
+/// Report errors naming the file.
+pub fn write_reports_with_search(
+    dir: &Path,
+    spec: &CampaignSpec,
+    evaluator: &str,
+    rows: &[RunRecord],
+    timing: Option<&str>,
+    charts: Option<&dyn LoopCharts>,
+    search: Option<&SearchSection>,
+) -> Result<Reports, CampaignError> {
+    let mut s = summarize(spec, evaluator, rows);
+    s.search = search.map(|x| x.summary.clone());
     let verdict = judge_records(&spec.name, &spec.requirements, rows, spec.margins.enabled);
     write_verdict(dir, &verdict)?;
     let mut files = Vec::new();
     let mut notes = Vec::new();
+    if let Some(x) = search {
+        files.extend(x.plots.iter().cloned());
+    }
     for g in &s.groups {
         let group: Vec<&RunRecord> = rows
             .iter()
@@ -1069,9 +1127,11 @@ pub fn write_reports(
             .collect();
         let prefix = format!("{}-{}-", g.scheme.id(), g.plant.id());
         let title = format!("{} on {}", g.scheme.id(), g.plant.id());
-        let (f, n) = super::plots::draw_group(dir, &prefix, &title, &group);
-        files.extend(f);
-        notes.extend(n.into_iter().map(|n| format!("{title}: {n}")));
+        if search.is_none() {
+            let (f, n) = super::plots::draw_group(dir, &prefix, &title, &group);
+            files.extend(f);
+            notes.extend(n.into_iter().map(|n| format!("{title}: {n}")));
+        }
         if let (Some(c), Some(r)) = (charts, super::loop_charts::focus_run(&group)) {
             match c.loop_charts(spec, r, dir, &format!("{prefix}loop-")) {
                 Ok(f) => files.extend(f),
@@ -1082,6 +1142,10 @@ pub fn write_reports(
     let mut timing_text = timing.map(str::to_string).unwrap_or_default();
     if !notes.is_empty() {
         timing_text.push_str(&format!("\n\nPlots left out: {}.", notes.join("; ")));
+    }
+    if let Some(x) = search {
+        timing_text.push_str("\n\n");
+        timing_text.push_str(x.markdown.trim_end());
     }
     write_summary(
         dir,

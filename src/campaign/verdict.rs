@@ -63,6 +63,9 @@ use crate::report::{fmt_short, write_atomic, write_json_atomic, MarkdownTable};
 pub const VERDICT_JSON: &str = "verdict.json";
 /// Name of the JUnit report.
 pub const JUNIT_XML: &str = "junit.xml";
+/// Name of the per-run robustness table (`index,scheme,plant,rob_<column>..`),
+/// written when there is a run requirement.
+pub const ROBUSTNESS_CSV: &str = "robustness.csv";
 
 /// A number in `verdict.json`: finite values as JSON numbers, NaN (missing,
 /// undefined) as `null` like every JSON file of this program, and the
@@ -176,6 +179,10 @@ pub struct Check {
     pub bound: String,
     /// Whether it holds.
     pub pass: bool,
+    /// The signed robustness ([`Bound::robustness`]: value minus bound in
+    /// the column's unit, negative when violated, `-inf` for a missing
+    /// value): the `rob_<requirement>` column of `robustness.csv`.
+    pub robustness: Num,
     /// Why the value does not count, when it does not (`flight failed`,
     /// `margins not-measured`, `NaN`); absent when it counts.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -263,6 +270,13 @@ pub struct RequirementVerdict {
     /// for a rate or when no run has a value): how far the measured runs
     /// are from the bound.
     pub worst_measured: Option<WorstRun>,
+    /// The least robustness over the runs ([`Bound::robustness`]; for a
+    /// rate, the rate's own robustness against its bound).
+    pub robustness: Num,
+    /// How rare the failures are: the observed fraction with its exact
+    /// one-sided upper bound and the zero-failure campaign size
+    /// ([`super::rarity`]).
+    pub rarity: super::rarity::Rarity,
 }
 
 /// A preset used, with its source.
@@ -386,6 +400,7 @@ pub fn judge(
                 value: Num(v),
                 bound: q.bound.describe(),
                 pass,
+                robustness: Num(q.bound.robustness(judged)),
                 missing: judged.is_nan().then(|| r.missing_reason(&q.column)),
             });
         }
@@ -416,6 +431,8 @@ pub fn judge(
             value: Num(f64::NAN),
             worst: worst[k].map(|(_, i, v)| worst_run(&rows[i], v, &swept)),
             worst_measured: worst_measured[k].map(|(_, i, v)| worst_run(&rows[i], v, &swept)),
+            robustness: Num(worst[k].map_or(f64::NAN, |(s, _, _)| s)),
+            rarity: super::rarity::Rarity::of(failed as u64, (passed + failed) as u64),
         });
     }
     for c in &req.campaign {
@@ -443,6 +460,8 @@ pub fn judge(
             value: Num(rate),
             worst: first.map(|r| worst_run(r, f64::NAN, &swept)),
             worst_measured: None,
+            robustness: Num(c.bound.robustness(rate)),
+            rarity: super::rarity::Rarity::of(n as u64, rows.len() as u64),
         });
     }
     let n_requirements_failing = requirements.iter().filter(|r| !r.pass).count();
@@ -651,7 +670,75 @@ impl Verdict {
             "{}\nMissing values (NaN: failed flight, margin not measured) fail a requirement unless it says `allow_missing = true`. The worst measured run is the one nearest to (or furthest beyond) the bound among the runs with a value; for a rate, the first run it counts. Per-run results are in `verdict.json` and `junit.xml`.\n",
             t.render()
         );
+        md.push_str(&self.render_rarity_markdown());
         md
+    }
+
+    /// The per-run robustness of every run requirement as CSV: `index`,
+    /// `scheme`, `plant`, then one `rob_<column>` per run requirement
+    /// ([`Bound::robustness`]: in the column's unit, negative when
+    /// violated, `-inf` for a missing value, empty where missing values are
+    /// allowed). `None` without run requirements.
+    pub fn render_robustness_csv(&self) -> Option<String> {
+        let names: Vec<&str> = self
+            .requirements
+            .iter()
+            .filter(|q| q.scope == Scope::Run)
+            .map(|q| q.name.as_str())
+            .collect();
+        if names.is_empty() {
+            return None;
+        }
+        let mut out = String::from("index,scheme,plant");
+        for n in &names {
+            let _ = write!(out, ",rob_{n}");
+        }
+        out.push('\n');
+        for r in &self.runs {
+            let _ = write!(out, "{},{},{}", r.index, r.scheme, r.plant);
+            for n in &names {
+                let v = r
+                    .checks
+                    .iter()
+                    .find(|c| c.requirement == *n)
+                    .map_or(f64::NAN, |c| c.robustness.0);
+                if v.is_nan() {
+                    out.push(',');
+                } else {
+                    let _ = write!(out, ",{v}");
+                }
+            }
+            out.push('\n');
+        }
+        Some(out)
+    }
+
+    /// How rare the failures of each requirement are (the table under the
+    /// verdict in `summary.md`, [`super::rarity`]).
+    pub fn render_rarity_markdown(&self) -> String {
+        let mut t = MarkdownTable::new([
+            "requirement",
+            "least robustness",
+            "failures / runs",
+            "fraction",
+            "95 % upper bound (Clopper-Pearson)",
+            "zero-failure runs for p < 1e-3",
+        ]);
+        for q in &self.requirements {
+            let r = &q.rarity;
+            t.push_row([
+                format!("`{}`", q.name),
+                value_text(q.robustness.0),
+                format!("{} / {}", r.failures, r.runs),
+                value_text(r.fraction.0),
+                value_text(r.upper_bound.0),
+                r.runs_for_target.to_string(),
+            ]);
+        }
+        format!(
+            "### How rare\n\n{}\nRobustness is value minus bound in the column's unit (negative: violated; `-inf`: missing, a violation); per run in `robustness.csv`. The upper bound is exact for independent runs drawn from the dispersions (random or Latin-hypercube sampling); on a grid it bounds the failing fraction of the grid. A campaign of the last column's runs with no failure bounds the failure probability below 1e-3 at 95 % confidence.\n\n",
+            t.render()
+        )
     }
 
     /// The JUnit XML report (see the module docs), every run's time 0.
@@ -821,6 +908,22 @@ fn xml_escape(s: &str) -> String {
 /// Report errors naming the file.
 pub fn write_verdict(dir: &Path, v: &Verdict) -> Result<(), CampaignError> {
     write_json_atomic(dir.join(VERDICT_JSON), v)?;
+    let rob = dir.join(ROBUSTNESS_CSV);
+    match v.render_robustness_csv() {
+        Some(text) => write_atomic(&rob, text.as_bytes())?,
+        None => match std::fs::remove_file(&rob) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(source) => {
+                return Err(crate::report::ReportError::Io {
+                    op: "remove the old",
+                    path: rob,
+                    source,
+                }
+                .into())
+            }
+        },
+    }
     let times = super::exec::read_run_times(dir);
     write_atomic(dir.join(JUNIT_XML), v.render_junit_timed(&times).as_bytes())?;
     Ok(())

@@ -1,0 +1,224 @@
+//! CMA-ES over the unit cube, on the `cmaes` crate, with IPOP restarts and
+//! batches.
+//!
+//! # Method
+//! The covariance matrix adaptation evolution strategy (Hansen 2016) is
+//! the crate's ([`::cmaes::CMAES`], its default parameters: population
+//! `4 + floor(3 ln d)`, weighted recombination, cumulative step-size
+//! adaptation). Around it:
+//!
+//! - **The box.** The search runs in `R^d`; a coordinate is folded into
+//!   `[0, 1]` by reflection at the faces (`x mod 2`, mirrored above 1), the
+//!   boundary handling Hansen's tutorial recommends over clipping (no point
+//!   mass on the faces, the faces still reachable). Start: the centre, step
+//!   size 0.3 (a third of the box).
+//! - **Restarts (IPOP, Auger & Hansen 2005).** When the crate reports a
+//!   termination (its default criteria: stagnation, tolerance in x or f,
+//!   conditioning), a new instance starts from a fresh centre drawn in the
+//!   cube with the population doubled, until the budget is spent.
+//! - **Batches.** The crate evaluates its objective inside `next()`, one
+//!   point after the other. A generation's points are all drawn before the
+//!   first is evaluated, and an instance is a deterministic function of its
+//!   seed and the values it was given. So [`CmaEs::ask`] replays the whole
+//!   run on new instances with the values told so far, in order, and
+//!   collects the points of the first generation with no value yet: that
+//!   generation is the batch, flown in parallel by the executor. The replay
+//!   costs `O(g^2)` generation updates (microseconds each at d <= 10), not
+//!   flights.
+//! - **Values.** Costs are minimised; `-inf` (a missing value: the worst)
+//!   and other non-finite values are clamped to `+-1e30`, since the crate
+//!   refuses non-finite values and only their order matters to it.
+
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use ::cmaes::{CMAESOptions, DVector};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::Proposer;
+use crate::campaign::plan::splitmix64;
+
+/// Initial step size (in units of the box's side).
+pub const INITIAL_STEP: f64 = 0.3;
+/// Most restarts (the population doubles each time).
+pub const MAX_RESTARTS: usize = 9;
+/// Clamp of non-finite costs.
+const BIG: f64 = 1e30;
+
+/// Folds a real coordinate into [0, 1] by reflection at the faces.
+///
+/// # Formula
+/// ```text
+/// r = |x| mod 2,   fold(x) = r (r <= 1),  2 - r (r > 1)
+/// ```
+pub fn fold(x: f64) -> f64 {
+    if !x.is_finite() {
+        return 0.5;
+    }
+    let r = x.abs() % 2.0;
+    if r > 1.0 {
+        2.0 - r
+    } else {
+        r
+    }
+}
+
+/// The values told so far, read in order by a replayed instance, and the
+/// points asked beyond them.
+#[derive(Default)]
+struct Tape {
+    values: Vec<f64>,
+    cursor: usize,
+    pending: Vec<Vec<f64>>,
+}
+
+/// CMA-ES with IPOP restarts, asked in generations (see the module docs).
+pub struct CmaEs {
+    dim: usize,
+    seed: u64,
+    told: Vec<f64>,
+    asked: usize,
+    exhausted: bool,
+}
+
+impl CmaEs {
+    /// A search of dimension `dim` (at least 1) seeded with `seed`.
+    pub fn new(dim: usize, seed: u64) -> Self {
+        Self {
+            dim,
+            seed,
+            told: Vec::new(),
+            asked: 0,
+            exhausted: false,
+        }
+    }
+
+    /// The start of restart `k`: the centre first, then uniform draws.
+    fn start(&self, k: usize) -> Vec<f64> {
+        if k == 0 {
+            return vec![0.5; self.dim];
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(splitmix64(self.seed ^ ((k as u64) << 32)));
+        (0..self.dim).map(|_| rng.gen::<f64>()).collect()
+    }
+
+    /// Replays the search on the values told; the points of the first
+    /// generation that has none.
+    fn replay(&self) -> Vec<Vec<f64>> {
+        let tape = Rc::new(RefCell::new(Tape {
+            values: self.told.clone(),
+            ..Tape::default()
+        }));
+        let lambda0 = 4 + (3.0 * (self.dim as f64).ln()).floor() as usize;
+        for k in 0..=MAX_RESTARTS {
+            let t = Rc::clone(&tape);
+            let objective = move |x: &DVector<f64>| -> f64 {
+                let mut t = t.borrow_mut();
+                let i = t.cursor;
+                t.cursor += 1;
+                if let Some(&v) = t.values.get(i) {
+                    return v;
+                }
+                let u: Vec<f64> = x.iter().map(|&c| fold(c)).collect();
+                t.pending.push(u);
+                0.0
+            };
+            let options = CMAESOptions::new(self.start(k), INITIAL_STEP)
+                .population_size(lambda0 << k)
+                .seed(splitmix64(self.seed.wrapping_add(k as u64)));
+            let Ok(mut es) = options.build(objective) else {
+                return Vec::new();
+            };
+            loop {
+                let done = es.next();
+                if !tape.borrow().pending.is_empty() {
+                    return std::mem::take(&mut tape.borrow_mut().pending);
+                }
+                if done.is_some() {
+                    break; // restart with a doubled population
+                }
+            }
+        }
+        Vec::new()
+    }
+}
+
+impl Proposer for CmaEs {
+    fn ask(&mut self, remaining: usize) -> Vec<Vec<f64>> {
+        if self.exhausted || remaining == 0 {
+            return Vec::new();
+        }
+        let mut batch = self.replay();
+        if batch.is_empty() {
+            self.exhausted = true;
+        }
+        batch.truncate(remaining);
+        self.asked = batch.len();
+        batch
+    }
+
+    fn tell(&mut self, costs: &[f64]) {
+        debug_assert_eq!(costs.len(), self.asked);
+        self.told
+            .extend(costs.iter().map(|&c| if c.is_nan() { BIG } else { c.clamp(-BIG, BIG) }));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn minimise(f: impl Fn(&[f64]) -> f64, dim: usize, budget: usize, seed: u64) -> (f64, Vec<f64>) {
+        let mut es = CmaEs::new(dim, seed);
+        let mut best = (f64::INFINITY, Vec::new());
+        let mut used = 0;
+        while used < budget {
+            let batch = es.ask(budget - used);
+            if batch.is_empty() {
+                break;
+            }
+            let costs: Vec<f64> = batch.iter().map(|u| f(u)).collect();
+            for (u, c) in batch.iter().zip(&costs) {
+                if *c < best.0 {
+                    best = (*c, u.clone());
+                }
+            }
+            used += batch.len();
+            es.tell(&costs);
+        }
+        best
+    }
+
+    #[test]
+    fn fold_reflects_into_the_cube() {
+        assert_eq!(fold(0.25), 0.25);
+        assert!((fold(1.25) - 0.75).abs() < 1e-15);
+        assert!((fold(-0.25) - 0.25).abs() < 1e-15);
+        assert!((fold(2.5) - 0.5).abs() < 1e-15);
+    }
+
+    /// A shifted sphere with its minimum inside the box, and one whose
+    /// minimum is a corner (the typical worst case of a margin).
+    #[test]
+    fn finds_interior_and_corner_minima() {
+        let (c, u) = minimise(
+            |u| (u[0] - 0.3).powi(2) + (u[1] - 0.8).powi(2) + (u[2] - 0.1).powi(2),
+            3,
+            400,
+            1,
+        );
+        assert!(c < 1e-6, "{c} at {u:?}");
+        let (c, u) = minimise(|u| u[0] + 2.0 * (1.0 - u[1]), 2, 200, 2);
+        assert!(c < 1e-3 && u[0] < 1e-3 && u[1] > 0.999, "{c} at {u:?}");
+    }
+
+    /// The same seed and values give the same batches.
+    #[test]
+    fn asks_are_deterministic() {
+        let f = |u: &[f64]| (u[0] - 0.7).abs();
+        let a = minimise(f, 1, 60, 9);
+        let b = minimise(f, 1, 60, 9);
+        assert_eq!(a, b);
+    }
+}

@@ -1,0 +1,576 @@
+//! Clearance by search: the worst case over the dispersion box, and the
+//! probability of a failure, found by flying batches of runs chosen from
+//! the results so far.
+//!
+//! A `[search]` table turns a campaign from sampling into searching:
+//!
+//! ```toml
+//! [search]
+//! objective = "nl_dm_s"        # a numeric runs.csv column, or rob_<requirement>
+//! goal = "min"                 # min | max: the worst case is the least (most) value
+//! budget_runs = 60             # runs per search
+//! method = "cmaes"             # cmaes (default) | random | subset-simulation
+//! seed = 7                     # default: the campaign's seed
+//! # subset-simulation only: P(objective below threshold) (above, for max)
+//! # threshold = 0.0
+//! # samples_per_level = 500
+//! ```
+//!
+//! - **The box** is the spec's dispersions: every range `{ min, max }`
+//!   with `min < max` is a continuous coordinate of the search (`points`,
+//!   if given for a grid, is ignored: the same file without `[search]`
+//!   flies the grid). Fixed axes stay fixed. Lists `{ values = [..] }`, the
+//!   schemes and the plants are discrete: each combination gets a search of
+//!   its own ([`Search`]), flown side by side in the same batches.
+//! - **The objective** is a numeric `runs.csv` column as it counts
+//!   ([`super::record::counted`]), or `rob_<column>`, the robustness of the
+//!   run requirement on `<column>` ([`super::requirements::Bound::robustness`]:
+//!   negative when violated). A missing value (NaN: failed flight, margin
+//!   not measured) counts as the worst value (`-inf` for `min`, `inf` for
+//!   `max`), as the verdict counts it a violation; the report keeps the
+//!   worst *measured* run apart.
+//! - **Batches**: each round asks every search for its next points (the
+//!   unit cube `[0, 1]^d` mapped onto the box), gives each point the next
+//!   run index and the seed [`super::plan::run_seed`] of it, and flies the
+//!   batch through the campaign executor ([`super::exec::run_plan`]), so
+//!   every evaluated run is a row of `runs.csv`, on the executor's threads,
+//!   with its crash-safe streaming and `--resume`. A batch depends only on
+//!   the values of the batches before it, so a search is deterministic
+//!   across thread counts and interruptions (a resumed search asks the same
+//!   points again; the executor flies only those not yet recorded).
+//! - **Methods** ([`Method`]), one file each: [`cmaes`] (CMA-ES with IPOP
+//!   restarts on the `cmaes` crate), [`random`] (uniform sampling, the
+//!   baseline), [`subset`] (subset simulation: the probability of crossing
+//!   the threshold, down to 1e-5, with its confidence interval).
+//!
+//! The search writes `search.json` ([`SearchReport`]): per search, the
+//! worst parameters, value and run index, the runs used, the convergence
+//! history (best value after each run); and for subset simulation the
+//! failure probability with its interval.
+//!
+//! ## References
+//! - C. Fielding, A. Varga, S. Bennani, M. Selier (eds.), *Advanced
+//!   Techniques for Clearance of Flight Control Laws*, LNCIS 283, Springer
+//!   2002 (GARTEUR AG11: clearance as optimisation-based worst-case search).
+//! - A. Varga, A. Hansson, G. Puyou (eds.), *Optimization Based Clearance
+//!   of Flight Control Laws*, LNCIS 416, Springer 2012 (COFCLUO).
+//! - N. Hansen, "The CMA evolution strategy: a tutorial", arXiv:1604.00772
+//!   (2016); A. Auger, N. Hansen, "A restart CMA evolution strategy with
+//!   increasing population size", CEC 2005 (IPOP).
+//! - S.-K. Au, J. L. Beck, "Estimation of small failure probabilities in
+//!   high dimensions by subset simulation", *Probabilistic Engineering
+//!   Mechanics* 16(4), 2001.
+//! - Y. Annpureddy, C. Liu, G. Fainekos, S. Sankaranarayanan, "S-TaLiRo: a
+//!   tool for temporal logic falsification for hybrid systems", TACAS 2011
+//!   (robustness-guided falsification).
+
+pub mod cmaes;
+pub mod random;
+mod run;
+pub mod subset;
+
+use serde::{Deserialize, Serialize};
+
+use super::axes::N_AXES;
+use super::plan::splitmix64;
+use super::requirements::{Bound, Requirements};
+use super::spec::{Axis, CampaignSpec, PlantName, SchemeName};
+use super::verdict::Num;
+
+pub use run::{draw_worst_case, run_search, write_search_reports, SearchOutcome, SEARCH_JSON};
+
+/// The worst case is the least or the greatest value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Goal {
+    /// The least value is the worst (a margin, a robustness).
+    #[default]
+    Min,
+    /// The greatest value is the worst (a settling time, an overshoot).
+    Max,
+}
+
+/// How the box is searched.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// CMA-ES (the `cmaes` crate) with IPOP restarts ([`cmaes`]).
+    #[default]
+    Cmaes,
+    /// Gaussian-process search (refused: see [`Method::Bayesian`]'s check).
+    Bayesian,
+    /// Independent uniform draws in the box ([`random`]).
+    Random,
+    /// Subset simulation: the probability that the objective crosses the
+    /// threshold ([`subset`]).
+    SubsetSimulation,
+}
+
+impl Method {
+    /// The id used in specs and reports.
+    pub fn id(self) -> &'static str {
+        match self {
+            Method::Cmaes => "cmaes",
+            Method::Bayesian => "bayesian",
+            Method::Random => "random",
+            Method::SubsetSimulation => "subset-simulation",
+        }
+    }
+}
+
+/// The `[search]` table of a spec (see the module docs).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SearchSpec {
+    /// A numeric `runs.csv` column, or `rob_<column>` of a run requirement.
+    pub objective: String,
+    /// Whether the least or the greatest value is the worst.
+    #[serde(default)]
+    pub goal: Goal,
+    /// Runs each search may fly.
+    pub budget_runs: usize,
+    /// The method.
+    #[serde(default)]
+    pub method: Method,
+    /// The search's seed (default: the campaign's).
+    #[serde(default)]
+    pub seed: Option<u64>,
+    /// Subset simulation: the failure threshold on the objective (failure:
+    /// below it for `min`, above it for `max`; default 0, the sign of a
+    /// robustness).
+    #[serde(default)]
+    pub threshold: Option<f64>,
+    /// Subset simulation: samples per level (a multiple of 10; default 500).
+    #[serde(default)]
+    pub samples_per_level: Option<usize>,
+}
+
+/// Largest `budget_runs` (the campaign's run cap).
+pub const MAX_BUDGET_RUNS: usize = super::spec::MAX_RUNS;
+
+/// Default samples per level of subset simulation.
+pub const DEFAULT_SAMPLES_PER_LEVEL: usize = 500;
+
+/// What the objective reads from a row.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Objective {
+    /// A numeric column, as it counts.
+    Column(String),
+    /// The robustness of the run requirement on `column`.
+    Robustness {
+        /// The requirement's column.
+        column: String,
+        /// Its bound.
+        bound: Bound,
+    },
+}
+
+impl Objective {
+    /// The objective's name (`nl_dm_s`, `rob_nl_dm_s`).
+    pub fn name(&self) -> String {
+        match self {
+            Objective::Column(c) => c.clone(),
+            Objective::Robustness { column, .. } => format!("rob_{column}"),
+        }
+    }
+
+    /// The objective's value on row `r` (NaN: missing, for a column;
+    /// a robustness is `-inf` where its value is missing).
+    pub fn value(&self, r: &super::record::RunRecord) -> f64 {
+        let number = |c: &str| {
+            super::columns::columns(r)
+                .ok()
+                .and_then(|cols| cols.into_iter().find(|(n, _)| *n == c))
+                .and_then(|(_, cell)| cell.number())
+                .map_or(f64::NAN, |v| r.counted(c, v))
+        };
+        match self {
+            Objective::Column(c) => number(c),
+            Objective::Robustness { column, bound } => bound.robustness(number(column)),
+        }
+    }
+}
+
+impl SearchSpec {
+    /// The search's seed.
+    pub fn seed_or(&self, campaign_seed: u64) -> u64 {
+        self.seed.unwrap_or(campaign_seed)
+    }
+
+    /// Resolves the objective against the `runs.csv` columns and the run
+    /// requirements `req`.
+    ///
+    /// # Errors
+    /// `(field, message)` naming `search.objective`.
+    pub fn objective(&self, req: &Requirements) -> Result<Objective, (String, String)> {
+        let field = || "search.objective".to_string();
+        if let Some(column) = self.objective.strip_prefix("rob_") {
+            let q = req.runs.iter().find(|q| q.column == column).ok_or_else(|| {
+                let have: Vec<String> = req.runs.iter().map(|q| format!("rob_{}", q.column)).collect();
+                (
+                    field(),
+                    format!(
+                        "`{}` names the robustness of a run requirement on `{column}`, and there is none ({})",
+                        self.objective,
+                        if have.is_empty() {
+                            "the spec has no run requirement".to_string()
+                        } else {
+                            format!("robustness objectives: {}", have.join(", "))
+                        }
+                    ),
+                )
+            })?;
+            return Ok(Objective::Robustness {
+                column: column.to_string(),
+                bound: q.bound,
+            });
+        }
+        let columns = super::columns::record_columns();
+        match columns.iter().find(|(c, _)| *c == self.objective) {
+            Some((_, super::columns::Cell::Number(_))) => {
+                Ok(Objective::Column(self.objective.clone()))
+            }
+            Some((_, cell)) => Err((
+                field(),
+                format!(
+                    "`{}` is a {} column; the objective needs a numeric one",
+                    self.objective,
+                    cell.kind()
+                ),
+            )),
+            None => Err((
+                field(),
+                format!(
+                    "unknown objective `{}`: a numeric runs.csv column (nl_dm_s, nl_gm_up_db, ts_s, ...) or rob_<column> of a run requirement",
+                    self.objective
+                ),
+            )),
+        }
+    }
+
+    /// Checks the table against the spec (its box, its requirements).
+    ///
+    /// # Errors
+    /// `(field, message)`: the dotted field and what is wrong.
+    pub fn validate(&self, spec: &CampaignSpec) -> Result<(), (String, String)> {
+        self.objective(&spec.requirements)?;
+        if self.budget_runs == 0 {
+            return Err((
+                "search.budget_runs".into(),
+                "must be at least 1 (runs each search may fly)".into(),
+            ));
+        }
+        if self.budget_runs > MAX_BUDGET_RUNS {
+            return Err((
+                "search.budget_runs".into(),
+                format!("{} is above the run cap {MAX_BUDGET_RUNS}", self.budget_runs),
+            ));
+        }
+        let b = SearchBox::of(spec);
+        if b.continuous.is_empty() {
+            return Err((
+                "dispersions".into(),
+                "the search box is empty: no dispersion is a range { min, max } with min < max (lists and fixed values are not searched)".into(),
+            ));
+        }
+        match self.method {
+            Method::Bayesian => {
+                return Err((
+                    "search.method".into(),
+                    "bayesian is not available in this build: no Gaussian-process optimiser crate is linked (see docs/findings on the clearance search); use cmaes or random".into(),
+                ))
+            }
+            Method::SubsetSimulation => {
+                let n = self.samples_per_level.unwrap_or(DEFAULT_SAMPLES_PER_LEVEL);
+                if n < 20 || n % 10 != 0 {
+                    return Err((
+                        "search.samples_per_level".into(),
+                        format!("{n} must be a multiple of 10 and at least 20 (one chain per 10 samples)"),
+                    ));
+                }
+                if self.budget_runs < n {
+                    return Err((
+                        "search.budget_runs".into(),
+                        format!("{} is less than one level of subset simulation ({n} samples_per_level)", self.budget_runs),
+                    ));
+                }
+                if let Some(t) = self.threshold.filter(|t| !t.is_finite()) {
+                    return Err(("search.threshold".into(), format!("{t} must be finite")));
+                }
+            }
+            Method::Cmaes | Method::Random => {
+                for (f, set) in [
+                    ("threshold", self.threshold.is_some()),
+                    ("samples_per_level", self.samples_per_level.is_some()),
+                ] {
+                    if set {
+                        return Err((
+                            format!("search.{f}"),
+                            format!("is for method = \"subset-simulation\" only (method is {})", self.method.id()),
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Number of searches the spec's discrete axes give.
+    pub fn searches(&self, spec: &CampaignSpec) -> usize {
+        SearchBox::of(spec).searches().len()
+    }
+}
+
+/// The box of a spec: its continuous coordinates and its discrete
+/// combinations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SearchBox {
+    /// The value of every axis where it is not searched (fixed axes; the
+    /// lower end of a degenerate range), in [`super::spec::Dispersions::axes`]'s order.
+    pub base: [f64; N_AXES],
+    /// The continuous coordinates: (axis position, name, min, max).
+    pub continuous: Vec<(usize, &'static str, f64, f64)>,
+    /// The discrete list axes: (axis position, name, values).
+    pub discrete: Vec<(usize, &'static str, Vec<f64>)>,
+    /// Schemes flown.
+    pub schemes: Vec<SchemeName>,
+    /// Plants flown.
+    pub plants: Vec<PlantName>,
+}
+
+/// One search: a discrete combination of the box.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Search {
+    /// Scheme.
+    pub scheme: SchemeName,
+    /// Plant.
+    pub plant: PlantName,
+    /// The discrete list axes' values of this search (name, value).
+    pub discrete: Vec<(String, f64)>,
+}
+
+impl SearchBox {
+    /// The box of `spec`'s dispersions.
+    pub fn of(spec: &CampaignSpec) -> Self {
+        let mut base = [0.0; N_AXES];
+        let mut continuous = Vec::new();
+        let mut discrete = Vec::new();
+        for (j, (name, axis)) in spec.dispersions.axes().into_iter().enumerate() {
+            match axis {
+                Axis::Fixed(v) => base[j] = *v,
+                Axis::Range { min, max, .. } => {
+                    base[j] = *min;
+                    if min < max {
+                        continuous.push((j, name, *min, *max));
+                    }
+                }
+                Axis::Values(v) => {
+                    base[j] = v.first().copied().unwrap_or(0.0);
+                    if v.len() > 1 {
+                        discrete.push((j, name, v.clone()));
+                    }
+                }
+            }
+        }
+        Self {
+            base,
+            continuous,
+            discrete,
+            schemes: spec.schemes.clone(),
+            plants: spec.plants.clone(),
+        }
+    }
+
+    /// Dimension of the continuous box.
+    pub fn dim(&self) -> usize {
+        self.continuous.len()
+    }
+
+    /// Every search: the discrete list axes slowest (in axis order), then
+    /// scheme, then plant (the order of [`super::plan::expand`]).
+    pub fn searches(&self) -> Vec<Search> {
+        let combos: usize = self.discrete.iter().map(|(_, _, v)| v.len()).product();
+        let mut out = Vec::new();
+        for mut k in 0..combos {
+            let mut values = vec![(String::new(), 0.0); self.discrete.len()];
+            for (slot, (_, name, v)) in values.iter_mut().zip(&self.discrete).rev() {
+                *slot = (name.to_string(), v[k % v.len()]);
+                k /= v.len();
+            }
+            for &scheme in &self.schemes {
+                for &plant in &self.plants {
+                    out.push(Search {
+                        scheme,
+                        plant,
+                        discrete: values.clone(),
+                    });
+                }
+            }
+        }
+        out
+    }
+
+    /// The axis values of point `u` of the unit cube (one coordinate per
+    /// continuous axis, clamped to [0, 1]) in search `s`.
+    pub fn values_at(&self, s: &Search, u: &[f64]) -> [f64; N_AXES] {
+        let mut v = self.base;
+        for ((j, _, lo, hi), x) in self.continuous.iter().zip(u) {
+            v[*j] = lo + (hi - lo) * x.clamp(0.0, 1.0);
+        }
+        for ((j, _, _), (_, x)) in self.discrete.iter().zip(&s.discrete) {
+            v[*j] = *x;
+        }
+        v
+    }
+}
+
+/// A search method's interface: it proposes points of the unit cube in
+/// batches and is told their costs (the value to minimise: the objective
+/// for `min`, its negative for `max`; missing values `-inf`, the worst).
+/// Implementations are deterministic functions of their seed and of what
+/// they were told.
+pub trait Proposer {
+    /// The next batch (at most `remaining` points); empty when the method
+    /// has nothing more to ask.
+    fn ask(&mut self, remaining: usize) -> Vec<Vec<f64>>;
+
+    /// The costs of the last batch, in its order.
+    fn tell(&mut self, costs: &[f64]);
+
+    /// The method's own result beyond the worst run (subset simulation's
+    /// probability), for `search.json`.
+    fn result(&self) -> Option<subset::SubsetResult> {
+        None
+    }
+}
+
+/// The proposer of `method` for a box of dimension `dim`, search number
+/// `k` (its seed: the search seed mixed with `k`).
+pub fn proposer(spec: &SearchSpec, dim: usize, seed: u64, k: usize) -> Box<dyn Proposer> {
+    let seed = splitmix64(seed ^ splitmix64(k as u64 ^ 0x243F_6A88_85A3_08D3));
+    match spec.method {
+        Method::Cmaes | Method::Bayesian => Box::new(cmaes::CmaEs::new(dim, seed)),
+        Method::Random => Box::new(random::RandomSearch::new(dim, seed)),
+        Method::SubsetSimulation => {
+            let threshold = spec.threshold.unwrap_or(0.0);
+            let cost_threshold = match spec.goal {
+                Goal::Min => threshold,
+                Goal::Max => -threshold,
+            };
+            let sign = match spec.goal {
+                Goal::Min => 1.0,
+                Goal::Max => -1.0,
+            };
+            Box::new(
+                subset::SubsetSimulation::new(
+                    dim,
+                    seed,
+                    spec.samples_per_level.unwrap_or(DEFAULT_SAMPLES_PER_LEVEL),
+                    cost_threshold,
+                )
+                .with_sign(sign),
+            )
+        }
+    }
+}
+
+/// The cost of objective value `v` under `goal` (minimised; NaN, a
+/// missing value, is `-inf`: the worst).
+pub fn cost(v: f64, goal: Goal) -> f64 {
+    if v.is_nan() {
+        return f64::NEG_INFINITY;
+    }
+    match goal {
+        Goal::Min => v,
+        Goal::Max => -v,
+    }
+}
+
+/// One evaluated run of a search, in `search.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HistoryPoint {
+    /// Runs of this search so far (1-based).
+    pub run: usize,
+    /// The run's index in `runs.csv`.
+    pub index: u64,
+    /// Its objective value (NaN: missing).
+    pub value: Num,
+    /// The worst value so far (missing values count as the worst).
+    pub worst: Num,
+}
+
+/// The worst run of a search.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WorstCase {
+    /// Run index in `runs.csv`.
+    pub index: u64,
+    /// The objective's value (NaN: missing).
+    pub value: Num,
+    /// Runs of the search flown when it was found (1-based).
+    pub found_at_run: usize,
+    /// The run's swept parameters (the continuous box and the discrete
+    /// axes).
+    pub parameters: std::collections::BTreeMap<String, Num>,
+}
+
+/// One search's result.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SearchResult {
+    /// Scheme.
+    pub scheme: SchemeName,
+    /// Plant.
+    pub plant: PlantName,
+    /// The discrete axes' values of this search.
+    pub discrete: std::collections::BTreeMap<String, Num>,
+    /// Runs flown.
+    pub runs_used: usize,
+    /// The worst run (missing values counted the worst).
+    pub worst: Option<WorstCase>,
+    /// The worst run with a measured value.
+    pub worst_measured: Option<WorstCase>,
+    /// Subset simulation's estimate (its method only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub probability: Option<subset::SubsetResult>,
+    /// The convergence history: every run in the order flown.
+    pub history: Vec<HistoryPoint>,
+}
+
+/// `search.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SearchReport {
+    /// Campaign name.
+    pub campaign: String,
+    /// The method.
+    pub method: Method,
+    /// The objective's name.
+    pub objective: String,
+    /// Min or max.
+    pub goal: Goal,
+    /// Runs each search may fly.
+    pub budget_runs: usize,
+    /// The search seed.
+    pub seed: u64,
+    /// The continuous box: axis name -> [min, max].
+    pub r#box: std::collections::BTreeMap<String, [f64; 2]>,
+    /// Runs flown in all.
+    pub runs_used: usize,
+    /// The worst case over every search (`search` is its position in
+    /// `searches`).
+    pub worst: Option<OverallWorst>,
+    /// Every search.
+    pub searches: Vec<SearchResult>,
+}
+
+/// The worst case over every search.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OverallWorst {
+    /// Position of its search in `searches`.
+    pub search: usize,
+    /// Scheme.
+    pub scheme: SchemeName,
+    /// Plant.
+    pub plant: PlantName,
+    /// The run.
+    #[serde(flatten)]
+    pub case: WorstCase,
+}
