@@ -150,10 +150,26 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
     let progress = args.progress.mode()?;
     let require = args.verdict.read()?;
+    let shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
     if let Some((_, r)) = &require {
         spec.requirements = r.clone();
+        // A search's objective may name a requirement's robustness.
+        if let Some(search) = &spec.search {
+            if let Err((field, message)) = search.validate(&spec) {
+                return Err(imcpitch::campaign::CampaignError::Spec {
+                    file: file.clone(),
+                    field,
+                    message,
+                }
+                .into());
+            }
+        }
     }
-    let shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
+    if shard.is_some() && spec.search.is_some() {
+        anyhow::bail!(
+            "{file}: --shard cannot split a [search]: each batch is chosen from the results of the batches before it; run it whole (its batches use every thread)"
+        );
+    }
     // The vehicle read, its nominal speed and delay put into the axes the
     // spec leaves to their default (the runs are expanded from this spec).
     let vehicle = spec.load_vehicle(&file)?;
@@ -189,6 +205,21 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         }
     }
     let evaluator = FlightEvaluator::new(&spec, &file)?;
+    if let (true, Some(search)) = (args.check, &spec.search) {
+        outln!(
+            "{file}: valid; a {} search of {} over {} continuous dispersions, {} searches of at most {} runs each (at most {} runs), evaluator {}; {} run and {} campaign requirements",
+            search.method.id(),
+            search.objective,
+            imcpitch::campaign::search::SearchBox::of(&spec).dim(),
+            search.searches(&spec),
+            search.budget_runs,
+            spec.total_runs(),
+            evaluator.name(),
+            spec.requirements.runs.len(),
+            spec.requirements.campaign.len()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
     if args.check {
         outln!(
             "{file}: valid; {} runs ({} numeric samples x {} schemes x {} plants), evaluator {}; {} run and {} campaign requirements",
@@ -216,6 +247,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         abort_after: args.abort_after,
         progress,
     };
+    if spec.search.is_some() {
+        return run_search(args, &spec, &text, &file, &evaluator, &out, &opts, require);
+    }
     let result = run_campaign(&spec, &text, &file, &evaluator, &out, &opts)?;
     if let Some(stale) = result.lock.stale() {
         errln!(
@@ -258,4 +292,120 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         out.display()
     );
     Ok(args.verdict.report(&reports.verdict, Some(&out)))
+}
+
+/// Runs the `[search]` of `spec` into `out` and writes its reports
+/// (`search.json`, the convergence plot, the worst case re-flown with its
+/// trace and loop charts, the summary with the search's section, the
+/// verdict).
+#[allow(clippy::too_many_arguments)]
+fn run_search(
+    args: Args,
+    spec: &CampaignSpec,
+    text: &str,
+    file: &str,
+    evaluator: &FlightEvaluator,
+    out: &Path,
+    opts: &ExecOptions,
+    require: Option<(String, Requirements)>,
+) -> anyhow::Result<ExitCode> {
+    use imcpitch::campaign::search;
+    use imcpitch::campaign::summary::{write_reports_with_search, SearchSection, SearchSummary};
+    let result = search::run_search(spec, text, file, evaluator, out, opts)?;
+    if let Some(stale) = result.exec.lock.stale() {
+        errln!(
+            "warning: {}: took over the lock left by {stale}, which stopped without releasing it",
+            result.exec.lock.path().display()
+        );
+    }
+    let report = &result.report;
+    let (markdown, mut plots) = search::write_search_reports(out, report)?;
+    let (worst_files, notes) =
+        search::draw_worst_case(out, spec, evaluator, report, &result.exec.records);
+    plots.extend(worst_files.into_iter().filter(|f| f.ends_with(".svg")));
+    let mut markdown = markdown;
+    if !notes.is_empty() {
+        markdown.push_str(&format!("Worst case left out: {}.\n", notes.join("; ")));
+    }
+    let section = SearchSection {
+        summary: SearchSummary {
+            method: report.method,
+            objective: report.objective.clone(),
+            goal: report.goal,
+            runs_used: report.runs_used,
+            worst: report.worst.clone(),
+            convergence_plot: plots
+                .iter()
+                .find(|p| *p == search::CONVERGENCE_SVG)
+                .cloned(),
+            probabilities: report
+                .searches
+                .iter()
+                .filter_map(|s| s.probability.clone())
+                .collect(),
+        },
+        markdown,
+        plots,
+    };
+    let timing = format!(
+        "This session: {} in {:.1} s ({} recorded before).",
+        imcpitch::report::count(result.computed, "run"),
+        result.wall_s,
+        result.exec.records.len() - result.computed
+    );
+    let reports = write_reports_with_search(
+        out,
+        spec,
+        evaluator.name(),
+        &result.exec.records,
+        Some(&timing),
+        Some(evaluator),
+        Some(&section),
+    )?;
+    keep_requirements_copy(out, require.as_ref().map(|(t, _)| t.as_str()))?;
+    outln!("campaign {}: {}", spec.name, timing);
+    match &report.worst {
+        Some(w) => outln!(
+            "search ({}): worst {} = {} at run {} ({} on {}; found at run {} of {}): {}",
+            report.method.id(),
+            report.objective,
+            imcpitch::report::fmt_short(w.case.value.0, 6),
+            w.case.index,
+            w.scheme.id(),
+            w.plant.id(),
+            w.case.found_at_run,
+            report.searches[w.search].runs_used,
+            w.case
+                .parameters
+                .iter()
+                .map(|(k, v)| format!("{k}={}", imcpitch::report::fmt_short(v.0, 6)))
+                .collect::<Vec<_>>()
+                .join(" ")
+        ),
+        None => outln!("search ({}): no run", report.method.id()),
+    }
+    for s in &report.searches {
+        if let Some(p) = &s.probability {
+            outln!(
+                "  P({} {} {}) on {} {}: {} [{}, {}]{}",
+                report.objective,
+                if report.goal == search::Goal::Min { "<" } else { ">" },
+                imcpitch::report::fmt_short(p.threshold.0, 6),
+                s.scheme.id(),
+                s.plant.id(),
+                imcpitch::report::fmt_short(p.probability.0, 3),
+                imcpitch::report::fmt_short(p.interval_95[0].0, 3),
+                imcpitch::report::fmt_short(p.interval_95[1].0, 3),
+                if p.converged { "" } else { " (not reached within the budget)" }
+            );
+        }
+    }
+    outln!(
+        "wrote {}, {}, summary.{{json,md}}, report.html and {} plots in {}",
+        result.exec.csv.display(),
+        search::SEARCH_JSON,
+        reports.plots.len(),
+        out.display()
+    );
+    Ok(args.verdict.report(&reports.verdict, Some(out)))
 }

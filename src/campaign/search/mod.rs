@@ -77,7 +77,9 @@ use super::requirements::{Bound, Requirements};
 use super::spec::{Axis, CampaignSpec, PlantName, SchemeName};
 use super::verdict::Num;
 
-pub use run::{draw_worst_case, run_search, write_search_reports, SearchOutcome, SEARCH_JSON};
+pub use run::{
+    draw_worst_case, run_search, write_search_reports, SearchOutcome, CONVERGENCE_SVG, SEARCH_JSON,
+};
 
 /// The worst case is the least or the greatest value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
