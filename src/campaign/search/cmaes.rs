@@ -7,11 +7,15 @@
 //! `4 + floor(3 ln d)`, weighted recombination, cumulative step-size
 //! adaptation). Around it:
 //!
-//! - **The box.** The search runs in `R^d`; a coordinate is folded into
-//!   `[0, 1]` by reflection at the faces (`x mod 2`, mirrored above 1), the
-//!   boundary handling Hansen's tutorial recommends over clipping (no point
-//!   mass on the faces, the faces still reachable). Start: the centre, step
-//!   size 0.3 (a third of the box).
+//! - **The box.** The search runs in `R^d`; a point outside the unit cube
+//!   is projected onto it and flown there, and its cost gets a tie-break
+//!   proportional to its squared distance from the cube ([`penalty`]; the
+//!   projection-plus-penalty boundary handling of Hansen's tutorial, with
+//!   a penalty too small to matter beside the cost itself). Worst cases of
+//!   clearance sit on the faces and corners of the box (a margin falls
+//!   with the delay up to the largest one): projection flies them exactly,
+//!   where a reflection only approaches them. Start: the centre, step size
+//!   0.3 (a third of the box).
 //! - **Restarts (IPOP, Auger & Hansen 2005).** When the crate reports a
 //!   termination (its default criteria: stagnation, tolerance in x or f,
 //!   conditioning), a new instance starts from a fresh centre drawn in the
@@ -46,22 +50,28 @@ pub const MAX_RESTARTS: usize = 9;
 /// Clamp of non-finite costs.
 const BIG: f64 = 1e30;
 
-/// Folds a real coordinate into [0, 1] by reflection at the faces.
+/// Projects a real coordinate onto [0, 1] (a NaN onto the centre).
+pub fn clip(x: f64) -> f64 {
+    if x.is_nan() {
+        0.5
+    } else {
+        x.clamp(0.0, 1.0)
+    }
+}
+
+/// The tie-break added to the cost of a point outside the cube: its
+/// squared distance to the cube, scaled far below any difference of costs
+/// that matters, so that among points projected onto the same face the
+/// nearer ranks better and the distribution does not drift away from the
+/// box (a flat cost outside it would let the mean wander).
 ///
 /// # Formula
 /// ```text
-/// r = |x| mod 2,   fold(x) = r (r <= 1),  2 - r (r > 1)
+/// pen(x) = 1e-9 (1 + |cost|) |x - clip(x)|^2
 /// ```
-pub fn fold(x: f64) -> f64 {
-    if !x.is_finite() {
-        return 0.5;
-    }
-    let r = x.abs() % 2.0;
-    if r > 1.0 {
-        2.0 - r
-    } else {
-        r
-    }
+fn penalty(x: &DVector<f64>, cost: f64) -> f64 {
+    let d2: f64 = x.iter().map(|&c| (c - clip(c)).powi(2)).sum();
+    1e-9 * (1.0 + cost.abs()) * d2
 }
 
 /// The values told so far, read in order by a replayed instance, and the
@@ -118,9 +128,9 @@ impl CmaEs {
                 let i = t.cursor;
                 t.cursor += 1;
                 if let Some(&v) = t.values.get(i) {
-                    return v;
+                    return v + penalty(x, v);
                 }
-                let u: Vec<f64> = x.iter().map(|&c| fold(c)).collect();
+                let u: Vec<f64> = x.iter().map(|&c| clip(c)).collect();
                 t.pending.push(u);
                 0.0
             };
@@ -191,11 +201,11 @@ mod tests {
     }
 
     #[test]
-    fn fold_reflects_into_the_cube() {
-        assert_eq!(fold(0.25), 0.25);
-        assert!((fold(1.25) - 0.75).abs() < 1e-15);
-        assert!((fold(-0.25) - 0.25).abs() < 1e-15);
-        assert!((fold(2.5) - 0.5).abs() < 1e-15);
+    fn clip_projects_onto_the_cube() {
+        assert_eq!(clip(0.25), 0.25);
+        assert_eq!(clip(1.25), 1.0);
+        assert_eq!(clip(-0.25), 0.0);
+        assert_eq!(clip(f64::NAN), 0.5);
     }
 
     /// A shifted sphere with its minimum inside the box, and one whose
@@ -209,8 +219,9 @@ mod tests {
             1,
         );
         assert!(c < 1e-6, "{c} at {u:?}");
-        let (c, u) = minimise(|u| u[0] + 2.0 * (1.0 - u[1]), 2, 200, 2);
-        assert!(c < 1e-3 && u[0] < 1e-3 && u[1] > 0.999, "{c} at {u:?}");
+        // The corner is flown exactly.
+        let (c, u) = minimise(|u| u[0] + 2.0 * (1.0 - u[1]), 2, 60, 2);
+        assert!(c == 0.0 && u == [0.0, 1.0], "{c} at {u:?}");
     }
 
     /// The same seed and values give the same batches.

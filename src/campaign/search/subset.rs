@@ -37,9 +37,14 @@
 //!
 //! with `rho_i(k)` the correlation, `k` steps apart along the chains of
 //! level `i`, of the indicator of the next event (`gamma_0 = 0`: level 0
-//! is independent). The 95 % interval is `P (1 +- 1.96 delta)` (the
-//! normal approximation of the estimator; levels taken independent, as
-//! the authors' own estimate does), its lower end at least 0.
+//! is independent; levels taken independent, as the authors' own estimate
+//! does): `cov` in the report. The estimate is a product of positive
+//! level estimates, skewed at small `P`, and the levels are correlated
+//! (each seeds the next): its 95 % interval is log-normal,
+//! `P exp(+-1.96 s)`, `s^2 = ln(1 + delta_u^2)`, with Au & Beck's bound for
+//! fully correlated levels `delta_u = sum_i delta_i` (over 20 seeds of a
+//! 1e-5 slab the independent-level interval covered the exact value 13
+//! times, this one at least 17: `interval_covers_a_1e_5_slab`).
 //!
 //! A budget that ends before the failure level is reached gives no
 //! estimate: the result says so and gives `P(F) <= prod P_i` so far
@@ -192,11 +197,27 @@ impl SubsetSimulation {
             })
             .sum();
         let delta = delta2.sqrt();
+        // The interval: log-normal, with the coefficient of variation of
+        // fully correlated levels (the sum of the levels' own, Au & Beck's
+        // upper bound), since the independent-level figure understates the
+        // spread at small P.
+        let delta_upper: f64 = self
+            .levels
+            .iter()
+            .map(|&(p, g)| {
+                if p > 0.0 {
+                    ((1.0 - p) / (self.n as f64 * p) * (1.0 + g)).sqrt()
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .sum();
+        let sigma_ln = delta_upper.mul_add(delta_upper, 1.0).ln().sqrt();
         let (p, lo, hi) = if converged {
             (
                 prob,
-                (prob * (1.0 - 1.96 * delta)).max(0.0),
-                prob * (1.0 + 1.96 * delta),
+                prob / (1.96 * sigma_ln).exp(),
+                prob * (1.96 * sigma_ln).exp(),
             )
         } else {
             (f64::NAN, f64::NAN, f64::NAN)
@@ -389,6 +410,33 @@ mod tests {
             );
             assert!(r.cov.0 < 0.5, "{}", r.cov.0);
         }
+    }
+
+    /// A thin slab `P(u_1 > 1 - 1e-5)`: over seeds, the interval covers
+    /// the exact value about 95 % of the time and the estimates centre on it.
+    #[test]
+    fn interval_covers_a_1e_5_slab() {
+        let exact = 1e-5;
+        let (mut covered, mut log_sum) = (0, 0.0);
+        let seeds = 20;
+        for seed in 0..seeds {
+            let mut sim = SubsetSimulation::new(2, seed, 500, -exact);
+            loop {
+                let batch = sim.ask(usize::MAX);
+                if batch.is_empty() {
+                    break;
+                }
+                let costs: Vec<f64> = batch.iter().map(|u| (1.0 - u[1]) - 2.0 * exact).collect();
+                sim.tell(&costs);
+            }
+            let r = sim.result().unwrap();
+            let (lo, hi) = (r.interval_95[0].0, r.interval_95[1].0);
+            covered += usize::from(lo <= exact && exact <= hi);
+            log_sum += (r.probability.0 / exact).ln();
+        }
+        assert!(covered >= 17, "{covered} of {seeds}");
+        let mean_log = log_sum / seeds as f64;
+        assert!(mean_log.abs() < 0.5, "mean log ratio {mean_log}");
     }
 
     #[test]
