@@ -354,6 +354,28 @@ pub struct Summary {
     /// (absent when not measured: a merge, a report of recorded rows).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub time: Option<crate::profile::SessionTime>,
+    /// The worst case a `[search]` found (absent for a sampled campaign).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub search: Option<SearchSummary>,
+}
+
+/// The summary's digest of a search (`search.json` holds the whole).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SearchSummary {
+    /// The method.
+    pub method: super::search::Method,
+    /// The objective's name.
+    pub objective: String,
+    /// Min or max.
+    pub goal: super::search::Goal,
+    /// Runs flown.
+    pub runs_used: usize,
+    /// The worst case over every search.
+    pub worst: Option<super::search::OverallWorst>,
+    /// The convergence plot's file.
+    pub convergence_plot: Option<String>,
+    /// Subset simulation: each search's probability estimate.
+    pub probabilities: Vec<super::search::subset::SubsetResult>,
 }
 
 /// The failed flights of one cause ([`failure_category`]), as a finding.
@@ -755,6 +777,7 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
         failures,
         groups,
         time: None,
+        search: None,
     }
 }
 
@@ -1062,16 +1085,35 @@ pub fn write_reports(
     timing: Option<&str>,
     charts: Option<&dyn LoopCharts>,
 ) -> Result<Reports, CampaignError> {
-    write_reports_timed(dir, spec, evaluator, rows, timing, charts, None)
+    write_reports_with(dir, spec, evaluator, rows, timing, charts, None, None)
 }
 
-/// [`write_reports`], with the session's time (`time`: its runs' part)
-/// completed by the reports' own and written into `summary.json` (`time`)
-/// and as one line of `summary.md`.
+/// What a search adds to the reports: its digest, its section of
+/// `summary.md` and its plot files (written already).
+#[derive(Debug, Clone)]
+pub struct SearchSection {
+    /// The digest in `summary.json`.
+    pub summary: SearchSummary,
+    /// The Markdown section (after the verdict).
+    pub markdown: String,
+    /// Its plot files (convergence, the worst case's trace and loop).
+    pub plots: Vec<String>,
+}
+
+/// [`write_reports`] with the session's time and a search's section.
+///
+/// `time` (its runs' part) is completed by the reports' own and written
+/// into `summary.json` (`time`) and as one line of `summary.md`.
+///
+/// The runs of a search are scattered over the box, not a grid: with
+/// `search`, the per-group heat maps, histograms and scatter plots are left
+/// out (the search's own plots replace them), the loop charts of each
+/// group's critical run are kept.
 ///
 /// # Errors
-/// As [`write_reports`].
-pub fn write_reports_timed(
+/// Report errors naming the file.
+#[allow(clippy::too_many_arguments)]
+pub fn write_reports_with(
     dir: &Path,
     spec: &CampaignSpec,
     evaluator: &str,
@@ -1079,12 +1121,13 @@ pub fn write_reports_timed(
     timing: Option<&str>,
     charts: Option<&dyn LoopCharts>,
     time: Option<crate::profile::SessionTime>,
+    search: Option<&SearchSection>,
 ) -> Result<Reports, CampaignError> {
     let (wall0, cpu0) = (std::time::Instant::now(), crate::profile::process_cpu_s());
     let _ = crate::profile::take();
     let (mut s, verdict, files, notes) =
         crate::profile::timed(crate::profile::Phase::Reports, || {
-            draw_reports(dir, spec, evaluator, rows, charts)
+            draw_reports(dir, spec, evaluator, rows, charts, search)
         })?;
     let mut timing_text = timing.map(str::to_string).unwrap_or_default();
     if let Some(t) = time {
@@ -1098,6 +1141,10 @@ pub fn write_reports_timed(
     }
     if !notes.is_empty() {
         timing_text.push_str(&format!("\n\nPlots left out: {}.", notes.join("; ")));
+    }
+    if let Some(x) = search {
+        timing_text.push_str("\n\n");
+        timing_text.push_str(x.markdown.trim_end());
     }
     write_summary(
         dir,
@@ -1123,12 +1170,17 @@ fn draw_reports(
     evaluator: &str,
     rows: &[RunRecord],
     charts: Option<&dyn LoopCharts>,
+    search: Option<&SearchSection>,
 ) -> Result<Drawn, CampaignError> {
-    let s = summarize(spec, evaluator, rows);
+    let mut s = summarize(spec, evaluator, rows);
+    s.search = search.map(|x| x.summary.clone());
     let verdict = judge_records(&spec.name, &spec.requirements, rows, spec.margins.enabled);
     write_verdict(dir, &verdict)?;
     let mut files = Vec::new();
     let mut notes = Vec::new();
+    if let Some(x) = search {
+        files.extend(x.plots.iter().cloned());
+    }
     for g in &s.groups {
         let group: Vec<&RunRecord> = rows
             .iter()
@@ -1136,9 +1188,11 @@ fn draw_reports(
             .collect();
         let prefix = format!("{}-{}-", g.scheme.id(), g.plant.id());
         let title = format!("{} on {}", g.scheme.id(), g.plant.id());
-        let (f, n) = super::plots::draw_group(dir, &prefix, &title, &group);
-        files.extend(f);
-        notes.extend(n.into_iter().map(|n| format!("{title}: {n}")));
+        if search.is_none() {
+            let (f, n) = super::plots::draw_group(dir, &prefix, &title, &group);
+            files.extend(f);
+            notes.extend(n.into_iter().map(|n| format!("{title}: {n}")));
+        }
         if let (Some(c), Some(r)) = (charts, super::loop_charts::focus_run(&group)) {
             match c.loop_charts(spec, r, dir, &format!("{prefix}loop-")) {
                 Ok(f) => files.extend(f),
