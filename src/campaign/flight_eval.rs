@@ -958,21 +958,29 @@ impl RunEvaluator for FlightEvaluator {
     }
 
     fn evaluate(&self, params: &RunParams) -> Result<RunOutcome, EnvironmentFault> {
+        // A failure may be the environment's: aircraft files that vanished
+        // (or became unreadable) while the campaign ran fail the load, not
+        // the flight (and the shared trim condition's load reports it as an
+        // environment fault). Then the run stays undone for --resume, and
+        // the campaign stops (exit 2), instead of a failed row that resume
+        // keeps.
+        let vanished = |index: u64| {
+            self.provenance().err().map(|fault| {
+                EnvironmentFault::new(format!(
+                    "run {index}: the aircraft files are gone or unreadable ({fault}); the run is left for --resume"
+                ))
+            })
+        };
         let outcome = match self.run(params) {
             Ok(o) => o,
             Err(RunError::Flight(reason)) => RunOutcome::failed(reason),
-            Err(RunError::Environment(fault)) => return Err(fault),
+            Err(RunError::Environment(fault)) => {
+                return Err(vanished(params.index).unwrap_or(fault))
+            }
         };
-        // A failure may be the environment's: aircraft files that vanished
-        // (or became unreadable) while the campaign ran fail the load, not
-        // the flight. Then the run stays undone for --resume, and the
-        // campaign stops (exit 2), instead of a failed row that resume keeps.
         if outcome.failure.is_some() {
-            if let Err(fault) = self.provenance() {
-                return Err(EnvironmentFault::new(format!(
-                    "run {}: the aircraft files are gone or unreadable ({fault}); the run is left for --resume",
-                    params.index
-                )));
+            if let Some(fault) = vanished(params.index) {
+                return Err(fault);
             }
         }
         Ok(outcome)
