@@ -440,8 +440,7 @@ mod tests {
         // An unstable pair (a1 < 0) is outside the class; an overdamped one
         // (damping above 1) is inside it, served by a command-path element.
         let mut s = MatchSpec::paper().unwrap();
-        s.model =
-            TransferFunction::from_descending(&[1.0, 5.0], &[1.0, -3.0, 200.0], 0.0).unwrap();
+        s.model = TransferFunction::from_descending(&[1.0, 5.0], &[1.0, -3.0, 200.0], 0.0).unwrap();
         let e = match_aircraft(&s).unwrap_err().to_string();
         assert!(e.contains("must be stable"), "{e}");
         let mut s = MatchSpec::paper().unwrap();
@@ -451,7 +450,10 @@ mod tests {
         let mut s = MatchSpec::paper().unwrap();
         s.model = TransferFunction::from_descending(&[5.0], &[1.0, 13.69, 416.7], 0.0).unwrap();
         let e = match_aircraft(&s).unwrap_err().to_string();
-        assert!(e.contains("non-zero numerator zero") || e.contains("numerator degree"), "{e}");
+        assert!(
+            e.contains("non-zero numerator zero") || e.contains("numerator degree"),
+            "{e}"
+        );
         let mut s = MatchSpec::paper().unwrap();
         s.model =
             TransferFunction::from_descending(&[1.0, 2.0, 3.0], &[1.0, 13.69, 416.7], 0.0).unwrap();
