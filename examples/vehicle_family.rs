@@ -20,21 +20,21 @@ fn main() {
         md,
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
+    // Each member's row is written as it completes (the file is rewritten
+    // with the rows so far), so an interrupted run keeps what it measured.
     let mut served = 0;
-    let rows: Vec<_> = draw(seed, n)
-        .iter()
-        .map(|m| {
-            let r = run_member(m, &work);
-            eprintln!(
-                "member {}: {}",
-                m.index,
-                r.failure.as_deref().unwrap_or("served")
-            );
-            r
-        })
-        .collect();
-    for r in &rows {
-        let m = &r.model;
+    let members = draw(seed, n);
+    for (done, m) in members.iter().enumerate() {
+        eprintln!(
+            "member {}: w {:.2} rad/s, zeta {:.3}, zero {:+.2} rad/s, {:.1} m/s, delay {:.3} s",
+            m.index, m.omega_rad_s, m.zeta, m.zero_rad_s, m.speed_m_s, m.delay_s
+        );
+        let r = run_member(m, &work);
+        eprintln!(
+            "member {}: {}",
+            m.index,
+            r.failure.as_deref().unwrap_or("served")
+        );
         if r.failure.is_none() {
             served += 1;
         }
@@ -51,11 +51,19 @@ fn main() {
             r.gm_up_db[0], r.gm_up_db[1], r.gm_up_db[2],
             r.margins_status, r.match_s, r.margins_s
         );
-    }
-    let _ = writeln!(md, "\n{served} of {n} members served (seed {seed}).");
-    match out {
-        Some(f) => std::fs::write(&f, &md).expect("write the table"),
-        None => print!("{md}"),
+        let tail = if done + 1 == n {
+            format!("\n{served} of {n} members served (seed {seed}).\n")
+        } else {
+            format!(
+                "\n{served} of {} members served so far (seed {seed}, {n} drawn).\n",
+                done + 1
+            )
+        };
+        match &out {
+            Some(f) => std::fs::write(f, format!("{md}{tail}")).expect("write the table"),
+            None if done + 1 == n => print!("{md}{tail}"),
+            None => {}
+        }
     }
     let _ = std::fs::remove_dir_all(&work);
 }

@@ -418,48 +418,62 @@ fn bad_vehicles_are_refused_with_the_reason() {
 }
 
 #[test]
-fn a_model_no_flying_wing_can_match_fails_with_the_reason_and_writes_nothing() {
+fn a_model_outside_the_matchers_class_is_refused_with_the_field_and_writes_nothing() {
+    // Issue 20: inside the class (short period 2-40 rad/s, damping up to
+    // 1.5, trim speed 8-80 m/s, delay 0-0.2 s) the matcher chooses the
+    // airframe and, where none realises the model, a command-path element;
+    // outside it, it refuses before any work, naming the field and the range.
     let cache = tempfile::tempdir().unwrap();
-    // A 90 rad/s short period: far too fast for any inertia of this wing.
+    let cases: [(&str, &str, &str, &[&str]); 4] = [
+        // A 90 rad/s short period.
+        (
+            "[-600.0, 5000.0]",
+            "[1.0, 60.0, 8100.0]",
+            "0.02",
+            &["short period is 90.000 rad/s", "[model] den", "2..40 rad/s"],
+        ),
+        // A 1 rad/s short period.
+        (
+            "[-2.0, 3.0]",
+            "[1.0, 1.0, 1.0]",
+            "0.05",
+            &["short period is 1.000 rad/s", "2..40 rad/s"],
+        ),
+        // Damping 2.
+        (
+            "[-10.0, 60.0]",
+            "[1.0, 40.0, 100.0]",
+            "0.05",
+            &["damping is 2.000", "up to 1.5"],
+        ),
+        // A 0.3 s delay.
+        (
+            "[-106.2, 677.0]",
+            "[1.0, 13.69, 416.7]",
+            "0.3",
+            &["delay is 0.3 s", "[model] delay_s", "0..0.2 s"],
+        ),
+    ];
+    for (num, den, delay, want) in cases {
+        let v = Vehicle::from_toml(&with_model(num, den, delay), "x.toml").unwrap();
+        let e = matched_aircraft_in(&v, cache.path()).unwrap_err();
+        assert!(
+            matches!(&e, VehicleError::Aircraft { source, .. }
+                if matches!(**source, AircraftError::Implausible { .. })),
+            "{num} / {den}: {e}"
+        );
+        let e = e.to_string();
+        for w in want {
+            assert!(e.contains(w), "{num} / {den} @ {delay}: want {w:?} in {e}");
+        }
+    }
+    assert_eq!(std::fs::read_dir(cache.path()).unwrap().count(), 0);
+    // And the library pipeline itself refuses before any JSBSim work.
     let fast = Vehicle::from_toml(
         &with_model("[-600.0, 5000.0]", "[1.0, 60.0, 8100.0]", "0.02"),
         "fast.toml",
     )
     .unwrap();
-    let e = matched_aircraft_in(&fast, cache.path())
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("too fast for the inertia"), "{e}");
-    // Twice the paper's gain: the identified airframe's elevon would need
-    // 2.45 times the wing's lift slope.
-    let strong = Vehicle::from_toml(
-        &with_model("[-212.4, 1354.0]", "[1.0, 13.69, 416.7]", "0.05"),
-        "strong.toml",
-    )
-    .unwrap();
-    let e = matched_aircraft_in(&strong, cache.path()).unwrap_err();
-    assert!(
-        matches!(&e, VehicleError::Aircraft { source, .. }
-            if matches!(**source, AircraftError::Implausible { .. })),
-        "{e}"
-    );
-    assert!(e.to_string().contains("bounded elevon lift"), "{e}");
-    // A left-half-plane zero at -60 rad/s, beyond |Za| = 11.3 rad/s: the
-    // elevon's lift would have to act ahead of the CG.
-    let lead = Vehicle::from_toml(
-        &with_model("[11.3, 677.0]", "[1.0, 13.69, 416.7]", "0.05"),
-        "lead.toml",
-    )
-    .unwrap();
-    let e = matched_aircraft_in(&lead, cache.path())
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("trailing-edge elevon") && e.contains("ahead of the CG"),
-        "{e}"
-    );
-    assert_eq!(std::fs::read_dir(cache.path()).unwrap().count(), 0);
-    // And the library pipeline itself refuses before any JSBSim work.
     let e = match_aircraft(&fast.match_spec(0).unwrap()).unwrap_err();
     assert!(matches!(e, AircraftError::Implausible { .. }), "{e}");
 }
@@ -503,7 +517,8 @@ fn match_aircraft_cli_refuses_a_bad_vehicle_with_exit_2_and_writes_nothing() {
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("too fast for the inertia"));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("short period is 90.000 rad/s"), "{err}");
     assert!(!out.exists());
     // A missing file.
     let o = imcpitch()

@@ -253,6 +253,71 @@ fn check_spec(spec: &MatchSpec) -> Result<ShortPeriodTarget, AircraftError> {
     Ok(target)
 }
 
+/// The class of models the matcher serves (issue 20): `(b1 s + b0)
+/// e^{-tau s} / (s^2 + a1 s + a0)` with any real zero, a short period of
+/// [`ModelClass::omega_rad_s`] at a damping up to
+/// [`ModelClass::zeta_max`], identified at a trim speed in
+/// [`ModelClass::speed_m_s`] with a delay in [`ModelClass::delay_s`].
+/// Outside it the matcher refuses, naming the field and the range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelClass {
+    /// Short-period natural frequency `sqrt(a0)`, rad/s.
+    pub omega_rad_s: (f64, f64),
+    /// Largest short-period damping `a1 / (2 sqrt(a0))`.
+    pub zeta_max: f64,
+    /// Trim speed, m/s.
+    pub speed_m_s: (f64, f64),
+    /// Model delay, s.
+    pub delay_s: (f64, f64),
+}
+
+/// The class the matcher serves (see [`ModelClass`]).
+pub const MODEL_CLASS: ModelClass = ModelClass {
+    omega_rad_s: (2.0, 40.0),
+    zeta_max: 1.5,
+    speed_m_s: (8.0, 80.0),
+    delay_s: (0.0, 0.2),
+};
+
+fn check_class(spec: &MatchSpec, target: &ShortPeriodTarget) -> Result<(), AircraftError> {
+    let c = MODEL_CLASS;
+    let refuse = |reason: String| AircraftError::Implausible {
+        hypothesis: "any",
+        reason,
+    };
+    let w = target.omega_rad_s();
+    if !(c.omega_rad_s.0..=c.omega_rad_s.1).contains(&w) {
+        return Err(refuse(format!(
+            "the model's short period is {w:.3} rad/s ([model] den: sqrt(a0)); the matcher serves \
+             {}..{} rad/s",
+            c.omega_rad_s.0, c.omega_rad_s.1
+        )));
+    }
+    let z = target.zeta();
+    if z > c.zeta_max {
+        return Err(refuse(format!(
+            "the model's short-period damping is {z:.3} ([model] den: a1 / (2 sqrt(a0))); the \
+             matcher serves damping up to {}",
+            c.zeta_max
+        )));
+    }
+    let v = spec.choices.trim_speed_m_s;
+    if !(c.speed_m_s.0..=c.speed_m_s.1).contains(&v) {
+        return Err(refuse(format!(
+            "the trim speed is {v} m/s ([flight] speed_m_s); the matcher serves {}..{} m/s",
+            c.speed_m_s.0, c.speed_m_s.1
+        )));
+    }
+    let d = spec.model.delay_s();
+    if !(c.delay_s.0..=c.delay_s.1).contains(&d) {
+        return Err(refuse(format!(
+            "the model's delay is {d} s ([model] delay_s); the matcher serves {}..{} s",
+            c.delay_s.0, c.delay_s.1
+        )));
+    }
+    Ok(())
+}
+
 /// Derives, refines and checks one airframe per hypothesis of the spec's
 /// model, in a private temporary folder (see the module docs).
 ///
@@ -264,6 +329,7 @@ fn check_spec(spec: &MatchSpec) -> Result<ShortPeriodTarget, AircraftError> {
 pub fn match_aircraft(spec: &MatchSpec) -> Result<MatchReport, AircraftError> {
     let start = std::time::Instant::now();
     let target = check_spec(spec)?;
+    check_class(spec, &target)?;
     let work = WorkDir::new()?;
     let refine_target = spec.refine_target();
     let mut airframes = Vec::new();
