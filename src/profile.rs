@@ -229,9 +229,9 @@ impl SessionTime {
             pct(self.other_cpu_s)
         ));
         format!(
-            "CPU time of this session ({} runs, {} threads, {:.1} s wall, {:.1} s CPU): {}.",
-            self.runs,
-            self.threads,
+            "CPU time of this session ({}, {}, {:.1} s wall, {:.1} s CPU): {}.",
+            crate::report::count(self.runs, "run"),
+            crate::report::count(self.threads, "thread"),
             self.wall_s,
             self.cpu_s,
             parts.join(", ")
