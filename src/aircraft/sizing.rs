@@ -301,8 +301,18 @@ pub fn element(
 ) -> Result<TransferFunction, AircraftError> {
     let wrap =
         |e: crate::lti::LtiError| AircraftError::Invalid(format!("command-path element: {e}"));
-    let num1 = TransferFunction::from_descending(&[target.b1, target.b0], &[ga.b1, ga.b0], 0.0)
-        .map_err(wrap)?;
+    // The same zero (the model's right-half-plane zero kept by the
+    // airframe) cancels exactly: the first-order factor is the gain ratio,
+    // never a flown pole-zero pair (an unstable one would grow from
+    // round-off in a long flight).
+    let same_zero = (target.b1 * ga.b0 - ga.b1 * target.b0).abs()
+        <= 1e-12 * (target.b1 * ga.b0).abs().max((ga.b1 * target.b0).abs());
+    let num1 = if same_zero {
+        TransferFunction::from_descending(&[target.b0 / ga.b0], &[1.0], 0.0)
+    } else {
+        TransferFunction::from_descending(&[target.b1, target.b0], &[ga.b1, ga.b0], 0.0)
+    }
+    .map_err(wrap)?;
     if ga.a1 == target.a1 && ga.a0 == target.a0 {
         return Ok(num1);
     }
@@ -473,11 +483,20 @@ mod tests {
     }
 
     /// The element times the airframe target is the model, at every
-    /// frequency, with unit DC gain.
+    /// frequency, with unit DC gain, and every pole it flies is stable: for
+    /// a left-half-plane and a right-half-plane zero (where an airframe that
+    /// keeps the model's zero cancels it out of the element, not into a
+    /// flown unstable pole-zero pair), over every candidate.
     #[test]
     fn the_element_times_the_airframe_is_the_model() {
-        let g = t(25.0, 330.0, 11.0, 300.0);
-        for ga in element_candidates(&g).iter().step_by(37) {
+        for g in [t(25.0, 330.0, 11.0, 300.0), t(-20.0, 90.0, 6.0, 49.0)] {
+            the_element_times_the_airframe_is_the_model_for(&g);
+        }
+    }
+
+    fn the_element_times_the_airframe_is_the_model_for(g: &ShortPeriodTarget) {
+        let g = *g;
+        for ga in &element_candidates(&g) {
             let e = element(&g, ga).unwrap();
             assert!((e.dc_gain() - 1.0).abs() < 1e-12, "{ga:?}");
             for w in [0.3, 3.0, 30.0] {

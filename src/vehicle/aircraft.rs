@@ -33,7 +33,7 @@ use crate::aircraft::{aircraft_root, hypotheses_for, xml, AircraftError, PlantHy
 
 /// Bump when the matcher's output for a given spec changes: old cache
 /// entries are then not used.
-pub const MATCHER_VERSION: u32 = 2;
+pub const MATCHER_VERSION: u32 = 3;
 
 /// How far above the phugoid estimate `sqrt(2) g / V` the match band
 /// starts at least ([`Vehicle::match_spec`]).
