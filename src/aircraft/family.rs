@@ -12,6 +12,7 @@
 //! The envelope is the trim speed times 0.8-1.2 (a wing identified at one
 //! speed is flown about it).
 
+use super::matched::MODEL_CLASS;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -58,16 +59,17 @@ impl FamilyModel {
     }
 }
 
-/// The class's bounds: short period, rad/s.
-pub const OMEGA_RAD_S: (f64, f64) = (2.0, 40.0);
-/// Damping ratio.
-pub const ZETA: (f64, f64) = (0.15, 1.5);
+/// The class's bounds ([`MODEL_CLASS`]): short period, rad/s.
+pub const OMEGA_RAD_S: (f64, f64) = MODEL_CLASS.omega_rad_s;
+/// Damping ratio: from the lightest short period to the class's
+/// most damped.
+pub const ZETA: (f64, f64) = (0.15, MODEL_CLASS.zeta_max);
 /// Trim speed, m/s.
-pub const SPEED_M_S: (f64, f64) = (8.0, 80.0);
+pub const SPEED_M_S: (f64, f64) = MODEL_CLASS.speed_m_s;
 /// Zero magnitude over the short-period frequency.
 pub const ZERO_PER_OMEGA: (f64, f64) = (0.2, 3.0);
 /// Delay, s.
-pub const DELAY_S: (f64, f64) = (0.0, 0.2);
+pub const DELAY_S: (f64, f64) = MODEL_CLASS.delay_s;
 /// DC gain, rad/s per unit command.
 pub const DC_GAIN: (f64, f64) = (0.3, 3.0);
 
