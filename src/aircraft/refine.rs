@@ -270,10 +270,13 @@ fn residuals(e: &Evaluation, t: &ShortPeriodTarget, z_air: f64) -> Vec<f64> {
         .collect()
 }
 
-/// Wall-time limit of one refinement, s: checked before every evaluation;
+/// Wall-time guard of one refinement, s: checked before every iteration;
 /// past it the refinement stops with the best airframe so far
-/// ([`Refinement::timed_out`]), which the acceptance then judges.
-pub const TIME_LIMIT_S: f64 = 240.0;
+/// ([`Refinement::timed_out`]), which the acceptance then judges. The
+/// iteration count bounds the work; this only guards against a pathological
+/// case, far beyond a normal refinement (tens of seconds), so that the
+/// outcome does not depend on the machine's speed.
+pub const TIME_LIMIT_S: f64 = 1200.0;
 
 /// Exponent of the norm minimised by [`refine`]: 6 weights the worst
 /// frequency (the phugoid end of the band) far above the rest, as the
