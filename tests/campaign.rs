@@ -576,3 +576,70 @@ fn r9_nonlinear_margins_are_amplitude_independent_and_near_the_sampled_predictio
     );
     assert!(ls.gm_up_db < lp.gm_up_db && lp.gm_up_db - ls.gm_up_db < 0.15);
 }
+
+/// Issue 26, item 3: a campaign's determinism holds on a fuelled catalogue
+/// aircraft (the T-6's tanks drain in every flight; each reset writes the
+/// trim contents back): 1 and 2 threads, two shards merged, and a campaign
+/// killed after one run and resumed give the same `runs.csv`, to the byte,
+/// with margins measured.
+#[test]
+fn a_fuelled_catalogue_aircraft_campaign_is_thread_shard_and_resume_invariant() {
+    let tmp = tempfile::tempdir().unwrap();
+    let vehicle = Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles/t6texan2.toml");
+    let text = format!(
+        "name = \"t6-determinism\"\nseed = 26\nvehicle = {:?}\nsampling = \"grid\"\n\
+         schemes = [\"imc-i\"]\nplants = [\"aircraft\"]\n\
+         [flight]\nscenario = \"small\"\nduration_s = 4.0\njsbsim_rate_hz = 200.0\n\
+         throttle = \"hold-trim\"\n\
+         [dispersions]\nspeed_m_s = {{ values = [85.0, 90.0, 95.0] }}\n\
+         [margins]\nenabled = true\ngain_iterations = 2\ndelay_iterations = 3\nfrequency_points = 3\n",
+        vehicle.to_str().unwrap()
+    );
+    let file = tmp.path().join("t6.toml");
+    std::fs::write(&file, &text).unwrap();
+    let file = file.to_str().unwrap();
+    let mut spec = CampaignSpec::from_toml(&text, file).unwrap();
+    spec.load_vehicle(file).unwrap();
+    let eval = imcpitch::campaign::FlightEvaluator::new(&spec, file).unwrap();
+    let fly = |dir: &Path, opts: ExecOptions| {
+        run_campaign(&spec, &text, file, &eval, dir, &opts).map(|o| std::fs::read(o.csv).unwrap())
+    };
+    let a = fly(&tmp.path().join("t1"), threads(1)).unwrap();
+    let b = fly(&tmp.path().join("t2"), threads(2)).unwrap();
+    assert_eq!(a, b, "1 and 2 threads differ");
+    let csv = String::from_utf8(a.clone()).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 3, "{csv}");
+    assert_eq!(csv.matches(",measured,").count(), 3, "{csv}");
+    let shards: Vec<PathBuf> = (0..2).map(|k| tmp.path().join(format!("s{k}"))).collect();
+    for (k, d) in shards.iter().enumerate() {
+        let opts = ExecOptions {
+            threads: Some(2),
+            shard: Some(Shard { k: k as u64, n: 2 }),
+            ..Default::default()
+        };
+        fly(d, opts).unwrap();
+    }
+    let merged = tmp.path().join("merged");
+    merge_shards(&shards, &merged, &spec).unwrap();
+    assert_eq!(
+        std::fs::read(merged.join(FINAL_CSV)).unwrap(),
+        a,
+        "merged shards differ"
+    );
+    let dir = tmp.path().join("resumed");
+    let killed = ExecOptions {
+        threads: Some(1),
+        abort_after: Some(1),
+        ..Default::default()
+    };
+    assert!(matches!(
+        fly(&dir, killed),
+        Err(CampaignError::Aborted { done: 1 })
+    ));
+    let resumed = ExecOptions {
+        threads: Some(2),
+        resume: true,
+        ..Default::default()
+    };
+    assert_eq!(fly(&dir, resumed).unwrap(), a, "killed and resumed differs");
+}
