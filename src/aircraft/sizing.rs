@@ -301,25 +301,15 @@ pub fn element(
 ) -> Result<TransferFunction, AircraftError> {
     let wrap =
         |e: crate::lti::LtiError| AircraftError::Invalid(format!("command-path element: {e}"));
-    // The same zero (the model's right-half-plane zero kept by the
-    // airframe) cancels exactly: the first-order factor is the gain ratio,
-    // never a flown pole-zero pair (an unstable one would grow from
-    // round-off in a long flight).
-    let same_zero = (target.b1 * ga.b0 - ga.b1 * target.b0).abs()
-        <= 1e-12 * (target.b1 * ga.b0).abs().max((ga.b1 * target.b0).abs());
-    let num1 = if same_zero {
-        TransferFunction::from_descending(&[target.b0 / ga.b0], &[1.0], 0.0)
-    } else {
-        TransferFunction::from_descending(&[target.b1, target.b0], &[ga.b1, ga.b0], 0.0)
-    }
-    .map_err(wrap)?;
-    if ga.a1 == target.a1 && ga.a0 == target.a0 {
-        return Ok(num1);
-    }
+    let num1 = TransferFunction::from_descending(&[target.b1, target.b0], &[ga.b1, ga.b0], 0.0)
+        .map_err(wrap)?;
     let poles =
         TransferFunction::from_descending(&[1.0, ga.a1, ga.a0], &[1.0, target.a1, target.a0], 0.0)
             .map_err(wrap)?;
-    Ok(num1.series(&poles))
+    // What the airframe keeps of the model (its right-half-plane zero, its
+    // short period) cancels out: never a flown pole-zero pair (an unstable
+    // one would grow from round-off in a long flight).
+    num1.series(&poles).minreal(1e-9).map_err(wrap)
 }
 
 /// The element's size over `band`: `max |20 log10 |E|| / 1 dB + |arg E| / 5
