@@ -3,19 +3,8 @@
 //! (`flight::FlightSetup` -> `run_flight`) and measure it with the same
 //! function, so their metrics are identical to the bit.
 
+use crate::util;
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn imcpitch(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_imcpitch"))
-        .args(args)
-        .output()
-        .expect("run imcpitch")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// A JSON number, `null` (serde's NaN) read back as NaN.
 fn number(v: &serde_json::Value) -> f64 {
@@ -106,14 +95,14 @@ fn check(case: &Case) {
     )
     .unwrap();
     let campaign_out = dir.path().join("campaign");
-    let o = imcpitch(&[
+    let o = util::run(&[
         "campaign",
         spec.to_str().unwrap(),
         "--out",
         campaign_out.to_str().unwrap(),
         "-q",
     ]);
-    assert!(o.status.success(), "campaign: {}", stderr(&o));
+    assert!(o.status.success(), "campaign: {}", util::stderr(&o));
     let mut rows = csv::Reader::from_path(campaign_out.join("runs.csv")).unwrap();
     let header = rows.headers().unwrap().clone();
     let rows: Vec<csv::StringRecord> = rows.records().map(Result::unwrap).collect();
@@ -141,8 +130,8 @@ fn check(case: &Case) {
         if let Some(v) = &vehicle {
             args.extend(["--vehicle", v.as_str()]);
         }
-        let o = imcpitch(&args);
-        assert!(o.status.success(), "fly {plant}: {}", stderr(&o));
+        let o = util::run(&args);
+        assert!(o.status.success(), "fly {plant}: {}", util::stderr(&o));
         let j: serde_json::Value = serde_json::from_str(
             &std::fs::read_to_string(
                 Path::new(&fly_out).join(format!("imc-i_{plant}_{}.json", case.scenario)),
@@ -197,7 +186,8 @@ fn check(case: &Case) {
 /// on the linear and on the JSBSim plant, at a dispersed run (not the
 /// first, with a delay and sensor noise of its own).
 #[test]
-fn r21_fly_from_a_campaign_replays_a_run_bit_for_bit() {
+// Regression test from issue 21.
+fn fly_from_a_campaign_replays_a_run_bit_for_bit() {
     let dir = tempfile::tempdir().unwrap();
     let spec = dir.path().join("replay.toml");
     std::fs::write(
@@ -210,14 +200,14 @@ fn r21_fly_from_a_campaign_replays_a_run_bit_for_bit() {
     )
     .unwrap();
     let out = dir.path().join("c");
-    let o = imcpitch(&[
+    let o = util::run(&[
         "campaign",
         spec.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
         "-q",
     ]);
-    assert!(o.status.success(), "campaign: {}", stderr(&o));
+    assert!(o.status.success(), "campaign: {}", util::stderr(&o));
     let mut rows = csv::Reader::from_path(out.join("runs.csv")).unwrap();
     let header = rows.headers().unwrap().clone();
     let rows: Vec<csv::StringRecord> = rows.records().map(Result::unwrap).collect();
@@ -227,7 +217,7 @@ fn r21_fly_from_a_campaign_replays_a_run_bit_for_bit() {
     };
     for n in [2usize, 3] {
         let fly_out = dir.path().join(format!("fly-{n}"));
-        let o = imcpitch(&[
+        let o = util::run(&[
             "fly",
             "--from",
             out.to_str().unwrap(),
@@ -240,7 +230,7 @@ fn r21_fly_from_a_campaign_replays_a_run_bit_for_bit() {
         assert!(
             o.status.success(),
             "fly --from run {n}: {}{text}",
-            stderr(&o)
+            util::stderr(&o)
         );
         assert!(text.contains("to the bit"), "{text}");
         let j: serde_json::Value = serde_json::from_str(
@@ -263,7 +253,11 @@ fn r21_fly_from_a_campaign_replays_a_run_bit_for_bit() {
         assert!(number(&m["table2"]["peak_rad"]) > 0.04);
     }
     // A run the campaign does not have is an error naming it.
-    let o = imcpitch(&["fly", "--from", out.to_str().unwrap(), "--run", "9"]);
+    let o = util::run(&["fly", "--from", out.to_str().unwrap(), "--run", "9"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("no run 9"), "{}", stderr(&o));
+    assert!(
+        util::stderr(&o).contains("no run 9"),
+        "{}",
+        util::stderr(&o)
+    );
 }

@@ -7,14 +7,14 @@
 //! noise) so that they exercise rayon, streaming, resume and merge in
 //! milliseconds; the binary tests fly the real autopilot on the linear plant.
 
+use crate::util;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use imcpitch::campaign::exec::{FINAL_CSV, PARTIAL_CSV};
 use imcpitch::campaign::spec::PlantName;
 use imcpitch::campaign::{
     merge_shards, run_campaign, CampaignError, CampaignSpec, EnvironmentFault, ExecOptions,
-    Margins, RunEvaluator, RunOutcome, RunParams, Shard,
+    RunEvaluator, RunOutcome, RunParams, Shard,
 };
 use rand::{Rng, SeedableRng};
 
@@ -41,15 +41,7 @@ impl RunEvaluator for AnalyticLoop {
             )));
         }
         let k = p.speed_m_s / 6.0;
-        let wpc = std::f64::consts::FRAC_PI_2 / p.delay_s;
-        let lin = Margins {
-            gm_up_db: 20.0 * (wpc / k).log10(),
-            gm_low_db: f64::NEG_INFINITY,
-            dm_s: std::f64::consts::FRAC_PI_2 / k - p.delay_s,
-            pm_deg: 90.0 - (k * p.delay_s).to_degrees(),
-            wc_rad_s: k,
-            ..Margins::NAN
-        };
+        let lin = util::analytic_margins(p.speed_m_s, p.delay_s);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(p.seed);
         let mut nl = lin;
         nl.dm_s *= 1.0 + 0.05 * rng.gen::<f64>();
@@ -222,10 +214,6 @@ fn resume_refuses_another_campaign() {
 
 // ---- through the binary ------------------------------------------------
 
-fn imcpitch() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_imcpitch"))
-}
-
 /// A small campaign flying the real IMC-i autopilot on the linear plant.
 const LINEAR_SPEC: &str = r#"
 name = "linear-small"
@@ -246,12 +234,6 @@ gain_iterations = 3
 delay_iterations = 3
 frequency_points = 3
 "#;
-
-fn write_spec(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
 
 #[test]
 fn invalid_spec_exits_nonzero_naming_the_field_and_writes_nothing() {
@@ -292,33 +274,13 @@ fn invalid_spec_exits_nonzero_naming_the_field_and_writes_nothing() {
         ),
     ];
     for (file, text, field) in cases {
-        let spec = write_spec(tmp.path(), file, &text);
-        let out = tmp.path().join(format!("out-{file}"));
-        let o = imcpitch()
-            .args([
-                "campaign",
-                spec.to_str().unwrap(),
-                "--out",
-                out.to_str().unwrap(),
-            ])
-            .output()
-            .unwrap();
-        let stderr = String::from_utf8_lossy(&o.stderr);
-        assert!(!o.status.success(), "{file}: exit status {:?}", o.status);
-        assert!(
-            stderr.contains(field),
-            "{file}: stderr does not name `{field}`: {stderr}"
-        );
-        assert!(
-            stderr.contains(file),
-            "{file}: stderr does not name the file: {stderr}"
-        );
-        assert!(!out.exists(), "{file}: the output folder was created");
+        let spec = util::write_spec(tmp.path(), file, &text);
+        util::assert_campaign_refused(&spec, &tmp.path().join(format!("out-{file}")), &[field]);
     }
 }
 
 fn campaign(spec: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
-    let o = imcpitch()
+    let o = util::bin()
         .args([
             "campaign",
             spec.to_str().unwrap(),
@@ -340,7 +302,7 @@ fn campaign(spec: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
 #[test]
 fn binary_linear_campaign_is_thread_count_and_shard_invariant_and_survives_kill() {
     let tmp = tempfile::tempdir().unwrap();
-    let spec = write_spec(tmp.path(), "lin.toml", LINEAR_SPEC);
+    let spec = util::write_spec(tmp.path(), "lin.toml", LINEAR_SPEC);
     let t1 = tmp.path().join("t1");
     campaign(&spec, &t1, &["--threads", "1"]);
     let a = std::fs::read(t1.join(FINAL_CSV)).unwrap();
@@ -368,7 +330,7 @@ fn binary_linear_campaign_is_thread_count_and_shard_invariant_and_survives_kill(
         campaign(&spec, d, &["--shard", &format!("{k}/2"), "--threads", "1"]);
     }
     let merged = tmp.path().join("merged");
-    let o = imcpitch()
+    let o = util::bin()
         .args([
             "merge",
             shards[0].to_str().unwrap(),
@@ -387,7 +349,7 @@ fn binary_linear_campaign_is_thread_count_and_shard_invariant_and_survives_kill(
 
     // Kill the process hard (SIGKILL) after 3 committed rows of a 24-run
     // campaign, then resume: the result is the uninterrupted CSV.
-    let kill_spec = write_spec(
+    let kill_spec = util::write_spec(
         tmp.path(),
         "kill.toml",
         &LINEAR_SPEC.replace("points = 3", "points = 12"),
@@ -396,7 +358,7 @@ fn binary_linear_campaign_is_thread_count_and_shard_invariant_and_survives_kill(
     campaign(&kill_spec, &full, &["--threads", "2"]);
     let a = std::fs::read(full.join(FINAL_CSV)).unwrap();
     let killed = tmp.path().join("killed");
-    let mut child = imcpitch()
+    let mut child = util::bin()
         .args([
             "campaign",
             kill_spec.to_str().unwrap(),
@@ -514,7 +476,7 @@ frequency_points = 3
 #[test]
 fn jsbsim_campaign_is_thread_count_invariant() {
     let tmp = tempfile::tempdir().unwrap();
-    let spec = write_spec(tmp.path(), "jsb.toml", JSBSIM_SPEC);
+    let spec = util::write_spec(tmp.path(), "jsb.toml", JSBSIM_SPEC);
     let (d1, d2) = (tmp.path().join("t1"), tmp.path().join("t2"));
     campaign(&spec, &d1, &["--threads", "1"]);
     campaign(&spec, &d2, &["--threads", "2"]);
@@ -539,7 +501,8 @@ fn jsbsim_campaign_is_thread_count_invariant() {
 ///   see the issue note. Bounded at twice that, so that a detector bias
 ///   of the old size (10 ms, 0.25 dB) fails.
 #[test]
-fn r9_nonlinear_margins_are_amplitude_independent_and_near_the_sampled_prediction() {
+// Regression test from issue 9.
+fn nonlinear_margins_are_amplitude_independent_and_near_the_sampled_prediction() {
     let text = JSBSIM_SPEC
         .replace("throttle = \"airspeed-hold\"", "throttle = \"hold-trim\"")
         .replace("speed_m_s = { values = [16.0, 20.0] }", "speed_m_s = 18.0")

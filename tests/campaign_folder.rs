@@ -10,6 +10,7 @@
 //! tests through the binary fly the linear plant, and the JSBSim plant
 //! where the aircraft files are the point (short flights, margins off).
 
+use crate::util;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -116,18 +117,8 @@ fn lines(path: &Path) -> usize {
 
 // ---- through the binary --------------------------------------------------
 
-fn imcpitch() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_imcpitch"))
-}
-
-fn write_spec(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
-
 fn campaign_cmd(spec: &Path, out: &Path, extra: &[&str]) -> Command {
-    let mut c = imcpitch();
+    let mut c = util::bin();
     c.args([
         "campaign",
         spec.to_str().unwrap(),
@@ -147,10 +138,6 @@ fn ok(o: Output, what: &str) -> Output {
         String::from_utf8_lossy(&o.stderr)
     );
     o
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// The real IMC-i autopilot on the linear plant, 24 runs with margins: a
@@ -205,9 +192,10 @@ fn spawn_until_rows(spec: &Path, out: &Path, rows: usize) -> Child {
 /// first one's result is the uninterrupted one. (Before: both wrote
 /// `runs.partial.csv`, interleaving rows.)
 #[test]
-fn r13_second_writer_on_a_running_folder_is_refused_naming_the_holder() {
+// Regression test from issue 13.
+fn second_writer_on_a_running_folder_is_refused_naming_the_holder() {
     let tmp = tempfile::tempdir().unwrap();
-    let spec = write_spec(tmp.path(), "lin.toml", LINEAR_SPEC);
+    let spec = util::write_spec(tmp.path(), "lin.toml", LINEAR_SPEC);
     let reference = tmp.path().join("reference");
     ok(
         campaign_cmd(&spec, &reference, &["--threads", "2"])
@@ -219,7 +207,7 @@ fn r13_second_writer_on_a_running_folder_is_refused_naming_the_holder() {
     let mut first = spawn_until_rows(&spec, &busy, 1);
     for extra in [&[][..], &["--resume"][..]] {
         let o = campaign_cmd(&spec, &busy, extra).output().unwrap();
-        let e = stderr(&o);
+        let e = util::stderr(&o);
         assert!(!o.status.success(), "second writer {extra:?} ran: {e}");
         assert!(
             e.contains(&format!("pid {}", first.id())) && e.contains("in use"),
@@ -237,7 +225,8 @@ fn r13_second_writer_on_a_running_folder_is_refused_naming_the_holder() {
 /// r13 item 1: the same in one process (two threads): a folder whose lock
 /// is held is refused before anything is read or written.
 #[test]
-fn r13_locked_folder_is_refused_in_process() {
+// Regression test from issue 13.
+fn locked_folder_is_refused_in_process() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("held");
     std::fs::create_dir_all(&dir).unwrap();
@@ -257,9 +246,10 @@ fn r13_locked_folder_is_refused_in_process() {
 /// r13 item 1: a writer killed with SIGKILL leaves its record in the lock
 /// file but not the lock; the resume takes it over and says so.
 #[test]
-fn r13_stale_lock_of_a_killed_writer_is_taken_over_and_reported() {
+// Regression test from issue 13.
+fn stale_lock_of_a_killed_writer_is_taken_over_and_reported() {
     let tmp = tempfile::tempdir().unwrap();
-    let spec = write_spec(tmp.path(), "lin.toml", LINEAR_SPEC);
+    let spec = util::write_spec(tmp.path(), "lin.toml", LINEAR_SPEC);
     let dir = tmp.path().join("killed");
     let mut child = spawn_until_rows(&spec, &dir, 1);
     let pid = child.id();
@@ -271,7 +261,7 @@ fn r13_stale_lock_of_a_killed_writer_is_taken_over_and_reported() {
             .unwrap(),
         "resume",
     );
-    let e = stderr(&o);
+    let e = util::stderr(&o);
     assert!(
         e.contains("took over the lock") && e.contains(&format!("pid {pid}")),
         "{e}"
@@ -281,7 +271,7 @@ fn r13_stale_lock_of_a_killed_writer_is_taken_over_and_reported() {
 // ---- 2. sizes checked before allocating ------------------------------------
 
 fn check(spec: &Path, extra: &[&str]) -> Output {
-    imcpitch()
+    util::bin()
         .args(["campaign", spec.to_str().unwrap(), "--check"])
         .args(extra)
         .output()
@@ -292,14 +282,15 @@ fn check(spec: &Path, extra: &[&str]) -> Output {
 /// (before: a 34 GB allocation and exit 134), and so is a grid whose
 /// product overflows; `--check` included.
 #[test]
-fn r13_points_typo_is_refused_before_allocating() {
+// Regression test from issue 13.
+fn points_typo_is_refused_before_allocating() {
     let tmp = tempfile::tempdir().unwrap();
     for points in ["100000000", "4294967296", "9223372036854775807"] {
         let text = LINEAR_SPEC.replace("points = 12", &format!("points = {points}"));
-        let spec = write_spec(tmp.path(), "big.toml", &text);
+        let spec = util::write_spec(tmp.path(), "big.toml", &text);
         let t0 = Instant::now();
         let o = check(&spec, &[]);
-        let e = stderr(&o);
+        let e = util::stderr(&o);
         assert_eq!(o.status.code(), Some(2), "points = {points}: {e}");
         assert!(e.contains("1000000 runs") && e.contains("big.toml"), "{e}");
         assert!(
@@ -313,7 +304,8 @@ fn r13_points_typo_is_refused_before_allocating() {
 /// r13 item 2: a spec file is read up to a bound (before: `campaign
 /// /dev/zero` read until memory ran out).
 #[test]
-fn r13_spec_file_size_is_bounded() {
+// Regression test from issue 13.
+fn spec_file_size_is_bounded() {
     let tmp = tempfile::tempdir().unwrap();
     let big = tmp.path().join("big.toml");
     std::fs::write(&big, vec![b'#'; (1 << 20) + 1]).unwrap();
@@ -321,7 +313,7 @@ fn r13_spec_file_size_is_bounded() {
         if !spec.exists() {
             continue;
         }
-        let mut child = imcpitch()
+        let mut child = util::bin()
             .args(["campaign", spec.to_str().unwrap(), "--check"])
             .stdout(Stdio::null())
             .stderr(Stdio::piped())
@@ -336,7 +328,7 @@ fn r13_spec_file_size_is_bounded() {
             std::thread::sleep(Duration::from_millis(20));
         }
         let o = child.wait_with_output().unwrap();
-        let e = stderr(&o);
+        let e = util::stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{e}");
         assert!(e.contains("larger than 1048576 bytes"), "{e}");
     }
@@ -346,9 +338,10 @@ fn r13_spec_file_size_is_bounded() {
 /// started or written (before: 100000 started thousands of OS threads,
 /// 18446744073709551615 aborted).
 #[test]
-fn r13_thread_count_is_capped_before_any_thread_or_file() {
+// Regression test from issue 13.
+fn thread_count_is_capped_before_any_thread_or_file() {
     let tmp = tempfile::tempdir().unwrap();
-    let spec = write_spec(tmp.path(), "lin.toml", LINEAR_SPEC);
+    let spec = util::write_spec(tmp.path(), "lin.toml", LINEAR_SPEC);
     let cores = std::thread::available_parallelism().unwrap().get();
     let over = (4 * cores + 1).to_string();
     for n in [over.as_str(), "100000", "18446744073709551615", "0"] {
@@ -356,7 +349,7 @@ fn r13_thread_count_is_capped_before_any_thread_or_file() {
         let o = campaign_cmd(&spec, &out, &["--threads", n])
             .output()
             .unwrap();
-        let e = stderr(&o);
+        let e = util::stderr(&o);
         assert_eq!(o.status.code(), Some(2), "--threads {n}: {e}");
         assert!(e.contains(&format!("--threads {n}")), "{e}");
         assert!(
@@ -366,7 +359,7 @@ fn r13_thread_count_is_capped_before_any_thread_or_file() {
     }
     let ok_n = (4 * cores).to_string();
     let o = check(&spec, &["--threads", &ok_n]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(o.status.success(), "{}", util::stderr(&o));
 }
 
 // ---- 3. environment faults -------------------------------------------------
@@ -375,7 +368,8 @@ fn r13_thread_count_is_capped_before_any_thread_or_file() {
 /// runs it hit are not recorded as failed, and `--resume` after the fix
 /// flies them: the result equals the uninterrupted campaign.
 #[test]
-fn r13_environment_fault_stops_the_campaign_and_resume_flies_the_runs() {
+// Regression test from issue 13.
+fn environment_fault_stops_the_campaign_and_resume_flies_the_runs() {
     let tmp = tempfile::tempdir().unwrap();
     let reference = go(SPEC, &Loop::new(), &tmp.path().join("ref"), opts(2)).unwrap();
     let dir = tmp.path().join("faulty");
@@ -431,9 +425,10 @@ enabled = false
 /// row (before: every run a failed row and exit 0); once they are back,
 /// `--resume` flies every run.
 #[test]
-fn r13_missing_aircraft_root_exits_nonzero_and_resume_flies_the_runs() {
+// Regression test from issue 13.
+fn missing_aircraft_root_exits_nonzero_and_resume_flies_the_runs() {
     let tmp = tempfile::tempdir().unwrap();
-    let spec = write_spec(tmp.path(), "jsb.toml", JSBSIM_SPEC);
+    let spec = util::write_spec(tmp.path(), "jsb.toml", JSBSIM_SPEC);
     let cache = tmp.path().join("cache");
     let dir = tmp.path().join("c");
     let o = campaign_cmd(&spec, &dir, &["--threads", "1"])
@@ -441,7 +436,7 @@ fn r13_missing_aircraft_root_exits_nonzero_and_resume_flies_the_runs() {
         .env("IMCPITCH_DISPERSION_CACHE", &cache)
         .output()
         .unwrap();
-    let e = stderr(&o);
+    let e = util::stderr(&o);
     assert!(!o.status.success(), "exit 0 without aircraft files: {e}");
     assert!(
         e.contains("no-such-root") && e.contains("environment fault"),
@@ -457,7 +452,7 @@ fn r13_missing_aircraft_root_exits_nonzero_and_resume_flies_the_runs() {
     );
     let csv = std::fs::read_to_string(dir.join(FINAL_CSV)).unwrap();
     assert_eq!(csv.lines().count(), 1 + 2);
-    assert!(!csv.contains(",failed,"), "{csv}\n{}", stderr(&o));
+    assert!(!csv.contains(",failed,"), "{csv}\n{}", util::stderr(&o));
 }
 
 /// r13 items 3 and 4: a dispersion cache that cannot be written (here a
@@ -466,9 +461,10 @@ fn r13_missing_aircraft_root_exits_nonzero_and_resume_flies_the_runs() {
 /// per dispersed run, exit 0); `--resume` with a usable cache flies it and
 /// the result equals a campaign that never met the fault.
 #[test]
-fn r13_unwritable_dispersion_cache_stops_and_resume_flies_the_run() {
+// Regression test from issue 13.
+fn unwritable_dispersion_cache_stops_and_resume_flies_the_run() {
     let tmp = tempfile::tempdir().unwrap();
-    let spec = write_spec(tmp.path(), "jsb.toml", JSBSIM_SPEC);
+    let spec = util::write_spec(tmp.path(), "jsb.toml", JSBSIM_SPEC);
     let good = tmp.path().join("cache");
     let reference = tmp.path().join("reference");
     ok(
@@ -485,7 +481,7 @@ fn r13_unwritable_dispersion_cache_stops_and_resume_flies_the_run() {
         .env("IMCPITCH_DISPERSION_CACHE", blocker.join("cache"))
         .output()
         .unwrap();
-    let e = stderr(&o);
+    let e = util::stderr(&o);
     assert!(!o.status.success(), "exit 0 with an unwritable cache: {e}");
     assert!(
         e.contains("environment fault in run 1") && e.contains("a-file"),
@@ -516,7 +512,8 @@ fn r13_unwritable_dispersion_cache_stops_and_resume_flies_the_run() {
 /// which silently changed 44 of 45 rows of `mass-cg-iyy` before) or missing
 /// a file is detected and rebuilt before reuse.
 #[test]
-fn r13_tampered_dispersion_cache_entry_is_rebuilt() {
+// Regression test from issue 13.
+fn tampered_dispersion_cache_entry_is_rebuilt() {
     use imcpitch::aircraft::dispersion::write_dispersed;
     use imcpitch::aircraft::{aircraft_root, MassDispersion, PlantHypothesis};
     let tmp = tempfile::tempdir().unwrap();
@@ -575,7 +572,8 @@ fn r13_tampered_dispersion_cache_entry_is_rebuilt() {
 /// at once) repeats nothing (before: every run missing from the partial was
 /// flown again).
 #[test]
-fn r13_short_partial_beside_a_finished_csv_repeats_nothing() {
+// Regression test from issue 13.
+fn short_partial_beside_a_finished_csv_repeats_nothing() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("done");
     let finished = go(SPEC, &Loop::new(), &dir, opts(2)).unwrap();
@@ -601,9 +599,10 @@ fn r13_short_partial_beside_a_finished_csv_repeats_nothing() {
 /// r13 item 5 through the binary: the finished campaign plus a partial
 /// holding only its header is resumed without flying a run.
 #[test]
-fn r13_binary_resume_beside_a_finished_csv_flies_nothing() {
+// Regression test from issue 13.
+fn binary_resume_beside_a_finished_csv_flies_nothing() {
     let tmp = tempfile::tempdir().unwrap();
-    let spec = write_spec(tmp.path(), "lin.toml", LINEAR_SPEC);
+    let spec = util::write_spec(tmp.path(), "lin.toml", LINEAR_SPEC);
     let dir = tmp.path().join("done");
     ok(
         campaign_cmd(&spec, &dir, &["--threads", "2"])
@@ -635,14 +634,15 @@ fn r13_binary_resume_beside_a_finished_csv_flies_nothing() {
 /// r13 item 6 through the binary: rows of a `seed = 6` run, its manifest
 /// deleted, are refused by a resume of the `seed = 5` spec.
 #[test]
-fn r13_binary_resume_refuses_rows_of_another_seed() {
+// Regression test from issue 13.
+fn binary_resume_refuses_rows_of_another_seed() {
     let tmp = tempfile::tempdir().unwrap();
-    let six = write_spec(
+    let six = util::write_spec(
         tmp.path(),
         "six.toml",
         &LINEAR_SPEC.replace("seed = 7", "seed = 6"),
     );
-    let seven = write_spec(tmp.path(), "seven.toml", LINEAR_SPEC);
+    let seven = util::write_spec(tmp.path(), "seven.toml", LINEAR_SPEC);
     let dir = tmp.path().join("mixed");
     let o = campaign_cmd(&six, &dir, &["--threads", "1", "--abort-after", "3"])
         .output()
@@ -653,7 +653,7 @@ fn r13_binary_resume_refuses_rows_of_another_seed() {
     let o = campaign_cmd(&seven, &dir, &["--threads", "1", "--resume"])
         .output()
         .unwrap();
-    let e = stderr(&o);
+    let e = util::stderr(&o);
     assert!(!o.status.success(), "foreign rows were kept: {e}");
     assert!(e.contains("seed") && e.contains("refusing to mix"), "{e}");
 }
@@ -662,7 +662,8 @@ fn r13_binary_resume_refuses_rows_of_another_seed() {
 /// refused by a resume under `seed = 5` even without `manifest.json`
 /// (before: 40 foreign rows were kept).
 #[test]
-fn r13_foreign_rows_are_refused_without_a_manifest() {
+// Regression test from issue 13.
+fn foreign_rows_are_refused_without_a_manifest() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("mixed");
     let six = SPEC.replace("seed = 5", "seed = 6");
@@ -684,7 +685,8 @@ fn r13_foreign_rows_are_refused_without_a_manifest() {
 /// r13 item 6: shards (or a resumed session) with another provenance (the
 /// aircraft files' hash) are refused by merge and by resume.
 #[test]
-fn r13_shards_of_different_aircraft_are_not_merged_or_resumed() {
+// Regression test from issue 13.
+fn shards_of_different_aircraft_are_not_merged_or_resumed() {
     let tmp = tempfile::tempdir().unwrap();
     let a = Loop {
         aircraft_sha256: Some("aaaa".into()),
@@ -751,13 +753,14 @@ fn copy_aircraft(root: &Path) {
 /// `emptywt`) are refused by merge, naming the aircraft files (before: merged
 /// with exit 0 into a mixed result); the manifest records the provenance.
 #[test]
-fn r13_binary_merge_refuses_shards_of_edited_aircraft_files() {
+// Regression test from issue 13.
+fn binary_merge_refuses_shards_of_edited_aircraft_files() {
     let tmp = tempfile::tempdir().unwrap();
     let text = JSBSIM_SPEC.replace(
         "mass_pct = { values = [0.0, 5.0] }",
         "delay_s = { values = [0.05, 0.07] }",
     );
-    let spec = write_spec(tmp.path(), "jsb.toml", &text);
+    let spec = util::write_spec(tmp.path(), "jsb.toml", &text);
     let (ra, rb) = (tmp.path().join("root-a"), tmp.path().join("root-b"));
     copy_aircraft(&ra);
     copy_aircraft(&rb);
@@ -787,7 +790,7 @@ fn r13_binary_merge_refuses_shards_of_edited_aircraft_files() {
         manifest.contains("aircraft_sha256") && manifest.contains("jsbsim_version"),
         "{manifest}"
     );
-    let o = imcpitch()
+    let o = util::bin()
         .args([
             "merge",
             shards[0].to_str().unwrap(),
@@ -797,7 +800,7 @@ fn r13_binary_merge_refuses_shards_of_edited_aircraft_files() {
         .arg(tmp.path().join("merged"))
         .output()
         .unwrap();
-    let e = stderr(&o);
+    let e = util::stderr(&o);
     assert!(!o.status.success(), "mixed shards merged: {e}");
     assert!(e.contains("aircraft files SHA-256"), "{e}");
     assert!(!tmp.path().join("merged").join(FINAL_CSV).exists());
@@ -808,7 +811,8 @@ fn r13_binary_merge_refuses_shards_of_edited_aircraft_files() {
 /// r13 item 7: specs that `--check` called valid while every run failed (or
 /// ran without measuring anything) are refused, naming the field.
 #[test]
-fn r13_check_refuses_what_the_evaluator_cannot_fly() {
+// Regression test from issue 13.
+fn check_refuses_what_the_evaluator_cannot_fly() {
     let tmp = tempfile::tempdir().unwrap();
     let jsb = JSBSIM_SPEC.replace("mass_pct = { values = [0.0, 5.0] }", "");
     let long_name = format!("name = \"{}\"", "n".repeat(300));
@@ -882,9 +886,9 @@ fn r13_check_refuses_what_the_evaluator_cannot_fly() {
     ];
     for (i, (text, field)) in cases.iter().enumerate() {
         let file = format!("case{i}.toml");
-        let spec = write_spec(tmp.path(), &file, text);
+        let spec = util::write_spec(tmp.path(), &file, text);
         let o = check(&spec, &[]);
-        let e = stderr(&o);
+        let e = util::stderr(&o);
         assert_eq!(
             o.status.code(),
             Some(2),
@@ -900,8 +904,8 @@ fn r13_check_refuses_what_the_evaluator_cannot_fly() {
     let text = LINEAR_SPEC
         .replace("scenario = \"small\"", "scenario = \"paper\"")
         .replace("duration_s = 4.0", "duration_s = 5.5");
-    let o = check(&write_spec(tmp.path(), "paper.toml", &text), &[]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let o = check(&util::write_spec(tmp.path(), "paper.toml", &text), &[]);
+    assert!(o.status.success(), "{}", util::stderr(&o));
 }
 
 // ---- 8. small ones -------------------------------------------------------------
@@ -909,7 +913,8 @@ fn r13_check_refuses_what_the_evaluator_cannot_fly() {
 /// r13 item 8: temporary files left by a writer killed while writing the
 /// reports are removed when the next campaign starts on the folder.
 #[test]
-fn r13_stale_temporary_files_are_removed_on_start() {
+// Regression test from issue 13.
+fn stale_temporary_files_are_removed_on_start() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("c");
     go(SPEC, &Loop::new(), &dir, opts(1)).unwrap();
@@ -926,7 +931,8 @@ fn r13_stale_temporary_files_are_removed_on_start() {
 /// r13 item 8: `merge --out` naming one of its inputs is refused and the
 /// shard is untouched (before: the merge overwrote the shard's rows).
 #[test]
-fn r13_merge_into_one_of_its_inputs_is_refused() {
+// Regression test from issue 13.
+fn merge_into_one_of_its_inputs_is_refused() {
     let tmp = tempfile::tempdir().unwrap();
     let shards: Vec<PathBuf> = (0..2).map(|k| tmp.path().join(format!("s{k}"))).collect();
     for (k, d) in shards.iter().enumerate() {
@@ -954,7 +960,8 @@ fn r13_merge_into_one_of_its_inputs_is_refused() {
 /// `--resume` does: a shard whose row was edited (its speed changed) or
 /// that holds a run of another plan is refused, naming the run.
 #[test]
-fn r21_merge_refuses_rows_that_are_not_in_the_plan() {
+// Regression test from issue 21.
+fn merge_refuses_rows_that_are_not_in_the_plan() {
     let tmp = tempfile::tempdir().unwrap();
     let shards: Vec<PathBuf> = (0..2).map(|k| tmp.path().join(format!("s{k}"))).collect();
     for (k, d) in shards.iter().enumerate() {
@@ -992,7 +999,8 @@ fn r21_merge_refuses_rows_that_are_not_in_the_plan() {
 /// with its header, and the merge of all shards equals the unsharded run
 /// (before: a 0-byte `runs.csv` and "NaN %").
 #[test]
-fn r13_empty_shard_has_a_header_and_merges() {
+// Regression test from issue 13.
+fn empty_shard_has_a_header_and_merges() {
     let tmp = tempfile::tempdir().unwrap();
     let text = SPEC
         .replace("points = 4", "points = 1")
@@ -1026,7 +1034,7 @@ fn r13_empty_shard_has_a_header_and_merges() {
     merge_shards(&shards, &merged, &spec_of(&text)).unwrap();
     assert_eq!(std::fs::read(merged.join(FINAL_CSV)).unwrap(), whole);
     // Through the binary: the empty shard's summary has no NaN.
-    let spec = write_spec(tmp.path(), "lin.toml", LINEAR_SPEC);
+    let spec = util::write_spec(tmp.path(), "lin.toml", LINEAR_SPEC);
     let out = tmp.path().join("empty");
     let o = ok(
         campaign_cmd(&spec, &out, &["--shard", "30/31"])
@@ -1044,11 +1052,12 @@ fn r13_empty_shard_has_a_header_and_merges() {
 /// them cannot be written, the previous flight's three files stay together
 /// (before: the new CSV beside the previous flight's JSON).
 #[test]
-fn r13_fly_result_set_is_all_or_nothing() {
+// Regression test from issue 13.
+fn fly_result_set_is_all_or_nothing() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("fly");
     let fly = |delay: &str| {
-        imcpitch()
+        util::bin()
             .args([
                 "fly",
                 "--plant",
@@ -1090,13 +1099,14 @@ fn r13_fly_result_set_is_all_or_nothing() {
 /// r13 item 8: `match-aircraft`'s scratch folder `imcpitch-match-<pid>` is
 /// removed when it fails (here: its `--root` is a file).
 #[test]
-fn r13_match_aircraft_removes_its_scratch_folder_on_error() {
+// Regression test from issue 13.
+fn match_aircraft_removes_its_scratch_folder_on_error() {
     let tmp = tempfile::tempdir().unwrap();
     let scratch = tmp.path().join("tmp");
     std::fs::create_dir_all(&scratch).unwrap();
     let root = tmp.path().join("root-is-a-file");
     std::fs::write(&root, b"x").unwrap();
-    let o = imcpitch()
+    let o = util::bin()
         .args([
             "match-aircraft",
             "--iterations",
@@ -1110,7 +1120,7 @@ fn r13_match_aircraft_removes_its_scratch_folder_on_error() {
         .env("TMPDIR", &scratch)
         .output()
         .unwrap();
-    assert!(!o.status.success(), "{}", stderr(&o));
+    assert!(!o.status.success(), "{}", util::stderr(&o));
     let left: Vec<_> = std::fs::read_dir(&scratch)
         .unwrap()
         .map(|e| e.unwrap().file_name())
@@ -1122,7 +1132,8 @@ fn r13_match_aircraft_removes_its_scratch_folder_on_error() {
 /// a fault of the environment (the campaign stops, exit 2, the run left
 /// for `--resume`), not a failed row that resume would keep.
 #[test]
-fn r21_vanished_aircraft_files_are_an_environment_fault() {
+// Regression test from issue 21.
+fn vanished_aircraft_files_are_an_environment_fault() {
     use imcpitch::campaign::{expand, FlightEvaluator};
     let tmp = tempfile::tempdir().unwrap();
     let root = tmp.path().join("wing");

@@ -14,8 +14,8 @@
 //!   fall with the delay alone, so the worst case is the box's largest
 //!   delay, computed by one run there.
 
+use crate::util;
 use std::path::Path;
-use std::process::Command;
 
 use imcpitch::campaign::exec::FINAL_CSV;
 use imcpitch::campaign::rarity::binomial_cdf;
@@ -352,10 +352,6 @@ failure_rate = { max = 0.0 }
     assert_eq!(v["requirements"][0]["rarity"]["runs_for_target"], 2995);
 }
 
-fn imcpitch() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_imcpitch"))
-}
-
 #[test]
 fn bad_search_input_exits_2_with_the_reason_and_writes_nothing() {
     let tmp = tempfile::tempdir().unwrap();
@@ -391,29 +387,14 @@ fn bad_search_input_exits_2_with_the_reason_and_writes_nothing() {
         ),
     ];
     for (file, text, reason) in cases {
-        let spec = tmp.path().join(file);
-        std::fs::write(&spec, text).unwrap();
-        let out = tmp.path().join(format!("out-{file}"));
-        let o = imcpitch()
-            .args([
-                "campaign",
-                spec.to_str().unwrap(),
-                "--out",
-                out.to_str().unwrap(),
-            ])
-            .output()
-            .unwrap();
-        let stderr = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{file}: {stderr}");
-        assert!(stderr.contains(reason), "{file}: {stderr}");
-        assert!(stderr.contains(file), "{file}: {stderr}");
-        assert!(!out.exists(), "{file}: the output folder was created");
+        let spec = util::write_spec(tmp.path(), file, &text);
+        util::assert_campaign_refused(&spec, &tmp.path().join(format!("out-{file}")), &[reason]);
     }
     // --shard is refused for a search, before anything is written.
     let spec = tmp.path().join("shard.toml");
     std::fs::write(&spec, spec_text(good, "")).unwrap();
     let out = tmp.path().join("out-shard");
-    let o = imcpitch()
+    let o = util::bin()
         .args([
             "campaign",
             spec.to_str().unwrap(),

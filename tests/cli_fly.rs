@@ -2,22 +2,7 @@
 //! through the binary (issue 10: `--throttle`, units and `n/a`,
 //! `--disturbance`).
 
-use std::process::{Command, Output};
-
-fn imcpitch(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_imcpitch"))
-        .args(args)
-        .output()
-        .expect("run imcpitch")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use crate::util;
 
 /// The value cell of the metrics-table row named `name` (cells are padded).
 fn table_value(table: &str, name: &str) -> Option<String> {
@@ -32,7 +17,8 @@ fn json(path: &std::path::Path) -> serde_json::Value {
 }
 
 #[test]
-fn r10_fly_throttle_takes_the_spec_names() {
+// Regression test from issue 10.
+fn fly_throttle_takes_the_spec_names() {
     // The flag was a bool behind a value parser: every value failed with
     // "invalid value 'true' for '--throttle'". It now takes the campaign
     // spec's names, in both spellings of a long option.
@@ -52,8 +38,8 @@ fn r10_fly_throttle_takes_the_spec_names() {
             out,
         ];
         args.extend(flag.iter().copied());
-        let o = imcpitch(&args);
-        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let o = util::run(&args);
+        assert!(o.status.success(), "{args:?}: {}", util::stderr(&o));
         let j = json(&dir.path().join("imc-i_linear_small.json"));
         let expected = if flag.concat().contains("hold-trim") {
             "hold-trim"
@@ -63,7 +49,7 @@ fn r10_fly_throttle_takes_the_spec_names() {
         assert_eq!(j["throttle"], expected, "{j}");
     }
     // An unknown law is a usage error (exit 2) that lists the valid names.
-    let o = imcpitch(&[
+    let o = util::run(&[
         "fly",
         "--plant",
         "linear",
@@ -72,21 +58,22 @@ fn r10_fly_throttle_takes_the_spec_names() {
         "--out",
         out,
     ]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(2), "{}", util::stderr(&o));
     // clap's ValueEnum lists the valid values.
     assert!(
-        stderr(&o).contains("hold-trim") && stderr(&o).contains("airspeed-hold"),
+        util::stderr(&o).contains("hold-trim") && util::stderr(&o).contains("airspeed-hold"),
         "{}",
-        stderr(&o)
+        util::stderr(&o)
     );
 }
 
 #[test]
-fn r10_fly_throttle_reaches_the_jsbsim_plant() {
+// Regression test from issue 10.
+fn fly_throttle_reaches_the_jsbsim_plant() {
     // At trim throttle the paper's 30 deg climb stalls the wing (the README's
     // trim-throttle flight): `fly` reports the failure and exits 1.
     let dir = tempfile::tempdir().unwrap();
-    let o = imcpitch(&[
+    let o = util::run(&[
         "fly",
         "--plant",
         "identified",
@@ -97,18 +84,25 @@ fn r10_fly_throttle_reaches_the_jsbsim_plant() {
         "--out",
         dir.path().to_str().unwrap(),
     ]);
-    assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
-    assert!(stdout(&o).contains("FAILED"), "{}", stdout(&o));
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}{}",
+        util::stdout(&o),
+        util::stderr(&o)
+    );
+    assert!(util::stdout(&o).contains("FAILED"), "{}", util::stdout(&o));
     let j = json(&dir.path().join("imc-i_identified_paper-step.json"));
     assert_eq!(j["throttle"], "hold-trim");
 }
 
 #[test]
-fn r10_fly_linear_says_n_a_and_radians() {
+// Regression test from issue 10.
+fn fly_linear_says_n_a_and_radians() {
     // The linear plant has no alpha, airspeed or throttle: "n/a", never
     // "NaN"; alpha in rad as in runs.csv.
     let dir = tempfile::tempdir().unwrap();
-    let o = imcpitch(&[
+    let o = util::run(&[
         "fly",
         "--plant",
         "linear",
@@ -117,8 +111,8 @@ fn r10_fly_linear_says_n_a_and_radians() {
         "--out",
         dir.path().to_str().unwrap(),
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let s = stdout(&o);
+    assert!(o.status.success(), "{}", util::stderr(&o));
+    let s = util::stdout(&o);
     assert!(!s.contains("NaN"), "{s}");
     assert!(s.contains("alpha n/a rad"), "{s}");
     assert_eq!(
@@ -135,14 +129,15 @@ fn r10_fly_linear_says_n_a_and_radians() {
 }
 
 #[test]
-fn r10_fly_disturbance_reading_is_selectable_and_reported() {
+// Regression test from issue 10.
+fn fly_disturbance_reading_is_selectable_and_reported() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().to_str().unwrap();
     for (reading, stem) in [
         ("sensor", "imc-i_linear_paper"),
         ("input", "imc-i_linear_paper-input"),
     ] {
-        let o = imcpitch(&[
+        let o = util::run(&[
             "fly",
             "--plant",
             "linear",
@@ -153,12 +148,12 @@ fn r10_fly_disturbance_reading_is_selectable_and_reported() {
             "--out",
             out,
         ]);
-        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(o.status.success(), "{}", util::stderr(&o));
         assert_eq!(
-            table_value(&stdout(&o), "disturbance reading").as_deref(),
+            table_value(&util::stdout(&o), "disturbance reading").as_deref(),
             Some(reading),
             "{}",
-            stdout(&o)
+            util::stdout(&o)
         );
         let j = json(&dir.path().join(format!("{stem}.json")));
         assert_eq!(j["disturbance"], reading, "{j}");
@@ -180,7 +175,7 @@ fn r10_fly_disturbance_reading_is_selectable_and_reported() {
             assert!((d - expected).abs() < 1e-9, "{d} vs {expected}");
         }
     }
-    let o = imcpitch(&[
+    let o = util::run(&[
         "fly",
         "--plant",
         "linear",
@@ -191,9 +186,9 @@ fn r10_fly_disturbance_reading_is_selectable_and_reported() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        stderr(&o).contains("[possible values: sensor, input]"),
+        util::stderr(&o).contains("[possible values: sensor, input]"),
         "{}",
-        stderr(&o)
+        util::stderr(&o)
     );
 }
 
@@ -204,7 +199,8 @@ fn r10_fly_disturbance_reading_is_selectable_and_reported() {
 /// flight option; and a scenario without disturbances says nothing about
 /// rejecting them.
 #[test]
-fn r21_fly_refuses_flags_that_cannot_apply() {
+// Regression test from issue 21.
+fn fly_refuses_flags_that_cannot_apply() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().to_str().unwrap();
     for (args, names) in [
@@ -225,12 +221,16 @@ fn r21_fly_refuses_flags_that_cannot_apply() {
     ] {
         let mut a = vec!["fly", "--plant", "linear", "--out", out];
         a.extend_from_slice(args);
-        let o = imcpitch(&a);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
-        assert!(stderr(&o).contains(names), "{args:?}: {}", stderr(&o));
+        let o = util::run(&a);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", util::stderr(&o));
+        assert!(
+            util::stderr(&o).contains(names),
+            "{args:?}: {}",
+            util::stderr(&o)
+        );
     }
     assert!(!dir.path().join("imc-i_linear_small.json").exists());
-    let o = imcpitch(&[
+    let o = util::run(&[
         "fly",
         "--plant",
         "linear",
@@ -239,8 +239,8 @@ fn r21_fly_refuses_flags_that_cannot_apply() {
         "--out",
         out,
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let text = stdout(&o);
+    assert!(o.status.success(), "{}", util::stderr(&o));
+    let text = util::stdout(&o);
     assert!(
         text.lines()
             .next()
@@ -248,8 +248,8 @@ fn r21_fly_refuses_flags_that_cannot_apply() {
             && table_value(&text, "disturbance rejection").is_none(),
         "{text}"
     );
-    let o = imcpitch(&["fly", "--plant", "linear", "--out", out]);
-    assert!(stdout(&o)
+    let o = util::run(&["fly", "--plant", "linear", "--out", out]);
+    assert!(util::stdout(&o)
         .lines()
         .next()
         .unwrap()
@@ -263,13 +263,14 @@ fn r21_fly_refuses_flags_that_cannot_apply() {
 /// fly, trim and campaign specs alike; the paper's vehicle has no
 /// `aircraft`.
 #[test]
-fn r21_one_plant_vocabulary_across_commands() {
+// Regression test from issue 21.
+fn one_plant_vocabulary_across_commands() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let t37 = root.join("vehicles/t37.toml");
     let t37 = t37.to_str().unwrap();
     for cmd in ["fly", "trim", "linearize"] {
-        let o = imcpitch(&[cmd, "--help"]);
-        let help = stdout(&o);
+        let o = util::run(&[cmd, "--help"]);
+        let help = util::stdout(&o);
         assert!(
             help.contains("Possible values")
                 && help.contains("aircraft:")
@@ -277,27 +278,27 @@ fn r21_one_plant_vocabulary_across_commands() {
             "{cmd}: {help}"
         );
     }
-    let o = imcpitch(&["trim", "--vehicle", t37, "--plant", "aircraft"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("T37"), "{}", stdout(&o));
+    let o = util::run(&["trim", "--vehicle", t37, "--plant", "aircraft"]);
+    assert!(o.status.success(), "{}", util::stderr(&o));
+    assert!(util::stdout(&o).contains("T37"), "{}", util::stdout(&o));
     for args in [
         &["trim", "--plant", "aircraft"][..],
         &["trim", "--vehicle", t37, "--plant", "identified"][..],
         &["trim", "--plant", "linear"][..],
         &["fly", "--vehicle", t37, "--plant", "physical"][..],
     ] {
-        let o = imcpitch(args);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let o = util::run(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", util::stderr(&o));
         assert!(
-            stderr(&o).contains("cannot apply"),
+            util::stderr(&o).contains("cannot apply"),
             "{args:?}: {}",
-            stderr(&o)
+            util::stderr(&o)
         );
     }
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().to_str().unwrap();
-    let o = imcpitch(&["fly", "--vehicle", t37, "--scenario", "small", "--out", out]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let o = util::run(&["fly", "--vehicle", t37, "--scenario", "small", "--out", out]);
+    assert!(o.status.success(), "{}", util::stderr(&o));
     assert!(dir.path().join("imc-i_aircraft_small.json").exists());
     let spec = dir.path().join("c.toml");
     std::fs::write(
@@ -308,12 +309,12 @@ fn r21_one_plant_vocabulary_across_commands() {
         ),
     )
     .unwrap();
-    let o = imcpitch(&["campaign", spec.to_str().unwrap(), "--check"]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let o = util::run(&["campaign", spec.to_str().unwrap(), "--check"]);
+    assert_eq!(o.status.code(), Some(2), "{}", util::stderr(&o));
     assert!(
-        stderr(&o).contains("plants") && stderr(&o).contains("cannot apply"),
+        util::stderr(&o).contains("plants") && util::stderr(&o).contains("cannot apply"),
         "{}",
-        stderr(&o)
+        util::stderr(&o)
     );
 }
 
@@ -323,9 +324,10 @@ fn r21_one_plant_vocabulary_across_commands() {
 /// folder unnoticed; shell completions are generated (clap_complete) and
 /// know the value lists; `campaign --check` refuses the options of a run.
 #[test]
-fn r21_version_names_the_build_and_completions_are_generated() {
-    let o = imcpitch(&["--version"]);
-    let v = stdout(&o);
+// Regression test from issue 21.
+fn version_names_the_build_and_completions_are_generated() {
+    let o = util::run(&["--version"]);
+    let v = util::stdout(&o);
     let v = v.trim();
     assert!(v.starts_with("imcpitch 0.1.0 (git "), "{v}");
     let source = v.split("source ").nth(1).unwrap().trim_end_matches(')');
@@ -336,15 +338,15 @@ fn r21_version_names_the_build_and_completions_are_generated() {
         imcpitch::program_version()
     );
     for shell in ["bash", "zsh", "fish"] {
-        let o = imcpitch(&["completions", shell]);
+        let o = util::run(&["completions", shell]);
         assert!(o.status.success(), "{shell}");
-        let script = stdout(&o);
+        let script = util::stdout(&o);
         assert!(
             script.contains("imcpitch") && script.contains("linearised-aircraft"),
             "{shell}"
         );
     }
-    let o = imcpitch(&["campaign", "--check", "--resume"]);
+    let o = util::run(&["campaign", "--check", "--resume"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("--check"), "{}", stderr(&o));
+    assert!(util::stderr(&o).contains("--check"), "{}", util::stderr(&o));
 }

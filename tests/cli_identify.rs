@@ -41,7 +41,8 @@ fn refused(o: &Output, out_dir: &Path, reason: &[&str]) {
 }
 
 #[test]
-fn r25_fly_an_excitation_identify_it_and_design_and_fly_the_identified_vehicle() {
+// Regression test from issue 25.
+fn fly_an_excitation_identify_it_and_design_and_fly_the_identified_vehicle() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let o = imcpitch(
@@ -130,7 +131,8 @@ fn r25_fly_an_excitation_identify_it_and_design_and_fly_the_identified_vehicle()
 }
 
 #[test]
-fn r25_the_public_px4_log_is_read_end_to_end_and_holds_no_excitation() {
+// Regression test from issue 25.
+fn the_public_px4_log_is_read_end_to_end_and_holds_no_excitation() {
     // Library level: what the reader finds in it.
     let log = imcpitch::identify::read_ulog(
         &px4_log(),
@@ -170,7 +172,8 @@ fn write_csv(path: &Path, rows: &[(f64, f64, f64)]) {
 }
 
 #[test]
-fn r25_bad_logs_exit_2_with_the_reason_and_write_nothing() {
+// Regression test from issue 25.
+fn bad_logs_exit_2_with_the_reason_and_write_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let out = d.join("out");

@@ -165,7 +165,8 @@ fn unknown_flag_is_a_usage_error() {
 /// Nyquist plot was titled "Fig. 17"; the paper's vehicle keeps the
 /// paper's figure numbers.
 #[test]
-fn r21_another_vehicles_figures_carry_no_paper_figure_number() {
+// Regression test from issue 21.
+fn another_vehicles_figures_carry_no_paper_figure_number() {
     let dir = tempfile::tempdir().unwrap();
     let v = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles/wing16-mp.toml");
     run(&[
@@ -191,7 +192,8 @@ fn r21_another_vehicles_figures_carry_no_paper_figure_number() {
 /// method in words, counts in the singular where they are one, the
 /// envelope as an interval.
 #[test]
-fn r21_no_debug_formatting_in_trim_output() {
+// Regression test from issue 21.
+fn no_debug_formatting_in_trim_output() {
     let out = run(&["trim"]);
     let text = String::from_utf8_lossy(&out.stdout);
     for internal in ["JsbsimThenNewton", "JsbsimTrim", "Newton {", "{ ", "..="] {

@@ -10,7 +10,8 @@ use imcpitch::experiment::{table1::table1, table2::table2};
 use imcpitch::vehicle::Vehicle;
 
 #[test]
-fn r11_table1_pipeline_reproduces_the_pade_rows_and_marks_the_print() {
+// Regression test from issue 11.
+fn table1_pipeline_reproduces_the_pade_rows_and_marks_the_print() {
     let t = table1(&Vehicle::paper().unwrap()).unwrap();
     assert!(t.printed);
     assert_eq!(t.entries.len(), ModelVersion::ALL.len());
@@ -46,7 +47,8 @@ fn r11_table1_pipeline_reproduces_the_pade_rows_and_marks_the_print() {
 }
 
 #[test]
-fn r11_table2_pipeline_gives_the_schemes_and_the_alternative_reading() {
+// Regression test from issue 11.
+fn table2_pipeline_gives_the_schemes_and_the_alternative_reading() {
     let t = table2(&Vehicle::paper().unwrap()).unwrap();
     assert!(t.printed);
     assert_eq!(t.entries.len(), 4);

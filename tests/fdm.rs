@@ -352,9 +352,12 @@ fn thousand_create_fly_drop_cycles_do_not_leak() {
 /// Runs one `#[ignore]`d child test of this binary in a fresh process.
 fn run_child(name: &str) {
     let exe = std::env::current_exe().unwrap();
+    // The test's name in the harness: its path below the crate root.
+    let module = module_path!().split_once("::").map_or("", |(_, m)| m);
+    let full = format!("{module}::{name}");
     let out = std::process::Command::new(exe)
         .args([
-            name,
+            full.as_str(),
             "--exact",
             "--ignored",
             "--test-threads=1",
@@ -465,7 +468,8 @@ fn concurrent_first_creation_is_safe() {
 /// JSBSim reads it, naming the file; every aircraft of JSBSim's catalogue
 /// (and the files it names) nests far below the limit, so none is refused.
 #[test]
-fn r21_deeply_nested_aircraft_xml_is_refused_before_jsbsim_reads_it() {
+// Regression test from issue 21.
+fn deeply_nested_aircraft_xml_is_refused_before_jsbsim_reads_it() {
     use imcpitch::fdm::files::{check_model_files, model_files, xml_depth, MAX_XML_DEPTH};
     let tmp = tempfile::tempdir().unwrap();
     let model = tmp.path().join("aircraft/deep");
@@ -519,7 +523,8 @@ fn r21_deeply_nested_aircraft_xml_is_refused_before_jsbsim_reads_it() {
 /// GNCUtilities...), so that an edited propeller file changes the
 /// campaign's provenance.
 #[test]
-fn r21_an_existing_aircraft_lists_its_engine_propeller_and_systems_files() {
+// Regression test from issue 21.
+fn an_existing_aircraft_lists_its_engine_propeller_and_systems_files() {
     let paths = FdmPaths::new(jsbsim_root());
     let files = imcpitch::fdm::files::model_files(&paths, "c172x").unwrap();
     let has = |p: &str| files.iter().any(|f| f.ends_with(p));

@@ -285,7 +285,8 @@ fn paper_input() -> Scenario {
 }
 
 #[test]
-fn r10_input_disturbances_are_the_paper_ones_on_q_d_open_loop() {
+// Regression test from issue 10.
+fn input_disturbances_are_the_paper_ones_on_q_d_open_loop() {
     // On Q_d without a controller the input equivalents do what the paper's
     // output disturbances do to the output, in steady state: eta / Q_d(0)
     // gives the pitch rate eta, and rho's pulse of area rho / Q_d(0) turns
@@ -331,7 +332,8 @@ fn r10_input_disturbances_are_the_paper_ones_on_q_d_open_loop() {
 }
 
 #[test]
-fn r10_input_reading_the_aircraft_itself_rejects_the_disturbances() {
+// Regression test from issue 10.
+fn input_reading_the_aircraft_itself_rejects_the_disturbances() {
     // Issue 10: under the sensor reading the real aircraft pitches up at
     // 0.05 rad/s for good while the regulated output looks rejected. Under
     // the input reading the airframe feels the moments and IMC-i brings the
@@ -395,7 +397,8 @@ impl Plant for LagHidden {
 }
 
 #[test]
-fn r10_surface_limit_behind_the_physical_lag() {
+// Regression test from issue 10.
+fn surface_limit_behind_the_physical_lag() {
     // Issue 10: on the physical hypothesis the all-pass sits between the
     // autopilot's limit and the surface; a reversal swings its output up to
     // 3 times the input's, so a limit on the command let the surface go

@@ -61,7 +61,8 @@ fn command(e: &Excitation, ts_s: f64, tail_s: f64) -> Vec<f64> {
 /// The paper's eq. (1) with a delay on the millisecond grid, noise-free,
 /// recovered to the solver's tolerance.
 #[test]
-fn r25_the_papers_model_is_recovered_exactly_from_a_noise_free_multisine() {
+// Regression test from issue 25.
+fn the_papers_model_is_recovered_exactly_from_a_noise_free_multisine() {
     let ts = 0.005;
     let truth =
         TransferFunction::from_descending(&[-106.2, 677.0], &[1.0, 13.69, 416.7], 0.063).unwrap();
@@ -94,7 +95,8 @@ fn r25_the_papers_model_is_recovered_exactly_from_a_noise_free_multisine() {
 /// delay on the millisecond grid, noise-free, from a chirp over its band:
 /// recovered to the solver's tolerance (a seeded family).
 #[test]
-fn r25_a_seeded_family_of_models_is_recovered_exactly() {
+// Regression test from issue 25.
+fn a_seeded_family_of_models_is_recovered_exactly() {
     use rand::Rng;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(25);
     let ts = 0.01;
@@ -138,7 +140,8 @@ fn r25_a_seeded_family_of_models_is_recovered_exactly() {
 /// of the estimates: over seeds, every estimate within 4 standard errors
 /// of the truth and the normalised errors' RMS near one.
 #[test]
-fn r25_with_noise_the_standard_errors_cover_the_truth() {
+// Regression test from issue 25.
+fn with_noise_the_standard_errors_cover_the_truth() {
     let ts = 0.005;
     let truth =
         TransferFunction::from_descending(&[-106.2, 677.0], &[1.0, 13.69, 416.7], 0.063).unwrap();
@@ -172,7 +175,8 @@ fn r25_with_noise_the_standard_errors_cover_the_truth() {
 /// A model without a zero: the rule drops the zero when its coefficient is
 /// not significant, and the zero-free structure recovers the model.
 #[test]
-fn r25_a_model_without_a_zero_gets_the_zero_free_structure() {
+// Regression test from issue 25.
+fn a_model_without_a_zero_gets_the_zero_free_structure() {
     let ts = 0.005;
     let truth = TransferFunction::from_descending(&[400.0], &[1.0, 12.0, 400.0], 0.03).unwrap();
     let e = excitation(ExcitationKind::Multisine, [2.0, 40.0], 20.0);

@@ -55,7 +55,8 @@ fn t37() -> Vehicle {
 /// zero), excited over [2.5, 40] rad/s: above three phugoid frequencies
 /// (0.74 rad/s), where the second-order structure holds the linearisation.
 #[test]
-fn r25_the_papers_wing_round_trip_recovers_its_linearisation_and_rhp_zero() {
+// Regression test from issue 25.
+fn the_papers_wing_round_trip_recovers_its_linearisation_and_rhp_zero() {
     let v = Vehicle::paper().unwrap();
     let s = spec(
         PlantKind::Identified,
@@ -78,7 +79,8 @@ fn r25_the_papers_wing_round_trip_recovers_its_linearisation_and_rhp_zero() {
 }
 
 #[test]
-fn r25_the_t37_round_trip_recovers_its_linearisation() {
+// Regression test from issue 25.
+fn the_t37_round_trip_recovers_its_linearisation() {
     let s = spec(
         PlantKind::Aircraft,
         ExcitationKind::Multisine,
@@ -100,7 +102,8 @@ fn r25_the_t37_round_trip_recovers_its_linearisation() {
 /// The T-37's linearisation flown as a linear plant: the identification
 /// finds it and no delay (none inserted, no JSBSim frame).
 #[test]
-fn r25_the_t37_linearisation_round_trip_has_no_delay() {
+// Regression test from issue 25.
+fn the_t37_linearisation_round_trip_has_no_delay() {
     let mut s = spec(
         PlantKind::LinearisedAircraft,
         ExcitationKind::Chirp,

@@ -855,7 +855,8 @@ fn dc_condition(d: &DiscreteTransferFunction) -> f64 {
 }
 
 #[test]
-fn r10_roots_of_repeated_factors_keep_their_sum_and_value() {
+// Regression test from issue 10.
+fn roots_of_repeated_factors_keep_their_sum_and_value() {
     // (s + 1)^3: the companion eigenvalues sum to -3 within ~4e-15; Newton
     // polishing each member of the triple cluster moved the sum to -3.0000018.
     // The cluster is one 3-fold root: returned as -1 three times.
@@ -900,7 +901,8 @@ fn r10_roots_of_repeated_factors_keep_their_sum_and_value() {
 }
 
 #[test]
-fn r10_zoh_of_repeated_lags_keeps_the_dc_gain() {
+// Regression test from issue 10.
+fn zoh_of_repeated_lags_keeps_the_dc_gain() {
     // 1/(tau s + 1)^n, n = 1..6, by ZOH at 200 Hz and 1 kHz. tau = 5 ms (a
     // 200 rad/s lag) keeps the z^{-1} form well enough conditioned for 1e-9
     // (eps * dc_condition <= 2.2e-10 at 1 kHz, n = 6). The old c2d went through
@@ -937,7 +939,8 @@ fn r10_zoh_of_repeated_lags_keeps_the_dc_gain() {
 }
 
 #[test]
-fn r10_zoh_matches_exact_references() {
+// Regression test from issue 10.
+fn zoh_matches_exact_references() {
     // References computed with mpmath at 60 digits (exact ZOH: Van Loan
     // exponential of the controllable canonical form, characteristic
     // polynomial from the eigenvalues of Phi, numerator from the Markov
@@ -1039,7 +1042,8 @@ fn r10_zoh_matches_exact_references() {
 }
 
 #[test]
-fn r10_zoh_double_integrator_python_control() {
+// Regression test from issue 10.
+fn zoh_double_integrator_python_control() {
     // python-control's discrete_test.py, test_sample_tf: 1/s^2 by ZOH at h
     // is (h^2/2)(z + 1)/(z - 1)^2 (a double pole at z = 1).
     for h in [0.1, 0.5, 1.0, 2.0] {

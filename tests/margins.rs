@@ -63,7 +63,8 @@ fn exact(sl: &SampledLoop, spec: &MarginSpec) -> Prediction {
 /// `ln |mu| / T` of the eigenvalue that crosses the unit circle, on either
 /// side of the delay and gain boundaries.
 #[test]
-fn r9_detector_reads_the_critical_eigenvalue_rate() {
+// Regression test from issue 9.
+fn detector_reads_the_critical_eigenvalue_rate() {
     let spec = MarginSpec::default();
     for v in [13.857142857142858, 25.0] {
         let g = linearisation(v);
@@ -128,7 +129,8 @@ fn r9_detector_reads_the_critical_eigenvalue_rate() {
 /// margin, crossover and disk margin (within 0.1 %) beside them; the bisection reference
 /// within its own resolution on a sample of the grid.
 #[test]
-fn r9_measured_margins_match_the_exact_sampled_boundary_over_the_default_grid() {
+// Regression test from issue 9.
+fn measured_margins_match_the_exact_sampled_boundary_over_the_default_grid() {
     let base = ScenarioKind::Small.scenario();
     let mut worst = [0.0f64; 5];
     for (i, v) in speeds().into_iter().enumerate() {

@@ -843,7 +843,8 @@ fn text_x(svg: &str, needle: &str) -> Option<f64> {
 }
 
 #[test]
-fn r10_stacked_legends_sit_outside_the_data() {
+// Regression test from issue 10.
+fn stacked_legends_sit_outside_the_data() {
     // Issue 10: the single-flight plots' legends covered data (the paper case
     // between 4 and 7 s). Data that reach every corner of every panel leave
     // no free corner: the legend must go right of the plotting area, beyond
@@ -914,7 +915,8 @@ fn headless_browser() -> Option<&'static str> {
 /// elements as the campaign wrote plots), with nothing fetched beside it.
 /// Skipped, saying so, where no chromium is installed.
 #[test]
-fn r21_report_html_opens_in_a_headless_browser_with_every_figure() {
+// Regression test from issue 21.
+fn report_html_opens_in_a_headless_browser_with_every_figure() {
     let tmp = tempfile::tempdir().unwrap();
     let spec = tmp.path().join("r.toml");
     fs::write(
@@ -953,7 +955,7 @@ fn r21_report_html_opens_in_a_headless_browser_with_every_figure() {
     assert!(!page.contains("src=") && !page.contains("<link") && !page.contains("<script"));
     let Some(browser) = headless_browser() else {
         eprintln!(
-            "SKIPPED r21_report_html_opens_in_a_headless_browser: no chromium on this machine \
+            "SKIPPED report_html_opens_in_a_headless_browser: no chromium on this machine \
              (apt-get install chromium; .ci/run installs it)"
         );
         return;
@@ -996,7 +998,8 @@ fn r21_report_html_opens_in_a_headless_browser_with_every_figure() {
 /// output's name (a lock, a partial CSV) redirected the write.
 #[cfg(unix)]
 #[test]
-fn r21_outputs_never_replace_a_symlink_or_a_device() {
+// Regression test from issue 21.
+fn outputs_never_replace_a_symlink_or_a_device() {
     let dir = tempfile::tempdir().unwrap();
     let victim = dir.path().join("victim");
     fs::write(&victim, b"precious").unwrap();
@@ -1030,7 +1033,8 @@ fn r21_outputs_never_replace_a_symlink_or_a_device() {
 /// phase crossing) are told apart: each vertical line has its own colour,
 /// in the plot and in the legend (they shared one black dotted style).
 #[test]
-fn r21_bode_markers_have_distinct_colours() {
+// Regression test from issue 21.
+fn bode_markers_have_distinct_colours() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("bode.svg");
     let w: Vec<f64> = (0..100)
@@ -1064,7 +1068,8 @@ fn r21_bode_markers_have_distinct_colours() {
 /// Issue 21, item 5: a histogram of two values counts in whole numbers
 /// (its count axis had ticks at 0.2, 0.4).
 #[test]
-fn r21_histogram_counts_have_whole_ticks() {
+// Regression test from issue 21.
+fn histogram_counts_have_whole_ticks() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("h.svg");
     histogram(

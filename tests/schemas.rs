@@ -5,18 +5,11 @@
 //! --out` and `linearize --out` on the paper's wing, and the committed
 //! results of the default campaign. NaN is `null` in every one of them.
 
+use crate::util;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn imcpitch(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_imcpitch"))
-        .args(args)
-        .output()
-        .expect("run imcpitch")
 }
 
 fn read_json(path: &Path) -> serde_json::Value {
@@ -48,7 +41,8 @@ fn validate(schema: &str, file: &Path) {
 }
 
 #[test]
-fn r21_every_json_output_validates_against_its_schema() {
+// Regression test from issue 21.
+fn every_json_output_validates_against_its_schema() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
     let s = |p: &PathBuf| p.to_str().unwrap().to_string();
@@ -60,7 +54,7 @@ fn r21_every_json_output_validates_against_its_schema() {
         );
     };
     let design = d.join("design");
-    ok(imcpitch(&["design", "--out", &s(&design)]), "design");
+    ok(util::run(&["design", "--out", &s(&design)]), "design");
     validate("design.schema.json", &design.join("design.json"));
 
     let req = d.join("req.toml");
@@ -71,7 +65,7 @@ fn r21_every_json_output_validates_against_its_schema() {
     .unwrap();
     let fly = d.join("fly");
     ok(
-        imcpitch(&[
+        util::run(&[
             "fly",
             "--plant",
             "linear",
@@ -102,7 +96,7 @@ fn r21_every_json_output_validates_against_its_schema() {
     .unwrap();
     let c = d.join("campaign");
     ok(
-        imcpitch(&["campaign", &s(&spec), "--out", &s(&c), "-q"]),
+        util::run(&["campaign", &s(&spec), "--out", &s(&c), "-q"]),
         "campaign",
     );
     validate("summary.schema.json", &c.join("summary.json"));
@@ -114,11 +108,11 @@ fn r21_every_json_output_validates_against_its_schema() {
         .contains("\"-inf\""));
 
     let trim = d.join("trim.json");
-    ok(imcpitch(&["trim", "--out", &s(&trim)]), "trim");
+    ok(util::run(&["trim", "--out", &s(&trim)]), "trim");
     validate("trim.schema.json", &trim);
     let lin = d.join("lin.json");
     ok(
-        imcpitch(&["linearize", "--plant", "physical", "--out", &s(&lin)]),
+        util::run(&["linearize", "--plant", "physical", "--out", &s(&lin)]),
         "linearize",
     );
     validate("linearization.schema.json", &lin);

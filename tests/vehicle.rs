@@ -4,6 +4,7 @@
 //! tunings from the paper's rules and matched JSBSim aircraft that meet
 //! 1 dB / 5 deg over their band; bad vehicles are refused with the reason.
 
+use crate::util;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -478,17 +479,13 @@ fn a_model_outside_the_matchers_class_is_refused_with_the_field_and_writes_nothi
     assert!(matches!(e, AircraftError::Implausible { .. }), "{e}");
 }
 
-fn imcpitch() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_imcpitch"))
-}
-
 #[test]
 fn match_aircraft_cli_refuses_a_bad_vehicle_with_exit_2_and_writes_nothing() {
     let tmp = tempfile::tempdir().unwrap();
     let bad = tmp.path().join("bad.toml");
     std::fs::write(&bad, with_model("[1.0, 2.0, 3.0]", "[1.0, 13.69]", "0.05")).unwrap();
     let out = tmp.path().join("out");
-    let o = imcpitch()
+    let o = util::bin()
         .args(["match-aircraft", "--vehicle"])
         .arg(&bad)
         .arg("--out")
@@ -509,7 +506,7 @@ fn match_aircraft_cli_refuses_a_bad_vehicle_with_exit_2_and_writes_nothing() {
         with_model("[-600.0, 5000.0]", "[1.0, 60.0, 8100.0]", "0.02"),
     )
     .unwrap();
-    let o = imcpitch()
+    let o = util::bin()
         .args(["match-aircraft", "--vehicle"])
         .arg(&fast)
         .arg("--out")
@@ -521,7 +518,7 @@ fn match_aircraft_cli_refuses_a_bad_vehicle_with_exit_2_and_writes_nothing() {
     assert!(err.contains("short period is 90.000 rad/s"), "{err}");
     assert!(!out.exists());
     // A missing file.
-    let o = imcpitch()
+    let o = util::bin()
         .args([
             "match-aircraft",
             "--vehicle",
@@ -536,7 +533,8 @@ fn match_aircraft_cli_refuses_a_bad_vehicle_with_exit_2_and_writes_nothing() {
 }
 
 #[test]
-fn r11_a_moved_binary_flies_the_paper_aircraft_from_its_embedded_copy() {
+// Regression test from issue 11.
+fn a_moved_binary_flies_the_paper_aircraft_from_its_embedded_copy() {
     use imcpitch::aircraft::store::{holds_paper_aircraft, paper_aircraft_root_in};
     let cache = tempfile::tempdir().unwrap();
     let root = paper_aircraft_root_in(cache.path()).unwrap();
@@ -568,7 +566,8 @@ fn r11_a_moved_binary_flies_the_paper_aircraft_from_its_embedded_copy() {
 /// nothing: each refusal kind (an improper and an unstable model), a
 /// missing field, a wrong type, a missing file.
 #[test]
-fn r11_bad_vehicles_exit_2_with_the_reason_on_every_command() {
+// Regression test from issue 11.
+fn bad_vehicles_exit_2_with_the_reason_on_every_command() {
     let tmp = tempfile::tempdir().unwrap();
     let good = with_model("[-106.2, 677.0]", "[1.0, 13.69, 416.7]", "0.05");
     let cases: Vec<(&str, String, &[&str])> = vec![
@@ -617,7 +616,7 @@ fn r11_bad_vehicles_exit_2_with_the_reason_on_every_command() {
             vec!["linearize", "--vehicle", f],
         ];
         for args in commands {
-            let r = imcpitch().args(&args).output().unwrap();
+            let r = util::bin().args(&args).output().unwrap();
             let err = String::from_utf8_lossy(&r.stderr);
             assert_eq!(r.status.code(), Some(2), "{args:?}: {err}");
             for n in needles {
@@ -637,7 +636,7 @@ fn r11_bad_vehicles_exit_2_with_the_reason_on_every_command() {
             ),
         )
         .unwrap();
-        let r = imcpitch()
+        let r = util::bin()
             .args([
                 "campaign",
                 spec.to_str().unwrap(),
@@ -662,7 +661,7 @@ fn r11_bad_vehicles_exit_2_with_the_reason_on_every_command() {
 
 /// Runs the binary, asserting success; its stdout and stderr.
 fn run_ok(args: &[&str]) -> (String, String) {
-    let o = imcpitch().args(args).output().unwrap();
+    let o = util::bin().args(args).output().unwrap();
     let out = String::from_utf8_lossy(&o.stdout).into_owned();
     let err = String::from_utf8_lossy(&o.stderr).into_owned();
     assert!(o.status.success(), "{args:?}: {err}");
@@ -678,7 +677,8 @@ fn run_ok(args: &[&str]) -> (String, String) {
 /// inner-loop schemes' IMC form on its model ("no Q with a strictly proper,
 /// delay-free internal model"; an open limitation of the autopilot).
 #[test]
-fn r11_second_vehicles_flow_through_every_command() {
+// Regression test from issue 11.
+fn second_vehicles_flow_through_every_command() {
     for (file, scheme, plants) in [
         ("wing22-nmp.toml", "imc-i", vec!["identified", "physical"]),
         ("wing16-mp.toml", "imc-s", vec!["identified"]),
@@ -773,7 +773,8 @@ fn r11_second_vehicles_flow_through_every_command() {
 /// Regression: the runs were expanded from the spec before the vehicle's
 /// nominal values were put in, so they flew the paper's 18 m/s and 0.0632 s.
 #[test]
-fn r11_a_campaign_of_another_vehicle_flies_its_nominal_speed_and_delay() {
+// Regression test from issue 11.
+fn a_campaign_of_another_vehicle_flies_its_nominal_speed_and_delay() {
     let tmp = tempfile::tempdir().unwrap();
     let text = std::fs::read_to_string(vehicle_file("wing22-nmp.toml")).unwrap();
     std::fs::write(tmp.path().join("v.toml"), &text).unwrap();
@@ -800,7 +801,7 @@ fn r11_a_campaign_of_another_vehicle_flies_its_nominal_speed_and_delay() {
         let p = tmp.path().join(format!("{name}.toml"));
         std::fs::write(&p, spec).unwrap();
         let out = tmp.path().join(format!("out-{name}"));
-        let o = imcpitch()
+        let o = util::bin()
             .args([
                 "campaign",
                 p.to_str().unwrap(),
@@ -839,7 +840,8 @@ fn r11_a_campaign_of_another_vehicle_flies_its_nominal_speed_and_delay() {
 /// exits 2 within seconds; an endless vehicle file (`/dev/zero`) is read no
 /// further than its limit.
 #[test]
-fn r21_extreme_but_finite_coefficients_are_refused_naming_the_field() {
+// Regression test from issue 21.
+fn extreme_but_finite_coefficients_are_refused_naming_the_field() {
     let paper = std::fs::read_to_string(vehicle_file("zolotas2023.toml")).unwrap();
     let cases = [
         (

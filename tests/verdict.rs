@@ -7,6 +7,7 @@
 //! so that they run in milliseconds; the binary tests fly the real
 //! autopilot on the linear plant; one test flies the smoke preset on JSBSim.
 
+use crate::util;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -15,7 +16,7 @@ use imcpitch::campaign::record::MarginsStatus;
 use imcpitch::campaign::verdict::{JUNIT_XML, VERDICT_JSON};
 use imcpitch::campaign::{
     merge_shards, run_campaign, write_reports, CampaignSpec, EnvironmentFault, ExecOptions,
-    Margins, RunEvaluator, RunOutcome, RunParams, Shard,
+    RunEvaluator, RunOutcome, RunParams, Shard,
 };
 
 /// Analytic loop: phase margin `90 - (k tau) in deg` with `k = speed / 6`,
@@ -36,14 +37,7 @@ impl RunEvaluator for AnalyticLoop {
             ));
         }
         let k = p.speed_m_s / 6.0;
-        let m = Margins {
-            gm_up_db: 20.0 * ((std::f64::consts::FRAC_PI_2 / p.delay_s) / k).log10(),
-            gm_low_db: f64::NEG_INFINITY,
-            dm_s: std::f64::consts::FRAC_PI_2 / k - p.delay_s,
-            pm_deg: 90.0 - (k * p.delay_s).to_degrees(),
-            wc_rad_s: k,
-            ..Margins::NAN
-        };
+        let m = util::analytic_margins(p.speed_m_s, p.delay_s);
         let mut nl = m;
         if p.speed_m_s == 24.0 {
             nl.pm_deg = f64::NAN;
@@ -98,7 +92,8 @@ fn campaign(dir: &Path, shard: Option<Shard>) -> imcpitch::campaign::Reports {
 /// and the unmeasured phase margins (24 m/s) fail `nl_pm_deg`; the failed
 /// flights fail `nl_dm_s` although every measured delay margin is positive.
 #[test]
-fn r12_missing_metrics_fail_the_requirement() {
+// Regression test from issue 12.
+fn missing_metrics_fail_the_requirement() {
     let tmp = tempfile::tempdir().unwrap();
     let v = campaign(tmp.path(), None).verdict;
     assert!(!v.pass);
@@ -149,7 +144,8 @@ fn r12_missing_metrics_fail_the_requirement() {
 /// requirement with value and bound, consistent counts, and the usual
 /// attributes.
 #[test]
-fn r12_junit_parses_with_one_testcase_per_run() {
+// Regression test from issue 12.
+fn junit_parses_with_one_testcase_per_run() {
     let tmp = tempfile::tempdir().unwrap();
     campaign(tmp.path(), None);
     let text = std::fs::read_to_string(tmp.path().join(JUNIT_XML)).unwrap();
@@ -243,7 +239,8 @@ fn r12_junit_parses_with_one_testcase_per_run() {
 /// `merge` of shards recomputes the verdict over all runs: byte-identical
 /// `verdict.json` and `junit.xml` to the unsharded campaign.
 #[test]
-fn r12_merged_shards_give_the_unsharded_verdict() {
+// Regression test from issue 12.
+fn merged_shards_give_the_unsharded_verdict() {
     let tmp = tempfile::tempdir().unwrap();
     let whole = tmp.path().join("whole");
     campaign(&whole, None);
@@ -302,7 +299,8 @@ fn without_times(path: &Path) -> String {
 /// earlier campaign's verdict files, so that a run that stops early leaves
 /// no stale pass behind.
 #[test]
-fn r21_junit_has_real_times_and_a_fresh_start_removes_stale_verdicts() {
+// Regression test from issue 21.
+fn junit_has_real_times_and_a_fresh_start_removes_stale_verdicts() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("c");
     campaign(&dir, None);
@@ -350,10 +348,6 @@ fn r21_junit_has_real_times_and_a_fresh_start_removes_stale_verdicts() {
 
 // ---- through the binary ------------------------------------------------
 
-fn imcpitch() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_imcpitch"))
-}
-
 /// The real IMC-i autopilot on the linear plant, margins measured (cheap).
 const LINEAR_SPEC: &str = r#"
 name = "linear-verdict"
@@ -381,7 +375,7 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 }
 
 fn run(args: &[&str]) -> std::process::Output {
-    imcpitch().args(args).output().unwrap()
+    util::bin().args(args).output().unwrap()
 }
 
 fn s(p: &Path) -> &str {
@@ -393,7 +387,8 @@ fn s(p: &Path) -> &str {
 /// requirement (naming the file and the field); `--require FILE` replaces
 /// the spec's requirements, and merge judges with the shards' file.
 #[test]
-fn r12_campaign_exit_code_follows_the_verdict() {
+// Regression test from issue 12.
+fn campaign_exit_code_follows_the_verdict() {
     let tmp = tempfile::tempdir().unwrap();
     let holds = format!(
         "{LINEAR_SPEC}[requirements]\nnl_dm_s = {{ min = 0.05 }}\nfailure_rate = {{ max = 0.0 }}\nunmeasured_margin_rate = {{ max = 0.0 }}\n"
@@ -569,7 +564,8 @@ fn r12_campaign_exit_code_follows_the_verdict() {
 /// Without a terminal, a campaign prints plain progress lines (start,
 /// steady interval, end); `--quiet` prints none.
 #[test]
-fn r12_non_tty_campaign_prints_progress_lines() {
+// Regression test from issue 12.
+fn non_tty_campaign_prints_progress_lines() {
     let tmp = tempfile::tempdir().unwrap();
     let spec = write(tmp.path(), "p.toml", LINEAR_SPEC);
     let o = run(&[
@@ -624,7 +620,8 @@ fn r12_non_tty_campaign_prints_progress_lines() {
 /// Writing to a closed pipe ends quietly with exit 0 (was a broken-pipe
 /// panic, exit 101): `imcpitch design | head -1` and other commands.
 #[test]
-fn r12_closed_pipe_exits_0_without_panic() {
+// Regression test from issue 12.
+fn closed_pipe_exits_0_without_panic() {
     let tmp = tempfile::tempdir().unwrap();
     let spec = write(tmp.path(), "p.toml", LINEAR_SPEC);
     let design_out = tmp.path().join("design");
@@ -634,7 +631,7 @@ fn r12_closed_pipe_exits_0_without_panic() {
         vec!["--help".into()],
     ];
     for args in cases {
-        let mut child = imcpitch()
+        let mut child = util::bin()
             .args(&args)
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
@@ -679,7 +676,8 @@ fn r12_closed_pipe_exits_0_without_panic() {
 /// was lost), never 101; the write error is reported on stderr; the
 /// verdict files are written either way.
 #[test]
-fn r21_verdict_exit_code_survives_a_closed_or_full_stdout() {
+// Regression test from issue 21.
+fn verdict_exit_code_survives_a_closed_or_full_stdout() {
     let tmp = tempfile::tempdir().unwrap();
     let failing = write(
         tmp.path(),
@@ -713,7 +711,7 @@ fn r21_verdict_exit_code_survives_a_closed_or_full_stdout() {
                 .write(true)
                 .open("/dev/full")
                 .unwrap();
-            let o = imcpitch()
+            let o = util::bin()
                 .args(["campaign", s(spec), "--out", s(&out), "--quiet"])
                 .stdout(full)
                 .output()
@@ -733,7 +731,8 @@ fn r21_verdict_exit_code_survives_a_closed_or_full_stdout() {
 /// exits 0, one that fails exits 1, a margin column (fly measures none) is
 /// an error naming the field.
 #[test]
-fn r12_fly_require_judges_one_flight() {
+// Regression test from issue 12.
+fn fly_require_judges_one_flight() {
     let tmp = tempfile::tempdir().unwrap();
     let ok = write(
         tmp.path(),
@@ -794,10 +793,11 @@ fn r12_fly_require_judges_one_flight() {
 /// complete. Ignored in the default suite (18 runs with margins: about 80 s
 /// of CPU in the debug profile); `.ci/run` flies the same preset in release
 /// and checks its verdict files. Run it with
-/// `cargo test --release --test verdict -- --ignored r12_smoke`.
+/// `cargo test --release --test integration -- --ignored verdict::smoke`.
 #[test]
 #[ignore = "18 JSBSim runs with margins; .ci/run flies the smoke preset in release"]
-fn r12_smoke_preset_passes_on_jsbsim() {
+// Regression test from issue 12.
+fn smoke_preset_passes_on_jsbsim() {
     let tmp = tempfile::tempdir().unwrap();
     let spec = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/smoke.toml");
     let out = tmp.path().join("smoke");

@@ -549,7 +549,8 @@ mod tests {
     /// the `directories` crate finds it), never a fixed name in the shared
     /// temp directory: the override, else the user's folder, else an error.
     #[test]
-    fn r13_cache_dir_is_per_user() {
+    // Regression test from issue 13.
+    fn cache_dir_is_per_user() {
         use super::super::store::cache_dir_from;
         use std::ffi::OsString;
         let over = cache_dir_from(

@@ -371,7 +371,8 @@ mod tests {
     /// Issue 21, item 9: no shared fallback folder: the override, else the
     /// user's own folder, else an error naming the variable to set.
     #[test]
-    fn r21_cache_dir_is_per_user_or_an_error() {
+    // Regression test from issue 21.
+    fn cache_dir_is_per_user_or_an_error() {
         let os = |s: &str| Some(std::ffi::OsString::from(s));
         assert_eq!(
             cache_dir_from(
@@ -410,7 +411,8 @@ mod tests {
     /// by hand (or with a file added, or without its record) is rebuilt
     /// and replaced, never used.
     #[test]
-    fn r21_a_damaged_cache_entry_is_rebuilt_not_used() {
+    // Regression test from issue 21.
+    fn a_damaged_cache_entry_is_rebuilt_not_used() {
         let tmp = tempfile::tempdir().unwrap();
         let build = |d: &Path| -> Result<(), AircraftError> {
             fs::create_dir_all(d.join("aircraft")).unwrap();

@@ -292,7 +292,8 @@ mod tests {
     }
 
     #[test]
-    fn r10_limit_acts_on_the_lag_output() {
+    // Regression test from issue 10.
+    fn limit_acts_on_the_lag_output() {
         // The physical hypothesis's all-pass (1 - s/a)/(1 + s/a) behind the
         // limiter: holding +0.9 then asking for -1 would swing the surface
         // to about +2.8 (y = -u + 2 lowpass(u)). The limiter keeps the lag's

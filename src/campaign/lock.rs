@@ -24,6 +24,10 @@ use std::fs::{File, OpenOptions, TryLockError};
 /// The most of a lock file's holder record read (a record is some 200
 /// bytes; a planted huge file is read no further).
 const MAX_RECORD_BYTES: u64 = 64 << 10;
+
+/// How long a held lock with an empty holder record is tried again before
+/// it is refused (see [`FolderLock::acquire`]).
+const EMPTY_RECORD_WAIT: std::time::Duration = std::time::Duration::from_secs(2);
 use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
@@ -132,22 +136,37 @@ impl FolderLock {
         )
         .open(&path)
         .map_err(|e| fail("cannot open (a symbolic link is refused)", e))?;
-        match file.try_lock() {
-            Ok(()) => {}
-            Err(TryLockError::WouldBlock) => {
-                // Best effort: where locks are mandatory (Windows) the
-                // holder's record cannot be read.
-                let mut text = String::new();
-                let _ = (&file).take(MAX_RECORD_BYTES).read_to_string(&mut text);
-                return Err(CampaignError::Locked {
-                    path,
-                    holder: describe(&text).unwrap_or_else(|| {
-                        "another process (its record is not readable yet)".into()
-                    }),
-                });
+        // An empty record under a held lock is transient: a holder that has
+        // not written its record yet, or a lock released (record emptied,
+        // file closed) whose open file is still shared by a child process
+        // forked in this process and not yet exec'd (a lock of this kind
+        // belongs to the open file, which `fork` shares). Such a lock is
+        // tried again for up to EMPTY_RECORD_WAIT before it is refused.
+        let waited_from = std::time::Instant::now();
+        loop {
+            match file.try_lock() {
+                Ok(()) => break,
+                Err(TryLockError::WouldBlock) => {
+                    // Best effort: where locks are mandatory (Windows) the
+                    // holder's record cannot be read.
+                    let mut text = String::new();
+                    let _ = file.seek(SeekFrom::Start(0));
+                    let _ = (&file).take(MAX_RECORD_BYTES).read_to_string(&mut text);
+                    if let Some(holder) = describe(&text) {
+                        return Err(CampaignError::Locked { path, holder });
+                    }
+                    if waited_from.elapsed() >= EMPTY_RECORD_WAIT {
+                        return Err(CampaignError::Locked {
+                            path,
+                            holder: "another process (its record is not readable yet)".into(),
+                        });
+                    }
+                    std::thread::sleep(std::time::Duration::from_millis(10));
+                }
+                Err(TryLockError::Error(e)) => return Err(fail("cannot lock", e)),
             }
-            Err(TryLockError::Error(e)) => return Err(fail("cannot lock", e)),
         }
+        let _ = file.seek(SeekFrom::Start(0));
         let mut text = String::new();
         (&file)
             .take(MAX_RECORD_BYTES)

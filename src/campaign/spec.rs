@@ -1465,7 +1465,8 @@ mass_pct = 0
     /// the paper's -0.05 and -0.105); the turbulence scenario's own
     /// turbulence and gust are its rows' values.
     #[test]
-    fn r21_runs_record_the_disturbances_their_scenario_applies() {
+    // Regression test from issue 21.
+    fn runs_record_the_disturbances_their_scenario_applies() {
         let s = CampaignSpec::from_toml(MINIMAL, "t.toml").unwrap();
         assert_eq!(s.dispersions.eta_rad_s, Axis::Fixed(0.0));
         assert_eq!(s.dispersions.rho_rad, Axis::Fixed(0.0));
@@ -1490,7 +1491,8 @@ mass_pct = 0
     /// Flags that cannot apply are refused: an eta for a scenario without
     /// one names the field.
     #[test]
-    fn r21_a_disturbance_the_scenario_cannot_apply_is_refused() {
+    // Regression test from issue 21.
+    fn a_disturbance_the_scenario_cannot_apply_is_refused() {
         let bad = format!("{MINIMAL}eta_rad_s = {{ values = [-0.05, 0.05] }}\n");
         let e = CampaignSpec::from_toml(&bad, "t.toml")
             .unwrap_err()
@@ -1506,7 +1508,8 @@ mass_pct = 0
     /// A `[flight]` that gives only its scenario flies the scenario's own
     /// duration (it was refused for a missing `duration_s`).
     #[test]
-    fn r21_flight_duration_defaults_to_the_scenario() {
+    // Regression test from issue 21.
+    fn flight_duration_defaults_to_the_scenario() {
         let text = MINIMAL.replace("duration_s = 4.0\n", "");
         let s = CampaignSpec::from_toml(&text, "t.toml").unwrap();
         assert_eq!(s.flight.duration_s, 6.0);

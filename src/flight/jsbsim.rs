@@ -647,14 +647,17 @@ impl JsbsimPlant {
             },
         };
         let envelope = EnvelopeLimits {
-            airspeed_min_m_s: match &cfg.aircraft {
-                // Three quarters of the envelope's low end: the paper's
-                // 9 m/s below its 12 m/s, for an aircraft of any size.
-                AircraftSource::Existing { envelope_m_s, .. } => 0.75 * envelope_m_s.0,
-                // Stall: the aircraft helper's envelope puts the stall
-                // speed at 10 m/s; keep 1 m/s of margin below it.
-                _ => 9.0,
-            },
+            // Three quarters of the envelope's low end, for an aircraft of
+            // any size and speed class: the paper's 9 m/s below its 12 m/s
+            // (its wing stalls near 10 m/s), a matched wing's below the
+            // envelope its vehicle states, an existing aircraft's below its
+            // vehicle's.
+            airspeed_min_m_s: 0.75
+                * match &cfg.aircraft {
+                    AircraftSource::Existing { envelope_m_s, .. }
+                    | AircraftSource::Matched { envelope_m_s, .. } => envelope_m_s.0,
+                    AircraftSource::Paper => aircraft::ENVELOPE_M_S.0,
+                },
             ..EnvelopeLimits::default()
         };
         Ok(Self {

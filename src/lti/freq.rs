@@ -188,7 +188,8 @@ mod tests {
     /// Issue 21, item 10: an infinite or huge phase jump does not hang the
     /// unwrapping (its 2 pi loop never ended on inf).
     #[test]
-    fn r21_unwrap_ends_on_infinite_and_huge_jumps() {
+    // Regression test from issue 21.
+    fn unwrap_ends_on_infinite_and_huge_jumps() {
         let mut p = [0.0, f64::INFINITY, 1.0, 1e300, f64::NAN, 0.5];
         unwrap_phase_rad(&mut p);
         assert_eq!(p[0], 0.0);

@@ -777,7 +777,8 @@ mod tests {
     /// (1e-200 s^2 + 13.69 s + 416.7, s^2 + 13.69 s + 1e200) return an
     /// error at once; they hung the balancing before.
     #[test]
-    fn r21_extreme_coefficient_ratios_are_an_error_not_a_hang() {
+    // Regression test from issue 21.
+    fn extreme_coefficient_ratios_are_an_error_not_a_hang() {
         for c in [[1e-200, 13.69, 416.7], [1.0, 13.69, 1e200]] {
             let p = Polynomial::from_descending(&c).unwrap();
             assert!(matches!(p.roots(), Err(LtiError::BadData { .. })), "{c:?}");

@@ -154,7 +154,8 @@ mod tests {
     /// Issue 21, item 10: an endless input (a device) is read no further
     /// than the limit: an error naming it, not an exhausted memory.
     #[test]
-    fn r21_an_endless_input_stops_at_its_limit() {
+    // Regression test from issue 21.
+    fn an_endless_input_stops_at_its_limit() {
         if Path::new("/dev/zero").exists() {
             let e = read_limited(Path::new("/dev/zero"), 1000).unwrap_err();
             assert!(
@@ -171,7 +172,8 @@ mod tests {
 
     /// Outputs never replace a symlink, a device or a folder.
     #[test]
-    fn r21_only_regular_files_are_replaceable() {
+    // Regression test from issue 21.
+    fn only_regular_files_are_replaceable() {
         let dir = tempfile::tempdir().unwrap();
         let f = dir.path().join("f");
         assert!(check_replaceable(&f).is_ok(), "nothing there");
