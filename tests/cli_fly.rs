@@ -83,8 +83,8 @@ fn r10_fly_throttle_takes_the_spec_names() {
 
 #[test]
 fn r10_fly_throttle_reaches_the_jsbsim_plant() {
-    // At trim throttle the paper's 30 deg climb stalls the wing (the README's
-    // trim-throttle flight): `fly` reports the failure and exits 1.
+    // At trim throttle the paper's 30 deg climb stalls the wing (docs/guide.md,
+    // "Flights", throttle): `fly` reports the failure and exits 1.
     let dir = tempfile::tempdir().unwrap();
     let o = imcpitch(&[
         "fly",

@@ -1,6 +1,7 @@
 //! The paper's tables as library pipelines (`imcpitch::experiment`): the
-//! paper's vehicle carries the printed values and reproduces the rows the
-//! README says it reproduces; another vehicle carries none.
+//! paper's vehicle carries the printed values and reproduces the rows that
+//! docs/findings/2026-12-24-paper-readings.md says it reproduces; another
+//! vehicle carries none.
 
 use std::path::Path;
 
@@ -22,7 +23,7 @@ fn r11_table1_pipeline_reproduces_the_pade_rows_and_marks_the_print() {
         assert_eq!(e.bode.omega_rad_s.len(), 600);
     }
     // The Pade rows' overshoot matches the print to its last digit
-    // (77.8 / 84.4 / 84.8 %, see the README's readings).
+    // (77.8 / 84.4 / 84.8 %, see docs/findings/2026-12-24-paper-readings.md).
     for v in [ModelVersion::Qdp1, ModelVersion::Qdp2, ModelVersion::Qdp3] {
         let e = t.entries.iter().find(|e| e.version == v).unwrap();
         let p = e.printed.unwrap();
@@ -52,7 +53,8 @@ fn r11_table2_pipeline_gives_the_schemes_and_the_alternative_reading() {
     assert_eq!(t.entries.len(), 4);
     assert_eq!(t.shifted.len(), 4);
     let imc_i = t.entries.iter().find(|e| e.scheme == Scheme::ImcI).unwrap();
-    // Ms of IMC-i on Q_d: 1.698 against the printed 1.69 (README readings).
+    // Ms of IMC-i on Q_d: 1.698 against the printed 1.69
+    // (docs/findings/2026-12-24-paper-readings.md).
     assert!((imc_i.ms - 1.698).abs() < 5e-4, "{}", imc_i.ms);
     assert!(imc_i.rejects_disturbances);
     assert_eq!(imc_i.sensitivity[0].magnitude.len(), t.omega_rad_s.len());
