@@ -1037,7 +1037,7 @@ pub fn render_markdown(
 
 const HOW_TO_READ: &str = "\
 How to read this: every run flies one scheme on one plant at one set of
-dispersions (its row in `runs.csv`, columns documented in the README).
+dispersions (its row in `runs.csv`, columns documented in docs/columns.md).
 `nl_*` are margins *measured* in the nonlinear loop at the plant input: probe
 flights from trim (a small reference doublet) with a gain, an extra delay or
 the worst-case disk perturbation at the break, read by a growth-rate detector
