@@ -59,22 +59,60 @@ impl FamilyModel {
     }
 }
 
-/// The class's bounds ([`MODEL_CLASS`]): short period, rad/s.
-pub const OMEGA_RAD_S: (f64, f64) = MODEL_CLASS.omega_rad_s;
-/// Damping ratio: from the issue's lightest short period to the class's
-/// most damped.
-pub const ZETA: (f64, f64) = (0.15, MODEL_CLASS.zeta_max);
-/// Trim speed, m/s.
-pub const SPEED_M_S: (f64, f64) = MODEL_CLASS.speed_m_s;
-/// Zero magnitude over the short-period frequency.
-pub const ZERO_PER_OMEGA: (f64, f64) = (0.2, 3.0);
-/// Delay, s.
-pub const DELAY_S: (f64, f64) = MODEL_CLASS.delay_s;
-/// DC gain, rad/s per unit command.
-pub const DC_GAIN: (f64, f64) = (0.3, 3.0);
+/// The box a family is drawn over: a range per drawn coordinate.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FamilyBox {
+    /// Short-period frequency, rad/s (drawn log-uniform).
+    pub omega_rad_s: (f64, f64),
+    /// Damping ratio (uniform).
+    pub zeta: (f64, f64),
+    /// Trim speed, m/s (log-uniform).
+    pub speed_m_s: (f64, f64),
+    /// Zero magnitude over the short-period frequency (log-uniform).
+    pub zero_per_omega: (f64, f64),
+    /// Delay, s (uniform).
+    pub delay_s: (f64, f64),
+    /// DC gain, rad/s per unit command (log-uniform).
+    pub dc_gain: (f64, f64),
+}
 
-/// `n` members drawn from `seed` (module docs).
+/// The whole class the matcher claims ([`MODEL_CLASS`]; the damping from the
+/// issue's lightest short period, 0.15, to the class's most damped).
+pub const CLASS: FamilyBox = FamilyBox {
+    omega_rad_s: MODEL_CLASS.omega_rad_s,
+    zeta: (0.15, MODEL_CLASS.zeta_max),
+    speed_m_s: MODEL_CLASS.speed_m_s,
+    zero_per_omega: (0.2, 3.0),
+    delay_s: MODEL_CLASS.delay_s,
+    dc_gain: (0.3, 3.0),
+};
+
+/// The part of [`CLASS`] where the family run of 24 December 2026
+/// (`results/vehicle-family.md`, seed 20) served every member but one (9
+/// of 10; the tenth, at 9.3 m/s, met the fixed 9 m/s airspeed floor since
+/// scaled to the envelope): short periods of 6 rad/s and faster (five of
+/// the nine slower members missed the 3 % pole tolerance), trim speeds up
+/// to 45 m/s (three of the five members above 50 m/s failed in trim or at
+/// the first step: the propeller is scaled in size, not in pitch), zeros
+/// at 0.3 of the short period and faster (one of the three slower ones
+/// missed the 5 % zero tolerance). The rest of [`CLASS`] is the open part
+/// of issue 20.
+pub const SERVED_CORE: FamilyBox = FamilyBox {
+    omega_rad_s: (6.0, MODEL_CLASS.omega_rad_s.1),
+    zeta: CLASS.zeta,
+    speed_m_s: (MODEL_CLASS.speed_m_s.0, 45.0),
+    zero_per_omega: (0.3, 3.0),
+    delay_s: CLASS.delay_s,
+    dc_gain: CLASS.dc_gain,
+};
+
+/// `n` members drawn from `seed` over the whole class (module docs).
 pub fn draw(seed: u64, n: usize) -> Vec<FamilyModel> {
+    draw_in(&CLASS, seed, n)
+}
+
+/// `n` members drawn from `seed` over `bounds` (module docs).
+pub fn draw_in(bounds: &FamilyBox, seed: u64, n: usize) -> Vec<FamilyModel> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     // One permutation of the n strata per coordinate.
     let mut strata: Vec<Vec<usize>> = Vec::new();
@@ -94,13 +132,13 @@ pub fn draw(seed: u64, n: usize) -> Vec<FamilyModel> {
             for (k, uk) in u.iter_mut().enumerate() {
                 *uk = (strata[k][i] as f64 + rng.gen::<f64>()) / n as f64;
             }
-            let omega = log_lerp(OMEGA_RAD_S, u[0]);
-            let zeta = lerp(ZETA, u[1]);
-            let speed = log_lerp(SPEED_M_S, u[2]);
-            let zmag = omega * log_lerp(ZERO_PER_OMEGA, u[3]);
-            let delay = lerp(DELAY_S, u[4]);
+            let omega = log_lerp(bounds.omega_rad_s, u[0]);
+            let zeta = lerp(bounds.zeta, u[1]);
+            let speed = log_lerp(bounds.speed_m_s, u[2]);
+            let zmag = omega * log_lerp(bounds.zero_per_omega, u[3]);
+            let delay = lerp(bounds.delay_s, u[4]);
             let zero = if i % 2 == 0 { zmag } else { -zmag };
-            let gain = log_lerp(DC_GAIN, rng.gen::<f64>());
+            let gain = log_lerp(bounds.dc_gain, rng.gen::<f64>());
             let (a1, a0) = (2.0 * zeta * omega, omega * omega);
             let b0 = gain * a0;
             let b1 = -b0 / zero;
@@ -129,10 +167,10 @@ mod tests {
         let f = draw(7, 24);
         assert_eq!(f, draw(7, 24));
         for m in &f {
-            assert!((OMEGA_RAD_S.0..=OMEGA_RAD_S.1).contains(&m.omega_rad_s));
-            assert!((ZETA.0..=ZETA.1).contains(&m.zeta));
-            assert!((SPEED_M_S.0..=SPEED_M_S.1).contains(&m.speed_m_s));
-            assert!((DELAY_S.0..=DELAY_S.1).contains(&m.delay_s));
+            assert!((CLASS.omega_rad_s.0..=CLASS.omega_rad_s.1).contains(&m.omega_rad_s));
+            assert!((CLASS.zeta.0..=CLASS.zeta.1).contains(&m.zeta));
+            assert!((CLASS.speed_m_s.0..=CLASS.speed_m_s.1).contains(&m.speed_m_s));
+            assert!((CLASS.delay_s.0..=CLASS.delay_s.1).contains(&m.delay_s));
             // The coefficients are the model's.
             assert!((-m.num[1] / m.num[0] - m.zero_rad_s).abs() < 1e-9 * m.zero_rad_s.abs());
             assert!((m.den[2].sqrt() - m.omega_rad_s).abs() < 1e-9 * m.omega_rad_s);

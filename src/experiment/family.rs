@@ -130,3 +130,96 @@ fn run_into(m: &FamilyModel, work: &std::path::Path, row: &mut FamilyRow) -> Res
     row.margins_status = o.margins_status.as_str().to_owned();
     Ok(())
 }
+
+/// What [`check_member`] holds a member to, and what it measured.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MemberCheck {
+    /// The member's match and margins run ([`run_member`]).
+    pub row: FamilyRow,
+    /// On the member's own linear model (its `Q_d` with the exact delay):
+    /// the measured delay margin minus the exact sampled-data one, s.
+    pub linear_dm_err_s: f64,
+    /// The same for the upper gain margin, dB.
+    pub linear_gm_err_db: f64,
+    /// What failed (empty: the member passed).
+    pub failures: Vec<String>,
+}
+
+/// The band error a match may have (the matcher's acceptance), dB and deg.
+pub const BAND_ERROR_MAX: (f64, f64) = (1.0, 5.0);
+
+/// The resolution the measured margins are held to against the exact
+/// sampled-data boundary on a linear plant (the paper's grid in
+/// tests/margins.rs): delay margin, s, and upper gain margin, dB.
+pub const REFEREE_RESOLUTION: (f64, f64) = (1e-3, 0.02);
+
+/// Runs member `m` ([`run_member`]) and holds it to the family's checks:
+/// served; the identified aircraft with its command path within
+/// [`BAND_ERROR_MAX`] of the model over its band in JSBSim's
+/// linearisation; its nominal IMC-i margins measured in the nonlinear loop;
+/// and, on the member's own linear model, the measured margins within
+/// [`REFEREE_RESOLUTION`] of the exact sampled-data boundary.
+pub fn check_member(m: &FamilyModel, work: &std::path::Path) -> MemberCheck {
+    let row = run_member(m, work);
+    let mut c = MemberCheck {
+        row,
+        linear_dm_err_s: f64::NAN,
+        linear_gm_err_db: f64::NAN,
+        failures: Vec::new(),
+    };
+    match linear_referee(m) {
+        Ok((dm, gm)) => (c.linear_dm_err_s, c.linear_gm_err_db) = (dm, gm),
+        Err(e) => c.failures.push(format!("linear-model margins run: {e}")),
+    }
+    let r = &c.row;
+    if let Some(f) = &r.failure {
+        c.failures.push(f.clone());
+    } else {
+        if !(r.match_error.0 <= BAND_ERROR_MAX.0 && r.match_error.1 <= BAND_ERROR_MAX.1) {
+            c.failures.push(format!(
+                "band error {:.2} dB / {:.2} deg",
+                r.match_error.0, r.match_error.1
+            ));
+        }
+        if r.margins_status != "measured" || !r.nl_dm_s.is_finite() {
+            c.failures.push(format!(
+                "margins {} (delay margin {})",
+                r.margins_status, r.nl_dm_s
+            ));
+        }
+    }
+    if !(c.linear_dm_err_s.abs() <= REFEREE_RESOLUTION.0
+        && c.linear_gm_err_db.abs() <= REFEREE_RESOLUTION.1)
+    {
+        c.failures.push(format!(
+            "on the linear model the measured margins miss the exact boundary by {:+.2e} s, {:+.2e} dB",
+            c.linear_dm_err_s, c.linear_gm_err_db
+        ));
+    }
+    c
+}
+
+/// The measured minus the exact sampled-data delay and upper gain margins
+/// of IMC-i on the member's own linear model, at its speed and delay.
+fn linear_referee(m: &FamilyModel) -> Result<(f64, f64), String> {
+    let v = Vehicle::from_toml(&m.vehicle_toml(), &format!("family member {}", m.index))
+        .map_err(|e| format!("vehicle: {e}"))?;
+    let text = format!(
+        "name = \"family-{}-linear\"\nseed = 1\nsampling = \"grid\"\nschemes = [\"imc-i\"]\n\
+         plants = [\"linear\"]\n[flight]\nscenario = \"small\"\nduration_s = 10.0\n\
+         autopilot_rate_hz = 200.0\njsbsim_rate_hz = 1000.0\n\
+         [dispersions]\nspeed_m_s = {:?}\ndelay_s = {:?}\n[margins]\nenabled = true\ndisk = false\n",
+        m.index, m.speed_m_s, m.delay_s
+    );
+    let spec = CampaignSpec::from_toml(&text, "<family>").map_err(|e| format!("{e}"))?;
+    let eval = FlightEvaluator::with_vehicle(&spec, v, None).map_err(|e| format!("{e}"))?;
+    let p = expand(&spec).into_iter().next().ok_or("empty plan")?;
+    let o = eval.evaluate(&p).map_err(|e| format!("{e}"))?;
+    if let Some(f) = &o.failure {
+        return Err(format!("the flight failed: {f}"));
+    }
+    Ok((
+        o.nonlinear.dm_s - o.linear_sampled.dm_s,
+        o.nonlinear.gm_up_db - o.linear_sampled.gm_up_db,
+    ))
+}
