@@ -14,8 +14,8 @@
 //! runs themselves slow down with a second thread (a ratio of 1 is perfect
 //! scaling given free cores).
 
-use imcpitch::campaign::spec::PlantName;
 use imcpitch::campaign::{run_campaign, CampaignSpec, ExecOptions, FlightEvaluator, RunEvaluator};
+use imcpitch::flight::PlantKind;
 
 fn spec_text(plant: &str) -> String {
     // 4 speeds (15, 18, 21, 24 m/s) x 3 delays = 12 runs: enough runs per
@@ -120,9 +120,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     println!("\n## Per-step cost: closed loop vs raw plant loop ({plant} plant)\n");
     let plant_name = match plant.as_str() {
-        "linear" => PlantName::Linear,
-        "identified" => PlantName::Identified,
-        _ => PlantName::Physical,
+        "linear" => PlantKind::Linear,
+        "identified" => PlantKind::Identified,
+        _ => PlantKind::Physical,
     };
     // The nominal-speed run (18 m/s), attitude hold in calm air.
     let run = imcpitch::campaign::expand(&spec)

@@ -25,6 +25,10 @@
 //! where it was identified (the paper's is `vehicles/zolotas2023.toml`,
 //! embedded); the tuning and the matched aircraft follow from it by rules.
 //!
+//! The user's choices (a scheme, a plant, a scenario, a throttle law) are
+//! enums of the layer that owns them, each spelt one way, its kebab-case id
+//! ([`names`]).
+//!
 //! Units: SI and radians everywhere in the public API. JSBSim's feet and slugs
 //! are converted inside [`fdm`] and nowhere else.
 //!
@@ -51,6 +55,7 @@ pub mod fdm;
 pub mod flight;
 pub mod identify;
 pub mod lti;
+pub mod names;
 pub mod profile;
 pub mod report;
 pub mod vehicle;

@@ -11,11 +11,11 @@ use crate::util;
 use std::path::{Path, PathBuf};
 
 use imcpitch::campaign::exec::{FINAL_CSV, PARTIAL_CSV};
-use imcpitch::campaign::spec::PlantName;
 use imcpitch::campaign::{
     merge_shards, run_campaign, CampaignError, CampaignSpec, EnvironmentFault, ExecOptions,
     RunEvaluator, RunOutcome, RunParams, Shard,
 };
+use imcpitch::flight::PlantKind;
 use rand::{Rng, SeedableRng};
 
 /// `L(s) = k e^{-tau s} / s` with `k = speed / 6` (rad/s) and `tau` the run's
@@ -428,7 +428,7 @@ fn measured_delay_margin_matches_linear_prediction_on_the_linear_plant() {
         .replace("delay_iterations = 3", "delay_iterations = 7")
         .replace("probe_duration_s = 5.0", "probe_duration_s = 6.0");
     let spec = CampaignSpec::from_toml(&text, "dm.toml").unwrap();
-    assert_eq!(spec.plants, vec![PlantName::Linear]);
+    assert_eq!(spec.plants, vec![PlantKind::Linear]);
     let eval = imcpitch::campaign::FlightEvaluator::new(&spec, "dm.toml").unwrap();
     let run = imcpitch::campaign::expand(&spec).remove(0);
     let out = eval.evaluate(&run).expect("no environment fault");

@@ -270,8 +270,8 @@ fn subset_simulation_matches_exact_and_brute_force_probabilities() {
                     let params = RunParams::new(
                         0,
                         0,
-                        imcpitch::campaign::spec::SchemeName::ImcI,
-                        imcpitch::campaign::spec::PlantName::Linear,
+                        imcpitch::design::Scheme::ImcI,
+                        imcpitch::flight::PlantKind::Linear,
                         &{
                             let mut v = [0.0; imcpitch::campaign::axes::N_AXES];
                             v[1] = delay;

@@ -131,11 +131,11 @@ fn bad_input_is_an_error_that_names_it() {
         .to_string()
         .contains("theta_s"));
     assert!(TransferFunction::from_descending(&[1.0], &[1.0, 1.0], -0.05).is_err());
-    // Unknown scheme: names the value and the valid ones.
+    // Unknown scheme: names the value and the valid ids.
     let e = "IMC-x".parse::<Scheme>().unwrap_err();
     let m = e.to_string();
     assert!(
-        m.contains("IMC-x") && m.contains("IMC-s") && m.contains("PFCD"),
+        m.contains("IMC-x") && m.contains("imc-s, imc-i, ls-i, pfcd"),
         "{m}"
     );
     assert_eq!("imc_i".parse::<Scheme>().unwrap(), Scheme::ImcI);

@@ -16,14 +16,9 @@ pub enum AircraftError {
         /// The variable that names a cache folder.
         env: &'static str,
     },
-    /// An unknown plant-hypothesis name.
-    #[error("unknown plant hypothesis {name:?}; valid: {valid}")]
-    UnknownPlant {
-        /// The name given.
-        name: String,
-        /// The valid names, comma separated.
-        valid: &'static str,
-    },
+    /// An unknown plant-hypothesis id (or another unknown name).
+    #[error(transparent)]
+    UnknownName(#[from] crate::names::UnknownName),
     /// The model asks for an airframe no flying wing can be.
     #[error("no plausible {hypothesis} airframe matches the model: {reason}")]
     Implausible {

@@ -403,7 +403,7 @@ fn check_tolerance(h: PlantHypothesis, r: &Refinement) -> Result<(), AircraftErr
         .max_by(|a, b| a.mag_err_db.abs().total_cmp(&b.mag_err_db.abs()));
     let at = worst_db.map_or(f64::NAN, |b| b.omega_rad_s);
     Err(AircraftError::NoMatch {
-        hypothesis: h.name(),
+        hypothesis: h.id(),
         tolerance: "1 dB / 5 deg over the band, 3 % on the short-period pole, 5 % on the zero",
         reason: format!(
             "after the refinement{} the worst errors are {db:.3} dB (at {at:.3} rad/s), {deg:.3} deg, \

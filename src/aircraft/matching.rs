@@ -415,7 +415,7 @@ pub const TRIM_STALL_MARGIN_RAD: f64 = 0.035;
 pub fn check_plausible(a: &Airframe, target: &ShortPeriodTarget) -> Result<(), AircraftError> {
     let h = a.hypothesis;
     let fail = |reason: String| AircraftError::Implausible {
-        hypothesis: h.name(),
+        hypothesis: h.id(),
         reason,
     };
     let p = &a.planform;

@@ -2,7 +2,7 @@
 //! identified pitch-rate model `Q_d` (eq. (1)) under two plant hypotheses.
 //!
 //! # API
-//! - [`PlantHypothesis`] (`identified` | `physical`, [`FromStr`]) and
+//! - [`PlantHypothesis`] (`identified` | `physical`, [`std::str::FromStr`]) and
 //!   [`PlantHypothesis::model_name`] (`imcwing-identified`, `imcwing-physical`).
 //! - [`aircraft_root`]: the root JSBSim is pointed at for the paper's two
 //!   aircraft (it holds `aircraft/`): `IMCPITCH_AIRCRAFT_ROOT`, else the
@@ -80,7 +80,6 @@ mod trim;
 pub mod xml;
 
 use std::path::{Path, PathBuf};
-use std::str::FromStr;
 
 use serde::Serialize;
 
@@ -109,9 +108,10 @@ pub const DEFAULT_RATE_HZ: f64 = 1000.0;
 pub const ROOT_ENV: &str = "IMCPITCH_AIRCRAFT_ROOT";
 
 /// Which explanation of the identified right-half-plane zero the aircraft
-/// embodies.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "lowercase")]
+/// embodies (the matched wing's airframe; the plants that fly it are
+/// [`crate::flight::PlantKind`]'s).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum PlantHypothesis {
     /// The airframe itself has the +6.37 rad/s zero (unusual elevon lift).
     Identified,
@@ -120,46 +120,19 @@ pub enum PlantHypothesis {
     Physical,
 }
 
-impl PlantHypothesis {
-    /// Both hypotheses.
-    pub const ALL: [PlantHypothesis; 2] = [PlantHypothesis::Identified, PlantHypothesis::Physical];
-    /// The valid names, for messages.
-    pub const VALID: &'static str = "identified, physical";
-
-    /// The lower-case name.
-    pub fn name(self) -> &'static str {
-        match self {
-            PlantHypothesis::Identified => "identified",
-            PlantHypothesis::Physical => "physical",
-        }
+crate::names::named_enum! {
+    PlantHypothesis: "plant hypothesis" {
+        Identified => "identified",
+        Physical => "physical",
     }
+}
 
+impl PlantHypothesis {
     /// The JSBSim model (directory) name.
     pub fn model_name(self) -> &'static str {
         match self {
             PlantHypothesis::Identified => "imcwing-identified",
             PlantHypothesis::Physical => "imcwing-physical",
-        }
-    }
-}
-
-impl std::fmt::Display for PlantHypothesis {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for PlantHypothesis {
-    type Err = AircraftError;
-    /// Case-insensitive `identified` or `physical`.
-    fn from_str(s: &str) -> Result<Self, AircraftError> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "identified" => Ok(PlantHypothesis::Identified),
-            "physical" => Ok(PlantHypothesis::Physical),
-            _ => Err(AircraftError::UnknownPlant {
-                name: s.to_owned(),
-                valid: PlantHypothesis::VALID,
-            }),
         }
     }
 }

@@ -452,7 +452,7 @@ pub fn size(
         })
     });
     found.ok_or_else(|| AircraftError::Implausible {
-        hypothesis: h.name(),
+        hypothesis: h.id(),
         reason: format!(
             "{refusal}; no airframe within the bounds (CL {}..0.8, span {:.1}..{:.0} m, static margin {}..{} MAC, elevon travel 10..30 deg) realises it, nor any nearby airframe with a command-path element",
             BOUNDS.cl_min,

@@ -309,7 +309,7 @@ pub fn aircraft_xml_for(name: &str, a: &Airframe, model_label: &str) -> String {
 {aero}  </aerodynamics>
 </fdm_config>
 "#,
-        hyp = a.hypothesis.name(),
+        hyp = a.hypothesis.id(),
         sweep = crate::report::fmt_short(p.sweep_le_rad.to_degrees(), 4),
         b_short = crate::report::fmt_short(p.span_m, 4),
         len = crate::report::fmt_short(p.length_m(), 4),

@@ -11,7 +11,8 @@ use serde::ser::{self, Impossible, Serialize, SerializeStruct};
 
 use super::plan::RunParams;
 use super::record::{RunOutcome, RunRecord};
-use super::spec::{PlantName, SchemeName};
+use crate::design::Scheme;
+use crate::flight::PlantKind;
 
 /// One field of a serialised row.
 #[derive(Debug, Clone, PartialEq)]
@@ -84,8 +85,8 @@ fn placeholder_params() -> RunParams {
     RunParams {
         index: 0,
         seed: 0,
-        scheme: SchemeName::ImcI,
-        plant: PlantName::Linear,
+        scheme: Scheme::ImcI,
+        plant: PlantKind::Linear,
         speed_m_s: 0.0,
         delay_s: 0.0,
         eta_rad_s: 0.0,

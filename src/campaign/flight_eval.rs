@@ -45,9 +45,7 @@ use super::plan::RunParams;
 use super::probe::{measure, CriticalOmegas, Prediction, Prober};
 use super::provenance::Provenance;
 use super::record::{Margins, MarginsStatus, RunEvaluator, RunOutcome, HYSTERESIS_MAX_LAG_DEG};
-use super::spec::{
-    CampaignSpec, FlightSpec, MarginSpec, PlantName, ScenarioName, SchemeName, ThrottleName,
-};
+use super::spec::{CampaignSpec, FlightSpec, MarginSpec};
 use super::{CampaignError, EnvironmentFault};
 use crate::aircraft::{self, MassDispersion, PlantHypothesis};
 use crate::autopilot::{ActuatorConfig, AutopilotConfig, SensorConfig};
@@ -57,7 +55,7 @@ use crate::design::{Scheme, SchemeDesign};
 use crate::flight::{
     sampled_loop, BuiltPlant, FlightError, FlightOptions, FlightResult, FlightSetup, Gust,
     JsbsimPlant, LinearPlant, Plant, PlantKind, Reference, Scenario, ScenarioKind, SetupOptions,
-    ThrottleMode, Turbulence, TurbulenceModel,
+    Turbulence, TurbulenceModel,
 };
 use crate::lti::{
     all_margins, disk_margin, DiskMargin, FractionalDelay, FreqResponse, SampledLoop,
@@ -81,7 +79,7 @@ pub struct FlightEvaluator {
     vehicle: Vehicle,
     /// Its aircraft folder (JSBSim plants).
     aircraft: Option<AircraftDir>,
-    designs: Vec<(SchemeName, SchemeDesign)>,
+    designs: Vec<(Scheme, SchemeDesign)>,
     flight: FlightSpec,
     margins: MarginSpec,
     /// The JSBSim hypotheses the spec flies (their files are the
@@ -113,25 +111,6 @@ impl std::fmt::Display for RunError {
             RunError::Flight(s) => f.write_str(s),
             RunError::Environment(e) => e.fmt(f),
         }
-    }
-}
-
-fn to_scheme(s: SchemeName) -> Scheme {
-    match s {
-        SchemeName::ImcS => Scheme::ImcS,
-        SchemeName::ImcI => Scheme::ImcI,
-        SchemeName::LsI => Scheme::LsI,
-        SchemeName::Pfcd => Scheme::Pfcd,
-    }
-}
-
-fn to_kind(s: ScenarioName) -> ScenarioKind {
-    match s {
-        ScenarioName::Paper => ScenarioKind::Paper,
-        ScenarioName::PaperStep => ScenarioKind::PaperStep,
-        ScenarioName::Small => ScenarioKind::Small,
-        ScenarioName::Doublet => ScenarioKind::Doublet,
-        ScenarioName::Turbulence => ScenarioKind::Turbulence,
     }
 }
 
@@ -226,21 +205,8 @@ pub struct StepCost {
 
 /// The matched wing's hypothesis of a plant (`None`: the linear plant and
 /// the existing aircraft, which need no matched folder).
-fn plant_hypothesis(p: PlantName) -> Option<PlantHypothesis> {
-    match p {
-        PlantName::Identified => Some(PlantHypothesis::Identified),
-        PlantName::Physical => Some(PlantHypothesis::Physical),
-        PlantName::Linear | PlantName::Aircraft => None,
-    }
-}
-
-fn plant_kind(p: PlantName) -> PlantKind {
-    match p {
-        PlantName::Identified => PlantKind::Identified,
-        PlantName::Physical => PlantKind::Physical,
-        PlantName::Linear => PlantKind::Linear,
-        PlantName::Aircraft => PlantKind::Aircraft,
-    }
+fn plant_hypothesis(p: PlantKind) -> Option<PlantHypothesis> {
+    p.hypothesis().filter(|_| p.is_matched_wing())
 }
 
 /// A run's failure from a flight error: a fault of the environment when
@@ -322,7 +288,7 @@ impl FlightEvaluator {
             .iter()
             .map(|&s| {
                 vehicle
-                    .design(to_scheme(s))
+                    .design(s)
                     .map(|d| (s, d))
                     .map_err(|e| CampaignError::Setup(format!("design of {}: {e}", s.id())))
             })
@@ -334,7 +300,7 @@ impl FlightEvaluator {
             .collect();
         hypotheses.sort_by_key(|h| h.model_name());
         hypotheses.dedup();
-        let existing_model = if spec.plants.contains(&PlantName::Aircraft) {
+        let existing_model = if spec.plants.contains(&PlantKind::Aircraft) {
             // Located now (the catalogue, the model's name), not per run.
             match crate::flight::existing_source(&vehicle)
                 .map_err(|e| CampaignError::Setup(format!("plant aircraft: {e}")))?
@@ -386,7 +352,7 @@ impl FlightEvaluator {
         self.aircraft.as_ref()
     }
 
-    fn design(&self, s: SchemeName) -> Option<&SchemeDesign> {
+    fn design(&self, s: Scheme) -> Option<&SchemeDesign> {
         self.designs.iter().find(|(n, _)| *n == s).map(|(_, d)| d)
     }
 
@@ -406,7 +372,7 @@ impl FlightEvaluator {
         self.setup(p, self.flight.scenario, true)
     }
 
-    fn setup(&self, p: &RunParams, scenario: ScenarioName, noise: bool) -> FlightSetup<'_> {
+    fn setup(&self, p: &RunParams, scenario: ScenarioKind, noise: bool) -> FlightSetup<'_> {
         let autopilot = AutopilotConfig {
             rate_hz: self.flight.autopilot_rate_hz,
             actuator: ActuatorConfig {
@@ -428,17 +394,14 @@ impl FlightEvaluator {
         FlightSetup {
             vehicle: &self.vehicle,
             aircraft: self.aircraft.as_ref(),
-            scheme: to_scheme(p.scheme),
-            plant: plant_kind(p.plant),
+            scheme: p.scheme,
+            plant: p.plant,
             scenario: self.scenario(p, scenario),
             options: SetupOptions {
                 speed_m_s: p.speed_m_s,
                 delay_s: p.delay_s,
                 plant_rate_hz: self.flight.jsbsim_rate_hz,
-                throttle: match self.flight.throttle {
-                    ThrottleName::HoldTrim => ThrottleMode::HoldTrim,
-                    ThrottleName::AirspeedHold => ThrottleMode::airspeed_hold(),
-                },
+                throttle: self.flight.throttle.mode(),
                 elevon_effectiveness: 1.0 + p.elevon_effectiveness_pct / 100.0,
                 // A dispersed copy of the aircraft files, written once per
                 // run (aircraft::dispersion); zero = the nominal files.
@@ -510,7 +473,7 @@ impl FlightEvaluator {
             usize,
         )> = Vec::new();
         for p in runs {
-            let setup = self.setup(p, ScenarioName::Small, false);
+            let setup = self.setup(p, ScenarioKind::Small, false);
             let Some(h) = setup.plant.hypothesis().filter(|_| setup.plant.is_jsbsim()) else {
                 continue;
             };
@@ -536,8 +499,8 @@ impl FlightEvaluator {
     /// from the run's parameters, so that its `runs.csv` row is what was
     /// flown (the spec puts a scenario's own values into the axes it
     /// leaves to their default, [`super::spec::Dispersions::apply_scenario`]).
-    fn scenario(&self, p: &RunParams, kind: ScenarioName) -> Scenario {
-        let mut s = to_kind(kind).scenario();
+    fn scenario(&self, p: &RunParams, kind: ScenarioKind) -> Scenario {
+        let mut s = kind.scenario();
         s.duration_s = self.flight.duration_s;
         s.disturbance = self.flight.disturbance;
         if let Some(eta) = s.eta.as_mut() {
@@ -600,9 +563,9 @@ impl FlightEvaluator {
         }
         // The sampled-data loop as flown: the linear plant's delay is exact
         // (DiscreteBlock), the JSBSim plant's a step-average delay line.
-        let probe_setup = self.setup(p, ScenarioName::Small, false);
+        let probe_setup = self.setup(p, ScenarioKind::Small, false);
         let mut probe_ap = probe_setup.autopilot(design).map_err(|e| e.to_string())?;
-        let delay_kind = if p.plant == PlantName::Linear {
+        let delay_kind = if p.plant == PlantKind::Linear {
             FractionalDelay::ExactZoh
         } else {
             FractionalDelay::StepAverage
@@ -689,7 +652,7 @@ impl FlightEvaluator {
             // A probe whose speed drifted: the sampled-data margins at the
             // mean speed of the probe explain what the drift did.
             let dv = measured.nominal.airspeed_change_m_s;
-            if p.plant != PlantName::Linear && dv.abs() > DRIFT_EXPLAIN_M_S {
+            if p.plant != PlantKind::Linear && dv.abs() > DRIFT_EXPLAIN_M_S {
                 let v = p.speed_m_s + 0.5 * dv;
                 let drifted = RunParams {
                     speed_m_s: v,
@@ -705,7 +668,7 @@ impl FlightEvaluator {
                     )),
                 }
             }
-            if measured.nominal_unstable && p.plant != PlantName::Linear {
+            if measured.nominal_unstable && p.plant != PlantKind::Linear {
                 // Does the linear prediction see it? The same probe and the
                 // same detector on the linearised plant (JSBSim's
                 // FGLinearization at this run's trim, with the run's delay).
@@ -735,7 +698,7 @@ impl FlightEvaluator {
                 .aircraft()
                 .and_then(|a| a.surface_hysteresis_norm)
                 .filter(|h| *h > 0.0);
-            if let (PlantName::Aircraft, Some(band)) = (p.plant, band) {
+            if let (PlantKind::Aircraft, Some(band)) = (p.plant, band) {
                 let pp = measured.nominal.command_pp_norm;
                 let lag_deg = crate::lti::hysteresis_describing_function(band, 0.5 * pp)
                     .map_or(90.0, |n| -n.arg().to_degrees());
@@ -762,7 +725,7 @@ impl FlightEvaluator {
     /// The sampled-data linear margins of the run `p` (its plant trimmed
     /// and linearised at `p`'s speed).
     fn sampled_at(&self, design: &SchemeDesign, p: &RunParams) -> Result<Margins, String> {
-        let setup = self.setup(p, ScenarioName::Small, false);
+        let setup = self.setup(p, ScenarioKind::Small, false);
         let lin = self.linearised(&setup).map_err(|e| e.to_string())?;
         let mut ap = setup.autopilot(design).map_err(|e| e.to_string())?;
         let sl = sampled_loop(
@@ -796,10 +759,10 @@ impl FlightEvaluator {
         let design = self
             .design(p.scheme)
             .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
-        let setup = self.setup(p, ScenarioName::Small, false);
+        let setup = self.setup(p, ScenarioKind::Small, false);
         let lin = self.linearised(&setup).map_err(|e| e.to_string())?;
         let mut ap = setup.autopilot(design).map_err(|e| e.to_string())?;
-        let kind = if p.plant == PlantName::Linear {
+        let kind = if p.plant == PlantKind::Linear {
             FractionalDelay::ExactZoh
         } else {
             FractionalDelay::StepAverage
@@ -825,7 +788,7 @@ impl FlightEvaluator {
     pub fn step_cost_ns(
         &self,
         run: &RunParams,
-        plant: PlantName,
+        plant: PlantKind,
         seconds: f64,
     ) -> Result<StepCost, String> {
         let p = RunParams {
@@ -835,7 +798,7 @@ impl FlightEvaluator {
         let design = self
             .design(p.scheme)
             .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
-        let mut setup = self.setup(&p, ScenarioName::Small, false);
+        let mut setup = self.setup(&p, ScenarioKind::Small, false);
         let mut built = self.plant(&setup).map_err(|e| e.to_string())?;
         let plant = built.as_plant();
         let calm = Default::default();
@@ -1023,13 +986,13 @@ impl FlightEvaluator {
                     ),
                 ));
             }
-            if spec.plants.contains(&PlantName::Linear) && nonzero(axis) {
+            if spec.plants.contains(&PlantKind::Linear) && nonzero(axis) {
                 return Err(unsupported(
                     &format!("dispersions.{name}"),
                     "the linear plant (Q_d) has no mass properties (use a JSBSim plant)".into(),
                 ));
             }
-            if spec.plants.contains(&PlantName::Aircraft) && nonzero(axis) {
+            if spec.plants.contains(&PlantKind::Aircraft) && nonzero(axis) {
                 return Err(unsupported(
                     &format!("dispersions.{name}"),
                     "the existing aircraft (plant aircraft) is flown from its own files, whose mass \
@@ -1039,7 +1002,7 @@ impl FlightEvaluator {
                 ));
             }
         }
-        if spec.plants.contains(&PlantName::Linear) {
+        if spec.plants.contains(&PlantKind::Linear) {
             for (name, axis) in [
                 ("elevon_effectiveness_pct", &d.elevon_effectiveness_pct),
                 ("turbulence_severity", &d.turbulence_severity),

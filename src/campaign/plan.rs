@@ -11,7 +11,9 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::axes::{dispersion_axes, N_AXES};
-use super::spec::{CampaignSpec, PlantName, Sampling, SchemeName};
+use super::spec::{CampaignSpec, Sampling};
+use crate::design::Scheme;
+use crate::flight::PlantKind;
 
 /// SplitMix64 finaliser (Steele, Lea, Flood 2014): a bijective 64-bit mixer.
 pub fn splitmix64(x: u64) -> u64 {
@@ -50,9 +52,9 @@ macro_rules! define_run_params {
             /// The run's seed (sensor noise, turbulence).
             pub seed: u64,
             /// Scheme flown.
-            pub scheme: SchemeName,
+            pub scheme: Scheme,
             /// Plant flown.
-            pub plant: PlantName,
+            pub plant: PlantKind,
             $( $(#[$doc])* pub $name: f64, )*
         }
 
@@ -62,8 +64,8 @@ macro_rules! define_run_params {
             pub fn new(
                 index: u64,
                 seed: u64,
-                scheme: SchemeName,
-                plant: PlantName,
+                scheme: Scheme,
+                plant: PlantKind,
                 v: &[f64; N_AXES],
             ) -> Self {
                 let [$( $name ),*] = *v;
@@ -195,8 +197,8 @@ delay_s = {{ values = [0.05, 0.1] }}
         assert_eq!(runs[0].speed_m_s, 12.0);
         assert_eq!(runs[0].delay_s, 0.05);
         assert_eq!(runs[2].delay_s, 0.1);
-        assert_eq!(runs[0].scheme, SchemeName::ImcI);
-        assert_eq!(runs[1].scheme, SchemeName::ImcS);
+        assert_eq!(runs[0].scheme, Scheme::ImcI);
+        assert_eq!(runs[1].scheme, Scheme::ImcS);
         assert_eq!(runs.last().unwrap().speed_m_s, 24.0);
         assert!(runs.iter().enumerate().all(|(i, r)| r.index == i as u64));
     }

@@ -14,8 +14,10 @@ use serde::{Deserialize, Serialize};
 use super::axes::{dispersion_axes, N_AXES};
 use super::plan::RunParams;
 use super::provenance::Provenance;
-use super::spec::{CampaignSpec, PlantName, SchemeName};
+use super::spec::CampaignSpec;
 use super::{CampaignError, EnvironmentFault};
+use crate::design::Scheme;
+use crate::flight::PlantKind;
 
 /// Robustness margins of one loop, broken at the plant input.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -286,8 +288,8 @@ macro_rules! define_run_record {
         pub struct RunRecord {
             pub index: u64,
             pub seed: u64,
-            pub scheme: SchemeName,
-            pub plant: PlantName,
+            pub scheme: Scheme,
+            pub plant: PlantKind,
             $( $(#[$doc])* pub $name: f64, )*
             /// `ok` or `failed`.
             pub status: String,

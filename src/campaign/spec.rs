@@ -65,6 +65,8 @@ use serde::{Deserialize, Deserializer, Serialize};
 use super::axes::{dispersion_axes, VehicleNominal, N_AXES};
 use super::requirements::Requirements;
 use super::CampaignError;
+use crate::design::Scheme;
+use crate::flight::{PlantKind, ScenarioKind, ThrottleLaw};
 
 /// Nominal trim speed of the matched aircraft (m/s), the default of
 /// `dispersions.speed_m_s`.
@@ -215,157 +217,38 @@ impl<'de> Deserialize<'de> for Axis {
     }
 }
 
-/// Control scheme of Table 2 (ids as on the command line).
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Hash,
-    Serialize,
-    Deserialize,
-    PartialOrd,
-    Ord,
-    clap::ValueEnum,
-)]
-#[serde(rename_all = "kebab-case")]
-pub enum SchemeName {
-    /// Single-loop IMC (sec. 5.2).
-    ImcS,
-    /// IMC with the pitch-rate inner loop (sec. 5.3).
-    ImcI,
-    /// Loop shaping with the IMC inner loop (sec. 5.3, eq. (24)).
-    LsI,
-    /// The parallel feedback compensator design (sec. 4.3).
-    Pfcd,
-}
+/// The plants a campaign flies, in the order its messages list them: the
+/// nonlinear ones and the linear reference (the linearised plants are
+/// `fly`'s and `compare`'s; a campaign's linear reference is `linear`).
+pub const CAMPAIGN_PLANTS: [PlantKind; 4] = [
+    PlantKind::Identified,
+    PlantKind::Physical,
+    PlantKind::Linear,
+    PlantKind::Aircraft,
+];
 
-impl SchemeName {
-    /// The design layer's scheme of this name.
-    pub fn scheme(self) -> crate::design::Scheme {
-        use crate::design::Scheme;
-        match self {
-            SchemeName::ImcS => Scheme::ImcS,
-            SchemeName::ImcI => Scheme::ImcI,
-            SchemeName::LsI => Scheme::LsI,
-            SchemeName::Pfcd => Scheme::Pfcd,
+/// The ids of [`CAMPAIGN_PLANTS`].
+const CAMPAIGN_PLANT_IDS: [&str; 4] = ["identified", "physical", "linear", "aircraft"];
+
+/// Reads `plants = [..]`: each a [`PlantKind`] of [`CAMPAIGN_PLANTS`],
+/// any other plant refused as an unknown one (the message lists the
+/// campaign's plants).
+fn campaign_plants<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<PlantKind>, D::Error> {
+    struct CampaignPlant(PlantKind);
+    impl<'de> Deserialize<'de> for CampaignPlant {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            let id = String::deserialize(d)?;
+            CAMPAIGN_PLANTS
+                .into_iter()
+                .find(|p| p.id() == id)
+                .map(CampaignPlant)
+                .ok_or_else(|| de::Error::unknown_variant(&id, &CAMPAIGN_PLANT_IDS))
         }
     }
-
-    /// The id used in specs, CSVs and on the command line.
-    pub fn id(self) -> &'static str {
-        match self {
-            SchemeName::ImcS => "imc-s",
-            SchemeName::ImcI => "imc-i",
-            SchemeName::LsI => "ls-i",
-            SchemeName::Pfcd => "pfcd",
-        }
-    }
-}
-
-/// Plant a run flies.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, PartialOrd, Ord)]
-#[serde(rename_all = "kebab-case")]
-pub enum PlantName {
-    /// JSBSim aircraft whose airframe carries the identified RHP zero.
-    Identified,
-    /// JSBSim aircraft with realistic aerodynamics plus a command-path lag.
-    Physical,
-    /// The linear `Q_d` with its exact delay (the reference).
-    Linear,
-    /// The vehicle's existing JSBSim aircraft (its `[aircraft]`).
-    Aircraft,
-}
-
-impl PlantName {
-    /// Whether the plant is a JSBSim aircraft (its files, envelope and
-    /// integration-rate range apply).
-    pub fn is_jsbsim(self) -> bool {
-        matches!(
-            self,
-            PlantName::Identified | PlantName::Physical | PlantName::Aircraft
-        )
-    }
-
-    /// Whether the plant is the vehicle's matched wing (its folder, built
-    /// into the cache on first use, is needed).
-    pub fn is_matched_wing(self) -> bool {
-        matches!(self, PlantName::Identified | PlantName::Physical)
-    }
-
-    /// The id used in specs and CSVs.
-    pub fn id(self) -> &'static str {
-        match self {
-            PlantName::Identified => "identified",
-            PlantName::Physical => "physical",
-            PlantName::Linear => "linear",
-            PlantName::Aircraft => "aircraft",
-        }
-    }
-}
-
-/// Flight scenario (see the flight module).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ScenarioName {
-    /// pi/6 step, eta at 3.5 s, rho at 4.5 s (sec. 6).
-    Paper,
-    /// The paper's pi/6 step without disturbances.
-    PaperStep,
-    /// Small step (linear regime).
-    Small,
-    /// Elevon-reference doublet.
-    Doublet,
-    /// Hold attitude in turbulence only.
-    Turbulence,
-}
-
-impl ScenarioName {
-    /// The flight layer's scenario of this name.
-    pub fn kind(self) -> crate::flight::ScenarioKind {
-        use crate::flight::ScenarioKind;
-        match self {
-            ScenarioName::Paper => ScenarioKind::Paper,
-            ScenarioName::PaperStep => ScenarioKind::PaperStep,
-            ScenarioName::Small => ScenarioKind::Small,
-            ScenarioName::Doublet => ScenarioKind::Doublet,
-            ScenarioName::Turbulence => ScenarioKind::Turbulence,
-        }
-    }
-
-    /// Time of the scenario's last event (s): the reference step or the end
-    /// of the doublet, the disturbance onsets, the end of its gust.
-    pub fn last_event_s(self) -> f64 {
-        use crate::flight::Reference;
-        let s = self.kind().scenario();
-        let reference_s = match s.reference {
-            Reference::Hold => 0.0,
-            Reference::Step { t_s, .. } => t_s,
-            Reference::Doublet {
-                t_s, half_period_s, ..
-            } => t_s + 2.0 * half_period_s,
-        };
-        let gust_s = s
-            .atmosphere
-            .gust
-            .map(|g| g.t_s + g.rise_s + g.hold_s + g.fall_s);
-        [s.eta.map(|d| d.t_s), s.rho.map(|d| d.t_s), gust_s]
-            .into_iter()
-            .flatten()
-            .fold(reference_s, f64::max)
-    }
-
-    /// The id used in specs.
-    pub fn id(self) -> &'static str {
-        match self {
-            ScenarioName::Paper => "paper",
-            ScenarioName::PaperStep => "paper-step",
-            ScenarioName::Small => "small",
-            ScenarioName::Doublet => "doublet",
-            ScenarioName::Turbulence => "turbulence",
-        }
-    }
+    Ok(Vec::<CampaignPlant>::deserialize(d)?
+        .into_iter()
+        .map(|p| p.0)
+        .collect())
 }
 
 /// How the numeric dispersions are sampled.
@@ -380,12 +263,20 @@ pub enum Sampling {
     Lhs,
 }
 
+crate::names::named_enum! {
+    Sampling: "sampling" {
+        Grid => "grid",
+        Random => "random",
+        Lhs => "lhs",
+    }
+}
+
 /// The `[flight]` table.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(from = "FlightSpecFile")]
 pub struct FlightSpec {
     /// Scenario flown by each run (metrics of Table 2 come from it).
-    pub scenario: ScenarioName,
+    pub scenario: ScenarioKind,
     /// Flight duration (s; default: the scenario's own, 6 s for `small`).
     pub duration_s: f64,
     /// Autopilot rate (Hz).
@@ -396,7 +287,7 @@ pub struct FlightSpec {
     pub jsbsim_rate_hz: f64,
     /// Throttle law of the JSBSim plant.
     #[serde(default)]
-    pub throttle: ThrottleName,
+    pub throttle: ThrottleLaw,
     /// How the scenario's eta and rho act: `sensor` (the paper's reading,
     /// the default) or `input` (input-equivalent moments).
     #[serde(default)]
@@ -407,7 +298,7 @@ pub struct FlightSpec {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct FlightSpecFile {
-    scenario: ScenarioName,
+    scenario: ScenarioKind,
     #[serde(default)]
     duration_s: Option<f64>,
     #[serde(default = "default_ap_rate")]
@@ -415,7 +306,7 @@ struct FlightSpecFile {
     #[serde(default = "default_fdm_rate")]
     jsbsim_rate_hz: f64,
     #[serde(default)]
-    throttle: ThrottleName,
+    throttle: ThrottleLaw,
     #[serde(default)]
     disturbance: crate::flight::DisturbanceReading,
 }
@@ -426,57 +317,12 @@ impl From<FlightSpecFile> for FlightSpec {
             scenario: f.scenario,
             duration_s: f
                 .duration_s
-                .unwrap_or_else(|| f.scenario.kind().scenario().duration_s),
+                .unwrap_or_else(|| f.scenario.scenario().duration_s),
             autopilot_rate_hz: f.autopilot_rate_hz,
             jsbsim_rate_hz: f.jsbsim_rate_hz,
             throttle: f.throttle,
             disturbance: f.disturbance,
         }
-    }
-}
-
-/// Throttle law of the JSBSim plant (the linear plant has none).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "kebab-case")]
-pub enum ThrottleName {
-    /// Throttle held at its trim value (a constant-thrust flight, as the
-    /// identified model's experiment).
-    #[default]
-    HoldTrim,
-    /// The flight module's PI airspeed hold on the throttle.
-    AirspeedHold,
-}
-
-impl ThrottleName {
-    /// Every throttle law.
-    pub const ALL: [ThrottleName; 2] = [ThrottleName::HoldTrim, ThrottleName::AirspeedHold];
-
-    /// The id used in specs and on the command line (`hold-trim`, `airspeed-hold`).
-    pub fn id(self) -> &'static str {
-        match self {
-            ThrottleName::HoldTrim => "hold-trim",
-            ThrottleName::AirspeedHold => "airspeed-hold",
-        }
-    }
-}
-
-impl fmt::Display for ThrottleName {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.id())
-    }
-}
-
-impl std::str::FromStr for ThrottleName {
-    type Err = String;
-
-    /// Parses a spec id (`hold-trim` or `airspeed-hold`), as `[flight] throttle`.
-    fn from_str(s: &str) -> Result<Self, String> {
-        ThrottleName::ALL
-            .into_iter()
-            .find(|t| t.id() == s.trim())
-            .ok_or_else(|| {
-                format!("unknown throttle law {s:?} (expected hold-trim or airspeed-hold)")
-            })
     }
 }
 
@@ -583,8 +429,8 @@ impl Dispersions {
     ///
     /// # Errors
     /// `(field, message)` of the refused axis.
-    pub fn apply_scenario(&mut self, scenario: ScenarioName) -> Result<(), (String, String)> {
-        let s = scenario.kind().scenario();
+    pub fn apply_scenario(&mut self, scenario: ScenarioKind) -> Result<(), (String, String)> {
+        let s = scenario.scenario();
         let turbulence = s.atmosphere.turbulence.as_ref();
         let applied: [(&str, Option<f64>, bool); 5] = [
             ("eta_rad_s", s.eta.map(|e| e.amplitude), false),
@@ -780,9 +626,10 @@ pub struct CampaignSpec {
     /// Numeric samples (random / lhs only), each flown by every scheme x plant.
     pub runs: Option<usize>,
     /// Schemes flown.
-    pub schemes: Vec<SchemeName>,
+    pub schemes: Vec<Scheme>,
     /// Plant hypotheses flown.
-    pub plants: Vec<PlantName>,
+    #[serde(deserialize_with = "campaign_plants")]
+    pub plants: Vec<PlantKind>,
     /// The flight set-up.
     pub flight: FlightSpec,
     /// Dispersions.
@@ -942,6 +789,15 @@ impl CampaignSpec {
         }
         if let Some(d) = dup(&self.plants) {
             return Err(err("plants", format!("{} is listed twice", d.id())));
+        }
+        if let Some(p) = self.plants.iter().find(|p| !CAMPAIGN_PLANTS.contains(p)) {
+            return Err(err(
+                "plants",
+                format!(
+                    "unknown variant `{p}`, expected one of {}",
+                    CAMPAIGN_PLANT_IDS.map(|id| format!("`{id}`")).join(", ")
+                ),
+            ));
         }
         let f = &self.flight;
         if !(f.duration_s.is_finite() && f.duration_s > 0.0 && f.duration_s <= 600.0) {
@@ -1389,7 +1245,7 @@ impl CampaignSpec {
 /// not their paths). The struct carries the spec's name so that its debug
 /// text is that of the spec itself before it had these fields.
 mod fingerprinted {
-    use super::{Dispersions, FlightSpec, MarginSpec, PlantName, Sampling, SchemeName};
+    use super::{Dispersions, FlightSpec, MarginSpec, PlantKind, Sampling, Scheme};
 
     // Read by the derived Debug (the fingerprint's text) only.
     #[allow(dead_code)]
@@ -1400,8 +1256,8 @@ mod fingerprinted {
         seed: u64,
         sampling: Sampling,
         runs: Option<usize>,
-        schemes: &'a Vec<SchemeName>,
-        plants: &'a Vec<PlantName>,
+        schemes: &'a Vec<Scheme>,
+        plants: &'a Vec<PlantKind>,
         flight: &'a FlightSpec,
         dispersions: &'a Dispersions,
         margins: &'a MarginSpec,
@@ -1575,6 +1431,27 @@ mass_pct = 0
                 && e.contains("unknown column"),
             "{e}"
         );
+    }
+
+    /// The linearised plants are `fly`'s and `compare`'s: a spec naming one
+    /// is refused as naming an unknown plant, the campaign's listed.
+    #[test]
+    fn linearised_plants_are_not_campaign_plants() {
+        let text = MINIMAL.replace(
+            r#"plants = ["linear"]"#,
+            r#"plants = ["linear", "linearised-identified"]"#,
+        );
+        let e = CampaignSpec::from_toml(&text, "t.toml").unwrap_err().to_string();
+        assert!(
+            e.contains(
+                "unknown variant `linearised-identified`, expected one of `identified`, `physical`, `linear`, `aircraft`"
+            ),
+            "{e}"
+        );
+        let mut s = CampaignSpec::from_toml(MINIMAL, "t.toml").unwrap();
+        s.plants.push(PlantKind::LinearisedAircraft);
+        let e = s.validate("t.toml").unwrap_err().to_string();
+        assert!(e.contains("plants") && e.contains("`linearised-aircraft`"), "{e}");
     }
 
     #[test]

@@ -19,9 +19,11 @@ use serde::Serialize;
 
 use super::loop_charts::LoopCharts;
 use super::record::{MarginsStatus, RunRecord};
-use super::spec::{CampaignSpec, PlantName, SchemeName};
+use super::spec::CampaignSpec;
 use super::verdict::{judge_records, write_verdict, Verdict};
 use super::CampaignError;
+use crate::design::Scheme;
+use crate::flight::PlantKind;
 use crate::report::{fmt_sig, write_atomic, write_json_atomic, MarkdownTable};
 
 /// Order statistics of one column.
@@ -302,9 +304,9 @@ pub struct WorstRun {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GroupSummary {
     /// Scheme.
-    pub scheme: SchemeName,
+    pub scheme: Scheme,
     /// Plant.
-    pub plant: PlantName,
+    pub plant: PlantKind,
     /// Runs in the group.
     pub runs: usize,
     /// Failed runs.
@@ -490,14 +492,14 @@ fn failure_findings(
 /// Why flights of one cause failed, and what to change, where the rows and
 /// the spec tell.
 fn explain_failure(spec: &CampaignSpec, category: &str, failed: &[&RunRecord]) -> (String, String) {
-    use super::spec::ThrottleName;
+    use crate::flight::ThrottleLaw;
     let drift = failed
         .iter()
         .map(|r| r.ls_drift_per_s)
         .filter(|v| v.is_finite())
         .fold(f64::NAN, f64::min);
     match category {
-        "airspeed below limit" if spec.flight.throttle == ThrottleName::HoldTrim => {
+        "airspeed below limit" if spec.flight.throttle == ThrottleLaw::HoldTrim => {
             let why = if drift > 0.0 {
                 format!(
                     "at trim throttle the airspeed is not held, and there the linearised loop's slow real mode grows (at {} 1/s or more, `ls_drift_per_s`): the speed decays until it leaves the envelope",

@@ -7,10 +7,10 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use imcpitch::campaign::spec::ThrottleName;
 use imcpitch::experiment::compare::{
     compare, single_case, standard_cases, CaseAircraft, CaseBase, CompareEvent, CompareRow,
 };
+use imcpitch::flight::ThrottleLaw;
 use imcpitch::flight::{overlay_plot, PlantKind};
 use imcpitch::report::{fmt_sig, stacked_time_plot, write_atomic, write_csv_atomic, MarkdownTable};
 
@@ -63,12 +63,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     };
     let options = fa.options(&vehicle);
     let cases = if args.single {
-        let hold = fa.throttle == ThrottleName::AirspeedHold;
+        let hold = fa.throttle == ThrottleLaw::AirspeedHold;
         vec![single_case(
             "single",
             format!(
                 "scenario {}, throttle {} ({})",
-                fa.scenario.name(),
+                fa.scenario.id(),
                 fa.throttle,
                 if hold {
                     "airspeed held by the throttle PI"
@@ -83,7 +83,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         )]
     } else {
         let airspeed_hold = FlightArgs {
-            throttle: ThrottleName::AirspeedHold,
+            throttle: ThrottleLaw::AirspeedHold,
             ..fa.clone()
         }
         .options(&vehicle)
@@ -131,7 +131,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
          band at the end of the tracking window, 3.5 s for the paper's scenario, 6 s for the small \
          step). Differences are nonlinear minus reference: minus `Q_d` (everything the identified model \
          leaves out) and minus the aircraft's own linearisation (the nonlinearity alone).\n\n",
-        single = if args.single { format!(" --single --scenario {} --throttle {} --disturbance {}", fa.scenario.name(), fa.throttle, fa.disturbance) } else { String::new() },
+        single = if args.single { format!(" --single --scenario {} --throttle {} --disturbance {}", fa.scenario.id(), fa.throttle, fa.disturbance) } else { String::new() },
         rate = options.autopilot.rate_hz,
         prate = options.plant_rate_hz,
         model = if paper {
@@ -145,7 +145,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             case,
             scheme,
             plant,
-        } => progress.message(format!("case {case}: {scheme} on the {plant} plant")),
+        } => progress.message(format!(
+            "case {case}: {} on the {plant} plant",
+            scheme.name()
+        )),
         CompareEvent::Flown { completed } => progress.inc(!completed),
     };
     let results = compare(&vehicle, aircraft.as_ref(), cases, &mut on_event)?;
@@ -164,7 +167,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                 .collect();
             let title = format!(
                 "{}, case {}: linear vs JSBSim, {v} m/s, delay {tau} s",
-                s.scheme, case.name
+                s.scheme.name(),
+                case.name
             );
             stacked_time_plot(
                 fig_dir.join(format!(

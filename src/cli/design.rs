@@ -28,7 +28,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     create_output_dir(&args.out)?;
     let qd = vehicle.model().transfer_function();
     for d in &designs {
-        outln!("== {}", d.scheme);
+        outln!("== {}", d.scheme.name());
         for b in d.blocks.specs() {
             outln!("  {:<11} = {}", b.name, b.time_constant_form);
         }

@@ -7,12 +7,12 @@ use std::process::ExitCode;
 use anyhow::Context;
 use imcpitch::autopilot::{ActuatorConfig, AutopilotConfig, Discretisation, SensorConfig};
 use imcpitch::campaign::columns::columns;
-use imcpitch::campaign::spec::{SchemeName, ThrottleName};
 use imcpitch::campaign::{judge, CampaignError, JudgedRow, Requirements};
 use imcpitch::design::Scheme;
 use imcpitch::flight::{
     run_flight, trace_plot, DisturbanceReading, FlightMetrics, FlightOptions, FlightResult,
-    FlightSetup, LoopBreak, PlantKind, Scenario, ScenarioKind, SetupOptions, ThrottleMode,
+    FlightSetup, LoopBreak, PlantKind, Scenario, ScenarioKind, SetupOptions, ThrottleLaw,
+    ThrottleMode,
 };
 use imcpitch::report::{
     fmt_sig, stacked_time_plot, write_atomic, write_json_atomic, FileSet, MarkdownTable,
@@ -63,8 +63,8 @@ pub struct FlightArgs {
     /// `airspeed-hold` (PI airspeed hold, the default: the paper's 30 deg
     /// step is a climb the trim throttle cannot sustain) or `hold-trim`
     /// (throttle held at its trim value).
-    #[arg(long, value_enum, default_value_t = ThrottleName::AirspeedHold)]
-    pub throttle: ThrottleName,
+    #[arg(long, value_enum, default_value_t = ThrottleLaw::AirspeedHold)]
+    pub throttle: ThrottleLaw,
     /// Airspeed-hold proportional gain, throttle per m/s (with `--throttle
     /// airspeed-hold` only).
     #[arg(long)]
@@ -126,15 +126,15 @@ impl FlightArgs {
             speed_m_s: self.speed_m_s(vehicle),
             delay_s: self.delay_s(vehicle),
             plant_rate_hz: self.plant_rate_hz.unwrap_or(defaults.plant_rate_hz),
-            throttle: match ThrottleMode::airspeed_hold() {
+            throttle: match self.throttle.mode() {
                 ThrottleMode::AirspeedHold {
                     kp_per_m_s,
                     ki_per_m,
-                } if self.throttle == ThrottleName::AirspeedHold => ThrottleMode::AirspeedHold {
+                } => ThrottleMode::AirspeedHold {
                     kp_per_m_s: self.speed_kp.unwrap_or(kp_per_m_s),
                     ki_per_m: self.speed_ki.unwrap_or(ki_per_m),
                 },
-                _ => ThrottleMode::HoldTrim,
+                hold => hold,
             },
             elevon_effectiveness: 1.0,
             mass: imcpitch::aircraft::MassDispersion::default(),
@@ -173,7 +173,7 @@ impl FlightArgs {
             self.disturbance == DisturbanceReading::Sensor || has_disturbances(&s),
             "--disturbance {} cannot apply: scenario {} has no eta or rho disturbance (only paper has)",
             self.disturbance,
-            self.scenario.name()
+            self.scenario.id()
         );
         Ok(Scenario {
             disturbance: self.disturbance,
@@ -185,8 +185,8 @@ impl FlightArgs {
     /// `-input` under the input reading.
     pub fn scenario_label(&self) -> String {
         match self.disturbance {
-            DisturbanceReading::Sensor => self.scenario.name().to_string(),
-            DisturbanceReading::Input => format!("{}-input", self.scenario.name()),
+            DisturbanceReading::Sensor => self.scenario.id().to_string(),
+            DisturbanceReading::Input => format!("{}-input", self.scenario.id()),
         }
     }
 
@@ -196,7 +196,7 @@ impl FlightArgs {
     /// # Errors
     /// The flag named.
     pub fn check_applicable(&self) -> anyhow::Result<()> {
-        if self.throttle != ThrottleName::AirspeedHold {
+        if self.throttle != ThrottleLaw::AirspeedHold {
             for (flag, v) in [("--speed-kp", self.speed_kp), ("--speed-ki", self.speed_ki)] {
                 anyhow::ensure!(
                     v.is_none(),
@@ -213,8 +213,8 @@ impl FlightArgs {
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Scheme.
-    #[arg(long, value_enum, default_value_t = SchemeName::ImcI)]
-    scheme: SchemeName,
+    #[arg(long, value_enum, default_value_t = Scheme::ImcI)]
+    scheme: Scheme,
     /// Plant (default: `aircraft`, the vehicle's own JSBSim aircraft, for a
     /// vehicle with an `[aircraft]` table; else `identified`, its matched
     /// wing).
@@ -406,7 +406,7 @@ impl FlightRow {
             index: 0,
             seed: o.autopilot.seed,
             scheme: scheme.name().to_ascii_lowercase(),
-            plant: plant.name(),
+            plant: plant.id(),
             speed_m_s: o.speed_m_s,
             delay_s: o.delay_s,
             noise_q_rad_s: o.autopilot.sensors.q_noise_std_rad_s,
@@ -471,7 +471,7 @@ pub fn stem(scheme: Scheme, plant: PlantKind, scenario: &str) -> String {
     format!(
         "{}_{}_{}",
         scheme.name().to_ascii_lowercase(),
-        plant.name(),
+        plant.id(),
         scenario
     )
 }
@@ -529,7 +529,7 @@ fn write_flight(
     stem: &str,
     title: &str,
     f: &FlightResult,
-    throttle: ThrottleName,
+    throttle: ThrottleLaw,
 ) -> anyhow::Result<()> {
     let mut set = FileSet::new(out)?;
     f.trace.write_csv(&set.path(&format!("{stem}.csv")))?;
@@ -543,7 +543,7 @@ fn write_flight(
         /// How eta and rho acted (also in `metrics.disturbance`).
         disturbance: DisturbanceReading,
         /// The JSBSim plants' throttle law.
-        throttle: ThrottleName,
+        throttle: ThrottleLaw,
         trim: Option<imcpitch::flight::PlantTrim>,
         metrics: &'a FlightMetrics,
     }
@@ -607,7 +607,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         plant != PlantKind::Linear || args.flight.speed.is_none(),
         "--speed cannot apply to the linear plant: its model is the vehicle's, identified at one speed (fly a JSBSim plant to change the speed)"
     );
-    let scheme = args.scheme.scheme();
+    let scheme = args.scheme;
     let label = args.flight.scenario_label();
     let (vehicle, aircraft) = args.flight.vehicle_and_aircraft_of(vehicle, &[plant])?;
     let (scenario, label) =
@@ -636,7 +636,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let t0 = std::time::Instant::now();
     let f = run_flight(&setup).with_context(|| {
         format!(
-            "flying {scheme} on the {plant} plant of vehicle {}",
+            "flying {} on the {plant} plant of vehicle {}",
+            scheme.name(),
             vehicle.name()
         )
     })?;
@@ -655,8 +656,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         String::new()
     };
     let title = format!(
-        "{scheme} on {plant} plant{on}, scenario {label}{reading}, {} m/s, delay {} s",
-        o.speed_m_s, o.delay_s
+        "{} on {plant} plant{on}, scenario {label}{reading}, {} m/s, delay {} s",
+        scheme.name(),
+        o.speed_m_s,
+        o.delay_s
     );
     let row = FlightRow::new(scheme, plant, o, &f.metrics);
     if identifying {
@@ -699,7 +702,7 @@ fn report_flight(
     require: Option<&Requirements>,
     require_file: &str,
     wall_s: f64,
-    throttle: ThrottleName,
+    throttle: ThrottleLaw,
 ) -> anyhow::Result<ExitCode> {
     write_flight(&args.out, stem, title, f, throttle)?;
     outln!("{title}");
@@ -797,7 +800,7 @@ fn replay(
     let title = format!(
         "campaign {} run {n}: {} on {plant} plant, scenario {}, {} m/s, delay {} s",
         spec.name,
-        setup.scheme,
+        setup.scheme.name(),
         setup.scenario.name,
         setup.options.speed_m_s,
         setup.options.delay_s
@@ -910,7 +913,7 @@ mod tests {
             plant_rate_hz: Some(1000.0),
             prewarp: None,
             disturbance: DisturbanceReading::Sensor,
-            throttle: ThrottleName::AirspeedHold,
+            throttle: ThrottleLaw::AirspeedHold,
             speed_kp: None,
             speed_ki: None,
             rate_limit: None,

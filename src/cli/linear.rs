@@ -198,7 +198,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             &LinePlot {
                 title: format!(
                     "{}: pi/6 step, eta at 3.5 s, rho at 4.5 s (Q_d, exact delay)",
-                    e.scheme
+                    e.scheme.name()
                 ),
                 x_label: "t (s)".into(),
                 y_label: "theta (rad), q (rad/s), elevon".into(),

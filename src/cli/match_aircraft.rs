@@ -186,7 +186,7 @@ fn rows_of(h: PlantHypothesis, stage: &'static str, e: &Evaluation) -> Vec<Match
     e.band
         .iter()
         .map(|b| MatchRow {
-            hypothesis: h.name(),
+            hypothesis: h.id(),
             stage,
             omega_rad_s: b.omega_rad_s,
             qd_mag_db: b.qd_mag_db,
@@ -241,8 +241,8 @@ fn bode_curve(
 fn coeff_table(results: &[MatchedAirframe]) -> String {
     let mut header = vec!["quantity".to_string()];
     for m in results {
-        header.push(format!("{} (derived)", m.hypothesis.name()));
-        header.push(format!("{} (refined)", m.hypothesis.name()));
+        header.push(format!("{} (derived)", m.hypothesis.id()));
+        header.push(format!("{} (refined)", m.hypothesis.id()));
     }
     let mut t = MarkdownTable::new(header).numeric();
     type Get = fn(&Airframe) -> f64;
@@ -360,7 +360,7 @@ fn write_match_report(out: &Path, report: &MatchReport, paper: bool) -> anyhow::
             fmt_sig(target.b1, 5), fmt_sig(target.b0, 5), fmt_sig(target.a1, 5), fmt_sig(target.a0, 5),
             target.omega_rad_s(), target.zeta(), target.zero_rad_s(),
             if target.zero_rad_s() > 0.0 { "right" } else { "left" }, target.dc_gain(),
-            report.hypotheses().iter().map(|h| h.name()).collect::<Vec<_>>().join(", "),
+            report.hypotheses().iter().map(|h| h.id()).collect::<Vec<_>>().join(", "),
             if results.len() > 1 { ", and the physical hypothesis' lag," } else { "" },
             report.elapsed_s);
     }
@@ -389,8 +389,8 @@ fn write_match_report(out: &Path, report: &MatchReport, paper: bool) -> anyhow::
         let _ = write!(
             per_h,
             " {}{}: Md = {:.2}, Zd = {:.3}.",
-            m.hypothesis.name()[..1].to_ascii_uppercase(),
-            &m.hypothesis.name()[1..],
+            m.hypothesis.id()[..1].to_ascii_uppercase(),
+            &m.hypothesis.id()[1..],
             m.derived.derivatives.m_delta,
             m.derived.derivatives.z_delta
         );
@@ -422,7 +422,7 @@ fn write_match_report(out: &Path, report: &MatchReport, paper: bool) -> anyhow::
     }
     for m in results {
         let r = &m.refinement;
-        let _ = writeln!(md, "### {} (refined)\n", m.hypothesis.name());
+        let _ = writeln!(md, "### {} (refined)\n", m.hypothesis.id());
         let _ = writeln!(
             md,
             "Full model: `{}`; short-period part: `{}`.\n",
@@ -532,7 +532,7 @@ fn write_refinement_table(md: &mut String, results: &[MatchedAirframe]) {
         let r = &m.refinement;
         for (stage, e) in [("derived", &r.initial), ("refined", &r.evaluation)] {
             t.push_row([
-                m.hypothesis.name().to_string(),
+                m.hypothesis.id().to_string(),
                 stage.to_string(),
                 fmt_sig(e.max_mag_err_db(), 3),
                 fmt_sig(e.max_phase_err_deg(), 3),
@@ -564,7 +564,7 @@ fn write_envelope(
         .map(|p| {
             let (tp, m) = (&p.trim, &p.model);
             EnvelopeRow {
-                hypothesis: p.hypothesis.name(),
+                hypothesis: p.hypothesis.id(),
                 speed_m_s: tp.speed_m_s,
                 trim_method: tp.method.id().to_string(),
                 alpha_deg: tp.alpha_rad.to_degrees(),
@@ -638,9 +638,9 @@ fn write_envelope(
             .iter()
             .map(|h| {
                 let rs: Vec<&EnvelopeRow> =
-                    rows.iter().filter(|r| r.hypothesis == h.name()).collect();
+                    rows.iter().filter(|r| r.hypothesis == h.id()).collect();
                 Series::new(
-                    format!("{label} ({})", h.name()),
+                    format!("{label} ({})", h.id()),
                     rs.iter().map(|r| r.speed_m_s).collect(),
                     rs.iter().map(|r| f(r)).collect(),
                 )

@@ -67,7 +67,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             kind: "imcpitch-trim",
             program: imcpitch::program_version(),
             vehicle: vehicle.name().to_string(),
-            plant: plant.name().to_string(),
+            plant: plant.id().to_string(),
             model: existing.model().to_string(),
             altitude_m: f.altitude_m,
         };
@@ -83,7 +83,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             kind: "imcpitch-trim",
             program: imcpitch::program_version(),
             vehicle: vehicle.name().to_string(),
-            plant: plant.name().to_string(),
+            plant: plant.id().to_string(),
             model: h.model_name().to_string(),
             altitude_m: vehicle.flight().altitude_m,
         };

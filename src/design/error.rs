@@ -46,14 +46,9 @@ pub enum DesignError {
         /// What is wrong with it.
         reason: String,
     },
-    /// An unknown scheme name.
-    #[error("unknown scheme {value:?}, expected one of {valid}")]
-    UnknownScheme {
-        /// The name given.
-        value: String,
-        /// The valid names, comma separated.
-        valid: &'static str,
-    },
+    /// An unknown scheme id (or another unknown name).
+    #[error(transparent)]
+    UnknownName(#[from] crate::names::UnknownName),
     /// A tuning search that found no solution.
     #[error("{what}: {reason}")]
     Tuning {

@@ -15,10 +15,7 @@
 //!
 //! Ref: [Paper, secs 4.3, 5.2, 5.3, eqs (15)-(25), Table 2].
 
-use std::fmt;
-use std::str::FromStr;
-
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::error::LtiContext;
 use super::imc::{factorize, imc_controller, simc_pi_integrating, two_dof, ImcDesign, PiGains};
@@ -30,8 +27,24 @@ use super::structure::outer_loop;
 use super::DesignError;
 use crate::lti::{sensitivity_peak, TransferFunction};
 
-/// The schemes compared in Table 2.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+/// The schemes compared in Table 2. Its id ([`Scheme::id`], `imc-s`) is
+/// its spelling in specs, on the command line and in CSV/JSON outputs; its
+/// name ([`Scheme::name`], `IMC-s`) is the paper's label, for tables and
+/// plots.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Hash,
+    PartialOrd,
+    Ord,
+    Serialize,
+    Deserialize,
+    clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
 pub enum Scheme {
     /// IMC, single pitch-angle loop (sec. 5.2).
     ImcS,
@@ -43,14 +56,19 @@ pub enum Scheme {
     Pfcd,
 }
 
-/// The valid scheme names, as accepted by [`Scheme::from_str`].
-pub const SCHEME_NAMES: &str = "IMC-s, IMC-i, LS-i, PFCD";
+// `ALL` is the column order of Table 2.
+crate::names::named_enum! {
+    Scheme: "scheme" {
+        ImcS => "imc-s",
+        ImcI => "imc-i",
+        LsI => "ls-i",
+        Pfcd => "pfcd",
+    }
+}
 
 impl Scheme {
-    /// All schemes in the column order of Table 2.
-    pub const ALL: [Scheme; 4] = [Scheme::ImcS, Scheme::ImcI, Scheme::LsI, Scheme::Pfcd];
-
-    /// The name used in Table 2 and on the command line.
+    /// The paper's label, used in Table 2, design reports and plot titles
+    /// (`IMC-s`); the id ([`Scheme::id`]) is its spelling everywhere else.
     pub fn name(self) -> &'static str {
         match self {
             Scheme::ImcS => "IMC-s",
@@ -63,29 +81,6 @@ impl Scheme {
     /// Whether the scheme closes an inner pitch-rate loop.
     pub fn has_inner_loop(self) -> bool {
         !matches!(self, Scheme::ImcS)
-    }
-}
-
-impl fmt::Display for Scheme {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Scheme {
-    type Err = DesignError;
-    /// Case-insensitive; `-` and `_` are interchangeable (`imc_i` works).
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let norm = |x: &str| x.trim().to_ascii_lowercase().replace('_', "-");
-        let n = norm(s);
-        Scheme::ALL
-            .iter()
-            .copied()
-            .find(|k| norm(k.name()) == n)
-            .ok_or_else(|| DesignError::UnknownScheme {
-                value: s.to_string(),
-                valid: SCHEME_NAMES,
-            })
     }
 }
 

@@ -262,7 +262,7 @@ impl<B: Block> SchemeLaw<B> {
                                 what: "IMC-form inner loop",
                                 reason: format!(
                                     "{} has no Q with a strictly proper, delay-free internal model",
-                                    design.scheme
+                                    design.scheme.name()
                                 ),
                             }))
                         }

@@ -237,7 +237,7 @@ impl CompareRow {
         CompareRow {
             case: case.to_string(),
             scheme: scheme.name(),
-            plant: plant.name(),
+            plant: plant.id(),
             kind: "value",
             disturbance: m.disturbance.id(),
             ts_s: g(|t| t.ts_s),

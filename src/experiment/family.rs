@@ -84,7 +84,7 @@ fn run_into(m: &FamilyModel, work: &std::path::Path, row: &mut FamilyRow) -> Res
     row.hypotheses = report
         .hypotheses()
         .iter()
-        .map(|h| h.name().to_owned())
+        .map(|h| h.id().to_owned())
         .collect();
     let id = report
         .airframes

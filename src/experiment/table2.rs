@@ -32,7 +32,7 @@ pub enum Table2Error {
     #[error(transparent)]
     Vehicle(#[from] VehicleError),
     /// A simulation or its metrics failed.
-    #[error("Table 2 row {scheme}: {source}")]
+    #[error("Table 2 row {}: {source}", .scheme.name())]
     Row {
         /// The scheme.
         scheme: Scheme,
@@ -41,7 +41,7 @@ pub enum Table2Error {
         source: DesignError,
     },
     /// A frequency-domain quantity failed.
-    #[error("Table 2 row {scheme}: {source}")]
+    #[error("Table 2 row {}: {source}", .scheme.name())]
     Frequency {
         /// The scheme.
         scheme: Scheme,

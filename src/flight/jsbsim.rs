@@ -77,9 +77,53 @@ pub const PITCH_SUM_NORM: &str = "fcs/pitch-sum-norm";
 /// Integration rates a [`JsbsimPlant`] accepts (Hz, inclusive).
 pub const JSBSIM_RATE_RANGE_HZ: (f64, f64) = (100.0, 20_000.0);
 
-/// Throttle law of the JSBSim plant.
+/// Which throttle law the JSBSim plant flies (the law's name, as a
+/// campaign spec's `[flight] throttle` and `fly --throttle` give it; the
+/// linear plant has none). [`ThrottleMode`] is the law configured, with
+/// its gains.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Hash,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum ThrottleLaw {
+    /// Throttle held at its trim value (a constant-thrust flight, as the
+    /// identified model's experiment).
+    #[default]
+    HoldTrim,
+    /// The PI airspeed hold on the throttle (see the module docs).
+    AirspeedHold,
+}
+
+crate::names::named_enum! {
+    ThrottleLaw: "throttle law" {
+        HoldTrim => "hold-trim",
+        AirspeedHold => "airspeed-hold",
+    }
+}
+
+impl ThrottleLaw {
+    /// The law with its default gains ([`ThrottleMode::airspeed_hold`]).
+    pub fn mode(self) -> ThrottleMode {
+        match self {
+            ThrottleLaw::HoldTrim => ThrottleMode::HoldTrim,
+            ThrottleLaw::AirspeedHold => ThrottleMode::airspeed_hold(),
+        }
+    }
+}
+
+/// The throttle law of the JSBSim plant as configured: a [`ThrottleLaw`]
+/// with its gains.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields, tag = "mode", rename_all = "snake_case")]
+#[serde(deny_unknown_fields, tag = "mode", rename_all = "kebab-case")]
 pub enum ThrottleMode {
     /// Throttle held at its trim value.
     #[default]
@@ -104,6 +148,14 @@ impl ThrottleMode {
         ThrottleMode::AirspeedHold {
             kp_per_m_s: 1.0,
             ki_per_m: 1.0,
+        }
+    }
+
+    /// The law's name.
+    pub fn law(self) -> ThrottleLaw {
+        match self {
+            ThrottleMode::HoldTrim => ThrottleLaw::HoldTrim,
+            ThrottleMode::AirspeedHold { .. } => ThrottleLaw::AirspeedHold,
         }
     }
 }
@@ -268,7 +320,7 @@ mod hypothesis_serde {
     use serde::{Deserialize, Deserializer, Serializer};
 
     pub fn serialize<S: Serializer>(h: &PlantHypothesis, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(h.name())
+        s.serialize_str(h.id())
     }
 
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<PlantHypothesis, D::Error> {
@@ -661,7 +713,7 @@ impl JsbsimPlant {
             ..EnvelopeLimits::default()
         };
         Ok(Self {
-            name: format!("jsbsim-{}", cfg.hypothesis.name()),
+            name: format!("jsbsim-{}", cfg.hypothesis.id()),
             cfg: cfg.clone(),
             fdm,
             dt_s,

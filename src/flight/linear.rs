@@ -100,7 +100,7 @@ impl LinearPlant {
         let mut p = Self::new(&g, cfg.delay_s, 1.0 / cfg.rate_hz)?;
         p.name = match cfg.aircraft {
             super::AircraftSource::Existing { .. } => "linearised-aircraft".to_owned(),
-            _ => format!("linearised-{}", cfg.hypothesis.name()),
+            _ => format!("linearised-{}", cfg.hypothesis.id()),
         };
         Ok(p)
     }

@@ -82,7 +82,9 @@ pub mod trim_cache;
 pub use delay::{DelayLine, MAX_DELAY_STEPS};
 pub use error::FlightError;
 pub use fly::{fly, fly_with, FlightOptions};
-pub use jsbsim::{AircraftSource, JsbsimConfig, JsbsimPlant, ThrottleMode, JSBSIM_RATE_RANGE_HZ};
+pub use jsbsim::{
+    AircraftSource, JsbsimConfig, JsbsimPlant, ThrottleLaw, ThrottleMode, JSBSIM_RATE_RANGE_HZ,
+};
 pub use linear::LinearPlant;
 pub use loop_break::{Injection, LoopBreak, LoopBreakRuntime, Sine};
 pub use metrics::{flight_metrics, table2_window, FlightMetrics};

@@ -163,38 +163,10 @@ pub enum DisturbanceReading {
 /// authority.
 pub const RHO_PULSE_S: f64 = 0.2;
 
-impl DisturbanceReading {
-    /// Both readings.
-    pub const ALL: [DisturbanceReading; 2] =
-        [DisturbanceReading::Sensor, DisturbanceReading::Input];
-
-    /// The id used on the command line and in specs (`sensor`, `input`).
-    pub fn id(self) -> &'static str {
-        match self {
-            DisturbanceReading::Sensor => "sensor",
-            DisturbanceReading::Input => "input",
-        }
-    }
-}
-
-impl std::fmt::Display for DisturbanceReading {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.id())
-    }
-}
-
-impl std::str::FromStr for DisturbanceReading {
-    type Err = FlightError;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        DisturbanceReading::ALL
-            .into_iter()
-            .find(|d| d.id() == s.trim())
-            .ok_or_else(|| {
-                FlightError::Invalid(format!(
-                    "unknown disturbance reading {s:?} (expected sensor or input)"
-                ))
-            })
+crate::names::named_enum! {
+    DisturbanceReading: "disturbance reading" {
+        Sensor => "sensor",
+        Input => "input",
     }
 }
 
@@ -354,7 +326,7 @@ pub struct Scenario {
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize, clap::ValueEnum,
 )]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "kebab-case")]
 pub enum ScenarioKind {
     /// [Paper, sec. 6]: pi/6 step at 0 s, eta = -0.05 rad/s at 3.5 s,
     /// rho = -0.2 pi/6 rad at 4.5 s; 10 s.
@@ -370,25 +342,36 @@ pub enum ScenarioKind {
     Turbulence,
 }
 
-impl ScenarioKind {
-    /// All built-in scenarios.
-    pub const ALL: [ScenarioKind; 5] = [
-        ScenarioKind::Paper,
-        ScenarioKind::PaperStep,
-        ScenarioKind::Small,
-        ScenarioKind::Doublet,
-        ScenarioKind::Turbulence,
-    ];
+crate::names::named_enum! {
+    ScenarioKind: "scenario" {
+        Paper => "paper",
+        PaperStep => "paper-step",
+        Small => "small",
+        Doublet => "doublet",
+        Turbulence => "turbulence",
+    }
+}
 
-    /// The scenario's name.
-    pub fn name(self) -> &'static str {
-        match self {
-            ScenarioKind::Paper => "paper",
-            ScenarioKind::PaperStep => "paper-step",
-            ScenarioKind::Small => "small",
-            ScenarioKind::Doublet => "doublet",
-            ScenarioKind::Turbulence => "turbulence",
-        }
+impl ScenarioKind {
+    /// Time of the scenario's last event (s): the reference step or the end
+    /// of the doublet, the disturbance onsets, the end of its gust.
+    pub fn last_event_s(self) -> f64 {
+        let s = self.scenario();
+        let reference_s = match s.reference {
+            Reference::Hold => 0.0,
+            Reference::Step { t_s, .. } => t_s,
+            Reference::Doublet {
+                t_s, half_period_s, ..
+            } => t_s + 2.0 * half_period_s,
+        };
+        let gust_s = s
+            .atmosphere
+            .gust
+            .map(|g| g.t_s + g.rise_s + g.hold_s + g.fall_s);
+        [s.eta.map(|d| d.t_s), s.rho.map(|d| d.t_s), gust_s]
+            .into_iter()
+            .flatten()
+            .fold(reference_s, f64::max)
     }
 
     /// The scenario.
@@ -398,7 +381,7 @@ impl ScenarioKind {
             t_s: 0.0,
         };
         let base = |duration_s, reference| Scenario {
-            name: self.name().to_string(),
+            name: self.id().to_string(),
             duration_s,
             reference,
             eta: None,
@@ -448,21 +431,6 @@ impl ScenarioKind {
                 ..base(10.0, Reference::Hold)
             },
         }
-    }
-}
-
-impl std::str::FromStr for ScenarioKind {
-    type Err = FlightError;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        ScenarioKind::ALL
-            .into_iter()
-            .find(|k| k.name() == s)
-            .ok_or_else(|| {
-                FlightError::Invalid(format!(
-                    "unknown scenario {s:?} (expected one of paper, paper-step, small, doublet, turbulence)"
-                ))
-            })
     }
 }
 
@@ -544,7 +512,7 @@ mod tests {
         for k in ScenarioKind::ALL {
             let s = k.scenario();
             s.validate().unwrap();
-            assert_eq!(k.name().parse::<ScenarioKind>().unwrap(), k);
+            assert_eq!(k.id().parse::<ScenarioKind>().unwrap(), k);
         }
         assert!("nope".parse::<ScenarioKind>().is_err());
     }

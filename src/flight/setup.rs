@@ -39,7 +39,7 @@ use super::{
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize, clap::ValueEnum,
 )]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "kebab-case")]
 pub enum PlantKind {
     /// The vehicle's model with its exact delay ([`LinearPlant`]).
     #[value(help = "the vehicle's linear model with its exact delay")]
@@ -69,31 +69,19 @@ pub enum PlantKind {
     LinearisedAircraft,
 }
 
-impl PlantKind {
-    /// All plants, linear first.
-    pub const ALL: [PlantKind; 7] = [
-        PlantKind::Linear,
-        PlantKind::Identified,
-        PlantKind::Physical,
-        PlantKind::LinearisedIdentified,
-        PlantKind::LinearisedPhysical,
-        PlantKind::Aircraft,
-        PlantKind::LinearisedAircraft,
-    ];
-
-    /// The command-line name.
-    pub fn name(self) -> &'static str {
-        match self {
-            PlantKind::Linear => "linear",
-            PlantKind::Identified => "identified",
-            PlantKind::Physical => "physical",
-            PlantKind::LinearisedIdentified => "linearised-identified",
-            PlantKind::LinearisedPhysical => "linearised-physical",
-            PlantKind::Aircraft => "aircraft",
-            PlantKind::LinearisedAircraft => "linearised-aircraft",
-        }
+crate::names::named_enum! {
+    PlantKind: "plant" {
+        Linear => "linear",
+        Identified => "identified",
+        Physical => "physical",
+        LinearisedIdentified => "linearised-identified",
+        LinearisedPhysical => "linearised-physical",
+        Aircraft => "aircraft",
+        LinearisedAircraft => "linearised-aircraft",
     }
+}
 
+impl PlantKind {
     /// The JSBSim hypothesis, `None` for the linear plant.
     pub fn hypothesis(self) -> Option<PlantHypothesis> {
         match self {
@@ -114,32 +102,16 @@ impl PlantKind {
         )
     }
 
+    /// Whether the plant is the vehicle's matched wing, nonlinear (its
+    /// folder, built into the cache on first use, is needed).
+    pub fn is_matched_wing(self) -> bool {
+        matches!(self, PlantKind::Identified | PlantKind::Physical)
+    }
+
     /// Whether the plant is (or linearises) the vehicle's existing aircraft
     /// rather than its matched wing.
     pub fn is_existing(self) -> bool {
         matches!(self, PlantKind::Aircraft | PlantKind::LinearisedAircraft)
-    }
-}
-
-impl std::fmt::Display for PlantKind {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for PlantKind {
-    type Err = FlightError;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        PlantKind::ALL
-            .into_iter()
-            .find(|k| k.name().eq_ignore_ascii_case(s.trim()))
-            .ok_or_else(|| {
-                FlightError::Invalid(format!(
-                    "unknown plant {s:?} (expected {})",
-                    PlantKind::ALL.map(PlantKind::name).join(", ")
-                ))
-            })
     }
 }
 

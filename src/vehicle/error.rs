@@ -45,7 +45,7 @@ pub enum VehicleError {
         reason: String,
     },
     /// A scheme that this vehicle does not get.
-    #[error("vehicle {vehicle}: {scheme} is not available: {reason}")]
+    #[error("vehicle {vehicle}: {} is not available: {reason}", .scheme.name())]
     SchemeUnavailable {
         /// The vehicle's name.
         vehicle: String,

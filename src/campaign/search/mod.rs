@@ -74,8 +74,10 @@ use serde::{Deserialize, Serialize};
 use super::axes::N_AXES;
 use super::plan::splitmix64;
 use super::requirements::{Bound, Requirements};
-use super::spec::{Axis, CampaignSpec, PlantName, SchemeName};
+use super::spec::{Axis, CampaignSpec};
 use super::verdict::Num;
+use crate::design::Scheme;
+use crate::flight::PlantKind;
 
 pub use run::{
     draw_worst_case, run_search, write_search_reports, SearchOutcome, CONVERGENCE_SVG, SEARCH_JSON,
@@ -338,18 +340,18 @@ pub struct SearchBox {
     /// The discrete list axes: (axis position, name, values).
     pub discrete: Vec<(usize, &'static str, Vec<f64>)>,
     /// Schemes flown.
-    pub schemes: Vec<SchemeName>,
+    pub schemes: Vec<Scheme>,
     /// Plants flown.
-    pub plants: Vec<PlantName>,
+    pub plants: Vec<PlantKind>,
 }
 
 /// One search: a discrete combination of the box.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Search {
     /// Scheme.
-    pub scheme: SchemeName,
+    pub scheme: Scheme,
     /// Plant.
-    pub plant: PlantName,
+    pub plant: PlantKind,
     /// The discrete list axes' values of this search (name, value).
     pub discrete: Vec<(String, f64)>,
 }
@@ -522,9 +524,9 @@ pub struct WorstCase {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SearchResult {
     /// Scheme.
-    pub scheme: SchemeName,
+    pub scheme: Scheme,
     /// Plant.
-    pub plant: PlantName,
+    pub plant: PlantKind,
     /// The discrete axes' values of this search.
     pub discrete: std::collections::BTreeMap<String, Num>,
     /// Runs flown.
@@ -572,9 +574,9 @@ pub struct OverallWorst {
     /// Position of its search in `searches`.
     pub search: usize,
     /// Scheme.
-    pub scheme: SchemeName,
+    pub scheme: Scheme,
     /// Plant.
-    pub plant: PlantName,
+    pub plant: PlantKind,
     /// The run.
     #[serde(flatten)]
     pub case: WorstCase,
