@@ -8,7 +8,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use imcpitch::design::linear::{simulate, table1_row, table2_metrics, Scenario};
+use imcpitch::design::linear::{simulate, table1_row, table2_metrics, LinearScenario};
 use imcpitch::design::models::{identified_qd, model_version, ModelVersion};
 use imcpitch::design::schemes::{design_all, PEAK_RANGE_RAD_S};
 use imcpitch::design::structure::{outer_loop, LawOptions, SchemeLaw};
@@ -41,7 +41,7 @@ fn report(name: &str, (med, min): (f64, f64)) {
 
 fn main() -> Result<(), DesignError> {
     let qd = identified_qd()?;
-    let sc = Scenario::default();
+    let sc = LinearScenario::default();
     let (w0, w1) = PEAK_RANGE_RAD_S;
     let table1 = || -> Result<f64, DesignError> {
         let mut acc = 0.0;

@@ -6,7 +6,7 @@
 use imcpitch::autopilot::{
     ActuatorConfig, Autopilot, AutopilotConfig, Discretisation, InnerLoopForm, SensorConfig,
 };
-use imcpitch::design::linear::{simulate, table2_metrics, Scenario as LinScenario};
+use imcpitch::design::linear::{simulate, table2_metrics, LinearScenario};
 use imcpitch::design::models::identified_qd;
 use imcpitch::design::structure::LawOptions;
 use imcpitch::design::{design_scheme, DesignParameters, Scheme, SchemeDesign};
@@ -50,7 +50,7 @@ fn autopilot_on_linear_plant_reproduces_the_design_table2() {
     // run exactly for a 1 kHz hold, Q_d with its exact delay, same
     // disturbances). The autopilot samples at 200 Hz with Tustin blocks.
     let sc = ScenarioKind::Paper.scenario();
-    let lin = LinScenario::default();
+    let lin = LinearScenario::default();
     for s in Scheme::ALL {
         let d = design(s);
         let ltr = simulate(&d, &identified_qd().unwrap(), &lin, LawOptions::default()).unwrap();
@@ -100,7 +100,7 @@ fn faster_autopilot_converges_to_the_continuous_design() {
     // IMC-s has the largest sampling effect of the IMC schemes: its Ts error
     // must shrink as the rate grows (sampling lag T/2).
     let sc = ScenarioKind::PaperStep.scenario();
-    let lin = LinScenario::default().without_disturbances();
+    let lin = LinearScenario::default().without_disturbances();
     let d = design(Scheme::ImcS);
     let ltr = simulate(&d, &identified_qd().unwrap(), &lin, LawOptions::default()).unwrap();
     let want = table2_metrics(&ltr.t_s, &ltr.theta_rad, &lin.table2_window()).unwrap();

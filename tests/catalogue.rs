@@ -349,7 +349,7 @@ fn the_aircraft_table_is_checked_field_by_field() {
     .unwrap();
     assert_eq!(
         s.aircraft.unwrap().source,
-        imcpitch::vehicle::AircraftSource::User {
+        imcpitch::vehicle::AircraftModelRef::User {
             root: PathBuf::from("/some/dir/planes"),
             model: "m".into()
         }

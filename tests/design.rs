@@ -2,7 +2,7 @@
 
 use imcpitch::design::imc::{factorize, imc_controller, imc_filter, simc_pi_integrating, two_dof};
 use imcpitch::design::linear::{
-    simulate, simulate_with_actuator, table2_metrics, Scenario, Table2Window,
+    simulate, simulate_with_actuator, table2_metrics, LinearScenario, Table2Window,
 };
 use imcpitch::design::models::{identified_qd, model_version, outer_model_delayed, ModelVersion};
 use imcpitch::design::reduce::{balanced_reduction, ReductionMethod};
@@ -150,9 +150,9 @@ fn bad_input_is_an_error_that_names_it() {
     assert!(SchemeLaw::continuous(&d, 1e-3, opt).is_err());
     // Bad scenario and bad metric input.
     let ims = design_scheme(Scheme::ImcS, &qd, &DesignParameters::default()).unwrap();
-    let sc = Scenario {
+    let sc = LinearScenario {
         dt_s: 0.0,
-        ..Scenario::default()
+        ..LinearScenario::default()
     };
     assert!(simulate(&ims, &qd, &sc, LawOptions::default()).is_err());
     let w = Table2Window {
@@ -173,9 +173,9 @@ fn imc_form_equals_classic_form_without_limits() {
     for s in [Scheme::ImcI, Scheme::LsI] {
         let d = design_scheme(s, &qd, &DesignParameters::default()).unwrap();
         let diff = |dt_s: f64| {
-            let sc = Scenario {
+            let sc = LinearScenario {
                 dt_s,
-                ..Scenario::default()
+                ..LinearScenario::default()
             };
             let a = simulate(&d, &qd, &sc, LawOptions::default()).unwrap();
             let opt = LawOptions {
@@ -200,7 +200,7 @@ fn anti_windup_limits_the_overshoot_under_saturation() {
     // Elevon limited to +-0.08 (the unsaturated IMC-i command peaks at 0.27):
     // without anti-windup the integrators wind up and theta overshoots more.
     let qd = identified_qd().unwrap();
-    let sc = Scenario::default().without_disturbances();
+    let sc = LinearScenario::default().without_disturbances();
     let d = design_scheme(Scheme::ImcI, &qd, &DesignParameters::default()).unwrap();
     let sat = |u: f64| u.clamp(-0.08, 0.08);
     let peak = |opt| {
@@ -300,10 +300,10 @@ fn simulation_matches_the_closed_loop_transfer_function() {
             .minreal(1e-6)
             .unwrap();
         let err = |dt_s: f64| {
-            let sc = Scenario {
+            let sc = LinearScenario {
                 dt_s,
                 duration_s: 3.0,
-                ..Scenario::default()
+                ..LinearScenario::default()
             }
             .without_disturbances();
             let sim = simulate(&d, &plant, &sc, LawOptions::default()).unwrap();
@@ -405,7 +405,7 @@ fn table2_entries_not_reproduced_regression_pins() {
     use imcpitch::lti::sensitivity_peak;
     let qd = identified_qd().unwrap();
     let p = DesignParameters::default();
-    let sc = Scenario::default();
+    let sc = LinearScenario::default();
     let (w0, w1) = PEAK_RANGE_RAD_S;
     let metrics = |s| {
         let d = design_scheme(s, &qd, &p).unwrap();

@@ -13,7 +13,7 @@
 //! paper checks.
 
 use imcpitch::design::imc::{imc_controller, simc_pi_integrating};
-use imcpitch::design::linear::{simulate, table1_row, table2_metrics, Scenario};
+use imcpitch::design::linear::{simulate, table1_row, table2_metrics, LinearScenario};
 use imcpitch::design::models::{
     identified_qd, integrating_delay_model, model_version, ModelVersion,
 };
@@ -370,7 +370,7 @@ fn table1() {
 fn table2() {
     let qd = identified_qd().unwrap();
     let p = DesignParameters::default();
-    let sc = Scenario::default();
+    let sc = LinearScenario::default();
     let w = sc.table2_window();
     let (w0, w1) = PEAK_RANGE_RAD_S;
     for s in Scheme::ALL {
@@ -465,9 +465,9 @@ fn outer_delayed_n2_reading() {
 fn table2_shifted_reference_reading() {
     let qd = identified_qd().unwrap();
     let p = DesignParameters::default();
-    let sc = Scenario {
+    let sc = LinearScenario {
         reference_time_s: 0.1,
-        ..Scenario::default()
+        ..LinearScenario::default()
     }
     .without_disturbances();
     let tol = 0.005 + half_unit(3);

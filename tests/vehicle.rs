@@ -14,7 +14,7 @@ use imcpitch::aircraft::{
     command_path_lag_for, linearize_pitch, load_from, matching::ShortPeriodTarget, trim_with,
     AircraftError, PlantHypothesis, TrimOptions, DEFAULT_RATE_HZ,
 };
-use imcpitch::design::linear::{simulate, table2_metrics, Scenario};
+use imcpitch::design::linear::{simulate, table2_metrics, LinearScenario};
 use imcpitch::design::models::identified_qd;
 use imcpitch::design::rules::round_significant;
 use imcpitch::design::structure::{loop_at_plant_input, outer_loop};
@@ -90,7 +90,7 @@ fn assert_sane_designs(v: &Vehicle) {
         let ms = sensitivity_peak(&outer_loop(&d.blocks, g), 1e-3, 1e3)
             .unwrap()
             .value;
-        let sc = Scenario::default();
+        let sc = LinearScenario::default();
         let tr = simulate(&d, g, &sc, LawOptions::default()).unwrap();
         let k = table2_metrics(&tr.t_s, &tr.theta_rad, &sc.table2_window()).unwrap();
         eprintln!(

@@ -232,7 +232,7 @@ pub fn paper_aircraft_root_in(cache_root: &Path) -> Result<PathBuf, AircraftErro
 
 /// How [`get_or_build`] got its entry.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-pub enum Provenance {
+pub enum EntryOrigin {
     /// The entry was already in the cache, intact (or another process
     /// published it while this one was building).
     Cached,
@@ -282,10 +282,10 @@ pub fn get_or_build<E: From<AircraftError>>(
     key: &str,
     what: &str,
     build: impl FnOnce(&Path) -> Result<(), E>,
-) -> Result<(PathBuf, Provenance), E> {
+) -> Result<(PathBuf, EntryOrigin), E> {
     let entry = root.join(key);
     let damaged = match check_entry(&entry) {
-        EntryState::Intact => return Ok((entry, Provenance::Cached)),
+        EntryState::Intact => return Ok((entry, EntryOrigin::Cached)),
         EntryState::Missing => false,
         EntryState::Damaged(_) => true,
     };
@@ -332,14 +332,14 @@ pub fn get_or_build<E: From<AircraftError>>(
             Ok((
                 entry,
                 if damaged {
-                    Provenance::Rebuilt
+                    EntryOrigin::Rebuilt
                 } else {
-                    Provenance::Built
+                    EntryOrigin::Built
                 },
             ))
         }
         // Another process published the same key first: use its entry.
-        Err(_) if check_entry(&entry) == EntryState::Intact => Ok((entry, Provenance::Cached)),
+        Err(_) if check_entry(&entry) == EntryState::Intact => Ok((entry, EntryOrigin::Cached)),
         Err(e) => Err(E::from(AircraftError::Write {
             path: entry.clone(),
             message: format!(
@@ -420,11 +420,11 @@ mod tests {
             Ok(())
         };
         let (dir, how) = get_or_build(tmp.path(), "k", "test", build).unwrap();
-        assert_eq!(how, Provenance::Built);
+        assert_eq!(how, EntryOrigin::Built);
         assert_eq!(check_entry(&dir), EntryState::Intact);
         let (_, how) =
             get_or_build::<AircraftError>(tmp.path(), "k", "test", |_| unreachable!()).unwrap();
-        assert_eq!(how, Provenance::Cached);
+        assert_eq!(how, EntryOrigin::Cached);
         for damage in [
             |d: &Path| fs::write(d.join("aircraft/a.xml"), "<planted/>").unwrap(),
             |d: &Path| fs::write(d.join("aircraft/b.xml"), "<extra/>").unwrap(),
@@ -433,7 +433,7 @@ mod tests {
             damage(&dir);
             assert!(matches!(check_entry(&dir), EntryState::Damaged(_)));
             let (d2, how) = get_or_build(tmp.path(), "k", "test", build).unwrap();
-            assert_eq!(how, Provenance::Rebuilt);
+            assert_eq!(how, EntryOrigin::Rebuilt);
             assert_eq!(
                 fs::read_to_string(d2.join("aircraft/a.xml")).unwrap(),
                 "<good/>"
@@ -495,18 +495,18 @@ mod tests {
                 Ok(())
             })
             .unwrap();
-            assert_eq!(how, Provenance::Built);
+            assert_eq!(how, EntryOrigin::Built);
             assert_eq!(inner, tmp.join("k2"));
             Ok(())
         })
         .unwrap();
-        assert_eq!(how, Provenance::Cached);
+        assert_eq!(how, EntryOrigin::Cached);
         assert_eq!(fs::read_to_string(dir.join("who")).unwrap(), "inner");
         // Only the entry is left: the loser's staging folder is gone.
         assert_eq!(fs::read_dir(&tmp).unwrap().count(), 1);
         let (_, how) =
             get_or_build::<AircraftError>(&tmp, "k2", "test", |_| unreachable!()).unwrap();
-        assert_eq!(how, Provenance::Cached);
+        assert_eq!(how, EntryOrigin::Cached);
         let _ = fs::remove_dir_all(&tmp);
     }
 }

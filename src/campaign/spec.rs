@@ -1441,7 +1441,9 @@ mass_pct = 0
             r#"plants = ["linear"]"#,
             r#"plants = ["linear", "linearised-identified"]"#,
         );
-        let e = CampaignSpec::from_toml(&text, "t.toml").unwrap_err().to_string();
+        let e = CampaignSpec::from_toml(&text, "t.toml")
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains(
                 "unknown variant `linearised-identified`, expected one of `identified`, `physical`, `linear`, `aircraft`"
@@ -1451,7 +1453,10 @@ mass_pct = 0
         let mut s = CampaignSpec::from_toml(MINIMAL, "t.toml").unwrap();
         s.plants.push(PlantKind::LinearisedAircraft);
         let e = s.validate("t.toml").unwrap_err().to_string();
-        assert!(e.contains("plants") && e.contains("`linearised-aircraft`"), "{e}");
+        assert!(
+            e.contains("plants") && e.contains("`linearised-aircraft`"),
+            "{e}"
+        );
     }
 
     #[test]

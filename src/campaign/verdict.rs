@@ -213,9 +213,10 @@ pub struct RunVerdict {
     pub parameters: BTreeMap<String, Num>,
 }
 
-/// The worst run of a requirement.
+/// The worst run of a requirement (a summary's worst run by a criterion is
+/// [`super::summary::WorstRun`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct WorstRun {
+pub struct RequirementWorstRun {
     /// Run index.
     pub index: u64,
     /// Scheme.
@@ -265,11 +266,11 @@ pub struct RequirementVerdict {
     pub value: Num,
     /// The worst run (least slack, missing values first; for a rate, the
     /// first run counted in it).
-    pub worst: Option<WorstRun>,
+    pub worst: Option<RequirementWorstRun>,
     /// The worst run among those with a measured value (least slack; `None`
     /// for a rate or when no run has a value): how far the measured runs
     /// are from the bound.
-    pub worst_measured: Option<WorstRun>,
+    pub worst_measured: Option<RequirementWorstRun>,
     /// The least robustness over the runs ([`Bound::robustness`]; for a
     /// rate, the rate's own robustness against its bound).
     pub robustness: Num,
@@ -341,8 +342,8 @@ fn parameters(r: &JudgedRow, swept: &[&'static str]) -> BTreeMap<String, Num> {
         .collect()
 }
 
-fn worst_run(r: &JudgedRow, value: f64, swept: &[&'static str]) -> WorstRun {
-    WorstRun {
+fn worst_run(r: &JudgedRow, value: f64, swept: &[&'static str]) -> RequirementWorstRun {
+    RequirementWorstRun {
         index: r.index,
         scheme: r.scheme.clone(),
         plant: r.plant.clone(),

@@ -1,7 +1,7 @@
 //! Closed-loop simulation of the schemes on the original plant, and the
 //! metrics of Tables 1 and 2.
 //!
-//! # Scenario ([Paper, sec. 6])
+//! # Scenario ([Paper, sec. 6], [`LinearScenario`])
 //! - pitch reference `r = pi/6` rad, step at 0 s;
 //! - `eta = -0.05` rad/s, step at 3.5 s, on the pitch-rate channel;
 //! - `rho = -0.2 pi/6` rad, step at 4.5 s, on the pitch-angle channel.
@@ -39,7 +39,7 @@ use crate::lti::{
 
 /// The paper's time-domain scenario.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Scenario {
+pub struct LinearScenario {
     /// Pitch reference step, rad (pi/6).
     pub reference_rad: f64,
     /// Time of the reference step, s (0 in the paper's text; 0.1 s is the
@@ -60,10 +60,10 @@ pub struct Scenario {
     pub dt_s: f64,
 }
 
-impl Default for Scenario {
+impl Default for LinearScenario {
     fn default() -> Self {
         let r = std::f64::consts::FRAC_PI_6;
-        Scenario {
+        LinearScenario {
             reference_rad: r,
             reference_time_s: 0.0,
             eta_rad_s: -0.05,
@@ -76,10 +76,10 @@ impl Default for Scenario {
     }
 }
 
-impl Scenario {
+impl LinearScenario {
     /// The same scenario without disturbances (tracking only).
     pub fn without_disturbances(&self) -> Self {
-        Scenario {
+        LinearScenario {
             eta_rad_s: 0.0,
             rho_rad: 0.0,
             ..*self
@@ -107,7 +107,7 @@ impl Scenario {
 
 /// A simulated trace (all vectors of equal length, one sample per `dt_s`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Trace {
+pub struct LinearTrace {
     /// Time, s.
     pub t_s: Vec<f64>,
     /// Measured pitch angle (with `rho`), rad.
@@ -128,9 +128,9 @@ pub struct Trace {
 pub fn simulate(
     design: &SchemeDesign,
     qd: &TransferFunction,
-    scenario: &Scenario,
+    scenario: &LinearScenario,
     options: LawOptions,
-) -> Result<Trace, DesignError> {
+) -> Result<LinearTrace, DesignError> {
     simulate_with_actuator(design, qd, scenario, options, |u| u)
 }
 
@@ -143,10 +143,10 @@ pub fn simulate(
 pub fn simulate_with_actuator(
     design: &SchemeDesign,
     qd: &TransferFunction,
-    scenario: &Scenario,
+    scenario: &LinearScenario,
     options: LawOptions,
     mut actuator: impl FnMut(f64) -> f64,
-) -> Result<Trace, DesignError> {
+) -> Result<LinearTrace, DesignError> {
     let sc = scenario;
     if !(sc.dt_s.is_finite()
         && sc.dt_s > 0.0
@@ -172,7 +172,7 @@ pub fn simulate_with_actuator(
     let mut th_blk = DiscreteBlock::new(&qd.series(&TransferFunction::integrator()), sc.dt_s)
         .ctx("plant Q_d/s")?;
     let n = (sc.duration_s / sc.dt_s).round() as usize + 1;
-    let mut tr = Trace {
+    let mut tr = LinearTrace {
         t_s: Vec::with_capacity(n),
         theta_rad: Vec::with_capacity(n),
         q_rad_s: Vec::with_capacity(n),

@@ -10,7 +10,7 @@
 //! Ref: \[Paper\] A. Zolotas, *Machines* 11(4), 498, 2023, Table 2,
 //! Figs 7-19.
 
-use crate::design::linear::{simulate, table2_metrics, Scenario, Table2Metrics, Trace};
+use crate::design::linear::{simulate, table2_metrics, LinearScenario, LinearTrace, Table2Metrics};
 use crate::design::schemes::{Scheme, PEAK_RANGE_RAD_S};
 use crate::design::structure::{
     complementary_sensitivity, outer_feedforward_sensitivity, outer_loop, reference_to_pitch,
@@ -74,7 +74,7 @@ pub struct Table2Entry {
     /// The printed row (the paper's vehicle only).
     pub printed: Option<&'static PrintedTable2Row>,
     /// The disturbed run (the time-response figure).
-    pub disturbed: Trace,
+    pub disturbed: LinearTrace,
     /// `|S|` and, for schemes with an outer feed-forward, `|S'ff|`.
     pub sensitivity: Vec<MagnitudeCurve>,
     /// `|T|` and `|Theta/R|`.
@@ -104,7 +104,7 @@ pub struct Table2 {
     /// Whether the printed columns are present (the paper's vehicle).
     pub printed: bool,
     /// The scenario flown.
-    pub scenario: Scenario,
+    pub scenario: LinearScenario,
     /// The rows, in the vehicle's scheme order.
     pub entries: Vec<Table2Entry>,
     /// The alternative reading (the paper's vehicle only).
@@ -123,7 +123,7 @@ pub fn table2(vehicle: &Vehicle) -> Result<Table2, Table2Error> {
     let designs = vehicle.designs()?;
     let qd = vehicle.model().transfer_function();
     let printed = vehicle.is_paper();
-    let sc = Scenario::default();
+    let sc = LinearScenario::default();
     let window = sc.table2_window();
     let (w0, w1) = PEAK_RANGE_RAD_S;
     let grid = |a: f64, b: f64, n: usize, scheme: Scheme| {
@@ -191,7 +191,7 @@ pub fn table2(vehicle: &Vehicle) -> Result<Table2, Table2Error> {
             nyquist,
         });
     }
-    let shifted_sc = Scenario {
+    let shifted_sc = LinearScenario {
         reference_time_s: SHIFT_S,
         ..sc
     };

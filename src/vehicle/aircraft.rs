@@ -28,7 +28,7 @@ use crate::aircraft::matched::{
 };
 use crate::aircraft::matching::{static_margin_for_iyy, MatchChoices, ShortPeriodTarget};
 use crate::aircraft::sizing::Freedom;
-use crate::aircraft::store::{self, Provenance};
+use crate::aircraft::store::{self, EntryOrigin};
 use crate::aircraft::{aircraft_root, hypotheses_for, xml, AircraftError, PlantHypothesis};
 
 /// Bump when the matcher's output for a given spec changes: old cache
@@ -378,8 +378,8 @@ pub fn matched_aircraft_in(
         identified_element: identified_element(&spec).map_err(aircraft_err)?,
         root,
         origin: match how {
-            Provenance::Cached => AircraftOrigin::Cached,
-            Provenance::Built | Provenance::Rebuilt => AircraftOrigin::Built,
+            EntryOrigin::Cached => AircraftOrigin::Cached,
+            EntryOrigin::Built | EntryOrigin::Rebuilt => AircraftOrigin::Built,
         },
     })
 }

@@ -41,7 +41,7 @@
 use num_complex::Complex64;
 use serde::Serialize;
 
-use super::existing::{AircraftSource, AircraftSpec};
+use super::existing::{AircraftModelRef, AircraftSpec};
 use super::{model, PitchRateModel, VehicleError, VehicleSpec};
 use crate::aircraft::existing::{ExistingAircraft, OperatingPoint};
 use crate::aircraft::matched::MATCH_TOLERANCE;
@@ -422,10 +422,10 @@ pub fn derived_vehicle_toml_at(
     s.push_str("[aircraft]\n");
     if let Some(a) = &spec.aircraft {
         match &a.source {
-            AircraftSource::Catalogue { name } => {
+            AircraftModelRef::Catalogue { name } => {
                 s.push_str(&format!("jsbsim = {}\n", quoted(name)));
             }
-            AircraftSource::User { root, model } => {
+            AircraftModelRef::User { root, model } => {
                 let root = std::path::absolute(root).unwrap_or_else(|_| root.clone());
                 s.push_str(&format!("root = {}\n", quoted(&root.display().to_string())));
                 s.push_str(&format!("model = {}\n", quoted(model)));

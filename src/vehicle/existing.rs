@@ -22,10 +22,11 @@ use crate::aircraft::existing::ExistingAircraft;
 use crate::aircraft::AircraftError;
 use crate::fdm::props;
 
-/// Where the vehicle's JSBSim model is.
+/// Where the vehicle's JSBSim model is: a catalogue name or a user's folder
+/// (the files a JSBSim plant flies are [`crate::flight::AircraftSource`]).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
-pub enum AircraftSource {
+pub enum AircraftModelRef {
     /// A model of JSBSim's catalogue (`[aircraft] jsbsim = "NAME"`).
     Catalogue {
         /// The model's name.
@@ -45,7 +46,7 @@ pub enum AircraftSource {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AircraftSpec {
     /// Where the model is.
-    pub source: AircraftSource,
+    pub source: AircraftModelRef,
     /// The pitch command property (default `fcs/elevator-cmd-norm`).
     pub pitch_command: String,
     /// The flown command is `command_sign * u` (module docs); +1 or -1.
@@ -72,12 +73,12 @@ pub struct AircraftSpec {
     pub surface_range_norm: Option<[f64; 2]>,
 }
 
-impl std::fmt::Display for AircraftSource {
+impl std::fmt::Display for AircraftModelRef {
     /// `JSBSim's catalogue model T37`, `model NAME in DIR`.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            AircraftSource::Catalogue { name } => write!(f, "JSBSim's catalogue model {name}"),
-            AircraftSource::User { root, model } => {
+            AircraftModelRef::Catalogue { name } => write!(f, "JSBSim's catalogue model {name}"),
+            AircraftModelRef::User { root, model } => {
                 write!(f, "model {model} in {}", root.display())
             }
         }
@@ -88,8 +89,8 @@ impl AircraftSpec {
     /// The model's name.
     pub fn model_name(&self) -> &str {
         match &self.source {
-            AircraftSource::Catalogue { name } => name,
-            AircraftSource::User { model, .. } => model,
+            AircraftModelRef::Catalogue { name } => name,
+            AircraftModelRef::User { model, .. } => model,
         }
     }
 
@@ -102,8 +103,8 @@ impl AircraftSpec {
     /// [`AircraftError::UnknownModel`] listing the close names.
     pub fn existing(&self) -> Result<ExistingAircraft, AircraftError> {
         let location = match &self.source {
-            AircraftSource::Catalogue { name } => catalogue_model(name)?,
-            AircraftSource::User { root, model } => user_model(root, model)?,
+            AircraftModelRef::Catalogue { name } => catalogue_model(name)?,
+            AircraftModelRef::User { root, model } => user_model(root, model)?,
         };
         Ok(ExistingAircraft {
             location,
@@ -133,7 +134,7 @@ pub(crate) fn check_aircraft(
                         format!("{name:?} is not a model name (letters, digits, '-', '_', '.')"),
                     ));
                 }
-                AircraftSource::Catalogue { name: name.clone() }
+                AircraftModelRef::Catalogue { name: name.clone() }
             }
             (None, Some(root), Some(model)) => {
                 if !name_ok(model) {
@@ -146,7 +147,7 @@ pub(crate) fn check_aircraft(
                     Some(b) if root.is_relative() => b.join(root),
                     _ => root.clone(),
                 };
-                AircraftSource::User {
+                AircraftModelRef::User {
                     root,
                     model: model.clone(),
                 }

@@ -47,7 +47,7 @@ pub use aircraft::{
     aircraft_is_ready_in, matched_aircraft, matched_aircraft_in, AircraftDir, AircraftOrigin,
 };
 pub use error::VehicleError;
-pub use existing::{AircraftSource, AircraftSpec};
+pub use existing::{AircraftModelRef, AircraftSpec};
 pub use file::{AirframeSpec, DesignOverrides};
 pub use model::PitchRateModel;
 
