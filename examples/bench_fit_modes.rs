@@ -1,5 +1,5 @@
 //! The detector's matrix-pencil fit (`lti::fit_modes`) on a probe-sized
-//! record, at the detector's former 50 Hz and its 25 Hz, side by side in
+//! record, at the detector's 50 Hz and at 25 Hz, side by side in
 //! one run: `cargo run --release --example bench_fit_modes [NOISE]`
 //! (scripts/bench-fit-modes.sh). The record: two channels over a 9.5 s
 //! window (the detector's window of a 10 s probe), six damped modes from

@@ -56,17 +56,18 @@ use crate::lti::{fit_modes, ModeFitOptions};
 pub struct DetectorSettings {
     /// Start of the fitted window, s after the probe's start.
     pub window_start_s: f64,
-    /// Rate the record is decimated to before the fit, Hz (default 25 Hz).
+    /// Rate the record is decimated to before the fit, Hz (default 50 Hz).
     ///
-    /// Decimation keeps a sampled sum of exponentials one: `z^n` sampled
-    /// every `k`-th step is `(z^k)^n`, with `|z^k| = |z|^k`, so every
-    /// mode's growth rate is read unchanged at any decimation; only
-    /// frequencies above the new Nyquist frequency fold onto lower ones. At
-    /// 25 Hz that is 78.5 rad/s, about twice the fastest short period the
-    /// matcher serves (40 rad/s) and above every boundary crossing seen
-    /// (the followed modes sit at the loop's gain and phase crossovers); the
-    /// pencil's cost falls about with the cube of the samples
-    /// (`scripts/bench-fit-modes.sh`).
+    /// Decimation keeps a sampled sum of exponentials one (`(z^k)^n`, every
+    /// growth rate unchanged), and the pencil's cost falls about with the
+    /// cube of the samples (`scripts/bench-fit-modes.sh`: 29 ms at 50 Hz,
+    /// 8 ms at 25 Hz for a 9.5 s record), but a lower rate is not free on
+    /// the nonlinear aircraft: at 25 Hz the exact referees still pass (the
+    /// paper's grid, the T-37, the family's linear models) and the default
+    /// campaign's margins move by at most 0.09 ms, yet the DHC-6's IMC-s
+    /// nominal probe at 0.05 rad reads "loop-unstable" (a growing mode
+    /// fitted to its nonlinear response on half the samples), so the
+    /// default stays at 50 Hz.
     pub sample_rate_hz: f64,
     /// Oscillations slower than this are drift, rad/s (at least half a
     /// cycle in the window: `pi / window` is used when larger).
@@ -93,7 +94,7 @@ impl Default for DetectorSettings {
     fn default() -> Self {
         Self {
             window_start_s: 0.5,
-            sample_rate_hz: 25.0,
+            sample_rate_hz: 50.0,
             separation_rad_s: 0.5,
             min_amplitude: 1e-3,
             track_omega_rad_s: f64::NAN,
