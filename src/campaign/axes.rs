@@ -29,8 +29,8 @@ pub struct VehicleNominal {
 impl VehicleNominal {
     /// The paper's vehicle: 18 m/s, 0.0632 s (eq. (1)).
     pub const PAPER: VehicleNominal = VehicleNominal {
-        speed_m_s: super::spec::NOMINAL_SPEED_M_S,
-        delay_s: super::spec::NOMINAL_DELAY_S,
+        speed_m_s: crate::aircraft::NOMINAL_SPEED_M_S,
+        delay_s: crate::design::models::QD_DELAY_S,
     };
 
     /// The nominal values of `vehicle`.

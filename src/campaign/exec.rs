@@ -66,6 +66,7 @@ use std::sync::Mutex;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+pub use super::files::{FINAL_CSV, MANIFEST, PARTIAL_CSV, RUN_TIMES_CSV, SPEC_COPY};
 use super::lock::FolderLock;
 use super::plan::{expand, RunParams};
 use super::provenance::Provenance;
@@ -76,25 +77,15 @@ use crate::report::{
     create_output_dir, remove_stale_temp_files, write_atomic, write_csv_atomic_with_header,
     write_json_atomic, CsvAppender, Progress, ProgressMode, ReportError,
 };
-/// Name of the streaming CSV.
-pub const PARTIAL_CSV: &str = "runs.partial.csv";
-/// Name of the final, index-ordered CSV.
-pub const FINAL_CSV: &str = "runs.csv";
-/// Name of the manifest.
-pub const MANIFEST: &str = "manifest.json";
-/// Name of the copy of the spec.
-pub const SPEC_COPY: &str = "spec.toml";
-/// Name of the runs' wall times (`index,wall_s`).
-pub const RUN_TIMES_CSV: &str = "run-times.csv";
 /// The reports a finished campaign writes (removed at a fresh start).
 pub const REPORT_FILES: [&str; 7] = [
-    super::verdict::VERDICT_JSON,
-    super::verdict::JUNIT_XML,
+    super::files::VERDICT_JSON,
+    super::files::JUNIT_XML,
     "summary.json",
     "summary.md",
     "report.html",
-    super::verdict::ROBUSTNESS_CSV,
-    super::search::SEARCH_JSON,
+    super::files::ROBUSTNESS_CSV,
+    super::files::SEARCH_JSON,
 ];
 
 /// The wall time of each run recorded in `dir` ([`RUN_TIMES_CSV`]), by

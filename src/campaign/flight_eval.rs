@@ -480,7 +480,7 @@ impl FlightEvaluator {
             let Ok(cfg) = setup.jsbsim_config(h) else {
                 continue;
             };
-            let Ok(key) = crate::flight::trim_cache::ConditionKey::of(&cfg) else {
+            let Ok(key) = cfg.condition_key() else {
                 continue;
             };
             match seen.iter_mut().find(|(k, _, _)| *k == key) {

@@ -35,8 +35,7 @@ use serde::{Deserialize, Serialize};
 
 use super::CampaignError;
 
-/// Name of the lock file in an output folder.
-pub const LOCK_FILE: &str = "campaign.lock";
+pub use super::files::LOCK_FILE;
 
 /// Who holds (or held) a folder's lock.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]

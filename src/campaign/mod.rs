@@ -15,9 +15,12 @@
 //!   numeric column, campaign-level rates, presets such as MIL-F-9490D).
 //! - [`verdict`]: pass/fail per run and requirement, `verdict.json`,
 //!   `junit.xml` and the verdict table of `summary.md`.
+//! - [`files`]: the names of the campaign folder's files and how numbers
+//!   are spelt in their JSON, below everything that writes them.
 //! - [`exec`]: rayon execution, streaming crash-safe CSV, resume, shards,
 //!   merge; [`lock`]: one writer per output folder; [`provenance`]: the
 //!   program, JSBSim and aircraft files a campaign's rows come from.
+//! - [`stats`]: order statistics of a column (percentiles, counts).
 //! - [`summary`]: percentiles, failure rate, worst runs, margin deltas, and
 //!   the plots.
 //! - [`plots`]: heat maps over speed x delay, histograms, margin scatter.
@@ -44,6 +47,7 @@ pub mod columns;
 pub mod convergence;
 mod error;
 pub mod exec;
+pub mod files;
 pub mod flight_eval;
 pub mod lock;
 pub mod loop_charts;
@@ -56,6 +60,7 @@ pub mod record;
 pub mod requirements;
 pub mod search;
 pub mod spec;
+pub mod stats;
 pub mod summary;
 pub mod verdict;
 

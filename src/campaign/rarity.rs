@@ -35,7 +35,7 @@
 use serde::Serialize;
 use statrs::distribution::{Beta, ContinuousCDF};
 
-use super::verdict::Num;
+use super::files::Num;
 
 /// Confidence of the reported bounds (one-sided).
 pub const CONFIDENCE: f64 = 0.95;

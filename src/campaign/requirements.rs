@@ -401,9 +401,7 @@ impl Requirements {
     }
 }
 
-/// Name of the copy of a `--require FILE` kept in an output folder (merge
-/// judges the merged runs with it).
-pub const REQUIREMENTS_COPY: &str = "requirements.toml";
+pub use super::files::REQUIREMENTS_COPY;
 
 /// Keeps the `--require` file's text in `dir` (`Some`), or removes a stale
 /// copy (`None`: the spec's own requirements were used).

@@ -68,11 +68,6 @@ use super::CampaignError;
 use crate::design::Scheme;
 use crate::flight::{PlantKind, ScenarioKind, ThrottleLaw};
 
-/// Nominal trim speed of the matched aircraft (m/s), the default of
-/// `dispersions.speed_m_s`.
-pub const NOMINAL_SPEED_M_S: f64 = 18.0;
-/// Identified command delay of `Q_d`, eq. (1) (s).
-pub const NOMINAL_DELAY_S: f64 = 0.0632;
 /// The paper's pitch-rate disturbance eta (rad/s), sec. 6 scenario.
 pub const PAPER_ETA_RAD_S: f64 = -0.05;
 /// The paper's pitch-angle disturbance rho = -0.2 pi/6 (rad), sec. 6 scenario.

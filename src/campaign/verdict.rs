@@ -51,7 +51,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use serde::{Serialize, Serializer};
+use serde::Serialize;
 
 use super::columns::{columns, param_columns, Cell};
 use super::record::{column_basis, counted, ColumnBasis, MarginsStatus, RunRecord};
@@ -59,41 +59,8 @@ use super::requirements::{Bound, CampaignMetric, Requirements, PRESETS};
 use super::CampaignError;
 use crate::report::{fmt_short, write_atomic, write_json_atomic, MarkdownTable};
 
-/// Name of the machine-readable verdict.
-pub const VERDICT_JSON: &str = "verdict.json";
-/// Name of the JUnit report.
-pub const JUNIT_XML: &str = "junit.xml";
-/// Name of the per-run robustness table (`index,scheme,plant,rob_<column>..`),
-/// written when there is a run requirement.
-pub const ROBUSTNESS_CSV: &str = "robustness.csv";
-
-/// A number in `verdict.json`: finite values as JSON numbers, NaN (missing,
-/// undefined) as `null` like every JSON file of this program, and the
-/// infinities as the strings `"inf"`, `"-inf"` (a margin not found inside
-/// the searched range: JSON has no infinite numbers, and `null` would not
-/// tell "missing" from "not found"). See `docs/schemas/README.md`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Num(pub f64);
-
-impl Serialize for Num {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let v = self.0;
-        if v.is_finite() {
-            s.serialize_f64(v)
-        } else if v.is_nan() {
-            s.serialize_none()
-        } else if v > 0.0 {
-            s.serialize_str("inf")
-        } else {
-            s.serialize_str("-inf")
-        }
-    }
-}
-
-/// Serializes an optional bound end as a [`Num`] (or `null` if absent).
-pub(crate) fn serialize_opt_num<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
-    v.map(Num).serialize(s)
-}
+pub(crate) use super::files::serialize_opt_num;
+pub use super::files::{Num, JUNIT_XML, ROBUSTNESS_CSV, VERDICT_JSON};
 
 /// One row to judge: a run's identity, outcome and columns by name.
 #[derive(Debug, Clone, PartialEq)]

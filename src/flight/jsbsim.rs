@@ -329,6 +329,40 @@ mod hypothesis_serde {
     }
 }
 
+impl JsbsimConfig {
+    /// The key of this configuration's trim condition in the shared cache
+    /// ([`trim_cache`]): what changes the trim (the aircraft files, by
+    /// their SHA-256, the aircraft source, the hypothesis, speed, rate and
+    /// the mass, Iyy and CG dispersion), not the delay or the loop.
+    ///
+    /// # Errors
+    /// [`FlightError::Aircraft`] when the files cannot be read (a fault of
+    /// the environment, as a failed load is).
+    pub fn condition_key(&self) -> Result<ConditionKey, FlightError> {
+        let files_sha256 = match &self.aircraft {
+            AircraftSource::Existing { aircraft: a, .. } => {
+                aircraft::model_files_sha256(&a.location.paths, a.model())?
+            }
+            source => aircraft::files_sha256(&source.root(), &[self.hypothesis])?,
+        };
+        let m = &self.mass;
+        Ok(ConditionKey::new(
+            files_sha256,
+            // Debug prints every float in its shortest round-trip form: the
+            // text is the value.
+            format!("{:?}", self.aircraft),
+            self.hypothesis,
+            [
+                self.speed_m_s.to_bits(),
+                self.rate_hz.to_bits(),
+                m.mass_pct.to_bits(),
+                m.iyy_pct.to_bits(),
+                m.cg_pct_mac.to_bits(),
+            ],
+        ))
+    }
+}
+
 impl Default for JsbsimConfig {
     fn default() -> Self {
         Self {
@@ -516,7 +550,7 @@ impl JsbsimPlant {
     fn solved(cfg: &JsbsimConfig) -> Result<(CommandPath, TrimPoint), FlightError> {
         Self::validate(cfg)?;
         let path = CommandPath::new(cfg)?;
-        let key = ConditionKey::of(cfg)?;
+        let key = cfg.condition_key()?;
         let trim = trim_cache::trim_point(&key, || {
             let mut fdm = Self::load(cfg)?;
             Self::solve_trim(cfg, &mut fdm)
@@ -536,7 +570,7 @@ impl JsbsimPlant {
     pub fn trim_linearisation(cfg: &JsbsimConfig) -> Result<TransferFunction, FlightError> {
         Self::validate(cfg)?;
         let path = CommandPath::new(cfg)?;
-        let key = ConditionKey::of(cfg)?;
+        let key = cfg.condition_key()?;
         let full = trim_cache::pitch_model(&key, || {
             let mut fdm = Self::load(cfg)?;
             let trim = Self::solve_trim(cfg, &mut fdm)?;

@@ -32,10 +32,9 @@
 use std::collections::{HashMap, VecDeque};
 use std::sync::{Arc, LazyLock, Mutex, MutexGuard};
 
-use crate::aircraft::{self, PlantHypothesis, TrimPoint};
+use crate::aircraft::{PlantHypothesis, TrimPoint};
 use crate::lti::TransferFunction;
 
-use super::jsbsim::{AircraftSource, JsbsimConfig};
 use super::FlightError;
 
 /// The most conditions kept.
@@ -52,34 +51,22 @@ pub struct ConditionKey {
 }
 
 impl ConditionKey {
-    /// The key of `cfg`'s trim condition: hashes the aircraft files it
-    /// flies.
-    ///
-    /// # Errors
-    /// [`FlightError::Aircraft`] when the files cannot be read (a fault of
-    /// the environment, as a failed load is).
-    pub fn of(cfg: &JsbsimConfig) -> Result<Self, FlightError> {
-        let files_sha256 = match &cfg.aircraft {
-            AircraftSource::Existing { aircraft: a, .. } => {
-                aircraft::model_files_sha256(&a.location.paths, a.model())?
-            }
-            source => aircraft::files_sha256(&source.root(), &[cfg.hypothesis])?,
-        };
-        let m = &cfg.mass;
-        Ok(Self {
+    /// The key of a condition: the SHA-256 of the aircraft files flown, the
+    /// aircraft source's full text (every float in its shortest round-trip
+    /// form), the hypothesis, and the bit patterns of speed, rate, mass,
+    /// Iyy and CG dispersion (built by `JsbsimConfig::condition_key`).
+    pub(super) fn new(
+        files_sha256: String,
+        source: String,
+        hypothesis: PlantHypothesis,
+        bits: [u64; 5],
+    ) -> Self {
+        Self {
             files_sha256,
-            // Debug prints every float in its shortest round-trip form: the
-            // text is the value.
-            source: format!("{:?}", cfg.aircraft),
-            hypothesis: cfg.hypothesis,
-            bits: [
-                cfg.speed_m_s.to_bits(),
-                cfg.rate_hz.to_bits(),
-                m.mass_pct.to_bits(),
-                m.iyy_pct.to_bits(),
-                m.cg_pct_mac.to_bits(),
-            ],
-        })
+            source,
+            hypothesis,
+            bits,
+        }
     }
 }
 

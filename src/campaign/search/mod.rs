@@ -72,10 +72,10 @@ pub mod subset;
 use serde::{Deserialize, Serialize};
 
 use super::axes::N_AXES;
+use super::files::Num;
 use super::plan::splitmix64;
 use super::requirements::{Bound, Requirements};
 use super::spec::{Axis, CampaignSpec};
-use super::verdict::Num;
 use crate::design::Scheme;
 use crate::flight::PlantKind;
 

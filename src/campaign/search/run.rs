@@ -9,15 +9,14 @@ use super::{
     SearchReport, SearchResult, WorstCase,
 };
 use crate::campaign::exec::{read_recorded, run_plan, ExecOptions, ExecOutcome};
+use crate::campaign::files::Num;
 use crate::campaign::plan::{run_seed, RunParams};
 use crate::campaign::record::{RunEvaluator, RunRecord};
 use crate::campaign::spec::CampaignSpec;
-use crate::campaign::verdict::Num;
 use crate::campaign::{CampaignError, FlightEvaluator};
 use crate::report::{fmt_short, line_plot, write_json_atomic, LinePlot, MarkdownTable, Series};
 
-/// Name of the search's report.
-pub const SEARCH_JSON: &str = "search.json";
+pub use crate::campaign::files::SEARCH_JSON;
 
 /// A finished search.
 #[derive(Debug)]
@@ -295,8 +294,7 @@ fn build_report(
     }
 }
 
-/// Name of the convergence plot.
-pub const CONVERGENCE_SVG: &str = "search-convergence.svg";
+pub use crate::campaign::files::CONVERGENCE_SVG;
 
 /// Writes `search.json` and the convergence plot (worst value so far
 /// against runs, one curve per search) into `dir`, and returns the
