@@ -6,7 +6,9 @@
 //! - [`reduce`]: balanced reduction (for `K'_Theta,red`).
 //! - [`rules`]: the paper's tuning rules, every [`DesignParameters`] value
 //!   computed from the model (the paper's model gets the paper's values).
-//! - [`schemes`]: IMC-s, IMC-i, LS-i, PFCD as named continuous blocks.
+//! - [`blocks`]: the schemes, their control laws' blocks and a finished
+//!   design (the nouns below the procedures and the loop algebra).
+//! - [`schemes`]: IMC-s, IMC-i, LS-i, PFCD designed as named continuous blocks.
 //! - [`structure`]: Figure 6 / 8 as one sample-by-sample law ([`structure::SchemeLaw`])
 //!   and the loop transfers for margins and peaks.
 //!
@@ -18,6 +20,7 @@
 //! - K. J. Astrom and T. Hagglund, *Advanced PID Control*, ISA, 2006.
 //! - A. Pukacz and J. Kabzinski, MMAR 2022 (PFCD, ref. [22] of the paper).
 
+pub mod blocks;
 mod error;
 pub mod imc;
 pub mod linear;

@@ -43,8 +43,8 @@
 
 use num_complex::Complex64;
 
+use super::blocks::{SchemeBlocks, SchemeDesign};
 use super::error::LtiContext;
-use super::schemes::{SchemeBlocks, SchemeDesign};
 use super::DesignError;
 use nalgebra::DMatrix;
 
