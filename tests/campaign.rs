@@ -48,7 +48,7 @@ impl RunEvaluator for AnalyticLoop {
         Ok(RunOutcome {
             ts_s: 4.0 / k + 0.1 * rng.gen::<f64>(),
             nonlinear: nl,
-            margins_status: imcpitch::campaign::record::MarginsStatus::Measured,
+            margins_status: imcpitch::campaign::run::record::MarginsStatus::Measured,
             linear_qd: lin,
             linear_plant: lin,
             plant_steps: 1000,

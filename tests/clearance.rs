@@ -19,7 +19,7 @@ use std::path::Path;
 
 use imcpitch::campaign::exec::FINAL_CSV;
 use imcpitch::campaign::rarity::binomial_cdf;
-use imcpitch::campaign::record::MarginsStatus;
+use imcpitch::campaign::run::record::MarginsStatus;
 use imcpitch::campaign::search::{run_search, write_search_reports, SEARCH_JSON};
 use imcpitch::campaign::{
     run_campaign, CampaignError, CampaignSpec, EnvironmentFault, ExecOptions, Margins,

@@ -12,7 +12,7 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use imcpitch::campaign::record::MarginsStatus;
+use imcpitch::campaign::run::record::MarginsStatus;
 use imcpitch::campaign::verdict::{JUNIT_XML, VERDICT_JSON};
 use imcpitch::campaign::{
     merge_shards, run_campaign, write_reports, CampaignSpec, EnvironmentFault, ExecOptions,
@@ -314,7 +314,7 @@ fn junit_has_real_times_and_a_fresh_start_removes_stale_verdicts() {
         .collect();
     assert_eq!(times.len(), 18);
     assert!(times.iter().all(|t| *t >= 0.0));
-    let recorded = imcpitch::campaign::exec::read_run_times(&dir);
+    let recorded = imcpitch::campaign::run::times::read_run_times(&dir);
     assert_eq!(recorded.len(), 18, "one time per run");
     let suite: f64 = doc
         .descendants()

@@ -1,7 +1,7 @@
 //! The dispersion axes, defined once.
 //!
 //! [`dispersion_axes!`] holds the one list: each axis's name (the spec's
-//! `[dispersions]` field, the [`super::plan::RunParams`] field and the
+//! `[dispersions]` field, the [`super::run::RunParams`] field and the
 //! `runs.csv` column), its documentation, its physical bounds and unit (the
 //! spec's validation) and its default (a constant, or the vehicle's nominal
 //! value, [`VehicleNominal`]). Everything else is generated from it by
@@ -9,10 +9,10 @@
 //!
 //! - [`super::spec::Dispersions`] (parsing, defaults, validation bounds,
 //!   [`super::spec::Dispersions::axes`]);
-//! - [`super::plan::RunParams`] (one field per axis, filled by name from a
+//! - [`super::run::RunParams`] (one field per axis, filled by name from a
 //!   sample);
-//! - [`super::record::RunRecord`]'s parameter columns (in this order,
-//!   between `plant` and `status`) and [`super::record::RunRecord::PARAMS`]
+//! - [`super::run::record::RunRecord`]'s parameter columns (in this order,
+//!   between `plant` and `status`) and [`super::run::record::RunRecord::PARAMS`]
 //!   (the summary's swept parameters).
 //!
 //! Adding an axis is one entry here, plus its use in the evaluator.

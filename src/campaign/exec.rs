@@ -68,11 +68,12 @@ use serde::{Deserialize, Serialize};
 
 pub use super::files::{FINAL_CSV, MANIFEST, PARTIAL_CSV, RUN_TIMES_CSV, SPEC_COPY};
 use super::lock::FolderLock;
-use super::plan::{expand, RunParams};
+use super::plan::expand;
 use super::provenance::Provenance;
-use super::record::{RunEvaluator, RunOutcome, RunRecord};
+use super::run::times::read_run_times;
+use super::run::{RunOutcome, RunParams, RunRecord};
 use super::spec::{read_spec_file, sha256_hex128, CampaignSpec};
-use super::CampaignError;
+use super::{CampaignError, EnvironmentFault};
 use crate::report::{
     create_output_dir, remove_stale_temp_files, write_atomic, write_csv_atomic_with_header,
     write_json_atomic, CsvAppender, Progress, ProgressMode, ReportError,
@@ -88,26 +89,49 @@ pub const REPORT_FILES: [&str; 7] = [
     super::files::SEARCH_JSON,
 ];
 
-/// The wall time of each run recorded in `dir` ([`RUN_TIMES_CSV`]), by
-/// index: empty when the file is missing; malformed lines (a torn last
-/// line) are skipped; a run recorded twice keeps its last time.
-pub fn read_run_times(dir: &Path) -> BTreeMap<u64, f64> {
-    let Ok(text) = crate::report::read_to_string_limited(&dir.join(RUN_TIMES_CSV), MAX_TIMES_BYTES)
-    else {
-        return BTreeMap::new();
-    };
-    text.lines()
-        .filter_map(|l| {
-            let (i, t) = l.split_once(',')?;
-            let t: f64 = t.trim().parse().ok()?;
-            Some((i.trim().parse().ok()?, t)).filter(|_| t.is_finite() && t >= 0.0)
-        })
-        .collect()
-}
+/// Computes one run. Implementations must be deterministic functions of the
+/// parameters (including `params.seed`), so campaigns are bit-identical
+/// whatever the thread count.
+pub trait RunEvaluator: Sync {
+    /// Short name (CSV manifest, error messages).
+    fn name(&self) -> &'static str;
 
-/// The largest `run-times.csv` read (about 25 bytes a run, for the
-/// largest campaign).
-const MAX_TIMES_BYTES: u64 = 64 << 20;
+    /// Rejects spec features this evaluator cannot honour (up front, before
+    /// anything is written). The default accepts everything.
+    ///
+    /// # Errors
+    /// [`CampaignError::Unsupported`] naming the field.
+    fn check(&self, _spec: &CampaignSpec, _file: &str) -> Result<(), CampaignError> {
+        Ok(())
+    }
+
+    /// What besides the spec determines this evaluator's rows (JSBSim
+    /// version, aircraft files), read once when a campaign starts and again
+    /// when it ends (files changed meanwhile stop it). The default: this
+    /// program only.
+    ///
+    /// # Errors
+    /// An [`EnvironmentFault`] when the inputs cannot be read.
+    fn provenance(&self) -> Result<Provenance, EnvironmentFault> {
+        Ok(Provenance::program_only())
+    }
+
+    /// Work the runs of `runs` share, done once before any of them starts
+    /// (on the campaign's thread pool), so that no run waits for another:
+    /// the flight evaluator's trim points and linearisations of the
+    /// conditions several runs fly. It must not change any run's outcome.
+    /// The default does nothing.
+    fn prepare(&self, _runs: &[&RunParams]) {}
+
+    /// Flies and measures one run: `Ok` with the outcome of the flight
+    /// (successful or failed), `Err` for a fault of the environment (the run
+    /// could not be flown here and now). Never panics on purpose; a panic is
+    /// still caught by the executor and recorded as a failed run.
+    ///
+    /// # Errors
+    /// [`EnvironmentFault`] naming what is missing or unwritable.
+    fn evaluate(&self, params: &RunParams) -> Result<RunOutcome, EnvironmentFault>;
+}
 
 /// Removes `dir/name` if it is there.
 fn remove_if_present(dir: &Path, name: &str) -> Result<(), CampaignError> {
@@ -507,7 +531,7 @@ pub fn run_campaign<E: RunEvaluator>(
 /// it once per batch with every run asked so far and `resume` set after
 /// the first: the rows already recorded are read back, only the new runs
 /// are flown. `full` must be ordered by index, indices unique, each run's
-/// seed [`super::plan::run_seed`] of its index.
+/// seed [`super::run::run_seed`] of its index.
 ///
 /// # Errors
 /// As [`run_campaign`].

@@ -41,10 +41,11 @@
 //!    say whether the linear prediction shares the divergence.
 use num_complex::Complex64;
 
-use super::plan::RunParams;
+use super::exec::RunEvaluator;
 use super::probe::{measure, CriticalOmegas, Prediction, Prober};
 use super::provenance::Provenance;
-use super::record::{Margins, MarginsStatus, RunEvaluator, RunOutcome, HYSTERESIS_MAX_LAG_DEG};
+use super::run::record::{Margins, MarginsStatus, RunOutcome, HYSTERESIS_MAX_LAG_DEG};
+use super::run::RunParams;
 use super::spec::{CampaignSpec, FlightSpec, MarginSpec};
 use super::{CampaignError, EnvironmentFault};
 use crate::aircraft::{self, MassDispersion, PlantHypothesis};

@@ -12,7 +12,7 @@ use std::path::Path;
 use num_complex::Complex64;
 
 use super::flight_eval::FlightEvaluator;
-use super::record::RunRecord;
+use super::run::record::RunRecord;
 use super::spec::CampaignSpec;
 use crate::lti::{disk_exclusion_boundary, FreqResponse};
 use crate::report::{

@@ -6,19 +6,19 @@
 //! - [`spec`]: the TOML campaign specification and its validation;
 //!   [`axes`]: the dispersion axes, defined once (spec, run parameters,
 //!   `runs.csv` columns and the summary are generated from the list).
-//! - [`plan`]: sampling (grid, random, Latin hypercube) and per-run seeds.
+//! - [`run`]: one run at the bottom: its parameters and seed, its outcome,
+//!   its CSV row and the row's columns by name, the runs' wall times.
+//! - [`plan`]: sampling (grid, random, Latin hypercube) into the runs.
 //! - [`flight_eval`]: the real evaluator: flights on the linear or JSBSim
 //!   plant, nonlinear margins by bisection and sine injection, linear margins.
-//! - [`record`]: one run's row and the [`RunEvaluator`] interface.
-//! - [`columns`]: a row's columns by name, from its serialisation.
 //! - [`requirements`]: the `[requirements]` table (per-run bounds on any
 //!   numeric column, campaign-level rates, presets such as MIL-F-9490D).
 //! - [`verdict`]: pass/fail per run and requirement, `verdict.json`,
 //!   `junit.xml` and the verdict table of `summary.md`.
 //! - [`files`]: the names of the campaign folder's files and how numbers
 //!   are spelt in their JSON, below everything that writes them.
-//! - [`exec`]: rayon execution, streaming crash-safe CSV, resume, shards,
-//!   merge; [`lock`]: one writer per output folder; [`provenance`]: the
+//! - [`exec`]: the [`RunEvaluator`] interface, rayon execution,
+//!   streaming crash-safe CSV, resume, shards, merge; [`lock`]: one writer per output folder; [`provenance`]: the
 //!   program, JSBSim and aircraft files a campaign's rows come from.
 //! - [`stats`]: order statistics of a column (percentiles, counts).
 //! - [`summary`]: percentiles, failure rate, worst runs, margin deltas, and
@@ -43,7 +43,6 @@
 //!   Aircraft" (the same margins as guidance).
 
 pub mod axes;
-pub mod columns;
 pub mod convergence;
 mod error;
 pub mod exec;
@@ -56,8 +55,8 @@ pub mod plots;
 pub mod probe;
 pub mod provenance;
 pub mod rarity;
-pub mod record;
 pub mod requirements;
+pub mod run;
 pub mod search;
 pub mod spec;
 pub mod stats;
@@ -67,15 +66,15 @@ pub mod verdict;
 pub use error::{CampaignError, EnvironmentFault};
 pub use exec::{
     merge_shards, run_campaign, thread_count, ExecOptions, ExecOutcome, Manifest, MergeOutcome,
-    Shard,
+    RunEvaluator, Shard,
 };
 pub use flight_eval::{FlightEvaluator, StepCost};
 pub use lock::FolderLock;
 pub use loop_charts::LoopCharts;
-pub use plan::{expand, run_seed, RunParams};
+pub use plan::expand;
 pub use provenance::Provenance;
-pub use record::{Margins, RunEvaluator, RunOutcome, RunRecord};
 pub use requirements::{Bound, Requirements};
+pub use run::{run_seed, Margins, RunOutcome, RunParams, RunRecord};
 pub use spec::{CampaignSpec, VehicleSource};
 pub use summary::{summarize, write_reports, write_reports_with, Reports, Summary};
 pub use verdict::{judge, judge_records, JudgedRow, Verdict};

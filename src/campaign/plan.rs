@@ -5,81 +5,17 @@
 //! so a run's parameters and seed depend only on the spec and its index,
 //! never on scheduling, thread count or sharding.
 
+use super::axes::N_AXES;
+use super::run::{run_seed, splitmix64, RunParams};
+use super::spec::{CampaignSpec, Sampling};
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
-
-use super::axes::{dispersion_axes, N_AXES};
-use super::spec::{CampaignSpec, Sampling};
-use crate::design::Scheme;
-use crate::flight::PlantKind;
-
-/// SplitMix64 finaliser (Steele, Lea, Flood 2014): a bijective 64-bit mixer.
-pub fn splitmix64(x: u64) -> u64 {
-    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// Seed of run `index` of a campaign with seed `campaign_seed`: a SplitMix64
-/// hash of both, so neighbouring runs get unrelated streams.
-///
-/// # Formula
-/// ```text
-/// seed_i = splitmix64(splitmix64(campaign_seed) ^ splitmix64(i + 0x5851F42D4C957F2D))
-/// ```
-pub fn run_seed(campaign_seed: u64, index: u64) -> u64 {
-    splitmix64(splitmix64(campaign_seed) ^ splitmix64(index.wrapping_add(0x5851_F42D_4C95_7F2D)))
-}
 
 /// Seed of a sampling stream (`stream` separates the sampler's uses).
 fn stream_seed(campaign_seed: u64, stream: u64) -> u64 {
     splitmix64(campaign_seed ^ splitmix64(stream ^ 0xD1B5_4A32_D192_ED03))
 }
-
-/// Generates [`RunParams`] from the axis list ([`super::axes`]).
-macro_rules! define_run_params {
-    ($( $(#[$doc:meta])* $name:ident : [$lo:expr, $hi:expr] $unit:literal, $default:expr; )*) => {
-        /// Parameters of one run (one CSV row's inputs): its index, seed,
-        /// scheme and plant, and one value per dispersion axis
-        /// ([`super::axes`]).
-        #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-        pub struct RunParams {
-            /// Run index (0-based, the CSV's order).
-            pub index: u64,
-            /// The run's seed (sensor noise, turbulence).
-            pub seed: u64,
-            /// Scheme flown.
-            pub scheme: Scheme,
-            /// Plant flown.
-            pub plant: PlantKind,
-            $( $(#[$doc])* pub $name: f64, )*
-        }
-
-        impl RunParams {
-            /// A run with the axis values `v` of one sample, in
-            /// [`super::spec::Dispersions::axes`]'s order.
-            pub fn new(
-                index: u64,
-                seed: u64,
-                scheme: Scheme,
-                plant: PlantKind,
-                v: &[f64; N_AXES],
-            ) -> Self {
-                let [$( $name ),*] = *v;
-                Self { index, seed, scheme, plant, $( $name, )* }
-            }
-
-            /// The axis values, in [`super::spec::Dispersions::axes`]'s order.
-            pub fn axis_values(&self) -> [f64; N_AXES] {
-                [$( self.$name ),*]
-            }
-        }
-    };
-}
-dispersion_axes!(define_run_params);
 
 /// The numeric samples of the dispersions (before crossing with schemes and
 /// plants), in the axis order of [`super::spec::Dispersions::axes`].
@@ -168,6 +104,7 @@ pub fn expand(spec: &CampaignSpec) -> Vec<RunParams> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::design::Scheme;
 
     fn spec(sampling: &str, runs: &str, speed: &str) -> CampaignSpec {
         let text = format!(

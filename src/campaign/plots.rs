@@ -15,7 +15,7 @@
 
 use std::path::Path;
 
-use super::record::{column_basis, ColumnBasis, RunRecord};
+use super::run::record::{column_basis, ColumnBasis, RunRecord};
 use super::stats::percentile_sorted;
 use crate::report::{
     heatmap, histogram, scatter, Heatmap, Histogram, RefLine, ScatterPlot, ScatterSeries,

@@ -16,7 +16,7 @@
 //!
 //! - A **run requirement** names a numeric column of `runs.csv` (any of them:
 //!   the list is derived from the row's serialisation,
-//!   [`super::columns::record_columns`]) and bounds it with `min` and/or
+//!   [`super::run::columns::record_columns`]) and bounds it with `min` and/or
 //!   `max` (both included). Names and units are the CSV's. A run whose value
 //!   is NaN (the flight failed, or the margin could not be measured) *fails*
 //!   the requirement unless it says `allow_missing = true`: the runs that
@@ -54,7 +54,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Deserializer, Serialize};
 
-use super::columns::{record_columns, Cell};
+use super::run::columns::{record_columns, Cell};
 use super::CampaignError;
 use crate::report::write_atomic;
 
@@ -62,10 +62,10 @@ use crate::report::write_atomic;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Bound {
     /// Lower end (included), if any.
-    #[serde(serialize_with = "super::verdict::serialize_opt_num")]
+    #[serde(serialize_with = "super::files::serialize_opt_num")]
     pub min: Option<f64>,
     /// Upper end (included), if any.
-    #[serde(serialize_with = "super::verdict::serialize_opt_num")]
+    #[serde(serialize_with = "super::files::serialize_opt_num")]
     pub max: Option<f64>,
     /// Whether a NaN value (missing: failed flight, unmeasured margin)
     /// passes. Default false: a missing value fails.

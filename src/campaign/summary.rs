@@ -18,7 +18,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::loop_charts::LoopCharts;
-use super::record::{MarginsStatus, RunRecord};
+use super::run::record::{MarginsStatus, RunRecord};
 use super::spec::CampaignSpec;
 use super::verdict::{judge_records, write_verdict, Verdict};
 use super::CampaignError;
@@ -1160,7 +1160,7 @@ pub fn write_summary(
 
 #[cfg(test)]
 mod tests {
-    use super::super::record::{Margins, RunOutcome};
+    use super::super::run::record::{Margins, RunOutcome};
     use super::*;
 
     #[test]

@@ -12,7 +12,7 @@
 //! - A run requirement holds for a run when the column's value is inside
 //!   its bound ([`Bound::holds`]); a missing value fails unless
 //!   `allow_missing`. Missing: NaN, and every value that is not a result of
-//!   the run by the one rule of [`super::record::counted`] (the summary,
+//!   the run by the one rule of [`super::run::record::counted`] (the summary,
 //!   the heat maps and the worst-run lists read it too): a flight column
 //!   (`ts_s`, ...) of a run whose flight failed (`status = failed`: what it
 //!   has are partial-trace numbers), a nonlinear margin (`nl_*`, `d_*`) of
@@ -53,13 +53,12 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::columns::{columns, param_columns, Cell};
-use super::record::{column_basis, counted, ColumnBasis, MarginsStatus, RunRecord};
 use super::requirements::{Bound, CampaignMetric, Requirements, PRESETS};
+use super::run::columns::{columns, param_columns, Cell};
+use super::run::record::{column_basis, counted, ColumnBasis, MarginsStatus, RunRecord};
 use super::CampaignError;
 use crate::report::{fmt_short, write_atomic, write_json_atomic, MarkdownTable};
 
-pub(crate) use super::files::serialize_opt_num;
 pub use super::files::{Num, JUNIT_XML, ROBUSTNESS_CSV, VERDICT_JSON};
 
 /// One row to judge: a run's identity, outcome and columns by name.
@@ -870,7 +869,7 @@ fn xml_escape(s: &str) -> String {
 
 /// Writes `verdict.json` and `junit.xml` into `dir` (atomically), the
 /// test durations from the folder's run times
-/// ([`super::exec::read_run_times`]).
+/// ([`super::run::times::read_run_times`]).
 ///
 /// # Errors
 /// Report errors naming the file.
@@ -892,7 +891,7 @@ pub fn write_verdict(dir: &Path, v: &Verdict) -> Result<(), CampaignError> {
             }
         },
     }
-    let times = super::exec::read_run_times(dir);
+    let times = super::run::times::read_run_times(dir);
     write_atomic(dir.join(JUNIT_XML), v.render_junit_timed(&times).as_bytes())?;
     Ok(())
 }

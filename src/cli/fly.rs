@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use imcpitch::autopilot::{ActuatorConfig, AutopilotConfig, Discretisation, SensorConfig};
-use imcpitch::campaign::columns::columns;
+use imcpitch::campaign::run::columns::columns;
 use imcpitch::campaign::{judge, CampaignError, JudgedRow, Requirements};
 use imcpitch::design::Scheme;
 use imcpitch::flight::{
@@ -458,7 +458,7 @@ fn judge_flight(
         plant: row.plant.to_string(),
         ok: row.status == "ok",
         failure: row.failure_reason.clone(),
-        margins_status: imcpitch::campaign::record::MarginsStatus::NotMeasured
+        margins_status: imcpitch::campaign::run::record::MarginsStatus::NotMeasured
             .as_str()
             .to_string(),
         cells,
@@ -888,7 +888,7 @@ fn compare_with_row(csv: &Path, n: u64, f: &FlightResult) -> anyhow::Result<Vec<
 #[cfg(test)]
 mod tests {
     use super::*;
-    use imcpitch::campaign::columns::{record_columns, Cell};
+    use imcpitch::campaign::run::columns::{record_columns, Cell};
 
     fn row(completed: bool) -> FlightRow {
         let m = FlightMetrics {

@@ -33,7 +33,7 @@ pub enum Scheme {
     ImcI,
     /// IMC inner rate loop + 1-DoF loop-shaping outer loop (sec. 5.3.2).
     LsI,
-    /// Parallel feedback control design of ref. [22] (sec. 4.3).
+    /// Parallel feedback control design of ref. \[22\] (sec. 4.3).
     Pfcd,
 }
 

@@ -18,7 +18,7 @@
 //! - S. Skogestad, *J. Process Control* 13, 291-309, 2003 (SIMC, half rule).
 //! - S. Skogestad and I. Postlethwaite, *Multivariable Feedback Control*, 2005.
 //! - K. J. Astrom and T. Hagglund, *Advanced PID Control*, ISA, 2006.
-//! - A. Pukacz and J. Kabzinski, MMAR 2022 (PFCD, ref. [22] of the paper).
+//! - A. Pukacz and J. Kabzinski, MMAR 2022 (PFCD, ref. \[22\] of the paper).
 
 pub mod blocks;
 mod error;

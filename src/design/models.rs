@@ -20,7 +20,7 @@ use super::DesignError;
 use crate::lti::{pade, slow_pole_delay, taylor_delay, Factor, TransferFunction};
 
 /// Numerator of the identified pitch-rate model, descending powers:
-/// `-106.2 s + 677` (1/s per unit normalised elevon). Ref: [Paper, eq. (1)], from [23].
+/// `-106.2 s + 677` (1/s per unit normalised elevon). Ref: [Paper, eq. (1)], from \[23\].
 pub const QD_NUM_DESCENDING: [f64; 2] = [-106.2, 677.0];
 /// Denominator of the identified model, descending: `s^2 + 13.69 s + 416.7`.
 /// Ref: [Paper, eq. (1)].

@@ -11,7 +11,7 @@
 //!   plant is [`LS_I_TARGET_MS`] (the paper prints no formula, only
 //!   Table 2's `Ms = 1.42`).
 //! - **PFCD** (sec. 4.3, Figure 8 reconstructed): the comparison scheme of
-//!   ref. [22] with its published gains (inputs: the paper does not derive them).
+//!   ref. \[22\] with its published gains (inputs: the paper does not derive them).
 //!
 //! Ref: [Paper, secs 4.3, 5.2, 5.3, eqs (15)-(25), Table 2].
 
@@ -68,7 +68,7 @@ impl Default for DesignParameters {
     }
 }
 
-/// The published PFCD gains of ref. [22], quoted in [Paper, sec. 4.3].
+/// The published PFCD gains of ref. \[22\], quoted in [Paper, sec. 4.3].
 /// These are inputs: the paper does not derive them.
 pub mod pfcd_gains {
     /// `C_qpf = 1.4199 s/(0.01 s + 1)`: gain.

@@ -45,7 +45,7 @@ use num_complex::Complex64;
 
 use self::detector::{read_probe, DetectorSettings, ProbeReading};
 use self::frequency::{crossover, estimate_loop, upper_gain_margin_db, Multisine};
-use super::record::Margins;
+use super::run::record::Margins;
 use super::spec::{MarginMethod, MarginSpec};
 use crate::autopilot::Autopilot;
 use crate::flight::{

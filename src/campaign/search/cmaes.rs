@@ -41,7 +41,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::Proposer;
-use crate::campaign::plan::splitmix64;
+use crate::campaign::run::splitmix64;
 
 /// Initial step size (in units of the box's side).
 pub const INITIAL_STEP: f64 = 0.3;

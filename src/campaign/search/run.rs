@@ -8,10 +8,11 @@ use super::{
     cost, proposer, HistoryPoint, Method, Objective, OverallWorst, Proposer, Search, SearchBox,
     SearchReport, SearchResult, WorstCase,
 };
+use crate::campaign::exec::RunEvaluator;
 use crate::campaign::exec::{read_recorded, run_plan, ExecOptions, ExecOutcome};
 use crate::campaign::files::Num;
-use crate::campaign::plan::{run_seed, RunParams};
-use crate::campaign::record::{RunEvaluator, RunRecord};
+use crate::campaign::run::RunRecord;
+use crate::campaign::run::{run_seed, RunParams};
 use crate::campaign::spec::CampaignSpec;
 use crate::campaign::{CampaignError, FlightEvaluator};
 use crate::report::{fmt_short, line_plot, write_json_atomic, LinePlot, MarkdownTable, Series};

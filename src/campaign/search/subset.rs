@@ -56,7 +56,7 @@ use rand_distr::StandardNormal;
 use serde::Serialize;
 
 use super::Proposer;
-use crate::campaign::verdict::Num;
+use crate::campaign::files::Num;
 
 /// The conditional probability of each level.
 pub const P0: f64 = 0.1;

@@ -1,21 +1,20 @@
-//! One run's result (one CSV row) and the evaluator interface.
+//! One run's result (one CSV row: [`RunRecord`]), what an evaluator returns
+//! for it ([`RunOutcome`]) and how its margins are counted.
 //!
 //! A failed flight never aborts a campaign: whatever goes wrong with the
 //! flight (trim failure, JSBSim error, divergence, even a panic) becomes a
 //! row with `status = "failed"` and its reason. A fault of the environment
 //! (aircraft files missing, a cache that cannot be written, a full disk) is
-//! not a flight's result: the evaluator returns an [`EnvironmentFault`],
+//! not a flight's result: the evaluator returns an
+//! [`EnvironmentFault`](crate::campaign::EnvironmentFault),
 //! the campaign stops non-zero and the run stays undone for `--resume`. Undefined numbers are NaN (written `NaN`); a margin that
 //! was searched for and not found inside the searched range is `inf`
 //! (python-control's convention for "no crossing").
 
 use serde::{Deserialize, Serialize};
 
-use super::axes::{dispersion_axes, N_AXES};
-use super::plan::RunParams;
-use super::provenance::Provenance;
-use super::spec::CampaignSpec;
-use super::{CampaignError, EnvironmentFault};
+use super::params::RunParams;
+use crate::campaign::axes::{dispersion_axes, N_AXES};
 use crate::design::Scheme;
 use crate::flight::PlantKind;
 
@@ -233,51 +232,7 @@ impl RunOutcome {
     }
 }
 
-/// Computes one run. Implementations must be deterministic functions of the
-/// parameters (including `params.seed`), so campaigns are bit-identical
-/// whatever the thread count.
-pub trait RunEvaluator: Sync {
-    /// Short name (CSV manifest, error messages).
-    fn name(&self) -> &'static str;
-
-    /// Rejects spec features this evaluator cannot honour (up front, before
-    /// anything is written). The default accepts everything.
-    ///
-    /// # Errors
-    /// [`CampaignError::Unsupported`] naming the field.
-    fn check(&self, _spec: &CampaignSpec, _file: &str) -> Result<(), CampaignError> {
-        Ok(())
-    }
-
-    /// What besides the spec determines this evaluator's rows (JSBSim
-    /// version, aircraft files), read once when a campaign starts and again
-    /// when it ends (files changed meanwhile stop it). The default: this
-    /// program only.
-    ///
-    /// # Errors
-    /// An [`EnvironmentFault`] when the inputs cannot be read.
-    fn provenance(&self) -> Result<Provenance, EnvironmentFault> {
-        Ok(Provenance::program_only())
-    }
-
-    /// Work the runs of `runs` share, done once before any of them starts
-    /// (on the campaign's thread pool), so that no run waits for another:
-    /// the flight evaluator's trim points and linearisations of the
-    /// conditions several runs fly. It must not change any run's outcome.
-    /// The default does nothing.
-    fn prepare(&self, _runs: &[&RunParams]) {}
-
-    /// Flies and measures one run: `Ok` with the outcome of the flight
-    /// (successful or failed), `Err` for a fault of the environment (the run
-    /// could not be flown here and now). Never panics on purpose; a panic is
-    /// still caught by the executor and recorded as a failed run.
-    ///
-    /// # Errors
-    /// [`EnvironmentFault`] naming what is missing or unwritable.
-    fn evaluate(&self, params: &RunParams) -> Result<RunOutcome, EnvironmentFault>;
-}
-
-/// Generates [`RunRecord`] from the axis list ([`super::axes`]): the
+/// Generates [`RunRecord`] from the axis list ([`crate::campaign::axes`]): the
 /// parameter columns sit between `plant` and `status`, in the list's order.
 macro_rules! define_run_record {
     ($( $(#[$doc:meta])* $name:ident : [$lo:expr, $hi:expr] $unit:literal, $default:expr; )*) => {

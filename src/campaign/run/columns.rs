@@ -9,7 +9,7 @@
 
 use serde::ser::{self, Impossible, Serialize, SerializeStruct};
 
-use super::plan::RunParams;
+use super::params::RunParams;
 use super::record::{RunOutcome, RunRecord};
 use crate::design::Scheme;
 use crate::flight::PlantKind;

@@ -57,6 +57,8 @@
 //! Schemes and plants are always crossed with the numeric samples (common
 //! random numbers: every scheme and plant flies the same dispersions).
 
+pub mod search;
+
 use std::fmt;
 
 use serde::de::{self, MapAccess, Visitor};
@@ -653,10 +655,11 @@ pub struct CampaignSpec {
     #[serde(default)]
     pub aircraft: Option<std::path::PathBuf>,
     /// A worst-case search (or a rare-event estimate) over the dispersion
-    /// box instead of the sampling (`[search]`, see [`super::search`]).
+    /// box instead of the sampling (`[search]`: the table [`search`], the
+    /// search [`crate::campaign::search`]).
     /// Part of the fingerprint when given.
     #[serde(default)]
-    pub search: Option<super::search::SearchSpec>,
+    pub search: Option<search::SearchSpec>,
 }
 
 /// Where a campaign's vehicle comes from.
