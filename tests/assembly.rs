@@ -26,8 +26,9 @@ struct Case<'a> {
     /// The scenario's own duration (what `fly` flies), s.
     duration_s: f64,
     throttle: &'a str,
-    autopilot_hz: f64,
-    jsbsim_hz: f64,
+    /// The spec's `autopilot_rate_hz` and `jsbsim_rate_hz` (None: left
+    /// out, so the campaign takes the vehicle's, as `fly` does).
+    rates_hz: Option<(f64, f64)>,
     /// Smallest overshoot peak the step must show (not a vacuous compare).
     min_peak_rad: f64,
 }
@@ -43,15 +44,16 @@ fn fly_and_a_one_run_campaign_give_identical_metrics() {
         scenario: "paper",
         duration_s: 10.0,
         throttle: "airspeed-hold",
-        autopilot_hz: 200.0,
-        jsbsim_hz: 1000.0,
+        rates_hz: Some((200.0, 1000.0)),
         min_peak_rad: 0.4,
     });
 }
 
 /// The same for an existing JSBSim aircraft (issue 14): JSBSim's T-37 on
-/// the plant `aircraft`, at the rates derived for it (the `fly` defaults
-/// for that vehicle), small step at trim throttle.
+/// the plant `aircraft`, small step at trim throttle, the spec giving no
+/// rates: the campaign flies the rates derived for the vehicle (50 Hz and
+/// 500 Hz), as `fly` does by default (issue 22, step 4; a campaign flew
+/// 200 Hz and 1 kHz).
 #[test]
 fn fly_and_a_one_run_campaign_of_a_catalogue_aircraft_give_identical_metrics() {
     check(&Case {
@@ -60,8 +62,7 @@ fn fly_and_a_one_run_campaign_of_a_catalogue_aircraft_give_identical_metrics() {
         scenario: "small",
         duration_s: 6.0,
         throttle: "hold-trim",
-        autopilot_hz: 50.0,
-        jsbsim_hz: 500.0,
+        rates_hz: None,
         min_peak_rad: 0.04,
     });
 }
@@ -71,6 +72,9 @@ fn check(case: &Case) {
     let spec = dir.path().join("one.toml");
     let plants = case.plants;
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let rates = case.rates_hz.map_or(String::new(), |(ap, fdm)| {
+        format!("autopilot_rate_hz = {ap:?}\njsbsim_rate_hz = {fdm:?}\n")
+    });
     let vehicle_line = case.vehicle.map_or(String::new(), |v| {
         format!("vehicle = {:?}\n", root.join(v).display().to_string())
     });
@@ -79,7 +83,7 @@ fn check(case: &Case) {
         format!(
             "name = \"one\"\nseed = 3\nsampling = \"grid\"\n{vehicle_line}schemes = [\"imc-i\"]\n\
              plants = [{}]\n\n[flight]\nscenario = \"{}\"\nduration_s = {:?}\n\
-             autopilot_rate_hz = {:?}\njsbsim_rate_hz = {:?}\nthrottle = \"{}\"\n\n\
+             {rates}throttle = \"{}\"\n\n\
              [margins]\nenabled = false\n",
             plants
                 .iter()
@@ -88,8 +92,6 @@ fn check(case: &Case) {
                 .join(", "),
             case.scenario,
             case.duration_s,
-            case.autopilot_hz,
-            case.jsbsim_hz,
             case.throttle
         ),
     )

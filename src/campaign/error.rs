@@ -121,7 +121,6 @@ pub enum CampaignError {
         /// The rayon error.
         message: String,
     },
-    /// Setting up the evaluator failed (design, trim, aircraft files).
     /// The spec's vehicle cannot be read or is refused (the vehicle's
     /// error names its file and field).
     #[error("campaign spec {file}: {source}")]
@@ -132,6 +131,16 @@ pub enum CampaignError {
         #[source]
         source: Box<crate::vehicle::VehicleError>,
     },
+    /// The command line's options do not fit the spec (a shard of a
+    /// search).
+    #[error("{file}: {message}")]
+    Options {
+        /// The spec file.
+        file: String,
+        /// Why.
+        message: String,
+    },
+    /// Setting up the evaluator failed (design, trim, aircraft files).
     #[error("campaign set-up: {0}")]
     Setup(String),
     /// A report writer failed.

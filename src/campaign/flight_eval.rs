@@ -256,6 +256,21 @@ impl FlightEvaluator {
     pub fn new(spec: &CampaignSpec, file: &str) -> Result<Self, CampaignError> {
         let mut spec = spec.clone();
         let vehicle = spec.load_vehicle(file)?;
+        Self::for_vehicle(&spec, file, vehicle)
+    }
+
+    /// The evaluator of `spec` (its vehicle loaded already,
+    /// [`CampaignSpec::load_vehicle`]) flying `vehicle`: its matched
+    /// aircraft located (the spec's `aircraft` folder, else the cache,
+    /// built there on first use) where a plant flies it.
+    ///
+    /// # Errors
+    /// As [`FlightEvaluator::new`].
+    pub fn for_vehicle(
+        spec: &CampaignSpec,
+        file: &str,
+        vehicle: Vehicle,
+    ) -> Result<Self, CampaignError> {
         let aircraft = if spec.plants.iter().any(|p| p.is_matched_wing()) {
             let wrap = |source| CampaignError::Vehicle {
                 file: file.to_string(),
@@ -268,7 +283,7 @@ impl FlightEvaluator {
         } else {
             None
         };
-        Self::with_vehicle(&spec, vehicle, aircraft)
+        Self::with_vehicle(spec, vehicle, aircraft)
     }
 
     /// The evaluator of `spec` flying `vehicle` with its aircraft folder

@@ -3,6 +3,9 @@
 //! aircraft, with its robustness margins *measured* in the loop and set
 //! beside the linear design's margins of the same loop.
 //!
+//! - [`lifecycle`]: a campaign opened, checked, run, merged and reported
+//!   ([`Campaign`]): the sequence the `campaign` and `merge` commands
+//!   share, the vehicle loaded once.
 //! - [`spec`]: the TOML campaign specification and its validation;
 //!   [`axes`]: the dispersion axes, defined once (spec, run parameters,
 //!   `runs.csv` columns and the summary are generated from the list).
@@ -48,6 +51,7 @@ mod error;
 pub mod exec;
 pub mod files;
 pub mod flight_eval;
+pub mod lifecycle;
 pub mod lock;
 pub mod loop_charts;
 pub mod plan;
@@ -69,6 +73,7 @@ pub use exec::{
     RunEvaluator, Shard,
 };
 pub use flight_eval::{FlightEvaluator, StepCost};
+pub use lifecycle::{Campaign, CampaignRun, CheckReport, MergeRun, Overrides};
 pub use lock::FolderLock;
 pub use loop_charts::LoopCharts;
 pub use plan::expand;

@@ -291,6 +291,15 @@ pub struct FlightSpec {
     pub disturbance: crate::flight::DisturbanceReading,
 }
 
+/// Which of `[flight]`'s rates a spec file gives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct RatesGiven {
+    /// `autopilot_rate_hz` is in the file.
+    pub autopilot: bool,
+    /// `jsbsim_rate_hz` is in the file.
+    pub plant: bool,
+}
+
 /// `[flight]` as read: the duration optional (the scenario's by default).
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -629,6 +638,11 @@ pub struct CampaignSpec {
     pub plants: Vec<PlantKind>,
     /// The flight set-up.
     pub flight: FlightSpec,
+    /// Which of `[flight]`'s two rates the file gives: the others are the
+    /// vehicle's recorded ones where it has them, as `fly` takes them
+    /// ([`CampaignSpec::load_vehicle`]).
+    #[serde(skip)]
+    pub rates_given: RatesGiven,
     /// Dispersions.
     #[serde(default)]
     pub dispersions: Dispersions,
@@ -737,6 +751,14 @@ impl CampaignSpec {
             file: file.to_string(),
             message: e.to_string(),
         })?;
+        if let Ok(table) = text.parse::<toml::Table>() {
+            let flight = table.get("flight").and_then(toml::Value::as_table);
+            let given = |key: &str| flight.is_some_and(|f| f.contains_key(key));
+            spec.rates_given = RatesGiven {
+                autopilot: given("autopilot_rate_hz"),
+                plant: given("jsbsim_rate_hz"),
+            };
+        }
         let scenario = spec.flight.scenario;
         spec.dispersions
             .apply_scenario(scenario)
@@ -1184,8 +1206,56 @@ impl CampaignSpec {
         };
         self.dispersions
             .set_vehicle_nominal(&VehicleNominal::of(&vehicle));
+        self.take_vehicle_rates(&vehicle, file)?;
         self.check_vehicle(&vehicle, file)?;
         Ok(vehicle)
+    }
+
+    /// The rates `[flight]` leaves out taken from the vehicle's recorded
+    /// ones (an existing aircraft's `[aircraft]` rates, or those derived
+    /// for it), as `fly` takes them; the spec is checked again with them.
+    ///
+    /// # Errors
+    /// [`CampaignError::Spec`] naming the rate's field and saying it is the
+    /// vehicle's.
+    fn take_vehicle_rates(
+        &mut self,
+        vehicle: &crate::vehicle::Vehicle,
+        file: &str,
+    ) -> Result<(), CampaignError> {
+        let Some(a) = vehicle.aircraft() else {
+            return Ok(());
+        };
+        let mut taken = Vec::new();
+        if let (false, Some(hz)) = (self.rates_given.autopilot, a.autopilot_hz) {
+            self.flight.autopilot_rate_hz = hz;
+            taken.push(format!("autopilot_rate_hz = {hz}"));
+        }
+        if let (false, Some(hz)) = (self.rates_given.plant, a.integration_hz) {
+            self.flight.jsbsim_rate_hz = hz;
+            taken.push(format!("jsbsim_rate_hz = {hz}"));
+        }
+        if taken.is_empty() {
+            return Ok(());
+        }
+        self.validate(file).map_err(|e| match e {
+            CampaignError::Spec {
+                file,
+                field,
+                message,
+            } => CampaignError::Spec {
+                file,
+                field,
+                message: format!(
+                    "{message} ({} {} vehicle {}'s recorded {}, taken where [flight] gives none: give the rate in [flight] to choose another)",
+                    taken.join(", "),
+                    if taken.len() == 1 { "is" } else { "are" },
+                    vehicle.name(),
+                    if taken.len() == 1 { "rate" } else { "rates" },
+                ),
+            },
+            other => other,
+        })
     }
 
     /// The `aircraft` folder, resolved against the spec file's folder.
@@ -1313,6 +1383,60 @@ speed_m_s = { min = 12.0, max = 24.0, points = 3 }
 delay_s = { values = [0.05, 0.1] }
 mass_pct = 0
 "#;
+
+    /// A spec on a vehicle with [model] and an existing aircraft whose
+    /// rates it records (600 Hz JSBSim, 100 Hz autopilot), `flight` being
+    /// the `[flight]` lines of the spec.
+    fn spec_on_recorded_rates(flight: &str) -> String {
+        format!(
+            "name = \"t\"\nseed = 1\nsampling = \"grid\"\nschemes = [\"imc-i\"]\nplants = [\"aircraft\"]\n\
+             [flight]\nscenario = \"small\"\nduration_s = 4.0\n{flight}\n\
+             [vehicle]\nname = \"v\"\n\
+             [vehicle.model]\nnum = [-20.0, 600.0]\nden = [1.0, 10.0, 300.0]\ndelay_s = 0.02\n\
+             [vehicle.flight]\nspeed_m_s = 50.0\nenvelope_m_s = [30.0, 60.0]\naltitude_m = 1000.0\n\
+             [vehicle.aircraft]\njsbsim = \"c172x\"\ncommand_sign = -1.0\nintegration_hz = 600.0\nautopilot_hz = 100.0\n"
+        )
+    }
+
+    /// Issue 22, step 4: a campaign's rates default to the vehicle's
+    /// recorded ones, as `fly`'s do; a rate the spec gives is kept, and a
+    /// pair that does not fit names the field and says which rate is the
+    /// vehicle's. The paper's vehicle records none: 200 Hz and 1 kHz.
+    #[test]
+    fn the_rates_a_spec_leaves_out_are_the_vehicles() {
+        let rates = |flight: &str| -> Result<(f64, f64), CampaignError> {
+            let mut s = CampaignSpec::from_toml(&spec_on_recorded_rates(flight), "t.toml")?;
+            s.load_vehicle("t.toml")?;
+            Ok((s.flight.autopilot_rate_hz, s.flight.jsbsim_rate_hz))
+        };
+        assert_eq!(rates("").unwrap(), (100.0, 600.0));
+        assert_eq!(rates("autopilot_rate_hz = 200.0").unwrap(), (200.0, 600.0));
+        assert_eq!(rates("jsbsim_rate_hz = 1000.0").unwrap(), (100.0, 1000.0));
+        assert_eq!(
+            rates("autopilot_rate_hz = 50.0\njsbsim_rate_hz = 500.0").unwrap(),
+            (50.0, 500.0)
+        );
+        match rates("autopilot_rate_hz = 250.0") {
+            Err(CampaignError::Spec { field, message, .. }) => {
+                assert_eq!(field, "flight.autopilot_rate_hz");
+                assert!(
+                    message.contains("600 Hz") && message.contains("250 Hz"),
+                    "{message}"
+                );
+                assert!(
+                    message.contains("jsbsim_rate_hz = 600 is vehicle v's recorded rate"),
+                    "{message}"
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+        let mut paper = CampaignSpec::from_toml(MINIMAL, "t.toml").unwrap();
+        paper.load_vehicle("t.toml").unwrap();
+        assert_eq!(
+            (paper.flight.autopilot_rate_hz, paper.flight.jsbsim_rate_hz),
+            (200.0, 1000.0)
+        );
+    }
 
     /// Issue 21, item 2: a run's parameters are what was applied: the small
     /// scenario applies no eta or rho, so its rows record 0 (they recorded
