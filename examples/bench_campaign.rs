@@ -14,8 +14,110 @@
 //! runs themselves slow down with a second thread (a ratio of 1 is perfect
 //! scaling given free cores).
 
-use imcpitch::campaign::{run_campaign, CampaignSpec, ExecOptions, FlightEvaluator, RunEvaluator};
-use imcpitch::flight::PlantKind;
+use imcpitch::campaign::{
+    run_campaign, CampaignSpec, ExecOptions, FlightEvaluator, RunEvaluator, RunParams,
+};
+use imcpitch::flight::{JsbsimPlant, Plant, PlantKind, Reference};
+
+/// Per-plant-step costs measured by [`step_cost_ns`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct StepCost {
+    /// Bare `FGFDMExec::Run()` loop in C++ (JSBSim plants only), ns.
+    jsbsim_raw_ns: Option<f64>,
+    /// `Plant::step` with a constant command through the Rust API (FFI,
+    /// command path, measurements), ns.
+    plant_loop_ns: f64,
+    /// The closed loop through `fly_with` (plus autopilot, loop break,
+    /// envelope checks and trace), ns per plant step.
+    closed_loop_ns: f64,
+}
+
+/// The cost per plant step (ns) of the raw plant loop (reset, then
+/// `seconds` of steps at the trim command, nothing else) and of the closed
+/// loop through `fly` (attitude hold: autopilot, loop break, envelope
+/// checks, trace; from the difference of a `seconds` and a `2 seconds`
+/// flight, so that the reset cancels), on the plant of `run` with its plant
+/// replaced by `plant` as the evaluator builds it, and for a JSBSim plant
+/// the bare C++ `FGFDMExec::Run()` loop. Each timing is the best of three
+/// (the least disturbed by other processes on a shared machine).
+fn step_cost_ns(
+    eval: &FlightEvaluator,
+    run: &RunParams,
+    plant: PlantKind,
+    seconds: f64,
+) -> Result<StepCost, String> {
+    const REPEATS: usize = 3;
+    let p = RunParams {
+        plant,
+        ..run.clone()
+    };
+    let design = eval
+        .design_of(p.scheme)
+        .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
+    let mut setup = eval.probe_setup(&p);
+    let mut built = eval.built_plant(&setup)?;
+    let plant = built.as_plant();
+    let calm = Default::default();
+    let n = (seconds * setup.options.plant_rate_hz).round() as u64;
+    let mut raw = f64::INFINITY;
+    for _ in 0..REPEATS {
+        plant.reset(&calm).map_err(|e| e.to_string())?;
+        let t1 = std::time::Instant::now();
+        for _ in 0..n {
+            plant
+                .step(std::hint::black_box(0.0))
+                .map_err(|e| e.to_string())?;
+        }
+        std::hint::black_box(plant.measure());
+        raw = raw.min(t1.elapsed().as_secs_f64() / n as f64);
+    }
+    // Closed loop: flights of `seconds` and `2 seconds`; the difference of
+    // their times over the difference of their steps cancels the reset
+    // (trim restore, engine steady state) and the set-up.
+    let mut ap = setup.autopilot(design).map_err(|e| e.to_string())?;
+    setup.scenario.atmosphere = Default::default();
+    setup.scenario.reference = Reference::Hold;
+    let mut timed = |duration_s: f64| -> Result<(f64, u64), String> {
+        setup.scenario.duration_s = duration_s;
+        let t = std::time::Instant::now();
+        let r = setup.fly(&mut *plant, &mut ap).map_err(|e| e.to_string())?;
+        let el = t.elapsed().as_secs_f64();
+        if let Some(f) = &r.trace.failure {
+            return Err(format!("benchmark flight failed: {f}"));
+        }
+        Ok((el, r.plant_steps))
+    };
+    let (mut t1, mut t2, mut n1, mut n2) = (f64::INFINITY, f64::INFINITY, 0, 0);
+    for _ in 0..REPEATS {
+        let (a, na) = timed(seconds)?;
+        let (b, nb) = timed(2.0 * seconds)?;
+        (t1, t2, n1, n2) = (t1.min(a), t2.min(b), na, nb);
+    }
+    let closed = (t2 - t1) / (n2 - n1) as f64;
+    // The bare C++ loop of FGFDMExec::Run() on the same trimmed aircraft.
+    let jsbsim_raw_ns = match p.plant.hypothesis().filter(|_| p.plant.is_matched_wing()) {
+        Some(h) => {
+            let cfg = setup.jsbsim_config(h).map_err(|e| e.to_string())?;
+            let mut jp = JsbsimPlant::new(&cfg).map_err(|e| e.to_string())?;
+            let mut best = f64::INFINITY;
+            for _ in 0..REPEATS {
+                jp.reset(&calm).map_err(|e| e.to_string())?;
+                let t = std::time::Instant::now();
+                jp.fdm_mut()
+                    .run_raw_loop(n as usize)
+                    .map_err(|e| e.to_string())?;
+                best = best.min(t.elapsed().as_secs_f64() / n as f64);
+            }
+            Some(best * 1e9)
+        }
+        None => None,
+    };
+    Ok(StepCost {
+        jsbsim_raw_ns,
+        plant_loop_ns: raw * 1e9,
+        closed_loop_ns: closed * 1e9,
+    })
+}
 
 fn spec_text(plant: &str) -> String {
     // 4 speeds (15, 18, 21, 24 m/s) x 3 delays = 12 runs: enough runs per
@@ -129,7 +231,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .into_iter()
         .find(|r| r.speed_m_s == 18.0)
         .ok_or("no 18 m/s run in the bench grid")?;
-    let c = eval.step_cost_ns(&run, plant_name, 20.0)?;
+    let c = step_cost_ns(&eval, &run, plant_name, 20.0)?;
     println!("| loop (18 m/s, trim, 20 s at 1 kHz; best of 3) | ns/step | overhead |");
     println!("|---|---:|---:|");
     let base = c.jsbsim_raw_ns.unwrap_or(c.plant_loop_ns);

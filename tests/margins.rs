@@ -5,7 +5,7 @@
 //! `LinearPlant::from_jsbsim` flies), over the default campaign's grid.
 
 use imcpitch::autopilot::{Autopilot, AutopilotConfig};
-use imcpitch::campaign::flight_eval::sampled_margins;
+use imcpitch::campaign::evaluator::sampled_margins;
 use imcpitch::campaign::probe::{measure, CriticalOmegas, Prediction, Prober};
 use imcpitch::campaign::spec::{MarginMethod, MarginSpec};
 use imcpitch::design::{design_scheme, models::identified_qd, DesignParameters, Scheme};

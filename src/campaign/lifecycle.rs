@@ -19,9 +19,9 @@
 
 use std::path::{Path, PathBuf};
 
+use super::evaluator::FlightEvaluator;
 use super::exec::{merge_shards, run_campaign, ExecOptions, ExecOutcome, Manifest, Shard};
 use super::files::SPEC_COPY;
-use super::flight_eval::FlightEvaluator;
 use super::loop_charts::LoopCharts;
 use super::requirements::{keep_requirements_copy, shard_requirements, Requirements};
 use super::search::{self, SearchBox, SearchReport};

@@ -11,7 +11,7 @@ use std::path::Path;
 
 use num_complex::Complex64;
 
-use super::flight_eval::FlightEvaluator;
+use super::evaluator::FlightEvaluator;
 use super::run::record::RunRecord;
 use super::spec::CampaignSpec;
 use crate::lti::{disk_exclusion_boundary, FreqResponse};

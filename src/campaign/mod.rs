@@ -12,7 +12,7 @@
 //! - [`run`]: one run at the bottom: its parameters and seed, its outcome,
 //!   its CSV row and the row's columns by name, the runs' wall times.
 //! - [`plan`]: sampling (grid, random, Latin hypercube) into the runs.
-//! - [`flight_eval`]: the real evaluator: flights on the linear or JSBSim
+//! - [`evaluator`]: the real evaluator: flights on the linear or JSBSim
 //!   plant, nonlinear margins by bisection and sine injection, linear margins.
 //! - [`requirements`]: the `[requirements]` table (per-run bounds on any
 //!   numeric column, campaign-level rates, presets such as MIL-F-9490D).
@@ -48,9 +48,9 @@
 pub mod axes;
 pub mod convergence;
 mod error;
+pub mod evaluator;
 pub mod exec;
 pub mod files;
-pub mod flight_eval;
 pub mod lifecycle;
 pub mod lock;
 pub mod loop_charts;
@@ -68,11 +68,11 @@ pub mod summary;
 pub mod verdict;
 
 pub use error::{CampaignError, EnvironmentFault};
+pub use evaluator::FlightEvaluator;
 pub use exec::{
     merge_shards, run_campaign, thread_count, ExecOptions, ExecOutcome, Manifest, MergeOutcome,
     RunEvaluator, Shard,
 };
-pub use flight_eval::{FlightEvaluator, StepCost};
 pub use lifecycle::{Campaign, CampaignRun, CheckReport, MergeRun, Overrides};
 pub use lock::FolderLock;
 pub use loop_charts::LoopCharts;

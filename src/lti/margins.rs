@@ -82,6 +82,32 @@ pub struct StabilityMargins {
     pub phase_crossovers: Vec<PhaseCrossover>,
 }
 
+impl StabilityMargins {
+    /// The two-sided gain margins a robustness table reports: the smallest
+    /// upper margin (over the phase crossovers whose gain margin is above
+    /// one) and the largest gain-reduction margin (over those below one),
+    /// in dB; `inf` / `-inf` where no crossover is on that side. A loop can
+    /// have both (a conditionally stable loop, or one with a lower limit
+    /// from a non-minimum-phase zero), and the headline
+    /// [`StabilityMargins::gain_margin_db`] keeps only the one closest to
+    /// 0 dB.
+    pub fn gain_margins_db(&self) -> (f64, f64) {
+        let up = self
+            .phase_crossovers
+            .iter()
+            .filter(|p| p.gain_margin > 1.0)
+            .map(|p| p.gain_margin_db)
+            .fold(f64::INFINITY, f64::min);
+        let low = self
+            .phase_crossovers
+            .iter()
+            .filter(|p| p.gain_margin < 1.0)
+            .map(|p| p.gain_margin_db)
+            .fold(f64::NEG_INFINITY, f64::max);
+        (up, low)
+    }
+}
+
 /// A peak `max |F(j w)|` and where it is.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Peak {
@@ -495,6 +521,39 @@ pub fn feedforward_sensitivity_peak(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The two-sided gain margins: phase crossovers at gain margins 0.5,
+    /// 0.25, 2 and 4 give the least upper margin (2, +6.02 dB) and the
+    /// greatest reduction margin (0.5, -6.02 dB); one side missing is
+    /// `inf` or `-inf`.
+    #[test]
+    fn gain_margins_take_the_nearest_crossover_on_each_side() {
+        let pc = |gm: f64| PhaseCrossover {
+            omega_rad_s: 1.0,
+            gain_margin: gm,
+            gain_margin_db: 20.0 * gm.log10(),
+        };
+        let mut m = StabilityMargins {
+            gain_margin: 2.0,
+            gain_margin_db: 20.0 * 2f64.log10(),
+            w_pc_rad_s: 1.0,
+            phase_margin_deg: 45.0,
+            w_gc_rad_s: 1.0,
+            delay_margin_s: 0.5,
+            w_dm_rad_s: 1.0,
+            ms: 2.0,
+            w_ms_rad_s: 1.0,
+            gain_crossovers: vec![],
+            phase_crossovers: vec![pc(0.5), pc(0.25), pc(2.0), pc(4.0)],
+        };
+        let (up, low) = m.gain_margins_db();
+        approx::assert_relative_eq!(up, 20.0 * 2f64.log10(), max_relative = 1e-12);
+        approx::assert_relative_eq!(low, 20.0 * 0.5f64.log10(), max_relative = 1e-12);
+        m.phase_crossovers = vec![pc(3.0)];
+        assert_eq!(m.gain_margins_db().1, f64::NEG_INFINITY);
+        m.phase_crossovers = vec![pc(0.1)];
+        assert_eq!(m.gain_margins_db().0, f64::INFINITY);
+    }
 
     #[test]
     fn peak_skips_a_nan_first_sample() {

@@ -39,12 +39,26 @@
 //!    starting from the `ls` prediction. When the nominal probe diverges on
 //!    a JSBSim plant, the same probe flies on the run's linearised plant to
 //!    say whether the linear prediction shares the divergence.
+//! 5. A hysteresis in the aircraft's command path judged against what the
+//!    nominal probe's command swept ([`hysteresis`]): margins of the loop,
+//!    or a limit cycle through the band.
+//!
+//! # Files
+//! This file builds the evaluator and holds one run's sequence
+//! (`FlightEvaluator::run`: fly, predict, probe, judge) and the probes;
+//! [`prediction`] the linear margins of step 3 and the prediction the
+//! probes start from; [`hysteresis`] step 5.
+mod hysteresis;
+mod prediction;
+
+pub use prediction::{linear_margins, sampled_margins};
+
 use num_complex::Complex64;
 
 use super::exec::RunEvaluator;
-use super::probe::{measure, CriticalOmegas, Prediction, Prober};
+use super::probe::{measure, Prediction, Prober};
 use super::provenance::Provenance;
-use super::run::record::{Margins, MarginsStatus, RunOutcome, HYSTERESIS_MAX_LAG_DEG};
+use super::run::record::{Margins, MarginsStatus, RunOutcome};
 use super::run::RunParams;
 use super::spec::{CampaignSpec, FlightSpec, MarginSpec};
 use super::{CampaignError, EnvironmentFault};
@@ -55,23 +69,12 @@ use crate::design::structure::loop_at_plant_input;
 use crate::design::{Scheme, SchemeDesign};
 use crate::flight::{
     sampled_loop, BuiltPlant, FlightError, FlightOptions, FlightResult, FlightSetup, Gust,
-    JsbsimPlant, LinearPlant, Plant, PlantKind, Reference, Scenario, ScenarioKind, SetupOptions,
-    Turbulence, TurbulenceModel,
+    JsbsimPlant, LinearPlant, Plant, PlantKind, Scenario, ScenarioKind, SetupOptions, Turbulence,
+    TurbulenceModel,
 };
-use crate::lti::{
-    all_margins, disk_margin, DiskMargin, FractionalDelay, FreqResponse, SampledLoop,
-    SampledMargins, SampledSearch, TransferFunction,
-};
+use crate::lti::{FractionalDelay, SampledLoop, TransferFunction};
 use crate::profile::{timed, Phase};
 use crate::vehicle::{AircraftDir, Vehicle};
-
-/// Frequency range of the linear margins (rad/s): two decades below and
-/// one above the paper's band of interest, 2-40 rad/s.
-const LINEAR_RANGE_RAD_S: (f64, f64) = (0.02, 400.0);
-
-/// Airspeed change over the nominal probe above which the note explains it
-/// by the sampled-data margins at the probe's mean speed, m/s.
-const DRIFT_EXPLAIN_M_S: f64 = 0.5;
 
 /// The flight evaluator (see the module docs).
 #[derive(Debug, Clone)]
@@ -115,93 +118,16 @@ impl std::fmt::Display for RunError {
     }
 }
 
-/// Headline margins of a linear loop: the smallest upper gain margin above
-/// 1 and the largest reduction margin below 1 over all phase crossovers,
-/// the smallest delay margin, the phase margin of smallest magnitude and
-/// its crossover frequency, and the disk margin of skew `skew`. No crossing:
-/// `inf` / `-inf`, frequency NaN.
-///
-/// # Errors
-/// The toolbox's message for a loop whose response cannot be evaluated.
-pub fn linear_margins(l: &impl FreqResponse, skew: f64) -> Result<Margins, String> {
-    let m =
-        all_margins(l, LINEAR_RANGE_RAD_S.0, LINEAR_RANGE_RAD_S.1).map_err(|e| e.to_string())?;
-    let up = m
-        .phase_crossovers
-        .iter()
-        .filter(|p| p.gain_margin > 1.0)
-        .map(|p| p.gain_margin_db)
-        .fold(f64::INFINITY, f64::min);
-    let low = m
-        .phase_crossovers
-        .iter()
-        .filter(|p| p.gain_margin < 1.0)
-        .map(|p| p.gain_margin_db)
-        .fold(f64::NEG_INFINITY, f64::max);
-    let disk = disk_margin(l, skew, LINEAR_RANGE_RAD_S.0, LINEAR_RANGE_RAD_S.1)
-        .map_err(|e| e.to_string())?;
-    Ok(Margins {
-        gm_up_db: up,
-        gm_low_db: low,
-        dm_s: m.delay_margin_s,
-        pm_deg: m.phase_margin_deg,
-        wc_rad_s: m.w_gc_rad_s,
-        ..Margins::NAN
-    }
-    .with_disk(&disk))
-}
-
-/// The exact margins of a sampled-data loop ([`SampledLoop::margins`]) in
-/// the campaign's [`Margins`], its disk margin on the loop's own
-/// frequency response below the Nyquist frequency, and the loop's drift
-/// rate.
-///
-/// # Errors
-/// The toolbox's message.
-pub fn sampled_margins(
-    sl: &SampledLoop,
-    spec: &MarginSpec,
-) -> Result<(Margins, SampledMargins), String> {
-    let search = SampledSearch {
-        gain_max: spec.gain_max,
-        gain_min: spec.gain_min,
-        max_extra_delay_s: spec.max_extra_delay_s,
-    };
-    let m = sl.margins(&search).map_err(|e| e.to_string())?;
-    let nyq = 0.999 * std::f64::consts::PI / sl.ts_s();
-    let disk =
-        disk_margin(sl, spec.disk_skew, LINEAR_RANGE_RAD_S.0, nyq).map_err(|e| e.to_string())?;
-    Ok((
-        Margins {
-            gm_up_db: m.gm_up_db,
-            gm_low_db: m.gm_low_db,
-            dm_s: m.dm_s,
-            pm_deg: m.pm_deg,
-            wc_rad_s: m.wc_rad_s,
-            ..Margins::NAN
-        }
-        .with_disk(&disk),
-        m,
-    ))
-}
-
-/// The disk margin of a sampled-data loop (see [`sampled_margins`]).
-fn sampled_disk(sl: &SampledLoop, skew: f64) -> Option<DiskMargin> {
-    let nyq = 0.999 * std::f64::consts::PI / sl.ts_s();
-    disk_margin(sl, skew, LINEAR_RANGE_RAD_S.0, nyq).ok()
-}
-
-/// Per-plant-step costs measured by [`FlightEvaluator::step_cost_ns`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StepCost {
-    /// Bare `FGFDMExec::Run()` loop in C++ (JSBSim plants only), ns.
-    pub jsbsim_raw_ns: Option<f64>,
-    /// `Plant::step` with a constant command through the Rust API (FFI,
-    /// command path, measurements), ns.
-    pub plant_loop_ns: f64,
-    /// The closed loop through `fly_with` (plus autopilot, loop break,
-    /// envelope checks and trace), ns per plant step.
-    pub closed_loop_ns: f64,
+/// What a run's probes fly: the run's plant (after its main flight), the
+/// probes' autopilot (ideal sensors), their set-up, and the plant's
+/// linearisation with the command delay (the linearised plant a diverging
+/// probe is flown on again).
+struct Probed<'a> {
+    plant: &'a mut dyn Plant,
+    autopilot: &'a mut crate::autopilot::Autopilot,
+    setup: &'a FlightSetup<'a>,
+    lin: &'a TransferFunction,
+    command_delay_s: f64,
 }
 
 /// The matched wing's hypothesis of a plant (`None`: the linear plant and
@@ -535,6 +461,9 @@ impl FlightEvaluator {
         s
     }
 
+    /// One run (the module docs' steps): fly the scenario, predict the
+    /// margins from the linear loops, probe the nonlinear loop, judge what
+    /// the probes read.
     fn run(&self, p: &RunParams) -> Result<RunOutcome, RunError> {
         let design = self
             .design(p.scheme)
@@ -555,204 +484,107 @@ impl FlightEvaluator {
         let lin = self.linearised(&setup)?;
         let mut out = flight_outcome(&flown);
         let command_delay_s = setup.command_delay_s().map_err(|e| e.to_string())?;
-        let plant = built.as_plant();
-        let qd_run = self
-            .vehicle
-            .model()
-            .transfer_function()
-            .rational_part()
-            .with_delay(p.delay_s)
-            .map_err(|e| e.to_string())?;
-        let skew = self.margins.disk_skew;
         let mut notes = Vec::new();
-        match timed(Phase::Predict, || {
-            linear_margins(&loop_at_plant_input(design, &qd_run), skew)
-        }) {
-            Ok(m) => out.linear_qd = m,
-            Err(e) => notes.push(format!("linear Q_d margins: {e}")),
-        }
-        match timed(Phase::Predict, || {
-            linear_margins(&loop_at_plant_input(design, &lin), skew)
-        }) {
-            Ok(m) => out.linear_plant = m,
-            Err(e) => notes.push(format!("linear plant margins: {e}")),
-        }
-        // The sampled-data loop as flown: the linear plant's delay is exact
-        // (DiscreteBlock), the JSBSim plant's a step-average delay line.
         let probe_setup = self.setup(p, ScenarioKind::Small, false);
         let mut probe_ap = probe_setup.autopilot(design).map_err(|e| e.to_string())?;
-        let delay_kind = if p.plant == PlantKind::Linear {
-            FractionalDelay::ExactZoh
-        } else {
-            FractionalDelay::StepAverage
-        };
-        let sl = timed(Phase::Predict, || {
-            sampled_loop(
-                &mut probe_ap,
-                &lin.rational_part(),
-                command_delay_s,
-                delay_kind,
-                self.dt_s(),
-            )
-        })
-        .map_err(|e| format!("sampled-data loop: {e}"))?;
-        let mut ls_disk = None;
-        let mut omegas = CriticalOmegas::NONE;
-        match timed(Phase::Predict, || sampled_margins(&sl, &self.margins)) {
-            Ok((m, exact)) => {
-                out.linear_sampled = m;
-                omegas = CriticalOmegas {
-                    nominal: exact.nominal.oscillatory_omega_rad_s,
-                    gm_up: exact.gm_up_omega_rad_s,
-                    gm_low: exact.gm_low_omega_rad_s,
-                    dm: exact.dm_omega_rad_s,
-                };
-                out.linear_drift_per_s = exact.nominal.drift_per_s;
-                ls_disk = timed(Phase::Predict, || sampled_disk(&sl, skew));
-                if exact.nominal.oscillatory_radius >= 1.0 {
-                    notes.push(format!(
-                        "the sampled-data linear loop is unstable (|mu| = {:.5} at {:.2} rad/s)",
-                        exact.nominal.oscillatory_radius, exact.nominal.oscillatory_omega_rad_s
-                    ));
-                }
-                if exact.nominal.drift_per_s > 0.0 {
-                    notes.push(format!(
-                        "the linearised loop has a slow real mode growing at {:.3} 1/s (speed drift at fixed throttle)",
-                        exact.nominal.drift_per_s
-                    ));
-                }
-            }
-            Err(e) => notes.push(format!("sampled-data margins: {e}")),
-        }
+        let pred = self.predict(
+            design,
+            p,
+            &lin,
+            command_delay_s,
+            &mut probe_ap,
+            &mut out,
+            &mut notes,
+        )?;
         if self.margins.enabled {
-            // The prediction: the exact sampled-data margins where they
-            // exist, else the continuous ones.
-            let pred = if out.linear_sampled.pm_deg.is_finite() {
-                Prediction {
-                    margins: out.linear_sampled,
-                    disk: ls_disk,
-                    omegas,
-                }
-            } else {
-                Prediction {
-                    margins: if out.linear_plant.pm_deg.is_finite() {
-                        out.linear_plant
-                    } else {
-                        out.linear_qd
-                    },
-                    disk: None,
-                    omegas: CriticalOmegas::NONE,
-                }
+            let probed = Probed {
+                plant: built.as_plant(),
+                autopilot: &mut probe_ap,
+                setup: &probe_setup,
+                lin: &lin,
+                command_delay_s,
             };
-            let base = &probe_setup.scenario;
-            let mut pr = Prober::new(&mut *plant, &mut probe_ap, base, &self.margins);
-            let measured = measure(&mut pr, &pred).map_err(|e| e.to_string())?;
-            out.margin_flights = pr.flights;
-            out.plant_steps += pr.steps;
-            let probe = pr.probe.clone();
-            out.nonlinear = measured.margins;
-            out.nominal_rate_per_s = measured.nominal.rate_per_s;
-            out.nominal_drift_per_s = measured.nominal.drift_per_s;
-            out.margins_status = if !measured.nominal_unstable {
-                MarginsStatus::Measured
-            } else if measured.nominal.failure.is_some() {
-                MarginsStatus::ProbeFailed
-            } else {
-                MarginsStatus::LoopUnstable
-            };
-            if pr.unresolved_saturation > 0 && out.margins_status == MarginsStatus::Measured {
-                out.margins_status = MarginsStatus::Saturated;
-                out.nonlinear = Margins::NAN;
-            }
-            notes.extend(measured.notes);
-            // A probe whose speed drifted: the sampled-data margins at the
-            // mean speed of the probe explain what the drift did.
-            let dv = measured.nominal.airspeed_change_m_s;
-            if p.plant != PlantKind::Linear && dv.abs() > DRIFT_EXPLAIN_M_S {
-                let v = p.speed_m_s + 0.5 * dv;
-                let drifted = RunParams {
-                    speed_m_s: v,
-                    ..p.clone()
-                };
-                match self.sampled_at(design, &drifted) {
-                    Ok(m) => notes.push(format!(
-                        "the probe's airspeed drifted by {dv:+.2} m/s; sampled-data linear margins at its mean speed {v:.2} m/s: GM {:.3} dB, DM {:.4} s, PM {:.2} deg",
-                        m.gm_up_db, m.dm_s, m.pm_deg
-                    )),
-                    Err(e) => notes.push(format!(
-                        "the probe's airspeed drifted by {dv:+.2} m/s; no linearisation at {v:.2} m/s: {e}"
-                    )),
-                }
-            }
-            if measured.nominal_unstable && p.plant != PlantKind::Linear {
-                // Does the linear prediction see it? The same probe and the
-                // same detector on the linearised plant (JSBSim's
-                // FGLinearization at this run's trim, with the run's delay).
-                let mut lin_plant =
-                    LinearPlant::new(&lin.rational_part(), command_delay_s, self.dt_s())
-                        .map_err(|e| e.to_string())?;
-                let mut lin_ap = probe_setup.autopilot(design).map_err(|e| e.to_string())?;
-                let mut lpr = Prober::new(&mut lin_plant, &mut lin_ap, &probe, &self.margins);
-                let r = lpr
-                    .read(crate::flight::LoopBreak::default())
-                    .map_err(|e| e.to_string())?;
-                notes.push(if r.unstable() {
-                    "the linearised closed loop diverges too in the same probe".into()
-                } else {
-                    "the linearised closed loop is stable in the same probe: the divergence is nonlinear".into()
-                });
-                out.margin_flights += lpr.flights;
-                out.plant_steps += lpr.steps;
-            }
-            // A hysteresis in the aircraft's command path (measured by
-            // derive-model): a nonlinearity the prediction does not hold.
-            // What it costs the nominal probe's command (its describing
-            // function's phase lag) decides whether the probes read margins
-            // of the loop or a limit cycle through the band.
-            let band = self
-                .vehicle
-                .aircraft()
-                .and_then(|a| a.surface_hysteresis_norm)
-                .filter(|h| *h > 0.0);
-            if let (PlantKind::Aircraft, Some(band)) = (p.plant, band) {
-                let pp = measured.nominal.command_pp_norm;
-                let lag_deg = crate::lti::hysteresis_describing_function(band, 0.5 * pp)
-                    .map_or(90.0, |n| -n.arg().to_degrees());
-                let what = format!(
-                    "the aircraft's surface has a hysteresis of {band:.4} of the command (aircraft.surface_hysteresis_norm); the nominal probe's command oscillates by {pp:.4} peak to peak, and loses {lag_deg:.1} deg of phase through the band (describing function)"
-                );
-                if lag_deg > HYSTERESIS_MAX_LAG_DEG {
-                    out.margins_status = MarginsStatus::Hysteresis;
-                    let nl = out.nonlinear;
-                    out.nonlinear = Margins::NAN;
-                    notes.push(format!(
-                        "{what}: more than {HYSTERESIS_MAX_LAG_DEG} deg, a limit cycle through the band, not a linear loop: no nonlinear margins (the probes read DM {:.4} s, PM {:.2} deg)",
-                        nl.dm_s, nl.pm_deg
-                    ));
-                } else {
-                    notes.push(format!("{what}: the margins are measured through it"));
-                }
-            }
+            self.probe(design, p, probed, &pred, &mut out, &mut notes)?;
         }
         out.note = notes.join("; ");
         Ok(out)
     }
 
-    /// The sampled-data linear margins of the run `p` (its plant trimmed
-    /// and linearised at `p`'s speed).
-    fn sampled_at(&self, design: &SchemeDesign, p: &RunParams) -> Result<Margins, String> {
-        let setup = self.setup(p, ScenarioKind::Small, false);
-        let lin = self.linearised(&setup).map_err(|e| e.to_string())?;
-        let mut ap = setup.autopilot(design).map_err(|e| e.to_string())?;
-        let sl = sampled_loop(
-            &mut ap,
-            &lin.rational_part(),
-            setup.command_delay_s().map_err(|e| e.to_string())?,
-            FractionalDelay::StepAverage,
-            self.dt_s(),
-        )
-        .map_err(|e| e.to_string())?;
-        Ok(timed(Phase::Predict, || sampled_margins(&sl, &self.margins))?.0)
+    /// The nonlinear margins of run `p` by probe flights from the
+    /// prediction `pred` ([`super::probe`]) into `out`: their status, the
+    /// probe's drift explained, the linearised plant flown through the same
+    /// probe where the nominal probe diverges on a JSBSim plant, and a
+    /// hysteresis in the aircraft's command path judged
+    /// ([`hysteresis::judge`]).
+    fn probe(
+        &self,
+        design: &SchemeDesign,
+        p: &RunParams,
+        probed: Probed<'_>,
+        pred: &Prediction,
+        out: &mut RunOutcome,
+        notes: &mut Vec<String>,
+    ) -> Result<(), RunError> {
+        let Probed {
+            plant,
+            autopilot: probe_ap,
+            setup: probe_setup,
+            lin,
+            command_delay_s,
+        } = probed;
+        let base = &probe_setup.scenario;
+        let mut pr = Prober::new(plant, probe_ap, base, &self.margins);
+        let measured = measure(&mut pr, pred).map_err(|e| e.to_string())?;
+        out.margin_flights = pr.flights;
+        out.plant_steps += pr.steps;
+        let probe = pr.probe.clone();
+        out.nonlinear = measured.margins;
+        out.nominal_rate_per_s = measured.nominal.rate_per_s;
+        out.nominal_drift_per_s = measured.nominal.drift_per_s;
+        out.margins_status = if !measured.nominal_unstable {
+            MarginsStatus::Measured
+        } else if measured.nominal.failure.is_some() {
+            MarginsStatus::ProbeFailed
+        } else {
+            MarginsStatus::LoopUnstable
+        };
+        if pr.unresolved_saturation > 0 && out.margins_status == MarginsStatus::Measured {
+            out.margins_status = MarginsStatus::Saturated;
+            out.nonlinear = Margins::NAN;
+        }
+        notes.extend(measured.notes);
+        // A probe whose speed drifted: the sampled-data margins at the
+        // mean speed of the probe explain what the drift did.
+        notes.extend(self.drift_note(design, p, measured.nominal.airspeed_change_m_s));
+        if measured.nominal_unstable && p.plant != PlantKind::Linear {
+            // Does the linear prediction see it? The same probe and the
+            // same detector on the linearised plant (JSBSim's
+            // FGLinearization at this run's trim, with the run's delay).
+            let mut lin_plant =
+                LinearPlant::new(&lin.rational_part(), command_delay_s, self.dt_s())
+                    .map_err(|e| e.to_string())?;
+            let mut lin_ap = probe_setup.autopilot(design).map_err(|e| e.to_string())?;
+            let mut lpr = Prober::new(&mut lin_plant, &mut lin_ap, &probe, &self.margins);
+            let r = lpr
+                .read(crate::flight::LoopBreak::default())
+                .map_err(|e| e.to_string())?;
+            notes.push(if r.unstable() {
+                "the linearised closed loop diverges too in the same probe".into()
+            } else {
+                "the linearised closed loop is stable in the same probe: the divergence is nonlinear".into()
+            });
+            out.margin_flights += lpr.flights;
+            out.plant_steps += lpr.steps;
+        }
+        let band = self
+            .vehicle
+            .aircraft()
+            .and_then(|a| a.surface_hysteresis_norm)
+            .filter(|h| *h > 0.0);
+        if let (PlantKind::Aircraft, Some(band)) = (p.plant, band) {
+            hysteresis::judge(band, measured.nominal.command_pp_norm, out, notes);
+        }
+        Ok(())
     }
 
     /// The disk skew of the margins' disks (`[margins] disk_skew`).
@@ -790,97 +622,25 @@ impl FlightEvaluator {
         Ok((sl, omega_rad_s.iter().map(|&w| lp(w)).collect()))
     }
 
-    /// Benchmark helper: the cost per plant step (ns) of the raw plant loop
-    /// (reset, then `seconds` of steps at the trim command, nothing
-    /// else) and of the closed loop through [`crate::flight::fly_with`]
-    /// (attitude hold: autopilot, loop break, envelope checks, trace; from
-    /// the difference of a `seconds` and a `2 seconds` flight, so that the
-    /// reset cancels), on the plant of `run` with its plant replaced by
-    /// `plant`, and for a JSBSim plant the bare C++ `FGFDMExec::Run()` loop.
+    /// The design of scheme `s` (`None`: not a scheme of the spec).
+    pub fn design_of(&self, s: Scheme) -> Option<&SchemeDesign> {
+        self.design(s)
+    }
+
+    /// The probes' set-up of run `p`: the run's conditions, the `small`
+    /// scenario, ideal sensors (what the margins fly, and the benchmark's
+    /// plant).
+    pub fn probe_setup(&self, p: &RunParams) -> FlightSetup<'_> {
+        self.setup(p, ScenarioKind::Small, false)
+    }
+
+    /// The plant of `setup` as a run builds it (the trim of its condition
+    /// from the evaluator's cache, the aircraft of its hypothesis).
     ///
     /// # Errors
-    /// The plant or the autopilot cannot be built, or the flight fails to
-    /// start.
-    pub fn step_cost_ns(
-        &self,
-        run: &RunParams,
-        plant: PlantKind,
-        seconds: f64,
-    ) -> Result<StepCost, String> {
-        let p = RunParams {
-            plant,
-            ..run.clone()
-        };
-        let design = self
-            .design(p.scheme)
-            .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
-        let mut setup = self.setup(&p, ScenarioKind::Small, false);
-        let mut built = self.plant(&setup).map_err(|e| e.to_string())?;
-        let plant = built.as_plant();
-        let calm = Default::default();
-        let n = (seconds / self.dt_s()).round() as u64;
-        // Raw loop.
-        // Each timing is the best of REPEATS (the least disturbed by other
-        // processes on a shared machine).
-        const REPEATS: usize = 3;
-        let mut raw = f64::INFINITY;
-        for _ in 0..REPEATS {
-            plant.reset(&calm).map_err(|e| e.to_string())?;
-            let t1 = std::time::Instant::now();
-            for _ in 0..n {
-                plant
-                    .step(std::hint::black_box(0.0))
-                    .map_err(|e| e.to_string())?;
-            }
-            std::hint::black_box(plant.measure());
-            raw = raw.min(t1.elapsed().as_secs_f64() / n as f64);
-        }
-        // Closed loop: flights of `seconds` and `2 seconds`; the difference
-        // of their times over the difference of their steps cancels the
-        // reset (trim restore, engine steady state) and the set-up.
-        let mut ap = setup.autopilot(design).map_err(|e| e.to_string())?;
-        setup.scenario.atmosphere = Default::default();
-        setup.scenario.reference = Reference::Hold;
-        let mut timed = |duration_s: f64| -> Result<(f64, u64), String> {
-            setup.scenario.duration_s = duration_s;
-            let t = std::time::Instant::now();
-            let r = setup.fly(&mut *plant, &mut ap).map_err(|e| e.to_string())?;
-            let el = t.elapsed().as_secs_f64();
-            if let Some(f) = &r.trace.failure {
-                return Err(format!("benchmark flight failed: {f}"));
-            }
-            Ok((el, r.plant_steps))
-        };
-        let (mut t1, mut t2, mut n1, mut n2) = (f64::INFINITY, f64::INFINITY, 0, 0);
-        for _ in 0..REPEATS {
-            let (a, na) = timed(seconds)?;
-            let (b, nb) = timed(2.0 * seconds)?;
-            (t1, t2, n1, n2) = (t1.min(a), t2.min(b), na, nb);
-        }
-        let closed = (t2 - t1) / (n2 - n1) as f64;
-        // The bare C++ loop of FGFDMExec::Run() on the same trimmed aircraft.
-        let jsbsim_raw_ns = match plant_hypothesis(p.plant) {
-            Some(h) => {
-                let cfg = setup.jsbsim_config(h).map_err(|e| e.to_string())?;
-                let mut jp = JsbsimPlant::new(&cfg).map_err(|e| e.to_string())?;
-                let mut best = f64::INFINITY;
-                for _ in 0..REPEATS {
-                    jp.reset(&calm).map_err(|e| e.to_string())?;
-                    let t = std::time::Instant::now();
-                    jp.fdm_mut()
-                        .run_raw_loop(n as usize)
-                        .map_err(|e| e.to_string())?;
-                    best = best.min(t.elapsed().as_secs_f64() / n as f64);
-                }
-                Some(best * 1e9)
-            }
-            None => None,
-        };
-        Ok(StepCost {
-            jsbsim_raw_ns,
-            plant_loop_ns: raw * 1e9,
-            closed_loop_ns: closed * 1e9,
-        })
+    /// The plant's error as text (trim, aircraft files).
+    pub fn built_plant(&self, setup: &FlightSetup) -> Result<BuiltPlant, String> {
+        self.plant(setup).map_err(|e| e.to_string())
     }
 }
 

@@ -1,0 +1,249 @@
+//! The linear side of a run (step 3 of [`super`]'s list): the margins of
+//! the loop broken at the plant input on the nominal model (`lq`), on the
+//! plant's linearisation (`lp`) and on the sampled-data loop as flown
+//! (`ls`, exact), and from them the prediction the probes start from.
+
+use super::{FlightEvaluator, RunError};
+use crate::autopilot::Autopilot;
+use crate::campaign::probe::{CriticalOmegas, Prediction};
+use crate::campaign::run::{Margins, RunOutcome, RunParams};
+use crate::campaign::spec::MarginSpec;
+use crate::design::structure::loop_at_plant_input;
+use crate::design::SchemeDesign;
+use crate::flight::{sampled_loop, PlantKind, ScenarioKind};
+use crate::lti::{
+    all_margins, disk_margin, DiskMargin, FractionalDelay, FreqResponse, SampledLoop,
+    SampledMargins, SampledSearch, TransferFunction,
+};
+use crate::profile::{timed, Phase};
+
+/// Frequency range of the linear margins (rad/s): two decades below and
+/// one above the paper's band of interest, 2-40 rad/s.
+pub(super) const LINEAR_RANGE_RAD_S: (f64, f64) = (0.02, 400.0);
+
+/// Airspeed change over the nominal probe above which the note explains it
+/// by the sampled-data margins at the probe's mean speed, m/s.
+const DRIFT_EXPLAIN_M_S: f64 = 0.5;
+
+/// Headline margins of a linear loop: the two-sided gain margins
+/// ([`crate::lti::StabilityMargins::gain_margins_db`]), the smallest delay
+/// margin, the phase margin of smallest magnitude and
+/// its crossover frequency, and the disk margin of skew `skew`. No crossing:
+/// `inf` / `-inf`, frequency NaN.
+///
+/// # Errors
+/// The toolbox's message for a loop whose response cannot be evaluated.
+pub fn linear_margins(l: &impl FreqResponse, skew: f64) -> Result<Margins, String> {
+    let m =
+        all_margins(l, LINEAR_RANGE_RAD_S.0, LINEAR_RANGE_RAD_S.1).map_err(|e| e.to_string())?;
+    let (up, low) = m.gain_margins_db();
+    let disk = disk_margin(l, skew, LINEAR_RANGE_RAD_S.0, LINEAR_RANGE_RAD_S.1)
+        .map_err(|e| e.to_string())?;
+    Ok(Margins {
+        gm_up_db: up,
+        gm_low_db: low,
+        dm_s: m.delay_margin_s,
+        pm_deg: m.phase_margin_deg,
+        wc_rad_s: m.w_gc_rad_s,
+        ..Margins::NAN
+    }
+    .with_disk(&disk))
+}
+
+/// The exact margins of a sampled-data loop ([`SampledLoop::margins`]) in
+/// the campaign's [`Margins`], its disk margin on the loop's own
+/// frequency response below the Nyquist frequency, and the loop's drift
+/// rate.
+///
+/// # Errors
+/// The toolbox's message.
+pub fn sampled_margins(
+    sl: &SampledLoop,
+    spec: &MarginSpec,
+) -> Result<(Margins, SampledMargins), String> {
+    let search = SampledSearch {
+        gain_max: spec.gain_max,
+        gain_min: spec.gain_min,
+        max_extra_delay_s: spec.max_extra_delay_s,
+    };
+    let m = sl.margins(&search).map_err(|e| e.to_string())?;
+    let nyq = 0.999 * std::f64::consts::PI / sl.ts_s();
+    let disk =
+        disk_margin(sl, spec.disk_skew, LINEAR_RANGE_RAD_S.0, nyq).map_err(|e| e.to_string())?;
+    Ok((
+        Margins {
+            gm_up_db: m.gm_up_db,
+            gm_low_db: m.gm_low_db,
+            dm_s: m.dm_s,
+            pm_deg: m.pm_deg,
+            wc_rad_s: m.wc_rad_s,
+            ..Margins::NAN
+        }
+        .with_disk(&disk),
+        m,
+    ))
+}
+
+/// The disk margin of a sampled-data loop (see [`sampled_margins`]).
+pub(super) fn sampled_disk(sl: &SampledLoop, skew: f64) -> Option<DiskMargin> {
+    let nyq = 0.999 * std::f64::consts::PI / sl.ts_s();
+    disk_margin(sl, skew, LINEAR_RANGE_RAD_S.0, nyq).ok()
+}
+
+impl FlightEvaluator {
+    /// The linear margins of run `p` into `out` (`lq` on the nominal model
+    /// at the run's delay, `lp` on the plant's linearisation `lin`, `ls`
+    /// on the sampled-data loop of `probe_ap` on `lin` with the command
+    /// delay `command_delay_s`, with the loop's drift), what failed or
+    /// stands out as `notes`, and the prediction the probes start from:
+    /// the exact sampled-data margins where they exist, else the
+    /// continuous ones.
+    ///
+    /// # Errors
+    /// The run's failure when the nominal model or the sampled-data loop
+    /// cannot be built.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn predict(
+        &self,
+        design: &SchemeDesign,
+        p: &RunParams,
+        lin: &TransferFunction,
+        command_delay_s: f64,
+        probe_ap: &mut Autopilot,
+        out: &mut RunOutcome,
+        notes: &mut Vec<String>,
+    ) -> Result<Prediction, RunError> {
+        let qd_run = self
+            .vehicle
+            .model()
+            .transfer_function()
+            .rational_part()
+            .with_delay(p.delay_s)
+            .map_err(|e| e.to_string())?;
+        let skew = self.margins.disk_skew;
+        match timed(Phase::Predict, || {
+            linear_margins(&loop_at_plant_input(design, &qd_run), skew)
+        }) {
+            Ok(m) => out.linear_qd = m,
+            Err(e) => notes.push(format!("linear Q_d margins: {e}")),
+        }
+        match timed(Phase::Predict, || {
+            linear_margins(&loop_at_plant_input(design, lin), skew)
+        }) {
+            Ok(m) => out.linear_plant = m,
+            Err(e) => notes.push(format!("linear plant margins: {e}")),
+        }
+        // The sampled-data loop as flown: the linear plant's delay is exact
+        // (DiscreteBlock), the JSBSim plant's a step-average delay line.
+        let delay_kind = if p.plant == PlantKind::Linear {
+            FractionalDelay::ExactZoh
+        } else {
+            FractionalDelay::StepAverage
+        };
+        let sl = timed(Phase::Predict, || {
+            sampled_loop(
+                probe_ap,
+                &lin.rational_part(),
+                command_delay_s,
+                delay_kind,
+                self.dt_s(),
+            )
+        })
+        .map_err(|e| format!("sampled-data loop: {e}"))?;
+        let mut ls_disk = None;
+        let mut omegas = CriticalOmegas::NONE;
+        match timed(Phase::Predict, || sampled_margins(&sl, &self.margins)) {
+            Ok((m, exact)) => {
+                out.linear_sampled = m;
+                omegas = CriticalOmegas {
+                    nominal: exact.nominal.oscillatory_omega_rad_s,
+                    gm_up: exact.gm_up_omega_rad_s,
+                    gm_low: exact.gm_low_omega_rad_s,
+                    dm: exact.dm_omega_rad_s,
+                };
+                out.linear_drift_per_s = exact.nominal.drift_per_s;
+                ls_disk = timed(Phase::Predict, || sampled_disk(&sl, skew));
+                if exact.nominal.oscillatory_radius >= 1.0 {
+                    notes.push(format!(
+                        "the sampled-data linear loop is unstable (|mu| = {:.5} at {:.2} rad/s)",
+                        exact.nominal.oscillatory_radius, exact.nominal.oscillatory_omega_rad_s
+                    ));
+                }
+                if exact.nominal.drift_per_s > 0.0 {
+                    notes.push(format!(
+                        "the linearised loop has a slow real mode growing at {:.3} 1/s (speed drift at fixed throttle)",
+                        exact.nominal.drift_per_s
+                    ));
+                }
+            }
+            Err(e) => notes.push(format!("sampled-data margins: {e}")),
+        }
+        Ok(if out.linear_sampled.pm_deg.is_finite() {
+            Prediction {
+                margins: out.linear_sampled,
+                disk: ls_disk,
+                omegas,
+            }
+        } else {
+            Prediction {
+                margins: if out.linear_plant.pm_deg.is_finite() {
+                    out.linear_plant
+                } else {
+                    out.linear_qd
+                },
+                disk: None,
+                omegas: CriticalOmegas::NONE,
+            }
+        })
+    }
+
+    /// What a probe whose airspeed drifted by `dv_m_s` flew: the
+    /// sampled-data margins of run `p` at the probe's mean speed (`None`:
+    /// the drift is below [`DRIFT_EXPLAIN_M_S`], or the plant is linear).
+    pub(super) fn drift_note(
+        &self,
+        design: &SchemeDesign,
+        p: &RunParams,
+        dv_m_s: f64,
+    ) -> Option<String> {
+        let dv = dv_m_s;
+        if p.plant == PlantKind::Linear || dv.abs() <= DRIFT_EXPLAIN_M_S {
+            return None;
+        }
+        let v = p.speed_m_s + 0.5 * dv;
+        let drifted = RunParams {
+            speed_m_s: v,
+            ..p.clone()
+        };
+        Some(match self.sampled_at(design, &drifted) {
+            Ok(m) => format!(
+                "the probe's airspeed drifted by {dv:+.2} m/s; sampled-data linear margins at its mean speed {v:.2} m/s: GM {:.3} dB, DM {:.4} s, PM {:.2} deg",
+                m.gm_up_db, m.dm_s, m.pm_deg
+            ),
+            Err(e) => format!(
+                "the probe's airspeed drifted by {dv:+.2} m/s; no linearisation at {v:.2} m/s: {e}"
+            ),
+        })
+    }
+
+    /// The sampled-data linear margins of the run `p` (its plant trimmed
+    /// and linearised at `p`'s speed).
+    pub(super) fn sampled_at(
+        &self,
+        design: &SchemeDesign,
+        p: &RunParams,
+    ) -> Result<Margins, String> {
+        let setup = self.setup(p, ScenarioKind::Small, false);
+        let lin = self.linearised(&setup).map_err(|e| e.to_string())?;
+        let mut ap = setup.autopilot(design).map_err(|e| e.to_string())?;
+        let sl = sampled_loop(
+            &mut ap,
+            &lin.rational_part(),
+            setup.command_delay_s().map_err(|e| e.to_string())?,
+            FractionalDelay::StepAverage,
+            self.dt_s(),
+        )
+        .map_err(|e| e.to_string())?;
+        Ok(timed(Phase::Predict, || sampled_margins(&sl, &self.margins))?.0)
+    }
+}
