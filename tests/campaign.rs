@@ -11,6 +11,7 @@ use crate::util;
 use std::path::{Path, PathBuf};
 
 use imcpitch::campaign::exec::{FINAL_CSV, PARTIAL_CSV};
+use imcpitch::campaign::run::{FailureKind, RunFailure};
 use imcpitch::campaign::{
     merge_shards, run_campaign, CampaignError, CampaignSpec, EnvironmentFault, ExecOptions,
     RunEvaluator, RunOutcome, RunParams, Shard,
@@ -35,9 +36,12 @@ impl RunEvaluator for AnalyticLoop {
             panic!("deliberate panic in run 2");
         }
         if p.delay_s > 0.14 {
-            return Ok(RunOutcome::failed(format!(
-                "pitch-rate runaway (9.0 deg/s) at t = {:.3} s",
-                1.0 + p.delay_s
+            return Ok(RunOutcome::failed(RunFailure::new(
+                FailureKind::PitchRateRunaway,
+                format!(
+                    "pitch-rate runaway (9.0 deg/s) at t = {:.3} s",
+                    1.0 + p.delay_s
+                ),
             )));
         }
         let k = p.speed_m_s / 6.0;

@@ -17,6 +17,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use imcpitch::campaign::exec::{FINAL_CSV, MANIFEST, PARTIAL_CSV};
+use imcpitch::campaign::run::{FailureKind, RunFailure};
 use imcpitch::campaign::{
     merge_shards, run_campaign, CampaignError, CampaignSpec, EnvironmentFault, ExecOptions,
     FolderLock, Provenance, RunEvaluator, RunOutcome, RunParams, Shard,
@@ -61,7 +62,10 @@ impl RunEvaluator for Loop {
             ));
         }
         if p.delay_s > 0.14 {
-            return Ok(RunOutcome::failed("pitch-rate runaway"));
+            return Ok(RunOutcome::failed(RunFailure::new(
+                FailureKind::PitchRateRunaway,
+                "pitch-rate runaway",
+            )));
         }
         let k = p.speed_m_s / 6.0;
         Ok(RunOutcome {

@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 use imcpitch::campaign::run::record::MarginsStatus;
+use imcpitch::campaign::run::{FailureKind, RunFailure};
 use imcpitch::campaign::verdict::{JUNIT_XML, VERDICT_JSON};
 use imcpitch::campaign::{
     merge_shards, run_campaign, write_reports, CampaignSpec, EnvironmentFault, ExecOptions,
@@ -32,9 +33,10 @@ impl RunEvaluator for AnalyticLoop {
 
     fn evaluate(&self, p: &RunParams) -> Result<RunOutcome, EnvironmentFault> {
         if p.delay_s > 0.14 {
-            return Ok(RunOutcome::failed(
+            return Ok(RunOutcome::failed(RunFailure::new(
+                FailureKind::PitchRateRunaway,
                 "pitch-rate runaway (9.0 deg/s) at t = 1.2 s",
-            ));
+            )));
         }
         let k = p.speed_m_s / 6.0;
         let m = util::analytic_margins(p.speed_m_s, p.delay_s);

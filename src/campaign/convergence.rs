@@ -134,8 +134,8 @@ pub fn converge_integration_rate(
                 .map_err(|e| CampaignError::Setup(format!("rate convergence at {rate} Hz: {e}")))?;
             if let Some(f) = &o.failure {
                 return Err(CampaignError::Setup(format!(
-                    "rate convergence at {rate} Hz, delay {:.4} s: the run failed: {f}",
-                    p.delay_s
+                    "rate convergence at {rate} Hz, delay {:.4} s: the run failed: {}",
+                    p.delay_s, f.detail
                 )));
             }
             row.dm_s[i] = o.nonlinear.dm_s;

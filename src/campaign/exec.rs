@@ -71,7 +71,7 @@ use super::lock::FolderLock;
 use super::plan::expand;
 use super::provenance::Provenance;
 use super::run::times::read_run_times;
-use super::run::{RunOutcome, RunParams, RunRecord};
+use super::run::{FailureKind, RunFailure, RunOutcome, RunParams, RunRecord};
 use super::spec::{read_spec_file, sha256_hex128, CampaignSpec};
 use super::{CampaignError, EnvironmentFault};
 use crate::report::{
@@ -685,7 +685,10 @@ pub fn run_plan<E: RunEvaluator>(
                         .map(|s| s.to_string())
                         .or_else(|| panic.downcast_ref::<String>().cloned())
                         .unwrap_or_else(|| "unknown panic".into());
-                    Ok(RunOutcome::failed(format!("panic in evaluator: {msg}")))
+                    Ok(RunOutcome::failed(RunFailure::new(
+                        FailureKind::Panic,
+                        format!("panic in evaluator: {msg}"),
+                    )))
                 });
             let outcome = match outcome {
                 Ok(o) => o,

@@ -58,7 +58,7 @@ use num_complex::Complex64;
 use super::exec::RunEvaluator;
 use super::probe::{measure, Prediction, Prober};
 use super::provenance::Provenance;
-use super::run::record::{Margins, MarginsStatus, RunOutcome};
+use super::run::record::{FailureKind, Margins, MarginsStatus, RunFailure, RunOutcome};
 use super::run::RunParams;
 use super::spec::{CampaignSpec, FlightSpec, MarginSpec};
 use super::{CampaignError, EnvironmentFault};
@@ -95,27 +95,35 @@ pub struct FlightEvaluator {
     existing_model: Option<(crate::fdm::FdmPaths, String)>,
 }
 
-/// Why a run could not be completed: a failure of the flight (a row with
-/// `status = failed`) or a fault of the environment (the campaign stops).
+/// Why a run could not be completed: a failure of the run (a row with
+/// `status = failed`, its kind and detail) or a fault of the environment
+/// (the campaign stops).
 #[derive(Debug)]
 enum RunError {
-    Flight(String),
+    Flight(RunFailure),
     Environment(EnvironmentFault),
 }
 
+/// A set-up failure ([`FailureKind::Setup`]): what every stage's message
+/// is unless the stage names its kind ([`failed_as`]).
 impl From<String> for RunError {
     fn from(s: String) -> Self {
-        RunError::Flight(s)
+        RunError::Flight(RunFailure::new(FailureKind::Setup, s))
     }
 }
 
 impl std::fmt::Display for RunError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            RunError::Flight(s) => f.write_str(s),
+            RunError::Flight(r) => f.write_str(&r.detail),
             RunError::Environment(e) => e.fmt(f),
         }
     }
+}
+
+/// The failure of a stage of kind `kind`, from its error.
+fn failed_as<E: std::fmt::Display>(kind: FailureKind) -> impl Fn(E) -> RunError {
+    move |e| RunError::Flight(RunFailure::new(kind, e.to_string()))
 }
 
 /// What a run's probes fly: the run's plant (after its main flight), the
@@ -144,7 +152,7 @@ fn run_error(context: &str, e: &FlightError) -> RunError {
     if environment {
         RunError::Environment(EnvironmentFault::new(message))
     } else {
-        RunError::Flight(message)
+        RunError::Flight(RunFailure::new(FailureKind::Plant, message))
     }
 }
 
@@ -154,8 +162,7 @@ fn flight_outcome(r: &FlightResult) -> RunOutcome {
     let t = r.metrics.table2.as_ref();
     let g = |f: fn(&Table2Metrics) -> f64| t.map_or(f64::NAN, f);
     RunOutcome {
-        failure: r.trace.failure.as_ref().map(|f| f.to_string()),
-        failure_time_s: r.metrics.failure_t_s,
+        failure: r.trace.failure.as_ref().map(RunFailure::flight),
         ts_s: g(|m| m.ts_s),
         undershoot_rad: g(|m| m.undershoot_rad),
         peak_rad: g(|m| m.peak_rad),
@@ -384,7 +391,9 @@ impl FlightEvaluator {
                 // as building the plant reports it.
                 JsbsimPlant::trim_point_of(&cfg).map_err(|e| run_error("JSBSim plant", &e))?;
                 JsbsimPlant::trim_linearisation(&cfg)
-                    .map_err(|e| format!("linearisation: {e}"))?
+                    .map_err(|e| {
+                        failed_as(FailureKind::Linearisation)(format!("linearisation: {e}"))
+                    })?
                     .rational_part()
             }
             _ => self.vehicle.model().transfer_function().rational_part(),
@@ -534,7 +543,7 @@ impl FlightEvaluator {
         } = probed;
         let base = &probe_setup.scenario;
         let mut pr = Prober::new(plant, probe_ap, base, &self.margins);
-        let measured = measure(&mut pr, pred).map_err(|e| e.to_string())?;
+        let measured = measure(&mut pr, pred).map_err(failed_as(FailureKind::Probe))?;
         out.margin_flights = pr.flights;
         out.plant_steps += pr.steps;
         let probe = pr.probe.clone();
@@ -567,7 +576,7 @@ impl FlightEvaluator {
             let mut lpr = Prober::new(&mut lin_plant, &mut lin_ap, &probe, &self.margins);
             let r = lpr
                 .read(crate::flight::LoopBreak::default())
-                .map_err(|e| e.to_string())?;
+                .map_err(failed_as(FailureKind::Probe))?;
             notes.push(if r.unstable() {
                 "the linearised closed loop diverges too in the same probe".into()
             } else {

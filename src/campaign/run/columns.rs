@@ -338,6 +338,95 @@ impl<'a> ser::Serializer for ColumnCollector<'a> {
 mod tests {
     use super::*;
 
+    /// The name in a table row's first cell (`| \`name\` | ...`).
+    fn cell(line: &str) -> Option<&str> {
+        line.strip_prefix("| `").and_then(|r| r.split('`').next())
+    }
+
+    /// docs/columns.md documents `runs.csv` as it is: its column count,
+    /// every column (by name, or as a margin prefix times the nine margin
+    /// suffixes) at the position it states, in the CSV's order.
+    #[test]
+    fn the_column_reference_documents_every_column_at_its_position() {
+        let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/columns.md"))
+            .unwrap();
+        let start = doc.find("## `runs.csv`").unwrap();
+        let end = start + doc[start..].find("\n## The other files").unwrap();
+        let section = &doc[start..end];
+        let cols = record_columns();
+        let names: Vec<&str> = cols.iter().map(|(n, _)| *n).collect();
+        let position = |name: &str| names.iter().position(|n| *n == name).map(|i| i + 1);
+        assert!(
+            section.contains(&format!("It has {} columns", names.len())),
+            "the stated count is not {}",
+            names.len()
+        );
+        // The margin suffixes, and the prefix rows with their ranges.
+
+        let suffixes: Vec<&str> = section
+            .split("| margin suffix |")
+            .nth(1)
+            .unwrap()
+            .lines()
+            .skip(2)
+            .map_while(cell)
+            .collect();
+        assert_eq!(suffixes.len(), 9);
+        let mut documented = std::collections::BTreeSet::new();
+        for line in section.lines() {
+            let Some(name) = cell(line) else { continue };
+            if suffixes.contains(&name) {
+                continue;
+            }
+            if name.ends_with('_') {
+                let range = line.split('|').nth(2).unwrap().trim();
+                let (a, b) = range.split_once('-').unwrap();
+                let (a, b): (usize, usize) = (a.parse().unwrap(), b.parse().unwrap());
+                assert_eq!(b + 1 - a, suffixes.len(), "{name}: {range}");
+                for (k, suffix) in suffixes.iter().enumerate() {
+                    let column = format!("{name}{suffix}");
+                    assert_eq!(
+                        position(&column),
+                        Some(a + k),
+                        "{column} is not column {}",
+                        a + k
+                    );
+                    documented.insert(column);
+                }
+            } else {
+                assert!(
+                    position(name).is_some(),
+                    "docs/columns.md lists `{name}`, runs.csv has no such column"
+                );
+                documented.insert(name.to_string());
+            }
+        }
+        let missing: Vec<&&str> = names.iter().filter(|n| !documented.contains(**n)).collect();
+        assert!(missing.is_empty(), "undocumented columns: {missing:?}");
+        // Each heading's range starts at the position of its first column.
+        for part in section.split("\n### ").skip(1) {
+            let heading = part.lines().next().unwrap();
+            let range = heading
+                .split("(columns ")
+                .nth(1)
+                .unwrap()
+                .trim_end_matches(')');
+            let (a, b) = range.split_once('-').unwrap();
+            let (a, b): (usize, usize) = (a.parse().unwrap(), b.parse().unwrap());
+            let first = part
+                .lines()
+                .find_map(|l| cell(l).filter(|c| !suffixes.contains(c)))
+                .unwrap();
+            let first = if first.ends_with('_') {
+                format!("{first}{}", suffixes[0])
+            } else {
+                first.to_string()
+            };
+            assert_eq!(position(&first), Some(a), "heading {heading:?}");
+            assert!(b <= names.len(), "heading {heading:?}");
+        }
+    }
+
     #[test]
     fn record_columns_are_the_csv_header_in_order() {
         // The CSV writer's header of the same record, as written to runs.csv.

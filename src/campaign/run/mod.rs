@@ -11,4 +11,4 @@ pub mod record;
 pub mod times;
 
 pub use params::{run_seed, splitmix64, RunParams};
-pub use record::{Margins, MarginsStatus, RunOutcome, RunRecord};
+pub use record::{FailureKind, Margins, MarginsStatus, RunFailure, RunOutcome, RunRecord};

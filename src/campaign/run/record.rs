@@ -17,6 +17,7 @@ use super::params::RunParams;
 use crate::campaign::axes::{dispersion_axes, N_AXES};
 use crate::design::Scheme;
 use crate::flight::PlantKind;
+use crate::flight::{FailureReason, FlightFailure};
 
 /// Robustness margins of one loop, broken at the plant input.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -139,13 +140,121 @@ impl MarginsStatus {
     }
 }
 
+/// What ended a run early: one of the flight's limits (the flight's own
+/// [`FailureReason`]), or the stage of the run that could not be done.
+/// Its id is the `failure_kind` column of `runs.csv`, beside the human
+/// `failure_reason`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FailureKind {
+    /// A state or the command became NaN or infinite in flight.
+    NonFinite,
+    /// The plant (JSBSim) reported an error while stepping.
+    PlantError,
+    /// Angle of attack beyond the stall limit.
+    Stall,
+    /// Airspeed below the limit.
+    LowAirspeed,
+    /// Ground contact.
+    Ground,
+    /// Pitch angle relative to trim beyond the limit.
+    PitchRunaway,
+    /// Pitch rate beyond the limit.
+    PitchRateRunaway,
+    /// The command stayed saturated.
+    SustainedSaturation,
+    /// The run's plant could not be built (the JSBSim aircraft at the
+    /// run's conditions: its trim, its files).
+    Plant,
+    /// JSBSim's linearisation of the trimmed aircraft failed.
+    Linearisation,
+    /// The run could not be set up (the design, the autopilot, the delay,
+    /// the nominal model, the sampled-data loop).
+    Setup,
+    /// A margin probe could not be flown.
+    Probe,
+    /// The evaluator panicked (a bug: the executor caught it).
+    Panic,
+}
+
+crate::names::named_enum! {
+    FailureKind: "failure kind" {
+        NonFinite => "non-finite",
+        PlantError => "plant-error",
+        Stall => "stall",
+        LowAirspeed => "low-airspeed",
+        Ground => "ground",
+        PitchRunaway => "pitch-runaway",
+        PitchRateRunaway => "pitch-rate-runaway",
+        SustainedSaturation => "sustained-saturation",
+        Plant => "plant",
+        Linearisation => "linearisation",
+        Setup => "setup",
+        Probe => "probe",
+        Panic => "panic",
+    }
+}
+
+impl FailureKind {
+    /// The kind of a flight's failure.
+    pub fn of(reason: &FailureReason) -> Self {
+        match reason {
+            FailureReason::NonFinite => FailureKind::NonFinite,
+            FailureReason::PlantError { .. } => FailureKind::PlantError,
+            FailureReason::Stall { .. } => FailureKind::Stall,
+            FailureReason::LowAirspeed { .. } => FailureKind::LowAirspeed,
+            FailureReason::Ground { .. } => FailureKind::Ground,
+            FailureReason::ThetaRunaway { .. } => FailureKind::PitchRunaway,
+            FailureReason::PitchRateRunaway { .. } => FailureKind::PitchRateRunaway,
+            FailureReason::SustainedSaturation { .. } => FailureKind::SustainedSaturation,
+        }
+    }
+}
+
+/// Why a run failed: its kind, when (the flight's time, NaN for a stage
+/// that is not a flight) and what a person reads (`failure_reason`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunFailure {
+    /// The kind.
+    pub kind: FailureKind,
+    /// Simulation time of the failure, s (NaN: not in a flight).
+    pub at_s: f64,
+    /// What failed, in words.
+    pub detail: String,
+}
+
+impl std::fmt::Display for RunFailure {
+    /// The detail (what `failure_reason` holds).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.detail)
+    }
+}
+
+impl RunFailure {
+    /// A failure of `kind` outside a flight.
+    pub fn new(kind: FailureKind, detail: impl Into<String>) -> Self {
+        Self {
+            kind,
+            at_s: f64::NAN,
+            detail: detail.into(),
+        }
+    }
+
+    /// The failure of a flight.
+    pub fn flight(f: &FlightFailure) -> Self {
+        Self {
+            kind: FailureKind::of(&f.reason),
+            at_s: f.t_s,
+            detail: f.to_string(),
+        }
+    }
+}
+
 /// What an evaluator measures for one run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunOutcome {
-    /// `None` for a successful flight, else the failure reason.
-    pub failure: Option<String>,
-    /// Time of the failure (s), NaN if none.
-    pub failure_time_s: f64,
+    /// `None` for a successful run, else why and when it failed.
+    pub failure: Option<RunFailure>,
     /// Table 2: settling time (s).
     pub ts_s: f64,
     /// Table 2: undershoot peak (rad).
@@ -197,7 +306,6 @@ impl Default for RunOutcome {
     fn default() -> Self {
         Self {
             failure: None,
-            failure_time_s: f64::NAN,
             ts_s: f64::NAN,
             undershoot_rad: f64::NAN,
             peak_rad: f64::NAN,
@@ -223,10 +331,10 @@ impl Default for RunOutcome {
 }
 
 impl RunOutcome {
-    /// A failed run with its reason (everything else NaN).
-    pub fn failed(reason: impl Into<String>) -> Self {
+    /// A failed run (everything else NaN).
+    pub fn failed(failure: RunFailure) -> Self {
         Self {
-            failure: Some(reason.into()),
+            failure: Some(failure),
             ..Self::default()
         }
     }
@@ -248,6 +356,8 @@ macro_rules! define_run_record {
             $( $(#[$doc])* pub $name: f64, )*
             /// `ok` or `failed`.
             pub status: String,
+            /// The failure's kind ([`FailureKind`]'s id; empty when ok).
+            pub failure_kind: String,
             pub failure_reason: String,
             pub failure_time_s: f64,
             pub ts_s: f64,
@@ -357,8 +467,12 @@ macro_rules! define_run_record {
                     plant: p.plant,
                     $( $name: p.$name, )*
                     status: if o.failure.is_some() { "failed" } else { "ok" }.to_string(),
-                    failure_reason: clean(o.failure.as_deref().unwrap_or("")),
-                    failure_time_s: o.failure_time_s,
+                    failure_kind: o
+                        .failure
+                        .as_ref()
+                        .map_or(String::new(), |f| f.kind.id().to_string()),
+                    failure_reason: clean(o.failure.as_ref().map_or("", |f| f.detail.as_str())),
+                    failure_time_s: o.failure.as_ref().map_or(f64::NAN, |f| f.at_s),
                     ts_s: o.ts_s,
                     undershoot_rad: o.undershoot_rad,
                     peak_rad: o.peak_rad,
