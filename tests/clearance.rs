@@ -18,7 +18,7 @@ use crate::util;
 use std::path::Path;
 
 use imcpitch::campaign::exec::FINAL_CSV;
-use imcpitch::campaign::rarity::binomial_cdf;
+use imcpitch::campaign::results::rarity::binomial_cdf;
 use imcpitch::campaign::run::record::MarginsStatus;
 use imcpitch::campaign::search::{run_search, write_search_reports, SEARCH_JSON};
 use imcpitch::campaign::{

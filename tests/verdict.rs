@@ -12,9 +12,9 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
+use imcpitch::campaign::results::verdict::{JUNIT_XML, VERDICT_JSON};
 use imcpitch::campaign::run::record::MarginsStatus;
 use imcpitch::campaign::run::{FailureKind, RunFailure};
-use imcpitch::campaign::verdict::{JUNIT_XML, VERDICT_JSON};
 use imcpitch::campaign::{
     merge_shards, run_campaign, write_reports, CampaignSpec, EnvironmentFault, ExecOptions,
     RunEvaluator, RunOutcome, RunParams, Shard,

@@ -22,11 +22,11 @@ use std::path::{Path, PathBuf};
 use super::evaluator::FlightEvaluator;
 use super::exec::{merge_shards, run_campaign, ExecOptions, ExecOutcome, Manifest, Shard};
 use super::files::SPEC_COPY;
-use super::loop_charts::LoopCharts;
-use super::requirements::{keep_requirements_copy, shard_requirements, Requirements};
+use super::results::loop_charts::LoopCharts;
+use super::results::summary::{write_reports_with, Reports, SearchSection, SearchSummary};
 use super::search::{self, SearchBox, SearchReport};
+use super::spec::requirements::{keep_requirements_copy, shard_requirements, Requirements};
 use super::spec::{read_spec_file, CampaignSpec};
-use super::summary::{write_reports_with, Reports, SearchSection, SearchSummary};
 use super::{CampaignError, RunEvaluator, RunRecord, DEFAULT_SPEC};
 use crate::profile::SessionTime;
 use crate::vehicle::Vehicle;
@@ -503,7 +503,7 @@ impl Campaign {
                 spec.requirements = r.clone();
             }
             let merged = merge_shards(shards, out, &spec)?;
-            let reports = crate::campaign::summary::write_reports(
+            let reports = crate::campaign::results::summary::write_reports(
                 out,
                 &spec,
                 &manifest.evaluator,

@@ -24,7 +24,7 @@
 //!   its own ([`Search`]), flown side by side in the same batches.
 //! - **The objective** is a numeric `runs.csv` column as it counts
 //!   ([`super::run::record::counted`]), or `rob_<column>`, the robustness of the
-//!   run requirement on `<column>` ([`super::requirements::Bound::robustness`]:
+//!   run requirement on `<column>` ([`super::spec::requirements::Bound::robustness`]:
 //!   negative when violated). A missing value (NaN: failed flight, margin
 //!   not measured) counts as the worst value (`-inf` for `min`, `inf` for
 //!   `max`), as the verdict counts it a violation; the report keeps the

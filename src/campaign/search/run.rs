@@ -446,7 +446,7 @@ pub fn draw_worst_case(
     report: &SearchReport,
     rows: &[RunRecord],
 ) -> (Vec<String>, Vec<String>) {
-    use crate::campaign::loop_charts::LoopCharts;
+    use crate::campaign::results::loop_charts::LoopCharts;
     let mut files = Vec::new();
     let mut notes = Vec::new();
     let Some(worst) = &report.worst else {

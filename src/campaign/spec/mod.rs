@@ -32,7 +32,7 @@
 //! method = "confirm"            # or "bisection" (the reference)
 //!
 //! [requirements]                # pass/fail per run and per campaign
-//! preset = "mil-f-9490d"        # see super::requirements
+//! preset = "mil-f-9490d"        # see requirements
 //! nl_dm_s = { min = 0.05 }
 //! failure_rate = { max = 0.0 }
 //! ```
@@ -57,6 +57,7 @@
 //! Schemes and plants are always crossed with the numeric samples (common
 //! random numbers: every scheme and plant flies the same dispersions).
 
+pub mod requirements;
 pub mod search;
 
 use std::fmt;
@@ -65,10 +66,10 @@ use serde::de::{self, MapAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize};
 
 use super::axes::{dispersion_axes, VehicleNominal, N_AXES};
-use super::requirements::Requirements;
 use super::CampaignError;
 use crate::design::Scheme;
 use crate::flight::{PlantKind, ScenarioKind, ThrottleLaw};
+use requirements::Requirements;
 
 /// The paper's pitch-rate disturbance eta (rad/s), sec. 6 scenario.
 pub const PAPER_ETA_RAD_S: f64 = -0.05;
@@ -650,7 +651,7 @@ pub struct CampaignSpec {
     #[serde(default)]
     pub margins: MarginSpec,
     /// Pass/fail requirements (`[requirements]`, see
-    /// [`super::requirements`]); `--require FILE` replaces them. Not part of
+    /// [`requirements`]); `--require FILE` replaces them. Not part of
     /// the fingerprint: they judge the runs, they do not change them.
     #[serde(default)]
     pub requirements: Requirements,

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{Axis, CampaignSpec};
 use crate::campaign::axes::N_AXES;
-use crate::campaign::requirements::{Bound, Requirements};
+use crate::campaign::spec::requirements::{Bound, Requirements};
 use crate::design::Scheme;
 use crate::flight::PlantKind;
 

@@ -12,7 +12,7 @@
 //! - A run requirement holds for a run when the column's value is inside
 //!   its bound ([`Bound::holds`]); a missing value fails unless
 //!   `allow_missing`. Missing: NaN, and every value that is not a result of
-//!   the run by the one rule of [`super::run::record::counted`] (the summary,
+//!   the run by the one rule of [`crate::campaign::run::record::counted`] (the summary,
 //!   the heat maps and the worst-run lists read it too): a flight column
 //!   (`ts_s`, ...) of a run whose flight failed (`status = failed`: what it
 //!   has are partial-trace numbers), a nonlinear margin (`nl_*`, `d_*`) of
@@ -42,7 +42,7 @@
 //! `tests`, `failures`, `errors`, `skipped`, `time` on the suites and
 //! `name`, `classname`, `time` on each case. A case's `time` is the run's
 //! wall time in seconds, kept apart from `runs.csv` (which must not depend
-//! on the machine) in `run-times.csv` ([`super::exec::RUN_TIMES_CSV`]);
+//! on the machine) in `run-times.csv` ([`crate::campaign::exec::RUN_TIMES_CSV`]);
 //! `verdict.json` holds no time, so that it stays a function of the rows.
 //! A run whose time was not recorded (merged from an older folder) gets
 //! `0`. Campaign-level requirements form one more suite, `<name>: campaign`.
@@ -53,13 +53,13 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::requirements::{Bound, CampaignMetric, Requirements, PRESETS};
-use super::run::columns::{columns, param_columns, Cell};
-use super::run::record::{column_basis, counted, ColumnBasis, MarginsStatus, RunRecord};
-use super::CampaignError;
+use crate::campaign::run::columns::{columns, param_columns, Cell};
+use crate::campaign::run::record::{column_basis, counted, ColumnBasis, MarginsStatus, RunRecord};
+use crate::campaign::spec::requirements::{Bound, CampaignMetric, Requirements, PRESETS};
+use crate::campaign::CampaignError;
 use crate::report::{fmt_short, write_atomic, write_json_atomic, MarkdownTable};
 
-pub use super::files::{Num, JUNIT_XML, ROBUSTNESS_CSV, VERDICT_JSON};
+pub use crate::campaign::files::{Num, JUNIT_XML, ROBUSTNESS_CSV, VERDICT_JSON};
 
 /// One row to judge: a run's identity, outcome and columns by name.
 #[derive(Debug, Clone, PartialEq)]
@@ -180,7 +180,7 @@ pub struct RunVerdict {
 }
 
 /// The worst run of a requirement (a summary's worst run by a criterion is
-/// [`super::summary::WorstRun`]).
+/// [`crate::campaign::results::summary::WorstRun`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RequirementWorstRun {
     /// Run index.
@@ -242,8 +242,8 @@ pub struct RequirementVerdict {
     pub robustness: Num,
     /// How rare the failures are: the observed fraction with its exact
     /// one-sided upper bound and the zero-failure campaign size
-    /// ([`super::rarity`]).
-    pub rarity: super::rarity::Rarity,
+    /// ([`crate::campaign::results::rarity`]).
+    pub rarity: crate::campaign::results::rarity::Rarity,
 }
 
 /// A preset used, with its source.
@@ -399,7 +399,10 @@ pub fn judge(
             worst: worst[k].map(|(_, i, v)| worst_run(&rows[i], v, &swept)),
             worst_measured: worst_measured[k].map(|(_, i, v)| worst_run(&rows[i], v, &swept)),
             robustness: Num(worst[k].map_or(f64::NAN, |(s, _, _)| s)),
-            rarity: super::rarity::Rarity::of(failed as u64, (passed + failed) as u64),
+            rarity: crate::campaign::results::rarity::Rarity::of(
+                failed as u64,
+                (passed + failed) as u64,
+            ),
         });
     }
     for c in &req.campaign {
@@ -428,7 +431,7 @@ pub fn judge(
             worst: first.map(|r| worst_run(r, f64::NAN, &swept)),
             worst_measured: None,
             robustness: Num(c.bound.robustness(rate)),
-            rarity: super::rarity::Rarity::of(n as u64, rows.len() as u64),
+            rarity: crate::campaign::results::rarity::Rarity::of(n as u64, rows.len() as u64),
         });
     }
     let n_requirements_failing = requirements.iter().filter(|r| !r.pass).count();
@@ -681,7 +684,7 @@ impl Verdict {
     }
 
     /// How rare the failures of each requirement are (the table under the
-    /// verdict in `summary.md`, [`super::rarity`]).
+    /// verdict in `summary.md`, [`crate::campaign::results::rarity`]).
     pub fn render_rarity_markdown(&self) -> String {
         let mut t = MarkdownTable::new([
             "requirement",
@@ -869,7 +872,7 @@ fn xml_escape(s: &str) -> String {
 
 /// Writes `verdict.json` and `junit.xml` into `dir` (atomically), the
 /// test durations from the folder's run times
-/// ([`super::run::times::read_run_times`]).
+/// ([`crate::campaign::run::times::read_run_times`]).
 ///
 /// # Errors
 /// Report errors naming the file.
@@ -891,7 +894,7 @@ pub fn write_verdict(dir: &Path, v: &Verdict) -> Result<(), CampaignError> {
             }
         },
     }
-    let times = super::run::times::read_run_times(dir);
+    let times = crate::campaign::run::times::read_run_times(dir);
     write_atomic(dir.join(JUNIT_XML), v.render_junit_timed(&times).as_bytes())?;
     Ok(())
 }

@@ -35,7 +35,7 @@
 use serde::Serialize;
 use statrs::distribution::{Beta, ContinuousCDF};
 
-use super::files::Num;
+use crate::campaign::files::Num;
 
 /// Confidence of the reported bounds (one-sided).
 pub const CONFIDENCE: f64 = 0.95;
@@ -54,7 +54,7 @@ pub const TARGET_P: f64 = 1e-3;
 ///
 /// # Examples
 /// ```
-/// use imcpitch::campaign::rarity::clopper_pearson_upper;
+/// use imcpitch::campaign::results::rarity::clopper_pearson_upper;
 /// // No failure in 2995 runs: below 1e-3 at 95 %.
 /// let p = clopper_pearson_upper(0, 2995, 0.95);
 /// approx::assert_relative_eq!(p, 1.0 - 0.05f64.powf(1.0 / 2995.0), max_relative = 1e-9);
@@ -142,7 +142,7 @@ pub fn binomial_cdf(k: u64, n: u64, p: f64) -> f64 {
 ///
 /// # Examples
 /// ```
-/// use imcpitch::campaign::rarity::zero_failure_runs;
+/// use imcpitch::campaign::results::rarity::zero_failure_runs;
 /// assert_eq!(zero_failure_runs(1e-3, 0.95), Some(2995));
 /// assert_eq!(zero_failure_runs(0.05, 0.95), Some(59));
 /// ```

@@ -15,8 +15,8 @@
 
 use std::path::Path;
 
-use super::run::record::{column_basis, ColumnBasis, RunRecord};
-use super::stats::percentile_sorted;
+use crate::campaign::results::stats::percentile_sorted;
+use crate::campaign::run::record::{column_basis, ColumnBasis, RunRecord};
 use crate::report::{
     heatmap, histogram, scatter, Heatmap, Histogram, RefLine, ScatterPlot, ScatterSeries,
 };

@@ -11,9 +11,9 @@ use std::path::Path;
 
 use num_complex::Complex64;
 
-use super::evaluator::FlightEvaluator;
-use super::run::record::RunRecord;
-use super::spec::CampaignSpec;
+use crate::campaign::evaluator::FlightEvaluator;
+use crate::campaign::run::record::RunRecord;
+use crate::campaign::spec::CampaignSpec;
 use crate::lti::{disk_exclusion_boundary, FreqResponse};
 use crate::report::{
     bode_plot, nichols_plot, BodeCurve, BodePlot, LineStyle, NicholsCurve, NicholsPlot,

@@ -16,7 +16,7 @@
 //!
 //! - A **run requirement** names a numeric column of `runs.csv` (any of them:
 //!   the list is derived from the row's serialisation,
-//!   [`super::run::columns::record_columns`]) and bounds it with `min` and/or
+//!   [`crate::campaign::run::columns::record_columns`]) and bounds it with `min` and/or
 //!   `max` (both included). Names and units are the CSV's. A run whose value
 //!   is NaN (the flight failed, or the margin could not be measured) *fails*
 //!   the requirement unless it says `allow_missing = true`: the runs that
@@ -54,18 +54,18 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Deserializer, Serialize};
 
-use super::run::columns::{record_columns, Cell};
-use super::CampaignError;
+use crate::campaign::run::columns::{record_columns, Cell};
+use crate::campaign::CampaignError;
 use crate::report::write_atomic;
 
 /// A closed interval `[min, max]` with either end optional.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Bound {
     /// Lower end (included), if any.
-    #[serde(serialize_with = "super::files::serialize_opt_num")]
+    #[serde(serialize_with = "crate::campaign::files::serialize_opt_num")]
     pub min: Option<f64>,
     /// Upper end (included), if any.
-    #[serde(serialize_with = "super::files::serialize_opt_num")]
+    #[serde(serialize_with = "crate::campaign::files::serialize_opt_num")]
     pub max: Option<f64>,
     /// Whether a NaN value (missing: failed flight, unmeasured margin)
     /// passes. Default false: a missing value fails.
@@ -401,7 +401,7 @@ impl Requirements {
     }
 }
 
-pub use super::files::REQUIREMENTS_COPY;
+pub use crate::campaign::files::REQUIREMENTS_COPY;
 
 /// Keeps the `--require` file's text in `dir` (`Some`), or removes a stale
 /// copy (`None`: the spec's own requirements were used).

@@ -1,9 +1,9 @@
 //! The campaign summary: the verdict table at the top (see
-//! [`super::verdict`]), then statistics over the rows (percentiles, failure
+//! [`crate::campaign::results::verdict`]), then statistics over the rows (percentiles, failure
 //! rate, failure reasons, worst runs with their parameters, the
 //! nonlinear-minus-linear margin deltas), written as `summary.json` and
 //! `summary.md`, plus the data of the plots (heat maps over speed x delay,
-//! histograms, linear-vs-nonlinear scatter) drawn by [`super::plots`].
+//! histograms, linear-vs-nonlinear scatter) drawn by [`crate::campaign::results::plots`].
 //!
 //! Percentiles are the linear interpolation between order statistics
 //! (Hyndman & Fan 1996, definition 7, numpy's default) over the *finite*
@@ -17,16 +17,16 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::loop_charts::LoopCharts;
-use super::run::record::{MarginsStatus, RunRecord};
-use super::spec::CampaignSpec;
-use super::verdict::{judge_records, write_verdict, Verdict};
-use super::CampaignError;
+use crate::campaign::results::loop_charts::LoopCharts;
+use crate::campaign::results::verdict::{judge_records, write_verdict, Verdict};
+use crate::campaign::run::record::{MarginsStatus, RunRecord};
+use crate::campaign::spec::CampaignSpec;
+use crate::campaign::CampaignError;
 use crate::design::Scheme;
 use crate::flight::PlantKind;
 use crate::report::{fmt_sig, write_atomic, write_json_atomic, MarkdownTable};
 
-pub use super::stats::{percentile_sorted, Stats};
+pub use crate::campaign::results::stats::{percentile_sorted, Stats};
 
 /// A column of the run table: name, unit, accessor.
 pub type Column = (&'static str, &'static str, fn(&RunRecord) -> f64);
@@ -291,19 +291,19 @@ pub struct Summary {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SearchSummary {
     /// The method.
-    pub method: super::search::Method,
+    pub method: crate::campaign::search::Method,
     /// The objective's name.
     pub objective: String,
     /// Min or max.
-    pub goal: super::search::Goal,
+    pub goal: crate::campaign::search::Goal,
     /// Runs flown.
     pub runs_used: usize,
     /// The worst case over every search.
-    pub worst: Option<super::search::OverallWorst>,
+    pub worst: Option<crate::campaign::search::OverallWorst>,
     /// The convergence plot's file.
     pub convergence_plot: Option<String>,
     /// Subset simulation: each search's probability estimate.
-    pub probabilities: Vec<super::search::subset::SubsetResult>,
+    pub probabilities: Vec<crate::campaign::search::subset::SubsetResult>,
 }
 
 /// The failed flights of one cause ([`failure_category`]), as a finding.
@@ -493,8 +493,8 @@ pub fn failure_category(reason: &str) -> String {
 pub type ParamColumn = (&'static str, fn(&RunRecord) -> f64);
 
 /// The swept parameter columns (name, accessor): one per dispersion axis
-/// ([`super::axes`]).
-pub const PARAMS: [ParamColumn; super::axes::N_AXES] = RunRecord::PARAMS;
+/// ([`crate::campaign::axes`]).
+pub const PARAMS: [ParamColumn; crate::campaign::axes::N_AXES] = RunRecord::PARAMS;
 
 fn distinct(values: impl Iterator<Item = f64>) -> usize {
     let mut v: Vec<u64> = values.map(f64::to_bits).collect();
@@ -999,7 +999,7 @@ pub struct Reports {
 /// plots of every scheme x plant group and writes `summary.json`,
 /// `summary.md` (opening with the verdict), `verdict.json` and `junit.xml`
 /// into `dir`. With `charts`, each group also gets the Nichols chart and
-/// Bode diagram of its critical run's loop ([`super::loop_charts`]). A plot
+/// Bode diagram of its critical run's loop ([`crate::campaign::results::loop_charts`]). A plot
 /// that cannot be drawn (no finite data) is listed in the Markdown, not an
 /// error.
 ///
@@ -1117,11 +1117,14 @@ fn draw_reports(
         let prefix = format!("{}-{}-", g.scheme.id(), g.plant.id());
         let title = format!("{} on {}", g.scheme.id(), g.plant.id());
         if search.is_none() {
-            let (f, n) = super::plots::draw_group(dir, &prefix, &title, &group);
+            let (f, n) = crate::campaign::results::plots::draw_group(dir, &prefix, &title, &group);
             files.extend(f);
             notes.extend(n.into_iter().map(|n| format!("{title}: {n}")));
         }
-        if let (Some(c), Some(r)) = (charts, super::loop_charts::focus_run(&group)) {
+        if let (Some(c), Some(r)) = (
+            charts,
+            crate::campaign::results::loop_charts::focus_run(&group),
+        ) {
             match c.loop_charts(spec, r, dir, &format!("{prefix}loop-")) {
                 Ok(f) => files.extend(f),
                 Err(e) => notes.push(format!("{title}: loop charts: {e}")),
@@ -1160,8 +1163,8 @@ pub fn write_summary(
 
 #[cfg(test)]
 mod tests {
-    use super::super::run::record::{Margins, RunOutcome};
     use super::*;
+    use crate::campaign::run::record::{Margins, RunOutcome};
 
     #[test]
     fn percentiles_match_numpy() {
@@ -1184,7 +1187,7 @@ mod tests {
             "c.toml",
         )
         .unwrap();
-        let rows = super::super::plan::expand(&spec)
+        let rows = crate::campaign::plan::expand(&spec)
             .iter()
             .map(|p| {
                 let mut o = RunOutcome {
@@ -1272,7 +1275,8 @@ mod tests {
         let (_, rows) = one_count_rows();
         let refs: Vec<&RunRecord> = rows.iter().collect();
         let dir = tempfile::tempdir().unwrap();
-        let (files, notes) = super::super::plots::draw_group(dir.path(), "g-", "g", &refs);
+        let (files, notes) =
+            crate::campaign::results::plots::draw_group(dir.path(), "g-", "g", &refs);
         assert!(
             notes.is_empty() || !notes.iter().any(|n| n.contains("heatmap")),
             "{notes:?}"
