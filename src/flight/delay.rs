@@ -3,8 +3,7 @@
 
 use super::FlightError;
 
-/// Largest delay accepted, in steps (10 s at 1 kHz).
-pub const MAX_DELAY_STEPS: usize = 10_000;
+pub use crate::lti::MAX_DELAY_STEPS;
 
 /// A delay of `N + f` steps (`0 <= f < 1`) for a staircase input.
 ///

@@ -8,6 +8,14 @@
 use super::tf::check_delay;
 use super::{LtiError, Polynomial, TransferFunction};
 
+/// Largest transport delay a discrete delay line of this crate holds, in
+/// steps (10 s at 1 kHz): the flight's command delay lines
+/// ([`crate::flight::DelayLine`]) refuse longer ones, and a vehicle's
+/// model may not ask for more at the default integration rate. The dead
+/// time itself is a property of the linear loop, so the bound lives here,
+/// below both.
+pub const MAX_DELAY_STEPS: usize = 10_000;
+
 /// Largest Pade order accepted by [`pade`].
 pub const PADE_MAX_ORDER: usize = 10;
 

@@ -107,7 +107,9 @@ mod ss;
 mod tf;
 mod time;
 
-pub use delay::{pade, pade_coefficients, slow_pole_delay, taylor_delay, PADE_MAX_ORDER};
+pub use delay::{
+    pade, pade_coefficients, slow_pole_delay, taylor_delay, MAX_DELAY_STEPS, PADE_MAX_ORDER,
+};
 pub use describing::hysteresis_describing_function;
 pub use discrete::{c2d, DifferenceEquation, DiscreteTransferFunction, Method};
 /// Alias of [`Method`] (the discretisation method of [`c2d`]).

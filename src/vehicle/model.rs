@@ -32,10 +32,9 @@ use serde::Serialize;
 use crate::lti::TransferFunction;
 
 /// Longest delay the harness holds, s: the flight delay line's
-/// [`crate::flight::MAX_DELAY_STEPS`] at the integration rate
+/// [`crate::lti::MAX_DELAY_STEPS`] at the integration rate
 /// [`crate::aircraft::DEFAULT_RATE_HZ`].
-pub const MAX_DELAY_S: f64 =
-    crate::flight::MAX_DELAY_STEPS as f64 / crate::aircraft::DEFAULT_RATE_HZ;
+pub const MAX_DELAY_S: f64 = crate::lti::MAX_DELAY_STEPS as f64 / crate::aircraft::DEFAULT_RATE_HZ;
 
 /// Fastest pole accepted, rad/s: `0.5 / T` at the autopilot's
 /// [`crate::autopilot::DEFAULT_RATE_HZ`] (100 rad/s at 200 Hz).
@@ -179,7 +178,7 @@ pub(crate) fn build(
             format!(
                 "{delay_s} s is a delay the sampling cannot hold: the harness's delay line holds \
                  {} steps of the {} Hz integration, {MAX_DELAY_S} s",
-                crate::flight::MAX_DELAY_STEPS,
+                crate::lti::MAX_DELAY_STEPS,
                 crate::aircraft::DEFAULT_RATE_HZ
             ),
         ));
