@@ -13,6 +13,7 @@ use crate::aircraft::family::FamilyModel;
 use crate::aircraft::matched::{match_aircraft, write_aircraft};
 use crate::aircraft::PlantHypothesis;
 use crate::campaign::{expand, CampaignSpec, FlightEvaluator, RunEvaluator};
+use crate::flight::PlantKind;
 use crate::vehicle::{AircraftDir, Vehicle};
 
 /// What one member gave.
@@ -101,14 +102,7 @@ fn run_into(m: &FamilyModel, work: &std::path::Path, row: &mut FamilyRow) -> Res
     write_aircraft(&report, &root.join("aircraft")).map_err(|e| format!("write: {e}"))?;
     let dir = AircraftDir::given(&v, &root).map_err(|e| format!("aircraft folder: {e}"))?;
     let t1 = std::time::Instant::now();
-    let spec_text = format!(
-        "name = \"family-{}\"\nseed = 1\nsampling = \"grid\"\nschemes = [\"imc-i\"]\n\
-         plants = [\"identified\"]\n[flight]\nscenario = \"small\"\nduration_s = 10.0\n\
-         autopilot_rate_hz = 200.0\njsbsim_rate_hz = 1000.0\nthrottle = \"hold-trim\"\n\
-         [dispersions]\nspeed_m_s = {:?}\ndelay_s = {:?}\n[margins]\nenabled = true\ndisk = false\n",
-        m.index, m.speed_m_s, m.delay_s
-    );
-    let cspec = CampaignSpec::from_toml(&spec_text, "<family>").map_err(|e| format!("{e}"))?;
+    let cspec = margins_spec(m, PlantKind::Identified)?;
     let eval = FlightEvaluator::with_vehicle(&cspec, v, Some(dir)).map_err(|e| format!("{e}"))?;
     let p = expand(&cspec)
         .into_iter()
@@ -129,6 +123,25 @@ fn run_into(m: &FamilyModel, work: &std::path::Path, row: &mut FamilyRow) -> Res
     ];
     row.margins_status = o.margins_status.as_str().to_owned();
     Ok(())
+}
+
+/// The one-run campaign that measures member `m`'s nominal IMC-i margins
+/// on `plant` (its matched aircraft, or its own linear model) at its speed
+/// and delay: the `small` scenario at trim throttle, 200 Hz and 1 kHz,
+/// margins without the disk.
+fn margins_spec(m: &FamilyModel, plant: PlantKind) -> Result<CampaignSpec, String> {
+    let text = format!(
+        "name = \"family-{}-{}\"\nseed = 1\nsampling = \"grid\"\nschemes = [\"imc-i\"]\n\
+         plants = [\"{}\"]\n[flight]\nscenario = \"small\"\nduration_s = 10.0\n\
+         autopilot_rate_hz = 200.0\njsbsim_rate_hz = 1000.0\nthrottle = \"hold-trim\"\n\
+         [dispersions]\nspeed_m_s = {:?}\ndelay_s = {:?}\n[margins]\nenabled = true\ndisk = false\n",
+        m.index,
+        plant.id(),
+        plant.id(),
+        m.speed_m_s,
+        m.delay_s
+    );
+    CampaignSpec::from_toml(&text, "<family>").map_err(|e| format!("{e}"))
 }
 
 /// What [`check_member`] holds a member to, and what it measured.
@@ -204,14 +217,7 @@ pub fn check_member(m: &FamilyModel, work: &std::path::Path) -> MemberCheck {
 fn linear_referee(m: &FamilyModel) -> Result<(f64, f64), String> {
     let v = Vehicle::from_toml(&m.vehicle_toml(), &format!("family member {}", m.index))
         .map_err(|e| format!("vehicle: {e}"))?;
-    let text = format!(
-        "name = \"family-{}-linear\"\nseed = 1\nsampling = \"grid\"\nschemes = [\"imc-i\"]\n\
-         plants = [\"linear\"]\n[flight]\nscenario = \"small\"\nduration_s = 10.0\n\
-         autopilot_rate_hz = 200.0\njsbsim_rate_hz = 1000.0\n\
-         [dispersions]\nspeed_m_s = {:?}\ndelay_s = {:?}\n[margins]\nenabled = true\ndisk = false\n",
-        m.index, m.speed_m_s, m.delay_s
-    );
-    let spec = CampaignSpec::from_toml(&text, "<family>").map_err(|e| format!("{e}"))?;
+    let spec = margins_spec(m, PlantKind::Linear)?;
     let eval = FlightEvaluator::with_vehicle(&spec, v, None).map_err(|e| format!("{e}"))?;
     let p = expand(&spec).into_iter().next().ok_or("empty plan")?;
     let o = eval.evaluate(&p).map_err(|e| format!("{e}"))?;
