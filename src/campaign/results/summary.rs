@@ -19,7 +19,7 @@ use serde::Serialize;
 
 use crate::campaign::results::loop_charts::LoopCharts;
 use crate::campaign::results::verdict::{judge_records, write_verdict, Verdict};
-use crate::campaign::run::record::{MarginsStatus, RunRecord};
+use crate::campaign::run::record::{FailureKind, MarginsStatus, RunRecord};
 use crate::campaign::spec::CampaignSpec;
 use crate::campaign::CampaignError;
 use crate::design::Scheme;
@@ -376,9 +376,7 @@ fn failure_findings(
 ) -> Vec<FailureFinding> {
     let mut by: BTreeMap<String, Vec<&RunRecord>> = BTreeMap::new();
     for r in rows.iter().filter(|r| !r.ok()) {
-        by.entry(failure_category(&r.failure_reason))
-            .or_default()
-            .push(r);
+        by.entry(failure_category(r)).or_default().push(r);
     }
     let mut out: Vec<FailureFinding> = by
         .into_iter()
@@ -401,7 +399,8 @@ fn failure_findings(
                         })
                 })
                 .collect();
-            let (why, remedy) = explain_failure(spec, &category, &failed);
+            let kind = failed[0].failure_kind();
+            let (why, remedy) = explain_failure(spec, kind, &failed);
             FailureFinding {
                 category,
                 runs: failed.len(),
@@ -417,15 +416,19 @@ fn failure_findings(
 
 /// Why flights of one cause failed, and what to change, where the rows and
 /// the spec tell.
-fn explain_failure(spec: &CampaignSpec, category: &str, failed: &[&RunRecord]) -> (String, String) {
+fn explain_failure(
+    spec: &CampaignSpec,
+    kind: Option<FailureKind>,
+    failed: &[&RunRecord],
+) -> (String, String) {
     use crate::flight::ThrottleLaw;
     let drift = failed
         .iter()
         .map(|r| r.ls_drift_per_s)
         .filter(|v| v.is_finite())
         .fold(f64::NAN, f64::min);
-    match category {
-        "airspeed below limit" if spec.flight.throttle == ThrottleLaw::HoldTrim => {
+    match kind {
+        Some(FailureKind::LowAirspeed) if spec.flight.throttle == ThrottleLaw::HoldTrim => {
             let why = if drift > 0.0 {
                 format!(
                     "at trim throttle the airspeed is not held, and there the linearised loop's slow real mode grows (at {} 1/s or more, `ls_drift_per_s`): the speed decays until it leaves the envelope",
@@ -439,11 +442,11 @@ fn explain_failure(spec: &CampaignSpec, category: &str, failed: &[&RunRecord]) -
                 "fly these speeds with `throttle = \"airspeed-hold\"` in [flight] (the PI airspeed hold), or start the speed sweep above them".into(),
             )
         }
-        "airspeed below limit" => (
+        Some(FailureKind::LowAirspeed) => (
             "the airspeed leaves the envelope even with the airspeed hold".into(),
             "start the speed sweep higher, or shorten the step".into(),
         ),
-        "stall" => (
+        Some(FailureKind::Stall) => (
             "the angle of attack passed the stall limit".into(),
             "a smaller step (`scenario = \"small\"`) or a higher speed".into(),
         ),
@@ -451,42 +454,12 @@ fn explain_failure(spec: &CampaignSpec, category: &str, failed: &[&RunRecord]) -
     }
 }
 
-/// Units a failure message writes after a number.
-const UNITS: [&str; 8] = ["m/s", "m", "s", "deg", "deg/s", "rad", "rad/s", "%"];
-
-/// The category of a failure message: its words without numbers,
-/// parentheses and the trailing "at t = ..." (e.g. "stall", "pitch-rate
-/// runaway", "plant error").
-pub fn failure_category(reason: &str) -> String {
-    let head = reason.split(" at t =").next().unwrap_or(reason);
-    let mut out = String::new();
-    let mut depth = 0usize;
-    for c in head.chars() {
-        match c {
-            '(' => depth += 1,
-            ')' => depth = depth.saturating_sub(1),
-            ':' if depth == 0 => break,
-            _ if depth == 0 => out.push(c),
-            _ => {}
-        }
-    }
-    // Numbers and the unit that follows one go: "airspeed 8.20 m/s below
-    // limit" is "airspeed below limit".
-    let mut words: Vec<&str> = Vec::new();
-    let mut after_number = false;
-    for w in out.split_whitespace() {
-        let number = w.chars().any(|c| c.is_ascii_digit());
-        let unit = after_number && UNITS.contains(&w);
-        after_number = number;
-        if !number && !unit {
-            words.push(w);
-        }
-    }
-    if words.is_empty() {
-        "unknown".into()
-    } else {
-        words.join(" ")
-    }
+/// The category a failed run is counted under: its kind in words
+/// ([`FailureKind::label`]).
+pub fn failure_category(r: &RunRecord) -> String {
+    r.failure_kind()
+        .map_or("unknown", FailureKind::label)
+        .to_string()
 }
 
 /// A parameter column: name, accessor.
@@ -565,9 +538,7 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
             let failed = g.len() - ok.len();
             let mut failure_reasons = BTreeMap::new();
             for r in g.iter().filter(|r| !r.ok()) {
-                *failure_reasons
-                    .entry(failure_category(&r.failure_reason))
-                    .or_insert(0) += 1;
+                *failure_reasons.entry(failure_category(r)).or_insert(0) += 1;
             }
             // Each column over the runs whose value counts (the one rule,
             // [`RunRecord::counted`]): flight columns over completed
@@ -1164,7 +1135,7 @@ pub fn write_summary(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::campaign::run::record::{Margins, RunOutcome};
+    use crate::campaign::run::record::{Margins, RunFailure, RunOutcome};
 
     #[test]
     fn percentiles_match_numpy() {
@@ -1308,23 +1279,53 @@ mod tests {
         assert!(files.iter().any(|f| f == "g-heatmap-nl_dm_s.svg"));
     }
 
+    /// A failed run is counted under its kind in words: a flight
+    /// limit's reason without its numbers (what the summary printed when
+    /// it read the category from the text), whatever the text says.
     #[test]
-    fn failure_categories_drop_numbers() {
-        assert_eq!(
-            failure_category("stall (alpha 17.2 deg) at t = 3.100 s"),
-            "stall"
-        );
-        assert_eq!(
-            failure_category("pitch-rate runaway (400.0 deg/s) at t = 1.000 s"),
-            "pitch-rate runaway"
-        );
-        assert_eq!(
-            failure_category("plant error: JSBSim Run failed"),
-            "plant error"
-        );
-        assert_eq!(
-            failure_category("airspeed 8.20 m/s below limit at t = 2 s"),
-            "airspeed below limit"
-        );
+    fn failure_categories_are_the_kinds_in_words() {
+        use crate::flight::{FailureReason, FlightFailure};
+        for (reason, words) in [
+            (FailureReason::Stall { alpha_rad: 0.3 }, "stall"),
+            (
+                FailureReason::PitchRateRunaway { q_rad_s: 7.0 },
+                "pitch-rate runaway",
+            ),
+            (
+                FailureReason::PlantError {
+                    message: "JSBSim Run failed".into(),
+                },
+                "plant error",
+            ),
+            (
+                FailureReason::LowAirspeed { airspeed_m_s: 8.2 },
+                "airspeed below limit",
+            ),
+            (
+                FailureReason::ThetaRunaway { theta_rad: 1.2 },
+                "pitch runaway",
+            ),
+            (
+                FailureReason::Ground {
+                    altitude_agl_m: 0.5,
+                },
+                "ground contact",
+            ),
+        ] {
+            let f = FlightFailure { t_s: 2.0, reason };
+            let mut r = RunRecord::new(
+                &crate::campaign::run::RunParams::new(
+                    0,
+                    0,
+                    Scheme::ImcI,
+                    PlantKind::Linear,
+                    &[0.0; crate::campaign::axes::N_AXES],
+                ),
+                RunOutcome::failed(RunFailure::flight(&f)),
+            );
+            assert_eq!(failure_category(&r), words, "{f}");
+            r.failure_reason = "something else entirely".into();
+            assert_eq!(failure_category(&r), words);
+        }
     }
 }

@@ -196,6 +196,27 @@ crate::names::named_enum! {
 }
 
 impl FailureKind {
+    /// The kind in words, as the summary groups failed runs ("7 airspeed
+    /// below limit"): a flight limit's reason without its numbers, a
+    /// stage's failure by name.
+    pub const fn label(self) -> &'static str {
+        match self {
+            FailureKind::NonFinite => "non-finite state",
+            FailureKind::PlantError => "plant error",
+            FailureKind::Stall => "stall",
+            FailureKind::LowAirspeed => "airspeed below limit",
+            FailureKind::Ground => "ground contact",
+            FailureKind::PitchRunaway => "pitch runaway",
+            FailureKind::PitchRateRunaway => "pitch-rate runaway",
+            FailureKind::SustainedSaturation => "sustained saturation",
+            FailureKind::Plant => "JSBSim plant not built",
+            FailureKind::Linearisation => "linearisation failed",
+            FailureKind::Setup => "run not set up",
+            FailureKind::Probe => "margin probe failed",
+            FailureKind::Panic => "panic in evaluator",
+        }
+    }
+
     /// The kind of a flight's failure.
     pub fn of(reason: &FailureReason) -> Self {
         match reason {
@@ -453,6 +474,12 @@ macro_rules! define_run_record {
         }
 
         impl RunRecord {
+            /// The failure's kind (`None`: the run is ok, or the column
+            /// holds no kind this program writes).
+            pub fn failure_kind(&self) -> Option<FailureKind> {
+                self.failure_kind.parse().ok()
+            }
+
             /// Assembles a row from the run's parameters and its outcome.
             pub fn new(p: &RunParams, o: RunOutcome) -> Self {
                 let d_lp = o.nonlinear.minus(&o.linear_plant);
