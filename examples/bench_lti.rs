@@ -10,7 +10,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use imcpitch::lti::{
-    all_margins, c2d, DifferenceEquation, DiscreteBlock, LtiError, Method, TransferFunction,
+    all_margins, c2d, C2dMethod, DifferenceEquation, DiscreteBlock, LtiError, TransferFunction,
 };
 
 /// Times `f` `reps` times after `reps / 10 + 1` warm-up calls; returns (median, min) in seconds.
@@ -99,8 +99,8 @@ fn main() -> Result<(), LtiError> {
     );
 
     // The same loop with difference equations (c2d ZOH of both blocks).
-    let cd = c2d(&pi, dt_s, Method::Zoh)?;
-    let pd = c2d(&qd, dt_s, Method::Zoh)?;
+    let cd = c2d(&pi, dt_s, C2dMethod::Zoh)?;
+    let pd = c2d(&qd, dt_s, C2dMethod::Zoh)?;
     let mut ce = DifferenceEquation::new(&cd);
     let mut pe = DifferenceEquation::new(&pd);
     let t_de = time_it(100, || {

@@ -489,12 +489,12 @@ fn c2d_preserves_dc_gain() {
     // Both ZOH and Tustin map s = 0 to z = 1, so H(1) = G(0); round-off only.
     let g = qd();
     for m in [
-        Method::Zoh,
-        Method::Tustin {
+        C2dMethod::Zoh,
+        C2dMethod::Tustin {
             prewarp_rad_s: None,
         },
     ] {
-        let g_used = if matches!(m, Method::Zoh) {
+        let g_used = if matches!(m, C2dMethod::Zoh) {
             g.clone()
         } else {
             g.with_delay(0.063).unwrap()
@@ -514,7 +514,7 @@ fn tustin_prewarp_maps_jw_exactly() {
     let d = c2d(
         &g,
         ts,
-        Method::Tustin {
+        C2dMethod::Tustin {
             prewarp_rad_s: Some(wp),
         },
     )
@@ -525,7 +525,7 @@ fn tustin_prewarp_maps_jw_exactly() {
     let plain = c2d(
         &g,
         ts,
-        Method::Tustin {
+        C2dMethod::Tustin {
             prewarp_rad_s: None,
         },
     )
@@ -536,7 +536,7 @@ fn tustin_prewarp_maps_jw_exactly() {
     assert!(c2d(
         &g,
         ts,
-        Method::Tustin {
+        C2dMethod::Tustin {
             prewarp_rad_s: Some(200.0)
         }
     )
@@ -550,7 +550,7 @@ fn zoh_c2d_matches_discrete_block_with_fractional_delay() {
     // round-off on an arbitrary input.
     let q = qd();
     let dt = 0.01;
-    let d = c2d(&q, dt, Method::Zoh).unwrap();
+    let d = c2d(&q, dt, C2dMethod::Zoh).unwrap();
     assert_eq!(d.delay_samples(), 6);
     let mut de = DifferenceEquation::new(&d);
     let mut blk = DiscreteBlock::new(&q, dt).unwrap();
@@ -565,11 +565,11 @@ fn zoh_c2d_matches_discrete_block_with_fractional_delay() {
 fn c2d_errors() {
     let improper = taylor_delay(0.1).unwrap();
     assert!(matches!(
-        c2d(&improper, 0.01, Method::Zoh),
+        c2d(&improper, 0.01, C2dMethod::Zoh),
         Err(LtiError::NotProper { .. })
     ));
-    assert!(c2d(&qd(), 0.0, Method::Zoh).is_err());
-    assert!(c2d(&qd(), f64::NAN, Method::Zoh).is_err());
+    assert!(c2d(&qd(), 0.0, C2dMethod::Zoh).is_err());
+    assert!(c2d(&qd(), f64::NAN, C2dMethod::Zoh).is_err());
     assert!(DiscreteBlock::new(&improper, 0.01).is_err());
     assert!(step_response(&qd(), -1.0, 0.01).is_err());
     assert!(lsim(&qd(), &[1.0, f64::NAN], 0.01).is_err());
@@ -641,8 +641,8 @@ mod props {
                 let _ = g.minreal(1e-6);
                 let _ = all_margins(&g, 1e-2, 1e3);
             eprintln!("all_margins");
-                let _ = c2d(&g, ts, Method::Zoh);
-                let _ = c2d(&g, ts, Method::Tustin { prewarp_rad_s: Some(1.0) });
+                let _ = c2d(&g, ts, C2dMethod::Zoh);
+                let _ = c2d(&g, ts, C2dMethod::Tustin { prewarp_rad_s: Some(1.0) });
                 if let Ok(r) = step_response(&g, 0.5, ts) {
                     let _ = step_info(&r, &StepInfoOptions::default());
                 }
@@ -660,7 +660,7 @@ mod props {
                 Polynomial::from_real_roots(&[-p1, -p2], 1.0).unwrap(),
                 0.0,
             ).unwrap();
-            for m in [Method::Zoh, Method::Tustin { prewarp_rad_s: None }] {
+            for m in [C2dMethod::Zoh, C2dMethod::Tustin { prewarp_rad_s: None }] {
                 let d = c2d(&g, ts, m).unwrap();
                 // Condition: den(1) ~ p1 p2 ts^2 may be as small as 1e-8, so
                 // cancellation costs ~1e-8 relative at worst.
@@ -681,7 +681,7 @@ fn zoh_c2d_high_order_fast_rate() {
     // must match the state-space DiscreteBlock to 1e-14 * kappa.
     let q5 = qd().rational_part().series(&pade(TAU_QD_S, 3).unwrap());
     let dt = 1e-3;
-    let d = c2d(&q5, dt, Method::Zoh).unwrap();
+    let d = c2d(&q5, dt, C2dMethod::Zoh).unwrap();
     assert_eq!(d.num()[0], 0.0, "strictly proper: exact zero feedthrough");
     let kappa = d.den().iter().map(|a| a.abs()).sum::<f64>() / d.den().iter().sum::<f64>().abs();
     let mut de = DifferenceEquation::new(&d);
@@ -782,7 +782,7 @@ fn serde_roundtrip_and_validation() {
     let bad = r#"{"num_ascending":[1.0],"den_ascending":[0.0],"delay_s":0.0}"#;
     let e = serde_json::from_str::<TransferFunction>(bad).unwrap_err();
     assert!(e.to_string().contains("denominator"), "{e}");
-    let d = c2d(&g, 0.01, Method::Zoh).unwrap();
+    let d = c2d(&g, 0.01, C2dMethod::Zoh).unwrap();
     let back: DiscreteTransferFunction =
         serde_json::from_str(&serde_json::to_string(&d).unwrap()).unwrap();
     assert_eq!(back, d);
@@ -797,7 +797,7 @@ fn biproper_with_fractional_delay_exact() {
     let g = TransferFunction::from_descending(&[1.0, 2.0], &[1.0, 1.0], TAU_QD_S).unwrap();
     let dt = 0.01;
     let r = step_response(&g, 1.0, dt).unwrap();
-    let d = c2d(&g, dt, Method::Zoh).unwrap();
+    let d = c2d(&g, dt, C2dMethod::Zoh).unwrap();
     let mut de = DifferenceEquation::new(&d);
     for (t, y) in r.t_s.iter().zip(&r.y) {
         let exact = if *t < TAU_QD_S {
@@ -833,7 +833,7 @@ fn extreme_coefficients_give_values_or_errors_never_panics() {
             let _ = g.dc_gain();
             let _ = all_margins(&g, 1e-2, 1e3);
             let _ = step_response(&g, 0.1, 1e-3);
-            let _ = c2d(&g, 1e-3, Method::Zoh);
+            let _ = c2d(&g, 1e-3, C2dMethod::Zoh);
             let _ = g.time_constant_form();
         }
     }
@@ -911,7 +911,7 @@ fn zoh_of_repeated_lags_keeps_the_dc_gain() {
     for ts in [5e-3, 1e-3] {
         for n in 1..=6 {
             let g = repeated_lag(5e-3, n);
-            let d = c2d(&g, ts, Method::Zoh).unwrap();
+            let d = c2d(&g, ts, C2dMethod::Zoh).unwrap();
             let err = (d.dc_gain() - 1.0).abs();
             assert!(
                 err < 1e-9,
@@ -927,14 +927,14 @@ fn zoh_of_repeated_lags_keeps_the_dc_gain() {
     // moves it by up to eps * dc_condition = 3.5e-7 at n = 4); c2d must stay
     // within a small multiple of that bound.
     for n in 1..=6 {
-        let d = c2d(&repeated_lag(0.1, n), 1e-3, Method::Zoh).unwrap();
+        let d = c2d(&repeated_lag(0.1, n), 1e-3, C2dMethod::Zoh).unwrap();
         let bound = 4.0 * f64::EPSILON * dc_condition(&d);
         let err = (d.dc_gain() - 1.0).abs();
         assert!(err <= bound.max(1e-12), "n {n}: err {err:e} > {bound:e}");
     }
     // 2/(s + 1)^3 at 0.1 s (issue 10: DC gain 1.99999687; exact 2).
     let g = TransferFunction::from_descending(&[2.0], &[1.0, 3.0, 3.0, 1.0], 0.0).unwrap();
-    let d = c2d(&g, 0.1, Method::Zoh).unwrap();
+    let d = c2d(&g, 0.1, C2dMethod::Zoh).unwrap();
     assert_relative_eq!(d.dc_gain(), 2.0, max_relative = 1e-13);
 }
 
@@ -949,7 +949,7 @@ fn zoh_matches_exact_references() {
     // 2/(s + 1)^3 at Ts = 0.1: z^{-1} coefficients and the gain margin
     // 3.49266230656315 at 1.62834213882645 rad/s (issue 10: 3.4926674 before).
     let g = TransferFunction::from_descending(&[2.0], &[1.0, 3.0, 3.0, 1.0], 0.0).unwrap();
-    let d = c2d(&g, 0.1, Method::Zoh).unwrap();
+    let d = c2d(&g, 0.1, C2dMethod::Zoh).unwrap();
     let num_ref = [
         0.0,
         0.000_309_306_140_529_343_3,
@@ -990,7 +990,7 @@ fn zoh_matches_exact_references() {
     let g =
         TransferFunction::from_descending(&[5e4], &[1.0, 101.0, 10101.0, 10100.0, 10000.0], 0.0)
             .unwrap();
-    let d = c2d(&g, 1e-3, Method::Zoh).unwrap();
+    let d = c2d(&g, 1e-3, C2dMethod::Zoh).unwrap();
     let num_ref = [
         0.0,
         2.041_266_739_868_575_4e-9,
@@ -1048,7 +1048,7 @@ fn zoh_double_integrator_python_control() {
     // is (h^2/2)(z + 1)/(z - 1)^2 (a double pole at z = 1).
     for h in [0.1, 0.5, 1.0, 2.0] {
         let g = TransferFunction::from_descending(&[1.0], &[1.0, 0.0, 0.0], 0.0).unwrap();
-        let d = c2d(&g, h, Method::Zoh).unwrap();
+        let d = c2d(&g, h, C2dMethod::Zoh).unwrap();
         let half_h2 = 0.5 * h * h;
         assert_eq!(d.num()[0], 0.0);
         assert_relative_eq!(d.num()[1], half_h2, max_relative = 1e-14);

@@ -39,7 +39,7 @@ pub const BAND_POINTS: usize = 20;
 
 /// Error of the model against delay-free `Q_d` at one frequency.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct BandError {
+pub struct BandPointError {
     /// Frequency, rad/s.
     pub omega_rad_s: f64,
     /// |Q_d| in dB.
@@ -100,7 +100,7 @@ pub fn band_errors(
     lag: Option<&TransferFunction>,
     qd: &TransferFunction,
     n: usize,
-) -> Result<Vec<BandError>, AircraftError> {
+) -> Result<Vec<BandPointError>, AircraftError> {
     band_errors_in(model, lag, qd, BAND_RAD_S, n)
 }
 
@@ -114,7 +114,7 @@ pub fn band_errors_in(
     qd: &TransferFunction,
     band_rad_s: (f64, f64),
     n: usize,
-) -> Result<Vec<BandError>, AircraftError> {
+) -> Result<Vec<BandPointError>, AircraftError> {
     let qd = qd.rational_part();
     let w = logspace(band_rad_s.0, band_rad_s.1, n)?;
     Ok(w.iter()
@@ -126,7 +126,7 @@ pub fn band_errors_in(
             }
             let q = qd.eval(s);
             let r = g / q;
-            BandError {
+            BandPointError {
                 omega_rad_s: w,
                 qd_mag_db: 20.0 * q.norm().log10(),
                 qd_phase_deg: q.arg().to_degrees(),
@@ -147,7 +147,7 @@ pub struct Evaluation {
     /// The pitch model there.
     pub model: PitchModel,
     /// Band errors against Q_d (with the lag).
-    pub band: Vec<BandError>,
+    pub band: Vec<BandPointError>,
     /// Relative distance of the short-period pole from Q_d's.
     pub pole_err_rel: f64,
     /// Relative error of the effective zero.

@@ -131,7 +131,7 @@ pub struct Signal {
 
 /// JSBSim's linearisation (`FGLinearization`) at the trim, in SI.
 #[derive(Debug, Serialize)]
-pub struct StateSpace {
+pub struct LinearisationExport {
     /// `dx/dt = A x + B u, y = C x + D u` about the operating point.
     pub form: &'static str,
     /// States, in the matrices' order.
@@ -173,10 +173,10 @@ fn signals(names: &[String], units: &[String]) -> Vec<Signal> {
         .collect()
 }
 
-impl StateSpace {
+impl LinearisationExport {
     /// From JSBSim's linearisation.
     pub fn of(l: &Linearization) -> Self {
-        StateSpace {
+        LinearisationExport {
             form: "dx/dt = A x + B u, y = C x + D u (deviations from x0, u0, y0; SI units)",
             states: signals(&l.state_names, &l.state_units),
             inputs: signals(&l.input_names, &l.input_units),
@@ -264,7 +264,7 @@ pub struct LinearizationFile {
     /// The trim point linearised about.
     pub trim: TrimJson,
     /// JSBSim's full linearisation there.
-    pub state_space: StateSpace,
+    pub state_space: LinearisationExport,
     /// The pitch command to q of the full longitudinal model (in the
     /// vehicle file's form; the command-path lag of the hypothesis or the
     /// FCS included where there is one).

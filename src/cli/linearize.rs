@@ -126,7 +126,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                         altitude_m: op.altitude_m,
                     },
                     trim: super::export::TrimJson::of(&t2, &op.pitch_command),
-                    state_space: super::export::StateSpace::of(&lin),
+                    state_space: super::export::LinearisationExport::of(&lin),
                     pitch_transfer_function: super::export::TfJson::of(
                         format!(
                             "q / {} (times the command sign {sign:+}), rad/s per unit command",
@@ -215,7 +215,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                     altitude_m: vehicle.flight().altitude_m,
                 },
                 trim: super::export::TrimJson::of(&t2, command),
-                state_space: super::export::StateSpace::of(&lin),
+                state_space: super::export::LinearisationExport::of(&lin),
                 pitch_transfer_function: super::export::TfJson::of(
                     format!(
                         "q / {command}, rad/s per unit command{}",

@@ -47,7 +47,7 @@
 use nalgebra::{DMatrix, DVector, RowDVector};
 
 use super::IdentifyError;
-use crate::lti::{c2d, DifferenceEquation, Method, StateSpace, TransferFunction};
+use crate::lti::{c2d, C2dMethod, DifferenceEquation, StateSpace, TransferFunction};
 
 /// Resolution of the delay search, s.
 pub const DELAY_RESOLUTION_S: f64 = 1e-3;
@@ -208,7 +208,7 @@ pub(crate) fn highpass(w_c: f64, ts_s: f64) -> Result<DifferenceEquation, Identi
     let d = c2d(
         &hp,
         ts_s,
-        Method::Tustin {
+        C2dMethod::Tustin {
             prewarp_rad_s: Some(w_c),
         },
     )?;

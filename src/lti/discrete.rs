@@ -25,7 +25,7 @@ use super::{FreqResponse, LtiError, Polynomial, StateSpace, TransferFunction};
 
 /// Discretisation method of [`c2d`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Method {
+pub enum C2dMethod {
     /// Zero-order hold: exact for piecewise-constant inputs, including a
     /// fractional delay (modified z-transform via an augmented state).
     Zoh,
@@ -300,15 +300,15 @@ fn zoh_to_dtf(
 ///
 /// # Examples
 /// ```
-/// use imcpitch::lti::{c2d, Method, TransferFunction};
+/// use imcpitch::lti::{c2d, C2dMethod, TransferFunction};
 /// let g = TransferFunction::from_descending(&[2.0], &[0.5, 1.0], 0.0).unwrap();
-/// let d = c2d(&g, 0.01, Method::Tustin { prewarp_rad_s: None }).unwrap();
+/// let d = c2d(&g, 0.01, C2dMethod::Tustin { prewarp_rad_s: None }).unwrap();
 /// approx::assert_relative_eq!(d.dc_gain(), 2.0, max_relative = 1e-12);
 /// ```
 pub fn c2d(
     tf: &TransferFunction,
     ts_s: f64,
-    method: Method,
+    method: C2dMethod,
 ) -> Result<DiscreteTransferFunction, LtiError> {
     check_dt("c2d ts_s", ts_s)?;
     tf.require_proper("c2d")?;
@@ -330,7 +330,7 @@ pub fn c2d(
         });
     }
     match method {
-        Method::Zoh => {
+        C2dMethod::Zoh => {
             let ss = StateSpace::from_tf(tf)?;
             let n = ss.order();
             let (phi, gamma) = ss.zoh(ts_s)?;
@@ -354,7 +354,7 @@ pub fn c2d(
             };
             DiscreteTransferFunction::new(&num, &den, ts_s, n_delay)
         }
-        Method::Tustin { prewarp_rad_s } => {
+        C2dMethod::Tustin { prewarp_rad_s } => {
             if f_s != 0.0 {
                 return Err(LtiError::FractionalDelay {
                     what: "c2d (Tustin)",
@@ -406,10 +406,10 @@ pub fn c2d(
 ///
 /// # Examples
 /// ```
-/// use imcpitch::lti::{c2d, DifferenceEquation, Method, TransferFunction};
+/// use imcpitch::lti::{c2d, DifferenceEquation, C2dMethod, TransferFunction};
 /// // PI 2 + 3/s by Tustin at 10 ms: the first output is b0 e = (2 + 3*0.005) e.
 /// let pi = TransferFunction::from_descending(&[2.0, 3.0], &[1.0, 0.0], 0.0).unwrap();
-/// let d = c2d(&pi, 0.01, Method::Tustin { prewarp_rad_s: None }).unwrap();
+/// let d = c2d(&pi, 0.01, C2dMethod::Tustin { prewarp_rad_s: None }).unwrap();
 /// let mut k = DifferenceEquation::new(&d);
 /// approx::assert_relative_eq!(k.step(1.0), 2.015, max_relative = 1e-12);
 /// ```
@@ -531,7 +531,7 @@ mod tests {
 
     #[test]
     fn zoh_integrator() {
-        let d = c2d(&TransferFunction::integrator(), 0.1, Method::Zoh).unwrap();
+        let d = c2d(&TransferFunction::integrator(), 0.1, C2dMethod::Zoh).unwrap();
         // T z^{-1} / (1 - z^{-1})
         assert!((d.num()[0]).abs() < 1e-15);
         approx::assert_relative_eq!(d.num()[1], 0.1, max_relative = 1e-14);
@@ -541,7 +541,7 @@ mod tests {
     #[test]
     fn difference_equation_integer_delay() {
         let g = TransferFunction::from_descending(&[1.0], &[1.0], 0.02).unwrap();
-        let d = c2d(&g, 0.01, Method::Zoh).unwrap();
+        let d = c2d(&g, 0.01, C2dMethod::Zoh).unwrap();
         assert_eq!(d.delay_samples(), 2);
         let mut e = DifferenceEquation::new(&d);
         let y: Vec<f64> = (1..=5).map(|k| e.step(k as f64)).collect();
@@ -554,7 +554,7 @@ mod tests {
         let d = c2d(
             &pi,
             0.01,
-            Method::Tustin {
+            C2dMethod::Tustin {
                 prewarp_rad_s: None,
             },
         )
@@ -572,12 +572,12 @@ mod tests {
         let e = c2d(
             &g,
             0.01,
-            Method::Tustin {
+            C2dMethod::Tustin {
                 prewarp_rad_s: None,
             },
         )
         .unwrap_err();
         assert!(matches!(e, LtiError::FractionalDelay { .. }));
-        assert!(c2d(&g, 0.01, Method::Zoh).is_ok());
+        assert!(c2d(&g, 0.01, C2dMethod::Zoh).is_ok());
     }
 }

@@ -117,7 +117,7 @@ pub enum LtiError {
     },
     /// A delay is not an integer number of samples where that is required.
     #[error(
-        "{what}: delay {delay_s} s is not an integer multiple of the sample time {ts_s} s; use Method::Zoh (exact fractional delay) instead"
+        "{what}: delay {delay_s} s is not an integer multiple of the sample time {ts_s} s; use C2dMethod::Zoh (exact fractional delay) instead"
     )]
     FractionalDelay {
         /// The operation.

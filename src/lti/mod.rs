@@ -39,7 +39,7 @@
 //!   integer-plus-fraction delay), [`step_response`], [`lsim`], [`TimeResponse`].
 //! - `metrics.rs`: [`step_info`] / [`StepInfo`] / [`StepInfoOptions`],
 //!   [`steady_state_error`].
-//! - `discrete.rs`: [`c2d`] with [`Method`] (ZOH, Tustin with pre-warp),
+//! - `discrete.rs`: [`c2d`] with [`C2dMethod`] (ZOH, Tustin with pre-warp),
 //!   [`DiscreteTransferFunction`], [`DifferenceEquation`].
 //! - `compensated.rs` (crate-private): double-double Horner and sums, for
 //!   discrete frequency responses and DC gains near `z = 1`.
@@ -111,9 +111,7 @@ pub use delay::{
     pade, pade_coefficients, slow_pole_delay, taylor_delay, MAX_DELAY_STEPS, PADE_MAX_ORDER,
 };
 pub use describing::hysteresis_describing_function;
-pub use discrete::{c2d, DifferenceEquation, DiscreteTransferFunction, Method};
-/// Alias of [`Method`] (the discretisation method of [`c2d`]).
-pub type C2dMethod = Method;
+pub use discrete::{c2d, C2dMethod, DifferenceEquation, DiscreteTransferFunction};
 pub use disk::{
     disk_exclusion_boundary, disk_gain_phase, disk_margin, disk_perturbation, DiskMargin,
 };

@@ -46,7 +46,7 @@ use super::{model, PitchRateModel, VehicleError, VehicleSpec};
 use crate::aircraft::existing::{ExistingAircraft, OperatingPoint};
 use crate::aircraft::matched::MATCH_TOLERANCE;
 use crate::aircraft::rates::{sample_rates, SampleRates};
-use crate::aircraft::refine::{band_errors_in, BandError};
+use crate::aircraft::refine::{band_errors_in, BandPointError};
 use crate::aircraft::AircraftError;
 use crate::lti::{fit_frequency_response, logspace, FitWeights, TransferFunction};
 
@@ -73,7 +73,7 @@ pub struct BandMismatch {
     /// Frequency of the largest phase error, rad/s.
     pub worst_deg_at_rad_s: f64,
     /// The errors at each frequency (model / aircraft).
-    pub points: Vec<BandError>,
+    pub points: Vec<BandPointError>,
 }
 
 impl BandMismatch {
@@ -88,7 +88,7 @@ impl BandMismatch {
         band_rad_s: (f64, f64),
     ) -> Result<Self, AircraftError> {
         let points = band_errors_in(model, None, aircraft, band_rad_s, ERROR_POINTS)?;
-        let worst = |f: fn(&BandError) -> f64| {
+        let worst = |f: fn(&BandPointError) -> f64| {
             points
                 .iter()
                 .map(|b| (f(b).abs(), b.omega_rad_s))

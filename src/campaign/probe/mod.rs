@@ -52,7 +52,7 @@ use crate::flight::{
     fly_with, FlightError, FlightOptions, Injection, LoopBreak, Plant, Reference, Scenario, Sine,
     Trace,
 };
-use crate::lti::{c2d, disk_gain_phase, disk_perturbation, DiskMargin, Method};
+use crate::lti::{c2d, disk_gain_phase, disk_perturbation, C2dMethod, DiskMargin};
 use crate::profile::{timed, Phase};
 
 /// Tolerance of the confirmation on a gain, dB.
@@ -296,7 +296,7 @@ impl<'a> Prober<'a> {
         let f = c2d(
             &f,
             ts_s,
-            Method::Tustin {
+            C2dMethod::Tustin {
                 prewarp_rad_s: Some(prewarp),
             },
         )?;

@@ -291,7 +291,7 @@ pub struct Summary {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SearchSummary {
     /// The method.
-    pub method: crate::campaign::search::Method,
+    pub method: crate::campaign::search::SearchMethod,
     /// The objective's name.
     pub objective: String,
     /// Min or max.

@@ -38,7 +38,7 @@
 //!   the values of the batches before it, so a search is deterministic
 //!   across thread counts and interruptions (a resumed search asks the same
 //!   points again; the executor flies only those not yet recorded).
-//! - **Methods** ([`Method`]), one file each: [`cmaes`] (CMA-ES with IPOP
+//! - **Methods** ([`SearchMethod`]), one file each: [`cmaes`] (CMA-ES with IPOP
 //!   restarts on the `cmaes` crate), [`random`] (uniform sampling, the
 //!   baseline), [`subset`] (subset simulation: the probability of crossing
 //!   the threshold, down to 1e-5, with its confidence interval).
@@ -77,7 +77,7 @@ use crate::design::Scheme;
 use crate::flight::PlantKind;
 
 pub use super::spec::search::{
-    Goal, Method, Objective, Search, SearchBox, SearchSpec, DEFAULT_SAMPLES_PER_LEVEL,
+    Goal, Objective, Search, SearchBox, SearchMethod, SearchSpec, DEFAULT_SAMPLES_PER_LEVEL,
     MAX_BUDGET_RUNS,
 };
 
@@ -110,9 +110,9 @@ pub trait Proposer {
 pub fn proposer(spec: &SearchSpec, dim: usize, seed: u64, k: usize) -> Box<dyn Proposer> {
     let seed = splitmix64(seed ^ splitmix64(k as u64 ^ 0x243F_6A88_85A3_08D3));
     match spec.method {
-        Method::Cmaes | Method::Bayesian => Box::new(cmaes::CmaEs::new(dim, seed)),
-        Method::Random => Box::new(random::RandomSearch::new(dim, seed)),
-        Method::SubsetSimulation => {
+        SearchMethod::Cmaes | SearchMethod::Bayesian => Box::new(cmaes::CmaEs::new(dim, seed)),
+        SearchMethod::Random => Box::new(random::RandomSearch::new(dim, seed)),
+        SearchMethod::SubsetSimulation => {
             let threshold = spec.threshold.unwrap_or(0.0);
             let cost_threshold = match spec.goal {
                 Goal::Min => threshold,
@@ -202,7 +202,7 @@ pub struct SearchReport {
     /// Campaign name.
     pub campaign: String,
     /// The method.
-    pub method: Method,
+    pub method: SearchMethod,
     /// The objective's name.
     pub objective: String,
     /// Min or max.

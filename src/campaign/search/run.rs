@@ -5,8 +5,8 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::{
-    cost, proposer, HistoryPoint, Method, Objective, OverallWorst, Proposer, Search, SearchBox,
-    SearchReport, SearchResult, WorstCase,
+    cost, proposer, HistoryPoint, Objective, OverallWorst, Proposer, Search, SearchBox,
+    SearchMethod, SearchReport, SearchResult, WorstCase,
 };
 use crate::campaign::exec::RunEvaluator;
 use crate::campaign::exec::{read_recorded, run_plan, ExecOptions, ExecOutcome};
@@ -353,7 +353,7 @@ pub fn write_search_reports(
 /// The summary's section on the search.
 fn render_markdown(report: &SearchReport, notes: &str) -> String {
     let mut md = String::new();
-    let what = if report.method == Method::SubsetSimulation {
+    let what = if report.method == SearchMethod::SubsetSimulation {
         "Rare-event estimate"
     } else {
         "Worst-case search"

@@ -26,11 +26,11 @@ pub enum Goal {
 /// How the box is searched.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum Method {
+pub enum SearchMethod {
     /// CMA-ES (the `cmaes` crate) with IPOP restarts ([`crate::campaign::search::cmaes`]).
     #[default]
     Cmaes,
-    /// Gaussian-process search (refused: see [`Method::Bayesian`]'s check).
+    /// Gaussian-process search (refused: see [`SearchMethod::Bayesian`]'s check).
     Bayesian,
     /// Independent uniform draws in the box ([`crate::campaign::search::random`]).
     Random,
@@ -39,14 +39,14 @@ pub enum Method {
     SubsetSimulation,
 }
 
-impl Method {
+impl SearchMethod {
     /// The id used in specs and reports.
     pub fn id(self) -> &'static str {
         match self {
-            Method::Cmaes => "cmaes",
-            Method::Bayesian => "bayesian",
-            Method::Random => "random",
-            Method::SubsetSimulation => "subset-simulation",
+            SearchMethod::Cmaes => "cmaes",
+            SearchMethod::Bayesian => "bayesian",
+            SearchMethod::Random => "random",
+            SearchMethod::SubsetSimulation => "subset-simulation",
         }
     }
 }
@@ -64,7 +64,7 @@ pub struct SearchSpec {
     pub budget_runs: usize,
     /// The method.
     #[serde(default)]
-    pub method: Method,
+    pub method: SearchMethod,
     /// The search's seed (default: the campaign's).
     #[serde(default)]
     pub seed: Option<u64>,
@@ -210,13 +210,13 @@ impl SearchSpec {
             ));
         }
         match self.method {
-            Method::Bayesian => {
+            SearchMethod::Bayesian => {
                 return Err((
                     "search.method".into(),
                     "bayesian is not available in this build: no Gaussian-process optimiser crate is linked (see docs/findings on the clearance search); use cmaes or random".into(),
                 ))
             }
-            Method::SubsetSimulation => {
+            SearchMethod::SubsetSimulation => {
                 let n = self.samples_per_level.unwrap_or(DEFAULT_SAMPLES_PER_LEVEL);
                 if n < 20 || !n.is_multiple_of(10) {
                     return Err((
@@ -234,7 +234,7 @@ impl SearchSpec {
                     return Err(("search.threshold".into(), format!("{t} must be finite")));
                 }
             }
-            Method::Cmaes | Method::Random => {
+            SearchMethod::Cmaes | SearchMethod::Random => {
                 for (f, set) in [
                     ("threshold", self.threshold.is_some()),
                     ("samples_per_level", self.samples_per_level.is_some()),
