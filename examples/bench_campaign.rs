@@ -52,7 +52,7 @@ fn step_cost_ns(
         ..run.clone()
     };
     let design = eval
-        .design_of(p.scheme)
+        .design(p.scheme)
         .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
     let mut setup = eval.probe_setup(&p);
     let mut built = eval.built_plant(&setup)?;

@@ -163,6 +163,7 @@ mod tests {
     #[test]
     fn every_name_is_spelt_one_way() {
         use crate::aircraft::PlantHypothesis;
+        use crate::campaign::run::FailureKind;
         use crate::campaign::spec::Sampling;
         use crate::design::Scheme;
         use crate::flight::{DisturbanceReading, PlantKind, ScenarioKind, ThrottleLaw};
@@ -173,6 +174,7 @@ mod tests {
         spelt_one_way(DisturbanceReading::ALL, DisturbanceReading::IDS);
         spelt_one_way(PlantHypothesis::ALL, PlantHypothesis::IDS);
         spelt_one_way(Sampling::ALL, Sampling::IDS);
+        spelt_one_way(FailureKind::ALL, FailureKind::IDS);
         on_the_command_line(&Scheme::ALL);
         on_the_command_line(&PlantKind::ALL);
         on_the_command_line(&ScenarioKind::ALL);

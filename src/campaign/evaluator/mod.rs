@@ -68,11 +68,11 @@ use crate::design::linear::Table2Metrics;
 use crate::design::structure::loop_at_plant_input;
 use crate::design::{Scheme, SchemeDesign};
 use crate::flight::{
-    sampled_loop, BuiltPlant, FlightError, FlightOptions, FlightResult, FlightSetup, Gust,
-    JsbsimPlant, LinearPlant, Plant, PlantKind, Scenario, ScenarioKind, SetupOptions, Turbulence,
+    BuiltPlant, FlightError, FlightOptions, FlightResult, FlightSetup, Gust, JsbsimPlant,
+    LinearPlant, Plant, PlantKind, Scenario, ScenarioKind, SetupOptions, Turbulence,
     TurbulenceModel,
 };
-use crate::lti::{FractionalDelay, SampledLoop, TransferFunction};
+use crate::lti::{SampledLoop, TransferFunction};
 use crate::profile::{timed, Phase};
 use crate::vehicle::{AircraftDir, Vehicle};
 
@@ -301,7 +301,8 @@ impl FlightEvaluator {
         self.aircraft.as_ref()
     }
 
-    fn design(&self, s: Scheme) -> Option<&SchemeDesign> {
+    /// The design of scheme `s` (`None`: not a scheme of the spec).
+    pub fn design(&self, s: Scheme) -> Option<&SchemeDesign> {
         self.designs.iter().find(|(n, _)| *n == s).map(|(_, d)| d)
     }
 
@@ -494,7 +495,7 @@ impl FlightEvaluator {
         let mut out = flight_outcome(&flown);
         let command_delay_s = setup.command_delay_s().map_err(|e| e.to_string())?;
         let mut notes = Vec::new();
-        let probe_setup = self.setup(p, ScenarioKind::Small, false);
+        let probe_setup = self.probe_setup(p);
         let mut probe_ap = probe_setup.autopilot(design).map_err(|e| e.to_string())?;
         let pred = self.predict(
             design,
@@ -616,24 +617,15 @@ impl FlightEvaluator {
         let design = self
             .design(p.scheme)
             .ok_or_else(|| format!("scheme {} was not designed", p.scheme.id()))?;
-        let setup = self.setup(p, ScenarioKind::Small, false);
+        let setup = self.probe_setup(p);
         let lin = self.linearised(&setup).map_err(|e| e.to_string())?;
         let mut ap = setup.autopilot(design).map_err(|e| e.to_string())?;
-        let kind = if p.plant == PlantKind::Linear {
-            FractionalDelay::ExactZoh
-        } else {
-            FractionalDelay::StepAverage
-        };
         let delay_s = setup.command_delay_s().map_err(|e| e.to_string())?;
-        let sl = sampled_loop(&mut ap, &lin.rational_part(), delay_s, kind, self.dt_s())
+        let sl = self
+            .flown_loop(&mut ap, &lin, delay_s, p.plant)
             .map_err(|e| format!("sampled-data loop: {e}"))?;
         let lp = loop_at_plant_input(design, &lin);
         Ok((sl, omega_rad_s.iter().map(|&w| lp(w)).collect()))
-    }
-
-    /// The design of scheme `s` (`None`: not a scheme of the spec).
-    pub fn design_of(&self, s: Scheme) -> Option<&SchemeDesign> {
-        self.design(s)
     }
 
     /// The probes' set-up of run `p`: the run's conditions, the `small`

@@ -10,7 +10,7 @@ use crate::campaign::run::{Margins, RunOutcome, RunParams};
 use crate::campaign::spec::MarginSpec;
 use crate::design::structure::loop_at_plant_input;
 use crate::design::SchemeDesign;
-use crate::flight::{sampled_loop, PlantKind, ScenarioKind};
+use crate::flight::{sampled_loop, FlightError, PlantKind};
 use crate::lti::{
     all_margins, disk_margin, DiskMargin, FractionalDelay, FreqResponse, SampledLoop,
     SampledMargins, SampledSearch, TransferFunction,
@@ -91,6 +91,35 @@ pub(super) fn sampled_disk(sl: &SampledLoop, skew: f64) -> Option<DiskMargin> {
 }
 
 impl FlightEvaluator {
+    /// The sampled-data loop as flown by `ap` on the plant linearisation
+    /// `lin` behind the command delay `command_delay_s`
+    /// ([`crate::flight::sampled_loop`]): the linear plant's delay exact
+    /// (its `DiscreteBlock`), a JSBSim plant's the step-average delay line
+    /// it flies.
+    ///
+    /// # Errors
+    /// The autopilot's law or the loop cannot be built.
+    pub(super) fn flown_loop(
+        &self,
+        ap: &mut Autopilot,
+        lin: &TransferFunction,
+        command_delay_s: f64,
+        plant: PlantKind,
+    ) -> Result<SampledLoop, FlightError> {
+        let delay = if plant == PlantKind::Linear {
+            FractionalDelay::ExactZoh
+        } else {
+            FractionalDelay::StepAverage
+        };
+        sampled_loop(
+            ap,
+            &lin.rational_part(),
+            command_delay_s,
+            delay,
+            self.dt_s(),
+        )
+    }
+
     /// The linear margins of run `p` into `out` (`lq` on the nominal model
     /// at the run's delay, `lp` on the plant's linearisation `lin`, `ls`
     /// on the sampled-data loop of `probe_ap` on `lin` with the command
@@ -133,21 +162,8 @@ impl FlightEvaluator {
             Ok(m) => out.linear_plant = m,
             Err(e) => notes.push(format!("linear plant margins: {e}")),
         }
-        // The sampled-data loop as flown: the linear plant's delay is exact
-        // (DiscreteBlock), the JSBSim plant's a step-average delay line.
-        let delay_kind = if p.plant == PlantKind::Linear {
-            FractionalDelay::ExactZoh
-        } else {
-            FractionalDelay::StepAverage
-        };
         let sl = timed(Phase::Predict, || {
-            sampled_loop(
-                probe_ap,
-                &lin.rational_part(),
-                command_delay_s,
-                delay_kind,
-                self.dt_s(),
-            )
+            self.flown_loop(probe_ap, lin, command_delay_s, p.plant)
         })
         .map_err(|e| format!("sampled-data loop: {e}"))?;
         let mut ls_disk = None;
@@ -233,17 +249,13 @@ impl FlightEvaluator {
         design: &SchemeDesign,
         p: &RunParams,
     ) -> Result<Margins, String> {
-        let setup = self.setup(p, ScenarioKind::Small, false);
+        let setup = self.probe_setup(p);
         let lin = self.linearised(&setup).map_err(|e| e.to_string())?;
         let mut ap = setup.autopilot(design).map_err(|e| e.to_string())?;
-        let sl = sampled_loop(
-            &mut ap,
-            &lin.rational_part(),
-            setup.command_delay_s().map_err(|e| e.to_string())?,
-            FractionalDelay::StepAverage,
-            self.dt_s(),
-        )
-        .map_err(|e| e.to_string())?;
+        let delay_s = setup.command_delay_s().map_err(|e| e.to_string())?;
+        let sl = self
+            .flown_loop(&mut ap, &lin, delay_s, p.plant)
+            .map_err(|e| e.to_string())?;
         Ok(timed(Phase::Predict, || sampled_margins(&sl, &self.margins))?.0)
     }
 }

@@ -1172,8 +1172,8 @@ mod tests {
                     ..RunOutcome::default()
                 };
                 if p.speed_m_s < 15.0 {
-                    o.failure = Some(crate::campaign::run::RunFailure {
-                        kind: crate::campaign::run::FailureKind::LowAirspeed,
+                    o.failure = Some(RunFailure {
+                        kind: FailureKind::LowAirspeed,
                         at_s: 8.8,
                         detail: format!("airspeed 8.{}0 m/s below limit at t = 8.8 s", p.index),
                     });
