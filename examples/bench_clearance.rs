@@ -93,8 +93,8 @@ fn worst(rows: &[RunRecord], column: &str) -> Option<(f64, u64)> {
         .filter(|r| r.margins_measured())
         .filter_map(|r| {
             let v = match column {
-                "nl_dm_s" => r.nl_dm_s,
-                "nl_gm_up_db" => r.nl_gm_up_db,
+                "nl_dm_s" => r.nl.dm_s,
+                "nl_gm_up_db" => r.nl.gm_up_db,
                 _ => f64::NAN,
             };
             v.is_finite().then_some((v, r.index))

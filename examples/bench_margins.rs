@@ -124,12 +124,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("\n| method | max \\|nl - ls\\| GM (dB) | median nl - ls GM (dB) | max \\|nl - ls\\| DM (ms) | median nl - ls DM (ms) | max \\|confirm - bisection\\| GM (dB) | DM (ms) |");
     println!("|---|---:|---:|---:|---:|---:|---:|");
     for (m, outs) in METHODS.iter().zip(&results) {
-        let dgm = outs
-            .iter()
-            .map(|o| o.nonlinear.gm_up_db - o.linear_sampled.gm_up_db);
-        let ddm = outs
-            .iter()
-            .map(|o| 1e3 * (o.nonlinear.dm_s - o.linear_sampled.dm_s));
+        let dgm = outs.iter().map(|o| o.nl.gm_up_db - o.ls.gm_up_db);
+        let ddm = outs.iter().map(|o| 1e3 * (o.nl.dm_s - o.ls.dm_s));
         let vs_b = |f: fn(&RunOutcome) -> f64| {
             max_abs(outs.iter().zip(&results[2]).map(|(a, b)| f(a) - f(b)))
         };
@@ -140,8 +136,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             median(dgm.filter(|x| x.is_finite()).collect()),
             max_abs(ddm.clone()),
             median(ddm.filter(|x| x.is_finite()).collect()),
-            vs_b(|o| o.nonlinear.gm_up_db),
-            vs_b(|o| 1e3 * o.nonlinear.dm_s),
+            vs_b(|o| o.nl.gm_up_db),
+            vs_b(|o| 1e3 * o.nl.dm_s),
         );
     }
     println!("\n| run | speed (m/s) | delay (ms) | ls GM (dB) | confirm GM | bisection GM | ls DM (ms) | confirm DM | bisection DM | confirm flights |");
@@ -153,12 +149,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             r.index,
             r.speed_m_s,
             1e3 * r.delay_s,
-            c.linear_sampled.gm_up_db,
-            c.nonlinear.gm_up_db,
-            b.nonlinear.gm_up_db,
-            1e3 * c.linear_sampled.dm_s,
-            1e3 * c.nonlinear.dm_s,
-            1e3 * b.nonlinear.dm_s,
+            c.ls.gm_up_db,
+            c.nl.gm_up_db,
+            b.nl.gm_up_db,
+            1e3 * c.ls.dm_s,
+            1e3 * c.nl.dm_s,
+            1e3 * b.nl.dm_s,
             c.margin_flights
         );
     }
@@ -185,11 +181,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let o = eval.evaluate(&expand(&spec)[0])?;
             println!(
                 "| {hz:.0} | {:.4} | {:.2} | {:.3} | {:.4} | {:.2} |",
-                o.nonlinear.gm_up_db,
-                1e3 * o.nonlinear.dm_s,
-                o.nonlinear.pm_deg,
-                o.linear_sampled.gm_up_db,
-                1e3 * o.linear_sampled.dm_s
+                o.nl.gm_up_db,
+                1e3 * o.nl.dm_s,
+                o.nl.pm_deg,
+                o.ls.gm_up_db,
+                1e3 * o.ls.dm_s
             );
         }
     }

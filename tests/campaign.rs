@@ -51,10 +51,10 @@ impl RunEvaluator for AnalyticLoop {
         nl.dm_s *= 1.0 + 0.05 * rng.gen::<f64>();
         Ok(RunOutcome {
             ts_s: 4.0 / k + 0.1 * rng.gen::<f64>(),
-            nonlinear: nl,
+            nl,
             margins_status: imcpitch::campaign::run::record::MarginsStatus::Measured,
-            linear_qd: lin,
-            linear_plant: lin,
+            lq: lin,
+            lp: lin,
             plant_steps: 1000,
             ..RunOutcome::default()
         })
@@ -437,8 +437,8 @@ fn measured_delay_margin_matches_linear_prediction_on_the_linear_plant() {
     let run = imcpitch::campaign::expand(&spec).remove(0);
     let out = eval.evaluate(&run).expect("no environment fault");
     assert!(out.failure.is_none(), "{:?}", out.failure);
-    let lin = out.linear_plant.dm_s;
-    let nl = out.nonlinear.dm_s;
+    let lin = out.lp.dm_s;
+    let nl = out.nl.dm_s;
     assert!(lin.is_finite() && lin > 0.0, "linear delay margin {lin}");
     let tol = 0.010 + 0.10 * lin;
     assert!(
@@ -447,9 +447,9 @@ fn measured_delay_margin_matches_linear_prediction_on_the_linear_plant() {
         out.note
     );
     // The measured crossover and phase margin from the sine injection.
-    let (wl, wn) = (out.linear_plant.wc_rad_s, out.nonlinear.wc_rad_s);
+    let (wl, wn) = (out.lp.wc_rad_s, out.nl.wc_rad_s);
     assert!((wn - wl).abs() <= 0.1 * wl, "crossover {wn} vs {wl} rad/s");
-    let (pl, pn) = (out.linear_plant.pm_deg, out.nonlinear.pm_deg);
+    let (pl, pn) = (out.lp.pm_deg, out.nl.pm_deg);
     assert!((pn - pl).abs() <= 5.0, "phase margin {pn} vs {pl} deg");
 }
 
@@ -524,7 +524,7 @@ fn nonlinear_margins_are_amplitude_independent_and_near_the_sampled_prediction()
         out
     };
     let (big, small) = (fly(0.05), fly(0.0125));
-    let (a, b, ls) = (big.nonlinear, small.nonlinear, big.linear_sampled);
+    let (a, b, ls) = (big.nl, small.nl, big.ls);
     assert!(
         (a.dm_s - b.dm_s).abs() <= 0.01 * ls.dm_s && (a.gm_up_db - b.gm_up_db).abs() <= 0.02,
         "amplitude dependence: {a:?} vs {b:?}"
@@ -536,7 +536,7 @@ fn nonlinear_margins_are_amplitude_independent_and_near_the_sampled_prediction()
     );
     // The sampled-data prediction sits below the continuous one by what
     // the hold and Tustin cost (about 1.5 ms and 0.03-0.1 dB).
-    let lp = big.linear_plant;
+    let lp = big.lp;
     assert!(
         ls.dm_s < lp.dm_s && lp.dm_s - ls.dm_s < 3e-3,
         "{ls:?} vs {lp:?}"

@@ -49,11 +49,11 @@ impl RunEvaluator for Bowl {
         };
         Ok(RunOutcome {
             ts_s: 1.5 - (p.speed_m_s - 21.0).powi(2) / 50.0,
-            nonlinear: Margins {
+            nl: Margins {
                 dm_s: Self::dm(p.speed_m_s, p.delay_s),
                 ..Margins::NAN
             },
-            linear_qd: lin,
+            lq: lin,
             margins_status: MarginsStatus::Measured,
             plant_steps: 1,
             ..RunOutcome::default()
@@ -278,7 +278,7 @@ fn subset_simulation_matches_exact_and_brute_force_probabilities() {
                             v
                         },
                     );
-                    Bowl.evaluate(&params).unwrap().linear_qd.dm_s < t
+                    Bowl.evaluate(&params).unwrap().lq.dm_s < t
                 })
                 .count();
             let mc = fails as f64 / n as f64;
@@ -327,7 +327,7 @@ failure_rate = { max = 0.0 }
     let least = out
         .records
         .iter()
-        .map(|r| r.nl_dm_s)
+        .map(|r| r.nl.dm_s)
         .fold(f64::INFINITY, f64::min);
     assert!((q.robustness.0 - (least - 0.13)).abs() < 1e-15);
     // The upper bound solves the exact binomial tail.
@@ -446,7 +446,7 @@ budget_runs = 30
     assert_eq!(corner.delay_s, 0.15);
     corner.index = 0;
     let exact = eval.evaluate(&corner).unwrap();
-    let (dm, gm) = (exact.linear_qd.dm_s, exact.linear_qd.gm_up_db);
+    let (dm, gm) = (exact.lq.dm_s, exact.lq.gm_up_db);
     assert!(dm.is_finite() && gm.is_finite(), "{dm} {gm}");
     for (objective, want, tol) in [("lq_dm_s", dm, 1e-3), ("lq_gm_up_db", gm, 0.05)] {
         let t = text(objective);

@@ -46,10 +46,10 @@ impl RunEvaluator for AnalyticLoop {
         }
         Ok(RunOutcome {
             ts_s: 4.0 / k,
-            nonlinear: nl,
+            nl,
             margins_status: MarginsStatus::Measured,
-            linear_qd: m,
-            linear_plant: m,
+            lq: m,
+            lp: m,
             ..RunOutcome::default()
         })
     }

@@ -91,7 +91,7 @@ const HYSTERESIS_SLOPE_SPAN: f64 = 0.05;
 /// # Hysteresis
 /// From the settled step the command ramps back at
 /// [`HYSTERESIS_RAMP_PER_S`]; the reversal `d` at which the surface has
-/// moved back by what [`HYSTERESIS_DETECT`] of command moves it, less the
+/// moved back by what `HYSTERESIS_DETECT` of command moves it, less the
 /// lag's trail of the ramp (`rate / C`), one sample's ramp and the
 /// detection threshold, is the
 /// hysteresis band in command units (zero when that is negative: a surface

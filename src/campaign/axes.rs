@@ -1,6 +1,6 @@
 //! The dispersion axes, defined once.
 //!
-//! [`dispersion_axes!`] holds the one list: each axis's name (the spec's
+//! `dispersion_axes!` holds the one list: each axis's name (the spec's
 //! `[dispersions]` field, the [`super::run::RunParams`] field and the
 //! `runs.csv` column), its documentation, its physical bounds and unit (the
 //! spec's validation) and its default (a constant, or the vehicle's nominal

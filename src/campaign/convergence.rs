@@ -138,10 +138,10 @@ pub fn converge_integration_rate(
                     p.delay_s, f.detail
                 )));
             }
-            row.dm_s[i] = o.nonlinear.dm_s;
-            row.gm_up_db[i] = o.nonlinear.gm_up_db;
-            row.ls_dm_s[i] = o.linear_sampled.dm_s;
-            row.ls_gm_up_db[i] = o.linear_sampled.gm_up_db;
+            row.dm_s[i] = o.nl.dm_s;
+            row.gm_up_db[i] = o.nl.gm_up_db;
+            row.ls_dm_s[i] = o.ls.dm_s;
+            row.ls_gm_up_db[i] = o.ls.gm_up_db;
         }
         row.elapsed_s = started.elapsed().as_secs_f64();
         progress(&row);

@@ -6,7 +6,9 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use imcpitch::autopilot::{ActuatorConfig, AutopilotConfig, Discretisation, SensorConfig};
-use imcpitch::campaign::run::columns::columns;
+use imcpitch::campaign::run::columns::Cell;
+use imcpitch::campaign::run::record::{column_index, run_columns, Section};
+use imcpitch::campaign::run::{RunOutcome, RunParams, RunRecord};
 use imcpitch::campaign::{judge, CampaignError, JudgedRow, Requirements};
 use imcpitch::design::Scheme;
 use imcpitch::flight::{
@@ -343,98 +345,57 @@ fn has_disturbances(s: &Scenario) -> bool {
     s.eta.is_some() || s.rho.is_some()
 }
 
-/// The flight as a `runs.csv`-like row: the columns `fly` measures, named
-/// and valued as in a campaign's `runs.csv` (no margins: `fly` measures
-/// none), so that `--require` judges it the way a campaign judges a run.
-#[derive(serde::Serialize)]
-struct FlightRow {
-    index: u64,
-    seed: u64,
-    scheme: String,
-    plant: &'static str,
-    speed_m_s: f64,
-    delay_s: f64,
-    noise_q_rad_s: f64,
-    noise_theta_rad: f64,
-    rate_limit_per_s: f64,
-    status: &'static str,
-    failure_reason: String,
-    failure_time_s: f64,
-    ts_s: f64,
-    undershoot_rad: f64,
-    peak_rad: f64,
-    tzc_s: f64,
-    ss_error_rad: f64,
-    rejects_disturbances: bool,
-    saturation_time_s: f64,
-    min_airspeed_m_s: f64,
-    max_alpha_rad: f64,
-}
+/// The sections of `runs.csv` a flight fills: `fly` flies the main flight
+/// only (a campaign measures the margins).
+const FLIGHT_SECTIONS: [Section; 3] = [Section::Run, Section::Parameters, Section::Outcome];
 
-impl FlightRow {
-    /// A row with every number NaN: its columns, before anything is flown.
-    fn columns_only() -> Self {
-        FlightRow {
-            index: 0,
-            seed: 0,
-            scheme: String::new(),
-            plant: "",
-            speed_m_s: f64::NAN,
-            delay_s: f64::NAN,
-            noise_q_rad_s: f64::NAN,
-            noise_theta_rad: f64::NAN,
-            rate_limit_per_s: f64::NAN,
-            status: "failed",
-            failure_reason: String::new(),
-            failure_time_s: f64::NAN,
-            ts_s: f64::NAN,
-            undershoot_rad: f64::NAN,
-            peak_rad: f64::NAN,
-            tzc_s: f64::NAN,
-            ss_error_rad: f64::NAN,
-            rejects_disturbances: false,
-            saturation_time_s: f64::NAN,
-            min_airspeed_m_s: f64::NAN,
-            max_alpha_rad: f64::NAN,
-        }
-    }
-
-    fn new(scheme: Scheme, plant: PlantKind, o: &SetupOptions, m: &FlightMetrics) -> Self {
-        let t = m.table2.as_ref();
-        let g = |f: fn(&imcpitch::design::linear::Table2Metrics) -> f64| t.map_or(f64::NAN, f);
-        FlightRow {
-            index: 0,
-            seed: o.autopilot.seed,
-            scheme: scheme.name().to_ascii_lowercase(),
-            plant: plant.id(),
-            speed_m_s: o.speed_m_s,
-            delay_s: o.delay_s,
-            noise_q_rad_s: o.autopilot.sensors.q_noise_std_rad_s,
-            noise_theta_rad: o.autopilot.sensors.theta_noise_std_rad,
-            rate_limit_per_s: o
-                .autopilot
-                .actuator
-                .rate_limit_norm_per_s
-                .unwrap_or(f64::INFINITY),
-            status: if m.completed { "ok" } else { "failed" },
-            failure_reason: m.failure.clone().unwrap_or_default(),
-            failure_time_s: m.failure_t_s,
-            ts_s: g(|t| t.ts_s),
-            undershoot_rad: g(|t| t.undershoot_rad),
-            peak_rad: g(|t| t.peak_rad),
-            tzc_s: g(|t| t.tzc_s),
-            ss_error_rad: g(|t| t.ss_error_rad),
-            rejects_disturbances: t.is_some_and(|t| t.rejects_disturbances),
-            saturation_time_s: m.saturation_time_s,
-            min_airspeed_m_s: m.min_airspeed_m_s,
-            max_alpha_rad: m.max_alpha_rad,
-        }
-    }
+/// The flight as a `runs.csv` row: its parameters from the options and the
+/// scenario flown, its outcome the campaign's ([`RunOutcome::of_flight`]),
+/// margins not measured, so that `--require` judges it the way a campaign
+/// judges a run and a replayed run compares column by column.
+fn flight_row(
+    scheme: Scheme,
+    plant: PlantKind,
+    o: &SetupOptions,
+    s: &Scenario,
+    f: &FlightResult,
+) -> RunRecord {
+    let turbulence = s.atmosphere.turbulence.as_ref();
+    let params = RunParams {
+        index: 0,
+        seed: o.autopilot.seed,
+        scheme,
+        plant,
+        speed_m_s: o.speed_m_s,
+        delay_s: o.delay_s,
+        eta_rad_s: s.eta.as_ref().map_or(0.0, |e| e.amplitude),
+        rho_rad: s.rho.as_ref().map_or(0.0, |r| r.amplitude),
+        turbulence_severity: turbulence.map_or(0.0, |t| f64::from(t.severity)),
+        turbulence_w20_m_s: turbulence.map_or(0.0, |t| t.windspeed_20ft_m_s),
+        gust_m_s: s.atmosphere.gust.as_ref().map_or(0.0, |g| -g.down_m_s),
+        mass_pct: o.mass.mass_pct,
+        iyy_pct: o.mass.iyy_pct,
+        cg_pct: o.mass.cg_pct_mac,
+        elevon_effectiveness_pct: (o.elevon_effectiveness - 1.0) * 100.0,
+        noise_q_rad_s: o.autopilot.sensors.q_noise_std_rad_s,
+        noise_theta_rad: o.autopilot.sensors.theta_noise_std_rad,
+        rate_limit_per_s: o
+            .autopilot
+            .actuator
+            .rate_limit_norm_per_s
+            .unwrap_or(f64::INFINITY),
+    };
+    RunRecord::new(&params, RunOutcome::of_flight(f))
 }
 
 /// Checks that `req` bounds only columns `fly` writes.
 fn check_flight_columns(req: &Requirements, file: &str) -> anyhow::Result<()> {
-    let cells = columns(&FlightRow::columns_only())?;
+    let cells = imcpitch::campaign::run::columns::record_columns()
+        .into_iter()
+        .filter(|(name, _)| {
+            column_index(name).is_some_and(|i| FLIGHT_SECTIONS.contains(&run_columns()[i].section))
+        })
+        .collect::<Vec<_>>();
     req.check_columns(&cells, "`imcpitch fly` (a campaign measures the margins)")
         .map_err(|(field, message)| CampaignError::Requirements {
             file: file.to_string(),
@@ -447,21 +408,13 @@ fn check_flight_columns(req: &Requirements, file: &str) -> anyhow::Result<()> {
 /// measured); a requirement on a column `fly` does not write is an error.
 fn judge_flight(
     req: &Requirements,
-    row: &FlightRow,
+    row: &RunRecord,
     file: &str,
 ) -> anyhow::Result<imcpitch::campaign::Verdict> {
     check_flight_columns(req, file)?;
-    let cells = columns(row)?;
     let judged = JudgedRow {
-        index: 0,
-        scheme: row.scheme.clone(),
-        plant: row.plant.to_string(),
-        ok: row.status == "ok",
-        failure: row.failure_reason.clone(),
-        margins_status: imcpitch::campaign::run::record::MarginsStatus::NotMeasured
-            .as_str()
-            .to_string(),
-        cells,
+        cells: row.cells_in(&FLIGHT_SECTIONS),
+        ..JudgedRow::of_record(row)
     };
     Ok(judge("fly", req, &[judged], false))
 }
@@ -661,7 +614,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         o.speed_m_s,
         o.delay_s
     );
-    let row = FlightRow::new(scheme, plant, o, &f.metrics);
+    let row = flight_row(scheme, plant, o, &setup.scenario, &f);
     if identifying {
         let logged = if plant.is_jsbsim() {
             " --airspeed airspeed_m_s --altitude altitude_agl_m"
@@ -698,7 +651,7 @@ fn report_flight(
     title: &str,
     f: &FlightResult,
     disturbed: bool,
-    row: &FlightRow,
+    row: &RunRecord,
     require: Option<&Requirements>,
     require_file: &str,
     wall_s: f64,
@@ -806,12 +759,12 @@ fn replay(
         setup.options.delay_s
     );
     let disturbed = has_disturbances(&setup.scenario);
-    let row = FlightRow::new(setup.scheme, plant, &setup.options, &f.metrics);
+    let row = flight_row(setup.scheme, plant, &setup.options, &setup.scenario, &f);
     // The row of runs.csv, where the campaign finished: the replay's
     // metrics must be its to the bit.
     let csv = dir.join(FINAL_CSV);
     if csv.exists() {
-        let differs = compare_with_row(&csv, n, &f)?;
+        let differs = compare_with_row(&csv, n, &row)?;
         match differs.as_slice() {
             [] => outln!(
                 "run {n} replayed: its metrics equal its row of {} to the bit",
@@ -840,69 +793,53 @@ fn replay(
 
 /// The metrics of `f` that differ from run `n`'s row of `csv` (to the bit,
 /// NaN equal to NaN), as `column: flown X, recorded Y`.
-fn compare_with_row(csv: &Path, n: u64, f: &FlightResult) -> anyhow::Result<Vec<String>> {
+fn compare_with_row(csv: &Path, n: u64, flown: &RunRecord) -> anyhow::Result<Vec<String>> {
     let bytes = imcpitch::report::read_limited(csv, 1 << 33)?;
     let mut rdr = csv::Reader::from_reader(bytes.as_slice());
-    let row: imcpitch::campaign::RunRecord = rdr
+    let row: RunRecord = rdr
         .deserialize()
         .filter_map(Result::ok)
-        .find(|r: &imcpitch::campaign::RunRecord| r.index == n)
+        .find(|r: &RunRecord| r.index == n)
         .with_context(|| format!("{} has no row of run {n}", csv.display()))?;
-    let m = &f.metrics;
-    let t = m.table2.as_ref();
-    let g = |v: fn(&imcpitch::design::linear::Table2Metrics) -> f64| t.map_or(f64::NAN, v);
     let mut out = Vec::new();
-    for (name, flown, recorded) in [
-        ("ts_s", g(|t| t.ts_s), row.ts_s),
-        (
-            "undershoot_rad",
-            g(|t| t.undershoot_rad),
-            row.undershoot_rad,
-        ),
-        ("peak_rad", g(|t| t.peak_rad), row.peak_rad),
-        ("tzc_s", g(|t| t.tzc_s), row.tzc_s),
-        ("ss_error_rad", g(|t| t.ss_error_rad), row.ss_error_rad),
-        (
-            "saturation_time_s",
-            m.saturation_time_s,
-            row.saturation_time_s,
-        ),
-        ("min_airspeed_m_s", m.min_airspeed_m_s, row.min_airspeed_m_s),
-        ("max_alpha_rad", m.max_alpha_rad, row.max_alpha_rad),
-        ("failure_time_s", m.failure_t_s, row.failure_time_s),
-    ] {
-        if flown.to_bits() != recorded.to_bits() && !(flown.is_nan() && recorded.is_nan()) {
-            out.push(format!("{name}: flown {flown:e}, recorded {recorded:e}"));
+    let outcome = [Section::Outcome];
+    for ((name, flown), (_, recorded)) in flown
+        .cells_in(&outcome)
+        .into_iter()
+        .zip(row.cells_in(&outcome))
+    {
+        let same = match (&flown, &recorded) {
+            (Cell::Number(a), Cell::Number(b)) => {
+                a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+            }
+            (a, b) => a == b,
+        };
+        if !same {
+            out.push(format!(
+                "{name}: flown {}, recorded {}",
+                shown(&flown),
+                shown(&recorded)
+            ));
         }
     }
-    if m.completed != row.ok() {
-        out.push(format!(
-            "status: flown {}, recorded {}",
-            if m.completed { "ok" } else { "failed" },
-            row.status
-        ));
-    }
     Ok(out)
+}
+
+/// A cell as the replay's comparison prints it (numbers to the bit).
+fn shown(c: &Cell) -> String {
+    match c {
+        Cell::Number(v) => format!("{v:e}"),
+        Cell::Bool(b) => b.to_string(),
+        Cell::Text(t) => format!("{t:?}"),
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use imcpitch::campaign::run::columns::{record_columns, Cell};
+    use imcpitch::campaign::run::columns::Cell;
 
-    fn row(completed: bool) -> FlightRow {
-        let m = FlightMetrics {
-            table2: None,
-            disturbance: DisturbanceReading::Sensor,
-            surface_overrun_norm: 0.0,
-            saturation_time_s: 0.5,
-            max_abs_command_norm: 0.1,
-            min_airspeed_m_s: 17.0,
-            max_alpha_rad: 0.05,
-            completed,
-            failure: (!completed).then(|| "stall".to_string()),
-            failure_t_s: if completed { f64::NAN } else { 2.0 },
-        };
+    fn row(completed: bool) -> RunRecord {
         let args = FlightArgs {
             vehicle: VehicleArgs::default(),
             aircraft: AircraftArgs::default(),
@@ -922,25 +859,64 @@ mod tests {
             seed: 0,
         };
         let o = args.options(&Vehicle::paper().unwrap());
-        FlightRow::new(Scheme::ImcI, PlantKind::Identified, &o, &m)
+        let params = RunParams {
+            index: 0,
+            seed: o.autopilot.seed,
+            scheme: Scheme::ImcI,
+            plant: PlantKind::Identified,
+            speed_m_s: o.speed_m_s,
+            delay_s: o.delay_s,
+            eta_rad_s: 0.0,
+            rho_rad: 0.0,
+            turbulence_severity: 0.0,
+            turbulence_w20_m_s: 0.0,
+            gust_m_s: 0.0,
+            mass_pct: 0.0,
+            iyy_pct: 0.0,
+            cg_pct: 0.0,
+            elevon_effectiveness_pct: 0.0,
+            noise_q_rad_s: 0.0,
+            noise_theta_rad: 0.0,
+            rate_limit_per_s: f64::INFINITY,
+        };
+        let outcome = RunOutcome {
+            failure: (!completed).then(|| {
+                imcpitch::campaign::run::RunFailure::new(
+                    imcpitch::campaign::run::FailureKind::Stall,
+                    "stall",
+                )
+            }),
+            saturation_time_s: 0.5,
+            min_airspeed_m_s: 17.0,
+            max_alpha_rad: 0.05,
+            ..RunOutcome::default()
+        };
+        RunRecord::new(&params, outcome)
     }
 
-    /// Every column `fly` writes is a `runs.csv` column of the same kind, so
-    /// a requirements file means the same for `fly` and for a campaign.
+    /// `fly` judges the run table's identity, parameter and outcome
+    /// columns, and only those: a margin or probe column is refused.
     #[test]
-    fn flight_row_columns_are_runs_csv_columns() {
-        let rec = record_columns();
-        for (name, cell) in columns(&row(true)).unwrap() {
-            let (_, r) = rec
-                .iter()
-                .find(|(n, _)| *n == name)
-                .unwrap_or_else(|| panic!("{name} is not a runs.csv column"));
-            assert_eq!(cell.kind(), r.kind(), "{name}");
+    fn fly_judges_the_flight_sections_of_the_run_table() {
+        let r = row(true);
+        let cells = r.cells_in(&FLIGHT_SECTIONS);
+        let names: Vec<&str> = cells.iter().map(|(n, _)| *n).collect();
+        assert_eq!(names[..4], ["index", "seed", "scheme", "plant"]);
+        assert!(names.contains(&"speed_m_s") && names.contains(&"failure_kind"));
+        assert!(names.contains(&"max_alpha_rad"));
+        assert!(!names
+            .iter()
+            .any(|n| n.starts_with("nl_") || *n == "plant_steps"));
+        assert!(matches!(&cells[2].1, Cell::Text(s) if s == "imc-i"));
+        for name in ["nl_dm_s", "ls_gm_up_db", "margins_status"] {
+            let req = Requirements::from_file_toml(
+                &format!("[requirements]\n{name} = {{ min = 0.0 }}\n"),
+                "r.toml",
+            );
+            let Ok(req) = req else { continue };
+            let e = judge_flight(&req, &r, "r.toml").unwrap_err().to_string();
+            assert!(e.contains(name) && e.contains("not measured by"), "{e}");
         }
-        assert!(matches!(
-            columns(&row(true)).unwrap()[2].1,
-            Cell::Text(ref s) if s == "imc-i"
-        ));
     }
 
     #[test]

@@ -113,14 +113,10 @@ fn run_into(m: &FamilyModel, work: &std::path::Path, row: &mut FamilyRow) -> Res
     if let Some(f) = &o.failure {
         return Err(format!("margins run: the flight failed: {f}"));
     }
-    row.lq_dm_s = o.linear_qd.dm_s;
-    row.ls_dm_s = o.linear_sampled.dm_s;
-    row.nl_dm_s = o.nonlinear.dm_s;
-    row.gm_up_db = [
-        o.linear_qd.gm_up_db,
-        o.linear_sampled.gm_up_db,
-        o.nonlinear.gm_up_db,
-    ];
+    row.lq_dm_s = o.lq.dm_s;
+    row.ls_dm_s = o.ls.dm_s;
+    row.nl_dm_s = o.nl.dm_s;
+    row.gm_up_db = [o.lq.gm_up_db, o.ls.gm_up_db, o.nl.gm_up_db];
     row.margins_status = o.margins_status.as_str().to_owned();
     Ok(())
 }
@@ -224,8 +220,5 @@ fn linear_referee(m: &FamilyModel) -> Result<(f64, f64), String> {
     if let Some(f) = &o.failure {
         return Err(format!("the flight failed: {f}"));
     }
-    Ok((
-        o.nonlinear.dm_s - o.linear_sampled.dm_s,
-        o.nonlinear.gm_up_db - o.linear_sampled.gm_up_db,
-    ))
+    Ok((o.nl.dm_s - o.ls.dm_s, o.nl.gm_up_db - o.ls.gm_up_db))
 }

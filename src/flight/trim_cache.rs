@@ -12,7 +12,7 @@
 //! key (the files by content, so a rewritten aircraft is another key);
 //! what does not (the command delay, loop gain, noise, disturbances, seed,
 //! throttle law, elevon effectiveness: that one scales the linearisation
-//! after the cache, [`super::jsbsim`]) is not, so that the runs of a
+//! after the cache, `super::jsbsim`) is not, so that the runs of a
 //! campaign that differ only in those share one entry.
 //!
 //! # Why the results do not depend on the cache

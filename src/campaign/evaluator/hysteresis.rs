@@ -29,8 +29,8 @@ pub(super) fn judge(
     );
     if lag_deg > HYSTERESIS_MAX_LAG_DEG {
         out.margins_status = MarginsStatus::Hysteresis;
-        let nl = out.nonlinear;
-        out.nonlinear = Margins::NAN;
+        let nl = out.nl;
+        out.nl = Margins::NAN;
         notes.push(format!(
             "{what}: more than {HYSTERESIS_MAX_LAG_DEG} deg, a limit cycle through the band, not a linear loop: no nonlinear margins (the probes read DM {:.4} s, PM {:.2} deg)",
             nl.dm_s, nl.pm_deg
@@ -60,14 +60,11 @@ mod tests {
                 margins_status: MarginsStatus::Measured,
                 ..RunOutcome::default()
             };
-            out.nonlinear.dm_s = 0.1;
+            out.nl.dm_s = 0.1;
             let mut notes = Vec::new();
             judge(band, bands * band, &mut out, &mut notes);
             assert_eq!(out.margins_status, status, "{bands} bands: {notes:?}");
-            assert_eq!(
-                out.nonlinear.dm_s.is_nan(),
-                status == MarginsStatus::Hysteresis
-            );
+            assert_eq!(out.nl.dm_s.is_nan(), status == MarginsStatus::Hysteresis);
             assert_eq!(notes.len(), 1);
         }
     }

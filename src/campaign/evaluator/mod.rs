@@ -40,14 +40,14 @@
 //!    a JSBSim plant, the same probe flies on the run's linearised plant to
 //!    say whether the linear prediction shares the divergence.
 //! 5. A hysteresis in the aircraft's command path judged against what the
-//!    nominal probe's command swept ([`hysteresis`]): margins of the loop,
+//!    nominal probe's command swept (`hysteresis`): margins of the loop,
 //!    or a limit cycle through the band.
 //!
 //! # Files
 //! This file builds the evaluator and holds one run's sequence
 //! (`FlightEvaluator::run`: fly, predict, probe, judge) and the probes;
-//! [`prediction`] the linear margins of step 3 and the prediction the
-//! probes start from; [`hysteresis`] step 5.
+//! `prediction` the linear margins of step 3 and the prediction the
+//! probes start from; `hysteresis` step 5.
 mod hysteresis;
 mod prediction;
 
@@ -548,9 +548,9 @@ impl FlightEvaluator {
         out.margin_flights = pr.flights;
         out.plant_steps += pr.steps;
         let probe = pr.probe.clone();
-        out.nonlinear = measured.margins;
-        out.nominal_rate_per_s = measured.nominal.rate_per_s;
-        out.nominal_drift_per_s = measured.nominal.drift_per_s;
+        out.nl = measured.margins;
+        out.nl_nominal_rate_per_s = measured.nominal.rate_per_s;
+        out.nl_drift_per_s = measured.nominal.drift_per_s;
         out.margins_status = if !measured.nominal_unstable {
             MarginsStatus::Measured
         } else if measured.nominal.failure.is_some() {
@@ -560,7 +560,7 @@ impl FlightEvaluator {
         };
         if pr.unresolved_saturation > 0 && out.margins_status == MarginsStatus::Measured {
             out.margins_status = MarginsStatus::Saturated;
-            out.nonlinear = Margins::NAN;
+            out.nl = Margins::NAN;
         }
         notes.extend(measured.notes);
         // A probe whose speed drifted: the sampled-data margins at the

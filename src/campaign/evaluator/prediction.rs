@@ -153,13 +153,13 @@ impl FlightEvaluator {
         match timed(Phase::Predict, || {
             linear_margins(&loop_at_plant_input(design, &qd_run), skew)
         }) {
-            Ok(m) => out.linear_qd = m,
+            Ok(m) => out.lq = m,
             Err(e) => notes.push(format!("linear Q_d margins: {e}")),
         }
         match timed(Phase::Predict, || {
             linear_margins(&loop_at_plant_input(design, lin), skew)
         }) {
-            Ok(m) => out.linear_plant = m,
+            Ok(m) => out.lp = m,
             Err(e) => notes.push(format!("linear plant margins: {e}")),
         }
         let sl = timed(Phase::Predict, || {
@@ -170,14 +170,14 @@ impl FlightEvaluator {
         let mut omegas = CriticalOmegas::NONE;
         match timed(Phase::Predict, || sampled_margins(&sl, &self.margins)) {
             Ok((m, exact)) => {
-                out.linear_sampled = m;
+                out.ls = m;
                 omegas = CriticalOmegas {
                     nominal: exact.nominal.oscillatory_omega_rad_s,
                     gm_up: exact.gm_up_omega_rad_s,
                     gm_low: exact.gm_low_omega_rad_s,
                     dm: exact.dm_omega_rad_s,
                 };
-                out.linear_drift_per_s = exact.nominal.drift_per_s;
+                out.ls_drift_per_s = exact.nominal.drift_per_s;
                 ls_disk = timed(Phase::Predict, || sampled_disk(&sl, skew));
                 if exact.nominal.oscillatory_radius >= 1.0 {
                     notes.push(format!(
@@ -194,18 +194,18 @@ impl FlightEvaluator {
             }
             Err(e) => notes.push(format!("sampled-data margins: {e}")),
         }
-        Ok(if out.linear_sampled.pm_deg.is_finite() {
+        Ok(if out.ls.pm_deg.is_finite() {
             Prediction {
-                margins: out.linear_sampled,
+                margins: out.ls,
                 disk: ls_disk,
                 omegas,
             }
         } else {
             Prediction {
-                margins: if out.linear_plant.pm_deg.is_finite() {
-                    out.linear_plant
+                margins: if out.lp.pm_deg.is_finite() {
+                    out.lp
                 } else {
-                    out.linear_qd
+                    out.lq
                 },
                 disk: None,
                 omegas: CriticalOmegas::NONE,

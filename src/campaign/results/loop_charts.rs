@@ -41,8 +41,8 @@ pub trait LoopCharts {
 pub fn focus_run<'a>(rows: &[&'a RunRecord]) -> Option<&'a RunRecord> {
     rows.iter()
         .copied()
-        .filter(|r| r.nl_dm_s.is_finite() && r.nl_dm_s > 0.0)
-        .min_by(|a, b| a.nl_dm_s.total_cmp(&b.nl_dm_s))
+        .filter(|r| r.nl.dm_s.is_finite() && r.nl.dm_s > 0.0)
+        .min_by(|a, b| a.nl.dm_s.total_cmp(&b.nl.dm_s))
 }
 
 /// Frequency grid of the charts: 400 points per decade-ish from 0.05 rad/s
@@ -115,8 +115,8 @@ impl LoopCharts for FlightEvaluator {
 
         let mut regions = Vec::new();
         for (alpha, name, color, filled) in [
-            (r.nl_disk_alpha, "disk region, measured", 3, true),
-            (r.ls_disk_alpha, "disk region, predicted", 7, false),
+            (r.nl.disk_alpha, "disk region, measured", 3, true),
+            (r.ls.disk_alpha, "disk region, predicted", 7, false),
         ] {
             if !(alpha.is_finite() && alpha > 0.0) {
                 continue;
@@ -137,8 +137,8 @@ impl LoopCharts for FlightEvaluator {
         // no point, and its entry says so instead of vanishing.
         let mut points = Vec::new();
         for (gm, pm, label, color, cross) in [
-            (r.nl_gm_up_db, r.nl_pm_deg, "measured", 3, true),
-            (r.ls_gm_up_db, r.ls_pm_deg, "predicted", 0, false),
+            (r.nl.gm_up_db, r.nl.pm_deg, "measured", 3, true),
+            (r.ls.gm_up_db, r.ls.pm_deg, "predicted", 0, false),
         ] {
             let show = |v: f64, unit: &str, digits: usize| {
                 if v.is_finite() {
@@ -200,12 +200,12 @@ impl LoopCharts for FlightEvaluator {
         let mut vlines = Vec::new();
         for (wv, label) in [
             (
-                r.ls_wc_rad_s,
-                format!("predicted crossover, PM {:.1} deg", r.ls_pm_deg),
+                r.ls.wc_rad_s,
+                format!("predicted crossover, PM {:.1} deg", r.ls.pm_deg),
             ),
             (
-                r.nl_wc_rad_s,
-                format!("measured crossover, PM {:.1} deg", r.nl_pm_deg),
+                r.nl.wc_rad_s,
+                format!("measured crossover, PM {:.1} deg", r.nl.pm_deg),
             ),
         ] {
             if wv.is_finite() && wv > 0.0 {
@@ -217,7 +217,7 @@ impl LoopCharts for FlightEvaluator {
                 w180,
                 format!(
                     "-180 deg crossing, GM {:.2} dB predicted, {:.2} dB measured",
-                    r.ls_gm_up_db, r.nl_gm_up_db
+                    r.ls.gm_up_db, r.nl.gm_up_db
                 ),
             ));
         }

@@ -43,66 +43,66 @@ const HEAT: [HeatCol; 9] = [
     (
         "nl_dm_s",
         "measured delay margin (s)",
-        |r| r.nl_dm_s,
+        |r| r.nl.dm_s,
         "none",
     ),
     (
         "nl_gm_up_db",
         "measured upper gain margin (dB)",
-        |r| r.nl_gm_up_db,
+        |r| r.nl.gm_up_db,
         "none",
     ),
     (
         "nl_pm_deg",
         "measured phase margin (deg)",
-        |r| r.nl_pm_deg,
+        |r| r.nl.pm_deg,
         "none",
     ),
     (
         "nl_disk_alpha",
         "measured disk margin (alpha)",
-        |r| r.nl_disk_alpha,
+        |r| r.nl.disk_alpha,
         "none",
     ),
     (
         "d_ls_dm_s",
         "delay margin: measured - sampled-data linear (s)",
-        |r| r.d_ls_dm_s,
+        |r| r.d_ls.dm_s,
         "none",
     ),
     (
         "d_ls_gm_up_db",
         "upper gain margin: measured - sampled-data linear (dB)",
-        |r| r.d_ls_gm_up_db,
+        |r| r.d_ls.gm_up_db,
         "none",
     ),
     (
         "d_ls_pm_deg",
         "phase margin: measured - sampled-data linear (deg)",
-        |r| r.d_ls_pm_deg,
+        |r| r.d_ls.pm_deg,
         "none",
     ),
     (
         "d_lq_dm_s",
         "delay margin: measured - nominal Q_d (s)",
-        |r| r.d_lq_dm_s,
+        |r| r.d_lq.dm_s,
         "none",
     ),
 ];
 
 const HIST: [Col; 5] = [
     ("ts_s", "settling time (s)", |r| r.ts_s),
-    ("nl_dm_s", "measured delay margin (s)", |r| r.nl_dm_s),
-    ("nl_pm_deg", "measured phase margin (deg)", |r| r.nl_pm_deg),
+    ("nl_dm_s", "measured delay margin (s)", |r| r.nl.dm_s),
+    ("nl_pm_deg", "measured phase margin (deg)", |r| r.nl.pm_deg),
     (
         "d_ls_dm_s",
         "delay margin: measured - sampled-data linear (s)",
-        |r| r.d_ls_dm_s,
+        |r| r.d_ls.dm_s,
     ),
     (
         "d_ls_gm_up_db",
         "upper gain margin: measured - sampled-data linear (dB)",
-        |r| r.d_ls_gm_up_db,
+        |r| r.d_ls.gm_up_db,
     ),
 ];
 
@@ -114,19 +114,19 @@ type Pair = (
 
 const SCATTER: [Pair; 5] = [
     ("dm", "delay margin (s)", |r| {
-        (r.nl_dm_s, r.ls_dm_s, r.lq_dm_s)
+        (r.nl.dm_s, r.ls.dm_s, r.lq.dm_s)
     }),
     ("pm", "phase margin (deg)", |r| {
-        (r.nl_pm_deg, r.ls_pm_deg, r.lq_pm_deg)
+        (r.nl.pm_deg, r.ls.pm_deg, r.lq.pm_deg)
     }),
     ("gm_up", "upper gain margin (dB)", |r| {
-        (r.nl_gm_up_db, r.ls_gm_up_db, r.lq_gm_up_db)
+        (r.nl.gm_up_db, r.ls.gm_up_db, r.lq.gm_up_db)
     }),
     ("wc", "crossover frequency (rad/s)", |r| {
-        (r.nl_wc_rad_s, r.ls_wc_rad_s, r.lq_wc_rad_s)
+        (r.nl.wc_rad_s, r.ls.wc_rad_s, r.lq.wc_rad_s)
     }),
     ("disk", "disk margin (alpha)", |r| {
-        (r.nl_disk_alpha, r.ls_disk_alpha, r.lq_disk_alpha)
+        (r.nl.disk_alpha, r.ls.disk_alpha, r.lq.disk_alpha)
     }),
 ];
 

@@ -41,9 +41,9 @@ pub const METRICS: [Column; 11] = [
     ("saturation_time_s", "s", |r| r.saturation_time_s),
     ("min_airspeed_m_s", "m/s", |r| r.min_airspeed_m_s),
     ("max_alpha_rad", "rad", |r| r.max_alpha_rad),
-    ("nl_gm_up_db", "dB", |r| r.nl_gm_up_db),
-    ("nl_gm_low_db", "dB", |r| r.nl_gm_low_db),
-    ("nl_dm_s", "s", |r| r.nl_dm_s),
+    ("nl_gm_up_db", "dB", |r| r.nl.gm_up_db),
+    ("nl_gm_low_db", "dB", |r| r.nl.gm_low_db),
+    ("nl_dm_s", "s", |r| r.nl.dm_s),
 ];
 
 /// A margin column group: name, unit, accessor of (nonlinear, sampled-data
@@ -59,92 +59,9 @@ macro_rules! margin_column {
 /// The seven columns of one margin field `f`: `nl_f, ls_f, lp_f, lq_f,
 /// d_ls_f, d_lp_f, d_lq_f`.
 macro_rules! paste_margin {
-    ($r:ident, gm_up_db) => {
+    ($r:ident, $f:ident) => {
         [
-            $r.nl_gm_up_db,
-            $r.ls_gm_up_db,
-            $r.lp_gm_up_db,
-            $r.lq_gm_up_db,
-            $r.d_ls_gm_up_db,
-            $r.d_lp_gm_up_db,
-            $r.d_lq_gm_up_db,
-        ]
-    };
-    ($r:ident, gm_low_db) => {
-        [
-            $r.nl_gm_low_db,
-            $r.ls_gm_low_db,
-            $r.lp_gm_low_db,
-            $r.lq_gm_low_db,
-            $r.d_ls_gm_low_db,
-            $r.d_lp_gm_low_db,
-            $r.d_lq_gm_low_db,
-        ]
-    };
-    ($r:ident, dm_s) => {
-        [
-            $r.nl_dm_s,
-            $r.ls_dm_s,
-            $r.lp_dm_s,
-            $r.lq_dm_s,
-            $r.d_ls_dm_s,
-            $r.d_lp_dm_s,
-            $r.d_lq_dm_s,
-        ]
-    };
-    ($r:ident, pm_deg) => {
-        [
-            $r.nl_pm_deg,
-            $r.ls_pm_deg,
-            $r.lp_pm_deg,
-            $r.lq_pm_deg,
-            $r.d_ls_pm_deg,
-            $r.d_lp_pm_deg,
-            $r.d_lq_pm_deg,
-        ]
-    };
-    ($r:ident, wc_rad_s) => {
-        [
-            $r.nl_wc_rad_s,
-            $r.ls_wc_rad_s,
-            $r.lp_wc_rad_s,
-            $r.lq_wc_rad_s,
-            $r.d_ls_wc_rad_s,
-            $r.d_lp_wc_rad_s,
-            $r.d_lq_wc_rad_s,
-        ]
-    };
-    ($r:ident, disk_alpha) => {
-        [
-            $r.nl_disk_alpha,
-            $r.ls_disk_alpha,
-            $r.lp_disk_alpha,
-            $r.lq_disk_alpha,
-            $r.d_ls_disk_alpha,
-            $r.d_lp_disk_alpha,
-            $r.d_lq_disk_alpha,
-        ]
-    };
-    ($r:ident, disk_gm_up_db) => {
-        [
-            $r.nl_disk_gm_up_db,
-            $r.ls_disk_gm_up_db,
-            $r.lp_disk_gm_up_db,
-            $r.lq_disk_gm_up_db,
-            $r.d_ls_disk_gm_up_db,
-            $r.d_lp_disk_gm_up_db,
-            $r.d_lq_disk_gm_up_db,
-        ]
-    };
-    ($r:ident, disk_pm_deg) => {
-        [
-            $r.nl_disk_pm_deg,
-            $r.ls_disk_pm_deg,
-            $r.lp_disk_pm_deg,
-            $r.lq_disk_pm_deg,
-            $r.d_ls_disk_pm_deg,
-            $r.d_lp_disk_pm_deg,
-            $r.d_lq_disk_pm_deg,
+            $r.nl.$f, $r.ls.$f, $r.lp.$f, $r.lq.$f, $r.d_ls.$f, $r.d_lp.$f, $r.d_lq.$f,
         ]
     };
 }
@@ -623,7 +540,7 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
             worst.extend(worst_of(
                 &measured,
                 "smallest nonlinear delay margin (s)",
-                |r| r.nl_dm_s,
+                |r| r.nl.dm_s,
                 false,
                 &swept_names,
                 3,
@@ -631,7 +548,7 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
             worst.extend(worst_of(
                 &measured,
                 "smallest nonlinear upper gain margin (dB)",
-                |r| r.nl_gm_up_db,
+                |r| r.nl.gm_up_db,
                 false,
                 &swept_names,
                 3,
@@ -639,7 +556,7 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
             worst.extend(worst_of(
                 &measured,
                 "largest |delay margin delta vs sampled-data linear| (s)",
-                |r| r.d_ls_dm_s.abs(),
+                |r| r.d_ls.dm_s.abs(),
                 true,
                 &swept_names,
                 3,
@@ -1163,8 +1080,8 @@ mod tests {
             .map(|p| {
                 let mut o = RunOutcome {
                     ts_s: 1.0 + p.index as f64,
-                    linear_drift_per_s: if p.speed_m_s < 15.0 { 0.07 } else { -0.1 },
-                    nonlinear: Margins {
+                    ls_drift_per_s: if p.speed_m_s < 15.0 { 0.07 } else { -0.1 },
+                    nl: Margins {
                         dm_s: 0.1 * (p.index + 1) as f64 + 0.013,
                         ..Margins::NAN
                     },
@@ -1179,7 +1096,7 @@ mod tests {
                     });
                 }
                 if p.index == 3 {
-                    o.nonlinear = Margins::NAN;
+                    o.nl = Margins::NAN;
                     o.margins_status = MarginsStatus::LoopUnstable;
                 }
                 RunRecord::new(p, o)

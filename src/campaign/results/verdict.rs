@@ -53,7 +53,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use crate::campaign::run::columns::{columns, param_columns, Cell};
+use crate::campaign::run::columns::{param_columns, Cell};
 use crate::campaign::run::record::{column_basis, counted, ColumnBasis, MarginsStatus, RunRecord};
 use crate::campaign::spec::requirements::{Bound, CampaignMetric, Requirements, PRESETS};
 use crate::campaign::CampaignError;
@@ -76,7 +76,7 @@ pub struct JudgedRow {
     pub failure: String,
     /// The run's `margins_status` (`measured`, `not-measured`, ...).
     pub margins_status: String,
-    /// The row's columns by name ([`columns`] of its serialisation).
+    /// The row's columns by name ([`RunRecord::cells`]).
     pub cells: Vec<(&'static str, Cell)>,
 }
 
@@ -90,7 +90,7 @@ impl JudgedRow {
             ok: r.ok(),
             failure: r.failure_reason.clone(),
             margins_status: r.margins_status.as_str().to_string(),
-            cells: columns(r).unwrap_or_default(),
+            cells: r.cells(),
         }
     }
 

@@ -1,27 +1,29 @@
-//! The columns of a `runs.csv` row by name, derived from the row's own serde
-//! serialisation (the same one the CSV writer uses), so that every column
-//! the record gains is addressable by name without a list kept by hand.
+//! The columns of a `runs.csv` row by name, and the row's serialisation,
+//! both from [`RunRecord::visit`] (the run table, [`super::record`]): the
+//! CSV writer, the reader, the reports' cells and `fly --require` see the
+//! same columns in the same order, with no list kept by hand.
 //!
-//! A [`ColumnCollector`] is a [`serde::Serializer`] that accepts one flat
-//! struct (as the csv crate does) and records each field as a [`Cell`]:
-//! numbers (any integer or float) as `f64`, `bool`s and text (strings, unit
-//! enum variants such as `imc-i`) by kind. `None` is a missing number (NaN).
+//! A [`Cell`] is a column's value as the reports read it: numbers (counts
+//! too) as `f64`, `bool`s and text (strings, enum ids such as `imc-i`) by
+//! kind.
 
-use serde::ser::{self, Impossible, Serialize, SerializeStruct};
+use serde::de::{self, IgnoredAny, MapAccess, Visitor};
+use serde::ser::SerializeStruct;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::params::RunParams;
-use super::record::{RunOutcome, RunRecord};
+use super::record::{column_index, run_columns, RunOutcome, RunRecord, Section, Value};
 use crate::design::Scheme;
 use crate::flight::PlantKind;
 
-/// One field of a serialised row.
+/// One field of a row, as the reports read it.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Cell {
     /// A number (integers converted to `f64`; NaN and infinities kept).
     Number(f64),
     /// A yes/no column.
     Bool(bool),
-    /// A text column (string or enum variant).
+    /// A text column (string or enum id).
     Text(String),
 }
 
@@ -44,40 +46,125 @@ impl Cell {
     }
 }
 
-/// Error of the collector: the value is not a flat struct of scalars.
-#[derive(Debug, thiserror::Error)]
-#[error("not a flat row: {0}")]
-pub struct ColumnError(String);
-
-impl ser::Error for ColumnError {
-    fn custom<T: std::fmt::Display>(msg: T) -> Self {
-        ColumnError(msg.to_string())
+impl From<Value<'_>> for Cell {
+    fn from(v: Value<'_>) -> Self {
+        match v {
+            Value::Number(x) => Cell::Number(x),
+            Value::Unsigned(u) => Cell::Number(u as f64),
+            Value::Bool(b) => Cell::Bool(b),
+            Value::Text(t) => Cell::Text(t.to_string()),
+        }
     }
 }
 
-/// The columns of `row` in serialisation order (the CSV's column order).
-///
-/// # Errors
-/// [`ColumnError`] if `row` is not a struct of scalar fields.
-pub fn columns<T: Serialize>(row: &T) -> Result<Vec<(&'static str, Cell)>, ColumnError> {
-    let mut out = Vec::new();
-    row.serialize(ColumnCollector { out: &mut out })?;
-    Ok(out)
+impl RunRecord {
+    /// The row's columns in the CSV's order.
+    pub fn cells(&self) -> Vec<(&'static str, Cell)> {
+        let mut out = Vec::with_capacity(run_columns().len());
+        self.visit(|name, v| out.push((name, v.into())));
+        out
+    }
+
+    /// The row's columns in `sections`, in the CSV's order.
+    pub fn cells_in(&self, sections: &[Section]) -> Vec<(&'static str, Cell)> {
+        let columns = run_columns();
+        let mut out = Vec::new();
+        let mut i = 0;
+        self.visit(|name, v| {
+            if sections.contains(&columns[i].section) {
+                out.push((name, v.into()));
+            }
+            i += 1;
+        });
+        out
+    }
+
+    /// The value of the numeric column `name` (`None`: no such column, or
+    /// not a number).
+    pub fn number(&self, name: &str) -> Option<f64> {
+        let mut found = None;
+        self.visit(|n, v| {
+            if n == name {
+                found = Cell::from(v).number();
+            }
+        });
+        found
+    }
+}
+
+impl Serialize for RunRecord {
+    /// A flat struct of the row's columns (the CSV writer's row).
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut row = serializer.serialize_struct("RunRecord", run_columns().len())?;
+        let mut result = Ok(());
+        self.visit(|name, v| {
+            if result.is_ok() {
+                result = match v {
+                    Value::Number(x) => row.serialize_field(name, &x),
+                    Value::Unsigned(u) => row.serialize_field(name, &u),
+                    Value::Bool(b) => row.serialize_field(name, &b),
+                    Value::Text(t) => row.serialize_field(name, t),
+                };
+            }
+        });
+        result?;
+        row.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for RunRecord {
+    /// A row read by column name (the CSV reader's, with headers): every
+    /// column must be there; names that are not columns are skipped.
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        static NAMES: std::sync::LazyLock<Vec<&'static str>> =
+            std::sync::LazyLock::new(|| run_columns().iter().map(|c| c.name).collect());
+        let names: &'static [&'static str] = &NAMES;
+        deserializer.deserialize_struct("RunRecord", names, RowVisitor)
+    }
+}
+
+/// Reads a row from a map of column names to values.
+struct RowVisitor;
+
+impl<'de> Visitor<'de> for RowVisitor {
+    type Value = RunRecord;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a runs.csv row (a map of column names to values)")
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<RunRecord, A::Error> {
+        let columns = run_columns();
+        let mut row = placeholder_record();
+        let mut seen = vec![false; columns.len()];
+        while let Some(key) = map.next_key::<String>()? {
+            match column_index(&key) {
+                Some(i) if row.read_column(&key, &mut map)? => seen[i] = true,
+                _ => {
+                    map.next_value::<IgnoredAny>()?;
+                }
+            }
+        }
+        match columns.iter().zip(&seen).find(|(_, s)| !**s) {
+            Some((c, _)) => Err(de::Error::missing_field(c.name)),
+            None => Ok(row),
+        }
+    }
 }
 
 /// The columns of `runs.csv` and their kinds, from a record of a made-up
 /// run (the values are placeholders; only names and kinds are meant).
 pub fn record_columns() -> Vec<(&'static str, Cell)> {
-    columns(&placeholder_record()).unwrap_or_default()
+    placeholder_record().cells()
 }
 
 /// The columns that describe a run's inputs (those of [`RunParams`]), in
 /// order: the parameters a worst run is reported with.
 pub fn param_columns() -> Vec<&'static str> {
-    columns(&placeholder_params())
-        .unwrap_or_default()
-        .into_iter()
-        .map(|(n, _)| n)
+    run_columns()
+        .iter()
+        .filter(|c| matches!(c.section, Section::Run | Section::Parameters))
+        .map(|c| c.name)
         .collect()
 }
 
@@ -106,232 +193,6 @@ fn placeholder_params() -> RunParams {
 
 fn placeholder_record() -> RunRecord {
     RunRecord::new(&placeholder_params(), RunOutcome::default())
-}
-
-fn not_a_struct() -> ColumnError {
-    ColumnError("a row must be a struct of named fields".into())
-}
-
-/// The serde serializer behind [`columns`].
-struct ColumnCollector<'a> {
-    out: &'a mut Vec<(&'static str, Cell)>,
-}
-
-/// Serializes one field's value into a [`Cell`].
-struct CellSerializer;
-
-macro_rules! number {
-    ($($f:ident: $t:ty),*) => {
-        $(fn $f(self, v: $t) -> Result<Cell, ColumnError> {
-            Ok(Cell::Number(v as f64))
-        })*
-    };
-}
-
-macro_rules! unsupported {
-    ($ok:ty; $($f:ident($($a:ty),*)),*) => {
-        $(fn $f(self, $(_: $a),*) -> Result<$ok, ColumnError> {
-            Err(ColumnError(concat!("unsupported value (", stringify!($f), ")").into()))
-        })*
-    };
-}
-
-impl ser::Serializer for CellSerializer {
-    type Ok = Cell;
-    type Error = ColumnError;
-    type SerializeSeq = Impossible<Cell, ColumnError>;
-    type SerializeTuple = Impossible<Cell, ColumnError>;
-    type SerializeTupleStruct = Impossible<Cell, ColumnError>;
-    type SerializeTupleVariant = Impossible<Cell, ColumnError>;
-    type SerializeMap = Impossible<Cell, ColumnError>;
-    type SerializeStruct = Impossible<Cell, ColumnError>;
-    type SerializeStructVariant = Impossible<Cell, ColumnError>;
-
-    number!(serialize_i8: i8, serialize_i16: i16, serialize_i32: i32, serialize_i64: i64,
-            serialize_u8: u8, serialize_u16: u16, serialize_u32: u32, serialize_u64: u64,
-            serialize_f32: f32, serialize_f64: f64);
-    unsupported!(Cell; serialize_bytes(&[u8]), serialize_unit());
-
-    fn serialize_bool(self, v: bool) -> Result<Cell, ColumnError> {
-        Ok(Cell::Bool(v))
-    }
-    fn serialize_char(self, v: char) -> Result<Cell, ColumnError> {
-        Ok(Cell::Text(v.to_string()))
-    }
-    fn serialize_str(self, v: &str) -> Result<Cell, ColumnError> {
-        Ok(Cell::Text(v.to_string()))
-    }
-    fn serialize_none(self) -> Result<Cell, ColumnError> {
-        Ok(Cell::Number(f64::NAN))
-    }
-    fn serialize_some<T: ?Sized + Serialize>(self, v: &T) -> Result<Cell, ColumnError> {
-        v.serialize(self)
-    }
-    fn serialize_unit_struct(self, name: &'static str) -> Result<Cell, ColumnError> {
-        Ok(Cell::Text(name.to_string()))
-    }
-    fn serialize_unit_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        variant: &'static str,
-    ) -> Result<Cell, ColumnError> {
-        Ok(Cell::Text(variant.to_string()))
-    }
-    fn serialize_newtype_struct<T: ?Sized + Serialize>(
-        self,
-        _: &'static str,
-        v: &T,
-    ) -> Result<Cell, ColumnError> {
-        v.serialize(self)
-    }
-    fn serialize_newtype_variant<T: ?Sized + Serialize>(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: &T,
-    ) -> Result<Cell, ColumnError> {
-        Err(ColumnError("unsupported value (newtype variant)".into()))
-    }
-    fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, ColumnError> {
-        Err(ColumnError("unsupported value (sequence)".into()))
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, ColumnError> {
-        Err(ColumnError("unsupported value (tuple)".into()))
-    }
-    fn serialize_tuple_struct(
-        self,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleStruct, ColumnError> {
-        Err(ColumnError("unsupported value (tuple struct)".into()))
-    }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleVariant, ColumnError> {
-        Err(ColumnError("unsupported value (tuple variant)".into()))
-    }
-    fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, ColumnError> {
-        Err(ColumnError("unsupported value (map)".into()))
-    }
-    fn serialize_struct(
-        self,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStruct, ColumnError> {
-        Err(ColumnError("unsupported value (nested struct)".into()))
-    }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStructVariant, ColumnError> {
-        Err(ColumnError("unsupported value (struct variant)".into()))
-    }
-}
-
-impl<'a> SerializeStruct for ColumnCollector<'a> {
-    type Ok = ();
-    type Error = ColumnError;
-
-    fn serialize_field<T: ?Sized + Serialize>(
-        &mut self,
-        key: &'static str,
-        value: &T,
-    ) -> Result<(), ColumnError> {
-        let cell = value
-            .serialize(CellSerializer)
-            .map_err(|e| ColumnError(format!("field `{key}`: {}", e.0)))?;
-        self.out.push((key, cell));
-        Ok(())
-    }
-
-    fn end(self) -> Result<(), ColumnError> {
-        Ok(())
-    }
-}
-
-impl<'a> ser::Serializer for ColumnCollector<'a> {
-    type Ok = ();
-    type Error = ColumnError;
-    type SerializeSeq = Impossible<(), ColumnError>;
-    type SerializeTuple = Impossible<(), ColumnError>;
-    type SerializeTupleStruct = Impossible<(), ColumnError>;
-    type SerializeTupleVariant = Impossible<(), ColumnError>;
-    type SerializeMap = Impossible<(), ColumnError>;
-    type SerializeStruct = Self;
-    type SerializeStructVariant = Impossible<(), ColumnError>;
-
-    unsupported!((); serialize_bool(bool), serialize_i8(i8), serialize_i16(i16),
-        serialize_i32(i32), serialize_i64(i64), serialize_u8(u8), serialize_u16(u16),
-        serialize_u32(u32), serialize_u64(u64), serialize_f32(f32), serialize_f64(f64),
-        serialize_char(char), serialize_str(&str), serialize_bytes(&[u8]), serialize_none(),
-        serialize_unit(), serialize_unit_struct(&'static str),
-        serialize_unit_variant(&'static str, u32, &'static str));
-
-    fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, ColumnError> {
-        Err(not_a_struct())
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, ColumnError> {
-        Err(not_a_struct())
-    }
-    fn serialize_tuple_struct(
-        self,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleStruct, ColumnError> {
-        Err(not_a_struct())
-    }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleVariant, ColumnError> {
-        Err(not_a_struct())
-    }
-    fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, ColumnError> {
-        Err(not_a_struct())
-    }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStructVariant, ColumnError> {
-        Err(not_a_struct())
-    }
-    fn serialize_some<T: ?Sized + Serialize>(self, v: &T) -> Result<(), ColumnError> {
-        v.serialize(self)
-    }
-    fn serialize_newtype_struct<T: ?Sized + Serialize>(
-        self,
-        _: &'static str,
-        v: &T,
-    ) -> Result<(), ColumnError> {
-        v.serialize(self)
-    }
-    fn serialize_newtype_variant<T: ?Sized + Serialize>(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: &T,
-    ) -> Result<(), ColumnError> {
-        Err(ColumnError("unsupported value (newtype variant)".into()))
-    }
-    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self, ColumnError> {
-        Ok(self)
-    }
 }
 
 #[cfg(test)]
@@ -452,9 +313,9 @@ mod tests {
             ts_s: 1.5,
             ..RunOutcome::default()
         };
-        o.nonlinear.gm_low_db = f64::NEG_INFINITY;
+        o.nl.gm_low_db = f64::NEG_INFINITY;
         let r = RunRecord::new(&placeholder_params(), o);
-        let cols = columns(&r).unwrap();
+        let cols = r.cells();
         let get = |n: &str| cols.iter().find(|(c, _)| *c == n).unwrap().1.number();
         assert_eq!(get("ts_s"), Some(1.5));
         assert_eq!(get("nl_gm_low_db"), Some(f64::NEG_INFINITY));
@@ -464,13 +325,60 @@ mod tests {
         assert!(!param_columns().contains(&"ts_s"));
     }
 
+    /// A row written by the CSV writer reads back equal to itself, NaN
+    /// and infinities included, and a file without one of its columns is
+    /// refused naming the column.
     #[test]
-    fn nested_values_are_refused() {
-        #[derive(serde::Serialize)]
-        struct Nested {
-            a: Vec<f64>,
-        }
-        let e = columns(&Nested { a: vec![1.0] }).unwrap_err().to_string();
-        assert!(e.contains("field `a`"), "{e}");
+    fn a_row_reads_back_as_written_and_a_missing_column_is_named() {
+        let mut o = RunOutcome {
+            ts_s: 2.25,
+            margin_flights: 7,
+            note: "two\nlines".into(),
+            ..RunOutcome::default()
+        };
+        o.nl.dm_s = 0.125;
+        o.ls.dm_s = f64::INFINITY;
+        o.failure = Some(super::super::RunFailure::new(
+            super::super::FailureKind::Probe,
+            "probe",
+        ));
+        let r = RunRecord::new(&placeholder_params(), o);
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.serialize(&r).unwrap();
+        let text = String::from_utf8(w.into_inner().unwrap()).unwrap();
+        let back: RunRecord = csv::Reader::from_reader(text.as_bytes())
+            .deserialize()
+            .next()
+            .unwrap()
+            .unwrap();
+        // (NaN is not equal to itself: compare the rows as written.)
+        let mut again = csv::Writer::from_writer(Vec::new());
+        again.serialize(&back).unwrap();
+        assert_eq!(
+            String::from_utf8(again.into_inner().unwrap()).unwrap(),
+            text
+        );
+        assert_eq!(back.nl.dm_s, 0.125);
+        assert_eq!(back.margin_flights, 7);
+        assert_eq!(back.d_ls.dm_s, f64::NEG_INFINITY);
+        assert_eq!(back.note, "two lines");
+        // Drop the `failure_kind` column.
+        let lines: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
+        let k = lines[0].iter().position(|c| *c == "failure_kind").unwrap();
+        let without: String = lines
+            .iter()
+            .map(|l| {
+                let mut l = l.clone();
+                l.remove(k);
+                l.join(",") + "\n"
+            })
+            .collect();
+        let e = csv::Reader::from_reader(without.as_bytes())
+            .deserialize::<RunRecord>()
+            .next()
+            .unwrap()
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("missing field `failure_kind`"), "{e}");
     }
 }

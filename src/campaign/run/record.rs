@@ -1,78 +1,117 @@
 //! One run's result (one CSV row: [`RunRecord`]), what an evaluator returns
 //! for it ([`RunOutcome`]) and how its margins are counted.
 //!
+//! The run table (`run_table!`) lists every column once, by section, like
+//! the axes' table: the two structs, the row's serialisation and reading
+//! ([`super::columns`]), its cells by name, each column's section and
+//! counting basis ([`run_columns`]) and `fly --require`'s row are generated
+//! from it; the nine [`Margins`] fields are listed once (`margin_fields!`)
+//! and each margin family's columns are named from them.
+//!
 //! A failed flight never aborts a campaign: whatever goes wrong with the
 //! flight (trim failure, JSBSim error, divergence, even a panic) becomes a
 //! row with `status = "failed"` and its reason. A fault of the environment
 //! (aircraft files missing, a cache that cannot be written, a full disk) is
 //! not a flight's result: the evaluator returns an
 //! [`EnvironmentFault`](crate::campaign::EnvironmentFault),
-//! the campaign stops non-zero and the run stays undone for `--resume`. Undefined numbers are NaN (written `NaN`); a margin that
-//! was searched for and not found inside the searched range is `inf`
-//! (python-control's convention for "no crossing").
+//! the campaign stops non-zero and the run stays undone for `--resume`.
+//! Undefined numbers are NaN (written `NaN`); a margin that was searched for
+//! and not found inside the searched range is `inf` (python-control's
+//! convention for "no crossing").
 
 use serde::{Deserialize, Serialize};
 
 use super::params::RunParams;
 use crate::campaign::axes::{dispersion_axes, N_AXES};
+use crate::design::linear::Table2Metrics;
 use crate::design::Scheme;
-use crate::flight::PlantKind;
-use crate::flight::{FailureReason, FlightFailure};
+use crate::flight::{FailureReason, FlightFailure, FlightResult, PlantKind};
 
-/// Robustness margins of one loop, broken at the plant input.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Margins {
-    /// Upper gain margin (dB, > 0; `inf` if none).
-    pub gm_up_db: f64,
-    /// Lower gain-reduction margin (dB, < 0; `-inf` if none).
-    pub gm_low_db: f64,
-    /// Delay margin (s; `inf` if none).
-    pub dm_s: f64,
-    /// Phase margin (deg).
-    pub pm_deg: f64,
-    /// Gain crossover frequency (rad/s).
-    pub wc_rad_s: f64,
-    /// Disk margin: the disk size `alpha` (skew of the spec's
-    /// `margins.disk_skew`).
-    pub disk_alpha: f64,
-    /// Upper gain the disk guarantees (dB; `inf` if unbounded).
-    pub disk_gm_up_db: f64,
-    /// Lower gain the disk guarantees (dB; `-inf` for any reduction).
-    pub disk_gm_low_db: f64,
-    /// Phase the disk guarantees (deg).
-    pub disk_pm_deg: f64,
+/// The margin fields, listed once: hands `callback` the list (with `args`
+/// before it), so that [`Margins`], its column names in every family
+/// (`nl_gm_up_db`, ...) and its values in order come from one list.
+macro_rules! margin_fields {
+    ($callback:ident $(, $arg:tt)*) => {
+        $callback! { $($arg)* ;
+            /// Upper gain margin (dB, > 0; `inf` if none).
+            gm_up_db,
+            /// Lower gain-reduction margin (dB, < 0; `-inf` if none).
+            gm_low_db,
+            /// Delay margin (s; `inf` if none).
+            dm_s,
+            /// Phase margin (deg).
+            pm_deg,
+            /// Gain crossover frequency (rad/s).
+            wc_rad_s,
+            /// Disk margin: the disk size `alpha` (skew of the spec's
+            /// `margins.disk_skew`).
+            disk_alpha,
+            /// Upper gain the disk guarantees (dB; `inf` if unbounded).
+            disk_gm_up_db,
+            /// Lower gain the disk guarantees (dB; `-inf` for any reduction).
+            disk_gm_low_db,
+            /// Phase the disk guarantees (deg).
+            disk_pm_deg,
+        }
+    };
+}
+
+/// [`Margins`] from `margin_fields!`'s list.
+macro_rules! define_margins {
+    ( ; $( $(#[$doc:meta])* $f:ident, )* ) => {
+        /// Robustness margins of one loop, broken at the plant input.
+        #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+        pub struct Margins {
+            $( $(#[$doc])* pub $f: f64, )*
+        }
+
+        impl Margins {
+            /// All NaN (not measured).
+            pub const NAN: Margins = Margins { $( $f: f64::NAN, )* };
+
+            /// The field names (a family's column suffixes), in order.
+            pub const FIELDS: [&'static str; N_MARGIN_FIELDS] = [$( stringify!($f) ),*];
+
+            /// `self - other`, field by field (NaN where either is undefined;
+            /// `inf - inf` is NaN too, as IEEE says).
+            pub fn minus(&self, other: &Margins) -> Margins {
+                Margins { $( $f: self.$f - other.$f, )* }
+            }
+
+            /// The values in [`Margins::FIELDS`]' order.
+            pub fn values(&self) -> [f64; N_MARGIN_FIELDS] {
+                [$( self.$f ),*]
+            }
+
+            /// The value of field `i` of [`Margins::FIELDS`].
+            fn value_mut(&mut self, i: usize) -> Option<&mut f64> {
+                [$( &mut self.$f ),*].into_iter().nth(i)
+            }
+        }
+    };
+}
+
+/// The number of [`Margins`] fields.
+pub const N_MARGIN_FIELDS: usize = 9;
+
+margin_fields!(define_margins);
+
+/// The column names of one margin family (`nl` gives `nl_gm_up_db`, ...).
+macro_rules! family_names {
+    ($family:ident ; $( $(#[$doc:meta])* $f:ident, )*) => {
+        [$( concat!(stringify!($family), "_", stringify!($f)) ),*]
+    };
+}
+
+/// The column names of the margin family `family`, in [`Margins::FIELDS`]'
+/// order.
+macro_rules! margin_names {
+    ($family:ident) => {
+        margin_fields!(family_names, $family)
+    };
 }
 
 impl Margins {
-    /// All NaN (not measured).
-    pub const NAN: Margins = Margins {
-        gm_up_db: f64::NAN,
-        gm_low_db: f64::NAN,
-        dm_s: f64::NAN,
-        pm_deg: f64::NAN,
-        wc_rad_s: f64::NAN,
-        disk_alpha: f64::NAN,
-        disk_gm_up_db: f64::NAN,
-        disk_gm_low_db: f64::NAN,
-        disk_pm_deg: f64::NAN,
-    };
-
-    /// `self - other`, field by field (NaN where either is undefined;
-    /// `inf - inf` is NaN too, as IEEE says).
-    pub fn minus(&self, other: &Margins) -> Margins {
-        Margins {
-            gm_up_db: self.gm_up_db - other.gm_up_db,
-            gm_low_db: self.gm_low_db - other.gm_low_db,
-            dm_s: self.dm_s - other.dm_s,
-            pm_deg: self.pm_deg - other.pm_deg,
-            wc_rad_s: self.wc_rad_s - other.wc_rad_s,
-            disk_alpha: self.disk_alpha - other.disk_alpha,
-            disk_gm_up_db: self.disk_gm_up_db - other.disk_gm_up_db,
-            disk_gm_low_db: self.disk_gm_low_db - other.disk_gm_low_db,
-            disk_pm_deg: self.disk_pm_deg - other.disk_pm_deg,
-        }
-    }
-
     /// The disk fields from a disk margin (NaN-free input assumed).
     pub fn with_disk(mut self, d: &crate::lti::DiskMargin) -> Self {
         self.disk_alpha = d.alpha;
@@ -271,84 +310,406 @@ impl RunFailure {
     }
 }
 
-/// What an evaluator measures for one run.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RunOutcome {
-    /// `None` for a successful run, else why and when it failed.
-    pub failure: Option<RunFailure>,
-    /// Table 2: settling time (s).
-    pub ts_s: f64,
-    /// Table 2: undershoot peak (rad).
-    pub undershoot_rad: f64,
-    /// Table 2: peak (overshoot) value (rad).
-    pub peak_rad: f64,
-    /// Table 2: zero-crossing time (s).
-    pub tzc_s: f64,
-    /// Table 2: steady-state error (rad).
-    pub ss_error_rad: f64,
-    /// Table 2: whether eta and rho are rejected (NaN-free: false if unknown).
-    pub rejects_disturbances: bool,
-    /// Time spent with the elevon command saturated (s).
-    pub saturation_time_s: f64,
-    /// Minimum airspeed (m/s).
-    pub min_airspeed_m_s: f64,
-    /// Maximum angle of attack (rad).
-    pub max_alpha_rad: f64,
-    /// Nonlinear margins measured in the loop.
-    pub nonlinear: Margins,
-    /// Linear margins from the nominal `Q_d` (at the run's delay).
-    pub linear_qd: Margins,
-    /// Linear margins from the plant's linearisation at the run's trim.
-    pub linear_plant: Margins,
-    /// Linear margins of the sampled-data loop as flown (the plant's
-    /// linearisation held at the plant step, the delay lines, the
-    /// autopilot as discretised): [`crate::lti::SampledLoop`].
-    pub linear_sampled: Margins,
-    /// Growth rate of the dominant oscillatory mode in the nominal probe,
-    /// 1/s (NaN if not probed).
-    pub nominal_rate_per_s: f64,
-    /// Growth rate of the slow drift in the nominal probe, 1/s (`-inf`
-    /// if none, NaN if not probed).
-    pub nominal_drift_per_s: f64,
-    /// Growth rate of the sampled-data linear loop's real (drift) mode,
-    /// 1/s (`-inf` if none).
-    pub linear_drift_per_s: f64,
-    /// What became of the nonlinear margins.
-    pub margins_status: MarginsStatus,
-    /// Probe flights flown for the margins.
-    pub margin_flights: u32,
-    /// Plant integration steps of the whole run (all flights).
-    pub plant_steps: u64,
-    /// Notes on the margin measurement (bounds hit, fallbacks).
-    pub note: String,
+/// The value a column holds before anything is measured: NaN for a
+/// number, `false`, zero counts, empty text, margins not measured.
+trait Missing {
+    const MISSING: Self;
 }
 
-impl Default for RunOutcome {
-    fn default() -> Self {
-        Self {
-            failure: None,
-            ts_s: f64::NAN,
-            undershoot_rad: f64::NAN,
-            peak_rad: f64::NAN,
-            tzc_s: f64::NAN,
-            ss_error_rad: f64::NAN,
-            rejects_disturbances: false,
-            saturation_time_s: f64::NAN,
-            min_airspeed_m_s: f64::NAN,
-            max_alpha_rad: f64::NAN,
-            nonlinear: Margins::NAN,
-            linear_qd: Margins::NAN,
-            linear_plant: Margins::NAN,
-            linear_sampled: Margins::NAN,
-            nominal_rate_per_s: f64::NAN,
-            nominal_drift_per_s: f64::NAN,
-            linear_drift_per_s: f64::NAN,
-            margins_status: MarginsStatus::NotMeasured,
-            margin_flights: 0,
-            plant_steps: 0,
-            note: String::new(),
+impl Missing for f64 {
+    const MISSING: Self = f64::NAN;
+}
+impl Missing for bool {
+    const MISSING: Self = false;
+}
+impl Missing for u32 {
+    const MISSING: Self = 0;
+}
+impl Missing for u64 {
+    const MISSING: Self = 0;
+}
+impl Missing for String {
+    const MISSING: Self = String::new();
+}
+impl Missing for MarginsStatus {
+    const MISSING: Self = MarginsStatus::NotMeasured;
+}
+
+/// The run table: every column of `runs.csv` listed once, in the CSV's
+/// order, by section (the dispersion axes come from
+/// [`crate::campaign::axes`]). [`RunOutcome`] (what an evaluator
+/// measures), [`RunRecord`] (the row), the row's serialisation and
+/// reading ([`super::columns`]), its cells by name, the column reference
+/// ([`run_columns`]: section and counting basis per column) and `fly
+/// --require`'s row are all generated from it.
+///
+/// - `head`: the run's identity; `axes`: its parameters;
+/// - `status`: the run's failure, derived from [`RunOutcome::failure`];
+/// - `flight`: the main flight's results ([`ColumnBasis::Flight`]);
+/// - `measured`: the margin families the evaluator measures, one column per
+///   [`Margins`] field, with their counting basis;
+/// - `deltas`: the families `nl - <family>`, computed by the row;
+/// - `probes`: how the margins were measured, and the run's bookkeeping.
+macro_rules! run_table {
+    ($( $(#[$adoc:meta])* $axis:ident : [$lo:expr, $hi:expr] $unit:literal, $default:expr; )*) => {
+        define_run_columns! {
+            head {
+                /// Run index (0-based, the CSV's order).
+                index: u64,
+                /// The run's seed (sensor noise, turbulence).
+                seed: u64,
+                /// Scheme flown.
+                scheme: Scheme,
+                /// Plant flown.
+                plant: PlantKind,
+            }
+            axes { $( $(#[$adoc])* $axis, )* }
+            status {
+                /// `ok` or `failed`.
+                status: String,
+                /// The failure's kind ([`FailureKind`]'s id; empty when ok).
+                failure_kind: String,
+                /// The failure in words (empty when ok).
+                failure_reason: String,
+                /// Simulation time of the failure, s (NaN: none, or not in a
+                /// flight).
+                failure_time_s: f64,
+            }
+            flight {
+                /// Table 2: settling time (s).
+                ts_s: f64,
+                /// Table 2: undershoot peak (rad).
+                undershoot_rad: f64,
+                /// Table 2: peak (overshoot) value (rad).
+                peak_rad: f64,
+                /// Table 2: zero-crossing time (s).
+                tzc_s: f64,
+                /// Table 2: steady-state error (rad).
+                ss_error_rad: f64,
+                /// Table 2: whether eta and rho are rejected (false if unknown).
+                rejects_disturbances: bool,
+                /// Time spent with the elevon command saturated (s).
+                saturation_time_s: f64,
+                /// Minimum airspeed (m/s).
+                min_airspeed_m_s: f64,
+                /// Maximum angle of attack (rad).
+                max_alpha_rad: f64,
+            }
+            measured {
+                /// Nonlinear margins measured in the loop (`nl_*`).
+                nl => Margins,
+                /// Linear margins of the nominal `Q_d` at the run's delay
+                /// (`lq_*`).
+                lq => AsWritten,
+                /// Linear margins of the plant's linearisation at the run's
+                /// trim, continuous controller (`lp_*`).
+                lp => AsWritten,
+                /// Linear margins of the sampled-data loop as flown (the
+                /// plant's linearisation held at the plant step, the delay
+                /// lines, the autopilot as discretised:
+                /// [`crate::lti::SampledLoop`]'s exact eigenvalue boundary;
+                /// `ls_*`).
+                ls => AsWritten,
+            }
+            deltas {
+                /// Nonlinear - linear (plant linearisation).
+                d_lp = nl - lp,
+                /// Nonlinear - linear (nominal `Q_d`).
+                d_lq = nl - lq,
+                /// Nonlinear - sampled-data linear: the nonlinearity alone.
+                d_ls = nl - ls,
+            }
+            probes {
+                /// Growth rate of the dominant oscillatory mode in the nominal
+                /// probe, 1/s (NaN if not probed).
+                nl_nominal_rate_per_s: f64,
+                /// Growth rate of the slow drift in the nominal probe, 1/s
+                /// (`-inf` if none, NaN if not probed).
+                nl_drift_per_s: f64,
+                /// Growth rate of the sampled-data linear loop's real (drift)
+                /// mode, 1/s (`-inf` if none).
+                ls_drift_per_s: f64,
+                /// What became of the nonlinear margins.
+                margins_status: MarginsStatus,
+                /// Probe flights flown for the margins.
+                margin_flights: u32,
+                /// Plant integration steps of the whole run (all flights).
+                plant_steps: u64,
+                /// Notes on the margin measurement (bounds hit, fallbacks).
+                note: String,
+            }
         }
+    };
+}
+
+/// Generates the run's types from `run_table!`'s sections.
+macro_rules! define_run_columns {
+    (
+        head { $( $(#[$hdoc:meta])* $h:ident: $ht:ty, )* }
+        axes { $( $(#[$adoc:meta])* $a:ident, )* }
+        status { $( $(#[$sdoc:meta])* $s:ident: $st:ty, )* }
+        flight { $( $(#[$fdoc:meta])* $f:ident: $ft:ty, )* }
+        measured { $( $(#[$mdoc:meta])* $m:ident => $mb:ident, )* }
+        deltas { $( $(#[$ddoc:meta])* $d:ident = nl - $dof:ident, )* }
+        probes { $( $(#[$pdoc:meta])* $p:ident: $pt:ty, )* }
+    ) => {
+        /// What an evaluator measures for one run: the `flight`,
+        /// `measured` and `probes` sections of `run_table!`, and the
+        /// failure the `status` columns are written from.
+        #[derive(Debug, Clone, PartialEq)]
+        pub struct RunOutcome {
+            /// `None` for a successful run, else why and when it failed.
+            pub failure: Option<RunFailure>,
+            $( $(#[$fdoc])* pub $f: $ft, )*
+            $( $(#[$mdoc])* pub $m: Margins, )*
+            $( $(#[$pdoc])* pub $p: $pt, )*
+        }
+
+        impl Default for RunOutcome {
+            /// Nothing measured: every number NaN, the margins not measured.
+            fn default() -> Self {
+                Self {
+                    failure: None,
+                    $( $f: Missing::MISSING, )*
+                    $( $m: Margins::NAN, )*
+                    $( $p: Missing::MISSING, )*
+                }
+            }
+        }
+
+        /// One CSV row: the run's parameters, then its outcome, then the
+        /// deltas and the probes' record (`run_table!`'s columns in order).
+        #[derive(Debug, Clone, PartialEq)]
+        pub struct RunRecord {
+            $( $(#[$hdoc])* pub $h: $ht, )*
+            $( $(#[$adoc])* pub $a: f64, )*
+            $( $(#[$sdoc])* pub $s: $st, )*
+            $( $(#[$fdoc])* pub $f: $ft, )*
+            $( $(#[$mdoc])* pub $m: Margins, )*
+            $( $(#[$ddoc])* pub $d: Margins, )*
+            $( $(#[$pdoc])* pub $p: $pt, )*
+        }
+
+        impl RunRecord {
+            /// Assembles a row from the run's parameters and its outcome.
+            pub fn new(p: &RunParams, o: RunOutcome) -> Self {
+                // Keep CSV fields on one line whatever the message.
+                let clean = |s: &str| s.replace(['\n', '\r'], " ");
+                let failure = o.failure.as_ref();
+                let mut row = Self {
+                    $( $h: p.$h, )*
+                    $( $a: p.$a, )*
+                    status: if failure.is_some() { "failed" } else { "ok" }.to_string(),
+                    failure_kind: failure.map_or(String::new(), |f| f.kind.id().to_string()),
+                    failure_reason: clean(failure.map_or("", |f| f.detail.as_str())),
+                    failure_time_s: failure.map_or(f64::NAN, |f| f.at_s),
+                    $( $d: o.nl.minus(&o.$dof), )*
+                    $( $f: o.$f, )*
+                    $( $m: o.$m, )*
+                    $( $p: o.$p, )*
+                };
+                row.note = clean(&row.note);
+                row
+            }
+
+            /// The run's parameters as recorded in the row (the inverse of
+            /// [`RunRecord::new`] on the parameters).
+            pub fn params(&self) -> RunParams {
+                RunParams {
+                    $( $h: self.$h, )*
+                    $( $a: self.$a, )*
+                }
+            }
+
+            /// The swept-parameter columns: (name, accessor), one per axis.
+            pub const PARAMS: [(&'static str, fn(&RunRecord) -> f64); N_AXES] =
+                [$( (stringify!($a), |r| r.$a) ),*];
+
+            /// Hands `f` every column's name and value, in the CSV's order.
+            pub fn visit(&self, mut f: impl FnMut(&'static str, Value<'_>)) {
+                $( f(stringify!($h), self.$h.value()); )*
+                $( f(stringify!($a), Value::Number(self.$a)); )*
+                $( f(stringify!($s), self.$s.value()); )*
+                $( f(stringify!($f), self.$f.value()); )*
+                $(
+                    for (name, v) in margin_names!($m).into_iter().zip(self.$m.values()) {
+                        f(name, Value::Number(v));
+                    }
+                )*
+                $(
+                    for (name, v) in margin_names!($d).into_iter().zip(self.$d.values()) {
+                        f(name, Value::Number(v));
+                    }
+                )*
+                $( f(stringify!($p), self.$p.value()); )*
+            }
+
+            /// Reads column `key`'s value from `map` into the row; `false`
+            /// (nothing read) for a name that is not a column.
+            pub(super) fn read_column<'de, A: serde::de::MapAccess<'de>>(
+                &mut self,
+                key: &str,
+                map: &mut A,
+            ) -> Result<bool, A::Error> {
+                match key {
+                    $( stringify!($h) => self.$h = map.next_value()?, )*
+                    $( stringify!($a) => self.$a = map.next_value()?, )*
+                    $( stringify!($s) => self.$s = map.next_value()?, )*
+                    $( stringify!($f) => self.$f = map.next_value()?, )*
+                    $( stringify!($p) => self.$p = map.next_value()?, )*
+                    _ => {
+                        $(
+                            if let Some(i) = margin_names!($m).iter().position(|n| *n == key) {
+                                if let Some(v) = self.$m.value_mut(i) {
+                                    *v = map.next_value()?;
+                                }
+                                return Ok(true);
+                            }
+                        )*
+                        $(
+                            if let Some(i) = margin_names!($d).iter().position(|n| *n == key) {
+                                if let Some(v) = self.$d.value_mut(i) {
+                                    *v = map.next_value()?;
+                                }
+                                return Ok(true);
+                            }
+                        )*
+                        return Ok(false);
+                    }
+                }
+                Ok(true)
+            }
+        }
+
+        /// The columns in the CSV's order, with their section and basis.
+        fn build_columns() -> Vec<Column> {
+            let mut v = Vec::new();
+            let mut push = |name, section, basis| v.push(Column { name, section, basis });
+            $( push(stringify!($h), Section::Run, ColumnBasis::AsWritten); )*
+            $( push(stringify!($a), Section::Parameters, ColumnBasis::AsWritten); )*
+            $( push(stringify!($s), Section::Outcome, ColumnBasis::AsWritten); )*
+            $( push(stringify!($f), Section::Outcome, ColumnBasis::Flight); )*
+            $(
+                for name in margin_names!($m) {
+                    push(name, Section::Margins, ColumnBasis::$mb);
+                }
+            )*
+            $(
+                for name in margin_names!($d) {
+                    push(name, Section::Margins, ColumnBasis::Margins);
+                }
+            )*
+            $( push(stringify!($p), Section::Probes, ColumnBasis::AsWritten); )*
+            v
+        }
+    };
+}
+
+dispersion_axes!(run_table);
+
+/// A column's value, as [`RunRecord::visit`] hands it: the CSV writes it,
+/// the reports read it by name ([`super::columns::Cell`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value<'a> {
+    /// A floating-point number (NaN and infinities kept).
+    Number(f64),
+    /// A count or a seed.
+    Unsigned(u64),
+    /// A yes/no column.
+    Bool(bool),
+    /// Text: a string or an enum's id.
+    Text(&'a str),
+}
+
+/// The [`Value`] of a column's field.
+trait ColumnValue {
+    fn value(&self) -> Value<'_>;
+}
+
+impl ColumnValue for f64 {
+    fn value(&self) -> Value<'_> {
+        Value::Number(*self)
     }
+}
+impl ColumnValue for u64 {
+    fn value(&self) -> Value<'_> {
+        Value::Unsigned(*self)
+    }
+}
+impl ColumnValue for u32 {
+    fn value(&self) -> Value<'_> {
+        Value::Unsigned(u64::from(*self))
+    }
+}
+impl ColumnValue for bool {
+    fn value(&self) -> Value<'_> {
+        Value::Bool(*self)
+    }
+}
+impl ColumnValue for String {
+    fn value(&self) -> Value<'_> {
+        Value::Text(self)
+    }
+}
+impl ColumnValue for Scheme {
+    fn value(&self) -> Value<'_> {
+        Value::Text(self.id())
+    }
+}
+impl ColumnValue for PlantKind {
+    fn value(&self) -> Value<'_> {
+        Value::Text(self.id())
+    }
+}
+impl ColumnValue for MarginsStatus {
+    fn value(&self) -> Value<'_> {
+        Value::Text(self.as_str())
+    }
+}
+
+/// Where a column sits in the row (`run_table!`'s sections).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Section {
+    /// The run's identity: index, seed, scheme, plant.
+    Run,
+    /// The run's dispersion-axis values.
+    Parameters,
+    /// The main flight: its status and failure, its results.
+    Outcome,
+    /// The margin families and their deltas.
+    Margins,
+    /// How the margins were measured, and the run's bookkeeping.
+    Probes,
+}
+
+/// One column of `runs.csv`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Column {
+    /// Its name (the CSV header).
+    pub name: &'static str,
+    /// Its section.
+    pub section: Section,
+    /// What its value is a result of.
+    pub basis: ColumnBasis,
+}
+
+/// Every column of `runs.csv`, in order (`run_table!`).
+pub fn run_columns() -> &'static [Column] {
+    static COLUMNS: std::sync::LazyLock<Vec<Column>> = std::sync::LazyLock::new(build_columns);
+    &COLUMNS
+}
+
+/// The position of `name` among [`run_columns`].
+pub fn column_index(name: &str) -> Option<usize> {
+    static INDEX: std::sync::LazyLock<std::collections::HashMap<&'static str, usize>> =
+        std::sync::LazyLock::new(|| {
+            run_columns()
+                .iter()
+                .enumerate()
+                .map(|(i, c)| (c.name, i))
+                .collect()
+        });
+    INDEX.get(name).copied()
 }
 
 impl RunOutcome {
@@ -359,250 +720,38 @@ impl RunOutcome {
             ..Self::default()
         }
     }
-}
 
-/// Generates [`RunRecord`] from the axis list ([`crate::campaign::axes`]): the
-/// parameter columns sit between `plant` and `status`, in the list's order.
-macro_rules! define_run_record {
-    ($( $(#[$doc:meta])* $name:ident : [$lo:expr, $hi:expr] $unit:literal, $default:expr; )*) => {
-        /// One CSV row: the run's parameters, then its outcome, then the deltas.
-        /// Flat (the csv crate cannot flatten nested structs).
-        #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-        #[allow(missing_docs)] // column meanings: see RunParams, RunOutcome and Margins
-        pub struct RunRecord {
-            pub index: u64,
-            pub seed: u64,
-            pub scheme: Scheme,
-            pub plant: PlantKind,
-            $( $(#[$doc])* pub $name: f64, )*
-            /// `ok` or `failed`.
-            pub status: String,
-            /// The failure's kind ([`FailureKind`]'s id; empty when ok).
-            pub failure_kind: String,
-            pub failure_reason: String,
-            pub failure_time_s: f64,
-            pub ts_s: f64,
-            pub undershoot_rad: f64,
-            pub peak_rad: f64,
-            pub tzc_s: f64,
-            pub ss_error_rad: f64,
-            pub rejects_disturbances: bool,
-            pub saturation_time_s: f64,
-            pub min_airspeed_m_s: f64,
-            pub max_alpha_rad: f64,
-            /// Nonlinear (measured) margins.
-            pub nl_gm_up_db: f64,
-            pub nl_gm_low_db: f64,
-            pub nl_dm_s: f64,
-            pub nl_pm_deg: f64,
-            pub nl_wc_rad_s: f64,
-            pub nl_disk_alpha: f64,
-            pub nl_disk_gm_up_db: f64,
-            pub nl_disk_gm_low_db: f64,
-            pub nl_disk_pm_deg: f64,
-            /// Linear margins of the nominal `Q_d` at the run's delay.
-            pub lq_gm_up_db: f64,
-            pub lq_gm_low_db: f64,
-            pub lq_dm_s: f64,
-            pub lq_pm_deg: f64,
-            pub lq_wc_rad_s: f64,
-            pub lq_disk_alpha: f64,
-            pub lq_disk_gm_up_db: f64,
-            pub lq_disk_gm_low_db: f64,
-            pub lq_disk_pm_deg: f64,
-            /// Linear margins of the plant's linearisation at the run's trim (continuous controller).
-            pub lp_gm_up_db: f64,
-            pub lp_gm_low_db: f64,
-            pub lp_dm_s: f64,
-            pub lp_pm_deg: f64,
-            pub lp_wc_rad_s: f64,
-            pub lp_disk_alpha: f64,
-            pub lp_disk_gm_up_db: f64,
-            pub lp_disk_gm_low_db: f64,
-            pub lp_disk_pm_deg: f64,
-            /// Linear margins of the sampled-data loop as flown (exact eigenvalue boundary).
-            pub ls_gm_up_db: f64,
-            pub ls_gm_low_db: f64,
-            pub ls_dm_s: f64,
-            pub ls_pm_deg: f64,
-            pub ls_wc_rad_s: f64,
-            pub ls_disk_alpha: f64,
-            pub ls_disk_gm_up_db: f64,
-            pub ls_disk_gm_low_db: f64,
-            pub ls_disk_pm_deg: f64,
-            /// Deltas nonlinear - linear(plant linearisation).
-            pub d_lp_gm_up_db: f64,
-            pub d_lp_gm_low_db: f64,
-            pub d_lp_dm_s: f64,
-            pub d_lp_pm_deg: f64,
-            pub d_lp_wc_rad_s: f64,
-            pub d_lp_disk_alpha: f64,
-            pub d_lp_disk_gm_up_db: f64,
-            pub d_lp_disk_gm_low_db: f64,
-            pub d_lp_disk_pm_deg: f64,
-            /// Deltas nonlinear - linear(nominal Q_d).
-            pub d_lq_gm_up_db: f64,
-            pub d_lq_gm_low_db: f64,
-            pub d_lq_dm_s: f64,
-            pub d_lq_pm_deg: f64,
-            pub d_lq_wc_rad_s: f64,
-            pub d_lq_disk_alpha: f64,
-            pub d_lq_disk_gm_up_db: f64,
-            pub d_lq_disk_gm_low_db: f64,
-            pub d_lq_disk_pm_deg: f64,
-            /// Deltas nonlinear - sampled-data linear: the nonlinearity alone.
-            pub d_ls_gm_up_db: f64,
-            pub d_ls_gm_low_db: f64,
-            pub d_ls_dm_s: f64,
-            pub d_ls_pm_deg: f64,
-            pub d_ls_wc_rad_s: f64,
-            pub d_ls_disk_alpha: f64,
-            pub d_ls_disk_gm_up_db: f64,
-            pub d_ls_disk_gm_low_db: f64,
-            pub d_ls_disk_pm_deg: f64,
-            /// Growth rate of the nominal probe's dominant oscillatory mode (1/s).
-            pub nl_nominal_rate_per_s: f64,
-            /// Growth rate of the nominal probe's slow drift (1/s; `-inf` none).
-            pub nl_drift_per_s: f64,
-            /// Growth rate of the sampled-data linear loop's drift mode (1/s).
-            pub ls_drift_per_s: f64,
-            /// `measured`, `not-measured`, `loop-unstable`, `probe-failed`, `hysteresis` or `saturated`.
-            pub margins_status: MarginsStatus,
-            pub margin_flights: u32,
-            pub plant_steps: u64,
-            pub note: String,
+    /// The outcome of a main flight ([`FlightResult`]'s metrics, the one
+    /// definition [`crate::flight::flight_metrics`]) and its plant steps;
+    /// margins not measured. A campaign run and `fly` (its `--require`,
+    /// its replay of a run) take their flight columns from here.
+    pub fn of_flight(r: &FlightResult) -> Self {
+        let t = r.metrics.table2.as_ref();
+        let g = |f: fn(&Table2Metrics) -> f64| t.map_or(f64::NAN, f);
+        Self {
+            failure: r.trace.failure.as_ref().map(RunFailure::flight),
+            ts_s: g(|m| m.ts_s),
+            undershoot_rad: g(|m| m.undershoot_rad),
+            peak_rad: g(|m| m.peak_rad),
+            tzc_s: g(|m| m.tzc_s),
+            ss_error_rad: g(|m| m.ss_error_rad),
+            rejects_disturbances: t.is_some_and(|m| m.rejects_disturbances),
+            saturation_time_s: r.metrics.saturation_time_s,
+            min_airspeed_m_s: r.metrics.min_airspeed_m_s,
+            max_alpha_rad: r.metrics.max_alpha_rad,
+            plant_steps: r.plant_steps,
+            ..Self::default()
         }
-
-        impl RunRecord {
-            /// The failure's kind (`None`: the run is ok, or the column
-            /// holds no kind this program writes).
-            pub fn failure_kind(&self) -> Option<FailureKind> {
-                self.failure_kind.parse().ok()
-            }
-
-            /// Assembles a row from the run's parameters and its outcome.
-            pub fn new(p: &RunParams, o: RunOutcome) -> Self {
-                let d_lp = o.nonlinear.minus(&o.linear_plant);
-                let d_lq = o.nonlinear.minus(&o.linear_qd);
-                let d_ls = o.nonlinear.minus(&o.linear_sampled);
-                // Keep CSV fields on one line whatever the message.
-                let clean = |s: &str| s.replace(['\n', '\r'], " ");
-                Self {
-                    index: p.index,
-                    seed: p.seed,
-                    scheme: p.scheme,
-                    plant: p.plant,
-                    $( $name: p.$name, )*
-                    status: if o.failure.is_some() { "failed" } else { "ok" }.to_string(),
-                    failure_kind: o
-                        .failure
-                        .as_ref()
-                        .map_or(String::new(), |f| f.kind.id().to_string()),
-                    failure_reason: clean(o.failure.as_ref().map_or("", |f| f.detail.as_str())),
-                    failure_time_s: o.failure.as_ref().map_or(f64::NAN, |f| f.at_s),
-                    ts_s: o.ts_s,
-                    undershoot_rad: o.undershoot_rad,
-                    peak_rad: o.peak_rad,
-                    tzc_s: o.tzc_s,
-                    ss_error_rad: o.ss_error_rad,
-                    rejects_disturbances: o.rejects_disturbances,
-                    saturation_time_s: o.saturation_time_s,
-                    min_airspeed_m_s: o.min_airspeed_m_s,
-                    max_alpha_rad: o.max_alpha_rad,
-                    nl_gm_up_db: o.nonlinear.gm_up_db,
-                    nl_gm_low_db: o.nonlinear.gm_low_db,
-                    nl_dm_s: o.nonlinear.dm_s,
-                    nl_pm_deg: o.nonlinear.pm_deg,
-                    nl_wc_rad_s: o.nonlinear.wc_rad_s,
-                    nl_disk_alpha: o.nonlinear.disk_alpha,
-                    nl_disk_gm_up_db: o.nonlinear.disk_gm_up_db,
-                    nl_disk_gm_low_db: o.nonlinear.disk_gm_low_db,
-                    nl_disk_pm_deg: o.nonlinear.disk_pm_deg,
-                    lq_gm_up_db: o.linear_qd.gm_up_db,
-                    lq_gm_low_db: o.linear_qd.gm_low_db,
-                    lq_dm_s: o.linear_qd.dm_s,
-                    lq_pm_deg: o.linear_qd.pm_deg,
-                    lq_wc_rad_s: o.linear_qd.wc_rad_s,
-                    lq_disk_alpha: o.linear_qd.disk_alpha,
-                    lq_disk_gm_up_db: o.linear_qd.disk_gm_up_db,
-                    lq_disk_gm_low_db: o.linear_qd.disk_gm_low_db,
-                    lq_disk_pm_deg: o.linear_qd.disk_pm_deg,
-                    lp_gm_up_db: o.linear_plant.gm_up_db,
-                    lp_gm_low_db: o.linear_plant.gm_low_db,
-                    lp_dm_s: o.linear_plant.dm_s,
-                    lp_pm_deg: o.linear_plant.pm_deg,
-                    lp_wc_rad_s: o.linear_plant.wc_rad_s,
-                    lp_disk_alpha: o.linear_plant.disk_alpha,
-                    lp_disk_gm_up_db: o.linear_plant.disk_gm_up_db,
-                    lp_disk_gm_low_db: o.linear_plant.disk_gm_low_db,
-                    lp_disk_pm_deg: o.linear_plant.disk_pm_deg,
-                    ls_gm_up_db: o.linear_sampled.gm_up_db,
-                    ls_gm_low_db: o.linear_sampled.gm_low_db,
-                    ls_dm_s: o.linear_sampled.dm_s,
-                    ls_pm_deg: o.linear_sampled.pm_deg,
-                    ls_wc_rad_s: o.linear_sampled.wc_rad_s,
-                    ls_disk_alpha: o.linear_sampled.disk_alpha,
-                    ls_disk_gm_up_db: o.linear_sampled.disk_gm_up_db,
-                    ls_disk_gm_low_db: o.linear_sampled.disk_gm_low_db,
-                    ls_disk_pm_deg: o.linear_sampled.disk_pm_deg,
-                    d_lp_gm_up_db: d_lp.gm_up_db,
-                    d_lp_gm_low_db: d_lp.gm_low_db,
-                    d_lp_dm_s: d_lp.dm_s,
-                    d_lp_pm_deg: d_lp.pm_deg,
-                    d_lp_wc_rad_s: d_lp.wc_rad_s,
-                    d_lp_disk_alpha: d_lp.disk_alpha,
-                    d_lp_disk_gm_up_db: d_lp.disk_gm_up_db,
-                    d_lp_disk_gm_low_db: d_lp.disk_gm_low_db,
-                    d_lp_disk_pm_deg: d_lp.disk_pm_deg,
-                    d_lq_gm_up_db: d_lq.gm_up_db,
-                    d_lq_gm_low_db: d_lq.gm_low_db,
-                    d_lq_dm_s: d_lq.dm_s,
-                    d_lq_pm_deg: d_lq.pm_deg,
-                    d_lq_wc_rad_s: d_lq.wc_rad_s,
-                    d_lq_disk_alpha: d_lq.disk_alpha,
-                    d_lq_disk_gm_up_db: d_lq.disk_gm_up_db,
-                    d_lq_disk_gm_low_db: d_lq.disk_gm_low_db,
-                    d_lq_disk_pm_deg: d_lq.disk_pm_deg,
-                    d_ls_gm_up_db: d_ls.gm_up_db,
-                    d_ls_gm_low_db: d_ls.gm_low_db,
-                    d_ls_dm_s: d_ls.dm_s,
-                    d_ls_pm_deg: d_ls.pm_deg,
-                    d_ls_wc_rad_s: d_ls.wc_rad_s,
-                    d_ls_disk_alpha: d_ls.disk_alpha,
-                    d_ls_disk_gm_up_db: d_ls.disk_gm_up_db,
-                    d_ls_disk_gm_low_db: d_ls.disk_gm_low_db,
-                    d_ls_disk_pm_deg: d_ls.disk_pm_deg,
-                    nl_nominal_rate_per_s: o.nominal_rate_per_s,
-                    nl_drift_per_s: o.nominal_drift_per_s,
-                    ls_drift_per_s: o.linear_drift_per_s,
-                    margins_status: o.margins_status,
-                    margin_flights: o.margin_flights,
-                    plant_steps: o.plant_steps,
-                    note: clean(&o.note),
-                }
-            }
-
-            /// The run's parameters as recorded in the row (the inverse of
-            /// [`RunRecord::new`] on the parameters).
-            pub fn params(&self) -> RunParams {
-                RunParams {
-                    index: self.index,
-                    seed: self.seed,
-                    scheme: self.scheme,
-                    plant: self.plant,
-                    $( $name: self.$name, )*
-                }
-            }
-
-            /// The swept-parameter columns: (name, accessor), one per axis.
-            pub const PARAMS: [(&'static str, fn(&RunRecord) -> f64); N_AXES] =
-                [$( (stringify!($name), |r| r.$name) ),*];
-        }
-    };
+    }
 }
-dispersion_axes!(define_run_record);
 
 impl RunRecord {
+    /// The failure's kind (`None`: the run is ok, or the column holds no
+    /// kind this program writes).
+    pub fn failure_kind(&self) -> Option<FailureKind> {
+        self.failure_kind.parse().ok()
+    }
+
     /// Whether the flight succeeded.
     pub fn ok(&self) -> bool {
         self.status == "ok"
@@ -640,31 +789,10 @@ pub enum ColumnBasis {
     AsWritten,
 }
 
-/// The columns whose value is a result of the main flight.
-pub const FLIGHT_COLUMNS: [&str; 9] = [
-    "ts_s",
-    "undershoot_rad",
-    "peak_rad",
-    "tzc_s",
-    "ss_error_rad",
-    "rejects_disturbances",
-    "saturation_time_s",
-    "min_airspeed_m_s",
-    "max_alpha_rad",
-];
-
-/// The basis of `column` (see [`ColumnBasis`]).
+/// The basis of `column` (see [`ColumnBasis`]; `run_table!` gives it
+/// per column; a name that is not a column is taken as written).
 pub fn column_basis(column: &str) -> ColumnBasis {
-    if FLIGHT_COLUMNS.contains(&column) {
-        ColumnBasis::Flight
-    } else if (column.starts_with("nl_") || column.starts_with("d_"))
-        && column != "nl_nominal_rate_per_s"
-        && column != "nl_drift_per_s"
-    {
-        ColumnBasis::Margins
-    } else {
-        ColumnBasis::AsWritten
-    }
+    column_index(column).map_or(ColumnBasis::AsWritten, |i| run_columns()[i].basis)
 }
 
 /// The value `v` of `column` in a run whose flight completed (`flight_ok`)

@@ -9,7 +9,7 @@
 //!
 //! - **The box.** The search runs in `R^d`; a point outside the unit cube
 //!   is projected onto it and flown there, and its cost gets a tie-break
-//!   proportional to its squared distance from the cube ([`penalty`]; the
+//!   proportional to its squared distance from the cube (`penalty`; the
 //!   projection-plus-penalty boundary handling of Hansen's tutorial, with
 //!   a penalty too small to matter beside the cost itself). Worst cases of
 //!   clearance sit on the faces and corners of the box (a margin falls

@@ -110,13 +110,7 @@ impl Objective {
     /// The objective's value on row `r` (NaN: missing, for a column;
     /// a robustness is `-inf` where its value is missing).
     pub fn value(&self, r: &crate::campaign::run::record::RunRecord) -> f64 {
-        let number = |c: &str| {
-            crate::campaign::run::columns::columns(r)
-                .ok()
-                .and_then(|cols| cols.into_iter().find(|(n, _)| *n == c))
-                .and_then(|(_, cell)| cell.number())
-                .map_or(f64::NAN, |v| r.counted(c, v))
-        };
+        let number = |c: &str| r.number(c).map_or(f64::NAN, |v| r.counted(c, v));
         match self {
             Objective::Column(c) => number(c),
             Objective::Robustness { column, bound } => bound.robustness(number(column)),
