@@ -13,7 +13,7 @@ use imcpitch::aircraft::{
     MassDispersion, PlantHypothesis, DEFAULT_RATE_HZ, NOMINAL_SPEED_M_S,
 };
 use imcpitch::campaign::spec::{Axis, CampaignSpec};
-use imcpitch::campaign::{FlightEvaluator, DEFAULT_SPEC};
+use imcpitch::campaign::DEFAULT_SPEC;
 use imcpitch::fdm::{Fdm, FdmPaths};
 use imcpitch::flight::{Atmosphere, JsbsimConfig, JsbsimPlant, Plant};
 
@@ -345,7 +345,8 @@ fn bad_dispersions_are_refused_naming_the_field() {
         max: 0.0,
         points: None,
     };
-    let e = FlightEvaluator::check_spec(&spec, "default.toml")
+    let e = spec
+        .check_plant_support("default.toml")
         .unwrap_err()
         .to_string();
     assert!(e.contains("dispersions.cg_pct"), "{e}");

@@ -14,7 +14,7 @@
 //! the spec file, the spec's fields, the requirements file, the shard, the
 //! vehicle (whose nominal speed and delay fill the axes the spec leaves to
 //! their default, [`CampaignSpec::load_vehicle`]), then what the flight
-//! evaluator cannot honour ([`FlightEvaluator::check_spec`]). Nothing is
+//! evaluator cannot honour ([`CampaignSpec::check_plant_support`]). Nothing is
 //! built or written before all of it holds.
 
 use std::path::{Path, PathBuf};
@@ -209,7 +209,7 @@ impl Campaign {
             });
         }
         let vehicle = spec.load_vehicle(&file)?;
-        FlightEvaluator::check_spec(&spec, &file)?;
+        spec.check_plant_support(&file)?;
         Ok(Self {
             spec,
             text,

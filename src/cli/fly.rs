@@ -546,12 +546,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     } else {
         PlantKind::Identified
     });
-    super::trim::matched_wing_applies(&vehicle, plant)?;
-    anyhow::ensure!(
-        !plant.is_existing() || vehicle.aircraft().is_some(),
-        "--plant {plant} cannot apply: vehicle {} has no [aircraft] table (plants linear, identified, physical fly its matched wing)",
-        vehicle.name()
-    );
+    if let Some(why) = plant.refuses(&vehicle) {
+        anyhow::bail!("--plant {plant} cannot apply: {why}");
+    }
     anyhow::ensure!(
         args.flight.aircraft.aircraft.is_none() || (plant.hypothesis().is_some() && !plant.is_existing()),
         "--aircraft DIR cannot apply to the plant {plant}: it is the matched wing's folder (plants identified, physical and their linearisations)"

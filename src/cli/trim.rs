@@ -128,12 +128,9 @@ pub(super) fn jsbsim_plant(
         plant.is_jsbsim(),
         "--plant {plant} cannot apply: trim and linearize load a JSBSim aircraft (identified, physical, or aircraft for a vehicle with [aircraft])"
     );
-    matched_wing_applies(vehicle, plant)?;
-    anyhow::ensure!(
-        plant != PlantKind::Aircraft || vehicle.aircraft().is_some(),
-        "--plant aircraft cannot apply: vehicle {} has no [aircraft] table (identified and physical are its matched wing)",
-        vehicle.name()
-    );
+    if let Some(why) = plant.refuses(vehicle) {
+        anyhow::bail!("--plant {plant} cannot apply: {why}");
+    }
     if let (PlantKind::Aircraft, Some(a), Some(_)) =
         (plant, vehicle.aircraft(), &airframe.aircraft.aircraft)
     {
@@ -144,28 +141,6 @@ pub(super) fn jsbsim_plant(
         );
     }
     Ok(plant)
-}
-
-/// Refuses the matched wing's plants (identified, physical and their
-/// linearisations) for a vehicle that names its own JSBSim aircraft in
-/// `[aircraft]`: it flies that one (plants `aircraft`,
-/// `linearised-aircraft`), in every command and in campaign specs.
-///
-/// # Errors
-/// The plant and the vehicle named.
-pub(super) fn matched_wing_applies(
-    vehicle: &imcpitch::vehicle::Vehicle,
-    plant: PlantKind,
-) -> anyhow::Result<()> {
-    if let Some(a) = vehicle.aircraft() {
-        anyhow::ensure!(
-            plant.hypothesis().is_none() || plant.is_existing(),
-            "--plant {plant} cannot apply: vehicle {} flies its own JSBSim aircraft {} ([aircraft]): plants aircraft, linearised-aircraft or linear (identified and physical are the matched wing of a vehicle without one)",
-            vehicle.name(),
-            a.model_name()
-        );
-    }
-    Ok(())
 }
 
 /// Prints a trim; `command` is the pitch command the autopilot drives

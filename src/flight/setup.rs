@@ -113,6 +113,30 @@ impl PlantKind {
     pub fn is_existing(self) -> bool {
         matches!(self, PlantKind::Aircraft | PlantKind::LinearisedAircraft)
     }
+
+    /// Why this plant cannot fly `vehicle` (`None`: it can), the one rule
+    /// every command and campaign spec applies: the matched wing
+    /// (identified, physical and their linearisations) is that of a vehicle
+    /// without `[aircraft]`; the existing aircraft's plants (aircraft,
+    /// linearised-aircraft) need a vehicle with one; linear flies either.
+    pub fn refuses(self, vehicle: &Vehicle) -> Option<String> {
+        let matched_wing = self.hypothesis().is_some() && !self.is_existing();
+        match vehicle.aircraft() {
+            Some(a) if matched_wing => Some(format!(
+                "vehicle {} flies its own JSBSim aircraft {} ([aircraft]): its plants are \
+                 aircraft, linearised-aircraft and linear (identified and physical are the \
+                 matched wing of a vehicle without one)",
+                vehicle.name(),
+                a.model_name()
+            )),
+            None if self.is_existing() => Some(format!(
+                "vehicle {} has no [aircraft] table: its plants are linear, identified and \
+                 physical and their linearisations (its matched wing)",
+                vehicle.name()
+            )),
+            _ => None,
+        }
+    }
 }
 
 /// Builds the plant `kind` on the model `model` (the linear plant; the

@@ -64,13 +64,11 @@ use super::spec::{CampaignSpec, FlightSpec, MarginSpec};
 use super::{CampaignError, EnvironmentFault};
 use crate::aircraft::{self, MassDispersion, PlantHypothesis};
 use crate::autopilot::{ActuatorConfig, AutopilotConfig, SensorConfig};
-use crate::design::linear::Table2Metrics;
 use crate::design::structure::loop_at_plant_input;
 use crate::design::{Scheme, SchemeDesign};
 use crate::flight::{
-    BuiltPlant, FlightError, FlightOptions, FlightResult, FlightSetup, Gust, JsbsimPlant,
-    LinearPlant, Plant, PlantKind, Scenario, ScenarioKind, SetupOptions, Turbulence,
-    TurbulenceModel,
+    BuiltPlant, FlightError, FlightOptions, FlightSetup, Gust, JsbsimPlant, LinearPlant, Plant,
+    PlantKind, Scenario, ScenarioKind, SetupOptions, Turbulence, TurbulenceModel,
 };
 use crate::lti::{SampledLoop, TransferFunction};
 use crate::profile::{timed, Phase};
@@ -153,27 +151,6 @@ fn run_error(context: &str, e: &FlightError) -> RunError {
         RunError::Environment(EnvironmentFault::new(message))
     } else {
         RunError::Flight(RunFailure::new(FailureKind::Plant, message))
-    }
-}
-
-/// The outcome of a run's main flight ([`FlightResult`]'s metrics, the
-/// one definition [`crate::flight::flight_metrics`]); margins not yet.
-fn flight_outcome(r: &FlightResult) -> RunOutcome {
-    let t = r.metrics.table2.as_ref();
-    let g = |f: fn(&Table2Metrics) -> f64| t.map_or(f64::NAN, f);
-    RunOutcome {
-        failure: r.trace.failure.as_ref().map(RunFailure::flight),
-        ts_s: g(|m| m.ts_s),
-        undershoot_rad: g(|m| m.undershoot_rad),
-        peak_rad: g(|m| m.peak_rad),
-        tzc_s: g(|m| m.tzc_s),
-        ss_error_rad: g(|m| m.ss_error_rad),
-        rejects_disturbances: t.is_some_and(|m| m.rejects_disturbances),
-        saturation_time_s: r.metrics.saturation_time_s,
-        min_airspeed_m_s: r.metrics.min_airspeed_m_s,
-        max_alpha_rad: r.metrics.max_alpha_rad,
-        plant_steps: r.plant_steps,
-        ..RunOutcome::default()
     }
 }
 
@@ -492,7 +469,7 @@ impl FlightEvaluator {
         let flown = timed(Phase::Flight, || setup.fly(built.as_plant(), &mut ap))
             .map_err(|e| e.to_string())?;
         let lin = self.linearised(&setup)?;
-        let mut out = flight_outcome(&flown);
+        let mut out = RunOutcome::of_flight(&flown);
         let command_delay_s = setup.command_delay_s().map_err(|e| e.to_string())?;
         let mut notes = Vec::new();
         let probe_setup = self.probe_setup(p);
@@ -650,8 +627,10 @@ impl RunEvaluator for FlightEvaluator {
         "flight"
     }
 
+    /// The plants' support of the spec's axes
+    /// ([`CampaignSpec::check_plant_support`]).
     fn check(&self, spec: &CampaignSpec, file: &str) -> Result<(), CampaignError> {
-        Self::check_spec(spec, file)
+        spec.check_plant_support(file)
     }
 
     /// JSBSim's version and the SHA-256 of the aircraft files in the
@@ -724,89 +703,5 @@ impl RunEvaluator for FlightEvaluator {
             }
         }
         Ok(outcome)
-    }
-}
-
-impl FlightEvaluator {
-    /// The evaluator's support check (see [`RunEvaluator::check`]), without
-    /// building the designs, so that an unsupported spec is refused before
-    /// any set-up work.
-    ///
-    /// # Errors
-    /// [`CampaignError::Unsupported`] naming the field.
-    pub fn check_spec(spec: &CampaignSpec, file: &str) -> Result<(), CampaignError> {
-        let unsupported = |field: &str, message: String| CampaignError::Unsupported {
-            file: file.to_string(),
-            field: field.to_string(),
-            evaluator: "flight",
-            message,
-        };
-        let d = &spec.dispersions;
-        let nonzero = |a: &super::spec::Axis| axis_bounds(a) != (0.0, 0.0) || a.is_swept();
-        // Mass, Iyy and CG: the JSBSim plant's ranges, checked up front on
-        // the axis bounds (a bad value would otherwise fail every run).
-        for (name, axis, (lo, hi)) in [
-            (
-                "mass_pct",
-                &d.mass_pct,
-                aircraft::dispersion::MASS_PCT_RANGE,
-            ),
-            ("iyy_pct", &d.iyy_pct, aircraft::dispersion::IYY_PCT_RANGE),
-            ("cg_pct", &d.cg_pct, aircraft::dispersion::CG_PCT_MAC_RANGE),
-        ] {
-            let (a, b) = axis_bounds(axis);
-            if !(a.is_finite() && b.is_finite() && a >= lo && b <= hi) {
-                return Err(unsupported(
-                    &format!("dispersions.{name}"),
-                    format!(
-                        "values from {a} to {b} % leave the JSBSim plant's range [{lo}, {hi}] %"
-                    ),
-                ));
-            }
-            if spec.plants.contains(&PlantKind::Linear) && nonzero(axis) {
-                return Err(unsupported(
-                    &format!("dispersions.{name}"),
-                    "the linear plant (Q_d) has no mass properties (use a JSBSim plant)".into(),
-                ));
-            }
-            if spec.plants.contains(&PlantKind::Aircraft) && nonzero(axis) {
-                return Err(unsupported(
-                    &format!("dispersions.{name}"),
-                    "the existing aircraft (plant aircraft) is flown from its own files, whose mass \
-                     is spread over point masses and tanks; mass, Iyy and CG dispersions are \
-                     written into the matched wing's files only (plants identified, physical)"
-                        .into(),
-                ));
-            }
-        }
-        if spec.plants.contains(&PlantKind::Linear) {
-            for (name, axis) in [
-                ("elevon_effectiveness_pct", &d.elevon_effectiveness_pct),
-                ("turbulence_severity", &d.turbulence_severity),
-                ("turbulence_w20_m_s", &d.turbulence_w20_m_s),
-                ("gust_m_s", &d.gust_m_s),
-            ] {
-                if nonzero(axis) {
-                    return Err(unsupported(
-                        &format!("dispersions.{name}"),
-                        "the linear plant has no wind input and no elevon-effectiveness scale (use a JSBSim plant)".into(),
-                    ));
-                }
-            }
-        }
-        Ok(())
-    }
-}
-
-/// The smallest and largest value an axis can take.
-fn axis_bounds(axis: &super::spec::Axis) -> (f64, f64) {
-    match axis {
-        super::spec::Axis::Range { min, max, .. } => (min.min(*max), min.max(*max)),
-        other => other
-            .grid_values()
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                (lo.min(*v), hi.max(*v))
-            }),
     }
 }

@@ -11,7 +11,9 @@
 //! sampling = "grid"             # grid | random | lhs (Latin hypercube)
 //! # runs = 64                   # random/lhs only: samples per scheme x plant
 //! schemes = ["imc-i"]           # imc-s | imc-i | ls-i | pfcd
-//! plants = ["identified"]       # identified | physical | linear
+//! plants = ["identified"]       # identified | physical | linear | aircraft
+//!                               # (default: the vehicle's own, aircraft
+//!                               # with [aircraft], else identified)
 //!
 //! [flight]
 //! scenario = "small"            # paper | paper-step | small | doublet | turbulence
@@ -59,6 +61,7 @@
 
 pub mod requirements;
 pub mod search;
+pub mod support;
 
 use std::fmt;
 
@@ -290,6 +293,201 @@ pub struct FlightSpec {
     /// the default) or `input` (input-equivalent moments).
     #[serde(default)]
     pub disturbance: crate::flight::DisturbanceReading,
+}
+
+/// The values a numeric field accepts: an interval, each end open or
+/// closed (`NaN` is in none).
+#[derive(Debug, Clone, Copy)]
+struct Interval {
+    lo: f64,
+    lo_closed: bool,
+    hi: f64,
+    hi_closed: bool,
+}
+
+impl Interval {
+    /// `(lo, hi)`.
+    const fn open(lo: f64, hi: f64) -> Self {
+        Self {
+            lo,
+            lo_closed: false,
+            hi,
+            hi_closed: false,
+        }
+    }
+    /// `[lo, hi]`.
+    const fn closed(lo: f64, hi: f64) -> Self {
+        Self {
+            lo,
+            lo_closed: true,
+            hi,
+            hi_closed: true,
+        }
+    }
+    /// `(lo, hi]`.
+    const fn open_closed(lo: f64, hi: f64) -> Self {
+        Self {
+            lo,
+            lo_closed: false,
+            hi,
+            hi_closed: true,
+        }
+    }
+    /// `(lo, inf)`: finite and above `lo`.
+    const fn above(lo: f64) -> Self {
+        Self::open(lo, f64::INFINITY)
+    }
+    /// `[lo, inf)`: finite and at least `lo`.
+    const fn at_least(lo: f64) -> Self {
+        Self {
+            lo,
+            lo_closed: true,
+            hi: f64::INFINITY,
+            hi_closed: false,
+        }
+    }
+
+    fn contains(&self, v: f64) -> bool {
+        let lo = if self.lo_closed {
+            v >= self.lo
+        } else {
+            v > self.lo
+        };
+        let hi = if self.hi_closed {
+            v <= self.hi
+        } else {
+            v < self.hi
+        };
+        lo && hi
+    }
+
+    /// The interval as a message says it (`> 0`, `in (0, 600]`).
+    fn describe(&self) -> String {
+        if self.hi == f64::INFINITY {
+            let op = if self.lo_closed { ">=" } else { ">" };
+            return format!("finite and {op} {}", self.lo);
+        }
+        format!(
+            "in {}{}, {}{}",
+            if self.lo_closed { '[' } else { '(' },
+            self.lo,
+            self.hi,
+            if self.hi_closed { ']' } else { ')' }
+        )
+    }
+}
+
+/// Every numeric `[margins]` field with the values it accepts and, where
+/// the bound has a reason a user needs, the reason: the one list
+/// [`CampaignSpec::validate`] reads (counts are integers; their interval
+/// is closed).
+#[allow(clippy::type_complexity)]
+const MARGIN_LIMITS: [(&str, fn(&MarginSpec) -> f64, Interval, &str); 19] = [
+    (
+        "probe_duration_s",
+        |m| m.probe_duration_s,
+        Interval::open_closed(0.0, MAX_PROBE_DURATION_S),
+        " s",
+    ),
+    (
+        "probe_step_rad",
+        |m| m.probe_step_rad,
+        Interval::above(0.0),
+        "",
+    ),
+    (
+        "probe_doublet_s",
+        |m| m.probe_doublet_s,
+        Interval::at_least(0.0),
+        " s",
+    ),
+    (
+        "max_extra_delay_s",
+        |m| m.max_extra_delay_s,
+        Interval::above(0.0),
+        "",
+    ),
+    (
+        "confirm_gain_db",
+        |m| m.confirm_gain_db,
+        Interval::above(0.0),
+        "",
+    ),
+    (
+        "confirm_delay_s",
+        |m| m.confirm_delay_s,
+        Interval::above(0.0),
+        "",
+    ),
+    ("confirm_disk", |m| m.confirm_disk, Interval::above(0.0), ""),
+    (
+        "confirm_max_probes",
+        |m| f64::from(m.confirm_max_probes),
+        Interval::closed(1.0, 20.0),
+        "",
+    ),
+    (
+        "disk_skew",
+        |m| m.disk_skew,
+        Interval::closed(-1.0, 1.0),
+        "",
+    ),
+    ("gain_max", |m| m.gain_max, Interval::above(1.0), ""),
+    ("gain_min", |m| m.gain_min, Interval::open(0.0, 1.0), ""),
+    (
+        "gain_iterations",
+        |m| f64::from(m.gain_iterations),
+        Interval::closed(1.0, 30.0),
+        "",
+    ),
+    (
+        "delay_iterations",
+        |m| f64::from(m.delay_iterations),
+        Interval::closed(1.0, 30.0),
+        "",
+    ),
+    (
+        "frequency_points",
+        |m| m.frequency_points as f64,
+        Interval::closed(2.0, 40.0),
+        "",
+    ),
+    (
+        "frequency_span",
+        |m| m.frequency_span,
+        Interval::open_closed(1.0, 20.0),
+        "",
+    ),
+    (
+        "injection_amplitude",
+        |m| m.injection_amplitude,
+        Interval::open_closed(0.0, 0.5),
+        " (normalised elevon; saturation at 1)",
+    ),
+    (
+        "measure_cycles",
+        |m| f64::from(m.measure_cycles),
+        Interval::closed(1.0, MAX_CYCLES as f64),
+        "",
+    ),
+    (
+        "settle_cycles",
+        |m| f64::from(m.settle_cycles),
+        Interval::closed(0.0, MAX_CYCLES as f64),
+        "",
+    ),
+    (
+        "detector_window_start_s",
+        |m| m.detector_window_start_s,
+        Interval::at_least(0.0),
+        " s",
+    ),
+];
+
+/// The plants of a spec that names none, until its vehicle is read
+/// ([`CampaignSpec::load_vehicle`] puts the vehicle's own there).
+fn default_plants() -> Vec<PlantKind> {
+    vec![PlantKind::Identified]
 }
 
 /// Which of `[flight]`'s rates a spec file gives.
@@ -634,9 +832,14 @@ pub struct CampaignSpec {
     pub runs: Option<usize>,
     /// Schemes flown.
     pub schemes: Vec<Scheme>,
-    /// Plant hypotheses flown.
-    #[serde(deserialize_with = "campaign_plants")]
+    /// Plant hypotheses flown; when the file gives none, the vehicle's own
+    /// JSBSim plant ([`CampaignSpec::load_vehicle`]): `aircraft` for a
+    /// vehicle with `[aircraft]`, else its matched wing `identified`.
+    #[serde(default = "default_plants", deserialize_with = "campaign_plants")]
     pub plants: Vec<PlantKind>,
+    /// Whether the file gives `plants`.
+    #[serde(skip)]
+    pub plants_given: bool,
     /// The flight set-up.
     pub flight: FlightSpec,
     /// Which of `[flight]`'s two rates the file gives: the others are the
@@ -753,6 +956,7 @@ impl CampaignSpec {
             message: e.to_string(),
         })?;
         if let Ok(table) = text.parse::<toml::Table>() {
+            spec.plants_given = table.contains_key("plants");
             let flight = table.get("flight").and_then(toml::Value::as_table);
             let given = |key: &str| flight.is_some_and(|f| f.contains_key(key));
             spec.rates_given = RatesGiven {
@@ -971,37 +1175,14 @@ impl CampaignSpec {
             }
         }
         let m = &self.margins;
-        let pos = |name: &str, v: f64| -> Result<(), CampaignError> {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(err(
+        for (name, value, range, why) in MARGIN_LIMITS {
+            let v = value(m);
+            if !range.contains(v) {
+                return Err(err(
                     &format!("margins.{name}"),
-                    format!("{v} must be finite and > 0"),
-                ))
+                    format!("{v} must be {}{why}", range.describe()),
+                ));
             }
-        };
-        pos("probe_duration_s", m.probe_duration_s)?;
-        pos("probe_step_rad", m.probe_step_rad)?;
-        pos("max_extra_delay_s", m.max_extra_delay_s)?;
-        pos("confirm_gain_db", m.confirm_gain_db)?;
-        pos("confirm_delay_s", m.confirm_delay_s)?;
-        pos("confirm_disk", m.confirm_disk)?;
-        pos("injection_amplitude", m.injection_amplitude)?;
-        if m.probe_duration_s > MAX_PROBE_DURATION_S {
-            return Err(err(
-                "margins.probe_duration_s",
-                format!(
-                    "{} must be at most {MAX_PROBE_DURATION_S} s",
-                    m.probe_duration_s
-                ),
-            ));
-        }
-        if !(m.probe_doublet_s.is_finite() && m.probe_doublet_s >= 0.0) {
-            return Err(err(
-                "margins.probe_doublet_s",
-                format!("{} must be finite and >= 0", m.probe_doublet_s),
-            ));
         }
         if !(m.detector_window_start_s.is_finite()
             && m.detector_window_start_s >= 0.0
@@ -1013,75 +1194,6 @@ impl CampaignSpec {
                     "{} s must be >= 0 and, with the doublet (2 x {} s), leave at least 2 s of the {} s probe to the detector's window",
                     m.detector_window_start_s, m.probe_doublet_s, m.probe_duration_s
                 ),
-            ));
-        }
-        if !(1..=20).contains(&m.confirm_max_probes) {
-            return Err(err(
-                "margins.confirm_max_probes",
-                format!("{} must be in 1..=20", m.confirm_max_probes),
-            ));
-        }
-        if !(m.disk_skew.is_finite() && m.disk_skew.abs() <= 1.0) {
-            return Err(err(
-                "margins.disk_skew",
-                format!("{} must be in [-1, 1]", m.disk_skew),
-            ));
-        }
-        if !(m.gain_max.is_finite() && m.gain_max > 1.0) {
-            return Err(err(
-                "margins.gain_max",
-                format!("{} must be > 1", m.gain_max),
-            ));
-        }
-        if !(m.gain_min > 0.0 && m.gain_min < 1.0) {
-            return Err(err(
-                "margins.gain_min",
-                format!("{} must be in (0, 1)", m.gain_min),
-            ));
-        }
-        if !(1..=30).contains(&m.gain_iterations) {
-            return Err(err(
-                "margins.gain_iterations",
-                format!("{} must be in 1..=30", m.gain_iterations),
-            ));
-        }
-        if !(1..=30).contains(&m.delay_iterations) {
-            return Err(err(
-                "margins.delay_iterations",
-                format!("{} must be in 1..=30", m.delay_iterations),
-            ));
-        }
-        if !(2..=40).contains(&m.frequency_points) {
-            return Err(err(
-                "margins.frequency_points",
-                format!("{} must be in 2..=40", m.frequency_points),
-            ));
-        }
-        if !(m.frequency_span.is_finite() && m.frequency_span > 1.0 && m.frequency_span <= 20.0) {
-            return Err(err(
-                "margins.frequency_span",
-                format!("{} must be in (1, 20]", m.frequency_span),
-            ));
-        }
-        if m.injection_amplitude > 0.5 {
-            return Err(err(
-                "margins.injection_amplitude",
-                format!(
-                    "{} is too large (normalised elevon; saturation at 1)",
-                    m.injection_amplitude
-                ),
-            ));
-        }
-        if !(1..=MAX_CYCLES).contains(&m.measure_cycles) {
-            return Err(err(
-                "margins.measure_cycles",
-                format!("{} must be in 1..={MAX_CYCLES}", m.measure_cycles),
-            ));
-        }
-        if m.settle_cycles > MAX_CYCLES {
-            return Err(err(
-                "margins.settle_cycles",
-                format!("{} must be in 0..={MAX_CYCLES}", m.settle_cycles),
             ));
         }
         if m.enabled {
@@ -1207,6 +1319,11 @@ impl CampaignSpec {
         };
         self.dispersions
             .set_vehicle_nominal(&VehicleNominal::of(&vehicle));
+        if !self.plants_given && vehicle.aircraft().is_some() {
+            // The vehicle's own aircraft, as `fly` flies it by default.
+            self.plants = vec![PlantKind::Aircraft];
+            self.validate(file)?;
+        }
         self.take_vehicle_rates(&vehicle, file)?;
         self.check_vehicle(&vehicle, file)?;
         Ok(vehicle)
@@ -1264,8 +1381,9 @@ impl CampaignSpec {
         self.aircraft.as_ref().map(|p| Self::base_dir(file).join(p))
     }
 
-    /// What the vehicle must hold for this spec: the speeds of its JSBSim
-    /// plants inside its envelope.
+    /// What the vehicle must hold for this spec: every plant able to fly
+    /// it ([`PlantKind::refuses`]), the speeds of its JSBSim plants inside
+    /// its envelope.
     ///
     /// # Errors
     /// [`CampaignError::Spec`] naming `dispersions.speed_m_s`.
@@ -1274,19 +1392,15 @@ impl CampaignSpec {
         vehicle: &crate::vehicle::Vehicle,
         file: &str,
     ) -> Result<(), CampaignError> {
-        if let (Some(a), Some(p)) = (
-            vehicle.aircraft(),
-            self.plants.iter().find(|p| p.is_matched_wing()),
-        ) {
+        if let Some((p, why)) = self
+            .plants
+            .iter()
+            .find_map(|p| p.refuses(vehicle).map(|why| (p, why)))
+        {
             return Err(CampaignError::Spec {
                 file: file.to_string(),
                 field: "plants".into(),
-                message: format!(
-                    "{} cannot apply: vehicle {} flies its own JSBSim aircraft {} ([aircraft]): plants aircraft or linear (identified and physical are the matched wing of a vehicle without one)",
-                    p.id(),
-                    vehicle.name(),
-                    a.model_name()
-                ),
+                message: format!("{} cannot apply: {why}", p.id()),
             });
         }
         if !self.plants.iter().any(|p| p.is_jsbsim()) {
@@ -1437,6 +1551,79 @@ mass_pct = 0
             (paper.flight.autopilot_rate_hz, paper.flight.jsbsim_rate_hz),
             (200.0, 1000.0)
         );
+    }
+
+    /// Every field of the margins' limits table is refused just outside
+    /// its interval, naming the field and saying the interval, and the
+    /// defaults are inside every one.
+    #[test]
+    fn each_margin_limit_refuses_a_value_outside_it_naming_the_field() {
+        let defaults = MarginSpec::default();
+        let counts = [
+            "confirm_max_probes",
+            "gain_iterations",
+            "delay_iterations",
+            "frequency_points",
+            "measure_cycles",
+            "settle_cycles",
+        ];
+        for (name, value, range, _) in MARGIN_LIMITS {
+            assert!(range.contains(value(&defaults)), "default {name}");
+            let bad = if range.hi.is_finite() {
+                range.hi + 1.0
+            } else {
+                range.lo - 1.0
+            };
+            let shown = if counts.contains(&name) {
+                format!("{}", bad as i64)
+            } else {
+                format!("{bad:?}")
+            };
+            let text = format!("{MINIMAL}[margins]\n{name} = {shown}\n");
+            match CampaignSpec::from_toml(&text, "t.toml") {
+                Err(CampaignError::Spec { field, message, .. }) => {
+                    assert_eq!(field, format!("margins.{name}"), "{message}");
+                    assert!(message.contains(&range.describe()), "{message}");
+                }
+                other => panic!("{name} = {shown}: {other:?}"),
+            }
+        }
+    }
+
+    /// A spec that names no plants flies the vehicle's own, as `fly` does:
+    /// the existing aircraft of a vehicle with `[aircraft]`, the matched
+    /// wing (identified) of one without; plants it names are kept, and a
+    /// plant that cannot fly the vehicle is refused naming `plants`.
+    #[test]
+    fn a_spec_without_plants_flies_the_vehicles_own() {
+        let plants = |text: &str| -> Result<Vec<PlantKind>, CampaignError> {
+            let mut s = CampaignSpec::from_toml(text, "t.toml")?;
+            s.load_vehicle("t.toml")?;
+            Ok(s.plants)
+        };
+        let existing = spec_on_recorded_rates("");
+        assert_eq!(
+            plants(&existing.replace("plants = [\"aircraft\"]\n", "")).unwrap(),
+            [PlantKind::Aircraft]
+        );
+        assert_eq!(plants(&existing).unwrap(), [PlantKind::Aircraft]);
+        let both = existing.replace("[\"aircraft\"]", "[\"aircraft\", \"linear\"]");
+        assert_eq!(
+            plants(&both).unwrap(),
+            [PlantKind::Aircraft, PlantKind::Linear]
+        );
+        match plants(&existing.replace("[\"aircraft\"]", "[\"identified\"]")) {
+            Err(CampaignError::Spec { field, message, .. }) => {
+                assert_eq!(field, "plants");
+                assert!(message.contains("identified cannot apply"), "{message}");
+            }
+            other => panic!("{other:?}"),
+        }
+        let paper = MINIMAL
+            .replace("plants = [\"linear\"]\n", "")
+            .replace("mass_pct = 0\n", "");
+        assert_eq!(plants(&paper).unwrap(), [PlantKind::Identified]);
+        assert!(CampaignSpec::from_toml(&MINIMAL.replace("[\"linear\"]", "[]"), "t.toml").is_err());
     }
 
     /// Issue 21, item 2: a run's parameters are what was applied: the small
