@@ -1623,6 +1623,16 @@ mass_pct = 0
             .replace("plants = [\"linear\"]\n", "")
             .replace("mass_pct = 0\n", "");
         assert_eq!(plants(&paper).unwrap(), [PlantKind::Identified]);
+        match plants(&paper.replace("schemes", "plants = [\"aircraft\"]\nschemes")) {
+            Err(CampaignError::Spec { field, message, .. }) => {
+                assert_eq!(field, "plants");
+                assert!(
+                    message.contains("aircraft cannot apply") && message.contains("no [aircraft]"),
+                    "{message}"
+                );
+            }
+            other => panic!("{other:?}"),
+        }
         assert!(CampaignSpec::from_toml(&MINIMAL.replace("[\"linear\"]", "[]"), "t.toml").is_err());
     }
 
