@@ -70,7 +70,7 @@ fn detector_reads_the_critical_eigenvalue_rate() {
         let g = linearisation(v);
         let d = 0.0632;
         let mut ap = autopilot();
-        let sl = sampled_loop(&mut ap, &g, d, FractionalDelay::ExactZoh, 0.001).unwrap();
+        let sl = sampled_loop(&mut ap, &g, None, d, FractionalDelay::ExactZoh, 0.001).unwrap();
         let p = exact(&sl, &spec);
         let mut plant = LinearPlant::new(&g, d, 0.001).unwrap();
         let base = ScenarioKind::Small.scenario();
@@ -147,7 +147,8 @@ fn measured_margins_match_the_exact_sampled_boundary_over_the_default_grid() {
                     ..MarginSpec::default()
                 };
                 let mut ap = autopilot();
-                let sl = sampled_loop(&mut ap, &g, d, FractionalDelay::ExactZoh, 0.001).unwrap();
+                let sl =
+                    sampled_loop(&mut ap, &g, None, d, FractionalDelay::ExactZoh, 0.001).unwrap();
                 let p = exact(&sl, &spec);
                 let mut plant = LinearPlant::new(&g, d, 0.001).unwrap();
                 let mut pr = Prober::new(&mut plant, &mut ap, &base, &spec);
@@ -230,7 +231,7 @@ fn measured_margins_of_a_catalogue_aircraft_match_its_exact_sampled_boundary() {
             let design = setup.design().unwrap();
             for d in [0.0, 0.02] {
                 let mut ap = setup.autopilot(&design).unwrap();
-                let sl = sampled_loop(&mut ap, &g, d, FractionalDelay::ExactZoh, dt).unwrap();
+                let sl = sampled_loop(&mut ap, &g, None, d, FractionalDelay::ExactZoh, dt).unwrap();
                 let p = exact(&sl, &spec);
                 let mut plant = LinearPlant::new(&g, d, dt).unwrap();
                 let mut pr = Prober::new(&mut plant, &mut ap, &base, &spec);
@@ -310,7 +311,7 @@ fn every_tested_catalogue_aircraft_has_its_margins_refereed_behind_its_surface_l
         for extra_s in [0.0, 0.05] {
             let d = setup.command_delay_s().unwrap() + extra_s;
             let mut ap = setup.autopilot(&design).unwrap();
-            let sl = sampled_loop(&mut ap, &g, d, FractionalDelay::ExactZoh, dt).unwrap();
+            let sl = sampled_loop(&mut ap, &g, None, d, FractionalDelay::ExactZoh, dt).unwrap();
             let p = exact(&sl, &spec);
             let mut plant = LinearPlant::new(&g, d, dt)
                 .unwrap()

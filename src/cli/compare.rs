@@ -130,7 +130,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
          as for the linear Table 2; `-` is undefined (e.g. `T_s` when the response is outside the 2 % \
          band at the end of the tracking window, 3.5 s for the paper's scenario, 6 s for the small \
          step). Differences are nonlinear minus reference: minus `Q_d` (everything the identified model \
-         leaves out) and minus the aircraft's own linearisation (the nonlinearity alone).\n\n",
+         leaves out) and minus the aircraft's own linearisation (its nonlinearity, and what the linearisation misses).\n\n",
         single = if args.single { format!(" --single --scenario {} --throttle {} --disturbance {}", fa.scenario.id(), fa.throttle, fa.disturbance) } else { String::new() },
         rate = options.autopilot.rate_hz,
         prate = options.plant_rate_hz,

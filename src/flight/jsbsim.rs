@@ -568,6 +568,25 @@ impl JsbsimPlant {
     /// # Errors
     /// As [`Self::new`] and [`aircraft::linearize_pitch_command`].
     pub fn trim_linearisation(cfg: &JsbsimConfig) -> Result<TransferFunction, FlightError> {
+        let (g, lag) = Self::trim_linearisation_parts(cfg)?;
+        Ok(match lag {
+            Some(lag) => g.series(&lag),
+            None => g,
+        })
+    }
+
+    /// [`Self::trim_linearisation`] in its two parts: the pitch model
+    /// through the command path without the hypothesis's command-path lag,
+    /// and that lag (`None` but for the physical hypothesis), which the
+    /// plant flies as a discrete block at its step
+    /// ([`crate::lti::SampledLoop::with_command_block`] predicts the loop
+    /// so).
+    ///
+    /// # Errors
+    /// As [`Self::trim_linearisation`].
+    pub fn trim_linearisation_parts(
+        cfg: &JsbsimConfig,
+    ) -> Result<(TransferFunction, Option<TransferFunction>), FlightError> {
         Self::validate(cfg)?;
         let path = CommandPath::new(cfg)?;
         let key = cfg.condition_key()?;
@@ -579,7 +598,7 @@ impl JsbsimPlant {
             })?;
             Ok((trim, model.full))
         })?;
-        through_command_path(cfg, &full, path.lag_tf.as_ref())
+        Ok((through_command_path(cfg, &full, None)?, path.lag_tf))
     }
 
     /// The executive of `cfg`'s aircraft, loaded at its rate (a dispersed

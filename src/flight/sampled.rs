@@ -11,7 +11,9 @@ use crate::lti::{FractionalDelay, SampledLoop, TransferFunction};
 
 /// The sampled-data loop of `autopilot` around the pitch-rate plant `q_tf`
 /// (its rational part; elevon command to `q`, strictly proper) behind the
-/// command delay `delay_s` at the plant step `dt_s`. `delay` says how the
+/// command delay `delay_s` and the command-path block `block` (the
+/// JSBSim plant's discrete lag, [`crate::lti::SampledLoop::with_command_block`];
+/// `None`: none) at the plant step `dt_s`. `delay` says how the
 /// plant's delay line treats a fractional step:
 /// [`FractionalDelay::ExactZoh`] for [`super::LinearPlant`],
 /// [`FractionalDelay::StepAverage`] for [`super::JsbsimPlant`].
@@ -23,14 +25,16 @@ use crate::lti::{FractionalDelay, SampledLoop, TransferFunction};
 pub fn sampled_loop(
     autopilot: &mut Autopilot,
     q_tf: &TransferFunction,
+    block: Option<&TransferFunction>,
     delay_s: f64,
     delay: FractionalDelay,
     dt_s: f64,
 ) -> Result<SampledLoop, FlightError> {
     let law = autopilot.linear_law()?;
-    Ok(SampledLoop::new(
+    Ok(SampledLoop::with_command_block(
         &law,
         &q_tf.rational_part(),
+        block,
         delay_s,
         delay,
         dt_s,

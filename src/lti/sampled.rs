@@ -366,6 +366,34 @@ impl SampledLoop {
         delay_kind: FractionalDelay,
         dt_s: f64,
     ) -> Result<Self, LtiError> {
+        Self::with_command_block(controller, q_tf, None, delay_s, delay_kind, dt_s)
+    }
+
+    /// The same loop with a discrete block in the command path between the
+    /// delay line and the plant, as the JSBSim plant flies a command-path
+    /// element (the physical hypothesis's all-pass, [`super::DiscreteBlock`]):
+    /// `block` (proper, rational) discretised exactly for a ZOH input at
+    /// the plant step, its output held over the step into the plant,
+    /// ```text
+    /// x_b[j+1] = A_b x_b[j] + B_b u_p[j],  v[j] = C_b x_b[j] + D_b u_p[j],  x[j+1] = Phi x[j] + Gamma v[j]
+    /// ```
+    /// so the plant state is `(x_b, x)` with one-step transition
+    /// `[[A_b, 0], [Gamma C_b, Phi]]` and input `[B_b; Gamma D_b]`. Not the
+    /// continuous block behind the hold (`ZOH[block q_tf]`): the two differ
+    /// by the block's own sampling.
+    ///
+    /// # Errors
+    /// As [`SampledLoop::new`]; [`LtiError::InvalidArgument`] for a block
+    /// with a fractional [`FractionalDelay::ExactZoh`] command delay (the
+    /// exact form is the linear plant's, which flies no block).
+    pub fn with_command_block(
+        controller: &DiscreteStateSpace,
+        q_tf: &TransferFunction,
+        block: Option<&TransferFunction>,
+        delay_s: f64,
+        delay_kind: FractionalDelay,
+        dt_s: f64,
+    ) -> Result<Self, LtiError> {
         super::ss::check_dt("SampledLoop dt_s", dt_s)?;
         if !(controller.b.ncols() == 2 || controller.b.ncols() == 3) || controller.c.nrows() != 1 {
             return Err(LtiError::BadData {
@@ -410,6 +438,34 @@ impl SampledLoop {
         let ss = StateSpace::new(a, b, nalgebra::RowDVector::zeros(n), 0.0)?;
         let (phi, gamma) = ss.zoh(dt_s)?;
         let (n_d, f_d) = split_steps(delay_s, dt_s);
+        let (phi, gamma, cp) = match block {
+            None => (phi, gamma, cp),
+            Some(_) if f_d != 0.0 && delay_kind == FractionalDelay::ExactZoh => {
+                return Err(LtiError::InvalidArgument {
+                    what: "SampledLoop command block with an exact fractional delay",
+                    value: f_d,
+                    expected: "a whole number of plant steps, or the step-average delay",
+                });
+            }
+            Some(tf) => {
+                let bs = StateSpace::from_tf(&tf.rational_part())?;
+                let (ab, bb) = bs.zoh(dt_s)?;
+                let nb = ab.nrows();
+                let mut phi_aug = DMatrix::zeros(nb + n, nb + n);
+                phi_aug.view_mut((0, 0), (nb, nb)).copy_from(&ab);
+                phi_aug
+                    .view_mut((nb, 0), (n, nb))
+                    .copy_from(&(&gamma * bs.c()));
+                phi_aug.view_mut((nb, nb), (n, n)).copy_from(&phi);
+                let mut gamma_aug = DVector::zeros(nb + n);
+                gamma_aug.rows_mut(0, nb).copy_from(&bb);
+                gamma_aug.rows_mut(nb, n).copy_from(&(&gamma * bs.d()));
+                let mut cp_aug = DMatrix::zeros(cp.nrows(), nb + n);
+                cp_aug.view_mut((0, nb), (cp.nrows(), n)).copy_from(&cp);
+                (phi_aug, gamma_aug, cp_aug)
+            }
+        };
+        let n = phi.nrows();
         let (g0, g1) = match delay_kind {
             _ if f_d == 0.0 => (gamma.clone(), DVector::zeros(n)),
             FractionalDelay::StepAverage => (&gamma * (1.0 - f_d), &gamma * f_d),

@@ -29,7 +29,7 @@
 //!      ([`crate::flight::sampled_loop`]): the plant held at the JSBSim step,
 //!      the delay lines, the autopilot exactly as discretised at its rate;
 //!      its margins are the exact eigenvalue boundary of the loop's
-//!      monodromy matrix. `nl - ls` is the nonlinearity alone; `ls - lp` is
+//!      monodromy matrix. `nl - ls` is the aircraft against its own linearisation; `ls - lp` is
 //!      what sampling (hold, Tustin, delay-line steps) costs.
 //!
 //!    Each with its disk margin ([`crate::lti::disk_margin`], skew
@@ -134,6 +134,19 @@ struct Probed<'a> {
     setup: &'a FlightSetup<'a>,
     lin: &'a TransferFunction,
     command_delay_s: f64,
+}
+
+/// A run plant's linearisation ([`FlightEvaluator::linearised`]).
+pub(super) struct Linearised {
+    /// The whole, with the command delay: the continuous plant the linear
+    /// margins and a linearised re-flight take.
+    pub tf: TransferFunction,
+    /// The pitch model through the command path without the command-path
+    /// lag (rational).
+    pub path: TransferFunction,
+    /// The command-path lag, which the JSBSim plant flies as a discrete
+    /// block at its step (`None` but for the physical hypothesis).
+    pub block: Option<TransferFunction>,
 }
 
 /// The matched wing's hypothesis of a plant (`None`: the linear plant and
@@ -354,13 +367,13 @@ impl FlightEvaluator {
     /// The linearisation of a run's plant with its command delay (the
     /// linear plant is its own): for a JSBSim plant FGLinearization at the
     /// run's trim point on an executive that has just solved the trim,
-    /// once per trim condition ([`JsbsimPlant::trim_linearisation`]: q per
-    /// unit command of the full longitudinal model, times the command sign
-    /// and the elevon effectiveness, behind the hypothesis's command-path
-    /// lag).
-    fn linearised(&self, setup: &FlightSetup) -> Result<TransferFunction, RunError> {
+    /// once per trim condition ([`JsbsimPlant::trim_linearisation_parts`]:
+    /// q per unit command of the full longitudinal model, times the command
+    /// sign and the elevon effectiveness, behind the hypothesis's
+    /// command-path lag).
+    fn linearised(&self, setup: &FlightSetup) -> Result<Linearised, RunError> {
         let delay_s = setup.command_delay_s().map_err(|e| e.to_string())?;
-        let rational = match setup.plant.hypothesis() {
+        let (path, block) = match setup.plant.hypothesis() {
             Some(h) if setup.plant.is_jsbsim() => {
                 let cfg = setup
                     .jsbsim_config(h)
@@ -368,15 +381,27 @@ impl FlightEvaluator {
                 // The plant's own failure first (a speed it cannot trim at),
                 // as building the plant reports it.
                 JsbsimPlant::trim_point_of(&cfg).map_err(|e| run_error("JSBSim plant", &e))?;
-                JsbsimPlant::trim_linearisation(&cfg)
-                    .map_err(|e| {
-                        failed_as(FailureKind::Linearisation)(format!("linearisation: {e}"))
-                    })?
-                    .rational_part()
+                JsbsimPlant::trim_linearisation_parts(&cfg).map_err(|e| {
+                    failed_as(FailureKind::Linearisation)(format!("linearisation: {e}"))
+                })?
             }
-            _ => self.vehicle.model().transfer_function().rational_part(),
+            _ => (
+                self.vehicle.model().transfer_function().rational_part(),
+                None,
+            ),
         };
-        Ok(rational.with_delay(delay_s).map_err(|e| e.to_string())?)
+        let whole = match &block {
+            Some(b) => path.series(b),
+            None => path.clone(),
+        };
+        Ok(Linearised {
+            tf: whole
+                .rational_part()
+                .with_delay(delay_s)
+                .map_err(|e| e.to_string())?,
+            path: path.rational_part(),
+            block,
+        })
     }
 
     /// Solves the trim condition of `setup`'s JSBSim plant and its
@@ -488,7 +513,7 @@ impl FlightEvaluator {
                 plant: built.as_plant(),
                 autopilot: &mut probe_ap,
                 setup: &probe_setup,
-                lin: &lin,
+                lin: &lin.tf,
                 command_delay_s,
             };
             self.probe(design, p, probed, &pred, &mut out, &mut notes)?;
@@ -601,7 +626,7 @@ impl FlightEvaluator {
         let sl = self
             .flown_loop(&mut ap, &lin, delay_s, p.plant)
             .map_err(|e| format!("sampled-data loop: {e}"))?;
-        let lp = loop_at_plant_input(design, &lin);
+        let lp = loop_at_plant_input(design, &lin.tf);
         Ok((sl, omega_rad_s.iter().map(|&w| lp(w)).collect()))
     }
 

@@ -3,7 +3,7 @@
 //! plant's linearisation (`lp`) and on the sampled-data loop as flown
 //! (`ls`, exact), and from them the prediction the probes start from.
 
-use super::{FlightEvaluator, RunError};
+use super::{FlightEvaluator, Linearised, RunError};
 use crate::autopilot::Autopilot;
 use crate::campaign::probe::{CriticalOmegas, Prediction};
 use crate::campaign::run::{Margins, RunOutcome, RunParams};
@@ -13,7 +13,7 @@ use crate::design::SchemeDesign;
 use crate::flight::{sampled_loop, FlightError, PlantKind};
 use crate::lti::{
     all_margins, disk_margin, DiskMargin, FractionalDelay, FreqResponse, SampledLoop,
-    SampledMargins, SampledSearch, TransferFunction,
+    SampledMargins, SampledSearch,
 };
 use crate::profile::{timed, Phase};
 
@@ -102,7 +102,7 @@ impl FlightEvaluator {
     pub(super) fn flown_loop(
         &self,
         ap: &mut Autopilot,
-        lin: &TransferFunction,
+        lin: &Linearised,
         command_delay_s: f64,
         plant: PlantKind,
     ) -> Result<SampledLoop, FlightError> {
@@ -113,7 +113,8 @@ impl FlightEvaluator {
         };
         sampled_loop(
             ap,
-            &lin.rational_part(),
+            &lin.path,
+            lin.block.as_ref(),
             command_delay_s,
             delay,
             self.dt_s(),
@@ -136,7 +137,7 @@ impl FlightEvaluator {
         &self,
         design: &SchemeDesign,
         p: &RunParams,
-        lin: &TransferFunction,
+        lin: &Linearised,
         command_delay_s: f64,
         probe_ap: &mut Autopilot,
         out: &mut RunOutcome,
@@ -157,7 +158,7 @@ impl FlightEvaluator {
             Err(e) => notes.push(format!("linear Q_d margins: {e}")),
         }
         match timed(Phase::Predict, || {
-            linear_margins(&loop_at_plant_input(design, lin), skew)
+            linear_margins(&loop_at_plant_input(design, &lin.tf), skew)
         }) {
             Ok(m) => out.lp = m,
             Err(e) => notes.push(format!("linear plant margins: {e}")),

@@ -95,7 +95,7 @@ pub struct MarginStats {
     pub linear_plant: Stats,
     /// Linear, from the nominal `Q_d` at the run's delay.
     pub linear_qd: Stats,
-    /// nonlinear - linear_sampled: the nonlinearity alone.
+    /// nonlinear - linear_sampled: the aircraft against its own linearisation.
     pub delta_vs_sampled: Stats,
     /// nonlinear - linear_plant.
     pub delta_vs_plant: Stats,
@@ -862,10 +862,12 @@ reported apart), each boundary confirmed on either side of the prediction;
 the crossover is the critical mode's frequency at the delay margin and
 `PM = w_c DM`. `ls_*` are the exact margins of the sampled-data loop as flown
 (the JSBSim linearisation at the run's trim held at the JSBSim step, the delay
-lines, the autopilot as discretised: the eigenvalues of its one-period
-transition matrix), `lp_*` those of the continuous controller on the same
+lines, a command-path element as the discrete block the plant flies, the
+autopilot as discretised: the eigenvalues of its one-period transition
+matrix), `lp_*` those of the continuous controller on the same
 linearisation, `lq_*` those with the nominal `Q_d` at the run's delay.
-`d_ls_*` = nonlinear - sampled-data linear is the nonlinearity alone;
+`d_ls_*` = nonlinear - sampled-data linear is the aircraft against its own
+linearisation (its nonlinearity, and what JSBSim's linearisation misses);
 `ls - lp` is what sampling costs; `d_lp_*`, `d_lq_*` mix both. `inf` means no
 margin was found inside the searched range (see `[margins]` of the spec).
 

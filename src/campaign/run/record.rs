@@ -416,7 +416,7 @@ macro_rules! run_table {
                 d_lp = nl - lp,
                 /// Nonlinear - linear (nominal `Q_d`).
                 d_lq = nl - lq,
-                /// Nonlinear - sampled-data linear: the nonlinearity alone.
+                /// Nonlinear - sampled-data linear: the aircraft against its own linearisation.
                 d_ls = nl - ls,
             }
             probes {
