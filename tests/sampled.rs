@@ -15,6 +15,57 @@ fn autopilot(scheme: Scheme) -> Autopilot {
     Autopilot::new(&design, &AutopilotConfig::default()).unwrap()
 }
 
+/// A 0.01 rad reference step flown for 3 s from rest, no disturbances,
+/// with loop-break gain `gain` and extra delay `extra` (s).
+fn step_flight(
+    plant: &mut dyn imcpitch::flight::Plant,
+    ap: &mut Autopilot,
+    gain: f64,
+    extra: f64,
+) -> imcpitch::flight::Trace {
+    let mut sc = ScenarioKind::Small.scenario();
+    sc.eta = None;
+    sc.rho = None;
+    sc.duration_s = 3.0;
+    sc.reference = Reference::Step {
+        amplitude_rad: 0.01,
+        t_s: 0.0,
+    };
+    let opts = FlightOptions {
+        loop_break: LoopBreak {
+            perturbation: None,
+            gain,
+            extra_delay_s: extra,
+            injection: Injection::default(),
+        },
+        envelope: None,
+        input_disturbance_gain: None,
+    };
+    let tr = fly_with(plant, ap, &sc, &opts).unwrap();
+    assert!(tr.failure.is_none());
+    tr
+}
+
+/// The lifted recursion's `(theta, q, u_c)` samples against the flown
+/// trace's, each relative to its scale, within 1e-9.
+fn assert_same_samples(sim: &[[f64; 3]], tr: &imcpitch::flight::Trace, label: &str) {
+    let scale = tr
+        .elevon_cmd_norm
+        .iter()
+        .fold(0.0f64, |a, v| a.max(v.abs()));
+    for (k, s) in sim.iter().enumerate() {
+        let d = [
+            (s[0] - tr.theta_rad[k]).abs() / 0.01,
+            (s[1] - tr.q_rad_s[k]).abs() / 0.01,
+            (s[2] - tr.elevon_cmd_norm[k]).abs() / scale,
+        ];
+        assert!(
+            d.iter().all(|v| *v < 1e-9),
+            "{label}: sample {k} differs by {d:?}"
+        );
+    }
+}
+
 /// The lifted recursion reproduces the flown loop sample by sample: `Q_d`
 /// with its fractional 63.2-step delay (exact ZOH form), the IMC-i and PFCD
 /// autopilots at 200 Hz, a loop-break gain and a fractional extra delay
@@ -26,44 +77,11 @@ fn lifted_recursion_matches_the_flown_loop() {
         for (gain, extra) in [(1.0, 0.0), (1.3, 0.0123), (0.7, 0.0401)] {
             let mut ap = autopilot(scheme);
             let mut plant = LinearPlant::new(&qd, 0.0632, 0.001).unwrap();
-            let mut sc = ScenarioKind::Small.scenario();
-            sc.eta = None;
-            sc.rho = None;
-            sc.duration_s = 3.0;
-            sc.reference = Reference::Step {
-                amplitude_rad: 0.01,
-                t_s: 0.0,
-            };
-            let opts = FlightOptions {
-                loop_break: LoopBreak {
-                    perturbation: None,
-                    gain,
-                    extra_delay_s: extra,
-                    injection: Injection::default(),
-                },
-                envelope: None,
-                input_disturbance_gain: None,
-            };
-            let tr = fly_with(&mut plant, &mut ap, &sc, &opts).unwrap();
-            assert!(tr.failure.is_none());
+            let tr = step_flight(&mut plant, &mut ap, gain, extra);
             let sl =
                 sampled_loop(&mut ap, &qd, None, 0.0632, FractionalDelay::ExactZoh, 0.001).unwrap();
             let sim = sl.simulate_step(0.01, gain, extra, tr.len()).unwrap();
-            let scale = tr
-                .elevon_cmd_norm
-                .iter()
-                .fold(0.0f64, |a, v| a.max(v.abs()));
-            for (k, s) in sim.iter().enumerate() {
-                let d = [
-                    (s[0] - tr.theta_rad[k]).abs() / 0.01,
-                    (s[1] - tr.q_rad_s[k]).abs() / 0.01,
-                    (s[2] - tr.elevon_cmd_norm[k]).abs() / scale,
-                ];
-                assert!(
-                    d.iter().all(|v| *v < 1e-9),
-                    "{scheme:?} k {gain} tau {extra}: sample {k} differs by {d:?}"
-                );
-            }
+            assert_same_samples(&sim, &tr, &format!("{scheme:?} k {gain} tau {extra}"));
         }
     }
 }
@@ -166,26 +184,7 @@ fn the_physical_wings_loop_with_its_discrete_all_pass_is_the_flown_loop() {
                 lag: lag.clone(),
                 plant: LinearPlant::new(&airframe, delay_s, 0.001).unwrap(),
             };
-            let mut sc = ScenarioKind::Small.scenario();
-            sc.eta = None;
-            sc.rho = None;
-            sc.duration_s = 3.0;
-            sc.reference = Reference::Step {
-                amplitude_rad: 0.01,
-                t_s: 0.0,
-            };
-            let opts = FlightOptions {
-                loop_break: LoopBreak {
-                    perturbation: None,
-                    gain,
-                    extra_delay_s: extra,
-                    injection: Injection::default(),
-                },
-                envelope: None,
-                input_disturbance_gain: None,
-            };
-            let tr = fly_with(&mut plant, &mut ap, &sc, &opts).unwrap();
-            assert!(tr.failure.is_none());
+            let tr = step_flight(&mut plant, &mut ap, gain, extra);
             let sl = sampled_loop(
                 &mut ap,
                 &airframe,
@@ -196,21 +195,7 @@ fn the_physical_wings_loop_with_its_discrete_all_pass_is_the_flown_loop() {
             )
             .unwrap();
             let sim = sl.simulate_step(0.01, gain, extra, tr.len()).unwrap();
-            let scale = tr
-                .elevon_cmd_norm
-                .iter()
-                .fold(0.0f64, |a, v| a.max(v.abs()));
-            for (k, s) in sim.iter().enumerate() {
-                let d = [
-                    (s[0] - tr.theta_rad[k]).abs() / 0.01,
-                    (s[1] - tr.q_rad_s[k]).abs() / 0.01,
-                    (s[2] - tr.elevon_cmd_norm[k]).abs() / scale,
-                ];
-                assert!(
-                    d.iter().all(|v| *v < 1e-9),
-                    "{scheme:?} k {gain} tau {extra}: sample {k} differs by {d:?}"
-                );
-            }
+            assert_same_samples(&sim, &tr, &format!("{scheme:?} k {gain} tau {extra}"));
         }
     }
     // The continuous all-pass behind the hold is another loop: its delay

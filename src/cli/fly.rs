@@ -856,26 +856,15 @@ mod tests {
             seed: 0,
         };
         let o = args.options(&Vehicle::paper().unwrap());
-        let params = RunParams {
-            index: 0,
-            seed: o.autopilot.seed,
-            scheme: Scheme::ImcI,
-            plant: PlantKind::Identified,
-            speed_m_s: o.speed_m_s,
-            delay_s: o.delay_s,
-            eta_rad_s: 0.0,
-            rho_rad: 0.0,
-            turbulence_severity: 0.0,
-            turbulence_w20_m_s: 0.0,
-            gust_m_s: 0.0,
-            mass_pct: 0.0,
-            iyy_pct: 0.0,
-            cg_pct: 0.0,
-            elevon_effectiveness_pct: 0.0,
-            noise_q_rad_s: 0.0,
-            noise_theta_rad: 0.0,
-            rate_limit_per_s: f64::INFINITY,
-        };
+        let mut axes = [0.0; imcpitch::campaign::axes::N_AXES];
+        axes[..2].copy_from_slice(&[o.speed_m_s, o.delay_s]);
+        let params = RunParams::new(
+            0,
+            o.autopilot.seed,
+            Scheme::ImcI,
+            PlantKind::Identified,
+            &axes,
+        );
         let outcome = RunOutcome {
             failure: (!completed).then(|| {
                 imcpitch::campaign::run::RunFailure::new(

@@ -169,26 +169,13 @@ pub fn param_columns() -> Vec<&'static str> {
 }
 
 fn placeholder_params() -> RunParams {
-    RunParams {
-        index: 0,
-        seed: 0,
-        scheme: Scheme::ImcI,
-        plant: PlantKind::Linear,
-        speed_m_s: 0.0,
-        delay_s: 0.0,
-        eta_rad_s: 0.0,
-        rho_rad: 0.0,
-        turbulence_severity: 0.0,
-        turbulence_w20_m_s: 0.0,
-        gust_m_s: 0.0,
-        mass_pct: 0.0,
-        iyy_pct: 0.0,
-        cg_pct: 0.0,
-        elevon_effectiveness_pct: 0.0,
-        noise_q_rad_s: 0.0,
-        noise_theta_rad: 0.0,
-        rate_limit_per_s: 0.0,
-    }
+    RunParams::new(
+        0,
+        0,
+        Scheme::ImcI,
+        PlantKind::Linear,
+        &[0.0; crate::campaign::axes::N_AXES],
+    )
 }
 
 fn placeholder_record() -> RunRecord {
