@@ -153,6 +153,14 @@ fn with_noise_the_standard_errors_cover_the_truth() {
         let id = identify(&log_of(ts, u.clone(), y), &IdentifyOptions::default()).unwrap();
         let p = id.fit.parameters;
         let se = id.fit.std_errors;
+        // White residuals: the coloured correction changes little.
+        let c = id.fit.std_errors_coloured;
+        for (w, c) in [(se.b1, c.b1), (se.b0, c.b0), (se.a1, c.a1), (se.a0, c.a0)] {
+            assert!(
+                (0.8..1.25).contains(&(c / w)),
+                "seed {seed}: coloured {c} vs white {w}"
+            );
+        }
         for (name, got, want, s) in [
             ("b1", p.b1, -106.2, se.b1),
             ("b0", p.b0, 677.0, se.b0),
@@ -170,6 +178,59 @@ fn with_noise_the_standard_errors_cover_the_truth() {
     }
     let rms = (z2.iter().sum::<f64>() / z2.len() as f64).sqrt();
     assert!((0.6..1.5).contains(&rms), "normalised error RMS {rms}");
+}
+
+/// With coloured measurement noise (first-order autoregressive, pole 0.95
+/// per 5 ms sample: a correlation time of 0.1 s, as turbulence gives) the
+/// white-residual standard errors are optimistic and the coloured ones
+/// describe the spread: over seeds, the normalised errors' RMS near one
+/// with the coloured ones, far above it with the white ones.
+#[test]
+// Regression test from issue 25 (colour-corrected standard errors).
+fn with_coloured_noise_the_coloured_standard_errors_cover_the_truth() {
+    let ts = 0.005;
+    let truth =
+        TransferFunction::from_descending(&[-106.2, 677.0], &[1.0, 13.69, 416.7], 0.063).unwrap();
+    let e = excitation(ExcitationKind::Multisine, [2.0, 40.0], 20.0);
+    let u = command(&e, ts, 2.0);
+    let clean = respond(&truth, ts, &u, 0.0, 0);
+    let (phi, sigma) = (0.95f64, 0.02);
+    let (mut z2_coloured, mut z2_white) = (Vec::new(), Vec::new());
+    for seed in 0..8 {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(100 + seed);
+        let n = Normal::new(0.0, sigma * (1.0 - phi * phi).sqrt()).unwrap();
+        let mut v = 0.0;
+        let y: Vec<f64> = clean
+            .iter()
+            .map(|c| {
+                v = phi * v + n.sample(&mut rng);
+                c + v
+            })
+            .collect();
+        let id = identify(&log_of(ts, u.clone(), y), &IdentifyOptions::default()).unwrap();
+        let p = id.fit.parameters;
+        let (c, w) = (id.fit.std_errors_coloured, id.fit.std_errors);
+        assert!(id.fit.coloured_lags >= 10, "lags {}", id.fit.coloured_lags);
+        for (got, want, sc, sw) in [
+            (p.b0, 677.0, c.b0, w.b0),
+            (p.a1, 13.69, c.a1, w.a1),
+            (p.a0, 416.7, c.a0, w.a0),
+            (id.fit.delay_continuous_s, 0.063, c.delay_s, w.delay_s),
+        ] {
+            z2_coloured.push(((got - want) / sc).powi(2));
+            z2_white.push(((got - want) / sw).powi(2));
+        }
+    }
+    let rms = |z: &[f64]| (z.iter().sum::<f64>() / z.len() as f64).sqrt();
+    let (coloured, white) = (rms(&z2_coloured), rms(&z2_white));
+    assert!(
+        (0.6..1.6).contains(&coloured),
+        "coloured RMS {coloured}, white {white}"
+    );
+    assert!(
+        white > 1.8 * coloured,
+        "coloured RMS {coloured}, white {white}"
+    );
 }
 
 /// A model without a zero: the rule drops the zero when its coefficient is

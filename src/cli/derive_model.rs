@@ -137,7 +137,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         ),
     }
     if let Some(s) = &op.surface {
-        println!(
+        outln!(
             "surface range    moves for a summed command (pitch trim + command) in [{:+.6}, {:+.6}] (held-down FCS sweep; recorded as surface_range_norm): a probe whose command leaves it is saturated",
             s.range_norm.0, s.range_norm.1
         );
@@ -181,7 +181,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let mut integration = None;
     if !args.no_rate_convergence {
         let first = Vehicle::from_toml(&derived_vehicle_toml(&spec, &d), &spec.origin)?;
-        println!(
+        outln!(
             "rate convergence IMC-i's margins in the nonlinear loop at delay {:.4} s and +{} s, the JSBSim rate doubled until DM and GM move less than {} ms and {} dB (at most {} doublings):",
             first.model().delay_s(),
             convergence::EXTRA_DELAY_S,
@@ -208,7 +208,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                 row.ls_gm_up_db[1],
                 row.elapsed_s
             );
-            println!("               {l}");
+            outln!("               {l}");
             lines.push(l);
         };
         let c = convergence::converge_integration_rate(
@@ -228,7 +228,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             1e3 * c.residual.0,
             c.residual.1
         );
-        println!("                 {verdict}");
+        outln!("                 {verdict}");
         lines.push(verdict);
         integration = Some((c.chosen_hz, lines));
     }

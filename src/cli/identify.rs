@@ -212,7 +212,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     })?;
     let p = &id.fit.parameters;
     let se = &id.fit.std_errors;
-    println!(
+    outln!(
         "segment {:.3}..{:.3} s ({}), {} samples at {:.2} Hz{}",
         id.segment.t0_s,
         id.segment.t1_s,
@@ -225,27 +225,34 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         1.0 / id.ts_s,
         if id.resampled { " (resampled)" } else { "" }
     );
-    println!(
+    outln!(
         "band {:.3}..{:.3} rad/s ({})",
         id.band_rad_s.0,
         id.band_rad_s.1,
         if id.band_given { "given" } else { "excited" }
     );
-    println!(
+    outln!(
         "structure {} ({})",
         id.fit.structure.formula(),
         id.structure_rule
     );
-    println!("  b1 = {:>12.5} +- {:.5}", p.b1, se.b1);
-    println!("  b0 = {:>12.5} +- {:.5}", p.b0, se.b0);
-    println!("  a1 = {:>12.5} +- {:.5}", p.a1, se.a1);
-    println!("  a0 = {:>12.5} +- {:.5}", p.a0, se.a0);
-    println!(
+    outln!("  b1 = {:>12.5} +- {:.5}", p.b1, se.b1);
+    outln!("  b0 = {:>12.5} +- {:.5}", p.b0, se.b0);
+    outln!("  a1 = {:>12.5} +- {:.5}", p.a1, se.a1);
+    outln!("  a0 = {:>12.5} +- {:.5}", p.a0, se.a0);
+    outln!(
         "  delay = {:.3} s +- {:.4} (1 ms grid; continuous optimum {:.5} s)",
-        p.delay_s, se.delay_s, id.fit.delay_continuous_s
+        p.delay_s,
+        se.delay_s,
+        id.fit.delay_continuous_s
+    );
+    let c = &id.fit.std_errors_coloured;
+    outln!(
+        "  (+- white-residual; for the residuals' own colour, {} lags: b1 {:.5}, b0 {:.5}, a1 {:.5}, a0 {:.5}, delay {:.4} s)",
+        id.fit.coloured_lags, c.b1, c.b0, c.a1, c.a0, c.delay_s
     );
     if let Some(z) = &id.zero {
-        println!(
+        outln!(
             "  zero {:+.4} +- {:.4} rad/s: {} half-plane, confidence {}",
             z.zero_rad_s,
             z.std_error_rad_s,
@@ -257,16 +264,18 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             imcpitch::identify::vehicle_file_confidence(z.confidence)
         );
     }
-    println!(
+    outln!(
         "fit: held-out NRMSE {:.4} (estimation {:.4}); residual lag-1 correlation {:.2}",
-        id.nrmse_holdout, id.nrmse_estimation, id.fit.residual_lag1
+        id.nrmse_holdout,
+        id.nrmse_estimation,
+        id.fit.residual_lag1
     );
     let b = &id.band_error;
-    println!(
+    outln!(
         "against the spectral estimate over the band: worst {:.3} dB, {:.3} deg (rms {:.3} dB, {:.3} deg; {} frequencies)",
         b.worst_db, b.worst_deg, b.rms_db, b.rms_deg, b.points
     );
-    println!(
+    outln!(
         "flight: {:.3} m/s{}, envelope {:.2}..{:.2} m/s; identified in {:.3} s",
         speed,
         flight
@@ -306,7 +315,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         },
     )?;
     set.commit()?;
-    println!(
+    outln!(
         "wrote {}, {}",
         args.out.display(),
         dir.join(report_name).display()

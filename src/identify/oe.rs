@@ -33,8 +33,10 @@
 //! ```
 //! the Gauss-Newton (Cramer-Rao) covariance of the output-error estimate
 //! for white residuals (Ljung 1999, sec. 9.3; Klein and Morelli 2006, sec.
-//! 6.2). Coloured residuals (turbulence) make it optimistic: the
-//! residuals' lag-one correlation is reported beside it.
+//! 6.2). Coloured residuals (turbulence) make it optimistic; beside it
+//! stand the residuals' lag-one correlation and the covariance corrected
+//! for the residuals' own autocorrelation ([`coloured_covariance`],
+//! Morelli and Klein 1997).
 //!
 //! Ref: L. Ljung, *System Identification: Theory for the User*, 2nd ed.,
 //! Prentice Hall, 1999, secs 4.2 (output-error models), 7.3, 9.3, 14.4;
@@ -42,7 +44,11 @@
 //! nonlinear least squares problems whose variables separate", *SIAM J.
 //! Numer. Anal.* 10(2), 1973; K. J. Astrom and B. Wittenmark,
 //! *Computer-Controlled Systems*, 3rd ed., 1997, sec. 2.3 (sampling a
-//! system with a time delay); D. W. Marquardt, *J. SIAM* 11(2), 1963.
+//! system with a time delay); D. W. Marquardt, *J. SIAM* 11(2), 1963;
+//! E. A. Morelli and V. Klein, "Accuracy of aerodynamic model parameters
+//! estimated from flight test data", *J. Guidance, Control, and Dynamics*
+//! 20(1), 74-80, 1997; V. Klein and E. A. Morelli, *Aircraft System
+//! Identification*, AIAA, 2006.
 
 use nalgebra::{DMatrix, DVector, RowDVector};
 
@@ -155,6 +161,13 @@ pub struct OeFit {
     /// Standard errors of `b1, b0, a1, a0, delay_s` (`b1`'s 0 when not
     /// fitted).
     pub std_errors: OeParameters,
+    /// The same for coloured residuals ([`coloured_covariance`]: the
+    /// residuals' own autocorrelation instead of white noise; close to
+    /// `std_errors` when the residuals are white, larger in turbulence).
+    pub std_errors_coloured: OeParameters,
+    /// Lags of the residual autocorrelation that `std_errors_coloured`
+    /// sums (`L` of [`coloured_covariance`]).
+    pub coloured_lags: usize,
     /// Covariance of `(b1, b0)` (`[var b1, cov, var b0]`).
     pub numerator_covariance: [f64; 3],
     /// The cost `V` at the end.
@@ -683,15 +696,29 @@ pub fn fit_output_error(
     }
     let dof = pb.n_est.saturating_sub(n_par).max(1) as f64;
     let s2 = fit.cost / dof;
-    let cov = invert_scaled(&jtj).ok_or_else(|| {
+    let m_inv = invert_scaled(&jtj).ok_or_else(|| {
         IdentifyError::Fit("the parameters are not determined (singular J'J)".into())
-    })? * s2;
-    let se = |i: usize| cov[(i, i)].max(0.0).sqrt();
+    })?;
+    let cov = &m_inv * s2;
+    let (cov_coloured, coloured_lags) = coloured_covariance(&jac, &fit.r, pb.n_est, &m_inv);
+    let se_of = |c: &DMatrix<f64>, i: usize| c[(i, i)].max(0.0).sqrt();
+    let se = |i: usize| se_of(&cov, i);
     // Parameter order in J: a1, a0, tau, b0, [b1], c...
     let (b1, se_b1, var_b1, cov_b) = if structure.with_zero() {
         (theta[1], se(4), cov[(4, 4)], cov[(3, 4)])
     } else {
         (0.0, 0.0, 0.0, 0.0)
+    };
+    let std_errors_coloured = OeParameters {
+        b1: if structure.with_zero() {
+            se_of(&cov_coloured, 4)
+        } else {
+            0.0
+        },
+        b0: se_of(&cov_coloured, 3),
+        a1: se_of(&cov_coloured, 0),
+        a0: se_of(&cov_coloured, 1),
+        delay_s: se_of(&cov_coloured, 2),
     };
     let parameters = OeParameters {
         b1,
@@ -726,6 +753,8 @@ pub fn fit_output_error(
         parameters,
         delay_continuous_s,
         std_errors,
+        std_errors_coloured,
+        coloured_lags,
         numerator_covariance: [var_b1, cov_b, cov[(3, 3)]],
         cost: fit.cost,
         initial_cost,
@@ -735,6 +764,74 @@ pub fn fit_output_error(
         weighted_output: pb.yf,
         weighted_prediction,
     })
+}
+
+/// The covariance of the estimate for coloured residuals, and the lags it
+/// sums (Morelli and Klein 1997):
+/// ```text
+/// Cov = M^-1 [ sum_{|k| <= L} w_k R(k) G_k ] M^-1,   M = J'J,   G_k = sum_t J_t' J_{t+k}
+/// R(k) = (1/N) sum_t r_t r_{t+k},   w_k = 1 - |k| / (L + 1)  (Bartlett, so the sum stays >= 0)
+/// ```
+/// over the `n_est` estimation samples (`r` and the Jacobian's columns
+/// `jac` are zero outside them). `L` is three times the first lag at which
+/// `|R(k)|` falls inside the white-noise band `2 R(0) / sqrt(N)`, at most
+/// `N / 10`: white residuals give `L` of a few samples and the white
+/// covariance `R(0) M^-1`.
+pub fn coloured_covariance(
+    jac: &[Vec<f64>],
+    r: &[f64],
+    n_est: usize,
+    m_inv: &DMatrix<f64>,
+) -> (DMatrix<f64>, usize) {
+    let n = r.len();
+    let n_est = n_est.max(1);
+    let acf = |k: usize| -> f64 {
+        (0..n.saturating_sub(k))
+            .map(|t| r[t] * r[t + k])
+            .sum::<f64>()
+            / n_est as f64
+    };
+    let r0 = acf(0);
+    let band = 2.0 * r0 / (n_est as f64).sqrt();
+    let cap = (n_est / 10).max(1);
+    let first_inside = (1..=cap).find(|&k| acf(k).abs() <= band).unwrap_or(cap);
+    let lags = (3 * first_inside).min(cap);
+    // The autocorrelation applied to each column, h_j[t] = sum_k w_k R(k)
+    // J_j[t + k] (k from -L to L), then middle[i][j] = sum_t J_i[t] h_j[t]:
+    // the double sum in O(p N L) instead of O(p^2 N L).
+    let weights: Vec<f64> = (0..=lags)
+        .map(|k| (1.0 - k as f64 / (lags + 1) as f64) * acf(k))
+        .collect();
+    let smoothed: Vec<Vec<f64>> = jac
+        .iter()
+        .map(|col| {
+            (0..n)
+                .map(|t| {
+                    let mut h = weights[0] * col[t];
+                    for (k, w) in weights.iter().enumerate().skip(1) {
+                        if t + k < n {
+                            h += w * col[t + k];
+                        }
+                        if t >= k {
+                            h += w * col[t - k];
+                        }
+                    }
+                    h
+                })
+                .collect()
+        })
+        .collect();
+    let p = jac.len();
+    let middle = DMatrix::from_fn(p, p, |i, j| {
+        jac[i]
+            .iter()
+            .zip(&smoothed[j])
+            .map(|(a, b)| a * b)
+            .sum::<f64>()
+    });
+    // Symmetric in exact arithmetic; make it so in floating point.
+    let middle = (&middle + middle.transpose()) * 0.5;
+    (m_inv * middle * m_inv, lags)
 }
 
 /// The inverse of a symmetric positive definite matrix after diagonal

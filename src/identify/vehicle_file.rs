@@ -34,7 +34,8 @@ pub fn vehicle_toml(
          # Continuous-time output error (exact ZOH, fractional delay on the 1 ms grid), weighted by a\n\
          #   high-pass at {:.3} rad/s; band {:.3}..{:.3} rad/s ({}).\n\
          # Standard errors: b1 {:.4}, b0 {:.4}, a1 {:.4}, a0 {:.4}, delay {:.5} s (white-residual\n\
-         #   Gauss-Newton; residual lag-1 correlation {:.2}).\n\
+         #   Gauss-Newton; residual lag-1 correlation {:.2}); for the residuals' own colour ({} lags):\n\
+         #   b1 {:.4}, b0 {:.4}, a1 {:.4}, a0 {:.4}, delay {:.5} s.\n\
          # Held-out NRMSE {:.4} (estimation {:.4}); against the spectral estimate over the band: worst\n\
          #   {:.3} dB, {:.3} deg (rms {:.3} dB, {:.3} deg, {} frequencies).\n",
         id.segment.t0_s,
@@ -58,6 +59,12 @@ pub fn vehicle_toml(
         se.a0,
         se.delay_s,
         id.fit.residual_lag1,
+        id.fit.coloured_lags,
+        id.fit.std_errors_coloured.b1,
+        id.fit.std_errors_coloured.b0,
+        id.fit.std_errors_coloured.a1,
+        id.fit.std_errors_coloured.a0,
+        id.fit.std_errors_coloured.delay_s,
         id.nrmse_holdout,
         id.nrmse_estimation,
         id.band_error.worst_db,
