@@ -151,6 +151,15 @@ impl Axis {
         }
     }
 
+    /// The smallest value the axis can take (its [`Axis::max_value`]'s twin).
+    pub fn min_value(&self) -> f64 {
+        match self {
+            Axis::Fixed(v) => *v,
+            Axis::Range { min, max, .. } => min.min(*max),
+            Axis::Values(v) => v.iter().copied().fold(f64::INFINITY, f64::min),
+        }
+    }
+
     /// The largest value the axis can take (NaN-free axes: validated).
     pub fn max_value(&self) -> f64 {
         match self {

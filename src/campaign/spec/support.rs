@@ -7,7 +7,7 @@
 //! (a bad axis would otherwise fail every run); which vehicle a plant can
 //! fly is the flight layer's one rule, [`PlantKind::refuses`].
 
-use super::{Axis, CampaignSpec};
+use super::CampaignSpec;
 use crate::aircraft::dispersion::{CG_PCT_MAC_RANGE, IYY_PCT_RANGE, MASS_PCT_RANGE};
 use crate::campaign::CampaignError;
 use crate::flight::PlantKind;
@@ -82,19 +82,6 @@ pub const PLANT_SUPPORT: [AxisSupport; 7] = [
     },
 ];
 
-/// The smallest and largest value an axis can take.
-fn axis_bounds(axis: &Axis) -> (f64, f64) {
-    match axis {
-        Axis::Range { min, max, .. } => (min.min(*max), min.max(*max)),
-        other => other
-            .grid_values()
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                (lo.min(*v), hi.max(*v))
-            }),
-    }
-}
-
 impl CampaignSpec {
     /// Every axis of [`PLANT_SUPPORT`] within its JSBSim range and, where
     /// it is not zero, applied by every plant the spec flies.
@@ -113,7 +100,7 @@ impl CampaignSpec {
             let Some((_, axis)) = axes.iter().find(|(name, _)| *name == row.axis) else {
                 continue;
             };
-            let (a, b) = axis_bounds(axis);
+            let (a, b) = (axis.min_value(), axis.max_value());
             if let Some((lo, hi)) = row.range {
                 if !(a.is_finite() && b.is_finite() && a >= lo && b <= hi) {
                     return Err(unsupported(
@@ -139,6 +126,7 @@ impl CampaignSpec {
 
 #[cfg(test)]
 mod tests {
+    use super::super::Axis;
     use super::*;
 
     /// Every axis of the table is a dispersion axis, listed once, and every

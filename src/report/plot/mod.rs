@@ -255,6 +255,36 @@ fn tick_label(v: f64, range: (f64, f64)) -> String {
 }
 
 /// Checks one series: points present and consistent lengths.
+/// The checked [`Series`] of a chart's curves, each given as `(name, x, y,
+/// style, colour)` by `xy` (a curve without a colour takes its position):
+/// the Nyquist and Nichols charts' loci. `what` names the chart in a
+/// curve's error, `chart` in the error for no curves.
+fn curve_series<C>(
+    path: &Path,
+    what: &str,
+    chart: &str,
+    curves: &[C],
+    xy: impl Fn(&C) -> (&str, &[f64], &[f64], LineStyle, Option<usize>),
+) -> Result<Vec<Series>, ReportError> {
+    if curves.is_empty() {
+        return Err(plot_err(path, format!("{chart} has no curves")));
+    }
+    let mut series = Vec::with_capacity(curves.len());
+    for (i, c) in curves.iter().enumerate() {
+        let (name, x, y, style, color) = xy(c);
+        let s = Series {
+            name: name.to_string(),
+            x: x.to_vec(),
+            y: y.to_vec(),
+            style,
+            color: Some(color.unwrap_or(i)),
+        };
+        check_series(path, what, &s)?;
+        series.push(s);
+    }
+    Ok(series)
+}
+
 fn check_series(path: &Path, what: &str, s: &Series) -> Result<(), ReportError> {
     if s.x.is_empty() || s.y.is_empty() {
         return Err(plot_err(

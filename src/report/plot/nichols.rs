@@ -79,21 +79,9 @@ pub struct NicholsPlot {
 /// names the curve or region), an invalid range; I/O errors.
 pub fn nichols_plot(path: impl AsRef<Path>, plot: &NicholsPlot) -> Result<(), ReportError> {
     let path = path.as_ref();
-    if plot.curves.is_empty() {
-        return Err(plot_err(path, "Nichols chart has no curves"));
-    }
-    let mut series = Vec::new();
-    for (i, c) in plot.curves.iter().enumerate() {
-        let s = Series {
-            name: c.name.clone(),
-            x: c.phase_deg.clone(),
-            y: c.mag_db.clone(),
-            style: c.style,
-            color: Some(c.color.unwrap_or(i)),
-        };
-        check_series(path, "Nichols", &s)?;
-        series.push(s);
-    }
+    let series = curve_series(path, "Nichols", "Nichols chart", &plot.curves, |c| {
+        (&c.name, &c.phase_deg, &c.mag_db, c.style, c.color)
+    })?;
     for r in &plot.regions {
         if r.phase_deg.len() != r.mag_db.len() || r.phase_deg.len() < 3 {
             return Err(plot_err(

@@ -44,21 +44,9 @@ pub struct NyquistPlot {
 /// an invalid `half_width`; I/O errors.
 pub fn nyquist_plot(path: impl AsRef<Path>, plot: &NyquistPlot) -> Result<(), ReportError> {
     let path = path.as_ref();
-    if plot.curves.is_empty() {
-        return Err(plot_err(path, "Nyquist plot has no curves"));
-    }
-    let mut series = Vec::new();
-    for (i, c) in plot.curves.iter().enumerate() {
-        let s = Series {
-            name: c.name.clone(),
-            x: c.re.clone(),
-            y: c.im.clone(),
-            style: c.style,
-            color: Some(c.color.unwrap_or(i)),
-        };
-        check_series(path, "Nyquist", &s)?;
-        series.push(s);
-    }
+    let series = curve_series(path, "Nyquist", "Nyquist plot", &plot.curves, |c| {
+        (&c.name, &c.re, &c.im, c.style, c.color)
+    })?;
     let finite = |s: &Series| {
         s.x.iter()
             .zip(&s.y)
