@@ -1,6 +1,7 @@
 //! The detector's matrix-pencil fit (`lti::fit_modes`) on a probe-sized
-//! record, at the detector's 50 Hz and at 25 Hz, side by side in
-//! one run: `cargo run --release --example bench_fit_modes [NOISE]`
+//! record, with the randomized subspace (the default) and the full SVD, at
+//! the detector's 50 Hz and at 25 Hz, side by side in one run:
+//! `cargo run --release --example bench_fit_modes [NOISE]`
 //! (scripts/bench-fit-modes.sh). The record: two channels over a 9.5 s
 //! window (the detector's window of a 10 s probe), six damped modes from
 //! 0.6 to 30 rad/s, a constant, and white noise of relative size NOISE
@@ -48,16 +49,20 @@ fn main() {
         .and_then(|a| a.parse().ok())
         .unwrap_or(1e-6);
     const REPS: usize = 20;
-    println!("| rate Hz | samples | ms per fit (best of {REPS}) | order | slowest mode rate 1/s |");
-    println!("|---|---|---|---|---|");
-    for hz in [50.0, 25.0] {
+    println!("| rate Hz | samples | subspace | ms per fit (best of {REPS}) | order | slowest mode rate 1/s | residual |");
+    println!("|---|---|---|---|---|---|---|");
+    for (hz, full) in [(50.0, true), (50.0, false), (25.0, true), (25.0, false)] {
         let n = (9.5 * hz) as usize;
         let (q, u, dt) = record(n, noise);
+        let opts = ModeFitOptions {
+            full_svd: full,
+            ..ModeFitOptions::default()
+        };
         let mut best = f64::INFINITY;
         let mut fit = None;
         for _ in 0..REPS {
             let t = std::time::Instant::now();
-            let f = fit_modes(&[&q, &u], dt, &ModeFitOptions::default()).expect("fit");
+            let f = fit_modes(&[&q, &u], dt, &opts).expect("fit");
             best = best.min(t.elapsed().as_secs_f64());
             fit = Some(f);
         }
@@ -70,9 +75,11 @@ fn main() {
             .next()
             .unwrap_or(f64::NAN);
         println!(
-            "| {hz} | {n} | {:.2} | {} | {slowest:.5} |",
+            "| {hz} | {n} | {} | {:.2} | {} | {slowest:.6} | {:.2e} |",
+            if full { "full SVD" } else { "randomized" },
             best * 1e3,
-            f.order
+            f.order,
+            f.residual_rel
         );
     }
 }

@@ -17,10 +17,29 @@
 //! parameter `L` is 40 % of the samples (between `N/3` and `N/2`, where the
 //! estimate's variance is smallest).
 //!
+//! ## Numerics
+//! Only the leading right singular vectors of `Y` are needed (at most the
+//! order cap plus a margin), so they come from a randomized subspace
+//! iteration (Halko, Martinsson and Tropp 2011) followed by an exact SVD of
+//! the small projected matrix; every SVD is a one-sided Jacobi SVD of a
+//! triangular QR factor and every least-squares solve a Householder QR,
+//! because nalgebra 0.33's SVD loses accuracy on matrices with clustered
+//! singular values (the pencil matrix `V'[0..L, :]` is one: its least-squares
+//! solve left a residual of 1e-3 on an exact signal and read a 0.1 1/s mode
+//! as 0.097). The amplitudes are fitted on the real basis `Re z^k`, `Im z^k`
+//! of each conjugate pair. Measured by `scripts/bench-fit-modes.sh`: about a
+//! third of the former fit's time at the detector's size, with the same
+//! readings as the full SVD over a seeded family (the tests below).
+//!
 //! ## References
 //! - Y. Hua and T. K. Sarkar, "Matrix pencil method for estimating
 //!   parameters of exponentially damped/undamped sinusoids in noise",
 //!   IEEE Trans. ASSP 38(5), 814-824, 1990.
+//! - N. Halko, P. G. Martinsson and J. A. Tropp, "Finding structure with
+//!   randomness: probabilistic algorithms for constructing approximate
+//!   matrix decompositions", SIAM Review 53(2), 217-288, 2011.
+//! - J. Demmel and K. Veselic, "Jacobi's method is more accurate than QR",
+//!   SIAM J. Matrix Anal. Appl. 13(4), 1204-1245, 1992.
 //! - T. K. Sarkar and O. Pereira, "Using the matrix pencil method to
 //!   estimate the parameters of a sum of complex exponentials", IEEE
 //!   Antennas and Propagation Magazine 37(1), 48-55, 1995.
@@ -70,6 +89,10 @@ pub struct ModeFitOptions {
     pub rel_tol: f64,
     /// Largest model order.
     pub max_order: usize,
+    /// The signal subspace from the full SVD of the Hankel matrix instead of
+    /// the randomized subspace iteration (the reference that one is checked
+    /// against; several times slower at the detector's sizes).
+    pub full_svd: bool,
 }
 
 impl Default for ModeFitOptions {
@@ -77,6 +100,7 @@ impl Default for ModeFitOptions {
         Self {
             rel_tol: 1e-12,
             max_order: 30,
+            full_svd: false,
         }
     }
 }
@@ -126,16 +150,12 @@ pub fn fit_modes(
         let (c, i) = (r / rows, r % rows);
         channels[c][i + j] / scale[c]
     });
-    let svd = y.svd(false, true);
-    let vt = svd.v_t.ok_or(LtiError::BadData {
-        what: "fit_modes",
-        reason: "SVD failed",
-    })?;
-    let s = &svd.singular_values;
-    // nalgebra does not promise an order: sort.
-    let mut idx: Vec<usize> = (0..s.len()).collect();
-    idx.sort_by(|&a, &b| s[b].total_cmp(&s[a]));
-    let s0 = s[idx[0]];
+    let (sv, v) =
+        right_singular(y, opts.max_order.min(l), opts.full_svd).ok_or(LtiError::BadData {
+            what: "fit_modes",
+            reason: "SVD failed",
+        })?;
+    let s0 = sv[0];
     if s0 == 0.0 {
         return Ok(ModeFit {
             modes: Vec::new(),
@@ -149,9 +169,9 @@ pub fn fit_modes(
     // whose fit residual is within a factor 2 of the best is kept (an order
     // below the true one leaves the pencil mis-specified and its roots
     // wrong; one far above it fits noise-level directions).
-    let m_max = idx
+    let m_max = sv
         .iter()
-        .take_while(|&&i| s[i] > opts.rel_tol * s0)
+        .take_while(|&&si| si > opts.rel_tol * s0)
         .count()
         .clamp(1, opts.max_order.min(l));
     let mut best: Option<Candidate> = None;
@@ -161,7 +181,7 @@ pub fn fit_modes(
     let m_start = 1;
     let mut stale = 0;
     for m in m_start..=m_max {
-        let Some(c) = candidate(&vt, &idx, l, m, channels, &scale, n) else {
+        let Some(c) = candidate(&v, l, m, channels, &scale, n) else {
             continue;
         };
         let improves = best
@@ -234,6 +254,150 @@ pub fn fit_modes(
     })
 }
 
+/// The largest singular values of `y`, in decreasing order, and their right
+/// singular vectors (as columns), at least `k` of them where `y` has them.
+///
+/// The SVD itself is a one-sided Jacobi SVD ([`jacobi_svd`]) of the
+/// triangular factor of `y T`, where `T` is an orthonormal basis of `y`'s
+/// dominant right subspace. With `k` well below the columns (and not `full`),
+/// `T` comes from the randomized subspace iteration of Halko, Martinsson and
+/// Tropp (2011, Algorithm 4.4): a fixed test matrix with `k + 10` columns and
+/// two power iterations, each re-orthonormalised by Householder QR; `y^T y` is
+/// never formed, so the condition number is not squared; a signal of rank
+/// below `k + 10` (a linear system's response) is captured to round-off and
+/// each further direction `i` with an error of order `(s_{k+11} / s_i)^6`.
+/// Otherwise `T` is the identity (the full SVD).
+fn right_singular(y: DMatrix<f64>, k: usize, full: bool) -> Option<(Vec<f64>, DMatrix<f64>)> {
+    const OVERSAMPLING: usize = 10;
+    const POWER_ITERATIONS: usize = 2;
+    let cols = y.ncols();
+    let r = k + OVERSAMPLING;
+    let (sv, v) = if !full && 2 * r <= cols.min(y.nrows()) {
+        // A fixed xorshift stream: the same test matrix on every call.
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let omega = DMatrix::from_fn(cols, r, |_, _| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        });
+        // `y^T q` through the transpose, so that both products are blocked
+        // matrix products.
+        let yt = y.transpose();
+        let mut q = (&y * omega).qr().q();
+        for _ in 0..POWER_ITERATIONS {
+            let w = (&yt * &q).qr().q();
+            q = (&y * w).qr().q();
+        }
+        let t = (&yt * &q).qr().q();
+        let (sv, z) = jacobi_svd((&y * &t).qr().r())?;
+        (sv, t * z)
+    } else if y.nrows() >= cols {
+        jacobi_svd(y.qr().r())?
+    } else {
+        return None;
+    };
+    // Decreasing order.
+    let mut idx: Vec<usize> = (0..sv.len()).collect();
+    idx.sort_by(|&a, &b| sv[b].total_cmp(&sv[a]));
+    let sorted = idx.iter().map(|&i| sv[i]).collect();
+    let v = DMatrix::from_fn(v.nrows(), idx.len(), |i, j| v[(i, idx[j])]);
+    Some((sorted, v))
+}
+
+/// The singular values of a square `a` and its right singular vectors (as
+/// columns, in the same order): the one-sided Jacobi SVD (Hestenes 1958;
+/// Demmel and Veselic 1992), which rotates pairs of columns of `a` until all
+/// are orthogonal (`a Z = U S`), accumulating the rotations in `Z`. Chosen
+/// over nalgebra 0.33's SVD, which can lose accuracy on matrices with
+/// clustered singular values (a reconstruction error of 1e-3 was measured on
+/// this fit's pencil matrices; nalgebra issue 1172); Jacobi is accurate to
+/// round-off in every singular value relative to its own size. `None` when
+/// the sweeps do not converge.
+fn jacobi_svd(mut a: DMatrix<f64>) -> Option<(Vec<f64>, DMatrix<f64>)> {
+    const MAX_SWEEPS: usize = 60;
+    let (rows, n) = a.shape();
+    let mut z = DMatrix::<f64>::identity(n, n);
+    let mut norm2 = vec![0.0f64; n];
+    let mut converged = false;
+    let (ad, zd) = (a.as_mut_slice(), z.as_mut_slice());
+    for _ in 0..MAX_SWEEPS {
+        for (i, v) in norm2.iter_mut().enumerate() {
+            *v = ad[i * rows..(i + 1) * rows].iter().map(|x| x * x).sum();
+        }
+        let mut rotated = false;
+        for i in 0..n {
+            for j in i + 1..n {
+                let (ai, aj) = column_pair(ad, rows, i, j);
+                let gamma: f64 = ai.iter().zip(aj.iter()).map(|(x, y)| x * y).sum();
+                let (alpha, beta) = (norm2[i], norm2[j]);
+                if gamma == 0.0 || gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt() {
+                    continue;
+                }
+                rotated = true;
+                let zeta = (beta - alpha) / (2.0 * gamma);
+                let t = zeta.signum() / (zeta.abs() + zeta.hypot(1.0));
+                let c = 1.0 / t.hypot(1.0);
+                let s = c * t;
+                rotate(ai, aj, c, s);
+                let (zi, zj) = column_pair(zd, n, i, j);
+                rotate(zi, zj, c, s);
+                norm2[i] = alpha - t * gamma;
+                norm2[j] = beta + t * gamma;
+            }
+        }
+        if !rotated {
+            converged = true;
+            break;
+        }
+    }
+    if !converged || ad.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let sv = (0..n)
+        .map(|i| {
+            ad[i * rows..(i + 1) * rows]
+                .iter()
+                .map(|x| x * x)
+                .sum::<f64>()
+                .sqrt()
+        })
+        .collect();
+    Some((sv, z))
+}
+
+/// Columns `i < j` of a column-major matrix with `rows` rows, both mutable.
+fn column_pair(data: &mut [f64], rows: usize, i: usize, j: usize) -> (&mut [f64], &mut [f64]) {
+    let (head, tail) = data.split_at_mut(j * rows);
+    (&mut head[i * rows..(i + 1) * rows], &mut tail[..rows])
+}
+
+/// The plane rotation `(x, y) <- (c x - s y, s x + c y)` of two columns.
+fn rotate(x: &mut [f64], y: &mut [f64], c: f64, s: f64) {
+    for (xi, yi) in x.iter_mut().zip(y.iter_mut()) {
+        let (a, b) = (*xi, *yi);
+        *xi = c * a - s * b;
+        *yi = s * a + c * b;
+    }
+}
+
+/// Least squares `x = argmin |a x - b|` for a tall `a` of full column rank,
+/// by Householder QR and back substitution; `None` when a diagonal of `R` is
+/// below `rel_tol` times the largest (the columns are dependent to that
+/// tolerance).
+fn least_squares(a: &DMatrix<f64>, b: &DMatrix<f64>, rel_tol: f64) -> Option<DMatrix<f64>> {
+    if a.nrows() < a.ncols() {
+        return None;
+    }
+    let qr = a.clone().qr();
+    let r = qr.r();
+    let dmax = r.diagonal().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if dmax.is_nan() || dmax <= 0.0 || r.diagonal().iter().any(|v| v.abs() <= rel_tol * dmax) {
+        return None;
+    }
+    r.solve_upper_triangular(&qr.q().tr_mul(b))
+}
+
 /// One model order's poles, per-pole amplitudes and fit residual.
 #[derive(Clone)]
 struct Candidate {
@@ -244,8 +408,7 @@ struct Candidate {
 
 /// The pencil's poles for order `m` and their least-squares amplitudes.
 fn candidate(
-    vt: &DMatrix<f64>,
-    idx: &[usize],
+    v: &DMatrix<f64>,
     l: usize,
     m: usize,
     channels: &[&[f64]],
@@ -253,41 +416,57 @@ fn candidate(
     n: usize,
 ) -> Option<Candidate> {
     // V' = (L+1) x M.
-    let v = DMatrix::from_fn(l + 1, m, |i, j| vt[(idx[j], i)]);
+    let v = v.columns(0, m);
     let p = v.rows(0, l).into_owned();
     let q = v.rows(1, l).into_owned();
-    let phi = p.svd(true, true).solve(&q, 1e-14).ok()?;
+    let phi = least_squares(&p, &q, 1e-14)?;
     let z: Vec<Complex64> = phi.complex_eigenvalues().iter().copied().collect();
     if z.iter()
         .any(|zi| !(zi.re.is_finite() && zi.im.is_finite()) || zi.norm() == 0.0)
     {
         return None;
     }
-    // Amplitudes: least squares on the Vandermonde columns (each scaled to
-    // unit norm, so a growing and a decaying mode are conditioned alike).
-    let mut vand = DMatrix::from_fn(n, m, |k, i| z[i].powu(k as u32));
-    let norms: Vec<f64> = (0..m).map(|i| vand.column(i).norm()).collect();
+    // Amplitudes: least squares on the real Vandermonde basis, a real mode's
+    // column `z^k` and a conjugate pair's `Re z^k`, `Im z^k` (the same span as
+    // the complex columns `z^k`, `conj(z)^k` for real data, at a quarter of
+    // the cost), each scaled to unit norm so that a growing and a decaying
+    // mode are conditioned alike.
+    let partner = conjugate_partners(&z)?;
+    let mut basis = DMatrix::<f64>::zeros(n, m);
+    for (i, (mut col, zi)) in basis.column_iter_mut().zip(&z).enumerate() {
+        let take_im = matches!(partner[i], Some(j) if j < i);
+        let mut zk = Complex64::new(1.0, 0.0);
+        for v in col.iter_mut() {
+            *v = if take_im { zk.im } else { zk.re };
+            zk *= zi;
+        }
+    }
+    let norms: Vec<f64> = (0..m).map(|i| basis.column(i).norm()).collect();
     if norms.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
         return None;
     }
     for (i, nm) in norms.iter().enumerate() {
-        vand.column_mut(i).unscale_mut(*nm);
+        basis.column_mut(i).unscale_mut(*nm);
     }
-    let vsvd = vand.clone().svd(true, true);
-    let smax = vsvd.singular_values.max();
+    let rhs = DMatrix::from_fn(n, channels.len(), |k, c| channels[c][k] / scale[c]);
+    let coef = least_squares(&basis, &rhs, 1e-13)?;
+    let fit = &basis * &coef;
     let mut amp0 = vec![0.0f64; m];
     let (mut res2, mut tot2) = (0.0, 0.0);
-    for (c, ch) in channels.iter().enumerate() {
-        let rhs = DMatrix::from_fn(n, 1, |k, _| Complex64::new(ch[k] / scale[c], 0.0));
-        let h = vsvd.solve(&rhs, 1e-13 * smax).ok()?;
-        let fit = &vand * &h;
-        let mean = ch.iter().sum::<f64>() / n as f64 / scale[c];
+    for c in 0..channels.len() {
+        let mean = rhs.column(c).sum() / n as f64;
         for k in 0..n {
-            res2 += (fit[(k, 0)] - rhs[(k, 0)]).norm_sqr();
-            tot2 += (rhs[(k, 0)].re - mean).powi(2);
+            res2 += (fit[(k, c)] - rhs[(k, c)]).powi(2);
+            tot2 += (rhs[(k, c)] - mean).powi(2);
         }
         for i in 0..m {
-            amp0[i] = amp0[i].max(h[(i, 0)].norm() / norms[i]);
+            // |h| of the complex amplitude: a real mode's coefficient; half
+            // the length of a pair's (Re, Im) coefficients, for each pole.
+            let a = match partner[i] {
+                None => coef[(i, c)].abs() / norms[i],
+                Some(j) => (coef[(i, c)] / norms[i]).hypot(coef[(j, c)] / norms[j]) / 2.0,
+            };
+            amp0[i] = amp0[i].max(a);
         }
     }
     let residual_rel = if tot2 > 0.0 {
@@ -300,6 +479,32 @@ fn candidate(
         amp0,
         residual_rel,
     })
+}
+
+/// Each complex pole's conjugate partner (the not yet paired pole of the
+/// opposite imaginary sign closest to its conjugate); `None` for a real pole.
+/// `None` overall when a complex pole has no partner (the eigenvalues of a
+/// real matrix come in pairs, so this is a failed decomposition).
+fn conjugate_partners(z: &[Complex64]) -> Option<Vec<Option<usize>>> {
+    let mut partner: Vec<Option<usize>> = vec![None; z.len()];
+    for i in 0..z.len() {
+        if z[i].im <= 0.0 || partner[i].is_some() {
+            continue;
+        }
+        let j = (0..z.len())
+            .filter(|&j| z[j].im < 0.0 && partner[j].is_none())
+            .min_by(|&a, &b| {
+                (z[a] - z[i].conj())
+                    .norm()
+                    .total_cmp(&(z[b] - z[i].conj()).norm())
+            })?;
+        partner[i] = Some(j);
+        partner[j] = Some(i);
+    }
+    z.iter()
+        .zip(&partner)
+        .all(|(zi, p)| zi.im == 0.0 || p.is_some())
+        .then_some(partner)
 }
 
 /// The complex amplitudes `h_{c,i}` of `y_c(t_k) = sum_i h_{c,i} e^{s_i t_k}`
@@ -390,5 +595,171 @@ mod tests {
         assert!(fit_modes(&[&[1.0; 4]], 0.1, &ModeFitOptions::default()).is_err());
         assert!(fit_modes(&[&[f64::NAN; 20]], 0.1, &ModeFitOptions::default()).is_err());
         assert!(fit_modes(&[&[1.0; 20]], 0.0, &ModeFitOptions::default()).is_err());
+    }
+
+    /// A seeded stream in [-0.5, 0.5).
+    fn stream(mut state: u64) -> impl FnMut() -> f64 {
+        move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        }
+    }
+
+    /// Two channels of damped modes `(rate, omega)` plus a constant, with
+    /// white noise of relative size `noise`.
+    fn record(modes: &[(f64, f64)], n: usize, dt: f64, noise: f64, seed: u64) -> [Vec<f64>; 2] {
+        let mut rnd = stream(seed);
+        let amp: Vec<(f64, f64, f64, f64)> = modes
+            .iter()
+            .map(|_| (1.0 + rnd(), 6.0 * rnd(), 0.5 + rnd(), 6.0 * rnd()))
+            .collect();
+        let mut q = vec![0.0; n];
+        let mut u = vec![0.0; n];
+        for k in 0..n {
+            let t = k as f64 * dt;
+            q[k] = 0.01;
+            for ((rate, w), (a, pa, b, pb)) in modes.iter().zip(&amp) {
+                let e = (rate * t).exp();
+                q[k] += a * e * (w * t + pa).cos();
+                u[k] += b * e * (w * t + pb).cos();
+            }
+            q[k] += noise * rnd();
+            u[k] += noise * rnd();
+        }
+        [q, u]
+    }
+
+    #[test]
+    fn jacobi_svd_recovers_a_known_factorisation_with_clustered_values() {
+        // A = U S V^T with U, V orthogonal (QR of seeded matrices) and
+        // singular values in clusters at 1 (the pencil's case), a gap, and a
+        // graded tail down to 1e-9.
+        let n = 24;
+        let mut rnd = stream(7);
+        let u = DMatrix::from_fn(n, n, |_, _| rnd()).qr().q();
+        let v = DMatrix::from_fn(n, n, |_, _| rnd()).qr().q();
+        let s: Vec<f64> = (0..n)
+            .map(|i| match i {
+                0..=9 => 1.0 + 1e-12 * i as f64,
+                10..=15 => 0.97,
+                _ => 10f64.powi(-(i as i32 - 15)),
+            })
+            .collect();
+        let a =
+            &u * DMatrix::from_diagonal(&nalgebra::DVector::from_vec(s.clone())) * v.transpose();
+        let (sv, z) = jacobi_svd(a.clone()).expect("converges");
+        let mut got = sv.clone();
+        got.sort_by(|x, y| y.total_cmp(x));
+        let mut want = s.clone();
+        want.sort_by(|x, y| y.total_cmp(x));
+        // Weyl: forming A in floating point perturbs each singular value by up
+        // to about n eps |A|; a backward-stable SVD adds the same order.
+        for (g, w) in got.iter().zip(&want) {
+            assert!((g - w).abs() <= n as f64 * f64::EPSILON, "{g} vs {w}");
+        }
+        // a Z has orthogonal columns of the singular values' lengths, and Z
+        // is orthogonal.
+        let az = &a * &z;
+        let ztz = z.transpose() * &z;
+        assert!((ztz - DMatrix::<f64>::identity(n, n)).amax() < 1e-14);
+        for (i, si) in sv.iter().enumerate() {
+            for j in 0..n {
+                let d = az.column(i).dot(&az.column(j));
+                let want = if i == j { si * si } else { 0.0 };
+                assert!((d - want).abs() < 1e-14, "({i}, {j}): {d} vs {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn an_exact_sum_of_twelve_exponentials_at_50_hz_is_fitted_exactly() {
+        // The record on which nalgebra 0.33's SVD solve of the pencil matrix
+        // lost accuracy (a least-squares residual of 1e-3 on an exact signal,
+        // the 0.1 1/s mode read as 0.097): five pairs, one real mode and a
+        // constant over 9.5 s at 50 Hz, no noise.
+        let modes = [
+            (-0.3, 4.7),
+            (-1.0, 12.0),
+            (-3.0, 20.0),
+            (-0.1, 0.6),
+            (-5.0, 0.0),
+            (-8.0, 30.0),
+        ];
+        let [q, u] = record(&modes, 475, 0.02, 0.0, 11);
+        for full_svd in [false, true] {
+            let opts = ModeFitOptions {
+                full_svd,
+                ..ModeFitOptions::default()
+            };
+            let fit = fit_modes(&[&q, &u], 0.02, &opts).unwrap();
+            assert_eq!(fit.order, 12, "full {full_svd}: {fit:?}");
+            assert!(
+                fit.residual_rel < 1e-10,
+                "full {full_svd}: {}",
+                fit.residual_rel
+            );
+            for (rate, w) in modes {
+                let m = fit
+                    .modes
+                    .iter()
+                    .min_by(|a, b| {
+                        ((a.omega_rad_s - w).abs() + (a.rate_per_s - rate).abs())
+                            .total_cmp(&((b.omega_rad_s - w).abs() + (b.rate_per_s - rate).abs()))
+                    })
+                    .unwrap();
+                assert!(
+                    (m.rate_per_s - rate).abs() < 1e-8 && (m.omega_rad_s - w).abs() < 1e-8,
+                    "full {full_svd}: ({rate}, {w}) read as {m:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_randomized_subspace_reads_the_slowest_mode_as_well_as_the_full_svd() {
+        // A seeded family: 2 to 7 modes (rates -4..0.3 1/s, frequencies
+        // 0.3..35 rad/s), 150 to 475 samples at 50 Hz, noise 0, 1e-6, 1e-3.
+        // The detector reads the least damped oscillation: the randomized
+        // fit's error on it stays within twice the full SVD's (plus 1e-9).
+        let mut rnd = stream(2026);
+        let mut rows = Vec::new();
+        for member in 0..18 {
+            let count = 2 + (member % 6);
+            let mut modes: Vec<(f64, f64)> = (0..count)
+                .map(|_| {
+                    (
+                        -2.0 + 4.3 * rnd().min(0.0) - 0.1 - 0.2 * rnd(),
+                        17.65 + 35.0 * rnd(),
+                    )
+                })
+                .collect();
+            // The slowest: a lightly damped (or growing) low-frequency pair.
+            let slow = (0.3 * rnd(), 1.0 + 2.0 * (rnd() + 0.5));
+            modes.push(slow);
+            let n = [150, 300, 475][member % 3];
+            let noise = [0.0, 1e-6, 1e-3][(member / 3) % 3];
+            let [q, u] = record(&modes, n, 0.02, noise, 100 + member as u64);
+            let err = |full_svd: bool| {
+                let opts = ModeFitOptions {
+                    full_svd,
+                    ..ModeFitOptions::default()
+                };
+                let fit = fit_modes(&[&q, &u], 0.02, &opts).unwrap();
+                fit.modes
+                    .iter()
+                    .filter(|m| (m.omega_rad_s - slow.1).abs() < 0.2)
+                    .map(|m| (m.rate_per_s - slow.0).abs())
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let (randomized, full) = (err(false), err(true));
+            rows.push(format!(
+                "member {member}: {} modes, n {n}, noise {noise:e}: randomized {randomized:.2e}, full {full:.2e}",
+                modes.len()
+            ));
+            assert!(randomized <= 2.0 * full + 1e-9, "{}", rows.join("\n"));
+        }
+        println!("{}", rows.join("\n"));
     }
 }

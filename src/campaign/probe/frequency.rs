@@ -107,6 +107,7 @@ pub fn estimate_loop(trace: &Trace, ms: &Multisine) -> Option<Vec<(f64, Complex6
     let opts = ModeFitOptions {
         rel_tol: 1e-12,
         max_order: 70,
+        ..ModeFitOptions::default()
     };
     let mut poles: Vec<Complex64> = fit_modes(&[&uc, &up], dt, &opts).ok()?.poles;
     for &w in &ms.omegas_rad_s {
