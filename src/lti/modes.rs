@@ -44,7 +44,7 @@
 //!   estimate the parameters of a sum of complex exponentials", IEEE
 //!   Antennas and Propagation Magazine 37(1), 48-55, 1995.
 
-use nalgebra::DMatrix;
+use nalgebra::{ComplexField, DMatrix};
 use num_complex::Complex64;
 use serde::Serialize;
 
@@ -381,21 +381,26 @@ fn rotate(x: &mut [f64], y: &mut [f64], c: f64, s: f64) {
     }
 }
 
-/// Least squares `x = argmin |a x - b|` for a tall `a` of full column rank,
-/// by Householder QR and back substitution; `None` when a diagonal of `R` is
-/// below `rel_tol` times the largest (the columns are dependent to that
-/// tolerance).
-fn least_squares(a: &DMatrix<f64>, b: &DMatrix<f64>, rel_tol: f64) -> Option<DMatrix<f64>> {
+/// Least squares `x = argmin |a x - b|` for a tall `a` of full column rank
+/// (real or complex), by Householder QR and back substitution; `None` when a
+/// diagonal of `R` is below `rel_tol` times the largest (the columns are
+/// dependent to that tolerance).
+fn least_squares<T: ComplexField<RealField = f64>>(
+    a: &DMatrix<T>,
+    b: &DMatrix<T>,
+    rel_tol: f64,
+) -> Option<DMatrix<T>> {
     if a.nrows() < a.ncols() {
         return None;
     }
     let qr = a.clone().qr();
     let r = qr.r();
-    let dmax = r.diagonal().iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    if dmax.is_nan() || dmax <= 0.0 || r.diagonal().iter().any(|v| v.abs() <= rel_tol * dmax) {
+    let size: Vec<f64> = r.diagonal().iter().map(|v| v.clone().modulus()).collect();
+    let dmax = size.iter().fold(0.0f64, |m, v| m.max(*v));
+    if dmax.is_nan() || dmax <= 0.0 || size.iter().any(|v| *v <= rel_tol * dmax) {
         return None;
     }
-    r.solve_upper_triangular(&qr.q().tr_mul(b))
+    r.solve_upper_triangular(&qr.q().ad_mul(b))
 }
 
 /// One model order's poles, per-pole amplitudes and fit residual.
@@ -538,20 +543,27 @@ pub fn fit_amplitudes(
         });
     }
     let z: Vec<Complex64> = poles.iter().map(|p| (p * dt_s).exp()).collect();
-    let vand = DMatrix::from_fn(n, z.len(), |k, i| z[i].powu(k as u32));
-    let svd = vand.svd(true, true);
-    channels
-        .iter()
-        .map(|ch| {
-            let rhs = DMatrix::from_fn(n, 1, |k, _| Complex64::new(ch[k], 0.0));
-            svd.solve(&rhs, 1e-14)
-                .map(|h| h.column(0).iter().copied().collect())
-                .map_err(|_| LtiError::BadData {
-                    what: "fit_amplitudes",
-                    reason: "the least-squares solve failed",
-                })
-        })
-        .collect()
+    // Columns scaled to unit norm (a growing and a decaying mode conditioned
+    // alike), the QR solve, the scale taken back out.
+    let mut vand = DMatrix::from_fn(n, z.len(), |k, i| z[i].powu(k as u32));
+    let norms: Vec<f64> = (0..z.len()).map(|i| vand.column(i).norm()).collect();
+    let failed = || LtiError::BadData {
+        what: "fit_amplitudes",
+        reason: "the least-squares solve failed (poles repeated or a column not finite)",
+    };
+    if norms.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+        return Err(failed());
+    }
+    for (i, nm) in norms.iter().enumerate() {
+        vand.column_mut(i).unscale_mut(*nm);
+    }
+    let rhs = DMatrix::from_fn(n, channels.len(), |k, c| {
+        Complex64::new(channels[c][k], 0.0)
+    });
+    let h = least_squares(&vand, &rhs, 1e-13).ok_or_else(failed)?;
+    Ok((0..channels.len())
+        .map(|c| (0..z.len()).map(|i| h[(i, c)] / norms[i]).collect())
+        .collect())
 }
 
 #[cfg(test)]

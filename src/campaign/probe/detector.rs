@@ -56,18 +56,20 @@ use crate::lti::{fit_modes, ModeFitOptions};
 pub struct DetectorSettings {
     /// Start of the fitted window, s after the probe's start.
     pub window_start_s: f64,
-    /// Rate the record is decimated to before the fit, Hz (default 50 Hz).
+    /// Rate the record is decimated to before the fit, Hz (default 25 Hz).
     ///
     /// Decimation keeps a sampled sum of exponentials one (`(z^k)^n`, every
-    /// growth rate unchanged), and the pencil's cost falls about with the
-    /// cube of the samples (`scripts/bench-fit-modes.sh`: 29 ms at 50 Hz,
-    /// 8 ms at 25 Hz for a 9.5 s record), but a lower rate is not free on
-    /// the nonlinear aircraft: at 25 Hz the exact referees still pass (the
-    /// paper's grid, the T-37, the family's linear models) and the default
-    /// campaign's margins move by at most 0.09 ms, yet the DHC-6's IMC-s
-    /// nominal probe at 0.05 rad reads "loop-unstable" (a growing mode
-    /// fitted to its nonlinear response on half the samples), so the
-    /// default stays at 50 Hz.
+    /// growth rate unchanged; frequencies above the new Nyquist frequency,
+    /// 78.5 rad/s at 25 Hz, fold), and the pencil's cost falls about with
+    /// the cube of the samples (`scripts/bench-fit-modes.sh`: 6.7-8.5 ms at
+    /// 50 Hz, 2.4-3.4 ms at 25 Hz for a 9.5 s record). 25 Hz was first
+    /// tried with the former pencil, whose nalgebra SVD solve was
+    /// inaccurate, and then the DHC-6's IMC-s nominal probe read a growing
+    /// mode that is not there; with the QR/Jacobi pencil every test passes
+    /// at 25 Hz, the exact referees as before (the findings of 24 December
+    /// 2026, docs/findings/2026-12-24-detector-numerics.md) and the default
+    /// campaign's margins move from the 50 Hz readings by at most 0.045 dB
+    /// and 0.09 ms.
     pub sample_rate_hz: f64,
     /// Oscillations slower than this are drift, rad/s (at least half a
     /// cycle in the window: `pi / window` is used when larger).
@@ -94,7 +96,7 @@ impl Default for DetectorSettings {
     fn default() -> Self {
         Self {
             window_start_s: 0.5,
-            sample_rate_hz: 50.0,
+            sample_rate_hz: 25.0,
             separation_rad_s: 0.5,
             min_amplitude: 1e-3,
             track_omega_rad_s: f64::NAN,
