@@ -164,20 +164,17 @@ pub fn balanced_reduction(
     };
     let lc = wc.cholesky().ok_or_else(not_pd)?.l();
     let lo = wo.cholesky().ok_or_else(not_pd)?.l();
-    let svd = (lo.transpose() * &lc).svd(true, true);
-    let (u, vt) = match (svd.u, svd.v_t) {
-        (Some(u), Some(vt)) => (u, vt),
-        _ => return Err(not_pd()),
-    };
-    // nalgebra does not promise sorted singular values: sort descending.
+    // The Hankel singular values: the one-sided Jacobi SVD (nalgebra 0.33's
+    // SVD can lose accuracy when two of them are close).
+    let svd = crate::lti::linalg::jacobi_svd(lo.transpose() * &lc).ok_or_else(not_pd)?;
     let mut idx: Vec<usize> = (0..n).collect();
     idx.sort_by(|&i, &j| svd.singular_values[j].total_cmp(&svd.singular_values[i]));
     let sv: Vec<f64> = idx.iter().map(|&i| svd.singular_values[i]).collect();
     if sv.iter().any(|&s| s <= 0.0) {
         return Err(not_pd());
     }
-    let u = DMatrix::from_fn(n, n, |r, c| u[(r, idx[c])]);
-    let v = DMatrix::from_fn(n, n, |r, c| vt[(idx[c], r)]);
+    let u = DMatrix::from_fn(n, n, |r, c| svd.av[(r, idx[c])] / sv[c]);
+    let v = DMatrix::from_fn(n, n, |r, c| svd.v[(r, idx[c])]);
     let s_inv_half =
         DMatrix::from_diagonal(&DVector::from_iterator(n, sv.iter().map(|s| s.powf(-0.5))));
     let t = &lc * &v * &s_inv_half;

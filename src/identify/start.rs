@@ -84,7 +84,9 @@ fn levy(
             b[2 * i] = rhs.re * scale;
             b[2 * i + 1] = rhs.im * scale;
         }
-        let x = a.svd(true, true).solve(&b, 1e-12).ok()?;
+        // Least squares by QR (nalgebra 0.33's SVD solve can lose accuracy).
+        let b = DMatrix::from_column_slice(b.len(), 1, b.as_slice());
+        let x = crate::lti::linalg::least_squares(&a, &b, 1e-12)?;
         let (a1, a0) = (x[0], x[1]);
         let (b1, b0) = if with_zero { (x[2], x[3]) } else { (0.0, x[2]) };
         prev = Some((a1, a0));

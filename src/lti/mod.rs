@@ -46,6 +46,9 @@
 //! - `fit.rs`: [`fit_frequency_response`] (a low-order model with a delay
 //!   fitted to a frequency response over a band, Levenberg-Marquardt on the
 //!   dB and degree errors, [`FitWeights`], [`FrequencyFit`]).
+//! - `linalg.rs` (crate-private): the one-sided Jacobi SVD and QR least
+//!   squares (nalgebra 0.33's SVD loses accuracy on clustered singular
+//!   values).
 //! - `modes.rs`: [`fit_modes`] (matrix pencil: the damped modes of sampled
 //!   signals, [`ModeFit`], [`Mode`]), [`fit_amplitudes`] (their complex
 //!   amplitudes for given poles).
@@ -97,6 +100,7 @@ mod disk;
 mod error;
 mod fit;
 mod freq;
+pub(crate) mod linalg;
 mod margins;
 mod metrics;
 mod modes;

@@ -44,10 +44,11 @@
 //!   estimate the parameters of a sum of complex exponentials", IEEE
 //!   Antennas and Propagation Magazine 37(1), 48-55, 1995.
 
-use nalgebra::{ComplexField, DMatrix};
+use nalgebra::DMatrix;
 use num_complex::Complex64;
 use serde::Serialize;
 
+use super::linalg::{jacobi_svd, least_squares};
 use super::LtiError;
 
 /// One fitted mode `h z^n`, `z = e^{(rate + j omega) dt}`.
@@ -290,10 +291,11 @@ fn right_singular(y: DMatrix<f64>, k: usize, full: bool) -> Option<(Vec<f64>, DM
             q = (&y * w).qr().q();
         }
         let t = (&yt * &q).qr().q();
-        let (sv, z) = jacobi_svd((&y * &t).qr().r())?;
-        (sv, t * z)
+        let svd = jacobi_svd((&y * &t).qr().r())?;
+        (svd.singular_values, t * svd.v)
     } else if y.nrows() >= cols {
-        jacobi_svd(y.qr().r())?
+        let svd = jacobi_svd(y.qr().r())?;
+        (svd.singular_values, svd.v)
     } else {
         return None;
     };
@@ -303,104 +305,6 @@ fn right_singular(y: DMatrix<f64>, k: usize, full: bool) -> Option<(Vec<f64>, DM
     let sorted = idx.iter().map(|&i| sv[i]).collect();
     let v = DMatrix::from_fn(v.nrows(), idx.len(), |i, j| v[(i, idx[j])]);
     Some((sorted, v))
-}
-
-/// The singular values of a square `a` and its right singular vectors (as
-/// columns, in the same order): the one-sided Jacobi SVD (Hestenes 1958;
-/// Demmel and Veselic 1992), which rotates pairs of columns of `a` until all
-/// are orthogonal (`a Z = U S`), accumulating the rotations in `Z`. Chosen
-/// over nalgebra 0.33's SVD, which can lose accuracy on matrices with
-/// clustered singular values (a reconstruction error of 1e-3 was measured on
-/// this fit's pencil matrices; nalgebra issue 1172); Jacobi is accurate to
-/// round-off in every singular value relative to its own size. `None` when
-/// the sweeps do not converge.
-fn jacobi_svd(mut a: DMatrix<f64>) -> Option<(Vec<f64>, DMatrix<f64>)> {
-    const MAX_SWEEPS: usize = 60;
-    let (rows, n) = a.shape();
-    let mut z = DMatrix::<f64>::identity(n, n);
-    let mut norm2 = vec![0.0f64; n];
-    let mut converged = false;
-    let (ad, zd) = (a.as_mut_slice(), z.as_mut_slice());
-    for _ in 0..MAX_SWEEPS {
-        for (i, v) in norm2.iter_mut().enumerate() {
-            *v = ad[i * rows..(i + 1) * rows].iter().map(|x| x * x).sum();
-        }
-        let mut rotated = false;
-        for i in 0..n {
-            for j in i + 1..n {
-                let (ai, aj) = column_pair(ad, rows, i, j);
-                let gamma: f64 = ai.iter().zip(aj.iter()).map(|(x, y)| x * y).sum();
-                let (alpha, beta) = (norm2[i], norm2[j]);
-                if gamma == 0.0 || gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt() {
-                    continue;
-                }
-                rotated = true;
-                let zeta = (beta - alpha) / (2.0 * gamma);
-                let t = zeta.signum() / (zeta.abs() + zeta.hypot(1.0));
-                let c = 1.0 / t.hypot(1.0);
-                let s = c * t;
-                rotate(ai, aj, c, s);
-                let (zi, zj) = column_pair(zd, n, i, j);
-                rotate(zi, zj, c, s);
-                norm2[i] = alpha - t * gamma;
-                norm2[j] = beta + t * gamma;
-            }
-        }
-        if !rotated {
-            converged = true;
-            break;
-        }
-    }
-    if !converged || ad.iter().any(|v| !v.is_finite()) {
-        return None;
-    }
-    let sv = (0..n)
-        .map(|i| {
-            ad[i * rows..(i + 1) * rows]
-                .iter()
-                .map(|x| x * x)
-                .sum::<f64>()
-                .sqrt()
-        })
-        .collect();
-    Some((sv, z))
-}
-
-/// Columns `i < j` of a column-major matrix with `rows` rows, both mutable.
-fn column_pair(data: &mut [f64], rows: usize, i: usize, j: usize) -> (&mut [f64], &mut [f64]) {
-    let (head, tail) = data.split_at_mut(j * rows);
-    (&mut head[i * rows..(i + 1) * rows], &mut tail[..rows])
-}
-
-/// The plane rotation `(x, y) <- (c x - s y, s x + c y)` of two columns.
-fn rotate(x: &mut [f64], y: &mut [f64], c: f64, s: f64) {
-    for (xi, yi) in x.iter_mut().zip(y.iter_mut()) {
-        let (a, b) = (*xi, *yi);
-        *xi = c * a - s * b;
-        *yi = s * a + c * b;
-    }
-}
-
-/// Least squares `x = argmin |a x - b|` for a tall `a` of full column rank
-/// (real or complex), by Householder QR and back substitution; `None` when a
-/// diagonal of `R` is below `rel_tol` times the largest (the columns are
-/// dependent to that tolerance).
-fn least_squares<T: ComplexField<RealField = f64>>(
-    a: &DMatrix<T>,
-    b: &DMatrix<T>,
-    rel_tol: f64,
-) -> Option<DMatrix<T>> {
-    if a.nrows() < a.ncols() {
-        return None;
-    }
-    let qr = a.clone().qr();
-    let r = qr.r();
-    let size: Vec<f64> = r.diagonal().iter().map(|v| v.clone().modulus()).collect();
-    let dmax = size.iter().fold(0.0f64, |m, v| m.max(*v));
-    if dmax.is_nan() || dmax <= 0.0 || size.iter().any(|v| *v <= rel_tol * dmax) {
-        return None;
-    }
-    r.solve_upper_triangular(&qr.q().ad_mul(b))
 }
 
 /// One model order's poles, per-pole amplitudes and fit residual.
@@ -641,48 +545,6 @@ mod tests {
             u[k] += noise * rnd();
         }
         [q, u]
-    }
-
-    #[test]
-    fn jacobi_svd_recovers_a_known_factorisation_with_clustered_values() {
-        // A = U S V^T with U, V orthogonal (QR of seeded matrices) and
-        // singular values in clusters at 1 (the pencil's case), a gap, and a
-        // graded tail down to 1e-9.
-        let n = 24;
-        let mut rnd = stream(7);
-        let u = DMatrix::from_fn(n, n, |_, _| rnd()).qr().q();
-        let v = DMatrix::from_fn(n, n, |_, _| rnd()).qr().q();
-        let s: Vec<f64> = (0..n)
-            .map(|i| match i {
-                0..=9 => 1.0 + 1e-12 * i as f64,
-                10..=15 => 0.97,
-                _ => 10f64.powi(-(i as i32 - 15)),
-            })
-            .collect();
-        let a =
-            &u * DMatrix::from_diagonal(&nalgebra::DVector::from_vec(s.clone())) * v.transpose();
-        let (sv, z) = jacobi_svd(a.clone()).expect("converges");
-        let mut got = sv.clone();
-        got.sort_by(|x, y| y.total_cmp(x));
-        let mut want = s.clone();
-        want.sort_by(|x, y| y.total_cmp(x));
-        // Weyl: forming A in floating point perturbs each singular value by up
-        // to about n eps |A|; a backward-stable SVD adds the same order.
-        for (g, w) in got.iter().zip(&want) {
-            assert!((g - w).abs() <= n as f64 * f64::EPSILON, "{g} vs {w}");
-        }
-        // a Z has orthogonal columns of the singular values' lengths, and Z
-        // is orthogonal.
-        let az = &a * &z;
-        let ztz = z.transpose() * &z;
-        assert!((ztz - DMatrix::<f64>::identity(n, n)).amax() < 1e-14);
-        for (i, si) in sv.iter().enumerate() {
-            for j in 0..n {
-                let d = az.column(i).dot(&az.column(j));
-                let want = if i == j { si * si } else { 0.0 };
-                assert!((d - want).abs() < 1e-14, "({i}, {j}): {d} vs {want}");
-            }
-        }
     }
 
     #[test]
