@@ -12,11 +12,12 @@
 //!     --oe--> continuous-time output error on the samples: exact ZOH simulation with the
 //!             fractional delay, variable projection, Levenberg-Marquardt, high-pass weighting
 //!             at w_lo/2; the delay searched on the 1 ms grid; standard errors from J'J
-//!     --structure rule--> the zero kept when b1 is significant (Wald: |b1| / se(b1) >= 1.96),
+//!     --structure rule--> the zero kept when b1 is significant (Wald: |b1| / se(b1) >= 1.96,
+//!                         se from the coloured-residual covariance, Morelli and Klein 1997),
 //!                         else the zero-free structure b0 e^{-tau s}/(s^2 + a1 s + a0)
 //!     --quality--> NRMSE on held-out blocks (every 4th block of 2 s, simulated through,
 //!                  never fitted), dB / degree error against the estimate over the excited band,
-//!                  the zero's half-plane with its confidence
+//!                  the zero's half-plane with its confidence (coloured-residual covariance)
 //! ```
 //! Both structures are ones the design accepts ([`crate::vehicle::model`]:
 //! proper, stable, real zeros, positive gain); the matched JSBSim wing is
@@ -81,7 +82,8 @@ use crate::lti::TransferFunction;
 pub const HOLDOUT_BLOCK_S: f64 = 2.0;
 /// Every this many blocks, one is held out (the last of each group).
 pub const HOLDOUT_EVERY: usize = 4;
-/// The Wald statistic `|b1| / se(b1)` at and above which the zero is kept.
+/// The Wald statistic `|b1| / se(b1)` at and above which the zero is kept
+/// (`se` for coloured residuals, [`OeFit::std_errors_coloured`]).
 pub const ZERO_SIGNIFICANCE: f64 = 1.96;
 /// Default longest delay searched, s.
 pub const DEFAULT_MAX_DELAY_S: f64 = 0.5;
@@ -156,13 +158,14 @@ pub enum HalfPlane {
 pub struct ZeroEstimate {
     /// The zero, rad/s (positive: right half-plane).
     pub zero_rad_s: f64,
-    /// Its standard error (delta method on `b1, b0`), rad/s.
+    /// Its standard error (delta method on `b1, b0`, their coloured-residual
+    /// covariance), rad/s.
     pub std_error_rad_s: f64,
     /// Its half-plane.
     pub half_plane: HalfPlane,
     /// The probability that the half-plane is the estimated one: that
     /// `sign(b0 b1)` is the estimated sign, `b1` and `b0` read as
-    /// independent normals with their standard errors.
+    /// independent normals with their coloured-residual standard errors.
     pub confidence: f64,
 }
 
@@ -270,7 +273,7 @@ pub fn zero_estimate(fit: &OeFit) -> Option<ZeroEstimate> {
         return None;
     }
     let z = -p.b0 / p.b1;
-    let [vb1, c, vb0] = fit.numerator_covariance;
+    let [vb1, c, vb0] = fit.numerator_covariance_coloured;
     let g1 = p.b0 / (p.b1 * p.b1);
     let g0 = -1.0 / p.b1;
     let var = g1 * g1 * vb1 + 2.0 * g1 * g0 * c + g0 * g0 * vb0;
@@ -508,17 +511,17 @@ pub fn identify(log: &FlightLog, opts: &IdentifyOptions) -> Result<Identificatio
         StructureChoice::Zero => "structure given: zero".to_string(),
         StructureChoice::NoZero => "structure given: no-zero".to_string(),
         StructureChoice::Auto => {
-            let t = fit.parameters.b1.abs() / fit.std_errors.b1;
+            let t = fit.parameters.b1.abs() / fit.std_errors_coloured.b1;
             if t >= ZERO_SIGNIFICANCE {
                 format!(
-                    "zero kept: |b1| / se(b1) = {t:.1} >= {ZERO_SIGNIFICANCE} (Wald test, 95 %)"
+                    "zero kept: |b1| / se(b1) = {t:.1} >= {ZERO_SIGNIFICANCE} (Wald test, 95 %, coloured-residual se)"
                 )
             } else {
                 let (st2, f2) = fit_one(Structure::NoZero)?;
                 alternative = Some(std::mem::replace(&mut fit, f2));
                 start = st2;
                 format!(
-                    "zero dropped: |b1| / se(b1) = {t:.2} < {ZERO_SIGNIFICANCE} (Wald test, 95 %): \
+                    "zero dropped: |b1| / se(b1) = {t:.2} < {ZERO_SIGNIFICANCE} (Wald test, 95 %, coloured-residual se): \
                      the data do not resolve a zero"
                 )
             }

@@ -168,8 +168,11 @@ pub struct OeFit {
     /// Lags of the residual autocorrelation that `std_errors_coloured`
     /// sums (`L` of [`coloured_covariance`]).
     pub coloured_lags: usize,
-    /// Covariance of `(b1, b0)` (`[var b1, cov, var b0]`).
+    /// Covariance of `(b1, b0)` (`[var b1, cov, var b0]`), white residuals.
     pub numerator_covariance: [f64; 3],
+    /// The same for coloured residuals (from [`coloured_covariance`]): what
+    /// the structure rule and the zero's confidence use.
+    pub numerator_covariance_coloured: [f64; 3],
     /// The cost `V` at the end.
     pub cost: f64,
     /// The cost at the start.
@@ -756,6 +759,15 @@ pub fn fit_output_error(
         std_errors_coloured,
         coloured_lags,
         numerator_covariance: [var_b1, cov_b, cov[(3, 3)]],
+        numerator_covariance_coloured: if structure.with_zero() {
+            [
+                cov_coloured[(4, 4)],
+                cov_coloured[(3, 4)],
+                cov_coloured[(3, 3)],
+            ]
+        } else {
+            [0.0, 0.0, cov_coloured[(3, 3)]]
+        },
         cost: fit.cost,
         initial_cost,
         residual_variance: s2,
