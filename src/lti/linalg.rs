@@ -33,8 +33,9 @@ pub(crate) struct JacobiSvd {
 /// over nalgebra 0.33's SVD, which can lose accuracy on matrices with
 /// clustered singular values (a reconstruction error of 1e-3 was measured on
 /// this fit's pencil matrices; nalgebra issue 1172); Jacobi is accurate to
-/// round-off in every singular value relative to its own size. `None` when
-/// the sweeps do not converge.
+/// round-off relative to the largest singular value (and, for matrices whose
+/// columns are well conditioned after scaling, relative to each value's own
+/// size: Demmel and Veselic). `None` when the sweeps do not converge.
 pub(crate) fn jacobi_svd(mut a: DMatrix<f64>) -> Option<JacobiSvd> {
     const MAX_SWEEPS: usize = 60;
     let (rows, n) = a.shape();
@@ -128,19 +129,35 @@ pub(crate) fn least_squares<T: ComplexField<RealField = f64>>(
     r.solve_upper_triangular(&qr.q().ad_mul(b))
 }
 
+/// A fixed xorshift64 stream of uniform numbers in [-0.5, 0.5) from `seed`
+/// (non-zero): test matrices that are the same on every call and machine.
+pub(crate) fn uniform_stream(mut state: u64) -> impl FnMut() -> f64 {
+    move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    }
+}
+
+/// Scales every column of `m` to unit norm and returns the norms; `None`
+/// (with `m` partly scaled) when a norm is zero or not finite.
+pub(crate) fn unit_columns<T: ComplexField<RealField = f64>>(
+    m: &mut DMatrix<T>,
+) -> Option<Vec<f64>> {
+    let norms: Vec<f64> = m.column_iter().map(|c| c.norm()).collect();
+    if norms.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+        return None;
+    }
+    for (i, nm) in norms.iter().enumerate() {
+        m.column_mut(i).unscale_mut(*nm);
+    }
+    Some(norms)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A seeded stream in [-0.5, 0.5).
-    fn stream(mut state: u64) -> impl FnMut() -> f64 {
-        move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        }
-    }
 
     #[test]
     fn jacobi_svd_recovers_a_known_factorisation_with_clustered_values() {
@@ -148,7 +165,7 @@ mod tests {
         // singular values in clusters at 1 (the pencil's case), a gap, and a
         // graded tail down to 1e-9.
         let n = 24;
-        let mut rnd = stream(7);
+        let mut rnd = uniform_stream(7);
         let u = DMatrix::from_fn(n, n, |_, _| rnd()).qr().q();
         let v = DMatrix::from_fn(n, n, |_, _| rnd()).qr().q();
         let s: Vec<f64> = (0..n)

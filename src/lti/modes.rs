@@ -48,7 +48,7 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 use serde::Serialize;
 
-use super::linalg::{jacobi_svd, least_squares};
+use super::linalg::{jacobi_svd, least_squares, uniform_stream, unit_columns};
 use super::LtiError;
 
 /// One fitted mode `h z^n`, `z = e^{(rate + j omega) dt}`.
@@ -274,14 +274,9 @@ fn right_singular(y: DMatrix<f64>, k: usize, full: bool) -> Option<(Vec<f64>, DM
     let cols = y.ncols();
     let r = k + OVERSAMPLING;
     let (sv, v) = if !full && 2 * r <= cols.min(y.nrows()) {
-        // A fixed xorshift stream: the same test matrix on every call.
-        let mut state = 0x9E37_79B9_7F4A_7C15u64;
-        let omega = DMatrix::from_fn(cols, r, |_, _| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        });
+        // A fixed stream: the same test matrix on every call.
+        let mut rnd = uniform_stream(0x9E37_79B9_7F4A_7C15);
+        let omega = DMatrix::from_fn(cols, r, |_, _| rnd());
         // `y^T q` through the transpose, so that both products are blocked
         // matrix products.
         let yt = y.transpose();
@@ -350,13 +345,7 @@ fn candidate(
             zk *= zi;
         }
     }
-    let norms: Vec<f64> = (0..m).map(|i| basis.column(i).norm()).collect();
-    if norms.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
-        return None;
-    }
-    for (i, nm) in norms.iter().enumerate() {
-        basis.column_mut(i).unscale_mut(*nm);
-    }
+    let norms = unit_columns(&mut basis)?;
     let rhs = DMatrix::from_fn(n, channels.len(), |k, c| channels[c][k] / scale[c]);
     let coef = least_squares(&basis, &rhs, 1e-13)?;
     let fit = &basis * &coef;
@@ -450,17 +439,11 @@ pub fn fit_amplitudes(
     // Columns scaled to unit norm (a growing and a decaying mode conditioned
     // alike), the QR solve, the scale taken back out.
     let mut vand = DMatrix::from_fn(n, z.len(), |k, i| z[i].powu(k as u32));
-    let norms: Vec<f64> = (0..z.len()).map(|i| vand.column(i).norm()).collect();
     let failed = || LtiError::BadData {
         what: "fit_amplitudes",
         reason: "the least-squares solve failed (poles repeated or a column not finite)",
     };
-    if norms.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
-        return Err(failed());
-    }
-    for (i, nm) in norms.iter().enumerate() {
-        vand.column_mut(i).unscale_mut(*nm);
-    }
+    let norms = unit_columns(&mut vand).ok_or_else(failed)?;
     let rhs = DMatrix::from_fn(n, channels.len(), |k, c| {
         Complex64::new(channels[c][k], 0.0)
     });
@@ -513,20 +496,10 @@ mod tests {
         assert!(fit_modes(&[&[1.0; 20]], 0.0, &ModeFitOptions::default()).is_err());
     }
 
-    /// A seeded stream in [-0.5, 0.5).
-    fn stream(mut state: u64) -> impl FnMut() -> f64 {
-        move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        }
-    }
-
     /// Two channels of damped modes `(rate, omega)` plus a constant, with
     /// white noise of relative size `noise`.
     fn record(modes: &[(f64, f64)], n: usize, dt: f64, noise: f64, seed: u64) -> [Vec<f64>; 2] {
-        let mut rnd = stream(seed);
+        let mut rnd = uniform_stream(seed);
         let amp: Vec<(f64, f64, f64, f64)> = modes
             .iter()
             .map(|_| (1.0 + rnd(), 6.0 * rnd(), 0.5 + rnd(), 6.0 * rnd()))
@@ -597,7 +570,7 @@ mod tests {
         // 0.3..35 rad/s), 150 to 475 samples at 50 Hz, noise 0, 1e-6, 1e-3.
         // The detector reads the least damped oscillation: the randomized
         // fit's error on it stays within twice the full SVD's (plus 1e-9).
-        let mut rnd = stream(2026);
+        let mut rnd = uniform_stream(2026);
         let mut rows = Vec::new();
         for member in 0..18 {
             let count = 2 + (member % 6);
