@@ -96,6 +96,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let paper = Vehicle::paper()?;
     let t37 = Vehicle::from_file(std::path::Path::new("vehicles/t37.toml"))?;
     let dhc6 = Vehicle::from_file(std::path::Path::new("vehicles/dhc6.toml"))?;
+    let t6 = Vehicle::from_file(std::path::Path::new("vehicles/t6texan2.toml"))?;
+    let t6_band = t6.model().band_rad_s();
+    let c182 = Vehicle::from_file(std::path::Path::new("vehicles/c182.toml"))?;
+    let c182_band = c182.model().band_rad_s();
+    let c172x = Vehicle::from_file(std::path::Path::new("vehicles/c172x.toml"))?;
+    let c172x_band = c172x.model().band_rad_s();
     let paper_band = [2.5, 40.0];
     let cases = vec![
         Case {
@@ -177,6 +183,39 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     2,
                 )
             },
+        },
+        Case {
+            name: "T-6, aircraft, multisine",
+            vehicle: t6.clone(),
+            spec: spec(
+                PlantKind::Aircraft,
+                ExcitationKind::Multisine,
+                [t6_band.0, t6_band.1],
+                0.002,
+                1,
+            ),
+        },
+        Case {
+            name: "c182, aircraft, multisine",
+            vehicle: c182.clone(),
+            spec: spec(
+                PlantKind::Aircraft,
+                ExcitationKind::Multisine,
+                [c182_band.0, c182_band.1],
+                0.002,
+                1,
+            ),
+        },
+        Case {
+            name: "c172x, aircraft, multisine",
+            vehicle: c172x.clone(),
+            spec: spec(
+                PlantKind::Aircraft,
+                ExcitationKind::Multisine,
+                [c172x_band.0, c172x_band.1],
+                0.002,
+                1,
+            ),
         },
         Case {
             name: "DHC-6, aircraft, multisine",

@@ -13,10 +13,16 @@ trap 'rm -rf "$work"' EXIT
 table=$(target/release/examples/identify_round_trips)
 # The paper wing flown with a multisine in calm air with gyro noise, identified by the command line.
 target/release/imcpitch fly --plant identified --throttle hold-trim --excitation multisine \
-  --excitation-band 2.5,40 --q-noise 0.005 --theta-noise 0.001 --seed 1 --out "$work/fly" > "$work/fly.txt"
+  --excitation-band 2.5,40 --q-noise 0.005 --theta-noise 0.001 --seed 1 \
+  --excitation-log ulog,dataflash --out "$work/fly" > "$work/fly.txt"
 target/release/imcpitch identify --log "$work/fly/imc-i_identified_excitation-multisine.csv" \
   --airspeed airspeed_m_s --altitude altitude_agl_m --pitch theta_meas_rad \
   --name paper-identified --out "$work/paper-identified.toml" > "$work/identify.txt"
+# The same flight's ULog and DataFlash logs, read with identify's default signals.
+for ext in ulg bin; do
+  target/release/imcpitch identify --log "$work/fly/imc-i_identified_excitation-multisine.$ext" \
+    --name "paper-identified-$ext" --out "$work/paper-identified-$ext.toml" > "$work/identify-$ext.txt"
+done
 target/release/imcpitch design --vehicle "$work/paper-identified.toml" --out "$work/design" > "$work/design.txt"
 cat > "$work/nominal.toml" <<SPEC
 name = "identified-paper-nominal"
@@ -54,6 +60,15 @@ tmp=$(mktemp "$out.XXXXXX")
   echo
   echo '```'
   cat "$work/identify.txt"
+  echo '```'
+  echo
+  echo "The same flight written as PX4 ULog and ArduPilot DataFlash (\`fly --excitation-log ulog,dataflash\`) and identified with no signal named: the \`[model]\` lines of the three vehicle files (CSV, ULog, DataFlash):"
+  echo
+  echo '```'
+  for f in "$work/paper-identified.toml" "$work/paper-identified-ulg.toml" "$work/paper-identified-bin.toml"; do
+    echo "# $(basename "$f")"
+    sed -n '/^\[model\]/,/^\[/p' "$f" | grep -E '^(num|den|delay)'
+  done
   echo '```'
   echo
   echo "Its vehicle file:"

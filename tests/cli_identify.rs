@@ -241,3 +241,112 @@ fn bad_logs_exit_2_with_the_reason_and_write_nothing() {
         &["\"q_meas_rad_s\" row 1", "\"x\""],
     );
 }
+
+/// The model a vehicle file written by `identify` holds.
+fn identified(d: &Path, file: &str) -> imcpitch::vehicle::Vehicle {
+    imcpitch::vehicle::Vehicle::from_file(&d.join(file)).unwrap()
+}
+
+#[test]
+// Regression test from issue 25 (item 3: a log a flight controller writes).
+fn the_flights_ulog_and_dataflash_logs_identify_as_its_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let o = imcpitch(
+        &[
+            "fly",
+            "--plant",
+            "linear",
+            "--excitation",
+            "chirp",
+            "--excitation-log",
+            "ulog,dataflash",
+            "--q-noise",
+            "0.002",
+            "--seed",
+            "4",
+            "--out",
+            "flight",
+        ],
+        d,
+    );
+    let t = text(&o);
+    assert!(o.status.success(), "{t}");
+    let stem = "flight/imc-i_linear_excitation-chirp";
+    for ext in ["ulg", "bin"] {
+        assert!(
+            t.contains(&format!("imcpitch identify --log {stem}.{ext} --speed 18")),
+            "{t}"
+        );
+    }
+    let run = |log: &str, out: &str| {
+        let o = imcpitch(
+            &["identify", "--log", log, "--speed", "18", "--out", out],
+            d,
+        );
+        assert!(o.status.success(), "{log}: {}", text(&o));
+    };
+    run(&format!("{stem}.csv"), "id/csv.toml");
+    run(&format!("{stem}.ulg"), "id/ulg.toml");
+    run(&format!("{stem}.bin"), "id/bin.toml");
+    let csv = identified(d, "id/csv.toml");
+    let band = csv.model().band_rad_s();
+    for (file, db, deg) in [
+        // Single-precision values and microsecond stamps: one f32 ulp
+        // (2^-24) is 5e-7 dB (measured 3.6e-8 dB, 2.3e-7 deg).
+        ("id/ulg.toml", 1e-6, 1e-5),
+        // The command quantised to 1/4500 of full scale as well: one count
+        // is 0.019 dB of the 0.1 excitation, rounding noise a tenth of a
+        // count at most (measured 1.2e-4 dB, 2.1e-3 deg).
+        ("id/bin.toml", 2e-3, 2e-2),
+    ] {
+        let v = identified(d, file);
+        assert_eq!(v.model().delay_s(), csv.model().delay_s(), "{file}");
+        assert_eq!(
+            v.model().num_descending().len(),
+            csv.model().num_descending().len(),
+            "{file}: another structure"
+        );
+        let e = imcpitch::identify::response_error(
+            v.model().transfer_function(),
+            csv.model().transfer_function(),
+            band,
+            50,
+        )
+        .unwrap();
+        assert!(e.worst_db < db && e.worst_deg < deg, "{file}: {e:?}");
+    }
+    // Bad DataFlash logs: exit 2 with the reason, nothing written.
+    std::fs::create_dir(d.join("out")).unwrap();
+    let bytes = std::fs::read(d.join(format!("{stem}.bin"))).unwrap();
+    std::fs::write(d.join("cut.bin"), &bytes[..bytes.len() - 7]).unwrap();
+    let refuse = |log: &str, extra: &[&str], reason: &[&str]| {
+        let mut a = vec![
+            "identify",
+            "--log",
+            log,
+            "--speed",
+            "18",
+            "--out",
+            "out/v.toml",
+        ];
+        a.extend_from_slice(extra);
+        refused(&imcpitch(&a, d), &d.join("out"), reason);
+    };
+    refuse("cut.bin", &[], &["truncated", "past the end of the file"]);
+    refuse(
+        &format!("{stem}.bin"),
+        &["--output", "RATE.P*deg"],
+        &["no message \"RATE\"", "AETR, ATT, IMU"],
+    );
+    refuse(
+        &format!("{stem}.bin"),
+        &["--input", "AETR.Elevator"],
+        &["no field \"AETR.Elevator\"", "Elev"],
+    );
+    refuse(
+        &format!("{stem}.bin"),
+        &["--time", "TimeUS"],
+        &["--time names a CSV column"],
+    );
+}

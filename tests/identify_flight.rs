@@ -99,6 +99,31 @@ fn the_t37_round_trip_recovers_its_linearisation() {
     assert_eq!(rt.identification.zero.unwrap().half_plane, HalfPlane::Left);
 }
 
+/// The second catalogue aircraft: the T-6 Texan II (a turboprop, at 90 m/s
+/// and 2000 m), excited over its derived model's band.
+#[test]
+// Regression test from issue 25 (two catalogue aircraft).
+fn the_t6_texan_round_trip_recovers_its_linearisation() {
+    let v = Vehicle::from_file(std::path::Path::new("vehicles/t6texan2.toml")).unwrap();
+    let (lo, hi) = v.model().band_rad_s();
+    let s = spec(
+        PlantKind::Aircraft,
+        ExcitationKind::Multisine,
+        [lo, hi],
+        0.002,
+    );
+    let rt = round_trip(&v, &s).unwrap();
+    report("T-6", &rt);
+    assert!(
+        rt.error.worst_db <= 1.0 && rt.error.worst_deg <= 5.0,
+        "{:?}",
+        rt.error
+    );
+    let p = rt.identification.fit.parameters;
+    assert!((p.delay_s - rt.loop_delay_s).abs() <= 2e-3, "{p:?}");
+    assert_eq!(rt.identification.zero.unwrap().half_plane, HalfPlane::Left);
+}
+
 /// The T-37's linearisation flown as a linear plant: the identification
 /// finds it and no delay (none inserted, no JSBSim frame).
 #[test]

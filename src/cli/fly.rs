@@ -279,6 +279,36 @@ pub struct ExcitationArgs {
     /// Its duration, s (default: six periods of the band's lower edge).
     #[arg(long)]
     excitation_duration: Option<f64>,
+    /// Also write the log as PX4 ULog (`<stem>.ulg`) and/or ArduPilot
+    /// DataFlash (`<stem>.bin`), in the messages `identify` reads by
+    /// default (the altitude is above the terrain, which JSBSim puts at
+    /// sea level).
+    #[arg(
+        long,
+        value_name = "ulog,dataflash",
+        value_delimiter = ',',
+        requires = "excitation"
+    )]
+    excitation_log: Vec<LogFormat>,
+}
+
+/// A flight-log format `fly --excitation-log` writes beside the CSV.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LogFormat {
+    /// PX4 ULog (`.ulg`).
+    Ulog,
+    /// ArduPilot DataFlash (`.bin`).
+    Dataflash,
+}
+
+impl LogFormat {
+    /// The file's extension.
+    fn extension(self) -> &'static str {
+        match self {
+            Self::Ulog => "ulg",
+            Self::Dataflash => "bin",
+        }
+    }
 }
 
 /// Time the excitation starts, s.
@@ -475,17 +505,28 @@ pub fn metrics_table(m: &FlightMetrics, disturbed: bool) -> MarkdownTable {
     t
 }
 
-/// Writes the flight's CSV, plot and JSON as one set: all three new, or
-/// (on any failure) the previous three left as they were.
+/// Writes the flight's CSV, plot and JSON (and the logs asked for) as one
+/// set: all new, or (on any failure) the previous ones left as they were.
 fn write_flight(
     out: &Path,
     stem: &str,
     title: &str,
     f: &FlightResult,
     throttle: ThrottleLaw,
+    logs: &[LogFormat],
 ) -> anyhow::Result<()> {
     let mut set = FileSet::new(out)?;
     f.trace.write_csv(&set.path(&format!("{stem}.csv")))?;
+    if !logs.is_empty() {
+        let log = imcpitch::experiment::identification::trace_log(&f.trace, title);
+        for format in logs {
+            let path = set.path(&format!("{stem}.{}", format.extension()));
+            match format {
+                LogFormat::Ulog => imcpitch::identify::write_ulog(&path, &log)?,
+                LogFormat::Dataflash => imcpitch::identify::write_dataflash(&path, &log)?,
+            }
+        }
+    }
     stacked_time_plot(
         set.path(&format!("{stem}.svg")),
         &trace_plot(&f.trace, title),
@@ -613,10 +654,16 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     );
     let row = flight_row(scheme, plant, o, &setup.scenario, &f);
     if identifying {
-        let logged = if plant.is_jsbsim() {
-            " --airspeed airspeed_m_s --altitude altitude_agl_m"
+        // A linear plant logs no airspeed: the vehicle's speed stands in.
+        let speed = if plant.is_jsbsim() {
+            String::new()
         } else {
-            ""
+            format!(" --speed {}", o.speed_m_s)
+        };
+        let logged = if plant.is_jsbsim() {
+            " --airspeed airspeed_m_s --altitude altitude_agl_m".to_string()
+        } else {
+            speed.clone()
         };
         outln!(
             "identify it with: imcpitch identify --log {}/{stem}.csv --time t_s --input \
@@ -624,6 +671,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
              vehicle.toml",
             args.out.display()
         );
+        for format in &args.excitation.excitation_log {
+            outln!(
+                "or with: imcpitch identify --log {}/{stem}.{}{speed} --out vehicle.toml",
+                args.out.display(),
+                format.extension()
+            );
+        }
     }
     report_flight(
         &args,
@@ -654,7 +708,8 @@ fn report_flight(
     wall_s: f64,
     throttle: ThrottleLaw,
 ) -> anyhow::Result<ExitCode> {
-    write_flight(&args.out, stem, title, f, throttle)?;
+    let logs = &args.excitation.excitation_log;
+    write_flight(&args.out, stem, title, f, throttle, logs)?;
     outln!("{title}");
     if let Some(t) = f.trace.trim {
         outln!(
@@ -666,7 +721,11 @@ fn report_flight(
         );
     }
     out!("{}", metrics_table(&f.metrics, disturbed).render());
-    outln!("wrote {}/{stem}.{{csv,svg,json}}", args.out.display());
+    let extra: String = logs.iter().map(|l| format!(",{}", l.extension())).collect();
+    outln!(
+        "wrote {}/{stem}.{{csv,svg,json{extra}}}",
+        args.out.display()
+    );
     if let Some(req) = require {
         let verdict = judge_flight(req, row, require_file)?;
         write_json_atomic(args.out.join(format!("{stem}.verdict.json")), &verdict)?;

@@ -1,9 +1,10 @@
 //! `imcpitch identify`: the pitch-rate model identified from a flight log
 //! ([`imcpitch::identify`]), written as a vehicle file the other commands
 //! read, with the fit's quality printed, in the file's comments and in a
-//! JSON report beside it. Any error (a missing column or topic, a time that
-//! does not increase, no excitation in the band, a truncated ULog, a model
-//! the design cannot serve) exits 2 and writes nothing.
+//! JSON report beside it. Any error (a missing column, topic or message, a
+//! time that does not increase, no excitation in the band, a truncated ULog
+//! or DataFlash log, a model the design cannot serve) exits 2 and writes
+//! nothing.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -12,8 +13,8 @@ use anyhow::Context;
 
 use imcpitch::identify::log::CsvColumns;
 use imcpitch::identify::{
-    identify, read_csv, read_ulog, vehicle_toml, FlightLog, HalfPlane, IdentifyOptions,
-    StructureChoice, UlogTopics, VehicleFlight, DEFAULT_MAX_DELAY_S,
+    identify, read_csv, read_dataflash, read_ulog, vehicle_toml, DataflashSignals, FlightLog,
+    HalfPlane, IdentifyOptions, StructureChoice, UlogTopics, VehicleFlight, DEFAULT_MAX_DELAY_S,
 };
 use imcpitch::report::{write_atomic, write_json_atomic, FileSet};
 use imcpitch::vehicle::Vehicle;
@@ -28,29 +29,34 @@ const ENVELOPE_OF_SPEED: (f64, f64) = (0.8, 1.25);
 /// Arguments of `imcpitch identify`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The log: CSV with a header line, or PX4 ULog (`.ulg`).
+    /// The log: CSV with a header line, PX4 ULog (`.ulg`) or ArduPilot
+    /// DataFlash (`.bin`).
     #[arg(long)]
     log: PathBuf,
     /// CSV: the time column, s (default `t_s`, as `fly` writes it).
     #[arg(long)]
     time: Option<String>,
-    /// The elevon command: a CSV column (default `elevon_plant_norm`) or a
-    /// ULog `topic.field[i]` (default `actuator_controls_0.control[1]`).
+    /// The elevon command: a CSV column (default `elevon_plant_norm`), a
+    /// ULog `topic.field[i]` (default `actuator_controls_0.control[1]`) or a
+    /// DataFlash `MESSAGE.Field` with an optional `*F`, `/D` or `*deg`
+    /// (default `AETR.Elev/4500`).
     #[arg(long)]
     input: Option<String>,
-    /// The pitch rate, rad/s: a CSV column (default `q_meas_rad_s`) or a
-    /// ULog `topic.field[i]` (default `vehicle_angular_velocity.xyz[1]`).
+    /// The pitch rate, rad/s: a CSV column (default `q_meas_rad_s`), a
+    /// ULog `topic.field[i]` (default `vehicle_angular_velocity.xyz[1]`) or a
+    /// DataFlash signal (default `IMU.GyrY`).
     #[arg(long)]
     output: Option<String>,
-    /// True airspeed, m/s (CSV column or ULog signal; the vehicle's speed
-    /// is its mean over the segment).
+    /// True airspeed, m/s (CSV column, ULog or DataFlash signal; the
+    /// vehicle's speed is its mean over the segment).
     #[arg(long)]
     airspeed: Option<String>,
-    /// Altitude above sea level, m (CSV column or ULog signal).
+    /// Altitude above sea level, m (CSV column, ULog or DataFlash signal).
     #[arg(long)]
     altitude: Option<String>,
-    /// Pitch angle, rad (CSV column, or a ULog quaternion `topic.q`): checks
-    /// the rate's unit and sign against it.
+    /// Pitch angle, rad (CSV column, a ULog quaternion `topic.q`, or a
+    /// DataFlash signal, default `ATT.Pitch*deg`): checks the rate's unit
+    /// and sign against it.
     #[arg(long)]
     pitch: Option<String>,
     /// Start of the segment, s (log time; with --t1; default: detected
@@ -87,18 +93,31 @@ pub struct Args {
     out: PathBuf,
 }
 
-fn is_ulog(p: &Path) -> bool {
+fn has_extension(p: &Path, names: &[&str]) -> bool {
     p.extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("ulg") || e.eq_ignore_ascii_case("ulog"))
+        .is_some_and(|e| names.iter().any(|n| e.eq_ignore_ascii_case(n)))
 }
 
 fn read(args: &Args) -> anyhow::Result<FlightLog> {
-    if is_ulog(&args.log) {
-        if args.time.is_some() {
-            anyhow::bail!(
-                "--time names a CSV column; a ULog's signals carry their topics' time stamps"
-            );
-        }
+    let ulog = has_extension(&args.log, &["ulg", "ulog"]);
+    let dataflash = has_extension(&args.log, &["bin"]);
+    if (ulog || dataflash) && args.time.is_some() {
+        anyhow::bail!(
+            "--time names a CSV column; a ULog's or DataFlash log's signals carry their \
+             messages' time stamps"
+        );
+    }
+    if dataflash {
+        let d = DataflashSignals::arduplane();
+        let signals = DataflashSignals {
+            input: args.input.clone().unwrap_or(d.input),
+            output: args.output.clone().unwrap_or(d.output),
+            airspeed: args.airspeed.clone().or(d.airspeed),
+            altitude: args.altitude.clone().or(d.altitude),
+            pitch: args.pitch.clone().or(d.pitch),
+        };
+        Ok(read_dataflash(&args.log, &signals)?)
+    } else if ulog {
         let d = UlogTopics::px4_fixed_wing();
         let topics = UlogTopics {
             input: args.input.clone().unwrap_or(d.input),

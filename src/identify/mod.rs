@@ -33,7 +33,10 @@
 //! # API
 //! - [`FlightLog`] / [`UniformLog`] / [`Segment`] (`data.rs`): the signals
 //!   checked, on a uniform grid, the excited segment;
-//!   [`read_csv`] and [`read_ulog`] (`log.rs`) read them.
+//!   [`read_csv`] (`log.rs`), [`read_ulog`] (`ulog.rs`) and
+//!   [`read_dataflash`] (`dataflash.rs`) read them; [`write_ulog`] and
+//!   [`write_dataflash`] write a log in those formats (`fly
+//!   --excitation-log`).
 //! - [`estimate_frequency_response`] (`spectrum.rs`): H1, coherence, band.
 //! - [`starting_point`] (`start.rs`), [`fit_output_error`] (`oe.rs`).
 //! - [`identify`]: all of it, [`Identification`] the result;
@@ -57,23 +60,27 @@
 //!   a delay from sampled data).
 
 mod data;
+pub mod dataflash;
 mod error;
 pub mod excitation;
 pub mod log;
 pub mod oe;
 pub mod spectrum;
 pub mod start;
+pub mod ulog;
 mod vehicle_file;
 
 use num_complex::Complex64;
 
 pub use data::{FlightLog, Interpolation, Segment, SignalNames, UniformLog, MIN_SAMPLES};
+pub use dataflash::{read_dataflash, write_dataflash, DataflashSignals};
 pub use error::IdentifyError;
 pub use excitation::{Excitation, ExcitationKind, ExcitationSignal};
-pub use log::{read_csv, read_ulog, UlogTopics};
+pub use log::read_csv;
 pub use oe::{fit_output_error, OeData, OeFit, OeParameters, Structure, DELAY_RESOLUTION_S};
 pub use spectrum::{estimate_frequency_response, FrequencyResponseEstimate};
 pub use start::{starting_point, StartingPoint};
+pub use ulog::{read_ulog, write_ulog, UlogTopics};
 pub use vehicle_file::{confidence_text as vehicle_file_confidence, vehicle_toml, VehicleFlight};
 
 use crate::lti::TransferFunction;

@@ -737,17 +737,13 @@ pub fn fit_output_error(
         a0: se(1),
         delay_s: se(2),
     };
-    // Lag-one correlation of the estimation residuals.
-    let mut num = 0.0;
-    let mut den = 0.0;
-    for k in 1..fit.r.len() {
-        if mask[k] && mask[k - 1] {
-            num += fit.r[k] * fit.r[k - 1];
-        }
-        if mask[k] {
-            den += fit.r[k] * fit.r[k];
-        }
-    }
+    // Lag-one correlation of the estimation residuals (zero outside them).
+    let r0 = residual_autocorrelation(&fit.r, pb.n_est, 0);
+    let residual_lag1 = if r0 > 0.0 {
+        residual_autocorrelation(&fit.r, pb.n_est, 1) / r0
+    } else {
+        0.0
+    };
     let weighted_prediction: Vec<f64> = (0..pb.yf.len())
         .map(|k| cols_owned.iter().zip(&theta).map(|(c, t)| t * c[k]).sum())
         .collect();
@@ -771,11 +767,22 @@ pub fn fit_output_error(
         cost: fit.cost,
         initial_cost,
         residual_variance: s2,
-        residual_lag1: if den > 0.0 { num / den } else { 0.0 },
+        residual_lag1,
         evaluations: pb.evaluations,
         weighted_output: pb.yf,
         weighted_prediction,
     })
+}
+
+/// The residuals' autocorrelation at lag `k`, `R(k) = (1/N) sum_t r_t
+/// r_{t+k}` over the `n_est` estimation samples (`r` is zero outside them):
+/// the one estimate that both [`coloured_covariance`] and
+/// [`OeFit::residual_lag1`] (`R(1) / R(0)`) read.
+pub fn residual_autocorrelation(r: &[f64], n_est: usize, k: usize) -> f64 {
+    (0..r.len().saturating_sub(k))
+        .map(|t| r[t] * r[t + k])
+        .sum::<f64>()
+        / n_est.max(1) as f64
 }
 
 /// The covariance of the estimate for coloured residuals, and the lags it
@@ -796,13 +803,8 @@ pub fn coloured_covariance(
     m_inv: &DMatrix<f64>,
 ) -> (DMatrix<f64>, usize) {
     let n = r.len();
+    let acf = |k: usize| residual_autocorrelation(r, n_est, k);
     let n_est = n_est.max(1);
-    let acf = |k: usize| -> f64 {
-        (0..n.saturating_sub(k))
-            .map(|t| r[t] * r[t + k])
-            .sum::<f64>()
-            / n_est as f64
-    };
     let r0 = acf(0);
     let band = 2.0 * r0 / (n_est as f64).sqrt();
     let cap = (n_est / 10).max(1);
