@@ -276,6 +276,21 @@ fn invalid_spec_exits_nonzero_naming_the_field_and_writes_nothing() {
             ),
             "dispersions.mass_pct",
         ),
+        (
+            "rate-off.toml",
+            LINEAR_SPEC.replace("enabled = true", "enabled = false\nrate_check = true"),
+            "margins.rate_check",
+        ),
+        (
+            "rate-high.toml",
+            LINEAR_SPEC
+                .replace(
+                    "duration_s = 4.0",
+                    "duration_s = 4.0\njsbsim_rate_hz = 15000.0",
+                )
+                .replace("enabled = true", "enabled = true\nrate_check = true"),
+            "margins.rate_check",
+        ),
     ];
     for (file, text, field) in cases {
         let spec = util::write_spec(tmp.path(), file, &text);
@@ -609,4 +624,132 @@ fn a_fuelled_catalogue_aircraft_campaign_is_thread_shard_and_resume_invariant() 
         ..Default::default()
     };
     assert_eq!(fly(&dir, resumed).unwrap(), a, "killed and resumed differs");
+}
+
+/// The linear plant at 100 Hz for the rate check's referee.
+const RATE_SPEC: &str = r#"
+name = "rate-check"
+seed = 3
+sampling = "grid"
+schemes = ["imc-i"]
+plants = ["linear"]
+[flight]
+scenario = "small"
+duration_s = 4.0
+autopilot_rate_hz = 50.0
+jsbsim_rate_hz = 50.0
+[dispersions]
+delay_s = { values = [0.04, 0.0632, 0.09] }
+[margins]
+enabled = true
+disk = false
+rate_check = true
+"#;
+
+/// `runs.csv` of `dir` as maps of column to value.
+fn rows(dir: &Path) -> Vec<std::collections::HashMap<String, f64>> {
+    let mut r = csv::Reader::from_path(dir.join("runs.csv")).unwrap();
+    let head: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    r.records()
+        .map(|rec| {
+            let rec = rec.unwrap();
+            head.iter()
+                .zip(rec.iter())
+                .filter_map(|(h, v)| v.parse::<f64>().ok().map(|v| (h.clone(), v)))
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+// Regression test from issue 26 (item 2: the integration's share measured apart).
+fn the_rate_check_reads_the_linear_plants_exact_move_and_the_t37s_integration() {
+    let tmp = tempfile::tempdir().unwrap();
+    // 1. The linear plant is exactly discretised at any step (its input is
+    // held at the autopilot rate), so its exact sampled-data margins at 50
+    // and 100 Hz (two campaigns' `ls_*`) move only by the delay line's
+    // interpolation (0.02, 0.6 and -2.6 ms at the three delays, the GM not
+    // at all): the rate check must read that move within the grid
+    // referee's 1 ms (measured: 0.54, 0.002 and 0.008 ms off) and the GM's
+    // to 1e-3 dB (measured 1e-13).
+    let spec = util::write_spec(tmp.path(), "rate.toml", RATE_SPEC);
+    let at_2x = util::write_spec(
+        tmp.path(),
+        "rate-2x.toml",
+        &RATE_SPEC
+            .replace("jsbsim_rate_hz = 50.0", "jsbsim_rate_hz = 100.0")
+            .replace("rate_check = true", "rate_check = false"),
+    );
+    campaign(&spec, &tmp.path().join("a"), &[]);
+    campaign(&at_2x, &tmp.path().join("b"), &[]);
+    let (a, b) = (rows(&tmp.path().join("a")), rows(&tmp.path().join("b")));
+    assert_eq!(a.len(), 3);
+    for (ra, rb) in a.iter().zip(&b) {
+        let exact_dm = ra["ls_dm_s"] - rb["ls_dm_s"];
+        let exact_gm = ra["ls_gm_up_db"] - rb["ls_gm_up_db"];
+        let delay = ra["delay_s"];
+        assert!(
+            (ra["d_rate_dm_s"] - exact_dm).abs() <= 1e-3,
+            "delay {delay}: d_rate_dm_s {} against the exact {exact_dm}",
+            ra["d_rate_dm_s"]
+        );
+        assert!(
+            (ra["d_rate_gm_up_db"] - exact_gm).abs() <= 1e-3,
+            "delay {delay}: d_rate_gm_up_db {} against the exact {exact_gm}",
+            ra["d_rate_gm_up_db"]
+        );
+        assert_eq!(ra["d_ls2x_dm_s"], ra["nl2x_dm_s"] - ra["ls_dm_s"]);
+        assert!(ra["margin_flights"] > rb["margin_flights"]);
+    }
+    let summary = std::fs::read_to_string(tmp.path().join("a/summary.md")).unwrap();
+    assert!(summary.contains("nl - nl at 2x JSBSim rate (integration)"));
+    let s = std::fs::read_to_string(tmp.path().join("b/summary.md")).unwrap();
+    assert!(!s.contains("2x JSBSim rate"));
+    assert!(b
+        .iter()
+        .all(|r| r["nl2x_dm_s"].is_nan() && r["d_rate_gm_up_db"].is_nan()));
+    // 2. The T-37 at its derived 500 Hz, 50 ms over its model's delay: the
+    // second measurement is the one a campaign at 1000 Hz makes (the same
+    // loop and probes from a prediction about 0.1 ms away: measured 2e-7 s
+    // and 1e-12 dB apart), and halving the step moves the gain margin far
+    // more than the measurement's resolution (measured -0.25 dB, as in
+    // derive-model's convergence table; the delay margin -0.9 ms).
+    let vehicle = concat!(env!("CARGO_MANIFEST_DIR"), "/vehicles/t37.toml");
+    let delay = imcpitch::vehicle::Vehicle::from_file(Path::new(vehicle))
+        .unwrap()
+        .model()
+        .delay_s()
+        + 0.05;
+    let t37 = format!(
+        "name = \"t37-rate\"\nvehicle = {vehicle:?}\nseed = 37\nsampling = \"grid\"\n\
+         schemes = [\"imc-i\"]\nplants = [\"aircraft\"]\n[flight]\nscenario = \"small\"\n\
+         duration_s = 4.0\nthrottle = \"hold-trim\"\n[dispersions]\ndelay_s = {{ values = \
+         [{delay}] }}\n[margins]\nenabled = true\ndisk = false\nrate_check = true\n"
+    );
+    let spec = util::write_spec(tmp.path(), "t37.toml", &t37);
+    let at_2x = util::write_spec(
+        tmp.path(),
+        "t37-2x.toml",
+        &t37.replace("[flight]\n", "[flight]\njsbsim_rate_hz = 1000.0\n")
+            .replace("rate_check = true", "rate_check = false"),
+    );
+    campaign(&spec, &tmp.path().join("c"), &[]);
+    campaign(&at_2x, &tmp.path().join("d"), &[]);
+    let (c, d) = (
+        &rows(&tmp.path().join("c"))[0],
+        &rows(&tmp.path().join("d"))[0],
+    );
+    assert!(
+        (c["nl2x_dm_s"] - d["nl_dm_s"]).abs() <= 1e-4,
+        "{} {}",
+        c["nl2x_dm_s"],
+        d["nl_dm_s"]
+    );
+    assert!(
+        (c["nl2x_gm_up_db"] - d["nl_gm_up_db"]).abs() <= 1e-3,
+        "{} {}",
+        c["nl2x_gm_up_db"],
+        d["nl_gm_up_db"]
+    );
+    assert!(c["d_rate_gm_up_db"] < -0.1, "{}", c["d_rate_gm_up_db"]);
 }

@@ -517,6 +517,9 @@ impl FlightEvaluator {
                 command_delay_s,
             };
             self.probe(design, p, probed, &pred, &mut out, &mut notes)?;
+            if self.margins.rate_check && out.margins_status == MarginsStatus::Measured {
+                self.rate_check(design, p, &pred, &mut out, &mut notes)?;
+            }
         }
         out.note = notes.join("; ");
         Ok(out)
@@ -595,6 +598,49 @@ impl FlightEvaluator {
             .filter(|h| *h > 0.0);
         if let (PlantKind::Aircraft, Some(band)) = (p.plant, band) {
             hysteresis::judge(band, measured.nominal.command_pp_norm, out, notes);
+        }
+        Ok(())
+    }
+
+    /// `[margins] rate_check`: run `p`'s margins measured again, on a plant
+    /// of their own at twice the plant rate (a JSBSim plant's own trim at
+    /// that rate; the linear plant held at half the step),
+    /// by the same probes from the same prediction, into `out.nl2x`; a
+    /// reading that is not a measurement leaves `nl2x` NaN with a note.
+    fn rate_check(
+        &self,
+        design: &SchemeDesign,
+        p: &RunParams,
+        pred: &Prediction,
+        out: &mut RunOutcome,
+        notes: &mut Vec<String>,
+    ) -> Result<(), RunError> {
+        let mut setup = self.probe_setup(p);
+        setup.options.plant_rate_hz *= 2.0;
+        let hz = setup.options.plant_rate_hz;
+        let mut built = match setup.build_plant() {
+            Ok(b) => b,
+            Err(e) => {
+                notes.push(format!("rate check at {hz} Hz: the plant failed: {e}"));
+                return Ok(());
+            }
+        };
+        let mut ap = setup.autopilot(design).map_err(|e| e.to_string())?;
+        let mut pr = Prober::new(built.as_plant(), &mut ap, &setup.scenario, &self.margins);
+        let measured = measure(&mut pr, pred).map_err(failed_as(FailureKind::Probe))?;
+        out.margin_flights += pr.flights;
+        out.plant_steps += pr.steps;
+        if measured.nominal_unstable || pr.unresolved_saturation > 0 {
+            notes.push(format!(
+                "rate check at {hz} Hz: no measurement (the nominal probe {})",
+                if measured.nominal_unstable {
+                    "diverges"
+                } else {
+                    "saturates"
+                }
+            ));
+        } else {
+            out.nl2x = measured.margins;
         }
         Ok(())
     }

@@ -47,8 +47,9 @@ pub const METRICS: [Column; 11] = [
 ];
 
 /// A margin column group: name, unit, accessor of (nonlinear, sampled-data
-/// linear, linear plant, linear `Q_d`, and the three deltas in that order).
-pub type MarginColumn = (&'static str, &'static str, fn(&RunRecord) -> [f64; 7]);
+/// linear, linear plant, linear `Q_d`, the three deltas in that order, and
+/// the rate check's two: `d_rate`, `d_ls2x`).
+pub type MarginColumn = (&'static str, &'static str, fn(&RunRecord) -> [f64; 9]);
 
 macro_rules! margin_column {
     ($name:expr, $unit:expr, $f:ident) => {
@@ -56,12 +57,20 @@ macro_rules! margin_column {
     };
 }
 
-/// The seven columns of one margin field `f`: `nl_f, ls_f, lp_f, lq_f,
-/// d_ls_f, d_lp_f, d_lq_f`.
+/// The nine columns of one margin field `f`: `nl_f, ls_f, lp_f, lq_f,
+/// d_ls_f, d_lp_f, d_lq_f, d_rate_f, d_ls2x_f`.
 macro_rules! paste_margin {
     ($r:ident, $f:ident) => {
         [
-            $r.nl.$f, $r.ls.$f, $r.lp.$f, $r.lq.$f, $r.d_ls.$f, $r.d_lp.$f, $r.d_lq.$f,
+            $r.nl.$f,
+            $r.ls.$f,
+            $r.lp.$f,
+            $r.lq.$f,
+            $r.d_ls.$f,
+            $r.d_lp.$f,
+            $r.d_lq.$f,
+            $r.d_rate.$f,
+            $r.d_ls2x.$f,
         ]
     };
 }
@@ -95,12 +104,19 @@ pub struct MarginStats {
     pub linear_plant: Stats,
     /// Linear, from the nominal `Q_d` at the run's delay.
     pub linear_qd: Stats,
-    /// nonlinear - linear_sampled: the aircraft against its own linearisation.
+    /// nonlinear - linear_sampled: the aircraft against its own
+    /// linearisation (its nonlinearity and the integration at the run's
+    /// JSBSim rate together).
     pub delta_vs_sampled: Stats,
     /// nonlinear - linear_plant.
     pub delta_vs_plant: Stats,
     /// nonlinear - linear_qd.
     pub delta_vs_qd: Stats,
+    /// nonlinear - nonlinear at twice the JSBSim rate: what halving the
+    /// integration step moves (`[margins] rate_check`; empty without it).
+    pub delta_rate: Stats,
+    /// nonlinear at twice the JSBSim rate - linear_sampled.
+    pub delta_vs_sampled_2x: Stats,
 }
 
 /// A run whose nonlinear margins could not be measured, or whose probes
@@ -486,6 +502,8 @@ pub fn summarize(spec: &CampaignSpec, evaluator: &str, rows: &[RunRecord]) -> Su
                         delta_vs_sampled: col(4),
                         delta_vs_plant: col(5),
                         delta_vs_qd: col(6),
+                        delta_rate: col(7),
+                        delta_vs_sampled_2x: col(8),
                     }
                 })
                 .collect();
@@ -745,16 +763,25 @@ pub fn render_markdown(
                 f64::NAN
             }
         );
-        let mut t = MarkdownTable::new([
+        // The rate check's columns only where a run has them.
+        let rate_checked = g.margins.iter().any(|m| m.delta_rate.n > 0);
+        let mut head = vec![
             "margin (p50 [p5, p95])",
             "nonlinear (measured)",
             "linear, sampled-data loop as flown",
             "linear, continuous controller",
             "linear, nominal Q_d",
-            "nl - sampled (nonlinearity)",
+            "nl - sampled (nonlinearity + integration)",
             "nl - continuous",
             "nl - Q_d",
-        ]);
+        ];
+        if rate_checked {
+            head.extend([
+                "nl - nl at 2x JSBSim rate (integration)",
+                "nl at 2x rate - sampled",
+            ]);
+        }
+        let mut t = MarkdownTable::new(head);
         let cell = |st: &Stats| {
             if st.n == 0 {
                 if st.n_inf > 0 {
@@ -777,7 +804,7 @@ pub fn render_markdown(
             }
         };
         for m in &g.margins {
-            t.push_row([
+            let mut row = vec![
                 format!("{} ({})", m.margin, m.unit),
                 cell(&m.nonlinear),
                 cell(&m.linear_sampled),
@@ -786,7 +813,12 @@ pub fn render_markdown(
                 cell(&m.delta_vs_sampled),
                 cell(&m.delta_vs_plant),
                 cell(&m.delta_vs_qd),
-            ]);
+            ];
+            if rate_checked {
+                row.push(cell(&m.delta_rate));
+                row.push(cell(&m.delta_vs_sampled_2x));
+            }
+            t.push_row(row);
         }
         let _ = writeln!(md, "{}\n", t.render());
         if !g.margin_issues.is_empty() {
@@ -867,8 +899,13 @@ autopilot as discretised: the eigenvalues of its one-period transition
 matrix), `lp_*` those of the continuous controller on the same
 linearisation, `lq_*` those with the nominal `Q_d` at the run's delay.
 `d_ls_*` = nonlinear - sampled-data linear is the aircraft against its own
-linearisation (its nonlinearity, and what JSBSim's linearisation misses);
-`ls - lp` is what sampling costs; `d_lp_*`, `d_lq_*` mix both. `inf` means no
+linearisation: its nonlinearity, what JSBSim's linearisation misses and
+JSBSim's integration at the run's rate, together. With `[margins]
+rate_check = true` each run's margins are measured again at twice the JSBSim
+rate: `d_rate_*` = nl - nl at 2x is what halving the step moves (about half
+the integration error at the run's rate where it is first order in the
+step), `d_ls2x_*` the delta at twice the rate; `ls - lp` is what sampling
+costs; `d_lp_*`, `d_lq_*` mix both. `inf` means no
 margin was found inside the searched range (see `[margins]` of the spec).
 
 ";

@@ -410,14 +410,24 @@ macro_rules! run_table {
                 /// [`crate::lti::SampledLoop`]'s exact eigenvalue boundary;
                 /// `ls_*`).
                 ls => AsWritten,
+                /// Nonlinear margins measured again at twice the JSBSim
+                /// rate (`[margins] rate_check`; NaN without it).
+                nl2x => Margins,
             }
             deltas {
                 /// Nonlinear - linear (plant linearisation).
                 d_lp = nl - lp,
                 /// Nonlinear - linear (nominal `Q_d`).
                 d_lq = nl - lq,
-                /// Nonlinear - sampled-data linear: the aircraft against its own linearisation.
+                /// Nonlinear - sampled-data linear: the aircraft against its own
+                /// linearisation, at the run's JSBSim rate (its nonlinearity and
+                /// the integration at that rate together).
                 d_ls = nl - ls,
+                /// Nonlinear at the run's JSBSim rate - at twice that rate: what
+                /// halving the integration step moves (`[margins] rate_check`).
+                d_rate = nl - nl2x,
+                /// Nonlinear at twice the JSBSim rate - sampled-data linear.
+                d_ls2x = nl2x - ls,
             }
             probes {
                 /// Growth rate of the dominant oscillatory mode in the nominal
@@ -450,7 +460,7 @@ macro_rules! define_run_columns {
         status { $( $(#[$sdoc:meta])* $s:ident: $st:ty, )* }
         flight { $( $(#[$fdoc:meta])* $f:ident: $ft:ty, )* }
         measured { $( $(#[$mdoc:meta])* $m:ident => $mb:ident, )* }
-        deltas { $( $(#[$ddoc:meta])* $d:ident = nl - $dof:ident, )* }
+        deltas { $( $(#[$ddoc:meta])* $d:ident = $dfrom:ident - $dof:ident, )* }
         probes { $( $(#[$pdoc:meta])* $p:ident: $pt:ty, )* }
     ) => {
         /// What an evaluator measures for one run: the `flight`,
@@ -503,7 +513,7 @@ macro_rules! define_run_columns {
                     failure_kind: failure.map_or(String::new(), |f| f.kind.id().to_string()),
                     failure_reason: clean(failure.map_or("", |f| f.detail.as_str())),
                     failure_time_s: failure.map_or(f64::NAN, |f| f.at_s),
-                    $( $d: o.nl.minus(&o.$dof), )*
+                    $( $d: o.$dfrom.minus(&o.$dof), )*
                     $( $f: o.$f, )*
                     $( $m: o.$m, )*
                     $( $p: o.$p, )*

@@ -792,6 +792,12 @@ pub struct MarginSpec {
     /// Cycles measured: the sinestream's correlation, the multisine's
     /// window (in periods of its lowest frequency).
     pub measure_cycles: u32,
+    /// Measure every run's margins a second time at twice the plant rate
+    /// (`flight.jsbsim_rate_hz`, the JSBSim step and the linear plant's;
+    /// `nl2x_*`), so that the integration's share of `d_ls_*` is measured
+    /// apart (`d_rate_*` = `nl_*` - `nl2x_*`, `d_ls2x_*` = `nl2x_*` -
+    /// `ls_*`): about triples the probes' cost.
+    pub rate_check: bool,
 }
 
 impl Default for MarginSpec {
@@ -820,6 +826,7 @@ impl Default for MarginSpec {
             injection_amplitude: 0.02,
             settle_cycles: 3,
             measure_cycles: 2,
+            rate_check: false,
         }
     }
 }
@@ -1088,6 +1095,27 @@ impl CampaignSpec {
                     f.jsbsim_rate_hz, f.autopilot_rate_hz
                 ),
             ));
+        }
+        if self.margins.rate_check {
+            let twice = 2.0 * f.jsbsim_rate_hz;
+            if !self.margins.enabled {
+                return Err(err(
+                    "margins.rate_check",
+                    "measures the margins again at twice the JSBSim rate: it needs \
+                     margins.enabled = true"
+                        .into(),
+                ));
+            }
+            if twice > hi {
+                return Err(err(
+                    "margins.rate_check",
+                    format!(
+                        "twice the plant rate, {twice} Hz, is above the plants' {hi} Hz \
+                         (flight.jsbsim_rate_hz = {} Hz)",
+                        f.jsbsim_rate_hz
+                    ),
+                ));
+            }
         }
         let dt_s = 1.0 / f.jsbsim_rate_hz;
         match (self.sampling, self.runs) {
