@@ -5,7 +5,8 @@
 //! ```text
 //! cargo run --release --example bench_clearance -- \
 //!     [--plant identified] [--axes speed_m_s,delay_s,cg_pct,iyy_pct] [--points 5] \
-//!     [--seeds 10] [--fraction 0.05] [--method cmaes] [--threads 2] [--out DIR]
+//!     [--seeds 10] [--fraction 0.05] [--method cmaes] [--start centre|vertices]
+//!     [--threads 2] [--out DIR]
 //! ```
 //!
 //! 1. The grid: every axis of `--axes` at `--points` values over its range
@@ -123,6 +124,7 @@ fn main() -> anyhow::Result<()> {
     let seeds: u64 = arg("--seeds").map_or(Ok(10), |s| s.parse())?;
     let fraction: f64 = arg("--fraction").map_or(Ok(0.05), |s| s.parse())?;
     let method = arg("--method").unwrap_or_else(|| "cmaes".into());
+    let start = arg("--start").unwrap_or_else(|| "centre".into());
     let threads: Option<usize> = arg("--threads").map(|s| s.parse()).transpose()?;
     let out = PathBuf::from(arg("--out").unwrap_or_else(|| "target/bench-clearance".into()));
     std::fs::create_dir_all(&out)?;
@@ -159,7 +161,7 @@ fn main() -> anyhow::Result<()> {
     drop(grid);
 
     let mut md = format!(
-        "# Clearance benchmark\n\nPlant `{plant}`, box {} at {points} points each ({n_grid} grid runs); search `{method}`, budget {budget} runs ({:.1} % of the grid), {seeds} seeds.\n\n",
+        "# Clearance benchmark\n\nPlant `{plant}`, box {} at {points} points each ({n_grid} grid runs); search `{method}` from the {start}, budget {budget} runs ({:.1} % of the grid), {seeds} seeds.\n\n",
         axes.join(" x "),
         100.0 * budget as f64 / n_grid as f64
     );
@@ -167,7 +169,7 @@ fn main() -> anyhow::Result<()> {
     md.push_str("| :-- | --: | --: | --: | --: | --: | --: | --: | --: | --: |\n");
     let mut json = serde_json::json!({
         "plant": plant, "axes": axes, "points": points, "grid_runs": n_grid,
-        "grid_wall_s": grid_wall, "budget_runs": budget, "method": method, "seeds": seeds,
+        "grid_wall_s": grid_wall, "budget_runs": budget, "method": method, "start": start, "seeds": seeds,
         "objectives": []
     });
     for (objective, tol, unit) in OBJECTIVES {
@@ -183,12 +185,16 @@ fn main() -> anyhow::Result<()> {
         let mut per_seed = Vec::new();
         for seed in 0..seeds {
             let search = format!(
-                "[search]\nobjective = \"{objective}\"\ngoal = \"min\"\nbudget_runs = {budget}\nmethod = \"{method}\"\nseed = {seed}\n"
+                "[search]\nobjective = \"{objective}\"\ngoal = \"min\"\nbudget_runs = {budget}\nmethod = \"{method}\"\nstart = \"{start}\"\nseed = {seed}\n"
             );
             let text = spec_text(&plant, &axes, points, &search);
             let mut spec = CampaignSpec::from_toml(&text, "bench-clearance.toml")?;
             spec.load_vehicle("bench-clearance.toml")?;
-            let dir: PathBuf = out.join(format!("search-{objective}-{seed}"));
+            let dir: PathBuf = if start == "centre" {
+                out.join(format!("search-{objective}-{seed}"))
+            } else {
+                out.join(format!("search-{objective}-{start}-{seed}"))
+            };
             let resume = dir.join("manifest.json").exists();
             let t = Instant::now();
             let s = run_search(

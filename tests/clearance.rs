@@ -150,6 +150,21 @@ fn corner_worst_case_max_goal_and_robustness_objectives() {
     .unwrap();
     let v = j["worst"]["value"].as_f64().unwrap();
     assert!((v - 0.05).abs() < 2e-4, "{v}");
+    // From the vertices: the corner is among the first four runs, exactly.
+    let j = search(
+        &tmp.path().join("vertices"),
+        &spec_text(
+            "objective = \"lq_dm_s\"\nbudget_runs = 12\nstart = \"vertices\"",
+            "",
+        ),
+        &quiet(1),
+    )
+    .unwrap();
+    assert_eq!(j["start"], "vertices");
+    assert!((j["worst"]["value"].as_f64().unwrap() - 0.05).abs() < 1e-12);
+    assert!(j["worst"]["index"].as_u64().unwrap() < 4, "{}", j["worst"]);
+    assert_eq!(j["worst"]["parameters"]["delay_s"].as_f64(), Some(0.15));
+    validate_search_json(&tmp.path().join("vertices").join(SEARCH_JSON));
     // The greatest ts_s (1.5 at 21 m/s), random search.
     let j = search(
         &tmp.path().join("max"),
@@ -384,6 +399,17 @@ fn bad_search_input_exits_2_with_the_reason_and_writes_nothing() {
             "method.toml",
             spec_text(&format!("{good}\nmethod = \"annealing\""), ""),
             "annealing",
+        ),
+        (
+            "vertices-random.toml",
+            spec_text(&format!("{good}\nmethod = \"random\"\nstart = \"vertices\""), ""),
+            "search.start",
+        ),
+        (
+            // Two searched axes: 4 corners need a budget of 8.
+            "vertices-budget.toml",
+            spec_text("objective = \"nl_dm_s\"\nbudget_runs = 7\nstart = \"vertices\"", ""),
+            "at least 8",
         ),
     ];
     for (file, text, reason) in cases {

@@ -87,27 +87,36 @@ struct Tape {
 pub struct CmaEs {
     dim: usize,
     seed: u64,
+    centre: Vec<f64>,
     told: Vec<f64>,
     asked: usize,
     exhausted: bool,
 }
 
 impl CmaEs {
-    /// A search of dimension `dim` (at least 1) seeded with `seed`.
+    /// A search of dimension `dim` (at least 1) seeded with `seed`, from
+    /// the box's centre.
     pub fn new(dim: usize, seed: u64) -> Self {
+        Self::from(vec![0.5; dim], seed)
+    }
+
+    /// A search from the point `centre` of the unit cube.
+    pub fn from(centre: Vec<f64>, seed: u64) -> Self {
         Self {
-            dim,
+            dim: centre.len(),
             seed,
+            centre,
             told: Vec::new(),
             asked: 0,
             exhausted: false,
         }
     }
 
-    /// The start of restart `k`: the centre first, then uniform draws.
+    /// The start of restart `k`: the given centre first, then uniform
+    /// draws.
     fn start(&self, k: usize) -> Vec<f64> {
         if k == 0 {
-            return vec![0.5; self.dim];
+            return self.centre.clone();
         }
         let mut rng = ChaCha8Rng::seed_from_u64(splitmix64(self.seed ^ ((k as u64) << 32)));
         (0..self.dim).map(|_| rng.gen::<f64>()).collect()
@@ -178,6 +187,77 @@ impl Proposer for CmaEs {
     }
 }
 
+/// `start = "vertices"`: the box's `2^d` corners in one batch, then
+/// CMA-ES ([`CmaEs`]) from the corner of least cost (the first of a tie).
+pub struct VerticesThenCmaEs {
+    dim: usize,
+    seed: u64,
+    corners: Option<Vec<Vec<f64>>>,
+    asked: usize,
+    inner: Option<CmaEs>,
+}
+
+impl VerticesThenCmaEs {
+    /// A search of dimension `dim` seeded with `seed`.
+    pub fn new(dim: usize, seed: u64) -> Self {
+        Self {
+            dim,
+            seed,
+            corners: None,
+            asked: 0,
+            inner: None,
+        }
+    }
+
+    /// The corners of the unit cube, corner `i`'s coordinate `j` bit `j`
+    /// of `i`.
+    fn corners(dim: usize) -> Vec<Vec<f64>> {
+        (0..1usize << dim)
+            .map(|i| (0..dim).map(|j| ((i >> j) & 1) as f64).collect())
+            .collect()
+    }
+}
+
+impl Proposer for VerticesThenCmaEs {
+    fn ask(&mut self, remaining: usize) -> Vec<Vec<f64>> {
+        if let Some(inner) = &mut self.inner {
+            return inner.ask(remaining);
+        }
+        if self.corners.is_some() || remaining == 0 {
+            // The corners' costs not told yet, or nothing left to fly.
+            return Vec::new();
+        }
+        let mut c = Self::corners(self.dim);
+        c.truncate(remaining);
+        self.asked = c.len();
+        self.corners = Some(c.clone());
+        c
+    }
+
+    fn tell(&mut self, costs: &[f64]) {
+        if let Some(inner) = &mut self.inner {
+            inner.tell(costs);
+            return;
+        }
+        debug_assert_eq!(costs.len(), self.asked);
+        let corners = self.corners.as_ref().expect("the corners were asked first");
+        let clamp = |c: f64| if c.is_nan() { BIG } else { c.clamp(-BIG, BIG) };
+        let best = costs
+            .iter()
+            .enumerate()
+            .fold((0, f64::INFINITY), |(bi, bc), (i, &c)| {
+                let c = clamp(c);
+                if c < bc {
+                    (i, c)
+                } else {
+                    (bi, bc)
+                }
+            })
+            .0;
+        self.inner = Some(CmaEs::from(corners[best].clone(), self.seed));
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -188,7 +268,19 @@ mod tests {
         budget: usize,
         seed: u64,
     ) -> (f64, Vec<f64>) {
-        let mut es = CmaEs::new(dim, seed);
+        minimise_with(&mut CmaEs::new(dim, seed), f, budget).0
+    }
+
+    /// A batch of points of the unit cube.
+    type Batch = Vec<Vec<f64>>;
+
+    /// The best point of `es` on `f` within `budget`, and the batches.
+    fn minimise_with(
+        es: &mut dyn Proposer,
+        f: impl Fn(&[f64]) -> f64,
+        budget: usize,
+    ) -> ((f64, Vec<f64>), Vec<Batch>) {
+        let mut batches = Vec::new();
         let mut best = (f64::INFINITY, Vec::new());
         let mut used = 0;
         while used < budget {
@@ -204,8 +296,9 @@ mod tests {
             }
             used += batch.len();
             es.tell(&costs);
+            batches.push(batch);
         }
-        best
+        (best, batches)
     }
 
     #[test]
@@ -230,6 +323,29 @@ mod tests {
         // The corner is flown exactly.
         let (c, u) = minimise(|u| u[0] + 2.0 * (1.0 - u[1]), 2, 60, 2);
         assert!(c == 0.0 && u == [0.0, 1.0], "{c} at {u:?}");
+    }
+
+    /// `start = "vertices"`: the first batch is the 2^d corners, so a
+    /// corner minimum is flown in it, whatever the seed; an interior
+    /// minimum is still found from the best corner.
+    #[test]
+    fn the_vertex_start_flies_every_corner_first_then_searches_from_the_best() {
+        let corner = |u: &[f64]| (1.0 - u[0]) + (1.0 - u[1]) + u[2] + (1.0 - u[3]);
+        for seed in 0..5 {
+            let mut es = VerticesThenCmaEs::new(4, seed);
+            let ((c, u), batches) = minimise_with(&mut es, corner, 31);
+            assert_eq!(batches[0].len(), 16);
+            let mut firsts = batches[0].clone();
+            firsts.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            firsts.dedup();
+            assert_eq!(firsts.len(), 16, "16 distinct corners");
+            assert!(batches[0].iter().flatten().all(|&x| x == 0.0 || x == 1.0));
+            assert_eq!((c, u), (0.0, vec![1.0, 1.0, 0.0, 1.0]));
+            assert_eq!(batches.iter().map(Vec::len).sum::<usize>(), 31);
+        }
+        let sphere = |u: &[f64]| (u[0] - 0.3).powi(2) + (u[1] - 0.8).powi(2) + (u[2] - 0.1).powi(2);
+        let ((c, u), _) = minimise_with(&mut VerticesThenCmaEs::new(3, 1), sphere, 400);
+        assert!(c < 1e-6, "{c} at {u:?}");
     }
 
     /// The same seed and values give the same batches.

@@ -77,8 +77,8 @@ use crate::design::Scheme;
 use crate::flight::PlantKind;
 
 pub use super::spec::search::{
-    Goal, Objective, Search, SearchBox, SearchMethod, SearchSpec, DEFAULT_SAMPLES_PER_LEVEL,
-    MAX_BUDGET_RUNS,
+    Goal, Objective, Search, SearchBox, SearchMethod, SearchSpec, SearchStart,
+    DEFAULT_SAMPLES_PER_LEVEL, MAX_BUDGET_RUNS,
 };
 
 pub use run::{
@@ -110,6 +110,9 @@ pub trait Proposer {
 pub fn proposer(spec: &SearchSpec, dim: usize, seed: u64, k: usize) -> Box<dyn Proposer> {
     let seed = splitmix64(seed ^ splitmix64(k as u64 ^ 0x243F_6A88_85A3_08D3));
     match spec.method {
+        SearchMethod::Cmaes if spec.start == SearchStart::Vertices => {
+            Box::new(cmaes::VerticesThenCmaEs::new(dim, seed))
+        }
         SearchMethod::Cmaes | SearchMethod::Bayesian => Box::new(cmaes::CmaEs::new(dim, seed)),
         SearchMethod::Random => Box::new(random::RandomSearch::new(dim, seed)),
         SearchMethod::SubsetSimulation => {
@@ -203,6 +206,8 @@ pub struct SearchReport {
     pub campaign: String,
     /// The method.
     pub method: SearchMethod,
+    /// Where CMA-ES started (`centre`, or `vertices`: the corners first).
+    pub start: SearchStart,
     /// The objective's name.
     pub objective: String,
     /// Min or max.

@@ -280,6 +280,7 @@ fn build_report(
     SearchReport {
         campaign: spec.name.clone(),
         method: search.method,
+        start: search.start,
         objective: objective.name(),
         goal,
         budget_runs: search.budget_runs,

@@ -1313,11 +1313,17 @@ impl CampaignSpec {
     /// requirements left out); resume and merge refuse folders of another
     /// spec.
     pub fn fingerprint(&self) -> String {
-        let mut text = format!("{:?}", fingerprinted::CampaignSpec::of(self));
-        // A search's table joins the text only when there is one, so that
-        // the fingerprints of specs without one stay what they were.
+        // Fields added after a spec's form was fixed join the text only when
+        // they differ from their default, so that the fingerprints of specs
+        // without them stay what they were (their folders still resume).
+        let mut text = format!("{:?}", fingerprinted::CampaignSpec::of(self)).replacen(
+            ", rate_check: false",
+            "",
+            1,
+        );
+        // A search's table joins the text only when there is one.
         if let Some(search) = &self.search {
-            text.push_str(&format!(" search: {search:?}"));
+            text.push_str(&format!(" search: {search:?}").replacen(", start: Centre", "", 1));
         }
         sha256_hex128(text.as_bytes())
     }
@@ -1814,6 +1820,19 @@ mass_pct = 0
             e.contains("plants") && e.contains("`linearised-aircraft`"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn fields_added_later_keep_the_fingerprints_of_specs_without_them() {
+        let a = CampaignSpec::from_toml(MINIMAL, "a").unwrap();
+        let text = format!("{:?}", fingerprinted::CampaignSpec::of(&a));
+        assert!(text.contains(", rate_check: false"), "{text}");
+        // The fingerprint of the text before `rate_check` existed.
+        let before = text.replacen(", rate_check: false", "", 1);
+        assert_eq!(a.fingerprint(), sha256_hex128(before.as_bytes()));
+        let mut b = a.clone();
+        b.margins.rate_check = true;
+        assert_ne!(a.fingerprint(), b.fingerprint());
     }
 
     #[test]

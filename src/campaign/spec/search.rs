@@ -23,6 +23,30 @@ pub enum Goal {
     Max,
 }
 
+/// Where CMA-ES starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SearchStart {
+    /// The box's centre.
+    #[default]
+    Centre,
+    /// Every corner of the box first (`2^d` runs, at most half the
+    /// budget), then CMA-ES from the worst corner: the vertex check that
+    /// clearance starts from, since a margin's worst case often sits on a
+    /// corner (the largest delay, the farthest CG).
+    Vertices,
+}
+
+impl SearchStart {
+    /// The spec's spelling.
+    pub fn id(self) -> &'static str {
+        match self {
+            SearchStart::Centre => "centre",
+            SearchStart::Vertices => "vertices",
+        }
+    }
+}
+
 /// How the box is searched.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -68,6 +92,10 @@ pub struct SearchSpec {
     /// The search's seed (default: the campaign's).
     #[serde(default)]
     pub seed: Option<u64>,
+    /// CMA-ES: where it starts (`centre`, or `vertices`: the box's corners
+    /// flown first).
+    #[serde(default)]
+    pub start: SearchStart,
     /// Subset simulation: the failure threshold on the objective (failure:
     /// below it for `min`, above it for `max`; default 0, the sign of a
     /// robustness).
@@ -203,6 +231,15 @@ impl SearchSpec {
                 "the search box is empty: no dispersion is a range { min, max } with min < max (lists and fixed values are not searched)".into(),
             ));
         }
+        if self.start == SearchStart::Vertices && self.method != SearchMethod::Cmaes {
+            return Err((
+                "search.start".into(),
+                format!(
+                    "\"vertices\" is for method = \"cmaes\" only (method is {})",
+                    self.method.id()
+                ),
+            ));
+        }
         match self.method {
             SearchMethod::Bayesian => {
                 return Err((
@@ -229,6 +266,21 @@ impl SearchSpec {
                 }
             }
             SearchMethod::Cmaes | SearchMethod::Random => {
+                if self.start == SearchStart::Vertices {
+                    let d = b.continuous.len();
+                    let corners = 1usize.checked_shl(d as u32).unwrap_or(usize::MAX);
+                    if corners.saturating_mul(2) > self.budget_runs {
+                        return Err((
+                            "search.start".into(),
+                            format!(
+                                "\"vertices\" flies the box's {corners} corners ({d} searched axes) first: \
+                                 that needs a budget_runs of at least {} (twice the corners), it is {}",
+                                corners.saturating_mul(2),
+                                self.budget_runs
+                            ),
+                        ));
+                    }
+                }
                 for (f, set) in [
                     ("threshold", self.threshold.is_some()),
                     ("samples_per_level", self.samples_per_level.is_some()),
