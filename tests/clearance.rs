@@ -406,10 +406,10 @@ fn bad_search_input_exits_2_with_the_reason_and_writes_nothing() {
             "search.start",
         ),
         (
-            // Two searched axes: 4 corners need a budget of 8.
+            // Two searched axes: 4 corners need a budget of 5.
             "vertices-budget.toml",
-            spec_text("objective = \"nl_dm_s\"\nbudget_runs = 7\nstart = \"vertices\"", ""),
-            "at least 8",
+            spec_text("objective = \"nl_dm_s\"\nbudget_runs = 4\nstart = \"vertices\"", ""),
+            "at least 5",
         ),
     ];
     for (file, text, reason) in cases {

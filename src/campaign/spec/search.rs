@@ -30,7 +30,7 @@ pub enum SearchStart {
     /// The box's centre.
     #[default]
     Centre,
-    /// Every corner of the box first (`2^d` runs, at most half the
+    /// Every corner of the box first (`2^d` runs, fewer than the
     /// budget), then CMA-ES from the worst corner: the vertex check that
     /// clearance starts from, since a margin's worst case often sits on a
     /// corner (the largest delay, the farthest CG).
@@ -269,13 +269,13 @@ impl SearchSpec {
                 if self.start == SearchStart::Vertices {
                     let d = b.continuous.len();
                     let corners = 1usize.checked_shl(d as u32).unwrap_or(usize::MAX);
-                    if corners.saturating_mul(2) > self.budget_runs {
+                    if corners >= self.budget_runs {
                         return Err((
                             "search.start".into(),
                             format!(
                                 "\"vertices\" flies the box's {corners} corners ({d} searched axes) first: \
-                                 that needs a budget_runs of at least {} (twice the corners), it is {}",
-                                corners.saturating_mul(2),
+                                 that needs a budget_runs of at least {} (the corners and one more), it is {}",
+                                corners.saturating_add(1),
                                 self.budget_runs
                             ),
                         ));
