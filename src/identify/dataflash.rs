@@ -28,10 +28,12 @@
 //! # Writing
 //! [`write_dataflash`] writes a [`FlightLog`] (the form `fly` logs) as those
 //! default messages, with `FMT` messages first, so that `identify --log
-//! FILE.bin` reads it with no signal named. Each message's layout is
-//! ArduPlane's (field names and types): `AETR` `Qhhhhhhf` (the command as
-//! `round(4500 u)`, so quantised to 1/4500), `IMU` `QBfff` (the gyro only),
-//! `ATT` `Qffffff` (degrees), `ARSP` `QBff`, `POS` `QLLfff` (latitude and
+//! FILE.bin` reads it with no signal named. The messages carry ArduPlane's
+//! names and field names, each with the fields identification needs (a
+//! DataFlash log describes its own layouts in its `FMT` messages, so any
+//! reader reads them): `AETR` `Qhhhhhhf` (the command as `round(4500 u)`,
+//! so quantised to 1/4500), `IMU` `QBfff` (instance and gyro), `ATT`
+//! `Qffffff` (degrees), `ARSP` `QBff`, `POS` `QLLfff` (latitude and
 //! longitude zero); floats in single precision, time in whole
 //! microseconds.
 
@@ -341,7 +343,8 @@ fn fmt_message(l: &Layout) -> Vec<u8> {
     m
 }
 
-/// Writes `log` as a DataFlash log of ArduPlane's messages (module docs).
+/// Writes `log` as a DataFlash log in ArduPlane's message names (module
+/// docs).
 ///
 /// # Errors
 /// [`IdentifyError::Read`] (naming `path`) when the file cannot be
