@@ -136,7 +136,7 @@ fn the_public_px4_log_is_read_end_to_end_and_holds_no_excitation() {
     // Library level: what the reader finds in it.
     let log = imcpitch::identify::read_ulog(
         &px4_log(),
-        &imcpitch::identify::UlogTopics::px4_fixed_wing(),
+        &imcpitch::identify::LogSignals::px4_fixed_wing(),
     )
     .unwrap();
     assert_eq!(log.names.input, "actuator_controls_0.control[1]");

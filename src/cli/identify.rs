@@ -13,8 +13,8 @@ use anyhow::Context;
 
 use imcpitch::identify::log::CsvColumns;
 use imcpitch::identify::{
-    identify, read_csv, read_dataflash, read_ulog, vehicle_toml, DataflashSignals, FlightLog,
-    HalfPlane, IdentifyOptions, StructureChoice, UlogTopics, VehicleFlight, DEFAULT_MAX_DELAY_S,
+    identify, read_csv, read_dataflash, read_ulog, vehicle_toml, FlightLog, HalfPlane,
+    IdentifyOptions, LogSignals, StructureChoice, VehicleFlight, DEFAULT_MAX_DELAY_S,
 };
 use imcpitch::report::{write_atomic, write_json_atomic, FileSet};
 use imcpitch::vehicle::Vehicle;
@@ -108,8 +108,8 @@ fn read(args: &Args) -> anyhow::Result<FlightLog> {
         );
     }
     if dataflash {
-        let d = DataflashSignals::arduplane();
-        let signals = DataflashSignals {
+        let d = LogSignals::arduplane();
+        let signals = LogSignals {
             input: args.input.clone().unwrap_or(d.input),
             output: args.output.clone().unwrap_or(d.output),
             airspeed: args.airspeed.clone().or(d.airspeed),
@@ -118,8 +118,8 @@ fn read(args: &Args) -> anyhow::Result<FlightLog> {
         };
         Ok(read_dataflash(&args.log, &signals)?)
     } else if ulog {
-        let d = UlogTopics::px4_fixed_wing();
-        let topics = UlogTopics {
+        let d = LogSignals::px4_fixed_wing();
+        let topics = LogSignals {
             input: args.input.clone().unwrap_or(d.input),
             output: args.output.clone().unwrap_or(d.output),
             airspeed: args.airspeed.clone().or(d.airspeed),

@@ -7,7 +7,7 @@
 //! `MESSAGE.Field/D` with a number, or `*deg` for degrees to radians. A
 //! message with an instance field `I` (IMU, ARSP) is read at instance 0
 //! only. Its time is the message's `TimeUS` (or `TimeMS`). The defaults
-//! ([`DataflashSignals::arduplane`]):
+//! ([`LogSignals::arduplane`]):
 //!
 //! | signal | message.field | note |
 //! | :-- | :-- | :-- |
@@ -43,7 +43,7 @@ use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::Path;
 
 use super::data::{FlightLog, SignalNames};
-use super::log::{on_rate_stamps, StampedSignals};
+use super::log::{microsecond_stamps, on_rate_stamps, LogSignals, StampedSignals};
 use super::IdentifyError;
 
 /// The first two bytes of every DataFlash message.
@@ -55,23 +55,7 @@ const FMT_LENGTH: u8 = 89;
 /// The full scale of ArduPlane's `AETR` surface outputs.
 const AETR_FULL_SCALE: f64 = 4500.0;
 
-/// The signals of a DataFlash read (module docs for the syntax).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct DataflashSignals {
-    /// Command (normalised).
-    pub input: String,
-    /// Pitch rate, rad/s.
-    pub output: String,
-    /// Airspeed, m/s (skipped when the log has no such message).
-    pub airspeed: Option<String>,
-    /// Altitude, m (skipped when the log has no such message).
-    pub altitude: Option<String>,
-    /// Pitch angle, rad after scaling (skipped when the log has no such
-    /// message).
-    pub pitch: Option<String>,
-}
-
-impl DataflashSignals {
+impl LogSignals {
     /// ArduPlane's messages (module docs).
     pub fn arduplane() -> Self {
         Self {
@@ -208,7 +192,7 @@ pub fn check_dataflash_framing(path: &Path) -> Result<(), IdentifyError> {
 /// ([`check_dataflash_framing`]); [`IdentifyError::Missing`] for a command
 /// or rate message or field the log does not have (naming what it has);
 /// as [`FlightLog::check`].
-pub fn read_dataflash(path: &Path, signals: &DataflashSignals) -> Result<FlightLog, IdentifyError> {
+pub fn read_dataflash(path: &Path, signals: &LogSignals) -> Result<FlightLog, IdentifyError> {
     let origin = path.display().to_string();
     let mut names = vec![signals.input.clone(), signals.output.clone()];
     let optional = [&signals.airspeed, &signals.altitude, &signals.pitch];
@@ -391,15 +375,8 @@ pub fn write_dataflash(path: &Path, log: &FlightLog) -> Result<(), IdentifyError
         format: "QLLfff",
         labels: "TimeUS,Lat,Lng,Alt,RelHomeAlt,RelOriginAlt",
     };
-    let stamps: Vec<u64> = log
-        .time_s
-        .iter()
-        .map(|&t| {
-            (t.is_finite() && t >= 0.0)
-                .then(|| (t * 1e6).round() as u64)
-                .ok_or_else(|| err(format!("time {t} s cannot be a DataFlash time stamp")))
-        })
-        .collect::<Result<_, _>>()?;
+    let stamps = microsecond_stamps(&log.time_s)
+        .map_err(|t| err(format!("time {t} s cannot be a DataFlash time stamp")))?;
     let file = File::create(path).map_err(|e| err(e.to_string()))?;
     let mut w = BufWriter::new(file);
     let io = |e: std::io::Error| err(e.to_string());
@@ -473,21 +450,7 @@ pub fn write_dataflash(path: &Path, log: &FlightLog) -> Result<(), IdentifyError
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn a_log() -> FlightLog {
-        let n = 400;
-        let t: Vec<f64> = (0..n).map(|k| 0.004 * k as f64).collect();
-        FlightLog {
-            origin: "test".into(),
-            names: SignalNames::default(),
-            input: t.iter().map(|&t| 0.1 * (7.0 * t).sin()).collect(),
-            output: t.iter().map(|&t| 0.2 * (7.0 * t + 0.3).cos()).collect(),
-            airspeed_m_s: Some(t.iter().map(|&t| 18.0 + 0.1 * t).collect()),
-            altitude_m: Some(t.iter().map(|&t| 100.0 - t).collect()),
-            pitch_rad: Some(t.iter().map(|&t| 0.05 * (3.0 * t).sin()).collect()),
-            time_s: t,
-        }
-    }
+    use crate::identify::log::test_support::{a_log, assert_close as close, ulp};
 
     fn temp(name: &str) -> std::path::PathBuf {
         let dir = std::env::temp_dir().join(format!("imcpitch-df-{}-{name}", std::process::id()));
@@ -523,14 +486,7 @@ mod tests {
         let path = temp("roundtrip");
         let log = a_log();
         write_dataflash(&path, &log).unwrap();
-        let back = read_dataflash(&path, &DataflashSignals::arduplane()).unwrap();
-        assert_eq!(back.time_s.len(), log.time_s.len());
-        let close = |a: &[f64], b: &[f64], tol: f64, what: &str| {
-            for (k, (x, y)) in a.iter().zip(b).enumerate() {
-                assert!((x - y).abs() <= tol, "{what}[{k}]: {x} vs {y}");
-            }
-        };
-        let ulp = |m: f64| m * f64::from(f32::EPSILON);
+        let back = read_dataflash(&path, &LogSignals::arduplane()).unwrap();
         close(&back.time_s, &log.time_s, 0.5e-6, "time");
         // The command is written as round(4500 u): half a count.
         close(&back.input, &log.input, 0.5 / 4500.0 + 1e-15, "command");
@@ -565,7 +521,7 @@ mod tests {
         write_dataflash(&path, &log).unwrap();
         let bytes = std::fs::read(&path).unwrap();
         std::fs::write(&path, &bytes[..bytes.len() - 5]).unwrap();
-        let e = read_dataflash(&path, &DataflashSignals::arduplane())
+        let e = read_dataflash(&path, &LogSignals::arduplane())
             .unwrap_err()
             .to_string();
         assert!(
@@ -575,9 +531,9 @@ mod tests {
         std::fs::write(&path, &bytes).unwrap();
         let e = read_dataflash(
             &path,
-            &DataflashSignals {
+            &LogSignals {
                 output: "RATE.P*deg".into(),
-                ..DataflashSignals::arduplane()
+                ..LogSignals::arduplane()
             },
         )
         .unwrap_err()
@@ -588,9 +544,9 @@ mod tests {
         );
         let e = read_dataflash(
             &path,
-            &DataflashSignals {
+            &LogSignals {
                 output: "IMU.GyrQ".into(),
-                ..DataflashSignals::arduplane()
+                ..LogSignals::arduplane()
             },
         )
         .unwrap_err()
@@ -600,7 +556,7 @@ mod tests {
             "{e}"
         );
         std::fs::write(&path, b"not a log at all").unwrap();
-        let e = read_dataflash(&path, &DataflashSignals::arduplane())
+        let e = read_dataflash(&path, &LogSignals::arduplane())
             .unwrap_err()
             .to_string();
         assert!(e.contains("not a DataFlash log"), "{e}");

@@ -129,6 +129,76 @@ pub fn read_csv(path: &Path, cols: &CsvColumns) -> Result<FlightLog, IdentifyErr
     Ok(log)
 }
 
+/// The signals of a message-based log to read, each named in its format's
+/// syntax: a ULog `topic.field[i]` ([`super::ulog`]), a DataFlash
+/// `MESSAGE.Field*F` ([`super::dataflash`]). The defaults of each format
+/// are [`LogSignals::px4_fixed_wing`] and [`LogSignals::arduplane`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LogSignals {
+    /// Command (normalised).
+    pub input: String,
+    /// Pitch rate, rad/s.
+    pub output: String,
+    /// Airspeed, m/s (skipped when the log has no such signal).
+    pub airspeed: Option<String>,
+    /// Altitude, m (skipped when the log has no such signal).
+    pub altitude: Option<String>,
+    /// Pitch: an angle in rad after scaling, or (ULog) a quaternion field
+    /// `q` (skipped when the log has no such signal).
+    pub pitch: Option<String>,
+}
+
+/// A log's time stamps in whole microseconds, as ULog and DataFlash store
+/// them; `Err` holds the first time that cannot be one (negative or not
+/// finite).
+pub(crate) fn microsecond_stamps(time_s: &[f64]) -> Result<Vec<u64>, f64> {
+    time_s
+        .iter()
+        .map(|&t| {
+            (t.is_finite() && t >= 0.0)
+                .then(|| (t * 1e6).round() as u64)
+                .ok_or(t)
+        })
+        .collect()
+}
+
+/// Test support of the log formats: a short log with every signal, and a
+/// sample-by-sample comparison.
+#[cfg(test)]
+pub(crate) mod test_support {
+    use super::{FlightLog, SignalNames};
+
+    /// 1.6 s at 250 Hz: a sine command, a cosine rate, airspeed, altitude
+    /// and pitch.
+    pub fn a_log() -> FlightLog {
+        let n = 400;
+        let t: Vec<f64> = (0..n).map(|k| 0.004 * k as f64).collect();
+        FlightLog {
+            origin: "test".into(),
+            names: SignalNames::default(),
+            input: t.iter().map(|&t| 0.1 * (7.0 * t).sin()).collect(),
+            output: t.iter().map(|&t| 0.2 * (7.0 * t + 0.3).cos()).collect(),
+            airspeed_m_s: Some(t.iter().map(|&t| 18.0 + 0.1 * t).collect()),
+            altitude_m: Some(t.iter().map(|&t| 100.0 - t).collect()),
+            pitch_rad: Some(t.iter().map(|&t| 0.05 * (3.0 * t).sin()).collect()),
+            time_s: t,
+        }
+    }
+
+    /// Every sample of `a` within `tol` of `b`'s.
+    pub fn assert_close(a: &[f64], b: &[f64], tol: f64, what: &str) {
+        assert_eq!(a.len(), b.len(), "{what}");
+        for (k, (x, y)) in a.iter().zip(b).enumerate() {
+            assert!((x - y).abs() <= tol, "{what}[{k}]: {x} vs {y}");
+        }
+    }
+
+    /// One f32 ulp at the magnitude `m`: single precision's step there.
+    pub fn ulp(m: f64) -> f64 {
+        m * f64::from(f32::EPSILON)
+    }
+}
+
 /// The streams of a message-based log, before [`on_rate_stamps`].
 #[derive(Debug, Clone, Default)]
 pub(crate) struct StampedSignals {

@@ -73,14 +73,14 @@ mod vehicle_file;
 use num_complex::Complex64;
 
 pub use data::{FlightLog, Interpolation, Segment, SignalNames, UniformLog, MIN_SAMPLES};
-pub use dataflash::{read_dataflash, write_dataflash, DataflashSignals};
+pub use dataflash::{read_dataflash, write_dataflash};
 pub use error::IdentifyError;
 pub use excitation::{Excitation, ExcitationKind, ExcitationSignal};
-pub use log::read_csv;
+pub use log::{read_csv, LogSignals};
 pub use oe::{fit_output_error, OeData, OeFit, OeParameters, Structure, DELAY_RESOLUTION_S};
 pub use spectrum::{estimate_frequency_response, FrequencyResponseEstimate};
 pub use start::{starting_point, StartingPoint};
-pub use ulog::{read_ulog, write_ulog, UlogTopics};
+pub use ulog::{read_ulog, write_ulog};
 pub use vehicle_file::{confidence_text as vehicle_file_confidence, vehicle_toml, VehicleFlight};
 
 use crate::lti::TransferFunction;

@@ -4,7 +4,7 @@
 //! # Reading
 //! Each signal is `topic.field` or `topic.field[index]` of the topic's
 //! first instance (`multi_id` 0), its time the topic's `timestamp` (us).
-//! The defaults ([`UlogTopics::px4_fixed_wing`]):
+//! The defaults ([`LogSignals::px4_fixed_wing`]):
 //!
 //! | signal | topic.field | note |
 //! | :-- | :-- | :-- |
@@ -32,26 +32,10 @@ use std::io::{BufReader, BufWriter, Write};
 use std::path::Path;
 
 use super::data::{FlightLog, SignalNames};
-use super::log::{on_rate_stamps, StampedSignals};
+use super::log::{microsecond_stamps, on_rate_stamps, LogSignals, StampedSignals};
 use super::IdentifyError;
 
-/// The signals of a ULog read: each `topic.field` or `topic.field[i]`.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct UlogTopics {
-    /// Command.
-    pub input: String,
-    /// Pitch rate, rad/s.
-    pub output: String,
-    /// Airspeed, m/s (skipped when the log has no such topic).
-    pub airspeed: Option<String>,
-    /// Altitude, m (skipped when the log has no such topic).
-    pub altitude: Option<String>,
-    /// Pitch: a quaternion field (`q`, 4 values) or an angle in rad
-    /// (skipped when the log has no such topic).
-    pub pitch: Option<String>,
-}
-
-impl UlogTopics {
+impl LogSignals {
     /// PX4's fixed-wing topics (module docs).
     pub fn px4_fixed_wing() -> Self {
         Self {
@@ -284,7 +268,7 @@ pub fn read_ulog_series(path: &Path, paths: &[String]) -> Result<UlogSeries, Ide
 /// As [`read_ulog_series`]; [`IdentifyError::Missing`] for a command or
 /// rate topic or field the log does not have (naming what it has); as
 /// [`FlightLog::check`].
-pub fn read_ulog(path: &Path, topics: &UlogTopics) -> Result<FlightLog, IdentifyError> {
+pub fn read_ulog(path: &Path, topics: &LogSignals) -> Result<FlightLog, IdentifyError> {
     let origin = path.display().to_string();
     let mut paths = vec![topics.input.clone(), topics.output.clone()];
     let optional = [&topics.airspeed, &topics.altitude, &topics.pitch];
@@ -362,15 +346,8 @@ pub fn write_ulog(path: &Path, log: &FlightLog) -> Result<(), IdentifyError> {
         origin: origin.clone(),
         reason: format!("ULog: {reason}"),
     };
-    let stamps: Vec<u64> = log
-        .time_s
-        .iter()
-        .map(|&t| {
-            (t.is_finite() && t >= 0.0)
-                .then(|| (t * 1e6).round() as u64)
-                .ok_or_else(|| err(format!("time {t} s cannot be a ULog time stamp")))
-        })
-        .collect::<Result<_, _>>()?;
+    let stamps = microsecond_stamps(&log.time_s)
+        .map_err(|t| err(format!("time {t} s cannot be a ULog time stamp")))?;
     let mut topics: Vec<(WrittenTopic, Vec<Vec<f32>>)> = Vec::new();
     let n = log.time_s.len();
     let control: Vec<Vec<f32>> = log
@@ -527,39 +504,18 @@ pub fn write_ulog(path: &Path, log: &FlightLog) -> Result<(), IdentifyError> {
 mod tests {
     use super::*;
 
-    fn a_log() -> FlightLog {
-        let n = 400;
-        let t: Vec<f64> = (0..n).map(|k| 0.004 * k as f64).collect();
-        FlightLog {
-            origin: "test".into(),
-            names: SignalNames::default(),
-            input: t.iter().map(|&t| 0.1 * (7.0 * t).sin()).collect(),
-            output: t.iter().map(|&t| 0.2 * (7.0 * t + 0.3).cos()).collect(),
-            airspeed_m_s: Some(t.iter().map(|&t| 18.0 + 0.1 * t).collect()),
-            altitude_m: Some(t.iter().map(|&t| 100.0 - t).collect()),
-            pitch_rad: Some(t.iter().map(|&t| 0.05 * (3.0 * t).sin()).collect()),
-            time_s: t,
-        }
-    }
-
     #[test]
     fn a_written_ulog_reads_back_as_the_log_to_single_precision() {
+        use crate::identify::log::test_support::{a_log, assert_close as close, ulp};
         let dir = std::env::temp_dir().join(format!("imcpitch-ulog-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("a.ulg");
         let log = a_log();
         write_ulog(&path, &log).unwrap();
-        let back = read_ulog(&path, &UlogTopics::px4_fixed_wing()).unwrap();
+        let back = read_ulog(&path, &LogSignals::px4_fixed_wing()).unwrap();
         std::fs::remove_dir_all(&dir).unwrap();
-        assert_eq!(back.time_s.len(), log.time_s.len());
-        let close = |a: &[f64], b: &[f64], tol: f64, what: &str| {
-            for (k, (x, y)) in a.iter().zip(b).enumerate() {
-                assert!((x - y).abs() <= tol, "{what}[{k}]: {x} vs {y}");
-            }
-        };
         close(&back.time_s, &log.time_s, 0.5e-6, "time");
-        // f32 keeps 24 bits: half an ulp of the largest value.
-        let ulp = |m: f64| m * f64::from(f32::EPSILON);
+        // f32 keeps 24 bits: one ulp of the largest value.
         close(&back.input, &log.input, ulp(0.1), "command");
         close(&back.output, &log.output, ulp(0.2), "rate");
         close(
