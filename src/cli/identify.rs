@@ -107,26 +107,25 @@ fn read(args: &Args) -> anyhow::Result<FlightLog> {
              messages' time stamps"
         );
     }
+    // A message-based log: its format's default signals, each replaced by
+    // the flag that names it.
+    let signals = |d: LogSignals| LogSignals {
+        input: args.input.clone().unwrap_or(d.input),
+        output: args.output.clone().unwrap_or(d.output),
+        airspeed: args.airspeed.clone().or(d.airspeed),
+        altitude: args.altitude.clone().or(d.altitude),
+        pitch: args.pitch.clone().or(d.pitch),
+    };
     if dataflash {
-        let d = LogSignals::arduplane();
-        let signals = LogSignals {
-            input: args.input.clone().unwrap_or(d.input),
-            output: args.output.clone().unwrap_or(d.output),
-            airspeed: args.airspeed.clone().or(d.airspeed),
-            altitude: args.altitude.clone().or(d.altitude),
-            pitch: args.pitch.clone().or(d.pitch),
-        };
-        Ok(read_dataflash(&args.log, &signals)?)
+        Ok(read_dataflash(
+            &args.log,
+            &signals(LogSignals::arduplane()),
+        )?)
     } else if ulog {
-        let d = LogSignals::px4_fixed_wing();
-        let topics = LogSignals {
-            input: args.input.clone().unwrap_or(d.input),
-            output: args.output.clone().unwrap_or(d.output),
-            airspeed: args.airspeed.clone().or(d.airspeed),
-            altitude: args.altitude.clone().or(d.altitude),
-            pitch: args.pitch.clone().or(d.pitch),
-        };
-        Ok(read_ulog(&args.log, &topics)?)
+        Ok(read_ulog(
+            &args.log,
+            &signals(LogSignals::px4_fixed_wing()),
+        )?)
     } else {
         let cols = CsvColumns {
             time: args.time.clone().unwrap_or(FLY_TIME.into()),

@@ -50,6 +50,16 @@ pub const MAX_RESTARTS: usize = 9;
 /// Clamp of non-finite costs.
 const BIG: f64 = 1e30;
 
+/// A cost as the crate takes it: NaN as the worst, the rest clamped to
+/// `+-BIG` (module docs, "Values").
+fn clamped(c: f64) -> f64 {
+    if c.is_nan() {
+        BIG
+    } else {
+        c.clamp(-BIG, BIG)
+    }
+}
+
 /// Projects a real coordinate onto [0, 1] (a NaN onto the centre).
 pub fn clip(x: f64) -> f64 {
     if x.is_nan() {
@@ -179,11 +189,7 @@ impl Proposer for CmaEs {
 
     fn tell(&mut self, costs: &[f64]) {
         debug_assert_eq!(costs.len(), self.asked);
-        self.told.extend(
-            costs
-                .iter()
-                .map(|&c| if c.is_nan() { BIG } else { c.clamp(-BIG, BIG) }),
-        );
+        self.told.extend(costs.iter().map(|&c| clamped(c)));
     }
 }
 
@@ -241,12 +247,11 @@ impl Proposer for VerticesThenCmaEs {
         }
         debug_assert_eq!(costs.len(), self.asked);
         let corners = self.corners.as_ref().expect("the corners were asked first");
-        let clamp = |c: f64| if c.is_nan() { BIG } else { c.clamp(-BIG, BIG) };
         let best = costs
             .iter()
             .enumerate()
             .fold((0, f64::INFINITY), |(bi, bc), (i, &c)| {
-                let c = clamp(c);
+                let c = clamped(c);
                 if c < bc {
                     (i, c)
                 } else {
