@@ -35,28 +35,10 @@
     <emptywt unit="KG">0.850000</emptywt>
     <location name="CG" unit="M"><x>0.169599</x><y>0</y><z>0</z></location>
   </mass_balance>
+  <!-- No contact points: the harness flies airborne only and ends a flight at its
+       ground-clearance limit; JSBSim evaluates every contact's height above the
+       ground at every step (about a sixth of a step's cost with three). -->
   <ground_reactions>
-    <contact type="STRUCTURE" name="NOSE">
-      <location unit="M"><x>0.0000</x><y>0.0000</y><z>-0.0300</z></location>
-      <static_friction>0.8</static_friction>
-      <dynamic_friction>0.5</dynamic_friction>
-      <spring_coeff unit="N/M">400</spring_coeff>
-      <damping_coeff unit="N/M/SEC">20</damping_coeff>
-    </contact>
-    <contact type="STRUCTURE" name="LEFT_TIP">
-      <location unit="M"><x>0.4500</x><y>-0.6000</y><z>-0.0100</z></location>
-      <static_friction>0.8</static_friction>
-      <dynamic_friction>0.5</dynamic_friction>
-      <spring_coeff unit="N/M">400</spring_coeff>
-      <damping_coeff unit="N/M/SEC">20</damping_coeff>
-    </contact>
-    <contact type="STRUCTURE" name="RIGHT_TIP">
-      <location unit="M"><x>0.4500</x><y>0.6000</y><z>-0.0100</z></location>
-      <static_friction>0.8</static_friction>
-      <dynamic_friction>0.5</dynamic_friction>
-      <spring_coeff unit="N/M">400</spring_coeff>
-      <damping_coeff unit="N/M/SEC">20</damping_coeff>
-    </contact>
   </ground_reactions>
   <propulsion>
     <!-- Two counter-rotating motors: torque and gyroscopic moments cancel. -->

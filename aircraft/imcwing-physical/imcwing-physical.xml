@@ -35,28 +35,10 @@
     <emptywt unit="KG">0.850000</emptywt>
     <location name="CG" unit="M"><x>0.169599</x><y>0</y><z>0</z></location>
   </mass_balance>
+  <!-- No contact points: the harness flies airborne only and ends a flight at its
+       ground-clearance limit; JSBSim evaluates every contact's height above the
+       ground at every step (about a sixth of a step's cost with three). -->
   <ground_reactions>
-    <contact type="STRUCTURE" name="NOSE">
-      <location unit="M"><x>0.0000</x><y>0.0000</y><z>-0.0300</z></location>
-      <static_friction>0.8</static_friction>
-      <dynamic_friction>0.5</dynamic_friction>
-      <spring_coeff unit="N/M">400</spring_coeff>
-      <damping_coeff unit="N/M/SEC">20</damping_coeff>
-    </contact>
-    <contact type="STRUCTURE" name="LEFT_TIP">
-      <location unit="M"><x>0.4500</x><y>-0.6000</y><z>-0.0100</z></location>
-      <static_friction>0.8</static_friction>
-      <dynamic_friction>0.5</dynamic_friction>
-      <spring_coeff unit="N/M">400</spring_coeff>
-      <damping_coeff unit="N/M/SEC">20</damping_coeff>
-    </contact>
-    <contact type="STRUCTURE" name="RIGHT_TIP">
-      <location unit="M"><x>0.4500</x><y>0.6000</y><z>-0.0100</z></location>
-      <static_friction>0.8</static_friction>
-      <dynamic_friction>0.5</dynamic_friction>
-      <spring_coeff unit="N/M">400</spring_coeff>
-      <damping_coeff unit="N/M/SEC">20</damping_coeff>
-    </contact>
   </ground_reactions>
   <propulsion>
     <!-- Two counter-rotating motors: torque and gyroscopic moments cancel. -->
@@ -212,7 +194,7 @@
       </function>
       <function name="aero/force/lift_elevon">
         <description>CL_de * symmetric elevon</description>
-        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>fcs/elevon-sym-rad</property><value>1.32359549</value></product>
+        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>fcs/elevon-sym-rad</property><value>1.32325684</value></product>
       </function>
     </axis>
     <axis name="DRAG">
@@ -341,92 +323,92 @@
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <tableData>
-             -3.14159265   0.02065259
-             -2.61799388   0.29565259
-             -2.09439510   0.49696656
-             -1.57079633   0.57065259
-             -1.04719755   0.49696656
-             -0.78539816   0.40956131
-             -0.61086524   0.33611963
-             -0.52359878   0.29565259
-             -0.50614548   0.28729788
-             -0.48869219   0.27886194
-             -0.47123890   0.27034736
-             -0.45378561   0.26175672
-             -0.43633231   0.25309263
-             -0.41887902   0.24435774
-             -0.40142573   0.23555471
-             -0.38397244   0.22668621
-             -0.36651914   0.21775496
-             -0.34906585   0.20876368
-             -0.33161256   0.19971524
-             -0.31415927   0.19061319
-             -0.29670597   0.18146462
-             -0.27925268   0.17228990
-             -0.26179939   0.16314507
-             -0.24434610   0.15414736
-             -0.22689280   0.14545179
-             -0.20943951   0.13711264
-             -0.19198622   0.12888767
-             -0.17453293   0.12024214
-             -0.15707963   0.11071503
-             -0.13962634   0.10070810
-             -0.12217305   0.09070116
-             -0.10471976   0.08069422
-             -0.08726646   0.07068728
-             -0.06981317   0.06068034
-             -0.05235988   0.05067340
-             -0.03490659   0.04066646
-             -0.01745329   0.03065952
-              0.00000000   0.02065259
-              0.01745329   0.01064565
-              0.03490659   0.00063871
-              0.05235988  -0.00936823
-              0.06981317  -0.01937517
-              0.08726646  -0.02938211
-              0.10471976  -0.03938905
-              0.12217305  -0.04939599
-              0.13962634  -0.05940293
-              0.15707963  -0.06940986
-              0.17453293  -0.07941680
-              0.19198622  -0.08942374
-              0.20943951  -0.09882792
-              0.22689280  -0.10715297
-              0.24434610  -0.11499437
-              0.26179939  -0.12300835
-              0.27925268  -0.13147711
-              0.29670597  -0.14032244
-              0.31415927  -0.14935068
-              0.33161256  -0.15841893
-              0.34906585  -0.16745998
-              0.36651914  -0.17644998
-              0.38397244  -0.18538106
-              0.40142573  -0.19424954
-              0.41887902  -0.20305257
-              0.43633231  -0.21178746
-              0.45378561  -0.22045155
-              0.47123890  -0.22904219
-              0.48869219  -0.23755677
-              0.50614548  -0.24599271
-              0.52359878  -0.25434741
-              0.61086524  -0.29481445
-              0.78539816  -0.36825614
-              1.04719755  -0.45566139
-              1.57079633  -0.52934741
-              2.09439510  -0.45566139
-              2.61799388  -0.25434741
-              3.14159265   0.02065259
+             -3.14159265   0.02065537
+             -2.61799388   0.29565537
+             -2.09439510   0.49696935
+             -1.57079633   0.57065537
+             -1.04719755   0.49696935
+             -0.78539816   0.40956410
+             -0.61086524   0.33612241
+             -0.52359878   0.29565537
+             -0.50614548   0.28730066
+             -0.48869219   0.27886473
+             -0.47123890   0.27035015
+             -0.45378561   0.26175950
+             -0.43633231   0.25309542
+             -0.41887902   0.24436053
+             -0.40142573   0.23555749
+             -0.38397244   0.22668900
+             -0.36651914   0.21775775
+             -0.34906585   0.20876647
+             -0.33161256   0.19971802
+             -0.31415927   0.19061598
+             -0.29670597   0.18146743
+             -0.27925268   0.17229278
+             -0.26179939   0.16314823
+             -0.24434610   0.15415132
+             -0.22689280   0.14545755
+             -0.20943951   0.13712139
+             -0.19198622   0.12889999
+             -0.17453293   0.12025701
+             -0.15707963   0.11072998
+             -0.13962634   0.10072169
+             -0.12217305   0.09071340
+             -0.10471976   0.08070511
+             -0.08726646   0.07069682
+             -0.06981317   0.06068853
+             -0.05235988   0.05068024
+             -0.03490659   0.04067195
+             -0.01745329   0.03066366
+              0.00000000   0.02065537
+              0.01745329   0.01064708
+              0.03490659   0.00063879
+              0.05235988  -0.00936950
+              0.06981317  -0.01937779
+              0.08726646  -0.02938608
+              0.10471976  -0.03939437
+              0.12217305  -0.04940266
+              0.13962634  -0.05941095
+              0.15707963  -0.06941924
+              0.17453293  -0.07942752
+              0.19198622  -0.08943581
+              0.20943951  -0.09883964
+              0.22689280  -0.10716144
+              0.24434610  -0.11499854
+              0.26179939  -0.12300899
+              0.27925268  -0.13147567
+              0.29670597  -0.14032007
+              0.31415927  -0.14934800
+              0.33161256  -0.15841616
+              0.34906585  -0.16745719
+              0.36651914  -0.17644719
+              0.38397244  -0.18537827
+              0.40142573  -0.19424675
+              0.41887902  -0.20304978
+              0.43633231  -0.21178467
+              0.45378561  -0.22044876
+              0.47123890  -0.22903940
+              0.48869219  -0.23755399
+              0.50614548  -0.24598992
+              0.52359878  -0.25434463
+              0.61086524  -0.29481167
+              0.78539816  -0.36825336
+              1.04719755  -0.45565860
+              1.57079633  -0.52934463
+              2.09439510  -0.45565860
+              2.61799388  -0.25434463
+              3.14159265   0.02065537
             </tableData>
           </table>
         </product>
       </function>
       <function name="aero/moment/pitch_q">
         <description>Cm_q * q c/2V</description>
-        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/cbarw-ft</property><property>aero/ci2vel</property><property>velocities/q-aero-rad_sec</property><value>-0.51394359</value></product>
+        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/cbarw-ft</property><property>aero/ci2vel</property><property>velocities/q-aero-rad_sec</property><value>-0.51686956</value></product>
       </function>
       <function name="aero/moment/pitch_elevon">
         <description>Cm_de * symmetric elevon</description>
-        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/cbarw-ft</property><property>fcs/elevon-sym-rad</property><value>-0.41854428</value></product>
+        <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/cbarw-ft</property><property>fcs/elevon-sym-rad</property><value>-0.41855368</value></product>
       </function>
     </axis>
     <axis name="YAW">

@@ -4,7 +4,7 @@
   <vt unit="FT/SEC">59.055118</vt>
   <altitudeMSL unit="FT">492.125984</altitudeMSL>
   <elevation unit="FT">0</elevation>
-  <alpha unit="DEG">2.025155</alpha>
+  <alpha unit="DEG">2.025160</alpha>
   <gamma unit="DEG">0</gamma>
   <psi unit="DEG">0</psi>
 </initialize>

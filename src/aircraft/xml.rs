@@ -79,12 +79,6 @@ fn function(name: &str, doc: &str, body: &str) -> String {
     format!("      <function name=\"{name}\">\n        <description>{doc}</description>\n        {body}\n      </function>\n")
 }
 
-fn contact(name: &str, x: f64, y: f64, z: f64) -> String {
-    format!(
-        "    <contact type=\"STRUCTURE\" name=\"{name}\">\n      <location unit=\"M\"><x>{x:.4}</x><y>{y:.4}</y><z>{z:.4}</z></location>\n      <static_friction>0.8</static_friction>\n      <dynamic_friction>0.5</dynamic_friction>\n      <spring_coeff unit=\"N/M\">400</spring_coeff>\n      <damping_coeff unit=\"N/M/SEC\">20</damping_coeff>\n    </contact>\n"
-    )
-}
-
 fn engine(y: f64, sense: f64, x: f64) -> String {
     format!(
         "    <engine file=\"{MOTOR_FILE}\">\n      <thruster file=\"{PROP_FILE}\">\n        <location unit=\"M\"><x>{x:.4}</x><y>{y:.4}</y><z>0</z></location>\n        <orient unit=\"DEG\"><roll>0</roll><pitch>0</pitch><yaw>0</yaw></orient>\n        <sense>{sense:.0}</sense>\n        <p_factor>0</p_factor>\n      </thruster>\n    </engine>\n"
@@ -214,7 +208,6 @@ pub fn aircraft_xml_for(name: &str, a: &Airframe, model_label: &str) -> String {
     ));
     aero.push_str("    </axis>\n");
 
-    let x_te = 0.5 * p.span_m * p.sweep_le_rad.tan() + p.tip_chord_m;
     let x_prop = p.root_chord_m + 0.02;
     format!(
         r#"<?xml version="1.0"?>
@@ -254,8 +247,11 @@ pub fn aircraft_xml_for(name: &str, a: &Airframe, model_label: &str) -> String {
     <emptywt unit="KG">{mass:.6}</emptywt>
     <location name="CG" unit="M"><x>{xcg:.6}</x><y>0</y><z>0</z></location>
   </mass_balance>
+  <!-- No contact points: the harness flies airborne only and ends a flight at its
+       ground-clearance limit; JSBSim evaluates every contact's height above the
+       ground at every step (about a sixth of a step's cost with three). -->
   <ground_reactions>
-{c_nose}{c_left}{c_right}  </ground_reactions>
+  </ground_reactions>
   <propulsion>
     <!-- Two counter-rotating motors: torque and gyroscopic moments cancel. -->
 {e_left}{e_right}  </propulsion>
@@ -323,9 +319,6 @@ pub fn aircraft_xml_for(name: &str, a: &Airframe, model_label: &str) -> String {
         iyy = a.iyy_kg_m2,
         izz = a.izz_kg_m2,
         mass = a.choices.mass_kg,
-        c_nose = contact("NOSE", 0.0, 0.0, -0.03),
-        c_left = contact("LEFT_TIP", x_te, -0.5 * p.span_m, -0.01),
-        c_right = contact("RIGHT_TIP", x_te, 0.5 * p.span_m, -0.01),
         e_left = engine(-0.12, 1.0, x_prop),
         e_right = engine(0.12, -1.0, x_prop),
         sign = a.pitch_sign,
