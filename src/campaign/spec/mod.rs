@@ -739,7 +739,11 @@ pub struct MarginSpec {
     /// detector about 9 cycles of the gain-margin mode (6-7 rad/s on the
     /// paper's aircraft) after the doublet: with 6 s (5 cycles) the JSBSim
     /// readings near the gain boundary scattered by +-0.1 1/s (up to
-    /// 0.12 dB of GM), with 10 s they agree with bisection.
+    /// 0.12 dB of GM), with 10 s they agree with bisection. 8 s would save
+    /// 13 % of the default campaign's plant steps without moving its
+    /// margins (`scripts/probe-study.sh`), but the detector then reads no
+    /// rate at all for the delay-margin mode (2.96 rad/s, 25 m/s, 3.3
+    /// cycles in its window) where the exact loop says -0.0125 1/s.
     pub probe_duration_s: f64,
     /// Amplitude of the probe's reference (rad): small, to stay linear.
     pub probe_step_rad: f64,
