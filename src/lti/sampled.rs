@@ -41,8 +41,12 @@
 //! which is reported as a drift ([`LoopStability::drift_per_s`]) and does
 //! not hide the pitch loop's boundary. Gain margins are searched on a
 //! log grid of the loop-break gain, the delay margin on a grid of the extra
-//! delay (half a controller period), each first crossing then bisected to
-//! 1e-9 relative. Stability is not assumed monotonic beyond the first
+//! delay (half a controller period), each first crossing then refined to
+//! a bracket of 1e-7 of the grid step (regula falsi on the crossing
+//! eigenvalue's modulus, safeguarded by bisection: about 5 eigenvalue
+//! solves; the eigenvalues' own rounding moves the crossing by about
+//! 1e-11 s and 5e-9 dB on the paper's loop, so a tighter bracket only
+//! chases it). Stability is not assumed monotonic beyond the first
 //! crossing.
 //!
 //! # Frequency response
@@ -606,8 +610,43 @@ impl SampledLoop {
     /// # Errors
     /// As [`SampledLoop::monodromy`].
     pub fn stability(&self, gain: f64, extra_delay_s: f64) -> Result<LoopStability, LtiError> {
+        Ok(self.stability_and_radius(gain, extra_delay_s, 0)?.0)
+    }
+
+    /// [`SampledLoop::stability`] and the `(k + 1)`-th largest eigenvalue
+    /// modulus (`inf` for a non-finite eigenvalue; 0 when there are at
+    /// most `k` eigenvalues): it exceeds `1 + 1e-9` exactly when more than
+    /// `k` eigenvalues are unstable, and it is continuous in the gain and
+    /// the delay, so it carries a boundary search between two grid points
+    /// ([`SampledLoop::margins`]).
+    ///
+    /// # Errors
+    /// As [`SampledLoop::monodromy`].
+    pub fn stability_and_radius(
+        &self,
+        gain: f64,
+        extra_delay_s: f64,
+        k: usize,
+    ) -> Result<(LoopStability, f64), LtiError> {
         let psi = self.monodromy(gain, extra_delay_s)?;
         let eig = psi.complex_eigenvalues();
+        let mut radii: Vec<f64> = eig
+            .iter()
+            .map(|mu| {
+                let r = mu.norm();
+                if r.is_finite() {
+                    r
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .collect();
+        let kth = if k < radii.len() {
+            radii.select_nth_unstable_by(k, |a, b| b.total_cmp(a));
+            radii[k]
+        } else {
+            0.0
+        };
         let t = self.ts_s();
         let mut out = LoopStability {
             unstable: 0,
@@ -635,7 +674,7 @@ impl SampledLoop {
                 out.oscillatory_rate_per_s = r.ln() / t;
             }
         }
-        Ok(out)
+        Ok((out, kth))
     }
 
     /// The loop's frequency response broken at the controller output,
@@ -749,7 +788,7 @@ impl SampledLoop {
         let db = |k: f64| 20.0 * k.log10();
         // Upper gain margin: log grid 1 -> gain_max, ratio 1.02.
         let up = self.first_crossing(
-            |s, x| s.stability(x.exp(), 0.0),
+            |s, x, k| s.stability_and_radius(x.exp(), 0.0, k),
             0.0,
             search.gain_max.ln(),
             0.02f64.ln_1p(),
@@ -760,7 +799,7 @@ impl SampledLoop {
             None => (f64::INFINITY, f64::NAN),
         };
         let low = self.first_crossing(
-            |s, x| s.stability(x.exp(), 0.0),
+            |s, x, k| s.stability_and_radius(x.exp(), 0.0, k),
             0.0,
             search.gain_min.ln(),
             0.02f64.ln_1p(),
@@ -771,7 +810,7 @@ impl SampledLoop {
             None => (f64::NEG_INFINITY, f64::NAN),
         };
         let dm = self.first_crossing(
-            |s, x| s.stability(1.0, x),
+            |s, x, k| s.stability_and_radius(1.0, x, k),
             0.0,
             search.max_extra_delay_s,
             0.5 * self.ts_s(),
@@ -785,11 +824,22 @@ impl SampledLoop {
     }
 
     /// The first `x` from `from` towards `to` (steps of `step`) at which
-    /// `eval` counts more than `base` unstable eigenvalues, bisected to
-    /// 1e-9 of the step; with the stability just past it. `None` if none.
+    /// `eval` counts more than `base` unstable eigenvalues, refined to a
+    /// bracket of 1e-7 of the step; with the stability just past it. `None`
+    /// if none. `eval(s, x, k)` gives the stability at `x` and the
+    /// `(k + 1)`-th largest eigenvalue modulus
+    /// ([`SampledLoop::stability_and_radius`]), whose excess over
+    /// `1 + 1e-9` changes sign exactly where the count passes `base`: the
+    /// bracket is refined by regula falsi on it (Illinois: the end that
+    /// stays twice in a row has its value halved; each trial kept at least
+    /// a quarter of the tolerance inside the bracket, and a bisection
+    /// whenever the bracket did not halve in two trials), which converges
+    /// in a handful of evaluations where bisection takes 30. The grid decides
+    /// which crossing is the first; the refinement only moves inside its
+    /// bracket, so the result is the bisection's within the tolerance.
     fn first_crossing(
         &self,
-        eval: impl Fn(&Self, f64) -> Result<LoopStability, LtiError>,
+        eval: impl Fn(&Self, f64, usize) -> Result<(LoopStability, f64), LtiError>,
         from: f64,
         to: f64,
         step: f64,
@@ -798,28 +848,63 @@ impl SampledLoop {
         let dir = if to >= from { 1.0 } else { -1.0 };
         let span = (to - from).abs();
         let n = (span / step).ceil().max(1.0) as usize;
+        let excess = |r: f64| r - (1.0 + UNIT_CIRCLE_TOL);
+        let tol = 1e-7 * step.max(1e-300);
         let mut s = from;
+        // The excess at `s` (NaN: not evaluated; `from` is not).
+        let mut hs = f64::NAN;
         for i in 1..=n {
             let x = if i == n {
                 to
             } else {
                 from + dir * step * i as f64
             };
-            let st = eval(self, x)?;
+            let (st, r) = eval(self, x, base)?;
             if st.unstable > base {
-                let (mut a, mut b, mut sb) = (s, x, st);
-                while (b - a).abs() > 1e-9 * step.max(1e-300) {
-                    let m = 0.5 * (a + b);
-                    let sm = eval(self, m)?;
-                    if sm.unstable > base {
-                        (b, sb) = (m, sm);
+                let (mut a, mut ha) = (s, hs);
+                let (mut b, mut hb, mut sb) = (x, excess(r), st);
+                // Which end moved last: -1 `a`, +1 `b`, 0 neither.
+                let mut last = 0i8;
+                // Bracket widths two and one trials ago: a bracket that did
+                // not halve in two trials is bisected (at most about 90
+                // trials, however the secant behaves).
+                let mut widths = [f64::INFINITY; 2];
+                while (b - a).abs() > tol {
+                    let w = (b - a).abs();
+                    let stalled = w > 0.5 * widths[0];
+                    widths = [widths[1], w];
+                    let lo = a.min(b) + 0.25 * tol;
+                    let hi = a.max(b) - 0.25 * tol;
+                    let secant = b - hb * (b - a) / (hb - ha);
+                    let m = if !stalled
+                        && ha.is_finite()
+                        && hb.is_finite()
+                        && hb > ha
+                        && secant.is_finite()
+                    {
+                        secant.clamp(lo, hi)
                     } else {
-                        a = m;
+                        0.5 * (a + b)
+                    };
+                    let (sm, rm) = eval(self, m, base)?;
+                    let hm = excess(rm);
+                    if sm.unstable > base {
+                        (b, hb, sb) = (m, hm, sm);
+                        if last == 1 {
+                            ha *= 0.5;
+                        }
+                        last = 1;
+                    } else {
+                        (a, ha) = (m, hm);
+                        if last == -1 {
+                            hb *= 0.5;
+                        }
+                        last = -1;
                     }
                 }
                 return Ok(Some((0.5 * (a + b), sb)));
             }
-            s = x;
+            (s, hs) = (x, excess(r));
         }
         Ok(None)
     }
@@ -929,6 +1014,101 @@ mod tests {
             m.gm_up_omega_rad_s,
             std::f64::consts::PI / t,
             max_relative = 1e-6
+        );
+    }
+
+    /// The first crossing by plain bisection of the unstable count (60
+    /// halvings of the grid bracket): the reference the refinement of
+    /// [`SampledLoop::first_crossing`] is held to.
+    fn bisected_crossing(
+        l: &SampledLoop,
+        eval: impl Fn(f64) -> LoopStability,
+        to: f64,
+        step: f64,
+        base: usize,
+    ) -> Option<f64> {
+        let n = (to.abs() / step).ceil() as usize;
+        let dir = to.signum();
+        let mut s = 0.0;
+        for i in 1..=n {
+            let x = if i == n { to } else { dir * step * i as f64 };
+            if eval(x).unstable > base {
+                let (mut a, mut b) = (s, x);
+                for _ in 0..60 {
+                    let m = 0.5 * (a + b);
+                    if eval(m).unstable > base {
+                        b = m;
+                    } else {
+                        a = m;
+                    }
+                }
+                let _ = l;
+                return Some(0.5 * (a + b));
+            }
+            s = x;
+        }
+        None
+    }
+
+    #[test]
+    fn refined_crossings_are_the_bisected_ones_over_a_family_of_loops() {
+        // The paper's Q_d behind its delay under static feedback, over
+        // a grid of gains and delays: the regula-falsi refinement lands
+        // where 60 bisections of the same grid bracket land, within the
+        // eigenvalues' own rounding. That decides the tolerance: at kp 2,
+        // kd 0, 20 ms the crossing modulus minus 1 rises by 0.02 per s of
+        // delay but scatters by 2e-10 from one delay to the next (a 55 x 55
+        // non-normal monodromy matrix), so the unstable count is ambiguous
+        // over about 1e-8 s, and both searches stop somewhere inside it.
+        let t = 0.005;
+        let q =
+            TransferFunction::from_descending(&[-106.2, 677.0], &[1.0, 13.69, 416.7], 0.0).unwrap();
+        let search = SampledSearch {
+            gain_max: 30.0,
+            gain_min: 0.25,
+            max_extra_delay_s: 0.3,
+        };
+        let mut checked = 0;
+        for kp in [1.5, 2.0, 2.5, 3.0] {
+            for kd in [0.0, 0.03, 0.06] {
+                for delay_s in [0.02, 0.063] {
+                    let c = static_ctrl(kp, kd, t);
+                    let l = SampledLoop::new(&c, &q, delay_s, FractionalDelay::StepAverage, 0.0025)
+                        .unwrap();
+                    let m = l.margins(&search).unwrap();
+                    let base = m.nominal.unstable;
+                    if m.nominal.oscillatory_radius > 1.0 {
+                        continue;
+                    }
+                    let gain = |x: f64| l.stability(x.exp(), 0.0).unwrap();
+                    let up =
+                        bisected_crossing(&l, gain, search.gain_max.ln(), 0.02f64.ln_1p(), base)
+                            .map_or(f64::INFINITY, |x| 20.0 * x.exp().log10());
+                    let dm = bisected_crossing(
+                        &l,
+                        |x| l.stability(1.0, x).unwrap(),
+                        search.max_extra_delay_s,
+                        0.5 * t,
+                        base,
+                    )
+                    .unwrap_or(f64::INFINITY);
+                    let what = format!("kp {kp} kd {kd} delay {delay_s}");
+                    let close = |a: f64, b: f64, tol: f64| a == b || (a - b).abs() < tol;
+                    assert!(
+                        close(m.gm_up_db, up, 1e-6),
+                        "{what}: GM {} vs {up}",
+                        m.gm_up_db
+                    );
+                    assert!(close(m.dm_s, dm, 1e-7), "{what}: DM {} vs {dm}", m.dm_s);
+                    if up.is_finite() && dm.is_finite() {
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(
+            checked >= 12,
+            "only {checked} of 24 loops have both boundaries"
         );
     }
 
