@@ -9,6 +9,10 @@
 # NEW defaults to this tree's release build, PAIRS to 3, OUT to
 # results/bench-campaign.md. Build an older release with
 #   git worktree add /tmp/old <commit> && (cd /tmp/old && cargo build --release)
+# A binary built in this tree reads this tree's aircraft/ (the paper's
+# aircraft come from the source folder first): to time it with the aircraft
+# of its own commit, set OLD_ROOT to a folder holding them, e.g.
+#   mkdir /tmp/oldroot && git archive <commit> aircraft | tar -x -C /tmp/oldroot
 set -euo pipefail
 cd "$(dirname "$0")/.."
 old=${1:?usage: scripts/bench-campaign-vs.sh OLD_BINARY [NEW_BINARY] [PAIRS] [OUT.md]}
@@ -23,7 +27,9 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 one() { # BINARY LABEL PAIR -> "wall cpu rss_kb"
   local dir="$work/$2-$3"
-  /usr/bin/time -f '%e %U %S %M' -o "$work/t" "$1" campaign --out "$dir" --no-progress >/dev/null 2>&1
+  local root=()
+  if [ "$2" = old ] && [ -n "${OLD_ROOT:-}" ]; then root=(env "IMCPITCH_AIRCRAFT_ROOT=$OLD_ROOT"); fi
+  /usr/bin/time -f '%e %U %S %M' -o "$work/t" "${root[@]}" "$1" campaign --out "$dir" --no-progress >/dev/null 2>&1
   read -r wall user sys rss < "$work/t"
   awk -v w="$wall" -v u="$user" -v s="$sys" -v r="$rss" 'BEGIN { printf "%s %.2f %s\n", w, u + s, r }'
 }
@@ -37,7 +43,7 @@ done
 {
   echo "# The default campaign, old against new binary, side by side ($(date -u +%Y-%m-%d))"
   echo
-  echo "Machine: $(nproc) CPUs, load average at the end $(cut -d' ' -f1-3 /proc/loadavg). Old: \`$old\`; new: \`$new\`."
+  echo "Machine: $(nproc) CPUs, load average at the end $(cut -d' ' -f1-3 /proc/loadavg). Old: \`$old\`${OLD_ROOT:+ (aircraft from \`$OLD_ROOT\`)}; new: \`$new\`."
   echo
   echo "| pair | old wall s | old CPU s | old RSS kB | new wall s | new CPU s | new RSS kB | wall new/old | CPU new/old | same runs.csv |"
   echo "|---|---|---|---|---|---|---|---|---|---|"
