@@ -836,7 +836,8 @@ impl SampledLoop {
     /// whenever the bracket did not halve in two trials), which converges
     /// in a handful of evaluations where bisection takes 30. The grid decides
     /// which crossing is the first; the refinement only moves inside its
-    /// bracket, so the result is the bisection's within the tolerance.
+    /// bracket, so the result is the bisection's within the tolerance and
+    /// the eigenvalues' rounding.
     fn first_crossing(
         &self,
         eval: impl Fn(&Self, f64, usize) -> Result<(LoopStability, f64), LtiError>,
@@ -1021,7 +1022,6 @@ mod tests {
     /// halvings of the grid bracket): the reference the refinement of
     /// [`SampledLoop::first_crossing`] is held to.
     fn bisected_crossing(
-        l: &SampledLoop,
         eval: impl Fn(f64) -> LoopStability,
         to: f64,
         step: f64,
@@ -1042,7 +1042,6 @@ mod tests {
                         a = m;
                     }
                 }
-                let _ = l;
                 return Some(0.5 * (a + b));
             }
             s = x;
@@ -1081,11 +1080,9 @@ mod tests {
                         continue;
                     }
                     let gain = |x: f64| l.stability(x.exp(), 0.0).unwrap();
-                    let up =
-                        bisected_crossing(&l, gain, search.gain_max.ln(), 0.02f64.ln_1p(), base)
-                            .map_or(f64::INFINITY, |x| 20.0 * x.exp().log10());
+                    let up = bisected_crossing(gain, search.gain_max.ln(), 0.02f64.ln_1p(), base)
+                        .map_or(f64::INFINITY, |x| 20.0 * x.exp().log10());
                     let dm = bisected_crossing(
-                        &l,
                         |x| l.stability(1.0, x).unwrap(),
                         search.max_extra_delay_s,
                         0.5 * t,
