@@ -240,14 +240,18 @@ bool state_finite(const JSBSim::FGPropagate* p) {
 /// (actuators and filters follow their inputs; propulsion is held),
 /// integration suspended, one Run(). Restores both flags, also on exceptions.
 bool evaluate_models(JSBSim::FGFDMExec* exec) {
+  // The step is restored as it was (not by ResumeIntegration, which
+  // restores whatever the last SuspendIntegration saved: 0 when the
+  // executive was left suspended, and then time would never run again).
   struct Restore {
     JSBSim::FGFDMExec* exec;
     bool trim_status;
+    double dt;
     ~Restore() {
-      exec->ResumeIntegration();
+      exec->Setdt(dt);
       exec->SetTrimStatus(trim_status);
     }
-  } restore{exec, exec->GetTrimStatus()};
+  } restore{exec, exec->GetTrimStatus(), exec->GetDeltaT()};
   exec->SetTrimStatus(true);
   exec->SuspendIntegration();
   return exec->Run();
@@ -382,6 +386,18 @@ int jsb_load_ic(jsb_fdm* h, const char* file, int use_aircraft_path) {
 int jsb_run_ic(jsb_fdm* h) {
   JSB_GUARD(h, "run_ic", {
     REQUIRE_MODEL("run_ic")
+    // RunIC suspends integration around its Run() and resumes it after; an
+    // exception from a model inside (a property the model reads that does
+    // not exist) skips the resume, and the next RunIC would save and
+    // restore the zero step: time would never run again. Restored here
+    // unless the caller had suspended it.
+    struct RestoreStep {
+      JSBSim::FGFDMExec* exec;
+      double dt;
+      ~RestoreStep() {
+        if (dt > 0.0) exec->Setdt(dt);
+      }
+    } restore_step{h->exec.get(), h->exec->GetDeltaT()};
     if (!h->exec->RunIC()) return scope_.fail(JSB_E_FAILED, "run_ic", "RunIC() returned false");
     if (!state_finite(h->propagate))
       return scope_.fail(JSB_E_DIVERGED, "run_ic", "the initial state is not finite");
@@ -492,6 +508,23 @@ int jsb_set_property(jsb_fdm* h, const char* name, double value) {
   })
 }
 
+int jsb_create_property(jsb_fdm* h, const char* name, double value) {
+  JSB_GUARD(h, "create_property", {
+    REQUIRE_OPEN("create_property")
+    REQUIRE_ARG(name, "create_property", "null name");
+    SGPropertyNode* node = h->exec->GetPropertyManager()->GetNode(name, true);
+    if (node == nullptr) {
+      std::string what = std::string("cannot create property \"") + name + "\"";
+      return scope_.fail(JSB_E_NO_PROPERTY, "create_property", what.c_str());
+    }
+    if (!node->setDoubleValue(value)) {
+      std::string what = std::string("property \"") + name + "\" is not writable";
+      return scope_.fail(JSB_E_READ_ONLY, "create_property", what.c_str());
+    }
+    return JSB_OK;
+  })
+}
+
 int jsb_get_node(jsb_fdm* h, const char* name, jsb_node** out) {
   JSB_GUARD(h, "get_node", {
     REQUIRE_OPEN("get_node")
@@ -536,6 +569,18 @@ int jsb_trim(jsb_fdm* h, int mode, double* acc6) {
                 "trim mode outside 0..6");
     int status = JSB_OK;
     std::string what;
+    // FGTrim suspends integration and resumes it at its end; an exception
+    // from a model inside it (the fokker100's) skips the resume and would
+    // leave the executive with a zero step for good. Restored here on
+    // every path.
+    struct RestoreStep {
+      JSBSim::FGFDMExec* exec;
+      double dt;
+      ~RestoreStep() {
+        exec->Setdt(dt);
+        exec->SetTrimStatus(false);
+      }
+    } restore_step{h->exec.get(), h->exec->GetDeltaT()};
     try {
       h->exec->DoTrim(mode);
     } catch (const JSBSim::TrimFailureException& e) {

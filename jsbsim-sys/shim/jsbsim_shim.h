@@ -147,6 +147,9 @@ int jsb_has_property(jsb_fdm *h, const char *name, int *out);
 int jsb_get_property(jsb_fdm *h, const char *name, double *out);
 /** Sets a property by name; JSB_E_NO_PROPERTY when it does not exist. */
 int jsb_set_property(jsb_fdm *h, const char *name, double value);
+/** Sets a property by name, creating it when it does not exist (a property a
+ *  model reads from its host simulator). */
+int jsb_create_property(jsb_fdm *h, const char *name, double value);
 /** Looks a property up once; *out stays valid until the next load_model/free. */
 int jsb_get_node(jsb_fdm *h, const char *name, jsb_node **out);
 /** Value of a property node (the fast path). */

@@ -174,6 +174,14 @@ unsafe extern "C" {
     ) -> ::std::os::raw::c_int;
 }
 unsafe extern "C" {
+    #[doc = " Sets a property by name, creating it when it does not exist (a property a\n  model reads from its host simulator)."]
+    pub fn jsb_create_property(
+        h: *mut jsb_fdm,
+        name: *const ::std::os::raw::c_char,
+        value: f64,
+    ) -> ::std::os::raw::c_int;
+}
+unsafe extern "C" {
     #[doc = " Looks a property up once; *out stays valid until the next load_model/free."]
     pub fn jsb_get_node(
         h: *mut jsb_fdm,

@@ -16,6 +16,26 @@
 //! piston (magnetos on, mixture full), turbine and electric engines. The
 //! trim then finds the throttle of level flight ([`super::trim`]).
 //!
+//! # Host properties
+//! Models written for FlightGear read properties FlightGear provides
+//! (`/sim/model/pushback/position-norm`, `/controls/engines/engine/throttle`,
+//! `systems/radar/range`, `fcs/flaps-pos-deg` of a missing flap system):
+//! standalone, JSBSim's first `RunIC` stops on the first that does not
+//! exist. The load creates each at 0 (no pushback, no radar, flaps up), as
+//! FlightGear's property tree holds them before anything sets them.
+//!
+//! # Propellers
+//! Every propeller lever is set full forward (`fcs/advance-cmd-norm[i]` =
+//! [`PROPELLER_ADVANCE`], the pilot's setting for climb and high power):
+//! a constant-speed propeller's governor holds
+//! `minrpm + (maxrpm - minrpm) advance` (JSBSim's `FGPropeller`), and at JSBSim's default of 0 it
+//! would govern the engine to its propeller's minimum rpm (the c310 and
+//! the c182 at 700 rpm at cruise: the c310 then cannot hold 60 m/s at full
+//! throttle). JSBSim's steady-state marcher cannot converge that governor,
+//! so the harness holds each constant-speed propeller at the blade angle
+//! the governor would hold ([`crate::fdm::governor`]). Fixed-pitch
+//! propellers ignore the lever.
+//!
 //! # The pitch command
 //! The property must exist (JSBSim's `HasNode`), and the pitch rate must
 //! respond to it: at the trim point, `d q'/d command` (the FCS in trim mode,
@@ -152,6 +172,20 @@ pub struct OperatingPoint {
     pub elapsed_s: f64,
 }
 
+/// The most host properties a load creates (module docs).
+pub const MAX_HOST_PROPERTIES: usize = 16;
+
+/// The property a JSBSim error says does not exist
+/// (`... The property NAME does not exist`).
+fn missing_property(text: &str) -> Option<&str> {
+    let rest = &text[text.find("The property ")? + "The property ".len()..];
+    let name = &rest[..rest.find(" does not exist")?];
+    (!name.is_empty() && !name.contains(char::is_whitespace)).then_some(name)
+}
+
+/// The propeller lever every load sets (module docs): full forward.
+pub const PROPELLER_ADVANCE: f64 = 1.0;
+
 /// Distinguishes the temporary initial-condition files of one process.
 static IC_COUNTER: AtomicU64 = AtomicU64::new(0);
 
@@ -212,6 +246,18 @@ impl ExistingAircraft {
         let loaded = fdm.load_ic(&ic);
         let _ = std::fs::remove_file(&ic);
         loaded.map_err(wrap)?;
+        self.create_host_properties(&mut fdm).map_err(wrap)?;
+        for i in 0..16 {
+            let lever = format!("fcs/advance-cmd-norm[{i}]");
+            if !fdm.has_property(&lever) {
+                break;
+            }
+            fdm.set_by_name(&lever, PROPELLER_ADVANCE).map_err(wrap)?;
+        }
+        let governors =
+            crate::fdm::governor::constant_speed_propellers(paths, self.model(), PROPELLER_ADVANCE)
+                .map_err(wrap)?;
+        fdm.govern_propellers(&governors).map_err(wrap)?;
         if !fdm.has_property(&self.pitch_command) {
             return Err(AircraftError::NoPitchCommand {
                 model: self.model().to_owned(),
@@ -219,6 +265,26 @@ impl ExistingAircraft {
             });
         }
         Ok(fdm)
+    }
+
+    /// Creates, at 0, each property the model reads that nothing defines
+    /// (module docs, Host properties): runs `RunIC`, and while it fails
+    /// naming a property that does not exist, creates that one and runs it
+    /// again, at most [`MAX_HOST_PROPERTIES`] times.
+    fn create_host_properties(&self, fdm: &mut Fdm) -> Result<(), crate::fdm::FdmError> {
+        for _ in 0..MAX_HOST_PROPERTIES {
+            match fdm.run_ic() {
+                Ok(()) => return Ok(()),
+                Err(e) => {
+                    let text = e.to_string();
+                    let Some(name) = missing_property(&text) else {
+                        return Err(e);
+                    };
+                    fdm.create_host_property(name)?;
+                }
+            }
+        }
+        fdm.run_ic()
     }
 
     /// Trims wings-level flight at `speed_m_s` and `altitude_m`
@@ -351,7 +417,19 @@ impl ExistingAircraft {
             -SURFACE_STEP
         };
         fdm.set(&cmd_h, c0 + step)?;
-        let n = ((SURFACE_WINDOW_S / dt).round() as usize).max(4);
+        // The executive's step comes from the model's own files where they
+        // set one (a `<run>` or a system that writes simulation/dt): a step
+        // that is not a positive time, or that would take more than a
+        // million steps for the window, is refused before it is flown.
+        let steps = SURFACE_WINDOW_S / dt;
+        if !(dt.is_finite() && dt > 0.0 && steps <= 1e6) {
+            return Err(AircraftError::Invalid(format!(
+                "model {}: the executive's time step is {dt} s, which cannot fly the \
+                 surface response's {SURFACE_WINDOW_S} s",
+                self.model()
+            )));
+        }
+        let n = (steps.round() as usize).max(4);
         let mut p = Vec::with_capacity(n);
         for _ in 0..n {
             fdm.step()?;
@@ -536,4 +614,21 @@ pub fn surface_lag(c_rad_s: f64) -> Result<crate::lti::TransferFunction, Aircraf
     }
     crate::lti::TransferFunction::from_descending(&[c_rad_s], &[1.0, c_rad_s], 0.0)
         .map_err(|e| AircraftError::Invalid(format!("surface lag: {e}")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::missing_property;
+
+    #[test]
+    fn the_missing_property_is_read_from_jsbsims_message() {
+        let e = "JSBSim run_ic failed (1): run_ic: FGPropertyValue::GetValue() The property \
+                 /sim/model/pushback/position-norm does not exist";
+        assert_eq!(
+            missing_property(e),
+            Some("/sim/model/pushback/position-norm")
+        );
+        assert_eq!(missing_property("run_ic: the state diverged"), None);
+        assert_eq!(missing_property("The property  does not exist"), None);
+    }
 }

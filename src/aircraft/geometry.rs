@@ -109,12 +109,62 @@ impl Planform {
     }
 }
 
-/// ISA density at a geometric altitude in the troposphere, kg/m^3 (\[ISA\]).
+/// ISA density at an altitude, kg/m^3 (\[ISA\]): the troposphere to
+/// 11 km, the isothermal stratosphere to 20 km, the stratosphere's first
+/// warming layer (+1 K/km) to 32 km ([`ISA_TOP_M`]); the altitude is taken
+/// as geopotential above 11 km.
 ///
 /// # Formula
 /// ```text
-/// rho = 1.225 (1 - 2.25577e-5 h)^4.2559
+/// h <= 11 km:  rho = 1.225 (1 - 2.25577e-5 h)^4.2559
+/// h <= 20 km:  rho = rho(11 km) exp(-g0 (h - 11000) / (R 216.65))
+/// h <= 32 km:  rho = rho(20 km) (T / 216.65)^-(1 + g0 / (R 0.001)),  T = 216.65 + 0.001 (h - 20000)
 /// ```
 pub fn isa_density_kg_m3(altitude_m: f64) -> f64 {
-    1.225 * (1.0 - 2.255_77e-5 * altitude_m).powf(4.2559)
+    const R: f64 = 287.052_87;
+    let tropo = |h: f64| 1.225 * (1.0 - 2.255_77e-5 * h).powf(4.2559);
+    if altitude_m <= 11_000.0 {
+        return tropo(altitude_m);
+    }
+    let strato = |h: f64| tropo(11_000.0) * (-G0_M_S2 * (h - 11_000.0) / (R * 216.65)).exp();
+    if altitude_m <= 20_000.0 {
+        return strato(altitude_m);
+    }
+    let t = 216.65 + 0.001 * (altitude_m - 20_000.0);
+    strato(20_000.0) * (t / 216.65).powf(-(1.0 + G0_M_S2 / (R * 0.001)))
+}
+
+/// The top of the atmosphere [`isa_density_kg_m3`] covers, m.
+pub const ISA_TOP_M: f64 = 32_000.0;
+
+#[cfg(test)]
+mod tests {
+    use super::isa_density_kg_m3;
+
+    /// The ISA's densities at geopotential altitudes (ICAO Doc 7488 /
+    /// ISO 2533): 0.36392 kg/m^3 at 11 km, 0.19367 at 15 km, 0.088035 at
+    /// 20 km, 0.039466 at 25 km, 0.013225 at 32 km; and no step where the
+    /// layers meet.
+    #[test]
+    fn isa_density_follows_the_table_through_the_stratosphere() {
+        for (h, rho) in [
+            (11_000.0, 0.36392),
+            (15_000.0, 0.19367),
+            (20_000.0, 0.088035),
+            (25_000.0, 0.039466),
+            (32_000.0, 0.013225),
+        ] {
+            let r = isa_density_kg_m3(h);
+            // The troposphere's geometric-altitude fit is 4e-4 off the
+            // table at 11 km; the layers above inherit it.
+            assert!((r / rho - 1.0).abs() < 1e-3, "{h} m: {r} against {rho}");
+        }
+        for h in [11_000.0, 20_000.0] {
+            let (below, above) = (isa_density_kg_m3(h - 1e-6), isa_density_kg_m3(h + 1e-6));
+            assert!(
+                (below / above - 1.0).abs() < 1e-9,
+                "{h} m: {below} / {above}"
+            );
+        }
+    }
 }

@@ -29,6 +29,8 @@
 //!   envelope sweep ([`matched::envelope_sweep`]); [`store`]: where aircraft
 //!   folders live (the paper's embedded pair, the content-keyed cache of
 //!   matched aircraft).
+//! - [`cruise`]: the cruise point of every fixed-wing aircraft of the
+//!   catalogue (the coverage's data).
 //! - [`catalogue`]: JSBSim's aircraft catalogue (found from the build's
 //!   source package, or `IMCPITCH_JSBSIM_ROOT`) and user model folders;
 //!   [`existing`]: any such model loaded with its engines running, its
@@ -63,6 +65,7 @@
 //!   2012, ch. 4 and app. E (small-UAV aerodynamic model, flying-wing data).
 
 pub mod catalogue;
+pub mod cruise;
 pub mod dispersion;
 mod error;
 pub mod existing;

@@ -18,6 +18,17 @@
 //! the propellers to steady state at the throttle (JSBSim's own
 //! `GetSteadyState`) and reads the accelerations with integration suspended.
 //!
+//! # Glide ([`TrimPoint::glide`])
+//! A model without an engine (no `fcs/throttle-cmd-norm[0]`: a sailplane,
+//! the Shuttle) has no throttle to balance the drag with: it flies a steady
+//! glide, its speed held by the flight path. Its third unknown is the
+//! flight-path angle instead of the throttle,
+//! ```text
+//! unknowns  x = (alpha, pitch trim command, gamma)   in [-0.5, 0.5] x [-1, 1] x [-0.45, 0]
+//! ```
+//! and the flight-path angle asked for is not used (JSBSim's `FGTrim`,
+//! which trims u' by the throttle, is not tried).
+//!
 //! # Lateral trim ([`TrimOptions::lateral`])
 //! A symmetric aircraft (the matched flying wing) is trimmed wings level
 //! with the lateral controls centred. A propeller aircraft is not
@@ -141,6 +152,10 @@ pub struct TrimPoint {
     pub max_residual: f64,
     /// Which trim found it.
     pub method: TrimMethod,
+    /// A glide: the model has no engine, and `gamma_rad` was solved for
+    /// (module docs); `throttle_norm` is 0. Not written when false.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub glide: bool,
     /// Newton iterations (0 for JSBSim's trim).
     pub iterations: usize,
 }
@@ -179,6 +194,11 @@ impl Default for TrimOptions {
 const LOWER: [f64; 3] = [-0.5, -1.0, 0.0];
 /// See [`LOWER`].
 const UPPER: [f64; 3] = [0.5, 1.0, 1.0];
+/// Bounds of (alpha rad, pitch command, flight-path angle rad) in a glide's
+/// Newton trim (module docs).
+const GLIDE_LOWER: [f64; 3] = [-0.5, -1.0, -0.45];
+/// See [`GLIDE_LOWER`].
+const GLIDE_UPPER: [f64; 3] = [0.5, 1.0, 0.0];
 /// Bounds of (aileron, rudder, bank angle rad) in the lateral trim.
 const LATERAL_LOWER: [f64; 3] = [-1.0, -1.0, -0.3];
 /// See [`LATERAL_LOWER`].
@@ -236,12 +256,6 @@ impl TrimHandles {
                 rpms.push(h(&r)?);
             }
         }
-        if throttles.is_empty() {
-            return Err(AircraftError::Invalid(format!(
-                "model {} has no engine (no fcs/throttle-cmd-norm[0]): cannot trim",
-                fdm.model().unwrap_or("?")
-            )));
-        }
         Ok(Self {
             vt: h("ic/vt-fps")?,
             alpha: h("ic/alpha-rad")?,
@@ -276,9 +290,10 @@ fn set_point(
     x: [f64; 3],
     y: [f64; 3],
 ) -> Result<(), AircraftError> {
+    let glide = h.throttles.is_empty();
     fdm.set(&h.vt, speed_m_s)?;
     fdm.set(&h.alpha, x[0])?;
-    fdm.set(&h.gamma, gamma_rad)?;
+    fdm.set(&h.gamma, if glide { x[2] } else { gamma_rad })?;
     for z in &h.ic_zero {
         fdm.set(z, 0.0)?;
     }
@@ -448,11 +463,18 @@ pub fn trim_with(
     // Initial guess: alpha for CL = W / (qbar S) at a CL slope of 4 / rad is
     // refined by Newton anyway; start from the reset file's alpha.
     let alpha0 = fdm.get(&h.alpha_now)?;
-    let mut x = [alpha0, 0.0, 0.3];
+    let glide = h.throttles.is_empty();
+    // A glide starts at a flight-path angle of a lift-to-drag ratio of 20.
+    let mut x = [alpha0, 0.0, if glide { -0.05 } else { 0.3 }];
+    let (lower, upper) = if glide {
+        (GLIDE_LOWER, GLIDE_UPPER)
+    } else {
+        (LOWER, UPPER)
+    };
     let mut y = [0.0; 3];
     let mut method = TrimMethod::Newton;
 
-    if opts.try_jsbsim {
+    if opts.try_jsbsim && !glide {
         set_point(fdm, &h, speed_m_s, gamma_rad, x, y)?;
         fdm.propulsion_steady_state()?;
         if let Ok(report) = fdm.trim(TrimMode::Longitudinal) {
@@ -475,6 +497,7 @@ pub fn trim_with(
                     residuals: acc,
                     max_residual: max_abs(&r).max(if opts.lateral { max_abs(&rl) } else { 0.0 }),
                     method: TrimMethod::JsbsimTrim,
+                    glide: false,
                     iterations: 0,
                 });
             }
@@ -486,8 +509,15 @@ pub fn trim_with(
 
     let names = |x: [f64; 3], y: [f64; 3]| {
         let mut s = format!(
-            "alpha {:.4} rad, pitch command {:.4}, throttle {:.4}",
-            x[0], x[1], x[2]
+            "alpha {:.4} rad, pitch command {:.4}, {} {:.4}",
+            x[0],
+            x[1],
+            if glide {
+                "flight-path angle (rad)"
+            } else {
+                "throttle"
+            },
+            x[2]
         );
         if opts.lateral {
             s += &format!(
@@ -537,8 +567,8 @@ pub fn trim_with(
     for round in 0..rounds {
         let (xn, _, n) = newton(
             x,
-            LOWER,
-            UPPER,
+            lower,
+            upper,
             opts.tolerance,
             opts.max_iterations,
             &mut |x| Ok(residual(fdm, &h, speed_m_s, gamma_rad, x, y)?.0),
@@ -577,7 +607,7 @@ pub fn trim_with(
             )));
         }
     }
-    if !(-1.0..=1.0).contains(&x[1]) || !(0.0..=1.0).contains(&x[2]) {
+    if !(-1.0..=1.0).contains(&x[1]) || (!glide && !(0.0..=1.0).contains(&x[2])) {
         return Err(fail(format!(
             "needs pitch command {:.3} and throttle {:.3}, outside -1..1 and 0..1",
             x[1], x[2]
@@ -587,15 +617,16 @@ pub fn trim_with(
     let (r, rl, acc) = residual(fdm, &h, speed_m_s, gamma_rad, x, y)?;
     Ok(TrimPoint {
         speed_m_s,
-        gamma_rad,
+        gamma_rad: if glide { x[2] } else { gamma_rad },
         alpha_rad: x[0],
         theta_rad: fdm.get(&h.theta)?,
         elevon_norm: x[1],
-        throttle_norm: x[2],
+        throttle_norm: if glide { 0.0 } else { x[2] },
         lateral: LateralTrim::from_array(y),
         residuals: acc,
         max_residual: max_abs(&r).max(if opts.lateral { max_abs(&rl) } else { 0.0 }),
         method,
+        glide,
         iterations,
     })
 }
@@ -610,7 +641,15 @@ pub fn trim_with(
 /// Wrapper errors (a missing property, a failed `RunIC`).
 pub fn set_trim_point(fdm: &mut Fdm, t: &TrimPoint) -> Result<(), AircraftError> {
     let h = TrimHandles::new(fdm)?;
-    let x = [t.alpha_rad, t.elevon_norm, t.throttle_norm];
+    let x = [
+        t.alpha_rad,
+        t.elevon_norm,
+        if t.glide {
+            t.gamma_rad
+        } else {
+            t.throttle_norm
+        },
+    ];
     let l = t.lateral;
     let y = [l.aileron_norm, l.rudder_norm, l.phi_rad];
     residual(fdm, &h, t.speed_m_s, t.gamma_rad, x, y)?;

@@ -5,6 +5,8 @@
 //!   linearisation and on the JSBSim aircraft;
 //! - [`table1`]: Table 1 and Figs 3-4 of a vehicle's model versions;
 //! - [`table2`]: Table 2 and its figures' curves for a vehicle's schemes;
+//! - [`catalogue`]: a catalogue aircraft at its cruise, derived and flown
+//!   for its margins (the coverage table);
 //! - [`family`]: a member of the seeded model family matched and flown;
 //! - [`identification`]: the identification round trip (fly an
 //!   excitation, identify the log, judge against the linearisation);
@@ -15,6 +17,7 @@
 //! ## References
 //! - \[Paper\] A. Zolotas, *Machines* 11(4), 498, 2023, Tables 1 and 2.
 
+pub mod catalogue;
 pub mod compare;
 pub mod family;
 pub mod identification;

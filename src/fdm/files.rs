@@ -171,6 +171,29 @@ pub fn model_files(paths: &FdmPaths, model: &str) -> Result<Vec<PathBuf>, FdmErr
     Ok(files)
 }
 
+/// The thruster file of each engine of model `model`, in the engines'
+/// order (`<thruster file=...>`, found in the model's `Engines/` folder,
+/// then in the engine path, as JSBSim looks); `None` for one not found.
+///
+/// # Errors
+/// [`FdmError::Invalid`] when the model file cannot be read.
+pub fn thruster_files(paths: &FdmPaths, model: &str) -> Result<Vec<Option<PathBuf>>, FdmError> {
+    let dir = paths.root.join(&paths.aircraft).join(model);
+    let text = read(&dir.join(format!("{model}.xml")))?;
+    Ok(file_attributes(&text, &["thruster"])
+        .into_iter()
+        .map(|n| {
+            let f = with_xml(&n);
+            [
+                dir.join("Engines").join(&f),
+                paths.root.join(&paths.engine).join(&f),
+            ]
+            .into_iter()
+            .find(|p| p.is_file())
+        })
+        .collect())
+}
+
 /// Checks every XML file of `model` that JSBSim will read (see
 /// [`model_files`]) for its size and its nesting.
 ///

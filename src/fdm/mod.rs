@@ -58,6 +58,7 @@
 
 mod error;
 pub mod files;
+pub mod governor;
 mod linearization;
 pub mod props;
 mod units;
@@ -336,6 +337,17 @@ pub struct Fdm {
     token: u64,
     paths: FdmPaths,
     model: Option<String>,
+    /// Constant-speed propellers held at their governed blade angle
+    /// ([`Fdm::govern_propellers`]).
+    governed: Vec<Governed>,
+}
+
+/// A constant-speed propeller [`Fdm::propulsion_steady_state`] settles.
+#[derive(Debug, Clone)]
+struct Governed {
+    governor: governor::PropellerGovernor,
+    blade_deg: Handle,
+    rpm: Handle,
 }
 
 // SAFETY: the executive is owned exclusively by this Fdm and is only reached
@@ -396,6 +408,7 @@ impl Fdm {
             token: fresh_token(),
             paths: paths.clone(),
             model: None,
+            governed: Vec::new(),
         };
         // SAFETY: valid handle and NUL-terminated strings that outlive the call.
         let rc = unsafe {
@@ -477,6 +490,7 @@ impl Fdm {
         }
         self.token = fresh_token();
         self.model = None;
+        self.governed.clear();
         // SAFETY: valid handle and string.
         let rc = unsafe { sys::jsb_load_model(self.raw.as_ptr(), c.as_ptr()) };
         if rc != sys::JSB_OK as c_int {
@@ -740,6 +754,23 @@ impl Fdm {
         Ok(())
     }
 
+    /// Creates a property the model reads but nothing defines (one its
+    /// host simulator, FlightGear, would provide: `/sim/...`,
+    /// `/controls/...`), at 0. Zero needs no unit: it is set as JSBSim
+    /// stores it.
+    ///
+    /// # Errors
+    /// [`FdmError::Jsbsim`] when JSBSim cannot create or write it.
+    pub fn create_host_property(&mut self, name: &str) -> Result<()> {
+        let c = CString::new(name)?;
+        // SAFETY: valid handle and string.
+        let rc = unsafe { sys::jsb_create_property(self.raw.as_ptr(), c.as_ptr(), 0.0) };
+        if rc != sys::JSB_OK as c_int {
+            return Err(self.map_property_error(rc, "create_property", name));
+        }
+        Ok(())
+    }
+
     /// Runs JSBSim's own trim (`FGFDMExec::DoTrim`) from the current initial
     /// conditions; on success the executive sits at the trim point.
     ///
@@ -794,10 +825,60 @@ impl Fdm {
     ///
     /// # Errors
     /// [`FdmError::Diverged`] when a thrust is not finite afterwards.
+    ///
+    /// With governed propellers ([`Fdm::govern_propellers`]) their blade
+    /// angles are then solved to the governed rpm ([`governor::settle`]),
+    /// one steady state per trial.
     pub fn propulsion_steady_state(&mut self) -> Result<()> {
+        self.raw_steady_state()?;
+        if self.governed.is_empty() {
+            return Ok(());
+        }
+        let governed = std::mem::take(&mut self.governed);
+        let governors: Vec<_> = governed.iter().map(|g| g.governor).collect();
+        let settled = governor::settle(&governors, &mut |b| {
+            for (g, &blade) in governed.iter().zip(b) {
+                self.set(&g.blade_deg, blade)?;
+            }
+            self.raw_steady_state()?;
+            governed
+                .iter()
+                // Handles read SI (rad/s); the governor speaks rpm.
+                .map(|g| Ok(self.get(&g.rpm)? * 60.0 / (2.0 * std::f64::consts::PI)))
+                .collect()
+        });
+        self.governed = governed;
+        settled.map(|_| ())
+    }
+
+    fn raw_steady_state(&mut self) -> Result<()> {
         // SAFETY: valid handle.
         let rc = unsafe { sys::jsb_propulsion_steady_state(self.raw.as_ptr()) };
         self.check(rc, "propulsion_steady_state")
+    }
+
+    /// Holds the constant-speed propellers `governors` at their governed
+    /// blade angle ([`governor`]'s module docs): each is put in JSBSim's
+    /// manual pitch mode, and every [`Fdm::propulsion_steady_state`] from
+    /// now on solves its blade angle. Replaces any earlier list; a model
+    /// load clears it.
+    ///
+    /// # Errors
+    /// [`FdmError::UnknownProperty`] for an engine without the propeller's
+    /// properties.
+    pub fn govern_propellers(&mut self, governors: &[governor::PropellerGovernor]) -> Result<()> {
+        let mut governed = Vec::with_capacity(governors.len());
+        for g in governors {
+            let base = format!("propulsion/engine[{}]", g.engine);
+            self.set_by_name(&format!("{base}/constant-speed-mode"), 0.0)?;
+            governed.push(Governed {
+                governor: *g,
+                blade_deg: self.handle(&format!("{base}/blade-angle"))?,
+                rpm: self.handle(&format!("{base}/propeller-rpm"))?,
+            });
+        }
+        self.governed = governed;
+        Ok(())
     }
 
     /// Linearises the model at the current state with JSBSim's

@@ -490,10 +490,11 @@ fn check_flight(
         ));
     }
     let altitude_m = f.altitude_m.unwrap_or(crate::aircraft::TRIM_ALTITUDE_M);
-    if !(altitude_m.is_finite() && (-400.0..=11_000.0).contains(&altitude_m)) {
+    let top_m = crate::aircraft::geometry::ISA_TOP_M;
+    if !(altitude_m.is_finite() && (-400.0..=top_m).contains(&altitude_m)) {
         return Err(bad(
             "flight.altitude_m",
-            format!("{altitude_m} m must be in -400..=11000 m (the ISA troposphere)"),
+            format!("{altitude_m} m must be in -400..={top_m} m (the ISA to the stratosphere's first warming layer)"),
         ));
     }
     Ok(FlightCondition {
