@@ -13,6 +13,17 @@
 //! `q'` from JSBSim's body accelerations; `theta'`, the propeller speeds' and
 //! the altitude's derivatives have no direct term in a control surface
 //! command and are zero in the column.
+//!
+//! # A model without an engine (a glider)
+//! `FGLinearization` needs an engine and a thruster. For a model without
+//! one (no `fcs/throttle-cmd-norm[0]`, as the trim's glide) the
+//! longitudinal model `x = (Vt, alpha, theta, q)` is linearised here by the
+//! same fourth-order differences, each state perturbed through the initial
+//! conditions (`alpha` at fixed `theta` moves `gamma = theta - alpha`;
+//! `theta` at fixed `alpha` moves `gamma`), `RunIC` and the accelerations
+//! with the FCS in trim mode; `theta' = q` (wings level). The altitude
+//! state is left out (its density gradient moves the phugoid by a few per
+//! cent of a mode far below the band).
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
@@ -25,6 +36,81 @@ use crate::lti::{Polynomial, TransferFunction};
 /// Step of the command differences (JSBSim's `FGStateSpace::linearize`
 /// uses the same 1e-4 for its `B` column).
 const COMMAND_STEP: f64 = 1e-4;
+
+/// The first engine's throttle: a model without it has no engine (as the
+/// trim's glide decides).
+const FIRST_THROTTLE: &str = "fcs/throttle-cmd-norm[0]";
+
+/// Steps of a glider's state differences (module docs): `Vt` (relative),
+/// `alpha` (rad), `theta` (rad), `q` (rad/s).
+const STATE_STEPS: [f64; 4] = [1e-4, 1e-4, 1e-4, 1e-4];
+
+/// `(Vt', alpha', theta', q')` at the state `x = (Vt, alpha, theta, q)`
+/// set through the initial conditions (module docs).
+fn state_derivatives(
+    fdm: &mut Fdm,
+    ic: &[Handle; 4],
+    uvw: &[Handle; 3],
+    x: [f64; 4],
+) -> Result<[f64; 4], AircraftError> {
+    fdm.set(&ic[0], x[0])?;
+    fdm.set(&ic[1], x[1])?;
+    fdm.set(&ic[2], x[2] - x[1])?;
+    fdm.set(&ic[3], x[3])?;
+    fdm.run_ic()?;
+    fdm.propulsion_steady_state()?;
+    let d = derivatives(fdm, uvw)?;
+    Ok([d.vt, d.alpha, x[3], d.q])
+}
+
+/// The longitudinal `(A, b)` of a model without an engine (module docs):
+/// states `(Vt, alpha, theta, q)`, input `command`. The executive is left
+/// at the state it was in.
+fn longitudinal_by_differences(
+    fdm: &mut Fdm,
+    command: &str,
+) -> Result<(DMatrix<f64>, DMatrix<f64>), AircraftError> {
+    let ic = [
+        fdm.handle(props::IC_VT_FPS)?,
+        fdm.handle(props::IC_ALPHA_RAD)?,
+        fdm.handle(props::IC_GAMMA_RAD)?,
+        fdm.handle(props::IC_Q_RAD_SEC)?,
+    ];
+    let uvw = [
+        fdm.handle(props::U_FPS)?,
+        fdm.handle(props::V_FPS)?,
+        fdm.handle(props::W_FPS)?,
+    ];
+    let (vt, alpha, gamma, q) = (
+        fdm.get(&ic[0])?,
+        fdm.get(&ic[1])?,
+        fdm.get(&ic[2])?,
+        fdm.get(&ic[3])?,
+    );
+    let x0 = [vt, alpha, gamma + alpha, q];
+    let mut a = DMatrix::zeros(4, 4);
+    for j in 0..4 {
+        let h = if j == 0 {
+            STATE_STEPS[0] * vt
+        } else {
+            STATE_STEPS[j]
+        };
+        let mut f = |k: f64| {
+            let mut x = x0;
+            x[j] += k * h;
+            state_derivatives(fdm, &ic, &uvw, x)
+        };
+        let (p1, m1, p2, m2) = (f(1.0)?, f(-1.0)?, f(2.0)?, f(-2.0)?);
+        for i in 0..4 {
+            a[(i, j)] = (8.0 * (p1[i] - m1[i]) - (p2[i] - m2[i])) / (12.0 * h);
+        }
+    }
+    // Back at the state, then the command's column there.
+    state_derivatives(fdm, &ic, &uvw, x0)?;
+    let [bv, ba, bq] = command_derivatives(fdm, command)?;
+    let b = DMatrix::from_column_slice(4, 1, &[bv, ba, 0.0, bq]);
+    Ok((a, b))
+}
 
 /// JSBSim's longitudinal states (FGLinearization names) kept for the pitch
 /// model; the propeller states and altitude are kept when present.
@@ -41,7 +127,8 @@ pub struct PitchModel {
     /// The short-period modal part `K (1 - s/z) / (1 + 2 zeta s/w + s^2/w^2)`
     /// with the full model's high-frequency gain.
     pub short_period: TransferFunction,
-    /// Short-period poles (upper half-plane one first).
+    /// Short-period poles: a complex pair (upper half-plane one first), or
+    /// two real poles, the faster first (an overdamped short period).
     #[serde(skip)]
     pub short_period_poles: [Complex64; 2],
     /// Short-period natural frequency, rad/s.
@@ -223,6 +310,20 @@ pub fn command_derivatives_with_step(
 /// # Errors
 /// As [`linearize_pitch`]; a property that does not exist.
 pub fn linearize_pitch_command(fdm: &mut Fdm, command: &str) -> Result<PitchModel, AircraftError> {
+    let (a, b) = if fdm.has_property(FIRST_THROTTLE) {
+        longitudinal_by_fglinearization(fdm, command)?
+    } else {
+        longitudinal_by_differences(fdm, command)?
+    };
+    pitch_model(&a, &b)
+}
+
+/// `FGLinearization`'s longitudinal `(A, b)`: the kept states (Vt, alpha,
+/// theta, q first) and the command's column (module docs).
+fn longitudinal_by_fglinearization(
+    fdm: &mut Fdm,
+    command: &str,
+) -> Result<(DMatrix<f64>, DMatrix<f64>), AircraftError> {
     let own_column = if command == props::ELEVATOR_CMD_NORM {
         None
     } else {
@@ -261,10 +362,60 @@ pub fn linearize_pitch_command(fdm: &mut Fdm, command: &str) -> Result<PitchMode
             [vt, alpha, 0.0, q].get(i).copied().unwrap_or(0.0)
         }),
     };
+    Ok((a, b))
+}
+
+/// How much faster than the fastest complex pair the second-fastest real
+/// pole must be for the two fastest real poles to be taken as the short
+/// period (an overdamped one, [`short_period_of`]).
+pub const OVERDAMPED_SEPARATION: f64 = 3.0;
+
+/// The short-period poles (upper one first) and the phugoid's frequency
+/// and damping (NaN when not oscillatory) among `poles`.
+///
+/// The short period is the complex pair of largest modulus, unless two
+/// real poles are both at least [`OVERDAMPED_SEPARATION`] times faster
+/// than it: then the short period is overdamped (a glider's, a light
+/// aircraft's at low speed, an augmented fighter's), the two fastest real
+/// poles are it, and that complex pair is the phugoid. Taking the phugoid
+/// for the short period there made the fit start at 0.3 rad/s and land on
+/// an undamped pair with seconds of delay (the J3Cub's, the minisgs's).
+///
+/// # Errors
+/// [`AircraftError::Invalid`] when neither a complex pair nor two real
+/// poles are there.
+fn short_period_of(poles: &[Complex64]) -> Result<([Complex64; 2], f64, f64), AircraftError> {
+    let mut complex: Vec<Complex64> = poles.iter().copied().filter(|p| p.im > 0.0).collect();
+    complex.sort_by(|x, y| y.norm().total_cmp(&x.norm()));
+    let mut real: Vec<Complex64> = poles.iter().copied().filter(|p| p.im == 0.0).collect();
+    real.sort_by(|x, y| y.norm().total_cmp(&x.norm()));
+    let mode = |p: &Complex64| (p.norm(), -p.re / p.norm());
+    let overdamped = real.len() >= 2
+        && real[1].re < 0.0
+        && complex
+            .first()
+            .is_none_or(|c| real[1].norm() >= OVERDAMPED_SEPARATION * c.norm());
+    if overdamped {
+        let (w, z) = complex.first().map_or((f64::NAN, f64::NAN), mode);
+        return Ok(([real[0], real[1]], w, z));
+    }
+    let sp = *complex.first().ok_or_else(|| {
+        AircraftError::Invalid(format!(
+            "no short period in the linearisation: no complex pair and fewer than two stable \
+             real poles (poles {poles:?})"
+        ))
+    })?;
+    let (w, z) = complex.get(1).map_or((f64::NAN, f64::NAN), mode);
+    Ok(([sp, sp.conj()], w, z))
+}
+
+/// The pitch model of a longitudinal `(A, b)` whose fourth state is `q`.
+fn pitch_model(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<PitchModel, AircraftError> {
+    let n = a.nrows();
     // Output q: the fourth kept state.
     let c = DMatrix::from_fn(1, n, |_, j| if j == 3 { 1.0 } else { 0.0 });
-    let (den, mut poles) = char_poly(&a)?;
-    let (closed, _) = char_poly(&(&a - &b * &c))?;
+    let (den, mut poles) = char_poly(a)?;
+    let (closed, _) = char_poly(&(a - b * &c))?;
     let num = (&closed - &den).trimmed(1e-12);
     let lead = num.leading_coeff();
     let mut zeros = clean_roots(num.roots()?);
@@ -283,17 +434,7 @@ pub fn linearize_pitch_command(fdm: &mut Fdm, command: &str) -> Result<PitchMode
     )?;
 
     let poles = full.poles()?;
-    let mut complex: Vec<Complex64> = poles.iter().copied().filter(|p| p.im > 0.0).collect();
-    complex.sort_by(|x, y| y.norm().total_cmp(&x.norm()));
-    let sp = *complex.first().ok_or_else(|| {
-        AircraftError::Invalid(format!(
-            "no oscillatory short period in the linearisation (poles {poles:?})"
-        ))
-    })?;
-    let (omega_ph_rad_s, zeta_ph) = complex
-        .get(1)
-        .map(|p| (p.norm(), -p.re / p.norm()))
-        .unwrap_or((f64::NAN, f64::NAN));
+    let (sp, omega_ph_rad_s, zeta_ph) = short_period_of(&poles)?;
     let zeros = full.zeros()?;
     let zero = zeros
         .iter()
@@ -301,8 +442,10 @@ pub fn linearize_pitch_command(fdm: &mut Fdm, command: &str) -> Result<PitchMode
         .max_by(|x, y| x.norm().total_cmp(&y.norm()))
         .map(|z| z.re)
         .ok_or_else(|| AircraftError::Invalid(format!("no real zero in q/de (zeros {zeros:?})")))?;
-    let omega = sp.norm();
-    let zeta = -sp.re / omega;
+    // (s - p1)(s - p2) = s^2 + 2 zeta w s + w^2, a complex pair or two real
+    // poles.
+    let omega = (sp[0] * sp[1]).re.abs().sqrt();
+    let zeta = -(sp[0] + sp[1]).re / (2.0 * omega);
     // High-frequency gain of the full model: lead = num leading / den leading
     // over relative degree 1, i.e. q/de -> lead / s.
     let lead = full.num().coeff(full.den().degree() - 1) / full.den().leading_coeff();
@@ -315,7 +458,7 @@ pub fn linearize_pitch_command(fdm: &mut Fdm, command: &str) -> Result<PitchMode
     Ok(PitchModel {
         full,
         short_period,
-        short_period_poles: [sp, sp.conj()],
+        short_period_poles: sp,
         omega_sp_rad_s: omega,
         zeta_sp: zeta,
         zero_rad_s: zero,

@@ -4,7 +4,8 @@
 //! ([`crate::vehicle::derive::derive`]), then one nominal IMC-i margins run
 //! on the nonlinear aircraft (plant `aircraft`) at the rates the derivation
 //! states and the model's own delay (the aircraft's and the autopilot
-//! hold's, no delay inserted): the margins measured in the nonlinear loop (`nl_*`) beside the
+//! hold's, no delay inserted), the delay probes searched to 1 s of extra
+//! delay (an airliner's delay margin lies beyond the default bound): the margins measured in the nonlinear loop (`nl_*`) beside the
 //! exact sampled-data prediction on the aircraft's linearisation (`ls_*`).
 
 use serde::Serialize;
@@ -102,7 +103,7 @@ fn run_into(p: &CruisePoint, speed_m_s: f64, row: &mut CoverageRow) -> Result<()
         "name = \"coverage-{}\"\nseed = 1\nsampling = \"grid\"\nschemes = [\"imc-i\"]\n\
          plants = [\"aircraft\"]\n[flight]\nscenario = \"small\"\nduration_s = 10.0\n\
          throttle = \"hold-trim\"\n[dispersions]\nspeed_m_s = {speed_m_s:?}\n\
-         delay_s = {:?}\n[margins]\nenabled = true\ndisk = false\n",
+         delay_s = {:?}\n[margins]\nenabled = true\ndisk = false\nmax_extra_delay_s = 1.0\n",
         p.model.to_lowercase(),
         v.model().delay_s()
     );

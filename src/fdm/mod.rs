@@ -760,7 +760,8 @@ impl Fdm {
     /// stores it.
     ///
     /// # Errors
-    /// [`FdmError::Jsbsim`] when JSBSim cannot create or write it.
+    /// [`FdmError::UnknownProperty`] or [`FdmError::ReadOnly`] when JSBSim
+    /// cannot create or write it; wrapper errors.
     pub fn create_host_property(&mut self, name: &str) -> Result<()> {
         let c = CString::new(name)?;
         // SAFETY: valid handle and string.

@@ -6,8 +6,10 @@
 //! G(s; p) = (b_m s^m + ... + b_0) e^{-tau s} / (s^n + a_{n-1} s^{n-1} + ... + a_0)
 //! e_k(p)  = G(j w_k; p) / H(j w_k)
 //! r(p)    = [ 20 log10|e_k| / w_dB,  arg(e_k) (deg) / w_deg ]_k       (arg wrapped to +-180 deg)
-//! p*      = argmin |r(p)|^2   subject to  tau >= 0,  den Hurwitz
+//! p*      = argmin |r(p)|^2   subject to  0 <= tau <= tau_max,  every pole damped >= zeta_min
 //! ```
+//! ([`FitBounds`]; [`fit_frequency_response`] has `tau_max` infinite and
+//! `zeta_min` 0: the denominator Hurwitz.)
 //! Levenberg-Marquardt with Marquardt's diagonal scaling, the Jacobian by
 //! central differences, the delay projected onto `tau >= 0`; a step that
 //! makes the denominator unstable or raises the cost is refused and the
@@ -31,6 +33,24 @@ pub struct FitWeights {
     pub mag_db: f64,
     /// Phase scale, deg.
     pub phase_deg: f64,
+}
+
+/// The bounds of [`fit_frequency_response_within`] (module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FitBounds {
+    /// Largest delay, s.
+    pub max_delay_s: f64,
+    /// Smallest damping ratio of any pole (`-re / |p|`; a real stable pole
+    /// has 1).
+    pub min_damping: f64,
+}
+
+impl FitBounds {
+    /// No bound beyond a non-negative delay and a Hurwitz denominator.
+    pub const NONE: Self = Self {
+        max_delay_s: f64::INFINITY,
+        min_damping: 0.0,
+    };
 }
 
 /// The result of [`fit_frequency_response`].
@@ -63,6 +83,29 @@ pub fn fit_frequency_response(
     initial: &TransferFunction,
     fit_delay: bool,
     weights: FitWeights,
+) -> Result<FrequencyFit, LtiError> {
+    fit_frequency_response_within(
+        omega_rad_s,
+        target,
+        initial,
+        fit_delay,
+        weights,
+        FitBounds::NONE,
+    )
+}
+
+/// [`fit_frequency_response`] inside `bounds` (module docs): a step that
+/// leaves them is refused (the delay is projected onto its interval).
+///
+/// # Errors
+/// As [`fit_frequency_response`]; an `initial` outside `bounds`.
+pub fn fit_frequency_response_within(
+    omega_rad_s: &[f64],
+    target: &[Complex64],
+    initial: &TransferFunction,
+    fit_delay: bool,
+    weights: FitWeights,
+    bounds: FitBounds,
 ) -> Result<FrequencyFit, LtiError> {
     let bad = |what: &'static str, value: f64, expected: &'static str| {
         Err(LtiError::InvalidArgument {
@@ -112,9 +155,10 @@ pub fn fit_frequency_response(
         TransferFunction::new(Polynomial::new(&p[..nn])?, Polynomial::new(&den)?, delay)
     };
     let hurwitz = |g: &TransferFunction| -> bool {
-        g.den()
-            .roots()
-            .is_ok_and(|r| r.iter().all(|z| z.re < 0.0 && z.re.is_finite()))
+        g.den().roots().is_ok_and(|r| {
+            r.iter()
+                .all(|z| z.re < 0.0 && z.re.is_finite() && -z.re >= bounds.min_damping * z.norm())
+        })
     };
     let residuals = |g: &TransferFunction| -> Vec<f64> {
         let mut r = Vec::with_capacity(2 * omega_rad_s.len());
@@ -132,7 +176,7 @@ pub fn fit_frequency_response(
         return bad(
             "fit: initial model",
             f64::NAN,
-            "a denominator with every root in the open left half-plane",
+            "a denominator with every root in the open left half-plane, damped at least as the bounds ask",
         );
     }
     let mut r = residuals(&g0);
@@ -162,6 +206,9 @@ pub fn fit_frequency_response(
             if delay_at_bound {
                 pm[k] = p[k];
             }
+            if fit_delay && k == np - 1 && pp[k] > bounds.max_delay_s {
+                pp[k] = p[k];
+            }
             let rp = residuals(&build(&pp)?);
             let rm = residuals(&build(&pm)?);
             let dp = pp[k] - pm[k];
@@ -185,7 +232,7 @@ pub fn fit_frequency_response(
             };
             let mut pn: Vec<f64> = p.iter().zip(step.iter()).map(|(x, d)| x + d).collect();
             if fit_delay {
-                pn[np - 1] = pn[np - 1].max(0.0);
+                pn[np - 1] = pn[np - 1].clamp(0.0, bounds.max_delay_s);
             }
             let gn = build(&pn)?;
             if hurwitz(&gn) {

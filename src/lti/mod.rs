@@ -120,7 +120,9 @@ pub use disk::{
     disk_exclusion_boundary, disk_gain_phase, disk_margin, disk_perturbation, DiskMargin,
 };
 pub use error::LtiError;
-pub use fit::{fit_frequency_response, FitWeights, FrequencyFit};
+pub use fit::{
+    fit_frequency_response, fit_frequency_response_within, FitBounds, FitWeights, FrequencyFit,
+};
 pub use freq::{
     bode, freq_response_grid, logspace, nyquist, unwrap_phase_rad, BodeData, FreqResponse,
     FrequencyResponse, NyquistData,

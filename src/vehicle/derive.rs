@@ -10,10 +10,13 @@
 //! sign   = sign of the short period's DC gain;  the design model fits  sign * H  (a positive gain)
 //! band   = [max(0.1 w_sp, 3 w_ph), 2 w_sp]        the paper's 2-40 rad/s about its 20.4 rad/s
 //!                                                 short period, kept a factor 3 above the phugoid
+//!                                                 (an overdamped short period: w_sp = sqrt(p1 p2)
+//!                                                 of its two real poles, PitchModel)
 //! G(s)   = (b1 s + b0) e^{-tau s} / (s^2 + a1 s + a0)      the paper's eq. (1) structure
 //! fit    = Levenberg-Marquardt on the dB and degree errors at 40 log-spaced frequencies of the
 //!          band, 1 dB weighed as 5 deg (the matched wing's tolerance), from the short period's
-//!          modal part (crate::lti::fit_frequency_response)
+//!          modal part (crate::lti::fit_frequency_response_within), the fitted delay in
+//!          0..0.2 s and every pole damped >= 0.05 (FIT_BOUNDS)
 //! error  = worst |dB| and |deg| of G / (sign H) at 100 log-spaced frequencies of the band
 //! rates  = crate::aircraft::rates::sample_rates(poles of G, poles of H)
 //! delay_s = tau + T/2,   T = 1 / autopilot rate
@@ -48,7 +51,9 @@ use crate::aircraft::matched::MATCH_TOLERANCE;
 use crate::aircraft::rates::{sample_rates, SampleRates};
 use crate::aircraft::refine::{band_errors_in, BandPointError};
 use crate::aircraft::AircraftError;
-use crate::lti::{fit_frequency_response, logspace, FitWeights, TransferFunction};
+use crate::lti::{
+    fit_frequency_response_within, logspace, FitBounds, FitWeights, TransferFunction,
+};
 
 /// Frequencies the fit uses.
 pub const FIT_POINTS: usize = 40;
@@ -58,6 +63,17 @@ pub const ERROR_POINTS: usize = 100;
 pub const BAND_OF_SHORT_PERIOD: (f64, f64) = (0.1, 2.0);
 /// The band's lower edge stays this factor above the phugoid.
 pub const PHUGOID_CLEARANCE: f64 = 3.0;
+
+/// What the fit may return (module docs): a fitted delay up to 0.2 s (the
+/// model class's: an aircraft's FCS lags and surface dead time, plus the
+/// autopilot's, beyond which the pitch loop is not one this design serves)
+/// and poles damped at least 0.05 (no aircraft's short period is nearer
+/// the imaginary axis; without the bound the fit can reach an undamped
+/// pair with seconds of delay, which wraps the phase onto the target).
+pub const FIT_BOUNDS: FitBounds = FitBounds {
+    max_delay_s: 0.2,
+    min_damping: 0.05,
+};
 
 /// The worst errors of a model against the aircraft over a band.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -218,7 +234,7 @@ pub fn reduce(op: &OperatingPoint) -> Result<DerivedModel, AircraftError> {
         mag_db: MATCH_TOLERANCE.mag_db,
         phase_deg: MATCH_TOLERANCE.phase_deg,
     };
-    let fit = fit_frequency_response(&w, &target, &start, true, weights)?;
+    let fit = fit_frequency_response_within(&w, &target, &start, true, weights, FIT_BOUNDS)?;
     // The vehicle file's form: monic denominator, descending.
     let g = fit.model;
     let lead = g.den().leading_coeff();
