@@ -75,9 +75,12 @@ fn main() {
     }
 }
 
+/// A number, `inf` beyond a search bound, `-` when not measured.
 fn f(v: f64, digits: usize) -> String {
     if v.is_finite() {
         format!("{v:.digits$}")
+    } else if v.is_infinite() {
+        "inf".into()
     } else {
         "-".into()
     }

@@ -537,3 +537,90 @@ fn derive_model_chooses_the_jsbsim_rate_by_the_margins_convergence() {
     assert!(chosen > 200.0, "{chosen}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The glider's linearisation (differences through the initial conditions)
+/// against JSBSim's `FGLinearization` on the T-37 at 110 m/s, where both
+/// exist: the short period's frequency, damping and zero and the gain.
+/// The short period's frequency, damping and zero agree within 1 %; the
+/// gain within 2 %: the two input columns differ by 1.5 % in q' per unit
+/// command (FGLinearization's own `DeCmd` column against the differences
+/// of the accelerations with the FCS in trim mode, measured here; the
+/// cause is not found).
+#[test]
+fn the_linearisation_by_differences_agrees_with_fglinearization_on_the_t37() {
+    use imcpitch::aircraft::catalogue::catalogue_model;
+    use imcpitch::aircraft::existing::ExistingAircraft;
+    use imcpitch::aircraft::{linearize_pitch_by_differences, linearize_pitch_command};
+    let ex = ExistingAircraft {
+        location: catalogue_model("T37").unwrap(),
+        pitch_command: "fcs/elevator-cmd-norm".into(),
+    };
+    let mut fdm = ex.load(500.0).unwrap();
+    ex.trim(&mut fdm, 110.0, 3000.0, (70.0, 170.0)).unwrap();
+    let fg = linearize_pitch_command(&mut fdm, &ex.pitch_command).unwrap();
+    let by = linearize_pitch_by_differences(&mut fdm, &ex.pitch_command).unwrap();
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    let e = [
+        rel(by.omega_sp_rad_s, fg.omega_sp_rad_s),
+        rel(by.zeta_sp, fg.zeta_sp),
+        rel(by.zero_rad_s, fg.zero_rad_s),
+        rel(by.gain, fg.gain),
+    ];
+    eprintln!(
+        "T37: w_sp {:.5} / {:.5}, zeta {:.5} / {:.5}, zero {:.5} / {:.5}, gain {:.5} / {:.5}: {e:?}",
+        by.omega_sp_rad_s, fg.omega_sp_rad_s, by.zeta_sp, fg.zeta_sp, by.zero_rad_s,
+        fg.zero_rad_s, by.gain, fg.gain
+    );
+    for ((what, err), tol) in ["w_sp", "zeta_sp", "zero", "gain"]
+        .iter()
+        .zip(e)
+        .zip([1e-2, 1e-2, 1e-2, 2e-2])
+    {
+        assert!(err < tol, "{what}: {err:.2e}");
+    }
+}
+
+/// Issue 20, item 5: three classes of the catalogue beyond the shipped
+/// vehicles, each at its cruise point of `aircraft::cruise` - a glider
+/// (steady glide, linearised by differences), an airliner at Mach 0.72, a
+/// jet trainer at Mach 0.8 - trimmed, derived within the fit tolerance,
+/// and IMC-i's nominal margins measured in the nonlinear loop, within 5 %
+/// of the sampled-data prediction on the aircraft's linearisation
+/// (measured: 1.3 %, 0.3 %, 0.4 %).
+#[test]
+fn a_glider_an_airliner_and_a_jet_trainer_are_served_at_cruise() {
+    use imcpitch::aircraft::cruise::CruisePoint;
+    use imcpitch::experiment::catalogue::run_point;
+    for model in ["SGS", "fokker100", "T38"] {
+        let p = CruisePoint::of(model).unwrap();
+        let r = run_point(p, p.speed_m_s);
+        eprintln!("{r:?}");
+        assert_eq!(r.failure, None, "{model}");
+        assert!(
+            r.fit_error.0 <= FIT_DB && r.fit_error.1 <= FIT_DEG,
+            "{model}: fit {:?}",
+            r.fit_error
+        );
+        assert_eq!(r.margins_status, "measured", "{model}");
+        assert!(
+            r.dm_s.1.is_finite() && r.dm_s.1 > 0.0,
+            "{model}: {:?}",
+            r.dm_s
+        );
+        assert!(
+            (r.dm_s.1 / r.dm_s.0 - 1.0).abs() < 0.05,
+            "{model}: {:?}",
+            r.dm_s
+        );
+        // A glider descends at its lift-to-drag ratio; the others fly level.
+        if p.class == imcpitch::aircraft::cruise::CatalogueClass::Glider {
+            assert!(
+                (-0.1..-0.02).contains(&r.gamma_rad),
+                "{model}: {}",
+                r.gamma_rad
+            );
+        } else {
+            assert_eq!(r.gamma_rad, 0.0, "{model}");
+        }
+    }
+}

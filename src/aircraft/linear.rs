@@ -318,6 +318,21 @@ pub fn linearize_pitch_command(fdm: &mut Fdm, command: &str) -> Result<PitchMode
     pitch_model(&a, &b)
 }
 
+/// [`linearize_pitch_command`] by this module's differences (the glider's
+/// path, module docs) whatever the model: on a powered model it is an
+/// independent check of `FGLinearization` (without the propeller and
+/// altitude states). The executive is left at the state it was in.
+///
+/// # Errors
+/// As [`linearize_pitch_command`].
+pub fn linearize_pitch_by_differences(
+    fdm: &mut Fdm,
+    command: &str,
+) -> Result<PitchModel, AircraftError> {
+    let (a, b) = longitudinal_by_differences(fdm, command)?;
+    pitch_model(&a, &b)
+}
+
 /// `FGLinearization`'s longitudinal `(A, b)`: the kept states (Vt, alpha,
 /// theta, q first) and the command's column (module docs).
 fn longitudinal_by_fglinearization(
@@ -466,4 +481,47 @@ fn pitch_model(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<PitchModel, Aircraf
         omega_ph_rad_s,
         zeta_ph,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn c(re: f64, im: f64) -> Complex64 {
+        Complex64::new(re, im)
+    }
+
+    #[test]
+    fn an_overdamped_short_period_is_not_taken_for_the_phugoid() {
+        // The J3Cub's poles at 33.5 m/s: two real poles and a slow pair.
+        let j3 = [
+            c(-9.7588, 0.0),
+            c(-6.7913, 0.0),
+            c(-0.0334, 0.3246),
+            c(-0.0334, -0.3246),
+        ];
+        let (sp, w_ph, z_ph) = short_period_of(&j3).unwrap();
+        assert_eq!(sp, [c(-9.7588, 0.0), c(-6.7913, 0.0)]);
+        assert!((w_ph - 0.3263).abs() < 1e-4 && (z_ph - 0.1023).abs() < 1e-3);
+        // A conventional aircraft: the fast pair, with a real pole (the
+        // propeller's) faster than it and the altitude's near zero.
+        let c172 = [
+            c(-3.9, 5.0),
+            c(-3.9, -5.0),
+            c(-12.0, 0.0),
+            c(-0.02, 0.2),
+            c(-0.02, -0.2),
+            c(-1e-4, 0.0),
+        ];
+        let (sp, w_ph, _) = short_period_of(&c172).unwrap();
+        assert_eq!(sp, [c(-3.9, 5.0), c(-3.9, -5.0)]);
+        assert!((w_ph - 0.2010).abs() < 1e-3);
+        // Two real poles only just faster than the pair: still the pair.
+        let near = [c(-4.0, 6.0), c(-4.0, -6.0), c(-15.0, 0.0), c(-20.0, 0.0)];
+        assert_eq!(
+            short_period_of(&near).unwrap().0,
+            [c(-4.0, 6.0), c(-4.0, -6.0)]
+        );
+        assert!(short_period_of(&[c(-1.0, 0.0)]).is_err());
+    }
 }

@@ -89,7 +89,10 @@ use serde::Serialize;
 pub use dispersion::{load_dispersed, MassDispersion, MassProperties};
 pub use error::AircraftError;
 pub use files::{file_sha256, files_sha256, model_files_sha256};
-pub use linear::{command_derivatives, linearize_pitch, linearize_pitch_command, PitchModel};
+pub use linear::{
+    command_derivatives, linearize_pitch, linearize_pitch_by_differences, linearize_pitch_command,
+    PitchModel,
+};
 pub(crate) use trim::LateralHandles;
 pub use trim::{
     set_trim_point, trim, trim_with, LateralTrim, TrimMethod, TrimOptions, TrimPoint,

@@ -466,6 +466,7 @@ pub fn trim_with(
     let glide = h.throttles.is_empty();
     // A glide starts at a flight-path angle of a lift-to-drag ratio of 20.
     let mut x = [alpha0, 0.0, if glide { -0.05 } else { 0.3 }];
+    let alpha0_start = x;
     let (lower, upper) = if glide {
         (GLIDE_LOWER, GLIDE_UPPER)
     } else {
@@ -552,7 +553,16 @@ pub fn trim_with(
                 res(r)
             )),
             NewtonStop::Stalled(xs, r) => fail(format!(
-                "{what} Newton trim stalled at {}; residuals {}",
+                "{}{what} Newton trim stalled at {}; residuals {}",
+                if what == "longitudinal" && !glide && xs[2] >= UPPER[2] && r[0] < 0.0 {
+                    format!(
+                        "the model's thrust at full throttle cannot hold {speed_m_s} m/s level \
+                         (u' {:.3} m/s^2 left): ",
+                        r[0]
+                    )
+                } else {
+                    String::new()
+                },
                 if what == "lateral" {
                     names(x, xs)
                 } else {
@@ -564,16 +574,30 @@ pub fn trim_with(
     };
     let mut iterations = 0;
     let rounds = if opts.lateral { LATERAL_ROUNDS } else { 1 };
+    let x_default = alpha0_start;
     for round in 0..rounds {
-        let (xn, _, n) = newton(
-            x,
-            lower,
-            upper,
-            opts.tolerance,
-            opts.max_iterations,
-            &mut |x| Ok(residual(fdm, &h, speed_m_s, gamma_rad, x, y)?.0),
-        )
-        .map_err(|e| stop(e, "longitudinal", x, y))?;
+        let mut solve = |x: [f64; 3]| {
+            newton(
+                x,
+                lower,
+                upper,
+                opts.tolerance,
+                opts.max_iterations,
+                &mut |x| Ok(residual(fdm, &h, speed_m_s, gamma_rad, x, y)?.0),
+            )
+        };
+        let solved = match solve(x) {
+            // From JSBSim's point (its trim converged to its own tolerance
+            // somewhere the Newton trim cannot leave: a bound), once more
+            // from the default start.
+            Err(_) if round == 0 && method == TrimMethod::JsbsimThenNewton => {
+                method = TrimMethod::Newton;
+                x = x_default;
+                solve(x)
+            }
+            other => other,
+        };
+        let (xn, _, n) = solved.map_err(|e| stop(e, "longitudinal", x, y))?;
         x = xn;
         iterations += n;
         if !opts.lateral {

@@ -54,7 +54,7 @@ macro_rules! dispersion_axes {
             /// Trim airspeed (m/s; default: the vehicle's identification
             /// speed, `[flight] speed_m_s` of its file; the JSBSim plants
             /// also hold it inside the vehicle's envelope).
-            speed_m_s: [1.0, 300.0] "m/s", |n| n.speed_m_s;
+            speed_m_s: [1.0, 1000.0] "m/s", |n| n.speed_m_s;
             /// Command-path transport delay (s; default: the vehicle's
             /// identified delay, `[model] delay_s`).
             delay_s: [0.0, 1.0] "s", |n| n.delay_s;

@@ -299,6 +299,47 @@ mod tests {
     }
 
     #[test]
+    fn the_bounds_hold_the_delay_and_the_damping() {
+        // The truth has 0.3 s of delay and a pair damped 0.1; from a start
+        // near it the free fit recovers it, the bounded one (0.2 s, 0.3)
+        // stops at both bounds.
+        let truth = TransferFunction::from_descending(&[2.0, 8.0], &[1.0, 0.8, 16.0], 0.3).unwrap();
+        let w = logspace(0.5, 10.0, 40).unwrap();
+        let h: Vec<Complex64> = w
+            .iter()
+            .map(|&w| truth.eval(Complex64::new(0.0, w)))
+            .collect();
+        let start =
+            TransferFunction::from_descending(&[2.0, 8.0], &[1.0, 3.2, 16.0], 0.15).unwrap();
+        let weights = FitWeights {
+            mag_db: 1.0,
+            phase_deg: 5.0,
+        };
+        let free = fit_frequency_response(&w, &h, &start, true, weights).unwrap();
+        assert!(
+            (free.model.delay_s() - 0.3).abs() < 1e-6,
+            "{:?}",
+            free.model
+        );
+        let bounds = FitBounds {
+            max_delay_s: 0.2,
+            min_damping: 0.3,
+        };
+        let fit = fit_frequency_response_within(&w, &h, &start, true, weights, bounds).unwrap();
+        assert!(fit.model.delay_s() <= 0.2, "{:?}", fit.model);
+        let damping = |g: &TransferFunction| {
+            g.poles()
+                .unwrap()
+                .iter()
+                .map(|p| -p.re / p.norm())
+                .fold(f64::INFINITY, f64::min)
+        };
+        assert!(damping(&free.model) < 0.11, "{:?}", free.model);
+        assert!(damping(&fit.model) >= 0.3, "{:?}", fit.model);
+        assert!(fit.cost > free.cost, "{fit:?}");
+    }
+
+    #[test]
     fn the_delay_stays_non_negative_and_bad_input_is_refused() {
         // A lead (negative delay) cannot be fitted: the delay stops at 0.
         let lead = TransferFunction::from_descending(&[10.0], &[1.0, 2.0, 10.0], 0.0).unwrap();
