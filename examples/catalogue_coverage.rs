@@ -5,8 +5,9 @@
 //!   `MODEL SPEED_M_S` (every aircraft of [`CRUISE_POINTS`] at its cruise;
 //!   with `--edges` also at both edges of its envelope);
 //! - `catalogue_coverage --one MODEL SPEED_M_S`: flies that point
-//!   ([`run_point`]) and prints its row as one line, `CLASS<TAB>SERVED<TAB>`
-//!   and the row's Markdown (the script runs each point in its own process,
+//!   ([`run_point`]) and prints its row as one line, `CLASS<TAB>LEVEL<TAB>`
+//!   and the row's Markdown (`LEVEL`: 0 not served, 1 derived and flown but
+//!   its margins not measured, 2 margins measured in the nonlinear loop) (the script runs each point in its own process,
 //!   under a time limit);
 //! - `catalogue_coverage --table ROWS`: the Markdown table of those lines,
 //!   with the totals per class, on standard output.
@@ -41,12 +42,7 @@ fn main() {
                 std::process::exit(2);
             };
             let r = run_point(p, speed);
-            println!(
-                "{}\t{}\t{}",
-                r.class,
-                u8::from(r.failure.is_none()),
-                md_row(&r)
-            );
+            println!("{}\t{}\t{}", r.class, level(&r), md_row(&r));
         }
         Some("--table") if args.len() == 2 => {
             let text = std::fs::read_to_string(&args[1]).unwrap_or_else(|e| {
@@ -57,7 +53,9 @@ fn main() {
             for l in text.lines().filter(|l| !l.trim().is_empty()) {
                 let mut parts = l.splitn(3, '\t');
                 match (parts.next(), parts.next(), parts.next()) {
-                    (Some(c), Some(s @ ("0" | "1")), Some(md)) => rows.push((c, s == "1", md)),
+                    (Some(c), Some(s @ ("0" | "1" | "2")), Some(md)) => {
+                        rows.push((c, s.parse().unwrap_or(0), md))
+                    }
                     _ => {
                         eprintln!("{}: not a row of --one: {l}", args[1]);
                         std::process::exit(2);
@@ -86,6 +84,19 @@ fn f(v: f64, digits: usize) -> String {
     }
 }
 
+/// How far a point got: 0 not served, 1 derived and flown with its margins
+/// not measured (saturated, hysteresis, a failed probe, or no loss of
+/// stability within the probes' bound), 2 margins measured.
+fn level(r: &CoverageRow) -> u8 {
+    if r.failure.is_some() {
+        0
+    } else if r.margins_status == "measured" && r.dm_s.1.is_finite() {
+        2
+    } else {
+        1
+    }
+}
+
 /// One point's Markdown row (the header is [`table`]'s).
 fn md_row(r: &CoverageRow) -> String {
     format!(
@@ -96,7 +107,7 @@ fn md_row(r: &CoverageRow) -> String {
         r.altitude_m,
         r.failure
             .as_deref()
-            .map_or("served".to_string(), |e| e.replace('|', "/").replace('\n', " ")),
+            .map_or("derived".to_string(), |e| e.replace('|', "/").replace('\n', " ")),
         r.trim,
         f(r.gamma_rad.to_degrees(), 2),
         r.model_text,
@@ -114,8 +125,8 @@ fn md_row(r: &CoverageRow) -> String {
     )
 }
 
-/// The coverage table of `(class, served, row)` lines (module docs).
-fn table(rows: &[(&str, bool, &str)]) -> String {
+/// The coverage table of `(class, level, row)` lines (module docs).
+fn table(rows: &[(&str, u8, &str)]) -> String {
     let mut md = String::new();
     let _ = writeln!(
         md,
@@ -125,22 +136,27 @@ fn table(rows: &[(&str, bool, &str)]) -> String {
         md,
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
-    // class -> (points, served)
-    let mut totals: BTreeMap<&str, (usize, usize)> = BTreeMap::new();
-    for (class, served, row) in rows {
+    // class -> (points, derived and flown, margins measured)
+    let mut totals: BTreeMap<&str, (usize, usize, usize)> = BTreeMap::new();
+    for (class, level, row) in rows {
         let t = totals.entry(class).or_default();
         t.0 += 1;
-        t.1 += usize::from(*served);
+        t.1 += usize::from(*level >= 1);
+        t.2 += usize::from(*level == 2);
         let _ = writeln!(md, "{row}");
     }
-    let _ = writeln!(md, "\n| class | points | served |\n|---|---|---|");
-    let (mut n, mut s) = (0, 0);
-    for (c, (points, served)) in &totals {
-        let _ = writeln!(md, "| {c} | {points} | {served} |");
+    let _ = writeln!(
+        md,
+        "\n| class | points | derived and flown | margins measured in the nonlinear loop |\n|---|---|---|---|"
+    );
+    let (mut n, mut d, mut m) = (0, 0, 0);
+    for (c, (points, derived, measured)) in &totals {
+        let _ = writeln!(md, "| {c} | {points} | {derived} | {measured} |");
         n += points;
-        s += served;
+        d += derived;
+        m += measured;
     }
-    let _ = writeln!(md, "| all | {n} | {s} |");
+    let _ = writeln!(md, "| all | {n} | {d} | {m} |");
     let _ = writeln!(
         md,
         "\nNot fixed-wing aircraft (not flown): {}.",

@@ -33,7 +33,7 @@ one() {
     printf '%s\t0\t| %s | - | %s | - | %s | - | - | - | - / - | - / - | - / - | - / - | - | - | - |\n' \
       "?" "$model" "$speed" "$why" >"$f"
   fi
-  echo "$model $speed: $(cut -f2 "$f" | sed 's/1/served/;s/0/not served/')" >&2
+  echo "$model $speed: $(cut -f2 "$f" | sed 's/2/margins measured/;s/1/derived, margins not measured/;s/0/not served/')" >&2
 }
 export -f one
 xargs -P "$jobs" -L 1 bash -c 'one "$0" "$1"' <"$work/points"
