@@ -457,10 +457,16 @@ fn pitch_model(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<PitchModel, Aircraf
         .max_by(|x, y| x.norm().total_cmp(&y.norm()))
         .map(|z| z.re)
         .ok_or_else(|| AircraftError::Invalid(format!("no real zero in q/de (zeros {zeros:?})")))?;
-    // (s - p1)(s - p2) = s^2 + 2 zeta w s + w^2, a complex pair or two real
-    // poles.
-    let omega = (sp[0] * sp[1]).re.abs().sqrt();
-    let zeta = -(sp[0] + sp[1]).re / (2.0 * omega);
+    // (s - p1)(s - p2) = s^2 + 2 zeta w s + w^2: for a complex pair w = |p|
+    // and zeta = -Re p / w; for two real poles w = sqrt(p1 p2) and
+    // zeta = -(p1 + p2) / 2w (above 1).
+    let (omega, zeta) = if sp[0].im != 0.0 {
+        let w = sp[0].norm();
+        (w, -sp[0].re / w)
+    } else {
+        let w = (sp[0].re * sp[1].re).sqrt();
+        (w, -(sp[0].re + sp[1].re) / (2.0 * w))
+    };
     // High-frequency gain of the full model: lead = num leading / den leading
     // over relative degree 1, i.e. q/de -> lead / s.
     let lead = full.num().coeff(full.den().degree() - 1) / full.den().leading_coeff();
