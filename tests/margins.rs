@@ -278,7 +278,8 @@ fn measured_margins_of_a_catalogue_aircraft_match_its_exact_sampled_boundary() {
 /// With 50 ms added the gain probes beyond the boundary grow into the
 /// clip: before the clip was seen behind the loop break, the clipped limit
 /// cycle read as decaying (the T-6's upper gain margin "beyond 18 dB",
-/// exact 10.5 dB).
+/// exact 10.5 dB). The shipped vehicles and three catalogue classes at
+/// cruise (a glider, an airliner, a jet trainer).
 #[test]
 fn every_tested_catalogue_aircraft_has_its_margins_refereed_behind_its_surface_limit() {
     use imcpitch::aircraft::PlantHypothesis;
@@ -287,13 +288,30 @@ fn every_tested_catalogue_aircraft_has_its_margins_refereed_behind_its_surface_l
     let spec = MarginSpec::default();
     let base = ScenarioKind::Small.scenario();
     let mut rows = Vec::new();
-    for name in ["t37", "dhc6", "c172x", "c182", "t6texan2"] {
-        let v = Vehicle::from_file(
-            &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+    let mut vehicles: Vec<(String, Vehicle)> = ["t37", "dhc6", "c172x", "c182", "t6texan2"]
+        .iter()
+        .map(|name| {
+            let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
                 .join("vehicles")
-                .join(format!("{name}.toml")),
-        )
-        .unwrap();
+                .join(format!("{name}.toml"));
+            (name.to_string(), Vehicle::from_file(&file).unwrap())
+        })
+        .collect();
+    // Issue 20, item 5: the catalogue's classes in CI at their cruise
+    // points (aircraft::cruise), derived as a vehicle without [model] is.
+    for model in ["SGS", "fokker100", "T38"] {
+        use imcpitch::aircraft::cruise::CruisePoint;
+        use imcpitch::vehicle::derive::{derive, derived_vehicle_toml};
+        let p = CruisePoint::of(model).unwrap();
+        let spec =
+            imcpitch::vehicle::VehicleSpec::from_toml(&p.vehicle_toml(p.speed_m_s), model, None)
+                .unwrap();
+        let d = derive(&spec).unwrap();
+        let v = Vehicle::from_toml(&derived_vehicle_toml(&spec, &d), model).unwrap();
+        vehicles.push((model.to_string(), v));
+    }
+    for (name, v) in &vehicles {
+        let v = v.clone();
         let setup = FlightSetup {
             vehicle: &v,
             aircraft: None,

@@ -466,7 +466,7 @@ pub fn trim_with(
     let glide = h.throttles.is_empty();
     // A glide starts at a flight-path angle of a lift-to-drag ratio of 20.
     let mut x = [alpha0, 0.0, if glide { -0.05 } else { 0.3 }];
-    let alpha0_start = x;
+    let x_default = x;
     let (lower, upper) = if glide {
         (GLIDE_LOWER, GLIDE_UPPER)
     } else {
@@ -574,7 +574,6 @@ pub fn trim_with(
     };
     let mut iterations = 0;
     let rounds = if opts.lateral { LATERAL_ROUNDS } else { 1 };
-    let x_default = alpha0_start;
     for round in 0..rounds {
         let mut solve = |x: [f64; 3]| {
             newton(

@@ -61,6 +61,9 @@ pub struct TrimJson {
     pub method: &'static str,
     /// Newton iterations.
     pub iterations: usize,
+    /// A steady glide: the model has no engine, and `gamma_rad` was solved
+    /// for (`throttle_norm` is 0).
+    pub glide: bool,
 }
 
 /// Residual body accelerations of a trim.
@@ -106,6 +109,7 @@ impl TrimJson {
             max_residual: t.max_residual,
             method: t.method.id(),
             iterations: t.iterations,
+            glide: t.glide,
         }
     }
 }

@@ -3,7 +3,9 @@
 //! an edge of its envelope) and altitude, its design model derived
 //! ([`crate::vehicle::derive::derive`]), then one nominal IMC-i margins run
 //! on the nonlinear aircraft (plant `aircraft`) at the rates the derivation
-//! states and the model's own delay (the aircraft's and the autopilot
+//! states (given in the spec: a spec without them flies the campaign
+//! defaults, 200 Hz and 1 kHz, since only [`CampaignSpec::load_vehicle`]
+//! takes a vehicle's recorded rates) and the model's own delay (the aircraft's and the autopilot
 //! hold's, no delay inserted), the delay probes searched to 1 s of extra
 //! delay (an airliner's delay margin lies beyond the default bound): the margins measured in the nonlinear loop (`nl_*`) beside the
 //! exact sampled-data prediction on the aircraft's linearisation (`ls_*`).
@@ -102,9 +104,12 @@ fn run_into(p: &CruisePoint, speed_m_s: f64, row: &mut CoverageRow) -> Result<()
     let text = format!(
         "name = \"coverage-{}\"\nseed = 1\nsampling = \"grid\"\nschemes = [\"imc-i\"]\n\
          plants = [\"aircraft\"]\n[flight]\nscenario = \"small\"\nduration_s = 10.0\n\
+         autopilot_rate_hz = {:?}\njsbsim_rate_hz = {:?}\n\
          throttle = \"hold-trim\"\n[dispersions]\nspeed_m_s = {speed_m_s:?}\n\
          delay_s = {:?}\n[margins]\nenabled = true\ndisk = false\nmax_extra_delay_s = 1.0\n",
         p.model.to_lowercase(),
+        row.rates_hz.1,
+        row.rates_hz.0,
         v.model().delay_s()
     );
     let cspec = CampaignSpec::from_toml(&text, "<coverage>").map_err(|e| format!("{e}"))?;
