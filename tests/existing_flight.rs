@@ -806,73 +806,99 @@ fn a_campaign_of_the_t37_takes_the_dispersions_other_than_mass() {
 }
 
 /// Issue 26, item 3: a probe does not depend on the flights before it. On
-/// a fuelled aircraft (the T-6's turboprop burns from one tank) the same
-/// probe is flown on a fresh plant, then after 40 other flights (large
-/// steps and doublets that burn fuel and swing the surface), then after a
-/// flight in turbulence and a gust: the three traces agree to the bit.
-/// Before the reset restored the tanks, the 40 flights' burn moved the
-/// T-6's delay margin by +0.5 ms.
+/// fuelled aircraft of three engine kinds (the T-6's turboprop burns from
+/// one tank; the T-37's two turbojets; the c182's piston engine behind a
+/// constant-speed propeller) the same probe is flown on a fresh plant,
+/// then after 40 other flights (large doublets that burn fuel, swing the
+/// surface and move the engines' spools and the propeller), then after a
+/// flight in turbulence and a gust: the traces agree to the bit in every
+/// recorded channel. Before the reset restored the tanks, the 40 flights'
+/// burn moved the T-6's delay margin by +0.5 ms; before it started the
+/// engines afresh, the engine state the flights left reached the probe at
+/// 3.5e-15 rad/s in q.
 #[test]
 fn a_probe_flies_the_same_whatever_flew_before_it_on_a_fuelled_aircraft() {
     use imcpitch::flight::{Gust, Turbulence, TurbulenceModel};
-    let v = vehicle("t6texan2.toml");
-    let probe = setup(&v, Scheme::ImcI, PlantKind::Aircraft, 0.05);
-    let design = probe.design().unwrap();
-    let fly_on = |plant: &mut imcpitch::flight::BuiltPlant, sc: &imcpitch::flight::Scenario| {
-        let mut ap = probe.autopilot(&design).unwrap();
-        imcpitch::flight::fly(plant.as_plant(), &mut ap, sc).unwrap()
-    };
-    let fresh = {
-        let mut p = probe.build_plant().unwrap();
-        fly_on(&mut p, &probe.scenario)
-    };
-    let mut reused = probe.build_plant().unwrap();
-    let mut other = probe.scenario.clone();
-    other.reference = Reference::Doublet {
-        amplitude_rad: 0.15,
-        t_s: 0.5,
-        half_period_s: 1.0,
-    };
-    other.duration_s = 20.0;
-    for _ in 0..40 {
-        let tr = fly_on(&mut reused, &other);
-        assert!(tr.failure.is_none(), "{:?}", tr.failure);
-    }
-    let after_flights = fly_on(&mut reused, &probe.scenario);
-    let mut rough = probe.scenario.clone();
-    rough.atmosphere = Atmosphere {
-        turbulence: Some(Turbulence {
-            model: TurbulenceModel::Milspec,
-            severity: 3,
-            windspeed_20ft_m_s: 8.0,
-        }),
-        gust: Some(Gust {
-            t_s: 1.0,
-            rise_s: 0.3,
-            hold_s: 0.5,
-            fall_s: 0.3,
-            down_m_s: 4.0,
-        }),
-        ..Atmosphere::default()
-    };
-    fly_on(&mut reused, &rough);
-    let after_weather = fly_on(&mut reused, &probe.scenario);
-    for (what, tr) in [
-        ("40 flights", &after_flights),
-        ("turbulence", &after_weather),
-    ] {
-        assert_eq!(tr.len(), fresh.len(), "{what}");
-        let worst = tr
-            .q_rad_s
-            .iter()
-            .zip(&fresh.q_rad_s)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
-        eprintln!("after {what}: q differs from the fresh plant's by up to {worst:e} rad/s");
-        assert!(
-            worst <= 1e-12,
-            "after {what}: q differs from the fresh plant's by up to {worst:e} rad/s"
-        );
+    for name in ["t6texan2.toml", "t37.toml", "c182.toml"] {
+        let v = vehicle(name);
+        let probe = setup(&v, Scheme::ImcI, PlantKind::Aircraft, 0.05);
+        let design = probe.design().unwrap();
+        let fly_on = |plant: &mut imcpitch::flight::BuiltPlant, sc: &imcpitch::flight::Scenario| {
+            let mut ap = probe.autopilot(&design).unwrap();
+            imcpitch::flight::fly(plant.as_plant(), &mut ap, sc).unwrap()
+        };
+        let fresh = {
+            let mut p = probe.build_plant().unwrap();
+            fly_on(&mut p, &probe.scenario)
+        };
+        let mut reused = probe.build_plant().unwrap();
+        let mut other = probe.scenario.clone();
+        other.reference = Reference::Doublet {
+            amplitude_rad: 0.15,
+            t_s: 0.5,
+            half_period_s: 1.0,
+        };
+        other.duration_s = 20.0;
+        for _ in 0..40 {
+            let tr = fly_on(&mut reused, &other);
+            assert!(tr.failure.is_none(), "{name}: {:?}", tr.failure);
+        }
+        let after_flights = fly_on(&mut reused, &probe.scenario);
+        let mut rough = probe.scenario.clone();
+        rough.atmosphere = Atmosphere {
+            turbulence: Some(Turbulence {
+                model: TurbulenceModel::Milspec,
+                severity: 3,
+                windspeed_20ft_m_s: 8.0,
+            }),
+            gust: Some(Gust {
+                t_s: 1.0,
+                rise_s: 0.3,
+                hold_s: 0.5,
+                fall_s: 0.3,
+                down_m_s: 4.0,
+            }),
+            ..Atmosphere::default()
+        };
+        fly_on(&mut reused, &rough);
+        let after_weather = fly_on(&mut reused, &probe.scenario);
+        for (what, tr) in [
+            ("40 flights", &after_flights),
+            ("turbulence", &after_weather),
+        ] {
+            assert_eq!(tr.len(), fresh.len(), "{name}, {what}");
+            for (channel, a, b) in [
+                ("q", &tr.q_rad_s, &fresh.q_rad_s),
+                ("theta", &tr.theta_rad, &fresh.theta_rad),
+                ("airspeed", &tr.airspeed_m_s, &fresh.airspeed_m_s),
+                (
+                    "elevon command",
+                    &tr.elevon_cmd_norm,
+                    &fresh.elevon_cmd_norm,
+                ),
+                (
+                    "surface",
+                    &tr.elevon_deflection_norm,
+                    &fresh.elevon_deflection_norm,
+                ),
+            ] {
+                let differ = a
+                    .iter()
+                    .zip(b)
+                    .position(|(x, y)| x.to_bits() != y.to_bits());
+                if let Some(k) = differ {
+                    let worst = a
+                        .iter()
+                        .zip(b)
+                        .map(|(x, y)| (x - y).abs())
+                        .fold(0.0, f64::max);
+                    panic!(
+                        "{name}, after {what}: {channel} differs from the fresh plant's from \
+                         sample {k} on (by up to {worst:e})"
+                    );
+                }
+            }
+        }
     }
 }
 
@@ -910,18 +936,22 @@ fn the_autopilot_limits_are_the_surfaces_after_the_command_sign() {
     }
 }
 
-/// Issue 26, item 5: repeated FGLinearization calls at one trim should
-/// agree. They do not on the c182: its linearisation at its plant's
-/// construction (right after the trim) has the phugoid at 0.414 rad/s, the
-/// one after a reset (with or without flights before it) at 0.170 rad/s,
-/// the short period moving by 0.01 rad/s; the states and controls the
-/// reset restores are the trim's to every printed digit, so the difference
-/// lies in the engine/propeller state the reset's propulsion steady state
-/// reaches (the c182's constant-speed propeller) against the one the trim
-/// left. Not resolved: kept as the open item's reproduction (run with
-/// `--ignored`).
+/// Issue 26, item 5: repeated FGLinearization calls at one trim agree. On
+/// the c182 they did not: its linearisation right after the trim had the
+/// phugoid at 0.414 rad/s, the one after a reset at 0.170 rad/s. The cause
+/// was the constant-speed propeller: in JSBSim's constant-speed mode its
+/// blade angle is an integrator that every propulsion steady state (the
+/// reset's, and each of FGLinearization's perturbed evaluations) moved by
+/// `dRPM * 0.5 s` per iteration from wherever it stood. Held in manual
+/// pitch at the governed blade angle (`fdm::governor`), and with the
+/// reset starting the engines afresh, the linearisations after resets are
+/// the same to the bit whatever flew in between, and the one at
+/// construction is the same model: each of FGLinearization's evaluations
+/// still runs the propulsion to JSBSim's steady-state tolerance from the
+/// state the one before left, so it moves the phugoid by 1.2e-5 of itself
+/// (2e-6 rad/s) and the short period by 4e-10 against the reset's state,
+/// measured; asserted within 1e-4 and 1e-8.
 #[test]
-#[ignore = "issue 26 item 5 open: the c182's phugoid at construction (0.414 rad/s) and after a reset (0.170 rad/s) differ"]
 fn repeated_linearisations_of_a_catalogue_aircraft_at_one_trim_agree() {
     let v = vehicle("c182.toml");
     let s = setup(&v, Scheme::ImcI, PlantKind::Aircraft, 0.05);
@@ -930,28 +960,51 @@ fn repeated_linearisations_of_a_catalogue_aircraft_at_one_trim_agree() {
     let imcpitch::flight::BuiltPlant::Jsbsim(jp) = &mut built else {
         panic!("the aircraft plant is JSBSim's");
     };
-    let first = jp.linearisation_at_construction().unwrap();
+    let at_construction = jp.linearisation_at_construction().unwrap();
+    let after_reset = jp.linearisation().unwrap();
     let mut flights = s.scenario.clone();
     flights.duration_s = 10.0;
+    flights.reference = Reference::Doublet {
+        amplitude_rad: 0.1,
+        t_s: 0.5,
+        half_period_s: 1.0,
+    };
     for _ in 0..10 {
         let mut ap = s.autopilot(&design).unwrap();
         imcpitch::flight::fly(&mut **jp, &mut ap, &flights).unwrap();
     }
-    let again = jp.linearisation().unwrap();
+    let after_flights = jp.linearisation().unwrap();
+    assert_eq!(
+        format!("{after_reset:?}"),
+        format!("{after_flights:?}"),
+        "the linearisations after a reset depend on the flights before it"
+    );
     let poles = |g: &imcpitch::lti::TransferFunction| {
         let mut p = g.poles().unwrap();
         p.sort_by(|a, b| a.norm().total_cmp(&b.norm()).then(a.im.total_cmp(&b.im)));
         p
     };
-    let (a, b) = (poles(&first), poles(&again));
+    let (a, b) = (poles(&at_construction), poles(&after_reset));
     assert_eq!(a.len(), b.len());
-    for (x, y) in a.iter().zip(&b) {
-        assert!(
-            (x - y).norm() <= 1e-6 * x.norm().max(1e-3),
-            "{a:?} vs {b:?}"
-        );
-    }
-    // The phugoid pair (the slowest oscillatory one) at about 0.41 rad/s.
-    let ph = a.iter().find(|p| p.im > 1e-3).expect("a phugoid pair");
-    assert!((ph.norm() - 0.4145).abs() < 5e-3, "phugoid {ph}");
+    let oscillatory = |p: &[num_complex::Complex64]| -> Vec<num_complex::Complex64> {
+        p.iter().filter(|z| z.im > 1e-3).copied().collect()
+    };
+    let (oa, ob) = (oscillatory(&a), oscillatory(&b));
+    assert_eq!(oa.len(), 2, "a phugoid and a short period: {a:?}");
+    let (ph_a, ph_b, sp_a, sp_b) = (oa[0], ob[0], oa[1], ob[1]);
+    eprintln!(
+        "phugoid {ph_a} / {ph_b} ({:e} of itself), short period {sp_a} / {sp_b} ({:e})",
+        (ph_a - ph_b).norm() / ph_a.norm(),
+        (sp_a - sp_b).norm() / sp_a.norm()
+    );
+    assert!(
+        (ph_a - ph_b).norm() <= 1e-4 * ph_a.norm(),
+        "phugoid {ph_a} vs {ph_b}"
+    );
+    assert!(
+        (sp_a - sp_b).norm() <= 1e-8 * sp_a.norm(),
+        "short period {sp_a} vs {sp_b}"
+    );
+    // The phugoid with the propeller at its governed blade angle.
+    assert!((ph_a.norm() - 0.169).abs() < 2e-3, "phugoid {ph_a}");
 }

@@ -44,8 +44,10 @@
 #include "models/FGAccelerations.h"
 #include "models/FGOutput.h"
 #include "models/FGPropagate.h"
+#include "models/atmosphere/FGWinds.h"
 #include "models/FGPropulsion.h"
 #include "models/propulsion/FGEngine.h"
+#include "models/propulsion/FGPropeller.h"
 
 namespace {
 
@@ -78,6 +80,8 @@ struct jsb_fdm {
   std::vector<std::vector<double>> lin_m[4];
   std::vector<double> lin_v[3];
   std::vector<std::string> lin_labels[6];
+  // jsb_save_ic's copy of the initial conditions.
+  std::unique_ptr<JSBSim::FGInitialCondition> saved_ic;
 };
 
 namespace {
@@ -351,6 +355,7 @@ int jsb_load_model(jsb_fdm* h, const char* model) {
     REQUIRE_ARG(model && *model, "load_model", "empty model name");
     h->model_loaded = false;
     h->propagate = nullptr;
+    h->saved_ic.reset();
     if (!h->exec->LoadModel(model)) {
       std::string what = std::string("LoadModel(\"") + model + "\") returned false (aircraft path " +
                          h->exec->GetFullAircraftPath().utf8Str() + ")";
@@ -401,6 +406,28 @@ int jsb_run_ic(jsb_fdm* h) {
     if (!h->exec->RunIC()) return scope_.fail(JSB_E_FAILED, "run_ic", "RunIC() returned false");
     if (!state_finite(h->propagate))
       return scope_.fail(JSB_E_DIVERGED, "run_ic", "the initial state is not finite");
+    return JSB_OK;
+  })
+}
+
+int jsb_save_ic(jsb_fdm* h) {
+  JSB_GUARD(h, "save_ic", {
+    REQUIRE_MODEL("save_ic")
+    h->saved_ic = std::make_unique<JSBSim::FGInitialCondition>(*h->exec->GetIC());
+    return JSB_OK;
+  })
+}
+
+int jsb_restore_ic(jsb_fdm* h) {
+  JSB_GUARD(h, "restore_ic", {
+    REQUIRE_MODEL("restore_ic")
+    if (!h->saved_ic)
+      return scope_.fail(JSB_E_FAILED, "restore_ic", "no initial conditions saved (jsb_save_ic)");
+    *h->exec->GetIC() = *h->saved_ic;
+    h->exec->Setsim_time(0.0);
+    // Gusts, turbulence and the turbulence filters' past values back to
+    // zero (the steady wind is the caller's to set).
+    h->exec->GetWinds()->InitModel();
     return JSB_OK;
   })
 }
@@ -627,6 +654,55 @@ int jsb_propulsion_steady_state(jsb_fdm* h) {
       if (!std::isfinite(prop->GetEngine(i)->GetThrust())) {
         std::string what = "engine " + std::to_string(i) + " thrust is not finite";
         return scope_.fail(JSB_E_DIVERGED, "propulsion_steady_state", what.c_str());
+      }
+    }
+    return JSB_OK;
+  })
+}
+
+int jsb_propeller_states(jsb_fdm* h, double* rpm, double* pitch_deg, size_t cap, size_t* n) {
+  JSB_GUARD(h, "propeller_states", {
+    REQUIRE_MODEL("propeller_states")
+    REQUIRE_ARG(n, "propeller_states", "null n");
+    REQUIRE_ARG(cap == 0 || (rpm && pitch_deg), "propeller_states", "null rpm or pitch_deg");
+    auto prop = h->exec->GetPropulsion();
+    *n = prop->GetNumEngines();
+    for (size_t i = 0; i < *n && i < cap; ++i) {
+      auto t = prop->GetEngine(static_cast<unsigned>(i))->GetThruster();
+      if (t->GetType() == JSBSim::FGThruster::ttPropeller) {
+        auto p = static_cast<JSBSim::FGPropeller*>(t);
+        rpm[i] = p->GetRPM();
+        pitch_deg[i] = p->GetPitch();
+      } else {
+        rpm[i] = pitch_deg[i] = std::nan("");
+      }
+    }
+    return JSB_OK;
+  })
+}
+
+int jsb_reset_engines(jsb_fdm* h, const double* rpm, const double* pitch_deg, size_t n) {
+  JSB_GUARD(h, "reset_engines", {
+    REQUIRE_MODEL("reset_engines")
+    auto prop = h->exec->GetPropulsion();
+    REQUIRE_ARG(n == prop->GetNumEngines(), "reset_engines", "n is not the number of engines");
+    REQUIRE_ARG(n == 0 || (rpm && pitch_deg), "reset_engines", "null rpm or pitch_deg");
+    // The engines' own Calculate() reads the throttle positions the FCS
+    // makes of the current commands (a turbine's InitRunning starts its
+    // spools from the throttle its last Calculate saw).
+    if (!evaluate_models(h->exec.get()))
+      return scope_.fail(JSB_E_FAILED, "reset_engines", "Run() returned false");
+    for (unsigned i = 0; i < n; ++i) {
+      auto e = prop->GetEngine(i);
+      const bool running = e->GetRunning();
+      e->ResetToIC();
+      e->InitRunning();
+      e->SetRunning(running);
+      auto t = e->GetThruster();
+      if (t->GetType() == JSBSim::FGThruster::ttPropeller) {
+        auto p = static_cast<JSBSim::FGPropeller*>(t);
+        if (std::isfinite(rpm[i])) p->SetRPM(rpm[i]);
+        if (std::isfinite(pitch_deg[i])) p->SetPitch(pitch_deg[i]);
       }
     }
     return JSB_OK;

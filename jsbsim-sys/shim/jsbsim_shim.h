@@ -123,6 +123,22 @@ int jsb_load_model(jsb_fdm *h, const char *model);
 int jsb_load_ic(jsb_fdm *h, const char *file, int use_aircraft_path);
 /** FGFDMExec::RunIC(): initialises from the IC, without advancing time. */
 int jsb_run_ic(jsb_fdm *h);
+/**
+ * Keeps a copy of the current initial conditions (FGInitialCondition) in h,
+ * for jsb_restore_ic. A model load discards it.
+ */
+int jsb_save_ic(jsb_fdm *h);
+
+/**
+ * Puts the initial conditions jsb_save_ic kept back, every field of them
+ * (setting an IC field recomputes the others from their current values, so
+ * the same settings made from different states differ in the last bits),
+ * the simulation clock back to 0, and the winds' transient state (gust,
+ * turbulence and its filters' past values: FGWinds::InitModel; the steady
+ * wind is the caller's to set). JSB_E_FAILED when none was saved.
+ */
+int jsb_restore_ic(jsb_fdm *h);
+
 /** Sets the integration step (seconds, > 0). */
 int jsb_set_dt(jsb_fdm *h, double dt_s);
 /** The integration step (seconds). */
@@ -183,6 +199,24 @@ int jsb_evaluate(jsb_fdm *h, double *out6);
  * JSB_E_DIVERGED when a thrust is not finite.
  */
 int jsb_propulsion_steady_state(jsb_fdm *h);
+
+/**
+ * The engines' propeller states: *n receives the number of engines, and
+ * for the first min(n, cap) of them rpm[i] and pitch_deg[i] receive the
+ * propeller's rpm and blade angle (NaN for an engine without a propeller).
+ */
+int jsb_propeller_states(jsb_fdm *h, double *rpm, double *pitch_deg, size_t cap, size_t *n);
+
+/**
+ * Resets every engine to the state JSBSim starts it in, whatever it flew
+ * before: one jsb_evaluate-style pass (the engines read the current
+ * throttle positions), then per engine FGEngine::ResetToIC and
+ * InitRunning (its running flag kept as it was), and each propeller's rpm
+ * and blade angle set to rpm[i] and pitch_deg[i] (a NaN leaves them as
+ * the reset left them; other thrusters ignore them). n must be the number
+ * of engines. Follow it with jsb_propulsion_steady_state.
+ */
+int jsb_reset_engines(jsb_fdm *h, const double *rpm, const double *pitch_deg, size_t n);
 
 /**
  * Linearises the model at the current state (FGLinearization) and keeps the

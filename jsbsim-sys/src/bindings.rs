@@ -122,6 +122,14 @@ unsafe extern "C" {
     pub fn jsb_run_ic(h: *mut jsb_fdm) -> ::std::os::raw::c_int;
 }
 unsafe extern "C" {
+    #[doc = " Keeps a copy of the current initial conditions (FGInitialCondition) in h,\n for jsb_restore_ic. A model load discards it."]
+    pub fn jsb_save_ic(h: *mut jsb_fdm) -> ::std::os::raw::c_int;
+}
+unsafe extern "C" {
+    #[doc = " Puts the initial conditions jsb_save_ic kept back, every field of them\n (setting an IC field recomputes the others from their current values, so\n the same settings made from different states differ in the last bits),\n the simulation clock back to 0, and the winds' transient state (gust,\n turbulence and its filters' past values: FGWinds::InitModel; the steady\n wind is the caller's to set). JSB_E_FAILED when none was saved."]
+    pub fn jsb_restore_ic(h: *mut jsb_fdm) -> ::std::os::raw::c_int;
+}
+unsafe extern "C" {
     #[doc = " Sets the integration step (seconds, > 0)."]
     pub fn jsb_set_dt(h: *mut jsb_fdm, dt_s: f64) -> ::std::os::raw::c_int;
 }
@@ -216,6 +224,25 @@ unsafe extern "C" {
 unsafe extern "C" {
     #[doc = " Brings every engine to its steady state at the current controls and flight\n condition without advancing time: one jsb_evaluate-style pass (so the FCS\n turns throttle commands into positions), then\n FGPropulsion::GetSteadyState (what FGTrim and FGLinearization use);\n JSB_E_DIVERGED when a thrust is not finite."]
     pub fn jsb_propulsion_steady_state(h: *mut jsb_fdm) -> ::std::os::raw::c_int;
+}
+unsafe extern "C" {
+    #[doc = " The engines' propeller states: *n receives the number of engines, and\n for the first min(n, cap) of them rpm[i] and pitch_deg[i] receive the\n propeller's rpm and blade angle (NaN for an engine without a propeller)."]
+    pub fn jsb_propeller_states(
+        h: *mut jsb_fdm,
+        rpm: *mut f64,
+        pitch_deg: *mut f64,
+        cap: usize,
+        n: *mut usize,
+    ) -> ::std::os::raw::c_int;
+}
+unsafe extern "C" {
+    #[doc = " Resets every engine to the state JSBSim starts it in, whatever it flew\n before: one jsb_evaluate-style pass (the engines read the current\n throttle positions), then per engine FGEngine::ResetToIC and\n InitRunning (its running flag kept as it was), and each propeller's rpm\n and blade angle set to rpm[i] and pitch_deg[i] (a NaN leaves them as\n the reset left them; other thrusters ignore them). n must be the number\n of engines. Follow it with jsb_propulsion_steady_state."]
+    pub fn jsb_reset_engines(
+        h: *mut jsb_fdm,
+        rpm: *const f64,
+        pitch_deg: *const f64,
+        n: usize,
+    ) -> ::std::os::raw::c_int;
 }
 unsafe extern "C" {
     #[doc = " Linearises the model at the current state (FGLinearization) and keeps the\n result in h; *nx, *nu, *ny receive the dimensions. The model needs at\n least one engine (FGLinearization reads engine 0)."]

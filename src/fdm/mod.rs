@@ -342,6 +342,28 @@ pub struct Fdm {
     governed: Vec<Governed>,
 }
 
+/// Each engine's propeller speed and blade angle ([`Fdm::propeller_states`]),
+/// kept in JSBSim's units (rpm, degrees) for [`Fdm::reset_engines`]; NaN
+/// for an engine without a propeller.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PropellerStates {
+    rpm: Vec<f64>,
+    pitch_deg: Vec<f64>,
+}
+
+impl PropellerStates {
+    /// The number of engines.
+    pub fn engines(&self) -> usize {
+        self.rpm.len()
+    }
+
+    /// Engine `i`'s propeller speed in rad/s (`None` without a propeller).
+    pub fn speed_rad_s(&self, i: usize) -> Option<f64> {
+        let r = *self.rpm.get(i)?;
+        r.is_finite().then_some(r * std::f64::consts::TAU / 60.0)
+    }
+}
+
 /// A constant-speed propeller [`Fdm::propulsion_steady_state`] settles.
 #[derive(Debug, Clone)]
 struct Governed {
@@ -536,6 +558,34 @@ impl Fdm {
         // SAFETY: valid handle.
         let rc = unsafe { sys::jsb_run_ic(self.raw.as_ptr()) };
         self.check(rc, "run_ic")
+    }
+
+    /// Keeps a copy of the current initial conditions for
+    /// [`Fdm::restore_ic`] (a model load discards it).
+    ///
+    /// # Errors
+    /// [`FdmError::Native`] without a loaded model.
+    pub fn save_ic(&mut self) -> Result<()> {
+        // SAFETY: valid handle.
+        let rc = unsafe { sys::jsb_save_ic(self.raw.as_ptr()) };
+        self.check(rc, "save_ic")
+    }
+
+    /// Puts back every field of the initial conditions [`Fdm::save_ic`]
+    /// kept, the clock to 0, and the winds' gust and turbulence state to
+    /// zero (turbulence filters included; the steady wind is left for the
+    /// caller to set). Setting an initial-condition property
+    /// recomputes the others from their current values (speed from the
+    /// body velocities, the flight-path angle from the attitude), so the
+    /// same settings made from two states differ in their last bits: from
+    /// the restored ones they are the same to the bit.
+    ///
+    /// # Errors
+    /// [`FdmError::Native`] when none was saved.
+    pub fn restore_ic(&mut self) -> Result<()> {
+        // SAFETY: valid handle.
+        let rc = unsafe { sys::jsb_restore_ic(self.raw.as_ptr()) };
+        self.check(rc, "restore_ic")
     }
 
     /// Sets the integration step.
@@ -856,6 +906,64 @@ impl Fdm {
         // SAFETY: valid handle.
         let rc = unsafe { sys::jsb_propulsion_steady_state(self.raw.as_ptr()) };
         self.check(rc, "propulsion_steady_state")
+    }
+
+    /// The engines' propeller states (rpm and blade angle, per engine), as
+    /// [`Fdm::reset_engines`] puts them back.
+    ///
+    /// # Errors
+    /// [`FdmError::Native`] without a loaded model.
+    pub fn propeller_states(&mut self) -> Result<PropellerStates> {
+        let mut n = 0usize;
+        // SAFETY: valid handle; no buffers with cap 0.
+        let rc = unsafe {
+            sys::jsb_propeller_states(
+                self.raw.as_ptr(),
+                std::ptr::null_mut(),
+                std::ptr::null_mut(),
+                0,
+                &mut n,
+            )
+        };
+        self.check(rc, "propeller_states")?;
+        let mut rpm = vec![f64::NAN; n];
+        let mut pitch_deg = vec![f64::NAN; n];
+        // SAFETY: valid handle; both buffers hold `n` doubles.
+        let rc = unsafe {
+            sys::jsb_propeller_states(
+                self.raw.as_ptr(),
+                rpm.as_mut_ptr(),
+                pitch_deg.as_mut_ptr(),
+                n,
+                &mut n,
+            )
+        };
+        self.check(rc, "propeller_states")?;
+        Ok(PropellerStates { rpm, pitch_deg })
+    }
+
+    /// Resets every engine to the state JSBSim starts it in, whatever it
+    /// flew before (`FGEngine::ResetToIC` and `InitRunning` after one pass
+    /// that shows the engines the current throttles; each engine's running
+    /// flag kept), with its propeller at `propellers`' rpm and blade angle.
+    /// A turbine's spools, a piston's manifold and temperatures, a
+    /// propeller's speed and pitch then no longer carry the flights before
+    /// into the next [`Fdm::propulsion_steady_state`], which should follow.
+    ///
+    /// # Errors
+    /// [`FdmError::Native`] when `propellers` was read from a model with
+    /// another number of engines.
+    pub fn reset_engines(&mut self, propellers: &PropellerStates) -> Result<()> {
+        // SAFETY: valid handle; both buffers hold `len` doubles.
+        let rc = unsafe {
+            sys::jsb_reset_engines(
+                self.raw.as_ptr(),
+                propellers.rpm.as_ptr(),
+                propellers.pitch_deg.as_ptr(),
+                propellers.rpm.len(),
+            )
+        };
+        self.check(rc, "reset_engines")
     }
 
     /// Holds the constant-speed propellers `governors` at their governed

@@ -379,6 +379,11 @@ impl Default for JsbsimConfig {
     }
 }
 
+/// The most RunIC passes a reset makes after the first while the
+/// accelerations still move ([`Plant::reset`]; two or three suffice on the
+/// aircraft measured).
+const RESET_PASSES_MAX: usize = 8;
+
 /// Handles used every step and at every reset (looked up once).
 struct Handles {
     /// Each fuel tank's contents and their value at the trim
@@ -386,6 +391,13 @@ struct Handles {
     /// flight and `RunIC` keeps the tanks as they are, so the reset writes
     /// them back.
     tanks: Vec<(Handle, f64)>,
+    /// The propellers' rpm and blade angle at the trim: the reset starts
+    /// every engine afresh ([`crate::fdm::Fdm::reset_engines`]) with its
+    /// propeller there, so no engine state of one flight reaches the next.
+    propellers: crate::fdm::PropellerStates,
+    /// `aero/alphadot-rad_sec` and `accelerations/qdot-rad_sec2`: the reset
+    /// repeats its last pass until they repeat to the bit.
+    settled: [Handle; 2],
     ic_vt: Handle,
     ic_alpha: Handle,
     ic_gamma: Handle,
@@ -694,10 +706,12 @@ impl JsbsimPlant {
     fn assemble(
         cfg: &JsbsimConfig,
         path: CommandPath,
-        fdm: Fdm,
+        mut fdm: Fdm,
         trim: TrimPoint,
     ) -> Result<Self, FlightError> {
         let dt_s = 1.0 / cfg.rate_hz;
+        let propellers = fdm.propeller_states()?;
+        fdm.save_ic()?;
         let CommandPath { delay, lag, lag_tf } = path;
         let hn = |n: &str| fdm.handle(n);
         let mut throttles = Vec::new();
@@ -720,6 +734,11 @@ impl JsbsimPlant {
         }
         let h = Handles {
             tanks,
+            propellers,
+            settled: [
+                hn("aero/alphadot-rad_sec")?,
+                hn("accelerations/qdot-rad_sec2")?,
+            ],
             ic_vt: hn("ic/vt-fps")?,
             ic_alpha: hn("ic/alpha-rad")?,
             ic_gamma: hn("ic/gamma-rad")?,
@@ -847,6 +866,12 @@ impl JsbsimPlant {
         &mut self.fdm
     }
 
+    /// The bits of the quantities the reset settles ([`Handles::settled`]).
+    fn reset_fingerprint(&self) -> Result<[u64; 2], FlightError> {
+        let [a, q] = &self.h.settled;
+        Ok([self.fdm.get(a)?.to_bits(), self.fdm.get(q)?.to_bits()])
+    }
+
     fn set_atmosphere(&mut self, a: &Atmosphere) -> Result<(), FlightError> {
         let f = &mut self.fdm;
         if f.has_property(atmo::SEED) {
@@ -911,6 +936,9 @@ impl Plant for JsbsimPlant {
         for (h, contents) in &self.h.tanks {
             self.fdm.set(h, *contents)?;
         }
+        // The initial conditions as the trim left them, so that the
+        // settings below reach the same values to the bit whatever flew.
+        self.fdm.restore_ic()?;
         self.fdm.set(&self.h.ic_vt, t.speed_m_s)?;
         self.fdm.set(&self.h.ic_alpha, t.alpha_rad)?;
         self.fdm.set(&self.h.ic_gamma, t.gamma_rad)?;
@@ -926,17 +954,31 @@ impl Plant for JsbsimPlant {
         }
         self.set_atmosphere(atmosphere)?;
         self.fdm.run_ic()?;
+        // The engines as JSBSim starts them, propellers at the trim's rpm
+        // and pitch: a turbine's spools, a piston's manifold, a propeller's
+        // speed left by the last flight would otherwise seed the steady
+        // state below, which converges to JSBSim's tolerance, not to the
+        // bit, from wherever it starts.
+        self.fdm.reset_engines(&self.h.propellers)?;
         self.fdm.propulsion_steady_state()?;
-        // Twice: JSBSim's auxiliary model computes alpha-dot (the aero
-        // tables' CL/Cm alpha-dot terms) from the accelerations of the
-        // frame before, so the first RunIC after a flight evaluates the
-        // trim state with the flight's last alpha-dot (7e-3 ft/s^2 of
-        // u-dot on the paper's wing); the second one sees the first's
-        // accelerations, those of the trim. Measured: a second flight on the
-        // same plant then repeats the first to 1e-14 rad/s in q (7e-7 with
-        // one RunIC), so a probe does not depend on the flights before it.
-        self.fdm.run_ic()?;
-        self.fdm.propulsion_steady_state()?;
+        // Then RunIC and the steady state again until the accelerations
+        // repeat to the bit: JSBSim's auxiliary model computes alpha-dot
+        // (the aero tables' CL/Cm alpha-dot terms) from the accelerations
+        // of the pass before, so the first RunIC after a flight evaluates
+        // the trim state with the flight's last alpha-dot (7e-3 ft/s^2 of
+        // u-dot on the paper's wing, 7e-7 rad/s in a second flight's q with
+        // one RunIC), and each further pass shrinks what is left (on the
+        // T-37, 1e-16 rad/s^2 of alpha-dot after two) until it is gone.
+        let mut last = self.reset_fingerprint()?;
+        for _ in 0..RESET_PASSES_MAX {
+            self.fdm.run_ic()?;
+            self.fdm.propulsion_steady_state()?;
+            let now = self.reset_fingerprint()?;
+            if now == last {
+                break;
+            }
+            last = now;
+        }
         self.delay.reset();
         if let Some(l) = &mut self.lag {
             l.reset();

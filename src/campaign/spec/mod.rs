@@ -1765,12 +1765,12 @@ mass_pct = 0
             .unwrap_err()
             .to_string();
         assert!(e.contains("dispersions.speed_m_s.points"), "{e}");
-        let bad = MINIMAL.replace("max = 24.0", "max = 399.0");
+        let bad = MINIMAL.replace("max = 24.0", "max = 1500.0");
         let e = CampaignSpec::from_toml(&bad, "t.toml")
             .unwrap_err()
             .to_string();
         assert!(
-            e.contains("dispersions.speed_m_s") && e.contains("399"),
+            e.contains("dispersions.speed_m_s") && e.contains("1500"),
             "{e}"
         );
         let bad = MINIMAL.replace("\"grid\"", "\"random\"");
