@@ -808,7 +808,8 @@ fn a_campaign_of_the_t37_takes_the_dispersions_other_than_mass() {
 /// Issue 26, item 3: a probe does not depend on the flights before it. On
 /// fuelled aircraft of three engine kinds (the T-6's turboprop burns from
 /// one tank; the T-37's two turbojets; the c182's piston engine behind a
-/// constant-speed propeller) the same probe is flown on a fresh plant,
+/// constant-speed propeller), and on the paper's electric wing, the same
+/// probe is flown on a fresh plant,
 /// then after 40 other flights (large doublets that burn fuel, swing the
 /// surface and move the engines' spools and the propeller), then after a
 /// flight in turbulence and a gust: the traces agree to the bit in every
@@ -819,9 +820,19 @@ fn a_campaign_of_the_t37_takes_the_dispersions_other_than_mass() {
 #[test]
 fn a_probe_flies_the_same_whatever_flew_before_it_on_a_fuelled_aircraft() {
     use imcpitch::flight::{Gust, Turbulence, TurbulenceModel};
-    for name in ["t6texan2.toml", "t37.toml", "c182.toml"] {
+    for (name, plant) in [
+        ("t6texan2.toml", PlantKind::Aircraft),
+        ("t37.toml", PlantKind::Aircraft),
+        ("c182.toml", PlantKind::Aircraft),
+        ("zolotas2023.toml", PlantKind::Identified),
+    ] {
         let v = vehicle(name);
-        let probe = setup(&v, Scheme::ImcI, PlantKind::Aircraft, 0.05);
+        let wing = match plant {
+            PlantKind::Aircraft => None,
+            _ => Some(imcpitch::vehicle::matched_aircraft(&v).unwrap()),
+        };
+        let mut probe = setup(&v, Scheme::ImcI, plant, 0.05);
+        probe.aircraft = wing.as_ref();
         let design = probe.design().unwrap();
         let fly_on = |plant: &mut imcpitch::flight::BuiltPlant, sc: &imcpitch::flight::Scenario| {
             let mut ap = probe.autopilot(&design).unwrap();
