@@ -1019,3 +1019,159 @@ fn repeated_linearisations_of_a_catalogue_aircraft_at_one_trim_agree() {
     // The phugoid with the propeller at its governed blade angle.
     assert!((ph_a.norm() - 0.169).abs() < 2e-3, "phugoid {ph_a}");
 }
+
+/// The amplitude and phase of `y` at `w_rad_s` over the samples `(t, y)`:
+/// least squares on `sin, cos, 1, t, t^2` (the quadratic takes the
+/// phugoid's slow drift).
+fn sine_fit(t: &[f64], y: &[f64], w_rad_s: f64) -> num_complex::Complex64 {
+    const N: usize = 5;
+    let mut a = [[0.0; N]; N];
+    let mut b = [0.0; N];
+    for (&ti, &yi) in t.iter().zip(y) {
+        let r = [(w_rad_s * ti).sin(), (w_rad_s * ti).cos(), 1.0, ti, ti * ti];
+        for i in 0..N {
+            b[i] += r[i] * yi;
+            for j in 0..N {
+                a[i][j] += r[i] * r[j];
+            }
+        }
+    }
+    let m = nalgebra::SMatrix::<f64, N, N>::from_fn(|i, j| a[i][j]);
+    let x = m
+        .lu()
+        .solve(&nalgebra::SVector::<f64, N>::from_column_slice(&b))
+        .expect("a regular fit");
+    // y = x0 sin(wt) + x1 cos(wt) = Re{(x0 - j x1)... }: as a phasor
+    // against sin(wt), x0 + j x1.
+    num_complex::Complex64::new(x[0], x[1])
+}
+
+/// Issue 21, item 6: the cause of the gap between the flown wing and its
+/// linearisation. `FGLinearization` runs the propulsion to its steady
+/// state at every perturbed state, so its propeller is always at the speed
+/// its torque balance gives and the thrust follows the airspeed at once;
+/// the flown propeller lags by its inertia (a real pole near -0.9 rad/s on
+/// the paper's wing at 18 m/s, which moves the phugoid from 0.70 to 0.64
+/// rad/s). With the rotor speed as a state
+/// (`aircraft::linearize_pitch_with_propellers`, what the prediction now
+/// uses) the linearisation answers a sinusoidal elevon command as the
+/// flown aircraft does. Open loop, 120 s ramped sinusoids at 400 Hz, the
+/// flight and the linearisation discretised at the same step read by the
+/// same fit: the rotor-state model (which also keeps the altitude, whose
+/// density gradient matters at the phugoid's resonance) is within 0.009 dB
+/// and 0.05 deg of the flight at 0.7, 1, 2 and 3 rad/s on the identified
+/// wing at 14, 18 and 24 m/s and within 0.021 dB and 0.22 deg on the
+/// physical at 18 m/s, where `FGLinearization`'s is off by up to 1.5 dB
+/// and 11 deg there and by 0.06-0.11 dB / 0.17-0.38 deg at 2 rad/s (the
+/// loop's crossover, where it put the predicted delay margins 1-5 ms
+/// below the measured ones).
+#[test]
+fn the_flown_wing_answers_like_its_linearisation_with_the_rotor_speed_as_a_state() {
+    use imcpitch::flight::{BuiltPlant, Plant};
+    use imcpitch::lti::DiscreteBlock;
+    let v = vehicle("zolotas2023.toml");
+    let dir = imcpitch::vehicle::matched_aircraft(&v).unwrap();
+    let rate_hz = 400.0;
+    let dt = 1.0 / rate_hz;
+    let amp = 0.005;
+    let mut worst_old: f64 = 0.0;
+    for (plant, speed) in [
+        (PlantKind::Identified, 14.0),
+        (PlantKind::Identified, 18.0),
+        (PlantKind::Identified, 24.0),
+        (PlantKind::Physical, 18.0),
+    ] {
+        let mut s = setup(&v, Scheme::ImcI, plant, 0.05);
+        s.aircraft = Some(&dir);
+        s.options.speed_m_s = speed;
+        s.options.delay_s = 0.0;
+        s.options.plant_rate_hz = rate_hz;
+        let mut built = s.build_plant().unwrap();
+        let BuiltPlant::Jsbsim(jp) = &mut built else {
+            panic!("a JSBSim plant");
+        };
+        // The airframe as the prediction takes it and as FGLinearization
+        // gives it, each behind the hypothesis's command-path lag flown as
+        // the plant flies it (a discrete block at the plant's step).
+        jp.reset(&Atmosphere::default()).unwrap();
+        let cmd = imcpitch::fdm::props::ELEVATOR_CMD_NORM;
+        let flown = imcpitch::aircraft::linearize_pitch_flown(jp.fdm_mut(), cmd)
+            .unwrap()
+            .full;
+        jp.reset(&Atmosphere::default()).unwrap();
+        let fgl = imcpitch::aircraft::linearize_pitch_command(jp.fdm_mut(), cmd)
+            .unwrap()
+            .full;
+        let lag = jp.config().aircraft.lag(jp.config().hypothesis).unwrap();
+        for w in [0.7, 1.0, 2.0, 3.0] {
+            let dur = 120.0f64.max(40.0 * std::f64::consts::TAU / w);
+            let n = (dur / dt).round() as usize;
+            jp.reset(&Atmosphere::default()).unwrap();
+            let q0 = jp.measure().q_rad_s;
+            let mut lin = [
+                DiscreteBlock::new(&flown, dt).unwrap(),
+                DiscreteBlock::new(&fgl, dt).unwrap(),
+            ];
+            let mut path = lag.as_ref().map(|l| DiscreteBlock::new(l, dt).unwrap());
+            let (mut tf, mut yf) = (Vec::new(), Vec::new());
+            let (mut tl, mut yl) = (Vec::new(), [Vec::new(), Vec::new()]);
+            for k in 0..n {
+                let tk = k as f64 * dt;
+                let ramp = (tk / (dur / 4.0)).min(1.0);
+                let u = amp * 0.5 * (1.0 - (std::f64::consts::PI * ramp).cos()) * (w * tk).sin();
+                jp.step(u).unwrap();
+                // A block's output before its step is q at t_k; the
+                // aircraft's measurement after its step, q at t_(k+1).
+                let v = match &mut path {
+                    Some(b) => b.step(u),
+                    None => u,
+                };
+                let ys = [lin[0].step(v), lin[1].step(v)];
+                if tk >= dur / 2.0 {
+                    tl.push(tk);
+                    yl[0].push(ys[0]);
+                    yl[1].push(ys[1]);
+                }
+                if tk + dt >= dur / 2.0 {
+                    tf.push(tk + dt);
+                    yf.push(jp.measure().q_rad_s - q0);
+                }
+            }
+            let hf = sine_fit(&tf, &yf, w);
+            for (which, y) in yl.iter().enumerate() {
+                let hl = sine_fit(&tl, y, w);
+                let r = hf / hl;
+                let (db, deg) = (20.0 * r.norm().log10(), r.arg().to_degrees());
+                eprintln!(
+                    "{plant} {speed} m/s, {w} rad/s, {}: {db:+.4} dB, {deg:+.4} deg",
+                    ["rotor state", "FGLinearization"][which]
+                );
+                // Measured: the identified wing within 0.009 dB and 0.05
+                // deg at every point; the physical within 0.021 dB and
+                // 0.22 deg (a phase lag falling from 0.22 deg at 0.7 rad/s
+                // to 0.07 at 3, not found: not the rotor, the altitude or
+                // the command path's discrete all-pass, which the
+                // simulation flies as the plant does).
+                let (max_db, max_deg) = match plant {
+                    PlantKind::Physical => (0.03, 0.3),
+                    _ => (0.015, 0.08),
+                };
+                if which == 0 {
+                    assert!(
+                        db.abs() <= max_db && deg.abs() <= max_deg,
+                        "{plant} at {speed} m/s, {w} rad/s: the flight is {db:+.4} dB, {deg:+.4} \
+                         deg off the rotor-state linearisation"
+                    );
+                } else {
+                    worst_old = worst_old.max(db.abs() / max_db).max(deg.abs() / max_deg);
+                }
+            }
+        }
+    }
+    // The test tells the two models apart: FGLinearization's misses the
+    // same bounds by a wide margin somewhere.
+    assert!(
+        worst_old > 3.0,
+        "FGLinearization's model passes too ({worst_old})"
+    );
+}

@@ -681,6 +681,24 @@ int jsb_propeller_states(jsb_fdm* h, double* rpm, double* pitch_deg, size_t cap,
   })
 }
 
+int jsb_set_propellers(jsb_fdm* h, const double* rpm, const double* pitch_deg, size_t n) {
+  JSB_GUARD(h, "set_propellers", {
+    REQUIRE_MODEL("set_propellers")
+    auto prop = h->exec->GetPropulsion();
+    REQUIRE_ARG(n == prop->GetNumEngines(), "set_propellers", "n is not the number of engines");
+    REQUIRE_ARG(n == 0 || (rpm && pitch_deg), "set_propellers", "null rpm or pitch_deg");
+    for (unsigned i = 0; i < n; ++i) {
+      auto t = prop->GetEngine(i)->GetThruster();
+      if (t->GetType() == JSBSim::FGThruster::ttPropeller) {
+        auto p = static_cast<JSBSim::FGPropeller*>(t);
+        if (std::isfinite(rpm[i])) p->SetRPM(rpm[i]);
+        if (std::isfinite(pitch_deg[i])) p->SetPitch(pitch_deg[i]);
+      }
+    }
+    return JSB_OK;
+  })
+}
+
 int jsb_reset_engines(jsb_fdm* h, const double* rpm, const double* pitch_deg, size_t n) {
   JSB_GUARD(h, "reset_engines", {
     REQUIRE_MODEL("reset_engines")

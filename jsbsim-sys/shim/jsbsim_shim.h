@@ -208,6 +208,13 @@ int jsb_propulsion_steady_state(jsb_fdm *h);
 int jsb_propeller_states(jsb_fdm *h, double *rpm, double *pitch_deg, size_t cap, size_t *n);
 
 /**
+ * Sets each propeller's rpm and blade angle to rpm[i] and pitch_deg[i] (a
+ * NaN leaves it; other thrusters ignore them), the engines' own state left
+ * as it is. n must be the number of engines.
+ */
+int jsb_set_propellers(jsb_fdm *h, const double *rpm, const double *pitch_deg, size_t n);
+
+/**
  * Resets every engine to the state JSBSim starts it in, whatever it flew
  * before: one jsb_evaluate-style pass (the engines read the current
  * throttle positions), then per engine FGEngine::ResetToIC and

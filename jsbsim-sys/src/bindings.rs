@@ -236,6 +236,15 @@ unsafe extern "C" {
     ) -> ::std::os::raw::c_int;
 }
 unsafe extern "C" {
+    #[doc = " Sets each propeller's rpm and blade angle to rpm[i] and pitch_deg[i] (a\n NaN leaves it; other thrusters ignore them), the engines' own state left\n as it is. n must be the number of engines."]
+    pub fn jsb_set_propellers(
+        h: *mut jsb_fdm,
+        rpm: *const f64,
+        pitch_deg: *const f64,
+        n: usize,
+    ) -> ::std::os::raw::c_int;
+}
+unsafe extern "C" {
     #[doc = " Resets every engine to the state JSBSim starts it in, whatever it flew\n before: one jsb_evaluate-style pass (the engines read the current\n throttle positions), then per engine FGEngine::ResetToIC and\n InitRunning (its running flag kept as it was), and each propeller's rpm\n and blade angle set to rpm[i] and pitch_deg[i] (a NaN leaves them as\n the reset left them; other thrusters ignore them). n must be the number\n of engines. Follow it with jsb_propulsion_steady_state."]
     pub fn jsb_reset_engines(
         h: *mut jsb_fdm,

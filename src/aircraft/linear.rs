@@ -33,6 +33,10 @@ use super::AircraftError;
 use crate::fdm::{props, Fdm, Handle};
 use crate::lti::{Polynomial, TransferFunction};
 
+/// The most evaluation passes [`derivatives`] adds while the
+/// accelerations still move (alpha-dot's memory of the pass before).
+const ALPHA_DOT_PASSES_MAX: usize = 8;
+
 /// Step of the command differences (JSBSim's `FGStateSpace::linearize`
 /// uses the same 1e-4 for its `B` column).
 const COMMAND_STEP: f64 = 1e-4;
@@ -110,6 +114,181 @@ fn longitudinal_by_differences(
     let [bv, ba, bq] = command_derivatives(fdm, command)?;
     let b = DMatrix::from_column_slice(4, 1, &[bv, ba, 0.0, bq]);
     Ok((a, b))
+}
+
+/// The step over which a propeller's acceleration is read (one JSBSim
+/// step of this length; its rotor speed moves by Euler's rule inside it).
+const SPIN_STEP_S: f64 = 1e-5;
+
+/// Step of the propeller-speed differences, relative to the speed.
+const SPIN_DIFFERENCE: f64 = 1e-4;
+
+/// Step of the altitude differences, m.
+const ALTITUDE_STEP_M: f64 = 0.1;
+
+/// Handles of [`linearize_pitch_with_propellers`].
+struct SpinHandles {
+    ic: [Handle; 4],
+    ic_h: Handle,
+    uvw: [Handle; 3],
+    rpm: Vec<Handle>,
+}
+
+/// The states of [`linearize_pitch_with_propellers`]: `Vt` (m/s), `alpha`,
+/// `theta` (rad), `q` (rad/s), the propellers' speed `Omega` (rad/s, all
+/// together) and the altitude `h` (m).
+const SPIN_STATES: usize = 6;
+
+/// `x' = (Vt', alpha', theta', q', Omega', h')` at `x = (Vt, alpha, theta,
+/// q, Omega, h)`: the aerodynamic state and the altitude set through the
+/// initial conditions, the propellers put at their speed (every one by
+/// the same offset from `at`, [`Fdm::set_propellers`]), the accelerations
+/// with the propulsion as it stands (no steady state), the mean propeller
+/// acceleration from one JSBSim step of [`SPIN_STEP_S`], and `h' = Vt
+/// sin(theta - alpha)` (wings level).
+fn spinning_derivatives(
+    fdm: &mut Fdm,
+    h: &SpinHandles,
+    at: &crate::fdm::PropellerStates,
+    omega0: f64,
+    x: [f64; SPIN_STATES],
+) -> Result<[f64; SPIN_STATES], AircraftError> {
+    fdm.set(&h.ic[0], x[0])?;
+    fdm.set(&h.ic[1], x[1])?;
+    fdm.set(&h.ic[2], x[2] - x[1])?;
+    fdm.set(&h.ic[3], x[3])?;
+    fdm.set(&h.ic_h, x[5])?;
+    fdm.run_ic()?;
+    fdm.set_propellers(&at.faster_by(x[4] - omega0))?;
+    let d = derivatives(fdm, &h.uvw)?;
+    let speed = |fdm: &Fdm| -> Result<f64, AircraftError> {
+        let mut sum = 0.0;
+        for r in &h.rpm {
+            sum += fdm.get(r)?;
+        }
+        Ok(sum / h.rpm.len() as f64)
+    };
+    let before = speed(fdm)?;
+    let dt = fdm.dt_s();
+    fdm.set_dt(SPIN_STEP_S)?;
+    let stepped = fdm.step();
+    fdm.set_dt(dt)?;
+    stepped?;
+    let spin = (speed(fdm)? - before) / SPIN_STEP_S;
+    Ok([d.vt, d.alpha, x[3], d.q, spin, x[0] * (x[2] - x[1]).sin()])
+}
+
+/// The pitch model with the propellers' rotor speed as a state: `x =
+/// (Vt, alpha, theta, q, Omega, h)` ([`SPIN_STATES`]), every derivative
+/// taken with the propulsion as it stands at the perturbed state, and the
+/// rotor speed `Omega` (all propellers together) and the altitude `h`
+/// perturbed and differentiated like the others. `FGLinearization`, and [`linearize_pitch_by_differences`], run
+/// the propulsion to its steady state at every perturbed state: their
+/// propeller is always at the speed its torque balance gives, so thrust
+/// follows the airspeed at once, where the flown propeller lags by its
+/// inertia. `at` holds the propellers' trim speeds and blade angles
+/// ([`Fdm::propeller_states`]); the executive is left at the state it was
+/// in with the propellers there.
+///
+/// # Errors
+/// [`AircraftError::Invalid`] for a model without a propeller; wrapper
+/// errors.
+pub fn linearize_pitch_with_propellers(
+    fdm: &mut Fdm,
+    command: &str,
+    at: &crate::fdm::PropellerStates,
+) -> Result<PitchModel, AircraftError> {
+    let mut rpm = Vec::new();
+    let (mut omega_sum, mut count) = (0.0, 0.0);
+    for i in 0..at.engines() {
+        if let Some(w) = at.speed_rad_s(i) {
+            rpm.push(fdm.handle(&format!("propulsion/engine[{i}]/propeller-rpm"))?);
+            omega_sum += w;
+            count += 1.0;
+        }
+    }
+    if rpm.is_empty() {
+        return Err(AircraftError::Invalid(
+            "linearize_pitch_with_propellers: the model has no propeller".into(),
+        ));
+    }
+    let omega0 = omega_sum / count;
+    let h = SpinHandles {
+        ic: [
+            fdm.handle(props::IC_VT_FPS)?,
+            fdm.handle(props::IC_ALPHA_RAD)?,
+            fdm.handle(props::IC_GAMMA_RAD)?,
+            fdm.handle(props::IC_Q_RAD_SEC)?,
+        ],
+        ic_h: fdm.handle(props::IC_H_SL_FT)?,
+        uvw: [
+            fdm.handle(props::U_FPS)?,
+            fdm.handle(props::V_FPS)?,
+            fdm.handle(props::W_FPS)?,
+        ],
+        rpm,
+    };
+    let (vt, alpha, gamma, q, alt) = (
+        fdm.get(&h.ic[0])?,
+        fdm.get(&h.ic[1])?,
+        fdm.get(&h.ic[2])?,
+        fdm.get(&h.ic[3])?,
+        fdm.get(&h.ic_h)?,
+    );
+    let x0 = [vt, alpha, gamma + alpha, q, omega0, alt];
+    let steps = [
+        STATE_STEPS[0] * vt,
+        STATE_STEPS[1],
+        STATE_STEPS[2],
+        STATE_STEPS[3],
+        SPIN_DIFFERENCE * omega0,
+        ALTITUDE_STEP_M,
+    ];
+    let mut a = DMatrix::zeros(SPIN_STATES, SPIN_STATES);
+    for (j, &step) in steps.iter().enumerate() {
+        let mut f = |k: f64| {
+            let mut x = x0;
+            x[j] += k * step;
+            spinning_derivatives(fdm, &h, at, omega0, x)
+        };
+        let (p1, m1, p2, m2) = (f(1.0)?, f(-1.0)?, f(2.0)?, f(-2.0)?);
+        for i in 0..SPIN_STATES {
+            a[(i, j)] = (8.0 * (p1[i] - m1[i]) - (p2[i] - m2[i])) / (12.0 * step);
+        }
+    }
+    // Back at the state, propellers at their speeds, then the command's
+    // column there (the rotor speed and the altitude have no direct term
+    // in it).
+    spinning_derivatives(fdm, &h, at, omega0, x0)?;
+    fdm.set(&h.ic[0], x0[0])?;
+    fdm.set(&h.ic[1], x0[1])?;
+    fdm.set(&h.ic[2], x0[2] - x0[1])?;
+    fdm.set(&h.ic[3], x0[3])?;
+    fdm.set(&h.ic_h, x0[5])?;
+    fdm.run_ic()?;
+    fdm.set_propellers(at)?;
+    let [bv, ba, bq] = command_derivatives(fdm, command)?;
+    let b = DMatrix::from_column_slice(SPIN_STATES, 1, &[bv, ba, 0.0, bq, 0.0, 0.0]);
+    pitch_model(&a, &b)
+}
+
+/// The pitch model of the aircraft as it flies: where the model has a
+/// propeller, [`linearize_pitch_with_propellers`] at the propellers' present
+/// speeds (their rotor lag is in the flown loop: on the paper's wing at
+/// 18 m/s it moves the phugoid from 0.70 to 0.64 rad/s and the response at
+/// the loop's crossover by 0.08 dB and 0.28 deg against
+/// [`linearize_pitch_command`], which holds the propeller at its steady
+/// speed); else [`linearize_pitch_command`].
+///
+/// # Errors
+/// As those two.
+pub fn linearize_pitch_flown(fdm: &mut Fdm, command: &str) -> Result<PitchModel, AircraftError> {
+    let at = fdm.propeller_states()?;
+    if at.any() {
+        linearize_pitch_with_propellers(fdm, command, &at)
+    } else {
+        linearize_pitch_command(fdm, command)
+    }
 }
 
 /// JSBSim's longitudinal states (FGLinearization names) kept for the pitch
@@ -249,7 +428,21 @@ struct Derivatives {
 }
 
 fn derivatives(fdm: &mut Fdm, uvw: &[Handle; 3]) -> Result<Derivatives, AircraftError> {
-    let a = fdm.accelerations()?;
+    // JSBSim's alpha-dot (the aero tables' alpha-dot terms) is taken from
+    // the accelerations of the pass before, so a pass after a change of
+    // state or command sees the last evaluation's: passes repeat until the
+    // accelerations do (two on a model without alpha-dot terms).
+    let mut a = fdm.accelerations()?;
+    for _ in 0..ALPHA_DOT_PASSES_MAX {
+        let again = fdm.accelerations()?;
+        let same = again.udot_m_s2.to_bits() == a.udot_m_s2.to_bits()
+            && again.wdot_m_s2.to_bits() == a.wdot_m_s2.to_bits()
+            && again.qdot_rad_s2.to_bits() == a.qdot_rad_s2.to_bits();
+        a = again;
+        if same {
+            break;
+        }
+    }
     let (u, v, w) = (fdm.get(&uvw[0])?, fdm.get(&uvw[1])?, fdm.get(&uvw[2])?);
     let vt = (u * u + v * v + w * w).sqrt();
     Ok(Derivatives {

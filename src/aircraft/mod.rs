@@ -91,7 +91,7 @@ pub use error::AircraftError;
 pub use files::{file_sha256, files_sha256, model_files_sha256};
 pub use linear::{
     command_derivatives, linearize_pitch, linearize_pitch_by_differences, linearize_pitch_command,
-    PitchModel,
+    linearize_pitch_flown, linearize_pitch_with_propellers, PitchModel,
 };
 pub(crate) use trim::LateralHandles;
 pub use trim::{

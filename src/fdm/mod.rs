@@ -362,6 +362,20 @@ impl PropellerStates {
         let r = *self.rpm.get(i)?;
         r.is_finite().then_some(r * std::f64::consts::TAU / 60.0)
     }
+
+    /// Whether any engine has a propeller.
+    pub fn any(&self) -> bool {
+        self.rpm.iter().any(|r| r.is_finite())
+    }
+
+    /// The same states with every propeller `d_rad_s` faster.
+    pub fn faster_by(&self, d_rad_s: f64) -> Self {
+        let d_rpm = d_rad_s * 60.0 / std::f64::consts::TAU;
+        Self {
+            rpm: self.rpm.iter().map(|r| r + d_rpm).collect(),
+            pitch_deg: self.pitch_deg.clone(),
+        }
+    }
 }
 
 /// A constant-speed propeller [`Fdm::propulsion_steady_state`] settles.
@@ -940,6 +954,25 @@ impl Fdm {
         };
         self.check(rc, "propeller_states")?;
         Ok(PropellerStates { rpm, pitch_deg })
+    }
+
+    /// Puts the propellers at `propellers`' rpm and blade angle, the
+    /// engines' own state (spools, manifold) left as it is.
+    ///
+    /// # Errors
+    /// [`FdmError::Native`] when `propellers` was read from a model with
+    /// another number of engines.
+    pub fn set_propellers(&mut self, propellers: &PropellerStates) -> Result<()> {
+        // SAFETY: valid handle; both buffers hold `len` doubles.
+        let rc = unsafe {
+            sys::jsb_set_propellers(
+                self.raw.as_ptr(),
+                propellers.rpm.as_ptr(),
+                propellers.pitch_deg.as_ptr(),
+                propellers.rpm.len(),
+            )
+        };
+        self.check(rc, "set_propellers")
     }
 
     /// Resets every engine to the state JSBSim starts it in, whatever it

@@ -576,9 +576,12 @@ impl JsbsimPlant {
     /// effectiveness, behind the hypothesis's command-path lag, without
     /// the command delay), computed on an executive that has just solved
     /// the trim (never flown) once per trim condition ([`trim_cache`]).
+    /// The model is the aircraft as it flies ([`aircraft::linearize_pitch_flown`]:
+    /// a propeller's rotor speed is a state, where `FGLinearization` holds
+    /// it at its steady speed).
     ///
     /// # Errors
-    /// As [`Self::new`] and [`aircraft::linearize_pitch_command`].
+    /// As [`Self::new`] and [`aircraft::linearize_pitch_flown`].
     pub fn trim_linearisation(cfg: &JsbsimConfig) -> Result<TransferFunction, FlightError> {
         let (g, lag) = Self::trim_linearisation_parts(cfg)?;
         Ok(match lag {
@@ -606,7 +609,7 @@ impl JsbsimPlant {
             let mut fdm = Self::load(cfg)?;
             let trim = Self::solve_trim(cfg, &mut fdm)?;
             let model = crate::profile::timed(Phase::Linearise, || {
-                aircraft::linearize_pitch_command(&mut fdm, cfg.aircraft.pitch_command())
+                aircraft::linearize_pitch_flown(&mut fdm, cfg.aircraft.pitch_command())
             })?;
             Ok((trim, model.full))
         })?;
@@ -845,7 +848,7 @@ impl JsbsimPlant {
 
     fn linearisation_here(&mut self) -> Result<crate::lti::TransferFunction, FlightError> {
         let model = crate::profile::timed(Phase::Linearise, || {
-            aircraft::linearize_pitch_command(&mut self.fdm, self.cfg.aircraft.pitch_command())
+            aircraft::linearize_pitch_flown(&mut self.fdm, self.cfg.aircraft.pitch_command())
         })?;
         through_command_path(&self.cfg, &model.full, self.lag_tf.as_ref())
     }
