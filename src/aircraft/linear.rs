@@ -179,7 +179,7 @@ fn spinning_derivatives(
 }
 
 /// The pitch model with the propellers' rotor speed as a state: `x =
-/// (Vt, alpha, theta, q, Omega, h)` ([`SPIN_STATES`]), every derivative
+/// (Vt, alpha, theta, q, Omega, h)` (m/s, rad, rad, rad/s, rad/s, m), every derivative
 /// taken with the propulsion as it stands at the perturbed state, and the
 /// rotor speed `Omega` (all propellers together) and the altitude `h`
 /// perturbed and differentiated like the others. `FGLinearization`, and [`linearize_pitch_by_differences`], run
