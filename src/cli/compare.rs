@@ -123,14 +123,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
          Every scheme's discrete autopilot ({rate} Hz, Tustin blocks, elevon limited to +-1 about trim) \
          flies each plant with the same command delay {tau} s and plant step 1/{prate} s: `linear` is \
          {model} (delay exact); `identified` / `physical` are the JSBSim flying wing under the two \
-         plant hypotheses, trimmed at {v} m/s; `linearised-*` are JSBSim's own linearisation of that \
-         aircraft at the same trim (full longitudinal model: short period and phugoid, throttle fixed; \
-         the physical lag included). Table 2's metrics are computed by the design module's \
+         plant hypotheses, trimmed at {v} m/s; `linearised-*` are the linearisation of that aircraft \
+         as it flies, at the same trim (full longitudinal model: short period, phugoid, the propellers' \
+         rotor speed and the altitude, throttle fixed; the physical lag included). Table 2's metrics are computed by the design module's \
          `table2_metrics` on the pitch-angle output `theta + int eta + rho` (relative to trim), exactly \
          as for the linear Table 2; `-` is undefined (e.g. `T_s` when the response is outside the 2 % \
          band at the end of the tracking window, 3.5 s for the paper's scenario, 6 s for the small \
          step). Differences are nonlinear minus reference: minus `Q_d` (everything the identified model \
-         leaves out) and minus the aircraft's own linearisation (its nonlinearity, and what the linearisation misses).\n\n",
+         leaves out) and minus the aircraft's own linearisation (its nonlinearity and JSBSim's integration).\n\n",
         single = if args.single { format!(" --single --scenario {} --throttle {} --disturbance {}", fa.scenario.id(), fa.throttle, fa.disturbance) } else { String::new() },
         rate = options.autopilot.rate_hz,
         prate = options.plant_rate_hz,

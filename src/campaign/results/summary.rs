@@ -893,14 +893,15 @@ the worst-case disk perturbation at the break, read by a growth-rate detector
 reported apart), each boundary confirmed on either side of the prediction;
 the crossover is the critical mode's frequency at the delay margin and
 `PM = w_c DM`. `ls_*` are the exact margins of the sampled-data loop as flown
-(the JSBSim linearisation at the run's trim held at the JSBSim step, the delay
+(the aircraft's linearisation at the run's trim, a propeller's rotor speed
+and the altitude among its states, held at the JSBSim step, the delay
 lines, a command-path element as the discrete block the plant flies, the
 autopilot as discretised: the eigenvalues of its one-period transition
 matrix), `lp_*` those of the continuous controller on the same
 linearisation, `lq_*` those with the nominal `Q_d` at the run's delay.
 `d_ls_*` = nonlinear - sampled-data linear is the aircraft against its own
-linearisation: its nonlinearity, what JSBSim's linearisation misses and
-JSBSim's integration at the run's rate, together. With `[margins]
+linearisation: its nonlinearity and JSBSim's integration at the run's rate,
+together. With `[margins]
 rate_check = true` each run's margins are measured again at twice the JSBSim
 rate: `d_rate_*` = nl - nl at 2x is what halving the step moves (about half
 the integration error at the run's rate where it is first order in the
