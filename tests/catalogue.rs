@@ -541,11 +541,13 @@ fn derive_model_chooses_the_jsbsim_rate_by_the_margins_convergence() {
 /// The glider's linearisation (differences through the initial conditions)
 /// against JSBSim's `FGLinearization` on the T-37 at 110 m/s, where both
 /// exist: the short period's frequency, damping and zero and the gain.
-/// The short period's frequency, damping and zero agree within 1 %; the
-/// gain within 2 %: the two input columns differ by 1.5 % in q' per unit
-/// command (FGLinearization's own `DeCmd` column against the differences
-/// of the accelerations with the FCS in trim mode, measured here; the
-/// cause is not found).
+/// The short period's frequency, damping and zero agree within 1 %
+/// (measured 0.29 %, 0.13 %, 0.56 %: the differences keep neither the
+/// propeller nor the altitude state); the gain within 0.2 % (measured
+/// 0.03 %). The gain differed by 1.5 % until the differences repeated
+/// each evaluation until the accelerations repeat: JSBSim takes alpha-dot
+/// (the T-37's tables have alpha-dot terms) from the pass before, so each
+/// perturbed command had been evaluated with the previous one's alpha-dot.
 #[test]
 fn the_linearisation_by_differences_agrees_with_fglinearization_on_the_t37() {
     use imcpitch::aircraft::catalogue::catalogue_model;
@@ -574,7 +576,7 @@ fn the_linearisation_by_differences_agrees_with_fglinearization_on_the_t37() {
     for ((what, err), tol) in ["w_sp", "zeta_sp", "zero", "gain"]
         .iter()
         .zip(e)
-        .zip([1e-2, 1e-2, 1e-2, 2e-2])
+        .zip([1e-2, 1e-2, 1e-2, 2e-3])
     {
         assert!(err < tol, "{what}: {err:.2e}");
     }
