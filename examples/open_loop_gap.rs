@@ -93,35 +93,28 @@ fn main() {
         panic!("a JSBSim plant")
     };
     let mut g = jp.linearisation().unwrap();
-    if args.get(5).map(String::as_str) == Some("diff") {
-        // The module's own differences through the initial conditions:
-        // each evaluation one pass with the propulsion as it stands (the
-        // propeller's rpm frozen), where FGLinearization runs it to its
-        // steady state at every perturbed state.
+    let model = args.get(5).map(String::as_str);
+    if let Some(which) = model {
+        // Another linearisation of the same trim: `diff`, the module's own
+        // differences through the initial conditions (like FGLinearization,
+        // the propulsion run to its steady state at every perturbed state);
+        // `prop`, the propeller's rotor speed and the altitude as states.
         jp.reset(&Atmosphere::default()).unwrap();
         let cmd = v
             .aircraft()
             .map(|a| a.pitch_command.clone())
             .unwrap_or_else(|| "fcs/elevator-cmd-norm".into());
         let sign = v.aircraft().map(|a| a.command_sign).unwrap_or(1.0);
-        let m = imcpitch::aircraft::linearize_pitch_by_differences(jp.fdm_mut(), &cmd).unwrap();
-        g = m.full.scale(sign);
-        println!(
-            "by differences (steady propulsion at every state, no propeller or altitude state)"
-        );
-    }
-    if args.get(5).map(String::as_str) == Some("prop") {
-        jp.reset(&Atmosphere::default()).unwrap();
-        let cmd = v
-            .aircraft()
-            .map(|a| a.pitch_command.clone())
-            .unwrap_or_else(|| "fcs/elevator-cmd-norm".into());
-        let sign = v.aircraft().map(|a| a.command_sign).unwrap_or(1.0);
-        let at = jp.fdm_mut().propeller_states().unwrap();
-        let m =
-            imcpitch::aircraft::linearize_pitch_with_propellers(jp.fdm_mut(), &cmd, &at).unwrap();
-        g = m.full.scale(sign);
-        println!("with the propeller speed as a state: {g:?}");
+        let m = match which {
+            "diff" => imcpitch::aircraft::linearize_pitch_by_differences(jp.fdm_mut(), &cmd),
+            "prop" => {
+                let at = jp.fdm_mut().propeller_states().unwrap();
+                imcpitch::aircraft::linearize_pitch_with_propellers(jp.fdm_mut(), &cmd, &at)
+            }
+            other => panic!("model {other}: diff or prop"),
+        };
+        g = m.unwrap().full.scale(sign);
+        println!("{which}: {g:?}");
     }
     let dt = 1.0 / rate;
     println!("{path} at {speed} m/s, {rate} Hz, amplitude {amp}: linearisation {g:?}");

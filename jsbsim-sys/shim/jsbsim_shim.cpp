@@ -261,6 +261,16 @@ bool evaluate_models(JSBSim::FGFDMExec* exec) {
   return exec->Run();
 }
 
+/// Puts engine `e`'s propeller (if it has one) at `rpm` and `pitch_deg`; a
+/// NaN leaves that one as it is.
+void set_propeller(const std::shared_ptr<JSBSim::FGEngine>& e, double rpm, double pitch_deg) {
+  auto t = e->GetThruster();
+  if (t->GetType() != JSBSim::FGThruster::ttPropeller) return;
+  auto p = static_cast<JSBSim::FGPropeller*>(t);
+  if (std::isfinite(rpm)) p->SetRPM(rpm);
+  if (std::isfinite(pitch_deg)) p->SetPitch(pitch_deg);
+}
+
 }  // namespace
 
 // The single exception guard around every entry point's body (modelled on
@@ -687,14 +697,7 @@ int jsb_set_propellers(jsb_fdm* h, const double* rpm, const double* pitch_deg, s
     auto prop = h->exec->GetPropulsion();
     REQUIRE_ARG(n == prop->GetNumEngines(), "set_propellers", "n is not the number of engines");
     REQUIRE_ARG(n == 0 || (rpm && pitch_deg), "set_propellers", "null rpm or pitch_deg");
-    for (unsigned i = 0; i < n; ++i) {
-      auto t = prop->GetEngine(i)->GetThruster();
-      if (t->GetType() == JSBSim::FGThruster::ttPropeller) {
-        auto p = static_cast<JSBSim::FGPropeller*>(t);
-        if (std::isfinite(rpm[i])) p->SetRPM(rpm[i]);
-        if (std::isfinite(pitch_deg[i])) p->SetPitch(pitch_deg[i]);
-      }
-    }
+    for (unsigned i = 0; i < n; ++i) set_propeller(prop->GetEngine(i), rpm[i], pitch_deg[i]);
     return JSB_OK;
   })
 }
@@ -716,12 +719,7 @@ int jsb_reset_engines(jsb_fdm* h, const double* rpm, const double* pitch_deg, si
       e->ResetToIC();
       e->InitRunning();
       e->SetRunning(running);
-      auto t = e->GetThruster();
-      if (t->GetType() == JSBSim::FGThruster::ttPropeller) {
-        auto p = static_cast<JSBSim::FGPropeller*>(t);
-        if (std::isfinite(rpm[i])) p->SetRPM(rpm[i]);
-        if (std::isfinite(pitch_deg[i])) p->SetPitch(pitch_deg[i]);
-      }
+      set_propeller(e, rpm[i], pitch_deg[i]);
     }
     return JSB_OK;
   })

@@ -49,6 +49,17 @@ const FIRST_THROTTLE: &str = "fcs/throttle-cmd-norm[0]";
 /// `alpha` (rad), `theta` (rad), `q` (rad/s).
 const STATE_STEPS: [f64; 4] = [1e-4, 1e-4, 1e-4, 1e-4];
 
+/// Writes `x = (Vt, alpha, theta, q)` into the initial conditions `ic`
+/// (`ic/vt-fps`, `ic/alpha-rad`, `ic/gamma-rad`, `ic/q-rad_sec`): `theta`
+/// through `gamma = theta - alpha`.
+fn set_longitudinal_ic(fdm: &mut Fdm, ic: &[Handle; 4], x: [f64; 4]) -> Result<(), AircraftError> {
+    fdm.set(&ic[0], x[0])?;
+    fdm.set(&ic[1], x[1])?;
+    fdm.set(&ic[2], x[2] - x[1])?;
+    fdm.set(&ic[3], x[3])?;
+    Ok(())
+}
+
 /// `(Vt', alpha', theta', q')` at the state `x = (Vt, alpha, theta, q)`
 /// set through the initial conditions (module docs).
 fn state_derivatives(
@@ -57,10 +68,7 @@ fn state_derivatives(
     uvw: &[Handle; 3],
     x: [f64; 4],
 ) -> Result<[f64; 4], AircraftError> {
-    fdm.set(&ic[0], x[0])?;
-    fdm.set(&ic[1], x[1])?;
-    fdm.set(&ic[2], x[2] - x[1])?;
-    fdm.set(&ic[3], x[3])?;
+    set_longitudinal_ic(fdm, ic, [x[0], x[1], x[2], x[3]])?;
     fdm.run_ic()?;
     fdm.propulsion_steady_state()?;
     let d = derivatives(fdm, uvw)?;
@@ -153,10 +161,7 @@ fn spinning_derivatives(
     omega0: f64,
     x: [f64; SPIN_STATES],
 ) -> Result<[f64; SPIN_STATES], AircraftError> {
-    fdm.set(&h.ic[0], x[0])?;
-    fdm.set(&h.ic[1], x[1])?;
-    fdm.set(&h.ic[2], x[2] - x[1])?;
-    fdm.set(&h.ic[3], x[3])?;
+    set_longitudinal_ic(fdm, &h.ic, [x[0], x[1], x[2], x[3]])?;
     fdm.set(&h.ic_h, x[5])?;
     fdm.run_ic()?;
     fdm.set_propellers(&at.faster_by(x[4] - omega0))?;
@@ -260,10 +265,7 @@ pub fn linearize_pitch_with_propellers(
     // column there (the rotor speed and the altitude have no direct term
     // in it).
     spinning_derivatives(fdm, &h, at, omega0, x0)?;
-    fdm.set(&h.ic[0], x0[0])?;
-    fdm.set(&h.ic[1], x0[1])?;
-    fdm.set(&h.ic[2], x0[2] - x0[1])?;
-    fdm.set(&h.ic[3], x0[3])?;
+    set_longitudinal_ic(fdm, &h.ic, [x0[0], x0[1], x0[2], x0[3]])?;
     fdm.set(&h.ic_h, x0[5])?;
     fdm.run_ic()?;
     fdm.set_propellers(at)?;
