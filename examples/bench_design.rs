@@ -8,18 +8,15 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use imcpitch::design::linear::{simulate, table1_row, table2_metrics, LinearScenario};
 use imcpitch::design::models::{identified_qd, model_version, ModelVersion};
 use imcpitch::design::schemes::{design_all, PEAK_RANGE_RAD_S};
 use imcpitch::design::structure::{outer_loop, LawOptions, SchemeLaw};
-use imcpitch::design::DesignError;
+use imcpitch::design::tables::{table1_row, table2_metrics};
+use imcpitch::flight::{fly_reference, table2_window, ReferenceOptions, ScenarioKind};
 use imcpitch::lti::{sensitivity_peak, C2dMethod};
 
 /// Times `f` `reps` times after one warm-up; returns (median, min) in seconds.
-fn time_it(
-    reps: usize,
-    mut f: impl FnMut() -> Result<f64, DesignError>,
-) -> Result<(f64, f64), DesignError> {
+fn time_it(reps: usize, mut f: impl FnMut() -> anyhow::Result<f64>) -> anyhow::Result<(f64, f64)> {
     black_box(f()?);
     let mut v = Vec::with_capacity(reps);
     for _ in 0..reps {
@@ -39,30 +36,28 @@ fn report(name: &str, (med, min): (f64, f64)) {
     );
 }
 
-fn main() -> Result<(), DesignError> {
+fn main() -> anyhow::Result<()> {
     let qd = identified_qd()?;
-    let sc = LinearScenario::default();
+    let sc = ScenarioKind::Paper.scenario();
+    let clean_sc = ScenarioKind::PaperStep.scenario();
+    let window = table2_window(&sc).expect("the paper's scenario has a step");
+    let o = ReferenceOptions::default();
     let (w0, w1) = PEAK_RANGE_RAD_S;
-    let table1 = || -> Result<f64, DesignError> {
+    let table1 = || -> anyhow::Result<f64> {
         let mut acc = 0.0;
         for v in ModelVersion::ALL {
             acc += table1_row(&model_version(&qd, v)?)?.ts_s;
         }
         Ok(acc)
     };
-    let table2 = || -> Result<f64, DesignError> {
+    let table2 = || -> anyhow::Result<f64> {
         let mut acc = 0.0;
         for d in design_all(&qd)? {
-            let clean = simulate(&d, &qd, &sc.without_disturbances(), LawOptions::default())?;
-            let dist = simulate(&d, &qd, &sc, LawOptions::default())?;
-            acc += table2_metrics(&clean.t_s, &clean.theta_rad, &sc.table2_window())?.ts_s;
-            acc += table2_metrics(&dist.t_s, &dist.theta_rad, &sc.table2_window())?.peak_rad;
-            acc += sensitivity_peak(&outer_loop(&d.blocks, &qd), w0, w1)
-                .map_err(|e| DesignError::Tuning {
-                    what: "bench Ms",
-                    reason: e.to_string(),
-                })?
-                .value;
+            let clean = fly_reference(&d, &qd, &clean_sc, &o)?;
+            let dist = fly_reference(&d, &qd, &sc, &o)?;
+            acc += table2_metrics(&clean.t_s, &clean.theta_out_rad, &window)?.ts_s;
+            acc += table2_metrics(&dist.t_s, &dist.theta_out_rad, &window)?.peak_rad;
+            acc += sensitivity_peak(&outer_loop(&d.blocks, &qd), w0, w1)?.value;
         }
         Ok(acc)
     };
@@ -87,7 +82,7 @@ fn main() -> Result<(), DesignError> {
     report(
         "IMC-i: one 10 s closed-loop simulation at 1 kHz",
         time_it(20, || {
-            Ok(simulate(imci, &qd, &sc, LawOptions::default())?.theta_rad[5000])
+            Ok(fly_reference(imci, &qd, &sc, &o)?.theta_out_rad[5000])
         })?,
     );
     // Per-step cost of the autopilot's law (Tustin difference equations).

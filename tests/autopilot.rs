@@ -6,13 +6,11 @@
 use imcpitch::autopilot::{
     ActuatorConfig, Autopilot, AutopilotConfig, Discretisation, InnerLoopForm, SensorConfig,
 };
-use imcpitch::design::linear::{simulate, table2_metrics, LinearScenario};
 use imcpitch::design::models::identified_qd;
-use imcpitch::design::structure::LawOptions;
 use imcpitch::design::{design_scheme, DesignParameters, Scheme, SchemeDesign};
 use imcpitch::flight::{
-    flight_metrics, fly, fly_with, EnvelopeLimits, FailureReason, FlightError, FlightOptions,
-    LinearPlant, LoopBreak, Scenario, ScenarioKind, Trace,
+    flight_metrics, fly, fly_reference, fly_with, EnvelopeLimits, FailureReason, FlightError,
+    FlightOptions, LinearPlant, LoopBreak, ReferenceOptions, Scenario, ScenarioKind, Trace,
 };
 
 fn design(s: Scheme) -> SchemeDesign {
@@ -46,15 +44,20 @@ fn no_saturation_detector() -> FlightOptions {
 
 #[test]
 fn autopilot_on_linear_plant_reproduces_the_design_table2() {
-    // Reference: the design module's Table 2 simulation (continuous blocks
-    // run exactly for a 1 kHz hold, Q_d with its exact delay, same
+    // Reference: the design's reference flight of Table 2 (every block by
+    // its ZOH equivalent at 1 kHz, Q_d with its exact delay, same
     // disturbances). The autopilot samples at 200 Hz with Tustin blocks.
     let sc = ScenarioKind::Paper.scenario();
-    let lin = LinearScenario::default();
     for s in Scheme::ALL {
         let d = design(s);
-        let ltr = simulate(&d, &identified_qd().unwrap(), &lin, LawOptions::default()).unwrap();
-        let want = table2_metrics(&ltr.t_s, &ltr.theta_rad, &lin.table2_window()).unwrap();
+        let ltr = fly_reference(
+            &d,
+            &identified_qd().unwrap(),
+            &sc,
+            &ReferenceOptions::default(),
+        )
+        .unwrap();
+        let want = flight_metrics(&ltr, &sc).table2.unwrap();
         let tr = fly_linear(
             s,
             &AutopilotConfig::default(),
@@ -100,10 +103,15 @@ fn faster_autopilot_converges_to_the_continuous_design() {
     // IMC-s has the largest sampling effect of the IMC schemes: its Ts error
     // must shrink as the rate grows (sampling lag T/2).
     let sc = ScenarioKind::PaperStep.scenario();
-    let lin = LinearScenario::default().without_disturbances();
     let d = design(Scheme::ImcS);
-    let ltr = simulate(&d, &identified_qd().unwrap(), &lin, LawOptions::default()).unwrap();
-    let want = table2_metrics(&ltr.t_s, &ltr.theta_rad, &lin.table2_window()).unwrap();
+    let ltr = fly_reference(
+        &d,
+        &identified_qd().unwrap(),
+        &sc,
+        &ReferenceOptions::default(),
+    )
+    .unwrap();
+    let want = flight_metrics(&ltr, &sc).table2.unwrap();
     let err = |hz: f64| {
         let cfg = AutopilotConfig {
             rate_hz: hz,

@@ -1,19 +1,31 @@
 //! Integration tests of `design`: IMC properties, the runtime law, bad input.
 
+use imcpitch::autopilot::InnerLoopForm;
 use imcpitch::design::imc::{factorize, imc_controller, imc_filter, simc_pi_integrating, two_dof};
-use imcpitch::design::linear::{
-    simulate, simulate_with_actuator, table2_metrics, LinearScenario, Table2Window,
-};
 use imcpitch::design::models::{identified_qd, model_version, outer_model_delayed, ModelVersion};
 use imcpitch::design::reduce::{balanced_reduction, ReductionMethod};
 use imcpitch::design::schemes::{design_all, design_scheme, DesignParameters, Scheme};
 use imcpitch::design::structure::{
-    inner_feedforward_sensitivity, loop_at_plant_input, outer_loop, AntiWindup, InnerForm,
-    LawOptions, SchemeLaw,
+    inner_feedforward_sensitivity, loop_at_plant_input, outer_loop, InnerForm, LawOptions,
+    SchemeLaw,
 };
-use imcpitch::design::DesignError;
+use imcpitch::design::tables::{table2_metrics, Table2Window};
+use imcpitch::design::{DesignError, SchemeDesign};
+use imcpitch::flight::{
+    fly_reference, table2_window, ReferenceOptions, Scenario, ScenarioKind, Trace,
+};
 use imcpitch::lti::{C2dMethod, FreqResponse, TransferFunction};
 use num_complex::Complex64;
+
+/// The design's reference flight of `d` on `plant` (the paper's step).
+fn reference(
+    d: &SchemeDesign,
+    plant: &TransferFunction,
+    sc: &Scenario,
+    o: ReferenceOptions,
+) -> Trace {
+    fly_reference(d, plant, sc, &o).unwrap()
+}
 
 fn qds2() -> TransferFunction {
     model_version(&identified_qd().unwrap(), ModelVersion::Qds2).unwrap()
@@ -147,14 +159,19 @@ fn bad_input_is_an_error_that_names_it() {
         inner_form: InnerForm::Imc,
         ..Default::default()
     };
-    assert!(SchemeLaw::continuous(&d, 1e-3, opt).is_err());
-    // Bad scenario and bad metric input.
+    assert!(SchemeLaw::discretize(&d, 1e-3, C2dMethod::Zoh, opt).is_err());
+    // A bad step, an improper plant and bad metric input.
     let ims = design_scheme(Scheme::ImcS, &qd, &DesignParameters::default()).unwrap();
-    let sc = LinearScenario {
-        dt_s: 0.0,
-        ..LinearScenario::default()
-    };
-    assert!(simulate(&ims, &qd, &sc, LawOptions::default()).is_err());
+    let sc = ScenarioKind::PaperStep.scenario();
+    for dt_s in [0.0, -1e-3, f64::NAN] {
+        let o = ReferenceOptions {
+            dt_s,
+            ..ReferenceOptions::default()
+        };
+        assert!(fly_reference(&ims, &qd, &sc, &o).is_err(), "dt_s {dt_s}");
+    }
+    let biproper = TransferFunction::from_descending(&[1.0, 2.0], &[1.0, 3.0], 0.0).unwrap();
+    assert!(fly_reference(&ims, &biproper, &sc, &ReferenceOptions::default()).is_err());
     let w = Table2Window {
         reference_rad: 0.5,
         tracking_end_s: 1.0,
@@ -172,20 +189,18 @@ fn imc_form_equals_classic_form_without_limits() {
     let qd = identified_qd().unwrap();
     for s in [Scheme::ImcI, Scheme::LsI] {
         let d = design_scheme(s, &qd, &DesignParameters::default()).unwrap();
+        let sc = ScenarioKind::Paper.scenario();
         let diff = |dt_s: f64| {
-            let sc = LinearScenario {
+            let form = |inner_loop| ReferenceOptions {
                 dt_s,
-                ..LinearScenario::default()
+                inner_loop,
+                limit_norm: None,
             };
-            let a = simulate(&d, &qd, &sc, LawOptions::default()).unwrap();
-            let opt = LawOptions {
-                inner_form: InnerForm::Imc,
-                ..Default::default()
-            };
-            let b = simulate(&d, &qd, &sc, opt).unwrap();
-            a.theta_rad
+            let a = reference(&d, &qd, &sc, form(InnerLoopForm::Classic));
+            let b = reference(&d, &qd, &sc, form(InnerLoopForm::Auto));
+            a.theta_out_rad
                 .iter()
-                .zip(&b.theta_rad)
+                .zip(&b.theta_out_rad)
                 .map(|(x, y)| (x - y).abs())
                 .fold(0.0, f64::max)
         };
@@ -200,33 +215,33 @@ fn anti_windup_limits_the_overshoot_under_saturation() {
     // Elevon limited to +-0.08 (the unsaturated IMC-i command peaks at 0.27):
     // without anti-windup the integrators wind up and theta overshoots more.
     let qd = identified_qd().unwrap();
-    let sc = LinearScenario::default().without_disturbances();
+    let sc = ScenarioKind::PaperStep.scenario();
     let d = design_scheme(Scheme::ImcI, &qd, &DesignParameters::default()).unwrap();
-    let sat = |u: f64| u.clamp(-0.08, 0.08);
-    let peak = |opt| {
-        let t = simulate_with_actuator(&d, &qd, &sc, opt, sat).unwrap();
-        t.theta_rad.iter().copied().fold(f64::MIN, f64::max)
+    let peak = |inner_loop| {
+        let o = ReferenceOptions {
+            inner_loop,
+            limit_norm: Some(0.08),
+            ..ReferenceOptions::default()
+        };
+        let t = reference(&d, &qd, &sc, o);
+        assert!(t.elevon_cmd_norm.iter().all(|u| u.abs() <= 0.08));
+        assert!(t.saturation_time_s() > 0.1, "the limit must act");
+        t.theta_out_rad.iter().copied().fold(f64::MIN, f64::max)
     };
-    let none = peak(LawOptions {
-        anti_windup: AntiWindup::None,
-        ..Default::default()
-    });
-    let cond = peak(LawOptions::default());
-    let imc = peak(LawOptions {
-        inner_form: InnerForm::Imc,
-        ..Default::default()
-    });
+    let none = peak(InnerLoopForm::NoAntiWindup);
+    let cond = peak(InnerLoopForm::Classic);
+    let imc = peak(InnerLoopForm::Auto);
     assert!(cond < none, "conditional {cond} vs none {none}");
     assert!(imc < none, "IMC form {imc} vs none {none}");
 }
 
 #[test]
-fn discretised_law_tracks_the_continuous_one() {
-    // Tustin at 1 kHz vs the exact ZOH-input blocks: same closed loop to
-    // within 1 mrad (the two differ by O(dt^2) per block).
+fn tustin_law_tracks_the_zoh_one() {
+    // Tustin at 1 kHz vs the ZOH blocks (each exact for its held input, the
+    // reference flight's law): the same law to within 0.2 % of the command.
     let qd = identified_qd().unwrap();
     for d in design_all(&qd).unwrap() {
-        let mut a = SchemeLaw::continuous(&d, 1e-3, LawOptions::default()).unwrap();
+        let mut a = SchemeLaw::discretize(&d, 1e-3, C2dMethod::Zoh, LawOptions::default()).unwrap();
         let mut b = SchemeLaw::discretize(
             &d,
             1e-3,
@@ -299,19 +314,23 @@ fn simulation_matches_the_closed_loop_transfer_function() {
             .series(&pre)
             .minreal(1e-6)
             .unwrap();
+        let sc = Scenario {
+            duration_s: 3.0,
+            ..ScenarioKind::PaperStep.scenario()
+        };
+        let r = sc.reference.step_amplitude_rad().unwrap();
         let err = |dt_s: f64| {
-            let sc = LinearScenario {
+            let o = ReferenceOptions {
                 dt_s,
-                duration_s: 3.0,
-                ..LinearScenario::default()
-            }
-            .without_disturbances();
-            let sim = simulate(&d, &plant, &sc, LawOptions::default()).unwrap();
+                ..ReferenceOptions::default()
+            };
+            let sim = reference(&d, &plant, &sc, o);
             let want = step_response(&t, 3.0, dt_s).unwrap();
-            sim.theta_rad
+            assert_eq!(sim.t_s.len(), want.y.len());
+            sim.theta_out_rad
                 .iter()
                 .zip(&want.y)
-                .map(|(a, w)| (a - sc.reference_rad * w).abs())
+                .map(|(a, w)| (a - r * w).abs())
                 .fold(0.0, f64::max)
         };
         let (e1, e4) = (err(1e-3), err(2.5e-4));
@@ -405,12 +424,13 @@ fn table2_entries_not_reproduced_regression_pins() {
     use imcpitch::lti::sensitivity_peak;
     let qd = identified_qd().unwrap();
     let p = DesignParameters::default();
-    let sc = LinearScenario::default();
+    let window = table2_window(&ScenarioKind::Paper.scenario()).unwrap();
     let (w0, w1) = PEAK_RANGE_RAD_S;
     let metrics = |s| {
         let d = design_scheme(s, &qd, &p).unwrap();
-        let clean = simulate(&d, &qd, &sc.without_disturbances(), LawOptions::default()).unwrap();
-        let m = table2_metrics(&clean.t_s, &clean.theta_rad, &sc.table2_window()).unwrap();
+        let sc = ScenarioKind::PaperStep.scenario();
+        let clean = reference(&d, &qd, &sc, ReferenceOptions::default());
+        let m = table2_metrics(&clean.t_s, &clean.theta_out_rad, &window).unwrap();
         let ms = sensitivity_peak(&outer_loop(&d.blocks, &qd), w0, w1)
             .unwrap()
             .value;

@@ -13,14 +13,17 @@
 //! paper checks.
 
 use imcpitch::design::imc::{imc_controller, simc_pi_integrating};
-use imcpitch::design::linear::{simulate, table1_row, table2_metrics, LinearScenario};
 use imcpitch::design::models::{
     identified_qd, integrating_delay_model, model_version, ModelVersion,
 };
 use imcpitch::design::schemes::{
     design_scheme, inner_loop_design, outer_imc_design, DesignParameters, Scheme, PEAK_RANGE_RAD_S,
 };
-use imcpitch::design::structure::{outer_loop, LawOptions};
+use imcpitch::design::structure::outer_loop;
+use imcpitch::design::tables::{table1_row, table2_metrics};
+use imcpitch::flight::{
+    fly_reference, table2_window, Reference, ReferenceOptions, Scenario, ScenarioKind,
+};
 use imcpitch::lti::{sensitivity_peak, Factor, TimeConstantForm, TransferFunction};
 
 /// Half a unit of the last digit of a value printed with `decimals` decimals.
@@ -308,7 +311,7 @@ fn table1() {
     ];
     let names = ["OS", "T_s", "T_r", "PM", "PM w", "GM", "GM w"];
     for (v, printed, dec) in rows {
-        let pick = |r: &imcpitch::design::linear::Table1Row| {
+        let pick = |r: &imcpitch::design::tables::Table1Row| {
             [
                 r.os_pct,
                 r.ts_s,
@@ -370,15 +373,17 @@ fn table1() {
 fn table2() {
     let qd = identified_qd().unwrap();
     let p = DesignParameters::default();
-    let sc = LinearScenario::default();
-    let w = sc.table2_window();
+    let sc = ScenarioKind::Paper.scenario();
+    let w = table2_window(&sc).unwrap();
+    let reference_rad = w.reference_rad;
     let (w0, w1) = PEAK_RANGE_RAD_S;
+    let o = ReferenceOptions::default();
     for s in Scheme::ALL {
         let d = design_scheme(s, &qd, &p).unwrap();
-        let clean = simulate(&d, &qd, &sc.without_disturbances(), LawOptions::default()).unwrap();
-        let m = table2_metrics(&clean.t_s, &clean.theta_rad, &w).unwrap();
-        let dist = simulate(&d, &qd, &sc, LawOptions::default()).unwrap();
-        let md = table2_metrics(&dist.t_s, &dist.theta_rad, &w).unwrap();
+        let clean = fly_reference(&d, &qd, &ScenarioKind::PaperStep.scenario(), &o).unwrap();
+        let m = table2_metrics(&clean.t_s, &clean.theta_out_rad, &w).unwrap();
+        let dist = fly_reference(&d, &qd, &sc, &o).unwrap();
+        let md = table2_metrics(&dist.t_s, &dist.theta_out_rad, &w).unwrap();
         let ms = sensitivity_peak(&outer_loop(&d.blocks, &qd), w0, w1)
             .unwrap()
             .value;
@@ -436,7 +441,7 @@ fn table2() {
         // schemes (integral action / integrating plant, residual < 1e-4 rad
         // of the slowest IMC-s mode), "~ 0" for PFCD (its integrator zero at
         // 0.0032 rad/s is 300 s slow: 1.2 mrad left at 10 s).
-        let e_end = (clean.theta_rad.last().copied().unwrap() - sc.reference_rad).abs();
+        let e_end = (clean.theta_out_rad.last().copied().unwrap() - reference_rad).abs();
         if s == Scheme::Pfcd {
             assert!(e_end > 1e-4 && e_end < 5e-3, "{s} {e_end}");
         } else {
@@ -465,11 +470,13 @@ fn outer_delayed_n2_reading() {
 fn table2_shifted_reference_reading() {
     let qd = identified_qd().unwrap();
     let p = DesignParameters::default();
-    let sc = LinearScenario {
-        reference_time_s: 0.1,
-        ..LinearScenario::default()
-    }
-    .without_disturbances();
+    let sc = Scenario {
+        reference: Reference::Step {
+            amplitude_rad: std::f64::consts::FRAC_PI_6,
+            t_s: 0.1,
+        },
+        ..ScenarioKind::PaperStep.scenario()
+    };
     let tol = 0.005 + half_unit(3);
     for (s, tzc, ts) in [
         (Scheme::ImcI, 0.548, Some(2.168)),
@@ -477,8 +484,8 @@ fn table2_shifted_reference_reading() {
         (Scheme::Pfcd, 0.491, Some(2.641)),
     ] {
         let d = design_scheme(s, &qd, &p).unwrap();
-        let tr = simulate(&d, &qd, &sc, LawOptions::default()).unwrap();
-        let m = table2_metrics(&tr.t_s, &tr.theta_rad, &sc.table2_window()).unwrap();
+        let tr = fly_reference(&d, &qd, &sc, &ReferenceOptions::default()).unwrap();
+        let m = table2_metrics(&tr.t_s, &tr.theta_out_rad, &table2_window(&sc).unwrap()).unwrap();
         assert!(
             (m.tzc_s - tzc).abs() <= tol,
             "{s} T_zc {} vs {tzc}",

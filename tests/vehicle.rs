@@ -14,11 +14,11 @@ use imcpitch::aircraft::{
     command_path_lag_for, linearize_pitch, load_from, matching::ShortPeriodTarget, trim_with,
     AircraftError, PlantHypothesis, TrimOptions, DEFAULT_RATE_HZ,
 };
-use imcpitch::design::linear::{simulate, table2_metrics, LinearScenario};
 use imcpitch::design::models::identified_qd;
 use imcpitch::design::rules::round_significant;
 use imcpitch::design::structure::{loop_at_plant_input, outer_loop};
-use imcpitch::design::{design_all, DesignParameters, LawOptions, Scheme};
+use imcpitch::design::tables::table2_metrics;
+use imcpitch::design::{design_all, DesignParameters, Scheme};
 use imcpitch::lti::{all_margins, sensitivity_peak};
 use imcpitch::vehicle::{matched_aircraft_in, AircraftOrigin, Vehicle, VehicleError};
 
@@ -90,9 +90,11 @@ fn assert_sane_designs(v: &Vehicle) {
         let ms = sensitivity_peak(&outer_loop(&d.blocks, g), 1e-3, 1e3)
             .unwrap()
             .value;
-        let sc = LinearScenario::default();
-        let tr = simulate(&d, g, &sc, LawOptions::default()).unwrap();
-        let k = table2_metrics(&tr.t_s, &tr.theta_rad, &sc.table2_window()).unwrap();
+        let sc = imcpitch::flight::ScenarioKind::Paper.scenario();
+        let o = imcpitch::flight::ReferenceOptions::default();
+        let tr = imcpitch::flight::fly_reference(&d, g, &sc, &o).unwrap();
+        let w = imcpitch::flight::table2_window(&sc).unwrap();
+        let k = table2_metrics(&tr.t_s, &tr.theta_out_rad, &w).unwrap();
         eprintln!(
             "{} {}: GM {:.2} dB, PM {:.1} deg at {:.2} rad/s, outer Ms {:.3}, Ts {:.3} s, undershoot {:.4} rad, peak {:.4} rad",
             v.name(),

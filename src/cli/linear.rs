@@ -93,7 +93,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     create_output_dir(args.out.join("figures"))?;
     let table = table2(&vehicle)?;
     let printed = table.printed;
-    let sc = table.scenario;
+    let reference_rad = table.window.reference_rad;
     let wgrid = &table.omega_rad_s;
     let mut rows = Vec::new();
     let mut md = if printed {
@@ -183,8 +183,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             paper_rejects_disturbances: paper.map(|p| p.rejects_disturbances),
             paper_ms: paper.map(|p| p.ms),
             paper_ss_error_rad: paper.map(|p| p.ss_error_rad),
-            undershoot_pct: 100.0 * m.undershoot_rad / sc.reference_rad,
-            paper_undershoot_pct: paper.map(|p| 100.0 * p.undershoot_rad / sc.reference_rad),
+            undershoot_pct: 100.0 * m.undershoot_rad / reference_rad,
+            paper_undershoot_pct: paper.map(|p| 100.0 * p.undershoot_rad / reference_rad),
         });
         let fig = match e.scheme {
             Scheme::Pfcd => "fig7_pfcd_time.svg",
@@ -203,11 +203,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                 x_label: "t (s)".into(),
                 y_label: "theta (rad), q (rad/s), elevon".into(),
                 series: vec![
-                    Series::new("theta", dist.t_s.clone(), dist.theta_rad.clone()),
-                    Series::new("q", dist.t_s.clone(), dist.q_rad_s.clone()),
-                    Series::new("elevon", dist.t_s.clone(), dist.elevon.clone()),
+                    Series::new("theta", dist.t_s.clone(), dist.theta_out_rad.clone()),
+                    Series::new("q", dist.t_s.clone(), dist.q_out_rad_s.clone()),
+                    Series::new("elevon", dist.t_s.clone(), dist.elevon_cmd_norm.clone()),
                 ],
-                hlines: vec![RefLine::new(sc.reference_rad, "pi/6")],
+                hlines: vec![RefLine::new(reference_rad, "pi/6")],
                 ..Default::default()
             },
         )?;

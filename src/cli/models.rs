@@ -8,7 +8,7 @@ use std::process::ExitCode;
 
 use serde::Serialize;
 
-use imcpitch::design::linear::Table1Row;
+use imcpitch::design::tables::Table1Row;
 use imcpitch::experiment::table1::table1;
 use imcpitch::report::{
     bode_plot, create_output_dir, fmt_sig, line_plot, write_atomic, write_csv_atomic, BodeCurve,

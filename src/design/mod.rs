@@ -11,6 +11,8 @@
 //! - [`schemes`]: IMC-s, IMC-i, LS-i, PFCD designed as named continuous blocks.
 //! - [`structure`]: Figure 6 / 8 as one sample-by-sample law ([`structure::SchemeLaw`])
 //!   and the loop transfers for margins and peaks.
+//! - [`tables`]: the metrics of Tables 1 and 2 (the traces are flown by
+//!   [`crate::flight::fly_reference`]).
 //!
 //! ## References
 //! - \[Paper\] A. Zolotas, *Machines* 11(4), 498, 2023.
@@ -23,12 +25,12 @@
 pub mod blocks;
 mod error;
 pub mod imc;
-pub mod linear;
 pub mod models;
 pub mod reduce;
 pub mod rules;
 pub mod schemes;
 pub mod structure;
+pub mod tables;
 
 pub use error::DesignError;
 pub use schemes::{design_all, design_scheme, DesignParameters, Scheme, SchemeDesign};

@@ -557,24 +557,6 @@ impl SchemeLaw<DifferenceEquation> {
     }
 }
 
-impl SchemeLaw<DiscreteBlock> {
-    /// The law with every block run by the toolbox's exact ZOH-input
-    /// discretisation at `dt_s` (the linear simulation's form: the
-    /// continuous controller to within the input hold).
-    ///
-    /// # Errors
-    /// [`DesignError::Lti`] for a bad `dt_s`; as [`SchemeLaw::new`].
-    pub fn continuous(
-        design: &SchemeDesign,
-        dt_s: f64,
-        options: LawOptions,
-    ) -> Result<Self, DesignError> {
-        SchemeLaw::new(design, options, |tf| {
-            DiscreteBlock::new(tf, dt_s).ctx("controller block")
-        })
-    }
-}
-
 /// The inner loop of `blocks` with the parallel compensator eliminated
 /// analytically (a linear-analysis form of Figure 8):
 ///
@@ -587,7 +569,8 @@ impl SchemeLaw<DiscreteBlock> {
 /// sample-by-sample solution of the algebraic loop through the biproper
 /// `C_qpf` (gain 142 at high frequency) has an `O(dt)` error (PFCD `T_s` 2.47 s
 /// at 1 kHz vs 2.54 s at 10 kHz); this form is exact for the ZOH-input blocks
-/// at any rate, so the linear simulation uses it. Blocks without a
+/// at any rate, so every law uses it by default (the design's reference
+/// flight, [`crate::flight::fly_reference`], and the autopilot). Blocks without a
 /// compensator are returned unchanged.
 ///
 /// # Errors

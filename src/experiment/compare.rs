@@ -6,7 +6,7 @@
 
 use serde::Serialize;
 
-use crate::design::linear::Table2Metrics;
+use crate::design::tables::Table2Metrics;
 use crate::design::Scheme;
 use crate::flight::{
     run_flight, DisturbanceReading, FlightError, FlightMetrics, FlightResult, FlightSetup,

@@ -10,8 +10,8 @@
 //! Ref: \[Paper\] A. Zolotas, *Machines* 11(4), 498, 2023, eq. (1)-(4),
 //! Table 1, Figs 3-4.
 
-use crate::design::linear::{table1_row, Table1Row};
 use crate::design::models::{model_version, ModelVersion};
+use crate::design::tables::{table1_row, Table1Row};
 use crate::design::DesignError;
 use crate::lti::{bode, logspace, step_response, BodeData, LtiError, TimeResponse};
 use crate::vehicle::Vehicle;

@@ -10,13 +10,16 @@
 //! Ref: \[Paper\] A. Zolotas, *Machines* 11(4), 498, 2023, Table 2,
 //! Figs 7-19.
 
-use crate::design::linear::{simulate, table2_metrics, LinearScenario, LinearTrace, Table2Metrics};
 use crate::design::schemes::{Scheme, PEAK_RANGE_RAD_S};
 use crate::design::structure::{
     complementary_sensitivity, outer_feedforward_sensitivity, outer_loop, reference_to_pitch,
-    sensitivity, LawOptions,
+    sensitivity,
 };
-use crate::design::DesignError;
+use crate::design::tables::{table2_metrics, Table2Metrics, Table2Window};
+use crate::flight::{
+    fly_reference, table2_window, FlightError, Reference, ReferenceOptions, Scenario, ScenarioKind,
+    Trace,
+};
 use crate::lti::{logspace, sensitivity_peak, FreqResponse, LtiError};
 use crate::vehicle::{Vehicle, VehicleError};
 
@@ -31,14 +34,14 @@ pub enum Table2Error {
     /// The vehicle's schemes could not be designed.
     #[error(transparent)]
     Vehicle(#[from] VehicleError),
-    /// A simulation or its metrics failed.
+    /// A reference flight or its metrics failed.
     #[error("Table 2 row {}: {source}", .scheme.name())]
     Row {
         /// The scheme.
         scheme: Scheme,
         /// The cause.
         #[source]
-        source: DesignError,
+        source: FlightError,
     },
     /// A frequency-domain quantity failed.
     #[error("Table 2 row {}: {source}", .scheme.name())]
@@ -73,8 +76,9 @@ pub struct Table2Entry {
     pub ms: f64,
     /// The printed row (the paper's vehicle only).
     pub printed: Option<&'static PrintedTable2Row>,
-    /// The disturbed run (the time-response figure).
-    pub disturbed: LinearTrace,
+    /// The disturbed run (the time-response figure): its measured
+    /// `theta_out_rad`, `q_out_rad_s` and the applied `elevon_cmd_norm`.
+    pub disturbed: Trace,
     /// `|S|` and, for schemes with an outer feed-forward, `|S'ff|`.
     pub sensitivity: Vec<MagnitudeCurve>,
     /// `|T|` and `|Theta/R|`.
@@ -103,8 +107,13 @@ pub struct ShiftedReading {
 pub struct Table2 {
     /// Whether the printed columns are present (the paper's vehicle).
     pub printed: bool,
-    /// The scenario flown.
-    pub scenario: LinearScenario,
+    /// The scenario flown (the paper's, [`ScenarioKind::Paper`]); the
+    /// tracking metrics come from the same scenario without its
+    /// disturbances.
+    pub scenario: Scenario,
+    /// The window of the tracking metrics (the paper scenario's: up to the
+    /// first disturbance onset, 3.5 s).
+    pub window: Table2Window,
     /// The rows, in the vehicle's scheme order.
     pub entries: Vec<Table2Entry>,
     /// The alternative reading (the paper's vehicle only).
@@ -123,8 +132,10 @@ pub fn table2(vehicle: &Vehicle) -> Result<Table2, Table2Error> {
     let designs = vehicle.designs()?;
     let qd = vehicle.model().transfer_function();
     let printed = vehicle.is_paper();
-    let sc = LinearScenario::default();
-    let window = sc.table2_window();
+    let sc = ScenarioKind::Paper.scenario();
+    let clean_sc = without_disturbances(&sc);
+    let window = table2_window(&sc).expect("the paper's scenario has a reference step");
+    let fly = |d, sc: &Scenario| fly_reference(d, qd, sc, &ReferenceOptions::default());
     let (w0, w1) = PEAK_RANGE_RAD_S;
     let grid = |a: f64, b: f64, n: usize, scheme: Scheme| {
         logspace(a, b, n).map_err(|source| Table2Error::Frequency { scheme, source })
@@ -136,12 +147,12 @@ pub fn table2(vehicle: &Vehicle) -> Result<Table2, Table2Error> {
     for d in &designs {
         let scheme = d.scheme;
         let row = |source| Table2Error::Row { scheme, source };
-        let clean =
-            simulate(d, qd, &sc.without_disturbances(), LawOptions::default()).map_err(row)?;
-        let disturbed = simulate(d, qd, &sc, LawOptions::default()).map_err(row)?;
-        let metrics = table2_metrics(&clean.t_s, &clean.theta_rad, &window).map_err(row)?;
-        let rejects = table2_metrics(&disturbed.t_s, &disturbed.theta_rad, &window)
-            .map_err(row)?
+        let clean = fly(d, &clean_sc).map_err(row)?;
+        let disturbed = fly(d, &sc).map_err(row)?;
+        let metrics =
+            table2_metrics(&clean.t_s, &clean.theta_out_rad, &window).map_err(|e| row(e.into()))?;
+        let rejects = table2_metrics(&disturbed.t_s, &disturbed.theta_out_rad, &window)
+            .map_err(|e| row(e.into()))?
             .rejects_disturbances;
         let l = outer_loop(&d.blocks, qd);
         let ms = sensitivity_peak(&l, w0, w1)
@@ -191,9 +202,12 @@ pub fn table2(vehicle: &Vehicle) -> Result<Table2, Table2Error> {
             nyquist,
         });
     }
-    let shifted_sc = LinearScenario {
-        reference_time_s: SHIFT_S,
-        ..sc
+    let shifted_sc = Scenario {
+        reference: Reference::Step {
+            amplitude_rad: window.reference_rad,
+            t_s: SHIFT_S,
+        },
+        ..clean_sc.clone()
     };
     let mut shifted = Vec::new();
     for d in &designs {
@@ -202,14 +216,8 @@ pub fn table2(vehicle: &Vehicle) -> Result<Table2, Table2Error> {
         };
         let scheme = d.scheme;
         let row = |source| Table2Error::Row { scheme, source };
-        let tr = simulate(
-            d,
-            qd,
-            &shifted_sc.without_disturbances(),
-            LawOptions::default(),
-        )
-        .map_err(row)?;
-        let m = table2_metrics(&tr.t_s, &tr.theta_rad, &shifted_sc.table2_window()).map_err(row)?;
+        let tr = fly(d, &shifted_sc).map_err(row)?;
+        let m = table2_metrics(&tr.t_s, &tr.theta_out_rad, &window).map_err(|e| row(e.into()))?;
         shifted.push(ShiftedReading {
             scheme,
             ts_s: m.ts_s,
@@ -220,9 +228,19 @@ pub fn table2(vehicle: &Vehicle) -> Result<Table2, Table2Error> {
     Ok(Table2 {
         printed,
         scenario: sc,
+        window,
         entries,
         shifted,
         omega_rad_s: wgrid,
         nyquist_omega_rad_s: nw,
     })
+}
+
+/// `scenario` without its disturbances (the tracking run of Table 2).
+fn without_disturbances(scenario: &Scenario) -> Scenario {
+    Scenario {
+        eta: None,
+        rho: None,
+        ..scenario.clone()
+    }
 }

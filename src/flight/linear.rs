@@ -26,6 +26,10 @@ pub struct LinearPlant {
     /// and the range of `trim + u` that passes (`None`: unlimited).
     limit: Option<(f64, (f64, f64))>,
     clipped: bool,
+    /// The range of absolute commands the plant tells the autopilot at
+    /// reset when it has no surface limit: the normalised `[-1, 1]`, or
+    /// unbounded for the design's reference ([`LinearPlant::unbounded`]).
+    unlimited_range_norm: (f64, f64),
 }
 
 impl LinearPlant {
@@ -40,6 +44,12 @@ impl LinearPlant {
                 "linear plant: dt_s must be positive, got {dt_s}"
             )));
         }
+        if !qd.is_strictly_proper() {
+            return Err(FlightError::Invalid(format!(
+                "linear plant: the model {qd} must be strictly proper (a feedthrough from the \
+                 command to q would be an algebraic loop through the autopilot)"
+            )));
+        }
         let deflection = DelayLine::new("command delay_s", delay_s, dt_s)?;
         let q_tf = qd.rational_part().with_delay(delay_s)?;
         let theta_tf = q_tf.series(&TransferFunction::integrator());
@@ -52,7 +62,18 @@ impl LinearPlant {
             last_deflection: 0.0,
             limit: None,
             clipped: false,
+            unlimited_range_norm: (-1.0, 1.0),
         })
+    }
+
+    /// The same plant with no bound at all on the command it accepts (the
+    /// autopilot is told an unbounded range at reset instead of the
+    /// normalised `[-1, 1]`): the linear design's own loop, as the design's
+    /// reference flight flies it ([`super::fly_reference`]).
+    pub fn unbounded(mut self) -> Self {
+        self.limit = None;
+        self.unlimited_range_norm = (f64::NEG_INFINITY, f64::INFINITY);
+        self
     }
 
     /// The same plant behind a surface limit: the input `u` is clipped so
@@ -121,7 +142,7 @@ impl Plant for LinearPlant {
         self.deflection.reset();
         self.last_deflection = 0.0;
         self.clipped = false;
-        let (trim, range) = self.limit.unwrap_or((0.0, (-1.0, 1.0)));
+        let (trim, range) = self.limit.unwrap_or((0.0, self.unlimited_range_norm));
         Ok(PlantTrim {
             command_trim_norm: trim,
             command_range_norm: range,

@@ -2,7 +2,7 @@
 //! [`table2_metrics`] (the same function as the linear Table 2), plus what
 //! only a flight has (saturation time, airspeed, alpha, failure).
 
-use crate::design::linear::{table2_metrics, Table2Metrics, Table2Window, TABLE2_BAND};
+use crate::design::tables::{table2_metrics, Table2Metrics, Table2Window, TABLE2_BAND};
 
 use super::{Scenario, Trace};
 

@@ -13,7 +13,7 @@
 //! - **Disturbances** ([Paper, sec. 6]), read as the scenario's
 //!   [`DisturbanceReading`] says. `sensor` (the default): output
 //!   disturbances, read exactly as the design module's linear simulation
-//!   reads them (`design::linear`): `q_out = q + eta` and
+//!   reads them (`design::tables`): `q_out = q + eta` and
 //!   `theta_out = theta + int eta dt + rho` (eta is a pitch-rate disturbance
 //!   the attitude integrates, rho a pitch-angle one); the same on both
 //!   plants; on JSBSim a sensor fault the airframe does not feel. `input`:
@@ -73,6 +73,7 @@ mod loop_break;
 mod metrics;
 mod plant;
 mod plot;
+mod reference;
 mod sampled;
 mod scenario;
 pub mod setup;
@@ -90,6 +91,7 @@ pub use loop_break::{Injection, LoopBreak, LoopBreakRuntime, Sine};
 pub use metrics::{flight_metrics, table2_window, FlightMetrics};
 pub use plant::{EnvelopeLimits, FailureReason, FlightFailure, Measurement, Plant, PlantTrim};
 pub use plot::{overlay_plot, trace_plot};
+pub use reference::{fly_reference, reference_autopilot, ReferenceOptions, REFERENCE_DT_S};
 pub use sampled::sampled_loop;
 pub use scenario::{
     Atmosphere, DisturbanceReading, Gust, InputDisturbance, Reference, Scenario, ScenarioKind,

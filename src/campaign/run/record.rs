@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 
 use super::params::RunParams;
 use crate::campaign::axes::{dispersion_axes, N_AXES};
-use crate::design::linear::Table2Metrics;
+use crate::design::tables::Table2Metrics;
 use crate::design::Scheme;
 use crate::flight::{FailureReason, FlightFailure, FlightResult, PlantKind};
 

@@ -1,216 +1,22 @@
-//! Closed-loop simulation of the schemes on the original plant, and the
-//! metrics of Tables 1 and 2.
+//! The metrics of Tables 1 and 2: Table 2's time-domain metrics of a
+//! pitch-angle trace ([`table2_metrics`], the one definition every flight's
+//! metrics use, linear or nonlinear) and Table 1's step-response row of a
+//! transfer function ([`table1_row`]).
 //!
-//! # Scenario ([Paper, sec. 6], [`LinearScenario`])
-//! - pitch reference `r = pi/6` rad, step at 0 s;
-//! - `eta = -0.05` rad/s, step at 3.5 s, on the pitch-rate channel;
-//! - `rho = -0.2 pi/6` rad, step at 4.5 s, on the pitch-angle channel.
+//! The traces Table 2 is measured on are flown by the one flight loop:
+//! the design's reference flight on its linear model is
+//! [`crate::flight::fly_reference`], and [`crate::experiment::table2`]
+//! assembles the table.
 //!
-//! # Reading of the disturbance channels (chosen, see `results/table2.md`)
-//! "When disturbances apply, these act independently": each has its own
-//! channel and its own onset, in one run. `eta` is an output disturbance of
-//! the rate channel: `q = q_plant + eta` is what the gyro measures AND what
-//! the attitude integrates (`theta = int q`), as a physical pitching
-//! disturbance would be. `rho` is an output disturbance of the angle channel:
-//! `theta_meas = theta + rho`. The traces and metrics are those of the
-//! measured (disturbed) signals, which are what the loops regulate.
-//!
-//! # Plant and controller
-//! The plant is `Q_d` of eq. (1) with its exact 63.2 ms delay, run by the
-//! toolbox's exact ZOH discretisation (fractional delay exact) at 1 kHz;
-//! `theta` is the exact integral of `Q_d` (block `Q_d/s`) plus the exact
-//! integral of the step `eta`. The controller blocks run at the same rate,
-//! each as the exact ZOH-input discretisation of its continuous block; the
-//! PFCD compensator's algebraic loop is eliminated analytically first
-//! (the law's default, [`super::structure::eliminate_parallel_compensator`]).
-//!
-//! Ref: [Paper, sec. 6, Figures 7, 15, 16, Tables 1 and 2].
+//! Ref: [Paper, sec. 6, Tables 1 and 2].
 
 use serde::Serialize;
 
 use super::error::LtiContext;
-use super::schemes::SchemeDesign;
-use super::structure::{LawOptions, LawSignals, SchemeLaw};
 use super::DesignError;
 use crate::lti::{
-    all_margins, step_info, step_response, DiscreteBlock, StepInfoOptions, TimeResponse,
-    TransferFunction,
+    all_margins, step_info, step_response, StepInfoOptions, TimeResponse, TransferFunction,
 };
-
-/// The paper's time-domain scenario.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct LinearScenario {
-    /// Pitch reference step, rad (pi/6).
-    pub reference_rad: f64,
-    /// Time of the reference step, s (0 in the paper's text; 0.1 s is the
-    /// reading that reproduces the printed `T_zc` and `T_s` of IMC-i, LS-i
-    /// and PFCD, see `results/table2.md`).
-    pub reference_time_s: f64,
-    /// Rate-channel disturbance `eta`, rad/s (-0.05; 0 disables).
-    pub eta_rad_s: f64,
-    /// Onset of `eta`, s (3.5).
-    pub eta_time_s: f64,
-    /// Angle-channel disturbance `rho`, rad (-0.2 pi/6; 0 disables).
-    pub rho_rad: f64,
-    /// Onset of `rho`, s (4.5).
-    pub rho_time_s: f64,
-    /// Duration, s (10).
-    pub duration_s: f64,
-    /// Sample time of plant and controller, s (1 ms).
-    pub dt_s: f64,
-}
-
-impl Default for LinearScenario {
-    fn default() -> Self {
-        let r = std::f64::consts::FRAC_PI_6;
-        LinearScenario {
-            reference_rad: r,
-            reference_time_s: 0.0,
-            eta_rad_s: -0.05,
-            eta_time_s: 3.5,
-            rho_rad: -0.2 * r,
-            rho_time_s: 4.5,
-            duration_s: 10.0,
-            dt_s: 1e-3,
-        }
-    }
-}
-
-impl LinearScenario {
-    /// The same scenario without disturbances (tracking only).
-    pub fn without_disturbances(&self) -> Self {
-        LinearScenario {
-            eta_rad_s: 0.0,
-            rho_rad: 0.0,
-            ..*self
-        }
-    }
-
-    /// The window of Table 2's tracking metrics and the disturbance onsets.
-    pub fn table2_window(&self) -> Table2Window {
-        let mut onsets = Vec::new();
-        if self.eta_rad_s != 0.0 {
-            onsets.push(self.eta_time_s);
-        }
-        if self.rho_rad != 0.0 {
-            onsets.push(self.rho_time_s);
-        }
-        onsets.sort_by(f64::total_cmp);
-        Table2Window {
-            reference_rad: self.reference_rad,
-            tracking_end_s: onsets.first().copied().unwrap_or(self.duration_s),
-            disturbance_onsets_s: onsets,
-            band: TABLE2_BAND,
-        }
-    }
-}
-
-/// A simulated trace (all vectors of equal length, one sample per `dt_s`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct LinearTrace {
-    /// Time, s.
-    pub t_s: Vec<f64>,
-    /// Measured pitch angle (with `rho`), rad.
-    pub theta_rad: Vec<f64>,
-    /// Measured pitch rate (with `eta`), rad/s.
-    pub q_rad_s: Vec<f64>,
-    /// Applied elevon (normalised).
-    pub elevon: Vec<f64>,
-    /// Rate command `r_Q`, rad/s.
-    pub rate_command_rad_s: Vec<f64>,
-}
-
-/// Simulates `design` on `Q_d` (eq. (1), exact delay) in `scenario`.
-///
-/// # Errors
-/// [`DesignError::BadInput`] for a non-positive `dt_s` or duration; toolbox
-/// errors from the discretisations.
-pub fn simulate(
-    design: &SchemeDesign,
-    qd: &TransferFunction,
-    scenario: &LinearScenario,
-    options: LawOptions,
-) -> Result<LinearTrace, DesignError> {
-    simulate_with_actuator(design, qd, scenario, options, |u| u)
-}
-
-/// As [`simulate`] with an actuator map (commanded -> applied elevon, e.g. a
-/// saturation) between the law and the plant; the trace holds the applied
-/// command.
-///
-/// # Errors
-/// As [`simulate`].
-pub fn simulate_with_actuator(
-    design: &SchemeDesign,
-    qd: &TransferFunction,
-    scenario: &LinearScenario,
-    options: LawOptions,
-    mut actuator: impl FnMut(f64) -> f64,
-) -> Result<LinearTrace, DesignError> {
-    let sc = scenario;
-    if !(sc.dt_s.is_finite()
-        && sc.dt_s > 0.0
-        && sc.duration_s.is_finite()
-        && sc.duration_s > sc.dt_s)
-    {
-        return Err(DesignError::BadInput {
-            what: "scenario",
-            reason: format!(
-                "dt_s = {} and duration_s = {} must be finite with 0 < dt_s < duration_s",
-                sc.dt_s, sc.duration_s
-            ),
-        });
-    }
-    if !qd.is_strictly_proper() {
-        return Err(DesignError::BadInput {
-            what: "plant",
-            reason: "the plant must be strictly proper (no algebraic loop through it)".into(),
-        });
-    }
-    let mut law = SchemeLaw::continuous(design, sc.dt_s, options)?;
-    let mut q_blk = DiscreteBlock::new(qd, sc.dt_s).ctx("plant Q_d")?;
-    let mut th_blk = DiscreteBlock::new(&qd.series(&TransferFunction::integrator()), sc.dt_s)
-        .ctx("plant Q_d/s")?;
-    let n = (sc.duration_s / sc.dt_s).round() as usize + 1;
-    let mut tr = LinearTrace {
-        t_s: Vec::with_capacity(n),
-        theta_rad: Vec::with_capacity(n),
-        q_rad_s: Vec::with_capacity(n),
-        elevon: Vec::with_capacity(n),
-        rate_command_rad_s: Vec::with_capacity(n),
-    };
-    for k in 0..n {
-        let t = k as f64 * sc.dt_s;
-        let eta = if t >= sc.eta_time_s {
-            sc.eta_rad_s
-        } else {
-            0.0
-        };
-        let eta_int = if t >= sc.eta_time_s {
-            sc.eta_rad_s * (t - sc.eta_time_s)
-        } else {
-            0.0
-        };
-        let rho = if t >= sc.rho_time_s { sc.rho_rad } else { 0.0 };
-        let r = if t >= sc.reference_time_s {
-            sc.reference_rad
-        } else {
-            0.0
-        };
-        let q = q_blk.output(0.0) + eta;
-        let theta = th_blk.output(0.0) + eta_int + rho;
-        let u = law.step(r, theta, q, &mut actuator);
-        let LawSignals { rate_command, .. } = law.signals();
-        q_blk.advance(u);
-        th_blk.advance(u);
-        tr.t_s.push(t);
-        tr.theta_rad.push(theta);
-        tr.q_rad_s.push(q);
-        tr.elevon.push(u);
-        tr.rate_command_rad_s.push(rate_command);
-    }
-    Ok(tr)
-}
 
 /// Settling band of Table 2 (2 %, the band that reproduces Table 1).
 pub const TABLE2_BAND: f64 = 0.02;
