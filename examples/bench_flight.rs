@@ -9,6 +9,11 @@
 //! - (c) the whole 10 s flight: [`fly`] of IMC-i on the paper's step with
 //!   the airspeed hold (autopilot at 200 Hz, five plant steps per tick,
 //!   measurement reads, envelope checks, trace recording), reset included;
+//! - (c - r) the same flight without its reset: (c) less (r), the time of
+//!   one [`Plant::reset`] (trim restored, RunIC repeated until the
+//!   accelerations repeat, engines started afresh), timed on its own each
+//!   round: the flight loop's per-step cost, which the raw loop (a) is the
+//!   floor of;
 //! - (d) the same flight on the linear plant, for scale.
 //!
 //! The variants take turns, round by round, in one run (same machine load);
@@ -50,10 +55,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let n_steps = (sc.duration_s * cfg.rate_hz).round() as usize;
     let calm = Atmosphere::default();
 
-    let (mut a, mut b, mut c, mut d) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut a, mut b, mut c, mut d, mut r) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut sink = 0.0;
     for _ in 0..rounds {
+        let t = Instant::now();
         plant.reset(&calm)?;
+        r.push(t.elapsed());
         let t = Instant::now();
         plant.fdm_mut().run_raw_loop(n_steps)?;
         a.push(t.elapsed());
@@ -79,12 +87,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let best = |v: &[Duration]| v.iter().copied().min().unwrap_or(Duration::MAX);
     let rate = |t: Duration| n_steps as f64 / t.as_secs_f64();
-    let (ba, bb, bc, bd) = (best(&a), best(&b), best(&c), best(&d));
-    let (ma, mb, mc, md) = (
+    let (ba, bb, bc, bd, br) = (best(&a), best(&b), best(&c), best(&d), best(&r));
+    let (ma, mb, mc, md, mr) = (
         median(&mut a),
         median(&mut b),
         median(&mut c),
         median(&mut d),
+        median(&mut r),
     );
     println!(
         "bench_flight: JSBSim {} model imcwing-identified at {} Hz, {} s flights ({} steps), best / median of {} rounds",
@@ -99,6 +108,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("(a) C++ Run() loop, no checks", ba, ma),
         ("(b) JsbsimPlant::step loop (command path + checks)", bb, mb),
         ("(c) fly(): IMC-i 10 s paper step, airspeed hold", bc, mc),
+        (
+            "(c - r) fly() without its reset",
+            bc.saturating_sub(br),
+            mc.saturating_sub(mr),
+        ),
         ("(d) fly(): same flight on the linear plant", bd, md),
     ] {
         println!(
@@ -115,6 +129,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         1e3 * bc.as_secs_f64(),
         1e3 * mc.as_secs_f64(),
         1e3 * bd.as_secs_f64()
+    );
+    println!(
+        "(r) one reset of the JSBSim plant: {:.2} ms (best), {:.2} ms (median)",
+        1e3 * br.as_secs_f64(),
+        1e3 * mr.as_secs_f64()
+    );
+    println!(
+        "fly() without its reset against the raw loop (a): {:.3} (best), {:.3} (median) of its step rate",
+        ba.as_secs_f64() / bc.saturating_sub(br).as_secs_f64(),
+        ma.as_secs_f64() / mc.saturating_sub(mr).as_secs_f64()
     );
     if !sink.is_finite() {
         println!("(non-finite sink)");
