@@ -597,6 +597,33 @@ int jsb_node_set(jsb_fdm* h, jsb_node* node, double value) {
   })
 }
 
+int jsb_nodes_get(jsb_fdm* h, const jsb_node* const* nodes, long n, double* out) {
+  JSB_GUARD(h, "nodes_get", {
+    REQUIRE_ARG(nodes && out && n >= 0, "nodes_get", "null argument or negative count");
+    for (long i = 0; i < n; ++i) {
+      REQUIRE_ARG(nodes[i], "nodes_get", "null node");
+      out[i] = reinterpret_cast<const SGPropertyNode*>(nodes[i])->getDoubleValue();
+    }
+    return JSB_OK;
+  })
+}
+
+int jsb_node_set_run(jsb_fdm* h, jsb_node* node, double value) {
+  JSB_GUARD(h, "node_set_run", {
+    REQUIRE_MODEL("node_set_run")
+    REQUIRE_ARG(node, "node_set_run", "null node");
+    SGPropertyNode* p = reinterpret_cast<SGPropertyNode*>(node);
+    if (!p->setDoubleValue(value)) {
+      std::string what = "property \"" + p->getPath() + "\" is not writable";
+      return scope_.fail(JSB_E_READ_ONLY, "node_set_run", what.c_str());
+    }
+    if (!h->exec->Run()) return scope_.fail(JSB_E_FAILED, "node_set_run", "Run() returned false");
+    if (!state_finite(h->propagate))
+      return scope_.fail(JSB_E_DIVERGED, "node_set_run", "the vehicle state is not finite");
+    return JSB_OK;
+  })
+}
+
 int jsb_trim(jsb_fdm* h, int mode, double* acc6) {
   JSB_GUARD(h, "trim", {
     if (acc6)

@@ -172,6 +172,13 @@ int jsb_get_node(jsb_fdm *h, const char *name, jsb_node **out);
 int jsb_node_get(jsb_fdm *h, const jsb_node *node, double *out);
 /** Sets a property node (the fast path); JSB_E_READ_ONLY when not writable. */
 int jsb_node_set(jsb_fdm *h, jsb_node *node, double value);
+/** Values of n property nodes into out[0..n) in one call (a flight loop's
+ *  measurement: one guarded call instead of n). */
+int jsb_nodes_get(jsb_fdm *h, const jsb_node *const *nodes, long n, double *out);
+/** Sets a property node and runs one step with jsb_run's checks, in one call
+ *  (a flight loop's step: the command written and the step taken).
+ *  JSB_E_READ_ONLY when the node is not writable (nothing run). */
+int jsb_node_set_run(jsb_fdm *h, jsb_node *node, double value);
 
 /**
  * Runs JSBSim's trim (FGFDMExec::DoTrim; mode as JSBSim::TrimMode:

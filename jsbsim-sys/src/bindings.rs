@@ -210,6 +210,23 @@ unsafe extern "C" {
     pub fn jsb_node_set(h: *mut jsb_fdm, node: *mut jsb_node, value: f64) -> ::std::os::raw::c_int;
 }
 unsafe extern "C" {
+    #[doc = " Values of n property nodes into out[0..n) in one call (a flight loop's\n  measurement: one guarded call instead of n)."]
+    pub fn jsb_nodes_get(
+        h: *mut jsb_fdm,
+        nodes: *const *const jsb_node,
+        n: ::std::os::raw::c_long,
+        out: *mut f64,
+    ) -> ::std::os::raw::c_int;
+}
+unsafe extern "C" {
+    #[doc = " Sets a property node and runs one step with jsb_run's checks, in one call\n  (a flight loop's step: the command written and the step taken).\n  JSB_E_READ_ONLY when the node is not writable (nothing run)."]
+    pub fn jsb_node_set_run(
+        h: *mut jsb_fdm,
+        node: *mut jsb_node,
+        value: f64,
+    ) -> ::std::os::raw::c_int;
+}
+unsafe extern "C" {
     #[doc = " Runs JSBSim's trim (FGFDMExec::DoTrim; mode as JSBSim::TrimMode:\n 0 longitudinal, 1 full, 2 ground, 3 pullup, 4 custom, 5 turn, 6 none).\n acc6 (may be NULL) receives the body accelerations left at the end, as in\n jsb_evaluate, whether or not the trim succeeded (the trim cost is built\n from them); JSB_E_TRIM when the trim did not converge."]
     pub fn jsb_trim(
         h: *mut jsb_fdm,

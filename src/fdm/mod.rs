@@ -779,6 +779,70 @@ impl Fdm {
         Ok(())
     }
 
+    /// Reads `N` properties through their handles in one call to the
+    /// native side (a flight loop's measurement), each in SI as [`Fdm::get`].
+    ///
+    /// # Errors
+    /// As [`Fdm::get`], for the first handle at fault.
+    #[inline]
+    pub fn get_many<const N: usize>(&self, hs: [&Handle; N]) -> Result<[f64; N]> {
+        let mut nodes = [std::ptr::null::<sys::jsb_node>(); N];
+        for (n, h) in nodes.iter_mut().zip(hs) {
+            if h.token != self.token {
+                return Err(FdmError::StaleHandle(h.name.clone()));
+            }
+            *n = h.node.as_ptr();
+        }
+        let mut out = [0.0; N];
+        // SAFETY: the token checks guarantee every node belongs to this
+        // executive's current property tree; `nodes` and `out` hold N items.
+        let rc = unsafe {
+            sys::jsb_nodes_get(
+                self.raw.as_ptr(),
+                nodes.as_ptr(),
+                N as c_long,
+                out.as_mut_ptr(),
+            )
+        };
+        if rc != sys::JSB_OK as c_int {
+            return Err(self.map_property_error(rc, "nodes_get", &hs[0].name));
+        }
+        for (v, h) in out.iter_mut().zip(hs) {
+            if !v.is_finite() {
+                return Err(self.diverged(format!("{} = {v}", h.name)));
+            }
+            *v *= h.factor;
+        }
+        Ok(out)
+    }
+
+    /// Writes a property through its handle and runs one step, in one call
+    /// to the native side (a flight loop's step): [`Fdm::set`] then
+    /// [`Fdm::step`], with their checks.
+    ///
+    /// # Errors
+    /// As [`Fdm::set`] (nothing is run) and [`Fdm::step`].
+    #[inline]
+    pub fn set_and_step(&mut self, h: &Handle, value: f64) -> Result<()> {
+        if h.token != self.token {
+            return Err(FdmError::StaleHandle(h.name.clone()));
+        }
+        if !value.is_finite() {
+            return Err(FdmError::Invalid(format!(
+                "{} = {value}: not finite",
+                h.name
+            )));
+        }
+        // SAFETY: as in `get`.
+        let rc = unsafe {
+            sys::jsb_node_set_run(self.raw.as_ptr(), h.node.as_ptr(), value / h.factor)
+        };
+        if rc == sys::JSB_E_READ_ONLY as c_int {
+            return Err(self.map_property_error(rc, "node_set_run", &h.name));
+        }
+        self.check(rc, "node_set_run")
+    }
+
     /// Reads a property by name, in SI (a lookup by name each call: use
     /// [`Fdm::handle`] in loops).
     ///

@@ -1028,7 +1028,6 @@ impl Plant for JsbsimPlant {
             self.surface_overrun_norm = over;
         }
         self.clipped |= over > 0.0;
-        self.fdm.set(&self.h.elevator_cmd, u)?;
         if let ThrottleMode::AirspeedHold {
             kp_per_m_s,
             ki_per_m,
@@ -1059,7 +1058,10 @@ impl Plant for JsbsimPlant {
                 self.fdm.set(g, 1.0)?;
             }
         }
-        self.fdm.step()?;
+        // The command written and the step run in one native call (every
+        // input of the step is set before it: the order of the writes does
+        // not matter).
+        self.fdm.set_and_step(&self.h.elevator_cmd, u)?;
         self.steps += 1;
         Ok(())
     }
@@ -1068,6 +1070,30 @@ impl Plant for JsbsimPlant {
     fn measure(&self) -> Measurement {
         // A read error here can only be a non-finite state (the handles were
         // checked at construction): report NaN, the envelope ends the flight.
+        let h = &self.h;
+        // One native call for the whole measurement; a failed read (a
+        // non-finite value) falls back to reading each field on its own.
+        let batch = match &h.pitch_sum {
+            Some(p) => self.fdm.get_many([&h.q, &h.theta, &h.vt, &h.alpha, &h.h_agl, p]),
+            None => self
+                .fdm
+                .get_many([&h.q, &h.theta, &h.vt, &h.alpha, &h.h_agl])
+                .map(|[q, th, vt, a, agl]| [q, th, vt, a, agl, f64::NAN]),
+        };
+        if let Ok([q, theta, vt, alpha, agl, pitch_sum]) = batch {
+            return Measurement {
+                q_rad_s: q,
+                theta_rad: theta - self.trim.theta_rad,
+                airspeed_m_s: vt,
+                alpha_rad: alpha,
+                altitude_agl_m: agl,
+                elevon_deflection_norm: if h.pitch_sum.is_some() {
+                    self.command_sign * (pitch_sum - self.trim.elevon_norm)
+                } else {
+                    f64::NAN
+                },
+            };
+        }
         let g = |h: &Handle| self.fdm.get(h).unwrap_or(f64::NAN);
         Measurement {
             q_rad_s: g(&self.h.q),
