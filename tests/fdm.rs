@@ -535,3 +535,72 @@ fn an_existing_aircraft_lists_its_engine_propeller_and_systems_files() {
     );
     assert!(has("systems/GNCUtilities.xml"), "{files:?}");
 }
+
+#[test]
+fn the_fused_step_and_the_batched_read_are_the_separate_calls_to_the_bit() {
+    // Two copies of the same aircraft: one driven by set + step and read
+    // field by field, the other by set_and_step and get_many. A varying
+    // elevator command for 240 steps; every reading and the state agree bit
+    // for bit, step by step.
+    let mut a = c172_at_reset01();
+    let mut b = c172_at_reset01();
+    let names = [
+        props::Q_RAD_SEC,
+        props::THETA_RAD,
+        props::VT_FPS,
+        props::ALPHA_RAD,
+        props::H_AGL_FT,
+        props::W_FPS,
+    ];
+    let ha: Vec<_> = names.iter().map(|n| a.handle(n).unwrap()).collect();
+    let hb: Vec<_> = names.iter().map(|n| b.handle(n).unwrap()).collect();
+    let (ea, eb) = (
+        a.handle(props::ELEVATOR_CMD_NORM).unwrap(),
+        b.handle(props::ELEVATOR_CMD_NORM).unwrap(),
+    );
+    for k in 0..240 {
+        let u = 0.2 * (0.05 * k as f64).sin();
+        a.set(&ea, u).unwrap();
+        a.step().unwrap();
+        b.set_and_step(&eb, u).unwrap();
+        let one: Vec<f64> = ha.iter().map(|h| a.get(h).unwrap()).collect();
+        let many = b
+            .get_many([&hb[0], &hb[1], &hb[2], &hb[3], &hb[4], &hb[5]])
+            .unwrap();
+        for (i, (x, y)) in one.iter().zip(many).enumerate() {
+            assert_eq!(x.to_bits(), y.to_bits(), "step {k}, {}", names[i]);
+        }
+    }
+    assert_eq!(a.sim_time_s().to_bits(), b.sim_time_s().to_bits());
+}
+
+#[test]
+fn the_fused_step_refuses_what_set_refuses_and_runs_nothing() {
+    let mut fdm = c172_at_reset01();
+    let t0 = fdm.sim_time_s();
+    let clock = fdm.handle(props::SIM_TIME_SEC).unwrap();
+    let err = fdm.set_and_step(&clock, 5.0).unwrap_err();
+    assert!(
+        matches!(&err, FdmError::ReadOnly(n) if n == props::SIM_TIME_SEC),
+        "{err:?}"
+    );
+    let elevator = fdm.handle(props::ELEVATOR_CMD_NORM).unwrap();
+    let err = fdm.set_and_step(&elevator, f64::NAN).unwrap_err();
+    assert!(matches!(err, FdmError::Invalid(_)), "{err:?}");
+    assert_eq!(fdm.sim_time_s(), t0, "a refused write must not step");
+    // A handle of another executive, alone or among good ones.
+    let other = c172_at_reset01();
+    let foreign = other.handle(props::THETA_RAD).unwrap();
+    assert!(matches!(
+        fdm.set_and_step(&other.handle(props::ELEVATOR_CMD_NORM).unwrap(), 0.0),
+        Err(FdmError::StaleHandle(_))
+    ));
+    let q = fdm.handle(props::Q_RAD_SEC).unwrap();
+    assert!(matches!(
+        fdm.get_many([&q, &foreign]),
+        Err(FdmError::StaleHandle(n)) if n == props::THETA_RAD
+    ));
+    assert_eq!(fdm.sim_time_s(), t0);
+    fdm.set_and_step(&elevator, 0.0).unwrap();
+    assert!(fdm.sim_time_s() > t0);
+}

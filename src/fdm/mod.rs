@@ -834,9 +834,8 @@ impl Fdm {
             )));
         }
         // SAFETY: as in `get`.
-        let rc = unsafe {
-            sys::jsb_node_set_run(self.raw.as_ptr(), h.node.as_ptr(), value / h.factor)
-        };
+        let rc =
+            unsafe { sys::jsb_node_set_run(self.raw.as_ptr(), h.node.as_ptr(), value / h.factor) };
         if rc == sys::JSB_E_READ_ONLY as c_int {
             return Err(self.map_property_error(rc, "node_set_run", &h.name));
         }

@@ -1074,7 +1074,9 @@ impl Plant for JsbsimPlant {
         // One native call for the whole measurement; a failed read (a
         // non-finite value) falls back to reading each field on its own.
         let batch = match &h.pitch_sum {
-            Some(p) => self.fdm.get_many([&h.q, &h.theta, &h.vt, &h.alpha, &h.h_agl, p]),
+            Some(p) => self
+                .fdm
+                .get_many([&h.q, &h.theta, &h.vt, &h.alpha, &h.h_agl, p]),
             None => self
                 .fdm
                 .get_many([&h.q, &h.theta, &h.vt, &h.alpha, &h.h_agl])
