@@ -10,7 +10,7 @@ use std::process::Command;
 
 use imcpitch::aircraft::catalogue::{catalogue_root, models_in};
 use imcpitch::aircraft::AircraftError;
-use imcpitch::vehicle::derive::{derive, derived_vehicle_toml, Derivation};
+use imcpitch::vehicle::derive::{derive, derived_vehicle_toml, Derivation, Structure, TIE_FACTOR};
 use imcpitch::vehicle::{Vehicle, VehicleError, VehicleSpec};
 
 /// The derived model's fit tolerance: the matched wing's (1 dB, 5 deg).
@@ -57,6 +57,56 @@ fn derived(file: &str) -> Derivation {
         d.derived.rates.integration_hz,
         d.derived.rates.autopilot_hz
     );
+    // Every structure was fitted, and the one chosen is the rule's: served,
+    // its error within the tie factor of the best served one, and no served
+    // candidate with fewer parameters within it; its row is the model.
+    let c = &d.derived.candidates;
+    assert_eq!(
+        c.iter().map(|f| f.structure).collect::<Vec<_>>(),
+        Structure::ALL.to_vec(),
+        "{file}"
+    );
+    for f in c {
+        eprintln!(
+            "{file}: {:<24} {:.3} dB {:.3} deg e {:.3} {}",
+            f.structure.name(),
+            f.worst_db,
+            f.worst_deg,
+            f.normalised_error,
+            f.refused.as_deref().unwrap_or("served")
+        );
+    }
+    let chosen = c
+        .iter()
+        .find(|f| f.structure == d.derived.structure)
+        .unwrap();
+    assert!(chosen.refused.is_none(), "{file}: {chosen:?}");
+    let best = c
+        .iter()
+        .filter(|f| f.refused.is_none())
+        .map(|f| f.normalised_error)
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        chosen.normalised_error <= TIE_FACTOR * best,
+        "{file}: {c:?}"
+    );
+    assert!(
+        !c.iter().any(|f| f.refused.is_none()
+            && f.normalised_error <= TIE_FACTOR * best
+            && f.structure.parameters() < chosen.structure.parameters()),
+        "{file}: {c:?}"
+    );
+    assert_eq!(
+        chosen.num_descending,
+        d.derived.model.num_descending(),
+        "{file}"
+    );
+    assert_eq!(
+        chosen.den_descending,
+        d.derived.model.den_descending(),
+        "{file}"
+    );
+    assert_eq!(chosen.delay_s, d.derived.model.delay_s(), "{file}");
     // The trim converged to the trim's tolerance (1e-6 SI).
     assert!(op.trim.max_residual <= 1e-6, "{file}: {:?}", op.trim);
     assert_eq!(op.trim.speed_m_s, spec.flight.speed_m_s);

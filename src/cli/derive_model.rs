@@ -155,6 +155,27 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         d.derived.hold_delay_s
     );
     outln!(
+        "structures       fitted over the band; chosen: the smallest normalised error e = max(dB / {} dB, deg / {} deg) of those the design serves, fewer parameters within {}x:",
+        imcpitch::aircraft::matched::MATCH_TOLERANCE.mag_db,
+        imcpitch::aircraft::matched::MATCH_TOLERANCE.phase_deg,
+        imcpitch::vehicle::derive::TIE_FACTOR
+    );
+    for c in &d.derived.candidates {
+        outln!(
+            "                 {} {:<24} worst {:.3} dB / {:.3} deg, e {:.3}: {}",
+            if c.structure == d.derived.structure {
+                "*"
+            } else {
+                " "
+            },
+            c.structure.name(),
+            c.worst_db,
+            c.worst_deg,
+            c.normalised_error,
+            c.refused.as_deref().unwrap_or("served")
+        );
+    }
+    outln!(
         "command sign     {:+} ({})",
         d.derived.command_sign,
         if d.derived.command_sign < 0.0 {

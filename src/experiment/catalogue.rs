@@ -92,7 +92,8 @@ fn run_into(p: &CruisePoint, speed_m_s: f64, row: &mut CoverageRow) -> Result<()
     row.gamma_rad = t.gamma_rad;
     let m = &d.derived.model;
     row.model_text = format!(
-        "num {}, den {}, delay {:.4} s",
+        "{}: num {}, den {}, delay {:.4} s",
+        d.derived.structure.name(),
         crate::report::fmt_coeffs(m.num_descending()),
         crate::report::fmt_coeffs(m.den_descending()),
         m.delay_s()

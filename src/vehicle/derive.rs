@@ -12,15 +12,26 @@
 //!                                                 short period, kept a factor 3 above the phugoid
 //!                                                 (an overdamped short period: w_sp = sqrt(p1 p2)
 //!                                                 of its two real poles, PitchModel)
-//! G(s)   = (b1 s + b0) e^{-tau s} / (s^2 + a1 s + a0)      the paper's eq. (1) structure
+//! G(s)   one structure per candidate (Structure::ALL):
+//!          second order with zero  (b1 s + b0) e^{-tau s} / (s^2 + a1 s + a0)   the paper's eq. (1),
+//!                                  from the short period's modal part
+//!          first order             b0 e^{-tau s} / (s + a0)                     from a pole at the
+//!                                  short period's frequency with the modal part's DC gain
 //! fit    = Levenberg-Marquardt on the dB and degree errors at 40 log-spaced frequencies of the
-//!          band, 1 dB weighed as 5 deg (the matched wing's tolerance), from the short period's
-//!          modal part (crate::lti::fit_frequency_response_within), the fitted delay in
-//!          0..0.2 s and every pole damped >= 0.05 (FIT_BOUNDS)
-//! error  = worst |dB| and |deg| of G / (sign H) at 100 log-spaced frequencies of the band
+//!          band, 1 dB weighed as 5 deg (the matched wing's tolerance)
+//!          (crate::lti::fit_frequency_response_within), the fitted delay in 0..0.2 s and every
+//!          pole damped >= 0.05 (FIT_BOUNDS)
+//! error  = worst |dB| and |deg| of G / (sign H) at 100 log-spaced frequencies of the band;
+//!          normalised  e = max(worst dB / 1 dB, worst deg / 5 deg)
 //! rates  = crate::aircraft::rates::sample_rates(poles of G, poles of H)
 //! delay_s = tau + T/2,   T = 1 / autopilot rate
+//!          a candidate with a fitted pole beyond POLE_BAND_FACTOR (10) times the band's top is
+//!          refused (the structure does not hold the response)
+//! choice = among the candidates the design can serve (crate::vehicle::model's checks), the
+//!          smallest e; a candidate with fewer parameters wins when its e is within
+//!          TIE_FACTOR (1.1) of the smallest. No candidate served: refused, each one's reason.
 //! ```
+//! Every candidate's fit is kept ([`DerivedModel::candidates`]) and printed by `derive-model`.
 //! The derived model's delay is the fitted `tau` (the aircraft's own lags
 //! the second-order structure cannot hold) plus the autopilot's hold: a
 //! zero-order hold's response is `e^{-s T/2} sinc(w T/2)`, half a sample
@@ -140,9 +151,92 @@ pub struct ModelMismatch {
     pub aircraft_zero_rad_s: f64,
 }
 
+/// A structure of the design model the derivation fits (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Structure {
+    /// `(b1 s + b0) e^{-tau s} / (s^2 + a1 s + a0)`: the paper's eq. (1).
+    SecondOrderWithZero,
+    /// `b0 e^{-tau s} / (s + a0)`.
+    FirstOrder,
+}
+
+impl Structure {
+    /// Every structure, in the order they are fitted and printed.
+    pub const ALL: [Structure; 2] = [Structure::SecondOrderWithZero, Structure::FirstOrder];
+
+    /// Its name in tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Structure::SecondOrderWithZero => "second order with zero",
+            Structure::FirstOrder => "first order",
+        }
+    }
+
+    /// Its free parameters (coefficients of a monic denominator, the
+    /// numerator's, the delay).
+    pub fn parameters(self) -> usize {
+        match self {
+            Structure::SecondOrderWithZero => 5,
+            Structure::FirstOrder => 3,
+        }
+    }
+
+    /// The fit's starting point for the aircraft's sign-normalised short
+    /// period modal part `sp` at `w_sp_rad_s` (module docs).
+    fn start(
+        self,
+        sp: &TransferFunction,
+        w_sp_rad_s: f64,
+    ) -> Result<TransferFunction, AircraftError> {
+        Ok(match self {
+            Structure::SecondOrderWithZero => sp.with_delay(0.0)?,
+            Structure::FirstOrder => TransferFunction::from_descending(
+                &[sp.dc_gain() * w_sp_rad_s],
+                &[1.0, w_sp_rad_s],
+                0.0,
+            )?,
+        })
+    }
+}
+
+/// A fitted pole beyond this factor times the band's top refuses the
+/// candidate (module docs).
+pub const POLE_BAND_FACTOR: f64 = 10.0;
+
+/// Two candidates whose normalised errors are within this factor count as
+/// equal, and the one with fewer parameters is chosen (module docs).
+pub const TIE_FACTOR: f64 = 1.1;
+
+/// One structure's fit against the aircraft (module docs).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StructureFit {
+    /// The structure.
+    pub structure: Structure,
+    /// Its fitted numerator, descending, monic denominator (empty when the
+    /// fit itself failed).
+    pub num_descending: Vec<f64>,
+    /// Its fitted denominator, descending, monic.
+    pub den_descending: Vec<f64>,
+    /// The model's delay: fitted plus the autopilot hold's `T/2`, s.
+    pub delay_s: f64,
+    /// Worst |magnitude error| over the band, dB (`NaN`: no fit).
+    pub worst_db: f64,
+    /// Worst |phase error| over the band, deg.
+    pub worst_deg: f64,
+    /// `max(worst_db / 1 dB, worst_deg / 5 deg)`.
+    pub normalised_error: f64,
+    /// Why the design cannot serve it (`None`: it can).
+    pub refused: Option<String>,
+}
+
 /// The derived design model.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DerivedModel {
+    /// The structure chosen (module docs: the rule).
+    pub structure: Structure,
+    /// Every structure's fit, in [`Structure::ALL`]'s order.
+    pub candidates: Vec<StructureFit>,
     /// The model in the vehicle file's form (validated by [`model`]'s
     /// checks), its band the fit band.
     pub model: PitchRateModel,
@@ -214,11 +308,11 @@ fn mismatch(
 }
 
 /// Reduces an operating point's pitch model to the design model (module
-/// docs).
+/// docs): every structure fitted, the choice by the rule.
 ///
 /// # Errors
-/// [`AircraftError::Invalid`] when no band fits or the derived model fails
-/// the vehicle's checks (with the reason); toolbox errors.
+/// [`AircraftError::Invalid`] when no band fits or no candidate passes the
+/// vehicle's checks (with each one's reason); toolbox errors.
 pub fn reduce(op: &OperatingPoint) -> Result<DerivedModel, AircraftError> {
     let pm = &op.pitch;
     let command_sign = if pm.gain < 0.0 { -1.0 } else { 1.0 };
@@ -229,12 +323,94 @@ pub fn reduce(op: &OperatingPoint) -> Result<DerivedModel, AircraftError> {
         .iter()
         .map(|&w| target_tf.eval(Complex64::new(0.0, w)))
         .collect();
-    let start = pm.short_period.scale(command_sign).with_delay(0.0)?;
+    let sp = pm.short_period.scale(command_sign);
+    let mut candidates = Vec::with_capacity(Structure::ALL.len());
+    let mut derived: Vec<Option<DerivedModel>> = Vec::with_capacity(Structure::ALL.len());
+    for structure in Structure::ALL {
+        let fitted = structure.start(&sp, pm.omega_sp_rad_s).and_then(|start| {
+            fit_structure(structure, op, command_sign, band, &w, &target, &start)
+        });
+        match fitted {
+            Ok((row, d)) => {
+                candidates.push(row);
+                derived.push(d);
+            }
+            Err(e) => {
+                derived.push(None);
+                candidates.push(StructureFit {
+                    structure,
+                    num_descending: Vec::new(),
+                    den_descending: Vec::new(),
+                    delay_s: f64::NAN,
+                    worst_db: f64::NAN,
+                    worst_deg: f64::NAN,
+                    normalised_error: f64::NAN,
+                    refused: Some(format!("the fit failed: {e}")),
+                });
+            }
+        }
+    }
+    match choose(&candidates).and_then(|i| derived[i].take()) {
+        Some(mut d) => {
+            d.candidates = candidates;
+            Ok(d)
+        }
+        None => Err(AircraftError::Invalid(format!(
+            "no structure of the design model is one the design can serve: {}",
+            candidates
+                .iter()
+                .map(|c| format!(
+                    "{}: {}",
+                    c.structure.name(),
+                    c.refused.as_deref().unwrap_or("served")
+                ))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ))),
+    }
+}
+
+/// The candidate the rule chooses (module docs): among those served (no
+/// refusal, a finite error), the smallest normalised error, and of those
+/// within [`TIE_FACTOR`] of it the fewest parameters (the first of equals).
+/// `None` when none is served.
+pub fn choose(candidates: &[StructureFit]) -> Option<usize> {
+    let served = |c: &&StructureFit| c.refused.is_none() && c.normalised_error.is_finite();
+    let best = candidates
+        .iter()
+        .filter(served)
+        .map(|c| c.normalised_error)
+        .fold(f64::INFINITY, f64::min);
+    candidates
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| served(c) && c.normalised_error <= TIE_FACTOR * best)
+        .min_by_key(|(_, c)| c.structure.parameters())
+        .map(|(i, _)| i)
+}
+
+/// The normalised band error `max(dB / 1 dB, deg / 5 deg)` (module docs).
+fn normalised(b: &BandMismatch) -> f64 {
+    (b.worst_db / MATCH_TOLERANCE.mag_db).max(b.worst_deg / MATCH_TOLERANCE.phase_deg)
+}
+
+/// One structure fitted from `start`: its row of the candidates' table,
+/// and the derived model when the design can serve it.
+#[allow(clippy::too_many_arguments)]
+fn fit_structure(
+    structure: Structure,
+    op: &OperatingPoint,
+    command_sign: f64,
+    band: (f64, f64),
+    w: &[f64],
+    target: &[Complex64],
+    start: &TransferFunction,
+) -> Result<(StructureFit, Option<DerivedModel>), AircraftError> {
     let weights = FitWeights {
         mag_db: MATCH_TOLERANCE.mag_db,
         phase_deg: MATCH_TOLERANCE.phase_deg,
     };
-    let fit = fit_frequency_response_within(&w, &target, &start, true, weights, FIT_BOUNDS)?;
+    let fit = fit_frequency_response_within(w, target, start, true, weights, FIT_BOUNDS)?;
     // The vehicle file's form: monic denominator, descending.
     let g = fit.model;
     let lead = g.den().leading_coeff();
@@ -251,25 +427,54 @@ pub fn reduce(op: &OperatingPoint) -> Result<DerivedModel, AircraftError> {
         .map(|c| c / lead)
         .collect();
     let fitted = TransferFunction::from_descending(&num, &den, g.delay_s())?;
-    let rates = sample_rates(&fitted.poles()?, &pm.full.poles()?)?;
+    let mismatch = mismatch(&fitted, op, command_sign, band)?;
+    let mut row = StructureFit {
+        structure,
+        num_descending: num.clone(),
+        den_descending: den.clone(),
+        delay_s: f64::NAN,
+        worst_db: mismatch.band.worst_db,
+        worst_deg: mismatch.band.worst_deg,
+        normalised_error: normalised(&mismatch.band),
+        refused: None,
+    };
+    // A pole the fit pushed far past the band is no mode of the aircraft's
+    // response: the structure does not hold it (a first-order lag whose
+    // pole runs off is a gain with a delay).
+    let poles = fitted.poles()?;
+    let fastest = poles.iter().fold(0.0_f64, |m, p| m.max(p.norm()));
+    if fastest.is_nan() || fastest > POLE_BAND_FACTOR * band.1 {
+        row.refused = Some(format!(
+            "the fit moved a pole to {fastest:.1} rad/s, past {POLE_BAND_FACTOR} times the band's \
+             top ({:.2} rad/s): the structure does not hold the response",
+            band.1
+        ));
+        return Ok((row, None));
+    }
+    let rates = sample_rates(&poles, &op.pitch.full.poles()?)?;
     let hold_delay_s = 0.5 / rates.autopilot_hz;
     let delay_s = g.delay_s() + hold_delay_s;
-    let model = model::build(&num, &den, delay_s, Some([band.0, band.1])).map_err(|f| {
-        AircraftError::Invalid(format!(
+    let built = model::build(&num, &den, delay_s, Some([band.0, band.1])).map_err(|f| {
+        format!(
             "the derived model {num:?}/{den:?} e^-{delay_s:.4}s is one the design cannot serve{}: {}",
             f.field.map(|f| format!(" ({f})")).unwrap_or_default(),
             f.reason
-        ))
-    })?;
-    Ok(DerivedModel {
-        fit: mismatch(&fitted, op, command_sign, band)?,
+        )
+    });
+    row.delay_s = delay_s;
+    row.refused = built.as_ref().err().cloned();
+    let derived = built.ok().map(|model| DerivedModel {
+        structure,
+        candidates: Vec::new(),
+        fit: mismatch,
         model,
         fit_delay_s: fitted.delay_s(),
         hold_delay_s,
         command_sign,
         fit_cost: (fit.initial_cost, fit.cost),
         rates,
-    })
+    });
+    Ok((row, derived))
 }
 
 impl AircraftSpec {
@@ -391,7 +596,8 @@ pub fn derived_vehicle_toml_at(
         "# Derived by `imcpitch derive-model` from {} (JSBSim model {}).\n\
          # Trim at {:.3} m/s, {:.1} m: {}, alpha {:.3} deg, pitch trim {:+.4}, throttle {:.4},\n\
          #   largest residual {:.2e}.\n\
-         # [model]: q / ({} * {}) fitted over {:.3}..{:.3} rad/s: worst {:.3} dB, {:.3} deg.\n\
+         # [model]: q / ({} * {}) fitted over {:.3}..{:.3} rad/s: worst {:.3} dB, {:.3} deg;\n\
+         #   structure {} (of {}).\n\
          # delay_s = fitted {:.5} s + the autopilot hold's T/2 {:.5} s (the flight adds none).\n\
          # Rates: JSBSim {} Hz, autopilot {} Hz (fastest design pole {:.2} rad/s,\n\
          #   fastest aircraft mode {:.2} rad/s).\n",
@@ -410,6 +616,13 @@ pub fn derived_vehicle_toml_at(
         fit.band_rad_s.1,
         fit.worst_db,
         fit.worst_deg,
+        d.derived.structure.name(),
+        d.derived
+            .candidates
+            .iter()
+            .map(|c| format!("{}: e {:.3}", c.structure.name(), c.normalised_error))
+            .collect::<Vec<_>>()
+            .join(", "),
         d.derived.fit_delay_s,
         d.derived.hold_delay_s,
         r.integration_hz,
@@ -521,5 +734,50 @@ mod tests {
         assert!((m.worst_deg - 0.12_f64.to_degrees()).abs() < 1e-9, "{m:?}");
         assert!((m.worst_deg_at_rad_s - 12.0).abs() < 1e-9, "{m:?}");
         assert!(m.worst_db < 1e-12);
+    }
+}
+
+#[cfg(test)]
+mod structure_tests {
+    use super::*;
+
+    fn fit(structure: Structure, e: f64, refused: Option<&str>) -> StructureFit {
+        StructureFit {
+            structure,
+            num_descending: vec![1.0],
+            den_descending: vec![1.0, 1.0],
+            delay_s: 0.01,
+            worst_db: e,
+            worst_deg: 0.0,
+            normalised_error: e,
+            refused: refused.map(str::to_owned),
+        }
+    }
+
+    #[test]
+    fn the_rule_takes_the_smallest_error_and_the_fewer_parameters_on_a_tie() {
+        use Structure::{FirstOrder as F, SecondOrderWithZero as S};
+        // Clearly better: the second order.
+        assert_eq!(choose(&[fit(S, 0.2, None), fit(F, 3.0, None)]), Some(0));
+        // Within 10 %: the first order (3 parameters against 5).
+        assert_eq!(choose(&[fit(S, 0.50, None), fit(F, 0.549, None)]), Some(1));
+        assert_eq!(choose(&[fit(S, 0.50, None), fit(F, 0.551, None)]), Some(0));
+        // The first order better outright.
+        assert_eq!(choose(&[fit(S, 2.0, None), fit(F, 0.4, None)]), Some(1));
+        // A refused or failed candidate never wins, whatever its error.
+        assert_eq!(
+            choose(&[fit(S, 0.1, Some("a complex RHP zero")), fit(F, 4.0, None)]),
+            Some(1)
+        );
+        assert_eq!(
+            choose(&[fit(S, f64::NAN, None), fit(F, 4.0, None)]),
+            Some(1)
+        );
+        // None served.
+        assert_eq!(
+            choose(&[fit(S, 0.1, Some("x")), fit(F, 0.1, Some("y"))]),
+            None
+        );
+        assert_eq!(choose(&[]), None);
     }
 }
