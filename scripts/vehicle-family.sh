@@ -9,5 +9,5 @@ cd "$(dirname "$0")/.."
 seed=${1:-20}
 n=${2:-24}
 out=${3:-results/vehicle-family.md}
-cargo run --release --quiet --example vehicle_family -- "$seed" "$n" "$out"
+cargo run --release --quiet -- vehicle-family --seed "$seed" --members "$n" --out "$out"
 echo "wrote $out"

@@ -46,6 +46,7 @@ mod merge;
 mod models;
 mod trim;
 mod vehicle;
+mod vehicle_family;
 
 /// Internal Model Control of a non-minimum-phase flying-wing pitch axis,
 /// validated on a nonlinear JSBSim aircraft.
@@ -82,6 +83,8 @@ enum Command {
     Campaign(campaign::Args),
     /// Merge the shards of a campaign into one result.
     Merge(merge::Args),
+    /// Match and fly a seeded family of models drawn over the supported class.
+    VehicleFamily(vehicle_family::Args),
     /// Print a shell completion script (for bash: `imcpitch completions
     /// bash > ~/.local/share/bash-completion/completions/imcpitch`).
     Completions {
@@ -106,6 +109,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Compare(a) => compare::run(a),
         Command::Campaign(a) => campaign::run(a),
         Command::Merge(a) => merge::run(a),
+        Command::VehicleFamily(a) => vehicle_family::run(a),
         Command::Completions { shell } => {
             let mut script = Vec::new();
             clap_complete::generate(
