@@ -7,6 +7,7 @@ use imcpitch::autopilot::{
     ActuatorConfig, Autopilot, AutopilotConfig, Discretisation, InnerLoopForm, SensorConfig,
 };
 use imcpitch::design::models::identified_qd;
+use imcpitch::design::tables::Table2Metrics;
 use imcpitch::design::{design_scheme, DesignParameters, Scheme, SchemeDesign};
 use imcpitch::flight::{
     flight_metrics, fly, fly_reference, fly_with, EnvelopeLimits, FailureReason, FlightError,
@@ -15,6 +16,19 @@ use imcpitch::flight::{
 
 fn design(s: Scheme) -> SchemeDesign {
     design_scheme(s, &identified_qd().unwrap(), &DesignParameters::default()).unwrap()
+}
+
+/// Table 2's metrics of the design's reference flight of `d` on the
+/// identified model through `sc`.
+fn reference_table2(d: &SchemeDesign, sc: &Scenario) -> Table2Metrics {
+    let trace = fly_reference(
+        d,
+        &identified_qd().unwrap(),
+        sc,
+        &ReferenceOptions::default(),
+    )
+    .unwrap();
+    flight_metrics(&trace, sc).table2.unwrap()
 }
 
 fn linear_plant() -> LinearPlant {
@@ -50,14 +64,7 @@ fn autopilot_on_linear_plant_reproduces_the_design_table2() {
     let sc = ScenarioKind::Paper.scenario();
     for s in Scheme::ALL {
         let d = design(s);
-        let ltr = fly_reference(
-            &d,
-            &identified_qd().unwrap(),
-            &sc,
-            &ReferenceOptions::default(),
-        )
-        .unwrap();
-        let want = flight_metrics(&ltr, &sc).table2.unwrap();
+        let want = reference_table2(&d, &sc);
         let tr = fly_linear(
             s,
             &AutopilotConfig::default(),
@@ -104,14 +111,7 @@ fn faster_autopilot_converges_to_the_continuous_design() {
     // must shrink as the rate grows (sampling lag T/2).
     let sc = ScenarioKind::PaperStep.scenario();
     let d = design(Scheme::ImcS);
-    let ltr = fly_reference(
-        &d,
-        &identified_qd().unwrap(),
-        &sc,
-        &ReferenceOptions::default(),
-    )
-    .unwrap();
-    let want = flight_metrics(&ltr, &sc).table2.unwrap();
+    let want = reference_table2(&d, &sc);
     let err = |hz: f64| {
         let cfg = AutopilotConfig {
             rate_hz: hz,

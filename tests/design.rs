@@ -17,7 +17,7 @@ use imcpitch::flight::{
 use imcpitch::lti::{C2dMethod, FreqResponse, TransferFunction};
 use num_complex::Complex64;
 
-/// The design's reference flight of `d` on `plant` (the paper's step).
+/// The design's reference flight of `d` on `plant` through scenario `sc`.
 fn reference(
     d: &SchemeDesign,
     plant: &TransferFunction,

@@ -133,7 +133,7 @@ pub fn table2(vehicle: &Vehicle) -> Result<Table2, Table2Error> {
     let qd = vehicle.model().transfer_function();
     let printed = vehicle.is_paper();
     let sc = ScenarioKind::Paper.scenario();
-    let clean_sc = without_disturbances(&sc);
+    let clean_sc = ScenarioKind::PaperStep.scenario();
     let window = table2_window(&sc).expect("the paper's scenario has a reference step");
     let fly = |d, sc: &Scenario| fly_reference(d, qd, sc, &ReferenceOptions::default());
     let (w0, w1) = PEAK_RANGE_RAD_S;
@@ -234,13 +234,4 @@ pub fn table2(vehicle: &Vehicle) -> Result<Table2, Table2Error> {
         omega_rad_s: wgrid,
         nyquist_omega_rad_s: nw,
     })
-}
-
-/// `scenario` without its disturbances (the tracking run of Table 2).
-fn without_disturbances(scenario: &Scenario) -> Scenario {
-    Scenario {
-        eta: None,
-        rho: None,
-        ..scenario.clone()
-    }
 }

@@ -762,6 +762,20 @@ impl Fdm {
     /// [`FdmError::Invalid`] for a non-finite value.
     #[inline]
     pub fn set(&mut self, h: &Handle, value: f64) -> Result<()> {
+        self.check_write(h, value)?;
+        // SAFETY: as in `get`.
+        let rc = unsafe { sys::jsb_node_set(self.raw.as_ptr(), h.node.as_ptr(), value / h.factor) };
+        if rc != sys::JSB_OK as c_int {
+            return Err(self.map_property_error(rc, "node_set", &h.name));
+        }
+        Ok(())
+    }
+
+    /// The checks every write through a handle makes before it reaches the
+    /// native side: the handle belongs to this executive's current property
+    /// tree, and the value is finite.
+    #[inline]
+    fn check_write(&self, h: &Handle, value: f64) -> Result<()> {
         if h.token != self.token {
             return Err(FdmError::StaleHandle(h.name.clone()));
         }
@@ -770,11 +784,6 @@ impl Fdm {
                 "{} = {value}: not finite",
                 h.name
             )));
-        }
-        // SAFETY: as in `get`.
-        let rc = unsafe { sys::jsb_node_set(self.raw.as_ptr(), h.node.as_ptr(), value / h.factor) };
-        if rc != sys::JSB_OK as c_int {
-            return Err(self.map_property_error(rc, "node_set", &h.name));
         }
         Ok(())
     }
@@ -824,15 +833,7 @@ impl Fdm {
     /// As [`Fdm::set`] (nothing is run) and [`Fdm::step`].
     #[inline]
     pub fn set_and_step(&mut self, h: &Handle, value: f64) -> Result<()> {
-        if h.token != self.token {
-            return Err(FdmError::StaleHandle(h.name.clone()));
-        }
-        if !value.is_finite() {
-            return Err(FdmError::Invalid(format!(
-                "{} = {value}: not finite",
-                h.name
-            )));
-        }
+        self.check_write(h, value)?;
         // SAFETY: as in `get`.
         let rc =
             unsafe { sys::jsb_node_set_run(self.raw.as_ptr(), h.node.as_ptr(), value / h.factor) };

@@ -1082,30 +1082,27 @@ impl Plant for JsbsimPlant {
                 .get_many([&h.q, &h.theta, &h.vt, &h.alpha, &h.h_agl])
                 .map(|[q, th, vt, a, agl]| [q, th, vt, a, agl, f64::NAN]),
         };
-        if let Ok([q, theta, vt, alpha, agl, pitch_sum]) = batch {
-            return Measurement {
-                q_rad_s: q,
-                theta_rad: theta - self.trim.theta_rad,
-                airspeed_m_s: vt,
-                alpha_rad: alpha,
-                altitude_agl_m: agl,
-                elevon_deflection_norm: if h.pitch_sum.is_some() {
-                    self.command_sign * (pitch_sum - self.trim.elevon_norm)
-                } else {
-                    f64::NAN
-                },
-            };
-        }
-        let g = |h: &Handle| self.fdm.get(h).unwrap_or(f64::NAN);
+        let [q, theta, vt, alpha, agl, pitch_sum] = batch.unwrap_or_else(|_| {
+            let g = |h: &Handle| self.fdm.get(h).unwrap_or(f64::NAN);
+            [
+                g(&h.q),
+                g(&h.theta),
+                g(&h.vt),
+                g(&h.alpha),
+                g(&h.h_agl),
+                h.pitch_sum.as_ref().map_or(f64::NAN, g),
+            ]
+        });
         Measurement {
-            q_rad_s: g(&self.h.q),
-            theta_rad: g(&self.h.theta) - self.trim.theta_rad,
-            airspeed_m_s: g(&self.h.vt),
-            alpha_rad: g(&self.h.alpha),
-            altitude_agl_m: g(&self.h.h_agl),
-            elevon_deflection_norm: match &self.h.pitch_sum {
-                Some(h) => self.command_sign * (g(h) - self.trim.elevon_norm),
-                None => f64::NAN,
+            q_rad_s: q,
+            theta_rad: theta - self.trim.theta_rad,
+            airspeed_m_s: vt,
+            alpha_rad: alpha,
+            altitude_agl_m: agl,
+            elevon_deflection_norm: if h.pitch_sum.is_some() {
+                self.command_sign * (pitch_sum - self.trim.elevon_norm)
+            } else {
+                f64::NAN
             },
         }
     }

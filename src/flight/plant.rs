@@ -194,6 +194,22 @@ impl Default for EnvelopeLimits {
 }
 
 impl EnvelopeLimits {
+    /// No limit at all (a linear reference flight, which has no stall, no
+    /// ground and no speed to lose): only a non-finite pitch rate or angle
+    /// still ends the flight.
+    pub fn unlimited() -> Self {
+        Self {
+            alpha_max_rad: f64::INFINITY,
+            alpha_min_rad: f64::NEG_INFINITY,
+            airspeed_min_m_s: f64::NEG_INFINITY,
+            altitude_min_agl_m: f64::NEG_INFINITY,
+            theta_max_rad: f64::INFINITY,
+            q_max_rad_s: f64::INFINITY,
+            saturation_fraction_max: f64::INFINITY,
+            ..Self::default()
+        }
+    }
+
     /// Checks a measurement against the limits (the saturation check is the
     /// flight loop's). `NaN` fields the plant does not model are skipped;
     /// `NaN` in pitch rate or pitch angle is a failure.
@@ -294,6 +310,27 @@ pub trait Plant {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn unlimited_envelope_ends_only_a_non_finite_flight() {
+        let lim = EnvelopeLimits::unlimited();
+        let wild = Measurement {
+            q_rad_s: 1e6,
+            theta_rad: -1e6,
+            airspeed_m_s: -1e3,
+            alpha_rad: 1e3,
+            altitude_agl_m: -1e6,
+            elevon_deflection_norm: 1e3,
+        };
+        assert_eq!(lim.check(&wild), None);
+        let lost = Measurement {
+            q_rad_s: f64::NAN,
+            ..wild
+        };
+        assert_eq!(lim.check(&lost), Some(FailureReason::NonFinite));
+        // The default limits end the same wild flight.
+        assert!(EnvelopeLimits::default().check(&wild).is_some());
+    }
 
     #[test]
     fn envelope_skips_unmodelled_fields() {

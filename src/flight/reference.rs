@@ -115,16 +115,7 @@ pub fn fly_reference(
     let mut autopilot = Autopilot::new(design, &reference_autopilot(options))?;
     let mut plant = LinearPlant::new(qd, qd.delay_s(), dt_s)?.unbounded();
     let unchecked = FlightOptions {
-        envelope: Some(EnvelopeLimits {
-            alpha_max_rad: f64::INFINITY,
-            alpha_min_rad: f64::NEG_INFINITY,
-            airspeed_min_m_s: f64::NEG_INFINITY,
-            altitude_min_agl_m: f64::NEG_INFINITY,
-            theta_max_rad: f64::INFINITY,
-            q_max_rad_s: f64::INFINITY,
-            saturation_fraction_max: f64::INFINITY,
-            ..EnvelopeLimits::default()
-        }),
+        envelope: Some(EnvelopeLimits::unlimited()),
         ..FlightOptions::default()
     };
     fly_with(&mut plant, &mut autopilot, scenario, &unchecked)
