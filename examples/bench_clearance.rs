@@ -190,10 +190,10 @@ fn main() -> anyhow::Result<()> {
             let text = spec_text(&plant, &axes, points, &search);
             let mut spec = CampaignSpec::from_toml(&text, "bench-clearance.toml")?;
             spec.load_vehicle("bench-clearance.toml")?;
-            let dir: PathBuf = if start == "centre" {
-                out.join(format!("search-{objective}-{seed}"))
-            } else {
-                out.join(format!("search-{objective}-{start}-{seed}"))
+            let dir: PathBuf = match (method.as_str(), start.as_str()) {
+                ("cmaes", "centre") => out.join(format!("search-{objective}-{seed}")),
+                ("cmaes", _) => out.join(format!("search-{objective}-{start}-{seed}")),
+                _ => out.join(format!("search-{objective}-{method}-{seed}")),
             };
             let resume = dir.join("manifest.json").exists();
             let t = Instant::now();

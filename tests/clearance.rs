@@ -1,7 +1,8 @@
 //! Issue 24: clearance by search and how rare a failure is.
 //!
 //! - Analytic objectives with known minima through the whole path (spec,
-//!   executor, `search.json`), for CMA-ES, random search and a robustness
+//!   executor, `search.json`), for CMA-ES, the Gaussian-process search,
+//!   random search and a robustness
 //!   objective; the search's determinism across thread counts and an
 //!   interruption with `--resume`.
 //! - Subset simulation against the exact probability and a brute-force
@@ -192,11 +193,46 @@ fn corner_worst_case_max_goal_and_robustness_objectives() {
     assert!((v + 0.02).abs() < 1e-4, "{v}");
 }
 
+/// The Gaussian-process search finds the same interior minimum as
+/// CMA-ES in a third of its runs (40: a Latin hypercube of 6, then batches
+/// of 4).
 #[test]
-fn search_is_deterministic_across_threads_and_resume() {
+fn bayesian_finds_an_interior_minimum_through_the_executor() {
     let tmp = tempfile::tempdir().unwrap();
     let text = spec_text(
-        "objective = \"nl_dm_s\"\nbudget_runs = 40",
+        "objective = \"nl_dm_s\"\nbudget_runs = 40\nmethod = \"bayesian\"\nseed = 1",
+        "",
+    );
+    let j = search(tmp.path(), &text, &quiet(2)).unwrap();
+    let w = &j["worst"];
+    let (v, s, d) = (
+        w["value"].as_f64().unwrap(),
+        w["parameters"]["speed_m_s"].as_f64().unwrap(),
+        w["parameters"]["delay_s"].as_f64().unwrap(),
+    );
+    assert!((v - 0.1).abs() < 1e-4, "worst {v} at ({s}, {d})");
+    assert!(
+        (s - 17.0).abs() < 0.2 && (d - 0.08).abs() < 0.005,
+        "({s}, {d})"
+    );
+    assert_eq!(j["runs_used"].as_u64(), Some(40));
+    assert_eq!(j["method"].as_str(), Some("bayesian"));
+    let csv = std::fs::read_to_string(tmp.path().join(FINAL_CSV)).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 40);
+    validate_search_json(&tmp.path().join(SEARCH_JSON));
+}
+
+#[test]
+fn search_is_deterministic_across_threads_and_resume() {
+    for method in ["cmaes", "bayesian"] {
+        deterministic_across_threads_and_resume(method);
+    }
+}
+
+fn deterministic_across_threads_and_resume(method: &str) {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = spec_text(
+        &format!("objective = \"nl_dm_s\"\nbudget_runs = 40\nmethod = \"{method}\""),
         "noise_q_rad_s = { values = [0.0, 0.001] }",
     );
     let bytes = |d: &Path| {
@@ -212,7 +248,7 @@ fn search_is_deterministic_across_threads_and_resume() {
     assert_eq!(ja["runs_used"].as_u64(), Some(80));
     let b = tmp.path().join("t2");
     search(&b, &text, &quiet(2)).unwrap();
-    assert_eq!(bytes(&a), bytes(&b), "1 vs 2 threads");
+    assert_eq!(bytes(&a), bytes(&b), "{method}: 1 vs 2 threads");
     // Killed after 13 new runs (mid-batch), then resumed.
     let c = tmp.path().join("resume");
     let killed = ExecOptions {
@@ -228,7 +264,11 @@ fn search_is_deterministic_across_threads_and_resume() {
         ..quiet(2)
     };
     search(&c, &text, &resume).unwrap();
-    assert_eq!(bytes(&a), bytes(&c), "uninterrupted vs killed + resumed");
+    assert_eq!(
+        bytes(&a),
+        bytes(&c),
+        "{method}: uninterrupted vs killed + resumed"
+    );
     // A finished search resumed flies nothing and changes nothing.
     let spec = CampaignSpec::from_toml(&text, "bowl.toml").unwrap();
     let again = run_search(&spec, &text, "bowl.toml", &Bowl, &c, &resume).unwrap();
@@ -399,6 +439,11 @@ fn bad_search_input_exits_2_with_the_reason_and_writes_nothing() {
             "method.toml",
             spec_text(&format!("{good}\nmethod = \"annealing\""), ""),
             "annealing",
+        ),
+        (
+            "bayesian-budget.toml",
+            spec_text("objective = \"nl_dm_s\"\nbudget_runs = 501\nmethod = \"bayesian\"", ""),
+            "more than a bayesian search takes (500",
         ),
         (
             "vertices-random.toml",

@@ -217,7 +217,7 @@ impl VerticesThenCmaEs {
 
     /// The corners of the unit cube, corner `i`'s coordinate `j` bit `j`
     /// of `i`.
-    fn corners(dim: usize) -> Vec<Vec<f64>> {
+    pub(super) fn corners(dim: usize) -> Vec<Vec<f64>> {
         (0..1usize << dim)
             .map(|i| (0..dim).map(|j| ((i >> j) & 1) as f64).collect())
             .collect()

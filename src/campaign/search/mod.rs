@@ -9,7 +9,7 @@
 //! objective = "nl_dm_s"        # a numeric runs.csv column, or rob_<requirement>
 //! goal = "min"                 # min | max: the worst case is the least (most) value
 //! budget_runs = 60             # runs per search
-//! method = "cmaes"             # cmaes (default) | random | subset-simulation
+//! method = "cmaes"             # cmaes (default) | bayesian | random | subset-simulation
 //! seed = 7                     # default: the campaign's seed
 //! # subset-simulation only: P(objective below threshold) (above, for max)
 //! # threshold = 0.0
@@ -39,7 +39,9 @@
 //!   across thread counts and interruptions (a resumed search asks the same
 //!   points again; the executor flies only those not yet recorded).
 //! - **Methods** ([`SearchMethod`]), one file each: [`cmaes`] (CMA-ES with IPOP
-//!   restarts on the `cmaes` crate), [`random`] (uniform sampling, the
+//!   restarts on the `cmaes` crate), [`bayesian`] (a Gaussian-process
+//!   model of the cost on the `friedrich` crate, expected improvement, in
+//!   batches), [`random`] (uniform sampling, the
 //!   baseline), [`subset`] (subset simulation: the probability of crossing
 //!   the threshold, down to 1e-5, with its confidence interval).
 //!
@@ -64,6 +66,7 @@
 //!   tool for temporal logic falsification for hybrid systems", TACAS 2011
 //!   (robustness-guided falsification).
 
+pub mod bayesian;
 pub mod cmaes;
 pub mod random;
 mod run;
@@ -113,7 +116,8 @@ pub fn proposer(spec: &SearchSpec, dim: usize, seed: u64, k: usize) -> Box<dyn P
         SearchMethod::Cmaes if spec.start == SearchStart::Vertices => {
             Box::new(cmaes::VerticesThenCmaEs::new(dim, seed))
         }
-        SearchMethod::Cmaes | SearchMethod::Bayesian => Box::new(cmaes::CmaEs::new(dim, seed)),
+        SearchMethod::Cmaes => Box::new(cmaes::CmaEs::new(dim, seed)),
+        SearchMethod::Bayesian => Box::new(bayesian::Bayesian::new(dim, seed)),
         SearchMethod::Random => Box::new(random::RandomSearch::new(dim, seed)),
         SearchMethod::SubsetSimulation => {
             let threshold = spec.threshold.unwrap_or(0.0);

@@ -54,7 +54,8 @@ pub enum SearchMethod {
     /// CMA-ES (the `cmaes` crate) with IPOP restarts ([`crate::campaign::search::cmaes`]).
     #[default]
     Cmaes,
-    /// Gaussian-process search (refused: see [`SearchMethod::Bayesian`]'s check).
+    /// Gaussian-process search with the expected improvement
+    /// ([`crate::campaign::search::bayesian`]).
     Bayesian,
     /// Independent uniform draws in the box ([`crate::campaign::search::random`]).
     Random,
@@ -242,10 +243,18 @@ impl SearchSpec {
         }
         match self.method {
             SearchMethod::Bayesian => {
-                return Err((
-                    "search.method".into(),
-                    "bayesian is not available in this build: no Gaussian-process optimiser crate is linked (see docs/findings on the clearance search); use cmaes or random".into(),
-                ))
+                let cap = crate::campaign::search::bayesian::MAX_BUDGET_RUNS;
+                if self.budget_runs > cap {
+                    return Err((
+                        "search.budget_runs".into(),
+                        format!(
+                            "{} is more than a bayesian search takes ({cap}: its Gaussian process holds every run, \
+                             a fit costs n^3); use method = \"cmaes\" for a larger budget",
+                            self.budget_runs
+                        ),
+                    ));
+                }
+                self.refuse_subset_fields()?;
             }
             SearchMethod::SubsetSimulation => {
                 let n = self.samples_per_level.unwrap_or(DEFAULT_SAMPLES_PER_LEVEL);
@@ -281,17 +290,26 @@ impl SearchSpec {
                         ));
                     }
                 }
-                for (f, set) in [
-                    ("threshold", self.threshold.is_some()),
-                    ("samples_per_level", self.samples_per_level.is_some()),
-                ] {
-                    if set {
-                        return Err((
-                            format!("search.{f}"),
-                            format!("is for method = \"subset-simulation\" only (method is {})", self.method.id()),
-                        ));
-                    }
-                }
+                self.refuse_subset_fields()?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Refuses the fields of subset simulation under another method.
+    fn refuse_subset_fields(&self) -> Result<(), (String, String)> {
+        for (f, set) in [
+            ("threshold", self.threshold.is_some()),
+            ("samples_per_level", self.samples_per_level.is_some()),
+        ] {
+            if set {
+                return Err((
+                    format!("search.{f}"),
+                    format!(
+                        "is for method = \"subset-simulation\" only (method is {})",
+                        self.method.id()
+                    ),
+                ));
             }
         }
         Ok(())
