@@ -5,7 +5,8 @@
 //! ```text
 //! cargo run --release --example bench_clearance -- \
 //!     [--plant identified] [--axes speed_m_s,delay_s,cg_pct,iyy_pct] [--points 5] \
-//!     [--seeds 10] [--fraction 0.05] [--method cmaes] [--start centre|vertices]
+//!     [--seeds 10] [--fraction 0.05] [--method cmaes|bayesian|random] [--start centre|vertices]
+//!     [--objectives nl_dm_s:0.001,nl_gm_up_db:0.05]
 //!     [--threads 2] [--out DIR]
 //! ```
 //!
@@ -30,6 +31,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use imcpitch::campaign::run::record::Value;
 use imcpitch::campaign::search::run_search;
 use imcpitch::campaign::{run_campaign, CampaignSpec, ExecOptions, FlightEvaluator, RunRecord};
 
@@ -45,8 +47,23 @@ const RANGES: [(&str, f64, f64); 6] = [
     ("elevon_effectiveness_pct", -20.0, 20.0),
 ];
 
-/// The objectives and their tolerances.
-const OBJECTIVES: [(&str, f64, &str); 2] = [("nl_dm_s", 1e-3, "s"), ("nl_gm_up_db", 0.05, "dB")];
+/// The default objectives and their tolerances (`--objectives
+/// column:tolerance,...` names others: any numeric `runs.csv` column,
+/// minimised).
+const OBJECTIVES: [(&str, f64); 2] = [("nl_dm_s", 1e-3), ("nl_gm_up_db", 0.05)];
+
+/// The unit of a column, read from its name's suffix.
+fn unit_of(column: &str) -> &'static str {
+    if column.ends_with("_db") {
+        "dB"
+    } else if column.ends_with("_deg") {
+        "deg"
+    } else if column.ends_with("_s") {
+        "s"
+    } else {
+        ""
+    }
+}
 
 fn arg(name: &str) -> Option<String> {
     let args: Vec<String> = std::env::args().collect();
@@ -91,13 +108,14 @@ confirm_gain_db = 0.02
 
 fn worst(rows: &[RunRecord], column: &str) -> Option<(f64, u64)> {
     rows.iter()
-        .filter(|r| r.margins_measured())
         .filter_map(|r| {
-            let v = match column {
-                "nl_dm_s" => r.nl.dm_s,
-                "nl_gm_up_db" => r.nl.gm_up_db,
-                _ => f64::NAN,
-            };
+            let mut v = f64::NAN;
+            r.visit(|name, value| {
+                if let (true, Value::Number(x)) = (name == column, value) {
+                    v = x;
+                }
+            });
+            let v = r.counted(column, v);
             v.is_finite().then_some((v, r.index))
         })
         .min_by(|a, b| a.0.total_cmp(&b.0))
@@ -172,7 +190,23 @@ fn main() -> anyhow::Result<()> {
         "grid_wall_s": grid_wall, "budget_runs": budget, "method": method, "start": start, "seeds": seeds,
         "objectives": []
     });
-    for (objective, tol, unit) in OBJECTIVES {
+    let objectives: Vec<(String, f64)> = match arg("--objectives") {
+        None => OBJECTIVES
+            .iter()
+            .map(|&(o, t)| (o.to_string(), t))
+            .collect(),
+        Some(list) => list
+            .split(',')
+            .map(|item| {
+                let (o, t) = item.split_once(':').ok_or_else(|| {
+                    anyhow::anyhow!("--objectives: {item} is not column:tolerance")
+                })?;
+                Ok((o.trim().to_string(), t.trim().parse::<f64>()?))
+            })
+            .collect::<anyhow::Result<_>>()?,
+    };
+    for (objective, tol) in &objectives {
+        let (objective, tol, unit) = (objective.as_str(), *tol, unit_of(objective));
         let Some((gw, gi)) = worst(&rows, objective) else {
             md.push_str(&format!(
                 "| `{objective}` | none measured | | {n_grid} | {grid_wall:.0} | | | | | |\n"

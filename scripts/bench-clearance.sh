@@ -9,6 +9,9 @@
 #   scripts/bench-clearance.sh target/bench-clearance --points 5 --seeds 10 --fraction 0.05
 # A smaller run (the scale of docs/findings/2026-12-24-clearance-search.md):
 #   scripts/bench-clearance.sh target/bench-clearance-small --axes speed_m_s,delay_s,cg_pct --points 5 --seeds 3 --fraction 0.2
+# Methods side by side on one grid (docs/findings/2026-12-25-clearance-bayesian.md):
+#   scripts/bench-clearance.sh OUT --points 5 --seeds 10 --fraction 0.05 --method bayesian
+#   (also --method cmaes [--start vertices], --method random; --objectives col:tol,...)
 # The grid and each search are resumable folders under OUT: an interrupted
 # benchmark run again continues where it stopped.
 set -euo pipefail
