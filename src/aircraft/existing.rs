@@ -14,7 +14,12 @@
 //! say so, as a reset file's `<running>-1</running>` does), so that each
 //! `RunIC` of the trims starts them again: JSBSim's `InitRunning` for
 //! piston (magnetos on, mixture full), turbine and electric engines. The
-//! trim then finds the throttle of level flight ([`super::trim`]).
+//! load then has the executive lean, after every `RunIC`, each piston
+//! engine whose mixture the model does not control itself, for best power
+//! at the altitude ([`Fdm::lean_piston_engines`], [`crate::fdm::mixture`]:
+//! full rich at altitude gives JSBSim's piston engine a mixture too rich to
+//! burn). The trim then finds the throttle of level flight
+//! ([`super::trim`]).
 //!
 //! # Host properties
 //! Models written for FlightGear read properties FlightGear provides
@@ -258,6 +263,7 @@ impl ExistingAircraft {
             crate::fdm::governor::constant_speed_propellers(paths, self.model(), PROPELLER_ADVANCE)
                 .map_err(wrap)?;
         fdm.govern_propellers(&governors).map_err(wrap)?;
+        fdm.lean_piston_engines().map_err(wrap)?;
         if !fdm.has_property(&self.pitch_command) {
             return Err(AircraftError::NoPitchCommand {
                 model: self.model().to_owned(),

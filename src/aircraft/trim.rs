@@ -14,7 +14,8 @@
 //! residual  r(x) = (u', w', q')   body accelerations from JSBSim, SI
 //! step      J dx = -r,  J by central differences, halved until |r| drops
 //! ```
-//! Each evaluation sets JSBSim's initial conditions, runs `RunIC`, brings
+//! Each evaluation sets JSBSim's initial conditions, runs `RunIC` (which
+//! leans the piston engines for the altitude: [`crate::fdm::mixture`]), brings
 //! the propellers to steady state at the throttle (JSBSim's own
 //! `GetSteadyState`) and reads the accelerations with integration suspended.
 //!

@@ -60,6 +60,7 @@ mod error;
 pub mod files;
 pub mod governor;
 mod linearization;
+pub mod mixture;
 pub mod props;
 mod units;
 
@@ -340,6 +341,9 @@ pub struct Fdm {
     /// Constant-speed propellers held at their governed blade angle
     /// ([`Fdm::govern_propellers`]).
     governed: Vec<Governed>,
+    /// Piston engines' mixture commands leaned after every `RunIC`, and the
+    /// ambient pressure they are leaned for ([`Fdm::lean_piston_engines`]).
+    leaned: Option<(Vec<Handle>, Handle)>,
 }
 
 /// Each engine's propeller speed and blade angle ([`Fdm::propeller_states`]),
@@ -445,6 +449,7 @@ impl Fdm {
             paths: paths.clone(),
             model: None,
             governed: Vec::new(),
+            leaned: None,
         };
         // SAFETY: valid handle and NUL-terminated strings that outlive the call.
         let rc = unsafe {
@@ -527,6 +532,7 @@ impl Fdm {
         self.token = fresh_token();
         self.model = None;
         self.governed.clear();
+        self.leaned = None;
         // SAFETY: valid handle and string.
         let rc = unsafe { sys::jsb_load_model(self.raw.as_ptr(), c.as_ptr()) };
         if rc != sys::JSB_OK as c_int {
@@ -571,7 +577,15 @@ impl Fdm {
     pub fn run_ic(&mut self) -> Result<()> {
         // SAFETY: valid handle.
         let rc = unsafe { sys::jsb_run_ic(self.raw.as_ptr()) };
-        self.check(rc, "run_ic")
+        self.check(rc, "run_ic")?;
+        // RunIC starts the engines at full rich: lean them again.
+        if let Some((mixtures, pressure)) = &self.leaned {
+            let m = mixture::leaned_mixture(self.get(pressure)?);
+            for c in mixtures.clone() {
+                self.set(&c, m)?;
+            }
+        }
+        Ok(())
     }
 
     /// Keeps a copy of the current initial conditions for
@@ -1085,6 +1099,56 @@ impl Fdm {
         }
         self.governed = governed;
         Ok(())
+    }
+
+    /// Leans the piston engines after every [`Fdm::run_ic`] from now on
+    /// ([`mixture`]): each engine with JSBSim's piston property
+    /// `boost-speed` whose mixture position follows its command (tried:
+    /// the command set to a probe value, the models evaluated once at the
+    /// present state, the command set back to full rich; a model whose own
+    /// system writes the position keeps its mixture control). Then runs
+    /// `RunIC` once, so the present state is leaned. Returns how many
+    /// engines are leaned.
+    ///
+    /// # Errors
+    /// [`FdmError::Native`] without a loaded model; as
+    /// [`Fdm::propulsion_steady_state`] and [`Fdm::run_ic`].
+    pub fn lean_piston_engines(&mut self) -> Result<usize> {
+        const PROBE: f64 = 0.375;
+        let mut pairs = Vec::new();
+        for i in 0..64 {
+            let (c, p) = (
+                format!("fcs/mixture-cmd-norm[{i}]"),
+                format!("fcs/mixture-pos-norm[{i}]"),
+            );
+            if !(self.has_property(&c) && self.has_property(&p)) {
+                break;
+            }
+            if self.has_property(&format!("propulsion/engine[{i}]/boost-speed")) {
+                pairs.push((self.handle(&c)?, self.handle(&p)?));
+            }
+        }
+        self.leaned = None;
+        if pairs.is_empty() {
+            return Ok(0);
+        }
+        for (c, _) in &pairs {
+            self.set(c, PROBE)?;
+        }
+        self.propulsion_steady_state()?;
+        let mut lean = Vec::new();
+        for (c, p) in pairs {
+            if self.get(&p)? == PROBE {
+                lean.push(c.clone());
+            }
+            self.set(&c, 1.0)?;
+        }
+        let n = lean.len();
+        if n > 0 {
+            self.leaned = Some((lean, self.handle("atmosphere/P-psf")?));
+        }
+        self.run_ic()?;
+        Ok(n)
     }
 
     /// Linearises the model at the current state with JSBSim's
