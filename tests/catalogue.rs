@@ -678,3 +678,60 @@ fn a_glider_an_airliner_and_a_jet_trainer_are_served_at_cruise() {
         }
     }
 }
+
+/// Piston engines are leaned after every `RunIC` (`fdm::mixture`): the
+/// B17's four engines at its 7620 m cruise give no power at full rich
+/// (a fuel-air ratio of 0.24, beyond JSBSim's mixture efficiency table)
+/// and a positive one leaned; the c310's own mixture control keeps its
+/// command at full rich; turbine and electric engines are not touched.
+#[test]
+fn piston_engines_are_leaned_for_the_altitude_after_every_run_ic() {
+    use imcpitch::aircraft::catalogue::catalogue_model;
+    use imcpitch::aircraft::existing::ExistingAircraft;
+    use imcpitch::fdm::mixture::leaned_mixture;
+    let load = |model: &str| {
+        let a = ExistingAircraft {
+            location: catalogue_model(model).unwrap(),
+            pitch_command: "fcs/elevator-cmd-norm".into(),
+        };
+        a.load(120.0).unwrap()
+    };
+    let at = |fdm: &mut imcpitch::fdm::Fdm, alt_m: f64, speed_m_s: f64| {
+        fdm.set_by_name("ic/h-sl-ft", alt_m).unwrap();
+        fdm.set_by_name("ic/vt-fps", speed_m_s).unwrap();
+        for i in 0..4 {
+            fdm.set_by_name(&format!("fcs/throttle-cmd-norm[{i}]"), 1.0)
+                .unwrap();
+        }
+        fdm.run_ic().unwrap();
+        fdm.propulsion_steady_state().unwrap();
+    };
+    let mut b17 = load("B17");
+    assert_eq!(b17.lean_piston_engines().unwrap(), 4);
+    at(&mut b17, 7620.0, 81.4);
+    let m = leaned_mixture(b17.get_by_name("atmosphere/P-psf").unwrap());
+    assert!((0.40..0.45).contains(&m), "{m}");
+    for i in 0..4 {
+        let cmd = b17
+            .get_by_name(&format!("fcs/mixture-cmd-norm[{i}]"))
+            .unwrap();
+        assert_eq!(cmd, m, "engine {i}");
+        let hp = b17
+            .get_by_name(&format!("propulsion/engine[{i}]/power-hp"))
+            .unwrap();
+        assert!(hp > 100.0, "engine {i}: {hp} hp leaned");
+    }
+    // The same engines at full rich: no power.
+    let mut rich = load("B17");
+    at(&mut rich, 7620.0, 81.4);
+    for i in 0..4 {
+        rich.set_by_name(&format!("fcs/mixture-cmd-norm[{i}]"), 1.0)
+            .unwrap();
+    }
+    rich.propulsion_steady_state().unwrap();
+    let hp = rich.get_by_name("propulsion/engine[0]/power-hp").unwrap();
+    assert!(hp < 0.0, "{hp} hp at full rich");
+    // The c310 controls its own mixture; the T-37's turbines have none.
+    assert_eq!(load("c310").lean_piston_engines().unwrap(), 0);
+    assert_eq!(load("T37").lean_piston_engines().unwrap(), 0);
+}
