@@ -735,3 +735,38 @@ fn piston_engines_are_leaned_for_the_altitude_after_every_run_ic() {
     assert_eq!(load("c310").lean_piston_engines().unwrap(), 0);
     assert_eq!(load("T37").lean_piston_engines().unwrap(), 0);
 }
+
+/// The C130's engines are `turbine_engine`s driving propellers, which
+/// JSBSim 1.3.3 turns with the turbine's thrust taken as power (a few rpm,
+/// no thrust): the load refuses it naming the engine file and the reason;
+/// the catalogue's turboprops (`turboprop_engine`, or a turbine with a
+/// `direct` thruster) load.
+#[test]
+fn a_turbine_driving_a_propeller_is_refused_naming_the_engine() {
+    use imcpitch::aircraft::catalogue::catalogue_model;
+    use imcpitch::aircraft::existing::ExistingAircraft;
+    let load = |model: &str| {
+        ExistingAircraft {
+            location: catalogue_model(model).unwrap(),
+            pitch_command: "fcs/elevator-cmd-norm".into(),
+        }
+        .load(120.0)
+    };
+    let e = load("C130").unwrap_err();
+    assert!(
+        matches!(e, AircraftError::EngineModel { engine: 0, .. }),
+        "{e}"
+    );
+    let text = e.to_string();
+    for want in [
+        "C130",
+        "t56.xml",
+        "t56_prop.xml",
+        "turbine_engine driving a propeller",
+    ] {
+        assert!(text.contains(want), "{want} not in: {text}");
+    }
+    for ok in ["DHC6", "OV10", "fokker50"] {
+        load(ok).unwrap_or_else(|e| panic!("{ok}: {e}"));
+    }
+}

@@ -113,6 +113,18 @@ pub enum AircraftError {
         #[source]
         source: crate::fdm::FdmError,
     },
+    /// An engine of the model that JSBSim cannot run as the model intends.
+    #[error("aircraft {model}: engine {engine} ({}) {reason}", .engine_file.display())]
+    EngineModel {
+        /// The model.
+        model: String,
+        /// The engine's index.
+        engine: usize,
+        /// Its engine file.
+        engine_file: PathBuf,
+        /// What is wrong, and what would make it work.
+        reason: String,
+    },
     /// Neither JSBSim's trim nor the Newton trim converged.
     #[error("trim failed for {model} at {speed_m_s} m/s, gamma {gamma_rad} rad: {reason}")]
     TrimFailed {

@@ -218,7 +218,9 @@ impl ExistingAircraft {
     /// [`AircraftError::Write`] when the temporary initial-condition file
     /// cannot be written; [`AircraftError::Invalid`] for a bad rate;
     /// [`AircraftError::NoPitchCommand`] when the pitch command property
-    /// does not exist.
+    /// does not exist; [`AircraftError::EngineModel`] for an engine JSBSim
+    /// cannot run as the model intends
+    /// ([`crate::fdm::files::turbine_driving_a_propeller`]).
     pub fn load(&self, rate_hz: f64) -> Result<Fdm, AircraftError> {
         if !(rate_hz.is_finite() && rate_hz > 0.0) {
             return Err(AircraftError::Invalid(format!(
@@ -231,6 +233,22 @@ impl ExistingAircraft {
             dir: paths.root.join(&paths.aircraft),
             source,
         };
+        if let Some((engine, engine_file, thruster)) =
+            crate::fdm::files::turbine_driving_a_propeller(paths, self.model()).map_err(wrap)?
+        {
+            return Err(AircraftError::EngineModel {
+                model: self.model().to_owned(),
+                engine,
+                engine_file,
+                reason: format!(
+                    "is a turbine_engine driving a propeller ({}): JSBSim's turbine hands the \
+                     propeller its thrust in lbf as its power in ft lbf/s, so the propeller \
+                     barely turns and the aircraft has no thrust; a turboprop is a \
+                     turboprop_engine, or a turbine_engine with a direct thruster",
+                    thruster.display()
+                ),
+            });
+        }
         let mut fdm = Fdm::with_paths(paths).map_err(wrap)?;
         // Before the model: JSBSim's FCS components (actuator lags,
         // filters, integrators) take their step from the executive when

@@ -194,6 +194,64 @@ pub fn thruster_files(paths: &FdmPaths, model: &str) -> Result<Vec<Option<PathBu
         .collect())
 }
 
+/// The engine files of `model`, one per `<engine file=...>` in the model
+/// file's order, found as [`thruster_files`] finds the thrusters.
+///
+/// # Errors
+/// [`FdmError::Invalid`] when the model file cannot be read.
+pub fn engine_files(paths: &FdmPaths, model: &str) -> Result<Vec<Option<PathBuf>>, FdmError> {
+    let dir = paths.root.join(&paths.aircraft).join(model);
+    let text = read(&dir.join(format!("{model}.xml")))?;
+    Ok(file_attributes(&text, &["engine"])
+        .into_iter()
+        .map(|n| {
+            let f = with_xml(&n);
+            [
+                dir.join("Engines").join(&f),
+                paths.root.join(&paths.engine).join(&f),
+            ]
+            .into_iter()
+            .find(|p| p.is_file())
+        })
+        .collect())
+}
+
+/// The root element's name of an XML file (`turbine_engine`,
+/// `propeller`), `None` when it cannot be read or parsed.
+fn root_tag(path: &Path) -> Option<String> {
+    let text = read(path).ok()?;
+    let doc = roxmltree::Document::parse(&text).ok()?;
+    Some(doc.root_element().tag_name().name().to_string())
+}
+
+/// The first engine of `model` that JSBSim 1.3.3 cannot make drive its
+/// thruster: a `turbine_engine` whose thruster is a `propeller`.
+/// `FGTurbine` hands its thruster its thrust in lbf, and `FGPropeller`
+/// takes that number as the engine's power in ft lbf/s (the C130's t56,
+/// 10,080 lbf of military thrust, turns its propeller with about 18 hp: 5
+/// rpm, no thrust); a turboprop is JSBSim's `turboprop_engine`, or a
+/// `turbine_engine` with a `direct` thruster. Returns the engine's index
+/// and its engine and thruster files.
+///
+/// # Errors
+/// [`FdmError::Invalid`] when the model file cannot be read.
+pub fn turbine_driving_a_propeller(
+    paths: &FdmPaths,
+    model: &str,
+) -> Result<Option<(usize, PathBuf, PathBuf)>, FdmError> {
+    let engines = engine_files(paths, model)?;
+    let thrusters = thruster_files(paths, model)?;
+    for (i, (e, t)) in engines.into_iter().zip(thrusters).enumerate() {
+        let (Some(e), Some(t)) = (e, t) else { continue };
+        if root_tag(&e).as_deref() == Some("turbine_engine")
+            && root_tag(&t).as_deref() == Some("propeller")
+        {
+            return Ok(Some((i, e, t)));
+        }
+    }
+    Ok(None)
+}
+
 /// Checks every XML file of `model` that JSBSim will read (see
 /// [`model_files`]) for its size and its nesting.
 ///
