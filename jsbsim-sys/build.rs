@@ -14,7 +14,7 @@
 //!
 //! # Cache (JSBSim is compiled once)
 //!
-//! The cache folder is `JSBSIM_CACHE_DIR` when set, else `<target-dir>/jsbsim-cache`
+//! The cache folder is `JSBSIM_CACHE_DIR` when set (and not empty), else `<target-dir>/jsbsim-cache`
 //! (found by walking up from `OUT_DIR`), so that debug, release, `cargo clippy`
 //! and `cargo test` builds in one target dir share one compiled library. It holds
 //! `download/` (the package), `source-<sha>/` (the unpacked tree) and
@@ -145,9 +145,12 @@ fn how_to_provide() -> String {
     )
 }
 
-/// The cache root: `JSBSIM_CACHE_DIR`, else `<target-dir>/jsbsim-cache`.
+/// The cache root: `JSBSIM_CACHE_DIR` when set and not empty, else
+/// `<target-dir>/jsbsim-cache` (an empty value, as `JSBSIM_CACHE_DIR= cargo
+/// build` gives, would otherwise put the cache in the build script's
+/// working folder, the crate's sources).
 fn cache_dir(out_dir: &Path) -> PathBuf {
-    if let Some(d) = env::var_os("JSBSIM_CACHE_DIR") {
+    if let Some(d) = env::var_os("JSBSIM_CACHE_DIR").filter(|d| !d.is_empty()) {
         return PathBuf::from(d);
     }
     // OUT_DIR = <target>[/<triple>]/<profile>/build/<pkg>-<hash>/out
