@@ -49,6 +49,24 @@
 //! chases it). Stability is not assumed monotonic beyond the first
 //! crossing.
 //!
+//! # Loops that differ only in their command delay share their solves
+//! The loop at command delay `d` and extra delay `x` is the loop at total
+//! delay `d + x`: the lifted plant's input weights depend on the whole plant
+//! steps `n_d + n_x` and the extra delay's fraction alone. A campaign flies
+//! the same linearisation at several command delays (the default grid:
+//! seven per speed), whose delay-margin scans visit the same totals (the
+//! scan is in steps of half a controller period from each delay, and the
+//! delays are whole multiples of it). [`SampledLoop::stability_and_radius`]
+//! therefore keeps each result in a process-wide memo under the loop's
+//! content without its delay (a SHA-256 of every matrix and step), the
+//! total steps, and the bit patterns of the fraction and the gain: an
+//! entry is a deterministic function of its key, so a result is the same
+//! floats whether it was computed now, by another run or another thread
+//! (the delay-margin scans of the six later delays cost no eigenvalue
+//! solve). At most [`MEMO_MAX_ENTRIES`] entries (about a hundred bytes
+//! each); the oldest are dropped beyond that, which costs a solve, never a
+//! result.
+//!
 //! # Frequency response
 //! Broken at the controller output (`u_c` injected, the controller's output
 //! read back), `L(e^{j w T}) = -C(z) P(z)` with
@@ -66,9 +84,13 @@
 //! - G. F. Franklin, J. D. Powell, M. Workman, *Digital Control of Dynamic
 //!   Systems*, 3rd ed., 1998 (modified z-transform of a fractional delay).
 
+use std::collections::{HashMap, VecDeque};
+use std::sync::{LazyLock, Mutex};
+
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use serde::Serialize;
+use sha2::{Digest, Sha256};
 
 use super::{FreqResponse, LtiError, StateSpace, TransferFunction};
 
@@ -345,6 +367,61 @@ pub struct SampledLoop {
     n_d: usize,
     ratio: usize,
     dt_s: f64,
+    /// SHA-256 of everything above but the command delay `n_d` (module
+    /// docs: the memo's key).
+    fingerprint: [u8; 32],
+}
+
+/// The most entries of the stability memo (module docs).
+pub const MEMO_MAX_ENTRIES: usize = 100_000;
+
+/// A memo entry's key: the loop's fingerprint, the total plant steps of
+/// delay, and the bit patterns of the extra delay's fraction and of the
+/// gain, and the rank `k` of the modulus returned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+struct MemoKey {
+    fingerprint: [u8; 32],
+    steps: usize,
+    fraction_bits: u64,
+    gain_bits: u64,
+    k: usize,
+}
+
+/// The stability memo (module docs), with its keys in insertion order.
+#[derive(Default)]
+struct Memo {
+    map: HashMap<MemoKey, (LoopStability, f64)>,
+    order: VecDeque<MemoKey>,
+}
+
+static MEMO: LazyLock<Mutex<Memo>> = LazyLock::new(|| Mutex::new(Memo::default()));
+
+/// Locks the memo (a panic while it was held leaves no half-written entry:
+/// an insertion is one call).
+fn memo() -> std::sync::MutexGuard<'static, Memo> {
+    MEMO.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// The SHA-256 of a loop's parts but its command delay.
+fn fingerprint(parts: &[&DMatrix<f64>], vectors: &[&DVector<f64>], scalars: &[f64]) -> [u8; 32] {
+    let mut h = Sha256::new();
+    for m in parts {
+        h.update((m.nrows() as u64).to_le_bytes());
+        h.update((m.ncols() as u64).to_le_bytes());
+        for v in m.iter() {
+            h.update(v.to_bits().to_le_bytes());
+        }
+    }
+    for v in vectors {
+        h.update((v.len() as u64).to_le_bytes());
+        for x in v.iter() {
+            h.update(x.to_bits().to_le_bytes());
+        }
+    }
+    for x in scalars {
+        h.update(x.to_bits().to_le_bytes());
+    }
+    h.finalize().into()
 }
 
 impl SampledLoop {
@@ -486,6 +563,17 @@ impl SampledLoop {
             phi_pows.push(p.clone());
             p = &phi * &p;
         }
+        let mut mats: Vec<&DMatrix<f64>> = vec![
+            &controller.a,
+            &controller.b,
+            &controller.c,
+            &controller.d,
+            &phi,
+            &p,
+            &cp,
+        ];
+        mats.extend(phi_pows.iter());
+        let fingerprint = fingerprint(&mats, &[&g0, &g1], &[controller.ts_s, ratio as f64, dt_s]);
         Ok(Self {
             ctrl: controller.clone(),
             reference,
@@ -498,6 +586,7 @@ impl SampledLoop {
             n_d,
             ratio,
             dt_s,
+            fingerprint,
         })
     }
 
@@ -623,6 +712,43 @@ impl SampledLoop {
     /// # Errors
     /// As [`SampledLoop::monodromy`].
     pub fn stability_and_radius(
+        &self,
+        gain: f64,
+        extra_delay_s: f64,
+        k: usize,
+    ) -> Result<(LoopStability, f64), LtiError> {
+        // The memo (module docs); a bad argument is refused by the solve.
+        let key =
+            (gain.is_finite() && extra_delay_s.is_finite() && extra_delay_s >= 0.0).then(|| {
+                let (n_x, f_x) = split_steps(extra_delay_s, self.dt_s);
+                MemoKey {
+                    fingerprint: self.fingerprint,
+                    steps: n_x + self.n_d,
+                    fraction_bits: f_x.to_bits(),
+                    gain_bits: gain.to_bits(),
+                    k,
+                }
+            });
+        if let Some(hit) = key.and_then(|key| memo().map.get(&key).copied()) {
+            return Ok(hit);
+        }
+        let out = self.solve_stability_and_radius(gain, extra_delay_s, k)?;
+        if let Some(key) = key {
+            let mut m = memo();
+            if m.map.insert(key, out).is_none() {
+                m.order.push_back(key);
+                while m.order.len() > MEMO_MAX_ENTRIES {
+                    if let Some(old) = m.order.pop_front() {
+                        m.map.remove(&old);
+                    }
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// [`SampledLoop::stability_and_radius`] without the memo.
+    fn solve_stability_and_radius(
         &self,
         gain: f64,
         extra_delay_s: f64,
@@ -968,6 +1094,53 @@ mod tests {
             ts,
         )
         .unwrap()
+    }
+
+    /// The memo's premise (module docs): the loop at command delay `d` and
+    /// extra delay `x` is, to the bit, the loop at `d' < d` and extra
+    /// `x + d - d'` when the totals are whole plant steps; and a result
+    /// served from the memo is the solve's own, whichever loop filled it.
+    #[test]
+    fn loops_differing_in_their_delay_share_their_solves_to_the_bit() {
+        let q = TransferFunction::from_descending(&[-2.0, 8.0], &[1.0, 4.0, 25.0], 0.0).unwrap();
+        let dt = 0.0025;
+        let ctrl = static_ctrl(3.0, 0.5, 4.0 * dt);
+        let at = |d: f64| SampledLoop::new(&ctrl, &q, d, FractionalDelay::StepAverage, dt).unwrap();
+        let (a, b) = (at(0.03), at(0.05));
+        assert_eq!(a.fingerprint, b.fingerprint);
+        assert_ne!(
+            a.fingerprint,
+            at(0.031).fingerprint,
+            "a fractional delay is another loop"
+        );
+        for x in [0.0, 0.005, 0.1, 0.2] {
+            for (gain, k) in [(1.0, 0), (1.7, 1)] {
+                let (sa, ra) = a.solve_stability_and_radius(gain, x + 0.02, k).unwrap();
+                let (sb, rb) = b.solve_stability_and_radius(gain, x, k).unwrap();
+                assert_eq!(format!("{sa:?}"), format!("{sb:?}"), "x {x}");
+                assert_eq!(ra.to_bits(), rb.to_bits(), "x {x}");
+                // Through the memo, after the other loop filled it.
+                a.stability_and_radius(gain, x + 0.02, k).unwrap();
+                let (mb, mrb) = b.stability_and_radius(gain, x, k).unwrap();
+                assert_eq!(format!("{mb:?}"), format!("{sb:?}"));
+                assert_eq!(mrb.to_bits(), rb.to_bits());
+            }
+        }
+        // The delay margins of the two loops: the same boundary in total delay.
+        let search = SampledSearch {
+            gain_max: 100.0,
+            gain_min: 0.01,
+            // PM 73 deg at 1.04 rad/s: a delay margin of about 1.2 s.
+            max_extra_delay_s: 3.0,
+        };
+        let (ma, mb) = (a.margins(&search).unwrap(), b.margins(&search).unwrap());
+        assert!(ma.dm_s.is_finite(), "{ma:?}");
+        assert!(
+            (ma.dm_s - (mb.dm_s + 0.02)).abs() < 1e-9,
+            "{} vs {}",
+            ma.dm_s,
+            mb.dm_s
+        );
     }
 
     #[test]
