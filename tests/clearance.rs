@@ -112,11 +112,14 @@ fn validate_search_json(path: &Path) {
     assert!(errors.is_empty(), "{}: {errors:?}", path.display());
 }
 
-#[test]
-fn cmaes_finds_an_interior_minimum_through_the_executor() {
-    let tmp = tempfile::tempdir().unwrap();
-    let text = spec_text("objective = \"nl_dm_s\"\nbudget_runs = 120\nseed = 1", "");
-    let j = search(tmp.path(), &text, &quiet(2)).unwrap();
+/// Searches the Bowl's interior minimum (0.1 at 17 m/s, 0.08 s) with the
+/// `[search]` lines `search` and a budget of `budget` runs into `dir`, and
+/// checks what every method must give: the minimum within 1e-4 at its
+/// place, the runs used, every run a row of runs.csv, search.json against
+/// its schema. Returns search.json.
+fn finds_the_bowl_minimum(dir: &Path, search_lines: &str, budget: u64) -> serde_json::Value {
+    let text = spec_text(&format!("{search_lines}\nbudget_runs = {budget}"), "");
+    let j = search(dir, &text, &quiet(2)).unwrap();
     let w = &j["worst"];
     let (v, s, d) = (
         w["value"].as_f64().unwrap(),
@@ -128,15 +131,23 @@ fn cmaes_finds_an_interior_minimum_through_the_executor() {
         (s - 17.0).abs() < 0.2 && (d - 0.08).abs() < 0.005,
         "({s}, {d})"
     );
-    assert_eq!(j["runs_used"].as_u64(), Some(120));
-    // Every evaluated run is a row of runs.csv, and the worst is the row.
-    let csv = std::fs::read_to_string(tmp.path().join(FINAL_CSV)).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 120);
+    assert_eq!(j["runs_used"].as_u64(), Some(budget));
+    // Every evaluated run is a row of runs.csv.
+    let csv = std::fs::read_to_string(dir.join(FINAL_CSV)).unwrap();
+    assert_eq!(csv.lines().count() as u64, 1 + budget);
+    validate_search_json(&dir.join(SEARCH_JSON));
+    j
+}
+
+#[test]
+fn cmaes_finds_an_interior_minimum_through_the_executor() {
+    let tmp = tempfile::tempdir().unwrap();
+    let j = finds_the_bowl_minimum(tmp.path(), "objective = \"nl_dm_s\"\nseed = 1", 120);
+    // The worst is the history's last worst.
     let hist = j["searches"][0]["history"].as_array().unwrap();
     assert_eq!(hist.len(), 120);
     let last = hist.last().unwrap()["worst"].as_f64().unwrap();
-    assert_eq!(last, v);
-    validate_search_json(&tmp.path().join(SEARCH_JSON));
+    assert_eq!(last, j["worst"]["value"].as_f64().unwrap());
 }
 
 #[test]
@@ -199,27 +210,12 @@ fn corner_worst_case_max_goal_and_robustness_objectives() {
 #[test]
 fn bayesian_finds_an_interior_minimum_through_the_executor() {
     let tmp = tempfile::tempdir().unwrap();
-    let text = spec_text(
-        "objective = \"nl_dm_s\"\nbudget_runs = 40\nmethod = \"bayesian\"\nseed = 1",
-        "",
+    let j = finds_the_bowl_minimum(
+        tmp.path(),
+        "objective = \"nl_dm_s\"\nmethod = \"bayesian\"\nseed = 1",
+        40,
     );
-    let j = search(tmp.path(), &text, &quiet(2)).unwrap();
-    let w = &j["worst"];
-    let (v, s, d) = (
-        w["value"].as_f64().unwrap(),
-        w["parameters"]["speed_m_s"].as_f64().unwrap(),
-        w["parameters"]["delay_s"].as_f64().unwrap(),
-    );
-    assert!((v - 0.1).abs() < 1e-4, "worst {v} at ({s}, {d})");
-    assert!(
-        (s - 17.0).abs() < 0.2 && (d - 0.08).abs() < 0.005,
-        "({s}, {d})"
-    );
-    assert_eq!(j["runs_used"].as_u64(), Some(40));
     assert_eq!(j["method"].as_str(), Some("bayesian"));
-    let csv = std::fs::read_to_string(tmp.path().join(FINAL_CSV)).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 40);
-    validate_search_json(&tmp.path().join(SEARCH_JSON));
 }
 
 #[test]

@@ -178,9 +178,20 @@ pub fn model_files(paths: &FdmPaths, model: &str) -> Result<Vec<PathBuf>, FdmErr
 /// # Errors
 /// [`FdmError::Invalid`] when the model file cannot be read.
 pub fn thruster_files(paths: &FdmPaths, model: &str) -> Result<Vec<Option<PathBuf>>, FdmError> {
+    propulsion_files(paths, model, "thruster")
+}
+
+/// The files named by the model file's `<tag file=...>` elements, in order,
+/// each found in the model's `Engines/` folder, then in the engine path
+/// (as JSBSim looks); `None` for one not found.
+fn propulsion_files(
+    paths: &FdmPaths,
+    model: &str,
+    tag: &str,
+) -> Result<Vec<Option<PathBuf>>, FdmError> {
     let dir = paths.root.join(&paths.aircraft).join(model);
     let text = read(&dir.join(format!("{model}.xml")))?;
-    Ok(file_attributes(&text, &["thruster"])
+    Ok(file_attributes(&text, &[tag])
         .into_iter()
         .map(|n| {
             let f = with_xml(&n);
@@ -200,20 +211,7 @@ pub fn thruster_files(paths: &FdmPaths, model: &str) -> Result<Vec<Option<PathBu
 /// # Errors
 /// [`FdmError::Invalid`] when the model file cannot be read.
 pub fn engine_files(paths: &FdmPaths, model: &str) -> Result<Vec<Option<PathBuf>>, FdmError> {
-    let dir = paths.root.join(&paths.aircraft).join(model);
-    let text = read(&dir.join(format!("{model}.xml")))?;
-    Ok(file_attributes(&text, &["engine"])
-        .into_iter()
-        .map(|n| {
-            let f = with_xml(&n);
-            [
-                dir.join("Engines").join(&f),
-                paths.root.join(&paths.engine).join(&f),
-            ]
-            .into_iter()
-            .find(|p| p.is_file())
-        })
-        .collect())
+    propulsion_files(paths, model, "engine")
 }
 
 /// The root element's name of an XML file (`turbine_engine`,
