@@ -55,6 +55,7 @@ pub mod fdm;
 pub mod flight;
 pub mod identify;
 pub mod lti;
+pub mod memo;
 pub mod names;
 pub mod profile;
 pub mod report;

@@ -43,6 +43,8 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
     };
+    #[cfg(feature = "heap-stats")]
+    heap_stats::report();
     match imcpitch_cli::out::stdout_error() {
         None => code,
         Some(e) => {
@@ -100,3 +102,59 @@ fn error_chain(err: &anyhow::Error) -> String {
 
 #[path = "cli/mod.rs"]
 mod imcpitch_cli;
+
+/// The heap counted (feature `heap-stats`, for `scripts/bench-scale.sh`):
+/// the bytes live now and at the peak, of every allocation of the Rust code
+/// (JSBSim's C++ allocations are not counted; the process's peak resident
+/// set is the script's other column).
+#[cfg(feature = "heap-stats")]
+mod heap_stats {
+    use std::alloc::{GlobalAlloc, Layout, System};
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    static LIVE: AtomicUsize = AtomicUsize::new(0);
+    static PEAK: AtomicUsize = AtomicUsize::new(0);
+
+    struct Counting;
+
+    fn grown(by: usize) {
+        let now = LIVE.fetch_add(by, Ordering::Relaxed) + by;
+        PEAK.fetch_max(now, Ordering::Relaxed);
+    }
+
+    // SAFETY: every call is forwarded to the system allocator unchanged;
+    // the counters are only read.
+    unsafe impl GlobalAlloc for Counting {
+        unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+            grown(l.size());
+            // SAFETY: the caller's contract, passed on.
+            unsafe { System.alloc(l) }
+        }
+        unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+            LIVE.fetch_sub(l.size(), Ordering::Relaxed);
+            // SAFETY: the caller's contract, passed on.
+            unsafe { System.dealloc(p, l) }
+        }
+        unsafe fn realloc(&self, p: *mut u8, l: Layout, new_size: usize) -> *mut u8 {
+            if new_size >= l.size() {
+                grown(new_size - l.size());
+            } else {
+                LIVE.fetch_sub(l.size() - new_size, Ordering::Relaxed);
+            }
+            // SAFETY: the caller's contract, passed on.
+            unsafe { System.realloc(p, l, new_size) }
+        }
+    }
+
+    #[global_allocator]
+    static ALLOCATOR: Counting = Counting;
+
+    /// One line on stderr: `heap-stats: peak_bytes=P live_bytes=L`.
+    pub fn report() {
+        super::errln(&format!(
+            "heap-stats: peak_bytes={} live_bytes={}",
+            PEAK.load(Ordering::Relaxed),
+            LIVE.load(Ordering::Relaxed)
+        ));
+    }
+}

@@ -90,6 +90,38 @@ fn every_property_constant_exists_and_converts() {
     }
 }
 
+/// The empty `atmosphere/override` node made at load overrides nothing: at
+/// 3,000 m the temperature and pressure are the standard atmosphere's
+/// (troposphere: `T = 288.15 - 0.0065 h`, `p = 101325 (T / 288.15)^5.25588`,
+/// with JSBSim's geopotential altitude), not zeros or the node's value.
+#[test]
+fn the_empty_atmosphere_override_overrides_nothing() {
+    let mut fdm = c172_at_reset01();
+    assert!(fdm.has_property(props::ATMOSPHERE_OVERRIDE));
+    for h_m in [0.0, 3000.0] {
+        fdm.set_by_name(props::IC_H_SL_FT, h_m).unwrap();
+        fdm.run_ic().unwrap();
+        fdm.step().unwrap();
+        let h = fdm.get_by_name(props::H_SL_FT).unwrap();
+        // Geopotential altitude, with the Earth radius of JSBSim's standard
+        // atmosphere (6,356,766 m, the US 1976 standard's).
+        let r0_m = 6_356_766.0;
+        let hg = h * r0_m / (r0_m + h);
+        let t_k = 288.15 - 0.0065 * hg;
+        let p_pa = 101_325.0 * (t_k / 288.15).powf(5.25588);
+        let t = fdm.get_by_name(props::TEMPERATURE_R).unwrap();
+        let p = fdm.get_by_name(props::PRESSURE_PSF).unwrap();
+        assert!(
+            (t - t_k).abs() < 0.01,
+            "T at {h} m: {t} K, standard {t_k} K"
+        );
+        assert!(
+            (p - p_pa).abs() / p_pa < 1e-4,
+            "p at {h} m: {p} Pa, standard {p_pa} Pa"
+        );
+    }
+}
+
 #[test]
 fn set_through_handle_round_trips_in_si() {
     let mut fdm = c172_at_reset01();

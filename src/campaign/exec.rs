@@ -723,6 +723,9 @@ pub fn run_plan<E: RunEvaluator>(
             let record_ok = record.ok();
             guard.1.push(record);
             let n = written.fetch_add(1, Ordering::AcqRel) + 1;
+            if n.is_multiple_of(RETURN_FREE_HEAP_EVERY) {
+                return_free_heap();
+            }
             bar.inc(!record_ok);
             if opts.abort_after.is_some_and(|a| n >= a) {
                 killed.store(true, Ordering::Release);
@@ -762,7 +765,13 @@ pub fn run_plan<E: RunEvaluator>(
             ),
         });
     }
-    records.extend(new_rows);
+    // A fresh start takes the new rows as they are: extending an empty
+    // vector would hold every row twice at the peak.
+    if records.is_empty() {
+        records = new_rows;
+    } else {
+        records.extend(new_rows);
+    }
     records.sort_by_key(|r| r.index);
     write_csv_atomic_with_header(&final_csv, &records, &template)?;
     let _ = std::fs::remove_file(&partial);
@@ -778,6 +787,26 @@ pub fn run_plan<E: RunEvaluator>(
         csv: final_csv,
         lock,
     })
+}
+
+/// Runs between two [`return_free_heap`] calls.
+const RETURN_FREE_HEAP_EVERY: usize = 64;
+
+/// Hands the heap's free pages back to the system (glibc's `malloc_trim`,
+/// which also releases free pages inside the heap, not only at its top).
+/// A run's flights and probes allocate and free megabytes in each worker
+/// thread's arena, and glibc keeps freed pages inside a heap: without it a
+/// random-delay campaign of 1,200 runs on the linear plant peaked at
+/// 35-46 MB of resident set for 10 MB of Rust heap (`scripts/bench-scale.sh`;
+/// docs/findings/2026-12-24-campaign-cost-and-scale.md). Elsewhere than
+/// glibc, nothing.
+fn return_free_heap() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: malloc_trim only walks glibc's own arenas; no pointer of ours
+    // is involved.
+    unsafe {
+        libc::malloc_trim(0);
+    }
 }
 
 /// Reads a finished folder's rows (`runs.csv`) and its manifest.

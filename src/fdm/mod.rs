@@ -543,6 +543,22 @@ impl Fdm {
             });
         }
         self.model = Some(name.to_owned());
+        self.end_atmosphere_override_search()?;
+        Ok(())
+    }
+
+    /// JSBSim 1.3.3's `FGAtmosphere::Calculate` looks
+    /// [`props::ATMOSPHERE_OVERRIDE`] up by name at every step for as long
+    /// as the node does not exist (it keeps the node once found): a scan of
+    /// the `atmosphere` node's children by `strncmp`, about 2 % of the
+    /// default campaign's CPU (perf). An empty node ends the search: it has
+    /// no `temperature`, `pressure` or `density` below it, so nothing is
+    /// overridden, and JSBSim's lookups of those in an empty node cost
+    /// nothing. A node the model defined itself is left as it is.
+    fn end_atmosphere_override_search(&mut self) -> Result<()> {
+        if !self.has_property(props::ATMOSPHERE_OVERRIDE) {
+            self.create_host_property(props::ATMOSPHERE_OVERRIDE)?;
+        }
         Ok(())
     }
 

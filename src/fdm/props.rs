@@ -10,6 +10,16 @@ pub const SIM_TIME_SEC: &str = "simulation/sim-time-sec";
 /// Integration step (s).
 pub const DT_SEC: &str = "simulation/dt";
 
+// Atmosphere.
+/// The folder of the atmosphere's overrides (`temperature`, `pressure`,
+/// `density` below it replace the model's values): created empty at load
+/// ([`Fdm::load_model`](super::Fdm::load_model)).
+pub const ATMOSPHERE_OVERRIDE: &str = "atmosphere/override";
+/// Static temperature at the aircraft (K).
+pub const TEMPERATURE_R: &str = "atmosphere/T-R";
+/// Static pressure at the aircraft (Pa).
+pub const PRESSURE_PSF: &str = "atmosphere/P-psf";
+
 // Attitude.
 /// Pitch angle θ (rad).
 pub const THETA_RAD: &str = "attitude/theta-rad";
@@ -169,4 +179,7 @@ pub const ALL: &[&str] = &[
     IC_LAT_GC_RAD,
     IC_LONG_GC_RAD,
     SET_RUNNING,
+    ATMOSPHERE_OVERRIDE,
+    TEMPERATURE_R,
+    PRESSURE_PSF,
 ];

@@ -350,7 +350,7 @@ impl JsbsimConfig {
             files_sha256,
             // Debug prints every float in its shortest round-trip form: the
             // text is the value.
-            format!("{:?}", self.aircraft),
+            &format!("{:?}", self.aircraft),
             self.hypothesis,
             [
                 self.speed_m_s.to_bits(),

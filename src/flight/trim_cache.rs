@@ -26,11 +26,15 @@
 //! computes its own error (the same every time).
 //!
 //! # Size
-//! At most [`MAX_ENTRIES`] entries (a few kilobytes each); the oldest is
-//! dropped beyond that, which costs a recomputation, never a result.
+//! At most [`MAX_ENTRIES`] entries (two generations of
+//! [`crate::memo::TwoGenerationMap`]; a key is about a hundred bytes, the
+//! aircraft source's text entering it by its SHA-256, an entry a trim
+//! point and a transfer function); the older generation is dropped beyond
+//! that, which costs a recomputation, never a result.
 
-use std::collections::{HashMap, VecDeque};
 use std::sync::{Arc, LazyLock, Mutex, MutexGuard};
+
+use sha2::{Digest, Sha256};
 
 use crate::aircraft::{PlantHypothesis, TrimPoint};
 use crate::lti::TransferFunction;
@@ -44,7 +48,8 @@ pub const MAX_ENTRIES: usize = 4096;
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub struct ConditionKey {
     files_sha256: String,
-    source: String,
+    /// SHA-256 of the aircraft source's text.
+    source_sha256: [u8; 32],
     hypothesis: PlantHypothesis,
     /// Bit patterns of speed, rate, mass, Iyy and CG dispersion.
     bits: [u64; 5],
@@ -52,18 +57,19 @@ pub struct ConditionKey {
 
 impl ConditionKey {
     /// The key of a condition: the SHA-256 of the aircraft files flown, the
-    /// aircraft source's full text (every float in its shortest round-trip
-    /// form), the hypothesis, and the bit patterns of speed, rate, mass,
-    /// Iyy and CG dispersion (built by `JsbsimConfig::condition_key`).
+    /// SHA-256 of the aircraft source's full text (every float in its
+    /// shortest round-trip form), the hypothesis, and the bit patterns of
+    /// speed, rate, mass, Iyy and CG dispersion (built by
+    /// `JsbsimConfig::condition_key`).
     pub(super) fn new(
         files_sha256: String,
-        source: String,
+        source: &str,
         hypothesis: PlantHypothesis,
         bits: [u64; 5],
     ) -> Self {
         Self {
             files_sha256,
-            source,
+            source_sha256: Sha256::digest(source.as_bytes()).into(),
             hypothesis,
             bits,
         }
@@ -79,14 +85,9 @@ struct Entry {
     pitch: Option<TransferFunction>,
 }
 
-#[derive(Default)]
-struct Cache {
-    entries: HashMap<ConditionKey, Arc<Mutex<Entry>>>,
-    /// Insertion order, for the size bound.
-    order: VecDeque<ConditionKey>,
-}
+type Cache = crate::memo::TwoGenerationMap<ConditionKey, Arc<Mutex<Entry>>>;
 
-static CACHE: LazyLock<Mutex<Cache>> = LazyLock::new(Mutex::default);
+static CACHE: LazyLock<Mutex<Cache>> = LazyLock::new(|| Mutex::new(Cache::new(MAX_ENTRIES / 2)));
 
 fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     // A panic while holding the lock leaves at worst an entry not yet
@@ -97,18 +98,11 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 /// The entry of `key` (created empty).
 fn entry(key: &ConditionKey) -> Arc<Mutex<Entry>> {
     let mut c = lock(&CACHE);
-    if let Some(e) = c.entries.get(key) {
+    if let Some(e) = c.get(key) {
         return Arc::clone(e);
     }
-    while c.entries.len() >= MAX_ENTRIES {
-        let Some(old) = c.order.pop_front() else {
-            break;
-        };
-        c.entries.remove(&old);
-    }
     let e = Arc::new(Mutex::new(Entry::default()));
-    c.entries.insert(key.clone(), Arc::clone(&e));
-    c.order.push_back(key.clone());
+    c.insert(key.clone(), Arc::clone(&e));
     e
 }
 
@@ -158,5 +152,5 @@ pub fn pitch_model(
 
 /// Conditions held now.
 pub fn len() -> usize {
-    lock(&CACHE).entries.len()
+    lock(&CACHE).len()
 }

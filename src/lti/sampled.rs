@@ -64,8 +64,12 @@
 //! floats whether it was computed now, by another run or another thread
 //! (the delay-margin scans of the six later delays cost no eigenvalue
 //! solve). At most [`MEMO_MAX_ENTRIES`] entries (about a hundred bytes
-//! each); the oldest are dropped beyond that, which costs a solve, never a
-//! result.
+//! each, two generations of [`crate::memo::TwoGenerationMap`]: about 3 MB
+//! in all); the older generation is dropped beyond that, which costs a
+//! solve, never a result. The default campaign fills about 7,000 entries
+//! (about 900 per trim speed, whose seven delays share them); a campaign
+//! of random delays shares little across runs and fills it within about
+//! 90 runs.
 //!
 //! # Frequency response
 //! Broken at the controller output (`u_c` injected, the controller's output
@@ -84,7 +88,7 @@
 //! - G. F. Franklin, J. D. Powell, M. Workman, *Digital Control of Dynamic
 //!   Systems*, 3rd ed., 1998 (modified z-transform of a fractional delay).
 
-use std::collections::{HashMap, VecDeque};
+use crate::memo::TwoGenerationMap;
 use std::sync::{LazyLock, Mutex};
 
 use nalgebra::{DMatrix, DVector};
@@ -373,7 +377,10 @@ pub struct SampledLoop {
 }
 
 /// The most entries of the stability memo (module docs).
-pub const MEMO_MAX_ENTRIES: usize = 100_000;
+pub const MEMO_MAX_ENTRIES: usize = 16_384;
+
+/// Entries of one generation of the memo.
+const MEMO_GENERATION_ENTRIES: usize = MEMO_MAX_ENTRIES / 2;
 
 /// A memo entry's key: the loop's fingerprint, the total plant steps of
 /// delay, and the bit patterns of the extra delay's fraction and of the
@@ -387,14 +394,11 @@ struct MemoKey {
     k: usize,
 }
 
-/// The stability memo (module docs), with its keys in insertion order.
-#[derive(Default)]
-struct Memo {
-    map: HashMap<MemoKey, (LoopStability, f64)>,
-    order: VecDeque<MemoKey>,
-}
+/// The stability memo (module docs).
+type Memo = TwoGenerationMap<MemoKey, (LoopStability, f64)>;
 
-static MEMO: LazyLock<Mutex<Memo>> = LazyLock::new(|| Mutex::new(Memo::default()));
+static MEMO: LazyLock<Mutex<Memo>> =
+    LazyLock::new(|| Mutex::new(Memo::new(MEMO_GENERATION_ENTRIES)));
 
 /// Locks the memo (a panic while it was held leaves no half-written entry:
 /// an insertion is one call).
@@ -729,20 +733,12 @@ impl SampledLoop {
                     k,
                 }
             });
-        if let Some(hit) = key.and_then(|key| memo().map.get(&key).copied()) {
+        if let Some(hit) = key.and_then(|key| memo().get(&key).copied()) {
             return Ok(hit);
         }
         let out = self.solve_stability_and_radius(gain, extra_delay_s, k)?;
         if let Some(key) = key {
-            let mut m = memo();
-            if m.map.insert(key, out).is_none() {
-                m.order.push_back(key);
-                while m.order.len() > MEMO_MAX_ENTRIES {
-                    if let Some(old) = m.order.pop_front() {
-                        m.map.remove(&old);
-                    }
-                }
-            }
+            memo().insert(key, out);
         }
         Ok(out)
     }

@@ -97,6 +97,21 @@ fn sync_dir(dir: &Path) {
 /// ```
 pub fn write_atomic(path: impl AsRef<Path>, bytes: &[u8]) -> Result<(), ReportError> {
     let path = path.as_ref();
+    write_atomic_with(path, |w| w.write_all(bytes).map_err(io_err("write", path)))
+}
+
+/// [`write_atomic`] of what `write` writes, streamed into the temporary
+/// file (through a buffer) rather than assembled in memory first: a large
+/// table costs its buffer, not its size.
+///
+/// # Errors
+/// `write`'s, and [`ReportError::Io`] as [`write_atomic`]. On error the
+/// target is untouched and no temporary file remains.
+pub fn write_atomic_with(
+    path: impl AsRef<Path>,
+    write: impl FnOnce(&mut dyn Write) -> Result<(), ReportError>,
+) -> Result<(), ReportError> {
+    let path = path.as_ref();
     let file_name = path.file_name().ok_or_else(|| ReportError::Io {
         op: "write",
         path: path.to_path_buf(),
@@ -119,7 +134,11 @@ pub fn write_atomic(path: impl AsRef<Path>, bytes: &[u8]) -> Result<(), ReportEr
         .rand_bytes(8)
         .tempfile_in(dir)
         .map_err(io_err("create", path))?;
-    tmp.write_all(bytes).map_err(io_err("write", path))?;
+    {
+        let mut out = std::io::BufWriter::new(tmp.as_file_mut());
+        write(&mut out)?;
+        out.flush().map_err(io_err("write", path))?;
+    }
     tmp.as_file().sync_all().map_err(io_err("fsync", path))?;
     tmp.persist(path)
         .map_err(|e| io_err("rename temporary file onto", path)(e.error))?;
@@ -138,17 +157,25 @@ pub fn write_json_atomic<T: Serialize + ?Sized>(
     value: &T,
 ) -> Result<(), ReportError> {
     let path = path.as_ref();
-    let mut bytes = serde_json::to_vec_pretty(value).map_err(|source| ReportError::Json {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    bytes.push(b'\n');
-    write_atomic(path, &bytes)
+    write_atomic_with(path, |w| {
+        serde_json::to_writer_pretty(&mut *w, value).map_err(|source| {
+            if source.is_io() {
+                io_err("write", path)(source.into())
+            } else {
+                ReportError::Json {
+                    path: path.to_path_buf(),
+                    source,
+                }
+            }
+        })?;
+        w.write_all(b"\n").map_err(io_err("write", path))
+    })
 }
 
-/// Serialises `rows` to CSV in memory (header from the serde field names of
-/// the first row) and writes the file atomically. An empty slice gives an
-/// empty file (there is no row to take a header from).
+/// Serialises `rows` to CSV (header from the serde field names of the first
+/// row), streamed into the file written atomically ([`write_atomic_with`]).
+/// An empty slice gives an empty file (there is no row to take a header
+/// from).
 ///
 /// Non-finite floats are written as `NaN`, `inf`, `-inf` (they parse back).
 ///
@@ -160,18 +187,25 @@ pub fn write_csv_atomic<T: Serialize>(
     rows: &[T],
 ) -> Result<(), ReportError> {
     let path = path.as_ref();
-    let csv_err = |source| ReportError::Csv {
-        path: path.to_path_buf(),
-        source,
+    // A failed write is the file's (`Io`); a row that is not a record, the
+    // CSV's.
+    let csv_err = |source: csv::Error| {
+        if source.is_io_error() {
+            io_err("write", path)(source.into())
+        } else {
+            ReportError::Csv {
+                path: path.to_path_buf(),
+                source,
+            }
+        }
     };
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for row in rows {
-        w.serialize(row).map_err(csv_err)?;
-    }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| csv_err(csv::Error::from(e.into_error())))?;
-    write_atomic(path, &bytes)
+    write_atomic_with(path, |out| {
+        let mut w = csv::Writer::from_writer(out);
+        for row in rows {
+            w.serialize(row).map_err(csv_err)?;
+        }
+        w.flush().map_err(io_err("write", path))
+    })
 }
 
 /// [`write_csv_atomic`] with the header written even when `rows` is empty,

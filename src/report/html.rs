@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use super::{write_atomic, ReportError};
+use super::ReportError;
 
 /// The page's style: readable tables that scroll sideways when wide,
 /// figures scaled to the page.
@@ -49,10 +49,13 @@ fn inline_svg(text: &str) -> String {
 
 /// Writes `dir/report.html`: `title`, the Markdown `markdown` rendered,
 /// then each SVG file of `figures` (names in `dir`) inline under a caption
-/// (a figure that cannot be read is named as missing, not an error).
+/// (a figure that cannot be read is named as missing, not an error). The
+/// page is streamed into the file, one figure read at a time: a campaign
+/// of 10,000 runs, whose scatter plots are about 2 MB each, holds one of
+/// them, not the page.
 ///
 /// # Errors
-/// [`ReportError::Io`] as [`write_atomic`].
+/// [`ReportError::Io`] as [`write_atomic`](super::write_atomic).
 pub fn write_report_html(
     dir: &Path,
     title: &str,
@@ -60,29 +63,37 @@ pub fn write_report_html(
     figures: &[String],
 ) -> Result<(), ReportError> {
     use pulldown_cmark::{html, Options, Parser};
-    let mut body = String::new();
-    html::push_html(&mut body, Parser::new_ext(markdown, Options::ENABLE_TABLES));
-    let mut page = format!(
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n{body}",
-        escape(title)
-    );
-    if !figures.is_empty() {
-        page.push_str("<h2 id=\"figures\">Figures</h2>\n");
-    }
-    for f in figures {
-        let text = super::read_to_string_limited(&dir.join(f), 64 << 20);
-        page.push_str("<figure>\n");
-        match text {
-            Ok(t) => page.push_str(&inline_svg(&t)),
-            Err(e) => page.push_str(&format!("<p>(missing: {})</p>", escape(&e.to_string()))),
+    let path = dir.join(REPORT_HTML);
+    let io = |e: std::io::Error| ReportError::Io {
+        op: "write",
+        path: path.clone(),
+        source: e,
+    };
+    super::write_atomic_with(&path, |w| {
+        let mut body = String::new();
+        html::push_html(&mut body, Parser::new_ext(markdown, Options::ENABLE_TABLES));
+        write!(
+            w,
+            "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n{body}",
+            escape(title)
+        )
+        .map_err(io)?;
+        if !figures.is_empty() {
+            w.write_all(b"<h2 id=\"figures\">Figures</h2>\n")
+                .map_err(io)?;
         }
-        page.push_str(&format!(
-            "\n<figcaption>{}</figcaption>\n</figure>\n",
-            escape(f)
-        ));
-    }
-    page.push_str("</body>\n</html>\n");
-    write_atomic(dir.join(REPORT_HTML), page.as_bytes())
+        for f in figures {
+            let text = super::read_to_string_limited(&dir.join(f), 64 << 20);
+            w.write_all(b"<figure>\n").map_err(io)?;
+            match text {
+                Ok(t) => w.write_all(inline_svg(&t).as_bytes()),
+                Err(e) => write!(w, "<p>(missing: {})</p>", escape(&e.to_string())),
+            }
+            .map_err(io)?;
+            write!(w, "\n<figcaption>{}</figcaption>\n</figure>\n", escape(f)).map_err(io)?;
+        }
+        w.write_all(b"</body>\n</html>\n").map_err(io)
+    })
 }
 
 /// The page's file name.

@@ -7,7 +7,8 @@
 //!
 //! Files (all atomic: temp file in the same directory, fsync, rename; parent
 //! directories created; errors name the path):
-//! - [`write_atomic`]`(path, &[u8])`
+//! - [`write_atomic`]`(path, &[u8])`; [`write_atomic_with`]`(path, |w| ...)`
+//!   streams into the file instead
 //! - [`write_json_atomic`]`(path, &impl Serialize)` (pretty, final newline)
 //! - [`write_csv_atomic`]`(path, &[impl Serialize])` (header from serde)
 //! - [`CsvAppender`]: `create(path)`, `open_resume::<T>(path) -> (appender,
@@ -60,7 +61,7 @@ mod plot;
 mod progress;
 
 pub use atomic::{
-    create_output_dir, remove_stale_temp_files, write_atomic, write_csv_atomic,
+    create_output_dir, remove_stale_temp_files, write_atomic, write_atomic_with, write_csv_atomic,
     write_csv_atomic_with_header, write_json_atomic, CsvAppender, FileSet,
 };
 pub use error::ReportError;

@@ -421,11 +421,12 @@ impl FlightEvaluator {
     /// Results do not depend on it; failures are left to the runs.
     pub fn prepare_conditions(&self, runs: &[&RunParams]) {
         use rayon::prelude::*;
-        let mut seen: Vec<(
-            crate::flight::trim_cache::ConditionKey,
-            crate::flight::JsbsimConfig,
-            usize,
-        )> = Vec::new();
+        // The conditions in the order of their first run, with their run
+        // counts; `index` finds a condition's place (a campaign of random
+        // speeds has as many conditions as runs).
+        let mut seen: Vec<(crate::flight::JsbsimConfig, usize)> = Vec::new();
+        let mut index: std::collections::HashMap<crate::flight::trim_cache::ConditionKey, usize> =
+            std::collections::HashMap::new();
         for p in runs {
             let setup = self.setup(p, ScenarioKind::Small, false);
             let Some(h) = setup.plant.hypothesis().filter(|_| setup.plant.is_jsbsim()) else {
@@ -437,13 +438,16 @@ impl FlightEvaluator {
             let Ok(key) = cfg.condition_key() else {
                 continue;
             };
-            match seen.iter_mut().find(|(k, _, _)| *k == key) {
-                Some(s) => s.2 += 1,
-                None => seen.push((key, cfg, 1)),
+            match index.get(&key) {
+                Some(&i) => seen[i].1 += 1,
+                None => {
+                    index.insert(key, seen.len());
+                    seen.push((cfg, 1));
+                }
             }
         }
-        seen.retain(|s| s.2 > 1);
-        seen.par_iter().with_max_len(1).for_each(|(_, cfg, _)| {
+        seen.retain(|s| s.1 > 1);
+        seen.par_iter().with_max_len(1).for_each(|(cfg, _)| {
             let _ = JsbsimPlant::trim_linearisation(cfg);
         });
     }
