@@ -27,7 +27,7 @@
 //!
 //! # Size
 //! At most [`MAX_ENTRIES`] entries (two generations of
-//! [`crate::memo::TwoGenerationMap`]; a key is about a hundred bytes, the
+//! [`crate::memo::TwoGenerationMap`]; a key is under two hundred bytes, the
 //! aircraft source's text entering it by its SHA-256, an entry a trim
 //! point and a transfer function); the older generation is dropped beyond
 //! that, which costs a recomputation, never a result.
