@@ -64,11 +64,7 @@ pub fn write_report_html(
 ) -> Result<(), ReportError> {
     use pulldown_cmark::{html, Options, Parser};
     let path = dir.join(REPORT_HTML);
-    let io = |e: std::io::Error| ReportError::Io {
-        op: "write",
-        path: path.clone(),
-        source: e,
-    };
+    let io = || super::atomic::io_err("write", &path);
     super::write_atomic_with(&path, |w| {
         let mut body = String::new();
         html::push_html(&mut body, Parser::new_ext(markdown, Options::ENABLE_TABLES));
@@ -77,22 +73,22 @@ pub fn write_report_html(
             "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n{body}",
             escape(title)
         )
-        .map_err(io)?;
+        .map_err(io())?;
         if !figures.is_empty() {
             w.write_all(b"<h2 id=\"figures\">Figures</h2>\n")
-                .map_err(io)?;
+                .map_err(io())?;
         }
         for f in figures {
             let text = super::read_to_string_limited(&dir.join(f), 64 << 20);
-            w.write_all(b"<figure>\n").map_err(io)?;
+            w.write_all(b"<figure>\n").map_err(io())?;
             match text {
                 Ok(t) => w.write_all(inline_svg(&t).as_bytes()),
                 Err(e) => write!(w, "<p>(missing: {})</p>", escape(&e.to_string())),
             }
-            .map_err(io)?;
-            write!(w, "\n<figcaption>{}</figcaption>\n</figure>\n", escape(f)).map_err(io)?;
+            .map_err(io())?;
+            write!(w, "\n<figcaption>{}</figcaption>\n</figure>\n", escape(f)).map_err(io())?;
         }
-        w.write_all(b"</body>\n</html>\n").map_err(io)
+        w.write_all(b"</body>\n</html>\n").map_err(io())
     })
 }
 
