@@ -770,3 +770,146 @@ fn a_turbine_driving_a_propeller_is_refused_naming_the_engine() {
         load(ok).unwrap_or_else(|e| panic!("{ok}: {e}"));
     }
 }
+
+fn catalogue_aircraft(model: &str) -> imcpitch::aircraft::existing::ExistingAircraft {
+    imcpitch::aircraft::existing::ExistingAircraft {
+        location: imcpitch::aircraft::catalogue::catalogue_model(model).unwrap(),
+        pitch_command: "fcs/elevator-cmd-norm".into(),
+    }
+}
+
+/// A model with a retractable gear is loaded gear up (command and
+/// position), as it cruises; a fixed gear is left down. With the gear down
+/// the c310's drag at its 97.7 m/s cruise is more than its engines give.
+#[test]
+fn a_retractable_gear_is_up_and_a_fixed_one_is_left_down() {
+    use imcpitch::fdm::props;
+    for (model, up) in [
+        ("c310", true),
+        ("A320", true),
+        ("c172x", false),
+        ("SGS", false),
+    ] {
+        let fdm = catalogue_aircraft(model).load(120.0).unwrap();
+        for p in [props::GEAR_CMD_NORM, props::GEAR_POS_NORM] {
+            let v = fdm.get_by_name(p).unwrap();
+            assert_eq!(v, if up { 0.0 } else { 1.0 }, "{model}: {p}");
+        }
+    }
+}
+
+/// The propellers' steady state is the flight's equilibrium. JSBSim's own
+/// marcher steps a propeller's rpm by 0.5 s, which on the c310's light
+/// propellers oscillates instead of converging (its thrust at full
+/// throttle at cruise was anything from 31 N to 1,800 N from one call to
+/// the next); the shim marches on with a smaller step until the thrust is
+/// still. Checked on the c310 at its cruise trim: the steady state does
+/// not depend on where the march starts (a fine and a coarse blade before
+/// it), its advance ratio is the one of its own rpm (`J = V / (n D)`, the
+/// 84 in propeller), and one second of flight at the trim's controls
+/// (1 kHz, nothing commanded) moves the rpm by less than 0.1 %: the trim's
+/// thrust is the thrust the flight has.
+#[test]
+fn the_propellers_steady_state_is_the_flights_equilibrium() {
+    let p = imcpitch::aircraft::cruise::CruisePoint::of("c310").unwrap();
+    let a = catalogue_aircraft("c310");
+    let mut fdm = a.load(1000.0).unwrap();
+    let t = a
+        .trim(&mut fdm, p.speed_m_s, p.altitude_m, p.envelope_m_s())
+        .unwrap();
+    // Level flight at cruise (with the gear up and the propellers settled).
+    assert!(!t.glide, "{t:?}");
+    assert!(t.max_residual <= 1e-6, "{t:?}");
+    let rpm = |fdm: &imcpitch::fdm::Fdm| {
+        fdm.get_by_name("propulsion/engine[0]/propeller-rpm")
+            .unwrap()
+            * 60.0
+            / std::f64::consts::TAU
+    };
+    let thrust =
+        |fdm: &imcpitch::fdm::Fdm| fdm.get_by_name("propulsion/engine[0]/thrust-lbs").unwrap();
+    let (rpm0, thrust0) = (rpm(&fdm), thrust(&fdm));
+    let j = fdm
+        .get_by_name("propulsion/engine[0]/advance-ratio")
+        .unwrap();
+    let diameter_m = 84.0 * 0.0254;
+    let j_own = p.speed_m_s / (rpm0 / 60.0 * diameter_m);
+    assert!(
+        (j - j_own).abs() < 0.02 * j_own,
+        "J {j} against {j_own} at {rpm0} rpm"
+    );
+    // The same steady state from a fine and from a coarse blade.
+    for blade_deg in [11.0, 27.0] {
+        for i in 0..2 {
+            fdm.set_by_name(&format!("propulsion/engine[{i}]/blade-angle"), blade_deg)
+                .unwrap();
+        }
+        fdm.propulsion_steady_state().unwrap();
+        let (r, f) = (rpm(&fdm), thrust(&fdm));
+        assert!(
+            (r - rpm0).abs() < 1e-3 * rpm0,
+            "from {blade_deg} deg: {r} rpm against {rpm0}"
+        );
+        assert!(
+            (f - thrust0).abs() < 1e-3 * thrust0.abs(),
+            "from {blade_deg} deg: {f} N against {thrust0}"
+        );
+    }
+    imcpitch::aircraft::set_trim_point(&mut fdm, &t).unwrap();
+    fdm.step_n(1000).unwrap();
+    let r = rpm(&fdm);
+    assert!(
+        (r - rpm0).abs() < 1e-3 * rpm0,
+        "after 1 s: {r} rpm against {rpm0}"
+    );
+}
+
+/// Where no throttle holds the speed level, an existing aircraft is trimmed
+/// on the steady flight path at full throttle that holds it: the PA-28 at
+/// its 63.8 m/s cruise at 1,524 m descends (its thrust at full throttle is
+/// short), the F-104 at Mach 0.885 climbs (its afterburner, lit at the top
+/// of the throttle, gives more than level flight needs, the military
+/// thrust below it less). Without the option the same trims fail naming
+/// the thrust; a model whose engines give no thrust (the P-51D, whose
+/// throttle its own autothrottle system drives) is refused naming that.
+#[test]
+fn where_no_throttle_holds_the_speed_level_the_flight_path_at_full_throttle_does() {
+    use imcpitch::aircraft::TrimOptions;
+    for (model, climbs) in [("pa28", false), ("f104", true)] {
+        let p = imcpitch::aircraft::cruise::CruisePoint::of(model).unwrap();
+        let a = catalogue_aircraft(model);
+        let mut fdm = a.load(200.0).unwrap();
+        let t = a
+            .trim(&mut fdm, p.speed_m_s, p.altitude_m, p.envelope_m_s())
+            .unwrap();
+        assert!(t.glide && t.throttle_norm == 1.0, "{model}: {t:?}");
+        assert!(t.max_residual <= 1e-6, "{model}: {t:?}");
+        assert_eq!(t.gamma_rad > 0.0, climbs, "{model}: {t:?}");
+        assert!(
+            t.gamma_rad.abs() > 0.01 && t.gamma_rad.abs() < 0.2,
+            "{model}: {t:?}"
+        );
+        let opts = TrimOptions {
+            envelope_m_s: p.envelope_m_s(),
+            lateral: true,
+            ..TrimOptions::default()
+        };
+        let e = a
+            .trim_with(&mut fdm, p.speed_m_s, p.altitude_m, 0.0, &opts)
+            .unwrap_err();
+        assert!(
+            matches!(e, AircraftError::TrimFailed { .. }),
+            "{model}: {e}"
+        );
+    }
+    let p = imcpitch::aircraft::cruise::CruisePoint::of("p51d").unwrap();
+    let a = catalogue_aircraft("p51d");
+    let mut fdm = a.load(200.0).unwrap();
+    let e = a
+        .trim(&mut fdm, p.speed_m_s, p.altitude_m, p.envelope_m_s())
+        .unwrap_err();
+    assert!(
+        e.to_string().contains("give no thrust at full throttle"),
+        "{e}"
+    );
+}

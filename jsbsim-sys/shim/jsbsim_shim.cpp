@@ -678,6 +678,69 @@ int jsb_evaluate(jsb_fdm* h, double* out6) {
   })
 }
 
+// JSBSim's steady-state marcher (FGPropulsion::GetSteadyState) steps every
+// engine with a fixed 0.5 s and stops after 6000 steps or when the thrust
+// moved less than 1e-4 lbf for 120 steps in a row. A propeller's rpm is
+// explicit Euler in that step, rpm += excess torque / Ixx * dt: where the
+// torque's slope with the rpm exceeds 4 Ixx per second (a light propeller
+// on a powerful engine: the c310's, the fokker50's) the march does not
+// converge but oscillates, and the thrust it leaves is the last step of
+// that oscillation (the c310 at 97.7 m/s and full throttle: 31 N one call,
+// 1800 N another, where level flight needs about 2000). After JSBSim's
+// march, each engine with a propeller is marched on from where it stands
+// with the step halved every time the thrust's change reverses sign, until
+// the thrust's rate of change is below JSBSim's own criterion
+// (1e-4 lbf per 0.5 s) for 120 steps in a row; an engine JSBSim's march
+// settled meets that at once. The engines' forces are then summed again by
+// one propulsion run at the smallest step (FGPropulsion keeps them from
+// its last run).
+constexpr int kSettleMaxSteps = 20000;
+constexpr int kSettleCalmSteps = 120;
+constexpr double kSettleMinStep = 1.0 / 4096.0;
+
+static void settle_propellers(JSBSim::FGFDMExec* exec, JSBSim::FGPropulsion* prop) {
+  bool any = false;
+  for (unsigned i = 0; i < prop->GetNumEngines(); ++i)
+    any |= prop->GetEngine(i)->GetThruster()->GetType() == JSBSim::FGThruster::ttPropeller;
+  if (!any) return;
+  struct Restore {
+    JSBSim::FGFDMExec* exec;
+    JSBSim::FGPropulsion* prop;
+    bool trim_status;
+    double total_dt;
+    ~Restore() {
+      prop->in.TotalDeltaT = total_dt;
+      exec->SetTrimStatus(trim_status);
+    }
+  } restore{exec, prop, exec->GetTrimStatus(), prop->in.TotalDeltaT};
+  exec->SetTrimStatus(true);
+  for (unsigned i = 0; i < prop->GetNumEngines(); ++i) {
+    auto engine = prop->GetEngine(i);
+    if (engine->GetThruster()->GetType() != JSBSim::FGThruster::ttPropeller) continue;
+    double dt = 0.5;
+    double last = engine->GetThrust();
+    double last_change = 0.0;
+    int calm = 0;
+    for (int k = 0; k < kSettleMaxSteps && calm < kSettleCalmSteps; ++k) {
+      prop->in.TotalDeltaT = dt;
+      engine->Calculate();
+      const double thrust = engine->GetThrust();
+      const double change = thrust - last;
+      last = thrust;
+      if (!std::isfinite(thrust)) return;  // reported by the caller
+      if (std::fabs(change) < 1e-4 * dt / 0.5) {
+        ++calm;
+      } else {
+        calm = 0;
+      }
+      if (change * last_change < 0.0 && dt > kSettleMinStep) dt *= 0.5;
+      last_change = change;
+    }
+  }
+  prop->in.TotalDeltaT = kSettleMinStep;
+  prop->Run(false);
+}
+
 int jsb_propulsion_steady_state(jsb_fdm* h) {
   JSB_GUARD(h, "propulsion_steady_state", {
     REQUIRE_MODEL("propulsion_steady_state")
@@ -687,6 +750,7 @@ int jsb_propulsion_steady_state(jsb_fdm* h) {
     auto prop = h->exec->GetPropulsion();
     // Returns true only when the propulsion model is disabled (nothing done).
     prop->GetSteadyState();
+    settle_propellers(h->exec.get(), prop.get());
     for (unsigned i = 0; i < prop->GetNumEngines(); ++i) {
       if (!std::isfinite(prop->GetEngine(i)->GetThrust())) {
         std::string what = "engine " + std::to_string(i) + " thrust is not finite";

@@ -324,9 +324,11 @@ pub const CRUISE_POINTS: &[CruisePoint] = &[
     point(
         "minisgs",
         Glider,
-        22.0,
+        6.1,
         1000.0,
-        "published (Schweizer sailplanes): best glide about 43 kt",
+        "aircraft/minisgs/minisgs.xml: a model glider (\"Model SGS glider\", 11.07 lb, \
+         42.23 ft^2 of wing): the speed of a lift coefficient of 0.6 at its weight at 1000 m \
+         (a full-size sailplane's 43 kt is a dive for it: a 13 deg glide)",
     ),
     point(
         "p51d",

@@ -29,6 +29,14 @@
 //! exist. The load creates each at 0 (no pushback, no radar, flaps up), as
 //! FlightGear's property tree holds them before anything sets them.
 //!
+//! # Landing gear
+//! JSBSim starts every model with its gear down (`gear/gear-cmd-norm` and
+//! `gear/gear-pos-norm` at 1), and a retractable gear's drag and pitching
+//! moment are in the aerodynamics of most models that have one: the load
+//! sets both to [`GEAR_UP`] for a model with a retractable unit
+//! ([`crate::fdm::files::has_retractable_gear`]), as the aircraft cruises.
+//! A fixed gear is left as it is.
+//!
 //! # Propellers
 //! Every propeller lever is set full forward (`fcs/advance-cmd-norm[i]` =
 //! [`PROPELLER_ADVANCE`], the pilot's setting for climb and high power):
@@ -188,6 +196,10 @@ fn missing_property(text: &str) -> Option<&str> {
     (!name.is_empty() && !name.contains(char::is_whitespace)).then_some(name)
 }
 
+/// The gear command and position every load sets on a model with a
+/// retractable gear (module docs): up.
+pub const GEAR_UP: f64 = 0.0;
+
 /// The propeller lever every load sets (module docs): full forward.
 pub const PROPELLER_ADVANCE: f64 = 1.0;
 
@@ -277,6 +289,14 @@ impl ExistingAircraft {
             }
             fdm.set_by_name(&lever, PROPELLER_ADVANCE).map_err(wrap)?;
         }
+        if crate::fdm::files::has_retractable_gear(paths, self.model()).map_err(wrap)? {
+            // Gear up (module docs); the position too, for a model whose
+            // FCS has no gear system to move it.
+            fdm.set_by_name(props::GEAR_CMD_NORM, GEAR_UP)
+                .map_err(wrap)?;
+            fdm.set_by_name(props::GEAR_POS_NORM, GEAR_UP)
+                .map_err(wrap)?;
+        }
         let governors =
             crate::fdm::governor::constant_speed_propellers(paths, self.model(), PROPELLER_ADVANCE)
                 .map_err(wrap)?;
@@ -311,7 +331,9 @@ impl ExistingAircraft {
         fdm.run_ic()
     }
 
-    /// Trims wings-level flight at `speed_m_s` and `altitude_m`
+    /// Trims wings-level flight at `speed_m_s` and `altitude_m` (where
+    /// level flight cannot be trimmed, the flight path at full throttle that
+    /// holds the speed: [`TrimOptions::full_throttle_path`])
     /// ([`super::trim_with`]: JSBSim's trim, polished or replaced by the
     /// Newton trim), speeds accepted in `envelope_m_s`.
     ///
@@ -328,6 +350,7 @@ impl ExistingAircraft {
         let opts = TrimOptions {
             envelope_m_s,
             lateral: true,
+            full_throttle_path: true,
             ..TrimOptions::default()
         };
         self.trim_with(fdm, speed_m_s, altitude_m, 0.0, &opts)

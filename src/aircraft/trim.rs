@@ -30,6 +30,23 @@
 //! and the flight-path angle asked for is not used (JSBSim's `FGTrim`,
 //! which trims u' by the throttle, is not tried).
 //!
+//! # Flight path at full throttle ([`TrimOptions::full_throttle_path`])
+//! A powered model whose level trim fails (from the default start and
+//! again from full throttle) is trimmed, when the options allow it, on the
+//! steady flight path at full throttle that holds the speed: the glide's
+//! unknowns with every throttle at [`FULL_THROTTLE`] and the
+//! flight-path angle in +-0.45 rad. Most often it is a descent: the
+//! model's thrust at full throttle cannot hold the speed level at the
+//! altitude. It is a climb where the thrust jumps past level flight's
+//! need within the throttle's range (an afterburner lit at the top of the
+//! throttle, as JSBSim's turbine does), so that no throttle holds the
+//! speed level. The point says so ([`TrimPoint::glide`] with a non-zero
+//! throttle) and flies that flight path; the pitch axis's short period at
+//! a speed and altitude barely depends on it, so it serves the pitch loop
+//! where level flight cannot be held. An unpowered solution is not
+//! accepted: if no engine gives thrust at full throttle, the trim fails
+//! naming that.
+//!
 //! # Lateral trim ([`TrimOptions::lateral`])
 //! A symmetric aircraft (the matched flying wing) is trimmed wings level
 //! with the lateral controls centred. A propeller aircraft is not
@@ -153,8 +170,10 @@ pub struct TrimPoint {
     pub max_residual: f64,
     /// Which trim found it.
     pub method: TrimMethod,
-    /// A glide: the model has no engine, and `gamma_rad` was solved for
-    /// (module docs); `throttle_norm` is 0. Not written when false.
+    /// The flight-path angle `gamma_rad` was solved for (module docs): a
+    /// glide (the model has no engine; `throttle_norm` is 0) or a flight
+    /// path at full throttle ([`TrimOptions::full_throttle_path`];
+    /// `throttle_norm` is [`FULL_THROTTLE`]). Not written when false.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub glide: bool,
     /// Newton iterations (0 for JSBSim's trim).
@@ -176,6 +195,11 @@ pub struct TrimOptions {
     /// Trim the lateral axes too (module docs; default off: a symmetric
     /// aircraft is trimmed with its lateral controls centred).
     pub lateral: bool,
+    /// Where a powered model's level trim fails, trim the steady flight
+    /// path (a descent, or a climb) at full throttle that holds the speed
+    /// (module docs; default off: the flight-path angle asked for is kept
+    /// or the trim fails).
+    pub full_throttle_path: bool,
 }
 
 impl Default for TrimOptions {
@@ -187,7 +211,27 @@ impl Default for TrimOptions {
             max_iterations: 30,
             envelope_m_s: ENVELOPE_M_S,
             lateral: false,
+            full_throttle_path: false,
         }
+    }
+}
+
+/// The throttle of the flight path at full throttle (module docs).
+pub const FULL_THROTTLE: f64 = 1.0;
+
+/// What the Newton trim's third unknown is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Third {
+    /// The throttle of every engine (level or asked flight path).
+    Throttle,
+    /// The flight-path angle: a glide (no engine, `None`) or a flight path with
+    /// every throttle at the value held.
+    Gamma(Option<f64>),
+}
+
+impl Third {
+    fn solves_gamma(self) -> bool {
+        matches!(self, Self::Gamma(_))
     }
 }
 
@@ -200,6 +244,11 @@ const UPPER: [f64; 3] = [0.5, 1.0, 1.0];
 const GLIDE_LOWER: [f64; 3] = [-0.5, -1.0, -0.45];
 /// See [`GLIDE_LOWER`].
 const GLIDE_UPPER: [f64; 3] = [0.5, 1.0, 0.0];
+/// Bounds of (alpha rad, pitch command, flight-path angle rad) of the
+/// flight path at full throttle (module docs): a descent or a climb.
+const FULL_THROTTLE_LOWER: [f64; 3] = [-0.5, -1.0, -0.45];
+/// See [`FULL_THROTTLE_LOWER`].
+const FULL_THROTTLE_UPPER: [f64; 3] = [0.5, 1.0, 0.45];
 /// Bounds of (aileron, rudder, bank angle rad) in the lateral trim.
 const LATERAL_LOWER: [f64; 3] = [-1.0, -1.0, -0.3];
 /// See [`LATERAL_LOWER`].
@@ -237,6 +286,7 @@ struct TrimHandles {
     lateral: LateralHandles,
     throttles: Vec<Handle>,
     rpms: Vec<Handle>,
+    thrusts: Vec<Handle>,
     theta: Handle,
     alpha_now: Handle,
 }
@@ -246,6 +296,7 @@ impl TrimHandles {
         let h = |n: &str| fdm.handle(n);
         let mut throttles = Vec::new();
         let mut rpms = Vec::new();
+        let mut thrusts = Vec::new();
         for i in 0..16 {
             let t = format!("fcs/throttle-cmd-norm[{i}]");
             if !fdm.has_property(&t) {
@@ -255,6 +306,10 @@ impl TrimHandles {
             let r = format!("propulsion/engine[{i}]/propeller-rpm");
             if fdm.has_property(&r) {
                 rpms.push(h(&r)?);
+            }
+            let f = format!("propulsion/engine[{i}]/thrust-lbs");
+            if fdm.has_property(&f) {
+                thrusts.push(h(&f)?);
             }
         }
         Ok(Self {
@@ -273,6 +328,7 @@ impl TrimHandles {
             lateral: LateralHandles::new(fdm)?,
             throttles,
             rpms,
+            thrusts,
             theta: h("attitude/theta-rad")?,
             alpha_now: h("aero/alpha-rad")?,
         })
@@ -280,21 +336,33 @@ impl TrimHandles {
 }
 
 /// Sets the initial conditions and controls for `x = (alpha, elevon,
-/// throttle)` and the lateral `y` and runs `RunIC`; kicks stopped
+/// third)` and the lateral `y` and runs `RunIC`; kicks stopped
 /// propellers with one time step (JSBSim's steady-state marcher cannot
 /// start a propeller from rest).
+#[allow(clippy::too_many_arguments)]
 fn set_point(
     fdm: &mut Fdm,
     h: &TrimHandles,
+    third: Third,
     speed_m_s: f64,
     gamma_rad: f64,
     x: [f64; 3],
     y: [f64; 3],
 ) -> Result<(), AircraftError> {
-    let glide = h.throttles.is_empty();
+    let throttle = match third {
+        Third::Throttle => x[2],
+        Third::Gamma(t) => t.unwrap_or(0.0),
+    };
     fdm.set(&h.vt, speed_m_s)?;
     fdm.set(&h.alpha, x[0])?;
-    fdm.set(&h.gamma, if glide { x[2] } else { gamma_rad })?;
+    fdm.set(
+        &h.gamma,
+        if third.solves_gamma() {
+            x[2]
+        } else {
+            gamma_rad
+        },
+    )?;
     for z in &h.ic_zero {
         fdm.set(z, 0.0)?;
     }
@@ -304,7 +372,7 @@ fn set_point(
     h.lateral.set(fdm, &LateralTrim::from_array(y))?;
     fdm.set(&h.pitch_trim, x[1])?;
     for t in &h.throttles {
-        fdm.set(t, x[2])?;
+        fdm.set(t, throttle)?;
     }
     fdm.run_ic()?;
     let mut stopped = false;
@@ -320,15 +388,17 @@ fn set_point(
 
 /// The longitudinal residual `(u', w', q')`, the lateral one `(v', p',
 /// r')` and all accelerations at `(x, y)`.
+#[allow(clippy::too_many_arguments)]
 fn residual(
     fdm: &mut Fdm,
     h: &TrimHandles,
+    third: Third,
     speed_m_s: f64,
     gamma_rad: f64,
     x: [f64; 3],
     y: [f64; 3],
 ) -> Result<([f64; 3], [f64; 3], BodyAccelerations), AircraftError> {
-    set_point(fdm, h, speed_m_s, gamma_rad, x, y)?;
+    set_point(fdm, h, third, speed_m_s, gamma_rad, x, y)?;
     fdm.propulsion_steady_state()?;
     let a = fdm.accelerations()?;
     Ok((
@@ -464,20 +534,24 @@ pub fn trim_with(
     // Initial guess: alpha for CL = W / (qbar S) at a CL slope of 4 / rad is
     // refined by Newton anyway; start from the reset file's alpha.
     let alpha0 = fdm.get(&h.alpha_now)?;
-    let glide = h.throttles.is_empty();
-    // A glide starts at a flight-path angle of a lift-to-drag ratio of 20.
-    let mut x = [alpha0, 0.0, if glide { -0.05 } else { 0.3 }];
-    let x_default = x;
-    let (lower, upper) = if glide {
-        (GLIDE_LOWER, GLIDE_UPPER)
+    let mut third = if h.throttles.is_empty() {
+        Third::Gamma(None)
     } else {
-        (LOWER, UPPER)
+        Third::Throttle
+    };
+    // A glide starts at a flight-path angle of a lift-to-drag ratio of 20.
+    let mut x = [alpha0, 0.0, if third.solves_gamma() { -0.05 } else { 0.3 }];
+    let x_default = x;
+    let bounds = |third: Third| match third {
+        Third::Throttle => (LOWER, UPPER),
+        Third::Gamma(None) => (GLIDE_LOWER, GLIDE_UPPER),
+        Third::Gamma(Some(_)) => (FULL_THROTTLE_LOWER, FULL_THROTTLE_UPPER),
     };
     let mut y = [0.0; 3];
     let mut method = TrimMethod::Newton;
 
-    if opts.try_jsbsim && !glide {
-        set_point(fdm, &h, speed_m_s, gamma_rad, x, y)?;
+    if opts.try_jsbsim && third == Third::Throttle {
+        set_point(fdm, &h, third, speed_m_s, gamma_rad, x, y)?;
         fdm.propulsion_steady_state()?;
         if let Ok(report) = fdm.trim(TrimMode::Longitudinal) {
             let xj = [
@@ -485,7 +559,7 @@ pub fn trim_with(
                 fdm.get(&h.pitch_trim)?,
                 fdm.get(&h.throttles[0])?,
             ];
-            let (r, rl, acc) = residual(fdm, &h, speed_m_s, gamma_rad, xj, y)?;
+            let (r, rl, acc) = residual(fdm, &h, third, speed_m_s, gamma_rad, xj, y)?;
             let lateral_ok = !opts.lateral || max_abs(&rl) <= opts.tolerance;
             if max_abs(&r) <= opts.tolerance && lateral_ok && report.cost.is_finite() {
                 return Ok(TrimPoint {
@@ -509,15 +583,15 @@ pub fn trim_with(
         }
     }
 
-    let names = |x: [f64; 3], y: [f64; 3]| {
+    let names = |third: Third, x: [f64; 3], y: [f64; 3]| {
         let mut s = format!(
             "alpha {:.4} rad, pitch command {:.4}, {} {:.4}",
             x[0],
             x[1],
-            if glide {
-                "flight-path angle (rad)"
-            } else {
-                "throttle"
+            match third {
+                Third::Throttle => "throttle",
+                Third::Gamma(None) => "flight-path angle (rad)",
+                Third::Gamma(Some(_)) => "flight-path angle at full throttle (rad)",
             },
             x[2]
         );
@@ -529,7 +603,13 @@ pub fn trim_with(
         }
         s
     };
-    let stop = |e: NewtonStop, what: &str, x: [f64; 3], y: [f64; 3]| {
+    // Why a solve stopped, in words; a JSBSim failure is passed on as it is.
+    let reason = |e: NewtonStop,
+                  third: Third,
+                  what: &str,
+                  x: [f64; 3],
+                  y: [f64; 3]|
+     -> Result<String, AircraftError> {
         // The residuals by name: (u', w', q') or (v', p', r').
         let res = |r: [f64; 3]| {
             let (n, u) = if what == "lateral" {
@@ -542,20 +622,24 @@ pub fn trim_with(
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        match e {
-            NewtonStop::Fdm(e) => e,
-            NewtonStop::Singular => fail(format!(
+        Ok(match e {
+            NewtonStop::Fdm(e) => return Err(e),
+            NewtonStop::Singular => format!(
                 "singular {what} trim Jacobian (a control has no effect) at {}",
-                names(x, y)
-            )),
-            NewtonStop::Iterations(n, r) => fail(format!(
+                names(third, x, y)
+            ),
+            NewtonStop::Iterations(n, r) => format!(
                 "{what} Newton trim did not converge in {n} iterations at {}; residuals {}",
-                names(x, y),
+                names(third, x, y),
                 res(r)
-            )),
-            NewtonStop::Stalled(xs, r) => fail(format!(
+            ),
+            NewtonStop::Stalled(xs, r) => format!(
                 "{}{what} Newton trim stalled at {}; residuals {}",
-                if what == "longitudinal" && !glide && xs[2] >= UPPER[2] && r[0] < 0.0 {
+                if what == "longitudinal"
+                    && third == Third::Throttle
+                    && xs[2] >= UPPER[2]
+                    && r[0] < 0.0
+                {
                     format!(
                         "the model's thrust at full throttle cannot hold {speed_m_s} m/s level \
                          (u' {:.3} m/s^2 left): ",
@@ -565,63 +649,106 @@ pub fn trim_with(
                     String::new()
                 },
                 if what == "lateral" {
-                    names(x, xs)
+                    names(third, x, xs)
                 } else {
-                    names(xs, y)
+                    names(third, xs, y)
                 },
                 res(r)
-            )),
-        }
+            ),
+        })
     };
     let mut iterations = 0;
     let rounds = if opts.lateral { LATERAL_ROUNDS } else { 1 };
     for round in 0..rounds {
-        let mut solve = |x: [f64; 3]| {
+        let mut solve = |third: Third, x: [f64; 3]| {
+            let (lower, upper) = bounds(third);
             newton(
                 x,
                 lower,
                 upper,
                 opts.tolerance,
                 opts.max_iterations,
-                &mut |x| Ok(residual(fdm, &h, speed_m_s, gamma_rad, x, y)?.0),
+                &mut |x| Ok(residual(fdm, &h, third, speed_m_s, gamma_rad, x, y)?.0),
             )
         };
-        let solved = match solve(x) {
+        let mut solved = solve(third, x);
+        if round == 0 {
             // From JSBSim's point (its trim converged to its own tolerance
             // somewhere the Newton trim cannot leave: a bound), once more
             // from the default start.
-            Err(_) if round == 0 && method == TrimMethod::JsbsimThenNewton => {
+            if solved.is_err() && method == TrimMethod::JsbsimThenNewton {
                 method = TrimMethod::Newton;
                 x = x_default;
-                solve(x)
+                solved = solve(third, x);
             }
-            other => other,
+            // A powered model, once more from full throttle (a propeller
+            // whose thrust barely moves with the throttle at the default
+            // start leads the solve to idle).
+            if matches!(
+                solved,
+                Err(NewtonStop::Stalled(..) | NewtonStop::Singular | NewtonStop::Iterations(..))
+            ) && third == Third::Throttle
+            {
+                method = TrimMethod::Newton;
+                x = [x_default[0], 0.0, UPPER[2]];
+                solved = solve(third, x);
+            }
+            // Still not level: the flight path at full throttle, if allowed.
+            if opts.full_throttle_path && third == Third::Throttle {
+                solved = match solved {
+                    Err(level) if !matches!(level, NewtonStop::Fdm(_)) => {
+                        let level = reason(level, third, "longitudinal", x, y)?;
+                        let path = Third::Gamma(Some(FULL_THROTTLE));
+                        let xd = [x_default[0], 0.0, -0.02];
+                        match solve(path, xd) {
+                            Ok(s) => {
+                                third = path;
+                                x = xd;
+                                Ok(s)
+                            }
+                            Err(e) => {
+                                let d = reason(e, path, "longitudinal", xd, y)
+                                    .unwrap_or_else(|e| e.to_string());
+                                return Err(fail(format!(
+                                    "{level}; nor a flight path at full throttle: {d}"
+                                )));
+                            }
+                        }
+                    }
+                    other => other,
+                };
+            }
+        }
+        let (xn, _, n) = match solved {
+            Ok(s) => s,
+            Err(e) => return Err(fail(reason(e, third, "longitudinal", x, y)?)),
         };
-        let (xn, _, n) = solved.map_err(|e| stop(e, "longitudinal", x, y))?;
         x = xn;
         iterations += n;
         if !opts.lateral {
             break;
         }
-        let (yn, _, n) = newton(
+        let (yn, _, n) = match newton(
             y,
             LATERAL_LOWER,
             LATERAL_UPPER,
             opts.tolerance,
             opts.max_iterations,
-            &mut |y| Ok(residual(fdm, &h, speed_m_s, gamma_rad, x, y)?.1),
-        )
-        .map_err(|e| stop(e, "lateral", x, y))?;
+            &mut |y| Ok(residual(fdm, &h, third, speed_m_s, gamma_rad, x, y)?.1),
+        ) {
+            Ok(s) => s,
+            Err(e) => return Err(fail(reason(e, third, "lateral", x, y)?)),
+        };
         y = yn;
         iterations += n;
-        let (r, rl, _) = residual(fdm, &h, speed_m_s, gamma_rad, x, y)?;
+        let (r, rl, _) = residual(fdm, &h, third, speed_m_s, gamma_rad, x, y)?;
         if max_abs(&r).max(max_abs(&rl)) <= opts.tolerance {
             break;
         }
         if round + 1 == rounds {
             return Err(fail(format!(
                 "the longitudinal and lateral trims did not agree in {rounds} rounds at {}; residuals u'={:.3e}, w'={:.3e}, q'={:.3e}, v'={:.3e}, p'={:.3e}, r'={:.3e}",
-                names(x, y),
+                names(third, x, y),
                 r[0],
                 r[1],
                 r[2],
@@ -631,26 +758,48 @@ pub fn trim_with(
             )));
         }
     }
-    if !(-1.0..=1.0).contains(&x[1]) || (!glide && !(0.0..=1.0).contains(&x[2])) {
+    if !(-1.0..=1.0).contains(&x[1]) || (third == Third::Throttle && !(0.0..=1.0).contains(&x[2])) {
         return Err(fail(format!(
             "needs pitch command {:.3} and throttle {:.3}, outside -1..1 and 0..1",
             x[1], x[2]
         )));
     }
     // Leave the executive exactly at the converged point.
-    let (r, rl, acc) = residual(fdm, &h, speed_m_s, gamma_rad, x, y)?;
+    let (r, rl, acc) = residual(fdm, &h, third, speed_m_s, gamma_rad, x, y)?;
+    if let Third::Gamma(Some(_)) = third {
+        // A flight path at full throttle must be powered (module docs).
+        let mut thrust = 0.0;
+        for t in &h.thrusts {
+            thrust += fdm.get(t)?;
+        }
+        if thrust.is_nan() || thrust <= 0.0 {
+            return Err(fail(format!(
+                "no throttle holds {speed_m_s} m/s level, and the model's engines give no \
+                 thrust at full throttle (total {thrust:.1} N on the flight path that holds the \
+                 speed: an engine not running or without power at the altitude, or a throttle \
+                 the model's own systems drive)"
+            )));
+        }
+    }
     Ok(TrimPoint {
         speed_m_s,
-        gamma_rad: if glide { x[2] } else { gamma_rad },
+        gamma_rad: if third.solves_gamma() {
+            x[2]
+        } else {
+            gamma_rad
+        },
         alpha_rad: x[0],
         theta_rad: fdm.get(&h.theta)?,
         elevon_norm: x[1],
-        throttle_norm: if glide { 0.0 } else { x[2] },
+        throttle_norm: match third {
+            Third::Throttle => x[2],
+            Third::Gamma(t) => t.unwrap_or(0.0),
+        },
         lateral: LateralTrim::from_array(y),
         residuals: acc,
         max_residual: max_abs(&r).max(if opts.lateral { max_abs(&rl) } else { 0.0 }),
         method,
-        glide,
+        glide: third.solves_gamma(),
         iterations,
     })
 }
@@ -676,7 +825,12 @@ pub fn set_trim_point(fdm: &mut Fdm, t: &TrimPoint) -> Result<(), AircraftError>
     ];
     let l = t.lateral;
     let y = [l.aileron_norm, l.rudder_norm, l.phi_rad];
-    residual(fdm, &h, t.speed_m_s, t.gamma_rad, x, y)?;
+    let third = match (t.glide, h.throttles.is_empty()) {
+        (false, _) => Third::Throttle,
+        (true, true) => Third::Gamma(None),
+        (true, false) => Third::Gamma(Some(t.throttle_norm)),
+    };
+    residual(fdm, &h, third, t.speed_m_s, t.gamma_rad, x, y)?;
     Ok(())
 }
 

@@ -52,9 +52,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let f = vehicle.flight();
         let speed_m_s = args.speed.unwrap_or(f.speed_m_s);
         let mut fdm = existing.load(args.rate_hz)?;
+        // As the flights trim it (`ExistingAircraft::trim`): level flight
+        // asked for, the flight path at full throttle where no throttle
+        // holds it.
         let opts = TrimOptions {
             envelope_m_s: f.envelope_m_s,
             lateral: true,
+            full_throttle_path: gamma_rad == 0.0,
             ..opts
         };
         outln!(
@@ -167,7 +171,16 @@ fn print_trim(t: &TrimPoint, command: Option<String>) {
         t.elevon_norm,
         imcpitch::fdm::props::PITCH_TRIM_CMD_NORM
     );
-    outln!("throttle         {:.5}", t.throttle_norm);
+    outln!(
+        "throttle         {:.5}{}",
+        t.throttle_norm,
+        match (t.glide, t.throttle_norm > 0.0) {
+            (true, true) =>
+                " (the flight path at full throttle: no throttle holds the speed level)",
+            (true, false) => " (a glide: no engine)",
+            _ => "",
+        }
+    );
     if !t.lateral.is_zero() {
         let l = &t.lateral;
         outln!(

@@ -33,8 +33,9 @@ pub struct CoverageRow {
     pub failure: Option<String>,
     /// The trim: method, Newton iterations, largest residual.
     pub trim: String,
-    /// The flight-path angle trimmed, rad (a glider's glide; 0 when
-    /// powered).
+    /// The flight-path angle trimmed, rad (a glider's glide, or the flight
+    /// path at full throttle where no throttle holds the speed level; 0
+    /// when level).
     pub gamma_rad: f64,
     /// The derived model (descending coefficients and delay).
     pub model_text: String,
@@ -88,7 +89,18 @@ fn run_into(p: &CruisePoint, speed_m_s: f64, row: &mut CoverageRow) -> Result<()
     let d = derive(&spec).map_err(|e| format!("derive: {e}"))?;
     row.derive_s = t0.elapsed().as_secs_f64();
     let t = &d.operating_point.trim;
-    row.trim = format!("{}, {} it., {:.1e}", t.method, t.iterations, t.max_residual);
+    row.trim = format!(
+        "{}, {} it., {:.1e}{}",
+        t.method,
+        t.iterations,
+        t.max_residual,
+        match (t.glide, t.throttle_norm > 0.0) {
+            (true, true) =>
+                "; the flight path at full throttle (no throttle holds the speed level)",
+            (true, false) => "; a glide",
+            _ => "",
+        }
+    );
     row.gamma_rad = t.gamma_rad;
     let m = &d.derived.model;
     row.model_text = format!(

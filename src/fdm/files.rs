@@ -250,6 +250,29 @@ pub fn turbine_driving_a_propeller(
     Ok(None)
 }
 
+/// Whether `model`'s model file has a retractable landing gear unit
+/// (`<retractable>` with a non-zero value, JSBSim's `FGLGear`): such an
+/// aircraft cruises with its gear up.
+///
+/// # Errors
+/// [`FdmError::Invalid`] when the model file cannot be read or parsed.
+pub fn has_retractable_gear(paths: &FdmPaths, model: &str) -> Result<bool, FdmError> {
+    let file = paths
+        .root
+        .join(&paths.aircraft)
+        .join(model)
+        .join(format!("{model}.xml"));
+    let text = read(&file)?;
+    let doc = roxmltree::Document::parse(&text)
+        .map_err(|e| FdmError::Invalid(format!("aircraft file {}: {e}", file.display())))?;
+    Ok(doc.descendants().any(|n| {
+        n.has_tag_name("retractable")
+            && n.text()
+                .and_then(|t| t.trim().parse::<f64>().ok())
+                .is_some_and(|v| v != 0.0)
+    }))
+}
+
 /// Checks every XML file of `model` that JSBSim will read (see
 /// [`model_files`]) for its size and its nesting.
 ///

@@ -81,6 +81,10 @@ pub const QDOT_RAD_SEC2: &str = "accelerations/qdot-rad_sec2";
 pub const ELEVATOR_CMD_NORM: &str = "fcs/elevator-cmd-norm";
 /// Pitch trim command, normalised.
 pub const PITCH_TRIM_CMD_NORM: &str = "fcs/pitch-trim-cmd-norm";
+/// Landing gear command (1 down, 0 up).
+pub const GEAR_CMD_NORM: &str = "gear/gear-cmd-norm";
+/// Landing gear position (1 down, 0 up).
+pub const GEAR_POS_NORM: &str = "gear/gear-pos-norm";
 /// Holds the aircraft in place (accelerations zero) while the FCS runs
 /// (0 or 1): JSBSim's `forces/hold-down`.
 pub const HOLD_DOWN: &str = "forces/hold-down";
@@ -134,6 +138,8 @@ pub const SET_RUNNING: &str = "propulsion/set-running";
 /// Every constant above (checked against a loaded model in `tests/fdm.rs`).
 pub const ALL: &[&str] = &[
     SIM_TIME_SEC,
+    GEAR_CMD_NORM,
+    GEAR_POS_NORM,
     DT_SEC,
     THETA_RAD,
     PHI_RAD,
