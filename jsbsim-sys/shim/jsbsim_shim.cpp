@@ -694,7 +694,7 @@ int jsb_evaluate(jsb_fdm* h, double* out6) {
 // settled meets that at once. The engines' forces are then summed again by
 // one propulsion run at the smallest step (FGPropulsion keeps them from
 // its last run).
-constexpr int kSettleMaxSteps = 20000;
+constexpr int kSettleMaxSteps = 4000;
 constexpr int kSettleCalmSteps = 120;
 constexpr double kSettleMinStep = 1.0 / 4096.0;
 

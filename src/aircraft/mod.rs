@@ -93,6 +93,7 @@ pub use linear::{
     command_derivatives, linearize_pitch, linearize_pitch_by_differences, linearize_pitch_command,
     linearize_pitch_flown, linearize_pitch_with_propellers, PitchModel,
 };
+pub(crate) use trim::throttle_handles;
 pub(crate) use trim::LateralHandles;
 pub use trim::{
     set_trim_point, trim, trim_with, LateralTrim, TrimMethod, TrimOptions, TrimPoint,

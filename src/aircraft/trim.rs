@@ -275,6 +275,39 @@ pub const ZERO_COMMAND_PROPERTIES: [&str; 4] = [
     "fcs/rudder-cmd-norm",
 ];
 
+/// The properties a throttle setting is written to, looked up once (the
+/// trim's evaluations and the JSBSim plant's flights share them): JSBSim's
+/// `fcs/throttle-cmd-norm[i]` of every engine, first and in order (an
+/// empty list: the model has no engine), then FlightGear's throttle lever
+/// `/controls/engines/engine[i]/throttle` of each engine where the model
+/// has it. FlightGear sets both from its lever; a model written for it may
+/// read its engines' throttle from the lever (the fokker50's FCS writes
+/// `fcs/throttle-cmd-norm[i]` from it, the p51d's boost control takes its
+/// target manifold pressure from it), and with only JSBSim's command set
+/// its engines stay at idle.
+///
+/// # Errors
+/// A property that exists but cannot be looked up.
+pub(crate) fn throttle_handles(fdm: &Fdm) -> Result<Vec<Handle>, crate::fdm::FdmError> {
+    let mut out = Vec::new();
+    let mut engines = 0;
+    while engines < 16 {
+        let t = format!("fcs/throttle-cmd-norm[{engines}]");
+        if !fdm.has_property(&t) {
+            break;
+        }
+        out.push(fdm.handle(&t)?);
+        engines += 1;
+    }
+    for i in 0..engines {
+        let lever = format!("/controls/engines/engine[{i}]/throttle");
+        if fdm.has_property(&lever) {
+            out.push(fdm.handle(&lever)?);
+        }
+    }
+    Ok(out)
+}
+
 /// Property handles the trim uses, looked up once.
 struct TrimHandles {
     vt: Handle,
@@ -294,15 +327,13 @@ struct TrimHandles {
 impl TrimHandles {
     fn new(fdm: &Fdm) -> Result<Self, AircraftError> {
         let h = |n: &str| fdm.handle(n);
-        let mut throttles = Vec::new();
+        let throttles = throttle_handles(fdm)?;
         let mut rpms = Vec::new();
         let mut thrusts = Vec::new();
         for i in 0..16 {
-            let t = format!("fcs/throttle-cmd-norm[{i}]");
-            if !fdm.has_property(&t) {
+            if !fdm.has_property(&format!("fcs/throttle-cmd-norm[{i}]")) {
                 break;
             }
-            throttles.push(h(&t)?);
             let r = format!("propulsion/engine[{i}]/propeller-rpm");
             if fdm.has_property(&r) {
                 rpms.push(h(&r)?);
@@ -644,6 +675,12 @@ pub fn trim_with(
                         "the model's thrust at full throttle cannot hold {speed_m_s} m/s level \
                          (u' {:.3} m/s^2 left): ",
                         r[0]
+                    )
+                } else if what == "longitudinal" && xs[1].abs() >= UPPER[1] && r[2] != 0.0 {
+                    format!(
+                        "the pitch command is at its limit ({:+.0}) with q' {:.3e} rad/s^2 left: \
+                         the model's pitch control cannot trim it at {speed_m_s} m/s: ",
+                        xs[1], r[2]
                     )
                 } else {
                     String::new()

@@ -717,14 +717,7 @@ impl JsbsimPlant {
         fdm.save_ic()?;
         let CommandPath { delay, lag, lag_tf } = path;
         let hn = |n: &str| fdm.handle(n);
-        let mut throttles = Vec::new();
-        for i in 0..16 {
-            let n = format!("fcs/throttle-cmd-norm[{i}]");
-            if !fdm.has_property(&n) {
-                break;
-            }
-            throttles.push(hn(&n)?);
-        }
+        let throttles = crate::aircraft::throttle_handles(&fdm)?;
         let mut tanks = Vec::new();
         for i in 0.. {
             let n = format!("propulsion/tank[{i}]/contents-lbs");
