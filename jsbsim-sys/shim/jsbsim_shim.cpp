@@ -690,8 +690,10 @@ int jsb_evaluate(jsb_fdm* h, double* out6) {
 // march, each engine with a propeller is marched on from where it stands
 // with the step halved every time the thrust's change reverses sign, until
 // the thrust's rate of change is below JSBSim's own criterion
-// (1e-4 lbf per 0.5 s) for 120 steps in a row; an engine JSBSim's march
-// settled meets that at once. The engines' forces are then summed again by
+// (1e-4 lbf per 0.5 s) for 120 steps in a row, or for at most 4000 steps
+// (an engine that never settles, one stopping and starting at the bottom of
+// its rpm, is left where the march ends); an engine JSBSim's march settled
+// meets that at once. The engines' forces are then summed again by
 // one propulsion run at the smallest step (FGPropulsion keeps them from
 // its last run).
 constexpr int kSettleMaxSteps = 4000;

@@ -433,7 +433,8 @@ mod tests {
         named.sort();
         assert_eq!(folders, named);
         for p in CRUISE_POINTS {
-            assert!(p.speed_m_s > 10.0 && p.speed_m_s < 1000.0, "{}", p.model);
+            // The slowest is the minisgs model glider's 6.1 m/s.
+            assert!(p.speed_m_s > 5.0 && p.speed_m_s < 1000.0, "{}", p.model);
             assert!(p.altitude_m >= 0.0 && p.altitude_m < 30000.0, "{}", p.model);
         }
     }

@@ -97,7 +97,7 @@ pub(crate) use trim::throttle_handles;
 pub(crate) use trim::LateralHandles;
 pub use trim::{
     set_trim_point, trim, trim_with, LateralTrim, TrimMethod, TrimOptions, TrimPoint,
-    IC_ZERO_PROPERTIES, ZERO_COMMAND_PROPERTIES,
+    FULL_THROTTLE, IC_ZERO_PROPERTIES, ZERO_COMMAND_PROPERTIES,
 };
 
 use crate::fdm::{Fdm, FdmPaths};

@@ -61,8 +61,9 @@ pub struct TrimJson {
     pub method: &'static str,
     /// Newton iterations.
     pub iterations: usize,
-    /// A steady glide: the model has no engine, and `gamma_rad` was solved
-    /// for (`throttle_norm` is 0).
+    /// `gamma_rad` was solved for: a steady glide (the model has no engine;
+    /// `throttle_norm` is 0), or the flight path at full throttle where no
+    /// throttle holds the speed level (`throttle_norm` is 1).
     pub glide: bool,
 }
 
