@@ -180,6 +180,21 @@ pub struct TrimPoint {
     pub iterations: usize,
 }
 
+impl TrimPoint {
+    /// What the solved flight path is, in words, where it was solved
+    /// ([`Self::glide`]): a glide, or the flight path at full throttle;
+    /// `None` for the flight-path angle asked for.
+    pub fn flight_path(&self) -> Option<&'static str> {
+        match (self.glide, self.throttle_norm > 0.0) {
+            (true, true) => {
+                Some("the flight path at full throttle (no throttle holds the speed level)")
+            }
+            (true, false) => Some("a glide (no engine)"),
+            _ => None,
+        }
+    }
+}
+
 /// Options of [`trim_with`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrimOptions {
@@ -246,7 +261,7 @@ const GLIDE_LOWER: [f64; 3] = [-0.5, -1.0, -0.45];
 const GLIDE_UPPER: [f64; 3] = [0.5, 1.0, 0.0];
 /// Bounds of (alpha rad, pitch command, flight-path angle rad) of the
 /// flight path at full throttle (module docs): a descent or a climb.
-const FULL_THROTTLE_LOWER: [f64; 3] = [-0.5, -1.0, -0.45];
+const FULL_THROTTLE_LOWER: [f64; 3] = GLIDE_LOWER;
 /// See [`FULL_THROTTLE_LOWER`].
 const FULL_THROTTLE_UPPER: [f64; 3] = [0.5, 1.0, 0.45];
 /// Bounds of (aileron, rudder, bank angle rad) in the lateral trim.

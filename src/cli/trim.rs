@@ -174,12 +174,9 @@ fn print_trim(t: &TrimPoint, command: Option<String>) {
     outln!(
         "throttle         {:.5}{}",
         t.throttle_norm,
-        match (t.glide, t.throttle_norm > 0.0) {
-            (true, true) =>
-                " (the flight path at full throttle: no throttle holds the speed level)",
-            (true, false) => " (a glide: no engine)",
-            _ => "",
-        }
+        t.flight_path()
+            .map(|p| format!(" ({p})"))
+            .unwrap_or_default()
     );
     if !t.lateral.is_zero() {
         let l = &t.lateral;

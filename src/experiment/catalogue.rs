@@ -94,12 +94,9 @@ fn run_into(p: &CruisePoint, speed_m_s: f64, row: &mut CoverageRow) -> Result<()
         t.method,
         t.iterations,
         t.max_residual,
-        match (t.glide, t.throttle_norm > 0.0) {
-            (true, true) =>
-                "; the flight path at full throttle (no throttle holds the speed level)",
-            (true, false) => "; a glide",
-            _ => "",
-        }
+        t.flight_path()
+            .map(|p| format!("; {p}"))
+            .unwrap_or_default()
     );
     row.gamma_rad = t.gamma_rad;
     let m = &d.derived.model;
